@@ -1,0 +1,1 @@
+"""corpus layer of drake_dcg."""

@@ -1,0 +1,1 @@
+"""experiments layer of drake_dcg."""

@@ -1,0 +1,1 @@
+"""inference layer of drake_dcg."""

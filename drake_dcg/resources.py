@@ -1,0 +1,75 @@
+"""Find the data shipped with the package, and register `package://drake_dcg`.
+
+Everything is located through the installed package (wheel or editable), never
+the working directory. `DRAKE_DCG_RESOURCE_ROOT` may point at a checkout's top
+folder to override (useful when developing data files).
+"""
+from __future__ import annotations
+
+import importlib.resources
+import os
+from pathlib import Path
+
+PACKAGE_NAME = "drake_dcg"
+
+
+def _package_dir(subpackage: str) -> Path:
+    override = os.environ.get("DRAKE_DCG_RESOURCE_ROOT")
+    if override:
+        top = {"drake_dcg.sdf": "sdf", "drake_dcg.models": "models"}.get(subpackage)
+        if top:
+            return Path(override) / top
+    return Path(str(importlib.resources.files(subpackage)))
+
+
+def sdf_dir() -> Path:
+    """Folder holding package.xml, robots/ and scenes/."""
+    return _package_dir("drake_dcg.sdf")
+
+
+def models_dir() -> Path:
+    """Folder holding the shipped trained models."""
+    return _package_dir("drake_dcg.models")
+
+
+def data_dir() -> Path:
+    """Folder holding the lexicon and other package data."""
+    return Path(str(importlib.resources.files("drake_dcg.data")))
+
+
+def find_resource(relative: str) -> Path:
+    """A file under sdf/ (e.g. 'robots/mobile_manipulator.sdf'); raises if missing."""
+    path = sdf_dir() / relative
+    if not path.exists():
+        raise FileNotFoundError(f"drake_dcg resource not found: {relative} (looked in {sdf_dir()})")
+    return path
+
+
+def default_scene_path() -> Path:
+    return find_resource("scenes/default.yaml")
+
+
+def default_model_dir() -> Path:
+    return models_dir() / "default"
+
+
+def scene_path(name: str) -> Path:
+    """A scene by file path, or by the name of a shipped scene ('kitchen', 'default.yaml')."""
+    p = Path(name)
+    if p.exists():
+        return p
+    for candidate in (name, f"{name}.yaml"):
+        shipped = sdf_dir() / "scenes" / candidate
+        if shipped.exists():
+            return shipped
+    return p  # let the loader report the missing file by its given name
+
+
+def package_url(relative: str) -> str:
+    return f"package://{PACKAGE_NAME}/{relative}"
+
+
+def register_package(package_map) -> None:
+    """Make `package://drake_dcg/...` resolve to the shipped sdf/ folder."""
+    if not package_map.Contains(PACKAGE_NAME):
+        package_map.AddPackageXml(str(sdf_dir() / "package.xml"))

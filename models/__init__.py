@@ -1,0 +1,1 @@
+"""Shipped trained grounding models (shipped as drake_dcg.models)."""

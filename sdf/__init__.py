@@ -1,0 +1,1 @@
+"""Robot, object and scene files (shipped as drake_dcg.sdf)."""
