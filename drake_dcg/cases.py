@@ -1,0 +1,67 @@
+"""Test cases in SPEC section 7's JSON Lines format: loading with errors that
+name the line and field. Corpora add phrase annotations to the same shape."""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Iterator
+
+from drake_dcg.scene.schema import Scene, SceneError, load_scene, parse_scene
+from drake_dcg.symbols import Constraint, ConstraintFormatError, constraints_from_json
+
+
+class CaseFormatError(ValueError):
+    """A cases file line that is not a SPEC section 7 case; names the file, line and field."""
+
+
+@dataclass(frozen=True)
+class Case:
+    id: str
+    scene: Scene
+    instruction: str
+    constraints: tuple[Constraint, ...]
+    raw: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
+    line: int = 0
+
+
+def iter_cases(path: str | Path) -> Iterator[Case]:
+    """Yield the cases of a JSON Lines file; scene paths are relative to the file."""
+    path = Path(path)
+    try:
+        lines = path.read_text(encoding="utf-8").splitlines()
+    except FileNotFoundError:
+        raise CaseFormatError(f"{path}: cases file not found") from None
+    scenes: dict[Path, Scene] = {}
+    for n, text in enumerate(lines, start=1):
+        if not text.strip():
+            continue
+        where = f"{path}:{n}"
+        try:
+            d = json.loads(text)
+        except json.JSONDecodeError as e:
+            raise CaseFormatError(f"{where}: not valid JSON ({e.msg} at column {e.colno})") from None
+        if not isinstance(d, dict):
+            raise CaseFormatError(f"{where}: a case must be a JSON object")
+        for key in ("id", "scene", "instruction", "constraints"):
+            if key not in d:
+                raise CaseFormatError(f"{where}: field '{key}' is missing")
+        try:
+            if isinstance(d["scene"], str):
+                scene_file = (path.parent / d["scene"]).resolve()
+                if scene_file not in scenes:
+                    scenes[scene_file] = load_scene(scene_file)
+                scene = scenes[scene_file]
+            else:
+                scene = parse_scene(d["scene"], f"{where} (inline scene)")
+            constraints = tuple(constraints_from_json(d["constraints"], f"{where}: constraints"))
+        except (SceneError, ConstraintFormatError) as e:
+            raise CaseFormatError(f"{where}: {e}") from None
+        unknown = sorted({c.child for c in constraints} - set(scene.names))
+        if unknown:
+            raise CaseFormatError(f"{where}: constraints name '{unknown[0]}', which is not in the scene")
+        yield Case(str(d["id"]), scene, str(d["instruction"]), constraints, d, n)
+
+
+def load_cases(path: str | Path) -> list[Case]:
+    return list(iter_cases(path))
