@@ -1,0 +1,226 @@
+"""Subcommands of `drake-dcg` beyond `scene`: parse, ground, run, eval, train,
+corpus, experiment, bench, shell. Each `cmd_*` is thin: it calls the library
+and prints; `cli.py` owns the parser skeleton and error-to-exit-code mapping.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from drake_dcg import cli
+from drake_dcg.cli import EXIT_BAD_INPUT, EXIT_OK, CliError, write_json
+
+RAW = argparse.RawDescriptionHelpFormatter
+
+
+def _say(args, *lines) -> None:
+    """Human-readable output: to stdout unless quiet or JSON goes to stdout."""
+    if getattr(args, "quiet", False) or getattr(args, "json", None) == "-":
+        return
+    for line in lines:
+        print(line)
+
+
+def _load_model(folder: str | None):
+    from drake_dcg.inference import load_model
+    from drake_dcg.resources import default_model_dir
+
+    path = Path(folder) if folder else default_model_dir()
+    if not path.exists():
+        raise CliError(f"model folder not found: {path}")
+    return load_model(path)
+
+
+# -- parse -------------------------------------------------------------------
+def cmd_parse(args) -> int:
+    import time
+
+    from drake_dcg.language.parser import parse
+
+    t0 = time.perf_counter()
+    trees = parse(args.instruction, k=args.k)
+    ms = (time.perf_counter() - t0) * 1e3
+    for tree in trees:
+        print(tree.bracketed())
+    if args.verbose:
+        print(f"# {len(trees)} parse(s) in {ms:.1f} ms", file=sys.stderr)
+    return EXIT_OK
+
+
+# -- ground ------------------------------------------------------------------
+def _ground(args):
+    from drake_dcg.world import WorldModel
+
+    scene = cli._load_scene(args.scene)
+    world = WorldModel.from_scene(scene)
+    model = _load_model(args.model)
+    grounding = model.ground(args.instruction, world)
+    return scene, world, grounding
+
+
+def _print_grounding(args, grounding, world) -> None:
+    _say(args, f"parse: {grounding.parse.bracketed() if grounding.parse is not None else '-'}")
+    for line in _phrase_lines(grounding):
+        _say(args, line)
+    _say(args, "constraints:")
+    for c, p in grounding.constraints:
+        _say(args, f"  {p:5.2f}  {c.describe()}")
+    if grounding.conflicts:
+        _say(args, "conflicts (cannot hold together):")
+        for group in grounding.conflicts:
+            _say(args, "  " + " / ".join(c.describe() for c in group))
+    _say(args, f"parse {grounding.parse_ms:.1f} ms, inference {grounding.inference_ms:.1f} ms")
+
+
+def _phrase_lines(grounding) -> list[str]:
+    lines = []
+    for entry in getattr(grounding, "phrase_groundings", []) or []:
+        phrase, items = entry[0], entry[1]
+        shown = ", ".join(f"{_symbol_text(s)} {p:.2f}" for s, p in items) or "nothing"
+        lines.append(f"  {phrase.label:4s} '{phrase.text()}' -> {shown}")
+    return (["groundings:"] + lines) if lines else []
+
+
+def _symbol_text(symbol) -> str:
+    if hasattr(symbol, "describe"):
+        return symbol.describe()
+    if hasattr(symbol, "relation") and hasattr(symbol, "child"):
+        return f"{symbol.relation}({symbol.child})"
+    return getattr(symbol, "name", str(symbol))
+
+
+def cmd_ground(args) -> int:
+    scene, world, grounding = _ground(args)
+    _print_grounding(args, grounding, world)
+    if args.json:
+        write_json(grounding.to_json(world), args.json)
+    return EXIT_OK
+
+
+# -- run ---------------------------------------------------------------------
+def cmd_run(args) -> int:
+    from drake_dcg.execution import run_constraints
+    from drake_dcg.symbols import constraints_from_json, with_implicit_constraints
+    from drake_dcg.world import WorldModel
+
+    if args.constraints:
+        scene = cli._load_scene(args.scene)
+        world = WorldModel.from_scene(scene)
+        try:
+            data = json.loads(Path(args.constraints).read_text(encoding="utf-8"))
+        except FileNotFoundError:
+            raise CliError(f"{args.constraints}: constraints file not found") from None
+        except json.JSONDecodeError as e:
+            raise CliError(f"{args.constraints}: not valid JSON ({e.msg} at line {e.lineno})") from None
+        given = constraints_from_json(data, args.constraints)
+        unknown = sorted({c.child for c in given} - set(scene.names))
+        if unknown:
+            raise CliError(f"{args.constraints}: constraint names '{unknown[0]}', which is not in the scene "
+                           f"(objects: {', '.join(scene.names)})")
+        constraints = with_implicit_constraints(given, scene.names)
+        from drake_dcg.symbols import find_conflicts
+        out = {"schema_version": 1, "instruction": args.instruction, "parse": None,
+               "constraints": [dict(c.to_dict(), probability=1.0) for c in constraints],
+               "parse_ms": None, "inference_ms": None,
+               "conflicts": [[c.to_dict() for c in g] for g in find_conflicts(constraints)],
+               "scene": world.to_dict()}
+        for c in constraints:
+            _say(args, f"  1.00  {c.describe()}")
+    else:
+        if not args.instruction:
+            raise CliError("run needs an INSTRUCTION, or --constraints FILE")
+        scene, world, grounding = _ground(args)
+        _print_grounding(args, grounding, world)
+        out = grounding.to_json(world)
+        constraints = [c for c, _ in grounding.constraints]
+    outcome = run_constraints(scene, constraints, simulate_motion=not args.no_sim, html=args.html,
+                              replan_period=args.replan)
+    out.update(outcome.to_json())
+    plan = out.get("plan", {})
+    if plan.get("success"):
+        _say(args, f"plan: {plan.get('duration_s', 0):.2f} s motion, solved in {plan.get('solve_s', 0):.2f} s")
+    else:
+        _say(args, f"no admissible plan: {plan.get('message', 'solver failed')}")
+    if "satisfied" in out and plan.get("success"):
+        where = "simulated motion" if not args.no_sim else "planned motion"
+        _say(args, f"{where} satisfies every constraint: {'yes' if out['satisfied'] else 'NO'}")
+        for line in getattr(outcome, "violations", []) or []:
+            _say(args, f"  broken: {line}")
+    if args.plot:
+        from drake_dcg.viz import plot_run
+        plot_run(scene, constraints, out.get("trajectory"), args.plot)
+        _say(args, f"plot written to {args.plot}")
+    if args.html and plan.get("success"):
+        _say(args, f"replay written to {args.html}")
+    if args.json:
+        write_json(out, args.json)
+    return outcome.exit_code
+
+
+# -- eval --------------------------------------------------------------------
+def cmd_eval(args) -> int:
+    from drake_dcg.cases import load_cases
+    from drake_dcg.inference.evaluate import evaluate
+
+    model = _load_model(args.model)
+    cases = load_cases(args.cases)
+    report = evaluate(model, cases)
+    for case in report["cases"]:
+        mark = "ok  " if case["correct"] else "FAIL"
+        _say(args, f"{mark} {case['id']}" + (f"  ({case['error']})" if case.get("error") else ""))
+    _say(args, f"accuracy {report['accuracy'] * 100:.1f} % ({report['correct']}/{report['n']})")
+    if args.json:
+        write_json(report, args.json)
+    return EXIT_OK
+
+
+def register(sub) -> None:
+    scene_help = "scene YAML file or shipped scene name (default: the shipped default scene)"
+    model_help = "model folder (default: the shipped model)"
+
+    p = sub.add_parser("parse", help="print the parse tree(s) of an instruction", formatter_class=RAW,
+                       epilog='examples:\n  drake-dcg parse "go to the red box"\n'
+                              '  drake-dcg parse "go to the box near the table" -k 3')
+    p.add_argument("instruction")
+    p.add_argument("-k", type=int, default=5, help="how many parses at most (default 5)")
+    p.add_argument("-v", "--verbose", action="store_true", help="also print the parse time")
+    p.set_defaults(func=cmd_parse)
+
+    p = sub.add_parser("ground", help="parse and infer the constraint set (no planning)", formatter_class=RAW,
+                       epilog='examples:\n  drake-dcg ground "move near the red box and the blue crate"\n'
+                              '  drake-dcg ground "face the sink" --scene kitchen --json out.json\n'
+                              '  drake-dcg ground "touch the red box" --json -')
+    p.add_argument("instruction")
+    p.add_argument("--scene", help=scene_help)
+    p.add_argument("--model", help=model_help)
+    p.add_argument("--json", metavar="F", help="write SPEC section 6 JSON to F ('-' for stdout)")
+    p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    p.set_defaults(func=cmd_ground)
+
+    p = sub.add_parser("run", help="ground, plan with Drake, simulate and check", formatter_class=RAW,
+                       epilog='examples:\n  drake-dcg run "move near the red box and the blue crate"\n'
+                              '  drake-dcg run "approach the blue box" --scene moving --html replay.html\n'
+                              '  drake-dcg run --constraints my_set.json --no-sim --json -\n\n'
+                              'exit codes: 0 done, 2 bad input, 3 no admissible plan, '
+                              '4 the simulated motion broke a constraint')
+    p.add_argument("instruction", nargs="?", help="the instruction (optional with --constraints)")
+    p.add_argument("--scene", help=scene_help)
+    p.add_argument("--model", help=model_help)
+    p.add_argument("--constraints", metavar="FILE", help="plan this JSON list of constraints instead of grounding")
+    p.add_argument("--json", metavar="F", help="write SPEC section 6 JSON to F ('-' for stdout)")
+    p.add_argument("--html", metavar="F", help="write a self-contained Meshcat replay")
+    p.add_argument("--plot", metavar="F", help="write a top-down PNG: objects, goal region, trajectory")
+    p.add_argument("--no-sim", action="store_true", help="plan only; judge the planned motion")
+    p.add_argument("--replan", type=float, metavar="S", help="replan every S seconds during execution")
+    p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("eval", help="exact-set accuracy on a cases file (SPEC section 7)", formatter_class=RAW,
+                       epilog="examples:\n  drake-dcg eval cases.jsonl\n  drake-dcg eval cases.jsonl --json report.json")
+    p.add_argument("cases")
+    p.add_argument("--model", help=model_help)
+    p.add_argument("--json", metavar="F", help="write the report as JSON ('-' for stdout)")
+    p.add_argument("-q", "--quiet", action="store_true")
+    p.set_defaults(func=cmd_eval)
