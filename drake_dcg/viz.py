@@ -1,0 +1,103 @@
+"""Top-down pictures in the manner of the paper's Figure 1: objects, the goal
+region (where the terminal base constraints hold) shaded, the admissible region
+of the path constraints, and the trajectory."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Iterable, Sequence
+
+import numpy as np
+
+from drake_dcg import geometry
+from drake_dcg.symbols import (PROXIMITY_BASE_ACTIVE_M, PROXIMITY_BASE_INVERTED_M, Constraint)
+from drake_dcg.world import WorldModel
+
+
+def base_region_mask(world: WorldModel, constraints: Iterable[Constraint], window: str,
+                     xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+    """Boolean grid: where the base origin satisfies every base position constraint of `window`.
+
+    Orientation and gripper constraints do not restrict the base position and are ignored.
+    """
+    X, Y = np.meshgrid(xs, ys)
+    pts = np.stack([X, Y], axis=-1)
+    mask = np.ones(X.shape, dtype=bool)
+    for c in constraints:
+        if c.window != window or c.parent != "base":
+            continue
+        o = world.object(c.child)
+        if c.relation == "proximity":
+            d = geometry.rect_distance(pts, o.pose, o.size)
+            mask &= (d <= PROXIMITY_BASE_ACTIVE_M) if c.expression == "active" else (d >= PROXIMITY_BASE_INVERTED_M)
+        elif c.relation in ("half_plane_x", "half_plane_y"):
+            local = geometry.to_local(pts, o.pose)[..., 0 if c.relation == "half_plane_x" else 1]
+            mask &= (local > 0) if c.expression == "active" else (local < 0)
+    return mask
+
+
+def plot_run(scene, constraints: Sequence[Constraint], trajectory: dict | None, out: str | Path,
+             *, title: str | None = None, extra_paths: dict[str, dict] | None = None) -> Path:
+    """Draw the scene from above with the goal region and the path(s); write a PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Polygon
+
+    from drake_dcg.lexicon import load_lexicon
+
+    world = WorldModel.from_scene(scene) if not isinstance(scene, WorldModel) else scene
+    lex = load_lexicon()
+    x0, x1, y0, y1 = world.workspace
+    pts_xy = [o.pose[:2] for o in world.objects] + [world.robot_pose[:2]]
+    if trajectory:
+        pts_xy += [b[:2] for b in trajectory.get("base", [])]
+    arr = np.array(pts_xy)
+    lo = np.maximum(arr.min(axis=0) - 1.5, [x0, y0])
+    hi = np.minimum(arr.max(axis=0) + 1.5, [x1, y1])
+    xs = np.linspace(lo[0], hi[0], 300)
+    ys = np.linspace(lo[1], hi[1], 300)
+    fig, ax = plt.subplots(figsize=(6.4, 6.4), dpi=110)
+    extent = (xs[0], xs[-1], ys[0], ys[-1])
+    admissible = base_region_mask(world, constraints, "path", xs, ys)
+    goal = base_region_mask(world, constraints, "terminal", xs, ys) & admissible
+    ax.imshow(np.where(admissible, 0.0, 1.0), extent=extent, origin="lower", cmap="Greys", alpha=0.25, vmin=0, vmax=1)
+    ax.contourf(xs, ys, goal.astype(float), levels=[0.5, 1.5], colors=["#4caf50"], alpha=0.35)
+    for o in world.objects:
+        rgba = lex.colors.get(o.color or "", (0.6, 0.6, 0.6, 1.0))
+        ax.add_patch(Polygon(geometry.rect_corners(o.pose, o.size), closed=True, facecolor=rgba[:3],
+                             edgecolor="black", lw=1.0))
+        ax.annotate(o.name, o.pose[:2], xytext=(0, 12), textcoords="offset points", ha="center", fontsize=8)
+    paths = dict(extra_paths or {})
+    if trajectory:
+        paths = {"robot": trajectory, **paths}
+    for label, traj in paths.items():
+        base = np.array(traj.get("base", []))
+        if len(base):
+            line, = ax.plot(base[:, 0], base[:, 1], "-", lw=2, label=f"{label} base path")
+            ax.plot(base[-1, 0], base[-1, 1], "o", color=line.get_color())
+            yaw = base[-1, 2]
+            ax.arrow(base[-1, 0], base[-1, 1], 0.35 * math.cos(yaw), 0.35 * math.sin(yaw), width=0.02,
+                     color=line.get_color())
+        for name, poses in (traj.get("objects") or {}).items():
+            p = np.array(poses)
+            if len(p) and np.linalg.norm(p[-1, :2] - p[0, :2]) > 0.05:
+                ax.plot(p[:, 0], p[:, 1], "--", color="grey", lw=1)
+                ax.add_patch(Polygon(geometry.rect_corners(p[-1], world.object(name).size), closed=True,
+                                     fill=False, edgecolor="grey", ls="--"))
+    rx, ry, ryaw = world.robot_pose
+    ax.plot(rx, ry, "ks", ms=8, label="robot start")
+    ax.arrow(rx, ry, 0.35 * math.cos(ryaw), 0.35 * math.sin(ryaw), width=0.02, color="black")
+    ax.set_xlim(xs[0], xs[-1])
+    ax.set_ylim(ys[0], ys[-1])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(title or "goal region (green), inadmissible (grey)", fontsize=9)
+    ax.legend(loc="upper right", fontsize=7)
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out)
+    plt.close(fig)
+    return out
