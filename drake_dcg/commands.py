@@ -176,7 +176,7 @@ def cmd_eval(args) -> int:
     return EXIT_OK
 
 
-def register(sub) -> None:
+def _register_core(sub) -> None:
     scene_help = "scene YAML file or shipped scene name (default: the shipped default scene)"
     model_help = "model folder (default: the shipped model)"
 
@@ -224,3 +224,130 @@ def register(sub) -> None:
     p.add_argument("--json", metavar="F", help="write the report as JSON ('-' for stdout)")
     p.add_argument("-q", "--quiet", action="store_true")
     p.set_defaults(func=cmd_eval)
+
+
+# -- shell -------------------------------------------------------------------
+SHELL_HELP = """\
+Type an instruction to ground it. Commands:
+  :run          plan, simulate and execute the last grounded instruction
+  :auto on|off  execute every instruction right after grounding it
+  :scene        what the robot sees now
+  :history      the instructions so far
+  :help         this text
+  :quit         leave (also Ctrl-D)"""
+
+
+def _advance_scene(scene, trajectory: dict):
+    """The scene at the end of an executed motion: robot and objects where they ended."""
+    from dataclasses import replace
+
+    if not trajectory or not trajectory.get("base"):
+        return scene
+    objects = []
+    for o in scene.objects:
+        poses = (trajectory.get("objects") or {}).get(o.name)
+        objects.append(replace(o, pose=tuple(poses[-1])) if poses else o)
+    return replace(scene, robot_pose=tuple(trajectory["base"][-1]), objects=tuple(objects))
+
+
+def cmd_shell(args) -> int:
+    from drake_dcg.world import WorldModel
+
+    bad_input = cli._bad_input_types()
+    scene = cli._load_scene(args.scene)
+    model = _load_model(args.model)
+    history: list[str] = []
+    last = None
+    auto = args.execute
+    interactive = sys.stdin.isatty()
+    print(f"drake-dcg shell on {scene.source} ({len(scene.objects)} objects). :help for commands.")
+    while True:
+        if interactive:
+            try:
+                line = input("dcg> ")
+            except EOFError:
+                break
+        else:
+            line = sys.stdin.readline()
+            if not line:
+                break
+        line = line.strip()
+        if not line:
+            continue
+        if line in (":quit", ":q", ":exit"):
+            break
+        if line == ":help":
+            print(SHELL_HELP)
+            continue
+        if line == ":history":
+            for i, h in enumerate(history, 1):
+                print(f"{i:3d}  {h}")
+            continue
+        if line == ":scene":
+            _print_scene(scene)
+            continue
+        if line.startswith(":auto"):
+            auto = line.endswith("on")
+            print(f"auto-execute {'on' if auto else 'off'}")
+            continue
+        try:
+            if line == ":run":
+                if last is None:
+                    print("nothing grounded yet: type an instruction first")
+                    continue
+                scene = _execute(scene, last)
+                continue
+            if line.startswith(":"):
+                print(f"unknown command {line}; :help lists them")
+                continue
+            history.append(line)
+            world = WorldModel.from_scene(scene)
+            grounding = model.ground(line, world)
+            _print_grounding(argparse.Namespace(quiet=False, json=None), grounding, world)
+            last = [c for c, _ in grounding.constraints]
+            if auto:
+                scene = _execute(scene, last)
+        except bad_input as e:
+            print(f"error: {e}")
+    return EXIT_OK
+
+
+def _print_scene(scene) -> None:
+    from drake_dcg.world import WorldModel
+
+    world = WorldModel.from_scene(scene)
+    x, y, yaw = scene.robot_pose
+    print(f"robot at ({x:.2f}, {y:.2f}) yaw {yaw:.2f}")
+    for o in scene.objects:
+        print(f"  {o.name:16s} at ({o.pose[0]:.2f}, {o.pose[1]:.2f}), {world.distance_from_robot(o.name):.2f} m away")
+
+
+def _execute(scene, constraints):
+    from drake_dcg.execution import run_constraints
+
+    outcome = run_constraints(scene, constraints, simulate_motion=True)
+    result = outcome.to_json()
+    plan = result.get("plan", {})
+    if not plan.get("success"):
+        print(f"no admissible plan: {plan.get('message', 'solver failed')}")
+        return scene
+    print(f"executed: {plan.get('duration_s', 0):.2f} s motion; every constraint satisfied: "
+          f"{'yes' if result.get('satisfied') else 'NO'}")
+    return _advance_scene(scene, result.get("trajectory"))
+
+
+def _register_shell(sub) -> None:
+    p = sub.add_parser("shell", help="interactive: type instructions, see groundings, execute them",
+                       formatter_class=RAW,
+                       epilog="examples:\n  drake-dcg shell\n  drake-dcg shell --scene kitchen --execute\n"
+                              "  printf 'go to the red box\\n:run\\n' | drake-dcg shell")
+    p.add_argument("--scene", help="scene YAML file or shipped scene name")
+    p.add_argument("--model", help="model folder (default: the shipped model)")
+    p.add_argument("--execute", action="store_true", help="execute each instruction from the current state")
+    p.set_defaults(func=cmd_shell)
+
+
+def register(sub) -> None:
+    """Add every subcommand of this module to the `drake-dcg` parser."""
+    for add in (_register_core, _register_shell):
+        add(sub)
