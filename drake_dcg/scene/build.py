@@ -1,0 +1,348 @@
+"""Drake diagrams for a scene: a welded plant for planning, a free one for simulation.
+
+Planning (`build_planning_plant`): a continuous plant with the robot's base
+joints free and every object WELDED at its planar pose, rebuilt whenever the
+objects move (about 20 ms from cached SDF strings). A ground box is present so
+the arm cannot go through the floor, but its collisions with the robot base
+(and with the objects) are filtered: a minimum-distance bound covers every
+pair the plant can collide, and those pairs touch by design.
+
+Simulation (`add_scene_to_builder`, `build_simulation`): a discrete SAP plant,
+objects as free bodies, the robot held by its joint PD controllers (desired
+state input left to the caller) plus a gravity-compensation feed-forward so
+the arm holds its pose. Friction choice (SPEC section 1): a moving object's
+geometry has zero friction, so it glides like a cart on casters at its initial
+velocity until it meets something; static objects keep friction 0.5 against
+a ground of friction 0.5, so they stand still until pushed and stop after. The
+robot's collisions with the ground are filtered: its base rides on joints.
+"""
+from __future__ import annotations
+
+import contextlib
+import logging
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import numpy as np
+from pydrake.geometry import (Box, CollisionFilterDeclaration, GeometrySet, HalfSpace, ProximityProperties,
+                              Rgba, SceneGraph)
+from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import (AddMultibodyPlant, AddMultibodyPlantSceneGraph, CoulombFriction,
+                                     MultibodyPlant, MultibodyPlantConfig)
+from pydrake.multibody.tree import ModelInstanceIndex
+from pydrake.systems.framework import BasicVector, Context, Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import ConstantVectorSource
+
+from drake_dcg.resources import register_package
+from drake_dcg.scene.models import BASE_JOINTS, nominal_positions, object_sdf, robot_sdf_text
+from drake_dcg.scene.schema import ObjectSpec, Scene
+
+GROUND_FRICTION = 0.5
+GROUND_SIZE = (200.0, 200.0, 0.2)  # planning ground box [m]; its top face is z = 0
+GROUND_NAME = "ground"
+
+
+class BuildError(ValueError):
+    """A scene or object list that cannot be turned into a plant (names the object)."""
+
+
+# -- shared pieces ------------------------------------------------------------
+
+
+@contextlib.contextmanager
+def _quiet_drake():
+    logger = logging.getLogger("drake")
+    level = logger.level
+    logger.setLevel(logging.ERROR)
+    try:
+        yield
+    finally:
+        logger.setLevel(level)
+
+
+def _parser(plant: MultibodyPlant) -> Parser:
+    parser = Parser(plant)
+    register_package(parser.package_map())
+    return parser
+
+
+def add_robot(plant: MultibodyPlant, robot: str) -> ModelInstanceIndex:
+    """Parse the robot (from its cached SDF string) into `plant`; sets the nominal arm posture."""
+    (instance,) = _parser(plant).AddModelsFromString(robot_sdf_text(robot), "sdf")
+    for name, q in nominal_positions(robot).items():
+        plant.GetJointByName(name, instance).set_default_positions([q])
+    return instance
+
+
+def set_robot_pose(plant: MultibodyPlant, robot_instance: ModelInstanceIndex, pose) -> None:
+    """Default positions of base_x, base_y, base_yaw (pose = x, y, yaw)."""
+    for name, value in zip(BASE_JOINTS, pose):
+        plant.GetJointByName(name, robot_instance).set_default_positions([float(value)])
+
+
+def object_transform(pose) -> RigidTransform:
+    """X_WO of an object resting on the ground at planar pose (x, y, yaw)."""
+    x, y, yaw = (float(v) for v in pose)
+    return RigidTransform(RollPitchYaw(0.0, 0.0, yaw), [x, y, 0.0])
+
+
+def _add_object(plant: MultibodyPlant, parser: Parser, obj, frictionless: bool | None = None) -> ModelInstanceIndex:
+    try:
+        (instance,) = parser.AddModelsFromString(object_sdf(obj, frictionless=frictionless), "sdf")
+    except RuntimeError as e:
+        raise BuildError(f"object '{obj.name}': cannot be added to the plant: {e}") from None
+    return instance
+
+
+def _check_names(robot: str, objects) -> None:
+    seen = {robot, GROUND_NAME}
+    for o in objects:
+        if o.name in seen:
+            raise BuildError(f"object '{o.name}': name already used in the plant")
+        seen.add(o.name)
+
+
+def _geometries(plant: MultibodyPlant, bodies) -> list:
+    ids = []
+    for body in bodies:
+        ids.extend(plant.GetCollisionGeometriesForBody(body))
+    return ids
+
+
+def _robot_bodies(plant: MultibodyPlant, instance: ModelInstanceIndex) -> list:
+    return [plant.get_body(i) for i in plant.GetBodyIndices(instance)]
+
+
+def base_bodies(plant: MultibodyPlant, robot_instance: ModelInstanceIndex) -> list:
+    """The bodies rigidly attached to the robot's chassis (`base` frame's body)."""
+    base_body = plant.GetFrameByName("base", robot_instance).body()
+    return list(plant.GetBodiesWeldedTo(base_body))
+
+
+# -- planning -----------------------------------------------------------------
+
+
+@dataclass
+class PlanningPlant:
+    """A planning diagram: robot base free, objects welded (see module docstring)."""
+
+    diagram: Diagram
+    plant: MultibodyPlant
+    scene_graph: SceneGraph
+    robot_instance: ModelInstanceIndex
+    object_instances: dict[str, ModelInstanceIndex]
+    context: Context  # the diagram's context; plant_context below is the plant's part of it
+    robot: str = "mobile_manipulator"
+    ground_geometry: object = None
+
+    @property
+    def plant_context(self) -> Context:
+        return self.plant.GetMyMutableContextFromRoot(self.context)
+
+    def object_body(self, name: str):
+        return self.plant.GetBodyByName(name, self.object_instances[name])
+
+    def robot_geometries(self) -> list:
+        """Collision geometry ids of every robot body."""
+        return _geometries(self.plant, _robot_bodies(self.plant, self.robot_instance))
+
+    def object_geometries(self, name: str) -> list:
+        return list(self.plant.GetCollisionGeometriesForBody(self.object_body(name)))
+
+
+def build_planning_plant(robot: str, objects: Sequence, robot_pose=None) -> PlanningPlant:
+    """A planning plant for `robot` among `objects` (WorldObject or ObjectSpec) welded at their poses.
+
+    `robot_pose` (x, y, yaw) sets the base joints' default (and context) positions.
+    """
+    _check_names(robot, objects)
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
+    robot_instance = add_robot(plant, robot)
+    if robot_pose is not None:
+        set_robot_pose(plant, robot_instance, robot_pose)
+    parser = _parser(plant)
+    object_instances: dict[str, ModelInstanceIndex] = {}
+    world = plant.world_frame()
+    for o in objects:
+        instance = _add_object(plant, parser, o, frictionless=False)
+        body = plant.GetBodyByName(o.name, instance)
+        plant.WeldFrames(world, body.body_frame(), object_transform(o.pose))
+        object_instances[o.name] = instance
+    ground = plant.RegisterCollisionGeometry(
+        plant.world_body(), RigidTransform([0.0, 0.0, -GROUND_SIZE[2] / 2]), Box(*GROUND_SIZE), GROUND_NAME,
+        CoulombFriction(GROUND_FRICTION, GROUND_FRICTION))
+    plant.Finalize()
+    manager = scene_graph.collision_filter_manager()
+    touching = _geometries(plant, base_bodies(plant, robot_instance))
+    for name, instance in object_instances.items():
+        touching += list(plant.GetCollisionGeometriesForBody(plant.GetBodyByName(name, instance)))
+    if touching:
+        manager.Apply(CollisionFilterDeclaration().ExcludeBetween(GeometrySet(ground), GeometrySet(touching)))
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    return PlanningPlant(diagram, plant, scene_graph, robot_instance, object_instances, context, robot, ground)
+
+
+# -- simulation -----------------------------------------------------------------
+
+
+class GravityCompensation(LeafSystem):
+    """Feed-forward u = -tau_g(q) on the robot's actuated joints.
+
+    Drake's joint PD controllers have no gravity term; without this the arm
+    sags under its own weight. Gravity on the robot depends only on the
+    robot's own positions, so a scratch context of the same plant suffices.
+
+    .. pydrake_system::
+
+        name: GravityCompensation
+        input_ports:
+        - robot_state
+        output_ports:
+        - actuation
+    """
+
+    def __init__(self, *, plant: MultibodyPlant, robot_instance: ModelInstanceIndex):
+        super().__init__()
+        self._plant = plant
+        self._instance = robot_instance
+        self._scratch = plant.CreateDefaultContext()
+        nq = plant.num_positions(robot_instance)
+        nv = plant.num_velocities(robot_instance)
+        self._dofs = []  # velocity index (full plant) of each actuator of the robot, in actuator order
+        for index in plant.GetJointActuatorIndices(robot_instance):
+            joint = plant.get_joint_actuator(index).joint()
+            self._dofs.append(joint.velocity_start())
+        self._state_port = self.DeclareVectorInputPort("robot_state", nq + nv)
+        self.DeclareVectorOutputPort("actuation", len(self._dofs), self._calc_actuation)
+        self._nq = nq
+
+    def _calc_actuation(self, context, output: BasicVector) -> None:
+        x = self._state_port.Eval(context)
+        self._plant.SetPositions(self._scratch, self._instance, x[: self._nq])
+        tau_g = self._plant.CalcGravityGeneralizedForces(self._scratch)
+        output.SetFromVector(-tau_g[self._dofs])
+
+
+@dataclass
+class SimulationParts:
+    """What `add_scene_to_builder` added: the plant and the handles a caller needs."""
+
+    plant: MultibodyPlant
+    scene_graph: SceneGraph
+    robot_instance: ModelInstanceIndex
+    object_instances: dict[str, ModelInstanceIndex]
+    scene: Scene | None = None
+    gravity_compensation: GravityCompensation | None = None
+    ground_geometry: object = None
+    moving: dict[str, tuple[float, float]] = field(default_factory=dict)
+
+    @property
+    def desired_state_input_port(self):
+        return self.plant.get_desired_state_input_port(self.robot_instance)
+
+    def object_body(self, name: str):
+        return self.plant.GetBodyByName(name, self.object_instances[name])
+
+
+def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: float = 1e-3) -> SimulationParts:
+    """Add a SAP plant + SceneGraph holding `scene` to `builder` (plant finalized).
+
+    The robot starts at scene.robot_pose in its nominal posture; objects are
+    free bodies at their poses (moving ones frictionless, see the module
+    docstring). The robot's desired-state input port is left unconnected:
+    connect a trajectory source, or call `hold_robot_still`. Moving objects'
+    velocities are set by `set_initial_state` on a context.
+    """
+    _check_names(scene.robot, scene.objects)
+    config = MultibodyPlantConfig(time_step=time_step, discrete_contact_approximation="sap")
+    plant, scene_graph = AddMultibodyPlant(config, builder)
+    robot_instance = add_robot(plant, scene.robot)
+    set_robot_pose(plant, robot_instance, scene.robot_pose)
+    parser = _parser(plant)
+    object_instances: dict[str, ModelInstanceIndex] = {}
+    moving: dict[str, tuple[float, float]] = {}
+    for o in scene.objects:
+        instance = _add_object(plant, parser, o)
+        body = plant.GetBodyByName(o.name, instance)
+        plant.SetDefaultFloatingBaseBodyPose(body, object_transform(o.pose))
+        object_instances[o.name] = instance
+        if tuple(o.velocity) != (0.0, 0.0):
+            moving[o.name] = (float(o.velocity[0]), float(o.velocity[1]))
+    with _quiet_drake():  # SAP warns that half spaces do not touch deformables (there are none)
+        ground = plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform(), HalfSpace(), GROUND_NAME,
+                                                 CoulombFriction(GROUND_FRICTION, GROUND_FRICTION))
+    plant.RegisterVisualGeometry(plant.world_body(), RigidTransform([0.0, 0.0, -0.005]), Box(40.0, 40.0, 0.01),
+                                 "ground_visual", np.array([0.85, 0.85, 0.82, 1.0]))
+    plant.Finalize()
+    robot_geometry = _geometries(plant, _robot_bodies(plant, robot_instance))
+    scene_graph.collision_filter_manager().Apply(
+        CollisionFilterDeclaration().ExcludeBetween(GeometrySet(ground), GeometrySet(robot_geometry)))
+    gravity = builder.AddSystem(GravityCompensation(plant=plant, robot_instance=robot_instance))
+    gravity.set_name(f"{scene.robot}_gravity_compensation")
+    builder.Connect(plant.get_state_output_port(robot_instance), gravity.get_input_port())
+    builder.Connect(gravity.get_output_port(), plant.get_actuation_input_port(robot_instance))
+    return SimulationParts(plant, scene_graph, robot_instance, object_instances, scene, gravity, ground, moving)
+
+
+def robot_default_state(plant: MultibodyPlant, robot_instance: ModelInstanceIndex) -> np.ndarray:
+    """Desired state [q; v] (actuator order) holding the robot at its default positions."""
+    qs = []
+    for index in plant.GetJointActuatorIndices(robot_instance):
+        joint = plant.get_joint_actuator(index).joint()
+        qs.append(float(joint.default_positions()[0]))
+    return np.concatenate([qs, np.zeros(len(qs))])
+
+
+def actuated_joint_names(plant: MultibodyPlant, robot_instance: ModelInstanceIndex) -> list[str]:
+    """Joint names in the order of the desired-state port ([q; v] each in this order)."""
+    return [plant.get_joint_actuator(i).joint().name() for i in plant.GetJointActuatorIndices(robot_instance)]
+
+
+def hold_robot_still(builder: DiagramBuilder, parts: SimulationParts) -> ConstantVectorSource:
+    """Connect a constant desired state (the robot's initial state) to the robot's PD controllers."""
+    source = builder.AddSystem(ConstantVectorSource(robot_default_state(parts.plant, parts.robot_instance)))
+    source.set_name("hold_robot_still")
+    builder.Connect(source.get_output_port(), parts.desired_state_input_port)
+    return source
+
+
+hold_current_state_source = hold_robot_still  # the name used in the project's issue
+
+
+def _plant_context(plant: MultibodyPlant, context: Context) -> Context:
+    try:
+        plant.ValidateContext(context)
+        return context
+    except (RuntimeError, ValueError):
+        return plant.GetMyMutableContextFromRoot(context)
+
+
+def set_initial_state(parts: SimulationParts, context: Context) -> None:
+    """Give moving objects their initial planar velocity (root or plant context)."""
+    from pydrake.multibody.math import SpatialVelocity
+
+    plant_context = _plant_context(parts.plant, context)
+    for name, (vx, vy) in parts.moving.items():
+        V = SpatialVelocity(np.zeros(3), np.array([vx, vy, 0.0]))
+        parts.plant.SetFreeBodySpatialVelocity(plant_context, parts.object_body(name), V)
+
+
+def build_simulation(scene: Scene, *, time_step: float = 1e-3, meshcat=None) -> tuple[Diagram, SimulationParts]:
+    """A finished simulation diagram of `scene` with the robot holding still.
+
+    Create the context with `diagram.CreateDefaultContext()` and call
+    `set_initial_state(parts, context)` so moving objects move.
+    """
+    builder = DiagramBuilder()
+    parts = add_scene_to_builder(builder, scene, time_step=time_step)
+    hold_robot_still(builder, parts)
+    if meshcat is not None:
+        from pydrake.geometry import MeshcatVisualizer
+
+        MeshcatVisualizer.AddToBuilder(builder, parts.scene_graph, meshcat)
+    diagram = builder.Build()
+    diagram.set_name(f"drake_dcg_{scene.robot}_simulation")
+    return diagram, parts
