@@ -33,15 +33,17 @@ OBJECT_MASS_RANGE = (1.0, 20.0)
 TABLE_TOP_THICKNESS = 0.05
 TABLE_LEG_WIDTH = 0.05
 
-# A comfortable arm posture per robot (joint name -> position): arm folded
-# in front of the torso, gripper above the base, fingers open. Planners use it
+# A comfortable arm posture per robot (joint name -> position): arm folded,
+# gripper pointing down just ahead of the base's front edge, fingers open
+# (gripper in the base frame: mobile_manipulator about (0.41, 0, 0.79),
+# youbot about (0.42, 0, 0.36)). Planners use it
 # as the posture-cost target and as the default configuration of the plants.
 NOMINAL_ARM = {
     "mobile_manipulator": {
         "torso_lift": 0.15,
         "arm_joint_1": 0.0,
-        "arm_joint_2": 0.35,
-        "arm_joint_3": 1.6,
+        "arm_joint_2": -0.2,
+        "arm_joint_3": 2.2,
         "arm_joint_4": 0.0,
         "arm_joint_5": 1.0,
         "arm_joint_6": 0.0,
@@ -50,9 +52,9 @@ NOMINAL_ARM = {
     },
     "youbot": {
         "arm_joint_1": 0.0,
-        "arm_joint_2": 0.4,
-        "arm_joint_3": 1.4,
-        "arm_joint_4": 1.0,
+        "arm_joint_2": 0.0,
+        "arm_joint_3": 1.2,
+        "arm_joint_4": 1.2,
         "arm_joint_5": 0.0,
         "finger_left_joint": 0.03,
         "finger_right_joint": 0.03,
