@@ -9,7 +9,10 @@ generator all read the same `Lexicon`.
 from __future__ import annotations
 
 import functools
+import hashlib
+import json
 import os
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable
@@ -19,6 +22,16 @@ import yaml
 from drake_dcg.resources import data_dir
 
 FORMAT_VERSION = 1
+
+VERB_MEANINGS = ("go", "approach", "leave", "touch", "face", "stay_away", "put")
+SIZE_PROPERTIES = ("area", "height", "distance")
+SIZE_DIRECTIONS = ("max", "min")
+DEGREE_TAGS = {"positive": "JJ", "comparative": "JJR", "superlative": "JJS"}
+ROBOT_FRAMES = ("gripper", "base")
+RELATIONS = ("near", "left", "right", "front", "back", "away")
+# Sections holding {word: tag} maps of closed-class words, by grammar role.
+FUNCTION_SECTIONS = ("determiners", "instrument_prepositions", "subordinators", "conjunctions",
+                     "relative_pronouns", "copulas", "possessives", "sequence_words")
 
 
 class LexiconError(ValueError):
@@ -31,6 +44,57 @@ class ObjectType:
     words: tuple[str, ...]
     size: tuple[float, float, float]
     shape: str = "box"
+
+
+@dataclass(frozen=True)
+class Adjective:
+    """A colour or a size/place adjective. Size ones compare `property` and keep the `direction` end."""
+
+    word: str
+    kind: str  # "color" | "size"
+    tag: str  # JJ | JJR | JJS
+    color: str | None = None
+    property: str | None = None  # area | height | distance
+    direction: str | None = None  # max | min
+    degree: str | None = None  # positive | comparative | superlative
+
+
+@dataclass(frozen=True)
+class Preposition:
+    """A (possibly multi-word) spatial preposition: one tag per word, the relation it names alone."""
+
+    words: tuple[str, ...]
+    tags: tuple[str, ...]
+    relation: str
+
+    @property
+    def text(self) -> str:
+        return " ".join(self.words)
+
+
+@dataclass(frozen=True)
+class OutOfScopeRule:
+    """Token sequences that ask for something SPEC section 3 excludes, and what to say instead."""
+
+    what: str
+    say: str
+    phrases: tuple[tuple[str, ...], ...]
+    unless_followed_by: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class _Index:
+    tags: dict[str, tuple[str, ...]]
+    verbs: dict[str, str]  # base form -> meaning
+    ing: dict[str, str]  # base form -> -ing form
+    ing_base: dict[str, str]  # -ing form -> base form
+    phrasal: dict[tuple[str, ...], str]  # ("keep", "away", "from") -> meaning
+    adjectives: dict[str, Adjective]
+    parts: dict[str, tuple[str, str]]  # word -> (frame, tag)
+    prepositions: dict[tuple[str, ...], Preposition]
+    function: dict[str, dict[str, str]]  # section -> {word: tag}
+    out_of_scope: tuple[OutOfScopeRule, ...]
+    ignored: frozenset[str]
 
 
 @dataclass(frozen=True)
@@ -60,6 +124,130 @@ class Lexicon:
         """The merged mapping, for saving beside a trained model."""
         return self.raw
 
+    def digest(self) -> str:
+        """A stable hash of the merged mapping: equal lexicons share caches (grammar, parser)."""
+        return self._digest
+
+    @functools.cached_property
+    def _digest(self) -> str:
+        text = json.dumps(self.raw, sort_keys=True, default=str)
+        return hashlib.sha1(text.encode("utf-8")).hexdigest()
+
+    @functools.cached_property
+    def _index(self) -> _Index:
+        return _index(self)
+
+    # --- typed accessors for the language layer, features and corpus generator ---
+
+    def all_words(self) -> frozenset[str]:
+        """Every single token the grammar knows (multi-word entries contribute each word)."""
+        return frozenset(self._index.tags)
+
+    def tags(self, word: str) -> tuple[str, ...]:
+        """The Penn Treebank tags `word` can carry, () if unknown."""
+        return self._index.tags.get(word, ())
+
+    def is_known(self, word: str) -> bool:
+        return word in self._index.tags
+
+    def verb_meaning(self, word: str) -> str | None:
+        """The meaning (go, approach, leave, touch, face, stay_away, put) of a verb.
+
+        `word` may be a base form ("drive"), an -ing form ("staying"), or a
+        multi-word verb ("look at", "keeping away from"). The head of
+        multi-word verbs alone ("keep") answers their meaning when they all agree.
+        """
+        words = tuple(word.split())
+        if not words:
+            return None
+        base = self.verb_base(words[0]) or words[0]
+        if len(words) > 1:
+            return self.verb_meaning_in(base, words[1:])
+        idx = self._index
+        if base in idx.verbs:
+            return idx.verbs[base]
+        meanings = {m for k, m in idx.phrasal.items() if k[0] == base}
+        return meanings.pop() if len(meanings) == 1 else None
+
+    def verb_meaning_in(self, verb: str, following: Iterable[str] = ()) -> str | None:
+        """The meaning of `verb` followed by the words of its PP: ("keep", ["away", "from", ...]) -> stay_away.
+
+        The longest multi-word verb matching wins; otherwise the verb's own meaning.
+        """
+        base = self.verb_base(verb) or verb
+        following = tuple(following)
+        best: tuple[int, str] | None = None
+        for key, meaning in self._index.phrasal.items():
+            rest = key[1:]
+            if key[0] == base and following[: len(rest)] == rest and (best is None or len(rest) > best[0]):
+                best = (len(rest), meaning)
+        if best is not None:
+            return best[1]
+        return self._index.verbs.get(base) if base in self._index.verbs else self.verb_meaning(base)
+
+    def verb_base(self, word: str) -> str | None:
+        """The base form of a verb given in base or -ing form, None if not a verb."""
+        idx = self._index
+        if word in idx.ing_base:
+            return idx.ing_base[word]
+        if word in idx.ing:
+            return word
+        return None
+
+    def ing_form(self, verb: str) -> str | None:
+        """The -ing form of a base verb ("stay" -> "staying")."""
+        return self._index.ing.get(verb)
+
+    def verbs(self, meaning: str | None = None) -> dict[str, str]:
+        """Base-form single-word verbs -> meaning (only those with `meaning` if given)."""
+        return {w: m for w, m in self._index.verbs.items() if meaning is None or m == meaning}
+
+    def phrasal_verbs(self) -> dict[str, str]:
+        """Multi-word verbs ("keep away from") -> meaning."""
+        return {" ".join(k): m for k, m in self._index.phrasal.items()}
+
+    def verb_heads(self) -> frozenset[str]:
+        """Every base form that is tagged VB: single-word verbs and heads of multi-word ones."""
+        return frozenset(self._index.ing)
+
+    def adjective(self, word: str) -> Adjective | None:
+        """The colour or size adjective `word`, None otherwise."""
+        return self._index.adjectives.get(word)
+
+    def size_adjectives(self) -> dict[str, Adjective]:
+        return {w: a for w, a in self._index.adjectives.items() if a.kind == "size"}
+
+    def robot_part(self, word: str) -> str | None:
+        """The frame a robot-part word names: 'gripper' or 'base'; None if not a part."""
+        part = self._index.parts.get(word)
+        return part[0] if part else None
+
+    def robot_parts(self) -> dict[str, str]:
+        return {w: p[0] for w, p in self._index.parts.items()}
+
+    def robot_part_tag(self, word: str) -> str | None:
+        part = self._index.parts.get(word)
+        return part[1] if part else None
+
+    def preposition(self, words: str | Iterable[str]) -> Preposition | None:
+        """The spatial preposition with these words ("in front of" or its tokens), None otherwise."""
+        key = tuple(words.split()) if isinstance(words, str) else tuple(words)
+        return self._index.prepositions.get(key)
+
+    def prepositions(self) -> tuple[Preposition, ...]:
+        return tuple(self._index.prepositions.values())
+
+    def function_words(self, section: str) -> dict[str, str]:
+        """{word: tag} of one closed-class section (determiners, conjunctions, subordinators, ...)."""
+        return dict(self._index.function.get(section, {}))
+
+    def out_of_scope_rules(self) -> tuple[OutOfScopeRule, ...]:
+        return self._index.out_of_scope
+
+    def ignored_words(self) -> frozenset[str]:
+        """Politeness words dropped before parsing ("please")."""
+        return self._index.ignored
+
 
 def _merge(base: dict, extra: dict) -> dict:
     out = dict(base)
@@ -67,7 +255,10 @@ def _merge(base: dict, extra: dict) -> dict:
         if isinstance(value, dict) and isinstance(out.get(key), dict):
             out[key] = _merge(out[key], value)
         elif isinstance(value, list) and isinstance(out.get(key), list):
-            out[key] = list(dict.fromkeys([*out[key], *value]))
+            try:
+                out[key] = list(dict.fromkeys([*out[key], *value]))
+            except TypeError:  # lists of mappings (out_of_scope rules): append
+                out[key] = [*out[key], *value]
         else:
             out[key] = value
     return out
@@ -107,6 +298,141 @@ def _build(raw: dict, sources: tuple[str, ...]) -> Lexicon:
         colors_raw = {c: [0.5, 0.5, 0.5, 1.0] for c in colors_raw}
     colors = {c: tuple(float(x) for x in (rgba or [0.5, 0.5, 0.5, 1.0])) for c, rgba in colors_raw.items()}
     return Lexicon(types=types, any_type=tuple(raw.get("any_type") or ()), colors=colors, raw=raw, sources=sources)
+
+
+def regular_ing(verb: str) -> str:
+    """A regular -ing form from spelling, for verbs the lexicon gives none (scoot -> scooting)."""
+    if verb.endswith("ie"):
+        return verb[:-2] + "ying"
+    if verb.endswith("e") and not verb.endswith(("ee", "ye", "oe")) and len(verb) > 2:
+        return verb[:-1] + "ing"
+    if re.fullmatch(r"[^aeiou]*[aeiou][^aeiouwxy]", verb):
+        return verb + verb[-1] + "ing"
+    return verb + "ing"
+
+
+def _words_of(where: str, section: str, value: Any) -> list[str]:
+    if isinstance(value, str):
+        value = [value]
+    if not isinstance(value, list) or not all(isinstance(w, str) and w.strip() for w in value):
+        raise LexiconError(f"{where}: {section}: a list of words expected, got {value!r}")
+    return [w.strip().lower() for w in value]
+
+
+def _index(lex: Lexicon) -> _Index:
+    """Check the language sections and build the word -> tag/class maps once per lexicon."""
+    raw, where = lex.raw, ", ".join(lex.sources)
+    tags: dict[str, list[str]] = {}
+
+    def tag(word: str, t: str) -> None:
+        for w in word.split():
+            lst = tags.setdefault(w, [])
+            if t not in lst:
+                lst.append(t)
+
+    for t in lex.types.values():
+        for w in t.words:
+            tag(w, "NN")
+    for w in lex.any_type:
+        tag(w, "NN")
+    adjectives: dict[str, Adjective] = {}
+    for c in lex.colors:
+        adjectives[c] = Adjective(c, "color", "JJ", color=c)
+        tag(c, "JJ")
+    for w, entry in (raw.get("size_adjectives") or {}).items():
+        label = f"{where}: size_adjectives.{w}"
+        if not isinstance(entry, dict):
+            raise LexiconError(f"{label}: a mapping with property, direction, degree expected")
+        prop, direction, degree = entry.get("property"), entry.get("direction"), entry.get("degree", "positive")
+        if prop not in SIZE_PROPERTIES:
+            raise LexiconError(f"{label}.property: '{prop}' is not one of {', '.join(SIZE_PROPERTIES)}")
+        if direction not in SIZE_DIRECTIONS:
+            raise LexiconError(f"{label}.direction: '{direction}' is not max or min")
+        if degree not in DEGREE_TAGS:
+            raise LexiconError(f"{label}.degree: '{degree}' is not one of {', '.join(DEGREE_TAGS)}")
+        adjectives[w] = Adjective(w, "size", DEGREE_TAGS[degree], property=prop, direction=direction, degree=degree)
+        tag(w, DEGREE_TAGS[degree])
+
+    parts: dict[str, tuple[str, str]] = {}
+    for w, entry in (raw.get("robot_parts") or {}).items():
+        entry = entry if isinstance(entry, dict) else {"frame": entry}
+        frame, t = entry.get("frame"), entry.get("tag", "NN")
+        if frame not in ROBOT_FRAMES:
+            raise LexiconError(f"{where}: robot_parts.{w}.frame: '{frame}' is not gripper or base")
+        if t not in ("NN", "PRP"):
+            raise LexiconError(f"{where}: robot_parts.{w}.tag: '{t}' is not NN or PRP")
+        parts[w] = (frame, t)
+        tag(w, t)
+
+    verbs: dict[str, str] = {}
+    for meaning, words in (raw.get("verbs") or {}).items():
+        if meaning not in VERB_MEANINGS:
+            raise LexiconError(f"{where}: verbs.{meaning}: not a verb meaning ({', '.join(VERB_MEANINGS)})")
+        for w in _words_of(where, f"verbs.{meaning}", words):
+            if " " in w:
+                raise LexiconError(f"{where}: verbs.{meaning}: '{w}' has several words; list it under phrasal_verbs")
+            verbs[w] = meaning
+
+    prepositions: dict[tuple[str, ...], Preposition] = {}
+    for text, entry in (raw.get("prepositions") or {}).items():
+        label = f"{where}: prepositions.{text}"
+        words = tuple(str(text).lower().split())
+        if not isinstance(entry, dict) or "tags" not in entry:
+            raise LexiconError(f"{label}: a mapping with tags (one per word) and relation expected")
+        ptags = tuple(entry["tags"])
+        if len(ptags) != len(words):
+            raise LexiconError(f"{label}.tags: {len(words)} words but {len(ptags)} tags")
+        relation = entry.get("relation", "near")
+        if relation not in RELATIONS:
+            raise LexiconError(f"{label}.relation: '{relation}' is not one of {', '.join(RELATIONS)}")
+        prepositions[words] = Preposition(words, ptags, relation)
+        for w, t in zip(words, ptags):
+            tag(w, t)
+
+    phrasal: dict[tuple[str, ...], str] = {}
+    for text, meaning in (raw.get("phrasal_verbs") or {}).items():
+        words = tuple(str(text).lower().split())
+        label = f"{where}: phrasal_verbs.{text}"
+        if len(words) < 2:
+            raise LexiconError(f"{label}: a multi-word verb needs a verb and the words of its preposition")
+        if meaning not in VERB_MEANINGS:
+            raise LexiconError(f"{label}: '{meaning}' is not a verb meaning ({', '.join(VERB_MEANINGS)})")
+        rest = words[1:]
+        if not any(p[: len(rest)] == rest for p in prepositions):
+            raise LexiconError(f"{label}: '{' '.join(rest)}' does not start any preposition of the lexicon")
+        phrasal[words] = meaning
+
+    ing_given = {str(k): str(v) for k, v in (raw.get("ing_forms") or {}).items()}
+    ing: dict[str, str] = {}
+    for base in [*verbs, *(k[0] for k in phrasal)]:
+        ing[base] = ing_given.get(base) or regular_ing(base)
+    for base, form in ing.items():
+        tag(base, "VB")
+        tag(form, "VBG")
+    ing_base = {form: base for base, form in ing.items()}
+
+    function: dict[str, dict[str, str]] = {}
+    for section in FUNCTION_SECTIONS:
+        entries = raw.get(section) or {}
+        if not isinstance(entries, dict):
+            raise LexiconError(f"{where}: {section}: a mapping of word: tag expected")
+        function[section] = {str(w).lower(): str(t) for w, t in entries.items()}
+        for w, t in function[section].items():
+            tag(w, t)
+
+    rules = []
+    for i, entry in enumerate(raw.get("out_of_scope") or []):
+        label = f"{where}: out_of_scope[{i}]"
+        if not isinstance(entry, dict) or not {"what", "say", "phrases"} <= set(entry):
+            raise LexiconError(f"{label}: needs what, say and phrases")
+        phrases = tuple(tuple(p.lower().split()) for p in _words_of(where, f"out_of_scope[{i}].phrases",
+                                                                    entry["phrases"]))
+        rules.append(OutOfScopeRule(str(entry["what"]), str(entry["say"]), phrases,
+                                    tuple(entry.get("unless_followed_by") or ())))
+    ignored = frozenset(_words_of(where, "ignored_words", raw.get("ignored_words") or []))
+    return _Index(tags={w: tuple(t) for w, t in tags.items()}, verbs=verbs, ing=ing, ing_base=ing_base,
+                  phrasal=phrasal, adjectives=adjectives, parts=parts, prepositions=prepositions,
+                  function=function, out_of_scope=tuple(rules), ignored=ignored)
 
 
 def lexicon_paths(extra: Iterable[str | Path] = ()) -> tuple[Path, ...]:

@@ -34,3 +34,203 @@ colors:
   purple: [0.55, 0.20, 0.70, 1.0]
   white:  [0.95, 0.95, 0.95, 1.0]
   black:  [0.10, 0.10, 0.10, 1.0]
+
+# ---------------------------------------------------------------------------
+# The language front end (drake_dcg.language) reads the sections below. The
+# grammar's lexical rules are generated from them at load time, so a word added
+# here (or in a user file) is parsed with no change to the grammar file.
+# Tags are Penn Treebank tags.
+
+# Determiners before a noun (the, your, its ...), with their tag.
+determiners:
+  the: DT
+  a: DT
+  an: DT
+  this: DT
+  that: DT
+  your: PRP$
+  its: PRP$
+
+# Size and place adjectives (SPEC section 3): the property compared (area of
+# the footprint, height, or distance from the robot base origin to the
+# object's footprint), which end wins (max or min) and the degree (positive
+# JJ, comparative JJR, superlative JJS).
+size_adjectives:
+  big:      {property: area, direction: max, degree: positive}
+  large:    {property: area, direction: max, degree: positive}
+  small:    {property: area, direction: min, degree: positive}
+  little:   {property: area, direction: min, degree: positive}
+  tall:     {property: height, direction: max, degree: positive}
+  short:    {property: height, direction: min, degree: positive}
+  bigger:   {property: area, direction: max, degree: comparative}
+  larger:   {property: area, direction: max, degree: comparative}
+  smaller:  {property: area, direction: min, degree: comparative}
+  taller:   {property: height, direction: max, degree: comparative}
+  shorter:  {property: height, direction: min, degree: comparative}
+  nearer:   {property: distance, direction: min, degree: comparative}
+  closer:   {property: distance, direction: min, degree: comparative}
+  farther:  {property: distance, direction: max, degree: comparative}
+  further:  {property: distance, direction: max, degree: comparative}
+  biggest:  {property: area, direction: max, degree: superlative}
+  largest:  {property: area, direction: max, degree: superlative}
+  smallest: {property: area, direction: min, degree: superlative}
+  tallest:  {property: height, direction: max, degree: superlative}
+  shortest: {property: height, direction: min, degree: superlative}
+  nearest:  {property: distance, direction: min, degree: superlative}
+  closest:  {property: distance, direction: min, degree: superlative}
+  farthest: {property: distance, direction: max, degree: superlative}
+  furthest: {property: distance, direction: max, degree: superlative}
+
+# Robot parts: the frame they name (gripper | base) and their tag.
+robot_parts:
+  gripper:  {frame: gripper, tag: NN}
+  hand:     {frame: gripper, tag: NN}
+  arm:      {frame: gripper, tag: NN}
+  base:     {frame: base, tag: NN}
+  robot:    {frame: base, tag: NN}
+  yourself: {frame: base, tag: PRP}
+
+# Verbs by meaning (SPEC sections 3 and 5), base forms (tag VB).
+verbs:
+  go: [go, move, walk, drive, run, navigate, travel, proceed, head, get, come, roll, ride, steer, return]
+  approach: [approach, visit, reach, find, join]
+  leave: [leave, exit, depart, vacate, flee]
+  touch: [touch, tap, hit, bump, poke, contact]
+  face: [face]
+  stay_away: [avoid]
+  put: [put, place, bring, hold, raise]
+
+# Multi-word verbs: the first word is the verb (a VB token), the rest is the
+# start of its PP ("look at the box" = (VP (VB look) (PP (IN at) (NP ...)))).
+# The rest must be (the start of) a preposition listed below.
+phrasal_verbs:
+  turn to: face
+  turn toward: face
+  turn towards: face
+  look at: face
+  look toward: face
+  look towards: face
+  point at: face
+  point to: face
+  point toward: face
+  point towards: face
+  keep away from: stay_away
+  stay away from: stay_away
+  keep clear of: stay_away
+  stay clear of: stay_away
+  keep far from: stay_away
+  stay far from: stay_away
+
+# -ing forms (tag VBG), used after "while" and "without". A verb missing here
+# (e.g. one a user adds) gets a regular -ing form computed from spelling.
+ing_forms:
+  go: going
+  move: moving
+  walk: walking
+  drive: driving
+  run: running
+  navigate: navigating
+  travel: traveling
+  proceed: proceeding
+  head: heading
+  get: getting
+  come: coming
+  roll: rolling
+  ride: riding
+  steer: steering
+  return: returning
+  approach: approaching
+  visit: visiting
+  reach: reaching
+  find: finding
+  join: joining
+  leave: leaving
+  exit: exiting
+  depart: departing
+  vacate: vacating
+  flee: fleeing
+  touch: touching
+  tap: tapping
+  hit: hitting
+  bump: bumping
+  poke: poking
+  contact: contacting
+  face: facing
+  avoid: avoiding
+  put: putting
+  place: placing
+  bring: bringing
+  hold: holding
+  raise: raising
+  turn: turning
+  look: looking
+  point: pointing
+  keep: keeping
+  stay: staying
+
+# Prepositions that head a spatial PP: their words with one tag each, and the
+# relation they name on their own (near | left | right | front | back | away).
+# Multi-word prepositions are several tokens of one flat PP (docs/language.md).
+prepositions:
+  to:              {tags: [TO], relation: near}
+  toward:          {tags: [IN], relation: near}
+  towards:         {tags: [IN], relation: near}
+  at:              {tags: [IN], relation: near}
+  near:            {tags: [IN], relation: near}
+  by:              {tags: [IN], relation: near}
+  beside:          {tags: [IN], relation: near}
+  near to:         {tags: [IN, TO], relation: near}
+  next to:         {tags: [JJ, TO], relation: near}
+  close to:        {tags: [RB, TO], relation: near}
+  behind:          {tags: [IN], relation: back}
+  in front of:     {tags: [IN, NN, IN], relation: front}
+  in back of:      {tags: [IN, NN, IN], relation: back}
+  to the left of:  {tags: [TO, DT, NN, IN], relation: left}
+  to the right of: {tags: [TO, DT, NN, IN], relation: right}
+  to the front of: {tags: [TO, DT, NN, IN], relation: front}
+  to the back of:  {tags: [TO, DT, NN, IN], relation: back}
+  the left of:     {tags: [DT, NN, IN], relation: left}
+  the right of:    {tags: [DT, NN, IN], relation: right}
+  the front of:    {tags: [DT, NN, IN], relation: front}
+  the back of:     {tags: [DT, NN, IN], relation: back}
+  away from:       {tags: [RB, IN], relation: away}
+  far from:        {tags: [RB, IN], relation: away}
+  far away from:   {tags: [RB, RB, IN], relation: away}
+  clear of:        {tags: [JJ, IN], relation: away}
+
+# The other function words, by the role they play in the grammar.
+instrument_prepositions: {with: IN}     # "with your gripper"
+subordinators: {while: IN, without: IN}  # "while staying away from X"
+conjunctions: {and: CC}
+relative_pronouns: {that: WDT, which: WDT}
+copulas: {is: VBZ}
+possessives: {"'s": POS}                # "the robot's gripper"
+sequence_words: {then: RB}              # known, but sequences are out of scope
+
+# Words dropped by the tokenizer before parsing (politeness).
+ignored_words: [please, kindly]
+
+# Requests outside SPEC section 3, recognised before any other check so the
+# user hears what is unsupported and what to say instead. A rule matches a
+# token sequence (`phrases`); with `unless_followed_by` it matches only when
+# the next token is not one of those words (or the sentence ends).
+out_of_scope:
+  - what: a sequence of goals
+    say: give one goal at a time (e.g. "go to the box", and once there "face the chair"); "and" joins goals that hold together at the end
+    phrases: [then, afterwards, after that, after, before, finally, first, next go, next move]
+  - what: picking up or carrying objects
+    say: ask to reach or touch it instead (e.g. "touch the box" or "put your gripper near the box")
+    phrases: [pick, picks, picking, pick up, grab, grabbing, carry, carrying, lift, lifting, grasp, grasping, take, fetch, drop, release]
+  - what: turning without a landmark
+    say: name what to face (e.g. "turn to the chair" or "face the table")
+    phrases: [turn, turning, rotate, rotating, spin, spinning]
+    unless_followed_by: [to, toward, towards]
+  - what: moving without a landmark
+    say: name a place relative to an object (e.g. "go to the left of the table" or "move behind the chair")
+    phrases: [forward, forwards, backward, backwards, ahead, straight, around, clockwise, counterclockwise, go left, go right, move left, move right, go back, move back, drive back]
+  - what: stopping or waiting
+    say: give a goal to move to (e.g. "go to the box"); to stay put, give no instruction
+    phrases: [stop, stopping, halt, wait, waiting, freeze, pause, stay here, stay still, stay put, stay there]
+  - what: negated commands
+    say: use "avoid X", "while staying away from X" or "without touching X"
+    phrases: ["do n't", do not, never, not]   # the tokenizer splits "don't" into "do n't"

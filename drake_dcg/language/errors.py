@@ -1,0 +1,59 @@
+"""Typed errors for instructions the language front end cannot take.
+
+Every one is a ValueError (the CLI answers them with exit 2) whose message
+names the problem and where it is, so a user can rephrase.
+"""
+from __future__ import annotations
+
+
+class InstructionError(ValueError):
+    """An instruction that cannot be parsed; the message says why and where."""
+
+
+class EmptyInstructionError(InstructionError):
+    """Nothing to parse (empty, blank or punctuation only)."""
+
+    def __init__(self, message: str = "the instruction is empty: say what the robot should do, "
+                                      "e.g. \"go to the red box\""):
+        super().__init__(message)
+
+
+class TooLongError(InstructionError):
+    """More tokens than the parser accepts (bounds parse time)."""
+
+    def __init__(self, n_tokens: int, limit: int):
+        self.n_tokens, self.limit = n_tokens, limit
+        super().__init__(f"the instruction has {n_tokens} words; at most {limit} are accepted: "
+                         f"give one shorter goal at a time")
+
+
+class UnknownWordError(InstructionError):
+    """A word outside the lexicon. `position` counts tokens from 0; `suggestion` is the nearest known word."""
+
+    def __init__(self, word: str, position: int, suggestion: str | None, instruction: str = ""):
+        self.word, self.position, self.suggestion = word, position, suggestion
+        hint = f'; did you mean "{suggestion}"?' if suggestion else ""
+        where = f' of "{instruction}"' if instruction else ""
+        super().__init__(f'unknown word "{word}" at word {position + 1}{where}{hint} '
+                         f"(new words can be added with a lexicon file, see DRAKE_DCG_LEXICON)")
+
+
+class UnparseableError(InstructionError):
+    """Known words in an order the grammar does not accept.
+
+    `position` is the first token (from 0) that cannot continue any instruction
+    begun by the words before it (None if the words run out first);
+    `prefix` the longest start of the instruction that is itself a complete one ("" if none).
+    """
+
+    def __init__(self, message: str, position: int | None = None, prefix: str = ""):
+        self.position, self.prefix = position, prefix
+        super().__init__(message)
+
+
+class OutOfScopeError(InstructionError):
+    """A request SPEC section 3 puts out of scope (sequences, carrying, turning in place, stopping)."""
+
+    def __init__(self, phrase: str, position: int, what: str, say: str):
+        self.phrase, self.position, self.what, self.say = phrase, position, what, say
+        super().__init__(f'"{phrase}" (word {position + 1}) asks for {what}, which is not supported: {say}')

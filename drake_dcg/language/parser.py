@@ -1,0 +1,366 @@
+"""Instructions to Phrase trees: tokenise, check scope and words, chart-parse, k-best.
+
+The grammar (`grammar.pcfg`) is a PCFG over word classes; its lexical rules
+are generated here from the `Lexicon`, so a word a user adds to the lexicon is
+parsed without touching the grammar. Parsing uses nltk's chart parser (a
+packed chart, polynomial in the sentence length) and extracts the k most
+probable derivations from it with an exact k-best search over the chart, so
+an ambiguous sentence ("go to the box near the table") never enumerates all
+its trees. Helper symbols of the grammar are flattened away: the result
+follows docs/language.md (the tree contract with the grounding model).
+"""
+from __future__ import annotations
+
+import difflib
+import functools
+import heapq
+import math
+import re
+import threading
+from dataclasses import dataclass
+from pathlib import Path
+
+import nltk
+from nltk.grammar import Nonterminal
+from nltk.parse.chart import LeafEdge
+
+from drake_dcg.language.errors import (
+    EmptyInstructionError,
+    OutOfScopeError,
+    TooLongError,
+    UnknownWordError,
+    UnparseableError,
+)
+from drake_dcg.language.phrase import Phrase, Token
+from drake_dcg.language.tokenize import tokenize
+from drake_dcg.lexicon import Lexicon, load_lexicon
+
+__all__ = ["parse", "parse_scored", "tokenize", "load_grammar", "Grammar", "MAX_TOKENS"]
+
+MAX_TOKENS = 40
+GRAMMAR_PATH = Path(__file__).with_name("grammar.pcfg")
+PHRASE_LABELS = frozenset({"S", "VP", "NP", "PP", "SBAR"})
+# Seconds the chart may take before the parse is abandoned (bounds pathological inputs).
+CHART_TIME_LIMIT = 5.0
+_START = Nonterminal("S")
+
+
+# --------------------------------------------------------------------------- grammar
+
+
+@dataclass(frozen=True)
+class Grammar:
+    """The PCFG for one lexicon, with what the tree conversion and k-best search need."""
+
+    pcfg: nltk.PCFG
+    tag_of: dict[str, str]  # pre-terminal symbol -> Penn tag
+    logprob: dict[tuple, float]  # (lhs, rhs) -> log P(rule)
+    parser: nltk.ChartParser
+    text: str  # the full grammar, lexical rules included (for inspection)
+
+    def earley(self) -> nltk.parse.EarleyChartParser:
+        return nltk.parse.EarleyChartParser(self.pcfg)
+
+
+def _read_weighted(text: str) -> list[tuple[str, str, float]]:
+    """(lhs, rhs, weight) of each alternative in the grammar file (continuation lines start with '|')."""
+    rules: list[tuple[str, str, float]] = []
+    lhs = None
+    for n, line in enumerate(text.splitlines(), 1):
+        line = line.split("#", 1)[0].strip()
+        if not line:
+            continue
+        if "->" in line:
+            lhs, line = (s.strip() for s in line.split("->", 1))
+        elif not line.startswith("|") or lhs is None:
+            raise ValueError(f"{GRAMMAR_PATH.name}:{n}: expected 'LHS -> ...' or a '|' continuation")
+        for alt in filter(None, (a.strip() for a in line.split("|"))):
+            m = re.fullmatch(r"(.*?)\s*\[([0-9.eE+-]+)\]", alt)
+            if not m:
+                raise ValueError(f"{GRAMMAR_PATH.name}:{n}: alternative '{alt}' has no [weight]")
+            rules.append((lhs, m.group(1), float(m.group(2))))
+    return rules
+
+
+def _quote(word: str) -> str:
+    if '"' in word:
+        raise ValueError(f"lexicon word {word!r} cannot contain a double quote")
+    return f'"{word}"'
+
+
+def _lexical_rules(lex: Lexicon) -> tuple[list[tuple[str, str, float]], dict[str, str]]:
+    """Rules from each word class of the grammar to generated pre-terminals, and their tags."""
+    rules: list[tuple[str, str, float]] = []
+    tag_of: dict[str, str] = {}
+
+    def role(name: str, words_tags: dict[str, str]) -> None:
+        by_tag: dict[str, list[str]] = {}
+        for w, t in words_tags.items():
+            by_tag.setdefault(t, []).append(w)
+        if not by_tag:  # keep the grammar well formed for a lexicon without this class
+            return
+        for t, words in sorted(by_tag.items()):
+            pre = f"t{name.lower()}_{re.sub(r'[^A-Za-z0-9]', 'S', t)}"
+            tag_of[pre] = t
+            rules.append((name, pre, float(len(words))))
+            rules.extend((pre, _quote(w), 1.0) for w in words)
+
+    objects = {w: "NN" for t in lex.types.values() for w in t.words}
+    objects.update({w: "NN" for w in lex.any_type})
+    parts = lex.robot_parts()
+    role("_DET", lex.function_words("determiners"))
+    role("_OBJ", objects)
+    role("_PART", {w: "NN" for w in parts if lex.robot_part_tag(w) == "NN"})
+    role("_SELF", {w: "PRP" for w in parts if lex.robot_part_tag(w) == "PRP"})
+    role("_COLOR", {w: "JJ" for w in lex.colors})
+    sizes = lex.size_adjectives()
+    for name, degree in (("_SIZE", "positive"), ("_CMP", "comparative"), ("_SUP", "superlative")):
+        role(name, {w: a.tag for w, a in sizes.items() if a.degree == degree})
+    role("_VB", {w: "VB" for w in lex.verb_heads()})
+    role("_VBG", {lex.ing_form(w): "VBG" for w in lex.verb_heads()})
+    for name, section in (("_WITH", "instrument_prepositions"), ("_SUB", "subordinators"),
+                          ("_AND", "conjunctions"), ("_REL", "relative_pronouns"), ("_IS", "copulas"),
+                          ("_POS", "possessives")):
+        role(name, lex.function_words(section))
+    word_pre: dict[tuple[str, str], str] = {}
+    for prep in lex.prepositions():
+        seq = []
+        for w, t in zip(prep.words, prep.tags):
+            if (w, t) not in word_pre:
+                pre = f"tp{len(word_pre)}"
+                word_pre[(w, t)] = pre
+                tag_of[pre] = t
+                rules.append((pre, _quote(w), 1.0))
+            seq.append(word_pre[(w, t)])
+        rules.append(("_PHEAD", " ".join(seq), 1.0))
+    return rules, tag_of
+
+
+def _normalised_text(rules: list[tuple[str, str, float]]) -> str:
+    totals: dict[str, float] = {}
+    for lhs, _, w in rules:
+        totals[lhs] = totals.get(lhs, 0.0) + w
+    lines = [f"{lhs} -> {rhs} [{w / totals[lhs]!r}]" for lhs, rhs, w in rules]
+    return "\n".join(lines)
+
+
+@functools.lru_cache(maxsize=1)
+def _grammar_rules() -> tuple[tuple[str, str, float], ...]:
+    return tuple(_read_weighted(GRAMMAR_PATH.read_text(encoding="utf-8")))
+
+
+_CACHE: dict[str, Grammar] = {}
+_CACHE_LOCK = threading.Lock()
+
+
+def load_grammar(lexicon: Lexicon | None = None) -> Grammar:
+    """The grammar and parser for `lexicon` (the default lexicon if None), built once per lexicon."""
+    lex = lexicon or load_lexicon()
+    key = lex.digest()
+    with _CACHE_LOCK:
+        cached = _CACHE.get(key)
+    if cached is not None:
+        return cached
+    lexical, tag_of = _lexical_rules(lex)
+    rules = list(_grammar_rules()) + lexical
+    defined = {lhs for lhs, _, _ in rules}
+    used = {s for _, rhs, _ in rules for s in rhs.split() if not s.startswith('"')}
+    # A word class the lexicon leaves empty (a user file without possessives, say) drops the
+    # rules that need it, so the grammar stays consistent.
+    missing = used - defined
+    while missing:
+        rules = [r for r in rules if not (set(r[1].split()) & missing)]
+        defined = {lhs for lhs, _, _ in rules}
+        used = {s for _, rhs, _ in rules for s in rhs.split() if not s.startswith('"')}
+        missing = used - defined
+    text = _normalised_text(rules)
+    pcfg = nltk.PCFG.fromstring(text)
+    logprob = {(p.lhs(), p.rhs()): math.log(p.prob()) for p in pcfg.productions()}
+    parser = nltk.parse.chart.BottomUpLeftCornerChartParser(pcfg, max_time=CHART_TIME_LIMIT)
+    grammar = Grammar(pcfg=pcfg, tag_of=tag_of, logprob=logprob, parser=parser, text=text)
+    with _CACHE_LOCK:
+        if len(_CACHE) > 16:
+            _CACHE.clear()
+        _CACHE.setdefault(key, grammar)
+    return grammar
+
+
+# --------------------------------------------------------------------------- checks
+
+
+def _check_scope(tokens: list[str], lex: Lexicon) -> None:
+    """Raise OutOfScopeError for the earliest out-of-scope phrase (before the unknown-word check)."""
+    best = None
+    for rank, rule in enumerate(lex.out_of_scope_rules()):
+        for phrase in rule.phrases:
+            n = len(phrase)
+            for i in range(len(tokens) - n + 1):
+                if tuple(tokens[i:i + n]) != phrase:
+                    continue
+                nxt = tokens[i + n] if i + n < len(tokens) else None
+                if rule.unless_followed_by and nxt in rule.unless_followed_by:
+                    continue
+                cand = (i, -n, rank, rule, " ".join(phrase))
+                if best is None or cand[:3] < best[:3]:
+                    best = cand
+                break
+    if best is not None:
+        i, _, _, rule, text = best
+        raise OutOfScopeError(text, i, rule.what, rule.say)
+
+
+def _suggest(word: str, lex: Lexicon) -> str | None:
+    near = difflib.get_close_matches(word, sorted(lex.all_words()), n=1, cutoff=0.6)
+    return near[0] if near else None
+
+
+def _prepare(instruction: str, lex: Lexicon) -> tuple[list[str], list[int]]:
+    """Tokens to parse and their positions in `tokenize(instruction)`, after every input check."""
+    if not isinstance(instruction, str):
+        raise EmptyInstructionError(f"the instruction must be text, got {type(instruction).__name__}")
+    tokens = tokenize(instruction)
+    if not tokens:
+        raise EmptyInstructionError()
+    _check_scope(tokens, lex)
+    ignored = lex.ignored_words()
+    kept = [(i, t) for i, t in enumerate(tokens) if t not in ignored]
+    if not kept:
+        raise EmptyInstructionError(f'"{instruction.strip()}" gives no goal: say what the robot should do, '
+                                    f'e.g. "go to the red box"')
+    if len(kept) > MAX_TOKENS:
+        raise TooLongError(len(kept), MAX_TOKENS)
+    for i, t in kept:
+        if not lex.is_known(t):
+            raise UnknownWordError(t, i, _suggest(t, lex), " ".join(tokens))
+    return [t for _, t in kept], [i for i, _ in kept]
+
+
+# --------------------------------------------------------------------------- k-best
+
+
+class _KBest:
+    """Exact k-best derivations over a packed nltk chart (each edge keeps its k best sub-derivations)."""
+
+    def __init__(self, chart, logprob: dict, k: int):
+        self.chart, self.logprob, self.k = chart, logprob, k
+        self.memo: dict = {}
+
+    def best(self, edge) -> list[tuple[float, tuple]]:
+        got = self.memo.get(edge)
+        if got is not None:
+            return got
+        if isinstance(edge, LeafEdge):
+            out = [(0.0, (edge.lhs(), edge.start()))]
+        else:
+            rule = self.logprob[(edge.lhs(), edge.rhs())]
+            cands: list[tuple[float, tuple]] = []
+            for cpl in self.chart.child_pointer_lists(edge):
+                combos: list[tuple[float, tuple]] = [(rule, ())]
+                for child in cpl:
+                    sub = self.best(child)
+                    combos = heapq.nlargest(self.k, ((a + b, kids + (d,)) for a, kids in combos for b, d in sub),
+                                            key=lambda x: x[0])
+                cands.extend(combos)
+            out = heapq.nlargest(self.k, ((lp, (edge.lhs(), kids)) for lp, kids in cands), key=lambda x: x[0])
+        self.memo[edge] = out
+        return out
+
+
+def _to_items(node, tag_of: dict[str, str], words: list[str], index: list[int]) -> list:
+    """Tokens and Phrases a derivation node contributes to its parent (helpers flattened)."""
+    sym, kids = node
+    name = sym.symbol()
+    if name in tag_of:  # pre-terminal over one leaf
+        _, pos = kids[0]
+        return [Token(words[pos], tag_of[name], index[pos])]
+    items: list = []
+    for kid in kids:
+        items.extend(_to_items(kid, tag_of, words, index))
+    if name.startswith("_"):
+        return items
+    label = name.split("_", 1)[0]
+    if label not in PHRASE_LABELS:
+        raise AssertionError(f"grammar symbol {name} is neither a phrase, a helper nor a pre-terminal")
+    tokens, children, order = [], [], []
+    for it in items:
+        if isinstance(it, Token):
+            order.append(("t", len(tokens)))
+            tokens.append(it)
+        else:
+            order.append(("c", len(children)))
+            children.append(it)
+    default = tuple([("t", i) for i in range(len(tokens))] + [("c", i) for i in range(len(children))])
+    return [Phrase(label, tuple(tokens), tuple(children), () if tuple(order) == default else tuple(order))]
+
+
+# --------------------------------------------------------------------------- diagnosis
+
+
+def _diagnose(words: list[str], index: list[int], grammar: Grammar) -> UnparseableError:
+    """Say where the parse fails: the first token no instruction can continue with, and the longest whole prefix."""
+    text = " ".join(words)
+    try:
+        chart = grammar.earley().chart_parse(words)
+        reach = max((e.end() for e in chart.edges() if not isinstance(e, LeafEdge) and e.length() > 0),
+                    default=0)
+        complete = [e.end() for e in chart.edges()
+                    if e.start() == 0 and e.is_complete() and e.lhs() == _START]
+    except TimeoutError:
+        return UnparseableError(f'"{text}" is not an instruction the grammar accepts (diagnosis timed out)')
+    prefix = " ".join(words[:max(complete)]) if complete else ""
+    done = f'; "{prefix}" alone would be one' if prefix else ""
+    if reach < len(words):
+        pos = index[reach]
+        before = " ".join(words[:reach])
+        if before:
+            msg = (f'"{text}" is not an instruction the grammar accepts: "{words[reach]}" (word {pos + 1}) '
+                   f'cannot follow "{before}"{done}')
+        else:
+            msg = (f'"{text}" is not an instruction the grammar accepts: it cannot start with "{words[0]}"; '
+                   f'begin with a verb, e.g. "go to the red box"')
+        return UnparseableError(msg, pos, prefix)
+    return UnparseableError(f'"{text}" is not an instruction the grammar accepts: it ends too early '
+                            f'(after "{words[-1]}" something is missing){done}', None, prefix)
+
+
+# --------------------------------------------------------------------------- public API
+
+
+def parse_scored(instruction: str, k: int = 5, lexicon: Lexicon | None = None) -> list[tuple[Phrase, float]]:
+    """The k most probable parses with their log-probabilities (joint, words included), best first.
+
+    Raises an InstructionError subclass for an empty, too long, out-of-scope,
+    unknown-word or unparseable instruction.
+    """
+    if k < 1:
+        raise ValueError(f"k must be at least 1, got {k}")
+    lex = lexicon or load_lexicon()
+    words, index = _prepare(instruction, lex)
+    grammar = load_grammar(lex)
+    try:
+        chart = grammar.parser.chart_parse(words)
+    except TimeoutError:
+        raise UnparseableError(f'"{" ".join(words)}" is too ambiguous to parse within '
+                               f'{CHART_TIME_LIMIT:.0f} s: split it into shorter instructions') from None
+    roots = list(chart.select(start=0, end=len(words), lhs=_START, is_complete=True))
+    if not roots:
+        raise _diagnose(words, index, grammar)
+    # Helper symbols can map different derivations to one tree: search a little deeper, keep distinct trees.
+    search = _KBest(chart, grammar.logprob, k + 2)
+    derivations = heapq.nlargest(k + 2, (d for r in roots for d in search.best(r)), key=lambda x: x[0])
+    out: list[tuple[Phrase, float]] = []
+    seen: set[str] = set()
+    for lp, node in derivations:
+        (phrase,) = _to_items(node, grammar.tag_of, words, index)
+        key = phrase.bracketed()
+        if key not in seen:
+            seen.add(key)
+            out.append((phrase, lp))
+        if len(out) == k:
+            break
+    return out
+
+
+def parse(instruction: str, k: int = 5, lexicon: Lexicon | None = None) -> list[Phrase]:
+    """The k most probable parse trees of `instruction` (root S), best first."""
+    return [p for p, _ in parse_scored(instruction, k, lexicon)]

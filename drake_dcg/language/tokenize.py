@@ -1,0 +1,26 @@
+"""Split an instruction into lower-case word tokens (punctuation dropped).
+
+Clitics are split the Penn Treebank way so the grammar can see them:
+"robot's" -> robot 's, "don't" -> do n't.
+"""
+from __future__ import annotations
+
+import re
+
+from nltk.tokenize import RegexpTokenizer
+
+_TOKENIZER = RegexpTokenizer(r"[a-z0-9]+(?:[-'][a-z0-9]+)*")
+_QUOTES = str.maketrans({"\u2019": "'", "\u2018": "'", "\u02bc": "'", "`": "'"})
+_CLITIC = re.compile(r"^(.+?)(n't|'s|'re|'ll|'ve|'m|'d)$")
+
+
+def tokenize(instruction: str) -> list[str]:
+    """Lower-case word tokens of `instruction`; punctuation and symbols are dropped."""
+    out: list[str] = []
+    for tok in _TOKENIZER.tokenize(instruction.lower().translate(_QUOTES)):
+        m = _CLITIC.match(tok) if "'" in tok else None
+        if m:
+            out.extend(m.groups())
+        else:
+            out.append(tok)
+    return out
