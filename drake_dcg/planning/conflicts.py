@@ -1,0 +1,175 @@
+"""Constraint sets with no admissible state, found before any solve (SPEC section 5).
+
+Three kinds, each reported with the constraints it involves:
+- logic: the same variable active and inverted, touching what must never be
+  touched (`symbols.find_conflicts`);
+- a path constraint already broken at the start ("while staying away from X"
+  with the robot within 2 m of X);
+- geometry: no base pose in the workspace satisfies the terminal (and path)
+  base relations together, e.g. near an object outside the workspace, or near
+  two objects 3 m apart. Checked on a grid of base positions with thresholds
+  relaxed by the grid spacing, so only sets that surely fail are reported.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Iterable, Sequence
+
+import numpy as np
+
+from drake_dcg import geometry, symbols
+from drake_dcg.symbols import Constraint
+from drake_dcg.world import WorldModel
+
+GRID_STEP_M = 0.05
+# Every base footprint contains the 0.25 m disc (SPEC section 2): the base
+# origin can never be closer than this to an object it must not touch.
+BASE_INSCRIBED_RADIUS_M = 0.25
+_BASE_RELATIONS = ("proximity", "half_plane_x", "half_plane_y", "orientation")
+
+
+class PlanningInputError(ValueError):
+    """A constraint set the planner cannot read (e.g. it names an object not in the scene)."""
+
+
+@dataclass(frozen=True)
+class Conflict:
+    """Constraints that cannot hold together, and why."""
+
+    constraints: tuple[Constraint, ...]
+    reason: str
+
+    def names(self) -> list[str]:
+        return [c.describe() for c in self.constraints]
+
+    def to_dict(self) -> dict:
+        return {"constraints": [c.to_dict() for c in self.constraints], "reason": self.reason}
+
+    def __str__(self) -> str:
+        return f"{self.reason}: " + "; ".join(self.names())
+
+
+def check_children(world: WorldModel, constraints: Iterable[Constraint]) -> None:
+    names = set(world.names)
+    for c in constraints:
+        if c.child not in names:
+            raise PlanningInputError(f"constraint {c.to_dict()} names '{c.child}', which is not in the scene "
+                                     f"(objects: {', '.join(world.names)})")
+
+
+def find_plan_conflicts(world: WorldModel, constraints: Sequence[Constraint], *,
+                        terminal_world: WorldModel | None = None) -> list[Conflict]:
+    """All conflicts of the set in this world; empty when planning may proceed.
+
+    `terminal_world` holds the objects where they will be at the end (moving
+    targets); the start-of-path checks use `world`.
+    """
+    cs = list(dict.fromkeys(constraints))
+    check_children(world, cs)
+    out = [Conflict(tuple(g), "these constraints contradict each other") for g in symbols.find_conflicts(cs)]
+    for c in cs:
+        if c.window == "path":
+            broken = _broken_at_start(world, c)
+            if broken is not None:
+                out.append(Conflict((c,), f"the path constraint is already broken at the start ({broken})"))
+    if out:
+        return out
+    tw = terminal_world or world
+    base_cs = [c for c in cs if c.parent == "base" and c.relation in _BASE_RELATIONS]
+    if base_cs:
+        ok, xs, ys = _grid_feasible(tw, base_cs, cs)
+        if not ok.any():
+            core = _minimal_core(tw, base_cs, cs)
+            reason = "no base position in the workspace satisfies these together"
+            if len(core) == 1 and core[0].relation == "proximity" and core[0].expression == "active":
+                o = tw.object(core[0].child)
+                wx0, wx1, wy0, wy1 = tw.workspace
+                ws_pose = ((wx0 + wx1) / 2, (wy0 + wy1) / 2, 0.0)
+                if not geometry.rects_overlap(ws_pose, (wx1 - wx0, wy1 - wy0), o.pose, o.size[:2],
+                                              margin=symbols.PROXIMITY_BASE_ACTIVE_M / 2):
+                    reason = f"{o.name} is out of the workspace's reach"
+            out.append(Conflict(tuple(core), reason))
+    return out
+
+
+def _broken_at_start(world: WorldModel, c: Constraint) -> str | None:
+    """A message when path constraint `c` does not hold in the start state, else None."""
+    o = world.object(c.child)
+    pose = world.robot_pose
+    a = c.expression == "active"
+    if c.parent == "base" and c.relation == "proximity":
+        d = o.footprint_distance(pose[:2])
+        if a and d > symbols.PROXIMITY_BASE_ACTIVE_M:
+            return f"the base starts {d:.2f} m from {o.name}"
+        if not a and d < symbols.PROXIMITY_BASE_INVERTED_M:
+            return f"the base starts {d:.2f} m from {o.name}, within {symbols.PROXIMITY_BASE_INVERTED_M} m"
+    elif c.relation in ("half_plane_x", "half_plane_y"):
+        x, y = o.in_frame(pose[:2])
+        v = x if c.relation == "half_plane_x" else y
+        if (a and v <= 0) or (not a and v >= 0):
+            return f"the base starts on the other side of {o.name}"
+    elif c.relation == "orientation":
+        ang = math.degrees(geometry.angle_to(pose, o.center))
+        if (a and ang > symbols.ORIENTATION_ACTIVE_DEG) or (not a and ang < symbols.ORIENTATION_INVERTED_DEG):
+            return f"the base starts at {ang:.0f} deg from {o.name}"
+    elif c.parent == "gripper" and c.relation == "proximity" and world.gripper_position is not None:
+        d = float(geometry.box_distance_3d(world.gripper_position, o.pose, o.size))
+        if a and d > symbols.PROXIMITY_GRIPPER_ACTIVE_M:
+            return f"the gripper starts {d:.2f} m from {o.name}"
+        if not a and d < symbols.PROXIMITY_GRIPPER_INVERTED_M:
+            return f"the gripper starts {d:.2f} m from {o.name}"
+    elif c.relation == "contact" and c.expression == "active":
+        return f"the {c.parent} does not touch {o.name} at the start"
+    return None
+
+
+def _grid(world: WorldModel):
+    x0, x1, y0, y1 = world.workspace
+    xs = np.arange(x0, x1 + 1e-9, GRID_STEP_M)
+    ys = np.arange(y0, y1 + 1e-9, GRID_STEP_M)
+    X, Y = np.meshgrid(xs, ys, indexing="ij")
+    return np.stack([X.ravel(), Y.ravel()], axis=-1)
+
+
+def _grid_feasible(world: WorldModel, base_cs, all_cs):
+    P = _grid(world)
+    slack = GRID_STEP_M  # > half the grid diagonal
+    ok = np.ones(len(P), dtype=bool)
+    arcs = []  # (centre angle array, ) for orientation constraints
+    for c in base_cs:
+        o = world.object(c.child)
+        a = c.expression == "active"
+        if c.relation == "proximity":
+            d = geometry.rect_distance(P, o.pose, o.size)
+            ok &= (d <= symbols.PROXIMITY_BASE_ACTIVE_M + slack) if a else (d >= symbols.PROXIMITY_BASE_INVERTED_M - slack)
+        elif c.relation in ("half_plane_x", "half_plane_y"):
+            loc = geometry.to_local(P, o.pose)
+            v = loc[:, 0] if c.relation == "half_plane_x" else loc[:, 1]
+            ok &= (v > -slack) if a else (v < slack)
+        elif c.relation == "orientation":
+            bearing = np.arctan2(o.pose[1] - P[:, 1], o.pose[0] - P[:, 0])
+            arcs.append(bearing if a else bearing + math.pi)
+    # Arcs of half-width 15 deg intersect iff every pair of centres is within 30 deg.
+    width = math.radians(2 * symbols.ORIENTATION_ACTIVE_DEG) + math.radians(2.0)
+    for i in range(len(arcs)):
+        for j in range(i + 1, len(arcs)):
+            diff = np.abs(np.arctan2(np.sin(arcs[i] - arcs[j]), np.cos(arcs[i] - arcs[j])))
+            ok &= diff <= width
+    # The base cannot stand inside an object it must not touch.
+    untouchable = {c.child for c in all_cs if c.relation == "contact" and c.parent == "robot"
+                   and c.expression == "inverted"}
+    for name in untouchable:
+        o = world.object(name)
+        ok &= geometry.rect_distance(P, o.pose, o.size) >= BASE_INSCRIBED_RADIUS_M - slack
+    return ok, P[:, 0], P[:, 1]
+
+
+def _minimal_core(world: WorldModel, base_cs, all_cs) -> list[Constraint]:
+    """A minimal subset of base_cs that is still infeasible (deletion filter)."""
+    core = list(base_cs)
+    for c in list(core):
+        trial = [x for x in core if x != c]
+        if trial and not _grid_feasible(world, trial, all_cs)[0].any():
+            core = trial
+    return core

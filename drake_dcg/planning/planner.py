@@ -1,0 +1,546 @@
+"""Constraint sets to motions: IK goal, KinematicTrajectoryOptimization, dense check.
+
+Pipeline (one attempt per seed, stopping at the first motion that passes):
+1. conflicts first (`conflicts.find_plan_conflicts`): nothing is planned for a
+   set with no admissible state;
+2. a terminal configuration by `InverseKinematics`: the terminal relations
+   (and path relations, the end being on the path), collision avoidance,
+   base in the workspace, a posture cost toward the robot's comfortable arm;
+3. `KinematicTrajectoryOptimization` from the start, seeded with the straight
+   line to the IK goal: minimum duration plus a small path-length cost,
+   velocity / acceleration limits, terminal relations at s = 1, path
+   relations at sampled s; solved without collisions, then again with
+   minimum-distance constraints at many s seeded with the first answer;
+4. a dense check of hundreds of samples with SPEC's own thresholds.
+
+Moving objects (`prediction`): terminal relations aim at where the object
+will be when the motion is judged (end + settle time), iterating duration ->
+prediction -> solve until the duration settles; moving obstacles are kept
+clear of the base at their predicted position at each sampled time.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import numpy as np
+from pydrake.math import BsplineBasis
+from pydrake.multibody.inverse_kinematics import InverseKinematics
+from pydrake.planning import KinematicTrajectoryOptimization
+from pydrake.solvers import SnoptSolver, SolverOptions
+from pydrake.trajectories import BsplineTrajectory
+
+from drake_dcg import symbols
+from drake_dcg.planning import prediction, relations as rel
+from drake_dcg.planning.conflicts import Conflict, check_children, find_plan_conflicts
+from drake_dcg.scene.build import build_planning_plant
+from drake_dcg.scene.models import nominal_positions
+from drake_dcg.scene.schema import ROBOT_FOOTPRINTS
+from drake_dcg.symbols import Constraint
+from drake_dcg.world import WorldModel
+
+
+@dataclass
+class PlannerOptions:
+    """Knobs of the planner; defaults measured on the dev cases."""
+
+    margins: rel.Margins = field(default_factory=rel.Margins)
+    num_control_points: int = 10
+    collision_samples: int = 30       # s samples carrying the minimum-distance constraint
+    path_samples: int = 20            # s samples carrying path-window relations
+    dense_samples: int = 300          # samples of the final check
+    max_attempts: int = 4             # IK seeds tried before giving up
+    velocity_fraction: float = 0.9    # of the model's velocity limits
+    base_acceleration: float = 1.0    # m/s^2 (and rad/s^2 for yaw)
+    arm_acceleration: float = 2.0     # rad/s^2 (m/s^2 for prismatic arm joints)
+    min_duration_s: float = 0.5
+    max_duration_s: float = 40.0
+    duration_weight: float = 1.0
+    path_length_weight: float = 0.1
+    snopt_time_limit_s: float = 3.0
+    snopt_major_iterations: int = 300
+    settle_s: float = 0.5             # the motion is judged this long after it ends (moving objects keep going)
+    two_stage: bool = True            # solve without collisions first (STYLE.md)
+    check_collision_m: float = 0.02   # SPEC contact threshold used by the dense check
+
+
+@dataclass
+class PlanResult:
+    """What `plan` found: a trajectory over the planning plant's q, or why not."""
+
+    success: bool
+    message: str
+    trajectory: object | None = None          # a Drake BsplineTrajectory in seconds over q
+    t: np.ndarray | None = None               # samples of the trajectory
+    q: np.ndarray | None = None               # (N, nq)
+    joint_names: list[str] = field(default_factory=list)   # one name per q entry
+    duration_s: float = 0.0
+    solve_s: float = 0.0
+    infeasible: list[str] = field(default_factory=list)
+    conflicts: list[Conflict] = field(default_factory=list)
+    check: dict = field(default_factory=dict)  # constraint describe() -> worst SPEC margin on the plan
+    predicted_at_s: float | None = None
+
+    def to_json(self) -> dict:
+        out = {"success": bool(self.success), "solve_s": round(float(self.solve_s), 4),
+               "duration_s": round(float(self.duration_s), 4)}
+        if not self.success:
+            out["message"] = self.message
+        return out
+
+    def positions(self, t: float) -> np.ndarray:
+        tt = min(max(t, self.trajectory.start_time()), self.trajectory.end_time())
+        return np.asarray(self.trajectory.value(tt)).ravel()
+
+
+class _Problem:
+    """A planning plant for one prediction time with its contexts, indices and encoded relations."""
+
+    def __init__(self, world: WorldModel, constraints: list[Constraint], T_pred: float, options: PlannerOptions,
+                 q_start: np.ndarray | None):
+        self.world, self.constraints, self.options = world, constraints, options
+        m = options.margins
+        self.T_pred = T_pred
+        self.moving = set(prediction.moving_names(world))
+        self.tworld = prediction.predict_world(world, T_pred + options.settle_s) if self.moving else world
+        pp = build_planning_plant(world.robot, self.tworld.objects, robot_pose=world.robot_pose)
+        self.pp = pp
+        plant = pp.plant
+        self.plant = plant
+        self.nq = plant.num_positions()
+        self.joint_names = _joint_names(plant)
+        self.q0 = plant.GetPositions(pp.plant_context).copy() if q_start is None else np.asarray(q_start, float)
+        self.bm = rel.BaseMap.from_plant(plant, pp.plant_context, pp.robot_instance)
+        self.gi = rel.GeometryIndex.from_plant(plant, pp.robot_instance, pp.object_instances)
+        touched = {c.child for c in constraints if c.relation == "contact" and c.expression == "active"}
+        self.touched = touched
+        # Context "all": every robot-object pair (terminal state, objects where they will be).
+        self.ctx_all = pp.context
+        rel.filter_robot_pairs(pp.scene_graph, pp.scene_graph.GetMyMutableContextFromRoot(self.ctx_all), self.gi,
+                               keep_objects=set(self.gi.objects))
+        for name in touched:
+            rel.exclude_pairs(pp.scene_graph, pp.scene_graph.GetMyMutableContextFromRoot(self.ctx_all),
+                              self.gi.gripper, self.gi.objects[name])
+        # Context "static": moving objects filtered (they are handled by time-indexed base constraints).
+        self.ctx_static = pp.diagram.CreateDefaultContext()
+        sgc = pp.scene_graph.GetMyMutableContextFromRoot(self.ctx_static)
+        rel.filter_robot_pairs(pp.scene_graph, sgc, self.gi, keep_objects=set(self.gi.objects) - self.moving)
+        for name in touched:
+            rel.exclude_pairs(pp.scene_graph, sgc, self.gi.gripper, self.gi.objects[name])
+        self.pc_all = plant.GetMyMutableContextFromRoot(self.ctx_all)
+        self.pc_static = plant.GetMyMutableContextFromRoot(self.ctx_static)
+        self.pc_scratch = plant.CreateDefaultContext()
+        self.gp = rel.GripperPoint(plant, self.pc_scratch, pp.robot_instance)
+        self.robot_radius = 0.5 * math.hypot(*ROBOT_FOOTPRINTS.get(world.robot, (0.62, 0.62)))
+        # Encoded relations.
+        self.terminal = []   # (Constraint, drake constraint, context kind)
+        self.path = []
+        for c in constraints:
+            if c.is_implicit_collision or (c.relation == "contact" and c.parent == "robot" and c.expression == "inverted"):
+                continue
+            encoded = self._encode(c)
+            (self.terminal if c.window == "terminal" else self.path).extend((c, e) for e in encoded)
+        self.collision_all = rel.collision_avoidance(plant, self.pc_all, m, "robot clear of every object")
+        self.collision_static = rel.collision_avoidance(plant, self.pc_static, m,
+                                                        "robot clear of every object (standing ones)")
+        self.workspace = rel.base_workspace(self.bm, world.workspace)
+
+    # -- encoding -----------------------------------------------------------------
+    def _encode(self, c: Constraint) -> list:
+        m, o = self.options.margins, self.tworld.object(c.child)
+        a = c.expression == "active"
+        desc = rel.label(c)
+        if c.parent == "base" and c.relation == "proximity":
+            return [rel.base_proximity(self.bm, o, a, m, desc)]
+        if c.relation == "half_plane_x":
+            return [rel.base_half_plane(self.bm, o, 0, a, m, desc)]
+        if c.relation == "half_plane_y":
+            return [rel.base_half_plane(self.bm, o, 1, a, m, desc)]
+        if c.relation == "orientation":
+            return [rel.base_orientation(self.bm, o.center, a, m, desc)]
+        if c.relation == "proximity" and c.parent == "gripper":
+            return [rel.gripper_proximity(self.gp, o, a, m, desc)]
+        if c.relation == "contact" and a:
+            return []  # encoded per attempt (which gripper geometry touches) in _contact_constraints
+        if c.relation == "contact" and c.parent == "gripper":
+            pairs = [(g, h) for g in self.gi.gripper for h in self.gi.objects[c.child]]
+            return [rel.no_penetration(self.plant, self.pc_all, p, desc, lower=m.collision_m) for p in pairs]
+        raise rel.RelationError(f"no Drake encoding for {c.to_dict()}")
+
+    def contact_constraints(self, attempt: int) -> list:
+        """For each active contact: one gripper geometry within [lower, upper] of the object, others not inside."""
+        out = []
+        m = self.options.margins
+        for c in self.constraints:
+            if not (c.relation == "contact" and c.expression == "active"):
+                continue
+            geoms = self.gi.gripper if c.parent == "gripper" else self.gi.robot
+            target = self._top_geometry(c.child)
+            g = geoms[attempt % len(geoms)] if c.parent == "robot" else self._touch_geometry(attempt)
+            desc = rel.label(c)
+            out.append((c, rel.gripper_contact(self.plant, self.pc_all, (g, target), m, desc)))
+            for other in self.gi.gripper:
+                for h in self.gi.objects[c.child]:
+                    if (other, h) != (g, target):
+                        out.append((c, rel.no_penetration(self.plant, self.pc_all, (other, h), desc + " (no overlap)",
+                                                          lower=0.0)))
+        return out
+
+    def _top_geometry(self, name: str):
+        insp = self.pp.scene_graph.model_inspector()
+        gs = self.gi.objects[name]
+        X = [insp.GetPoseInFrame(g).translation()[2] for g in gs]
+        return gs[int(np.argmax(X))]
+
+    def _touch_geometry(self, attempt: int):
+        """Gripper geometries in order of preference: fingers first, then the palm."""
+        insp = self.pp.scene_graph.model_inspector()
+        names = [(insp.GetName(g), g) for g in self.gi.gripper]
+        fingers = [g for n, g in names if "finger" in n]
+        rest = [g for n, g in names if "finger" not in n]
+        order = fingers + rest
+        return order[attempt % len(order)]
+
+    def moving_clearance(self, times) -> list:
+        """Base clear of each moving object at each of the given times."""
+        out = []
+        r = self.robot_radius + self.options.margins.moving_clearance_m
+        for name in sorted(self.moving):
+            if name in self.touched:
+                continue
+            o = self.world.object(name)
+            for t in np.atleast_1d(times):
+                pose = prediction.predict_pose(self.world, name, float(t))
+                out.append(rel.base_clear_of_moving(self.bm, pose, o.size, r,
+                                                    f"base clear of moving {name} at t={float(t):.2f} s"))
+        return out
+
+    # -- nominal posture, seeds ------------------------------------------------------
+    def nominal_q(self) -> np.ndarray:
+        q = self.q0.copy()
+        for name, v in nominal_positions(self.world.robot).items():
+            try:
+                j = self.plant.GetJointByName(name, self.pp.robot_instance)
+            except RuntimeError:
+                continue
+            q[j.position_start()] = v
+        return q
+
+    def seeds(self) -> list[np.ndarray]:
+        """Base poses around the targets of the terminal relations, nearest the start first."""
+        qn = self.nominal_q()
+        targets = [self.tworld.object(c.child) for c in self.constraints if c.window == "terminal"
+                   and c.expression == "active" and c.relation in ("proximity", "contact")]
+        start = np.array(self.world.robot_pose[:2])
+        if not targets:
+            far = [self.tworld.object(c.child) for c in self.constraints if c.relation == "proximity"
+                   and c.expression == "inverted"]
+            if far:
+                away = np.mean([start - o.center for o in far], axis=0)
+                n = np.linalg.norm(away)
+                direction = away / n if n > 1e-6 else np.array([1.0, 0.0])
+                seeds = []
+                for k, ang in enumerate((0.0, 0.6, -0.6, 1.2)):
+                    d = _rot(ang) @ direction
+                    center = np.mean([o.center for o in far], axis=0)
+                    r = self.options.margins.far_base_m + 0.6 + max(max(o.size[:2]) for o in far)
+                    p = center + r * d
+                    seeds.append(self.bm.q_for(p[0], p[1], self.world.robot_pose[2], qn))
+                return seeds
+            yaw = self.world.robot_pose[2]
+            return [self.bm.q_for(start[0], start[1], yaw + d, qn) for d in (0.0, 1.0, -1.0, 2.0)]
+        center = np.mean([o.center for o in targets], axis=0)
+        away = start - center
+        n = np.linalg.norm(away)
+        direction = away / n if n > 1e-6 else np.array([-1.0, 0.0])
+        reach = max(0.5 * math.hypot(*o.size[:2]) for o in targets)
+        seeds = []
+        for ang in (0.0, 0.7, -0.7, 1.5, -1.5, 2.4, -2.4, math.pi):
+            d = _rot(ang) @ direction
+            p = center + (reach + 0.45) * d
+            yaw = math.atan2(-d[1], -d[0])
+            seeds.append(self.bm.q_for(p[0], p[1], yaw, qn))
+        return seeds
+
+
+def _rot(a: float) -> np.ndarray:
+    return np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
+
+
+def _joint_names(plant) -> list[str]:
+    names = [""] * plant.num_positions()
+    for i in range(plant.num_joints()):
+        j = plant.get_joint(plant.GetJointIndices()[i]) if False else None
+    for ji in plant.GetJointIndices():
+        j = plant.get_joint(ji)
+        for k in range(j.num_positions()):
+            names[j.position_start() + k] = j.name() if j.num_positions() == 1 else f"{j.name()}_{k}"
+    return names
+
+
+def _snopt_options(o: PlannerOptions) -> SolverOptions:
+    opts = SolverOptions()
+    sid = SnoptSolver.id()
+    opts.SetOption(sid, "Time limit", float(o.snopt_time_limit_s))
+    opts.SetOption(sid, "Major iterations limit", int(o.snopt_major_iterations))
+    opts.SetOption(sid, "Iterations limit", 20000)
+    opts.SetOption(sid, "Major feasibility tolerance", 1e-5)
+    opts.SetOption(sid, "Major optimality tolerance", 1e-3)
+    return opts
+
+
+def _feasible(prog, result, tol: float = 1e-4) -> tuple[bool, list[str]]:
+    """SNOPT exit 41 and friends are often feasible: judge by the constraints themselves."""
+    if result.is_success():
+        return True, []
+    names = list(result.GetInfeasibleConstraintNames(prog, tol))
+    return (not names), names
+
+
+# -- the planner -------------------------------------------------------------------------
+
+def plan(world: WorldModel, constraints: Sequence[Constraint], *, options: PlannerOptions | None = None,
+         q_start: np.ndarray | None = None, v_start: np.ndarray | None = None) -> PlanResult:
+    """Plan a motion of world.robot from its pose in `world` that satisfies `constraints`.
+
+    `q_start` / `v_start` (planning-plant order) start from a measured state
+    (replanning); by default the robot starts at rest at world.robot_pose in
+    its nominal posture.
+    """
+    options = options or PlannerOptions()
+    t0 = time.perf_counter()
+    cs = list(dict.fromkeys(constraints))
+    check_children(world, cs)
+    moving = prediction.moving_names(world)
+    T_guess = _duration_guess(world, cs)
+    tworld = prediction.predict_world(world, T_guess + options.settle_s) if moving else world
+    conflicts = find_plan_conflicts(world, cs, terminal_world=tworld)
+    if conflicts:
+        msg = "no admissible state: " + " | ".join(str(c) for c in conflicts)
+        return PlanResult(False, msg, conflicts=conflicts, solve_s=time.perf_counter() - t0,
+                          infeasible=[n for c in conflicts for n in c.names()])
+    if not moving:
+        result = _plan_at(world, cs, 0.0, options, q_start, v_start)
+    else:
+        def solve(T):
+            r = _plan_at(world, cs, T, options, q_start, v_start)
+            return r, (r.duration_s if r.success else None)
+
+        result, used = prediction.settle_duration(solve, T_guess, tol_s=0.15, max_iter=4)
+        if result.success and abs(result.duration_s - used) >= 0.15:
+            # Not settled: fix the duration at the prediction time so the timing is exact.
+            fixed = _plan_at(world, cs, used, options, q_start, v_start, fixed_duration=max(used, 0.5))
+            if fixed.success:
+                result = fixed
+        result.predicted_at_s = used
+    result.solve_s = time.perf_counter() - t0
+    return result
+
+
+def _duration_guess(world: WorldModel, cs) -> float:
+    targets = [world.object(c.child) for c in cs if c.window == "terminal" and c.expression == "active"
+               and c.relation in ("proximity", "contact")]
+    if not targets:
+        return 3.0
+    d = min(world.distance_from_robot(o.name) for o in targets)
+    return 1.5 + max(d - 0.6, 0.0) / 0.8
+
+
+def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None) -> PlanResult:
+    prob = _Problem(world, cs, T_pred, options, q_start)
+    failures = []
+    seeds = prob.seeds()
+    attempts = 0
+    for i, seed in enumerate(seeds):
+        if attempts >= options.max_attempts:
+            break
+        q_goal, bad = _solve_ik(prob, seed, i)
+        if q_goal is None:
+            failures.append(("ik", bad))
+            continue
+        attempts += 1
+        out = _solve_trajectory(prob, q_goal, i, v_start, fixed_duration)
+        if isinstance(out, PlanResult):
+            return out
+        failures.append(out)
+    stage, names = failures[-1] if failures else ("ik", [])
+    names = list(dict.fromkeys(names))
+    what = "no terminal configuration" if all(f[0] == "ik" for f in failures) else f"trajectory failed ({stage})"
+    msg = f"{what}; constraints not met: " + ("; ".join(names) if names else "solver gave up")
+    return PlanResult(False, msg, infeasible=names, joint_names=prob.joint_names)
+
+
+def _solve_ik(prob: _Problem, seed: np.ndarray, attempt: int):
+    o, plant = prob.options, prob.plant
+    ik = InverseKinematics(plant, prob.pc_all, with_joint_limits=True)
+    q = ik.q()
+    prog = ik.get_mutable_prog()
+    for _, e in prob.terminal + prob.path:
+        prog.AddConstraint(e, q)
+    for _, e in prob.contact_constraints(attempt):
+        prog.AddConstraint(e, q)
+    prog.AddConstraint(prob.collision_all, q)
+    prog.AddConstraint(prob.workspace, q)
+    if prob.moving:
+        T = prob.T_pred
+        for e in prob.moving_clearance(np.linspace(T, T + 2 * o.settle_s, 5)):
+            prog.AddConstraint(e, q)
+    qn = prob.nominal_q()
+    w = np.ones(prob.nq)
+    bm = prob.bm
+    w[[bm.ix, bm.iy]] = 0.05
+    w[bm.iyaw] = 0.01
+    target = qn.copy()
+    target[[bm.ix, bm.iy, bm.iyaw]] = prob.q0[[bm.ix, bm.iy, bm.iyaw]]
+    prog.AddQuadraticErrorCost(np.diag(w), target, q)
+    prog.SetInitialGuess(q, seed)
+    result = SnoptSolver().Solve(prog, seed, _snopt_options(o))
+    ok, names = _feasible(prog, result)
+    if not ok:
+        return None, names
+    return result.GetSolution(q), []
+
+
+def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start, fixed_duration):
+    o, plant, nq, bm = prob.options, prob.plant, prob.nq, prob.bm
+    n = o.num_control_points
+    trajopt = KinematicTrajectoryOptimization(nq, n, 4)
+    prog = trajopt.get_mutable_prog()
+    trajopt.AddDurationCost(o.duration_weight)
+    trajopt.AddPathLengthCost(o.path_length_weight)
+    lo, hi = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
+    trajopt.AddPositionBounds(lo, hi)
+    vmax = np.minimum(plant.GetVelocityUpperLimits(), 1e3) * o.velocity_fraction
+    trajopt.AddVelocityBounds(-vmax, vmax)
+    amax = np.full(nq, o.arm_acceleration)
+    amax[[bm.ix, bm.iy, bm.iyaw]] = o.base_acceleration
+    trajopt.AddAccelerationBounds(-amax, amax)
+    if fixed_duration is not None:
+        trajopt.AddDurationConstraint(fixed_duration, fixed_duration)
+    else:
+        trajopt.AddDurationConstraint(o.min_duration_s, o.max_duration_s)
+    trajopt.AddPathPositionConstraint(prob.q0, prob.q0, 0)
+    if v_start is None or np.linalg.norm(v_start) < 1e-3:
+        trajopt.AddPathVelocityConstraint(np.zeros(nq), np.zeros(nq), 0)
+    trajopt.AddPathVelocityConstraint(np.zeros(nq), np.zeros(nq), 1)
+    terminal = prob.terminal + prob.contact_constraints(attempt)
+    for _, e in terminal:
+        trajopt.AddPathPositionConstraint(e, 1)
+    trajopt.AddPathPositionConstraint(prob.workspace, 1) if False else None
+    # The base stays in the workspace all along (linear in q, so on the control points).
+    for k in range(n):
+        prog.AddConstraint(prob.workspace, trajopt.control_points()[:, k])
+    s_path = np.linspace(0, 1, o.path_samples)[1:]
+    for _, e in prob.path:
+        for s in s_path:
+            trajopt.AddPathPositionConstraint(e, s)
+    # Initial guess: straight line to the IK goal, duration from the base distance.
+    d_base = np.linalg.norm(q_goal[[bm.ix, bm.iy]] - prob.q0[[bm.ix, bm.iy]])
+    d_yaw = abs(q_goal[bm.iyaw] - prob.q0[bm.iyaw])
+    T0 = fixed_duration or max(1.0, 1.3 * d_base / (0.9 * o.velocity_fraction) + d_yaw / 1.2 + 0.5)
+    guess = BsplineTrajectory(trajopt.basis(), np.linspace(prob.q0, q_goal, n).T)
+    trajopt.SetInitialGuess(guess)
+    prog.SetInitialGuess(trajopt.duration(), T0)
+    opts = _snopt_options(o)
+    solver = SnoptSolver()
+
+    def add_collisions(T_est):
+        s_col = np.linspace(0, 1, o.collision_samples)[1:]
+        for s in s_col[:-1]:
+            trajopt.AddPathPositionConstraint(prob.collision_static, s)
+        trajopt.AddPathPositionConstraint(prob.collision_all, 1)
+        if prob.moving:
+            for s in s_col:
+                for e in prob.moving_clearance([s * T_est]):
+                    trajopt.AddPathPositionConstraint(e, s)
+            for e in prob.moving_clearance(np.linspace(T_est, T_est + 2 * o.settle_s, 5)):
+                trajopt.AddPathPositionConstraint(e, 1)
+
+    if o.two_stage:
+        result = solver.Solve(prog, None, opts)
+        ok, names = _feasible(prog, result)
+        if ok:
+            prog.SetInitialGuess(prog.decision_variables(), result.GetSolution(prog.decision_variables()))
+    T_est = prob.T_pred if prob.moving else T0
+    add_collisions(T_est if prob.moving else T0)
+    result = solver.Solve(prog, prog.GetInitialGuess(prog.decision_variables()), opts)
+    ok, names = _feasible(prog, result)
+    if not ok:
+        return ("trajectory", names)
+    traj = trajopt.ReconstructTrajectory(result)
+    T = traj.end_time() - traj.start_time()
+    check = dense_check(prob, traj)
+    bad = [k for k, v in check.items() if not v[1]]
+    if bad:
+        return ("dense check", bad)
+    ts = np.linspace(traj.start_time(), traj.end_time(), max(int(math.ceil(T * 50)), 2) + 1)
+    qs = np.array([np.asarray(traj.value(t)).ravel() for t in ts])
+    return PlanResult(True, "ok", traj, ts - ts[0], qs, prob.joint_names, float(T), 0.0,
+                      check={k: v[0] for k, v in check.items()})
+
+
+def dense_check(prob: _Problem, traj, n: int | None = None) -> dict[str, tuple[float, bool]]:
+    """Worst SPEC margin of every constraint over n samples of the motion (objects as predicted)."""
+    o = prob.options
+    n = n or o.dense_samples
+    plant = prob.plant
+    t0, t1 = traj.start_time(), traj.end_time()
+    ts = np.linspace(t0, t1, n)
+    qs = [np.asarray(traj.value(t)).ravel() for t in ts]
+    # Terminal state as judged: at rest at the end, objects `settle_s` later.
+    ctx = prob.pc_scratch
+    gframe = plant.GetFrameByName("gripper", prob.pp.robot_instance)
+    out: dict[str, tuple[float, bool]] = {}
+    worst: dict[Constraint, float] = {}
+    static_names = [nm for nm in prob.gi.objects if nm not in prob.moving]
+    qo_port = plant.get_geometry_query_input_port()
+    for k, (t, q) in enumerate(zip(ts, qs)):
+        last = k == n - 1
+        time_s = (t - t0) + (o.settle_s if last else 0.0)
+        world_t = prediction.predict_world(prob.world, time_s) if prob.moving else prob.world
+        base = prob.bm.pose(q)
+        plant.SetPositions(ctx, q)
+        gripper = plant.CalcPointsPositions(ctx, gframe, np.zeros(3), plant.world_frame()).ravel()
+        dists = None
+        for c in prob.constraints:
+            if c.window == "terminal" and not last:
+                continue
+            obj = world_t.object(c.child)
+            rd = gd = None
+            if c.relation == "contact":
+                if dists is None:
+                    dists = _signed_distances(prob, q, static_names, world_t, base)
+                rd, gd = dists.get(c.child, (None, None))
+            m = rel.spec_margin(c, base=base, gripper=gripper, obj=obj, robot_distance=rd, gripper_distance=gd)
+            if c.relation == "contact" and c.parent == "robot" and c.expression == "inverted":
+                m -= 0.0
+            worst[c] = min(worst.get(c, np.inf), m)
+    for c, m in worst.items():
+        out[c.describe()] = (float(m), rel.holds(c, m))
+    return out
+
+
+def _signed_distances(prob: _Problem, q, static_names, world_t, base) -> dict:
+    """(robot, gripper) minimum signed distance to each object at q; moving objects by footprint."""
+    plant = prob.plant
+    ctx = prob.pc_all
+    plant.SetPositions(ctx, q)
+    qo = plant.get_geometry_query_input_port().Eval(ctx)
+    out = {}
+    gripper = set(prob.gi.gripper)
+    for name in static_names:
+        rd = gd = np.inf
+        for g in prob.gi.robot:
+            for h in prob.gi.objects[name]:
+                d = qo.ComputeSignedDistancePairClosestPoints(g, h).distance
+                rd = min(rd, d)
+                if g in gripper:
+                    gd = min(gd, d)
+        out[name] = (rd, gd)
+    for name in prob.moving:
+        o = world_t.object(name)
+        d = o.footprint_distance(base[:2]) - prob.robot_radius
+        out[name] = (d, d)
+    return out
