@@ -1,0 +1,152 @@
+"""Constraint-set templates: what a generated instruction means, before words.
+
+A template is a small semantic pattern (one or two verb-phrase goals, an
+optional while/without modifier) with object slots. `goal_constraints` is
+SPEC section 5's table written once: the generator annotates every verb
+phrase with it, and tests compare it with the table row by row.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from drake_dcg.symbols import Constraint
+
+# Goal kinds (one verb phrase each) and the SPEC section 5 row they realise.
+GOAL_KINDS = {
+    "go_near": "go/approach + to, toward(s), at, near, by, beside, next to, close to X",
+    "go_side": "... to the left/right of, in front of, behind, to the front/back of X",
+    "approach": "approach X (no preposition)",
+    "approach_side": "approach the front / back / left / right of X",
+    "go_away": "go, move, drive ... away from X or far from X",
+    "leave": "leave X",
+    "face": "face X, turn to X",
+    "touch": "touch X",
+    "gripper_near": "put your gripper near X, reach X with your hand, move your hand to X",
+    "stay_away": "avoid X (keep/stay away from X)",
+}
+MODIFIER_KINDS = {
+    "while_away": "while staying away from X",
+    "without_touching": "without touching X",
+}
+SIDES = ("left", "right", "front", "back")
+
+
+class TemplateError(ValueError):
+    """A goal or template that SPEC section 5 does not define."""
+
+
+@dataclass(frozen=True)
+class Goal:
+    """One verb phrase's meaning: a kind, its object(s) and, for sides, which side."""
+
+    kind: str
+    targets: tuple[str, ...]
+    side: str | None = None
+
+    def __post_init__(self):
+        if self.kind not in GOAL_KINDS and self.kind not in MODIFIER_KINDS:
+            raise TemplateError(f"unknown goal kind '{self.kind}'")
+        if self.kind in ("go_side", "approach_side") and self.side not in SIDES:
+            raise TemplateError(f"goal '{self.kind}' needs a side in {SIDES}, got {self.side!r}")
+        if not self.targets:
+            raise TemplateError(f"goal '{self.kind}' needs at least one object")
+
+
+def goal_constraints(goal: Goal) -> list[Constraint]:
+    """SPEC section 5: the explicit constraints of one goal (no implicit collisions)."""
+    out: list[Constraint] = []
+    for x in goal.targets:
+        k = goal.kind
+        if k in ("go_near", "approach"):
+            out.append(Constraint("proximity", "base", x, "terminal", "active"))
+        elif k in ("go_side", "approach_side"):
+            out.append(Constraint("proximity", "base", x, "terminal", "active"))
+            rel = "half_plane_y" if goal.side in ("left", "right") else "half_plane_x"
+            expr = "active" if goal.side in ("left", "front") else "inverted"
+            out.append(Constraint(rel, "base", x, "terminal", expr))
+        elif k in ("go_away", "leave"):
+            out.append(Constraint("proximity", "base", x, "terminal", "inverted"))
+        elif k == "face":
+            out.append(Constraint("orientation", "base", x, "terminal", "active"))
+        elif k == "touch":
+            out.append(Constraint("contact", "gripper", x, "terminal", "active"))
+        elif k == "gripper_near":
+            out.append(Constraint("proximity", "gripper", x, "terminal", "active"))
+        elif k in ("stay_away", "while_away"):
+            out.append(Constraint("proximity", "base", x, "path", "inverted"))
+        elif k == "without_touching":
+            out.append(Constraint("contact", "robot", x, "path", "inverted"))
+        else:  # pragma: no cover - guarded by Goal.__post_init__
+            raise TemplateError(f"unknown goal kind '{k}'")
+    return out
+
+
+@dataclass(frozen=True)
+class Template:
+    """A constraint-set template: goal kinds with object slots.
+
+    `goals` lists (kind, number of objects, side); `modifier` is an optional
+    while/without clause on one object. Slots are filled with distinct objects.
+    """
+
+    name: str
+    goals: tuple[tuple[str, int, str | None], ...]
+    modifier: str | None = None
+    tags: tuple[str, ...] = field(default=())
+
+    @property
+    def n_objects(self) -> int:
+        return sum(n for _, n, _ in self.goals) + (1 if self.modifier else 0)
+
+    def instantiate(self, objects: list[str]) -> tuple[list[Goal], Goal | None]:
+        """Goals (and the modifier goal) with their slots filled in order."""
+        if len(objects) != self.n_objects:
+            raise TemplateError(f"template '{self.name}' takes {self.n_objects} objects, got {len(objects)}")
+        it = iter(objects)
+        goals = [Goal(kind, tuple(next(it) for _ in range(n)), side) for kind, n, side in self.goals]
+        mod = Goal(self.modifier, (next(it),)) if self.modifier else None
+        return goals, mod
+
+
+def _t(name, *goals, modifier=None, tags=()):
+    return Template(name, tuple(goals), modifier, tags)
+
+
+# Every row of SPEC section 5, plus conjunctions and path windows.
+TEMPLATES: dict[str, Template] = {t.name: t for t in [
+    _t("near", ("go_near", 1, None)),
+    _t("left", ("go_side", 1, "left")),
+    _t("right", ("go_side", 1, "right")),
+    _t("front", ("go_side", 1, "front")),
+    _t("back", ("go_side", 1, "back")),
+    _t("approach", ("approach", 1, None)),
+    _t("approach_side", ("approach_side", 1, "front")),  # side re-drawn by the generator
+    _t("away", ("go_away", 1, None)),
+    _t("leave", ("leave", 1, None)),
+    _t("face", ("face", 1, None)),
+    _t("touch", ("touch", 1, None)),
+    _t("gripper_near", ("gripper_near", 1, None)),
+    _t("avoid", ("stay_away", 1, None)),
+    _t("near_two", ("go_near", 2, None), tags=("np_conjunction",)),
+    _t("near_while_away", ("go_near", 1, None), modifier="while_away", tags=("path",)),
+    _t("side_while_away", ("go_side", 1, "left"), modifier="while_away", tags=("path",)),
+    _t("near_without_touching", ("go_near", 1, None), modifier="without_touching"),
+    _t("near_and_face", ("go_near", 1, None), ("face", 1, None), tags=("vp_conjunction",)),
+    _t("side_and_face", ("go_side", 1, "front"), ("face", 1, None), tags=("vp_conjunction",)),
+    _t("gripper_and_face", ("gripper_near", 1, None), ("face", 1, None), tags=("vp_conjunction",)),
+    _t("touch_while_away", ("touch", 1, None), modifier="while_away", tags=("path",)),
+    _t("away_and_face", ("go_away", 1, None), ("face", 1, None), tags=("vp_conjunction",)),
+]}
+
+# The paper's first corpus: eight constraint-set templates.
+CORPUS_A_TEMPLATES = ("near", "left", "right", "front", "back", "away", "face", "gripper_near")
+
+# Corpus B draws templates with these weights (single goals dominate, as in
+# people's instructions; every template appears).
+CORPUS_B_WEIGHTS: dict[str, float] = {
+    "near": 4.0, "left": 1.5, "right": 1.5, "front": 1.5, "back": 1.5, "approach": 2.0,
+    "approach_side": 1.0, "away": 1.5, "leave": 1.0, "face": 2.0, "touch": 2.0,
+    "gripper_near": 2.0, "avoid": 0.7, "near_two": 1.5, "near_while_away": 1.5,
+    "side_while_away": 0.5, "near_without_touching": 0.8, "near_and_face": 1.5,
+    "side_and_face": 0.6, "gripper_and_face": 0.5, "touch_while_away": 0.4, "away_and_face": 0.5,
+}
