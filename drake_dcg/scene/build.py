@@ -18,13 +18,12 @@ robot's collisions with the ground are filtered: its base rides on joints.
 """
 from __future__ import annotations
 
-import contextlib
 import logging
 from dataclasses import dataclass, field
 from typing import Sequence
 
 import numpy as np
-from pydrake.geometry import (Box, CollisionFilterDeclaration, GeometrySet, HalfSpace, ProximityProperties,
+from pydrake.geometry import (Box, CollisionFilterDeclaration, GeometrySet, HalfSpace,
                               Rgba, SceneGraph)
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.parsing import Parser
@@ -50,15 +49,20 @@ class BuildError(ValueError):
 # -- shared pieces ------------------------------------------------------------
 
 
-@contextlib.contextmanager
-def _quiet_drake():
-    logger = logging.getLogger("drake")
-    level = logger.level
-    logger.setLevel(logging.ERROR)
-    try:
-        yield
-    finally:
-        logger.setLevel(level)
+class _HalfSpaceDeformableWarning(logging.Filter):
+    """Drop Drake's warning that half spaces do not touch deformables.
+
+    A SAP plant logs it at every context creation; these scenes have no
+    deformables, and a HalfSpace ground gives far better box contact than a
+    big box (a cylinder slid 0.59 m instead of 0.80 m on a box ground).
+    """
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        return "half spaces are not currently supported for deformable" not in record.getMessage()
+
+
+if not any(isinstance(f, _HalfSpaceDeformableWarning) for f in logging.getLogger("drake").filters):
+    logging.getLogger("drake").addFilter(_HalfSpaceDeformableWarning())
 
 
 def _parser(plant: MultibodyPlant) -> Parser:
@@ -247,7 +251,8 @@ class SimulationParts:
         return self.plant.GetBodyByName(name, self.object_instances[name])
 
 
-def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: float = 1e-3) -> SimulationParts:
+def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: float = 1e-3,
+                         gravity_compensation: bool = True) -> SimulationParts:
     """Add a SAP plant + SceneGraph holding `scene` to `builder` (plant finalized).
 
     The robot starts at scene.robot_pose in its nominal posture; objects are
@@ -255,6 +260,8 @@ def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: fl
     docstring). The robot's desired-state input port is left unconnected:
     connect a trajectory source, or call `hold_robot_still`. Moving objects'
     velocities are set by `set_initial_state` on a context.
+    `gravity_compensation=False` leaves the robot's actuation input port
+    unconnected instead (for callers that compute their own feed-forward).
     """
     _check_names(scene.robot, scene.objects)
     config = MultibodyPlantConfig(time_step=time_step, discrete_contact_approximation="sap")
@@ -271,19 +278,20 @@ def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: fl
         object_instances[o.name] = instance
         if tuple(o.velocity) != (0.0, 0.0):
             moving[o.name] = (float(o.velocity[0]), float(o.velocity[1]))
-    with _quiet_drake():  # SAP warns that half spaces do not touch deformables (there are none)
-        ground = plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform(), HalfSpace(), GROUND_NAME,
-                                                 CoulombFriction(GROUND_FRICTION, GROUND_FRICTION))
+    ground = plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform(), HalfSpace(), GROUND_NAME,
+                                             CoulombFriction(GROUND_FRICTION, GROUND_FRICTION))
     plant.RegisterVisualGeometry(plant.world_body(), RigidTransform([0.0, 0.0, -0.005]), Box(40.0, 40.0, 0.01),
                                  "ground_visual", np.array([0.85, 0.85, 0.82, 1.0]))
     plant.Finalize()
     robot_geometry = _geometries(plant, _robot_bodies(plant, robot_instance))
     scene_graph.collision_filter_manager().Apply(
         CollisionFilterDeclaration().ExcludeBetween(GeometrySet(ground), GeometrySet(robot_geometry)))
-    gravity = builder.AddSystem(GravityCompensation(plant=plant, robot_instance=robot_instance))
-    gravity.set_name(f"{scene.robot}_gravity_compensation")
-    builder.Connect(plant.get_state_output_port(robot_instance), gravity.get_input_port())
-    builder.Connect(gravity.get_output_port(), plant.get_actuation_input_port(robot_instance))
+    gravity = None
+    if gravity_compensation:
+        gravity = builder.AddSystem(GravityCompensation(plant=plant, robot_instance=robot_instance))
+        gravity.set_name(f"{scene.robot}_gravity_compensation")
+        builder.Connect(plant.get_state_output_port(robot_instance), gravity.get_input_port())
+        builder.Connect(gravity.get_output_port(), plant.get_actuation_input_port(robot_instance))
     return SimulationParts(plant, scene_graph, robot_instance, object_instances, scene, gravity, ground, moving)
 
 
