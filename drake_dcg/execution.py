@@ -1,0 +1,378 @@
+"""Execute a plan in the simulated scene, record it, and judge it against its set.
+
+`simulate` tracks the plan's trajectory with the robot's joint PD controllers
+(TrajectorySource with its derivative into the desired-state port; gravity
+compensation comes from the scene build) while free objects glide and collide.
+`judge` applies SPEC section 4 to a `Recording`: terminal constraints at the
+last sample against the objects' poses at that time, path constraints at every
+sample, robot contact by the plant's signed distances sampled during the run.
+`run_constraints` is the `run` command's whole pipeline (SPEC section 6).
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from drake_dcg import geometry
+from drake_dcg.planning import prediction
+from drake_dcg.planning import relations as rel
+from drake_dcg.planning.planner import PlannerOptions, PlanResult, plan
+from drake_dcg.scene.schema import ROBOT_FOOTPRINTS, Scene
+from drake_dcg.symbols import Constraint
+from drake_dcg.world import WorldModel
+
+EXIT_OK, EXIT_NO_PLAN, EXIT_UNSATISFIED = 0, 3, 4
+# Signed distances beyond this are recorded as this value (the judge's thresholds are far below).
+DISTANCE_CAP_M = 1.0
+
+
+@dataclass
+class Recording:
+    """A motion sampled over time: base [x, y, yaw], gripper [x, y, z], objects {name: [x, y, yaw]}.
+
+    robot_distance / gripper_distance: per object, the minimum signed distance
+    between any robot (gripper) collision geometry and the object's geometry at
+    each sample (capped at DISTANCE_CAP_M).
+    """
+
+    t: np.ndarray
+    base: np.ndarray
+    gripper: np.ndarray
+    objects: dict[str, np.ndarray]
+    robot_distance: dict[str, np.ndarray] = field(default_factory=dict)
+    gripper_distance: dict[str, np.ndarray] = field(default_factory=dict)
+    joint_names: list[str] | None = None
+    q: np.ndarray | None = None
+    real_time_s: float = 0.0
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    def to_json(self, hz: float | None = None) -> dict:
+        """SPEC section 6 `trajectory`; subsampled to about `hz` (>= 20), always keeping the last sample."""
+        idx = np.arange(len(self.t))
+        if hz is not None and len(self.t) > 1:
+            dt = float(np.median(np.diff(self.t)))
+            step = max(int(round(1.0 / (hz * dt))), 1) if dt > 0 else 1
+            idx = idx[::step]
+            if idx[-1] != len(self.t) - 1:
+                idx = np.append(idx, len(self.t) - 1)
+        r = lambda a: [[round(float(v), 5) for v in row] for row in np.asarray(a)[idx]]  # noqa: E731
+        out = {"t": [round(float(self.t[i]), 5) for i in idx], "base": r(self.base), "gripper": r(self.gripper),
+               "objects": {n: r(p) for n, p in self.objects.items()}}
+        if self.q is not None and self.joint_names is not None:
+            out["joint_names"] = list(self.joint_names)
+            out["q"] = r(self.q)
+        return out
+
+
+@dataclass(frozen=True)
+class ConstraintVerdict:
+    constraint: Constraint
+    holds: bool
+    margin: float   # worst SPEC margin (>= 0 holds; half-planes need > 0)
+    at_s: float     # time of the worst sample
+
+    def to_json(self) -> dict:
+        return dict(self.constraint.to_dict(), holds=self.holds, margin=round(self.margin, 4), at_s=round(self.at_s, 3))
+
+
+@dataclass(frozen=True)
+class Judgement:
+    satisfied: bool
+    verdicts: tuple[ConstraintVerdict, ...]
+
+    @property
+    def violations(self) -> list[str]:
+        return [f"{v.constraint.describe()} (margin {v.margin:+.3f} at t={v.at_s:.2f} s)"
+                for v in self.verdicts if not v.holds]
+
+    def to_json(self) -> dict:
+        return {"satisfied": self.satisfied, "constraints": [v.to_json() for v in self.verdicts]}
+
+
+def judge(recording: Recording, constraints: Sequence[Constraint], scene: Scene) -> Judgement:
+    """SPEC section 4 semantics on a recording (terminal: last sample; path: every sample)."""
+    world = WorldModel.from_scene(scene)
+    n = len(recording)
+    verdicts = []
+    for c in dict.fromkeys(constraints):
+        obj0 = world.object(c.child)
+        idx = [n - 1] if c.window == "terminal" else range(n)
+        worst, at = math.inf, 0.0
+        for k in idx:
+            pose = tuple(recording.objects[c.child][k])
+            obj = WorldObject_at(obj0, pose)
+            rd = _get(recording.robot_distance, c.child, k)
+            gd = _get(recording.gripper_distance, c.child, k)
+            m = rel.spec_margin(c, base=recording.base[k], gripper=recording.gripper[k], obj=obj,
+                                robot_distance=rd, gripper_distance=gd)
+            if math.isnan(m):
+                worst, at = m, float(recording.t[k])
+                break
+            if m < worst:
+                worst, at = m, float(recording.t[k])
+        verdicts.append(ConstraintVerdict(c, rel.holds(c, worst), float(worst), at))
+    return Judgement(all(v.holds for v in verdicts), tuple(verdicts))
+
+
+def _get(d: dict, name: str, k: int):
+    a = d.get(name)
+    return None if a is None else float(a[k])
+
+
+def WorldObject_at(obj, pose):  # noqa: N802 - a tiny constructor-like helper
+    from dataclasses import replace
+
+    return replace(obj, pose=tuple(float(v) for v in pose))
+
+
+# -- simulation --------------------------------------------------------------------------
+
+class _Probe:
+    """Reads base, gripper, objects, q and signed distances from the simulation plant."""
+
+    def __init__(self, plant, robot_instance, object_instances: dict):
+        self.plant = plant
+        self.robot = robot_instance
+        self.base_frame = plant.GetFrameByName("base", robot_instance)
+        self.gripper_frame = plant.GetFrameByName("gripper", robot_instance)
+        self.bodies = {n: plant.GetBodyByName(n, mi) for n, mi in object_instances.items()}
+        gi = rel.GeometryIndex.from_plant(plant, robot_instance, object_instances)
+        self.gi = gi
+        self.gripper = set(gi.gripper)
+        self.joint_names = []
+        self.q_index = []
+        for ji in plant.GetJointIndices(robot_instance):
+            j = plant.get_joint(ji)
+            if j.num_positions() == 1:
+                self.joint_names.append(j.name())
+                self.q_index.append(j.position_start())
+
+    def sample(self, plant_context):
+        plant = self.plant
+        X = self.base_frame.CalcPoseInWorld(plant_context)
+        R = X.rotation().matrix()
+        base = [*X.translation()[:2], math.atan2(R[1, 0], R[0, 0])]
+        g = self.gripper_frame.CalcPoseInWorld(plant_context).translation()
+        objs = {}
+        for n, b in self.bodies.items():
+            Xo = plant.EvalBodyPoseInWorld(plant_context, b)
+            Ro = Xo.rotation().matrix()
+            objs[n] = [Xo.translation()[0], Xo.translation()[1], math.atan2(Ro[1, 0], Ro[0, 0])]
+        q = plant.GetPositions(plant_context)[self.q_index]
+        qo = plant.get_geometry_query_input_port().Eval(plant_context)
+        rd, gd = {}, {}
+        for n, hs in self.gi.objects.items():
+            r_min = g_min = DISTANCE_CAP_M
+            for h in hs:
+                for a in self.gi.robot:
+                    d = qo.ComputeSignedDistancePairClosestPoints(a, h).distance
+                    if d < r_min:
+                        r_min = d
+                    if a in self.gripper and d < g_min:
+                        g_min = d
+            rd[n], gd[n] = r_min, g_min
+        return base, list(g), objs, q, rd, gd
+
+
+def _assemble(samples, probe: _Probe, real_time_s: float) -> Recording:
+    ts, bases, grips, objs, qs, rds, gds = zip(*samples)
+    names = list(objs[0].keys())
+    return Recording(
+        t=np.array(ts), base=np.array(bases), gripper=np.array(grips),
+        objects={n: np.array([o[n] for o in objs]) for n in names},
+        robot_distance={n: np.array([r[n] for r in rds]) for n in names},
+        gripper_distance={n: np.array([g[n] for g in gds]) for n in names},
+        joint_names=list(probe.joint_names), q=np.array(qs), real_time_s=real_time_s)
+
+
+def _plan_to_port(builder, parts, plan_result: PlanResult):
+    """TrajectorySource(q, qdot) of the plan, permuted into the desired-state port's actuator order."""
+    from pydrake.systems.primitives import MatrixGain, TrajectorySource
+
+    from drake_dcg.scene.build import actuated_joint_names
+
+    order = actuated_joint_names(parts.plant, parts.robot_instance)
+    names = list(plan_result.joint_names)
+    nq = len(names)
+    P = np.zeros((2 * len(order), 2 * nq))
+    for i, jn in enumerate(order):
+        k = names.index(jn)
+        P[i, k] = 1.0
+        P[len(order) + i, nq + k] = 1.0
+    source = builder.AddSystem(TrajectorySource(plan_result.trajectory, output_derivative_order=1))
+    source.set_name("plan_trajectory")
+    gain = builder.AddSystem(MatrixGain(P))
+    gain.set_name("plan_to_actuator_order")
+    builder.Connect(source.get_output_port(), gain.get_input_port())
+    builder.Connect(gain.get_output_port(), parts.desired_state_input_port)
+    return source
+
+
+def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 0.5, record_hz: float = 20.0,
+             replan_period: float | None = None, meshcat=None, constraints: Sequence[Constraint] | None = None,
+             check_hz: float = 50.0, duration_s: float | None = None) -> Recording:
+    """Simulate the scene while the robot tracks `plan_result` (or replans every `replan_period` s).
+
+    Samples at max(record_hz, check_hz) from t = 0 to the motion's end plus
+    `settle_s`; Recording.to_json(record_hz) gives the SPEC trajectory.
+    With `replan_period`, a `ConstraintPlanner` (systems.py) replans from the
+    measured state (needs `constraints`).
+    """
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder
+
+    from drake_dcg.scene.build import add_scene_to_builder, set_initial_state
+
+    builder = DiagramBuilder()
+    parts = add_scene_to_builder(builder, scene)
+    if replan_period:
+        from drake_dcg.systems import ConstraintPlanner, ConstantConstraints
+
+        if constraints is None:
+            raise ValueError("simulate: replan_period needs the constraints to replan")
+        planner = ConstraintPlanner.AddToBuilder(builder=builder, parts=parts, scene=scene,
+                                                 replan_period=replan_period, initial_plan=plan_result)
+        src = builder.AddSystem(ConstantConstraints(constraints=constraints))
+        builder.Connect(src.get_output_port(), planner.constraints_input)
+    else:
+        if plan_result is None or plan_result.trajectory is None:
+            raise ValueError("simulate: no trajectory to track (the plan failed)")
+        _plan_to_port(builder, parts, plan_result)
+    visualizer = None
+    if meshcat is not None:
+        from pydrake.geometry import MeshcatVisualizer
+
+        visualizer = MeshcatVisualizer.AddToBuilder(builder, parts.scene_graph, meshcat)
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    set_initial_state(parts, context)
+    plant_context = parts.plant.GetMyMutableContextFromRoot(context)
+    probe = _Probe(parts.plant, parts.robot_instance, parts.object_instances)
+    if duration_s is None:
+        duration_s = plan_result.duration_s if plan_result is not None else 0.0
+    t_end = float(duration_s) + float(settle_s)
+    dt = 1.0 / max(record_hz, check_hz)
+    times = np.arange(0.0, t_end + 1e-9, dt)
+    if times[-1] < t_end - 1e-9:
+        times = np.append(times, t_end)
+    if visualizer is not None:
+        visualizer.StartRecording()
+    simulator.Initialize()
+    wall = time.perf_counter()
+    samples = []
+    for t in times:
+        if t > context.get_time():
+            simulator.AdvanceTo(float(t))
+        samples.append((float(t), *probe.sample(plant_context)))
+    real = time.perf_counter() - wall
+    if visualizer is not None:
+        visualizer.StopRecording()
+        visualizer.PublishRecording()
+    return _assemble(samples, probe, real)
+
+
+def recording_from_plan(scene: Scene, plan_result: PlanResult, *, settle_s: float = 0.5,
+                        hz: float = 50.0) -> Recording:
+    """The planned motion as a Recording (SPEC `--no-sim`): objects as predicted, distances from a
+    planning plant (moving objects: footprint distance minus the base's half diagonal)."""
+    from drake_dcg.scene.build import build_planning_plant
+
+    world = WorldModel.from_scene(scene)
+    moving = set(prediction.moving_names(world))
+    pp = build_planning_plant(scene.robot, scene.objects, robot_pose=scene.robot_pose)
+    plant = pp.plant
+    ctx = pp.plant_context
+    probe = _Probe(plant, pp.robot_instance, pp.object_instances)
+    radius = 0.5 * math.hypot(*ROBOT_FOOTPRINTS.get(scene.robot, (0.62, 0.62)))
+    T = plan_result.duration_s
+    times = np.arange(0.0, T + settle_s + 1e-9, 1.0 / hz)
+    if times[-1] < T + settle_s - 1e-9:
+        times = np.append(times, T + settle_s)
+    samples = []
+    for t in times:
+        plant.SetPositions(ctx, plan_result.positions(plan_result.trajectory.start_time() + min(t, T)))
+        base, g, objs, q, rd, gd = probe.sample(ctx)
+        wt = prediction.predict_world(world, float(t)) if moving else world
+        for n in moving:
+            o = wt.object(n)
+            objs[n] = list(o.pose)
+            d = o.footprint_distance(base[:2]) - radius
+            rd[n] = gd[n] = min(d, DISTANCE_CAP_M)
+        samples.append((float(t), base, g, objs, q, rd, gd))
+    return _assemble(samples, probe, 0.0)
+
+
+# -- the run pipeline ------------------------------------------------------------------------
+
+@dataclass
+class RunOutcome:
+    """SPEC section 6 `run` pieces: plan, trajectory, satisfied, and the exit code."""
+
+    exit_code: int
+    plan: PlanResult
+    recording: Recording | None = None
+    judgement: Judgement | None = None
+    record_hz: float = 20.0
+    sim_real_time_factor: float | None = None
+
+    @property
+    def satisfied(self) -> bool:
+        return bool(self.judgement and self.judgement.satisfied)
+
+    @property
+    def violations(self) -> list[str]:
+        if self.judgement is None:
+            return [self.plan.message] if not self.plan.success else []
+        return self.judgement.violations
+
+    @property
+    def conflicts(self) -> list:
+        return list(self.plan.conflicts)
+
+    def to_json(self) -> dict:
+        out = {"plan": self.plan.to_json()}
+        if self.recording is not None:
+            out["trajectory"] = self.recording.to_json(self.record_hz)
+        out["satisfied"] = self.satisfied
+        return out
+
+
+def run_constraints(scene: Scene, constraints: Sequence[Constraint], *, simulate_motion: bool = True,
+                    html: str | Path | None = None, replan_period: float | None = None,
+                    options: PlannerOptions | None = None, settle_s: float = 0.5,
+                    record_hz: float = 20.0) -> RunOutcome:
+    """Plan `constraints` in `scene`, simulate (or sample the plan), judge; exit 0, 3 or 4."""
+    constraints = list(dict.fromkeys(constraints))
+    world = WorldModel.from_scene(scene)
+    options = options or PlannerOptions(settle_s=settle_s)
+    result = plan(world, constraints, options=options)
+    if not result.success:
+        return RunOutcome(EXIT_NO_PLAN, result, record_hz=record_hz)
+    meshcat = None
+    if html is not None and simulate_motion:
+        from pydrake.geometry import Meshcat
+
+        meshcat = Meshcat()
+    if simulate_motion:
+        recording = simulate(scene, result, settle_s=settle_s, record_hz=record_hz, replan_period=replan_period,
+                             meshcat=meshcat, constraints=constraints)
+    else:
+        recording = recording_from_plan(scene, result, settle_s=settle_s)
+    if meshcat is not None:
+        path = Path(html)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(meshcat.StaticHtml(), encoding="utf-8")
+    verdict = judge(recording, constraints, scene)
+    rtf = None
+    if simulate_motion and recording.real_time_s > 0:
+        rtf = float(recording.t[-1] / recording.real_time_s)
+    return RunOutcome(EXIT_OK if verdict.satisfied else EXIT_UNSATISFIED, result, recording, verdict,
+                      record_hz, rtf)
