@@ -190,23 +190,34 @@ def load_grammar(lexicon: Lexicon | None = None) -> Grammar:
 
 def _check_scope(tokens: list[str], lex: Lexicon) -> None:
     """Raise OutOfScopeError for the earliest out-of-scope phrase (before the unknown-word check)."""
-    best = None
-    for rank, rule in enumerate(lex.out_of_scope_rules()):
-        for phrase in rule.phrases:
+    by_first = _scope_index(lex)
+    for i, tok in enumerate(tokens):
+        for phrase, rule in by_first.get(tok, ()):
             n = len(phrase)
-            for i in range(len(tokens) - n + 1):
-                if tuple(tokens[i:i + n]) != phrase:
-                    continue
-                nxt = tokens[i + n] if i + n < len(tokens) else None
-                if rule.unless_followed_by and nxt in rule.unless_followed_by:
-                    continue
-                cand = (i, -n, rank, rule, " ".join(phrase))
-                if best is None or cand[:3] < best[:3]:
-                    best = cand
-                break
-    if best is not None:
-        i, _, _, rule, text = best
-        raise OutOfScopeError(text, i, rule.what, rule.say)
+            if tuple(tokens[i:i + n]) != phrase:
+                continue
+            nxt = tokens[i + n] if i + n < len(tokens) else None
+            if rule.unless_followed_by and nxt in rule.unless_followed_by:
+                continue
+            text = re.sub(r" (n't|'\w+)\b", r"\1", " ".join(phrase))  # show "don't", not "do n't"
+            raise OutOfScopeError(text, i, rule.what, rule.say)
+
+
+_SCOPE_CACHE: dict[str, dict] = {}
+
+
+def _scope_index(lex: Lexicon) -> dict:
+    """Out-of-scope phrases by first word; at one position the first rule listed wins, then the longest phrase."""
+    key = lex.digest()
+    index = _SCOPE_CACHE.get(key)
+    if index is None:
+        index = {}
+        for rank, rule in enumerate(lex.out_of_scope_rules()):
+            for phrase in rule.phrases:
+                index.setdefault(phrase[0], []).append((rank, -len(phrase), phrase, rule))
+        index = {w: [(p, r) for _, _, p, r in sorted(v, key=lambda x: x[:2])] for w, v in index.items()}
+        _SCOPE_CACHE[key] = index
+    return index
 
 
 def _suggest(word: str, lex: Lexicon) -> str | None:
