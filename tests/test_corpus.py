@@ -81,7 +81,7 @@ def test_annotations_consistent_with_constraints(corpus_b):
         tokens = tokenize(ex["instruction"])
         assert tokens == ex["instruction"].split()
         names = [o["name"] for o in ex["scene"]["objects"]]
-        anns = ex["annotations"]
+        anns = ex["phrases"]
         top = anns[0]
         assert top["label"] == "VP" and top["span"] == [0, len(tokens)]
         explicit = [Constraint.from_dict(c) for c in top["constraints"]]
@@ -92,7 +92,7 @@ def test_annotations_consistent_with_constraints(corpus_b):
             assert 0 <= s < e <= len(tokens)
             if a["label"] == "NP":
                 assert a["objects"], ex["instruction"]
-                assert all(o in names or o in ("base", "gripper") for o in a["objects"])
+                assert all(o in names or o in ({"part": "base"}, {"part": "gripper"}) for o in a["objects"])
             if a["label"] == "PP":
                 assert all(r["child"] in names for r in a["regions"])
 
@@ -100,7 +100,7 @@ def test_annotations_consistent_with_constraints(corpus_b):
 def test_template_constraints_appear_in_verb_phrases(corpus_b):
     for ex in corpus_b:
         t = TEMPLATES[ex["template"]]
-        explicit = {Constraint.from_dict(c) for c in ex["annotations"][0]["constraints"]}
+        explicit = {Constraint.from_dict(c) for c in ex["phrases"][0]["constraints"]}
         relations = {(g[0]) for g in t.goals}
         if "touch" in relations:
             assert any(c.relation == "contact" and c.parent == "gripper" for c in explicit)
@@ -115,7 +115,7 @@ def test_template_constraints_appear_in_verb_phrases(corpus_b):
 def test_goal_noun_phrases_pick_one_object(corpus_b):
     """Each NP directly under a VP/PP names exactly one object (referring expressions are unambiguous)."""
     for ex in corpus_b:
-        anns = ex["annotations"]
+        anns = ex["phrases"]
         nps = [a for a in anns if a["label"] == "NP"]
         for a in nps:
             inner = [b for b in nps if b is not a and a["span"][0] <= b["span"][0] and b["span"][1] <= a["span"][1]]
@@ -151,6 +151,15 @@ def test_corpus_a_shape_and_split():
 
 
 # -- io ---------------------------------------------------------------------------------
+def test_corpus_lines_load_as_training_examples(corpus_b, tmp_path):
+    from drake_dcg.inference.examples import Example
+
+    path = cio.write_jsonl(tmp_path / "b.jsonl", corpus_b)
+    exs = cio.load_examples(path)
+    assert len(exs) == len(corpus_b) and all(isinstance(e, Example) for e in exs)
+    assert exs[0].phrases and exs[0].tree == corpus_b[0]["tree"]
+
+
 def test_generate_writes_a_loadable_corpus(tmp_path):
     out = generate("B", tmp_path / "b.jsonl", n=3, progress=False)
     recs = cio.read_jsonl(out)
@@ -183,8 +192,8 @@ def _good_line():
 @pytest.mark.parametrize("mutate, field", [
     (lambda d: d.pop("instruction"), "field 'instruction' is missing"),
     (lambda d: d["constraints"][0].update(relation="hover"), "field 'constraints[0]'"),
-    (lambda d: d["annotations"][1].update(span=[3, 99]), "field 'annotations[1].span'"),
-    (lambda d: d["annotations"][0].update(label="XP"), "field 'annotations[0].label'"),
+    (lambda d: d["phrases"][1].update(span=[3, 99]), "field 'phrases[1].span'"),
+    (lambda d: d["phrases"][0].update(label="XP"), "field 'phrases[0].label'"),
     (lambda d: d["constraints"][0].update(child="ghost"), "field 'constraints[0].child'"),
 ])
 def test_loader_errors_name_line_and_field(tmp_path, mutate, field):

@@ -255,7 +255,7 @@ def make_item(scene: Scene, template: Template, item_seed: int, n_instructions: 
         ex = {
             "instruction": sentence,
             "constraints": [c.to_dict() for c in full],
-            "annotations": annotations,
+            "phrases": annotations,
             "tree": tree,
             "template": template.name,
         }

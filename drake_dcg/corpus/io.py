@@ -1,8 +1,8 @@
 """Corpora as JSON Lines: atomic writing and a validating loader.
 
 A corpus line is a SPEC section 7 case (id, scene, instruction, constraints;
-readable by `drake-dcg eval`) plus phrase annotations
-`[{"label", "span": [start, end), "objects" | "regions" | "constraints"}]`
+readable by `drake-dcg eval`) plus `phrases`, the phrase annotations of
+drake_dcg.inference.examples `[{"label", "span": [start, end), "objects" | "regions" | "constraints"}]`
 with spans over `tokenize(instruction)` tokens. Writes go to a temporary
 file in the target's folder and are moved into place with `os.replace`, so
 an interrupted run never leaves a half-written corpus.
@@ -20,7 +20,7 @@ from drake_dcg.symbols import ConstraintFormatError, Constraint
 
 REQUIRED = ("id", "scene", "instruction", "constraints")
 GROUNDING_KINDS = ("objects", "regions", "constraints")
-PHRASE_LABELS = ("NP", "PP", "VP", "SBAR", "S")
+PHRASE_LABELS = ("NP", "PP", "VP", "SBAR")
 
 
 class CorpusFormatError(ValueError):
@@ -104,13 +104,13 @@ def validate_record(d: Any, where: str, *, check_scene: bool = True) -> dict[str
             raise CorpusFormatError(str(e)) from None
         if names is not None and con.child not in names:
             raise CorpusFormatError(f"{where}: field 'constraints[{i}].child': '{con.child}' is not in the scene")
-    ann = d.get("annotations")
+    ann = d.get("phrases")
     if ann is not None:
         n_tokens = len(_tokenize(d["instruction"]))
         if not isinstance(ann, list):
-            raise CorpusFormatError(f"{where}: field 'annotations' must be a list")
+            raise CorpusFormatError(f"{where}: field 'phrases' must be a list")
         for i, a in enumerate(ann):
-            f = f"annotations[{i}]"
+            f = f"phrases[{i}]"
             if not isinstance(a, dict):
                 raise CorpusFormatError(f"{where}: field '{f}' must be an object")
             if a.get("label") not in PHRASE_LABELS:
@@ -171,7 +171,4 @@ def load_examples(path: Path, records: list[dict[str, Any]] | None = None) -> li
 
 
 def _example_from(Example, record: dict[str, Any], base: Path):
-    try:
-        return Example.from_dict(record, base_dir=base)
-    except TypeError:
-        return Example.from_dict(record)
+    return Example.from_dict(record, base_dir=base, where=f"example '{record.get('id')}'")

@@ -200,11 +200,11 @@ class Describer:
         return Node("NP", parts, "objects", list(targets))
 
     def part_np(self, frame: str) -> Node:
-        """A robot part: "your gripper", "the hand", "yourself"; grounded to the frame name (base, gripper)."""
+        """A robot part: "your gripper", "the hand", "yourself"; grounded to {"part": frame}."""
         word = self.rng.choice(self.words.parts_for(frame))
         tag = self.words.parts[word][1]
         if tag == "PRP":
-            return Node("NP", [w(word, "PRP")], "objects", [frame])
+            return Node("NP", [w(word, "PRP")], "objects", [{"part": frame}])
         det = self.rng.choice(["your", "your", "your", "the"]) if word != "robot" else "the"
         return Node("NP", [w(det, "PRP$" if det in ("your", "its") else "DT"), w(word, "NN")], "objects",
-                    [frame])
+                    [{"part": frame}])
