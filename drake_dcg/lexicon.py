@@ -297,7 +297,9 @@ def _build(raw: dict, sources: tuple[str, ...]) -> Lexicon:
     if isinstance(colors_raw, list):
         colors_raw = {c: [0.5, 0.5, 0.5, 1.0] for c in colors_raw}
     colors = {c: tuple(float(x) for x in (rgba or [0.5, 0.5, 0.5, 1.0])) for c, rgba in colors_raw.items()}
-    return Lexicon(types=types, any_type=tuple(raw.get("any_type") or ()), colors=colors, raw=raw, sources=sources)
+    lex = Lexicon(types=types, any_type=tuple(raw.get("any_type") or ()), colors=colors, raw=raw, sources=sources)
+    lex._index  # check the language sections now, so a bad file fails when loaded
+    return lex
 
 
 def regular_ing(verb: str) -> str:
