@@ -9,7 +9,7 @@ import re
 
 from nltk.tokenize import RegexpTokenizer
 
-_TOKENIZER = RegexpTokenizer(r"[a-z0-9]+(?:[-'][a-z0-9]+)*")
+_TOKENIZER = RegexpTokenizer(r"[a-z0-9]+(?:[-'][a-z0-9]+)*|'[a-z]+")
 _QUOTES = str.maketrans({"\u2019": "'", "\u2018": "'", "\u02bc": "'", "`": "'"})
 _CLITIC = re.compile(r"^(.+?)(n't|'s|'re|'ll|'ve|'m|'d)$")
 
