@@ -36,8 +36,8 @@ TABLE_LEG_WIDTH = 0.05
 # A comfortable arm posture per robot (joint name -> position): arm folded,
 # gripper pointing down just ahead of the base's front edge, fingers open
 # (gripper in the base frame: mobile_manipulator about (0.41, 0, 0.79),
-# youbot about (0.42, 0, 0.36)). Planners use it
-# as the posture-cost target and as the default configuration of the plants.
+# youbot about (0.42, 0, 0.36)). Planners use it as the posture-cost target;
+# the plants built in build.py start in it.
 NOMINAL_ARM = {
     "mobile_manipulator": {
         "torso_lift": 0.15,
