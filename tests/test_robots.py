@@ -195,3 +195,16 @@ def test_gripper_reaches(robot, case):
     p_WG = pp.plant.CalcRelativeTransform(pp.plant_context, pp.plant.world_frame(),
                                           pp.plant.GetFrameByName("gripper", pp.robot_instance)).translation()
     assert np.linalg.norm(p_WG - REACH[case][1]) <= 0.035
+
+
+def test_youbot_cannot_reach_a_table_top():
+    """Documented limit: the youbot's highest gripper point (arm straight up) is below a 0.75 m table top
+    plus the 3 cm the reach tests aim above it, so `table_top` is not among its reachable targets."""
+    pp = build_planning_plant("youbot", [], (0.0, 0.0, 0.0))
+    plant, context = pp.plant, pp.plant_context
+    for name in ("arm_joint_2", "arm_joint_3", "arm_joint_4"):
+        plant.GetJointByName(name, pp.robot_instance).set_angle(context, 0.0)
+    p_WG = plant.CalcRelativeTransform(context, plant.world_frame(),
+                                       plant.GetFrameByName("gripper", pp.robot_instance)).translation()
+    assert 0.70 < p_WG[2] < REACH["table_top"][1][2] - 0.02
+    assert abs(p_WG[0]) < 0.3  # and only straight above the arm's base, inside the footprint
