@@ -217,7 +217,8 @@ def _plan_to_port(builder, parts, plan_result: PlanResult):
 
 def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 0.5, record_hz: float = 20.0,
              replan_period: float | None = None, meshcat=None, constraints: Sequence[Constraint] | None = None,
-             check_hz: float = 50.0, duration_s: float | None = None) -> Recording:
+             check_hz: float = 50.0, duration_s: float | None = None,
+             options: PlannerOptions | None = None) -> Recording:
     """Simulate the scene while the robot tracks `plan_result` (or replans every `replan_period` s).
 
     Samples at max(record_hz, check_hz) from t = 0 to the motion's end plus
@@ -232,15 +233,16 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
 
     builder = DiagramBuilder()
     parts = add_scene_to_builder(builder, scene)
+    planner = None
     if replan_period:
-        from drake_dcg.systems import ConstraintPlanner, ConstantConstraints
+        from drake_dcg.systems import ConstraintPlanner, constant_constraints
 
         if constraints is None:
             raise ValueError("simulate: replan_period needs the constraints to replan")
         planner = ConstraintPlanner.AddToBuilder(builder=builder, parts=parts, scene=scene,
-                                                 replan_period=replan_period, initial_plan=plan_result)
-        src = builder.AddSystem(ConstantConstraints(constraints=constraints))
-        builder.Connect(src.get_output_port(), planner.constraints_input)
+                                                 replan_period=replan_period, initial_plan=plan_result,
+                                                 options=options)
+        builder.Connect(constant_constraints(builder, constraints).get_output_port(), planner.constraints_input)
     else:
         if plan_result is None or plan_result.trajectory is None:
             raise ValueError("simulate: no trajectory to track (the plan failed)")
@@ -259,18 +261,27 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
     if duration_s is None:
         duration_s = plan_result.duration_s if plan_result is not None else 0.0
     t_end = float(duration_s) + float(settle_s)
+    t_cap = 2.0 * t_end + 10.0  # replanning may stretch the motion, never without bound
     dt = 1.0 / max(record_hz, check_hz)
-    times = np.arange(0.0, t_end + 1e-9, dt)
-    if times[-1] < t_end - 1e-9:
-        times = np.append(times, t_end)
     if visualizer is not None:
         visualizer.StartRecording()
     simulator.Initialize()
     wall = time.perf_counter()
-    samples = []
-    for t in times:
-        if t > context.get_time():
-            simulator.AdvanceTo(float(t))
+    samples = [(0.0, *probe.sample(plant_context))]
+    k = 0
+    while True:
+        if planner is not None:
+            end = planner.plan_end_time(planner.GetMyContextFromRoot(context))
+            if end is not None:
+                t_end = min(max(t_end, end + settle_s), t_cap)
+        t_now = samples[-1][0]
+        if t_now >= t_end - 1e-9:
+            break
+        k += 1
+        t = min(k * dt, t_end)
+        if t_end - t < 0.25 * dt:
+            t = t_end
+        simulator.AdvanceTo(float(t))
         samples.append((float(t), *probe.sample(plant_context)))
     real = time.perf_counter() - wall
     if visualizer is not None:
@@ -363,7 +374,7 @@ def run_constraints(scene: Scene, constraints: Sequence[Constraint], *, simulate
         meshcat = Meshcat()
     if simulate_motion:
         recording = simulate(scene, result, settle_s=settle_s, record_hz=record_hz, replan_period=replan_period,
-                             meshcat=meshcat, constraints=constraints)
+                             meshcat=meshcat, constraints=constraints, options=options)
     else:
         recording = recording_from_plan(scene, result, settle_s=settle_s)
     if meshcat is not None:

@@ -7,6 +7,7 @@ Pure numpy: no Drake here, so the planner, the judge and the systems share it.
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import replace
 
 import numpy as np
@@ -26,6 +27,7 @@ def moving_names(world: WorldModel) -> tuple[str, ...]:
     return tuple(o.name for o in world.objects if is_moving(o))
 
 
+@functools.lru_cache(maxsize=256)
 def stop_time(world: WorldModel, name: str, horizon_s: float = 60.0) -> float:
     """Time at which `name` first meets a static object's footprint (inf if never within horizon)."""
     obj = world.object(name)
