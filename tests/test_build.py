@@ -248,3 +248,31 @@ def test_shipped_scenes_build(name):
     assert len(parts.moving) == n_moving
     if name == "moving":
         assert n_moving == 1
+
+
+@pytest.mark.parametrize("robot", ["mobile_manipulator", "youbot"])
+def test_robot_tracks_a_desired_trajectory(robot):
+    """The PD joints (desired-state port, actuator order) follow a base + arm motion within 2 cm."""
+    from pydrake.systems.primitives import TrajectorySource
+    from pydrake.trajectories import PiecewisePolynomial
+
+    scene = parse_scene({"robot": robot, "objects": []})
+    builder = DiagramBuilder()
+    parts = add_scene_to_builder(builder, scene)
+    x0 = robot_default_state(parts.plant, parts.robot_instance)
+    n = len(x0) // 2
+    names = actuated_joint_names(parts.plant, parts.robot_instance)
+    q1 = x0[:n].copy()
+    q1[:3] = (1.2, 0.5, 1.0)
+    q1[names.index("arm_joint_1")] += 0.5
+    traj = PiecewisePolynomial.CubicShapePreserving([0.0, 2.5, 3.0], np.column_stack([x0[:n], q1, q1]), True)
+    source = builder.AddSystem(TrajectorySource(traj, output_derivative_order=1))
+    builder.Connect(source.get_output_port(), parts.desired_state_input_port)
+    simulator = Simulator(builder.Build())
+    plant_context = parts.plant.GetMyContextFromRoot(simulator.get_context())
+    worst = np.zeros(n)
+    for t in np.arange(0.1, 3.0 + 1e-9, 0.1):
+        simulator.AdvanceTo(t)
+        q = parts.plant.GetPositions(plant_context, parts.robot_instance)
+        worst = np.maximum(worst, np.abs(q - traj.value(t)[:, 0]))
+    assert worst.max() < 0.02, dict(zip(names, worst))
