@@ -176,7 +176,7 @@ def load_grammar(lexicon: Lexicon | None = None) -> Grammar:
     text = _normalised_text(rules)
     pcfg = nltk.PCFG.fromstring(text)
     logprob = {(p.lhs(), p.rhs()): math.log(p.prob()) for p in pcfg.productions()}
-    parser = nltk.parse.chart.BottomUpLeftCornerChartParser(pcfg, max_time=CHART_TIME_LIMIT)
+    parser = nltk.parse.chart.LeftCornerChartParser(pcfg, max_time=CHART_TIME_LIMIT)
     grammar = Grammar(pcfg=pcfg, tag_of=tag_of, logprob=logprob, parser=parser, text=text)
     with _CACHE_LOCK:
         if len(_CACHE) > 16:
