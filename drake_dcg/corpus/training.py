@@ -9,12 +9,11 @@ from __future__ import annotations
 
 import hashlib
 import importlib
-import tempfile
 import time
 from pathlib import Path
 from typing import Any
 
-from drake_dcg.corpus.io import load_examples, read_jsonl, write_json, write_jsonl
+from drake_dcg.corpus.io import load_examples, read_jsonl, write_json
 from drake_dcg.corpus.splits import filter_robot, split as split_records
 
 # kind -> (module, class) in the grounding layer
@@ -40,19 +39,22 @@ def model_class(kind: str):
     return getattr(importlib.import_module(module), name)
 
 
-def evaluate_records(model, records: list[dict[str, Any]]) -> dict[str, Any]:
-    """Exact-set accuracy of `model` on corpus records (written as a temporary cases file)."""
-    from drake_dcg.inference import evaluate
+def _evaluate(model, cases) -> dict[str, Any]:
+    from drake_dcg.inference.evaluate import evaluate
 
-    with tempfile.TemporaryDirectory() as tmp:
-        path = write_jsonl(Path(tmp) / "cases.jsonl", records)
-        return as_report(evaluate(model, path))
+    return as_report(evaluate(model, cases))
+
+
+def evaluate_records(model, records: list[dict[str, Any]], corpus_path: str | Path = ".") -> dict[str, Any]:
+    """Exact-set accuracy of `model` on corpus records (SPEC eval JSON shape)."""
+    return _evaluate(model, load_examples(Path(corpus_path), records))
 
 
 def evaluate_cases(model, cases_path: str | Path) -> dict[str, Any]:
-    from drake_dcg.inference import evaluate
+    """Exact-set accuracy on a SPEC section 7 cases file."""
+    from drake_dcg.cases import load_cases
 
-    return as_report(evaluate(model, Path(cases_path)))
+    return _evaluate(model, load_cases(cases_path))
 
 
 def as_report(result: Any) -> dict[str, Any]:
@@ -96,27 +98,33 @@ def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: s
     t0 = time.perf_counter()
     model.fit(examples)
     fit_s = time.perf_counter() - t0
+    meta0 = records[0].get("meta") or {}
     info: dict[str, Any] = {
         "kind": kind, "corpus": corpus_path.name, "corpus_sha256": file_digest(corpus_path),
+        "corpus_name": meta0.get("corpus"), "corpus_seed": meta0.get("corpus_seed"),
+        "corpus_examples": len(records),
+        "regenerate": (f"drake_dcg.corpus.generate({meta0.get('corpus')!r}, out, seed={meta0.get('corpus_seed')})"
+                       if meta0.get("corpus") else None),
         "split": split, "test_fraction": test_fraction, "seed": seed, "exclude_robot": exclude_robot,
         "n_train": len(train_recs), "fit_s": round(fit_s, 3), "model_kwargs": kwargs,
     }
     if held_out and split == "train":
         test_recs = split_records(records, "test", test_fraction=test_fraction, seed=seed)
         if test_recs:
-            rep = evaluate_records(model, test_recs)
+            rep = evaluate_records(model, test_recs, corpus_path)
             info["held_out"] = {"n": rep.get("n"), "correct": rep.get("correct"), "accuracy": rep.get("accuracy")}
     if dev_cases is not None:
         rep = evaluate_cases(model, dev_cases)
         info["dev_cases"] = {"file": Path(dev_cases).name, "n": rep.get("n"), "correct": rep.get("correct"),
                              "accuracy": rep.get("accuracy"),
                              "failed": [c.get("id") for c in rep.get("cases", []) if not c.get("correct")]}
-    meta = getattr(model, "metadata", None)
-    if isinstance(meta, dict):
-        meta.setdefault("training", info)
     model.training_info_ = info
     if out_dir is not None:
         out_dir = Path(out_dir)
-        model.save(out_dir)
+        held = info.get("held_out", {}).get("accuracy")
+        try:
+            model.save(out_dir, held_out_score=held)
+        except TypeError:  # a model whose save takes no score
+            model.save(out_dir)
         write_json(out_dir / TRAINING_FILE, info)
     return model
