@@ -5,7 +5,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from pydrake.geometry import Box, Cylinder, Role, Sphere
+from pydrake.geometry import Box, Cylinder, Sphere
 from pydrake.math import RollPitchYaw
 from pydrake.multibody.inverse_kinematics import MinimumDistanceLowerBoundConstraint
 from pydrake.systems.analysis import Simulator
@@ -17,7 +17,7 @@ from drake_dcg.scene.build import (BuildError, GROUND_NAME, GravityCompensation,
                                    object_transform, robot_default_state, set_initial_state)
 from drake_dcg.scene.models import ModelError, OBJECT_MASS_RANGE, nominal_positions, object_sdf
 from drake_dcg.scene.schema import ObjectSpec, load_scene, parse_scene
-from drake_dcg.world import WorldModel, WorldObject
+from drake_dcg.world import WorldModel
 
 
 @pytest.fixture(scope="module")

@@ -2,7 +2,8 @@
 
 Planning (`build_planning_plant`): a continuous plant with the robot's base
 joints free and every object WELDED at its planar pose, rebuilt whenever the
-objects move (about 20 ms from cached SDF strings). A ground box is present so
+objects move (about 13 ms for five objects from cached SDF strings;
+benchmarks/bench_build.py). A ground box is present so
 the arm cannot go through the floor, but its collisions with the robot base
 (and with the objects) are filtered: a minimum-distance bound covers every
 pair the plant can collide, and those pairs touch by design.
@@ -23,8 +24,7 @@ from dataclasses import dataclass, field
 from typing import Sequence
 
 import numpy as np
-from pydrake.geometry import (Box, CollisionFilterDeclaration, GeometrySet, HalfSpace,
-                              Rgba, SceneGraph)
+from pydrake.geometry import Box, CollisionFilterDeclaration, GeometrySet, HalfSpace, SceneGraph
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import (AddMultibodyPlant, AddMultibodyPlantSceneGraph, CoulombFriction,
@@ -35,7 +35,7 @@ from pydrake.systems.primitives import ConstantVectorSource
 
 from drake_dcg.resources import register_package
 from drake_dcg.scene.models import BASE_JOINTS, nominal_positions, object_sdf, robot_sdf_text
-from drake_dcg.scene.schema import ObjectSpec, Scene
+from drake_dcg.scene.schema import Scene
 
 GROUND_FRICTION = 0.5
 GROUND_SIZE = (200.0, 200.0, 0.2)  # planning ground box [m]; its top face is z = 0
@@ -158,7 +158,9 @@ class PlanningPlant:
 def build_planning_plant(robot: str, objects: Sequence, robot_pose=None) -> PlanningPlant:
     """A planning plant for `robot` among `objects` (WorldObject or ObjectSpec) welded at their poses.
 
-    `robot_pose` (x, y, yaw) sets the base joints' default (and context) positions.
+    `robot_pose` (x, y, yaw) sets the base joints' default (and context)
+    positions; the arm starts in `models.nominal_positions(robot)`. Object
+    geometry always has friction here (friction does not matter to planning).
     """
     _check_names(robot, objects)
     builder = DiagramBuilder()
