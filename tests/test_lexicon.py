@@ -176,7 +176,7 @@ def test_extension_merges_and_keeps_the_shipped_entries(tmp_path):
     ("prepositions: {atop: {tags: [IN], relation: above}}", "prepositions.atop.relation"),
     ("phrasal_verbs: {jump over: go}", "does not start any preposition"),
     ("phrasal_verbs: {look at: stare}", "not a verb meaning"),
-    ("out_of_scope: [{what: x}]", "out_of_scope[6]"),
+    ("out_of_scope: [{what: x}]", f"out_of_scope[{len(load_lexicon().out_of_scope_rules())}]"),
 ])
 def test_bad_extension_names_the_file_and_entry(tmp_path, text, fragment):
     path = tmp_path / "bad.yaml"

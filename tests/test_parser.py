@@ -291,6 +291,8 @@ def test_unknown_word_names_word_position_and_suggestion():
     ("wait for the ball", "wait", "stopping"),
     ("don't touch the box", "don't", "negated"),
     ("go forward", "forward", "moving without a landmark"),
+    ("face left", "face left", "turning without a landmark"),
+    ("go back", "go back", "moving back without a landmark"),
 ])
 def test_out_of_scope_says_what_and_what_instead(instruction, phrase, what):
     with pytest.raises(OutOfScopeError) as e:

@@ -223,11 +223,17 @@ out_of_scope:
     phrases: [pick, picks, picking, pick up, grab, grabbing, carry, carrying, lift, lifting, grasp, grasping, take, fetch, drop, release]
   - what: turning without a landmark
     say: name what to face (e.g. "turn to the chair" or "face the table")
-    phrases: [turn, turning, rotate, rotating, spin, spinning]
+    phrases: [turn, turning, rotate, rotating, spin, spinning, face left, face right, face back, face away,
+              look left, look right, look back, look away]
     unless_followed_by: [to, toward, towards]
   - what: moving without a landmark
     say: name a place relative to an object (e.g. "go to the left of the table" or "move behind the chair")
-    phrases: [forward, forwards, backward, backwards, ahead, straight, around, clockwise, counterclockwise, go left, go right, move left, move right, go back, move back, drive back]
+    phrases: [forward, forwards, backward, backwards, ahead, straight, around, clockwise, counterclockwise,
+              go left, go right, move left, move right, drive left, drive right]
+  - what: moving back without a landmark
+    say: name where to go (e.g. "return to the table" or "go behind the chair")
+    phrases: [go back, move back, drive back, come back, head back, back up]
+    unless_followed_by: [to, toward, towards]
   - what: stopping or waiting
     say: give a goal to move to (e.g. "go to the box"); to stay put, give no instruction
     phrases: [stop, stopping, halt, wait, waiting, freeze, pause, stay here, stay still, stay put, stay there]

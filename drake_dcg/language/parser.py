@@ -33,7 +33,7 @@ from drake_dcg.language.errors import (
 )
 from drake_dcg.language.phrase import Phrase, Token
 from drake_dcg.language.tokenize import tokenize
-from drake_dcg.lexicon import Lexicon, load_lexicon
+from drake_dcg.lexicon import Lexicon, LexiconError, load_lexicon
 
 __all__ = ["parse", "parse_scored", "tokenize", "load_grammar", "Grammar", "MAX_TOKENS"]
 
@@ -173,6 +173,9 @@ def load_grammar(lexicon: Lexicon | None = None) -> Grammar:
         defined = {lhs for lhs, _, _ in rules}
         used = {s for _, rhs, _ in rules for s in rhs.split() if not s.startswith('"')}
         missing = used - defined
+    if "S" not in defined:
+        raise LexiconError(f"{', '.join(lex.sources)}: the lexicon has no verbs or prepositions, "
+                           f"so no instruction can be parsed with it")
     text = _normalised_text(rules)
     pcfg = nltk.PCFG.fromstring(text)
     logprob = {(p.lhs(), p.rhs()): math.log(p.prob()) for p in pcfg.productions()}
