@@ -1,1 +1,55 @@
-"""inference layer of drake_dcg."""
+"""Grounding models: instructions and worlds to SPEC constraint sets.
+
+`DCG` (the Distributed Correspondence Graph), `HybridG3DCG` and `G3` (the
+paper's baselines) share one API: `fit(examples)`, `ground(instruction,
+world)`, `save(folder)`, `load(folder)`; `load_model(folder)` picks the class
+from the saved kind.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from drake_dcg.factors import ModelFormatError, read_metadata
+from drake_dcg.inference.dcg import DCG
+from drake_dcg.inference.errors import (AmbiguousReferenceError, ExampleFormatError, GroundingError,
+                                        NoReferentError, NotFittedError)
+from drake_dcg.inference.examples import Example, PhraseAnnotation, load_examples, save_examples
+from drake_dcg.inference.result import Grounding, PhraseGrounding
+from drake_dcg.inference.space import SpaceConfig, SymbolSpace
+
+__all__ = ["DCG", "HybridG3DCG", "G3", "load_model", "Grounding", "PhraseGrounding", "Example",
+           "PhraseAnnotation", "load_examples", "save_examples", "SpaceConfig", "SymbolSpace",
+           "GroundingError", "NoReferentError", "AmbiguousReferenceError", "ModelFormatError",
+           "ExampleFormatError", "NotFittedError"]
+
+
+def _classes() -> dict:
+    out = {"dcg": DCG}
+    try:
+        from drake_dcg.inference.hybrid import HybridG3DCG
+        out["hybrid"] = HybridG3DCG
+    except ImportError:  # pragma: no cover
+        pass
+    try:
+        from drake_dcg.inference.g3 import G3
+        out["g3"] = G3
+    except ImportError:  # pragma: no cover
+        pass
+    return out
+
+
+def load_model(folder: str | Path):
+    """A saved grounding model of any kind (dcg, hybrid, g3)."""
+    kind = read_metadata(folder)["kind"]
+    classes = _classes()
+    if kind not in classes:
+        raise ModelFormatError(f"{Path(folder) / 'model.json'}: unknown model kind '{kind}' "
+                               f"(known: {', '.join(classes)})")
+    return classes[kind].load(folder)
+
+
+def __getattr__(name: str):
+    if name in ("HybridG3DCG", "G3"):
+        cls = {"HybridG3DCG": "hybrid", "G3": "g3"}[name]
+        return _classes()[cls]
+    raise AttributeError(name)

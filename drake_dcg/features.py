@@ -1,0 +1,543 @@
+"""Features of the grounding models, vectorised per world and per phrase.
+
+A factor scores one candidate grounding of one phrase: its value phi
+(true/false for NP objects and PP regions; inactive/active/inverted for VP
+constraint variables) is scored by w . f(phi, candidate, phrase, children's
+groundings, world). Every feature is a conjunction of
+
+- a *language* feature of the phrase (computed once per phrase, `PhraseInfo`):
+  its words and tags and, above all, their lexicon classes (verb meaning,
+  type noun, colour word, size adjective, robot part, preposition relation),
+  plus scene-free context from the children's groundings (a robot part named,
+  a while/without clause), and
+- a *candidate* feature (a fixed template list per phrase kind, computed for
+  all candidates at once with numpy): candidate properties (kind, relation,
+  parent, window), agreement with the phrase's words (type, colour, part),
+  world geometry (extremes among the objects the other words narrow to,
+  satisfying a region of a child PP) and agreement with children's groundings.
+
+So the model's weights are a tensor W[lang, template, phi] and a phrase
+scores all its candidates at once: scores = C @ W[lang].sum(0), C a sparse
+candidate x template matrix. Class features are what generalise to synonyms
+never seen in training; raw words are kept only where no class applies.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Iterable, Sequence
+
+import numpy as np
+import scipy.sparse as sp
+
+from drake_dcg.language.phrase import Phrase
+from drake_dcg.lexicon import Lexicon
+from drake_dcg.world import FAR_M, NEAR_M, WorldModel
+
+if TYPE_CHECKING:  # the space lives in the inference layer, below this one
+    from drake_dcg.inference.space import SpaceConfig, SymbolSpace
+
+KINDS = ("NP", "PP", "VP")
+N_VALUES = {"NP": 2, "PP": 2, "VP": 3}
+
+# ---------------------------------------------------------------------------
+# Word classes (the lexicon's typed accessors when present, SPEC tables else)
+
+_FALLBACK_VERBS = {
+    **{w: "go" for w in "go move walk drive run navigate travel proceed head get come roll ride steer return".split()},
+    **{w: "approach" for w in "approach visit reach find join".split()},
+    **{w: "leave" for w in "leave exit depart vacate flee".split()},
+    **{w: "touch" for w in "touch tap hit bump poke contact".split()},
+    **{w: "face" for w in "face turn look point".split()},
+    **{w: "stay_away" for w in "avoid keep stay".split()},
+    **{w: "put" for w in "put place bring hold raise".split()},
+}
+_FALLBACK_PARTS = {"gripper": "gripper", "hand": "gripper", "arm": "gripper",
+                   "base": "base", "robot": "base", "yourself": "base"}
+_FALLBACK_SIZES = {
+    **{w: ("area", "max") for w in "big large bigger larger biggest largest".split()},
+    **{w: ("area", "min") for w in "small little smaller smallest".split()},
+    **{w: ("height", "max") for w in "tall taller tallest".split()},
+    **{w: ("height", "min") for w in "short shorter shortest".split()},
+    **{w: ("distance", "min") for w in "nearest closest nearer closer".split()},
+    **{w: ("distance", "max") for w in "farthest furthest farther further".split()},
+}
+# Region relation of the lexicon's preposition relations.
+_REGION_OF = {"near": "near", "left": "left", "right": "right", "front": "front", "back": "back",
+              "away": "far", "far": "far"}
+_PREP_WORDS = {"to", "toward", "towards", "at", "near", "by", "beside", "next", "close", "away", "far",
+               "from", "left", "right", "front", "back", "behind", "of", "in", "the", "clear", "with"}
+
+
+def _ing_base(word: str, known: Iterable[str]) -> str:
+    known = set(known)
+    if not word.endswith("ing") or word in known:
+        return word
+    stem = word[:-3]
+    for cand in (stem, stem + "e", stem[:-1] if len(stem) > 2 and stem[-1] == stem[-2] else None):
+        if cand and cand in known:
+            return cand
+    return stem
+
+
+class WordClasses:
+    """Lexicon classes of words, the features that generalise to unseen synonyms."""
+
+    def __init__(self, lexicon: Lexicon):
+        self.lexicon = lexicon
+        self._has = hasattr(lexicon, "verb_meaning_in")
+        self.colors = frozenset(lexicon.colors)
+
+    def noun_type(self, word: str) -> str | None:
+        return self.lexicon.type_of_noun(word)
+
+    def part(self, word: str) -> str | None:
+        if self._has:
+            try:
+                return self.lexicon.robot_part(word)
+            except Exception:  # a lexicon without the section: fall back
+                pass
+        return _FALLBACK_PARTS.get(word)
+
+    def size(self, word: str) -> tuple[str, str] | None:
+        if self._has:
+            try:
+                adj = self.lexicon.adjective(word)
+                if adj is not None and adj.kind == "size":
+                    return (adj.property, adj.direction)
+                if adj is not None:
+                    return None
+            except Exception:
+                pass
+        return _FALLBACK_SIZES.get(word)
+
+    def verb(self, word: str, following: Sequence[str] = ()) -> str | None:
+        if self._has:
+            try:
+                m = self.lexicon.verb_meaning_in(word, following)
+                if m is not None:
+                    return m
+            except Exception:
+                pass
+        return _FALLBACK_VERBS.get(_ing_base(word, _FALLBACK_VERBS))
+
+    def preposition(self, words: Sequence[str]) -> str | None:
+        """The region relation a PP's own words name ('with' for an instrument PP), None if unknown."""
+        words = tuple(words)
+        if not words:
+            return None
+        if "with" in words:
+            return "with"
+        if self._has:
+            try:
+                prep = self.lexicon.preposition(words)
+                if prep is not None:
+                    return _REGION_OF.get(prep.relation, prep.relation)
+            except Exception:
+                pass
+        ws = set(words)
+        for w, rel in (("left", "left"), ("right", "right"), ("front", "front"), ("back", "back"),
+                       ("behind", "back"), ("away", "far"), ("far", "far"), ("clear", "far")):
+            if w in ws:
+                return rel
+        if ws & {"to", "toward", "towards", "at", "near", "by", "beside", "next", "close"}:
+            return "near"
+        return None
+
+
+# ---------------------------------------------------------------------------
+# Per-phrase language information (once per phrase of a parse)
+
+@dataclass
+class PhraseInfo:
+    """One phrase of a parse, with what the features need from its words and place in the tree."""
+
+    index: int
+    phrase: Phrase
+    label: str
+    kind: str | None  # NP | PP | VP (factored) or None (S, SBAR: structural)
+    parent: int | None = None
+    children: tuple[int, ...] = ()  # direct child phrases
+    eff_children: tuple[int, ...] = ()  # children with SBARs opened (relative clauses, while/without)
+    lang: tuple[str, ...] = ()
+    # NP
+    noun_type: str | None = None  # a type, '*' (any type) or None
+    colors: tuple[str, ...] = ()
+    sizes: tuple[tuple[str, str], ...] = ()
+    part: str | None = None
+    conjunction: bool = False
+    # PP
+    relation: str | None = None
+    # VP
+    meaning: str | None = None
+    sbar: str | None = None  # while | without | None
+    referring: bool = False  # an NP that must pick exactly one object (SPEC section 5)
+    maximal: bool = False  # an NP that is an argument of a VP or PP
+
+    @property
+    def text(self) -> str:
+        return self.phrase.text()
+
+
+def analyse(tree: Phrase, classes: WordClasses) -> list[PhraseInfo]:
+    """Every phrase of `tree`, children before parents, with language features."""
+    infos: list[PhraseInfo] = []
+
+    def visit(p: Phrase, parent_slot: list[int]) -> int:
+        kids = [visit(c, []) for c in p.children]
+        label = p.label
+        info = PhraseInfo(len(infos), p, label, label if label in KINDS else None, children=tuple(kids))
+        infos.append(info)
+        for k in kids:
+            infos[k].parent = info.index
+        return info.index
+
+    visit(tree, [])
+
+    def opened(i: int) -> tuple[int, ...]:
+        out: list[int] = []
+        for k in infos[i].children:
+            out.extend(opened(k) if infos[k].label == "SBAR" else (k,))
+        return tuple(out)
+
+    for info in infos:
+        info.eff_children = opened(info.index)
+    for info in infos:
+        _language(info, infos, classes)
+    # referring expressions: maximal NPs (arguments of a VP or PP) and the conjuncts of maximal conjunctions
+    for info in infos:
+        if info.kind != "NP" or info.parent is None:
+            continue
+        par = infos[info.parent]
+        if par.label in ("VP", "PP"):
+            info.maximal = True
+    def mark(i: int) -> None:
+        info = infos[i]
+        if info.conjunction:
+            for k in info.children:
+                if infos[k].kind == "NP":
+                    mark(k)
+        else:
+            info.referring = True
+    for info in infos:
+        if info.maximal:
+            mark(info.index)
+    return infos
+
+
+def _language(info: PhraseInfo, infos: list[PhraseInfo], classes: WordClasses) -> None:
+    p = info.phrase
+    words, tags = p.words, p.tags
+    kids = [infos[k] for k in info.eff_children]
+    lang = ["bias"] + [f"t={t}" for t in tags] + sorted({f"child={infos[k].label}" for k in info.children})
+    if info.parent is not None:
+        lang.append(f"parent={infos[info.parent].label}")
+    if "CC" in tags:
+        info.conjunction = True
+        lang.append("cc")
+    if info.kind == "NP":
+        for w, t in zip(words, tags):
+            nt = classes.noun_type(w) if t.startswith("NN") else None
+            part = classes.part(w) if t in ("NN", "PRP") else None
+            size = classes.size(w) if t.startswith("JJ") else None
+            if nt is not None and part is None:
+                info.noun_type = nt
+                lang.append("noun=any" if nt == "*" else "noun=type")
+            elif part is not None:
+                info.part = part
+                lang += ["part", f"part={part}"]
+            elif w in classes.colors and t == "JJ":
+                info.colors += (w,)
+                lang.append("color")
+            elif size is not None:
+                info.sizes += (size,)
+                lang += ["size", f"size={size[0]}:{size[1]}"]
+            elif t != "CC":
+                lang.append(f"w={w}")
+        if not words:
+            lang.append("no_words")
+    elif info.kind == "PP":
+        rel = classes.preposition(words)
+        info.relation = rel
+        if rel is None:
+            lang += [f"w={w}" for w in words]
+        else:
+            lang.append(f"prep={rel}")
+        if not any(k.kind == "NP" for k in kids):
+            lang.append("no_np")
+    elif info.kind == "VP":
+        verb_i = next((i for i, t in enumerate(tags) if t.startswith("VB")), None)
+        following: tuple[str, ...] = ()
+        pp = next((k for k in kids if k.label == "PP"), None)
+        if pp is not None:
+            following = pp.phrase.words
+        meaning = classes.verb(words[verb_i], following) if verb_i is not None else None
+        info.meaning = meaning
+        if info.parent is not None and infos[info.parent].label == "SBAR":
+            sb = infos[info.parent].phrase.words
+            info.sbar = sb[0] if sb and sb[0] in ("while", "without") else None
+        for i, (w, t) in enumerate(zip(words, tags)):
+            if i == verb_i:
+                if meaning is None:
+                    lang.append(f"w={w}")
+            elif t != "CC":
+                lang.append(f"w={w}")
+        v = meaning or "none"
+        s = info.sbar or "none"
+        has_obj = any(k.kind == "NP" for k in kids)
+        lang += [f"v={v}", f"sbar={s}", f"v={v}&sbar={s}", f"v={v}&obj={has_obj}"]
+    info.lang = tuple(dict.fromkeys(lang))
+
+
+def vp_context(info: PhraseInfo, infos: list[PhraseInfo], objects_of) -> list[str]:
+    """VP language features that depend on the children's groundings: the robot part named
+    (verb's object or a with-phrase), crossed with the verb meaning and clause."""
+    part = "none"
+    for k in info.eff_children:
+        kid = infos[k]
+        nps = [kid] if kid.kind == "NP" else [infos[g] for g in kid.eff_children if infos[g].kind == "NP"] \
+            if kid.kind == "PP" else []
+        for np_ in nps:
+            parts = objects_of(np_.index)
+            if parts:
+                part = parts[0]
+    v, s = info.meaning or "none", info.sbar or "none"
+    return [f"part={part}", f"v={v}&part={part}", f"v={v}&sbar={s}&part={part}"]
+
+
+# ---------------------------------------------------------------------------
+# Candidate templates (scene-free names; fixed per space configuration)
+
+NP_TEMPLATES = (
+    "const", "kind=object", "kind=part", "type_agree", "type_disagree", "color_agree", "color_disagree",
+    "type&color_agree", "part_agree", "part_disagree", "narrowed", "narrowed&ext", "narrowed&not_ext",
+    "ext=area:max", "ext=area:min", "ext=height:max", "ext=height:min", "ext=distance:max", "ext=distance:min",
+    "in_child", "sat_region", "in_child&sat_region", "in_child&not_sat_region", "unique_narrowed",
+)
+_NP_T = {n: i for i, n in enumerate(NP_TEMPLATES)}
+_EXT_NAMES = {(p, d): f"ext={p}:{d}" for p in ("area", "height", "distance") for d in ("max", "min")}
+
+
+def pp_templates(config: "SpaceConfig") -> tuple[str, ...]:
+    out = ["const", "in_np"]
+    for r in config.region_relations:
+        out += [f"r={r}", f"r={r}&in_np"]
+    return tuple(out)
+
+
+def vp_kinds(config: "SpaceConfig") -> tuple[str, ...]:
+    """How a constraint candidate matches the children's groundings."""
+    return ("obj", *(f"reg={r}" for r in config.region_relations), "vp=active", "vp=inverted", "none")
+
+
+def vp_templates(config: "SpaceConfig") -> tuple[str, ...]:
+    kinds = vp_kinds(config)
+    out = []
+    for (r, p, w) in config.signatures:
+        s = f"{r}|{p}|{w}"
+        out.append(s)
+        out += [f"{s}&{k}" for k in kinds]
+    out += list(kinds)
+    return tuple(out)
+
+
+def templates(kind: str, config: "SpaceConfig") -> tuple[str, ...]:
+    return {"NP": lambda: NP_TEMPLATES, "PP": lambda: pp_templates(config), "VP": lambda: vp_templates(config)}[kind]()
+
+
+# ---------------------------------------------------------------------------
+# World features (once per scene)
+
+@dataclass
+class WorldFeatures:
+    """Object properties and pairwise regions of one world, as arrays."""
+
+    names: tuple[str, ...]
+    types: np.ndarray
+    colors: np.ndarray
+    area: np.ndarray
+    height: np.ndarray
+    distance: np.ndarray
+    region_relations: tuple[str, ...]
+    regions: np.ndarray  # [relation, subject, landmark] -> subject's centre is in landmark's region
+    props: dict[str, np.ndarray] = field(default_factory=dict)
+
+    @staticmethod
+    def from_world(world: WorldModel, region_relations: Sequence[str]) -> "WorldFeatures":
+        objs = world.objects
+        n = len(objs)
+        centers = np.array([o.pose[:2] for o in objs], dtype=float).reshape(n, 2)
+        yaw = np.array([o.pose[2] for o in objs], dtype=float)
+        half = np.array([o.size[:2] for o in objs], dtype=float).reshape(n, 2) / 2.0
+        # subject i in landmark j's frame
+        d = centers[:, None, :] - centers[None, :, :]
+        c, s = np.cos(yaw)[None, :], np.sin(yaw)[None, :]
+        x = c * d[..., 0] + s * d[..., 1]
+        y = -s * d[..., 0] + c * d[..., 1]
+        ex = np.maximum(np.abs(x) - half[None, :, 0], 0.0)
+        ey = np.maximum(np.abs(y) - half[None, :, 1], 0.0)
+        dist = np.hypot(ex, ey)
+        near = dist <= NEAR_M
+        table = {"near": near, "far": dist >= FAR_M, "front": near & (x > 0), "back": near & (x < 0),
+                 "left": near & (y > 0), "right": near & (y < 0)}
+        off_diag = ~np.eye(n, dtype=bool)
+        regions = np.stack([table.get(r, np.zeros((n, n), bool)) & off_diag for r in region_relations]) \
+            if region_relations else np.zeros((0, n, n), bool)
+        rp = np.array(world.robot_pose[:2], dtype=float)
+        loc = rp[None, :] - centers
+        lx = np.cos(yaw) * loc[:, 0] + np.sin(yaw) * loc[:, 1]
+        ly = -np.sin(yaw) * loc[:, 0] + np.cos(yaw) * loc[:, 1]
+        rdist = np.hypot(np.maximum(np.abs(lx) - half[:, 0], 0), np.maximum(np.abs(ly) - half[:, 1], 0))
+        area = np.array([o.footprint_area for o in objs], dtype=float)
+        height = np.array([o.height for o in objs], dtype=float)
+        wf = WorldFeatures(world.names, np.array([o.type for o in objs], dtype=object),
+                           np.array([o.color for o in objs], dtype=object), area, height, rdist,
+                           tuple(region_relations), regions)
+        wf.props = {"area": area, "height": height, "distance": rdist}
+        return wf
+
+
+# ---------------------------------------------------------------------------
+# Candidate features of one phrase (vectorised over its candidates)
+
+def np_features(info: PhraseInfo, child_objects: np.ndarray, child_regions: Sequence[int],
+                has_child_np: bool, space: "SymbolSpace", wf: WorldFeatures) -> np.ndarray:
+    """Boolean (objects x NP_TEMPLATES) matrix of one NP's candidate features.
+
+    child_objects: bool over space.objects (grounded by a child NP); child_regions: region indices
+    grounded by child PPs (relational NPs, relative clauses).
+    """
+    n, n_all = space.n_scene, len(space.objects)
+    F = np.zeros((n_all, len(NP_TEMPLATES)), dtype=bool)
+    scene = np.zeros(n_all, bool)
+    scene[:n] = True
+    F[:, _NP_T["const"]] = True
+    F[:n, _NP_T["kind=object"]] = True
+    F[n:, _NP_T["kind=part"]] = True
+    type_ok = np.ones(n, bool)
+    if info.noun_type is not None:
+        type_ok = np.ones(n, bool) if info.noun_type == "*" else (wf.types == info.noun_type)
+        F[:n, _NP_T["type_agree"]] = type_ok
+        F[:n, _NP_T["type_disagree"]] = ~type_ok
+    color_ok = np.ones(n, bool)
+    if info.colors:
+        for c in info.colors:
+            color_ok &= (wf.colors == c)
+        F[:n, _NP_T["color_agree"]] = color_ok
+        F[:n, _NP_T["color_disagree"]] = ~color_ok
+        if info.noun_type is not None:
+            F[:n, _NP_T["type&color_agree"]] = type_ok & color_ok
+    if info.part is not None:
+        parts = np.array([o.name == info.part for o in space.objects[n:]], bool)
+        F[n:, _NP_T["part_agree"]] = parts
+        F[n:, _NP_T["part_disagree"]] = ~parts
+    narrowed = type_ok & color_ok
+    if has_child_np:
+        narrowed &= child_objects[:n]
+        F[:, _NP_T["in_child"]] = child_objects
+    if len(child_regions):
+        sat = np.zeros(n, bool)
+        for r in child_regions:
+            sat |= wf.regions[space.region_rel[r], :, space.region_child[r]]
+        F[:n, _NP_T["sat_region"]] = sat
+        narrowed &= sat
+        if has_child_np:
+            F[:n, _NP_T["in_child&sat_region"]] = child_objects[:n] & sat
+            F[:n, _NP_T["in_child&not_sat_region"]] = child_objects[:n] & ~sat
+    if info.noun_type is not None or info.colors or has_child_np or len(child_regions):
+        F[:n, _NP_T["narrowed"]] = narrowed
+        if narrowed.sum() == 1:
+            F[:n, _NP_T["unique_narrowed"]] = narrowed
+    if info.sizes and narrowed.any():
+        ext_all = narrowed.copy()
+        for prop, direction in info.sizes:
+            vals = wf.props[prop]
+            sub = vals[narrowed]
+            target = sub.max() if direction == "max" else sub.min()
+            ext = narrowed & (np.abs(vals - target) <= 1e-6)
+            F[:n, _NP_T[_EXT_NAMES[(prop, direction)]]] = ext
+            ext_all &= ext
+        F[:n, _NP_T["narrowed&ext"]] = ext_all
+        F[:n, _NP_T["narrowed&not_ext"]] = narrowed & ~ext_all
+    return F
+
+
+def pp_features(child_objects: np.ndarray, space: "SymbolSpace") -> np.ndarray:
+    """Boolean (regions x pp_templates) matrix: region relation, and whether its object is the child NP's."""
+    nr = len(space.config.region_relations)
+    m = len(space.regions)
+    F = np.zeros((m, 2 + 2 * nr), dtype=bool)
+    F[:, 0] = True
+    in_np = child_objects[space.region_child]
+    F[:, 1] = in_np
+    cols = 2 + 2 * space.region_rel
+    F[np.arange(m), cols] = True
+    F[np.arange(m), cols + 1] = in_np
+    return F
+
+
+def vp_features(child_objects: np.ndarray, child_regions: np.ndarray, child_values: np.ndarray,
+                space: "SymbolSpace") -> sp.csr_matrix:
+    """Sparse (variables x vp_templates) matrix of one VP's candidate features.
+
+    child_objects: bool over scene objects (child NPs); child_regions: bool over space.regions (child
+    PPs); child_values: int over variables, the value child VPs give it (0 none, 1 active, 2 inverted).
+    """
+    n = space.n_scene
+    nr = len(space.config.region_relations)
+    n_sig = len(space.config.signatures)
+    nk = nr + 4  # obj, reg*, vp=active, vp=inverted, none
+    nv = len(space.variables)
+    K = np.zeros((nv, nk), dtype=bool)
+    child = space.var_child
+    K[:, 0] = child_objects[:n][child]
+    if nr:
+        K[:, 1:1 + nr] = child_regions.reshape(nr, n).T[child]
+    K[:, 1 + nr] = child_values == 1
+    K[:, 2 + nr] = child_values == 2
+    K[:, 3 + nr] = ~K[:, :3 + nr].any(axis=1)
+    rows, kinds = np.nonzero(K)
+    block = nk + 1
+    sig_base = space.var_sig * block
+    all_rows = np.concatenate([np.arange(nv), rows, rows])
+    all_cols = np.concatenate([sig_base, sig_base[rows] + 1 + kinds, n_sig * block + kinds])
+    data = np.ones(len(all_rows))
+    return sp.csr_matrix((data, (all_rows, all_cols)), shape=(nv, n_sig * block + nk))
+
+
+class Vocabulary:
+    """Language-feature strings -> row index of the weight tensor (saved with the model)."""
+
+    def __init__(self, items: Iterable[str] = ()):
+        self.index: dict[str, int] = {}
+        for s in items:
+            self.add(s)
+
+    def add(self, s: str) -> int:
+        i = self.index.get(s)
+        if i is None:
+            i = self.index[s] = len(self.index)
+        return i
+
+    def lookup(self, feats: Iterable[str]) -> np.ndarray:
+        idx = self.index
+        return np.array([idx[f] for f in feats if f in idx], dtype=np.int64)
+
+    def __len__(self) -> int:
+        return len(self.index)
+
+    def to_list(self) -> list[str]:
+        return list(self.index)
+
+
+def cross_rows(rows: Sequence[tuple[Sequence[int], Sequence[int]]], n_lang: int,
+               n_templates: int) -> sp.csr_matrix:
+    """Materialise the lang x template conjunctions of training rows: row (L, T) gets the columns
+    l * n_templates + t for l in L, t in T (the flattened weight tensor's index)."""
+    ptr = [0]
+    cols: list[np.ndarray] = []
+    for ls, ts in rows:
+        c = (np.asarray(ls, dtype=np.int64)[:, None] * n_templates + np.asarray(ts, dtype=np.int64)[None, :]).ravel()
+        cols.append(c)
+        ptr.append(ptr[-1] + c.size)
+    col = np.concatenate(cols) if cols else np.zeros(0, np.int64)
+    return sp.csr_matrix((np.ones(col.size), col, np.array(ptr)), shape=(len(rows), n_lang * n_templates))

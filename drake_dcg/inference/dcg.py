@@ -1,0 +1,519 @@
+"""The Distributed Correspondence Graph (Howard, Tellex, Roy, ICRA 2014).
+
+One correspondence variable per (phrase, candidate grounding): an NP's
+candidates are the space's objects, a PP's its regions (true/false each), a
+VP's its constraint variables (inactive/active/inverted each). Each variable
+has a log-linear factor conditioned on the phrase's words, the groundings of
+the phrase's children and the world (`drake_dcg.features`). Inference walks
+the parse bottom-up keeping a beam of the `beam_width` most probable joint
+groundings (alternatives of one phrase come from flipping its least confident
+variables), scored by summed log-probabilities; each of the parser's k-best
+parses is grounded and the most probable wins.
+
+The grounded set is the union of every verb phrase's constraints (VP
+conjunctions unite; the VP of a while/without clause contributes its own,
+path-window ones) plus SPEC section 5's implicit collision constraints, added
+by rule after inference with probability 1.0 (`symbols.with_implicit_constraints`):
+they hold for every motion, so inferring them would only spend factors.
+
+A referring expression (a maximal NP, or a conjunct of one) that grounds to
+no object raises NoReferentError; to several, AmbiguousReferenceError (SPEC
+section 5: the robot does not guess).
+"""
+from __future__ import annotations
+
+import time
+from collections import Counter
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Iterable, Sequence
+
+import numpy as np
+import scipy.sparse as sp
+
+from drake_dcg import features as F
+from drake_dcg.factors import (LogLinearModel, ModelFormatError, digest_json, load_folder, package_versions,
+                               save_folder)
+from drake_dcg.inference.errors import (AmbiguousReferenceError, ExampleFormatError, GroundingError,
+                                        NoReferentError, NotFittedError)
+from drake_dcg.inference.examples import Example, phrase_from_bracketed
+from drake_dcg.inference.result import Grounding, PhraseGrounding
+from drake_dcg.inference.space import VALUES, SpaceConfig, SymbolSpace
+from drake_dcg.language.phrase import Phrase
+from drake_dcg.lexicon import Lexicon, from_mapping, load_lexicon
+from drake_dcg.symbols import Constraint, find_conflicts, with_implicit_constraints
+from drake_dcg.world import WorldModel
+
+KINDS = F.KINDS
+
+
+def parse_instruction(instruction: str, k: int, lexicon: Lexicon | None) -> list[tuple[Phrase, float]]:
+    """The parser's k most probable trees with their log-probabilities (drake_dcg.language.parser)."""
+    try:
+        from drake_dcg.language import parser
+    except ImportError as e:  # pragma: no cover - the parser ships with the package
+        raise GroundingError(f"the parser is not available ({e}); pass parses= explicitly") from None
+    if hasattr(parser, "parse_scored"):
+        return list(parser.parse_scored(instruction, k=k, lexicon=lexicon))
+    return [(p, 0.0) for p in parser.parse(instruction, k=k, lexicon=lexicon)]
+
+
+def _scored(parses) -> list[tuple[Phrase, float]]:
+    """Parses given as Phrase trees or (Phrase, log-probability) pairs."""
+    return [p if isinstance(p, tuple) else (p, 0.0) for p in parses]
+
+
+@dataclass
+class _SceneCache:
+    world: WorldModel
+    space: SymbolSpace
+    wf: F.WorldFeatures
+
+
+class _Alternatives:
+    """One phrase's factor outputs in one context: log-probabilities and its beam alternatives."""
+
+    __slots__ = ("logp", "alts", "evals")
+
+    def __init__(self, logp: np.ndarray, alts: list[tuple[Any, float]], evals: int):
+        self.logp, self.alts, self.evals = logp, alts, evals
+
+
+def alternatives(logp: np.ndarray, width: int, as_set: bool) -> list[tuple[Any, float]]:
+    """The best assignment of independent variables and up to width-1 single flips of the least confident."""
+    best = np.argmax(logp, axis=1)
+    rows = np.arange(logp.shape[0])
+    top = logp[rows, best]
+    base = float(top.sum())
+
+    def encode(values: np.ndarray) -> Any:
+        nz = np.nonzero(values)[0]
+        if as_set:
+            return frozenset(int(i) for i in nz)
+        return tuple((int(i), int(values[i])) for i in nz)
+
+    out = [(encode(best), base)]
+    if width > 1 and logp.shape[0]:
+        masked = logp.copy()
+        masked[rows, best] = -np.inf
+        second = np.argmax(masked, axis=1)
+        delta = masked[rows, second] - top
+        m = min(width - 1, len(delta))
+        order = np.argpartition(-delta, m - 1)[:m] if m < len(delta) else np.arange(len(delta))
+        order = order[np.argsort(-delta[order])]
+        for r in order:
+            v = best.copy()
+            v[r] = second[r]
+            out.append((encode(v), base + float(delta[r])))
+    return out
+
+
+class DCG:
+    """Distributed Correspondence Graph grounding model.
+
+    `DCG(beam_width=4, k_parses=5, l2=1.0).fit(examples)` then
+    `ground(instruction, world)`; `save(folder)` / `DCG.load(folder)`.
+    """
+
+    kind = "dcg"
+
+    def __init__(self, beam_width: int = 4, k_parses: int = 5, l2: float = 1.0, max_iter: int = 500,
+                 space: SpaceConfig | None = None, lexicon: Lexicon | None = None):
+        self.beam_width = beam_width
+        self.k_parses = k_parses
+        self.l2 = l2
+        self.max_iter = max_iter
+        self.space = space
+        self.lexicon = lexicon
+
+    # ------------------------------------------------------------------ setup
+    @property
+    def space_config(self) -> SpaceConfig:
+        return self.space or SpaceConfig()
+
+    def _lexicon(self) -> Lexicon:
+        if getattr(self, "lexicon_", None) is not None:
+            return self.lexicon_
+        return self.lexicon or load_lexicon()
+
+    def _scene(self, world: WorldModel, space: SymbolSpace | None = None) -> _SceneCache:
+        cache = self.__dict__.setdefault("_scene_cache", {})
+        key = (world, space.config if space is not None else self.space_config)
+        hit = cache.get(key)
+        if hit is None:
+            sp_ = space or SymbolSpace.from_world(world, self.space_config)
+            hit = _SceneCache(world, sp_, F.WorldFeatures.from_world(world, sp_.config.region_relations))
+            if len(cache) > 32:
+                cache.clear()
+            cache[key] = hit
+        return hit
+
+    def _template_map(self, kind: str, config: SpaceConfig) -> np.ndarray:
+        """Index of each of this space's templates in the model's weights (-1: never trained)."""
+        cache = self.__dict__.setdefault("_tmaps", {})
+        key = (kind, config)
+        if key not in cache:
+            index = {n: i for i, n in enumerate(self.templates_[kind])}
+            cache[key] = np.array([index.get(n, -1) for n in F.templates(kind, config)], dtype=np.int64)
+        return cache[key]
+
+    # --------------------------------------------------------------- features
+    def _context(self, info: F.PhraseInfo, infos: list[F.PhraseInfo], g: Sequence[Any], space: SymbolSpace):
+        """Children's groundings as the feature functions take them."""
+        n_obj = len(space.objects)
+        child_objects = np.zeros(n_obj, bool)
+        child_regions: set[int] = set()
+        child_values = np.zeros(len(space.variables), np.int64)
+        has_np = False
+        for k in info.eff_children:
+            kid = infos[k]
+            val = g[k]
+            if kid.kind == "NP":
+                has_np = True
+                if val:
+                    child_objects[list(val)] = True
+            elif kid.kind == "PP" and val:
+                child_regions |= set(val)
+            elif kid.kind == "VP" and val:
+                for var, v in val:
+                    child_values[var] = v
+        return child_objects, child_regions, child_values, has_np
+
+    def _candidate_matrix(self, info, infos, g, scene: _SceneCache) -> tuple[Any, list[str]]:
+        """(candidates x templates) feature matrix of a phrase in context, and extra language features."""
+        space, wf = scene.space, scene.wf
+        objs, regs, vals, has_np = self._context(info, infos, g, space)
+        if info.kind == "NP":
+            return F.np_features(info, objs, sorted(regs), has_np, space, wf), []
+        if info.kind == "PP":
+            return F.pp_features(objs, space), []
+        regions = np.zeros(len(space.regions), bool)
+        if regs:
+            regions[list(regs)] = True
+
+        def parts_of(i: int) -> list[str]:
+            v = g[i] or ()
+            return [space.objects[o].name for o in sorted(v) if space.objects[o].kind == "robot_part"]
+
+        extra = F.vp_context(info, infos, parts_of)
+        return F.vp_features(objs, regions, vals, space), extra
+
+    def _lang_index(self, kind: str, feats: Iterable[str]) -> np.ndarray:
+        return self.vocab_[kind].lookup(feats)
+
+    def _factor_logp(self, info, infos, g, scene: _SceneCache) -> tuple[np.ndarray, int]:
+        kind = info.kind
+        C, extra = self._candidate_matrix(info, infos, g, scene)
+        li = self._lang_index(kind, (*info.lang, *extra))
+        W = self.weights_[kind]
+        K = W.shape[2]
+        tmap = self._template_map(kind, scene.space.config)
+        if li.size:
+            M = W[li].sum(axis=0)
+        else:
+            M = np.zeros((W.shape[1], K))
+        Ms = np.where((tmap >= 0)[:, None], M[np.maximum(tmap, 0)], 0.0)
+        S = C @ Ms if sp.issparse(C) else C.astype(np.float64) @ Ms
+        S = np.asarray(S)
+        m = S.max(axis=1, keepdims=True)
+        logp = S - (m + np.log(np.exp(S - m).sum(axis=1, keepdims=True)))
+        return logp, S.shape[0] * K
+
+    # -------------------------------------------------------------- inference
+    def _check_fitted(self) -> None:
+        if not hasattr(self, "weights_"):
+            raise NotFittedError(f"this {type(self).__name__} is not fitted: call fit(examples) or load(folder)")
+
+    def _ground_parse(self, tree: Phrase, scene: _SceneCache):
+        """Beam search over one parse: (log-probability, groundings per phrase, phrase results)."""
+        infos = F.analyse(tree, F.WordClasses(self._lexicon()))
+        width = max(1, int(self.beam_width))
+        cache: dict[tuple, _Alternatives] = {}
+        evals = [0] * len(infos)
+        states: list[tuple[float, list[Any]]] = [(0.0, [None] * len(infos))]
+        for info in infos:
+            if info.kind is None:
+                continue
+            new: list[tuple[float, list[Any]]] = []
+            for score, g in states:
+                key = (info.index, tuple(g[k] for k in info.eff_children))
+                alt = cache.get(key)
+                if alt is None:
+                    logp, n = self._factor_logp(info, infos, g, scene)
+                    alt = _Alternatives(logp, alternatives(logp, width, info.kind != "VP"), n)
+                    cache[key] = alt
+                    evals[info.index] += n
+                for grounding, lp in alt.alts:
+                    g2 = list(g)
+                    g2[info.index] = grounding
+                    new.append((score + lp, g2))
+            new.sort(key=lambda s: -s[0])
+            seen, states = set(), []
+            for s in new:
+                sig = tuple(map(_hashable, s[1]))
+                if sig not in seen:
+                    seen.add(sig)
+                    states.append(s)
+                if len(states) >= width:
+                    break
+        score, g = states[0]
+        return score, g, infos, cache, evals
+
+    def _phrase_results(self, infos, g, cache, evals, space: SymbolSpace):
+        out = []
+        probs: dict[Constraint, float] = {}
+        for info in infos:
+            if info.kind is None:
+                continue
+            alt = cache[(info.index, tuple(g[k] for k in info.eff_children))]
+            val = g[info.index]
+            if info.kind == "VP":
+                syms = []
+                for var, v in val:
+                    c = space.constraint(var, v)
+                    p = float(np.exp(alt.logp[var, v]))
+                    syms.append((c, p))
+                    probs[c] = max(p, probs.get(c, 0.0))
+            else:
+                pool = space.objects if info.kind == "NP" else space.regions
+                syms = [(pool[i], float(np.exp(alt.logp[i, 1]))) for i in sorted(val)]
+            out.append(PhraseGrounding(info.label, info.text, info.phrase.span, tuple(syms), evals[info.index]))
+        return out, probs
+
+    def _check_references(self, infos, g, space: SymbolSpace) -> None:
+        for info in infos:
+            if info.kind != "NP":
+                continue
+            val = g[info.index] or frozenset()
+            if info.maximal and info.conjunction and not val:
+                raise NoReferentError(f"'{info.text}' fits no object of the scene", info.text)
+            if not info.referring:
+                continue
+            names = tuple(space.objects[i].name for i in sorted(val))
+            if not names:
+                raise NoReferentError(f"'{info.text}' fits no object of the scene", info.text)
+            if len(names) > 1:
+                raise AmbiguousReferenceError(
+                    f"'{info.text}' fits several objects: {', '.join(names)}; say which one", info.text, names)
+
+    def ground(self, instruction: str, world: WorldModel, parses: Sequence[Phrase] | None = None,
+               space: SymbolSpace | None = None) -> Grounding:
+        """The most probable constraint set of `instruction` in `world` (implicit collisions included)."""
+        self._check_fitted()
+        parse_ms = None
+        if parses is None:
+            t0 = time.perf_counter()
+            parses = parse_instruction(instruction, self.k_parses, self._lexicon())
+            parse_ms = (time.perf_counter() - t0) * 1e3
+        parses = _scored(parses)
+        t0 = time.perf_counter()
+        scene = self._scene(world, space)
+        best = None
+        first_error: GroundingError | None = None
+        for tree, parse_lp in parses[: max(1, self.k_parses)]:
+            score, g, infos, cache, evals = self._ground_parse(tree, scene)
+            score += parse_lp
+            try:
+                self._check_references(infos, g, scene.space)
+            except GroundingError as e:
+                first_error = first_error or e
+                continue
+            if best is None or score > best[0] + 1e-9:
+                best = (score, g, infos, cache, evals, tree)
+        if best is None:
+            if first_error is None:
+                raise GroundingError(f"no parse of '{instruction}' to ground")
+            raise first_error
+        score, g, infos, cache, evals, tree = best
+        return self._result(instruction, scene, score, g, infos, cache, evals, tree, parse_ms, t0, len(parses))
+
+    def _result(self, instruction, scene, score, g, infos, cache, evals, tree, parse_ms, t0, n_parses,
+                explicit: dict[Constraint, float] | None = None, phrases=None) -> Grounding:
+        if phrases is None:
+            phrases, explicit = self._phrase_results(infos, g, cache, evals, scene.space)
+        full = with_implicit_constraints(list(explicit), scene.space.object_names)
+        constraints = tuple((c, explicit.get(c, 1.0)) for c in full)
+        conflicts = tuple(tuple(group) for group in find_conflicts(full))
+        inference_ms = (time.perf_counter() - t0) * 1e3
+        return Grounding(instruction, constraints, tuple(phrases), tree, parse_ms, inference_ms, conflicts,
+                         float(score), self.kind, n_parses)
+
+    # --------------------------------------------------------------- training
+    def _tree_for(self, ex: Example, lexicon: Lexicon) -> Phrase:
+        wanted = {(a.label, a.span) for a in ex.phrases}
+        if ex.tree is not None:
+            return phrase_from_bracketed(ex.tree)
+        parses = parse_instruction(ex.instruction, self.k_parses, lexicon)
+        for tree, _ in parses:
+            have = {(p.label, p.span) for p in tree.walk()}
+            if wanted <= have:
+                return tree
+        raise ExampleFormatError(f"example {ex.id}: no parse of '{ex.instruction}' holds every annotated "
+                                 f"phrase {sorted(wanted - have)}")
+
+    def _gold(self, ex: Example, infos: list[F.PhraseInfo], space: SymbolSpace) -> list[Any]:
+        """Annotated groundings per phrase (None: not annotated), SBAR ones handed to their inner VP,
+        unannotated conjunctions given the union of their annotated conjuncts."""
+        by_key = {(a.label, a.span): a for a in ex.phrases}
+        gold: list[Any] = [None] * len(infos)
+        for info in infos:
+            a = by_key.get((info.label, info.phrase.span))
+            if a is None and info.kind == "VP" and info.parent is not None and infos[info.parent].label == "SBAR":
+                a = by_key.get(("SBAR", infos[info.parent].phrase.span))
+            if a is None or info.kind is None:
+                continue
+            try:
+                if info.kind == "NP" and a.objects is not None:
+                    gold[info.index] = frozenset(space.object_index(o) for o in a.objects)
+                elif info.kind == "PP" and a.regions is not None:
+                    gold[info.index] = frozenset(space.region_index(r.relation, r.child) for r in a.regions)
+                elif info.kind == "VP" and a.constraints is not None:
+                    vals = {}
+                    for c in a.constraints:
+                        vals[space.variable_index(c.key)] = VALUES.index(c.expression)
+                    gold[info.index] = tuple(sorted(vals.items()))
+            except (KeyError, ValueError):
+                raise ExampleFormatError(f"example {ex.id}: annotation of '{info.text}' names a symbol outside "
+                                         f"the symbol space") from None
+        for info in infos:  # children before parents
+            if gold[info.index] is None and info.kind in ("NP", "VP") and info.conjunction:
+                kids = [k for k in info.eff_children if infos[k].kind == info.kind]
+                if kids and all(gold[k] is not None for k in kids):
+                    if info.kind == "NP":
+                        gold[info.index] = frozenset().union(*(gold[k] for k in kids))
+                    else:
+                        merged = {}
+                        for k in kids:
+                            merged.update(dict(gold[k]))
+                        gold[info.index] = tuple(sorted(merged.items()))
+        return gold
+
+    def _labels(self, kind: str, value: Any, n: int) -> np.ndarray:
+        y = np.zeros(n, np.int64)
+        if kind == "VP":
+            for var, v in value:
+                y[var] = v
+        elif value:
+            y[list(value)] = 1
+        return y
+
+    def _training_rows(self, examples: Sequence[Example], lexicon: Lexicon):
+        classes = F.WordClasses(lexicon)
+        vocab = {k: F.Vocabulary() for k in KINDS}
+        rows: dict[str, Counter] = {k: Counter() for k in KINDS}
+        self.fit_skipped_ = []
+        self.templates_ = {k: F.templates(k, self.space_config) for k in KINDS}
+        for ex in examples:
+            try:
+                tree = self._tree_for(ex, lexicon)
+            except (ExampleFormatError, GroundingError, ValueError) as e:
+                self.fit_skipped_.append((ex.id, str(e)))
+                continue
+            world = WorldModel.from_scene(ex.scene)
+            scene = self._scene(world)
+            infos = F.analyse(tree, classes)
+            gold = self._gold(ex, infos, scene.space)
+            context = [v if v is not None else (() if i.kind == "VP" else frozenset()) for v, i in zip(gold, infos)]
+            for info in infos:
+                if info.kind is None or gold[info.index] is None:
+                    continue
+                C, extra = self._candidate_matrix(info, infos, context, scene)
+                lang = tuple(vocab[info.kind].add(s) for s in (*info.lang, *extra))
+                dense = C.toarray().astype(bool) if sp.issparse(C) else C
+                y = self._labels(info.kind, gold[info.index], dense.shape[0])
+                self._add_rows(rows[info.kind], lang, dense, y)
+        return vocab, rows
+
+    @staticmethod
+    def _add_rows(counter: Counter, lang: tuple[int, ...], dense: np.ndarray, y: np.ndarray) -> None:
+        packed = np.packbits(dense, axis=1)
+        keyed = np.concatenate([packed, y[:, None].astype(np.uint8)], axis=1)
+        uniq, first, counts = np.unique(keyed, axis=0, return_index=True, return_counts=True)
+        for r, c in zip(first, counts):
+            counter[(lang, tuple(np.nonzero(dense[r])[0].tolist()), int(y[r]))] += int(c)
+
+    def fit(self, examples: Iterable[Example], lexicon: Lexicon | None = None) -> "DCG":
+        """Maximise the conditional log-likelihood (+ L2) of the annotated phrase groundings."""
+        examples = list(examples)
+        lexicon = lexicon or self.lexicon or load_lexicon()
+        self.lexicon_ = lexicon
+        t0 = time.perf_counter()
+        vocab, rows = self._training_rows(examples, lexicon)
+        self.vocab_, self.weights_, self.factors_ = vocab, {}, {}
+        for kind in KINDS:
+            n_t = len(self.templates_[kind])
+            k = F.N_VALUES[kind]
+            keys = list(rows[kind])
+            n_lang = max(1, len(vocab[kind]))
+            X = F.cross_rows([(l, t) for l, t, _ in keys], n_lang, n_t)
+            y = np.array([v for _, _, v in keys], dtype=np.int64)
+            w = np.array([rows[kind][key] for key in keys], dtype=float)
+            model = LogLinearModel(l2=self.l2, max_iter=self.max_iter).fit(X, y, w, n_values=k)
+            self.factors_[kind] = model
+            self.weights_[kind] = model.coef_.reshape(n_lang, n_t, k)
+        self.n_examples_ = len(examples)
+        self.training_digest_ = digest_json([e.to_dict() for e in examples])
+        self.fit_seconds_ = time.perf_counter() - t0
+        self.__dict__.pop("_tmaps", None)
+        if all(not rows[k] for k in KINDS):
+            raise ExampleFormatError("no training rows: no example had an annotated phrase that aligned "
+                                     f"with its parse (skipped: {self.fit_skipped_[:3]})")
+        return self
+
+    # -------------------------------------------------------------- save/load
+    def _metadata(self, held_out_score: float | None) -> dict[str, Any]:
+        return {
+            "hyperparameters": {"beam_width": self.beam_width, "k_parses": self.k_parses, "l2": self.l2,
+                                "max_iter": self.max_iter},
+            "space": self.space_config.to_dict(),
+            "lexicon": self.lexicon_.digest_source(),
+            "vocabulary": {k: self.vocab_[k].to_list() for k in KINDS},
+            "templates": {k: list(self.templates_[k]) for k in KINDS},
+            "regulariser": {"type": "l2", "l2": self.l2},
+            "training": {"n_examples": self.n_examples_, "sha256": self.training_digest_,
+                         "skipped": len(getattr(self, "fit_skipped_", []))},
+            "held_out_score": held_out_score,
+            "package_versions": package_versions(),
+        }
+
+    def _arrays(self) -> dict[str, np.ndarray]:
+        return {f"W_{k}": self.weights_[k] for k in KINDS}
+
+    def save(self, folder: str | Path, held_out_score: float | None = None) -> Path:
+        """One folder: model.json (metadata, vocabulary, lexicon) + weights.npz."""
+        self._check_fitted()
+        return save_folder(folder, self.kind, self._metadata(held_out_score), self._arrays())
+
+    @classmethod
+    def load(cls, folder: str | Path) -> "DCG":
+        doc, arrays = load_folder(folder, cls.kind, tuple(f"W_{k}" for k in KINDS))
+        where = Path(folder) / "model.json"
+        try:
+            hp = doc["hyperparameters"]
+            model = cls(beam_width=int(hp["beam_width"]), k_parses=int(hp["k_parses"]), l2=float(hp["l2"]),
+                        max_iter=int(hp.get("max_iter", 500)), space=SpaceConfig.from_dict(doc["space"]))
+            model.lexicon_ = from_mapping(doc["lexicon"], str(where))
+            model.vocab_ = {k: F.Vocabulary(doc["vocabulary"][k]) for k in KINDS}
+            model.templates_ = {k: tuple(doc["templates"][k]) for k in KINDS}
+            model.n_examples_ = doc["training"]["n_examples"]
+            model.training_digest_ = doc["training"]["sha256"]
+        except (KeyError, TypeError, ValueError, AttributeError) as e:
+            raise ModelFormatError(f"{where}: damaged metadata ({type(e).__name__}: {e})") from None
+        model.weights_ = {}
+        for k in KINDS:
+            W = arrays[f"W_{k}"]
+            expected = (max(1, len(model.vocab_[k])), len(model.templates_[k]), F.N_VALUES[k])
+            if W.shape != expected:
+                raise ModelFormatError(f"{Path(folder) / 'weights.npz'}: W_{k} has shape {W.shape}, "
+                                       f"the vocabulary says {expected}")
+            model.weights_[k] = W.astype(np.float64)
+        model.held_out_score_ = doc.get("held_out_score")
+        model._load_extra(doc, arrays, folder)
+        return model
+
+    def _load_extra(self, doc, arrays, folder) -> None:
+        """Subclasses read their own arrays here."""
+
+
+def _hashable(v: Any) -> Any:
+    return v

@@ -1,0 +1,80 @@
+"""What grounding an instruction returns: the constraint set with probabilities,
+per-phrase groundings, the parse used, timings and factor evaluations."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from drake_dcg.language.phrase import Phrase
+from drake_dcg.symbols import Constraint, canonical
+from drake_dcg.world import WorldModel
+
+SCHEMA_VERSION = 1
+
+
+@dataclass(frozen=True)
+class PhraseGrounding:
+    """One phrase's grounding: symbols (Object, Region or Constraint) with their probabilities."""
+
+    label: str
+    text: str
+    span: tuple[int, int]
+    symbols: tuple[tuple[Any, float], ...]
+    factor_evaluations: int = 0
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"label": self.label, "text": self.text, "span": list(self.span),
+                "symbols": [{**s.to_dict(), "probability": round(p, 6)} for s, p in self.symbols],
+                "factor_evaluations": self.factor_evaluations}
+
+
+@dataclass(frozen=True)
+class Grounding:
+    """The most probable grounding of an instruction in a world.
+
+    `constraints` holds the inferred constraints and SPEC section 5's implicit
+    collision constraints (added by rule after inference, probability 1.0).
+    `factor_evaluations` counts the factors evaluated per phrase (the paper's
+    Table I), in the order of `phrases`; `inference_ms` is the grounding alone.
+    """
+
+    instruction: str
+    constraints: tuple[tuple[Constraint, float], ...]
+    phrases: tuple[PhraseGrounding, ...]
+    parse: Phrase | None
+    parse_ms: float | None
+    inference_ms: float
+    conflicts: tuple[tuple[Constraint, ...], ...] = ()
+    log_probability: float = 0.0
+    model: str = "dcg"
+    parses_tried: int = 1
+    extra: dict[str, Any] = field(default_factory=dict, compare=False)
+
+    @property
+    def constraint_set(self) -> frozenset[Constraint]:
+        return canonical(c for c, _ in self.constraints)
+
+    @property
+    def explicit(self) -> tuple[Constraint, ...]:
+        return tuple(c for c, _ in self.constraints if not c.is_implicit_collision)
+
+    @property
+    def factor_evaluations(self) -> tuple[int, ...]:
+        return tuple(p.factor_evaluations for p in self.phrases)
+
+    @property
+    def total_factor_evaluations(self) -> int:
+        return sum(self.factor_evaluations)
+
+    def to_json(self, world: WorldModel) -> dict[str, Any]:
+        """SPEC section 6's `ground --json` object (the keys up to `scene`)."""
+        return {
+            "schema_version": SCHEMA_VERSION,
+            "instruction": self.instruction,
+            "parse": self.parse.bracketed() if self.parse is not None else None,
+            "constraints": [{**c.to_dict(), "probability": round(float(p), 6)} for c, p in self.constraints],
+            "parse_ms": None if self.parse_ms is None else round(float(self.parse_ms), 3),
+            "inference_ms": round(float(self.inference_ms), 3),
+            "conflicts": [[c.to_dict() for c in group] for group in self.conflicts],
+            "scene": world.to_dict(),
+        }

@@ -1,0 +1,109 @@
+"""The symbol space: every grounding a phrase may take in one world.
+
+Built from a `WorldModel` and handed to inference (never hard-coded there), so
+the same model grounds in any scene and a user can widen the space (add a
+relation with its parents, drop robot parts, keep only some regions):
+
+- objects (for NPs): the scene objects, then the robot parts `base`, `gripper`;
+- regions (for PPs): each region relation x each scene object;
+- constraint variables (for VPs): each (relation, parent) pair that SPEC
+  section 4 allows x each scene object x each window; a variable is ternary
+  (inactive / active / inverted).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Mapping
+
+import numpy as np
+
+from drake_dcg.symbols import (RELATION_PARENTS, REGION_RELATIONS, ROBOT_PARTS, WINDOWS, Constraint,
+                               Object, Region)
+from drake_dcg.world import WorldModel
+
+# Values of a constraint variable (index = column of the VP factor).
+VALUES = ("inactive", "active", "inverted")
+
+
+@dataclass(frozen=True)
+class SpaceConfig:
+    """What the space holds, independent of the scene (saved with a model)."""
+
+    relation_parents: tuple[tuple[str, tuple[str, ...]], ...] = tuple(
+        (r, tuple(p)) for r, p in RELATION_PARENTS.items())
+    region_relations: tuple[str, ...] = REGION_RELATIONS
+    windows: tuple[str, ...] = WINDOWS
+    robot_parts: tuple[str, ...] = ROBOT_PARTS
+
+    @property
+    def signatures(self) -> tuple[tuple[str, str, str], ...]:
+        """(relation, parent, window) of every constraint variable, scene-free."""
+        return tuple((r, p, w) for r, parents in self.relation_parents for p in parents for w in self.windows)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"relation_parents": {r: list(p) for r, p in self.relation_parents},
+                "region_relations": list(self.region_relations), "windows": list(self.windows),
+                "robot_parts": list(self.robot_parts)}
+
+    @staticmethod
+    def from_dict(d: Mapping[str, Any]) -> "SpaceConfig":
+        return SpaceConfig(tuple((r, tuple(p)) for r, p in d["relation_parents"].items()),
+                           tuple(d["region_relations"]), tuple(d["windows"]), tuple(d["robot_parts"]))
+
+    @staticmethod
+    def paper() -> "SpaceConfig":
+        """The paper's Table I space: base proximity at the end, 'near' regions, no robot parts."""
+        return SpaceConfig((("proximity", ("base",)),), ("near",), ("terminal",), ())
+
+
+@dataclass(frozen=True)
+class SymbolSpace:
+    config: SpaceConfig
+    object_names: tuple[str, ...]  # scene objects, world order
+    objects: tuple[Object, ...]  # scene objects then robot parts
+    regions: tuple[Region, ...]
+    variables: tuple[tuple[str, str, str, str], ...]  # (relation, parent, child, window)
+    # index arrays (numpy) for vectorised features
+    region_rel: np.ndarray = field(repr=False, compare=False)  # region -> index into config.region_relations
+    region_child: np.ndarray = field(repr=False, compare=False)  # region -> scene object index
+    var_sig: np.ndarray = field(repr=False, compare=False)  # variable -> index into config.signatures
+    var_child: np.ndarray = field(repr=False, compare=False)  # variable -> scene object index
+
+    @staticmethod
+    def from_world(world: WorldModel, config: SpaceConfig | None = None) -> "SymbolSpace":
+        config = config or SpaceConfig()
+        names = world.names
+        n = len(names)
+        objects = tuple(Object(nm) for nm in names) + tuple(Object(p, "robot_part") for p in config.robot_parts)
+        regions = tuple(Region(r, nm) for r in config.region_relations for nm in names)
+        sigs = config.signatures
+        variables = tuple((r, p, nm, w) for (r, p, w) in sigs for nm in names)
+        nr = len(config.region_relations)
+        return SymbolSpace(
+            config, names, objects, regions, variables,
+            region_rel=np.repeat(np.arange(nr), n), region_child=np.tile(np.arange(n), nr),
+            var_sig=np.repeat(np.arange(len(sigs)), n), var_child=np.tile(np.arange(n), len(sigs)))
+
+    @property
+    def n_scene(self) -> int:
+        return len(self.object_names)
+
+    def object_index(self, name: str) -> int:
+        for i, o in enumerate(self.objects):
+            if o.name == name:
+                return i
+        raise KeyError(name)
+
+    def region_index(self, relation: str, child: str) -> int:
+        r = self.config.region_relations.index(relation)
+        return r * self.n_scene + self.object_names.index(child)
+
+    def variable_index(self, key: tuple[str, str, str, str]) -> int:
+        relation, parent, child, window = key
+        s = self.config.signatures.index((relation, parent, window))
+        return s * self.n_scene + self.object_names.index(child)
+
+    def constraint(self, var: int, value: int) -> Constraint:
+        """The Constraint of variable `var` taking value 1 (active) or 2 (inverted)."""
+        r, p, c, w = self.variables[var]
+        return Constraint(r, p, c, w, VALUES[value])

@@ -1,0 +1,193 @@
+"""DCG grounding: training on tiny hand-written example sets, inference, save/load."""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from drake_dcg.inference import (DCG, AmbiguousReferenceError, ModelFormatError, NoReferentError, load_model)
+from drake_dcg.inference.examples import Example, example_from_tree, phrase_from_bracketed
+from drake_dcg.resources import default_scene_path
+from drake_dcg.scene.schema import load_scene
+from drake_dcg.symbols import Constraint as C
+from drake_dcg.symbols import with_implicit_constraints
+from drake_dcg.world import WorldModel
+
+SCENE = load_scene(default_scene_path())  # red_box, blue_crate, green_box, yellow_chair
+WORLD = WorldModel.from_scene(SCENE)
+
+
+def prox(x, parent="base", window="terminal", expr="active"):
+    return C("proximity", parent, x, window, expr)
+
+
+def tree(text):
+    return [phrase_from_bracketed(text)]
+
+
+def training_set() -> list[Example]:
+    s = SCENE
+    return [
+        example_from_tree("go-red", s, "(S (VP (VB go) (PP (TO to) (NP (DT the) (JJ red) (NN box)))))",
+                          [[prox("red_box")], [("near", "red_box")], ["red_box"]]),
+        example_from_tree("approach-blue", s, "(S (VP (VB approach) (NP (DT the) (JJ blue) (NN crate))))",
+                          [[prox("blue_crate")], ["blue_crate"]]),
+        example_from_tree("move-chair", s, "(S (VP (VB move) (PP (IN near) (NP (DT the) (NN chair)))))",
+                          [[prox("yellow_chair")], [("near", "yellow_chair")], ["yellow_chair"]]),
+        example_from_tree(
+            "near-two", s,
+            "(S (VP (VB drive) (PP (IN near) (NP (NP (DT the) (JJ green) (NN box)) (CC and) (NP (DT the) (NN chair))))))",
+            [[prox("green_box"), prox("yellow_chair")], [("near", "green_box"), ("near", "yellow_chair")],
+             ["green_box", "yellow_chair"], ["green_box"], ["yellow_chair"]]),
+        example_from_tree("face-chair", s, "(S (VP (VB face) (NP (DT the) (JJ yellow) (NN chair))))",
+                          [[C("orientation", "base", "yellow_chair")], ["yellow_chair"]]),
+        example_from_tree("touch-green", s, "(S (VP (VB touch) (NP (DT the) (JJ green) (NN box))))",
+                          [[C("contact", "gripper", "green_box")], ["green_box"]]),
+        example_from_tree("away-red", s, "(S (VP (VB go) (PP (RB away) (IN from) (NP (DT the) (JJ red) (NN box)))))",
+                          [[prox("red_box", expr="inverted")], [("far", "red_box")], ["red_box"]]),
+        example_from_tree(
+            "left-chair", s,
+            "(S (VP (VB go) (PP (TO to) (DT the) (NN left) (IN of) (NP (DT the) (NN chair)))))",
+            [[prox("yellow_chair"), C("half_plane_y", "base", "yellow_chair")], [("left", "yellow_chair")],
+             ["yellow_chair"]]),
+        example_from_tree(
+            "gripper-blue", s,
+            "(S (VP (VB put) (NP (PRP$ your) (NN gripper)) (PP (IN near) (NP (DT the) (JJ blue) (NN crate)))))",
+            [[prox("blue_crate", parent="gripper")], ["gripper"], [("near", "blue_crate")], ["blue_crate"]]),
+        example_from_tree(
+            "while-away", s,
+            "(S (VP (VB go) (PP (TO to) (NP (DT the) (NN chair))) (SBAR (IN while) (VP (VBG staying) "
+            "(PP (RB away) (IN from) (NP (DT the) (JJ red) (NN box)))))))",
+            [[prox("yellow_chair"), prox("red_box", window="path", expr="inverted")], [("near", "yellow_chair")],
+             ["yellow_chair"], [prox("red_box", window="path", expr="inverted")], [("far", "red_box")],
+             ["red_box"]]),
+    ]
+
+
+@pytest.fixture(scope="module")
+def model() -> DCG:
+    return DCG(beam_width=4, l2=0.5).fit(training_set())
+
+
+def test_new_combination_of_verb_and_object(model):
+    g = model.ground("approach the red box", WORLD, parses=tree("(S (VP (VB approach) (NP (DT the) (JJ red) (NN box))))"))
+    assert set(g.explicit) == {prox("red_box")}
+    assert g.constraint_set == set(with_implicit_constraints([prox("red_box")], WORLD.names))
+
+
+def test_conjunction_in_default_scene(model):
+    text = ("(S (VP (VB move) (PP (IN near) (NP (NP (DT the) (JJ red) (NN box)) (CC and) "
+            "(NP (DT the) (JJ blue) (NN crate))))))")
+    g = model.ground("move near the red box and the blue crate", WORLD, parses=tree(text))
+    expected = {prox("red_box"), prox("blue_crate")} | {C("contact", "robot", n, "path", "inverted")
+                                                        for n in WORLD.names}
+    assert g.constraint_set == expected
+    conj = [p for p in g.phrases if p.text == "the red box and the blue crate"][0]
+    assert {o.name for o, _ in conj.symbols} == {"red_box", "blue_crate"}
+    implicit = [p for c, p in g.constraints if c.is_implicit_collision]
+    assert len(implicit) == 4 and all(p == 1.0 for p in implicit)
+    assert all(0.5 < p <= 1.0 for c, p in g.constraints)
+    assert len(g.factor_evaluations) == 5 and all(n > 0 for n in g.factor_evaluations)
+
+
+def test_ambiguous_reference_is_not_guessed(model):
+    with pytest.raises(AmbiguousReferenceError) as e:
+        model.ground("go to the box", WORLD, parses=tree("(S (VP (VB go) (PP (TO to) (NP (DT the) (NN box)))))"))
+    assert "the box" in str(e.value)
+    assert set(e.value.candidates) == {"red_box", "blue_crate", "green_box"}
+
+
+def test_missing_referent(model):
+    with pytest.raises(NoReferentError) as e:
+        model.ground("go to the purple cone", WORLD,
+                     parses=tree("(S (VP (VB go) (PP (TO to) (NP (DT the) (JJ purple) (NN cone)))))"))
+    assert "the purple cone" in str(e.value)
+
+
+def test_unseen_synonyms_through_lexicon_classes(model):
+    # "walk", "pylon"-free: "walk" and "beside" never appear in training; their classes do
+    g = model.ground("walk beside the green box", WORLD,
+                     parses=tree("(S (VP (VB walk) (PP (IN beside) (NP (DT the) (JJ green) (NN box)))))"))
+    assert set(g.explicit) == {prox("green_box")}
+    g = model.ground("reach the chair", WORLD, parses=tree("(S (VP (VB reach) (NP (DT the) (NN seat))))"))
+    assert set(g.explicit) == {prox("yellow_chair")}
+
+
+def test_path_window_from_while_clause(model):
+    text = ("(S (VP (VB go) (PP (TO to) (NP (DT the) (JJ green) (NN box))) (SBAR (IN while) (VP (VBG staying) "
+            "(PP (RB away) (IN from) (NP (DT the) (NN chair)))))))")
+    g = model.ground("go to the green box while staying away from the chair", WORLD, parses=tree(text))
+    assert set(g.explicit) == {prox("green_box"), prox("yellow_chair", window="path", expr="inverted")}
+
+
+def test_gripper_sets_the_parent(model):
+    text = "(S (VP (VB put) (NP (PRP$ your) (NN hand)) (PP (IN near) (NP (DT the) (JJ red) (NN box)))))"
+    g = model.ground("put your hand near the red box", WORLD, parses=tree(text))
+    assert set(g.explicit) == {prox("red_box", parent="gripper")}
+
+
+def test_beam_width_one_and_larger_agree_here_and_count_factors(model):
+    text = ("(S (VP (VB move) (PP (IN near) (NP (NP (DT the) (JJ red) (NN box)) (CC and) "
+            "(NP (DT the) (JJ blue) (NN crate))))))")
+    narrow = DCG(beam_width=1).fit(training_set())
+    wide = DCG(beam_width=6).fit(training_set())
+    g1 = narrow.ground("x", WORLD, parses=tree(text))
+    g6 = wide.ground("x", WORLD, parses=tree(text))
+    assert g1.constraint_set == g6.constraint_set
+    # beam 1: each phrase is evaluated once: objects x 2, regions x 2, variables x 3
+    n = len(WORLD.names)
+    assert g1.factor_evaluations == ((n + 2) * 2, (n + 2) * 2, (n + 2) * 2, 6 * n * 2, 14 * n * 3)
+    assert g6.total_factor_evaluations > g1.total_factor_evaluations
+    assert g6.log_probability >= g1.log_probability - 1e-9
+
+
+def test_save_load_round_trip_identical(model, tmp_path):
+    folder = model.save(tmp_path / "m", held_out_score=0.9)
+    doc = json.loads((folder / "model.json").read_text())
+    assert doc["kind"] == "dcg" and doc["format_version"] == 1 and doc["held_out_score"] == 0.9
+    assert set(doc["package_versions"]) >= {"drake_dcg", "numpy", "scipy", "nltk"}
+    assert len(doc["training"]["sha256"]) == 64 and "types" in doc["lexicon"]
+    loaded = load_model(folder)
+    assert isinstance(loaded, DCG)
+    for text in ["(S (VP (VB approach) (NP (DT the) (JJ red) (NN box))))",
+                 "(S (VP (VB go) (PP (TO to) (DT the) (NN left) (IN of) (NP (DT the) (JJ green) (NN box)))))"]:
+        a = model.ground("x", WORLD, parses=tree(text))
+        b = loaded.ground("x", WORLD, parses=tree(text))
+        assert a.constraints == b.constraints
+        assert [p.symbols for p in a.phrases] == [p.symbols for p in b.phrases]
+
+
+def test_damaged_model_rejected(model, tmp_path):
+    folder = model.save(tmp_path / "m")
+    (folder / "weights.npz").write_bytes(b"not an npz")
+    with pytest.raises(ModelFormatError, match="damaged"):
+        DCG.load(folder)
+    folder = model.save(tmp_path / "m2")
+    doc = json.loads((folder / "model.json").read_text())
+    doc["format_version"] = 99
+    (folder / "model.json").write_text(json.dumps(doc))
+    with pytest.raises(ModelFormatError, match="format_version"):
+        load_model(folder)
+    (folder / "model.json").unlink()
+    with pytest.raises(ModelFormatError, match="missing"):
+        DCG.load(folder)
+
+
+def test_json_output_keys(model):
+    g = model.ground("approach the red box", WORLD, parses=tree("(S (VP (VB approach) (NP (DT the) (JJ red) (NN box))))"))
+    d = g.to_json(WORLD)
+    assert list(d) == ["schema_version", "instruction", "parse", "constraints", "parse_ms", "inference_ms",
+                       "conflicts", "scene"]
+    assert d["schema_version"] == 1 and d["parse"].startswith("(S (VP (VB approach)")
+    assert all(set(c) == {"relation", "parent", "child", "window", "expression", "probability"}
+               for c in d["constraints"])
+    assert d["conflicts"] == [] and len(d["scene"]["objects"]) == 4
+    json.dumps(d)
+
+
+def test_example_json_round_trip(tmp_path):
+    from drake_dcg.inference.examples import load_examples, save_examples
+    exs = training_set()
+    save_examples(tmp_path / "ex.jsonl", exs)
+    back = load_examples(tmp_path / "ex.jsonl")
+    assert [e.to_dict() for e in back] == [e.to_dict() for e in exs]
