@@ -386,3 +386,25 @@ def test_user_lexicon_through_the_environment(extra_lexicon, monkeypatch):
     monkeypatch.setenv("DRAKE_DCG_LEXICON", str(extra_lexicon))
     assert parse("scoot near the basket")[0].bracketed() == \
         "(S (VP (VB scoot) (PP (IN near) (NP (DT the) (NN basket)))))"
+
+
+def test_grammar_file_holds_no_words_and_lexical_rules_come_from_the_lexicon():
+    from drake_dcg.language.parser import GRAMMAR_PATH
+
+    text = "\n".join(line.split("#", 1)[0] for line in GRAMMAR_PATH.read_text().splitlines())
+    assert '"' not in text and "'" not in text  # no terminals: the vocabulary lives in the lexicon only
+    grammar = load_grammar()
+    lexical = {p.rhs()[0] for p in grammar.pcfg.productions() if p.is_lexical()}
+    assert lexical == set(load_lexicon().all_words()) - {"then"}  # "then" is known only to be refused
+
+
+def test_a_lexicon_without_some_word_classes_still_parses_what_it_can():
+    from drake_dcg.lexicon import from_mapping
+
+    raw = {k: v for k, v in load_lexicon().raw.items()
+           if k not in ("possessives", "relative_pronouns", "subordinators", "instrument_prepositions")}
+    lex = from_mapping(raw, "<reduced>")
+    assert parse("go to the box near the table", lexicon=lex)[0].bracketed() == \
+        "(S (VP (VB go) (PP (TO to) (NP (NP (DT the) (NN box)) (PP (IN near) (NP (DT the) (NN table)))))))"
+    with pytest.raises(UnknownWordError):
+        parse("go to the box while avoiding the chair", lexicon=lex)
