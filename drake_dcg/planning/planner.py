@@ -21,8 +21,10 @@ clear of the base at their predicted position at each sampled time.
 from __future__ import annotations
 
 import math
+import os
+import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Sequence
 
 import numpy as np
@@ -63,6 +65,7 @@ class PlannerOptions:
     snopt_major_iterations: int = 300
     settle_s: float = 0.5             # the motion is judged this long after it ends (moving objects keep going)
     two_stage: bool = True            # solve without collisions first (STYLE.md)
+    predict_motion: bool = True       # False: plan as if every object stood still (for comparisons)
     check_collision_m: float = 0.02   # SPEC contact threshold used by the dense check
 
 
@@ -133,6 +136,8 @@ class _Problem:
         self.pc_static = plant.GetMyMutableContextFromRoot(self.ctx_static)
         self.pc_scratch = plant.CreateDefaultContext()
         self.gp = rel.GripperPoint(plant, self.pc_scratch, pp.robot_instance)
+        self.moving_fp = {n: rel.MovingFootprint(world.object(n), prediction.stop_time(world, n))
+                          for n in sorted(self.moving)}
         self.robot_radius = 0.5 * math.hypot(*ROBOT_FOOTPRINTS.get(world.robot, (0.62, 0.62)))
         # Encoded relations.
         self.terminal = []   # (Constraint, drake constraint, context kind)
@@ -313,6 +318,8 @@ def plan(world: WorldModel, constraints: Sequence[Constraint], *, options: Plann
     t0 = time.perf_counter()
     cs = list(dict.fromkeys(constraints))
     check_children(world, cs)
+    if not options.predict_motion:
+        world = replace(world, objects=tuple(replace(o, velocity=(0.0, 0.0)) for o in world.objects))
     moving = prediction.moving_names(world)
     T_guess = _duration_guess(world, cs)
     tworld = prediction.predict_world(world, T_guess + options.settle_s) if moving else world
@@ -324,19 +331,45 @@ def plan(world: WorldModel, constraints: Sequence[Constraint], *, options: Plann
     if not moving:
         result = _plan_at(world, cs, 0.0, options, q_start, v_start)
     else:
-        def solve(T):
-            r = _plan_at(world, cs, T, options, q_start, v_start)
-            return r, (r.duration_s if r.success else None)
-
-        result, used = prediction.settle_duration(solve, T_guess, tol_s=0.15, max_iter=4)
-        if result.success and abs(result.duration_s - used) >= 0.15:
-            # Not settled: fix the duration at the prediction time so the timing is exact.
-            fixed = _plan_at(world, cs, used, options, q_start, v_start, fixed_duration=max(used, 0.5))
-            if fixed.success:
-                result = fixed
-        result.predicted_at_s = used
+        result = _plan_moving(world, cs, T_guess, options, q_start, v_start)
     result.solve_s = time.perf_counter() - t0
     return result
+
+
+def _plan_moving(world, cs, T_guess, options, q_start, v_start) -> PlanResult:
+    """Moving objects: base relations to them and clearance from them are exact in time inside the
+    trajectory optimisation (the duration is a variable); the IK goal, gripper and orientation
+    relations use the objects predicted at T. Re-solve with T <- the plan's duration while it moves."""
+    T = T_guess
+    last = None
+    for _ in range(4):
+        r = _plan_at(world, cs, T, options, q_start, v_start)
+        _debug(f"moving: predicted at {T:.2f} s -> {r.success} {r.duration_s:.2f} s {r.message[:150]}")
+        if r.success:
+            r.predicted_at_s = T
+            if not _needs_prediction_time(world, cs) or abs(r.duration_s - T) < 0.3 or (last and last.success):
+                return r
+            last, T = r, r.duration_s
+            continue
+        if last is not None and last.success:
+            return last
+        last, T = r, 1.5 * T + 0.5
+        if T > options.max_duration_s:
+            break
+    return last
+
+
+def _needs_prediction_time(world, cs) -> bool:
+    """Whether a relation to a moving object is encoded at a predicted time (not exact in time)."""
+    moving = set(prediction.moving_names(world))
+    return any(c.child in moving and not c.is_implicit_collision
+               and not (c.parent == "base" and c.relation in ("proximity", "half_plane_x", "half_plane_y"))
+               for c in cs)
+
+
+def _debug(msg: str) -> None:
+    if os.environ.get("DRAKE_DCG_DEBUG_PLANNER"):
+        print(f"[planner] {msg}", file=sys.stderr)
 
 
 def _duration_guess(world: WorldModel, cs) -> float:
@@ -348,7 +381,7 @@ def _duration_guess(world: WorldModel, cs) -> float:
     return 1.5 + max(d - 0.6, 0.0) / 0.8
 
 
-def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None) -> PlanResult:
+def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None, check_at=None) -> PlanResult:
     prob = _Problem(world, cs, T_pred, options, q_start)
     failures = []
     seeds = prob.seeds()
@@ -361,7 +394,7 @@ def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None) 
             failures.append(("ik", bad))
             continue
         attempts += 1
-        out = _solve_trajectory(prob, q_goal, i, v_start, fixed_duration)
+        out = _solve_trajectory(prob, q_goal, i, v_start, fixed_duration, check_at)
         if isinstance(out, PlanResult):
             return out
         failures.append(out)
@@ -385,7 +418,7 @@ def _solve_ik(prob: _Problem, seed: np.ndarray, attempt: int):
     prog.AddConstraint(prob.workspace, q)
     if prob.moving:
         T = prob.T_pred
-        for e in prob.moving_clearance(np.linspace(T, T + 2 * o.settle_s, 5)):
+        for e in prob.moving_clearance(np.linspace(T, T + o.settle_s, 4)):
             prog.AddConstraint(e, q)
     qn = prob.nominal_q()
     w = np.ones(prob.nq)
@@ -403,7 +436,7 @@ def _solve_ik(prob: _Problem, seed: np.ndarray, attempt: int):
     return result.GetSolution(q), []
 
 
-def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start, fixed_duration):
+def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start, fixed_duration, check_at=None):
     o, plant, nq, bm = prob.options, prob.plant, prob.nq, prob.bm
     n = o.num_control_points
     trajopt = KinematicTrajectoryOptimization(nq, n, 4)
@@ -425,17 +458,54 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
     if v_start is None or np.linalg.norm(v_start) < 1e-3:
         trajopt.AddPathVelocityConstraint(np.zeros(nq), np.zeros(nq), 0)
     trajopt.AddPathVelocityConstraint(np.zeros(nq), np.zeros(nq), 1)
-    terminal = prob.terminal + prob.contact_constraints(attempt)
-    for _, e in terminal:
-        trajopt.AddPathPositionConstraint(e, 1)
-    trajopt.AddPathPositionConstraint(prob.workspace, 1) if False else None
+    cp, dur = trajopt.control_points(), trajopt.duration()
+    xvars = np.concatenate([cp[bm.ix, :], cp[bm.iy, :], [dur]])
+    basis = trajopt.basis()
+
+    def exact(c, s, offset_s, kind=None):
+        """A base relation to a moving object, exact in time; None when c has no such form."""
+        if c.child not in prob.moving_fp or c.parent != "base":
+            return None
+        m = o.margins
+        a = c.expression == "active"
+        if c.relation == "proximity":
+            r = m.near_base_m if a else m.far_base_m
+            lb, ub, kind = (0.0, r * r, "sqdist") if a else (r * r, np.inf, "sqdist")
+        elif c.relation in ("half_plane_x", "half_plane_y"):
+            kind = "x" if c.relation == "half_plane_x" else "y"
+            lb, ub = (m.half_plane_m, np.inf) if a else (-np.inf, -m.half_plane_m)
+        else:
+            return None
+        B = np.array([basis.EvaluateBasisFunctionI(i, s) for i in range(n)])
+        return rel.moving_base_relation(kind, bm, prob.moving_fp[c.child], B, s, offset_s, lb, ub, rel.label(c))
+
+    for c, e in prob.terminal + prob.contact_constraints(attempt):
+        ex = exact(c, 1.0, o.settle_s)
+        if ex is not None:
+            prog.AddConstraint(ex, xvars)
+        else:
+            trajopt.AddPathPositionConstraint(e, 1)
     # The base stays in the workspace all along (linear in q, so on the control points).
     for k in range(n):
-        prog.AddConstraint(prob.workspace, trajopt.control_points()[:, k])
+        prog.AddConstraint(prob.workspace, cp[:, k])
     s_path = np.linspace(0, 1, o.path_samples)[1:]
-    for _, e in prob.path:
+    for c, e in prob.path:
         for s in s_path:
-            trajopt.AddPathPositionConstraint(e, s)
+            ex = exact(c, s, 0.0)
+            if ex is not None:
+                prog.AddConstraint(ex, xvars)
+            else:
+                trajopt.AddPathPositionConstraint(e, s)
+
+    def clearance(s, offset_s):
+        r = prob.robot_radius + o.margins.moving_clearance_m
+        B = np.array([basis.EvaluateBasisFunctionI(i, s) for i in range(n)])
+        for name, mf in prob.moving_fp.items():
+            if name in prob.touched:
+                continue
+            prog.AddConstraint(rel.moving_base_relation("sqdist", bm, mf, B, s, offset_s, r * r, np.inf,
+                                                        f"base clear of moving {name} at s={s:.2f}"), xvars)
+
     # Initial guess: straight line to the IK goal, duration from the base distance.
     d_base = np.linalg.norm(q_goal[[bm.ix, bm.iy]] - prob.q0[[bm.ix, bm.iy]])
     d_yaw = abs(q_goal[bm.iyaw] - prob.q0[bm.iyaw])
@@ -451,12 +521,11 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
         for s in s_col[:-1]:
             trajopt.AddPathPositionConstraint(prob.collision_static, s)
         trajopt.AddPathPositionConstraint(prob.collision_all, 1)
-        if prob.moving:
+        if prob.moving_fp:
             for s in s_col:
-                for e in prob.moving_clearance([s * T_est]):
-                    trajopt.AddPathPositionConstraint(e, s)
-            for e in prob.moving_clearance(np.linspace(T_est, T_est + 2 * o.settle_s, 5)):
-                trajopt.AddPathPositionConstraint(e, 1)
+                clearance(s, 0.0)
+            for off in np.linspace(0.0, o.settle_s, 4)[1:]:
+                clearance(1.0, off)
 
     if o.two_stage:
         result = solver.Solve(prog, None, opts)
@@ -471,7 +540,7 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
         return ("trajectory", names)
     traj = trajopt.ReconstructTrajectory(result)
     T = traj.end_time() - traj.start_time()
-    check = dense_check(prob, traj)
+    check = dense_check(prob, traj, end_time=check_at)
     bad = [k for k, v in check.items() if not v[1]]
     if bad:
         return ("dense check", bad)
@@ -481,8 +550,12 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
                       check={k: v[0] for k, v in check.items()})
 
 
-def dense_check(prob: _Problem, traj, n: int | None = None) -> dict[str, tuple[float, bool]]:
-    """Worst SPEC margin of every constraint over n samples of the motion (objects as predicted)."""
+def dense_check(prob: _Problem, traj, n: int | None = None, end_time: float | None = None) -> dict[str, tuple[float, bool]]:
+    """Worst SPEC margin of every constraint over n samples of the motion (objects as predicted).
+
+    `end_time` (moving objects): judge the terminal sample as if the motion ended then (a plan
+    solved for that prediction time, before its duration has settled).
+    """
     o = prob.options
     n = n or o.dense_samples
     plant = prob.plant
@@ -499,6 +572,8 @@ def dense_check(prob: _Problem, traj, n: int | None = None) -> dict[str, tuple[f
     for k, (t, q) in enumerate(zip(ts, qs)):
         last = k == n - 1
         time_s = (t - t0) + (o.settle_s if last else 0.0)
+        if last and end_time is not None:
+            time_s = end_time + o.settle_s
         world_t = prediction.predict_world(prob.world, time_s) if prob.moving else prob.world
         base = prob.bm.pose(q)
         plant.SetPositions(ctx, q)

@@ -47,7 +47,7 @@ class Margins:
     contact_upper_m: float = 0.010
     collision_m: float = 0.045           # SPEC: every body >= 0.02 from X
     influence_m: float = 0.05            # extra distance the collision constraint looks at
-    moving_clearance_m: float = 0.15     # base disc vs a moving object's footprint
+    moving_clearance_m: float = 0.05     # base disc (half diagonal) vs a moving object footprint
 
 
 # -- helpers -------------------------------------------------------------------
@@ -399,3 +399,55 @@ def holds(c: Constraint, margin: float) -> bool:
     if math.isnan(margin):
         return False
     return margin > 0 if c.relation in ("half_plane_x", "half_plane_y") else margin >= -1e-9
+
+
+# -- moving objects, exact in time (variables: base control points and the duration) -----------
+
+class MovingFootprint:
+    """A footprint gliding at constant velocity from `pose` until `stop_s` (then at rest)."""
+
+    def __init__(self, obj: WorldObject, stop_s: float):
+        self.obj = obj
+        self.c0 = np.array(obj.pose[:2], float)
+        self.v = np.array(obj.velocity, float)
+        self.stop_s = float(stop_s)
+        yaw = obj.pose[2]
+        self.R = np.array([[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]])
+        self.half = np.array(obj.size[:2]) / 2.0
+
+    def centre(self, t: float):
+        """Centre at time t and its derivative in t."""
+        if t < self.stop_s:
+            return self.c0 + self.v * t, self.v
+        return self.c0 + self.v * self.stop_s, np.zeros(2)
+
+
+def moving_base_relation(kind: str, bm: BaseMap, mf: MovingFootprint, basis_values: np.ndarray, s: float,
+                         offset_s: float, lb: float, ub: float, description: str):
+    """A base relation to a moving footprint at path time s, judged at t = s * duration + offset_s.
+
+    kind: "sqdist" (squared distance from the base origin to the footprint) or
+    "x" / "y" (the base origin in the object's frame). Variables, in order: the
+    base-x control points, the base-y control points, the duration.
+    """
+    B = np.asarray(basis_values, float)
+    n = len(B)
+
+    def vj(x):
+        cx, cy, T = x[:n], x[n:2 * n], x[2 * n]
+        qxy = np.array([B @ cx, B @ cy])
+        p = bm.p0 + bm.A @ qxy
+        c, dc = mf.centre(s * T + offset_s)
+        p_X = mf.R.T @ (p - c)
+        if kind == "sqdist":
+            v, g = _rect_sqdist(p_X, mf.half)
+            row = g @ mf.R.T            # d v / d p
+        else:
+            i = 0 if kind == "x" else 1
+            v = float(p_X[i])
+            row = mf.R.T[i]
+        dq = row @ bm.A                 # d v / d (qx, qy)
+        J = np.concatenate([dq[0] * B, dq[1] * B, [-(row @ dc) * s]])
+        return np.array([v]), J[None, :]
+
+    return _evaluator(vj, lb, ub, 2 * n + 1, description)
