@@ -1,0 +1,148 @@
+"""Accuracy (paper Tables II and III): exact-set accuracy of DCG, Hybrid and G3.
+
+Table II: trained on corpus A's 96 training examples (4 scenes), scored on
+those and on the 288 test examples (12 unseen scenes). Table III: trained on
+corpus B's training split, scored on it and on the people-written dev cases.
+"""
+from __future__ import annotations
+
+import random
+import time
+from pathlib import Path
+from typing import Any
+
+from drake_dcg.corpus.io import read_jsonl
+from drake_dcg.corpus.splits import split
+from drake_dcg.corpus.training import evaluate_cases, evaluate_records, train
+from drake_dcg.experiments.common import (corpus_path, dev_cases_path, model_available, pct, pyplot, table,
+                                          write_report)
+
+# Paper numbers (percent): Table II (corpus A: train / test), Table III (corpus B: train / people's test).
+PAPER_II = {"hybrid": (100.0, 88.54), "g3": (94.79, 75.69)}
+PAPER_III = {"dcg": (90.91, 76.74), "g3": (81.81, 65.11)}
+KINDS = ("dcg", "hybrid", "g3")
+NAMES = {"dcg": "DCG", "hybrid": "Hybrid G3/DCG", "g3": "G3"}
+
+
+def _subsample(records: list[dict[str, Any]], n: int | None, seed: int = 0) -> list[dict[str, Any]]:
+    if n is None or len(records) <= n:
+        return records
+    return random.Random(seed).sample(records, n)
+
+
+def run(out_dir: Path, *, quick: bool = False) -> Path:
+    out_dir = Path(out_dir)
+    data: dict[str, Any] = {"table_ii": {}, "table_iii": {}, "quick": quick}
+    a_path = corpus_path("A", out_dir)
+    a_recs = read_jsonl(a_path)
+    a_train, a_test = split(a_recs, "train"), split(a_recs, "test")
+    for kind in KINDS:
+        why = model_available(kind)
+        if why:
+            data["table_ii"][kind] = {"error": why}
+            continue
+        t0 = time.perf_counter()
+        try:
+            model = train(a_path, None, kind=kind, held_out=False)
+            tr = evaluate_records(model, a_train, a_path)
+            te = evaluate_records(model, _subsample(a_test, 96 if quick else None), a_path)
+        except Exception as e:  # report, do not hide: the table says what failed
+            data["table_ii"][kind] = {"error": f"{type(e).__name__}: {e}"}
+            continue
+        data["table_ii"][kind] = {"train": tr["accuracy"], "test": te["accuracy"], "n_train": tr["n"],
+                                  "n_test": te["n"], "seconds": round(time.perf_counter() - t0, 1),
+                                  "failed_test": [c["id"] for c in te["cases"] if not c["correct"]][:20]}
+    b_path = corpus_path("B", out_dir, n=60 if quick else None)
+    b_recs = read_jsonl(b_path)
+    b_train = split(b_recs, "train")
+    dev = dev_cases_path()
+    for kind in KINDS:
+        why = model_available(kind)
+        if why:
+            data["table_iii"][kind] = {"error": why}
+            continue
+        t0 = time.perf_counter()
+        try:
+            model = train(b_path, None, kind=kind, held_out=False)
+            tr = evaluate_records(model, _subsample(b_train, 150 if quick else 600), b_path)
+            dv = evaluate_cases(model, dev)
+        except Exception as e:
+            data["table_iii"][kind] = {"error": f"{type(e).__name__}: {e}"}
+            continue
+        data["table_iii"][kind] = {"train": tr["accuracy"], "dev": dv["accuracy"], "n_train_scored": tr["n"],
+                                   "n_dev": dv["n"], "seconds": round(time.perf_counter() - t0, 1),
+                                   "failed_dev": [c["id"] for c in dv["cases"] if not c["correct"]]}
+    _plot(data, out_dir / "accuracy.png")
+    return write_report(out_dir, "accuracy", "Accuracy (paper Tables II and III)", _markdown(data, len(b_train)),
+                        data)
+
+
+def _cell(d: dict, key: str) -> str:
+    return pct(d.get(key)) if "error" not in d else "not run"
+
+
+def _markdown(data: dict[str, Any], n_b_train: int) -> str:
+    rows = []
+    for kind in KINDS:
+        d = data["table_ii"].get(kind, {})
+        p = PAPER_II.get(kind)
+        rows.append([NAMES[kind], _cell(d, "train"), f"{p[0]:.2f} %" if p else "-", _cell(d, "test"),
+                     f"{p[1]:.2f} %" if p else "-"])
+    t2 = table(["model", "train (ours)", "train (paper)", "test (ours)", "test (paper)"], rows)
+    rows = []
+    for kind in KINDS:
+        d = data["table_iii"].get(kind, {})
+        p = PAPER_III.get(kind)
+        rows.append([NAMES[kind], _cell(d, "train"), f"{p[0]:.2f} %" if p else "-", _cell(d, "dev"),
+                     f"{p[1]:.2f} %" if p else "-"])
+    t3 = table(["model", "train (ours)", "train (paper)", "people's instructions (ours)",
+                "people's instructions (paper)"], rows)
+    errors = [f"- {NAMES[k]} ({t}): {d['error']}" for t in ("table_ii", "table_iii")
+              for k, d in data[t].items() if "error" in d]
+    notes = "\n".join(errors)
+    quick = "\n\n_Quick run: subsampled test sets and a small corpus B; numbers are indicative only._" \
+        if data["quick"] else ""
+    return f"""Exact-set accuracy: an instruction is correct when the grounded constraint set (implicit
+collision constraints included) equals the annotated set.
+
+**Table II** - trained on corpus A's 96 training examples (4 scenes x 8 templates x 3 instructions),
+scored on them and on the 288 test examples of 12 unseen scenes.
+
+{t2}
+
+**Table III** - trained on corpus B's training split ({n_b_train} examples, unseen scenes held out),
+train accuracy scored on a sample of it; "people's instructions" are the people-written dev cases
+(tests/data/cases/freeform.jsonl, never trained on); there are 17 of them, so one case is 5.9 points.
+
+{t3}
+{quick}
+{notes}
+"""
+
+
+def _plot(data: dict[str, Any], out: Path) -> None:
+    plt = pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    for ax, key, cols, paper, title in (
+            (axes[0], "table_ii", ("train", "test"), PAPER_II, "corpus A (Table II)"),
+            (axes[1], "table_iii", ("train", "dev"), PAPER_III, "corpus B (Table III)")):
+        labels, ours, theirs = [], [], []
+        for kind in KINDS:
+            d = data[key].get(kind, {})
+            for j, col in enumerate(cols):
+                labels.append(f"{NAMES[kind]}\n{col}")
+                ours.append(100 * d[col] if col in d else 0.0)
+                p = paper.get(kind)
+                theirs.append(p[j] if p else 0.0)
+        x = range(len(labels))
+        ax.bar([i - 0.2 for i in x], ours, 0.4, label="ours")
+        ax.bar([i + 0.2 for i in x], theirs, 0.4, label="paper")
+        ax.set_xticks(list(x))
+        ax.set_xticklabels(labels, fontsize=7)
+        ax.set_ylim(0, 105)
+        ax.set_ylabel("accuracy [%]")
+        ax.set_title(title)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)

@@ -1,0 +1,93 @@
+"""Shared pieces of the experiments: corpora on demand, model classes, timing, tables, plots."""
+from __future__ import annotations
+
+import statistics
+import time
+from pathlib import Path
+from typing import Any, Callable, Sequence
+
+from drake_dcg.corpus.generator import generate
+from drake_dcg.corpus.io import write_json
+from drake_dcg.resources import models_dir
+
+DEV_CASES = "tests/data/cases/freeform.jsonl"
+
+
+class ExperimentError(ValueError):
+    """An experiment that cannot run (unknown name, a missing model kind)."""
+
+
+def shipped_corpus(name: str) -> Path:
+    return models_dir() / "corpora" / f"corpus_{name.lower()}.jsonl"
+
+
+def corpus_path(name: str, out_dir: Path, *, n: int | None = None, workers: int = 2) -> Path:
+    """The shipped corpus file if there is one (full size), else generate it into out_dir/corpora."""
+    shipped = shipped_corpus(name)
+    if n is None and shipped.exists():
+        return shipped
+    path = Path(out_dir) / "corpora" / (f"corpus_{name.lower()}" + (f"_n{n}" if n else "") + ".jsonl")
+    if not path.exists():
+        generate(name, path, workers=workers, n=n, progress=False)
+    return path
+
+
+def dev_cases_path() -> Path:
+    """The people-written dev cases (tests/data of a checkout)."""
+    here = Path(__file__).resolve().parents[2] / DEV_CASES
+    return here if here.exists() else Path(DEV_CASES)
+
+
+def model_available(kind: str) -> str | None:
+    """None if the model class imports, else why not."""
+    from drake_dcg.corpus.training import model_class
+
+    try:
+        model_class(kind)
+    except (ImportError, AttributeError, KeyError) as e:
+        return f"{type(e).__name__}: {e}"
+    return None
+
+
+def timed(fn: Callable[[], Any], repeats: int = 5) -> tuple[float, Any]:
+    """Median wall time in ms of fn() over repeats (after one warm-up), and the last result."""
+    out = fn()
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = fn()
+        times.append((time.perf_counter() - t0) * 1e3)
+    return statistics.median(times), out
+
+
+def pct(x: float | None) -> str:
+    return "n/a" if x is None else f"{100 * x:.2f} %"
+
+
+def table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
+    """A GitHub markdown table."""
+    out = ["| " + " | ".join(str(h) for h in headers) + " |", "|" + "|".join("---" for _ in headers) + "|"]
+    for r in rows:
+        out.append("| " + " | ".join(str(c) for c in r) + " |")
+    return "\n".join(out)
+
+
+def write_report(out_dir: Path, name: str, title: str, body: str, data: dict[str, Any]) -> Path:
+    """out_dir/<name>.md (the table and notes) and out_dir/<name>.json (the numbers)."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    md = out_dir / f"{name}.md"
+    tmp = md.with_suffix(".md.tmp")
+    tmp.write_text(f"## {title}\n\n{body.strip()}\n", encoding="utf-8")
+    tmp.replace(md)
+    write_json(out_dir / f"{name}.json", data)
+    return md
+
+
+def pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
