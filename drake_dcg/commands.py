@@ -75,20 +75,21 @@ def _print_grounding(args, grounding, world) -> None:
 
 
 def _phrase_lines(grounding) -> list[str]:
+    """One line per grounded phrase: the factor graph's answer, bottom-up."""
     lines = []
-    for entry in getattr(grounding, "phrase_groundings", []) or []:
-        phrase, items = entry[0], entry[1]
-        shown = ", ".join(f"{_symbol_text(s)} {p:.2f}" for s, p in items) or "nothing"
-        lines.append(f"  {phrase.label:4s} '{phrase.text()}' -> {shown}")
+    for pg in grounding.phrases:
+        chosen = [(s, p) for s, p in pg.symbols]
+        shown = ", ".join(f"{_symbol_text(s)} ({p:.2f})" for s, p in chosen) or "nothing"
+        lines.append(f"  {pg.label:4s} '{pg.text}' -> {shown}")
     return (["groundings:"] + lines) if lines else []
 
 
 def _symbol_text(symbol) -> str:
-    if hasattr(symbol, "describe"):
-        return symbol.describe()
-    if hasattr(symbol, "relation") and hasattr(symbol, "child"):
-        return f"{symbol.relation}({symbol.child})"
-    return getattr(symbol, "name", str(symbol))
+    if hasattr(symbol, "expression"):
+        return f"{symbol.relation}({symbol.parent}, {symbol.child}, {symbol.window}, {symbol.expression})"
+    if hasattr(symbol, "relation"):
+        return f"{symbol.relation} {symbol.child}"
+    return symbol.name
 
 
 def cmd_ground(args) -> int:
