@@ -1,0 +1,143 @@
+"""The CLI subcommands in-process: SPEC section 6 keys, exit codes and messages."""
+import io
+import json
+from pathlib import Path
+
+import pytest
+
+from drake_dcg.cli import main
+
+DATA = Path(__file__).parent / "data" / "cases"
+SPEC_GROUND_KEYS = ["schema_version", "instruction", "parse", "constraints", "parse_ms", "inference_ms",
+                    "conflicts", "scene"]
+
+
+def test_no_subcommand_explains_the_workflow(capsys):
+    assert main([]) == 0
+    out = capsys.readouterr().out
+    assert "workflow" in out and "drake-dcg run" in out
+
+
+def test_parse_prints_one_bracketed_tree_per_line(capsys):
+    assert main(["parse", "go to the red box near the table"]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert len(lines) >= 2 and all(line.startswith("(S ") for line in lines)
+
+
+@pytest.mark.parametrize("text, words", [
+    ("", ["empty"]),
+    ("go to the purple zeppelin", ["zeppelin", "word 5"]),
+    ("go to the box and then face the chair", ["one goal at a time"]),
+])
+def test_parse_bad_input_exits_2_with_the_reason(capsys, text, words):
+    assert main(["parse", text]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    for w in words:
+        assert w in err
+
+
+def test_ground_json_has_the_spec_keys_and_the_example_set(capsys):
+    assert main(["ground", "move near the red box and the blue crate", "--json", "-"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert list(data) == SPEC_GROUND_KEYS
+    got = {(c["relation"], c["parent"], c["child"], c["window"], c["expression"]) for c in data["constraints"]}
+    expected = {("proximity", "base", "red_box", "terminal", "active"),
+                ("proximity", "base", "blue_crate", "terminal", "active")}
+    expected |= {("contact", "robot", o, "path", "inverted") for o in ("red_box", "blue_crate", "green_box",
+                                                                       "yellow_chair")}
+    assert got == expected
+    assert all(0.0 <= c["probability"] <= 1.0 for c in data["constraints"])
+    assert data["scene"]["objects"][0]["velocity"] == [0.0, 0.0]
+
+
+def test_ground_prints_phrases_and_constraints_in_words(capsys):
+    assert main(["ground", "touch the red box"]) == 0
+    out = capsys.readouterr().out
+    assert "NP   'the red box' -> red_box" in out
+    assert "gripper touching red_box" in out
+
+
+def test_ambiguous_reference_is_refused_naming_the_candidates(capsys):
+    assert main(["ground", "go to the box"]) == 2
+    err = capsys.readouterr().err
+    assert "red_box" in err and "green_box" in err and "Traceback" not in err
+
+
+def test_eval_reports_accuracy_json(tmp_path, capsys):
+    out = tmp_path / "report.json"
+    assert main(["eval", str(DATA / "freeform.jsonl"), "--json", str(out), "-q"]) == 0
+    report = json.loads(out.read_text())
+    assert set(report) == {"accuracy", "n", "correct", "cases"}
+    assert report["n"] == 17
+    assert set(report["cases"][0]) == {"id", "correct", "predicted", "expected", "error"}
+
+
+def test_shipped_model_grounds_every_dev_case():
+    """The people-written development cases: the shipped model must get all of them."""
+    from drake_dcg.cases import load_cases
+    from drake_dcg.inference import load_model
+    from drake_dcg.inference.evaluate import evaluate
+    from drake_dcg.resources import default_model_dir
+
+    report = evaluate(load_model(default_model_dir()), load_cases(DATA / "freeform.jsonl"))
+    assert [c["id"] for c in report["cases"] if not c["correct"]] == []
+
+
+def test_shipped_model_on_the_team_probe_set():
+    from drake_dcg.cases import load_cases
+    from drake_dcg.inference import load_model
+    from drake_dcg.inference.evaluate import evaluate
+    from drake_dcg.resources import default_model_dir
+
+    report = evaluate(load_model(default_model_dir()), load_cases(DATA / "probe.jsonl"))
+    assert report["accuracy"] >= 0.95, [c for c in report["cases"] if not c["correct"]]
+
+
+def test_run_constraints_file_errors_are_named(tmp_path, capsys):
+    bad = tmp_path / "c.json"
+    bad.write_text('[{"relation": "proximity", "parent": "base", "child": "ghost_box"}]')
+    assert main(["run", "--constraints", str(bad), "--no-sim"]) == 2
+    assert "ghost_box" in capsys.readouterr().err
+    bad.write_text('{"relation": ')
+    assert main(["run", "--constraints", str(bad), "--no-sim"]) == 2
+    assert "not valid JSON" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_run_given_constraints_without_simulation(tmp_path, capsys):
+    cs = tmp_path / "c.json"
+    cs.write_text(json.dumps([{"relation": "proximity", "parent": "base", "child": "red_box",
+                               "window": "terminal", "expression": "active"}]))
+    out = tmp_path / "run.json"
+    assert main(["run", "--constraints", str(cs), "--no-sim", "--json", str(out), "-q"]) == 0
+    data = json.loads(out.read_text())
+    assert data["parse"] is None and data["inference_ms"] is None
+    assert all(c["probability"] == 1.0 for c in data["constraints"])
+    assert len(data["constraints"]) == 5  # the given one plus four implicit collision constraints
+    assert data["plan"]["success"] and data["satisfied"] is True
+    t = data["trajectory"]["t"]
+    assert len(t) >= 2 and max(b - a for a, b in zip(t, t[1:])) <= 0.05 + 1e-9
+
+
+@pytest.mark.slow
+def test_run_infeasible_set_exits_3_naming_the_conflict(tmp_path, capsys):
+    cs = tmp_path / "c.json"
+    cs.write_text(json.dumps([{"relation": "proximity", "parent": "base", "child": "red_box"},
+                              {"relation": "proximity", "parent": "base", "child": "red_box",
+                               "expression": "inverted"}]))
+    out = tmp_path / "run.json"
+    assert main(["run", "--constraints", str(cs), "--json", str(out), "-q"]) == 3
+    data = json.loads(out.read_text())
+    assert data["plan"]["success"] is False and "red_box" in data["plan"]["message"]
+    assert data["conflicts"]
+
+
+@pytest.mark.slow
+def test_shell_grounds_lines_from_standard_input(monkeypatch, capsys):
+    monkeypatch.setattr("sys.stdin", io.StringIO("go to the green box\n:history\ngo to the box\n:quit\n"))
+    assert main(["shell"]) == 0
+    out = capsys.readouterr().out
+    assert "base within 0.8 m of green_box" in out
+    assert "1  go to the green box" in out
+    assert "fits several objects" in out
