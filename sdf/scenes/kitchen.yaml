@@ -1,8 +1,8 @@
-# A kitchen: appliances along the walls, a table in the middle, things on the floor.
+# A kitchen: appliances along the walls, a table with a chair, things on the floor.
 # Good for "go to the sink", "put your hand near the bottle", "approach the
-# left of the table", "touch the red box".
+# left of the table", "touch the red box", "face the fridge".
 robot: mobile_manipulator
-robot_pose: [0.0, -1.5, 1.57]
+robot_pose: [-0.5, -2.0, 1.57]
 workspace: [-4, 4, -4, 4]
 objects:
   - name: white_fridge
@@ -24,12 +24,12 @@ objects:
     type: table
     color: orange
     size: [0.8, 1.2, 0.75]
-    pose: [0.0, 1.0, 1.57]
+    pose: [1.2, 0.6, 1.57]
   - name: red_chair
     type: chair
     color: red
     size: [0.45, 0.45, 0.9]
-    pose: [1.2, 1.0, 3.14]
+    pose: [1.2, -0.35, 1.57]
   - name: green_bottle
     type: bottle
     color: green

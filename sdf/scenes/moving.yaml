@@ -10,13 +10,13 @@ objects:
     type: box
     color: blue
     size: [0.6, 0.5, 0.5]
-    pose: [2.5, -2.5, 0.0]
+    pose: [3.0, -2.0, 0.0]
     velocity: [0.0, 0.4]
   - name: red_box
     type: box
     color: red
     size: [0.4, 0.4, 0.4]
-    pose: [1.0, 2.0, 0.0]
+    pose: [1.0, 2.6, 0.0]
   - name: green_box
     type: box
     color: green
