@@ -1,0 +1,87 @@
+"""Factor evaluations (paper Table I) for "move near the red box and the blue crate".
+
+Counts, per phrase, the factors each model evaluates in the default scene
+(four objects), in the paper's small symbol space (base proximity at the end,
+"near" regions, no robot parts) and in the full SPEC space.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from drake_dcg.corpus.training import train
+from drake_dcg.experiments.common import corpus_path, model_available, table, write_report
+from drake_dcg.resources import default_scene_path
+from drake_dcg.scene.schema import load_scene
+from drake_dcg.world import WorldModel
+
+INSTRUCTION = "move near the red box and the blue crate"
+KINDS = (("dcg", "DCG"), ("hybrid", "Hybrid G3/DCG"), ("g3", "G3"))
+
+
+def _counts(model, world, space) -> dict[str, Any]:
+    g = model.ground(INSTRUCTION, world, space=space)
+    return {"phrases": [{"label": p.label, "text": p.text, "evaluations": p.factor_evaluations}
+                        for p in g.phrases],
+            "total": sum(p.factor_evaluations for p in g.phrases),
+            "explicit": sorted(c.describe() for c in g.explicit), "inference_ms": g.inference_ms}
+
+
+def run(out_dir: Path, *, quick: bool = False) -> Path:
+    from drake_dcg.inference.space import SpaceConfig, SymbolSpace
+
+    out_dir = Path(out_dir)
+    world = WorldModel.from_scene(load_scene(default_scene_path()))
+    # Corpus A has no NP conjunctions: train on corpus B, which has them.
+    b_path = corpus_path("B", out_dir, n=60 if quick else None)
+    spaces = {"paper": SymbolSpace.from_world(world, SpaceConfig.paper()),
+              "full": SymbolSpace.from_world(world, SpaceConfig())}
+    data: dict[str, Any] = {"instruction": INSTRUCTION, "models": {}}
+    for kind, _ in KINDS:
+        why = model_available(kind)
+        if why:
+            data["models"][kind] = {"error": why}
+            continue
+        try:
+            model = train(b_path, None, kind=kind, held_out=False)
+            data["models"][kind] = {name: _counts(model, world, sp) for name, sp in spaces.items()}
+        except Exception as e:
+            data["models"][kind] = {"error": f"{type(e).__name__}: {e}"}
+    sections = []
+    for space_name, desc in (("paper", "paper's space (Table I)"), ("full", "full SPEC space")):
+        phrases: list[tuple[str, str]] = []
+        for kind, _ in KINDS:
+            d = data["models"].get(kind, {})
+            if space_name in d:
+                phrases = [(p["label"], p["text"]) for p in d[space_name]["phrases"]]
+                break
+        rows = []
+        for i, (label, text) in enumerate(phrases):
+            row = [f"{label} \"{text}\""]
+            for kind, _ in KINDS:
+                d = data["models"].get(kind, {})
+                ps = d.get(space_name, {}).get("phrases", [])
+                row.append(ps[i]["evaluations"] if i < len(ps) else "-")
+            rows.append(row)
+        totals = ["**total**"] + [str(data["models"].get(k, {}).get(space_name, {}).get("total", "-"))
+                                  for k, _ in KINDS]
+        rows.append(totals)
+        sections.append(f"**{desc}** ({len(spaces[space_name].variables)} constraint variables, "
+                        f"{len(spaces[space_name].regions)} regions, {len(spaces[space_name].objects)} objects)\n\n"
+                        + table(["phrase"] + [n for _, n in KINDS], rows))
+    errors = "\n".join(f"- {n}: {data['models'][k]['error']}" for k, n in KINDS
+                       if "error" in data["models"].get(k, {}))
+    dcg = data["models"].get("dcg", {}).get("full", {})
+    body = f"""Factor evaluations per phrase for "{INSTRUCTION}" in the default scene (red_box, blue_crate,
+green_box, yellow_chair), models trained on corpus B. DCG evaluates each phrase's factors once per
+candidate grounding of that phrase given its children's groundings; G3 scores whole assignments.
+
+{chr(10).join(s + chr(10) for s in sections)}
+Inferred explicit set (DCG, full space): {', '.join(dcg.get('explicit', [])) or '-'}.
+
+The paper's Table I lists the same kind of counts for its own (smaller) symbol space; its absolute
+numbers depend on that space's size, so compare the growth (DCG linear in the space per phrase, G3
+multiplicative), not the values.
+{errors}
+"""
+    return write_report(out_dir, "evaluations", "Factor evaluations (paper Table I)", body, data)
