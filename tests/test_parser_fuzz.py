@@ -19,7 +19,7 @@ FRAGMENTS = ["go to", "the box", "near the table", "and", "the red chair", "whil
              "the biggest ball", "without touching", "in front of", "your hand", "keep clear of", "put"]
 # Generous per-call bound (the benchmark measures typical times of a few ms).
 BOUND_S = 2.0
-SETTINGS = dict(deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True)
+SETTINGS = dict(deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True, database=None)
 
 
 def _check(instruction: str) -> list[Phrase] | None:
@@ -97,8 +97,8 @@ def test_every_sentence_of_the_grammar_parses_back_to_its_tree(seed):
     (tree,) = _to_items(derivation, grammar.tag_of, words, list(range(len(words))))
     try:
         trees = parse(" ".join(words), k=50)
-    except OutOfScopeError:  # e.g. "turn near the box" (turning without "to")
-        assert "turn" in words
+    except OutOfScopeError as e:  # "turn near the box", "face back to the box": turning without a landmark
+        assert LEX.verb_base(e.phrase.split()[0]) in ("turn", "face", "look"), (words, e.phrase)
         return
     if len(trees) < 50:
         assert tree.bracketed() in [t.bracketed() for t in trees]

@@ -223,8 +223,8 @@ out_of_scope:
     phrases: [pick, picks, picking, pick up, grab, grabbing, carry, carrying, lift, lifting, grasp, grasping, take, fetch, drop, release]
   - what: turning without a landmark
     say: name what to face (e.g. "turn to the chair" or "face the table")
-    phrases: [turn, turning, rotate, rotating, spin, spinning, face left, face right, face back, face away,
-              look left, look right, look back, look away]
+    phrases: [turn, turning, rotate, rotating, spin, spinning, face left, face right, face back,
+              look left, look right, look back]
     unless_followed_by: [to, toward, towards]
   - what: moving without a landmark
     say: name a place relative to an object (e.g. "go to the left of the table" or "move behind the chair")
