@@ -348,7 +348,103 @@ def _register_shell(sub) -> None:
     p.set_defaults(func=cmd_shell)
 
 
+# -- corpus, train, experiment, bench --------------------------------------
+def cmd_corpus(args) -> int:
+    from drake_dcg.corpus import corpus_stats, generate, read_jsonl
+
+    out = Path(args.out)
+    path = generate(args.name, out, seed=args.seed, workers=args.workers, plan=args.plan, n=args.scenes,
+                    progress=not args.quiet)
+    records = read_jsonl(path, validate=False)
+    stats = corpus_stats(records)
+    _say(args, f"corpus {args.name}: {len(records)} examples written to {path}")
+    if args.verbose:
+        _say(args, json.dumps(stats, indent=2))
+    return EXIT_OK
+
+
+def cmd_train(args) -> int:
+    from drake_dcg.corpus import train
+
+    train(args.corpus, args.out, kind=args.kind, seed=args.seed, exclude_robot=args.exclude_robot,
+          dev_cases=args.dev_cases, progress=not args.quiet)
+    info_path = Path(args.out) / "training.json"
+    info = json.loads(info_path.read_text()) if info_path.exists() else {}
+    _say(args, f"{args.kind} model written to {args.out}")
+    if "held_out" in info:
+        h = info["held_out"]
+        _say(args, f"held-out accuracy {h['accuracy'] * 100:.1f} % ({h['correct']}/{h['n']})")
+    if "dev_cases" in info:
+        d = info["dev_cases"]
+        _say(args, f"dev-case accuracy {d['accuracy'] * 100:.1f} % ({d['correct']}/{d['n']})")
+    return EXIT_OK
+
+
+def cmd_experiment(args) -> int:
+    from drake_dcg.experiments import run
+
+    md = run(args.name, args.out, quick=args.quick)
+    _say(args, md.read_text(encoding="utf-8"))
+    _say(args, f"written to {md}")
+    return EXIT_OK
+
+
+def cmd_bench(args) -> int:
+    import importlib
+
+    module = importlib.import_module(f"drake_dcg.benchmarks.{args.name}")
+    return int(module.main(args.rest) or 0)
+
+
+def _register_workflow(sub) -> None:
+    p = sub.add_parser("corpus", help="generate a training corpus (seeded, reproducible)", formatter_class=RAW,
+                       epilog="examples:\n  drake-dcg corpus generate B --out corpus_b.jsonl --workers 2\n"
+                              "  drake-dcg corpus generate A --out corpus_a.jsonl --seed 3")
+    csub = p.add_subparsers(dest="corpus_command", metavar="ACTION", required=True)
+    g = csub.add_parser("generate", help="write corpus A (the paper's 384 examples) or B (>= 2000, wider)")
+    g.add_argument("name", choices=["A", "B"], help="A: 8 templates x 16 scenes x 3 instructions; B: wider language")
+    g.add_argument("--out", required=True, help="JSON Lines file to write (atomically)")
+    g.add_argument("--seed", type=int, default=0, help="corpus seed (default 0); each item derives its own")
+    g.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
+    g.add_argument("--scenes", type=int, help="generate only this many scenes (for quick tries)")
+    g.add_argument("--plan", action="store_true", help="also plan every set; drop and log unplannable ones")
+    g.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    g.add_argument("-v", "--verbose", action="store_true", help="print corpus statistics")
+    g.set_defaults(func=cmd_corpus)
+
+    p = sub.add_parser("train", help="fit a grounding model on a corpus and save it", formatter_class=RAW,
+                       epilog="examples:\n  drake-dcg train corpus_b.jsonl --out models/mine\n"
+                              "  drake-dcg train corpus_a.jsonl --kind hybrid --out /tmp/hybrid\n"
+                              "  drake-dcg ground \"go to the red box\" --model models/mine")
+    p.add_argument("corpus", help="a corpus JSON Lines file (drake-dcg corpus generate)")
+    p.add_argument("--out", required=True, help="model folder to write (JSON + npz with metadata)")
+    p.add_argument("--kind", default="dcg", choices=["dcg", "hybrid", "g3"], help="model kind (default dcg)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the train/test split (default 0)")
+    p.add_argument("--exclude-robot", help="leave this robot's examples out (the transfer experiment)")
+    p.add_argument("--dev-cases", help="also report accuracy on this SPEC section 7 cases file")
+    p.add_argument("-q", "--quiet", action="store_true")
+    p.set_defaults(func=cmd_train)
+
+    p = sub.add_parser("experiment", help="reproduce one of the paper's experiments", formatter_class=RAW,
+                       epilog="experiments: accuracy, runtime, evaluations, conjunction, transfer, dynamic, all\n\n"
+                              "examples:\n  drake-dcg experiment evaluations --out /tmp/exp\n"
+                              "  drake-dcg experiment all --out docs")
+    p.add_argument("name", help="experiment name, or all")
+    p.add_argument("--out", required=True, help="folder for the markdown table, JSON figures and PNG plots")
+    p.add_argument("--quick", action="store_true", help="small sizes, for a smoke run")
+    p.add_argument("-q", "--quiet", action="store_true")
+    p.set_defaults(func=cmd_experiment)
+
+    p = sub.add_parser("bench", help="speed benchmarks (figures as ratios to a baseline of the same run)",
+                       formatter_class=RAW,
+                       epilog="benchmarks: inference, planning, parse, build\n\n"
+                              "examples:\n  drake-dcg bench inference\n  drake-dcg bench planning")
+    p.add_argument("name", choices=["inference", "planning", "parse", "build"])
+    p.add_argument("rest", nargs=argparse.REMAINDER, help="options passed to the benchmark")
+    p.set_defaults(func=cmd_bench)
+
+
 def register(sub) -> None:
     """Add every subcommand of this module to the `drake-dcg` parser."""
-    for add in (_register_core, _register_shell):
+    for add in (_register_core, _register_workflow, _register_shell):
         add(sub)
