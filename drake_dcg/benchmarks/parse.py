@@ -1,0 +1,79 @@
+"""How long parsing takes (not a test).
+
+Prints the median wall time (ms) of `parse` (k=5) over the development
+instructions (target <= 5 ms) and over sentences of 20 and 40 tokens, each
+also as a ratio of tokenising the same sentences alone, measured in the same
+run (so the numbers compare across machines). The grammar is built once
+before timing (it is cached per lexicon); that one-off cost is printed too.
+
+    drake-dcg bench parse [--repeats N]
+"""
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+from drake_dcg.language import parser as parser_module
+from drake_dcg.language.parser import load_grammar, parse, tokenize
+from drake_dcg.lexicon import load_lexicon
+
+# The instructions of shared/cases/freeform.jsonl (the development set).
+FREEFORM = [
+    "move near the red box and the blue crate", "go to the green box", "drive away from the yellow chair",
+    "touch the red box", "face the yellow chair", "go to the biggest box", "approach the smallest box",
+    "walk to the ball", "go to the red box near the table", "move behind the blue box",
+    "drive to the front of the refrigerator", "go to the barrel and face the sink", "navigate to the orange cone",
+    "go near the pipe while staying away from the green cone", "walk to the left of the green chair",
+    "put your gripper near the table", "approach the blue box",
+]
+LONG = {
+    20: ["go to the red box near the table and face the chair while avoiding the big cone near the sink",
+         "approach the biggest red box that is behind the small chair near the sink to the left of the fridge",
+         "touch the red box the blue crate and the green ball without touching the big chair near the red table"],
+    40: ["go to the box near the table behind the chair next to the sink in front of the fridge "
+         "to the left of the cone by the ball while avoiding the big barrel near the red couch and the pipe",
+         "go to the red box near the table and face the chair while avoiding the cone and touch the ball "
+         "that is behind the couch near the sink with your gripper without touching the big blue chair near the pipe",
+         "go to the box " + " ".join(["near the red table"] * 9)],
+}
+
+
+def _median_ms(fn, sentences, repeats: int) -> float:
+    """Median over repeats of the mean time per sentence."""
+    for s in sentences:
+        fn(s)
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        for s in sentences:
+            fn(s)
+        times.append((time.perf_counter() - t) / len(sentences))
+    return 1e3 * statistics.median(times)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=20)
+    args = ap.parse_args(argv)
+    lex = load_lexicon()
+    parser_module._CACHE.clear()
+    t = time.perf_counter()
+    load_grammar(lex)
+    print(f"grammar build (once per lexicon): {1e3 * (time.perf_counter() - t):.1f} ms")
+    for s in FREEFORM + LONG[20] + LONG[40]:
+        parse(s)  # every benchmark sentence parses
+    for n, sentences in LONG.items():
+        assert all(len(tokenize(s)) == n for s in sentences), n
+    print(f"{'set':<22}{'tokens':>7}{'parse ms':>10}{'tokenize ms':>13}{'ratio':>9}")
+    rows = [("freeform (17)", FREEFORM), ("20 tokens (3)", LONG[20]), ("40 tokens (3)", LONG[40])]
+    for name, sentences in rows:
+        mean_len = statistics.mean(len(tokenize(s)) for s in sentences)
+        p = _median_ms(parse, sentences, args.repeats)
+        tk = _median_ms(tokenize, sentences, args.repeats)
+        print(f"{name:<22}{mean_len:>7.1f}{p:>10.2f}{tk:>13.4f}{p / tk:>9.0f}x")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
