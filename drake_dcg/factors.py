@@ -131,6 +131,59 @@ class LogLinearModel:
         return np.argmax(self.decision_function(X), axis=1)
 
 
+class GroupedBilinearModel:
+    """Softmax over the candidates of each group (one variable over whole groundings, as G3's
+    trajectory variable), score(candidate r of group p) = sum_{l in L_p, t in C_r} W[l, t].
+
+    Trained without materialising the lang x template conjunctions: per group, v_p = L_p W,
+    scores = C_r . v_p. `counts` weights duplicate candidates inside a group.
+    """
+
+    def __init__(self, l2: float = 1.0, max_iter: int = 500, tol: float = 1e-7):
+        self.l2 = l2
+        self.max_iter = max_iter
+        self.tol = tol
+
+    @staticmethod
+    def objective(w, L, Cm, group, counts, gold, l2):
+        n_lang, n_t = L.shape[1], Cm.shape[1]
+        W = w.reshape(n_lang, n_t)
+        V = np.asarray(L @ W)  # groups x templates
+        rows = np.repeat(np.arange(Cm.shape[0]), np.diff(Cm.indptr))
+        contrib = V[group[rows], Cm.indices] * Cm.data
+        s = np.bincount(rows, weights=contrib, minlength=Cm.shape[0])
+        n_groups = L.shape[0]
+        m = np.full(n_groups, -np.inf)
+        np.maximum.at(m, group, s)
+        e = counts * np.exp(s - m[group])
+        z = np.bincount(group, weights=e, minlength=n_groups)
+        lse = m + np.log(z)
+        loss = float(np.sum(lse - s[gold])) + 0.5 * l2 * float(np.dot(w, w))
+        p = e / z[group]
+        p[gold] -= 1.0
+        G = np.bincount(group[rows] * n_t + Cm.indices, weights=p[rows] * Cm.data,
+                        minlength=n_groups * n_t).reshape(n_groups, n_t)
+        grad = np.asarray(L.T @ G).ravel() + l2 * w
+        return loss, grad
+
+    def fit(self, L, Cm, group, counts, gold) -> "GroupedBilinearModel":
+        L = sp.csr_matrix(L, dtype=float)
+        Cm = sp.csr_matrix(Cm, dtype=float)
+        group = np.asarray(group, dtype=np.int64)
+        counts = np.asarray(counts, dtype=float)
+        gold = np.asarray(gold, dtype=np.int64)
+        w0 = np.zeros(L.shape[1] * Cm.shape[1])
+        if L.shape[0]:
+            with blas_threads(1):
+                res = minimize(self.objective, w0, args=(L, Cm, group, counts, gold, self.l2), jac=True,
+                               method="L-BFGS-B", options={"maxiter": self.max_iter, "gtol": self.tol,
+                                                           "ftol": 1e-10})
+            w0 = res.x
+            self.n_iter_ = int(res.nit)
+        self.coef_ = w0.reshape(L.shape[1], Cm.shape[1])
+        return self
+
+
 # ---------------------------------------------------------------------------
 # Model folders
 

@@ -78,3 +78,24 @@ def test_folder_round_trip_and_damage(tmp_path):
     assert issubclass(ModelFormatError, ValueError)
     doc = json.loads((tmp_path / "m2" / "model.json").read_text())
     assert "drake_dcg" in doc["package_versions"]
+
+
+def test_grouped_bilinear_gradient_and_fit():
+    from drake_dcg.factors import GroupedBilinearModel
+
+    rng = np.random.default_rng(3)
+    n_groups, n_lang, n_t = 5, 4, 6
+    L = sp.csr_matrix((rng.random((n_groups, n_lang)) < 0.6).astype(float))
+    sizes = rng.integers(2, 5, size=n_groups)
+    group = np.repeat(np.arange(n_groups), sizes)
+    Cm = sp.csr_matrix((rng.random((len(group), n_t)) < 0.4).astype(float))
+    counts = rng.integers(1, 3, size=len(group)).astype(float)
+    offsets = np.concatenate([[0], np.cumsum(sizes)])
+    gold = offsets[:-1] + rng.integers(0, sizes)
+    w0 = rng.normal(size=n_lang * n_t)
+    f = lambda v: GroupedBilinearModel.objective(v, L, Cm, group, counts, gold, 0.3)[0]
+    g = lambda v: GroupedBilinearModel.objective(v, L, Cm, group, counts, gold, 0.3)[1]
+    assert check_grad(f, g, w0) < 1e-4 * max(1.0, np.linalg.norm(g(w0)))
+    m = GroupedBilinearModel(l2=0.3).fit(L, Cm, group, counts, gold)
+    assert m.coef_.shape == (n_lang, n_t)
+    assert f(m.coef_.ravel()) < f(np.zeros(n_lang * n_t))

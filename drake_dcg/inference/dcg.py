@@ -73,10 +73,13 @@ class _SceneCache:
 class _Alternatives:
     """One phrase's factor outputs in one context: log-probabilities and its beam alternatives."""
 
-    __slots__ = ("logp", "alts", "evals")
+    __slots__ = ("logp", "alts", "evals", "value_logp")
 
-    def __init__(self, logp: np.ndarray, alts: list[tuple[Any, float]], evals: int):
+    def __init__(self, logp: np.ndarray, alts: list[tuple[Any, float]], evals: int,
+                 value_logp: dict | None = None):
         self.logp, self.alts, self.evals = logp, alts, evals
+        # models whose phrase variable is one unknown over sets (Hybrid, G3): log p of each value kept
+        self.value_logp = value_logp
 
 
 def alternatives(logp: np.ndarray, width: int, as_set: bool) -> list[tuple[Any, float]]:
@@ -239,10 +242,8 @@ class DCG:
                 key = (info.index, tuple(g[k] for k in info.eff_children))
                 alt = cache.get(key)
                 if alt is None:
-                    logp, n = self._factor_logp(info, infos, g, scene)
-                    alt = _Alternatives(logp, alternatives(logp, width, info.kind != "VP"), n)
-                    cache[key] = alt
-                    evals[info.index] += n
+                    alt = cache[key] = self._phrase_alternatives(info, infos, g, scene, width)
+                    evals[info.index] += alt.evals
                 for grounding, lp in alt.alts:
                     g2 = list(g)
                     g2[info.index] = grounding
@@ -259,6 +260,11 @@ class DCG:
         score, g = states[0]
         return score, g, infos, cache, evals
 
+    def _phrase_alternatives(self, info, infos, g, scene: _SceneCache, width: int) -> _Alternatives:
+        """A phrase's factors in one context and its `width` best groundings."""
+        logp, n = self._factor_logp(info, infos, g, scene)
+        return _Alternatives(logp, alternatives(logp, width, info.kind != "VP"), n)
+
     def _phrase_results(self, infos, g, cache, evals, space: SymbolSpace):
         out = []
         probs: dict[Constraint, float] = {}
@@ -271,12 +277,16 @@ class DCG:
                 syms = []
                 for var, v in val:
                     c = space.constraint(var, v)
-                    p = float(np.exp(alt.logp[var, v]))
+                    p = float(np.exp(alt.value_logp[val])) if alt.value_logp is not None \
+                        else float(np.exp(alt.logp[var, v]))
                     syms.append((c, p))
                     probs[c] = max(p, probs.get(c, 0.0))
             else:
                 pool = space.objects if info.kind == "NP" else space.regions
-                syms = [(pool[i], float(np.exp(alt.logp[i, 1]))) for i in sorted(val)]
+                if alt.value_logp is not None:
+                    syms = [(pool[i], float(np.exp(alt.value_logp[val]))) for i in sorted(val)]
+                else:
+                    syms = [(pool[i], float(np.exp(alt.logp[i, 1]))) for i in sorted(val)]
             out.append(PhraseGrounding(info.label, info.text, info.phrase.span, tuple(syms), evals[info.index]))
         return out, probs
 
@@ -412,7 +422,11 @@ class DCG:
             world = WorldModel.from_scene(ex.scene)
             scene = self._scene(world)
             infos = F.analyse(tree, classes)
-            gold = self._gold(ex, infos, scene.space)
+            try:
+                gold = self._gold(ex, infos, scene.space)
+            except ExampleFormatError as e:  # annotations outside this model's symbol space
+                self.fit_skipped_.append((ex.id, str(e)))
+                continue
             context = [v if v is not None else (() if i.kind == "VP" else frozenset()) for v, i in zip(gold, infos)]
             for info in infos:
                 if info.kind is None or gold[info.index] is None:
