@@ -41,6 +41,15 @@ class HybridG3DCG(DCG):
         super().__init__(beam_width, k_parses, l2, max_iter, space, lexicon)
         self.power_set_max = power_set_max
 
+    @classmethod
+    def from_dcg(cls, dcg: DCG, power_set_max: int = 6) -> "HybridG3DCG":
+        """A hybrid sharing a fitted DCG's factors (its training is the DCG's)."""
+        dcg._check_fitted()
+        model = cls(dcg.beam_width, dcg.k_parses, dcg.l2, dcg.max_iter, dcg.space, dcg.lexicon, power_set_max)
+        for name in ("lexicon_", "vocab_", "templates_", "weights_", "n_examples_", "training_digest_"):
+            setattr(model, name, getattr(dcg, name))
+        return model
+
     def _set_size(self, info, infos) -> int:
         """How many elements a set value may need: the number of conjuncts below (1 without a conjunction)."""
         def conjuncts(i: int) -> int:

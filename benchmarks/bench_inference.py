@@ -1,0 +1,147 @@
+"""How long grounding takes (not a test): DCG beside the HybridG3DCG and G3 baselines.
+
+Prints, for each model, the median inference time (ms, grounding alone, parse
+excluded, a fresh world snapshot each call so per-scene features are
+included) over the development cases (tests/data/cases/freeform.jsonl) and
+over instructions in a synthetic 50-object scene; then the fitted slope of
+time against the number of candidate groundings (scenes of 4..50 objects)
+and the baselines' times and slopes as ratios of the DCG's (comparable
+across machines). Targets: DCG median <= 5 ms on the dev cases, <= 15 ms at
+50 objects.
+
+    .venv/bin/python benchmarks/bench_inference.py [--repeats N] [--g3-scenes N] [--sizes 4,8,16,32,50]
+
+The DCG is the shipped default model (trained if absent); the hybrid shares
+its factors; G3 is trained on a small generated corpus B.
+"""
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from drake_dcg.cases import load_cases
+from drake_dcg.inference import DCG, load_model
+from drake_dcg.inference.g3 import G3
+from drake_dcg.inference.hybrid import HybridG3DCG
+from drake_dcg.language.parser import parse_scored
+from drake_dcg.lexicon import load_lexicon
+from drake_dcg.resources import default_model_dir
+from drake_dcg.scene.schema import parse_scene
+from drake_dcg.world import WorldModel
+
+ROOT = Path(__file__).resolve().parents[1]
+CASES = ROOT / "tests" / "data" / "cases" / "freeform.jsonl"
+
+
+def synthetic_scene(n: int):
+    """n objects on a 2.4 m grid around the robot, each a distinct (colour, type) pair."""
+    lex = load_lexicon()
+    types = [t for t in lex.types]
+    colors = list(lex.colors)
+    pairs = [(c, t) for t in types for c in colors][: max(n, 1)]
+    spots = [(x, y) for r in range(1, 8) for x in range(-r, r + 1) for y in range(-r, r + 1)
+             if max(abs(x), abs(y)) == r]
+    objects = []
+    for i, (c, t) in enumerate(pairs[:n]):
+        x, y = spots[i]
+        objects.append({"name": f"{c}_{t}_{i}", "type": t, "color": c, "pose": [2.4 * x, 2.4 * y, 0.0]})
+    scene = parse_scene({"workspace": [-20, 20, -20, 20], "objects": objects}, f"synthetic {n}")
+    words = {t: lex.types[t].words[0] for t in types}
+    o = scene.objects
+    say = lambda k: f"the {o[k].color} {words[o[k].type]}"
+    instructions = [f"go to {say(0)}", f"face {say(1 % n)}", f"move near {say(0)} and {say(2 % n)}",
+                    f"go to the left of {say(3 % n)}", f"touch {say(1 % n)}",
+                    f"go near {say(0)} while staying away from {say(n - 1)}"]
+    return scene, instructions
+
+
+FAILURES: dict[str, int] = {}
+
+
+def time_model(model, items, repeats: int) -> tuple[float, int]:
+    """Median inference ms over (instruction, world, parses) items, each run with cold scene caches.
+    Groundings that raise (an error is an answer too) are counted in FAILURES, not timed."""
+    times, evals = [], []
+    for instruction, world, parses in items:
+        for _ in range(repeats):
+            model.__dict__.pop("_scene_cache", None)
+            model.__dict__.pop("_traj_cache", None)
+            try:
+                g = model.ground(instruction, world, parses=parses)
+            except ValueError:
+                FAILURES[model.kind] = FAILURES.get(model.kind, 0) + 1
+                continue
+            times.append(g.inference_ms)
+            evals.append(g.total_factor_evaluations)
+    return (statistics.median(times) if times else float("nan")), int(np.median(evals) if evals else 0)
+
+
+def g3_model(n_scenes: int) -> G3:
+    from drake_dcg.corpus import generate_examples
+    from drake_dcg.corpus.io import load_examples
+
+    records = generate_examples("B", seed=1, n=n_scenes, progress=False)
+    examples = load_examples(Path("."), records)
+    return G3().fit(examples)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--g3-scenes", type=int, default=30, help="scenes of corpus B to train G3 on")
+    ap.add_argument("--sizes", default="4,8,16,32,50")
+    args = ap.parse_args(argv)
+
+    try:
+        dcg = load_model(default_model_dir())
+    except ValueError as e:
+        print(f"no shipped model ({e}); train one with drake_dcg.corpus.train", file=sys.stderr)
+        return 1
+    hybrid = HybridG3DCG.from_dcg(dcg)
+    t0 = time.perf_counter()
+    g3 = g3_model(args.g3_scenes)
+    print(f"G3 trained on {g3.n_examples_} generated examples in {time.perf_counter() - t0:.1f} s")
+    models = {"dcg": dcg, "hybrid": hybrid, "g3": g3}
+
+    cases = load_cases(CASES)
+    dev = [(c.instruction, WorldModel.from_scene(c.scene), parse_scored(c.instruction, k=dcg.k_parses))
+           for c in cases]
+    print(f"\ndev cases ({len(dev)}): median inference ms (factor evaluations)")
+    base = None
+    for name, m in models.items():
+        ms, ev = time_model(m, dev, args.repeats)
+        base = base or ms
+        print(f"  {name:7s} {ms:8.2f} ms  x{ms / base:6.1f}  ({ev} factors)")
+
+    sizes = [int(s) for s in args.sizes.split(",")]
+    per_size = {name: [] for name in models}
+    cand = []
+    for n in sizes:
+        scene, instructions = synthetic_scene(n)
+        world = WorldModel.from_scene(scene)
+        items = [(s, world, parse_scored(s, k=dcg.k_parses)) for s in instructions]
+        cand.append(n + 2 + 6 * n + 14 * n)  # objects + parts, regions, constraint variables
+        for name, m in models.items():
+            reps = args.repeats if name != "g3" or n <= 16 else 1
+            per_size[name].append(time_model(m, items, reps)[0])
+    print(f"\nsynthetic scenes: median inference ms by number of objects {sizes}")
+    for name in models:
+        print(f"  {name:7s} " + "  ".join(f"{t:9.2f}" for t in per_size[name]))
+    n50 = sizes.index(50) if 50 in sizes else len(sizes) - 1
+    print(f"\nDCG at {sizes[n50]} objects: {per_size['dcg'][n50]:.2f} ms (target <= 15 ms)")
+    if FAILURES:
+        print(f"groundings that raised (not timed): {FAILURES}")
+    slopes = {name: float(np.polyfit(cand, per_size[name], 1)[0]) for name in models}
+    print("fitted slope of time vs candidates (ms per candidate), and as a ratio of the DCG's:")
+    for name, s in slopes.items():
+        print(f"  {name:7s} {s:10.5f}  x{s / slopes['dcg']:8.1f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
