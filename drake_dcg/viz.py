@@ -101,3 +101,46 @@ def plot_run(scene, constraints: Sequence[Constraint], trajectory: dict | None, 
     fig.savefig(out)
     plt.close(fig)
     return out
+
+
+def goal_region_mesh(world: WorldModel, constraints: Sequence[Constraint], *, cell: float = 0.05,
+                     z: float = 0.005) -> tuple[np.ndarray, np.ndarray] | None:
+    """The goal region (terminal base constraints within the path ones) as a flat triangle mesh.
+
+    Returns (vertices 3xN, faces 3xM) for Meshcat.SetTriangleMesh, or None when
+    the set constrains no base position (e.g. only a gripper relation).
+    """
+    if not any(c.parent == "base" and c.window == "terminal" and c.relation != "orientation" for c in constraints):
+        return None
+    x0, x1, y0, y1 = world.workspace
+    xs = np.arange(x0 + cell / 2, x1, cell)
+    ys = np.arange(y0 + cell / 2, y1, cell)
+    mask = base_region_mask(world, constraints, "terminal", xs, ys) & base_region_mask(world, constraints, "path",
+                                                                                      xs, ys)
+    iy, ix = np.nonzero(mask)
+    if len(ix) == 0:
+        return None
+    h = cell / 2
+    cx, cy = xs[ix], ys[iy]
+    corners = np.stack([np.stack([cx - h, cy - h]), np.stack([cx + h, cy - h]),
+                        np.stack([cx + h, cy + h]), np.stack([cx - h, cy + h])], axis=0)  # 4 x 2 x n
+    n = len(ix)
+    vertices = np.concatenate([corners[k] for k in range(4)], axis=1)  # 2 x 4n, corner-major
+    vertices = np.vstack([vertices, np.full((1, 4 * n), z)])
+    idx = np.arange(n)
+    a, b, c, d = idx, idx + n, idx + 2 * n, idx + 3 * n
+    faces = np.hstack([np.stack([a, b, c]), np.stack([a, c, d])])
+    return vertices, faces
+
+
+def draw_goal_region(meshcat, world: WorldModel, constraints: Sequence[Constraint],
+                     path: str = "/drake_dcg/goal_region") -> bool:
+    """Shade the goal region on the floor of a Meshcat scene; False if there is none to draw."""
+    from pydrake.geometry import Rgba
+
+    mesh = goal_region_mesh(world, constraints)
+    if mesh is None:
+        return False
+    vertices, faces = mesh
+    meshcat.SetTriangleMesh(path, vertices, faces, Rgba(0.3, 0.69, 0.31, 0.45))
+    return True
