@@ -191,3 +191,49 @@ def test_example_json_round_trip(tmp_path):
     save_examples(tmp_path / "ex.jsonl", exs)
     back = load_examples(tmp_path / "ex.jsonl")
     assert [e.to_dict() for e in back] == [e.to_dict() for e in exs]
+
+
+
+def _relational_scene():
+    from drake_dcg.scene.schema import parse_scene
+
+    return parse_scene({"objects": [
+        {"name": "desk_1", "type": "table", "color": "white", "pose": [3.0, 2.0, 0.0]},
+        {"name": "box_near", "type": "box", "color": "green", "pose": [3.0, 0.8, 0.0]},
+        {"name": "box_far", "type": "box", "color": "green", "pose": [-3.0, -1.0, 0.0]},
+        {"name": "stool", "type": "chair", "color": "black", "pose": [-3.0, 2.0, 0.0]},
+    ]}, "relational test scene")
+
+
+def test_kbest_parses_pick_the_attachment_that_grounds():
+    """'go to the green box near the table' parses two ways; only the relational NP picks one box."""
+    s = _relational_scene()
+    train = training_set() + [
+        example_from_tree(
+            "rel", s,
+            "(S (VP (VB go) (PP (TO to) (NP (NP (DT the) (JJ green) (NN box)) (PP (IN near) (NP (DT the) (NN stool)))))))",
+            [[prox("box_far")], [("near", "box_far")], ["box_far"], ["box_near", "box_far"],
+             [("near", "stool")], ["stool"]]),
+        example_from_tree(
+            "rel2", s,
+            "(S (VP (VB approach) (NP (NP (DT the) (NN box)) (SBAR (WDT that) (VBZ is) (PP (IN near) (NP (DT the) (NN desk)))))))",
+            [[prox("box_near")], ["box_near"], ["box_near", "box_far"], [("near", "desk_1")], ["desk_1"]]),
+    ]
+    m = DCG().fit(train)
+    g = m.ground("go to the green box near the table", WorldModel.from_scene(s))
+    assert set(g.explicit) == {prox("box_near")}
+    assert g.parse_ms is not None and g.parse_ms >= 0 and g.parses_tried >= 2
+    assert "(NP (NP (DT the) (JJ green) (NN box)) (PP (IN near)" in g.parse.bracketed()
+
+
+def test_evaluate_reports_errors_as_wrong(model):
+    from drake_dcg.cases import Case
+    from drake_dcg.inference.evaluate import evaluate
+
+    good = Case("ok", SCENE, "approach the red box", tuple(with_implicit_constraints([prox("red_box")], WORLD.names)))
+    bad = Case("amb", SCENE, "go to the box", ())
+    r = evaluate(model, [good, bad])
+    assert (r["n"], r["correct"], r["accuracy"]) == (2, 1, 0.5)
+    assert r["cases"][0]["correct"] and r["cases"][0]["error"] is None
+    assert not r["cases"][1]["correct"] and "AmbiguousReferenceError" in r["cases"][1]["error"]
+    assert set(r["cases"][1]) == {"id", "correct", "predicted", "expected", "error"}
