@@ -107,7 +107,7 @@ def test_table_one_factor_counts_on_the_paper_space():
     space = SpaceConfig.paper()
     counts = {}
     for cls, kw in ((DCG, {}), (HybridG3DCG, {}), (G3, {"trajectory_candidates": paper_trajectories})):
-        model = cls(beam_width=1, space=space, **kw).fit(near_set())
+        model = cls(space=space, **kw).fit(near_set())  # default beam: counts are per evaluation
         g = model.ground("x", WORLD, parses=[phrase_from_bracketed(CONJ)])
         assert set(g.explicit) == {prox("red_box"), prox("blue_crate")}, cls
         counts[cls.kind] = g.factor_evaluations

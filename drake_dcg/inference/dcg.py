@@ -232,7 +232,8 @@ class DCG:
         infos = F.analyse(tree, F.WordClasses(self._lexicon()))
         width = max(1, int(self.beam_width))
         cache: dict[tuple, _Alternatives] = {}
-        evals = [0] * len(infos)
+        evals = [0] * len(infos)  # factors of one evaluation of the phrase (the paper's Table I)
+        contexts = [0] * len(infos)  # how many children's contexts the beam evaluated it in
         states: list[tuple[float, list[Any]]] = [(0.0, [None] * len(infos))]
         for info in infos:
             if info.kind is None:
@@ -243,7 +244,8 @@ class DCG:
                 alt = cache.get(key)
                 if alt is None:
                     alt = cache[key] = self._phrase_alternatives(info, infos, g, scene, width)
-                    evals[info.index] += alt.evals
+                    evals[info.index] = max(evals[info.index], alt.evals)
+                    contexts[info.index] += 1
                 for grounding, lp in alt.alts:
                     g2 = list(g)
                     g2[info.index] = grounding
@@ -258,7 +260,7 @@ class DCG:
                 if len(states) >= width:
                     break
         score, g = states[0]
-        return score, g, infos, cache, evals
+        return score, g, infos, cache, (evals, contexts)
 
     def _phrase_alternatives(self, info, infos, g, scene: _SceneCache, width: int) -> _Alternatives:
         """A phrase's factors in one context and its `width` best groundings."""
@@ -266,6 +268,7 @@ class DCG:
         return _Alternatives(logp, alternatives(logp, width, info.kind != "VP"), n)
 
     def _phrase_results(self, infos, g, cache, evals, space: SymbolSpace):
+        evals, contexts = evals
         out = []
         probs: dict[Constraint, float] = {}
         for info in infos:
@@ -287,7 +290,8 @@ class DCG:
                     syms = [(pool[i], float(np.exp(alt.value_logp[val]))) for i in sorted(val)]
                 else:
                     syms = [(pool[i], float(np.exp(alt.logp[i, 1]))) for i in sorted(val)]
-            out.append(PhraseGrounding(info.label, info.text, info.phrase.span, tuple(syms), evals[info.index]))
+            out.append(PhraseGrounding(info.label, info.text, info.phrase.span, tuple(syms), evals[info.index],
+                                       contexts[info.index]))
         return out, probs
 
     def _check_references(self, infos, g, space: SymbolSpace) -> None:

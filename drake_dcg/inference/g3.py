@@ -230,20 +230,24 @@ class G3(HybridG3DCG):
     # -- per-scene trajectories ------------------------------------------------
     def _trajectories(self, scene):
         cache = self.__dict__.setdefault("_traj_cache", {})
-        hit = cache.get(scene.world)
+        key = (scene.world, scene.space.config)
+        hit = cache.get(key)
         if hit is None:
             make = self.trajectory_candidates or endpoint_candidates
-            cands = list(make(scene.world))
-            R = trajectory_relations(cands, scene.world)
             space = scene.space
-            sets = []
-            for c in cands:
-                sets.append(tuple(sorted((space.variable_index(x.key), VALUES.index(x.expression))
-                                         for x in c.constraints)))
+            cands, sets = [], []
+            for c in make(scene.world):
+                try:  # candidates planned for constraints outside this space are not groundings here
+                    sets.append(tuple(sorted((space.variable_index(x.key), VALUES.index(x.expression))
+                                             for x in c.constraints)))
+                except ValueError:
+                    continue
+                cands.append(c)
+            R = trajectory_relations(cands, scene.world)
             sizes = np.array([len(c.constraints) for c in cands])
             if len(cache) > 16:
                 cache.clear()
-            hit = cache[scene.world] = (cands, R, sets, sizes)
+            hit = cache[key] = (cands, R, sets, sizes)
         return hit
 
     def _vp_matrix(self, info, infos, g, scene) -> sp.csr_matrix:

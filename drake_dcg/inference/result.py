@@ -20,12 +20,13 @@ class PhraseGrounding:
     text: str
     span: tuple[int, int]
     symbols: tuple[tuple[Any, float], ...]
-    factor_evaluations: int = 0
+    factor_evaluations: int = 0  # factors in one evaluation of this phrase (the paper's Table I)
+    contexts: int = 1  # children's groundings the beam evaluated it under
 
     def to_dict(self) -> dict[str, Any]:
         return {"label": self.label, "text": self.text, "span": list(self.span),
                 "symbols": [{**s.to_dict(), "probability": round(p, 6)} for s, p in self.symbols],
-                "factor_evaluations": self.factor_evaluations}
+                "factor_evaluations": self.factor_evaluations, "contexts": self.contexts}
 
 
 @dataclass(frozen=True)
@@ -34,8 +35,10 @@ class Grounding:
 
     `constraints` holds the inferred constraints and SPEC section 5's implicit
     collision constraints (added by rule after inference, probability 1.0).
-    `factor_evaluations` counts the factors evaluated per phrase (the paper's
-    Table I), in the order of `phrases`; `inference_ms` is the grounding alone.
+    `factor_evaluations` counts the factors of one evaluation per phrase (the
+    paper's Table I), in the order of `phrases`; the beam may evaluate a phrase
+    under several children's groundings (`PhraseGrounding.contexts`), which
+    `total_factor_evaluations` includes; `inference_ms` is the grounding alone.
     """
 
     instruction: str
@@ -64,7 +67,7 @@ class Grounding:
 
     @property
     def total_factor_evaluations(self) -> int:
-        return sum(self.factor_evaluations)
+        return sum(p.factor_evaluations * p.contexts for p in self.phrases)
 
     def to_json(self, world: WorldModel) -> dict[str, Any]:
         """SPEC section 6's `ground --json` object (the keys up to `scene`)."""
