@@ -28,7 +28,6 @@ from dataclasses import dataclass, field, replace
 from typing import Sequence
 
 import numpy as np
-from pydrake.math import BsplineBasis
 from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.planning import KinematicTrajectoryOptimization
 from pydrake.solvers import SnoptSolver, SolverOptions
@@ -61,12 +60,15 @@ class PlannerOptions:
     max_duration_s: float = 40.0
     duration_weight: float = 1.0
     path_length_weight: float = 0.1
-    snopt_time_limit_s: float = 3.0
-    snopt_major_iterations: int = 300
+    snopt_time_limit_s: float = 1.0
+    time_budget_s: float = 10.0       # stop trying further seeds after this long
+    accept_tol: float = 1e-2          # constraint violation accepted from the optimiser before the dense check
+    refinements: int = 2              # re-solves with constraints added where the dense check failed
+    grid_step_m: float = 0.1          # resolution of the detour search that seeds a second try
+    snopt_major_iterations: int = 150
     settle_s: float = 0.5             # the motion is judged this long after it ends (moving objects keep going)
     two_stage: bool = True            # solve without collisions first (STYLE.md)
     predict_motion: bool = True       # False: plan as if every object stood still (for comparisons)
-    check_collision_m: float = 0.02   # SPEC contact threshold used by the dense check
 
 
 @dataclass
@@ -138,7 +140,11 @@ class _Problem:
         self.gp = rel.GripperPoint(plant, self.pc_scratch, pp.robot_instance)
         self.moving_fp = {n: rel.MovingFootprint(world.object(n), prediction.stop_time(world, n))
                           for n in sorted(self.moving)}
-        self.robot_radius = 0.5 * math.hypot(*ROBOT_FOOTPRINTS.get(world.robot, (0.62, 0.62)))
+        # Horizontal reach of the robot around the base origin in its nominal posture (base or arm).
+        plant.SetPositions(self.pc_scratch, self.nominal_q())
+        p_g = plant.GetFrameByName("gripper", pp.robot_instance).CalcPoseInWorld(self.pc_scratch).translation()
+        arm_reach = float(np.linalg.norm(p_g[:2] - self.bm.xy(self.nominal_q()))) + 0.06
+        self.robot_radius = max(0.5 * math.hypot(*ROBOT_FOOTPRINTS.get(world.robot, (0.62, 0.62))), arm_reach)
         # Encoded relations.
         self.terminal = []   # (Constraint, drake constraint, context kind)
         self.path = []
@@ -276,8 +282,6 @@ def _rot(a: float) -> np.ndarray:
 
 def _joint_names(plant) -> list[str]:
     names = [""] * plant.num_positions()
-    for i in range(plant.num_joints()):
-        j = plant.get_joint(plant.GetJointIndices()[i]) if False else None
     for ji in plant.GetJointIndices():
         j = plant.get_joint(ji)
         for k in range(j.num_positions()):
@@ -382,6 +386,7 @@ def _duration_guess(world: WorldModel, cs) -> float:
 
 
 def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None, check_at=None) -> PlanResult:
+    t_start = time.perf_counter()
     prob = _Problem(world, cs, T_pred, options, q_start)
     failures = []
     seeds = prob.seeds()
@@ -394,10 +399,18 @@ def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None, 
             failures.append(("ik", bad))
             continue
         attempts += 1
-        out = _solve_trajectory(prob, q_goal, i, v_start, fixed_duration, check_at)
-        if isinstance(out, PlanResult):
-            return out
-        failures.append(out)
+        # The straight line may run through an obstacle the optimiser cannot push it off: when a
+        # grid search finds the way around, seed along that detour first, then the straight line.
+        detour = _grid_seed(prob, q_goal)
+        guesses = [detour, None] if detour is not None else [None]
+        for guess in guesses:
+            out = _solve_trajectory(prob, q_goal, i, v_start, fixed_duration, check_at, guess_points=guess)
+            if isinstance(out, PlanResult):
+                return out
+            failures.append(out)
+        if time.perf_counter() - t_start > options.time_budget_s:
+            failures.append(("time", [f"planning time budget of {options.time_budget_s:g} s spent"]))
+            break
     stage, names = failures[-1] if failures else ("ik", [])
     names = list(dict.fromkeys(names))
     what = "no terminal configuration" if all(f[0] == "ik" for f in failures) else f"trajectory failed ({stage})"
@@ -429,14 +442,17 @@ def _solve_ik(prob: _Problem, seed: np.ndarray, attempt: int):
     target[[bm.ix, bm.iy, bm.iyaw]] = prob.q0[[bm.ix, bm.iy, bm.iyaw]]
     prog.AddQuadraticErrorCost(np.diag(w), target, q)
     prog.SetInitialGuess(q, seed)
+    _t = time.perf_counter()
     result = SnoptSolver().Solve(prog, seed, _snopt_options(o))
     ok, names = _feasible(prog, result)
+    _debug(f"ik seed {attempt}: {result.get_solution_result()} {time.perf_counter() - _t:.3f} s")
     if not ok:
         return None, names
     return result.GetSolution(q), []
 
 
-def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start, fixed_duration, check_at=None):
+def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start, fixed_duration, check_at=None,
+                      guess_points: np.ndarray | None = None):
     o, plant, nq, bm = prob.options, prob.plant, prob.nq, prob.bm
     n = o.num_control_points
     trajopt = KinematicTrajectoryOptimization(nq, n, 4)
@@ -507,10 +523,13 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
                                                         f"base clear of moving {name} at s={s:.2f}"), xvars)
 
     # Initial guess: straight line to the IK goal, duration from the base distance.
-    d_base = np.linalg.norm(q_goal[[bm.ix, bm.iy]] - prob.q0[[bm.ix, bm.iy]])
+    detour = guess_points is not None
+    if guess_points is None:
+        guess_points = np.linspace(prob.q0, q_goal, n)
+    d_base = float(np.sum(np.linalg.norm(np.diff(guess_points[:, [bm.ix, bm.iy]], axis=0), axis=1)))
     d_yaw = abs(q_goal[bm.iyaw] - prob.q0[bm.iyaw])
     T0 = fixed_duration or max(1.0, 1.3 * d_base / (0.9 * o.velocity_fraction) + d_yaw / 1.2 + 0.5)
-    guess = BsplineTrajectory(trajopt.basis(), np.linspace(prob.q0, q_goal, n).T)
+    guess = BsplineTrajectory(trajopt.basis(), np.asarray(guess_points).T)
     trajopt.SetInitialGuess(guess)
     prog.SetInitialGuess(trajopt.duration(), T0)
     opts = _snopt_options(o)
@@ -527,30 +546,136 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
             for off in np.linspace(0.0, o.settle_s, 4)[1:]:
                 clearance(1.0, off)
 
-    if o.two_stage:
+    _t = time.perf_counter()
+    if o.two_stage and not detour:  # a stage without collisions would straighten a detour back
         result = solver.Solve(prog, None, opts)
+        _debug(f"stage 1: {result.get_solution_result()} {time.perf_counter() - _t:.3f} s")
         ok, names = _feasible(prog, result)
         if ok:
             prog.SetInitialGuess(prog.decision_variables(), result.GetSolution(prog.decision_variables()))
     T_est = prob.T_pred if prob.moving else T0
     add_collisions(T_est if prob.moving else T0)
+    _t = time.perf_counter()
     result = solver.Solve(prog, prog.GetInitialGuess(prog.decision_variables()), opts)
-    ok, names = _feasible(prog, result)
-    if not ok:
-        return ("trajectory", names)
-    traj = trajopt.ReconstructTrajectory(result)
-    T = traj.end_time() - traj.start_time()
-    check = dense_check(prob, traj, end_time=check_at)
-    bad = [k for k, v in check.items() if not v[1]]
-    if bad:
-        return ("dense check", bad)
+    _debug(f"stage 2: {result.get_solution_result()} {time.perf_counter() - _t:.3f} s")
+    for refinement in range(o.refinements + 1):
+        # Nearly feasible is enough here: the dense check with SPEC thresholds decides.
+        ok, names = _feasible(prog, result, tol=o.accept_tol)
+        if not ok:
+            _debug(f"trajectory ({'detour' if detour else 'straight'} seed, refinement {refinement}): "
+                   f"{result.get_solution_result()} {names[:3]}")
+            return ("trajectory", names)
+        traj = trajopt.ReconstructTrajectory(result)
+        T = traj.end_time() - traj.start_time()
+        failing: dict = {}
+        check = dense_check(prob, traj, end_time=check_at, failing=failing)
+        bad = [k for k, v in check.items() if not v[1]]
+        if not bad:
+            break
+        _debug(f"dense check ({'detour' if detour else 'straight'} seed, refinement {refinement}): "
+               f"{[(k, round(check[k][0], 4)) for k in bad]}")
+        # Constrain the path where the dense check found it broken (between the sampled s), re-solve warm.
+        added = 0
+        for c, s_list in failing.items():
+            for s in s_list:
+                if c.relation == "contact" and c.parent == "robot" and c.child not in prob.moving:
+                    trajopt.AddPathPositionConstraint(prob.collision_static, float(s))
+                    added += 1
+                elif c.window == "path":
+                    for _, e in prob.path:
+                        trajopt.AddPathPositionConstraint(e, float(s))
+                        added += 1
+        if not added or refinement == o.refinements:
+            return ("dense check", bad)
+        prog.SetInitialGuess(prog.decision_variables(), result.GetSolution(prog.decision_variables()))
+        result = solver.Solve(prog, prog.GetInitialGuess(prog.decision_variables()), opts)
     ts = np.linspace(traj.start_time(), traj.end_time(), max(int(math.ceil(T * 50)), 2) + 1)
     qs = np.array([np.asarray(traj.value(t)).ravel() for t in ts])
     return PlanResult(True, "ok", traj, ts - ts[0], qs, prob.joint_names, float(T), 0.0,
                       check={k: v[0] for k, v in check.items()})
 
 
-def dense_check(prob: _Problem, traj, n: int | None = None, end_time: float | None = None) -> dict[str, tuple[float, bool]]:
+# The refinement constrains samples a little inside SPEC as well (a near miss now is a miss in simulation).
+_REFINE_MARGIN = {"contact": 0.01, "proximity": 0.02}
+
+
+def _grid_seed(prob: _Problem, q_goal: np.ndarray) -> np.ndarray | None:
+    """Control points along a shortest grid path for the base (Dijkstra, 8-connected), around
+    object footprints grown by the base's half diagonal and out of path-window regions;
+    None when the grid finds no path or the straight line is already clear."""
+    import heapq
+
+    from drake_dcg import geometry
+
+    o, bm, w = prob.options, prob.bm, prob.world
+    x0, x1, y0, y1 = w.workspace
+    h = o.grid_step_m
+    xs, ys = np.arange(x0, x1 + 1e-9, h), np.arange(y0, y1 + 1e-9, h)
+    X, Y = np.meshgrid(xs, ys, indexing="ij")
+    P = np.stack([X.ravel(), Y.ravel()], axis=-1)
+    free = np.ones(len(P), dtype=bool)
+    grow = prob.robot_radius + o.margins.collision_m
+    for obj in w.objects:
+        if obj.name in prob.moving:
+            continue
+        free &= geometry.rect_distance(P, obj.pose, obj.size) > grow
+    for c in prob.constraints:
+        if c.window == "path" and c.parent == "base" and c.relation == "proximity" and c.child not in prob.moving:
+            d = geometry.rect_distance(P, w.object(c.child).pose, w.object(c.child).size)
+            free &= (d >= o.margins.far_base_m) if c.expression == "inverted" else (d <= o.margins.near_base_m)
+    free = free.reshape(X.shape)
+    start, goal = bm.xy(prob.q0), bm.xy(q_goal)
+
+    def cell(p):
+        return (int(np.clip(round((p[0] - x0) / h), 0, len(xs) - 1)), int(np.clip(round((p[1] - y0) / h), 0, len(ys) - 1)))
+
+    s_cell, g_cell = cell(start), cell(goal)
+    # Start and goal are feasible by construction; open their cells and neighbours.
+    for ci, cj in (s_cell, g_cell):
+        free[max(ci - 2, 0):ci + 3, max(cj - 2, 0):cj + 3] = True
+    dist = {s_cell: 0.0}
+    parent = {}
+    heap = [(0.0, s_cell)]
+    steps = [(1, 0, 1.0), (-1, 0, 1.0), (0, 1, 1.0), (0, -1, 1.0),
+             (1, 1, 1.414), (1, -1, 1.414), (-1, 1, 1.414), (-1, -1, 1.414)]
+    found = False
+    while heap:
+        d, (i, j) = heapq.heappop(heap)
+        if (i, j) == g_cell:
+            found = True
+            break
+        if d > dist.get((i, j), np.inf):
+            continue
+        for di, dj, cost in steps:
+            ni, nj = i + di, j + dj
+            if 0 <= ni < free.shape[0] and 0 <= nj < free.shape[1] and free[ni, nj]:
+                nd = d + cost
+                if nd < dist.get((ni, nj), np.inf):
+                    dist[(ni, nj)] = nd
+                    parent[(ni, nj)] = (i, j)
+                    heapq.heappush(heap, (nd, (ni, nj)))
+    if not found:
+        return None
+    path = [g_cell]
+    while path[-1] != s_cell:
+        path.append(parent[path[-1]])
+    pts = np.array([[xs[i], ys[j]] for i, j in reversed(path)])
+    pts[0], pts[-1] = start, goal
+    seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    arc = np.concatenate([[0.0], np.cumsum(seg)])
+    if arc[-1] <= np.linalg.norm(goal - start) * 1.05:
+        return None  # no detour: the straight line was as good
+    n = o.num_control_points
+    u = np.linspace(0, arc[-1], n)
+    base = np.stack([np.interp(u, arc, pts[:, 0]), np.interp(u, arc, pts[:, 1])], axis=-1)
+    out = np.linspace(prob.q0, q_goal, n)
+    qxy = np.linalg.solve(bm.A, (base - bm.p0).T).T
+    out[:, bm.ix], out[:, bm.iy] = qxy[:, 0], qxy[:, 1]
+    return out
+
+
+def dense_check(prob: _Problem, traj, n: int | None = None, end_time: float | None = None,
+                failing: dict | None = None) -> dict[str, tuple[float, bool]]:
     """Worst SPEC margin of every constraint over n samples of the motion (objects as predicted).
 
     `end_time` (moving objects): judge the terminal sample as if the motion ended then (a plan
@@ -589,9 +714,9 @@ def dense_check(prob: _Problem, traj, n: int | None = None, end_time: float | No
                     dists = _signed_distances(prob, q, static_names, world_t, base)
                 rd, gd = dists.get(c.child, (None, None))
             m = rel.spec_margin(c, base=base, gripper=gripper, obj=obj, robot_distance=rd, gripper_distance=gd)
-            if c.relation == "contact" and c.parent == "robot" and c.expression == "inverted":
-                m -= 0.0
             worst[c] = min(worst.get(c, np.inf), m)
+            if failing is not None and not last and not rel.holds(c, m - _REFINE_MARGIN.get(c.relation, 0.0)):
+                failing.setdefault(c, []).append((t - t0) / max(t1 - t0, 1e-9))
     for c, m in worst.items():
         out[c.describe()] = (float(m), rel.holds(c, m))
     return out
