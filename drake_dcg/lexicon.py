@@ -31,7 +31,11 @@ ROBOT_FRAMES = ("gripper", "base")
 RELATIONS = ("near", "left", "right", "front", "back", "away")
 # Sections holding {word: tag} maps of closed-class words, by grammar role.
 FUNCTION_SECTIONS = ("determiners", "instrument_prepositions", "subordinators", "conjunctions",
-                     "relative_pronouns", "copulas", "possessives", "sequence_words")
+                     "relative_pronouns", "copulas", "possessives", "sequence_words",
+                     "verb_particles", "source_prepositions")
+# Sections that are rules of the front end, not words a model learnt: an upgraded
+# saved lexicon takes the shipped ones (keeping rules of its own the shipped file lacks).
+RULE_SECTIONS = ("out_of_scope",)
 
 
 class LexiconError(ValueError):
@@ -95,6 +99,7 @@ class _Index:
     function: dict[str, dict[str, str]]  # section -> {word: tag}
     out_of_scope: tuple[OutOfScopeRule, ...]
     ignored: frozenset[str]
+    vocatives: frozenset[str]
 
 
 @dataclass(frozen=True)
@@ -248,17 +253,28 @@ class Lexicon:
         """Politeness words dropped before parsing ("please")."""
         return self._index.ignored
 
+    def vocatives(self) -> frozenset[str]:
+        """Words addressing the robot ("robot, go to the box"), dropped when they start an instruction."""
+        return self._index.vocatives
+
+
+# Lists that are one value (a size, an RGBA colour, one tag per word): replaced, never united.
+_VALUE_LISTS = ("size", "tags")
+
 
 def _merge(base: dict, extra: dict) -> dict:
+    """`extra` over `base`: mappings merge, word lists unite, other values (sizes, tags, colours) are replaced."""
     out = dict(base)
     for key, value in extra.items():
-        if isinstance(value, dict) and isinstance(out.get(key), dict):
-            out[key] = _merge(out[key], value)
-        elif isinstance(value, list) and isinstance(out.get(key), list):
+        old = out.get(key)
+        if isinstance(value, dict) and isinstance(old, dict):
+            out[key] = _merge(old, value)
+        elif (isinstance(value, list) and isinstance(old, list) and key not in _VALUE_LISTS
+              and not any(isinstance(x, (int, float)) for x in [*old, *value])):
             try:
-                out[key] = list(dict.fromkeys([*out[key], *value]))
+                out[key] = list(dict.fromkeys([*old, *value]))
             except TypeError:  # lists of mappings (out_of_scope rules): append
-                out[key] = [*out[key], *value]
+                out[key] = [*old, *value]
         else:
             out[key] = value
     return out
@@ -432,9 +448,10 @@ def _index(lex: Lexicon) -> _Index:
         rules.append(OutOfScopeRule(str(entry["what"]), str(entry["say"]), phrases,
                                     tuple(entry.get("unless_followed_by") or ())))
     ignored = frozenset(_words_of(where, "ignored_words", raw.get("ignored_words") or []))
+    vocatives = frozenset(_words_of(where, "vocatives", raw.get("vocatives") or []))
     return _Index(tags={w: tuple(t) for w, t in tags.items()}, verbs=verbs, ing=ing, ing_base=ing_base,
                   phrasal=phrasal, adjectives=adjectives, parts=parts, prepositions=prepositions,
-                  function=function, out_of_scope=tuple(rules), ignored=ignored)
+                  function=function, out_of_scope=tuple(rules), ignored=ignored, vocatives=vocatives)
 
 
 def lexicon_paths(extra: Iterable[str | Path] = ()) -> tuple[Path, ...]:
@@ -452,9 +469,39 @@ def load_lexicon(extra: Iterable[str | Path] = ()) -> Lexicon:
     return _cached(tuple(str(p) for p in paths))
 
 
+def lexicon_version(raw: dict) -> int:
+    """The release of the shipped word lists a mapping was made from (1 before versions were recorded)."""
+    try:
+        return int(raw.get("lexicon_version", 1))
+    except (TypeError, ValueError):
+        raise LexiconError(f"lexicon_version: an integer expected, got {raw.get('lexicon_version')!r}") from None
+
+
+def upgrade(raw: dict) -> dict:
+    """A mapping saved from an older shipped lexicon, with the current release's words and rules.
+
+    The saved entries win (a model keeps the words and classes it was trained
+    with, a user's additions included); the shipped file adds what is newer:
+    words, word classes, sections, and its front-end rules (RULE_SECTIONS).
+    A mapping of the current release is returned unchanged.
+    """
+    shipped_path = data_dir() / "lexicon.yaml"
+    shipped = _read(shipped_path)
+    if lexicon_version(raw) >= lexicon_version(shipped):
+        return raw
+    out = _merge(shipped, {k: v for k, v in raw.items() if k not in RULE_SECTIONS})
+    for section in RULE_SECTIONS:
+        rules = list(shipped.get(section) or [])
+        known = {r.get("what") for r in rules if isinstance(r, dict)}
+        rules += [r for r in raw.get(section) or [] if not (isinstance(r, dict) and r.get("what") in known)]
+        out[section] = rules
+    out["lexicon_version"] = lexicon_version(shipped)
+    return out
+
+
 def from_mapping(raw: dict, source: str = "<model>") -> Lexicon:
-    """A lexicon from an already merged mapping (as saved with a model)."""
-    return _build(raw, (source,))
+    """A lexicon from an already merged mapping (as saved with a model), upgraded if older (see `upgrade`)."""
+    return _build(upgrade(raw), (source,))
 
 
 @functools.lru_cache(maxsize=16)

@@ -3,6 +3,10 @@
 # all read it. Users extend it with a file of the same shape (see
 # drake_dcg.lexicon.load_lexicon); entries there add to or override these.
 format_version: 1
+# Release of the shipped word lists. A model saves the lexicon it was trained
+# with; one saved from an older release is upgraded on load with this file's
+# newer words and rules (drake_dcg.lexicon.from_mapping).
+lexicon_version: 2
 
 # Object types: the nouns that name them, the default size (x, y, z in m) used
 # when a scene gives none, and the collision/visual shape of the generated SDF
@@ -206,6 +210,12 @@ relative_pronouns: {that: WDT, which: WDT}
 copulas: {is: VBZ}
 possessives: {"'s": POS}                # "the robot's gripper"
 sequence_words: {then: RB}              # known, but sequences are out of scope
+verb_particles: {back: RB}              # "go back to the table": a go verb, the particle, its PP
+source_prepositions: {from: IN}         # "flee from the barrel": a leave verb, "from", its object
+
+# Words addressing the robot at the start of an instruction ("robot, go to the
+# box"); dropped before parsing like the politeness words, when a verb follows.
+vocatives: [robot]
 
 # Words dropped by the tokenizer before parsing (politeness).
 ignored_words: [please, kindly]

@@ -118,9 +118,12 @@ def _lexical_rules(lex: Lexicon) -> tuple[list[tuple[str, str, float]], dict[str
         role(name, {w: a.tag for w, a in sizes.items() if a.degree == degree})
     role("_VB", {w: "VB" for w in lex.verb_heads()})
     role("_VBG", {lex.ing_form(w): "VBG" for w in lex.verb_heads()})
+    # verbs of one meaning, for constructions only they take ("go back to X", "flee from X")
+    role("_VBGO", {w: "VB" for w in lex.verbs("go")})
+    role("_VBLV", {w: "VB" for w in lex.verbs("leave")})
     for name, section in (("_WITH", "instrument_prepositions"), ("_SUB", "subordinators"),
                           ("_AND", "conjunctions"), ("_REL", "relative_pronouns"), ("_IS", "copulas"),
-                          ("_POS", "possessives")):
+                          ("_POS", "possessives"), ("_PRT", "verb_particles"), ("_FROM", "source_prepositions")):
         role(name, lex.function_words(section))
     word_pre: dict[tuple[str, str], str] = {}
     for prep in lex.prepositions():
@@ -238,6 +241,9 @@ def _prepare(instruction: str, lex: Lexicon) -> tuple[list[str], list[int]]:
     _check_scope(tokens, lex)
     ignored = lex.ignored_words()
     kept = [(i, t) for i, t in enumerate(tokens) if t not in ignored]
+    # "robot, go to the box": a leading address followed by a verb is dropped (its slot kept)
+    if len(kept) > 1 and kept[0][1] in lex.vocatives() and "VB" in lex.tags(kept[1][1]):
+        kept = kept[1:]
     if not kept:
         raise EmptyInstructionError(f'"{instruction.strip()}" gives no goal: say what the robot should do, '
                                     f'e.g. "go to the red box"')
