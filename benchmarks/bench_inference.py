@@ -64,10 +64,12 @@ FAILURES: dict[str, int] = {}
 
 
 def time_model(model, items, repeats: int) -> tuple[float, int]:
-    """Median inference ms over (instruction, world, parses) items, each run with cold scene caches.
-    Groundings that raise (an error is an answer too) are counted in FAILURES, not timed."""
-    times, evals = [], []
+    """Median over items of the fastest of `repeats` runs (the machine is shared: the minimum is
+    the least disturbed), each run with cold scene caches. Groundings that raise (an error is an
+    answer too) are counted in FAILURES, not timed."""
+    per_item, evals = [], []
     for instruction, world, parses in items:
+        best = None
         for _ in range(repeats):
             model.__dict__.pop("_scene_cache", None)
             model.__dict__.pop("_traj_cache", None)
@@ -75,10 +77,12 @@ def time_model(model, items, repeats: int) -> tuple[float, int]:
                 g = model.ground(instruction, world, parses=parses)
             except ValueError:
                 FAILURES[model.kind] = FAILURES.get(model.kind, 0) + 1
-                continue
-            times.append(g.inference_ms)
+                break
+            best = g.inference_ms if best is None else min(best, g.inference_ms)
             evals.append(g.total_factor_evaluations)
-    return (statistics.median(times) if times else float("nan")), int(np.median(evals) if evals else 0)
+        if best is not None:
+            per_item.append(best)
+    return (statistics.median(per_item) if per_item else float("nan")), int(np.median(evals) if evals else 0)
 
 
 def g3_model(n_scenes: int) -> G3:
@@ -111,7 +115,7 @@ def main(argv=None) -> int:
     cases = load_cases(CASES)
     dev = [(c.instruction, WorldModel.from_scene(c.scene), parse_scored(c.instruction, k=dcg.k_parses))
            for c in cases]
-    print(f"\ndev cases ({len(dev)}): median inference ms (factor evaluations)")
+    print(f"\ndev cases ({len(dev)}): median inference ms (median factor evaluations incl. beam)")
     base = None
     for name, m in models.items():
         ms, ev = time_model(m, dev, args.repeats)
@@ -139,7 +143,10 @@ def main(argv=None) -> int:
     slopes = {name: float(np.polyfit(cand, per_size[name], 1)[0]) for name in models}
     print("fitted slope of time vs candidates (ms per candidate), and as a ratio of the DCG's:")
     for name, s in slopes.items():
-        print(f"  {name:7s} {s:10.5f}  x{s / slopes['dcg']:8.1f}")
+        ratio = f"x{s / slopes['dcg']:8.1f}" if slopes["dcg"] > 0 else "(DCG slope within noise)"
+        print(f"  {name:7s} {s:10.5f}  {ratio}")
+    print(f"time at {sizes[n50]} objects as a ratio of the DCG's: "
+          + ", ".join(f"{name} x{per_size[name][n50] / per_size['dcg'][n50]:.1f}" for name in models))
     return 0
 
 
