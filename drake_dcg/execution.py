@@ -349,7 +349,11 @@ class RunOutcome:
         return list(self.plan.conflicts)
 
     def to_json(self) -> dict:
+        """The `plan`, `trajectory` and `satisfied` keys of SPEC section 6's `run` object, plus
+        `conflicts` (groups of constraint objects, as `ground` writes them) when planning found some."""
         out = {"plan": self.plan.to_json()}
+        if self.plan.conflicts:
+            out["conflicts"] = [[c.to_dict() for c in conflict.constraints] for conflict in self.plan.conflicts]
         if self.recording is not None:
             out["trajectory"] = self.recording.to_json(self.record_hz)
         out["satisfied"] = self.satisfied

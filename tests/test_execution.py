@@ -148,6 +148,7 @@ def test_infeasible_set_exit_3_names_the_conflict():
     assert "base within 0.8 m of red_box" in j["plan"]["message"]
     assert "base at least 2.0 m from red_box" in j["plan"]["message"]
     assert {c for conflict in out.conflicts for c in conflict.constraints} == set(cs[:2])
+    assert [sorted(d["expression"] for d in g) for g in j["conflicts"]] == [["active", "inverted"]]
 
 
 @pytest.mark.slow
@@ -182,3 +183,12 @@ def test_html_replay_and_replanning(tmp_path):
     assert out.exit_code == EXIT_OK, out.violations
     text = html.read_text(encoding="utf-8")
     assert len(text) > 100_000 and "meshcat" in text.lower()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", load_cases(CASES), ids=lambda c: c.id)
+def test_every_dev_case_plans_and_executes_satisfied(case):
+    """The issue's "done when": every expected set of the dev cases, planned, simulated, judged."""
+    out = run_constraints(case.scene, list(case.constraints))
+    assert out.exit_code == EXIT_OK, (out.plan.message, out.violations)
+    assert out.to_json()["satisfied"] is True

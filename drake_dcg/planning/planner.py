@@ -187,9 +187,9 @@ class _Problem:
         for c in self.constraints:
             if not (c.relation == "contact" and c.expression == "active"):
                 continue
-            geoms = self.gi.gripper if c.parent == "gripper" else self.gi.robot
+            # contact(robot, X) is met by the gripper (a robot body) touching X as well.
             target = self._top_geometry(c.child)
-            g = geoms[attempt % len(geoms)] if c.parent == "robot" else self._touch_geometry(attempt)
+            g = self._touch_geometry(attempt)
             desc = rel.label(c)
             out.append((c, rel.gripper_contact(self.plant, self.pc_all, (g, target), m, desc)))
             for other in self.gi.gripper:
@@ -385,7 +385,7 @@ def _duration_guess(world: WorldModel, cs) -> float:
     return 1.5 + max(d - 0.6, 0.0) / 0.8
 
 
-def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None, check_at=None) -> PlanResult:
+def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None) -> PlanResult:
     t_start = time.perf_counter()
     prob = _Problem(world, cs, T_pred, options, q_start)
     failures = []
@@ -404,7 +404,7 @@ def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None, 
         detour = _grid_seed(prob, q_goal)
         guesses = [detour, None] if detour is not None else [None]
         for guess in guesses:
-            out = _solve_trajectory(prob, q_goal, i, v_start, fixed_duration, check_at, guess_points=guess)
+            out = _solve_trajectory(prob, q_goal, i, v_start, fixed_duration, guess_points=guess)
             if isinstance(out, PlanResult):
                 return out
             failures.append(out)
@@ -451,7 +451,7 @@ def _solve_ik(prob: _Problem, seed: np.ndarray, attempt: int):
     return result.GetSolution(q), []
 
 
-def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start, fixed_duration, check_at=None,
+def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start, fixed_duration,
                       guess_points: np.ndarray | None = None):
     o, plant, nq, bm = prob.options, prob.plant, prob.nq, prob.bm
     n = o.num_control_points
@@ -568,7 +568,7 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
         traj = trajopt.ReconstructTrajectory(result)
         T = traj.end_time() - traj.start_time()
         failing: dict = {}
-        check = dense_check(prob, traj, end_time=check_at, failing=failing)
+        check = dense_check(prob, traj, failing=failing)
         bad = [k for k, v in check.items() if not v[1]]
         if not bad:
             break
