@@ -24,7 +24,7 @@ never seen in training; raw words are kept only where no class applies.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Iterable, Sequence
+from typing import TYPE_CHECKING, Iterable, Sequence
 
 import numpy as np
 import scipy.sparse as sp
