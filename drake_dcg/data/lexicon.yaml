@@ -212,6 +212,7 @@ possessives: {"'s": POS}                # "the robot's gripper"
 sequence_words: {then: RB}              # known, but sequences are out of scope
 verb_particles: {back: RB}              # "go back to the table": a go verb, the particle, its PP
 source_prepositions: {from: IN}         # "flee from the barrel": a leave verb, "from", its object
+infinitive_markers: {to: TO}            # "turn to face the chair": a verb, "to", a second imperative
 
 # Words addressing the robot at the start of an instruction ("robot, go to the
 # box"); dropped before parsing like the politeness words, when a verb follows.

@@ -123,7 +123,8 @@ def _lexical_rules(lex: Lexicon) -> tuple[list[tuple[str, str, float]], dict[str
     role("_VBLV", {w: "VB" for w in lex.verbs("leave")})
     for name, section in (("_WITH", "instrument_prepositions"), ("_SUB", "subordinators"),
                           ("_AND", "conjunctions"), ("_REL", "relative_pronouns"), ("_IS", "copulas"),
-                          ("_POS", "possessives"), ("_PRT", "verb_particles"), ("_FROM", "source_prepositions")):
+                          ("_POS", "possessives"), ("_PRT", "verb_particles"), ("_FROM", "source_prepositions"),
+                          ("_INF", "infinitive_markers")):
         role(name, lex.function_words(section))
     word_pre: dict[tuple[str, str], str] = {}
     for prep in lex.prepositions():
