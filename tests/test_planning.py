@@ -220,3 +220,10 @@ def test_moving_obstacle_timing_is_planned():
     hits = [prediction.predict_world(w, float(t)).object("cart").footprint_distance(q[:2])
             for t, q in zip(naive.t, naive.q)]
     assert min(hits) < 0.31  # the plan that ignores motion drives into the cart's path in time
+
+
+def test_set_already_holding_at_start_stays_put():
+    w = world_of(DEFAULT)  # the gripper starts > 1 m from the yellow chair
+    r = plan(w, full(w, [C("proximity", "gripper", "yellow_chair", "terminal", "inverted")]))
+    assert r.success, r.message
+    assert np.abs(r.q - r.q[0]).max() < 1e-9 and r.duration_s == pytest.approx(0.5)

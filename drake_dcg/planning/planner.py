@@ -28,6 +28,7 @@ from dataclasses import dataclass, field, replace
 from typing import Sequence
 
 import numpy as np
+from pydrake.math import BsplineBasis, KnotVectorType
 from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.planning import KinematicTrajectoryOptimization
 from pydrake.solvers import SnoptSolver, SolverOptions
@@ -455,6 +456,9 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
                       guess_points: np.ndarray | None = None):
     o, plant, nq, bm = prob.options, prob.plant, prob.nq, prob.bm
     n = o.num_control_points
+    if (np.abs(q_goal - prob.q0).max() < 1e-3 and (v_start is None or np.linalg.norm(v_start) < 1e-3)
+            and not prob.moving):
+        return _hold_still(prob, n)
     trajopt = KinematicTrajectoryOptimization(nq, n, 4)
     prog = trajopt.get_mutable_prog()
     trajopt.AddDurationCost(o.duration_weight)
@@ -593,6 +597,20 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
     qs = np.array([np.asarray(traj.value(t)).ravel() for t in ts])
     return PlanResult(True, "ok", traj, ts - ts[0], qs, prob.joint_names, float(T), 0.0,
                       check={k: v[0] for k, v in check.items()})
+
+
+def _hold_still(prob: _Problem, n: int):
+    """The set already holds at the start: a motion that stays put for the minimum duration."""
+    T = prob.options.min_duration_s
+    basis = BsplineBasis(4, n, KnotVectorType.kClampedUniform, 0.0, T)
+    traj = BsplineTrajectory(basis, [prob.q0.reshape(-1, 1)] * n)
+    check = dense_check(prob, traj)
+    bad = [k for k, v in check.items() if not v[1]]
+    if bad:
+        return ("dense check", bad)
+    ts = np.linspace(0.0, T, 26)
+    return PlanResult(True, "ok (the set holds at the start)", traj, ts, np.tile(prob.q0, (len(ts), 1)),
+                      prob.joint_names, T, 0.0, check={k: v[0] for k, v in check.items()})
 
 
 # The refinement constrains samples a little inside SPEC as well (a near miss now is a miss in simulation).
