@@ -34,7 +34,7 @@ from drake_dcg.inference import load_model
 from drake_dcg.planning.planner import PlannerOptions, plan
 from drake_dcg.resources import default_model_dir, default_scene_path
 from drake_dcg.scene.schema import load_scene
-from drake_dcg.viz import plot_run
+from drake_dcg.viz import draw_goal_region, plot_run
 from drake_dcg.world import WorldModel
 
 INSTRUCTION = "move near the red box and the blue crate"
@@ -74,6 +74,7 @@ def main(argv: list[str] | None = None) -> None:
 
     # 3. Simulate: track the plan in physics, with Meshcat recording for a replay.
     meshcat = Meshcat()
+    draw_goal_region(meshcat, world, constraints)  # shade where the base may end, on the replay's floor
     recording = simulate(scene, result, settle_s=settle_s, meshcat=meshcat, constraints=constraints)
     html = out / "replay.html"
     html.write_text(meshcat.StaticHtml(), encoding="utf-8")
@@ -95,7 +96,7 @@ def main(argv: list[str] | None = None) -> None:
            "satisfied": verdict.satisfied}
     (out / "run.json").write_text(json.dumps(run, indent=2) + "\n", encoding="utf-8")
     png = plot_run(scene, constraints, trajectory, out / "plot.png", title=f"'{INSTRUCTION}'")
-    print(f"\nwrote {html} (open it in a browser: press play to watch the run)")
+    print(f"\nwrote {html} (open it in a browser: press play to watch the run; green floor: the goal region)")
     print(f"wrote {png} (green: where the base satisfies both 'near' constraints; line: the base path)")
     print(f"wrote {out / 'run.json'}")
 
