@@ -237,3 +237,14 @@ def test_evaluate_reports_errors_as_wrong(model):
     assert r["cases"][0]["correct"] and r["cases"][0]["error"] is None
     assert not r["cases"][1]["correct"] and "AmbiguousReferenceError" in r["cases"][1]["error"]
     assert set(r["cases"][1]) == {"id", "correct", "predicted", "expected", "error"}
+
+
+def test_loaded_model_understands_words_added_to_the_lexicon_later(model, tmp_path):
+    from drake_dcg.lexicon import load_lexicon
+
+    folder = model.save(tmp_path / "m")
+    extra = tmp_path / "more.yaml"
+    extra.write_text("format_version: 1\nverbs:\n  go: [scoot]\ntypes:\n  box: {words: [tote]}\n")
+    loaded = load_model(folder, lexicon=load_lexicon([extra]))
+    g = loaded.ground("scoot to the red tote", WORLD)
+    assert set(g.explicit) == {prox("red_box")}

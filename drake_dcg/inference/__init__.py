@@ -38,14 +38,14 @@ def _classes() -> dict:
     return out
 
 
-def load_model(folder: str | Path):
-    """A saved grounding model of any kind (dcg, hybrid, g3)."""
+def load_model(folder: str | Path, lexicon=None):
+    """A saved grounding model of any kind (dcg, hybrid, g3); see DCG.load for `lexicon`."""
     kind = read_metadata(folder)["kind"]
     classes = _classes()
     if kind not in classes:
         raise ModelFormatError(f"{Path(folder) / 'model.json'}: unknown model kind '{kind}' "
                                f"(known: {', '.join(classes)})")
-    return classes[kind].load(folder)
+    return classes[kind].load(folder, lexicon=lexicon)
 
 
 def __getattr__(name: str):

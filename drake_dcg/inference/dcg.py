@@ -503,14 +503,18 @@ class DCG:
         return save_folder(folder, self.kind, self._metadata(held_out_score), self._arrays())
 
     @classmethod
-    def load(cls, folder: str | Path) -> "DCG":
+    def load(cls, folder: str | Path, lexicon: Lexicon | None = None) -> "DCG":
+        """A saved model. Its lexicon is the one it was trained with, with `lexicon` (default: the
+        current `load_lexicon()`, user files and DRAKE_DCG_LEXICON included) merged over it, so a
+        synonym or verb added later is understood through its class features without retraining."""
         doc, arrays = load_folder(folder, cls.kind, tuple(f"W_{k}" for k in KINDS))
         where = Path(folder) / "model.json"
         try:
             hp = doc["hyperparameters"]
             model = cls(beam_width=int(hp["beam_width"]), k_parses=int(hp["k_parses"]), l2=float(hp["l2"]),
                         max_iter=int(hp.get("max_iter", 500)), space=SpaceConfig.from_dict(doc["space"]))
-            model.lexicon_ = from_mapping(doc["lexicon"], str(where))
+            current = lexicon if lexicon is not None else load_lexicon()
+            model.lexicon_ = from_mapping(_merge_lexicons(doc["lexicon"], current.raw), str(where))
             model.vocab_ = {k: F.Vocabulary(doc["vocabulary"][k]) for k in KINDS}
             model.templates_ = {k: tuple(doc["templates"][k]) for k in KINDS}
             model.n_examples_ = doc["training"]["n_examples"]
@@ -535,3 +539,12 @@ class DCG:
 
 def _hashable(v: Any) -> Any:
     return v
+
+
+def _merge_lexicons(saved: dict, current: dict) -> dict:
+    """The saved mapping with the current one merged over it (the lexicon module's merge rules)."""
+    from drake_dcg.lexicon import _merge  # one merge rule for every lexicon layer
+
+    if not isinstance(saved, dict):
+        raise TypeError("the saved lexicon is not a mapping")
+    return _merge(saved, current)
