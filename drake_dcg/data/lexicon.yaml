@@ -244,7 +244,8 @@ out_of_scope:
   - what: moving back without a landmark
     say: name where to go (e.g. "return to the table" or "go behind the chair")
     phrases: [go back, move back, drive back, come back, head back, back up]
-    unless_followed_by: [to, toward, towards]
+    # "go back to the table", "move back behind the chair": a place follows (any start of a PP)
+    unless_followed_by: [to, toward, towards, at, near, by, beside, next, close, behind, in, far, away, clear, the]
   - what: stopping or waiting
     say: give a goal to move to (e.g. "go to the box"); to stay put, give no instruction
     phrases: [stop, stopping, halt, wait, waiting, freeze, pause, stay here, stay still, stay put, stay there]
