@@ -456,7 +456,7 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
                       guess_points: np.ndarray | None = None):
     o, plant, nq, bm = prob.options, prob.plant, prob.nq, prob.bm
     n = o.num_control_points
-    if (np.abs(q_goal - prob.q0).max() < 1e-3 and (v_start is None or np.linalg.norm(v_start) < 1e-3)
+    if (np.abs(q_goal - prob.q0).max() < 1e-2 and (v_start is None or np.linalg.norm(v_start) < 1e-3)
             and not prob.moving):
         return _hold_still(prob, n)
     trajopt = KinematicTrajectoryOptimization(nq, n, 4)
