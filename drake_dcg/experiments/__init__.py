@@ -34,20 +34,32 @@ def run(name: str, out_dir: str | Path, *, quick: bool = False) -> Path:
     if name not in REGISTRY:
         raise ExperimentError(f"unknown experiment '{name}' (known: {', '.join(REGISTRY)}, all)")
     module = importlib.import_module(f"drake_dcg.experiments.{REGISTRY[name]}")
+    out_dir.mkdir(parents=True, exist_ok=True)
     return module.run(out_dir, quick=quick)
 
 
 def _run_all(out_dir: Path, quick: bool) -> Path:
-    parts, timing = [], []
+    """Every experiment; one results.md and one results.json (plots stay beside them)."""
+    import json
+
+    parts, timing, numbers = [], [], {}
     for name in REGISTRY:
         t0 = time.perf_counter()
         try:
             md = run(name, out_dir, quick=quick)
             parts.append(md.read_text(encoding="utf-8"))
+            md.unlink()
+            js = md.with_suffix(".json")
+            numbers[name] = json.loads(js.read_text(encoding="utf-8"))
+            js.unlink()
         except Exception as e:  # one broken experiment does not hide the others' results
             parts.append(f"## {name}\n\nFailed: {type(e).__name__}: {e}\n")
+            numbers[name] = {"error": f"{type(e).__name__}: {e}"}
         timing.append(f"{name} {time.perf_counter() - t0:.0f} s")
     out_dir.mkdir(parents=True, exist_ok=True)
+    from drake_dcg.corpus.io import write_json
+
+    write_json(out_dir / "results.json", numbers)
     path = out_dir / "results.md"
     header = ("# Results: drake_dcg against the paper\n\n"
               "Howard, Tellex, Roy, \"A Natural Language Planner Interface for Mobile Manipulators\", "

@@ -1,7 +1,9 @@
 """Shared pieces of the experiments: corpora on demand, model classes, timing, tables, plots."""
 from __future__ import annotations
 
+import os
 import statistics
+import tempfile
 import time
 from pathlib import Path
 from typing import Any, Callable, Sequence
@@ -21,14 +23,23 @@ def shipped_corpus(name: str) -> Path:
     return models_dir() / "corpora" / f"corpus_{name.lower()}.jsonl"
 
 
-def corpus_path(name: str, out_dir: Path, *, n: int | None = None, workers: int = 2) -> Path:
-    """The shipped corpus file if there is one (full size), else generate it into out_dir/corpora."""
+def cache_dir() -> Path:
+    """Where generated corpora are kept between runs (DRAKE_DCG_CACHE, else the temp folder)."""
+    return Path(os.environ.get("DRAKE_DCG_CACHE") or Path(tempfile.gettempdir()) / "drake_dcg_cache")
+
+
+def corpus_path(name: str, out_dir: Path | None = None, *, n: int | None = None, workers: int = 2,
+                seed: int = 0) -> Path:
+    """The shipped corpus file if there is one (full size), else generate it once into the cache.
+
+    Generation is deterministic, so a cached file is the same corpus; it is rewritten atomically.
+    """
     shipped = shipped_corpus(name)
-    if n is None and shipped.exists():
+    if n is None and seed == 0 and shipped.exists():
         return shipped
-    path = Path(out_dir) / "corpora" / (f"corpus_{name.lower()}" + (f"_n{n}" if n else "") + ".jsonl")
+    path = cache_dir() / (f"corpus_{name.lower()}_seed{seed}" + ("" if n is None else f"_n{n}") + ".jsonl")
     if not path.exists():
-        generate(name, path, workers=workers, n=n, progress=False)
+        generate(name, path, workers=workers, n=n, seed=seed, progress=False)
     return path
 
 
@@ -73,15 +84,25 @@ def table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
 
 
 def write_report(out_dir: Path, name: str, title: str, body: str, data: dict[str, Any]) -> Path:
-    """out_dir/<name>.md (the table and notes) and out_dir/<name>.json (the numbers)."""
+    """out_dir/<name>.md (the table and notes) and out_dir/<name>.json (the numbers); plots beside them."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     md = out_dir / f"{name}.md"
     tmp = md.with_suffix(".md.tmp")
     tmp.write_text(f"## {title}\n\n{body.strip()}\n", encoding="utf-8")
     tmp.replace(md)
-    write_json(out_dir / f"{name}.json", data)
+    write_json(out_dir / f"{name}.json", _jsonable(data))
     return md
+
+
+def _jsonable(x: Any) -> Any:
+    if isinstance(x, dict):
+        return {str(k): _jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_jsonable(v) for v in x]
+    if hasattr(x, "item") and callable(x.item):  # numpy scalars
+        return x.item()
+    return x
 
 
 def pyplot():
