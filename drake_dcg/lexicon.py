@@ -32,7 +32,7 @@ RELATIONS = ("near", "left", "right", "front", "back", "away")
 # Sections holding {word: tag} maps of closed-class words, by grammar role.
 FUNCTION_SECTIONS = ("determiners", "instrument_prepositions", "subordinators", "conjunctions",
                      "relative_pronouns", "copulas", "possessives", "sequence_words",
-                     "verb_particles", "source_prepositions", "infinitive_markers")
+                     "verb_particles", "source_prepositions", "infinitive_markers", "intensifiers")
 # Sections that are rules of the front end, not words a model learnt: an upgraded
 # saved lexicon takes the shipped ones (keeping rules of its own the shipped file lacks).
 RULE_SECTIONS = ("out_of_scope",)

@@ -213,6 +213,7 @@ sequence_words: {then: RB}              # known, but sequences are out of scope
 verb_particles: {back: RB}              # "go back to the table": a go verb, the particle, its PP
 source_prepositions: {from: IN}         # "flee from the barrel": a leave verb, "from", its object
 infinitive_markers: {to: TO}            # "turn to face the chair": a verb, "to", a second imperative
+intensifiers: {right: RB}               # "go right next to the box": a verb, the intensifier, its PP
 
 # Words addressing the robot at the start of an instruction ("robot, go to the
 # box"); dropped before parsing like the politeness words, when a verb follows.
@@ -240,7 +241,12 @@ out_of_scope:
   - what: moving without a landmark
     say: name a place relative to an object (e.g. "go to the left of the table" or "move behind the chair")
     phrases: [forward, forwards, backward, backwards, ahead, straight, around, clockwise, counterclockwise,
-              go left, go right, move left, move right, drive left, drive right]
+              go left, move left, drive left]
+  - what: moving without a landmark
+    say: name a place relative to an object (e.g. "go to the right of the table" or "move right next to the chair")
+    phrases: [go right, move right, drive right]
+    # "go right next to the box", "move right behind the chair": "right" only stresses the place
+    unless_followed_by: [to, toward, towards, at, near, by, beside, next, close, behind, in, far, away, clear, the]
   - what: moving back without a landmark
     say: name where to go (e.g. "return to the table" or "go behind the chair")
     phrases: [go back, move back, drive back, come back, head back, back up]

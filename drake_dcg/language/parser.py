@@ -124,7 +124,7 @@ def _lexical_rules(lex: Lexicon) -> tuple[list[tuple[str, str, float]], dict[str
     for name, section in (("_WITH", "instrument_prepositions"), ("_SUB", "subordinators"),
                           ("_AND", "conjunctions"), ("_REL", "relative_pronouns"), ("_IS", "copulas"),
                           ("_POS", "possessives"), ("_PRT", "verb_particles"), ("_FROM", "source_prepositions"),
-                          ("_INF", "infinitive_markers")):
+                          ("_INF", "infinitive_markers"), ("_INT", "intensifiers")):
         role(name, lex.function_words(section))
     word_pre: dict[tuple[str, str], str] = {}
     for prep in lex.prepositions():
