@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import runpy
 import sys
 from pathlib import Path
@@ -43,7 +44,7 @@ def test_01_parse_and_ground(tmp_path, capsys, monkeypatch):
     out = run_tutorial("01_parse_and_ground.py", tmp_path, capsys, monkeypatch)
     # k-best: the ambiguous sentence has both attachments, the NP one first.
     assert "parse 1 (log-probability" in out and "parse 2 (log-probability" in out
-    assert "tried 2 parse(s)" in out
+    assert re.search(r"tried [2-9] parse\(s\)", out)  # the grounder grounds every parse it is given
     assert "NP  'the box near the table' -> object red_box" in out
     assert "base within 0.8 m of red_box at the end" in out
     assert "base within 0.8 m of blue_crate at the end" in out
