@@ -10,8 +10,13 @@ Pipeline (one attempt per seed, stopping at the first motion that passes):
    line to the IK goal: minimum duration plus a small path-length cost,
    velocity / acceleration limits, terminal relations at s = 1, path
    relations at sampled s; solved without collisions, then again with
-   minimum-distance constraints at many s seeded with the first answer;
-4. a dense check of hundreds of samples with SPEC's own thresholds.
+   minimum-distance constraints at many s seeded with the first answer. When
+   a grid search (Dijkstra over the base's free cells) finds that the straight
+   line is blocked, the detour seeds the solve instead;
+4. a dense check of hundreds of samples with SPEC's own thresholds; where it
+   fails between the sampled s, constraints are added at those s and the
+   problem re-solved warm (a few rounds), then the next seed is tried.
+A set that already holds at the start gives a motion that stays put.
 
 Moving objects (`prediction`): terminal relations aim at where the object
 will be when the motion is judged (end + settle time), iterating duration ->
@@ -147,7 +152,7 @@ class _Problem:
         arm_reach = float(np.linalg.norm(p_g[:2] - self.bm.xy(self.nominal_q()))) + 0.06
         self.robot_radius = max(0.5 * math.hypot(*ROBOT_FOOTPRINTS.get(world.robot, (0.62, 0.62))), arm_reach)
         # Encoded relations.
-        self.terminal = []   # (Constraint, drake constraint, context kind)
+        self.terminal = []   # (grounded Constraint, Drake constraint on q)
         self.path = []
         for c in constraints:
             if c.is_implicit_collision or (c.relation == "contact" and c.parent == "robot" and c.expression == "inverted"):
@@ -175,7 +180,7 @@ class _Problem:
         if c.relation == "proximity" and c.parent == "gripper":
             return [rel.gripper_proximity(self.gp, o, a, m, desc)]
         if c.relation == "contact" and a:
-            return []  # encoded per attempt (which gripper geometry touches) in _contact_constraints
+            return []  # encoded per attempt (which gripper geometry touches) in contact_constraints
         if c.relation == "contact" and c.parent == "gripper":
             pairs = [(g, h) for g in self.gi.gripper for h in self.gi.objects[c.child]]
             return [rel.no_penetration(self.plant, self.pc_all, p, desc, lower=m.collision_m) for p in pairs]
