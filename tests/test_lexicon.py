@@ -184,3 +184,43 @@ def test_bad_extension_names_the_file_and_entry(tmp_path, text, fragment):
     with pytest.raises(LexiconError) as e:
         load_lexicon(extra=[path])
     assert fragment in str(e.value) and "bad.yaml" in str(e.value)
+
+
+def test_extension_replaces_sizes_tags_and_colours_instead_of_uniting_them(tmp_path):
+    path = tmp_path / "extra.yaml"
+    path.write_text(textwrap.dedent("""\
+        types: {box: {size: [0.5, 0.5, 0.5]}}
+        colors: {red: [1.0, 0.0, 0.0, 1.0]}
+        prepositions: {by: {tags: [RB], relation: near}}
+        """), encoding="utf-8")
+    lex = load_lexicon(extra=[path])
+    assert lex.types["box"].size == (0.5, 0.5, 0.5) and "crate" in lex.types["box"].words
+    assert lex.colors["red"] == (1.0, 0.0, 0.0, 1.0)
+    assert lex.preposition("by").tags == ("RB",)
+
+
+def test_a_saved_lexicon_of_an_older_release_is_upgraded_and_keeps_its_own_words():
+    current = load_lexicon()
+    old = {k: v for k, v in current.raw.items()
+           if k not in ("lexicon_version", "verb_particles", "source_prepositions", "vocatives")}
+    old["verbs"] = {**old["verbs"], "go": [*old["verbs"]["go"], "scoot"]}  # a user's word the model learnt
+    moving = next(r for r in old["out_of_scope"] if r["what"] == "moving back without a landmark")
+    old["out_of_scope"] = [r for r in old["out_of_scope"] if r is not moving] + [
+        {**moving, "unless_followed_by": []},  # an older version of a shipped rule
+        {"what": "dancing", "say": "ask for a place to go", "phrases": ["dance"]}]
+    lex = from_mapping(old, "<saved model>")
+    assert lex.raw["lexicon_version"] == current.raw["lexicon_version"]
+    assert lex.function_words("verb_particles") == {"back": "RB"} and lex.vocatives() == {"robot"}
+    assert lex.verb_meaning("scoot") == "go" and lex.verb_meaning("flee") == "leave"
+    rules = {r.what: r for r in lex.out_of_scope_rules()}
+    assert "to" in rules["moving back without a landmark"].unless_followed_by  # the shipped rule wins
+    assert "dancing" in rules and len(lex.out_of_scope_rules()) == len(current.out_of_scope_rules()) + 1
+    # a mapping of the current release is taken as it is
+    assert from_mapping(current.raw).digest() == current.digest()
+
+
+def test_front_end_sections():
+    lex = load_lexicon()
+    assert lex.vocatives() == {"robot"} and "please" in lex.ignored_words()
+    assert lex.function_words("source_prepositions") == {"from": "IN"}
+    assert "RB" in lex.tags("back") and "NN" in lex.tags("back")

@@ -408,3 +408,109 @@ def test_a_lexicon_without_some_word_classes_still_parses_what_it_can():
         "(S (VP (VB go) (PP (TO to) (NP (NP (DT the) (NN box)) (PP (IN near) (NP (DT the) (NN table)))))))"
     with pytest.raises(UnknownWordError):
         parse("go to the box while avoiding the chair", lexicon=lex)
+
+
+# --------------------------------------------------------------------------- how people phrase instructions
+
+# Constructions beyond trees.md (docs/language.md, "How people phrase instructions"): each tree is one the
+# grounding model already reads (checked with the shipped model on tests/data/cases/probe2.jsonl).
+PEOPLE = [
+    ("flee from the barrel",
+     "(S (VP (VB flee) (IN from) (NP (DT the) (NN barrel))))"),
+    ("depart from the red box and the chair",
+     "(S (VP (VB depart) (IN from) (NP (NP (DT the) (JJ red) (NN box)) (CC and) (NP (DT the) (NN chair)))))"),
+    ("go back to the table",
+     "(S (VP (VB go) (RB back) (PP (TO to) (NP (DT the) (NN table)))))"),
+    ("move back behind the chair",
+     "(S (VP (VB move) (RB back) (PP (IN behind) (NP (DT the) (NN chair)))))"),
+    ("go right next to the box",
+     "(S (VP (VB go) (RB right) (PP (JJ next) (TO to) (NP (DT the) (NN box)))))"),
+    ("go to the red box and to the green box",
+     "(S (VP (VB go) (PP (TO to) (NP (DT the) (JJ red) (NN box))) (CC and) (PP (TO to) (NP (DT the) (JJ green) (NN box)))))"),
+    ("go to the left of the table and behind the chair",
+     "(S (VP (VB go) (PP (TO to) (DT the) (NN left) (IN of) (NP (DT the) (NN table))) (CC and) "
+     "(PP (IN behind) (NP (DT the) (NN chair)))))"),
+    ("go near the fridge, near the sink and near the table",
+     "(S (VP (VB go) (PP (IN near) (NP (DT the) (NN fridge))) (PP (IN near) (NP (DT the) (NN sink))) (CC and) "
+     "(PP (IN near) (NP (DT the) (NN table)))))"),
+    ("go to the table while staying away from the chair and away from the sink",
+     "(S (VP (VB go) (PP (TO to) (NP (DT the) (NN table))) (SBAR (IN while) (VP (VBG staying) "
+     "(PP (RB away) (IN from) (NP (DT the) (NN chair))) (CC and) (PP (RB away) (IN from) (NP (DT the) (NN sink)))))))"),
+    ("turn to face the chair",
+     "(S (VP (VB turn) (TO to) (VP (VB face) (NP (DT the) (NN chair)))))"),
+    ("go and touch the box",
+     "(S (VP (VB go) (CC and) (VP (VB touch) (NP (DT the) (NN box)))))"),
+    ("while avoiding the chair, go to the box",
+     "(S (VP (SBAR (IN while) (VP (VBG avoiding) (NP (DT the) (NN chair)))) (VB go) (PP (TO to) (NP (DT the) (NN box)))))"),
+    ("go to the box, avoiding the chair",
+     "(S (VP (VB go) (PP (TO to) (NP (DT the) (NN box))) (SBAR (VP (VBG avoiding) (NP (DT the) (NN chair))))))"),
+    ("go to the sink while avoiding the chair and without touching the table",
+     "(S (VP (VB go) (PP (TO to) (NP (DT the) (NN sink))) (SBAR (IN while) (VP (VBG avoiding) (NP (DT the) (NN chair)))) "
+     "(CC and) (SBAR (IN without) (VP (VBG touching) (NP (DT the) (NN table))))))"),
+    ("go to the sink, face the fridge",
+     "(S (VP (VP (VB go) (PP (TO to) (NP (DT the) (NN sink)))) (VP (VB face) (NP (DT the) (NN fridge)))))"),
+    ("Robot, go to the Red Box.",
+     "(S (VP (VB go) (PP (TO to) (NP (DT the) (JJ red) (NN box)))))"),
+    ("robot, please touch the box with the gripper!",
+     "(S (VP (VB touch) (NP (DT the) (NN box)) (PP (IN with) (NP (DT the) (NN gripper)))))"),
+    ("put the gripper near the box",
+     "(S (VP (VB put) (NP (DT the) (NN gripper)) (PP (IN near) (NP (DT the) (NN box)))))"),
+    ("face towards the chair",
+     "(S (VP (VB face) (PP (IN towards) (NP (DT the) (NN chair)))))"),
+]
+
+
+@pytest.mark.parametrize("instruction, tree", PEOPLE, ids=[s for s, _ in PEOPLE])
+def test_people_phrasings_parse_to_trees_the_model_reads(instruction, tree):
+    assert parse(instruction)[0].bracketed() == tree
+
+
+def test_a_leading_vocative_is_dropped_and_keeps_its_slot():
+    tree = parse("Robot, go to the box")[0]
+    assert [t.index for t in tree.leaves()] == [1, 2, 3, 4]
+    # "robot" is dropped only when a verb follows: elsewhere it is the robot part
+    assert parse("move the robot to the box")[0].bracketed() == \
+        "(S (VP (VB move) (NP (DT the) (NN robot)) (PP (TO to) (NP (DT the) (NN box)))))"
+    with pytest.raises(UnparseableError):
+        parse("robot the box")
+
+
+@pytest.mark.parametrize("instruction, phrase", [
+    ("go back", "go back"), ("go right", "go right"), ("move right and face the box", "move right"),
+    ("turn around and face the chair", "turn"),
+])
+def test_back_and_right_without_a_place_stay_out_of_scope(instruction, phrase):
+    with pytest.raises(OutOfScopeError) as e:
+        parse(instruction)
+    assert e.value.phrase == phrase
+
+
+@pytest.mark.parametrize("instruction, word", [
+    ("go up to the box", "up"), ("go over to the box", "over"), ("go between the box and the chair", "between"),
+    ("go to the box on the left", "on"), ("go to the table without touching the chair or the box", "or"),
+    ("go to the red box nearest to you", "you"),
+])
+def test_words_outside_spec_section_3_are_unknown(instruction, word):
+    with pytest.raises(UnknownWordError) as e:
+        parse(instruction)
+    assert e.value.word == word
+
+
+def test_closest_to_a_landmark_is_not_a_referring_expression():
+    # SPEC: "closest" is the distance from the robot; "the box closest to the table" has no SPEC meaning
+    with pytest.raises(UnparseableError) as e:
+        parse("go to the box closest to the table")
+    assert e.value.prefix == "go to the box"
+    assert parse("go to the closest box")[0].bracketed() == \
+        "(S (VP (VB go) (PP (TO to) (NP (DT the) (JJS closest) (NN box)))))"
+
+
+def test_a_model_lexicon_of_an_older_release_parses_the_new_constructions():
+    from drake_dcg.lexicon import from_mapping
+
+    raw = {k: v for k, v in load_lexicon().raw.items()
+           if k not in ("lexicon_version", "verb_particles", "source_prepositions", "vocatives",
+                        "infinitive_markers", "intensifiers")}
+    old = from_mapping(raw, "<saved model>")
+    assert parse("robot, flee from the barrel", lexicon=old)[0].bracketed() == PEOPLE[0][1]
+    assert parse("go back to the table", lexicon=old)[0].bracketed() == PEOPLE[2][1]
