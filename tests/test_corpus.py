@@ -215,3 +215,21 @@ def test_loader_reports_bad_json_with_line(tmp_path):
     path.write_text(json.dumps(_good_line()) + "\n{not json\n")
     with pytest.raises(cio.CorpusFormatError, match=r"x.jsonl:2: not valid JSON"):
         cio.read_jsonl(path)
+
+
+# -- training round trip ------------------------------------------------------------------
+def test_train_save_load_eval_round_trip(tmp_path):
+    from drake_dcg.corpus.training import TRAINING_FILE, evaluate_records, train
+    from drake_dcg.inference import load_model
+
+    path = generate("B", tmp_path / "tiny.jsonl", n=40, progress=False)
+    model = train(path, tmp_path / "model", kind="dcg")
+    info = json.loads((tmp_path / "model" / TRAINING_FILE).read_text())
+    assert info["corpus_name"] == "B" and info["n_train"] > 0 and 0.0 <= info["held_out"]["accuracy"] <= 1.0
+    loaded = load_model(tmp_path / "model")
+    test = split(cio.read_jsonl(path), "test")
+    a = evaluate_records(model, test, path)
+    b = evaluate_records(loaded, test, path)
+    assert a["n"] == len(test) and a["correct"] == b["correct"]
+    assert [c["predicted"] for c in a["cases"]] == [c["predicted"] for c in b["cases"]]
+    assert a["accuracy"] >= 0.6
