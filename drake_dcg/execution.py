@@ -273,7 +273,7 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
         if planner is not None:
             end = planner.plan_end_time(planner.GetMyContextFromRoot(context))
             if end is not None:
-                t_end = min(max(t_end, end + settle_s), t_cap)
+                t_end = min(end + settle_s, t_cap)  # the latest plan decides when the motion ends
         t_now = samples[-1][0]
         if t_now >= t_end - 1e-9:
             break
