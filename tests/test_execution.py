@@ -192,3 +192,14 @@ def test_every_dev_case_plans_and_executes_satisfied(case):
     out = run_constraints(case.scene, list(case.constraints))
     assert out.exit_code == EXIT_OK, (out.plan.message, out.violations)
     assert out.to_json()["satisfied"] is True
+
+
+@pytest.mark.slow
+def test_replanning_keeps_a_receding_target_and_ends_with_the_last_plan():
+    scene = parse_scene(dict(robot="mobile_manipulator", objects=[
+        dict(name="red_box", type="box", pose=[2.0, 0.5, 0.0], velocity=[0.5, 0.0])]))
+    out = run_constraints(scene, full(scene, [C("proximity", "base", "red_box")]), replan_period=1.0)
+    assert out.exit_code == EXIT_OK, out.violations
+    from drake_dcg.geometry import rect_distance
+    rec = out.recording
+    assert rect_distance(rec.base[-1][:2], rec.objects["red_box"][-1], (0.4, 0.4)) <= 0.8
