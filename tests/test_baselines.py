@@ -143,5 +143,7 @@ def test_endpoint_stand_in_realises_its_constraints():
             assert d <= 0.8
         if (k.relation, k.parent, k.window, k.expression) == ("proximity", "base", "terminal", "inverted"):
             assert d >= 2.0
-        if k.relation == "contact":
+        if (k.relation, k.parent) == ("contact", "gripper"):
             assert k.child in c.touched
+        if (k.relation, k.parent) == ("contact", "robot"):
+            assert k.child in c.no_touch and not c.touched

@@ -145,6 +145,8 @@ def endpoint_candidates(world: WorldModel) -> list[CandidateTrajectory]:
             add(cs, p, yaw, grip, touched)
         add([C("proximity", "base", o.name, "path", "inverted")], start, world.robot_pose[2], None,
             clear=(o.name,))
+        add([C("contact", "robot", o.name, "path", "inverted")], start, world.robot_pose[2], None,
+            no_touch=(o.name,))
     for i, x in enumerate(objs):
         gx = {k: (cs, p, yaw, grip, t) for k, cs, p, yaw, grip, t in goals[x.name]}
         for j, y in enumerate(objs):
@@ -171,7 +173,9 @@ def endpoint_candidates(world: WorldModel) -> list[CandidateTrajectory]:
 # Trajectory features
 
 RELATIONS = ("end_near", "end_far", "end_front", "end_back", "end_left", "end_right", "facing", "grip_near",
-             "touch", "path_clear", "no_touch")
+             "touch", "path_clear", "no_touch", "moved_away", "moved_closer")
+HALF_PLANE_MARGIN_M = 0.05  # an endpoint on a half-plane's border is on neither side
+MOVED_M = 0.5  # change of distance to an object that counts as moving away from / closer to it
 
 
 def trajectory_relations(cands: list[CandidateTrajectory], world: WorldModel) -> np.ndarray:
@@ -188,13 +192,16 @@ def trajectory_relations(cands: list[CandidateTrajectory], world: WorldModel) ->
         near = d <= PROXIMITY_BASE_ACTIVE_M
         R[:, j, 0] = near
         R[:, j, 1] = d >= PROXIMITY_BASE_INVERTED_M
-        R[:, j, 2] = near & (local[:, 0] > 0)
-        R[:, j, 3] = near & (local[:, 0] < 0)
-        R[:, j, 4] = near & (local[:, 1] > 0)
-        R[:, j, 5] = near & (local[:, 1] < 0)
+        R[:, j, 2] = near & (local[:, 0] > HALF_PLANE_MARGIN_M)
+        R[:, j, 3] = near & (local[:, 0] < -HALF_PLANE_MARGIN_M)
+        R[:, j, 4] = near & (local[:, 1] > HALF_PLANE_MARGIN_M)
+        R[:, j, 5] = near & (local[:, 1] < -HALF_PLANE_MARGIN_M)
         a = np.arctan2(o.pose[1] - base[:, 1], o.pose[0] - base[:, 0]) - base[:, 2]
         R[:, j, 6] = np.abs(np.arctan2(np.sin(a), np.cos(a))) <= math.radians(ORIENTATION_ACTIVE_DEG)
         R[:, j, 7] = geometry.box_distance_3d(grip, o.pose, o.size) <= PROXIMITY_GRIPPER_ACTIVE_M
+        d0 = o.footprint_distance(world.robot_pose[:2])
+        R[:, j, 11] = d - d0 >= MOVED_M
+        R[:, j, 12] = d0 - d >= MOVED_M
     index = {n: j for j, n in enumerate(names)}
     for t, c in enumerate(cands):
         for n in c.touched:
@@ -212,6 +219,7 @@ def g3_kinds(region_relations) -> tuple[str, ...]:
 
 def g3_templates(region_relations) -> tuple[str, ...]:
     out = ["const", "covers_child_vps"] + [f"size={n}" for n in (1, 2, 3, 4)]
+    out += [f"size={n}&{k}" for n in (1, 2, 3, 4) for k in g3_kinds(region_relations)]
     for r in RELATIONS:
         for k in g3_kinds(region_relations):
             out += [f"any:{r}&{k}", f"all:{r}&{k}"]
@@ -276,15 +284,18 @@ class G3(HybridG3DCG):
         miss = np.einsum("tjr,jk->trk", 1.0 - Rf, kinds.astype(np.float32)) == 0
         allf = miss & has[None, None, :]
         nrel = R.shape[2]
-        cols = np.zeros((T, 6 + 2 * nrel * nk), bool)
+        head = 6 + 4 * nk
+        cols = np.zeros((T, head + 2 * nrel * nk), bool)
         cols[:, 0] = True
         if child_sets:
             union = set().union(*child_sets)
             cols[:, 1] = [union <= set(s) for s in sets]
-        sz = np.minimum(sizes, 4)
-        cols[np.arange(T), 1 + np.maximum(sz, 1)] = True
+        sz = np.maximum(np.minimum(sizes, 4), 1)
+        cols[np.arange(T), 1 + sz] = True
+        for k in np.nonzero(has)[0]:  # set size crossed with the kinds of mention the children make
+            cols[np.arange(T), 6 + (sz - 1) * nk + k] = True
         body = np.stack([anyf, allf], axis=-1).reshape(T, nrel * nk * 2)
-        cols[:, 6:] = body
+        cols[:, head:] = body
         return sp.csr_matrix(cols)
 
     def _vp_scores(self, info, infos, g, scene) -> tuple[np.ndarray, int]:
@@ -319,6 +330,23 @@ class G3(HybridG3DCG):
             alts.append((val, float(lp[t])))
             value_logp[val] = float(lp[t])
         return _Alternatives(np.zeros((0, 3)), alts, n, value_logp)
+
+    def _phrase_results(self, infos, g, cache, evals, space):
+        """As the DCG's, but the grounded set is the top-most verb phrases' trajectories' sets
+        (a trajectory is the whole motion; inner VPs' groundings are kept per phrase only)."""
+        phrases, _ = super()._phrase_results(infos, g, cache, evals, space)
+        explicit: dict = {}
+        for info, pg in zip([i for i in infos if i.kind is not None], phrases):
+            if info.kind != "VP":
+                continue
+            up, inner = info.parent, False
+            while up is not None:
+                inner = inner or infos[up].kind == "VP"
+                up = infos[up].parent
+            if not inner:
+                for c, p in pg.symbols:
+                    explicit[c] = max(p, explicit.get(c, 0.0))
+        return phrases, explicit
 
     # -- training: the DCG's NP/PP factors plus the trajectory factor ------------
     def fit(self, examples, lexicon=None) -> "G3":
