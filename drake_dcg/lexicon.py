@@ -263,7 +263,12 @@ _VALUE_LISTS = ("size", "tags")
 
 
 def _merge(base: dict, extra: dict) -> dict:
-    """`extra` over `base`: mappings merge, word lists unite, other values (sizes, tags, colours) are replaced."""
+    """`extra` over `base`: mappings merge, word lists unite, other values (sizes, tags, colours) are replaced.
+
+    Out-of-scope rules are named by their `what`: a rule of `extra` replaces the
+    rules of `base` with the same `what` (so a newer release's version of a rule,
+    or a user's, wins), other rules are added.
+    """
     out = dict(base)
     for key, value in extra.items():
         old = out.get(key)
@@ -273,8 +278,9 @@ def _merge(base: dict, extra: dict) -> dict:
               and not any(isinstance(x, (int, float)) for x in [*old, *value])):
             try:
                 out[key] = list(dict.fromkeys([*old, *value]))
-            except TypeError:  # lists of mappings (out_of_scope rules): append
-                out[key] = [*old, *value]
+            except TypeError:  # lists of mappings (out_of_scope rules): `extra`'s rules replace those named alike
+                whats = {r.get("what") for r in value if isinstance(r, dict)}
+                out[key] = [r for r in old if not (isinstance(r, dict) and r.get("what") in whats)] + value
         else:
             out[key] = value
     return out

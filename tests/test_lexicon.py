@@ -224,3 +224,17 @@ def test_front_end_sections():
     assert lex.vocatives() == {"robot"} and "please" in lex.ignored_words()
     assert lex.function_words("source_prepositions") == {"from": "IN"}
     assert "RB" in lex.tags("back") and "NN" in lex.tags("back")
+
+
+def test_a_rule_named_like_an_earlier_one_replaces_it_when_merged():
+    from drake_dcg.lexicon import _merge
+
+    current = load_lexicon().raw
+    older = {**current, "out_of_scope": [{"what": "moving back without a landmark", "say": "x",
+                                          "phrases": ["go back"]},
+                                         {"what": "dancing", "say": "y", "phrases": ["dance"]}]}
+    # a saved model's lexicon with the current one merged over it (how models are loaded)
+    lex = from_mapping(_merge(older, current), "<saved model>")
+    rules = [r for r in lex.out_of_scope_rules() if r.what == "moving back without a landmark"]
+    assert len(rules) == 1 and "to" in rules[0].unless_followed_by
+    assert [r.what for r in lex.out_of_scope_rules()][0] == "dancing"

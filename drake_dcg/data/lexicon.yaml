@@ -197,6 +197,18 @@ prepositions:
   the right of:    {tags: [DT, NN, IN], relation: right}
   the front of:    {tags: [DT, NN, IN], relation: front}
   the back of:     {tags: [DT, NN, IN], relation: back}
+  toward the front of:  {tags: [IN, DT, NN, IN], relation: front}   # "head toward the back of the couch"
+  toward the back of:   {tags: [IN, DT, NN, IN], relation: back}
+  toward the left of:   {tags: [IN, DT, NN, IN], relation: left}
+  toward the right of:  {tags: [IN, DT, NN, IN], relation: right}
+  towards the front of: {tags: [IN, DT, NN, IN], relation: front}
+  towards the back of:  {tags: [IN, DT, NN, IN], relation: back}
+  towards the left of:  {tags: [IN, DT, NN, IN], relation: left}
+  towards the right of: {tags: [IN, DT, NN, IN], relation: right}
+  at the front of:      {tags: [IN, DT, NN, IN], relation: front}   # "go at the back of the couch"
+  at the back of:       {tags: [IN, DT, NN, IN], relation: back}
+  at the left of:       {tags: [IN, DT, NN, IN], relation: left}
+  at the right of:      {tags: [IN, DT, NN, IN], relation: right}
   away from:       {tags: [RB, IN], relation: away}
   far from:        {tags: [RB, IN], relation: away}
   far away from:   {tags: [RB, RB, IN], relation: away}
@@ -207,7 +219,7 @@ instrument_prepositions: {with: IN}     # "with your gripper"
 subordinators: {while: IN, without: IN}  # "while staying away from X"
 conjunctions: {and: CC}
 relative_pronouns: {that: WDT, which: WDT}
-copulas: {is: VBZ}
+copulas: {is: VBZ, "'s": VBZ}             # "the box that's near the table"
 possessives: {"'s": POS}                # "the robot's gripper"
 sequence_words: {then: RB}              # known, but sequences are out of scope
 verb_particles: {back: RB}              # "go back to the table": a go verb, the particle, its PP
