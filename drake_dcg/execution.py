@@ -12,13 +12,12 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Sequence
 
 import numpy as np
 
-from drake_dcg import geometry
 from drake_dcg.planning import prediction
 from drake_dcg.planning import relations as rel
 from drake_dcg.planning.planner import PlannerOptions, PlanResult, plan
@@ -107,7 +106,7 @@ def judge(recording: Recording, constraints: Sequence[Constraint], scene: Scene)
         worst, at = math.inf, 0.0
         for k in idx:
             pose = tuple(recording.objects[c.child][k])
-            obj = WorldObject_at(obj0, pose)
+            obj = _object_at(obj0, pose)
             rd = _get(recording.robot_distance, c.child, k)
             gd = _get(recording.gripper_distance, c.child, k)
             m = rel.spec_margin(c, base=recording.base[k], gripper=recording.gripper[k], obj=obj,
@@ -126,9 +125,8 @@ def _get(d: dict, name: str, k: int):
     return None if a is None else float(a[k])
 
 
-def WorldObject_at(obj, pose):  # noqa: N802 - a tiny constructor-like helper
-    from dataclasses import replace
-
+def _object_at(obj, pose):
+    """The scene object at a recorded pose (semantics from the scene, pose from the recording)."""
     return replace(obj, pose=tuple(float(v) for v in pose))
 
 
@@ -224,7 +222,7 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
     Samples at max(record_hz, check_hz) from t = 0 to the motion's end plus
     `settle_s`; Recording.to_json(record_hz) gives the SPEC trajectory.
     With `replan_period`, a `ConstraintPlanner` (systems.py) replans from the
-    measured state (needs `constraints`).
+    measured state for `constraints` (default: the set the plan was made for).
     """
     from pydrake.systems.analysis import Simulator
     from pydrake.systems.framework import DiagramBuilder
@@ -237,7 +235,9 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
     if replan_period:
         from drake_dcg.systems import ConstraintPlanner, constant_constraints
 
-        if constraints is None:
+        if constraints is None and plan_result is not None:
+            constraints = plan_result.constraints
+        if not constraints:
             raise ValueError("simulate: replan_period needs the constraints to replan")
         planner = ConstraintPlanner.AddToBuilder(builder=builder, parts=parts, scene=scene,
                                                  replan_period=replan_period, initial_plan=plan_result,

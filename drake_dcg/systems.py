@@ -229,8 +229,6 @@ class ConstraintPlanner(LeafSystem):
 
     def _planning_start(self, x):
         """The measured robot q, v in the planning plant's joint order (robot joints only, by name)."""
-        from drake_dcg.scene.build import build_planning_plant  # noqa: F401 (names only)
-
         names = self._planning_names()
         q = np.array([x[self._q_index[n]] for n in names])
         v = np.array([x[self._nq + self._v_index[n]] for n in names])

@@ -39,7 +39,6 @@ from pydrake.planning import KinematicTrajectoryOptimization
 from pydrake.solvers import SnoptSolver, SolverOptions
 from pydrake.trajectories import BsplineTrajectory
 
-from drake_dcg import symbols
 from drake_dcg.planning import prediction, relations as rel
 from drake_dcg.planning.conflicts import Conflict, check_children, find_plan_conflicts
 from drake_dcg.scene.build import build_planning_plant
@@ -93,6 +92,7 @@ class PlanResult:
     conflicts: list[Conflict] = field(default_factory=list)
     check: dict = field(default_factory=dict)  # constraint describe() -> worst SPEC margin on the plan
     predicted_at_s: float | None = None
+    constraints: tuple[Constraint, ...] = ()  # the set planned for (replanning needs it)
 
     def to_json(self) -> dict:
         out = {"success": bool(self.success), "solve_s": round(float(self.solve_s), 4),
@@ -337,12 +337,13 @@ def plan(world: WorldModel, constraints: Sequence[Constraint], *, options: Plann
     if conflicts:
         msg = "no admissible state: " + " | ".join(str(c) for c in conflicts)
         return PlanResult(False, msg, conflicts=conflicts, solve_s=time.perf_counter() - t0,
-                          infeasible=[n for c in conflicts for n in c.names()])
+                          infeasible=[n for c in conflicts for n in c.names()], constraints=tuple(cs))
     if not moving:
         result = _plan_at(world, cs, 0.0, options, q_start, v_start)
     else:
         result = _plan_moving(world, cs, T_guess, options, q_start, v_start)
     result.solve_s = time.perf_counter() - t0
+    result.constraints = tuple(cs)
     return result
 
 
