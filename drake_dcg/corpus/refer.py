@@ -86,7 +86,7 @@ class Describer:
                 out.append(word)
         return sorted(out)
 
-    def choose(self, target: str, *, allow_relation: bool = True) -> Ref | None:
+    def choose(self, target: str, *, allow_relation: bool = True, avoid: frozenset[str] = frozenset()) -> Ref | None:
         """A description that picks `target` alone, or None if none is found."""
         rng, world = self.rng, self.world
         obj = world.object(target)
@@ -108,7 +108,7 @@ class Describer:
                 options.append(Ref(obj.type, color, s))
         simple = [o for o in options if o.size is None and o.type != "*"]
         if allow_relation and (not options or rng.random() < 0.2 * self.variation / 0.3):
-            rel = self._relation(target, obj.color if obj.color and len(colored) < len(same_type) else None)
+            rel = self._relation(target, obj.color if obj.color and len(colored) < len(same_type) else None, avoid)
             if rel is not None:
                 return rel
         if not options:
@@ -126,12 +126,13 @@ class Describer:
             choice = Ref(obj.type, obj.color)
         return choice
 
-    def _relation(self, target: str, color: str | None) -> Ref | None:
+    def _relation(self, target: str, color: str | None, avoid: frozenset[str] = frozenset()) -> Ref | None:
+        """A relation to a landmark (not one of `avoid`, the sentence's other targets) picking target alone."""
         world = self.world
         obj = world.object(target)
         rels = []
         for lm in world.objects:
-            if lm.name == target:
+            if lm.name == target or lm.name in avoid:
                 continue
             for region in ("front", "back", "left", "right", "near"):
                 ref = Ref(obj.type, color, None, (region, lm.name))
@@ -167,8 +168,8 @@ class Describer:
         bare = Ref(ref.type, ref.color, ref.size, None)
         return Node("NP", parts, "objects", list(resolve(bare, self.world, self.words)))
 
-    def np(self, target: str, ref: Ref | None = None) -> Node | None:
-        ref = ref or self.choose(target)
+    def np(self, target: str, ref: Ref | None = None, avoid: frozenset[str] = frozenset()) -> Node | None:
+        ref = ref or self.choose(target, avoid=avoid)
         if ref is None:
             return None
         if ref.relation is None:
@@ -187,7 +188,8 @@ class Describer:
         return Node("NP", [inner, pp], "objects", [target])
 
     def conj_np(self, targets: list[str]) -> Node | None:
-        nodes = [self.np(t) for t in targets]
+        others = frozenset(targets)
+        nodes = [self.np(t, avoid=others - {t}) for t in targets]
         if any(n is None for n in nodes):
             return None
         if len(nodes) == 1:

@@ -93,10 +93,11 @@ class Template:
     goals: tuple[tuple[str, int, str | None], ...]
     modifier: str | None = None
     tags: tuple[str, ...] = field(default=())
+    modifier_n: int = 1  # objects of the while/without clause ("without touching the chair and the table")
 
     @property
     def n_objects(self) -> int:
-        return sum(n for _, n, _ in self.goals) + (1 if self.modifier else 0)
+        return sum(n for _, n, _ in self.goals) + (self.modifier_n if self.modifier else 0)
 
     def instantiate(self, objects: list[str]) -> tuple[list[Goal], Goal | None]:
         """Goals (and the modifier goal) with their slots filled in order."""
@@ -104,12 +105,12 @@ class Template:
             raise TemplateError(f"template '{self.name}' takes {self.n_objects} objects, got {len(objects)}")
         it = iter(objects)
         goals = [Goal(kind, tuple(next(it) for _ in range(n)), side) for kind, n, side in self.goals]
-        mod = Goal(self.modifier, (next(it),)) if self.modifier else None
+        mod = Goal(self.modifier, tuple(next(it) for _ in range(self.modifier_n))) if self.modifier else None
         return goals, mod
 
 
-def _t(name, *goals, modifier=None, tags=()):
-    return Template(name, tuple(goals), modifier, tags)
+def _t(name, *goals, modifier=None, tags=(), modifier_n=1):
+    return Template(name, tuple(goals), modifier, tags, modifier_n)
 
 
 # Every row of SPEC section 5, plus conjunctions and path windows.
@@ -136,6 +137,12 @@ TEMPLATES: dict[str, Template] = {t.name: t for t in [
     _t("gripper_and_face", ("gripper_near", 1, None), ("face", 1, None), tags=("vp_conjunction",)),
     _t("touch_while_away", ("touch", 1, None), modifier="while_away", tags=("path",)),
     _t("away_and_face", ("go_away", 1, None), ("face", 1, None), tags=("vp_conjunction",)),
+    _t("near_and_avoid", ("go_near", 1, None), ("stay_away", 1, None), tags=("vp_conjunction", "path")),
+    _t("touch_and_face", ("touch", 1, None), ("face", 1, None), tags=("vp_conjunction",)),
+    _t("near_without_touching_two", ("go_near", 1, None), modifier="without_touching", modifier_n=2,
+       tags=("np_conjunction",)),
+    _t("near_while_away_two", ("go_near", 1, None), modifier="while_away", modifier_n=2,
+       tags=("np_conjunction", "path")),
 ]}
 
 # The paper's first corpus: eight constraint-set templates.
@@ -149,4 +156,5 @@ CORPUS_B_WEIGHTS: dict[str, float] = {
     "gripper_near": 2.0, "avoid": 0.7, "near_two": 1.5, "near_while_away": 1.5,
     "side_while_away": 0.5, "near_without_touching": 0.8, "near_and_face": 1.5,
     "side_and_face": 0.6, "gripper_and_face": 0.5, "touch_while_away": 0.4, "away_and_face": 0.5,
+    "near_and_avoid": 0.6, "touch_and_face": 0.5, "near_without_touching_two": 0.3, "near_while_away_two": 0.3,
 }

@@ -128,3 +128,17 @@ def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: s
             model.save(out_dir)
         write_json(out_dir / TRAINING_FILE, info)
     return model
+
+
+def build_default_model(out_dir: str | Path, *, corpus_out: str | Path | None = None, seed: int = 0,
+                        workers: int = 2, dev_cases: str | Path | None = None, progress: bool = True):
+    """Rebuild the shipped default model: corpus B (seed) -> DCG -> out_dir (models/default).
+
+    The corpus is written to `corpus_out` (default: beside the model's parent, not shipped).
+    """
+    from drake_dcg.corpus.generator import generate
+
+    out_dir = Path(out_dir)
+    corpus_out = Path(corpus_out) if corpus_out else out_dir.parent / ".corpus_b.jsonl"
+    path = generate("B", corpus_out, seed=seed, workers=workers, progress=progress)
+    return train(path, out_dir, kind="dcg", seed=seed, dev_cases=dev_cases)
