@@ -457,6 +457,13 @@ PEOPLE = [
      "(S (VP (VB put) (NP (DT the) (NN gripper)) (PP (IN near) (NP (DT the) (NN box)))))"),
     ("face towards the chair",
      "(S (VP (VB face) (PP (IN towards) (NP (DT the) (NN chair)))))"),
+    ("touch the red box, the blue crate, the ball and the chair",
+     "(S (VP (VB touch) (NP (NP (DT the) (JJ red) (NN box)) (NP (DT the) (JJ blue) (NN crate)) (NP (DT the) (NN ball)) "
+     "(CC and) (NP (DT the) (NN chair)))))"),
+    ("head toward the back of the couch",
+     "(S (VP (VB head) (PP (IN toward) (DT the) (NN back) (IN of) (NP (DT the) (NN couch)))))"),
+    ("go to the box that's near the table",
+     "(S (VP (VB go) (PP (TO to) (NP (NP (DT the) (NN box)) (SBAR (WDT that) (VBZ 's) (PP (IN near) (NP (DT the) (NN table))))))))"),
 ]
 
 
