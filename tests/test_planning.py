@@ -227,3 +227,13 @@ def test_set_already_holding_at_start_stays_put():
     r = plan(w, full(w, [C("proximity", "gripper", "yellow_chair", "terminal", "inverted")]))
     assert r.success, r.message
     assert np.abs(r.q - r.q[0]).max() < 1e-9 and r.duration_s == pytest.approx(0.5)
+
+
+@pytest.mark.slow
+def test_base_turns_the_short_way_round():
+    # Facing almost -x at the start, the chair behind-left: the short turn is under 1 rad.
+    w = world_of(dict(robot="mobile_manipulator", robot_pose=[0.0, 0.0, 3.0], objects=[
+        dict(name="chair", type="chair", pose=[-2.0, -0.6, 0.0])]))
+    r = plan(w, full(w, [C("orientation", "base", "chair")]))
+    assert r.success, r.message
+    assert abs(r.q[-1][2] - r.q[0][2]) < 1.0

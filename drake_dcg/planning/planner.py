@@ -455,7 +455,10 @@ def _solve_ik(prob: _Problem, seed: np.ndarray, attempt: int):
     _debug(f"ik seed {attempt}: {result.get_solution_result()} {time.perf_counter() - _t:.3f} s")
     if not ok:
         return None, names
-    return result.GetSolution(q), []
+    q_goal = result.GetSolution(q)
+    # Every relation is periodic in the base yaw: turn the short way round.
+    q_goal[bm.iyaw] = prob.q0[bm.iyaw] + math.remainder(q_goal[bm.iyaw] - prob.q0[bm.iyaw], 2 * math.pi)
+    return q_goal, []
 
 
 def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start, fixed_duration,
