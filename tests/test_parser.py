@@ -480,6 +480,8 @@ def test_a_leading_vocative_is_dropped_and_keeps_its_slot():
         "(S (VP (VB move) (NP (DT the) (NN robot)) (PP (TO to) (NP (DT the) (NN box)))))"
     with pytest.raises(UnparseableError):
         parse("robot the box")
+    assert parse("go to the box, robot.")[0].bracketed() == "(S (VP (VB go) (PP (TO to) (NP (DT the) (NN box)))))"
+    assert parse("approach the box with the robot")[0].children[0].children[1].words == ("with",)
 
 
 @pytest.mark.parametrize("instruction, phrase", [

@@ -242,9 +242,13 @@ def _prepare(instruction: str, lex: Lexicon) -> tuple[list[str], list[int]]:
     _check_scope(tokens, lex)
     ignored = lex.ignored_words()
     kept = [(i, t) for i, t in enumerate(tokens) if t not in ignored]
-    # "robot, go to the box": a leading address followed by a verb is dropped (its slot kept)
-    if len(kept) > 1 and kept[0][1] in lex.vocatives() and "VB" in lex.tags(kept[1][1]):
+    # "robot, go to the box" / "go to the box, robot": an address before a verb or at the end
+    # (not after a determiner: "move the robot") is dropped, its slot kept
+    vocatives = lex.vocatives()
+    if len(kept) > 1 and kept[0][1] in vocatives and "VB" in lex.tags(kept[1][1]):
         kept = kept[1:]
+    if len(kept) > 2 and kept[-1][1] in vocatives and not {"DT", "PRP$", "POS"} & set(lex.tags(kept[-2][1])):
+        kept = kept[:-1]
     if not kept:
         raise EmptyInstructionError(f'"{instruction.strip()}" gives no goal: say what the robot should do, '
                                     f'e.g. "go to the red box"')
