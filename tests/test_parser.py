@@ -523,3 +523,15 @@ def test_a_model_lexicon_of_an_older_release_parses_the_new_constructions():
     old = from_mapping(raw, "<saved model>")
     assert parse("robot, flee from the barrel", lexicon=old)[0].bracketed() == PEOPLE[0][1]
     assert parse("go back to the table", lexicon=old)[0].bracketed() == PEOPLE[2][1]
+
+
+def test_every_people_style_probe_instruction_parses():
+    import json
+    from pathlib import Path
+
+    path = Path(__file__).parent / "data" / "cases" / "probe2.jsonl"
+    instructions = [json.loads(line)["instruction"] for line in path.read_text(encoding="utf-8").splitlines() if line]
+    assert len(instructions) >= 60
+    for text in instructions:
+        trees = parse(text, k=1)
+        assert trees and trees[0].label == "S", text
