@@ -9,7 +9,7 @@ and the baselines' times and slopes as ratios of the DCG's (comparable
 across machines). Targets: DCG median <= 5 ms on the dev cases, <= 15 ms at
 50 objects.
 
-    .venv/bin/python benchmarks/bench_inference.py [--repeats N] [--g3-scenes N] [--sizes 4,8,16,32,50]
+    drake-dcg bench inference [--repeats N] [--g3-scenes N] [--sizes 4,8,16,32,50]
 
 The DCG is the shipped default model (trained if absent); the hybrid shares
 its factors; G3 is trained on a small generated corpus B.
@@ -34,8 +34,8 @@ from drake_dcg.resources import default_model_dir
 from drake_dcg.scene.schema import parse_scene
 from drake_dcg.world import WorldModel
 
-ROOT = Path(__file__).resolve().parents[1]
-CASES = ROOT / "tests" / "data" / "cases" / "freeform.jsonl"
+# The development cases of a checkout (run from its top folder), or --cases.
+CASES = Path("tests") / "data" / "cases" / "freeform.jsonl"
 
 
 def synthetic_scene(n: int):
@@ -99,6 +99,7 @@ def main(argv=None) -> int:
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--g3-scenes", type=int, default=30, help="scenes of corpus B to train G3 on")
     ap.add_argument("--sizes", default="4,8,16,32,50")
+    ap.add_argument("--cases", type=Path, default=CASES, help="SPEC section 7 cases to time (default: %(default)s)")
     args = ap.parse_args(argv)
 
     try:
@@ -112,7 +113,10 @@ def main(argv=None) -> int:
     print(f"G3 trained on {g3.n_examples_} generated examples in {time.perf_counter() - t0:.1f} s")
     models = {"dcg": dcg, "hybrid": hybrid, "g3": g3}
 
-    cases = load_cases(CASES)
+    if not args.cases.exists():
+        print(f"cases file not found: {args.cases} (run from a checkout or pass --cases)", file=sys.stderr)
+        return 2
+    cases = load_cases(args.cases)
     dev = [(c.instruction, WorldModel.from_scene(c.scene), parse_scored(c.instruction, k=dcg.k_parses))
            for c in cases]
     print(f"\ndev cases ({len(dev)}): median inference ms (median factor evaluations incl. beam)")

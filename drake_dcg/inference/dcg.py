@@ -47,6 +47,15 @@ from drake_dcg.world import WorldModel
 KINDS = F.KINDS
 
 
+def prepare_parser(lexicon: Lexicon | None) -> None:
+    """Import the parser and build its grammar for `lexicon` (cached), so timings measure parsing only."""
+    try:
+        from drake_dcg.language import parser
+    except ImportError:  # pragma: no cover - the parser ships with the package
+        return
+    parser.load_grammar(lexicon)
+
+
 def parse_instruction(instruction: str, k: int, lexicon: Lexicon | None) -> list[tuple[Phrase, float]]:
     """The parser's k most probable trees with their log-probabilities (drake_dcg.language.parser)."""
     try:
@@ -316,8 +325,10 @@ class DCG:
         self._check_fitted()
         parse_ms = None
         if parses is None:
+            lexicon = self._lexicon()
+            prepare_parser(lexicon)  # one-off import and grammar build: not part of parse_ms
             t0 = time.perf_counter()
-            parses = parse_instruction(instruction, self.k_parses, self._lexicon())
+            parses = parse_instruction(instruction, self.k_parses, lexicon)
             parse_ms = (time.perf_counter() - t0) * 1e3
         parses = _scored(parses)
         t0 = time.perf_counter()
