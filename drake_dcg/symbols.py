@@ -21,6 +21,20 @@ RELATION_PARENTS: dict[str, tuple[str, ...]] = {
     "orientation": ("base",),
     "contact": ("gripper", "robot"),
 }
+
+
+def register_relation(name: str, parents: tuple[str, ...]) -> None:
+    """Let constraints use a relation beyond SPEC section 4's (a user extension).
+
+    The grounding space (`inference.space.SpaceConfig`) must list it too, and a
+    planner must know how to encode it before such a set can be executed.
+    """
+    unknown = [p for p in parents if p not in PARENTS]
+    if not name or unknown:
+        raise ConstraintFormatError(f"register_relation: bad relation '{name}' or parents {unknown}")
+    RELATION_PARENTS[name] = tuple(parents)
+
+
 # Thresholds of SPEC section 4 (metres, degrees).
 PROXIMITY_BASE_ACTIVE_M = 0.8
 PROXIMITY_BASE_INVERTED_M = 2.0
@@ -69,8 +83,9 @@ class Constraint:
     expression: str = "active"
 
     def __post_init__(self):
-        if self.relation not in RELATIONS:
-            raise ConstraintFormatError(f"unknown relation '{self.relation}' (known: {', '.join(RELATIONS)})")
+        if self.relation not in RELATION_PARENTS:
+            raise ConstraintFormatError(
+                f"unknown relation '{self.relation}' (known: {', '.join(RELATION_PARENTS)})")
         if self.parent not in RELATION_PARENTS[self.relation]:
             raise ConstraintFormatError(
                 f"relation '{self.relation}' takes parent {' or '.join(RELATION_PARENTS[self.relation])}, "

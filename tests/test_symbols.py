@@ -37,3 +37,15 @@ def test_conflicts_are_named():
     never = Constraint("contact", "robot", "a", "path", "inverted")
     assert find_conflicts([touch, never]) == [[touch, never]]
     assert find_conflicts([near, never]) == []
+
+
+def test_a_registered_relation_becomes_a_valid_constraint():
+    from drake_dcg.symbols import RELATION_PARENTS, register_relation
+
+    with pytest.raises(ConstraintFormatError, match="unknown relation 'above'"):
+        Constraint("above", "gripper", "box")
+    register_relation("above", ("gripper",))
+    try:
+        assert Constraint("above", "gripper", "box").relation == "above"
+    finally:
+        del RELATION_PARENTS["above"]
