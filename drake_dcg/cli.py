@@ -133,12 +133,34 @@ def _register_more(sub) -> None:
     commands.register(sub)
 
 
+class _WarningsOnly:
+    """Drop Drake's INFO lines (e.g. "Meshcat listening ..."): noise on the CLI.
+
+    A filter, not a level: importing pydrake later resets the logger's level.
+    """
+
+    @staticmethod
+    def filter(record) -> bool:
+        import logging
+
+        return record.levelno >= logging.WARNING
+
+
+def _quiet_drake_info() -> None:
+    import logging
+
+    logger = logging.getLogger("drake")
+    if not any(isinstance(f, _WarningsOnly) for f in logger.filters):
+        logger.addFilter(_WarningsOnly())
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
         parser.print_help()
         return EXIT_OK
+    _quiet_drake_info()
     bad_input = _bad_input_types()
     try:
         return int(args.func(args) or 0)
