@@ -460,6 +460,8 @@ PEOPLE = [
     ("touch the red box, the blue crate, the ball and the chair",
      "(S (VP (VB touch) (NP (NP (DT the) (JJ red) (NN box)) (NP (DT the) (JJ blue) (NN crate)) (NP (DT the) (NN ball)) "
      "(CC and) (NP (DT the) (NN chair)))))"),
+    ("turn your base toward the table",
+     "(S (VP (VB turn) (NP (PRP$ your) (NN base)) (PP (IN toward) (NP (DT the) (NN table)))))"),
     ("head toward the back of the couch",
      "(S (VP (VB head) (PP (IN toward) (DT the) (NN back) (IN of) (NP (DT the) (NN couch)))))"),
     ("go to the box that's near the table",

@@ -247,8 +247,12 @@ out_of_scope:
     phrases: [pick, picks, picking, pick up, grab, grabbing, carry, carrying, lift, lifting, grasp, grasping, take, fetch, drop, release]
   - what: turning without a landmark
     say: name what to face (e.g. "turn to the chair" or "face the table")
-    phrases: [turn, turning, rotate, rotating, spin, spinning, face left, face right, face back,
-              look left, look right, look back]
+    phrases: [turn, turning, face left, face right, face back, look left, look right, look back]
+    # "turn to the chair", "turn your base toward the table": a landmark follows
+    unless_followed_by: [to, toward, towards, your, its, the, yourself]
+  - what: turning without a landmark
+    say: name what to face (e.g. "turn to the chair" or "face the table")
+    phrases: [rotate, rotating, spin, spinning]
     unless_followed_by: [to, toward, towards]
   - what: moving without a landmark
     say: name a place relative to an object (e.g. "go to the left of the table" or "move behind the chair")
