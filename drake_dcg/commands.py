@@ -67,6 +67,11 @@ def _print_grounding(args, grounding, world) -> None:
     _say(args, "constraints:")
     for c, p in grounding.constraints:
         _say(args, f"  {p:5.2f}  {c.describe()}")
+    for u in (getattr(grounding, "extra", None) or {}).get("uncertain", []):
+        v = u["variable"]
+        options = ", ".join(f"{name} {p:.2f}" for name, p in sorted(u["values"].items(), key=lambda kv: -kv[1]))
+        _say(args, f"unsure: {v['relation']}({v['parent']}, {v['child']}, {v['window']}) in '{u['phrase']}': "
+                   f"{options}; rephrase if this is not what you meant")
     if grounding.conflicts:
         _say(args, "conflicts (cannot hold together):")
         for group in grounding.conflicts:

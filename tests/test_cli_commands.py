@@ -141,3 +141,21 @@ def test_shell_grounds_lines_from_standard_input(monkeypatch, capsys):
     assert "base within 0.8 m of green_box" in out
     assert "1  go to the green box" in out
     assert "fits several objects" in out
+
+
+def test_a_low_probability_grounding_is_reported_with_its_alternatives(capsys, monkeypatch):
+    """The robot does not guess silently: a variable the model is unsure of is shown with its values."""
+    from drake_dcg.inference import dcg, load_model
+    from drake_dcg.resources import default_model_dir, default_scene_path
+    from drake_dcg.scene.schema import load_scene
+    from drake_dcg.world import WorldModel
+
+    model = load_model(default_model_dir())
+    world = WorldModel.from_scene(load_scene(default_scene_path()))
+    assert model.ground("go to the green box", world).extra["uncertain"] == []
+    monkeypatch.setattr(dcg, "UNSURE_BELOW", 1.01)  # every variable is "unsure" now
+    g = model.ground("go to the green box", world)
+    assert g.extra["uncertain"]
+    assert set(g.extra["uncertain"][0]["values"]) == {"active", "inverted", "inactive"}
+    assert main(["ground", "go to the green box"]) == 0
+    assert "unsure: " in capsys.readouterr().out

@@ -279,6 +279,7 @@ class DCG:
     def _phrase_results(self, infos, g, cache, evals, space: SymbolSpace):
         evals, contexts = evals
         out = []
+        uncertain: list[dict[str, Any]] = []
         probs: dict[Constraint, float] = {}
         for info in infos:
             if info.kind is None:
@@ -286,6 +287,8 @@ class DCG:
             alt = cache[(info.index, tuple(g[k] for k in info.eff_children))]
             val = g[info.index]
             if info.kind == "VP":
+                if alt.logp is not None:
+                    uncertain.extend(_uncertain_variables(alt.logp, space, info.text))
                 syms = []
                 for var, v in val:
                     c = space.constraint(var, v)
@@ -301,7 +304,7 @@ class DCG:
                     syms = [(pool[i], float(np.exp(alt.logp[i, 1]))) for i in sorted(val)]
             out.append(PhraseGrounding(info.label, info.text, info.phrase.span, tuple(syms), evals[info.index],
                                        contexts[info.index]))
-        return out, probs
+        return out, probs, uncertain
 
     def _check_references(self, infos, g, space: SymbolSpace) -> None:
         for info in infos:
@@ -354,14 +357,15 @@ class DCG:
 
     def _result(self, instruction, scene, score, g, infos, cache, evals, tree, parse_ms, t0, n_parses,
                 explicit: dict[Constraint, float] | None = None, phrases=None) -> Grounding:
+        uncertain: list[dict[str, Any]] = []
         if phrases is None:
-            phrases, explicit = self._phrase_results(infos, g, cache, evals, scene.space)
+            phrases, explicit, uncertain = self._phrase_results(infos, g, cache, evals, scene.space)
         full = with_implicit_constraints(list(explicit), scene.space.object_names)
         constraints = tuple((c, explicit.get(c, 1.0)) for c in full)
         conflicts = tuple(tuple(group) for group in find_conflicts(full))
         inference_ms = (time.perf_counter() - t0) * 1e3
         return Grounding(instruction, constraints, tuple(phrases), tree, parse_ms, inference_ms, conflicts,
-                         float(score), self.kind, n_parses)
+                         float(score), self.kind, n_parses, extra={"uncertain": uncertain})
 
     # --------------------------------------------------------------- training
     def _tree_for(self, ex: Example, lexicon: Lexicon) -> Phrase:
@@ -546,6 +550,21 @@ class DCG:
 
     def _load_extra(self, doc, arrays, folder) -> None:
         """Subclasses read their own arrays here."""
+
+
+UNSURE_BELOW = 0.75
+
+
+def _uncertain_variables(logp: np.ndarray, space: SymbolSpace, text: str) -> list[dict[str, Any]]:
+    """Constraint variables of a VP whose most probable value is below UNSURE_BELOW, with the
+    probability of each value: the alternatives a user is shown instead of a silent guess."""
+    probs = np.exp(logp)
+    out = []
+    for var in np.nonzero(probs.max(axis=1) < UNSURE_BELOW)[0]:
+        r, p, c, w = space.variables[int(var)]
+        out.append({"phrase": text, "variable": {"relation": r, "parent": p, "child": c, "window": w},
+                    "values": {VALUES[v]: round(float(probs[var, v]), 4) for v in range(probs.shape[1])}})
+    return out
 
 
 def _hashable(v: Any) -> Any:

@@ -334,7 +334,7 @@ class G3(HybridG3DCG):
     def _phrase_results(self, infos, g, cache, evals, space):
         """As the DCG's, but the grounded set is the top-most verb phrases' trajectories' sets
         (a trajectory is the whole motion; inner VPs' groundings are kept per phrase only)."""
-        phrases, _ = super()._phrase_results(infos, g, cache, evals, space)
+        phrases, _, _ = super()._phrase_results(infos, g, cache, evals, space)
         explicit: dict = {}
         for info, pg in zip([i for i in infos if i.kind is not None], phrases):
             if info.kind != "VP":
@@ -346,7 +346,7 @@ class G3(HybridG3DCG):
             if not inner:
                 for c, p in pg.symbols:
                     explicit[c] = max(p, explicit.get(c, 0.0))
-        return phrases, explicit
+        return phrases, explicit, []
 
     # -- training: the DCG's NP/PP factors plus the trajectory factor ------------
     def fit(self, examples, lexicon=None) -> "G3":
