@@ -83,7 +83,7 @@ class OutOfScopeRule:
     what: str
     say: str
     phrases: tuple[tuple[str, ...], ...]
-    unless_followed_by: tuple[str, ...] = ()
+    unless_followed_by: tuple[str, ...] = ()  # words or word sequences ("the robot")
 
 
 @dataclass(frozen=True)
@@ -452,7 +452,8 @@ def _index(lex: Lexicon) -> _Index:
         phrases = tuple(tuple(p.lower().split()) for p in _words_of(where, f"out_of_scope[{i}].phrases",
                                                                     entry["phrases"]))
         rules.append(OutOfScopeRule(str(entry["what"]), str(entry["say"]), phrases,
-                                    tuple(entry.get("unless_followed_by") or ())))
+                                    tuple(" ".join(str(a).lower().split())
+                                          for a in entry.get("unless_followed_by") or ())))
     ignored = frozenset(_words_of(where, "ignored_words", raw.get("ignored_words") or []))
     vocatives = frozenset(_words_of(where, "vocatives", raw.get("vocatives") or []))
     return _Index(tags={w: tuple(t) for w, t in tags.items()}, verbs=verbs, ing=ing, ing_base=ing_base,

@@ -537,3 +537,11 @@ def test_every_people_style_probe_instruction_parses():
     for text in instructions:
         trees = parse(text, k=1)
         assert trees and trees[0].label == "S", text
+
+
+def test_turning_a_robot_part_toward_a_landmark_is_in_scope_turning_an_object_is_not():
+    assert parse("turn the robot toward the table")[0].bracketed() == \
+        "(S (VP (VB turn) (NP (DT the) (NN robot)) (PP (IN toward) (NP (DT the) (NN table)))))"
+    for text in ("turn the chair", "turn around", "rotate the robot to the chair"):
+        with pytest.raises(OutOfScopeError):
+            parse(text)

@@ -248,8 +248,8 @@ out_of_scope:
   - what: turning without a landmark
     say: name what to face (e.g. "turn to the chair" or "face the table")
     phrases: [turn, turning, face left, face right, face back, look left, look right, look back]
-    # "turn to the chair", "turn your base toward the table": a landmark follows
-    unless_followed_by: [to, toward, towards, your, its, the, yourself]
+    # "turn to the chair", "turn your base toward the table": a landmark, or a robot part, follows
+    unless_followed_by: [to, toward, towards, your, its, yourself, the robot, the base]
   - what: turning without a landmark
     say: name what to face (e.g. "turn to the chair" or "face the table")
     phrases: [rotate, rotating, spin, spinning]

@@ -203,14 +203,19 @@ def _check_scope(tokens: list[str], lex: Lexicon) -> None:
             n = len(phrase)
             if tuple(tokens[i:i + n]) != phrase:
                 continue
-            nxt = tokens[i + n] if i + n < len(tokens) else None
-            if rule.unless_followed_by and nxt in rule.unless_followed_by:
+            if any(tokens[i + n:i + n + len(after)] == after for after in _after_words(rule)):
                 continue
             text = re.sub(r" (n't|'\w+)\b", r"\1", " ".join(phrase))  # show "don't", not "do n't"
             raise OutOfScopeError(text, i, rule.what, rule.say)
 
 
 _SCOPE_CACHE: dict[str, dict] = {}
+
+
+@functools.lru_cache(maxsize=256)
+def _after_words(rule) -> tuple[list[str], ...]:
+    """The word sequences (one word or several: "the robot") that put a rule's phrase back in scope."""
+    return tuple(after.split() for after in rule.unless_followed_by)
 
 
 def _scope_index(lex: Lexicon) -> dict:
