@@ -16,7 +16,10 @@ LEX = load_lexicon()
 WORDS = sorted(LEX.all_words())
 FRAGMENTS = ["go to", "the box", "near the table", "and", "the red chair", "while avoiding", "the cone",
              "approach", "with your gripper", "that is behind", "the sink", "touch", "to the left of",
-             "the biggest ball", "without touching", "in front of", "your hand", "keep clear of", "put"]
+             "the biggest ball", "without touching", "in front of", "your hand", "keep clear of", "put",
+             # people's phrasings (docs/language.md): address, particles, conjoined PPs, purpose verbs
+             "robot", "go back to", "flee from", "and to", "right next to", "turn to face", "go and",
+             "avoiding", "that's near"]
 # Generous per-call bound (the benchmark measures typical times of a few ms).
 BOUND_S = 2.0
 SETTINGS = dict(deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True, database=None)
