@@ -545,3 +545,11 @@ def test_turning_a_robot_part_toward_a_landmark_is_in_scope_turning_an_object_is
     for text in ("turn the chair", "turn around", "rotate the robot to the chair"):
         with pytest.raises(OutOfScopeError):
             parse(text)
+
+
+def test_a_relational_conjunct_ranks_above_a_conjoined_landmark():
+    trees = [t.bracketed() for t in parse("go to the box near the table and the ball", k=5)]
+    assert trees[0] == ("(S (VP (VB go) (PP (TO to) (NP (NP (NP (DT the) (NN box)) (PP (IN near) (NP (DT the) (NN table)))) "
+                        "(CC and) (NP (DT the) (NN ball))))))")
+    assert ("(S (VP (VB go) (PP (TO to) (NP (NP (DT the) (NN box)) (PP (IN near) (NP (NP (DT the) (NN table)) (CC and) "
+            "(NP (DT the) (NN ball))))))))") in trees  # the other reading is still returned
