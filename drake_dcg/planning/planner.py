@@ -66,7 +66,7 @@ class PlannerOptions:
     duration_weight: float = 1.0
     path_length_weight: float = 0.1
     snopt_time_limit_s: float = 1.0
-    time_budget_s: float = 10.0       # stop trying further seeds after this long
+    time_budget_s: float = 10.0       # a plan() call stops trying further seeds after this long
     accept_tol: float = 1e-2          # constraint violation accepted from the optimiser before the dense check
     refinements: int = 2              # re-solves with constraints added where the dense check failed
     grid_step_m: float = 0.1          # resolution of the detour search that seeds a second try
@@ -338,36 +338,47 @@ def plan(world: WorldModel, constraints: Sequence[Constraint], *, options: Plann
         msg = "no admissible state: " + " | ".join(str(c) for c in conflicts)
         return PlanResult(False, msg, conflicts=conflicts, solve_s=time.perf_counter() - t0,
                           infeasible=[n for c in conflicts for n in c.names()], constraints=tuple(cs))
+    deadline = t0 + options.time_budget_s
     if not moving:
-        result = _plan_at(world, cs, 0.0, options, q_start, v_start)
+        result = _plan_at(world, cs, 0.0, options, q_start, v_start, deadline=deadline)
     else:
-        result = _plan_moving(world, cs, T_guess, options, q_start, v_start)
+        result = _plan_moving(world, cs, T_guess, options, q_start, v_start, deadline)
     result.solve_s = time.perf_counter() - t0
     result.constraints = tuple(cs)
     return result
 
 
-def _plan_moving(world, cs, T_guess, options, q_start, v_start) -> PlanResult:
+def _plan_moving(world, cs, T_guess, options, q_start, v_start, deadline) -> PlanResult:
     """Moving objects: base relations to them and clearance from them are exact in time inside the
-    trajectory optimisation (the duration is a variable); the IK goal, gripper and orientation
-    relations use the objects predicted at T. Re-solve with T <- the plan's duration while it moves."""
+    trajectory optimisation (the duration is a variable). The IK goal, and gripper / orientation /
+    contact relations to a moving object, use the object predicted at T: for those the plan is
+    re-solved with the duration fixed at the prediction time (T <- the free solve's duration)."""
     T = T_guess
     last = None
     for _ in range(4):
-        r = _plan_at(world, cs, T, options, q_start, v_start)
+        r = _plan_at(world, cs, T, options, q_start, v_start, deadline=deadline)
         _debug(f"moving: predicted at {T:.2f} s -> {r.success} {r.duration_s:.2f} s {r.message[:150]}")
         if r.success:
             r.predicted_at_s = T
-            if not _needs_prediction_time(world, cs) or abs(r.duration_s - T) < 0.3 or (last and last.success):
+            if not _needs_prediction_time(world, cs):
                 return r
-            last, T = r, r.duration_s
-            continue
-        if last is not None and last.success:
-            return last
-        last, T = r, 1.5 * T + 0.5
-        if T > options.max_duration_s:
+            last = r
             break
-    return last
+        last, T = r, 1.5 * T + 0.5
+        if T > options.max_duration_s or time.perf_counter() > deadline:
+            return last
+    # Timing exact for relations encoded at a predicted time: fix the duration to the prediction.
+    D = last.duration_s
+    for T_f in (D, D + 0.5, D + 1.5):
+        if time.perf_counter() > deadline:
+            break
+        r = _plan_at(world, cs, T_f, options, q_start, v_start, fixed_duration=T_f, deadline=deadline)
+        _debug(f"moving: fixed at {T_f:.2f} s -> {r.success} {r.message[:150]}")
+        if r.success:
+            r.predicted_at_s = T_f
+            return r
+    return PlanResult(False, "the motion cannot meet the moving object on time: " + last.message,
+                      infeasible=last.infeasible, joint_names=last.joint_names)
 
 
 def _needs_prediction_time(world, cs) -> bool:
@@ -392,8 +403,8 @@ def _duration_guess(world: WorldModel, cs) -> float:
     return 1.5 + max(d - 0.6, 0.0) / 0.8
 
 
-def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None) -> PlanResult:
-    t_start = time.perf_counter()
+def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None, deadline=None) -> PlanResult:
+    deadline = deadline if deadline is not None else time.perf_counter() + options.time_budget_s
     prob = _Problem(world, cs, T_pred, options, q_start)
     failures = []
     seeds = prob.seeds()
@@ -415,7 +426,7 @@ def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None) 
             if isinstance(out, PlanResult):
                 return out
             failures.append(out)
-        if time.perf_counter() - t_start > options.time_budget_s:
+        if time.perf_counter() > deadline:
             failures.append(("time", [f"planning time budget of {options.time_budget_s:g} s spent"]))
             break
     stage, names = failures[-1] if failures else ("ik", [])
