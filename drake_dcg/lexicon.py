@@ -254,7 +254,7 @@ class Lexicon:
         return self._index.ignored
 
     def vocatives(self) -> frozenset[str]:
-        """Words addressing the robot ("robot, go to the box"), dropped when they start an instruction."""
+        """Words addressing the robot ("robot, go to the box"), dropped at the start or end of an instruction."""
         return self._index.vocatives
 
 
@@ -484,6 +484,12 @@ def lexicon_version(raw: dict) -> int:
         raise LexiconError(f"lexicon_version: an integer expected, got {raw.get('lexicon_version')!r}") from None
 
 
+@functools.lru_cache(maxsize=1)
+def _shipped_raw() -> dict:
+    """The shipped file alone (read once; never mutated: merging copies what it changes)."""
+    return _read(data_dir() / "lexicon.yaml")
+
+
 def upgrade(raw: dict) -> dict:
     """A mapping saved from an older shipped lexicon, with the current release's words and rules.
 
@@ -492,8 +498,7 @@ def upgrade(raw: dict) -> dict:
     words, word classes, sections, and its front-end rules (RULE_SECTIONS).
     A mapping of the current release is returned unchanged.
     """
-    shipped_path = data_dir() / "lexicon.yaml"
-    shipped = _read(shipped_path)
+    shipped = _shipped_raw()
     if lexicon_version(raw) >= lexicon_version(shipped):
         return raw
     out = _merge(shipped, {k: v for k, v in raw.items() if k not in RULE_SECTIONS})
