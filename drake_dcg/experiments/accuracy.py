@@ -19,6 +19,7 @@ from drake_dcg.experiments.common import (corpus_path, dev_cases_path, model_ava
 
 # Paper numbers (percent): Table II (corpus A: train / test), Table III (corpus B: train / people's test).
 PAPER_II = {"hybrid": (100.0, 88.54), "g3": (94.79, 75.69)}
+# Table III's two rows; which row is which model is our reading of the paper (DCG first, G3 second).
 PAPER_III = {"dcg": (90.91, 76.74), "g3": (81.81, 65.11)}
 KINDS = ("dcg", "hybrid", "g3")
 NAMES = {"dcg": "DCG", "hybrid": "Hybrid G3/DCG", "g3": "G3"}
@@ -102,6 +103,7 @@ def _markdown(data: dict[str, Any], n_b_train: int) -> str:
     notes = "\n".join(errors)
     quick = "\n\n_Quick run: subsampled test sets and a small corpus B; numbers are indicative only._" \
         if data["quick"] else ""
+    worse = _worse(data)
     return f"""Exact-set accuracy: an instruction is correct when the grounded constraint set (implicit
 collision constraints included) equals the annotated set.
 
@@ -115,9 +117,35 @@ train accuracy scored on a sample of it; "people's instructions" are the people-
 (tests/data/cases/freeform.jsonl, never trained on); there are 17 of them, so one case is 5.9 points.
 
 {t3}
+
+The paper's Table III numbers sit beside DCG (90.91 / 76.74) and G3 (81.81 / 65.11) as we read its
+two rows.
+{worse}
 {quick}
 {notes}
 """
+
+
+def _worse(data: dict[str, Any]) -> str:
+    """Where ours is below the paper, and why."""
+    lines = []
+    for key, paper, cols in (("table_ii", PAPER_II, ("train", "test")), ("table_iii", PAPER_III, ("train", "dev"))):
+        for kind, p in paper.items():
+            d = data[key].get(kind, {})
+            for j, col in enumerate(cols):
+                if col in d and 100 * d[col] < p[j] - 1e-6:
+                    lines.append(f"- {NAMES[kind]}, {key.replace('_', ' ').title()} {col}: "
+                                 f"{100 * d[col]:.2f} % against {p[j]:.2f} %.")
+    if not lines:
+        return "\nOurs is at or above every paper number here."
+    return ("\nBelow the paper:\n" + "\n".join(lines) + "\n\nWhy (measured on corpus A's training split): G3's "
+            "misses are 'away from X' and 'face X' groundings that pick another object. G3 scores whole "
+            "candidate end poses; an end pose 2 m from the ball is usually also 2 m from the fridge, and "
+            "a pose facing the fridge may face the couch behind it, so the trajectory features often "
+            "cannot tell which object the phrase meant, and 96 examples do not teach the language "
+            "weights to break the tie. What would fix it: features that tie a candidate to the object it "
+            "was planned for (its constraint set crossed with the NP's grounding), or DCG's per-constraint "
+            "factors, which is the paper's point.")
 
 
 def _plot(data: dict[str, Any], out: Path) -> None:

@@ -44,9 +44,16 @@ def run(out_dir: Path, *, quick: bool = False) -> Path:
             continue
         try:
             model = train(b_path, None, kind=kind, held_out=False)
-            data["models"][kind] = {name: _counts(model, world, sp) for name, sp in spaces.items()}
         except Exception as e:
             data["models"][kind] = {"error": f"{type(e).__name__}: {e}"}
+            continue
+        entry: dict[str, Any] = {}
+        for name, sp in spaces.items():
+            try:
+                entry[name] = _counts(model, world, sp)
+            except Exception as e:  # one space failing does not hide the other
+                entry.setdefault("errors", {})[name] = f"{type(e).__name__}: {e}"
+        data["models"][kind] = entry
     sections = []
     for space_name, desc in (("paper", "paper's space (Table I)"), ("full", "full SPEC space")):
         phrases: list[tuple[str, str]] = []
@@ -69,8 +76,10 @@ def run(out_dir: Path, *, quick: bool = False) -> Path:
         sections.append(f"**{desc}** ({len(spaces[space_name].variables)} constraint variables, "
                         f"{len(spaces[space_name].regions)} regions, {len(spaces[space_name].objects)} objects)\n\n"
                         + table(["phrase"] + [n for _, n in KINDS], rows))
-    errors = "\n".join(f"- {n}: {data['models'][k]['error']}" for k, n in KINDS
-                       if "error" in data["models"].get(k, {}))
+    errors = "\n".join([f"- {n}: {data['models'][k]['error']}" for k, n in KINDS
+                        if "error" in data["models"].get(k, {})] +
+                       [f"- {n} ({sp} space): {msg}" for k, n in KINDS
+                        for sp, msg in data["models"].get(k, {}).get("errors", {}).items()])
     dcg = data["models"].get("dcg", {}).get("full", {})
     body = f"""Factor evaluations per phrase for "{INSTRUCTION}" in the default scene (red_box, blue_crate,
 green_box, yellow_chair), models trained on corpus B. DCG evaluates each phrase's factors once per
