@@ -28,6 +28,20 @@ def cache_dir() -> Path:
     return Path(os.environ.get("DRAKE_DCG_CACHE") or Path(tempfile.gettempdir()) / "drake_dcg_cache")
 
 
+def generator_digest() -> str:
+    """A short hash of the generator's code and the lexicon: a cached corpus is reused only if both match."""
+    import hashlib
+    import json
+
+    from drake_dcg.lexicon import load_lexicon
+
+    h = hashlib.sha256()
+    for f in sorted((Path(__file__).resolve().parents[1] / "corpus").glob("*.py")):
+        h.update(f.read_bytes())
+    h.update(json.dumps(load_lexicon().raw, sort_keys=True, default=str).encode())
+    return h.hexdigest()[:10]
+
+
 def corpus_path(name: str, out_dir: Path | None = None, *, n: int | None = None, workers: int = 2,
                 seed: int = 0) -> Path:
     """The shipped corpus file if there is one (full size), else generate it once into the cache.
@@ -37,7 +51,8 @@ def corpus_path(name: str, out_dir: Path | None = None, *, n: int | None = None,
     shipped = shipped_corpus(name)
     if n is None and seed == 0 and shipped.exists():
         return shipped
-    path = cache_dir() / (f"corpus_{name.lower()}_seed{seed}" + ("" if n is None else f"_n{n}") + ".jsonl")
+    path = cache_dir() / (f"corpus_{name.lower()}_seed{seed}" + ("" if n is None else f"_n{n}")
+                          + f"_{generator_digest()}.jsonl")
     if not path.exists():
         generate(name, path, workers=workers, n=n, seed=seed, progress=False)
     return path
