@@ -77,12 +77,12 @@ def file_digest(path: str | Path) -> str:
 def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: str = "dcg", seed: int = 0,
           split: str = "train", test_fraction: float = 0.2, exclude_robot: str | None = None,
           held_out: bool = True, dev_cases: str | Path | None = None, model_kwargs: dict | None = None,
-          progress: bool = True):
+          progress: bool = True, extra_cases: tuple[str | Path, ...] = ()):
     """Fit a `kind` model on the `split` part of a corpus; save it to `out_dir` (if given).
 
     Returns the fitted model. `held_out` measures accuracy on the corpus's
     test split (scenes never seen in training); `dev_cases` also evaluates a
-    SPEC section 7 cases file. Both go into `out_dir/training.json`.
+    SPEC section 7 cases file, `extra_cases` more such files. All go into `out_dir/training.json`.
     """
     corpus_path = Path(corpus_path)
     records = read_jsonl(corpus_path)
@@ -118,6 +118,12 @@ def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: s
         info["dev_cases"] = {"file": Path(dev_cases).name, "n": rep.get("n"), "correct": rep.get("correct"),
                              "accuracy": rep.get("accuracy"),
                              "failed": [c.get("id") for c in rep.get("cases", []) if not c.get("correct")]}
+    for extra in extra_cases:
+        rep = evaluate_cases(model, extra)
+        info.setdefault("extra_cases", []).append(
+            {"file": Path(extra).name, "n": rep.get("n"), "correct": rep.get("correct"),
+             "accuracy": rep.get("accuracy"),
+             "failed": [c.get("id") for c in rep.get("cases", []) if not c.get("correct")]})
     model.training_info_ = info
     if out_dir is not None:
         out_dir = Path(out_dir)
@@ -131,7 +137,8 @@ def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: s
 
 
 def build_default_model(out_dir: str | Path, *, corpus_out: str | Path | None = None, seed: int = 0,
-                        workers: int = 2, dev_cases: str | Path | None = None, progress: bool = True):
+                        workers: int = 2, dev_cases: str | Path | None = None, progress: bool = True,
+                        extra_cases: tuple[str | Path, ...] = ()):
     """Rebuild the shipped default model: corpus B (seed) -> DCG -> out_dir (models/default).
 
     The corpus is written to `corpus_out` (default: beside the model's parent, not shipped).
@@ -141,4 +148,4 @@ def build_default_model(out_dir: str | Path, *, corpus_out: str | Path | None = 
     out_dir = Path(out_dir)
     corpus_out = Path(corpus_out) if corpus_out else out_dir.parent / ".corpus_b.jsonl"
     path = generate("B", corpus_out, seed=seed, workers=workers, progress=progress)
-    return train(path, out_dir, kind="dcg", seed=seed, dev_cases=dev_cases)
+    return train(path, out_dir, kind="dcg", seed=seed, dev_cases=dev_cases, extra_cases=extra_cases)

@@ -14,8 +14,8 @@ from typing import Any
 from drake_dcg.corpus.io import read_jsonl
 from drake_dcg.corpus.splits import split
 from drake_dcg.corpus.training import evaluate_cases, evaluate_records, train
-from drake_dcg.experiments.common import (corpus_path, dev_cases_path, model_available, pct, pyplot, table,
-                                          write_report)
+from drake_dcg.experiments.common import (corpus_path, dev_cases_path, model_available, pct, probe_case_files,
+                                          pyplot, table, write_report)
 
 # Paper numbers (percent): Table II (corpus A: train / test), Table III (corpus B: train / people's test).
 PAPER_II = {"hybrid": (100.0, 88.54), "g3": (94.79, 75.69)}
@@ -67,11 +67,13 @@ def run(out_dir: Path, *, quick: bool = False) -> Path:
             model = train(b_path, None, kind=kind, held_out=False)
             tr = evaluate_records(model, _subsample(b_train, 150 if quick else 600), b_path)
             dv = evaluate_cases(model, dev)
+            probes = {f.name: evaluate_cases(model, f)["accuracy"] for f in probe_case_files()}
         except Exception as e:
             data["table_iii"][kind] = {"error": f"{type(e).__name__}: {e}"}
             continue
         data["table_iii"][kind] = {"train": tr["accuracy"], "dev": dv["accuracy"], "n_train_scored": tr["n"],
                                    "n_dev": dv["n"], "seconds": round(time.perf_counter() - t0, 1),
+                                   "probes": probes,
                                    "failed_dev": [c["id"] for c in dv["cases"] if not c["correct"]]}
     _plot(data, out_dir / "accuracy.png")
     return write_report(out_dir, "accuracy", "Accuracy (paper Tables II and III)", _markdown(data, len(b_train)),
@@ -98,6 +100,12 @@ def _markdown(data: dict[str, Any], n_b_train: int) -> str:
                      f"{p[1]:.2f} %" if p else "-"])
     t3 = table(["model", "train (ours)", "train (paper)", "people's instructions (ours)",
                 "people's instructions (paper)"], rows)
+    probe_names = sorted({n for d in data["table_iii"].values() for n in d.get("probes", {})})
+    if probe_names:
+        prow = [[NAMES[k]] + [pct(data["table_iii"].get(k, {}).get("probes", {}).get(n)) for n in probe_names]
+                for k in KINDS if "probes" in data["table_iii"].get(k, {})]
+        t3 += ("\n\nThe same models on the maintainers' people-style probe sets (tests/data/cases, also never "
+               "trained on; no paper counterpart):\n\n" + table(["model"] + probe_names, prow))
     errors = [f"- {NAMES[k]} ({t}): {d['error']}" for t in ("table_ii", "table_iii")
               for k, d in data[t].items() if "error" in d]
     notes = "\n".join(errors)

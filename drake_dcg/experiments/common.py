@@ -64,6 +64,11 @@ def dev_cases_path() -> Path:
     return here if here.exists() else Path(DEV_CASES)
 
 
+def probe_case_files() -> list[Path]:
+    """Other people-style case files beside the dev cases (probe*.jsonl), if present."""
+    return sorted(dev_cases_path().parent.glob("probe*.jsonl"))
+
+
 def model_available(kind: str) -> str | None:
     """None if the model class imports, else why not."""
     from drake_dcg.corpus.training import model_class
