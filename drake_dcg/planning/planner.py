@@ -18,10 +18,14 @@ Pipeline (one attempt per seed, stopping at the first motion that passes):
    problem re-solved warm (a few rounds), then the next seed is tried.
 A set that already holds at the start gives a motion that stays put.
 
-Moving objects (`prediction`): terminal relations aim at where the object
-will be when the motion is judged (end + settle time), iterating duration ->
-prediction -> solve until the duration settles; moving obstacles are kept
-clear of the base at their predicted position at each sampled time.
+Moving objects (`prediction`): the duration is a decision variable, so base
+relations to a moving object (proximity, half-planes) and the base's clearance
+from moving objects are written exactly in time (object at s * duration, the
+terminal ones at duration + settle time, when the motion is judged). Relations
+encoded on the plant (gripper, orientation, contact) use the object predicted
+at a time T: solved once free, then with the duration fixed at T. Known
+limit: reaching or touching a moving object with the gripper often fails
+(the arm is not kept clear of the object as it glides in the last instants).
 """
 from __future__ import annotations
 
@@ -334,6 +338,8 @@ def plan(world: WorldModel, constraints: Sequence[Constraint], *, options: Plann
     T_guess = _duration_guess(world, cs)
     tworld = prediction.predict_world(world, T_guess + options.settle_s) if moving else world
     conflicts = find_plan_conflicts(world, cs, terminal_world=tworld)
+    if conflicts and moving and find_plan_conflicts(world, cs, terminal_world=world) == []:
+        conflicts = []  # only at the guessed end time: the objects may meet the set at another time
     if conflicts:
         msg = "no admissible state: " + " | ".join(str(c) for c in conflicts)
         return PlanResult(False, msg, conflicts=conflicts, solve_s=time.perf_counter() - t0,
