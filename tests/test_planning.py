@@ -237,3 +237,14 @@ def test_base_turns_the_short_way_round():
     r = plan(w, full(w, [C("orientation", "base", "chair")]))
     assert r.success, r.message
     assert abs(r.q[-1][2] - r.q[0][2]) < 1.0
+
+
+def test_relation_without_encoding_fails_by_name():
+    from drake_dcg import symbols
+    symbols.register_relation("test_above", ("base",))
+    try:
+        w = world_of(DEFAULT)
+        r = plan(w, [C("test_above", "base", "red_box")])
+        assert not r.success and "test_above" in r.message
+    finally:
+        symbols.RELATION_PARENTS.pop("test_above", None)

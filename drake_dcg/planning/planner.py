@@ -332,6 +332,13 @@ def plan(world: WorldModel, constraints: Sequence[Constraint], *, options: Plann
     t0 = time.perf_counter()
     cs = list(dict.fromkeys(constraints))
     check_children(world, cs)
+    unknown = [c for c in cs if c.relation not in rel.ENCODED_RELATIONS]
+    if unknown:  # a user-registered relation (symbols.register_relation) the planner cannot encode
+        msg = "the planner has no Drake encoding for " + "; ".join(
+            f"relation '{c.relation}' in {c.relation}({c.parent}, {c.child}, {c.window}, {c.expression})"
+            for c in unknown)
+        return PlanResult(False, msg, solve_s=time.perf_counter() - t0, constraints=tuple(cs),
+                          infeasible=[msg])
     if not options.predict_motion:
         world = replace(world, objects=tuple(replace(o, velocity=(0.0, 0.0)) for o in world.objects))
     moving = prediction.moving_names(world)

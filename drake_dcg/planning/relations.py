@@ -28,6 +28,10 @@ from drake_dcg.symbols import Constraint
 from drake_dcg.world import WorldObject
 
 
+# The SPEC section 4 relations this module encodes (symbols.register_relation may add others).
+ENCODED_RELATIONS = ("proximity", "half_plane_x", "half_plane_y", "orientation", "contact")
+
+
 class RelationError(ValueError):
     """A constraint the planner has no Drake encoding for (names the constraint)."""
 
@@ -388,6 +392,8 @@ def spec_margin(c: Constraint, *, base, gripper, obj: WorldObject, robot_distanc
     if c.relation == "orientation":
         ang = math.degrees(geometry.angle_to(base, obj.center))
         return symbols.ORIENTATION_ACTIVE_DEG - ang if a else ang - symbols.ORIENTATION_INVERTED_DEG
+    if c.relation != "contact":
+        raise RelationError(f"no SPEC measure for relation '{c.relation}' ({c.to_dict()})")
     d = gripper_distance if c.parent == "gripper" else robot_distance
     if d is None:
         return float("nan")
