@@ -2,11 +2,11 @@
 name the line and field. Corpora add phrase annotations to the same shape."""
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterator
 
+from drake_dcg.jsonio import iter_json_lines
 from drake_dcg.scene.schema import Scene, SceneError, load_scene, parse_scene
 from drake_dcg.symbols import Constraint, ConstraintFormatError, constraints_from_json
 
@@ -28,19 +28,9 @@ class Case:
 def iter_cases(path: str | Path) -> Iterator[Case]:
     """Yield the cases of a JSON Lines file; scene paths are relative to the file."""
     path = Path(path)
-    try:
-        lines = path.read_text(encoding="utf-8").splitlines()
-    except FileNotFoundError:
-        raise CaseFormatError(f"{path}: cases file not found") from None
     scenes: dict[Path, Scene] = {}
-    for n, text in enumerate(lines, start=1):
-        if not text.strip():
-            continue
+    for n, d in iter_json_lines(path, CaseFormatError, "cases file"):
         where = f"{path}:{n}"
-        try:
-            d = json.loads(text)
-        except json.JSONDecodeError as e:
-            raise CaseFormatError(f"{where}: not valid JSON ({e.msg} at column {e.colno})") from None
         if not isinstance(d, dict):
             raise CaseFormatError(f"{where}: a case must be a JSON object")
         for key in ("id", "scene", "instruction", "constraints"):

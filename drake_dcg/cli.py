@@ -7,12 +7,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
-import tempfile
 from pathlib import Path
 
 from drake_dcg import __version__
+from drake_dcg.jsonio import atomic_write_text
 
 EXIT_OK, EXIT_BAD_INPUT, EXIT_NO_PLAN, EXIT_UNSATISFIED = 0, 2, 3, 4
 
@@ -69,12 +68,7 @@ def write_json(obj, dest: str | None) -> None:
     if dest == "-":
         sys.stdout.write(text)
         return
-    path = Path(dest)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    with os.fdopen(fd, "w", encoding="utf-8") as f:
-        f.write(text)
-    os.replace(tmp, path)
+    atomic_write_text(dest, text)
 
 
 def _load_scene(arg: str | None):

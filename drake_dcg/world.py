@@ -16,13 +16,8 @@ from drake_dcg.scene.schema import ObjectSpec, Scene
 
 
 @dataclass(frozen=True)
-class WorldObject:
-    name: str
-    type: str
-    color: str | None
-    size: tuple[float, float, float]
-    pose: tuple[float, float, float]
-    velocity: tuple[float, float] = (0.0, 0.0)
+class WorldObject(ObjectSpec):
+    """A scene object at one instant: the scene's fields plus the geometric queries."""
 
     @property
     def footprint_area(self) -> float:
@@ -43,10 +38,6 @@ class WorldObject:
     def in_frame(self, p_W) -> np.ndarray:
         """p_X: a world point in this object's frame (x front, y left)."""
         return geometry.to_local(p_W, self.pose)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"name": self.name, "type": self.type, "color": self.color,
-                "size": list(self.size), "pose": list(self.pose), "velocity": list(self.velocity)}
 
 
 @dataclass(frozen=True)

@@ -35,12 +35,12 @@ of the parser's k-best parses holding every annotated (label, span), or to `tree
 """
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable, Iterator, Mapping
 
 from drake_dcg.inference.errors import ExampleFormatError
+from drake_dcg.jsonio import atomic_write_jsonl, iter_json_lines
 from drake_dcg.language.phrase import Phrase, Token
 from drake_dcg.scene.schema import Scene, SceneError, load_scene, parse_scene
 from drake_dcg.symbols import (REGION_RELATIONS, ROBOT_PARTS, Constraint, ConstraintFormatError, Region,
@@ -187,18 +187,8 @@ class Example:
 
 def iter_examples(path: str | Path) -> Iterator[Example]:
     path = Path(path)
-    try:
-        lines = path.read_text(encoding="utf-8").splitlines()
-    except FileNotFoundError:
-        raise ExampleFormatError(f"{path}: examples file not found") from None
     scenes: dict = {}
-    for n, text in enumerate(lines, start=1):
-        if not text.strip():
-            continue
-        try:
-            d = json.loads(text)
-        except json.JSONDecodeError as e:
-            raise ExampleFormatError(f"{path}:{n}: not valid JSON ({e.msg} at column {e.colno})") from None
+    for n, d in iter_json_lines(path, ExampleFormatError, "examples file"):
         yield Example.from_dict(d, path.parent, f"{path}:{n}", scenes)
 
 
@@ -207,9 +197,7 @@ def load_examples(path: str | Path) -> list[Example]:
 
 
 def save_examples(path: str | Path, examples: Iterable[Example]) -> None:
-    with open(path, "w", encoding="utf-8") as f:
-        for e in examples:
-            f.write(json.dumps(e.to_dict()) + "\n")
+    atomic_write_jsonl(path, (e.to_dict() for e in examples))
 
 
 def phrase_from_bracketed(text: str) -> Phrase:
