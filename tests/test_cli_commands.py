@@ -159,3 +159,9 @@ def test_a_low_probability_grounding_is_reported_with_its_alternatives(capsys, m
     assert set(g.extra["uncertain"][0]["values"]) == {"active", "inverted", "inactive"}
     assert main(["ground", "go to the green box"]) == 0
     assert "unsure: " in capsys.readouterr().out
+
+
+def test_bench_parse_prints_its_figures(capsys):
+    assert main(["bench", "parse", "--repeats", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "freeform" in out and "ratio" in out
