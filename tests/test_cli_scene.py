@@ -37,3 +37,9 @@ def test_console_script_runs_as_a_real_process():
     assert proc.returncode == 0 and "red_box" in proc.stdout
     proc = subprocess.run([exe, "scene", "/nonexistent.yaml"], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2 and "not found" in proc.stderr
+
+
+def test_python_dash_m_runs_the_same_command():
+    proc = subprocess.run([sys.executable, "-m", "drake_dcg", "scene", "default"], capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == 0 and "yellow_chair" in proc.stdout
