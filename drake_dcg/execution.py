@@ -18,6 +18,8 @@ from typing import Sequence
 
 import numpy as np
 
+from drake_dcg.jsonio import atomic_write_text
+from drake_dcg.regions import draw_goal_region
 from drake_dcg.planning import prediction
 from drake_dcg.planning import relations as rel
 from drake_dcg.planning.planner import PlannerOptions, PlanResult, plan
@@ -376,15 +378,14 @@ def run_constraints(scene: Scene, constraints: Sequence[Constraint], *, simulate
         from pydrake.geometry import Meshcat
 
         meshcat = Meshcat()
+        draw_goal_region(meshcat, world, constraints)  # where the base may end, shaded on the floor
     if simulate_motion:
         recording = simulate(scene, result, settle_s=settle_s, record_hz=record_hz, replan_period=replan_period,
                              meshcat=meshcat, constraints=constraints, options=options)
     else:
         recording = recording_from_plan(scene, result, settle_s=settle_s)
     if meshcat is not None:
-        path = Path(html)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(meshcat.StaticHtml(), encoding="utf-8")
+        atomic_write_text(html, meshcat.StaticHtml())
     verdict = judge(recording, constraints, scene)
     rtf = None
     if simulate_motion and recording.real_time_s > 0:

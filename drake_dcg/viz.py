@@ -5,35 +5,14 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Iterable, Sequence
+from typing import Sequence
 
 import numpy as np
 
 from drake_dcg import geometry
-from drake_dcg.symbols import (PROXIMITY_BASE_ACTIVE_M, PROXIMITY_BASE_INVERTED_M, Constraint)
+from drake_dcg.regions import base_region_mask
+from drake_dcg.symbols import Constraint
 from drake_dcg.world import WorldModel
-
-
-def base_region_mask(world: WorldModel, constraints: Iterable[Constraint], window: str,
-                     xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
-    """Boolean grid: where the base origin satisfies every base position constraint of `window`.
-
-    Orientation and gripper constraints do not restrict the base position and are ignored.
-    """
-    X, Y = np.meshgrid(xs, ys)
-    pts = np.stack([X, Y], axis=-1)
-    mask = np.ones(X.shape, dtype=bool)
-    for c in constraints:
-        if c.window != window or c.parent != "base":
-            continue
-        o = world.object(c.child)
-        if c.relation == "proximity":
-            d = geometry.rect_distance(pts, o.pose, o.size)
-            mask &= (d <= PROXIMITY_BASE_ACTIVE_M) if c.expression == "active" else (d >= PROXIMITY_BASE_INVERTED_M)
-        elif c.relation in ("half_plane_x", "half_plane_y"):
-            local = geometry.to_local(pts, o.pose)[..., 0 if c.relation == "half_plane_x" else 1]
-            mask &= (local > 0) if c.expression == "active" else (local < 0)
-    return mask
 
 
 def plot_run(scene, constraints: Sequence[Constraint], trajectory: dict | None, out: str | Path,
@@ -101,46 +80,3 @@ def plot_run(scene, constraints: Sequence[Constraint], trajectory: dict | None, 
     fig.savefig(out)
     plt.close(fig)
     return out
-
-
-def goal_region_mesh(world: WorldModel, constraints: Sequence[Constraint], *, cell: float = 0.05,
-                     z: float = 0.005) -> tuple[np.ndarray, np.ndarray] | None:
-    """The goal region (terminal base constraints within the path ones) as a flat triangle mesh.
-
-    Returns (vertices 3xN, faces 3xM) for Meshcat.SetTriangleMesh, or None when
-    the set constrains no base position (e.g. only a gripper relation).
-    """
-    if not any(c.parent == "base" and c.window == "terminal" and c.relation != "orientation" for c in constraints):
-        return None
-    x0, x1, y0, y1 = world.workspace
-    xs = np.arange(x0 + cell / 2, x1, cell)
-    ys = np.arange(y0 + cell / 2, y1, cell)
-    mask = base_region_mask(world, constraints, "terminal", xs, ys) & base_region_mask(world, constraints, "path",
-                                                                                      xs, ys)
-    iy, ix = np.nonzero(mask)
-    if len(ix) == 0:
-        return None
-    h = cell / 2
-    cx, cy = xs[ix], ys[iy]
-    corners = np.stack([np.stack([cx - h, cy - h]), np.stack([cx + h, cy - h]),
-                        np.stack([cx + h, cy + h]), np.stack([cx - h, cy + h])], axis=0)  # 4 x 2 x n
-    n = len(ix)
-    vertices = np.concatenate([corners[k] for k in range(4)], axis=1)  # 2 x 4n, corner-major
-    vertices = np.vstack([vertices, np.full((1, 4 * n), z)])
-    idx = np.arange(n)
-    a, b, c, d = idx, idx + n, idx + 2 * n, idx + 3 * n
-    faces = np.hstack([np.stack([a, b, c]), np.stack([a, c, d])])
-    return vertices, faces
-
-
-def draw_goal_region(meshcat, world: WorldModel, constraints: Sequence[Constraint],
-                     path: str = "/drake_dcg/goal_region") -> bool:
-    """Shade the goal region on the floor of a Meshcat scene; False if there is none to draw."""
-    from pydrake.geometry import Rgba
-
-    mesh = goal_region_mesh(world, constraints)
-    if mesh is None:
-        return False
-    vertices, faces = mesh
-    meshcat.SetTriangleMesh(path, vertices, faces, Rgba(0.3, 0.69, 0.31, 0.45))
-    return True

@@ -4,7 +4,8 @@ import numpy as np
 from drake_dcg.resources import default_scene_path
 from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import Constraint
-from drake_dcg.viz import base_region_mask, plot_run
+from drake_dcg.regions import base_region_mask
+from drake_dcg.viz import plot_run
 from drake_dcg.world import WorldModel
 
 
@@ -30,7 +31,7 @@ def test_plot_writes_a_png(tmp_path):
 
 
 def test_goal_region_mesh_covers_the_goal_cells():
-    from drake_dcg.viz import goal_region_mesh
+    from drake_dcg.regions import goal_region_mesh
 
     world = WorldModel.from_scene(load_scene(default_scene_path()))
     mesh = goal_region_mesh(world, [Constraint("proximity", "base", "red_box")], cell=0.1)
@@ -49,7 +50,7 @@ def test_goal_region_mesh_covers_the_goal_cells():
 def test_goal_region_drawn_into_meshcat():
     from pydrake.geometry import Meshcat
 
-    from drake_dcg.viz import draw_goal_region
+    from drake_dcg.regions import draw_goal_region
 
     world = WorldModel.from_scene(load_scene(default_scene_path()))
     meshcat = Meshcat()

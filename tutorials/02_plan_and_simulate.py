@@ -34,7 +34,8 @@ from drake_dcg.inference import load_model
 from drake_dcg.planning.planner import PlannerOptions, plan
 from drake_dcg.resources import default_model_dir, default_scene_path
 from drake_dcg.scene.schema import load_scene
-from drake_dcg.viz import draw_goal_region, plot_run
+from drake_dcg.regions import draw_goal_region
+from drake_dcg.viz import plot_run
 from drake_dcg.world import WorldModel
 
 INSTRUCTION = "move near the red box and the blue crate"
