@@ -165,3 +165,16 @@ def test_bench_parse_prints_its_figures(capsys):
     assert main(["bench", "parse", "--repeats", "1"]) == 0
     out = capsys.readouterr().out
     assert "freeform" in out and "ratio" in out
+
+
+@pytest.mark.slow
+def test_run_html_replay_holds_the_goal_region(tmp_path):
+    import base64
+    import re
+
+    html = tmp_path / "replay.html"
+    assert main(["run", "go to the green box", "--html", str(html), "-q"]) == 0
+    text = html.read_text()
+    assert text.lstrip().lower().startswith("<!doctype html") or "<html" in text[:500].lower()
+    blobs = [base64.b64decode(b) for b in re.findall(r"base64,([A-Za-z0-9+/=]+)", text)]
+    assert any(b"goal_region" in b for b in blobs)
