@@ -142,7 +142,7 @@ def _worse(data: dict[str, Any]) -> str:
             d = data[key].get(kind, {})
             for j, col in enumerate(cols):
                 if col in d and 100 * d[col] < p[j] - 1e-6:
-                    lines.append(f"- {NAMES[kind]}, {key.replace('_', ' ').title()} {col}: "
+                    lines.append(f"- {NAMES[kind]}, {'Table II' if key == 'table_ii' else 'Table III'} {col}: "
                                  f"{100 * d[col]:.2f} % against {p[j]:.2f} %.")
     if not lines:
         return "\nOurs is at or above every paper number here."

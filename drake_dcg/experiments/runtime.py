@@ -175,8 +175,8 @@ constraints (2^n); DCG scores each constraint variable's three values given its 
 from a grid search of the admissible base region, a cheap stand-in for the paper's planned
 trajectories); "scoring" reuses them from a cache. Our factors are vectorised numpy, so scoring
 2^n candidates stays cheap up to n ~ 9 and the saving from inference alone appears only beyond
-that; the paper's 88 % at n = 6 includes G3's per-trajectory work, which our "with candidates"
-column reproduces.
+that. We take the paper's 88 % at n = 6 to include G3's per-trajectory work, which our "with
+candidates" column models.
 
 ![runtime](runtime.png)
 """
