@@ -156,7 +156,8 @@ def cmd_run(args) -> int:
             _say(args, f"  broken: {line}")
     if args.plot:
         from drake_dcg.viz import plot_run
-        plot_run(scene, constraints, out.get("trajectory"), args.plot)
+        title = (f'"{args.instruction}": ' if args.instruction else "") + "goal region green, inadmissible grey"
+        plot_run(scene, constraints, out.get("trajectory"), args.plot, title=title)
         _say(args, f"plot written to {args.plot}")
     if args.html and plan.get("success"):
         _say(args, f"replay written to {args.html}")

@@ -47,7 +47,9 @@ def plot_run(scene, constraints: Sequence[Constraint], trajectory: dict | None, 
         rgba = lex.colors.get(o.color or "", (0.6, 0.6, 0.6, 1.0))
         ax.add_patch(Polygon(geometry.rect_corners(o.pose, o.size), closed=True, facecolor=rgba[:3],
                              edgecolor="black", lw=1.0))
-        ax.annotate(o.name, o.pose[:2], xytext=(0, 12), textcoords="offset points", ha="center", fontsize=8)
+        top = geometry.rect_corners(o.pose, o.size)[:, 1].max()
+        ax.annotate(o.name, (o.pose[0], top), xytext=(0, 3), textcoords="offset points", ha="center",
+                    va="bottom", fontsize=8)
     paths = dict(extra_paths or {})
     if trajectory:
         paths = {"robot": trajectory, **paths}
