@@ -17,6 +17,8 @@ from drake_dcg.world import WorldModel
 
 INSTRUCTION = "move near the red box and the blue crate"
 KINDS = (("dcg", "DCG"), ("hybrid", "Hybrid G3/DCG"), ("g3", "G3"))
+# The paper's Table I, per phrase label: factor evaluations of (DCG, Hybrid, G3).
+PAPER_TABLE_I = {"VP": (12, 12, 256), "PP": (8, 16, 16), "NP": (8, 16, 16)}
 
 
 def _counts(model, world, space) -> dict[str, Any]:
@@ -34,22 +36,20 @@ def run(out_dir: Path, *, quick: bool = False) -> Path:
     world = WorldModel.from_scene(load_scene(default_scene_path()))
     # Corpus A has no NP conjunctions: train on corpus B, which has them.
     b_path = corpus_path("B", out_dir, n=60 if quick else None)
-    spaces = {"paper": SymbolSpace.from_world(world, SpaceConfig.paper()),
-              "full": SymbolSpace.from_world(world, SpaceConfig())}
-    data: dict[str, Any] = {"instruction": INSTRUCTION, "models": {}}
+    configs = {"paper": SpaceConfig.paper(), "full": SpaceConfig()}
+    spaces = {name: SymbolSpace.from_world(world, cfg) for name, cfg in configs.items()}
+    data: dict[str, Any] = {"instruction": INSTRUCTION, "models": {}, "paper": PAPER_TABLE_I}
     for kind, _ in KINDS:
         why = model_available(kind)
         if why:
             data["models"][kind] = {"error": why}
             continue
-        try:
-            model = train(b_path, None, kind=kind, held_out=False)
-        except Exception as e:
-            data["models"][kind] = {"error": f"{type(e).__name__}: {e}"}
-            continue
         entry: dict[str, Any] = {}
         for name, sp in spaces.items():
+            # Each space gets a model trained in it: G3's trajectory features depend on the space.
             try:
+                model = train(b_path, None, kind=kind, held_out=False, progress=False,
+                              model_kwargs={"space": configs[name]})
                 entry[name] = _counts(model, world, sp)
             except Exception as e:  # one space failing does not hide the other
                 entry.setdefault("errors", {})[name] = f"{type(e).__name__}: {e}"
@@ -65,15 +65,18 @@ def run(out_dir: Path, *, quick: bool = False) -> Path:
         rows = []
         for i, (label, text) in enumerate(phrases):
             row = [f"{label} \"{text}\""]
-            for kind, _ in KINDS:
+            for j, (kind, _) in enumerate(KINDS):
                 d = data["models"].get(kind, {})
                 ps = d.get(space_name, {}).get("phrases", [])
-                row.append(ps[i]["evaluations"] if i < len(ps) else "-")
+                ours = ps[i]["evaluations"] if i < len(ps) else "-"
+                row.append(f"{ours} ({PAPER_TABLE_I[label][j]})" if space_name == "paper" and label in PAPER_TABLE_I
+                           else ours)
             rows.append(row)
         totals = ["**total**"] + [str(data["models"].get(k, {}).get(space_name, {}).get("total", "-"))
                                   for k, _ in KINDS]
         rows.append(totals)
-        sections.append(f"**{desc}** ({len(spaces[space_name].variables)} constraint variables, "
+        note = " (paper's Table I in brackets)" if space_name == "paper" else ""
+        sections.append(f"**{desc}**{note} ({len(spaces[space_name].variables)} constraint variables, "
                         f"{len(spaces[space_name].regions)} regions, {len(spaces[space_name].objects)} objects)\n\n"
                         + table(["phrase"] + [n for _, n in KINDS], rows))
     errors = "\n".join([f"- {n}: {data['models'][k]['error']}" for k, n in KINDS
@@ -88,9 +91,13 @@ candidate grounding of that phrase given its children's groundings; G3 scores wh
 {chr(10).join(s + chr(10) for s in sections)}
 Inferred explicit set (DCG, full space): {', '.join(dcg.get('explicit', [])) or '-'}.
 
-The paper's Table I lists the same kind of counts for its own (smaller) symbol space; its absolute
-numbers depend on that space's size, so compare the growth (DCG linear in the space per phrase, G3
-multiplicative), not the values.
+The paper's Table I counts the same sentence in its own space (four objects, four relationships
+expressible two ways): DCG 12/8/8/8/8, Hybrid 12/16/16/16/16, G3 256/16/16/16/16 for the verb phrase,
+then the prepositional and noun phrases. Ours match it for DCG and Hybrid. G3's verb phrase differs
+by definition: our G3 scores one trajectory per corpus constraint-set template instantiated with the
+scene's objects (those that fit the paper's space here), the paper's every subset of its 8
+relationship expressions (2^8 = 256); the runtime experiment times G3 over all 2^n subsets. In the
+full SPEC space the counts grow linearly in the candidates for DCG and combinatorially for G3.
 {errors}
 """
     return write_report(out_dir, "evaluations", "Factor evaluations (paper Table I)", body, data)
