@@ -372,8 +372,18 @@ def cmd_corpus(args) -> int:
 def cmd_train(args) -> int:
     from drake_dcg.corpus import train
 
-    train(args.corpus, args.out, kind=args.kind, seed=args.seed, exclude_robot=args.exclude_robot,
-          dev_cases=args.dev_cases, progress=not args.quiet)
+    if args.corpus is None:  # the shipped default, from its seed: corpus B -> DCG
+        from drake_dcg.corpus.training import build_default_model
+
+        if args.kind != "dcg" or args.exclude_robot:
+            raise CliError("without a CORPUS, train rebuilds the default DCG model: drop --kind/--exclude-robot")
+        build_default_model(args.out, corpus_out=args.corpus_out, seed=args.seed, workers=args.workers,
+                            dev_cases=args.dev_cases, progress=not args.quiet)
+    else:
+        if not Path(args.corpus).exists():
+            raise CliError(f"{args.corpus}: corpus file not found")
+        train(args.corpus, args.out, kind=args.kind, seed=args.seed, exclude_robot=args.exclude_robot,
+              dev_cases=args.dev_cases, progress=not args.quiet)
     info_path = Path(args.out) / "training.json"
     info = json.loads(info_path.read_text()) if info_path.exists() else {}
     _say(args, f"{args.kind} model written to {args.out}")
@@ -419,13 +429,18 @@ def _register_workflow(sub) -> None:
     g.set_defaults(func=cmd_corpus)
 
     p = sub.add_parser("train", help="fit a grounding model on a corpus and save it", formatter_class=RAW,
-                       epilog="examples:\n  drake-dcg train corpus_b.jsonl --out models/mine\n"
+                       epilog="examples:\n  drake-dcg train --out models/default     "
+                              "# rebuild the shipped model from seed 0\n"
+                              "  drake-dcg train corpus_b.jsonl --out models/mine\n"
                               "  drake-dcg train corpus_a.jsonl --kind hybrid --out /tmp/hybrid\n"
                               "  drake-dcg ground \"go to the red box\" --model models/mine")
-    p.add_argument("corpus", help="a corpus JSON Lines file (drake-dcg corpus generate)")
+    p.add_argument("corpus", nargs="?", help="a corpus JSON Lines file (drake-dcg corpus generate); "
+                                              "without it, generate corpus B from --seed and train the default")
+    p.add_argument("--corpus-out", help="where the generated corpus goes (without CORPUS)")
+    p.add_argument("--workers", type=int, default=2, help="corpus generation workers (without CORPUS)")
     p.add_argument("--out", required=True, help="model folder to write (JSON + npz with metadata)")
     p.add_argument("--kind", default="dcg", choices=["dcg", "hybrid", "g3"], help="model kind (default dcg)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the train/test split (default 0)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the corpus and the train/test split (default 0)")
     p.add_argument("--exclude-robot", help="leave this robot's examples out (the transfer experiment)")
     p.add_argument("--dev-cases", help="also report accuracy on this SPEC section 7 cases file")
     p.add_argument("-q", "--quiet", action="store_true")
