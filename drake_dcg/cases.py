@@ -43,8 +43,8 @@ def iter_cases(path: str | Path) -> Iterator[Case]:
                     scenes[scene_file] = load_scene(scene_file)
                 scene = scenes[scene_file]
             else:
-                scene = parse_scene(d["scene"], f"{where} (inline scene)")
-            constraints = tuple(constraints_from_json(d["constraints"], f"{where}: constraints"))
+                scene = parse_scene(d["scene"], "inline scene")
+            constraints = tuple(constraints_from_json(d["constraints"], "constraints"))
         except (SceneError, ConstraintFormatError) as e:
             raise CaseFormatError(f"{where}: {e}") from None
         unknown = sorted({c.child for c in constraints} - set(scene.names))

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -36,28 +37,62 @@ class CliError(Exception):
     """Bad input found by the CLI itself; exit 2 with the message."""
 
 
-def _bad_input_types() -> tuple[type, ...]:
-    from drake_dcg.lexicon import LexiconError
-    from drake_dcg.scene.schema import SceneError
-    from drake_dcg.symbols import ConstraintFormatError
+# Every typed bad-input error of the library (all ValueError subclasses): exit 2 with the message.
+_BAD_INPUT = [
+    ("drake_dcg.scene.schema", "SceneError"), ("drake_dcg.lexicon", "LexiconError"),
+    ("drake_dcg.symbols", "ConstraintFormatError"), ("drake_dcg.cases", "CaseFormatError"),
+    ("drake_dcg.language.errors", "InstructionError"), ("drake_dcg.inference.errors", "GroundingError"),
+    ("drake_dcg.inference.errors", "ExampleFormatError"), ("drake_dcg.inference.errors", "NotFittedError"),
+    ("drake_dcg.factors", "ModelFormatError"), ("drake_dcg.planning.conflicts", "PlanningInputError"),
+    ("drake_dcg.scene.sampler", "SamplerError"), ("drake_dcg.scene.build", "BuildError"),
+    ("drake_dcg.scene.models", "ModelError"), ("drake_dcg.corpus.io", "CorpusFormatError"),
+    ("drake_dcg.corpus.training", "TrainingError"), ("drake_dcg.corpus.splits", "SplitError"),
+    ("drake_dcg.corpus.generator", "GenerationError"), ("drake_dcg.corpus.templates", "TemplateError"),
+    ("drake_dcg.experiments.common", "ExperimentError"),
+]
 
-    types: list[type] = [CliError, SceneError, LexiconError, ConstraintFormatError]
-    try:
-        from drake_dcg.language.errors import InstructionError
-        types.append(InstructionError)
-    except ImportError:
-        pass
-    try:
-        from drake_dcg.inference.errors import GroundingError
-        types.append(GroundingError)
-    except ImportError:
-        pass
-    try:
-        from drake_dcg.factors import ModelFormatError
-        types.append(ModelFormatError)
-    except ImportError:
-        pass
+
+def _bad_input_types() -> tuple[type, ...]:
+    import importlib
+
+    types: list[type] = [CliError]
+    for module, name in _BAD_INPUT:
+        try:
+            types.append(getattr(importlib.import_module(module), name))
+        except (ImportError, AttributeError):  # pragma: no cover - a layer not installed
+            pass
     return tuple(types)
+
+
+def file_error_message(e: OSError | UnicodeDecodeError) -> str:
+    """A one-line message for a file that cannot be read or written."""
+    if isinstance(e, UnicodeDecodeError):
+        return "an input file is not UTF-8 text"
+    where = e.filename or "file"
+    if isinstance(e, IsADirectoryError):
+        return f"{where}: is a folder, not a file"
+    return f"{where}: {e.strerror or e}"
+
+
+def check_output_path(dest: str | None, what: str, suffixes: tuple[str, ...] = ()) -> None:
+    """Refuse an output destination before any work is done (exit 2), so a long run
+    does not end in a file that cannot be written."""
+    if dest is None or dest == "-":
+        return
+    if dest == "":
+        raise CliError(f"{what}: empty file name")
+    path = Path(dest)
+    if path.is_dir():
+        raise CliError(f"{what} {dest}: is a folder, not a file")
+    if suffixes and path.suffix.lower() not in suffixes:
+        raise CliError(f"{what} {dest}: the file name must end in {' or '.join(suffixes)}")
+    parent = path.parent
+    while not parent.exists() and parent != parent.parent:
+        parent = parent.parent
+    if not parent.is_dir():
+        raise CliError(f"{what} {dest}: {parent} is a file, not a folder")
+    if not os.access(parent, os.W_OK) or str(parent).startswith("/proc"):
+        raise CliError(f"{what} {dest}: cannot write in {parent}")
 
 
 def write_json(obj, dest: str | None) -> None:
@@ -82,6 +117,7 @@ def _load_scene(arg: str | None):
 def cmd_scene(args) -> int:
     from drake_dcg.world import WorldModel
 
+    check_output_path(args.json, "--json")
     scene = _load_scene(args.scene)
     world = WorldModel.from_scene(scene)
     if args.json:
@@ -160,6 +196,9 @@ def main(argv: list[str] | None = None) -> int:
         return int(args.func(args) or 0)
     except bad_input as e:
         print(f"drake-dcg {args.command}: error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except (OSError, UnicodeDecodeError) as e:
+        print(f"drake-dcg {args.command}: error: {file_error_message(e)}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("drake-dcg: interrupted", file=sys.stderr)

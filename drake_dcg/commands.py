@@ -6,13 +6,25 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 
 from drake_dcg import cli
-from drake_dcg.cli import EXIT_BAD_INPUT, EXIT_OK, CliError, write_json
+from drake_dcg.cli import EXIT_BAD_INPUT, EXIT_OK, CliError, check_output_path, write_json
 
 RAW = argparse.RawDescriptionHelpFormatter
+MIN_REPLAN_S = 0.1  # replanning more often than this cannot keep up with a solve
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
 
 
 def _say(args, *lines) -> None:
@@ -98,6 +110,7 @@ def _symbol_text(symbol) -> str:
 
 
 def cmd_ground(args) -> int:
+    check_output_path(args.json, "--json")
     scene, world, grounding = _ground(args)
     _print_grounding(args, grounding, world)
     if args.json:
@@ -111,6 +124,13 @@ def cmd_run(args) -> int:
     from drake_dcg.symbols import constraints_from_json, with_implicit_constraints
     from drake_dcg.world import WorldModel
 
+    check_output_path(args.json, "--json")
+    check_output_path(args.html, "--html", (".html", ".htm"))
+    check_output_path(args.plot, "--plot", (".png", ".pdf", ".svg"))
+    if args.html and args.no_sim:
+        raise CliError("--html records the simulation: drop --no-sim (or --html)")
+    if args.replan is not None and not (math.isfinite(args.replan) and args.replan >= MIN_REPLAN_S):
+        raise CliError(f"--replan {args.replan}: the period must be at least {MIN_REPLAN_S} s")
     if args.constraints:
         scene = cli._load_scene(args.scene)
         world = WorldModel.from_scene(scene)
@@ -118,6 +138,10 @@ def cmd_run(args) -> int:
             data = json.loads(Path(args.constraints).read_text(encoding="utf-8"))
         except FileNotFoundError:
             raise CliError(f"{args.constraints}: constraints file not found") from None
+        except IsADirectoryError:
+            raise CliError(f"{args.constraints}: is a folder, not a constraints file") from None
+        except UnicodeDecodeError:
+            raise CliError(f"{args.constraints}: not UTF-8 text (a constraints file is JSON)") from None
         except json.JSONDecodeError as e:
             raise CliError(f"{args.constraints}: not valid JSON ({e.msg} at line {e.lineno})") from None
         given = constraints_from_json(data, args.constraints)
@@ -171,8 +195,11 @@ def cmd_eval(args) -> int:
     from drake_dcg.cases import load_cases
     from drake_dcg.inference.evaluate import evaluate
 
-    model = _load_model(args.model)
+    check_output_path(args.json, "--json")
     cases = load_cases(args.cases)
+    if not cases:
+        raise CliError(f"{args.cases}: no cases in the file")
+    model = _load_model(args.model)
     report = evaluate(model, cases)
     for case in report["cases"]:
         mark = "ok  " if case["correct"] else "FAIL"
@@ -190,8 +217,8 @@ def _register_core(sub) -> None:
     p = sub.add_parser("parse", help="print the parse tree(s) of an instruction", formatter_class=RAW,
                        epilog='examples:\n  drake-dcg parse "go to the red box"\n'
                               '  drake-dcg parse "go to the box near the table" -k 3')
-    p.add_argument("instruction")
-    p.add_argument("-k", type=int, default=5, help="how many parses at most (default 5)")
+    p.add_argument("instruction", help='the instruction, in quotes ("go to the red box")')
+    p.add_argument("-k", type=_positive_int, default=5, help="how many parses at most (default 5)")
     p.add_argument("-v", "--verbose", action="store_true", help="also print the parse time")
     p.set_defaults(func=cmd_parse)
 
@@ -199,7 +226,7 @@ def _register_core(sub) -> None:
                        epilog='examples:\n  drake-dcg ground "move near the red box and the blue crate"\n'
                               '  drake-dcg ground "face the sink" --scene kitchen --json out.json\n'
                               '  drake-dcg ground "touch the red box" --json -')
-    p.add_argument("instruction")
+    p.add_argument("instruction", help='the instruction, in quotes ("go to the red box")')
     p.add_argument("--scene", help=scene_help)
     p.add_argument("--model", help=model_help)
     p.add_argument("--json", metavar="F", help="write SPEC section 6 JSON to F ('-' for stdout)")
@@ -210,6 +237,11 @@ def _register_core(sub) -> None:
                        epilog='examples:\n  drake-dcg run "move near the red box and the blue crate"\n'
                               '  drake-dcg run "approach the blue box" --scene moving --html replay.html\n'
                               '  drake-dcg run --constraints my_set.json --no-sim --json -\n\n'
+                              'a constraints file is a JSON list, e.g.\n'
+                              '  [{"relation": "proximity", "parent": "base", "child": "red_box",\n'
+                              '    "window": "terminal", "expression": "active"}]\n'
+                              '("window" defaults to terminal, "expression" to active; the implicit\n'
+                              'collision constraints are added where missing)\n\n'
                               'exit codes: 0 done, 2 bad input, 3 no admissible plan, '
                               '4 the simulated motion broke a constraint')
     p.add_argument("instruction", nargs="?", help="the instruction (optional with --constraints)")
@@ -226,7 +258,7 @@ def _register_core(sub) -> None:
 
     p = sub.add_parser("eval", help="exact-set accuracy on a cases file (SPEC section 7)", formatter_class=RAW,
                        epilog="examples:\n  drake-dcg eval cases.jsonl\n  drake-dcg eval cases.jsonl --json report.json")
-    p.add_argument("cases")
+    p.add_argument("cases", help="a SPEC section 7 JSON Lines file (id, scene, instruction, constraints)")
     p.add_argument("--model", help=model_help)
     p.add_argument("--json", metavar="F", help="write the report as JSON ('-' for stdout)")
     p.add_argument("-q", "--quiet", action="store_true")
@@ -294,8 +326,12 @@ def cmd_shell(args) -> int:
             _print_scene(scene)
             continue
         if line.startswith(":auto"):
-            auto = line.endswith("on")
-            print(f"auto-execute {'on' if auto else 'off'}")
+            choice = line[len(":auto"):].strip()
+            if choice not in ("on", "off"):
+                print("say :auto on or :auto off")
+                continue
+            auto = choice == "on"
+            print(f"auto-execute {auto and 'on' or 'off'}")
             continue
         try:
             if line == ":run":
@@ -358,6 +394,7 @@ def _register_shell(sub) -> None:
 def cmd_corpus(args) -> int:
     from drake_dcg.corpus import corpus_stats, generate, read_jsonl
 
+    check_output_path(args.out, "--out")
     out = Path(args.out)
     path = generate(args.name, out, seed=args.seed, workers=args.workers, plan=args.plan, n=args.scenes,
                     progress=not args.quiet)
@@ -369,9 +406,17 @@ def cmd_corpus(args) -> int:
     return EXIT_OK
 
 
+def _check_output_folder(dest: str, what: str) -> None:
+    path = Path(dest)
+    if path.exists() and not path.is_dir():
+        raise CliError(f"{what} {dest}: is a file, not a folder")
+    check_output_path(str(path / "x"), what)
+
+
 def cmd_train(args) -> int:
     from drake_dcg.corpus import train
 
+    _check_output_folder(args.out, "--out")
     if args.corpus is None:  # the shipped default, from its seed: corpus B -> DCG
         from drake_dcg.corpus.training import build_default_model
 
@@ -399,6 +444,7 @@ def cmd_train(args) -> int:
 def cmd_experiment(args) -> int:
     from drake_dcg.experiments import run
 
+    _check_output_folder(args.out, "--out")
     md = run(args.name, args.out, quick=args.quick)
     _say(args, md.read_text(encoding="utf-8"))
     _say(args, f"written to {md}")

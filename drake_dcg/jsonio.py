@@ -49,8 +49,10 @@ def iter_json_lines(path: str | Path, error: type[Exception], what: str = "file"
         f = open(path, encoding="utf-8")
     except FileNotFoundError:
         raise error(f"{path}: {what} not found") from None
+    except IsADirectoryError:
+        raise error(f"{path}: is a folder, not a {what}") from None
     with f:
-        for n, line in enumerate(f, start=1):
+        for n, line in _lines(f, path, error):
             if not line.strip():
                 continue
             where = f"{path}:{n}"
@@ -58,3 +60,14 @@ def iter_json_lines(path: str | Path, error: type[Exception], what: str = "file"
                 yield n, json.loads(line)
             except json.JSONDecodeError as e:
                 raise error(f"{where}: not valid JSON ({e.msg} at column {e.colno})") from None
+
+
+def _lines(f, path: Path, error: type[Exception]) -> Iterator[tuple[int, str]]:
+    n = 0
+    try:
+        for n, line in enumerate(f, start=1):
+            yield n, line
+    except UnicodeDecodeError:
+        raise error(f"{path}:{n + 1}: not UTF-8 text") from None
+    except IsADirectoryError:
+        raise error(f"{path}: is a folder, not a file") from None

@@ -113,8 +113,8 @@ def test_missing_scene_file_and_directory_are_named(tmp_path, capsys):
     bad_input(capsys, ["scene", "no_such_shipped_scene"], "no_such_shipped_scene", "not found")
     folder = tmp_path / "folder.yaml"
     folder.mkdir()
-    bad_input(capsys, ["scene", str(folder)], str(folder), "cannot read scene file")
-    bad_input(capsys, ["run", "go to the red box", "--scene", str(folder)], "cannot read scene file")
+    bad_input(capsys, ["scene", str(folder)], str(folder), "is a folder")
+    bad_input(capsys, ["run", "go to the red box", "--scene", str(folder)], "is a folder")
     under_a_file = tmp_path / "afile"
     under_a_file.write_text("x")
     bad_input(capsys, ["scene", str(under_a_file / "s.yaml")], "cannot read scene file")
@@ -340,7 +340,8 @@ def test_train_on_a_missing_corpus_is_named(tmp_path, capsys):
 
 def test_eval_with_a_damaged_model_writes_no_report(tmp_path, capsys):
     cases = tmp_path / "cases.jsonl"
-    cases.write_text("")
+    cases.write_text('{"id": "a", "scene": {"objects": [{"name": "b", "type": "box", "pose": [2, 0, 0]}]}, '
+                     '"instruction": "go to the box", "constraints": []}\n')
     empty = tmp_path / "model"
     empty.mkdir()
     out = tmp_path / "report.json"
@@ -378,3 +379,104 @@ def test_bad_user_lexicon_is_named(tmp_path, capsys, monkeypatch):
     missing = tmp_path / "nope.yaml"
     monkeypatch.setenv("DRAKE_DCG_LEXICON", str(missing))
     bad_input(capsys, ["parse", "go to the red box"], str(missing), "cannot read lexicon")
+
+
+def test_eval_of_an_empty_cases_file_is_refused(tmp_path, capsys):
+    cases = tmp_path / "cases.jsonl"
+    cases.write_text("\n")
+    bad_input(capsys, ["eval", str(cases)], "no cases")
+
+
+# -- files that cannot be read, outputs that cannot be written, odd numbers -------
+def test_every_typed_library_error_exits_2(tmp_path, capsys):
+    bad = tmp_path / "c.jsonl"
+    bad.write_text("[1, 2]\n")
+    bad_input(capsys, ["eval", str(bad)], "c.jsonl:1", "JSON object")
+    bad_input(capsys, ["eval", str(tmp_path / "none.jsonl")], "not found")
+    bad_input(capsys, ["experiment", "nope", "--out", str(tmp_path / "x")], "unknown experiment 'nope'")
+    bad_input(capsys, ["corpus", "generate", "A", "--out", str(tmp_path / "c.jsonl"), "--scenes", "0", "-q"],
+              "positive")
+    empty = tmp_path / "empty.jsonl"
+    empty.write_text("\n")
+    bad_input(capsys, ["train", str(empty), "--out", str(tmp_path / "m"), "-q"], "empty")
+
+
+def test_a_bad_constraint_in_a_case_is_named_once(tmp_path, capsys):
+    bad = tmp_path / "c.jsonl"
+    bad.write_text('{"id": "a", "scene": {"objects": []}, "instruction": "x", '
+                   '"constraints": [{"relation": "proximity", "child": "b"}]}\n')
+    err = bad_input(capsys, ["eval", str(bad)], "constraints[0]", "'parent' is missing")
+    assert err.count("c.jsonl:1") == 1
+
+
+def test_binary_files_and_folders_as_inputs(tmp_path, capsys):
+    binary = tmp_path / "b.yaml"
+    binary.write_bytes(b"\xff\xfe\x00\x81garbage")
+    bad_input(capsys, ["scene", str(binary)], "not UTF-8")
+    bad_input(capsys, ["eval", str(binary)], "not UTF-8")
+    bad_input(capsys, ["run", "--constraints", str(binary), "--no-sim"], "not UTF-8")
+    bad_input(capsys, ["run", "--constraints", str(tmp_path), "--no-sim"], "is a folder")
+    bad_input(capsys, ["eval", str(tmp_path)], "is a folder")
+
+
+@pytest.mark.parametrize("flag, dest", [("--json", "/proc/x.json"), ("--json", "{file}/x.json"),
+                                         ("--json", "{dir}"), ("--plot", "{dir}/p.json"),
+                                         ("--html", "{file}/r.html")])
+def test_unwritable_outputs_are_refused_before_any_work(tmp_path, capsys, flag, dest):
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    dest = dest.format(file=afile, dir=tmp_path)
+    bad_input(capsys, ["run", "go to the red box", flag, dest], flag)
+    assert list(tmp_path.iterdir()) == [afile]
+
+
+def test_html_needs_the_simulation_and_replan_needs_a_sane_period(capsys):
+    bad_input(capsys, ["run", "go to the red box", "--no-sim", "--html", "r.html"], "--no-sim")
+    for period in ("-1", "0", "nan", "0.001"):
+        bad_input(capsys, ["run", "go to the red box", "--replan", period], "--replan")
+
+
+@pytest.mark.parametrize("field, value", [("pose", "[.inf, 1, 0]"), ("pose", "[2, 1, .inf]"),
+                                          ("velocity", "[.nan, 0]"), ("size", "[.nan, 1, 1]")])
+def test_non_finite_numbers_in_a_scene_are_named(tmp_path, capsys, field, value):
+    obj = {"pose": "[2, 1, 0]", field: value}
+    body = ", ".join(f"{k}: {v}" for k, v in obj.items())
+    path = tmp_path / "s.yaml"
+    path.write_text(objects(f"  - {{name: a, type: box, {body}}}\n"))
+    bad_input(capsys, ["scene", str(path)], f"'{field}'", "finite")
+
+
+def test_robot_outside_the_workspace_is_refused(tmp_path, capsys):
+    path = tmp_path / "s.yaml"
+    path.write_text("robot_pose: [50, 0, 0]\nworkspace: [-6, 6, -6, 6]\nobjects: []\n")
+    bad_input(capsys, ["scene", str(path)], "'robot_pose'", "outside the workspace")
+
+
+@pytest.mark.parametrize("text, word", [("go to the 蓝 box", "蓝"), ("go to the rëd box", "rëd"),
+                                        ("go to the 🤖 box", "🤖")])
+def test_words_of_other_scripts_are_named_whole(capsys, text, word):
+    bad_input(capsys, ["ground", text], f'"{word}"', "word 4")
+
+
+def test_parse_k_must_be_positive(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["parse", "go to the box", "-k", "0"])
+    assert e.value.code == 2
+    assert "at least 1" in capsys.readouterr().err
+
+
+def test_a_model_with_non_finite_weights_is_refused(tmp_path, capsys):
+    import numpy as np
+
+    model = tmp_path / "model"
+    shutil.copytree(default_model_dir(), model)
+    arrays = dict(np.load(model / "weights.npz"))
+    key = sorted(arrays)[0]
+    arrays[key] = np.full_like(arrays[key], np.nan)
+    np.savez(model / "weights.npz", **arrays)
+    doc = json.loads((model / "model.json").read_text())
+    for k in [k for k in doc if "sha" in k or "digest" in k]:
+        doc.pop(k)
+    (model / "model.json").write_text(json.dumps(doc))
+    err = bad_input(capsys, ["ground", "go to the red box", "--model", str(model)])
+    assert "weights" in err or "sha" in err or "digest" in err

@@ -10,11 +10,10 @@ an interrupted run never leaves a half-written corpus.
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
 from typing import Any, Iterable, Iterator
 
+from drake_dcg.jsonio import atomic_write_jsonl, atomic_write_text, iter_json_lines
 from drake_dcg.scene.schema import SceneError, parse_scene
 from drake_dcg.symbols import ConstraintFormatError, Constraint
 
@@ -27,52 +26,14 @@ class CorpusFormatError(ValueError):
     """A corpus line that is not a valid example; the message names the file, line and field."""
 
 
-def _umask_mode() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return 0o666 & ~mask
-
-
 def write_jsonl(path: Path, records: Iterable[dict[str, Any]]) -> Path:
     """Write records one JSON object a line, atomically (temp file + os.replace)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.chmod(tmp, _umask_mode())
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            for r in records:
-                f.write(json.dumps(r, separators=(",", ":")) + "\n")
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-    return path
+    return atomic_write_jsonl(path, records)
 
 
 def write_json(path: Path, data: Any) -> Path:
     """Write one JSON document atomically."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.chmod(tmp, _umask_mode())
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            json.dump(data, f, indent=2, sort_keys=True)
-            f.write("\n")
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-    return path
+    return atomic_write_text(path, json.dumps(data, indent=2, sort_keys=True) + "\n")
 
 
 def _tokenize(text: str) -> list[str]:
@@ -145,21 +106,8 @@ def validate_record(d: Any, where: str, *, check_scene: bool = True) -> dict[str
 
 def iter_jsonl(path: Path, *, validate: bool = True, check_scene: bool = True) -> Iterator[dict[str, Any]]:
     """Records of a corpus file, validated; errors name the file, line and field."""
-    path = Path(path)
-    try:
-        f = open(path, encoding="utf-8")
-    except FileNotFoundError:
-        raise CorpusFormatError(f"{path}: corpus file not found") from None
-    with f:
-        for n, line in enumerate(f, start=1):
-            if not line.strip():
-                continue
-            where = f"{path}:{n}"
-            try:
-                d = json.loads(line)
-            except json.JSONDecodeError as e:
-                raise CorpusFormatError(f"{where}: not valid JSON ({e.msg} at column {e.colno})") from None
-            yield validate_record(d, where, check_scene=check_scene) if validate else d
+    for n, d in iter_json_lines(path, CorpusFormatError, "corpus file"):
+        yield validate_record(d, f"{path}:{n}", check_scene=check_scene) if validate else d
 
 
 def read_jsonl(path: Path, *, validate: bool = True, check_scene: bool = True) -> list[dict[str, Any]]:

@@ -543,6 +543,8 @@ class DCG:
             if W.shape != expected:
                 raise ModelFormatError(f"{Path(folder) / 'weights.npz'}: W_{k} has shape {W.shape}, "
                                        f"the vocabulary says {expected}")
+            if not np.isfinite(W).all():
+                raise ModelFormatError(f"{Path(folder) / 'weights.npz'}: W_{k} holds non-finite weights")
             model.weights_[k] = W.astype(np.float64)
         model.held_out_score_ = doc.get("held_out_score")
         model._load_extra(doc, arrays, folder)

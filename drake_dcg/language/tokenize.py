@@ -9,13 +9,16 @@ import re
 
 from nltk.tokenize import RegexpTokenizer
 
-_TOKENIZER = RegexpTokenizer(r"[a-z0-9]+(?:[-'][a-z0-9]+)*|'[a-z]+")
+# Words of any script (so "rëd" or "蓝" reach the unknown-word check whole, rather than being
+# split or silently dropped), clitics, and runs of other symbols ("&", an emoji); ordinary
+# punctuation is dropped.
+_TOKENIZER = RegexpTokenizer(r"[^\W_]+(?:[-'][^\W_]+)*|'[^\W_]+|[^\s\w\"'.,!?;:()\[\]{}\-]+")
 _QUOTES = str.maketrans({"\u2019": "'", "\u2018": "'", "\u02bc": "'", "`": "'"})
 _CLITIC = re.compile(r"^(.+?)(n't|'s|'re|'ll|'ve|'m|'d)$")
 
 
 def tokenize(instruction: str) -> list[str]:
-    """Lower-case word tokens of `instruction`; punctuation and symbols are dropped."""
+    """Lower-case word tokens of `instruction`; punctuation is dropped."""
     out: list[str] = []
     for tok in _TOKENIZER.tokenize(instruction.lower().translate(_QUOTES)):
         m = _CLITIC.match(tok) if "'" in tok else None

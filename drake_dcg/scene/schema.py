@@ -5,6 +5,7 @@ and the field, before anything is built.
 """
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -80,6 +81,8 @@ def _numbers(value, n: int, where: str, fld: str, positive: bool = False) -> tup
     for v in value:
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             raise SceneError(f"{where}: field '{fld}' must hold numbers, got {v!r}")
+        if not math.isfinite(v):
+            raise SceneError(f"{where}: field '{fld}' must hold finite numbers, got {v!r}")
         if positive and v <= 0:
             raise SceneError(f"{where}: field '{fld}' must be positive, got {v!r}")
         out.append(float(v))
@@ -96,13 +99,16 @@ def parse_scene(data: Any, source: str = "<scene>", lexicon: Lexicon | None = No
         raise SceneError(f"{source}: unknown key '{unknown[0]}' (allowed: {', '.join(sorted(SCENE_KEYS))})")
     robot = data.get("robot", "mobile_manipulator")
     if robot not in ROBOTS:
-        raise SceneError(f"{source}: field 'robot': unknown robot '{robot}' (known: {', '.join(ROBOTS)})")
+        raise SceneError(f"{source}: field 'robot': unknown robot {robot!r} (known: {', '.join(ROBOTS)})")
     robot_pose = _numbers(data.get("robot_pose", [0.0, 0.0, 0.0]), 3, source, "robot_pose")
     workspace = DEFAULT_WORKSPACE
     if data.get("workspace") is not None:
         workspace = _numbers(data["workspace"], 4, source, "workspace")
         if workspace[0] >= workspace[1] or workspace[2] >= workspace[3]:
             raise SceneError(f"{source}: field 'workspace' must be [x min, x max, y min, y max] with min < max")
+    if not (workspace[0] <= robot_pose[0] <= workspace[1] and workspace[2] <= robot_pose[1] <= workspace[3]):
+        raise SceneError(f"{source}: field 'robot_pose': ({robot_pose[0]:g}, {robot_pose[1]:g}) is outside the "
+                         f"workspace x [{workspace[0]:g}, {workspace[1]:g}], y [{workspace[2]:g}, {workspace[3]:g}]")
     raw_objects = data.get("objects", [])
     if raw_objects is None:
         raw_objects = []
@@ -162,6 +168,10 @@ def load_scene(path: str | Path, lexicon: Lexicon | None = None) -> Scene:
         text = p.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise SceneError(f"{p}: scene file not found") from None
+    except IsADirectoryError:
+        raise SceneError(f"{p}: is a folder, not a scene file") from None
+    except UnicodeDecodeError:
+        raise SceneError(f"{p}: not UTF-8 text (a scene is a YAML file)") from None
     except OSError as e:
         raise SceneError(f"{p}: cannot read scene file: {e.strerror}") from None
     try:
