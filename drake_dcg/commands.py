@@ -73,6 +73,12 @@ def _ground(args):
 
 
 def _print_grounding(args, grounding, world) -> None:
+    from drake_dcg.resources import default_model_dir
+
+    model = getattr(args, "model", None) or f"{default_model_dir()} (shipped)"
+    scene = getattr(args, "scene", None) or "default"
+    _say(args, f"instruction: \"{grounding.instruction}\"; scene {scene}: {', '.join(world.names)}; "
+               f"model {model}")
     _say(args, f"parse: {grounding.parse.bracketed() if grounding.parse is not None else '-'}")
     for line in _phrase_lines(grounding):
         _say(args, line)
