@@ -140,14 +140,10 @@ def cmd_run(args) -> int:
     if args.constraints:
         scene = cli._load_scene(args.scene)
         world = WorldModel.from_scene(scene)
+        from drake_dcg.jsonio import read_text
+
         try:
-            data = json.loads(Path(args.constraints).read_text(encoding="utf-8"))
-        except FileNotFoundError:
-            raise CliError(f"{args.constraints}: constraints file not found") from None
-        except IsADirectoryError:
-            raise CliError(f"{args.constraints}: is a folder, not a constraints file") from None
-        except UnicodeDecodeError:
-            raise CliError(f"{args.constraints}: not UTF-8 text (a constraints file is JSON)") from None
+            data = json.loads(read_text(args.constraints, CliError, "constraints file"))
         except json.JSONDecodeError as e:
             raise CliError(f"{args.constraints}: not valid JSON ({e.msg} at line {e.lineno})") from None
         given = constraints_from_json(data, args.constraints)

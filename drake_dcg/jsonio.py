@@ -1,6 +1,6 @@
-"""JSON files the way every layer needs them: atomic writes (an interrupted
-write leaves the old file or none, never half of one) and JSON Lines reading
-whose errors name the file and line."""
+"""Data files the way every layer needs them: text reads and JSON Lines reads
+whose errors name the file (and line), and atomic writes (an interrupted write
+leaves the old file or none, never half of one)."""
 from __future__ import annotations
 
 import json
@@ -8,6 +8,22 @@ import os
 import tempfile
 from pathlib import Path
 from typing import Any, Iterable, Iterator
+
+
+def read_text(path: str | Path, error: type[Exception], what: str) -> str:
+    """A UTF-8 text file's contents; a missing, folder, binary or unreadable file raises `error`
+    with a one-line message naming it (`what` says what the file should have been)."""
+    p = Path(path)
+    try:
+        return p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise error(f"{p}: {what} not found") from None
+    except IsADirectoryError:
+        raise error(f"{p}: is a folder, not a {what}") from None
+    except UnicodeDecodeError:
+        raise error(f"{p}: not UTF-8 text (expected a {what})") from None
+    except OSError as e:
+        raise error(f"{p}: cannot read {what}: {e.strerror}") from None
 
 
 def _umask_mode() -> int:

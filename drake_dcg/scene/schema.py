@@ -14,6 +14,7 @@ from typing import Any
 import yaml
 
 from drake_dcg.geometry import rects_overlap
+from drake_dcg.jsonio import read_text
 from drake_dcg.lexicon import Lexicon, load_lexicon
 
 ROBOTS = ("mobile_manipulator", "youbot")
@@ -164,16 +165,7 @@ def _check_overlaps(source, robot, robot_pose, objects) -> None:
 def load_scene(path: str | Path, lexicon: Lexicon | None = None) -> Scene:
     """Read and validate a scene YAML file."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise SceneError(f"{p}: scene file not found") from None
-    except IsADirectoryError:
-        raise SceneError(f"{p}: is a folder, not a scene file") from None
-    except UnicodeDecodeError:
-        raise SceneError(f"{p}: not UTF-8 text (a scene is a YAML file)") from None
-    except OSError as e:
-        raise SceneError(f"{p}: cannot read scene file: {e.strerror}") from None
+    text = read_text(p, SceneError, "scene file")
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as e:
