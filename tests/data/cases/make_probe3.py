@@ -411,6 +411,40 @@ add(S, "go to {the cone} without touching {the barrel} and {the box}", "near 0; 
 add(S, "drive behind {the barrel}", "back 0")
 add(S, "turn to {the package}", "face 0")
 
+# ---------------------------------------------------------------- PP conjunctions, incl. SPEC's own
+# "near X and far from X" (a set with no admissible state: the set still holds both, then exit 3)
+S = "p3_office"
+add(S, "go near {the red box} and far from {the desk}", "near 0; far 1")
+add(S, "go near {the bottle} and behind {the desk}", "near 0; back 1")
+add(S, "go near {the black chair} and away from {the fridge}", "near 0; far 1")
+add(S, "go near {the desk} and far from {the desk}", "near 0; far 1")
+add(S, "go to the left of {the desk} and to the right of {the desk}", "left 0; right 1")
+add(S, "go in front of {the fridge} and behind {the fridge}", "front 0; back 1")
+add(S, "approach {the red box} and move away from {the red box}", "near 0; far 1")
+
+# ---------------------------------------------------------------- more mixes
+S = "p3_office"
+add(S, "go to {the desk} and to {the fridge}", "near 0; near 1")
+add(S, "go to {the red box} and {the blue chair} and face {the fridge}", "near 0; near 1; face 2")
+add(S, "approach {the desk} with the robot", "near 0")
+add(S, "move next to {the chair which is in front of the desk} and touch {the bottle}", "near 0; touch 1")
+add(S, "face {the desk} while staying away from {the box}", "face 0; avoid 1")
+add(S, "turn toward {the fridge} without touching {the black chair}", "face 0; none 1")
+add(S, "look at {the red box} while keeping clear of {the blue chair}", "face 0; avoid 1")
+add(S, "Head to {the Red Box}", "near 0")
+add(S, "go  to   {the desk}", "near 0")
+add(S, "go to {the desk} .", "near 0")
+S = "p3_living"
+add(S, "get to the front of {the couch}", "front 0")
+add(S, "travel behind {the sofa}", "back 0")
+add(S, "approach the front of {the chair that is behind the couch}", "front 0")
+add(S, "go to {the thing near the table}", "near 0")
+add(S, "touch {the object which is in front of the couch}", "touch 0")
+S = "p3_garage"
+add(S, "steer the robot toward {the blue drum}", "near 0")
+add(S, "go to the right of {the bench} while keeping away from {the red barrel}", "right 0; avoid 1")
+add(S, "touch {the hammer} and {the pipe} without touching {the bench}", "touch 0; touch 1; none 2")
+
 
 def build() -> list[dict]:
     rows = []

@@ -16,7 +16,7 @@ objects:
   - name: yellow_ball
     type: ball
     color: yellow
-    pose: [2.7, 1.0, 0.0]
+    pose: [2.7, 1.15, 0.0]
   - name: coffee_table
     type: table
     color: black
