@@ -97,6 +97,7 @@ def explicit(kind: str, x: str) -> list[Constraint]:
         "face": [Constraint("orientation", "base", x, "terminal", "active")],
         "touch": [Constraint("contact", "gripper", x, "terminal", "active")],
         "gnear": [Constraint("proximity", "gripper", x, "terminal", "active")],
+        "gfar": [Constraint("proximity", "gripper", x, "terminal", "inverted")],
         "avoid": [Constraint("proximity", "base", x, "path", "inverted")],
         "none": [],
     }[kind]
@@ -444,6 +445,30 @@ S = "p3_garage"
 add(S, "steer the robot toward {the blue drum}", "near 0")
 add(S, "go to the right of {the bench} while keeping away from {the red barrel}", "right 0; avoid 1")
 add(S, "touch {the hammer} and {the pipe} without touching {the bench}", "touch 0; touch 1; none 2")
+
+S = "p3_garden"
+add(S, "go to {the bench} without poking {the jug}", "near 0; none 1")
+add(S, "go to {the white chair} without tapping {the small cone}", "near 0; none 1")
+add(S, "go to {the bench} while staying away from {the big cone} and {the barrel}", "near 0; avoid 1; avoid 2")
+add(S, "navigate to the left of {the white chair}", "left 0")
+add(S, "proceed behind {the bench}", "back 0")
+add(S, "come in front of {the black barrel}", "front 0")
+add(S, "go to {that jug to the left of the bench}", "near 0")
+S = "p3_kitchen"
+add(S, "move its arm near {the sink}", "gnear 0")
+add(S, "bring the gripper near {the fridge}", "gnear 0")
+add(S, "go to {the fridge} without contacting {the short bottle}", "near 0; none 1")
+add(S, "walk to the right of {the counter} and point at {the sink}", "right 0; face 1")
+add(S, "Turn towards {the refrigerator}.", "face 0")
+S = "p3_warehouse"
+add(S, "drive to {the crate near the table} without touching {the table}", "near 0; none 1")
+add(S, "ride next to {the tall box} and face {the small red crate}", "near 0; face 1")
+add(S, "head toward {the big red crate} while avoiding {the pylon} and {the small red crate}", "near 0; avoid 1; avoid 2")
+
+# A robot part as the verb's object sets the parent (SPEC 5), also for "away from".
+S = "p3_office"
+add(S, "move your hand away from {the red box}", "gfar 0")
+add(S, "move your gripper away from {the bottle}", "gfar 0")
 
 
 def build() -> list[dict]:
