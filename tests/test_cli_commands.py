@@ -178,3 +178,20 @@ def test_run_html_replay_holds_the_goal_region(tmp_path):
     assert text.lstrip().lower().startswith("<!doctype html") or "<html" in text[:500].lower()
     blobs = [base64.b64decode(b) for b in re.findall(r"base64,([A-Za-z0-9+/=]+)", text)]
     assert any(b"goal_region" in b for b in blobs)
+
+
+def test_conjoined_places_each_keep_their_goal_and_the_conflict_is_named(capsys):
+    """SPEC 5: 'near X and far from X' holds both constraints, reported as a conflict."""
+    assert main(["ground", "go near the red box and far from the red box", "--json", "-"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    explicit = {(c["relation"], c["expression"]) for c in data["constraints"] if c["parent"] == "base"}
+    assert explicit == {("proximity", "active"), ("proximity", "inverted")}
+    assert len(data["conflicts"]) == 1
+    assert main(["ground", "go to the left of the red box and to the right of the red box", "--json", "-"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    sides = {c["expression"] for c in data["constraints"] if c["relation"] == "half_plane_y"}
+    assert sides == {"active", "inverted"}
+    assert main(["ground", "go to the red box and to the green box", "--json", "-"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    near = {c["child"] for c in data["constraints"] if c["relation"] == "proximity"}
+    assert near == {"red_box", "green_box"}

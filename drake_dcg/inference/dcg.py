@@ -47,6 +47,42 @@ from drake_dcg.world import WorldModel
 KINDS = F.KINDS
 
 
+def split_conjoined_places(phrase: Phrase) -> Phrase:
+    """A verb phrase with conjoined places, VP(go, PP1, and, PP2), as conjoined verb phrases,
+    VP(VP(go, PP1), and, VP(go, PP2)): each place is its own goal.
+
+    A ternary variable per (relation, parent, object, window) cannot hold two values, so
+    "go near the desk and far from the desk" would otherwise lose one of its goals; SPEC
+    wants both, and the conflict reported. The verb's other arguments (a robot-part object,
+    a with-phrase) go to every conjunct; a while/without clause to the last one.
+    """
+    from dataclasses import replace as _replace
+
+    children = tuple(split_conjoined_places(c) for c in phrase.children)
+    phrase = _replace(phrase, children=children)
+    if phrase.label != "VP":
+        return phrase
+    ccs = [t for t in phrase.tokens if t.tag == "CC"]
+    places = [c for c in children if c.label == "PP" and (not c.tokens or c.tokens[0].word != "with")]
+    if len(places) < 2 or not ccs or any(c.label == "VP" for c in children):
+        return phrase
+    verb = tuple(t for t in phrase.tokens if t.tag != "CC")
+    shared = [c for c in children if c not in places and c.label != "SBAR"]
+    clauses = [c for c in children if c.label == "SBAR"]
+    conjuncts = []
+    for i, place in enumerate(places):
+        kids = tuple(shared) + (place,) + (tuple(clauses) if i == len(places) - 1 else ())
+        kids = tuple(sorted(kids, key=lambda c: c.span[0]))
+        order = tuple([("t", j) for j in range(len(verb))] + [("c", j) for j in range(len(kids))])
+        conjuncts.append(Phrase("VP", verb, kids, order))
+    order: list[tuple[str, int]] = []
+    for i in range(len(conjuncts)):
+        order.append(("c", i))
+        if i < len(ccs):
+            order.append(("t", i))
+    return Phrase("VP", tuple(ccs[: len(conjuncts) - 1]), tuple(conjuncts), tuple(order))
+
+
 def prepare_parser(lexicon: Lexicon | None) -> None:
     """Import the parser and build its grammar for `lexicon` (cached), so timings measure parsing only."""
     try:
@@ -339,6 +375,7 @@ class DCG:
         best = None
         first_error: GroundingError | None = None
         for tree, parse_lp in parses[: max(1, self.k_parses)]:
+            tree = split_conjoined_places(tree)
             score, g, infos, cache, evals = self._ground_parse(tree, scene)
             score += parse_lp
             try:
