@@ -195,3 +195,27 @@ def test_conjoined_places_each_keep_their_goal_and_the_conflict_is_named(capsys)
     data = json.loads(capsys.readouterr().out)
     near = {c["child"] for c in data["constraints"] if c["relation"] == "proximity"}
     assert near == {"red_box", "green_box"}
+
+
+@pytest.mark.parametrize("probe", ["probe2.jsonl", "probe3.jsonl"])
+def test_shipped_model_on_more_people_style_sets(probe):
+    from drake_dcg.cases import load_cases
+    from drake_dcg.inference import load_model
+    from drake_dcg.inference.evaluate import evaluate
+    from drake_dcg.resources import default_model_dir
+
+    report = evaluate(load_model(default_model_dir()), load_cases(DATA / probe))
+    assert report["accuracy"] >= 0.95, [c["id"] for c in report["cases"] if not c["correct"]]
+
+
+@pytest.mark.parametrize("text, parent, window", [
+    ("move your hand away from the green box", "gripper", "terminal"),
+    ("keep your gripper away from the green box", "gripper", "path"),
+    ("move yourself away from the green box", "base", "terminal"),
+])
+def test_a_named_robot_part_sets_the_parent_of_away(capsys, text, parent, window):
+    assert main(["ground", text, "--json", "-"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    explicit = [c for c in data["constraints"] if c["parent"] != "robot"]
+    assert [(c["relation"], c["parent"], c["child"], c["window"], c["expression"]) for c in explicit] == [
+        ("proximity", parent, "green_box", window, "inverted")]

@@ -38,6 +38,8 @@ def corpus_b():
     (Goal("face", ("x",)), [C("orientation", "base", "x")]),
     (Goal("touch", ("x",)), [C("contact", "gripper", "x")]),
     (Goal("gripper_near", ("x",)), [C("proximity", "gripper", "x")]),
+    (Goal("gripper_away", ("x",)), [C("proximity", "gripper", "x", expr="inverted")]),
+    (Goal("gripper_stay_away", ("x",)), [C("proximity", "gripper", "x", "path", "inverted")]),
     (Goal("while_away", ("x",)), [C("proximity", "base", "x", "path", "inverted")]),
     (Goal("stay_away", ("x",)), [C("proximity", "base", "x", "path", "inverted")]),
     (Goal("without_touching", ("x",)), [C("contact", "robot", "x", "path", "inverted")]),

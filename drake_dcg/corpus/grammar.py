@@ -93,7 +93,11 @@ class Grammar:
         if k == "go_away":
             prep = r.choice(words.preps_for("far", exclude_starts=("clear",)))
             verb = self._verb("go", _AWAY_VERBS)
-            return Node("VP", [w(verb, "VB"), self._pp(prep, self._np(xs), "far", xs)], "constraints", cons)
+            parts = [w(verb, "VB")]
+            if r.random() < 0.15:  # "move yourself away from X": the base part, as the gripper's twin
+                parts.append(self.d.part_np("base"))
+            parts.append(self._pp(prep, self._np(xs), "far", xs))
+            return Node("VP", parts, "constraints", cons)
         if k == "leave":
             return Node("VP", [w(self._verb("leave"), "VB"), self._np(xs)], "constraints", cons)
         if k == "face":
@@ -123,6 +127,22 @@ class Grammar:
                 prep = self._near_prep(("the", "at"))
                 parts = [w(self._verb("go", ("move", "go", "get")), "VB"),
                          self._pp(prep, self._np(xs), "near", xs), self._with_part("gripper")]
+            return Node("VP", parts, "constraints", cons)
+        if k == "gripper_away" and r.random() < 0.25:  # leave X with your hand
+            parts = [w(self._verb("leave"), "VB"), self._np(xs), self._with_part("gripper")]
+            return Node("VP", parts, "constraints", cons)
+        if k == "gripper_stay_away" and r.random() < 0.3:  # avoid X with your gripper
+            parts = [w(self._verb("stay_away"), "VB"), self._np(xs), self._with_part("gripper")]
+            return Node("VP", parts, "constraints", cons)
+        if k == "gripper_away":  # move your hand away from X
+            prep = r.choice(words.preps_for("far", exclude_starts=("clear",)))
+            verb = self._verb("go", ("move", "get", "move"))
+            parts = [w(verb, "VB"), self.d.part_np("gripper"), self._pp(prep, self._np(xs), "far", xs)]
+            return Node("VP", parts, "constraints", cons)
+        if k == "gripper_stay_away":  # keep your gripper away from X
+            phrasal = [p for p in words.phrasal_for("stay_away") if p.split()[0] == "keep"]
+            verb, *rest = r.choice(phrasal or ["keep away from"]).split()
+            parts = [w(verb, "VB"), self.d.part_np("gripper"), self._pp(" ".join(rest), self._np(xs), "far", xs)]
             return Node("VP", parts, "constraints", cons)
         if k == "stay_away":
             phrasal = words.phrasal_for("stay_away")

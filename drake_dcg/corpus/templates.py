@@ -23,6 +23,9 @@ GOAL_KINDS = {
     "touch": "touch X",
     "gripper_near": "put your gripper near X, reach X with your hand, move your hand to X",
     "stay_away": "avoid X (keep/stay away from X)",
+    # SPEC 5: a robot part named as the verb's object sets the parent.
+    "gripper_away": "move your hand away from X (the gripper at least 1 m from X at the end)",
+    "gripper_stay_away": "keep your gripper away from X (all along the path)",
 }
 MODIFIER_KINDS = {
     "while_away": "while staying away from X",
@@ -72,6 +75,10 @@ def goal_constraints(goal: Goal) -> list[Constraint]:
             out.append(Constraint("contact", "gripper", x, "terminal", "active"))
         elif k == "gripper_near":
             out.append(Constraint("proximity", "gripper", x, "terminal", "active"))
+        elif k == "gripper_away":
+            out.append(Constraint("proximity", "gripper", x, "terminal", "inverted"))
+        elif k == "gripper_stay_away":
+            out.append(Constraint("proximity", "gripper", x, "path", "inverted"))
         elif k in ("stay_away", "while_away"):
             out.append(Constraint("proximity", "base", x, "path", "inverted"))
         elif k == "without_touching":
@@ -128,6 +135,8 @@ TEMPLATES: dict[str, Template] = {t.name: t for t in [
     _t("touch", ("touch", 1, None)),
     _t("gripper_near", ("gripper_near", 1, None)),
     _t("avoid", ("stay_away", 1, None)),
+    _t("gripper_away", ("gripper_away", 1, None)),
+    _t("gripper_stay_away", ("gripper_stay_away", 1, None)),
     _t("near_two", ("go_near", 2, None), tags=("np_conjunction",)),
     _t("near_while_away", ("go_near", 1, None), modifier="while_away", tags=("path",)),
     _t("side_while_away", ("go_side", 1, "left"), modifier="while_away", tags=("path",)),
@@ -157,4 +166,5 @@ CORPUS_B_WEIGHTS: dict[str, float] = {
     "side_while_away": 0.5, "near_without_touching": 0.8, "near_and_face": 1.5,
     "side_and_face": 0.6, "gripper_and_face": 0.5, "touch_while_away": 0.4, "away_and_face": 0.5,
     "near_and_avoid": 0.6, "touch_and_face": 0.5, "near_without_touching_two": 0.3, "near_while_away_two": 0.3,
+    "gripper_away": 0.5, "gripper_stay_away": 0.4,
 }
