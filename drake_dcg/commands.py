@@ -127,7 +127,8 @@ def cmd_ground(args) -> int:
 # -- run ---------------------------------------------------------------------
 def cmd_run(args) -> int:
     from drake_dcg.execution import run_constraints
-    from drake_dcg.symbols import constraints_from_json, with_implicit_constraints
+    from drake_dcg.jsonio import read_text
+    from drake_dcg.symbols import constraints_from_json, find_conflicts, with_implicit_constraints
     from drake_dcg.world import WorldModel
 
     check_output_path(args.json, "--json")
@@ -140,8 +141,6 @@ def cmd_run(args) -> int:
     if args.constraints:
         scene = cli._load_scene(args.scene)
         world = WorldModel.from_scene(scene)
-        from drake_dcg.jsonio import read_text
-
         try:
             data = json.loads(read_text(args.constraints, CliError, "constraints file"))
         except json.JSONDecodeError as e:
@@ -152,12 +151,12 @@ def cmd_run(args) -> int:
             raise CliError(f"{args.constraints}: constraint names '{unknown[0]}', which is not in the scene "
                            f"(objects: {', '.join(scene.names)})")
         constraints = with_implicit_constraints(given, scene.names)
-        from drake_dcg.symbols import find_conflicts
         out = {"schema_version": 1, "instruction": args.instruction, "parse": None,
                "constraints": [dict(c.to_dict(), probability=1.0) for c in constraints],
                "parse_ms": None, "inference_ms": None,
                "conflicts": [[c.to_dict() for c in g] for g in find_conflicts(constraints)],
                "scene": world.to_dict()}
+        _say(args, f"constraints from {args.constraints} (implicit collision constraints added):")
         for c in constraints:
             _say(args, f"  1.00  {c.describe()}")
     else:
