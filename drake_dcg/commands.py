@@ -300,6 +300,11 @@ def cmd_shell(args) -> int:
     last = None
     auto = args.execute
     interactive = sys.stdin.isatty()
+    if interactive:
+        try:
+            import readline  # noqa: F401 - arrow keys recall earlier lines in input()
+        except ImportError:  # pragma: no cover - not on every platform
+            pass
     print(f"drake-dcg shell on {scene.source} ({len(scene.objects)} objects). :help for commands.")
     while True:
         if interactive:
