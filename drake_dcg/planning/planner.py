@@ -318,6 +318,20 @@ def _feasible(prog, result, tol: float = 1e-4) -> tuple[bool, list[str]]:
     return (not names), names
 
 
+_SOLVER_NAMES = {"path position constraint": "joint position limits along the path",
+                 "path velocity constraint": "velocity limits along the path",
+                 "position constraint": "joint position limits", "velocity constraint": "velocity limits"}
+
+
+def _readable(name: str) -> str:
+    """A constraint name for the user: our labels as they are, Drake's own bound constraints
+    ("path position constraint at s=1[0]: 0.0 <= 0.46 <= 0.42") by what they limit."""
+    for raw, text in _SOLVER_NAMES.items():
+        if name.startswith(raw):
+            return text
+    return name
+
+
 # -- the planner -------------------------------------------------------------------------
 
 def plan(world: WorldModel, constraints: Sequence[Constraint], *, options: PlannerOptions | None = None,
@@ -443,7 +457,7 @@ def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None, 
             failures.append(("time", [f"planning time budget of {options.time_budget_s:g} s spent"]))
             break
     stage, names = failures[-1] if failures else ("ik", [])
-    names = list(dict.fromkeys(names))
+    names = list(dict.fromkeys(_readable(n) for n in names))
     what = "no terminal configuration" if all(f[0] == "ik" for f in failures) else f"trajectory failed ({stage})"
     msg = f"{what}; constraints not met: " + ("; ".join(names) if names else "solver gave up")
     return PlanResult(False, msg, infeasible=names, joint_names=prob.joint_names)
