@@ -47,8 +47,8 @@ class Margins:
     orientation_inverted_deg: float = 173.0  # SPEC: >= 165 deg
     near_gripper_m: float = 0.06         # SPEC: <= 0.10
     far_gripper_m: float = 1.1           # SPEC: >= 1.0
-    contact_lower_m: float = 0.002       # SPEC: signed distance <= 0.02
-    contact_upper_m: float = 0.010
+    contact_lower_m: float = 0.001       # SPEC: signed distance <= 0.02
+    contact_upper_m: float = 0.006       # close, so tracking error or a nudged free object stays within 0.02
     collision_m: float = 0.045           # SPEC: every body >= 0.02 from X
     influence_m: float = 0.05            # extra distance the collision constraint looks at
     moving_clearance_m: float = 0.05     # base disc (half diagonal) vs a moving object footprint
