@@ -33,3 +33,8 @@ objects:
     type: ball
     color: green
     pose: [1.0, 2.8, 0.0]
+  - name: green_crate
+    type: box
+    color: green
+    size: [0.45, 0.45, 0.45]
+    pose: [3.6, 1.3, 0.3]
