@@ -556,6 +556,19 @@ CASES += [
     (KIT, "touch the tallest bottle near the counter", touch(R("bottle", adj="tall", rel=("near", COUNTER)))),
     (YARD, "go to the shortest cone near the drum", near(R("cone", adj="short", rel=("near", DRUM)))),
     (DEP, "touch the biggest crate near the big bench", touch(R("box", adj="big", rel=("near", BB)))),
+    (LAB, "go to the bigger box near the table", near(R("box", adj="big", rel=("near", TABLE)))),
+    (LAB, "go to the ball with your hand", hand(GBALL)),
+    (LAB, "find the green ball with your gripper", hand(GBALL)),
+    (LAB, "go to the nearest red box", near(R("box", "red", "nearest"))),
+    (LAB, "touch the farthest green thing", touch(R(None, "green", "farthest"))),
+    (LAB, "go to the closest thing", near(R(None, adj="nearest"))),
+    (LAB, "face the furthest object", face(R(None, adj="farthest"))),
+    (LAB, "touch the red box which is behind the table with your hand",
+     touch(R("box", "red", rel=("back", TABLE)))),
+    (LAB, "go to the larger red crate", near(BRB)),
+    (KIT, "touch the red thing", touch(R(None, "red"))),
+    (KIT, "touch the red jug with your gripper while staying away from the fridge", touch(JUG) + avoid(FRIDGE)),
+    (KIT, "Approach The Sink, And Touch The Blue Box.", near(SINK) + touch(BBOX)),
 ]
 
 
