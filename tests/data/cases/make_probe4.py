@@ -569,6 +569,19 @@ CASES += [
     (KIT, "touch the red thing", touch(R(None, "red"))),
     (KIT, "touch the red jug with your gripper while staying away from the fridge", touch(JUG) + avoid(FRIDGE)),
     (KIT, "Approach The Sink, And Touch The Blue Box.", near(SINK) + touch(BBOX)),
+    (DEP, "put your hand by the green block", hand(GBL)),
+    (DEP, "hold your gripper beside the yellow drum", hand(YD)),
+    (DEP, "place your hand next to the purple pipe", hand(PP)),
+    (DEP, "raise your arm close to the big bench", hand(BB)),
+    (DEP, "bring your gripper toward the blue crate", hand(BC)),
+    (DEP, "put the gripper at the small red crate", hand(RS)),
+    (DEP, "move yourself to the green block", near(GBL)),
+    (DEP, "get the robot to the yellow drum", near(YD)),
+    (DEP, "drive the robot to the yellow drum", near(YD)),
+    (DEP, "move the robot next to the big bench and face the green block", near(BB) + face(GBL)),
+    (DEP, "go to the smaller table without touching the bigger red crate", near(SD) + mention(RM)),
+    (DEP, "go to the white bench, while avoiding the yellow drum, without touching the blue crate",
+     near(R("table", "white")) + avoid(YD) + mention(BC)),
 ]
 
 
