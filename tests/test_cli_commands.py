@@ -219,3 +219,13 @@ def test_a_named_robot_part_sets_the_parent_of_away(capsys, text, parent, window
     explicit = [c for c in data["constraints"] if c["parent"] != "robot"]
     assert [(c["relation"], c["parent"], c["child"], c["window"], c["expression"]) for c in explicit] == [
         ("proximity", parent, "green_box", window, "inverted")]
+
+
+@pytest.mark.parametrize("text, relation", [("bring yourself to the green box", "proximity"),
+                                            ("put the base near the green box", "proximity"),
+                                            ("turn the robot to the green box", "orientation")])
+def test_a_base_part_with_put_and_turn_verbs(capsys, text, relation):
+    assert main(["ground", text, "--json", "-"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    explicit = [(c["relation"], c["parent"], c["child"]) for c in data["constraints"] if c["parent"] != "robot"]
+    assert explicit == [(relation, "base", "green_box")]

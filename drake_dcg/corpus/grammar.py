@@ -75,6 +75,9 @@ class Grammar:
         if k == "go_near" or k == "approach":
             if k == "approach" or r.random() < 0.2:
                 parts = [w(self._verb("approach"), "VB"), self._np(xs)]
+            elif r.random() < 0.08:  # "bring yourself to X": a put verb with the base part
+                prep = self._near_prep(("the", "toward", "towards", "at"))
+                parts = [w(self._verb("put"), "VB"), self.d.part_np("base"), self._pp(prep, self._np(xs), "near", xs)]
             else:
                 prep = self._near_prep()
                 parts = [w(self._verb("go"), "VB")]
@@ -107,7 +110,10 @@ class Grammar:
                 prep = " ".join(rest)
                 region = words.preps[prep][1] if prep in words.preps else "near"
                 pp = self._pp(prep, self._np(xs), region, xs)
-                return Node("VP", [w(verb, "VB"), pp], "constraints", cons)
+                parts = [w(verb, "VB")]
+                if verb == "turn" and r.random() < 0.25:  # "turn your base toward X"
+                    parts.append(self.d.part_np("base"))
+                return Node("VP", [*parts, pp], "constraints", cons)
             return Node("VP", [w(self._verb("face"), "VB"), self._np(xs)], "constraints", cons)
         if k == "touch":
             parts = [w(self._verb("touch"), "VB"), self._np(xs)]
