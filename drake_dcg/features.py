@@ -203,6 +203,8 @@ def analyse(tree: Phrase, classes: WordClasses) -> list[PhraseInfo]:
         info.eff_children = opened(info.index)
     for info in infos:
         _language(info, infos, classes)
+    for info in infos:
+        _size_words_after_relation(info, infos)
     # referring expressions: maximal NPs (arguments of a VP or PP) and the conjuncts of maximal conjunctions
     for info in infos:
         if info.kind != "NP" or info.parent is None:
@@ -222,6 +224,25 @@ def analyse(tree: Phrase, classes: WordClasses) -> list[PhraseInfo]:
         if info.maximal:
             mark(info.index)
     return infos
+
+
+def _size_words_after_relation(info: PhraseInfo, infos: list[PhraseInfo]) -> None:
+    """SPEC 3: superlatives apply after the other words narrow the set, a relation included:
+    in "the biggest box near the table" the size word moves from the inner NP ("the biggest
+    box", which then means every box) to the relational NP, which picks the biggest of the
+    boxes near the table."""
+    if info.kind != "NP" or info.conjunction:
+        return
+    kids = [infos[k] for k in info.children]
+    heads = [k for k in kids if k.kind == "NP"]
+    relations = [k for k in kids if k.label in ("PP", "SBAR")]
+    if len(heads) != 1 or not relations or not heads[0].sizes:
+        return
+    head = heads[0]
+    info.sizes, head.sizes = head.sizes, ()
+    moved = [f for f in head.lang if f == "size" or f.startswith("size=")]
+    head.lang = tuple(f for f in head.lang if f not in moved)
+    info.lang = tuple(dict.fromkeys((*info.lang, *moved)))
 
 
 def _language(info: PhraseInfo, infos: list[PhraseInfo], classes: WordClasses) -> None:

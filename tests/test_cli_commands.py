@@ -229,3 +229,20 @@ def test_a_base_part_with_put_and_turn_verbs(capsys, text, relation):
     data = json.loads(capsys.readouterr().out)
     explicit = [(c["relation"], c["parent"], c["child"]) for c in data["constraints"] if c["parent"] != "robot"]
     assert explicit == [(relation, "base", "green_box")]
+
+
+def test_a_superlative_applies_after_the_relation_narrows_the_set(tmp_path, capsys):
+    """SPEC 3: 'the biggest box near the table' is the biggest of the boxes near the table."""
+    scene = tmp_path / "s.yaml"
+    scene.write_text("objects:\n"
+                     "  - {name: table_1, type: table, pose: [3.0, 0.0, 0.0]}\n"
+                     "  - {name: small_box, type: box, size: [0.3, 0.3, 0.3], pose: [3.0, 1.0, 0.0]}\n"
+                     "  - {name: mid_box, type: box, size: [0.5, 0.5, 0.5], pose: [3.0, -1.1, 0.0]}\n"
+                     "  - {name: huge_box, type: box, size: [0.9, 0.9, 0.9], pose: [-3.0, 0.0, 0.0]}\n")
+    assert main(["ground", "go to the biggest box near the table", "--scene", str(scene), "--json", "-"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    explicit = [(c["relation"], c["child"]) for c in data["constraints"] if c["parent"] != "robot"]
+    assert explicit == [("proximity", "mid_box")]
+    assert main(["ground", "go to the biggest box", "--scene", str(scene), "--json", "-"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert [c["child"] for c in data["constraints"] if c["parent"] != "robot"] == ["huge_box"]
