@@ -77,8 +77,9 @@ DIFFERENCES = """## Where we differ from the paper, and why
   the constructions people use (it does not copy the dev sentences), so every dev sentence parses
   and its words were seen in training. We cannot say how much of the paper's gap on its people's
   instructions came from words or constructions outside its grammar; ours has no such cases. Our
-  17 dev cases are few (one case is 5.9 points); the maintainers' larger probe sets (76 and 197
-  cases) give the same 100 % for DCG. Corpus B's held-out test split (unseen scenes) comes from
+  17 dev cases are few (one case is 5.9 points); the maintainers' larger probe sets (76, 197,
+  313 and 432 cases, the last two written by testers who never saw the generator, over new
+  scenes) give the same 100 % for DCG. Corpus B's held-out test split (unseen scenes) comes from
   the same grammar, so 100 % there measures generalisation to new worlds and new word
   combinations, not to new phrasings.
 - **G3 below the paper on corpus A's training split.** See the accuracy section: G3 scores whole
