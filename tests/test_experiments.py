@@ -74,3 +74,12 @@ def test_dynamic_scenes_reach_the_moving_box(tmp_path):
         assert d["explicit"] == ["base within 0.8 m of blue_box at the end"], label
         assert d["satisfied"], (label, d["violations"])
     assert (tmp_path / "dynamic.png").exists()
+
+
+@pytest.mark.slow
+def test_accuracy_tables_put_the_paper_beside_ours(tmp_path):
+    md = run("accuracy", tmp_path, quick=True).read_text()
+    data = json.loads((tmp_path / "accuracy.json").read_text())
+    assert data["table_ii"]["dcg"]["train"] == 1.0 and data["table_iii"]["dcg"]["dev"] == 1.0
+    assert "88.54 %" in md and "76.74 %" in md  # the paper's Table II and III figures
+    assert (tmp_path / "accuracy.png").stat().st_size > 1000

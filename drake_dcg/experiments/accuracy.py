@@ -37,47 +37,47 @@ def run(out_dir: Path, *, quick: bool = False) -> Path:
     a_path = corpus_path("A", out_dir)
     a_recs = read_jsonl(a_path)
     a_train, a_test = split(a_recs, "train"), split(a_recs, "test")
-    for kind in KINDS:
-        why = model_available(kind)
-        if why:
-            data["table_ii"][kind] = {"error": why}
-            continue
-        t0 = time.perf_counter()
-        try:
-            model = train(a_path, None, kind=kind, held_out=False)
-            tr = evaluate_records(model, a_train, a_path)
-            te = evaluate_records(model, _subsample(a_test, 96 if quick else None), a_path)
-        except Exception as e:  # report, do not hide: the table says what failed
-            data["table_ii"][kind] = {"error": f"{type(e).__name__}: {e}"}
-            continue
-        data["table_ii"][kind] = {"train": tr["accuracy"], "test": te["accuracy"], "n_train": tr["n"],
-                                  "n_test": te["n"], "seconds": round(time.perf_counter() - t0, 1),
-                                  "failed_test": [c["id"] for c in te["cases"] if not c["correct"]][:20]}
+    def score_a(model) -> dict[str, Any]:
+        tr = evaluate_records(model, a_train, a_path)
+        te = evaluate_records(model, _subsample(a_test, 96 if quick else None), a_path)
+        return {"train": tr["accuracy"], "test": te["accuracy"], "n_train": tr["n"], "n_test": te["n"],
+                "failed_test": [c["id"] for c in te["cases"] if not c["correct"]][:20]}
+
+    data["table_ii"] = _per_kind(a_path, score_a)
     b_path = corpus_path("B", out_dir, n=60 if quick else None)
     b_recs = read_jsonl(b_path)
     b_train = split(b_recs, "train")
     dev = dev_cases_path()
-    for kind in KINDS:
-        why = model_available(kind)
-        if why:
-            data["table_iii"][kind] = {"error": why}
-            continue
-        t0 = time.perf_counter()
-        try:
-            model = train(b_path, None, kind=kind, held_out=False)
-            tr = evaluate_records(model, _subsample(b_train, 150 if quick else 600), b_path)
-            dv = evaluate_cases(model, dev)
-            probes = {f.name: evaluate_cases(model, f)["accuracy"] for f in probe_case_files()}
-        except Exception as e:
-            data["table_iii"][kind] = {"error": f"{type(e).__name__}: {e}"}
-            continue
-        data["table_iii"][kind] = {"train": tr["accuracy"], "dev": dv["accuracy"], "n_train_scored": tr["n"],
-                                   "n_dev": dv["n"], "seconds": round(time.perf_counter() - t0, 1),
-                                   "probes": probes,
-                                   "failed_dev": [c["id"] for c in dv["cases"] if not c["correct"]]}
+
+    def score_b(model) -> dict[str, Any]:
+        tr = evaluate_records(model, _subsample(b_train, 150 if quick else 600), b_path)
+        dv = evaluate_cases(model, dev)
+        return {"train": tr["accuracy"], "dev": dv["accuracy"], "n_train_scored": tr["n"], "n_dev": dv["n"],
+                "probes": {f.name: evaluate_cases(model, f)["accuracy"] for f in probe_case_files()},
+                "failed_dev": [c["id"] for c in dv["cases"] if not c["correct"]]}
+
+    data["table_iii"] = _per_kind(b_path, score_b)
     _plot(data, out_dir / "accuracy.png")
     return write_report(out_dir, "accuracy", "Accuracy (paper Tables II and III)", _markdown(data, len(b_train)),
                         data)
+
+
+def _per_kind(corpus, score) -> dict[str, Any]:
+    """Train each model kind on `corpus` and score it; a kind that fails is reported, not hidden."""
+    out: dict[str, Any] = {}
+    for kind in KINDS:
+        why = model_available(kind)
+        if why:
+            out[kind] = {"error": why}
+            continue
+        t0 = time.perf_counter()
+        try:
+            entry = score(train(corpus, None, kind=kind, held_out=False))
+        except Exception as e:  # report, do not hide: the table says what failed
+            out[kind] = {"error": f"{type(e).__name__}: {e}"}
+            continue
+        out[kind] = {**entry, "seconds": round(time.perf_counter() - t0, 1)}
+    return out
 
 
 def _cell(d: dict, key: str) -> str:
