@@ -211,9 +211,19 @@ def cmd_eval(args) -> int:
     return EXIT_OK
 
 
+SCENE_HELP = "scene YAML file or shipped scene name (default: the shipped default scene)"
+MODEL_HELP = "model folder (default: the shipped model)"
+
+
+def _add_grounding_options(p) -> None:
+    """The options every grounding command shares: --scene, --model, --json, -q."""
+    p.add_argument("--scene", help=SCENE_HELP)
+    p.add_argument("--model", help=MODEL_HELP)
+    p.add_argument("--json", metavar="F", help="write SPEC section 6 JSON to F ('-' for stdout)")
+    p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+
+
 def _register_core(sub) -> None:
-    scene_help = "scene YAML file or shipped scene name (default: the shipped default scene)"
-    model_help = "model folder (default: the shipped model)"
 
     p = sub.add_parser("parse", help="print the parse tree(s) of an instruction", formatter_class=RAW,
                        epilog='examples:\n  drake-dcg parse "go to the red box"\n'
@@ -228,10 +238,7 @@ def _register_core(sub) -> None:
                               '  drake-dcg ground "face the sink" --scene kitchen --json out.json\n'
                               '  drake-dcg ground "touch the red box" --json -')
     p.add_argument("instruction", help='the instruction, in quotes ("go to the red box")')
-    p.add_argument("--scene", help=scene_help)
-    p.add_argument("--model", help=model_help)
-    p.add_argument("--json", metavar="F", help="write SPEC section 6 JSON to F ('-' for stdout)")
-    p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    _add_grounding_options(p)
     p.set_defaults(func=cmd_ground)
 
     p = sub.add_parser("run", help="ground, plan with Drake, simulate and check", formatter_class=RAW,
@@ -246,21 +253,18 @@ def _register_core(sub) -> None:
                               'exit codes: 0 done, 2 bad input, 3 no admissible plan, '
                               '4 the simulated motion broke a constraint')
     p.add_argument("instruction", nargs="?", help="the instruction (optional with --constraints)")
-    p.add_argument("--scene", help=scene_help)
-    p.add_argument("--model", help=model_help)
+    _add_grounding_options(p)
     p.add_argument("--constraints", metavar="FILE", help="plan this JSON list of constraints instead of grounding")
-    p.add_argument("--json", metavar="F", help="write SPEC section 6 JSON to F ('-' for stdout)")
     p.add_argument("--html", metavar="F", help="write a self-contained Meshcat replay")
     p.add_argument("--plot", metavar="F", help="write a top-down PNG: objects, goal region, trajectory")
     p.add_argument("--no-sim", action="store_true", help="plan only; judge the planned motion")
     p.add_argument("--replan", type=float, metavar="S", help="replan every S seconds during execution")
-    p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     p.set_defaults(func=cmd_run)
 
     p = sub.add_parser("eval", help="exact-set accuracy on a cases file (SPEC section 7)", formatter_class=RAW,
                        epilog="examples:\n  drake-dcg eval cases.jsonl\n  drake-dcg eval cases.jsonl --json report.json")
     p.add_argument("cases", help="a SPEC section 7 JSON Lines file (id, scene, instruction, constraints)")
-    p.add_argument("--model", help=model_help)
+    p.add_argument("--model", help=MODEL_HELP)
     p.add_argument("--json", metavar="F", help="write the report as JSON ('-' for stdout)")
     p.add_argument("-q", "--quiet", action="store_true")
     p.set_defaults(func=cmd_eval)

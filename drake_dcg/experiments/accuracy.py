@@ -84,22 +84,21 @@ def _cell(d: dict, key: str) -> str:
     return pct(d.get(key)) if "error" not in d else "not run"
 
 
+def _paper_table(results: dict[str, Any], paper: dict, second: str, second_headers: list[str]) -> str:
+    """Train and `second` accuracy per model, each with the paper's figure beside it."""
+    rows = []
+    for kind in KINDS:
+        d = results.get(kind, {})
+        p = paper.get(kind)
+        rows.append([NAMES[kind], _cell(d, "train"), f"{p[0]:.2f} %" if p else "-", _cell(d, second),
+                     f"{p[1]:.2f} %" if p else "-"])
+    return table(["model", "train (ours)", "train (paper)", *second_headers], rows)
+
+
 def _markdown(data: dict[str, Any], n_b_train: int) -> str:
-    rows = []
-    for kind in KINDS:
-        d = data["table_ii"].get(kind, {})
-        p = PAPER_II.get(kind)
-        rows.append([NAMES[kind], _cell(d, "train"), f"{p[0]:.2f} %" if p else "-", _cell(d, "test"),
-                     f"{p[1]:.2f} %" if p else "-"])
-    t2 = table(["model", "train (ours)", "train (paper)", "test (ours)", "test (paper)"], rows)
-    rows = []
-    for kind in KINDS:
-        d = data["table_iii"].get(kind, {})
-        p = PAPER_III.get(kind)
-        rows.append([NAMES[kind], _cell(d, "train"), f"{p[0]:.2f} %" if p else "-", _cell(d, "dev"),
-                     f"{p[1]:.2f} %" if p else "-"])
-    t3 = table(["model", "train (ours)", "train (paper)", "people's instructions (ours)",
-                "people's instructions (paper)"], rows)
+    t2 = _paper_table(data["table_ii"], PAPER_II, "test", ["test (ours)", "test (paper)"])
+    t3 = _paper_table(data["table_iii"], PAPER_III, "dev",
+                      ["people's instructions (ours)", "people's instructions (paper)"])
     probe_names = sorted({n for d in data["table_iii"].values() for n in d.get("probes", {})})
     if probe_names:
         prow = [[NAMES[k]] + [pct(data["table_iii"].get(k, {}).get("probes", {}).get(n)) for n in probe_names]
