@@ -1,0 +1,157 @@
+"""What every `drake-dcg` command shares: exit codes, the CLI's own bad-input
+error, shared options, and how outputs are checked and written.
+
+This module imports nothing from the other CLI modules; they all import it.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+
+from drake_dcg.jsonio import atomic_write_text
+
+EXIT_OK, EXIT_BAD_INPUT, EXIT_NO_PLAN, EXIT_UNSATISFIED = 0, 2, 3, 4
+EXIT_INTERRUPTED = 130
+RAW = argparse.RawDescriptionHelpFormatter
+
+SCENE_HELP = "scene YAML file or shipped scene name (default: the shipped default scene)"
+MODEL_HELP = "model folder (default: the shipped model)"
+
+
+class CliError(Exception):
+    """Bad input found by the CLI itself; exit 2 with the message."""
+
+
+# Every typed bad-input error of the library (all ValueError subclasses): exit 2 with the message.
+_BAD_INPUT = [
+    ("drake_dcg.scene.schema", "SceneError"), ("drake_dcg.lexicon", "LexiconError"),
+    ("drake_dcg.symbols", "ConstraintFormatError"), ("drake_dcg.cases", "CaseFormatError"),
+    ("drake_dcg.language.errors", "InstructionError"), ("drake_dcg.inference.errors", "GroundingError"),
+    ("drake_dcg.inference.errors", "ExampleFormatError"), ("drake_dcg.inference.errors", "NotFittedError"),
+    ("drake_dcg.factors", "ModelFormatError"), ("drake_dcg.planning.conflicts", "PlanningInputError"),
+    ("drake_dcg.scene.sampler", "SamplerError"), ("drake_dcg.scene.build", "BuildError"),
+    ("drake_dcg.scene.models", "ModelError"), ("drake_dcg.corpus.io", "CorpusFormatError"),
+    ("drake_dcg.corpus.training", "TrainingError"), ("drake_dcg.corpus.splits", "SplitError"),
+    ("drake_dcg.corpus.generator", "GenerationError"), ("drake_dcg.corpus.templates", "TemplateError"),
+    ("drake_dcg.experiments.common", "ExperimentError"),
+]
+
+
+def bad_input_types() -> tuple[type, ...]:
+    """The exception types that mean "bad input" (exit 2), from the modules already loaded.
+
+    Only modules already imported are consulted: an error type can only have been
+    raised by a module that was loaded, and importing the rest here would pull
+    pydrake into commands that never plan.
+    """
+    types: list[type] = [CliError]
+    for module, name in _BAD_INPUT:
+        loaded = sys.modules.get(module)
+        if loaded is None:
+            continue
+        error = getattr(loaded, name, None)
+        if isinstance(error, type):
+            types.append(error)
+    return tuple(types)
+
+
+def is_bad_input(error: BaseException) -> bool:
+    return isinstance(error, bad_input_types())
+
+
+def file_error_message(e: OSError | UnicodeDecodeError) -> str:
+    """A one-line message for a file that cannot be read or written."""
+    if isinstance(e, UnicodeDecodeError):
+        return "an input file is not UTF-8 text"
+    where = e.filename or "file"
+    if isinstance(e, IsADirectoryError):
+        return f"{where}: is a folder, not a file"
+    return f"{where}: {e.strerror or e}"
+
+
+def positive_int(text: str) -> int:
+    """argparse type: a whole number >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
+def say(args, *lines) -> None:
+    """Human-readable output: to stdout unless quiet or JSON goes to stdout."""
+    if getattr(args, "quiet", False) or getattr(args, "json", None) == "-":
+        return
+    for line in lines:
+        print(line)
+
+
+def add_grounding_options(p) -> None:
+    """The options every grounding command shares: --scene, --model, --json, -q."""
+    p.add_argument("--scene", help=SCENE_HELP)
+    p.add_argument("--model", help=MODEL_HELP)
+    p.add_argument("--json", metavar="F", help="write SPEC section 6 JSON to F ('-' for stdout)")
+    p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+
+
+# -- inputs ------------------------------------------------------------------
+def load_scene(arg: str | None):
+    from drake_dcg.resources import default_scene_path, scene_path
+    from drake_dcg.scene.schema import load_scene as load
+
+    return load(scene_path(arg) if arg else default_scene_path())
+
+
+def load_model(folder: str | None):
+    from drake_dcg.inference import load_model as load
+    from drake_dcg.resources import default_model_dir
+
+    path = Path(folder) if folder else default_model_dir()
+    if not path.exists():
+        raise CliError(f"model folder not found: {path}")
+    return load(path)
+
+
+# -- outputs -----------------------------------------------------------------
+def check_output_path(dest: str | None, what: str, suffixes: tuple[str, ...] = ()) -> None:
+    """Refuse an output destination before any work is done (exit 2), so a long run
+    does not end in a file that cannot be written."""
+    if dest is None or dest == "-":
+        return
+    if dest == "":
+        raise CliError(f"{what}: empty file name")
+    path = Path(dest)
+    if path.is_dir():
+        raise CliError(f"{what} {dest}: is a folder, not a file")
+    if suffixes and path.suffix.lower() not in suffixes:
+        raise CliError(f"{what} {dest}: the file name must end in {' or '.join(suffixes)}")
+    parent = path.parent
+    while not parent.exists() and parent != parent.parent:
+        parent = parent.parent
+    if not parent.is_dir():
+        raise CliError(f"{what} {dest}: {parent} is a file, not a folder")
+    if not os.access(parent, os.W_OK) or str(parent).startswith("/proc"):
+        raise CliError(f"{what} {dest}: cannot write in {parent}")
+
+
+def check_output_folder(dest: str, what: str) -> None:
+    path = Path(dest)
+    if path.exists() and not path.is_dir():
+        raise CliError(f"{what} {dest}: is a file, not a folder")
+    check_output_path(str(path / "x"), what)
+
+
+def write_json(obj, dest: str | None) -> None:
+    """Write JSON to a file atomically, or to stdout for '-'."""
+    if dest is None:
+        return
+    text = json.dumps(obj, indent=2) + "\n"
+    if dest == "-":
+        sys.stdout.write(text)
+        return
+    atomic_write_text(dest, text)

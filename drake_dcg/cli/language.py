@@ -1,0 +1,108 @@
+"""`drake-dcg parse` and `drake-dcg ground`: words to trees to constraint sets.
+
+Also the grounding printout that `run` and `shell` reuse, so a grounding reads
+the same wherever it is shown.
+"""
+from __future__ import annotations
+
+import sys
+
+from drake_dcg.cli.common import (
+    EXIT_OK, RAW, add_grounding_options, check_output_path, load_model, load_scene, positive_int, say, write_json)
+
+
+# -- parse -------------------------------------------------------------------
+def cmd_parse(args) -> int:
+    import time
+
+    from drake_dcg.language.parser import parse
+
+    t0 = time.perf_counter()
+    trees = parse(args.instruction, k=args.k)
+    ms = (time.perf_counter() - t0) * 1e3
+    for tree in trees:
+        print(tree.bracketed())
+    if args.verbose:
+        print(f"# {len(trees)} parse(s) in {ms:.1f} ms", file=sys.stderr)
+    return EXIT_OK
+
+
+# -- ground ------------------------------------------------------------------
+def ground(args):
+    """Load the scene and model named by ARGS and ground ARGS.instruction."""
+    from drake_dcg.world import WorldModel
+
+    scene = load_scene(args.scene)
+    world = WorldModel.from_scene(scene)
+    model = load_model(args.model)
+    grounding = model.ground(args.instruction, world)
+    return scene, world, grounding
+
+
+def print_grounding(args, grounding, world) -> None:
+    from drake_dcg.resources import default_model_dir
+
+    model = getattr(args, "model", None) or f"{default_model_dir()} (shipped)"
+    scene = getattr(args, "scene", None) or "default"
+    say(args, f"instruction: \"{grounding.instruction}\"; scene {scene}: {', '.join(world.names)}; "
+              f"model {model}")
+    say(args, f"parse: {grounding.parse.bracketed() if grounding.parse is not None else '-'}")
+    for line in _phrase_lines(grounding):
+        say(args, line)
+    say(args, "constraints:")
+    for c, p in grounding.constraints:
+        say(args, f"  {p:5.2f}  {c.describe()}")
+    for u in (getattr(grounding, "extra", None) or {}).get("uncertain", []):
+        v = u["variable"]
+        options = ", ".join(f"{name} {p:.2f}" for name, p in sorted(u["values"].items(), key=lambda kv: -kv[1]))
+        say(args, f"unsure: {v['relation']}({v['parent']}, {v['child']}, {v['window']}) in '{u['phrase']}': "
+                  f"{options}; rephrase if this is not what you meant")
+    if grounding.conflicts:
+        say(args, "conflicts (cannot hold together):")
+        for group in grounding.conflicts:
+            say(args, "  " + " / ".join(c.describe() for c in group))
+    say(args, f"parse {grounding.parse_ms:.1f} ms, inference {grounding.inference_ms:.1f} ms")
+
+
+def _phrase_lines(grounding) -> list[str]:
+    """One line per grounded phrase: the factor graph's answer, bottom-up."""
+    lines = []
+    for pg in grounding.phrases:
+        shown = ", ".join(f"{_symbol_text(s)} ({p:.2f})" for s, p in pg.symbols) or "nothing"
+        lines.append(f"  {pg.label:4s} '{pg.text}' -> {shown}")
+    return (["groundings:"] + lines) if lines else []
+
+
+def _symbol_text(symbol) -> str:
+    if hasattr(symbol, "expression"):
+        return f"{symbol.relation}({symbol.parent}, {symbol.child}, {symbol.window}, {symbol.expression})"
+    if hasattr(symbol, "relation"):
+        return f"{symbol.relation} {symbol.child}"
+    return symbol.name
+
+
+def cmd_ground(args) -> int:
+    check_output_path(args.json, "--json")
+    scene, world, grounding = ground(args)
+    print_grounding(args, grounding, world)
+    if args.json:
+        write_json(grounding.to_json(world), args.json)
+    return EXIT_OK
+
+
+def register(sub) -> None:
+    p = sub.add_parser("parse", help="print the parse tree(s) of an instruction", formatter_class=RAW,
+                       epilog='examples:\n  drake-dcg parse "go to the red box"\n'
+                              '  drake-dcg parse "go to the box near the table" -k 3')
+    p.add_argument("instruction", help='the instruction, in quotes ("go to the red box")')
+    p.add_argument("-k", type=positive_int, default=5, help="how many parses at most (default 5)")
+    p.add_argument("-v", "--verbose", action="store_true", help="also print the parse time")
+    p.set_defaults(func=cmd_parse)
+
+    p = sub.add_parser("ground", help="parse and infer the constraint set (no planning)", formatter_class=RAW,
+                       epilog='examples:\n  drake-dcg ground "move near the red box and the blue crate"\n'
+                              '  drake-dcg ground "face the sink" --scene kitchen --json out.json\n'
+                              '  drake-dcg ground "touch the red box" --json -')
+    p.add_argument("instruction", help='the instruction, in quotes ("go to the red box")')
+    add_grounding_options(p)
+    p.set_defaults(func=cmd_ground)

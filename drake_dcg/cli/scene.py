@@ -1,0 +1,37 @@
+"""`drake-dcg scene`: load and validate a scene, print what the robot sees."""
+from __future__ import annotations
+
+from drake_dcg.cli.common import EXIT_OK, RAW, check_output_path, load_scene, write_json
+
+
+def cmd_scene(args) -> int:
+    from drake_dcg.world import WorldModel
+
+    check_output_path(args.json, "--json")
+    scene = load_scene(args.scene)
+    world = WorldModel.from_scene(scene)
+    if args.json:
+        write_json({"scene": scene.to_dict()}, args.json)
+        if args.json == "-":
+            return EXIT_OK
+    x, y, yaw = scene.robot_pose
+    print(f"scene {scene.source}")
+    print(f"robot {scene.robot} at x={x:.2f} y={y:.2f} yaw={yaw:.2f}; workspace x [{scene.workspace[0]:g}, "
+          f"{scene.workspace[1]:g}] y [{scene.workspace[2]:g}, {scene.workspace[3]:g}]")
+    print(f"{len(scene.objects)} objects:")
+    for o in scene.objects:
+        moving = f", moving at ({o.velocity[0]:.2f}, {o.velocity[1]:.2f}) m/s" if o.moving else ""
+        print(f"  {o.name:16s} {o.color or '-':7s} {o.type:7s} size {o.size[0]:.2f}x{o.size[1]:.2f}x{o.size[2]:.2f}"
+              f" at ({o.pose[0]:.2f}, {o.pose[1]:.2f}) yaw {o.pose[2]:.2f}, "
+              f"{world.distance_from_robot(o.name):.2f} m away{moving}")
+    return EXIT_OK
+
+
+def register(sub) -> None:
+    p = sub.add_parser("scene", help="load and validate a scene, print what the robot sees",
+                       formatter_class=RAW,
+                       epilog="examples:\n  drake-dcg scene\n  drake-dcg scene sdf/scenes/kitchen.yaml\n"
+                              "  drake-dcg scene yard --json -")
+    p.add_argument("scene", nargs="?", help="scene YAML file or shipped scene name (default: the default scene)")
+    p.add_argument("--json", metavar="F", help="also write the validated scene as JSON ('-' for stdout)")
+    p.set_defaults(func=cmd_scene)
