@@ -385,7 +385,7 @@ def run_constraints(scene: Scene, constraints: Sequence[Constraint], *, simulate
     else:
         recording = recording_from_plan(scene, result, settle_s=settle_s)
     if meshcat is not None:
-        atomic_write_text(html, meshcat.StaticHtml())
+        html(meshcat) if callable(html) else atomic_write_text(html, meshcat.StaticHtml())  # callable: caller writes
     verdict = judge(recording, constraints, scene)
     rtf = None
     if simulate_motion and recording.real_time_s > 0:

@@ -24,12 +24,21 @@ from typing import Any, Mapping
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.optimize import minimize
 from scipy.special import logsumexp
+
+from drake_dcg.jsonio import loads
 
 FORMAT_VERSION = 1
 METADATA_FILE = "model.json"
 WEIGHTS_FILE = "weights.npz"
+
+
+def _minimize(*args, **kwargs):
+    """scipy.optimize.minimize, imported when training: grounding with a saved model never
+    optimises, and scipy.optimize is a large part of a `drake-dcg ground` start-up."""
+    from scipy.optimize import minimize
+
+    return minimize(*args, **kwargs)
 
 
 @contextlib.contextmanager
@@ -105,7 +114,7 @@ class LogLinearModel:
         w0 = np.zeros(X.shape[1] * k)
         if X.shape[0]:
             with blas_threads(1):
-                res = minimize(self.objective, w0, args=(X, y, sw, k, self.l2), jac=True, method="L-BFGS-B",
+                res = _minimize(self.objective, w0, args=(X, y, sw, k, self.l2), jac=True, method="L-BFGS-B",
                                options={"maxiter": self.max_iter, "gtol": self.tol, "ftol": 1e-10})
             w0 = res.x
             self.n_iter_ = int(res.nit)
@@ -175,7 +184,7 @@ class GroupedBilinearModel:
         w0 = np.zeros(L.shape[1] * Cm.shape[1])
         if L.shape[0]:
             with blas_threads(1):
-                res = minimize(self.objective, w0, args=(L, Cm, group, counts, gold, self.l2), jac=True,
+                res = _minimize(self.objective, w0, args=(L, Cm, group, counts, gold, self.l2), jac=True,
                                method="L-BFGS-B", options={"maxiter": self.max_iter, "gtol": self.tol,
                                                            "ftol": 1e-10})
             w0 = res.x
@@ -220,11 +229,14 @@ def read_metadata(folder: str | Path) -> dict[str, Any]:
     if not folder.is_dir():
         raise ModelFormatError(f"{folder}: model folder not found")
     try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
+        text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise ModelFormatError(f"{path}: missing (a model folder holds {METADATA_FILE} and {WEIGHTS_FILE})") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as e:
-        raise ModelFormatError(f"{path}: damaged, not valid JSON ({e})") from None
+    except UnicodeDecodeError:
+        raise ModelFormatError(f"{path}: damaged, not UTF-8 text") from None
+    except OSError as e:
+        raise ModelFormatError(f"{path}: cannot read ({e.strerror})") from None
+    doc = loads(text, ModelFormatError, f"{path}: damaged")
     if not isinstance(doc, dict):
         raise ModelFormatError(f"{path}: damaged, expected a JSON object")
     version = doc.get("format_version")

@@ -7,7 +7,7 @@ import json
 import os
 import tempfile
 from pathlib import Path
-from typing import Any, Iterable, Iterator
+from typing import Any, BinaryIO, Callable, Iterable, Iterator
 
 
 def read_text(path: str | Path, error: type[Exception], what: str) -> str:
@@ -33,15 +33,21 @@ def _umask_mode() -> int:
     return 0o666 & ~mask
 
 
-def atomic_write_text(path: str | Path, text: str) -> Path:
-    """Write `text` to `path` through a temporary file in the same folder and os.replace."""
-    path = Path(path)
+def atomic_write(path: str | Path, write: Callable[[BinaryIO], None]) -> Path:
+    """Call `write(f)` on a temporary file beside `path`, then os.replace it onto `path`.
+
+    Readers see the old file or the whole new one, never a part: a full disk, an
+    exception in `write` or Ctrl-C leaves the old file (or none) and no temporary.
+    A symbolic link at `path` is written through (its target is replaced), as a
+    shell redirection would; the link itself stays.
+    """
+    path = Path(os.path.realpath(path))
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.chmod(tmp, _umask_mode())
     try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
+        os.chmod(tmp, _umask_mode())
+        with os.fdopen(fd, "wb") as f:
+            write(f)
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)
@@ -52,6 +58,12 @@ def atomic_write_text(path: str | Path, text: str) -> Path:
             pass
         raise
     return path
+
+
+def atomic_write_text(path: str | Path, text: str) -> Path:
+    """Write `text` (UTF-8) to `path` atomically (see `atomic_write`)."""
+    data = text.encode("utf-8")
+    return atomic_write(path, lambda f: f.write(data))
 
 
 def atomic_write_jsonl(path: str | Path, records: Iterable[Any]) -> Path:
@@ -71,11 +83,22 @@ def iter_json_lines(path: str | Path, error: type[Exception], what: str = "file"
         for n, line in _lines(f, path, error):
             if not line.strip():
                 continue
-            where = f"{path}:{n}"
-            try:
-                yield n, json.loads(line)
-            except json.JSONDecodeError as e:
-                raise error(f"{where}: not valid JSON ({e.msg} at column {e.colno})") from None
+            yield n, loads(line, error, f"{path}:{n}", column=True)
+
+
+def loads(text: str, error: type[Exception], where: str, column: bool = False) -> Any:
+    """json.loads whose every failure raises `error` naming `where`: bad syntax, and also the
+    inputs json.loads refuses with other errors (an integer of more than 4,300 digits,
+    brackets nested deeper than the interpreter's recursion limit)."""
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as e:
+        at = f"column {e.colno}" if column else f"line {e.lineno}"
+        raise error(f"{where}: not valid JSON ({e.msg} at {at})") from None
+    except RecursionError:
+        raise error(f"{where}: JSON nested too deeply") from None
+    except ValueError as e:  # int() digit limit: "Exceeds the limit (4300 digits) for integer string conversion"
+        raise error(f"{where}: not usable JSON ({e})") from None
 
 
 def _lines(f, path: Path, error: type[Exception]) -> Iterator[tuple[int, str]]:

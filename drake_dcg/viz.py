@@ -10,6 +10,7 @@ from typing import Sequence
 import numpy as np
 
 from drake_dcg import geometry
+from drake_dcg.jsonio import atomic_write
 from drake_dcg.regions import base_region_mask
 from drake_dcg.symbols import Constraint
 from drake_dcg.world import WorldModel
@@ -78,7 +79,42 @@ def plot_run(scene, constraints: Sequence[Constraint], trajectory: dict | None, 
     ax.set_title(title or "goal region (green), inadmissible (grey)", fontsize=9)
     ax.legend(loc="upper right", fontsize=7)
     out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out)
-    plt.close(fig)
+    fmt = out.suffix.lower().lstrip(".") or "png"
+    try:
+        atomic_write(out, lambda f: fig.savefig(f, format=fmt))  # never half a PNG, even on a full disk
+    finally:
+        plt.close(fig)
     return out
+
+
+REPLAY_FOV_DEG = 75.0  # Meshcat's default perspective camera's vertical field of view
+
+
+def scene_extent(world: WorldModel, margin: float = 1.0) -> tuple[float, float, float, float]:
+    """(x min, x max, y min, y max) around the robot and every object, `margin` m beyond them."""
+    pts = [world.robot_pose[:2]]
+    for o in world.objects:
+        pts += [tuple(c) for c in geometry.rect_corners(o.pose, o.size)]
+    arr = np.array(pts, dtype=float)
+    (x0, y0), (x1, y1) = arr.min(axis=0) - margin, arr.max(axis=0) + margin
+    return float(x0), float(x1), float(y0), float(y1)
+
+
+def top_down_camera(world: WorldModel) -> tuple[np.ndarray, np.ndarray]:
+    """(camera position, target) that look down on the whole scene from above.
+
+    The camera sits over the scene's centre high enough for the larger side to fit
+    the field of view, tipped a little towards -y so +y points up the screen (a
+    camera exactly overhead has no "up").
+    """
+    x0, x1, y0, y1 = scene_extent(world)
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    half = max(x1 - x0, y1 - y0) / 2
+    height = max(2.0, half / math.tan(math.radians(REPLAY_FOV_DEG) / 2))
+    return np.array([cx, cy - 0.2 * height, height]), np.array([cx, cy, 0.0])
+
+
+def frame_scene(meshcat, world: WorldModel) -> None:
+    """Point a Meshcat replay's opening camera down at the whole scene."""
+    camera, target = top_down_camera(world)
+    meshcat.SetCameraPose(camera, target)

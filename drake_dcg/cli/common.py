@@ -10,10 +10,12 @@ import json
 import os
 import sys
 from pathlib import Path
+from typing import Callable
 
 from drake_dcg.jsonio import atomic_write_text
 
 EXIT_OK, EXIT_BAD_INPUT, EXIT_NO_PLAN, EXIT_UNSATISFIED = 0, 2, 3, 4
+EXIT_OUTPUT_FAILED = 5  # the work finished but an output file could not be written (docs/cli.md)
 EXIT_INTERRUPTED = 130
 RAW = argparse.RawDescriptionHelpFormatter
 
@@ -100,11 +102,28 @@ def add_grounding_options(p) -> None:
 
 
 # -- inputs ------------------------------------------------------------------
-def load_scene(arg: str | None):
+def scene_file(arg: str | None) -> Path:
+    """The file a --scene argument names (a path, or a shipped scene's name)."""
     from drake_dcg.resources import default_scene_path, scene_path
+
+    return scene_path(arg) if arg else default_scene_path()
+
+
+def load_scene(arg: str | None):
     from drake_dcg.scene.schema import load_scene as load
 
-    return load(scene_path(arg) if arg else default_scene_path())
+    return load(scene_file(arg))
+
+
+def model_files(folder: str | None) -> list[Path]:
+    """The files of a model folder (what an output must not overwrite)."""
+    from drake_dcg.resources import default_model_dir
+
+    path = Path(folder) if folder else default_model_dir()
+    try:
+        return sorted(p for p in path.iterdir() if p.is_file())
+    except OSError:
+        return []
 
 
 def load_model(folder: str | None):
@@ -139,11 +158,66 @@ def check_output_path(dest: str | None, what: str, suffixes: tuple[str, ...] = (
         raise CliError(f"{what} {dest}: cannot write in {parent}")
 
 
+def _same_file(a: Path, b: Path) -> bool:
+    """Whether two paths name one file: through symbolic links (realpath) and hard links (inode)."""
+    try:
+        return os.path.samefile(a, b)
+    except OSError:  # one of them does not exist (yet)
+        return os.path.realpath(a) == os.path.realpath(b)
+
+
+def refuse_overwriting(outputs: dict[str, str | None], inputs: dict[str, object]) -> None:
+    """Exit 2 before any work when an output would replace an input or another output.
+
+    OUTPUTS maps an option ("--json") to its destination ('-' and None are skipped);
+    INPUTS maps a description ("scene file") to a path or a list of paths. The
+    lexicon files in use (shipped and DRAKE_DCG_LEXICON) are inputs of every command.
+    """
+    from drake_dcg.lexicon import lexicon_paths
+
+    named: list[tuple[str, Path]] = []
+    for what, value in {**inputs, "lexicon file": list(lexicon_paths())}.items():
+        for path in (value if isinstance(value, (list, tuple)) else [value]):
+            if path is not None and str(path) not in ("", "-"):
+                named.append((what, Path(path)))
+    written: list[tuple[str, Path]] = []
+    for option, dest in outputs.items():
+        if dest is None or dest in ("", "-"):
+            continue
+        out = Path(dest)
+        for what, path in named:
+            if _same_file(out, path):
+                raise CliError(f"{option} {dest}: is the {what} {path} itself; writing it would destroy "
+                               f"the input (choose another file name)")
+        for other, path in written:
+            if _same_file(out, path):
+                raise CliError(f"{option} {dest}: is also the {other} output; give each output its own file")
+        written.append((option, out))
+
+
 def check_output_folder(dest: str, what: str) -> None:
     path = Path(dest)
     if path.exists() and not path.is_dir():
         raise CliError(f"{what} {dest}: is a file, not a folder")
     check_output_path(str(path / "x"), what)
+
+
+def write_outputs(outputs: list[tuple[str, str | None, Callable[[], object]]]) -> list[str]:
+    """Write each (option, destination, writer) in order; return one message per failure.
+
+    One output that cannot be written (a full disk, a folder removed meanwhile)
+    does not stop the others: the caller reports the failures after the rest are
+    written. Every writer is atomic, so a failed one leaves no partial file.
+    """
+    failures = []
+    for option, dest, writer in outputs:
+        if dest is None:
+            continue
+        try:
+            writer()
+        except OSError as e:
+            failures.append(f"could not write {option} {dest}: {e.strerror or e}")
+    return failures
 
 
 def write_json(obj, dest: str | None) -> None:

@@ -1,7 +1,8 @@
 """`drake-dcg eval`: exact-set accuracy of a model on a cases file."""
 from __future__ import annotations
 
-from drake_dcg.cli.common import EXIT_OK, MODEL_HELP, RAW, CliError, check_output_path, load_model, say, write_json
+from drake_dcg.cli.common import (
+    EXIT_OK, MODEL_HELP, RAW, CliError, check_output_path, load_model, model_files, refuse_overwriting, say, write_json)
 
 
 def cmd_eval(args) -> int:
@@ -9,9 +10,11 @@ def cmd_eval(args) -> int:
     from drake_dcg.inference.evaluate import evaluate
 
     check_output_path(args.json, "--json")
+    refuse_overwriting({"--json": args.json}, {"cases file": args.cases, "model file": model_files(args.model)})
     cases = load_cases(args.cases)
     if not cases:
         raise CliError(f"{args.cases}: no cases in the file")
+    refuse_overwriting({"--json": args.json}, {"scene file": sorted({c.scene.source for c in cases})})
     model = load_model(args.model)
     report = evaluate(model, cases)
     for case in report["cases"]:

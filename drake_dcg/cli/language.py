@@ -8,7 +8,8 @@ from __future__ import annotations
 import sys
 
 from drake_dcg.cli.common import (
-    EXIT_OK, RAW, add_grounding_options, check_output_path, load_model, load_scene, positive_int, say, write_json)
+    EXIT_OK, RAW, add_grounding_options, check_output_path, load_model, load_scene, model_files, positive_int,
+    refuse_overwriting, say, scene_file, write_json)
 
 
 # -- parse -------------------------------------------------------------------
@@ -83,6 +84,8 @@ def _symbol_text(symbol) -> str:
 
 def cmd_ground(args) -> int:
     check_output_path(args.json, "--json")
+    refuse_overwriting({"--json": args.json},
+                       {"scene file": scene_file(args.scene), "model file": model_files(args.model)})
     scene, world, grounding = ground(args)
     print_grounding(args, grounding, world)
     if args.json:

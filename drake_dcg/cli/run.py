@@ -2,10 +2,13 @@
 simulate and judge the motion, and write the requested records."""
 from __future__ import annotations
 
-import json
 import math
+import sys
 
-from drake_dcg.cli.common import RAW, CliError, add_grounding_options, check_output_path, load_scene, say, write_json
+from drake_dcg.cli.common import (
+    EXIT_OUTPUT_FAILED, RAW, CliError, add_grounding_options, check_output_path, load_scene, model_files,
+    refuse_overwriting, say, scene_file, write_json, write_outputs)
+from drake_dcg.jsonio import atomic_write_text
 from drake_dcg.cli.language import ground, print_grounding
 
 MIN_REPLAN_S = 0.1  # replanning more often than this cannot keep up with a solve
@@ -13,13 +16,14 @@ MIN_REPLAN_S = 0.1  # replanning more often than this cannot keep up with a solv
 
 def cmd_run(args) -> int:
     from drake_dcg.execution import run_constraints
-    from drake_dcg.jsonio import read_text
-    from drake_dcg.symbols import constraints_from_json, find_conflicts, with_implicit_constraints
     from drake_dcg.world import WorldModel
 
     check_output_path(args.json, "--json")
     check_output_path(args.html, "--html", (".html", ".htm"))
     check_output_path(args.plot, "--plot", (".png", ".pdf", ".svg"))
+    refuse_overwriting({"--json": args.json, "--html": args.html, "--plot": args.plot},
+                       {"scene file": scene_file(args.scene), "constraints file": args.constraints,
+                        "model file": [] if args.constraints else model_files(args.model)})
     if args.html and args.no_sim:
         raise CliError("--html records the simulation: drop --no-sim (or --html)")
     if args.replan is not None and not (math.isfinite(args.replan) and args.replan >= MIN_REPLAN_S):
@@ -27,24 +31,7 @@ def cmd_run(args) -> int:
     if args.constraints:
         scene = load_scene(args.scene)
         world = WorldModel.from_scene(scene)
-        try:
-            data = json.loads(read_text(args.constraints, CliError, "constraints file"))
-        except json.JSONDecodeError as e:
-            raise CliError(f"{args.constraints}: not valid JSON ({e.msg} at line {e.lineno})") from None
-        given = constraints_from_json(data, args.constraints)
-        unknown = sorted({c.child for c in given} - set(scene.names))
-        if unknown:
-            raise CliError(f"{args.constraints}: constraint names '{unknown[0]}', which is not in the scene "
-                           f"(objects: {', '.join(scene.names)})")
-        constraints = with_implicit_constraints(given, scene.names)
-        out = {"schema_version": 1, "instruction": args.instruction, "parse": None,
-               "constraints": [dict(c.to_dict(), probability=1.0) for c in constraints],
-               "parse_ms": None, "inference_ms": None,
-               "conflicts": [[c.to_dict() for c in g] for g in find_conflicts(constraints)],
-               "scene": world.to_dict()}
-        say(args, f"constraints from {args.constraints} (implicit collision constraints added):")
-        for c in constraints:
-            say(args, f"  1.00  {c.describe()}")
+        constraints, out = _given_constraints(args, scene, world)
     else:
         if not args.instruction:
             raise CliError("run needs an INSTRUCTION, or --constraints FILE")
@@ -52,9 +39,53 @@ def cmd_run(args) -> int:
         print_grounding(args, grounding, world)
         out = grounding.to_json(world)
         constraints = [c for c, _ in grounding.constraints]
-    outcome = run_constraints(scene, constraints, simulate_motion=not args.no_sim, html=args.html,
+    replay: dict[str, str] = {}
+    outcome = run_constraints(scene, constraints, simulate_motion=not args.no_sim,
+                              html=(lambda meshcat: replay.update(html=_replay_html(meshcat, world)))
+                              if args.html else None,
                               replan_period=args.replan)
     out.update(outcome.to_json())
+    _report(args, out, outcome)
+    failures = write_outputs([  # the record first: a plot or replay that fails must not cost it
+        ("--json", args.json, lambda: write_json(out, args.json)),
+        ("--plot", args.plot, lambda: _write_plot(args, scene, constraints, out)),
+        ("--html", args.html if "html" in replay else None, lambda: atomic_write_text(args.html, replay["html"])),
+    ])
+    if args.plot and not any(f.startswith("could not write --plot") for f in failures):
+        say(args, f"plot written to {args.plot}")
+    if "html" in replay and not any(f.startswith("could not write --html") for f in failures):
+        say(args, f"replay written to {args.html}")
+    for failure in failures:
+        print(f"drake-dcg run: error: {failure} (the run itself finished: exit {outcome.exit_code} "
+              f"without this file)", file=sys.stderr)
+    return EXIT_OUTPUT_FAILED if failures else outcome.exit_code
+
+
+def _given_constraints(args, scene, world):
+    """The set of a --constraints file (implicit collision constraints added) and the record
+    `run` writes for it (no parse, probabilities 1.0)."""
+    from drake_dcg.jsonio import loads, read_text
+    from drake_dcg.symbols import constraints_from_json, find_conflicts, with_implicit_constraints
+
+    data = loads(read_text(args.constraints, CliError, "constraints file"), CliError, args.constraints)
+    given = constraints_from_json(data, args.constraints)
+    unknown = sorted({c.child for c in given} - set(scene.names))
+    if unknown:
+        raise CliError(f"{args.constraints}: constraint names '{unknown[0]}', which is not in the scene "
+                       f"(objects: {', '.join(scene.names)})")
+    constraints = with_implicit_constraints(given, scene.names)
+    out = {"schema_version": 1, "instruction": args.instruction, "parse": None,
+           "constraints": [dict(c.to_dict(), probability=1.0) for c in constraints],
+           "parse_ms": None, "inference_ms": None,
+           "conflicts": [[c.to_dict() for c in g] for g in find_conflicts(constraints)],
+           "scene": world.to_dict()}
+    say(args, f"constraints from {args.constraints} (implicit collision constraints added):")
+    for c in constraints:
+        say(args, f"  1.00  {c.describe()}")
+    return constraints, out
+
+
+def _report(args, out, outcome) -> None:
     plan = out.get("plan", {})
     if plan.get("success"):
         say(args, f"plan: {plan.get('duration_s', 0):.2f} s motion, solved in {plan.get('solve_s', 0):.2f} s")
@@ -65,16 +96,21 @@ def cmd_run(args) -> int:
         say(args, f"{where} satisfies every constraint: {'yes' if out['satisfied'] else 'NO'}")
         for line in getattr(outcome, "violations", []) or []:
             say(args, f"  broken: {line}")
-    if args.plot:
-        from drake_dcg.viz import plot_run
-        title = (f'"{args.instruction}": ' if args.instruction else "") + "goal region green, inadmissible grey"
-        plot_run(scene, constraints, out.get("trajectory"), args.plot, title=title)
-        say(args, f"plot written to {args.plot}")
-    if args.html and plan.get("success"):
-        say(args, f"replay written to {args.html}")
-    if args.json:
-        write_json(out, args.json)
-    return outcome.exit_code
+
+
+def _write_plot(args, scene, constraints, out) -> None:
+    from drake_dcg.viz import plot_run
+
+    title = (f'"{args.instruction}": ' if args.instruction else "") + "goal region green, inadmissible grey"
+    plot_run(scene, constraints, out.get("trajectory"), args.plot, title=title)
+
+
+def _replay_html(meshcat, world) -> str:
+    """The replay as one HTML text, opening on a view of the whole scene."""
+    from drake_dcg.viz import frame_scene
+
+    frame_scene(meshcat, world)
+    return meshcat.StaticHtml()
 
 
 def register(sub) -> None:
@@ -88,7 +124,9 @@ def register(sub) -> None:
                               '("window" defaults to terminal, "expression" to active; the implicit\n'
                               'collision constraints are added where missing)\n\n'
                               'exit codes: 0 done, 2 bad input, 3 no admissible plan, '
-                              '4 the simulated motion broke a constraint')
+                              '4 the simulated motion broke a constraint,\n'
+                              '  5 the run finished but an output file could not be written '
+                              '(the others are written)')
     p.add_argument("instruction", nargs="?", help="the instruction (optional with --constraints)")
     add_grounding_options(p)
     p.add_argument("--constraints", metavar="FILE", help="plan this JSON list of constraints instead of grounding")

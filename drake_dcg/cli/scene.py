@@ -1,13 +1,14 @@
 """`drake-dcg scene`: load and validate a scene, print what the robot sees."""
 from __future__ import annotations
 
-from drake_dcg.cli.common import EXIT_OK, RAW, check_output_path, load_scene, write_json
+from drake_dcg.cli.common import EXIT_OK, RAW, check_output_path, load_scene, refuse_overwriting, scene_file, write_json
 
 
 def cmd_scene(args) -> int:
     from drake_dcg.world import WorldModel
 
     check_output_path(args.json, "--json")
+    refuse_overwriting({"--json": args.json}, {"scene file": scene_file(args.scene)})
     scene = load_scene(args.scene)
     world = WorldModel.from_scene(scene)
     if args.json:

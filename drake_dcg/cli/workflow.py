@@ -6,7 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
-from drake_dcg.cli.common import EXIT_OK, RAW, CliError, check_output_folder, check_output_path, say
+from drake_dcg.cli.common import EXIT_OK, RAW, CliError, check_output_folder, check_output_path, refuse_overwriting, say
 
 
 # -- corpus ------------------------------------------------------------------
@@ -14,6 +14,7 @@ def cmd_corpus(args) -> int:
     from drake_dcg.corpus import corpus_stats, generate, read_jsonl
 
     check_output_path(args.out, "--out")
+    refuse_overwriting({"--out": args.out}, {})
     out = Path(args.out)
     path = generate(args.name, out, seed=args.seed, workers=args.workers, plan=args.plan, n=args.scenes,
                     progress=not args.quiet)
@@ -45,8 +46,14 @@ def register_corpus(sub) -> None:
 # -- train -------------------------------------------------------------------
 def cmd_train(args) -> int:
     from drake_dcg.corpus import train
+    from drake_dcg.corpus.training import TRAINING_FILE
+    from drake_dcg.factors import METADATA_FILE, WEIGHTS_FILE
 
     check_output_folder(args.out, "--out")
+    check_output_path(args.corpus_out, "--corpus-out")
+    written = {f"--out ({name})": str(Path(args.out) / name) for name in (METADATA_FILE, WEIGHTS_FILE, TRAINING_FILE)}
+    refuse_overwriting({"--corpus-out": args.corpus_out, **written},
+                       {"corpus file": args.corpus, "cases file": args.dev_cases})
     if args.corpus is None:  # the shipped default, from its seed: corpus B -> DCG
         from drake_dcg.corpus.training import build_default_model
 
