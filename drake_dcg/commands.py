@@ -127,6 +127,7 @@ def cmd_ground(args) -> int:
 # -- run ---------------------------------------------------------------------
 def cmd_run(args) -> int:
     from drake_dcg.execution import run_constraints
+    from drake_dcg.inference.result import SCHEMA_VERSION
     from drake_dcg.jsonio import read_text
     from drake_dcg.symbols import constraints_from_json, find_conflicts, with_implicit_constraints
     from drake_dcg.world import WorldModel
@@ -151,7 +152,7 @@ def cmd_run(args) -> int:
             raise CliError(f"{args.constraints}: constraint names '{unknown[0]}', which is not in the scene "
                            f"(objects: {', '.join(scene.names)})")
         constraints = with_implicit_constraints(given, scene.names)
-        out = {"schema_version": 1, "instruction": args.instruction, "parse": None,
+        out = {"schema_version": SCHEMA_VERSION, "instruction": args.instruction, "parse": None,
                "constraints": [dict(c.to_dict(), probability=1.0) for c in constraints],
                "parse_ms": None, "inference_ms": None,
                "conflicts": [[c.to_dict() for c in g] for g in find_conflicts(constraints)],

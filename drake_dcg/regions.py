@@ -8,7 +8,7 @@ from typing import Iterable, Sequence
 import numpy as np
 
 from drake_dcg import geometry
-from drake_dcg.symbols import PROXIMITY_BASE_ACTIVE_M, PROXIMITY_BASE_INVERTED_M, Constraint
+from drake_dcg.symbols import Constraint
 from drake_dcg.world import WorldModel
 
 
@@ -27,7 +27,7 @@ def base_region_mask(world: WorldModel, constraints: Iterable[Constraint], windo
         o = world.object(c.child)
         if c.relation == "proximity":
             d = geometry.rect_distance(pts, o.pose, o.size)
-            mask &= (d <= PROXIMITY_BASE_ACTIVE_M) if c.expression == "active" else (d >= PROXIMITY_BASE_INVERTED_M)
+            mask &= (d <= c.bound) if c.expression == "active" else (d >= c.bound)
         elif c.relation in ("half_plane_x", "half_plane_y"):
             local = geometry.to_local(pts, o.pose)[..., 0 if c.relation == "half_plane_x" else 1]
             mask &= (local > 0) if c.expression == "active" else (local < 0)

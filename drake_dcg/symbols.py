@@ -6,7 +6,8 @@ the SPEC tuple (relation, parent, child, window, expression).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, replace
 from typing import Any, Iterable, Mapping
 
 RELATIONS = ("proximity", "half_plane_x", "half_plane_y", "orientation", "contact")
@@ -38,11 +39,18 @@ def register_relation(name: str, parents: tuple[str, ...]) -> None:
 # Thresholds of SPEC section 4 (metres, degrees).
 PROXIMITY_BASE_ACTIVE_M = 0.8
 PROXIMITY_BASE_INVERTED_M = 2.0
+# Schema 2 (SPEC 8.1): staying away along the path keeps 1.0 m; "leave X" at the end keeps 2.0 m.
+PROXIMITY_BASE_PATH_INVERTED_M = 1.0
 PROXIMITY_GRIPPER_ACTIVE_M = 0.10
 PROXIMITY_GRIPPER_INVERTED_M = 1.0
 ORIENTATION_ACTIVE_DEG = 15.0
 ORIENTATION_INVERTED_DEG = 165.0
 CONTACT_M = 0.02
+# SPEC 8.1: a stated distance, in metres, rounded to the millimetre.
+DISTANCE_MIN_M = 0.05
+DISTANCE_MAX_M = 20.0
+# SPEC 8.2: at most this many stages in one instruction.
+MAX_STAGES = 6
 # Region relations of prepositional phrases (SPEC section 5).
 REGION_RELATIONS = ("near", "far", "front", "back", "left", "right")
 ROBOT_PARTS = ("base", "gripper")
@@ -74,13 +82,23 @@ class Region:
         return {"relation": self.relation, "child": self.child}
 
 
-@dataclass(frozen=True, order=True)
+@dataclass(frozen=True)
 class Constraint:
+    """SPEC section 4's tuple, with schema 2's optional `distance` (8.1) and `stage` (8.2).
+
+    `distance` (metres) replaces section 4's thresholds of a proximity
+    constraint; `stage` (1..6) says which goal of a staged instruction the
+    constraint belongs to. Both are None in a round-1 set, which is then
+    written exactly as in schema 1.
+    """
+
     relation: str
     parent: str
     child: str
     window: str = "terminal"
     expression: str = "active"
+    distance: float | None = None
+    stage: int | None = None
 
     def __post_init__(self):
         if self.relation not in RELATION_PARENTS:
@@ -94,23 +112,54 @@ class Constraint:
             raise ConstraintFormatError(f"unknown window '{self.window}' (known: terminal, path)")
         if self.expression not in EXPRESSIONS:
             raise ConstraintFormatError(f"unknown expression '{self.expression}' (known: active, inverted)")
+        if self.distance is not None:
+            if self.relation != "proximity":
+                raise ConstraintFormatError(f"only proximity takes a distance, not '{self.relation}'")
+            d = check_distance(self.distance)
+            object.__setattr__(self, "distance", d)
+        if self.stage is not None:
+            if isinstance(self.stage, bool) or not isinstance(self.stage, int) or not 1 <= self.stage <= MAX_STAGES:
+                raise ConstraintFormatError(f"stage must be a whole number from 1 to {MAX_STAGES}, got {self.stage!r}")
+
+    def _order(self) -> tuple:
+        return (self.relation, self.parent, self.child, self.window, self.expression,
+                -1.0 if self.distance is None else self.distance, 0 if self.stage is None else self.stage)
+
+    def __lt__(self, other: "Constraint") -> bool:
+        return self._order() < other._order()
 
     @property
     def key(self) -> tuple[str, str, str, str]:
-        """The variable this constraint is a value of: everything but the expression."""
+        """The DCG variable this constraint is a value of: relation, parent, child, window.
+
+        Distance and stage are not part of it: a stated distance is carried by
+        the candidate (schema 2), a stage by the phrase the constraint grounds.
+        """
         return (self.relation, self.parent, self.child, self.window)
+
+    @property
+    def bound(self) -> float | None:
+        """The threshold the relation is judged against (metres or degrees); None for half-planes."""
+        return relation_bound(self.relation, self.parent, self.window, self.expression, self.distance)
 
     @property
     def is_implicit_collision(self) -> bool:
         return (self.relation, self.parent, self.window, self.expression) == ("contact", "robot", "path", "inverted")
 
     def inverted(self) -> "Constraint":
-        return Constraint(self.relation, self.parent, self.child, self.window,
-                          "inverted" if self.expression == "active" else "active")
+        return replace(self, expression="inverted" if self.expression == "active" else "active")
 
-    def to_dict(self) -> dict[str, str]:
-        return {"relation": self.relation, "parent": self.parent, "child": self.child,
-                "window": self.window, "expression": self.expression}
+    def with_stage(self, stage: int | None) -> "Constraint":
+        return replace(self, stage=stage)
+
+    def to_dict(self) -> dict[str, Any]:
+        d: dict[str, Any] = {"relation": self.relation, "parent": self.parent, "child": self.child,
+                             "window": self.window, "expression": self.expression}
+        if self.distance is not None:
+            d["distance"] = self.distance
+        if self.stage is not None:
+            d["stage"] = self.stage
+        return d
 
     @staticmethod
     def from_dict(d: Mapping[str, Any], where: str = "constraint") -> "Constraint":
@@ -120,27 +169,31 @@ class Constraint:
         missing = [k for k in ("relation", "parent", "child") if k not in d]
         if missing:
             raise ConstraintFormatError(f"{where}: field '{missing[0]}' is missing")
+        distance, stage = d.get("distance"), d.get("stage")
+        if distance is not None and (isinstance(distance, bool) or not isinstance(distance, (int, float))):
+            raise ConstraintFormatError(f"{where}: field 'distance' must be a number of metres, got {distance!r}")
+        if stage is not None and (isinstance(stage, bool) or not isinstance(stage, int)):
+            raise ConstraintFormatError(f"{where}: field 'stage' must be a whole number, got {stage!r}")
         try:
             return Constraint(str(d["relation"]), str(d["parent"]), str(d["child"]),
-                              str(d.get("window", "terminal")), str(d.get("expression", "active")))
+                              str(d.get("window", "terminal")), str(d.get("expression", "active")),
+                              None if distance is None else float(distance), stage)
         except ConstraintFormatError as e:
             raise ConstraintFormatError(f"{where}: {e}") from None
 
     def describe(self) -> str:
         """The constraint in words, e.g. 'base within 0.8 m of red_box at the end'."""
         when = "at the end" if self.window == "terminal" else "all along the path"
+        if self.stage is not None:
+            when = f"{when} of stage {self.stage}"
         c, a = self.child, self.expression == "active"
         if self.relation == "proximity":
-            if self.parent == "base":
-                text = (f"base within {PROXIMITY_BASE_ACTIVE_M} m of {c}" if a
-                        else f"base at least {PROXIMITY_BASE_INVERTED_M} m from {c}")
-            else:
-                text = (f"gripper within {PROXIMITY_GRIPPER_ACTIVE_M} m of {c}" if a
-                        else f"gripper at least {PROXIMITY_GRIPPER_INVERTED_M} m from {c}")
+            who = "base" if self.parent == "base" else "gripper"
+            text = f"{who} within {metres(self.bound)} m of {c}" if a else f"{who} at least {metres(self.bound)} m from {c}"
         elif self.relation == "half_plane_x":
-            text = f"base in front of {c}" if a else f"base behind {c}"
+            text = f"base on {c}'s own front side" if a else f"base on {c}'s own back side"
         elif self.relation == "half_plane_y":
-            text = f"base on the left of {c}" if a else f"base on the right of {c}"
+            text = f"base on {c}'s own left side" if a else f"base on {c}'s own right side"
         elif self.relation == "orientation":
             text = (f"base facing {c} (within {ORIENTATION_ACTIVE_DEG:g} deg)" if a
                     else f"base facing away from {c}")
@@ -149,6 +202,55 @@ class Constraint:
             text = (f"{who} touching {c} (within {CONTACT_M} m)" if a
                     else f"{who} never touching {c}" if self.parent == "robot" else f"{who} not touching {c}")
         return f"{text} {when}"
+
+
+def metres(x: float) -> str:
+    """A distance as people write it: 2.0, 0.8, 1.25 (millimetres at most)."""
+    text = f"{x:.3f}".rstrip("0")
+    return text + "0" if text.endswith(".") else text
+
+
+def check_distance(value: Any, what: str = "distance") -> float:
+    """A stated distance in metres, rounded to the millimetre, inside SPEC 8.1's range."""
+    try:
+        d = float(value)
+    except (TypeError, ValueError):
+        raise ConstraintFormatError(f"{what} must be a number of metres, got {value!r}") from None
+    if not math.isfinite(d) or not DISTANCE_MIN_M <= round(d, 3) <= DISTANCE_MAX_M:
+        raise ConstraintFormatError(
+            f"{what} {value!r} m is outside [{DISTANCE_MIN_M:g}, {DISTANCE_MAX_M:g}] m")
+    return round(d, 3)
+
+
+def relation_bound(relation: str, parent: str, window: str, expression: str,
+                   distance: float | None = None) -> float | None:
+    """SPEC 4 / 8.1's threshold of a relation: metres for proximity and contact, degrees
+    for orientation, None for half-planes (their bound is the landmark's axis)."""
+    active = expression == "active"
+    if relation == "proximity":
+        if distance is not None:
+            return distance
+        if parent == "base":
+            if active:
+                return PROXIMITY_BASE_ACTIVE_M
+            return PROXIMITY_BASE_PATH_INVERTED_M if window == "path" else PROXIMITY_BASE_INVERTED_M
+        return PROXIMITY_GRIPPER_ACTIVE_M if active else PROXIMITY_GRIPPER_INVERTED_M
+    if relation == "orientation":
+        return ORIENTATION_ACTIVE_DEG if active else ORIENTATION_INVERTED_DEG
+    if relation == "contact":
+        return CONTACT_M
+    return None
+
+
+def stages_of(constraints: Iterable[Constraint]) -> int:
+    """How many stages a set has (1 when none is staged)."""
+    return max((c.stage for c in constraints if c.stage is not None), default=1)
+
+
+def stage_constraints(constraints: Iterable[Constraint], stage: int) -> list[Constraint]:
+    """The constraints that hold during stage `stage`: its own and the stage-less ones
+    (implicit collision constraints, or every constraint of a single-stage set)."""
+    return [c for c in constraints if c.stage is None or c.stage == stage]
 
 
 def constraints_from_json(data: Any, where: str = "constraints") -> list[Constraint]:
@@ -179,34 +281,48 @@ def with_implicit_constraints(constraints: Iterable[Constraint], object_names: I
     return out
 
 
+def _opposites_conflict(active: Constraint, inverted: Constraint) -> bool:
+    """An active and an inverted constraint on the same relation, parent and child that
+    must hold at a common time: proximity only conflicts when the inverted bound lies
+    beyond the active one ("about 1.5 m from X" is a ring, not a conflict)."""
+    if active.relation == "proximity":
+        return inverted.bound > active.bound
+    return True
+
+
 def find_conflicts(constraints: Iterable[Constraint]) -> list[list[Constraint]]:
     """Groups of constraints that cannot hold together, by logic alone (no geometry).
 
-    - the same variable both active and inverted (near X and far from X);
-    - a contact required at the end (gripper touches X) while the robot must
-      never touch X along the path (the end is part of the path);
-    - proximity(base, X) active with X required >= 2 m away along the path
-      (the terminal state is on the path).
+    Stage by stage (SPEC 8.2; the stage-less implicit constraints hold in every
+    stage), two constraints on the same relation, parent and child with opposite
+    expressions conflict when they must hold at a common time: both terminal,
+    both on the path, or one terminal and one on the path (the end of a stage is
+    on its path). Proximity pairs conflict only when their bounds leave no room.
+    A contact required at the end conflicts with contact(robot, X, path, inverted).
     """
     cs = list(dict.fromkeys(constraints))
-    by_key: dict[tuple, set[str]] = {}
-    for c in cs:
-        by_key.setdefault(c.key, set()).add(c.expression)
     conflicts: list[list[Constraint]] = []
-    for key, exprs in by_key.items():
-        if len(exprs) == 2:
-            conflicts.append([Constraint(*key, "active"), Constraint(*key, "inverted")])
-    index = set(cs)
-    for c in cs:
-        if c.window != "terminal" or c.expression != "active":
-            continue
-        if c.relation == "contact":
-            forbid = Constraint("contact", "robot", c.child, "path", "inverted")
-            if forbid in index:
-                conflicts.append([c, forbid])
-        same_on_path = Constraint(c.relation, c.parent, c.child, "path", "inverted")
-        if same_on_path in index:
-            conflicts.append([c, same_on_path])
+    seen: set[frozenset] = set()
+
+    def add(group: list[Constraint]) -> None:
+        k = frozenset(group)
+        if k not in seen:
+            seen.add(k)
+            conflicts.append(group)
+
+    for stage in range(1, stages_of(cs) + 1):
+        here = stage_constraints(cs, stage)
+        for a in here:
+            if a.expression != "active":
+                continue
+            for b in here:
+                if (b.expression == "inverted" and (a.relation, a.parent, a.child) == (b.relation, b.parent, b.child)
+                        and _opposites_conflict(a, b)):
+                    add([a, b])
+            if a.relation == "contact" and a.window == "terminal":
+                for b in here:
+                    if b.is_implicit_collision and b.child == a.child:
+                        add([a, b])
     return conflicts
 
 

@@ -178,7 +178,7 @@ def test_json_output_keys(model):
     d = g.to_json(WORLD)
     assert list(d) == ["schema_version", "instruction", "parse", "constraints", "parse_ms", "inference_ms",
                        "conflicts", "scene"]
-    assert d["schema_version"] == 1 and d["parse"].startswith("(S (VP (VB approach)")
+    assert d["schema_version"] == 2 and d["parse"].startswith("(S (VP (VB approach)")
     assert all(set(c) == {"relation", "parent", "child", "window", "expression", "probability"}
                for c in d["constraints"])
     assert d["conflicts"] == [] and len(d["scene"]["objects"]) == 4

@@ -42,10 +42,13 @@ def test_logic_conflict_is_named():
 
 def test_path_window_broken_at_start():
     w = world_of(DEFAULT)  # the robot starts 1.7 m from blue_crate
-    found = conflicts.find_plan_conflicts(w, [C("proximity", "base", "red_box"),
-                                              C("proximity", "base", "blue_crate", "path", "inverted")])
-    assert [f.constraints for f in found] == [(C("proximity", "base", "blue_crate", "path", "inverted"),)]
-    assert "already broken at the start" in found[0].reason
+    two_m = C("proximity", "base", "blue_crate", "path", "inverted", 2.0)
+    found = conflicts.find_plan_conflicts(w, [C("proximity", "base", "red_box"), two_m])
+    assert [f.constraints for f in found] == [(two_m,)]
+    assert "already broken at the start" in found[0].reason and "within 2.0 m" in found[0].reason
+    # Schema 2 (SPEC 8.1): staying away without a distance keeps 1.0 m, which 1.7 m satisfies.
+    assert not conflicts.find_plan_conflicts(w, [C("proximity", "base", "red_box"),
+                                                 C("proximity", "base", "blue_crate", "path", "inverted")])
 
 
 def test_two_distant_targets_conflict_minimal_core():

@@ -51,7 +51,7 @@ def test_01_parse_and_ground(tmp_path, capsys, monkeypatch):
     assert "robot never touching yellow_chair all along the path" in out
     assert "UnknownWordError" in out and "elephant" in out
     doc = json.loads((tmp_path / "ground.json").read_text())
-    assert doc["schema_version"] == 1 and doc["instruction"] == "move near the red box and the blue crate"
+    assert doc["schema_version"] == 2 and doc["instruction"] == "move near the red box and the blue crate"
     explicit = {(c["relation"], c["parent"], c["child"]) for c in doc["constraints"] if c["parent"] != "robot"}
     assert explicit == {("proximity", "base", "red_box"), ("proximity", "base", "blue_crate")}
     assert nonempty(tmp_path / "scene_ambiguous.yaml")

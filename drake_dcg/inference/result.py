@@ -6,10 +6,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from drake_dcg.language.phrase import Phrase
-from drake_dcg.symbols import Constraint, canonical
+from drake_dcg.symbols import Constraint, canonical, stages_of
 from drake_dcg.world import WorldModel
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2  # SPEC 8: a set using no schema-2 field is written as in schema 1
 
 
 @dataclass(frozen=True)
@@ -51,11 +51,25 @@ class Grounding:
     log_probability: float = 0.0
     model: str = "dcg"
     parses_tried: int = 1
+    # SPEC 8.3: every alternative set (most probable first) when there are two or more;
+    # `constraints` is then alternatives[0]. Empty for a single set.
+    alternatives: tuple[tuple[tuple[Constraint, float], ...], ...] = ()
     extra: dict[str, Any] = field(default_factory=dict, compare=False)
 
     @property
     def constraint_set(self) -> frozenset[Constraint]:
         return canonical(c for c, _ in self.constraints)
+
+    @property
+    def alternative_sets(self) -> tuple[frozenset[Constraint], ...]:
+        """Every alternative as a set; one set when the instruction has no alternatives."""
+        if not self.alternatives:
+            return (self.constraint_set,)
+        return tuple(canonical(c for c, _ in alt) for alt in self.alternatives)
+
+    @property
+    def stages(self) -> int:
+        return stages_of(c for c, _ in self.constraints)
 
     @property
     def explicit(self) -> tuple[Constraint, ...]:
@@ -70,8 +84,9 @@ class Grounding:
         return sum(p.factor_evaluations * p.contexts for p in self.phrases)
 
     def to_json(self, world: WorldModel) -> dict[str, Any]:
-        """SPEC section 6's `ground --json` object (the keys up to `scene`)."""
-        return {
+        """SPEC section 6's `ground --json` object (the keys up to `scene`), with
+        SPEC 8.3's `alternatives` when there are two or more."""
+        doc = {
             "schema_version": SCHEMA_VERSION,
             "instruction": self.instruction,
             "parse": self.parse.bracketed() if self.parse is not None else None,
@@ -81,3 +96,7 @@ class Grounding:
             "conflicts": [[c.to_dict() for c in group] for group in self.conflicts],
             "scene": world.to_dict(),
         }
+        if len(self.alternatives) >= 2:
+            doc["alternatives"] = [[{**c.to_dict(), "probability": round(float(p), 6)} for c, p in alt]
+                                   for alt in self.alternatives]
+        return doc

@@ -100,10 +100,10 @@ def _broken_at_start(world: WorldModel, c: Constraint) -> str | None:
     a = c.expression == "active"
     if c.parent == "base" and c.relation == "proximity":
         d = o.footprint_distance(pose[:2])
-        if a and d > symbols.PROXIMITY_BASE_ACTIVE_M:
-            return f"the base starts {d:.2f} m from {o.name}"
-        if not a and d < symbols.PROXIMITY_BASE_INVERTED_M:
-            return f"the base starts {d:.2f} m from {o.name}, within {symbols.PROXIMITY_BASE_INVERTED_M} m"
+        if a and d > c.bound:
+            return f"the base starts {d:.2f} m from {o.name}, farther than {symbols.metres(c.bound)} m"
+        if not a and d < c.bound:
+            return f"the base starts {d:.2f} m from {o.name}, within {symbols.metres(c.bound)} m"
     elif c.relation in ("half_plane_x", "half_plane_y"):
         x, y = o.in_frame(pose[:2])
         v = x if c.relation == "half_plane_x" else y
@@ -115,9 +115,9 @@ def _broken_at_start(world: WorldModel, c: Constraint) -> str | None:
             return f"the base starts at {ang:.0f} deg from {o.name}"
     elif c.parent == "gripper" and c.relation == "proximity" and world.gripper_position is not None:
         d = float(geometry.box_distance_3d(world.gripper_position, o.pose, o.size))
-        if a and d > symbols.PROXIMITY_GRIPPER_ACTIVE_M:
+        if a and d > c.bound:
             return f"the gripper starts {d:.2f} m from {o.name}"
-        if not a and d < symbols.PROXIMITY_GRIPPER_INVERTED_M:
+        if not a and d < c.bound:
             return f"the gripper starts {d:.2f} m from {o.name}"
     elif c.relation == "contact" and c.expression == "active":
         return f"the {c.parent} does not touch {o.name} at the start"
@@ -142,7 +142,7 @@ def _grid_feasible(world: WorldModel, base_cs, all_cs):
         a = c.expression == "active"
         if c.relation == "proximity":
             d = geometry.rect_distance(P, o.pose, o.size)
-            ok &= (d <= symbols.PROXIMITY_BASE_ACTIVE_M + slack) if a else (d >= symbols.PROXIMITY_BASE_INVERTED_M - slack)
+            ok &= (d <= c.bound + slack) if a else (d >= c.bound - slack)
         elif c.relation in ("half_plane_x", "half_plane_y"):
             loc = geometry.to_local(P, o.pose)
             v = loc[:, 0] if c.relation == "half_plane_x" else loc[:, 1]

@@ -381,10 +381,10 @@ def spec_margin(c: Constraint, *, base, gripper, obj: WorldObject, robot_distanc
     a = c.expression == "active"
     if c.relation == "proximity" and c.parent == "base":
         d = obj.footprint_distance(base[:2])
-        return symbols.PROXIMITY_BASE_ACTIVE_M - d if a else d - symbols.PROXIMITY_BASE_INVERTED_M
+        return c.bound - d if a else d - c.bound
     if c.relation == "proximity":
         d = float(geometry.box_distance_3d(np.asarray(gripper, float), obj.pose, obj.size))
-        return symbols.PROXIMITY_GRIPPER_ACTIVE_M - d if a else d - symbols.PROXIMITY_GRIPPER_INVERTED_M
+        return c.bound - d if a else d - c.bound
     if c.relation in ("half_plane_x", "half_plane_y"):
         x, y = obj.in_frame(base[:2])
         v = float(x if c.relation == "half_plane_x" else y)
