@@ -116,7 +116,7 @@ def test_06_transfer_to_youbot(tmp_path, capsys, monkeypatch):
     out = run_tutorial("06_transfer_to_youbot.py", tmp_path, capsys, monkeypatch)
     assert "0 youbot examples in training" in out
     assert "robot youbot" in out
-    assert "grounded: base on the left of green_box at the end" in out
+    assert "grounded: base on green_box's own left side at the end" in out
     assert "satisfied: True" in out
     assert nonempty(tmp_path / "plot_1.png") and nonempty(tmp_path / "model" / "training.json")
     info = json.loads((tmp_path / "model" / "training.json").read_text())
