@@ -64,6 +64,7 @@ def cmd_run(args) -> int:
 def _given_constraints(args, scene, world):
     """The set of a --constraints file (implicit collision constraints added) and the record
     `run` writes for it (no parse, probabilities 1.0)."""
+    from drake_dcg.inference.result import SCHEMA_VERSION
     from drake_dcg.jsonio import loads, read_text
     from drake_dcg.symbols import constraints_from_json, find_conflicts, with_implicit_constraints
 
@@ -74,7 +75,7 @@ def _given_constraints(args, scene, world):
         raise CliError(f"{args.constraints}: constraint names '{unknown[0]}', which is not in the scene "
                        f"(objects: {', '.join(scene.names)})")
     constraints = with_implicit_constraints(given, scene.names)
-    out = {"schema_version": 1, "instruction": args.instruction, "parse": None,
+    out = {"schema_version": SCHEMA_VERSION, "instruction": args.instruction, "parse": None,
            "constraints": [dict(c.to_dict(), probability=1.0) for c in constraints],
            "parse_ms": None, "inference_ms": None,
            "conflicts": [[c.to_dict() for c in g] for g in find_conflicts(constraints)],
