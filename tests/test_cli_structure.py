@@ -98,3 +98,10 @@ def test_entry_point_resolves_to_main():
     module, _, attr = target.partition(":")
     assert callable(getattr(importlib.import_module(module), attr))
     assert "drake_dcg.cli" in pyproject["tool"]["setuptools"]["packages"]
+
+
+def test_the_cli_names_the_robots_the_schema_knows():
+    from drake_dcg.cli.common import ROBOTS
+    from drake_dcg.scene.schema import ROBOTS as SCHEMA_ROBOTS
+
+    assert ROBOTS == SCHEMA_ROBOTS

@@ -19,6 +19,7 @@ EXIT_OUTPUT_FAILED = 5  # the work finished but an output file could not be writ
 EXIT_INTERRUPTED = 130
 RAW = argparse.RawDescriptionHelpFormatter
 
+ROBOTS = ("mobile_manipulator", "youbot")  # scene.schema.ROBOTS, named here so --help needs no scene import
 SCENE_HELP = "scene YAML file or shipped scene name (default: the shipped default scene)"
 MODEL_HELP = "model folder (default: the shipped model)"
 
@@ -97,6 +98,7 @@ def add_grounding_options(p) -> None:
     """The options every grounding command shares: --scene, --model, --json, -q."""
     p.add_argument("--scene", help=SCENE_HELP)
     p.add_argument("--model", help=MODEL_HELP)
+    p.add_argument("--robot", choices=ROBOTS, help="the robot to use instead of the scene's `robot:`")
     p.add_argument("--json", metavar="F", help="write SPEC section 6 JSON to F ('-' for stdout)")
     p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
 
@@ -109,10 +111,11 @@ def scene_file(arg: str | None) -> Path:
     return scene_path(arg) if arg else default_scene_path()
 
 
-def load_scene(arg: str | None):
+def load_scene(arg: str | None, robot: str | None = None):
+    """The scene a --scene argument names, validated (for ROBOT instead of its own, if given)."""
     from drake_dcg.scene.schema import load_scene as load
 
-    return load(scene_file(arg))
+    return load(scene_file(arg), robot=robot)
 
 
 def model_files(folder: str | None) -> list[Path]:

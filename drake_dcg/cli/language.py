@@ -33,7 +33,7 @@ def ground(args):
     """Load the scene and model named by ARGS and ground ARGS.instruction."""
     from drake_dcg.world import WorldModel
 
-    scene = load_scene(args.scene)
+    scene = load_scene(args.scene, getattr(args, "robot", None))
     world = WorldModel.from_scene(scene)
     model = load_model(args.model)
     grounding = model.ground(args.instruction, world)

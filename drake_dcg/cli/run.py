@@ -29,7 +29,7 @@ def cmd_run(args) -> int:
     if args.replan is not None and not (math.isfinite(args.replan) and args.replan >= MIN_REPLAN_S):
         raise CliError(f"--replan {args.replan}: the period must be at least {MIN_REPLAN_S} s")
     if args.constraints:
-        scene = load_scene(args.scene)
+        scene = load_scene(args.scene, args.robot)
         world = WorldModel.from_scene(scene)
         constraints, out = _given_constraints(args, scene, world)
     else:

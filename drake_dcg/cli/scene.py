@@ -1,7 +1,7 @@
 """`drake-dcg scene`: load and validate a scene, print what the robot sees."""
 from __future__ import annotations
 
-from drake_dcg.cli.common import EXIT_OK, RAW, check_output_path, load_scene, refuse_overwriting, scene_file, write_json
+from drake_dcg.cli.common import EXIT_OK, RAW, ROBOTS, check_output_path, load_scene, refuse_overwriting, scene_file, write_json
 
 
 def cmd_scene(args) -> int:
@@ -9,7 +9,7 @@ def cmd_scene(args) -> int:
 
     check_output_path(args.json, "--json")
     refuse_overwriting({"--json": args.json}, {"scene file": scene_file(args.scene)})
-    scene = load_scene(args.scene)
+    scene = load_scene(args.scene, args.robot)
     world = WorldModel.from_scene(scene)
     if args.json:
         write_json({"scene": scene.to_dict()}, args.json)
@@ -34,5 +34,6 @@ def register(sub) -> None:
                        epilog="examples:\n  drake-dcg scene\n  drake-dcg scene sdf/scenes/kitchen.yaml\n"
                               "  drake-dcg scene yard --json -")
     p.add_argument("scene", nargs="?", help="scene YAML file or shipped scene name (default: the default scene)")
+    p.add_argument("--robot", choices=ROBOTS, help="validate for this robot instead of the scene's `robot:`")
     p.add_argument("--json", metavar="F", help="also write the validated scene as JSON ('-' for stdout)")
     p.set_defaults(func=cmd_scene)

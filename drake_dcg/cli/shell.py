@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from drake_dcg.cli.common import EXIT_OK, MODEL_HELP, RAW, bad_input_types, load_model, load_scene
+from drake_dcg.cli.common import EXIT_OK, MODEL_HELP, RAW, ROBOTS, bad_input_types, load_model, load_scene
 from drake_dcg.cli.language import print_grounding
 
 SHELL_HELP = """\
@@ -34,7 +34,7 @@ def _advance_scene(scene, trajectory: dict):
 def cmd_shell(args) -> int:
     from drake_dcg.world import WorldModel
 
-    scene = load_scene(args.scene)
+    scene = load_scene(args.scene, args.robot)
     model = load_model(args.model)
     history: list[str] = []
     last = None
@@ -134,5 +134,6 @@ def register(sub) -> None:
                               "  printf 'go to the red box\\n:run\\n' | drake-dcg shell")
     p.add_argument("--scene", help="scene YAML file or shipped scene name")
     p.add_argument("--model", help=MODEL_HELP)
+    p.add_argument("--robot", choices=ROBOTS, help="the robot to use instead of the scene's `robot:`")
     p.add_argument("--execute", action="store_true", help="execute each instruction from the current state")
     p.set_defaults(func=cmd_shell)

@@ -1,7 +1,16 @@
-"""Scene files (SPEC section 1): typed dataclasses, YAML loading, validation.
+"""Scene files (docs/scenes.md): typed dataclasses, YAML loading, validation.
 
-Every rule of SPEC section 1 gives a `SceneError` naming the file, the object
-and the field, before anything is built.
+Every rule gives a `SceneError` naming the file, the object and the field,
+before anything is built. Besides the file's own rules, a scene the planner
+could not start from is refused here rather than failing later in Drake with
+joint limits or acceleration bounds: an object within the planner's clearance
+of the robot (its base or its arm in the start posture), the robot too close to
+the workspace edge to move, an object outside the workspace, a name Drake
+reserves.
+
+Overlaps are found through a sorted sweep over the footprints' bounding boxes
+(exact oriented-rectangle tests only for the candidates it leaves), so a scene
+of thousands of objects validates in about linear time.
 """
 from __future__ import annotations
 
@@ -11,9 +20,10 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-import yaml
+import numpy as np
 
-from drake_dcg.geometry import rects_overlap
+from drake_dcg import yamlio
+from drake_dcg.geometry import rect_corners, rects_overlap
 from drake_dcg.jsonio import read_text
 from drake_dcg.lexicon import Lexicon, load_lexicon
 
@@ -21,6 +31,23 @@ ROBOTS = ("mobile_manipulator", "youbot")
 # Footprint rectangles (x, y extent in m) used for the start-overlap check;
 # they match the collision geometry of the SDF bases.
 ROBOT_FOOTPRINTS = {"mobile_manipulator": (0.62, 0.62), "youbot": (0.58, 0.38)}
+# What the robot occupies at its start (base frame): rectangles (centre x, centre y, size x,
+# size y, lowest point z), the base and the arm in its start posture reaching forward over
+# it. An object of height h meets a part whose lowest point is below h. Covers every
+# collision geometry of the SDF at the default posture (tests/test_schema.py checks it
+# against the plant).
+ROBOT_START_PARTS = {
+    "mobile_manipulator": ((0.0, 0.0, 0.62, 0.62, 0.0), (0.22, 0.0, 0.45, 0.15, 0.77)),
+    "youbot": ((0.0, 0.0, 0.58, 0.38, 0.0), (0.25, 0.0, 0.37, 0.13, 0.35)),
+}
+# The planner keeps every robot body this far from every object, the start included
+# (planning.relations.Margins.collision_m is 0.045 m): closer at the start, no plan can begin.
+START_CLEARANCE_M = 0.05
+# The planner keeps the base origin this far inside the workspace edges (relations.base_workspace).
+WORKSPACE_INSET_M = 0.35
+# Model names Drake or the plant already use: SDFormat reserves "world"; the ground and the
+# robots are models of every plant.
+RESERVED_NAMES = frozenset({"world", "ground", *ROBOTS})
 NAME_PATTERN = re.compile(r"^[a-z][a-z0-9_]*$")
 SCENE_KEYS = {"robot", "robot_pose", "workspace", "objects"}
 OBJECT_KEYS = {"name", "type", "color", "size", "pose", "velocity"}
@@ -75,6 +102,13 @@ class Scene:
                 "workspace": list(self.workspace), "objects": [o.to_dict() for o in self.objects]}
 
 
+def _word(value, where: str, fld: str) -> str:
+    """A type or colour field: one word (a list or mapping there is a typo, not a set)."""
+    if not isinstance(value, str):
+        raise SceneError(f"{where}: field '{fld}' must be one word, got {value!r}")
+    return value
+
+
 def _numbers(value, n: int, where: str, fld: str, positive: bool = False) -> tuple[float, ...]:
     if not isinstance(value, (list, tuple)) or len(value) != n:
         raise SceneError(f"{where}: field '{fld}' must be a list of {n} numbers, got {value!r}")
@@ -90,16 +124,23 @@ def _numbers(value, n: int, where: str, fld: str, positive: bool = False) -> tup
     return tuple(out)
 
 
-def parse_scene(data: Any, source: str = "<scene>", lexicon: Lexicon | None = None) -> Scene:
-    """Validate a scene mapping (as read from YAML or given inline)."""
+def parse_scene(data: Any, source: str = "<scene>", lexicon: Lexicon | None = None,
+                robot: str | None = None) -> Scene:
+    """Validate a scene mapping (as read from YAML or given inline).
+
+    `robot`, if given, replaces the file's `robot:` (the scene is then validated for it).
+    """
     lex = lexicon or load_lexicon()
     if not isinstance(data, dict):
         raise SceneError(f"{source}: a scene must be a mapping with 'robot' and 'objects'")
     unknown = sorted(set(data) - SCENE_KEYS)
     if unknown:
         raise SceneError(f"{source}: unknown key '{unknown[0]}' (allowed: {', '.join(sorted(SCENE_KEYS))})")
-    robot = data.get("robot", "mobile_manipulator")
-    if robot not in ROBOTS:
+    if robot is None:
+        robot = data.get("robot", "mobile_manipulator")
+    elif robot not in ROBOTS:
+        raise SceneError(f"--robot: unknown robot {robot!r} (known: {', '.join(ROBOTS)})")
+    if not isinstance(robot, str) or robot not in ROBOTS:
         raise SceneError(f"{source}: field 'robot': unknown robot {robot!r} (known: {', '.join(ROBOTS)})")
     robot_pose = _numbers(data.get("robot_pose", [0.0, 0.0, 0.0]), 3, source, "robot_pose")
     workspace = DEFAULT_WORKSPACE
@@ -107,9 +148,16 @@ def parse_scene(data: Any, source: str = "<scene>", lexicon: Lexicon | None = No
         workspace = _numbers(data["workspace"], 4, source, "workspace")
         if workspace[0] >= workspace[1] or workspace[2] >= workspace[3]:
             raise SceneError(f"{source}: field 'workspace' must be [x min, x max, y min, y max] with min < max")
+    ws = f"x [{workspace[0]:g}, {workspace[1]:g}], y [{workspace[2]:g}, {workspace[3]:g}]"
     if not (workspace[0] <= robot_pose[0] <= workspace[1] and workspace[2] <= robot_pose[1] <= workspace[3]):
         raise SceneError(f"{source}: field 'robot_pose': ({robot_pose[0]:g}, {robot_pose[1]:g}) is outside the "
-                         f"workspace x [{workspace[0]:g}, {workspace[1]:g}], y [{workspace[2]:g}, {workspace[3]:g}]")
+                         f"workspace {ws}")
+    inset = WORKSPACE_INSET_M
+    if not (workspace[0] + inset <= robot_pose[0] <= workspace[1] - inset
+            and workspace[2] + inset <= robot_pose[1] <= workspace[3] - inset):
+        raise SceneError(f"{source}: field 'robot_pose': ({robot_pose[0]:g}, {robot_pose[1]:g}) is within "
+                         f"{inset:g} m of the edge of the workspace {ws}; the base cannot move from there "
+                         f"(keep it at least {inset:g} m inside)")
     raw_objects = data.get("objects", [])
     if raw_objects is None:
         raw_objects = []
@@ -132,13 +180,18 @@ def parse_scene(data: Any, source: str = "<scene>", lexicon: Lexicon | None = No
                 raise SceneError(f"{label}: field '{required}' is missing")
         if not isinstance(name, str) or not NAME_PATTERN.match(name):
             raise SceneError(f"{label}: field 'name' must match [a-z][a-z0-9_]*, got {name!r}")
+        if name in RESERVED_NAMES:
+            raise SceneError(f"{label}: field 'name': '{name}' is reserved (Drake's world, the ground and the "
+                             f"robots are named {', '.join(sorted(RESERVED_NAMES))}); choose another name")
         if name in seen:
             raise SceneError(f"{label}: field 'name': duplicate name '{name}'")
         seen.add(name)
-        otype = raw["type"]
+        otype = _word(raw["type"], label, "type")
         if otype not in lex.types:
             raise SceneError(f"{label}: field 'type': unknown type '{otype}' (known: {', '.join(lex.types)})")
         color = raw.get("color")
+        if color is not None:
+            color = _word(color, label, "color")
         if color is not None and color not in lex.colors:
             raise SceneError(f"{label}: field 'color': unknown colour '{color}' (known: {', '.join(lex.colors)})")
         size = (_numbers(raw["size"], 3, label, "size", positive=True) if raw.get("size") is not None
@@ -147,29 +200,83 @@ def parse_scene(data: Any, source: str = "<scene>", lexicon: Lexicon | None = No
         velocity = (_numbers(raw["velocity"], 2, label, "velocity") if raw.get("velocity") is not None
                     else (0.0, 0.0))
         objects.append(ObjectSpec(name, otype, color, size, pose, velocity))
-    _check_overlaps(source, robot, robot_pose, objects)
+    corners = [rect_corners(o.pose, o.size) for o in objects]
+    _check_inside_workspace(source, workspace, objects, corners)
+    _check_robot_clear(source, robot, robot_pose, objects, corners)
+    _check_overlaps(source, objects, corners)
     return Scene(robot, robot_pose, workspace, tuple(objects), source)
 
 
-def _check_overlaps(source, robot, robot_pose, objects) -> None:
-    footprint = ROBOT_FOOTPRINTS[robot]
-    for o in objects:
-        if rects_overlap(robot_pose, footprint, o.pose, o.size):
-            raise SceneError(f"{source}: object '{o.name}': field 'pose' overlaps the robot at its start")
-    for i, a in enumerate(objects):
-        for b in objects[i + 1:]:
-            if rects_overlap(a.pose, a.size, b.pose, b.size):
-                raise SceneError(f"{source}: object '{b.name}': field 'pose' overlaps object '{a.name}'")
+def _check_inside_workspace(source, workspace, objects, corners) -> None:
+    x0, x1, y0, y1 = workspace
+    for o, c in zip(objects, corners):
+        if c[:, 0].min() < x0 or c[:, 0].max() > x1 or c[:, 1].min() < y0 or c[:, 1].max() > y1:
+            raise SceneError(f"{source}: object '{o.name}': field 'pose': its footprint at ({o.pose[0]:g}, "
+                             f"{o.pose[1]:g}) reaches outside the workspace x [{x0:g}, {x1:g}], "
+                             f"y [{y0:g}, {y1:g}]")
 
 
-def load_scene(path: str | Path, lexicon: Lexicon | None = None) -> Scene:
-    """Read and validate a scene YAML file."""
+def _start_parts(robot, robot_pose):
+    """The robot's start-posture parts as world poses: (pose, size xy, lowest z, label)."""
+    x, y, yaw = robot_pose
+    c, s = math.cos(yaw), math.sin(yaw)
+    for k, (px, py, sx, sy, z) in enumerate(ROBOT_START_PARTS[robot]):
+        yield (x + c * px - s * py, y + s * px + c * py, yaw), (sx, sy), z, ("the robot" if k == 0 else
+                                                                            "the robot's arm")
+
+
+def _check_robot_clear(source, robot, robot_pose, objects, corners) -> None:
+    """Every object at least START_CLEARANCE_M from the robot's base and (if taller than its
+    lowest point) its arm, at the start."""
+    reach = max(math.hypot(abs(px) + sx / 2, abs(py) + sy / 2) for px, py, sx, sy, _ in ROBOT_START_PARTS[robot])
+    reach += START_CLEARANCE_M
+    for o, c in zip(objects, corners):
+        if np.hypot(*(c.mean(axis=0) - robot_pose[:2])) > reach + 0.5 * math.hypot(o.size[0], o.size[1]):
+            continue  # too far for any part to matter
+        for pose, size, z, part in _start_parts(robot, robot_pose):
+            if o.size[2] <= z:
+                continue  # passes under the arm
+            if rects_overlap(pose, size, o.pose, o.size, margin=START_CLEARANCE_M / 2):
+                touching = rects_overlap(pose, size, o.pose, o.size)
+                what = f"overlaps {part}" if touching else f"is within {START_CLEARANCE_M:g} m of {part}"
+                raise SceneError(f"{source}: object '{o.name}': field 'pose' {what} at its start (the planner "
+                                 f"keeps every part of the robot {START_CLEARANCE_M:g} m clear of objects)")
+
+
+def _check_overlaps(source, objects, corners) -> None:
+    """Objects overlapping each other: a sweep along x over the footprints' bounding boxes, the
+    exact test for pairs whose boxes meet; the first offending pair in file order is named."""
+    if len(objects) < 2:
+        return
+    lo = np.array([c.min(axis=0) for c in corners])
+    hi = np.array([c.max(axis=0) for c in corners])
+    order = np.argsort(lo[:, 0], kind="stable")
+    active: list[int] = []
+    found: list[tuple[int, int]] = []
+    for j in order:
+        j = int(j)
+        active = [i for i in active if hi[i, 0] > lo[j, 0]]
+        for i in active:
+            if lo[i, 1] < hi[j, 1] and lo[j, 1] < hi[i, 1]:
+                a, b = min(i, j), max(i, j)
+                if rects_overlap(objects[a].pose, objects[a].size, objects[b].pose, objects[b].size):
+                    found.append((a, b))
+        active.append(j)
+    if found:
+        a, b = min(found)
+        raise SceneError(f"{source}: object '{objects[b].name}': field 'pose' overlaps object '{objects[a].name}'")
+
+
+def load_scene(path: str | Path, lexicon: Lexicon | None = None, robot: str | None = None) -> Scene:
+    """Read and validate a scene YAML file (`robot` replaces its `robot:`, see parse_scene)."""
     p = Path(path)
     text = read_text(p, SceneError, "scene file")
     try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as e:
+        data = yamlio.load(text)
+    except yamlio.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
         at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         raise SceneError(f"{p}: not valid YAML{at}: {getattr(e, 'problem', e)}") from None
-    return parse_scene(data, str(p), lexicon)
+    except RecursionError:
+        raise SceneError(f"{p}: not usable YAML: nested too deeply") from None
+    return parse_scene(data, str(p), lexicon, robot)
