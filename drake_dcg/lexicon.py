@@ -11,14 +11,14 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
+import math
 import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable
 
-import yaml
-
+from drake_dcg import yamlio
 from drake_dcg.resources import data_dir
 
 FORMAT_VERSION = 1
@@ -289,21 +289,135 @@ def _merge(base: dict, extra: dict) -> dict:
 def _read(path: Path) -> dict:
     try:
         with open(path, encoding="utf-8") as f:
-            data = yaml.safe_load(f) or {}
+            data = yamlio.load(f) or {}
     except OSError as e:
         raise LexiconError(f"{path}: cannot read lexicon: {e.strerror}") from None
-    except yaml.YAMLError as e:
+    except UnicodeDecodeError:
+        raise LexiconError(f"{path}: not UTF-8 text (expected a lexicon file)") from None
+    except yamlio.YAMLError as e:
         raise LexiconError(f"{path}: not valid YAML: {e}") from None
+    except RecursionError:
+        raise LexiconError(f"{path}: not usable YAML: nested too deeply") from None
     if not isinstance(data, dict):
         raise LexiconError(f"{path}: a lexicon file must be a mapping")
     version = data.get("format_version", FORMAT_VERSION)
     if version != FORMAT_VERSION:
         raise LexiconError(f"{path}: format_version {version} is not supported (expected {FORMAT_VERSION})")
-    return data
+    return normalise(data, str(path))
+
+
+# What the tokenizer (language.tokenize) can hand the grammar as one token: a run of letters or
+# digits, with inner hyphens or apostrophes ("o'clock", "x-ray"), or a split-off clitic ("'s",
+# "n't"). Anything else (a space, a double quote, punctuation) can never be typed.
+_TOKEN = re.compile(r"^(?:[^\W_]+(?:[-'][^\W_]+)*|'[^\W_]+|n't)$")
+# Sections whose value is {key: ...}; a list or a string there is a mistake, not a shorthand.
+_MAPPING_SECTIONS = ("types", "size_adjectives", "robot_parts", "verbs", "phrasal_verbs", "ing_forms",
+                     "prepositions", *FUNCTION_SECTIONS)
+_WORD_LIST_SECTIONS = ("any_type", "vocatives", "ignored_words")
+
+
+def _word(where: str, value: Any, several: bool = False) -> str:
+    """One lexicon word, lower-cased (instructions are lower-cased before matching); refused if
+    the tokenizer could never produce it (or, unless `several`, if it has several words)."""
+    if isinstance(value, bool) or not isinstance(value, (str, int)):
+        raise LexiconError(f"{where}: a word expected, got {value!r}")
+    text = " ".join(str(value).lower().split())
+    parts = text.split(" ") if text else []
+    if not parts:
+        raise LexiconError(f"{where}: an empty word")
+    if len(parts) > 1 and not several:
+        raise LexiconError(f"{where}: '{text}' has several words; a word here is one word "
+                           f"(e.g. '{parts[-1]}')")
+    for w in parts:
+        if not _TOKEN.match(w):
+            raise LexiconError(f"{where}: '{w}' can never be typed: the tokenizer splits or drops its "
+                               f"characters (use letters, digits and inner - or ')")
+    return text
+
+
+def _numbers(where: str, value: Any, n: tuple[int, ...], low: float, high: float | None = None) -> list[float]:
+    if not isinstance(value, (list, tuple)) or len(value) not in n:
+        raise LexiconError(f"{where}: {' or '.join(map(str, n))} numbers expected, got {value!r}")
+    out = []
+    for v in value:
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise LexiconError(f"{where}: numbers expected, got {v!r}")
+        if v < low or (high is not None and v > high) or (low == 0 and v == 0 and high is None):
+            bound = f"between {low:g} and {high:g}" if high is not None else "positive"
+            raise LexiconError(f"{where}: numbers {bound} expected, got {v!r}")
+        out.append(float(v))
+    return out
+
+
+def normalise(data: dict, where: str, complete: bool = False) -> dict:
+    """One lexicon file (or saved mapping) checked for shape and put in canonical form, each
+    error naming the file and entry: sections of the right kind, words lower-cased and one token
+    each (a string where a list of words goes is that one word), sizes and colours as numbers,
+    a colour list as a mapping (so it adds to the shipped colours instead of replacing them).
+    `complete`: the merged lexicon, where every type needs its words (a user file may change
+    only a shipped type's size)."""
+    out = dict(data)
+    for section in _MAPPING_SECTIONS:
+        if out.get(section) is not None and not isinstance(out[section], dict):
+            raise LexiconError(f"{where}: {section}: a mapping expected (name: entry on each line), "
+                               f"got a {type(out[section]).__name__}")
+    if out.get("types"):
+        types = {}
+        for name, entry in out["types"].items():
+            label = f"{where}: types.{name}"
+            if not isinstance(entry, dict) or (complete and "words" not in entry):
+                raise LexiconError(f"{label}: needs 'words' (and optionally size, shape)")
+            entry = dict(entry)
+            if "words" in entry:
+                words = entry["words"] if isinstance(entry["words"], list) else [entry["words"]]
+                entry["words"] = list(dict.fromkeys(_word(f"{label}.words", w) for w in words))
+            if entry.get("size") is not None:
+                entry["size"] = _numbers(f"{label}.size", entry["size"], (3,), 0.0)
+            types[str(name)] = entry
+        out["types"] = types
+    colors = out.get("colors")
+    if colors is not None:
+        if isinstance(colors, (list, str)):
+            colors = {c: None for c in (colors if isinstance(colors, list) else [colors])}
+        if not isinstance(colors, dict):
+            raise LexiconError(f"{where}: colors: a mapping of colour: [r, g, b, a] expected")
+        out["colors"] = {_word(f"{where}: colors.{c}", c): (None if rgba is None else
+                         _numbers(f"{where}: colors.{c}", rgba, (3, 4), 0.0, 1.0)) for c, rgba in colors.items()}
+    if out.get("verbs"):
+        out["verbs"] = {meaning: [_word(f"{where}: verbs.{meaning}", w, several=True)  # _index says where to go
+                                  for w in (words if isinstance(words, list) else [words])]
+                        for meaning, words in out["verbs"].items()}
+    for section in _WORD_LIST_SECTIONS:
+        value = out.get(section)
+        if value is not None:
+            out[section] = [_word(f"{where}: {section}", w) for w in (value if isinstance(value, list) else [value])]
+    for section in ("size_adjectives", "robot_parts"):
+        if out.get(section):
+            out[section] = {_word(f"{where}: {section}.{w}", w): e for w, e in out[section].items()}
+    for section in ("prepositions", "phrasal_verbs", *FUNCTION_SECTIONS):
+        if out.get(section):
+            out[section] = {_word(f"{where}: {section}.{w}", w, several=True): e for w, e in out[section].items()}
+    return out
+
+
+def _check_type_words(types: dict, where: str, earlier: dict | None = None) -> None:
+    """A noun names one type: a word listed by two types (in one file, or a user file's type
+    against a shipped one) would make the parser pick one silently."""
+    owner: dict[str, str] = {}
+    for source in (earlier or {}, types):
+        for name, entry in source.items():
+            for w in (entry.get("words") or []) if isinstance(entry, dict) else []:
+                other = owner.get(w)
+                if other is not None and other != name:
+                    raise LexiconError(f"{where}: types.{name}.words: '{w}' already names type '{other}'; "
+                                       f"a word names one type (drop it from one of them)")
+                owner[w] = name
 
 
 def _build(raw: dict, sources: tuple[str, ...]) -> Lexicon:
     where = ", ".join(sources)
+    raw = normalise(raw, where, complete=True)
+    _check_type_words(raw.get("types") or {}, where)
     types: dict[str, ObjectType] = {}
     for name, entry in (raw.get("types") or {}).items():
         if not isinstance(entry, dict) or "words" not in entry:
@@ -520,5 +634,7 @@ def from_mapping(raw: dict, source: str = "<model>") -> Lexicon:
 def _cached(paths: tuple[str, ...]) -> Lexicon:
     raw: dict = {}
     for p in paths:
-        raw = _merge(raw, _read(Path(p)))
+        data = _read(Path(p))
+        _check_type_words(data.get("types") or {}, p, earlier=raw.get("types"))
+        raw = _merge(raw, data)
     return _build(raw, paths)

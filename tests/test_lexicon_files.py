@@ -1,0 +1,74 @@
+"""User lexicon files that used to crash or silently misbehave (issue 14): each is
+refused naming the file and entry, or read the way its author meant."""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from drake_dcg.cli import main
+from drake_dcg.lexicon import LexiconError, load_lexicon
+
+
+def lexicon_file(tmp_path, body: str):
+    path = tmp_path / "mine.yaml"
+    path.write_text("format_version: 1\n" + body + "\n", encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize("body, words", [
+    ("colors: {teal: '#00ffff'}", ["colors.teal", "numbers"]),
+    ("colors: {teal: [0, 1, 2, 1]}", ["colors.teal", "between 0 and 1"]),
+    ("types: {basket: {words: [basket], size: 0.4}}", ["types.basket.size", "3 numbers"]),
+    ("types: {basket: {words: [basket], size: [a, b, c]}}", ["types.basket.size", "numbers"]),
+    ("types: {basket: {words: [basket], size: ['0.4', '0.4', '0.4']}}", ["types.basket.size", "numbers"]),
+    ("types: [basket]", ["types", "a mapping"]),
+    ("verbs: [go]", ["verbs", "a mapping"]),
+    ("types: {basket: {words: ['bas\"ket']}}", ["types.basket.words", "can never be typed"]),
+    ("verbs: {go: ['sc\"oot']}", ["verbs.go", "can never be typed"]),
+    ("types: {basket: {words: [laundry basket]}}", ["types.basket.words", "several words"]),
+    ("types: {crate: {words: [box, crate]}}", ["types.crate.words", "'box'", "type 'box'"]),
+    ("types: {basket: {words: [basket]}, hamper: {words: [hamper, basket]}}", ["types.hamper", "'basket'"]),
+])
+def test_a_bad_lexicon_entry_is_refused_naming_file_and_entry(tmp_path, capsys, monkeypatch, body, words):
+    path = lexicon_file(tmp_path, body)
+    with pytest.raises(LexiconError) as e:
+        load_lexicon(extra=[path])
+    for w in [str(path), *words]:
+        assert w in str(e.value), (w, str(e.value))
+    monkeypatch.setenv("DRAKE_DCG_LEXICON", str(path))
+    assert main(["ground", "go to the red box", "-q"]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and str(path) in err
+
+
+def _basket_scene(tmp_path):
+    scene = tmp_path / "s.yaml"
+    scene.write_text("objects:\n  - {name: red_basket, type: basket, color: red, pose: [2, 1, 0]}\n"
+                     "  - {name: blue_box, type: box, color: blue, pose: [-2, 1, 0]}\n")
+    return scene
+
+
+@pytest.mark.parametrize("words", ["basket", "[Basket]", "[' basket ']"])
+def test_type_words_are_one_word_each_and_lower_case(tmp_path, capsys, monkeypatch, words):
+    path = lexicon_file(tmp_path, f"types: {{basket: {{words: {words}, size: [0.5, 0.4, 0.3]}}}}")
+    lex = load_lexicon(extra=[path])
+    assert lex.types["basket"].words == ("basket",)  # not the letters b, a, s, k, e, t
+    monkeypatch.setenv("DRAKE_DCG_LEXICON", str(path))
+    scene = _basket_scene(tmp_path)
+    assert main(["ground", "go to the basket", "--scene", str(scene), "--json", "-"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert {c["child"] for c in out["constraints"] if c["window"] == "terminal"} == {"red_basket"}
+    assert main(["ground", "go to the red k", "--scene", str(scene), "-q"]) == 2  # 'k' is no word
+
+
+def test_a_colour_list_adds_to_the_shipped_colours(tmp_path):
+    path = lexicon_file(tmp_path, "colors: [Teal, cyan]")
+    lex = load_lexicon(extra=[path])
+    assert {"red", "teal", "cyan"} <= set(lex.colors)
+    assert lex.adjective("teal") is not None
+
+
+def test_exponent_numbers_in_a_lexicon_are_numbers(tmp_path):
+    path = lexicon_file(tmp_path, "types: {basket: {words: [basket], size: [5e-1, 4e-1, 3e-1]}}")
+    assert load_lexicon(extra=[path]).types["basket"].size == (0.5, 0.4, 0.3)
