@@ -245,6 +245,8 @@ def read_metadata(folder: str | Path) -> dict[str, Any]:
                                f"{FORMAT_VERSION}); retrain or use the drake_dcg that wrote it")
     if "kind" not in doc:
         raise ModelFormatError(f"{path}: field 'kind' is missing")
+    if not isinstance(doc["kind"], str):
+        raise ModelFormatError(f"{path}: field 'kind' must be a string (dcg, hybrid or g3), got {doc['kind']!r}")
     return doc
 
 

@@ -37,6 +37,7 @@ from drake_dcg.factors import (LogLinearModel, ModelFormatError, digest_json, lo
 from drake_dcg.inference.errors import (AmbiguousReferenceError, ExampleFormatError, GroundingError,
                                         NoReferentError, NotFittedError)
 from drake_dcg.inference.examples import Example, phrase_from_bracketed
+from drake_dcg.inference.model_check import check_saved_model
 from drake_dcg.inference.result import Grounding, PhraseGrounding
 from drake_dcg.inference.space import VALUES, SpaceConfig, SymbolSpace
 from drake_dcg.language.phrase import Phrase
@@ -560,6 +561,7 @@ class DCG:
         current `load_lexicon()`, user files and DRAKE_DCG_LEXICON included) merged over it, so a
         synonym or verb added later is understood through its class features without retraining."""
         doc, arrays = load_folder(folder, cls.kind, tuple(f"W_{k}" for k in KINDS))
+        check_saved_model(doc, arrays, folder)  # every field inference relies on (inference/model_check.py)
         where = Path(folder) / "model.json"
         try:
             hp = doc["hyperparameters"]
