@@ -19,12 +19,13 @@ from typing import Sequence
 import numpy as np
 
 from drake_dcg.jsonio import atomic_write_text
-from drake_dcg.regions import draw_goal_region
+from drake_dcg.regions import draw_stage_goal_regions, show_current_stage
 from drake_dcg.planning import prediction
 from drake_dcg.planning import relations as rel
+from drake_dcg.planning.alternatives import AlternativesPlan, plan_alternatives
 from drake_dcg.planning.planner import PlannerOptions, PlanResult, plan
 from drake_dcg.scene.schema import ROBOT_FOOTPRINTS, Scene
-from drake_dcg.symbols import Constraint
+from drake_dcg.symbols import Constraint, stages_of
 from drake_dcg.world import WorldModel
 
 EXIT_OK, EXIT_NO_PLAN, EXIT_UNSATISFIED = 0, 3, 4
@@ -50,6 +51,22 @@ class Recording:
     joint_names: list[str] | None = None
     q: np.ndarray | None = None
     real_time_s: float = 0.0
+    stage_ends: list[float] | None = None  # SPEC 8.2: t_1 .. t_K (t_K the last sample); None for one stage
+    replans: int = 0                       # plans made after the first while the motion ran
+
+    @property
+    def motion_s(self) -> float:
+        """How long the robot actually moved: until its last sample faster than 1 cm/s or 0.01 rad/s."""
+        if len(self.t) < 2:
+            return 0.0
+        d = np.abs(np.diff(self.base, axis=0)) / np.maximum(np.diff(self.t), 1e-9)[:, None]
+        moving = np.nonzero((d[:, :2].max(axis=1) > 0.01) | (d[:, 2] > 0.01))[0]
+        return float(self.t[moving[-1] + 1] - self.t[0]) if len(moving) else 0.0
+
+    @property
+    def path_length_m(self) -> float:
+        """Distance the base origin travelled."""
+        return float(np.sum(np.linalg.norm(np.diff(self.base[:, :2], axis=0), axis=1))) if len(self.t) > 1 else 0.0
 
     def __len__(self) -> int:
         return len(self.t)
@@ -69,6 +86,8 @@ class Recording:
         if self.q is not None and self.joint_names is not None:
             out["joint_names"] = list(self.joint_names)
             out["q"] = r(self.q)
+        if self.stage_ends:
+            out["stage_ends"] = [round(float(t), 5) for t in self.stage_ends[:-1]] + [out["t"][-1]]
         return out
 
 
@@ -97,14 +116,44 @@ class Judgement:
         return {"satisfied": self.satisfied, "constraints": [v.to_json() for v in self.verdicts]}
 
 
-def judge(recording: Recording, constraints: Sequence[Constraint], scene: Scene) -> Judgement:
-    """SPEC section 4 semantics on a recording (terminal: last sample; path: every sample)."""
-    world = WorldModel.from_scene(scene)
+def stage_samples(recording: Recording, constraints: Sequence[Constraint],
+                  stage_ends: Sequence[float] | None = None) -> dict[int | None, tuple[int, list[int]]]:
+    """Per stage (SPEC 8.2): the sample its terminal constraints are judged at (nearest t_k) and
+    the samples its path constraints are judged over ([t_(k-1), t_k]); key None: stage-less
+    constraints (the last sample, every sample)."""
     n = len(recording)
+    out: dict[int | None, tuple[int, list[int]]] = {None: (n - 1, list(range(n)))}
+    K = stages_of(constraints)
+    if K < 2:
+        out[1] = out[None]
+        return out
+    ends = list(stage_ends if stage_ends is not None else (recording.stage_ends or []))
+    if len(ends) != K:
+        raise ValueError(f"judge: a {K}-stage set needs {K} stage ends, got {len(ends)}")
+    ends[-1] = float(recording.t[-1])
+    t = np.asarray(recording.t)
+    begin = 0.0
+    for k, end in enumerate(ends, 1):
+        at = int(np.argmin(np.abs(t - end)))
+        span = [i for i in range(n) if begin - 1e-9 <= t[i] <= end + 1e-9] or [at]
+        out[k] = (at, span)
+        begin = end
+    return out
+
+
+def judge(recording: Recording, constraints: Sequence[Constraint], scene: Scene,
+          stage_ends: Sequence[float] | None = None) -> Judgement:
+    """SPEC section 4 semantics on a recording: terminal constraints at the last sample, path
+    constraints at every sample; a staged set's (SPEC 8.2) terminal constraints of stage k at the
+    sample nearest t_k, its path constraints over [t_(k-1), t_k], each against the objects'
+    poses at that sample (`stage_ends`, default `recording.stage_ends`)."""
+    world = WorldModel.from_scene(scene)
+    samples = stage_samples(recording, list(constraints), stage_ends)
     verdicts = []
     for c in dict.fromkeys(constraints):
         obj0 = world.object(c.child)
-        idx = [n - 1] if c.window == "terminal" else range(n)
+        at, span = samples[c.stage if c.stage in samples else None]
+        idx = [at] if c.window == "terminal" else span
         worst, at = math.inf, 0.0
         for k in idx:
             pose = tuple(recording.objects[c.child][k])
@@ -218,7 +267,7 @@ def _plan_to_port(builder, parts, plan_result: PlanResult):
 def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 0.5, record_hz: float = 20.0,
              replan_period: float | None = None, meshcat=None, constraints: Sequence[Constraint] | None = None,
              check_hz: float = 50.0, duration_s: float | None = None,
-             options: PlannerOptions | None = None) -> Recording:
+             options: PlannerOptions | None = None, stage_region_paths: Sequence[str] = ()) -> Recording:
     """Simulate the scene while the robot tracks `plan_result` (or replans every `replan_period` s).
 
     Samples at max(record_hz, check_hz) from t = 0 to the motion's end plus
@@ -273,9 +322,13 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
     k = 0
     while True:
         if planner is not None:
-            end = planner.plan_end_time(planner.GetMyContextFromRoot(context))
-            if end is not None:
-                t_end = min(end + settle_s, t_cap)  # the latest plan decides when the motion ends
+            # The planner says when the motion is over (it may replan it longer, never past the cap).
+            pctx = planner.GetMyContextFromRoot(context)
+            if planner.motion_done(pctx):
+                done = planner.plan_end_time(pctx)
+                t_end = min((samples[-1][0] if done is None else done) + settle_s, t_cap)
+            else:
+                t_end = t_cap
         t_now = samples[-1][0]
         if t_now >= t_end - 1e-9:
             break
@@ -286,10 +339,19 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
         simulator.AdvanceTo(float(t))
         samples.append((float(t), *probe.sample(plant_context)))
     real = time.perf_counter() - wall
+    recording = _assemble(samples, probe, real)
+    if planner is not None:
+        pctx = planner.GetMyContextFromRoot(context)
+        recording.stage_ends = planner.stage_end_times(pctx, samples[-1][0])
+        recording.replans = planner.status(pctx).replans
+    elif plan_result is not None and plan_result.stage_ends:
+        recording.stage_ends = list(plan_result.stage_ends[:-1]) + [samples[-1][0]]
     if visualizer is not None:
+        if recording.stage_ends and stage_region_paths:
+            show_current_stage(meshcat, stage_region_paths, recording.stage_ends)
         visualizer.StopRecording()
         visualizer.PublishRecording()
-    return _assemble(samples, probe, real)
+    return recording
 
 
 def recording_from_plan(scene: Scene, plan_result: PlanResult, *, settle_s: float = 0.5,
@@ -320,14 +382,18 @@ def recording_from_plan(scene: Scene, plan_result: PlanResult, *, settle_s: floa
             d = o.footprint_distance(base[:2]) - radius
             rd[n] = gd[n] = min(d, DISTANCE_CAP_M)
         samples.append((float(t), base, g, objs, q, rd, gd))
-    return _assemble(samples, probe, 0.0)
+    recording = _assemble(samples, probe, 0.0)
+    if plan_result.stage_ends:
+        recording.stage_ends = list(plan_result.stage_ends[:-1]) + [float(times[-1])]
+    return recording
 
 
 # -- the run pipeline ------------------------------------------------------------------------
 
 @dataclass
 class RunOutcome:
-    """SPEC section 6 `run` pieces: plan, trajectory, satisfied, and the exit code."""
+    """SPEC section 6 `run` pieces: plan, trajectory, satisfied, and the exit code; with
+    alternatives (SPEC 8.3) every alternative's outcome and the chosen one."""
 
     exit_code: int
     plan: PlanResult
@@ -335,6 +401,13 @@ class RunOutcome:
     judgement: Judgement | None = None
     record_hz: float = 20.0
     sim_real_time_factor: float | None = None
+    alternatives: AlternativesPlan | None = None
+    constraints: tuple[Constraint, ...] = ()   # the set executed (the chosen alternative)
+    replanned: bool = False
+
+    @property
+    def chosen(self) -> int | None:
+        return None if self.alternatives is None else self.alternatives.chosen
 
     @property
     def satisfied(self) -> bool:
@@ -350,14 +423,36 @@ class RunOutcome:
     def conflicts(self) -> list:
         return list(self.plan.conflicts)
 
+    def summary_lines(self) -> list[str]:
+        """What happened, for the text output: each alternative's outcome, replans, motion length."""
+        lines = []
+        if self.alternatives is not None:
+            for o in self.alternatives.outcomes:
+                mark = "  <- executed (shortest)" if o.index == self.chosen else ""
+                lines.append(f"  {o.describe()}{mark}")
+        if self.recording is not None and self.plan.success:
+            text = f"executed: {self.recording.motion_s:.2f} s of motion, base travelled {self.recording.path_length_m:.2f} m"
+            if self.replanned:
+                text += f", {self.recording.replans} replan{'s' if self.recording.replans != 1 else ''}"
+            lines.append(text)
+        return lines
+
     def to_json(self) -> dict:
         """The `plan`, `trajectory` and `satisfied` keys of SPEC section 6's `run` object, plus
-        `conflicts` (groups of constraint objects, as `ground` writes them) when planning found some."""
+        `conflicts` (groups of constraint objects, as `ground` writes them) when planning found some;
+        with alternatives `chosen` (SPEC 8.3) and `alternative_plans` (each one's outcome); with
+        replanning `replans` and `motion_s` (how long the robot actually moved)."""
         out = {"plan": self.plan.to_json()}
         if self.plan.conflicts:
             out["conflicts"] = [[c.to_dict() for c in conflict.constraints] for conflict in self.plan.conflicts]
+        if self.alternatives is not None:
+            out["chosen"] = self.chosen
+            out["alternative_plans"] = self.alternatives.to_json()
         if self.recording is not None:
             out["trajectory"] = self.recording.to_json(self.record_hz)
+            if self.replanned:
+                out["replans"] = int(self.recording.replans)
+                out["motion_s"] = round(self.recording.motion_s, 3)
         out["satisfied"] = self.satisfied
         return out
 
@@ -365,23 +460,40 @@ class RunOutcome:
 def run_constraints(scene: Scene, constraints: Sequence[Constraint], *, simulate_motion: bool = True,
                     html: str | Path | None = None, replan_period: float | None = None,
                     options: PlannerOptions | None = None, settle_s: float = 0.5,
-                    record_hz: float = 20.0) -> RunOutcome:
-    """Plan `constraints` in `scene`, simulate (or sample the plan), judge; exit 0, 3 or 4."""
-    constraints = list(dict.fromkeys(constraints))
+                    record_hz: float = 20.0, alternatives: Sequence[Sequence[Constraint]] | None = None,
+                    workers: int | None = None) -> RunOutcome:
+    """Plan `constraints` in `scene`, simulate (or sample the plan), judge; exit 0, 3 or 4.
+
+    With two or more `alternatives` (SPEC 8.3; `constraints` is then ignored), each is planned
+    (`planning.alternatives`, in `workers` processes) and the one with the shortest planned motion
+    executed; exit 3 only when none plans. Staged sets (SPEC 8.2) are judged stage by stage.
+    """
     world = WorldModel.from_scene(scene)
     options = options or PlannerOptions(settle_s=settle_s)
-    result = plan(world, constraints, options=options)
+    alts = None
+    if alternatives is not None and len(alternatives) >= 2:
+        alts = plan_alternatives(world, alternatives, options=options, workers=workers)
+        result = alts.result
+        constraints = list(dict.fromkeys(alternatives[alts.chosen] if alts.chosen is not None else alternatives[0]))
+    else:
+        constraints = list(dict.fromkeys(constraints))
+        result = plan(world, constraints, options=options)
+    done = dict(record_hz=record_hz, alternatives=alts, constraints=tuple(constraints),
+                replanned=bool(replan_period))
     if not result.success:
-        return RunOutcome(EXIT_NO_PLAN, result, record_hz=record_hz)
-    meshcat = None
+        return RunOutcome(EXIT_NO_PLAN, result, **done)
+    meshcat, paths = None, []
     if html is not None and simulate_motion:
         from pydrake.geometry import Meshcat
 
         meshcat = Meshcat()
-        draw_goal_region(meshcat, world, constraints)  # where the base may end, shaded on the floor
+        # Where the base may end, shaded on the floor: stage by stage, objects as predicted then.
+        ends = result.stage_ends or [result.duration_s + settle_s]
+        worlds = [prediction.predict_world(world, t) for t in ends] if prediction.moving_names(world) else [world]
+        paths = draw_stage_goal_regions(meshcat, worlds, constraints)
     if simulate_motion:
         recording = simulate(scene, result, settle_s=settle_s, record_hz=record_hz, replan_period=replan_period,
-                             meshcat=meshcat, constraints=constraints, options=options)
+                             meshcat=meshcat, constraints=constraints, options=options, stage_region_paths=paths)
     else:
         recording = recording_from_plan(scene, result, settle_s=settle_s)
     if meshcat is not None:
@@ -391,4 +503,4 @@ def run_constraints(scene: Scene, constraints: Sequence[Constraint], *, simulate
     if simulate_motion and recording.real_time_s > 0:
         rtf = float(recording.t[-1] / recording.real_time_s)
     return RunOutcome(EXIT_OK if verdict.satisfied else EXIT_UNSATISFIED, result, recording, verdict,
-                      record_hz, rtf)
+                      sim_real_time_factor=rtf, **done)

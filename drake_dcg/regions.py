@@ -8,7 +8,7 @@ from typing import Iterable, Sequence
 import numpy as np
 
 from drake_dcg import geometry
-from drake_dcg.symbols import Constraint
+from drake_dcg.symbols import Constraint, stage_constraints, stages_of
 from drake_dcg.world import WorldModel
 
 
@@ -75,3 +75,47 @@ def draw_goal_region(meshcat, world: WorldModel, constraints: Sequence[Constrain
     vertices, faces = mesh
     meshcat.SetTriangleMesh(path, vertices, faces, Rgba(0.3, 0.69, 0.31, 0.45))
     return True
+
+
+def stage_sets(constraints: Sequence[Constraint]) -> list[tuple[int | None, list[Constraint]]]:
+    """(stage, the constraints that hold in it) for each stage of a staged set (SPEC 8.2);
+    [(None, the set)] for a set of one stage."""
+    cs = list(constraints)
+    K = stages_of(cs)
+    if K < 2:
+        return [(None, cs)]
+    return [(k, stage_constraints(cs, k)) for k in range(1, K + 1)]
+
+
+def stage_region_path(stage: int | None, root: str = "/drake_dcg/goal_region") -> str:
+    return root if stage is None else f"{root}/stage_{stage}"
+
+
+def draw_stage_goal_regions(meshcat, worlds: Sequence[WorldModel], constraints: Sequence[Constraint]) -> list[str]:
+    """Shade each stage's goal region (stage k's objects as in worlds[k-1], i.e. predicted at t_k);
+    returns the Meshcat paths drawn, one per stage that has a region (a set of one stage: the
+    usual single region). The replay shows only the current stage's (`show_current_stage`)."""
+    paths = []
+    for k, cs in stage_sets(constraints):
+        world = worlds[(k or 1) - 1] if len(worlds) >= (k or 1) else worlds[-1]
+        path = stage_region_path(k)
+        if draw_goal_region(meshcat, world, cs, path=path):
+            paths.append(path)
+    return paths
+
+
+def show_current_stage(meshcat, paths: Sequence[str], stage_ends: Sequence[float]) -> None:
+    """In the Meshcat recording, make stage k's region visible from t_(k-1) to t_k only (the last
+    stays on); call between StartRecording and PublishRecording."""
+    begin = 0.0
+    for k, end in enumerate(stage_ends, 1):
+        path = stage_region_path(k)
+        if path not in paths:
+            begin = end
+            continue
+        meshcat.SetProperty(path, "visible", k == 1, 0.0)
+        if k > 1:
+            meshcat.SetProperty(path, "visible", True, float(begin))
+        if k < len(stage_ends):
+            meshcat.SetProperty(path, "visible", False, float(end))
+        begin = end

@@ -12,7 +12,7 @@ times per step). Compose a language-driven robot in three lines::
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Sequence
 
 import numpy as np
@@ -22,23 +22,44 @@ from pydrake.systems.primitives import ConstantValueSource
 
 from drake_dcg.planning.planner import PlannerOptions, PlanResult, plan
 from drake_dcg.scene.schema import Scene
-from drake_dcg.symbols import Constraint
+from drake_dcg.symbols import Constraint, stage_constraints, stages_of
 from drake_dcg.world import WorldModel
 
 
 @dataclass(frozen=True)
 class ConstraintSpec:
-    """A grounded constraint set as one typed abstract value (with its probabilities)."""
+    """A grounded constraint set as one typed abstract value (with its probabilities).
+
+    Stages (SPEC 8.2) live in the constraints' `stage` fields; alternatives
+    (SPEC 8.3) in `alternatives`, most probable first, `constraints` being the
+    first of them. `error`: why grounding failed (the set is then empty).
+    """
 
     constraints: tuple[Constraint, ...] = ()
     probabilities: tuple[float, ...] = ()
     instruction: str = ""
-    error: str | None = None  # why grounding failed (the set is then empty)
+    error: str | None = None
+    alternatives: tuple[tuple[Constraint, ...], ...] = ()
 
     @staticmethod
-    def of(constraints: Sequence[Constraint], instruction: str = "") -> "ConstraintSpec":
-        cs = tuple(dict.fromkeys(constraints))
-        return ConstraintSpec(cs, tuple(1.0 for _ in cs), instruction)
+    def of(constraints: Sequence[Constraint], instruction: str = "",
+           alternatives: Sequence[Sequence[Constraint]] = ()) -> "ConstraintSpec":
+        """A spec of a hand-built set, or of hand-built alternatives (then `constraints` may be empty)."""
+        alts = tuple(tuple(dict.fromkeys(a)) for a in alternatives)
+        alts = tuple(dict.fromkeys(alts))
+        cs = tuple(dict.fromkeys(constraints)) or (alts[0] if alts else ())
+        if len(alts) == 1:
+            alts = ()
+        return ConstraintSpec(cs, tuple(1.0 for _ in cs), instruction, alternatives=alts)
+
+    @property
+    def sets(self) -> tuple[tuple[Constraint, ...], ...]:
+        """Every alternative set (just `constraints` when there are no alternatives)."""
+        return self.alternatives if len(self.alternatives) >= 2 else ((self.constraints,) if self.constraints else ())
+
+    @property
+    def stages(self) -> int:
+        return stages_of(self.constraints) if self.constraints else 0
 
 
 def _world_from_state(plant, scratch: Context, scene: Scene, x: np.ndarray) -> WorldModel:
@@ -62,6 +83,7 @@ class LanguageGrounder(LeafSystem):
         - plant_state
         output_ports:
         - constraints
+        - error
     """
 
     def __init__(self, *, model: Any, plant, scene: Scene, check_period: float = 0.1):
@@ -75,6 +97,9 @@ class LanguageGrounder(LeafSystem):
         self.constraints_output = self.DeclareAbstractOutputPort(
             "constraints", lambda: AbstractValue.Make(ConstraintSpec()), self._calc_constraints,
             {self.abstract_state_ticket(self._spec)})
+        # Why the last instruction could not be grounded ("" when it was).
+        self.error_output = self.DeclareAbstractOutputPort(
+            "error", lambda: AbstractValue.Make(""), self._calc_error, {self.abstract_state_ticket(self._spec)})
         self.DeclareInitializationUnrestrictedUpdateEvent(self._update)
         self.DeclarePeriodicUnrestrictedUpdateEvent(check_period, 0.0, self._update)
 
@@ -99,10 +124,15 @@ class LanguageGrounder(LeafSystem):
         except ValueError as e:  # typed input errors of the language layers
             return ConstraintSpec(instruction=text, error=str(e))
         pairs = list(result.constraints)
-        return ConstraintSpec(tuple(c for c, _ in pairs), tuple(float(p) for _, p in pairs), text)
+        alternatives = tuple(tuple(c for c, _ in alt) for alt in getattr(result, "alternatives", ()) or ())
+        return ConstraintSpec(tuple(c for c, _ in pairs), tuple(float(p) for _, p in pairs), text,
+                              alternatives=alternatives if len(alternatives) >= 2 else ())
 
     def _calc_constraints(self, context: Context, output) -> None:
         output.set_value(context.get_abstract_state(self._spec).get_value())
+
+    def _calc_error(self, context: Context, output) -> None:
+        output.set_value(context.get_abstract_state(self._spec).get_value().error or "")
 
     @staticmethod
     def AddToBuilder(*, builder: DiagramBuilder, model: Any, parts, scene: Scene,
@@ -115,30 +145,92 @@ class LanguageGrounder(LeafSystem):
         return grounder
 
 
+@dataclass(frozen=True)
+class PlannerStatus:
+    """What the planner is doing, on its `status` output port.
+
+    state: "idle" (no constraints yet), "planning" (a set arrived, not yet
+    planned), "tracking" (a motion runs), "done" (the last stage ended; the
+    robot holds still), "failed" (no plan; `message` says why and the robot
+    holds where it was). stage: the active stage (1..stages; 0 before any);
+    chosen: the executed alternative's index (None with one set); replans:
+    plans made for the current set after its first.
+    """
+
+    state: str = "idle"
+    stage: int = 0
+    stages: int = 0
+    message: str = ""
+    chosen: int | None = None
+    replans: int = 0
+
+    @property
+    def failed(self) -> bool:
+        return self.state == "failed"
+
+    @property
+    def done(self) -> bool:
+        return self.state in ("done", "failed", "idle")
+
+
 @dataclass
 class _PlannerState:
-    """Abstract state of ConstraintPlanner: the plan being tracked and what it was planned for."""
+    """Abstract state of ConstraintPlanner: the plan being tracked and what it was planned for.
+
+    `plan` covers stages plan_stage0 .. plan_stage0 + len(rel_ends) - 1 of `constraints`
+    (the chosen alternative); rel_ends are their ends on the plan's clock, which began at
+    start_time. stage_ends: the times stages actually ended, on the simulation clock.
+    """
 
     spec: ConstraintSpec | None = None
+    constraints: tuple[Constraint, ...] = ()
+    chosen: int | None = None
+    outcomes: list = field(default_factory=list)   # AlternativeOutcome.to_json() of every alternative
     plan: PlanResult | None = None
+    plan_stage0: int = 1
+    rel_ends: list = field(default_factory=list)
     start_time: float = 0.0
     hold_q: np.ndarray | None = None
     last_plan_time: float = -1e9
+    state: str = "idle"
     message: str = ""
     plans: int = 0
     history: list = field(default_factory=list)  # (time, success, solve_s) of every planning call
+    stage_ends: list = field(default_factory=list)
+    done_time: float | None = None
+
+    @property
+    def stages(self) -> int:
+        return stages_of(self.constraints) if self.constraints else 0
+
+    def copy(self) -> "_PlannerState":
+        # Plans hold Drake trajectories; sharing them between context copies is safe (read only).
+        return replace(self, outcomes=list(self.outcomes), rel_ends=list(self.rel_ends),
+                       hold_q=None if self.hold_q is None else self.hold_q.copy(), history=list(self.history),
+                       stage_ends=list(self.stage_ends))
 
     def __deepcopy__(self, memo):
-        # Plans hold Drake trajectories; sharing them between context copies is safe (read only).
-        return _PlannerState(self.spec, self.plan, self.start_time,
-                             None if self.hold_q is None else self.hold_q.copy(), self.last_plan_time,
-                             self.message, self.plans, list(self.history))
+        return self.copy()
+
+
+# A stage ends when its plan has; replanning stops this close to a stage's end (a new plan of a
+# moving robot is never shorter than its stop, and would otherwise push the end on forever).
+_REPLAN_MARGIN_S = 0.25
 
 
 class ConstraintPlanner(LeafSystem):
     """Plans a motion whenever the constraint set on its input changes, and outputs the desired robot
-    state [q; v] (the robot's actuator order) along it; optionally replans every `replan_period` s
-    from the measured state while the motion runs (moving objects are re-predicted each time).
+    state [q; v] (the robot's actuator order) along it.
+
+    - Alternatives (`ConstraintSpec.alternatives`): each is planned, the one with the shortest
+      planned motion executed (`PlannerStatus.chosen`).
+    - Stages: the motion passes the stages in order; `status` says which is active.
+    - With `replan_period`, the current stage is replanned from the measured position and
+      velocity every period while it runs (moving objects re-predicted); a replan from where the
+      stage already holds keeps the robot there; after the motion, replanning goes on while an
+      object of the last stage keeps moving (a moving target is followed).
+    - A failed plan leaves the robot holding still, with the reason on `status`.
+    - `motion_done(context)` says when the motion is over (done, or failed).
 
     .. pydrake_system::
 
@@ -148,6 +240,7 @@ class ConstraintPlanner(LeafSystem):
         - plant_state
         output_ports:
         - desired_state
+        - status
     """
 
     def __init__(self, *, plant, robot_instance, scene: Scene, replan_period: float | None = None,
@@ -174,6 +267,9 @@ class ConstraintPlanner(LeafSystem):
         self.desired_state_output = self.DeclareVectorOutputPort(
             "desired_state", 2 * n, self._calc_desired, {self.abstract_state_ticket(self._state),
                                                          self.time_ticket()})
+        self.status_output = self.DeclareAbstractOutputPort(
+            "status", lambda: AbstractValue.Make(PlannerStatus()), self._calc_status,
+            {self.abstract_state_ticket(self._state)})
         self._initial_plan = initial_plan
         self.DeclareInitializationUnrestrictedUpdateEvent(self._update)
         self.DeclarePeriodicUnrestrictedUpdateEvent(check_period, 0.0, self._update)
@@ -184,45 +280,136 @@ class ConstraintPlanner(LeafSystem):
         x = self.plant_state_input.Eval(context)
         t = context.get_time()
         spec = self.constraints_input.Eval(context) if self.constraints_input.HasValue(context) else None
-        new = _PlannerState(st.spec, st.plan, st.start_time, st.hold_q, st.last_plan_time, st.message,
-                            st.plans, list(st.history))
+        new = st.copy()
         if new.hold_q is None:
             new.hold_q = self._robot_q(x)
-        changed = spec is not None and (st.spec is None or spec.constraints != st.spec.constraints)
-        if changed and self._initial_plan is not None and st.plans == 0 and t == 0.0:
-            new.spec, new.plan, new.start_time, new.last_plan_time, new.plans = spec, self._initial_plan, t, t, 1
-            new.message = "initial plan"
-        elif changed:
-            new.spec = spec
-            self._plan_into(new, spec, x, t)
-        elif (self._replan_period and new.plan is not None and new.spec is not None and new.spec.constraints
-              and t - new.last_plan_time >= self._replan_period - 1e-9
-              and t < new.start_time + new.plan.duration_s - 0.25):
-            self._plan_into(new, new.spec, x, t, keep_on_failure=True)
-        else:
+        changed = spec is not None and (st.spec is None or spec.sets != st.spec.sets or spec.error != st.spec.error)
+        if changed:
+            self._start_set(new, spec, x, t)
+        elif not self._follow(new, x, t) and st.hold_q is not None:
             return EventStatus.DidNothing()
         state.get_mutable_abstract_state(self._state).set_value(new)
         return EventStatus.Succeeded()
 
-    def _plan_into(self, st: _PlannerState, spec: ConstraintSpec, x, t: float, keep_on_failure=False) -> None:
-        st.last_plan_time = t
+    def _start_set(self, st: _PlannerState, spec: ConstraintSpec, x, t: float) -> None:
+        """A new set (or alternatives) on the input: choose and plan it from the measured state."""
+        st.spec, st.plans, st.history, st.stage_ends, st.done_time = spec, 0, [], [], None
+        st.chosen, st.outcomes, st.plan_stage0, st.last_plan_time = None, [], 1, t
         if not spec.constraints:
-            st.plan, st.hold_q, st.message = None, self._robot_q(x), spec.error or "no constraints"
+            st.constraints, st.plan, st.hold_q = (), None, self._robot_q(x)
+            st.state, st.message = ("failed", spec.error) if spec.error else ("idle", "no constraints")
+            return
+        if self._initial_plan is not None and t == 0.0 and len(spec.sets) == 1:
+            st.constraints, st.plan, st.start_time, st.plans = spec.constraints, self._initial_plan, t, 1
+            st.rel_ends = _rel_ends(self._initial_plan, 1, self._options)
+            st.state, st.message = "tracking", "initial plan"
             return
         world = _world_from_state(self._plant, self._scratch, self._scene, x)
         q0, v0 = self._planning_start(x)
+        if len(spec.sets) > 1:
+            from drake_dcg.planning.alternatives import plan_alternatives
+
+            # In this process: a simulation's update event is no place to fork.
+            ap = plan_alternatives(world, spec.sets, options=self._options, workers=1)
+            st.outcomes = ap.to_json()
+            st.chosen = ap.chosen
+            st.constraints = spec.sets[ap.chosen] if ap.chosen is not None else spec.constraints
+            self._accept(st, ap.result, x, t, stage0=1)
+            return
+        st.constraints = spec.constraints
+        self._accept(st, self._plan(world, st.constraints, q0, v0), x, t, stage0=1)
+
+    def _plan(self, world, constraints, q0, v0) -> PlanResult:
         try:
-            result = plan(world, spec.constraints, options=self._options, q_start=q0, v_start=v0)
+            return plan(world, constraints, options=self._options, q_start=q0, v_start=v0)
         except ValueError as e:
-            result = PlanResult(False, str(e))
+            return PlanResult(False, str(e))
+
+    def _accept(self, st: _PlannerState, result: PlanResult, x, t: float, *, stage0: int,
+                keep_on_failure: bool = False) -> None:
         st.plans += 1
+        st.last_plan_time = t
         st.history.append((t, result.success, result.solve_s))
         if result.success:
-            st.plan, st.start_time, st.message = result, t, "ok"
-        elif not keep_on_failure or st.plan is None:
-            st.plan, st.hold_q, st.message = None, self._robot_q(x), result.message
-        else:
+            st.plan, st.start_time, st.plan_stage0 = result, t, stage0
+            st.rel_ends = _rel_ends(result, stage0, self._options, stages_of(st.constraints))
+            st.state, st.message, st.done_time = "tracking", "ok", None
+        elif keep_on_failure and st.plan is not None:
             st.message = f"replan failed, kept the previous plan: {result.message}"
+        else:
+            st.plan, st.hold_q, st.state, st.message = None, self._robot_q(x), "failed", result.message
+
+    def _stage_plan(self, st: _PlannerState, stage: int, x, t: float, keep_on_failure: bool) -> PlanResult:
+        """Plan stage `stage` alone (its constraints and the stage-less ones) from the measured state."""
+        K = stages_of(st.constraints)
+        cs = stage_constraints(st.constraints, stage) if K > 1 else list(st.constraints)
+        cs = [c.with_stage(None) for c in cs]
+        opts = self._options if stage == K else replace(self._options, settle_s=self._options.stage_dwell_s)
+        world = _world_from_state(self._plant, self._scratch, self._scene, x)
+        q0, v0 = self._planning_start(x)
+        try:
+            return plan(world, cs, options=opts, q_start=q0, v_start=v0)
+        except ValueError as e:
+            return PlanResult(False, str(e))
+
+    def _follow(self, st: _PlannerState, x, t: float) -> bool:
+        """Stage bookkeeping and replanning at a periodic check; True when the state changed."""
+        if st.plan is None or st.state not in ("tracking", "done"):
+            return False
+        K = stages_of(st.constraints)
+        changed = False
+        passed = sum(1 for e in st.rel_ends if st.start_time + e <= t + 1e-9)
+        # Stages that ended since the last check, at the times their plans ended.
+        while len(st.stage_ends) < min(st.plan_stage0 - 1 + passed, K - 1):
+            i = len(st.stage_ends) - (st.plan_stage0 - 1)
+            st.stage_ends.append(st.start_time + st.rel_ends[i])
+            changed = True
+        stage = st.plan_stage0 + passed
+        covered = st.plan_stage0 + len(st.rel_ends) - 1
+        if stage > K:
+            if st.state != "done":
+                st.state, st.done_time, changed = "done", st.start_time + st.rel_ends[-1], True
+            if self._replan_period and self._chasing(st, x) and t - st.last_plan_time >= self._replan_period - 1e-9:
+                result = self._stage_plan(st, K, x, t, keep_on_failure=True)
+                st.last_plan_time = t
+                if result.success and not result.holds_at_start:
+                    self._accept(st, result, x, t, stage0=K)
+                    st.history[-1] = (t, True, result.solve_s)
+                else:
+                    st.plans += 1
+                    st.history.append((t, result.success, result.solve_s))
+                changed = True
+            return changed
+        if stage > covered:  # the next stage begins: plan it from where the robot is
+            self._accept(st, self._stage_plan(st, stage, x, t, False), x, t, stage0=stage)
+            return True
+        stage_end = st.start_time + st.rel_ends[stage - st.plan_stage0]
+        if (self._replan_period and t - st.last_plan_time >= self._replan_period - 1e-9
+                and t < stage_end - _REPLAN_MARGIN_S):
+            result = self._stage_plan(st, stage, x, t, keep_on_failure=True)
+            if result.success and result.holds_at_start:
+                # The stage already holds where the robot is: it ends here, the robot stays.
+                st.plans += 1
+                st.history.append((t, True, result.solve_s))
+                st.last_plan_time = t
+                st.hold_q = self._robot_q(x)
+                st.plan, st.start_time, st.plan_stage0 = result, t, stage
+                st.rel_ends = [0.0]
+                if stage == K:
+                    st.state, st.done_time = "done", t
+            else:
+                self._accept(st, result, x, t, stage0=stage, keep_on_failure=True)
+            return True
+        return changed
+
+    def _chasing(self, st: _PlannerState, x) -> bool:
+        """Whether an object the last stage relates to is still moving (measured)."""
+        K = stages_of(st.constraints)
+        names = {c.child for c in stage_constraints(st.constraints, K) if not c.is_implicit_collision}
+        world = _world_from_state(self._plant, self._scratch, self._scene, x)
+        from drake_dcg.planning.prediction import is_moving
+
+        return any(is_moving(world.object(n), eps=0.02) for n in names if n in world.names)
 
     def _robot_q(self, x) -> np.ndarray:
         return np.array([x[self._q_index[n]] for n in self._order])
@@ -247,7 +434,7 @@ class ConstraintPlanner(LeafSystem):
     def _calc_desired(self, context: Context, output: BasicVector) -> None:
         st: _PlannerState = context.get_abstract_state(self._state).get_value()
         n = len(self._order)
-        if st.plan is None or st.plan.trajectory is None:
+        if st.plan is None or st.plan.trajectory is None or st.plan.holds_at_start and st.rel_ends == [0.0]:
             q = st.hold_q if st.hold_q is not None else np.zeros(n)
             output.SetFromVector(np.concatenate([q, np.zeros(n)]))
             return
@@ -259,13 +446,55 @@ class ConstraintPlanner(LeafSystem):
         idx = [names.index(j) for j in self._order]
         output.SetFromVector(np.concatenate([q[idx], v[idx]]))
 
+    def _calc_status(self, context: Context, output) -> None:
+        output.set_value(self.status(context))
+
     # -- queries ----------------------------------------------------------------------
+    def status(self, context: Context) -> PlannerStatus:
+        """The planner's state, active stage, message, chosen alternative and replans."""
+        st = self.planner_state(context)
+        K = st.stages
+        if st.plan is None:
+            stage = 0
+        elif st.state == "done":
+            stage = K
+        else:
+            passed = sum(1 for e in st.rel_ends if st.start_time + e <= context.get_time() + 1e-9)
+            stage = min(st.plan_stage0 + passed, K)
+        state = st.state
+        if state == "idle" and self.constraints_input.HasValue(context):
+            spec = self.constraints_input.Eval(context)
+            if spec.constraints and spec is not st.spec:
+                state = "planning"
+        return PlannerStatus(state, stage, K, st.message, st.chosen, max(st.plans - 1, 0))
+
     def planner_state(self, context: Context) -> _PlannerState:
         return context.get_abstract_state(self._state).get_value()
 
+    def motion_done(self, context: Context) -> bool:
+        """True once the motion is over: the last stage ended (and no moving target is being
+        followed), or planning failed, or there is nothing to do."""
+        return self.planner_state(context).state in ("done", "failed", "idle")
+
     def plan_end_time(self, context: Context) -> float | None:
+        """When the current plan ends on the simulation clock (None without a plan); when the
+        motion is done, the time it was done."""
         st = self.planner_state(context)
-        return None if st.plan is None else st.start_time + st.plan.duration_s
+        if st.state == "done" and st.done_time is not None:
+            return st.done_time
+        if st.plan is None or not st.rel_ends:
+            return None
+        return st.start_time + st.rel_ends[-1]
+
+    def stage_end_times(self, context: Context, t_last: float) -> list[float] | None:
+        """t_1 .. t_K of the motion so far (SPEC 8.2), t_K = t_last; None for a one-stage set."""
+        st = self.planner_state(context)
+        K = st.stages
+        if K < 2:
+            return None
+        ends = list(st.stage_ends[:K - 1])
+        ends += [t_last] * (K - len(ends))
+        return ends
 
     @staticmethod
     def AddToBuilder(*, builder: DiagramBuilder, parts, scene: Scene, replan_period: float | None = None,
@@ -279,6 +508,16 @@ class ConstraintPlanner(LeafSystem):
         builder.Connect(parts.plant.get_state_output_port(), planner.plant_state_input)
         builder.Connect(planner.desired_state_output, parts.desired_state_input_port)
         return planner
+
+
+def _rel_ends(result: PlanResult, stage0: int, options: PlannerOptions, stages: int = 1) -> list[float]:
+    """Ends of the stages a plan covers, on its own clock: a staged plan's stage_ends; a one-stage
+    plan of an intermediate stage ends after the rest of `stage_dwell_s`."""
+    if result.stage_ends:
+        return list(result.stage_ends)
+    if stage0 < stages:
+        return [result.duration_s + options.stage_dwell_s]
+    return [result.duration_s]
 
 
 def constant_constraints(builder: DiagramBuilder, constraints: Sequence[Constraint], instruction: str = ""):

@@ -13,7 +13,7 @@ Three kinds, each reported with the constraints it involves:
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Iterable, Sequence
 
 import numpy as np
@@ -35,19 +35,24 @@ class PlanningInputError(ValueError):
 
 @dataclass(frozen=True)
 class Conflict:
-    """Constraints that cannot hold together, and why."""
+    """Constraints that cannot hold together, and why (`stage`: the stage of a staged set, SPEC 8.2)."""
 
     constraints: tuple[Constraint, ...]
     reason: str
+    stage: int | None = None
 
     def names(self) -> list[str]:
         return [c.describe() for c in self.constraints]
 
     def to_dict(self) -> dict:
-        return {"constraints": [c.to_dict() for c in self.constraints], "reason": self.reason}
+        out = {"constraints": [c.to_dict() for c in self.constraints], "reason": self.reason}
+        if self.stage is not None:
+            out["stage"] = self.stage
+        return out
 
     def __str__(self) -> str:
-        return f"{self.reason}: " + "; ".join(self.names())
+        where = f"stage {self.stage}: " if self.stage is not None else ""
+        return f"{where}{self.reason}: " + "; ".join(self.names())
 
 
 def check_children(world: WorldModel, constraints: Iterable[Constraint]) -> None:
@@ -59,20 +64,24 @@ def check_children(world: WorldModel, constraints: Iterable[Constraint]) -> None
 
 
 def find_plan_conflicts(world: WorldModel, constraints: Sequence[Constraint], *,
-                        terminal_world: WorldModel | None = None) -> list[Conflict]:
+                        terminal_world: WorldModel | None = None, check_start: bool = True,
+                        stage: int | None = None) -> list[Conflict]:
     """All conflicts of the set in this world; empty when planning may proceed.
 
     `terminal_world` holds the objects where they will be at the end (moving
-    targets); the start-of-path checks use `world`.
+    targets); the start-of-path checks use `world` (skipped when `check_start`
+    is False: a later stage, whose start is not known yet). `stage` names the
+    stage of a staged set the constraints are (SPEC 8.2).
     """
     cs = list(dict.fromkeys(constraints))
     check_children(world, cs)
-    out = [Conflict(tuple(g), "these constraints contradict each other") for g in symbols.find_conflicts(cs)]
+    out = [Conflict(tuple(g), "these constraints contradict each other", stage) for g in symbols.find_conflicts(cs)]
     for c in cs:
-        if c.window == "path":
+        if c.window == "path" and check_start:
             broken = _broken_at_start(world, c)
             if broken is not None:
-                out.append(Conflict((c,), f"the path constraint is already broken at the start ({broken})"))
+                where = "at the start" if stage in (None, 1) else f"where stage {stage} begins"
+                out.append(Conflict((c,), f"the path constraint is already broken {where} ({broken})", stage))
     if out:
         return out
     tw = terminal_world or world
@@ -89,7 +98,45 @@ def find_plan_conflicts(world: WorldModel, constraints: Sequence[Constraint], *,
                 if not geometry.rects_overlap(ws_pose, (wx1 - wx0, wy1 - wy0), o.pose, o.size[:2],
                                               margin=symbols.PROXIMITY_BASE_ACTIVE_M / 2):
                     reason = f"{o.name} is out of the workspace's reach"
-            out.append(Conflict(tuple(core), reason))
+            out.append(Conflict(tuple(core), reason, stage))
+    return out
+
+
+def find_staged_conflicts(world: WorldModel, constraints: Sequence[Constraint], *,
+                          terminal_worlds: Sequence[WorldModel] | None = None) -> list[Conflict]:
+    """Conflicts of a staged set (SPEC 8.2), stage by stage, before anything is solved.
+
+    Stage k is checked with its own constraints and the stage-less ones (its
+    terminal relations against `terminal_worlds[k-1]`, the objects where they
+    are predicted at t_k); the start-of-path check runs for stage 1 from the
+    start state, and for stage k >= 2 on the grid: when no base position that
+    ends stage k-1 (its terminal and path base relations) satisfies stage k's
+    path base relations, stage k's path constraint is broken wherever it begins.
+    """
+    cs = list(dict.fromkeys(constraints))
+    check_children(world, cs)
+    K = symbols.stages_of(cs)
+    out: list[Conflict] = []
+    for k in range(1, K + 1):
+        here = symbols.stage_constraints(cs, k)
+        tw = terminal_worlds[k - 1] if terminal_worlds else world
+        out += find_plan_conflicts(world, here, terminal_world=tw, check_start=k == 1, stage=k)
+        if k == 1 or out:
+            continue
+        prev_world = terminal_worlds[k - 2] if terminal_worlds else world
+        before = [c for c in symbols.stage_constraints(cs, k - 1) if c.stage == k - 1 and c.parent == "base"
+                  and c.relation in _BASE_RELATIONS and c.relation != "orientation"]
+        path_k = [c for c in here if c.stage == k and c.window == "path" and c.parent == "base"
+                  and c.relation in _BASE_RELATIONS and c.relation != "orientation"]
+        if not before or not path_k:
+            continue
+        as_end = [replace(c, window="terminal") for c in before + path_k]
+        if not _grid_feasible(prev_world, as_end, cs)[0].any():
+            core = [c for c in path_k if not _grid_feasible(prev_world, [replace(x, window="terminal")
+                                                                        for x in before + [c]], cs)[0].any()]
+            out.append(Conflict(tuple(core or path_k) + tuple(before),
+                                f"the path constraint is already broken where stage {k} begins "
+                                f"(wherever stage {k - 1} ends)", k))
     return out
 
 

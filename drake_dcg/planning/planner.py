@@ -40,15 +40,15 @@ import numpy as np
 from pydrake.math import BsplineBasis, KnotVectorType
 from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.planning import KinematicTrajectoryOptimization
-from pydrake.solvers import SnoptSolver, SolverOptions
-from pydrake.trajectories import BsplineTrajectory
+from pydrake.solvers import LinearEqualityConstraint, SnoptSolver, SolverOptions
+from pydrake.trajectories import BsplineTrajectory, CompositeTrajectory
 
 from drake_dcg.planning import prediction, relations as rel
-from drake_dcg.planning.conflicts import Conflict, check_children, find_plan_conflicts
+from drake_dcg.planning.conflicts import Conflict, check_children, find_plan_conflicts, find_staged_conflicts
 from drake_dcg.scene.build import build_planning_plant
 from drake_dcg.scene.models import nominal_positions
 from drake_dcg.scene.schema import ROBOT_FOOTPRINTS
-from drake_dcg.symbols import Constraint
+from drake_dcg.symbols import Constraint, stage_constraints, stages_of
 from drake_dcg.world import WorldModel
 
 
@@ -76,6 +76,7 @@ class PlannerOptions:
     grid_step_m: float = 0.1          # resolution of the detour search that seeds a second try
     snopt_major_iterations: int = 150
     settle_s: float = 0.5             # the motion is judged this long after it ends (moving objects keep going)
+    stage_dwell_s: float = 0.3        # staged sets: the robot rests this long at each stage's end, t_k after it
     two_stage: bool = True            # solve without collisions first (STYLE.md)
     predict_motion: bool = True       # False: plan as if every object stood still (for comparisons)
 
@@ -97,13 +98,38 @@ class PlanResult:
     check: dict = field(default_factory=dict)  # constraint describe() -> worst SPEC margin on the plan
     predicted_at_s: float | None = None
     constraints: tuple[Constraint, ...] = ()  # the set planned for (replanning needs it)
+    # Staged sets (SPEC 8.2): t_1 .. t_K on the plan's clock (t_K its motion's end) and each stage's result.
+    stage_ends: list[float] = field(default_factory=list)
+    stages: list["PlanResult"] = field(default_factory=list)
+    failed_stage: int | None = None
+    end_pose: tuple[float, float, float] | None = None      # base (x, y, yaw) at the end of the motion
+    end_gripper: tuple[float, float, float] | None = None   # gripper origin at the end
+    holds_at_start: bool = False  # the set already held where the robot was: the motion stays put
 
     def to_json(self) -> dict:
         out = {"success": bool(self.success), "solve_s": round(float(self.solve_s), 4),
                "duration_s": round(float(self.duration_s), 4)}
         if not self.success:
             out["message"] = self.message
+        if self.stages:
+            out["stages"] = [{"stage": k, "success": bool(r.success), "solve_s": round(float(r.solve_s), 4),
+                              "duration_s": round(float(r.duration_s), 4)} for k, r in enumerate(self.stages, 1)]
         return out
+
+    def __getstate__(self):
+        # A staged plan's CompositeTrajectory does not pickle (alternatives are planned in worker
+        # processes): carry its B-spline segments and join them again on arrival.
+        state = dict(self.__dict__)
+        if isinstance(self.trajectory, CompositeTrajectory):
+            state["trajectory"] = ("composite", [self.trajectory.segment(i).Clone()
+                                                 for i in range(self.trajectory.get_number_of_segments())])
+        return state
+
+    def __setstate__(self, state):
+        traj = state.get("trajectory")
+        if isinstance(traj, tuple) and traj and traj[0] == "composite":
+            state["trajectory"] = CompositeTrajectory(traj[1])
+        self.__dict__.update(state)
 
     def positions(self, t: float) -> np.ndarray:
         tt = min(max(t, self.trajectory.start_time()), self.trajectory.end_time())
@@ -156,6 +182,7 @@ class _Problem:
         arm_reach = float(np.linalg.norm(p_g[:2] - self.bm.xy(self.nominal_q()))) + 0.06
         self.robot_radius = max(0.5 * math.hypot(*ROBOT_FOOTPRINTS.get(world.robot, (0.62, 0.62))), arm_reach)
         # Encoded relations.
+        self.radii = m.proximity_radii(constraints)
         self.terminal = []   # (grounded Constraint, Drake constraint on q)
         self.path = []
         for c in constraints:
@@ -174,7 +201,7 @@ class _Problem:
         a = c.expression == "active"
         desc = rel.label(c)
         if c.parent == "base" and c.relation == "proximity":
-            return [rel.base_proximity(self.bm, o, a, m, desc)]
+            return [rel.base_proximity(self.bm, o, a, m, desc, radius=self.radii[c])]
         if c.relation == "half_plane_x":
             return [rel.base_half_plane(self.bm, o, 0, a, m, desc)]
         if c.relation == "half_plane_y":
@@ -182,7 +209,7 @@ class _Problem:
         if c.relation == "orientation":
             return [rel.base_orientation(self.bm, o.center, a, m, desc)]
         if c.relation == "proximity" and c.parent == "gripper":
-            return [rel.gripper_proximity(self.gp, o, a, m, desc)]
+            return [rel.gripper_proximity(self.gp, o, a, m, desc, radius=self.radii[c])]
         if c.relation == "contact" and a:
             return []  # encoded per attempt (which gripper geometry touches) in contact_constraints
         if c.relation == "contact" and c.parent == "gripper":
@@ -266,7 +293,9 @@ class _Problem:
                 for k, ang in enumerate((0.0, 0.6, -0.6, 1.2)):
                     d = _rot(ang) @ direction
                     center = np.mean([o.center for o in far], axis=0)
-                    r = self.options.margins.far_base_m + 0.6 + max(max(o.size[:2]) for o in far)
+                    r = (max(self.radii[c] for c in self.constraints
+                             if c.relation == "proximity" and c.expression == "inverted")
+                         + 0.6 + max(max(o.size[:2]) for o in far))
                     p = center + r * d
                     seeds.append(self.bm.q_for(p[0], p[1], self.world.robot_pose[2], qn))
                 return seeds
@@ -277,10 +306,21 @@ class _Problem:
         n = np.linalg.norm(away)
         direction = away / n if n > 1e-6 else np.array([-1.0, 0.0])
         reach = max(0.5 * math.hypot(*o.size[:2]) for o in targets)
+        # Stand 0.45 m out, or inside a stated ring ("about 1.5 m from X") when there is one.
+        names = {o.name for o in targets}
+        near = [self.radii[c] for c in self.radii if c.parent == "base" and c.child in names
+                and c.expression == "active"]
+        far = [self.radii[c] for c in self.radii if c.parent == "base" and c.child in names
+               and c.expression == "inverted"]
+        offset = 0.45
+        if far:
+            offset = max(offset, max(far) + 0.1)
+        if near:
+            offset = min(offset, min(near) - 0.1)
         seeds = []
         for ang in (0.0, 0.7, -0.7, 1.5, -1.5, 2.4, -2.4, math.pi):
             d = _rot(ang) @ direction
-            p = center + (reach + 0.45) * d
+            p = center + (reach + offset) * d
             yaw = math.atan2(-d[1], -d[0])
             seeds.append(self.bm.q_for(p[0], p[1], yaw, qn))
         return seeds
@@ -355,16 +395,33 @@ def plan(world: WorldModel, constraints: Sequence[Constraint], *, options: Plann
                           infeasible=[msg])
     if not options.predict_motion:
         world = replace(world, objects=tuple(replace(o, velocity=(0.0, 0.0)) for o in world.objects))
+    if stages_of(cs) >= 2:
+        result = _plan_staged(world, cs, options, q_start, v_start)
+    else:
+        result = _plan_stage(world, cs, options, q_start, v_start)
+    result.solve_s = time.perf_counter() - t0
+    result.constraints = tuple(cs)
+    return result
+
+
+def _no_admissible_state(conflicts: list[Conflict], cs) -> PlanResult:
+    msg = "no admissible state: " + " | ".join(str(c) for c in conflicts)
+    return PlanResult(False, msg, conflicts=conflicts, infeasible=[n for c in conflicts for n in c.names()],
+                      constraints=tuple(cs))
+
+
+def _plan_stage(world, cs, options, q_start, v_start, *, stage: int | None = None,
+                conflicts_checked: bool = False) -> PlanResult:
+    """One goal (a single-stage set, or stage `stage` of a staged one from where it begins)."""
+    t0 = time.perf_counter()
     moving = prediction.moving_names(world)
     T_guess = _duration_guess(world, cs)
     tworld = prediction.predict_world(world, T_guess + options.settle_s) if moving else world
-    conflicts = find_plan_conflicts(world, cs, terminal_world=tworld)
-    if conflicts and moving and find_plan_conflicts(world, cs, terminal_world=world) == []:
+    conflicts = find_plan_conflicts(world, cs, terminal_world=tworld, stage=stage)
+    if conflicts and moving and find_plan_conflicts(world, cs, terminal_world=world, stage=stage) == []:
         conflicts = []  # only at the guessed end time: the objects may meet the set at another time
     if conflicts:
-        msg = "no admissible state: " + " | ".join(str(c) for c in conflicts)
-        return PlanResult(False, msg, conflicts=conflicts, solve_s=time.perf_counter() - t0,
-                          infeasible=[n for c in conflicts for n in c.names()], constraints=tuple(cs))
+        return _no_admissible_state(conflicts, cs)
     deadline = t0 + options.time_budget_s
     if not moving:
         result = _plan_at(world, cs, 0.0, options, q_start, v_start, deadline=deadline)
@@ -373,6 +430,65 @@ def plan(world: WorldModel, constraints: Sequence[Constraint], *, options: Plann
     result.solve_s = time.perf_counter() - t0
     result.constraints = tuple(cs)
     return result
+
+
+def _plan_staged(world, cs, options, q_start, v_start) -> PlanResult:
+    """SPEC 8.2, stage by stage: stage k is planned from where stage k-1 ends (at rest, after a
+    dwell of `stage_dwell_s`, at t_(k-1)), with the objects predicted from then on; its terminal
+    relations hold at t_k, its path relations over [t_(k-1), t_k]. Conflicts of every stage are
+    looked for first (`find_staged_conflicts`); the trajectories are joined in time into one
+    `CompositeTrajectory`. docs/semantics.md says why stage by stage and not one problem."""
+    K = stages_of(cs)
+    moving = prediction.moving_names(world)
+    ends_guess = np.cumsum([_duration_guess(world, stage_constraints(cs, k)) + options.stage_dwell_s
+                            for k in range(1, K + 1)])
+    tworlds = [prediction.predict_world(world, float(t)) for t in ends_guess] if moving else None
+    conflicts = find_staged_conflicts(world, cs, terminal_worlds=tworlds)
+    if conflicts and moving and find_staged_conflicts(world, cs) == []:
+        conflicts = []
+    if conflicts:
+        return _no_admissible_state(conflicts, cs)
+    t, q, v, wk = 0.0, q_start, v_start, world
+    pieces, ends, stages, check = [], [], [], {}
+    for k in range(1, K + 1):
+        last = k == K
+        opts = options if last else replace(options, settle_s=options.stage_dwell_s)
+        r = _plan_stage(wk, stage_constraints(cs, k), opts, q, v, stage=k)
+        stages.append(r)
+        if not r.success:
+            return PlanResult(False, f"stage {k} of {K}: {r.message}", conflicts=r.conflicts,
+                              infeasible=r.infeasible, joint_names=r.joint_names, stages=stages, failed_stage=k)
+        pieces.append(_shifted(r.trajectory, t))
+        t += r.duration_s
+        q_end = np.asarray(r.trajectory.value(r.trajectory.end_time())).ravel()
+        if not last:
+            pieces.append(_constant(q_end, t, options.stage_dwell_s))
+            t += options.stage_dwell_s
+        ends.append(t)
+        check.update(r.check)
+        wk = replace(prediction.predict_world(world, t) if moving else world,
+                     robot_pose=r.end_pose or wk.robot_pose, gripper_position=r.end_gripper)
+        q, v = q_end, None
+    traj = CompositeTrajectory(pieces)
+    ts = np.linspace(0.0, t, max(int(math.ceil(t * 50)), 2) + 1)
+    qs = np.array([np.asarray(traj.value(x)).ravel() for x in ts])
+    last = stages[-1]
+    return PlanResult(True, "ok", traj, ts, qs, last.joint_names, float(t), check=check, stage_ends=ends,
+                      stages=stages, end_pose=last.end_pose, end_gripper=last.end_gripper,
+                      predicted_at_s=last.predicted_at_s, holds_at_start=all(r.holds_at_start for r in stages))
+
+
+def _shifted(traj, t0: float):
+    """A B-spline trajectory starting at t0 instead of its own start."""
+    b = traj.basis()
+    basis = BsplineBasis(b.order(), [k - traj.start_time() + t0 for k in b.knots()])
+    return BsplineTrajectory(basis, traj.control_points())
+
+
+def _constant(q: np.ndarray, t0: float, duration: float):
+    """q held from t0 for `duration` seconds (a B-spline, so it joins the others)."""
+    basis = BsplineBasis(4, 4, KnotVectorType.kClampedUniform, t0, t0 + duration)
+    return BsplineTrajectory(basis, [np.asarray(q, float).reshape(-1, 1)] * 4)
 
 
 def _plan_moving(world, cs, T_guess, options, q_start, v_start, deadline) -> PlanResult:
@@ -433,6 +549,10 @@ def _duration_guess(world: WorldModel, cs) -> float:
 def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None, deadline=None) -> PlanResult:
     deadline = deadline if deadline is not None else time.perf_counter() + options.time_budget_s
     prob = _Problem(world, cs, T_pred, options, q_start)
+    if fixed_duration is None and _holds_at_start(prob, v_start):
+        held = _hold_still(prob, options.num_control_points)
+        if isinstance(held, PlanResult):
+            return _with_end_state(prob, held)
     failures = []
     seeds = prob.seeds()
     attempts = 0
@@ -451,7 +571,7 @@ def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None, 
         for guess in guesses:
             out = _solve_trajectory(prob, q_goal, i, v_start, fixed_duration, guess_points=guess)
             if isinstance(out, PlanResult):
-                return out
+                return _with_end_state(prob, out)
             failures.append(out)
         if time.perf_counter() > deadline:
             failures.append(("time", [f"planning time budget of {options.time_budget_s:g} s spent"]))
@@ -524,6 +644,11 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
     trajopt.AddPathPositionConstraint(prob.q0, prob.q0, 0)
     if v_start is None or np.linalg.norm(v_start) < 1e-3:
         trajopt.AddPathVelocityConstraint(np.zeros(nq), np.zeros(nq), 0)
+    else:
+        # A replan starts at the measured velocity (in time, not path, units): no velocity step.
+        A = np.hstack([np.zeros((nq, nq)), np.eye(nq)])
+        trajopt.AddVelocityConstraintAtNormalizedTime(
+            LinearEqualityConstraint(A, np.clip(np.asarray(v_start, float), -vmax, vmax)), 0)
     trajopt.AddPathVelocityConstraint(np.zeros(nq), np.zeros(nq), 1)
     cp, dur = trajopt.control_points(), trajopt.duration()
     xvars = np.concatenate([cp[bm.ix, :], cp[bm.iy, :], [dur]])
@@ -536,7 +661,7 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
         m = o.margins
         a = c.expression == "active"
         if c.relation == "proximity":
-            r = m.near_base_m if a else m.far_base_m
+            r = prob.radii[c]
             lb, ub, kind = (0.0, r * r, "sqdist") if a else (r * r, np.inf, "sqdist")
         elif c.relation in ("half_plane_x", "half_plane_y"):
             kind = "x" if c.relation == "half_plane_x" else "y"
@@ -646,6 +771,26 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
                       check={k: v[0] for k, v in check.items()})
 
 
+def _with_end_state(prob: _Problem, result: PlanResult) -> PlanResult:
+    """Record where the base and the gripper are at the end (the next stage starts there)."""
+    q = np.asarray(result.trajectory.value(result.trajectory.end_time())).ravel()
+    result.end_pose = prob.bm.pose(q)
+    result.end_gripper = tuple(float(x) for x in prob.gp.eval(q)[0])
+    return result
+
+
+def _holds_at_start(prob: _Problem, v_start, v_tol: float = 0.05) -> bool:
+    """Whether the robot, (nearly) at rest, already satisfies every encoded relation with the
+    planning margins, collisions and the workspace included: then it stays where it is (a
+    replan from a satisfied state must not start a new motion)."""
+    if v_start is not None and np.abs(np.asarray(v_start, float)).max() > v_tol:
+        return False
+    q = prob.q0
+    evaluators = [e for _, e in prob.terminal + prob.path + prob.contact_constraints(0)]
+    evaluators += [prob.collision_all, prob.workspace]
+    return all(e.CheckSatisfied(q, 1e-6) for e in evaluators)
+
+
 def _hold_still(prob: _Problem, n: int):
     """The set already holds at the start: a motion that stays put for the minimum duration."""
     T = prob.options.min_duration_s
@@ -657,7 +802,7 @@ def _hold_still(prob: _Problem, n: int):
         return ("dense check", bad)
     ts = np.linspace(0.0, T, 26)
     return PlanResult(True, "ok (the set holds at the start)", traj, ts, np.tile(prob.q0, (len(ts), 1)),
-                      prob.joint_names, T, 0.0, check={k: v[0] for k, v in check.items()})
+                      prob.joint_names, T, 0.0, check={k: v[0] for k, v in check.items()}, holds_at_start=True)
 
 
 # The refinement constrains samples a little inside SPEC as well (a near miss now is a miss in simulation).
@@ -687,7 +832,8 @@ def _grid_seed(prob: _Problem, q_goal: np.ndarray) -> np.ndarray | None:
     for c in prob.constraints:
         if c.window == "path" and c.parent == "base" and c.relation == "proximity" and c.child not in prob.moving:
             d = geometry.rect_distance(P, w.object(c.child).pose, w.object(c.child).size)
-            free &= (d >= o.margins.far_base_m) if c.expression == "inverted" else (d <= o.margins.near_base_m)
+            r = prob.radii[c]
+            free &= (d >= r) if c.expression == "inverted" else (d <= r)
     free = free.reshape(X.shape)
     start, goal = bm.xy(prob.q0), bm.xy(q_goal)
 

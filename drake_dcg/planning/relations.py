@@ -38,10 +38,15 @@ class RelationError(ValueError):
 
 @dataclass(frozen=True)
 class Margins:
-    """Planning thresholds, each strictly inside its SPEC section 4 threshold."""
+    """Planning thresholds, each strictly inside its SPEC section 4 threshold.
+
+    Proximity thresholds follow `Constraint.bound` (SPEC 4 and 8.1: a stated
+    distance, or 1.0 m for avoiding along the path), moved inside it by the
+    same inset as section 4's defaults (`proximity_radius`).
+    """
 
     near_base_m: float = 0.65            # SPEC: d <= 0.8
-    far_base_m: float = 2.15             # SPEC: d >= 2.0
+    far_base_m: float = 2.15             # SPEC: d >= 2.0 (terminal; the path keeps 1.0, planned at 1.15)
     half_plane_m: float = 0.10           # SPEC: x_X > 0
     orientation_active_deg: float = 7.0  # SPEC: <= 15 deg
     orientation_inverted_deg: float = 173.0  # SPEC: >= 165 deg
@@ -52,6 +57,35 @@ class Margins:
     collision_m: float = 0.045           # SPEC: every body >= 0.02 from X
     influence_m: float = 0.05            # extra distance the collision constraint looks at
     moving_clearance_m: float = 0.05     # base disc (half diagonal) vs a moving object footprint
+
+    def proximity_radius(self, c: Constraint) -> float:
+        """The planning threshold of a proximity constraint: its SPEC bound moved inside by the
+        inset of section 4's default (0.15 m for the base, 0.04 / 0.1 m for the gripper); an
+        active bound keeps at least 70 % of itself, so small stated distances stay reachable."""
+        active = c.expression == "active"
+        if c.parent == "base":
+            inset = (symbols.PROXIMITY_BASE_ACTIVE_M - self.near_base_m if active
+                     else self.far_base_m - symbols.PROXIMITY_BASE_INVERTED_M)
+        else:
+            inset = (symbols.PROXIMITY_GRIPPER_ACTIVE_M - self.near_gripper_m if active
+                     else self.far_gripper_m - symbols.PROXIMITY_GRIPPER_INVERTED_M)
+        bound = c.bound
+        return bound - min(inset, 0.3 * bound) if active else bound + inset
+
+    def proximity_radii(self, constraints) -> dict:
+        """`proximity_radius` of every proximity constraint of a set, where a ring ("about 1.5 m
+        from X": within D+0.25 and beyond D-0.25) narrower than the two insets keeps its
+        planning radii a quarter of its width inside each SPEC bound instead."""
+        cs = [c for c in constraints if c.relation == "proximity"]
+        out = {c: self.proximity_radius(c) for c in cs}
+        for a in cs:
+            for b in cs:
+                if (a.expression == "active" and b.expression == "inverted" and (a.parent, a.child) == (b.parent, b.child)
+                        and a.stage == b.stage and a.bound > b.bound and out[a] <= out[b]):
+                    gap = a.bound - b.bound
+                    out[a] = max(out[a], a.bound - gap / 4)
+                    out[b] = min(out[b], b.bound + gap / 4)
+        return out
 
 
 # -- helpers -------------------------------------------------------------------
@@ -157,7 +191,8 @@ class BaseMap:
 
 def base_proximity(bm: BaseMap, obj: WorldObject, active: bool, m: Margins, description: str,
                    radius: float | None = None):
-    """d(base origin, footprint) <= near (active) or >= far (inverted), as squared distances."""
+    """d(base origin, footprint) <= radius (active) or >= radius (inverted), as squared distances
+    (radius: `Margins.proximity_radius` of the constraint; section 4's defaults when None)."""
     c, yaw = np.array(obj.pose[:2]), obj.pose[2]
     R = np.array([[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]])
     half = np.array(obj.size[:2]) / 2.0
@@ -260,15 +295,19 @@ def _box_sqdist(p_W, obj: WorldObject):
     return v, g @ R.T
 
 
-def gripper_proximity(gp: GripperPoint, obj: WorldObject, active: bool, m: Margins, description: str):
+def gripper_proximity(gp: GripperPoint, obj: WorldObject, active: bool, m: Margins, description: str,
+                      radius: float | None = None):
+    """3-D distance from the gripper origin to the object's box within / beyond radius."""
+    r = radius if radius is not None else (m.near_gripper_m if active else m.far_gripper_m)
+
     def vj(q):
         p, J = gp.eval(q)
         v, g = _box_sqdist(p, obj)
         return np.array([v]), (g @ J)[None, :]
 
     if active:
-        return _evaluator(vj, 0.0, m.near_gripper_m ** 2, gp.nq, description)
-    return _evaluator(vj, m.far_gripper_m ** 2, np.inf, gp.nq, description)
+        return _evaluator(vj, 0.0, r * r, gp.nq, description)
+    return _evaluator(vj, r * r, np.inf, gp.nq, description)
 
 
 # -- geometry (contact) relations -------------------------------------------------
