@@ -3,12 +3,17 @@ state (`ConstraintPlanner`), and the whole diagram (`build_language_diagram`).
 
 Heavy work (grounding, planning) runs in unrestricted update events and lands
 in abstract state; output Calc methods only read that state (they may run many
-times per step). Compose a language-driven robot in three lines::
+times per step). Compose a language-driven robot like this::
 
-    diagram, handles = build_language_diagram(scene, model)
-    simulator = Simulator(diagram); diagram.GetInputPort("instruction").FixValue(
-        simulator.get_mutable_context(), "go to the red box")
-    simulator.AdvanceTo(8.0)
+    diagram, handles = build_language_diagram(scene, model, replan_period=0.5)
+    simulator = handles.make_simulator(diagram)          # moving objects already glide
+    diagram.GetInputPort("instruction").FixValue(simulator.get_mutable_context(), "go to the red box")
+    status = advance_until_done(simulator, handles.planner)
+    print(status.state, status.message)                  # "done", or "failed" and why
+
+In your own diagram: `LanguageGrounder.AddToBuilder`, `ConstraintPlanner.AddToBuilder`,
+connect `grounder.constraints_output` to `planner.constraints_input`; read
+`planner.status_output` (a `PlannerStatus`) and `grounder.error_output` (tutorial 3).
 """
 from __future__ import annotations
 
@@ -527,6 +532,39 @@ def constant_constraints(builder: DiagramBuilder, constraints: Sequence[Constrai
     return src
 
 
+def make_simulator(diagram, parts):
+    """A `Simulator` of a diagram holding `add_scene_to_builder`'s parts, its context ready: the
+    scene's moving objects already glide at their velocities (no `set_initial_state` to write)."""
+    from pydrake.systems.analysis import Simulator
+
+    from drake_dcg.scene.build import set_initial_state
+
+    simulator = Simulator(diagram)
+    set_initial_state(parts, simulator.get_mutable_context())
+    return simulator
+
+
+def advance_until_done(simulator, planner: "ConstraintPlanner", *, settle_s: float = 0.5, cap_s: float = 60.0,
+                       step_s: float = 0.1, on_step=None) -> PlannerStatus:
+    """Advance until the planner's motion is over (`motion_done`) and `settle_s` more, or until
+    `cap_s`; `on_step(context)` runs after every step (to sample, print, ...). Returns the status."""
+    context = simulator.get_mutable_context()
+    pctx = planner.GetMyContextFromRoot(context)
+    simulator.Initialize()
+    while True:
+        t = context.get_time()
+        if t >= cap_s - 1e-9:
+            break
+        if planner.motion_done(pctx):
+            end = planner.plan_end_time(pctx)
+            if end is None or t >= end + settle_s - 1e-9:
+                break
+        simulator.AdvanceTo(min(t + step_s, cap_s))
+        if on_step is not None:
+            on_step(context)
+    return planner.status(pctx)
+
+
 @dataclass
 class LanguageDiagram:
     """Handles into the diagram of `build_language_diagram`."""
@@ -536,14 +574,26 @@ class LanguageDiagram:
     planner: ConstraintPlanner
     visualizer: Any = None
 
+    def make_simulator(self, diagram):
+        """`make_simulator(diagram, self.parts)`: moving objects already moving."""
+        return make_simulator(diagram, self.parts)
+
+    def status(self, root_context) -> PlannerStatus:
+        return self.planner.status(self.planner.GetMyContextFromRoot(root_context))
+
 
 def build_language_diagram(scene: Scene, model: Any, *, meshcat=None, replan_period: float | None = None,
                            options: PlannerOptions | None = None):
     """The simulated scene driven by words: instruction -> LanguageGrounder -> ConstraintPlanner -> robot.
 
     Returns (diagram, LanguageDiagram). The diagram exports the grounder's
-    "instruction" input and its "constraints" output. Give moving objects their
-    velocities with `scene.build.set_initial_state(handles.parts, context)`.
+    "instruction" input, its "constraints" and "grounder_error" outputs and the
+    planner's "status" (`PlannerStatus`). One way to run it::
+
+        diagram, handles = build_language_diagram(scene, model, replan_period=0.5)
+        simulator = handles.make_simulator(diagram)        # moving objects glide
+        diagram.GetInputPort("instruction").FixValue(simulator.get_mutable_context(), "go to the red box")
+        status = advance_until_done(simulator, handles.planner)   # "done", or "failed" with a message
     """
     from drake_dcg.scene.build import add_scene_to_builder
 
@@ -555,6 +605,8 @@ def build_language_diagram(scene: Scene, model: Any, *, meshcat=None, replan_per
     builder.Connect(grounder.constraints_output, planner.constraints_input)
     builder.ExportInput(grounder.instruction_input, "instruction")
     builder.ExportOutput(grounder.constraints_output, "constraints")
+    builder.ExportOutput(grounder.error_output, "grounder_error")
+    builder.ExportOutput(planner.status_output, "status")
     visualizer = None
     if meshcat is not None:
         from pydrake.geometry import MeshcatVisualizer

@@ -163,7 +163,8 @@ def test_path_window_detours_around_avoided_object():
     w = world_of(dict(robot="mobile_manipulator", robot_pose=[-2.2, 0.0, 0.0], objects=[
         dict(name="cone_1", type="cone", pose=[0.0, 0.2, 0.0]),
         dict(name="box_1", type="box", pose=[2.6, 0.0, 0.0])]))
-    cs = full(w, [C("proximity", "base", "box_1"), C("proximity", "base", "cone_1", "path", "inverted")])
+    # A stated distance (SPEC 8.1) replaces the 1.0 m default: "stay at least 2 m from the cone".
+    cs = full(w, [C("proximity", "base", "box_1"), C("proximity", "base", "cone_1", "path", "inverted", 2.0)])
     r = plan(w, cs)
     assert r.success, r.message
     cone = w.object("cone_1")

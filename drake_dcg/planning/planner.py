@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import sys
 import time
 from dataclasses import dataclass, field, replace
@@ -277,7 +278,52 @@ class _Problem:
         return q
 
     def seeds(self) -> list[np.ndarray]:
-        """Base poses around the targets of the terminal relations, nearest the start first."""
+        """Base poses around the targets of the terminal relations, nearest the start first; with two
+        or more facing relations, poses from the grid where the bearings to their objects agree
+        come first ("face the red box and face the green box": stand in line with both)."""
+        grid = self._grid_seeds()
+        several_facings = sum(1 for c in self.constraints if c.relation == "orientation" and c.window == "terminal") >= 2
+        own = self._target_seeds()
+        return grid + own if several_facings else own + grid
+
+    def _grid_seeds(self, count: int = 3) -> list[np.ndarray]:
+        """Base poses on the 5 cm grid of `conflicts` where the base relations hold, the facing
+        bearings agree best, nearest the start; yaw toward (or away from) the faced objects."""
+        from drake_dcg.planning.conflicts import _BASE_RELATIONS, _grid_feasible
+
+        base_cs = [c for c in self.constraints if c.parent == "base" and c.relation in _BASE_RELATIONS]
+        facing = [c for c in base_cs if c.relation == "orientation"]
+        if not base_cs:
+            return []
+        ok, xs, ys = _grid_feasible(self.tworld, base_cs, self.constraints)
+        if not ok.any():
+            return []
+        P = np.stack([xs, ys], axis=-1)[ok]
+        bearings = [np.arctan2(self.tworld.object(c.child).center[1] - P[:, 1],
+                               self.tworld.object(c.child).center[0] - P[:, 0]) + (0 if c.expression == "active"
+                                                                                   else math.pi)
+                    for c in facing]
+        spread = np.zeros(len(P))
+        for i in range(len(bearings)):
+            for j in range(i + 1, len(bearings)):
+                spread = np.maximum(spread, np.abs(np.angle(np.exp(1j * (bearings[i] - bearings[j])))))
+        start = np.array(self.world.robot_pose[:2])
+        score = spread + 0.05 * np.linalg.norm(P - start, axis=1)
+        qn = self.nominal_q()
+        seeds, used = [], []
+        for k in np.argsort(score):
+            p = P[k]
+            if any(np.linalg.norm(p - u) < 0.5 for u in used):
+                continue
+            used.append(p)
+            yaw = (float(np.angle(np.mean([np.exp(1j * b[k]) for b in bearings]))) if bearings
+                   else self.world.robot_pose[2])
+            seeds.append(self.bm.q_for(p[0], p[1], yaw, qn))
+            if len(seeds) == count:
+                break
+        return seeds
+
+    def _target_seeds(self) -> list[np.ndarray]:
         qn = self.nominal_q()
         targets = [self.tworld.object(c.child) for c in self.constraints if c.window == "terminal"
                    and c.expression == "active" and c.relation in ("proximity", "contact")]
@@ -369,7 +415,8 @@ def _readable(name: str) -> str:
     for raw, text in _SOLVER_NAMES.items():
         if name.startswith(raw):
             return text
-    return name
+    # Drake appends "[row]: lower <= value <= upper" (squared distances, cosines): the label says it.
+    return re.sub(r"\[\d+\]: .*$", "", name).strip()
 
 
 # -- the planner -------------------------------------------------------------------------
@@ -427,9 +474,46 @@ def _plan_stage(world, cs, options, q_start, v_start, *, stage: int | None = Non
         result = _plan_at(world, cs, 0.0, options, q_start, v_start, deadline=deadline)
     else:
         result = _plan_moving(world, cs, T_guess, options, q_start, v_start, deadline)
+        if not result.success:
+            blocker = _blocking_obstacle(world, cs, options, q_start, v_start)
+            if blocker:
+                result.message = f"{result.message}; {blocker}"
     result.solve_s = time.perf_counter() - t0
     result.constraints = tuple(cs)
     return result
+
+
+def _blocking_obstacle(world, cs, options, q_start, v_start) -> str | None:
+    """Why a set with moving objects failed, in words: plan again without the moving objects no
+    constraint names (obstacles); when that plans, name the first obstacle that crosses the
+    motion and when, as predicted ("moving cart crosses the motion at t=1.3 s near (1.5, -0.2)")."""
+    named = {c.child for c in cs if not c.is_implicit_collision}
+    obstacles = [n for n in prediction.moving_names(world) if n not in named]
+    if not obstacles:
+        return None
+    reduced = replace(world, objects=tuple(o for o in world.objects if o.name not in obstacles))
+    rest = [c for c in cs if c.child not in obstacles]
+    quick = replace(options, time_budget_s=min(options.time_budget_s, 3.0), max_attempts=2)
+    try:
+        free = _plan_at(reduced, rest, 0.0, quick, q_start, v_start) if not prediction.moving_names(reduced) else \
+            _plan_moving(reduced, rest, _duration_guess(reduced, rest), quick, q_start, v_start,
+                         time.perf_counter() + quick.time_budget_s)
+    except (ValueError, RuntimeError):
+        return None
+    if not free.success or free.end_pose is None:
+        return None
+    radius = 0.5 * math.hypot(*ROBOT_FOOTPRINTS.get(world.robot, (0.62, 0.62)))
+    ix, iy = free.joint_names.index("base_x"), free.joint_names.index("base_y")
+    for t in np.arange(0.0, free.duration_s + options.settle_s + 1e-9, 0.05):
+        q = free.positions(free.trajectory.start_time() + min(t, free.duration_s))
+        p = np.array([q[ix], q[iy]])
+        wt = prediction.predict_world(world, float(t))
+        for name in obstacles:
+            o = wt.object(name)
+            if o.footprint_distance(p) < radius + options.margins.collision_m:
+                return (f"moving {name} crosses the motion at t={t:.1f} s near ({p[0]:.1f}, {p[1]:.1f}), "
+                        f"and no motion found keeps clear of it")
+    return None
 
 
 def _plan_staged(world, cs, options, q_start, v_start) -> PlanResult:
