@@ -118,3 +118,101 @@ def frame_scene(meshcat, world: WorldModel) -> None:
     """Point a Meshcat replay's opening camera down at the whole scene."""
     camera, target = top_down_camera(world)
     meshcat.SetCameraPose(camera, target)
+
+
+STAGE_COLOURS = ("#4caf50", "#2196f3", "#ff9800", "#9c27b0", "#e91e63", "#795548")
+
+
+def plot_stages(scene, constraints: Sequence[Constraint], trajectory: dict | None, out: str | Path, *,
+                title: str | None = None, others: Sequence[Sequence[Constraint]] = ()) -> Path:
+    """A staged set (SPEC 8.2) and/or alternatives (8.3) from above: each stage's goal region in
+    its own colour, numbered by stage, with the objects where they were at that stage's end
+    (`trajectory["stage_ends"]`); the executed set's path bold, the goal regions of the other
+    alternatives (`others`) faint and hatched; stage ends marked on the path."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Patch, Polygon
+
+    from drake_dcg.lexicon import load_lexicon
+    from drake_dcg.regions import stage_sets
+
+    world = WorldModel.from_scene(scene) if not isinstance(scene, WorldModel) else scene
+    lex = load_lexicon()
+    traj = trajectory or {}
+    t = np.asarray(traj.get("t", []), float)
+    base = np.asarray(traj.get("base", []), float)
+    ends = list(traj.get("stage_ends") or ([float(t[-1])] if len(t) else []))
+    x0, x1, y0, y1 = world.workspace
+    pts = np.array([o.pose[:2] for o in world.objects] + [world.robot_pose[:2]] + [b[:2] for b in base])
+    lo, hi = np.maximum(pts.min(axis=0) - 1.5, [x0, y0]), np.minimum(pts.max(axis=0) + 1.5, [x1, y1])
+    xs, ys = np.linspace(lo[0], hi[0], 300), np.linspace(lo[1], hi[1], 300)
+
+    def world_at(k):
+        """The objects where the trajectory had them at the end of stage k (as judged)."""
+        if not ends or not len(t) or not traj.get("objects"):
+            return world
+        i = int(np.argmin(np.abs(t - ends[min(k, len(ends)) - 1])))
+        from dataclasses import replace
+        return replace(world, objects=tuple(replace(o, pose=tuple(traj["objects"][o.name][i]))
+                                            if o.name in traj["objects"] else o for o in world.objects))
+
+    def region(w, cs):
+        return base_region_mask(w, cs, "terminal", xs, ys) & base_region_mask(w, cs, "path", xs, ys)
+
+    fig, ax = plt.subplots(figsize=(6.4, 6.4), dpi=110)
+    handles = []
+    for alt in others:
+        for k, cs in stage_sets(alt):
+            if any(c.parent == "base" and c.window == "terminal" and c.relation != "orientation" for c in cs):
+                ax.contourf(xs, ys, region(world_at(k or 1), cs).astype(float), levels=[0.5, 1.5],
+                            colors=["#9e9e9e"], alpha=0.15, hatches=["//"])
+    if others:
+        handles.append(Patch(facecolor="#9e9e9e", alpha=0.3, hatch="//", label="other alternatives"))
+    for k, cs in stage_sets(constraints):
+        colour = STAGE_COLOURS[((k or 1) - 1) % len(STAGE_COLOURS)]
+        if not any(c.parent == "base" and c.window == "terminal" and c.relation != "orientation" for c in cs):
+            continue  # a facing or gripper stage constrains no base position: nothing to shade
+        mask = region(world_at(k or 1), cs)
+        if not mask.any():
+            continue
+        ax.contourf(xs, ys, mask.astype(float), levels=[0.5, 1.5], colors=[colour], alpha=0.35)
+        iy, ix = np.nonzero(mask)
+        ax.annotate(str(k or 1), (xs[ix].mean(), ys[iy].mean()), ha="center", va="center", fontsize=11,
+                    fontweight="bold", color="white", bbox=dict(boxstyle="circle", fc=colour, ec="none"))
+        label = f"stage {k} goal" if k else ("executed alternative's goal" if others else "goal")
+        handles.append(Patch(facecolor=colour, alpha=0.5, label=label))
+    for o in world.objects:
+        rgba = lex.colors.get(o.color or "", (0.6, 0.6, 0.6, 1.0))
+        ax.add_patch(Polygon(geometry.rect_corners(o.pose, o.size), closed=True, facecolor=rgba[:3],
+                             edgecolor="black", lw=1.0))
+        ax.annotate(o.name, (o.pose[0], geometry.rect_corners(o.pose, o.size)[:, 1].max()), xytext=(0, 3),
+                    textcoords="offset points", ha="center", va="bottom", fontsize=8)
+        poses = np.asarray((traj.get("objects") or {}).get(o.name, []), float)
+        if len(poses) and np.linalg.norm(poses[-1, :2] - poses[0, :2]) > 0.05:
+            ax.plot(poses[:, 0], poses[:, 1], "--", color="grey", lw=1)
+    if len(base):
+        line, = ax.plot(base[:, 0], base[:, 1], "-", color="black", lw=2, label="robot base path")
+        handles.append(line)
+        for k, end in enumerate(ends, 1):
+            i = int(np.argmin(np.abs(t - end)))
+            ax.plot(base[i, 0], base[i, 1], "o", color=STAGE_COLOURS[(k - 1) % len(STAGE_COLOURS)], ms=7,
+                    markeredgecolor="black")
+    rx, ry, ryaw = world.robot_pose
+    handles.append(ax.plot(rx, ry, "ks", ms=8, label="robot start")[0])
+    ax.arrow(rx, ry, 0.35 * math.cos(ryaw), 0.35 * math.sin(ryaw), width=0.02, color="black")
+    ax.set_xlim(xs[0], xs[-1])
+    ax.set_ylim(ys[0], ys[-1])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(title or "goal regions by stage", fontsize=9)
+    ax.legend(handles=handles, loc="upper right", fontsize=7)
+    out = Path(out)
+    fmt = out.suffix.lower().lstrip(".") or "png"
+    try:
+        atomic_write(out, lambda f: fig.savefig(f, format=fmt))
+    finally:
+        plt.close(fig)
+    return out

@@ -31,7 +31,7 @@ def cmd_run(args) -> int:
     if args.constraints:
         scene = load_scene(args.scene)
         world = WorldModel.from_scene(scene)
-        constraints, out = _given_constraints(args, scene, world)
+        constraints, alternatives, out = _given_constraints(args, scene, world)
     else:
         if not args.instruction:
             raise CliError("run needs an INSTRUCTION, or --constraints FILE")
@@ -39,16 +39,20 @@ def cmd_run(args) -> int:
         print_grounding(args, grounding, world)
         out = grounding.to_json(world)
         constraints = [c for c, _ in grounding.constraints]
+        alternatives = [[c for c, _ in alt] for alt in grounding.alternatives] or None
     replay: dict[str, str] = {}
     outcome = run_constraints(scene, constraints, simulate_motion=not args.no_sim,
                               html=(lambda meshcat: replay.update(html=_replay_html(meshcat, world)))
                               if args.html else None,
-                              replan_period=args.replan)
+                              replan_period=args.replan, alternatives=alternatives)
     out.update(outcome.to_json())
+    if outcome.chosen is not None:  # SPEC 8.3: `constraints` is the executed alternative
+        out["constraints"] = out["alternatives"][outcome.chosen]
+        constraints = list(outcome.constraints)
     _report(args, out, outcome)
     failures = write_outputs([  # the record first: a plot or replay that fails must not cost it
         ("--json", args.json, lambda: write_json(out, args.json)),
-        ("--plot", args.plot, lambda: _write_plot(args, scene, constraints, out)),
+        ("--plot", args.plot, lambda: _write_plot(args, scene, constraints, out, outcome, alternatives)),
         ("--html", args.html if "html" in replay else None, lambda: atomic_write_text(args.html, replay["html"])),
     ])
     if args.plot and not any(f.startswith("could not write --plot") for f in failures):
@@ -69,21 +73,31 @@ def _given_constraints(args, scene, world):
     from drake_dcg.symbols import constraints_from_json, find_conflicts, with_implicit_constraints
 
     data = loads(read_text(args.constraints, CliError, "constraints file"), CliError, args.constraints)
-    given = constraints_from_json(data, args.constraints)
-    unknown = sorted({c.child for c in given} - set(scene.names))
+    # A list of lists is a list of alternative sets (SPEC 8.3), as `ground --json` writes them.
+    nested = isinstance(data, list) and len(data) >= 1 and all(isinstance(d, list) for d in data)
+    sets = [constraints_from_json(d, f"{args.constraints}[{i}]") for i, d in enumerate(data)] if nested \
+        else [constraints_from_json(data, args.constraints)]
+    unknown = sorted({c.child for given in sets for c in given} - set(scene.names))
     if unknown:
         raise CliError(f"{args.constraints}: constraint names '{unknown[0]}', which is not in the scene "
                        f"(objects: {', '.join(scene.names)})")
-    constraints = with_implicit_constraints(given, scene.names)
+    sets = [with_implicit_constraints(given, scene.names) for given in sets]
+    constraints = sets[0]
+    record = lambda cs: [dict(c.to_dict(), probability=1.0) for c in cs]  # noqa: E731
     out = {"schema_version": SCHEMA_VERSION, "instruction": args.instruction, "parse": None,
-           "constraints": [dict(c.to_dict(), probability=1.0) for c in constraints],
+           "constraints": record(constraints),
            "parse_ms": None, "inference_ms": None,
            "conflicts": [[c.to_dict() for c in g] for g in find_conflicts(constraints)],
            "scene": world.to_dict()}
+    if len(sets) >= 2:
+        out["alternatives"] = [record(cs) for cs in sets]
     say(args, f"constraints from {args.constraints} (implicit collision constraints added):")
-    for c in constraints:
-        say(args, f"  1.00  {c.describe()}")
-    return constraints, out
+    for i, cs in enumerate(sets):
+        if len(sets) >= 2:
+            say(args, f" alternative {i + 1}:")
+        for c in cs:
+            say(args, f"  1.00  {c.describe()}")
+    return constraints, (sets if len(sets) >= 2 else None), out
 
 
 def _report(args, out, outcome) -> None:
@@ -92,6 +106,8 @@ def _report(args, out, outcome) -> None:
         say(args, f"plan: {plan.get('duration_s', 0):.2f} s motion, solved in {plan.get('solve_s', 0):.2f} s")
     else:
         say(args, f"no admissible plan: {plan.get('message', 'solver failed')}")
+    for line in outcome.summary_lines():  # every alternative's outcome, replans, the motion's length
+        say(args, line)
     if "satisfied" in out and plan.get("success"):
         where = "simulated motion" if not args.no_sim else "planned motion"
         say(args, f"{where} satisfies every constraint: {'yes' if out['satisfied'] else 'NO'}")
@@ -99,9 +115,17 @@ def _report(args, out, outcome) -> None:
             say(args, f"  broken: {line}")
 
 
-def _write_plot(args, scene, constraints, out) -> None:
-    from drake_dcg.viz import plot_run
+def _write_plot(args, scene, constraints, out, outcome, alternatives) -> None:
+    from drake_dcg.symbols import stages_of
+    from drake_dcg.viz import plot_run, plot_stages
 
+    if stages_of(constraints) >= 2 or outcome.alternatives is not None:  # regions numbered, others faint
+        others = [cs for i, cs in enumerate(alternatives or []) if i != outcome.chosen]
+        what = "goal regions numbered by stage" if stages_of(constraints) >= 2 else "goal region"
+        what += ", other alternatives hatched" if others else ""
+        title = (f'"{args.instruction}": ' if args.instruction else "") + what
+        plot_stages(scene, constraints, out.get("trajectory"), args.plot, title=title, others=others)
+        return
     title = (f'"{args.instruction}": ' if args.instruction else "") + "goal region green, inadmissible grey"
     plot_run(scene, constraints, out.get("trajectory"), args.plot, title=title)
 
@@ -119,7 +143,7 @@ def register(sub) -> None:
                        epilog='examples:\n  drake-dcg run "move near the red box and the blue crate"\n'
                               '  drake-dcg run "approach the blue box" --scene moving --html replay.html\n'
                               '  drake-dcg run --constraints my_set.json --no-sim --json -\n\n'
-                              'a constraints file is a JSON list, e.g.\n'
+                              'a constraints file is a JSON list (a list of such lists: alternatives), e.g.\n'
                               '  [{"relation": "proximity", "parent": "base", "child": "red_box",\n'
                               '    "window": "terminal", "expression": "active"}]\n'
                               '("window" defaults to terminal, "expression" to active; the implicit\n'
