@@ -292,7 +292,7 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
             raise ValueError("simulate: replan_period needs the constraints to replan")
         planner = ConstraintPlanner.AddToBuilder(builder=builder, parts=parts, scene=scene,
                                                  replan_period=replan_period, initial_plan=plan_result,
-                                                 options=options)
+                                                 options=options, follow_moving=False)
         builder.Connect(constant_constraints(builder, constraints).get_output_port(), planner.constraints_input)
     else:
         if plan_result is None or plan_result.trajectory is None:

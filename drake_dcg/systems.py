@@ -233,7 +233,8 @@ class ConstraintPlanner(LeafSystem):
     - With `replan_period`, the current stage is replanned from the measured position and
       velocity every period while it runs (moving objects re-predicted); a replan from where the
       stage already holds keeps the robot there; after the motion, replanning goes on while an
-      object of the last stage keeps moving (a moving target is followed).
+      object of the last stage keeps moving (a moving target is followed; `follow_moving=False`
+      ends the motion with its last plan, as `run --replan` does).
     - A failed plan leaves the robot holding still, with the reason on `status`.
     - `motion_done(context)` says when the motion is over (done, or failed).
 
@@ -250,10 +251,11 @@ class ConstraintPlanner(LeafSystem):
 
     def __init__(self, *, plant, robot_instance, scene: Scene, replan_period: float | None = None,
                  check_period: float = 0.05, options: PlannerOptions | None = None,
-                 initial_plan: PlanResult | None = None):
+                 initial_plan: PlanResult | None = None, follow_moving: bool = True):
         super().__init__()
         from drake_dcg.scene.build import actuated_joint_names
 
+        self._follow_moving = follow_moving
         self._plant, self._robot, self._scene = plant, robot_instance, scene
         self._options = options or PlannerOptions()
         self._replan_period = replan_period
@@ -374,7 +376,8 @@ class ConstraintPlanner(LeafSystem):
         if stage > K:
             if st.state != "done":
                 st.state, st.done_time, changed = "done", st.start_time + st.rel_ends[-1], True
-            if self._replan_period and self._chasing(st, x) and t - st.last_plan_time >= self._replan_period - 1e-9:
+            if (self._replan_period and self._follow_moving and t - st.last_plan_time >= self._replan_period - 1e-9
+                    and self._chasing(st, x)):
                 result = self._stage_plan(st, K, x, t, keep_on_failure=True)
                 st.last_plan_time = t
                 if result.success and not result.holds_at_start:
@@ -504,11 +507,11 @@ class ConstraintPlanner(LeafSystem):
     @staticmethod
     def AddToBuilder(*, builder: DiagramBuilder, parts, scene: Scene, replan_period: float | None = None,
                      options: PlannerOptions | None = None, initial_plan: PlanResult | None = None,
-                     ) -> "ConstraintPlanner":
+                     follow_moving: bool = True) -> "ConstraintPlanner":
         """Add a planner reading `parts.plant`'s state and driving the robot's desired-state port."""
         planner = builder.AddSystem(ConstraintPlanner(plant=parts.plant, robot_instance=parts.robot_instance,
                                                       scene=scene, replan_period=replan_period, options=options,
-                                                      initial_plan=initial_plan))
+                                                      initial_plan=initial_plan, follow_moving=follow_moving))
         planner.set_name("constraint_planner")
         builder.Connect(parts.plant.get_state_output_port(), planner.plant_state_input)
         builder.Connect(planner.desired_state_output, parts.desired_state_input_port)

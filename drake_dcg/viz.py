@@ -192,6 +192,8 @@ def plot_stages(scene, constraints: Sequence[Constraint], trajectory: dict | Non
         poses = np.asarray((traj.get("objects") or {}).get(o.name, []), float)
         if len(poses) and np.linalg.norm(poses[-1, :2] - poses[0, :2]) > 0.05:
             ax.plot(poses[:, 0], poses[:, 1], "--", color="grey", lw=1)
+            ax.add_patch(Polygon(geometry.rect_corners(poses[-1], o.size), closed=True, fill=False,
+                                 edgecolor=rgba[:3], ls="--", lw=1.5))
     if len(base):
         line, = ax.plot(base[:, 0], base[:, 1], "-", color="black", lw=2, label="robot base path")
         handles.append(line)

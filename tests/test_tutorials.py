@@ -31,7 +31,8 @@ def nonempty(path: Path) -> bool:
 def test_every_tutorial_is_listed_and_documented():
     scripts = sorted(p.name for p in TUTORIALS.glob("[0-9][0-9]_*.py"))
     assert scripts == ["01_parse_and_ground.py", "02_plan_and_simulate.py", "03_compose_in_a_diagram.py",
-                       "04_corpus_train_eval.py", "05_extend_vocabulary.py", "06_transfer_to_youbot.py"]
+                       "04_corpus_train_eval.py", "05_extend_vocabulary.py", "06_transfer_to_youbot.py",
+                       "07_stages_and_alternatives.py"]
     readme = (TUTORIALS / "README.md").read_text(encoding="utf-8")
     for name in scripts:
         assert name in readme
@@ -76,8 +77,21 @@ def test_03_compose_in_a_diagram(tmp_path, capsys, monkeypatch):
     out = run_tutorial("03_compose_in_a_diagram.py", tmp_path, capsys, monkeypatch)
     assert "base within 0.8 m of blue_crate at the end" in out
     assert "robot ends near the moving target: True" in out
+    assert "grounder error: none" in out and "planner status: tracking" in out  # still following the crate
     assert out.count(" ok     solved") >= 2  # it replanned while the crate moved
     assert nonempty(tmp_path / "replay.html") and nonempty(tmp_path / "plot.png")
+
+
+@pytest.mark.slow
+def test_07_stages_and_alternatives(tmp_path, capsys, monkeypatch):
+    out = run_tutorial("07_stages_and_alternatives.py", tmp_path, capsys, monkeypatch)
+    assert "2 alternatives of 3 stages" in out and "<- executed" in out
+    assert "planner status: done" in out and "every stage satisfied: True" in out
+    for k in (1, 2, 3):
+        assert f"stage {k} from t=" in out
+    doc = json.loads((tmp_path / "run.json").read_text())
+    assert len(doc["trajectory"]["stage_ends"]) == 3 and doc["chosen"] in (0, 1)
+    assert nonempty(tmp_path / "plot.png") and nonempty(tmp_path / "replay.html")
 
 
 def test_04_corpus_train_eval(tmp_path, capsys, monkeypatch):

@@ -13,6 +13,10 @@ What you will learn:
   - that grounding and planning run in Drake events, so a moving object is
     re-predicted and the motion replanned while the simulation runs: the
     robot ends near the blue crate although the crate glides at 0.4 m/s,
+  - what the diagram tells you: the planner's `status` port (planning,
+    tracking, done, or failed with the reason; the active stage) and the
+    grounder's `error` port; `make_simulator` starts the moving objects
+    gliding, `advance_until_done` runs until the planner says the motion is over,
   - how to record a Meshcat replay and read poses from the plant's context.
 
 Run it:
@@ -28,16 +32,15 @@ from dataclasses import replace
 from pathlib import Path
 
 from pydrake.geometry import Meshcat, MeshcatVisualizer
-from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_dcg.geometry import rect_distance
 from drake_dcg.inference import load_model
 from drake_dcg.resources import default_model_dir, scene_path
-from drake_dcg.scene.build import add_scene_to_builder, set_initial_state
+from drake_dcg.scene.build import add_scene_to_builder
 from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import PROXIMITY_BASE_ACTIVE_M
-from drake_dcg.systems import ConstraintPlanner, LanguageGrounder
+from drake_dcg.systems import ConstraintPlanner, LanguageGrounder, advance_until_done, make_simulator
 from drake_dcg.viz import plot_run
 
 INSTRUCTION = "go to the blue crate"
@@ -73,9 +76,8 @@ def main(argv: list[str] | None = None) -> None:
     visualizer = MeshcatVisualizer.AddToBuilder(builder, parts.scene_graph, meshcat)
     diagram = builder.Build()
 
-    simulator = Simulator(diagram)
+    simulator = make_simulator(diagram, parts)  # the moving crate already glides
     context = simulator.get_mutable_context()
-    set_initial_state(parts, context)  # give the moving crate its velocity
     diagram.GetInputPort("instruction").FixValue(context, INSTRUCTION)
     plant = parts.plant
     plant_context = plant.GetMyContextFromRoot(context)
@@ -95,15 +97,13 @@ def main(argv: list[str] | None = None) -> None:
             trajectory["objects"][o.name].append([*X_WO.translation()[:2],
                                                   X_WO.rotation().ToRollPitchYaw().yaw_angle()])
 
-    def run_until_done(cap_s: float) -> None:
-        """Advance until the current plan (which the replanner may stretch) has ended, plus 0.5 s."""
-        while True:
-            end = planner.plan_end_time(planner_context)
-            t = context.get_time()
-            if (end is not None and t >= end + 0.5) or t >= cap_s:
-                return
-            simulator.AdvanceTo(min(t + 0.1, cap_s))
-            sample()
+    def run_until_done(cap_s: float):
+        """Advance until the planner says the motion is over (it keeps replanning while the crate
+        moves), plus 0.5 s, sampling as it goes; returns the planner's status."""
+        status = advance_until_done(simulator, planner, settle_s=0.5, cap_s=cap_s, on_step=lambda _: sample())
+        print(f"planner status: {status.state} (stage {status.stage} of {status.stages}, "
+              f"{status.replans} replans){': ' + status.message if status.failed else ''}")
+        return status
 
     visualizer.StartRecording()
     simulator.Initialize()
@@ -113,7 +113,12 @@ def main(argv: list[str] | None = None) -> None:
     print(f"\nThe grounder turned '{spec.instruction}' into:")
     for c, p in zip(spec.constraints, spec.probabilities):
         print(f"  p={p:.3f}  {c.describe()}")
-    run_until_done(cap_s=20.0)
+    error = grounder.error_output.Eval(grounder_context)  # "" when the words were understood
+    print(f"grounder error: {error or 'none'}")
+    print(f"planner status now: {planner.status_output.Eval(planner_context).state}")
+    # The crate never stops in this scene, so the planner would follow it to the workspace's edge:
+    # watch it for a while (the status then still says "tracking").
+    run_until_done(cap_s=8.0 if args.test else 16.0)
 
     state = planner.planner_state(planner_context)
     print(f"\nThe planner planned {state.plans} times while the crate moved (replanning every 0.5 s):")
