@@ -9,6 +9,14 @@ sampled scenes (seeded) with a "go near one object" set, `--robot youbot`
 runs every case on the youBot (the transfer platform).
 
     drake-dcg bench planning [--cases F] [--robot R] [--random N] [--no-sim] [--json F]
+    drake-dcg bench planning --schema2 N [--json F]
+
+`--schema2 N` plans (without simulating) over N sampled scenes of four
+objects a single goal (near one object), a three-stage set (near A, then face
+B, then near C) and four alternatives (near any one of the four), and reports
+each stage's median solve time, the alternatives' wall time in one process and
+in worker processes, all as ratios to the single-goal median of the same run
+(the target: a stage's median solve <= 0.3 s).
 """
 from __future__ import annotations
 
@@ -42,6 +50,46 @@ def _jobs(args):
             yield f"random-{seed:03d}", scene, cs
 
 
+def schema2_sweep(n: int, robot: str | None = None) -> dict:
+    """Staged and alternative sets against single goals in the same scenes (module docstring)."""
+    from drake_dcg.planning.alternatives import plan_alternatives
+    from drake_dcg.planning.planner import plan
+    from drake_dcg.scene.sampler import sample_scene
+    from drake_dcg.world import WorldModel
+
+    single, stage, staged_ok, alt_wall, alt_par, alt_ok = [], [], [], [], [], []
+    for seed in range(n):
+        scene = sample_scene(1000 + seed, 4, robot=robot or "mobile_manipulator", robot_pose=(0.0, 0.0, 0.0))
+        world = WorldModel.from_scene(scene)
+        a, b, c, d = (o.name for o in scene.objects[:4])
+        full = lambda cs: with_implicit_constraints(cs, scene.names)  # noqa: E731
+        r = plan(world, full([Constraint("proximity", "base", a)]))
+        single.append(r.solve_s)
+        staged = plan(world, full([Constraint("proximity", "base", a, stage=1),
+                                   Constraint("orientation", "base", b, stage=2),
+                                   Constraint("proximity", "base", c, stage=3)]))
+        staged_ok.append(staged.success)
+        stage += [s.solve_s for s in staged.stages if s.success]
+        alts = [full([Constraint("proximity", "base", x)]) for x in (a, b, c, d)]
+        ap = plan_alternatives(world, alts, workers=1)
+        alt_wall.append(ap.wall_s)
+        alt_ok.append(ap.success)
+        alt_par.append(plan_alternatives(world, alts).wall_s)
+        print(f"schema2 seed {seed}: single {r.solve_s:.3f} s, stages "
+              f"{[round(s.solve_s, 3) for s in staged.stages]} ({'ok' if staged.success else staged.message[:60]}), "
+              f"4 alternatives {ap.wall_s:.3f} s in one process, {alt_par[-1]:.3f} s in workers", flush=True)
+    base = statistics.median(single)
+    med_stage = statistics.median(stage) if stage else float("nan")
+    return {"n": n, "single_median_solve_s": base, "stage_median_solve_s": med_stage,
+            "stage_to_single_ratio": med_stage / base, "staged_success_rate": sum(staged_ok) / n,
+            "alternatives4_median_wall_s": statistics.median(alt_wall),
+            "alternatives4_to_single_ratio": statistics.median(alt_wall) / base,
+            "alternatives4_workers_median_wall_s": statistics.median(alt_par),
+            "alternatives4_workers_to_single_ratio": statistics.median(alt_par) / base,
+            "alternatives_success_rate": sum(alt_ok) / n,
+            "stage_target_met": med_stage <= 0.3}
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cases", type=Path, default=DEFAULT_CASES)
@@ -51,7 +99,15 @@ def main(argv=None) -> int:
     ap.add_argument("--no-sim", action="store_true", help="judge the planned motion instead of simulating")
     ap.add_argument("--replan", type=float, default=None, metavar="S", help="replan every S seconds")
     ap.add_argument("--json", type=Path, default=None, help="write per-case rows and the summary")
+    ap.add_argument("--schema2", type=int, default=0, metavar="N",
+                    help="instead: staged and alternative sets over N sampled scenes (ratios to single goals)")
     args = ap.parse_args(argv)
+    if args.schema2:
+        summary = schema2_sweep(args.schema2, args.robot)
+        print(json.dumps(summary, indent=2))
+        if args.json:
+            args.json.write_text(json.dumps({"schema2": summary}, indent=2) + "\n", encoding="utf-8")
+        return 0 if summary["stage_target_met"] else 1
     if not args.cases.exists():
         print(f"cases file not found: {args.cases} (run from a checkout or pass --cases)", file=sys.stderr)
         return 2
