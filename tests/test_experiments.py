@@ -11,7 +11,8 @@ from drake_dcg.world import WorldModel
 
 
 def test_registry_names_every_experiment():
-    assert set(REGISTRY) == {"corpora", "accuracy", "runtime", "evaluations", "conjunction", "transfer", "dynamic"}
+    assert set(REGISTRY) == {"corpora", "accuracy", "runtime", "evaluations", "conjunction", "transfer", "dynamic",
+                             "sequences"}
     with pytest.raises(ExperimentError, match="unknown experiment 'speed'"):
         run("speed", "/nonexistent")
 
@@ -83,3 +84,13 @@ def test_accuracy_tables_put_the_paper_beside_ours(tmp_path):
     assert data["table_ii"]["dcg"]["train"] == 1.0 and data["table_iii"]["dcg"]["dev"] == 1.0
     assert "88.54 %" in md and "76.74 %" in md  # the paper's Table II and III figures
     assert (tmp_path / "accuracy.png").stat().st_size > 1000
+
+
+@pytest.mark.slow
+def test_sequences_plan_each_stage_count(tmp_path):
+    run("sequences", tmp_path, quick=True)
+    data = json.loads((tmp_path / "sequences.json").read_text())
+    assert sorted(data["stages"]) == ["1", "2"]
+    for d in data["stages"].values():
+        assert d["satisfied_rate"] == 1.0 and d["plan_s_per_stage_median"] > 0
+    assert (tmp_path / "sequences.png").exists() and "stages K" in (tmp_path / "sequences.md").read_text()

@@ -22,6 +22,7 @@ REGISTRY = {
     "conjunction": "conjunction",
     "transfer": "transfer",
     "dynamic": "dynamic",
+    "sequences": "sequences",
 }
 
 __all__ = ["REGISTRY", "run", "ExperimentError"]
