@@ -1,5 +1,11 @@
 """Test cases in SPEC section 7's JSON Lines format: loading with errors that
-name the line and field. Corpora add phrase annotations to the same shape."""
+name the line and field. Corpora add phrase annotations to the same shape.
+
+A case holds either `constraints` (one expected set) or, by SPEC section 8.3,
+`alternatives` (a list of expected sets, any of which is right);
+`Case.alternatives` always gives the list and `Case.constraints` its first set.
+`iter_cases` streams (a 50 MB file is never held whole); `count_cases` counts
+the lines to come, for a progress bar."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -23,6 +29,11 @@ class Case:
     constraints: tuple[Constraint, ...]
     raw: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
     line: int = 0
+    alternatives: tuple[tuple[Constraint, ...], ...] = ()
+
+    def __post_init__(self):
+        if not self.alternatives:
+            object.__setattr__(self, "alternatives", (tuple(self.constraints),))
 
 
 def iter_cases(path: str | Path) -> Iterator[Case]:
@@ -33,9 +44,11 @@ def iter_cases(path: str | Path) -> Iterator[Case]:
         where = f"{path}:{n}"
         if not isinstance(d, dict):
             raise CaseFormatError(f"{where}: a case must be a JSON object")
-        for key in ("id", "scene", "instruction", "constraints"):
+        for key in ("id", "scene", "instruction"):
             if key not in d:
                 raise CaseFormatError(f"{where}: field '{key}' is missing")
+        if "constraints" not in d and "alternatives" not in d:
+            raise CaseFormatError(f"{where}: field 'constraints' is missing (or 'alternatives', a list of sets)")
         try:
             if isinstance(d["scene"], str):
                 scene_file = (path.parent / d["scene"]).resolve()
@@ -44,13 +57,31 @@ def iter_cases(path: str | Path) -> Iterator[Case]:
                 scene = scenes[scene_file]
             else:
                 scene = parse_scene(d["scene"], "inline scene")
-            constraints = tuple(constraints_from_json(d["constraints"], "constraints"))
+            alternatives = _expected_sets(d)
         except (SceneError, ConstraintFormatError) as e:
             raise CaseFormatError(f"{where}: {e}") from None
-        unknown = sorted({c.child for c in constraints} - set(scene.names))
+        unknown = sorted({c.child for s in alternatives for c in s} - set(scene.names))
         if unknown:
             raise CaseFormatError(f"{where}: constraints name '{unknown[0]}', which is not in the scene")
-        yield Case(str(d["id"]), scene, str(d["instruction"]), constraints, d, n)
+        yield Case(str(d["id"]), scene, str(d["instruction"]), alternatives[0], d, n, alternatives)
+
+
+def _expected_sets(d: dict[str, Any]) -> tuple[tuple[Constraint, ...], ...]:
+    if "constraints" in d:
+        return (tuple(constraints_from_json(d["constraints"], "constraints")),)
+    alts = d["alternatives"]
+    if not isinstance(alts, list) or not alts:
+        raise ConstraintFormatError("alternatives: expected a non-empty JSON list of constraint lists")
+    return tuple(tuple(constraints_from_json(a, f"alternatives[{i}]")) for i, a in enumerate(alts))
+
+
+def count_cases(path: str | Path) -> int:
+    """The number of non-blank lines (cases to come), read in blocks without parsing them."""
+    n = 0
+    with open(path, "rb") as f:
+        for line in f:
+            n += bool(line.strip())
+    return n
 
 
 def load_cases(path: str | Path) -> list[Case]:
