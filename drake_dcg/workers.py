@@ -82,23 +82,27 @@ def engine_name(workers: int, ray: str | None) -> str:
 
 def run_tasks(fn: Callable[[Any, Any], Any], tasks: Iterable[Any], *, setup: Callable[[Any], Any] | None = None,
               setup_arg: Any = None, workers: int = 1, ray: str | None = None, retries: int = 1,
-              on_event: EventHook | None = None) -> Iterator[Outcome]:
+              on_event: EventHook | None = None, indexed: bool = False) -> Iterator[Outcome]:
     """Outcomes of fn(state, task) for each task, in completion order (each carries its input index).
+
+    With `indexed`, `tasks` yields (index, task) pairs and outcomes carry those indices (a
+    resumed run skips finished tasks but keeps their numbering).
 
     `tasks` is consumed lazily: no more tasks are taken than there are idle workers, so a
     long or streamed input is never held in memory. Close the generator (or let it finish)
     to stop the workers; an exception in the caller's loop stops them too.
     """
+    pairs = iter(tasks) if indexed else enumerate(tasks)
     if ray:
         engine: _Engine = _RayEngine(ray, workers if workers > 1 else None, setup, setup_arg, fn)
     elif workers > 1:
         engine = _LocalEngine(workers, setup, setup_arg, fn)
     else:
-        yield from _serial(fn, tasks, setup, setup_arg, on_event)
+        yield from _serial(fn, pairs, setup, setup_arg, on_event)
         return
     try:
         engine.start()
-        yield from _schedule(engine, enumerate(tasks), retries, on_event)
+        yield from _schedule(engine, pairs, retries, on_event)
     finally:
         engine.close()
 
@@ -120,9 +124,9 @@ def describe_error(e: BaseException) -> str:
     return f"{type(e).__name__}: {e}"
 
 
-def _serial(fn, tasks, setup, setup_arg, on_event) -> Iterator[Outcome]:
+def _serial(fn, pairs, setup, setup_arg, on_event) -> Iterator[Outcome]:
     state = setup(setup_arg) if setup is not None else None
-    for i, task in enumerate(tasks):
+    for i, task in pairs:
         if on_event:
             on_event("start", i, os.getpid())
         try:
@@ -384,18 +388,9 @@ class _RayEngine(_Engine):
         self._start_failures = 0
 
     def start(self) -> None:
-        import logging
-
         ray = self._ray
-        quiet = dict(include_dashboard=False, log_to_driver=False, logging_level=logging.WARNING,
-                     configure_logging=True)
-        if ray.is_initialized():
-            pass  # the caller's own Ray session: use it as it is, leave it running
-        elif self._address == "local":
-            ray.init(num_cpus=self._n or os.cpu_count() or 1, object_store_memory=200 * 1024 ** 2, **quiet)
-            self._started_here = True
-        else:
-            ray.init(address=self._address, **quiet)
+        if not ray.is_initialized():  # else: the caller's own Ray session, used as it is and left running
+            start_ray(self._address, self._n)
             self._started_here = True
         cpus = int(ray.cluster_resources().get("CPU", 1))
         self.slots = max(1, self._n or cpus)
@@ -472,9 +467,32 @@ class _RayEngine(_Engine):
                 except Exception:  # already gone
                     pass
         if self._started_here:
-            ray.shutdown()
+            stop_ray()
+
+
+def start_ray(address: str, cpus: int | None = None) -> None:
+    """Connect to Ray: "local" starts a private instance here with `cpus` CPUs (default: every
+    core); "auto" or an address joins a running cluster. Quiet: no dashboard, warnings only."""
+    import logging
+
+    ray = import_ray()
+    quiet = dict(include_dashboard=False, log_to_driver=False, logging_level=logging.WARNING)
+    if address == "local":
+        ray.init(num_cpus=cpus or os.cpu_count() or 1, object_store_memory=200 * 1024 ** 2, **quiet)
+    else:
+        ray.init(address=address, **quiet)
+
+
+def stop_ray() -> None:
+    """Disconnect; a private instance started by start_ray("local") stops with its processes."""
+    ray = import_ray()
+    if ray.is_initialized():
+        ray.shutdown()
 
 
 def _first_line(e: BaseException) -> str:
-    text = str(e).strip().splitlines()
-    return text[0] if text else type(e).__name__
+    """The head of a Ray error, and its root cause (Ray puts that on the last line)."""
+    text = [line.strip() for line in str(e).strip().splitlines() if line.strip()]
+    if not text:
+        return type(e).__name__
+    return text[0] if len(text) == 1 else f"{text[0]} ... {text[-1]}"

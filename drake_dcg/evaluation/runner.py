@@ -52,10 +52,10 @@ def check_cases(path: str | Path) -> list[str]:
     return [case.id for case in iter_cases(path)]
 
 
-def _tasks(path: Path, skip: set[int]) -> Iterator[CaseTask]:
+def _tasks(path: Path, skip: set[int]) -> Iterator[tuple[int, CaseTask]]:
     for i, case in enumerate(iter_cases(path)):
         if i not in skip:
-            yield CaseTask(i, case.id, case.instruction, case.scene, case.alternatives)
+            yield i, CaseTask(i, case.id, case.instruction, case.scene, case.alternatives)
 
 
 def run_eval(cases: str | Path, model_dir: str | Path | None = None, *, settings: RunSettings = RunSettings(),
@@ -93,7 +93,7 @@ def run_eval(cases: str | Path, model_dir: str | Path | None = None, *, settings
     try:
         outcomes = run_tasks(run_case, _tasks(cases, set(records)), setup=worker_setup, setup_arg=spec,
                              workers=settings.workers, ray=settings.ray, retries=settings.retries,
-                             on_event=on_event)
+                             on_event=on_event, indexed=True)
         with closing(outcomes):
             for o in outcomes:
                 rec = _record(o, ids)
