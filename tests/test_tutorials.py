@@ -51,7 +51,7 @@ def test_01_parse_and_ground(tmp_path, capsys, monkeypatch):
     assert "robot never touching yellow_chair all along the path" in out
     assert "UnknownWordError" in out and "elephant" in out
     doc = json.loads((tmp_path / "ground.json").read_text())
-    assert doc["schema_version"] == 1 and doc["instruction"] == "move near the red box and the blue crate"
+    assert doc["schema_version"] == 2 and doc["instruction"] == "move near the red box and the blue crate"
     explicit = {(c["relation"], c["parent"], c["child"]) for c in doc["constraints"] if c["parent"] != "robot"}
     assert explicit == {("proximity", "base", "red_box"), ("proximity", "base", "blue_crate")}
     assert nonempty(tmp_path / "scene_ambiguous.yaml")
@@ -116,7 +116,7 @@ def test_06_transfer_to_youbot(tmp_path, capsys, monkeypatch):
     out = run_tutorial("06_transfer_to_youbot.py", tmp_path, capsys, monkeypatch)
     assert "0 youbot examples in training" in out
     assert "robot youbot" in out
-    assert "grounded: base on the left of green_box at the end" in out
+    assert "grounded: base on green_box's own left side at the end" in out
     assert "satisfied: True" in out
     assert nonempty(tmp_path / "plot_1.png") and nonempty(tmp_path / "model" / "training.json")
     info = json.loads((tmp_path / "model" / "training.json").read_text())
