@@ -47,6 +47,10 @@ class RayUnavailable(ImportError):
     """`--ray` was asked for but the ray package is not installed (the CLI exits 2 with the hint)."""
 
 
+class RayConnectError(ValueError):
+    """`--ray ADDRESS` names no reachable Ray cluster."""
+
+
 class WorkerStartError(RuntimeError):
     """Workers could not start (their setup failed, or they died before taking any task)."""
 
@@ -74,14 +78,14 @@ Outcome = Done | Failed
 EventHook = Callable[[str, int, int | None], None]
 
 
-def engine_name(workers: int, ray: str | None) -> str:
+def engine_name(workers: int | None, ray: str | None) -> str:
     if ray:
         return f"ray:{ray}"
-    return "in-process" if workers <= 1 else "local"
+    return "in-process" if (workers or 1) <= 1 else "local"
 
 
 def run_tasks(fn: Callable[[Any, Any], Any], tasks: Iterable[Any], *, setup: Callable[[Any], Any] | None = None,
-              setup_arg: Any = None, workers: int = 1, ray: str | None = None, retries: int = 1,
+              setup_arg: Any = None, workers: int | None = 1, ray: str | None = None, retries: int = 1,
               on_event: EventHook | None = None, indexed: bool = False) -> Iterator[Outcome]:
     """Outcomes of fn(state, task) for each task, in completion order (each carries its input index).
 
@@ -93,9 +97,9 @@ def run_tasks(fn: Callable[[Any, Any], Any], tasks: Iterable[Any], *, setup: Cal
     to stop the workers; an exception in the caller's loop stops them too.
     """
     pairs = iter(tasks) if indexed else enumerate(tasks)
-    if ray:
-        engine: _Engine = _RayEngine(ray, workers if workers > 1 else None, setup, setup_arg, fn)
-    elif workers > 1:
+    if ray:  # workers None: one Ray worker per CPU of the cluster
+        engine: _Engine = _RayEngine(ray, workers, setup, setup_arg, fn)
+    elif (workers or 1) > 1:
         engine = _LocalEngine(workers, setup, setup_arg, fn)
     else:
         yield from _serial(fn, pairs, setup, setup_arg, on_event)
@@ -479,8 +483,12 @@ def start_ray(address: str, cpus: int | None = None) -> None:
     quiet = dict(include_dashboard=False, log_to_driver=False, logging_level=logging.WARNING)
     if address == "local":
         ray.init(num_cpus=cpus or os.cpu_count() or 1, object_store_memory=200 * 1024 ** 2, **quiet)
-    else:
+        return
+    try:
         ray.init(address=address, **quiet)
+    except (ConnectionError, RuntimeError, ValueError) as e:
+        raise RayConnectError(f"--ray {address}: no Ray cluster to join ({_first_line(e)}); start one with "
+                              f"'ray start --head' or use --ray local") from None
 
 
 def stop_ray() -> None:

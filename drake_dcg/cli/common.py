@@ -37,6 +37,8 @@ _BAD_INPUT = [
     ("drake_dcg.corpus.training", "TrainingError"), ("drake_dcg.corpus.splits", "SplitError"),
     ("drake_dcg.corpus.generator", "GenerationError"), ("drake_dcg.corpus.templates", "TemplateError"),
     ("drake_dcg.experiments.common", "ExperimentError"),
+    ("drake_dcg.evaluation.log", "LogError"), ("drake_dcg.workers", "RayUnavailable"),
+    ("drake_dcg.workers", "RayConnectError"),
 ]
 
 
@@ -97,6 +99,26 @@ def add_grounding_options(p) -> None:
     p.add_argument("--model", help=MODEL_HELP)
     p.add_argument("--json", metavar="F", help="write SPEC section 6 JSON to F ('-' for stdout)")
     p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+
+
+def add_scale_options(p, default_workers: int = 1) -> None:
+    """--workers / --ray: where the expensive per-item work runs (drake_dcg.workers)."""
+    p.add_argument("--workers", type=positive_int, default=None, metavar="N",
+                   help=f"worker processes on this machine (default {default_workers}); with --ray, "
+                        f"Ray workers (default: one per CPU of the cluster)")
+    p.add_argument("--ray", metavar="ADDRESS",
+                   help="run on Ray: 'local' starts a private Ray here, 'auto' joins the running cluster "
+                        "(ray start --head), or a cluster address; needs pip install 'drake_dcg[ray]'")
+    p.set_defaults(default_workers=default_workers)
+
+
+def scale_options(args) -> dict:
+    """The keyword arguments `workers=`, `ray=` that the library functions take."""
+    ray = getattr(args, "ray", None)
+    if ray is not None and not ray.strip():
+        raise CliError("--ray: empty address (use local, auto or a cluster address)")
+    workers = args.workers if args.workers is not None else (None if ray else args.default_workers)
+    return {"workers": workers, "ray": ray}
 
 
 # -- inputs ------------------------------------------------------------------

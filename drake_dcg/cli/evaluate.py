@@ -1,18 +1,54 @@
-"""`drake-dcg eval`: exact-set accuracy of a model on a cases file."""
+"""`drake-dcg eval`: exact-set accuracy of a model on a cases file, and with `--run` the
+end-to-end verdict of every case (ground, plan, simulate, judge) on local workers or Ray."""
 from __future__ import annotations
 
-from drake_dcg.cli.common import EXIT_OK, MODEL_HELP, RAW, CliError, check_output_path, load_model, say, write_json
+import sys
+from pathlib import Path
+
+from drake_dcg.cli.common import (
+    EXIT_INTERRUPTED, EXIT_OK, MODEL_HELP, RAW, CliError, add_scale_options, check_output_path, load_model,
+    say, scale_options, write_json)
 
 
 def cmd_eval(args) -> int:
-    from drake_dcg.cases import load_cases
+    check_output_path(args.json, "--json")
+    for flag, value in (("--log", args.log), ("--resume", args.resume)):
+        check_output_path(value, flag)
+    _refuse_overwriting_the_cases(args)
+    if not args.run:
+        used = [f for f, v in (("--workers", args.workers), ("--ray", args.ray), ("--log", args.log),
+                               ("--resume", args.resume)) if v is not None]
+        if used:
+            raise CliError(f"{used[0]} runs cases end to end: add --run (without it, eval only grounds)")
+        return _ground_only(args)
+    if args.log and args.resume:
+        raise CliError("--log starts a new log, --resume continues one: give one of them")
+    return _run(args)
+
+
+def _refuse_overwriting_the_cases(args) -> None:
+    cases = Path(args.cases)
+    for flag, value in (("--json", args.json), ("--log", args.log)):
+        if value and value != "-" and cases.exists() and Path(value).exists() and Path(value).samefile(cases):
+            raise CliError(f"{flag} {value} is the cases file: choose another output")
+    if args.resume and cases.exists() and Path(args.resume).exists() and Path(args.resume).samefile(cases):
+        raise CliError(f"--resume {args.resume} is the cases file, not a log of a run")
+
+
+def _ground_only(args) -> int:
+    """Grounding accuracy, streaming the file (a progress bar on a terminal)."""
+    from drake_dcg.cases import count_cases, iter_cases
     from drake_dcg.inference.evaluate import evaluate
 
-    check_output_path(args.json, "--json")
-    cases = load_cases(args.cases)
-    if not cases:
+    n = count_cases(args.cases)
+    if not n:
         raise CliError(f"{args.cases}: no cases in the file")
     model = load_model(args.model)
+    cases = iter_cases(args.cases)
+    if not args.quiet:
+        from tqdm import tqdm
+
+        cases = tqdm(cases, total=n, desc="eval", unit="case", file=sys.stderr, disable=None, leave=False)
     report = evaluate(model, cases)
     for case in report["cases"]:
         mark = "ok  " if case["correct"] else "FAIL"
@@ -23,11 +59,55 @@ def cmd_eval(args) -> int:
     return EXIT_OK
 
 
+def _run(args) -> int:
+    from drake_dcg.evaluation.runner import Interrupted, RunSettings, run_eval
+
+    if args.model and not Path(args.model).is_dir():
+        raise CliError(f"model folder not found: {args.model}")
+    settings = RunSettings(**scale_options(args))
+
+    def show(rec) -> None:
+        if rec.get("satisfied"):
+            say(args, f"ok   {rec['id']}")
+        else:
+            why = rec.get("error") or rec.get("failure") or "not satisfied"
+            say(args, f"FAIL {rec['id']}  (exit {rec.get('exit_code')}: {why})")
+
+    try:
+        report = run_eval(args.cases, args.model, settings=settings, log=args.log, resume=args.resume,
+                          progress=not args.quiet, on_result=show)
+    except Interrupted as e:
+        print(f"drake-dcg eval: {e}", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    t = report["times"]["total_s"] or {}
+    say(args, f"grounding accuracy {report['accuracy'] * 100:.1f} % ({report['correct']}/{report['n']}); "
+              f"end-to-end success {report['success_rate'] * 100:.1f} % ({report['satisfied']}/{report['n']})")
+    say(args, f"per case {t.get('median', 0):.2f} s median, {t.get('p90', 0):.2f} s 90th percentile; "
+              f"{report['cases_run']} cases in {report['wall_s']:.1f} s on {report['engine']['name']}"
+              + (f" ({report['cases_per_min']:.1f} cases/min)" if report["cases_per_min"] else ""))
+    if report["log"]:
+        say(args, f"log: {report['log']}")
+    if args.json:
+        write_json(report, args.json)
+    return EXIT_OK
+
+
 def register(sub) -> None:
-    p = sub.add_parser("eval", help="exact-set accuracy on a cases file (SPEC section 7)", formatter_class=RAW,
-                       epilog="examples:\n  drake-dcg eval cases.jsonl\n  drake-dcg eval cases.jsonl --json report.json")
+    p = sub.add_parser("eval", help="accuracy on a cases file (SPEC section 7); --run: end to end",
+                       formatter_class=RAW,
+                       epilog="examples:\n  drake-dcg eval cases.jsonl\n  drake-dcg eval cases.jsonl --json report.json\n"
+                              "  drake-dcg eval cases.jsonl --run --workers 2 --log run.jsonl\n"
+                              "  drake-dcg eval cases.jsonl --run --resume run.jsonl    # after Ctrl-C\n"
+                              "  drake-dcg eval cases.jsonl --run --ray local\n"
+                              "  drake-dcg eval cases.jsonl --run --ray auto           # a running cluster\n\n"
+                              "--run grounds, plans, simulates and judges every case: the motion must satisfy\n"
+                              "the case's expected set (any of its alternatives). See docs/scale.md.")
     p.add_argument("cases", help="a SPEC section 7 JSON Lines file (id, scene, instruction, constraints)")
     p.add_argument("--model", help=MODEL_HELP)
     p.add_argument("--json", metavar="F", help="write the report as JSON ('-' for stdout)")
-    p.add_argument("-q", "--quiet", action="store_true")
+    p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors (no progress bar)")
+    p.add_argument("--run", action="store_true", help="ground, plan, simulate and judge every case")
+    add_scale_options(p)
+    p.add_argument("--log", metavar="F", help="stream each finished case to this JSON Lines log (new file)")
+    p.add_argument("--resume", metavar="LOG", help="continue the run of LOG, skipping its finished cases")
     p.set_defaults(func=cmd_eval)

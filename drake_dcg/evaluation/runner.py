@@ -42,7 +42,7 @@ class Interrupted(KeyboardInterrupt):
 
 @dataclass(frozen=True)
 class RunSettings:
-    workers: int = 1
+    workers: int | None = 1   # None with ray: one worker per CPU of the cluster
     ray: str | None = None
     retries: int = 1
 
@@ -77,6 +77,8 @@ def run_eval(cases: str | Path, model_dir: str | Path | None = None, *, settings
         from drake_dcg.cases import CaseFormatError
 
         raise CaseFormatError(f"{cases}: no cases in the file")
+    if (settings.workers or 1) > 1 or settings.ray:
+        worker_setup(spec)  # a model that cannot load is bad input here, not a failure in every worker
     header = make_header(cases, file_digest(cases), spec.name, spec.digest, len(ids))
     runlog = None
     if resume is not None:
@@ -181,6 +183,8 @@ class _InOrder:
 def _bar(total: int, initial: int):
     from tqdm import tqdm
 
+    # disable=None: drawn on a terminal, silent in pipes and CI logs.
     return tqdm(total=total, initial=initial, desc="eval", unit="case", file=sys.stderr, dynamic_ncols=True,
+                disable=None,
                 bar_format="{desc}: {n_fmt}/{total_fmt} cases |{bar}| {postfix} [{elapsed} elapsed, "
                            "{remaining} left]")
