@@ -6,7 +6,8 @@ import argparse
 import json
 from pathlib import Path
 
-from drake_dcg.cli.common import EXIT_OK, RAW, CliError, check_output_folder, check_output_path, say
+from drake_dcg.cli.common import (
+    EXIT_OK, RAW, CliError, add_scale_options, check_output_folder, check_output_path, say, scale_options)
 
 
 # -- corpus ------------------------------------------------------------------
@@ -15,8 +16,8 @@ def cmd_corpus(args) -> int:
 
     check_output_path(args.out, "--out")
     out = Path(args.out)
-    path = generate(args.name, out, seed=args.seed, workers=args.workers, plan=args.plan, n=args.scenes,
-                    progress=not args.quiet)
+    path = generate(args.name, out, seed=args.seed, plan=args.plan, n=args.scenes, progress=not args.quiet,
+                    **scale_options(args))
     records = read_jsonl(path, validate=False)
     stats = corpus_stats(records)
     say(args, f"corpus {args.name}: {len(records)} examples written to {path}")
@@ -28,13 +29,14 @@ def cmd_corpus(args) -> int:
 def register_corpus(sub) -> None:
     p = sub.add_parser("corpus", help="generate a training corpus (seeded, reproducible)", formatter_class=RAW,
                        epilog="examples:\n  drake-dcg corpus generate B --out corpus_b.jsonl --workers 2\n"
-                              "  drake-dcg corpus generate A --out corpus_a.jsonl --seed 3")
+                              "  drake-dcg corpus generate A --out corpus_a.jsonl --seed 3\n"
+                              "  drake-dcg corpus generate B --out corpus_b.jsonl --plan --ray auto")
     csub = p.add_subparsers(dest="corpus_command", metavar="ACTION", required=True)
     g = csub.add_parser("generate", help="write corpus A (the paper's 384 examples) or B (>= 2000, wider)")
     g.add_argument("name", choices=["A", "B"], help="A: 8 templates x 16 scenes x 3 instructions; B: wider language")
     g.add_argument("--out", required=True, help="JSON Lines file to write (atomically)")
     g.add_argument("--seed", type=int, default=0, help="corpus seed (default 0); each item derives its own")
-    g.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
+    add_scale_options(g)
     g.add_argument("--scenes", type=int, help="generate only this many scenes (for quick tries)")
     g.add_argument("--plan", action="store_true", help="also plan every set; drop and log unplannable ones")
     g.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
@@ -96,7 +98,7 @@ def cmd_experiment(args) -> int:
     from drake_dcg.experiments import run
 
     check_output_folder(args.out, "--out")
-    md = run(args.name, args.out, quick=args.quick)
+    md = run(args.name, args.out, quick=args.quick, **scale_options(args))
     say(args, md.read_text(encoding="utf-8"))
     say(args, f"written to {md}")
     return EXIT_OK
@@ -104,18 +106,19 @@ def cmd_experiment(args) -> int:
 
 def register_experiment(sub) -> None:
     p = sub.add_parser("experiment", help="reproduce one of the paper's experiments", formatter_class=RAW,
-                       epilog="experiments: accuracy, runtime, evaluations, conjunction, transfer, dynamic, all\n\n"
+                       epilog="experiments: accuracy, runtime, evaluations, conjunction, transfer, dynamic, endtoend, all\n\n"
                               "examples:\n  drake-dcg experiment evaluations --out /tmp/exp\n"
                               "  drake-dcg experiment all --out docs")
     p.add_argument("name", help="experiment name, or all")
     p.add_argument("--out", required=True, help="folder for the markdown table, JSON figures and PNG plots")
     p.add_argument("--quick", action="store_true", help="small sizes, for a smoke run")
     p.add_argument("-q", "--quiet", action="store_true")
+    add_scale_options(p, default_workers=2)
     p.set_defaults(func=cmd_experiment)
 
 
 # -- bench -------------------------------------------------------------------
-BENCHMARKS = ["inference", "planning", "parse", "build"]
+BENCHMARKS = ["inference", "planning", "parse", "build", "eval"]
 
 
 def cmd_bench(args) -> int:

@@ -3,7 +3,8 @@ number beside ours), the numbers as JSON and PNG plots into an output folder.
 
 `run(name, out_dir, quick=False)` runs one experiment ("all" runs every one
 and writes `results.md` joining their tables). `quick` shrinks sizes for
-smoke tests. Corpora come from models/corpora (shipped) or are generated.
+smoke tests; `workers` / `ray` say where corpus generation and end-to-end
+runs go (drake_dcg.workers: local processes or a Ray address). Corpora come from models/corpora (shipped) or are generated.
 """
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ import importlib
 import time
 from pathlib import Path
 
-from drake_dcg.experiments.common import ExperimentError
+from drake_dcg.experiments.common import ExperimentError, scale
 
 # name -> module under drake_dcg.experiments (each has run(out_dir, *, quick) -> Path)
 REGISTRY = {
@@ -22,14 +23,20 @@ REGISTRY = {
     "conjunction": "conjunction",
     "transfer": "transfer",
     "dynamic": "dynamic",
+    "endtoend": "endtoend",
 }
 
 __all__ = ["REGISTRY", "run", "ExperimentError"]
 
 
-def run(name: str, out_dir: str | Path, *, quick: bool = False) -> Path:
+def run(name: str, out_dir: str | Path, *, quick: bool = False, workers: int | None = 2,
+        ray: str | None = None) -> Path:
     """Run experiment `name` (or "all") into out_dir; returns the markdown file written."""
-    out_dir = Path(out_dir)
+    with scale(workers, ray):
+        return _run(name, Path(out_dir), quick)
+
+
+def _run(name: str, out_dir: Path, quick: bool) -> Path:
     if name == "all":
         return _run_all(out_dir, quick)
     if name not in REGISTRY:
@@ -47,7 +54,7 @@ def _run_all(out_dir: Path, quick: bool) -> Path:
     for name in REGISTRY:
         t0 = time.perf_counter()
         try:
-            md = run(name, out_dir, quick=quick)
+            md = _run(name, out_dir, quick)
             parts.append(md.read_text(encoding="utf-8"))
             md.unlink()
             js = md.with_suffix(".json")

@@ -1,6 +1,7 @@
 """Shared pieces of the experiments: corpora on demand, model classes, timing, tables, plots."""
 from __future__ import annotations
 
+import contextlib
 import os
 import statistics
 import tempfile
@@ -17,6 +18,23 @@ DEV_CASES = "tests/data/cases/freeform.jsonl"
 
 class ExperimentError(ValueError):
     """An experiment that cannot run (unknown name, a missing model kind)."""
+
+
+# Where the experiments' expensive per-item work runs (corpus generation, end-to-end runs):
+# drake_dcg.workers' `workers` / `ray`, set for one `experiments.run` by `scale(...)`.
+SCALE: dict[str, Any] = {"workers": 2, "ray": None}
+
+
+@contextlib.contextmanager
+def scale(workers: int | None = 2, ray: str | None = None):
+    """Run the experiments inside on `workers` local processes or on Ray (`ray` address)."""
+    saved = dict(SCALE)
+    SCALE.update(workers=workers, ray=ray)
+    try:
+        yield
+    finally:
+        SCALE.clear()
+        SCALE.update(saved)
 
 
 def shipped_corpus(name: str) -> Path:
@@ -42,7 +60,7 @@ def generator_digest() -> str:
     return h.hexdigest()[:10]
 
 
-def corpus_path(name: str, out_dir: Path | None = None, *, n: int | None = None, workers: int = 2,
+def corpus_path(name: str, out_dir: Path | None = None, *, n: int | None = None, workers: int | None = None,
                 seed: int = 0) -> Path:
     """The shipped corpus file if there is one (full size), else generate it once into the cache.
 
@@ -54,7 +72,8 @@ def corpus_path(name: str, out_dir: Path | None = None, *, n: int | None = None,
     path = cache_dir() / (f"corpus_{name.lower()}_seed{seed}" + ("" if n is None else f"_n{n}")
                           + f"_{generator_digest()}.jsonl")
     if not path.exists():
-        generate(name, path, workers=workers, n=n, seed=seed, progress=False)
+        generate(name, path, workers=SCALE["workers"] if workers is None else workers, ray=SCALE["ray"],
+                 n=n, seed=seed, progress=False)
     return path
 
 
@@ -62,6 +81,18 @@ def dev_cases_path() -> Path:
     """The people-written dev cases (tests/data of a checkout)."""
     here = Path(__file__).resolve().parents[2] / DEV_CASES
     return here if here.exists() else Path(DEV_CASES)
+
+
+def end_to_end_case_files() -> list[Path]:
+    """Every case file the end-to-end experiment runs: tests/data/cases/*.jsonl of the checkout,
+    the shared cases beside it (../shared/cases), and the folders in DRAKE_DCG_CASES_DIRS."""
+    folders = [dev_cases_path().parent, Path(__file__).resolve().parents[3] / "shared" / "cases"]
+    folders += [Path(d) for d in os.environ.get("DRAKE_DCG_CASES_DIRS", "").split(os.pathsep) if d]
+    files: dict[Path, None] = {}
+    for folder in folders:
+        for f in sorted(folder.glob("*.jsonl")) if folder.is_dir() else []:
+            files[f.resolve()] = None
+    return list(files)
 
 
 def probe_case_files() -> list[Path]:
