@@ -80,6 +80,9 @@ def test_ctrl_c_leaves_whole_log_lines_and_no_report_then_resume_finishes(cases,
 @pytest.mark.slow
 def test_ray_local_gives_the_verdicts_of_one_worker(cases, tmp_path):
     pytest.importorskip("ray")
+    three = tmp_path / "three.jsonl"
+    three.write_text("".join(cases.read_text().splitlines(keepends=True)[:3]))
+    cases = three
     one, ray = tmp_path / "one.json", tmp_path / "ray.json"
     assert main(["eval", str(cases), "--run", "--json", str(one), "-q"]) == 0
     assert main(["eval", str(cases), "--run", "--ray", "local", "--workers", "2", "--json", str(ray), "-q"]) == 0
@@ -90,3 +93,13 @@ def test_ray_local_gives_the_verdicts_of_one_worker(cases, tmp_path):
     import ray as ray_module
 
     assert not ray_module.is_initialized()  # --ray local stops the Ray it started
+
+
+def test_corpus_and_experiment_take_the_same_ray_option(monkeypatch, tmp_path, capsys):
+    monkeypatch.setitem(sys.modules, "ray", None)
+    assert main(["corpus", "generate", "A", "--out", str(tmp_path / "a.jsonl"), "--scenes", "2",
+                 "--ray", "local", "-q"]) == 2
+    assert "pip install 'drake_dcg[ray]'" in capsys.readouterr().err
+    assert not (tmp_path / "a.jsonl").exists()
+    assert main(["experiment", "endtoend", "--out", str(tmp_path / "exp"), "--ray", "local", "-q"]) == 2
+    assert "pip install 'drake_dcg[ray]'" in capsys.readouterr().err

@@ -191,3 +191,19 @@ def test_cases_with_alternatives_load(cases_file):
     assert [len(c.alternatives) for c in cases] == [1, 1, 2, 1]
     assert all(c.constraints == c.alternatives[0] for c in cases)
     assert cases[2].alternatives[1][0] == Constraint("proximity", "base", "green_box")
+
+
+# -- the end-to-end experiment ------------------------------------------------------------------
+
+@pytest.mark.slow
+def test_endtoend_experiment_tables_every_case_file(cases_file, tmp_path, monkeypatch):
+    from drake_dcg.experiments import endtoend, run
+
+    monkeypatch.setattr(endtoend, "end_to_end_case_files", lambda: [cases_file])
+    md = run("endtoend", tmp_path, quick=True, workers=1).read_text()
+    assert "| cases | grounding accuracy | end-to-end success |" in md
+    assert "| 3 | 33.33 % | 66.67 % | 0: 2, 2: 1 |" in md  # the quick run: the first 3 cases
+    assert "unknown-word (exit 2)" in md
+    data = json.loads((tmp_path / "endtoend.json").read_text())
+    assert data["total"]["n"] == 3 and data["total"]["satisfied"] == 2
+    assert not (tmp_path / "endtoend_logs").exists()  # logs go once every file is done

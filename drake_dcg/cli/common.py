@@ -117,6 +117,10 @@ def scale_options(args) -> dict:
     ray = getattr(args, "ray", None)
     if ray is not None and not ray.strip():
         raise CliError("--ray: empty address (use local, auto or a cluster address)")
+    if ray:
+        from drake_dcg.workers import import_ray
+
+        import_ray()  # without the [ray] extra: exit 2 with the install hint, before any work
     workers = args.workers if args.workers is not None else (None if ray else args.default_workers)
     return {"workers": workers, "ray": ray}
 
