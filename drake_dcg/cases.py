@@ -75,6 +75,16 @@ def _expected_sets(d: dict[str, Any]) -> tuple[tuple[Constraint, ...], ...]:
     return tuple(tuple(constraints_from_json(a, f"alternatives[{i}]")) for i, a in enumerate(alts))
 
 
+def scene_files(path: str | Path) -> list[Path]:
+    """The scene files a cases file names (resolved), from its JSON alone: no scene is loaded."""
+    path = Path(path)
+    found: dict[Path, None] = {}
+    for _, d in iter_json_lines(path, CaseFormatError, "cases file"):
+        if isinstance(d, dict) and isinstance(d.get("scene"), str):
+            found[(path.parent / d["scene"]).resolve()] = None
+    return list(found)
+
+
 def count_cases(path: str | Path) -> int:
     """The number of non-blank lines (cases to come), read in blocks without parsing them."""
     n = 0

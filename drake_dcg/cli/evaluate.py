@@ -7,14 +7,14 @@ from pathlib import Path
 
 from drake_dcg.cli.common import (
     EXIT_INTERRUPTED, EXIT_OK, MODEL_HELP, RAW, CliError, add_scale_options, check_output_path, load_model,
-    say, scale_options, write_json)
+    model_files, refuse_overwriting, say, scale_options, write_json)
 
 
 def cmd_eval(args) -> int:
     check_output_path(args.json, "--json")
     for flag, value in (("--log", args.log), ("--resume", args.resume)):
         check_output_path(value, flag)
-    _refuse_overwriting_the_cases(args)
+    _refuse_overwriting_inputs(args)
     if not args.run:
         used = [f for f, v in (("--workers", args.workers), ("--ray", args.ray), ("--log", args.log),
                                ("--resume", args.resume)) if v is not None]
@@ -26,13 +26,14 @@ def cmd_eval(args) -> int:
     return _run(args)
 
 
-def _refuse_overwriting_the_cases(args) -> None:
-    cases = Path(args.cases)
-    for flag, value in (("--json", args.json), ("--log", args.log)):
-        if value and value != "-" and cases.exists() and Path(value).exists() and Path(value).samefile(cases):
-            raise CliError(f"{flag} {value} is the cases file: choose another output")
-    if args.resume and cases.exists() and Path(args.resume).exists() and Path(args.resume).samefile(cases):
-        raise CliError(f"--resume {args.resume} is the cases file, not a log of a run")
+def _refuse_overwriting_inputs(args) -> None:
+    """--json, --log and --resume (appended to) must name none of the inputs, nor each other."""
+    from drake_dcg.cases import scene_files
+
+    inputs = {"cases file": args.cases, "model file": model_files(args.model)}
+    if Path(args.cases).is_file():
+        inputs["scene file"] = scene_files(args.cases)
+    refuse_overwriting({"--json": args.json, "--log": args.log, "--resume": args.resume}, inputs)
 
 
 def _ground_only(args) -> int:
