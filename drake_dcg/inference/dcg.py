@@ -483,24 +483,31 @@ class DCG:
             except ExampleFormatError as e:  # annotations outside this model's symbol space
                 self.fit_skipped_.append((ex.id, str(e)))
                 continue
-            context = [v if v is not None else (() if i.kind == "VP" else frozenset()) for v, i in zip(gold, infos)]
-            for info in infos:
-                if info.kind is None or gold[info.index] is None:
-                    continue
-                C, extra = self._candidate_matrix(info, infos, context, scene)
-                lang = tuple(vocab[info.kind].add(s) for s in (*info.lang, *extra))
-                dense = C.toarray().astype(bool) if sp.issparse(C) else C
-                y = self._labels(info.kind, gold[info.index], dense.shape[0])
-                self._add_rows(rows[info.kind], lang, dense, y)
+            self.add_grounding_rows(vocab, rows, infos, gold, scene)
         return vocab, rows
 
+    def add_grounding_rows(self, vocab: dict[str, F.Vocabulary], rows: dict[str, Counter], infos, gold,
+                           scene: _SceneCache, weight: float = 1.0) -> None:
+        """Training rows of one parse whose phrases have the groundings `gold` (None: no rows for that
+        phrase), added to `rows` with `weight`; shared by aligned training and latent (sets-alone) EM."""
+        context = [v if v is not None else (() if i.kind == "VP" else frozenset()) for v, i in zip(gold, infos)]
+        for info in infos:
+            if info.kind is None or gold[info.index] is None:
+                continue
+            C, extra = self._candidate_matrix(info, infos, context, scene)
+            lang = tuple(vocab[info.kind].add(s) for s in (*info.lang, *extra))
+            dense = C.toarray().astype(bool) if sp.issparse(C) else C
+            y = self._labels(info.kind, gold[info.index], dense.shape[0])
+            self._add_rows(rows[info.kind], lang, dense, y, weight)
+
     @staticmethod
-    def _add_rows(counter: Counter, lang: tuple[int, ...], dense: np.ndarray, y: np.ndarray) -> None:
+    def _add_rows(counter: Counter, lang: tuple[int, ...], dense: np.ndarray, y: np.ndarray,
+                  weight: float = 1.0) -> None:
         packed = np.packbits(dense, axis=1)
         keyed = np.concatenate([packed, y[:, None].astype(np.uint8)], axis=1)
         uniq, first, counts = np.unique(keyed, axis=0, return_index=True, return_counts=True)
         for r, c in zip(first, counts):
-            counter[(lang, tuple(np.nonzero(dense[r])[0].tolist()), int(y[r]))] += int(c)
+            counter[(lang, tuple(np.nonzero(dense[r])[0].tolist()), int(y[r]))] += int(c) * weight
 
     def fit(self, examples: Iterable[Example], lexicon: Lexicon | None = None) -> "DCG":
         """Maximise the conditional log-likelihood (+ L2) of the annotated phrase groundings."""
@@ -509,6 +516,19 @@ class DCG:
         self.lexicon_ = lexicon
         t0 = time.perf_counter()
         vocab, rows = self._training_rows(examples, lexicon)
+        self.fit_rows(vocab, rows)
+        self.n_examples_ = len(examples)
+        self.training_digest_ = digest_json([e.to_dict() for e in examples])
+        self.fit_seconds_ = time.perf_counter() - t0
+        if all(not rows[k] for k in KINDS):
+            raise ExampleFormatError("no training rows: no example had an annotated phrase that aligned "
+                                     f"with its parse (skipped: {self.fit_skipped_[:3]})")
+        return self
+
+    def fit_rows(self, vocab: dict[str, F.Vocabulary], rows: dict[str, Counter]) -> float:
+        """Fit every factor by L-BFGS on weighted training rows (what `_training_rows` or
+        `add_grounding_rows` collect); returns the summed objective (negative log-likelihood + L2)."""
+        self.templates_ = {k: F.templates(k, self.space_config) for k in KINDS}
         self.vocab_, self.weights_, self.factors_ = vocab, {}, {}
         for kind in KINDS:
             n_t = len(self.templates_[kind])
@@ -521,14 +541,8 @@ class DCG:
             model = LogLinearModel(l2=self.l2, max_iter=self.max_iter).fit(X, y, w, n_values=k)
             self.factors_[kind] = model
             self.weights_[kind] = model.coef_.reshape(n_lang, n_t, k)
-        self.n_examples_ = len(examples)
-        self.training_digest_ = digest_json([e.to_dict() for e in examples])
-        self.fit_seconds_ = time.perf_counter() - t0
         self.__dict__.pop("_tmaps", None)
-        if all(not rows[k] for k in KINDS):
-            raise ExampleFormatError("no training rows: no example had an annotated phrase that aligned "
-                                     f"with its parse (skipped: {self.fit_skipped_[:3]})")
-        return self
+        return float(sum(m.loss_ for m in self.factors_.values()))
 
     # -------------------------------------------------------------- save/load
     def _metadata(self, held_out_score: float | None) -> dict[str, Any]:
@@ -541,7 +555,8 @@ class DCG:
             "templates": {k: list(self.templates_[k]) for k in KINDS},
             "regulariser": {"type": "l2", "l2": self.l2},
             "training": {"n_examples": self.n_examples_, "sha256": self.training_digest_,
-                         "skipped": len(getattr(self, "fit_skipped_", []))},
+                         "skipped": len(getattr(self, "fit_skipped_", [])),
+                         **getattr(self, "training_method_", {})},
             "held_out_score": held_out_score,
             "package_versions": package_versions(),
         }
@@ -571,6 +586,8 @@ class DCG:
             model.templates_ = {k: tuple(doc["templates"][k]) for k in KINDS}
             model.n_examples_ = doc["training"]["n_examples"]
             model.training_digest_ = doc["training"]["sha256"]
+            model.training_method_ = {k: v for k, v in doc["training"].items()
+                                      if k not in ("n_examples", "sha256", "skipped")}
         except (KeyError, TypeError, ValueError, AttributeError) as e:
             raise ModelFormatError(f"{where}: damaged metadata ({type(e).__name__}: {e})") from None
         model.weights_ = {}
