@@ -1,7 +1,9 @@
-"""Train a grounding model on a generated corpus and save it with its metadata.
+"""Train a grounding model on a corpus or a cases file and save it with its metadata.
 
 The models themselves (DCG, HybridG3DCG, G3) belong to drake_dcg.inference;
-this module picks the split, fits, measures held-out accuracy (the test
+this module reads the file (annotated corpus lines and plain SPEC section 7
+cases alike: plain ones are learned from their sets by drake_dcg.inference.latent),
+picks the split, fits, warns about what the data never showed, measures held-out accuracy (the test
 split of the same corpus, unseen scenes) and optionally the dev cases, and
 records where the model came from in `training.json` beside the model files.
 """
@@ -11,7 +13,9 @@ import hashlib
 import importlib
 import time
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
+
+import numpy as np
 
 from drake_dcg.corpus.io import load_examples, read_jsonl, write_json
 from drake_dcg.corpus.splits import filter_robot, split as split_records
@@ -74,30 +78,161 @@ def file_digest(path: str | Path) -> str:
     return h.hexdigest()
 
 
+def read_numbered(path: Path, progress: bool = False) -> list[tuple[int, dict[str, Any]]]:
+    """(line number, validated record) of every line of a corpus or cases file."""
+    from drake_dcg.corpus.io import CorpusFormatError, validate_record
+    from drake_dcg.jsonio import iter_json_lines
+
+    lines = iter_json_lines(path, CorpusFormatError, "corpus file")
+    if progress:
+        with open(path, "rb") as f:
+            total = sum(1 for _ in f)
+        lines = _tqdm(lines, total, f"read {Path(path).name}", "line")
+    return [(n, validate_record(d, f"{path}:{n}")) for n, d in lines]
+
+
+def _tqdm(items, total, desc, unit="example"):
+    """A progress bar on stderr with the time left (tqdm's estimate)."""
+    from tqdm import tqdm
+
+    return tqdm(items, total=total, desc=desc, unit=unit, leave=False, dynamic_ncols=True)
+
+
+def _bar_fn(progress: bool):
+    if not progress:
+        return None
+    return lambda items, desc: _tqdm(items, len(items) if hasattr(items, "__len__") else None, desc)
+
+
+def is_plain(record: dict[str, Any]) -> bool:
+    """A SPEC section 7 case without phrase annotations: its groundings are learned from its set."""
+    return not record.get("phrases")
+
+
+def strip_annotations(record: dict[str, Any]) -> dict[str, Any]:
+    """The record as a plain case: no phrase annotations, no parse tree (sets-alone experiments)."""
+    return {k: v for k, v in record.items() if k not in ("phrases", "tree")}
+
+
+def has_split(records: list[dict[str, Any]]) -> bool:
+    return all("scene_index" in (r.get("meta") or {}) for r in records)
+
+
+def coverage_warnings(model, examples) -> list[str]:
+    """What the training data never showed the model: phrase classes, verb meanings, relations.
+
+    A model trained on too little data grounds the missing ones to nothing (e.g. trained on one
+    example, "the green box fits no object"); say so at training time."""
+    from drake_dcg.lexicon import VERB_MEANINGS
+    from drake_dcg.symbols import RELATION_PARENTS, implicit_collision_constraints
+
+    out = []
+    names = {"NP": "noun phrase", "PP": "prepositional phrase", "VP": "verb phrase"}
+    weights = getattr(model, "weights_", {})
+    for kind, what in names.items():
+        if kind in weights and not np.any(weights[kind]):
+            out.append(f"no {what} ({kind}) had a training example: the model cannot ground one")
+    vocab = getattr(model, "vocab_", {}).get("VP")
+    if vocab is not None:
+        seen = {f[2:] for f in vocab.to_list() if f.startswith("v=") and "&" not in f}
+        missing = [m for m in VERB_MEANINGS if m not in seen]
+        if missing:
+            out.append(f"no example of the verb meaning(s) {', '.join(missing)}: instructions using them "
+                       f"will ground to nothing useful")
+    seen_rel = set()
+    for ex in examples:
+        touched = {c.child for c in ex.constraints if c.relation == "contact" and c.expression == "active"}
+        implicit = set(implicit_collision_constraints(ex.scene.names, touched))
+        seen_rel |= {c.relation for c in ex.constraints if c not in implicit}
+    missing = [r for r in RELATION_PARENTS if r not in seen_rel]
+    if missing:
+        out.append(f"no example of the relation(s) {', '.join(missing)}: the model will never ground to them")
+    return out
+
+
 def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: str = "dcg", seed: int = 0,
           split: str = "train", test_fraction: float = 0.2, exclude_robot: str | None = None,
           held_out: bool = True, dev_cases: str | Path | None = None, model_kwargs: dict | None = None,
-          progress: bool = True, extra_cases: tuple[str | Path, ...] = ()):
+          progress: bool = True, extra_cases: tuple[str | Path, ...] = (), skip_unexplained: bool = False,
+          sets_alone: bool = False, em_iterations: int = 8, limit: int | None = None,
+          log: Callable[[str], None] | None = None):
     """Fit a `kind` model on the `split` part of a corpus; save it to `out_dir` (if given).
 
-    Returns the fitted model. `held_out` measures accuracy on the corpus's
-    test split (scenes never seen in training); `dev_cases` also evaluates a
-    SPEC section 7 cases file, `extra_cases` more such files. All go into `out_dir/training.json`.
+    Returns the fitted model. Lines without `phrases` (SPEC section 7 cases) are learned from
+    their sets alone (drake_dcg.inference.latent, DCG only); `sets_alone` treats every line so
+    (annotations and trees dropped). A plain line whose set no grounding of its parse gives raises
+    TrainingError naming every such line, unless `skip_unexplained` (they are then left out and
+    counted). `held_out` measures accuracy on the corpus's test split (scenes never seen in
+    training; only for generated corpora, whose lines carry meta.scene_index); `dev_cases` also
+    evaluates a SPEC section 7 cases file, `extra_cases` more such files. `limit` keeps the first
+    N training lines (learning curves). Warnings (what the data never showed) go to `log`.
+    All of it goes into `out_dir/training.json` and the model's metadata.
     """
     corpus_path = Path(corpus_path)
-    records = read_jsonl(corpus_path)
-    train_recs = split_records(records, split, test_fraction=test_fraction, seed=seed)
+    say = log or (lambda _m: None)
+    numbered = read_numbered(corpus_path, progress)
+    records = [r for _, r in numbered]
+    line_of = {id(r): n for n, r in numbered}
+    if not records:
+        raise TrainingError(f"{corpus_path}: no examples")
+    effective_split = split
+    if split != "all" and not has_split(records):
+        if split == "test":
+            raise TrainingError(f"{corpus_path}: not a generated corpus (no meta.scene_index): no test split")
+        effective_split = "all"  # a hand-written cases file: train on every line, no held-out scenes
+    train_recs = split_records(records, effective_split, test_fraction=test_fraction, seed=seed)
     if exclude_robot:
         train_recs = filter_robot(train_recs, exclude=exclude_robot)
+    if limit is not None:
+        train_recs = train_recs[: max(0, int(limit))]
     if not train_recs:
         raise TrainingError(f"{corpus_path}: the '{split}' split is empty")
-    examples = load_examples(corpus_path, train_recs)
+    if sets_alone:
+        stripped = [strip_annotations(r) for r in train_recs]
+        for r, s in zip(train_recs, stripped):
+            line_of[id(s)] = line_of[id(r)]
+        train_recs = stripped
+    plain_recs = [r for r in train_recs if is_plain(r)]
     cls = model_class(kind)
     kwargs = dict(model_kwargs or {})
     model = cls(**kwargs)
     t0 = time.perf_counter()
-    model.fit(examples)
+    examples = load_examples(corpus_path, train_recs)
+    if kind == "dcg":
+        from drake_dcg.factors import digest_json
+        from drake_dcg.inference.latent import UnexplainedError, fit_unaligned
+
+        plain_ids = {id(r) for r in plain_recs}
+        aligned = [e for r, e in zip(train_recs, examples) if id(r) not in plain_ids]
+        plain = [(e, f"{corpus_path}:{line_of.get(id(r), '?')}") for r, e in zip(train_recs, examples)
+                 if id(r) in plain_ids]
+        try:
+            report = fit_unaligned(model, aligned, plain, iterations=em_iterations, progress=_bar_fn(progress),
+                                   log=say, strict=not skip_unexplained)
+        except UnexplainedError as e:
+            raise TrainingError(str(e)) from None
+        model.n_examples_ = len(examples) - len(report.unexplained)
+        model.training_digest_ = digest_json([e.to_dict() for e in examples])
+        model.fit_seconds_ = report.seconds
+        method = report.to_dict()
+        if report.unexplained:
+            method["unexplained_ids"] = [u.id for u in report.unexplained]
+            say(f"left out {len(report.unexplained)} unexplained case(s) (--skip-unexplained): "
+                + "; ".join(u.message() for u in report.unexplained[:5])
+                + (" ..." if len(report.unexplained) > 5 else ""))
+    else:
+        if plain_recs:
+            raise TrainingError(f"{corpus_path}:{line_of.get(id(plain_recs[0]), '?')}: a line without phrase "
+                                f"annotations ({len(plain_recs)} in all) is learned from its set alone, which "
+                                f"only the dcg kind does (use --kind dcg)")
+        model.fit(examples)
+        method = {"method": "aligned", "aligned": len(examples), "unaligned": 0}
     fit_s = time.perf_counter() - t0
+    warnings = coverage_warnings(model, examples)
+    for w in warnings:
+        say(f"warning: {w}")
+    method["warnings"] = warnings
+    model.training_method_ = method
     meta0 = records[0].get("meta") or {}
     info: dict[str, Any] = {
         "kind": kind, "corpus": corpus_path.name, "corpus_sha256": file_digest(corpus_path),
@@ -105,25 +240,19 @@ def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: s
         "corpus_examples": len(records),
         "regenerate": (f"drake_dcg.corpus.generate({meta0.get('corpus')!r}, out, seed={meta0.get('corpus_seed')})"
                        if meta0.get("corpus") else None),
-        "split": split, "test_fraction": test_fraction, "seed": seed, "exclude_robot": exclude_robot,
+        "split": effective_split, "test_fraction": test_fraction, "seed": seed, "exclude_robot": exclude_robot,
         "n_train": len(train_recs), "fit_s": round(fit_s, 3), "model_kwargs": kwargs,
+        "training": method, "sets_alone": sets_alone, "limit": limit,
     }
-    if held_out and split == "train":
+    if held_out and effective_split == "train":
         test_recs = split_records(records, "test", test_fraction=test_fraction, seed=seed)
         if test_recs:
             rep = evaluate_records(model, test_recs, corpus_path)
             info["held_out"] = {"n": rep.get("n"), "correct": rep.get("correct"), "accuracy": rep.get("accuracy")}
     if dev_cases is not None:
-        rep = evaluate_cases(model, dev_cases)
-        info["dev_cases"] = {"file": Path(dev_cases).name, "n": rep.get("n"), "correct": rep.get("correct"),
-                             "accuracy": rep.get("accuracy"),
-                             "failed": [c.get("id") for c in rep.get("cases", []) if not c.get("correct")]}
+        info["dev_cases"] = _case_summary(model, dev_cases)
     for extra in extra_cases:
-        rep = evaluate_cases(model, extra)
-        info.setdefault("extra_cases", []).append(
-            {"file": Path(extra).name, "n": rep.get("n"), "correct": rep.get("correct"),
-             "accuracy": rep.get("accuracy"),
-             "failed": [c.get("id") for c in rep.get("cases", []) if not c.get("correct")]})
+        info.setdefault("extra_cases", []).append(_case_summary(model, extra))
     model.training_info_ = info
     if out_dir is not None:
         out_dir = Path(out_dir)
@@ -134,6 +263,13 @@ def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: s
             model.save(out_dir)
         write_json(out_dir / TRAINING_FILE, info)
     return model
+
+
+def _case_summary(model, path: str | Path) -> dict[str, Any]:
+    rep = evaluate_cases(model, path)
+    return {"file": Path(path).name, "n": rep.get("n"), "correct": rep.get("correct"),
+            "accuracy": rep.get("accuracy"),
+            "failed": [c.get("id") for c in rep.get("cases", []) if not c.get("correct")]}
 
 
 def build_default_model(out_dir: str | Path, *, corpus_out: str | Path | None = None, seed: int = 0,

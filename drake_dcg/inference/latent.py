@@ -81,6 +81,16 @@ class Unexplained:
         return f"{self.where}: case '{self.id}': {self.reason}"
 
 
+class UnexplainedError(ValueError):
+    """Plain cases whose sets no grounding of their parses gives; the message names every one."""
+
+    def __init__(self, cases: Sequence[Unexplained]):
+        self.cases = list(cases)
+        lines = "\n".join(f"  {u.message()}" for u in self.cases)
+        super().__init__(f"{len(self.cases)} case(s) cannot be learned from: no grounding of their parse gives "
+                         f"their set\n{lines}\n(--skip-unexplained trains on the rest)")
+
+
 @dataclass
 class _Parse:
     infos: list
@@ -383,11 +393,13 @@ def _prior_model(model: DCG, plain: list[_Plain], aligned: list[_Aligned]) -> DC
 # ---------------------------------------------------------------------------
 # The EM loop
 
-def _aligned_items(model: DCG, examples: Sequence[Example], lexicon: Lexicon) -> list[_Aligned]:
+def _aligned_items(model: DCG, examples: Sequence[Example], lexicon: Lexicon,
+                   progress: Callable | None = None) -> list[_Aligned]:
+    """Annotated examples with their parse and gold groundings (as DCG.fit aligns them)."""
     classes = F.WordClasses(lexicon)
     out = []
     model.fit_skipped_ = []
-    for ex in examples:
+    for ex in _bar(list(examples), progress, "align") if examples else ():
         try:
             tree = model._tree_for(ex, lexicon)
         except (ExampleFormatError, GroundingError, ValueError) as e:
@@ -420,20 +432,23 @@ def _m_step(model: DCG, aligned: list[_Aligned], plain: list[_Plain]) -> float:
 def fit_unaligned(model: DCG, aligned: Sequence[Example], plain: Sequence[tuple[Example, str]],
                   lexicon: Lexicon | None = None, *, iterations: int = 8, beam: int = 12,
                   progress: Callable | None = None, log: Callable[[str], None] | None = None,
-                  ) -> EMReport:
+                  strict: bool = False) -> EMReport:
     """Fit `model` on annotated `aligned` examples and plain (sets-alone) examples by hard EM.
 
     `plain` pairs each example with where it came from (file:line), named in unexplained reports.
-    Unexplained examples are left out of training and listed in the report; `progress(iterable,
+    Unexplained examples are left out of training and listed in the report (`strict`: raise
+    UnexplainedError naming all of them, after the first E-step at the latest); `progress(iterable,
     desc)` wraps loops (a progress bar), `log` receives one line per EM iteration.
     """
     t0 = time.perf_counter()
     lexicon = lexicon or model.lexicon or load_lexicon()
     model.lexicon_ = lexicon
     report = EMReport(n_aligned=len(aligned))
-    items = _aligned_items(model, list(aligned), lexicon)
+    items = _aligned_items(model, list(aligned), lexicon, progress)
     prepared, bad = prepare(model, plain, lexicon, progress)
     report.unexplained = list(bad)
+    if strict and bad and not prepared:
+        raise UnexplainedError(bad)
     if prepared:
         _prior_model(model, prepared, items)
     else:
@@ -454,6 +469,8 @@ def fit_unaligned(model: DCG, aligned: Sequence[Example], plain: Sequence[tuple[
             score += s
             still.append(p)
         prepared = still
+        if strict and report.unexplained:
+            raise UnexplainedError(report.unexplained)
         report.objective = _m_step(model, items, prepared)
         report.iterations, report.e_step_score = it, score
         report.changed.append(changed)

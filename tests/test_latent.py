@@ -1,0 +1,142 @@
+"""Learning the DCG from constraint sets alone (SPEC 8.5): drake_dcg.inference.latent via corpus.training."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from drake_dcg.corpus.generator import generate
+from drake_dcg.corpus.io import load_examples, read_jsonl
+from drake_dcg.corpus.splits import split
+from drake_dcg.corpus.training import TrainingError, strip_annotations, train
+from drake_dcg.inference.dcg import DCG
+from drake_dcg.inference.evaluate import evaluate
+from drake_dcg.inference.latent import fit_unaligned
+from drake_dcg.inference import load_model
+
+
+@pytest.fixture(scope="module")
+def corpus(tmp_path_factory) -> Path:
+    return generate("B", tmp_path_factory.mktemp("latent") / "b.jsonl", n=24, progress=False)
+
+
+@pytest.fixture(scope="module")
+def sets_model(corpus, tmp_path_factory):
+    out = tmp_path_factory.mktemp("latent_model") / "m"
+    return train(corpus, out, sets_alone=True, progress=False), out
+
+
+def _write(path: Path, records) -> Path:
+    path.write_text("".join(json.dumps(r) + "\n" for r in records), encoding="utf-8")
+    return path
+
+
+def _case(record) -> dict:
+    """A corpus line as a hand-written SPEC section 7 case: no annotations, no generator metadata."""
+    return {k: v for k, v in strip_annotations(record).items() if k not in ("meta", "template")}
+
+
+def _answers(model, corpus: Path) -> list:
+    test = split(read_jsonl(corpus), "test")
+    rep = evaluate(model, load_examples(corpus, test))
+    rep = rep if isinstance(rep, dict) else rep.to_dict()
+    return rep
+
+
+def test_sets_alone_reaches_the_aligned_answers_on_held_out_scenes(corpus, sets_model):
+    model, _ = sets_model
+    aligned = train(corpus, None, progress=False)
+    a, s = _answers(aligned, corpus), _answers(model, corpus)
+    assert s["n"] >= 20
+    assert s["accuracy"] >= 0.95
+    got = {c["id"]: c["correct"] for c in s["cases"]}
+    want = {c["id"]: c["correct"] for c in a["cases"]}
+    assert got == want
+
+
+def test_metadata_records_how_the_model_was_trained(sets_model):
+    model, out = sets_model
+    doc = json.loads((out / "model.json").read_text())
+    t = doc["training"]
+    assert t["method"] == "hard-em"
+    assert t["unaligned"] == t["n_examples"] > 0 and t["aligned"] == 0
+    assert 1 <= t["em_iterations"] <= 8 and t["objective"] > 0
+    assert load_model(out).training_method_["em_iterations"] == t["em_iterations"]
+    info = json.loads((out / "training.json").read_text())
+    assert info["sets_alone"] is True and info["training"]["unaligned"] == t["unaligned"]
+
+
+def test_mixed_file_keeps_annotations_and_learns_the_rest(corpus, tmp_path):
+    recs = read_jsonl(corpus)
+    mixed = [strip_annotations(r) if i % 2 else r for i, r in enumerate(recs)]
+    path = _write(tmp_path / "mixed.jsonl", mixed)
+    model = train(path, None, progress=False)
+    m = model.training_method_
+    n_train = len(split(recs, "train"))
+    assert m["aligned"] > 0 and m["unaligned"] > 0 and m["aligned"] + m["unaligned"] == n_train
+    assert model.training_info_["held_out"]["accuracy"] >= 0.95
+
+
+def test_unexplained_cases_are_all_named_and_skippable(corpus, tmp_path):
+    recs = [_case(r) for r in read_jsonl(corpus)[:12]]
+    no_implicit = dict(recs[1], constraints=[c for c in recs[1]["constraints"]
+                                             if not (c["relation"] == "contact" and c["expression"] == "inverted")])
+    unknown = dict(recs[2], instruction="go to the zebra")
+    scene_names = [o["name"] for o in recs[3]["scene"]["objects"]]
+    one_np = next(_case(r) for r in read_jsonl(corpus) if r.get("template") == "face")
+    others = [n for n in [o["name"] for o in one_np["scene"]["objects"]]
+              if n not in {c["child"] for c in one_np["constraints"] if c["expression"] == "active"}]
+    extra = {"relation": "proximity", "parent": "base", "child": others[0], "window": "terminal",
+             "expression": "active"}
+    two_objects = dict(one_np, id="two-objects", constraints=one_np["constraints"] + [extra])
+    lines = recs[:1] + [no_implicit, unknown, two_objects] + recs[4:]
+    path = _write(tmp_path / "cases.jsonl", lines)
+    with pytest.raises(TrainingError) as e:
+        train(path, None, progress=False)
+    msg = str(e.value)
+    assert f"{path}:2" in msg and "implicit collision" in msg
+    assert f"{path}:3" in msg and "zebra" in msg
+    assert f"{path}:4" in msg and "two-objects" in msg
+    assert "--skip-unexplained" in msg and scene_names  # every bad line, and the way out
+    model = train(path, tmp_path / "m", progress=False, skip_unexplained=True)
+    assert model.training_method_["unexplained"] == 3
+    assert sorted(model.training_method_["unexplained_ids"]) == sorted([no_implicit["id"], unknown["id"],
+                                                                        "two-objects"])
+    assert model.training_info_["split"] == "all"  # hand-written cases: no scene split
+
+
+def test_same_seed_same_weights(corpus, tmp_path):
+    recs = [strip_annotations(r) for r in read_jsonl(corpus)[:60]]
+    path = _write(tmp_path / "plain.jsonl", recs)
+    a = train(path, tmp_path / "a", progress=False)
+    b = train(path, tmp_path / "b", progress=False)
+    for k in a.weights_:
+        assert np.array_equal(a.weights_[k], b.weights_[k])
+    assert (tmp_path / "a" / "weights.npz").read_bytes() == (tmp_path / "b" / "weights.npz").read_bytes()
+
+
+def test_aligned_path_is_plain_dcg_fit(corpus):
+    examples = load_examples(corpus, read_jsonl(corpus)[:80])
+    ref = DCG().fit(examples)
+    em = DCG()
+    rep = fit_unaligned(em, examples, [])
+    assert rep.n_unaligned == 0 and rep.iterations == 0
+    for k in ref.weights_:
+        assert np.allclose(ref.weights_[k], em.weights_[k])
+
+
+def test_one_example_warns_what_the_model_never_saw(corpus, tmp_path):
+    path = _write(tmp_path / "one.jsonl", [strip_annotations(read_jsonl(corpus)[0])])
+    said: list[str] = []
+    model = train(path, None, progress=False, log=said.append)
+    warnings = model.training_method_["warnings"]
+    assert warnings and all(any(w in s for s in said) for w in warnings)
+    assert any("relation" in w for w in warnings) and any("verb meaning" in w for w in warnings)
+
+
+def test_other_kinds_refuse_plain_lines(corpus, tmp_path):
+    path = _write(tmp_path / "plain.jsonl", [strip_annotations(r) for r in read_jsonl(corpus)[:5]])
+    with pytest.raises(TrainingError, match=r"plain.jsonl:1: .*--kind dcg"):
+        train(path, None, kind="hybrid", progress=False)
