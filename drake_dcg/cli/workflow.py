@@ -58,10 +58,16 @@ def cmd_train(args) -> int:
         if not Path(args.corpus).exists():
             raise CliError(f"{args.corpus}: corpus file not found")
         train(args.corpus, args.out, kind=args.kind, seed=args.seed, exclude_robot=args.exclude_robot,
-              dev_cases=args.dev_cases, progress=not args.quiet)
+              dev_cases=args.dev_cases, progress=not args.quiet, skip_unexplained=args.skip_unexplained,
+              sets_alone=args.sets_alone, em_iterations=args.em_iterations, log=_stderr_unless(args))
     info_path = Path(args.out) / "training.json"
     info = json.loads(info_path.read_text()) if info_path.exists() else {}
     say(args, f"{args.kind} model written to {args.out}")
+    t = info.get("training") or {}
+    if t.get("unaligned"):
+        say(args, f"learned from sets alone: {t['unaligned']} case(s), {t['aligned']} annotated; "
+                  f"{t['em_iterations']} EM iteration(s), objective {t['objective']:.2f}"
+                  + (f"; {t['unexplained']} unexplained case(s) left out" if t.get("unexplained") else ""))
     if "held_out" in info:
         h = info["held_out"]
         say(args, f"held-out accuracy {h['accuracy'] * 100:.1f} % ({h['correct']}/{h['n']})")
@@ -77,9 +83,17 @@ def register_train(sub) -> None:
                               "# rebuild the shipped model from seed 0\n"
                               "  drake-dcg train corpus_b.jsonl --out models/mine\n"
                               "  drake-dcg train corpus_a.jsonl --kind hybrid --out /tmp/hybrid\n"
+                              "  drake-dcg train my_cases.jsonl --out models/mine   # plain cases: sets alone\n"
                               "  drake-dcg ground \"go to the red box\" --model models/mine")
-    p.add_argument("corpus", nargs="?", help="a corpus JSON Lines file (drake-dcg corpus generate); "
+    p.add_argument("corpus", nargs="?", help="a corpus JSON Lines file (drake-dcg corpus generate) or a cases file "
+                                              "(lines without 'phrases' are learned from their sets alone); "
                                               "without it, generate corpus B from --seed and train the default")
+    p.add_argument("--skip-unexplained", action="store_true",
+                   help="leave out cases whose set no grounding of their parse gives (default: refuse, naming them)")
+    p.add_argument("--sets-alone", action="store_true",
+                   help="ignore every phrase annotation and parse tree: learn from the sets only")
+    p.add_argument("--em-iterations", type=_positive_int, default=8,
+                   help="most EM iterations for lines without annotations (default 8; stops when nothing changes)")
     p.add_argument("--corpus-out", help="where the generated corpus goes (without CORPUS)")
     p.add_argument("--workers", type=int, default=2, help="corpus generation workers (without CORPUS)")
     p.add_argument("--out", required=True, help="model folder to write (JSON + npz with metadata)")
@@ -87,8 +101,27 @@ def register_train(sub) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed of the corpus and the train/test split (default 0)")
     p.add_argument("--exclude-robot", help="leave this robot's examples out (the transfer experiment)")
     p.add_argument("--dev-cases", help="also report accuracy on this SPEC section 7 cases file")
-    p.add_argument("-q", "--quiet", action="store_true")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress bars and no warnings")
     p.set_defaults(func=cmd_train)
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
+def _stderr_unless(args):
+    """Training notes and warnings go to stderr (stdout stays the summary), none with --quiet."""
+    import sys
+
+    if getattr(args, "quiet", False):
+        return None
+    return lambda line: print(line, file=sys.stderr)
 
 
 # -- experiment --------------------------------------------------------------
@@ -115,7 +148,7 @@ def register_experiment(sub) -> None:
 
 
 # -- bench -------------------------------------------------------------------
-BENCHMARKS = ["inference", "planning", "parse", "build"]
+BENCHMARKS = ["inference", "planning", "parse", "build", "train"]
 
 
 def cmd_bench(args) -> int:

@@ -158,6 +158,9 @@ def _target(ex: Example, scene: _SceneCache) -> tuple[dict[int, int], frozenset,
     target: dict[int, int] = {}
     required = set()
     for c in ex.constraints:
+        if getattr(c, "stage", None) is not None or getattr(c, "distance", None) is not None:
+            return {}, frozenset(), (f"{_show(c)} carries a stage or a distance (schema 2), which sets-alone "
+                                     f"training does not learn yet; annotate its phrases instead")
         try:
             var = space.variable_index(c.key)
         except (KeyError, ValueError):
