@@ -31,7 +31,8 @@ def nonempty(path: Path) -> bool:
 def test_every_tutorial_is_listed_and_documented():
     scripts = sorted(p.name for p in TUTORIALS.glob("[0-9][0-9]_*.py"))
     assert scripts == ["01_parse_and_ground.py", "02_plan_and_simulate.py", "03_compose_in_a_diagram.py",
-                       "04_corpus_train_eval.py", "05_extend_vocabulary.py", "06_transfer_to_youbot.py"]
+                       "04_corpus_train_eval.py", "05_extend_vocabulary.py", "06_transfer_to_youbot.py",
+                       "08_learn_from_sets.py"]
     readme = (TUTORIALS / "README.md").read_text(encoding="utf-8")
     for name in scripts:
         assert name in readme
@@ -121,3 +122,23 @@ def test_06_transfer_to_youbot(tmp_path, capsys, monkeypatch):
     assert nonempty(tmp_path / "plot_1.png") and nonempty(tmp_path / "model" / "training.json")
     info = json.loads((tmp_path / "model" / "training.json").read_text())
     assert info["exclude_robot"] == "youbot"
+
+
+def test_08_learn_from_sets(tmp_path, capsys, monkeypatch):
+    before = os.environ.get("DRAKE_DCG_LEXICON")
+    out = run_tutorial("08_learn_from_sets.py", tmp_path, capsys, monkeypatch)
+    assert os.environ.get("DRAKE_DCG_LEXICON") == before
+    assert "The shipped model on 'dock at the blue pail': UnknownWordError" in out
+    assert "Trained on 12 plain cases" in out and "warning: no example of the relation(s)" in out
+    # groundings nobody annotated, learned per phrase from the sets
+    assert "NP  'the red pail' -> red_bucket" in out
+    assert ("VP  'dock at the red pail' -> proximity(base, red_bucket, terminal, active), "
+            "orientation(base, red_bucket, terminal, active)") in out
+    # the new words in a room the cases never showed
+    assert ("'dock at the blue pail' -> base within 0.8 m of blue_bucket at the end (p=") in out
+    assert "base facing blue_bucket" in out
+    assert "'dock at the bucket' -> AmbiguousReferenceError" in out
+    assert "new-room cases (never trained on): 6/6 correct" in out
+    assert "every constraint satisfied: yes" in out
+    info = json.loads((tmp_path / "model" / "training.json").read_text())
+    assert info["training"]["method"] == "hard-em" and info["training"]["unaligned"] == 12

@@ -22,6 +22,7 @@ REGISTRY = {
     "conjunction": "conjunction",
     "transfer": "transfer",
     "dynamic": "dynamic",
+    "unaligned": "unaligned",
 }
 
 __all__ = ["REGISTRY", "run", "ExperimentError"]

@@ -35,8 +35,10 @@ the relation a preposition names), so the first E-step uses a *prior DCG*
 whose only non-zero weights say "a noun phrase names the objects its
 lexicon classes agree with; a prepositional phrase names the region of the
 relation its preposition names"; verb phrases start uniform, their candidates
-(the set's constraints about objects the verb's phrases ground) ordered fullest
-first, so ties go to the explanation that leaves least to other phrases. The
+(the set's constraints about objects the verb's phrases ground) ordered with the
+most required constraints first and, among those, the fewest that the implicit
+collision rule adds anyway, so ties go to the explanation that leaves least to
+other phrases and pins no rule-made constraint on a phrase. The
 prior knows no verb and no relation-to-constraint map:
 those, and every weight of the final model, are learned from the sets. Hard
 EM keeps the M-step identical to aligned training (counted rows), which makes
@@ -274,9 +276,11 @@ def _vp_candidates(info, infos, g, plain: _Plain, space) -> list[tuple]:
            if var not in inherited and int(space.var_child[var]) in anchors]
     if len(new) <= MAX_NEW_SUBSET:
         subsets = [[new[j] for j in range(len(new)) if mask >> j & 1] for mask in range(1 << len(new))]
-        subsets.sort(key=len, reverse=True)  # stable: with equal scores the fuller explanation wins
+        # stable order for equal scores: most required constraints first, then fewest that the
+        # implicit collision rule adds anyway (those are not pinned on a phrase unless they must be)
+        subsets.sort(key=lambda sub: (-sum(x in plain.required for x in sub), len(sub)))
     else:
-        subsets = [new] + [[x] for x in new] + [[]]
+        subsets = [[x for x in new if x in plain.required], new] + [[x] for x in new] + [[]]
     base = sorted(inherited.items())
     return [tuple(sorted(base + s)) for s in subsets]
 
