@@ -140,3 +140,39 @@ def test_other_kinds_refuse_plain_lines(corpus, tmp_path):
     path = _write(tmp_path / "plain.jsonl", [strip_annotations(r) for r in read_jsonl(corpus)[:5]])
     with pytest.raises(TrainingError, match=r"plain.jsonl:1: .*--kind dcg"):
         train(path, None, kind="hybrid", progress=False)
+
+
+def test_bench_train_reports_both_trainings_of_one_run(corpus):
+    from drake_dcg.benchmarks.train import measure
+
+    res = measure(corpus)
+    for name in ("aligned", "sets_alone"):
+        assert res[name]["n_train"] > 0 and res[name]["fit_s"] > 0 and res[name]["held_out"] >= 0.95
+    assert res["sets_alone"]["em_iterations"] >= 1 and res["aligned"]["em_iterations"] == 0
+    assert res["ratio_fit"] == pytest.approx(res["sets_alone"]["fit_s"] / res["aligned"]["fit_s"], rel=0.05)
+
+
+@pytest.mark.slow
+def test_experiment_unaligned_curve_and_table_ii(tmp_path, monkeypatch):
+    from drake_dcg.experiments import run
+
+    monkeypatch.setenv("DRAKE_DCG_CACHE", str(tmp_path / "cache"))
+    md = run("unaligned", tmp_path, quick=True).read_text()
+    data = json.loads((tmp_path / "unaligned.json").read_text())
+    assert [r["label"] for r in data["curve"]] == ["50", "all"]
+    for row in data["curve"]:
+        assert set(row) >= {"aligned", "sets alone"} and 0 <= row["sets alone"]["held_out"] <= 1
+    assert set(data["table_ii"]) == {"aligned", "sets alone"} and data["table_ii"]["sets alone"]["n_test"] > 0
+    assert "Table II setting with sets alone" in md and (tmp_path / "unaligned.png").stat().st_size > 0
+    assert isinstance(data["targets"]["dev_within_2_points"], bool)
+
+
+def test_training_shows_progress_with_time_left(corpus, tmp_path, capsys):
+    path = _write(tmp_path / "plain.jsonl", [_case(r) for r in read_jsonl(corpus)[:30]])
+    said: list[str] = []
+    train(path, None, progress=True, log=said.append)
+    err = capsys.readouterr().err
+    for stage in ("read plain.jsonl", "parse", "EM 1/8"):
+        assert stage in err
+    assert "<" in err  # tqdm's estimate of the time left: [elapsed<left, rate]
+    assert any(s.startswith("EM iteration 1:") for s in said) and any(s.startswith("fitted in") for s in said)

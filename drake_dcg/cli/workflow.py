@@ -6,7 +6,8 @@ import argparse
 import json
 from pathlib import Path
 
-from drake_dcg.cli.common import EXIT_OK, RAW, CliError, check_output_folder, check_output_path, say
+from drake_dcg.cli.common import (EXIT_OK, RAW, CliError, check_output_folder, check_output_path, positive_int,
+                                  say)
 
 
 # -- corpus ------------------------------------------------------------------
@@ -53,7 +54,7 @@ def cmd_train(args) -> int:
         if args.kind != "dcg" or args.exclude_robot:
             raise CliError("without a CORPUS, train rebuilds the default DCG model: drop --kind/--exclude-robot")
         build_default_model(args.out, corpus_out=args.corpus_out, seed=args.seed, workers=args.workers,
-                            dev_cases=args.dev_cases, progress=not args.quiet)
+                            dev_cases=args.dev_cases, progress=not args.quiet, log=_stderr_unless(args))
     else:
         if not Path(args.corpus).exists():
             raise CliError(f"{args.corpus}: corpus file not found")
@@ -92,7 +93,7 @@ def register_train(sub) -> None:
                    help="leave out cases whose set no grounding of their parse gives (default: refuse, naming them)")
     p.add_argument("--sets-alone", action="store_true",
                    help="ignore every phrase annotation and parse tree: learn from the sets only")
-    p.add_argument("--em-iterations", type=_positive_int, default=8,
+    p.add_argument("--em-iterations", type=positive_int, default=8,
                    help="most EM iterations for lines without annotations (default 8; stops when nothing changes)")
     p.add_argument("--corpus-out", help="where the generated corpus goes (without CORPUS)")
     p.add_argument("--workers", type=int, default=2, help="corpus generation workers (without CORPUS)")
@@ -103,16 +104,6 @@ def register_train(sub) -> None:
     p.add_argument("--dev-cases", help="also report accuracy on this SPEC section 7 cases file")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bars and no warnings")
     p.set_defaults(func=cmd_train)
-
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
-    return value
 
 
 def _stderr_unless(args):
@@ -137,7 +128,8 @@ def cmd_experiment(args) -> int:
 
 def register_experiment(sub) -> None:
     p = sub.add_parser("experiment", help="reproduce one of the paper's experiments", formatter_class=RAW,
-                       epilog="experiments: accuracy, runtime, evaluations, conjunction, transfer, dynamic, unaligned, all\n\n"
+                       epilog="experiments: accuracy, runtime, evaluations, conjunction, transfer, dynamic, unaligned,\n"
+                              "  all\n\n"
                               "examples:\n  drake-dcg experiment evaluations --out /tmp/exp\n"
                               "  drake-dcg experiment all --out docs")
     p.add_argument("name", help="experiment name, or all")

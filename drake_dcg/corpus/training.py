@@ -244,9 +244,11 @@ def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: s
         "n_train": len(train_recs), "fit_s": round(fit_s, 3), "model_kwargs": kwargs,
         "training": method, "sets_alone": sets_alone, "limit": limit,
     }
+    say(f"fitted in {fit_s:.1f} s")
     if held_out and effective_split == "train":
         test_recs = split_records(records, "test", test_fraction=test_fraction, seed=seed)
         if test_recs:
+            say(f"scoring {len(test_recs)} held-out examples (scenes never seen in training)")
             rep = evaluate_records(model, test_recs, corpus_path)
             info["held_out"] = {"n": rep.get("n"), "correct": rep.get("correct"), "accuracy": rep.get("accuracy")}
     if dev_cases is not None:
@@ -274,7 +276,7 @@ def _case_summary(model, path: str | Path) -> dict[str, Any]:
 
 def build_default_model(out_dir: str | Path, *, corpus_out: str | Path | None = None, seed: int = 0,
                         workers: int = 2, dev_cases: str | Path | None = None, progress: bool = True,
-                        extra_cases: tuple[str | Path, ...] = ()):
+                        extra_cases: tuple[str | Path, ...] = (), log: Callable[[str], None] | None = None):
     """Rebuild the shipped default model: corpus B (seed) -> DCG -> out_dir (models/default).
 
     The corpus is written to `corpus_out` (default: beside the model's parent, not shipped).
@@ -284,4 +286,5 @@ def build_default_model(out_dir: str | Path, *, corpus_out: str | Path | None = 
     out_dir = Path(out_dir)
     corpus_out = Path(corpus_out) if corpus_out else out_dir.parent / ".corpus_b.jsonl"
     path = generate("B", corpus_out, seed=seed, workers=workers, progress=progress)
-    return train(path, out_dir, kind="dcg", seed=seed, dev_cases=dev_cases, extra_cases=extra_cases)
+    return train(path, out_dir, kind="dcg", seed=seed, dev_cases=dev_cases, extra_cases=extra_cases,
+                 progress=progress, log=log)
