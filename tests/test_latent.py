@@ -176,3 +176,20 @@ def test_training_shows_progress_with_time_left(corpus, tmp_path, capsys):
         assert stage in err
     assert "<" in err  # tqdm's estimate of the time left: [elapsed<left, rate]
     assert any(s.startswith("EM iteration 1:") for s in said) and any(s.startswith("fitted in") for s in said)
+
+
+def test_cli_train_on_plain_cases(corpus, tmp_path, capsys):
+    from drake_dcg.cli import main
+
+    recs = [_case(r) for r in read_jsonl(corpus)[:20]]
+    good = _write(tmp_path / "good.jsonl", recs)
+    assert main(["train", str(good), "--out", str(tmp_path / "m")]) == 0
+    assert "learned from sets alone: 20 case(s), 0 annotated" in capsys.readouterr().out
+    bad = _write(tmp_path / "bad.jsonl", recs[:3] + [dict(recs[3], instruction="go to the zebra")] + recs[4:])
+    assert main(["train", str(bad), "--out", str(tmp_path / "n")]) == 2
+    err = capsys.readouterr().err
+    assert f"{bad}:4: case '{recs[3]['id']}'" in err and "--skip-unexplained" in err
+    assert not (tmp_path / "n").exists()
+    assert main(["train", str(bad), "--out", str(tmp_path / "n"), "--skip-unexplained"]) == 0
+    cap = capsys.readouterr()
+    assert "1 unexplained case(s) left out" in cap.out and "EM iteration 1" in cap.err
