@@ -25,6 +25,7 @@ REGISTRY = {
     "dynamic": "dynamic",
     "sequences": "sequences",
     "endtoend": "endtoend",
+    "unaligned": "unaligned",
 }
 
 __all__ = ["REGISTRY", "run", "ExperimentError"]
