@@ -6,6 +6,7 @@ are cheap numpy; nothing here builds Drake systems.
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -62,9 +63,11 @@ class WorldModel:
         """Poses read from a MultibodyPlant context (objects are model instances named as in the scene)."""
         from pydrake.math import RollPitchYaw  # Drake only in this function
 
+        from drake_dcg.scene.build import OBJECTS_INSTANCE
+
         objects = []
+        instance = plant.GetModelInstanceByName(OBJECTS_INSTANCE) if scene.objects else None
         for o in scene.objects:
-            instance = plant.GetModelInstanceByName(o.name)
             body = plant.GetBodyByName(o.name, instance)
             X_WB = plant.EvalBodyPoseInWorld(context, body)
             V_WB = plant.EvalBodySpatialVelocityInWorld(context, body)
@@ -93,11 +96,16 @@ class WorldModel:
     def names(self) -> tuple[str, ...]:
         return tuple(o.name for o in self.objects)
 
+    @functools.cached_property
+    def _by_name(self) -> dict[str, WorldObject]:
+        # Built once per snapshot: the dense check looks objects up hundreds of times per sample.
+        return {o.name: o for o in self.objects}
+
     def object(self, name: str) -> WorldObject:
-        for o in self.objects:
-            if o.name == name:
-                return o
-        raise KeyError(f"no object named '{name}' in the world (objects: {', '.join(self.names)})")
+        try:
+            return self._by_name[name]
+        except KeyError:
+            raise KeyError(f"no object named '{name}' in the world (objects: {', '.join(self.names)})") from None
 
     def of_type(self, otype: str | None) -> tuple[WorldObject, ...]:
         if otype in (None, "*"):

@@ -12,7 +12,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_dcg.resources import default_scene_path, find_resource
-from drake_dcg.scene.build import (BuildError, GROUND_NAME, GravityCompensation, actuated_joint_names,
+from drake_dcg.scene.build import (OBJECTS_INSTANCE, BuildError, GROUND_NAME, GravityCompensation, actuated_joint_names,
                                    add_scene_to_builder, build_planning_plant, build_simulation, hold_robot_still,
                                    object_transform, robot_default_state, set_initial_state)
 from drake_dcg.scene.models import ModelError, OBJECT_MASS_RANGE, nominal_positions, object_sdf
@@ -106,7 +106,7 @@ def test_planning_plant_welds_objects(default_scene):
     assert plant.num_positions() == plant.num_positions(pp.robot_instance)  # objects are welded
     for o in default_scene.objects:
         instance = pp.object_instances[o.name]
-        assert plant.GetModelInstanceName(instance) == o.name
+        assert plant.GetModelInstanceName(instance) == OBJECTS_INSTANCE  # one instance: Build cost (module doc)
         X = plant.EvalBodyPoseInWorld(pp.plant_context, plant.GetBodyByName(o.name, instance))
         assert X.IsNearlyEqualTo(object_transform(o.pose), 1e-12)
     q = plant.GetPositions(pp.plant_context, pp.robot_instance)

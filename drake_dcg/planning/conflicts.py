@@ -18,7 +18,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-from drake_dcg import geometry, symbols
+from drake_dcg import geometry, spatial, symbols
 from drake_dcg.symbols import Constraint
 from drake_dcg.world import WorldModel
 
@@ -159,9 +159,8 @@ def _grid_feasible(world: WorldModel, base_cs, all_cs):
     # The base cannot stand inside an object it must not touch.
     untouchable = {c.child for c in all_cs if c.relation == "contact" and c.parent == "robot"
                    and c.expression == "inverted"}
-    for name in untouchable:
-        o = world.object(name)
-        ok &= geometry.rect_distance(P, o.pose, o.size) >= BASE_INSCRIBED_RADIUS_M - slack
+    ok &= ~spatial.points_near_footprints(P, [world.object(n) for n in untouchable],
+                                          BASE_INSCRIBED_RADIUS_M - slack, inclusive=False)
     return ok, P[:, 0], P[:, 1]
 
 

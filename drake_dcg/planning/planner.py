@@ -43,7 +43,8 @@ from pydrake.planning import KinematicTrajectoryOptimization
 from pydrake.solvers import SnoptSolver, SolverOptions
 from pydrake.trajectories import BsplineTrajectory
 
-from drake_dcg.planning import prediction, relations as rel
+from drake_dcg import spatial
+from drake_dcg.planning import prediction, relations as rel, relevance
 from drake_dcg.planning.conflicts import Conflict, check_children, find_plan_conflicts
 from drake_dcg.scene.build import build_planning_plant
 from drake_dcg.scene.models import nominal_positions
@@ -155,6 +156,7 @@ class _Problem:
         p_g = plant.GetFrameByName("gripper", pp.robot_instance).CalcPoseInWorld(self.pc_scratch).translation()
         arm_reach = float(np.linalg.norm(p_g[:2] - self.bm.xy(self.nominal_q()))) + 0.06
         self.robot_radius = max(0.5 * math.hypot(*ROBOT_FOOTPRINTS.get(world.robot, (0.62, 0.62))), arm_reach)
+        relevance.restrict(self)  # large scenes: optimise against the objects that can matter only
         # Encoded relations.
         self.terminal = []   # (grounded Constraint, Drake constraint on q)
         self.path = []
@@ -626,6 +628,7 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
         _debug(f"dense check ({'detour' if detour else 'straight'} seed, refinement {refinement}): "
                f"{[(k, round(check[k][0], 4)) for k in bad]}")
         # Constrain the path where the dense check found it broken (between the sampled s), re-solve warm.
+        relevance.widen(prob, [c.child for c in failing if c.relation == "contact"])  # a far object was hit
         added = 0
         for c, s_list in failing.items():
             for s in s_list:
@@ -680,10 +683,7 @@ def _grid_seed(prob: _Problem, q_goal: np.ndarray) -> np.ndarray | None:
     P = np.stack([X.ravel(), Y.ravel()], axis=-1)
     free = np.ones(len(P), dtype=bool)
     grow = prob.robot_radius + o.margins.collision_m
-    for obj in w.objects:
-        if obj.name in prob.moving:
-            continue
-        free &= geometry.rect_distance(P, obj.pose, obj.size) > grow
+    free &= ~spatial.points_near_footprints(P, [o for o in w.objects if o.name not in prob.moving], grow)
     for c in prob.constraints:
         if c.window == "path" and c.parent == "base" and c.relation == "proximity" and c.child not in prob.moving:
             d = geometry.rect_distance(P, w.object(c.child).pose, w.object(c.child).size)
@@ -788,22 +788,13 @@ def dense_check(prob: _Problem, traj, n: int | None = None, end_time: float | No
 
 
 def _signed_distances(prob: _Problem, q, static_names, world_t, base) -> dict:
-    """(robot, gripper) minimum signed distance to each object at q; moving objects by footprint."""
+    """(robot, gripper) minimum signed distance to each object at q (capped; relevance.py:
+    broadphase over every object); moving objects by footprint."""
     plant = prob.plant
-    ctx = prob.pc_all
+    ctx = prob.pc_check
     plant.SetPositions(ctx, q)
     qo = plant.get_geometry_query_input_port().Eval(ctx)
-    out = {}
-    gripper = set(prob.gi.gripper)
-    for name in static_names:
-        rd = gd = np.inf
-        for g in prob.gi.robot:
-            for h in prob.gi.objects[name]:
-                d = qo.ComputeSignedDistancePairClosestPoints(g, h).distance
-                rd = min(rd, d)
-                if g in gripper:
-                    gd = min(gd, d)
-        out[name] = (rd, gd)
+    out = relevance.robot_object_distances(qo, prob.gi, static_names)
     for name in prob.moving:
         o = world_t.object(name)
         d = o.footprint_distance(base[:2]) - prob.robot_radius

@@ -290,7 +290,7 @@ class GeometryIndex:
         gbody = plant.GetFrameByName("gripper", robot_instance).body()
         gripper_bodies = [b for b in robot_bodies if _is_descendant(plant, b, gbody)]
         return GeometryIndex(geoms(robot_bodies), geoms(gripper_bodies),
-                             {n: geoms([plant.get_body(i) for i in plant.GetBodyIndices(mi)])
+                             {n: geoms([plant.GetBodyByName(n, mi)])  # one body per object, named after it
                               for n, mi in object_instances.items()})
 
 

@@ -3,7 +3,9 @@
 Planning (`build_planning_plant`): a continuous plant with the robot's base
 joints free and every object WELDED at its planar pose, rebuilt whenever the
 objects move (about 13 ms for five objects from cached SDF strings;
-benchmarks/bench_build.py). A ground box is present so
+benchmarks/bench_build.py) and reused while they do not (the last few plants
+are kept, keyed by robot, start pose and object poses: the attempts, replans
+and the `--no-sim` recording of one large scene share one Build). A ground box is present so
 the arm cannot go through the floor, but its collisions with the robot base
 (and with the objects) are filtered: a minimum-distance bound covers every
 pair the plant can collide, and those pairs touch by design.
@@ -16,11 +18,19 @@ geometry has zero friction, so it glides like a cart on casters at its initial
 velocity until it meets something; static objects keep friction 0.5 against
 a ground of friction 0.5, so they stand still until pushed and stop after. The
 robot's collisions with the ground are filtered: its base rides on joints.
+
+Both plants hold every object as a body of ONE model instance
+(`OBJECTS_INSTANCE`, one body per object, named after it): a diagram's Build
+time grows with the cube of the plant's ports and each model instance adds
+ports (models.objects_sdf), so one instance per object made a 400-object
+scene take 30 s to Build.
 """
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass, field
+import time
+from collections import OrderedDict
+from dataclasses import dataclass, field, replace
 from typing import Sequence
 
 import numpy as np
@@ -34,12 +44,14 @@ from pydrake.systems.framework import BasicVector, Context, Diagram, DiagramBuil
 from pydrake.systems.primitives import ConstantVectorSource
 
 from drake_dcg.resources import register_package
-from drake_dcg.scene.models import BASE_JOINTS, nominal_positions, object_sdf, robot_sdf_text
+from drake_dcg.scene.models import BASE_JOINTS, nominal_positions, objects_sdf, robot_sdf_text
 from drake_dcg.scene.schema import Scene
 
 GROUND_FRICTION = 0.5
 GROUND_SIZE = (200.0, 200.0, 0.2)  # planning ground box [m]; its top face is z = 0
 GROUND_NAME = "ground"
+OBJECTS_INSTANCE = "scene_objects"  # the one model instance holding every object's body
+PLANNING_CACHE_SIZE = 3  # planning plants kept for reuse (a 2,000-object plant is tens of MB)
 
 
 class BuildError(ValueError):
@@ -91,12 +103,28 @@ def object_transform(pose) -> RigidTransform:
     return RigidTransform(RollPitchYaw(0.0, 0.0, yaw), [x, y, 0.0])
 
 
-def _add_object(plant: MultibodyPlant, parser: Parser, obj, frictionless: bool | None = None) -> ModelInstanceIndex:
+def _add_objects(plant: MultibodyPlant, parser: Parser, objects, frictionless: bool | None = None) -> dict:
+    """Every object as a body of one model instance (module docstring); name -> that instance."""
+    if not objects:
+        return {}
     try:
-        (instance,) = parser.AddModelsFromString(object_sdf(obj, frictionless=frictionless), "sdf")
+        (instance,) = parser.AddModelsFromString(objects_sdf(objects, OBJECTS_INSTANCE, frictionless=frictionless),
+                                                 "sdf")
     except RuntimeError as e:
-        raise BuildError(f"object '{obj.name}': cannot be added to the plant: {e}") from None
-    return instance
+        bad = _first_unbuildable(parser, objects, frictionless)
+        raise BuildError(f"object '{bad}': cannot be added to the plant: {e}") from None
+    return {o.name: instance for o in objects}
+
+
+def _first_unbuildable(parser: Parser, objects, frictionless) -> str:
+    """The name of the first object whose own model does not parse (for the error message)."""
+    for o in objects:
+        scratch = Parser(MultibodyPlant(0.0))
+        try:
+            scratch.AddModelsFromString(objects_sdf([o], OBJECTS_INSTANCE, frictionless=frictionless), "sdf")
+        except RuntimeError:
+            return o.name
+    return objects[0].name
 
 
 def _check_names(robot: str, objects) -> None:
@@ -155,13 +183,47 @@ class PlanningPlant:
         return list(self.plant.GetCollisionGeometriesForBody(self.object_body(name)))
 
 
+_PLANNING_CACHE: "OrderedDict[tuple, PlanningPlant]" = OrderedDict()
+BUILD_STATS = {"planning_builds": 0, "planning_reused": 0, "planning_build_s": 0.0}
+
+
+def _planning_key(robot: str, objects: Sequence, robot_pose) -> tuple:
+    return (robot, None if robot_pose is None else tuple(float(v) for v in robot_pose),
+            tuple((o.name, o.type, o.color, tuple(o.size), tuple(o.pose)) for o in objects))
+
+
 def build_planning_plant(robot: str, objects: Sequence, robot_pose=None) -> PlanningPlant:
     """A planning plant for `robot` among `objects` (WorldObject or ObjectSpec) welded at their poses.
 
     `robot_pose` (x, y, yaw) sets the base joints' default (and context)
     positions; the arm starts in `models.nominal_positions(robot)`. Object
     geometry always has friction here (friction does not matter to planning).
+    The diagram is reused when the same robot, start and object poses were
+    built recently (`PLANNING_CACHE_SIZE`); every call gets a fresh context,
+    so collision filters a caller sets on its context stay its own.
     """
+    key = _planning_key(robot, objects, robot_pose)
+    cached = _PLANNING_CACHE.get(key)
+    if cached is not None:
+        _PLANNING_CACHE.move_to_end(key)
+        BUILD_STATS["planning_reused"] += 1
+        return replace(cached, context=cached.diagram.CreateDefaultContext())
+    t0 = time.perf_counter()
+    pp = _build_planning_plant(robot, objects, robot_pose)
+    BUILD_STATS["planning_builds"] += 1
+    BUILD_STATS["planning_build_s"] += time.perf_counter() - t0
+    _PLANNING_CACHE[key] = pp
+    while len(_PLANNING_CACHE) > PLANNING_CACHE_SIZE:
+        _PLANNING_CACHE.popitem(last=False)
+    return replace(pp, context=pp.diagram.CreateDefaultContext())
+
+
+def clear_planning_cache() -> None:
+    """Forget the kept planning plants (benchmarks measuring a cold Build)."""
+    _PLANNING_CACHE.clear()
+
+
+def _build_planning_plant(robot: str, objects: Sequence, robot_pose=None) -> PlanningPlant:
     _check_names(robot, objects)
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
@@ -169,13 +231,11 @@ def build_planning_plant(robot: str, objects: Sequence, robot_pose=None) -> Plan
     if robot_pose is not None:
         set_robot_pose(plant, robot_instance, robot_pose)
     parser = _parser(plant)
-    object_instances: dict[str, ModelInstanceIndex] = {}
+    object_instances = _add_objects(plant, parser, objects, frictionless=False)
     world = plant.world_frame()
     for o in objects:
-        instance = _add_object(plant, parser, o, frictionless=False)
-        body = plant.GetBodyByName(o.name, instance)
+        body = plant.GetBodyByName(o.name, object_instances[o.name])
         plant.WeldFrames(world, body.body_frame(), object_transform(o.pose))
-        object_instances[o.name] = instance
     ground = plant.RegisterCollisionGeometry(
         plant.world_body(), RigidTransform([0.0, 0.0, -GROUND_SIZE[2] / 2]), Box(*GROUND_SIZE), GROUND_NAME,
         CoulombFriction(GROUND_FRICTION, GROUND_FRICTION))
@@ -271,13 +331,11 @@ def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: fl
     robot_instance = add_robot(plant, scene.robot)
     set_robot_pose(plant, robot_instance, scene.robot_pose)
     parser = _parser(plant)
-    object_instances: dict[str, ModelInstanceIndex] = {}
+    object_instances = _add_objects(plant, parser, scene.objects)
     moving: dict[str, tuple[float, float]] = {}
     for o in scene.objects:
-        instance = _add_object(plant, parser, o)
-        body = plant.GetBodyByName(o.name, instance)
+        body = plant.GetBodyByName(o.name, object_instances[o.name])
         plant.SetDefaultFloatingBaseBodyPose(body, object_transform(o.pose))
-        object_instances[o.name] = instance
         if tuple(o.velocity) != (0.0, 0.0):
             moving[o.name] = (float(o.velocity[0]), float(o.velocity[1]))
     ground = plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform(), HalfSpace(), GROUND_NAME,

@@ -103,6 +103,24 @@ def object_sdf(obj, *, frictionless: bool | None = None, lexicon: Lexicon | None
     The model instance and its single body are both named `obj.name`.
     `frictionless` defaults to whether the object moves (`obj.velocity`).
     """
+    return _model(obj.name, [object_link_sdf(obj, frictionless=frictionless, lexicon=lexicon)])
+
+
+def objects_sdf(objects, model_name: str, *, frictionless: bool | None = None,
+                lexicon: Lexicon | None = None) -> str:
+    """SDF text of many scene objects as the links of ONE model named `model_name`.
+
+    Why one model: a Drake diagram's Build time grows with the cube of the
+    plant's ports, and every model instance adds ports (0.03 s with 50
+    instances, 1.8 s with 200, about 30 s with 400); bodies add none. Each
+    link (body) is named after its object, as in `object_sdf`.
+    """
+    lex = lexicon or load_lexicon()
+    return _model(model_name, [object_link_sdf(o, frictionless=frictionless, lexicon=lex) for o in objects])
+
+
+def object_link_sdf(obj, *, frictionless: bool | None = None, lexicon: Lexicon | None = None) -> str:
+    """The SDF <link> of one scene object (its body, named `obj.name`), for `object_sdf` / `objects_sdf`."""
     lex = lexicon or load_lexicon()
     if obj.type not in lex.types:
         raise ModelError(f"object '{obj.name}': unknown type '{obj.type}' (known: {', '.join(lex.types)})")
@@ -114,7 +132,7 @@ def object_sdf(obj, *, frictionless: bool | None = None, lexicon: Lexicon | None
     size = tuple(float(s) for s in obj.size)
     if len(size) != 3 or min(size) <= 0:
         raise ModelError(f"object '{obj.name}': size must be three positive numbers, got {obj.size}")
-    template = _object_template(lex.types[obj.type].shape, size, tuple(rgba), bool(frictionless))
+    template = _object_link(lex.types[obj.type].shape, size, tuple(rgba), bool(frictionless))
     return template.replace(_NAME, obj.name)
 
 
@@ -129,7 +147,7 @@ def _fmt(*values: float) -> str:
 
 
 @functools.lru_cache(maxsize=512)
-def _object_template(shape: str, size: tuple, rgba: tuple, frictionless: bool) -> str:
+def _object_link(shape: str, size: tuple, rgba: tuple, frictionless: bool) -> str:
     x, y, z = size
     mass = object_mass(size)
     if shape == "box":
@@ -171,14 +189,17 @@ def _object_template(shape: str, size: tuple, rgba: tuple, frictionless: bool) -
             f'      <visual name="visual_{i}">{pose}<geometry>{geometry}</geometry>'
             f"<material><diffuse>{color}</diffuse></material></visual>")
     body = "\n".join(geoms)
-    return (f'<?xml version="1.0"?>\n<sdf version="1.9" xmlns:drake="http://drake.mit.edu">\n'
-            f'  <model name="{_NAME}">\n'
-            f'    <link name="{_NAME}">\n'
+    return (f'    <link name="{_NAME}">\n'
             f"      <inertial><pose>0 0 {com:.6g} 0 0 0</pose><mass>{mass:.6g}</mass>"
             f"<inertia><ixx>{ixx:.6g}</ixx><ixy>0</ixy><ixz>0</ixz><iyy>{iyy:.6g}</iyy><iyz>0</iyz>"
             f"<izz>{izz:.6g}</izz></inertia></inertial>\n"
             f"{body}\n"
-            f"    </link>\n  </model>\n</sdf>\n")
+            f"    </link>\n")
+
+
+def _model(name: str, links: list[str]) -> str:
+    return (f'<?xml version="1.0"?>\n<sdf version="1.9" xmlns:drake="http://drake.mit.edu">\n'
+            f'  <model name="{name}">\n' + "".join(links) + "  </model>\n</sdf>\n")
 
 
 def footprint_radius(size) -> float:

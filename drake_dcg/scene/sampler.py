@@ -115,3 +115,80 @@ def _place(rng, size, bounds, robot_pose, footprint, placed, margin):
             continue
         return pose
     return None
+
+
+# -- large scenes ---------------------------------------------------------------------------
+
+LARGE_SPACING = 2.0  # m between grid cell centres of a large scene
+# Types whose footprint fits a grid cell with room to pass (the couch is 2.5 m long at its largest).
+LARGE_TYPES = ("box", "table", "chair", "sink", "fridge", "hammer", "pipe", "bottle", "cone", "barrel", "ball")
+# The objects a large scene's instruction names: unique (colour, type), placed (x, y) in cell (2, 0),
+# 4 m ahead of the robot, close enough together that "near both" has room.
+LARGE_TARGETS = (("red", "box", (4.0, -0.55)), ("blue", "barrel", (4.0, 0.55)))
+LARGE_KEEP_FREE = ((0, 0), (1, 0), (2, 0))  # the robot's cell, the way ahead, the targets' cell
+
+
+def sample_large_scene(seed, n_objects: int, *, spacing: float = LARGE_SPACING,
+                       targets: Sequence[tuple[str, str, tuple[float, float]]] = LARGE_TARGETS,
+                       lexicon: Lexicon | None = None, n_moving: int = 0) -> Scene:
+    """A warehouse-like scene of `n_objects` objects on a jittered grid (a site, not a room).
+
+    The robot starts at the origin facing +x in an empty cell; `targets`
+    (colour, type, (x, y)) are the objects an instruction names, each the
+    only one of its colour and type, so "the red box" stays unambiguous
+    however many distractors there are; they stand in cell (2, 0), and cell
+    (1, 0) between them and the robot is kept free. Distractors fill the cells nearest
+    the robot first (a square site that grows with n), with random type,
+    colour, yaw, size and a jitter that keeps `DEFAULT_GAP` between
+    neighbours; the workspace is the site plus one cell. Placement is by cell,
+    so sampling costs O(n) (rejection sampling, `sample_scene`, is O(n^2)).
+    """
+    rng = _rng(seed)
+    lex = lexicon or load_lexicon()
+    if n_objects < len(targets):
+        raise SamplerError(f"a large scene needs at least {len(targets)} objects (its targets), got {n_objects}")
+    if n_moving < 0 or n_moving > n_objects - len(targets):
+        raise SamplerError(f"need 0 <= n_moving ({n_moving}) <= the distractors ({n_objects - len(targets)})")
+    taken = {(c, t) for c, t, _ in targets}
+    pairs = [(c, t) for t in LARGE_TYPES for c in lex.colors if (c, t) not in taken]
+    # Cells by distance from the robot's cell (Chebyshev rings), the robot's own cell kept empty.
+    side = int(math.ceil(math.sqrt(n_objects + 1))) + 2
+    half = side // 2 + 1
+    cells = sorted(((i, j) for i in range(-half, half + 1) for j in range(-half, half + 1)
+                    if (i, j) not in LARGE_KEEP_FREE),
+                   key=lambda ij: (max(abs(ij[0]), abs(ij[1])), abs(ij[0]) + abs(ij[1]), ij))
+    distractor_cells = cells[: n_objects - len(targets)]
+    placed: list[dict] = []
+    counts: dict[str, int] = {}
+
+    def put(cell, color, otype, at=None):
+        default = lex.types[otype].size
+        sxy = rng.uniform(*SIZE_SCALE_XY)
+        size = [_round(default[0] * sxy), _round(default[1] * sxy), _round(default[2] * rng.uniform(*SIZE_SCALE_Z))]
+        r = 0.5 * math.hypot(size[0], size[1])
+        slack = max(0.5 * spacing - r - 0.5 * DEFAULT_GAP, 0.0)
+        yaw = _round(rng.uniform(-math.pi, math.pi))
+        if at is not None:
+            pose = [_round(at[0]), _round(at[1]), yaw]
+        else:
+            pose = [_round(cell[0] * spacing + rng.uniform(-slack, slack)),
+                    _round(cell[1] * spacing + rng.uniform(-slack, slack)), yaw]
+        base = f"{color}_{otype}"
+        counts[base] = counts.get(base, 0) + 1
+        name = base if counts[base] == 1 else f"{base}_{counts[base]}"
+        placed.append({"name": name, "type": otype, "color": color, "size": size, "pose": pose})
+
+    for color, otype, at in targets:
+        put(None, color, otype, at=at)
+    for cell in distractor_cells:
+        color, otype = pairs[int(rng.integers(len(pairs)))]
+        put(cell, color, otype)
+    movers = rng.permutation(np.arange(len(targets), len(placed)))[:n_moving]
+    for k in movers:
+        speed, heading = rng.uniform(*SPEED_RANGE), rng.uniform(-math.pi, math.pi)
+        placed[int(k)]["velocity"] = [_round(speed * math.cos(heading)), _round(speed * math.sin(heading))]
+    reach = (max([2] + [max(abs(i), abs(j)) for i, j in distractor_cells]) + 1) * spacing
+    data = {"robot": "mobile_manipulator", "robot_pose": [0.0, 0.0, 0.0], "workspace": [-reach, reach, -reach, reach],
+            "objects": placed}
+    label = "generator" if isinstance(seed, np.random.Generator) else str(seed)
+    return parse_scene(data, source=f"<large sampled scene, seed {label}, {n_objects} objects>", lexicon=lex)
