@@ -88,7 +88,13 @@ def scene_files(path: str | Path) -> list[Path]:
 def count_cases(path: str | Path) -> int:
     """The number of non-blank lines (cases to come), read in blocks without parsing them."""
     n = 0
-    with open(path, "rb") as f:
+    try:
+        f = open(path, "rb")
+    except FileNotFoundError:
+        raise CaseFormatError(f"{path}: cases file not found") from None
+    except IsADirectoryError:
+        raise CaseFormatError(f"{path}: is a folder, not a cases file") from None
+    with f:
         for line in f:
             n += bool(line.strip())
     return n

@@ -290,7 +290,8 @@ CONSTRAINT_FILES = {
     "null": ("null", ["expected a JSON list"]),
     "spec_output_object": (json.dumps({"constraints": [constraint()]}), ["expected a JSON list"]),
     "list_of_strings": ('["proximity"]', ["[0]", "must be an object"]),
-    "nested_list": (json.dumps([[constraint()]]), ["[0]", "must be an object"]),
+    # a list of lists is a list of alternatives; a list mixing sets and constraints is not
+    "mixed_list": (json.dumps([[constraint()], constraint()]), ["[0]", "must be an object"]),
     "unknown_relation": (json.dumps([constraint(relation="levitate")]), ["[0]", "unknown relation 'levitate'"]),
     "wrong_parent": (json.dumps([constraint(parent="elbow")]), ["[0]", "'proximity'", "not 'elbow'"]),
     "parent_of_other_relation": (json.dumps([constraint(relation="half_plane_x", parent="gripper")]),

@@ -9,7 +9,7 @@ import pytest
 from drake_dcg.planning import conflicts, prediction
 from drake_dcg.planning import relations as rel
 from drake_dcg.planning.planner import PlannerOptions, plan
-from drake_dcg.scene.schema import parse_scene
+from drake_dcg.scene.schema import SceneError, parse_scene
 from drake_dcg.symbols import Constraint as C
 from drake_dcg.symbols import with_implicit_constraints
 from drake_dcg.world import WorldModel
@@ -60,12 +60,11 @@ def test_two_distant_targets_conflict_minimal_core():
     assert set(found[0].constraints) == {C("proximity", "base", "green_box"), C("proximity", "base", "yellow_chair")}
 
 
-def test_object_outside_workspace_is_unreachable():
+def test_object_outside_workspace_is_refused_with_the_scene():
     data = dict(DEFAULT, workspace=[-3, 3, -3, 3])
     data["objects"] = DEFAULT["objects"] + [dict(name="far_cone", type="cone", pose=[5.0, 0.0, 0.0])]
-    w = world_of(data)
-    found = conflicts.find_plan_conflicts(w, [C("proximity", "base", "far_cone")])
-    assert found and "out of the workspace" in found[0].reason
+    with pytest.raises(SceneError, match="far_cone.*outside the workspace"):
+        world_of(data)
 
 
 def test_feasible_sets_have_no_conflicts():

@@ -182,9 +182,11 @@ def test_three_stages_plan_simulate_and_hold_at_each_stage_end():
 
 @pytest.mark.slow
 def test_alternatives_execute_the_shortest_and_report_every_outcome():
-    data = dict(DEFAULT, objects=DEFAULT["objects"] + [dict(name="far_box", type="box", pose=[9.0, 9.0, 0.0])])
+    # far_box's alternative cannot be planned: near it at the end, yet 3 m from it all along the path.
+    data = dict(DEFAULT, objects=DEFAULT["objects"] + [dict(name="far_box", type="box", pose=[5.0, 5.0, 0.0])])
     scene = parse_scene(data)
     alts = [full(scene.names, [C("proximity", "base", n)]) for n in ("green_box", "far_box", "yellow_chair")]
+    alts[1] = alts[1] + [C("proximity", "base", "far_box", "path", "inverted", 3.0)]
     out = run_constraints(scene, [], alternatives=alts, simulate_motion=False, workers=1)
     assert out.exit_code == EXIT_OK
     j = out.to_json()

@@ -157,8 +157,11 @@ def _planner_diagram(scene_data, spec, replan_period=None):
 
 @pytest.mark.slow
 def test_a_failed_plan_is_on_the_status_port_with_its_reason():
-    data = dict(SCENE, objects=SCENE["objects"] + [dict(name="far_box", type="box", pose=[9.0, 9.0, 0.0])])
-    spec = ConstraintSpec.of(with_implicit_constraints([C("proximity", "base", "far_box")], ["red_box", "green_box", "far_box"]))
+    # near far_box at the end, yet 3 m from it all along the path: no plan
+    data = dict(SCENE, objects=SCENE["objects"] + [dict(name="far_box", type="box", pose=[4.0, 4.0, 0.0])])
+    spec = ConstraintSpec.of(with_implicit_constraints([C("proximity", "base", "far_box"),
+                                                        C("proximity", "base", "far_box", "path", "inverted", 3.0)],
+                                                       ["red_box", "green_box", "far_box"]))
     diagram, parts, planner, simulator = _planner_diagram(data, spec)
     simulator.AdvanceTo(0.1)
     status = planner.status_output.Eval(planner.GetMyContextFromRoot(simulator.get_context()))
