@@ -23,6 +23,15 @@ class Case:
     constraints: tuple[Constraint, ...]
     raw: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
     line: int = 0
+    # SPEC 8.3: a case may give alternative sets instead of one; `constraints` is then the first
+    alternatives: tuple[tuple[Constraint, ...], ...] = ()
+
+    @property
+    def expected_sets(self) -> frozenset[frozenset[Constraint]]:
+        """The sets a grounding must produce, as a set of sets (one set without alternatives)."""
+        if self.alternatives:
+            return frozenset(frozenset(a) for a in self.alternatives)
+        return frozenset([frozenset(self.constraints)])
 
 
 def iter_cases(path: str | Path) -> Iterator[Case]:
@@ -33,9 +42,12 @@ def iter_cases(path: str | Path) -> Iterator[Case]:
         where = f"{path}:{n}"
         if not isinstance(d, dict):
             raise CaseFormatError(f"{where}: a case must be a JSON object")
-        for key in ("id", "scene", "instruction", "constraints"):
+        for key in ("id", "scene", "instruction"):
             if key not in d:
                 raise CaseFormatError(f"{where}: field '{key}' is missing")
+        if ("constraints" in d) == ("alternatives" in d):
+            raise CaseFormatError(f"{where}: give either field 'constraints' or field 'alternatives'"
+                                  if "constraints" in d else f"{where}: field 'constraints' is missing")
         try:
             if isinstance(d["scene"], str):
                 scene_file = (path.parent / d["scene"]).resolve()
@@ -44,13 +56,22 @@ def iter_cases(path: str | Path) -> Iterator[Case]:
                 scene = scenes[scene_file]
             else:
                 scene = parse_scene(d["scene"], "inline scene")
-            constraints = tuple(constraints_from_json(d["constraints"], "constraints"))
+            alternatives: tuple[tuple[Constraint, ...], ...] = ()
+            if "alternatives" in d:
+                if not isinstance(d["alternatives"], list) or not d["alternatives"]:
+                    raise CaseFormatError(f"{where}: field 'alternatives' must be a non-empty list of "
+                                          f"constraint lists")
+                alternatives = tuple(tuple(constraints_from_json(a, f"alternatives[{i}]"))
+                                     for i, a in enumerate(d["alternatives"]))
+                constraints = alternatives[0]
+            else:
+                constraints = tuple(constraints_from_json(d["constraints"], "constraints"))
         except (SceneError, ConstraintFormatError) as e:
             raise CaseFormatError(f"{where}: {e}") from None
-        unknown = sorted({c.child for c in constraints} - set(scene.names))
+        unknown = sorted({c.child for a in (alternatives or (constraints,)) for c in a} - set(scene.names))
         if unknown:
             raise CaseFormatError(f"{where}: constraints name '{unknown[0]}', which is not in the scene")
-        yield Case(str(d["id"]), scene, str(d["instruction"]), constraints, d, n)
+        yield Case(str(d["id"]), scene, str(d["instruction"]), constraints, d, n, alternatives)
 
 
 def load_cases(path: str | Path) -> list[Case]:

@@ -33,6 +33,11 @@ RELATIONS = ("near", "left", "right", "front", "back", "away")
 FUNCTION_SECTIONS = ("determiners", "instrument_prepositions", "subordinators", "conjunctions",
                      "relative_pronouns", "copulas", "possessives", "sequence_words",
                      "verb_particles", "source_prepositions", "infinitive_markers", "intensifiers")
+# Schema 2 (SPEC 8.2, 8.3): closed-class words of stages and alternatives, {phrase: tags}
+# with one tag per word ("after that": IN DT); drake_dcg.language.structure reads them.
+STRUCTURE_SECTIONS = ("stage_adverbs", "stage_next", "stage_first", "stage_after", "stage_before",
+                      "subject_pronouns", "disjunctions", "either_words", "exception_words",
+                      "indifference", "indefinite_determiners", "one_words")
 # Sections that are rules of the front end, not words a model learnt: an upgraded
 # saved lexicon takes the shipped ones (keeping rules of its own the shipped file lacks).
 RULE_SECTIONS = ("out_of_scope",)
@@ -343,6 +348,19 @@ def _words_of(where: str, section: str, value: Any) -> list[str]:
     return [w.strip().lower() for w in value]
 
 
+def _phrases_with_tags(where: str, section: str, entries: Any) -> dict[str, str]:
+    """{phrase: "TAG TAG"} of a STRUCTURE_SECTIONS section, one tag per word checked."""
+    if not isinstance(entries, dict):
+        raise LexiconError(f"{where}: {section}: a mapping of phrase: tags expected")
+    out: dict[str, str] = {}
+    for phrase, ptags in entries.items():
+        words, tags = str(phrase).lower().split(), str(ptags).split()
+        if not words or len(words) != len(tags):
+            raise LexiconError(f"{where}: {section}.{phrase}: {len(words)} words but {len(tags)} tags")
+        out[" ".join(words)] = " ".join(tags)
+    return out
+
+
 def _index(lex: Lexicon) -> _Index:
     """Check the language sections and build the word -> tag/class maps once per lexicon."""
     raw, where = lex.raw, ", ".join(lex.sources)
@@ -443,6 +461,12 @@ def _index(lex: Lexicon) -> _Index:
         function[section] = {str(w).lower(): str(t) for w, t in entries.items()}
         for w, t in function[section].items():
             tag(w, t)
+
+    for section in STRUCTURE_SECTIONS:
+        function[section] = _phrases_with_tags(where, section, raw.get(section) or {})
+        for phrase, ptags in function[section].items():
+            for w, t in zip(phrase.split(), ptags.split()):
+                tag(w, t)
 
     rules = []
     for i, entry in enumerate(raw.get("out_of_scope") or []):

@@ -27,7 +27,8 @@ def test_parse_prints_one_bracketed_tree_per_line(capsys):
 @pytest.mark.parametrize("text, words", [
     ("", ["empty"]),
     ("go to the purple zeppelin", ["zeppelin", "word 5"]),
-    ("go to the box and then face the chair", ["one goal at a time"]),
+    ("go to the box, then the chair, then the table, then the box, then the chair, then the table, "
+     "then the box", ["7 stages", "at most 6"]),
 ])
 def test_parse_bad_input_exits_2_with_the_reason(capsys, text, words):
     assert main(["parse", text]) == 2

@@ -277,8 +277,6 @@ def test_unknown_word_names_word_position_and_suggestion():
 
 
 @pytest.mark.parametrize("instruction, phrase, what", [
-    ("go to the box and then face the chair", "then", "sequence"),
-    ("go to the box then touch the ball", "then", "sequence"),
     ("pick up the box", "pick up", "picking up"),
     ("grab the hammer", "grab", "picking up"),
     ("carry the box to the table", "carry", "carrying"),
@@ -395,7 +393,7 @@ def test_grammar_file_holds_no_words_and_lexical_rules_come_from_the_lexicon():
     assert '"' not in text and "'" not in text  # no terminals: the vocabulary lives in the lexicon only
     grammar = load_grammar()
     lexical = {p.rhs()[0] for p in grammar.pcfg.productions() if p.is_lexical()}
-    assert lexical == set(load_lexicon().all_words()) - {"then"}  # "then" is known only to be refused
+    assert lexical == set(load_lexicon().all_words())  # schema 2: "then" is a stage word, no longer refused
 
 
 def test_a_lexicon_without_some_word_classes_still_parses_what_it_can():

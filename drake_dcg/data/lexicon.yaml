@@ -54,6 +54,7 @@ determiners:
   that: DT
   your: PRP$
   its: PRP$
+  any: DT      # schema 2: "go to any box" (an indefinite, see indefinite_determiners)
 
 # Size and place adjectives (SPEC section 3): the property compared (area of
 # the footprint, height, or distance from the robot base origin to the
@@ -221,7 +222,7 @@ conjunctions: {and: CC}
 relative_pronouns: {that: WDT, which: WDT}
 copulas: {is: VBZ, "'s": VBZ}             # "the box that's near the table"
 possessives: {"'s": POS}                # "the robot's gripper"
-sequence_words: {then: RB}              # known, but sequences are out of scope
+sequence_words: {then: RB}              # see stage_adverbs (schema 2)
 verb_particles: {back: RB}              # "go back to the table": a go verb, the particle, its PP
 source_prepositions: {from: IN}         # "flee from the barrel": a leave verb, "from", its object
 infinitive_markers: {to: TO}            # "turn to face the chair": a verb, "to", a second imperative
@@ -239,9 +240,11 @@ ignored_words: [please, kindly]
 # token sequence (`phrases`); with `unless_followed_by` it matches only when
 # the next token is not one of those words (or the sentence ends).
 out_of_scope:
+  # Schema 2 understands stages (SPEC 8.2): this rule is kept without phrases so that it
+  # replaces, by its name, the one a model saved before schema 2 carries in its lexicon.
   - what: a sequence of goals
-    say: give one goal at a time (e.g. "go to the box", and once there "face the chair"); "and" joins goals that hold together at the end
-    phrases: [then, afterwards, after that, after, before, finally, first, next go, next move]
+    say: give the goals one after another with "then"
+    phrases: []
   - what: picking up or carrying objects
     say: ask to reach or touch it instead (e.g. "touch the box" or "put your gripper near the box")
     phrases: [pick, picks, picking, pick up, grab, grabbing, carry, carrying, lift, lifting, grasp, grasping, take, fetch, drop, release]
@@ -274,3 +277,48 @@ out_of_scope:
   - what: negated commands
     say: use "avoid X", "while staying away from X" or "without touching X"
     phrases: ["do n't", do not, never, not]   # the tokenizer splits "don't" into "do n't"
+
+# ---------------------------------------------------------------------------
+# Schema 2 (SPEC 8.2, 8.3): stages and alternatives. The grammar's block of the
+# same name uses these words; drake_dcg.language.structure turns a parse into
+# stages x alternatives of single-goal trees. Entries are {phrase: tags}, one
+# Penn tag per word ("after that": IN DT).
+stage_adverbs:            # between two stages: "go to X, then (to) Y"
+  then: RB
+  afterwards: RB
+  afterward: RB
+  finally: RB
+  lastly: RB
+  later: RB
+  subsequently: RB
+  after that: IN DT
+  after this: IN DT
+  after which: IN WDT
+stage_next: {next: RB}    # only before a verb: "next to X" stays a place
+stage_first: {first: RB, firstly: RB, "first of all": RB IN DT}
+stage_after: {after: IN, once: IN}     # "after touching X, go to Y"; "once you reach X, face Y"
+stage_before: {before: IN}             # "before going to X, face Y": the before-clause is done first
+subject_pronouns: {you: PRP}           # "before you go to X"
+disjunctions: {or: CC}
+either_words: {either: CC}             # "either X or Y"
+exception_words:                       # "any box except the red one"
+  except: IN
+  except for: IN IN
+  but: CC
+  besides: IN
+  other than: JJ IN
+  apart from: RB IN
+  excluding: VBG
+indifference:                          # "X or Y, whichever": adds nothing to the alternatives
+  whichever: WDT
+  whichever one: WDT NN
+  whichever is closer: WDT VBZ JJR
+  whichever is nearer: WDT VBZ JJR
+  does n't matter which: VBZ RB VB WDT
+  it does n't matter which: PRP VBZ RB VB WDT
+  no matter which: DT NN WDT
+  either one: DT NN
+  either is fine: DT VBZ JJ
+  any of them: DT IN PRP
+indefinite_determiners: {a: DT, an: DT, any: DT}   # "a box": every fitting box is an alternative
+one_words: {one: NN}                   # "the small one": the type of the object phrase before it

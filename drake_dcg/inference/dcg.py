@@ -272,8 +272,12 @@ class DCG:
         if not hasattr(self, "weights_"):
             raise NotFittedError(f"this {type(self).__name__} is not fitted: call fit(examples) or load(folder)")
 
-    def _ground_parse(self, tree: Phrase, scene: _SceneCache):
-        """Beam search over one parse: (log-probability, groundings per phrase, phrase results)."""
+    def _ground_parse(self, tree: Phrase, scene: _SceneCache, referents: dict | None = None):
+        """Beam search over one parse: (log-probability, groundings per phrase, phrase results).
+
+        `referents` fixes noun phrases, {(label, span): object name}, to one object each: the
+        alternatives layer (drake_dcg.inference.alternatives) grounds "a box" once per box so.
+        """
         infos = F.analyse(tree, F.WordClasses(self._lexicon()))
         width = max(1, int(self.beam_width))
         cache: dict[tuple, _Alternatives] = {}
@@ -288,7 +292,11 @@ class DCG:
                 key = (info.index, tuple(g[k] for k in info.eff_children))
                 alt = cache.get(key)
                 if alt is None:
-                    alt = cache[key] = self._phrase_alternatives(info, infos, g, scene, width)
+                    alt = self._phrase_alternatives(info, infos, g, scene, width)
+                    fixed = referents.get((info.label, info.phrase.span)) if referents else None
+                    if fixed is not None and info.kind == "NP":
+                        alt = _fixed_referent(alt, scene.space.object_index(fixed))
+                    cache[key] = alt
                     evals[info.index] = max(evals[info.index], alt.evals)
                     contexts[info.index] += 1
                 for grounding, lp in alt.alts:
@@ -359,8 +367,11 @@ class DCG:
                     f"'{info.text}' fits several objects: {', '.join(names)}; say which one", info.text, names)
 
     def ground(self, instruction: str, world: WorldModel, parses: Sequence[Phrase] | None = None,
-               space: SymbolSpace | None = None) -> Grounding:
-        """The most probable constraint set of `instruction` in `world` (implicit collisions included)."""
+               space: SymbolSpace | None = None, referents: dict | None = None) -> Grounding:
+        """The most probable constraint set of `instruction` in `world` (implicit collisions included).
+
+        `referents` ({(label, span): object name}) fixes noun phrases of the parses to one object each.
+        """
         self._check_fitted()
         parse_ms = None
         if parses is None:
@@ -376,7 +387,7 @@ class DCG:
         first_error: GroundingError | None = None
         for tree, parse_lp in parses[: max(1, self.k_parses)]:
             tree = split_conjoined_places(tree)
-            score, g, infos, cache, evals = self._ground_parse(tree, scene)
+            score, g, infos, cache, evals = self._ground_parse(tree, scene, referents)
             score += parse_lp
             try:
                 self._check_references(infos, g, scene.space)
@@ -589,6 +600,14 @@ class DCG:
 
     def _load_extra(self, doc, arrays, folder) -> None:
         """Subclasses read their own arrays here."""
+
+
+def _fixed_referent(alt: _Alternatives, index: int) -> _Alternatives:
+    """An NP's factor outputs with its grounding fixed to one object: that object true, every
+    other false, scored by the factors' own log-probabilities (which stay as computed)."""
+    value = frozenset({index})
+    score = float(alt.logp[:, 0].sum() - alt.logp[index, 0] + alt.logp[index, 1])
+    return _Alternatives(alt.logp, [(value, score)], alt.evals)
 
 
 UNSURE_BELOW = 0.75

@@ -1,6 +1,7 @@
 """Exact-set accuracy of a grounding model on SPEC section 7 cases (SPEC section 6 eval JSON)."""
 from __future__ import annotations
 
+import json
 from typing import Any, Iterable
 
 from drake_dcg.symbols import canonical
@@ -14,23 +15,34 @@ def _sorted_dicts(constraints) -> list[dict[str, str]]:
 def evaluate(model, cases: Iterable) -> dict[str, Any]:
     """{"accuracy", "n", "correct", "cases": [{"id", "correct", "predicted", "expected", "error"}]}.
 
-    A case is correct when the grounded set equals its constraints exactly; a
-    grounding (or parse) error counts as wrong, its message in "error".
+    A case is correct when the grounded set equals its constraints exactly, or, for a case
+    with SPEC 8.3's `alternatives`, when the grounded alternatives equal them as a set of
+    sets; a grounding (or parse) error counts as wrong, its message in "error". Cases with
+    alternatives (expected or predicted) report them under "predicted_alternatives" /
+    "expected_alternatives".
     """
+    from drake_dcg.inference.alternatives import ground_instruction
+
     out_cases = []
     correct = 0
     for case in cases:
         world = WorldModel.from_scene(case.scene)
-        predicted, error = None, None
+        predicted, error, sets = None, None, None
         try:
-            g = model.ground(case.instruction, world)
+            g = ground_instruction(model, case.instruction, world)
             predicted = canonical(g.constraint_set)
+            sets = frozenset(g.alternative_sets)
         except ValueError as e:  # typed input errors: parse errors, grounding errors
             error = f"{type(e).__name__}: {e}"
-        ok = predicted is not None and predicted == canonical(case.constraints)
+        expected_sets = getattr(case, "expected_sets", frozenset([canonical(case.constraints)]))
+        ok = sets is not None and sets == expected_sets
         correct += ok
-        out_cases.append({"id": case.id, "correct": bool(ok),
-                          "predicted": None if predicted is None else _sorted_dicts(predicted),
-                          "expected": _sorted_dicts(case.constraints), "error": error})
+        row = {"id": case.id, "correct": bool(ok),
+               "predicted": None if predicted is None else _sorted_dicts(predicted),
+               "expected": _sorted_dicts(case.constraints), "error": error}
+        if len(expected_sets) > 1 or (sets is not None and len(sets) > 1):
+            row["predicted_alternatives"] = None if sets is None else sorted((_sorted_dicts(s) for s in sets), key=json.dumps)
+            row["expected_alternatives"] = sorted((_sorted_dicts(s) for s in expected_sets), key=json.dumps)
+        out_cases.append(row)
     n = len(out_cases)
     return {"accuracy": (correct / n) if n else 0.0, "n": n, "correct": correct, "cases": out_cases}

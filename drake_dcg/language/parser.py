@@ -137,14 +137,53 @@ def _lexical_rules(lex: Lexicon) -> tuple[list[tuple[str, str, float]], dict[str
                 rules.append((pre, _quote(w), 1.0))
             seq.append(word_pre[(w, t)])
         rules.append(("_PHEAD", " ".join(seq), 1.0))
+    rules.extend(_structure_rules(lex, word_pre, tag_of))
     return rules, tag_of
+
+
+# Schema 2 (SPEC 8.2, 8.3): grammar roles of the stage and alternative words (lexicon
+# STRUCTURE_SECTIONS), multi-word entries as flat token sequences like prepositions.
+_STRUCTURE_ROLES = {"_THEN": "stage_adverbs", "_NEXT": "stage_next", "_FIRST": "stage_first",
+                    "_AFTER": "stage_after", "_BEFORE": "stage_before", "_YOU": "subject_pronouns",
+                    "_OR": "disjunctions", "_EITHER": "either_words", "_EXCEPT": "exception_words",
+                    "_INDIFF": "indifference", "_ONE": "one_words"}
+
+
+def _structure_rules(lex: Lexicon, word_pre: dict[tuple[str, str], str],
+                     tag_of: dict[str, str]) -> list[tuple[str, str, float]]:
+    """Lexical rules of the stage/alternative roles, and the split place heads of "the left or
+    the right of X": _PHEADL is a preposition ending in "of" without it ("to the left"), _PHEADR
+    such a preposition or its tail from the side word on ("right of")."""
+    rules: list[tuple[str, str, float]] = []
+
+    def pre(w: str, t: str) -> str:
+        if (w, t) not in word_pre:
+            word_pre[(w, t)] = f"tp{len(word_pre)}"
+            tag_of[word_pre[(w, t)]] = t
+            rules.append((word_pre[(w, t)], _quote(w), 1.0))
+        return word_pre[(w, t)]
+
+    for role, section in _STRUCTURE_ROLES.items():
+        for phrase, tags in lex.function_words(section).items():
+            rules.append((role, " ".join(pre(w, t) for w, t in zip(phrase.split(), tags.split())), 1.0))
+    left, right = set(), set()
+    for prep in lex.prepositions():
+        if len(prep.words) >= 2 and prep.words[-1] == "of":
+            seq = [pre(w, t) for w, t in zip(prep.words, prep.tags)]
+            left.add(" ".join(seq[:-1]))
+            for i in range(len(seq) - 1):
+                right.add(" ".join(seq[i:]))
+    rules.extend(("_PHEADL", rhs, 1.0) for rhs in sorted(left))
+    rules.extend(("_PHEADR", rhs, 1.0) for rhs in sorted(right))
+    return rules
 
 
 def _normalised_text(rules: list[tuple[str, str, float]]) -> str:
     totals: dict[str, float] = {}
     for lhs, _, w in rules:
         totals[lhs] = totals.get(lhs, 0.0) + w
-    lines = [f"{lhs} -> {rhs} [{w / totals[lhs]!r}]" for lhs, rhs, w in rules]
+    # positional notation: nltk reads no exponent ("1e-05")
+    lines = [f"{lhs} -> {rhs} [{w / totals[lhs]:.17f}]" for lhs, rhs, w in rules]
     return "\n".join(lines)
 
 
