@@ -496,8 +496,8 @@ def test_back_and_right_without_a_place_stay_out_of_scope(instruction, phrase):
 
 @pytest.mark.parametrize("instruction, word", [
     ("go up to the box", "up"), ("go over to the box", "over"), ("go between the box and the chair", "between"),
-    ("go to the box on the left", "on"), ("go to the table without touching the chair or the box", "or"),
-    ("go to the red box nearest to you", "you"),
+    ("go to the box on the left", "on"),
+    # "or" and "you" are schema-2 words (SPEC 8.3 alternatives, "before you go ...")
 ])
 def test_words_outside_spec_section_3_are_unknown(instruction, word):
     with pytest.raises(UnknownWordError) as e:

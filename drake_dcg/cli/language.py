@@ -16,12 +16,19 @@ def cmd_parse(args) -> int:
     import time
 
     from drake_dcg.language.parser import parse
+    from drake_dcg.language.structure import analyse_structure
+    from drake_dcg.lexicon import load_lexicon
 
     t0 = time.perf_counter()
     trees = parse(args.instruction, k=args.k)
     ms = (time.perf_counter() - t0) * 1e3
+    structure = analyse_structure(trees[0], load_lexicon())  # refuses > 6 stages, > 64 choices (exit 2)
     for tree in trees:
         print(tree.bracketed())
+    if not structure.plain:  # SPEC 8.2/8.3: the stages and alternatives of the best parse
+        print("# stages and alternatives of the first parse:")
+        for line in structure.describe():
+            print(f"#   {line}")
     if args.verbose:
         print(f"# {len(trees)} parse(s) in {ms:.1f} ms", file=sys.stderr)
     return EXIT_OK
@@ -34,8 +41,10 @@ def ground(args):
 
     scene = load_scene(args.scene)
     world = WorldModel.from_scene(scene)
+    from drake_dcg.inference.alternatives import ground_instruction
+
     model = load_model(args.model)
-    grounding = model.ground(args.instruction, world)
+    grounding = ground_instruction(model, args.instruction, world)
     return scene, world, grounding
 
 
@@ -49,14 +58,23 @@ def print_grounding(args, grounding, world) -> None:
     say(args, f"parse: {grounding.parse.bracketed() if grounding.parse is not None else '-'}")
     for line in _phrase_lines(grounding):
         say(args, line)
-    say(args, "constraints:")
-    for c, p in grounding.constraints:
-        say(args, f"  {p:5.2f}  {c.describe()}")
+    extra = getattr(grounding, "extra", None) or {}
+    if extra.get("structure") and (len(grounding.alternatives) > 1 or grounding.stages > 1):
+        say(args, "structure:")
+        for line in extra["structure"]:
+            say(args, f"  {line}")
+    alternatives = grounding.alternatives if len(grounding.alternatives) > 1 else (grounding.constraints,)
+    for i, alt in enumerate(alternatives, 1):
+        say(args, "constraints:" if len(alternatives) == 1 else
+            f"alternative {i} of {len(alternatives)}{' (most probable)' if i == 1 else ''}:")
+        for c, p in alt:
+            say(args, f"  {p:5.2f}  {c.describe()}")
     for u in (getattr(grounding, "extra", None) or {}).get("uncertain", []):
         v = u["variable"]
         options = ", ".join(f"{name} {p:.2f}" for name, p in sorted(u["values"].items(), key=lambda kv: -kv[1]))
-        say(args, f"unsure: {v['relation']}({v['parent']}, {v['child']}, {v['window']}) in '{u['phrase']}': "
-                  f"{options}; rephrase if this is not what you meant")
+        stage = f" (stage {u['stage']})" if u.get("stage") else ""
+        say(args, f"unsure: {v['relation']}({v['parent']}, {v['child']}, {v['window']}) in '{u['phrase']}'"
+                  f"{stage}: {options}; rephrase if this is not what you meant")
     if grounding.conflicts:
         say(args, "conflicts (cannot hold together):")
         for group in grounding.conflicts:
@@ -93,7 +111,8 @@ def cmd_ground(args) -> int:
 def register(sub) -> None:
     p = sub.add_parser("parse", help="print the parse tree(s) of an instruction", formatter_class=RAW,
                        epilog='examples:\n  drake-dcg parse "go to the red box"\n'
-                              '  drake-dcg parse "go to the box near the table" -k 3')
+                              '  drake-dcg parse "go to the box near the table" -k 3\n'
+                              '  drake-dcg parse "go to the red box, then face the chair or the table"')
     p.add_argument("instruction", help='the instruction, in quotes ("go to the red box")')
     p.add_argument("-k", type=positive_int, default=5, help="how many parses at most (default 5)")
     p.add_argument("-v", "--verbose", action="store_true", help="also print the parse time")
@@ -102,7 +121,8 @@ def register(sub) -> None:
     p = sub.add_parser("ground", help="parse and infer the constraint set (no planning)", formatter_class=RAW,
                        epilog='examples:\n  drake-dcg ground "move near the red box and the blue crate"\n'
                               '  drake-dcg ground "face the sink" --scene kitchen --json out.json\n'
-                              '  drake-dcg ground "touch the red box" --json -')
+                              '  drake-dcg ground "touch the red box" --json -\n'
+                              '  drake-dcg ground "go to any box except the red one, then face the chair"')
     p.add_argument("instruction", help='the instruction, in quotes ("go to the red box")')
     add_grounding_options(p)
     p.set_defaults(func=cmd_ground)

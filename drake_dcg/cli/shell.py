@@ -91,7 +91,9 @@ def cmd_shell(args) -> int:
                 continue
             history.append(line)
             world = WorldModel.from_scene(scene)
-            grounding = model.ground(line, world)
+            from drake_dcg.inference.alternatives import ground_instruction
+
+            grounding = ground_instruction(model, line, world)
             print_grounding(argparse.Namespace(quiet=False, json=None), grounding, world)
             last = [c for c, _ in grounding.constraints]
             if auto:

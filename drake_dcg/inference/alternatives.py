@@ -116,8 +116,10 @@ class _Grounder:
         return names
 
     def candidates(self, np_: Phrase, excluded: tuple[Phrase, ...]) -> tuple[str, ...]:
+        """The objects an indefinite or excepted NP stands for. An exception removes every object
+        it fits ("except the red one" with two red boxes removes both)."""
         names = self.objects_fitting(np_)
-        removed = {n for e in excluded for n in self.objects_fitting(e)}
+        removed = {n for e in _conjuncts(excluded) for n in self.objects_fitting(e)}
         left = tuple(n for n in names if n not in removed)
         text = np_.text()
         if not left:
@@ -131,6 +133,15 @@ class _Grounder:
             raise AmbiguousReferenceError(f"'{text}' fits several objects: {', '.join(left)}; say which one",
                                           text, left)
         return left
+
+
+def _conjuncts(nps: tuple[Phrase, ...]) -> list[Phrase]:
+    """"the red one and the blue one" as its two noun phrases."""
+    out: list[Phrase] = []
+    for p in nps:
+        kids = [c for c in p.children if c.label == "NP"]
+        out.extend(_conjuncts(tuple(kids)) if kids and any(t.tag == "CC" for t in p.tokens) else [p])
+    return out
 
 
 def _noun(np_: Phrase, lex: Lexicon) -> str:
