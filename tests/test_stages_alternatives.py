@@ -229,3 +229,22 @@ def test_a_case_gives_constraints_or_alternatives_not_both(tmp_path):
 
 def test_stage_constraints_describe_their_stage():
     assert "stage 2" in Constraint("proximity", "base", "x", stage=2).describe()
+
+
+# --------------------------------------------------------------------------- corpus B
+
+
+def test_corpus_b_teaches_stages_and_alternatives_with_sets_the_model_grounds(model):
+    from drake_dcg.corpus.generator import default_scene_fn, derive_seed
+    from drake_dcg.corpus.staged import FORMS, staged_examples
+    from drake_dcg.scene.schema import parse_scene
+    from drake_dcg.symbols import constraints_from_json
+
+    scenes = [default_scene_fn(derive_seed("test-staged", i), 6, "mobile_manipulator") for i in range(8)]
+    exs = staged_examples(scenes, seed=3, per_scene=len(FORMS))
+    assert {e["template"] for e in exs} >= {"then", "or_vp", "indefinite"}
+    for ex in exs:
+        assert ex["phrases"] and ex["tree"].startswith("(S ")
+        w = WorldModel.from_scene(parse_scene(ex["scene"], "generated"))
+        expected = {frozenset(constraints_from_json(a)) for a in ex.get("alternatives", [ex["constraints"]])}
+        assert set(ground_instruction(model, ex["instruction"], w).alternative_sets) == expected, ex["instruction"]

@@ -60,13 +60,15 @@ class CorpusConfig:
     cluster_fraction: float  # scenes where one object is moved next to a landmark
     templates: tuple[str, ...] | None  # fixed cycle (corpus A) or None: weighted draw (corpus B)
     variation: float
+    staged_per_scene: int = 0  # schema 2: examples of stages and alternatives per scene (corpus.staged)
 
 
 CORPORA = {
     # 8 templates x 16 scenes x 3 instructions = 384 examples.
     "A": CorpusConfig("A", 16, 8, 3, (4, 6), 0.0, 0.3, 0.0, 0.0, 0.0, CORPUS_A_TEMPLATES, 0.25),
     # 300 scenes x 4 items x 2 instructions = 2400 examples, both robots.
-    "B": CorpusConfig("B", 300, 4, 2, (3, 8), 0.3, 0.45, 0.35, 0.08, 0.35, None, 0.35),
+    # 300 scenes x 1 example of SPEC 8.2/8.3's stages and alternatives (corpus.staged).
+    "B": CorpusConfig("B", 300, 4, 2, (3, 8), 0.3, 0.45, 0.35, 0.08, 0.35, None, 0.35, staged_per_scene=1),
 }
 
 
@@ -321,7 +323,31 @@ def _unit(args) -> list[dict[str, Any]]:
             examples.append({"id": ex_id, "scene": scene_dict, **ex,
                              "meta": {"corpus": name, "corpus_seed": seed, "scene_index": index,
                                       "item": j, "item_seed": item_seed, "robot": robot}})
+    examples += _staged_unit(cfg, scene, unit_seed, index, seed, robot)
     return examples
+
+
+def _staged_unit(cfg: CorpusConfig, scene: Scene, unit_seed: int, index: int, seed: int,
+                 robot: str) -> list[dict[str, Any]]:
+    """The unit's examples of SPEC 8.2/8.3's forms (drake_dcg.corpus.staged)."""
+    from drake_dcg.corpus.staged import FORMS, make_staged_item
+
+    out: list[dict[str, Any]] = []
+    if not cfg.staged_per_scene:
+        return out
+    world = WorldModel.from_scene(scene)
+    words = Words.from_lexicon(load_lexicon())
+    forms, weights = zip(*FORMS.items())
+    for j in range(cfg.staged_per_scene):
+        item_seed = derive_seed(unit_seed, "staged", j)
+        rng = random.Random(item_seed)
+        form = rng.choices(forms, weights=weights, k=1)[0]
+        ex = make_staged_item(world, rng, words, form, variation=cfg.variation)
+        if ex is not None:
+            out.append({"id": f"{cfg.name}-{index:04d}-s{j}", "scene": scene.to_dict(), **ex, "template": form,
+                        "meta": {"corpus": cfg.name, "corpus_seed": seed, "scene_index": index,
+                                 "item": f"s{j}", "item_seed": item_seed, "robot": robot}})
+    return out
 
 
 def generate_examples(name: str, *, seed: int = 0, workers: int = 1, plan: bool = False,

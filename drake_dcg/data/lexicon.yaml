@@ -315,7 +315,6 @@ indifference:                          # "X or Y, whichever": adds nothing to th
   whichever is closer: WDT VBZ JJR
   whichever is nearer: WDT VBZ JJR
   does n't matter which: VBZ RB VB WDT
-  it does n't matter which: PRP VBZ RB VB WDT
   no matter which: DT NN WDT
   either one: DT NN
   either is fine: DT VBZ JJ
