@@ -45,9 +45,8 @@ def iter_cases(path: str | Path) -> Iterator[Case]:
         for key in ("id", "scene", "instruction"):
             if key not in d:
                 raise CaseFormatError(f"{where}: field '{key}' is missing")
-        if ("constraints" in d) == ("alternatives" in d):
-            raise CaseFormatError(f"{where}: give either field 'constraints' or field 'alternatives'"
-                                  if "constraints" in d else f"{where}: field 'constraints' is missing")
+        if "constraints" not in d and "alternatives" not in d:
+            raise CaseFormatError(f"{where}: field 'constraints' is missing")
         try:
             if isinstance(d["scene"], str):
                 scene_file = (path.parent / d["scene"]).resolve()
@@ -64,6 +63,10 @@ def iter_cases(path: str | Path) -> Iterator[Case]:
                 alternatives = tuple(tuple(constraints_from_json(a, f"alternatives[{i}]"))
                                      for i, a in enumerate(d["alternatives"]))
                 constraints = alternatives[0]
+                # a generated example holds both: its constraints must be the first alternative
+                if "constraints" in d and set(constraints_from_json(d["constraints"], "constraints")) != \
+                        set(constraints):
+                    raise CaseFormatError(f"{where}: field 'constraints' differs from the first of 'alternatives'")
             else:
                 constraints = tuple(constraints_from_json(d["constraints"], "constraints"))
         except (SceneError, ConstraintFormatError) as e:

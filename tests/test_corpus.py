@@ -23,6 +23,11 @@ def corpus_b():
     return generate_examples("B", n=12, progress=False)
 
 
+def _round1(corpus):
+    """Round 1's templates (schema 2's stage and alternative forms are tested in test_stages_alternatives)."""
+    return [e for e in corpus if e["template"] in TEMPLATES]
+
+
 # -- SPEC section 5 table ---------------------------------------------------------
 @pytest.mark.parametrize("goal, expected", [
     (Goal("go_near", ("x",)), [C("proximity", "base", "x")]),
@@ -79,7 +84,7 @@ def test_unknown_corpus_is_rejected():
 # -- annotations ----------------------------------------------------------------------
 def test_annotations_consistent_with_constraints(corpus_b):
     assert len(corpus_b) >= 40
-    for ex in corpus_b:
+    for ex in _round1(corpus_b):
         tokens = tokenize(ex["instruction"])
         assert tokens == ex["instruction"].split()
         names = [o["name"] for o in ex["scene"]["objects"]]
@@ -100,7 +105,7 @@ def test_annotations_consistent_with_constraints(corpus_b):
 
 
 def test_template_constraints_appear_in_verb_phrases(corpus_b):
-    for ex in corpus_b:
+    for ex in _round1(corpus_b):
         t = TEMPLATES[ex["template"]]
         explicit = {Constraint.from_dict(c) for c in ex["phrases"][0]["constraints"]}
         relations = {(g[0]) for g in t.goals}
@@ -116,7 +121,7 @@ def test_template_constraints_appear_in_verb_phrases(corpus_b):
 
 def test_goal_noun_phrases_pick_one_object(corpus_b):
     """Each NP directly under a VP/PP names exactly one object (referring expressions are unambiguous)."""
-    for ex in corpus_b:
+    for ex in _round1(corpus_b):
         anns = ex["phrases"]
         nps = [a for a in anns if a["label"] == "NP"]
         for a in nps:
@@ -138,7 +143,9 @@ def test_trees_are_among_the_parsers_parses(corpus_b):
 def test_corpus_b_covers_every_template_and_both_robots():
     ex = generate_examples("B", n=80, progress=False)
     stats = corpus_stats(ex)
-    assert set(stats["templates"]) == set(TEMPLATES)
+    from drake_dcg.corpus.staged import FORMS
+
+    assert set(TEMPLATES) <= set(stats["templates"]) <= set(TEMPLATES) | set(FORMS)
     assert set(stats["robots"]) == {"mobile_manipulator", "youbot"}
     for key in ("np_conjunction", "vp_conjunction", "relational_np", "size_word", "path_window", "gripper"):
         assert stats["phenomena"][key] > 0, key

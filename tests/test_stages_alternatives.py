@@ -94,7 +94,7 @@ def test_more_than_six_stages_are_refused_and_counted():
 
 
 def test_too_many_choices_in_the_words_are_refused_before_grounding():
-    text = ", then ".join(["go to box or chair or table"] * 4)
+    text = ", then ".join(["go to the box, the chair or the table"] * 4)
     with pytest.raises(TooManyAlternativesError, match="81"):
         structure(text)
 
@@ -217,10 +217,12 @@ def test_eval_compares_alternatives_as_a_set_of_sets(model, tmp_path):
     assert report["cases"][1]["expected_alternatives"] and report["cases"][1]["predicted_alternatives"]
 
 
-def test_a_case_gives_constraints_or_alternatives_not_both(tmp_path):
+def test_a_case_with_both_fields_keeps_them_consistent(tmp_path):
     f = tmp_path / "c.jsonl"
-    f.write_text('{"id": "a", "scene": {"objects": []}, "instruction": "x", "constraints": [], "alternatives": [[]]}\n')
-    with pytest.raises(CaseFormatError, match="either field 'constraints' or field 'alternatives'"):
+    c = '{"relation": "proximity", "parent": "base", "child": "red_box"}'
+    scene = json.dumps(str(SCENES / "f_warehouse.yaml"))
+    f.write_text(f'{{"id": "a", "scene": {scene}, "instruction": "x", "constraints": [], "alternatives": [[{c}]]}}\n')
+    with pytest.raises(CaseFormatError, match="differs from the first of 'alternatives'"):
         load_cases(f)
     f.write_text('{"id": "a", "scene": {"objects": []}, "instruction": "x", "alternatives": []}\n')
     with pytest.raises(CaseFormatError, match="non-empty list"):

@@ -26,6 +26,7 @@ from drake_dcg.corpus.grammar import Grammar, RealizeError
 from drake_dcg.corpus.io import write_jsonl
 from drake_dcg.corpus.phrases import Words, flatten
 from drake_dcg.corpus.refer import Describer
+from drake_dcg.corpus.staged import FORMS, make_staged_item
 from drake_dcg.corpus.templates import (CORPUS_A_TEMPLATES, CORPUS_B_WEIGHTS, SIDES, TEMPLATES, Goal,
                                         Template, goal_constraints)
 from drake_dcg.lexicon import load_lexicon
@@ -330,8 +331,6 @@ def _unit(args) -> list[dict[str, Any]]:
 def _staged_unit(cfg: CorpusConfig, scene: Scene, unit_seed: int, index: int, seed: int,
                  robot: str) -> list[dict[str, Any]]:
     """The unit's examples of SPEC 8.2/8.3's forms (drake_dcg.corpus.staged)."""
-    from drake_dcg.corpus.staged import FORMS, make_staged_item
-
     out: list[dict[str, Any]] = []
     if not cfg.staged_per_scene:
         return out

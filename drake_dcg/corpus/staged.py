@@ -124,7 +124,6 @@ def _example(root: Node, constraints=None, alternatives=None) -> dict[str, Any]:
 
 def staged_examples(scenes, seed: int, per_scene: int = 2) -> list[dict[str, Any]]:
     """Examples of the schema-2 forms over `scenes` (deterministic in `seed`)."""
-    from drake_dcg.corpus.generator import derive_seed
     from drake_dcg.lexicon import load_lexicon
 
     words = Words.from_lexicon(load_lexicon())
@@ -132,9 +131,9 @@ def staged_examples(scenes, seed: int, per_scene: int = 2) -> list[dict[str, Any
     names, weights = zip(*FORMS.items())
     for i, scene in enumerate(scenes):
         world = WorldModel.from_scene(scene)
-        rng = random.Random(derive_seed("staged", seed, i))
+        rng = random.Random(f"staged-{seed}-{i}")  # str seeds are hashed deterministically
         for j, form in enumerate(rng.choices(names, weights=weights, k=per_scene)):
-            ex = make_staged_item(world, random.Random(derive_seed("staged", seed, i, j)), words, form)
+            ex = make_staged_item(world, random.Random(f"staged-{seed}-{i}-{j}"), words, form)
             if ex is not None:
                 out.append({"id": f"staged-{i:04d}-{j}", "scene": scene.to_dict(), **ex, "template": form})
     return out
