@@ -250,3 +250,11 @@ def test_corpus_b_teaches_stages_and_alternatives_with_sets_the_model_grounds(mo
         w = WorldModel.from_scene(parse_scene(ex["scene"], "generated"))
         expected = {frozenset(constraints_from_json(a)) for a in ex.get("alternatives", [ex["constraints"]])}
         assert set(ground_instruction(model, ex["instruction"], w).alternative_sets) == expected, ex["instruction"]
+
+
+def test_unions_experiment_rows_are_exact_and_linear_in_k(model):
+    from drake_dcg.experiments.unions import _dcg_row
+
+    rows = {k: _dcg_row(model, k, 1) for k in (1, 4)}
+    assert all(r["correct"] for r in rows.values())
+    assert rows[4]["alternatives"] == 4 and rows[4]["inferences"] == 5 and rows[1]["inferences"] == 1

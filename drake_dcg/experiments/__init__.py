@@ -22,6 +22,7 @@ REGISTRY = {
     "conjunction": "conjunction",
     "transfer": "transfer",
     "dynamic": "dynamic",
+    "unions": "unions",  # issue 10: k alternatives, DCG against G3's power set
 }
 
 __all__ = ["REGISTRY", "run", "ExperimentError"]
