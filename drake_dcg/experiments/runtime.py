@@ -63,31 +63,32 @@ def space_for(world: WorldModel, n: int):
                        full.var_sig[sel], full.var_child[sel])
 
 
-def power_set_candidates(n: int):
-    """G3's trajectories for the runtime space: one per subset of the n variables (2^n), each ending
-    at the admissible base position nearest the start (or staying put when none exists)."""
+def subset_candidates(world: WorldModel, space) -> list:
+    """G3's trajectories for a space: one per subset of its variables (2^n, as active constraints),
+    each ending at the admissible base position nearest the start (or staying put when none exists)."""
     from itertools import combinations
 
     from drake_dcg.corpus.generator import admissible_base_positions
     from drake_dcg.inference.g3 import CandidateTrajectory
     from drake_dcg.symbols import Constraint
 
-    def make(world: WorldModel):
-        space = space_for(world, n)
-        cons = [Constraint(r, p, c, w, "active") for r, p, c, w in space.variables]
-        start = np.array(world.robot_pose[:2])
-        out = []
-        for k in range(n + 1):
-            for subset in combinations(cons, k):
-                pts = admissible_base_positions(world, subset)
-                p = pts[np.argmin(np.linalg.norm(pts - start, axis=1))] if len(pts) else start
-                target = world.object(subset[0].child).center if subset else start + [1.0, 0.0]
-                yaw = float(np.arctan2(target[1] - p[1], target[0] - p[0]))
-                out.append(CandidateTrajectory(frozenset(subset), (float(p[0]), float(p[1]), yaw),
-                                               (float(p[0]) + 0.3, float(p[1]), 0.9)))
-        return out
+    cons = [Constraint(r, p, c, w, "active") for r, p, c, w in space.variables]
+    start = np.array(world.robot_pose[:2])
+    out = []
+    for k in range(len(cons) + 1):
+        for subset in combinations(cons, k):
+            pts = admissible_base_positions(world, subset)
+            p = pts[np.argmin(np.linalg.norm(pts - start, axis=1))] if len(pts) else start
+            target = world.object(subset[0].child).center if subset else start + [1.0, 0.0]
+            yaw = float(np.arctan2(target[1] - p[1], target[0] - p[0]))
+            out.append(CandidateTrajectory(frozenset(subset), (float(p[0]), float(p[1]), yaw),
+                                           (float(p[0]) + 0.3, float(p[1]), 0.9)))
+    return out
 
-    return make
+
+def power_set_candidates(n: int):
+    """G3's candidate builder for the runtime space of n variables (`subset_candidates`)."""
+    return lambda world: subset_candidates(world, space_for(world, n))
 
 
 CANDIDATES_MAX_N = 10  # building 2^n candidates beyond this takes minutes

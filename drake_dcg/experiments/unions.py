@@ -15,11 +15,8 @@ Scene k: k boxes on a grid, the first green, the others of other colours.
 """
 from __future__ import annotations
 
-from itertools import combinations
 from pathlib import Path
 from typing import Any
-
-import numpy as np
 
 from drake_dcg.experiments.common import corpus_path, model_available, pyplot, table, timed, write_report
 from drake_dcg.scene.schema import parse_scene
@@ -51,21 +48,9 @@ def _space(world: WorldModel):
 
 def _power_set_candidates(world: WorldModel):
     """G3's candidates for the unions space: one end pose per subset of the k proximity goals."""
-    from drake_dcg.corpus.generator import admissible_base_positions
-    from drake_dcg.inference.g3 import CandidateTrajectory
+    from drake_dcg.experiments.runtime import subset_candidates
 
-    cons = [Constraint(r, p, c, w, "active") for r, p, c, w in _space(world).variables]
-    start = np.array(world.robot_pose[:2])
-    out = []
-    for n in range(len(cons) + 1):
-        for subset in combinations(cons, n):
-            pts = admissible_base_positions(world, subset)
-            p = pts[np.argmin(np.linalg.norm(pts - start, axis=1))] if len(pts) else start
-            target = world.object(subset[0].child).center if subset else start + [1.0, 0.0]
-            yaw = float(np.arctan2(target[1] - p[1], target[0] - p[0]))
-            out.append(CandidateTrajectory(frozenset(subset), (float(p[0]), float(p[1]), yaw),
-                                           (float(p[0]) + 0.3, float(p[1]), 0.9)))
-    return out
+    return subset_candidates(world, _space(world))
 
 
 def _dcg_row(model, k: int, repeats: int) -> dict[str, Any]:

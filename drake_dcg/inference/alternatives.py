@@ -61,8 +61,16 @@ def ground_instruction(model, instruction: str, world: WorldModel) -> Grounding:
     first = analyse_structure(first_tree, lex)
     classes = F.WordClasses(lex)
     if first.plain and not _expanded_nps(first_tree, first, lex, classes):
-        return replace(model.ground(instruction, world, parses=parses), parse_ms=parse_ms)
+        plain = [(t, lp) for t, lp in parses if _plain(t, lex)]  # a lower parse with "or" is not a conjunction
+        return replace(model.ground(instruction, world, parses=plain), parse_ms=parse_ms)
     return _ground_structured(model, instruction, world, parses, parse_ms, lex, classes, first)
+
+
+def _plain(tree: Phrase, lex: Lexicon) -> bool:
+    try:
+        return analyse_structure(tree, lex).plain
+    except ValueError:  # a reading the structure layer refuses is no round-1 reading either
+        return False
 
 
 def _expanded_nps(tree: Phrase, st: Structure, lex: Lexicon, classes) -> list[Phrase]:
