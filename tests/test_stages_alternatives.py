@@ -43,6 +43,8 @@ def structure(text: str) -> list[str]:
     ("before you go to the red box, face the chair", ["stage 1: face the chair", "stage 2: go to the red box"]),
     ("go to the red box before touching the ball", ["stage 1: go to the red box", "stage 2: touch the ball"]),
     ("touch the ball, next go to the red box", ["stage 1: touch the ball", "stage 2: go to the red box"]),
+    ("touch the ball first, then go to the red box", ["stage 1: touch the ball", "stage 2: go to the red box"]),
+    ("go to the chair after you touch the ball", ["stage 1: touch the ball", "stage 2: go to the chair"]),
     ("go to the big box, then the small one", ["stage 1: go to the big box", "stage 2: go to the small box"]),
     ("go to the box while avoiding the chair, then face the table",
      ["stage 1: go to the box while avoiding the chair", "stage 2: face the table"]),
@@ -62,6 +64,8 @@ def test_stages_in_the_order_they_are_done(text, lines):
     ("go to either the red box or the blue crate", ["go to the red box", "go to the blue crate"]),
     ("go to the red box or the blue crate, doesn't matter which", ["go to the red box", "go to the blue crate"]),
     ("go near the red box or near the chair", ["go near the red box", "go near the chair"]),
+    ("go in front of or behind the table", ["go in front of the table", "go behind the table"]),
+    ("go to the box, the chair or the table", ["go to the box", "go to the chair", "go to the table"]),
 ])
 def test_or_multiplies_out_at_every_level(text, goals):
     lines = structure(text)
