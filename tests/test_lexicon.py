@@ -56,7 +56,8 @@ def test_types_and_nouns(lex):
 def test_tags_of_ambiguous_and_multiword_words(lex):
     assert lex.tags("that") == ("DT", "WDT")
     assert lex.tags("to") == ("TO",)
-    assert lex.tags("next") == ("JJ",) and lex.tags("close") == ("RB",) and lex.tags("clear") == ("JJ",)
+    # "next" is also a stage word (schema 2: "next go to the chair"), tagged RB there
+    assert lex.tags("next") == ("JJ", "RB") and lex.tags("close") == ("RB",) and lex.tags("clear") == ("JJ",)
     assert lex.tags("front") == ("NN",) and lex.tags("of") == ("IN",)
     assert lex.tags("your") == ("PRP$",) and lex.tags("yourself") == ("PRP",)
     assert lex.tags("staying") == ("VBG",) and lex.tags("stay") == ("VB",)
