@@ -18,14 +18,14 @@ from drake_dcg.language.structure import (TooManyAlternativesError, TooManyStage
 from drake_dcg.lexicon import load_lexicon
 from drake_dcg.resources import default_model_dir
 from drake_dcg.scene.schema import load_scene
-from drake_dcg.symbols import Constraint
+from drake_dcg.symbols import MAX_STAGES, Constraint
 from drake_dcg.world import WorldModel
 
 SCENES = Path(__file__).parent / "data" / "cases" / "scenes"
 
 
 def structure(text: str) -> list[str]:
-    return analyse_structure(parse(text, k=1)[0], load_lexicon()).describe()
+    return analyse_structure(parse(text, k=1)[0], load_lexicon(), MAX_STAGES).describe()
 
 
 # --------------------------------------------------------------------------- words alone
@@ -78,7 +78,7 @@ def test_or_in_two_stages_gives_every_combination():
 
 
 def test_an_exception_is_kept_apart_and_one_takes_the_noun_before_it():
-    st = analyse_structure(parse("go to any box except the blue one", k=1)[0], load_lexicon())
+    st = analyse_structure(parse("go to any box except the blue one", k=1)[0], load_lexicon(), MAX_STAGES)
     (stages,) = st.choices
     assert stages[0].text() == "go to any box"
     ((label, span), excluded), = st.exceptions.items()
@@ -87,7 +87,7 @@ def test_an_exception_is_kept_apart_and_one_takes_the_noun_before_it():
 
 def test_a_round_one_parse_is_left_as_it_is():
     tree = parse("go to the red box and face the chair", k=1)[0]
-    st = analyse_structure(tree, load_lexicon())
+    st = analyse_structure(tree, load_lexicon(), MAX_STAGES)
     assert st.plain and st.choices == ((tree,),)
 
 

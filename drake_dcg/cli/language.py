@@ -19,11 +19,12 @@ def cmd_parse(args) -> int:
     from drake_dcg.language.parser import parse
     from drake_dcg.language.structure import analyse_structure
     from drake_dcg.lexicon import load_lexicon
+    from drake_dcg.symbols import MAX_STAGES
 
     t0 = time.perf_counter()
     trees = parse(args.instruction, k=args.k)
     ms = (time.perf_counter() - t0) * 1e3
-    structure = analyse_structure(trees[0], load_lexicon())  # refuses > 6 stages, > 64 choices (exit 2)
+    structure = analyse_structure(trees[0], load_lexicon(), MAX_STAGES)  # refuses > 6 stages, > 64 choices (exit 2)
     for tree in trees:
         print(tree.bracketed())
     if not structure.plain:  # SPEC 8.2/8.3: the stages and alternatives of the best parse

@@ -37,7 +37,7 @@ from drake_dcg.language.phrase import Phrase, Token
 from drake_dcg.language.structure import (MAX_ALTERNATIVES, MAX_RAW_CHOICES, Structure, TooManyAlternativesError,
                                           analyse_structure, definite, indefinite, key)
 from drake_dcg.lexicon import Lexicon, load_lexicon
-from drake_dcg.symbols import Constraint, canonical, find_conflicts, with_implicit_constraints
+from drake_dcg.symbols import MAX_STAGES, Constraint, canonical, find_conflicts, with_implicit_constraints
 from drake_dcg.world import WorldModel
 
 
@@ -58,7 +58,7 @@ def ground_instruction(model, instruction: str, world: WorldModel) -> Grounding:
     parses = parse_instruction(instruction, getattr(model, "k_parses", 5), lex)
     parse_ms = (time.perf_counter() - t0) * 1e3
     first_tree = parses[0][0]
-    first = analyse_structure(first_tree, lex)
+    first = analyse_structure(first_tree, lex, MAX_STAGES)
     classes = F.WordClasses(lex)
     if first.plain and not _expanded_nps(first_tree, first, lex, classes):
         plain = [(t, lp) for t, lp in parses if _plain(t, lex)]  # a lower parse with "or" is not a conjunction
@@ -68,7 +68,7 @@ def ground_instruction(model, instruction: str, world: WorldModel) -> Grounding:
 
 def _plain(tree: Phrase, lex: Lexicon) -> bool:
     try:
-        return analyse_structure(tree, lex).plain
+        return analyse_structure(tree, lex, MAX_STAGES).plain
     except ValueError:  # a reading the structure layer refuses is no round-1 reading either
         return False
 
@@ -163,7 +163,7 @@ def _ground_structured(model, instruction, world, parses, parse_ms, lex, classes
     first_error: ValueError | None = None
     for n, (tree, parse_lp) in enumerate(parses):
         try:
-            st = first if n == 0 else analyse_structure(tree, lex)
+            st = first if n == 0 else analyse_structure(tree, lex, MAX_STAGES)
             alts = _alternative_sets(st, grounder)
         except (GroundingError, TooManyAlternativesError) as e:
             first_error = first_error or e

@@ -32,7 +32,6 @@ from typing import Iterator
 from drake_dcg.language.errors import InstructionError
 from drake_dcg.language.phrase import Phrase, Token
 from drake_dcg.lexicon import Lexicon
-from drake_dcg.symbols import MAX_STAGES
 
 # SPEC 8.3: at most this many alternative sets (after identical ones merge).
 MAX_ALTERNATIVES = 16
@@ -44,11 +43,11 @@ PhraseKey = tuple[str, tuple[int, int]]  # (label, span): a phrase of the parse
 
 
 class TooManyStagesError(InstructionError):
-    """More stages than SPEC 8.2 allows."""
+    """More stages than SPEC 8.2 allows (symbols.MAX_STAGES, passed in: language sits above symbols)."""
 
-    def __init__(self, n: int):
-        self.n = n
-        super().__init__(f"the instruction asks for {n} stages one after another; at most {MAX_STAGES} "
+    def __init__(self, n: int, limit: int):
+        self.n, self.limit = n, limit
+        super().__init__(f"the instruction asks for {n} stages one after another; at most {limit} "
                          f"are supported: split it into shorter instructions")
 
 
@@ -326,17 +325,17 @@ def _alternatives(p: Phrase, words: _Words, exceptions: dict) -> list[Phrase]:
     return [p if combo == p.children else replace(p, children=combo) for combo in combos]
 
 
-def analyse_structure(tree: Phrase, lex: Lexicon) -> Structure:
+def analyse_structure(tree: Phrase, lex: Lexicon, max_stages: int) -> Structure:
     """The stages x alternatives of one parse (see the module docstring).
 
-    Raises TooManyStagesError beyond SPEC 8.2's six stages and TooManyAlternativesError when
-    the words alone ask for more than MAX_RAW_CHOICES choices.
+    Raises TooManyStagesError beyond `max_stages` (SPEC 8.2: symbols.MAX_STAGES) and
+    TooManyAlternativesError when the words alone ask for more than MAX_RAW_CHOICES choices.
     """
     words = _Words(lex)
     resolved = resolve_one(tree, lex)
     stages = _stage_vps(resolved, words)
-    if len(stages) > MAX_STAGES:
-        raise TooManyStagesError(len(stages))
+    if len(stages) > max_stages:
+        raise TooManyStagesError(len(stages), max_stages)
     n = math.prod(_count(vp, words) for vp in stages)
     if n > MAX_RAW_CHOICES:
         raise TooManyAlternativesError(n, "alternatives in its words alone")
