@@ -136,6 +136,15 @@ class Example:
     phrases: tuple[PhraseAnnotation, ...] = ()
     tree: str | None = None
     scene_ref: Any = field(default=None, compare=False, repr=False)  # path string as read, if any
+    # SPEC 8.3: a generated example of alternatives holds them all; `constraints` is the first
+    alternatives: tuple[tuple[Constraint, ...], ...] = ()
+
+    @property
+    def expected_sets(self) -> frozenset[frozenset[Constraint]]:
+        """The sets a grounding must produce (evaluate compares them as a set of sets)."""
+        if self.alternatives:
+            return frozenset(frozenset(a) for a in self.alternatives)
+        return frozenset([frozenset(self.constraints)])
 
     def to_dict(self) -> dict[str, Any]:
         d: dict[str, Any] = {"id": self.id,
@@ -145,6 +154,8 @@ class Example:
                              "phrases": [p.to_dict() for p in self.phrases]}
         if self.tree is not None:
             d["tree"] = self.tree
+        if self.alternatives:
+            d["alternatives"] = [[c.to_dict() for c in a] for a in self.alternatives]
         return d
 
     @staticmethod
@@ -168,6 +179,8 @@ class Example:
             else:
                 scene = parse_scene(d["scene"], f"{where} (inline scene)")
             constraints = tuple(constraints_from_json(d["constraints"], f"{where}: constraints"))
+            alternatives = tuple(tuple(constraints_from_json(a, f"{where}: alternatives[{i}]"))
+                                 for i, a in enumerate(d.get("alternatives") or []))
         except (SceneError, ConstraintFormatError) as e:
             raise ExampleFormatError(f"{where}: {e}") from None
         phrases = tuple(PhraseAnnotation.from_dict(p, f"{where}: phrases[{i}]")
@@ -182,7 +195,7 @@ class Example:
         tree = d.get("tree")
         return Example(str(d["id"]), scene, str(d["instruction"]), constraints, phrases,
                        str(tree) if tree is not None else None,
-                       d["scene"] if isinstance(d["scene"], str) else None)
+                       d["scene"] if isinstance(d["scene"], str) else None, alternatives)
 
 
 def iter_examples(path: str | Path) -> Iterator[Example]:
