@@ -78,7 +78,7 @@ def _expected_sets(d: dict[str, Any]) -> tuple[tuple[Constraint, ...], ...]:
         return (tuple(constraints_from_json(d["constraints"], "constraints")),)
     alts = d["alternatives"]
     if not isinstance(alts, list) or not alts:
-        raise ConstraintFormatError("alternatives: expected a non-empty JSON list of constraint lists")
+        raise ConstraintFormatError("field 'alternatives' must be a non-empty list of constraint lists")
     sets = tuple(tuple(constraints_from_json(a, f"alternatives[{i}]")) for i, a in enumerate(alts))
     # a generated example holds both: its constraints must be the first alternative
     if "constraints" in d and set(constraints_from_json(d["constraints"], "constraints")) != set(sets[0]):
