@@ -101,7 +101,15 @@ def main(argv=None) -> int:
     ap.add_argument("--json", type=Path, default=None, help="write per-case rows and the summary")
     ap.add_argument("--schema2", type=int, default=0, metavar="N",
                     help="instead: staged and alternative sets over N sampled scenes (ratios to single goals)")
+    ap.add_argument("--one-problem", type=int, default=0, metavar="N",
+                    help="instead: 3-stage sets planned stage by stage against one problem, N scenes")
     args = ap.parse_args(argv)
+    if args.one_problem:
+        summary = one_problem_sweep(args.one_problem)
+        print(json.dumps({k: v for k, v in summary.items() if k != "rows"}, indent=2))
+        if args.json:
+            args.json.write_text(json.dumps({"one_problem": summary}, indent=2) + "\n", encoding="utf-8")
+        return 0
     if args.schema2:
         summary = schema2_sweep(args.schema2, args.robot)
         print(json.dumps(summary, indent=2))
@@ -147,3 +155,104 @@ def main(argv=None) -> int:
 
 if __name__ == "__main__":
     sys.exit(main())
+
+
+def one_problem(world, cs, options=None):
+    """The alternative to stage-by-stage planning, for comparison: one
+    KinematicTrajectoryOptimization over the whole motion, stage k's terminal
+    relations at the normalised time s_k (from the stages' duration guesses), its
+    path relations at samples of [s_(k-1), s_k], collisions at samples of [0, 1],
+    seeded through each stage's IK goal. Returns (success, solve_s, duration_s)."""
+    import numpy as np
+    from pydrake.planning import KinematicTrajectoryOptimization
+    from pydrake.solvers import SnoptSolver
+    from pydrake.trajectories import BsplineTrajectory
+
+    from drake_dcg.planning import planner as P
+    from drake_dcg.symbols import stage_constraints, stages_of
+
+    o = options or P.PlannerOptions()
+    t0 = time.perf_counter()
+    K = stages_of(cs)
+    probs, goals, q = [], [], None
+    w = world
+    for k in range(1, K + 1):
+        prob = P._Problem(w, stage_constraints(cs, k), 0.0, o, q)
+        for i, seed in enumerate(prob.seeds()):
+            goal, _ = P._solve_ik(prob, seed, i)
+            if goal is not None:
+                break
+        if goal is None:
+            return False, time.perf_counter() - t0, 0.0
+        probs.append(prob)
+        goals.append(goal)
+        q = goal
+        w = replace(w, robot_pose=prob.bm.pose(goal))
+    guesses = [P._duration_guess(world, stage_constraints(cs, k)) for k in range(1, K + 1)]
+    s_ends = np.cumsum(guesses) / sum(guesses)
+    first = probs[0]
+    nq, n = first.nq, o.num_control_points * K
+    trajopt = KinematicTrajectoryOptimization(nq, n, 4)
+    prog = trajopt.get_mutable_prog()
+    trajopt.AddDurationCost(o.duration_weight)
+    trajopt.AddPathLengthCost(o.path_length_weight)
+    plant, bm = first.plant, first.bm
+    trajopt.AddPositionBounds(plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits())
+    vmax = np.minimum(plant.GetVelocityUpperLimits(), 1e3) * o.velocity_fraction
+    trajopt.AddVelocityBounds(-vmax, vmax)
+    amax = np.full(nq, o.arm_acceleration)
+    amax[[bm.ix, bm.iy, bm.iyaw]] = o.base_acceleration
+    trajopt.AddAccelerationBounds(-amax, amax)
+    trajopt.AddDurationConstraint(o.min_duration_s, o.max_duration_s * K)
+    trajopt.AddPathPositionConstraint(first.q0, first.q0, 0)
+    trajopt.AddPathVelocityConstraint(np.zeros(nq), np.zeros(nq), 0)
+    trajopt.AddPathVelocityConstraint(np.zeros(nq), np.zeros(nq), 1)
+    begin = 0.0
+    for prob, s_k in zip(probs, s_ends):
+        for _, e in prob.terminal:
+            trajopt.AddPathPositionConstraint(e, float(s_k))
+        for _, e in prob.path:
+            for s in np.linspace(begin, s_k, o.path_samples // 2)[1:]:
+                trajopt.AddPathPositionConstraint(e, float(s))
+        begin = s_k
+    for s in np.linspace(0, 1, o.collision_samples * K)[1:]:
+        trajopt.AddPathPositionConstraint(first.collision_static, float(s))
+    points = [first.q0] + goals
+    knots = np.concatenate([[0.0], s_ends])
+    guess = np.array([np.interp(u, knots, [p[j] for p in points]) for u in np.linspace(0, 1, n)
+                      for j in range(nq)]).reshape(n, nq)
+    trajopt.SetInitialGuess(BsplineTrajectory(trajopt.basis(), guess.T))
+    prog.SetInitialGuess(trajopt.duration(), sum(guesses))
+    result = SnoptSolver().Solve(prog, None, P._snopt_options(replace(o, snopt_time_limit_s=o.snopt_time_limit_s * K)))
+    ok, _ = P._feasible(prog, result, tol=o.accept_tol)
+    duration = float(result.GetSolution(trajopt.duration())) if ok else 0.0
+    return ok, time.perf_counter() - t0, duration
+
+
+def one_problem_sweep(n: int) -> dict:
+    """Stage by stage (the planner) against one problem (`one_problem`) on the same 3-stage sets."""
+    from drake_dcg.planning.planner import plan
+    from drake_dcg.scene.sampler import sample_scene
+    from drake_dcg.world import WorldModel
+
+    rows = []
+    for seed in range(n):
+        scene = sample_scene(1000 + seed, 4, robot_pose=(0.0, 0.0, 0.0))
+        world = WorldModel.from_scene(scene)
+        a, b, c = (o.name for o in scene.objects[:3])
+        cs = with_implicit_constraints([Constraint("proximity", "base", a, stage=1),
+                                        Constraint("orientation", "base", b, stage=2),
+                                        Constraint("proximity", "base", c, stage=3)], scene.names)
+        staged = plan(world, cs)
+        ok, solve, duration = one_problem(world, cs)
+        rows.append({"staged_ok": staged.success, "staged_solve_s": staged.solve_s, "staged_duration_s": staged.duration_s,
+                     "one_ok": ok, "one_solve_s": solve, "one_duration_s": duration})
+        print(f"seed {seed}: stage by stage {staged.success} {staged.solve_s:.2f} s -> {staged.duration_s:.2f} s motion;"
+              f" one problem {ok} {solve:.2f} s -> {duration:.2f} s motion", flush=True)
+    med = lambda key, cond: statistics.median([r[key] for r in rows if r[cond]]) if any(r[cond] for r in rows) else None  # noqa: E731
+    return {"n": n, "staged_success_rate": sum(r["staged_ok"] for r in rows) / n,
+            "one_problem_success_rate": sum(r["one_ok"] for r in rows) / n,
+            "staged_median_solve_s": med("staged_solve_s", "staged_ok"),
+            "one_problem_median_solve_s": med("one_solve_s", "one_ok"),
+            "staged_median_duration_s": med("staged_duration_s", "staged_ok"),
+            "one_problem_median_duration_s": med("one_duration_s", "one_ok"), "rows": rows}
