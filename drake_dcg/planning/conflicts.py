@@ -96,7 +96,7 @@ def find_plan_conflicts(world: WorldModel, constraints: Sequence[Constraint], *,
                 wx0, wx1, wy0, wy1 = tw.workspace
                 ws_pose = ((wx0 + wx1) / 2, (wy0 + wy1) / 2, 0.0)
                 if not geometry.rects_overlap(ws_pose, (wx1 - wx0, wy1 - wy0), o.pose, o.size[:2],
-                                              margin=symbols.PROXIMITY_BASE_ACTIVE_M / 2):
+                                              margin=core[0].bound / 2):
                     reason = f"{o.name} is out of the workspace's reach"
             out.append(Conflict(tuple(core), reason, stage))
     return out
