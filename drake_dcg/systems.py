@@ -159,7 +159,7 @@ class PlannerStatus:
     robot holds still), "failed" (no plan; `message` says why and the robot
     holds where it was). stage: the active stage (1..stages; 0 before any);
     chosen: the executed alternative's index (None with one set); replans:
-    plans made for the current set after its first.
+    periodic re-plans of the current set (not its first plan, nor a next stage's).
     """
 
     state: str = "idle"
@@ -200,6 +200,7 @@ class _PlannerState:
     state: str = "idle"
     message: str = ""
     plans: int = 0
+    replans: int = 0   # periodic re-plans (not the first plan, nor a next stage's)
     history: list = field(default_factory=list)  # (time, success, solve_s) of every planning call
     stage_ends: list = field(default_factory=list)
     done_time: float | None = None
@@ -300,7 +301,7 @@ class ConstraintPlanner(LeafSystem):
 
     def _start_set(self, st: _PlannerState, spec: ConstraintSpec, x, t: float) -> None:
         """A new set (or alternatives) on the input: choose and plan it from the measured state."""
-        st.spec, st.plans, st.history, st.stage_ends, st.done_time = spec, 0, [], [], None
+        st.spec, st.plans, st.replans, st.history, st.stage_ends, st.done_time = spec, 0, 0, [], [], None
         st.chosen, st.outcomes, st.plan_stage0, st.last_plan_time = None, [], 1, t
         if not spec.constraints:
             st.constraints, st.plan, st.hold_q = (), None, self._robot_q(x)
@@ -380,6 +381,7 @@ class ConstraintPlanner(LeafSystem):
                     and self._chasing(st, x)):
                 result = self._stage_plan(st, K, x, t, keep_on_failure=True)
                 st.last_plan_time = t
+                st.replans += 1
                 if result.success and not result.holds_at_start:
                     self._accept(st, result, x, t, stage0=K)
                     st.history[-1] = (t, True, result.solve_s)
@@ -395,6 +397,7 @@ class ConstraintPlanner(LeafSystem):
         if (self._replan_period and t - st.last_plan_time >= self._replan_period - 1e-9
                 and t < stage_end - _REPLAN_MARGIN_S):
             result = self._stage_plan(st, stage, x, t, keep_on_failure=True)
+            st.replans += 1
             if result.success and result.holds_at_start:
                 # The stage already holds where the robot is: it ends here, the robot stays.
                 st.plans += 1
@@ -474,7 +477,7 @@ class ConstraintPlanner(LeafSystem):
             spec = self.constraints_input.Eval(context)
             if spec.constraints and spec is not st.spec:
                 state = "planning"
-        return PlannerStatus(state, stage, K, st.message, st.chosen, max(st.plans - 1, 0))
+        return PlannerStatus(state, stage, K, st.message, st.chosen, st.replans)
 
     def planner_state(self, context: Context) -> _PlannerState:
         return context.get_abstract_state(self._state).get_value()

@@ -15,8 +15,7 @@ from drake_dcg.symbols import with_implicit_constraints
 
 STAGED = [{"relation": "proximity", "parent": "base", "child": "red_box", "stage": 1},
           {"relation": "proximity", "parent": "base", "child": "green_box", "stage": 2}]
-ALTERNATIVES = [[{"relation": "proximity", "parent": "base", "child": "red_box"}],
-                [{"relation": "proximity", "parent": "base", "child": "yellow_chair"}]]
+SINGLE = [{"relation": "proximity", "parent": "base", "child": "red_box"}]
 
 
 def _run(tmp_path, capsys, data, *extra):
@@ -38,19 +37,38 @@ def test_run_writes_stage_ends_and_numbers_the_plot(tmp_path, capsys):
     assert (tmp_path / "p.png").stat().st_size > 0 and "executed:" in text
 
 
+def _grounded_alternatives(args):
+    """`cli.language.ground` as it is once the language side grounds "go near the red box or the
+    yellow chair": two alternative sets (the model is not involved)."""
+    from drake_dcg.inference.result import Grounding
+    from drake_dcg.world import WorldModel
+
+    scene = load_scene(default_scene_path())
+    alts = tuple(tuple((c, 1.0) for c in with_implicit_constraints([C("proximity", "base", name)], scene.names))
+                 for name in ("red_box", "yellow_chair"))
+    return scene, WorldModel.from_scene(scene), Grounding(args.instruction, alts[0], (), None, 0.0, 0.0,
+                                                          alternatives=alts)
+
+
 @pytest.mark.slow
-def test_run_executes_the_shortest_alternative_and_says_so(tmp_path, capsys):
-    rc, doc, text = _run(tmp_path, capsys, ALTERNATIVES)
+def test_run_executes_the_shortest_alternative_and_says_so(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr("drake_dcg.cli.run.ground", _grounded_alternatives)
+    out = tmp_path / "run.json"
+    rc = main(["run", "go near the red box or the yellow chair", "--no-sim", "--json", str(out),
+               "--plot", str(tmp_path / "p.png")])
+    text = capsys.readouterr().out
+    doc = json.loads(out.read_text())
     assert rc == 0, text
     plans = doc["alternative_plans"]
     assert [p["planned"] for p in plans] == [True, True] and len(doc["alternatives"]) == 2
     best = min(plans, key=lambda p: p["duration_s"])["index"]
     assert doc["chosen"] == best and doc["constraints"] == doc["alternatives"][best]
     assert "<- executed (shortest)" in text and "alternative 1: planned" in text
+    assert (tmp_path / "p.png").stat().st_size > 0
 
 
 def test_a_single_goal_record_has_no_schema2_keys(tmp_path, capsys):
-    rc, doc, _ = _run(tmp_path, capsys, ALTERNATIVES[0])
+    rc, doc, _ = _run(tmp_path, capsys, SINGLE)
     assert rc == 0
     assert not {"chosen", "alternative_plans", "alternatives", "replans", "motion_s"} & set(doc)
     assert "stage_ends" not in doc["trajectory"] and "stages" not in doc["plan"]

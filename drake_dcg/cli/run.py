@@ -31,7 +31,8 @@ def cmd_run(args) -> int:
     if args.constraints:
         scene = load_scene(args.scene)
         world = WorldModel.from_scene(scene)
-        constraints, alternatives, out = _given_constraints(args, scene, world)
+        constraints, out = _given_constraints(args, scene, world)
+        alternatives = None
     else:
         if not args.instruction:
             raise CliError("run needs an INSTRUCTION, or --constraints FILE")
@@ -73,31 +74,21 @@ def _given_constraints(args, scene, world):
     from drake_dcg.symbols import constraints_from_json, find_conflicts, with_implicit_constraints
 
     data = loads(read_text(args.constraints, CliError, "constraints file"), CliError, args.constraints)
-    # A list of lists is a list of alternative sets (SPEC 8.3), as `ground --json` writes them.
-    nested = isinstance(data, list) and len(data) >= 1 and all(isinstance(d, list) for d in data)
-    sets = [constraints_from_json(d, f"{args.constraints}[{i}]") for i, d in enumerate(data)] if nested \
-        else [constraints_from_json(data, args.constraints)]
-    unknown = sorted({c.child for given in sets for c in given} - set(scene.names))
+    given = constraints_from_json(data, args.constraints)
+    unknown = sorted({c.child for c in given} - set(scene.names))
     if unknown:
         raise CliError(f"{args.constraints}: constraint names '{unknown[0]}', which is not in the scene "
                        f"(objects: {', '.join(scene.names)})")
-    sets = [with_implicit_constraints(given, scene.names) for given in sets]
-    constraints = sets[0]
-    record = lambda cs: [dict(c.to_dict(), probability=1.0) for c in cs]  # noqa: E731
+    constraints = with_implicit_constraints(given, scene.names)
     out = {"schema_version": SCHEMA_VERSION, "instruction": args.instruction, "parse": None,
-           "constraints": record(constraints),
+           "constraints": [dict(c.to_dict(), probability=1.0) for c in constraints],
            "parse_ms": None, "inference_ms": None,
            "conflicts": [[c.to_dict() for c in g] for g in find_conflicts(constraints)],
            "scene": world.to_dict()}
-    if len(sets) >= 2:
-        out["alternatives"] = [record(cs) for cs in sets]
     say(args, f"constraints from {args.constraints} (implicit collision constraints added):")
-    for i, cs in enumerate(sets):
-        if len(sets) >= 2:
-            say(args, f" alternative {i + 1}:")
-        for c in cs:
-            say(args, f"  1.00  {c.describe()}")
-    return constraints, (sets if len(sets) >= 2 else None), out
+    for c in constraints:
+        say(args, f"  1.00  {c.describe()}")
+    return constraints, out
 
 
 def _report(args, out, outcome) -> None:
@@ -143,7 +134,7 @@ def register(sub) -> None:
                        epilog='examples:\n  drake-dcg run "move near the red box and the blue crate"\n'
                               '  drake-dcg run "approach the blue box" --scene moving --html replay.html\n'
                               '  drake-dcg run --constraints my_set.json --no-sim --json -\n\n'
-                              'a constraints file is a JSON list (a list of such lists: alternatives), e.g.\n'
+                              'a constraints file is a JSON list, e.g.\n'
                               '  [{"relation": "proximity", "parent": "base", "child": "red_box",\n'
                               '    "window": "terminal", "expression": "active"}]\n'
                               '("window" defaults to terminal, "expression" to active; the implicit\n'
