@@ -6,7 +6,9 @@ rate, dense-checked collision-free rate (the planner's 300-sample check with
 SPEC thresholds), satisfied rate in simulation, median / worst solve time,
 median motion duration, simulation real-time factor. `--random N` adds N
 sampled scenes (seeded) with a "go near one object" set, `--robot youbot`
-runs every case on the youBot (the transfer platform).
+runs every case on the youBot (the transfer platform). A schema-2 cases file
+(`stage` fields, `alternatives`; SPEC 8) runs the same way, stages judged at
+their own ends and the shortest alternative executed.
 
     drake-dcg bench planning [--cases F] [--robot R] [--random N] [--no-sim] [--json F]
     drake-dcg bench planning --schema2 N [--json F]
@@ -36,10 +38,26 @@ from drake_dcg.symbols import Constraint, with_implicit_constraints
 DEFAULT_CASES = Path("tests") / "data" / "cases" / "freeform.jsonl"
 
 
+def _case_sets(path: Path):
+    """(id, scene, sets) of a cases file: one set, or a schema-2 case's `alternatives` (SPEC 8.3)."""
+    from drake_dcg.jsonio import iter_json_lines
+    from drake_dcg.scene.schema import load_scene
+    from drake_dcg.symbols import constraints_from_json
+
+    if not any('"alternatives"' in line for line in path.read_text(encoding="utf-8").splitlines()):
+        for case in load_cases(path):
+            yield case.id, case.scene, [list(case.constraints)]
+        return
+    for n, d in iter_json_lines(path, ValueError, "cases file"):
+        scene = load_scene(path.parent / d["scene"])
+        sets = d["alternatives"] if "alternatives" in d else [d["constraints"]]
+        yield str(d["id"]), scene, [constraints_from_json(cs, f"{path}:{n}") for cs in sets]
+
+
 def _jobs(args):
-    for case in load_cases(args.cases):
-        scene = case.scene if args.robot is None else replace(case.scene, robot=args.robot)
-        yield case.id, scene, list(case.constraints)
+    for cid, scene, sets in _case_sets(args.cases):
+        scene = scene if args.robot is None else replace(scene, robot=args.robot)
+        yield cid, scene, sets
     if args.random:
         from drake_dcg.scene.sampler import sample_scene
 
@@ -47,7 +65,7 @@ def _jobs(args):
             scene = sample_scene(seed, 4, robot=args.robot or "mobile_manipulator", robot_pose=(0.0, 0.0, 0.0))
             target = scene.objects[seed % len(scene.objects)].name
             cs = with_implicit_constraints([Constraint("proximity", "base", target)], scene.names)
-            yield f"random-{seed:03d}", scene, cs
+            yield f"random-{seed:03d}", scene, [cs]
 
 
 def schema2_sweep(n: int, robot: str | None = None) -> dict:
@@ -121,9 +139,10 @@ def main(argv=None) -> int:
         return 2
 
     rows = []
-    for cid, scene, cs in _jobs(args):
+    for cid, scene, sets in _jobs(args):
         t = time.perf_counter()
-        out = run_constraints(scene, cs, simulate_motion=not args.no_sim, replan_period=args.replan)
+        out = run_constraints(scene, sets[0], simulate_motion=not args.no_sim, replan_period=args.replan,
+                              alternatives=sets if len(sets) > 1 else None)
         wall = time.perf_counter() - t
         p = out.plan
         collision_free = p.success and all(m >= 0 for k, m in p.check.items() if "never touching" in k)
