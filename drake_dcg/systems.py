@@ -175,7 +175,7 @@ class PlannerStatus:
 
     @property
     def done(self) -> bool:
-        return self.state in ("done", "failed", "idle")
+        return self.state in ("done", "failed")
 
 
 @dataclass
@@ -484,8 +484,8 @@ class ConstraintPlanner(LeafSystem):
 
     def motion_done(self, context: Context) -> bool:
         """True once the motion is over: the last stage ended (and no moving target is being
-        followed), or planning failed, or there is nothing to do."""
-        return self.planner_state(context).state in ("done", "failed", "idle")
+        followed), or planning (or grounding) failed. Not before a set has arrived ("idle")."""
+        return self.planner_state(context).state in ("done", "failed")
 
     def plan_end_time(self, context: Context) -> float | None:
         """When the current plan ends on the simulation clock (None without a plan); when the
@@ -551,12 +551,14 @@ def make_simulator(diagram, parts):
 
 
 def advance_until_done(simulator, planner: "ConstraintPlanner", *, settle_s: float = 0.5, cap_s: float = 60.0,
-                       step_s: float = 0.1, on_step=None) -> PlannerStatus:
+                       step_s: float = 0.1, idle_s: float = 1.0, on_step=None) -> PlannerStatus:
     """Advance until the planner's motion is over (`motion_done`) and `settle_s` more, or until
-    `cap_s`; `on_step(context)` runs after every step (to sample, print, ...). Returns the status."""
+    `cap_s`, or after `idle_s` with nothing to do (no constraints arrived); `on_step(context)` runs
+    after every step (to sample, print, ...). Returns the status."""
     context = simulator.get_mutable_context()
     pctx = planner.GetMyContextFromRoot(context)
     simulator.Initialize()
+    idle_since = None
     while True:
         t = context.get_time()
         if t >= cap_s - 1e-9:
@@ -565,6 +567,12 @@ def advance_until_done(simulator, planner: "ConstraintPlanner", *, settle_s: flo
             end = planner.plan_end_time(pctx)
             if end is None or t >= end + settle_s - 1e-9:
                 break
+        if planner.status(pctx).state == "idle":
+            idle_since = t if idle_since is None else idle_since
+            if t - idle_since >= idle_s - 1e-9:
+                break
+        else:
+            idle_since = None
         simulator.AdvanceTo(min(t + step_s, cap_s))
         if on_step is not None:
             on_step(context)

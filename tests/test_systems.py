@@ -204,3 +204,20 @@ def test_a_new_instruction_mid_motion_keeps_the_velocity():
     after = handles.planner.desired_state_output.Eval(pctx)[n:]
     # The new plan starts at the measured velocity: no step toward the other box (it was ~1.8 m/s).
     assert np.linalg.norm(after[:2] - before[:2]) < 0.25
+
+
+@pytest.mark.slow
+def test_the_readme_composition_runs_until_the_motion_is_done():
+    # The grounder's first grounding lands after the planner's first look at its input: the helper
+    # must not take that empty first moment for "nothing to do".
+    scene = parse_scene(SCENE)
+    diagram, handles = build_language_diagram(scene, StubModel(), replan_period=0.5)
+    simulator = handles.make_simulator(diagram)
+    diagram.GetInputPort("instruction").FixValue(simulator.get_mutable_context(), "go to the red box")
+    status = advance_until_done(simulator, handles.planner, cap_s=15.0)
+    ctx = simulator.get_context()
+    assert status.state == "done", status
+    assert diagram.GetOutputPort("status").Eval(ctx) == status and diagram.GetOutputPort("grounder_error").Eval(ctx) == ""
+    p = handles.parts.plant.GetFrameByName("base").CalcPoseInWorld(handles.parts.plant.GetMyContextFromRoot(ctx)).translation()
+    from drake_dcg.geometry import rect_distance
+    assert rect_distance(p[:2], (1.8, 0.8, 0.0), (0.4, 0.4)) <= 0.8 and ctx.get_time() < 10.0
