@@ -19,6 +19,7 @@ EXIT_OUTPUT_FAILED = 5  # the work finished but an output file could not be writ
 EXIT_INTERRUPTED = 130
 RAW = argparse.RawDescriptionHelpFormatter
 
+ROBOTS = ("mobile_manipulator", "youbot")  # scene.schema.ROBOTS, named here so --help needs no scene import
 SCENE_HELP = "scene YAML file or shipped scene name (default: the shipped default scene)"
 MODEL_HELP = "model folder (default: the shipped model)"
 
@@ -39,6 +40,8 @@ _BAD_INPUT = [
     ("drake_dcg.corpus.training", "TrainingError"), ("drake_dcg.corpus.splits", "SplitError"),
     ("drake_dcg.corpus.generator", "GenerationError"), ("drake_dcg.corpus.templates", "TemplateError"),
     ("drake_dcg.experiments.common", "ExperimentError"),
+    ("drake_dcg.evaluation.log", "LogError"), ("drake_dcg.workers", "RayUnavailable"),
+    ("drake_dcg.workers", "RayConnectError"),
 ]
 
 
@@ -97,8 +100,33 @@ def add_grounding_options(p) -> None:
     """The options every grounding command shares: --scene, --model, --json, -q."""
     p.add_argument("--scene", help=SCENE_HELP)
     p.add_argument("--model", help=MODEL_HELP)
+    p.add_argument("--robot", choices=ROBOTS, help="the robot to use instead of the scene's `robot:`")
     p.add_argument("--json", metavar="F", help="write SPEC section 6 JSON to F ('-' for stdout)")
     p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+
+
+def add_scale_options(p, default_workers: int = 1) -> None:
+    """--workers / --ray: where the expensive per-item work runs (drake_dcg.workers)."""
+    p.add_argument("--workers", type=positive_int, default=None, metavar="N",
+                   help=f"worker processes on this machine (default {default_workers}); with --ray, "
+                        f"Ray workers (default: one per CPU of the cluster)")
+    p.add_argument("--ray", metavar="ADDRESS",
+                   help="run on Ray: 'local' starts a private Ray here, 'auto' joins the running cluster "
+                        "(ray start --head), or a cluster address; needs pip install 'drake_dcg[ray]'")
+    p.set_defaults(default_workers=default_workers)
+
+
+def scale_options(args) -> dict:
+    """The keyword arguments `workers=`, `ray=` that the library functions take."""
+    ray = getattr(args, "ray", None)
+    if ray is not None and not ray.strip():
+        raise CliError("--ray: empty address (use local, auto or a cluster address)")
+    if ray:
+        from drake_dcg.workers import import_ray
+
+        import_ray()  # without the [ray] extra: exit 2 with the install hint, before any work
+    workers = args.workers if args.workers is not None else (None if ray else args.default_workers)
+    return {"workers": workers, "ray": ray}
 
 
 # -- inputs ------------------------------------------------------------------
@@ -109,10 +137,11 @@ def scene_file(arg: str | None) -> Path:
     return scene_path(arg) if arg else default_scene_path()
 
 
-def load_scene(arg: str | None):
+def load_scene(arg: str | None, robot: str | None = None):
+    """The scene a --scene argument names, validated (for ROBOT instead of its own, if given)."""
     from drake_dcg.scene.schema import load_scene as load
 
-    return load(scene_file(arg))
+    return load(scene_file(arg), robot=robot)
 
 
 def model_files(folder: str | None) -> list[Path]:
