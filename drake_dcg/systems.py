@@ -159,7 +159,7 @@ class PlannerStatus:
     robot holds still), "failed" (no plan; `message` says why and the robot
     holds where it was). stage: the active stage (1..stages; 0 before any);
     chosen: the executed alternative's index (None with one set); replans:
-    plans made for the current set after its first.
+    periodic re-plans of the current set (not its first plan, nor a next stage's).
     """
 
     state: str = "idle"
@@ -175,7 +175,7 @@ class PlannerStatus:
 
     @property
     def done(self) -> bool:
-        return self.state in ("done", "failed", "idle")
+        return self.state in ("done", "failed")
 
 
 @dataclass
@@ -200,6 +200,7 @@ class _PlannerState:
     state: str = "idle"
     message: str = ""
     plans: int = 0
+    replans: int = 0   # periodic re-plans (not the first plan, nor a next stage's)
     history: list = field(default_factory=list)  # (time, success, solve_s) of every planning call
     stage_ends: list = field(default_factory=list)
     done_time: float | None = None
@@ -300,7 +301,7 @@ class ConstraintPlanner(LeafSystem):
 
     def _start_set(self, st: _PlannerState, spec: ConstraintSpec, x, t: float) -> None:
         """A new set (or alternatives) on the input: choose and plan it from the measured state."""
-        st.spec, st.plans, st.history, st.stage_ends, st.done_time = spec, 0, [], [], None
+        st.spec, st.plans, st.replans, st.history, st.stage_ends, st.done_time = spec, 0, 0, [], [], None
         st.chosen, st.outcomes, st.plan_stage0, st.last_plan_time = None, [], 1, t
         if not spec.constraints:
             st.constraints, st.plan, st.hold_q = (), None, self._robot_q(x)
@@ -380,6 +381,7 @@ class ConstraintPlanner(LeafSystem):
                     and self._chasing(st, x)):
                 result = self._stage_plan(st, K, x, t, keep_on_failure=True)
                 st.last_plan_time = t
+                st.replans += 1
                 if result.success and not result.holds_at_start:
                     self._accept(st, result, x, t, stage0=K)
                     st.history[-1] = (t, True, result.solve_s)
@@ -395,6 +397,7 @@ class ConstraintPlanner(LeafSystem):
         if (self._replan_period and t - st.last_plan_time >= self._replan_period - 1e-9
                 and t < stage_end - _REPLAN_MARGIN_S):
             result = self._stage_plan(st, stage, x, t, keep_on_failure=True)
+            st.replans += 1
             if result.success and result.holds_at_start:
                 # The stage already holds where the robot is: it ends here, the robot stays.
                 st.plans += 1
@@ -474,15 +477,15 @@ class ConstraintPlanner(LeafSystem):
             spec = self.constraints_input.Eval(context)
             if spec.constraints and spec is not st.spec:
                 state = "planning"
-        return PlannerStatus(state, stage, K, st.message, st.chosen, max(st.plans - 1, 0))
+        return PlannerStatus(state, stage, K, st.message, st.chosen, st.replans)
 
     def planner_state(self, context: Context) -> _PlannerState:
         return context.get_abstract_state(self._state).get_value()
 
     def motion_done(self, context: Context) -> bool:
         """True once the motion is over: the last stage ended (and no moving target is being
-        followed), or planning failed, or there is nothing to do."""
-        return self.planner_state(context).state in ("done", "failed", "idle")
+        followed), or planning (or grounding) failed. Not before a set has arrived ("idle")."""
+        return self.planner_state(context).state in ("done", "failed")
 
     def plan_end_time(self, context: Context) -> float | None:
         """When the current plan ends on the simulation clock (None without a plan); when the
@@ -548,12 +551,14 @@ def make_simulator(diagram, parts):
 
 
 def advance_until_done(simulator, planner: "ConstraintPlanner", *, settle_s: float = 0.5, cap_s: float = 60.0,
-                       step_s: float = 0.1, on_step=None) -> PlannerStatus:
+                       step_s: float = 0.1, idle_s: float = 1.0, on_step=None) -> PlannerStatus:
     """Advance until the planner's motion is over (`motion_done`) and `settle_s` more, or until
-    `cap_s`; `on_step(context)` runs after every step (to sample, print, ...). Returns the status."""
+    `cap_s`, or after `idle_s` with nothing to do (no constraints arrived); `on_step(context)` runs
+    after every step (to sample, print, ...). Returns the status."""
     context = simulator.get_mutable_context()
     pctx = planner.GetMyContextFromRoot(context)
     simulator.Initialize()
+    idle_since = None
     while True:
         t = context.get_time()
         if t >= cap_s - 1e-9:
@@ -562,6 +567,12 @@ def advance_until_done(simulator, planner: "ConstraintPlanner", *, settle_s: flo
             end = planner.plan_end_time(pctx)
             if end is None or t >= end + settle_s - 1e-9:
                 break
+        if planner.status(pctx).state == "idle":
+            idle_since = t if idle_since is None else idle_since
+            if t - idle_since >= idle_s - 1e-9:
+                break
+        else:
+            idle_since = None
         simulator.AdvanceTo(min(t + step_s, cap_s))
         if on_step is not None:
             on_step(context)
