@@ -157,3 +157,43 @@ def test_a_replay_that_cannot_be_written_is_written_after_the_record(tmp_path, c
     err = capsys.readouterr().err
     assert rc == 5 and f"could not write --html {replay}" in err
     assert json.loads(record.read_text())["satisfied"] is True and not replay.exists()
+
+
+# -- standard output -------------------------------------------------------------------
+class _ClosedPipe:
+    """A standard output whose reader has left."""
+
+    def write(self, text):
+        raise BrokenPipeError(errno.EPIPE, "Broken pipe")
+
+    def flush(self):
+        raise BrokenPipeError(errno.EPIPE, "Broken pipe")
+
+
+def test_a_reader_that_leaves_early_ends_the_command_quietly(monkeypatch, capsys):
+    monkeypatch.setattr("sys.stdout", _ClosedPipe())
+    assert main(["scene"]) == 0
+    assert capsys.readouterr().err == ""
+
+
+def test_a_closed_pipe_in_a_real_process_says_nothing(tmp_path):
+    import subprocess
+    import sys
+
+    read, write = os.pipe()
+    os.close(read)  # the reader is gone before the first line is written
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    p = subprocess.run([sys.executable, "-m", "drake_dcg", "parse", "go to the red box"], stdout=write,
+                       stderr=subprocess.PIPE, env=env, timeout=300)
+    os.close(write)
+    assert p.returncode == 0 and p.stderr == b""
+
+
+def test_a_full_standard_output_is_named(capsys, monkeypatch):
+    class Full(_ClosedPipe):
+        def write(self, text):
+            raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr("sys.stdout", Full())
+    assert main(["scene"]) == 2
+    assert "cannot write standard output: No space left on device" in capsys.readouterr().err

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
 import sys
 
 from drake_dcg import __version__
@@ -60,6 +61,16 @@ def _quiet_drake_info() -> None:
         logger.addFilter(_WarningsOnly())
 
 
+def _discard_stdout() -> None:
+    """Point standard output at /dev/null so the interpreter's final flush finds no broken pipe."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):  # stdout replaced by a non-file (tests, embedding)
+        pass
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -68,11 +79,16 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_OK
     _quiet_drake_info()
     try:
-        return int(args.func(args) or 0)
+        code = int(args.func(args) or 0)
+        sys.stdout.flush()  # a reader that left early shows here, not in the interpreter's exit
+        return code
     except KeyboardInterrupt:
         print("drake-dcg: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     except BrokenPipeError:
+        # The reader of our standard output left (`drake-dcg scene | head -1`): stop quietly,
+        # as Unix tools do; no output file is affected (they are written atomically).
+        _discard_stdout()
         return EXIT_OK
     except (OSError, UnicodeDecodeError) as e:
         print(f"drake-dcg {args.command}: error: {file_error_message(e)}", file=sys.stderr)

@@ -6,6 +6,7 @@ This module imports nothing from the other CLI modules; they all import it.
 from __future__ import annotations
 
 import argparse
+import errno
 import json
 import os
 import sys
@@ -69,6 +70,8 @@ def file_error_message(e: OSError | UnicodeDecodeError) -> str:
     """A one-line message for a file that cannot be read or written."""
     if isinstance(e, UnicodeDecodeError):
         return "an input file is not UTF-8 text"
+    if e.filename is None and e.errno in (errno.ENOSPC, errno.EIO, errno.EBADF, errno.EPIPE):
+        return f"cannot write standard output: {e.strerror or e}"  # file errors carry their file name
     where = e.filename or "file"
     if isinstance(e, IsADirectoryError):
         return f"{where}: is a folder, not a file"
