@@ -37,6 +37,12 @@ def data_dir() -> Path:
     return Path(str(importlib.resources.files("drake_dcg.data")))
 
 
+def bench_cases_path() -> Path:
+    """The cases the benchmarks time by default (a copy of the development cases and their
+    scenes, shipped so `drake-dcg bench` works outside a checkout)."""
+    return data_dir() / "bench" / "cases.jsonl"
+
+
 def find_resource(relative: str) -> Path:
     """A file under sdf/ (e.g. 'robots/mobile_manipulator.sdf'); raises if missing."""
     path = sdf_dir() / relative

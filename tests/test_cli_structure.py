@@ -105,3 +105,29 @@ def test_the_cli_names_the_robots_the_schema_knows():
     from drake_dcg.scene.schema import ROBOTS as SCHEMA_ROBOTS
 
     assert ROBOTS == SCHEMA_ROBOTS
+
+
+def _all_help() -> dict[str, str]:
+    from drake_dcg.cli.app import build_parser
+
+    parser = build_parser()
+    out = {"drake-dcg": parser.format_help()}
+    sub = next(a for a in parser._actions if a.dest == "command")
+    for name, p in sub.choices.items():
+        out[name] = p.format_help()
+        for action in p._actions:
+            if getattr(action, "choices", None) and hasattr(action.choices, "items"):
+                out.update({f"{name} {k}": v.format_help() for k, v in action.choices.items()})
+    return out
+
+
+def test_help_cites_the_shipped_docs_not_the_spec():
+    import re
+
+    cited = set()
+    for name, text in _all_help().items():
+        assert "SPEC" not in text, name
+        cited |= set(re.findall(r"docs/[a-z_]+\.md", text))
+    assert cited >= {"docs/cli.md", "docs/scenes.md"}
+    for doc in cited:
+        assert (PACKAGE.parent / doc).is_file(), doc

@@ -2,7 +2,7 @@
 
 Prints, for each model, the median inference time (ms, grounding alone, parse
 excluded, a fresh world snapshot each call so per-scene features are
-included) over the development cases (tests/data/cases/freeform.jsonl) and
+included) over the development cases (shipped as drake_dcg/data/bench/cases.jsonl) and
 over instructions in a synthetic 50-object scene; then the fitted slope of
 time against the number of candidate groundings (scenes of 4..50 objects)
 and the baselines' times and slopes as ratios of the DCG's (comparable
@@ -30,12 +30,12 @@ from drake_dcg.inference.g3 import G3
 from drake_dcg.inference.hybrid import HybridG3DCG
 from drake_dcg.language.parser import parse_scored
 from drake_dcg.lexicon import load_lexicon
-from drake_dcg.resources import default_model_dir
+from drake_dcg.resources import bench_cases_path, default_model_dir
 from drake_dcg.scene.schema import parse_scene
 from drake_dcg.world import WorldModel
 
-# The development cases of a checkout (run from its top folder), or --cases.
-CASES = Path("tests") / "data" / "cases" / "freeform.jsonl"
+# The development cases, found through the package (any working folder), or --cases.
+CASES = bench_cases_path()
 
 
 def synthetic_scene(n: int):
@@ -99,7 +99,7 @@ def main(argv=None) -> int:
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--g3-scenes", type=int, default=30, help="scenes of corpus B to train G3 on")
     ap.add_argument("--sizes", default="4,8,16,32,50")
-    ap.add_argument("--cases", type=Path, default=CASES, help="SPEC section 7 cases to time (default: %(default)s)")
+    ap.add_argument("--cases", type=Path, default=CASES, help="a cases file to time (default: the shipped development cases)")
     args = ap.parse_args(argv)
 
     try:
@@ -114,7 +114,7 @@ def main(argv=None) -> int:
     models = {"dcg": dcg, "hybrid": hybrid, "g3": g3}
 
     if not args.cases.exists():
-        print(f"cases file not found: {args.cases} (run from a checkout or pass --cases)", file=sys.stderr)
+        print(f"cases file not found: {args.cases}", file=sys.stderr)
         return 2
     cases = load_cases(args.cases)
     dev = [(c.instruction, WorldModel.from_scene(c.scene), parse_scored(c.instruction, k=dcg.k_parses))

@@ -22,10 +22,12 @@ from pathlib import Path
 
 from drake_dcg.cases import load_cases
 from drake_dcg.execution import run_constraints
+from drake_dcg.jsonio import atomic_write_text
+from drake_dcg.resources import bench_cases_path
 from drake_dcg.symbols import Constraint, with_implicit_constraints
 
-# The development cases of a checkout (run from its top folder), or --cases.
-DEFAULT_CASES = Path("tests") / "data" / "cases" / "freeform.jsonl"
+# The development cases, found through the package (any working folder), or --cases.
+DEFAULT_CASES = bench_cases_path()
 
 
 def _jobs(args):
@@ -53,7 +55,7 @@ def main(argv=None) -> int:
     ap.add_argument("--json", type=Path, default=None, help="write per-case rows and the summary")
     args = ap.parse_args(argv)
     if not args.cases.exists():
-        print(f"cases file not found: {args.cases} (run from a checkout or pass --cases)", file=sys.stderr)
+        print(f"cases file not found: {args.cases}", file=sys.stderr)
         return 2
 
     rows = []
@@ -85,7 +87,7 @@ def main(argv=None) -> int:
     }
     print(json.dumps(summary, indent=2))
     if args.json:
-        args.json.write_text(json.dumps({"summary": summary, "cases": rows}, indent=2) + "\n", encoding="utf-8")
+        atomic_write_text(args.json, json.dumps({"summary": summary, "cases": rows}, indent=2) + "\n")
     return 0 if summary["satisfied_rate"] == 1.0 else 1
 
 

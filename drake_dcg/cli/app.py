@@ -26,8 +26,10 @@ workflow:
                                         ground, plan, simulate and check
   drake-dcg eval cases.jsonl            exact-set accuracy on test cases
 
-Every command takes --help with examples. Scenes are YAML files (SPEC section 1);
+Every command takes --help with examples. Scenes are YAML files (docs/scenes.md);
 a shipped scene can be named without its path (default, kitchen, yard, ...).
+Outputs, exit codes and file formats: docs/cli.md; what the words mean:
+docs/semantics.md and docs/language.md.
 """
 
 # The order the commands are listed in `drake-dcg --help`.

@@ -102,7 +102,7 @@ def add_grounding_options(p) -> None:
     p.add_argument("--scene", help=SCENE_HELP)
     p.add_argument("--model", help=MODEL_HELP)
     p.add_argument("--robot", choices=ROBOTS, help="the robot to use instead of the scene's `robot:`")
-    p.add_argument("--json", metavar="F", help="write SPEC section 6 JSON to F ('-' for stdout)")
+    p.add_argument("--json", metavar="F", help="write the JSON record to F ('-' for stdout; keys in docs/cli.md)")
     p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
 
 

@@ -27,9 +27,9 @@ def cmd_eval(args) -> int:
 
 
 def register(sub) -> None:
-    p = sub.add_parser("eval", help="exact-set accuracy on a cases file (SPEC section 7)", formatter_class=RAW,
+    p = sub.add_parser("eval", help="exact-set accuracy on a cases file (format: docs/cli.md)", formatter_class=RAW,
                        epilog="examples:\n  drake-dcg eval cases.jsonl\n  drake-dcg eval cases.jsonl --json report.json")
-    p.add_argument("cases", help="a SPEC section 7 JSON Lines file (id, scene, instruction, constraints)")
+    p.add_argument("cases", help="a JSON Lines cases file (id, scene, instruction, constraints; docs/cli.md)")
     p.add_argument("--model", help=MODEL_HELP)
     p.add_argument("--json", metavar="F", help="write the report as JSON ('-' for stdout)")
     p.add_argument("-q", "--quiet", action="store_true")

@@ -127,7 +127,7 @@ def register(sub) -> None:
                               'exit codes: 0 done, 2 bad input, 3 no admissible plan, '
                               '4 the simulated motion broke a constraint,\n'
                               '  5 the run finished but an output file could not be written '
-                              '(the others are written)')
+                              '(the others are written)\n\nfiles, outputs and the JSON record: docs/cli.md')
     p.add_argument("instruction", nargs="?", help="the instruction (optional with --constraints)")
     add_grounding_options(p)
     p.add_argument("--constraints", metavar="FILE", help="plan this JSON list of constraints instead of grounding")

@@ -93,7 +93,7 @@ def register_train(sub) -> None:
     p.add_argument("--kind", default="dcg", choices=["dcg", "hybrid", "g3"], help="model kind (default dcg)")
     p.add_argument("--seed", type=int, default=0, help="seed of the corpus and the train/test split (default 0)")
     p.add_argument("--exclude-robot", help="leave this robot's examples out (the transfer experiment)")
-    p.add_argument("--dev-cases", help="also report accuracy on this SPEC section 7 cases file")
+    p.add_argument("--dev-cases", help="also report accuracy on this cases file (format: docs/cli.md)")
     p.add_argument("-q", "--quiet", action="store_true")
     p.set_defaults(func=cmd_train)
 
