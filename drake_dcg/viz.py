@@ -16,21 +16,61 @@ from drake_dcg.symbols import Constraint
 from drake_dcg.world import WorldModel
 
 
+# Relations that say where the base may stand; orientation (facing) and gripper relations do not.
+BASE_POSITION_RELATIONS = ("proximity", "half_plane_x", "half_plane_y")
+
+
+def has_base_goal(constraints: Sequence[Constraint]) -> bool:
+    """Whether a set's terminal window restricts where the base may end (else there is no goal
+    region to shade: a facing-only or gripper-only set holds anywhere the base can turn or reach)."""
+    return any(c.window == "terminal" and c.parent == "base" and c.relation in BASE_POSITION_RELATIONS
+               for c in constraints)
+
+
+def judged_world(world: WorldModel, trajectory: dict | None) -> WorldModel:
+    """The world as the judge saw it at the motion's end: every recorded object at its last pose
+    (terminal constraints are judged there, so a moving target's goal region is drawn there)."""
+    from dataclasses import replace
+
+    poses = (trajectory or {}).get("objects") or {}
+    return replace(world, objects=tuple(replace(o, pose=tuple(poses[o.name][-1])) if poses.get(o.name) else o
+                                        for o in world.objects))
+
+
 def plot_run(scene, constraints: Sequence[Constraint], trajectory: dict | None, out: str | Path,
              *, title: str | None = None, extra_paths: dict[str, dict] | None = None) -> Path:
-    """Draw the scene from above with the goal region and the path(s); write a PNG."""
+    """Draw the scene from above with the goal region and the path(s); write a PNG (or PDF, SVG)
+    atomically."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 6.4), dpi=110)
+    draw_run(ax, scene, constraints, trajectory, title=title, extra_paths=extra_paths)
+    out = Path(out)
+    fmt = out.suffix.lower().lstrip(".") or "png"
+    try:
+        atomic_write(out, lambda f: fig.savefig(f, format=fmt))  # never half a PNG, even on a full disk
+    finally:
+        plt.close(fig)
+    return out
+
+
+def draw_run(ax, scene, constraints: Sequence[Constraint], trajectory: dict | None, *, title: str | None = None,
+             extra_paths: dict[str, dict] | None = None) -> None:
+    """The top-down picture on matplotlib axes AX: the goal region (terminal base constraints,
+    with objects where the motion ended) green, the inadmissible region of the path constraints
+    grey, objects at the start, moving objects' tracks and end outlines dashed, the paths."""
     from matplotlib.patches import Polygon
 
     from drake_dcg.lexicon import load_lexicon
 
     world = WorldModel.from_scene(scene) if not isinstance(scene, WorldModel) else scene
+    end = judged_world(world, trajectory)
     lex = load_lexicon()
     x0, x1, y0, y1 = world.workspace
-    pts_xy = [o.pose[:2] for o in world.objects] + [world.robot_pose[:2]]
+    pts_xy = [o.pose[:2] for o in world.objects] + [o.pose[:2] for o in end.objects] + [world.robot_pose[:2]]
     if trajectory:
         pts_xy += [b[:2] for b in trajectory.get("base", [])]
     arr = np.array(pts_xy)
@@ -38,12 +78,14 @@ def plot_run(scene, constraints: Sequence[Constraint], trajectory: dict | None, 
     hi = np.minimum(arr.max(axis=0) + 1.5, [x1, y1])
     xs = np.linspace(lo[0], hi[0], 300)
     ys = np.linspace(lo[1], hi[1], 300)
-    fig, ax = plt.subplots(figsize=(6.4, 6.4), dpi=110)
     extent = (xs[0], xs[-1], ys[0], ys[-1])
     admissible = base_region_mask(world, constraints, "path", xs, ys)
-    goal = base_region_mask(world, constraints, "terminal", xs, ys) & admissible
     ax.imshow(np.where(admissible, 0.0, 1.0), extent=extent, origin="lower", cmap="Greys", alpha=0.25, vmin=0, vmax=1)
-    ax.contourf(xs, ys, goal.astype(float), levels=[0.5, 1.5], colors=["#4caf50"], alpha=0.35)
+    if has_base_goal(constraints):
+        goal = base_region_mask(end, constraints, "terminal", xs, ys) & admissible
+        if goal.any():
+            ax.contourf(xs, ys, goal.astype(float), levels=[0.5, 1.5], colors=["#4caf50"], alpha=0.35)
+            ax.plot([], [], "s", color="#4caf50", alpha=0.5, label="goal region (where the motion was judged)")
     for o in world.objects:
         rgba = lex.colors.get(o.color or "", (0.6, 0.6, 0.6, 1.0))
         ax.add_patch(Polygon(geometry.rect_corners(o.pose, o.size), closed=True, facecolor=rgba[:3],
@@ -54,6 +96,7 @@ def plot_run(scene, constraints: Sequence[Constraint], trajectory: dict | None, 
     paths = dict(extra_paths or {})
     if trajectory:
         paths = {"robot": trajectory, **paths}
+    labelled_end = False
     for label, traj in paths.items():
         base = np.array(traj.get("base", []))
         if len(base):
@@ -67,7 +110,9 @@ def plot_run(scene, constraints: Sequence[Constraint], trajectory: dict | None, 
             if len(p) and np.linalg.norm(p[-1, :2] - p[0, :2]) > 0.05:
                 ax.plot(p[:, 0], p[:, 1], "--", color="grey", lw=1)
                 ax.add_patch(Polygon(geometry.rect_corners(p[-1], world.object(name).size), closed=True,
-                                     fill=False, edgecolor="grey", ls="--"))
+                                     fill=False, edgecolor="grey", ls="--",
+                                     label=None if labelled_end else "moving objects at the end"))
+                labelled_end = True
     rx, ry, ryaw = world.robot_pose
     ax.plot(rx, ry, "ks", ms=8, label="robot start")
     ax.arrow(rx, ry, 0.35 * math.cos(ryaw), 0.35 * math.sin(ryaw), width=0.02, color="black")
@@ -76,18 +121,15 @@ def plot_run(scene, constraints: Sequence[Constraint], trajectory: dict | None, 
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.set_title(title or "goal region (green), inadmissible (grey)", fontsize=9)
+    if title is None:
+        title = "goal region (green), inadmissible (grey)" if has_base_goal(constraints) else (
+            "no goal region: the set does not say where the base ends; inadmissible (grey)")
+    ax.set_title(title, fontsize=9)
     ax.legend(loc="upper right", fontsize=7)
-    out = Path(out)
-    fmt = out.suffix.lower().lstrip(".") or "png"
-    try:
-        atomic_write(out, lambda f: fig.savefig(f, format=fmt))  # never half a PNG, even on a full disk
-    finally:
-        plt.close(fig)
-    return out
 
 
 REPLAY_FOV_DEG = 75.0  # Meshcat's default perspective camera's vertical field of view
+TILT = 0.15  # horizontal offset of the camera per metre of height: +y points up the screen
 
 
 def scene_extent(world: WorldModel, margin: float = 1.0) -> tuple[float, float, float, float]:
@@ -109,9 +151,10 @@ def top_down_camera(world: WorldModel) -> tuple[np.ndarray, np.ndarray]:
     """
     x0, x1, y0, y1 = scene_extent(world)
     cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
-    half = max(x1 - x0, y1 - y0) / 2
-    height = max(2.0, half / math.tan(math.radians(REPLAY_FOV_DEG) / 2))
-    return np.array([cx, cy - 0.2 * height, height]), np.array([cx, cy, 0.0])
+    half_diagonal = math.hypot(x1 - x0, y1 - y0) / 2
+    tilt = math.atan(TILT)  # the view leans this far from the vertical; the scene must fit what is left
+    height = max(2.0, half_diagonal / math.tan(math.radians(REPLAY_FOV_DEG) / 2 - tilt))
+    return np.array([cx, cy - TILT * height, height]), np.array([cx, cy, 0.0])
 
 
 def frame_scene(meshcat, world: WorldModel) -> None:

@@ -1,5 +1,6 @@
 """The top-down plot: goal region computed from the constraints, PNG written."""
 import numpy as np
+import pytest
 
 from drake_dcg.resources import default_scene_path
 from drake_dcg.scene.schema import load_scene
@@ -56,3 +57,68 @@ def test_goal_region_drawn_into_meshcat():
     meshcat = Meshcat()
     assert draw_goal_region(meshcat, world, [Constraint("proximity", "base", "red_box")])
     assert meshcat.HasPath("/drake_dcg/goal_region")
+
+
+def _axes():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots()
+    return fig, ax
+
+
+def _green_contains(ax, point) -> bool | None:
+    """Whether the shaded goal region contains POINT (None when there is no goal region)."""
+    from matplotlib.contour import ContourSet
+
+    sets = [c for c in ax.collections if isinstance(c, ContourSet)]
+    if not sets:
+        return None
+    return any(p.contains_point(point) for c in sets for p in c.get_paths())
+
+
+def test_a_moving_targets_goal_region_is_drawn_where_it_was_judged():
+    from drake_dcg.viz import draw_run, judged_world
+
+    scene = load_scene(default_scene_path())
+    traj = {"base": [[0, 0, 0], [3.2, 1.0, 0.0]],
+            "objects": {"red_box": [[2.0, 1.0, 0.0], [3.0, 1.0, 0.0], [4.0, 1.0, 0.0]]}}
+    world = WorldModel.from_scene(scene)
+    assert judged_world(world, traj).object("red_box").pose == (4.0, 1.0, 0.0)
+    fig, ax = _axes()
+    draw_run(ax, scene, [Constraint("proximity", "base", "red_box")], traj)
+    assert _green_contains(ax, (4.0, 1.7)) and not _green_contains(ax, (1.2, 1.0))  # ended at x = 4, began at 2
+    assert "moving objects at the end" in ax.get_legend_handles_labels()[1]
+
+
+@pytest.mark.parametrize("constraints", [
+    [Constraint("orientation", "base", "red_box")],
+    [Constraint("contact", "gripper", "red_box")],
+    [Constraint("proximity", "gripper", "red_box"), Constraint("orientation", "base", "blue_crate")],
+])
+def test_a_set_that_does_not_place_the_base_paints_no_goal_region(constraints):
+    from drake_dcg.viz import draw_run
+
+    fig, ax = _axes()
+    draw_run(ax, load_scene(default_scene_path()), constraints, None)
+    assert _green_contains(ax, (0.0, 0.0)) is None
+    assert "no goal region" in ax.get_title()
+
+
+def test_the_replay_camera_looks_down_on_the_whole_scene():
+    from drake_dcg.viz import REPLAY_FOV_DEG, scene_extent, top_down_camera
+
+    world = WorldModel.from_scene(load_scene(default_scene_path()))
+    camera, target = top_down_camera(world)
+    x0, x1, y0, y1 = scene_extent(world)
+    assert x0 <= target[0] <= x1 and y0 <= target[1] <= y1 and target[2] == 0.0
+    view = target - camera
+    assert view[2] < 0 and abs(view[2]) > 2 * np.hypot(view[0], view[1])  # looking down, not sideways
+    # every corner of the scene's extent within the field of view
+    half_fov = np.radians(REPLAY_FOV_DEG) / 2
+    for x, y in [(x0, y0), (x0, y1), (x1, y0), (x1, y1)]:
+        to = np.array([x, y, 0.0]) - camera
+        angle = np.arccos(np.dot(to, view) / np.linalg.norm(to) / np.linalg.norm(view))
+        assert angle <= half_fov + 1e-6

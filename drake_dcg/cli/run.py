@@ -100,9 +100,11 @@ def _report(args, out, outcome) -> None:
 
 
 def _write_plot(args, scene, constraints, out) -> None:
-    from drake_dcg.viz import plot_run
+    from drake_dcg.viz import has_base_goal, plot_run
 
-    title = (f'"{args.instruction}": ' if args.instruction else "") + "goal region green, inadmissible grey"
+    shading = ("goal region green, inadmissible grey" if has_base_goal(constraints)
+               else "no goal region (the set does not say where the base ends), inadmissible grey")
+    title = (f'"{args.instruction}": ' if args.instruction else "") + shading
     plot_run(scene, constraints, out.get("trajectory"), args.plot, title=title)
 
 
