@@ -122,7 +122,7 @@ def register_experiment(sub) -> None:
 
 
 # -- bench -------------------------------------------------------------------
-BENCHMARKS = ["inference", "planning", "parse", "build"]
+BENCHMARKS = ["inference", "planning", "parse", "build", "startup"]
 
 
 def cmd_bench(args) -> int:
