@@ -10,12 +10,20 @@ from pathlib import Path
 from typing import Any, BinaryIO, Callable, Iterable, Iterator
 
 
+MAX_TEXT_BYTES = 64 * 2**20  # a scene or constraints file; /dev/zero must not fill the memory
+
+
 def read_text(path: str | Path, error: type[Exception], what: str) -> str:
-    """A UTF-8 text file's contents; a missing, folder, binary or unreadable file raises `error`
-    with a one-line message naming it (`what` says what the file should have been)."""
+    """A UTF-8 text file's contents; a missing, folder, binary, unreadable or endless (over
+    MAX_TEXT_BYTES) file raises `error` with a one-line message naming it (`what` says what the
+    file should have been)."""
     p = Path(path)
     try:
-        return p.read_text(encoding="utf-8")
+        with open(p, "rb") as f:
+            data = f.read(MAX_TEXT_BYTES + 1)
+        if len(data) > MAX_TEXT_BYTES:
+            raise error(f"{p}: larger than {MAX_TEXT_BYTES // 2**20} MB; not a {what}")
+        return data.decode("utf-8")
     except FileNotFoundError:
         raise error(f"{p}: {what} not found") from None
     except IsADirectoryError:
@@ -41,6 +49,11 @@ def atomic_write(path: str | Path, write: Callable[[BinaryIO], None]) -> Path:
     A symbolic link at `path` is written through (its target is replaced), as a
     shell redirection would; the link itself stays.
     """
+    path = Path(path)
+    if path.exists() and not path.is_file():  # /dev/null, /dev/stderr, a FIFO: write into it, never replace it
+        with open(path, "wb") as f:
+            write(f)
+        return path
     path = Path(os.path.realpath(path))
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)

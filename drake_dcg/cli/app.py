@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 import logging
 import os
+import signal
 import sys
 
 from drake_dcg import __version__
@@ -73,6 +74,17 @@ def _discard_stdout() -> None:
         pass
 
 
+def _printable(text: str) -> str:
+    """TEXT with control characters shown as escapes: a message quoting the user's input must
+    not drive the terminal (an ESC in an instruction would otherwise reach it raw)."""
+    return "".join(c if c in "\n\t" or (c.isprintable() or c == " ") else repr(c)[1:-1] for c in text)
+
+
+def _terminate(signum, frame):
+    """SIGTERM ends the command like Ctrl-C: temporary files are removed, no output is half-written."""
+    raise KeyboardInterrupt
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -80,6 +92,10 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return EXIT_OK
     _quiet_drake_info()
+    try:
+        previous = signal.signal(signal.SIGTERM, _terminate)
+    except ValueError:  # not the main thread (embedded): leave signals alone
+        previous = None
     try:
         code = int(args.func(args) or 0)
         sys.stdout.flush()  # a reader that left early shows here, not in the interpreter's exit
@@ -93,10 +109,13 @@ def main(argv: list[str] | None = None) -> int:
         _discard_stdout()
         return EXIT_OK
     except (OSError, UnicodeDecodeError) as e:
-        print(f"drake-dcg {args.command}: error: {file_error_message(e)}", file=sys.stderr)
+        print(f"drake-dcg {args.command}: error: {_printable(file_error_message(e))}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except Exception as e:
         if not isinstance(e, bad_input_types()):
             raise
-        print(f"drake-dcg {args.command}: error: {e}", file=sys.stderr)
+        print(f"drake-dcg {args.command}: error: {_printable(str(e))}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
