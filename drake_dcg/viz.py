@@ -57,6 +57,20 @@ def plot_run(scene, constraints: Sequence[Constraint], trajectory: dict | None, 
     return out
 
 
+def robot_start_and_frame(ax, world: WorldModel, xs, ys):
+    """The robot's start (square and heading arrow) and the axes' extent, aspect and labels; the
+    start's legend handle."""
+    rx, ry, ryaw = world.robot_pose
+    handle = ax.plot(rx, ry, "ks", ms=8, label="robot start")[0]
+    ax.arrow(rx, ry, 0.35 * math.cos(ryaw), 0.35 * math.sin(ryaw), width=0.02, color="black")
+    ax.set_xlim(xs[0], xs[-1])
+    ax.set_ylim(ys[0], ys[-1])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    return handle
+
+
 def draw_run(ax, scene, constraints: Sequence[Constraint], trajectory: dict | None, *, title: str | None = None,
              extra_paths: dict[str, dict] | None = None) -> None:
     """The top-down picture on matplotlib axes AX: the goal region (terminal base constraints,
@@ -113,14 +127,7 @@ def draw_run(ax, scene, constraints: Sequence[Constraint], trajectory: dict | No
                                      fill=False, edgecolor="grey", ls="--",
                                      label=None if labelled_end else "moving objects at the end"))
                 labelled_end = True
-    rx, ry, ryaw = world.robot_pose
-    ax.plot(rx, ry, "ks", ms=8, label="robot start")
-    ax.arrow(rx, ry, 0.35 * math.cos(ryaw), 0.35 * math.sin(ryaw), width=0.02, color="black")
-    ax.set_xlim(xs[0], xs[-1])
-    ax.set_ylim(ys[0], ys[-1])
-    ax.set_aspect("equal")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
+    robot_start_and_frame(ax, world, xs, ys)
     if title is None:
         title = "goal region (green), inadmissible (grey)" if has_base_goal(constraints) else (
             "no goal region: the set does not say where the base ends; inadmissible (grey)")
@@ -244,14 +251,7 @@ def plot_stages(scene, constraints: Sequence[Constraint], trajectory: dict | Non
             i = int(np.argmin(np.abs(t - end)))
             ax.plot(base[i, 0], base[i, 1], "o", color=STAGE_COLOURS[(k - 1) % len(STAGE_COLOURS)], ms=7,
                     markeredgecolor="black")
-    rx, ry, ryaw = world.robot_pose
-    handles.append(ax.plot(rx, ry, "ks", ms=8, label="robot start")[0])
-    ax.arrow(rx, ry, 0.35 * math.cos(ryaw), 0.35 * math.sin(ryaw), width=0.02, color="black")
-    ax.set_xlim(xs[0], xs[-1])
-    ax.set_ylim(ys[0], ys[-1])
-    ax.set_aspect("equal")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
+    handles.append(robot_start_and_frame(ax, world, xs, ys))
     ax.set_title(title or "goal regions by stage", fontsize=9)
     ax.legend(handles=handles, loc="upper right", fontsize=7)
     out = Path(out)

@@ -17,8 +17,8 @@ YAMLError = yaml.YAMLError
 _EXPONENT_FLOAT = re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$")
 
 
-class Loader(yaml.SafeLoader):
-    """yaml.SafeLoader that resolves YAML 1.2 exponent floats to float and refuses repeated keys."""
+class _Checks:
+    """What both loaders add to PyYAML's safe loading: repeated keys refused."""
 
     def construct_mapping(self, node, deep=False):
         if isinstance(node, yaml.MappingNode):
@@ -38,9 +38,25 @@ class Loader(yaml.SafeLoader):
         return super().construct_mapping(node, deep=deep)
 
 
-Loader.add_implicit_resolver("tag:yaml.org,2002:float", _EXPONENT_FLOAT, list("-+0123456789."))
+class PyLoader(_Checks, yaml.SafeLoader):
+    """yaml.SafeLoader with YAML 1.2 exponent floats and repeated keys refused."""
+
+
+# libyaml's parser when PyYAML was built with it (about 10x faster: a 2,000-object scene reads in
+# a fraction of a second instead of seconds); same constructor and resolvers.
+Loader = type("Loader", (_Checks, yaml.CSafeLoader), {}) if hasattr(yaml, "CSafeLoader") else PyLoader
+for _cls in {PyLoader, Loader}:
+    _cls.add_implicit_resolver("tag:yaml.org,2002:float", _EXPONENT_FLOAT, list("-+0123456789."))
 
 
 def load(stream: str | IO[str]) -> Any:
-    """yaml.safe_load with YAML 1.2 exponent floats (see the module docstring)."""
-    return yaml.load(stream, Loader=Loader)  # noqa: S506 - Loader is a SafeLoader
+    """yaml.safe_load with YAML 1.2 exponent floats and repeated keys refused (see the module
+    docstring). A file that does not parse is read again by the pure-Python parser, whose
+    messages point at the first offending character."""
+    text = stream if isinstance(stream, str) else stream.read()
+    try:
+        return yaml.load(text, Loader=Loader)  # noqa: S506 - a SafeLoader
+    except yaml.YAMLError:
+        if Loader is PyLoader:
+            raise
+    return yaml.load(text, Loader=PyLoader)  # noqa: S506 - raises the same error, worded by PyYAML
