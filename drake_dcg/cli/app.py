@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
+import signal
 import sys
 
 from drake_dcg import __version__
@@ -25,8 +27,10 @@ workflow:
                                         ground, plan, simulate and check
   drake-dcg eval cases.jsonl            exact-set accuracy on test cases
 
-Every command takes --help with examples. Scenes are YAML files (SPEC section 1);
+Every command takes --help with examples. Scenes are YAML files (docs/scenes.md);
 a shipped scene can be named without its path (default, kitchen, yard, ...).
+Outputs, exit codes and file formats: docs/cli.md; what the words mean:
+docs/semantics.md and docs/language.md.
 """
 
 # The order the commands are listed in `drake-dcg --help`.
@@ -60,6 +64,27 @@ def _quiet_drake_info() -> None:
         logger.addFilter(_WarningsOnly())
 
 
+def _discard_stdout() -> None:
+    """Point standard output at /dev/null so the interpreter's final flush finds no broken pipe."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):  # stdout replaced by a non-file (tests, embedding)
+        pass
+
+
+def _printable(text: str) -> str:
+    """TEXT with control characters shown as escapes: a message quoting the user's input must
+    not drive the terminal (an ESC in an instruction would otherwise reach it raw)."""
+    return "".join(c if c in "\n\t" or (c.isprintable() or c == " ") else repr(c)[1:-1] for c in text)
+
+
+def _terminate(signum, frame):
+    """SIGTERM ends the command like Ctrl-C: temporary files are removed, no output is half-written."""
+    raise KeyboardInterrupt
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -68,17 +93,29 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_OK
     _quiet_drake_info()
     try:
-        return int(args.func(args) or 0)
+        previous = signal.signal(signal.SIGTERM, _terminate)
+    except ValueError:  # not the main thread (embedded): leave signals alone
+        previous = None
+    try:
+        code = int(args.func(args) or 0)
+        sys.stdout.flush()  # a reader that left early shows here, not in the interpreter's exit
+        return code
     except KeyboardInterrupt:
         print("drake-dcg: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     except BrokenPipeError:
+        # The reader of our standard output left (`drake-dcg scene | head -1`): stop quietly,
+        # as Unix tools do; no output file is affected (they are written atomically).
+        _discard_stdout()
         return EXIT_OK
     except (OSError, UnicodeDecodeError) as e:
-        print(f"drake-dcg {args.command}: error: {file_error_message(e)}", file=sys.stderr)
+        print(f"drake-dcg {args.command}: error: {_printable(file_error_message(e))}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except Exception as e:
         if not isinstance(e, bad_input_types()):
             raise
-        print(f"drake-dcg {args.command}: error: {e}", file=sys.stderr)
+        print(f"drake-dcg {args.command}: error: {_printable(str(e))}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)

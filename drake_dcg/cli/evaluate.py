@@ -94,7 +94,7 @@ def _run(args) -> int:
 
 
 def register(sub) -> None:
-    p = sub.add_parser("eval", help="accuracy on a cases file (SPEC section 7); --run: end to end",
+    p = sub.add_parser("eval", help="accuracy on a cases file (format: docs/cli.md); --run: end to end",
                        formatter_class=RAW,
                        epilog="examples:\n  drake-dcg eval cases.jsonl\n  drake-dcg eval cases.jsonl --json report.json\n"
                               "  drake-dcg eval cases.jsonl --run --workers 2 --log run.jsonl\n"
@@ -103,7 +103,7 @@ def register(sub) -> None:
                               "  drake-dcg eval cases.jsonl --run --ray auto           # a running cluster\n\n"
                               "--run grounds, plans, simulates and judges every case: the motion must satisfy\n"
                               "the case's expected set (any of its alternatives). See docs/scale.md.")
-    p.add_argument("cases", help="a SPEC section 7 JSON Lines file (id, scene, instruction, constraints)")
+    p.add_argument("cases", help="a JSON Lines cases file (id, scene, instruction, constraints; docs/cli.md)")
     p.add_argument("--model", help=MODEL_HELP)
     p.add_argument("--json", metavar="F", help="write the report as JSON ('-' for stdout)")
     p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors (no progress bar)")

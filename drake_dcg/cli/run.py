@@ -108,7 +108,7 @@ def _report(args, out, outcome) -> None:
 
 def _write_plot(args, scene, constraints, out, outcome, alternatives) -> None:
     from drake_dcg.symbols import stages_of
-    from drake_dcg.viz import plot_run, plot_stages
+    from drake_dcg.viz import has_base_goal, plot_run, plot_stages
 
     if stages_of(constraints) >= 2 or outcome.alternatives is not None:  # regions numbered, others faint
         others = [cs for i, cs in enumerate(alternatives or []) if i != outcome.chosen]
@@ -117,7 +117,9 @@ def _write_plot(args, scene, constraints, out, outcome, alternatives) -> None:
         title = (f'"{args.instruction}": ' if args.instruction else "") + what
         plot_stages(scene, constraints, out.get("trajectory"), args.plot, title=title, others=others)
         return
-    title = (f'"{args.instruction}": ' if args.instruction else "") + "goal region green, inadmissible grey"
+    shading = ("goal region green, inadmissible grey" if has_base_goal(constraints)
+               else "no goal region (the set does not say where the base ends), inadmissible grey")
+    title = (f'"{args.instruction}": ' if args.instruction else "") + shading
     plot_run(scene, constraints, out.get("trajectory"), args.plot, title=title)
 
 
@@ -142,7 +144,7 @@ def register(sub) -> None:
                               'exit codes: 0 done, 2 bad input, 3 no admissible plan, '
                               '4 the simulated motion broke a constraint,\n'
                               '  5 the run finished but an output file could not be written '
-                              '(the others are written)')
+                              '(the others are written)\n\nfiles, outputs and the JSON record: docs/cli.md')
     p.add_argument("instruction", nargs="?", help="the instruction (optional with --constraints)")
     add_grounding_options(p)
     p.add_argument("--constraints", metavar="FILE", help="plan this JSON list of constraints instead of grounding")
