@@ -123,9 +123,9 @@ examples in scenes never seen in training). Dev: the {full['aligned']['n_dev']} 
 
 {curve}
 
-Targets, trained on all of corpus B with sets alone: dev cases within 2 points of aligned
-({'yes' if tg['dev_within_2_points'] else 'NO'}, gap {tg['dev_gap_points']:.2f} points); held-out at least
-95 % ({'yes' if tg['held_out_at_least_95'] else 'NO'}, {pct(full['sets alone']['held_out'])}).
+Targets, trained on all of corpus B with sets alone: dev cases within 2 points of aligned:
+{'yes' if tg['dev_within_2_points'] else 'NO'} (gap {tg['dev_gap_points']:.2f} points); held-out at least 95 %:
+{'yes' if tg['held_out_at_least_95'] else 'NO'} ({pct(full['sets alone']['held_out'])}).
 
 **Table II setting with sets alone** (corpus A, 96 training examples in 4 scenes):
 
@@ -141,8 +141,10 @@ def _plot(data: dict[str, Any], out: Path) -> None:
     ns = [r["n"] for r in data["curve"]]
     for ax, key, title in ((axes[0], "held_out", "corpus B, held-out scenes"),
                            (axes[1], "dev", "people-written dev cases")):
-        for name, _ in METHODS:
-            ax.plot(ns, [100 * r[name][key] for r in data["curve"]], marker="o", label=name)
+        for (name, _), style in zip(METHODS, ({"marker": "o", "linestyle": "-"},
+                                              {"marker": "s", "linestyle": "--", "markerfacecolor": "none",
+                                               "markersize": 9})):
+            ax.plot(ns, [100 * r[name][key] for r in data["curve"]], label=name, **style)
         ax.set_xscale("log")
         ax.set_xlabel("training examples")
         ax.set_ylabel("exact-set accuracy [%]")
