@@ -153,7 +153,7 @@ def coverage_warnings(model, examples) -> list[str]:
 def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: str = "dcg", seed: int = 0,
           split: str = "train", test_fraction: float = 0.2, exclude_robot: str | None = None,
           held_out: bool = True, dev_cases: str | Path | None = None, model_kwargs: dict | None = None,
-          progress: bool = True, extra_cases: tuple[str | Path, ...] = (), skip_unexplained: bool = False,
+          progress: bool = False, extra_cases: tuple[str | Path, ...] = (), skip_unexplained: bool = False,
           sets_alone: bool = False, em_iterations: int = 8, limit: int | None = None,
           log: Callable[[str], None] | None = None):
     """Fit a `kind` model on the `split` part of a corpus; save it to `out_dir` (if given).
@@ -165,7 +165,8 @@ def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: s
     counted). `held_out` measures accuracy on the corpus's test split (scenes never seen in
     training; only for generated corpora, whose lines carry meta.scene_index); `dev_cases` also
     evaluates a SPEC section 7 cases file, `extra_cases` more such files. `limit` keeps the first
-    N training lines (learning curves). Warnings (what the data never showed) go to `log`.
+    N training lines (learning curves). `progress` shows bars on stderr with the time left (the
+    CLI's default); notes and warnings (what the data never showed) go to `log`.
     All of it goes into `out_dir/training.json` and the model's metadata.
     """
     corpus_path = Path(corpus_path)
