@@ -5,7 +5,7 @@ seeded sample, the same N for both), a DCG is trained twice: on the phrase
 annotations (aligned) and on the constraint sets alone (every annotation and
 parse tree removed; hard EM, drake_dcg.inference.latent). Both are scored on
 corpus B's held-out scenes and on the people-written dev cases (evaluation
-only, never training data). The paper's Table II setting (corpus A: 96
+only, never training data); the models trained on all of it also on the probe sets. The paper's Table II setting (corpus A: 96
 training examples, 288 test examples in unseen scenes) is repeated with sets
 alone too. Targets (issue 12): trained on all of corpus B with sets alone,
 within 2 points of aligned on the dev cases and at least 95 % held out.
@@ -70,7 +70,8 @@ def run(out_dir: Path, *, quick: bool = False) -> Path:
             row: dict[str, Any] = {"n": len(subset), "label": "all" if n is None else str(n)}
             for name, sets_alone in METHODS:
                 model, secs = _fit(subset, sets_alone, tmp)
-                row[name] = {**_score(model, b_test, b_path, dev, probes), "fit_s": round(secs, 1),
+                row[name] = {**_score(model, b_test, b_path, dev, probes if n is None else []),
+                             "fit_s": round(secs, 1),
                              "em_iterations": model.training_method_.get("em_iterations", 0),
                              "unexplained": model.training_method_.get("unexplained", 0)}
             data["curve"].append(row)
