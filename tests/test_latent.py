@@ -193,3 +193,25 @@ def test_cli_train_on_plain_cases(corpus, tmp_path, capsys):
     assert main(["train", str(bad), "--out", str(tmp_path / "n"), "--skip-unexplained"]) == 0
     cap = capsys.readouterr()
     assert "1 unexplained case(s) left out" in cap.out and "EM iteration 1" in cap.err
+
+
+def test_a_conflicting_set_is_explained_by_two_verb_phrases():
+    """SPEC: "go near the desk and far from the desk" means both goals (a conflict); each conjunct
+    gives one value of the same variable, so the set is learnable, not unexplained."""
+    from drake_dcg.inference.examples import Example
+    from drake_dcg.symbols import Constraint, with_implicit_constraints
+
+    scene = {"robot": "mobile_manipulator", "robot_pose": [0, 0, 0],
+             "objects": [{"name": "red_box", "type": "box", "color": "red", "pose": [2, 1, 0]},
+                         {"name": "green_chair", "type": "chair", "color": "green", "pose": [-2, 1, 0]}]}
+    near = Constraint("proximity", "base", "red_box", "terminal", "active")
+    far = Constraint("proximity", "base", "red_box", "terminal", "inverted")
+    sets = with_implicit_constraints([near, far], ["red_box", "green_chair"])
+    ex = Example.from_dict({"id": "both", "scene": scene, "instruction": "go near the red box and far from the red box",
+                            "constraints": [c.to_dict() for c in sets]})
+    model = DCG()
+    report = fit_unaligned(model, [], [(ex, "x:1")], iterations=2)
+    assert report.unexplained == [] and report.n_unaligned == 1
+    infos, gold, space = model.latent_groundings_["both"]
+    vps = [g for i, g in zip(infos, gold) if i.kind == "VP"]
+    assert {space.constraint(*vp[0]) for vp in vps if len(vp) == 1} == {near, far}

@@ -108,7 +108,7 @@ class _Plain:
     where: str
     scene: _SceneCache
     parses: list[_Parse]
-    target: dict[int, int]  # constraint variable -> value (1 active, 2 inverted), the whole set T
+    target: frozenset[tuple[int, int]]  # (constraint variable, value 1 active | 2 inverted): the whole set T
     required: frozenset[tuple[int, int]]  # (var, value) of T that no rule adds: some phrase must
     gold: list | None = None  # chosen groundings per phrase of parses[chosen]
     chosen: int = -1
@@ -146,33 +146,33 @@ class EMReport:
 # ---------------------------------------------------------------------------
 # Preparation: parses, targets, the explainability checks that need no model
 
-def _target(ex: Example, scene: _SceneCache) -> tuple[dict[int, int], frozenset, str | None]:
+def _target(ex: Example, scene: _SceneCache) -> tuple[frozenset, frozenset, str | None]:
     """T as variable values, the required part, or a reason why no grounding can give it."""
     space = scene.space
     names = space.object_names
     full = set(with_implicit_constraints(ex.constraints, names))
     if full != set(ex.constraints):
         missing = sorted(full - set(ex.constraints))
-        return {}, frozenset(), (f"its set lacks the implicit collision constraint(s) every grounding adds "
+        return frozenset(), frozenset(), (f"its set lacks the implicit collision constraint(s) every grounding adds "
                                  f"(SPEC 5), e.g. {_show(missing[0])}")
     touched = {c.child for c in ex.constraints if c.relation == "contact" and c.expression == "active"}
     implicit = set(implicit_collision_constraints(names, touched))
-    target: dict[int, int] = {}
+    target = set()
     required = set()
     for c in ex.constraints:
         if getattr(c, "stage", None) is not None or getattr(c, "distance", None) is not None:
-            return {}, frozenset(), (f"{_show(c)} carries a stage or a distance (schema 2), which sets-alone "
+            return frozenset(), frozenset(), (f"{_show(c)} carries a stage or a distance (schema 2), which sets-alone "
                                      f"training does not learn yet; annotate its phrases instead")
         try:
             var = space.variable_index(c.key)
         except (KeyError, ValueError):
-            return {}, frozenset(), f"{_show(c)} is outside the model's symbol space"
-        if var in target and target[var] != VALUES.index(c.expression):
-            return {}, frozenset(), f"its set holds {_show(c)} both active and inverted"
-        target[var] = VALUES.index(c.expression)
+            return frozenset(), frozenset(), f"{_show(c)} is outside the model's symbol space"
+        # one variable may be both active and inverted ("near the desk and far from the desk"):
+        # two verb phrases then give one value each, and the set is a conflict
+        target.add((var, VALUES.index(c.expression)))
         if c not in implicit:
-            required.add((var, target[var]))
-    return target, frozenset(required), None
+            required.add((var, VALUES.index(c.expression)))
+    return frozenset(target), frozenset(required), None
 
 
 def _show(c: Constraint) -> str:
@@ -272,7 +272,7 @@ def _vp_candidates(info, infos, g, plain: _Plain, space) -> list[tuple]:
         if infos[k].kind == "VP":
             inherited.update(dict(g[k] or ()))
     anchors = _anchors(info, infos, g, space)
-    new = [(var, v) for var, v in sorted(plain.target.items())
+    new = [(var, v) for var, v in sorted(plain.target)
            if var not in inherited and int(space.var_child[var]) in anchors]
     if len(new) <= MAX_NEW_SUBSET:
         subsets = [[new[j] for j in range(len(new)) if mask >> j & 1] for mask in range(1 << len(new))]
@@ -282,7 +282,8 @@ def _vp_candidates(info, infos, g, plain: _Plain, space) -> list[tuple]:
     else:
         subsets = [[x for x in new if x in plain.required], new] + [[x] for x in new] + [[]]
     base = sorted(inherited.items())
-    return [tuple(sorted(base + s)) for s in subsets]
+    # a verb phrase's factor gives each variable one value: no subset sets one variable twice
+    return [tuple(sorted(base + sub)) for sub in subsets if len({var for var, _ in sub}) == len(sub)]
 
 
 def _search(model: DCG, plain: _Plain, parse: _Parse, width: int):
