@@ -17,7 +17,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from drake_dcg.corpus.io import load_examples, read_jsonl, write_json
+from drake_dcg.corpus.io import load_examples, write_json
 from drake_dcg.corpus.splits import filter_robot, split as split_records
 
 # kind -> (module, class) in the grounding layer
