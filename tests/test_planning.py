@@ -9,7 +9,7 @@ import pytest
 from drake_dcg.planning import conflicts, prediction
 from drake_dcg.planning import relations as rel
 from drake_dcg.planning.planner import PlannerOptions, plan
-from drake_dcg.scene.schema import parse_scene
+from drake_dcg.scene.schema import SceneError, parse_scene
 from drake_dcg.symbols import Constraint as C
 from drake_dcg.symbols import with_implicit_constraints
 from drake_dcg.world import WorldModel
@@ -60,12 +60,11 @@ def test_two_distant_targets_conflict_minimal_core():
     assert set(found[0].constraints) == {C("proximity", "base", "green_box"), C("proximity", "base", "yellow_chair")}
 
 
-def test_object_outside_workspace_is_unreachable():
+def test_object_outside_workspace_is_refused_with_the_scene():
     data = dict(DEFAULT, workspace=[-3, 3, -3, 3])
     data["objects"] = DEFAULT["objects"] + [dict(name="far_cone", type="cone", pose=[5.0, 0.0, 0.0])]
-    w = world_of(data)
-    found = conflicts.find_plan_conflicts(w, [C("proximity", "base", "far_cone")])
-    assert found and "out of the workspace" in found[0].reason
+    with pytest.raises(SceneError, match="far_cone.*outside the workspace"):
+        world_of(data)
 
 
 def test_feasible_sets_have_no_conflicts():
@@ -163,7 +162,8 @@ def test_path_window_detours_around_avoided_object():
     w = world_of(dict(robot="mobile_manipulator", robot_pose=[-2.2, 0.0, 0.0], objects=[
         dict(name="cone_1", type="cone", pose=[0.0, 0.2, 0.0]),
         dict(name="box_1", type="box", pose=[2.6, 0.0, 0.0])]))
-    cs = full(w, [C("proximity", "base", "box_1"), C("proximity", "base", "cone_1", "path", "inverted")])
+    # A stated distance (SPEC 8.1) replaces the 1.0 m default: "stay at least 2 m from the cone".
+    cs = full(w, [C("proximity", "base", "box_1"), C("proximity", "base", "cone_1", "path", "inverted", 2.0)])
     r = plan(w, cs)
     assert r.success, r.message
     cone = w.object("cone_1")
