@@ -147,7 +147,8 @@ def test_bench_train_reports_both_trainings_of_one_run(corpus):
 
     res = measure(corpus)
     for name in ("aligned", "sets_alone"):
-        assert res[name]["n_train"] > 0 and res[name]["fit_s"] > 0 and res[name]["held_out"] >= 0.95
+        assert res[name]["n_train"] == len(read_jsonl(corpus)) and res[name]["fit_s"] > 0
+        assert res[name]["unexplained"] == 0
     assert res["sets_alone"]["em_iterations"] >= 1 and res["aligned"]["em_iterations"] == 0
     assert res["ratio_fit"] == pytest.approx(res["sets_alone"]["fit_s"] / res["aligned"]["fit_s"], rel=0.05)
 

@@ -1,12 +1,12 @@
 """How long training takes, aligned and from sets alone (not a test).
 
-Generates corpus B (seed 0, about 2,300 examples; or --corpus FILE) and trains
-the DCG twice in the same run on the same training split: once on the phrase
-annotations (aligned) and once with every annotation and parse tree removed
-(sets alone, hard EM: drake_dcg.inference.latent). Prints each one's wall time,
-the ratio sets-alone / aligned (comparable across machines), EM iterations and
-both models' held-out accuracy. The target (issue 12) is sets alone under
-10 minutes on 2 cores at this size.
+Generates corpus B (seed 0, 2,288 examples; or --corpus FILE) and trains the
+DCG twice in the same run on all of it: once on the phrase annotations
+(aligned) and once with every annotation and parse tree removed (sets alone,
+hard EM: drake_dcg.inference.latent). Prints each one's fit and wall time, the
+ratio sets-alone / aligned (comparable across machines) and the EM iterations;
+accuracy is `experiment unaligned`'s job. The target (issue 12) is sets alone
+under 10 minutes on 2 cores at this size.
 
     drake-dcg bench train [--corpus FILE] [--scenes N] [--json FILE]
 """
@@ -27,12 +27,12 @@ def measure(corpus: Path, progress: bool = False) -> dict:
     out = {}
     for name, sets_alone in (("aligned", False), ("sets_alone", True)):
         t = time.perf_counter()
-        model = train(corpus, None, sets_alone=sets_alone, progress=progress)
+        model = train(corpus, None, split="all", held_out=False, sets_alone=sets_alone, progress=progress)
         wall = time.perf_counter() - t
         info = model.training_info_
         out[name] = {"wall_s": round(wall, 2), "fit_s": info["fit_s"], "n_train": info["n_train"],
                      "em_iterations": info["training"].get("em_iterations", 0),
-                     "held_out": (info.get("held_out") or {}).get("accuracy")}
+                     "unexplained": info["training"].get("unexplained", 0)}
     out["ratio_fit"] = round(out["sets_alone"]["fit_s"] / max(out["aligned"]["fit_s"], 1e-9), 2)
     out["target_s"] = TARGET_S
     out["within_target"] = out["sets_alone"]["wall_s"] < TARGET_S
@@ -59,10 +59,10 @@ def main(argv: list[str] | None = None) -> int:
             print(f"corpus B generated in {time.perf_counter() - t:.1f} s")
         res = measure(corpus, args.progress)
     a, s = res["aligned"], res["sets_alone"]
-    print(f"{'training':<12}{'examples':>9}{'fit s':>9}{'wall s':>9}{'EM iters':>10}{'held-out':>10}")
+    print(f"{'training':<12}{'examples':>9}{'fit s':>9}{'wall s':>9}{'EM iters':>10}{'unexplained':>13}")
     for name, r in (("aligned", a), ("sets alone", s)):
-        acc = "-" if r["held_out"] is None else f"{100 * r['held_out']:.1f} %"
-        print(f"{name:<12}{r['n_train']:>9}{r['fit_s']:>9.1f}{r['wall_s']:>9.1f}{r['em_iterations']:>10}{acc:>10}")
+        print(f"{name:<12}{r['n_train']:>9}{r['fit_s']:>9.1f}{r['wall_s']:>9.1f}{r['em_iterations']:>10}"
+              f"{r['unexplained']:>13}")
     print(f"sets alone / aligned (fit): {res['ratio_fit']:.1f}x; sets alone under {TARGET_S / 60:.0f} min: "
           f"{'yes' if res['within_target'] else 'NO'}")
     if args.json:
