@@ -216,3 +216,14 @@ def test_a_conflicting_set_is_explained_by_two_verb_phrases():
     infos, gold, space = model.latent_groundings_["both"]
     vps = [g for i, g in zip(infos, gold) if i.kind == "VP"]
     assert {space.constraint(*vp[0]) for vp in vps if len(vp) == 1} == {near, far}
+
+
+def test_a_case_with_alternatives_is_named_and_skippable(corpus, tmp_path):
+    recs = [_case(r) for r in read_jsonl(corpus)[:8]]
+    alt = {k: v for k, v in recs[2].items() if k != "constraints"}
+    alt["alternatives"] = [recs[2]["constraints"], recs[2]["constraints"][1:]]
+    path = _write(tmp_path / "alt.jsonl", recs[:2] + [alt] + recs[3:])
+    with pytest.raises(TrainingError, match=rf"alt.jsonl:3: case '{alt['id']}': it gives alternatives"):
+        train(path, None)
+    model = train(path, None, skip_unexplained=True)
+    assert model.training_method_["unexplained_ids"] == [alt["id"]] and model.training_method_["unaligned"] == 7

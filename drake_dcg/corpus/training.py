@@ -88,7 +88,12 @@ def read_numbered(path: Path, progress: bool = False) -> list[tuple[int, dict[st
         with open(path, "rb") as f:
             total = sum(1 for _ in f)
         lines = _tqdm(lines, total, f"read {Path(path).name}", "line")
-    return [(n, validate_record(d, f"{path}:{n}")) for n, d in lines]
+    return [(n, d if is_alternatives(d) else validate_record(d, f"{path}:{n}")) for n, d in lines]
+
+
+def is_alternatives(record: Any) -> bool:
+    """A SPEC 8.3 case giving `alternatives` (several sets) instead of `constraints`."""
+    return isinstance(record, dict) and "alternatives" in record and "constraints" not in record
 
 
 def _tqdm(items, total, desc, unit="example"):
@@ -172,10 +177,17 @@ def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: s
     corpus_path = Path(corpus_path)
     say = log or (lambda _m: None)
     numbered = read_numbered(corpus_path, progress)
-    records = [r for _, r in numbered]
+    from drake_dcg.inference.latent import Unexplained, UnexplainedError  # the grounding layer, when training
+
+    refused = [Unexplained(str(r.get("id")), f"{corpus_path}:{n}", "it gives alternatives (several sets); training "
+                           "learns from one set per case: list one of them as 'constraints', or drop the line")
+               for n, r in numbered if is_alternatives(r)]
+    records = [r for _, r in numbered if not is_alternatives(r)]
     line_of = {id(r): n for n, r in numbered}
     if not records:
-        raise TrainingError(f"{corpus_path}: no examples")
+        if refused and not skip_unexplained:
+            raise TrainingError(str(UnexplainedError(refused)))
+        raise TrainingError(f"{corpus_path}: no examples" + (" to train on" if refused else ""))
     effective_split = split
     if split != "all" and not has_split(records):
         if split == "test":
@@ -201,7 +213,7 @@ def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: s
     examples = load_examples(corpus_path, train_recs)
     if kind == "dcg":
         from drake_dcg.factors import digest_json
-        from drake_dcg.inference.latent import UnexplainedError, fit_unaligned
+        from drake_dcg.inference.latent import fit_unaligned
 
         plain_ids = {id(r) for r in plain_recs}
         aligned = [e for r, e in zip(train_recs, examples) if id(r) not in plain_ids]
@@ -209,7 +221,7 @@ def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: s
                  if id(r) in plain_ids]
         try:
             report = fit_unaligned(model, aligned, plain, iterations=em_iterations, progress=_bar_fn(progress),
-                                   log=say, strict=not skip_unexplained)
+                                   log=say, strict=not skip_unexplained, unexplained=refused)
         except UnexplainedError as e:
             raise TrainingError(str(e)) from None
         model.n_examples_ = len(examples) - len(report.unexplained)
@@ -222,6 +234,8 @@ def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: s
                 + "; ".join(u.message() for u in report.unexplained[:5])
                 + (" ..." if len(report.unexplained) > 5 else ""))
     else:
+        if refused and not skip_unexplained:
+            raise TrainingError(str(UnexplainedError(refused)))
         if plain_recs:
             raise TrainingError(f"{corpus_path}:{line_of.get(id(plain_recs[0]), '?')}: a line without phrase "
                                 f"annotations ({len(plain_recs)} in all) is learned from its set alone, which "

@@ -440,12 +440,13 @@ def _m_step(model: DCG, aligned: list[_Aligned], plain: list[_Plain]) -> float:
 def fit_unaligned(model: DCG, aligned: Sequence[Example], plain: Sequence[tuple[Example, str]],
                   lexicon: Lexicon | None = None, *, iterations: int = 8, beam: int = 12,
                   progress: Callable | None = None, log: Callable[[str], None] | None = None,
-                  strict: bool = False) -> EMReport:
+                  strict: bool = False, unexplained: Sequence[Unexplained] = ()) -> EMReport:
     """Fit `model` on annotated `aligned` examples and plain (sets-alone) examples by hard EM.
 
     `plain` pairs each example with where it came from (file:line), named in unexplained reports.
     Unexplained examples are left out of training and listed in the report (`strict`: raise
-    UnexplainedError naming all of them, after the first E-step at the latest); `progress(iterable,
+    UnexplainedError naming all of them, after the first E-step at the latest; `unexplained`: cases the
+    caller already refused, reported with them); `progress(iterable,
     desc)` wraps loops (a progress bar), `log` receives one line per EM iteration.
     """
     t0 = time.perf_counter()
@@ -454,9 +455,9 @@ def fit_unaligned(model: DCG, aligned: Sequence[Example], plain: Sequence[tuple[
     report = EMReport(n_aligned=len(aligned))
     items = _aligned_items(model, list(aligned), lexicon, progress)
     prepared, bad = prepare(model, plain, lexicon, progress)
-    report.unexplained = list(bad)
-    if strict and bad and not prepared:
-        raise UnexplainedError(bad)
+    report.unexplained = list(unexplained) + bad
+    if strict and report.unexplained and not prepared:
+        raise UnexplainedError(report.unexplained)
     if prepared:
         _prior_model(model, prepared, items)
     else:
