@@ -3,8 +3,9 @@
 Generates corpus B (seed 0, 2,288 examples; or --corpus FILE) and trains the
 DCG twice in the same run on all of it: once on the phrase annotations
 (aligned) and once with every annotation and parse tree removed (sets alone,
-hard EM: drake_dcg.inference.latent). Prints each one's fit and wall time, the
-ratio sets-alone / aligned (comparable across machines) and the EM iterations;
+hard EM: drake_dcg.inference.latent). Prints each one's fit, wall and CPU time
+(the process's, which a busy shared machine does not inflate), the ratios
+sets-alone / aligned (comparable across machines) and the EM iterations;
 accuracy is `experiment unaligned`'s job. The target (issue 12) is sets alone
 under 10 minutes on 2 cores at this size.
 
@@ -26,14 +27,15 @@ def measure(corpus: Path, progress: bool = False) -> dict:
 
     out = {}
     for name, sets_alone in (("aligned", False), ("sets_alone", True)):
-        t = time.perf_counter()
+        t, cpu = time.perf_counter(), time.process_time()
         model = train(corpus, None, split="all", held_out=False, sets_alone=sets_alone, progress=progress)
-        wall = time.perf_counter() - t
+        wall, cpu = time.perf_counter() - t, time.process_time() - cpu
         info = model.training_info_
-        out[name] = {"wall_s": round(wall, 2), "fit_s": info["fit_s"], "n_train": info["n_train"],
+        out[name] = {"wall_s": round(wall, 2), "cpu_s": round(cpu, 2), "fit_s": info["fit_s"], "n_train": info["n_train"],
                      "em_iterations": info["training"].get("em_iterations", 0),
                      "unexplained": info["training"].get("unexplained", 0)}
     out["ratio_fit"] = round(out["sets_alone"]["fit_s"] / max(out["aligned"]["fit_s"], 1e-9), 2)
+    out["ratio_cpu"] = round(out["sets_alone"]["cpu_s"] / max(out["aligned"]["cpu_s"], 1e-9), 2)
     out["target_s"] = TARGET_S
     out["within_target"] = out["sets_alone"]["wall_s"] < TARGET_S
     return out
@@ -59,11 +61,12 @@ def main(argv: list[str] | None = None) -> int:
             print(f"corpus B generated in {time.perf_counter() - t:.1f} s")
         res = measure(corpus, args.progress)
     a, s = res["aligned"], res["sets_alone"]
-    print(f"{'training':<12}{'examples':>9}{'fit s':>9}{'wall s':>9}{'EM iters':>10}{'unexplained':>13}")
+    print(f"{'training':<12}{'examples':>9}{'fit s':>9}{'wall s':>9}{'CPU s':>9}{'EM iters':>10}{'unexplained':>13}")
     for name, r in (("aligned", a), ("sets alone", s)):
-        print(f"{name:<12}{r['n_train']:>9}{r['fit_s']:>9.1f}{r['wall_s']:>9.1f}{r['em_iterations']:>10}"
-              f"{r['unexplained']:>13}")
-    print(f"sets alone / aligned (fit): {res['ratio_fit']:.1f}x; sets alone under {TARGET_S / 60:.0f} min: "
+        print(f"{name:<12}{r['n_train']:>9}{r['fit_s']:>9.1f}{r['wall_s']:>9.1f}{r['cpu_s']:>9.1f}"
+              f"{r['em_iterations']:>10}{r['unexplained']:>13}")
+    print(f"sets alone / aligned: {res['ratio_fit']:.1f}x fit time, {res['ratio_cpu']:.1f}x CPU time (CPU time "
+          f"does not count waiting for a busy machine); sets alone under {TARGET_S / 60:.0f} min: "
           f"{'yes' if res['within_target'] else 'NO'}")
     if args.json:
         from drake_dcg.jsonio import atomic_write_text
