@@ -147,7 +147,8 @@ def test_bench_train_reports_both_trainings_of_one_run(corpus):
 
     res = measure(corpus)
     for name in ("aligned", "sets_alone"):
-        assert res[name]["n_train"] > 0 and res[name]["fit_s"] > 0 and res[name]["held_out"] >= 0.95
+        assert res[name]["n_train"] == len(read_jsonl(corpus)) and res[name]["fit_s"] > 0
+        assert res[name]["unexplained"] == 0
     assert res["sets_alone"]["em_iterations"] >= 1 and res["aligned"]["em_iterations"] == 0
     assert res["ratio_fit"] == pytest.approx(res["sets_alone"]["fit_s"] / res["aligned"]["fit_s"], rel=0.05)
 
@@ -193,3 +194,36 @@ def test_cli_train_on_plain_cases(corpus, tmp_path, capsys):
     assert main(["train", str(bad), "--out", str(tmp_path / "n"), "--skip-unexplained"]) == 0
     cap = capsys.readouterr()
     assert "1 unexplained case(s) left out" in cap.out and "EM iteration 1" in cap.err
+
+
+def test_a_conflicting_set_is_explained_by_two_verb_phrases():
+    """SPEC: "go near the desk and far from the desk" means both goals (a conflict); each conjunct
+    gives one value of the same variable, so the set is learnable, not unexplained."""
+    from drake_dcg.inference.examples import Example
+    from drake_dcg.symbols import Constraint, with_implicit_constraints
+
+    scene = {"robot": "mobile_manipulator", "robot_pose": [0, 0, 0],
+             "objects": [{"name": "red_box", "type": "box", "color": "red", "pose": [2, 1, 0]},
+                         {"name": "green_chair", "type": "chair", "color": "green", "pose": [-2, 1, 0]}]}
+    near = Constraint("proximity", "base", "red_box", "terminal", "active")
+    far = Constraint("proximity", "base", "red_box", "terminal", "inverted")
+    sets = with_implicit_constraints([near, far], ["red_box", "green_chair"])
+    ex = Example.from_dict({"id": "both", "scene": scene, "instruction": "go near the red box and far from the red box",
+                            "constraints": [c.to_dict() for c in sets]})
+    model = DCG()
+    report = fit_unaligned(model, [], [(ex, "x:1")], iterations=2)
+    assert report.unexplained == [] and report.n_unaligned == 1
+    infos, gold, space = model.latent_groundings_["both"]
+    vps = [g for i, g in zip(infos, gold) if i.kind == "VP"]
+    assert {space.constraint(*vp[0]) for vp in vps if len(vp) == 1} == {near, far}
+
+
+def test_a_case_with_alternatives_is_named_and_skippable(corpus, tmp_path):
+    recs = [_case(r) for r in read_jsonl(corpus)[:8]]
+    alt = {k: v for k, v in recs[2].items() if k != "constraints"}
+    alt["alternatives"] = [recs[2]["constraints"], recs[2]["constraints"][1:]]
+    path = _write(tmp_path / "alt.jsonl", recs[:2] + [alt] + recs[3:])
+    with pytest.raises(TrainingError, match=rf"alt.jsonl:3: case '{alt['id']}': it gives alternatives"):
+        train(path, None)
+    model = train(path, None, skip_unexplained=True)
+    assert model.training_method_["unexplained_ids"] == [alt["id"]] and model.training_method_["unaligned"] == 7

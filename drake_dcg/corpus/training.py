@@ -17,7 +17,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from drake_dcg.corpus.io import load_examples, read_jsonl, write_json
+from drake_dcg.corpus.io import load_examples, write_json
 from drake_dcg.corpus.splits import filter_robot, split as split_records
 
 # kind -> (module, class) in the grounding layer
@@ -88,7 +88,12 @@ def read_numbered(path: Path, progress: bool = False) -> list[tuple[int, dict[st
         with open(path, "rb") as f:
             total = sum(1 for _ in f)
         lines = _tqdm(lines, total, f"read {Path(path).name}", "line")
-    return [(n, validate_record(d, f"{path}:{n}")) for n, d in lines]
+    return [(n, d if is_alternatives(d) else validate_record(d, f"{path}:{n}")) for n, d in lines]
+
+
+def is_alternatives(record: Any) -> bool:
+    """A SPEC 8.3 case giving `alternatives` (several sets) instead of `constraints`."""
+    return isinstance(record, dict) and "alternatives" in record and "constraints" not in record
 
 
 def _tqdm(items, total, desc, unit="example"):
@@ -153,7 +158,7 @@ def coverage_warnings(model, examples) -> list[str]:
 def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: str = "dcg", seed: int = 0,
           split: str = "train", test_fraction: float = 0.2, exclude_robot: str | None = None,
           held_out: bool = True, dev_cases: str | Path | None = None, model_kwargs: dict | None = None,
-          progress: bool = True, extra_cases: tuple[str | Path, ...] = (), skip_unexplained: bool = False,
+          progress: bool = False, extra_cases: tuple[str | Path, ...] = (), skip_unexplained: bool = False,
           sets_alone: bool = False, em_iterations: int = 8, limit: int | None = None,
           log: Callable[[str], None] | None = None):
     """Fit a `kind` model on the `split` part of a corpus; save it to `out_dir` (if given).
@@ -165,16 +170,24 @@ def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: s
     counted). `held_out` measures accuracy on the corpus's test split (scenes never seen in
     training; only for generated corpora, whose lines carry meta.scene_index); `dev_cases` also
     evaluates a SPEC section 7 cases file, `extra_cases` more such files. `limit` keeps the first
-    N training lines (learning curves). Warnings (what the data never showed) go to `log`.
+    N training lines (learning curves). `progress` shows bars on stderr with the time left (the
+    CLI's default); notes and warnings (what the data never showed) go to `log`.
     All of it goes into `out_dir/training.json` and the model's metadata.
     """
     corpus_path = Path(corpus_path)
     say = log or (lambda _m: None)
     numbered = read_numbered(corpus_path, progress)
-    records = [r for _, r in numbered]
+    from drake_dcg.inference.latent import Unexplained, UnexplainedError  # the grounding layer, when training
+
+    refused = [Unexplained(str(r.get("id")), f"{corpus_path}:{n}", "it gives alternatives (several sets); training "
+                           "learns from one set per case: list one of them as 'constraints', or drop the line")
+               for n, r in numbered if is_alternatives(r)]
+    records = [r for _, r in numbered if not is_alternatives(r)]
     line_of = {id(r): n for n, r in numbered}
     if not records:
-        raise TrainingError(f"{corpus_path}: no examples")
+        if refused and not skip_unexplained:
+            raise TrainingError(str(UnexplainedError(refused)))
+        raise TrainingError(f"{corpus_path}: no examples" + (" to train on" if refused else ""))
     effective_split = split
     if split != "all" and not has_split(records):
         if split == "test":
@@ -200,7 +213,7 @@ def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: s
     examples = load_examples(corpus_path, train_recs)
     if kind == "dcg":
         from drake_dcg.factors import digest_json
-        from drake_dcg.inference.latent import UnexplainedError, fit_unaligned
+        from drake_dcg.inference.latent import fit_unaligned
 
         plain_ids = {id(r) for r in plain_recs}
         aligned = [e for r, e in zip(train_recs, examples) if id(r) not in plain_ids]
@@ -208,7 +221,7 @@ def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: s
                  if id(r) in plain_ids]
         try:
             report = fit_unaligned(model, aligned, plain, iterations=em_iterations, progress=_bar_fn(progress),
-                                   log=say, strict=not skip_unexplained)
+                                   log=say, strict=not skip_unexplained, unexplained=refused)
         except UnexplainedError as e:
             raise TrainingError(str(e)) from None
         model.n_examples_ = len(examples) - len(report.unexplained)
@@ -221,6 +234,8 @@ def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: s
                 + "; ".join(u.message() for u in report.unexplained[:5])
                 + (" ..." if len(report.unexplained) > 5 else ""))
     else:
+        if refused and not skip_unexplained:
+            raise TrainingError(str(UnexplainedError(refused)))
         if plain_recs:
             raise TrainingError(f"{corpus_path}:{line_of.get(id(plain_recs[0]), '?')}: a line without phrase "
                                 f"annotations ({len(plain_recs)} in all) is learned from its set alone, which "

@@ -5,7 +5,7 @@ seeded sample, the same N for both), a DCG is trained twice: on the phrase
 annotations (aligned) and on the constraint sets alone (every annotation and
 parse tree removed; hard EM, drake_dcg.inference.latent). Both are scored on
 corpus B's held-out scenes and on the people-written dev cases (evaluation
-only, never training data). The paper's Table II setting (corpus A: 96
+only, never training data); the models trained on all of it also on the probe sets. The paper's Table II setting (corpus A: 96
 training examples, 288 test examples in unseen scenes) is repeated with sets
 alone too. Targets (issue 12): trained on all of corpus B with sets alone,
 within 2 points of aligned on the dev cases and at least 95 % held out.
@@ -70,7 +70,8 @@ def run(out_dir: Path, *, quick: bool = False) -> Path:
             row: dict[str, Any] = {"n": len(subset), "label": "all" if n is None else str(n)}
             for name, sets_alone in METHODS:
                 model, secs = _fit(subset, sets_alone, tmp)
-                row[name] = {**_score(model, b_test, b_path, dev, probes), "fit_s": round(secs, 1),
+                row[name] = {**_score(model, b_test, b_path, dev, probes if n is None else []),
+                             "fit_s": round(secs, 1),
                              "em_iterations": model.training_method_.get("em_iterations", 0),
                              "unexplained": model.training_method_.get("unexplained", 0)}
             data["curve"].append(row)
@@ -123,9 +124,9 @@ examples in scenes never seen in training). Dev: the {full['aligned']['n_dev']} 
 
 {curve}
 
-Targets, trained on all of corpus B with sets alone: dev cases within 2 points of aligned
-({'yes' if tg['dev_within_2_points'] else 'NO'}, gap {tg['dev_gap_points']:.2f} points); held-out at least
-95 % ({'yes' if tg['held_out_at_least_95'] else 'NO'}, {pct(full['sets alone']['held_out'])}).
+Targets, trained on all of corpus B with sets alone: dev cases within 2 points of aligned:
+{'yes' if tg['dev_within_2_points'] else 'NO'} (gap {tg['dev_gap_points']:.2f} points); held-out at least 95 %:
+{'yes' if tg['held_out_at_least_95'] else 'NO'} ({pct(full['sets alone']['held_out'])}).
 
 **Table II setting with sets alone** (corpus A, 96 training examples in 4 scenes):
 
@@ -141,8 +142,10 @@ def _plot(data: dict[str, Any], out: Path) -> None:
     ns = [r["n"] for r in data["curve"]]
     for ax, key, title in ((axes[0], "held_out", "corpus B, held-out scenes"),
                            (axes[1], "dev", "people-written dev cases")):
-        for name, _ in METHODS:
-            ax.plot(ns, [100 * r[name][key] for r in data["curve"]], marker="o", label=name)
+        for (name, _), style in zip(METHODS, ({"marker": "o", "linestyle": "-"},
+                                              {"marker": "s", "linestyle": "--", "markerfacecolor": "none",
+                                               "markersize": 9})):
+            ax.plot(ns, [100 * r[name][key] for r in data["curve"]], label=name, **style)
         ax.set_xscale("log")
         ax.set_xlabel("training examples")
         ax.set_ylabel("exact-set accuracy [%]")
