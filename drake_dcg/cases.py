@@ -85,6 +85,21 @@ def scene_files(path: str | Path) -> list[Path]:
     return list(found)
 
 
+def copy_cases(src: str | Path, dest: str | Path, n: int | None = None) -> Path:
+    """The first `n` cases of `src` (all with None) written to `dest` with their scenes inline,
+    so that the copy reads from any folder (benchmarks and quick experiments run on such slices)."""
+    import json
+
+    from drake_dcg.jsonio import atomic_write_text
+
+    lines = []
+    for k, case in enumerate(iter_cases(src)):
+        if n is not None and k == n:
+            break
+        lines.append(json.dumps(dict(case.raw, scene=case.scene.to_dict())) + "\n")
+    return atomic_write_text(dest, "".join(lines))
+
+
 def count_cases(path: str | Path) -> int:
     """The number of non-blank lines (cases to come), read in blocks without parsing them."""
     n = 0

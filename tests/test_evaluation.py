@@ -151,6 +151,35 @@ def test_a_log_is_never_replaced_and_resumes_only_its_own_run(cases_file, tmp_pa
         run_eval(cases_file, resume=tmp_path / "mine.jsonl", progress=False)
 
 
+@pytest.mark.slow
+def test_sigterm_stops_a_run_like_ctrl_c(cases_file, tmp_path):
+    log = tmp_path / "run.jsonl"
+
+    def terminate(rec):
+        os.kill(os.getpid(), signal.SIGTERM)
+
+    previous = signal.getsignal(signal.SIGTERM)
+    with pytest.raises(Interrupted, match="after 1 of 4 cases"):
+        run_eval(cases_file, log=log, progress=False, on_result=terminate)
+    assert signal.getsignal(signal.SIGTERM) is previous  # the run's handler is gone again
+    assert len(log.read_text().splitlines()) == 2
+
+
+def test_resume_refuses_a_log_whose_scene_files_changed(tmp_path):
+    from drake_dcg.evaluation.case_run import ModelSpec
+    from drake_dcg.evaluation.log import RunLog, file_digest, make_header
+    from drake_dcg.resources import default_model_dir
+
+    (tmp_path / "room.yaml").write_text(Path(SCENE).read_text())
+    cases = tmp_path / "c.jsonl"
+    cases.write_text(json.dumps(dict(CASES[0], scene="room.yaml")) + "\n")
+    model = ModelSpec.from_folder(default_model_dir())
+    RunLog.create(tmp_path / "log.jsonl", make_header(cases, file_digest(cases), model.name, model.digest, 1,
+                                                      "digest-of-other-scenes"))
+    with pytest.raises(LogError, match="another set of scene files"):
+        run_eval(cases, resume=tmp_path / "log.jsonl", progress=False)
+
+
 def test_bad_case_lines_fail_before_any_work(tmp_path):
     from drake_dcg.cases import CaseFormatError
 

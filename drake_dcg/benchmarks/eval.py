@@ -25,24 +25,13 @@ import tempfile
 import time
 from pathlib import Path
 
+from drake_dcg.cases import copy_cases
+
 # The development and probe cases of a checkout (run from its top folder), or --cases.
 DEFAULT_CASES = Path("tests") / "data" / "cases" / "probe.jsonl"
 ENGINES = {"1 worker": {"workers": 1}, "2 local workers": {"workers": 2},
            "Ray local, 2 CPUs": {"workers": 2, "ray": "local"}}
 ONE_THREAD = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
-
-
-def _slice(cases: Path, n: int, folder: Path) -> Path:
-    """The first n cases, scenes inline, in a file of their own."""
-    from drake_dcg.cases import iter_cases
-
-    out = folder / "cases.jsonl"
-    with open(out, "w", encoding="utf-8") as f:
-        for k, case in enumerate(iter_cases(cases)):
-            if k == n:
-                break
-            f.write(json.dumps(dict(case.raw, scene=case.scene.to_dict())) + "\n")
-    return out
 
 
 def _one(cases: Path, engine: str) -> dict:
@@ -92,7 +81,7 @@ def main(argv=None) -> int:
             return 2
     rows = []
     with tempfile.TemporaryDirectory(prefix="drake_dcg_bench_eval_") as tmp:
-        cases = _slice(args.cases, args.n, Path(tmp))
+        cases = copy_cases(args.cases, Path(tmp) / "cases.jsonl", args.n)
         env = dict(os.environ, **{k: os.environ.get(k, v) for k, v in ONE_THREAD.items()})
         for engine in engines:
             load = os.getloadavg()[0]

@@ -8,8 +8,9 @@ and fsynced before the next case is reported, so an interrupted run (Ctrl-C,
 a killed driver, a lost machine) leaves whole lines and at most one torn
 last line, which `resume` drops (that case is run again).
 
-Why the digests: resuming with another cases file or model would mix two
-runs into one report; `resume` refuses that, naming what differs.
+Why the digests: resuming with another cases file, other scene files or
+another model would mix two runs into one report; `resume` refuses that,
+naming what differs.
 """
 from __future__ import annotations
 
@@ -36,9 +37,19 @@ def file_digest(path: str | Path) -> str:
     return h.hexdigest()[:16]
 
 
-def make_header(cases: str | Path, cases_digest: str, model: str, model_digest: str, n: int) -> dict[str, Any]:
+def files_digest(paths) -> str:
+    """One digest over several files (the scene files a cases file names), in the order given."""
+    h = hashlib.sha256()
+    for p in paths:
+        h.update(str(p).encode())
+        h.update(file_digest(p).encode())
+    return h.hexdigest()[:16]
+
+
+def make_header(cases: str | Path, cases_digest: str, model: str, model_digest: str, n: int,
+                scenes_digest: str = "") -> dict[str, Any]:
     return {"format": FORMAT, "version": VERSION, "cases": str(cases), "cases_sha256": cases_digest,
-            "model": str(model), "model_sha256": model_digest, "n": int(n)}
+            "scenes_sha256": scenes_digest, "model": str(model), "model_sha256": model_digest, "n": int(n)}
 
 
 @dataclass
@@ -79,9 +90,10 @@ class RunLog:
             raise LogError(f"{path}:1: not a drake-dcg eval log (the header is not JSON)") from None
         if not isinstance(first, dict) or first.get("format") != FORMAT:
             raise LogError(f"{path}:1: not a drake-dcg eval log")
-        for key, what in (("cases_sha256", "cases file"), ("model_sha256", "model")):
+        for key, what in (("cases_sha256", "cases file"), ("scenes_sha256", "set of scene files"),
+                          ("model_sha256", "model")):
             if first.get(key) != header[key]:
-                name = first.get("cases" if key == "cases_sha256" else "model")
+                name = first.get("model" if key == "model_sha256" else "cases")
                 raise LogError(f"{path}: this log belongs to another {what} ({name}, {key} {first.get(key)}; "
                                f"now {header[key]}): resume with the same {what}")
         done: dict[int, dict[str, Any]] = {}

@@ -10,17 +10,19 @@ number of workers; only the times do.
 """
 from __future__ import annotations
 
+import signal
 import statistics
 import sys
+import threading
 import time
 from contextlib import closing
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Iterator
 
-from drake_dcg.cases import count_cases, iter_cases
+from drake_dcg.cases import iter_cases, scene_files
 from drake_dcg.evaluation.case_run import CaseTask, ModelSpec, run_case, worker_setup
-from drake_dcg.evaluation.log import RunLog, file_digest, make_header
+from drake_dcg.evaluation.log import RunLog, file_digest, files_digest, make_header
 from drake_dcg.workers import Done, engine_name, run_tasks
 
 # The keys of a record that make up its verdict (what must agree across engines and worker counts).
@@ -79,7 +81,8 @@ def run_eval(cases: str | Path, model_dir: str | Path | None = None, *, settings
         raise CaseFormatError(f"{cases}: no cases in the file")
     if (settings.workers or 1) > 1 or settings.ray:
         worker_setup(spec)  # a model that cannot load is bad input here, not a failure in every worker
-    header = make_header(cases, file_digest(cases), spec.name, spec.digest, len(ids))
+    header = make_header(cases, file_digest(cases), spec.name, spec.digest, len(ids),
+                         files_digest(scene_files(cases)))
     runlog = None
     if resume is not None:
         runlog = RunLog.resume(resume, header)
@@ -92,6 +95,7 @@ def run_eval(cases: str | Path, model_dir: str | Path | None = None, *, settings
         ordered.add(records[i])
     t0 = time.perf_counter()
     fresh = 0
+    previous_term = _sigterm_interrupts()
     try:
         outcomes = run_tasks(run_case, _tasks(cases, set(records)), setup=worker_setup, setup_arg=spec,
                              workers=settings.workers, ray=settings.ray, retries=settings.retries,
@@ -113,6 +117,8 @@ def run_eval(cases: str | Path, model_dir: str | Path | None = None, *, settings
     finally:
         if bar is not None:
             bar.close()
+        if previous_term is not None:
+            signal.signal(signal.SIGTERM, previous_term)
     wall = time.perf_counter() - t0
     report = summarise([records[i] for i in sorted(records)])
     report.update(cases_file=str(cases), model=spec.name, model_sha256=spec.digest,
@@ -123,6 +129,18 @@ def run_eval(cases: str | Path, model_dir: str | Path | None = None, *, settings
                   log=str(runlog.path) if runlog else None)
     report["cases"] = [records[i] for i in sorted(records)]
     return report
+
+
+def _sigterm_interrupts():
+    """While a run is under way, SIGTERM (a batch system's or `kill`'s stop) ends it like Ctrl-C:
+    workers stopped, log consistent. Returns the previous handler (None off the main thread)."""
+    if threading.current_thread() is not threading.main_thread():
+        return None
+
+    def stop(signum, frame):
+        raise KeyboardInterrupt
+
+    return signal.signal(signal.SIGTERM, stop)
 
 
 def _record(o, ids: list[str]) -> dict[str, Any]:

@@ -85,14 +85,16 @@ def dev_cases_path() -> Path:
 
 def end_to_end_case_files() -> list[Path]:
     """Every case file the end-to-end experiment runs: tests/data/cases/*.jsonl of the checkout,
-    the shared cases beside it (../shared/cases), and the folders in DRAKE_DCG_CASES_DIRS."""
+    the shared cases beside it (../shared/cases), and the folders in DRAKE_DCG_CASES_DIRS;
+    smallest file first."""
     folders = [dev_cases_path().parent, Path(__file__).resolve().parents[3] / "shared" / "cases"]
     folders += [Path(d) for d in os.environ.get("DRAKE_DCG_CASES_DIRS", "").split(os.pathsep) if d]
     files: dict[Path, None] = {}
     for folder in folders:
         for f in sorted(folder.glob("*.jsonl")) if folder.is_dir() else []:
             files[f.resolve()] = None
-    return list(files)
+    # Smallest first: an interrupted run has then finished the most files.
+    return sorted(files, key=lambda f: f.stat().st_size)
 
 
 def probe_case_files() -> list[Path]:
