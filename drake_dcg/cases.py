@@ -102,6 +102,8 @@ def copy_cases(src: str | Path, dest: str | Path, n: int | None = None) -> Path:
 
 def count_cases(path: str | Path) -> int:
     """The number of non-blank lines (cases to come), read in blocks without parsing them."""
+    if not Path(path).is_file():  # missing or a folder: the reader's own message, naming the file
+        next(iter_json_lines(path, CaseFormatError, "cases file"), None)
     n = 0
     with open(path, "rb") as f:
         for line in f:
