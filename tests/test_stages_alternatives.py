@@ -262,3 +262,20 @@ def test_unions_experiment_rows_are_exact_and_linear_in_k(model):
     rows = {k: _dcg_row(model, k, 1) for k in (1, 4)}
     assert all(r["correct"] for r in rows.values())
     assert rows[4]["alternatives"] == 4 and rows[4]["inferences"] == 5 and rows[1]["inferences"] == 1
+
+
+def test_held_out_examples_with_alternatives_are_scored_as_sets_of_sets(model):
+    """A generated example of alternatives holds them all; evaluate must compare every set
+    (it once compared the first alternative alone, so 'go to a box' scored wrong)."""
+    from drake_dcg.corpus.generator import default_scene_fn, derive_seed
+    from drake_dcg.corpus.staged import staged_examples
+    from drake_dcg.inference.examples import Example
+
+    scenes = [default_scene_fn(derive_seed("test-held-out", i), 7, "mobile_manipulator") for i in range(10)]
+    exs = [e for e in staged_examples(scenes, seed=5, per_scene=6) if "alternatives" in e][:4]
+    assert exs
+    examples = [Example.from_dict(e) for e in exs]
+    assert all(len(x.expected_sets) == len(e["alternatives"]) for x, e in zip(examples, exs))
+    assert Example.from_dict(examples[0].to_dict()).alternatives == examples[0].alternatives
+    report = evaluate(model, examples)
+    assert report["correct"] == len(exs), [c for c in report["cases"] if not c["correct"]]
