@@ -8,7 +8,7 @@ from typing import Any, Iterator
 
 from drake_dcg.jsonio import iter_json_lines
 from drake_dcg.scene.schema import Scene, SceneError, load_scene, parse_scene
-from drake_dcg.symbols import Constraint, ConstraintFormatError, constraints_from_json
+from drake_dcg.symbols import Constraint, ConstraintFormatError, constraints_from_json, sets_of
 
 
 class CaseFormatError(ValueError):
@@ -29,9 +29,7 @@ class Case:
     @property
     def expected_sets(self) -> frozenset[frozenset[Constraint]]:
         """The sets a grounding must produce, as a set of sets (one set without alternatives)."""
-        if self.alternatives:
-            return frozenset(frozenset(a) for a in self.alternatives)
-        return frozenset([frozenset(self.constraints)])
+        return sets_of(self.constraints, self.alternatives)
 
 
 def iter_cases(path: str | Path) -> Iterator[Case]:

@@ -329,3 +329,10 @@ def find_conflicts(constraints: Iterable[Constraint]) -> list[list[Constraint]]:
 def canonical(constraints: Iterable[Constraint]) -> frozenset[Constraint]:
     """Sets are unordered (SPEC section 6): compare them as frozensets."""
     return frozenset(constraints)
+
+
+def sets_of(constraints: Iterable[Constraint], alternatives: Iterable[Iterable[Constraint]] = ()
+            ) -> frozenset[frozenset[Constraint]]:
+    """SPEC 8.3: the sets an answer holds, as a set of sets: its alternatives, or its one set."""
+    alts = frozenset(frozenset(a) for a in alternatives)
+    return alts or frozenset([frozenset(constraints)])

@@ -4,7 +4,7 @@ from __future__ import annotations
 import json
 from typing import Any, Iterable
 
-from drake_dcg.symbols import canonical
+from drake_dcg.symbols import canonical, sets_of
 from drake_dcg.world import WorldModel
 
 
@@ -34,7 +34,7 @@ def evaluate(model, cases: Iterable) -> dict[str, Any]:
             sets = frozenset(g.alternative_sets)
         except ValueError as e:  # typed input errors: parse errors, grounding errors
             error = f"{type(e).__name__}: {e}"
-        expected_sets = getattr(case, "expected_sets", frozenset([canonical(case.constraints)]))
+        expected_sets = sets_of(case.constraints, getattr(case, "alternatives", ()))
         ok = sets is not None and sets == expected_sets
         correct += ok
         row = {"id": case.id, "correct": bool(ok),

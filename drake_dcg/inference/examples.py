@@ -44,7 +44,7 @@ from drake_dcg.jsonio import atomic_write_jsonl, iter_json_lines
 from drake_dcg.language.phrase import Phrase, Token
 from drake_dcg.scene.schema import Scene, SceneError, load_scene, parse_scene
 from drake_dcg.symbols import (REGION_RELATIONS, ROBOT_PARTS, Constraint, ConstraintFormatError, Region,
-                               constraints_from_json)
+                               constraints_from_json, sets_of)
 
 LABELS = ("NP", "PP", "VP", "SBAR")
 
@@ -142,9 +142,7 @@ class Example:
     @property
     def expected_sets(self) -> frozenset[frozenset[Constraint]]:
         """The sets a grounding must produce (evaluate compares them as a set of sets)."""
-        if self.alternatives:
-            return frozenset(frozenset(a) for a in self.alternatives)
-        return frozenset([frozenset(self.constraints)])
+        return sets_of(self.constraints, self.alternatives)
 
     def to_dict(self) -> dict[str, Any]:
         d: dict[str, Any] = {"id": self.id,
