@@ -11,7 +11,8 @@ from drake_dcg.world import WorldModel
 
 
 def test_registry_names_every_experiment():
-    assert set(REGISTRY) == {"corpora", "accuracy", "runtime", "evaluations", "conjunction", "transfer", "dynamic"}
+    assert set(REGISTRY) == {"corpora", "accuracy", "runtime", "evaluations", "conjunction", "transfer", "dynamic",
+                             "unions"}
     with pytest.raises(ExperimentError, match="unknown experiment 'speed'"):
         run("speed", "/nonexistent")
 
