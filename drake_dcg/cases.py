@@ -1,5 +1,11 @@
 """Test cases in SPEC section 7's JSON Lines format: loading with errors that
-name the line and field. Corpora add phrase annotations to the same shape."""
+name the line and field. Corpora add phrase annotations to the same shape.
+
+A case holds either `constraints` (one expected set) or, by SPEC section 8.3,
+`alternatives` (a list of expected sets, any of which is right);
+`Case.alternatives` always gives the list and `Case.constraints` its first set.
+`iter_cases` streams (a 50 MB file is never held whole); `count_cases` counts
+the lines to come, for a progress bar."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -23,12 +29,15 @@ class Case:
     constraints: tuple[Constraint, ...]
     raw: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
     line: int = 0
-    # SPEC 8.3: a case may give alternative sets instead of one; `constraints` is then the first
     alternatives: tuple[tuple[Constraint, ...], ...] = ()
+
+    def __post_init__(self):
+        if not self.alternatives:
+            object.__setattr__(self, "alternatives", (tuple(self.constraints),))
 
     @property
     def expected_sets(self) -> frozenset[frozenset[Constraint]]:
-        """The sets a grounding must produce, as a set of sets (one set without alternatives)."""
+        """The sets a grounding must produce, as a set of sets (SPEC 8.3)."""
         return sets_of(self.constraints, self.alternatives)
 
 
@@ -44,7 +53,7 @@ def iter_cases(path: str | Path) -> Iterator[Case]:
             if key not in d:
                 raise CaseFormatError(f"{where}: field '{key}' is missing")
         if "constraints" not in d and "alternatives" not in d:
-            raise CaseFormatError(f"{where}: field 'constraints' is missing")
+            raise CaseFormatError(f"{where}: field 'constraints' is missing (or 'alternatives', a list of sets)")
         try:
             if isinstance(d["scene"], str):
                 scene_file = (path.parent / d["scene"]).resolve()
@@ -53,26 +62,51 @@ def iter_cases(path: str | Path) -> Iterator[Case]:
                 scene = scenes[scene_file]
             else:
                 scene = parse_scene(d["scene"], "inline scene")
-            alternatives: tuple[tuple[Constraint, ...], ...] = ()
-            if "alternatives" in d:
-                if not isinstance(d["alternatives"], list) or not d["alternatives"]:
-                    raise CaseFormatError(f"{where}: field 'alternatives' must be a non-empty list of "
-                                          f"constraint lists")
-                alternatives = tuple(tuple(constraints_from_json(a, f"alternatives[{i}]"))
-                                     for i, a in enumerate(d["alternatives"]))
-                constraints = alternatives[0]
-                # a generated example holds both: its constraints must be the first alternative
-                if "constraints" in d and set(constraints_from_json(d["constraints"], "constraints")) != \
-                        set(constraints):
-                    raise CaseFormatError(f"{where}: field 'constraints' differs from the first of 'alternatives'")
-            else:
-                constraints = tuple(constraints_from_json(d["constraints"], "constraints"))
+            alternatives = _expected_sets(d)
         except (SceneError, ConstraintFormatError) as e:
             raise CaseFormatError(f"{where}: {e}") from None
-        unknown = sorted({c.child for a in (alternatives or (constraints,)) for c in a} - set(scene.names))
+        unknown = sorted({c.child for s in alternatives for c in s} - set(scene.names))
         if unknown:
             raise CaseFormatError(f"{where}: constraints name '{unknown[0]}', which is not in the scene")
-        yield Case(str(d["id"]), scene, str(d["instruction"]), constraints, d, n, alternatives)
+        yield Case(str(d["id"]), scene, str(d["instruction"]), alternatives[0], d, n, alternatives)
+
+
+def _expected_sets(d: dict[str, Any]) -> tuple[tuple[Constraint, ...], ...]:
+    if "alternatives" not in d:
+        return (tuple(constraints_from_json(d["constraints"], "constraints")),)
+    alts = d["alternatives"]
+    if not isinstance(alts, list) or not alts:
+        raise ConstraintFormatError("alternatives: expected a non-empty JSON list of constraint lists")
+    out = tuple(tuple(constraints_from_json(a, f"alternatives[{i}]")) for i, a in enumerate(alts))
+    # a generated example (corpus.staged) holds both: its constraints must be the first alternative
+    if "constraints" in d and set(constraints_from_json(d["constraints"], "constraints")) != set(out[0]):
+        raise ConstraintFormatError("field 'constraints' differs from the first of 'alternatives'")
+    return out
+
+
+def scene_files(path: str | Path) -> list[Path]:
+    """The scene files a cases file names (resolved), from its JSON alone: no scene is loaded."""
+    path = Path(path)
+    found: dict[Path, None] = {}
+    for _, d in iter_json_lines(path, CaseFormatError, "cases file"):
+        if isinstance(d, dict) and isinstance(d.get("scene"), str):
+            found[(path.parent / d["scene"]).resolve()] = None
+    return list(found)
+
+
+def count_cases(path: str | Path) -> int:
+    """The number of non-blank lines (cases to come), read in blocks without parsing them."""
+    n = 0
+    try:
+        f = open(path, "rb")
+    except FileNotFoundError:
+        raise CaseFormatError(f"{path}: cases file not found") from None
+    except IsADirectoryError:
+        raise CaseFormatError(f"{path}: is a folder, not a cases file") from None
+    with f:
+        for line in f:
+            n += bool(line.strip())
+    return n
 
 
 def load_cases(path: str | Path) -> list[Case]:

@@ -229,7 +229,7 @@ def test_a_case_with_both_fields_keeps_them_consistent(tmp_path):
     with pytest.raises(CaseFormatError, match="differs from the first of 'alternatives'"):
         load_cases(f)
     f.write_text('{"id": "a", "scene": {"objects": []}, "instruction": "x", "alternatives": []}\n')
-    with pytest.raises(CaseFormatError, match="non-empty list"):
+    with pytest.raises(CaseFormatError, match="non-empty"):
         load_cases(f)
 
 
