@@ -58,7 +58,9 @@ def run(out_dir: Path, *, quick: bool = False) -> Path:
     scenes = _scenes(1 if quick else 4)
     model = load_model(default_model_dir())
     data: dict[str, Any] = {"stages": {}, "scenes": len(scenes), "simulated": not quick}
-    model.ground(instruction(scenes[0], 1), WorldModel.from_scene(scenes[0]))  # warm caches before timing
+    from drake_dcg.inference.alternatives import ground_instruction  # stages need the layer above the DCG
+
+    ground_instruction(model, instruction(scenes[0], 1), WorldModel.from_scene(scenes[0]))  # warm caches
     for k in ks:
         infer_ms, stage_s, satisfied, grounded, refusals = [], [], [], 0, []
         for scene in scenes:
@@ -67,7 +69,7 @@ def run(out_dir: Path, *, quick: bool = False) -> Path:
             cs = staged_set(scene, k)
             t0 = time.perf_counter()
             try:
-                g = model.ground(text, world)
+                g = ground_instruction(model, text, world)
                 infer_ms.append((time.perf_counter() - t0) * 1000.0)
                 grounded += int(g.constraint_set == frozenset(cs))
             except ValueError as e:  # the model may not know staged sentences
