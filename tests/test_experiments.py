@@ -93,4 +93,5 @@ def test_sequences_plan_each_stage_count(tmp_path):
     assert sorted(data["stages"]) == ["1", "2"]
     for d in data["stages"].values():
         assert d["satisfied_rate"] == 1.0 and d["plan_s_per_stage_median"] > 0
+        assert d["grounded_exactly"] == d["runs"] and not d["refused"]  # stages ground (inference.alternatives)
     assert (tmp_path / "sequences.png").exists() and "stages K" in (tmp_path / "sequences.md").read_text()
