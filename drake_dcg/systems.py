@@ -72,6 +72,18 @@ def _world_from_state(plant, scratch: Context, scene: Scene, x: np.ndarray) -> W
     return WorldModel.from_plant_context(plant, scratch, scene)
 
 
+def _ground(model: Any, text: str, world: WorldModel):
+    """A grounding model of drake_dcg.inference grounds stages and alternatives through
+    inference.alternatives (SPEC 8.2, 8.3); any other object through its own `.ground`."""
+    from drake_dcg.inference.dcg import DCG
+
+    if isinstance(model, DCG):
+        from drake_dcg.inference.alternatives import ground_instruction
+
+        return ground_instruction(model, text, world)
+    return model.ground(text, world)
+
+
 class LanguageGrounder(LeafSystem):
     """Grounds the instruction on its input into a `ConstraintSpec`, whenever the instruction changes.
 
@@ -125,7 +137,7 @@ class LanguageGrounder(LeafSystem):
             return ConstraintSpec(instruction=text)
         world = _world_from_state(self._plant, self._scratch, self._scene, np.asarray(plant_state))
         try:
-            result = self._model.ground(text, world)
+            result = _ground(self._model, text, world)
         except ValueError as e:  # typed input errors of the language layers
             return ConstraintSpec(instruction=text, error=str(e))
         pairs = list(result.constraints)

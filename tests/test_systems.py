@@ -207,3 +207,20 @@ def test_a_new_instruction_mid_motion_keeps_the_velocity():
     after = handles.planner.desired_state_output.Eval(pctx)[n:]
     # The new plan starts at the measured velocity: no step toward the other box (it was ~1.8 m/s).
     assert np.linalg.norm(after[:2] - before[:2]) < 0.25
+
+
+def test_the_grounder_gives_a_trained_model_stages_and_alternatives():
+    """A drake_dcg model grounds through inference.alternatives: a staged sentence keeps its stages."""
+    from drake_dcg.inference import load_model
+    from drake_dcg.resources import default_model_dir
+
+    scene = parse_scene(SCENE)
+    builder = DiagramBuilder()
+    parts = add_scene_to_builder(builder, scene)
+    grounder = LanguageGrounder.AddToBuilder(builder=builder, model=load_model(default_model_dir()), parts=parts,
+                                             scene=scene)
+    plant = parts.plant
+    state = plant.GetPositionsAndVelocities(plant.CreateDefaultContext())
+    spec = grounder.ground("go to the red box, then to the green box", state)
+    assert {(c.child, c.stage) for c in spec.constraints if c.relation == "proximity"} == \
+        {("red_box", 1), ("green_box", 2)}, spec.error
