@@ -76,13 +76,14 @@ def worker_setup(spec: ModelSpec) -> WorkerState:
 def run_case(state: WorkerState, task: CaseTask) -> dict[str, Any]:
     """The case's record: exit code (as `run` would give), grounding correctness, success, times."""
     from drake_dcg.execution import EXIT_NO_PLAN
+    from drake_dcg.inference.alternatives import ground_instruction  # stages and alternatives (SPEC 8.2, 8.3)
     from drake_dcg.world import WorldModel
 
     t0 = time.perf_counter()
     rec: dict[str, Any] = {"index": task.index, "id": task.id}
     world = WorldModel.from_scene(task.scene)
     try:
-        grounding = state.model.ground(task.instruction, world)
+        grounding = ground_instruction(state.model, task.instruction, world)
     except ValueError as e:  # the typed input errors of parsing and grounding: `run` exits 2
         return dict(rec, exit_code=EXIT_BAD_INPUT, correct=False, satisfied=False, alternative=None,
                     failure=f"grounding: {type(e).__name__}: {e}", predicted=None,
