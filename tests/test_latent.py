@@ -19,7 +19,12 @@ from drake_dcg.inference import load_model
 
 @pytest.fixture(scope="module")
 def corpus(tmp_path_factory) -> Path:
-    return generate("B", tmp_path_factory.mktemp("latent") / "b.jsonl", n=24, progress=False)
+    # Round 1's forms: the cases below are made from its lines, and sets-alone training does not
+    # learn schema 2's stages and alternatives (corpus.staged) from sets.
+    from drake_dcg.corpus.staged import FORMS
+
+    path = generate("B", tmp_path_factory.mktemp("latent") / "b.jsonl", n=24, progress=False)
+    return _write(path, [r for r in read_jsonl(path) if r.get("template") not in FORMS])
 
 
 @pytest.fixture(scope="module")

@@ -114,6 +114,11 @@ def strip_annotations(record: dict[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in record.items() if k not in ("phrases", "tree")}
 
 
+def _staged_or_alternatives(record: dict[str, Any]) -> bool:
+    return "alternatives" in record or any(isinstance(c, dict) and c.get("stage") is not None
+                                           for c in record.get("constraints") or [])
+
+
 def has_split(records: list[dict[str, Any]]) -> bool:
     return all("scene_index" in (r.get("meta") or {}) for r in records)
 
@@ -188,7 +193,9 @@ def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: s
     if not train_recs:
         raise TrainingError(f"{corpus_path}: the '{split}' split is empty")
     if sets_alone:
-        stripped = [strip_annotations(r) for r in train_recs]
+        # Generated examples of stages and alternatives (corpus.staged) keep their annotations:
+        # sets-alone training does not learn schema 2's stages and alternatives from sets yet.
+        stripped = [r if _staged_or_alternatives(r) else strip_annotations(r) for r in train_recs]
         for r, s in zip(train_recs, stripped):
             line_of[id(s)] = line_of[id(r)]
         train_recs = stripped
