@@ -14,7 +14,7 @@ from typing import Any, Iterator
 
 from drake_dcg.jsonio import iter_json_lines
 from drake_dcg.scene.schema import Scene, SceneError, load_scene, parse_scene
-from drake_dcg.symbols import Constraint, ConstraintFormatError, constraints_from_json
+from drake_dcg.symbols import Constraint, ConstraintFormatError, constraints_from_json, sets_of
 
 
 class CaseFormatError(ValueError):
@@ -39,8 +39,8 @@ class Case:
 
     @property
     def expected_sets(self) -> frozenset[frozenset[Constraint]]:
-        """The sets a grounding must produce, as a set of sets."""
-        return frozenset(frozenset(a) for a in self.alternatives)
+        """The sets a grounding must produce, as a set of sets (SPEC 8.3)."""
+        return sets_of(self.constraints, self.alternatives)
 
 
 def iter_cases(path: str | Path) -> Iterator[Case]:

@@ -224,3 +224,20 @@ def test_the_readme_composition_runs_until_the_motion_is_done():
     p = handles.parts.plant.GetFrameByName("base").CalcPoseInWorld(handles.parts.plant.GetMyContextFromRoot(ctx)).translation()
     from drake_dcg.geometry import rect_distance
     assert rect_distance(p[:2], (1.8, 0.8, 0.0), (0.4, 0.4)) <= 0.8 and ctx.get_time() < 10.0
+
+
+def test_the_grounder_gives_a_trained_model_stages_and_alternatives():
+    """A drake_dcg model grounds through inference.alternatives: a staged sentence keeps its stages."""
+    from drake_dcg.inference import load_model
+    from drake_dcg.resources import default_model_dir
+
+    scene = parse_scene(SCENE)
+    builder = DiagramBuilder()
+    parts = add_scene_to_builder(builder, scene)
+    grounder = LanguageGrounder.AddToBuilder(builder=builder, model=load_model(default_model_dir()), parts=parts,
+                                             scene=scene)
+    plant = parts.plant
+    state = plant.GetPositionsAndVelocities(plant.CreateDefaultContext())
+    spec = grounder.ground("go to the red box, then to the green box", state)
+    assert {(c.child, c.stage) for c in spec.constraints if c.relation == "proximity"} == \
+        {("red_box", 1), ("green_box", 2)}, spec.error
