@@ -20,7 +20,7 @@ import numpy as np
 
 from drake_dcg.jsonio import atomic_write_text
 from drake_dcg.regions import draw_goal_region
-from drake_dcg.planning import prediction
+from drake_dcg.planning import prediction, relevance
 from drake_dcg.planning import relations as rel
 from drake_dcg.planning.planner import PlannerOptions, PlanResult, plan
 from drake_dcg.scene.schema import ROBOT_FOOTPRINTS, Scene
@@ -137,7 +137,7 @@ def _object_at(obj, pose):
 class _Probe:
     """Reads base, gripper, objects, q and signed distances from the simulation plant."""
 
-    def __init__(self, plant, robot_instance, object_instances: dict):
+    def __init__(self, plant, robot_instance, object_instances: dict, fixed: dict | None = None):
         self.plant = plant
         self.robot = robot_instance
         self.base_frame = plant.GetFrameByName("base", robot_instance)
@@ -146,6 +146,8 @@ class _Probe:
         gi = rel.GeometryIndex.from_plant(plant, robot_instance, object_instances)
         self.gi = gi
         self.gripper = set(gi.gripper)
+        self.distances = relevance.CandidateDistances(gi, cap=DISTANCE_CAP_M)
+        self.fixed = dict(fixed or {})  # objects not in the plant (out of reach): scene pose, distance >= the cap
         self.joint_names = []
         self.q_index = []
         for ji in plant.GetJointIndices(robot_instance):
@@ -167,17 +169,9 @@ class _Probe:
             objs[n] = [Xo.translation()[0], Xo.translation()[1], math.atan2(Ro[1, 0], Ro[0, 0])]
         q = plant.GetPositions(plant_context)[self.q_index]
         qo = plant.get_geometry_query_input_port().Eval(plant_context)
-        rd, gd = {}, {}
-        for n, hs in self.gi.objects.items():
-            r_min = g_min = DISTANCE_CAP_M
-            for h in hs:
-                for a in self.gi.robot:
-                    d = qo.ComputeSignedDistancePairClosestPoints(a, h).distance
-                    if d < r_min:
-                        r_min = d
-                    if a in self.gripper and d < g_min:
-                        g_min = d
-            rd[n], gd[n] = r_min, g_min
+        rd, gd = self.distances.measure(qo, objs)  # exact for the objects within reach (relevance.py)
+        for n, pose in self.fixed.items():
+            objs[n], rd[n], gd[n] = list(pose), DISTANCE_CAP_M, DISTANCE_CAP_M
         return base, list(g), objs, q, rd, gd
 
 
@@ -232,7 +226,10 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
     from drake_dcg.scene.build import add_scene_to_builder, set_initial_state
 
     builder = DiagramBuilder()
-    parts = add_scene_to_builder(builder, scene)
+    # Large scenes: simulate without the static objects this motion cannot reach (relevance.py; not when
+    # replanning may change the motion, nor when drawing).
+    far = () if replan_period or meshcat is not None else relevance.anchored_for_simulation(scene, plan_result)
+    parts = add_scene_to_builder(builder, scene, unreachable=far)
     planner = None
     if replan_period:
         from drake_dcg.systems import ConstraintPlanner, constant_constraints
@@ -259,7 +256,7 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
     context = simulator.get_mutable_context()
     set_initial_state(parts, context)
     plant_context = parts.plant.GetMyMutableContextFromRoot(context)
-    probe = _Probe(parts.plant, parts.robot_instance, parts.object_instances)
+    probe = _Probe(parts.plant, parts.robot_instance, parts.object_instances, fixed=parts.unreachable)
     if duration_s is None:
         duration_s = plan_result.duration_s if plan_result is not None else 0.0
     t_end = float(duration_s) + float(settle_s)

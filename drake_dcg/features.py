@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING, Iterable, Sequence
 import numpy as np
 import scipy.sparse as sp
 
+from drake_dcg import spatial
 from drake_dcg.language.phrase import Phrase
 from drake_dcg.lexicon import Lexicon
 from drake_dcg.world import FAR_M, NEAR_M, WorldModel
@@ -379,7 +380,7 @@ class WorldFeatures:
     height: np.ndarray
     distance: np.ndarray
     region_relations: tuple[str, ...]
-    regions: np.ndarray  # [relation, subject, landmark] -> subject's centre is in landmark's region
+    regions: "spatial.RegionTable"  # [relation, :, landmark] -> subjects whose centre is in landmark's region
     props: dict[str, np.ndarray] = field(default_factory=dict)
 
     @staticmethod
@@ -389,20 +390,9 @@ class WorldFeatures:
         centers = np.array([o.pose[:2] for o in objs], dtype=float).reshape(n, 2)
         yaw = np.array([o.pose[2] for o in objs], dtype=float)
         half = np.array([o.size[:2] for o in objs], dtype=float).reshape(n, 2) / 2.0
-        # subject i in landmark j's frame
-        d = centers[:, None, :] - centers[None, :, :]
-        c, s = np.cos(yaw)[None, :], np.sin(yaw)[None, :]
-        x = c * d[..., 0] + s * d[..., 1]
-        y = -s * d[..., 0] + c * d[..., 1]
-        ex = np.maximum(np.abs(x) - half[None, :, 0], 0.0)
-        ey = np.maximum(np.abs(y) - half[None, :, 1], 0.0)
-        dist = np.hypot(ex, ey)
-        near = dist <= NEAR_M
-        table = {"near": near, "far": dist >= FAR_M, "front": near & (x > 0), "back": near & (x < 0),
-                 "left": near & (y > 0), "right": near & (y < 0)}
-        off_diag = ~np.eye(n, dtype=bool)
-        regions = np.stack([table.get(r, np.zeros((n, n), bool)) & off_diag for r in region_relations]) \
-            if region_relations else np.zeros((0, n, n), bool)
+        # Regions per landmark on demand through a spatial index: O(n) per landmark a phrase names,
+        # not O(n^2) pairs up front (large scenes; spatial.RegionTable).
+        regions = spatial.RegionTable(objs, region_relations, NEAR_M, FAR_M)
         rp = np.array(world.robot_pose[:2], dtype=float)
         loc = rp[None, :] - centers
         lx = np.cos(yaw) * loc[:, 0] + np.sin(yaw) * loc[:, 1]

@@ -98,3 +98,68 @@ def points_near_footprints(P: np.ndarray, objects: Sequence, distance: float, *,
         d = geometry.rect_distance(P[idx], o.pose, o.size)
         mask[idx[(d <= distance) if inclusive else (d < distance)]] = True
     return mask
+
+
+class RegionTable:
+    """Which objects' centres lie in each landmark's SPEC region, computed per landmark on demand.
+
+    Indexing as the dense boolean array it replaces: `table[r, :, j]` is the
+    column over subjects of relation `relations[r]` for landmark j (never the
+    landmark itself). A column is computed when first asked for, from the
+    subjects the index says can be near landmark j (near, front, back, left,
+    right need d <= near_m); "far" is every other object except those the
+    index finds within far_m and that really are. Grounding asks for the few
+    landmarks its phrases name, so a scene of n objects costs O(n) per
+    landmark used instead of O(n^2) pairs up front.
+    """
+
+    def __init__(self, objects: Sequence, relations: Sequence[str], near_m: float, far_m: float,
+                 index: FootprintIndex | None = None):
+        self.index = index or FootprintIndex(objects)
+        self.relations = tuple(relations)
+        self.near_m, self.far_m = float(near_m), float(far_m)
+        self.n = len(self.index)
+        self._columns: dict[int, dict[str, np.ndarray]] = {}
+        self.shape = (len(self.relations), self.n, self.n)
+
+    def _column(self, j: int) -> dict[str, np.ndarray]:
+        col = self._columns.get(j)
+        if col is not None:
+            return col
+        n, ix = self.n, self.index
+        landmark = ix.objects[j]
+        reach = max(self.near_m, self.far_m)
+        cand = [i for i in ix.tree.query_ball_point(ix.centers[j], reach + ix.radii[j] + 1e-9) if i != j]
+        cand = np.asarray(cand, dtype=int)
+        near = np.zeros(n, bool)
+        far = np.ones(n, bool)
+        far[j] = False
+        xs = np.zeros(n)
+        ys = np.zeros(n)
+        if len(cand):
+            local = geometry.to_local(ix.centers[cand], landmark.pose)
+            half = np.asarray(landmark.size[:2], float) / 2.0
+            d = np.linalg.norm(np.maximum(np.abs(local) - half, 0.0), axis=-1)
+            near[cand] = d <= self.near_m
+            far[cand] = d >= self.far_m
+            xs[cand], ys[cand] = local[:, 0], local[:, 1]
+        col = {"near": near, "far": far, "front": near & (xs > 0), "back": near & (xs < 0),
+               "left": near & (ys > 0), "right": near & (ys < 0)}
+        self._columns[j] = col
+        return col
+
+    def __getitem__(self, key) -> np.ndarray:
+        if not (isinstance(key, tuple) and len(key) == 3 and key[1] == slice(None)):
+            raise IndexError("RegionTable supports table[relation, :, landmark] only")
+        r, _, j = key
+        rel = self.relations[int(r)]
+        col = self._column(int(j)).get(rel)
+        return col.copy() if col is not None else np.zeros(self.n, bool)
+
+    def dense(self) -> np.ndarray:
+        """The full (relations, subjects, landmarks) array (tests and small scenes)."""
+        out = np.zeros(self.shape, bool)
+        for j in range(self.n):
+            for r in range(len(self.relations)):
+                out[r, :, j] = self[r, :, j]
+        return out

@@ -74,7 +74,10 @@ def relevant_objects(world: WorldModel, constraints: Sequence[Constraint], *, ro
     away = max([float(c.bound or 0.0) for c in constraints
                 if c.relation == "proximity" and c.expression == "inverted" and not c.is_implicit_collision],
                default=0.0)
-    width = robot_radius + clearance + CORRIDOR_SLACK_M + away
+    # The goal region reaches a relation's bound beyond a named object's footprint.
+    goal = max([float(c.bound or 0.0) + spatial.half_diagonal(world.object(c.child).size)
+                for c in constraints if not c.is_implicit_collision and c.relation == "proximity"], default=0.0)
+    width = robot_radius + clearance + CORRIDOR_SLACK_M + max(away, goal)
     C = np.array([o.pose[:2] for o in objects], float)
     R = np.array([spatial.half_diagonal(o.size) for o in objects], float)
     gap = np.full(len(objects), np.inf)
@@ -186,3 +189,118 @@ def robot_object_distances(query_object, gi, names: Iterable[str], *,
         d = float(r.distance)
         out[obj] = (min(rd, d), min(gd, d) if g in gripper else gd)
     return out
+
+
+def _bounding_radius(shape) -> float:
+    """Radius of a sphere around the geometry's origin that holds the shape (inf when unknown)."""
+    from pydrake.geometry import Box, Capsule, Cylinder, Ellipsoid, Sphere
+
+    if isinstance(shape, Sphere):
+        return shape.radius()
+    if isinstance(shape, Box):
+        return 0.5 * float(np.linalg.norm([shape.width(), shape.depth(), shape.height()]))
+    if isinstance(shape, Cylinder):
+        return math.hypot(shape.radius(), 0.5 * shape.length())
+    if isinstance(shape, Capsule):
+        return shape.radius() + 0.5 * shape.length()
+    if isinstance(shape, Ellipsoid):
+        return max(shape.a(), shape.b(), shape.c())
+    return math.inf
+
+
+class CandidateDistances:
+    """(robot, gripper) signed distances to the objects that can be within `cap`, pair by pair.
+
+    For a plant whose context cannot take extra collision filters (the
+    simulation: filters would change its contacts) and whose ground (a
+    HalfSpace) has no signed distance to boxes, a broadphase query is not an
+    option. A coarse check stands in: each robot frame is bounded by a sphere
+    (its collision geometries' offsets plus bounding radii), each object by a
+    sphere around its body origin, and only the objects whose sphere comes
+    within `cap` of some robot sphere (horizontal centre distance, so a lower
+    bound of the true distance) are measured exactly; the rest are farther.
+    """
+
+    def __init__(self, gi, *, cap: float = DISTANCE_CAP_M):
+        self.gi, self.cap = gi, float(cap)
+        self.names = list(gi.objects)
+        self.gripper = set(gi.gripper)
+        self._frames = None
+
+    def _setup(self, inspector) -> None:
+        def reach(g) -> float:
+            return float(np.linalg.norm(inspector.GetPoseInFrame(g).translation())
+                         + _bounding_radius(inspector.GetShape(g)))
+
+        frames: dict = {}
+        for g in self.gi.robot:
+            f = inspector.GetFrameId(g)
+            frames[f] = max(frames.get(f, 0.0), reach(g))
+        self._frames = list(frames)
+        self._R = np.array([frames[f] for f in self._frames])
+        self._r = np.array([max([reach(g) for g in self.gi.objects[n]], default=0.0) for n in self.names])
+
+    def measure(self, query_object, object_xy) -> tuple[dict, dict]:
+        """object_xy: name -> (x, y, ...) of each object's body origin now; returns (robot, gripper) dicts."""
+        if self._frames is None:
+            self._setup(query_object.inspector())
+        cap = self.cap
+        rd = {n: cap for n in self.names}
+        gd = dict(rd)
+        if not self.names:
+            return rd, gd
+        P = np.array([query_object.GetPoseInWorld(f).translation()[:2] for f in self._frames])
+        C = np.array([object_xy[n][:2] for n in self.names], float)
+        gap = np.sqrt(((C[:, None, :] - P[None, :, :]) ** 2).sum(-1)) - self._R[None, :] - self._r[:, None]
+        for k in np.nonzero(gap.min(axis=1) <= cap)[0]:
+            n = self.names[int(k)]
+            r_min = g_min = cap
+            for h in self.gi.objects[n]:
+                for a in self.gi.robot:
+                    d = query_object.ComputeSignedDistancePairClosestPoints(a, h).distance
+                    r_min = min(r_min, d)
+                    if a in self.gripper:
+                        g_min = min(g_min, d)
+            rd[n], gd[n] = r_min, g_min
+        return rd, gd
+
+
+SIM_FREE_MARGIN_M = 2.5  # the arm's reach around the base plus room for a pushed object to travel
+SIM_SWEEP_EXTRA_S = 2.0  # moving objects are followed this long past the motion's end
+
+
+def anchored_for_simulation(scene, plan_result, *, margin: float = SIM_FREE_MARGIN_M,
+                            settle_s: float = 0.5) -> set[str]:
+    """Static objects the simulated motion cannot disturb (to weld: scene/build.add_scene_to_builder).
+
+    An object stays free when its footprint comes within `margin` of a base
+    position of the plan or of a moving object's straight sweep (until the
+    motion ends plus SIM_SWEEP_EXTRA_S); everything else is anchored. A static
+    object at rest with friction stays put unless something touches it, so
+    anchoring the unreachable ones changes no recorded pose. Nothing is
+    anchored without a plan.
+    """
+    from scipy.spatial import cKDTree
+
+    if plan_result is None or getattr(plan_result, "q", None) is None or not scene.objects:
+        return set()
+    names = list(plan_result.joint_names)
+    if "base_x" not in names or "base_y" not in names:
+        return set()
+    path = np.asarray(plan_result.q, float)[:, [names.index("base_x"), names.index("base_y")]]
+    path = path + (np.array(scene.robot_pose[:2], float) - path[0])  # the base joints translate in the world
+    world = WorldModel.from_scene(scene)
+    moving = set(prediction.moving_names(world))
+    horizon = float(plan_result.duration_s) + settle_s + SIM_SWEEP_EXTRA_S
+    sweep = [np.array(prediction.predict_pose(world, n, t)[:2]) for n in moving
+             for t in np.linspace(0.0, horizon, max(2, int(horizon * 10)))]
+    r_moving = max([spatial.half_diagonal(world.object(n).size) for n in moving], default=0.0)
+    static = [o for o in world.objects if o.name not in moving]
+    if not static:
+        return set()
+    C = np.array([o.pose[:2] for o in static], float)
+    R = np.array([spatial.half_diagonal(o.size) for o in static], float)
+    gap = cKDTree(path).query(C)[0] - R
+    if sweep:
+        gap = np.minimum(gap, cKDTree(np.array(sweep)).query(C)[0] - R - r_moving)
+    return {o.name for o, g in zip(static, gap) if g > margin}

@@ -31,7 +31,7 @@ import logging
 import time
 from collections import OrderedDict
 from dataclasses import dataclass, field, replace
-from typing import Sequence
+from typing import Collection, Sequence
 
 import numpy as np
 from pydrake.geometry import Box, CollisionFilterDeclaration, GeometrySet, HalfSpace, SceneGraph
@@ -259,7 +259,8 @@ class GravityCompensation(LeafSystem):
 
     Drake's joint PD controllers have no gravity term; without this the arm
     sags under its own weight. Gravity on the robot depends only on the
-    robot's own positions, so a scratch context of the same plant suffices.
+    robot's own positions, so it is computed on a plant of the robot alone
+    (the scene's plant would pay for every object's body at every step).
 
     .. pydrake_system::
 
@@ -272,15 +273,17 @@ class GravityCompensation(LeafSystem):
 
     def __init__(self, *, plant: MultibodyPlant, robot_instance: ModelInstanceIndex):
         super().__init__()
-        self._plant = plant
-        self._instance = robot_instance
-        self._scratch = plant.CreateDefaultContext()
+        robot = MultibodyPlant(0.0)
+        self._instance = add_robot(robot, plant.GetModelInstanceName(robot_instance))
+        robot.Finalize()
+        self._plant = robot
+        self._scratch = robot.CreateDefaultContext()
         nq = plant.num_positions(robot_instance)
         nv = plant.num_velocities(robot_instance)
-        self._dofs = []  # velocity index (full plant) of each actuator of the robot, in actuator order
+        self._dofs = []  # velocity index (robot plant) of each actuator of the robot, in actuator order
         for index in plant.GetJointActuatorIndices(robot_instance):
             joint = plant.get_joint_actuator(index).joint()
-            self._dofs.append(joint.velocity_start())
+            self._dofs.append(robot.GetJointByName(joint.name(), self._instance).velocity_start())
         self._state_port = self.DeclareVectorInputPort("robot_state", nq + nv)
         self.DeclareVectorOutputPort("actuation", len(self._dofs), self._calc_actuation)
         self._nq = nq
@@ -304,6 +307,7 @@ class SimulationParts:
     gravity_compensation: GravityCompensation | None = None
     ground_geometry: object = None
     moving: dict[str, tuple[float, float]] = field(default_factory=dict)
+    unreachable: dict[str, tuple] = field(default_factory=dict)  # left out of the plant: name -> scene pose
 
     @property
     def desired_state_input_port(self):
@@ -314,7 +318,7 @@ class SimulationParts:
 
 
 def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: float = 1e-3,
-                         gravity_compensation: bool = True) -> SimulationParts:
+                         gravity_compensation: bool = True, unreachable: Collection[str] = ()) -> SimulationParts:
     """Add a SAP plant + SceneGraph holding `scene` to `builder` (plant finalized).
 
     The robot starts at scene.robot_pose in its nominal posture; objects are
@@ -324,6 +328,15 @@ def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: fl
     velocities are set by `set_initial_state` on a context.
     `gravity_compensation=False` leaves the robot's actuation input port
     unconnected instead (for callers that compute their own feed-forward).
+    `unreachable` names static objects that nothing can reach during the
+    motion (planning/relevance.anchored_for_simulation: far from the planned
+    base path and every moving object's sweep). They are left out of the
+    simulated plant: at rest with friction and untouched they would stand
+    exactly where the scene puts them, and their distance to the robot is
+    beyond the recorded cap, so the recording reads them from the scene
+    (`SimulationParts.unreachable`). Even welded, every body costs each time
+    step, so a large scene simulates the few objects that can move instead
+    of hundreds.
     """
     _check_names(scene.robot, scene.objects)
     config = MultibodyPlantConfig(time_step=time_step, discrete_contact_approximation="sap")
@@ -331,9 +344,17 @@ def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: fl
     robot_instance = add_robot(plant, scene.robot)
     set_robot_pose(plant, robot_instance, scene.robot_pose)
     parser = _parser(plant)
-    object_instances = _add_objects(plant, parser, scene.objects)
+    left_out = {}
+    for o in scene.objects:
+        if o.name in unreachable:
+            if tuple(o.velocity) != (0.0, 0.0):
+                raise BuildError(f"object '{o.name}': a moving object cannot be left out of the simulation")
+            left_out[o.name] = tuple(float(v) for v in o.pose)
+    object_instances = _add_objects(plant, parser, [o for o in scene.objects if o.name not in left_out])
     moving: dict[str, tuple[float, float]] = {}
     for o in scene.objects:
+        if o.name in left_out:
+            continue
         body = plant.GetBodyByName(o.name, object_instances[o.name])
         plant.SetDefaultFloatingBaseBodyPose(body, object_transform(o.pose))
         if tuple(o.velocity) != (0.0, 0.0):
@@ -352,7 +373,8 @@ def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: fl
         gravity.set_name(f"{scene.robot}_gravity_compensation")
         builder.Connect(plant.get_state_output_port(robot_instance), gravity.get_input_port())
         builder.Connect(gravity.get_output_port(), plant.get_actuation_input_port(robot_instance))
-    return SimulationParts(plant, scene_graph, robot_instance, object_instances, scene, gravity, ground, moving)
+    return SimulationParts(plant, scene_graph, robot_instance, object_instances, scene, gravity, ground, moving,
+                           left_out)
 
 
 def robot_default_state(plant: MultibodyPlant, robot_instance: ModelInstanceIndex) -> np.ndarray:
