@@ -148,13 +148,14 @@ class RegionTable:
         self._columns[j] = col
         return col
 
-    def __getitem__(self, key) -> np.ndarray:
-        if not (isinstance(key, tuple) and len(key) == 3 and key[1] == slice(None)):
-            raise IndexError("RegionTable supports table[relation, :, landmark] only")
-        r, _, j = key
+    def __getitem__(self, key):
+        if not (isinstance(key, tuple) and len(key) == 3):
+            raise IndexError("RegionTable is indexed as table[relation, subjects, landmark]")
+        r, i, j = key
         rel = self.relations[int(r)]
         col = self._column(int(j)).get(rel)
-        return col.copy() if col is not None else np.zeros(self.n, bool)
+        col = col.copy() if col is not None else np.zeros(self.n, bool)
+        return col[i]
 
     def dense(self) -> np.ndarray:
         """The full (relations, subjects, landmarks) array (tests and small scenes)."""

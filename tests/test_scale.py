@@ -179,3 +179,49 @@ def test_dense_check_catches_a_far_object_on_the_route(monkeypatch):
     result = planner.plan(world, cs)
     if result.success:
         assert result.check[hit] >= 0
+
+
+# -- grounding: the symbol space pruned by the phrase's words ----------------------------------
+
+@pytest.fixture(scope="module")
+def shipped_model():
+    from drake_dcg.inference import load_model
+    from drake_dcg.resources import default_model_dir
+
+    return load_model(default_model_dir())
+
+
+TEMPLATES = ("go to the {0}", "move near the {0} and the {1}", "go to the left of the {0}",
+             "touch the {0}", "go near the {0} while staying away from the {1}", "face the {0}")
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+                                                                   HealthCheck.function_scoped_fixture])
+@given(data=st.data(), seed=st.integers(0, 10_000), n=st.integers(2, 10))
+def test_pruning_keeps_named_objects_and_changes_no_grounding(shipped_model, data, seed, n):
+    from drake_dcg import features as F
+    from drake_dcg.inference import pruning
+    from drake_dcg.inference.space import SymbolSpace
+    from drake_dcg.lexicon import load_lexicon
+
+    lex = load_lexicon()
+    world = WorldModel.from_scene(sample_scene(seed, n))
+    a, b = data.draw(st.permutations(world.objects))[:2]
+    say = lambda o: f"{o.color} {data.draw(st.sampled_from(lex.types[o.type].words))}"
+    instruction = data.draw(st.sampled_from(TEMPLATES)).format(say(a), say(b))
+    # the NP naming `a` keeps it among its candidates
+    space = SymbolSpace.from_world(world)
+    wf = F.WorldFeatures.from_world(world, space.config.region_relations)
+    info = F.PhraseInfo(0, None, "NP", "NP", noun_type=a.type, colors=(a.color,))
+    ctx = (np.zeros(len(space.objects), bool), set(), np.zeros(len(space.variables), np.int64), False)
+    keep = pruning.candidate_rows(info, ctx, space, wf)
+    assert keep is not None and keep[world.names.index(a.name)]
+    results = []
+    for prune in (False, True):
+        shipped_model.prune = prune
+        try:
+            results.append(shipped_model.ground(instruction, world).constraint_set)
+        except ValueError as e:
+            results.append(type(e).__name__)
+    shipped_model.prune = True
+    assert results[0] == results[1], instruction

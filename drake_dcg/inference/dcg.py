@@ -36,6 +36,7 @@ from drake_dcg.factors import (LogLinearModel, ModelFormatError, digest_json, lo
                                save_folder)
 from drake_dcg.inference.errors import (AmbiguousReferenceError, ExampleFormatError, GroundingError,
                                         NoReferentError, NotFittedError)
+from drake_dcg.inference import pruning
 from drake_dcg.inference.examples import Example, phrase_from_bracketed
 from drake_dcg.inference.result import Grounding, PhraseGrounding
 from drake_dcg.inference.space import VALUES, SpaceConfig, SymbolSpace
@@ -164,6 +165,7 @@ class DCG:
     """
 
     kind = "dcg"
+    prune = True  # evaluate factors on the candidates a phrase's words allow (pruning.py); not saved
 
     def __init__(self, beam_width: int = 4, k_parses: int = 5, l2: float = 1.0, max_iter: int = 500,
                  space: SpaceConfig | None = None, lexicon: Lexicon | None = None):
@@ -252,6 +254,11 @@ class DCG:
     def _factor_logp(self, info, infos, g, scene: _SceneCache) -> tuple[np.ndarray, int]:
         kind = info.kind
         C, extra = self._candidate_matrix(info, infos, g, scene)
+        # Only the symbols the phrase's words and children allow (pruning.py; prune=False: every symbol).
+        keep = pruning.candidate_rows(info, self._context(info, infos, g, scene.space), scene.space, scene.wf) \
+            if self.prune else None
+        if keep is not None:
+            C = C[np.flatnonzero(keep)]
         li = self._lang_index(kind, (*info.lang, *extra))
         W = self.weights_[kind]
         K = W.shape[2]
@@ -265,6 +272,8 @@ class DCG:
         S = np.asarray(S)
         m = S.max(axis=1, keepdims=True)
         logp = S - (m + np.log(np.exp(S - m).sum(axis=1, keepdims=True)))
+        if keep is not None:  # the count stays the phrase's whole space (the paper's Table I measure)
+            return pruning.expand(logp, keep), len(keep) * K
         return logp, S.shape[0] * K
 
     # -------------------------------------------------------------- inference

@@ -13,6 +13,7 @@ relation with its parents, drop robot parts, keep only some regions):
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from collections.abc import Sequence
 from typing import Any, Mapping
 
 import numpy as np
@@ -56,6 +57,37 @@ class SpaceConfig:
         return SpaceConfig((("proximity", ("base",)),), ("near",), ("terminal",), ())
 
 
+def _variable(sig: tuple[str, str, str], name: str) -> tuple[str, str, str, str]:
+    r, p, w = sig
+    return (r, p, name, w)
+
+
+class _Grid(Sequence):
+    """The sequence make(a, b) for a in outer for b in inner, each item made when read."""
+
+    def __init__(self, outer: Sequence, inner: Sequence, make):
+        self._outer, self._inner, self._make = tuple(outer), tuple(inner), make
+
+    def __len__(self) -> int:
+        return len(self._outer) * len(self._inner)
+
+    def __getitem__(self, k):
+        if isinstance(k, slice):
+            return tuple(self[i] for i in range(*k.indices(len(self))))
+        n = len(self._inner)
+        if k < 0:
+            k += len(self)
+        if not 0 <= k < len(self):
+            raise IndexError(k)
+        return self._make(self._outer[k // n], self._inner[k % n])
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, Sequence) and len(self) == len(other) and tuple(self) == tuple(other)
+
+    def __hash__(self) -> int:
+        return hash((self._outer, self._inner, self._make))
+
+
 @dataclass(frozen=True)
 class SymbolSpace:
     config: SpaceConfig
@@ -75,9 +107,10 @@ class SymbolSpace:
         names = world.names
         n = len(names)
         objects = tuple(Object(nm) for nm in names) + tuple(Object(p, "robot_part") for p in config.robot_parts)
-        regions = tuple(Region(r, nm) for r in config.region_relations for nm in names)
+        # Built on demand (large scenes: 2,000 objects make 40,000 symbols, and a phrase reads a few).
+        regions = _Grid(config.region_relations, names, Region)
         sigs = config.signatures
-        variables = tuple((r, p, nm, w) for (r, p, w) in sigs for nm in names)
+        variables = _Grid(sigs, names, _variable)
         nr = len(config.region_relations)
         return SymbolSpace(
             config, names, objects, regions, variables,

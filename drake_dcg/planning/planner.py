@@ -756,7 +756,8 @@ def dense_check(prob: _Problem, traj, n: int | None = None, end_time: float | No
     ctx = prob.pc_scratch
     gframe = plant.GetFrameByName("gripper", prob.pp.robot_instance)
     out: dict[str, tuple[float, bool]] = {}
-    worst: dict[Constraint, float] = {}
+    checks = relevance.CollisionChecks(prob.constraints, prob.moving)  # far objects cost nothing per sample
+    worst: dict[Constraint, float] = checks.initial()
     static_names = [nm for nm in prob.gi.objects if nm not in prob.moving]
     qo_port = plant.get_geometry_query_input_port()
     for k, (t, q) in enumerate(zip(ts, qs)):
@@ -768,8 +769,8 @@ def dense_check(prob: _Problem, traj, n: int | None = None, end_time: float | No
         base = prob.bm.pose(q)
         plant.SetPositions(ctx, q)
         gripper = plant.CalcPointsPositions(ctx, gframe, np.zeros(3), plant.world_frame()).ravel()
-        dists = None
-        for c in prob.constraints:
+        dists = _signed_distances(prob, q, static_names, world_t, base)
+        for c in checks.at(dists):
             if c.window == "terminal" and not last:
                 continue
             obj = world_t.object(c.child)

@@ -304,3 +304,31 @@ def anchored_for_simulation(scene, plan_result, *, margin: float = SIM_FREE_MARG
     if sweep:
         gap = np.minimum(gap, cKDTree(np.array(sweep)).query(C)[0] - R - r_moving)
     return {o.name for o, g in zip(static, gap) if g > margin}
+
+
+class CollisionChecks:
+    """The dense check's constraints per sample, costing what the objects near the robot cost.
+
+    The implicit collision constraint of a static object (contact(robot, X,
+    path, inverted)) is evaluated only at the samples where the broadphase
+    (`robot_object_distances`) found X within the cap; at every other sample
+    X is farther than the cap, so its margin is at least cap - CONTACT_M,
+    which `initial()` records. Every other constraint is evaluated always.
+    """
+
+    def __init__(self, constraints: Sequence[Constraint], moving: Iterable[str], cap: float = DISTANCE_CAP_M):
+        from drake_dcg.symbols import CONTACT_M
+
+        moving = set(moving)
+        self.cap = float(cap)
+        self.by_object = {c.child: c for c in constraints if c.is_implicit_collision and c.child not in moving}
+        picked = set(self.by_object.values())
+        self.always = [c for c in constraints if c not in picked]
+        self.far_margin = self.cap - CONTACT_M
+
+    def initial(self) -> dict:
+        return {c: self.far_margin for c in self.by_object.values()}
+
+    def at(self, dists: dict) -> list[Constraint]:
+        near = [self.by_object[n] for n, (rd, _) in dists.items() if rd < self.cap and n in self.by_object]
+        return self.always + near
