@@ -103,6 +103,10 @@ def judge(recording: Recording, constraints: Sequence[Constraint], scene: Scene)
     n = len(recording)
     verdicts = []
     for c in dict.fromkeys(constraints):
+        if c.is_implicit_collision:  # one per object: vectorised over the samples (relevance.py)
+            worst, at = relevance.worst_collision_margin(recording, c)
+            verdicts.append(ConstraintVerdict(c, rel.holds(c, worst), worst, at))
+            continue
         obj0 = world.object(c.child)
         idx = [n - 1] if c.window == "terminal" else range(n)
         worst, at = math.inf, 0.0
@@ -146,8 +150,10 @@ class _Probe:
         gi = rel.GeometryIndex.from_plant(plant, robot_instance, object_instances)
         self.gi = gi
         self.gripper = set(gi.gripper)
-        self.distances = relevance.CandidateDistances(gi, cap=DISTANCE_CAP_M)
-        self.fixed = dict(fixed or {})  # objects not in the plant (out of reach): scene pose, distance >= the cap
+        # Objects that cannot move here (welded, or left out of the plant as out of reach): their pose once.
+        self.fixed = {n: list(p) for n, p in (fixed or {}).items()}
+        self.bodies = {n: b for n, b in self.bodies.items() if n not in self.fixed}
+        self.distances = relevance.CandidateDistances(gi, cap=DISTANCE_CAP_M, fixed_xy=self.fixed)
         self.joint_names = []
         self.q_index = []
         for ji in plant.GetJointIndices(robot_instance):
@@ -169,9 +175,12 @@ class _Probe:
             objs[n] = [Xo.translation()[0], Xo.translation()[1], math.atan2(Ro[1, 0], Ro[0, 0])]
         q = plant.GetPositions(plant_context)[self.q_index]
         qo = plant.get_geometry_query_input_port().Eval(plant_context)
-        rd, gd = self.distances.measure(qo, objs)  # exact for the objects within reach (relevance.py)
         for n, pose in self.fixed.items():
-            objs[n], rd[n], gd[n] = list(pose), DISTANCE_CAP_M, DISTANCE_CAP_M
+            objs[n] = list(pose)
+        rd, gd = self.distances.measure(qo, objs)  # exact for the objects within reach (relevance.py)
+        for n in self.fixed:  # not in the plant: beyond the cap by construction
+            if n not in rd:
+                rd[n] = gd[n] = DISTANCE_CAP_M
         return base, list(g), objs, q, rd, gd
 
 
@@ -300,7 +309,7 @@ def recording_from_plan(scene: Scene, plan_result: PlanResult, *, settle_s: floa
     pp = build_planning_plant(scene.robot, scene.objects, robot_pose=scene.robot_pose)
     plant = pp.plant
     ctx = pp.plant_context
-    probe = _Probe(plant, pp.robot_instance, pp.object_instances)
+    probe = _Probe(plant, pp.robot_instance, pp.object_instances, fixed={o.name: o.pose for o in scene.objects})
     radius = 0.5 * math.hypot(*ROBOT_FOOTPRINTS.get(scene.robot, (0.62, 0.62)))
     T = plan_result.duration_s
     times = np.arange(0.0, T + settle_s + 1e-9, 1.0 / hz)

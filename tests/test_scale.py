@@ -225,3 +225,26 @@ def test_pruning_keeps_named_objects_and_changes_no_grounding(shipped_model, dat
             results.append(type(e).__name__)
     shipped_model.prune = True
     assert results[0] == results[1], instruction
+
+
+def test_vectorised_collision_verdict_matches_the_per_sample_measure():
+    from types import SimpleNamespace
+
+    from drake_dcg.planning import relations as rel, relevance
+
+    rng = np.random.default_rng(0)
+    c = Constraint("contact", "robot", "red_box", "path", "inverted")
+    obj = WorldModel.from_scene(sample_scene(0, 1)).objects[0]
+    for d in (rng.uniform(-0.1, 1.0, 40), np.array([0.5, np.nan, -0.2]), np.array([0.3, 0.01, 0.02])):
+        rec = SimpleNamespace(t=np.arange(len(d)) * 0.1, robot_distance={"red_box": d})
+        worst, at = math.inf, 0.0
+        for k, dk in enumerate(d):
+            m = rel.spec_margin(c, base=(0, 0, 0), gripper=(0, 0, 0), obj=obj, robot_distance=float(dk))
+            if math.isnan(m):
+                worst, at = m, rec.t[k]
+                break
+            if m < worst:
+                worst, at = m, rec.t[k]
+        got = relevance.worst_collision_margin(rec, c)
+        assert (math.isnan(got[0]) and math.isnan(worst)) or got[0] == pytest.approx(worst)
+        assert got[1] == pytest.approx(at)

@@ -115,7 +115,7 @@ def register_experiment(sub) -> None:
 
 
 # -- bench -------------------------------------------------------------------
-BENCHMARKS = ["inference", "planning", "parse", "build"]
+BENCHMARKS = ["inference", "planning", "parse", "build", "scale", "pruning"]
 
 
 def cmd_bench(args) -> int:

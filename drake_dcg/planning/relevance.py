@@ -221,11 +221,15 @@ class CandidateDistances:
     bound of the true distance) are measured exactly; the rest are farther.
     """
 
-    def __init__(self, gi, *, cap: float = DISTANCE_CAP_M):
+    def __init__(self, gi, *, cap: float = DISTANCE_CAP_M, fixed_xy: dict | None = None):
         self.gi, self.cap = gi, float(cap)
         self.names = list(gi.objects)
         self.gripper = set(gi.gripper)
         self._frames = None
+        fixed_xy = fixed_xy or {}
+        # Objects that never move here keep their row; the others are read at every sample.
+        self._C = np.array([fixed_xy[n][:2] if n in fixed_xy else (0.0, 0.0) for n in self.names], float)
+        self._live = [(k, n) for k, n in enumerate(self.names) if n not in fixed_xy]
 
     def _setup(self, inspector) -> None:
         def reach(g) -> float:
@@ -241,7 +245,8 @@ class CandidateDistances:
         self._r = np.array([max([reach(g) for g in self.gi.objects[n]], default=0.0) for n in self.names])
 
     def measure(self, query_object, object_xy) -> tuple[dict, dict]:
-        """object_xy: name -> (x, y, ...) of each object's body origin now; returns (robot, gripper) dicts."""
+        """object_xy: name -> (x, y, ...) of each object's body origin now (read for the objects not
+        fixed at construction); returns (robot, gripper) distance dicts."""
         if self._frames is None:
             self._setup(query_object.inspector())
         cap = self.cap
@@ -250,7 +255,9 @@ class CandidateDistances:
         if not self.names:
             return rd, gd
         P = np.array([query_object.GetPoseInWorld(f).translation()[:2] for f in self._frames])
-        C = np.array([object_xy[n][:2] for n in self.names], float)
+        C = self._C
+        for k, n in self._live:
+            C[k] = object_xy[n][:2]
         gap = np.sqrt(((C[:, None, :] - P[None, :, :]) ** 2).sum(-1)) - self._R[None, :] - self._r[:, None]
         for k in np.nonzero(gap.min(axis=1) <= cap)[0]:
             n = self.names[int(k)]
@@ -332,3 +339,18 @@ class CollisionChecks:
     def at(self, dists: dict) -> list[Constraint]:
         near = [self.by_object[n] for n, (rd, _) in dists.items() if rd < self.cap and n in self.by_object]
         return self.always + near
+
+
+def worst_collision_margin(recording, c: Constraint) -> tuple[float, float]:
+    """(worst SPEC margin, its time) of an implicit collision constraint over a whole recording,
+    vectorised: its margin at a sample is the robot distance minus CONTACT_M, so the worst is at the
+    closest sample (the first NaN, when a distance is missing, as the per-sample judge has it)."""
+    from drake_dcg.symbols import CONTACT_M
+
+    d = recording.robot_distance.get(c.child)
+    if d is None:
+        return float("nan"), float(recording.t[0])
+    d = np.asarray(d, float)
+    nan = np.flatnonzero(np.isnan(d))
+    k = int(nan[0]) if len(nan) else int(np.argmin(d))
+    return float(d[k] - CONTACT_M), float(recording.t[k])
