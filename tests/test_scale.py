@@ -248,3 +248,30 @@ def test_vectorised_collision_verdict_matches_the_per_sample_measure():
         got = relevance.worst_collision_margin(rec, c)
         assert (math.isnan(got[0]) and math.isnan(worst)) or got[0] == pytest.approx(worst)
         assert got[1] == pytest.approx(at)
+
+
+@pytest.mark.parametrize("robot", ["mobile_manipulator", "youbot"])
+def test_objects_left_out_of_the_simulation_are_beyond_the_recorded_cap(robot):
+    """anchored_for_simulation leaves out objects farther than SIM_FREE_MARGIN_M from every base
+    position; the recording then reports DISTANCE_CAP_M for them, which must be a lower bound: the
+    robot's geometry (any joint position) reaches less than the margin minus the cap from its base."""
+    from drake_dcg.planning import relevance
+    from drake_dcg.scene.build import build_planning_plant
+
+    pp = build_planning_plant(robot, [])
+    plant, ctx = pp.plant, pp.plant_context
+    inspector = pp.scene_graph.model_inspector()
+    geoms = pp.robot_geometries()
+    lo, hi = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
+    lo, hi = np.maximum(lo, -math.pi), np.minimum(hi, math.pi)
+    base = plant.GetFrameByName("base", pp.robot_instance)
+    reach = 0.0
+    for q in np.random.default_rng(0).uniform(lo, hi, size=(200, len(lo))):
+        plant.SetPositions(ctx, q)
+        b = base.CalcPoseInWorld(ctx).translation()[:2]
+        for g in geoms:
+            X = plant.CalcRelativeTransform(ctx, plant.world_frame(),
+                                            plant.GetBodyFromFrameId(inspector.GetFrameId(g)).body_frame())
+            p = (X @ inspector.GetPoseInFrame(g)).translation()[:2]
+            reach = max(reach, float(np.linalg.norm(p - b)) + relevance._bounding_radius(inspector.GetShape(g)))
+    assert reach + relevance.DISTANCE_CAP_M < relevance.SIM_FREE_MARGIN_M, reach

@@ -49,8 +49,11 @@ def read_cases(path: str | Path) -> tuple[list[tuple[str, WorldModel, str, list]
 def compare(model, cases) -> dict:
     """Accuracy and time with pruning off and on, and the ids whose prediction changed."""
     preds, res = {}, {}
-    if cases:  # warm the model's caches outside the timing
-        model.ground(cases[0][2], cases[0][1])
+    for _, world, instruction, _ in cases[:3]:  # warm the model's caches outside the timing
+        try:
+            model.ground(instruction, world)
+        except ValueError:
+            pass
     for prune in (False, True):
         model.prune = prune
         correct, t_total, p = 0, 0.0, []
