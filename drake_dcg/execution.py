@@ -20,7 +20,7 @@ import numpy as np
 
 from drake_dcg.jsonio import atomic_write_text
 from drake_dcg.regions import draw_stage_goal_regions, show_current_stage
-from drake_dcg.planning import prediction
+from drake_dcg.planning import prediction, relevance
 from drake_dcg.planning import relations as rel
 from drake_dcg.planning.alternatives import AlternativesPlan, plan_alternatives
 from drake_dcg.planning.planner import PlannerOptions, PlanResult, plan
@@ -151,6 +151,10 @@ def judge(recording: Recording, constraints: Sequence[Constraint], scene: Scene,
     samples = stage_samples(recording, list(constraints), stage_ends)
     verdicts = []
     for c in dict.fromkeys(constraints):
+        if c.is_implicit_collision:  # one per object: vectorised over the samples (relevance.py)
+            worst, at = relevance.worst_collision_margin(recording, c)
+            verdicts.append(ConstraintVerdict(c, rel.holds(c, worst), worst, at))
+            continue
         obj0 = world.object(c.child)
         at, span = samples[c.stage if c.stage in samples else None]
         idx = [at] if c.window == "terminal" else span
@@ -186,7 +190,7 @@ def _object_at(obj, pose):
 class _Probe:
     """Reads base, gripper, objects, q and signed distances from the simulation plant."""
 
-    def __init__(self, plant, robot_instance, object_instances: dict):
+    def __init__(self, plant, robot_instance, object_instances: dict, fixed: dict | None = None):
         self.plant = plant
         self.robot = robot_instance
         self.base_frame = plant.GetFrameByName("base", robot_instance)
@@ -195,6 +199,10 @@ class _Probe:
         gi = rel.GeometryIndex.from_plant(plant, robot_instance, object_instances)
         self.gi = gi
         self.gripper = set(gi.gripper)
+        # Objects that cannot move here (welded, or left out of the plant as out of reach): their pose once.
+        self.fixed = {n: list(p) for n, p in (fixed or {}).items()}
+        self.bodies = {n: b for n, b in self.bodies.items() if n not in self.fixed}
+        self.distances = relevance.CandidateDistances(gi, cap=DISTANCE_CAP_M, fixed_xy=self.fixed)
         self.joint_names = []
         self.q_index = []
         for ji in plant.GetJointIndices(robot_instance):
@@ -216,17 +224,12 @@ class _Probe:
             objs[n] = [Xo.translation()[0], Xo.translation()[1], math.atan2(Ro[1, 0], Ro[0, 0])]
         q = plant.GetPositions(plant_context)[self.q_index]
         qo = plant.get_geometry_query_input_port().Eval(plant_context)
-        rd, gd = {}, {}
-        for n, hs in self.gi.objects.items():
-            r_min = g_min = DISTANCE_CAP_M
-            for h in hs:
-                for a in self.gi.robot:
-                    d = qo.ComputeSignedDistancePairClosestPoints(a, h).distance
-                    if d < r_min:
-                        r_min = d
-                    if a in self.gripper and d < g_min:
-                        g_min = d
-            rd[n], gd[n] = r_min, g_min
+        for n, pose in self.fixed.items():
+            objs[n] = list(pose)
+        rd, gd = self.distances.measure(qo, objs)  # exact for the objects within reach (relevance.py)
+        for n in self.fixed:  # not in the plant: beyond the cap by construction
+            if n not in rd:
+                rd[n] = gd[n] = DISTANCE_CAP_M
         return base, list(g), objs, q, rd, gd
 
 
@@ -281,7 +284,10 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
     from drake_dcg.scene.build import add_scene_to_builder, set_initial_state
 
     builder = DiagramBuilder()
-    parts = add_scene_to_builder(builder, scene)
+    # Large scenes: simulate without the static objects this motion cannot reach (relevance.py; not when
+    # replanning may change the motion, nor when drawing).
+    far = () if replan_period or meshcat is not None else relevance.anchored_for_simulation(scene, plan_result)
+    parts = add_scene_to_builder(builder, scene, unreachable=far)
     planner = None
     if replan_period:
         from drake_dcg.systems import ConstraintPlanner, constant_constraints
@@ -308,7 +314,7 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
     context = simulator.get_mutable_context()
     set_initial_state(parts, context)
     plant_context = parts.plant.GetMyMutableContextFromRoot(context)
-    probe = _Probe(parts.plant, parts.robot_instance, parts.object_instances)
+    probe = _Probe(parts.plant, parts.robot_instance, parts.object_instances, fixed=parts.unreachable)
     if duration_s is None:
         duration_s = plan_result.duration_s if plan_result is not None else 0.0
     t_end = float(duration_s) + float(settle_s)
@@ -365,7 +371,7 @@ def recording_from_plan(scene: Scene, plan_result: PlanResult, *, settle_s: floa
     pp = build_planning_plant(scene.robot, scene.objects, robot_pose=scene.robot_pose)
     plant = pp.plant
     ctx = pp.plant_context
-    probe = _Probe(plant, pp.robot_instance, pp.object_instances)
+    probe = _Probe(plant, pp.robot_instance, pp.object_instances, fixed={o.name: o.pose for o in scene.objects})
     radius = 0.5 * math.hypot(*ROBOT_FOOTPRINTS.get(scene.robot, (0.62, 0.62)))
     T = plan_result.duration_s
     times = np.arange(0.0, T + settle_s + 1e-9, 1.0 / hz)

@@ -150,7 +150,7 @@ def register_experiment(sub) -> None:
 
 
 # -- bench -------------------------------------------------------------------
-BENCHMARKS = ["inference", "planning", "parse", "build", "eval", "train", "startup"]
+BENCHMARKS = ["inference", "planning", "parse", "build", "eval", "train", "startup", "scale", "pruning"]
 
 
 def cmd_bench(args) -> int:
