@@ -100,6 +100,7 @@ class _Index:
     out_of_scope: tuple[OutOfScopeRule, ...]
     ignored: frozenset[str]
     vocatives: frozenset[str]
+    wording: "Wording" = None  # round-2 sections (courtesy, distances), see `_wording`
 
 
 @dataclass(frozen=True)
@@ -252,6 +253,10 @@ class Lexicon:
     def ignored_words(self) -> frozenset[str]:
         """Politeness words dropped before parsing ("please")."""
         return self._index.ignored
+
+    def wording(self) -> "Wording":
+        """The round-2 sections: courtesy phrases, distance units, number words, qualifiers."""
+        return self._index.wording
 
     def vocatives(self) -> frozenset[str]:
         """Words addressing the robot ("robot, go to the box"), dropped at the start or end of an instruction."""
@@ -454,11 +459,76 @@ def _index(lex: Lexicon) -> _Index:
         rules.append(OutOfScopeRule(str(entry["what"]), str(entry["say"]), phrases,
                                     tuple(" ".join(str(a).lower().split())
                                           for a in entry.get("unless_followed_by") or ())))
+    wording = _wording(raw, where, tag)
     ignored = frozenset(_words_of(where, "ignored_words", raw.get("ignored_words") or []))
     vocatives = frozenset(_words_of(where, "vocatives", raw.get("vocatives") or []))
     return _Index(tags={w: tuple(t) for w, t in tags.items()}, verbs=verbs, ing=ing, ing_base=ing_base,
                   phrasal=phrasal, adjectives=adjectives, parts=parts, prepositions=prepositions,
-                  function=function, out_of_scope=tuple(rules), ignored=ignored, vocatives=vocatives)
+                  function=function, out_of_scope=tuple(rules), ignored=ignored, vocatives=vocatives,
+                  wording=wording)
+
+
+@dataclass(frozen=True)
+class Wording:
+    """SPEC 8.1 / 8.4 word lists of the lexicon (sections courtesy, distance_units,
+    number_words, distance_qualifiers, distance_prepositions)."""
+
+    courtesy_anywhere: tuple[tuple[str, ...], ...] = ()
+    courtesy_leading: tuple[tuple[str, ...], ...] = ()
+    courtesy_trailing: tuple[tuple[str, ...], ...] = ()
+    before_ing: tuple[tuple[str, ...], ...] = ()
+    units: dict[str, float] = field(default_factory=dict)  # unit word -> metres
+    numbers: dict[tuple[str, ...], float] = field(default_factory=dict)  # ("half", "a") -> 0.5
+    qualifiers: dict[tuple[str, ...], str] = field(default_factory=dict)  # ("at", "least") -> at_least
+    distance_prepositions: dict[tuple[str, ...], tuple[str, ...]] = field(default_factory=dict)  # words -> tags
+
+
+QUALIFIER_MEANINGS = ("at_most", "at_least", "about")
+
+
+def _wording(raw: dict, where: str, tag) -> Wording:
+    """Check the round-2 sections and tag their words (so they are known to the parser)."""
+    def phrases(section: str, value) -> tuple[tuple[str, ...], ...]:
+        return tuple(tuple(p.split()) for p in _words_of(where, section, value or []))
+
+    court = raw.get("courtesy") or {}
+    if not isinstance(court, dict):
+        raise LexiconError(f"{where}: courtesy: a mapping with anywhere, leading, trailing expected")
+    units: dict[str, float] = {}
+    for w, metres in (raw.get("distance_units") or {}).items():
+        try:
+            units[str(w).lower()] = float(metres)
+        except (TypeError, ValueError):
+            raise LexiconError(f"{where}: distance_units.{w}: metres per unit expected, got {metres!r}") from None
+        if not units[str(w).lower()] > 0:
+            raise LexiconError(f"{where}: distance_units.{w}: must be positive")
+        tag(str(w).lower(), "NN")
+    numbers: dict[tuple[str, ...], float] = {}
+    for w, value in (raw.get("number_words") or {}).items():
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise LexiconError(f"{where}: number_words.{w}: a number expected, got {value!r}")
+        numbers[tuple(str(w).lower().split())] = float(value)
+    qualifiers: dict[tuple[str, ...], str] = {}
+    for text, meaning in (raw.get("distance_qualifiers") or {}).items():
+        if meaning not in QUALIFIER_MEANINGS:
+            raise LexiconError(f"{where}: distance_qualifiers.{text}: '{meaning}' is not one of "
+                               f"{', '.join(QUALIFIER_MEANINGS)}")
+        key = tuple(str(text).lower().split())
+        qualifiers[key] = meaning
+        for w in key:
+            tag(w, "RB")
+    dpreps: dict[tuple[str, ...], tuple[str, ...]] = {}
+    for text, entry in (raw.get("distance_prepositions") or {}).items():
+        key = tuple(str(text).lower().split())
+        tags = tuple((entry or {}).get("tags") or ["IN"] * len(key)) if isinstance(entry, dict) else ("IN",) * len(key)
+        if len(tags) != len(key):
+            raise LexiconError(f"{where}: distance_prepositions.{text}.tags: {len(key)} words but {len(tags)} tags")
+        dpreps[key] = tags
+        for w, t in zip(key, tags):
+            tag(w, t)
+    return Wording(phrases("courtesy.anywhere", court.get("anywhere")), phrases("courtesy.leading", court.get("leading")),
+                   phrases("courtesy.trailing", court.get("trailing")), phrases("courtesy.before_ing", court.get("before_ing")),
+                   units, numbers, qualifiers, dpreps)
 
 
 def lexicon_paths(extra: Iterable[str | Path] = ()) -> tuple[Path, ...]:

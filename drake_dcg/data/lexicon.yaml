@@ -274,3 +274,67 @@ out_of_scope:
   - what: negated commands
     say: use "avoid X", "while staying away from X" or "without touching X"
     phrases: ["do n't", do not, never, not]   # the tokenizer splits "don't" into "do n't"
+
+# ---------------------------------------------------------------------------
+# Round 2 wording (SPEC 8.1 distances, 8.4 broader wording). Read by
+# drake_dcg.language.normalize (courtesy, numbers, units) and by the grammar's
+# distance rules (drake_dcg.language.distance); extend them with a user file.
+
+# Courtesy and framing: dropped before parsing (SPEC 8.4: they add nothing).
+# `leading` phrases are dropped only at the start of a sentence (after a greeting),
+# `trailing` ones only at its end, `anywhere` ones wherever they stand.
+courtesy:
+  anywhere: [please, pls, plz, kindly, just, now]
+  leading: [could you, can you, would you, will you, would you mind, could you please,
+            i want you to, i need you to, i 'd like you to, i would like you to, i want to,
+            let 's, go ahead and, hey robot, hi robot, hello robot, ok robot, okay robot,
+            hey, hi, hello, ok, okay, robot, alright, so]
+  trailing: [thanks, thank you, thank you very much, thanks a lot, cheers, for me, if you can,
+             if possible, now]
+  # "would you mind going to the box": the -ing verb after these is read as its base form
+  before_ing: [would you mind]
+
+# Distances (SPEC 8.1). Units in metres per unit.
+distance_units:
+  m: 1.0
+  metre: 1.0
+  metres: 1.0
+  meter: 1.0
+  meters: 1.0
+  cm: 0.01
+  centimetre: 0.01
+  centimetres: 0.01
+  centimeter: 0.01
+  centimeters: 0.01
+  ft: 0.3048
+  foot: 0.3048
+  feet: 0.3048
+# Number words, read as numbers only before a unit ("two metres"; "a metre", "half a metre").
+number_words: {one: 1, two: 2, three: 3, four: 4, five: 5, six: 6, seven: 7, eight: 8, nine: 9, ten: 10,
+               a: 1, an: 1, half a: 0.5, half an: 0.5}
+# What a phrase before or after the distance says about it: at_most (within D), at_least
+# (D or more), about (D give or take 0.25 m). A distance with no qualifier reads as `about`
+# after go verbs and `at_least` after stay/keep: the model learns which from the corpus.
+distance_qualifiers:
+  within: at_most
+  less than: at_most
+  no more than: at_most
+  at most: at_most
+  no further than: at_most
+  no farther than: at_most
+  closer than: at_most
+  at least: at_least
+  more than: at_least
+  further than: at_least
+  farther than: at_least
+  about: about
+  around: about
+  roughly: about
+  approximately: about
+  or more: at_least           # after the distance: "2 m or more from X"
+# Words joining a distance to its landmark ("within 1 m of X", "2 m away from X").
+distance_prepositions:
+  of: {tags: [IN]}
+  from: {tags: [IN]}
+  to: {tags: [TO]}
+  away from: {tags: [RB, IN]}

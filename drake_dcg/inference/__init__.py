@@ -12,14 +12,14 @@ from pathlib import Path
 from drake_dcg.factors import ModelFormatError, read_metadata
 from drake_dcg.inference.dcg import DCG
 from drake_dcg.inference.errors import (AmbiguousReferenceError, ExampleFormatError, GroundingError,
-                                        NoReferentError, NotFittedError)
+                                        NoGoalError, NoReferentError, NotFittedError)
 from drake_dcg.inference.examples import Example, PhraseAnnotation, load_examples, save_examples
 from drake_dcg.inference.result import Grounding, PhraseGrounding
 from drake_dcg.inference.space import SpaceConfig, SymbolSpace
 
 __all__ = ["DCG", "HybridG3DCG", "G3", "load_model", "Grounding", "PhraseGrounding", "Example",
            "PhraseAnnotation", "load_examples", "save_examples", "SpaceConfig", "SymbolSpace",
-           "GroundingError", "NoReferentError", "AmbiguousReferenceError", "ModelFormatError",
+           "GroundingError", "NoGoalError", "NoReferentError", "AmbiguousReferenceError", "ModelFormatError",
            "ExampleFormatError", "NotFittedError"]
 
 

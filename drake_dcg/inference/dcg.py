@@ -35,7 +35,7 @@ from drake_dcg import features as F
 from drake_dcg.factors import (LogLinearModel, ModelFormatError, digest_json, load_folder, package_versions,
                                save_folder)
 from drake_dcg.inference.errors import (AmbiguousReferenceError, ExampleFormatError, GroundingError,
-                                        NoReferentError, NotFittedError)
+                                        NoGoalError, NoReferentError, NotFittedError)
 from drake_dcg.inference.examples import Example, phrase_from_bracketed
 from drake_dcg.inference.result import Grounding, PhraseGrounding
 from drake_dcg.inference.space import VALUES, SpaceConfig, SymbolSpace
@@ -358,6 +358,17 @@ class DCG:
                 raise AmbiguousReferenceError(
                     f"'{info.text}' fits several objects: {', '.join(names)}; say which one", info.text, names)
 
+    def _check_goal(self, instruction, infos, g, cache, evals, space: SymbolSpace) -> None:
+        """SPEC 8.4: a reading with no explicit constraint (only implicit collision ones) is not a
+        goal; it raises NoGoalError with the model's uncertain readings, so a parse that does
+        carry a goal wins, and with none the user hears why nothing would happen."""
+        for info in infos:
+            if info.kind == "VP" and any(not space.constraint(var, v).is_implicit_collision
+                                         for var, v in (g[info.index] or ())):
+                return
+        _, _, uncertain = self._phrase_results(infos, g, cache, evals, space)
+        raise NoGoalError(instruction, uncertain)
+
     def ground(self, instruction: str, world: WorldModel, parses: Sequence[Phrase] | None = None,
                space: SymbolSpace | None = None) -> Grounding:
         """The most probable constraint set of `instruction` in `world` (implicit collisions included)."""
@@ -380,6 +391,7 @@ class DCG:
             score += parse_lp
             try:
                 self._check_references(infos, g, scene.space)
+                self._check_goal(instruction, infos, g, cache, evals, scene.space)
             except GroundingError as e:
                 first_error = first_error or e
                 continue

@@ -28,3 +28,25 @@ class ExampleFormatError(ValueError):
 
 class NotFittedError(ValueError):
     """A model used before `fit` (or `load`)."""
+
+
+class NoGoalError(GroundingError):
+    """An instruction whose best reading holds no explicit constraint, only the implicit
+    collision ones (SPEC 8.4): running it would do nothing and report success, so it is
+    refused. `uncertain` lists the readings the model was unsure of (phrase, variable and
+    each value's probability), the likeliest places where a goal was missed."""
+
+    def __init__(self, instruction: str, uncertain: list | tuple = ()):
+        self.instruction, self.uncertain = instruction, tuple(uncertain)
+        msg = (f'no goal understood in "{instruction}": no reading asks the robot to go, face, touch or keep '
+               f'a distance from anything; name a goal, e.g. "go to the red box"')
+        if self.uncertain:
+            readings = "; ".join(_reading(u) for u in self.uncertain[:4])
+            msg += f" (uncertain readings: {readings})"
+        super().__init__(msg, instruction)
+
+
+def _reading(u: dict) -> str:
+    v = u["variable"]
+    probs = ", ".join(f"{k} {p:.2f}" for k, p in sorted(u["values"].items(), key=lambda kv: -kv[1]))
+    return f"'{u['phrase']}': {v['relation']}({v['parent']}, {v['child']}, {v['window']}) {probs}"

@@ -28,14 +28,29 @@ class TooLongError(InstructionError):
 
 
 class UnknownWordError(InstructionError):
-    """A word outside the lexicon. `position` counts tokens from 0; `suggestion` is the nearest known word."""
+    """Words outside the lexicon, all named at once (SPEC 8.4).
 
-    def __init__(self, word: str, position: int, suggestion: str | None, instruction: str = ""):
+    `unknown` lists (word, position from 0, suggestion or None) for every unknown word;
+    `word`, `position` and `suggestion` are the first one's. A suggestion is only made when a
+    lexicon word is within one or two edits (never a silent correction).
+    """
+
+    def __init__(self, word: str, position: int, suggestion: str | None, instruction: str = "",
+                 others: tuple[tuple[str, int, str | None], ...] = ()):
         self.word, self.position, self.suggestion = word, position, suggestion
-        hint = f'; did you mean "{suggestion}"?' if suggestion else ""
+        self.unknown = ((word, position, suggestion), *others)
         where = f' of "{instruction}"' if instruction else ""
-        super().__init__(f'unknown word "{word}" at word {position + 1}{where}{hint} '
-                         f"(new words can be added with a lexicon file, see DRAKE_DCG_LEXICON)")
+
+        def one(w: str, pos: int, sug: str | None) -> str:
+            hint = f' (did you mean "{sug}"?)' if sug else ""
+            return f'"{w}" at word {pos + 1}{hint}'
+
+        if len(self.unknown) == 1:
+            hint = f'; did you mean "{suggestion}"?' if suggestion else ""
+            head = f'unknown word "{word}" at word {position + 1}{where}{hint}'
+        else:
+            head = f"unknown words{where}: " + ", ".join(one(*u) for u in self.unknown)
+        super().__init__(f"{head} (new words can be added with a lexicon file, see DRAKE_DCG_LEXICON)")
 
 
 class UnparseableError(InstructionError):
@@ -57,3 +72,12 @@ class OutOfScopeError(InstructionError):
     def __init__(self, phrase: str, position: int, what: str, say: str):
         self.phrase, self.position, self.what, self.say = phrase, position, what, say
         super().__init__(f'"{phrase}" (word {position + 1}) asks for {what}, which is not supported: {say}')
+
+
+class DistanceError(InstructionError):
+    """A stated distance SPEC 8.1 cannot take: a number without a unit, or one outside
+    [0.05, 20] m. `number` is the words as typed, `position` the token (from 0)."""
+
+    def __init__(self, number: str, position: int, problem: str):
+        self.number, self.position, self.problem = number, position, problem
+        super().__init__(f'"{number}" (word {position + 1}) {problem}')

@@ -11,7 +11,6 @@ follows docs/language.md (the tree contract with the grounding model).
 """
 from __future__ import annotations
 
-import difflib
 import functools
 import heapq
 import math
@@ -32,6 +31,9 @@ from drake_dcg.language.errors import (
     UnparseableError,
 )
 from drake_dcg.language.phrase import Phrase, Token
+from drake_dcg.language.scope import carrying_request
+from drake_dcg.language.distance import lexical_rules as distance_rules
+from drake_dcg.language.normalize import NUMBER_TERMINAL, is_number, normalize
 from drake_dcg.language.tokenize import tokenize
 from drake_dcg.lexicon import Lexicon, LexiconError, load_lexicon
 
@@ -137,6 +139,9 @@ def _lexical_rules(lex: Lexicon) -> tuple[list[tuple[str, str, float]], dict[str
                 rules.append((pre, _quote(w), 1.0))
             seq.append(word_pre[(w, t)])
         rules.append(("_PHEAD", " ".join(seq), 1.0))
+    extra, extra_tags = distance_rules(lex, _quote)  # SPEC 8.1 distance phrases (distance.py)
+    rules += extra
+    tag_of.update(extra_tags)
     return rules, tag_of
 
 
@@ -233,8 +238,17 @@ def _scope_index(lex: Lexicon) -> dict:
 
 
 def _suggest(word: str, lex: Lexicon) -> str | None:
-    near = difflib.get_close_matches(word, sorted(lex.all_words()), n=1, cutoff=0.6)
-    return near[0] if near else None
+    """The lexicon word closest in spelling, only within SPEC 8.4's one or two edits (one for
+    words of five letters or fewer, so "could" is not taken for "hold", nor "on" for "join")."""
+    allowed = 1 if len(word) <= 5 else 2
+    best: tuple[int, str] | None = None
+    for cand in sorted(lex.all_words()):
+        if abs(len(cand) - len(word)) > allowed or not cand.isalpha():
+            continue
+        d = nltk.edit_distance(word, cand, transpositions=True)
+        if d <= allowed and (best is None or d < best[0]):
+            best = (d, cand)
+    return best[1] if best else None
 
 
 def _prepare(instruction: str, lex: Lexicon) -> tuple[list[str], list[int]]:
@@ -246,7 +260,8 @@ def _prepare(instruction: str, lex: Lexicon) -> tuple[list[str], list[int]]:
         raise EmptyInstructionError()
     _check_scope(tokens, lex)
     ignored = lex.ignored_words()
-    kept = [(i, t) for i, t in enumerate(tokens) if t not in ignored]
+    # courtesy dropped, numbers and units read and checked (normalize.py; DistanceError)
+    kept = [(i, t) for i, t in normalize(list(enumerate(tokens)), lex) if t not in ignored]
     # "robot, go to the box" / "go to the box, robot": an address before a verb or at the end
     # (not after a determiner: "move the robot") is dropped, its slot kept
     vocatives = lex.vocatives()
@@ -259,9 +274,9 @@ def _prepare(instruction: str, lex: Lexicon) -> tuple[list[str], list[int]]:
                                     f'e.g. "go to the red box"')
     if len(kept) > MAX_TOKENS:
         raise TooLongError(len(kept), MAX_TOKENS)
-    for i, t in kept:
-        if not lex.is_known(t):
-            raise UnknownWordError(t, i, _suggest(t, lex), " ".join(tokens))
+    unknown = [(t, i, _suggest(t, lex)) for i, t in kept if not lex.is_known(t) and not is_number(t)]
+    if unknown:
+        raise UnknownWordError(*unknown[0], " ".join(tokens), tuple(unknown[1:]))
     return [t for _, t in kept], [i for i, _ in kept]
 
 
@@ -367,27 +382,35 @@ def parse_scored(instruction: str, k: int = 5, lexicon: Lexicon | None = None) -
     lex = lexicon or load_lexicon()
     words, index = _prepare(instruction, lex)
     grammar = load_grammar(lex)
+    terminals = [NUMBER_TERMINAL if is_number(t) else t for t in words]  # numbers: one open-class terminal
     try:
-        chart = grammar.parser.chart_parse(words)
+        chart = grammar.parser.chart_parse(terminals)
     except TimeoutError:
         raise UnparseableError(f'"{" ".join(words)}" is too ambiguous to parse within '
                                f'{CHART_TIME_LIMIT:.0f} s: split it into shorter instructions') from None
     roots = list(chart.select(start=0, end=len(words), lhs=_START, is_complete=True))
     if not roots:
-        raise _diagnose(words, index, grammar)
+        raise _diagnose(terminals, index, grammar)
     # Helper symbols can map different derivations to one tree: search a little deeper, keep distinct trees.
     search = _KBest(chart, grammar.logprob, k + 2)
     derivations = heapq.nlargest(k + 2, (d for r in roots for d in search.best(r)), key=lambda x: x[0])
     out: list[tuple[Phrase, float]] = []
     seen: set[str] = set()
+    carrying = None
     for lp, node in derivations:
         (phrase,) = _to_items(node, grammar.tag_of, words, index)
         key = phrase.bracketed()
+        refused = carrying_request(phrase, lex)  # a put verb with a scene object: carrying (scope.py)
+        if refused is not None:
+            carrying = carrying or refused
+            continue
         if key not in seen:
             seen.add(key)
             out.append((phrase, lp))
         if len(out) == k:
             break
+    if not out and carrying is not None:
+        raise carrying
     return out
 
 

@@ -9,10 +9,10 @@ import re
 
 from nltk.tokenize import RegexpTokenizer
 
-# Words of any script (so "rëd" or "蓝" reach the unknown-word check whole, rather than being
+# Decimal numbers, with a glued unit ("1.5", "0.75m": SPEC 8.1), words of any script (so "rëd" or "蓝" reach the unknown-word check whole, rather than being
 # split or silently dropped), clitics, and runs of other symbols ("&", an emoji); ordinary
 # punctuation is dropped.
-_TOKENIZER = RegexpTokenizer(r"[^\W_]+(?:[-'][^\W_]+)*|'[^\W_]+|[^\s\w\"'.,!?;:()\[\]{}\-]+")
+_TOKENIZER = RegexpTokenizer(r"\d+\.\d+[^\W\d_]*|[^\W_]+(?:[-'][^\W_]+)*|'[^\W_]+|[^\s\w\"'.,!?;:()\[\]{}\-]+")
 _QUOTES = str.maketrans({"\u2019": "'", "\u2018": "'", "\u02bc": "'", "`": "'"})
 _CLITIC = re.compile(r"^(.+?)(n't|'s|'re|'ll|'ve|'m|'d)$")
 
