@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING, Iterable, Sequence
 import numpy as np
 import scipy.sparse as sp
 
+from drake_dcg.language.distance import stated_distance
 from drake_dcg.language.phrase import Phrase
 from drake_dcg.lexicon import Lexicon
 from drake_dcg.world import FAR_M, NEAR_M, WorldModel
@@ -170,6 +171,7 @@ class PhraseInfo:
     # VP
     meaning: str | None = None
     sbar: str | None = None  # while | without | None
+    distance: object = None  # PP: language.distance.StatedDistance of "within 1 m of X" (SPEC 8.1)
     referring: bool = False  # an NP that must pick exactly one object (SPEC section 5)
     maximal: bool = False  # an NP that is an argument of a VP or PP
 
@@ -277,9 +279,18 @@ def _language(info: PhraseInfo, infos: list[PhraseInfo], classes: WordClasses) -
         if not words:
             lang.append("no_words")
     elif info.kind == "PP":
-        rel = classes.preposition(words)
+        info.distance = stated_distance(p, classes.lexicon)
+        if info.distance is not None:  # the words around the number: qualifier class, joining words
+            q = info.distance.qualifier or "none"
+            rest = _after_distance(words, classes.lexicon)
+            rel = classes.preposition(rest) or "near"
+            lang += ["dist", f"dq={q}", f"dq={q}&prep={rel}"] + [f"w={w}" for w in rest]
+        else:
+            rel = classes.preposition(words)
         info.relation = rel
-        if rel is None:
+        if info.distance is not None:
+            pass
+        elif rel is None:
             lang += [f"w={w}" for w in words]
         else:
             lang.append(f"prep={rel}")
@@ -291,6 +302,8 @@ def _language(info: PhraseInfo, infos: list[PhraseInfo], classes: WordClasses) -
         pp = next((k for k in kids if k.label == "PP"), None)
         if pp is not None:
             following = pp.phrase.words
+            if pp.distance is not None:  # "keep 2 m away from X": the verb reads with "away from"
+                following = _after_distance(following, classes.lexicon)
         meaning = classes.verb(words[verb_i], following) if verb_i is not None else None
         info.meaning = meaning
         if info.parent is not None and infos[info.parent].label == "SBAR":
@@ -306,7 +319,27 @@ def _language(info: PhraseInfo, infos: list[PhraseInfo], classes: WordClasses) -
         s = info.sbar or "none"
         has_obj = any(k.kind == "NP" for k in kids)
         lang += [f"v={v}", f"sbar={s}", f"v={v}&sbar={s}", f"v={v}&obj={has_obj}"]
+        for k in kids:  # SPEC 8.1: which bound a stated distance gives depends on verb, clause, qualifier
+            if k.kind == "PP" and k.distance is not None:
+                q = k.distance.qualifier or "none"
+                lang += ["dist", f"dq={q}", f"v={v}&dq={q}", f"v={v}&sbar={s}&dq={q}"]
     info.lang = tuple(dict.fromkeys(lang))
+
+
+def _after_distance(words: Sequence[str], lexicon: Lexicon) -> tuple[str, ...]:
+    """The words of a distance PP after its number and unit (and an "or more"): "away from", "of"."""
+    from drake_dcg.language.normalize import is_number
+
+    k = next((i for i, t in enumerate(words) if is_number(t)), None)
+    if k is None:
+        return tuple(words)
+    rest = tuple(words[k + 2:])
+    quals = lexicon.wording().qualifiers
+    for n in (2, 1):
+        if rest[:n] in quals:
+            rest = rest[n:]
+            break
+    return rest
 
 
 def vp_context(info: PhraseInfo, infos: list[PhraseInfo], objects_of) -> list[str]:
@@ -350,13 +383,21 @@ def vp_kinds(config: "SpaceConfig") -> tuple[str, ...]:
     return ("obj", *(f"reg={r}" for r in config.region_relations), "vp=active", "vp=inverted", "none")
 
 
+# How a distance-carrying candidate's distance relates to the numeric phrase of a child PP
+# naming the same object (SPEC 8.1): the stated D, D + 0.25, D - 0.25, or another phrase's.
+DIST_KINDS = ("d=stated", "d=plus", "d=minus", "d=other")
+
+
 def vp_templates(config: "SpaceConfig") -> tuple[str, ...]:
     kinds = vp_kinds(config)
     out = []
-    for (r, p, w) in config.signatures:
-        s = f"{r}|{p}|{w}"
+    sigs = [f"{r}|{p}|{w}" for (r, p, w) in config.signatures]
+    sigs += [f"{r}|{p}|{w}|d" for (r, p, w) in config.distance_signatures]
+    for s in sigs:
         out.append(s)
         out += [f"{s}&{k}" for k in kinds]
+    for (r, p, w) in config.distance_signatures:
+        out += [f"{r}|{p}|{w}|d&{dk}" for dk in DIST_KINDS]
     out += list(kinds)
     return tuple(out)
 
@@ -497,7 +538,7 @@ def pp_features(child_objects: np.ndarray, space: "SymbolSpace") -> np.ndarray:
 
 
 def vp_features(child_objects: np.ndarray, child_regions: np.ndarray, child_values: np.ndarray,
-                space: "SymbolSpace") -> sp.csr_matrix:
+                space: "SymbolSpace", child_distances: Sequence[tuple[float, np.ndarray]] = ()) -> sp.csr_matrix:
     """Sparse (variables x vp_templates) matrix of one VP's candidate features.
 
     child_objects: bool over scene objects (child NPs); child_regions: bool over space.regions (child
@@ -505,7 +546,8 @@ def vp_features(child_objects: np.ndarray, child_regions: np.ndarray, child_valu
     """
     n = space.n_scene
     nr = len(space.config.region_relations)
-    n_sig = len(space.config.signatures)
+    n_sig = len(space.config.signatures) + len(space.config.distance_signatures)
+    n_dsig = len(space.config.distance_signatures)
     nk = nr + 4  # obj, reg*, vp=active, vp=inverted, none
     nv = len(space.variables)
     K = np.zeros((nv, nk), dtype=bool)
@@ -519,10 +561,25 @@ def vp_features(child_objects: np.ndarray, child_regions: np.ndarray, child_valu
     rows, kinds = np.nonzero(K)
     block = nk + 1
     sig_base = space.var_sig * block
-    all_rows = np.concatenate([np.arange(nv), rows, rows])
-    all_cols = np.concatenate([sig_base, sig_base[rows] + 1 + kinds, n_sig * block + kinds])
+    all_rows = [np.arange(nv), rows, rows]
+    dist_base = n_sig * block
+    all_cols = [sig_base, sig_base[rows] + 1 + kinds, dist_base + n_dsig * len(DIST_KINDS) + kinds]
+    if space.distances:
+        first = len(space.config.signatures)
+        dvars = np.nonzero(space.var_sig >= first)[0]
+        dk = np.full(len(dvars), 3)  # d=other
+        dval = space.var_distance[dvars]
+        dchild = child[dvars]
+        for metres, objs in child_distances:
+            named = objs[dchild]
+            for code, value in ((2, metres - 0.25), (1, metres + 0.25), (0, metres)):  # stated wins ties
+                dk = np.where(named & (np.abs(dval - round(value, 3)) < 1e-9), code, dk)
+        all_rows.append(dvars)
+        all_cols.append(dist_base + (space.var_sig[dvars] - first) * len(DIST_KINDS) + dk)
+    all_rows, all_cols = np.concatenate(all_rows), np.concatenate(all_cols)
     data = np.ones(len(all_rows))
-    return sp.csr_matrix((data, (all_rows, all_cols)), shape=(nv, n_sig * block + nk))
+    return sp.csr_matrix((data, (all_rows, all_cols)),
+                         shape=(nv, n_sig * block + n_dsig * len(DIST_KINDS) + nk))
 
 
 class Vocabulary:

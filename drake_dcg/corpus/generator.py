@@ -27,7 +27,7 @@ from drake_dcg.corpus.io import write_jsonl
 from drake_dcg.corpus.phrases import Words, flatten
 from drake_dcg.corpus.refer import Describer
 from drake_dcg.corpus.templates import (CORPUS_A_TEMPLATES, CORPUS_B_WEIGHTS, SIDES, TEMPLATES, Goal,
-                                        Template, goal_constraints)
+                                        Template, draw_distance, goal_constraints)
 from drake_dcg.lexicon import load_lexicon
 from drake_dcg.geometry import rects_overlap
 from drake_dcg.scene.schema import ROBOT_FOOTPRINTS, Scene, parse_scene
@@ -66,7 +66,7 @@ CORPORA = {
     # 8 templates x 16 scenes x 3 instructions = 384 examples.
     "A": CorpusConfig("A", 16, 8, 3, (4, 6), 0.0, 0.3, 0.0, 0.0, 0.0, CORPUS_A_TEMPLATES, 0.25),
     # 300 scenes x 4 items x 2 instructions = 2400 examples, both robots.
-    "B": CorpusConfig("B", 300, 4, 2, (3, 8), 0.3, 0.45, 0.35, 0.08, 0.35, None, 0.35),
+    "B": CorpusConfig("B", 400, 4, 2, (3, 8), 0.3, 0.45, 0.35, 0.08, 0.35, None, 0.35),
 }
 
 
@@ -177,7 +177,7 @@ def admissible_base_positions(world: WorldModel, constraints: Iterable[Constrain
         o = world.object(c.child)
         if c.relation == "proximity":
             d = np.asarray(geometry.rect_distance(pts, o.pose, o.size))
-            ok &= (d <= 0.8 - 0.05) if c.expression == "active" else (d >= 2.0 + 0.1)
+            ok &= (d <= c.bound - 0.05) if c.expression == "active" else (d >= c.bound + 0.1)
         elif c.relation in ("half_plane_x", "half_plane_y"):
             local = geometry.to_local(pts, o.pose)
             v = local[:, 0] if c.relation == "half_plane_x" else local[:, 1]
@@ -191,8 +191,8 @@ def feasible(world: WorldModel, explicit: list[Constraint]) -> bool:
         return False
     start = np.array(world.robot_pose[:2])
     for c in explicit:
-        if c.window == "path" and c.relation == "proximity" and c.parent == "base":
-            if world.object(c.child).footprint_distance(start) < 2.0 + 0.2:
+        if c.window == "path" and c.relation == "proximity" and c.parent == "base" and c.expression == "inverted":
+            if world.object(c.child).footprint_distance(start) < c.bound + 0.2:
                 return False
     return len(admissible_base_positions(world, explicit)) > 0
 
@@ -208,6 +208,8 @@ def _fill(template: Template, world: WorldModel, rng: random.Random) -> tuple[li
         # Sides are redrawn outside the four single-side templates, so every side appears everywhere.
         if template.name not in SIDES:
             goals = [Goal(g.kind, g.targets, rng.choice(SIDES)) if g.side else g for g in goals]
+        goals = [draw_distance(g, rng) for g in goals]  # SPEC 8.1 goals get a stated distance
+        mod = draw_distance(mod, rng) if mod is not None else None
         explicit = [c for g in goals for c in goal_constraints(g)]
         if mod is not None:
             explicit += goal_constraints(mod)

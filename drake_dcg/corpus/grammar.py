@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import random
 
+from drake_dcg.corpus import wording
 from drake_dcg.corpus.phrases import Node, Words, w
 from drake_dcg.corpus.refer import Describer
 from drake_dcg.corpus.templates import Goal, goal_constraints
@@ -70,6 +71,9 @@ class Grammar:
     # -- one goal -> one VP ------------------------------------------------
     def vp(self, goal: Goal) -> Node:
         r, words = self.rng, self.words
+        round2 = wording.vp(self, goal)  # SPEC 8.1 / 8.4 goal kinds (corpus/wording.py)
+        if round2 is not None:
+            return round2
         k, xs = goal.kind, goal.targets
         cons = _cdicts(goal)
         if k == "go_near" or k == "approach":
@@ -161,6 +165,9 @@ class Grammar:
 
     def sbar(self, goal: Goal) -> Node:
         r, words = self.rng, self.words
+        round2 = wording.sbar(self, goal)
+        if round2 is not None:
+            return round2
         xs = goal.targets
         cons = _cdicts(goal)
         if goal.kind == "while_away":

@@ -31,6 +31,21 @@ MODIFIER_KINDS = {
     "while_away": "while staying away from X",
     "without_touching": "without touching X",
 }
+# ---- Round 2 (SPEC 8.1 distances, 8.4 wording; wording branch) ----
+GOAL_KINDS.update({
+    "dist_go": "go within / at least / about D of X (base, at the end)",
+    "dist_gripper": "put your hand within D of X (gripper, at the end)",
+    "dist_keep": "keep / stay D away from X (base, all along the path)",
+    "touch_body": "touch X with your base / the robot / yourself (SPEC 8.4: contact(robot, X))",
+    "face_away": "face away from X, turn away from X (orientation inverted)",
+})
+MODIFIER_KINDS.update({
+    "while_near": "while staying near / close to / next to X (base near X all along the path)",
+    "while_dist": "while staying at least / within D of X (base, path)",
+})
+DISTANCE_KINDS = ("dist_go", "dist_gripper", "dist_keep", "while_dist")
+QUALIFIERS = ("at_most", "at_least", "about")
+ABOUT_M = 0.25
 SIDES = ("left", "right", "front", "back")
 
 
@@ -45,6 +60,9 @@ class Goal:
     kind: str
     targets: tuple[str, ...]
     side: str | None = None
+    # SPEC 8.1 goals: the stated distance (number as written, unit word class, metres) and its qualifier
+    distance: tuple[str, str, float] | None = None
+    qualifier: str | None = None
 
     def __post_init__(self):
         if self.kind not in GOAL_KINDS and self.kind not in MODIFIER_KINDS:
@@ -55,12 +73,68 @@ class Goal:
             raise TemplateError(f"goal '{self.kind}' needs at least one object")
 
 
+def distance_constraints(parent: str, x: str, window: str, qualifier: str, d: float) -> list[Constraint]:
+    """SPEC 8.1's table: within D -> active D; at least D -> inverted D; about D -> active
+    D + 0.25 and, when D > 0.3, inverted D - 0.25."""
+    if qualifier == "at_most":
+        return [Constraint("proximity", parent, x, window, "active", d)]
+    if qualifier == "at_least":
+        return [Constraint("proximity", parent, x, window, "inverted", d)]
+    out = [Constraint("proximity", parent, x, window, "active", round(d + ABOUT_M, 3))]
+    if d > 0.3:
+        out.append(Constraint("proximity", parent, x, window, "inverted", round(d - ABOUT_M, 3)))
+    return out
+
+
+# (unit class, spellings, metres per unit, numbers as written) the generator draws a distance from
+_DISTANCE_UNITS = {
+    "base": [("m", ("m", "m", "metres", "meters", "metre", "meter"), 1.0,
+              ("1", "1.5", "2", "2.5", "3", "0.5", "1.2", "4", "0.75", "3.5", "5", "1.25", "2.2", "6")),
+             ("cm", ("cm", "centimetres", "centimeters"), 0.01, ("50", "80", "60", "150", "120", "40")),
+             ("ft", ("ft", "feet"), 0.3048, ("3", "5", "6", "10", "4"))],
+    "gripper": [("cm", ("cm", "cm", "centimetres", "centimeters"), 0.01, ("5", "10", "15", "20", "30", "25", "8")),
+                ("m", ("m", "metres", "meters"), 1.0, ("0.1", "0.2", "0.3", "0.5", "0.15"))],
+}
+
+
+def draw_distance(goal: Goal, rng) -> Goal:
+    """A distance goal with its stated distance and qualifier drawn (others unchanged)."""
+    if goal.kind not in DISTANCE_KINDS or goal.distance is not None:
+        return goal
+    unit, _, per, numbers = rng.choice(_DISTANCE_UNITS["gripper" if goal.kind == "dist_gripper" else "base"])
+    number = rng.choice(numbers)
+    metres = round(float(number) * per, 3)
+    if goal.kind == "dist_keep":
+        qualifier = "at_least"
+    elif goal.kind == "while_dist":
+        qualifier = rng.choice(("at_least", "at_least", "at_most"))
+    elif goal.kind == "dist_gripper":
+        qualifier = rng.choice(("at_most", "at_most", "about"))
+    else:
+        qualifier = rng.choice(QUALIFIERS)
+    return Goal(goal.kind, goal.targets, goal.side, (number, unit, metres), qualifier)
+
+
 def goal_constraints(goal: Goal) -> list[Constraint]:
     """SPEC section 5: the explicit constraints of one goal (no implicit collisions)."""
     out: list[Constraint] = []
     for x in goal.targets:
         k = goal.kind
-        if k in ("go_near", "approach"):
+        if k in DISTANCE_KINDS:
+            if goal.distance is None:  # not drawn yet: the plain relation stands in (feasibility only)
+                out.append(Constraint("proximity", "gripper" if k == "dist_gripper" else "base", x,
+                                      "terminal" if k in ("dist_go", "dist_gripper") else "path", "active"))
+                continue
+            parent = "gripper" if k == "dist_gripper" else "base"
+            window = "terminal" if k in ("dist_go", "dist_gripper") else "path"
+            out += distance_constraints(parent, x, window, goal.qualifier, goal.distance[2])
+        elif k == "touch_body":
+            out.append(Constraint("contact", "robot", x, "terminal", "active"))
+        elif k == "face_away":
+            out.append(Constraint("orientation", "base", x, "terminal", "inverted"))
+        elif k == "while_near":
+            out.append(Constraint("proximity", "base", x, "path", "active"))
+        elif k in ("go_near", "approach"):
             out.append(Constraint("proximity", "base", x, "terminal", "active"))
         elif k in ("go_side", "approach_side"):
             out.append(Constraint("proximity", "base", x, "terminal", "active"))
@@ -154,6 +228,19 @@ TEMPLATES: dict[str, Template] = {t.name: t for t in [
        tags=("np_conjunction", "path")),
 ]}
 
+# ---- Round 2 templates (SPEC 8.1, 8.4; wording branch) ----
+TEMPLATES.update({t.name: t for t in [
+    _t("dist_go", ("dist_go", 1, None), tags=("distance",)),
+    _t("dist_gripper", ("dist_gripper", 1, None), tags=("distance",)),
+    _t("dist_keep", ("dist_keep", 1, None), tags=("distance", "path")),
+    _t("near_while_dist", ("go_near", 1, None), modifier="while_dist", tags=("distance", "path")),
+    _t("touch_body", ("touch_body", 1, None)),
+    _t("face_away", ("face_away", 1, None)),
+    _t("near_while_near", ("go_near", 1, None), modifier="while_near", tags=("path",)),
+    _t("face_while_near", ("face", 1, None), modifier="while_near", tags=("path",)),
+    _t("near_and_dist_keep", ("go_near", 1, None), ("dist_keep", 1, None), tags=("distance", "vp_conjunction")),
+]})
+
 # The paper's first corpus: eight constraint-set templates.
 CORPUS_A_TEMPLATES = ("near", "left", "right", "front", "back", "away", "face", "gripper_near")
 
@@ -167,4 +254,7 @@ CORPUS_B_WEIGHTS: dict[str, float] = {
     "side_and_face": 0.6, "gripper_and_face": 0.5, "touch_while_away": 0.4, "away_and_face": 0.5,
     "near_and_avoid": 0.6, "touch_and_face": 0.5, "near_without_touching_two": 0.3, "near_while_away_two": 0.3,
     "gripper_away": 0.5, "gripper_stay_away": 0.4,
+    # round 2 (SPEC 8.1, 8.4)
+    "dist_go": 2.0, "dist_gripper": 0.8, "dist_keep": 0.6, "near_while_dist": 0.8, "touch_body": 0.6,
+    "face_away": 0.8, "near_while_near": 0.7, "face_while_near": 0.3, "near_and_dist_keep": 0.3,
 }

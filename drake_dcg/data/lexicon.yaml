@@ -96,7 +96,8 @@ robot_parts:
 
 # Verbs by meaning (SPEC sections 3 and 5), base forms (tag VB).
 verbs:
-  go: [go, move, walk, drive, run, navigate, travel, proceed, head, get, come, roll, ride, steer, return]
+  go: [go, move, walk, drive, run, navigate, travel, proceed, head, get, come, roll, ride, steer, return,
+       stand, park, wait, stop]   # SPEC 8.4: stand / park / stop / wait with a place mean go
   approach: [approach, visit, reach, find, join]
   leave: [leave, exit, depart, vacate, flee]
   touch: [touch, tap, hit, bump, poke, contact]
@@ -124,6 +125,8 @@ phrasal_verbs:
   stay clear of: stay_away
   keep far from: stay_away
   stay far from: stay_away
+  turn away from: face          # SPEC 8.4 facing away: the PP "away from X" inverts the facing
+  look away from: face
 
 # -ing forms (tag VBG), used after "while" and "without". A verb missing here
 # (e.g. one a user adds) gets a regular -ing form computed from spelling.
@@ -171,6 +174,10 @@ ing_forms:
   point: pointing
   keep: keeping
   stay: staying
+  stand: standing
+  park: parking
+  wait: waiting
+  stop: stopping
 
 # Prepositions that head a spatial PP: their words with one tag each, and the
 # relation they name on their own (near | left | right | front | back | away).
@@ -186,6 +193,16 @@ prepositions:
   near to:         {tags: [IN, TO], relation: near}
   next to:         {tags: [JJ, TO], relation: near}
   close to:        {tags: [RB, TO], relation: near}
+  over to:         {tags: [RB, TO], relation: near}   # SPEC 8.4: "drive over to X", "go up to X"
+  up to:           {tags: [RB, TO], relation: near}
+  the left side of:     {tags: [DT, NN, NN, IN], relation: left}    # SPEC 8.4: "side of"
+  the right side of:    {tags: [DT, NN, NN, IN], relation: right}
+  the front side of:    {tags: [DT, NN, NN, IN], relation: front}
+  the back side of:     {tags: [DT, NN, NN, IN], relation: back}
+  to the left side of:  {tags: [TO, DT, NN, NN, IN], relation: left}
+  to the right side of: {tags: [TO, DT, NN, NN, IN], relation: right}
+  to the front side of: {tags: [TO, DT, NN, NN, IN], relation: front}
+  to the back side of:  {tags: [TO, DT, NN, NN, IN], relation: back}
   behind:          {tags: [IN], relation: back}
   in front of:     {tags: [IN, NN, IN], relation: front}
   in back of:      {tags: [IN, NN, IN], relation: back}
@@ -217,7 +234,7 @@ prepositions:
 # The other function words, by the role they play in the grammar.
 instrument_prepositions: {with: IN}     # "with your gripper"
 subordinators: {while: IN, without: IN}  # "while staying away from X"
-conjunctions: {and: CC}
+conjunctions: {and: CC, but: CC}     # SPEC 8.4: "but" joins like "and"
 relative_pronouns: {that: WDT, which: WDT}
 copulas: {is: VBZ, "'s": VBZ}             # "the box that's near the table"
 possessives: {"'s": POS}                # "the robot's gripper"
@@ -249,7 +266,7 @@ out_of_scope:
     say: name what to face (e.g. "turn to the chair" or "face the table")
     phrases: [turn, turning, face left, face right, face back, look left, look right, look back]
     # "turn to the chair", "turn your base toward the table": a landmark, or a robot part, follows
-    unless_followed_by: [to, toward, towards, your, its, yourself, the robot, the base]
+    unless_followed_by: [to, toward, towards, your, its, yourself, the robot, the base, away]
   - what: turning without a landmark
     say: name what to face (e.g. "turn to the chair" or "face the table")
     phrases: [rotate, rotating, spin, spinning]
@@ -270,7 +287,13 @@ out_of_scope:
     unless_followed_by: [to, toward, towards, at, near, by, beside, next, close, behind, in, far, away, clear, the]
   - what: stopping or waiting
     say: give a goal to move to (e.g. "go to the box"); to stay put, give no instruction
-    phrases: [stop, stopping, halt, wait, waiting, freeze, pause, stay here, stay still, stay put, stay there]
+    phrases: [halt, freeze, pause, stay here, stay still, stay put, stay there, stopping, waiting]
+  - what: stopping or waiting
+    say: give a goal to move to (e.g. "go to the box" or "wait next to the box"); to stay put, give no instruction
+    phrases: [stop, wait]
+    # SPEC 8.4: "wait next to X", "stop at X" mean go; "stop" alone stays out of scope
+    unless_followed_by: [to, toward, towards, at, near, by, beside, next, close, behind, in, over, up, within, about,
+                         around, the]
   - what: negated commands
     say: use "avoid X", "while staying away from X" or "without touching X"
     phrases: ["do n't", do not, never, not]   # the tokenizer splits "don't" into "do n't"

@@ -39,6 +39,7 @@ from drake_dcg.inference.errors import (AmbiguousReferenceError, ExampleFormatEr
 from drake_dcg.inference.examples import Example, phrase_from_bracketed
 from drake_dcg.inference.result import Grounding, PhraseGrounding
 from drake_dcg.inference.space import VALUES, SpaceConfig, SymbolSpace
+from drake_dcg.language.distance import candidate_distances, stated_distance
 from drake_dcg.language.phrase import Phrase
 from drake_dcg.lexicon import Lexicon, from_mapping, load_lexicon
 from drake_dcg.symbols import Constraint, find_conflicts, with_implicit_constraints
@@ -81,6 +82,18 @@ def split_conjoined_places(phrase: Phrase) -> Phrase:
         if i < len(ccs):
             order.append(("t", i))
     return Phrase("VP", tuple(ccs[: len(conjuncts) - 1]), tuple(conjuncts), tuple(order))
+
+
+def tree_distances(tree: Phrase, lexicon: Lexicon) -> tuple[float, ...]:
+    """Every bound the tree's numeric phrases can give (SPEC 8.1: D, D + 0.25, D - 0.25):
+    the distance-carrying candidates of the symbol space for this instruction."""
+    out: set[float] = set()
+    for p in tree.walk():
+        if p.label == "PP":
+            d = stated_distance(p, lexicon)
+            if d is not None:
+                out.update(candidate_distances(d.metres))
+    return tuple(sorted(out))
 
 
 def prepare_parser(lexicon: Lexicon | None) -> None:
@@ -184,12 +197,16 @@ class DCG:
             return self.lexicon_
         return self.lexicon or load_lexicon()
 
-    def _scene(self, world: WorldModel, space: SymbolSpace | None = None) -> _SceneCache:
+    def _scene(self, world: WorldModel, space: SymbolSpace | None = None,
+               distances: tuple[float, ...] = ()) -> _SceneCache:
+        """The world's symbol space and features; `distances` (from the parse's numeric phrases)
+        add SPEC 8.1's distance-carrying candidates."""
         cache = self.__dict__.setdefault("_scene_cache", {})
-        key = (world, space.config if space is not None else self.space_config)
+        key = (world, space.config if space is not None else self.space_config,
+               () if space is not None else tuple(distances))
         hit = cache.get(key)
         if hit is None:
-            sp_ = space or SymbolSpace.from_world(world, self.space_config)
+            sp_ = space or SymbolSpace.from_world(world, self.space_config, tuple(distances))
             hit = _SceneCache(world, sp_, F.WorldFeatures.from_world(world, sp_.config.region_relations))
             if len(cache) > 32:
                 cache.clear()
@@ -222,6 +239,7 @@ class DCG:
                     child_objects[list(val)] = True
             elif kid.kind == "PP" and val:
                 child_regions |= set(val)
+
             elif kid.kind == "VP" and val:
                 for var, v in val:
                     child_values[var] = v
@@ -244,7 +262,19 @@ class DCG:
             return [space.objects[o].name for o in sorted(v) if space.objects[o].kind == "robot_part"]
 
         extra = F.vp_context(info, infos, parts_of)
-        return F.vp_features(objs, regions, vals, space), extra
+        return F.vp_features(objs, regions, vals, space, self._child_distances(info, infos, g, space)), extra
+
+    @staticmethod
+    def _child_distances(info, infos, g, space: SymbolSpace) -> list[tuple[float, np.ndarray]]:
+        """(metres, objects its regions name) of each child PP stating a distance (SPEC 8.1)."""
+        out = []
+        for k in info.eff_children:
+            kid = infos[k]
+            if kid.kind == "PP" and kid.distance is not None and g[k]:
+                named = np.zeros(space.n_scene, bool)
+                named[space.region_child[sorted(g[k])]] = True
+                out.append((kid.distance.metres, named))
+        return out
 
     def _lang_index(self, kind: str, feats: Iterable[str]) -> np.ndarray:
         return self.vocab_[kind].lookup(feats)
@@ -382,11 +412,12 @@ class DCG:
             parse_ms = (time.perf_counter() - t0) * 1e3
         parses = _scored(parses)
         t0 = time.perf_counter()
-        scene = self._scene(world, space)
         best = None
         first_error: GroundingError | None = None
+        lexicon = self._lexicon()
         for tree, parse_lp in parses[: max(1, self.k_parses)]:
             tree = split_conjoined_places(tree)
+            scene = self._scene(world, space, tree_distances(tree, lexicon))
             score, g, infos, cache, evals = self._ground_parse(tree, scene)
             score += parse_lp
             try:
@@ -396,12 +427,12 @@ class DCG:
                 first_error = first_error or e
                 continue
             if best is None or score > best[0] + 1e-9:
-                best = (score, g, infos, cache, evals, tree)
+                best = (score, g, infos, cache, evals, tree, scene)
         if best is None:
             if first_error is None:
                 raise GroundingError(f"no parse of '{instruction}' to ground")
             raise first_error
-        score, g, infos, cache, evals, tree = best
+        score, g, infos, cache, evals, tree, scene = best
         return self._result(instruction, scene, score, g, infos, cache, evals, tree, parse_ms, t0, len(parses))
 
     def _result(self, instruction, scene, score, g, infos, cache, evals, tree, parse_ms, t0, n_parses,
@@ -448,7 +479,7 @@ class DCG:
                 elif info.kind == "VP" and a.constraints is not None:
                     vals = {}
                     for c in a.constraints:
-                        vals[space.variable_index(c.key)] = VALUES.index(c.expression)
+                        vals[space.variable_index(c.key, c.distance)] = VALUES.index(c.expression)
                     gold[info.index] = tuple(sorted(vals.items()))
             except (KeyError, ValueError):
                 raise ExampleFormatError(f"example {ex.id}: annotation of '{info.text}' names a symbol outside "
@@ -488,7 +519,7 @@ class DCG:
                 self.fit_skipped_.append((ex.id, str(e)))
                 continue
             world = WorldModel.from_scene(ex.scene)
-            scene = self._scene(world)
+            scene = self._scene(world, None, tree_distances(tree, lexicon))
             infos = F.analyse(tree, classes)
             try:
                 gold = self._gold(ex, infos, scene.space)

@@ -40,6 +40,11 @@ class SpaceConfig:
         """(relation, parent, window) of every constraint variable, scene-free."""
         return tuple((r, p, w) for r, parents in self.relation_parents for p in parents for w in self.windows)
 
+    @property
+    def distance_signatures(self) -> tuple[tuple[str, str, str], ...]:
+        """(proximity, parent, window) of the distance-carrying variables (SPEC 8.1)."""
+        return tuple(s for s in self.signatures if s[0] == "proximity")
+
     def to_dict(self) -> dict[str, Any]:
         return {"relation_parents": {r: list(p) for r, p in self.relation_parents},
                 "region_relations": list(self.region_relations), "windows": list(self.windows),
@@ -68,21 +73,36 @@ class SymbolSpace:
     region_child: np.ndarray = field(repr=False, compare=False)  # region -> scene object index
     var_sig: np.ndarray = field(repr=False, compare=False)  # variable -> index into config.signatures
     var_child: np.ndarray = field(repr=False, compare=False)  # variable -> scene object index
+    # SPEC 8.1: the distances the instruction states give extra proximity variables, one per
+    # (distance-signature, distance, object) after the plain ones; NaN for a plain variable.
+    distances: tuple[float, ...] = ()
+    var_distance: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     @staticmethod
-    def from_world(world: WorldModel, config: SpaceConfig | None = None) -> "SymbolSpace":
+    def from_world(world: WorldModel, config: SpaceConfig | None = None,
+                   distances: tuple[float, ...] = ()) -> "SymbolSpace":
+        """The space of `world`; `distances` (metres, from the instruction's numeric phrases,
+        language.distance.candidate_distances) add distance-carrying proximity candidates."""
         config = config or SpaceConfig()
         names = world.names
         n = len(names)
         objects = tuple(Object(nm) for nm in names) + tuple(Object(p, "robot_part") for p in config.robot_parts)
         regions = tuple(Region(r, nm) for r in config.region_relations for nm in names)
         sigs = config.signatures
+        dsigs = config.distance_signatures
+        distances = tuple(sorted(set(distances)))
         variables = tuple((r, p, nm, w) for (r, p, w) in sigs for nm in names)
+        variables += tuple((r, p, nm, w) for (r, p, w) in dsigs for _ in distances for nm in names)
+        var_sig = np.concatenate([np.repeat(np.arange(len(sigs)), n),
+                                  len(sigs) + np.repeat(np.arange(len(dsigs)), n * len(distances))]).astype(np.int64)
+        var_child = np.tile(np.arange(n), len(sigs) + len(dsigs) * len(distances))
+        var_distance = np.concatenate([np.full(len(sigs) * n, np.nan),
+                                       np.tile(np.repeat(np.array(distances, float), n), len(dsigs))])
         nr = len(config.region_relations)
         return SymbolSpace(
             config, names, objects, regions, variables,
             region_rel=np.repeat(np.arange(nr), n), region_child=np.tile(np.arange(n), nr),
-            var_sig=np.repeat(np.arange(len(sigs)), n), var_child=np.tile(np.arange(n), len(sigs)))
+            var_sig=var_sig, var_child=var_child, distances=distances, var_distance=var_distance)
 
     @property
     def n_scene(self) -> int:
@@ -98,12 +118,23 @@ class SymbolSpace:
         r = self.config.region_relations.index(relation)
         return r * self.n_scene + self.object_names.index(child)
 
-    def variable_index(self, key: tuple[str, str, str, str]) -> int:
+    def variable_index(self, key: tuple[str, str, str, str], distance: float | None = None) -> int:
         relation, parent, child, window = key
-        s = self.config.signatures.index((relation, parent, window))
-        return s * self.n_scene + self.object_names.index(child)
+        n = self.n_scene
+        if distance is None:
+            s = self.config.signatures.index((relation, parent, window))
+            return s * n + self.object_names.index(child)
+        ds = self.config.distance_signatures.index((relation, parent, window))
+        k = self.distances.index(round(distance, 3))
+        return (len(self.config.signatures) * n + (ds * len(self.distances) + k) * n
+                + self.object_names.index(child))
+
+    def distance_of(self, var: int) -> float | None:
+        if self.var_distance is None or var >= len(self.var_distance) or np.isnan(self.var_distance[var]):
+            return None
+        return float(self.var_distance[var])
 
     def constraint(self, var: int, value: int) -> Constraint:
         """The Constraint of variable `var` taking value 1 (active) or 2 (inverted)."""
         r, p, c, w = self.variables[var]
-        return Constraint(r, p, c, w, VALUES[value])
+        return Constraint(r, p, c, w, VALUES[value], self.distance_of(var))

@@ -1,0 +1,87 @@
+"""Surface forms of the round-2 goals (SPEC 8.1 distances, 8.4 wording) for the generator.
+
+Kept apart from `corpus.grammar` so the round-1 realiser stays as it was: `Grammar.vp` and
+`Grammar.sbar` hand these goal kinds here. The words come from the lexicon (qualifiers,
+units, distance prepositions, verbs), so a user's additions reach the corpus.
+"""
+from __future__ import annotations
+
+from drake_dcg.corpus.phrases import Node, w
+from drake_dcg.corpus.templates import Goal, goal_constraints
+from drake_dcg.lexicon import load_lexicon
+
+_UNIT_SPELLINGS = {"m": ("m", "m", "metres", "meters", "metre", "meter"), "cm": ("cm", "cm", "centimetres", "centimeters"),
+                   "ft": ("ft", "feet", "feet")}
+# qualifier meaning -> (words before the number, words joining to the landmark)
+_FORMS = {
+    "at_most": [(("within",), ("of",)), (("within",), ("of",)), (("less", "than"), ("from",)),
+                (("no", "more", "than"), ("from",)), (("at", "most"), ("from",)), (("closer", "than"), ("to",)),
+                (("no", "further", "than"), ("from",))],
+    "at_least": [(("at", "least"), ("from",)), (("at", "least"), ("away", "from")), (("more", "than"), ("from",)),
+                 (("further", "than"), ("from",)), (("farther", "than"), ("from",)), ((), ("or", "more", "from"))],
+    "about": [(("about",), ("from",)), (("around",), ("from",)), (("roughly",), ("from",)),
+              (("approximately",), ("from",)), ((), ("from",)), ((), ("away", "from")), (("about",), ("away", "from"))],
+}
+_TAGS = {"of": "IN", "from": "IN", "to": "TO", "away": "RB"}
+
+
+def _known(words: tuple[str, ...]) -> bool:
+    lex = load_lexicon()
+    return all(lex.is_known(x) for x in words)
+
+
+def distance_pp(g, goal: Goal, np_node: Node, keep: bool = False) -> Node:
+    """PP of a stated distance: "within 1.5 m of X", "at least 2 m away from X", "2 m from X"."""
+    r = g.rng
+    number, unit, _ = goal.distance
+    forms = [f for f in _FORMS[goal.qualifier] if _known(f[0] + f[1])]
+    if keep:  # "keep 2 m away from X": a stay verb with no qualifier already means at least
+        forms = forms + [((), ("away", "from"))] * 3
+    before, after = r.choice(forms)
+    toks = [w(x, "RB") for x in before] + [w(number, "CD"), w(r.choice(_UNIT_SPELLINGS[unit]), "NN")]
+    toks += [w(x, "RB" if x in ("or", "more") else _TAGS.get(x, "IN")) for x in after]
+    region = "far" if goal.qualifier == "at_least" else "near"
+    return Node("PP", [*toks, np_node], "regions", [{"relation": region, "child": t} for t in goal.targets])
+
+
+def vp(g, goal: Goal) -> Node | None:
+    """VPs of the round-2 goal kinds; None for any other kind."""
+    r, k, xs = g.rng, goal.kind, goal.targets
+    cons = [c.to_dict() for c in goal_constraints(goal)]
+    if k == "dist_go":
+        verb = g._verb("go")
+        return Node("VP", [w(verb, "VB"), distance_pp(g, goal, g._np(xs))], "constraints", cons)
+    if k == "dist_gripper":
+        verb = r.choice(["put", "move", "bring", "get", "put"])
+        return Node("VP", [w(verb, "VB"), g.d.part_np("gripper"), distance_pp(g, goal, g._np(xs))],
+                    "constraints", cons)
+    if k == "dist_keep":
+        verb = r.choice(["keep", "stay", "stay"])
+        return Node("VP", [w(verb, "VB"), distance_pp(g, goal, g._np(xs), keep=True)], "constraints", cons)
+    if k == "touch_body":
+        verb = g._verb("touch")
+        frame_np = g.d.part_np("base")
+        return Node("VP", [w(verb, "VB"), g._np(xs), Node("PP", [w("with", "IN"), frame_np], "regions", [])],
+                    "constraints", cons)
+    if k == "face_away":
+        verb = r.choice(["face", "face", "turn", "look"])
+        return Node("VP", [w(verb, "VB"), g._pp("away from", g._np(xs), "far", xs)], "constraints", cons)
+    return None
+
+
+def sbar(g, goal: Goal) -> Node | None:
+    """while-clauses of the round-2 modifier kinds; None for any other kind."""
+    r, xs = g.rng, goal.targets
+    cons = [c.to_dict() for c in goal_constraints(goal)]
+    if goal.kind == "while_near":
+        prep = r.choice(["near", "near", "close to", "next to", "by", "beside", "near to"])
+        verb = r.choice(["staying", "staying", "keeping", "remaining"] if _known(("remaining",)) else
+                        ["staying", "staying", "keeping"])
+        inner = Node("VP", [w(verb, "VBG"), g._pp(prep, g._np(xs), "near", xs)], "constraints", cons)
+        return Node("SBAR", [w("while", "IN"), inner], "constraints", cons)
+    if goal.kind == "while_dist":
+        verb = r.choice(["staying", "staying", "keeping"])
+        inner = Node("VP", [w(verb, "VBG"), distance_pp(g, goal, g._np(xs), keep=goal.qualifier == "at_least")],
+                     "constraints", cons)
+        return Node("SBAR", [w("while", "IN"), inner], "constraints", cons)
+    return None
