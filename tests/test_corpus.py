@@ -136,7 +136,7 @@ def test_trees_are_among_the_parsers_parses(corpus_b):
 
 
 def test_corpus_b_covers_every_template_and_both_robots():
-    ex = generate_examples("B", n=80, progress=False)
+    ex = generate_examples("B", n=120, progress=False)
     stats = corpus_stats(ex)
     assert set(stats["templates"]) == set(TEMPLATES)
     assert set(stats["robots"]) == {"mobile_manipulator", "youbot"}

@@ -174,7 +174,7 @@ def test_extension_merges_and_keeps_the_shipped_entries(tmp_path):
     ("robot_parts: {claw: {frame: wrist}}", "robot_parts.claw.frame"),
     ("prepositions: {on top of: {tags: [IN, NN], relation: near}}", "3 words but 2 tags"),
     ("prepositions: {atop: {tags: [IN], relation: above}}", "prepositions.atop.relation"),
-    ("phrasal_verbs: {jump over: go}", "does not start any preposition"),
+    ("phrasal_verbs: {jump onto: go}", "does not start any preposition"),
     ("phrasal_verbs: {look at: stare}", "not a verb meaning"),
     ("out_of_scope: [{what: x}]", f"out_of_scope[{len(load_lexicon().out_of_scope_rules())}]"),
 ])

@@ -395,7 +395,8 @@ def test_grammar_file_holds_no_words_and_lexical_rules_come_from_the_lexicon():
     assert '"' not in text and "'" not in text  # no terminals: the vocabulary lives in the lexicon only
     grammar = load_grammar()
     lexical = {p.rhs()[0] for p in grammar.pcfg.productions() if p.is_lexical()}
-    assert lexical == set(load_lexicon().all_words()) - {"then"}  # "then" is known only to be refused
+    # "then" is known only to be refused; numbers are one open-class terminal (SPEC 8.1)
+    assert lexical == (set(load_lexicon().all_words()) - {"then"}) | {"#num"}
 
 
 def test_a_lexicon_without_some_word_classes_still_parses_what_it_can():
@@ -497,8 +498,8 @@ def test_back_and_right_without_a_place_stay_out_of_scope(instruction, phrase):
 
 
 @pytest.mark.parametrize("instruction, word", [
-    ("go up to the box", "up"), ("go over to the box", "over"), ("go between the box and the chair", "between"),
-    ("go to the box on the left", "on"), ("go to the table without touching the chair or the box", "or"),
+    ("go between the box and the chair", "between"),
+    ("go to the box on the left", "on"),
     ("go to the red box nearest to you", "you"),
 ])
 def test_words_outside_spec_section_3_are_unknown(instruction, word):

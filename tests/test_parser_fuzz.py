@@ -97,11 +97,16 @@ def test_every_sentence_of_the_grammar_parses_back_to_its_tree(seed):
             continue
         if len(words) <= MAX_TOKENS:
             break
+    words = ["20" if x == "#num" else x for x in words]  # the number terminal stands for any number (SPEC 8.1)
     (tree,) = _to_items(derivation, grammar.tag_of, words, list(range(len(words))))
     try:
         trees = parse(" ".join(words), k=50)
     except OutOfScopeError as e:  # "turn near the box", "face back to the box": turning without a landmark
-        assert LEX.verb_base(e.phrase.split()[0]) in ("turn", "face", "look"), (words, e.phrase)
+        if e.what == "picking up or carrying objects":  # a put verb with a scene object (language/scope.py)
+            assert LEX.verb_meaning(e.phrase.split()[0]) == "put", (words, e.phrase)
+            return
+        # ... and "wait the box": stop / wait without a place (SPEC 8.4)
+        assert LEX.verb_base(e.phrase.split()[0]) in ("turn", "face", "look", "wait", "stop"), (words, e.phrase)
         return
     if len(trees) < 50:
         assert tree.bracketed() in [t.bracketed() for t in trees]

@@ -19,7 +19,7 @@ _FORMS = {
                 (("no", "further", "than"), ("from",))],
     "at_least": [(("at", "least"), ("from",)), (("at", "least"), ("away", "from")), (("more", "than"), ("from",)),
                  (("further", "than"), ("from",)), (("farther", "than"), ("from",)), ((), ("or", "more", "from"))],
-    "about": [(("about",), ("from",)), (("around",), ("from",)), (("roughly",), ("from",)),
+    "about": [(("about",), ("from",)), (("roughly",), ("from",)),
               (("approximately",), ("from",)), ((), ("from",)), ((), ("away", "from")), (("about",), ("away", "from"))],
 }
 _TAGS = {"of": "IN", "from": "IN", "to": "TO", "away": "RB"}

@@ -351,7 +351,6 @@ distance_qualifiers:
   further than: at_least
   farther than: at_least
   about: about
-  around: about
   roughly: about
   approximately: about
   or more: at_least           # after the distance: "2 m or more from X"

@@ -259,6 +259,8 @@ def _prepare(instruction: str, lex: Lexicon) -> tuple[list[str], list[int]]:
     if not tokens:
         raise EmptyInstructionError()
     _check_scope(tokens, lex)
+    if len(tokens) > 4 * MAX_TOKENS:  # far too long whatever courtesy is dropped: do not normalise it
+        raise TooLongError(len(tokens), MAX_TOKENS)
     ignored = lex.ignored_words()
     # courtesy dropped, numbers and units read and checked (normalize.py; DistanceError)
     kept = [(i, t) for i, t in normalize(list(enumerate(tokens)), lex) if t not in ignored]

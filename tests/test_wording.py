@@ -1,0 +1,196 @@
+"""Round-2 wording (SPEC 8.1 distances, 8.4 broader wording) and "never a silent wrong answer"
+(issue 14: no goal, carrying, touching with the body, staying near along the way)."""
+from __future__ import annotations
+
+import random
+from pathlib import Path
+
+import pytest
+
+from drake_dcg.inference import load_model
+from drake_dcg.inference.errors import GroundingError, NoGoalError
+from drake_dcg.language.errors import DistanceError, InstructionError, OutOfScopeError, UnknownWordError
+from drake_dcg.language.parser import load_grammar, parse
+from drake_dcg.resources import default_model_dir
+from drake_dcg.scene.schema import load_scene
+from drake_dcg.symbols import Constraint
+from drake_dcg.world import WorldModel
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENE = ROOT / "sdf" / "scenes" / "default.yaml"
+
+
+@pytest.fixture(scope="module")
+def model():
+    return load_model(default_model_dir())
+
+
+@pytest.fixture(scope="module")
+def world():
+    return WorldModel.from_scene(load_scene(SCENE))
+
+
+def explicit(model, world, text):
+    return set(model.ground(text, world).explicit)
+
+
+@pytest.mark.parametrize("text", ["face away from the yellow chair", "approach the robot", "touch yourself",
+                                  "raise your arm", "touch at the red box", "poke toward the yellow chair"])
+def test_no_goal_is_refused_with_a_typed_error(model, world, text):
+    with pytest.raises(NoGoalError, match="no goal understood") if text != "face away from the yellow chair" \
+            else _facing_away(model, world):
+        model.ground(text, world)
+
+
+class _facing_away:
+    """SPEC 8.4: "face away from X" is a goal (orientation inverted), no longer a silent no-op."""
+
+    def __init__(self, model, world):
+        self.model, self.world = model, world
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        assert exc[0] is None, exc
+        return False
+
+
+def test_face_away_is_orientation_inverted(model, world):
+    assert explicit(model, world, "face away from the yellow chair") == {
+        Constraint("orientation", "base", "yellow_chair", "terminal", "inverted")}
+
+
+def test_no_goal_error_names_the_uncertain_readings():
+    e = NoGoalError("x", [{"phrase": "x", "variable": {"relation": "proximity", "parent": "base",
+                                                       "child": "red_box", "window": "terminal"},
+                           "values": {"inactive": 0.6, "active": 0.4, "inverted": 0.0}}])
+    assert isinstance(e, GroundingError) and "uncertain readings" in str(e) and "red_box" in str(e)
+
+
+@pytest.mark.parametrize("text", ["bring the red box", "place the green box", "raise the blue crate",
+                                  "hold the yellow chair"])
+def test_carrying_requests_are_out_of_scope(text):
+    with pytest.raises(OutOfScopeError, match="carrying"):
+        parse(text)
+
+
+def test_put_verbs_with_a_robot_part_stay_in_scope():
+    assert parse("put your gripper near the red box") and parse("bring yourself to the red box")
+
+
+@pytest.mark.parametrize("text", ["touch the red box with your base", "touch the red box with the robot",
+                                  "touch the red box with yourself"])
+def test_touching_with_the_body_is_contact_robot(model, world, text):
+    g = model.ground(text, world)
+    assert set(g.explicit) == {Constraint("contact", "robot", "red_box", "terminal", "active")}
+    assert Constraint("contact", "robot", "red_box", "path", "inverted") not in g.constraint_set
+
+
+@pytest.mark.parametrize("prep", ["near", "close to", "next to"])
+def test_while_staying_near_is_proximity_on_the_path(model, world, prep):
+    assert explicit(model, world, f"face the red box while staying {prep} the green box") == {
+        Constraint("orientation", "base", "red_box", "terminal", "active"),
+        Constraint("proximity", "base", "green_box", "path", "active")}
+
+
+# ---- SPEC 8.1 distances -------------------------------------------------------------------------
+@pytest.mark.parametrize("text, want", [
+    ("go within 1 m of the yellow chair", [("base", "terminal", "active", 1.0)]),
+    ("go within 80 cm of the yellow chair", [("base", "terminal", "active", 0.8)]),  # stated: always written
+    ("move at least 2.5 meters away from the yellow chair", [("base", "terminal", "inverted", 2.5)]),
+    ("go about 1.5 m from the yellow chair", [("base", "terminal", "active", 1.75),
+                                              ("base", "terminal", "inverted", 1.25)]),
+    ("put your hand within 20 cm of the yellow chair", [("gripper", "terminal", "active", 0.2)]),
+])
+def test_distance_phrases_ground_as_spec_8_1(model, world, text, want):
+    assert explicit(model, world, text) == {Constraint("proximity", p, "yellow_chair", w, e, d)
+                                            for p, w, e, d in want}
+
+
+def test_distance_in_a_while_clause_is_on_the_path(model, world):
+    assert explicit(model, world, "go to the red box while staying at least 1 m from the yellow chair") == {
+        Constraint("proximity", "base", "red_box", "terminal", "active"),
+        Constraint("proximity", "base", "yellow_chair", "path", "inverted", 1.0)}
+
+
+@pytest.mark.parametrize("text, number, problem", [
+    ("go 2 from the red box", '"2"', "without a unit"),
+    ("go within 30 m of the red box", '"30 m"', "outside"),
+    ("go within 2 cm of the red box", '"2 cm"', "outside"),
+])
+def test_bad_numbers_exit_2_naming_them(text, number, problem):
+    with pytest.raises(DistanceError) as e:
+        parse(text)
+    assert number in str(e.value) and problem in str(e.value)
+
+
+@pytest.mark.parametrize("text", ["go within half a metre of the box", "go within 50cm of the box",
+                                  "go within two feet of the box", "go within 1.5m of the box"])
+def test_number_words_and_glued_units_parse(text):
+    tree = parse(text)[0]
+    assert "(CD" in tree.bracketed()
+
+
+# ---- SPEC 8.4 wording ----------------------------------------------------------------------------
+@pytest.mark.parametrize("text", ["could you please go to the red box?", "hey robot, go to the red box",
+                                  "please go to the red box", "go to the red box, thanks!",
+                                  "I'd like you to go to the red box", "would you mind going to the red box",
+                                  "stand next to the red box", "park beside the red box", "wait by the red box",
+                                  "drive over to the red box", "go up to the red box"])
+def test_courtesy_and_more_go_verbs(model, world, text):
+    assert explicit(model, world, text) == {Constraint("proximity", "base", "red_box", "terminal", "active")}
+
+
+def test_stop_alone_stays_out_of_scope():
+    with pytest.raises(OutOfScopeError):
+        parse("stop")
+
+
+def test_unknown_words_are_all_named_with_close_suggestions_only():
+    with pytest.raises(UnknownWordError) as e:
+        parse("go to teh redd boxx")
+    assert [u[0] for u in e.value.unknown] == ["teh", "redd", "boxx"]
+    assert [u[2] for u in e.value.unknown] == ["the", "red", "box"]
+    with pytest.raises(UnknownWordError) as e:
+        parse("could go to the box")
+    assert e.value.suggestion is None  # never "could" -> "hold" (two edits away, five letters)
+    from drake_dcg.language.parser import _suggest
+    from drake_dcg.lexicon import load_lexicon
+    assert _suggest("could", load_lexicon()) != "hold"
+
+
+# ---- fuzz: no grammatical instruction grounds to no goal with success -------------------------
+def _random_sentence(grammar, rng: random.Random, depth: int = 0) -> list[str]:
+    from nltk.grammar import Nonterminal
+
+    def expand(sym, d):
+        if not isinstance(sym, Nonterminal):
+            return [sym]
+        prods = grammar.pcfg.productions(lhs=sym)
+        if d > 12:  # prefer the shortest right-hand side deep down
+            prods = sorted(prods, key=lambda p: len(p.rhs()))[:1]
+        p = rng.choices(prods, weights=[x.prob() for x in prods])[0]
+        out = []
+        for s in p.rhs():
+            out += expand(s, d + 1)
+        return out
+
+    return expand(grammar.pcfg.start(), depth)
+
+
+def test_fuzz_no_grammatical_instruction_exits_0_without_a_goal(model, world):
+    grammar = load_grammar()
+    rng = random.Random(11)
+    grounded = refused = 0
+    for _ in range(200):
+        words = ["20" if t == "#num" else t for t in _random_sentence(grammar, rng)]
+        text = " ".join(words)
+        try:
+            g = model.ground(text, world)
+        except (InstructionError, GroundingError):
+            refused += 1
+            continue
+        grounded += 1
+        assert any(not c.is_implicit_collision for c in g.constraint_set), text
+    assert grounded >= 5 and refused > 0
