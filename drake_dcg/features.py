@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING, Iterable, Sequence
 import numpy as np
 import scipy.sparse as sp
 
+from drake_dcg.language.bearing import bearing_of, superlative_of
 from drake_dcg.language.distance import stated_distance
 from drake_dcg.language.phrase import Phrase
 from drake_dcg.lexicon import Lexicon
@@ -162,6 +163,7 @@ class PhraseInfo:
     lang: tuple[str, ...] = ()
     # NP
     noun_type: str | None = None  # a type, '*' (any type) or None
+    noun_word: str | None = None  # the type noun as written ("crate"): names settle types (SPEC 8.4)
     colors: tuple[str, ...] = ()
     sizes: tuple[tuple[str, str], ...] = ()
     part: str | None = None
@@ -171,6 +173,10 @@ class PhraseInfo:
     # VP
     meaning: str | None = None
     sbar: str | None = None  # while | without | None
+    bearing: str | None = None  # PP: robot-relative sector ("on your right" -> right, SPEC 8.4)
+    lm_superlative: str | None = None  # PP: "nearest the table" -> min, "farthest from" -> max
+    pronoun: str | None = None  # NP: "it" / "them" (SPEC 8.4), resolved to `antecedent`
+    antecedent: int | None = None  # the NP a pronoun stands for (None: nothing named before it)
     distance: object = None  # PP: language.distance.StatedDistance of "within 1 m of X" (SPEC 8.1)
     referring: bool = False  # an NP that must pick exactly one object (SPEC section 5)
     maximal: bool = False  # an NP that is an argument of a VP or PP
@@ -225,7 +231,26 @@ def analyse(tree: Phrase, classes: WordClasses) -> list[PhraseInfo]:
     for info in infos:
         if info.maximal:
             mark(info.index)
+    _resolve_pronouns(infos)
     return infos
+
+
+def _resolve_pronouns(infos: list[PhraseInfo]) -> None:
+    """SPEC 8.4: "it" stands for the object named last before it, "them" for the objects of the
+    last conjoined NP before it. The antecedent becomes the pronoun's only child for the
+    factors (its grounding narrows the pronoun's candidates, the `in_child` templates), so the
+    reference is resolved by the model, in the same beam as every other phrase."""
+    for info in infos:
+        if info.kind != "NP" or info.pronoun is None:
+            continue
+        start = info.phrase.span[0]
+        before = [i for i in infos if i.kind == "NP" and i.pronoun is None and i.phrase.span[1] <= start
+                  and (i.conjunction if info.pronoun == "them" else (i.referring and not i.conjunction))]
+        if before:
+            last_end = max(i.phrase.span[1] for i in before)
+            outer = [i for i in before if i.phrase.span[1] == last_end]
+            info.antecedent = min(outer, key=lambda i: i.phrase.span[0]).index
+            info.eff_children = (info.antecedent,)
 
 
 def _size_words_after_relation(info: PhraseInfo, infos: list[PhraseInfo]) -> None:
@@ -257,13 +282,17 @@ def _language(info: PhraseInfo, infos: list[PhraseInfo], classes: WordClasses) -
     if "CC" in tags:
         info.conjunction = True
         lang.append("cc")
-    if info.kind == "NP":
+    if info.kind == "NP" and tags == ("PRP",) and classes.lexicon.function_words("pronouns").get(words[0]):
+        info.pronoun = words[0]
+        lang.append(f"pron={words[0]}")
+    elif info.kind == "NP":
         for w, t in zip(words, tags):
             nt = classes.noun_type(w) if t.startswith("NN") else None
             part = classes.part(w) if t in ("NN", "PRP") else None
             size = classes.size(w) if t.startswith("JJ") else None
             if nt is not None and part is None:
                 info.noun_type = nt
+                info.noun_word = w
                 lang.append("noun=any" if nt == "*" else "noun=type")
             elif part is not None:
                 info.part = part
@@ -278,6 +307,10 @@ def _language(info: PhraseInfo, infos: list[PhraseInfo], classes: WordClasses) -
                 lang.append(f"w={w}")
         if not words:
             lang.append("no_words")
+    elif info.kind == "PP" and (bearing_of(p, classes.lexicon) or superlative_of(p, classes.lexicon)):
+        info.bearing = bearing_of(p, classes.lexicon)
+        info.lm_superlative = None if info.bearing else superlative_of(p, classes.lexicon)
+        lang += [f"bearing={info.bearing}"] if info.bearing else ["lmsup", f"lmsup={info.lm_superlative}"]
     elif info.kind == "PP":
         info.distance = stated_distance(p, classes.lexicon)
         if info.distance is not None:  # the words around the number: qualifier class, joining words
@@ -318,6 +351,8 @@ def _language(info: PhraseInfo, infos: list[PhraseInfo], classes: WordClasses) -
         v = meaning or "none"
         s = info.sbar or "none"
         has_obj = any(k.kind == "NP" for k in kids)
+        if set(words) & set(classes.lexicon.function_words("negation_particles")):  # SPEC 8.4 negated places
+            lang += ["neg", f"v={v}&neg"]
         lang += [f"v={v}", f"sbar={s}", f"v={v}&sbar={s}", f"v={v}&obj={has_obj}"]
         for k in kids:  # SPEC 8.1: which bound a stated distance gives depends on verb, clause, qualifier
             if k.kind == "PP" and k.distance is not None:
@@ -422,6 +457,8 @@ class WorldFeatures:
     region_relations: tuple[str, ...]
     regions: np.ndarray  # [relation, subject, landmark] -> subject's centre is in landmark's region
     props: dict[str, np.ndarray] = field(default_factory=dict)
+    pair_dist: np.ndarray | None = None  # [subject, landmark]: subject's centre to landmark's footprint (m)
+    sectors: dict[str, np.ndarray] = field(default_factory=dict)  # SPEC 8.4 bearing sector -> objects in it
 
     @staticmethod
     def from_world(world: WorldModel, region_relations: Sequence[str]) -> "WorldFeatures":
@@ -455,6 +492,14 @@ class WorldFeatures:
                            np.array([o.color for o in objs], dtype=object), area, height, rdist,
                            tuple(region_relations), regions)
         wf.props = {"area": area, "height": height, "distance": rdist}
+        wf.pair_dist = dist
+        # bearing of each centre in the robot's base frame at the start (degrees, CCW from +x)
+        ryaw = float(world.robot_pose[2])
+        rel = centers - rp[None, :]
+        b = np.degrees(np.arctan2(-np.sin(ryaw) * rel[:, 0] + np.cos(ryaw) * rel[:, 1],
+                                  np.cos(ryaw) * rel[:, 0] + np.sin(ryaw) * rel[:, 1]))
+        wf.sectors = {"front": np.abs(b) <= 60, "back": np.abs(b) >= 120,
+                      "left": (b >= 15) & (b <= 165), "right": (b >= -165) & (b <= -15)}
         return wf
 
 
@@ -462,7 +507,8 @@ class WorldFeatures:
 # Candidate features of one phrase (vectorised over its candidates)
 
 def np_features(info: PhraseInfo, child_objects: np.ndarray, child_regions: Sequence[int],
-                has_child_np: bool, space: "SymbolSpace", wf: WorldFeatures) -> np.ndarray:
+                has_child_np: bool, space: "SymbolSpace", wf: WorldFeatures,
+                described: Sequence[tuple[str, str, Sequence[int]]] = ()) -> np.ndarray:
     """Boolean (objects x NP_TEMPLATES) matrix of one NP's candidate features.
 
     child_objects: bool over space.objects (grounded by a child NP); child_regions: region indices
@@ -476,14 +522,22 @@ def np_features(info: PhraseInfo, child_objects: np.ndarray, child_regions: Sequ
     F[:n, _NP_T["kind=object"]] = True
     F[n:, _NP_T["kind=part"]] = True
     type_ok = np.ones(n, bool)
+    color_ok = np.ones(n, bool)
+    for c in info.colors:
+        color_ok &= (wf.colors == c)
     if info.noun_type is not None:
         type_ok = np.ones(n, bool) if info.noun_type == "*" else (wf.types == info.noun_type)
+        if info.noun_type != "*" and info.noun_word and info.referring and not info.sizes and not has_child_np:
+            # SPEC 8.4 names settle types: among the candidates the other words leave, a synonym that is
+            # a word of exactly one candidate's name picks it ("the crate" = blue_crate); a tie-break
+            # only, for a whole description without size words or relations, so "the green jug"
+            # (red_jug, green_bottle) and "the shorter bottle" still mean what their other words say
+            named = type_ok & color_ok & np.array([info.noun_word in nm.lower().split("_") for nm in wf.names])
+            if (type_ok & color_ok).sum() > 1 and named.sum() == 1:
+                type_ok = named
         F[:n, _NP_T["type_agree"]] = type_ok
         F[:n, _NP_T["type_disagree"]] = ~type_ok
-    color_ok = np.ones(n, bool)
     if info.colors:
-        for c in info.colors:
-            color_ok &= (wf.colors == c)
         F[:n, _NP_T["color_agree"]] = color_ok
         F[:n, _NP_T["color_disagree"]] = ~color_ok
         if info.noun_type is not None:
@@ -496,10 +550,27 @@ def np_features(info: PhraseInfo, child_objects: np.ndarray, child_regions: Sequ
     if has_child_np:
         narrowed &= child_objects[:n]
         F[:, _NP_T["in_child"]] = child_objects
-    if len(child_regions):
-        sat = np.zeros(n, bool)
+    if len(child_regions) or described:
+        sat = np.zeros(n, bool) if len(child_regions) else np.ones(n, bool)
         for r in child_regions:
             sat |= wf.regions[space.region_rel[r], :, space.region_child[r]]
+        # SPEC 8.4 describing phrases read like a region the object is in: a bearing sector from the
+        # robot, or being the nearest / farthest (of the objects the other words narrow to) to a landmark
+        for kind, value, regs in described:
+            if kind == "bearing":
+                sat &= wf.sectors[value]
+                continue
+            landmarks = {int(space.region_child[r]) for r in regs}
+            ok = np.zeros(n, bool)
+            if len(landmarks) == 1:
+                j = landmarks.pop()
+                pool = type_ok & color_ok & (child_objects[:n] if has_child_np else True)
+                pool[j] = False
+                if pool.any():
+                    d = wf.pair_dist[:, j]
+                    target = d[pool].min() if value == "min" else d[pool].max()
+                    ok = pool & (np.abs(d - target) <= 1e-6)
+            sat &= ok
         F[:n, _NP_T["sat_region"]] = sat
         narrowed &= sat
         if has_child_np:

@@ -32,7 +32,8 @@ RELATIONS = ("near", "left", "right", "front", "back", "away")
 # Sections holding {word: tag} maps of closed-class words, by grammar role.
 FUNCTION_SECTIONS = ("determiners", "instrument_prepositions", "subordinators", "conjunctions",
                      "relative_pronouns", "copulas", "possessives", "sequence_words",
-                     "verb_particles", "source_prepositions", "infinitive_markers", "intensifiers")
+                     "verb_particles", "source_prepositions", "infinitive_markers", "intensifiers",
+                     "pronouns", "negation_auxiliaries", "negation_particles")
 # Sections that are rules of the front end, not words a model learnt: an upgraded
 # saved lexicon takes the shipped ones (keeping rules of its own the shipped file lacks).
 RULE_SECTIONS = ("out_of_scope",)
@@ -460,6 +461,13 @@ def _index(lex: Lexicon) -> _Index:
                                     tuple(" ".join(str(a).lower().split())
                                           for a in entry.get("unless_followed_by") or ())))
     wording = _wording(raw, where, tag)
+    for section in ("bearings", "landmark_superlatives"):  # SPEC 8.4 describing phrases (language/bearing.py)
+        entries = raw.get(section) or {}
+        if not isinstance(entries, dict):
+            raise LexiconError(f"{where}: {section}: a mapping of phrase: value expected")
+        for phrase in entries:
+            for x in str(phrase).lower().split():
+                tag(x, "IN")
     ignored = frozenset(_words_of(where, "ignored_words", raw.get("ignored_words") or []))
     vocatives = frozenset(_words_of(where, "vocatives", raw.get("vocatives") or []))
     return _Index(tags={w: tuple(t) for w, t in tags.items()}, verbs=verbs, ing=ing, ing_base=ing_base,

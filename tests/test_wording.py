@@ -194,3 +194,69 @@ def test_fuzz_no_grammatical_instruction_exits_0_without_a_goal(model, world):
         grounded += 1
         assert any(not c.is_implicit_collision for c in g.constraint_set), text
     assert grounded >= 5 and refused > 0
+
+
+# ---- pronouns, negated places, robot-relative places, landmark superlatives, names ----------
+def test_it_refers_to_the_object_named_last(model, world):
+    assert explicit(model, world, "go to the red box and touch it") == {
+        Constraint("proximity", "base", "red_box", "terminal", "active"),
+        Constraint("contact", "gripper", "red_box", "terminal", "active")}
+
+
+def test_a_pronoun_with_nothing_before_it_is_refused(model, world):
+    with pytest.raises(GroundingError, match="refers to nothing"):
+        model.ground("touch it", world)
+
+
+@pytest.mark.parametrize("text", ["don't go near the blue crate", "do not approach the blue crate",
+                                  "never go near the blue crate"])
+def test_negated_places_keep_away_along_the_path(model, world, text):
+    assert explicit(model, world, text) == {Constraint("proximity", "base", "blue_crate", "path", "inverted")}
+
+
+def test_but_joins_a_negated_place(model, world):
+    assert explicit(model, world, "go to the red box but don't go near the yellow chair") == {
+        Constraint("proximity", "base", "red_box", "terminal", "active"),
+        Constraint("proximity", "base", "yellow_chair", "path", "inverted")}
+
+
+def test_dont_touch_alone_has_no_goal(model, world):
+    with pytest.raises(NoGoalError):
+        model.ground("don't touch the yellow chair", world)
+
+
+def test_other_negations_stay_refused():
+    with pytest.raises(OutOfScopeError, match="negated"):
+        parse("don't face the box")
+
+
+# default scene, robot at the origin facing +x: red_box bearing 26.6 deg (left), green_box -74.7 (right)
+@pytest.mark.parametrize("text, target", [("touch the box on your right", "green_box"),
+                                          ("touch the box on your left", "red_box"),
+                                          ("touch the box to your right", "green_box")])
+def test_robot_relative_places(model, world, text, target):
+    assert explicit(model, world, text) == {Constraint("contact", "gripper", target, "terminal", "active")}
+
+
+def test_landmark_superlatives():
+    living = WorldModel.from_scene(load_scene(ROOT / "sdf" / "scenes" / "living.yaml"))
+    m = load_model(default_model_dir())
+    # small_box is 3.29 m from blue_couch's footprint, big_box 4.5 m
+    assert explicit(m, living, "go to the box nearest the couch") == {
+        Constraint("proximity", "base", "small_box", "terminal", "active")}
+    assert explicit(m, living, "go to the box farthest from the couch") == {
+        Constraint("proximity", "base", "big_box", "terminal", "active")}
+
+
+def test_names_settle_types(model, world):
+    # blue_crate is the only box whose name holds "crate"
+    assert explicit(model, world, "park beside the crate") == {
+        Constraint("proximity", "base", "blue_crate", "terminal", "active")}
+
+
+def test_scene_says_what_each_object_can_be_called(world):
+    from drake_dcg.naming import ways_to_call
+
+    called = ways_to_call(world)
+    assert "the crate" in called["blue_crate"] and "the chair" in called["yellow_chair"]
+    assert "the box on your right" in called["green_box"]

@@ -56,8 +56,9 @@ def print_grounding(args, grounding, world) -> None:
     for u in (getattr(grounding, "extra", None) or {}).get("uncertain", []):
         v = u["variable"]
         options = ", ".join(f"{name} {p:.2f}" for name, p in sorted(u["values"].items(), key=lambda kv: -kv[1]))
-        say(args, f"unsure: {v['relation']}({v['parent']}, {v['child']}, {v['window']}) in '{u['phrase']}': "
-                  f"{options}; rephrase if this is not what you meant")
+        # issue 11: doubt is never silent: stderr, also with -q or --json -
+        print(f"unsure: {v['relation']}({v['parent']}, {v['child']}, {v['window']}) in '{u['phrase']}': "
+              f"{options}; rephrase if this is not what you meant", file=sys.stderr)
     if grounding.conflicts:
         say(args, "conflicts (cannot hold together):")
         for group in grounding.conflicts:

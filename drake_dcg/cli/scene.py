@@ -20,11 +20,16 @@ def cmd_scene(args) -> int:
     print(f"robot {scene.robot} at x={x:.2f} y={y:.2f} yaw={yaw:.2f}; workspace x [{scene.workspace[0]:g}, "
           f"{scene.workspace[1]:g}] y [{scene.workspace[2]:g}, {scene.workspace[3]:g}]")
     print(f"{len(scene.objects)} objects:")
+    from drake_dcg.naming import ways_to_call
+
+    called = ways_to_call(world)
     for o in scene.objects:
         moving = f", moving at ({o.velocity[0]:.2f}, {o.velocity[1]:.2f}) m/s" if o.moving else ""
         print(f"  {o.name:16s} {o.color or '-':7s} {o.type:7s} size {o.size[0]:.2f}x{o.size[1]:.2f}x{o.size[2]:.2f}"
               f" at ({o.pose[0]:.2f}, {o.pose[1]:.2f}) yaw {o.pose[2]:.2f}, "
               f"{world.distance_from_robot(o.name):.2f} m away{moving}")
+        if called.get(o.name):  # SPEC 8.4: what each object can be called
+            print(f"  {'':16s} can be called: {', '.join(called[o.name])}")
     return EXIT_OK
 
 

@@ -42,6 +42,9 @@ class Grammar:
         self.words, self.d, self.rng = words, describer, rng
 
     def _np(self, targets) -> Node:
+        said = getattr(self, "said", ())
+        if said and tuple(targets) == tuple(said) and self.rng.random() < 0.85:  # named just before: a pronoun
+            return Node("NP", [w("it" if len(targets) == 1 else "them", "PRP")], "objects", list(targets))
         node = self.d.conj_np(list(targets))
         if node is None:
             raise RealizeError(f"no unambiguous description of {', '.join(targets)}")
@@ -188,15 +191,20 @@ class Grammar:
 
     def sentence(self, goals: list[Goal], modifier: Goal | None) -> Node:
         """S over one VP: a single goal, a VP conjunction, optionally with a while/without clause."""
-        vps = [self.vp(g) for g in goals]
+        vps = []
+        self.said = ()
+        for g in goals:
+            vps.append(self.vp(g))
+            self.said = g.targets  # what a later pronoun may stand for
         if len(vps) == 1:
             top = vps[0]
         else:
             parts: list = []
             cons: list = []
             for i, v in enumerate(vps):
-                if i:
-                    parts.append(w("and", "CC"))
+                if i:  # SPEC 8.4: "but" joins like "and" (mostly before a negated goal)
+                    neg = goals[i].kind.startswith("dont")
+                    parts.append(w("but" if self.rng.random() < (0.6 if neg else 0.05) else "and", "CC"))
                 parts.append(v)
                 cons.extend(v.value)
             top = Node("VP", parts, "constraints", cons)

@@ -13,6 +13,7 @@ import random
 from dataclasses import dataclass
 
 from drake_dcg.corpus.phrases import Node, Words, w
+from drake_dcg.naming import bearing as bearing_deg
 from drake_dcg.world import WorldModel
 
 # An extreme must beat the runner-up by this much to be worth a size word.
@@ -44,13 +45,34 @@ def resolve(ref: Ref, world: WorldModel, words: Words) -> tuple[str, ...]:
     cands = [o.name for o in world.of_type(ref.type)]
     if ref.color is not None:
         cands = [n for n in cands if world.object(n).color == ref.color]
-    if ref.relation is not None:
+    if ref.relation is not None and ref.relation[0].startswith(("lmsup_", "bearing_")):
+        cands = _described(cands, ref.relation, world)
+    elif ref.relation is not None:
         rel, landmark = ref.relation
         cands = [n for n in cands if n != landmark and world.relation_between(rel, n, landmark)]
     if ref.size is not None and cands:
         prop, direction, _ = words.sizes[ref.size]
         cands = list(world.extreme(cands, prop, direction))
     return tuple(cands)
+
+
+_SECTOR = {"front": lambda b: abs(b) <= 60, "back": lambda b: abs(b) >= 120,
+           "left": lambda b: 15 <= b <= 165, "right": lambda b: -165 <= b <= -15}
+_SECTOR_EDGES = (15.0, 60.0, 120.0, 165.0)
+
+
+def _described(cands: list[str], relation: tuple[str, str | None], world: WorldModel) -> list[str]:
+    """SPEC 8.4 describing phrases: bearing sector from the robot; nearest / farthest to a landmark."""
+    kind, landmark = relation
+    if kind.startswith("bearing_"):
+        return [n for n in cands if _SECTOR[kind[8:]](bearing_deg(world, n))]
+    lm = world.object(landmark)
+    pool = [n for n in cands if n != landmark]
+    if not pool:
+        return []
+    d = {n: lm.footprint_distance(world.object(n).center) for n in pool}
+    best = min(d.values()) if kind == "lmsup_min" else max(d.values())
+    return [n for n in pool if abs(d[n] - best) <= 1e-6]
 
 
 def _clear_extreme(world: WorldModel, names: list[str], target: str, prop: str, direction: str) -> bool:
@@ -107,6 +129,10 @@ class Describer:
             for s in self._size_words(pool, target):
                 options.append(Ref(obj.type, color, s))
         simple = [o for o in options if o.size is None and o.type != "*"]
+        if allow_relation and rng.random() < 0.12 * self.variation / 0.3:  # SPEC 8.4 bearing / landmark superlative
+            described = self._described(target, avoid)
+            if described is not None:
+                return described
         if allow_relation and (not options or rng.random() < 0.2 * self.variation / 0.3):
             rel = self._relation(target, obj.color if obj.color and len(colored) < len(same_type) else None, avoid)
             if rel is not None:
@@ -125,6 +151,30 @@ class Describer:
         if choice.type != "*" and choice.color is None and choice.size is None and obj.color and rng.random() < 0.5:
             choice = Ref(obj.type, obj.color)
         return choice
+
+    def _described(self, target: str, avoid: frozenset[str]) -> Ref | None:
+        """A robot-relative place or a landmark superlative that picks target alone, by a clear margin."""
+        world, rng = self.world, self.rng
+        obj = world.object(target)
+        opts: list[Ref] = []
+        b = bearing_deg(world, target)
+        if min(abs(abs(b) - e) for e in _SECTOR_EDGES) >= 8.0:
+            for sector in ("front", "back", "left", "right"):
+                ref = Ref(obj.type, None, None, (f"bearing_{sector}", None))
+                if resolve(ref, world, self.words) == (target,):
+                    opts.append(ref)
+        same = [o.name for o in world.of_type(obj.type) if o.name != target]
+        if same:
+            for lm in world.objects:
+                if lm.name == target or lm.name in avoid or lm.type == obj.type:
+                    continue
+                if self.choose(lm.name, allow_relation=False) is None:
+                    continue
+                d = sorted((lm.footprint_distance(world.object(n).center), n) for n in [target, *same])
+                for kind, ordered in (("lmsup_min", d), ("lmsup_max", d[::-1])):
+                    if ordered[0][1] == target and abs(ordered[0][0] - ordered[1][0]) >= 0.4:
+                        opts.append(Ref(obj.type, None, None, (kind, lm.name)))
+        return rng.choice(opts) if opts else None
 
     def _relation(self, target: str, color: str | None, avoid: frozenset[str] = frozenset()) -> Ref | None:
         """A relation to a landmark (not one of `avoid`, the sentence's other targets) picking target alone."""
@@ -175,6 +225,8 @@ class Describer:
         if ref.relation is None:
             return self.simple_np(ref)
         region, landmark = ref.relation
+        if region.startswith(("lmsup_", "bearing_")):
+            return self._described_np(target, ref)
         lm_node = self.simple_np(self.choose(landmark, allow_relation=False))
         inner = self.simple_np(Ref(ref.type, ref.color, ref.size, None))
         prep = self.rng.choice(_RELATIONAL_PREPS[region])
@@ -185,6 +237,26 @@ class Describer:
             sbar = Node("SBAR", [w(rel_pron, "WDT"), w("is", "VBZ"), pp], "regions",
                         [{"relation": region, "child": landmark}])
             return Node("NP", [inner, sbar], "objects", [target])
+        return Node("NP", [inner, pp], "objects", [target])
+
+    def _described_np(self, target: str, ref: Ref) -> Node:
+        """NP(NP the box)(PP on your right) / NP(NP the box)(PP nearest NP(the table))."""
+        from drake_dcg.language.bearing import bearings, landmark_superlatives, tag_for
+        from drake_dcg.lexicon import load_lexicon
+
+        lex = load_lexicon()
+        kind, landmark = ref.relation
+        inner = self.simple_np(Ref(ref.type, ref.color, ref.size, None))
+        if kind.startswith("bearing_"):
+            phrases = sorted(p for p, v in bearings(lex).items() if v == kind[8:])
+            phrase = self.rng.choice(phrases)
+            pp = Node("PP", [w(x, tag_for(x)) for x in phrase], "regions", [])
+        else:
+            phrases = sorted(p for p, v in landmark_superlatives(lex).items() if v == kind[6:])
+            phrase = self.rng.choice(phrases)
+            lm_node = self.simple_np(self.choose(landmark, allow_relation=False))
+            pp = Node("PP", [*(w(x, tag_for(x)) for x in phrase), lm_node], "regions",
+                      [{"relation": "near", "child": landmark}])
         return Node("NP", [inner, pp], "objects", [target])
 
     def conj_np(self, targets: list[str]) -> Node | None:

@@ -38,6 +38,8 @@ GOAL_KINDS.update({
     "dist_keep": "keep / stay D away from X (base, all along the path)",
     "touch_body": "touch X with your base / the robot / yourself (SPEC 8.4: contact(robot, X))",
     "face_away": "face away from X, turn away from X (orientation inverted)",
+    "dont_near": "don't go near X, do not approach X (base away from X all along the path)",
+    "dont_touch": "don't touch X (nothing beyond the implicit contact(robot, X, path, inverted))",
 })
 MODIFIER_KINDS.update({
     "while_near": "while staying near / close to / next to X (base near X all along the path)",
@@ -132,6 +134,10 @@ def goal_constraints(goal: Goal) -> list[Constraint]:
             out.append(Constraint("contact", "robot", x, "terminal", "active"))
         elif k == "face_away":
             out.append(Constraint("orientation", "base", x, "terminal", "inverted"))
+        elif k == "dont_near":
+            out.append(Constraint("proximity", "base", x, "path", "inverted"))
+        elif k == "dont_touch":
+            out.append(Constraint("contact", "robot", x, "path", "inverted"))
         elif k == "while_near":
             out.append(Constraint("proximity", "base", x, "path", "active"))
         elif k in ("go_near", "approach"):
@@ -185,7 +191,10 @@ class Template:
         if len(objects) != self.n_objects:
             raise TemplateError(f"template '{self.name}' takes {self.n_objects} objects, got {len(objects)}")
         it = iter(objects)
-        goals = [Goal(kind, tuple(next(it) for _ in range(n)), side) for kind, n, side in self.goals]
+        goals = []
+        for kind, n, side in self.goals:  # n == 0: the previous goal's objects again (a pronoun, SPEC 8.4)
+            targets = goals[-1].targets if n == 0 and goals else tuple(next(it) for _ in range(n))
+            goals.append(Goal(kind, targets, side))
         mod = Goal(self.modifier, tuple(next(it) for _ in range(self.modifier_n))) if self.modifier else None
         return goals, mod
 
@@ -239,6 +248,15 @@ TEMPLATES.update({t.name: t for t in [
     _t("near_while_near", ("go_near", 1, None), modifier="while_near", tags=("path",)),
     _t("face_while_near", ("face", 1, None), modifier="while_near", tags=("path",)),
     _t("near_and_dist_keep", ("go_near", 1, None), ("dist_keep", 1, None), tags=("distance", "vp_conjunction")),
+    _t("dont_near", ("dont_near", 1, None), tags=("path", "negation")),
+    _t("near_but_dont_near", ("go_near", 1, None), ("dont_near", 1, None), tags=("path", "negation")),
+    _t("face_and_dont_near", ("face", 1, None), ("dont_near", 1, None), tags=("path", "negation")),
+    _t("near_and_dont_touch", ("go_near", 1, None), ("dont_touch", 1, None), tags=("negation",)),
+    # pronouns: the second goal is about the first one's object ("go to the red box and touch it")
+    _t("near_and_touch_it", ("go_near", 1, None), ("touch", 0, None), tags=("vp_conjunction", "pronoun")),
+    _t("near_and_face_it", ("go_near", 1, None), ("face", 0, None), tags=("vp_conjunction", "pronoun")),
+    _t("face_and_approach_it", ("face", 1, None), ("approach", 0, None), tags=("vp_conjunction", "pronoun")),
+    _t("near_two_and_face_them", ("go_near", 2, None), ("face", 0, None), tags=("vp_conjunction", "pronoun")),
 ]})
 
 # The paper's first corpus: eight constraint-set templates.
@@ -257,4 +275,6 @@ CORPUS_B_WEIGHTS: dict[str, float] = {
     # round 2 (SPEC 8.1, 8.4)
     "dist_go": 2.0, "dist_gripper": 0.8, "dist_keep": 0.6, "near_while_dist": 0.8, "touch_body": 0.6,
     "face_away": 0.8, "near_while_near": 0.7, "face_while_near": 0.3, "near_and_dist_keep": 0.3,
+    "dont_near": 0.5, "near_but_dont_near": 0.8, "face_and_dont_near": 0.3, "near_and_dont_touch": 0.4,
+    "near_and_touch_it": 0.8, "near_and_face_it": 0.5, "face_and_approach_it": 0.3, "near_two_and_face_them": 0.2,
 }

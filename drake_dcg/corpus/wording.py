@@ -63,6 +63,18 @@ def vp(g, goal: Goal) -> Node | None:
         frame_np = g.d.part_np("base")
         return Node("VP", [w(verb, "VB"), g._np(xs), Node("PP", [w("with", "IN"), frame_np], "regions", [])],
                     "constraints", cons)
+    if k in ("dont_near", "dont_touch"):
+        neg = r.choice([[w("do", "MD"), w("n't", "RB")], [w("do", "MD"), w("n't", "RB")], [w("do", "MD"), w("not", "RB")],
+                        [w("never", "RB")]])
+        if k == "dont_touch":
+            verb = r.choice(["touch", "touch", "bump", "hit"])
+            return Node("VP", [*neg, w(verb, "VB"), g._np(xs)], "constraints", cons)
+        u = r.random()
+        if u < 0.2:
+            return Node("VP", [*neg, w("approach", "VB"), g._np(xs)], "constraints", cons)
+        verb = r.choice(["go", "go", "get", "come", "move", "drive"])
+        prep = r.choice(["near", "near", "close to", "next to", "near to", "by"])
+        return Node("VP", [*neg, w(verb, "VB"), g._pp(prep, g._np(xs), "near", xs)], "constraints", cons)
     if k == "face_away":
         verb = r.choice(["face", "face", "turn", "look"])
         return Node("VP", [w(verb, "VB"), g._pp("away from", g._np(xs), "far", xs)], "constraints", cons)

@@ -297,6 +297,8 @@ out_of_scope:
   - what: negated commands
     say: use "avoid X", "while staying away from X" or "without touching X"
     phrases: ["do n't", do not, never, not]   # the tokenizer splits "don't" into "do n't"
+    # SPEC 8.4 negated places: "don't go near X", "do not approach X", "never touch X" are understood
+    unless_followed_by: [go, get, come, move, walk, drive, run, head, approach, touch, bump, hit, tap, poke]
 
 # ---------------------------------------------------------------------------
 # Round 2 wording (SPEC 8.1 distances, 8.4 broader wording). Read by
@@ -360,3 +362,42 @@ distance_prepositions:
   from: {tags: [IN]}
   to: {tags: [TO]}
   away from: {tags: [RB, IN]}
+
+# Pronouns standing for an object named before them (SPEC 8.4): "go to the red box and touch
+# it" (the object named last), "them" (the objects of the last conjoined noun phrase).
+pronouns: {it: PRP, them: PRP}
+
+# Negated places (SPEC 8.4): "don't / do not / never" before a go, approach or touch verb.
+negation_auxiliaries: {do: MD}
+negation_particles: {"n't": RB, not: RB, never: RB}
+
+# Robot-relative places of an object (SPEC 8.4), from the bearing b of its centre in the
+# robot's base frame at the start: front |b| <= 60, back |b| >= 120, left 15 <= b <= 165,
+# right -165 <= b <= -15. A describing phrase after the noun: "the bottle in front of you".
+bearings:
+  in front of you: front
+  ahead of you: front
+  in front of the robot: front
+  behind you: back
+  behind the robot: back
+  on your left: left
+  to your left: left
+  on the left: left
+  on your left side: left
+  on your right: right
+  to your right: right
+  on the right: right
+  on your right side: right
+# Superlatives relative to a landmark (SPEC 8.4): "the box nearest (to) the chair", "the box
+# farthest from the sink": among the boxes, by the distance from the box's centre to the
+# landmark's footprint (min or max).
+landmark_superlatives:
+  nearest: min
+  nearest to: min
+  closest to: min
+  nearer to: min
+  closer to: min
+  farthest from: max
+  furthest from: max
+  farther from: max
+  further from: max

@@ -250,7 +250,14 @@ class DCG:
         space, wf = scene.space, scene.wf
         objs, regs, vals, has_np = self._context(info, infos, g, space)
         if info.kind == "NP":
-            return F.np_features(info, objs, sorted(regs), has_np, space, wf), []
+            described = []  # SPEC 8.4: bearing and landmark-superlative PPs describe this NP
+            for k in info.eff_children:
+                kid = infos[k]
+                if kid.kind == "PP" and (kid.bearing or kid.lm_superlative):
+                    regs -= set(g[k] or ())
+                    described.append(("bearing", kid.bearing, ()) if kid.bearing else
+                                     ("lmsup", kid.lm_superlative, sorted(g[k] or ())))
+            return F.np_features(info, objs, sorted(regs), has_np, space, wf, described), []
         if info.kind == "PP":
             return F.pp_features(objs, space), []
         regions = np.zeros(len(space.regions), bool)
@@ -377,6 +384,9 @@ class DCG:
             if info.kind != "NP":
                 continue
             val = g[info.index] or frozenset()
+            if info.pronoun is not None and info.antecedent is None:
+                raise NoReferentError(f"'{info.text}' refers to nothing named before it: name the object",
+                                      info.text)
             if info.maximal and info.conjunction and not val:
                 raise NoReferentError(f"'{info.text}' fits no object of the scene", info.text)
             if not info.referring:

@@ -96,6 +96,9 @@ class Grounding:
             "conflicts": [[c.to_dict() for c in group] for group in self.conflicts],
             "scene": world.to_dict(),
         }
+        uncertain = (self.extra or {}).get("uncertain")
+        if uncertain:  # issue 11: the readings the model was unsure of (p < 0.75), never silent
+            doc["uncertain"] = uncertain
         if len(self.alternatives) >= 2:
             doc["alternatives"] = [[{**c.to_dict(), "probability": round(float(p), 6)} for c, p in alt]
                                    for alt in self.alternatives]

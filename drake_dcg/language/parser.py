@@ -32,6 +32,7 @@ from drake_dcg.language.errors import (
 )
 from drake_dcg.language.phrase import Phrase, Token
 from drake_dcg.language.scope import carrying_request
+from drake_dcg.language.bearing import lexical_rules as bearing_rules
 from drake_dcg.language.distance import lexical_rules as distance_rules
 from drake_dcg.language.normalize import NUMBER_TERMINAL, is_number, normalize
 from drake_dcg.language.tokenize import tokenize
@@ -126,7 +127,8 @@ def _lexical_rules(lex: Lexicon) -> tuple[list[tuple[str, str, float]], dict[str
     for name, section in (("_WITH", "instrument_prepositions"), ("_SUB", "subordinators"),
                           ("_AND", "conjunctions"), ("_REL", "relative_pronouns"), ("_IS", "copulas"),
                           ("_POS", "possessives"), ("_PRT", "verb_particles"), ("_FROM", "source_prepositions"),
-                          ("_INF", "infinitive_markers"), ("_INT", "intensifiers")):
+                          ("_INF", "infinitive_markers"), ("_INT", "intensifiers"), ("_PRON", "pronouns"),
+                          ("_DOAUX", "negation_auxiliaries"), ("_NOTP", "negation_particles")):
         role(name, lex.function_words(section))
     word_pre: dict[tuple[str, str], str] = {}
     for prep in lex.prepositions():
@@ -139,9 +141,10 @@ def _lexical_rules(lex: Lexicon) -> tuple[list[tuple[str, str, float]], dict[str
                 rules.append((pre, _quote(w), 1.0))
             seq.append(word_pre[(w, t)])
         rules.append(("_PHEAD", " ".join(seq), 1.0))
-    extra, extra_tags = distance_rules(lex, _quote)  # SPEC 8.1 distance phrases (distance.py)
-    rules += extra
-    tag_of.update(extra_tags)
+    for more in (distance_rules, bearing_rules):  # SPEC 8.1 distances, 8.4 bearings and superlatives
+        extra, extra_tags = more(lex, _quote)
+        rules += extra
+        tag_of.update(extra_tags)
     return rules, tag_of
 
 

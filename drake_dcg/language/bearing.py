@@ -1,0 +1,75 @@
+"""Describing phrases measured from the robot or against a landmark (SPEC 8.4).
+
+"the box on your right", "the chair in front of you": a PP with no NP whose words are one
+entry of the lexicon's `bearings` (a sector of the object's bearing from the robot);
+"the box nearest the table", "the box farthest from the sink": a PP whose head is one
+entry of `landmark_superlatives` (min or max of the distance to the landmark's footprint).
+This module gives the grammar their lexical rules and reads them back from a parsed PP;
+which object they pick is computed by the features (drake_dcg.features) and learnt by the
+model like every other describing phrase.
+"""
+from __future__ import annotations
+
+from drake_dcg.language.phrase import Phrase
+from drake_dcg.lexicon import Lexicon
+
+SECTORS = ("front", "back", "left", "right")
+
+
+def _section(lex: Lexicon, name: str) -> dict[tuple[str, ...], str]:
+    raw = lex.raw.get(name) or {}
+    return {tuple(str(k).lower().split()): str(v) for k, v in raw.items()} if isinstance(raw, dict) else {}
+
+
+def bearings(lex: Lexicon) -> dict[tuple[str, ...], str]:
+    return {k: v for k, v in _section(lex, "bearings").items() if v in SECTORS}
+
+
+def landmark_superlatives(lex: Lexicon) -> dict[tuple[str, ...], str]:
+    return {k: v for k, v in _section(lex, "landmark_superlatives").items() if v in ("min", "max")}
+
+
+def lexical_rules(lex: Lexicon, quote) -> tuple[list[tuple[str, str, float]], dict[str, str]]:
+    """_BEARING (a whole robot-relative place) and _LMSUP (a landmark superlative head)."""
+    rules: list[tuple[str, str, float]] = []
+    tag_of: dict[str, str] = {}
+    pre_of: dict[tuple[str, str], str] = {}
+
+    def pre(word: str) -> str:
+        tag = tag_for(word)
+        if (word, tag) not in pre_of:
+            name = f"tb{len(pre_of)}"
+            pre_of[(word, tag)] = name
+            tag_of[name] = tag
+            rules.append((name, quote(word), 1.0))
+        return pre_of[(word, tag)]
+
+    for words in bearings(lex):
+        rules.append(("_BEARING", " ".join(pre(x) for x in words), 1.0))
+    for words in landmark_superlatives(lex):
+        rules.append(("_LMSUP", " ".join(pre(x) for x in words), 1.0))
+    return rules, tag_of
+
+
+def tag_for(word: str) -> str:
+    """The Penn tag a word of these phrases carries in the parse (the corpus writes the same)."""
+    if word.endswith("est"):
+        return "JJS"
+    if word.endswith("er"):
+        return "JJR"
+    return {"you": "PRP", "your": "PRP$", "the": "DT", "to": "TO", "ahead": "RB", "robot": "NN"}.get(
+        word, "IN" if word in ("on", "in", "of", "behind", "from") else "NN")
+
+
+def bearing_of(pp: Phrase, lex: Lexicon) -> str | None:
+    """The sector a PP names ("on your right" -> right), None if it is not a bearing phrase."""
+    if pp.children:
+        return None
+    return bearings(lex).get(tuple(pp.words))
+
+
+def superlative_of(pp: Phrase, lex: Lexicon) -> str | None:
+    """'min' / 'max' for a landmark-superlative PP ("nearest the table"), None otherwise."""
+    sup = landmark_superlatives(lex)
+    words = tuple(t.word for t in pp.tokens)
+    return sup.get(words)
