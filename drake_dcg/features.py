@@ -176,6 +176,10 @@ class PhraseInfo:
     bearing: str | None = None  # PP: robot-relative sector ("on your right" -> right, SPEC 8.4)
     lm_superlative: str | None = None  # PP: "nearest the table" -> min, "farthest from" -> max
     pronoun: str | None = None  # NP: "it" / "them" (SPEC 8.4), resolved to `antecedent`
+    motion: str | None = None  # NP: "moving" / "still" (SPEC 8.4)
+    own_word: str | None = None  # PP: a preposition the model reads by its word too ("on", "for")
+    plural: bool = False  # NP: "the cones", "both boxes" (SPEC 8.4): every object that fits
+    count: int | None = None  # NP: a stated count ("the two chairs") that must match
     antecedent: int | None = None  # the NP a pronoun stands for (None: nothing named before it)
     distance: object = None  # PP: language.distance.StatedDistance of "within 1 m of X" (SPEC 8.1)
     referring: bool = False  # an NP that must pick exactly one object (SPEC section 5)
@@ -218,7 +222,7 @@ def analyse(tree: Phrase, classes: WordClasses) -> list[PhraseInfo]:
         if info.kind != "NP" or info.parent is None:
             continue
         par = infos[info.parent]
-        if par.label in ("VP", "PP"):
+        if par.label in ("VP", "PP") or par.label == "S":  # S: an introduced referent (SPEC 8.4)
             info.maximal = True
     def mark(i: int) -> None:
         info = infos[i]
@@ -245,7 +249,8 @@ def _resolve_pronouns(infos: list[PhraseInfo]) -> None:
             continue
         start = info.phrase.span[0]
         before = [i for i in infos if i.kind == "NP" and i.pronoun is None and i.phrase.span[1] <= start
-                  and (i.conjunction if info.pronoun == "them" else (i.referring and not i.conjunction))]
+                  and ((i.conjunction or i.plural) if info.pronoun == "them"
+                       else (i.referring and not i.conjunction and not i.plural))]
         if before:
             last_end = max(i.phrase.span[1] for i in before)
             outer = [i for i in before if i.phrase.span[1] == last_end]
@@ -290,9 +295,21 @@ def _language(info: PhraseInfo, infos: list[PhraseInfo], classes: WordClasses) -
             nt = classes.noun_type(w) if t.startswith("NN") else None
             part = classes.part(w) if t in ("NN", "PRP") else None
             size = classes.size(w) if t.startswith("JJ") else None
+            motion = (classes.lexicon.raw.get("motion_adjectives") or {}).get(w) if t == "JJ" else None
+            if motion in ("moving", "still"):  # narrows like a colour (np_features)
+                info.motion = motion
+                lang.append("color")
+                continue
+            if t == "CD" and w in classes.lexicon.counts():
+                info.count = classes.lexicon.counts()[w]
+                lang.append("count")
+                continue
             if nt is not None and part is None:
                 info.noun_type = nt
                 info.noun_word = w
+                if t == "NNS":
+                    info.plural = True
+                    lang.append("plural")
                 lang.append("noun=any" if nt == "*" else "noun=type")
             elif part is not None:
                 info.part = part
@@ -327,6 +344,10 @@ def _language(info: PhraseInfo, infos: list[PhraseInfo], classes: WordClasses) -
             lang += [f"w={w}" for w in words]
         else:
             lang.append(f"prep={rel}")
+            entry = (classes.lexicon.raw.get("prepositions") or {}).get(" ".join(words))
+            if isinstance(entry, dict) and entry.get("own_word"):  # "on", "for": a meaning of their own
+                info.own_word = " ".join(words)
+                lang += [f"pw={info.own_word}", f"prep={rel}&pw={info.own_word}"]
         if not any(k.kind == "NP" for k in kids):
             lang.append("no_np")
     elif info.kind == "VP":
@@ -354,6 +375,9 @@ def _language(info: PhraseInfo, infos: list[PhraseInfo], classes: WordClasses) -
         if set(words) & set(classes.lexicon.function_words("negation_particles")):  # SPEC 8.4 negated places
             lang += ["neg", f"v={v}&neg"]
         lang += [f"v={v}", f"sbar={s}", f"v={v}&sbar={s}", f"v={v}&obj={has_obj}"]
+        for k in kids:  # "put your hand on X" touches where "near X" does not: the verb reads the word
+            if k.kind == "PP" and k.own_word:
+                lang += [f"pw={k.own_word}", f"v={v}&pw={k.own_word}"]
         for k in kids:  # SPEC 8.1: which bound a stated distance gives depends on verb, clause, qualifier
             if k.kind == "PP" and k.distance is not None:
                 q = k.distance.qualifier or "none"
@@ -457,6 +481,7 @@ class WorldFeatures:
     region_relations: tuple[str, ...]
     regions: np.ndarray  # [relation, subject, landmark] -> subject's centre is in landmark's region
     props: dict[str, np.ndarray] = field(default_factory=dict)
+    moving: np.ndarray | None = None  # objects with a non-zero velocity (SPEC 8.4 "moving")
     pair_dist: np.ndarray | None = None  # [subject, landmark]: subject's centre to landmark's footprint (m)
     sectors: dict[str, np.ndarray] = field(default_factory=dict)  # SPEC 8.4 bearing sector -> objects in it
 
@@ -493,6 +518,7 @@ class WorldFeatures:
                            tuple(region_relations), regions)
         wf.props = {"area": area, "height": height, "distance": rdist}
         wf.pair_dist = dist
+        wf.moving = np.array([bool(np.hypot(*o.velocity[:2]) > 0) for o in objs], bool)
         # bearing of each centre in the robot's base frame at the start (degrees, CCW from +x)
         ryaw = float(world.robot_pose[2])
         rel = centers - rp[None, :]
@@ -525,6 +551,8 @@ def np_features(info: PhraseInfo, child_objects: np.ndarray, child_regions: Sequ
     color_ok = np.ones(n, bool)
     for c in info.colors:
         color_ok &= (wf.colors == c)
+    if info.motion is not None:  # SPEC 8.4: a non-zero velocity, or none
+        color_ok &= wf.moving if info.motion == "moving" else ~wf.moving
     if info.noun_type is not None:
         type_ok = np.ones(n, bool) if info.noun_type == "*" else (wf.types == info.noun_type)
         if info.noun_type != "*" and info.noun_word and info.referring and not info.sizes and not has_child_np:
@@ -537,7 +565,7 @@ def np_features(info: PhraseInfo, child_objects: np.ndarray, child_regions: Sequ
                 type_ok = named
         F[:n, _NP_T["type_agree"]] = type_ok
         F[:n, _NP_T["type_disagree"]] = ~type_ok
-    if info.colors:
+    if info.colors or info.motion:
         F[:n, _NP_T["color_agree"]] = color_ok
         F[:n, _NP_T["color_disagree"]] = ~color_ok
         if info.noun_type is not None:
@@ -576,7 +604,7 @@ def np_features(info: PhraseInfo, child_objects: np.ndarray, child_regions: Sequ
         if has_child_np:
             F[:n, _NP_T["in_child&sat_region"]] = child_objects[:n] & sat
             F[:n, _NP_T["in_child&not_sat_region"]] = child_objects[:n] & ~sat
-    if info.noun_type is not None or info.colors or has_child_np or len(child_regions):
+    if info.noun_type is not None or info.colors or info.motion or has_child_np or len(child_regions) or described:
         F[:n, _NP_T["narrowed"]] = narrowed
         if narrowed.sum() == 1:
             F[:n, _NP_T["unique_narrowed"]] = narrowed

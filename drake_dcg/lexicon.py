@@ -33,7 +33,8 @@ RELATIONS = ("near", "left", "right", "front", "back", "away")
 FUNCTION_SECTIONS = ("determiners", "instrument_prepositions", "subordinators", "conjunctions",
                      "relative_pronouns", "copulas", "possessives", "sequence_words",
                      "verb_particles", "source_prepositions", "infinitive_markers", "intensifiers",
-                     "pronouns", "negation_auxiliaries", "negation_particles")
+                     "pronouns", "negation_auxiliaries", "negation_particles", "serial_particles",
+                     "partitives")
 # Sections that are rules of the front end, not words a model learnt: an upgraded
 # saved lexicon takes the shipped ones (keeping rules of its own the shipped file lacks).
 RULE_SECTIONS = ("out_of_scope",)
@@ -102,6 +103,8 @@ class _Index:
     ignored: frozenset[str]
     vocatives: frozenset[str]
     wording: "Wording" = None  # round-2 sections (courtesy, distances), see `_wording`
+    plurals: dict = field(default_factory=dict)  # plural noun -> singular (SPEC 8.4)
+    counts: dict = field(default_factory=dict)  # count word -> number
 
 
 @dataclass(frozen=True)
@@ -119,13 +122,23 @@ class Lexicon:
     sources: tuple[str, ...] = ()
 
     def type_of_noun(self, word: str) -> str | None:
-        """The object type a noun names, '*' for any type, None if not a type noun."""
+        """The object type a noun names, '*' for any type, None if not a type noun (plurals too)."""
         for t in self.types.values():
             if word in t.words:
                 return t.name
         if word in self.any_type:
             return "*"
-        return None
+        singular = self.plurals().get(word)
+        return self.type_of_noun(singular) if singular else None
+
+    def plurals(self) -> dict[str, str]:
+        """Plural type nouns -> their singular (SPEC 8.4 "the cones"): the lexicon's `plurals`
+        section, else the regular English plural of every type noun."""
+        return self._index.plurals
+
+    def counts(self) -> dict[str, int]:
+        """Count words before a plural noun ("both", "two"): the lexicon's `counts` section."""
+        return self._index.counts
 
     def digest_source(self) -> dict[str, Any]:
         """The merged mapping, for saving beside a trained model."""
@@ -461,6 +474,28 @@ def _index(lex: Lexicon) -> _Index:
                                     tuple(" ".join(str(a).lower().split())
                                           for a in entry.get("unless_followed_by") or ())))
     wording = _wording(raw, where, tag)
+    given = {str(k).lower(): str(v).lower() for k, v in (raw.get("plurals") or {}).items()}
+    plurals: dict[str, str] = {}
+    for noun in [*(w for t in lex.types.values() for w in t.words), *lex.any_type]:
+        plural = given.get(noun) or (noun + "es" if noun.endswith(("s", "x", "ch", "sh")) else noun + "s")
+        plurals[plural] = noun
+        tag(plural, "NNS")
+    counts: dict[str, int] = {}
+    for w_, n_ in (raw.get("counts") or {}).items():
+        if isinstance(n_, bool) or not isinstance(n_, int) or n_ < 2:
+            raise LexiconError(f"{where}: counts.{w_}: a whole number of at least 2 expected, got {n_!r}")
+        counts[str(w_).lower()] = n_
+        tag(str(w_).lower(), "CD")
+    for w_ in (raw.get("motion_adjectives") or {}):  # SPEC 8.4 moving / still
+        tag(str(w_).lower(), "JJ")
+    for section in ("introducers", "intro_places"):  # SPEC 8.4 introducing sentences (language/bearing.py)
+        for phrase, tags_ in (raw.get(section) or {}).items():
+            words_ = str(phrase).lower().split()
+            tags_ = str(tags_).split()
+            if len(tags_) != len(words_):
+                raise LexiconError(f"{where}: {section}.{phrase}: {len(words_)} words but {len(tags_)} tags")
+            for x, t in zip(words_, tags_):
+                tag(x, str(t))
     for section in ("bearings", "landmark_superlatives"):  # SPEC 8.4 describing phrases (language/bearing.py)
         entries = raw.get(section) or {}
         if not isinstance(entries, dict):
@@ -473,7 +508,7 @@ def _index(lex: Lexicon) -> _Index:
     return _Index(tags={w: tuple(t) for w, t in tags.items()}, verbs=verbs, ing=ing, ing_base=ing_base,
                   phrasal=phrasal, adjectives=adjectives, parts=parts, prepositions=prepositions,
                   function=function, out_of_scope=tuple(rules), ignored=ignored, vocatives=vocatives,
-                  wording=wording)
+                  wording=wording, plurals=plurals, counts=counts)
 
 
 @dataclass(frozen=True)

@@ -137,18 +137,28 @@ INSTRUCTIONS = {
     "\t\n": ["empty"],
     "!!!": ["empty"],
     " ".join(["the"] * 41): ["41 words", "at most 40"],
-    "go to the red box 3 times": ['unknown word "3"', "word 6"],
-    "42": ['unknown word "42"'],
+    "go to the red box 3 times": ['"3"', "word 6", "without a unit"],  # SPEC 8.1
+    "42": ['"42"', "without a unit"],
     "florp the glorp": ['unknown word "florp"', "word 1"],
     "gehe zur roten Kiste": ['unknown word "gehe"'],
     "make me a sandwich": ['unknown word "make"'],
-    "go to it": ['unknown word "it"', "word 3"],
     "go to the red box with your elbow": ['unknown word "elbow"', "word 8"],
     "go": ['"go"', "ends too early"],
-    "the red box": ["cannot start with \"the\"", "begin with a verb"],
+    "the red box": ["ends too early", "begin with a verb"],  # SPEC 8.4: an opening NP may introduce a referent
     "go to the red box and": ["ends too early", '"go to the red box" alone'],
-    "don't touch the red box": ['"don\'t"', "not supported"],
+    "don't face the red box": ['"don\'t"', "not supported"],  # SPEC 8.4: other negations exit 2
 }
+# Grammatical, but nothing to ground (SPEC 8.4): exit 2 from the grounding commands.
+GROUND_ONLY = {
+    "go to it": ["'it'", "refers to nothing"],
+    "don't touch the red box": ["no goal understood"],
+}
+
+
+@pytest.mark.parametrize("text", sorted(GROUND_ONLY))
+def test_grammatical_instruction_with_nothing_to_ground_exits_2(capsys, text):
+    err = bad_input(capsys, ["ground", text], *GROUND_ONLY[text])
+    assert len(err.strip().splitlines()) == 1, err
 
 
 @pytest.mark.parametrize("command", ["parse", "ground"])

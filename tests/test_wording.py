@@ -260,3 +260,41 @@ def test_scene_says_what_each_object_can_be_called(world):
     called = ways_to_call(world)
     assert "the crate" in called["blue_crate"] and "the chair" in called["yellow_chair"]
     assert "the box on your right" in called["green_box"]
+
+
+# ---- plurals, motion, serial verbs, introducing sentences, more verbs ------------------------
+def test_plurals_and_counts():
+    yard = WorldModel.from_scene(load_scene(ROOT / "sdf" / "scenes" / "yard.yaml"))
+    m = load_model(default_model_dir())
+    want = {Constraint("proximity", "base", c, "path", "inverted") for c in ("orange_cone", "orange_cone_2")}
+    assert explicit(m, yard, "avoid the cones") == want
+    assert explicit(m, yard, "keep away from both cones") == want
+    with pytest.raises(GroundingError, match="not 3"):
+        m.ground("avoid the three cones", yard)
+
+
+def test_moving_and_still():
+    moving = WorldModel.from_scene(load_scene(ROOT / "sdf" / "scenes" / "moving.yaml"))
+    m = load_model(default_model_dir())
+    assert explicit(m, moving, "go to the moving box") == {
+        Constraint("proximity", "base", "blue_crate", "terminal", "active")}
+
+
+@pytest.mark.parametrize("text, want", [
+    ("go stand behind the red box", {Constraint("proximity", "base", "red_box", "terminal", "active"),
+                                     Constraint("half_plane_x", "base", "red_box", "terminal", "inverted")}),
+    ("see the red box? go touch it", {Constraint("contact", "gripper", "red_box", "terminal", "active")}),
+    ("there is a yellow chair over there. face it.", {Constraint("orientation", "base", "yellow_chair")}),
+    ("reach for the red box", {Constraint("proximity", "gripper", "red_box", "terminal", "active")}),
+    ("put your hand on the red box", {Constraint("contact", "gripper", "red_box", "terminal", "active")}),
+    ("turn your back to the red box", {Constraint("orientation", "base", "red_box", "terminal", "inverted")}),
+])
+def test_serial_verbs_openings_and_gripper_phrases(model, world, text, want):
+    assert explicit(model, world, text) == want
+
+
+def test_uncertain_readings_reach_the_json():
+    from drake_dcg.inference.result import Grounding
+
+    g = Grounding("x", (), (), None, None, 0.0, extra={"uncertain": [{"phrase": "x"}]})
+    assert g.to_json(WorldModel.from_scene(load_scene(SCENE)))["uncertain"] == [{"phrase": "x"}]

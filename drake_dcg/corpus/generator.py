@@ -203,8 +203,21 @@ def _fill(template: Template, world: WorldModel, rng: random.Random) -> tuple[li
     if len(names) < template.n_objects:
         return None
     for _ in range(30):
-        chosen = rng.sample(names, template.n_objects)
-        goals, mod = template.instantiate(chosen)
+        plural: tuple[str, ...] = ()
+        pool = names
+        if template.plural_slot is not None:  # every object of one type with two or more (SPEC 8.4)
+            by_type: dict[str, list[str]] = {}
+            for o in world.objects:
+                by_type.setdefault(o.type, []).append(o.name)
+            types = sorted(t for t, ns in by_type.items() if len(ns) >= 2)
+            if not types:
+                return None
+            plural = tuple(by_type[rng.choice(types)])
+            pool = [n for n in names if n not in plural]
+            if len(pool) < template.n_objects:
+                continue
+        chosen = rng.sample(pool, template.n_objects)
+        goals, mod = template.instantiate(chosen, plural)
         # Sides are redrawn outside the four single-side templates, so every side appears everywhere.
         if template.name not in SIDES:
             goals = [Goal(g.kind, g.targets, rng.choice(SIDES)) if g.side else g for g in goals]

@@ -61,7 +61,8 @@ class Grammar:
 
     def _near_prep(self, exclude_starts: tuple[str, ...] = ("the",)) -> str:
         """A 'near' preposition, weighted towards the common ones ("to", "near", "next to")."""
-        preps = self.words.preps_for("near", exclude_starts=exclude_starts)
+        # "for" and "on" name the gripper's goals ("reach for X", "put your hand on X", corpus/wording.py)
+        preps = self.words.preps_for("near", exclude_starts=(*exclude_starts, "for", "on"))
         weights = [_NEAR_WEIGHTS.get(p, 1.0) for p in preps]
         return self.rng.choices(preps, weights=weights, k=1)[0]
 
@@ -101,7 +102,7 @@ class Grammar:
             verb = "approach" if r.random() < 0.6 else self._verb("approach")
             return Node("VP", [w(verb, "VB"), self._pp(prep, self._np(xs), goal.side, xs)], "constraints", cons)
         if k == "go_away":
-            prep = r.choice(words.preps_for("far", exclude_starts=("clear",)))
+            prep = r.choice(words.preps_for("far", exclude_starts=("clear", "your")))
             verb = self._verb("go", _AWAY_VERBS)
             parts = [w(verb, "VB")]
             if r.random() < 0.15:  # "move yourself away from X": the base part, as the gripper's twin
@@ -148,7 +149,7 @@ class Grammar:
             parts = [w(self._verb("stay_away"), "VB"), self._np(xs), self._with_part("gripper")]
             return Node("VP", parts, "constraints", cons)
         if k == "gripper_away":  # move your hand away from X
-            prep = r.choice(words.preps_for("far", exclude_starts=("clear",)))
+            prep = r.choice(words.preps_for("far", exclude_starts=("clear", "your")))
             verb = self._verb("go", ("move", "get", "move"))
             parts = [w(verb, "VB"), self.d.part_np("gripper"), self._pp(prep, self._np(xs), "far", xs)]
             return Node("VP", parts, "constraints", cons)

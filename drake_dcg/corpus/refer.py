@@ -259,7 +259,37 @@ class Describer:
                       [{"relation": "near", "child": landmark}])
         return Node("NP", [inner, pp], "objects", [target])
 
+    def plural_np(self, targets: list[str]) -> Node | None:
+        """"the cones", "both cones", "the two cones": every object of one type (SPEC 8.4)."""
+        from drake_dcg.lexicon import load_lexicon
+
+        types = {self.world.object(t).type for t in targets}
+        if len(targets) < 2 or len(types) != 1:
+            return None
+        otype = types.pop()
+        if sorted(o.name for o in self.world.of_type(otype)) != sorted(targets):
+            return None
+        lex = load_lexicon()
+        singular = self.noun(otype)
+        plural = next((p for p, s_ in sorted(lex.plurals().items()) if s_ == singular), None)
+        if plural is None:
+            return None
+        counts = {n: w_ for w_, n in sorted(lex.counts().items(), reverse=True)}
+        r = self.rng.random()
+        if r < 0.55 or len(targets) not in counts:
+            parts = [w("the", "DT"), w(plural, "NNS")]
+        elif r < 0.8 and len(targets) == 2 and "both" in lex.counts():
+            parts = [w("both", "CD"), w(plural, "NNS")]
+        else:
+            word = next(w_ for w_, n in lex.counts().items() if n == len(targets) and w_ != "both")
+            parts = [w("the", "DT"), w(word, "CD"), w(plural, "NNS")]
+        return Node("NP", parts, "objects", list(targets))
+
     def conj_np(self, targets: list[str]) -> Node | None:
+        if len(targets) >= 2 and self.rng.random() < 0.8:
+            node = self.plural_np(targets)
+            if node is not None:
+                return node
         others = frozenset(targets)
         nodes = [self.np(t, avoid=others - {t}) for t in targets]
         if any(n is None for n in nodes):

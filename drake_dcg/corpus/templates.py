@@ -39,6 +39,9 @@ GOAL_KINDS.update({
     "touch_body": "touch X with your base / the robot / yourself (SPEC 8.4: contact(robot, X))",
     "face_away": "face away from X, turn away from X (orientation inverted)",
     "dont_near": "don't go near X, do not approach X (base away from X all along the path)",
+    "reach_for": "reach for X (SPEC 8.4: proximity(gripper, X, terminal, active))",
+    "approach_prep": "approach to / near / toward X (the base: only 'reach for' names the gripper)",
+    "hand_on": "put your hand / gripper on X (SPEC 8.4: touch X)",
     "dont_touch": "don't touch X (nothing beyond the implicit contact(robot, X, path, inverted))",
 })
 MODIFIER_KINDS.update({
@@ -134,6 +137,12 @@ def goal_constraints(goal: Goal) -> list[Constraint]:
             out.append(Constraint("contact", "robot", x, "terminal", "active"))
         elif k == "face_away":
             out.append(Constraint("orientation", "base", x, "terminal", "inverted"))
+        elif k == "approach_prep":
+            out.append(Constraint("proximity", "base", x, "terminal", "active"))
+        elif k == "reach_for":
+            out.append(Constraint("proximity", "gripper", x, "terminal", "active"))
+        elif k == "hand_on":
+            out.append(Constraint("contact", "gripper", x, "terminal", "active"))
         elif k == "dont_near":
             out.append(Constraint("proximity", "base", x, "path", "inverted"))
         elif k == "dont_touch":
@@ -184,16 +193,22 @@ class Template:
 
     @property
     def n_objects(self) -> int:
-        return sum(n for _, n, _ in self.goals) + (self.modifier_n if self.modifier else 0)
+        return sum(max(n, 0) for _, n, _ in self.goals) + (self.modifier_n if self.modifier else 0)
 
-    def instantiate(self, objects: list[str]) -> tuple[list[Goal], Goal | None]:
-        """Goals (and the modifier goal) with their slots filled in order."""
+    @property
+    def plural_slot(self) -> int | None:
+        """Index of the goal whose objects are a whole type (n = -1), None if there is none."""
+        return next((i for i, (_, n, _) in enumerate(self.goals) if n < 0), None)
+
+    def instantiate(self, objects: list[str], plural: tuple[str, ...] = ()) -> tuple[list[Goal], Goal | None]:
+        """Goals (and the modifier goal) with their slots filled in order; `plural` fills an n = -1 slot."""
         if len(objects) != self.n_objects:
             raise TemplateError(f"template '{self.name}' takes {self.n_objects} objects, got {len(objects)}")
         it = iter(objects)
         goals = []
         for kind, n, side in self.goals:  # n == 0: the previous goal's objects again (a pronoun, SPEC 8.4)
-            targets = goals[-1].targets if n == 0 and goals else tuple(next(it) for _ in range(n))
+            targets = goals[-1].targets if n == 0 and goals else tuple(plural) if n < 0 else \
+                tuple(next(it) for _ in range(n))
             goals.append(Goal(kind, targets, side))
         mod = Goal(self.modifier, tuple(next(it) for _ in range(self.modifier_n))) if self.modifier else None
         return goals, mod
@@ -249,9 +264,17 @@ TEMPLATES.update({t.name: t for t in [
     _t("face_while_near", ("face", 1, None), modifier="while_near", tags=("path",)),
     _t("near_and_dist_keep", ("go_near", 1, None), ("dist_keep", 1, None), tags=("distance", "vp_conjunction")),
     _t("dont_near", ("dont_near", 1, None), tags=("path", "negation")),
+    _t("reach_for", ("reach_for", 1, None)),
+    _t("approach_prep", ("approach_prep", 1, None)),
+    _t("hand_on", ("hand_on", 1, None)),
     _t("near_but_dont_near", ("go_near", 1, None), ("dont_near", 1, None), tags=("path", "negation")),
     _t("face_and_dont_near", ("face", 1, None), ("dont_near", 1, None), tags=("path", "negation")),
     _t("near_and_dont_touch", ("go_near", 1, None), ("dont_touch", 1, None), tags=("negation",)),
+    # plurals: n = -1 is every object of one type that has two or more (SPEC 8.4 "avoid the cones")
+    _t("avoid_plural", ("stay_away", -1, None), tags=("path", "plural")),
+    _t("near_and_avoid_plural", ("go_near", 1, None), ("stay_away", -1, None), tags=("path", "plural")),
+    _t("near_plural", ("go_near", -1, None), tags=("plural",)),
+    _t("face_and_avoid_plural", ("face", 1, None), ("stay_away", -1, None), tags=("path", "plural")),
     # pronouns: the second goal is about the first one's object ("go to the red box and touch it")
     _t("near_and_touch_it", ("go_near", 1, None), ("touch", 0, None), tags=("vp_conjunction", "pronoun")),
     _t("near_and_face_it", ("go_near", 1, None), ("face", 0, None), tags=("vp_conjunction", "pronoun")),
@@ -275,6 +298,7 @@ CORPUS_B_WEIGHTS: dict[str, float] = {
     # round 2 (SPEC 8.1, 8.4)
     "dist_go": 2.0, "dist_gripper": 0.8, "dist_keep": 0.6, "near_while_dist": 0.8, "touch_body": 0.6,
     "face_away": 0.8, "near_while_near": 0.7, "face_while_near": 0.3, "near_and_dist_keep": 0.3,
-    "dont_near": 0.5, "near_but_dont_near": 0.8, "face_and_dont_near": 0.3, "near_and_dont_touch": 0.4,
+    "avoid_plural": 0.4, "near_and_avoid_plural": 0.6, "near_plural": 0.3, "face_and_avoid_plural": 0.2,
+    "reach_for": 0.6, "approach_prep": 0.5, "hand_on": 0.6, "dont_near": 0.5, "near_but_dont_near": 0.8, "face_and_dont_near": 0.3, "near_and_dont_touch": 0.4,
     "near_and_touch_it": 0.8, "near_and_face_it": 0.5, "face_and_approach_it": 0.3, "near_two_and_face_them": 0.2,
 }

@@ -63,6 +63,15 @@ def vp(g, goal: Goal) -> Node | None:
         frame_np = g.d.part_np("base")
         return Node("VP", [w(verb, "VB"), g._np(xs), Node("PP", [w("with", "IN"), frame_np], "regions", [])],
                     "constraints", cons)
+    if k == "approach_prep":  # the base, like "approach X": keeps "reach for X" the gripper's own
+        verb = g._verb("approach")
+        return Node("VP", [w(verb, "VB"), g._pp(g._near_prep(("the",)), g._np(xs), "near", xs)], "constraints", cons)
+    if k == "reach_for":
+        return Node("VP", [w("reach", "VB"), g._pp("for", g._np(xs), "near", xs)], "constraints", cons)
+    if k == "hand_on":
+        verb = r.choice(["put", "put", "place", "lay"] if _known(("lay",)) else ["put", "put", "place"])
+        return Node("VP", [w(verb, "VB"), g.d.part_np("gripper"), g._pp("on", g._np(xs), "near", xs)],
+                    "constraints", cons)
     if k in ("dont_near", "dont_touch"):
         neg = r.choice([[w("do", "MD"), w("n't", "RB")], [w("do", "MD"), w("n't", "RB")], [w("do", "MD"), w("not", "RB")],
                         [w("never", "RB")]])
@@ -76,8 +85,9 @@ def vp(g, goal: Goal) -> Node | None:
         prep = r.choice(["near", "near", "close to", "next to", "near to", "by"])
         return Node("VP", [*neg, w(verb, "VB"), g._pp(prep, g._np(xs), "near", xs)], "constraints", cons)
     if k == "face_away":
-        verb = r.choice(["face", "face", "turn", "look"])
-        return Node("VP", [w(verb, "VB"), g._pp("away from", g._np(xs), "far", xs)], "constraints", cons)
+        verb = r.choice(["face", "face", "turn", "look", "turn"])
+        prep = "your back to" if verb == "turn" and r.random() < 0.4 else "away from"
+        return Node("VP", [w(verb, "VB"), g._pp(prep, g._np(xs), "far", xs)], "constraints", cons)
     return None
 
 

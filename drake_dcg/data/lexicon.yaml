@@ -194,6 +194,11 @@ prepositions:
   next to:         {tags: [JJ, TO], relation: near}
   close to:        {tags: [RB, TO], relation: near}
   over to:         {tags: [RB, TO], relation: near}   # SPEC 8.4: "drive over to X", "go up to X"
+  # own_word: the model also sees the word itself, since its meaning differs from the relation's
+  # other prepositions ("put your hand on X" touches, "put your hand near X" does not)
+  for:             {tags: [IN], relation: near, own_word: true}  # SPEC 8.4: "reach for X" (the gripper)
+  "on":            {tags: [IN], relation: near, own_word: true}  # SPEC 8.4: "put your hand on X" = touch X
+  your back to:    {tags: [PRP$, NN, TO], relation: away}  # SPEC 8.4: "turn your back to X" = face away
   up to:           {tags: [RB, TO], relation: near}
   the left side of:     {tags: [DT, NN, NN, IN], relation: left}    # SPEC 8.4: "side of"
   the right side of:    {tags: [DT, NN, NN, IN], relation: right}
@@ -401,3 +406,22 @@ landmark_superlatives:
   furthest from: max
   farther from: max
   further from: max
+
+# Serial verbs and introducing sentences (SPEC 8.4): "reach out and touch X"; "see the green
+# cone? go touch it", "there is a white chair over there. face it."
+serial_particles: {out: RP}
+# phrase: its tags, one per word, in one string (a string: lexicon merging unites lists)
+introducers: {see: VB, look: VB, notice: VB, "there is": EX VBZ, "there 's": EX VBZ,
+              "do you see": VBP PRP VB, "you see": PRP VB}
+intro_places: {"over there": RB RB, "there": RB, "here": RB}
+
+# Plurals and counts (SPEC 8.4): "the cones", "both boxes", "the two chairs" are every object
+# that fits (a stated count must match). Plurals are regular unless listed here.
+plurals: {}
+counts: {both: 2, two: 2, three: 3, four: 4, five: 5}
+
+# Motion (SPEC 8.4): "the moving box" has a non-zero velocity, "the still / stationary box" not.
+motion_adjectives: {moving: moving, still: still, stationary: still}
+
+# Comparatives over a plural (SPEC 8.4): "the taller of the two chairs".
+partitives: {of: IN}

@@ -11,6 +11,7 @@ model like every other describing phrase.
 from __future__ import annotations
 
 from drake_dcg.language.phrase import Phrase
+from drake_dcg.language.preterminals import Preterminals
 from drake_dcg.lexicon import Lexicon
 
 SECTORS = ("front", "back", "left", "right")
@@ -31,24 +32,23 @@ def landmark_superlatives(lex: Lexicon) -> dict[tuple[str, ...], str]:
 
 def lexical_rules(lex: Lexicon, quote) -> tuple[list[tuple[str, str, float]], dict[str, str]]:
     """_BEARING (a whole robot-relative place) and _LMSUP (a landmark superlative head)."""
-    rules: list[tuple[str, str, float]] = []
-    tag_of: dict[str, str] = {}
-    pre_of: dict[tuple[str, str], str] = {}
+    make = Preterminals("tb", quote)
+    rules = make.rules
 
     def pre(word: str) -> str:
-        tag = tag_for(word)
-        if (word, tag) not in pre_of:
-            name = f"tb{len(pre_of)}"
-            pre_of[(word, tag)] = name
-            tag_of[name] = tag
-            rules.append((name, quote(word), 1.0))
-        return pre_of[(word, tag)]
+        return make(word, tag_for(word))
 
     for words in bearings(lex):
         rules.append(("_BEARING", " ".join(pre(x) for x in words), 1.0))
+    # introducing sentences (lexicon `introducers`, `intro_places`: phrase -> one tag per word)
+    for section, lhs in (("introducers", "_INTRO"), ("intro_places", "_THERE")):
+        for phrase, tags in (lex.raw.get(section) or {}).items():
+            words = str(phrase).lower().split()
+            tags = str(tags).split()
+            rules.append((lhs, " ".join(make(x, str(t)) for x, t in zip(words, tags)), 1.0))
     for words in landmark_superlatives(lex):
         rules.append(("_LMSUP", " ".join(pre(x) for x in words), 1.0))
-    return rules, tag_of
+    return rules, make.tag_of
 
 
 def tag_for(word: str) -> str:

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 from drake_dcg.language.normalize import NUMBER_TERMINAL, is_number, metres
 from drake_dcg.language.phrase import Phrase
+from drake_dcg.language.preterminals import Preterminals
 from drake_dcg.lexicon import Lexicon
 
 ABOUT_M = 0.25  # SPEC 8.1: "about D" is D + 0.25 and, when D > 0.3, D - 0.25
@@ -22,17 +23,8 @@ ABOUT_M = 0.25  # SPEC 8.1: "about D" is D + 0.25 and, when D > 0.3, D - 0.25
 def lexical_rules(lex: Lexicon, quote) -> tuple[list[tuple[str, str, float]], dict[str, str]]:
     """Rules for _DQ (qualifier before), _DQA (after: "or more"), _NUM, _UNIT, _DPREP."""
     w = lex.wording()
-    rules: list[tuple[str, str, float]] = []
-    tag_of: dict[str, str] = {}
-    pre_of: dict[tuple[str, str], str] = {}
-
-    def pre(word: str, tag: str) -> str:
-        if (word, tag) not in pre_of:
-            name = f"td{len(pre_of)}"
-            pre_of[(word, tag)] = name
-            tag_of[name] = tag
-            rules.append((name, quote(word), 1.0))
-        return pre_of[(word, tag)]
+    pre = Preterminals("td", quote)
+    rules = pre.rules
 
     after = {("or", "more")}
     for words in w.qualifiers:
@@ -44,7 +36,7 @@ def lexical_rules(lex: Lexicon, quote) -> tuple[list[tuple[str, str, float]], di
         rules.append(("_UNIT", pre(unit, "NN"), 1.0))
     for words, tags in w.distance_prepositions.items():
         rules.append(("_DPREP", " ".join(pre(x, t) for x, t in zip(words, tags)), 1.0))
-    return rules, tag_of
+    return rules, pre.tag_of
 
 
 @dataclass(frozen=True)

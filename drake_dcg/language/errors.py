@@ -43,13 +43,13 @@ class UnknownWordError(InstructionError):
 
         def one(w: str, pos: int, sug: str | None) -> str:
             hint = f' (did you mean "{sug}"?)' if sug else ""
-            return f'"{w}" at word {pos + 1}{hint}'
+            return f'unknown word "{w}" at word {pos + 1}{hint}'
 
         if len(self.unknown) == 1:
             hint = f'; did you mean "{suggestion}"?' if suggestion else ""
             head = f'unknown word "{word}" at word {position + 1}{where}{hint}'
         else:
-            head = f"unknown words{where}: " + ", ".join(one(*u) for u in self.unknown)
+            head = "; ".join(one(*u) for u in self.unknown) + (f" (in \"{instruction}\")" if instruction else "")
         super().__init__(f"{head} (new words can be added with a lexicon file, see DRAKE_DCG_LEXICON)")
 
 

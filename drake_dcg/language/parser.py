@@ -108,6 +108,9 @@ def _lexical_rules(lex: Lexicon) -> tuple[list[tuple[str, str, float]], dict[str
             rules.append((name, pre, float(len(words))))
             rules.extend((pre, _quote(w), 1.0) for w in words)
 
+    role("_OBJS", {w: "NNS" for w in lex.plurals()})  # SPEC 8.4 plurals
+    role("_COUNT", {w: "CD" for w in lex.counts()})
+    role("_MOTION", {str(w).lower(): "JJ" for w in (lex.raw.get("motion_adjectives") or {})})
     objects = {w: "NN" for t in lex.types.values() for w in t.words}
     objects.update({w: "NN" for w in lex.any_type})
     parts = lex.robot_parts()
@@ -128,7 +131,8 @@ def _lexical_rules(lex: Lexicon) -> tuple[list[tuple[str, str, float]], dict[str
                           ("_AND", "conjunctions"), ("_REL", "relative_pronouns"), ("_IS", "copulas"),
                           ("_POS", "possessives"), ("_PRT", "verb_particles"), ("_FROM", "source_prepositions"),
                           ("_INF", "infinitive_markers"), ("_INT", "intensifiers"), ("_PRON", "pronouns"),
-                          ("_DOAUX", "negation_auxiliaries"), ("_NOTP", "negation_particles")):
+                          ("_DOAUX", "negation_auxiliaries"), ("_NOTP", "negation_particles"),
+                          ("_PRTO", "serial_particles"), ("_OF", "partitives")):
         role(name, lex.function_words(section))
     word_pre: dict[tuple[str, str], str] = {}
     for prep in lex.prepositions():
@@ -246,7 +250,7 @@ def _suggest(word: str, lex: Lexicon) -> str | None:
     allowed = 1 if len(word) <= 5 else 2
     best: tuple[int, str] | None = None
     for cand in sorted(lex.all_words()):
-        if abs(len(cand) - len(word)) > allowed or not cand.isalpha():
+        if abs(len(cand) - len(word)) > allowed or not cand.isalpha() or len(cand) < 2:
             continue
         d = nltk.edit_distance(word, cand, transpositions=True)
         if d <= allowed and (best is None or d < best[0]):
@@ -369,8 +373,16 @@ def _diagnose(words: list[str], index: list[int], grammar: Grammar) -> Unparseab
             msg = (f'"{text}" is not an instruction the grammar accepts: it cannot start with "{words[0]}"; '
                    f'begin with a verb, e.g. "go to the red box"')
         return UnparseableError(msg, pos, prefix)
+    verbless = "" if any(t in ("VB", "VBG") for w in words for t in grammar_tags(w, grammar)) else \
+        '; begin with a verb, e.g. "go to the red box"'
     return UnparseableError(f'"{text}" is not an instruction the grammar accepts: it ends too early '
-                            f'(after "{words[-1]}" something is missing){done}', None, prefix)
+                            f'(after "{words[-1]}" something is missing){done}{verbless}', None, prefix)
+
+
+def grammar_tags(word: str, grammar: Grammar) -> set[str]:
+    """The tags the grammar's lexical rules give `word`."""
+    return {grammar.tag_of.get(p.lhs().symbol(), "") for p in grammar.pcfg.productions()
+            if p.is_lexical() and p.rhs() == (word,)}
 
 
 # --------------------------------------------------------------------------- public API
