@@ -502,7 +502,8 @@ def _index(lex: Lexicon) -> _Index:
             raise LexiconError(f"{where}: {section}: a mapping of phrase: value expected")
         for phrase in entries:
             for x in str(phrase).lower().split():
-                tag(x, "IN")
+                if x not in tags:  # known words keep their own tags ("to", "the", "your")
+                    tag(x, "IN")
     ignored = frozenset(_words_of(where, "ignored_words", raw.get("ignored_words") or []))
     vocatives = frozenset(_words_of(where, "vocatives", raw.get("vocatives") or []))
     return _Index(tags={w: tuple(t) for w, t in tags.items()}, verbs=verbs, ing=ing, ing_base=ing_base,

@@ -158,7 +158,9 @@ def test_a_low_probability_grounding_is_reported_with_its_alternatives(capsys, m
     assert g.extra["uncertain"]
     assert set(g.extra["uncertain"][0]["values"]) == {"active", "inverted", "inactive"}
     assert main(["ground", "go to the green box"]) == 0
-    assert "unsure: " in capsys.readouterr().out
+    assert "unsure: " in capsys.readouterr().err  # issue 11: doubt goes to stderr
+    assert main(["ground", "go to the green box", "-q"]) == 0
+    assert "unsure: " in capsys.readouterr().err  # ... also with -q
 
 
 def test_bench_parse_prints_its_figures(capsys):

@@ -123,7 +123,9 @@ def test_goal_noun_phrases_pick_one_object(corpus_b):
             inner = [b for b in nps if b is not a and a["span"][0] <= b["span"][0] and b["span"][1] <= a["span"][1]]
             outer = [b for b in nps if b is not a and b["span"][0] <= a["span"][0] and a["span"][1] <= b["span"][1]]
             conj = len(a["objects"]) > 1 and len(inner) >= 2
-            if not outer and not conj:
+            plural = any(t.endswith("s") and not t.endswith("ss") for t in [ex["instruction"].split()[a["span"][1] - 1]]) \
+                and len(a["objects"]) > 1  # SPEC 8.4 plurals: "the cones" is every cone
+            if not outer and not conj and not plural:
                 assert len(a["objects"]) == 1, (ex["instruction"], a)
 
 

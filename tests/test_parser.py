@@ -289,7 +289,7 @@ def test_unknown_word_names_word_position_and_suggestion():
     ("stop", "stop", "stopping"),
     ("halt now", "halt", "stopping"),
     ("wait for the ball", "wait", "stopping"),
-    ("don't touch the box", "don't", "negated"),
+    ("don't face the box", "don't", "negated"),
     ("go forward", "forward", "moving without a landmark"),
     ("face left", "face left", "turning without a landmark"),
     ("go back", "go back", "moving back without a landmark"),
@@ -317,10 +317,10 @@ def test_too_long():
 
 @pytest.mark.parametrize("instruction, position, fragment", [
     ("go the to box", 2, '"to" (word 3) cannot follow "go the"'),
-    ("the box", 0, 'cannot start with "the"'),
+    ("the box", None, "begin with a verb"),  # SPEC 8.4: an opening NP may introduce a referent
     ("go to the box near", None, "ends too early"),
     ("go to the red", None, "ends too early"),
-    ("box go to the", 0, 'cannot start with "box"'),
+    ("box go to the", None, "ends too early"),
 ])
 def test_unparseable_says_where(instruction, position, fragment):
     with pytest.raises(UnparseableError) as e:
@@ -499,8 +499,6 @@ def test_back_and_right_without_a_place_stay_out_of_scope(instruction, phrase):
 
 @pytest.mark.parametrize("instruction, word", [
     ("go between the box and the chair", "between"),
-    ("go to the box on the left", "on"),
-    ("go to the red box nearest to you", "you"),
 ])
 def test_words_outside_spec_section_3_are_unknown(instruction, word):
     with pytest.raises(UnknownWordError) as e:
@@ -508,11 +506,10 @@ def test_words_outside_spec_section_3_are_unknown(instruction, word):
     assert e.value.word == word
 
 
-def test_closest_to_a_landmark_is_not_a_referring_expression():
-    # SPEC: "closest" is the distance from the robot; "the box closest to the table" has no SPEC meaning
-    with pytest.raises(UnparseableError) as e:
-        parse("go to the box closest to the table")
-    assert e.value.prefix == "go to the box"
+def test_closest_to_a_landmark_is_a_describing_phrase():
+    # SPEC 8.4: "the box closest to the table" is the box nearest the table's footprint
+    tree = parse("go to the box closest to the table")[0]
+    assert "(PP (JJS closest) (TO to) (NP (DT the) (NN table)))" in tree.bracketed()
     assert parse("go to the closest box")[0].bracketed() == \
         "(S (VP (VB go) (PP (TO to) (NP (DT the) (JJS closest) (NN box)))))"
 

@@ -102,6 +102,9 @@ def test_every_sentence_of_the_grammar_parses_back_to_its_tree(seed):
     try:
         trees = parse(" ".join(words), k=50)
     except OutOfScopeError as e:  # "turn near the box", "face back to the box": turning without a landmark
+        if e.what == "negated commands":  # SPEC 8.4: only go / approach / touch verbs may be negated
+            assert e.phrase in ("don't", "do not", "never", "not"), (words, e.phrase)
+            return
         if e.what == "picking up or carrying objects":  # a put verb with a scene object (language/scope.py)
             assert LEX.verb_meaning(e.phrase.split()[0]) == "put", (words, e.phrase)
             return

@@ -6,7 +6,7 @@ format_version: 1
 # Release of the shipped word lists. A model saves the lexicon it was trained
 # with; one saved from an older release is upgraded on load with this file's
 # newer words and rules (drake_dcg.lexicon.from_mapping).
-lexicon_version: 2
+lexicon_version: 3   # 3: round-2 wording (SPEC 8.1, 8.4): new sections and scope rules
 
 # Object types: the nouns that name them, the default size (x, y, z in m) used
 # when a scene gives none, and the collision/visual shape of the generated SDF
@@ -278,8 +278,12 @@ out_of_scope:
     unless_followed_by: [to, toward, towards]
   - what: moving without a landmark
     say: name a place relative to an object (e.g. "go to the left of the table" or "move behind the chair")
-    phrases: [forward, forwards, backward, backwards, ahead, straight, around, clockwise, counterclockwise,
+    phrases: [forward, forwards, backward, backwards, straight, around, clockwise, counterclockwise,
               go left, move left, drive left]
+  - what: moving without a landmark
+    say: name a place relative to an object (e.g. "go to the left of the table" or "move behind the chair")
+    phrases: [ahead]
+    unless_followed_by: [of]    # SPEC 8.4: "the box ahead of you"
   - what: moving without a landmark
     say: name a place relative to an object (e.g. "go to the right of the table" or "move right next to the chair")
     phrases: [go right, move right, drive right]
