@@ -236,7 +236,23 @@ def analyse(tree: Phrase, classes: WordClasses) -> list[PhraseInfo]:
         if info.maximal:
             mark(info.index)
     _resolve_pronouns(infos)
+    _resolve_one(infos, classes)
     return infos
+
+
+def _resolve_one(infos: list[PhraseInfo], classes: WordClasses) -> None:
+    """SPEC 8.4: "one" after describing words has the type of the object phrase before it
+    ("the red box ... the blue one"), or any type when there is none ("face the blue one")."""
+    ones = set(classes.lexicon.function_words("one_nouns"))
+    for info in infos:
+        if info.kind != "NP" or info.noun_type is not None or not ones & set(info.phrase.words):
+            continue
+        start = info.phrase.span[0]
+        before = [i for i in infos if i.kind == "NP" and i.noun_type not in (None, "*")
+                  and i.phrase.span[1] <= start]
+        info.noun_type = max(before, key=lambda i: i.phrase.span[1]).noun_type if before else "*"
+        info.lang = tuple(dict.fromkeys((*[f for f in info.lang if f != "w=one"],
+                                         "noun=any" if info.noun_type == "*" else "noun=type")))
 
 
 def _resolve_pronouns(infos: list[PhraseInfo]) -> None:
@@ -287,7 +303,7 @@ def _language(info: PhraseInfo, infos: list[PhraseInfo], classes: WordClasses) -
     if "CC" in tags:
         info.conjunction = True
         lang.append("cc")
-    if info.kind == "NP" and tags == ("PRP",) and classes.lexicon.function_words("pronouns").get(words[0]):
+    if info.kind == "NP" and tags == ("PRP",) and words[0] in classes.lexicon.function_words("pronouns"):
         info.pronoun = words[0]
         lang.append(f"pron={words[0]}")
     elif info.kind == "NP":

@@ -34,7 +34,7 @@ FUNCTION_SECTIONS = ("determiners", "instrument_prepositions", "subordinators", 
                      "relative_pronouns", "copulas", "possessives", "sequence_words",
                      "verb_particles", "source_prepositions", "infinitive_markers", "intensifiers",
                      "pronouns", "negation_auxiliaries", "negation_particles", "serial_particles",
-                     "partitives")
+                     "partitives", "one_nouns")
 # Sections that are rules of the front end, not words a model learnt: an upgraded
 # saved lexicon takes the shipped ones (keeping rules of its own the shipped file lacks).
 RULE_SECTIONS = ("out_of_scope",)

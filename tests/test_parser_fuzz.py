@@ -35,8 +35,9 @@ def _check(instruction: str) -> list[Phrase] | None:
     if trees is not None:
         assert 1 <= len(trees) <= 5
         for t in trees:
-            assert t.label == "S" and [c.label for c in t.children] == ["VP"]
-            assert t.bracketed().startswith("(S (VP ")
+            # SPEC 8.4: an opening NP may introduce a referent ("see the cone? go touch it")
+            assert t.label == "S" and [c.label for c in t.children] in (["VP"], ["NP", "VP"])
+            assert t.bracketed().startswith("(S (")
     return trees
 
 

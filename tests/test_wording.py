@@ -298,3 +298,14 @@ def test_uncertain_readings_reach_the_json():
 
     g = Grounding("x", (), (), None, None, 0.0, extra={"uncertain": [{"phrase": "x"}]})
     assert g.to_json(WorldModel.from_scene(load_scene(SCENE)))["uncertain"] == [{"phrase": "x"}]
+
+
+@pytest.mark.parametrize("text, want", [
+    ("face the blue one", {Constraint("orientation", "base", "blue_crate")}),  # any type: the blue object
+    ("go to the red box and touch the blue one", {Constraint("proximity", "base", "red_box"),
+                                                  Constraint("contact", "gripper", "blue_crate")}),
+    ("go to the red box and touch that", {Constraint("proximity", "base", "red_box"),
+                                          Constraint("contact", "gripper", "red_box")}),
+])
+def test_one_and_that(model, world, text, want):
+    assert explicit(model, world, text) == want

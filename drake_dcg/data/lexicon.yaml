@@ -374,7 +374,10 @@ distance_prepositions:
 
 # Pronouns standing for an object named before them (SPEC 8.4): "go to the red box and touch
 # it" (the object named last), "them" (the objects of the last conjoined noun phrase).
-pronouns: {it: PRP, them: PRP}
+pronouns: {it: PRP, them: PRP, that: PRP}
+# "one" after describing words takes the type of the object phrase before it ("go to the red
+# box, then the blue one"), or any type when there is none ("face the blue one").
+one_nouns: {one: NN}
 
 # Negated places (SPEC 8.4): "don't / do not / never" before a go, approach or touch verb.
 negation_auxiliaries: {do: MD}

@@ -132,7 +132,8 @@ def _lexical_rules(lex: Lexicon) -> tuple[list[tuple[str, str, float]], dict[str
                           ("_POS", "possessives"), ("_PRT", "verb_particles"), ("_FROM", "source_prepositions"),
                           ("_INF", "infinitive_markers"), ("_INT", "intensifiers"), ("_PRON", "pronouns"),
                           ("_DOAUX", "negation_auxiliaries"), ("_NOTP", "negation_particles"),
-                          ("_PRTO", "serial_particles"), ("_OF", "partitives")):
+                          ("_PRTO", "serial_particles"), ("_OF", "partitives"),
+                          ("_ONE", "one_nouns")):
         role(name, lex.function_words(section))
     word_pre: dict[tuple[str, str], str] = {}
     for prep in lex.prepositions():
