@@ -34,15 +34,34 @@ def _starts(pairs: list[Pair], i: int, phrase: tuple[str, ...]) -> bool:
     return tuple(t for _, t in pairs[i:i + len(phrase)]) == phrase
 
 
+_ORDERED: dict[int, tuple] = {}
+
+
+def _ordered(lex: Lexicon) -> tuple:
+    """The courtesy and number phrases longest first, and the first words of each list (once per lexicon)."""
+    w = lex.wording()
+    key = id(w)
+    if key not in _ORDERED:
+        if len(_ORDERED) > 16:
+            _ORDERED.clear()
+        by_len = lambda ps: tuple(sorted(ps, key=len, reverse=True))  # noqa: E731
+        _ORDERED[key] = (w, by_len(w.courtesy_leading), by_len(w.courtesy_trailing), by_len(w.courtesy_anywhere),
+                         tuple(sorted(w.numbers.items(), key=lambda kv: -len(kv[0]))),
+                         frozenset(p[0] for p in w.courtesy_leading), frozenset(p[-1] for p in w.courtesy_trailing),
+                         frozenset(p[0] for p in w.courtesy_anywhere), frozenset(p[0] for p in w.numbers))
+    return _ORDERED[key][1:]
+
+
 def drop_courtesy(pairs: list[Pair], lex: Lexicon) -> list[Pair]:
     """Pairs without the lexicon's courtesy phrases (leading ones at the start, repeatedly;
     trailing ones at the end; the rest anywhere). "would you mind going" keeps "go"."""
     w = lex.wording()
+    leading, trailing, anywhere, _, lead_first, trail_last, any_first, _ = _ordered(lex)
     out = list(pairs)
     changed = True
     while changed and out:
         changed = False
-        for phrase in sorted(w.courtesy_leading, key=len, reverse=True):
+        for phrase in (leading if out[0][1] in lead_first else ()):
             if len(out) > len(phrase) and _starts(out, 0, phrase):
                 after_ing = phrase in w.before_ing
                 out = out[len(phrase):]
@@ -52,17 +71,17 @@ def drop_courtesy(pairs: list[Pair], lex: Lexicon) -> list[Pair]:
                         out[0] = (out[0][0], base)
                 changed = True
                 break
-        for phrase in sorted(w.courtesy_trailing, key=len, reverse=True):
+        for phrase in (trailing if out and out[-1][1] in trail_last else ()):
             n = len(phrase)
             if len(out) > n and _starts(out, len(out) - n, phrase):
                 out = out[:-n]
                 changed = True
                 break
-    anywhere = sorted(w.courtesy_anywhere, key=len, reverse=True)
     kept: list[Pair] = []
     i = 0
     while i < len(out):
-        hit = next((p for p in anywhere if _starts(out, i, p) and len(out) > len(p)), None)
+        hit = None if out[i][1] not in any_first else \
+            next((p for p in anywhere if _starts(out, i, p) and len(out) > len(p)), None)
         if hit is not None:
             i += len(hit)
             continue
@@ -84,9 +103,9 @@ def read_numbers(pairs: list[Pair], lex: Lexicon) -> list[Pair]:
             split.append((pos, tok))
     out: list[Pair] = []
     i = 0
-    words = sorted(w.numbers.items(), key=lambda kv: -len(kv[0]))
+    _, _, _, words, _, _, _, num_first = _ordered(lex)
     while i < len(split):
-        for phrase, value in words:
+        for phrase, value in (words if split[i][1] in num_first else ()):
             n = len(phrase)
             if _starts(split, i, phrase) and i + n < len(split) and split[i + n][1] in w.units:
                 out.append((split[i][0], f"{value:g}"))
