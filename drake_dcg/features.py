@@ -30,6 +30,8 @@ import numpy as np
 import scipy.sparse as sp
 
 from drake_dcg import spatial
+from drake_dcg.language.bearing import bearing_of, superlative_of
+from drake_dcg.language.distance import stated_distance
 from drake_dcg.language.phrase import Phrase
 from drake_dcg.lexicon import Lexicon
 from drake_dcg.world import FAR_M, NEAR_M, WorldModel
@@ -162,6 +164,7 @@ class PhraseInfo:
     lang: tuple[str, ...] = ()
     # NP
     noun_type: str | None = None  # a type, '*' (any type) or None
+    noun_word: str | None = None  # the type noun as written ("crate"): names settle types (SPEC 8.4)
     colors: tuple[str, ...] = ()
     sizes: tuple[tuple[str, str], ...] = ()
     part: str | None = None
@@ -171,6 +174,15 @@ class PhraseInfo:
     # VP
     meaning: str | None = None
     sbar: str | None = None  # while | without | None
+    bearing: str | None = None  # PP: robot-relative sector ("on your right" -> right, SPEC 8.4)
+    lm_superlative: str | None = None  # PP: "nearest the table" -> min, "farthest from" -> max
+    pronoun: str | None = None  # NP: "it" / "them" (SPEC 8.4), resolved to `antecedent`
+    motion: str | None = None  # NP: "moving" / "still" (SPEC 8.4)
+    own_word: str | None = None  # PP: a preposition the model reads by its word too ("on", "for")
+    plural: bool = False  # NP: "the cones", "both boxes" (SPEC 8.4): every object that fits
+    count: int | None = None  # NP: a stated count ("the two chairs") that must match
+    antecedent: int | None = None  # the NP a pronoun stands for (None: nothing named before it)
+    distance: object = None  # PP: language.distance.StatedDistance of "within 1 m of X" (SPEC 8.1)
     referring: bool = False  # an NP that must pick exactly one object (SPEC section 5)
     maximal: bool = False  # an NP that is an argument of a VP or PP
 
@@ -211,7 +223,7 @@ def analyse(tree: Phrase, classes: WordClasses) -> list[PhraseInfo]:
         if info.kind != "NP" or info.parent is None:
             continue
         par = infos[info.parent]
-        if par.label in ("VP", "PP"):
+        if par.label in ("VP", "PP") or par.label == "S":  # S: an introduced referent (SPEC 8.4)
             info.maximal = True
     def mark(i: int) -> None:
         info = infos[i]
@@ -224,7 +236,43 @@ def analyse(tree: Phrase, classes: WordClasses) -> list[PhraseInfo]:
     for info in infos:
         if info.maximal:
             mark(info.index)
+    _resolve_pronouns(infos)
+    _resolve_one(infos, classes)
     return infos
+
+
+def _resolve_one(infos: list[PhraseInfo], classes: WordClasses) -> None:
+    """SPEC 8.4: "one" after describing words has the type of the object phrase before it
+    ("the red box ... the blue one"), or any type when there is none ("face the blue one")."""
+    ones = set(classes.lexicon.function_words("one_nouns"))
+    for info in infos:
+        if info.kind != "NP" or info.noun_type is not None or not ones & set(info.phrase.words):
+            continue
+        start = info.phrase.span[0]
+        before = [i for i in infos if i.kind == "NP" and i.noun_type not in (None, "*")
+                  and i.phrase.span[1] <= start]
+        info.noun_type = max(before, key=lambda i: i.phrase.span[1]).noun_type if before else "*"
+        info.lang = tuple(dict.fromkeys((*[f for f in info.lang if f != "w=one"],
+                                         "noun=any" if info.noun_type == "*" else "noun=type")))
+
+
+def _resolve_pronouns(infos: list[PhraseInfo]) -> None:
+    """SPEC 8.4: "it" stands for the object named last before it, "them" for the objects of the
+    last conjoined NP before it. The antecedent becomes the pronoun's only child for the
+    factors (its grounding narrows the pronoun's candidates, the `in_child` templates), so the
+    reference is resolved by the model, in the same beam as every other phrase."""
+    for info in infos:
+        if info.kind != "NP" or info.pronoun is None:
+            continue
+        start = info.phrase.span[0]
+        before = [i for i in infos if i.kind == "NP" and i.pronoun is None and i.phrase.span[1] <= start
+                  and ((i.conjunction or i.plural) if info.pronoun == "them"
+                       else (i.referring and not i.conjunction and not i.plural))]
+        if before:
+            last_end = max(i.phrase.span[1] for i in before)
+            outer = [i for i in before if i.phrase.span[1] == last_end]
+            info.antecedent = min(outer, key=lambda i: i.phrase.span[0]).index
+            info.eff_children = (info.antecedent,)
 
 
 def _size_words_after_relation(info: PhraseInfo, infos: list[PhraseInfo]) -> None:
@@ -256,13 +304,29 @@ def _language(info: PhraseInfo, infos: list[PhraseInfo], classes: WordClasses) -
     if "CC" in tags:
         info.conjunction = True
         lang.append("cc")
-    if info.kind == "NP":
+    if info.kind == "NP" and tags == ("PRP",) and words[0] in classes.lexicon.function_words("pronouns"):
+        info.pronoun = words[0]
+        lang.append(f"pron={words[0]}")
+    elif info.kind == "NP":
         for w, t in zip(words, tags):
             nt = classes.noun_type(w) if t.startswith("NN") else None
             part = classes.part(w) if t in ("NN", "PRP") else None
             size = classes.size(w) if t.startswith("JJ") else None
+            motion = (classes.lexicon.raw.get("motion_adjectives") or {}).get(w) if t == "JJ" else None
+            if motion in ("moving", "still"):  # narrows like a colour (np_features)
+                info.motion = motion
+                lang.append("color")
+                continue
+            if t == "CD" and w in classes.lexicon.counts():
+                info.count = classes.lexicon.counts()[w]
+                lang.append("count")
+                continue
             if nt is not None and part is None:
                 info.noun_type = nt
+                info.noun_word = w
+                if t == "NNS":
+                    info.plural = True
+                    lang.append("plural")
                 lang.append("noun=any" if nt == "*" else "noun=type")
             elif part is not None:
                 info.part = part
@@ -277,13 +341,30 @@ def _language(info: PhraseInfo, infos: list[PhraseInfo], classes: WordClasses) -
                 lang.append(f"w={w}")
         if not words:
             lang.append("no_words")
+    elif info.kind == "PP" and (bearing_of(p, classes.lexicon) or superlative_of(p, classes.lexicon)):
+        info.bearing = bearing_of(p, classes.lexicon)
+        info.lm_superlative = None if info.bearing else superlative_of(p, classes.lexicon)
+        lang += [f"bearing={info.bearing}"] if info.bearing else ["lmsup", f"lmsup={info.lm_superlative}"]
     elif info.kind == "PP":
-        rel = classes.preposition(words)
+        info.distance = stated_distance(p, classes.lexicon)
+        if info.distance is not None:  # the words around the number: qualifier class, joining words
+            q = info.distance.qualifier or "none"
+            rest = _after_distance(words, classes.lexicon)
+            rel = classes.preposition(rest) or "near"
+            lang += ["dist", f"dq={q}", f"dq={q}&prep={rel}"] + [f"w={w}" for w in rest]
+        else:
+            rel = classes.preposition(words)
         info.relation = rel
-        if rel is None:
+        if info.distance is not None:
+            pass
+        elif rel is None:
             lang += [f"w={w}" for w in words]
         else:
             lang.append(f"prep={rel}")
+            entry = (classes.lexicon.raw.get("prepositions") or {}).get(" ".join(words))
+            if isinstance(entry, dict) and entry.get("own_word"):  # "on", "for": a meaning of their own
+                info.own_word = " ".join(words)
+                lang += [f"pw={info.own_word}", f"prep={rel}&pw={info.own_word}"]
         if not any(k.kind == "NP" for k in kids):
             lang.append("no_np")
     elif info.kind == "VP":
@@ -292,6 +373,8 @@ def _language(info: PhraseInfo, infos: list[PhraseInfo], classes: WordClasses) -
         pp = next((k for k in kids if k.label == "PP"), None)
         if pp is not None:
             following = pp.phrase.words
+            if pp.distance is not None:  # "keep 2 m away from X": the verb reads with "away from"
+                following = _after_distance(following, classes.lexicon)
         meaning = classes.verb(words[verb_i], following) if verb_i is not None else None
         info.meaning = meaning
         if info.parent is not None and infos[info.parent].label == "SBAR":
@@ -306,8 +389,33 @@ def _language(info: PhraseInfo, infos: list[PhraseInfo], classes: WordClasses) -
         v = meaning or "none"
         s = info.sbar or "none"
         has_obj = any(k.kind == "NP" for k in kids)
+        if set(words) & set(classes.lexicon.function_words("negation_particles")):  # SPEC 8.4 negated places
+            lang += ["neg", f"v={v}&neg"]
         lang += [f"v={v}", f"sbar={s}", f"v={v}&sbar={s}", f"v={v}&obj={has_obj}"]
+        for k in kids:  # "put your hand on X" touches where "near X" does not: the verb reads the word
+            if k.kind == "PP" and k.own_word:
+                lang += [f"pw={k.own_word}", f"v={v}&pw={k.own_word}"]
+        for k in kids:  # SPEC 8.1: which bound a stated distance gives depends on verb, clause, qualifier
+            if k.kind == "PP" and k.distance is not None:
+                q = k.distance.qualifier or "none"
+                lang += ["dist", f"dq={q}", f"v={v}&dq={q}", f"v={v}&sbar={s}&dq={q}"]
     info.lang = tuple(dict.fromkeys(lang))
+
+
+def _after_distance(words: Sequence[str], lexicon: Lexicon) -> tuple[str, ...]:
+    """The words of a distance PP after its number and unit (and an "or more"): "away from", "of"."""
+    from drake_dcg.language.normalize import is_number
+
+    k = next((i for i, t in enumerate(words) if is_number(t)), None)
+    if k is None:
+        return tuple(words)
+    rest = tuple(words[k + 2:])
+    quals = lexicon.wording().qualifiers
+    for n in (2, 1):
+        if rest[:n] in quals:
+            rest = rest[n:]
+            break
+    return rest
 
 
 def vp_context(info: PhraseInfo, infos: list[PhraseInfo], objects_of) -> list[str]:
@@ -351,13 +459,21 @@ def vp_kinds(config: "SpaceConfig") -> tuple[str, ...]:
     return ("obj", *(f"reg={r}" for r in config.region_relations), "vp=active", "vp=inverted", "none")
 
 
+# How a distance-carrying candidate's distance relates to the numeric phrase of a child PP
+# naming the same object (SPEC 8.1): the stated D, D + 0.25, D - 0.25, or another phrase's.
+DIST_KINDS = ("d=stated", "d=plus", "d=minus", "d=other")
+
+
 def vp_templates(config: "SpaceConfig") -> tuple[str, ...]:
     kinds = vp_kinds(config)
     out = []
-    for (r, p, w) in config.signatures:
-        s = f"{r}|{p}|{w}"
+    sigs = [f"{r}|{p}|{w}" for (r, p, w) in config.signatures]
+    sigs += [f"{r}|{p}|{w}|d" for (r, p, w) in config.distance_signatures]
+    for s in sigs:
         out.append(s)
         out += [f"{s}&{k}" for k in kinds]
+    for (r, p, w) in config.distance_signatures:
+        out += [f"{r}|{p}|{w}|d&{dk}" for dk in DIST_KINDS]
     out += list(kinds)
     return tuple(out)
 
@@ -382,6 +498,9 @@ class WorldFeatures:
     region_relations: tuple[str, ...]
     regions: "spatial.RegionTable"  # [relation, :, landmark] -> subjects whose centre is in landmark's region
     props: dict[str, np.ndarray] = field(default_factory=dict)
+    moving: np.ndarray | None = None  # objects with a non-zero velocity (SPEC 8.4 "moving")
+    pair_dist: np.ndarray | None = None  # [subject, landmark]: subject's centre to landmark's footprint (m)
+    sectors: dict[str, np.ndarray] = field(default_factory=dict)  # SPEC 8.4 bearing sector -> objects in it
 
     @staticmethod
     def from_world(world: WorldModel, region_relations: Sequence[str]) -> "WorldFeatures":
@@ -404,6 +523,15 @@ class WorldFeatures:
                            np.array([o.color for o in objs], dtype=object), area, height, rdist,
                            tuple(region_relations), regions)
         wf.props = {"area": area, "height": height, "distance": rdist}
+        wf.pair_dist = dist
+        wf.moving = np.array([bool(np.hypot(*o.velocity[:2]) > 0) for o in objs], bool)
+        # bearing of each centre in the robot's base frame at the start (degrees, CCW from +x)
+        ryaw = float(world.robot_pose[2])
+        rel = centers - rp[None, :]
+        b = np.degrees(np.arctan2(-np.sin(ryaw) * rel[:, 0] + np.cos(ryaw) * rel[:, 1],
+                                  np.cos(ryaw) * rel[:, 0] + np.sin(ryaw) * rel[:, 1]))
+        wf.sectors = {"front": np.abs(b) <= 60, "back": np.abs(b) >= 120,
+                      "left": (b >= 15) & (b <= 165), "right": (b >= -165) & (b <= -15)}
         return wf
 
 
@@ -411,7 +539,8 @@ class WorldFeatures:
 # Candidate features of one phrase (vectorised over its candidates)
 
 def np_features(info: PhraseInfo, child_objects: np.ndarray, child_regions: Sequence[int],
-                has_child_np: bool, space: "SymbolSpace", wf: WorldFeatures) -> np.ndarray:
+                has_child_np: bool, space: "SymbolSpace", wf: WorldFeatures,
+                described: Sequence[tuple[str, str, Sequence[int]]] = ()) -> np.ndarray:
     """Boolean (objects x NP_TEMPLATES) matrix of one NP's candidate features.
 
     child_objects: bool over space.objects (grounded by a child NP); child_regions: region indices
@@ -425,14 +554,24 @@ def np_features(info: PhraseInfo, child_objects: np.ndarray, child_regions: Sequ
     F[:n, _NP_T["kind=object"]] = True
     F[n:, _NP_T["kind=part"]] = True
     type_ok = np.ones(n, bool)
+    color_ok = np.ones(n, bool)
+    for c in info.colors:
+        color_ok &= (wf.colors == c)
+    if info.motion is not None:  # SPEC 8.4: a non-zero velocity, or none
+        color_ok &= wf.moving if info.motion == "moving" else ~wf.moving
     if info.noun_type is not None:
         type_ok = np.ones(n, bool) if info.noun_type == "*" else (wf.types == info.noun_type)
+        if info.noun_type != "*" and info.noun_word and info.referring and not info.sizes and not has_child_np:
+            # SPEC 8.4 names settle types: among the candidates the other words leave, a synonym that is
+            # a word of exactly one candidate's name picks it ("the crate" = blue_crate); a tie-break
+            # only, for a whole description without size words or relations, so "the green jug"
+            # (red_jug, green_bottle) and "the shorter bottle" still mean what their other words say
+            named = type_ok & color_ok & np.array([info.noun_word in nm.lower().split("_") for nm in wf.names])
+            if (type_ok & color_ok).sum() > 1 and named.sum() == 1:
+                type_ok = named
         F[:n, _NP_T["type_agree"]] = type_ok
         F[:n, _NP_T["type_disagree"]] = ~type_ok
-    color_ok = np.ones(n, bool)
-    if info.colors:
-        for c in info.colors:
-            color_ok &= (wf.colors == c)
+    if info.colors or info.motion:
         F[:n, _NP_T["color_agree"]] = color_ok
         F[:n, _NP_T["color_disagree"]] = ~color_ok
         if info.noun_type is not None:
@@ -445,16 +584,33 @@ def np_features(info: PhraseInfo, child_objects: np.ndarray, child_regions: Sequ
     if has_child_np:
         narrowed &= child_objects[:n]
         F[:, _NP_T["in_child"]] = child_objects
-    if len(child_regions):
-        sat = np.zeros(n, bool)
+    if len(child_regions) or described:
+        sat = np.zeros(n, bool) if len(child_regions) else np.ones(n, bool)
         for r in child_regions:
             sat |= wf.regions[space.region_rel[r], :, space.region_child[r]]
+        # SPEC 8.4 describing phrases read like a region the object is in: a bearing sector from the
+        # robot, or being the nearest / farthest (of the objects the other words narrow to) to a landmark
+        for kind, value, regs in described:
+            if kind == "bearing":
+                sat &= wf.sectors[value]
+                continue
+            landmarks = {int(space.region_child[r]) for r in regs}
+            ok = np.zeros(n, bool)
+            if len(landmarks) == 1:
+                j = landmarks.pop()
+                pool = type_ok & color_ok & (child_objects[:n] if has_child_np else True)
+                pool[j] = False
+                if pool.any():
+                    d = wf.pair_dist[:, j]
+                    target = d[pool].min() if value == "min" else d[pool].max()
+                    ok = pool & (np.abs(d - target) <= 1e-6)
+            sat &= ok
         F[:n, _NP_T["sat_region"]] = sat
         narrowed &= sat
         if has_child_np:
             F[:n, _NP_T["in_child&sat_region"]] = child_objects[:n] & sat
             F[:n, _NP_T["in_child&not_sat_region"]] = child_objects[:n] & ~sat
-    if info.noun_type is not None or info.colors or has_child_np or len(child_regions):
+    if info.noun_type is not None or info.colors or info.motion or has_child_np or len(child_regions) or described:
         F[:n, _NP_T["narrowed"]] = narrowed
         if narrowed.sum() == 1:
             F[:n, _NP_T["unique_narrowed"]] = narrowed
@@ -487,7 +643,7 @@ def pp_features(child_objects: np.ndarray, space: "SymbolSpace") -> np.ndarray:
 
 
 def vp_features(child_objects: np.ndarray, child_regions: np.ndarray, child_values: np.ndarray,
-                space: "SymbolSpace") -> sp.csr_matrix:
+                space: "SymbolSpace", child_distances: Sequence[tuple[float, np.ndarray]] = ()) -> sp.csr_matrix:
     """Sparse (variables x vp_templates) matrix of one VP's candidate features.
 
     child_objects: bool over scene objects (child NPs); child_regions: bool over space.regions (child
@@ -495,7 +651,8 @@ def vp_features(child_objects: np.ndarray, child_regions: np.ndarray, child_valu
     """
     n = space.n_scene
     nr = len(space.config.region_relations)
-    n_sig = len(space.config.signatures)
+    n_sig = len(space.config.signatures) + len(space.config.distance_signatures)
+    n_dsig = len(space.config.distance_signatures)
     nk = nr + 4  # obj, reg*, vp=active, vp=inverted, none
     nv = len(space.variables)
     K = np.zeros((nv, nk), dtype=bool)
@@ -509,10 +666,25 @@ def vp_features(child_objects: np.ndarray, child_regions: np.ndarray, child_valu
     rows, kinds = np.nonzero(K)
     block = nk + 1
     sig_base = space.var_sig * block
-    all_rows = np.concatenate([np.arange(nv), rows, rows])
-    all_cols = np.concatenate([sig_base, sig_base[rows] + 1 + kinds, n_sig * block + kinds])
+    all_rows = [np.arange(nv), rows, rows]
+    dist_base = n_sig * block
+    all_cols = [sig_base, sig_base[rows] + 1 + kinds, dist_base + n_dsig * len(DIST_KINDS) + kinds]
+    if space.distances:
+        first = len(space.config.signatures)
+        dvars = np.nonzero(space.var_sig >= first)[0]
+        dk = np.full(len(dvars), 3)  # d=other
+        dval = space.var_distance[dvars]
+        dchild = child[dvars]
+        for metres, objs in child_distances:
+            named = objs[dchild]
+            for code, value in ((2, metres - 0.25), (1, metres + 0.25), (0, metres)):  # stated wins ties
+                dk = np.where(named & (np.abs(dval - round(value, 3)) < 1e-9), code, dk)
+        all_rows.append(dvars)
+        all_cols.append(dist_base + (space.var_sig[dvars] - first) * len(DIST_KINDS) + dk)
+    all_rows, all_cols = np.concatenate(all_rows), np.concatenate(all_cols)
     data = np.ones(len(all_rows))
-    return sp.csr_matrix((data, (all_rows, all_cols)), shape=(nv, n_sig * block + nk))
+    return sp.csr_matrix((data, (all_rows, all_cols)),
+                         shape=(nv, n_sig * block + n_dsig * len(DIST_KINDS) + nk))
 
 
 class Vocabulary:

@@ -32,12 +32,14 @@ RELATIONS = ("near", "left", "right", "front", "back", "away")
 # Sections holding {word: tag} maps of closed-class words, by grammar role.
 FUNCTION_SECTIONS = ("determiners", "instrument_prepositions", "subordinators", "conjunctions",
                      "relative_pronouns", "copulas", "possessives", "sequence_words",
-                     "verb_particles", "source_prepositions", "infinitive_markers", "intensifiers")
+                     "verb_particles", "source_prepositions", "infinitive_markers", "intensifiers",
+                     "pronouns", "negation_auxiliaries", "negation_particles", "serial_particles",
+                     "partitives", "one_nouns")
 # Schema 2 (SPEC 8.2, 8.3): closed-class words of stages and alternatives, {phrase: tags}
 # with one tag per word ("after that": IN DT); drake_dcg.language.structure reads them.
 STRUCTURE_SECTIONS = ("stage_adverbs", "stage_next", "stage_first", "stage_after", "stage_before",
                       "subject_pronouns", "disjunctions", "either_words", "exception_words",
-                      "indifference", "indefinite_determiners", "one_words")
+                      "indifference", "indefinite_determiners")
 # Sections that are rules of the front end, not words a model learnt: an upgraded
 # saved lexicon takes the shipped ones (keeping rules of its own the shipped file lacks).
 RULE_SECTIONS = ("out_of_scope",)
@@ -105,6 +107,9 @@ class _Index:
     out_of_scope: tuple[OutOfScopeRule, ...]
     ignored: frozenset[str]
     vocatives: frozenset[str]
+    wording: "Wording" = None  # round-2 sections (courtesy, distances), see `_wording`
+    plurals: dict = field(default_factory=dict)  # plural noun -> singular (SPEC 8.4)
+    counts: dict = field(default_factory=dict)  # count word -> number
 
 
 @dataclass(frozen=True)
@@ -122,13 +127,23 @@ class Lexicon:
     sources: tuple[str, ...] = ()
 
     def type_of_noun(self, word: str) -> str | None:
-        """The object type a noun names, '*' for any type, None if not a type noun."""
+        """The object type a noun names, '*' for any type, None if not a type noun (plurals too)."""
         for t in self.types.values():
             if word in t.words:
                 return t.name
         if word in self.any_type:
             return "*"
-        return None
+        singular = self.plurals().get(word)
+        return self.type_of_noun(singular) if singular else None
+
+    def plurals(self) -> dict[str, str]:
+        """Plural type nouns -> their singular (SPEC 8.4 "the cones"): the lexicon's `plurals`
+        section, else the regular English plural of every type noun."""
+        return self._index.plurals
+
+    def counts(self) -> dict[str, int]:
+        """Count words before a plural noun ("both", "two"): the lexicon's `counts` section."""
+        return self._index.counts
 
     def digest_source(self) -> dict[str, Any]:
         """The merged mapping, for saving beside a trained model."""
@@ -257,6 +272,10 @@ class Lexicon:
     def ignored_words(self) -> frozenset[str]:
         """Politeness words dropped before parsing ("please")."""
         return self._index.ignored
+
+    def wording(self) -> "Wording":
+        """The round-2 sections: courtesy phrases, distance units, number words, qualifiers."""
+        return self._index.wording
 
     def vocatives(self) -> frozenset[str]:
         """Words addressing the robot ("robot, go to the box"), dropped at the start or end of an instruction."""
@@ -592,11 +611,106 @@ def _index(lex: Lexicon) -> _Index:
         rules.append(OutOfScopeRule(str(entry["what"]), str(entry["say"]), phrases,
                                     tuple(" ".join(str(a).lower().split())
                                           for a in entry.get("unless_followed_by") or ())))
+    wording = _wording(raw, where, tag)
+    given = {str(k).lower(): str(v).lower() for k, v in (raw.get("plurals") or {}).items()}
+    plurals: dict[str, str] = {}
+    for noun in [*(w for t in lex.types.values() for w in t.words), *lex.any_type]:
+        plural = given.get(noun) or (noun + "es" if noun.endswith(("s", "x", "ch", "sh")) else noun + "s")
+        plurals[plural] = noun
+        tag(plural, "NNS")
+    counts: dict[str, int] = {}
+    for w_, n_ in (raw.get("counts") or {}).items():
+        if isinstance(n_, bool) or not isinstance(n_, int) or n_ < 2:
+            raise LexiconError(f"{where}: counts.{w_}: a whole number of at least 2 expected, got {n_!r}")
+        counts[str(w_).lower()] = n_
+        tag(str(w_).lower(), "CD")
+    for w_ in (raw.get("motion_adjectives") or {}):  # SPEC 8.4 moving / still
+        tag(str(w_).lower(), "JJ")
+    for section in ("introducers", "intro_places"):  # SPEC 8.4 introducing sentences (language/bearing.py)
+        for phrase, tags_ in (raw.get(section) or {}).items():
+            words_ = str(phrase).lower().split()
+            tags_ = str(tags_).split()
+            if len(tags_) != len(words_):
+                raise LexiconError(f"{where}: {section}.{phrase}: {len(words_)} words but {len(tags_)} tags")
+            for x, t in zip(words_, tags_):
+                tag(x, str(t))
+    for section in ("bearings", "landmark_superlatives"):  # SPEC 8.4 describing phrases (language/bearing.py)
+        entries = raw.get(section) or {}
+        if not isinstance(entries, dict):
+            raise LexiconError(f"{where}: {section}: a mapping of phrase: value expected")
+        for phrase in entries:
+            for x in str(phrase).lower().split():
+                if x not in tags:  # known words keep their own tags ("to", "the", "your")
+                    tag(x, "IN")
     ignored = frozenset(_words_of(where, "ignored_words", raw.get("ignored_words") or []))
     vocatives = frozenset(_words_of(where, "vocatives", raw.get("vocatives") or []))
     return _Index(tags={w: tuple(t) for w, t in tags.items()}, verbs=verbs, ing=ing, ing_base=ing_base,
                   phrasal=phrasal, adjectives=adjectives, parts=parts, prepositions=prepositions,
-                  function=function, out_of_scope=tuple(rules), ignored=ignored, vocatives=vocatives)
+                  function=function, out_of_scope=tuple(rules), ignored=ignored, vocatives=vocatives,
+                  wording=wording, plurals=plurals, counts=counts)
+
+
+@dataclass(frozen=True)
+class Wording:
+    """SPEC 8.1 / 8.4 word lists of the lexicon (sections courtesy, distance_units,
+    number_words, distance_qualifiers, distance_prepositions)."""
+
+    courtesy_anywhere: tuple[tuple[str, ...], ...] = ()
+    courtesy_leading: tuple[tuple[str, ...], ...] = ()
+    courtesy_trailing: tuple[tuple[str, ...], ...] = ()
+    before_ing: tuple[tuple[str, ...], ...] = ()
+    units: dict[str, float] = field(default_factory=dict)  # unit word -> metres
+    numbers: dict[tuple[str, ...], float] = field(default_factory=dict)  # ("half", "a") -> 0.5
+    qualifiers: dict[tuple[str, ...], str] = field(default_factory=dict)  # ("at", "least") -> at_least
+    distance_prepositions: dict[tuple[str, ...], tuple[str, ...]] = field(default_factory=dict)  # words -> tags
+
+
+QUALIFIER_MEANINGS = ("at_most", "at_least", "about")
+
+
+def _wording(raw: dict, where: str, tag) -> Wording:
+    """Check the round-2 sections and tag their words (so they are known to the parser)."""
+    def phrases(section: str, value) -> tuple[tuple[str, ...], ...]:
+        return tuple(tuple(p.split()) for p in _words_of(where, section, value or []))
+
+    court = raw.get("courtesy") or {}
+    if not isinstance(court, dict):
+        raise LexiconError(f"{where}: courtesy: a mapping with anywhere, leading, trailing expected")
+    units: dict[str, float] = {}
+    for w, metres in (raw.get("distance_units") or {}).items():
+        try:
+            units[str(w).lower()] = float(metres)
+        except (TypeError, ValueError):
+            raise LexiconError(f"{where}: distance_units.{w}: metres per unit expected, got {metres!r}") from None
+        if not units[str(w).lower()] > 0:
+            raise LexiconError(f"{where}: distance_units.{w}: must be positive")
+        tag(str(w).lower(), "NN")
+    numbers: dict[tuple[str, ...], float] = {}
+    for w, value in (raw.get("number_words") or {}).items():
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise LexiconError(f"{where}: number_words.{w}: a number expected, got {value!r}")
+        numbers[tuple(str(w).lower().split())] = float(value)
+    qualifiers: dict[tuple[str, ...], str] = {}
+    for text, meaning in (raw.get("distance_qualifiers") or {}).items():
+        if meaning not in QUALIFIER_MEANINGS:
+            raise LexiconError(f"{where}: distance_qualifiers.{text}: '{meaning}' is not one of "
+                               f"{', '.join(QUALIFIER_MEANINGS)}")
+        key = tuple(str(text).lower().split())
+        qualifiers[key] = meaning
+        for w in key:
+            tag(w, "RB")
+    dpreps: dict[tuple[str, ...], tuple[str, ...]] = {}
+    for text, entry in (raw.get("distance_prepositions") or {}).items():
+        key = tuple(str(text).lower().split())
+        tags = tuple((entry or {}).get("tags") or ["IN"] * len(key)) if isinstance(entry, dict) else ("IN",) * len(key)
+        if len(tags) != len(key):
+            raise LexiconError(f"{where}: distance_prepositions.{text}.tags: {len(key)} words but {len(tags)} tags")
+        dpreps[key] = tags
+        for w, t in zip(key, tags):
+            tag(w, t)
+    return Wording(phrases("courtesy.anywhere", court.get("anywhere")), phrases("courtesy.leading", court.get("leading")),
+                   phrases("courtesy.trailing", court.get("trailing")), phrases("courtesy.before_ing", court.get("before_ing")),
+                   units, numbers, qualifiers, dpreps)
 
 
 def lexicon_paths(extra: Iterable[str | Path] = ()) -> tuple[Path, ...]:

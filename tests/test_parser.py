@@ -287,7 +287,7 @@ def test_unknown_word_names_word_position_and_suggestion():
     ("stop", "stop", "stopping"),
     ("halt now", "halt", "stopping"),
     ("wait for the ball", "wait", "stopping"),
-    ("don't touch the box", "don't", "negated"),
+    ("don't face the box", "don't", "negated"),
     ("go forward", "forward", "moving without a landmark"),
     ("face left", "face left", "turning without a landmark"),
     ("go back", "go back", "moving back without a landmark"),
@@ -315,10 +315,10 @@ def test_too_long():
 
 @pytest.mark.parametrize("instruction, position, fragment", [
     ("go the to box", 2, '"to" (word 3) cannot follow "go the"'),
-    ("the box", 0, 'cannot start with "the"'),
+    ("the box", None, "begin with a verb"),  # SPEC 8.4: an opening NP may introduce a referent
     ("go to the box near", None, "ends too early"),
     ("go to the red", None, "ends too early"),
-    ("box go to the", 0, 'cannot start with "box"'),
+    ("box go to the", None, "ends too early"),
 ])
 def test_unparseable_says_where(instruction, position, fragment):
     with pytest.raises(UnparseableError) as e:
@@ -393,7 +393,8 @@ def test_grammar_file_holds_no_words_and_lexical_rules_come_from_the_lexicon():
     assert '"' not in text and "'" not in text  # no terminals: the vocabulary lives in the lexicon only
     grammar = load_grammar()
     lexical = {p.rhs()[0] for p in grammar.pcfg.productions() if p.is_lexical()}
-    assert lexical == set(load_lexicon().all_words())  # schema 2: "then" is a stage word, no longer refused
+    # schema 2: "then" is a stage word, no longer refused; numbers are one open-class terminal (SPEC 8.1)
+    assert lexical == set(load_lexicon().all_words()) | {"#num"}
 
 
 def test_a_lexicon_without_some_word_classes_still_parses_what_it_can():
@@ -495,9 +496,7 @@ def test_back_and_right_without_a_place_stay_out_of_scope(instruction, phrase):
 
 
 @pytest.mark.parametrize("instruction, word", [
-    ("go up to the box", "up"), ("go over to the box", "over"), ("go between the box and the chair", "between"),
-    ("go to the box on the left", "on"),
-    # "or" and "you" are schema-2 words (SPEC 8.3 alternatives, "before you go ...")
+    ("go between the box and the chair", "between"),
 ])
 def test_words_outside_spec_section_3_are_unknown(instruction, word):
     with pytest.raises(UnknownWordError) as e:
@@ -505,11 +504,10 @@ def test_words_outside_spec_section_3_are_unknown(instruction, word):
     assert e.value.word == word
 
 
-def test_closest_to_a_landmark_is_not_a_referring_expression():
-    # SPEC: "closest" is the distance from the robot; "the box closest to the table" has no SPEC meaning
-    with pytest.raises(UnparseableError) as e:
-        parse("go to the box closest to the table")
-    assert e.value.prefix == "go to the box"
+def test_closest_to_a_landmark_is_a_describing_phrase():
+    # SPEC 8.4: "the box closest to the table" is the box nearest the table's footprint
+    tree = parse("go to the box closest to the table")[0]
+    assert "(PP (JJS closest) (TO to) (NP (DT the) (NN table)))" in tree.bracketed()
     assert parse("go to the closest box")[0].bracketed() == \
         "(S (VP (VB go) (PP (TO to) (NP (DT the) (JJS closest) (NN box)))))"
 

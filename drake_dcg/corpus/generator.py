@@ -27,7 +27,7 @@ from drake_dcg.corpus.phrases import Words, flatten
 from drake_dcg.corpus.refer import Describer
 from drake_dcg.corpus.staged import FORMS, make_staged_item
 from drake_dcg.corpus.templates import (CORPUS_A_TEMPLATES, CORPUS_B_WEIGHTS, SIDES, TEMPLATES, Goal,
-                                        Template, goal_constraints)
+                                        Template, draw_distance, goal_constraints)
 from drake_dcg.lexicon import load_lexicon
 from drake_dcg.geometry import rects_overlap
 from drake_dcg.scene.schema import ROBOT_FOOTPRINTS, Scene, parse_scene
@@ -67,8 +67,9 @@ CORPORA = {
     # 8 templates x 16 scenes x 3 instructions = 384 examples.
     "A": CorpusConfig("A", 16, 8, 3, (4, 6), 0.0, 0.3, 0.0, 0.0, 0.0, CORPUS_A_TEMPLATES, 0.25),
     # 300 scenes x 4 items x 2 instructions = 2400 examples, both robots.
-    # 300 scenes x 1 example of SPEC 8.2/8.3's stages and alternatives (corpus.staged).
-    "B": CorpusConfig("B", 300, 4, 2, (3, 8), 0.3, 0.45, 0.35, 0.08, 0.35, None, 0.35, staged_per_scene=1),
+    # 400 scenes x 4 items x 2 instructions, both robots, and 1 example a scene of SPEC 8.2/8.3's
+    # stages and alternatives (corpus.staged).
+    "B": CorpusConfig("B", 400, 4, 2, (3, 8), 0.3, 0.45, 0.35, 0.08, 0.35, None, 0.35, staged_per_scene=1),
 }
 
 
@@ -179,7 +180,7 @@ def admissible_base_positions(world: WorldModel, constraints: Iterable[Constrain
         o = world.object(c.child)
         if c.relation == "proximity":
             d = np.asarray(geometry.rect_distance(pts, o.pose, o.size))
-            ok &= (d <= 0.8 - 0.05) if c.expression == "active" else (d >= 2.0 + 0.1)
+            ok &= (d <= c.bound - 0.05) if c.expression == "active" else (d >= c.bound + 0.1)
         elif c.relation in ("half_plane_x", "half_plane_y"):
             local = geometry.to_local(pts, o.pose)
             v = local[:, 0] if c.relation == "half_plane_x" else local[:, 1]
@@ -193,8 +194,8 @@ def feasible(world: WorldModel, explicit: list[Constraint]) -> bool:
         return False
     start = np.array(world.robot_pose[:2])
     for c in explicit:
-        if c.window == "path" and c.relation == "proximity" and c.parent == "base":
-            if world.object(c.child).footprint_distance(start) < 2.0 + 0.2:
+        if c.window == "path" and c.relation == "proximity" and c.parent == "base" and c.expression == "inverted":
+            if world.object(c.child).footprint_distance(start) < c.bound + 0.2:
                 return False
     return len(admissible_base_positions(world, explicit)) > 0
 
@@ -205,11 +206,26 @@ def _fill(template: Template, world: WorldModel, rng: random.Random) -> tuple[li
     if len(names) < template.n_objects:
         return None
     for _ in range(30):
-        chosen = rng.sample(names, template.n_objects)
-        goals, mod = template.instantiate(chosen)
+        plural: tuple[str, ...] = ()
+        pool = names
+        if template.plural_slot is not None:  # every object of one type with two or more (SPEC 8.4)
+            by_type: dict[str, list[str]] = {}
+            for o in world.objects:
+                by_type.setdefault(o.type, []).append(o.name)
+            types = sorted(t for t, ns in by_type.items() if len(ns) >= 2)
+            if not types:
+                return None
+            plural = tuple(by_type[rng.choice(types)])
+            pool = [n for n in names if n not in plural]
+            if len(pool) < template.n_objects:
+                continue
+        chosen = rng.sample(pool, template.n_objects)
+        goals, mod = template.instantiate(chosen, plural)
         # Sides are redrawn outside the four single-side templates, so every side appears everywhere.
         if template.name not in SIDES:
             goals = [Goal(g.kind, g.targets, rng.choice(SIDES)) if g.side else g for g in goals]
+        goals = [draw_distance(g, rng) for g in goals]  # SPEC 8.1 goals get a stated distance
+        mod = draw_distance(mod, rng) if mod is not None else None
         explicit = [c for g in goals for c in goal_constraints(g)]
         if mod is not None:
             explicit += goal_constraints(mod)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import random
 
+from drake_dcg.corpus import wording
 from drake_dcg.corpus.phrases import Node, Words, w
 from drake_dcg.corpus.refer import Describer
 from drake_dcg.corpus.templates import Goal, goal_constraints
@@ -41,6 +42,9 @@ class Grammar:
         self.words, self.d, self.rng = words, describer, rng
 
     def _np(self, targets) -> Node:
+        said = getattr(self, "said", ())
+        if said and tuple(targets) == tuple(said) and self.rng.random() < 0.85:  # named just before: a pronoun
+            return Node("NP", [w("it" if len(targets) == 1 else "them", "PRP")], "objects", list(targets))
         node = self.d.conj_np(list(targets))
         if node is None:
             raise RealizeError(f"no unambiguous description of {', '.join(targets)}")
@@ -57,7 +61,8 @@ class Grammar:
 
     def _near_prep(self, exclude_starts: tuple[str, ...] = ("the",)) -> str:
         """A 'near' preposition, weighted towards the common ones ("to", "near", "next to")."""
-        preps = self.words.preps_for("near", exclude_starts=exclude_starts)
+        # "for" and "on" name the gripper's goals ("reach for X", "put your hand on X", corpus/wording.py)
+        preps = self.words.preps_for("near", exclude_starts=(*exclude_starts, "for", "on"))
         weights = [_NEAR_WEIGHTS.get(p, 1.0) for p in preps]
         return self.rng.choices(preps, weights=weights, k=1)[0]
 
@@ -70,6 +75,9 @@ class Grammar:
     # -- one goal -> one VP ------------------------------------------------
     def vp(self, goal: Goal) -> Node:
         r, words = self.rng, self.words
+        round2 = wording.vp(self, goal)  # SPEC 8.1 / 8.4 goal kinds (corpus/wording.py)
+        if round2 is not None:
+            return round2
         k, xs = goal.kind, goal.targets
         cons = _cdicts(goal)
         if k == "go_near" or k == "approach":
@@ -94,7 +102,7 @@ class Grammar:
             verb = "approach" if r.random() < 0.6 else self._verb("approach")
             return Node("VP", [w(verb, "VB"), self._pp(prep, self._np(xs), goal.side, xs)], "constraints", cons)
         if k == "go_away":
-            prep = r.choice(words.preps_for("far", exclude_starts=("clear",)))
+            prep = r.choice(words.preps_for("far", exclude_starts=("clear", "your")))
             verb = self._verb("go", _AWAY_VERBS)
             parts = [w(verb, "VB")]
             if r.random() < 0.15:  # "move yourself away from X": the base part, as the gripper's twin
@@ -141,7 +149,7 @@ class Grammar:
             parts = [w(self._verb("stay_away"), "VB"), self._np(xs), self._with_part("gripper")]
             return Node("VP", parts, "constraints", cons)
         if k == "gripper_away":  # move your hand away from X
-            prep = r.choice(words.preps_for("far", exclude_starts=("clear",)))
+            prep = r.choice(words.preps_for("far", exclude_starts=("clear", "your")))
             verb = self._verb("go", ("move", "get", "move"))
             parts = [w(verb, "VB"), self.d.part_np("gripper"), self._pp(prep, self._np(xs), "far", xs)]
             return Node("VP", parts, "constraints", cons)
@@ -161,6 +169,9 @@ class Grammar:
 
     def sbar(self, goal: Goal) -> Node:
         r, words = self.rng, self.words
+        round2 = wording.sbar(self, goal)
+        if round2 is not None:
+            return round2
         xs = goal.targets
         cons = _cdicts(goal)
         if goal.kind == "while_away":
@@ -181,15 +192,20 @@ class Grammar:
 
     def sentence(self, goals: list[Goal], modifier: Goal | None) -> Node:
         """S over one VP: a single goal, a VP conjunction, optionally with a while/without clause."""
-        vps = [self.vp(g) for g in goals]
+        vps = []
+        self.said = ()
+        for g in goals:
+            vps.append(self.vp(g))
+            self.said = g.targets  # what a later pronoun may stand for
         if len(vps) == 1:
             top = vps[0]
         else:
             parts: list = []
             cons: list = []
             for i, v in enumerate(vps):
-                if i:
-                    parts.append(w("and", "CC"))
+                if i:  # SPEC 8.4: "but" joins like "and" (mostly before a negated goal)
+                    neg = goals[i].kind.startswith("dont")
+                    parts.append(w("but" if self.rng.random() < (0.6 if neg else 0.05) else "and", "CC"))
                 parts.append(v)
                 cons.extend(v.value)
             top = Node("VP", parts, "constraints", cons)

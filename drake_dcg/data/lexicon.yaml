@@ -6,7 +6,7 @@ format_version: 1
 # Release of the shipped word lists. A model saves the lexicon it was trained
 # with; one saved from an older release is upgraded on load with this file's
 # newer words and rules (drake_dcg.lexicon.from_mapping).
-lexicon_version: 2
+lexicon_version: 3   # 3: round-2 wording (SPEC 8.1, 8.4): new sections and scope rules
 
 # Object types: the nouns that name them, the default size (x, y, z in m) used
 # when a scene gives none, and the collision/visual shape of the generated SDF
@@ -97,7 +97,8 @@ robot_parts:
 
 # Verbs by meaning (SPEC sections 3 and 5), base forms (tag VB).
 verbs:
-  go: [go, move, walk, drive, run, navigate, travel, proceed, head, get, come, roll, ride, steer, return]
+  go: [go, move, walk, drive, run, navigate, travel, proceed, head, get, come, roll, ride, steer, return,
+       stand, park, wait, stop]   # SPEC 8.4: stand / park / stop / wait with a place mean go
   approach: [approach, visit, reach, find, join]
   leave: [leave, exit, depart, vacate, flee]
   touch: [touch, tap, hit, bump, poke, contact]
@@ -125,6 +126,8 @@ phrasal_verbs:
   stay clear of: stay_away
   keep far from: stay_away
   stay far from: stay_away
+  turn away from: face          # SPEC 8.4 facing away: the PP "away from X" inverts the facing
+  look away from: face
 
 # -ing forms (tag VBG), used after "while" and "without". A verb missing here
 # (e.g. one a user adds) gets a regular -ing form computed from spelling.
@@ -172,6 +175,10 @@ ing_forms:
   point: pointing
   keep: keeping
   stay: staying
+  stand: standing
+  park: parking
+  wait: waiting
+  stop: stopping
 
 # Prepositions that head a spatial PP: their words with one tag each, and the
 # relation they name on their own (near | left | right | front | back | away).
@@ -187,6 +194,21 @@ prepositions:
   near to:         {tags: [IN, TO], relation: near}
   next to:         {tags: [JJ, TO], relation: near}
   close to:        {tags: [RB, TO], relation: near}
+  over to:         {tags: [RB, TO], relation: near}   # SPEC 8.4: "drive over to X", "go up to X"
+  # own_word: the model also sees the word itself, since its meaning differs from the relation's
+  # other prepositions ("put your hand on X" touches, "put your hand near X" does not)
+  for:             {tags: [IN], relation: near, own_word: true}  # SPEC 8.4: "reach for X" (the gripper)
+  "on":            {tags: [IN], relation: near, own_word: true}  # SPEC 8.4: "put your hand on X" = touch X
+  your back to:    {tags: [PRP$, NN, TO], relation: away}  # SPEC 8.4: "turn your back to X" = face away
+  up to:           {tags: [RB, TO], relation: near}
+  the left side of:     {tags: [DT, NN, NN, IN], relation: left}    # SPEC 8.4: "side of"
+  the right side of:    {tags: [DT, NN, NN, IN], relation: right}
+  the front side of:    {tags: [DT, NN, NN, IN], relation: front}
+  the back side of:     {tags: [DT, NN, NN, IN], relation: back}
+  to the left side of:  {tags: [TO, DT, NN, NN, IN], relation: left}
+  to the right side of: {tags: [TO, DT, NN, NN, IN], relation: right}
+  to the front side of: {tags: [TO, DT, NN, NN, IN], relation: front}
+  to the back side of:  {tags: [TO, DT, NN, NN, IN], relation: back}
   behind:          {tags: [IN], relation: back}
   in front of:     {tags: [IN, NN, IN], relation: front}
   in back of:      {tags: [IN, NN, IN], relation: back}
@@ -218,7 +240,7 @@ prepositions:
 # The other function words, by the role they play in the grammar.
 instrument_prepositions: {with: IN}     # "with your gripper"
 subordinators: {while: IN, without: IN}  # "while staying away from X"
-conjunctions: {and: CC}
+conjunctions: {and: CC, but: CC}     # SPEC 8.4: "but" joins like "and"
 relative_pronouns: {that: WDT, which: WDT}
 copulas: {is: VBZ, "'s": VBZ}             # "the box that's near the table"
 possessives: {"'s": POS}                # "the robot's gripper"
@@ -252,15 +274,19 @@ out_of_scope:
     say: name what to face (e.g. "turn to the chair" or "face the table")
     phrases: [turn, turning, face left, face right, face back, look left, look right, look back]
     # "turn to the chair", "turn your base toward the table": a landmark, or a robot part, follows
-    unless_followed_by: [to, toward, towards, your, its, yourself, the robot, the base]
+    unless_followed_by: [to, toward, towards, your, its, yourself, the robot, the base, away]
   - what: turning without a landmark
     say: name what to face (e.g. "turn to the chair" or "face the table")
     phrases: [rotate, rotating, spin, spinning]
     unless_followed_by: [to, toward, towards]
   - what: moving without a landmark
     say: name a place relative to an object (e.g. "go to the left of the table" or "move behind the chair")
-    phrases: [forward, forwards, backward, backwards, ahead, straight, around, clockwise, counterclockwise,
+    phrases: [forward, forwards, backward, backwards, straight, around, clockwise, counterclockwise,
               go left, move left, drive left]
+  - what: moving without a landmark
+    say: name a place relative to an object (e.g. "go to the left of the table" or "move behind the chair")
+    phrases: [ahead]
+    unless_followed_by: [of]    # SPEC 8.4: "the box ahead of you"
   - what: moving without a landmark
     say: name a place relative to an object (e.g. "go to the right of the table" or "move right next to the chair")
     phrases: [go right, move right, drive right]
@@ -273,10 +299,142 @@ out_of_scope:
     unless_followed_by: [to, toward, towards, at, near, by, beside, next, close, behind, in, far, away, clear, the]
   - what: stopping or waiting
     say: give a goal to move to (e.g. "go to the box"); to stay put, give no instruction
-    phrases: [stop, stopping, halt, wait, waiting, freeze, pause, stay here, stay still, stay put, stay there]
+    phrases: [halt, freeze, pause, stay here, stay still, stay put, stay there, stopping, waiting]
+  - what: stopping or waiting
+    say: give a goal to move to (e.g. "go to the box" or "wait next to the box"); to stay put, give no instruction
+    phrases: [stop, wait]
+    # SPEC 8.4: "wait next to X", "stop at X" mean go; "stop" alone stays out of scope
+    unless_followed_by: [to, toward, towards, at, near, by, beside, next, close, behind, in, over, up, within, about,
+                         around, the]
   - what: negated commands
     say: use "avoid X", "while staying away from X" or "without touching X"
     phrases: ["do n't", do not, never, not]   # the tokenizer splits "don't" into "do n't"
+    # SPEC 8.4 negated places: "don't go near X", "do not approach X", "never touch X" are understood
+    unless_followed_by: [go, get, come, move, walk, drive, run, head, approach, touch, bump, hit, tap, poke]
+
+# ---------------------------------------------------------------------------
+# Round 2 wording (SPEC 8.1 distances, 8.4 broader wording). Read by
+# drake_dcg.language.normalize (courtesy, numbers, units) and by the grammar's
+# distance rules (drake_dcg.language.distance); extend them with a user file.
+
+# Courtesy and framing: dropped before parsing (SPEC 8.4: they add nothing).
+# `leading` phrases are dropped only at the start of a sentence (after a greeting),
+# `trailing` ones only at its end, `anywhere` ones wherever they stand.
+courtesy:
+  anywhere: [please, pls, plz, kindly, just, now]
+  leading: [could you, can you, would you, will you, would you mind, could you please,
+            i want you to, i need you to, i 'd like you to, i would like you to, i want to,
+            let 's, go ahead and, hey robot, hi robot, hello robot, ok robot, okay robot,
+            hey, hi, hello, ok, okay, robot, alright, so]
+  trailing: [thanks, thank you, thank you very much, thanks a lot, cheers, for me, if you can,
+             if possible, now]
+  # "would you mind going to the box": the -ing verb after these is read as its base form
+  before_ing: [would you mind]
+
+# Distances (SPEC 8.1). Units in metres per unit.
+distance_units:
+  m: 1.0
+  metre: 1.0
+  metres: 1.0
+  meter: 1.0
+  meters: 1.0
+  cm: 0.01
+  centimetre: 0.01
+  centimetres: 0.01
+  centimeter: 0.01
+  centimeters: 0.01
+  ft: 0.3048
+  foot: 0.3048
+  feet: 0.3048
+# Number words, read as numbers only before a unit ("two metres"; "a metre", "half a metre").
+number_words: {one: 1, two: 2, three: 3, four: 4, five: 5, six: 6, seven: 7, eight: 8, nine: 9, ten: 10,
+               a: 1, an: 1, half a: 0.5, half an: 0.5}
+# What a phrase before or after the distance says about it: at_most (within D), at_least
+# (D or more), about (D give or take 0.25 m). A distance with no qualifier reads as `about`
+# after go verbs and `at_least` after stay/keep: the model learns which from the corpus.
+distance_qualifiers:
+  within: at_most
+  less than: at_most
+  no more than: at_most
+  at most: at_most
+  no further than: at_most
+  no farther than: at_most
+  closer than: at_most
+  at least: at_least
+  more than: at_least
+  further than: at_least
+  farther than: at_least
+  about: about
+  roughly: about
+  approximately: about
+  or more: at_least           # after the distance: "2 m or more from X"
+# Words joining a distance to its landmark ("within 1 m of X", "2 m away from X").
+distance_prepositions:
+  of: {tags: [IN]}
+  from: {tags: [IN]}
+  to: {tags: [TO]}
+  away from: {tags: [RB, IN]}
+
+# Pronouns standing for an object named before them (SPEC 8.4): "go to the red box and touch
+# it" (the object named last), "them" (the objects of the last conjoined noun phrase).
+pronouns: {it: PRP, them: PRP, that: PRP}
+# "one" after describing words takes the type of the object phrase before it ("go to the red
+# box, then the blue one"), or any type when there is none ("face the blue one").
+one_nouns: {one: NN}
+
+# Negated places (SPEC 8.4): "don't / do not / never" before a go, approach or touch verb.
+negation_auxiliaries: {do: MD}
+negation_particles: {"n't": RB, not: RB, never: RB}
+
+# Robot-relative places of an object (SPEC 8.4), from the bearing b of its centre in the
+# robot's base frame at the start: front |b| <= 60, back |b| >= 120, left 15 <= b <= 165,
+# right -165 <= b <= -15. A describing phrase after the noun: "the bottle in front of you".
+bearings:
+  in front of you: front
+  ahead of you: front
+  in front of the robot: front
+  behind you: back
+  behind the robot: back
+  on your left: left
+  to your left: left
+  on the left: left
+  on your left side: left
+  on your right: right
+  to your right: right
+  on the right: right
+  on your right side: right
+# Superlatives relative to a landmark (SPEC 8.4): "the box nearest (to) the chair", "the box
+# farthest from the sink": among the boxes, by the distance from the box's centre to the
+# landmark's footprint (min or max).
+landmark_superlatives:
+  nearest: min
+  nearest to: min
+  closest to: min
+  nearer to: min
+  closer to: min
+  farthest from: max
+  furthest from: max
+  farther from: max
+  further from: max
+
+# Serial verbs and introducing sentences (SPEC 8.4): "reach out and touch X"; "see the green
+# cone? go touch it", "there is a white chair over there. face it."
+serial_particles: {out: RP}
+# phrase: its tags, one per word, in one string (a string: lexicon merging unites lists)
+introducers: {see: VB, look: VB, notice: VB, "there is": EX VBZ, "there 's": EX VBZ,
+              "do you see": VBP PRP VB, "you see": PRP VB}
+intro_places: {"over there": RB RB, "there": RB, "here": RB}
+
+# Plurals and counts (SPEC 8.4): "the cones", "both boxes", "the two chairs" are every object
+# that fits (a stated count must match). Plurals are regular unless listed here.
+plurals: {}
+counts: {both: 2, two: 2, three: 3, four: 4, five: 5}
+
+# Motion (SPEC 8.4): "the moving box" has a non-zero velocity, "the still / stationary box" not.
+motion_adjectives: {moving: moving, still: still, stationary: still}
+
+# Comparatives over a plural (SPEC 8.4): "the taller of the two chairs".
+partitives: {of: IN}
 
 # ---------------------------------------------------------------------------
 # Schema 2 (SPEC 8.2, 8.3): stages and alternatives. The grammar's block of the
@@ -320,4 +478,3 @@ indifference:                          # "X or Y, whichever": adds nothing to th
   either is fine: DT VBZ JJ
   any of them: DT IN PRP
 indefinite_determiners: {a: DT, an: DT, any: DT}   # "a box": every fitting box is an alternative
-one_words: {one: NN}                   # "the small one": the type of the object phrase before it

@@ -11,7 +11,6 @@ follows docs/language.md (the tree contract with the grounding model).
 """
 from __future__ import annotations
 
-import difflib
 import functools
 import heapq
 import math
@@ -32,6 +31,10 @@ from drake_dcg.language.errors import (
     UnparseableError,
 )
 from drake_dcg.language.phrase import Phrase, Token
+from drake_dcg.language.scope import carrying_request
+from drake_dcg.language.bearing import lexical_rules as bearing_rules
+from drake_dcg.language.distance import lexical_rules as distance_rules
+from drake_dcg.language.normalize import NUMBER_TERMINAL, is_number, normalize
 from drake_dcg.language.tokenize import tokenize
 from drake_dcg.lexicon import Lexicon, LexiconError, load_lexicon
 
@@ -105,6 +108,9 @@ def _lexical_rules(lex: Lexicon) -> tuple[list[tuple[str, str, float]], dict[str
             rules.append((name, pre, float(len(words))))
             rules.extend((pre, _quote(w), 1.0) for w in words)
 
+    role("_OBJS", {w: "NNS" for w in lex.plurals()})  # SPEC 8.4 plurals
+    role("_COUNT", {w: "CD" for w in lex.counts()})
+    role("_MOTION", {str(w).lower(): "JJ" for w in (lex.raw.get("motion_adjectives") or {})})
     objects = {w: "NN" for t in lex.types.values() for w in t.words}
     objects.update({w: "NN" for w in lex.any_type})
     parts = lex.robot_parts()
@@ -124,7 +130,10 @@ def _lexical_rules(lex: Lexicon) -> tuple[list[tuple[str, str, float]], dict[str
     for name, section in (("_WITH", "instrument_prepositions"), ("_SUB", "subordinators"),
                           ("_AND", "conjunctions"), ("_REL", "relative_pronouns"), ("_IS", "copulas"),
                           ("_POS", "possessives"), ("_PRT", "verb_particles"), ("_FROM", "source_prepositions"),
-                          ("_INF", "infinitive_markers"), ("_INT", "intensifiers")):
+                          ("_INF", "infinitive_markers"), ("_INT", "intensifiers"), ("_PRON", "pronouns"),
+                          ("_DOAUX", "negation_auxiliaries"), ("_NOTP", "negation_particles"),
+                          ("_PRTO", "serial_particles"), ("_OF", "partitives"),
+                          ("_ONE", "one_nouns")):
         role(name, lex.function_words(section))
     word_pre: dict[tuple[str, str], str] = {}
     for prep in lex.prepositions():
@@ -138,6 +147,10 @@ def _lexical_rules(lex: Lexicon) -> tuple[list[tuple[str, str, float]], dict[str
             seq.append(word_pre[(w, t)])
         rules.append(("_PHEAD", " ".join(seq), 1.0))
     rules.extend(_structure_rules(lex, word_pre, tag_of))
+    for more in (distance_rules, bearing_rules):  # SPEC 8.1 distances, 8.4 bearings and superlatives
+        extra, extra_tags = more(lex, _quote)
+        rules += extra
+        tag_of.update(extra_tags)
     return rules, tag_of
 
 
@@ -146,7 +159,7 @@ def _lexical_rules(lex: Lexicon) -> tuple[list[tuple[str, str, float]], dict[str
 _STRUCTURE_ROLES = {"_THEN": "stage_adverbs", "_NEXT": "stage_next", "_FIRST": "stage_first",
                     "_AFTER": "stage_after", "_BEFORE": "stage_before", "_YOU": "subject_pronouns",
                     "_OR": "disjunctions", "_EITHER": "either_words", "_EXCEPT": "exception_words",
-                    "_INDIFF": "indifference", "_ONE": "one_words"}
+                    "_INDIFF": "indifference"}  # "_ONE" ("the small one") is a role of its own (one_nouns)
 
 
 def _structure_rules(lex: Lexicon, word_pre: dict[tuple[str, str], str],
@@ -272,8 +285,17 @@ def _scope_index(lex: Lexicon) -> dict:
 
 
 def _suggest(word: str, lex: Lexicon) -> str | None:
-    near = difflib.get_close_matches(word, sorted(lex.all_words()), n=1, cutoff=0.6)
-    return near[0] if near else None
+    """The lexicon word closest in spelling, only within SPEC 8.4's one or two edits (one for
+    words of five letters or fewer, so "could" is not taken for "hold", nor "on" for "join")."""
+    allowed = 1 if len(word) <= 5 else 2
+    best: tuple[int, str] | None = None
+    for cand in sorted(lex.all_words()):
+        if abs(len(cand) - len(word)) > allowed or not cand.isalpha() or len(cand) < 2:
+            continue
+        d = nltk.edit_distance(word, cand, transpositions=True)
+        if d <= allowed and (best is None or d < best[0]):
+            best = (d, cand)
+    return best[1] if best else None
 
 
 def _prepare(instruction: str, lex: Lexicon) -> tuple[list[str], list[int]]:
@@ -284,8 +306,11 @@ def _prepare(instruction: str, lex: Lexicon) -> tuple[list[str], list[int]]:
     if not tokens:
         raise EmptyInstructionError()
     _check_scope(tokens, lex)
+    if len(tokens) > 4 * MAX_TOKENS:  # far too long whatever courtesy is dropped: do not normalise it
+        raise TooLongError(len(tokens), MAX_TOKENS)
     ignored = lex.ignored_words()
-    kept = [(i, t) for i, t in enumerate(tokens) if t not in ignored]
+    # courtesy dropped, numbers and units read and checked (normalize.py; DistanceError)
+    kept = [(i, t) for i, t in normalize(list(enumerate(tokens)), lex) if t not in ignored]
     # "robot, go to the box" / "go to the box, robot": an address before a verb or at the end
     # (not after a determiner: "move the robot") is dropped, its slot kept
     vocatives = lex.vocatives()
@@ -298,9 +323,9 @@ def _prepare(instruction: str, lex: Lexicon) -> tuple[list[str], list[int]]:
                                     f'e.g. "go to the red box"')
     if len(kept) > MAX_TOKENS:
         raise TooLongError(len(kept), MAX_TOKENS)
-    for i, t in kept:
-        if not lex.is_known(t):
-            raise UnknownWordError(t, i, _suggest(t, lex), " ".join(tokens))
+    unknown = [(t, i, _suggest(t, lex)) for i, t in kept if not lex.is_known(t) and not is_number(t)]
+    if unknown:
+        raise UnknownWordError(*unknown[0], " ".join(tokens), tuple(unknown[1:]))
     return [t for _, t in kept], [i for i, _ in kept]
 
 
@@ -388,8 +413,16 @@ def _diagnose(words: list[str], index: list[int], grammar: Grammar) -> Unparseab
             msg = (f'"{text}" is not an instruction the grammar accepts: it cannot start with "{words[0]}"; '
                    f'begin with a verb, e.g. "go to the red box"')
         return UnparseableError(msg, pos, prefix)
+    verbless = "" if any(t in ("VB", "VBG") for w in words for t in grammar_tags(w, grammar)) else \
+        '; begin with a verb, e.g. "go to the red box"'
     return UnparseableError(f'"{text}" is not an instruction the grammar accepts: it ends too early '
-                            f'(after "{words[-1]}" something is missing){done}', None, prefix)
+                            f'(after "{words[-1]}" something is missing){done}{verbless}', None, prefix)
+
+
+def grammar_tags(word: str, grammar: Grammar) -> set[str]:
+    """The tags the grammar's lexical rules give `word`."""
+    return {grammar.tag_of.get(p.lhs().symbol(), "") for p in grammar.pcfg.productions()
+            if p.is_lexical() and p.rhs() == (word,)}
 
 
 # --------------------------------------------------------------------------- public API
@@ -406,27 +439,35 @@ def parse_scored(instruction: str, k: int = 5, lexicon: Lexicon | None = None) -
     lex = lexicon or load_lexicon()
     words, index = _prepare(instruction, lex)
     grammar = load_grammar(lex)
+    terminals = [NUMBER_TERMINAL if is_number(t) else t for t in words]  # numbers: one open-class terminal
     try:
-        chart = grammar.parser.chart_parse(words)
+        chart = grammar.parser.chart_parse(terminals)
     except TimeoutError:
         raise UnparseableError(f'"{" ".join(words)}" is too ambiguous to parse within '
                                f'{CHART_TIME_LIMIT:.0f} s: split it into shorter instructions') from None
     roots = list(chart.select(start=0, end=len(words), lhs=_START, is_complete=True))
     if not roots:
-        raise _diagnose(words, index, grammar)
+        raise _diagnose(terminals, index, grammar)
     # Helper symbols can map different derivations to one tree: search a little deeper, keep distinct trees.
     search = _KBest(chart, grammar.logprob, k + 2)
     derivations = heapq.nlargest(k + 2, (d for r in roots for d in search.best(r)), key=lambda x: x[0])
     out: list[tuple[Phrase, float]] = []
     seen: set[str] = set()
+    carrying = None
     for lp, node in derivations:
         (phrase,) = _to_items(node, grammar.tag_of, words, index)
         key = phrase.bracketed()
+        refused = carrying_request(phrase, lex)  # a put verb with a scene object: carrying (scope.py)
+        if refused is not None:
+            carrying = carrying or refused
+            continue
         if key not in seen:
             seen.add(key)
             out.append((phrase, lp))
         if len(out) == k:
             break
+    if not out and carrying is not None:
+        raise carrying
     return out
 
 

@@ -137,7 +137,7 @@ class _Words:
         self.ors = set(fw("disjunctions"))
         self.either = set(fw("either_words"))
         self.exceptions = [tuple(p.split()) for p in fw("exception_words")]
-        self.ones = set(fw("one_words"))
+        self.ones = set(fw("one_nouns"))
         self.indefinites = set(fw("indefinite_determiners"))
         # the first words of stage adverbs that an after-word also starts ("after that")
         self.adverb_second = {tuple(p.split())[1] for p in fw("stage_adverbs") if len(p.split()) == 2}
