@@ -30,7 +30,7 @@ from drake_dcg.corpus.templates import (CORPUS_A_TEMPLATES, CORPUS_B_WEIGHTS, SI
                                         Template, draw_distance, goal_constraints)
 from drake_dcg.lexicon import load_lexicon
 from drake_dcg.geometry import rects_overlap
-from drake_dcg.scene.schema import ROBOT_FOOTPRINTS, Scene, parse_scene
+from drake_dcg.scene.schema import ROBOT_FOOTPRINTS, Scene, SceneError, parse_scene
 from drake_dcg.symbols import Constraint, find_conflicts, with_implicit_constraints
 from drake_dcg.world import WorldModel
 
@@ -128,7 +128,10 @@ def _cluster(scene: Scene, rng: random.Random, mover: str | None = None) -> Scen
         if any(rects_overlap(pose, m.size, o.pose, o.size, margin=0.12) for o in objs if o.name != m_name):
             continue
         moved = [replace(o, pose=pose) if o.name == m_name else o for o in objs]
-        return parse_scene(scene.with_objects(moved).to_dict(), scene.source)
+        try:  # the scene rules decide (a rotated footprint may still reach out of the workspace)
+            return parse_scene(scene.with_objects(moved).to_dict(), scene.source)
+        except SceneError:
+            continue
     return scene
 
 
