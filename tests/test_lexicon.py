@@ -54,7 +54,7 @@ def test_types_and_nouns(lex):
 
 
 def test_tags_of_ambiguous_and_multiword_words(lex):
-    assert lex.tags("that") == ("DT", "WDT")
+    assert lex.tags("that") == ("DT", "WDT", "PRP")  # SPEC 8.4: "that" standing alone is a pronoun
     assert lex.tags("to") == ("TO",)
     assert lex.tags("next") == ("JJ",) and lex.tags("close") == ("RB",) and lex.tags("clear") == ("JJ",)
     assert lex.tags("front") == ("NN",) and lex.tags("of") == ("IN",)
