@@ -499,8 +499,19 @@ class WorldFeatures:
     regions: "spatial.RegionTable"  # [relation, :, landmark] -> subjects whose centre is in landmark's region
     props: dict[str, np.ndarray] = field(default_factory=dict)
     moving: np.ndarray | None = None  # objects with a non-zero velocity (SPEC 8.4 "moving")
-    pair_dist: np.ndarray | None = None  # [subject, landmark]: subject's centre to landmark's footprint (m)
+    # (centres, yaw, half extents) of the objects, for distances to one landmark on demand
+    geometry: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
     sectors: dict[str, np.ndarray] = field(default_factory=dict)  # SPEC 8.4 bearing sector -> objects in it
+
+    def landmark_distances(self, j: int) -> np.ndarray:
+        """Every object's centre to landmark j's footprint (m): O(n) for the one landmark a
+        superlative names ("the box nearest the table"), not all pairs up front."""
+        centers, yaw, half = self.geometry
+        d = centers - centers[j]
+        c, s = np.cos(yaw[j]), np.sin(yaw[j])
+        x = c * d[:, 0] + s * d[:, 1]
+        y = -s * d[:, 0] + c * d[:, 1]
+        return np.hypot(np.maximum(np.abs(x) - half[j, 0], 0.0), np.maximum(np.abs(y) - half[j, 1], 0.0))
 
     @staticmethod
     def from_world(world: WorldModel, region_relations: Sequence[str]) -> "WorldFeatures":
@@ -523,7 +534,7 @@ class WorldFeatures:
                            np.array([o.color for o in objs], dtype=object), area, height, rdist,
                            tuple(region_relations), regions)
         wf.props = {"area": area, "height": height, "distance": rdist}
-        wf.pair_dist = dist
+        wf.geometry = (centers, yaw, half)
         wf.moving = np.array([bool(np.hypot(*o.velocity[:2]) > 0) for o in objs], bool)
         # bearing of each centre in the robot's base frame at the start (degrees, CCW from +x)
         ryaw = float(world.robot_pose[2])
@@ -601,7 +612,7 @@ def np_features(info: PhraseInfo, child_objects: np.ndarray, child_regions: Sequ
                 pool = type_ok & color_ok & (child_objects[:n] if has_child_np else True)
                 pool[j] = False
                 if pool.any():
-                    d = wf.pair_dist[:, j]
+                    d = wf.landmark_distances(j)
                     target = d[pool].min() if value == "min" else d[pool].max()
                     ok = pool & (np.abs(d - target) <= 1e-6)
             sat &= ok
