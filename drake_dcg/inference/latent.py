@@ -59,7 +59,7 @@ import numpy as np
 
 from drake_dcg import features as F
 from drake_dcg.inference.dcg import (DCG, KINDS, _SceneCache, alternatives, parse_instruction, prepare_parser,
-                                     split_conjoined_places)
+                                     split_conjoined_places, tree_distances)
 from drake_dcg.inference.errors import ExampleFormatError, GroundingError
 from drake_dcg.inference.examples import Example, phrase_from_bracketed
 from drake_dcg.inference.space import VALUES
@@ -413,7 +413,8 @@ def _aligned_items(model: DCG, examples: Sequence[Example], lexicon: Lexicon,
         except (ExampleFormatError, GroundingError, ValueError) as e:
             model.fit_skipped_.append((ex.id, str(e)))
             continue
-        scene = model._scene(WorldModel.from_scene(ex.scene))
+        # the instruction's stated distances give the candidates its annotations name (SPEC 8.1)
+        scene = model._scene(WorldModel.from_scene(ex.scene), None, tree_distances(tree, lexicon))
         infos = F.analyse(tree, classes)
         try:
             gold = model._gold(ex, infos, scene.space)
