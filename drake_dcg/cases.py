@@ -29,11 +29,18 @@ class Case:
     constraints: tuple[Constraint, ...]
     raw: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
     line: int = 0
+    # SPEC 8.3: a case may give alternative sets instead of one; `constraints` is then the first.
+    # A case without alternatives has one: its `constraints`.
     alternatives: tuple[tuple[Constraint, ...], ...] = ()
 
     def __post_init__(self):
         if not self.alternatives:
             object.__setattr__(self, "alternatives", (tuple(self.constraints),))
+
+    @property
+    def expected_sets(self) -> frozenset[frozenset[Constraint]]:
+        """The sets a grounding must produce, as a set of sets."""
+        return frozenset(frozenset(a) for a in self.alternatives)
 
 
 def iter_cases(path: str | Path) -> Iterator[Case]:
@@ -67,12 +74,16 @@ def iter_cases(path: str | Path) -> Iterator[Case]:
 
 
 def _expected_sets(d: dict[str, Any]) -> tuple[tuple[Constraint, ...], ...]:
-    if "constraints" in d:
+    if "alternatives" not in d:
         return (tuple(constraints_from_json(d["constraints"], "constraints")),)
     alts = d["alternatives"]
     if not isinstance(alts, list) or not alts:
-        raise ConstraintFormatError("alternatives: expected a non-empty JSON list of constraint lists")
-    return tuple(tuple(constraints_from_json(a, f"alternatives[{i}]")) for i, a in enumerate(alts))
+        raise ConstraintFormatError("field 'alternatives' must be a non-empty list of constraint lists")
+    sets = tuple(tuple(constraints_from_json(a, f"alternatives[{i}]")) for i, a in enumerate(alts))
+    # a generated example holds both: its constraints must be the first alternative
+    if "constraints" in d and set(constraints_from_json(d["constraints"], "constraints")) != set(sets[0]):
+        raise ConstraintFormatError("field 'constraints' differs from the first of 'alternatives'")
+    return sets
 
 
 def scene_files(path: str | Path) -> list[Path]:

@@ -277,8 +277,6 @@ def test_unknown_word_names_word_position_and_suggestion():
 
 
 @pytest.mark.parametrize("instruction, phrase, what", [
-    ("go to the box and then face the chair", "then", "sequence"),
-    ("go to the box then touch the ball", "then", "sequence"),
     ("pick up the box", "pick up", "picking up"),
     ("grab the hammer", "grab", "picking up"),
     ("carry the box to the table", "carry", "carrying"),
@@ -395,7 +393,7 @@ def test_grammar_file_holds_no_words_and_lexical_rules_come_from_the_lexicon():
     assert '"' not in text and "'" not in text  # no terminals: the vocabulary lives in the lexicon only
     grammar = load_grammar()
     lexical = {p.rhs()[0] for p in grammar.pcfg.productions() if p.is_lexical()}
-    assert lexical == set(load_lexicon().all_words()) - {"then"}  # "then" is known only to be refused
+    assert lexical == set(load_lexicon().all_words())  # schema 2: "then" is a stage word, no longer refused
 
 
 def test_a_lexicon_without_some_word_classes_still_parses_what_it_can():
@@ -498,8 +496,8 @@ def test_back_and_right_without_a_place_stay_out_of_scope(instruction, phrase):
 
 @pytest.mark.parametrize("instruction, word", [
     ("go up to the box", "up"), ("go over to the box", "over"), ("go between the box and the chair", "between"),
-    ("go to the box on the left", "on"), ("go to the table without touching the chair or the box", "or"),
-    ("go to the red box nearest to you", "you"),
+    ("go to the box on the left", "on"),
+    # "or" and "you" are schema-2 words (SPEC 8.3 alternatives, "before you go ...")
 ])
 def test_words_outside_spec_section_3_are_unknown(instruction, word):
     with pytest.raises(UnknownWordError) as e:
