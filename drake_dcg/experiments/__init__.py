@@ -26,6 +26,7 @@ REGISTRY = {
     "sequences": "sequences",
     "endtoend": "endtoend",
     "unaligned": "unaligned",
+    "unions": "unions",  # issue 10: k alternatives, DCG against G3's power set
 }
 
 __all__ = ["REGISTRY", "run", "ExperimentError"]
