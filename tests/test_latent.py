@@ -56,6 +56,14 @@ def test_sets_alone_reaches_the_aligned_answers_on_held_out_scenes(corpus, sets_
     assert got == want
 
 
+def test_staged_cases_are_learned_from_their_sets(corpus, sets_model):
+    model, _ = sets_model
+    staged = [r for r in split(read_jsonl(corpus), "train") if any(c.get("stage") for c in r["constraints"])]
+    assert staged  # corpus B holds staged examples (SPEC 8.2)
+    assert model.training_method_["unexplained"] == 0
+    assert model.training_method_["unaligned"] == len(split(read_jsonl(corpus), "train"))
+
+
 def test_metadata_records_how_the_model_was_trained(sets_model):
     model, out = sets_model
     doc = json.loads((out / "model.json").read_text())

@@ -160,9 +160,12 @@ def _target(ex: Example, scene: _SceneCache) -> tuple[frozenset, frozenset, str 
     target = set()
     required = set()
     for c in ex.constraints:
-        if getattr(c, "stage", None) is not None or getattr(c, "distance", None) is not None:
-            return frozenset(), frozenset(), (f"{_show(c)} carries a stage or a distance (schema 2), which sets-alone "
-                                     f"training does not learn yet; annotate its phrases instead")
+        # a stage is the structure layer's (drake_dcg.language.structure numbers the top verb phrases),
+        # not a factor's: the verb phrases of a staged case learn their constraints as one tree, as
+        # aligned training does; a stated distance (SPEC 8.1) has no factor to learn it from sets yet
+        if getattr(c, "distance", None) is not None:
+            return frozenset(), frozenset(), (f"{_show(c)} carries a distance (schema 2), which sets-alone "
+                                              f"training does not learn yet; annotate its phrases instead")
         try:
             var = space.variable_index(c.key)
         except (KeyError, ValueError):
