@@ -23,7 +23,10 @@ REGISTRY = {
     "conjunction": "conjunction",
     "transfer": "transfer",
     "dynamic": "dynamic",
+    "sequences": "sequences",
     "endtoend": "endtoend",
+    "unaligned": "unaligned",
+    "unions": "unions",  # issue 10: k alternatives, DCG against G3's power set
 }
 
 __all__ = ["REGISTRY", "run", "ExperimentError"]
