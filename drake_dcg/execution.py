@@ -306,7 +306,8 @@ def recording_from_plan(scene: Scene, plan_result: PlanResult, *, settle_s: floa
 
     world = WorldModel.from_scene(scene)
     moving = set(prediction.moving_names(world))
-    pp = build_planning_plant(scene.robot, scene.objects, robot_pose=scene.robot_pose)
+    far = relevance.anchored_for_simulation(scene, plan_result)  # beyond the cap from the robot all along
+    pp = build_planning_plant(scene.robot, [o for o in scene.objects if o.name not in far], robot_pose=scene.robot_pose)
     plant = pp.plant
     ctx = pp.plant_context
     probe = _Probe(plant, pp.robot_instance, pp.object_instances, fixed={o.name: o.pose for o in scene.objects})

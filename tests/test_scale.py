@@ -275,3 +275,31 @@ def test_objects_left_out_of_the_simulation_are_beyond_the_recorded_cap(robot):
             p = (X @ inspector.GetPoseInFrame(g)).translation()[:2]
             reach = max(reach, float(np.linalg.norm(p - b)) + relevance._bounding_radius(inspector.GetShape(g)))
     assert reach + relevance.DISTANCE_CAP_M < relevance.SIM_FREE_MARGIN_M, reach
+
+
+def test_objects_outside_the_planning_plant_get_a_lower_bound_of_their_distance():
+    """OutsidePlant's bound (footprint distance from the base minus the robot's reach) never exceeds
+    the distance Drake measures with every object in the plant."""
+    from drake_dcg.planning import relations as rel, relevance
+    from drake_dcg.scene.build import build_planning_plant
+
+    world = _world(5, 8)
+    pp = build_planning_plant(world.robot, world.objects, world.robot_pose)
+    gi = rel.GeometryIndex.from_plant(pp.plant, pp.robot_instance, pp.object_instances)
+    ctx = pp.diagram.CreateDefaultContext()
+    rel.filter_robot_pairs(pp.scene_graph, pp.scene_graph.GetMyMutableContextFromRoot(ctx), gi,
+                           keep_objects=set(gi.objects))
+    pc = pp.plant.GetMyMutableContextFromRoot(ctx)
+    outside = relevance.OutsidePlant(world, in_plant=[])
+    base = pp.plant.GetFrameByName("base", pp.robot_instance)
+    lo, hi = pp.plant.GetPositionLowerLimits(), pp.plant.GetPositionUpperLimits()
+    lo, hi = np.maximum(lo, -6.0), np.minimum(hi, 6.0)
+    checked = 0
+    for q in np.random.default_rng(1).uniform(lo, hi, size=(40, len(lo))):
+        pp.plant.SetPositions(pc, q)
+        qo = pp.plant.get_geometry_query_input_port().Eval(pc)
+        true = relevance.robot_object_distances(qo, gi, gi.objects, cap=10.0)
+        for name, (bound, _) in outside.distances(base.CalcPoseInWorld(pc).translation()[:2]).items():
+            assert bound <= true[name][0] + 1e-9, name
+            checked += 1
+    assert checked > 0

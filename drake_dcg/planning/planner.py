@@ -121,7 +121,10 @@ class _Problem:
         self.T_pred = T_pred
         self.moving = set(prediction.moving_names(world))
         self.tworld = prediction.predict_world(world, T_pred + options.settle_s) if self.moving else world
-        pp = build_planning_plant(world.robot, self.tworld.objects, robot_pose=world.robot_pose)
+        # Large scenes: the plant holds the objects that can matter (relevance.py); the rest are proven clear.
+        pp = build_planning_plant(world.robot, relevance.planning_objects(self.tworld, constraints),
+                                  robot_pose=world.robot_pose)
+        self.outside = relevance.OutsidePlant(self.tworld, pp.object_instances)
         self.pp = pp
         plant = pp.plant
         self.plant = plant
@@ -796,6 +799,7 @@ def _signed_distances(prob: _Problem, q, static_names, world_t, base) -> dict:
     plant.SetPositions(ctx, q)
     qo = plant.get_geometry_query_input_port().Eval(ctx)
     out = relevance.robot_object_distances(qo, prob.gi, static_names)
+    out.update(prob.outside.distances(base[:2]))  # objects left out of the plant: lower bounds
     for name in prob.moving:
         o = world_t.object(name)
         d = o.footprint_distance(base[:2]) - prob.robot_radius

@@ -33,6 +33,7 @@ from drake_dcg.world import WorldModel
 CORRIDOR_SLACK_M = 1.5   # room for a detour around an obstacle in the corridor
 START_RADIUS_M = 1.0     # objects this close to the start matter (the arm moves at the start)
 DISTANCE_CAP_M = 1.0     # dense-check distances beyond this are reported as this (they hold anyway)
+ROBOT_REACH_M = 1.5      # no robot geometry reaches farther from the base origin (tests/test_scale.py)
 
 
 def _segment_distance(C: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -272,7 +273,7 @@ class CandidateDistances:
         return rd, gd
 
 
-SIM_FREE_MARGIN_M = 2.5  # the arm's reach around the base plus room for a pushed object to travel
+SIM_FREE_MARGIN_M = ROBOT_REACH_M + DISTANCE_CAP_M  # beyond: farther than the cap from any robot geometry
 SIM_SWEEP_EXTRA_S = 2.0  # moving objects are followed this long past the motion's end
 
 
@@ -354,3 +355,43 @@ def worst_collision_margin(recording, c: Constraint) -> tuple[float, float]:
     nan = np.flatnonzero(np.isnan(d))
     k = int(nan[0]) if len(nan) else int(np.argmin(d))
     return float(d[k] - CONTACT_M), float(recording.t[k])
+
+
+def planning_objects(world: WorldModel, constraints: Sequence[Constraint]) -> tuple:
+    """The objects a planning plant holds: the relevant ones for a robot of ROBOT_REACH_M.
+
+    SceneGraph's bookkeeping grows with the square of its geometries
+    (registering 2,000 boxes takes 49 s and a context 16 s, 4,000: 280 s and
+    3.7 GB), so a large scene's planning plant holds only the objects that
+    can matter; `OutsidePlant` proves the motion clear of the rest.
+    """
+    keep = relevant_objects(world, constraints, robot_radius=ROBOT_REACH_M)
+    return tuple(o for o in world.objects if o.name in keep)
+
+
+class OutsidePlant:
+    """Lower bounds of the robot's distance to the static objects a planning plant left out.
+
+    No robot geometry reaches farther than ROBOT_REACH_M from the base origin,
+    so an object's footprint distance from the base minus that reach bounds
+    its distance to the robot from below. Objects the cKDTree finds within
+    cap + reach of the base get that bound (a motion that comes close to one
+    fails the dense check: it cannot be measured exactly here, so it is not
+    claimed clear); the others are reported at the cap.
+    """
+
+    def __init__(self, world: WorldModel, in_plant: Iterable[str], cap: float = DISTANCE_CAP_M):
+        moving = set(prediction.moving_names(world))
+        inside = set(in_plant)
+        self.cap = float(cap)
+        self.index = spatial.FootprintIndex([o for o in world.objects if o.name not in inside | moving])
+
+    def distances(self, base_xy) -> dict[str, tuple[float, float]]:
+        out = {}
+        if not len(self.index):
+            return out
+        for name in self.index.near_point(base_xy, self.cap + ROBOT_REACH_M):
+            o = self.index.objects[self.index.index[name]]
+            d = max(o.footprint_distance(base_xy) - ROBOT_REACH_M, -ROBOT_REACH_M)
+            out[name] = (d, d)
+        return out
