@@ -10,13 +10,16 @@ import json
 import os
 import sys
 from pathlib import Path
+from typing import Callable
 
 from drake_dcg.jsonio import atomic_write_text
 
 EXIT_OK, EXIT_BAD_INPUT, EXIT_NO_PLAN, EXIT_UNSATISFIED = 0, 2, 3, 4
+EXIT_OUTPUT_FAILED = 5  # the work finished but an output file could not be written (docs/cli.md)
 EXIT_INTERRUPTED = 130
 RAW = argparse.RawDescriptionHelpFormatter
 
+ROBOTS = ("mobile_manipulator", "youbot")  # scene.schema.ROBOTS, named here so --help needs no scene import
 SCENE_HELP = "scene YAML file or shipped scene name (default: the shipped default scene)"
 MODEL_HELP = "model folder (default: the shipped model)"
 
@@ -37,6 +40,8 @@ _BAD_INPUT = [
     ("drake_dcg.corpus.training", "TrainingError"), ("drake_dcg.corpus.splits", "SplitError"),
     ("drake_dcg.corpus.generator", "GenerationError"), ("drake_dcg.corpus.templates", "TemplateError"),
     ("drake_dcg.experiments.common", "ExperimentError"),
+    ("drake_dcg.evaluation.log", "LogError"), ("drake_dcg.workers", "RayUnavailable"),
+    ("drake_dcg.workers", "RayConnectError"),
 ]
 
 
@@ -95,16 +100,59 @@ def add_grounding_options(p) -> None:
     """The options every grounding command shares: --scene, --model, --json, -q."""
     p.add_argument("--scene", help=SCENE_HELP)
     p.add_argument("--model", help=MODEL_HELP)
+    p.add_argument("--robot", choices=ROBOTS, help="the robot to use instead of the scene's `robot:`")
     p.add_argument("--json", metavar="F", help="write SPEC section 6 JSON to F ('-' for stdout)")
     p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
 
 
+def add_scale_options(p, default_workers: int = 1) -> None:
+    """--workers / --ray: where the expensive per-item work runs (drake_dcg.workers)."""
+    p.add_argument("--workers", type=positive_int, default=None, metavar="N",
+                   help=f"worker processes on this machine (default {default_workers}); with --ray, "
+                        f"Ray workers (default: one per CPU of the cluster)")
+    p.add_argument("--ray", metavar="ADDRESS",
+                   help="run on Ray: 'local' starts a private Ray here, 'auto' joins the running cluster "
+                        "(ray start --head), or a cluster address; needs pip install 'drake_dcg[ray]'")
+    p.set_defaults(default_workers=default_workers)
+
+
+def scale_options(args) -> dict:
+    """The keyword arguments `workers=`, `ray=` that the library functions take."""
+    ray = getattr(args, "ray", None)
+    if ray is not None and not ray.strip():
+        raise CliError("--ray: empty address (use local, auto or a cluster address)")
+    if ray:
+        from drake_dcg.workers import import_ray
+
+        import_ray()  # without the [ray] extra: exit 2 with the install hint, before any work
+    workers = args.workers if args.workers is not None else (None if ray else args.default_workers)
+    return {"workers": workers, "ray": ray}
+
+
 # -- inputs ------------------------------------------------------------------
-def load_scene(arg: str | None):
+def scene_file(arg: str | None) -> Path:
+    """The file a --scene argument names (a path, or a shipped scene's name)."""
     from drake_dcg.resources import default_scene_path, scene_path
+
+    return scene_path(arg) if arg else default_scene_path()
+
+
+def load_scene(arg: str | None, robot: str | None = None):
+    """The scene a --scene argument names, validated (for ROBOT instead of its own, if given)."""
     from drake_dcg.scene.schema import load_scene as load
 
-    return load(scene_path(arg) if arg else default_scene_path())
+    return load(scene_file(arg), robot=robot)
+
+
+def model_files(folder: str | None) -> list[Path]:
+    """The files of a model folder (what an output must not overwrite)."""
+    from drake_dcg.resources import default_model_dir
+
+    path = Path(folder) if folder else default_model_dir()
+    try:
+        return sorted(p for p in path.iterdir() if p.is_file())
+    except OSError:
+        return []
 
 
 def load_model(folder: str | None):
@@ -139,11 +187,66 @@ def check_output_path(dest: str | None, what: str, suffixes: tuple[str, ...] = (
         raise CliError(f"{what} {dest}: cannot write in {parent}")
 
 
+def _same_file(a: Path, b: Path) -> bool:
+    """Whether two paths name one file: through symbolic links (realpath) and hard links (inode)."""
+    try:
+        return os.path.samefile(a, b)
+    except OSError:  # one of them does not exist (yet)
+        return os.path.realpath(a) == os.path.realpath(b)
+
+
+def refuse_overwriting(outputs: dict[str, str | None], inputs: dict[str, object]) -> None:
+    """Exit 2 before any work when an output would replace an input or another output.
+
+    OUTPUTS maps an option ("--json") to its destination ('-' and None are skipped);
+    INPUTS maps a description ("scene file") to a path or a list of paths. The
+    lexicon files in use (shipped and DRAKE_DCG_LEXICON) are inputs of every command.
+    """
+    from drake_dcg.lexicon import lexicon_paths
+
+    named: list[tuple[str, Path]] = []
+    for what, value in {**inputs, "lexicon file": list(lexicon_paths())}.items():
+        for path in (value if isinstance(value, (list, tuple)) else [value]):
+            if path is not None and str(path) not in ("", "-"):
+                named.append((what, Path(path)))
+    written: list[tuple[str, Path]] = []
+    for option, dest in outputs.items():
+        if dest is None or dest in ("", "-"):
+            continue
+        out = Path(dest)
+        for what, path in named:
+            if _same_file(out, path):
+                raise CliError(f"{option} {dest}: is the {what} {path} itself; writing it would destroy "
+                               f"the input (choose another file name)")
+        for other, path in written:
+            if _same_file(out, path):
+                raise CliError(f"{option} {dest}: is also the {other} output; give each output its own file")
+        written.append((option, out))
+
+
 def check_output_folder(dest: str, what: str) -> None:
     path = Path(dest)
     if path.exists() and not path.is_dir():
         raise CliError(f"{what} {dest}: is a file, not a folder")
     check_output_path(str(path / "x"), what)
+
+
+def write_outputs(outputs: list[tuple[str, str | None, Callable[[], object]]]) -> list[str]:
+    """Write each (option, destination, writer) in order; return one message per failure.
+
+    One output that cannot be written (a full disk, a folder removed meanwhile)
+    does not stop the others: the caller reports the failures after the rest are
+    written. Every writer is atomic, so a failed one leaves no partial file.
+    """
+    failures = []
+    for option, dest, writer in outputs:
+        if dest is None:
+            continue
+        try:
+            writer()
+        except OSError as e:
+            failures.append(f"could not write {option} {dest}: {e.strerror or e}")
+    return failures
 
 
 def write_json(obj, dest: str | None) -> None:

@@ -38,6 +38,7 @@ from drake_dcg.inference.errors import (AmbiguousReferenceError, ExampleFormatEr
                                         NoReferentError, NotFittedError)
 from drake_dcg.inference import pruning
 from drake_dcg.inference.examples import Example, phrase_from_bracketed
+from drake_dcg.inference.model_check import check_saved_model
 from drake_dcg.inference.result import Grounding, PhraseGrounding
 from drake_dcg.inference.space import VALUES, SpaceConfig, SymbolSpace
 from drake_dcg.language.phrase import Phrase
@@ -281,8 +282,12 @@ class DCG:
         if not hasattr(self, "weights_"):
             raise NotFittedError(f"this {type(self).__name__} is not fitted: call fit(examples) or load(folder)")
 
-    def _ground_parse(self, tree: Phrase, scene: _SceneCache):
-        """Beam search over one parse: (log-probability, groundings per phrase, phrase results)."""
+    def _ground_parse(self, tree: Phrase, scene: _SceneCache, referents: dict | None = None):
+        """Beam search over one parse: (log-probability, groundings per phrase, phrase results).
+
+        `referents` fixes noun phrases, {(label, span): object name}, to one object each: the
+        alternatives layer (drake_dcg.inference.alternatives) grounds "a box" once per box so.
+        """
         infos = F.analyse(tree, F.WordClasses(self._lexicon()))
         width = max(1, int(self.beam_width))
         cache: dict[tuple, _Alternatives] = {}
@@ -297,7 +302,11 @@ class DCG:
                 key = (info.index, tuple(g[k] for k in info.eff_children))
                 alt = cache.get(key)
                 if alt is None:
-                    alt = cache[key] = self._phrase_alternatives(info, infos, g, scene, width)
+                    alt = self._phrase_alternatives(info, infos, g, scene, width)
+                    fixed = referents.get((info.label, info.phrase.span)) if referents else None
+                    if fixed is not None and info.kind == "NP":
+                        alt = _fixed_referent(alt, scene.space.object_index(fixed))
+                    cache[key] = alt
                     evals[info.index] = max(evals[info.index], alt.evals)
                     contexts[info.index] += 1
                 for grounding, lp in alt.alts:
@@ -368,8 +377,11 @@ class DCG:
                     f"'{info.text}' fits several objects: {', '.join(names)}; say which one", info.text, names)
 
     def ground(self, instruction: str, world: WorldModel, parses: Sequence[Phrase] | None = None,
-               space: SymbolSpace | None = None) -> Grounding:
-        """The most probable constraint set of `instruction` in `world` (implicit collisions included)."""
+               space: SymbolSpace | None = None, referents: dict | None = None) -> Grounding:
+        """The most probable constraint set of `instruction` in `world` (implicit collisions included).
+
+        `referents` ({(label, span): object name}) fixes noun phrases of the parses to one object each.
+        """
         self._check_fitted()
         parse_ms = None
         if parses is None:
@@ -385,7 +397,7 @@ class DCG:
         first_error: GroundingError | None = None
         for tree, parse_lp in parses[: max(1, self.k_parses)]:
             tree = split_conjoined_places(tree)
-            score, g, infos, cache, evals = self._ground_parse(tree, scene)
+            score, g, infos, cache, evals = self._ground_parse(tree, scene, referents)
             score += parse_lp
             try:
                 self._check_references(infos, g, scene.space)
@@ -492,24 +504,31 @@ class DCG:
             except ExampleFormatError as e:  # annotations outside this model's symbol space
                 self.fit_skipped_.append((ex.id, str(e)))
                 continue
-            context = [v if v is not None else (() if i.kind == "VP" else frozenset()) for v, i in zip(gold, infos)]
-            for info in infos:
-                if info.kind is None or gold[info.index] is None:
-                    continue
-                C, extra = self._candidate_matrix(info, infos, context, scene)
-                lang = tuple(vocab[info.kind].add(s) for s in (*info.lang, *extra))
-                dense = C.toarray().astype(bool) if sp.issparse(C) else C
-                y = self._labels(info.kind, gold[info.index], dense.shape[0])
-                self._add_rows(rows[info.kind], lang, dense, y)
+            self.add_grounding_rows(vocab, rows, infos, gold, scene)
         return vocab, rows
 
+    def add_grounding_rows(self, vocab: dict[str, F.Vocabulary], rows: dict[str, Counter], infos, gold,
+                           scene: _SceneCache, weight: float = 1.0) -> None:
+        """Training rows of one parse whose phrases have the groundings `gold` (None: no rows for that
+        phrase), added to `rows` with `weight`; shared by aligned training and latent (sets-alone) EM."""
+        context = [v if v is not None else (() if i.kind == "VP" else frozenset()) for v, i in zip(gold, infos)]
+        for info in infos:
+            if info.kind is None or gold[info.index] is None:
+                continue
+            C, extra = self._candidate_matrix(info, infos, context, scene)
+            lang = tuple(vocab[info.kind].add(s) for s in (*info.lang, *extra))
+            dense = C.toarray().astype(bool) if sp.issparse(C) else C
+            y = self._labels(info.kind, gold[info.index], dense.shape[0])
+            self._add_rows(rows[info.kind], lang, dense, y, weight)
+
     @staticmethod
-    def _add_rows(counter: Counter, lang: tuple[int, ...], dense: np.ndarray, y: np.ndarray) -> None:
+    def _add_rows(counter: Counter, lang: tuple[int, ...], dense: np.ndarray, y: np.ndarray,
+                  weight: float = 1.0) -> None:
         packed = np.packbits(dense, axis=1)
         keyed = np.concatenate([packed, y[:, None].astype(np.uint8)], axis=1)
         uniq, first, counts = np.unique(keyed, axis=0, return_index=True, return_counts=True)
         for r, c in zip(first, counts):
-            counter[(lang, tuple(np.nonzero(dense[r])[0].tolist()), int(y[r]))] += int(c)
+            counter[(lang, tuple(np.nonzero(dense[r])[0].tolist()), int(y[r]))] += int(c) * weight
 
     def fit(self, examples: Iterable[Example], lexicon: Lexicon | None = None) -> "DCG":
         """Maximise the conditional log-likelihood (+ L2) of the annotated phrase groundings."""
@@ -518,6 +537,19 @@ class DCG:
         self.lexicon_ = lexicon
         t0 = time.perf_counter()
         vocab, rows = self._training_rows(examples, lexicon)
+        self.fit_rows(vocab, rows)
+        self.n_examples_ = len(examples)
+        self.training_digest_ = digest_json([e.to_dict() for e in examples])
+        self.fit_seconds_ = time.perf_counter() - t0
+        if all(not rows[k] for k in KINDS):
+            raise ExampleFormatError("no training rows: no example had an annotated phrase that aligned "
+                                     f"with its parse (skipped: {self.fit_skipped_[:3]})")
+        return self
+
+    def fit_rows(self, vocab: dict[str, F.Vocabulary], rows: dict[str, Counter]) -> float:
+        """Fit every factor by L-BFGS on weighted training rows (what `_training_rows` or
+        `add_grounding_rows` collect); returns the summed objective (negative log-likelihood + L2)."""
+        self.templates_ = {k: F.templates(k, self.space_config) for k in KINDS}
         self.vocab_, self.weights_, self.factors_ = vocab, {}, {}
         for kind in KINDS:
             n_t = len(self.templates_[kind])
@@ -530,14 +562,8 @@ class DCG:
             model = LogLinearModel(l2=self.l2, max_iter=self.max_iter).fit(X, y, w, n_values=k)
             self.factors_[kind] = model
             self.weights_[kind] = model.coef_.reshape(n_lang, n_t, k)
-        self.n_examples_ = len(examples)
-        self.training_digest_ = digest_json([e.to_dict() for e in examples])
-        self.fit_seconds_ = time.perf_counter() - t0
         self.__dict__.pop("_tmaps", None)
-        if all(not rows[k] for k in KINDS):
-            raise ExampleFormatError("no training rows: no example had an annotated phrase that aligned "
-                                     f"with its parse (skipped: {self.fit_skipped_[:3]})")
-        return self
+        return float(sum(m.loss_ for m in self.factors_.values()))
 
     # -------------------------------------------------------------- save/load
     def _metadata(self, held_out_score: float | None) -> dict[str, Any]:
@@ -550,7 +576,8 @@ class DCG:
             "templates": {k: list(self.templates_[k]) for k in KINDS},
             "regulariser": {"type": "l2", "l2": self.l2},
             "training": {"n_examples": self.n_examples_, "sha256": self.training_digest_,
-                         "skipped": len(getattr(self, "fit_skipped_", []))},
+                         "skipped": len(getattr(self, "fit_skipped_", [])),
+                         **getattr(self, "training_method_", {})},
             "held_out_score": held_out_score,
             "package_versions": package_versions(),
         }
@@ -569,6 +596,7 @@ class DCG:
         current `load_lexicon()`, user files and DRAKE_DCG_LEXICON included) merged over it, so a
         synonym or verb added later is understood through its class features without retraining."""
         doc, arrays = load_folder(folder, cls.kind, tuple(f"W_{k}" for k in KINDS))
+        check_saved_model(doc, arrays, folder)  # every field inference relies on (inference/model_check.py)
         where = Path(folder) / "model.json"
         try:
             hp = doc["hyperparameters"]
@@ -580,6 +608,8 @@ class DCG:
             model.templates_ = {k: tuple(doc["templates"][k]) for k in KINDS}
             model.n_examples_ = doc["training"]["n_examples"]
             model.training_digest_ = doc["training"]["sha256"]
+            model.training_method_ = {k: v for k, v in doc["training"].items()
+                                      if k not in ("n_examples", "sha256", "skipped")}
         except (KeyError, TypeError, ValueError, AttributeError) as e:
             raise ModelFormatError(f"{where}: damaged metadata ({type(e).__name__}: {e})") from None
         model.weights_ = {}
@@ -598,6 +628,14 @@ class DCG:
 
     def _load_extra(self, doc, arrays, folder) -> None:
         """Subclasses read their own arrays here."""
+
+
+def _fixed_referent(alt: _Alternatives, index: int) -> _Alternatives:
+    """An NP's factor outputs with its grounding fixed to one object: that object true, every
+    other false, scored by the factors' own log-probabilities (which stay as computed)."""
+    value = frozenset({index})
+    score = float(alt.logp[:, 0].sum() - alt.logp[index, 0] + alt.logp[index, 1])
+    return _Alternatives(alt.logp, [(value, score)], alt.evals)
 
 
 UNSURE_BELOW = 0.75
