@@ -1,7 +1,10 @@
 """Which objects can matter to a motion, and distance queries that cost what those objects cost.
 
 A large scene has hundreds of objects and a motion passes a handful. The
-planner's optimiser gets collision constraints only for the RELEVANT objects
+planning plant holds only the objects that can matter (`planning_objects`:
+SceneGraph's bookkeeping is quadratic in its geometries), the ones left out
+are proven clear by a lower bound of their distance (`OutsidePlant`), and
+the planner's optimiser gets collision constraints only for the RELEVANT objects
 (`relevant_objects`: near the start, the goal region and the corridor between
 them, and the moving objects whose predicted sweep crosses that corridor),
 through Drake's own collision filters on its contexts (`restrict`); every
