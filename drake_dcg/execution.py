@@ -151,12 +151,12 @@ def judge(recording: Recording, constraints: Sequence[Constraint], scene: Scene,
     samples = stage_samples(recording, list(constraints), stage_ends)
     verdicts = []
     for c in dict.fromkeys(constraints):
-        if c.is_implicit_collision:  # one per object: vectorised over the samples (relevance.py)
-            worst, at = relevance.worst_collision_margin(recording, c)
-            verdicts.append(ConstraintVerdict(c, rel.holds(c, worst), worst, at))
+        at, span = samples[c.stage if c.stage in samples else None]
+        if c.is_implicit_collision and len(span) == len(recording):  # every sample: vectorised (relevance.py)
+            worst, t_worst = relevance.worst_collision_margin(recording, c)
+            verdicts.append(ConstraintVerdict(c, rel.holds(c, worst), worst, t_worst))
             continue
         obj0 = world.object(c.child)
-        at, span = samples[c.stage if c.stage in samples else None]
         idx = [at] if c.window == "terminal" else span
         worst, at = math.inf, 0.0
         for k in idx:
@@ -368,7 +368,8 @@ def recording_from_plan(scene: Scene, plan_result: PlanResult, *, settle_s: floa
 
     world = WorldModel.from_scene(scene)
     moving = set(prediction.moving_names(world))
-    pp = build_planning_plant(scene.robot, scene.objects, robot_pose=scene.robot_pose)
+    far = relevance.anchored_for_simulation(scene, plan_result)  # beyond the cap from the robot all along
+    pp = build_planning_plant(scene.robot, [o for o in scene.objects if o.name not in far], robot_pose=scene.robot_pose)
     plant = pp.plant
     ctx = pp.plant_context
     probe = _Probe(plant, pp.robot_instance, pp.object_instances, fixed={o.name: o.pose for o in scene.objects})
