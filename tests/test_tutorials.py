@@ -85,6 +85,7 @@ def test_03_compose_in_a_diagram(tmp_path, capsys, monkeypatch):
 @pytest.mark.slow
 def test_07_stages_and_alternatives(tmp_path, capsys, monkeypatch):
     out = run_tutorial("07_stages_and_alternatives.py", tmp_path, capsys, monkeypatch)
+    assert "grounded by the shipped model" in out
     assert "2 alternatives of 3 stages" in out and "<- executed" in out
     assert "planner status: done" in out and "every stage satisfied: True" in out
     for k in (1, 2, 3):

@@ -15,8 +15,9 @@ What you will learn:
   - judging each stage at its own time (`execution.judge(..., stage_ends)`) and
     the plot with the goal regions numbered by stage, the other alternative
     hatched (`viz.plot_stages`).
-  The sets are built by hand here; `drake-dcg ground` writes the same sets
-  (`stage`, `alternatives`) for such sentences where the language side knows them.
+  The sets come from the shipped model (`inference.alternatives.ground_instruction`),
+  as `drake-dcg ground` prints them; `staged_set` below builds the same sets by hand,
+  and the script checks that the two agree.
 
 Run it:
     python tutorials/07_stages_and_alternatives.py
@@ -38,12 +39,15 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantValueSource
 
 from drake_dcg.execution import Recording, judge
-from drake_dcg.resources import scene_path
+from drake_dcg.inference import load_model
+from drake_dcg.inference.alternatives import ground_instruction
+from drake_dcg.resources import default_model_dir, scene_path
 from drake_dcg.scene.build import add_scene_to_builder
 from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import Constraint, with_implicit_constraints
 from drake_dcg.systems import ConstraintPlanner, ConstraintSpec, advance_until_done, make_simulator
 from drake_dcg.viz import plot_stages
+from drake_dcg.world import WorldModel
 
 INSTRUCTION = "first go to the red box, then face the blue crate, then go to any box except the red one"
 
@@ -65,8 +69,12 @@ def main(argv: list[str] | None = None) -> None:
     out.mkdir(parents=True, exist_ok=True)
 
     scene = load_scene(scene_path("moving"))  # the blue crate glides at (0, 0.4) m/s
+    grounding = ground_instruction(load_model(default_model_dir()), INSTRUCTION, WorldModel.from_scene(scene))
+    alternatives = [[c for c, _ in alt] for alt in grounding.alternatives]
     boxes = [o.name for o in scene.objects if o.type == "box" and o.name != "red_box"]
-    alternatives = [staged_set(scene, name) for name in boxes]
+    by_hand = {frozenset(staged_set(scene, name)) for name in boxes}
+    assert {frozenset(a) for a in alternatives} == by_hand, "the model's sets differ from the hand-built ones"
+    print("grounded by the shipped model (the same sets as built by hand)")
     spec = ConstraintSpec.of([], INSTRUCTION, alternatives=alternatives)
     print(f"'{INSTRUCTION}'\n{len(spec.sets)} alternatives of {spec.stages} stages:")
     for i, alt in enumerate(spec.sets, 1):

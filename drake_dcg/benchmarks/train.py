@@ -28,7 +28,9 @@ def measure(corpus: Path, progress: bool = False) -> dict:
     out = {}
     for name, sets_alone in (("aligned", False), ("sets_alone", True)):
         t, cpu = time.perf_counter(), time.process_time()
-        model = train(corpus, None, split="all", held_out=False, sets_alone=sets_alone, progress=progress)
+        # sets alone: cases no grounding of their parse explains are counted, not fatal (a benchmark)
+        model = train(corpus, None, split="all", held_out=False, sets_alone=sets_alone, progress=progress,
+                      skip_unexplained=sets_alone)
         wall, cpu = time.perf_counter() - t, time.process_time() - cpu
         info = model.training_info_
         out[name] = {"wall_s": round(wall, 2), "cpu_s": round(cpu, 2), "fit_s": info["fit_s"], "n_train": info["n_train"],

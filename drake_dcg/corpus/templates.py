@@ -252,6 +252,9 @@ TEMPLATES: dict[str, Template] = {t.name: t for t in [
        tags=("np_conjunction", "path")),
 ]}
 
+# Round 1's templates (SPEC sections 3-5 only): what sets-alone training learns today.
+ROUND1_TEMPLATES = frozenset(TEMPLATES)
+
 # ---- Round 2 templates (SPEC 8.1, 8.4; wording branch) ----
 TEMPLATES.update({t.name: t for t in [
     _t("dist_go", ("dist_go", 1, None), tags=("distance",)),

@@ -1,0 +1,243 @@
+"""Score the product's grounding on the blind tester's cases (blind1.jsonl).
+
+Run from the checkout:
+
+    python benchmarks/score_blind.py [CASES] [--json results.json] [-v]
+    (from the checkout, with the package installed)
+
+Each case is grounded in-process with `drake_dcg.cli.main(["ground", instr,
+"--scene", <tmp yaml>, "--json", <tmp json>])` (the inline scene written to a
+temporary YAML file) and classified:
+
+  correct             exit 0 and the set (or the set of alternatives) equals the
+                      expected one, probabilities ignored (SPEC 7 / 8.3)
+  correct (variant)   exit 0 or 2 matching an outcome the case lists under
+                      `accept` (a defensible reading where SPEC is silent; a
+                      refusal counts only if its message names that construction)
+  correct refusal     expected exit 2, got exit 2 (the message is checked for the
+                      words in message_all / message_any, with the echoed
+                      instruction removed: "msg ok", or "msg weak" when it misses
+                      them, e.g. names only the first unknown word or rejects a
+                      SPEC word instead of the real problem)
+  lenient             expected exit 2 for a real English word outside SPEC's
+                      lexicon, got exit 0 with the meaning the word obviously
+                      has (a lexicon extension; SPEC 3 allows one)
+  WRONG (exit 0)      exit 0 with any other set: the worst kind
+  refused (has meaning)  exit 2 although SPEC gives a meaning
+  crash               an uncaught exception, or an exit code other than 0/2
+                      (ground never plans, so 3 and 4 are not expected either)
+
+Sets are compared as sets of (relation, parent, child, window, expression,
+distance rounded to the millimetre, stage); stage is dropped from a
+single-stage set (SPEC 8.2: a reader treats stage 1 of a single-stage set as
+no stage).
+"""
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import json
+import os
+import re
+import sys
+import tempfile
+import time
+import traceback
+from collections import Counter
+from pathlib import Path
+
+import yaml
+
+HERE = Path(__file__).resolve().parent
+CLASSES = ["correct", "correct (variant)", "correct refusal", "lenient",
+           "WRONG (exit 0)", "refused (has meaning)", "crash"]
+
+
+def canon_set(constraints):
+    stages = [c.get("stage") for c in constraints if c.get("stage") is not None]
+    multi = bool(stages) and max(stages) > 1
+    out = set()
+    for c in constraints:
+        d = c.get("distance")
+        out.add((c["relation"], c["parent"], c["child"], c["window"], c["expression"],
+                 None if d is None else round(float(d), 3),
+                 c.get("stage") if multi else None))
+    return frozenset(out)
+
+
+def canon_outcome(o):
+    """An expected/accepted outcome -> ('exit', 2) or ('sets', frozenset of sets)."""
+    if "expect_exit" in o:
+        return ("exit", int(o["expect_exit"]))
+    if "alternatives" in o:
+        return ("sets", frozenset(canon_set(a) for a in o["alternatives"]))
+    return ("sets", frozenset([canon_set(o["constraints"])]))
+
+
+def fmt_c(t):
+    rel, par, ch, win, ex, dist, st = t
+    s = f"{rel}({par},{ch},{win},{ex}"
+    if dist is not None:
+        s += f",d={dist}"
+    if st is not None:
+        s += f",stage={st}"
+    return s + ")"
+
+
+def fmt_sets(sets, drop_implicit=True):
+    parts = []
+    for s in sets:
+        explicit = sorted(t for t in s if not (t[0] == "contact" and t[1] == "robot"
+                                                and t[3] == "path" and t[4] == "inverted"))
+        implicit = sorted(t[2] for t in s if t not in explicit)
+        parts.append("{" + ", ".join(fmt_c(t) for t in explicit)
+                     + (f" +implicit{implicit}" if not drop_implicit else f" +{len(implicit)} implicit")
+                     + "}")
+    return " | ".join(parts)
+
+
+def ground(instruction, scene, workdir):
+    """Run the CLI in-process; return (exit code or None, json or None, stderr, traceback)."""
+    from drake_dcg.cli import main
+
+    scene_path = Path(workdir) / "scene.yaml"
+    scene_path.write_text(yaml.safe_dump(scene, sort_keys=False))
+    out_path = Path(workdir) / "out.json"
+    if out_path.exists():
+        out_path.unlink()
+    err, out = io.StringIO(), io.StringIO()
+    rc, tb = None, None
+    try:
+        with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
+            rc = main(["ground", instruction, "--scene", str(scene_path), "--json", str(out_path)])
+    except SystemExit as e:           # argparse errors
+        rc = e.code if isinstance(e.code, int) else 2
+    except BaseException:             # noqa: BLE001 - a crash is a result here
+        tb = traceback.format_exc()
+    data = None
+    if rc == 0 and out_path.exists():
+        try:
+            data = json.loads(out_path.read_text())
+        except ValueError:
+            tb = "unreadable --json output:\n" + out_path.read_text()[:500]
+    return rc, data, err.getvalue().strip(), tb
+
+
+def got_sets(data):
+    alts = data.get("alternatives")
+    if alts and len(alts) >= 2:
+        return frozenset(canon_set(a) for a in alts)
+    return frozenset([canon_set(data.get("constraints") or [])])
+
+
+def _strip_echo(msg):
+    """Drop quoted spans of three or more words: the product echoes the whole
+    instruction (or a prefix of it) in quotes, which would make every word
+    look "named". Single quoted words (the ones a message points at) stay."""
+    return re.sub(r'"[^"]*"', lambda m: m.group(0) if len(m.group(0).split()) < 3 else '""', msg)
+
+
+def message_ok(spec, msg):
+    """Does the message name what spec's message_all (every one) and
+    message_any (at least one) list? Returns (ok, missing words)."""
+    text = _strip_echo(msg).lower()
+
+    def has(word):
+        return re.search(r"(?<![a-z])" + re.escape(word.lower()) + r"(?![a-z])", text)
+
+    need_all = spec.get("message_all", [])
+    need_any = spec.get("message_any", [])
+    missing = [w for w in need_all if not has(w)]
+    if need_any and not any(has(w) for w in need_any):
+        missing.append("one of " + "/".join(need_any))
+    return not missing, missing
+
+
+def classify(case, rc, data, msg, tb):
+    expected = canon_outcome(case)
+    accepts = case.get("accept", [])
+    lenient = canon_outcome(case["lenient"]) if "lenient" in case else None
+    if tb is not None or rc not in (0, 2):
+        return "crash", None
+    if rc == 2:
+        if expected == ("exit", 2):
+            ok, missing = message_ok(case, msg)
+            return "correct refusal", ("msg ok" if ok else f"msg weak (missing {missing})")
+        refusal_variants = [a for a in accepts if "expect_exit" in a]
+        for a in refusal_variants:
+            if message_ok(a, msg)[0]:
+                return "correct (variant)", "refusal of the construction SPEC leaves open"
+        if refusal_variants:
+            return "refused (has meaning)", "a refusal would be accepted, but not for this reason"
+        return "refused (has meaning)", None
+    got = ("sets", got_sets(data))
+    if got == expected:
+        return "correct", None
+    if got in [canon_outcome(a) for a in accepts if "expect_exit" not in a]:
+        return "correct (variant)", "variant set"
+    if lenient is not None and got == lenient:
+        return "lenient", None
+    return "WRONG (exit 0)", None
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("cases", nargs="?", default=str(HERE.parent / "tests" / "data" / "cases" / "blind" / "blind1.jsonl"))
+    ap.add_argument("--json", help="write per-case results here")
+    ap.add_argument("-v", "--verbose", action="store_true", help="show expected sets too")
+    args = ap.parse_args(argv)
+
+    import drake_dcg
+    print(f"product: {Path(drake_dcg.__file__).parent} "
+          f"(DRAKE_DCG_RESOURCE_ROOT={os.environ.get('DRAKE_DCG_RESOURCE_ROOT')})")
+    cases = [json.loads(l) for l in Path(args.cases).read_text().splitlines() if l.strip()]
+    results, counts = [], Counter()
+    t0 = time.time()
+    with tempfile.TemporaryDirectory() as wd:
+        for case in cases:
+            rc, data, msg, tb = ground(case["instruction"], case["scene"], wd)
+            cls, detail = classify(case, rc, data, msg, tb)
+            counts[cls] += 1
+            got = None if data is None else fmt_sets(got_sets(data))
+            exp = canon_outcome(case)
+            exp_s = "exit 2" if exp[0] == "exit" else fmt_sets(exp[1])
+            results.append({"id": case["id"], "instruction": case["instruction"], "class": cls,
+                            "detail": detail, "exit": rc, "message": msg, "got": got,
+                            "expected": exp_s, "traceback": tb})
+            line = f"{case['id']}  {cls:<22} exit={rc}  {case['instruction']!r}"
+            if detail:
+                line += f"  [{detail}]"
+            print(line)
+            if cls != "correct" or args.verbose:
+                if got is not None:
+                    print(f"      got:      {got}")
+                if msg:
+                    print(f"      stderr:   {msg.splitlines()[-1][:300]}")
+                if cls in ("WRONG (exit 0)", "refused (has meaning)", "lenient") or args.verbose:
+                    print(f"      expected: {exp_s}")
+                if tb:
+                    print("      crash:    " + tb.strip().splitlines()[-1][:300])
+    n = len(cases)
+    print(f"\n{n} cases in {time.time() - t0:.0f} s\n")
+    print(f"{'class':<24}{'count':>6}{'share':>8}")
+    for c in CLASSES:
+        print(f"{c:<24}{counts[c]:>6}{counts[c] / n:>8.1%}")
+    good = counts["correct"] + counts["correct (variant)"] + counts["correct refusal"]
+    print(f"{'= right by SPEC':<24}{good:>6}{good / n:>8.1%}")
+    weak = sum(1 for r in results if r["detail"] and r["detail"].startswith("msg weak"))
+    print(f"correct refusals whose message misses the expected words: {weak}")
+    wrong = [r for r in results if r["class"] == "WRONG (exit 0)"]
+    if wrong:
+        print("\nwrong answers with exit 0:")
+        for r in wrong:
+            print(f"  {r['id']} {r['instruction']!r}\n      got:      {r['got']}\n"
+                  f"      expected: {r['expected']}")
+    if args.json:
+        Path(args.json).write_text(json.dumps({"counts": dict(counts), "n": n,
+                                               "cases": results}, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

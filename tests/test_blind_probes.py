@@ -1,0 +1,39 @@
+"""People-written instructions typed blind (by testers who saw only `drake-dcg scene`
+and a paragraph on what the robot can do), scored once as they came, then kept here:
+the product must stay right by SPEC on them and never answer wrongly with exit 0."""
+from __future__ import annotations
+
+import importlib.util
+import json
+import tempfile
+from collections import Counter
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+BLIND = ROOT / "tests" / "data" / "cases" / "blind"
+
+
+def _scorer():
+    spec = importlib.util.spec_from_file_location("score_blind", ROOT / "benchmarks" / "score_blind.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in BLIND.glob("blind*.jsonl") if "as_typed" not in p.name))
+def test_blind_probes_are_answered_right_and_never_wrongly(name):
+    score = _scorer()
+    cases = [json.loads(line) for line in (BLIND / name).read_text(encoding="utf-8").splitlines() if line.strip()]
+    counts, wrong = Counter(), []
+    with tempfile.TemporaryDirectory() as wd:
+        for case in cases:
+            rc, data, msg, tb = score.ground(case["instruction"], case["scene"], wd)
+            cls, _ = score.classify(case, rc, data, msg, tb)
+            counts[cls] += 1
+            if cls in ("WRONG (exit 0)", "crash"):
+                wrong.append((case["id"], case["instruction"], cls))
+    right = counts["correct"] + counts["correct (variant)"] + counts["correct refusal"]
+    assert not wrong, wrong  # the worst defect: an exit 0 that means something else
+    assert right / len(cases) >= 0.9, dict(counts)
