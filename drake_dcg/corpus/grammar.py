@@ -112,7 +112,8 @@ class Grammar:
         if k == "leave":
             return Node("VP", [w(self._verb("leave"), "VB"), self._np(xs)], "constraints", cons)
         if k == "face":
-            phrasal = words.phrasal_for("face")
+            # "turn away from X" is facing away (SPEC 8.4, its own goal kind): not a way to say face X
+            phrasal = [p for p in words.phrasal_for("face") if "away" not in p.split()]
             if phrasal and r.random() < 0.5:
                 verb, *rest = r.choice(phrasal).split()
                 prep = " ".join(rest)

@@ -257,11 +257,22 @@ def _check_scope(tokens: list[str], lex: Lexicon) -> None:
                 continue
             if any(tokens[i + n:i + n + len(after)] == after for after in _after_words(rule)):
                 continue
+            if rule.unless_followed_by and _distance_follows(tokens, i + n, lex):
+                continue  # "move back 2 m from the box", "go back about a metre from X": a place follows
             text = re.sub(r" (n't|'\w+)\b", r"\1", " ".join(phrase))  # show "don't", not "do n't"
             raise OutOfScopeError(text, i, rule.what, rule.say)
 
 
 _SCOPE_CACHE: dict[str, dict] = {}
+
+
+def _distance_follows(tokens: list[str], k: int, lex: Lexicon) -> bool:
+    """A stated distance (SPEC 8.1) starts at token k: a number, or a qualifier ("about", "at least")."""
+    if k >= len(tokens):
+        return False
+    if re.fullmatch(r"\d+(\.\d+)?[a-z]*|#num", tokens[k]):
+        return True
+    return any(tuple(tokens[k:k + len(q)]) == q for q in lex.wording().qualifiers)
 
 
 @functools.lru_cache(maxsize=256)
