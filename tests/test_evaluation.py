@@ -236,3 +236,19 @@ def test_endtoend_experiment_tables_every_case_file(cases_file, tmp_path, monkey
     data = json.loads((tmp_path / "endtoend.json").read_text())
     assert data["total"]["n"] == 3 and data["total"]["satisfied"] == 2
     assert not (tmp_path / "endtoend_logs").exists()  # logs go once every file is done
+
+
+def test_a_staged_expected_set_against_an_unstaged_motion_is_a_failure_not_a_crash():
+    import numpy as np
+
+    from drake_dcg.evaluation.judge import judge_motion
+    from drake_dcg.execution import Recording
+    from drake_dcg.scene.schema import load_scene
+
+    scene = load_scene(SCENE)
+    still = np.zeros((2, 3))
+    rec = Recording(t=np.array([0.0, 1.0]), base=still, gripper=np.array([[0.3, 0, 0.9]] * 2),
+                    objects={o.name: np.array([o.pose, o.pose]) for o in scene.objects})
+    staged = [Constraint("proximity", "base", "red_box", stage=1), Constraint("proximity", "base", "green_box", stage=2)]
+    verdict = judge_motion(rec, [staged], scene)
+    assert not verdict.satisfied and "stage ends" in verdict.violations[0]

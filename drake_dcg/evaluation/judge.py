@@ -50,7 +50,12 @@ def judge_motion(recording, expected: Sequence[Sequence[Constraint]], scene) -> 
 
     first_violations: tuple[str, ...] = ()
     for k, constraints in enumerate(expected):
-        j = judge(recording, list(constraints), scene)
+        try:
+            j = judge(recording, list(constraints), scene)
+        except ValueError as e:  # e.g. a staged expected set, a motion executed without those stages
+            if k == 0:
+                first_violations = (str(e),)
+            continue
         if j.satisfied:
             return MotionVerdict(True, k, ())
         if k == 0:
