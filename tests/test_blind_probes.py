@@ -22,7 +22,12 @@ def _scorer():
     return module
 
 
-@pytest.mark.parametrize("name", sorted(p.name for p in BLIND.glob("blind*.jsonl") if "as_typed" not in p.name))
+# Share right by SPEC the product reached on each set (first sight: blind1 61 %, at the start of
+# round 2; blind2 87.1 %, on the round-2 product; docs/results.md): a floor, so nothing regresses.
+FLOORS = {"blind1.jsonl": 0.95, "blind2.jsonl": 0.90}
+
+
+@pytest.mark.parametrize("name", sorted(FLOORS))
 def test_blind_probes_are_answered_right_and_never_wrongly(name):
     score = _scorer()
     cases = [json.loads(line) for line in (BLIND / name).read_text(encoding="utf-8").splitlines() if line.strip()]
@@ -36,4 +41,8 @@ def test_blind_probes_are_answered_right_and_never_wrongly(name):
                 wrong.append((case["id"], case["instruction"], cls))
     right = counts["correct"] + counts["correct (variant)"] + counts["correct refusal"]
     assert not wrong, wrong  # the worst defect: an exit 0 that means something else
-    assert right / len(cases) >= 0.9, dict(counts)
+    assert right / len(cases) >= FLOORS[name], dict(counts)
+
+
+def test_every_blind_set_has_a_floor():
+    assert {p.name for p in BLIND.glob("blind*.jsonl") if "as_typed" not in p.name} == set(FLOORS)
