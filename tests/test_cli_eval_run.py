@@ -79,7 +79,7 @@ def test_ctrl_c_leaves_whole_log_lines_and_no_report_then_resume_finishes(cases,
 
 @pytest.mark.slow
 def test_ray_local_gives_the_verdicts_of_one_worker(cases, tmp_path):
-    pytest.importorskip("ray")
+    import ray  # noqa: F401  (a test dependency: the [test] extra installs it)
     three = tmp_path / "three.jsonl"
     three.write_text("".join(cases.read_text().splitlines(keepends=True)[:3]))
     cases = three

@@ -133,5 +133,5 @@ def test_help_cites_the_shipped_docs_not_the_spec():
         assert (PACKAGE.parent / doc).is_file(), doc
 
 
-# Cited by a command whose page is written on another branch (eval --run: docs/scale.md).
-PENDING_DOCS = {"docs/scale.md"}
+# Cited by a command whose page is not written yet (none: every cited page exists).
+PENDING_DOCS: set[str] = set()

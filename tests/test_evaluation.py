@@ -90,7 +90,7 @@ def test_a_worker_killed_mid_case_costs_nothing_but_a_retry(cases_file, serial, 
 
 @pytest.mark.slow
 def test_ray_with_two_cpus_matches_and_survives_a_killed_worker(cases_file, serial):
-    ray = pytest.importorskip("ray")
+    import ray  # a test dependency: the [test] extra installs it
     from drake_dcg.workers import start_ray, stop_ray
 
     killed = []

@@ -81,7 +81,7 @@ def test_ray_missing_names_the_extra(monkeypatch):
 @pytest.fixture(scope="module")
 def local_ray():
     """One private Ray with 2 CPUs for this module's tests; stopped (with its processes) afterwards."""
-    ray = pytest.importorskip("ray")
+    import ray  # a test dependency: the [test] extra installs it
     from drake_dcg.workers import start_ray, stop_ray
 
     # Ray's workers cannot import this test module: send its functions by value.
