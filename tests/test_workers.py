@@ -3,6 +3,7 @@ costs only its task (retried once, else that task's failure), and Ray is optiona
 import os
 import signal
 import sys
+import time
 
 import pytest
 
@@ -16,6 +17,8 @@ def _setup(offset):
 def _square_plus(offset, x):
     if x == 3:
         raise ValueError("three is refused")
+    if x in (2, 4):  # the tasks the tests kill: long enough that the SIGKILL lands before they finish
+        time.sleep(1.0)
     return x * x + offset
 
 
