@@ -16,7 +16,7 @@ from drake_dcg.inference.evaluate import evaluate
 from drake_dcg.language.parser import parse
 from drake_dcg.language.structure import (TooManyAlternativesError, TooManyStagesError, analyse_structure)
 from drake_dcg.lexicon import load_lexicon
-from drake_dcg.resources import default_model_dir
+from drake_dcg.resources import default_model_dir, default_scene_path
 from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import MAX_STAGES, Constraint
 from drake_dcg.world import WorldModel
@@ -279,3 +279,15 @@ def test_held_out_examples_with_alternatives_are_scored_as_sets_of_sets(model):
     assert Example.from_dict(examples[0].to_dict()).alternatives == examples[0].alternatives
     report = evaluate(model, examples)
     assert report["correct"] == len(exs), [c for c in report["cases"] if not c["correct"]]
+
+
+@pytest.mark.parametrize("instruction, expected", [
+    # SPEC 8.4: "it" is the object named last before it, also in an earlier stage or an opening sentence
+    ("go to the red box, then touch it", {("proximity", "red_box", 1), ("contact", "red_box", 2)}),
+    ("see the green box? go touch it", {("contact", "green_box", None)}),
+    ("see the green box? go touch it, then face the yellow chair",
+     {("contact", "green_box", 1), ("orientation", "yellow_chair", 2)}),
+])
+def test_pronouns_reach_across_stages_and_opening_sentences(model, instruction, expected):
+    g = ground_instruction(model, instruction, WorldModel.from_scene(load_scene(default_scene_path())))
+    assert {(c.relation, c.child, c.stage) for c in g.explicit} == expected

@@ -138,6 +138,7 @@ class _Words:
         self.either = set(fw("either_words"))
         self.exceptions = [tuple(p.split()) for p in fw("exception_words")]
         self.ones = set(fw("one_nouns"))
+        self.pronouns = set(fw("pronouns"))
         self.indefinites = set(fw("indefinite_determiners"))
         # the first words of stage adverbs that an after-word also starts ("after that")
         self.adverb_second = {tuple(p.split())[1] for p in fw("stage_adverbs") if len(p.split()) == 2}
@@ -168,6 +169,53 @@ def resolve_one(tree: Phrase, lex: Lexicon) -> Phrase:
         elif t.tag == "NN" and lex.type_of_noun(t.word) is not None:
             last = t.word
     return _map_tokens(tree, lambda t: new.get(t.index, t) if t.word in words.ones else t)
+
+
+# --------------------------------------------------------------------------- pronouns across stages
+
+
+def _pronoun_np(p: Phrase, words: _Words) -> bool:
+    return p.label == "NP" and not p.children and bool(p.tokens) and all(
+        t.tag == "PRP" and t.word in words.pronouns for t in p.tokens)
+
+
+def _named_nps(p: Phrase, words: _Words) -> list[Phrase]:
+    """The NPs of p that name objects (not pronouns), outermost first, in pre-order."""
+    return [x for x in walk_pre(p) if x.label == "NP" and not _pronoun_np(x, words)]
+
+
+def _substitute(p: Phrase, old: Phrase, new: Phrase) -> Phrase:
+    if p is old:
+        return new
+    if not p.children:
+        return p
+    return Phrase(p.label, p.tokens, tuple(_substitute(c, old, new) for c in p.children), p.order)
+
+
+def _last_named(nps: list[Phrase]) -> Phrase | None:
+    """The object phrase named last: the NP ending last, the outermost of those (SPEC 8.4)."""
+    if not nps:
+        return None
+    end = max(n.span[1] for n in nps)
+    return next(n for n in nps if n.span[1] == end)
+
+
+def resolve_stage_pronouns(stages: list[Phrase], intro: list[Phrase], words: _Words) -> list[Phrase]:
+    """A stage's pronoun with nothing named before it in its own stage refers to the object named
+    last before it in the instruction (SPEC 8.4): an earlier stage's, or an opening sentence's.
+    Each stage is grounded as its own tree, so such a pronoun becomes that noun phrase."""
+    out: list[Phrase] = []
+    earlier = [n for p in intro for n in _named_nps(p, words)]
+    for vp in stages:
+        own = _named_nps(vp, words)
+        for pron in [x for x in walk_pre(vp) if _pronoun_np(x, words)]:
+            before = [n for n in own if n.span[1] <= pron.span[0]]
+            antecedent = _last_named(earlier)
+            if not before and antecedent is not None:
+                vp = _substitute(vp, pron, antecedent)
+        out.append(vp)
+        earlier += own
+    return out
 
 
 def _map_tokens(p: Phrase, f) -> Phrase:
@@ -333,7 +381,13 @@ def analyse_structure(tree: Phrase, lex: Lexicon, max_stages: int) -> Structure:
     """
     words = _Words(lex)
     resolved = resolve_one(tree, lex)
+    intro = [c for c in resolved.children if c.label == "NP"]  # "see the green cone? go touch it"
     stages = _stage_vps(resolved, words)
+    if len(stages) == 1 and intro and len(resolved.children) == len(intro) + 1:
+        stages = []  # one goal after an opening sentence: the tree itself (its pronoun sees the intro)
+        choices = ((tree,),)
+        return Structure(tree, choices, {})
+    stages = resolve_stage_pronouns(stages, intro, words)
     if len(stages) > max_stages:
         raise TooManyStagesError(len(stages), max_stages)
     n = math.prod(_count(vp, words) for vp in stages)
