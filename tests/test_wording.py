@@ -309,3 +309,12 @@ def test_uncertain_readings_reach_the_json():
 ])
 def test_one_and_that(model, world, text, want):
     assert explicit(model, world, text) == want
+
+
+def test_an_unparseable_distance_is_quoted_as_typed_not_as_the_number_terminal():
+    from drake_dcg.language.errors import UnparseableError
+    from drake_dcg.language.parser import parse
+
+    with pytest.raises(UnparseableError) as e:
+        parse("go 1m to the right of the green box")
+    assert "#num" not in str(e.value) and '"go 1 m to the"' in str(e.value)

@@ -401,11 +401,15 @@ def _to_items(node, tag_of: dict[str, str], words: list[str], index: list[int]) 
 # --------------------------------------------------------------------------- diagnosis
 
 
-def _diagnose(words: list[str], index: list[int], grammar: Grammar) -> UnparseableError:
-    """Say where the parse fails: the first token no instruction can continue with, and the longest whole prefix."""
+def _diagnose(terminals: list[str], index: list[int], grammar: Grammar,
+              shown: list[str] | None = None) -> UnparseableError:
+    """Say where the parse fails: the first token no instruction can continue with, and the longest whole prefix.
+
+    The grammar reads `terminals` (every number one terminal); messages quote `shown`, the words as typed."""
+    words = list(shown) if shown is not None else terminals
     text = " ".join(words)
     try:
-        chart = grammar.earley().chart_parse(words)
+        chart = grammar.earley().chart_parse(terminals)
         reach = max((e.end() for e in chart.edges() if not isinstance(e, LeafEdge) and e.length() > 0),
                     default=0)
         complete = [e.end() for e in chart.edges()
@@ -458,7 +462,7 @@ def parse_scored(instruction: str, k: int = 5, lexicon: Lexicon | None = None) -
                                f'{CHART_TIME_LIMIT:.0f} s: split it into shorter instructions') from None
     roots = list(chart.select(start=0, end=len(words), lhs=_START, is_complete=True))
     if not roots:
-        raise _diagnose(terminals, index, grammar)
+        raise _diagnose(terminals, index, grammar, shown=words)
     # Helper symbols can map different derivations to one tree: search a little deeper, keep distinct trees.
     search = _KBest(chart, grammar.logprob, k + 2)
     derivations = heapq.nlargest(k + 2, (d for r in roots for d in search.best(r)), key=lambda x: x[0])
