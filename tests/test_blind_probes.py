@@ -23,8 +23,9 @@ def _scorer():
 
 
 # Share right by SPEC the product reached on each set (first sight: blind1 61 %, at the start of
-# round 2; blind2 87.1 %, on the round-2 product; docs/results.md): a floor, so nothing regresses.
-FLOORS = {"blind1.jsonl": 0.95, "blind2.jsonl": 0.90}
+# round 2; blind2 87.1 % and blind3 96.7 %, on the round-2 product; docs/results.md): a floor,
+# so nothing regresses.
+FLOORS = {"blind1.jsonl": 0.95, "blind2.jsonl": 0.91, "blind3.jsonl": 0.95}
 
 
 @pytest.mark.parametrize("name", sorted(FLOORS))
