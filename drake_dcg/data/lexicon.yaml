@@ -291,12 +291,12 @@ out_of_scope:
     say: name a place relative to an object (e.g. "go to the right of the table" or "move right next to the chair")
     phrases: [go right, move right, drive right]
     # "go right next to the box", "move right behind the chair": "right" only stresses the place
-    unless_followed_by: [to, toward, towards, at, near, by, beside, next, close, behind, in, far, away, clear, the]
+    unless_followed_by: [to, toward, towards, at, near, by, beside, next, close, behind, in, "on", far, away, clear, the]
   - what: moving back without a landmark
     say: name where to go (e.g. "return to the table" or "go behind the chair")
     phrases: [go back, move back, drive back, come back, head back, back up]
     # "go back to the table", "move back behind the chair": a place follows (any start of a PP)
-    unless_followed_by: [to, toward, towards, at, near, by, beside, next, close, behind, in, far, away, clear, the]
+    unless_followed_by: [to, toward, towards, at, near, by, beside, next, close, behind, in, "on", far, away, clear, the]
   - what: stopping or waiting
     say: give a goal to move to (e.g. "go to the box"); to stay put, give no instruction
     phrases: [halt, freeze, pause, stay here, stay still, stay put, stay there, stopping, waiting]
