@@ -124,6 +124,16 @@ def timed(fn: Callable[[], Any], repeats: int = 5) -> tuple[float, Any]:
     return statistics.median(times), out
 
 
+def timed_fresh_candidates(g3, instruction: str, world, parses, space, repeats: int) -> float:
+    """G3's grounding time when it must build its trajectory candidates anew, as for a new scene (ms)."""
+    def fresh():
+        g3.__dict__.pop("_traj_cache", None)
+        return g3.ground(instruction, world, parses=parses, space=space)
+
+    ms, _ = timed(fresh, repeats)
+    return ms
+
+
 def pct(x: float | None) -> str:
     return "n/a" if x is None else f"{100 * x:.2f} %"
 

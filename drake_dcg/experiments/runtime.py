@@ -16,7 +16,8 @@ from typing import Any
 import numpy as np
 
 from drake_dcg.corpus.training import train
-from drake_dcg.experiments.common import corpus_path, model_available, pyplot, table, timed, write_report
+from drake_dcg.experiments.common import (corpus_path, model_available, pyplot, table, timed,
+                                          timed_fresh_candidates, write_report)
 from drake_dcg.scene.schema import parse_scene
 from drake_dcg.world import WorldModel
 
@@ -111,11 +112,8 @@ def _time_model(model, n: int, repeats: int) -> dict[str, Any]:
     out = {"ms": ms, "inference_ms": g.inference_ms, "evaluations": evals,
            "explicit": sorted(c.describe() for c in g.explicit)}
     if hasattr(model, "trajectory_candidates") and n <= CANDIDATES_MAX_N:
-        def fresh():
-            model.__dict__.pop("_traj_cache", None)
-            return model.ground(INSTRUCTION, world, parses=parses, space=space)
-
-        out["ms_with_candidates"], _ = timed(fresh, max(1, min(repeats, 3)))
+        out["ms_with_candidates"] = timed_fresh_candidates(model, INSTRUCTION, world, parses, space,
+                                                           max(1, min(repeats, 3)))
     return out
 
 

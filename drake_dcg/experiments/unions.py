@@ -18,7 +18,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from drake_dcg.experiments.common import corpus_path, model_available, pyplot, table, timed, write_report
+from drake_dcg.experiments.common import (corpus_path, model_available, pyplot, table, timed,
+                                          timed_fresh_candidates, write_report)
 from drake_dcg.scene.schema import parse_scene
 from drake_dcg.symbols import Constraint, canonical, with_implicit_constraints
 from drake_dcg.world import WorldModel
@@ -77,11 +78,8 @@ def _g3_row(g3, k: int, repeats: int) -> dict[str, Any]:
     out["scoring_ms"], g = timed(lambda: g3.ground(G3_INSTRUCTION, world, parses=parses, space=space), repeats)
     out["correct"] = {c.child for c in g.explicit} == {"box_01"}
 
-    def fresh():
-        g3.__dict__.pop("_traj_cache", None)
-        return g3.ground(G3_INSTRUCTION, world, parses=parses, space=space)
-
-    out["with_candidates_ms"], _ = timed(fresh, max(1, min(repeats, 2)))
+    out["with_candidates_ms"] = timed_fresh_candidates(g3, G3_INSTRUCTION, world, parses, space,
+                                                       max(1, min(repeats, 2)))
     return out
 
 
