@@ -33,7 +33,7 @@ from drake_dcg import spatial
 from drake_dcg.language.bearing import bearing_of, superlative_of
 from drake_dcg.language.distance import stated_distance
 from drake_dcg.language.phrase import Phrase
-from drake_dcg.lexicon import Lexicon
+from drake_dcg.lexicon import Lexicon, Preposition
 from drake_dcg.world import FAR_M, NEAR_M, WorldModel
 
 if TYPE_CHECKING:  # the space lives in the inference layer, below this one
@@ -43,108 +43,69 @@ KINDS = ("NP", "PP", "VP")
 N_VALUES = {"NP": 2, "PP": 2, "VP": 3}
 
 # ---------------------------------------------------------------------------
-# Word classes (the lexicon's typed accessors when present, SPEC tables else)
+# Word classes (the lexicon is their one source: drake_dcg/data/lexicon.yaml and user files)
 
-_FALLBACK_VERBS = {
-    **{w: "go" for w in "go move walk drive run navigate travel proceed head get come roll ride steer return".split()},
-    **{w: "approach" for w in "approach visit reach find join".split()},
-    **{w: "leave" for w in "leave exit depart vacate flee".split()},
-    **{w: "touch" for w in "touch tap hit bump poke contact".split()},
-    **{w: "face" for w in "face turn look point".split()},
-    **{w: "stay_away" for w in "avoid keep stay".split()},
-    **{w: "put" for w in "put place bring hold raise".split()},
-}
-_FALLBACK_PARTS = {"gripper": "gripper", "hand": "gripper", "arm": "gripper",
-                   "base": "base", "robot": "base", "yourself": "base"}
-_FALLBACK_SIZES = {
-    **{w: ("area", "max") for w in "big large bigger larger biggest largest".split()},
-    **{w: ("area", "min") for w in "small little smaller smallest".split()},
-    **{w: ("height", "max") for w in "tall taller tallest".split()},
-    **{w: ("height", "min") for w in "short shorter shortest".split()},
-    **{w: ("distance", "min") for w in "nearest closest nearer closer".split()},
-    **{w: ("distance", "max") for w in "farthest furthest farther further".split()},
-}
-# Region relation of the lexicon's preposition relations.
-_REGION_OF = {"near": "near", "left": "left", "right": "right", "front": "front", "back": "back",
-              "away": "far", "far": "far"}
-_PREP_WORDS = {"to", "toward", "towards", "at", "near", "by", "beside", "next", "close", "away", "far",
-               "from", "left", "right", "front", "back", "behind", "of", "in", "the", "clear", "with"}
-
-
-def _ing_base(word: str, known: Iterable[str]) -> str:
-    known = set(known)
-    if not word.endswith("ing") or word in known:
-        return word
-    stem = word[:-3]
-    for cand in (stem, stem + "e", stem[:-1] if len(stem) > 2 and stem[-1] == stem[-2] else None):
-        if cand and cand in known:
-            return cand
-    return stem
+# Region relation of a lexicon preposition relation (the symbol space calls "away" "far").
+_REGION_OF = {"away": "far"}
 
 
 class WordClasses:
-    """Lexicon classes of words, the features that generalise to unseen synonyms."""
+    """Lexicon classes of words, the features that generalise to unseen synonyms.
+
+    Every class comes from the lexicon (no word table of its own): a user file adds words
+    by merging over the shipped lexicon, and a saved model's lexicon is merged with the
+    current one when it is loaded (`DCGModel.load`), so every section is present."""
 
     def __init__(self, lexicon: Lexicon):
         self.lexicon = lexicon
-        self._has = hasattr(lexicon, "verb_meaning_in")
         self.colors = frozenset(lexicon.colors)
+        self._instrument = frozenset(lexicon.function_words("instrument_prepositions"))
+        self._heads = _place_heads(lexicon)
 
     def noun_type(self, word: str) -> str | None:
         return self.lexicon.type_of_noun(word)
 
     def part(self, word: str) -> str | None:
-        if self._has:
-            try:
-                return self.lexicon.robot_part(word)
-            except Exception:  # a lexicon without the section: fall back
-                pass
-        return _FALLBACK_PARTS.get(word)
+        return self.lexicon.robot_part(word)
 
     def size(self, word: str) -> tuple[str, str] | None:
-        if self._has:
-            try:
-                adj = self.lexicon.adjective(word)
-                if adj is not None and adj.kind == "size":
-                    return (adj.property, adj.direction)
-                if adj is not None:
-                    return None
-            except Exception:
-                pass
-        return _FALLBACK_SIZES.get(word)
+        adj = self.lexicon.adjective(word)
+        return (adj.property, adj.direction) if adj is not None and adj.kind == "size" else None
 
     def verb(self, word: str, following: Sequence[str] = ()) -> str | None:
-        if self._has:
-            try:
-                m = self.lexicon.verb_meaning_in(word, following)
-                if m is not None:
-                    return m
-            except Exception:
-                pass
-        return _FALLBACK_VERBS.get(_ing_base(word, _FALLBACK_VERBS))
+        return self.lexicon.verb_meaning_in(word, following)
 
     def preposition(self, words: Sequence[str]) -> str | None:
-        """The region relation a PP's own words name ('with' for an instrument PP), None if unknown."""
+        """The region relation a PP's own words name ('with' for an instrument PP), None if unknown.
+
+        Words that are not one lexicon preposition (the split heads of "to the left or the
+        right of X", "in front of or behind X") take the relation of the first place head
+        among them: the longest lexicon preposition, or one without its final "of", that
+        starts earliest."""
         words = tuple(words)
         if not words:
             return None
-        if "with" in words:
+        if self._instrument & set(words):
             return "with"
-        if self._has:
-            try:
-                prep = self.lexicon.preposition(words)
+        prep = self.lexicon.preposition(words)
+        if prep is None:
+            for i in range(len(words)):
+                prep = next((self._heads[words[i:j]] for j in range(len(words), i, -1)
+                             if words[i:j] in self._heads), None)
                 if prep is not None:
-                    return _REGION_OF.get(prep.relation, prep.relation)
-            except Exception:
-                pass
-        ws = set(words)
-        for w, rel in (("left", "left"), ("right", "right"), ("front", "front"), ("back", "back"),
-                       ("behind", "back"), ("away", "far"), ("far", "far"), ("clear", "far")):
-            if w in ws:
-                return rel
-        if ws & {"to", "toward", "towards", "at", "near", "by", "beside", "next", "close"}:
-            return "near"
-        return None
+                    break
+        return None if prep is None else _REGION_OF.get(prep.relation, prep.relation)
+
+
+def _place_heads(lexicon: Lexicon) -> dict[tuple[str, ...], Preposition]:
+    """The lexicon's prepositions by their words, and those ending in "of" also without it
+    (the grammar's split place heads, language.parser._structure_rules)."""
+    heads: dict = {}
+    for prep in lexicon.prepositions():
+        heads.setdefault(prep.words, prep)
+        if len(prep.words) >= 2 and prep.words[-1] == "of":
+            heads.setdefault(prep.words[:-1], prep)
+    return heads
 
 
 # ---------------------------------------------------------------------------

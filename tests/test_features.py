@@ -106,3 +106,30 @@ def test_paper_space_sizes():
     w = _world("f_warehouse.yaml")
     space = SymbolSpace.from_world(w, SpaceConfig.paper())
     assert (len(space.objects), len(space.regions), len(space.variables)) == (4, 4, 4)
+
+
+def test_word_classes_read_only_the_lexicon(tmp_path):
+    """The lexicon is the one source of word classes (no fallback table in features.py): a user
+    file without the part, size or verb sections merges over the shipped ones, and a word it
+    adds to a class is read in that class; a word no section lists has no class."""
+    path = tmp_path / "mine.yaml"
+    path.write_text("format_version: 1\nrobot_parts: {claw: {frame: gripper}}\n"
+                    "size_adjectives: {wee: {property: area, direction: min}}\nverbs: {go: [scoot]}\n"
+                    "prepositions: {alongside: {tags: [IN], relation: near}}\n", encoding="utf-8")
+    mine = F.WordClasses(load_lexicon(extra=[path]))
+    assert mine.part("claw") == "gripper" and mine.part("hand") == "gripper"
+    assert mine.size("wee") == ("area", "min") and mine.size("largest") == ("area", "max")
+    assert mine.verb("scooting") == "go" and mine.verb("visit") == "approach"
+    assert mine.preposition(["alongside"]) == "near"
+    for cls in (CLASSES, mine):
+        assert cls.part("elbow") is None and cls.size("purple") is None and cls.verb("smash") is None
+        assert cls.preposition(["amid"]) is None
+    assert CLASSES.part("claw") is None and CLASSES.verb("scoot") is None
+    # the split place heads of "to the left or the right of X" take the first head's relation
+    assert CLASSES.preposition(["to", "the", "left", "or", "the", "right", "of"]) == "left"
+    assert CLASSES.preposition(["in", "front", "of", "or", "behind"]) == "front"
+    # a mapping without the sections has no such classes: no hidden copy of the shipped words
+    from drake_dcg.lexicon import from_mapping
+    bare = F.WordClasses(from_mapping({k: v for k, v in load_lexicon().raw.items()
+                                       if k not in ("robot_parts", "size_adjectives")}, "<reduced>"))
+    assert bare.part("hand") is None and bare.size("largest") is None and bare.verb("drive") == "go"
