@@ -300,9 +300,16 @@ def test_out_of_scope_says_what_and_what_instead(instruction, phrase, what):
     assert "not supported" in str(e.value) and e.value.say in str(e.value)
 
 
-def test_out_of_scope_is_detected_before_unknown_words_and_turn_to_is_in_scope():
+def test_unknown_words_come_first_and_the_out_of_scope_phrase_is_named_too_and_turn_to_is_in_scope():
+    # SPEC 8.4: every unknown word is named, whatever else the sentence asks; the out-of-scope
+    # phrase is added to the same message (so one answer says everything to change), and its
+    # own words ("pick") are never called unknown
+    with pytest.raises(UnknownWordError) as e:
+        parse("pick up the wibble")
+    assert [u[0] for u in e.value.unknown] == ["wibble"]
+    assert '"pick up" (word 1) asks for picking up or carrying objects' in str(e.value)
     with pytest.raises(OutOfScopeError):
-        parse("pick up the wibble")  # 'wibble' is unknown, but the request is out of scope first
+        parse("pick up the red box")
     assert parse("turn to the chair")[0].bracketed() == "(S (VP (VB turn) (PP (TO to) (NP (DT the) (NN chair)))))"
 
 
@@ -549,3 +556,19 @@ def test_a_relational_conjunct_ranks_above_a_conjoined_landmark():
                         "(CC and) (NP (DT the) (NN ball))))))")
     assert ("(S (VP (VB go) (PP (TO to) (NP (NP (DT the) (NN box)) (PP (IN near) (NP (NP (DT the) (NN table)) (CC and) "
             "(NP (DT the) (NN ball))))))))") in trees  # the other reading is still returned
+
+
+@pytest.mark.parametrize("instruction, unknown, also", [
+    # a negation the grammar cannot take used to hide the unknown word (the message named "don't")
+    ("don't smash the red box", ["smash"], '"don\'t" (word 1) asks for negated commands'),
+    ("go to the red box but don't smush the blue crate", ["smush"], '"don\'t" (word 7)'),
+    ("don't go to the blub box", ["blub"], ""),
+    # a bad distance does not hide them either
+    ("go 5 blorps from the box", ["blorps"], '"5" (word 2) is a number without a unit'),
+])
+def test_unknown_words_are_named_before_negation_and_distance_problems(instruction, unknown, also):
+    with pytest.raises(UnknownWordError) as e:
+        parse(instruction)
+    assert [u[0] for u in e.value.unknown] == unknown
+    assert e.value.also.startswith(also) if also else e.value.also == ""
+    assert "do n't" not in str(e.value)  # the sentence is quoted with "don't" as typed

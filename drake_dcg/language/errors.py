@@ -32,12 +32,14 @@ class UnknownWordError(InstructionError):
 
     `unknown` lists (word, position from 0, suggestion or None) for every unknown word;
     `word`, `position` and `suggestion` are the first one's. A suggestion is only made when a
-    lexicon word is within one or two edits (never a silent correction).
+    lexicon word is within one or two edits (never a silent correction). `also` is the message
+    of what else the sentence asks that cannot be done (an out-of-scope phrase, a bad distance),
+    so one answer names everything to change.
     """
 
     def __init__(self, word: str, position: int, suggestion: str | None, instruction: str = "",
-                 others: tuple[tuple[str, int, str | None], ...] = ()):
-        self.word, self.position, self.suggestion = word, position, suggestion
+                 others: tuple[tuple[str, int, str | None], ...] = (), also: str = ""):
+        self.word, self.position, self.suggestion, self.also = word, position, suggestion, also
         self.unknown = ((word, position, suggestion), *others)
         where = f' of "{instruction}"' if instruction else ""
 
@@ -46,11 +48,12 @@ class UnknownWordError(InstructionError):
             return f'unknown word "{w}" at word {pos + 1}{hint}'
 
         if len(self.unknown) == 1:
-            hint = f'; did you mean "{suggestion}"?' if suggestion else ""
+            hint = f' (did you mean "{suggestion}"?)' if suggestion else ""
             head = f'unknown word "{word}" at word {position + 1}{where}{hint}'
         else:
             head = "; ".join(one(*u) for u in self.unknown) + (f" (in \"{instruction}\")" if instruction else "")
-        super().__init__(f"{head} (new words can be added with a lexicon file, see DRAKE_DCG_LEXICON)")
+        say = "use words the robot knows instead, or add new ones with a lexicon file (see DRAKE_DCG_LEXICON)"
+        super().__init__(f"{head}: {say}" + (f"; also, {also}" if also else ""))
 
 
 class UnparseableError(InstructionError):

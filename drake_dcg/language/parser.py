@@ -24,6 +24,7 @@ from nltk.grammar import Nonterminal
 from nltk.parse.chart import LeafEdge
 
 from drake_dcg.language.errors import (
+    DistanceError,
     EmptyInstructionError,
     OutOfScopeError,
     TooLongError,
@@ -34,7 +35,7 @@ from drake_dcg.language.phrase import Phrase, Token
 from drake_dcg.language.scope import carrying_request
 from drake_dcg.language.bearing import lexical_rules as bearing_rules
 from drake_dcg.language.distance import lexical_rules as distance_rules
-from drake_dcg.language.normalize import NUMBER_TERMINAL, is_number, normalize
+from drake_dcg.language.normalize import NUMBER_TERMINAL, check_numbers, drop_courtesy, is_number, read_numbers
 from drake_dcg.language.tokenize import tokenize
 from drake_dcg.lexicon import Lexicon, LexiconError, load_lexicon
 
@@ -247,9 +248,12 @@ def load_grammar(lexicon: Lexicon | None = None) -> Grammar:
 # --------------------------------------------------------------------------- checks
 
 
-def _check_scope(tokens: list[str], lex: Lexicon) -> None:
-    """Raise OutOfScopeError for the earliest out-of-scope phrase (before the unknown-word check)."""
+def _scope_hits(tokens: list[str], lex: Lexicon) -> tuple[OutOfScopeError | None, frozenset[int]]:
+    """The earliest out-of-scope phrase (as an error, not raised) and the positions of every
+    out-of-scope phrase's words: those are named as out of scope, never as unknown words."""
     by_first = _scope_index(lex)
+    first: OutOfScopeError | None = None
+    covered: set[int] = set()
     for i, tok in enumerate(tokens):
         for phrase, rule in by_first.get(tok, ()):
             n = len(phrase)
@@ -259,8 +263,12 @@ def _check_scope(tokens: list[str], lex: Lexicon) -> None:
                 continue
             if rule.unless_followed_by and _distance_follows(tokens, i + n, lex):
                 continue  # "move back 2 m from the box", "go back about a metre from X": a place follows
-            text = re.sub(r" (n't|'\w+)\b", r"\1", " ".join(phrase))  # show "don't", not "do n't"
-            raise OutOfScopeError(text, i, rule.what, rule.say)
+            covered.update(range(i, i + n))
+            if first is None:
+                text = _shown(list(phrase))  # "don't", not "do n't"
+                first = OutOfScopeError(text, i, rule.what, rule.say)
+            break
+    return first, frozenset(covered)
 
 
 _SCOPE_CACHE: dict[str, dict] = {}
@@ -309,6 +317,11 @@ def _suggest(word: str, lex: Lexicon) -> str | None:
     return best[1] if best else None
 
 
+def _shown(tokens: list[str]) -> str:
+    """The tokens as one text with clitics joined back ("don't", not "do n't")."""
+    return re.sub(r" (n't|'\w+)\b", r"\1", " ".join(tokens))
+
+
 def _prepare(instruction: str, lex: Lexicon) -> tuple[list[str], list[int]]:
     """Tokens to parse and their positions in `tokenize(instruction)`, after every input check."""
     if not isinstance(instruction, str):
@@ -316,12 +329,30 @@ def _prepare(instruction: str, lex: Lexicon) -> tuple[list[str], list[int]]:
     tokens = tokenize(instruction)
     if not tokens:
         raise EmptyInstructionError()
-    _check_scope(tokens, lex)
     if len(tokens) > 4 * MAX_TOKENS:  # far too long whatever courtesy is dropped: do not normalise it
         raise TooLongError(len(tokens), MAX_TOKENS)
+    out_of_scope, covered = _scope_hits(tokens, lex)
     ignored = lex.ignored_words()
-    # courtesy dropped, numbers and units read and checked (normalize.py; DistanceError)
-    kept = [(i, t) for i, t in normalize(list(enumerate(tokens)), lex) if t not in ignored]
+    # courtesy dropped, numbers and units read (normalize.py), checked below
+    pairs = read_numbers(drop_courtesy(list(enumerate(tokens)), lex), lex)
+    kept = [(i, t) for i, t in pairs if t not in ignored]
+    # SPEC 8.4: every unknown word is named at once, before any other complaint (an out-of-scope
+    # phrase or a bad distance elsewhere in the sentence is added to the message)
+    unknown = [(t, i, _suggest(t, lex)) for i, t in kept
+               if not lex.is_known(t) and not is_number(t) and i not in covered]
+    if unknown:
+        also = ""
+        if out_of_scope is not None:
+            also = str(out_of_scope)
+        else:
+            try:
+                check_numbers(pairs, lex)
+            except DistanceError as e:
+                also = str(e)
+        raise UnknownWordError(*unknown[0], _shown(tokens), tuple(unknown[1:]), also=also)
+    if out_of_scope is not None:
+        raise out_of_scope
+    check_numbers(pairs, lex)  # SPEC 8.1: a unit, and inside [0.05, 20] m (DistanceError)
     # "robot, go to the box" / "go to the box, robot": an address before a verb or at the end
     # (not after a determiner: "move the robot") is dropped, its slot kept
     vocatives = lex.vocatives()
@@ -334,9 +365,6 @@ def _prepare(instruction: str, lex: Lexicon) -> tuple[list[str], list[int]]:
                                     f'e.g. "go to the red box"')
     if len(kept) > MAX_TOKENS:
         raise TooLongError(len(kept), MAX_TOKENS)
-    unknown = [(t, i, _suggest(t, lex)) for i, t in kept if not lex.is_known(t) and not is_number(t)]
-    if unknown:
-        raise UnknownWordError(*unknown[0], " ".join(tokens), tuple(unknown[1:]))
     return [t for _, t in kept], [i for i, _ in kept]
 
 
