@@ -502,13 +502,22 @@ def test_back_and_right_without_a_place_stay_out_of_scope(instruction, phrase):
     assert e.value.phrase == phrase
 
 
-@pytest.mark.parametrize("instruction, word", [
-    ("go between the box and the chair", "between"),
+@pytest.mark.parametrize("instruction, phrase, what", [
+    # issue 11: these were unknown words (or "cannot follow") that did not say what to change
+    ("go between the box and the chair", "between", "a place between"),
+    ("walk along the table", "along", "a place between"),
+    ("put your hand on top of the red box", "on top of", "a place between"),
+    ("go to the red box quickly", "quickly", "a manner, speed or repetition"),
+    ("touch the box for 2 seconds", "seconds", "timing"),  # before the unit-less "2"
+    ("where is the red box?", "where is", "a question"),
+    ("how many boxes?", "how many", "a question"),
+    ("avoid everything", "everything", "every object at once"),
 ])
-def test_words_outside_spec_section_3_are_unknown(instruction, word):
-    with pytest.raises(UnknownWordError) as e:
+def test_unsupported_places_manners_and_questions_are_out_of_scope(instruction, phrase, what):
+    with pytest.raises(OutOfScopeError) as e:
         parse(instruction)
-    assert e.value.word == word
+    assert e.value.phrase == phrase and e.value.what.startswith(what)
+    assert "(e.g." in str(e.value)  # says what to type instead
 
 
 def test_closest_to_a_landmark_is_a_describing_phrase():

@@ -311,6 +311,23 @@ out_of_scope:
     phrases: ["do n't", do not, never, not]   # the tokenizer splits "don't" into "do n't"
     # SPEC 8.4 negated places: "don't go near X", "do not approach X", "never touch X" are understood
     unless_followed_by: [go, get, come, move, walk, drive, run, head, approach, touch, bump, hit, tap, poke]
+  # Places SPEC section 4 has no relation for, named as such rather than as unknown words.
+  - what: a place between, along, through, under or over objects
+    say: name one place next to one object (e.g. "go near the red box", "go to the left of the table" or "go behind the chair")
+    phrases: [between, in between, along, across, through, under, underneath, beneath, below, above,
+              past, beyond, inside, into, on top of]
+  - what: a manner, speed or repetition of the motion
+    say: leave it out, the robot plans its own speed and path, and give each goal once (e.g. "go to the red box")
+    phrases: [quickly, slowly, fast, carefully, gently, lightly, twice, again]
+  - what: timing
+    say: leave the time out, the robot plans when it moves (e.g. "go to the red box")
+    phrases: [seconds, minutes, secs, mins]
+  - what: every object at once
+    say: name the objects (e.g. "avoid the red box" or "touch the boxes"); the robot never touches an object it is not asked to touch
+    phrases: [everything, anything, something, nothing, every, each, obstacles, obstacle]
+  - what: a question
+    say: give the robot a goal instead (e.g. "go to the red box"); `drake-dcg scene` lists what each object can be called
+    phrases: [how many, how much, where is, where are, "where 's", what is, what are, "what 's"]
 
 # ---------------------------------------------------------------------------
 # Round 2 wording (SPEC 8.1 distances, 8.4 broader wording). Read by
@@ -478,3 +495,12 @@ indifference:                          # "X or Y, whichever": adds nothing to th
   either is fine: DT VBZ JJ
   any of them: DT IN PRP
 indefinite_determiners: {a: DT, an: DT, any: DT}   # "a box": every fitting box is an alternative
+
+# Advice for a known word that stands where the grammar cannot take it: the parser adds it to
+# its "cannot follow" message (drake_dcg.language.parser._diagnose) instead of listing what may come.
+usage_hints:
+  whichever: '"whichever" only ends a choice ("touch the red box or the blue crate, whichever"); to pick one object by a property, name the property, e.g. "touch the closest box"'
+  here: '"here" and "there" name no place the robot knows; name an object instead, e.g. "go to the red box"'
+  there: '"here" and "there" name no place the robot knows; name an object instead, e.g. "go to the red box"'
+  one: 'to let the robot choose, say "any box" or "a box"; "one" follows describing words ("the red one")'
+  "'s": 'a side of an object is said with "of", e.g. "go to the left of the red box"'

@@ -35,7 +35,7 @@ from drake_dcg import features as F
 from drake_dcg.factors import (LogLinearModel, ModelFormatError, digest_json, load_folder, package_versions,
                                save_folder)
 from drake_dcg.inference.errors import (AmbiguousReferenceError, ExampleFormatError, GroundingError,
-                                        NoGoalError, NoReferentError, NotFittedError)
+                                        NoGoalError, NoReferentError, NotFittedError, fits_nothing)
 from drake_dcg.inference import pruning
 from drake_dcg.inference.examples import Example, phrase_from_bracketed
 from drake_dcg.inference.model_check import check_saved_model
@@ -406,16 +406,17 @@ class DCG:
                 raise NoReferentError(f"'{info.text}' refers to nothing named before it: name the object",
                                       info.text)
             if info.maximal and info.conjunction and not val:
-                raise NoReferentError(f"'{info.text}' fits no object of the scene", info.text)
+                raise fits_nothing(info.text)
             if not info.referring:
                 continue
             names = tuple(space.objects[i].name for i in sorted(val))
             if not names:
-                raise NoReferentError(f"'{info.text}' fits no object of the scene", info.text)
+                raise fits_nothing(info.text)
             if info.plural:  # SPEC 8.4: every object that fits; a stated count must match
                 if info.count is not None and len(names) != info.count:
                     raise AmbiguousReferenceError(
-                        f"'{info.text}' fits {len(names)} objects ({', '.join(names)}), not {info.count}",
+                        f"'{info.text}' fits {len(names)} objects ({', '.join(names)}), not {info.count}: "
+                        f"drop the count to mean all of them, or name the ones you mean",
                         info.text, names)
                 continue
             if len(names) > 1:

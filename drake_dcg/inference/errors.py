@@ -14,6 +14,15 @@ class NoReferentError(GroundingError):
     """A referring expression that fits no object of the scene (SPEC section 5: not guessed)."""
 
 
+# What a user can do about a phrase that fits no object: the CLI's scene command lists the names.
+NAME_AN_OBJECT = "name an object the scene has (`drake-dcg scene` lists what each object can be called)"
+
+
+def fits_nothing(text: str) -> NoReferentError:
+    """"'the green chair' fits no object of the scene", with what the user can do instead."""
+    return NoReferentError(f"'{text}' fits no object of the scene: {NAME_AN_OBJECT}", text)
+
+
 class AmbiguousReferenceError(GroundingError):
     """A referring expression that fits several objects equally well; `candidates` names them."""
 

@@ -52,7 +52,8 @@ class UnknownWordError(InstructionError):
             head = f'unknown word "{word}" at word {position + 1}{where}{hint}'
         else:
             head = "; ".join(one(*u) for u in self.unknown) + (f" (in \"{instruction}\")" if instruction else "")
-        say = "use words the robot knows instead, or add new ones with a lexicon file (see DRAKE_DCG_LEXICON)"
+        say = ("say it with words the robot knows (`drake-dcg scene` lists what each object can be called), "
+               "or add words with a lexicon file (see DRAKE_DCG_LEXICON)")
         super().__init__(f"{head}: {say}" + (f"; also, {also}" if also else ""))
 
 
@@ -61,11 +62,12 @@ class UnparseableError(InstructionError):
 
     `position` is the first token (from 0) that cannot continue any instruction
     begun by the words before it (None if the words run out first);
-    `prefix` the longest start of the instruction that is itself a complete one ("" if none).
+    `prefix` the longest start of the instruction that is itself a complete one ("" if none);
+    `nearby` an accepted instruction one edit away, offered as "did you mean" (None if none).
     """
 
-    def __init__(self, message: str, position: int | None = None, prefix: str = ""):
-        self.position, self.prefix = position, prefix
+    def __init__(self, message: str, position: int | None = None, prefix: str = "", nearby: str | None = None):
+        self.position, self.prefix, self.nearby = position, prefix, nearby
         super().__init__(message)
 
 

@@ -430,12 +430,15 @@ def _to_items(node, tag_of: dict[str, str], words: list[str], index: list[int]) 
 
 
 def _diagnose(terminals: list[str], index: list[int], grammar: Grammar,
-              shown: list[str] | None = None) -> UnparseableError:
-    """Say where the parse fails: the first token no instruction can continue with, and the longest whole prefix.
+              shown: list[str] | None = None, lex: Lexicon | None = None) -> UnparseableError:
+    """Say where the parse fails and what to type instead: the first token no instruction can
+    continue with (or that the words end too early), the longest whole prefix, and then the first
+    of: an accepted sentence one edit away (`_nearby`), the lexicon's usage hint for the word
+    (`usage_hints`), or the words that can come at that point (`_expected`).
 
     The grammar reads `terminals` (every number one terminal); messages quote `shown`, the words as typed."""
     words = list(shown) if shown is not None else terminals
-    text = " ".join(words)
+    text = _shown(words)
     try:
         chart = grammar.earley().chart_parse(terminals)
         reach = max((e.end() for e in chart.edges() if not isinstance(e, LeafEdge) and e.length() > 0),
@@ -444,28 +447,169 @@ def _diagnose(terminals: list[str], index: list[int], grammar: Grammar,
                     if e.start() == 0 and e.is_complete() and e.lhs() == _START]
     except TimeoutError:
         return UnparseableError(f'"{text}" is not an instruction the grammar accepts (diagnosis timed out)')
-    prefix = " ".join(words[:max(complete)]) if complete else ""
+    prefix = _shown(words[:max(complete)]) if complete else ""
     done = f'; "{prefix}" alone would be one' if prefix else ""
+    expected = _expected(chart, reach, grammar)
+    nearby = _nearby(terminals, words, reach, expected, grammar)
+    if nearby == prefix:  # already said: "... alone would be one"
+        nearby = None
+    fix = f'; did you mean "{nearby}"?' if nearby else ""
     if reach < len(words):
         pos = index[reach]
-        before = " ".join(words[:reach])
+        before = _shown(words[:reach])
+        hint = _usage_hint(words[reach], lex)
+        if hint:  # the lexicon's own advice for this word comes first
+            fix = f"; {hint}"
+        elif not fix:
+            fix = _can_follow(before, expected, grammar)
         if before:
             msg = (f'"{text}" is not an instruction the grammar accepts: "{words[reach]}" (word {pos + 1}) '
-                   f'cannot follow "{before}"{done}')
+                   f'cannot follow "{before}"{done}{fix}')
         else:
             msg = (f'"{text}" is not an instruction the grammar accepts: it cannot start with "{words[0]}"; '
-                   f'begin with a verb, e.g. "go to the red box"')
-        return UnparseableError(msg, pos, prefix)
+                   f'begin with a verb, e.g. "go to the red box"' + (f"; {hint}" if hint else ""))
+        return UnparseableError(msg, pos, prefix, nearby)
     verbless = "" if any(t in ("VB", "VBG") for w in words for t in grammar_tags(w, grammar)) else \
         '; begin with a verb, e.g. "go to the red box"'
+    if not fix and not verbless:
+        fix = _can_follow(text, expected, grammar)
     return UnparseableError(f'"{text}" is not an instruction the grammar accepts: it ends too early '
-                            f'(after "{words[-1]}" something is missing){done}{verbless}', None, prefix)
+                            f'(after "{words[-1]}" something is missing){done}{verbless}{fix}', None, prefix, nearby)
+
+
+# Tags of open word classes, described rather than listed when they may come next.
+_OPEN_CLASSES = (("NN", "an object name"), ("NNS", "an object name"), ("JJ", "a describing word"),
+                 ("JJR", "a describing word"), ("JJS", "a describing word"), ("CD", "a number"),
+                 ("VB", "a verb"), ("VBG", "a verb"))
+# Words `_nearby` may insert: determiners and prepositions ("go over to X", "go to the X").
+_JOINING_TAGS = frozenset({"DT", "TO", "IN"})
+# Closed-class words shown first when they may come next (the commonest ways on).
+_FIRST_SHOWN = ("the", "to", "a", "near", "from", "of", "your", "m")
+
+
+_PER_GRAMMAR: dict[tuple[str, int], tuple[Grammar, object]] = {}
+
+
+def _per_grammar(fn):
+    """Cache fn(grammar) while that grammar object lives (grammars hold dicts: not hashable)."""
+    @functools.wraps(fn)
+    def cached(grammar: Grammar):
+        key = (fn.__name__, id(grammar))
+        hit = _PER_GRAMMAR.get(key)
+        if hit is None or hit[0] is not grammar:
+            if len(_PER_GRAMMAR) > 32:
+                _PER_GRAMMAR.clear()
+            hit = _PER_GRAMMAR[key] = (grammar, fn(grammar))
+        return hit[1]
+    return cached
+
+
+@_per_grammar
+def _first_terminals(grammar: Grammar) -> dict:
+    """Each grammar symbol -> the terminals a phrase of it can start with (the grammar has no empty rules)."""
+    starts: dict = {}
+    for prod in grammar.pcfg.productions():
+        if prod.rhs():
+            starts.setdefault(prod.lhs(), set()).add(prod.rhs()[0])
+    first: dict = {}
+
+    def of(sym, seen=()) -> frozenset:
+        if not isinstance(sym, Nonterminal):
+            return frozenset((sym,))
+        if sym in first:
+            return first[sym]
+        if sym in seen:
+            return frozenset()
+        out = frozenset().union(*(of(s, (*seen, sym)) for s in starts.get(sym, ())))
+        if not seen:
+            first[sym] = out
+        return out
+
+    for sym in list(starts):
+        of(sym)
+    return first
+
+
+def _expected(chart, at: int, grammar: Grammar) -> frozenset[str]:
+    """The terminals that can come at token `at` after the words before it."""
+    first = _first_terminals(grammar)
+    out: set[str] = set()
+    for e in chart.edges():
+        if e.end() == at and not isinstance(e, LeafEdge) and e.is_incomplete():
+            sym = e.nextsym()
+            out |= first.get(sym, set()) if isinstance(sym, Nonterminal) else {sym}
+    return frozenset(out)
+
+
+def _can_follow(before: str, expected: frozenset[str], grammar: Grammar) -> str:
+    """'; after "go over" come words like "to"' (closed-class words, then the open classes by name)."""
+    if not expected:
+        return ""
+    closed, kinds = [], []
+    for w in sorted(expected, key=lambda w: (w not in _FIRST_SHOWN, _FIRST_SHOWN.index(w) if w in _FIRST_SHOWN
+                                                                       else 0, w)):
+        desc = _open_kind(w, grammar)
+        if desc is not None:
+            kinds.append(desc)
+        else:
+            closed.append(f'"{w}"')
+    items = closed[:5] + (["..."] if len(closed) > 5 else []) + list(dict.fromkeys(kinds))
+    parts = items[0] if len(items) == 1 else ", ".join(items[:-1]) + " or " + items[-1]
+    return f'; after "{before}" can come {parts}'
+
+
+@_per_grammar
+def _word_tags(grammar: Grammar) -> dict[str, frozenset[str]]:
+    """Every terminal of the grammar -> the tags its lexical rules give it."""
+    out: dict[str, set[str]] = {}
+    for p in grammar.pcfg.productions():
+        if p.is_lexical():
+            out.setdefault(p.rhs()[0], set()).add(grammar.tag_of.get(p.lhs().symbol(), ""))
+    return {w: frozenset(t) for w, t in out.items()}
+
+
+def _open_kind(word: str, grammar: Grammar) -> str | None:
+    """How an open-class word is described ("an object name"), None for a closed-class word."""
+    if word == NUMBER_TERMINAL:
+        return "a number"
+    kinds = dict(_OPEN_CLASSES)
+    tags = _word_tags(grammar).get(word, frozenset())
+    return kinds[min(tags)] if tags and all(t in kinds for t in tags) else None
+
+
+def _nearby(terminals: list[str], words: list[str], at: int, expected: frozenset[str],
+            grammar: Grammar) -> str | None:
+    """An accepted instruction one edit from the words at the failure point `at`: a closed-class
+    word the grammar expects there inserted, or the word at `at` (or the one before it) dropped.
+    Only a suggestion (the user decides); None if no such edit parses."""
+    edits: list[tuple[list[str], list[str]]] = []
+    tags = _word_tags(grammar)
+    closed = sorted((w for w in expected if tags.get(w) and tags[w] <= _JOINING_TAGS),
+                    key=lambda w: (w not in _FIRST_SHOWN, _FIRST_SHOWN.index(w) if w in _FIRST_SHOWN else 0, w))
+    for w in closed[:8]:
+        edits.append((terminals[:at] + [w] + terminals[at:], words[:at] + [w] + words[at:]))
+    for k in (at, at - 1):
+        if 0 <= k < len(terminals) and len(terminals) > 2:
+            edits.append((terminals[:k] + terminals[k + 1:], words[:k] + words[k + 1:]))
+    for terms, shown in edits:
+        try:
+            chart = grammar.parser.chart_parse(terms)
+        except TimeoutError:
+            return None
+        if any(True for _ in chart.select(start=0, end=len(terms), lhs=_START, is_complete=True)):
+            return _shown(shown)
+    return None
+
+
+def _usage_hint(word: str, lex: Lexicon | None) -> str:
+    """The lexicon's `usage_hints` entry for a word that stands where the grammar cannot take it."""
+    hints = (lex.raw.get("usage_hints") if lex is not None else None) or {}
+    return str(hints.get(word, "")) if isinstance(hints, dict) else ""
 
 
 def grammar_tags(word: str, grammar: Grammar) -> set[str]:
     """The tags the grammar's lexical rules give `word`."""
-    return {grammar.tag_of.get(p.lhs().symbol(), "") for p in grammar.pcfg.productions()
-            if p.is_lexical() and p.rhs() == (word,)}
+    return set(_word_tags(grammar).get(word, ()))
 
 
 # --------------------------------------------------------------------------- public API
@@ -490,7 +634,7 @@ def parse_scored(instruction: str, k: int = 5, lexicon: Lexicon | None = None) -
                                f'{CHART_TIME_LIMIT:.0f} s: split it into shorter instructions') from None
     roots = list(chart.select(start=0, end=len(words), lhs=_START, is_complete=True))
     if not roots:
-        raise _diagnose(terminals, index, grammar, shown=words)
+        raise _diagnose(terminals, index, grammar, shown=words, lex=lex)
     # Helper symbols can map different derivations to one tree: search a little deeper, keep distinct trees.
     search = _KBest(chart, grammar.logprob, k + 2)
     derivations = heapq.nlargest(k + 2, (d for r in roots for d in search.best(r)), key=lambda x: x[0])

@@ -1,0 +1,71 @@
+"""Every refusal says what to change (issue 11: blind testers met messages that named the
+problem only). Each message class here is checked through the CLI: exit 2, no traceback, and
+the words that tell the user what to type instead."""
+from __future__ import annotations
+
+import pytest
+
+from drake_dcg.cli import main
+from drake_dcg.language.errors import UnparseableError
+from drake_dcg.language.parser import parse
+
+
+def refused(capsys, instruction: str, scene: str = "default") -> str:
+    rc = main(["ground", "-q", instruction, "--scene", scene])
+    err = capsys.readouterr().err
+    assert rc == 2, (rc, err)
+    assert "Traceback" not in err
+    return err
+
+
+@pytest.mark.parametrize("instruction, scene, words", [
+    # "cannot follow" with the lexicon's usage hint for the word
+    ("touch whichever box is closest", "default",
+     ['"whichever" (word 2) cannot follow "touch"', 'e.g. "touch the closest box"']),
+    ("go to whichever chair is nearest", "living", ['"whichever" (word 3) cannot follow "go to"',
+                                                    '"touch the closest box"']),
+    ("go there", "default", ['"there" (word 2) cannot follow "go"', 'name an object instead']),
+    ("go to one of the boxes", "default", ['"one" (word 3)', 'say "any box" or "a box"']),
+    # "cannot follow" with an accepted sentence one edit away
+    ("get to about 1.5 m from the red box", "default",
+     ['"about" (word 3) cannot follow "get to"', 'did you mean "get about 1.5 m from the red box"?']),
+    ("go over the red box", "default", ['did you mean "go over to the red box"?']),
+    ("touch all the boxes", "default", ['did you mean "touch the boxes"?']),
+    ("go behind of the chair", "default", ['did you mean "go behind the chair"?']),
+    # "cannot follow" / "ends too early" with what may come there
+    ("keep away", "default", ['ends too early', 'after "keep away" can come "from"']),
+    ("go to the", "default", ['after "go to the" can come', 'an object name']),
+    ("come here", "kitchen", ['name an object instead']),
+    # grounding: nothing left after an exception, nothing fitting, a count that does not match
+    ("go to any table except the table", "kitchen",
+     ['nothing is left of "table"', "(orange_table)", "drop the exception", "drake-dcg scene"]),
+    ("go to the green chair", "kitchen", ["fits no object of the scene", "drake-dcg scene"]),
+    ("go to the two chairs", "kitchen", ["not 2", "drop the count"]),
+])
+def test_each_refusal_says_what_to_change(capsys, instruction, scene, words):
+    err = refused(capsys, instruction, scene)
+    for w in words:
+        assert w in err, (w, err)
+
+
+def test_a_suggestion_is_an_accepted_instruction_and_never_applied_silently():
+    with pytest.raises(UnparseableError) as e:
+        parse("get to about 1.5 m from the red box")
+    assert e.value.nearby == "get about 1.5 m from the red box"
+    assert parse(e.value.nearby)  # what is offered parses
+    with pytest.raises(UnparseableError) as e:  # the prefix is not offered twice
+        parse("go to the red box and")
+    assert e.value.nearby is None and e.value.prefix == "go to the red box"
+    assert str(e.value).count('"go to the red box"') == 1
+
+
+@pytest.mark.parametrize("instruction", [
+    "go between the red box and the blue crate", "walk along the table", "drive through the box",
+    "go under the table", "go past the chair", "go into the crate", "put your gripper above the box",
+    "go to the red box quickly", "tap the box twice", "go to the box in 5 seconds", "what is near the chair?",
+    "don't hit anything", "avoid obstacles",
+])
+def test_unsupported_requests_are_named_as_such_with_what_to_say(capsys, instruction):
+    err = refused(capsys, instruction)
+    assert "which is not supported" in err and "(e.g." in err, err
+    assert "unknown word" not in err, err
