@@ -324,10 +324,40 @@ def _read(path: Path) -> dict:
         raise LexiconError(f"{path}: not usable YAML: nested too deeply") from None
     if not isinstance(data, dict):
         raise LexiconError(f"{path}: a lexicon file must be a mapping")
+    _refuse_booleans(data, str(path))
     version = data.get("format_version", FORMAT_VERSION)
     if version != FORMAT_VERSION:
         raise LexiconError(f"{path}: format_version {version} is not supported (expected {FORMAT_VERSION})")
     return normalise(data, str(path))
+
+
+# Entries whose value is a word or a list of words (besides every mapping key and list item).
+_WORD_VALUED = ("words", "phrases", "unless_followed_by", *("any_type", "vocatives", "ignored_words"))
+
+
+def _refuse_booleans(node: Any, where: str, path: str = "") -> None:
+    """Refuse a word YAML read as a boolean: bare on, off, yes, no, y, n, true and false are
+    booleans in YAML 1.1, so `unless_followed_by: [on]` or `prepositions: {on: ...}` would
+    silently hold true instead of the word. Every mapping key and list item of a lexicon file
+    is a word or an entry, never a boolean; so are the values of word entries (`words`,
+    `phrases`, a verb meaning's words)."""
+    def refuse(at: str, value: bool) -> None:
+        spellings = "on, yes, y or true" if value else "off, no, n or false"
+        raise LexiconError(f"{where}: {at}: YAML reads a bare {spellings} as the boolean {str(value).lower()}, "
+                           f"not a word: put the word in quotes (e.g. \"{'on' if value else 'off'}\")")
+    if isinstance(node, dict):
+        for key, value in node.items():
+            here = f"{path}.{key}" if path else str(key)
+            if isinstance(key, bool):
+                refuse(path or "top level", key)
+            if isinstance(value, bool) and (key in _WORD_VALUED or path == "verbs"):
+                refuse(here, value)
+            _refuse_booleans(value, where, here)
+    elif isinstance(node, list):
+        for i, value in enumerate(node):
+            if isinstance(value, bool):
+                refuse(f"{path}[{i}]", value)
+            _refuse_booleans(value, where, f"{path}[{i}]")
 
 
 # What the tokenizer (language.tokenize) can hand the grammar as one token: a run of letters or

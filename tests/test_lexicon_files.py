@@ -72,3 +72,35 @@ def test_a_colour_list_adds_to_the_shipped_colours(tmp_path):
 def test_exponent_numbers_in_a_lexicon_are_numbers(tmp_path):
     path = lexicon_file(tmp_path, "types: {basket: {words: [basket], size: [5e-1, 4e-1, 3e-1]}}")
     assert load_lexicon(extra=[path]).types["basket"].size == (0.5, 0.4, 0.3)
+
+
+@pytest.mark.parametrize("body, where, spelling", [
+    ("out_of_scope:\n  - what: stopping or waiting\n    say: give a goal\n    phrases: [stop]\n"
+     "    unless_followed_by: [to, on]", "out_of_scope[0].unless_followed_by[1]", "on, yes, y or true"),
+    ("prepositions:\n  on: {tags: [IN], relation: near}", "prepositions", "on, yes, y or true"),
+    ("verbs: {go: [scoot, off]}", "verbs.go[1]", "off, no, n or false"),
+    ("verbs: {go: yes}", "verbs.go", "on, yes, y or true"),
+    ("types: {basket: {words: [basket, no]}}", "types.basket.words[1]", "off, no, n or false"),
+    ("courtesy: {anywhere: [please, yes]}", "courtesy.anywhere[1]", "on, yes, y or true"),
+    ("stage_adverbs: {on: RB}", "stage_adverbs", "on, yes, y or true"),
+    ("counts: {no: 2}", "counts", "off, no, n or false"),
+])
+def test_a_word_yaml_reads_as_a_boolean_is_refused_naming_file_and_entry(tmp_path, monkeypatch, body, where,
+                                                                        spelling):
+    """issue 11: bare on/off/yes/no in a lexicon file became true/false (a rule's 'on' silently
+    read as "true", a preposition keyed True)."""
+    path = lexicon_file(tmp_path, body)
+    with pytest.raises(LexiconError) as e:
+        load_lexicon(extra=[path])
+    for w in (str(path), f"{where}:", spelling, "put the word in quotes"):
+        assert w in str(e.value), (w, str(e.value))
+    monkeypatch.setenv("DRAKE_DCG_LEXICON", str(path))
+    assert main(["ground", "go to the red box", "-q"]) == 2
+
+
+def test_quoted_words_and_boolean_flags_are_read_as_meant(tmp_path):
+    path = lexicon_file(tmp_path, 'prepositions:\n  "on": {tags: [IN], relation: near, own_word: true}\n'
+                                  'verbs: {go: ["off", scoot]}')
+    lex = load_lexicon(extra=[path])
+    assert lex.preposition("on") is not None and lex.verb_meaning("scoot") == "go"
+    assert lex.verb_meaning("off") == "go"
