@@ -8,6 +8,7 @@ generator all read the same `Lexicon`.
 """
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
 import json
@@ -16,7 +17,7 @@ import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any, Iterable, Iterator
 
 from drake_dcg import yamlio
 from drake_dcg.resources import data_dir
@@ -720,6 +721,24 @@ def lexicon_paths(extra: Iterable[str | Path] = ()) -> tuple[Path, ...]:
         paths += [Path(p) for p in env.split(os.pathsep) if p]
     paths += [Path(p) for p in extra]
     return tuple(paths)
+
+
+@contextlib.contextmanager
+def extra_lexicon(path: str | Path) -> Iterator[None]:
+    """Add `path` to DRAKE_DCG_LEXICON for the block, then restore it.
+
+    For the steps that take no lexicon argument (case loading checks scenes
+    against the lexicon in use), as a user's script would set the variable.
+    """
+    old = os.environ.get("DRAKE_DCG_LEXICON")
+    os.environ["DRAKE_DCG_LEXICON"] = str(path) if not old else os.pathsep.join([old, str(path)])
+    try:
+        yield
+    finally:
+        if old is None:
+            os.environ.pop("DRAKE_DCG_LEXICON", None)
+        else:
+            os.environ["DRAKE_DCG_LEXICON"] = old
 
 
 def load_lexicon(extra: Iterable[str | Path] = ()) -> Lexicon:

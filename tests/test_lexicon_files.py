@@ -3,6 +3,7 @@ refused naming the file and entry, or read the way its author meant."""
 from __future__ import annotations
 
 import json
+import os
 
 import pytest
 
@@ -72,3 +73,16 @@ def test_a_colour_list_adds_to_the_shipped_colours(tmp_path):
 def test_exponent_numbers_in_a_lexicon_are_numbers(tmp_path):
     path = lexicon_file(tmp_path, "types: {basket: {words: [basket], size: [5e-1, 4e-1, 3e-1]}}")
     assert load_lexicon(extra=[path]).types["basket"].size == (0.5, 0.4, 0.3)
+
+
+def test_extra_lexicon_adds_a_file_for_the_block_and_restores_the_variable(tmp_path, monkeypatch):
+    from drake_dcg.lexicon import extra_lexicon
+    path = lexicon_file(tmp_path, "verbs: {go: [scoot]}")
+    monkeypatch.delenv("DRAKE_DCG_LEXICON", raising=False)
+    assert load_lexicon().verb_meaning_in("scoot", ["to"]) is None
+    with extra_lexicon(path):
+        assert load_lexicon().verb_meaning_in("scoot", ["to"]) == "go"
+        with extra_lexicon(path):  # nested: appended, then the outer value comes back
+            assert os.environ["DRAKE_DCG_LEXICON"].count(str(path)) == 2
+        assert os.environ["DRAKE_DCG_LEXICON"] == str(path)
+    assert "DRAKE_DCG_LEXICON" not in os.environ

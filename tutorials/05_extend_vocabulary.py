@@ -31,8 +31,6 @@ lexicon extension), bucket_scene.yaml, corpus.jsonl, model/, plot.png.
 from __future__ import annotations
 
 import argparse
-import contextlib
-import os
 from pathlib import Path
 
 import yaml
@@ -43,7 +41,7 @@ from drake_dcg.inference import DCG, load_model
 from drake_dcg.inference.evaluate import evaluate
 from drake_dcg.language.errors import InstructionError
 from drake_dcg.language.parser import parse
-from drake_dcg.lexicon import load_lexicon
+from drake_dcg.lexicon import extra_lexicon, load_lexicon
 from drake_dcg.resources import default_model_dir
 from drake_dcg.scene.schema import SceneError, load_scene
 from drake_dcg.viz import plot_run
@@ -73,20 +71,6 @@ SCENE = {
 }
 
 INSTRUCTION = "scoot to the pail"
-
-
-@contextlib.contextmanager
-def lexicon_env(path: Path):
-    """Point DRAKE_DCG_LEXICON at `path` (for the steps that take no lexicon argument), then restore it."""
-    old = os.environ.get("DRAKE_DCG_LEXICON")
-    os.environ["DRAKE_DCG_LEXICON"] = str(path) if not old else os.pathsep.join([old, str(path)])
-    try:
-        yield
-    finally:
-        if old is None:
-            os.environ.pop("DRAKE_DCG_LEXICON", None)
-        else:
-            os.environ["DRAKE_DCG_LEXICON"] = old
 
 
 def mentions(record: dict, words: set[str]) -> bool:
@@ -133,7 +117,7 @@ def main(argv: list[str] | None = None) -> None:
 
     # 4. A corpus that uses the new words, and a DCG trained with the extended lexicon.
     # The generator and the example loader (its scene validation) read the lexicon from the environment.
-    with lexicon_env(words_file):
+    with extra_lexicon(words_file):
         records = generate_examples("B", seed=0, n=n_scenes, progress=False)
         corpus = write_jsonl(out / "corpus.jsonl", records)
         train_examples = load_examples(corpus, split(records, "train"))
@@ -179,7 +163,7 @@ def main(argv: list[str] | None = None) -> None:
 
     # 7. Plan and simulate in the scene with the bucket (the builder reads the lexicon from the environment).
     constraints = [c for c, _ in grounding.constraints]
-    with lexicon_env(words_file):
+    with extra_lexicon(words_file):
         outcome = run_constraints(scene, constraints)
         js = outcome.to_json()
         png = plot_run(scene, constraints, js.get("trajectory"), out / "plot.png", title=f"'{INSTRUCTION}'")

@@ -25,9 +25,7 @@ training.json) and, without --test, curve.json.
 from __future__ import annotations
 
 import argparse
-import contextlib
 import json
-import os
 from pathlib import Path
 
 from drake_dcg.corpus.training import evaluate_cases, train
@@ -35,7 +33,7 @@ from drake_dcg.execution import run_constraints
 from drake_dcg.inference import load_model
 from drake_dcg.inference.latent import describe_groundings
 from drake_dcg.language.errors import InstructionError
-from drake_dcg.lexicon import load_lexicon
+from drake_dcg.lexicon import extra_lexicon, load_lexicon
 from drake_dcg.resources import default_model_dir
 from drake_dcg.scene.schema import load_scene
 from drake_dcg.world import WorldModel
@@ -46,20 +44,6 @@ CASES = DATA / "lab_cases.jsonl"
 ROOM = DATA / "new_room.yaml"
 ROOM_CASES = DATA / "new_room_cases.jsonl"  # for scoring only: never trained on
 TRY = ["dock at the blue pail", "face the green bucket", "go to the red box", "dock at the bucket"]
-
-
-@contextlib.contextmanager
-def lexicon_env(path: Path):
-    """Point DRAKE_DCG_LEXICON at `path` (the case loader checks scenes against it), then restore it."""
-    old = os.environ.get("DRAKE_DCG_LEXICON")
-    os.environ["DRAKE_DCG_LEXICON"] = str(path) if not old else os.pathsep.join([old, str(path)])
-    try:
-        yield
-    finally:
-        if old is None:
-            os.environ.pop("DRAKE_DCG_LEXICON", None)
-        else:
-            os.environ["DRAKE_DCG_LEXICON"] = old
 
 
 def explicit(grounding) -> str:
@@ -93,7 +77,7 @@ def main(argv: list[str] | None = None) -> None:
         print(f"  '{d['instruction']}' -> " + ", ".join(f"{c['relation']}({c['parent']}, {c['child']})" for c in goal))
 
     # 3. Train from the sets alone (the cases' scenes hold buckets: the loader needs the lexicon).
-    with lexicon_env(WORDS):
+    with extra_lexicon(WORDS):
         model = train(CASES, out / "model", progress=False, log=lambda line: print(f"  {line}"))
     t = model.training_method_
     print(f"\nTrained on {t['unaligned']} plain cases: {t['em_iterations']} EM iteration(s), "
@@ -114,13 +98,13 @@ def main(argv: list[str] | None = None) -> None:
             print(f"  '{text}' -> {explicit(model.ground(text, world))}")
         except Exception as e:  # noqa: BLE001 - the tutorial shows the refusal ("the bucket": which one?)
             print(f"  '{text}' -> {type(e).__name__}: {e}")
-    with lexicon_env(WORDS):
+    with extra_lexicon(WORDS):
         room_score = evaluate_cases(model, ROOM_CASES)
     print(f"new-room cases (never trained on): {room_score['correct']}/{room_score['n']} correct")
 
     # 6. Plan (and, without --test, simulate) the first one.
     grounding = model.ground(TRY[0], world)
-    with lexicon_env(WORDS):
+    with extra_lexicon(WORDS):
         outcome = run_constraints(room, [c for c, _ in grounding.constraints], simulate_motion=not args.test)
     print(f"\n'{TRY[0]}': a {outcome.plan.duration_s:.2f} s motion; every constraint satisfied: "
           f"{'yes' if outcome.satisfied else 'no'}")
@@ -132,7 +116,7 @@ def main(argv: list[str] | None = None) -> None:
             part = out / f"cases_{k}.jsonl"
             part.write_text("".join(json.dumps(dict(d, scene=str(DATA / d["scene"]))) + "\n" for d in lines[:k]),
                             encoding="utf-8")  # scene paths are relative to the cases file
-            with lexicon_env(WORDS):
+            with extra_lexicon(WORDS):
                 m = train(part, None, progress=False)
                 rep = evaluate_cases(m, ROOM_CASES)
             part.unlink()
