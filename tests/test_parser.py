@@ -300,6 +300,26 @@ def test_out_of_scope_says_what_and_what_instead(instruction, phrase, what):
     assert "not supported" in str(e.value) and e.value.say in str(e.value)
 
 
+@pytest.mark.parametrize("instruction, phrase, instead", [
+    ("stop the crate", "stop the crate", "stop next to the crate"),
+    ("roll the barrel over to the crate", "roll the barrel", "roll next to the barrel"),
+    ("drive the red box", "drive the red box", "drive next to the red box"),
+    ("get the box", "get the box", "get next to the box"),
+])
+def test_a_go_verb_with_an_object_moves_that_object_which_is_out_of_scope(instruction, phrase, instead):
+    """Read as "go to X" these exited 0 with a goal nobody gave (blind probe 4)."""
+    with pytest.raises(OutOfScopeError) as e:
+        parse(instruction)
+    assert (e.value.phrase, e.value.what) == (phrase, "moving or stopping objects")
+    assert f'"{instead}"' in str(e.value)
+
+
+@pytest.mark.parametrize("instruction", ["drive the robot to the red box", "move your gripper to the box",
+                                         "stop next to the box", "go stand beside the box", "approach the box"])
+def test_a_go_verb_moving_the_robot_or_a_part_stays_in_scope(instruction):
+    assert parse(instruction)
+
+
 def test_out_of_scope_is_detected_before_unknown_words_and_turn_to_is_in_scope():
     with pytest.raises(OutOfScopeError):
         parse("pick up the wibble")  # 'wibble' is unknown, but the request is out of scope first

@@ -5,6 +5,11 @@ A put verb (bring, place, hold, raise ...) moves a robot part in SPEC section 5 
 gripper near X", "bring yourself to X"). Given a scene object as its object instead ("bring
 the red box", "hold the yellow chair") it asks to carry that object, which SPEC section 3
 puts out of scope: the user hears that, not a do-nothing grounding.
+
+A go verb (go, drive, roll, get, stop, wait ...) takes a place, never an object of its own:
+"roll the barrel", "get the box" ask to move an object, "stop the crate" to stop one. Read
+as "roll to the barrel" they would exit 0 with a goal the user did not give (the worst
+defect), so they are refused with the words to type instead.
 """
 from __future__ import annotations
 
@@ -13,6 +18,7 @@ from drake_dcg.language.phrase import Phrase
 from drake_dcg.lexicon import Lexicon
 
 CARRYING = "picking up or carrying objects"
+MOVING_OBJECTS = "moving or stopping objects"
 
 
 def _carrying_rule(lex: Lexicon):
@@ -23,19 +29,38 @@ def _carrying_rule(lex: Lexicon):
 
 
 def carrying_request(tree: Phrase, lex: Lexicon) -> OutOfScopeError | None:
-    """The first VP of `tree` whose put verb has a scene object as its object and names no robot part."""
+    """The first VP of `tree` that asks to move an object rather than the robot, None if none.
+
+    A put verb whose object is a scene object and which names no robot part carries it; a go
+    verb with any object but a robot part ("drive the robot to X" moves the robot) moves or
+    stops that object.
+    """
     put = set(lex.verbs("put"))
+    go = set(lex.verbs("go"))
     parts = set(lex.robot_parts())
     for vp in tree.walk():
         if vp.label != "VP":
             continue
         verb = next((t for t in vp.tokens if t.tag == "VB"), None)
-        if verb is None or verb.word not in put:
+        if verb is None or verb.word not in put | go:
             continue
         nps = [c for c in vp.children if c.label == "NP"]
         names_part = any(set(c.words) & parts for c in vp.children if c.label in ("NP", "PP"))
-        if nps and not names_part:
+        if not nps or names_part:
+            continue
+        if verb.word in put:
             rule = _carrying_rule(lex)
             say = rule.say if rule else 'ask to reach or touch it instead (e.g. "touch the box")'
             return OutOfScopeError(f"{verb.word} {nps[0].text()}", verb.index, CARRYING, say)
+        obj = _head_np(nps[0]).text()
+        return OutOfScopeError(f"{verb.word} {obj}", verb.index, MOVING_OBJECTS,
+                               f'the robot only moves itself; to move it there, name a place '
+                               f'(e.g. "{verb.word} next to {obj}")')
     return None
+
+
+def _head_np(np: Phrase) -> Phrase:
+    """The object itself of a described NP ("the barrel" of "the barrel over to the crate")."""
+    while np.children and np.children[0].label == "NP":
+        np = np.children[0]
+    return np
