@@ -3,6 +3,7 @@ refused naming the file and entry, or read the way its author meant."""
 from __future__ import annotations
 
 import json
+import os
 
 import pytest
 
@@ -104,3 +105,16 @@ def test_quoted_words_and_boolean_flags_are_read_as_meant(tmp_path):
     lex = load_lexicon(extra=[path])
     assert lex.preposition("on") is not None and lex.verb_meaning("scoot") == "go"
     assert lex.verb_meaning("off") == "go"
+
+
+def test_extra_lexicon_adds_a_file_for_the_block_and_restores_the_variable(tmp_path, monkeypatch):
+    from drake_dcg.lexicon import extra_lexicon
+    path = lexicon_file(tmp_path, "verbs: {go: [scoot]}")
+    monkeypatch.delenv("DRAKE_DCG_LEXICON", raising=False)
+    assert load_lexicon().verb_meaning_in("scoot", ["to"]) is None
+    with extra_lexicon(path):
+        assert load_lexicon().verb_meaning_in("scoot", ["to"]) == "go"
+        with extra_lexicon(path):  # nested: appended, then the outer value comes back
+            assert os.environ["DRAKE_DCG_LEXICON"].count(str(path)) == 2
+        assert os.environ["DRAKE_DCG_LEXICON"] == str(path)
+    assert "DRAKE_DCG_LEXICON" not in os.environ
