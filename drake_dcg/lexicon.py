@@ -111,6 +111,7 @@ class _Index:
     wording: "Wording" = None  # round-2 sections (courtesy, distances), see `_wording`
     plurals: dict = field(default_factory=dict)  # plural noun -> singular (SPEC 8.4)
     counts: dict = field(default_factory=dict)  # count word -> number
+    usage_hints: dict = field(default_factory=dict)  # word -> advice (parser's grammar errors)
 
 
 @dataclass(frozen=True)
@@ -277,6 +278,11 @@ class Lexicon:
     def wording(self) -> "Wording":
         """The round-2 sections: courtesy phrases, distance units, number words, qualifiers."""
         return self._index.wording
+
+    def usage_hint(self, word: str) -> str:
+        """The lexicon's advice for `word` standing where the grammar cannot take it ("" if none):
+        the `usage_hints` section, added to the parser's "cannot follow" message."""
+        return self._index.usage_hints.get(word, "")
 
     def vocatives(self) -> frozenset[str]:
         """Words addressing the robot ("robot, go to the box"), dropped at the start or end of an instruction."""
@@ -673,12 +679,16 @@ def _index(lex: Lexicon) -> _Index:
             for x in str(phrase).lower().split():
                 if x not in tags:  # known words keep their own tags ("to", "the", "your")
                     tag(x, "IN")
+    hints = raw.get("usage_hints") or {}
+    if not isinstance(hints, dict) or not all(isinstance(h, str) and h.strip() for h in hints.values()):
+        raise LexiconError(f"{where}: usage_hints: a mapping of word: advice (text) expected")
+    usage_hints = {str(w).lower(): h.strip() for w, h in hints.items()}
     ignored = frozenset(_words_of(where, "ignored_words", raw.get("ignored_words") or []))
     vocatives = frozenset(_words_of(where, "vocatives", raw.get("vocatives") or []))
     return _Index(tags={w: tuple(t) for w, t in tags.items()}, verbs=verbs, ing=ing, ing_base=ing_base,
                   phrasal=phrasal, adjectives=adjectives, parts=parts, prepositions=prepositions,
                   function=function, out_of_scope=tuple(rules), ignored=ignored, vocatives=vocatives,
-                  wording=wording, plurals=plurals, counts=counts)
+                  wording=wording, plurals=plurals, counts=counts, usage_hints=usage_hints)
 
 
 @dataclass(frozen=True)

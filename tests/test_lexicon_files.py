@@ -118,3 +118,16 @@ def test_extra_lexicon_adds_a_file_for_the_block_and_restores_the_variable(tmp_p
             assert os.environ["DRAKE_DCG_LEXICON"].count(str(path)) == 2
         assert os.environ["DRAKE_DCG_LEXICON"] == str(path)
     assert "DRAKE_DCG_LEXICON" not in os.environ
+
+
+def test_a_user_file_adds_usage_hints_and_a_bad_one_is_refused(tmp_path):
+    from drake_dcg.language.errors import UnparseableError
+    from drake_dcg.language.parser import parse
+    path = lexicon_file(tmp_path, "usage_hints: {whichever: 'say \"the closest box\" instead'}")
+    with pytest.raises(UnparseableError) as e:
+        parse("touch whichever box is closest", lexicon=load_lexicon(extra=[path]))
+    assert 'say "the closest box" instead' in str(e.value)
+    (tmp_path / "bad").mkdir()
+    bad = lexicon_file(tmp_path / "bad", "usage_hints: {whichever: [a, b]}")
+    with pytest.raises(LexiconError, match="usage_hints: a mapping of word: advice"):
+        load_lexicon(extra=[bad])

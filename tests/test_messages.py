@@ -36,6 +36,16 @@ def refused(capsys, instruction: str, scene: str = "default") -> str:
     ("keep away", "default", ['ends too early', 'after "keep away" can come "from"']),
     ("go to the", "default", ['after "go to the" can come', 'an object name']),
     ("come here", "kitchen", ['name an object instead']),
+    # the hint of the word before the failure: a side used as a describing word
+    ("go to the left chair", "living", ['"chair" (word 5) cannot follow "go to the left"',
+                                        '"the chair on your left"']),
+    ("go to the other chair", "living", ['"other" names no object by itself']),
+    ("go to the far cone", "yard", ['"the farthest cone"']),
+    # never a deletion of a describing word or noun (it would change what is meant)
+    ("go to the first box", "default", ['"first" orders goals']),
+    # distances
+    ("go 30 m from the barrel", "yard", ["outside the distances", "give a distance in that range"]),
+    ("go 2 from the barrel", "yard", ['"2 m"']),
     # grounding: nothing left after an exception, nothing fitting, a count that does not match
     ("go to any table except the table", "kitchen",
      ['nothing is left of "table"', "(orange_table)", "drop the exception", "drake-dcg scene"]),
@@ -57,6 +67,10 @@ def test_a_suggestion_is_an_accepted_instruction_and_never_applied_silently():
         parse("go to the red box and")
     assert e.value.nearby is None and e.value.prefix == "go to the red box"
     assert str(e.value).count('"go to the red box"') == 1
+    for meant in ("go to the far cone", "go to the other box", "go to one box"):  # never drops a word's meaning
+        with pytest.raises(UnparseableError) as e:
+            parse(meant)
+        assert e.value.nearby is None, e.value.nearby
 
 
 @pytest.mark.parametrize("instruction", [

@@ -130,7 +130,8 @@ def check_numbers(pairs: list[Pair], lex: Lexicon) -> None:
         metres = float(tok) * units[unit]
         if not DISTANCE_MIN_M <= round(metres, 3) <= DISTANCE_MAX_M:
             raise DistanceError(f"{tok} {unit}", pos, f"is {metres:g} m, outside the distances a goal can "
-                                                      f"take ({DISTANCE_MIN_M:g} to {DISTANCE_MAX_M:g} m)")
+                                                      f"take ({DISTANCE_MIN_M:g} to {DISTANCE_MAX_M:g} m): "
+                                                      f"give a distance in that range")
 
 
 def normalize(pairs: list[Pair], lex: Lexicon) -> list[Pair]:

@@ -457,7 +457,9 @@ def _diagnose(terminals: list[str], index: list[int], grammar: Grammar,
     if reach < len(words):
         pos = index[reach]
         before = _shown(words[:reach])
-        hint = _usage_hint(words[reach], lex)
+        # the lexicon's advice for the word that cannot follow, else for the one before it
+        # ("the left chair": "left" names a side)
+        hint = _usage_hint(words[reach], lex) or (_usage_hint(words[reach - 1], lex) if reach else "")
         if hint:  # the lexicon's own advice for this word comes first
             fix = f"; {hint}"
         elif not fix:
@@ -579,19 +581,24 @@ def _open_kind(word: str, grammar: Grammar) -> str | None:
 
 def _nearby(terminals: list[str], words: list[str], at: int, expected: frozenset[str],
             grammar: Grammar) -> str | None:
-    """An accepted instruction one edit from the words at the failure point `at`: a closed-class
-    word the grammar expects there inserted, or the word at `at` (or the one before it) dropped.
+    """An accepted instruction one small edit from the words at the failure point `at`: a
+    determiner or preposition the grammar expects there inserted (with "the" after it when that
+    parses too: "go to the left of the chair", not "... of chair"), or a determiner or
+    preposition at `at` (or just before it) dropped ("touch all the boxes" -> "touch the
+    boxes"). Describing words and nouns are never dropped (that would change what is meant).
     Only a suggestion (the user decides); None if no such edit parses."""
-    edits: list[tuple[list[str], list[str]]] = []
     tags = _word_tags(grammar)
-    closed = sorted((w for w in expected if tags.get(w) and tags[w] <= _JOINING_TAGS),
+    joining = lambda w: bool(tags.get(w)) and tags[w] <= _JOINING_TAGS  # noqa: E731
+    closed = sorted((w for w in expected if joining(w)),
                     key=lambda w: (w not in _FIRST_SHOWN, _FIRST_SHOWN.index(w) if w in _FIRST_SHOWN else 0, w))
+    edits: list[list[str]] = []  # the words inserted at `at`, or [] with a deletion below
     for w in closed[:8]:
-        edits.append((terminals[:at] + [w] + terminals[at:], words[:at] + [w] + words[at:]))
+        edits += [[w, "the"], [w]] if w != "the" else [[w]]
+    candidates = [(terminals[:at] + ins + terminals[at:], words[:at] + ins + words[at:]) for ins in edits]
     for k in (at, at - 1):
-        if 0 <= k < len(terminals) and len(terminals) > 2:
-            edits.append((terminals[:k] + terminals[k + 1:], words[:k] + words[k + 1:]))
-    for terms, shown in edits:
+        if 0 <= k < len(terminals) and len(terminals) > 2 and joining(terminals[k]):
+            candidates.append((terminals[:k] + terminals[k + 1:], words[:k] + words[k + 1:]))
+    for terms, shown in candidates:
         try:
             chart = grammar.parser.chart_parse(terms)
         except TimeoutError:
@@ -602,9 +609,8 @@ def _nearby(terminals: list[str], words: list[str], at: int, expected: frozenset
 
 
 def _usage_hint(word: str, lex: Lexicon | None) -> str:
-    """The lexicon's `usage_hints` entry for a word that stands where the grammar cannot take it."""
-    hints = (lex.raw.get("usage_hints") if lex is not None else None) or {}
-    return str(hints.get(word, "")) if isinstance(hints, dict) else ""
+    """The lexicon's advice for a word that stands where the grammar cannot take it."""
+    return lex.usage_hint(word) if lex is not None else ""
 
 
 def grammar_tags(word: str, grammar: Grammar) -> set[str]:
