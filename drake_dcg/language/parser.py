@@ -16,6 +16,7 @@ import heapq
 import math
 import re
 import threading
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -46,6 +47,9 @@ GRAMMAR_PATH = Path(__file__).with_name("grammar.pcfg")
 PHRASE_LABELS = frozenset({"S", "VP", "NP", "PP", "SBAR"})
 # Seconds the chart may take before the parse is abandoned (bounds pathological inputs).
 CHART_TIME_LIMIT = 5.0
+# Seconds the search for a "did you mean" sentence may take (at most 12 parses; the cap only
+# bounds pathological inputs, so the suggestion does not depend on the machine's load).
+NEARBY_TIME_LIMIT = 1.0
 _START = Nonterminal("S")
 
 
@@ -592,13 +596,16 @@ def _nearby(terminals: list[str], words: list[str], at: int, expected: frozenset
     closed = sorted((w for w in expected if joining(w)),
                     key=lambda w: (w not in _FIRST_SHOWN, _FIRST_SHOWN.index(w) if w in _FIRST_SHOWN else 0, w))
     edits: list[list[str]] = []  # the words inserted at `at`, or [] with a deletion below
-    for w in closed[:8]:
+    for w in closed[:5]:
         edits += [[w, "the"], [w]] if w != "the" else [[w]]
     candidates = [(terminals[:at] + ins + terminals[at:], words[:at] + ins + words[at:]) for ins in edits]
     for k in (at, at - 1):
         if 0 <= k < len(terminals) and len(terminals) > 2 and joining(terminals[k]):
             candidates.append((terminals[:k] + terminals[k + 1:], words[:k] + words[k + 1:]))
+    give_up = time.perf_counter() + NEARBY_TIME_LIMIT
     for terms, shown in candidates:
+        if time.perf_counter() > give_up:
+            return None
         try:
             chart = grammar.parser.chart_parse(terms)
         except TimeoutError:
