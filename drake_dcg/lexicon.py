@@ -279,10 +279,12 @@ class Lexicon:
         """The round-2 sections: courtesy phrases, distance units, number words, qualifiers."""
         return self._index.wording
 
-    def usage_hint(self, word: str) -> str:
-        """The lexicon's advice for `word` standing where the grammar cannot take it ("" if none):
-        the `usage_hints` section, added to the parser's "cannot follow" message."""
-        return self._index.usage_hints.get(word, "")
+    def usage_hint(self, word: str, before_failure: bool = False) -> str:
+        """The lexicon's advice for `word` standing where the grammar cannot take it, or (with
+        `before_failure`) for `word` followed by a word the grammar cannot take after it ("the
+        left chair"); "" if none. The `usage_hints` section: an entry is the advice for the word
+        itself, or a mapping with `itself` and/or `next_word`."""
+        return self._index.usage_hints.get(word, {}).get("next_word" if before_failure else "itself", "")
 
     def vocatives(self) -> frozenset[str]:
         """Words addressing the robot ("robot, go to the box"), dropped at the start or end of an instruction."""
@@ -680,9 +682,16 @@ def _index(lex: Lexicon) -> _Index:
                 if x not in tags:  # known words keep their own tags ("to", "the", "your")
                     tag(x, "IN")
     hints = raw.get("usage_hints") or {}
-    if not isinstance(hints, dict) or not all(isinstance(h, str) and h.strip() for h in hints.values()):
-        raise LexiconError(f"{where}: usage_hints: a mapping of word: advice (text) expected")
-    usage_hints = {str(w).lower(): h.strip() for w, h in hints.items()}
+    if not isinstance(hints, dict):
+        raise LexiconError(f"{where}: usage_hints: a mapping of word: advice expected")
+    usage_hints: dict[str, dict[str, str]] = {}
+    for w_, h_ in hints.items():
+        h_ = {"itself": h_} if isinstance(h_, str) else h_
+        if not (isinstance(h_, dict) and h_ and set(h_) <= {"itself", "next_word"}
+                and all(isinstance(v, str) and v.strip() for v in h_.values())):
+            raise LexiconError(f"{where}: usage_hints.{w_}: advice (text) expected, or a mapping with "
+                               f"itself and/or next_word (text each)")
+        usage_hints[str(w_).lower()] = {k: v.strip() for k, v in h_.items()}
     ignored = frozenset(_words_of(where, "ignored_words", raw.get("ignored_words") or []))
     vocatives = frozenset(_words_of(where, "vocatives", raw.get("vocatives") or []))
     return _Index(tags={w: tuple(t) for w, t in tags.items()}, verbs=verbs, ing=ing, ing_base=ing_base,

@@ -129,5 +129,5 @@ def test_a_user_file_adds_usage_hints_and_a_bad_one_is_refused(tmp_path):
     assert 'say "the closest box" instead' in str(e.value)
     (tmp_path / "bad").mkdir()
     bad = lexicon_file(tmp_path / "bad", "usage_hints: {whichever: [a, b]}")
-    with pytest.raises(LexiconError, match="usage_hints: a mapping of word: advice"):
+    with pytest.raises(LexiconError, match="usage_hints.whichever: advice"):
         load_lexicon(extra=[bad])

@@ -497,17 +497,19 @@ indifference:                          # "X or Y, whichever": adds nothing to th
 indefinite_determiners: {a: DT, an: DT, any: DT}   # "a box": every fitting box is an alternative
 
 # Advice for a known word that stands where the grammar cannot take it: the parser adds it to
-# its "cannot follow" message (drake_dcg.language.parser._diagnose) instead of listing what may come.
+# its "cannot follow" message (drake_dcg.language.parser._diagnose) instead of listing what may
+# come. `word: advice` is for the word itself; `word: {next_word: advice}` for the word after it
+# ("the left chair": a side used as a describing word).
 usage_hints:
   whichever: '"whichever" only ends a choice ("touch the red box or the blue crate, whichever"); to pick one object by a property, name the property, e.g. "touch the closest box"'
   here: '"here" and "there" name no place the robot knows; name an object instead, e.g. "go to the red box"'
   there: '"here" and "there" name no place the robot knows; name an object instead, e.g. "go to the red box"'
   one: 'to let the robot choose, say "any box" or "a box"; "one" follows describing words ("the red one")'
   "'s": 'a side of an object is said with "of", e.g. "go to the left of the red box"'
-  left: '"left" is a side of an object ("to the left of the chair") or of the robot ("the chair on your left"), never a describing word'
-  right: '"right" is a side of an object ("to the right of the chair") or of the robot ("the chair on your right"), never a describing word'
-  front: '"front" is a side of an object ("in front of the chair"); for an object ahead of the robot say "the chair in front of you"'
-  back: '"back" is a side of an object ("the back of the chair"); for an object behind the robot say "the chair behind you"'
+  left: {next_word: '"left" is a side of an object ("to the left of the chair") or of the robot ("the chair on your left"), never a describing word'}
+  right: {next_word: '"right" is a side of an object ("to the right of the chair") or of the robot ("the chair on your right"), never a describing word'}
+  front: {next_word: '"front" is a side of an object ("in front of the chair"); for an object ahead of the robot say "the chair in front of you"'}
+  back: {next_word: '"back" is a side of an object ("the back of the chair"); for an object behind the robot say "the chair behind you"'}
   far: '"far" takes "from" ("go far from the cone"); for the one farthest from the robot say "the farthest cone"'
   other: '"other" names no object by itself: describe the one you mean (e.g. "the red chair" or "the chair on your right")'
   first: '"first" orders goals ("first go to the sink, then face the fridge"); to pick an object, describe it (e.g. "the closest box")'

@@ -463,7 +463,7 @@ def _diagnose(terminals: list[str], index: list[int], grammar: Grammar,
         before = _shown(words[:reach])
         # the lexicon's advice for the word that cannot follow, else for the one before it
         # ("the left chair": "left" names a side)
-        hint = _usage_hint(words[reach], lex) or (_usage_hint(words[reach - 1], lex) if reach else "")
+        hint = _usage_hint(words[reach], lex) or (_usage_hint(words[reach - 1], lex, True) if reach else "")
         if hint:  # the lexicon's own advice for this word comes first
             fix = f"; {hint}"
         elif not fix:
@@ -615,9 +615,10 @@ def _nearby(terminals: list[str], words: list[str], at: int, expected: frozenset
     return None
 
 
-def _usage_hint(word: str, lex: Lexicon | None) -> str:
-    """The lexicon's advice for a word that stands where the grammar cannot take it."""
-    return lex.usage_hint(word) if lex is not None else ""
+def _usage_hint(word: str, lex: Lexicon | None, before_failure: bool = False) -> str:
+    """The lexicon's advice for a word that stands where the grammar cannot take it (or, with
+    `before_failure`, that the failing word follows)."""
+    return lex.usage_hint(word, before_failure) if lex is not None else ""
 
 
 def grammar_tags(word: str, grammar: Grammar) -> set[str]:
