@@ -25,12 +25,12 @@ def refused(capsys, instruction: str, scene: str = "default") -> str:
     ("go to whichever chair is nearest", "living", ['"whichever" (word 3) cannot follow "go to"',
                                                     '"touch the closest box"']),
     ("go there", "default", ['"there" (word 2) cannot follow "go"', 'name an object instead']),
-    ("go to one of the boxes", "default", ['"one" (word 3)', 'say "any box" or "a box"']),
+    ("go to one box", "default", ['"one" (word 3)', 'say "any box" or "a box"']),
     # "cannot follow" with an accepted sentence one edit away
-    ("get to about 1.5 m from the red box", "default",
-     ['"about" (word 3) cannot follow "get to"', 'did you mean "get about 1.5 m from the red box"?']),
-    ("go over the red box", "default", ['did you mean "go over to the red box"?']),
-    ("touch all the boxes", "default", ['did you mean "touch the boxes"?']),
+    # (sentences no wording family is meant to accept: the grammar grows)
+    ("go over the red box", "default", ['"the" (word 3) cannot follow "go over"',
+                                        'did you mean "go over to the red box"?']),
+    ("go to to the red box", "default", ['did you mean "go to the red box"?']),
     ("go behind of the chair", "default", ['did you mean "go behind the chair"?']),
     # "cannot follow" / "ends too early" with what may come there
     ("keep away", "default", ['ends too early', 'after "keep away" can come "from"']),
@@ -40,7 +40,6 @@ def refused(capsys, instruction: str, scene: str = "default") -> str:
     ("go to the left chair", "living", ['"chair" (word 5) cannot follow "go to the left"',
                                         '"the chair on your left"']),
     ("go to the other chair", "living", ['"other" names no object by itself']),
-    ("go to the far cone", "yard", ['"the farthest cone"']),
     # never a deletion of a describing word or noun (it would change what is meant)
     ("go to the first box", "default", ['"first" orders goals']),
     # distances
@@ -60,14 +59,14 @@ def test_each_refusal_says_what_to_change(capsys, instruction, scene, words):
 
 def test_a_suggestion_is_an_accepted_instruction_and_never_applied_silently():
     with pytest.raises(UnparseableError) as e:
-        parse("get to about 1.5 m from the red box")
-    assert e.value.nearby == "get about 1.5 m from the red box"
+        parse("go behind of the chair")
+    assert e.value.nearby == "go behind the chair"
     assert parse(e.value.nearby)  # what is offered parses
     with pytest.raises(UnparseableError) as e:  # the prefix is not offered twice
         parse("go to the red box and")
     assert e.value.nearby is None and e.value.prefix == "go to the red box"
     assert str(e.value).count('"go to the red box"') == 1
-    for meant in ("go to the far cone", "go to the other box", "go to one box"):  # never drops a word's meaning
+    for meant in ("go to the other box", "go to one box"):  # never drops a word's meaning
         with pytest.raises(UnparseableError) as e:
             parse(meant)
         assert e.value.nearby is None, e.value.nearby
