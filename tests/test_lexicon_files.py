@@ -127,6 +127,12 @@ def test_a_user_file_adds_usage_hints_and_a_bad_one_is_refused(tmp_path):
     with pytest.raises(UnparseableError) as e:
         parse("touch whichever box is closest", lexicon=load_lexicon(extra=[path]))
     assert 'say "the closest box" instead' in str(e.value)
+    # next_word: the advice when the word after it cannot follow ("the left chair" in the shipped file)
+    (tmp_path / "next").mkdir()
+    nxt = lexicon_file(tmp_path / "next", "usage_hints: {red: {next_word: 'red describes an object'}}")
+    with pytest.raises(UnparseableError) as e:
+        parse("touch the red of the box", lexicon=load_lexicon(extra=[nxt]))
+    assert '"of" (word 4) cannot follow "touch the red"; red describes an object' in str(e.value)
     (tmp_path / "bad").mkdir()
     bad = lexicon_file(tmp_path / "bad", "usage_hints: {whichever: [a, b]}")
     with pytest.raises(LexiconError, match="usage_hints.whichever: advice"):

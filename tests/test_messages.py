@@ -36,9 +36,6 @@ def refused(capsys, instruction: str, scene: str = "default") -> str:
     ("keep away", "default", ['ends too early', 'after "keep away" can come "from"']),
     ("go to the", "default", ['after "go to the" can come', 'an object name']),
     ("come here", "kitchen", ['name an object instead']),
-    # the hint of the word before the failure: a side used as a describing word
-    ("go to the left chair", "living", ['"chair" (word 5) cannot follow "go to the left"',
-                                        '"the chair on your left"']),
     ("go to the other chair", "living", ['"other" names no object by itself']),
     # never a deletion of a describing word or noun (it would change what is meant)
     ("go to the first box", "default", ['"first" orders goals']),
@@ -74,7 +71,7 @@ def test_a_suggestion_is_an_accepted_instruction_and_never_applied_silently():
 
 @pytest.mark.parametrize("instruction", [
     "go between the red box and the blue crate", "walk along the table", "drive through the box",
-    "go under the table", "go past the chair", "go into the crate", "put your gripper above the box",
+    "go under the table", "go past the chair", "go inside the crate", "put your gripper above the box",
     "go to the red box quickly", "tap the box twice", "go to the box in 5 seconds", "what is near the chair?",
     "don't hit anything", "avoid obstacles",
 ])

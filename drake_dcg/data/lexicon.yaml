@@ -315,7 +315,7 @@ out_of_scope:
   - what: a place between, along, through, under or over objects
     say: name one place next to one object (e.g. "go near the red box", "go to the left of the table" or "go behind the chair")
     phrases: [between, in between, along, across, through, under, underneath, beneath, below, above,
-              past, beyond, inside, into, on top of]
+              past, beyond, inside, on top of]
   - what: a manner, speed or repetition of the motion
     say: leave it out, the robot plans its own speed and path, and give each goal once (e.g. "go to the red box")
     phrases: [quickly, slowly, fast, carefully, gently, lightly, twice, again]
