@@ -31,8 +31,7 @@ from typing import Any
 
 from drake_dcg import features as F
 from drake_dcg.inference.dcg import parse_instruction, prepare_parser
-from drake_dcg.inference.errors import (NAME_AN_OBJECT, AmbiguousReferenceError, GroundingError, NoReferentError,
-                                        fits_nothing)
+from drake_dcg.inference.errors import NAME_AN_OBJECT, AmbiguousReferenceError, GroundingError, NoReferentError
 from drake_dcg.inference.result import Grounding
 from drake_dcg.language.phrase import Phrase, Token
 from drake_dcg.language.structure import (MAX_ALTERNATIVES, MAX_RAW_CHOICES, Structure, TooManyAlternativesError,
@@ -136,9 +135,9 @@ class _Grounder:
                 noun = _noun(np_, self.lex)
                 raise NoReferentError(
                     f'nothing is left of "{noun}": every object "{text}" fits is excepted by '
-                    f'"{", ".join(e.text() for e in excluded)}" ({", ".join(names)}): drop the exception, '
-                    f'or {NAME_AN_OBJECT.replace("an object", "another object")}', noun)
-            raise fits_nothing(text)
+                    f'"{", ".join(e.text() for e in excluded)}" ({", ".join(names)})', noun,
+                    say=f'drop the exception, or {NAME_AN_OBJECT.replace("an object", "another object")}')
+            raise NoReferentError(f"'{text}' fits no object of the scene", text)
         if len(left) > 1 and not indefinite(np_, self.lex):
             raise AmbiguousReferenceError(f"'{text}' fits several objects: {', '.join(left)}; say which one",
                                           text, left)

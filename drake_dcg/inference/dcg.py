@@ -35,7 +35,7 @@ from drake_dcg import features as F
 from drake_dcg.factors import (LogLinearModel, ModelFormatError, digest_json, load_folder, package_versions,
                                save_folder)
 from drake_dcg.inference.errors import (AmbiguousReferenceError, ExampleFormatError, GroundingError,
-                                        NoGoalError, NoReferentError, NotFittedError, fits_nothing)
+                                        NoGoalError, NoReferentError, NotFittedError)
 from drake_dcg.inference import pruning
 from drake_dcg.inference.examples import Example, phrase_from_bracketed
 from drake_dcg.inference.model_check import check_saved_model
@@ -403,15 +403,15 @@ class DCG:
                 continue
             val = g[info.index] or frozenset()
             if info.pronoun is not None and info.antecedent is None:
-                raise NoReferentError(f"'{info.text}' refers to nothing named before it: name the object",
-                                      info.text)
+                raise NoReferentError(f"'{info.text}' refers to nothing named before it",
+                                      info.text, say="name the object")
             if info.maximal and info.conjunction and not val:
-                raise fits_nothing(info.text)
+                raise NoReferentError(f"'{info.text}' fits no object of the scene", info.text)
             if not info.referring:
                 continue
             names = tuple(space.objects[i].name for i in sorted(val))
             if not names:
-                raise fits_nothing(info.text)
+                raise NoReferentError(f"'{info.text}' fits no object of the scene", info.text)
             if info.plural:  # SPEC 8.4: every object that fits; a stated count must match
                 if info.count is not None and len(names) != info.count:
                     raise AmbiguousReferenceError(

@@ -10,17 +10,17 @@ class GroundingError(ValueError):
         self.phrase = phrase
 
 
-class NoReferentError(GroundingError):
-    """A referring expression that fits no object of the scene (SPEC section 5: not guessed)."""
-
-
 # What a user can do about a phrase that fits no object: the CLI's scene command lists the names.
 NAME_AN_OBJECT = "name an object the scene has (`drake-dcg scene` lists what each object can be called)"
 
 
-def fits_nothing(text: str) -> NoReferentError:
-    """"'the green chair' fits no object of the scene", with what the user can do instead."""
-    return NoReferentError(f"'{text}' fits no object of the scene: {NAME_AN_OBJECT}", text)
+class NoReferentError(GroundingError):
+    """A referring expression that fits no object of the scene (SPEC section 5: not guessed).
+
+    The message ends with what the user can do (`say`): by default, name an object the scene has."""
+
+    def __init__(self, message: str, phrase: str | None = None, say: str = NAME_AN_OBJECT):
+        super().__init__(f"{message}: {say}" if say else message, phrase)
 
 
 class AmbiguousReferenceError(GroundingError):
