@@ -518,6 +518,7 @@ def _first_terminals(grammar: Grammar) -> dict:
         if prod.rhs():
             starts.setdefault(prod.lhs(), set()).add(prod.rhs()[0])
     first: dict = {}
+    from nltk.grammar import Nonterminal
 
     def of(sym, seen=()) -> frozenset:
         if not isinstance(sym, Nonterminal):
@@ -537,7 +538,10 @@ def _first_terminals(grammar: Grammar) -> dict:
 
 
 def _expected(chart, at: int, grammar: Grammar) -> frozenset[str]:
-    """The terminals that can come at token `at` after the words before it."""
+    """The terminals that can come at token `at` after the words before it (`chart`: nltk's Earley chart)."""
+    from nltk.grammar import Nonterminal
+    from nltk.parse.chart import LeafEdge
+
     first = _first_terminals(grammar)
     out: set[str] = set()
     for e in chart.edges():
@@ -607,12 +611,17 @@ def _nearby(terminals: list[str], words: list[str], at: int, expected: frozenset
         if time.perf_counter() > give_up:
             return None
         try:
-            chart = grammar.parser.chart_parse(terms)
+            if _accepts(grammar, terms):
+                return _shown(shown)
         except TimeoutError:
             return None
-        if any(True for _ in chart.select(start=0, end=len(terms), lhs=_START, is_complete=True)):
-            return _shown(shown)
     return None
+
+
+def _accepts(grammar: Grammar, terminals: list[str]) -> bool:
+    """Whether the grammar parses `terminals` as a whole instruction (the parser's own chart)."""
+    chart = grammar.parser.chart_parse(terminals)
+    return any(True for _ in chart.select(start=0, end=len(terminals), lhs=_START, is_complete=True))
 
 
 def _usage_hint(word: str, lex: Lexicon | None, before_failure: bool = False) -> str:
