@@ -46,7 +46,7 @@ def refused(capsys, instruction: str, scene: str = "default") -> str:
     ("go to any table except the table", "kitchen",
      ['nothing is left of "table"', "(orange_table)", "drop the exception", "drake-dcg scene"]),
     ("go to the green chair", "kitchen", ["fits no object of the scene", "drake-dcg scene"]),
-    ("go to the two chairs", "kitchen", ["not 2", "drop the count"]),
+    ("go to the two chairs", "kitchen", ["fits 1 object (red_chair), not 2", "drop the count"]),
 ])
 def test_each_refusal_says_what_to_change(capsys, instruction, scene, words):
     err = refused(capsys, instruction, scene)

@@ -415,7 +415,8 @@ class DCG:
             if info.plural:  # SPEC 8.4: every object that fits; a stated count must match
                 if info.count is not None and len(names) != info.count:
                     raise AmbiguousReferenceError(
-                        f"'{info.text}' fits {len(names)} objects ({', '.join(names)}), not {info.count}: "
+                        f"'{info.text}' fits {len(names)} object{'s' * (len(names) != 1)} ({', '.join(names)}), "
+                        f"not {info.count}: "
                         f"drop the count to mean all of them, or name the ones you mean",
                         info.text, names)
                 continue
