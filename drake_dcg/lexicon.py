@@ -112,6 +112,7 @@ class _Index:
     plurals: dict = field(default_factory=dict)  # plural noun -> singular (SPEC 8.4)
     counts: dict = field(default_factory=dict)  # count word -> number
     usage_hints: dict = field(default_factory=dict)  # word -> advice (parser's grammar errors)
+    spellings: dict = field(default_factory=dict)  # chat spelling -> the words it stands for
 
 
 @dataclass(frozen=True)
@@ -285,6 +286,11 @@ class Lexicon:
         left chair"); "" if none. The `usage_hints` section: an entry is the advice for the word
         itself, or a mapping with `itself` and/or `next_word`."""
         return self._index.usage_hints.get(word, {}).get("next_word" if before_failure else "itself", "")
+
+    def spelling_suggestion(self, word: str) -> str | None:
+        """The words a chat spelling stands for ("ur" -> "your"), offered for an unknown word
+        instead of the nearest spelling ("or"); never applied (SPEC 8.4). The `spellings` section."""
+        return self._index.spellings.get(word)
 
     def vocatives(self) -> frozenset[str]:
         """Words addressing the robot ("robot, go to the box"), dropped at the start or end of an instruction."""
@@ -692,12 +698,18 @@ def _index(lex: Lexicon) -> _Index:
             raise LexiconError(f"{where}: usage_hints.{w_}: advice (text) expected, or a mapping with "
                                f"itself and/or next_word (text each)")
         usage_hints[str(w_).lower()] = {k: v.strip() for k, v in h_.items()}
+    spell = raw.get("spellings") or {}
+    if not isinstance(spell, dict) or not all(isinstance(k, str) and isinstance(v, str) and v.strip()
+                                              for k, v in spell.items()):
+        raise LexiconError(f"{where}: spellings: a mapping of spelling: the words it stands for (text) expected")
+    spellings = {k.lower(): " ".join(v.lower().split()) for k, v in spell.items()}
     ignored = frozenset(_words_of(where, "ignored_words", raw.get("ignored_words") or []))
     vocatives = frozenset(_words_of(where, "vocatives", raw.get("vocatives") or []))
     return _Index(tags={w: tuple(t) for w, t in tags.items()}, verbs=verbs, ing=ing, ing_base=ing_base,
                   phrasal=phrasal, adjectives=adjectives, parts=parts, prepositions=prepositions,
                   function=function, out_of_scope=tuple(rules), ignored=ignored, vocatives=vocatives,
-                  wording=wording, plurals=plurals, counts=counts, usage_hints=usage_hints)
+                  wording=wording, plurals=plurals, counts=counts, usage_hints=usage_hints,
+                  spellings=spellings)
 
 
 @dataclass(frozen=True)

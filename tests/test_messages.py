@@ -79,3 +79,37 @@ def test_unsupported_requests_are_named_as_such_with_what_to_say(capsys, instruc
     err = refused(capsys, instruction)
     assert "which is not supported" in err and "(e.g." in err, err
     assert "unknown word" not in err, err
+
+
+@pytest.mark.parametrize("instruction, word, meant", [
+    ("touch the box on ur right", "ur", "your"),        # the nearest spelling would be "or"
+    ("go to the box behind u", "u", "you"),
+    ("go to the red box n touch it", "n", "and"),
+    ("go to the red box thx", "thx", "thanks"),
+    ("go to the red box, dont touch the chair", "dont", "don't"),
+])
+def test_a_chat_spelling_is_answered_with_the_words_it_stands_for_and_never_applied(capsys, instruction, word,
+                                                                                    meant):
+    from drake_dcg.language.errors import UnknownWordError
+
+    with pytest.raises(UnknownWordError) as e:
+        parse(instruction)
+    assert (word, meant) in [(w, s) for w, _, s in e.value.unknown]
+    assert main(["ground", instruction, "-q"]) == 2
+    assert f'"{word}"' in capsys.readouterr().err
+
+
+def test_a_user_lexicon_adds_spellings_and_a_bad_entry_is_refused(tmp_path):
+    from drake_dcg.language.errors import UnknownWordError
+    from drake_dcg.lexicon import LexiconError, load_lexicon
+
+    good = tmp_path / "chat.yaml"
+    good.write_text("format_version: 1\nspellings: {gr8: good}\n", encoding="utf-8")
+    assert load_lexicon(extra=[good]).spelling_suggestion("gr8") == "good"
+    with pytest.raises(UnknownWordError) as e:
+        parse("go to the gr8 box", lexicon=load_lexicon(extra=[good]))
+    assert e.value.suggestion == "good"
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("format_version: 1\nspellings: {gr8: [good]}\n", encoding="utf-8")
+    with pytest.raises(LexiconError, match="spellings"):
+        load_lexicon(extra=[bad])

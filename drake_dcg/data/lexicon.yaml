@@ -500,6 +500,23 @@ indefinite_determiners: {a: DT, an: DT, any: DT}   # "a box": every fitting box 
 # its "cannot follow" message (drake_dcg.language.parser._diagnose) instead of listing what may
 # come. `word: advice` is for the word itself; `word: {next_word: advice}` for the word after it
 # ("the left chair": a side used as a describing word).
+# Chat spellings: for an unknown word below, the message suggests the words it stands for
+# instead of the nearest spelling ("ur": did you mean "your"?, not "or"). Only a suggestion:
+# SPEC 8.4 corrects no word silently. A user file may add more, or make one a real word.
+spellings:
+  ur: your
+  u: you
+  n: and
+  thx: thanks
+  ty: thank you
+  dont: "don't"
+  thats: that is
+  plz: please
+  nxt: next
+  frnt: front
+  bhind: behind
+  b4: before
+
 usage_hints:
   whichever: '"whichever" only ends a choice ("touch the red box or the blue crate, whichever"); to pick one object by a property, name the property, e.g. "touch the closest box"'
   here: '"here" and "there" name no place the robot knows; name an object instead, e.g. "go to the red box"'

@@ -309,7 +309,11 @@ def _scope_index(lex: Lexicon) -> dict:
 
 def _suggest(word: str, lex: Lexicon) -> str | None:
     """The lexicon word closest in spelling, only within SPEC 8.4's one or two edits (one for
-    words of five letters or fewer, so "could" is not taken for "hold", nor "on" for "join")."""
+    words of five letters or fewer, so "could" is not taken for "hold", nor "on" for "join").
+    A chat spelling the lexicon lists ("ur", "thx") is answered with the words it stands for."""
+    meant = lex.spelling_suggestion(word)
+    if meant is not None:
+        return meant
     allowed = 1 if len(word) <= 5 else 2
     best: tuple[int, str] | None = None
     for cand in sorted(lex.all_words()):
