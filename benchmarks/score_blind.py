@@ -97,7 +97,7 @@ def fmt_sets(sets, drop_implicit=True):
     return " | ".join(parts)
 
 
-def ground(instruction, scene, workdir):
+def ground(instruction, scene, workdir, model=None):
     """Run the CLI in-process; return (exit code or None, json or None, stderr, traceback)."""
     from drake_dcg.cli import main
 
@@ -110,7 +110,8 @@ def ground(instruction, scene, workdir):
     rc, tb = None, None
     try:
         with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
-            rc = main(["ground", instruction, "--scene", str(scene_path), "--json", str(out_path)])
+            rc = main(["ground", instruction, "--scene", str(scene_path), "--json", str(out_path)]
+                      + (["--model", model] if model else []))
     except SystemExit as e:           # argparse errors
         rc = e.code if isinstance(e.code, int) else 2
     except BaseException:             # noqa: BLE001 - a crash is a result here
@@ -186,6 +187,7 @@ def main(argv=None):
     ap.add_argument("cases", nargs="?", default=str(HERE.parent / "tests" / "data" / "cases" / "blind" / "blind1.jsonl"))
     ap.add_argument("--json", help="write per-case results here")
     ap.add_argument("-v", "--verbose", action="store_true", help="show expected sets too")
+    ap.add_argument("--model", help="model folder to ground with (default: the shipped model)")
     args = ap.parse_args(argv)
 
     import drake_dcg
@@ -196,7 +198,7 @@ def main(argv=None):
     t0 = time.time()
     with tempfile.TemporaryDirectory() as wd:
         for case in cases:
-            rc, data, msg, tb = ground(case["instruction"], case["scene"], wd)
+            rc, data, msg, tb = ground(case["instruction"], case["scene"], wd, args.model)
             cls, detail = classify(case, rc, data, msg, tb)
             counts[cls] += 1
             got = None if data is None else fmt_sets(got_sets(data))

@@ -34,7 +34,7 @@ FUNCTION_SECTIONS = ("determiners", "instrument_prepositions", "subordinators", 
                      "relative_pronouns", "copulas", "possessives", "sequence_words",
                      "verb_particles", "source_prepositions", "infinitive_markers", "intensifiers",
                      "pronouns", "negation_auxiliaries", "negation_particles", "serial_particles",
-                     "partitives", "one_nouns")
+                     "partitives", "one_nouns", "touch_particles")
 # Schema 2 (SPEC 8.2, 8.3): closed-class words of stages and alternatives, {phrase: tags}
 # with one tag per word ("after that": IN DT); drake_dcg.language.structure reads them.
 STRUCTURE_SECTIONS = ("stage_adverbs", "stage_next", "stage_first", "stage_after", "stage_before",

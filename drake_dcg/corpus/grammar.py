@@ -32,9 +32,10 @@ _PART_MOVERS = ("move", "get", "bring", "put", "place", "raise", "hold", "steer"
 # Subset of go verbs that read well before "away from" / "far from".
 _AWAY_VERBS = ("go", "move", "walk", "drive", "run", "navigate", "travel", "head", "get", "roll", "steer",
                "proceed", "ride")
-_SIDE_PREP_STARTS = ("to", "in", "behind")
+_SIDE_PREP_STARTS = ("to", "in", "behind", "on")  # "on": "get on the left side of X"
 _NEAR_WEIGHTS = {"to": 5.0, "near": 3.0, "toward": 2.0, "towards": 2.0, "next to": 2.0, "close to": 2.0,
-                 "by": 1.0, "beside": 1.0, "at": 0.4, "near to": 0.4}
+                 "by": 1.0, "beside": 1.0, "at": 0.4, "near to": 0.4, "over by": 0.5, "over near": 0.3,
+                 "over next to": 0.3}
 
 
 class Grammar:

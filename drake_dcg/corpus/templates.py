@@ -43,12 +43,15 @@ GOAL_KINDS.update({
     "approach_prep": "approach to / near / toward X (the base: only 'reach for' names the gripper)",
     "hand_on": "put your hand / gripper on X (SPEC 8.4: touch X)",
     "dont_touch": "don't touch X (nothing beyond the implicit contact(robot, X, path, inverted))",
+    # families branch: a stated distance with a side (docs/semantics.md: the side's half-plane and
+    # the 8.1 band of the qualifier)
+    "dist_side": "go 1 m to the left of X, stop 2 m in front of X (base, at the end)",
 })
 MODIFIER_KINDS.update({
     "while_near": "while staying near / close to / next to X (base near X all along the path)",
     "while_dist": "while staying at least / within D of X (base, path)",
 })
-DISTANCE_KINDS = ("dist_go", "dist_gripper", "dist_keep", "while_dist")
+DISTANCE_KINDS = ("dist_go", "dist_gripper", "dist_keep", "while_dist", "dist_side")
 QUALIFIERS = ("at_most", "at_least", "about")
 ABOUT_M = 0.25
 SIDES = ("left", "right", "front", "back")
@@ -72,7 +75,7 @@ class Goal:
     def __post_init__(self):
         if self.kind not in GOAL_KINDS and self.kind not in MODIFIER_KINDS:
             raise TemplateError(f"unknown goal kind '{self.kind}'")
-        if self.kind in ("go_side", "approach_side") and self.side not in SIDES:
+        if self.kind in ("go_side", "approach_side", "dist_side") and self.side not in SIDES:
             raise TemplateError(f"goal '{self.kind}' needs a side in {SIDES}, got {self.side!r}")
         if not self.targets:
             raise TemplateError(f"goal '{self.kind}' needs at least one object")
@@ -115,9 +118,18 @@ def draw_distance(goal: Goal, rng) -> Goal:
         qualifier = rng.choice(("at_least", "at_least", "at_most"))
     elif goal.kind == "dist_gripper":
         qualifier = rng.choice(("at_most", "at_most", "about"))
+    elif goal.kind == "dist_side":  # mostly bare: "1 m to the left of X"
+        qualifier = rng.choice(("about", "about", "about", "at_most", "at_least"))
     else:
         qualifier = rng.choice(QUALIFIERS)
     return Goal(goal.kind, goal.targets, goal.side, (number, unit, metres), qualifier)
+
+
+def half_plane(x: str, side: str) -> Constraint:
+    """SPEC section 5: the half-plane of a side of X (in X's own frame), at the end."""
+    rel = "half_plane_y" if side in ("left", "right") else "half_plane_x"
+    expr = "active" if side in ("left", "front") else "inverted"
+    return Constraint(rel, "base", x, "terminal", expr)
 
 
 def goal_constraints(goal: Goal) -> list[Constraint]:
@@ -128,11 +140,16 @@ def goal_constraints(goal: Goal) -> list[Constraint]:
         if k in DISTANCE_KINDS:
             if goal.distance is None:  # not drawn yet: the plain relation stands in (feasibility only)
                 out.append(Constraint("proximity", "gripper" if k == "dist_gripper" else "base", x,
-                                      "terminal" if k in ("dist_go", "dist_gripper") else "path", "active"))
+                                      "terminal" if k in ("dist_go", "dist_gripper", "dist_side") else "path",
+                                      "active"))
+                if k == "dist_side":
+                    out.append(half_plane(x, goal.side))
                 continue
             parent = "gripper" if k == "dist_gripper" else "base"
-            window = "terminal" if k in ("dist_go", "dist_gripper") else "path"
+            window = "terminal" if k in ("dist_go", "dist_gripper", "dist_side") else "path"
             out += distance_constraints(parent, x, window, goal.qualifier, goal.distance[2])
+            if k == "dist_side":
+                out.append(half_plane(x, goal.side))
         elif k == "touch_body":
             out.append(Constraint("contact", "robot", x, "terminal", "active"))
         elif k == "face_away":
@@ -153,9 +170,7 @@ def goal_constraints(goal: Goal) -> list[Constraint]:
             out.append(Constraint("proximity", "base", x, "terminal", "active"))
         elif k in ("go_side", "approach_side"):
             out.append(Constraint("proximity", "base", x, "terminal", "active"))
-            rel = "half_plane_y" if goal.side in ("left", "right") else "half_plane_x"
-            expr = "active" if goal.side in ("left", "front") else "inverted"
-            out.append(Constraint(rel, "base", x, "terminal", expr))
+            out.append(half_plane(x, goal.side))
         elif k in ("go_away", "leave"):
             out.append(Constraint("proximity", "base", x, "terminal", "inverted"))
         elif k == "face":
@@ -283,6 +298,8 @@ TEMPLATES.update({t.name: t for t in [
     _t("near_and_face_it", ("go_near", 1, None), ("face", 0, None), tags=("vp_conjunction", "pronoun")),
     _t("face_and_approach_it", ("face", 1, None), ("approach", 0, None), tags=("vp_conjunction", "pronoun")),
     _t("near_two_and_face_them", ("go_near", 2, None), ("face", 0, None), tags=("vp_conjunction", "pronoun")),
+    # families branch: a distance with a side ("go 1 m to the left of X"; side re-drawn by the generator)
+    _t("dist_side", ("dist_side", 1, "left"), tags=("distance",)),
 ]})
 
 # The paper's first corpus: eight constraint-set templates.
@@ -303,5 +320,6 @@ CORPUS_B_WEIGHTS: dict[str, float] = {
     "face_away": 0.8, "near_while_near": 0.7, "face_while_near": 0.3, "near_and_dist_keep": 0.3,
     "avoid_plural": 0.4, "near_and_avoid_plural": 0.6, "near_plural": 0.3, "face_and_avoid_plural": 0.2,
     "reach_for": 0.6, "approach_prep": 0.5, "hand_on": 0.6, "dont_near": 0.5, "near_but_dont_near": 0.8, "face_and_dont_near": 0.3, "near_and_dont_touch": 0.4,
+    "dist_side": 0.8,
     "near_and_touch_it": 0.8, "near_and_face_it": 0.5, "face_and_approach_it": 0.3, "near_two_and_face_them": 0.2,
 }

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from drake_dcg.corpus.phrases import Node, w
 from drake_dcg.corpus.templates import Goal, goal_constraints
+from drake_dcg.language.distance import distance_leads
 from drake_dcg.lexicon import load_lexicon
 
 _UNIT_SPELLINGS = {"m": ("m", "m", "metres", "meters", "metre", "meter"), "cm": ("cm", "cm", "centimetres", "centimeters"),
@@ -19,7 +20,7 @@ _FORMS = {
                 (("no", "further", "than"), ("from",))],
     "at_least": [(("at", "least"), ("from",)), (("at", "least"), ("away", "from")), (("more", "than"), ("from",)),
                  (("further", "than"), ("from",)), (("farther", "than"), ("from",)), ((), ("or", "more", "from"))],
-    "about": [(("about",), ("from",)), (("roughly",), ("from",)),
+    "about": [(("about",), ("from",)), (("roughly",), ("from",)), (("around",), ("from",)),
               (("approximately",), ("from",)), ((), ("from",)), ((), ("away", "from")), (("about",), ("away", "from"))],
 }
 _TAGS = {"of": "IN", "from": "IN", "to": "TO", "away": "RB"}
@@ -30,17 +31,33 @@ def _known(words: tuple[str, ...]) -> bool:
     return all(lex.is_known(x) for x in words)
 
 
-def distance_pp(g, goal: Goal, np_node: Node, keep: bool = False) -> Node:
-    """PP of a stated distance: "within 1.5 m of X", "at least 2 m away from X", "2 m from X"."""
+# "get to about 1.5 m from X", "drive over to within 2 m of X": a go verb's lead words (lexicon
+# `distance_leads`), drawn for this share of go-verb distances
+_LEAD_SHARE = 0.12
+
+
+def distance_pp(g, goal: Goal, np_node: Node, keep: bool = False, lead: bool = False) -> Node:
+    """PP of a stated distance: "within 1.5 m of X", "at least 2 m away from X", "2 m from X";
+    with a side (goal kind dist_side): "1 m to the left of X", "at least 2 m behind X"."""
     r = g.rng
     number, unit, _ = goal.distance
     forms = [f for f in _FORMS[goal.qualifier] if _known(f[0] + f[1])]
     if keep:  # "keep 2 m away from X": a stay verb with no qualifier already means at least
         forms = forms + [((), ("away", "from"))] * 3
     before, after = r.choice(forms)
-    toks = [w(x, "RB") for x in before] + [w(number, "CD"), w(r.choice(_UNIT_SPELLINGS[unit]), "NN")]
-    toks += [w(x, "RB" if x in ("or", "more") else _TAGS.get(x, "IN")) for x in after]
+    toks = []
+    leads = list(distance_leads(load_lexicon()).items())
+    if lead and leads and r.random() < _LEAD_SHARE:
+        words, tags = r.choice(leads)
+        toks += [w(x, t) for x, t in zip(words, tags)]
+    toks += [w(x, "RB") for x in before] + [w(number, "CD"), w(r.choice(_UNIT_SPELLINGS[unit]), "NN")]
     region = "far" if goal.qualifier == "at_least" else "near"
+    if goal.side is not None:  # the side's preposition replaces the joining words
+        preps = [p for p in g.words.preps_for(goal.side) if p.split()[0] != "the"]
+        toks += [w(x, t) for x, t in g.words.prep_tokens(r.choice(preps))]
+        region = goal.side
+    else:
+        toks += [w(x, "RB" if x in ("or", "more") else _TAGS.get(x, "IN")) for x in after]
     return Node("PP", [*toks, np_node], "regions", [{"relation": region, "child": t} for t in goal.targets])
 
 
@@ -48,9 +65,9 @@ def vp(g, goal: Goal) -> Node | None:
     """VPs of the round-2 goal kinds; None for any other kind."""
     r, k, xs = g.rng, goal.kind, goal.targets
     cons = [c.to_dict() for c in goal_constraints(goal)]
-    if k == "dist_go":
+    if k in ("dist_go", "dist_side"):
         verb = g._verb("go")
-        return Node("VP", [w(verb, "VB"), distance_pp(g, goal, g._np(xs))], "constraints", cons)
+        return Node("VP", [w(verb, "VB"), distance_pp(g, goal, g._np(xs), lead=True)], "constraints", cons)
     if k == "dist_gripper":
         verb = r.choice(["put", "move", "bring", "get", "put"])
         return Node("VP", [w(verb, "VB"), g.d.part_np("gripper"), distance_pp(g, goal, g._np(xs))],

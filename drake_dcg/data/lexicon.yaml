@@ -201,6 +201,9 @@ prepositions:
   "on":            {tags: [IN], relation: near, own_word: true}  # SPEC 8.4: "put your hand on X" = touch X
   your back to:    {tags: [PRP$, NN, TO], relation: away}  # SPEC 8.4: "turn your back to X" = face away
   up to:           {tags: [RB, TO], relation: near}
+  over by:         {tags: [RB, IN], relation: near}   # "go over by the fridge": like "over to"
+  over near:       {tags: [RB, IN], relation: near}
+  over next to:    {tags: [RB, JJ, TO], relation: near}
   the left side of:     {tags: [DT, NN, NN, IN], relation: left}    # SPEC 8.4: "side of"
   the right side of:    {tags: [DT, NN, NN, IN], relation: right}
   the front side of:    {tags: [DT, NN, NN, IN], relation: front}
@@ -209,6 +212,13 @@ prepositions:
   to the right side of: {tags: [TO, DT, NN, NN, IN], relation: right}
   to the front side of: {tags: [TO, DT, NN, NN, IN], relation: front}
   to the back side of:  {tags: [TO, DT, NN, NN, IN], relation: back}
+  # "get on the left side of X": the place as people say it (docs/language.md, Round 2 wording)
+  on the left side of:  {tags: [IN, DT, NN, NN, IN], relation: left}
+  on the right side of: {tags: [IN, DT, NN, NN, IN], relation: right}
+  on the front side of: {tags: [IN, DT, NN, NN, IN], relation: front}
+  on the back side of:  {tags: [IN, DT, NN, NN, IN], relation: back}
+  on the left of:       {tags: [IN, DT, NN, IN], relation: left}
+  on the right of:      {tags: [IN, DT, NN, IN], relation: right}
   behind:          {tags: [IN], relation: back}
   in front of:     {tags: [IN, NN, IN], relation: front}
   in back of:      {tags: [IN, NN, IN], relation: back}
@@ -281,12 +291,18 @@ out_of_scope:
     unless_followed_by: [to, toward, towards]
   - what: moving without a landmark
     say: name a place relative to an object (e.g. "go to the left of the table" or "move behind the chair")
-    phrases: [forward, forwards, backward, backwards, straight, around, clockwise, counterclockwise,
+    phrases: [forward, forwards, backward, backwards, straight, clockwise, counterclockwise,
               go left, move left, drive left]
   - what: moving without a landmark
     say: name a place relative to an object (e.g. "go to the left of the table" or "move behind the chair")
+    phrases: [around]
+    # SPEC 8.1: "go around 2 m from X" is "about 2 m from X": a stated distance puts it back in scope
+    # (the parser checks for a number or qualifier after any rule with an `unless_followed_by` list)
+    unless_followed_by: ["#num"]
+  - what: moving without a landmark
+    say: name a place relative to an object (e.g. "go to the left of the table" or "move behind the chair")
     phrases: [ahead]
-    unless_followed_by: [of]    # SPEC 8.4: "the box ahead of you"
+    unless_followed_by: [of, and]    # SPEC 8.4: "the box ahead of you", "go ahead and touch X" (courtesy)
   - what: moving without a landmark
     say: name a place relative to an object (e.g. "go to the right of the table" or "move right next to the chair")
     phrases: [go right, move right, drive right]
@@ -367,6 +383,7 @@ distance_qualifiers:
   about: about
   roughly: about
   approximately: about
+  around: about               # SPEC 8.1: "around 2 m from X"
   or more: at_least           # after the distance: "2 m or more from X"
 # Words joining a distance to its landmark ("within 1 m of X", "2 m away from X").
 distance_prepositions:
@@ -374,6 +391,11 @@ distance_prepositions:
   from: {tags: [IN]}
   to: {tags: [TO]}
   away from: {tags: [RB, IN]}
+
+# Words a go verb may put before a stated distance ("get to about 1.5 m from X", "drive over
+# to within 2 m of X"): they add nothing to the distance. ("up to 2 m" is not listed: it reads
+# as "at most".) {phrase: tags, one per word}
+distance_leads: {to: TO, "over to": RB TO}
 
 # Pronouns standing for an object named before them (SPEC 8.4): "go to the red box and touch
 # it" (the object named last), "them" (the objects of the last conjoined noun phrase).
@@ -385,6 +407,8 @@ one_nouns: {one: NN}
 # Negated places (SPEC 8.4): "don't / do not / never" before a go, approach or touch verb.
 negation_auxiliaries: {do: MD}
 negation_particles: {"n't": RB, not: RB, never: RB}
+# "bump into X", "without bumping into the chairs" (SPEC 8.4): a touch verb's particle before its object
+touch_particles: {into: IN}
 
 # Robot-relative places of an object (SPEC 8.4), from the bearing b of its centre in the
 # robot's base frame at the start: front |b| <= 60, back |b| >= 120, left 15 <= b <= 165,
@@ -403,6 +427,9 @@ bearings:
   to your right: right
   on the right: right
   on your right side: right
+# A robot-relative place as a describing word before the noun (families branch, docs/semantics.md):
+# "the left white chair" is "the white chair on the left" (the bearing phrase given here).
+position_adjectives: {left: on the left, right: on the right}
 # Superlatives relative to a landmark (SPEC 8.4): "the box nearest (to) the chair", "the box
 # farthest from the sink": among the boxes, by the distance from the box's centre to the
 # landmark's footprint (min or max).

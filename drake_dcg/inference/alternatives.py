@@ -125,8 +125,10 @@ class _Grounder:
 
     def candidates(self, np_: Phrase, excluded: tuple[Phrase, ...]) -> tuple[str, ...]:
         """The objects an indefinite or excepted NP stands for. An exception removes every object
-        it fits ("except the red one" with two red boxes removes both)."""
-        names = self.objects_fitting(np_)
+        it fits ("except the red one" with two red boxes removes both). An indefinite stands for
+        every object of its type (SPEC 8.3), so it is asked as its plural: "any table" is "the
+        tables", also where a name settles "the table" (SPEC 8.4: black_counter is a table too)."""
+        names = self.objects_fitting(_plural(np_, self.lex) if indefinite(np_, self.lex) else np_)
         removed = {n for e in _conjuncts(excluded) for n in self.objects_fitting(e)}
         left = tuple(n for n in names if n not in removed)
         text = np_.text()
@@ -141,6 +143,25 @@ class _Grounder:
             raise AmbiguousReferenceError(f"'{text}' fits several objects: {', '.join(left)}; say which one",
                                           text, left)
         return left
+
+
+def _plural(np_: Phrase, lex: Lexicon) -> Phrase:
+    """The NP with its singular type nouns in the plural ("any red table" -> "any red tables")."""
+    plural_of = {sg: pl for pl, sg in lex.plurals().items()}
+
+    def swap(t: Token) -> Token:
+        pl = plural_of.get(t.word) if t.tag == "NN" else None
+        return Token(pl, "NNS", t.index) if pl else t
+
+    def walk(p: Phrase) -> Phrase:  # the head's own tokens only: "a box near the table" keeps "table"
+        heads = [c for c in p.children if c.label == "NP"]
+        if p.tokens and any(t.tag == "NN" for t in p.tokens):
+            return Phrase(p.label, tuple(swap(t) for t in p.tokens), p.children, p.order)
+        if heads:
+            first = heads[0]
+            return Phrase(p.label, p.tokens, tuple(walk(c) if c is first else c for c in p.children), p.order)
+        return p
+    return walk(np_)
 
 
 def _conjuncts(nps: tuple[Phrase, ...]) -> list[Phrase]:

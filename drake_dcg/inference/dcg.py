@@ -412,7 +412,7 @@ class DCG:
             names = tuple(space.objects[i].name for i in sorted(val))
             if not names:
                 raise NoReferentError(f"'{info.text}' fits no object of the scene", info.text)
-            if info.plural:  # SPEC 8.4: every object that fits; a stated count must match
+            if info.plural or info.pronoun == "them":  # SPEC 8.4: every object that fits ("them": its antecedent's)
                 if info.count is not None and len(names) != info.count:
                     raise AmbiguousReferenceError(
                         f"'{info.text}' fits {len(names)} objects ({', '.join(names)}), not {info.count}",

@@ -48,7 +48,21 @@ def lexical_rules(lex: Lexicon, quote) -> tuple[list[tuple[str, str, float]], di
             rules.append((lhs, " ".join(make(x, str(t)) for x, t in zip(words, tags)), 1.0))
     for words in landmark_superlatives(lex):
         rules.append(("_LMSUP", " ".join(pre(x) for x in words), 1.0))
+    for word in position_adjectives(lex):  # "the left white chair"
+        rules.append(("_POSADJ", make(word, "JJ"), 1.0))
     return rules, make.tag_of
+
+
+def position_adjectives(lex: Lexicon) -> dict[str, tuple[str, ...]]:
+    """{describing word: its bearing phrase} ("left" -> "on the left"), only phrases of `bearings`."""
+    raw = lex.raw.get("position_adjectives") or {}
+    known = bearings(lex)
+    out = {}
+    for word, phrase in (raw.items() if isinstance(raw, dict) else ()):
+        words = tuple(str(phrase).lower().split())
+        if words in known:
+            out[str(word).lower()] = words
+    return out
 
 
 def tag_for(word: str) -> str:

@@ -36,7 +36,30 @@ def lexical_rules(lex: Lexicon, quote) -> tuple[list[tuple[str, str, float]], di
         rules.append(("_UNIT", pre(unit, "NN"), 1.0))
     for words, tags in w.distance_prepositions.items():
         rules.append(("_DPREP", " ".join(pre(x, t) for x, t in zip(words, tags)), 1.0))
+    # "go 1 m to the right of X", "stop 2 m in front of X": a side preposition after the distance
+    for prep in lex.prepositions():
+        if prep.relation in SIDE_RELATIONS and prep.words[0] != "the":
+            rules.append(("_DSIDE", " ".join(pre(x, t) for x, t in zip(prep.words, prep.tags)), 1.0))
+    # "get to about 1.5 m from X", "drive over to within 2 m of X": words before the distance
+    for phrase, tags in distance_leads(lex).items():
+        rules.append(("_DLEAD", " ".join(pre(x, t) for x, t in zip(phrase, tags)), 1.0))
     return rules, pre.tag_of
+
+
+SIDE_RELATIONS = ("left", "right", "front", "back")
+
+
+def distance_leads(lex: Lexicon) -> dict[tuple[str, ...], tuple[str, ...]]:
+    """The lexicon's `distance_leads` ({phrase: tags}): words a go verb puts before a distance."""
+    raw = lex.raw.get("distance_leads") or {}
+    if not isinstance(raw, dict):
+        return {}
+    out = {}
+    for phrase, tags in raw.items():
+        words, ts = tuple(str(phrase).lower().split()), tuple(str(tags).split())
+        if words and len(words) == len(ts):
+            out[words] = ts
+    return out
 
 
 @dataclass(frozen=True)

@@ -133,7 +133,7 @@ def _lexical_rules(lex: Lexicon) -> tuple[list[tuple[str, str, float]], dict[str
                           ("_INF", "infinitive_markers"), ("_INT", "intensifiers"), ("_PRON", "pronouns"),
                           ("_DOAUX", "negation_auxiliaries"), ("_NOTP", "negation_particles"),
                           ("_PRTO", "serial_particles"), ("_OF", "partitives"),
-                          ("_ONE", "one_nouns")):
+                          ("_ONE", "one_nouns"), ("_TPRT", "touch_particles")):
         role(name, lex.function_words(section))
     word_pre: dict[tuple[str, str], str] = {}
     for prep in lex.prepositions():
@@ -272,7 +272,14 @@ def _distance_follows(tokens: list[str], k: int, lex: Lexicon) -> bool:
         return False
     if re.fullmatch(r"\d+(\.\d+)?[a-z]*|#num", tokens[k]):
         return True
-    return any(tuple(tokens[k:k + len(q)]) == q for q in lex.wording().qualifiers)
+    w = lex.wording()
+    for words in w.numbers:  # "a metre", "two metres", "half a metre"
+        n = len(words)
+        if tuple(tokens[k:k + n]) == words and k + n < len(tokens) and tokens[k + n] in w.units:
+            return True
+    # a qualifier counts only before a number: "turn around" is no distance ("around 2 m" is)
+    return any(tuple(tokens[k:k + len(q)]) == q and _distance_follows(tokens, k + len(q), lex)
+               for q in lex.wording().qualifiers)
 
 
 @functools.lru_cache(maxsize=256)

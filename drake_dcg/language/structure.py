@@ -171,6 +171,68 @@ def resolve_one(tree: Phrase, lex: Lexicon) -> Phrase:
     return _map_tokens(tree, lambda t: new.get(t.index, t) if t.word in words.ones else t)
 
 
+# --------------------------------------------------------------------------- "either X", negated indefinites
+
+
+def resolve_quantifiers(tree: Phrase, lex: Lexicon) -> Phrase:
+    """"either X" with no "or" is "any X" (docs/language.md); under a negation an indefinite
+    is every object that fits, so it becomes the plural ("don't hit either white chair" = "don't
+    hit the white chairs"; "don't go near any cone" = "... the cones": none of them is touched
+    or neared, where "any" as alternatives would let the robot pick one to spare)."""
+    words = _Words(lex)
+    negations = set(lex.function_words("negation_particles"))
+    plural_of = {sg: pl for pl, sg in lex.plurals().items()}
+
+    def either_np(p: Phrase) -> bool:
+        return (p.label == "NP" and bool(p.tokens) and p.tokens[0].word in words.either
+                and p.tokens[0].tag == "CC" and not any(words.is_or(t) for t in p.tokens))
+
+    def visit(p: Phrase, negated: bool) -> Phrase:
+        negated = negated or (p.label == "VP" and any(t.word in negations for t in p.tokens))
+        tokens = p.tokens
+        if either_np(p):
+            tokens = (Token("any", "DT", tokens[0].index),) + tokens[1:]
+        if negated and p.label == "NP" and tokens and tokens[0].tag == "DT" and tokens[0].word in words.indefinites:
+            nouns = [t for t in tokens if t.tag == "NN" and t.word in plural_of]
+            if nouns:
+                tokens = (Token("the", "DT", tokens[0].index),) + tuple(
+                    Token(plural_of[t.word], "NNS", t.index) if t in nouns else t for t in tokens[1:])
+        kids = tuple(visit(c, negated) for c in p.children)
+        if tokens == p.tokens and kids == p.children:
+            return p
+        return Phrase(p.label, tokens, kids, p.order)
+
+    return visit(tree, False)
+
+
+def resolve_positions(tree: Phrase, lex: Lexicon) -> Phrase:
+    """"the left white chair" as "the white chair on the left" (lexicon `position_adjectives`): the
+    describing word becomes the robot-relative bearing phrase of SPEC 8.4 after the noun."""
+    from drake_dcg.language.bearing import position_adjectives
+
+    places = position_adjectives(lex)
+    if not places or not any(t.tag == "JJ" and t.word in places for t in tree.leaves()):
+        return tree
+
+    def visit(p: Phrase) -> Phrase:
+        kids = tuple(visit(c) for c in p.children)
+        pos = next((t for t in p.tokens if t.tag == "JJ" and t.word in places), None) if p.label == "NP" else None
+        if pos is None:
+            return p if kids == p.children else Phrase(p.label, p.tokens, kids, p.order)
+        inner = _rebuild("NP", [x for x in _items_with(p, kids) if x is not pos])
+        at = inner.span[1] - 1  # printed after the noun, as said: "the white chair on the left"
+        pp = Phrase("PP", tuple(Token(w, tag_for(w), at) for w in places[pos.word]), ())
+        return Phrase("NP", (), (inner, pp))
+
+    from drake_dcg.language.bearing import tag_for
+    return visit(tree)
+
+
+def _items_with(p: Phrase, kids: tuple[Phrase, ...]) -> list[Token | Phrase]:
+    """items(p) with its children replaced by `kids` (same order)."""
+    return [kids[p.children.index(x)] if isinstance(x, Phrase) else x for x in items(p)]
+
+
 # --------------------------------------------------------------------------- pronouns across stages
 
 
@@ -230,7 +292,12 @@ def _stage_vps(tree: Phrase, words: _Words) -> list[Phrase]:
     parts = items(tree)
     vps: list[tuple[Phrase, str | None]] = []
     pending: str | None = None
+    everywhere: list[tuple[Token, Phrase]] = []  # "..., and don't hit the chairs" after the stages
     for i, x in enumerate(parts):
+        if isinstance(x, Phrase) and x.label == "VP" and i and isinstance(parts[i - 1], Token) \
+                and parts[i - 1].tag == "CC" and vps:
+            everywhere.append((parts[i - 1], x))
+            continue
         if isinstance(x, Token):
             nxt = parts[i + 1] if i + 1 < len(parts) else None
             follows_adverb = isinstance(nxt, Token) and nxt.word in words.adverb_second
@@ -261,6 +328,10 @@ def _stage_vps(tree: Phrase, words: _Words) -> list[Phrase]:
     out: list[Phrase] = []
     for vp in stages:
         out.append(_carry_verb(vp, out[-1]) if out and _elliptical(vp) else vp)
+    # a negated verb phrase joined after the stages holds over the whole motion: every stage's
+    # (docs/semantics.md); each stage becomes "<stage> and <it>"
+    for cc, vp in everywhere:
+        out = [_rebuild("VP", [stage, cc, vp]) for stage in out]
     return out
 
 
@@ -380,7 +451,7 @@ def analyse_structure(tree: Phrase, lex: Lexicon, max_stages: int) -> Structure:
     TooManyAlternativesError when the words alone ask for more than MAX_RAW_CHOICES choices.
     """
     words = _Words(lex)
-    resolved = resolve_one(tree, lex)
+    resolved = resolve_positions(resolve_quantifiers(resolve_one(tree, lex), lex), lex)
     intro = [c for c in resolved.children if c.label == "NP"]  # "see the green cone? go touch it"
     stages = _stage_vps(resolved, words)
     if len(stages) == 1 and intro and len(resolved.children) == len(intro) + 1:
