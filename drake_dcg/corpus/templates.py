@@ -46,10 +46,12 @@ GOAL_KINDS.update({
     # families branch: a stated distance with a side (docs/semantics.md: the side's half-plane and
     # the 8.1 band of the qualifier)
     "dist_side": "go 1 m to the left of X, stop 2 m in front of X (base, at the end)",
+    "keep_near": "keep / stay near X (SPEC 8.4 'keep near X while ...': base near X all along the path)",
 })
 MODIFIER_KINDS.update({
     "while_near": "while staying near / close to / next to X (base near X all along the path)",
     "while_dist": "while staying at least / within D of X (base, path)",
+    "while_going": "while going to / heading to X (the goal in the clause: base near X at the end)",
 })
 DISTANCE_KINDS = ("dist_go", "dist_gripper", "dist_keep", "while_dist", "dist_side")
 QUALIFIERS = ("at_most", "at_least", "about")
@@ -164,7 +166,9 @@ def goal_constraints(goal: Goal) -> list[Constraint]:
             out.append(Constraint("proximity", "base", x, "path", "inverted"))
         elif k == "dont_touch":
             out.append(Constraint("contact", "robot", x, "path", "inverted"))
-        elif k == "while_near":
+        elif k == "while_going":
+            out.append(Constraint("proximity", "base", x, "terminal", "active"))
+        elif k in ("while_near", "keep_near"):
             out.append(Constraint("proximity", "base", x, "path", "active"))
         elif k in ("go_near", "approach"):
             out.append(Constraint("proximity", "base", x, "terminal", "active"))
@@ -300,6 +304,8 @@ TEMPLATES.update({t.name: t for t in [
     _t("near_two_and_face_them", ("go_near", 2, None), ("face", 0, None), tags=("vp_conjunction", "pronoun")),
     # families branch: a distance with a side ("go 1 m to the left of X"; side re-drawn by the generator)
     _t("dist_side", ("dist_side", 1, "left"), tags=("distance",)),
+    # "keep near X while going to Y": the goal is in the while-clause (SPEC 8.4)
+    _t("keep_near_while_going", ("keep_near", 1, None), modifier="while_going", tags=("path",)),
 ]})
 
 # The paper's first corpus: eight constraint-set templates.
@@ -320,6 +326,6 @@ CORPUS_B_WEIGHTS: dict[str, float] = {
     "face_away": 0.8, "near_while_near": 0.7, "face_while_near": 0.3, "near_and_dist_keep": 0.3,
     "avoid_plural": 0.4, "near_and_avoid_plural": 0.6, "near_plural": 0.3, "face_and_avoid_plural": 0.2,
     "reach_for": 0.6, "approach_prep": 0.5, "hand_on": 0.6, "dont_near": 0.5, "near_but_dont_near": 0.8, "face_and_dont_near": 0.3, "near_and_dont_touch": 0.4,
-    "dist_side": 0.8,
+    "dist_side": 1.5, "keep_near_while_going": 0.4,
     "near_and_touch_it": 0.8, "near_and_face_it": 0.5, "face_and_approach_it": 0.3, "near_two_and_face_them": 0.2,
 }

@@ -21,7 +21,8 @@ _FORMS = {
     "at_least": [(("at", "least"), ("from",)), (("at", "least"), ("away", "from")), (("more", "than"), ("from",)),
                  (("further", "than"), ("from",)), (("farther", "than"), ("from",)), ((), ("or", "more", "from"))],
     "about": [(("about",), ("from",)), (("roughly",), ("from",)), (("around",), ("from",)),
-              (("approximately",), ("from",)), ((), ("from",)), ((), ("away", "from")), (("about",), ("away", "from"))],
+              (("approximately",), ("from",)), ((), ("from",)), ((), ("away", "from")), (("about",), ("away", "from")),
+              ((), ("away", "from"))],  # "go 2 m away from X" is about 2 m (SPEC 8.1), unlike "keep 2 m away"
 }
 _TAGS = {"of": "IN", "from": "IN", "to": "TO", "away": "RB"}
 
@@ -34,6 +35,8 @@ def _known(words: tuple[str, ...]) -> bool:
 # "get to about 1.5 m from X", "drive over to within 2 m of X": a go verb's lead words (lexicon
 # `distance_leads`), drawn for this share of go-verb distances
 _LEAD_SHARE = 0.12
+# the way people say each side most often, drawn for half the distances with a side
+_COMMON_SIDE = {"left": "to the left of", "right": "to the right of", "front": "in front of", "back": "behind"}
 
 
 def distance_pp(g, goal: Goal, np_node: Node, keep: bool = False, lead: bool = False) -> Node:
@@ -51,10 +54,13 @@ def distance_pp(g, goal: Goal, np_node: Node, keep: bool = False, lead: bool = F
         words, tags = r.choice(leads)
         toks += [w(x, t) for x, t in zip(words, tags)]
     toks += [w(x, "RB") for x in before] + [w(number, "CD"), w(r.choice(_UNIT_SPELLINGS[unit]), "NN")]
-    region = "far" if goal.qualifier == "at_least" else "near"
+    # "D away from X" reads "away" whatever the verb ("go 2 m away from X" is about D, "keep 2 m
+    # away from X" at least D): the PP names the far region, the verb says which bound
+    region = "far" if goal.qualifier == "at_least" or "away" in after else "near"
     if goal.side is not None:  # the side's preposition replaces the joining words
         preps = [p for p in g.words.preps_for(goal.side) if p.split()[0] != "the"]
-        toks += [w(x, t) for x, t in g.words.prep_tokens(r.choice(preps))]
+        prep = _COMMON_SIDE[goal.side] if r.random() < 0.5 and _COMMON_SIDE[goal.side] in preps else r.choice(preps)
+        toks += [w(x, t) for x, t in g.words.prep_tokens(prep)]
         region = goal.side
     else:
         toks += [w(x, "RB" if x in ("or", "more") else _TAGS.get(x, "IN")) for x in after]
@@ -101,6 +107,10 @@ def vp(g, goal: Goal) -> Node | None:
         verb = r.choice(["go", "go", "get", "come", "move", "drive"])
         prep = r.choice(["near", "near", "close to", "next to", "near to", "by"])
         return Node("VP", [*neg, w(verb, "VB"), g._pp(prep, g._np(xs), "near", xs)], "constraints", cons)
+    if k == "keep_near":  # "keep near X (while ...)", "stay close to X"
+        verb = r.choice(["keep", "stay", "keep"])
+        prep = r.choice(["near", "near", "close to", "next to", "by"])
+        return Node("VP", [w(verb, "VB"), g._pp(prep, g._np(xs), "near", xs)], "constraints", cons)
     if k == "face_away":
         verb = r.choice(["face", "face", "turn", "look", "turn"])
         prep = "your back to" if verb == "turn" and r.random() < 0.4 else "away from"
@@ -116,6 +126,11 @@ def sbar(g, goal: Goal) -> Node | None:
         prep = r.choice(["near", "near", "close to", "next to", "by", "beside", "near to"])
         verb = r.choice(["staying", "staying", "keeping", "remaining"] if _known(("remaining",)) else
                         ["staying", "staying", "keeping"])
+        inner = Node("VP", [w(verb, "VBG"), g._pp(prep, g._np(xs), "near", xs)], "constraints", cons)
+        return Node("SBAR", [w("while", "IN"), inner], "constraints", cons)
+    if goal.kind == "while_going":
+        verb = r.choice(["going", "going", "moving", "driving", "heading", "walking"])
+        prep = r.choice(["to", "to", "toward", "towards"])
         inner = Node("VP", [w(verb, "VBG"), g._pp(prep, g._np(xs), "near", xs)], "constraints", cons)
         return Node("SBAR", [w("while", "IN"), inner], "constraints", cons)
     if goal.kind == "while_dist":
