@@ -143,7 +143,7 @@ def test_trees_are_among_the_parsers_parses(corpus_b):
 
 
 def test_corpus_b_covers_every_template_and_both_robots():
-    ex = generate_examples("B", n=120, progress=False)
+    ex = generate_examples("B", n=130, progress=False)  # enough items for every template to appear
     stats = corpus_stats(ex)
     from drake_dcg.corpus.staged import FORMS
 

@@ -319,5 +319,5 @@ def test_an_unparseable_distance_is_quoted_as_typed_not_as_the_number_terminal()
     from drake_dcg.language.parser import parse
 
     with pytest.raises(UnparseableError) as e:
-        parse("go 1m to the right of the green box")
-    assert "#num" not in str(e.value) and '"go 1 m to the"' in str(e.value)
+        parse("go 1m toward the green box")  # ("go 1m to the right of X" parses since the families branch)
+    assert "#num" not in str(e.value) and '"go 1 m toward the"' in str(e.value)
