@@ -227,6 +227,8 @@ def _fill(template: Template, world: WorldModel, rng: random.Random) -> tuple[li
         # Sides are redrawn outside the four single-side templates, so every side appears everywhere.
         if template.name not in SIDES:
             goals = [Goal(g.kind, g.targets, rng.choice(SIDES)) if g.side else g for g in goals]
+        if mod is not None and mod.kind == "while_side":  # "while staying to the left of X"
+            mod = Goal(mod.kind, mod.targets, rng.choice(SIDES))
         goals = [draw_distance(g, rng) for g in goals]  # SPEC 8.1 goals get a stated distance
         mod = draw_distance(mod, rng) if mod is not None else None
         explicit = [c for g in goals for c in goal_constraints(g)]

@@ -52,6 +52,7 @@ MODIFIER_KINDS.update({
     "while_near": "while staying near / close to / next to X (base near X all along the path)",
     "while_dist": "while staying at least / within D of X (base, path)",
     "while_going": "while going to / heading to X (the goal in the clause: base near X at the end)",
+    "while_side": "while staying to the left of X (SPEC 8.4: proximity and the half-plane, on the path)",
 })
 DISTANCE_KINDS = ("dist_go", "dist_gripper", "dist_keep", "while_dist", "dist_side")
 QUALIFIERS = ("at_most", "at_least", "about")
@@ -127,11 +128,11 @@ def draw_distance(goal: Goal, rng) -> Goal:
     return Goal(goal.kind, goal.targets, goal.side, (number, unit, metres), qualifier)
 
 
-def half_plane(x: str, side: str) -> Constraint:
-    """SPEC section 5: the half-plane of a side of X (in X's own frame), at the end."""
+def half_plane(x: str, side: str, window: str = "terminal") -> Constraint:
+    """SPEC section 5: the half-plane of a side of X (in X's own frame), at the end by default."""
     rel = "half_plane_y" if side in ("left", "right") else "half_plane_x"
     expr = "active" if side in ("left", "front") else "inverted"
-    return Constraint(rel, "base", x, "terminal", expr)
+    return Constraint(rel, "base", x, window, expr)
 
 
 def goal_constraints(goal: Goal) -> list[Constraint]:
@@ -168,6 +169,9 @@ def goal_constraints(goal: Goal) -> list[Constraint]:
             out.append(Constraint("contact", "robot", x, "path", "inverted"))
         elif k == "while_going":
             out.append(Constraint("proximity", "base", x, "terminal", "active"))
+        elif k == "while_side":
+            out.append(Constraint("proximity", "base", x, "path", "active"))
+            out.append(half_plane(x, goal.side or "left", window="path"))
         elif k in ("while_near", "keep_near"):
             out.append(Constraint("proximity", "base", x, "path", "active"))
         elif k in ("go_near", "approach"):
@@ -306,6 +310,8 @@ TEMPLATES.update({t.name: t for t in [
     _t("dist_side", ("dist_side", 1, "left"), tags=("distance",)),
     # "keep near X while going to Y": the goal is in the while-clause (SPEC 8.4)
     _t("keep_near_while_going", ("keep_near", 1, None), modifier="while_going", tags=("path",)),
+    # "go to X while staying to the left of Y" (SPEC 8.4; the side is drawn by the generator)
+    _t("near_while_side", ("go_near", 1, None), modifier="while_side", tags=("path",)),
 ]})
 
 # The paper's first corpus: eight constraint-set templates.
@@ -326,6 +332,6 @@ CORPUS_B_WEIGHTS: dict[str, float] = {
     "face_away": 0.8, "near_while_near": 0.7, "face_while_near": 0.3, "near_and_dist_keep": 0.3,
     "avoid_plural": 0.4, "near_and_avoid_plural": 0.6, "near_plural": 0.3, "face_and_avoid_plural": 0.2,
     "reach_for": 0.6, "approach_prep": 0.5, "hand_on": 0.6, "dont_near": 0.5, "near_but_dont_near": 0.8, "face_and_dont_near": 0.3, "near_and_dont_touch": 0.4,
-    "dist_side": 1.5, "keep_near_while_going": 0.4,
+    "dist_side": 1.5, "keep_near_while_going": 0.4, "near_while_side": 0.5,
     "near_and_touch_it": 0.8, "near_and_face_it": 0.5, "face_and_approach_it": 0.3, "near_two_and_face_them": 0.2,
 }

@@ -39,6 +39,14 @@ _LEAD_SHARE = 0.12
 _COMMON_SIDE = {"left": "to the left of", "right": "to the right of", "front": "in front of", "back": "behind"}
 
 
+def _side_prep(g, side: str) -> str:
+    """A side preposition as people say it: the common one half the time, else one starting with
+    to / in / behind / on (not "toward the left of", "at the left of", rare with a distance)."""
+    preps = g.words.preps_for(side, starts=("to", "in", "behind", "on"))
+    common = _COMMON_SIDE[side]
+    return common if common in preps and (g.rng.random() < 0.5 or not preps) else g.rng.choice(preps or [common])
+
+
 def distance_pp(g, goal: Goal, np_node: Node, keep: bool = False, lead: bool = False) -> Node:
     """PP of a stated distance: "within 1.5 m of X", "at least 2 m away from X", "2 m from X";
     with a side (goal kind dist_side): "1 m to the left of X", "at least 2 m behind X"."""
@@ -50,7 +58,7 @@ def distance_pp(g, goal: Goal, np_node: Node, keep: bool = False, lead: bool = F
     before, after = r.choice(forms)
     toks = []
     leads = list(distance_leads(load_lexicon()).items())
-    if lead and leads and r.random() < _LEAD_SHARE:
+    if lead and leads and goal.side is None and r.random() < _LEAD_SHARE:
         words, tags = r.choice(leads)
         toks += [w(x, t) for x, t in zip(words, tags)]
     toks += [w(x, "RB") for x in before] + [w(number, "CD"), w(r.choice(_UNIT_SPELLINGS[unit]), "NN")]
@@ -58,9 +66,7 @@ def distance_pp(g, goal: Goal, np_node: Node, keep: bool = False, lead: bool = F
     # away from X" at least D): the PP names the far region, the verb says which bound
     region = "far" if goal.qualifier == "at_least" or "away" in after else "near"
     if goal.side is not None:  # the side's preposition replaces the joining words
-        preps = [p for p in g.words.preps_for(goal.side) if p.split()[0] != "the"]
-        prep = _COMMON_SIDE[goal.side] if r.random() < 0.5 and _COMMON_SIDE[goal.side] in preps else r.choice(preps)
-        toks += [w(x, t) for x, t in g.words.prep_tokens(prep)]
+        toks += [w(x, t) for x, t in g.words.prep_tokens(_side_prep(g, goal.side))]
         region = goal.side
     else:
         toks += [w(x, "RB" if x in ("or", "more") else _TAGS.get(x, "IN")) for x in after]
@@ -132,6 +138,11 @@ def sbar(g, goal: Goal) -> Node | None:
         verb = r.choice(["going", "going", "moving", "driving", "heading", "walking"])
         prep = r.choice(["to", "to", "toward", "towards"])
         inner = Node("VP", [w(verb, "VBG"), g._pp(prep, g._np(xs), "near", xs)], "constraints", cons)
+        return Node("SBAR", [w("while", "IN"), inner], "constraints", cons)
+    if goal.kind == "while_side":
+        verb = r.choice(["staying", "staying", "keeping"])
+        inner = Node("VP", [w(verb, "VBG"), g._pp(_side_prep(g, goal.side), g._np(xs), goal.side, xs)],
+                     "constraints", cons)
         return Node("SBAR", [w("while", "IN"), inner], "constraints", cons)
     if goal.kind == "while_dist":
         verb = r.choice(["staying", "staying", "keeping"])

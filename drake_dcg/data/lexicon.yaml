@@ -321,7 +321,7 @@ out_of_scope:
     phrases: [stop, wait]
     # SPEC 8.4: "wait next to X", "stop at X" mean go; "stop" alone stays out of scope
     unless_followed_by: [to, toward, towards, at, near, by, beside, next, close, behind, in, over, up, within, about,
-                         around, the]
+                         around, the, "on"]
   - what: negated commands
     say: use "avoid X", "while staying away from X" or "without touching X"
     phrases: ["do n't", do not, never, not]   # the tokenizer splits "don't" into "do n't"
