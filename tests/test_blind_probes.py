@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import os
 import tempfile
 from collections import Counter
 from pathlib import Path
@@ -35,7 +36,8 @@ def test_blind_probes_are_answered_right_and_never_wrongly(name):
     counts, wrong = Counter(), []
     with tempfile.TemporaryDirectory() as wd:
         for case in cases:
-            rc, data, msg, tb = score.ground(case["instruction"], case["scene"], wd)
+            # DRAKE_DCG_TEST_MODEL: a model a branch trained (default: the shipped one)
+            rc, data, msg, tb = score.ground(case["instruction"], case["scene"], wd, os.environ.get("DRAKE_DCG_TEST_MODEL"))
             cls, _ = score.classify(case, rc, data, msg, tb)
             counts[cls] += 1
             if cls in ("WRONG (exit 0)", "crash"):

@@ -142,15 +142,36 @@ def test_trees_are_among_the_parsers_parses(corpus_b):
         assert ex["tree"] in trees, ex["instruction"]
 
 
+# Templates a sampled scene seldom fits (going near every object of a type needs them close
+# together): a small corpus may hold none, so they are checked on a scene they fit instead.
+_RARE_FIT = {"near_plural"}
+
+
 def test_corpus_b_covers_every_template_and_both_robots():
-    ex = generate_examples("B", n=130, progress=False)  # enough items for every template to appear
+    ex = generate_examples("B", n=130, progress=False)  # enough items for every other template to appear
     stats = corpus_stats(ex)
     from drake_dcg.corpus.staged import FORMS
 
-    assert set(TEMPLATES) <= set(stats["templates"]) <= set(TEMPLATES) | set(FORMS)
+    assert set(TEMPLATES) - _RARE_FIT <= set(stats["templates"]) <= set(TEMPLATES) | set(FORMS)
     assert set(stats["robots"]) == {"mobile_manipulator", "youbot"}
     for key in ("np_conjunction", "vp_conjunction", "relational_np", "size_word", "path_window", "gripper"):
         assert stats["phenomena"][key] > 0, key
+
+
+def test_rarely_fitting_templates_are_realised_where_they_fit():
+    from drake_dcg.corpus.generator import make_item
+    from drake_dcg.corpus.phrases import Words
+    from drake_dcg.lexicon import load_lexicon
+    from drake_dcg.scene.schema import parse_scene
+
+    cone = {"type": "cone", "size": [0.3, 0.3, 0.5]}
+    scene = parse_scene({"robot": "mobile_manipulator", "robot_pose": [0, 0, 0], "workspace": [-5, 5, -5, 5],
+                         "objects": [{"name": "red_cone", "color": "red", "pose": [2.0, 0.3, 0.0], **cone},
+                                     {"name": "blue_cone", "color": "blue", "pose": [2.0, -0.3, 0.0], **cone},
+                                     {"name": "green_box", "type": "box", "color": "green", "pose": [-2, 2, 0]}]})
+    for name in sorted(_RARE_FIT):
+        exs = make_item(scene, TEMPLATES[name], 7, 2, words=Words.from_lexicon(load_lexicon()), variation=0.5)
+        assert exs and all(e["template"] == name for e in exs), name
 
 
 def test_corpus_a_shape_and_split():

@@ -25,7 +25,8 @@ def corpus(tmp_path_factory) -> Path:
     from drake_dcg.corpus.staged import FORMS
     from drake_dcg.corpus.templates import ROUND1_TEMPLATES
 
-    path = generate("B", tmp_path_factory.mktemp("latent") / "b.jsonl", n=30, progress=False)
+    # 40 scenes: corpus B's round-2 templates take a share of them, and 40 keep ~240 round-1 lines
+    path = generate("B", tmp_path_factory.mktemp("latent") / "b.jsonl", n=40, progress=False)
     return _write(path, [r for r in read_jsonl(path)
                          if r.get("template") in ROUND1_TEMPLATES | set(FORMS) and "alternatives" not in r])
 
@@ -58,7 +59,7 @@ def test_sets_alone_reaches_the_aligned_answers_on_held_out_scenes(corpus, sets_
     aligned = train(corpus, None, progress=False)
     a, s = _answers(aligned, corpus), _answers(model, corpus)
     assert s["n"] >= 20
-    # a tiny corpus (30 scenes): the 95 % target on all of corpus B is experiment unaligned's
+    # a tiny corpus (40 scenes): the 95 % target on all of corpus B is experiment unaligned's
     assert s["accuracy"] >= 0.9
     got = {c["id"]: c["correct"] for c in s["cases"]}
     want = {c["id"]: c["correct"] for c in a["cases"]}
@@ -93,7 +94,7 @@ def test_mixed_file_keeps_annotations_and_learns_the_rest(corpus, tmp_path):
     m = model.training_method_
     n_train = len(split(recs, "train"))
     assert m["aligned"] > 0 and m["unaligned"] > 0 and m["aligned"] + m["unaligned"] == n_train
-    assert model.training_info_["held_out"]["accuracy"] >= 0.9  # a tiny corpus (30 scenes)
+    assert model.training_info_["held_out"]["accuracy"] >= 0.9  # a tiny corpus (40 scenes)
 
 
 def test_unexplained_cases_are_all_named_and_skippable(corpus, tmp_path):
