@@ -16,6 +16,10 @@ What it decides here, from words alone:
   ("the big box, then the small one"), or "object" when there is none;
 - "or" at any level (verb phrase, place, object, describing word, side)
   multiplies out into choices;
+- "either X" (no "or") is "any X"; under a negation an indefinite is the plural ("don't hit
+  either chair" = "don't hit the chairs"); "the left X" is "the X on the left" (the
+  robot-relative bearing phrase); a negated verb phrase joined after the stages ("..., and
+  don't go near Y") is conjoined into every stage (docs/semantics.md);
 - "X except / other than / but Y" keeps X in the tree and records Y as its
   exception (`Structure.exceptions`): which objects are left is a question
   about the world, answered by `drake_dcg.inference.alternatives`.
@@ -29,6 +33,7 @@ import math
 from dataclasses import dataclass, field, replace
 from typing import Iterator
 
+from drake_dcg.language.bearing import position_adjectives, tag_for
 from drake_dcg.language.errors import InstructionError
 from drake_dcg.language.phrase import Phrase, Token
 from drake_dcg.lexicon import Lexicon
@@ -208,8 +213,6 @@ def resolve_quantifiers(tree: Phrase, lex: Lexicon) -> Phrase:
 def resolve_positions(tree: Phrase, lex: Lexicon) -> Phrase:
     """"the left white chair" as "the white chair on the left" (lexicon `position_adjectives`): the
     describing word becomes the robot-relative bearing phrase of SPEC 8.4 after the noun."""
-    from drake_dcg.language.bearing import position_adjectives
-
     places = position_adjectives(lex)
     if not places or not any(t.tag == "JJ" and t.word in places for t in tree.leaves()):
         return tree
@@ -224,7 +227,6 @@ def resolve_positions(tree: Phrase, lex: Lexicon) -> Phrase:
         pp = Phrase("PP", tuple(Token(w, tag_for(w), at) for w in places[pos.word]), ())
         return Phrase("NP", (), (inner, pp))
 
-    from drake_dcg.language.bearing import tag_for
     return visit(tree)
 
 
