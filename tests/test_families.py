@@ -37,6 +37,11 @@ FAMILIES = [
     ("kitchen", "stop 2 m in front of the fridge", [*about("white_fridge", 2.0), HX("white_fridge", "active")]),
     ("kitchen", "stand half a metre behind the chair", [*about("red_chair", 0.5), HX("red_chair", "inverted")]),
     ("default", "go within 1 m to the left of the red box", [P("red_box", d=1.0), HY("red_box", "active")]),
+    # ... and as two places of the verb: the pronoun's reading inside "the box 1 m from it" fails,
+    # so the verb's two places win (SPEC 8.4 attachment; it grounded to the plain proximity: blind probe 5)
+    ("kitchen", "stand in front of the fridge, about 1 m from it", [*about("white_fridge", 1.0),
+                                                                     HX("white_fridge", "active")]),
+    ("default", "go to the left of the red box, within 1 m of it", [P("red_box", d=1.0), HY("red_box", "active")]),
     # 4. "on the left / right side of X" is the side of X
     ("living", "get on the left side of the couch", [P("blue_couch"), HY("blue_couch", "active")]),
     ("living", "go on the right side of the couch", [P("blue_couch"), HY("blue_couch", "inverted")]),

@@ -332,6 +332,6 @@ CORPUS_B_WEIGHTS: dict[str, float] = {
     "face_away": 0.8, "near_while_near": 0.7, "face_while_near": 0.3, "near_and_dist_keep": 0.3,
     "avoid_plural": 0.4, "near_and_avoid_plural": 0.6, "near_plural": 0.3, "face_and_avoid_plural": 0.2,
     "reach_for": 0.6, "approach_prep": 0.5, "hand_on": 0.6, "dont_near": 0.5, "near_but_dont_near": 0.8, "face_and_dont_near": 0.3, "near_and_dont_touch": 0.4,
-    "dist_side": 1.5, "keep_near_while_going": 0.4, "near_while_side": 0.5,
+    "dist_side": 2.5, "keep_near_while_going": 0.4, "near_while_side": 0.5,
     "near_and_touch_it": 0.8, "near_and_face_it": 0.5, "face_and_approach_it": 0.3, "near_two_and_face_them": 0.2,
 }

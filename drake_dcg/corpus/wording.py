@@ -6,6 +6,8 @@ units, distance prepositions, verbs), so a user's additions reach the corpus.
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 from drake_dcg.corpus.phrases import Node, w
 from drake_dcg.corpus.templates import Goal, goal_constraints
 from drake_dcg.language.distance import distance_leads
@@ -37,6 +39,9 @@ def _known(words: tuple[str, ...]) -> bool:
 _LEAD_SHARE = 0.12
 # the way people say each side most often, drawn for half the distances with a side
 _COMMON_SIDE = {"left": "to the left of", "right": "to the right of", "front": "in front of", "back": "behind"}
+# "stand in front of X, about 1 m from it": the side and the distance as two places of the verb,
+# drawn for this share of distances with a side (the rest: "1 m in front of X")
+_APART_SHARE = 0.35
 
 
 def _side_prep(g, side: str) -> str:
@@ -77,6 +82,12 @@ def vp(g, goal: Goal) -> Node | None:
     """VPs of the round-2 goal kinds; None for any other kind."""
     r, k, xs = g.rng, goal.kind, goal.targets
     cons = [c.to_dict() for c in goal_constraints(goal)]
+    if k == "dist_side" and r.random() < _APART_SHARE:
+        verb = g._verb("go")
+        side = g._pp(_side_prep(g, goal.side), g._np(xs), goal.side, xs)
+        again = Node("NP", [w("it" if len(xs) == 1 else "them", "PRP")], "objects", list(xs)) \
+            if r.random() < 0.85 else g._np(xs)
+        return Node("VP", [w(verb, "VB"), side, distance_pp(g, replace(goal, kind="dist_go", side=None), again)], "constraints", cons)
     if k in ("dist_go", "dist_side"):
         verb = g._verb("go")
         return Node("VP", [w(verb, "VB"), distance_pp(g, goal, g._np(xs), lead=True)], "constraints", cons)

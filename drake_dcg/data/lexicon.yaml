@@ -550,8 +550,8 @@ usage_hints:
   there: '"here" and "there" name no place the robot knows; name an object instead, e.g. "go to the red box"'
   one: 'to let the robot choose, say "any box" or "a box"; "one" follows describing words ("the red one")'
   "'s": 'a side of an object is said with "of", e.g. "go to the left of the red box"'
-  left: {next_word: '"left" is a side of an object ("to the left of the chair") or of the robot ("the chair on your left"), never a describing word'}
-  right: {next_word: '"right" is a side of an object ("to the right of the chair") or of the robot ("the chair on your right"), never a describing word'}
+  left: {next_word: '"left" is a side of an object ("to the left of the chair") or of the robot ("the chair on your left"), as in "the left chair"'}
+  right: {next_word: '"right" is a side of an object ("to the right of the chair") or of the robot ("the chair on your right"), as in "the right chair"'}
   front: {next_word: '"front" is a side of an object ("in front of the chair"); for an object ahead of the robot say "the chair in front of you"'}
   back: {next_word: '"back" is a side of an object ("the back of the chair"); for an object behind the robot say "the chair behind you"'}
   far: '"far" takes "from" ("go far from the cone"); for the one farthest from the robot say "the farthest cone"'

@@ -58,9 +58,12 @@ def ground_instruction(model, instruction: str, world: WorldModel) -> Grounding:
     parses = parse_instruction(instruction, getattr(model, "k_parses", 5), lex)
     parse_ms = (time.perf_counter() - t0) * 1e3
     first_tree = parses[0][0]
-    first = analyse_structure(first_tree, lex, MAX_STAGES)
+    try:
+        first = analyse_structure(first_tree, lex, MAX_STAGES)
+    except ValueError:  # the best parse is refused ("the box 1 m from it": the pronoun inside the
+        first = None    # phrase it would name); SPEC 8.4 attachment: another reading may hold
     classes = F.WordClasses(lex)
-    if first.plain and not _expanded_nps(first_tree, first, lex, classes):
+    if first is not None and first.plain and not _expanded_nps(first_tree, first, lex, classes):
         plain = [(t, lp) for t, lp in parses if _plain(t, lex)]  # a lower parse with "or" is not a conjunction
         return replace(model.ground(instruction, world, parses=plain), parse_ms=parse_ms)
     return _ground_structured(model, instruction, world, parses, parse_ms, lex, classes, first)
@@ -185,7 +188,7 @@ def _ground_structured(model, instruction, world, parses, parse_ms, lex, classes
     first_error: ValueError | None = None
     for n, (tree, parse_lp) in enumerate(parses):
         try:
-            st = first if n == 0 else analyse_structure(tree, lex, MAX_STAGES)
+            st = first if n == 0 and first is not None else analyse_structure(tree, lex, MAX_STAGES)
             alts = _alternative_sets(st, grounder)
         except (GroundingError, TooManyAlternativesError) as e:
             first_error = first_error or e
