@@ -15,7 +15,7 @@ from drake_dcg.language.structure import analyse_structure
 from drake_dcg.lexicon import load_lexicon
 from drake_dcg.symbols import MAX_STAGES
 
-from test_spec8_examples import HX, HY, P, T, Alt, about, check, model  # noqa: F401 (model: a fixture)
+from test_spec8_examples import HX, HY, O, P, T, Alt, about, check, model  # noqa: F401 (model: a fixture)
 
 FAMILIES = [
     # 1. "around D" is "about D" (SPEC 8.1); "turn around", "go around X" stay out of scope
@@ -56,6 +56,12 @@ FAMILIES = [
     # 7. an indefinite is every object of its type (SPEC 8.3), also one whose name says otherwise
     ("kitchen", "touch any table except the orange one", [T("black_counter")]),
     ("kitchen", "go to any table", Alt([[P("orange_table")], [P("black_counter")]])),
+    # a stage without a verb joined to a verb phrase: the verb carries into the first conjunct,
+    # the second belongs to that stage (a comma joins like "and"; blind probe 4)
+    ("default", "touch the red box, then the blue crate, keep clear of the chair",
+     [T("red_box", stage=1), T("blue_crate", stage=2), P("yellow_chair", window="path", expr="inverted", stage=2)]),
+    ("default", "go to the red box, then the blue crate and face the chair",
+     [P("red_box", stage=1), P("blue_crate", stage=2), O("yellow_chair", stage=2)]),
     # 8. a negated touch after the stages adds nothing; a negated place there holds in every stage
     ("living", "go to the couch, then the table, and don't hit either white chair",
      [P("blue_couch", stage=1), P("black_table", stage=2)]),

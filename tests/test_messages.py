@@ -43,8 +43,8 @@ def refused(capsys, instruction: str, scene: str = "default") -> str:
     ("go 30 m from the barrel", "yard", ["outside the distances", "give a distance in that range"]),
     ("go 2 from the barrel", "yard", ['"2 m"']),
     # grounding: nothing left after an exception, nothing fitting, a count that does not match
-    ("go to any table except the table", "kitchen",
-     ['nothing is left of "table"', "(orange_table)", "drop the exception", "drake-dcg scene"]),
+    ("go to any chair except the red one", "kitchen",
+     ['nothing is left of "chair"', "(red_chair)", "drop the exception", "drake-dcg scene"]),
     ("go to the green chair", "kitchen", ["fits no object of the scene", "drake-dcg scene"]),
     ("go to the two chairs", "kitchen", ["fits 1 object (red_chair), not 2", "drop the count"]),
 ])

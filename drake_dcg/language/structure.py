@@ -329,7 +329,11 @@ def _stage_vps(tree: Phrase, words: _Words) -> list[Phrase]:
         i += 1
     out: list[Phrase] = []
     for vp in stages:
-        out.append(_carry_verb(vp, out[-1]) if out and _elliptical(vp) else vp)
+        if out and _elliptical(vp):
+            vp = _carry_verb(vp, out[-1])
+        elif out and _opens_elliptical(vp):  # "then the cone, keep clear of X": into the first conjunct
+            vp = _substitute(vp, vp.children[0], _carry_verb(vp.children[0], out[-1]))
+        out.append(vp)
     # a negated verb phrase joined after the stages holds over the whole motion: every stage's
     # (docs/semantics.md); each stage becomes "<stage> and <it>"
     for cc, vp in everywhere:
@@ -348,6 +352,12 @@ def _base_forms(p: Phrase, lex: Lexicon) -> Phrase:
 
 def _elliptical(vp: Phrase) -> bool:
     return not any(t.tag.startswith("VB") for t in vp.tokens) and not any(c.label == "VP" for c in vp.children)
+
+
+def _opens_elliptical(vp: Phrase) -> bool:
+    """A conjunction of verb phrases whose first one has no verb ("the cone and keep clear of X")."""
+    return (not any(t.tag.startswith("VB") for t in vp.tokens) and bool(vp.children)
+            and vp.children[0].label == "VP" and _elliptical(vp.children[0]))
 
 
 def _head_vp(vp: Phrase) -> Phrase:
