@@ -62,6 +62,9 @@ FAMILIES = [
      [T("red_box", stage=1), T("blue_crate", stage=2), P("yellow_chair", window="path", expr="inverted", stage=2)]),
     ("default", "go to the red box, then the blue crate and face the chair",
      [P("red_box", stage=1), P("blue_crate", stage=2), O("yellow_chair", stage=2)]),
+    # "either" before the verb of a choice of objects or places (blind probe 4)
+    ("default", "either touch the green box or the red box", Alt([[T("green_box")], [T("red_box")]])),
+    ("default", "either go to the red box or the green box", Alt([[P("red_box")], [P("green_box")]])),
     # 8. a negated touch after the stages adds nothing; a negated place there holds in every stage
     ("living", "go to the couch, then the table, and don't hit either white chair",
      [P("blue_couch", stage=1), P("black_table", stage=2)]),
