@@ -65,6 +65,11 @@ FAMILIES = [
     # "either" before the verb of a choice of objects or places (blind probe 4)
     ("default", "either touch the green box or the red box", Alt([[T("green_box")], [T("red_box")]])),
     ("default", "either go to the red box or the green box", Alt([[P("red_box")], [P("green_box")]])),
+    # a pronoun whose antecedent is in another disjunct keeps it (SPEC 8.4: the object named last before it)
+    ("default", "go to the left of the chair or to the right of it",
+     Alt([[P("yellow_chair"), HY("yellow_chair", "active")], [P("yellow_chair"), HY("yellow_chair", "inverted")]])),
+    ("default", "go to the red box or the blue crate and touch it",
+     Alt([[P("red_box"), T("red_box")], [P("blue_crate"), T("blue_crate")]])),
     # 8. a negated touch after the stages adds nothing; a negated place there holds in every stage
     ("living", "go to the couch, then the table, and don't hit either white chair",
      [P("blue_couch", stage=1), P("black_table", stage=2)]),

@@ -282,6 +282,22 @@ def resolve_stage_pronouns(stages: list[Phrase], intro: list[Phrase], words: _Wo
     return out
 
 
+def _pronouns_kept(alt: Phrase, whole: Phrase, words: _Words) -> Phrase:
+    """An alternative of `whole` whose pronoun lost its antecedent to another disjunct ("go to the
+    left of the chair or to the right of it": "to the right of it") gets that noun phrase back."""
+    if alt is whole:
+        return alt
+    own = _named_nps(alt, words)
+    named = _named_nps(whole, words)
+    for pron in [x for x in walk_pre(alt) if _pronoun_np(x, words)]:
+        if any(n.span[1] <= pron.span[0] for n in own):
+            continue
+        antecedent = _last_named([n for n in named if n.span[1] <= pron.span[0]])
+        if antecedent is not None:
+            alt = _substitute(alt, pron, antecedent)
+    return alt
+
+
 def _map_tokens(p: Phrase, f) -> Phrase:
     return Phrase(p.label, tuple(f(t) for t in p.tokens), tuple(_map_tokens(c, f) for c in p.children), p.order)
 
@@ -477,7 +493,8 @@ def analyse_structure(tree: Phrase, lex: Lexicon, max_stages: int) -> Structure:
     if n > MAX_RAW_CHOICES:
         raise TooManyAlternativesError(n, "alternatives in its words alone")
     exceptions: dict[PhraseKey, tuple[Phrase, ...]] = {}
-    per_stage = [_alternatives(vp, words, exceptions) for vp in stages]
+    per_stage = [[_pronouns_kept(alt, vp, words) for alt in _alternatives(vp, words, exceptions)]
+                 for vp in stages]
     choices = tuple(tuple(Phrase("S", (), (vp,)) for vp in combo) for combo in itertools.product(*per_stage))
     if len(stages) == 1 and len(choices) == 1 and not exceptions and stages[0] == tree.children[0] \
             and len(tree.children) == 1 and not tree.tokens:
