@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 import pytest
@@ -223,6 +224,45 @@ def test_moving_obstacle_timing_is_planned():
     hits = [prediction.predict_world(w, float(t)).object("cart").footprint_distance(q[:2])
             for t, q in zip(naive.t, naive.q)]
     assert min(hits) < 0.31  # the plan that ignores motion drives into the cart's path in time
+
+
+# -- giving up: counts decide, the clock is a safety net ------------------------------------
+
+# A cart drives across; facing it is encoded at a predicted time, so the plan takes several
+# rounds (a free solve, then one with the duration fixed), with a budget check between them.
+CART = dict(robot="mobile_manipulator", objects=[
+    dict(name="red_box", type="box", pose=[3.0, 0.0, 0.0]),
+    dict(name="cart", type="box", pose=[1.5, -2.5, 0.0], velocity=[0.0, 0.4])])
+
+
+def _fast_clock(monkeypatch, factor: float) -> None:
+    """time.perf_counter running `factor` times fast: a loaded machine as the planner sees it."""
+    real = time.perf_counter
+    start = real()
+    monkeypatch.setattr(time, "perf_counter", lambda: start + factor * (real() - start))
+
+
+def test_verdict_does_not_depend_on_the_clock(monkeypatch):
+    w = world_of(CART)
+    cs = full(w, [C("proximity", "base", "red_box"), C("orientation", "base", "cart")])
+    calm = plan(w, cs)
+    assert calm.success, calm.message
+    _fast_clock(monkeypatch, 10.0)  # every second looks like ten (before: 10 s budget = 1 s here)
+    busy = plan(w, cs)
+    assert busy.success, busy.message
+    assert busy.duration_s == calm.duration_s and busy.predicted_at_s == calm.predicted_at_s
+    np.testing.assert_array_equal(busy.q, calm.q)  # the same motion, not only the same verdict
+
+
+def test_work_budget_and_clock_safety_net_say_why(monkeypatch):
+    w = world_of(CART)
+    cs = full(w, [C("proximity", "base", "red_box"), C("orientation", "base", "cart")])
+    r = plan(w, cs, options=PlannerOptions(max_solves=3))
+    assert not r.success and "planner's work budget of 3" in r.message, r.message
+    _fast_clock(monkeypatch, 1e5)  # the safety net trips at the first check
+    r = plan(w, full(w, [C("proximity", "base", "red_box")]))
+    assert not r.success
+    assert "planning time budget of 120 s spent (a wall-clock safety net" in r.message, r.message
 
 
 def test_set_already_holding_at_start_stays_put():

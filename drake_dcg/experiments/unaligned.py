@@ -40,7 +40,11 @@ def sample(records: list[dict[str, Any]], n: int | None, seed: int = 0) -> list[
 def _fit(records, sets_alone: bool, tmp: Path):
     path = write_jsonl(tmp / f"train_{len(records)}_{int(sets_alone)}.jsonl", records)
     t0 = time.perf_counter()
-    model = train(path, None, split="all", held_out=False, sets_alone=sets_alone, progress=False)
+    # Sets alone: an example no grounding of its parse explains is left out and counted (the
+    # table's "unexplained" column), as `drake-dcg train --skip-unexplained` does, so one corpus line
+    # the grammar cannot explain does not stop the whole curve.
+    model = train(path, None, split="all", held_out=False, sets_alone=sets_alone, skip_unexplained=sets_alone,
+                  progress=False)
     return model, time.perf_counter() - t0
 
 
@@ -100,9 +104,10 @@ def _markdown(data: dict[str, Any]) -> str:
     for r in data["curve"]:
         a, s = r["aligned"], r["sets alone"]
         rows.append([r["label"] if r["label"] != "all" else f"all ({r['n']})", pct(a["held_out"]), pct(s["held_out"]),
-                     pct(a["dev"]), pct(s["dev"]), f"{a['fit_s']:.1f} / {s['fit_s']:.1f}", s["em_iterations"]])
+                     pct(a["dev"]), pct(s["dev"]), f"{a['fit_s']:.1f} / {s['fit_s']:.1f}", s["em_iterations"], s["unexplained"]])
     curve = table(["training examples", "held-out (aligned)", "held-out (sets alone)", "dev (aligned)",
-                   "dev (sets alone)", "fit s (aligned / sets)", "EM iterations"], rows)
+                   "dev (sets alone)", "fit s (aligned / sets)", "EM iterations",
+                   "unexplained (left out)"], rows)
     t2 = data["table_ii"]
     t2_rows = [[name, pct(t2[name]["train"]), pct(t2[name]["test"])] for name, _ in METHODS]
     t2_table = table(["DCG trained on", "corpus A train (96)", "corpus A test (288 unseen-scene)"], t2_rows)
@@ -120,7 +125,8 @@ def _markdown(data: dict[str, Any]) -> str:
 constraint sets alone (annotations and parse trees removed; hard EM over the latent phrase
 groundings, `drake_dcg.inference.latent`). Held-out: corpus B's test split ({data['corpus_b']['n_test']}
 examples in scenes never seen in training). Dev: the {full['aligned']['n_dev']} people-written cases
-(evaluation only, never trained on).
+(evaluation only, never trained on). Unexplained: training examples whose set no grounding of
+their parse gives, left out of the sets-alone training (as `train --skip-unexplained` does).
 
 {curve}
 

@@ -18,6 +18,14 @@ Pipeline (one attempt per seed, stopping at the first motion that passes):
    problem re-solved warm (a few rounds), then the next seed is tried.
 A set that already holds at the start gives a motion that stays put.
 
+Giving up is decided by counts, never by the clock, so the same input gives the
+same verdict on an idle and on a loaded machine: IK seeds (`max_attempts` that
+reach a terminal configuration), SNOPT's iteration limits, and a work budget of
+`max_solves` SNOPT runs per goal (`_Budget`). Wall-clock time is only a safety
+net (`time_budget_s`, far above what the work budget costs here); when it
+trips, the failure says so. There is no randomness: seeds are computed from
+the scene and the set.
+
 Moving objects (`prediction`): the duration is a decision variable, so base
 relations to a moving object (proximity, half-planes) and the base's clearance
 from moving objects are written exactly in time (object at s * duration, the
@@ -63,7 +71,8 @@ class PlannerOptions:
     collision_samples: int = 30       # s samples carrying the minimum-distance constraint
     path_samples: int = 20            # s samples carrying path-window relations
     dense_samples: int = 300          # samples of the final check
-    max_attempts: int = 4             # IK seeds tried before giving up
+    max_attempts: int = 4             # IK seeds that reach a terminal configuration, tried before giving up
+    max_solves: int = 150             # SNOPT runs (IK and trajectory) one goal may spend: the work budget
     velocity_fraction: float = 0.9    # of the model's velocity limits
     base_acceleration: float = 1.0    # m/s^2 (and rad/s^2 for yaw)
     arm_acceleration: float = 2.0     # rad/s^2 (m/s^2 for prismatic arm joints)
@@ -71,8 +80,8 @@ class PlannerOptions:
     max_duration_s: float = 40.0
     duration_weight: float = 1.0
     path_length_weight: float = 0.1
-    snopt_time_limit_s: float = 1.0
-    time_budget_s: float = 10.0       # a plan() call stops trying further seeds after this long
+    snopt_time_limit_s: float = 30.0  # CPU-time safety net per solve (the bundled SNOPT 7.4 ignores it)
+    time_budget_s: float = 120.0      # wall-clock safety net per goal; counts decide (docs/semantics.md)
     accept_tol: float = 1e-2          # constraint violation accepted from the optimiser before the dense check
     refinements: int = 2              # re-solves with constraints added where the dense check failed
     grid_step_m: float = 0.1          # resolution of the detour search that seeds a second try
@@ -136,6 +145,36 @@ class PlanResult:
     def positions(self, t: float) -> np.ndarray:
         tt = min(max(t, self.trajectory.start_time()), self.trajectory.end_time())
         return np.asarray(self.trajectory.value(tt)).ravel()
+
+
+class _Budget:
+    """What one goal may spend before the planner gives up.
+
+    The work budget decides: `max_solves` SNOPT runs (IK and trajectory), counted, so whether a
+    set plans is the same on an idle and on a loaded machine. The wall clock is a safety net
+    only (`time_budget_s`, never reached by the work budget here, docs/semantics.md); when it
+    trips, the reason says it was the clock. Checked between attempts, never inside one.
+    """
+
+    def __init__(self, options: PlannerOptions):
+        self.options = options
+        self.solves = 0
+        self.started = time.perf_counter()
+
+    def solve(self, prog, guess, options: PlannerOptions):
+        """One SNOPT run, counted."""
+        self.solves += 1
+        return SnoptSolver().Solve(prog, guess, _snopt_options(options))
+
+    def spent(self) -> str | None:
+        """Why no further attempt may start (None: it may)."""
+        o = self.options
+        if self.solves >= o.max_solves:
+            return f"gave up after {self.solves} solver runs (the planner's work budget of {o.max_solves})"
+        if time.perf_counter() - self.started > o.time_budget_s:
+            return (f"planning time budget of {o.time_budget_s:g} s spent (a wall-clock safety net: "
+                    f"{self.solves} solver runs took that long)")
+        return None
 
 
 class _Problem:
@@ -391,6 +430,9 @@ def _joint_names(plant) -> list[str]:
 
 
 def _snopt_options(o: PlannerOptions) -> SolverOptions:
+    """Iteration limits end a solve. "Time limit" (CPU seconds) is a safety net only; the SNOPT
+    7.4 bundled with Drake ignores it (a 1.2 s solve ran through a 0.3 s limit), so a solve
+    never depends on the clock."""
     opts = SolverOptions()
     sid = SnoptSolver.id()
     opts.SetOption(sid, "Time limit", float(o.snopt_time_limit_s))
@@ -474,11 +516,11 @@ def _plan_stage(world, cs, options, q_start, v_start, *, stage: int | None = Non
         conflicts = []  # only at the guessed end time: the objects may meet the set at another time
     if conflicts:
         return _no_admissible_state(conflicts, cs)
-    deadline = t0 + options.time_budget_s
+    budget = _Budget(options)
     if not moving:
-        result = _plan_at(world, cs, 0.0, options, q_start, v_start, deadline=deadline)
+        result = _plan_at(world, cs, 0.0, options, q_start, v_start, budget=budget)
     else:
-        result = _plan_moving(world, cs, T_guess, options, q_start, v_start, deadline)
+        result = _plan_moving(world, cs, T_guess, options, q_start, v_start, budget)
         if not result.success:
             blocker = _blocking_obstacle(world, cs, options, q_start, v_start)
             if blocker:
@@ -498,11 +540,10 @@ def _blocking_obstacle(world, cs, options, q_start, v_start) -> str | None:
         return None
     reduced = replace(world, objects=tuple(o for o in world.objects if o.name not in obstacles))
     rest = [c for c in cs if c.child not in obstacles]
-    quick = replace(options, time_budget_s=min(options.time_budget_s, 3.0), max_attempts=2)
+    quick = replace(options, max_attempts=2, max_solves=min(options.max_solves, 40))  # a diagnosis, kept short
     try:
         free = _plan_at(reduced, rest, 0.0, quick, q_start, v_start) if not prediction.moving_names(reduced) else \
-            _plan_moving(reduced, rest, _duration_guess(reduced, rest), quick, q_start, v_start,
-                         time.perf_counter() + quick.time_budget_s)
+            _plan_moving(reduced, rest, _duration_guess(reduced, rest), quick, q_start, v_start, _Budget(quick))
     except (ValueError, RuntimeError):
         return None
     if not free.success or free.end_pose is None:
@@ -580,7 +621,7 @@ def _constant(q: np.ndarray, t0: float, duration: float):
     return BsplineTrajectory(basis, [np.asarray(q, float).reshape(-1, 1)] * 4)
 
 
-def _plan_moving(world, cs, T_guess, options, q_start, v_start, deadline) -> PlanResult:
+def _plan_moving(world, cs, T_guess, options, q_start, v_start, budget: _Budget) -> PlanResult:
     """Moving objects: base relations to them and clearance from them are exact in time inside the
     trajectory optimisation (the duration is a variable). The IK goal, and gripper / orientation /
     contact relations to a moving object, use the object predicted at T: for those the plan is
@@ -588,7 +629,7 @@ def _plan_moving(world, cs, T_guess, options, q_start, v_start, deadline) -> Pla
     T = T_guess
     last = None
     for _ in range(4):
-        r = _plan_at(world, cs, T, options, q_start, v_start, deadline=deadline)
+        r = _plan_at(world, cs, T, options, q_start, v_start, budget=budget)
         _debug(f"moving: predicted at {T:.2f} s -> {r.success} {r.duration_s:.2f} s {r.message[:150]}")
         if r.success:
             r.predicted_at_s = T
@@ -597,20 +638,30 @@ def _plan_moving(world, cs, T_guess, options, q_start, v_start, deadline) -> Pla
             last = r
             break
         last, T = r, 1.5 * T + 0.5
-        if T > options.max_duration_s or time.perf_counter() > deadline:
+        if T > options.max_duration_s:
             return last
+        if budget.spent():
+            return _gave_up(last, budget.spent())
     # Timing exact for relations encoded at a predicted time: fix the duration to the prediction.
     D = last.duration_s
     for T_f in (D, D + 0.5, D + 1.5):
-        if time.perf_counter() > deadline:
-            break
-        r = _plan_at(world, cs, T_f, options, q_start, v_start, fixed_duration=T_f, deadline=deadline)
+        if budget.spent():
+            return _gave_up(PlanResult(False, "the motion cannot meet the moving object on time: " + last.message,
+                                       infeasible=last.infeasible, joint_names=last.joint_names), budget.spent())
+        r = _plan_at(world, cs, T_f, options, q_start, v_start, fixed_duration=T_f, budget=budget)
         _debug(f"moving: fixed at {T_f:.2f} s -> {r.success} {r.message[:150]}")
         if r.success:
             r.predicted_at_s = T_f
             return r
     return PlanResult(False, "the motion cannot meet the moving object on time: " + last.message,
                       infeasible=last.infeasible, joint_names=last.joint_names)
+
+
+def _gave_up(result: PlanResult, why: str) -> PlanResult:
+    """A failure that ran out of budget says so (once)."""
+    if why not in result.message:
+        result.message = f"{result.message}; {why}"
+    return result
 
 
 def _needs_prediction_time(world, cs) -> bool:
@@ -635,8 +686,9 @@ def _duration_guess(world: WorldModel, cs) -> float:
     return 1.5 + max(d - 0.6, 0.0) / 0.8
 
 
-def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None, deadline=None) -> PlanResult:
-    deadline = deadline if deadline is not None else time.perf_counter() + options.time_budget_s
+def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None,
+             budget: _Budget | None = None) -> PlanResult:
+    budget = budget or _Budget(options)
     prob = _Problem(world, cs, T_pred, options, q_start)
     if fixed_duration is None and _holds_at_start(prob, v_start):
         held = _hold_still(prob, options.num_control_points)
@@ -645,10 +697,14 @@ def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None, 
     failures = []
     seeds = prob.seeds()
     attempts = 0
+    spent = None
     for i, seed in enumerate(seeds):
         if attempts >= options.max_attempts:
             break
-        q_goal, bad = _solve_ik(prob, seed, i)
+        spent = budget.spent()
+        if spent:
+            break
+        q_goal, bad = _solve_ik(prob, seed, i, budget)
         if q_goal is None:
             failures.append(("ik", bad))
             continue
@@ -658,21 +714,20 @@ def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None, 
         detour = _grid_seed(prob, q_goal)
         guesses = [detour, None] if detour is not None else [None]
         for guess in guesses:
-            out = _solve_trajectory(prob, q_goal, i, v_start, fixed_duration, guess_points=guess)
+            out = _solve_trajectory(prob, q_goal, i, v_start, fixed_duration, guess_points=guess, budget=budget)
             if isinstance(out, PlanResult):
                 return _with_end_state(prob, out)
             failures.append(out)
-        if time.perf_counter() > deadline:
-            failures.append(("time", [f"planning time budget of {options.time_budget_s:g} s spent"]))
-            break
     stage, names = failures[-1] if failures else ("ik", [])
     names = list(dict.fromkeys(_readable(n) for n in names))
     what = "no terminal configuration" if all(f[0] == "ik" for f in failures) else f"trajectory failed ({stage})"
     msg = f"{what}; constraints not met: " + ("; ".join(names) if names else "solver gave up")
+    if spent:
+        msg = f"{msg}; {spent}"
     return PlanResult(False, msg, infeasible=names, joint_names=prob.joint_names)
 
 
-def _solve_ik(prob: _Problem, seed: np.ndarray, attempt: int):
+def _solve_ik(prob: _Problem, seed: np.ndarray, attempt: int, budget: _Budget | None = None):
     o, plant = prob.options, prob.plant
     ik = InverseKinematics(plant, prob.pc_all, with_joint_limits=True)
     q = ik.q()
@@ -697,7 +752,7 @@ def _solve_ik(prob: _Problem, seed: np.ndarray, attempt: int):
     prog.AddQuadraticErrorCost(np.diag(w), target, q)
     prog.SetInitialGuess(q, seed)
     _t = time.perf_counter()
-    result = SnoptSolver().Solve(prog, seed, _snopt_options(o))
+    result = (budget or _Budget(o)).solve(prog, seed, o)
     ok, names = _feasible(prog, result)
     _debug(f"ik seed {attempt}: {result.get_solution_result()} {time.perf_counter() - _t:.3f} s")
     if not ok:
@@ -709,7 +764,7 @@ def _solve_ik(prob: _Problem, seed: np.ndarray, attempt: int):
 
 
 def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start, fixed_duration,
-                      guess_points: np.ndarray | None = None):
+                      guess_points: np.ndarray | None = None, budget: _Budget | None = None):
     o, plant, nq, bm = prob.options, prob.plant, prob.nq, prob.bm
     n = o.num_control_points
     if (np.abs(q_goal - prob.q0).max() < 1e-2 and (v_start is None or np.linalg.norm(v_start) < 1e-3)
@@ -797,8 +852,7 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
     guess = BsplineTrajectory(trajopt.basis(), np.asarray(guess_points).T)
     trajopt.SetInitialGuess(guess)
     prog.SetInitialGuess(trajopt.duration(), T0)
-    opts = _snopt_options(o)
-    solver = SnoptSolver()
+    budget = budget or _Budget(o)
 
     def add_collisions(T_est):
         s_col = np.linspace(0, 1, o.collision_samples)[1:]
@@ -813,7 +867,7 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
 
     _t = time.perf_counter()
     if o.two_stage and not detour:  # a stage without collisions would straighten a detour back
-        result = solver.Solve(prog, None, opts)
+        result = budget.solve(prog, None, o)
         _debug(f"stage 1: {result.get_solution_result()} {time.perf_counter() - _t:.3f} s")
         ok, names = _feasible(prog, result)
         if ok:
@@ -821,7 +875,7 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
     T_est = prob.T_pred if prob.moving else T0
     add_collisions(T_est if prob.moving else T0)
     _t = time.perf_counter()
-    result = solver.Solve(prog, prog.GetInitialGuess(prog.decision_variables()), opts)
+    result = budget.solve(prog, prog.GetInitialGuess(prog.decision_variables()), o)
     _debug(f"stage 2: {result.get_solution_result()} {time.perf_counter() - _t:.3f} s")
     for refinement in range(o.refinements + 1):
         # Nearly feasible is enough here: the dense check with SPEC thresholds decides.
@@ -854,7 +908,7 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
         if not added or refinement == o.refinements:
             return ("dense check", bad)
         prog.SetInitialGuess(prog.decision_variables(), result.GetSolution(prog.decision_variables()))
-        result = solver.Solve(prog, prog.GetInitialGuess(prog.decision_variables()), opts)
+        result = budget.solve(prog, prog.GetInitialGuess(prog.decision_variables()), o)
     ts = np.linspace(traj.start_time(), traj.end_time(), max(int(math.ceil(T * 50)), 2) + 1)
     qs = np.array([np.asarray(traj.value(t)).ravel() for t in ts])
     return PlanResult(True, "ok", traj, ts - ts[0], qs, prob.joint_names, float(T), 0.0,
