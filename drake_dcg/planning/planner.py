@@ -644,22 +644,23 @@ def _plan_moving(world, cs, T_guess, options, q_start, v_start, budget: _Budget)
             return _gave_up(last, budget.spent())
     # Timing exact for relations encoded at a predicted time: fix the duration to the prediction.
     D = last.duration_s
+    why = None
     for T_f in (D, D + 0.5, D + 1.5):
-        if budget.spent():
-            return _gave_up(PlanResult(False, "the motion cannot meet the moving object on time: " + last.message,
-                                       infeasible=last.infeasible, joint_names=last.joint_names), budget.spent())
+        why = budget.spent()
+        if why:
+            break
         r = _plan_at(world, cs, T_f, options, q_start, v_start, fixed_duration=T_f, budget=budget)
         _debug(f"moving: fixed at {T_f:.2f} s -> {r.success} {r.message[:150]}")
         if r.success:
             r.predicted_at_s = T_f
             return r
-    return PlanResult(False, "the motion cannot meet the moving object on time: " + last.message,
-                      infeasible=last.infeasible, joint_names=last.joint_names)
+    return _gave_up(PlanResult(False, "the motion cannot meet the moving object on time: " + last.message,
+                               infeasible=last.infeasible, joint_names=last.joint_names), why)
 
 
-def _gave_up(result: PlanResult, why: str) -> PlanResult:
-    """A failure that ran out of budget says so (once)."""
-    if why not in result.message:
+def _gave_up(result: PlanResult, why: str | None) -> PlanResult:
+    """A failure that ran out of budget says so (once); `why` None: it did not."""
+    if why and why not in result.message:
         result.message = f"{result.message}; {why}"
     return result
 
