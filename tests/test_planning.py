@@ -262,7 +262,7 @@ def test_work_budget_and_clock_safety_net_say_why(monkeypatch):
     _fast_clock(monkeypatch, 1e5)  # the safety net trips at the first check
     r = plan(w, full(w, [C("proximity", "base", "red_box")]))
     assert not r.success
-    assert "planning time budget of 120 s spent (a wall-clock safety net" in r.message, r.message
+    assert "planning time budget of 300 s spent (a wall-clock safety net" in r.message, r.message
 
 
 def test_set_already_holding_at_start_stays_put():

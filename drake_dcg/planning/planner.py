@@ -81,7 +81,7 @@ class PlannerOptions:
     duration_weight: float = 1.0
     path_length_weight: float = 0.1
     snopt_time_limit_s: float = 30.0  # CPU-time safety net per solve (the bundled SNOPT 7.4 ignores it)
-    time_budget_s: float = 120.0      # wall-clock safety net per goal; counts decide (docs/semantics.md)
+    time_budget_s: float = 300.0      # wall-clock safety net per goal; counts decide (docs/semantics.md)
     accept_tol: float = 1e-2          # constraint violation accepted from the optimiser before the dense check
     refinements: int = 2              # re-solves with constraints added where the dense check failed
     grid_step_m: float = 0.1          # resolution of the detour search that seeds a second try
