@@ -82,7 +82,7 @@ def write_tables(out_dir: Path, results: list[tuple[str, dict[str, Any]]], how: 
         "motion satisfies the case's expected set (any of its alternatives; SPEC sections 4 and 8), whether or "
         "not the grounded set was exactly the expected one. Grounding accuracy is SPEC 7's exact-set measure. "
         "Exit codes as `run` gives them (0 done, 2 not understood, 3 no plan, 4 the motion broke the grounded "
-        f"set). Run with `drake-dcg experiment endtoend --out DIR --workers 2` ({how}).{note}\n\n"
+        f"set). Run with `drake-dcg experiment endtoend --out DIR` ({how}).{note}\n\n"
         + table(["case file", "cases", "grounding accuracy", "end-to-end success", "exit codes",
                  "per case, median / p90 (s)"], rows)
         + ("\n\nCases that did not succeed:\n\n" + "\n".join(failures) if failures else "\n\nEvery case succeeded.")
