@@ -6,6 +6,7 @@ folder to override (useful when developing data files).
 """
 from __future__ import annotations
 
+import functools
 import importlib.resources
 import os
 from pathlib import Path
@@ -19,6 +20,13 @@ def _package_dir(subpackage: str) -> Path:
         top = {"drake_dcg.sdf": "sdf", "drake_dcg.models": "models"}.get(subpackage)
         if top:
             return Path(override) / top
+    return _installed(subpackage)
+
+
+@functools.lru_cache(maxsize=None)
+def _installed(subpackage: str) -> Path:
+    """Where an installed subpackage lives (asked once: importlib.resources takes ~0.1 ms a call,
+    and the lexicon is looked up on every parse)."""
     return Path(str(importlib.resources.files(subpackage)))
 
 
@@ -34,7 +42,7 @@ def models_dir() -> Path:
 
 def data_dir() -> Path:
     """Folder holding the lexicon and other package data."""
-    return Path(str(importlib.resources.files("drake_dcg.data")))
+    return _installed("drake_dcg.data")
 
 
 def bench_cases_path() -> Path:

@@ -3,7 +3,9 @@
 
 Prints each command's wall time, its ratio to the bare interpreter and the
 excess over it; whether the grounding path imported pydrake (it must not:
-Drake is for planning and simulation); and where `ground`'s import time goes,
+Drake is for planning and simulation) or nltk (it need not: the parser runs
+nltk's chart algorithm compiled, language/chart.py, and nltk's package import
+pulls in scipy.stats, most of a second); and where `ground`'s import time goes,
 by top-level package (python -X importtime). Target: a whole `ground` process
 <= 1.0 s on a quiet machine.
 """
@@ -27,7 +29,7 @@ COMMANDS = {
 }
 PROBE = ("import sys\nfrom drake_dcg.cli import main\n"
          "main(['ground', 'go to the red box', '-q'])\n"
-         "print(sorted({m.split('.')[0] for m in sys.modules if m.split('.')[0] in ('pydrake', 'matplotlib')}))")
+         "print(sorted({m.split('.')[0] for m in sys.modules if m.split('.')[0] in ('pydrake', 'matplotlib', 'nltk')}))")
 
 
 def _env() -> dict[str, str]:

@@ -18,11 +18,9 @@ import re
 import threading
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import nltk
-from nltk.grammar import Nonterminal
-from nltk.parse.chart import LeafEdge
-
+from drake_dcg.language.chart import Chart, CompiledGrammar
 from drake_dcg.language.errors import (
     EmptyInstructionError,
     OutOfScopeError,
@@ -38,6 +36,9 @@ from drake_dcg.language.normalize import NUMBER_TERMINAL, is_number, normalize
 from drake_dcg.language.tokenize import tokenize
 from drake_dcg.lexicon import Lexicon, LexiconError, load_lexicon
 
+if TYPE_CHECKING:  # nltk is imported only where it is used (its package import takes most of a second)
+    import nltk
+
 __all__ = ["parse", "parse_scored", "tokenize", "load_grammar", "Grammar", "MAX_TOKENS"]
 
 MAX_TOKENS = 40
@@ -45,7 +46,7 @@ GRAMMAR_PATH = Path(__file__).with_name("grammar.pcfg")
 PHRASE_LABELS = frozenset({"S", "VP", "NP", "PP", "SBAR"})
 # Seconds the chart may take before the parse is abandoned (bounds pathological inputs).
 CHART_TIME_LIMIT = 5.0
-_START = Nonterminal("S")
+_START = "S"
 
 
 # --------------------------------------------------------------------------- grammar
@@ -53,15 +54,26 @@ _START = Nonterminal("S")
 
 @dataclass(frozen=True)
 class Grammar:
-    """The PCFG for one lexicon, with what the tree conversion and k-best search need."""
+    """The PCFG for one lexicon, with what the tree conversion and k-best search need.
 
-    pcfg: nltk.PCFG
+    `chart` is the grammar compiled for the packed chart parser (chart.py, nltk's left-corner
+    algorithm over integers); `pcfg`, nltk's reading of the same text, is built on first use
+    (the diagnosis of an unparseable instruction, inspection, tests)."""
+
+    chart: CompiledGrammar
     tag_of: dict[str, str]  # pre-terminal symbol -> Penn tag
-    logprob: dict[tuple, float]  # (lhs, rhs) -> log P(rule)
-    parser: nltk.ChartParser
+    logprob: tuple[float, ...]  # production of `chart` -> log P(rule)
     text: str  # the full grammar, lexical rules included (for inspection)
 
-    def earley(self) -> nltk.parse.EarleyChartParser:
+    @functools.cached_property
+    def pcfg(self) -> "nltk.PCFG":
+        import nltk
+
+        return nltk.PCFG.fromstring(self.text)
+
+    def earley(self) -> "nltk.parse.EarleyChartParser":
+        import nltk
+
         return nltk.parse.EarleyChartParser(self.pcfg)
 
 
@@ -191,13 +203,18 @@ def _structure_rules(lex: Lexicon, word_pre: dict[tuple[str, str], str],
     return rules
 
 
-def _normalised_text(rules: list[tuple[str, str, float]]) -> str:
+def _normalised(rules: list[tuple[str, str, float]]) -> tuple[list[tuple[str, str, float]], str]:
+    """The rules with their weights normalised per left-hand side, and the grammar text nltk reads.
+
+    Each probability is the number the text holds (nltk's reading of it), so the compiled
+    chart and nltk's PCFG agree to the last bit."""
     totals: dict[str, float] = {}
     for lhs, _, w in rules:
         totals[lhs] = totals.get(lhs, 0.0) + w
     # positional notation: nltk reads no exponent ("1e-05")
-    lines = [f"{lhs} -> {rhs} [{w / totals[lhs]:.17f}]" for lhs, rhs, w in rules]
-    return "\n".join(lines)
+    probs = [f"{w / totals[lhs]:.17f}" for lhs, _, w in rules]
+    text = "\n".join(f"{lhs} -> {rhs} [{p}]" for (lhs, rhs, _), p in zip(rules, probs))
+    return [(lhs, rhs, float(p)) for (lhs, rhs, _), p in zip(rules, probs)], text
 
 
 @functools.lru_cache(maxsize=1)
@@ -232,11 +249,10 @@ def load_grammar(lexicon: Lexicon | None = None) -> Grammar:
     if "S" not in defined:
         raise LexiconError(f"{', '.join(lex.sources)}: the lexicon has no verbs or prepositions, "
                            f"so no instruction can be parsed with it")
-    text = _normalised_text(rules)
-    pcfg = nltk.PCFG.fromstring(text)
-    logprob = {(p.lhs(), p.rhs()): math.log(p.prob()) for p in pcfg.productions()}
-    parser = nltk.parse.chart.LeftCornerChartParser(pcfg, max_time=CHART_TIME_LIMIT)
-    grammar = Grammar(pcfg=pcfg, tag_of=tag_of, logprob=logprob, parser=parser, text=text)
+    normalised, text = _normalised(rules)
+    compiled = CompiledGrammar(normalised, start=_START)
+    logprob = tuple(math.log(p) for p in compiled.prob)
+    grammar = Grammar(chart=compiled, tag_of=tag_of, logprob=logprob, text=text)
     with _CACHE_LOCK:
         if len(_CACHE) > 16:
             _CACHE.clear()
@@ -298,12 +314,14 @@ def _scope_index(lex: Lexicon) -> dict:
 def _suggest(word: str, lex: Lexicon) -> str | None:
     """The lexicon word closest in spelling, only within SPEC 8.4's one or two edits (one for
     words of five letters or fewer, so "could" is not taken for "hold", nor "on" for "join")."""
+    from nltk.metrics.distance import edit_distance  # only for an unknown word: nltk loads slowly
+
     allowed = 1 if len(word) <= 5 else 2
     best: tuple[int, str] | None = None
     for cand in sorted(lex.all_words()):
         if abs(len(cand) - len(word)) > allowed or not cand.isalpha() or len(cand) < 2:
             continue
-        d = nltk.edit_distance(word, cand, transpositions=True)
+        d = edit_distance(word, cand, transpositions=True)
         if d <= allowed and (best is None or d < best[0]):
             best = (d, cand)
     return best[1] if best else None
@@ -344,37 +362,60 @@ def _prepare(instruction: str, lex: Lexicon) -> tuple[list[str], list[int]]:
 
 
 class _KBest:
-    """Exact k-best derivations over a packed nltk chart (each edge keeps its k best sub-derivations)."""
+    """Exact k-best derivations over a packed chart (each edge keeps its k best sub-derivations).
 
-    def __init__(self, chart, logprob: dict, k: int):
+    A derivation is (symbol, children), a leaf (word, position). Lists are kept best first and
+    ties in the order the chart found them (heapq.nlargest is stable), so the answer is the one
+    nltk's chart gave; a merge that cannot reorder anything (one side a single derivation) is
+    done without sorting."""
+
+    def __init__(self, chart: Chart, logprob: tuple[float, ...], k: int):
         self.chart, self.logprob, self.k = chart, logprob, k
-        self.memo: dict = {}
+        self.memo: dict[int, list[tuple[float, tuple]]] = {}
+        g = chart.grammar
+        self.names = g.names
 
-    def best(self, edge) -> list[tuple[float, tuple]]:
+    def best(self, edge: int) -> list[tuple[float, tuple]]:
         got = self.memo.get(edge)
         if got is not None:
             return got
-        if isinstance(edge, LeafEdge):
-            out = [(0.0, (edge.lhs(), edge.start()))]
+        chart, k = self.chart, self.k
+        p = chart.prod[edge]
+        if p < 0:
+            out = [(0.0, (chart.tokens[chart.start[edge]], chart.start[edge]))]
         else:
-            rule = self.logprob[(edge.lhs(), edge.rhs())]
+            rule = self.logprob[p]
             cands: list[tuple[float, tuple]] = []
-            for cpl in self.chart.child_pointer_lists(edge):
+            for cpl in chart.cpls[edge]:
                 combos: list[tuple[float, tuple]] = [(rule, ())]
                 for child in cpl:
                     sub = self.best(child)
-                    combos = heapq.nlargest(self.k, ((a + b, kids + (d,)) for a, kids in combos for b, d in sub),
-                                            key=lambda x: x[0])
+                    if len(combos) == 1:  # both lists are best first: the sums are too
+                        a, kids = combos[0]
+                        combos = [(a + b, kids + (d,)) for b, d in sub]
+                    elif len(sub) == 1:
+                        b, d = sub[0]
+                        combos = [(a + b, kids + (d,)) for a, kids in combos]
+                    else:
+                        combos = heapq.nlargest(k, ((a + b, kids + (d,)) for a, kids in combos for b, d in sub),
+                                                key=_first)
                 cands.extend(combos)
-            out = heapq.nlargest(self.k, ((lp, (edge.lhs(), kids)) for lp, kids in cands), key=lambda x: x[0])
+            name = self.names[chart.sym[edge]]
+            if len(chart.cpls[edge]) > 1:
+                cands = heapq.nlargest(k, cands, key=_first)
+            out = [(lp, (name, kids)) for lp, kids in cands]
         self.memo[edge] = out
         return out
+
+
+def _first(x: tuple) -> float:
+    return x[0]
 
 
 def _to_items(node, tag_of: dict[str, str], words: list[str], index: list[int]) -> list:
     """Tokens and Phrases a derivation node contributes to its parent (helpers flattened)."""
     sym, kids = node
-    name = sym.symbol()
+    name = sym if isinstance(sym, str) else sym.symbol()  # a chart derivation, or one built from nltk's PCFG
     if name in tag_of:  # pre-terminal over one leaf
         _, pos = kids[0]
         return [Token(words[pos], tag_of[name], index[pos])]
@@ -410,10 +451,13 @@ def _diagnose(terminals: list[str], index: list[int], grammar: Grammar,
     text = " ".join(words)
     try:
         chart = grammar.earley().chart_parse(terminals)
+        from nltk.grammar import Nonterminal
+        from nltk.parse.chart import LeafEdge
+
         reach = max((e.end() for e in chart.edges() if not isinstance(e, LeafEdge) and e.length() > 0),
                     default=0)
         complete = [e.end() for e in chart.edges()
-                    if e.start() == 0 and e.is_complete() and e.lhs() == _START]
+                    if e.start() == 0 and e.is_complete() and e.lhs() == Nonterminal(_START)]
     except TimeoutError:
         return UnparseableError(f'"{text}" is not an instruction the grammar accepts (diagnosis timed out)')
     prefix = " ".join(words[:max(complete)]) if complete else ""
@@ -456,11 +500,11 @@ def parse_scored(instruction: str, k: int = 5, lexicon: Lexicon | None = None) -
     grammar = load_grammar(lex)
     terminals = [NUMBER_TERMINAL if is_number(t) else t for t in words]  # numbers: one open-class terminal
     try:
-        chart = grammar.parser.chart_parse(terminals)
+        chart = Chart(grammar.chart, terminals, max_time=CHART_TIME_LIMIT)
     except TimeoutError:
         raise UnparseableError(f'"{" ".join(words)}" is too ambiguous to parse within '
                                f'{CHART_TIME_LIMIT:.0f} s: split it into shorter instructions') from None
-    roots = list(chart.select(start=0, end=len(words), lhs=_START, is_complete=True))
+    roots = chart.roots(_START)
     if not roots:
         raise _diagnose(terminals, index, grammar, shown=words)
     # Helper symbols can map different derivations to one tree: search a little deeper, keep distinct trees.

@@ -7,12 +7,16 @@ from __future__ import annotations
 
 import re
 
-from nltk.tokenize import RegexpTokenizer
+import regex
 
 # Decimal numbers, with a glued unit ("1.5", "0.75m": SPEC 8.1), words of any script (so "rëd" or "蓝" reach the unknown-word check whole, rather than being
 # split or silently dropped), clitics, and runs of other symbols ("&", an emoji); ordinary
 # punctuation is dropped.
-_TOKENIZER = RegexpTokenizer(r"\d+\.\d+[^\W\d_]*|[^\W_]+(?:[-'][^\W_]+)*|'[^\W_]+|[^\s\w\"'.,!?;:()\[\]{}\-]+")
+#
+# This is what nltk's RegexpTokenizer(pattern) does (findall with the `regex` engine and nltk's
+# flags), without importing nltk: its package import takes most of a second of `drake-dcg ground`.
+_TOKENIZER = regex.compile(r"\d+\.\d+[^\W\d_]*|[^\W_]+(?:[-'][^\W_]+)*|'[^\W_]+|[^\s\w\"'.,!?;:()\[\]{}\-]+",
+                           regex.UNICODE | regex.MULTILINE | regex.DOTALL)
 _QUOTES = str.maketrans({"\u2019": "'", "\u2018": "'", "\u02bc": "'", "`": "'"})
 _CLITIC = re.compile(r"^(.+?)(n't|'s|'re|'ll|'ve|'m|'d)$")
 
@@ -20,7 +24,7 @@ _CLITIC = re.compile(r"^(.+?)(n't|'s|'re|'ll|'ve|'m|'d)$")
 def tokenize(instruction: str) -> list[str]:
     """Lower-case word tokens of `instruction`; punctuation is dropped."""
     out: list[str] = []
-    for tok in _TOKENIZER.tokenize(instruction.lower().translate(_QUOTES)):
+    for tok in _TOKENIZER.findall(instruction.lower().translate(_QUOTES)):
         m = _CLITIC.match(tok) if "'" in tok else None
         if m:
             out.extend(m.groups())
