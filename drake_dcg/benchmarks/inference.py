@@ -9,10 +9,14 @@ and the baselines' times and slopes as ratios of the DCG's (comparable
 across machines). Targets: DCG median <= 5 ms on the dev cases, <= 15 ms at
 50 objects.
 
-    drake-dcg bench inference [--repeats N] [--g3-scenes N] [--sizes 4,8,16,32,50]
+    drake-dcg bench inference [--repeats N] [--g3-scenes N] [--sizes 4,8,16,32,50] [--baseline CHECKOUT]
 
 The DCG is the shipped default model (trained if absent); the hybrid shares
-its factors; G3 is trained on a small generated corpus B.
+its factors; G3 is trained on a small generated corpus B. With `--baseline
+CHECKOUT` (another revision's top folder; round 1: `git worktree add /tmp/r1
+a4a4e20`), the DCG's dev-case median is also measured against that revision's
+code and shipped model, the two timed in worker processes taking turns
+(baseline.py); target: a ratio of at most 1.0.
 """
 from __future__ import annotations
 
@@ -24,6 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
+from drake_dcg.benchmarks import baseline as baseline_module
 from drake_dcg.cases import load_cases
 from drake_dcg.inference import DCG, load_model
 from drake_dcg.inference.g3 import G3
@@ -100,7 +105,15 @@ def main(argv=None) -> int:
     ap.add_argument("--g3-scenes", type=int, default=30, help="scenes of corpus B to train G3 on")
     ap.add_argument("--sizes", default="4,8,16,32,50")
     ap.add_argument("--cases", type=Path, default=CASES, help="a cases file to time (default: the shipped development cases)")
+    ap.add_argument("--baseline", type=Path, metavar="CHECKOUT",
+                    help="also time this checkout's DCG on the dev cases, taking turns (e.g. round 1: "
+                         "git worktree add /tmp/r1 a4a4e20)")
+    ap.add_argument("--baseline-only", action="store_true", help="with --baseline: only that comparison")
     args = ap.parse_args(argv)
+    if args.baseline is not None:
+        compare(args.baseline, args.cases, max(5, args.repeats))
+        if args.baseline_only:
+            return 0
 
     try:
         dcg = load_model(default_model_dir())
@@ -152,6 +165,20 @@ def main(argv=None) -> int:
     print(f"time at {sizes[n50]} objects as a ratio of the DCG's: "
           + ", ".join(f"{name} x{per_size[name][n50] / per_size['dcg'][n50]:.1f}" for name in models))
     return 0
+
+
+def compare(checkout: Path, cases: Path, rounds: int) -> None:
+    """The DCG's dev-case median, this package's and `checkout`'s, timed taking turns."""
+    workers = [baseline_module.Worker(None), baseline_module.Worker(checkout)]
+    try:
+        (this, fail), (base, base_fail) = baseline_module.ground_medians(workers, cases.resolve(), rounds)
+    finally:
+        for w in workers:
+            w.close()
+    print(f"dev cases against {checkout} ({workers[1].package}), same run, taking turns, fastest of {rounds}:")
+    print(f"  dcg     this {this:6.2f} ms  baseline {base:6.2f} ms  ratio {this / base:5.2f}x"
+          + (f"  (raised: {fail} here, {base_fail} there)" if fail or base_fail else ""))
+    print()
 
 
 if __name__ == "__main__":

@@ -1,19 +1,27 @@
 """How long parsing takes (not a test).
 
 Prints the median wall time (ms) of `parse` (k=5) over the development
-instructions (target <= 5 ms) and over sentences of 20 and 40 tokens, each
-also as a ratio of tokenising the same sentences alone, measured in the same
-run (so the numbers compare across machines). The grammar is built once
-before timing (it is cached per lexicon); that one-off cost is printed too.
+instructions (target <= 5 ms) and over sentences of 20 and 40 tokens (target
+<= 20 ms at 40), each also as a ratio of tokenising the same sentences alone,
+measured in the same run (so the numbers compare across machines). The grammar
+is built once before timing (it is cached per lexicon); that one-off cost is
+printed too.
 
-    drake-dcg bench parse [--repeats N]
+With `--baseline CHECKOUT` (another revision's top folder; round 1:
+`git worktree add /tmp/r1 a4a4e20`), the same sentences are also timed with that
+revision's parser, in two worker processes taking turns (baseline.py), and each
+set's ratio to it is printed (target: at most 1.0 on the development set).
+
+    drake-dcg bench parse [--repeats N] [--baseline CHECKOUT]
 """
 from __future__ import annotations
 
 import argparse
 import statistics
 import time
+from pathlib import Path
 
+from drake_dcg.benchmarks import baseline as baseline_module
 from drake_dcg.language import parser as parser_module
 from drake_dcg.language.parser import load_grammar, parse, tokenize
 from drake_dcg.lexicon import load_lexicon
@@ -55,6 +63,9 @@ def _median_ms(fn, sentences, repeats: int) -> float:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=20)
+    ap.add_argument("--baseline", type=Path, metavar="CHECKOUT",
+                    help="also time this checkout's parser on the same sentences, taking turns (e.g. round 1: "
+                         "git worktree add /tmp/r1 a4a4e20)")
     args = ap.parse_args(argv)
     lex = load_lexicon()
     parser_module._CACHE.clear()
@@ -72,7 +83,30 @@ def main(argv: list[str] | None = None) -> int:
         p = _median_ms(parse, sentences, args.repeats)
         tk = _median_ms(tokenize, sentences, args.repeats)
         print(f"{name:<22}{mean_len:>7.1f}{p:>10.2f}{tk:>13.4f}{p / tk:>9.0f}x")
+    if args.baseline is not None:
+        compare(rows, args.baseline, args.repeats)
     return 0
+
+
+TARGET_40_MS = 20.0
+
+
+def compare(rows, checkout: Path, repeats: int) -> None:
+    """Each set timed by this package and by `checkout` in worker processes taking turns."""
+    workers = [baseline_module.Worker(None), baseline_module.Worker(checkout)]
+    try:
+        print(f"\nagainst {checkout} ({workers[1].package}), same run, the two taking turns "
+              f"(median of {max(1, repeats // 5) * 5} passes each):")
+        print(f"{'set':<22}{'this ms':>10}{'baseline ms':>13}{'ratio':>9}")
+        for name, sentences in rows:
+            this, base = baseline_module.parse_medians(workers, sentences, repeats)
+            print(f"{name:<22}{this:>10.2f}{base:>13.2f}{this / base:>8.2f}x")
+            if name.startswith("40"):
+                verdict = "meets" if this <= TARGET_40_MS else "misses"
+                print(f"{'':<22}40 tokens: {this:.2f} ms, {verdict} the target of {TARGET_40_MS:.0f} ms")
+    finally:
+        for w in workers:
+            w.close()
 
 
 if __name__ == "__main__":
