@@ -660,6 +660,15 @@ def vp_features(child_objects: np.ndarray, child_regions: np.ndarray, child_valu
     child_objects: bool over scene objects (child NPs); child_regions: bool over space.regions (child
     PPs); child_values: int over variables, the value child VPs give it (0 none, 1 active, 2 inverted).
     """
+    rows, cols, shape = vp_feature_entries(child_objects, child_regions, child_values, space, child_distances)
+    return sp.csr_matrix((np.ones(len(rows)), (rows, cols)), shape=shape)
+
+
+def vp_feature_entries(child_objects: np.ndarray, child_regions: np.ndarray, child_values: np.ndarray,
+                       space: "SymbolSpace", child_distances: Sequence[tuple[float, np.ndarray]] = ()
+                       ) -> tuple[np.ndarray, np.ndarray, tuple[int, int]]:
+    """The nonzero (row, column) entries of `vp_features` (each 1; a pair listed twice counts
+    twice) and its shape: what grounding multiplies by the weights without building the matrix."""
     n = space.n_scene
     nr = len(space.config.region_relations)
     n_sig = len(space.config.signatures) + len(space.config.distance_signatures)
@@ -692,10 +701,7 @@ def vp_features(child_objects: np.ndarray, child_regions: np.ndarray, child_valu
                 dk = np.where(named & (np.abs(dval - round(value, 3)) < 1e-9), code, dk)
         all_rows.append(dvars)
         all_cols.append(dist_base + (space.var_sig[dvars] - first) * len(DIST_KINDS) + dk)
-    all_rows, all_cols = np.concatenate(all_rows), np.concatenate(all_cols)
-    data = np.ones(len(all_rows))
-    return sp.csr_matrix((data, (all_rows, all_cols)),
-                         shape=(nv, n_sig * block + n_dsig * len(DIST_KINDS) + nk))
+    return np.concatenate(all_rows), np.concatenate(all_cols), (nv, n_sig * block + n_dsig * len(DIST_KINDS) + nk)
 
 
 class Vocabulary:

@@ -22,9 +22,10 @@ section 5: the robot does not guess).
 """
 from __future__ import annotations
 
+import bisect
 import time
 from collections import Counter
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable, Sequence
 
@@ -128,6 +129,7 @@ class _SceneCache:
     world: WorldModel
     space: SymbolSpace
     wf: F.WorldFeatures
+    weights: dict = field(default_factory=dict)  # (kind, language features) -> phrase weights
 
 
 class _Alternatives:
@@ -142,20 +144,46 @@ class _Alternatives:
         self.value_logp = value_logp
 
 
+def _entries_times(rows: np.ndarray, cols: np.ndarray, shape: tuple[int, int], kept: np.ndarray | None,
+                   Ms: np.ndarray) -> np.ndarray:
+    """`csr_matrix((ones, (rows, cols)), shape)[kept] @ Ms`, to the last bit, without the matrix.
+
+    A VP's feature matrix has a handful of entries per row; building, slicing and multiplying
+    it as a scipy matrix cost more than the product (most of a VP factor's time). scipy sums
+    repeated entries, sorts each row's columns and then adds `1 * Ms[column]` row by row in
+    that order, from zero; np.unique gives the entries in that order with their counts and
+    np.add.at adds them in it, so the scores (and every grounding) are unchanged."""
+    n_rows, n_cols = shape
+    if kept is not None:
+        at = np.full(n_rows, -1, np.int64)
+        at[kept] = np.arange(len(kept))
+        rows = at[rows]
+        ok = rows >= 0
+        rows, cols, n_rows = rows[ok], cols[ok], len(kept)
+    key, count = np.unique(rows.astype(np.int64) * n_cols + cols, return_counts=True)
+    out = np.zeros((n_rows, Ms.shape[1]))
+    np.add.at(out, key // n_cols, count[:, None] * Ms[key % n_cols])
+    return out
+
+
 def alternatives(logp: np.ndarray, width: int, as_set: bool) -> list[tuple[Any, float]]:
-    """The best assignment of independent variables and up to width-1 single flips of the least confident."""
+    """The best assignment of independent variables and up to width-1 single flips of the least confident.
+
+    An assignment is the frozenset of true rows (as_set) or the (row, value) pairs of the rows
+    not at value 0, both built in increasing row order."""
     best = np.argmax(logp, axis=1)
     rows = np.arange(logp.shape[0])
     top = logp[rows, best]
     base = float(top.sum())
+    nz = np.flatnonzero(best).tolist()
+    values = dict(zip(nz, best[nz].tolist())) if not as_set else None
 
-    def encode(values: np.ndarray) -> Any:
-        nz = np.nonzero(values)[0]
+    def encode(on: list[int], vals: dict | None) -> Any:
         if as_set:
-            return frozenset(int(i) for i in nz)
-        return tuple((int(i), int(values[i])) for i in nz)
+            return frozenset(on)
+        return tuple((i, vals[i]) for i in on)
 
-    out = [(encode(best), base)]
+    out = [(encode(nz, values), base)]
     if width > 1 and logp.shape[0]:
         masked = logp.copy()
         masked[rows, best] = -np.inf
@@ -164,10 +192,17 @@ def alternatives(logp: np.ndarray, width: int, as_set: bool) -> list[tuple[Any, 
         m = min(width - 1, len(delta))
         order = np.argpartition(-delta, m - 1)[:m] if m < len(delta) else np.arange(len(delta))
         order = order[np.argsort(-delta[order])]
-        for r in order:
-            v = best.copy()
-            v[r] = second[r]
-            out.append((encode(v), base + float(delta[r])))
+        for r, v, d in zip(order.tolist(), second[order].tolist(), delta[order].tolist()):
+            # row r flipped to its second value: in or out of the nonzero rows, order kept
+            at = bisect.bisect_left(nz, r)
+            present = at < len(nz) and nz[at] == r
+            on = nz[:at] + ([r] if v else []) + nz[at + present:]
+            if as_set:
+                out.append((encode(on, None), base + d))
+            else:
+                vals = dict(values)
+                vals[r] = v
+                out.append((encode(on, vals), base + d))
     return out
 
 
@@ -248,16 +283,20 @@ class DCG:
                     child_values[var] = v
         return child_objects, child_regions, child_values, has_np
 
-    def _candidate_matrix(self, info, infos, g, scene: _SceneCache) -> tuple[Any, list[str]]:
-        """(candidates x templates) feature matrix of a phrase in context, and extra language features."""
+    def _candidate_matrix(self, info, infos, g, scene: _SceneCache, context=None,
+                          entries: bool = False) -> tuple[Any, list[str]]:
+        """(candidates x templates) feature matrix of a phrase in context, and extra language features.
+
+        `entries`: a VP's matrix as `features.vp_feature_entries` gives it (rows, columns, shape),
+        which `_entries_times` multiplies without building it."""
         space, wf = scene.space, scene.wf
-        objs, regs, vals, has_np = self._context(info, infos, g, space)
+        objs, regs, vals, has_np = context if context is not None else self._context(info, infos, g, space)
         if info.kind == "NP":
             described = []  # SPEC 8.4: bearing and landmark-superlative PPs describe this NP
             for k in info.eff_children:
                 kid = infos[k]
                 if kid.kind == "PP" and (kid.bearing or kid.lm_superlative):
-                    regs -= set(g[k] or ())
+                    regs = regs - set(g[k] or ())  # a copy: the context is shared with pruning
                     described.append(("bearing", kid.bearing, ()) if kid.bearing else
                                      ("lmsup", kid.lm_superlative, sorted(g[k] or ())))
             return F.np_features(info, objs, sorted(regs), has_np, space, wf, described), []
@@ -272,7 +311,8 @@ class DCG:
             return [space.objects[o].name for o in sorted(v) if space.objects[o].kind == "robot_part"]
 
         extra = F.vp_context(info, infos, parts_of)
-        return F.vp_features(objs, regions, vals, space, self._child_distances(info, infos, g, space)), extra
+        features = F.vp_feature_entries if entries else F.vp_features
+        return features(objs, regions, vals, space, self._child_distances(info, infos, g, space)), extra
 
     @staticmethod
     def _child_distances(info, infos, g, space: SymbolSpace) -> list[tuple[float, np.ndarray]]:
@@ -289,25 +329,37 @@ class DCG:
     def _lang_index(self, kind: str, feats: Iterable[str]) -> np.ndarray:
         return self.vocab_[kind].lookup(feats)
 
+    def _phrase_weights(self, kind: str, li: np.ndarray, scene: _SceneCache) -> np.ndarray:
+        """(templates x values) weights of a phrase with language features `li` in `scene`'s space:
+        W[li] summed, laid out in the space's template order. The beam scores a phrase in every
+        context its children give it, and each parse again, with the same words: kept with the
+        scene (so dropped with it)."""
+        key = (kind, li.tobytes())
+        Ms = scene.weights.get(key)
+        if Ms is None:
+            W = self.weights_[kind]
+            tmap = self._template_map(kind, scene.space.config)
+            M = W[li].sum(axis=0) if li.size else np.zeros((W.shape[1], W.shape[2]))
+            Ms = scene.weights[key] = np.where((tmap >= 0)[:, None], M[np.maximum(tmap, 0)], 0.0)
+        return Ms
+
     def _factor_logp(self, info, infos, g, scene: _SceneCache) -> tuple[np.ndarray, int]:
         kind = info.kind
-        C, extra = self._candidate_matrix(info, infos, g, scene)
+        context = self._context(info, infos, g, scene.space)
+        C, extra = self._candidate_matrix(info, infos, g, scene, context, entries=kind == "VP")
         # Only the symbols the phrase's words and children allow (pruning.py; prune=False: every symbol).
-        keep = pruning.candidate_rows(info, self._context(info, infos, g, scene.space), scene.space, scene.wf) \
-            if self.prune else None
-        if keep is not None:
-            C = C[np.flatnonzero(keep)]
+        keep = pruning.candidate_rows(info, context, scene.space, scene.wf) if self.prune else None
+        kept = None if keep is None else np.flatnonzero(keep)
+        if kept is not None and kind != "VP":
+            C = C[kept]
         li = self._lang_index(kind, (*info.lang, *extra))
-        W = self.weights_[kind]
-        K = W.shape[2]
-        tmap = self._template_map(kind, scene.space.config)
-        if li.size:
-            M = W[li].sum(axis=0)
+        K = self.weights_[kind].shape[2]
+        Ms = self._phrase_weights(kind, li, scene)
+        if kind == "VP":
+            S = _entries_times(*C, kept, Ms)
         else:
-            M = np.zeros((W.shape[1], K))
-        Ms = np.where((tmap >= 0)[:, None], M[np.maximum(tmap, 0)], 0.0)
-        S = C @ Ms if sp.issparse(C) else C.astype(np.float64) @ Ms
-        S = np.asarray(S)
+            S = C @ Ms if sp.issparse(C) else C.astype(np.float64) @ Ms
+            S = np.asarray(S)
         m = S.max(axis=1, keepdims=True)
         logp = S - (m + np.log(np.exp(S - m).sum(axis=1, keepdims=True)))
         if keep is not None:  # the count stays the phrase's whole space (the paper's Table I measure)
