@@ -412,8 +412,15 @@ def _first(x: tuple) -> float:
     return x[0]
 
 
-def _to_items(node, tag_of: dict[str, str], words: list[str], index: list[int]) -> list:
-    """Tokens and Phrases a derivation node contributes to its parent (helpers flattened)."""
+def _to_items(node, tag_of: dict[str, str], words: list[str], index: list[int], memo: dict | None = None) -> list:
+    """Tokens and Phrases a derivation node contributes to its parent (helpers flattened).
+
+    `memo` (id of a node -> its items, for nodes kept alive by the caller): the k best
+    derivations share most of their sub-derivations, each converted once (phrases are immutable)."""
+    if memo is not None:
+        got = memo.get(id(node))
+        if got is not None:
+            return got
     sym, kids = node
     name = sym if isinstance(sym, str) else sym.symbol()  # a chart derivation, or one built from nltk's PCFG
     if name in tag_of:  # pre-terminal over one leaf
@@ -421,8 +428,10 @@ def _to_items(node, tag_of: dict[str, str], words: list[str], index: list[int]) 
         return [Token(words[pos], tag_of[name], index[pos])]
     items: list = []
     for kid in kids:
-        items.extend(_to_items(kid, tag_of, words, index))
+        items.extend(_to_items(kid, tag_of, words, index, memo))
     if name.startswith("_"):
+        if memo is not None:
+            memo[id(node)] = items
         return items
     label = name.split("_", 1)[0]
     if label not in PHRASE_LABELS:
@@ -436,7 +445,10 @@ def _to_items(node, tag_of: dict[str, str], words: list[str], index: list[int]) 
             order.append(("c", len(children)))
             children.append(it)
     default = tuple([("t", i) for i in range(len(tokens))] + [("c", i) for i in range(len(children))])
-    return [Phrase(label, tuple(tokens), tuple(children), () if tuple(order) == default else tuple(order))]
+    out = [Phrase(label, tuple(tokens), tuple(children), () if tuple(order) == default else tuple(order))]
+    if memo is not None:
+        memo[id(node)] = out
+    return out
 
 
 # --------------------------------------------------------------------------- diagnosis
@@ -513,8 +525,9 @@ def parse_scored(instruction: str, k: int = 5, lexicon: Lexicon | None = None) -
     out: list[tuple[Phrase, float]] = []
     seen: set[str] = set()
     carrying = None
+    converted: dict[int, list] = {}  # the derivations keep every node alive while it is used
     for lp, node in derivations:
-        (phrase,) = _to_items(node, grammar.tag_of, words, index)
+        (phrase,) = _to_items(node, grammar.tag_of, words, index, converted)
         key = phrase.bracketed()
         refused = carrying_request(phrase, lex)  # a put verb with a scene object: carrying (scope.py)
         if refused is not None:
