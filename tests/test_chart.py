@@ -15,9 +15,9 @@ import nltk
 import pytest
 from nltk.parse.chart import LeafEdge
 
-from drake_dcg.language.chart import Chart, CompiledGrammar
+from drake_dcg.language.chart import Chart, CompiledGrammar, earley_prefixes
 from drake_dcg.language.normalize import NUMBER_TERMINAL, is_number
-from drake_dcg.language.parser import MAX_TOKENS, _prepare, _to_items, load_grammar, parse_scored
+from drake_dcg.language.parser import MAX_TOKENS, _prepare, _to_items, grammar_tags, load_grammar, parse_scored
 from drake_dcg.lexicon import load_lexicon
 
 LEX = load_lexicon()
@@ -205,7 +205,65 @@ def test_pruning_keeps_only_productions_a_sentence_can_use():
     assert Chart(g, ["x", "y"]).roots("S") and Chart(g, ["x"]).roots("S")
 
 
+def test_a_grammar_with_words_inside_its_rules_is_charted_as_nltk_charts_it():
+    """Terminals after the first symbol of a rule (the shipped grammar has none yet) go through
+    the filter's word branch and the leaves' index; ambiguity gives several child-pointer lists."""
+    rules = [("S", "NP", 0.3), ("S", "S \"and\" S", 0.3), ("S", "NP \"of\" NP", 0.4),
+             ("NP", '"x"', 0.5), ("NP", "NP NP", 0.5)]
+    text = "\n".join(f"{lhs} -> {rhs} [{p}]" for lhs, rhs, p in rules)
+    pcfg = nltk.PCFG.fromstring(text)
+    g = CompiledGrammar(rules, start="S")
+    for words in (["x"], ["x", "x", "x"], ["x", "of", "x", "and", "x", "x"], ["x", "and", "x", "and", "x"]):
+        theirs = nltk.parse.chart.LeftCornerChartParser(pcfg).chart_parse(words)
+        ours = Chart(g, words)
+        by_key = {_ours_key(ours, e): e for e in range(len(ours.prod))}
+        for edge in _live(theirs, len(words), pcfg.start()):
+            mine = by_key[_key(edge)]
+            if not isinstance(edge, LeafEdge):
+                assert [tuple(_key(c) for c in cpl) for cpl in theirs.child_pointer_lists(edge)] == \
+                    [tuple(_ours_key(ours, c) for c in cpl) for cpl in ours.child_pointer_lists(mine)]
+        assert [_ours_key(ours, e) for e in ours.roots("S")] == \
+            [_key(e) for e in theirs.select(start=0, end=len(words), lhs=pcfg.start(), is_complete=True)]
+
+
 def test_the_chart_times_out():
     grammar = load_grammar(LEX)
     with pytest.raises(TimeoutError):
         Chart(grammar.chart, _terminals("go to the box " + " ".join(["near the red table"] * 9)), max_time=0.0)
+
+
+def _nltk_prefixes(grammar, terminals):
+    """The diagnosis's questions, as it asked them of nltk's Earley chart before chart.py."""
+    chart = grammar.earley().chart_parse(terminals)
+    reach = max((e.end() for e in chart.edges() if not isinstance(e, LeafEdge) and e.length() > 0), default=0)
+    complete = sorted({e.end() for e in chart.edges()
+                       if e.start() == 0 and e.is_complete() and e.lhs() == grammar.pcfg.start()})
+    return reach, complete
+
+
+def test_the_diagnosis_finds_what_nltks_earley_chart_finds():
+    grammar = load_grammar(LEX)
+    rng = random.Random(3)
+    words = sorted({w for w in LEX.all_words() if " " not in w} & set(grammar.chart.word_id))
+    sentences = [s.split() for s in CASES[:15]]
+    for s in CASES[:15]:  # valid sentences cut short, with a word dropped, or with one appended
+        t = s.split()
+        sentences += [t[: len(t) // 2], t[:1] + t[2:], t + [rng.choice(words)]]
+    sentences += [[rng.choice(words) for _ in range(rng.randint(1, 12))] for _ in range(60)]  # word salad
+    sentences += [["go", "to", "the"], ["the", "red", "box"], ["go", "to", "the", "red", "box", "box"]]
+    checked = 0
+    for t in sentences:
+        terminals = [NUMBER_TERMINAL if is_number(w) else w for w in t]
+        if grammar.chart.uncovered(terminals):
+            continue  # the parser refuses those before any chart (unknown words)
+        assert earley_prefixes(grammar.chart, terminals, "S") == _nltk_prefixes(grammar, terminals), t
+        checked += 1
+    assert checked >= 100
+
+
+def test_grammar_tags_are_the_tags_of_the_words_lexical_rules():
+    grammar = load_grammar(LEX)
+    for word in ("go", "box", "the", "near", "red", "closer", "then", "#num", "notaword"):
+        expected = {grammar.tag_of.get(p.lhs().symbol(), "") for p in grammar.pcfg.productions()
+                    if p.is_lexical() and p.rhs() == (word,)}
+        assert grammar_tags(word, grammar) == expected, word

@@ -321,3 +321,51 @@ class Chart:
                     and g.names[g.lhs[p]] == symbol and not g.terminal[g.lhs[p]]:
                 out.append(e)
         return out
+
+
+def earley_prefixes(grammar: CompiledGrammar, tokens: Sequence[str], start: str) -> tuple[int, list[int]]:
+    """What the diagnosis of an unparseable instruction asks of nltk's Earley chart, without nltk:
+    the furthest position any Earley edge of non-zero length reaches (the longest start of the
+    tokens that some sentence of the grammar begins with), and the ends j where `start` derives
+    tokens[0:j] (each a whole instruction alone). Tokens the grammar does not cover end it there."""
+    g = grammar
+    s0 = next((i for i, (nm, t) in enumerate(zip(g.names, g.terminal)) if nm == start and not t), None)
+    n = len(tokens)
+    words = [g.word_id.get(t, -1) for t in tokens]
+    columns: list[dict[tuple[int, int, int], None]] = [dict() for _ in range(n + 1)]
+    if s0 is None:
+        return 0, []
+    for p in g.by_lhs[s0]:
+        columns[0][(p, 0, 0)] = None
+    reach, complete = 0, []
+    for j in range(n + 1):
+        col = columns[j]
+        agenda = list(col)
+        predicted: set[int] = set()
+        while agenda:
+            p, d, i = agenda.pop()
+            rhs = g.rhs[p]
+            if d == len(rhs):  # completer: items at i waiting for this lhs
+                lhs = g.lhs[p]
+                if lhs == s0 and i == 0:
+                    complete.append(j)
+                for q, e, k in list(columns[i]):
+                    if e < len(g.rhs[q]) and g.rhs[q][e] == lhs and (q, e + 1, k) not in col:
+                        col[(q, e + 1, k)] = None
+                        agenda.append((q, e + 1, k))
+                continue
+            nxt = rhs[d]
+            if g.terminal[nxt]:
+                if j < n and words[j] == nxt:  # scanner
+                    columns[j + 1][(p, d + 1, i)] = None
+                continue
+            if nxt not in predicted:  # predictor
+                predicted.add(nxt)
+                for q in g.by_lhs[nxt]:
+                    if (q, 0, j) not in col:
+                        col[(q, 0, j)] = None
+                        agenda.append((q, 0, j))
+            # a completed item for nxt may already be in this column (only with empty rules: none here)
+        if any(d > 0 for _, d, _ in col):
+            reach = j
+    return reach, sorted(set(complete))

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from drake_dcg.language.chart import Chart, CompiledGrammar
+from drake_dcg.language.chart import Chart, CompiledGrammar, earley_prefixes
 from drake_dcg.language.errors import (
     EmptyInstructionError,
     OutOfScopeError,
@@ -70,6 +70,13 @@ class Grammar:
         import nltk
 
         return nltk.PCFG.fromstring(self.text)
+
+    @functools.cached_property
+    def parser(self) -> "nltk.ChartParser":
+        """nltk's own left-corner parser for this grammar (what `chart` compiles; for comparison)."""
+        import nltk
+
+        return nltk.parse.chart.LeftCornerChartParser(self.pcfg, max_time=CHART_TIME_LIMIT)
 
     def earley(self) -> "nltk.parse.EarleyChartParser":
         import nltk
@@ -462,14 +469,8 @@ def _diagnose(terminals: list[str], index: list[int], grammar: Grammar,
     words = list(shown) if shown is not None else terminals
     text = " ".join(words)
     try:
-        chart = grammar.earley().chart_parse(terminals)
-        from nltk.grammar import Nonterminal
-        from nltk.parse.chart import LeafEdge
-
-        reach = max((e.end() for e in chart.edges() if not isinstance(e, LeafEdge) and e.length() > 0),
-                    default=0)
-        complete = [e.end() for e in chart.edges()
-                    if e.start() == 0 and e.is_complete() and e.lhs() == Nonterminal(_START)]
+        # nltk's Earley chart's answers (chart.py; tests/test_chart.py checks them against it)
+        reach, complete = earley_prefixes(grammar.chart, terminals, _START)
     except TimeoutError:
         return UnparseableError(f'"{text}" is not an instruction the grammar accepts (diagnosis timed out)')
     prefix = " ".join(words[:max(complete)]) if complete else ""
@@ -492,8 +493,10 @@ def _diagnose(terminals: list[str], index: list[int], grammar: Grammar,
 
 def grammar_tags(word: str, grammar: Grammar) -> set[str]:
     """The tags the grammar's lexical rules give `word`."""
-    return {grammar.tag_of.get(p.lhs().symbol(), "") for p in grammar.pcfg.productions()
-            if p.is_lexical() and p.rhs() == (word,)}
+    g = grammar.chart
+    w = g.word_id.get(word)
+    return set() if w is None else {grammar.tag_of.get(g.names[g.lhs[p]], "") for p in g.by_first[w]
+                                    if g.rhs[p] == (w,)}
 
 
 # --------------------------------------------------------------------------- public API
