@@ -19,6 +19,7 @@ import os
 import statistics
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 WORKER = r'''
@@ -85,11 +86,17 @@ class Worker:
             env["PYTHONPATH"] = str(root)
             env["DRAKE_DCG_RESOURCE_ROOT"] = str(root)  # its own model and scenes
         self.root = root
+        # `python -c` puts the working folder first on the path: the checkout's own, or a neutral one
+        cwd = str(root) if root else tempfile.gettempdir()
         self.proc = subprocess.Popen([sys.executable, "-c", WORKER], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                                     env=env, text=True, cwd=str(root) if root else None)
+                                     env=env, text=True, cwd=cwd)
         self.package = self.ask({"op": "where"})["package"]
-        if root is not None and not Path(self.package).resolve().is_relative_to(root):
-            raise SystemExit(f"--baseline {root}: the worker imported {self.package} instead")
+        import drake_dcg
+
+        expected = root / "drake_dcg" / "__init__.py" if root is not None else Path(drake_dcg.__file__)
+        if Path(self.package).resolve() != expected.resolve():
+            raise SystemExit(f"timing worker for {root or 'this package'}: imported {self.package}, "
+                             f"not {expected}")
 
     def ask(self, request: dict) -> dict:
         self.proc.stdin.write(json.dumps(request) + "\n")

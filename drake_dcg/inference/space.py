@@ -12,6 +12,8 @@ relation with its parents, drop robot parts, keep only some regions):
 """
 from __future__ import annotations
 
+import functools
+
 from dataclasses import dataclass, field
 from collections.abc import Sequence
 from typing import Any, Mapping
@@ -36,12 +38,13 @@ class SpaceConfig:
     windows: tuple[str, ...] = WINDOWS
     robot_parts: tuple[str, ...] = ROBOT_PARTS
 
-    @property
+    @functools.cached_property
     def signatures(self) -> tuple[tuple[str, str, str], ...]:
-        """(relation, parent, window) of every constraint variable, scene-free."""
+        """(relation, parent, window) of every constraint variable, scene-free (computed once: every
+        VP factor asks for it)."""
         return tuple((r, p, w) for r, parents in self.relation_parents for p in parents for w in self.windows)
 
-    @property
+    @functools.cached_property
     def distance_signatures(self) -> tuple[tuple[str, str, str], ...]:
         """(proximity, parent, window) of the distance-carrying variables (SPEC 8.1)."""
         return tuple(s for s in self.signatures if s[0] == "proximity")
