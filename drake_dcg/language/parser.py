@@ -2,8 +2,10 @@
 
 The grammar (`grammar.pcfg`) is a PCFG over word classes; its lexical rules
 are generated here from the `Lexicon`, so a word a user adds to the lexicon is
-parsed without touching the grammar. Parsing uses nltk's chart parser (a
-packed chart, polynomial in the sentence length) and extracts the k most
+parsed without touching the grammar. Parsing uses nltk's left-corner chart
+algorithm, compiled over integers (chart.py: the same packed chart as nltk's
+LeftCornerChartParser, polynomial in the sentence length, without importing
+nltk), and extracts the k most
 probable derivations from it with an exact k-best search over the chart, so
 an ambiguous sentence ("go to the box near the table") never enumerates all
 its trees. Helper symbols of the grammar are flattened away: the result
