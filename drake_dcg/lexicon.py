@@ -8,6 +8,7 @@ generator all read the same `Lexicon`.
 """
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
 import json
@@ -16,7 +17,7 @@ import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any, Iterable, Iterator
 
 from drake_dcg import yamlio
 from drake_dcg.resources import data_dir
@@ -34,7 +35,7 @@ FUNCTION_SECTIONS = ("determiners", "instrument_prepositions", "subordinators", 
                      "relative_pronouns", "copulas", "possessives", "sequence_words",
                      "verb_particles", "source_prepositions", "infinitive_markers", "intensifiers",
                      "pronouns", "negation_auxiliaries", "negation_particles", "serial_particles",
-                     "partitives", "one_nouns")
+                     "partitives", "one_nouns", "touch_particles")
 # Schema 2 (SPEC 8.2, 8.3): closed-class words of stages and alternatives, {phrase: tags}
 # with one tag per word ("after that": IN DT); drake_dcg.language.structure reads them.
 STRUCTURE_SECTIONS = ("stage_adverbs", "stage_next", "stage_first", "stage_after", "stage_before",
@@ -110,6 +111,8 @@ class _Index:
     wording: "Wording" = None  # round-2 sections (courtesy, distances), see `_wording`
     plurals: dict = field(default_factory=dict)  # plural noun -> singular (SPEC 8.4)
     counts: dict = field(default_factory=dict)  # count word -> number
+    usage_hints: dict = field(default_factory=dict)  # word -> advice (parser's grammar errors)
+    spellings: dict = field(default_factory=dict)  # chat spelling -> the words it stands for
 
 
 @dataclass(frozen=True)
@@ -277,6 +280,18 @@ class Lexicon:
         """The round-2 sections: courtesy phrases, distance units, number words, qualifiers."""
         return self._index.wording
 
+    def usage_hint(self, word: str, before_failure: bool = False) -> str:
+        """The lexicon's advice for `word` standing where the grammar cannot take it, or (with
+        `before_failure`) for `word` followed by a word the grammar cannot take after it ("the
+        left chair"); "" if none. The `usage_hints` section: an entry is the advice for the word
+        itself, or a mapping with `itself` and/or `next_word`."""
+        return self._index.usage_hints.get(word, {}).get("next_word" if before_failure else "itself", "")
+
+    def spelling_suggestion(self, word: str) -> str | None:
+        """The words a chat spelling stands for ("ur" -> "your"), offered for an unknown word
+        instead of the nearest spelling ("or"); never applied (SPEC 8.4). The `spellings` section."""
+        return self._index.spellings.get(word)
+
     def vocatives(self) -> frozenset[str]:
         """Words addressing the robot ("robot, go to the box"), dropped at the start or end of an instruction."""
         return self._index.vocatives
@@ -324,10 +339,40 @@ def _read(path: Path) -> dict:
         raise LexiconError(f"{path}: not usable YAML: nested too deeply") from None
     if not isinstance(data, dict):
         raise LexiconError(f"{path}: a lexicon file must be a mapping")
+    _refuse_booleans(data, str(path))
     version = data.get("format_version", FORMAT_VERSION)
     if version != FORMAT_VERSION:
         raise LexiconError(f"{path}: format_version {version} is not supported (expected {FORMAT_VERSION})")
     return normalise(data, str(path))
+
+
+# Entries whose value is a word or a list of words (besides every mapping key and list item).
+_WORD_VALUED = ("words", "phrases", "unless_followed_by", *("any_type", "vocatives", "ignored_words"))
+
+
+def _refuse_booleans(node: Any, where: str, path: str = "") -> None:
+    """Refuse a word YAML read as a boolean: bare on, off, yes, no, y, n, true and false are
+    booleans in YAML 1.1, so `unless_followed_by: [on]` or `prepositions: {on: ...}` would
+    silently hold true instead of the word. Every mapping key and list item of a lexicon file
+    is a word or an entry, never a boolean; so are the values of word entries (`words`,
+    `phrases`, a verb meaning's words)."""
+    def refuse(at: str, value: bool) -> None:
+        spellings = "on, yes, y or true" if value else "off, no, n or false"
+        raise LexiconError(f"{where}: {at}: YAML reads a bare {spellings} as the boolean {str(value).lower()}, "
+                           f"not a word: put the word in quotes (e.g. \"{'on' if value else 'off'}\")")
+    if isinstance(node, dict):
+        for key, value in node.items():
+            here = f"{path}.{key}" if path else str(key)
+            if isinstance(key, bool):
+                refuse(path or "top level", key)
+            if isinstance(value, bool) and (key in _WORD_VALUED or path == "verbs"):
+                refuse(here, value)
+            _refuse_booleans(value, where, here)
+    elif isinstance(node, list):
+        for i, value in enumerate(node):
+            if isinstance(value, bool):
+                refuse(f"{path}[{i}]", value)
+            _refuse_booleans(value, where, f"{path}[{i}]")
 
 
 # What the tokenizer (language.tokenize) can hand the grammar as one token: a run of letters or
@@ -642,12 +687,29 @@ def _index(lex: Lexicon) -> _Index:
             for x in str(phrase).lower().split():
                 if x not in tags:  # known words keep their own tags ("to", "the", "your")
                     tag(x, "IN")
+    hints = raw.get("usage_hints") or {}
+    if not isinstance(hints, dict):
+        raise LexiconError(f"{where}: usage_hints: a mapping of word: advice expected")
+    usage_hints: dict[str, dict[str, str]] = {}
+    for w_, h_ in hints.items():
+        h_ = {"itself": h_} if isinstance(h_, str) else h_
+        if not (isinstance(h_, dict) and h_ and set(h_) <= {"itself", "next_word"}
+                and all(isinstance(v, str) and v.strip() for v in h_.values())):
+            raise LexiconError(f"{where}: usage_hints.{w_}: advice (text) expected, or a mapping with "
+                               f"itself and/or next_word (text each)")
+        usage_hints[str(w_).lower()] = {k: v.strip() for k, v in h_.items()}
+    spell = raw.get("spellings") or {}
+    if not isinstance(spell, dict) or not all(isinstance(k, str) and isinstance(v, str) and v.strip()
+                                              for k, v in spell.items()):
+        raise LexiconError(f"{where}: spellings: a mapping of spelling: the words it stands for (text) expected")
+    spellings = {k.lower(): " ".join(v.lower().split()) for k, v in spell.items()}
     ignored = frozenset(_words_of(where, "ignored_words", raw.get("ignored_words") or []))
     vocatives = frozenset(_words_of(where, "vocatives", raw.get("vocatives") or []))
     return _Index(tags={w: tuple(t) for w, t in tags.items()}, verbs=verbs, ing=ing, ing_base=ing_base,
                   phrasal=phrasal, adjectives=adjectives, parts=parts, prepositions=prepositions,
                   function=function, out_of_scope=tuple(rules), ignored=ignored, vocatives=vocatives,
-                  wording=wording, plurals=plurals, counts=counts)
+                  wording=wording, plurals=plurals, counts=counts, usage_hints=usage_hints,
+                  spellings=spellings)
 
 
 @dataclass(frozen=True)
@@ -720,6 +782,24 @@ def lexicon_paths(extra: Iterable[str | Path] = ()) -> tuple[Path, ...]:
         paths += [Path(p) for p in env.split(os.pathsep) if p]
     paths += [Path(p) for p in extra]
     return tuple(paths)
+
+
+@contextlib.contextmanager
+def extra_lexicon(path: str | Path) -> Iterator[None]:
+    """Add `path` to DRAKE_DCG_LEXICON for the block, then restore it.
+
+    For the steps that take no lexicon argument (case loading checks scenes
+    against the lexicon in use), as a user's script would set the variable.
+    """
+    old = os.environ.get("DRAKE_DCG_LEXICON")
+    os.environ["DRAKE_DCG_LEXICON"] = str(path) if not old else os.pathsep.join([old, str(path)])
+    try:
+        yield
+    finally:
+        if old is None:
+            os.environ.pop("DRAKE_DCG_LEXICON", None)
+        else:
+            os.environ["DRAKE_DCG_LEXICON"] = old
 
 
 def load_lexicon(extra: Iterable[str | Path] = ()) -> Lexicon:

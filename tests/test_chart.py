@@ -15,7 +15,7 @@ import nltk
 import pytest
 from nltk.parse.chart import LeafEdge
 
-from drake_dcg.language.chart import Chart, CompiledGrammar, earley_prefixes
+from drake_dcg.language.chart import Chart, CompiledGrammar
 from drake_dcg.language.normalize import NUMBER_TERMINAL, is_number
 from drake_dcg.language.parser import MAX_TOKENS, _prepare, _to_items, grammar_tags, load_grammar, parse_scored
 from drake_dcg.lexicon import load_lexicon
@@ -230,35 +230,6 @@ def test_the_chart_times_out():
     grammar = load_grammar(LEX)
     with pytest.raises(TimeoutError):
         Chart(grammar.chart, _terminals("go to the box " + " ".join(["near the red table"] * 9)), max_time=0.0)
-
-
-def _nltk_prefixes(grammar, terminals):
-    """The diagnosis's questions, as it asked them of nltk's Earley chart before chart.py."""
-    chart = grammar.earley().chart_parse(terminals)
-    reach = max((e.end() for e in chart.edges() if not isinstance(e, LeafEdge) and e.length() > 0), default=0)
-    complete = sorted({e.end() for e in chart.edges()
-                       if e.start() == 0 and e.is_complete() and e.lhs() == grammar.pcfg.start()})
-    return reach, complete
-
-
-def test_the_diagnosis_finds_what_nltks_earley_chart_finds():
-    grammar = load_grammar(LEX)
-    rng = random.Random(3)
-    words = sorted({w for w in LEX.all_words() if " " not in w} & set(grammar.chart.word_id))
-    sentences = [s.split() for s in CASES[:15]]
-    for s in CASES[:15]:  # valid sentences cut short, with a word dropped, or with one appended
-        t = s.split()
-        sentences += [t[: len(t) // 2], t[:1] + t[2:], t + [rng.choice(words)]]
-    sentences += [[rng.choice(words) for _ in range(rng.randint(1, 12))] for _ in range(60)]  # word salad
-    sentences += [["go", "to", "the"], ["the", "red", "box"], ["go", "to", "the", "red", "box", "box"]]
-    checked = 0
-    for t in sentences:
-        terminals = [NUMBER_TERMINAL if is_number(w) else w for w in t]
-        if grammar.chart.uncovered(terminals):
-            continue  # the parser refuses those before any chart (unknown words)
-        assert earley_prefixes(grammar.chart, terminals, "S") == _nltk_prefixes(grammar, terminals), t
-        checked += 1
-    assert checked >= 100
 
 
 def test_grammar_tags_are_the_tags_of_the_words_lexical_rules():

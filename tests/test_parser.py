@@ -300,9 +300,36 @@ def test_out_of_scope_says_what_and_what_instead(instruction, phrase, what):
     assert "not supported" in str(e.value) and e.value.say in str(e.value)
 
 
-def test_out_of_scope_is_detected_before_unknown_words_and_turn_to_is_in_scope():
+@pytest.mark.parametrize("instruction, phrase, instead", [
+    ("stop the crate", "stop the crate", "stop next to the crate"),
+    ("roll the barrel over to the crate", "roll the barrel", "roll next to the barrel"),
+    ("drive the red box", "drive the red box", "drive next to the red box"),
+    ("get the box", "get the box", "get next to the box"),
+])
+def test_a_go_verb_with_an_object_moves_that_object_which_is_out_of_scope(instruction, phrase, instead):
+    """Read as "go to X" these exited 0 with a goal nobody gave (blind probe 4)."""
+    with pytest.raises(OutOfScopeError) as e:
+        parse(instruction)
+    assert (e.value.phrase, e.value.what) == (phrase, "moving or stopping objects")
+    assert f'"{instead}"' in str(e.value)
+
+
+@pytest.mark.parametrize("instruction", ["drive the robot to the red box", "move your gripper to the box",
+                                         "stop next to the box", "go stand beside the box", "approach the box"])
+def test_a_go_verb_moving_the_robot_or_a_part_stays_in_scope(instruction):
+    assert parse(instruction)
+
+
+def test_unknown_words_come_first_and_the_out_of_scope_phrase_is_named_too_and_turn_to_is_in_scope():
+    # SPEC 8.4: every unknown word is named, whatever else the sentence asks; the out-of-scope
+    # phrase is added to the same message (so one answer says everything to change), and its
+    # own words ("pick") are never called unknown
+    with pytest.raises(UnknownWordError) as e:
+        parse("pick up the wibble")
+    assert [u[0] for u in e.value.unknown] == ["wibble"]
+    assert '"pick up" (word 1) asks for picking up or carrying objects' in str(e.value)
     with pytest.raises(OutOfScopeError):
-        parse("pick up the wibble")  # 'wibble' is unknown, but the request is out of scope first
+        parse("pick up the red box")
     assert parse("turn to the chair")[0].bracketed() == "(S (VP (VB turn) (PP (TO to) (NP (DT the) (NN chair)))))"
 
 
@@ -495,13 +522,22 @@ def test_back_and_right_without_a_place_stay_out_of_scope(instruction, phrase):
     assert e.value.phrase == phrase
 
 
-@pytest.mark.parametrize("instruction, word", [
-    ("go between the box and the chair", "between"),
+@pytest.mark.parametrize("instruction, phrase, what", [
+    # issue 11: these were unknown words (or "cannot follow") that did not say what to change
+    ("go between the box and the chair", "between", "a place between"),
+    ("walk along the table", "along", "a place between"),
+    ("put your hand on top of the red box", "on top of", "a place between"),
+    ("go to the red box quickly", "quickly", "a manner, speed or repetition"),
+    ("touch the box for 2 seconds", "seconds", "timing"),  # before the unit-less "2"
+    ("where is the red box?", "where is", "a question"),
+    ("how many boxes?", "how many", "a question"),
+    ("avoid everything", "everything", "every object at once"),
 ])
-def test_words_outside_spec_section_3_are_unknown(instruction, word):
-    with pytest.raises(UnknownWordError) as e:
+def test_unsupported_places_manners_and_questions_are_out_of_scope(instruction, phrase, what):
+    with pytest.raises(OutOfScopeError) as e:
         parse(instruction)
-    assert e.value.word == word
+    assert e.value.phrase == phrase and e.value.what.startswith(what)
+    assert "(e.g." in str(e.value)  # says what to type instead
 
 
 def test_closest_to_a_landmark_is_a_describing_phrase():
@@ -549,3 +585,19 @@ def test_a_relational_conjunct_ranks_above_a_conjoined_landmark():
                         "(CC and) (NP (DT the) (NN ball))))))")
     assert ("(S (VP (VB go) (PP (TO to) (NP (NP (DT the) (NN box)) (PP (IN near) (NP (NP (DT the) (NN table)) (CC and) "
             "(NP (DT the) (NN ball))))))))") in trees  # the other reading is still returned
+
+
+@pytest.mark.parametrize("instruction, unknown, also", [
+    # a negation the grammar cannot take used to hide the unknown word (the message named "don't")
+    ("don't smash the red box", ["smash"], '"don\'t" (word 1) asks for negated commands'),
+    ("go to the red box but don't smush the blue crate", ["smush"], '"don\'t" (word 7)'),
+    ("don't go to the blub box", ["blub"], ""),
+    # a bad distance does not hide them either
+    ("go 5 blorps from the box", ["blorps"], '"5" (word 2) is a number without a unit'),
+])
+def test_unknown_words_are_named_before_negation_and_distance_problems(instruction, unknown, also):
+    with pytest.raises(UnknownWordError) as e:
+        parse(instruction)
+    assert [u[0] for u in e.value.unknown] == unknown
+    assert e.value.also.startswith(also) if also else e.value.also == ""
+    assert "do n't" not in str(e.value)  # the sentence is quoted with "don't" as typed

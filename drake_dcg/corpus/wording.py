@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from drake_dcg.corpus.phrases import Node, w
 from drake_dcg.corpus.templates import Goal, goal_constraints
+from drake_dcg.language.distance import distance_leads
 from drake_dcg.lexicon import load_lexicon
 
 _UNIT_SPELLINGS = {"m": ("m", "m", "metres", "meters", "metre", "meter"), "cm": ("cm", "cm", "centimetres", "centimeters"),
@@ -19,8 +20,9 @@ _FORMS = {
                 (("no", "further", "than"), ("from",))],
     "at_least": [(("at", "least"), ("from",)), (("at", "least"), ("away", "from")), (("more", "than"), ("from",)),
                  (("further", "than"), ("from",)), (("farther", "than"), ("from",)), ((), ("or", "more", "from"))],
-    "about": [(("about",), ("from",)), (("roughly",), ("from",)),
-              (("approximately",), ("from",)), ((), ("from",)), ((), ("away", "from")), (("about",), ("away", "from"))],
+    "about": [(("about",), ("from",)), (("roughly",), ("from",)), (("around",), ("from",)),
+              (("approximately",), ("from",)), ((), ("from",)), ((), ("away", "from")), (("about",), ("away", "from")),
+              ((), ("away", "from"))],  # "go 2 m away from X" is about 2 m (SPEC 8.1), unlike "keep 2 m away"
 }
 _TAGS = {"of": "IN", "from": "IN", "to": "TO", "away": "RB"}
 
@@ -30,17 +32,44 @@ def _known(words: tuple[str, ...]) -> bool:
     return all(lex.is_known(x) for x in words)
 
 
-def distance_pp(g, goal: Goal, np_node: Node, keep: bool = False) -> Node:
-    """PP of a stated distance: "within 1.5 m of X", "at least 2 m away from X", "2 m from X"."""
+# "get to about 1.5 m from X", "drive over to within 2 m of X": a go verb's lead words (lexicon
+# `distance_leads`), drawn for this share of go-verb distances
+_LEAD_SHARE = 0.12
+# the way people say each side most often, drawn for half the distances with a side
+_COMMON_SIDE = {"left": "to the left of", "right": "to the right of", "front": "in front of", "back": "behind"}
+
+
+def _side_prep(g, side: str) -> str:
+    """A side preposition as people say it: the common one half the time, else one starting with
+    to / in / behind / on (not "toward the left of", "at the left of", rare with a distance)."""
+    preps = g.words.preps_for(side, starts=("to", "in", "behind", "on"))
+    common = _COMMON_SIDE[side]
+    return common if common in preps and (g.rng.random() < 0.5 or not preps) else g.rng.choice(preps or [common])
+
+
+def distance_pp(g, goal: Goal, np_node: Node, keep: bool = False, lead: bool = False) -> Node:
+    """PP of a stated distance: "within 1.5 m of X", "at least 2 m away from X", "2 m from X";
+    with a side (goal kind dist_side): "1 m to the left of X", "at least 2 m behind X"."""
     r = g.rng
     number, unit, _ = goal.distance
     forms = [f for f in _FORMS[goal.qualifier] if _known(f[0] + f[1])]
     if keep:  # "keep 2 m away from X": a stay verb with no qualifier already means at least
         forms = forms + [((), ("away", "from"))] * 3
     before, after = r.choice(forms)
-    toks = [w(x, "RB") for x in before] + [w(number, "CD"), w(r.choice(_UNIT_SPELLINGS[unit]), "NN")]
-    toks += [w(x, "RB" if x in ("or", "more") else _TAGS.get(x, "IN")) for x in after]
-    region = "far" if goal.qualifier == "at_least" else "near"
+    toks = []
+    leads = list(distance_leads(load_lexicon()).items())
+    if lead and leads and goal.side is None and r.random() < _LEAD_SHARE:
+        words, tags = r.choice(leads)
+        toks += [w(x, t) for x, t in zip(words, tags)]
+    toks += [w(x, "RB") for x in before] + [w(number, "CD"), w(r.choice(_UNIT_SPELLINGS[unit]), "NN")]
+    # "D away from X" reads "away" whatever the verb ("go 2 m away from X" is about D, "keep 2 m
+    # away from X" at least D): the PP names the far region, the verb says which bound
+    region = "far" if goal.qualifier == "at_least" or "away" in after else "near"
+    if goal.side is not None:  # the side's preposition replaces the joining words
+        toks += [w(x, t) for x, t in g.words.prep_tokens(_side_prep(g, goal.side))]
+        region = goal.side
+    else:
+        toks += [w(x, "RB" if x in ("or", "more") else _TAGS.get(x, "IN")) for x in after]
     return Node("PP", [*toks, np_node], "regions", [{"relation": region, "child": t} for t in goal.targets])
 
 
@@ -48,9 +77,9 @@ def vp(g, goal: Goal) -> Node | None:
     """VPs of the round-2 goal kinds; None for any other kind."""
     r, k, xs = g.rng, goal.kind, goal.targets
     cons = [c.to_dict() for c in goal_constraints(goal)]
-    if k == "dist_go":
+    if k in ("dist_go", "dist_side"):
         verb = g._verb("go")
-        return Node("VP", [w(verb, "VB"), distance_pp(g, goal, g._np(xs))], "constraints", cons)
+        return Node("VP", [w(verb, "VB"), distance_pp(g, goal, g._np(xs), lead=True)], "constraints", cons)
     if k == "dist_gripper":
         verb = r.choice(["put", "move", "bring", "get", "put"])
         return Node("VP", [w(verb, "VB"), g.d.part_np("gripper"), distance_pp(g, goal, g._np(xs))],
@@ -84,6 +113,10 @@ def vp(g, goal: Goal) -> Node | None:
         verb = r.choice(["go", "go", "get", "come", "move", "drive"])
         prep = r.choice(["near", "near", "close to", "next to", "near to", "by"])
         return Node("VP", [*neg, w(verb, "VB"), g._pp(prep, g._np(xs), "near", xs)], "constraints", cons)
+    if k == "keep_near":  # "keep near X (while ...)", "stay close to X"
+        verb = r.choice(["keep", "stay", "keep"])
+        prep = r.choice(["near", "near", "close to", "next to", "by"])
+        return Node("VP", [w(verb, "VB"), g._pp(prep, g._np(xs), "near", xs)], "constraints", cons)
     if k == "face_away":
         verb = r.choice(["face", "face", "turn", "look", "turn"])
         prep = "your back to" if verb == "turn" and r.random() < 0.4 else "away from"
@@ -100,6 +133,16 @@ def sbar(g, goal: Goal) -> Node | None:
         verb = r.choice(["staying", "staying", "keeping", "remaining"] if _known(("remaining",)) else
                         ["staying", "staying", "keeping"])
         inner = Node("VP", [w(verb, "VBG"), g._pp(prep, g._np(xs), "near", xs)], "constraints", cons)
+        return Node("SBAR", [w("while", "IN"), inner], "constraints", cons)
+    if goal.kind == "while_going":
+        verb = r.choice(["going", "going", "moving", "driving", "heading", "walking"])
+        prep = r.choice(["to", "to", "toward", "towards"])
+        inner = Node("VP", [w(verb, "VBG"), g._pp(prep, g._np(xs), "near", xs)], "constraints", cons)
+        return Node("SBAR", [w("while", "IN"), inner], "constraints", cons)
+    if goal.kind == "while_side":
+        verb = r.choice(["staying", "staying", "keeping"])
+        inner = Node("VP", [w(verb, "VBG"), g._pp(_side_prep(g, goal.side), g._np(xs), goal.side, xs)],
+                     "constraints", cons)
         return Node("SBAR", [w("while", "IN"), inner], "constraints", cons)
     if goal.kind == "while_dist":
         verb = r.choice(["staying", "staying", "keeping"])

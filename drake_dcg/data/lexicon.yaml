@@ -201,6 +201,9 @@ prepositions:
   "on":            {tags: [IN], relation: near, own_word: true}  # SPEC 8.4: "put your hand on X" = touch X
   your back to:    {tags: [PRP$, NN, TO], relation: away}  # SPEC 8.4: "turn your back to X" = face away
   up to:           {tags: [RB, TO], relation: near}
+  over by:         {tags: [RB, IN], relation: near}   # "go over by the fridge": like "over to"
+  over near:       {tags: [RB, IN], relation: near}
+  over next to:    {tags: [RB, JJ, TO], relation: near}
   the left side of:     {tags: [DT, NN, NN, IN], relation: left}    # SPEC 8.4: "side of"
   the right side of:    {tags: [DT, NN, NN, IN], relation: right}
   the front side of:    {tags: [DT, NN, NN, IN], relation: front}
@@ -209,6 +212,13 @@ prepositions:
   to the right side of: {tags: [TO, DT, NN, NN, IN], relation: right}
   to the front side of: {tags: [TO, DT, NN, NN, IN], relation: front}
   to the back side of:  {tags: [TO, DT, NN, NN, IN], relation: back}
+  # "get on the left side of X": the place as people say it (docs/language.md, Round 2 wording)
+  on the left side of:  {tags: [IN, DT, NN, NN, IN], relation: left}
+  on the right side of: {tags: [IN, DT, NN, NN, IN], relation: right}
+  on the front side of: {tags: [IN, DT, NN, NN, IN], relation: front}
+  on the back side of:  {tags: [IN, DT, NN, NN, IN], relation: back}
+  on the left of:       {tags: [IN, DT, NN, IN], relation: left}
+  on the right of:      {tags: [IN, DT, NN, IN], relation: right}
   behind:          {tags: [IN], relation: back}
   in front of:     {tags: [IN, NN, IN], relation: front}
   in back of:      {tags: [IN, NN, IN], relation: back}
@@ -281,12 +291,18 @@ out_of_scope:
     unless_followed_by: [to, toward, towards]
   - what: moving without a landmark
     say: name a place relative to an object (e.g. "go to the left of the table" or "move behind the chair")
-    phrases: [forward, forwards, backward, backwards, straight, around, clockwise, counterclockwise,
+    phrases: [forward, forwards, backward, backwards, straight, clockwise, counterclockwise,
               go left, move left, drive left]
   - what: moving without a landmark
     say: name a place relative to an object (e.g. "go to the left of the table" or "move behind the chair")
+    phrases: [around]
+    # SPEC 8.1: "go around 2 m from X" is "about 2 m from X": a stated distance puts it back in scope
+    # (the parser checks for a number or qualifier after any rule with an `unless_followed_by` list)
+    unless_followed_by: ["#num"]
+  - what: moving without a landmark
+    say: name a place relative to an object (e.g. "go to the left of the table" or "move behind the chair")
     phrases: [ahead]
-    unless_followed_by: [of]    # SPEC 8.4: "the box ahead of you"
+    unless_followed_by: [of, and]    # SPEC 8.4: "the box ahead of you", "go ahead and touch X" (courtesy)
   - what: moving without a landmark
     say: name a place relative to an object (e.g. "go to the right of the table" or "move right next to the chair")
     phrases: [go right, move right, drive right]
@@ -305,12 +321,29 @@ out_of_scope:
     phrases: [stop, wait]
     # SPEC 8.4: "wait next to X", "stop at X" mean go; "stop" alone stays out of scope
     unless_followed_by: [to, toward, towards, at, near, by, beside, next, close, behind, in, over, up, within, about,
-                         around, the]
+                         around, the, "on"]
   - what: negated commands
     say: use "avoid X", "while staying away from X" or "without touching X"
     phrases: ["do n't", do not, never, not]   # the tokenizer splits "don't" into "do n't"
     # SPEC 8.4 negated places: "don't go near X", "do not approach X", "never touch X" are understood
     unless_followed_by: [go, get, come, move, walk, drive, run, head, approach, touch, bump, hit, tap, poke]
+  # Places SPEC section 4 has no relation for, named as such rather than as unknown words.
+  - what: a place between, along, through, under or over objects
+    say: name one place next to one object (e.g. "go near the red box", "go to the left of the table" or "go behind the chair")
+    phrases: [between, in between, along, across, through, under, underneath, beneath, below, above,
+              past, beyond, inside, on top of]
+  - what: a manner, speed or repetition of the motion
+    say: leave it out, the robot plans its own speed and path, and give each goal once (e.g. "go to the red box")
+    phrases: [quickly, slowly, fast, carefully, gently, lightly, twice, again]
+  - what: timing
+    say: leave the time out, the robot plans when it moves (e.g. "go to the red box")
+    phrases: [seconds, minutes, secs, mins]
+  - what: every object at once
+    say: name the objects (e.g. "avoid the red box" or "touch the boxes"); the robot never touches an object it is not asked to touch
+    phrases: [everything, anything, something, nothing, every, each, obstacles, obstacle]
+  - what: a question
+    say: give the robot a goal instead (e.g. "go to the red box"); `drake-dcg scene` lists what each object can be called
+    phrases: [how many, how much, where is, where are, "where 's", what is, what are, "what 's"]
 
 # ---------------------------------------------------------------------------
 # Round 2 wording (SPEC 8.1 distances, 8.4 broader wording). Read by
@@ -367,6 +400,7 @@ distance_qualifiers:
   about: about
   roughly: about
   approximately: about
+  around: about               # SPEC 8.1: "around 2 m from X"
   or more: at_least           # after the distance: "2 m or more from X"
 # Words joining a distance to its landmark ("within 1 m of X", "2 m away from X").
 distance_prepositions:
@@ -374,6 +408,11 @@ distance_prepositions:
   from: {tags: [IN]}
   to: {tags: [TO]}
   away from: {tags: [RB, IN]}
+
+# Words a go verb may put before a stated distance ("get to about 1.5 m from X", "drive over
+# to within 2 m of X"): they add nothing to the distance. ("up to 2 m" is not listed: it reads
+# as "at most".) {phrase: tags, one per word}
+distance_leads: {to: TO, "over to": RB TO}
 
 # Pronouns standing for an object named before them (SPEC 8.4): "go to the red box and touch
 # it" (the object named last), "them" (the objects of the last conjoined noun phrase).
@@ -385,6 +424,8 @@ one_nouns: {one: NN}
 # Negated places (SPEC 8.4): "don't / do not / never" before a go, approach or touch verb.
 negation_auxiliaries: {do: MD}
 negation_particles: {"n't": RB, not: RB, never: RB}
+# "bump into X", "without bumping into the chairs" (SPEC 8.4): a touch verb's particle before its object
+touch_particles: {into: IN}
 
 # Robot-relative places of an object (SPEC 8.4), from the bearing b of its centre in the
 # robot's base frame at the start: front |b| <= 60, back |b| >= 120, left 15 <= b <= 165,
@@ -403,6 +444,9 @@ bearings:
   to your right: right
   on the right: right
   on your right side: right
+# A robot-relative place as a describing word before the noun (families branch, docs/semantics.md):
+# "the left white chair" is "the white chair on the left" (the bearing phrase given here).
+position_adjectives: {left: on the left, right: on the right}
 # Superlatives relative to a landmark (SPEC 8.4): "the box nearest (to) the chair", "the box
 # farthest from the sink": among the boxes, by the distance from the box's centre to the
 # landmark's footprint (min or max).
@@ -478,3 +522,38 @@ indifference:                          # "X or Y, whichever": adds nothing to th
   either is fine: DT VBZ JJ
   any of them: DT IN PRP
 indefinite_determiners: {a: DT, an: DT, any: DT}   # "a box": every fitting box is an alternative
+
+# Advice for a known word that stands where the grammar cannot take it: the parser adds it to
+# its "cannot follow" message (drake_dcg.language.parser._diagnose) instead of listing what may
+# come. `word: advice` is for the word itself; `word: {next_word: advice}` for the word after it
+# ("the left chair": a side used as a describing word).
+# Chat spellings: for an unknown word below, the message suggests the words it stands for
+# instead of the nearest spelling ("ur": did you mean "your"?, not "or"). Only a suggestion:
+# SPEC 8.4 corrects no word silently. A user file may add more, or make one a real word.
+spellings:
+  ur: your
+  u: you
+  n: and
+  thx: thanks
+  ty: thank you
+  dont: "don't"
+  thats: that is
+  plz: please
+  nxt: next
+  frnt: front
+  bhind: behind
+  b4: before
+
+usage_hints:
+  whichever: '"whichever" only ends a choice ("touch the red box or the blue crate, whichever"); to pick one object by a property, name the property, e.g. "touch the closest box"'
+  here: '"here" and "there" name no place the robot knows; name an object instead, e.g. "go to the red box"'
+  there: '"here" and "there" name no place the robot knows; name an object instead, e.g. "go to the red box"'
+  one: 'to let the robot choose, say "any box" or "a box"; "one" follows describing words ("the red one")'
+  "'s": 'a side of an object is said with "of", e.g. "go to the left of the red box"'
+  left: {next_word: '"left" is a side of an object ("to the left of the chair") or of the robot ("the chair on your left"), never a describing word'}
+  right: {next_word: '"right" is a side of an object ("to the right of the chair") or of the robot ("the chair on your right"), never a describing word'}
+  front: {next_word: '"front" is a side of an object ("in front of the chair"); for an object ahead of the robot say "the chair in front of you"'}
+  back: {next_word: '"back" is a side of an object ("the back of the chair"); for an object behind the robot say "the chair behind you"'}
+  far: '"far" takes "from" ("go far from the cone"); for the one farthest from the robot say "the farthest cone"'
+  other: '"other" names no object by itself: describe the one you mean (e.g. "the red chair" or "the chair on your right")'
+  first: '"first" orders goals ("first go to the sink, then face the fridge"); to pick an object, describe it (e.g. "the closest box")'

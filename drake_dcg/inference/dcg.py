@@ -455,8 +455,8 @@ class DCG:
                 continue
             val = g[info.index] or frozenset()
             if info.pronoun is not None and info.antecedent is None:
-                raise NoReferentError(f"'{info.text}' refers to nothing named before it: name the object",
-                                      info.text)
+                raise NoReferentError(f"'{info.text}' refers to nothing named before it",
+                                      info.text, say="name the object")
             if info.maximal and info.conjunction and not val:
                 raise NoReferentError(f"'{info.text}' fits no object of the scene", info.text)
             if not info.referring:
@@ -464,10 +464,12 @@ class DCG:
             names = tuple(space.objects[i].name for i in sorted(val))
             if not names:
                 raise NoReferentError(f"'{info.text}' fits no object of the scene", info.text)
-            if info.plural:  # SPEC 8.4: every object that fits; a stated count must match
+            if info.plural or info.pronoun == "them":  # SPEC 8.4: every object that fits ("them": its antecedent's)
                 if info.count is not None and len(names) != info.count:
                     raise AmbiguousReferenceError(
-                        f"'{info.text}' fits {len(names)} objects ({', '.join(names)}), not {info.count}",
+                        f"'{info.text}' fits {len(names)} object{'s' * (len(names) != 1)} ({', '.join(names)}), "
+                        f"not {info.count}: "
+                        f"drop the count to mean all of them, or name the ones you mean",
                         info.text, names)
                 continue
             if len(names) > 1:

@@ -18,12 +18,14 @@ import heapq
 import math
 import re
 import threading
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from drake_dcg.language.chart import Chart, CompiledGrammar, earley_prefixes
+from drake_dcg.language.chart import Chart, CompiledGrammar
 from drake_dcg.language.errors import (
+    DistanceError,
     EmptyInstructionError,
     OutOfScopeError,
     TooLongError,
@@ -34,7 +36,7 @@ from drake_dcg.language.phrase import Phrase, Token
 from drake_dcg.language.scope import carrying_request
 from drake_dcg.language.bearing import lexical_rules as bearing_rules
 from drake_dcg.language.distance import lexical_rules as distance_rules
-from drake_dcg.language.normalize import NUMBER_TERMINAL, is_number, normalize
+from drake_dcg.language.normalize import NUMBER_TERMINAL, check_numbers, drop_courtesy, is_number, read_numbers
 from drake_dcg.language.tokenize import tokenize
 from drake_dcg.lexicon import Lexicon, LexiconError, load_lexicon
 
@@ -48,6 +50,9 @@ GRAMMAR_PATH = Path(__file__).with_name("grammar.pcfg")
 PHRASE_LABELS = frozenset({"S", "VP", "NP", "PP", "SBAR"})
 # Seconds the chart may take before the parse is abandoned (bounds pathological inputs).
 CHART_TIME_LIMIT = 5.0
+# Seconds the search for a "did you mean" sentence may take (at most 12 parses; the cap only
+# bounds pathological inputs, so the suggestion does not depend on the machine's load).
+NEARBY_TIME_LIMIT = 1.0
 _START = "S"
 
 
@@ -154,7 +159,7 @@ def _lexical_rules(lex: Lexicon) -> tuple[list[tuple[str, str, float]], dict[str
                           ("_INF", "infinitive_markers"), ("_INT", "intensifiers"), ("_PRON", "pronouns"),
                           ("_DOAUX", "negation_auxiliaries"), ("_NOTP", "negation_particles"),
                           ("_PRTO", "serial_particles"), ("_OF", "partitives"),
-                          ("_ONE", "one_nouns")):
+                          ("_ONE", "one_nouns"), ("_TPRT", "touch_particles")):
         role(name, lex.function_words(section))
     word_pre: dict[tuple[str, str], str] = {}
     for prep in lex.prepositions():
@@ -272,9 +277,12 @@ def load_grammar(lexicon: Lexicon | None = None) -> Grammar:
 # --------------------------------------------------------------------------- checks
 
 
-def _check_scope(tokens: list[str], lex: Lexicon) -> None:
-    """Raise OutOfScopeError for the earliest out-of-scope phrase (before the unknown-word check)."""
+def _scope_hits(tokens: list[str], lex: Lexicon) -> tuple[OutOfScopeError | None, frozenset[int]]:
+    """The earliest out-of-scope phrase (as an error, not raised) and the positions of every
+    out-of-scope phrase's words: those are named as out of scope, never as unknown words."""
     by_first = _scope_index(lex)
+    first: OutOfScopeError | None = None
+    covered: set[int] = set()
     for i, tok in enumerate(tokens):
         for phrase, rule in by_first.get(tok, ()):
             n = len(phrase)
@@ -284,8 +292,12 @@ def _check_scope(tokens: list[str], lex: Lexicon) -> None:
                 continue
             if rule.unless_followed_by and _distance_follows(tokens, i + n, lex):
                 continue  # "move back 2 m from the box", "go back about a metre from X": a place follows
-            text = re.sub(r" (n't|'\w+)\b", r"\1", " ".join(phrase))  # show "don't", not "do n't"
-            raise OutOfScopeError(text, i, rule.what, rule.say)
+            covered.update(range(i, i + n))
+            if first is None:
+                text = _shown(list(phrase))  # "don't", not "do n't"
+                first = OutOfScopeError(text, i, rule.what, rule.say)
+            break
+    return first, frozenset(covered)
 
 
 _SCOPE_CACHE: dict[str, dict] = {}
@@ -297,7 +309,14 @@ def _distance_follows(tokens: list[str], k: int, lex: Lexicon) -> bool:
         return False
     if re.fullmatch(r"\d+(\.\d+)?[a-z]*|#num", tokens[k]):
         return True
-    return any(tuple(tokens[k:k + len(q)]) == q for q in lex.wording().qualifiers)
+    w = lex.wording()
+    for words in w.numbers:  # "a metre", "two metres", "half a metre"
+        n = len(words)
+        if tuple(tokens[k:k + n]) == words and k + n < len(tokens) and tokens[k + n] in w.units:
+            return True
+    # a qualifier counts only before a number: "turn around" is no distance ("around 2 m" is)
+    return any(tuple(tokens[k:k + len(q)]) == q and _distance_follows(tokens, k + len(q), lex)
+               for q in lex.wording().qualifiers)
 
 
 @functools.lru_cache(maxsize=256)
@@ -322,7 +341,11 @@ def _scope_index(lex: Lexicon) -> dict:
 
 def _suggest(word: str, lex: Lexicon) -> str | None:
     """The lexicon word closest in spelling, only within SPEC 8.4's one or two edits (one for
-    words of five letters or fewer, so "could" is not taken for "hold", nor "on" for "join")."""
+    words of five letters or fewer, so "could" is not taken for "hold", nor "on" for "join").
+    A chat spelling the lexicon lists ("ur", "thx") is answered with the words it stands for."""
+    meant = lex.spelling_suggestion(word)
+    if meant is not None:
+        return meant
     from nltk.metrics.distance import edit_distance  # only for an unknown word: nltk loads slowly
 
     allowed = 1 if len(word) <= 5 else 2
@@ -336,6 +359,11 @@ def _suggest(word: str, lex: Lexicon) -> str | None:
     return best[1] if best else None
 
 
+def _shown(tokens: list[str]) -> str:
+    """The tokens as one text with clitics joined back ("don't", not "do n't")."""
+    return re.sub(r" (n't|'\w+)\b", r"\1", " ".join(tokens))
+
+
 def _prepare(instruction: str, lex: Lexicon) -> tuple[list[str], list[int]]:
     """Tokens to parse and their positions in `tokenize(instruction)`, after every input check."""
     if not isinstance(instruction, str):
@@ -343,12 +371,30 @@ def _prepare(instruction: str, lex: Lexicon) -> tuple[list[str], list[int]]:
     tokens = tokenize(instruction)
     if not tokens:
         raise EmptyInstructionError()
-    _check_scope(tokens, lex)
     if len(tokens) > 4 * MAX_TOKENS:  # far too long whatever courtesy is dropped: do not normalise it
         raise TooLongError(len(tokens), MAX_TOKENS)
+    out_of_scope, covered = _scope_hits(tokens, lex)
     ignored = lex.ignored_words()
-    # courtesy dropped, numbers and units read and checked (normalize.py; DistanceError)
-    kept = [(i, t) for i, t in normalize(list(enumerate(tokens)), lex) if t not in ignored]
+    # courtesy dropped, numbers and units read (normalize.py), checked below
+    pairs = read_numbers(drop_courtesy(list(enumerate(tokens)), lex), lex)
+    kept = [(i, t) for i, t in pairs if t not in ignored]
+    # SPEC 8.4: every unknown word is named at once, before any other complaint (an out-of-scope
+    # phrase or a bad distance elsewhere in the sentence is added to the message)
+    unknown = [(t, i, _suggest(t, lex)) for i, t in kept
+               if not lex.is_known(t) and not is_number(t) and i not in covered]
+    if unknown:
+        also = ""
+        if out_of_scope is not None:
+            also = str(out_of_scope)
+        else:
+            try:
+                check_numbers(pairs, lex)
+            except DistanceError as e:
+                also = str(e)
+        raise UnknownWordError(*unknown[0], _shown(tokens), tuple(unknown[1:]), also=also)
+    if out_of_scope is not None:
+        raise out_of_scope
+    check_numbers(pairs, lex)  # SPEC 8.1: a unit, and inside [0.05, 20] m (DistanceError)
     # "robot, go to the box" / "go to the box, robot": an address before a verb or at the end
     # (not after a determiner: "move the robot") is dropped, its slot kept
     vocatives = lex.vocatives()
@@ -361,9 +407,6 @@ def _prepare(instruction: str, lex: Lexicon) -> tuple[list[str], list[int]]:
                                     f'e.g. "go to the red box"')
     if len(kept) > MAX_TOKENS:
         raise TooLongError(len(kept), MAX_TOKENS)
-    unknown = [(t, i, _suggest(t, lex)) for i, t in kept if not lex.is_known(t) and not is_number(t)]
-    if unknown:
-        raise UnknownWordError(*unknown[0], " ".join(tokens), tuple(unknown[1:]))
     return [t for _, t in kept], [i for i, _ in kept]
 
 
@@ -464,41 +507,207 @@ def _to_items(node, tag_of: dict[str, str], words: list[str], index: list[int], 
 
 
 def _diagnose(terminals: list[str], index: list[int], grammar: Grammar,
-              shown: list[str] | None = None) -> UnparseableError:
-    """Say where the parse fails: the first token no instruction can continue with, and the longest whole prefix.
+              shown: list[str] | None = None, lex: Lexicon | None = None) -> UnparseableError:
+    """Say where the parse fails and what to type instead: the first token no instruction can
+    continue with (or that the words end too early), the longest whole prefix, and then the first
+    of: an accepted sentence one edit away (`_nearby`), the lexicon's usage hint for the word
+    (`usage_hints`), or the words that can come at that point (`_expected`).
 
     The grammar reads `terminals` (every number one terminal); messages quote `shown`, the words as typed."""
     words = list(shown) if shown is not None else terminals
-    text = " ".join(words)
+    text = _shown(words)
     try:
-        # nltk's Earley chart's answers (chart.py; tests/test_chart.py checks them against it)
-        reach, complete = earley_prefixes(grammar.chart, terminals, _START)
+        from nltk.grammar import Nonterminal  # only to explain a failure: nltk loads slowly
+        from nltk.parse.chart import LeafEdge
+
+        chart = grammar.earley().chart_parse(terminals)
+        reach = max((e.end() for e in chart.edges() if not isinstance(e, LeafEdge) and e.length() > 0),
+                    default=0)
+        complete = [e.end() for e in chart.edges()
+                    if e.start() == 0 and e.is_complete() and e.lhs() == Nonterminal(_START)]
     except TimeoutError:
         return UnparseableError(f'"{text}" is not an instruction the grammar accepts (diagnosis timed out)')
-    prefix = " ".join(words[:max(complete)]) if complete else ""
+    prefix = _shown(words[:max(complete)]) if complete else ""
     done = f'; "{prefix}" alone would be one' if prefix else ""
+    expected = _expected(chart, reach, grammar)
+    nearby = _nearby(terminals, words, reach, expected, grammar)
+    if nearby == prefix:  # already said: "... alone would be one"
+        nearby = None
+    fix = f'; did you mean "{nearby}"?' if nearby else ""
     if reach < len(words):
         pos = index[reach]
-        before = " ".join(words[:reach])
+        before = _shown(words[:reach])
+        # the lexicon's advice for the word that cannot follow, else for the one before it
+        # ("the left chair": "left" names a side)
+        hint = _usage_hint(words[reach], lex) or (_usage_hint(words[reach - 1], lex, True) if reach else "")
+        if hint:  # the lexicon's own advice for this word comes first
+            fix = f"; {hint}"
+        elif not fix:
+            fix = _can_follow(before, expected, grammar)
         if before:
             msg = (f'"{text}" is not an instruction the grammar accepts: "{words[reach]}" (word {pos + 1}) '
-                   f'cannot follow "{before}"{done}')
+                   f'cannot follow "{before}"{done}{fix}')
         else:
             msg = (f'"{text}" is not an instruction the grammar accepts: it cannot start with "{words[0]}"; '
-                   f'begin with a verb, e.g. "go to the red box"')
-        return UnparseableError(msg, pos, prefix)
+                   f'begin with a verb, e.g. "go to the red box"' + (f"; {hint}" if hint else ""))
+        return UnparseableError(msg, pos, prefix, nearby)
     verbless = "" if any(t in ("VB", "VBG") for w in words for t in grammar_tags(w, grammar)) else \
         '; begin with a verb, e.g. "go to the red box"'
+    if not fix and not verbless:
+        fix = _can_follow(text, expected, grammar)
     return UnparseableError(f'"{text}" is not an instruction the grammar accepts: it ends too early '
-                            f'(after "{words[-1]}" something is missing){done}{verbless}', None, prefix)
+                            f'(after "{words[-1]}" something is missing){done}{verbless}{fix}', None, prefix, nearby)
+
+
+# Tags of open word classes, described rather than listed when they may come next.
+_OPEN_CLASSES = (("NN", "an object name"), ("NNS", "an object name"), ("JJ", "a describing word"),
+                 ("JJR", "a describing word"), ("JJS", "a describing word"), ("CD", "a number"),
+                 ("VB", "a verb"), ("VBG", "a verb"))
+# Words `_nearby` may insert: determiners and prepositions ("go over to X", "go to the X").
+_JOINING_TAGS = frozenset({"DT", "TO", "IN"})
+# Closed-class words shown first when they may come next (the commonest ways on).
+_FIRST_SHOWN = ("the", "to", "a", "near", "from", "of", "your", "m")
+
+
+_PER_GRAMMAR: dict[tuple[str, int], tuple[Grammar, object]] = {}
+
+
+def _per_grammar(fn):
+    """Cache fn(grammar) while that grammar object lives (grammars hold dicts: not hashable)."""
+    @functools.wraps(fn)
+    def cached(grammar: Grammar):
+        key = (fn.__name__, id(grammar))
+        hit = _PER_GRAMMAR.get(key)
+        if hit is None or hit[0] is not grammar:
+            if len(_PER_GRAMMAR) > 32:
+                _PER_GRAMMAR.clear()
+            hit = _PER_GRAMMAR[key] = (grammar, fn(grammar))
+        return hit[1]
+    return cached
+
+
+@_per_grammar
+def _first_terminals(grammar: Grammar) -> dict:
+    """Each grammar symbol -> the terminals a phrase of it can start with (the grammar has no empty rules)."""
+    starts: dict = {}
+    for prod in grammar.pcfg.productions():
+        if prod.rhs():
+            starts.setdefault(prod.lhs(), set()).add(prod.rhs()[0])
+    first: dict = {}
+    from nltk.grammar import Nonterminal
+
+    def of(sym, seen=()) -> frozenset:
+        if not isinstance(sym, Nonterminal):
+            return frozenset((sym,))
+        if sym in first:
+            return first[sym]
+        if sym in seen:
+            return frozenset()
+        out = frozenset().union(*(of(s, (*seen, sym)) for s in starts.get(sym, ())))
+        if not seen:
+            first[sym] = out
+        return out
+
+    for sym in list(starts):
+        of(sym)
+    return first
+
+
+def _expected(chart, at: int, grammar: Grammar) -> frozenset[str]:
+    """The terminals that can come at token `at` after the words before it (`chart`: nltk's Earley chart)."""
+    from nltk.grammar import Nonterminal
+    from nltk.parse.chart import LeafEdge
+
+    first = _first_terminals(grammar)
+    out: set[str] = set()
+    for e in chart.edges():
+        if e.end() == at and not isinstance(e, LeafEdge) and e.is_incomplete():
+            sym = e.nextsym()
+            out |= first.get(sym, set()) if isinstance(sym, Nonterminal) else {sym}
+    return frozenset(out)
+
+
+def _can_follow(before: str, expected: frozenset[str], grammar: Grammar) -> str:
+    """'; after "go over" come words like "to"' (closed-class words, then the open classes by name)."""
+    if not expected:
+        return ""
+    closed, kinds = [], []
+    for w in sorted(expected, key=lambda w: (w not in _FIRST_SHOWN, _FIRST_SHOWN.index(w) if w in _FIRST_SHOWN
+                                                                       else 0, w)):
+        desc = _open_kind(w, grammar)
+        if desc is not None:
+            kinds.append(desc)
+        else:
+            closed.append(f'"{w}"')
+    items = closed[:5] + (["..."] if len(closed) > 5 else []) + list(dict.fromkeys(kinds))
+    parts = items[0] if len(items) == 1 else ", ".join(items[:-1]) + " or " + items[-1]
+    return f'; after "{before}" can come {parts}'
+
+
+@_per_grammar
+def _word_tags(grammar: Grammar) -> dict[str, frozenset[str]]:
+    """Every terminal of the grammar -> the tags its lexical rules give it."""
+    out: dict[str, set[str]] = {}
+    for p in grammar.pcfg.productions():
+        if p.is_lexical():
+            out.setdefault(p.rhs()[0], set()).add(grammar.tag_of.get(p.lhs().symbol(), ""))
+    return {w: frozenset(t) for w, t in out.items()}
+
+
+def _open_kind(word: str, grammar: Grammar) -> str | None:
+    """How an open-class word is described ("an object name"), None for a closed-class word."""
+    if word == NUMBER_TERMINAL:
+        return "a number"
+    kinds = dict(_OPEN_CLASSES)
+    tags = _word_tags(grammar).get(word, frozenset())
+    return kinds[min(tags)] if tags and all(t in kinds for t in tags) else None
+
+
+def _nearby(terminals: list[str], words: list[str], at: int, expected: frozenset[str],
+            grammar: Grammar) -> str | None:
+    """An accepted instruction one small edit from the words at the failure point `at`: a
+    determiner or preposition the grammar expects there inserted (with "the" after it when that
+    parses too: "go to the left of the chair", not "... of chair"), or a determiner or
+    preposition at `at` (or just before it) dropped ("touch all the boxes" -> "touch the
+    boxes"). Describing words and nouns are never dropped (that would change what is meant).
+    Only a suggestion (the user decides); None if no such edit parses."""
+    tags = _word_tags(grammar)
+    joining = lambda w: bool(tags.get(w)) and tags[w] <= _JOINING_TAGS  # noqa: E731
+    closed = sorted((w for w in expected if joining(w)),
+                    key=lambda w: (w not in _FIRST_SHOWN, _FIRST_SHOWN.index(w) if w in _FIRST_SHOWN else 0, w))
+    edits: list[list[str]] = []  # the words inserted at `at`, or [] with a deletion below
+    for w in closed[:5]:
+        edits += [[w, "the"], [w]] if w != "the" else [[w]]
+    candidates = [(terminals[:at] + ins + terminals[at:], words[:at] + ins + words[at:]) for ins in edits]
+    for k in (at, at - 1):
+        if 0 <= k < len(terminals) and len(terminals) > 2 and joining(terminals[k]):
+            candidates.append((terminals[:k] + terminals[k + 1:], words[:k] + words[k + 1:]))
+    give_up = time.perf_counter() + NEARBY_TIME_LIMIT
+    for terms, shown in candidates:
+        if time.perf_counter() > give_up:
+            return None
+        try:
+            if _accepts(grammar, terms):
+                return _shown(shown)
+        except TimeoutError:
+            return None
+    return None
+
+
+def _accepts(grammar: Grammar, terminals: list[str]) -> bool:
+    """Whether the grammar parses `terminals` as a whole instruction (the parser's own chart)."""
+    return bool(Chart(grammar.chart, terminals, max_time=CHART_TIME_LIMIT).roots(_START))
+
+
+def _usage_hint(word: str, lex: Lexicon | None, before_failure: bool = False) -> str:
+    """The lexicon's advice for a word that stands where the grammar cannot take it (or, with
+    `before_failure`, that the failing word follows)."""
+    return lex.usage_hint(word, before_failure) if lex is not None else ""
 
 
 def grammar_tags(word: str, grammar: Grammar) -> set[str]:
     """The tags the grammar's lexical rules give `word`."""
-    g = grammar.chart
-    w = g.word_id.get(word)
-    return set() if w is None else {grammar.tag_of.get(g.names[g.lhs[p]], "") for p in g.by_first[w]
-                                    if g.rhs[p] == (w,)}
+    return set(_word_tags(grammar).get(word, ()))
 
 
 # --------------------------------------------------------------------------- public API
@@ -523,7 +732,7 @@ def parse_scored(instruction: str, k: int = 5, lexicon: Lexicon | None = None) -
                                f'{CHART_TIME_LIMIT:.0f} s: split it into shorter instructions') from None
     roots = chart.roots(_START)
     if not roots:
-        raise _diagnose(terminals, index, grammar, shown=words)
+        raise _diagnose(terminals, index, grammar, shown=words, lex=lex)
     # Helper symbols can map different derivations to one tree: search a little deeper, keep distinct trees.
     search = _KBest(chart, grammar.logprob, k + 2)
     derivations = heapq.nlargest(k + 2, (d for r in roots for d in search.best(r)), key=lambda x: x[0])

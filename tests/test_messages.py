@@ -1,0 +1,115 @@
+"""Every refusal says what to change (issue 11: blind testers met messages that named the
+problem only). Each message class here is checked through the CLI: exit 2, no traceback, and
+the words that tell the user what to type instead."""
+from __future__ import annotations
+
+import pytest
+
+from drake_dcg.cli import main
+from drake_dcg.language.errors import UnparseableError
+from drake_dcg.language.parser import parse
+
+
+def refused(capsys, instruction: str, scene: str = "default") -> str:
+    rc = main(["ground", "-q", instruction, "--scene", scene])
+    err = capsys.readouterr().err
+    assert rc == 2, (rc, err)
+    assert "Traceback" not in err
+    return err
+
+
+@pytest.mark.parametrize("instruction, scene, words", [
+    # "cannot follow" with the lexicon's usage hint for the word
+    ("touch whichever box is closest", "default",
+     ['"whichever" (word 2) cannot follow "touch"', 'e.g. "touch the closest box"']),
+    ("go to whichever chair is nearest", "living", ['"whichever" (word 3) cannot follow "go to"',
+                                                    '"touch the closest box"']),
+    ("go there", "default", ['"there" (word 2) cannot follow "go"', 'name an object instead']),
+    ("go to one box", "default", ['"one" (word 3)', 'say "any box" or "a box"']),
+    # "cannot follow" with an accepted sentence one edit away
+    # (sentences no wording family is meant to accept: the grammar grows)
+    ("go over the red box", "default", ['"the" (word 3) cannot follow "go over"',
+                                        'did you mean "go over to the red box"?']),
+    ("go to to the red box", "default", ['did you mean "go to the red box"?']),
+    ("go behind of the chair", "default", ['did you mean "go behind the chair"?']),
+    # "cannot follow" / "ends too early" with what may come there
+    ("keep away", "default", ['ends too early', 'after "keep away" can come "from"']),
+    ("go to the", "default", ['after "go to the" can come', 'an object name']),
+    ("come here", "kitchen", ['name an object instead']),
+    ("go to the other chair", "living", ['"other" names no object by itself']),
+    # never a deletion of a describing word or noun (it would change what is meant)
+    ("go to the first box", "default", ['"first" orders goals']),
+    # distances
+    ("go 30 m from the barrel", "yard", ["outside the distances", "give a distance in that range"]),
+    ("go 2 from the barrel", "yard", ['"2 m"']),
+    # grounding: nothing left after an exception, nothing fitting, a count that does not match
+    ("go to any table except the table", "kitchen",
+     ['nothing is left of "table"', "(orange_table)", "drop the exception", "drake-dcg scene"]),
+    ("go to the green chair", "kitchen", ["fits no object of the scene", "drake-dcg scene"]),
+    ("go to the two chairs", "kitchen", ["fits 1 object (red_chair), not 2", "drop the count"]),
+])
+def test_each_refusal_says_what_to_change(capsys, instruction, scene, words):
+    err = refused(capsys, instruction, scene)
+    for w in words:
+        assert w in err, (w, err)
+
+
+def test_a_suggestion_is_an_accepted_instruction_and_never_applied_silently():
+    with pytest.raises(UnparseableError) as e:
+        parse("go behind of the chair")
+    assert e.value.nearby == "go behind the chair"
+    assert parse(e.value.nearby)  # what is offered parses
+    with pytest.raises(UnparseableError) as e:  # the prefix is not offered twice
+        parse("go to the red box and")
+    assert e.value.nearby is None and e.value.prefix == "go to the red box"
+    assert str(e.value).count('"go to the red box"') == 1
+    for meant in ("go to the other box", "go to one box"):  # never drops a word's meaning
+        with pytest.raises(UnparseableError) as e:
+            parse(meant)
+        assert e.value.nearby is None, e.value.nearby
+
+
+@pytest.mark.parametrize("instruction", [
+    "go between the red box and the blue crate", "walk along the table", "drive through the box",
+    "go under the table", "go past the chair", "go inside the crate", "put your gripper above the box",
+    "go to the red box quickly", "tap the box twice", "go to the box in 5 seconds", "what is near the chair?",
+    "don't hit anything", "avoid obstacles",
+])
+def test_unsupported_requests_are_named_as_such_with_what_to_say(capsys, instruction):
+    err = refused(capsys, instruction)
+    assert "which is not supported" in err and "(e.g." in err, err
+    assert "unknown word" not in err, err
+
+
+@pytest.mark.parametrize("instruction, word, meant", [
+    ("touch the box on ur right", "ur", "your"),        # the nearest spelling would be "or"
+    ("go to the box behind u", "u", "you"),
+    ("go to the red box n touch it", "n", "and"),
+    ("go to the red box thx", "thx", "thanks"),
+    ("go to the red box, dont touch the chair", "dont", "don't"),
+])
+def test_a_chat_spelling_is_answered_with_the_words_it_stands_for_and_never_applied(capsys, instruction, word,
+                                                                                    meant):
+    from drake_dcg.language.errors import UnknownWordError
+
+    with pytest.raises(UnknownWordError) as e:
+        parse(instruction)
+    assert (word, meant) in [(w, s) for w, _, s in e.value.unknown]
+    assert main(["ground", instruction, "-q"]) == 2
+    assert f'"{word}"' in capsys.readouterr().err
+
+
+def test_a_user_lexicon_adds_spellings_and_a_bad_entry_is_refused(tmp_path):
+    from drake_dcg.language.errors import UnknownWordError
+    from drake_dcg.lexicon import LexiconError, load_lexicon
+
+    good = tmp_path / "chat.yaml"
+    good.write_text("format_version: 1\nspellings: {gr8: good}\n", encoding="utf-8")
+    assert load_lexicon(extra=[good]).spelling_suggestion("gr8") == "good"
+    with pytest.raises(UnknownWordError) as e:
+        parse("go to the gr8 box", lexicon=load_lexicon(extra=[good]))
+    assert e.value.suggestion == "good"
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("format_version: 1\nspellings: {gr8: [good]}\n", encoding="utf-8")
+    with pytest.raises(LexiconError, match="spellings"):
+        load_lexicon(extra=[bad])
