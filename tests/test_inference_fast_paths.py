@@ -76,3 +76,21 @@ def test_alternatives_are_the_plain_encoding(seed):
         ours, plain = alternatives(logp, width, as_set), _plain_alternatives(logp, width, as_set)
         assert ours == plain
         assert [list(a) for a, _ in ours] == [list(a) for a, _ in plain]  # same iteration order too
+
+
+def test_phrase_weights_kept_with_a_scene_follow_weights_that_training_replaces():
+    """EM training (latent.py) replaces the model's weights between iterations while the scene
+    caches stay: the weights kept with a scene must not outlive the weights they came from."""
+    from drake_dcg.cases import load_cases
+    from drake_dcg.inference import load_model
+    from drake_dcg.resources import bench_cases_path, default_model_dir
+    from drake_dcg.world import WorldModel
+
+    model = load_model(default_model_dir())
+    case = load_cases(bench_cases_path())[0]
+    scene = model._scene(WorldModel.from_scene(case.scene))
+    li = np.arange(min(3, model.weights_["VP"].shape[0]))
+    before = model._phrase_weights("VP", li, scene).copy()
+    model.weights_ = dict(model.weights_, VP=model.weights_["VP"] * 2.0)  # what a training step does
+    after = model._phrase_weights("VP", li, scene)
+    assert np.array_equal(after, 2.0 * before)

@@ -129,7 +129,7 @@ class _SceneCache:
     world: WorldModel
     space: SymbolSpace
     wf: F.WorldFeatures
-    weights: dict = field(default_factory=dict)  # (kind, language features) -> phrase weights
+    weights: dict = field(default_factory=dict)  # (kind, language features) -> (the model's W, phrase weights)
 
 
 class _Alternatives:
@@ -335,12 +335,14 @@ class DCG:
         context its children give it, and each parse again, with the same words: kept with the
         scene (so dropped with it)."""
         key = (kind, li.tobytes())
-        Ms = scene.weights.get(key)
-        if Ms is None:
-            W = self.weights_[kind]
-            tmap = self._template_map(kind, scene.space.config)
-            M = W[li].sum(axis=0) if li.size else np.zeros((W.shape[1], W.shape[2]))
-            Ms = scene.weights[key] = np.where((tmap >= 0)[:, None], M[np.maximum(tmap, 0)], 0.0)
+        W = self.weights_[kind]
+        hit = scene.weights.get(key)
+        if hit is not None and hit[0] is W:  # training (EM) replaces the weights: computed anew then
+            return hit[1]
+        tmap = self._template_map(kind, scene.space.config)
+        M = W[li].sum(axis=0) if li.size else np.zeros((W.shape[1], W.shape[2]))
+        Ms = np.where((tmap >= 0)[:, None], M[np.maximum(tmap, 0)], 0.0)
+        scene.weights[key] = (W, Ms)
         return Ms
 
     def _factor_logp(self, info, infos, g, scene: _SceneCache) -> tuple[np.ndarray, int]:
