@@ -2,8 +2,10 @@
 
 The grammar (`grammar.pcfg`) is a PCFG over word classes; its lexical rules
 are generated here from the `Lexicon`, so a word a user adds to the lexicon is
-parsed without touching the grammar. Parsing uses nltk's chart parser (a
-packed chart, polynomial in the sentence length) and extracts the k most
+parsed without touching the grammar. Parsing uses nltk's left-corner chart
+algorithm, compiled over integers (chart.py: the same packed chart as nltk's
+LeftCornerChartParser, polynomial in the sentence length, without importing
+nltk), and extracts the k most
 probable derivations from it with an exact k-best search over the chart, so
 an ambiguous sentence ("go to the box near the table") never enumerates all
 its trees. Helper symbols of the grammar are flattened away: the result
@@ -19,11 +21,9 @@ import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import nltk
-from nltk.grammar import Nonterminal
-from nltk.parse.chart import LeafEdge
-
+from drake_dcg.language.chart import Chart, CompiledGrammar
 from drake_dcg.language.errors import (
     DistanceError,
     EmptyInstructionError,
@@ -40,6 +40,9 @@ from drake_dcg.language.normalize import NUMBER_TERMINAL, check_numbers, drop_co
 from drake_dcg.language.tokenize import tokenize
 from drake_dcg.lexicon import Lexicon, LexiconError, load_lexicon
 
+if TYPE_CHECKING:  # nltk is imported only where it is used (its package import takes most of a second)
+    import nltk
+
 __all__ = ["parse", "parse_scored", "tokenize", "load_grammar", "Grammar", "MAX_TOKENS"]
 
 MAX_TOKENS = 40
@@ -50,7 +53,7 @@ CHART_TIME_LIMIT = 5.0
 # Seconds the search for a "did you mean" sentence may take (at most 12 parses; the cap only
 # bounds pathological inputs, so the suggestion does not depend on the machine's load).
 NEARBY_TIME_LIMIT = 1.0
-_START = Nonterminal("S")
+_START = "S"
 
 
 # --------------------------------------------------------------------------- grammar
@@ -58,15 +61,33 @@ _START = Nonterminal("S")
 
 @dataclass(frozen=True)
 class Grammar:
-    """The PCFG for one lexicon, with what the tree conversion and k-best search need."""
+    """The PCFG for one lexicon, with what the tree conversion and k-best search need.
 
-    pcfg: nltk.PCFG
+    `chart` is the grammar compiled for the packed chart parser (chart.py, nltk's left-corner
+    algorithm over integers); `pcfg`, nltk's reading of the same text, is built on first use
+    (the diagnosis of an unparseable instruction, inspection, tests)."""
+
+    chart: CompiledGrammar
     tag_of: dict[str, str]  # pre-terminal symbol -> Penn tag
-    logprob: dict[tuple, float]  # (lhs, rhs) -> log P(rule)
-    parser: nltk.ChartParser
+    logprob: tuple[float, ...]  # production of `chart` -> log P(rule)
     text: str  # the full grammar, lexical rules included (for inspection)
 
-    def earley(self) -> nltk.parse.EarleyChartParser:
+    @functools.cached_property
+    def pcfg(self) -> "nltk.PCFG":
+        import nltk
+
+        return nltk.PCFG.fromstring(self.text)
+
+    @functools.cached_property
+    def parser(self) -> "nltk.ChartParser":
+        """nltk's own left-corner parser for this grammar (what `chart` compiles; for comparison)."""
+        import nltk
+
+        return nltk.parse.chart.LeftCornerChartParser(self.pcfg, max_time=CHART_TIME_LIMIT)
+
+    def earley(self) -> "nltk.parse.EarleyChartParser":
+        import nltk
+
         return nltk.parse.EarleyChartParser(self.pcfg)
 
 
@@ -196,13 +217,18 @@ def _structure_rules(lex: Lexicon, word_pre: dict[tuple[str, str], str],
     return rules
 
 
-def _normalised_text(rules: list[tuple[str, str, float]]) -> str:
+def _normalised(rules: list[tuple[str, str, float]]) -> tuple[list[tuple[str, str, float]], str]:
+    """The rules with their weights normalised per left-hand side, and the grammar text nltk reads.
+
+    Each probability is the number the text holds (nltk's reading of it), so the compiled
+    chart and nltk's PCFG agree to the last bit."""
     totals: dict[str, float] = {}
     for lhs, _, w in rules:
         totals[lhs] = totals.get(lhs, 0.0) + w
     # positional notation: nltk reads no exponent ("1e-05")
-    lines = [f"{lhs} -> {rhs} [{w / totals[lhs]:.17f}]" for lhs, rhs, w in rules]
-    return "\n".join(lines)
+    probs = [f"{w / totals[lhs]:.17f}" for lhs, _, w in rules]
+    text = "\n".join(f"{lhs} -> {rhs} [{p}]" for (lhs, rhs, _), p in zip(rules, probs))
+    return [(lhs, rhs, float(p)) for (lhs, rhs, _), p in zip(rules, probs)], text
 
 
 @functools.lru_cache(maxsize=1)
@@ -237,11 +263,10 @@ def load_grammar(lexicon: Lexicon | None = None) -> Grammar:
     if "S" not in defined:
         raise LexiconError(f"{', '.join(lex.sources)}: the lexicon has no verbs or prepositions, "
                            f"so no instruction can be parsed with it")
-    text = _normalised_text(rules)
-    pcfg = nltk.PCFG.fromstring(text)
-    logprob = {(p.lhs(), p.rhs()): math.log(p.prob()) for p in pcfg.productions()}
-    parser = nltk.parse.chart.LeftCornerChartParser(pcfg, max_time=CHART_TIME_LIMIT)
-    grammar = Grammar(pcfg=pcfg, tag_of=tag_of, logprob=logprob, parser=parser, text=text)
+    normalised, text = _normalised(rules)
+    compiled = CompiledGrammar(normalised, start=_START)
+    logprob = tuple(math.log(p) for p in compiled.prob)
+    grammar = Grammar(chart=compiled, tag_of=tag_of, logprob=logprob, text=text)
     with _CACHE_LOCK:
         if len(_CACHE) > 16:
             _CACHE.clear()
@@ -321,12 +346,14 @@ def _suggest(word: str, lex: Lexicon) -> str | None:
     meant = lex.spelling_suggestion(word)
     if meant is not None:
         return meant
+    from nltk.metrics.distance import edit_distance  # only for an unknown word: nltk loads slowly
+
     allowed = 1 if len(word) <= 5 else 2
     best: tuple[int, str] | None = None
     for cand in sorted(lex.all_words()):
         if abs(len(cand) - len(word)) > allowed or not cand.isalpha() or len(cand) < 2:
             continue
-        d = nltk.edit_distance(word, cand, transpositions=True)
+        d = edit_distance(word, cand, transpositions=True)
         if d <= allowed and (best is None or d < best[0]):
             best = (d, cand)
     return best[1] if best else None
@@ -387,44 +414,76 @@ def _prepare(instruction: str, lex: Lexicon) -> tuple[list[str], list[int]]:
 
 
 class _KBest:
-    """Exact k-best derivations over a packed nltk chart (each edge keeps its k best sub-derivations)."""
+    """Exact k-best derivations over a packed chart (each edge keeps its k best sub-derivations).
 
-    def __init__(self, chart, logprob: dict, k: int):
+    A derivation is (symbol, children), a leaf (word, position). Lists are kept best first and
+    ties in the order the chart found them (heapq.nlargest is stable), so the answer is the one
+    nltk's chart gave; a merge that cannot reorder anything (one side a single derivation) is
+    done without sorting."""
+
+    def __init__(self, chart: Chart, logprob: tuple[float, ...], k: int):
         self.chart, self.logprob, self.k = chart, logprob, k
-        self.memo: dict = {}
+        self.memo: dict[int, list[tuple[float, tuple]]] = {}
+        g = chart.grammar
+        self.names = g.names
 
-    def best(self, edge) -> list[tuple[float, tuple]]:
+    def best(self, edge: int) -> list[tuple[float, tuple]]:
         got = self.memo.get(edge)
         if got is not None:
             return got
-        if isinstance(edge, LeafEdge):
-            out = [(0.0, (edge.lhs(), edge.start()))]
+        chart, k = self.chart, self.k
+        p = chart.prod[edge]
+        if p < 0:
+            out = [(0.0, (chart.tokens[chart.start[edge]], chart.start[edge]))]
         else:
-            rule = self.logprob[(edge.lhs(), edge.rhs())]
+            rule = self.logprob[p]
             cands: list[tuple[float, tuple]] = []
-            for cpl in self.chart.child_pointer_lists(edge):
+            for cpl in chart.cpls[edge]:
                 combos: list[tuple[float, tuple]] = [(rule, ())]
                 for child in cpl:
                     sub = self.best(child)
-                    combos = heapq.nlargest(self.k, ((a + b, kids + (d,)) for a, kids in combos for b, d in sub),
-                                            key=lambda x: x[0])
+                    if len(combos) == 1:  # both lists are best first: the sums are too
+                        a, kids = combos[0]
+                        combos = [(a + b, kids + (d,)) for b, d in sub]
+                    elif len(sub) == 1:
+                        b, d = sub[0]
+                        combos = [(a + b, kids + (d,)) for a, kids in combos]
+                    else:
+                        combos = heapq.nlargest(k, ((a + b, kids + (d,)) for a, kids in combos for b, d in sub),
+                                                key=_first)
                 cands.extend(combos)
-            out = heapq.nlargest(self.k, ((lp, (edge.lhs(), kids)) for lp, kids in cands), key=lambda x: x[0])
+            name = self.names[chart.sym[edge]]
+            if len(chart.cpls[edge]) > 1:
+                cands = heapq.nlargest(k, cands, key=_first)
+            out = [(lp, (name, kids)) for lp, kids in cands]
         self.memo[edge] = out
         return out
 
 
-def _to_items(node, tag_of: dict[str, str], words: list[str], index: list[int]) -> list:
-    """Tokens and Phrases a derivation node contributes to its parent (helpers flattened)."""
+def _first(x: tuple) -> float:
+    return x[0]
+
+
+def _to_items(node, tag_of: dict[str, str], words: list[str], index: list[int], memo: dict | None = None) -> list:
+    """Tokens and Phrases a derivation node contributes to its parent (helpers flattened).
+
+    `memo` (id of a node -> its items, for nodes kept alive by the caller): the k best
+    derivations share most of their sub-derivations, each converted once (phrases are immutable)."""
+    if memo is not None:
+        got = memo.get(id(node))
+        if got is not None:
+            return got
     sym, kids = node
-    name = sym.symbol()
+    name = sym if isinstance(sym, str) else sym.symbol()  # a chart derivation, or one built from nltk's PCFG
     if name in tag_of:  # pre-terminal over one leaf
         _, pos = kids[0]
         return [Token(words[pos], tag_of[name], index[pos])]
     items: list = []
     for kid in kids:
-        items.extend(_to_items(kid, tag_of, words, index))
+        items.extend(_to_items(kid, tag_of, words, index, memo))
     if name.startswith("_"):
+        if memo is not None:
+            memo[id(node)] = items
         return items
     label = name.split("_", 1)[0]
     if label not in PHRASE_LABELS:
@@ -438,7 +497,10 @@ def _to_items(node, tag_of: dict[str, str], words: list[str], index: list[int]) 
             order.append(("c", len(children)))
             children.append(it)
     default = tuple([("t", i) for i in range(len(tokens))] + [("c", i) for i in range(len(children))])
-    return [Phrase(label, tuple(tokens), tuple(children), () if tuple(order) == default else tuple(order))]
+    out = [Phrase(label, tuple(tokens), tuple(children), () if tuple(order) == default else tuple(order))]
+    if memo is not None:
+        memo[id(node)] = out
+    return out
 
 
 # --------------------------------------------------------------------------- diagnosis
@@ -455,11 +517,14 @@ def _diagnose(terminals: list[str], index: list[int], grammar: Grammar,
     words = list(shown) if shown is not None else terminals
     text = _shown(words)
     try:
+        from nltk.grammar import Nonterminal  # only to explain a failure: nltk loads slowly
+        from nltk.parse.chart import LeafEdge
+
         chart = grammar.earley().chart_parse(terminals)
         reach = max((e.end() for e in chart.edges() if not isinstance(e, LeafEdge) and e.length() > 0),
                     default=0)
         complete = [e.end() for e in chart.edges()
-                    if e.start() == 0 and e.is_complete() and e.lhs() == _START]
+                    if e.start() == 0 and e.is_complete() and e.lhs() == Nonterminal(_START)]
     except TimeoutError:
         return UnparseableError(f'"{text}" is not an instruction the grammar accepts (diagnosis timed out)')
     prefix = _shown(words[:max(complete)]) if complete else ""
@@ -631,8 +696,7 @@ def _nearby(terminals: list[str], words: list[str], at: int, expected: frozenset
 
 def _accepts(grammar: Grammar, terminals: list[str]) -> bool:
     """Whether the grammar parses `terminals` as a whole instruction (the parser's own chart)."""
-    chart = grammar.parser.chart_parse(terminals)
-    return any(True for _ in chart.select(start=0, end=len(terminals), lhs=_START, is_complete=True))
+    return bool(Chart(grammar.chart, terminals, max_time=CHART_TIME_LIMIT).roots(_START))
 
 
 def _usage_hint(word: str, lex: Lexicon | None, before_failure: bool = False) -> str:
@@ -662,11 +726,11 @@ def parse_scored(instruction: str, k: int = 5, lexicon: Lexicon | None = None) -
     grammar = load_grammar(lex)
     terminals = [NUMBER_TERMINAL if is_number(t) else t for t in words]  # numbers: one open-class terminal
     try:
-        chart = grammar.parser.chart_parse(terminals)
+        chart = Chart(grammar.chart, terminals, max_time=CHART_TIME_LIMIT)
     except TimeoutError:
         raise UnparseableError(f'"{" ".join(words)}" is too ambiguous to parse within '
                                f'{CHART_TIME_LIMIT:.0f} s: split it into shorter instructions') from None
-    roots = list(chart.select(start=0, end=len(words), lhs=_START, is_complete=True))
+    roots = chart.roots(_START)
     if not roots:
         raise _diagnose(terminals, index, grammar, shown=words, lex=lex)
     # Helper symbols can map different derivations to one tree: search a little deeper, keep distinct trees.
@@ -675,8 +739,9 @@ def parse_scored(instruction: str, k: int = 5, lexicon: Lexicon | None = None) -
     out: list[tuple[Phrase, float]] = []
     seen: set[str] = set()
     carrying = None
+    converted: dict[int, list] = {}  # the derivations keep every node alive while it is used
     for lp, node in derivations:
-        (phrase,) = _to_items(node, grammar.tag_of, words, index)
+        (phrase,) = _to_items(node, grammar.tag_of, words, index, converted)
         key = phrase.bracketed()
         refused = carrying_request(phrase, lex)  # a put verb with a scene object: carrying (scope.py)
         if refused is not None:
