@@ -113,3 +113,28 @@ def test_a_user_lexicon_adds_spellings_and_a_bad_entry_is_refused(tmp_path):
     bad.write_text("format_version: 1\nspellings: {gr8: [good]}\n", encoding="utf-8")
     with pytest.raises(LexiconError, match="spellings"):
         load_lexicon(extra=[bad])
+
+
+@pytest.mark.parametrize("instruction, phrase", [
+    ("put the ball in the box", "put the ball"),                   # the grammar cannot take the place words
+    ("could you put the red box up on the table", "put the red box"),
+    ("place the bottle on the table", "place the bottle"),
+])
+def test_putting_an_object_somewhere_is_carrying_whatever_the_place_words(instruction, phrase):
+    from drake_dcg.language.errors import OutOfScopeError
+
+    with pytest.raises(OutOfScopeError) as e:
+        parse(instruction)
+    assert (e.value.phrase, e.value.what) == (phrase, "picking up or carrying objects")
+
+
+@pytest.mark.parametrize("instruction, phrase", [
+    ("drive to the far side of the red box", "far side"),
+    ("go to the other side of the table", "other side"),
+])
+def test_a_side_seen_from_the_robot_is_named_with_the_frame_to_use(instruction, phrase):
+    from drake_dcg.language.errors import OutOfScopeError
+
+    with pytest.raises(OutOfScopeError) as e:
+        parse(instruction)
+    assert e.value.phrase == phrase and "own frame" in str(e.value)

@@ -332,6 +332,9 @@ out_of_scope:
     say: name one place next to one object (e.g. "go near the red box", "go to the left of the table" or "go behind the chair")
     phrases: [between, in between, along, across, through, under, underneath, beneath, below, above,
               past, beyond, inside, on top of]
+  - what: a side of an object as seen from the robot
+    say: name the side in the object's own frame (e.g. "behind the table" or "to the left of the table"; drake-dcg scene gives each object's yaw), or a place relative to you ("the chair on your left")
+    phrases: [far side, near side, other side, opposite side, far end, near end, as seen from, as you see it, from where you are]
   - what: a manner, speed or repetition of the motion
     say: leave it out, the robot plans its own speed and path, and give each goal once (e.g. "go to the red box")
     phrases: [quickly, slowly, fast, carefully, gently, lightly, twice, again]

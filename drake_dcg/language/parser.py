@@ -33,7 +33,7 @@ from drake_dcg.language.errors import (
     UnparseableError,
 )
 from drake_dcg.language.phrase import Phrase, Token
-from drake_dcg.language.scope import carrying_request
+from drake_dcg.language.scope import carrying_in_words, carrying_request
 from drake_dcg.language.bearing import lexical_rules as bearing_rules
 from drake_dcg.language.distance import lexical_rules as distance_rules
 from drake_dcg.language.normalize import NUMBER_TERMINAL, check_numbers, drop_courtesy, is_number, read_numbers
@@ -731,8 +731,8 @@ def parse_scored(instruction: str, k: int = 5, lexicon: Lexicon | None = None) -
         raise UnparseableError(f'"{" ".join(words)}" is too ambiguous to parse within '
                                f'{CHART_TIME_LIMIT:.0f} s: split it into shorter instructions') from None
     roots = chart.roots(_START)
-    if not roots:
-        raise _diagnose(terminals, index, grammar, shown=words, lex=lex)
+    if not roots:  # a put verb with an object: carrying, whatever the place words (scope.py)
+        raise carrying_in_words(words, index, lex) or _diagnose(terminals, index, grammar, shown=words, lex=lex)
     # Helper symbols can map different derivations to one tree: search a little deeper, keep distinct trees.
     search = _KBest(chart, grammar.logprob, k + 2)
     derivations = heapq.nlargest(k + 2, (d for r in roots for d in search.best(r)), key=lambda x: x[0])

@@ -51,7 +51,7 @@ def carrying_request(tree: Phrase, lex: Lexicon) -> OutOfScopeError | None:
         if verb.word in put:
             rule = _carrying_rule(lex)
             say = rule.say if rule else 'ask to reach or touch it instead (e.g. "touch the box")'
-            return OutOfScopeError(f"{verb.word} {nps[0].text()}", verb.index, CARRYING, say)
+            return OutOfScopeError(f"{verb.word} {_head_np(nps[0]).text()}", verb.index, CARRYING, say)
         obj = _head_np(nps[0]).text()
         return OutOfScopeError(f"{verb.word} {obj}", verb.index, MOVING_OBJECTS,
                                f'the robot only moves itself; to move it there, name a place '
@@ -64,3 +64,24 @@ def _head_np(np: Phrase) -> Phrase:
     while np.children and np.children[0].label == "NP":
         np = np.children[0]
     return np
+
+
+def carrying_in_words(words: list[str], index: list[int], lex: Lexicon) -> OutOfScopeError | None:
+    """A put verb followed by an object's noun phrase in a sentence the grammar cannot take ("put
+    the ball in the box", "put the red box up on the table"): carrying, said as such rather than as
+    a grammar error, since no rewording of the place would make it a request the robot can do."""
+    put = set(lex.verbs("put"))
+    parts = set(lex.robot_parts())
+    describing = set(lex.colors) | set(lex.size_adjectives()) | {"the", "a", "an", "this", "that"}
+    for i, word in enumerate(words):
+        if word not in put:
+            continue
+        j = i + 1
+        while j < len(words) and words[j] in describing:
+            j += 1
+        if j == i + 1 or j >= len(words) or words[j] in parts or lex.type_of_noun(words[j]) is None:
+            continue
+        rule = _carrying_rule(lex)
+        say = rule.say if rule else 'ask to reach or touch it instead (e.g. "touch the box")'
+        return OutOfScopeError(" ".join(words[i:j + 1]), index[i], CARRYING, say)
+    return None
