@@ -88,8 +88,9 @@ def fmt_c(t):
 def fmt_sets(sets, drop_implicit=True):
     parts = []
     for s in sets:
-        explicit = sorted(t for t in s if not (t[0] == "contact" and t[1] == "robot"
-                                                and t[3] == "path" and t[4] == "inverted"))
+        explicit = sorted((t for t in s if not (t[0] == "contact" and t[1] == "robot"
+                                                 and t[3] == "path" and t[4] == "inverted")),
+                          key=lambda t: tuple(-1 if x is None else x for x in t))  # distance, stage may be None
         implicit = sorted(t[2] for t in s if t not in explicit)
         parts.append("{" + ", ".join(fmt_c(t) for t in explicit)
                      + (f" +implicit{implicit}" if not drop_implicit else f" +{len(implicit)} implicit")

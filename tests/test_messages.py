@@ -39,6 +39,9 @@ def refused(capsys, instruction: str, scene: str = "default") -> str:
     ("go to the other chair", "living", ['"other" names no object by itself']),
     # never a deletion of a describing word or noun (it would change what is meant)
     ("go to the first box", "default", ['"first" orders goals']),
+    # a margin said with "by" (blind probe 6): the hint for the word before the failure
+    ("go to the red box while keeping clear of the chair by 0.8 m", "default",
+     ['"by" names a place next to an object', 'said with "from"']),
     # distances
     ("go 30 m from the barrel", "yard", ["outside the distances", "give a distance in that range"]),
     ("go 2 from the barrel", "yard", ['"2 m"']),
@@ -138,3 +141,18 @@ def test_a_side_seen_from_the_robot_is_named_with_the_frame_to_use(instruction, 
     with pytest.raises(OutOfScopeError) as e:
         parse(instruction)
     assert e.value.phrase == phrase and "own frame" in str(e.value)
+
+
+@pytest.mark.parametrize("instruction, phrase, instead", [
+    # grounded, the negation and the bound read against each other: a wrong answer (blind probe 6)
+    ("reach the bottle with your gripper but don't get closer than 40cm to the fridge", "don't",
+     '"stay at least 40 cm from the fridge"'),
+    ("never go within 1 m of the fridge", "never", '"stay at least 1 m from the fridge"'),
+])
+def test_a_negated_distance_is_refused_with_the_distance_to_keep(instruction, phrase, instead):
+    from drake_dcg.language.errors import OutOfScopeError
+
+    with pytest.raises(OutOfScopeError) as e:
+        parse(instruction)
+    assert (e.value.phrase, e.value.what) == (phrase, "negated commands") and instead in str(e.value)
+    assert parse("go to the sink but don't go near the fridge")  # a negated place stays in scope (SPEC 8.4)

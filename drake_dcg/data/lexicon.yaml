@@ -557,6 +557,7 @@ usage_hints:
   right: {next_word: '"right" is a side of an object ("to the right of the chair") or of the robot ("the chair on your right"), as in "the right chair"'}
   front: {next_word: '"front" is a side of an object ("in front of the chair"); for an object ahead of the robot say "the chair in front of you"'}
   back: {next_word: '"back" is a side of an object ("the back of the chair"); for an object behind the robot say "the chair behind you"'}
+  by: {next_word: '"by" names a place next to an object ("by the table"), not a margin; a distance to keep is said with "from", e.g. "while keeping at least 0.8 m from the crate"'}
   far: '"far" takes "from" ("go far from the cone"); for the one farthest from the robot say "the farthest cone"'
   other: '"other" names no object by itself: describe the one you mean (e.g. "the red chair" or "the chair on your right")'
   first: '"first" orders goals ("first go to the sink, then face the fridge"); to pick an object, describe it (e.g. "the closest box")'

@@ -19,6 +19,7 @@ from drake_dcg.lexicon import Lexicon
 
 CARRYING = "picking up or carrying objects"
 MOVING_OBJECTS = "moving or stopping objects"
+NEGATED = "negated commands"
 
 
 def _carrying_rule(lex: Lexicon):
@@ -41,6 +42,9 @@ def carrying_request(tree: Phrase, lex: Lexicon) -> OutOfScopeError | None:
     for vp in tree.walk():
         if vp.label != "VP":
             continue
+        negated = negated_distance(vp)
+        if negated is not None:
+            return negated
         verb = next((t for t in vp.tokens if t.tag == "VB"), None)
         if verb is None or verb.word not in put | go:
             continue
@@ -57,6 +61,22 @@ def carrying_request(tree: Phrase, lex: Lexicon) -> OutOfScopeError | None:
                                f'the robot only moves itself; to move it there, name a place '
                                f'(e.g. "{verb.word} next to {obj}")')
     return None
+
+
+def negated_distance(vp: Phrase) -> OutOfScopeError | None:
+    """A negated verb with a stated distance ("don't get closer than 40 cm to the fridge", "never go
+    within 1 m of X"): SPEC 8.4 lists the negated places without distances, and "other negations
+    exit 2". Grounded, the negation and the bound read against each other (a wrong answer), so
+    the user hears the one way to say it."""
+    neg = [t for t in vp.tokens if t.tag in ("MD", "RB") and t.word in ("do", "n't", "not", "never")]
+    place = next((c for c in vp.children if c.label == "PP" and any(t.tag == "CD" for t in c.tokens)), None)
+    if not neg or place is None:
+        return None
+    number = " ".join(t.word for t in place.tokens if t.tag in ("CD", "NN"))
+    obj = place.children[0].text() if place.children else "it"
+    phrase = "don't" if [t.word for t in neg[:2]] == ["do", "n't"] else " ".join(t.word for t in neg)
+    return OutOfScopeError(phrase, neg[0].index, NEGATED,
+                           f'say the distance to keep instead (e.g. "stay at least {number} from {obj}")')
 
 
 def _head_np(np: Phrase) -> Phrase:
