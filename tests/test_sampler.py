@@ -66,3 +66,11 @@ def test_bad_parameters():
     with pytest.raises(SamplerError, match="seed"):
         sample_scene("abc", 2)
     assert sample_scene(0, 0).objects == ()
+
+
+@pytest.mark.parametrize("seed", [1109, 1777, 1839, 1859])
+def test_a_pose_rounded_to_the_centimetre_never_pushes_a_footprint_out_of_the_workspace(seed):
+    """These seeds drew a bottle so near the edge that rounding its pose put a corner outside, and
+    the scene rules refused the sampled scene (corpus B seed 3 stopped on one)."""
+    scene = sample_scene(seed, 12, workspace=[-2.5, 2.5, -2.5, 2.5], types=["bottle"], gap=0.05)
+    assert len(scene.objects) == 12
