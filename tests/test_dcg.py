@@ -248,3 +248,30 @@ def test_loaded_model_understands_words_added_to_the_lexicon_later(model, tmp_pa
     loaded = load_model(folder, lexicon=load_lexicon([extra]))
     g = loaded.ground("scoot to the red tote", WORLD)
     assert set(g.explicit) == {prox("red_box")}
+
+
+def test_a_reading_that_drops_the_side_its_place_names_loses():
+    """blind probe 5: a verb phrase of a shape no example showed kept the proximity and dropped
+    the half-plane of "in front of X" (exit 0, another goal); such a reading now loses."""
+    from types import SimpleNamespace as NS
+
+    from drake_dcg.inference.dcg import DCG
+    from drake_dcg.inference.errors import LostPlaceError
+    from drake_dcg.symbols import Constraint, Region
+
+    near = Constraint("proximity", "base", "counter", "terminal", "active")
+    side = Constraint("half_plane_x", "base", "counter", "terminal", "active")
+    space = NS(regions=[Region("front", "counter"), Region("near", "counter")],
+               constraint=lambda var, v: (near, side)[var])
+    vp = NS(kind="VP", index=0, children=(1, 2), text="stand in front of the counter 1 m from it",
+            phrase=NS(tokens=()))
+    pp_side = NS(kind="PP", index=1, children=(), text="in front of the counter")
+    pp_dist = NS(kind="PP", index=2, children=(), text="1 m from it")
+    infos = [vp, pp_side, pp_dist]
+    with pytest.raises(LostPlaceError) as e:
+        DCG._check_places(infos, {0: {(0, 1)}, 1: {0}, 2: {1}}, space)
+    assert "in front of the counter" in str(e.value)
+    DCG._check_places(infos, {0: {(0, 1), (1, 1)}, 1: {0}, 2: {1}}, space)  # the side kept: no complaint
+    negated = NS(kind="VP", index=0, children=(1,), text="don't go in front of it",
+                 phrase=NS(tokens=(NS(word="n't"),)))
+    DCG._check_places([negated, pp_side], {0: set(), 1: {0}}, space)

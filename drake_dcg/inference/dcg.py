@@ -36,7 +36,7 @@ from drake_dcg import features as F
 from drake_dcg.factors import (LogLinearModel, ModelFormatError, digest_json, load_folder, package_versions,
                                save_folder)
 from drake_dcg.inference.errors import (AmbiguousReferenceError, ExampleFormatError, GroundingError,
-                                        NoGoalError, NoReferentError, NotFittedError)
+                                        LostPlaceError, NoGoalError, NoReferentError, NotFittedError)
 from drake_dcg.inference import pruning
 from drake_dcg.inference.examples import Example, phrase_from_bracketed
 from drake_dcg.inference.model_check import check_saved_model
@@ -478,6 +478,27 @@ class DCG:
                 raise AmbiguousReferenceError(
                     f"'{info.text}' fits several objects: {', '.join(names)}; say which one", info.text, names)
 
+    @staticmethod
+    def _check_places(infos, g, space: SymbolSpace) -> None:
+        """Each side a verb phrase's own place phrase names ("in front of X") is one of its
+        constraints (SPEC 5: a half-plane of X). The DCG grounds every phrase on its own, so a
+        verb phrase of a shape no example showed can keep the proximity and drop the side, a
+        different goal with exit 0 (the worst defect); such a reading loses (LostPlaceError)."""
+        for info in infos:
+            if info.kind != "VP" or any(t.word in ("n't", "not", "never") for t in info.phrase.tokens):
+                continue
+            sides = {(c.relation, c.child) for c in (space.constraint(var, v) for var, v in (g[info.index] or ()))
+                     if c.relation.startswith("half_plane")}
+            for k in info.children:
+                kid = infos[k]
+                if kid.kind != "PP":
+                    continue
+                for r in sorted(g[k] or ()):
+                    reg = space.regions[r]
+                    want = "half_plane_y" if reg.relation in ("left", "right") else "half_plane_x"
+                    if reg.relation in ("left", "right", "front", "back") and (want, reg.child) not in sides:
+                        raise LostPlaceError(kid.text, info.text)
+
     def _check_goal(self, instruction, infos, g, cache, evals, space: SymbolSpace) -> None:
         """SPEC 8.4: a reading with no explicit constraint (only implicit collision ones) is not a
         goal; it raises NoGoalError with the model's uncertain readings, so a parse that does
@@ -507,6 +528,7 @@ class DCG:
         t0 = time.perf_counter()
         best = None
         first_error: GroundingError | None = None
+        lost: LostPlaceError | None = None
         lexicon = self._lexicon()
         for tree, parse_lp in parses[: max(1, self.k_parses)]:
             tree = split_conjoined_places(tree)
@@ -515,16 +537,20 @@ class DCG:
             score += parse_lp
             try:
                 self._check_references(infos, g, scene.space)
+                self._check_places(infos, g, scene.space)
                 self._check_goal(instruction, infos, g, cache, evals, scene.space)
+            except LostPlaceError as e:  # said first: the reading that grounded all but one place
+                lost = lost or e
+                continue
             except GroundingError as e:
                 first_error = first_error or e
                 continue
             if best is None or score > best[0] + 1e-9:
                 best = (score, g, infos, cache, evals, tree, scene)
         if best is None:
-            if first_error is None:
+            if first_error is None and lost is None:
                 raise GroundingError(f"no parse of '{instruction}' to ground")
-            raise first_error
+            raise lost or first_error
         score, g, infos, cache, evals, tree, scene = best
         return self._result(instruction, scene, score, g, infos, cache, evals, tree, parse_ms, t0, len(parses))
 

@@ -55,6 +55,18 @@ class NoGoalError(GroundingError):
         super().__init__(msg, instruction)
 
 
+class LostPlaceError(GroundingError):
+    """A reading whose verb phrase drops a side its own place phrase names ("stand in front of
+    the counter, ..." grounded without the half-plane): exiting 0 with it would mean something
+    else than what was said, so the reading loses; with no other reading the user hears which
+    place was not understood and how to say it alone."""
+
+    def __init__(self, place: str, verb_phrase: str):
+        self.verb_phrase = verb_phrase
+        super().__init__(f"'{place}' was not understood together with the other words of its goal: say the "
+                         f"place on its own (e.g. \"go {place}\") and the rest as another goal, or rephrase", place)
+
+
 def _reading(u: dict) -> str:
     v = u["variable"]
     probs = ", ".join(f"{k} {p:.2f}" for k, p in sorted(u["values"].items(), key=lambda kv: -kv[1]))
