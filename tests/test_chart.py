@@ -92,7 +92,12 @@ def _sentences():
         except RecursionError:
             continue
         if 8 <= len(words) <= MAX_TOKENS:
-            out.append(" ".join("20" if w == "#num" else w for w in words))
+            sentence = " ".join("20" if w == "#num" else w for w in words)
+            try:  # only what reaches the chart: scope and distance rules refuse some before parsing
+                _prepare(sentence, LEX)
+            except ValueError:
+                continue
+            out.append(sentence)
     return out
 
 
@@ -101,10 +106,7 @@ CASES = _sentences()
 
 @pytest.mark.parametrize("sentence", CASES)
 def test_live_edges_and_their_child_pointer_lists_are_nltks(sentence):
-    try:
-        terminals = _terminals(sentence)
-    except ValueError:
-        pytest.skip("refused before parsing (scope, distance)")
+    terminals = _terminals(sentence)
     grammar = load_grammar(LEX)
     theirs = _nltk_chart(grammar, terminals)
     ours = Chart(grammar.chart, terminals)
@@ -156,10 +158,7 @@ def _nltk_kbest(chart, grammar, k):
 
 @pytest.mark.parametrize("sentence", CASES[:20])
 def test_k_best_over_our_chart_is_k_best_over_nltks(sentence):
-    try:
-        words, index = _prepare(sentence, LEX)
-    except ValueError:
-        pytest.skip("refused before parsing (scope, distance)")
+    words, index = _prepare(sentence, LEX)
     terminals = [NUMBER_TERMINAL if is_number(t) else t for t in words]
     grammar = load_grammar(LEX)
     theirs = _nltk_chart(grammar, terminals)

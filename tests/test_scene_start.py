@@ -58,7 +58,6 @@ def test_the_arm_check_follows_the_robot_yaw():
 def test_the_start_parts_cover_every_collision_geometry_of_the_robots():
     """ROBOT_START_PARTS against the plant: each geometry's bounding box at the start posture
     lies in a part whose lowest point is at or below the geometry's."""
-    pytest.importorskip("pydrake")
     import numpy as np
     from pydrake.geometry import Box, Cylinder, Role, Sphere
 
@@ -92,7 +91,6 @@ def test_the_start_parts_cover_every_collision_geometry_of_the_robots():
 
 
 def test_the_constants_match_the_planner():
-    pytest.importorskip("pydrake")
     from drake_dcg.planning.relations import Margins, base_workspace
     from drake_dcg.scene.build import GROUND_NAME
 
