@@ -70,6 +70,9 @@ FAMILIES = [
      Alt([[P("yellow_chair"), HY("yellow_chair", "active")], [P("yellow_chair"), HY("yellow_chair", "inverted")]])),
     ("default", "go to the red box or the blue crate and touch it",
      Alt([[P("red_box"), T("red_box")], [P("blue_crate"), T("blue_crate")]])),
+    # "the one" with a place and no describing word takes the noun before it (blind probe 6)
+    ("living", "touch any chair except the one on your left", [T("white_chair_2")]),
+    ("default", "go to the blue crate, then the one on your right", [P("blue_crate", stage=1), P("green_box", stage=2)]),
     # 8. a negated touch after the stages adds nothing; a negated place there holds in every stage
     ("living", "go to the couch, then the table, and don't hit either white chair",
      [P("blue_couch", stage=1), P("black_table", stage=2)]),

@@ -551,7 +551,7 @@ usage_hints:
   whichever: '"whichever" only ends a choice ("touch the red box or the blue crate, whichever"); to pick one object by a property, name the property, e.g. "touch the closest box"'
   here: '"here" and "there" name no place the robot knows; name an object instead, e.g. "go to the red box"'
   there: '"here" and "there" name no place the robot knows; name an object instead, e.g. "go to the red box"'
-  one: 'to let the robot choose, say "any box" or "a box"; "one" follows describing words ("the red one")'
+  one: 'to let the robot choose, say "any box" or "a box"; "one" follows describing words or comes before a place ("the red one", "the one on your left")'
   "'s": 'a side of an object is said with "of", e.g. "go to the left of the red box"'
   left: {next_word: '"left" is a side of an object ("to the left of the chair") or of the robot ("the chair on your left"), as in "the left chair"'}
   right: {next_word: '"right" is a side of an object ("to the right of the chair") or of the robot ("the chair on your right"), as in "the right chair"'}
