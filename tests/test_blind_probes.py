@@ -25,7 +25,7 @@ def _scorer():
 
 # Share right by SPEC each set must keep, a little under what the product reaches now (first
 # sight: blind1 61 % at the start of round 2; blind2 87.1 %, blind3 96.7 %, blind4 93.8 %,
-# blind5 96.9 %, blind6 93.3 %; now 98.3-100 %; docs/results.md): a floor, so nothing regresses.
+# blind5 96.9 %, blind6 93.3 %; now 98.8-100 %; docs/results.md): a floor, so nothing regresses.
 FLOORS = {"blind1.jsonl": 0.97, "blind2.jsonl": 0.97, "blind3.jsonl": 0.97, "blind4.jsonl": 0.96,
           "blind5.jsonl": 0.96, "blind6.jsonl": 0.96}
 
