@@ -134,6 +134,7 @@ class PhraseInfo:
     relation: str | None = None
     # VP
     meaning: str | None = None
+    negated: bool = False  # "don't go near X" (the lexicon's negation particles among its words)
     sbar: str | None = None  # while | without | None
     bearing: str | None = None  # PP: robot-relative sector ("on your right" -> right, SPEC 8.4)
     lm_superlative: str | None = None  # PP: "nearest the table" -> min, "farthest from" -> max
@@ -351,6 +352,7 @@ def _language(info: PhraseInfo, infos: list[PhraseInfo], classes: WordClasses) -
         s = info.sbar or "none"
         has_obj = any(k.kind == "NP" for k in kids)
         if set(words) & set(classes.lexicon.function_words("negation_particles")):  # SPEC 8.4 negated places
+            info.negated = True
             lang += ["neg", f"v={v}&neg"]
         lang += [f"v={v}", f"sbar={s}", f"v={v}&sbar={s}", f"v={v}&obj={has_obj}"]
         for k in kids:  # "put your hand on X" touches where "near X" does not: the verb reads the word

@@ -45,6 +45,13 @@ def rect_corners(pose, size_xy) -> np.ndarray:
     return local @ rotation(pose[2]).T + np.array(pose[:2])
 
 
+def corners_outside(corners, bounds) -> bool:
+    """Whether any of `corners` (rect_corners) lies outside the box [x0, x1] x [y0, y1]."""
+    x0, x1, y0, y1 = bounds
+    return bool(corners[:, 0].min() < x0 or corners[:, 0].max() > x1
+                or corners[:, 1].min() < y0 or corners[:, 1].max() > y1)
+
+
 def rects_overlap(pose_a, size_a, pose_b, size_b, margin: float = 0.0) -> bool:
     """Separating-axis test for two oriented rectangles (margin grows both)."""
     ca = rect_corners(pose_a, (size_a[0] + 2 * margin, size_a[1] + 2 * margin))

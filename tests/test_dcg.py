@@ -263,8 +263,7 @@ def test_a_reading_that_drops_the_side_its_place_names_loses():
     side = Constraint("half_plane_x", "base", "counter", "terminal", "active")
     space = NS(regions=[Region("front", "counter"), Region("near", "counter")],
                constraint=lambda var, v: (near, side)[var])
-    vp = NS(kind="VP", index=0, children=(1, 2), text="stand in front of the counter 1 m from it",
-            phrase=NS(tokens=()))
+    vp = NS(kind="VP", index=0, children=(1, 2), text="stand in front of the counter 1 m from it", negated=False)
     pp_side = NS(kind="PP", index=1, children=(), text="in front of the counter")
     pp_dist = NS(kind="PP", index=2, children=(), text="1 m from it")
     infos = [vp, pp_side, pp_dist]
@@ -272,6 +271,5 @@ def test_a_reading_that_drops_the_side_its_place_names_loses():
         DCG._check_places(infos, {0: {(0, 1)}, 1: {0}, 2: {1}}, space)
     assert "in front of the counter" in str(e.value)
     DCG._check_places(infos, {0: {(0, 1), (1, 1)}, 1: {0}, 2: {1}}, space)  # the side kept: no complaint
-    negated = NS(kind="VP", index=0, children=(1,), text="don't go in front of it",
-                 phrase=NS(tokens=(NS(word="n't"),)))
+    negated = NS(kind="VP", index=0, children=(1,), text="don't go in front of it", negated=True)
     DCG._check_places([negated, pp_side], {0: set(), 1: {0}}, space)

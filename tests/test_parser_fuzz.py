@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from drake_dcg.language.errors import InstructionError, OutOfScopeError, TooLongError
 from drake_dcg.language.parser import MAX_TOKENS, _to_items, load_grammar, parse
 from drake_dcg.language.phrase import Phrase
-from drake_dcg.language.scope import carrying_request
+from drake_dcg.language.scope import out_of_scope_reading
 from drake_dcg.lexicon import load_lexicon
 
 LEX = load_lexicon()
@@ -116,5 +116,5 @@ def test_every_sentence_of_the_grammar_parses_back_to_its_tree(seed):
         # ... and "turn near the box": turning without a landmark
         assert LEX.verb_base(e.phrase.split()[0]) in ("turn", "face", "look", "wait", "stop"), (words, e.phrase)
         return
-    if len(trees) < 50 and carrying_request(tree, LEX) is None:  # scope.py drops the readings that move objects
+    if len(trees) < 50 and out_of_scope_reading(tree, LEX) is None:  # scope.py drops the readings that move objects
         assert tree.bracketed() in [t.bracketed() for t in trees]

@@ -485,7 +485,7 @@ class DCG:
         verb phrase of a shape no example showed can keep the proximity and drop the side, a
         different goal with exit 0 (the worst defect); such a reading loses (LostPlaceError)."""
         for info in infos:
-            if info.kind != "VP" or any(t.word in ("n't", "not", "never") for t in info.phrase.tokens):
+            if info.kind != "VP" or info.negated:
                 continue
             sides = {(c.relation, c.child) for c in (space.constraint(var, v) for var, v in (g[info.index] or ()))
                      if c.relation.startswith("half_plane")}

@@ -33,7 +33,7 @@ from drake_dcg.language.errors import (
     UnparseableError,
 )
 from drake_dcg.language.phrase import Phrase, Token
-from drake_dcg.language.scope import carrying_in_words, carrying_request
+from drake_dcg.language.scope import carrying_in_words, out_of_scope_reading
 from drake_dcg.language.bearing import lexical_rules as bearing_rules
 from drake_dcg.language.distance import lexical_rules as distance_rules
 from drake_dcg.language.normalize import NUMBER_TERMINAL, check_numbers, drop_courtesy, is_number, read_numbers
@@ -738,22 +738,22 @@ def parse_scored(instruction: str, k: int = 5, lexicon: Lexicon | None = None) -
     derivations = heapq.nlargest(k + 2, (d for r in roots for d in search.best(r)), key=lambda x: x[0])
     out: list[tuple[Phrase, float]] = []
     seen: set[str] = set()
-    carrying = None
+    refusal = None
     converted: dict[int, list] = {}  # the derivations keep every node alive while it is used
     for lp, node in derivations:
         (phrase,) = _to_items(node, grammar.tag_of, words, index, converted)
         key = phrase.bracketed()
-        refused = carrying_request(phrase, lex)  # a put verb with a scene object: carrying (scope.py)
+        refused = out_of_scope_reading(phrase, lex)  # carrying, moving an object, a negated distance (scope.py)
         if refused is not None:
-            carrying = carrying or refused
+            refusal = refusal or refused
             continue
         if key not in seen:
             seen.add(key)
             out.append((phrase, lp))
         if len(out) == k:
             break
-    if not out and carrying is not None:
-        raise carrying
+    if not out and refusal is not None:
+        raise refusal
     return out
 
 

@@ -9,7 +9,8 @@ puts out of scope: the user hears that, not a do-nothing grounding.
 A go verb (go, drive, roll, get, stop, wait ...) takes a place, never an object of its own:
 "roll the barrel", "get the box" ask to move an object, "stop the crate" to stop one. Read
 as "roll to the barrel" they would exit 0 with a goal the user did not give (the worst
-defect), so they are refused with the words to type instead.
+defect), so they are refused with the words to type instead; so is a negated distance
+("don't get closer than 40 cm to X"), whose negation and bound read against each other.
 """
 from __future__ import annotations
 
@@ -29,7 +30,7 @@ def _carrying_rule(lex: Lexicon):
     return None
 
 
-def carrying_request(tree: Phrase, lex: Lexicon) -> OutOfScopeError | None:
+def out_of_scope_reading(tree: Phrase, lex: Lexicon) -> OutOfScopeError | None:
     """The first VP of `tree` that asks to move an object rather than the robot, None if none.
 
     A put verb whose object is a scene object and which names no robot part carries it; a go
@@ -42,7 +43,7 @@ def carrying_request(tree: Phrase, lex: Lexicon) -> OutOfScopeError | None:
     for vp in tree.walk():
         if vp.label != "VP":
             continue
-        negated = negated_distance(vp)
+        negated = negated_distance(vp, lex)
         if negated is not None:
             return negated
         verb = next((t for t in vp.tokens if t.tag == "VB"), None)
@@ -63,18 +64,20 @@ def carrying_request(tree: Phrase, lex: Lexicon) -> OutOfScopeError | None:
     return None
 
 
-def negated_distance(vp: Phrase) -> OutOfScopeError | None:
+def negated_distance(vp: Phrase, lex: Lexicon) -> OutOfScopeError | None:
     """A negated verb with a stated distance ("don't get closer than 40 cm to the fridge", "never go
     within 1 m of X"): SPEC 8.4 lists the negated places without distances, and "other negations
     exit 2". Grounded, the negation and the bound read against each other (a wrong answer), so
     the user hears the one way to say it."""
-    neg = [t for t in vp.tokens if t.tag in ("MD", "RB") and t.word in ("do", "n't", "not", "never")]
+    particles = set(lex.function_words("negation_particles"))
+    negation = particles | set(lex.function_words("negation_auxiliaries"))
+    neg = [t for t in vp.tokens if t.word in negation]
     place = next((c for c in vp.children if c.label == "PP" and any(t.tag == "CD" for t in c.tokens)), None)
-    if not neg or place is None:
+    if not any(t.word in particles for t in neg) or place is None:
         return None
     number = " ".join(t.word for t in place.tokens if t.tag in ("CD", "NN"))
     obj = place.children[0].text() if place.children else "it"
-    phrase = "don't" if [t.word for t in neg[:2]] == ["do", "n't"] else " ".join(t.word for t in neg)
+    phrase = " ".join(t.word for t in neg).replace(" n't", "n't")  # as typed: "don't", "do not", "never"
     return OutOfScopeError(phrase, neg[0].index, NEGATED,
                            f'say the distance to keep instead (e.g. "stay at least {number} from {obj}")')
 
@@ -92,7 +95,7 @@ def carrying_in_words(words: list[str], index: list[int], lex: Lexicon) -> OutOf
     a grammar error, since no rewording of the place would make it a request the robot can do."""
     put = set(lex.verbs("put"))
     parts = set(lex.robot_parts())
-    describing = set(lex.colors) | set(lex.size_adjectives()) | {"the", "a", "an", "this", "that"}
+    describing = set(lex.colors) | set(lex.size_adjectives()) | set(lex.function_words("determiners"))
     for i, word in enumerate(words):
         if word not in put:
             continue

@@ -13,7 +13,7 @@ from typing import Sequence
 
 import numpy as np
 
-from drake_dcg.geometry import rects_overlap
+from drake_dcg.geometry import corners_outside, rect_corners, rects_overlap
 from drake_dcg.lexicon import Lexicon, load_lexicon
 from drake_dcg.scene.schema import DEFAULT_WORKSPACE, ROBOT_FOOTPRINTS, ROBOTS, Scene, parse_scene
 
@@ -109,7 +109,7 @@ def _place(rng, size, bounds, robot_pose, footprint, placed, margin):
     for _ in range(MAX_ATTEMPTS):
         pose = (_round(rng.uniform(x0 + r, x1 - r)), _round(rng.uniform(y0 + r, y1 - r)),
                 _round(rng.uniform(-math.pi, math.pi)))
-        if _reaches_out(pose, size, bounds):  # the 2-decimal rounding can push a corner out
+        if corners_outside(rect_corners(pose, size), bounds):  # the 2-decimal rounding can push a corner out
             continue
         if rects_overlap(robot_pose, footprint, pose, size, margin):
             continue
@@ -117,14 +117,6 @@ def _place(rng, size, bounds, robot_pose, footprint, placed, margin):
             continue
         return pose
     return None
-
-
-def _reaches_out(pose, size, bounds) -> bool:
-    """Whether the rotated footprint at `pose` leaves the workspace (the scene rules refuse it)."""
-    c, s_ = abs(math.cos(pose[2])), abs(math.sin(pose[2]))
-    hx, hy = 0.5 * (size[0] * c + size[1] * s_), 0.5 * (size[0] * s_ + size[1] * c)
-    x0, x1, y0, y1 = bounds
-    return pose[0] - hx < x0 or pose[0] + hx > x1 or pose[1] - hy < y0 or pose[1] + hy > y1
 
 
 # -- large scenes ---------------------------------------------------------------------------

@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from drake_dcg import yamlio
-from drake_dcg.geometry import rect_corners, rects_overlap
+from drake_dcg.geometry import corners_outside, rect_corners, rects_overlap
 from drake_dcg.jsonio import read_text
 from drake_dcg.lexicon import Lexicon, load_lexicon
 
@@ -210,7 +210,7 @@ def parse_scene(data: Any, source: str = "<scene>", lexicon: Lexicon | None = No
 def _check_inside_workspace(source, workspace, objects, corners) -> None:
     x0, x1, y0, y1 = workspace
     for o, c in zip(objects, corners):
-        if c[:, 0].min() < x0 or c[:, 0].max() > x1 or c[:, 1].min() < y0 or c[:, 1].max() > y1:
+        if corners_outside(c, workspace):
             raise SceneError(f"{source}: object '{o.name}': field 'pose': its footprint at ({o.pose[0]:g}, "
                              f"{o.pose[1]:g}) reaches outside the workspace x [{x0:g}, {x1:g}], "
                              f"y [{y0:g}, {y1:g}]")
