@@ -38,6 +38,18 @@ class Case:
             object.__setattr__(self, "alternatives", (tuple(self.constraints),))
 
     @property
+    def refusal(self) -> dict[str, Any] | None:
+        """SPEC 9.7: `"exit": 2, "refuse": KIND`, optionally `"mentions": WORD` (None for a case with sets)."""
+        if "exit" not in self.raw:
+            return None
+        return {"exit": self.raw["exit"], "refuse": self.raw.get("refuse"), "mentions": self.raw.get("mentions")}
+
+    @property
+    def speed(self) -> float:
+        """SPEC 9.4 manner: the speed factor the answer must give (1.0 unless the case says)."""
+        return float(self.raw.get("speed", 1.0))
+
+    @property
     def expected_sets(self) -> frozenset[frozenset[Constraint]]:
         """The sets a grounding must produce, as a set of sets (SPEC 8.3)."""
         return sets_of(self.constraints, self.alternatives)
@@ -54,6 +66,10 @@ def iter_cases(path: str | Path) -> Iterator[Case]:
         for key in ("id", "scene", "instruction"):
             if key not in d:
                 raise CaseFormatError(f"{where}: field '{key}' is missing")
+        if "exit" in d and "constraints" not in d and "alternatives" not in d:
+            if d["exit"] != 2 or not isinstance(d.get("refuse"), str):
+                raise CaseFormatError(f'{where}: a refusal case holds "exit": 2 and "refuse": KIND (SPEC 9.7)')
+            d = dict(d, constraints=[])
         if "constraints" not in d and "alternatives" not in d:
             raise CaseFormatError(f"{where}: field 'constraints' is missing (or 'alternatives', a list of sets)")
         try:

@@ -561,3 +561,154 @@ usage_hints:
   far: '"far" takes "from" ("go far from the cone"); for the one farthest from the robot say "the farthest cone"'
   other: '"other" names no object by itself: describe the one you mean (e.g. "the red chair" or "the chair on your right")'
   first: '"first" orders goals ("first go to the sink, then face the fridge"); to pick an object, describe it (e.g. "the closest box")'
+
+# ---------------------------------------------------------------------------
+# Round 3 front end (SPEC 9.4, 9.5, 9.6), read by drake_dcg.language.normalize before
+# the parser sees the words. Phrases are token sequences as the tokenizer gives them
+# ("I'd" is "i 'd", "don't" is "do n't", "w/o" is "w / o"). Replacements are plain text.
+front_end:
+  # Clitics expanded (SPEC 9.4); "'s" only after the words listed in `is_after` (after a
+  # noun it is the possessive: "the robot's gripper"); "n't" stays (the grammar reads it).
+  contractions:
+    "'re": are
+    "'m": am
+    "'ve": have
+    "'ll": will
+    "'d": would
+    "'s": is
+    "let 's": let us
+    "ca n't": can not
+    "wo n't": will not
+  is_after: [it, that, what, where, there, here, who, he, she, how, which]
+  # Typing abbreviations: lexicon entries, not corrections (SPEC 9.5).
+  abbreviations:
+    u: you
+    ur: your
+    w: with
+    "w /": with
+    "w / o": without
+    wo: without
+    thx: thanks
+    ty: thanks
+    tx: thanks
+    pls: please
+    plz: please
+    pl0x: please
+  # Framing that asks is the request itself (SPEC 9.4); dropped at the start, not listed.
+  framing: [it would be great if you could, it would be nice if you could, i would like you to,
+            i would like you to please, i would love you to, i would love it if you could,
+            let us, let us just, we will, we are going to, you are going to, you will, you should,
+            you must, you can, you could, you need to, you have to, please to, please can you,
+            please could you, please would you, would you please, can you please, could you please,
+            do you mind, would you be so kind as to, be so kind as to, kindly, to]
+  # Learners' English read as meant (SPEC 9.4; a closed list, like 8.4's).
+  rewrites:
+    you are going to go: go
+    you are going: go
+    you will go: go
+    you go: go
+    near of: near
+    close of: close to
+    nearby: near
+    next of: next to
+    behind of: behind
+    in front from: in front of
+    in the front of: in front of
+    at the left from: at the left of
+    at the right from: at the right of
+    to the left from: to the left of
+    to the right from: to the right of
+    at left of: at the left of
+    at right of: at the right of
+    in direction of: toward
+    in the direction of: toward
+    go in direction of: go toward
+    # SPEC 9.6 avoidance wording: one reading, proximity(base, X, path, inverted) only
+    without going near: while staying away from
+    without getting near: while staying away from
+    without coming near: while staying away from
+    without going close to: while staying away from
+    without getting close to: while staying away from
+    without coming close to: while staying away from
+    without getting too close to: while staying away from
+    without going too close to: while staying away from
+    without coming too close to: while staying away from
+    without going within: while staying at least
+    without getting within: while staying at least
+    do n't go within: stay at least
+    do not go within: stay at least
+    do n't get within: stay at least
+    do not get within: stay at least
+    but not coming close to: while staying away from
+    not coming close to: while staying away from
+    but not going near: while staying away from
+    not going near: while staying away from
+    not near of: while staying away from
+    but not near: while staying away from
+    not near: while staying away from
+    but not touching: without touching
+    not touching: without touching
+    but not hit: without touching
+    not hit: without touching
+    not hitting: without touching
+    turn for look at: face
+    turn yourself for look at: face
+    turn you for look at: face
+    be facing to: face
+    be facing: face
+    turn and face: face
+    turn around and face: face
+    turn round and face: face
+    turn around to face: face
+    swing by: go by
+    pull up to: go up to
+    pull up next to: go next to
+    hop over to: go over to
+    round to: to
+    around to: to
+    at the end: finally
+    at last: finally
+    and at the end: and finally
+  # Words that add no goal (SPEC 9.4): skipped and reported as ignored.
+  hedges: [also, just, now, must, should, maybe, perhaps, a little, a bit, actually, really, simply,
+           please just, asap, right away, straight away, if you would, as well]
+  # Manner: speed factor (0.5 halves the speed limits); 1.0 is ignored and reported.
+  manner:
+    slowly: 0.5
+    slow: 0.5
+    gently: 0.5
+    carefully: 0.5
+    careful: 0.5
+    be careful: 0.5
+    take it slow: 0.5
+    nice and slow: 0.5
+    quickly: 1.0
+    quick: 1.0
+    fast: 1.0
+    faster: 1.0
+    quietly: 1.0
+    smoothly: 1.0
+    safely: 1.0
+    asap: 1.0
+  # A reason or comment after the request runs from one of these to the end of the instruction.
+  # `reasons_subject`: only when a subject pronoun follows ("so i can ...", not "so").
+  reasons: [because, cause, since, so that, in order to, to get a better look, to have a look,
+            to take a look, to see better, for a better look, as we, as i]
+  reasons_subject: [so]
+  subjects: [i, we, you, they, he, she, it]
+  # A question (SPEC 9.4): the robot takes instructions.
+  question_openers: [what, where, which, who, whose, why, how, is there, are there, is it, is the, are the,
+                     does, did, was, were]
+  # Verbs of things the robot cannot do to objects (SPEC 9.4), with their other forms.
+  cannot_do: {push: push, pushes: push, pushing: push, shove: shove, shoving: shove, open: open,
+              opening: open, close: close, closing: close, shut: shut, shutting: shut, kick: kick,
+              kicking: kick, roll: roll, rolling: roll, throw: throw, throwing: throw, toss: toss,
+              tossing: toss, pull: pull, pulling: pull, drag: drag, dragging: drag, knock: knock,
+              knocking: knock, flip: flip, spin: spin, turn on: turn on, turn off: turn off, switch on: switch on,
+              switch off: switch off, clean: clean, wash: wash}
+  # Words after which a stationary request joins the stage before it ("when you get there, face X").
+  arrival: [when you get there, once you get there, when you are there, once you are there,
+            when you reach it, once you reach it, when you arrive, once you arrive, as soon as you get there,
+            as soon as you arrive, when there, once there, when you get to it, once you get to it,
+            after you get there, after that when you get there]
+  in_order: [in that order, one after the other, one after another, in this order, in order]

@@ -21,21 +21,26 @@ def evaluate(model, cases: Iterable) -> dict[str, Any]:
     alternatives (expected or predicted) report them under "predicted_alternatives" /
     "expected_alternatives".
     """
-    from drake_dcg.inference.alternatives import ground_instruction
+    from drake_dcg.inference.front_end import understand  # SPEC 9.4-9.6 front end around ground_instruction
 
     out_cases = []
     correct = 0
     for case in cases:
         world = WorldModel.from_scene(case.scene)
-        predicted, error, sets = None, None, None
+        predicted, error, sets, speed = None, None, None, 1.0
         try:
-            g = ground_instruction(model, case.instruction, world)
+            g = understand(model, case.instruction, world)
             predicted = canonical(g.constraint_set)
             sets = frozenset(g.alternative_sets)
+            speed = float((g.extra or {}).get("speed", 1.0))
         except ValueError as e:  # typed input errors: parse errors, grounding errors
             error = f"{type(e).__name__}: {e}"
         expected_sets = sets_of(case.constraints, getattr(case, "alternatives", ()))
-        ok = sets is not None and sets == expected_sets
+        refusal = getattr(case, "refusal", None)
+        if refusal is not None:  # SPEC 9.7: exit 2, the message naming `mentions`
+            ok = error is not None and str(refusal.get("mentions") or "").lower() in error.lower()
+        else:
+            ok = sets is not None and sets == expected_sets and speed == getattr(case, "speed", 1.0)
         correct += ok
         row = {"id": case.id, "correct": bool(ok),
                "predicted": None if predicted is None else _sorted_dicts(predicted),

@@ -86,3 +86,52 @@ class DistanceError(InstructionError):
     def __init__(self, number: str, position: int, problem: str):
         self.number, self.position, self.problem = number, position, problem
         super().__init__(f'"{number}" (word {position + 1}) {problem}')
+
+
+class QuestionError(InstructionError):
+    """SPEC 9.4: a question, where the robot takes instructions."""
+
+    def __init__(self, instruction: str):
+        self.instruction = instruction
+        super().__init__(f'"{instruction.strip()}" is a question: the robot takes instructions, not questions; '
+                         f'say what it should do, e.g. "go to the red box" (`drake-dcg scene` lists the objects)')
+
+
+class CannotDoError(InstructionError):
+    """SPEC 9.4: pushing, opening, kicking ... an object: named as something the robot cannot do."""
+
+    def __init__(self, verb: str, position: int, phrase: str):
+        self.verb, self.position, self.phrase = verb, position, phrase
+        super().__init__(f'"{phrase}" (word {position + 1}): the robot cannot {verb} objects; it can go to, '
+                         f'face, touch or avoid them (e.g. "go to the fridge" or "touch the box")')
+
+
+class ReasonNamesObjectError(InstructionError):
+    """SPEC 9.4 / 9.6: a reason or comment that names an object of the scene; ignoring it
+    would drop part of what was said."""
+
+    def __init__(self, clause: str, named: str):
+        self.clause, self.named = clause, named
+        super().__init__(f'I did not understand what to do with "{named}" in "{clause}": a reason or comment '
+                         f'is ignored only when it names no object: say what to do with it as a goal of its own '
+                         f'(e.g. "..., then face it") or leave it out')
+
+
+class SpellingChoiceError(InstructionError):
+    """SPEC 9.5 (c): several readings of the unknown words ground to different sets; until
+    questions land (9.7) the instruction exits 2 naming the options."""
+
+    def __init__(self, words: str, options: list[str]):
+        self.options = tuple(options)
+        listed = "; ".join(f"{k} {o}" for k, o in enumerate(options, 1))
+        super().__init__(f'"{words}" can be read in {len(options)} ways that mean different things: {listed}; '
+                         f'type the word you meant')
+
+
+class DroppedPhraseError(InstructionError):
+    """SPEC 9.6: the answer would leave out an object phrase or a stated distance of the instruction."""
+
+    def __init__(self, phrase: str, what: str = "do with"):
+        self.phrase = phrase
+        super().__init__(f"I did not understand what to {what} '{phrase}': rephrase so that it is a goal, a "
+                         f"place or something to avoid (e.g. \"go to the box without going near the chair\")")

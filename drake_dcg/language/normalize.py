@@ -14,9 +14,10 @@ name the position of a word in the instruction as typed.
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass
 
 from drake_dcg.language.errors import DistanceError
-from drake_dcg.lexicon import Lexicon
+from drake_dcg.lexicon import Lexicon, LexiconError
 from drake_dcg.symbols import DISTANCE_MAX_M, DISTANCE_MIN_M
 
 Pair = tuple[int, str]
@@ -144,3 +145,393 @@ def normalize(pairs: list[Pair], lex: Lexicon) -> list[Pair]:
 def metres(number: str, unit: str, lex: Lexicon) -> float:
     """A number token and its unit word, in metres, rounded to the millimetre."""
     return round(float(number) * lex.wording().units[unit], 3)
+
+
+# --------------------------------------------------------------------------- SPEC 9.4 / 9.5
+# Round 3's first step of the front end (ARCHITECTURE.md: normalise -> parse -> structure ->
+# ground -> check). The words people add around a request are read here, as data of the
+# lexicon's `front_end` section: contractions, typing abbreviations, framing, learners' forms,
+# goal-free words (hedges, reasons, manner), questions and verbs the robot cannot do. What is
+# skipped is reported (`Reading.ignored`), never dropped silently; what it changes in the words
+# is a new text the parser reads as before.
+
+@dataclass(frozen=True)
+class Reading:
+    """The words to parse after normalisation, and what normalising did to the instruction."""
+
+    tokens: tuple[str, ...]
+    ignored: tuple[str, ...] = ()   # goal-free words and clauses skipped, as typed (SPEC 9.4)
+    speed: float = 1.0              # SPEC 9.4 manner: 0.5 for "slowly", "gently", "carefully"
+    manner: tuple[str, ...] = ()    # the words that set the speed, as typed
+
+    @property
+    def text(self) -> str:
+        return " ".join(self.tokens)
+
+
+@dataclass(frozen=True)
+class _Rules:
+    contractions: tuple[tuple[tuple[str, ...], tuple[str, ...]], ...]
+    is_after: frozenset[str]
+    abbreviations: tuple[tuple[tuple[str, ...], tuple[str, ...]], ...]
+    framing: tuple[tuple[str, ...], ...]
+    rewrites: tuple[tuple[tuple[str, ...], tuple[str, ...]], ...]
+    hedges: tuple[tuple[str, ...], ...]
+    manner: tuple[tuple[tuple[str, ...], float], ...]
+    reasons: tuple[tuple[str, ...], ...]
+    reasons_subject: tuple[tuple[str, ...], ...]
+    subjects: frozenset[str]
+    questions: tuple[tuple[str, ...], ...]
+    cannot_do: tuple[tuple[tuple[str, ...], str], ...]
+    arrival: tuple[tuple[str, ...], ...]
+    in_order: tuple[tuple[str, ...], ...]
+
+
+_RULES: dict[str, _Rules] = {}
+
+
+def _rules(lex: Lexicon) -> _Rules:
+    """The lexicon's `front_end` section as token sequences, longest first (once per lexicon)."""
+    key = lex.digest()
+    if key in _RULES:
+        return _RULES[key]
+    raw = lex.raw.get("front_end") or {}
+    if not isinstance(raw, dict):
+        raise LexiconError(f"{', '.join(lex.sources)}: front_end: a mapping expected")
+
+    def seq(text) -> tuple[str, ...]:
+        return tuple(str(text).lower().split())
+
+    def phrases(name: str) -> tuple[tuple[str, ...], ...]:
+        value = raw.get(name) or []
+        if not isinstance(value, list):
+            raise LexiconError(f"{', '.join(lex.sources)}: front_end.{name}: a list of phrases expected")
+        return tuple(sorted({seq(p) for p in value if str(p).strip()}, key=len, reverse=True))
+
+    def mapping(name: str, value_of=seq) -> tuple:
+        value = raw.get(name) or {}
+        if not isinstance(value, dict):
+            raise LexiconError(f"{', '.join(lex.sources)}: front_end.{name}: a mapping expected")
+        try:
+            items = [(seq(k), value_of(v)) for k, v in value.items()]
+        except (TypeError, ValueError):
+            raise LexiconError(f"{', '.join(lex.sources)}: front_end.{name}: bad entry") from None
+        return tuple(sorted(items, key=lambda kv: len(kv[0]), reverse=True))
+
+    rules = _Rules(mapping("contractions"), frozenset(w for p in phrases("is_after") for w in p),
+                   mapping("abbreviations"), phrases("framing"), mapping("rewrites"), phrases("hedges"),
+                   mapping("manner", float), phrases("reasons"), phrases("reasons_subject"),
+                   frozenset(w for p in phrases("subjects") for w in p), phrases("question_openers"), mapping("cannot_do", str), phrases("arrival"),
+                   phrases("in_order"))
+    if len(_RULES) > 16:
+        _RULES.clear()
+    _RULES[key] = rules
+    return rules
+
+
+def _spans(instruction: str, tokens: list[str]) -> list[tuple[int, int]]:
+    """Character span of each token in `instruction` (tokens are lower-cased substrings of it)."""
+    from drake_dcg.language.tokenize import _QUOTES
+
+    low = instruction.lower().translate(_QUOTES)
+    if len(low) != len(instruction):
+        low = instruction.lower()
+    spans, at = [], 0
+    for tok in tokens:
+        k = low.find(tok, at)
+        if k < 0:
+            spans.append((at, at))
+            continue
+        spans.append((k, k + len(tok)))
+        at = k + len(tok)
+    return spans
+
+
+class _Words:
+    """Working tokens, each with the index of the typed token it comes from (-1: inserted)."""
+
+    def __init__(self, instruction: str, tokens: list[str]):
+        self.instruction = instruction
+        self.spans = _spans(instruction, tokens)
+        self.items: list[tuple[int, str]] = list(enumerate(tokens))
+        gaps = [instruction[self.spans[i - 1][1]:self.spans[i][0]] if i else "" for i in range(len(tokens))]
+        self.comma_before = {i for i, g in enumerate(gaps) if "," in g or ";" in g}
+
+    @property
+    def words(self) -> list[str]:
+        return [w for _, w in self.items]
+
+    def at(self, i: int, phrase: tuple[str, ...]) -> bool:
+        return tuple(w for _, w in self.items[i:i + len(phrase)]) == phrase
+
+    def typed(self, i: int, j: int) -> str:
+        """The typed text of working tokens i..j-1 (from their typed tokens' spans)."""
+        src = [k for k, _ in self.items[i:j] if k >= 0]
+        if not src:
+            return " ".join(self.words[i:j])
+        return self.instruction[self.spans[min(src)][0]:self.spans[max(src)][1]]
+
+    def comma_at(self, i: int) -> bool:
+        """A comma (or semicolon) was typed just before working token i."""
+        return 0 <= i < len(self.items) and self.items[i][0] in self.comma_before and \
+            (i == 0 or self.items[i - 1][0] != self.items[i][0])
+
+    def replace(self, i: int, n: int, words: tuple[str, ...]) -> None:
+        src = self.items[i][0] if i < len(self.items) else -1
+        self.items[i:i + n] = [(src, w) for w in words]
+
+
+def _replace_all(ws: _Words, table, where=None) -> None:
+    """Every phrase of `table` (phrase, replacement; longest first) replaced, left to right."""
+    by_first: dict[str, list] = {}
+    for phrase, repl in table:
+        by_first.setdefault(phrase[0], []).append((phrase, repl))
+    i = 0
+    while i < len(ws.items):
+        for phrase, repl in by_first.get(ws.items[i][1], ()):
+            if ws.at(i, phrase) and (where is None or where(ws, i, phrase)):
+                ws.replace(i, len(phrase), repl)
+                i += max(len(repl), 1) - 1
+                break
+        i += 1
+
+
+def _is_object_word(word: str, lex: Lexicon) -> bool:
+    return bool(lex.type_of_noun(word)) or word in lex.any_type or word in lex.plurals() or \
+        word in lex.function_words("one_nouns")
+
+
+def _starts_object(word: str, lex: Lexicon) -> bool:
+    """`word` can start a noun phrase naming an object (a determiner, pronoun, colour, size, noun)."""
+    tags = set(lex.tags(word))
+    return bool(tags & {"DT", "PRP$", "PRP"}) or word in lex.colors or lex.adjective(word) is not None \
+        or _is_object_word(word, lex) or word in lex.counts()
+
+
+def _names_object(words: list[str], lex: Lexicon) -> str | None:
+    """The first word of `words` that names an object: a noun of a type, or a pronoun that is
+    not the dummy subject of "it's late" / "it is done"."""
+    pronouns = lex.function_words("pronouns")
+    for k, w in enumerate(words):
+        if _is_object_word(w, lex):
+            return w
+        if w in pronouns and w != "that":
+            nxt = words[k + 1] if k + 1 < len(words) else ""
+            if nxt not in ("is", "'s", "was", "would", "will", "gets", "looks", "seems"):
+                return w
+    return None
+
+
+def read_request(instruction: str, lex: Lexicon) -> Reading:
+    """SPEC 9.4 / 9.5's normalisation of a typed instruction (before the parser's own checks).
+
+    Raises QuestionError, CannotDoError, ReasonNamesObjectError (InstructionErrors, exit 2)."""
+    from drake_dcg.language.errors import CannotDoError, QuestionError, ReasonNamesObjectError
+    from drake_dcg.language.tokenize import tokenize
+
+    rules = _rules(lex)
+    tokens = tokenize(instruction) if isinstance(instruction, str) else []
+    if not tokens:
+        return Reading(tuple(tokens))
+    ws = _Words(instruction, tokens)
+    ignored: list[tuple[int, str]] = []  # (typed position, text), sorted at the end
+    # contractions ("'s" only after it / that / what ...), then typing abbreviations
+    _replace_all(ws, rules.contractions, lambda w, i, p: p != ("'s",) or (i > 0 and w.words[i - 1] in rules.is_after))
+    _replace_all(ws, rules.abbreviations)
+    # a question: the robot takes instructions (SPEC 9.4)
+    lead = _skip_leading(ws, lex, rules, 0)
+    if any(ws.at(lead, q) for q in rules.questions):
+        raise QuestionError(instruction)
+    # framing and courtesy at the start (not listed: SPEC 9.4 absorbs them), learners' forms
+    for _ in range(2):
+        lead = _skip_leading(ws, lex, rules, 0)
+        if lead and lead < len(ws.items):
+            del ws.items[:lead]
+        _replace_all(ws, rules.rewrites)
+    # reasons and comments after the request: to the end, or to the next stage of a list
+    i = 1
+    while i < len(ws.items):
+        opener = next((r for r in rules.reasons if ws.at(i, r)), None)
+        if opener is None and any(ws.at(i, r) for r in rules.reasons_subject):
+            nxt = ws.words[i + 1] if i + 1 < len(ws.items) else ""
+            if nxt in rules.subjects or nxt == "that":
+                opener = ("so",)
+        if opener is None:
+            i += 1
+            continue
+        j = i + len(opener)
+        while j < len(ws.items) and not (ws.comma_at(j) and lex.function_words("stage_adverbs").get(ws.words[j])):
+            j += 1
+        clause = ws.typed(i, j)
+        named = _names_object(ws.words[i + len(opener):j], lex)
+        if named is not None:
+            raise ReasonNamesObjectError(clause, named)
+        ignored.append((ws.items[i][0], clause))
+        del ws.items[i:j]
+    # manner: the speed, or ignored and said so
+    speed, manner = 1.0, []
+    i = 0
+    while i < len(ws.items):
+        hit = next(((p, f) for p, f in rules.manner if ws.at(i, p)), None)
+        if hit is None:
+            i += 1
+            continue
+        phrase, factor = hit
+        text = ws.typed(i, i + len(phrase))
+        if factor < 1.0:
+            speed = min(speed, factor)
+            manner.append(text)
+        else:
+            ignored.append((ws.items[i][0], text))
+        del ws.items[i:i + len(phrase)]
+    # hedges ("a little" / "a bit" only where no noun phrase follows: "a little box" is one)
+    i = 0
+    while i < len(ws.items):
+        hedge = next((h for h in rules.hedges if ws.at(i, h)), None)
+        if hedge is not None and hedge[0] == "a":
+            nxt = ws.words[i + len(hedge)] if i + len(hedge) < len(ws.items) else ""
+            if _is_object_word(nxt, lex) or nxt in lex.colors or lex.adjective(nxt) is not None:
+                hedge = None
+        if hedge is None:
+            i += 1
+            continue
+        ignored.append((ws.items[i][0], ws.typed(i, i + len(hedge))))
+        del ws.items[i:i + len(hedge)]
+    # verbs the robot cannot do to an object (SPEC 9.4: named, never "unknown word")
+    for i, (_, w) in enumerate(ws.items):
+        for phrase, verb in rules.cannot_do:
+            if ws.at(i, phrase):
+                nxt = ws.words[i + len(phrase)] if i + len(phrase) < len(ws.items) else ""
+                if _starts_object(nxt, lex) and nxt not in lex.function_words("pronouns") or \
+                        nxt in ("it", "them"):
+                    raise CannotDoError(verb, ws.items[i][0], ws.typed(i, min(len(ws.items), i + len(phrase) + 3)))
+    _stage_lists(ws, lex, rules)
+    _participles(ws, lex)
+    _keep_distance(ws, lex)
+    _learner_order(ws, lex)
+    while ws.items and ws.words[0] in ("and", "then") and len(ws.items) > 1:
+        del ws.items[0]
+    ignored.sort()
+    return Reading(tuple(ws.words), tuple(t for _, t in ignored), speed, tuple(manner))
+
+
+def _skip_leading(ws: _Words, lex: Lexicon, rules: _Rules, i: int) -> int:
+    """The first working token after framing and courtesy at position `i` (repeatedly)."""
+    leading = tuple(sorted(set(rules.framing) | set(lex.wording().courtesy_leading), key=len, reverse=True))
+    changed = True
+    while changed and i < len(ws.items):
+        changed = False
+        for phrase in leading:
+            n = len(phrase)
+            if ws.at(i, phrase) and i + n < len(ws.items):
+                nxt = ws.words[i + n]
+                if phrase[-1] == "to" and "VB" not in lex.tags(nxt):
+                    continue  # "to go to X", "you are going to touch X"; not "you are going to X"
+                i += n
+                changed = True
+                break
+    return i
+
+
+def _stage_lists(ws: _Words, lex: Lexicon, rules: _Rules) -> None:
+    """SPEC 9.4 stage markers: a comma list whose last item follows "then" / "and finally" is one
+    stage per item; "X, Y and Z in that order" likewise; "when you get there, Y" joins Y to the
+    stage just named when Y keeps the robot there (face, touch, reach), else starts the next."""
+    stage = lex.function_words("stage_adverbs")
+    words = ws.words
+    # "in that order" / "one after the other" at the end: every comma and "and" is "then"
+    order_at = next((i for i in range(len(words)) for p in rules.in_order
+                     if ws.at(i, p) and i + len(p) == len(words)), None)
+    if order_at is not None:
+        del ws.items[order_at:]
+        for i in range(len(ws.items) - 1, 0, -1):
+            if ws.words[i] == "and" and ws.words[i + 1:i + 2] != ["then"]:
+                ws.replace(i, 1, ("then",))
+            elif ws.comma_at(i) and ws.words[i] not in stage and ws.words[i] != "and":
+                ws.items.insert(i, (-1, "then"))
+    else:
+        boundaries = [i for i in range(1, len(ws.items)) if ws.comma_at(i)]
+        last = [i for i in boundaries if ws.words[i] in stage or
+                (ws.words[i] == "and" and ws.words[i + 1:i + 2] and ws.words[i + 1] in stage)]
+        if last:
+            for i in sorted((b for b in boundaries if b < last[-1] and ws.words[b] not in stage
+                             and ws.words[b] != "and"), reverse=True):
+                ws.items.insert(i, (-1, "then"))
+    # "when / once you get there, Y"
+    i = 0
+    while i < len(ws.items):
+        clause = next((p for p in rules.arrival if ws.at(i, p)), None)
+        if clause is None or i == 0:
+            i += 1
+            continue
+        nxt = ws.words[i + len(clause)] if i + len(clause) < len(ws.items) else ""
+        meaning = lex.verb_meaning_in(nxt, ws.words[i + len(clause) + 1:i + len(clause) + 3]) if nxt else None
+        joins = meaning in ("face", "touch", "approach") or nxt in ("turn", "look", "point")
+        ws.replace(i, len(clause), ("and",) if joins else ("then",))
+        i += 1
+
+
+def _participles(ws: _Words, lex: Lexicon) -> None:
+    """SPEC 9.4 trailing participles after a comma: ", facing X" / ", touching X" end the stage
+    (read "and face X"); ", avoiding X" / ", staying near X" are a while-clause (path)."""
+    subordinators = lex.function_words("subordinators")
+    for i in range(len(ws.items) - 1, 0, -1):
+        w = ws.words[i]
+        base = lex.verb_base(w)
+        if not base or base == w or ws.words[i - 1] in subordinators:
+            continue
+        meaning = lex.verb_meaning_in(base, ws.words[i + 1:i + 3])
+        if meaning in ("face", "touch") and (ws.comma_at(i) or i + 1 < len(ws.items)):
+            if ws.comma_at(i):
+                ws.replace(i, 1, ("and", base))
+        elif meaning in ("stay_away", "go") and ws.comma_at(i):
+            ws.items.insert(i, (-1, "while"))
+
+
+def _learner_order(ws: _Words, lex: Lexicon) -> None:
+    """SPEC 9.4 learners' forms: a colour or size after the noun ("the box red", "table orange");
+    "go X" for "go to X"."""
+    sizes = {w for w, a in lex.size_adjectives().items() if a.degree == "positive"}
+    i = 1
+    while i < len(ws.items):
+        w, prev = ws.words[i], ws.words[i - 1]
+        nxt = ws.words[i + 1] if i + 1 < len(ws.items) else ""
+        if (w in lex.colors or w in sizes) and lex.type_of_noun(prev) and not _is_object_word(nxt, lex) \
+                and not (nxt in lex.colors or nxt in sizes):
+            ws.items[i - 1], ws.items[i] = ws.items[i], ws.items[i - 1]
+        i += 1
+    for i in range(len(ws.items) - 1, -1, -1):
+        if ws.words[i] in ("go", "come", "walk", "drive", "head") and i + 1 < len(ws.items):
+            nxt = ws.words[i + 1]
+            if nxt in ("the", "a", "an", "your") or nxt in lex.colors or lex.type_of_noun(nxt):
+                ws.items.insert(i + 1, (-1, "to"))
+
+
+_STAY = ("stay", "keep", "staying", "keeping", "remain", "remaining")
+
+
+def _keep_distance(ws: _Words, lex: Lexicon) -> None:
+    """SPEC 9.6: "stay D from X" (a path requirement) is proximity(base, X, path, inverted, D) only,
+    never also its opposite (it replaces 8.1's band for "D from X" after stay / keep): read as
+    "stay at least D from X"; "within D of" turned "at least" by the avoidance rewrites takes "from"."""
+    units = lex.wording().units
+    for i in range(len(ws.items) - 3, -1, -1):
+        w = ws.words
+        if w[i] not in _STAY:
+            continue
+        k = i + 1
+        has_least = w[k:k + 2] == ["at", "least"]
+        if has_least:
+            k += 2
+        if k + 2 < len(w) + 1 and k < len(w) and _NUMBER_OR_GLUED.match(w[k]):
+            unit_at = k + 1 if NUMBER.match(w[k]) else k
+            if unit_at < len(w) and (unit_at > k or _GLUED.match(w[k])) and \
+                    (unit_at == k or w[unit_at] in units):
+                after = unit_at + 1
+                if after < len(w) and w[after] == "of" and has_least:
+                    ws.replace(after, 1, ("from",))
+                elif after < len(w) and w[after] == "from" and not has_least:
+                    ws.items[i + 1:i + 1] = [(-1, "at"), (-1, "least")]
+
+
+_NUMBER_OR_GLUED = re.compile(r"^\d+(?:\.\d+)?[^\W\d_]*$")

@@ -1,0 +1,174 @@
+"""The language front end of SPEC 9.4-9.6 around `ground_instruction`: what people type, understood.
+
+ARCHITECTURE.md's pipeline: normalise -> parse -> structure -> ground -> check. This module
+runs it and says what each step changed:
+
+- normalise (drake_dcg.language.normalize.read_request): contractions, typing abbreviations,
+  framing, learners' forms, stage markers; goal-free words (hedges, reasons, manner) are
+  skipped and listed in `ignored`; "slowly" sets `speed`;
+- a bare object phrase is "go to" it (SPEC 9.4 verbless requests), tried only when the words
+  as typed are no instruction (a reading that uses every word costs less than one that adds);
+- spelling (SPEC 9.5, drake_dcg.language.spelling): every word the lexicon lacks is read as a
+  lexicon or scene word where it may be one; every combination of readings is grounded and
+  exactly one distinct answer must remain; each correction is reported;
+- "did you mean" suggestions of a refusal are grounded before they are offered, and a word of
+  English is never offered another word;
+- the check of SPEC 9.6 (drake_dcg.inference.nothing_dropped) runs on every answer.
+
+`understand(model, instruction, world)` returns the Grounding with `extra["corrections"]`,
+`extra["ignored"]` and `extra["speed"]`; `notes(grounding)` gives the lines the command line
+prints on stderr.
+"""
+from __future__ import annotations
+
+import itertools
+import re
+from dataclasses import replace
+
+from drake_dcg.inference.alternatives import _lexicon_of, ground_instruction
+from drake_dcg.inference.result import Grounding
+from drake_dcg.language.errors import (DroppedPhraseError, InstructionError, SpellingChoiceError,
+                                       UnknownWordError, UnparseableError)
+from drake_dcg.language.normalize import Reading, read_request
+from drake_dcg.lexicon import Lexicon
+from drake_dcg.world import WorldModel
+
+# At most this many combinations of spelling readings are grounded (each is one grounding).
+MAX_READINGS = 24
+# What a verbless request means (SPEC 9.4: a bare object phrase is "go to" it).
+VERBLESS = ("go", "to")
+
+
+def vocabulary(lex: Lexicon, world: WorldModel) -> frozenset[str]:
+    """The words a typo may stand for: the lexicon's and the scene's names' (SPEC 9.5)."""
+    names = {w for n in world.names for w in re.split(r"[_\W\d]+", n.lower()) if len(w) > 1}
+    return lex.all_words() | frozenset(names)
+
+
+def understand(model, instruction: str, world: WorldModel) -> Grounding:
+    """`instruction` normalised, corrected where SPEC 9.5 allows, grounded and checked (SPEC 9.6)."""
+    lex = _lexicon_of(model)
+    reading = read_request(instruction, lex)
+    grounding, corrections = _ground_spelled(model, reading, world, lex)
+    extra = dict(grounding.extra or {})
+    extra.update(corrections=[{"typed": t, "read": r} for t, r in corrections], ignored=list(reading.ignored),
+                 speed=reading.speed, manner=list(reading.manner), read_as=grounding.instruction)
+    return replace(grounding, instruction=instruction, extra=extra)
+
+
+def notes(grounding: Grounding) -> list[str]:
+    """What the front end changed, one line each (stderr: never silent, also with -q)."""
+    extra = grounding.extra or {}
+    lines = [f"read '{c['typed']}' as '{c['read']}'" for c in extra.get("corrections", [])]
+    lines += [f"ignored: '{t}'" for t in extra.get("ignored", [])]
+    if extra.get("other"):
+        lines += [f"read '{t}' as {name} (the one not named before it)" for t, name in extra["other"]]
+    if extra.get("excluded"):
+        lines += [f"'{t}' is {name}, not the object meant: left out" for t, name in extra["excluded"]]
+    if extra.get("speed", 1.0) != 1.0:
+        lines.append(f"speed: {extra['speed']:g} ('{', '.join(extra.get('manner', []))}': the speed limits are "
+                     f"scaled by {extra['speed']:g})")
+    return lines
+
+
+def _checked(model, words: tuple[str, ...], world: WorldModel, lex: Lexicon) -> Grounding:
+    """One reading grounded (with "the other X" and "X, not Y" resolved) and checked (SPEC 9.6)."""
+    from drake_dcg.inference.nothing_dropped import check_nothing_dropped
+    from drake_dcg.inference.references import resolve_not, resolve_other
+
+    words, excluded = resolve_not(model, words, world, lex, _plain_ground)
+    words, other = resolve_other(model, words, world, lex, _plain_ground)
+    g = ground_instruction(model, " ".join(words), world)
+    check_nothing_dropped(g, lex)
+    if excluded or other:
+        g = replace(g, extra={**(g.extra or {}), "excluded": excluded, "other": other})
+    return g
+
+
+def _plain_ground(model, words: tuple[str, ...], world: WorldModel) -> Grounding:
+    return ground_instruction(model, " ".join(words), world)
+
+
+def _ground_words(model, words: tuple[str, ...], world: WorldModel, lex: Lexicon) -> Grounding:
+    """Ground the words as typed; a verbless request as "go to" them (SPEC 9.4), tried only when
+    the words as typed are no instruction, or one that drops a phrase (SPEC 9.6)."""
+    try:
+        return _checked(model, words, world, lex)
+    except (UnparseableError, DroppedPhraseError) as e:
+        if not words or "VB" in lex.tags(words[0]) or words[:2] == VERBLESS:
+            raise
+        first_error = e
+    try:
+        return _checked(model, (*VERBLESS, *words), world, lex)
+    except InstructionError as e:
+        # the verbless reading's reason is more to the point than "begin with a verb"
+        raise e if isinstance(first_error, UnparseableError) else first_error from None
+    except ValueError:
+        raise first_error from None
+
+
+def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):
+    """(grounding, corrections): the words grounded, with SPEC 9.5's readings of unknown words."""
+    words = reading.tokens
+    try:
+        return _ground_words(model, words, world, lex), ()
+    except UnknownWordError as e:
+        unknown = e
+    from drake_dcg.language.spelling import readings
+
+    vocab = vocabulary(lex, world)
+    slots = []  # (position, typed, readings)
+    for word, pos, _ in unknown.unknown:
+        if pos >= len(words) or words[pos] != word:
+            pos = words.index(word) if word in words else -1
+        slots.append((pos, word, readings(word, vocab) if pos >= 0 else ()))
+    if all(r for _, _, r in slots):
+        found = []  # (grounding, corrections) of each reading that grounds
+        for combo in itertools.islice(itertools.product(*(r for _, _, r in slots)), MAX_READINGS):
+            fixed = list(words)
+            for (pos, _, _), read in zip(slots, combo):
+                fixed[pos] = read
+            try:
+                g = _ground_words(model, tuple(fixed), world, lex)
+            except ValueError:
+                continue
+            found.append((g, tuple((typed, read) for (_, typed, _), read in zip(slots, combo))))
+        distinct: dict = {}
+        for g, corr in found:
+            distinct.setdefault(frozenset(g.alternative_sets), (g, corr))
+        if len(distinct) == 1:
+            return next(iter(distinct.values()))
+        if len(distinct) > 1:
+            options = [", ".join(f"'{t}' as '{r}'" for t, r in corr) for _, corr in distinct.values()]
+            raise SpellingChoiceError(" ".join(words), options)
+    raise _tried_suggestions(model, unknown, words, world, lex)
+
+
+def _tried_suggestions(model, error: UnknownWordError, words, world, lex: Lexicon) -> UnknownWordError:
+    """The parser's unknown-word error with only the suggestions that ground (each is tried),
+    none for a word of English (SPEC 9.5: real words are not offered for real words)."""
+    from drake_dcg.language.spelling import is_english
+
+    kept = []
+    for word, pos, suggestion in error.unknown:
+        if suggestion is not None and (is_english(word) or not _grounds(model, words, pos, word, suggestion,
+                                                                         world, lex)):
+            suggestion = None
+        kept.append((word, pos, suggestion))
+    return UnknownWordError(*kept[0], " ".join(words), tuple(kept[1:]), also=error.also)
+
+
+def _grounds(model, words, pos: int, word: str, suggestion: str, world, lex: Lexicon) -> bool:
+    fixed = list(words)
+    if not (0 <= pos < len(fixed) and fixed[pos] == word):
+        if word not in fixed:
+            return False
+        pos = fixed.index(word)
+    fixed[pos:pos + 1] = suggestion.split()
+    try:
+        _ground_words(model, tuple(fixed), world, lex)
+    except UnknownWordError:
+        return False  # another unknown word: the suggestion alone does not make it an instruction
+    except ValueError:
+        return False
+    return True

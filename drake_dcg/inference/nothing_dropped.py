@@ -1,0 +1,95 @@
+"""SPEC 9.6 as an invariant: an answer uses every object phrase and every stated distance.
+
+Checked on every answer before exit 0 (drake_dcg.inference.front_end.understand). The
+DCG grounds each phrase on its own, so a verb phrase of a shape no example showed can
+ground to a set that leaves one of the instruction's objects out ("red box pls, stay at
+least 50cm from the red chair" stood still, "satisfied"): exit 0 with part of what was
+said dropped, the worst defect. Here such an answer becomes exit 2 naming the phrase.
+
+An object phrase is used when one of the objects it grounds to is the child of an
+explicit constraint of the answer (any alternative), or when it is
+
+- a landmark or exception inside another noun phrase (that phrase is checked instead);
+- the opening noun phrase of "the big barrel: go near it" (its pronoun is checked);
+- the object of a negated touch ("without touching X", "don't hit X"), whose whole
+  meaning is the implicit constraint.
+
+A distance is used when an explicit constraint carries it.
+"""
+from __future__ import annotations
+
+from drake_dcg.language.errors import DroppedPhraseError
+from drake_dcg.language.normalize import is_number
+from drake_dcg.language.phrase import Phrase
+from drake_dcg.lexicon import Lexicon
+
+
+def _touch_negated(vp: Phrase, parent: Phrase | None, lex: Lexicon) -> bool:
+    """A touch verb phrase under "without" or a negation: its object names its implicit constraint."""
+    verb = next((t.word for t in vp.tokens if t.tag in ("VB", "VBG")), None)
+    if verb is None:
+        return False
+    base = lex.verb_base(verb) or verb
+    if lex.verb_meaning(base) != "touch":
+        return False
+    negations = set(lex.function_words("negation_particles"))
+    if any(t.word in negations for t in vp.tokens):
+        return True
+    return parent is not None and parent.label == "SBAR" and any(t.word == "without" for t in parent.tokens)
+
+
+def object_phrases(tree: Phrase, lex: Lexicon) -> list[Phrase]:
+    """The noun phrases whose objects the answer must use (see the module docstring)."""
+    out: list[Phrase] = []
+    pronouns = set(lex.function_words("pronouns"))
+
+    def introduced(np_: Phrase) -> bool:
+        """An opening noun phrase that a later pronoun refers to ("the big barrel: go near it")."""
+        return any(t.word in pronouns and t.index >= np_.span[1] for t in tree.leaves())
+
+    def visit(p: Phrase, parent: Phrase | None, exempt: bool) -> None:
+        for c in p.children:
+            if c.label == "NP":
+                conj = any(t.tag == "CC" for t in c.tokens) and any(k.label == "NP" for k in c.children)
+                if not exempt and not (p.label == "S" and introduced(c)) and not conj:
+                    out.append(c)
+                # inside an NP: landmarks and exceptions (the outer phrase is checked), conjuncts are checked
+                visit(c, p, exempt or not conj)
+            elif c.label == "VP":
+                visit(c, p, exempt or _touch_negated(c, p, lex))
+            else:
+                visit(c, p, exempt)
+
+    visit(tree, None, False)
+    return out
+
+
+def _distances(tree: Phrase, lex: Lexicon) -> list[tuple[str, float]]:
+    units = lex.wording().units
+    leaves = tree.leaves()
+    out = []
+    for k, t in enumerate(leaves):
+        if is_number(t.word) and k + 1 < len(leaves) and leaves[k + 1].word in units:
+            out.append((f"{t.word} {leaves[k + 1].word}", round(float(t.word) * units[leaves[k + 1].word], 3)))
+    return out
+
+
+def check_nothing_dropped(grounding, lex: Lexicon) -> None:
+    """Raise DroppedPhraseError naming the first object phrase or distance the answer leaves out."""
+    tree = grounding.parse
+    if tree is None:
+        return
+    explicit = [c for s in grounding.alternative_sets for c in s if not c.is_implicit_collision]
+    used = {c.child for c in explicit}
+    grounded: dict[tuple[int, int], set[str]] = {}
+    for pg in grounding.phrases:
+        if pg.label == "NP":
+            grounded.setdefault(tuple(pg.span), set()).update(
+                s.name for s, _ in pg.symbols if getattr(s, "kind", "object") == "object")
+    for np_ in object_phrases(tree, lex):
+        objects = grounded.get(np_.span)
+        if objects and not objects & used:
+            raise DroppedPhraseError(np_.text())
+    for text, metres in _distances(tree, lex):
+        if not any(c.distance is not None and abs(c.distance - metres) < 1e-6 for c in explicit):
+            raise DroppedPhraseError(text, "keep as a distance in")

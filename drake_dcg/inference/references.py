@@ -1,0 +1,126 @@
+"""Two references of SPEC 9.4 that need the scene: "the other X" and "the small one, not the big one".
+
+Both are read by grounding, not by patterns over the words:
+
+- "the other X" (or "the other one") where the instruction named one X before it and exactly
+  one more X exists is that one; it is replaced by a description of it that grounds to it
+  alone (tried, among "the nearest X", "the farthest X", "the X on your left / right");
+- "X, not Y": the negated phrase must describe another object than the ones the rest of the
+  instruction uses; it is then dropped (and reported), otherwise the instruction exits 2.
+
+`ground(model, words, world)` is the caller's grounding of a word sequence (a Grounding).
+"""
+from __future__ import annotations
+
+from drake_dcg.inference.errors import AmbiguousReferenceError
+from drake_dcg.language.errors import InstructionError
+from drake_dcg.lexicon import Lexicon
+
+
+class ReferenceError_(InstructionError):
+    """"the other X" or "not Y" that cannot be read in this scene (names what to change)."""
+
+
+def _used(g) -> set[str]:
+    return {c.child for s in g.alternative_sets for c in s if not c.is_implicit_collision}
+
+
+def _stage_words(lex: Lexicon) -> set[str]:
+    return {w for p in lex.function_words("stage_adverbs") for w in p.split()} | {"and", "but"}
+
+
+def _fits(model, nominal: tuple[str, ...], world, ground) -> tuple[str, ...]:
+    """The objects "the NOMINAL" fits (one when it settles one, the candidates when several)."""
+    try:
+        g = ground(model, ("go", "to", "the", *nominal), world)
+    except AmbiguousReferenceError as e:
+        return tuple(e.candidates)
+    except ValueError:
+        return ()
+    return tuple(sorted(_used(g)))
+
+
+def resolve_not(model, words: tuple[str, ...], world, lex: Lexicon, ground):
+    """(words without ", not Y", [(Y, object)]) when the negated noun phrase names another object."""
+    dets = lex.function_words("determiners")
+    stages = _stage_words(lex)
+    for i in range(2, len(words) - 1):
+        if words[i] != "not" or words[i + 1] not in dets or words[i - 1] in ("do", "does", "n't", "will"):
+            continue
+        start = i - 1 if words[i - 1] == "but" else i
+        j = i + 2
+        while j < len(words) and words[j] not in stages:
+            j += 1
+        negated = words[i + 1:j]
+        rest = words[:start] + words[j:]
+        before = [w for w in words[:start] if lex.type_of_noun(w)]
+        noun = before[-1] if before else None
+        said = " ".join(negated)
+        meant = tuple(noun if w == "one" and noun else w for w in negated)
+        fits = _fits(model, meant[1:] if meant[0] in dets else meant, world, ground)
+        if len(fits) != 1:
+            raise ReferenceError_(f'"not {said}" fits {len(fits) or "no"} object{"s" * (len(fits) != 1)}'
+                                  f'{" (" + ", ".join(fits) + ")" if fits else ""}: name the one you do not mean, '
+                                  f'or leave it out')
+        used = _used(ground(model, rest, world))
+        if fits[0] in used:
+            raise ReferenceError_(f'"not {said}" describes {fits[0]}, the object the instruction asks for: '
+                                  f'describe the one you mean so that it is another')
+        return rest, [(said, fits[0])]
+    return words, []
+
+
+def resolve_other(model, words: tuple[str, ...], world, lex: Lexicon, ground):
+    """(words with "the other X" replaced by a description of it, [(typed, object)])."""
+    from drake_dcg.inference.nothing_dropped import object_phrases
+
+    stages = _stage_words(lex)
+    for i in range(1, len(words) - 1):
+        if words[i] != "other" or words[i - 1] != "the":
+            continue
+        j = i + 1
+        while j < len(words) and (words[j] in lex.colors or lex.adjective(words[j]) is not None):
+            j += 1
+        if j >= len(words) or not (words[j] == "one" or lex.type_of_noun(words[j])):
+            continue
+        said = " ".join(words[i - 1:j + 1])
+        prefix = list(words[:i - 1])
+        while prefix and prefix[-1] in stages:
+            prefix.pop()
+        if not prefix:
+            raise ReferenceError_(f'"{said}" refers to nothing named before it: name the object')
+        g = ground(model, tuple(prefix), world)
+        named = None
+        for np_ in reversed(object_phrases(g.parse, lex)) if g.parse is not None else ():
+            head = np_
+            while not head.tokens and head.children and head.children[0].label == "NP":
+                head = head.children[0]  # "the white chair by the table": its head noun phrase
+            nouns = [t for t in head.tokens if lex.type_of_noun(t.word)]
+            if nouns and (words[j] == "one" or lex.type_of_noun(nouns[-1].word) == lex.type_of_noun(words[j])):
+                objs = {s.name for pg in g.phrases if pg.label == "NP" and tuple(pg.span) == np_.span
+                        for s, _ in pg.symbols if getattr(s, "kind", "object") == "object"}
+                describing = tuple(t.word for t in head.tokens if t.word in lex.colors)
+                named = (objs, describing + (nouns[-1].word,))
+                break
+        if named is None or len(named[0]) != 1:
+            raise ReferenceError_(f'"{said}": the instruction names no one {words[j]} before it; '
+                                  f'describe the one you mean')
+        objs, nominal = named
+        if words[j] != "one":
+            nominal = tuple(words[i + 1:j + 1])
+        others = [o for o in _fits(model, nominal, world, ground) if o not in objs]
+        if len(others) != 1:
+            raise ReferenceError_(f'"{said}": {len(others) or "no"} other {" ".join(nominal)} '
+                                  f'{"are" if len(others) > 1 else "is"} in the scene'
+                                  f'{" (" + ", ".join(others) + ")" if others else ""}; describe the one you mean')
+        target = others[0]
+        for desc in (("the", "nearest", *nominal), ("the", "farthest", *nominal),
+                     ("the", *nominal, "on", "your", "left"), ("the", *nominal, "on", "your", "right")):
+            try:
+                if _used(ground(model, ("go", "to", *desc), world)) == {target}:
+                    return (*words[:i - 1], *desc, *words[j + 1:]), [(said, target)]
+            except ValueError:
+                continue
+        raise ReferenceError_(f'"{said}" is {target}, which no description the robot knows picks out alone: '
+                              f'describe it by a place (e.g. "the {" ".join(nominal)} near the table")')
+    return words, []
