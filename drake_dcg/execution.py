@@ -464,11 +464,25 @@ class RunOutcome:
         return out
 
 
+def scaled_speed(options: PlannerOptions, speed: float) -> PlannerOptions:
+    """SPEC 9.4 manner ("slowly": speed 0.5): the base and arm velocity and acceleration limits
+    the planner uses, scaled; the simulation follows the planned trajectory, so its motion is too."""
+    if speed == 1.0:
+        return options
+    if not 0.0 < speed <= 1.0:
+        raise ValueError(f"speed {speed:g}: a factor in (0, 1] expected")
+    from dataclasses import replace
+
+    return replace(options, velocity_fraction=options.velocity_fraction * speed,
+                   base_acceleration=options.base_acceleration * speed,
+                   arm_acceleration=options.arm_acceleration * speed)
+
+
 def run_constraints(scene: Scene, constraints: Sequence[Constraint], *, simulate_motion: bool = True,
                     html: str | Path | None = None, replan_period: float | None = None,
                     options: PlannerOptions | None = None, settle_s: float = 0.5,
                     record_hz: float = 20.0, alternatives: Sequence[Sequence[Constraint]] | None = None,
-                    workers: int | None = None) -> RunOutcome:
+                    workers: int | None = None, speed: float = 1.0) -> RunOutcome:
     """Plan `constraints` in `scene`, simulate (or sample the plan), judge; exit 0, 3 or 4.
 
     With two or more `alternatives` (SPEC 8.3; `constraints` is then ignored), each is planned
@@ -476,7 +490,7 @@ def run_constraints(scene: Scene, constraints: Sequence[Constraint], *, simulate
     executed; exit 3 only when none plans. Staged sets (SPEC 8.2) are judged stage by stage.
     """
     world = WorldModel.from_scene(scene)
-    options = options or PlannerOptions(settle_s=settle_s)
+    options = scaled_speed(options or PlannerOptions(settle_s=settle_s), speed)
     alts = None
     if alternatives is not None and len(alternatives) >= 2:
         alts = plan_alternatives(world, alternatives, options=options, workers=workers)

@@ -78,7 +78,7 @@ def _ground(model: Any, text: str, world: WorldModel):
     from drake_dcg.inference.dcg import DCG
 
     if isinstance(model, DCG):
-        from drake_dcg.inference.alternatives import ground_instruction
+        from drake_dcg.inference.front_end import understand as ground_instruction  # SPEC 9.4-9.6
 
         return ground_instruction(model, text, world)
     return model.ground(text, world)

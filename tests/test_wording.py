@@ -321,3 +321,186 @@ def test_an_unparseable_distance_is_quoted_as_typed_not_as_the_number_terminal()
     with pytest.raises(UnparseableError) as e:
         parse("go 1m toward the green box")  # ("go 1m to the right of X" parses since the families branch)
     assert "#num" not in str(e.value) and '"go 1 m toward the"' in str(e.value)
+
+
+# ---- Round 3 everyday wording (SPEC 9.4), through the front end ---------------------------------
+from drake_dcg.inference.front_end import understand  # noqa: E402
+from drake_dcg.language.errors import CannotDoError, QuestionError, ReasonNamesObjectError  # noqa: E402
+from drake_dcg.language.normalize import read_request  # noqa: E402
+from drake_dcg.lexicon import load_lexicon  # noqa: E402
+
+CASE_SCENES = ROOT / "tests" / "data" / "cases" / "scenes"
+
+
+def scene_world(name):
+    return WorldModel.from_scene(load_scene(CASE_SCENES / f"{name}.yaml"))
+
+
+def goals(g):
+    return {(c.relation, c.parent, c.child, c.window, c.expression, c.distance, c.stage) for c in g.explicit}
+
+
+@pytest.mark.parametrize("typed, read", [
+    ("I'd like you to go to the red box", "go to the red box"),
+    ("you're going to touch the red box", "touch the red box"),
+    ("let's go to the red box", "go to the red box"),
+    ("it would be great if you could face the yellow chair", "face the yellow chair"),
+    ("please to go to the fridge", "go to the fridge"),
+    ("u go to the box w/o touching the chair", "go to the box without touching the chair"),
+    ("go to table orange", "go to orange table"),
+    ("go near of the crate", "go near the crate"),
+    ("stand at the left from the chair", "stand at the left of the chair"),
+    ("go in direction of the barrel", "go toward the barrel"),
+    ("go the fridge", "go to the fridge"),
+    ("turn and face the fridge", "face the fridge"),
+    ("turn around and face the fridge", "face the fridge"),
+    ("be facing the fridge", "face the fridge"),
+    ("drive round to the back of the couch", "drive to the back of the couch"),
+])
+def test_normalisation_reads_everyday_and_learners_forms(typed, read):
+    assert read_request(typed, load_lexicon()).text == read
+
+
+@pytest.mark.parametrize("typed, read, ignored", [
+    ("go to the red box so I can have a look", "go to the red box", ["so I can have a look"]),
+    ("go to the sink because it's late", "go to the sink", ["because it's late"]),
+    ("face the chair since we are done here", "face the chair", ["since we are done here"]),
+    ("just go to the box now, maybe", "go to the box", ["just", "now", "maybe"]),
+    ("move a bit to the left of the box", "move to the left of the box", ["a bit"]),
+    ("quickly go to the box", "go to the box", ["quickly"]),
+])
+def test_goal_free_words_are_skipped_and_reported(typed, read, ignored):
+    r = read_request(typed, load_lexicon())
+    assert r.text == read and list(r.ignored) == ignored
+
+
+def test_a_little_before_a_noun_is_kept():
+    assert read_request("go to a little box", load_lexicon()).text == "go to a little box"
+
+
+def test_a_reason_that_names_an_object_exits_2_naming_the_clause():
+    with pytest.raises(ReasonNamesObjectError, match="because the chair is in the way"):
+        read_request("go to the box because the chair is in the way", load_lexicon())
+    with pytest.raises(ReasonNamesObjectError, match="it"):
+        read_request("go to the box, since it's right next to it", load_lexicon())
+
+
+@pytest.mark.parametrize("typed, stages", [
+    ("go to the table, the fridge, then the sink", 3),
+    ("go to the table, touch it, then face the sink", 3),
+    ("go to the table, the fridge and the sink in that order", 3),
+    ("go to the table, the fridge and finally the sink", 3),
+    ("go to the sink, face the fridge", 1),  # no stage marker: one stage, two goals
+])
+def test_stage_markers(typed, stages):
+    words = read_request(typed, load_lexicon()).tokens
+    assert sum(w in ("then", "finally") for w in words) == stages - 1
+
+
+def test_when_you_get_there_joins_a_stationary_request_and_starts_a_stage_otherwise():
+    lex = load_lexicon()
+    assert read_request("go to the table, when you get there, face the chair", lex).text == \
+        "go to the table and face the chair"
+    assert read_request("go to the table, once you get there, go to the sink", lex).text == \
+        "go to the table then go to the sink"
+
+
+def test_trailing_participles():
+    lex = load_lexicon()
+    assert read_request("go to the box, facing the chair", lex).text == "go to the box and face the chair"
+    assert read_request("go to the box, avoiding the chair", lex).text == "go to the box while avoiding the chair"
+
+
+@pytest.mark.parametrize("text", ["red box pls", "the red box", "go to the red box, thanks"])
+def test_a_bare_object_phrase_is_go_to_it(model, text):
+    g = understand(model, text, scene_world("default"))
+    assert goals(g) == {("proximity", "base", "red_box", "terminal", "active", None, None)}
+
+
+def test_counter_then_fridge(model):
+    g = understand(model, "counter then fridge", scene_world("kitchen"))
+    assert goals(g) == {("proximity", "base", "black_counter", "terminal", "active", None, 1),
+                        ("proximity", "base", "white_fridge", "terminal", "active", None, 2)}
+
+
+def test_framing_and_reasons_end_to_end(model):
+    g = understand(model, "I'd like you to go to the red box so I can have a look", scene_world("default"))
+    assert goals(g) == {("proximity", "base", "red_box", "terminal", "active", None, None)}
+    assert g.extra["ignored"] == ["so I can have a look"]
+
+
+def test_slowly_halves_the_speed_and_the_record_says_so(model):
+    g = understand(model, "could you slowly drive to the blue crate", scene_world("default"))
+    assert g.extra["speed"] == 0.5
+    doc = g.to_json(scene_world("default"))
+    assert list(doc)[:2] == ["schema_version", "speed"] and doc["speed"] == 0.5
+    assert "speed" not in understand(model, "drive to the blue crate", scene_world("default")).to_json(
+        scene_world("default"))
+
+
+def test_slowly_halves_the_planners_limits():
+    from drake_dcg.execution import scaled_speed
+    from drake_dcg.planning.planner import PlannerOptions
+
+    o = PlannerOptions()
+    half = scaled_speed(o, 0.5)
+    assert half.velocity_fraction == pytest.approx(o.velocity_fraction / 2)
+    assert half.base_acceleration == pytest.approx(o.base_acceleration / 2)
+    assert half.arm_acceleration == pytest.approx(o.arm_acceleration / 2)
+    assert scaled_speed(o, 1.0) is o
+
+
+def test_the_other_one(model):
+    g = understand(model, "go to the white chair by the table, then the other one", scene_world("living"))
+    assert goals(g) == {("proximity", "base", "white_chair", "terminal", "active", None, 1),
+                        ("proximity", "base", "white_chair_2", "terminal", "active", None, 2)}
+
+
+def test_the_other_one_needs_exactly_one_more(model):
+    with pytest.raises(InstructionError, match="other"):
+        understand(model, "go to the black pipe, then the other one", scene_world("yard"))
+
+
+def test_the_small_one_not_the_big_one(model):
+    g = understand(model, "touch the small box, not the big one", scene_world("living"))
+    assert goals(g) == {("contact", "gripper", "small_box", "terminal", "active", None, None)}
+    with pytest.raises(InstructionError, match="big_box"):
+        understand(model, "touch the big box, not the big one", scene_world("living"))
+
+
+@pytest.mark.parametrize("text", ["what's behind the red box?", "where is the fridge", "is there a box?",
+                                  "which box is closest?"])
+def test_questions_exit_2_saying_the_robot_takes_instructions(model, text):
+    with pytest.raises(QuestionError, match="takes instructions"):
+        understand(model, text, scene_world("default"))
+
+
+@pytest.mark.parametrize("text, verb", [("push the green box", "push"), ("could you open the fridge", "open"),
+                                        ("kick the ball", "kick"), ("roll the ball to me", "roll"),
+                                        ("close the fridge", "close"), ("throw it", "throw")])
+def test_verbs_the_robot_cannot_do_are_named(model, text, verb):
+    with pytest.raises(CannotDoError, match=f"cannot {verb} objects"):
+        understand(model, text, scene_world("kitchen"))
+
+
+def test_go_close_to_and_roll_to_are_still_motions(model):
+    w = scene_world("default")
+    assert {c.child for c in understand(model, "go close to the red box", w).explicit} == {"red_box"}
+    assert {c.child for c in understand(model, "roll to the red box", w).explicit} == {"red_box"}
+
+
+def test_round3_front_end_cases_pass(model, tmp_path):
+    """SPEC 9.4-9.6 rows of shared/cases/round3.jsonl (wording, spelling, dropped), copied here."""
+    import json
+
+    from drake_dcg.cases import iter_cases
+    from drake_dcg.inference.evaluate import evaluate
+
+    src = ROOT / "tests" / "data" / "cases" / "round3.jsonl"
+    rows = [line for line in src.read_text().splitlines()
+            if line.strip() and {"wording", "spelling", "dropped"} & set(json.loads(line)["features"])]
+    assert len(rows) == 15
+    picked = tmp_path / "round3_front_end.jsonl"
+    picked.write_text("\n".join(rows).replace('"scenes/', f'"{CASE_SCENES}/') + "\n")
+    report = evaluate(model, iter_cases(picked))
+    assert report["correct"] == report["n"], [c for c in report["cases"] if not c["correct"]]

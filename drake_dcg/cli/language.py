@@ -43,10 +43,10 @@ def ground(args):
 
     scene = load_scene(args.scene, getattr(args, "robot", None))
     world = WorldModel.from_scene(scene)
-    from drake_dcg.inference.alternatives import ground_instruction
+    from drake_dcg.inference.front_end import understand  # SPEC 9.4-9.6 around ground_instruction
 
     model = load_model(args.model)
-    grounding = ground_instruction(model, args.instruction, world)
+    grounding = understand(model, args.instruction, world)
     return scene, world, grounding
 
 
@@ -71,6 +71,10 @@ def print_grounding(args, grounding, world) -> None:
             f"alternative {i} of {len(alternatives)}{' (most probable)' if i == 1 else ''}:")
         for c, p in alt:
             say(args, f"  {p:5.2f}  {c.describe()}")
+    from drake_dcg.inference.front_end import notes
+
+    for line in notes(grounding):  # SPEC 9.4 / 9.5: every correction and skip is said (stderr, also with -q)
+        print(line, file=sys.stderr)
     for u in (getattr(grounding, "extra", None) or {}).get("uncertain", []):
         v = u["variable"]
         options = ", ".join(f"{name} {p:.2f}" for name, p in sorted(u["values"].items(), key=lambda kv: -kv[1]))

@@ -45,7 +45,8 @@ def cmd_run(args) -> int:
     outcome = run_constraints(scene, constraints, simulate_motion=not args.no_sim,
                               html=(lambda meshcat: replay.update(html=_replay_html(meshcat, world)))
                               if args.html else None,
-                              replan_period=args.replan, alternatives=alternatives)
+                              replan_period=args.replan, alternatives=alternatives,
+                              speed=float(out.get("speed", 1.0)))  # SPEC 9.4 "slowly"
     out.update(outcome.to_json())
     if outcome.chosen is not None:  # SPEC 8.3: `constraints` is the executed alternative
         out["constraints"] = out["alternatives"][outcome.chosen]

@@ -91,7 +91,7 @@ def cmd_shell(args) -> int:
                 continue
             history.append(line)
             world = WorldModel.from_scene(scene)
-            from drake_dcg.inference.alternatives import ground_instruction
+            from drake_dcg.inference.front_end import understand as ground_instruction  # SPEC 9.4-9.6
 
             grounding = ground_instruction(model, line, world)
             print_grounding(argparse.Namespace(quiet=False, json=None), grounding, world)

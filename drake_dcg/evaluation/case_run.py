@@ -76,7 +76,7 @@ def worker_setup(spec: ModelSpec) -> WorkerState:
 def run_case(state: WorkerState, task: CaseTask) -> dict[str, Any]:
     """The case's record: exit code (as `run` would give), grounding correctness, success, times."""
     from drake_dcg.execution import EXIT_NO_PLAN
-    from drake_dcg.inference.alternatives import ground_instruction  # stages and alternatives (SPEC 8.2, 8.3)
+    from drake_dcg.inference.front_end import understand as ground_instruction  # SPEC 8.2-8.3, 9.4-9.6
     from drake_dcg.world import WorldModel
 
     t0 = time.perf_counter()

@@ -14,7 +14,7 @@ explicit constraint of the answer (any alternative), or when it is
 - the object of a negated touch ("without touching X", "don't hit X"), whose whole
   meaning is the implicit constraint.
 
-A distance is used when an explicit constraint carries it.
+A distance is used when an explicit constraint carries it (or, for "about D", D +- 0.25 m).
 """
 from __future__ import annotations
 
@@ -22,6 +22,8 @@ from drake_dcg.language.errors import DroppedPhraseError
 from drake_dcg.language.normalize import is_number
 from drake_dcg.language.phrase import Phrase
 from drake_dcg.lexicon import Lexicon
+
+ABOUT_M = 0.25  # SPEC 8.1: "about D" is D give or take 0.25 m
 
 
 def _touch_negated(vp: Phrase, parent: Phrase | None, lex: Lexicon) -> bool:
@@ -91,5 +93,6 @@ def check_nothing_dropped(grounding, lex: Lexicon) -> None:
         if objects and not objects & used:
             raise DroppedPhraseError(np_.text())
     for text, metres in _distances(tree, lex):
-        if not any(c.distance is not None and abs(c.distance - metres) < 1e-6 for c in explicit):
+        # "about D" is the band D +- ABOUT_M (SPEC 8.1): its bounds carry the distance
+        if not any(c.distance is not None and abs(c.distance - metres) <= ABOUT_M + 1e-6 for c in explicit):
             raise DroppedPhraseError(text, "keep as a distance in")

@@ -96,6 +96,12 @@ class Grounding:
             "conflicts": [[c.to_dict() for c in group] for group in self.conflicts],
             "scene": world.to_dict(),
         }
+        extra = self.extra or {}
+        if extra.get("speed", 1.0) != 1.0:  # SPEC 9.4 manner, at the top of the record (absent: 1.0)
+            doc = {"schema_version": doc.pop("schema_version"), "speed": extra["speed"], **doc}
+        for key in ("corrections", "ignored"):  # SPEC 9.4 / 9.5: what the front end changed
+            if extra.get(key):
+                doc[key] = list(extra[key])
         uncertain = (self.extra or {}).get("uncertain")
         if uncertain:  # issue 11: the readings the model was unsure of (p < 0.75), never silent
             doc["uncertain"] = uncertain

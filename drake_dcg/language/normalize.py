@@ -347,7 +347,8 @@ def read_request(instruction: str, lex: Lexicon) -> Reading:
         lead = _skip_leading(ws, lex, rules, 0)
         if lead and lead < len(ws.items):
             del ws.items[:lead]
-        _replace_all(ws, rules.rewrites)
+        # "you go to X" as a request: only at the start ("before you go to X, face Y" keeps its "you")
+        _replace_all(ws, rules.rewrites, lambda w, i, p: i == 0 or p[0] not in rules.subjects)
     # reasons and comments after the request: to the end, or to the next stage of a list
     i = 1
     while i < len(ws.items):
@@ -451,8 +452,9 @@ def _stage_lists(ws: _Words, lex: Lexicon, rules: _Rules) -> None:
                 ws.items.insert(i, (-1, "then"))
     else:
         boundaries = [i for i in range(1, len(ws.items)) if ws.comma_at(i)]
-        last = [i for i in boundaries if ws.words[i] in stage or
-                (ws.words[i] == "and" and ws.words[i + 1:i + 2] and ws.words[i + 1] in stage)]
+        # the last item after "then", "and then", "and finally" (with or without a comma before it)
+        last = [i for i in range(1, len(ws.items)) if ws.words[i] in stage and ws.words[i - 1] != "and"
+                or (ws.words[i] == "and" and ws.words[i + 1:i + 2] and ws.words[i + 1] in stage)]
         if last:
             for i in sorted((b for b in boundaries if b < last[-1] and ws.words[b] not in stage
                              and ws.words[b] != "and"), reverse=True):
@@ -501,10 +503,15 @@ def _learner_order(ws: _Words, lex: Lexicon) -> None:
             ws.items[i - 1], ws.items[i] = ws.items[i], ws.items[i - 1]
         i += 1
     for i in range(len(ws.items) - 1, -1, -1):
-        if ws.words[i] in ("go", "come", "walk", "drive", "head") and i + 1 < len(ws.items):
-            nxt = ws.words[i + 1]
-            if nxt in ("the", "a", "an", "your") or nxt in lex.colors or lex.type_of_noun(nxt):
-                ws.items.insert(i + 1, (-1, "to"))
+        if ws.words[i] != "go" or i + 1 >= len(ws.items):
+            continue
+        # "go the fridge", "go red box": a noun phrase naming an object follows (not "go yourself")
+        k = i + 1
+        while k < len(ws.items) and (ws.words[k] in ("the", "a", "an") or ws.words[k] in lex.colors
+                                     or lex.adjective(ws.words[k]) is not None):
+            k += 1
+        if k < len(ws.items) and _is_object_word(ws.words[k], lex) and not lex.robot_part(ws.words[k]):
+            ws.items.insert(i + 1, (-1, "to"))
 
 
 _STAY = ("stay", "keep", "staying", "keeping", "remain", "remaining")
