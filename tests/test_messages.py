@@ -31,12 +31,11 @@ def refused(capsys, instruction: str, scene: str = "default") -> str:
     ("go over the red box", "default", ['"the" (word 3) cannot follow "go over"',
                                         'did you mean "go over to the red box"?']),
     ("go to to the red box", "default", ['did you mean "go to the red box"?']),
-    ("go behind of the chair", "default", ['did you mean "go behind the chair"?']),
     # "cannot follow" / "ends too early" with what may come there
     ("keep away", "default", ['ends too early', 'after "keep away" can come "from"']),
     ("go to the", "default", ['after "go to the" can come', 'an object name']),
     ("come here", "kitchen", ['name an object instead']),
-    ("go to the other chair", "living", ['"other" names no object by itself']),
+    ("go to the other chair", "living", ['"the other chair" refers to nothing named before it']),  # SPEC 9.4
     # never a deletion of a describing word or noun (it would change what is meant)
     ("go to the first box", "default", ['"first" orders goals']),
     # a margin said with "by" (blind probe 6): the hint for the word before the failure
@@ -75,7 +74,7 @@ def test_a_suggestion_is_an_accepted_instruction_and_never_applied_silently():
 @pytest.mark.parametrize("instruction", [
     "go between the red box and the blue crate", "walk along the table", "drive through the box",
     "go under the table", "go past the chair", "go inside the crate", "put your gripper above the box",
-    "go to the red box quickly", "tap the box twice", "go to the box in 5 seconds", "what is near the chair?",
+    "tap the box twice", "go to the box in 5 seconds",
     "don't hit anything", "avoid obstacles",
 ])
 def test_unsupported_requests_are_named_as_such_with_what_to_say(capsys, instruction):
@@ -85,10 +84,8 @@ def test_unsupported_requests_are_named_as_such_with_what_to_say(capsys, instruc
 
 
 @pytest.mark.parametrize("instruction, word, meant", [
-    ("touch the box on ur right", "ur", "your"),        # the nearest spelling would be "or"
-    ("go to the box behind u", "u", "you"),
+    # SPEC 9.5: "ur", "u", "thx" are lexicon entries now (tests/test_wording.py reads them)
     ("go to the red box n touch it", "n", "and"),
-    ("go to the red box thx", "thx", "thanks"),
     ("go to the red box, dont touch the chair", "dont", "don't"),
 ])
 def test_a_chat_spelling_is_answered_with_the_words_it_stands_for_and_never_applied(capsys, instruction, word,

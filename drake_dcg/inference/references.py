@@ -87,8 +87,9 @@ def resolve_other(model, words: tuple[str, ...], world, lex: Lexicon, ground):
         prefix = list(words[:i - 1])
         while prefix and prefix[-1] in stages:
             prefix.pop()
-        if not prefix:
-            raise ReferenceError_(f'"{said}" refers to nothing named before it: name the object')
+        if not any(lex.type_of_noun(w) or w in lex.any_type for w in prefix):
+            raise ReferenceError_(f'"{said}" refers to nothing named before it: describe the object you mean '
+                                  f'(e.g. "the red chair" or "the chair on your right")')
         g = ground(model, tuple(prefix), world)
         named = None
         for np_ in reversed(object_phrases(g.parse, lex)) if g.parse is not None else ():
