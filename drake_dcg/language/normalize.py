@@ -247,6 +247,26 @@ def _spans(instruction: str, tokens: list[str]) -> list[tuple[int, int]]:
     return spans
 
 
+class _View:
+    """The words of working tokens, read in place (indexing is O(1), a slice is a list)."""
+
+    __slots__ = ("items",)
+
+    def __init__(self, items: list[tuple[int, str]]):
+        self.items = items
+
+    def __getitem__(self, k):
+        if isinstance(k, slice):
+            return [w for _, w in self.items[k]]
+        return self.items[k][1]
+
+    def __len__(self) -> int:
+        return len(self.items)
+
+    def __iter__(self):
+        return (w for _, w in self.items)
+
+
 class _Words:
     """Working tokens, each with the index of the typed token it comes from (-1: inserted)."""
 
@@ -258,11 +278,14 @@ class _Words:
         self.comma_before = {i for i, g in enumerate(gaps) if "," in g or ";" in g}
 
     @property
-    def words(self) -> list[str]:
-        return [w for _, w in self.items]
+    def words(self) -> "_View":
+        return _View(self.items)
 
     def at(self, i: int, phrase: tuple[str, ...]) -> bool:
-        return tuple(w for _, w in self.items[i:i + len(phrase)]) == phrase
+        items = self.items
+        if i + len(phrase) > len(items):
+            return False
+        return all(items[i + k][1] == w for k, w in enumerate(phrase))
 
     def typed(self, i: int, j: int) -> str:
         """The typed text of working tokens i..j-1 (from their typed tokens' spans)."""
@@ -281,11 +304,34 @@ class _Words:
         self.items[i:i + n] = [(src, w) for w in words]
 
 
+_BY_FIRST: dict[int, dict] = {}
+
+
+def _by_first(table) -> dict:
+    """`table`'s entries by their first word (once per table: tables live as long as their _Rules)."""
+    got = _BY_FIRST.get(id(table))
+    if got is None or got[0] is not table:
+        index: dict = {}
+        for entry in table:
+            phrase = entry[0] if isinstance(entry[0], tuple) else entry
+            index.setdefault(phrase[0], []).append(entry)
+        if len(_BY_FIRST) > 256:
+            _BY_FIRST.clear()
+        got = _BY_FIRST[id(table)] = (table, index)
+    return got[1]
+
+
+def _first_at(ws: "_Words", i: int, table):
+    """The first (longest) entry of `table` whose phrase starts at working token i, or None."""
+    for entry in _by_first(table).get(ws.items[i][1], ()):
+        if ws.at(i, entry[0] if isinstance(entry[0], tuple) else entry):
+            return entry
+    return None
+
+
 def _replace_all(ws: _Words, table, where=None) -> None:
     """Every phrase of `table` (phrase, replacement; longest first) replaced, left to right."""
-    by_first: dict[str, list] = {}
-    for phrase, repl in table:
-        by_first.setdefault(phrase[0], []).append((phrase, repl))
+    by_first = _by_first(table)
     i = 0
     while i < len(ws.items):
         for phrase, repl in by_first.get(ws.items[i][1], ()):
@@ -352,8 +398,8 @@ def read_request(instruction: str, lex: Lexicon) -> Reading:
     # reasons and comments after the request: to the end, or to the next stage of a list
     i = 1
     while i < len(ws.items):
-        opener = next((r for r in rules.reasons if ws.at(i, r)), None)
-        if opener is None and any(ws.at(i, r) for r in rules.reasons_subject):
+        opener = _first_at(ws, i, rules.reasons)
+        if opener is None and _first_at(ws, i, rules.reasons_subject) is not None:
             nxt = ws.words[i + 1] if i + 1 < len(ws.items) else ""
             if nxt in rules.subjects or nxt == "that":
                 opener = ("so",)
@@ -361,7 +407,8 @@ def read_request(instruction: str, lex: Lexicon) -> Reading:
             i += 1
             continue
         j = i + len(opener)
-        while j < len(ws.items) and not (ws.comma_at(j) and lex.function_words("stage_adverbs").get(ws.words[j])):
+        stage = lex.function_words("stage_adverbs")
+        while j < len(ws.items) and not (ws.comma_at(j) and ws.words[j] in stage):
             j += 1
         clause = ws.typed(i, j)
         named = _names_object(ws.words[i + len(opener):j], lex)
@@ -373,7 +420,7 @@ def read_request(instruction: str, lex: Lexicon) -> Reading:
     speed, manner = 1.0, []
     i = 0
     while i < len(ws.items):
-        hit = next(((p, f) for p, f in rules.manner if ws.at(i, p)), None)
+        hit = _first_at(ws, i, rules.manner)
         if hit is None:
             i += 1
             continue
@@ -388,7 +435,7 @@ def read_request(instruction: str, lex: Lexicon) -> Reading:
     # hedges ("a little" / "a bit" only where no noun phrase follows: "a little box" is one)
     i = 0
     while i < len(ws.items):
-        hedge = next((h for h in rules.hedges if ws.at(i, h)), None)
+        hedge = _first_at(ws, i, rules.hedges)
         if hedge is not None and hedge[0] == "a":
             nxt = ws.words[i + len(hedge)] if i + len(hedge) < len(ws.items) else ""
             if _is_object_word(nxt, lex) or nxt in lex.colors or lex.adjective(nxt) is not None:
@@ -399,13 +446,14 @@ def read_request(instruction: str, lex: Lexicon) -> Reading:
         ignored.append((ws.items[i][0], ws.typed(i, i + len(hedge))))
         del ws.items[i:i + len(hedge)]
     # verbs the robot cannot do to an object (SPEC 9.4: named, never "unknown word")
-    for i, (_, w) in enumerate(ws.items):
-        for phrase, verb in rules.cannot_do:
-            if ws.at(i, phrase):
-                nxt = ws.words[i + len(phrase)] if i + len(phrase) < len(ws.items) else ""
-                if _starts_object(nxt, lex) and nxt not in lex.function_words("pronouns") or \
-                        nxt in ("it", "them"):
-                    raise CannotDoError(verb, ws.items[i][0], ws.typed(i, min(len(ws.items), i + len(phrase) + 3)))
+    for i in range(len(ws.items)):
+        hit = _first_at(ws, i, rules.cannot_do)
+        if hit is None:
+            continue
+        phrase, verb = hit
+        nxt = ws.words[i + len(phrase)] if i + len(phrase) < len(ws.items) else ""
+        if _starts_object(nxt, lex):  # "open the fridge", "roll it"; not "close to X", "roll to X"
+            raise CannotDoError(verb, ws.items[i][0], ws.typed(i, min(len(ws.items), i + len(phrase) + 3)))
     _stage_lists(ws, lex, rules)
     _participles(ws, lex)
     _keep_distance(ws, lex)
@@ -418,11 +466,11 @@ def read_request(instruction: str, lex: Lexicon) -> Reading:
 
 def _skip_leading(ws: _Words, lex: Lexicon, rules: _Rules, i: int) -> int:
     """The first working token after framing and courtesy at position `i` (repeatedly)."""
-    leading = tuple(sorted(set(rules.framing) | set(lex.wording().courtesy_leading), key=len, reverse=True))
+    leading = _leading(rules, lex)
     changed = True
     while changed and i < len(ws.items):
         changed = False
-        for phrase in leading:
+        for phrase in _by_first(leading).get(ws.items[i][1], ()):
             n = len(phrase)
             if ws.at(i, phrase) and i + n < len(ws.items):
                 nxt = ws.words[i + n]
@@ -434,6 +482,21 @@ def _skip_leading(ws: _Words, lex: Lexicon, rules: _Rules, i: int) -> int:
     return i
 
 
+_LEADING: dict[int, tuple] = {}
+
+
+def _leading(rules: _Rules, lex: Lexicon) -> tuple[tuple[str, ...], ...]:
+    """Framing and the lexicon's leading courtesy, longest first (once per rules and wording)."""
+    w = lex.wording()
+    got = _LEADING.get(id(rules))
+    if got is None or got[0] is not rules or got[1] is not w:
+        if len(_LEADING) > 16:
+            _LEADING.clear()
+        got = _LEADING[id(rules)] = (rules, w, tuple(sorted(set(rules.framing) | set(w.courtesy_leading),
+                                                             key=len, reverse=True)))
+    return got[2]
+
+
 def _stage_lists(ws: _Words, lex: Lexicon, rules: _Rules) -> None:
     """SPEC 9.4 stage markers: a comma list whose last item follows "then" / "and finally" is one
     stage per item; "X, Y and Z in that order" likewise; "when you get there, Y" joins Y to the
@@ -441,8 +504,8 @@ def _stage_lists(ws: _Words, lex: Lexicon, rules: _Rules) -> None:
     stage = lex.function_words("stage_adverbs")
     words = ws.words
     # "in that order" / "one after the other" at the end: every comma and "and" is "then"
-    order_at = next((i for i in range(len(words)) for p in rules.in_order
-                     if ws.at(i, p) and i + len(p) == len(words)), None)
+    order_at = next((len(words) - len(p) for p in rules.in_order
+                     if len(p) < len(words) and ws.at(len(words) - len(p), p)), None)
     if order_at is not None:
         del ws.items[order_at:]
         for i in range(len(ws.items) - 1, 0, -1):
@@ -462,7 +525,7 @@ def _stage_lists(ws: _Words, lex: Lexicon, rules: _Rules) -> None:
     # "when / once you get there, Y"
     i = 0
     while i < len(ws.items):
-        clause = next((p for p in rules.arrival if ws.at(i, p)), None)
+        clause = _first_at(ws, i, rules.arrival)
         if clause is None or i == 0:
             i += 1
             continue
