@@ -98,7 +98,8 @@ robot_parts:
 # Verbs by meaning (SPEC sections 3 and 5), base forms (tag VB).
 verbs:
   go: [go, move, walk, drive, run, navigate, travel, proceed, head, get, come, roll, ride, steer, return,
-       stand, park, wait, stop]   # SPEC 8.4: stand / park / stop / wait with a place mean go
+       stand, park, wait, stop,   # SPEC 8.4: stand / park / stop / wait with a place mean go
+       scoot, shuffle, dock]      # SPEC 9.5: known motion verbs widen
   approach: [approach, visit, reach, find, join]
   leave: [leave, exit, depart, vacate, flee]
   touch: [touch, tap, hit, bump, poke, contact]
@@ -179,6 +180,9 @@ ing_forms:
   park: parking
   wait: waiting
   stop: stopping
+  scoot: scooting
+  shuffle: shuffling
+  dock: docking
 
 # Prepositions that head a spatial PP: their words with one tag each, and the
 # relation they name on their own (near | left | right | front | back | away).

@@ -93,7 +93,7 @@ def run_case(state: WorkerState, task: CaseTask) -> dict[str, Any]:
     sets = grounded_sets(grounding)
     rec["correct"] = grounding_correct(sets, task.expected)
     rec["predicted"] = None if rec["correct"] else [set_to_json(s) for s in sets]
-    outcome, chosen = _execute(task.scene, sets)
+    outcome, chosen = _execute(task.scene, sets, float((grounding.extra or {}).get("speed", 1.0)))
     t_judge = time.perf_counter()
     if outcome.exit_code == EXIT_NO_PLAN or outcome.recording is None:
         rec.update(exit_code=outcome.exit_code, satisfied=False, alternative=None,
@@ -112,13 +112,13 @@ def run_case(state: WorkerState, task: CaseTask) -> dict[str, Any]:
     return rec
 
 
-def _execute(scene: Scene, sets: list[tuple[Constraint, ...]]):
+def _execute(scene: Scene, sets: list[tuple[Constraint, ...]], speed: float = 1.0):
     """`run`'s execution (SPEC 8.3): one set is run; of several, the one whose plan is shortest
     among those that plan. Returns (RunOutcome, index of the executed set)."""
     from drake_dcg.execution import run_constraints
 
     if len(sets) == 1:
-        return run_constraints(scene, sets[0]), 0
+        return run_constraints(scene, sets[0], speed=speed), 0
     from drake_dcg.planning.planner import plan
     from drake_dcg.world import WorldModel
 
@@ -128,7 +128,7 @@ def _execute(scene: Scene, sets: list[tuple[Constraint, ...]]):
         result = plan(world, list(dict.fromkeys(s)))
         if result.success and (best_duration is None or result.duration_s < best_duration):
             best, best_duration = k, result.duration_s
-    return run_constraints(scene, sets[best]), best
+    return run_constraints(scene, sets[best], speed=speed), best
 
 
 def _stage_times(outcome) -> list[dict[str, Any]]:

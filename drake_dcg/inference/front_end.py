@@ -49,7 +49,10 @@ def understand(model, instruction: str, world: WorldModel) -> Grounding:
     """`instruction` normalised, corrected where SPEC 9.5 allows, grounded and checked (SPEC 9.6)."""
     lex = _lexicon_of(model)
     reading = read_request(instruction, lex)
-    grounding, corrections = _ground_spelled(model, reading, world, lex)
+    try:
+        grounding, corrections = _ground_spelled(model, reading, world, lex)
+    except UnparseableError as e:
+        raise _tried_nearby(model, e, world, lex) from None
     extra = dict(grounding.extra or {})
     extra.update(corrections=[{"typed": t, "read": r} for t, r in corrections], ignored=list(reading.ignored),
                  speed=reading.speed, manner=list(reading.manner), read_as=grounding.instruction)
@@ -156,6 +159,19 @@ def _tried_suggestions(model, error: UnknownWordError, words, world, lex: Lexico
             suggestion = None
         kept.append((word, pos, suggestion))
     return UnknownWordError(*kept[0], " ".join(words), tuple(kept[1:]), also=error.also)
+
+
+def _tried_nearby(model, error: UnparseableError, world, lex: Lexicon) -> UnparseableError:
+    """The parser's "did you mean" sentence is offered only when it grounds (it is tried first)."""
+    if not error.nearby:
+        return error
+    try:
+        _ground_words(model, tuple(error.nearby.split()), world, lex)
+        return error
+    except ValueError:
+        pass
+    text = str(error).replace(f'; did you mean "{error.nearby}"?', "")
+    return UnparseableError(text, error.position, error.prefix, None)
 
 
 def _grounds(model, words, pos: int, word: str, suggestion: str, world, lex: Lexicon) -> bool:
