@@ -144,7 +144,6 @@ INSTRUCTIONS = {
     "make me a sandwich": ['unknown word "make"'],
     "go to the red box with your elbow": ['unknown word "elbow"', "word 8"],
     "go": ['"go"', "ends too early"],
-    "the red box": ["ends too early", "begin with a verb"],  # SPEC 8.4: an opening NP may introduce a referent
     "go to the red box and": ["ends too early", '"go to the red box" alone'],
     "don't face the red box": ['"don\'t"', "not supported"],  # SPEC 8.4: other negations exit 2
 }
@@ -159,6 +158,12 @@ GROUND_ONLY = {
 def test_grammatical_instruction_with_nothing_to_ground_exits_2(capsys, text):
     err = bad_input(capsys, ["ground", text], *GROUND_ONLY[text])
     assert len(err.strip().splitlines()) == 1, err
+
+
+def test_a_bare_object_phrase_is_no_parse_but_ground_goes_to_it(capsys):
+    # the grammar alone: an opening NP without its sentence; `ground` reads it as "go to" it (SPEC 9.4)
+    bad_input(capsys, ["parse", "the red box"], "ends too early", "begin with a verb")
+    assert main(["ground", "the red box", "-q"]) == 0
 
 
 @pytest.mark.parametrize("command", ["parse", "ground"])

@@ -109,11 +109,11 @@ def test_quoted_words_and_boolean_flags_are_read_as_meant(tmp_path):
 
 def test_extra_lexicon_adds_a_file_for_the_block_and_restores_the_variable(tmp_path, monkeypatch):
     from drake_dcg.lexicon import extra_lexicon
-    path = lexicon_file(tmp_path, "verbs: {go: [scoot]}")
+    path = lexicon_file(tmp_path, "verbs: {go: [mosey]}")  # "scoot" is shipped since SPEC 9.5
     monkeypatch.delenv("DRAKE_DCG_LEXICON", raising=False)
-    assert load_lexicon().verb_meaning_in("scoot", ["to"]) is None
+    assert load_lexicon().verb_meaning_in("mosey", ["to"]) is None
     with extra_lexicon(path):
-        assert load_lexicon().verb_meaning_in("scoot", ["to"]) == "go"
+        assert load_lexicon().verb_meaning_in("mosey", ["to"]) == "go"
         with extra_lexicon(path):  # nested: appended, then the outer value comes back
             assert os.environ["DRAKE_DCG_LEXICON"].count(str(path)) == 2
         assert os.environ["DRAKE_DCG_LEXICON"] == str(path)

@@ -149,3 +149,90 @@ def test_property_over_the_case_files_every_object_phrase_is_used(model):
             checked += 1
     assert checked > 50
 
+
+
+# ---- property over the grammar: sentences drawn from grammar.pcfg, words of the default scene ----
+SCENE_NOUNS = {"box": "box", "crate": "box", "chair": "chair"}
+SCENE_COLOURS = ("red", "blue", "green", "yellow")
+
+
+def _grammar_sentences(n: int, seed: int = 3) -> list[str]:
+    """Random derivations of the grammar whose object nouns and colours are the default scene's."""
+    import random
+
+    from drake_dcg.language.parser import MAX_TOKENS, load_grammar
+
+    lex = load_lexicon()
+    grammar = load_grammar(lex)
+    rng = random.Random(seed)
+    nouns = {w for t in lex.types.values() for w in t.words} | set(lex.any_type)
+
+    def gen(sym, words, depth=0):
+        if depth > 25 or len(words) > MAX_TOKENS:
+            raise RecursionError
+        prods = grammar.pcfg.productions(lhs=sym)
+        for s in rng.choices(prods, weights=[p.prob() for p in prods])[0].rhs():
+            if not isinstance(s, str):
+                gen(s, words, depth + 1)
+            elif s in nouns:
+                words.append(rng.choice(sorted(SCENE_NOUNS)))
+            elif s in lex.colors:
+                words.append(rng.choice(SCENE_COLOURS))
+            else:
+                words.append("1" if s == "#num" else s)
+
+    out: list[str] = []
+    while len(out) < n:
+        words: list[str] = []
+        try:
+            gen(grammar.pcfg.start(), words)
+        except RecursionError:
+            continue
+        if 4 <= len(words) <= 16:
+            out.append(" ".join(words))
+    return out
+
+
+def _named_types(tree, lex) -> set[str]:
+    """Types of the object nouns that name a goal's object: not in a landmark (a place inside a noun
+    phrase), an exception, a negated touch or an opening phrase, read from the tree by type."""
+    out: set[str] = set()
+
+    def visit(p, path):
+        for c in p.children:
+            visit(c, path + [p])
+        for t in p.tokens:
+            kind = lex.type_of_noun(t.word)
+            if p.label != "NP" or not kind:
+                continue
+            labels = [q.label for q in path]
+            in_landmark = any(a == "NP" and b == "PP" for a, b in zip(labels, labels[1:]))
+            excepted = any(tok.word in lex.function_words("exception_words") for q in path for tok in q.tokens)
+            touch_neg = any(q.label in ("VP", "SBAR") and any(tok.word in ("without", "n't", "not", "never")
+                                                                for tok in q.tokens) for q in path)
+            opening = len(path) >= 1 and path[-1].label == "S"
+            if not (in_landmark or excepted or touch_neg or opening):
+                out.add(kind)
+    visit(tree, [])
+    return out
+
+
+def test_property_over_the_grammar_answers_use_what_they_name(model, default):
+    lex = load_lexicon()
+    types = {o.name: o.type for o in default.objects} if hasattr(default, "objects") else {}
+    if not types:
+        scene = load_scene(CASES / "scenes" / "default.yaml")
+        types = {o.name: o.type for o in scene.objects}
+    answered = 0
+    for text in _grammar_sentences(60):
+        try:
+            g = understand(model, text, default)
+        except ValueError:
+            continue  # exit 2: refused, nothing done
+        answered += 1
+        used_types = {types.get(c.child) for s in g.alternative_sets for c in s if not c.is_implicit_collision}
+        assert _named_types(g.parse, lex) <= used_types, (text, g.parse.bracketed())
+        for tok in g.parse.leaves():
+            if tok.word == "1" and tok.index + 1 < len(g.parse.leaves()):
+                assert any(c.distance is not None for c in g.explicit), text
+    assert answered >= 5

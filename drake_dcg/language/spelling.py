@@ -93,7 +93,7 @@ def readings(typed: str, vocabulary: Iterable[str]) -> tuple[str, ...]:
 
     Empty when `typed` is English (b), or too short to read (one letter), or nothing is near."""
     typed = typed.lower()
-    if len(typed) < 2 or not typed.isalpha() or is_english(typed):
+    if len(typed) < 2 or not (typed.isascii() and typed.isalpha()) or is_english(typed):  # "rëd" is named whole
         return ()
     found: list[tuple[int, str]] = []
     for word in set(vocabulary):
