@@ -219,10 +219,7 @@ def _named_types(tree, lex) -> set[str]:
 
 def test_property_over_the_grammar_answers_use_what_they_name(model, default):
     lex = load_lexicon()
-    types = {o.name: o.type for o in default.objects} if hasattr(default, "objects") else {}
-    if not types:
-        scene = load_scene(CASES / "scenes" / "default.yaml")
-        types = {o.name: o.type for o in scene.objects}
+    types = {o.name: o.type for o in load_scene(CASES / "scenes" / "default.yaml").objects}
     answered = 0
     for text in _grammar_sentences(60):
         try:

@@ -17,7 +17,7 @@ from drake_dcg.language.errors import InstructionError
 from drake_dcg.lexicon import Lexicon
 
 
-class ReferenceError_(InstructionError):
+class UnresolvedReferenceError(InstructionError):
     """"the other X" or "not Y" that cannot be read in this scene (names what to change)."""
 
 
@@ -59,12 +59,12 @@ def resolve_not(model, words: tuple[str, ...], world, lex: Lexicon, ground):
         meant = tuple(noun if w == "one" and noun else w for w in negated)
         fits = _fits(model, meant[1:] if meant[0] in dets else meant, world, ground)
         if len(fits) != 1:
-            raise ReferenceError_(f'"not {said}" fits {len(fits) or "no"} object{"s" * (len(fits) != 1)}'
+            raise UnresolvedReferenceError(f'"not {said}" fits {len(fits) or "no"} object{"s" * (len(fits) != 1)}'
                                   f'{" (" + ", ".join(fits) + ")" if fits else ""}: name the one you do not mean, '
                                   f'or leave it out')
         used = _used(ground(model, rest, world))
         if fits[0] in used:
-            raise ReferenceError_(f'"not {said}" describes {fits[0]}, the object the instruction asks for: '
+            raise UnresolvedReferenceError(f'"not {said}" describes {fits[0]}, the object the instruction asks for: '
                                   f'describe the one you mean so that it is another')
         return rest, [(said, fits[0])]
     return words, []
@@ -88,7 +88,7 @@ def resolve_other(model, words: tuple[str, ...], world, lex: Lexicon, ground):
         while prefix and prefix[-1] in stages:
             prefix.pop()
         if not any(lex.type_of_noun(w) or w in lex.any_type for w in prefix):
-            raise ReferenceError_(f'"{said}" refers to nothing named before it: describe the object you mean '
+            raise UnresolvedReferenceError(f'"{said}" refers to nothing named before it: describe the object you mean '
                                   f'(e.g. "the red chair" or "the chair on your right")')
         g = ground(model, tuple(prefix), world)
         named = None
@@ -104,14 +104,14 @@ def resolve_other(model, words: tuple[str, ...], world, lex: Lexicon, ground):
                 named = (objs, describing + (nouns[-1].word,))
                 break
         if named is None or len(named[0]) != 1:
-            raise ReferenceError_(f'"{said}": the instruction names no one {words[j]} before it; '
+            raise UnresolvedReferenceError(f'"{said}": the instruction names no one {words[j]} before it; '
                                   f'describe the one you mean')
         objs, nominal = named
         if words[j] != "one":
             nominal = tuple(words[i + 1:j + 1])
         others = [o for o in _fits(model, nominal, world, ground) if o not in objs]
         if len(others) != 1:
-            raise ReferenceError_(f'"{said}": {len(others) or "no"} other {" ".join(nominal)} '
+            raise UnresolvedReferenceError(f'"{said}": {len(others) or "no"} other {" ".join(nominal)} '
                                   f'{"are" if len(others) > 1 else "is"} in the scene'
                                   f'{" (" + ", ".join(others) + ")" if others else ""}; describe the one you mean')
         target = others[0]
@@ -122,6 +122,6 @@ def resolve_other(model, words: tuple[str, ...], world, lex: Lexicon, ground):
                     return (*words[:i - 1], *desc, *words[j + 1:]), [(said, target)]
             except ValueError:
                 continue
-        raise ReferenceError_(f'"{said}" is {target}, which no description the robot knows picks out alone: '
+        raise UnresolvedReferenceError(f'"{said}" is {target}, which no description the robot knows picks out alone: '
                               f'describe it by a place (e.g. "the {" ".join(nominal)} near the table")')
     return words, []
