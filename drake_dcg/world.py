@@ -55,7 +55,8 @@ class WorldModel:
     @staticmethod
     def from_scene(scene: Scene) -> "WorldModel":
         return WorldModel(
-            objects=tuple(WorldObject(o.name, o.type, o.color, o.size, o.pose, o.velocity) for o in scene.objects),
+            objects=tuple(WorldObject(o.name, o.type, o.color, o.size, o.pose, o.velocity, o.rests_on, o.mass, o.z)
+                          for o in scene.objects),
             robot=scene.robot, robot_pose=scene.robot_pose, workspace=scene.workspace)
 
     @staticmethod
@@ -75,7 +76,8 @@ class WorldModel:
             p = X_WB.translation()
             v = V_WB.translational()
             objects.append(WorldObject(o.name, o.type, o.color, o.size,
-                                       (float(p[0]), float(p[1]), float(yaw)), (float(v[0]), float(v[1]))))
+                                       (float(p[0]), float(p[1]), float(yaw)), (float(v[0]), float(v[1])),
+                                       o.rests_on, o.mass, float(p[2])))
         robot_instance = plant.GetModelInstanceByName(scene.robot)
         X_WBase = plant.CalcRelativeTransform(context, plant.world_frame(),
                                               plant.GetFrameByName("base", robot_instance))

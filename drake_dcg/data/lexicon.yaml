@@ -24,6 +24,13 @@ types:
   cone:   {words: [cone, pylon],                              size: [0.3, 0.3, 0.5], shape: cylinder}
   barrel: {words: [barrel, drum],                             size: [0.6, 0.6, 0.9], shape: cylinder}
   ball:   {words: [ball, sphere],                             size: [0.3, 0.3, 0.3], shape: sphere}
+  # Schema 3 (SPEC 9.8): small things to pick up, and a shelf (a surface at its height).
+  # "block" and "cube" still name boxes here (section 3's meaning); SPEC 9.8's rule that
+  # they name blocks in a scene with blocks belongs to the manipulation language.
+  block:  {words: [brick],                                    size: [0.05, 0.05, 0.05], shape: box}
+  cup:    {words: [cup, mug, glass],                          size: [0.08, 0.08, 0.10], shape: cylinder}
+  can:    {words: [can, tin],                                 size: [0.066, 0.066, 0.12], shape: cylinder}
+  shelf:  {words: [shelf, rack],                              size: [0.4, 1.0, 0.7], shape: box}
 
 # Nouns that stand for any type.
 any_type: [object, item, thing]

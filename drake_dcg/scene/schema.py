@@ -8,12 +8,19 @@ of the robot (its base or its arm in the start posture), the robot too close to
 the workspace edge to move, an object outside the workspace, a name Drake
 reserves.
 
+Schema 3 (SPEC 9.8): an object may rest on another (`rests_on`, stacks allowed):
+its x, y, yaw stay in the world frame and its bottom is the support's top
+(`ObjectSpec.z`). Only surfaces carry things (SURFACE_TYPES and `floor`); the
+footprint must lie inside the support's top; `rests_on` may not form a cycle.
+`mass` is optional (DEFAULT_MASSES by type, else furniture density).
+
 Overlaps are found through a sorted sweep over the footprints' bounding boxes
 (exact oriented-rectangle tests only for the candidates it leaves), so a scene
 of thousands of objects validates in about linear time.
 """
 from __future__ import annotations
 
+import functools
 import math
 import re
 from dataclasses import dataclass, field, replace
@@ -23,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from drake_dcg import yamlio
-from drake_dcg.geometry import corners_outside, rect_corners, rects_overlap
+from drake_dcg.geometry import corners_outside, rect_corners, rects_overlap, to_local
 from drake_dcg.jsonio import read_text
 from drake_dcg.lexicon import Lexicon, load_lexicon
 
@@ -47,10 +54,33 @@ START_CLEARANCE_M = 0.05
 WORKSPACE_INSET_M = 0.35
 # Model names Drake or the plant already use: SDFormat reserves "world"; the ground and the
 # robots are models of every plant.
-RESERVED_NAMES = frozenset({"world", "ground", *ROBOTS})
+DRAKE_RESERVED_NAMES = frozenset({"world", "ground", *ROBOTS})
+# Names the language reserves (SPEC 9.2, 9.8): `start` is the robot's start position, `floor`
+# the ground as a surface (`rests_on: floor` is allowed and means the ground).
+FLOOR = "floor"
+START = "start"
+LANGUAGE_RESERVED_NAMES = frozenset({FLOOR, START})
+RESERVED_NAMES = DRAKE_RESERVED_NAMES | LANGUAGE_RESERVED_NAMES
 NAME_PATTERN = re.compile(r"^[a-z][a-z0-9_]*$")
 SCENE_KEYS = {"robot", "robot_pose", "workspace", "objects"}
-OBJECT_KEYS = {"name", "type", "color", "size", "pose", "velocity"}
+OBJECT_KEYS = {"name", "type", "color", "size", "pose", "velocity", "rests_on", "mass"}
+# SPEC 9.8: what other objects may rest on (besides the floor).
+SURFACE_TYPES = ("table", "shelf", "box", "block")
+# SPEC 9.8's default masses (kg); other types weigh FURNITURE_DENSITY x their box volume,
+# clamped to FURNITURE_MASS_RANGE (the masses the generated SDF gave them before schema 3).
+DEFAULT_MASSES = {"block": 0.1, "cup": 0.2, "can": 0.35, "bottle": 0.5, "hammer": 0.6, "pipe": 1.0}
+FURNITURE_DENSITY = 200.0  # kg/m^3: furniture-like, mostly hollow
+FURNITURE_MASS_RANGE = (1.0, 20.0)
+# A footprint may reach this far past its support's edge (rounding of poses written to 2 decimals).
+FOOTPRINT_TOLERANCE_M = 1e-6
+
+
+def default_mass(otype: str, size) -> float:
+    """The mass (kg) of an object whose scene gives none: SPEC 9.8's table, else furniture density."""
+    if otype in DEFAULT_MASSES:
+        return DEFAULT_MASSES[otype]
+    lo, hi = FURNITURE_MASS_RANGE
+    return float(min(max(FURNITURE_DENSITY * size[0] * size[1] * size[2], lo), hi))
 DEFAULT_WORKSPACE = (-6.0, 6.0, -6.0, 6.0)
 
 
@@ -66,14 +96,37 @@ class ObjectSpec:
     size: tuple[float, float, float]
     pose: tuple[float, float, float]
     velocity: tuple[float, float] = (0.0, 0.0)
+    # Schema 3 (SPEC 9.8). rests_on: the object it stands on (None: the floor); z: the height of
+    # its bottom (the support's top, 0 on the floor), set by parse_scene; mass in kg (None given:
+    # the type's default, filled in on construction).
+    rests_on: str | None = None
+    mass: float | None = None
+    z: float = 0.0
+
+    def __post_init__(self):
+        if self.mass is None:
+            object.__setattr__(self, "mass", default_mass(self.type, self.size))
 
     @property
     def moving(self) -> bool:
         return self.velocity != (0.0, 0.0)
 
+    @property
+    def top(self) -> float:
+        """Height of its top above the ground (where things resting on it stand)."""
+        return self.z + self.size[2]
+
+    @property
+    def is_surface(self) -> bool:
+        return self.type in SURFACE_TYPES
+
     def to_dict(self) -> dict[str, Any]:
-        return {"name": self.name, "type": self.type, "color": self.color,
-                "size": list(self.size), "pose": list(self.pose), "velocity": list(self.velocity)}
+        d = {"name": self.name, "type": self.type, "color": self.color,
+             "size": list(self.size), "pose": list(self.pose), "velocity": list(self.velocity)}
+        if self.rests_on is not None:
+            d["rests_on"] = self.rests_on
+        d["mass"] = self.mass
+        return d
 
 
 @dataclass(frozen=True)
@@ -96,6 +149,20 @@ class Scene:
 
     def with_objects(self, objects) -> "Scene":
         return replace(self, objects=tuple(objects))
+
+    def support_of(self, name: str) -> str:
+        """What `name` rests on: an object's name, or FLOOR."""
+        return self.object(name).rests_on or FLOOR
+
+    def resting_on(self, name: str) -> tuple[str, ...]:
+        """The objects resting directly on `name` (FLOOR: those on the ground), in file order."""
+        if name == FLOOR:
+            return tuple(o.name for o in self.objects if o.rests_on is None)
+        return tuple(o.name for o in self.objects if o.rests_on == name)
+
+    def surface_top(self, name: str) -> float:
+        """Height of a surface's top (FLOOR: 0)."""
+        return 0.0 if name == FLOOR else self.object(name).top
 
     def to_dict(self) -> dict[str, Any]:
         return {"robot": self.robot, "robot_pose": list(self.robot_pose),
@@ -180,9 +247,13 @@ def parse_scene(data: Any, source: str = "<scene>", lexicon: Lexicon | None = No
                 raise SceneError(f"{label}: field '{required}' is missing")
         if not isinstance(name, str) or not NAME_PATTERN.match(name):
             raise SceneError(f"{label}: field 'name' must match [a-z][a-z0-9_]*, got {name!r}")
-        if name in RESERVED_NAMES:
+        if name in LANGUAGE_RESERVED_NAMES:
+            meaning = "the robot's start position" if name == START else "the ground, a surface"
+            raise SceneError(f"{label}: field 'name': '{name}' is reserved (instructions use it for {meaning}; "
+                             f"reserved names: {', '.join(sorted(RESERVED_NAMES))}); choose another name")
+        if name in DRAKE_RESERVED_NAMES:
             raise SceneError(f"{label}: field 'name': '{name}' is reserved (Drake's world, the ground and the "
-                             f"robots are named {', '.join(sorted(RESERVED_NAMES))}); choose another name")
+                             f"robots are named {', '.join(sorted(DRAKE_RESERVED_NAMES))}); choose another name")
         if name in seen:
             raise SceneError(f"{label}: field 'name': duplicate name '{name}'")
         seen.add(name)
@@ -199,12 +270,71 @@ def parse_scene(data: Any, source: str = "<scene>", lexicon: Lexicon | None = No
         pose = _numbers(raw["pose"], 3, label, "pose")
         velocity = (_numbers(raw["velocity"], 2, label, "velocity") if raw.get("velocity") is not None
                     else (0.0, 0.0))
-        objects.append(ObjectSpec(name, otype, color, size, pose, velocity))
+        rests_on = raw.get("rests_on")
+        if rests_on is not None and (not isinstance(rests_on, str) or not rests_on):
+            raise SceneError(f"{label}: field 'rests_on' must be the name of an object (or '{FLOOR}'), "
+                             f"got {rests_on!r}")
+        if rests_on == FLOOR:
+            rests_on = None
+        mass = raw.get("mass")
+        if mass is not None:
+            mass = _numbers([mass], 1, label, "mass", positive=True)[0]
+        objects.append(ObjectSpec(name, otype, color, size, pose, velocity, rests_on, mass))
+    objects = _resolve_supports(source, objects)
     corners = [rect_corners(o.pose, o.size) for o in objects]
     _check_inside_workspace(source, workspace, objects, corners)
     _check_robot_clear(source, robot, robot_pose, objects, corners)
     _check_overlaps(source, objects, corners)
     return Scene(robot, robot_pose, workspace, tuple(objects), source)
+
+
+def _resolve_supports(source, objects: list[ObjectSpec]) -> list[ObjectSpec]:
+    """Check every `rests_on` (a known surface, no cycle, the footprint inside the support's
+    top, nothing moving) and set each object's `z` to its support's top, stacks included."""
+    by_name = {o.name: o for o in objects}
+    for o in objects:
+        if o.rests_on is None:
+            continue
+        label = f"{source}: object '{o.name}': field 'rests_on'"
+        support = by_name.get(o.rests_on)
+        if support is None:
+            raise SceneError(f"{label}: no object named '{o.rests_on}' to rest on (objects: "
+                             f"{', '.join(by_name)}; '{FLOOR}' is the ground)")
+        if not support.is_surface:
+            raise SceneError(f"{label}: '{o.rests_on}' is a {support.type}, not a surface (things rest on the "
+                             f"{FLOOR} and on objects of type {', '.join(SURFACE_TYPES)})")
+        if o.moving:
+            raise SceneError(f"{label}: a moving object (field 'velocity') cannot rest on '{o.rests_on}'")
+        if support.moving:
+            raise SceneError(f"{label}: '{o.rests_on}' moves (its field 'velocity'); nothing can rest on a "
+                             f"moving object")
+    for o in objects:  # cycles: follow each chain; longer than the object count means a loop
+        chain = [o.name]
+        while by_name[chain[-1]].rests_on is not None:
+            nxt = by_name[chain[-1]].rests_on
+            if nxt in chain:
+                loop = chain[chain.index(nxt):] + [nxt]
+                raise SceneError(f"{source}: object '{o.name}': field 'rests_on' makes a cycle: "
+                                 f"{' rests on '.join(loop)}")
+            chain.append(nxt)
+    for o in objects:
+        if o.rests_on is None:
+            continue
+        support = by_name[o.rests_on]
+        local = to_local(rect_corners(o.pose, o.size), support.pose)
+        half = np.array(support.size[:2]) / 2.0 + FOOTPRINT_TOLERANCE_M
+        if (np.abs(local) > half).any():
+            raise SceneError(f"{source}: object '{o.name}': field 'pose': its footprint at ({o.pose[0]:g}, "
+                             f"{o.pose[1]:g}) reaches outside the top of '{support.name}' (field 'rests_on'), "
+                             f"which spans {support.size[0]:g} x {support.size[1]:g} m around ({support.pose[0]:g}, "
+                             f"{support.pose[1]:g})")
+
+    @functools.lru_cache(maxsize=None)
+    def bottom(name: str) -> float:
+        below = by_name[name].rests_on
+        return 0.0 if below is None else bottom(below) + by_name[below].size[2]
+
+    return [replace(o, z=bottom(o.name)) for o in objects]
 
 
 def _check_inside_workspace(source, workspace, objects, corners) -> None:
@@ -234,7 +364,7 @@ def _check_robot_clear(source, robot, robot_pose, objects, corners) -> None:
         if np.hypot(*(c.mean(axis=0) - robot_pose[:2])) > reach + 0.5 * math.hypot(o.size[0], o.size[1]):
             continue  # too far for any part to matter
         for pose, size, z, part in _start_parts(robot, robot_pose):
-            if o.size[2] <= z:
+            if o.top <= z:
                 continue  # passes under the arm
             if rects_overlap(pose, size, o.pose, o.size, margin=START_CLEARANCE_M / 2):
                 touching = rects_overlap(pose, size, o.pose, o.size)
@@ -245,7 +375,8 @@ def _check_robot_clear(source, robot, robot_pose, objects, corners) -> None:
 
 def _check_overlaps(source, objects, corners) -> None:
     """Objects overlapping each other: a sweep along x over the footprints' bounding boxes, the
-    exact test for pairs whose boxes meet; the first offending pair in file order is named."""
+    exact test for pairs whose boxes and heights meet (an object resting on another only touches
+    it); the first offending pair in file order is named."""
     if len(objects) < 2:
         return
     lo = np.array([c.min(axis=0) for c in corners])
@@ -257,7 +388,8 @@ def _check_overlaps(source, objects, corners) -> None:
         j = int(j)
         active = [i for i in active if hi[i, 0] > lo[j, 0]]
         for i in active:
-            if lo[i, 1] < hi[j, 1] and lo[j, 1] < hi[i, 1]:
+            if (lo[i, 1] < hi[j, 1] and lo[j, 1] < hi[i, 1]
+                    and objects[i].z < objects[j].top and objects[j].z < objects[i].top):  # heights meet too
                 a, b = min(i, j), max(i, j)
                 if rects_overlap(objects[a].pose, objects[a].size, objects[b].pose, objects[b].size):
                     found.append((a, b))
