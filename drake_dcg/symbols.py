@@ -7,6 +7,7 @@ the SPEC tuple (relation, parent, child, window, expression).
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, replace
 from typing import Any, Iterable, Mapping
 
@@ -22,6 +23,100 @@ RELATION_PARENTS: dict[str, tuple[str, ...]] = {
     "orientation": ("base",),
     "contact": ("gripper", "robot"),
 }
+
+# -- SPEC 9.8 (schema 3): manipulation relations and an object as a parent ---------------------
+# holding(gripper, X): X between the fingers and lifted; on(X, Y): X resting on surface Y's top
+# (Y an object or FLOOR). proximity / side / between may take as parent the object being placed
+# (its centre is the point, SPEC 9.8). These are not in RELATION_PARENTS: that table is the
+# grounding space of the language model (inference.space), which does not ground them yet.
+MANIPULATION_RELATIONS = ("holding", "on")
+MANIPULATION_PARENTS: dict[str, tuple[str, ...]] = {"holding": ("gripper",)}  # on: an object
+OBJECT_PARENT_RELATIONS = ("on", "proximity", "side", "between")
+RELATIONS = RELATIONS + MANIPULATION_RELATIONS
+FLOOR = "floor"  # the ground as a surface (scene.schema.FLOOR; scenes may not name an object so)
+_RESERVED_LANDMARKS = (FLOOR, "start")
+_OBJECT_NAME = re.compile(r"^[a-z][a-z0-9_]*$")
+# Windows and expressions each schema-3 relation takes (the judge knows only these).
+MANIPULATION_WINDOWS = {"holding": ("terminal", "path"), "on": ("terminal",)}
+# Thresholds of SPEC 9.8 (metres, degrees, m/s) for the planner and the judge.
+HOLDING_GRIPPER_M = 0.02  # the gripper origin within this of X's box
+HOLDING_LIFT_M = 0.03  # X's bottom at least this above where it rested
+ON_HEIGHT_M = 0.01  # X's bottom within this of Y's top
+ON_INSET_M = 0.02  # X's centre inside Y's top inset by this (or a quarter of Y's smaller extent)
+ON_TILT_DEG = 10.0
+RELEASED_M = 0.05  # the gripper origin at least this from X's box
+AT_REST_MPS = 0.01
+PROXIMITY_OBJECT_M = 0.15  # proximity(X, Y) with X an object: footprints this close
+UNMOVED_SHIFT_M = 0.02  # an object the set does not move shifts at most this
+
+
+def is_object_parent(parent: str) -> bool:
+    """Whether a constraint's parent names a scene object (not a robot part or a landmark)."""
+    return parent not in PARENTS and parent not in _RESERVED_LANDMARKS and bool(_OBJECT_NAME.match(parent))
+
+
+def _check_manipulation(c: "Constraint") -> None:
+    """SPEC 9.8's rules for holding, on and object parents (after the relation is known)."""
+    if c.relation in MANIPULATION_WINDOWS:
+        if c.window not in MANIPULATION_WINDOWS[c.relation]:
+            raise ConstraintFormatError(f"relation '{c.relation}' holds with window "
+                                        f"{' or '.join(MANIPULATION_WINDOWS[c.relation])}, not '{c.window}'")
+        if c.expression != "active":
+            raise ConstraintFormatError(f"relation '{c.relation}' is supported only with expression 'active'")
+    if is_object_parent(c.parent):
+        if c.window != "terminal":
+            raise ConstraintFormatError(f"an object's {c.relation} ('{c.parent}' placed) holds at the end of its "
+                                        f"stage: window 'terminal', not '{c.window}'")
+        if c.child == c.parent:
+            raise ConstraintFormatError(f"relation '{c.relation}' relates '{c.parent}' to itself")
+    if c.child == FLOOR and c.relation != "on":
+        raise ConstraintFormatError(f"'{FLOOR}' is a landmark of relation 'on' only, not of '{c.relation}'")
+
+
+def parents_of(relation: str) -> tuple[str, ...]:
+    """The robot-part parents a relation takes (an object parent is checked by is_object_parent)."""
+    return RELATION_PARENTS.get(relation) or MANIPULATION_PARENTS.get(relation, ())
+
+
+def moved_objects(constraints: Iterable["Constraint"]) -> set[str]:
+    """SPEC 9.8: the objects a set moves: X of holding(gripper, X) and on(X, Y), the object
+    parent of proximity / side / between."""
+    out = set()
+    for c in constraints:
+        if c.relation == "holding":
+            out.add(c.child)
+        elif is_object_parent(c.parent):
+            out.add(c.parent)
+    return out
+
+
+def scene_objects_of(c: "Constraint") -> tuple[str, ...]:
+    """The scene objects a constraint names (parent, child, child2), landmarks (floor, start) left out."""
+    names = [c.parent] if is_object_parent(c.parent) else []
+    names += [n for n in (c.child, getattr(c, "child2", None)) if n is not None and n not in _RESERVED_LANDMARKS]
+    return tuple(names)
+
+
+def describe_manipulation(c: "Constraint") -> str:
+    """holding, on and object-parent relations in words, without the window."""
+    a = c.expression == "active"
+    if c.relation == "holding":
+        return f"gripper holding {c.child}"
+    if c.relation == "on":
+        return f"{c.parent} resting on the {FLOOR}" if c.child == FLOOR else f"{c.parent} resting on {c.child}"
+    if c.relation == "proximity":
+        bound = metres(c.bound)
+        return (f"{c.parent} within {bound} m of {c.child}, resting" if a
+                else f"{c.parent} at least {bound} m from {c.child}, resting")
+    if c.relation == "side":
+        frame = getattr(c, "frame", None)
+        whose = (f"{c.child}'s own {getattr(c, 'side', None)} side" if frame == "object"
+                 else f"the {getattr(c, 'side', None)} side of {c.child} as seen from the start")
+        return f"{c.parent} resting on {whose}" if a else f"{c.parent} resting, not on {whose}"
+    if c.relation == "between":
+        return f"{c.parent} resting {'between' if a else 'not between'} {c.child} and {getattr(c, 'child2', None)}"
+    return f"{c.parent} {c.relation} {c.child}"
+# -- end of SPEC 9.8 ------------------------------------------------------------------------------
 
 
 def register_relation(name: str, parents: tuple[str, ...]) -> None:
@@ -101,13 +196,15 @@ class Constraint:
     stage: int | None = None
 
     def __post_init__(self):
-        if self.relation not in RELATION_PARENTS:
+        if self.relation not in RELATION_PARENTS and self.relation not in MANIPULATION_RELATIONS:
             raise ConstraintFormatError(
-                f"unknown relation '{self.relation}' (known: {', '.join(RELATION_PARENTS)})")
-        if self.parent not in RELATION_PARENTS[self.relation]:
+                f"unknown relation '{self.relation}' (known: {', '.join([*RELATION_PARENTS, *MANIPULATION_RELATIONS])})")
+        takes_object = self.relation in OBJECT_PARENT_RELATIONS  # SPEC 9.8: the object being placed
+        if self.parent not in parents_of(self.relation) and not (takes_object and is_object_parent(self.parent)):
+            allowed = [*parents_of(self.relation), *(["an object's name"] if takes_object else [])]
             raise ConstraintFormatError(
-                f"relation '{self.relation}' takes parent {' or '.join(RELATION_PARENTS[self.relation])}, "
-                f"not '{self.parent}'")
+                f"relation '{self.relation}' takes parent {' or '.join(allowed)}, not '{self.parent}'")
+        _check_manipulation(self)
         if self.window not in WINDOWS:
             raise ConstraintFormatError(f"unknown window '{self.window}' (known: terminal, path)")
         if self.expression not in EXPRESSIONS:
@@ -187,6 +284,8 @@ class Constraint:
         if self.stage is not None:
             when = f"{when} of stage {self.stage}"
         c, a = self.child, self.expression == "active"
+        if self.relation in MANIPULATION_RELATIONS or is_object_parent(self.parent):  # SPEC 9.8
+            return f"{describe_manipulation(self)} {when}"
         if self.relation == "proximity":
             who = "base" if self.parent == "base" else "gripper"
             text = f"{who} within {metres(self.bound)} m of {c}" if a else f"{who} at least {metres(self.bound)} m from {c}"
@@ -230,6 +329,8 @@ def relation_bound(relation: str, parent: str, window: str, expression: str,
     if relation == "proximity":
         if distance is not None:
             return distance
+        if is_object_parent(parent):  # SPEC 9.8: an object placed near another
+            return PROXIMITY_OBJECT_M
         if parent == "base":
             if active:
                 return PROXIMITY_BASE_ACTIVE_M
@@ -239,6 +340,10 @@ def relation_bound(relation: str, parent: str, window: str, expression: str,
         return ORIENTATION_ACTIVE_DEG if active else ORIENTATION_INVERTED_DEG
     if relation == "contact":
         return CONTACT_M
+    if relation == "holding":  # SPEC 9.8
+        return HOLDING_GRIPPER_M
+    if relation == "on":
+        return ON_HEIGHT_M
     return None
 
 
@@ -274,6 +379,7 @@ def with_implicit_constraints(constraints: Iterable[Constraint], object_names: I
     """
     out = list(dict.fromkeys(constraints))
     touched = {c.child for c in out if c.relation == "contact" and c.expression == "active"}
+    touched |= moved_objects(out)  # SPEC 9.8: an object held, placed or put beside another is exempt
     present = {c.key for c in out}
     for c in implicit_collision_constraints(object_names, touched):
         if c.key not in present:

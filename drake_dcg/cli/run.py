@@ -71,11 +71,11 @@ def _given_constraints(args, scene, world):
     `run` writes for it (no parse, probabilities 1.0)."""
     from drake_dcg.inference.result import SCHEMA_VERSION
     from drake_dcg.jsonio import loads, read_text
-    from drake_dcg.symbols import constraints_from_json, find_conflicts, with_implicit_constraints
+    from drake_dcg.symbols import constraints_from_json, find_conflicts, scene_objects_of, with_implicit_constraints
 
     data = loads(read_text(args.constraints, CliError, "constraints file"), CliError, args.constraints)
     given = constraints_from_json(data, args.constraints)
-    unknown = sorted({c.child for c in given} - set(scene.names))
+    unknown = sorted({n for c in given for n in scene_objects_of(c)} - set(scene.names))  # floor, start: landmarks
     if unknown:
         raise CliError(f"{args.constraints}: constraint names '{unknown[0]}', which is not in the scene "
                        f"(objects: {', '.join(scene.names)})")
