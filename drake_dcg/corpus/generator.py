@@ -319,7 +319,9 @@ def _unit(args) -> list[dict[str, Any]]:
     else:
         kwargs: dict[str, Any] = {"colorless_prob": cfg.colorless_prob}
         if rng.random() < cfg.focused_fraction:
-            kwargs["types"] = _focused_types(rng, sorted(load_lexicon().types))
+            from drake_dcg.scene.sampler import earlier_types  # schema 3's types are corpus C's
+
+            kwargs["types"] = _focused_types(rng, sorted(earlier_types()))
         scene = default_scene_fn(scene_seed, n_obj, robot, **kwargs)
     if rng.random() < cfg.duplicate_fraction:
         scene = _duplicate_colours(scene, rng)

@@ -481,7 +481,7 @@ intro_places: {"over there": RB RB, "there": RB, "here": RB}
 
 # Plurals and counts (SPEC 8.4): "the cones", "both boxes", "the two chairs" are every object
 # that fits (a stated count must match). Plurals are regular unless listed here.
-plurals: {}
+plurals: {shelf: shelves}
 counts: {both: 2, two: 2, three: 3, four: 4, five: 5}
 
 # Motion (SPEC 8.4): "the moving box" has a non-zero velocity, "the still / stationary box" not.

@@ -22,10 +22,9 @@ WORKSPACE = (-10.0, 10.0, -10.0, 10.0)
 
 
 def cluttered_scene(seed: int = 7, n_objects: int = N_OBJECTS):
-    from drake_dcg.lexicon import load_lexicon
-    from drake_dcg.scene.sampler import sample_scene
+    from drake_dcg.scene.sampler import earlier_types, sample_scene
 
-    types = [t for t in load_lexicon().types if t != "box"]
+    types = [t for t in earlier_types() if t != "box"]  # the scene of rounds 1-2 (no schema-3 types)
     others = sample_scene(seed, n_objects - 2, robot="mobile_manipulator", types=types, workspace=WORKSPACE,
                           robot_pose=(0.0, 0.0, 0.0), gap=0.3)
     objs = [o.to_dict() for o in others.objects]

@@ -66,6 +66,9 @@ SCENE_KEYS = {"robot", "robot_pose", "workspace", "objects"}
 OBJECT_KEYS = {"name", "type", "color", "size", "pose", "velocity", "rests_on", "mass"}
 # SPEC 9.8: what other objects may rest on (besides the floor).
 SURFACE_TYPES = ("table", "shelf", "box", "block")
+# The types schema 3 added. Samplers of earlier corpora and experiments leave them out by default,
+# so a seed gives the scene it gave before (scene.sampler.sample_manipulation_scene draws them).
+MANIPULATION_TYPES = ("block", "cup", "can", "shelf")
 # SPEC 9.8's default masses (kg); other types weigh FURNITURE_DENSITY x their box volume,
 # clamped to FURNITURE_MASS_RANGE (the masses the generated SDF gave them before schema 3).
 DEFAULT_MASSES = {"block": 0.1, "cup": 0.2, "can": 0.35, "bottle": 0.5, "hammer": 0.6, "pipe": 1.0}
