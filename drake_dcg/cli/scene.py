@@ -46,7 +46,7 @@ def cmd_scene(args) -> int:
             print(f"  {'':16s} holds: {', '.join(on_it)}")
         problems = grasp[o.name]
         if problems:
-            print(f"  {'':16s} cannot pick up ({o.mass:.2f} kg): {problems[0].message}")
+            print(f"  {'':16s} cannot pick up: {problems[0].message}")
             for p in problems[1:]:
                 print(f"  {'':16s}   and {p.message}")
         else:

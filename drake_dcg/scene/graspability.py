@@ -42,6 +42,12 @@ class GraspProblem:
         return REFUSALS[self.kind]
 
 
+def _m(x: float) -> str:
+    """Metres or kilograms for a message: two decimals, three when two would hide the difference
+    (a 0.066 m can is not "0.07 m wide" next to a 0.07 m opening)."""
+    return f"{x:.2f}" if abs(round(x, 2) - x) < 5e-4 else f"{x:.3f}"
+
+
 def _robot(scene, robot: str | None) -> str:
     return robot or scene.robot
 
@@ -69,16 +75,16 @@ def grasp_problems(scene, name: str, robot: str | None = None) -> tuple[GraspPro
     width = min(o.size[0], o.size[1])
     if width + GRASP_CLEARANCE_M > cap.gripper_opening_m + 1e-9:
         problems.append(GraspProblem("width", (
-            f"{o.name} is {width:.2f} m wide; the gripper opens {cap.gripper_opening_m:.2f} m "
-            f"(it needs the object's width plus {GRASP_CLEARANCE_M:.2f} m)")))
+            f"{o.name} is {_m(width)} m wide; the gripper opens {_m(cap.gripper_opening_m)} m "
+            f"(it needs the object's width plus {_m(GRASP_CLEARANCE_M)} m)")))
     if o.mass > cap.payload_kg + 1e-9:
         problems.append(GraspProblem("mass", (
-            f"{o.name} weighs {o.mass:.2f} kg; the {cap.robot} lifts at most {cap.payload_kg:.2f} kg")))
+            f"{o.name} weighs {_m(o.mass)} kg; the {cap.robot} lifts at most {_m(cap.payload_kg)} kg")))
     top = support_top(scene, name)
     if top > cap.reach_top_m + 1e-9:
         problems.append(GraspProblem("height", (
-            f"{o.name} rests on {o.rests_on}, whose top is {top:.2f} m high; the {cap.robot} reaches "
-            f"surfaces up to {cap.reach_top_m:.2f} m")))
+            f"{o.name} rests on {o.rests_on}, whose top is {_m(top)} m high; the {cap.robot} reaches "
+            f"surfaces up to {_m(cap.reach_top_m)} m")))
     above = _resting_on(scene, name)
     if above:
         what = ", ".join(above)
@@ -119,6 +125,6 @@ def place_problems(scene, surface: str, robot: str | None = None) -> tuple[Grasp
             f"{', '.join(SURFACE_TYPES)})")),)
     if s.top > cap.reach_top_m + 1e-9:
         return (GraspProblem("height", (
-            f"the top of {s.name} is {s.top:.2f} m high; the {cap.robot} reaches surfaces up to "
-            f"{cap.reach_top_m:.2f} m")),)
+            f"the top of {s.name} is {_m(s.top)} m high; the {cap.robot} reaches surfaces up to "
+            f"{_m(cap.reach_top_m)} m")),)
     return ()
