@@ -71,14 +71,20 @@ def _given_constraints(args, scene, world):
     `run` writes for it (no parse, probabilities 1.0)."""
     from drake_dcg.inference.result import SCHEMA_VERSION
     from drake_dcg.jsonio import loads, read_text
-    from drake_dcg.symbols import constraints_from_json, find_conflicts, scene_objects_of, with_implicit_constraints
+    from drake_dcg.symbols import (constraints_from_json, find_conflicts, parents_of, scene_objects_of,
+                                   with_implicit_constraints)
 
     data = loads(read_text(args.constraints, CliError, "constraints file"), CliError, args.constraints)
     given = constraints_from_json(data, args.constraints)
-    unknown = sorted({n for c in given for n in scene_objects_of(c)} - set(scene.names))  # floor, start: landmarks
-    if unknown:
-        raise CliError(f"{args.constraints}: constraint names '{unknown[0]}', which is not in the scene "
-                       f"(objects: {', '.join(scene.names)})")
+    for i, c in enumerate(given):  # SPEC 9.8: an object parent must be in the scene too; floor, start are landmarks
+        unknown = [n for n in scene_objects_of(c) if n not in scene.names]
+        if unknown and unknown[0] == c.parent:
+            raise CliError(f"{args.constraints}[{i}]: relation '{c.relation}' takes parent "
+                           f"{' or '.join(parents_of(c.relation))} or an object of the scene, not '{c.parent}' "
+                           f"(objects: {', '.join(scene.names)})")
+        if unknown:
+            raise CliError(f"{args.constraints}[{i}]: constraint names '{unknown[0]}', which is not in the scene "
+                           f"(objects: {', '.join(scene.names)})")
     constraints = with_implicit_constraints(given, scene.names)
     out = {"schema_version": SCHEMA_VERSION, "instruction": args.instruction, "parse": None,
            "constraints": [dict(c.to_dict(), probability=1.0) for c in constraints],

@@ -84,6 +84,8 @@ def default_mass(otype: str, size) -> float:
         return DEFAULT_MASSES[otype]
     lo, hi = FURNITURE_MASS_RANGE
     return float(min(max(FURNITURE_DENSITY * size[0] * size[1] * size[2], lo), hi))
+
+
 DEFAULT_WORKSPACE = (-6.0, 6.0, -6.0, 6.0)
 
 
