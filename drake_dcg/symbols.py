@@ -24,100 +24,6 @@ RELATION_PARENTS: dict[str, tuple[str, ...]] = {
     "contact": ("gripper", "robot"),
 }
 
-# -- SPEC 9.8 (schema 3): manipulation relations and an object as a parent ---------------------
-# holding(gripper, X): X between the fingers and lifted; on(X, Y): X resting on surface Y's top
-# (Y an object or FLOOR). proximity / side / between may take as parent the object being placed
-# (its centre is the point, SPEC 9.8). These are not in RELATION_PARENTS: that table is the
-# grounding space of the language model (inference.space), which does not ground them yet.
-MANIPULATION_RELATIONS = ("holding", "on")
-MANIPULATION_PARENTS: dict[str, tuple[str, ...]] = {"holding": ("gripper",)}  # on: an object
-OBJECT_PARENT_RELATIONS = ("on", "proximity", "side", "between")
-RELATIONS = RELATIONS + MANIPULATION_RELATIONS
-FLOOR = "floor"  # the ground as a surface (scene.schema.FLOOR; scenes may not name an object so)
-_RESERVED_LANDMARKS = (FLOOR, "start")
-_OBJECT_NAME = re.compile(r"^[a-z][a-z0-9_]*$")
-# Windows and expressions each schema-3 relation takes (the judge knows only these).
-MANIPULATION_WINDOWS = {"holding": ("terminal", "path"), "on": ("terminal",)}
-# Thresholds of SPEC 9.8 (metres, degrees, m/s) for the planner and the judge.
-HOLDING_GRIPPER_M = 0.02  # the gripper origin within this of X's box
-HOLDING_LIFT_M = 0.03  # X's bottom at least this above where it rested
-ON_HEIGHT_M = 0.01  # X's bottom within this of Y's top
-ON_INSET_M = 0.02  # X's centre inside Y's top inset by this (or a quarter of Y's smaller extent)
-ON_TILT_DEG = 10.0
-RELEASED_M = 0.05  # the gripper origin at least this from X's box
-AT_REST_MPS = 0.01
-PROXIMITY_OBJECT_M = 0.15  # proximity(X, Y) with X an object: footprints this close
-UNMOVED_SHIFT_M = 0.02  # an object the set does not move shifts at most this
-
-
-def is_object_parent(parent: str) -> bool:
-    """Whether a constraint's parent names a scene object (not a robot part or a landmark)."""
-    return parent not in PARENTS and parent not in _RESERVED_LANDMARKS and bool(_OBJECT_NAME.match(parent))
-
-
-def _check_manipulation(c: "Constraint") -> None:
-    """SPEC 9.8's rules for holding, on and object parents (after the relation is known)."""
-    if c.relation in MANIPULATION_WINDOWS:
-        if c.window not in MANIPULATION_WINDOWS[c.relation]:
-            raise ConstraintFormatError(f"relation '{c.relation}' holds with window "
-                                        f"{' or '.join(MANIPULATION_WINDOWS[c.relation])}, not '{c.window}'")
-        if c.expression != "active":
-            raise ConstraintFormatError(f"relation '{c.relation}' is supported only with expression 'active'")
-    if is_object_parent(c.parent):
-        if c.window != "terminal":
-            raise ConstraintFormatError(f"an object's {c.relation} ('{c.parent}' placed) holds at the end of its "
-                                        f"stage: window 'terminal', not '{c.window}'")
-        if c.child == c.parent:
-            raise ConstraintFormatError(f"relation '{c.relation}' relates '{c.parent}' to itself")
-    if c.child == FLOOR and c.relation != "on":
-        raise ConstraintFormatError(f"'{FLOOR}' is a landmark of relation 'on' only, not of '{c.relation}'")
-
-
-def parents_of(relation: str) -> tuple[str, ...]:
-    """The robot-part parents a relation takes (an object parent is checked by is_object_parent)."""
-    return RELATION_PARENTS.get(relation) or MANIPULATION_PARENTS.get(relation, ())
-
-
-def moved_objects(constraints: Iterable["Constraint"]) -> set[str]:
-    """SPEC 9.8: the objects a set moves: X of holding(gripper, X) and on(X, Y), the object
-    parent of proximity / side / between."""
-    out = set()
-    for c in constraints:
-        if c.relation == "holding":
-            out.add(c.child)
-        elif is_object_parent(c.parent):
-            out.add(c.parent)
-    return out
-
-
-def scene_objects_of(c: "Constraint") -> tuple[str, ...]:
-    """The scene objects a constraint names (parent, child, child2), landmarks (floor, start) left out."""
-    names = [c.parent] if is_object_parent(c.parent) else []
-    names += [n for n in (c.child, getattr(c, "child2", None)) if n is not None and n not in _RESERVED_LANDMARKS]
-    return tuple(names)
-
-
-def describe_manipulation(c: "Constraint") -> str:
-    """holding, on and object-parent relations in words, without the window."""
-    a = c.expression == "active"
-    if c.relation == "holding":
-        return f"gripper holding {c.child}"
-    if c.relation == "on":
-        return f"{c.parent} resting on the {FLOOR}" if c.child == FLOOR else f"{c.parent} resting on {c.child}"
-    if c.relation == "proximity":
-        bound = metres(c.bound)
-        return (f"{c.parent} within {bound} m of {c.child}, resting" if a
-                else f"{c.parent} at least {bound} m from {c.child}, resting")
-    if c.relation == "side":
-        frame = getattr(c, "frame", None)
-        whose = (f"{c.child}'s own {getattr(c, 'side', None)} side" if frame == "object"
-                 else f"the {getattr(c, 'side', None)} side of {c.child} as seen from the start")
-        return f"{c.parent} resting on {whose}" if a else f"{c.parent} resting, not on {whose}"
-    if c.relation == "between":
-        return f"{c.parent} resting {'between' if a else 'not between'} {c.child} and {getattr(c, 'child2', None)}"
-    return f"{c.parent} {c.relation} {c.child}"
-# -- end of SPEC 9.8 ------------------------------------------------------------------------------
-
 
 def register_relation(name: str, parents: tuple[str, ...]) -> None:
     """Let constraints use a relation beyond SPEC section 4's (a user extension).
@@ -442,3 +348,98 @@ def sets_of(constraints: Iterable[Constraint], alternatives: Iterable[Iterable[C
     """SPEC 8.3: the sets an answer holds, as a set of sets: its alternatives, or its one set."""
     alts = frozenset(frozenset(a) for a in alternatives)
     return alts or frozenset([frozenset(constraints)])
+
+
+# -- SPEC 9.8 (schema 3): manipulation relations and an object as a parent ---------------------
+# holding(gripper, X): X between the fingers and lifted; on(X, Y): X resting on surface Y's top
+# (Y an object or FLOOR). proximity / side / between may take as parent the object being placed
+# (its centre is the point, SPEC 9.8). These are not in RELATION_PARENTS: that table is the
+# grounding space of the language model (inference.space), which does not ground them yet.
+MANIPULATION_RELATIONS = ("holding", "on")
+MANIPULATION_PARENTS: dict[str, tuple[str, ...]] = {"holding": ("gripper",)}  # on: an object
+OBJECT_PARENT_RELATIONS = ("on", "proximity", "side", "between")
+RELATIONS = RELATIONS + MANIPULATION_RELATIONS
+FLOOR = "floor"  # the ground as a surface (scene.schema.FLOOR; scenes may not name an object so)
+_RESERVED_LANDMARKS = (FLOOR, "start")
+_OBJECT_NAME = re.compile(r"^[a-z][a-z0-9_]*$")
+# Windows and expressions each schema-3 relation takes (the judge knows only these).
+MANIPULATION_WINDOWS = {"holding": ("terminal", "path"), "on": ("terminal",)}
+# Thresholds of SPEC 9.8 (metres, degrees, m/s) for the planner and the judge.
+HOLDING_GRIPPER_M = 0.02  # the gripper origin within this of X's box
+HOLDING_LIFT_M = 0.03  # X's bottom at least this above where it rested
+ON_HEIGHT_M = 0.01  # X's bottom within this of Y's top
+ON_INSET_M = 0.02  # X's centre inside Y's top inset by this (or a quarter of Y's smaller extent)
+ON_TILT_DEG = 10.0
+RELEASED_M = 0.05  # the gripper origin at least this from X's box
+AT_REST_MPS = 0.01
+PROXIMITY_OBJECT_M = 0.15  # proximity(X, Y) with X an object: footprints this close
+UNMOVED_SHIFT_M = 0.02  # an object the set does not move shifts at most this
+
+
+def is_object_parent(parent: str) -> bool:
+    """Whether a constraint's parent names a scene object (not a robot part or a landmark)."""
+    return parent not in PARENTS and parent not in _RESERVED_LANDMARKS and bool(_OBJECT_NAME.match(parent))
+
+
+def _check_manipulation(c: "Constraint") -> None:
+    """SPEC 9.8's rules for holding, on and object parents (after the relation is known)."""
+    if c.relation in MANIPULATION_WINDOWS:
+        if c.window not in MANIPULATION_WINDOWS[c.relation]:
+            raise ConstraintFormatError(f"relation '{c.relation}' holds with window "
+                                        f"{' or '.join(MANIPULATION_WINDOWS[c.relation])}, not '{c.window}'")
+        if c.expression != "active":
+            raise ConstraintFormatError(f"relation '{c.relation}' is supported only with expression 'active'")
+    if is_object_parent(c.parent):
+        if c.window != "terminal":
+            raise ConstraintFormatError(f"an object's {c.relation} ('{c.parent}' placed) holds at the end of its "
+                                        f"stage: window 'terminal', not '{c.window}'")
+        if c.child == c.parent:
+            raise ConstraintFormatError(f"relation '{c.relation}' relates '{c.parent}' to itself")
+    if c.child == FLOOR and c.relation != "on":
+        raise ConstraintFormatError(f"'{FLOOR}' is a landmark of relation 'on' only, not of '{c.relation}'")
+
+
+def parents_of(relation: str) -> tuple[str, ...]:
+    """The robot-part parents a relation takes (an object parent is checked by is_object_parent)."""
+    return RELATION_PARENTS.get(relation) or MANIPULATION_PARENTS.get(relation, ())
+
+
+def moved_objects(constraints: Iterable["Constraint"]) -> set[str]:
+    """SPEC 9.8: the objects a set moves: X of holding(gripper, X) and on(X, Y), the object
+    parent of proximity / side / between."""
+    out = set()
+    for c in constraints:
+        if c.relation == "holding":
+            out.add(c.child)
+        elif is_object_parent(c.parent):
+            out.add(c.parent)
+    return out
+
+
+def scene_objects_of(c: "Constraint") -> tuple[str, ...]:
+    """The scene objects a constraint names (parent, child, child2), landmarks (floor, start) left out."""
+    names = [c.parent] if is_object_parent(c.parent) else []
+    names += [n for n in (c.child, getattr(c, "child2", None)) if n is not None and n not in _RESERVED_LANDMARKS]
+    return tuple(names)
+
+
+def describe_manipulation(c: "Constraint") -> str:
+    """holding, on and object-parent relations in words, without the window."""
+    a = c.expression == "active"
+    if c.relation == "holding":
+        return f"gripper holding {c.child}"
+    if c.relation == "on":
+        return f"{c.parent} resting on the {FLOOR}" if c.child == FLOOR else f"{c.parent} resting on {c.child}"
+    if c.relation == "proximity":
+        bound = metres(c.bound)
+        return (f"{c.parent} within {bound} m of {c.child}, resting" if a
+                else f"{c.parent} at least {bound} m from {c.child}, resting")
+    if c.relation == "side":
+        frame = getattr(c, "frame", None)
+        whose = (f"{c.child}'s own {getattr(c, 'side', None)} side" if frame == "object"
+                 else f"the {getattr(c, 'side', None)} side of {c.child} as seen from the start")
+        return f"{c.parent} resting on {whose}" if a else f"{c.parent} resting, not on {whose}"
+    if c.relation == "between":
+        return f"{c.parent} resting {'between' if a else 'not between'} {c.child} and {getattr(c, 'child2', None)}"
+    return f"{c.parent} {c.relation} {c.child}"
+# -- end of SPEC 9.8 ------------------------------------------------------------------------------
