@@ -189,9 +189,9 @@ class Constraint:
         when = "at the end" if self.window == "terminal" else "all along the path"
         if self.stage is not None:
             when = f"{when} of stage {self.stage}"
-        c, a = self.child, self.expression == "active"
         if self.relation in MANIPULATION_RELATIONS or is_object_parent(self.parent):  # SPEC 9.8
             return f"{describe_manipulation(self)} {when}"
+        c, a = self.child, self.expression == "active"
         if self.relation == "proximity":
             who = "base" if self.parent == "base" else "gripper"
             text = f"{who} within {metres(self.bound)} m of {c}" if a else f"{who} at least {metres(self.bound)} m from {c}"
