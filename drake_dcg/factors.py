@@ -18,19 +18,27 @@ import ctypes
 import hashlib
 import json
 import zipfile
-from importlib import metadata as importlib_metadata
 from pathlib import Path
-from typing import Any, Mapping
+from typing import TYPE_CHECKING, Any, Mapping
 
 import numpy as np
-import scipy.sparse as sp
-from scipy.special import logsumexp
 
 from drake_dcg.jsonio import loads
+
+if TYPE_CHECKING:  # scipy.sparse and scipy.special are imported where they are used: training
+    import scipy.sparse as sp
 
 FORMAT_VERSION = 1
 METADATA_FILE = "model.json"
 WEIGHTS_FILE = "weights.npz"
+
+
+def _logsumexp(a: np.ndarray, axis: int, keepdims: bool = False) -> np.ndarray:
+    """scipy.special.logsumexp over finite scores (what the factors hold), imported when used:
+    scipy.special's import is a tenth of a second that grounding with a saved model never needs."""
+    from scipy.special import logsumexp as lse
+
+    return lse(a, axis=axis, keepdims=keepdims)
 
 
 def _minimize(*args, **kwargs):
@@ -95,7 +103,7 @@ class LogLinearModel:
         """Negative weighted conditional log-likelihood + L2, and its gradient (flattened W)."""
         W = w.reshape(X.shape[1], n_values)
         S = X @ W
-        lse = logsumexp(S, axis=1)
+        lse = _logsumexp(S, axis=1)
         rows = np.arange(S.shape[0])
         nll = float(np.dot(sample_weight, lse - S[rows, y]))
         P = np.exp(S - lse[:, None])
@@ -105,6 +113,8 @@ class LogLinearModel:
         return loss, np.asarray(G).ravel() + l2 * w
 
     def fit(self, X, y, sample_weight=None, n_values: int | None = None) -> "LogLinearModel":
+        import scipy.sparse as sp
+
         X = sp.csr_matrix(X, dtype=float)
         y = np.asarray(y, dtype=np.int64)
         if X.shape[0] != y.shape[0]:
@@ -131,7 +141,7 @@ class LogLinearModel:
 
     def predict_log_proba(self, X) -> np.ndarray:
         S = self.decision_function(X)
-        return S - logsumexp(S, axis=1, keepdims=True)
+        return S - _logsumexp(S, axis=1, keepdims=True)
 
     def predict_proba(self, X) -> np.ndarray:
         return np.exp(self.predict_log_proba(X))
@@ -176,6 +186,8 @@ class GroupedBilinearModel:
         return loss, grad
 
     def fit(self, L, Cm, group, counts, gold) -> "GroupedBilinearModel":
+        import scipy.sparse as sp
+
         L = sp.csr_matrix(L, dtype=float)
         Cm = sp.csr_matrix(Cm, dtype=float)
         group = np.asarray(group, dtype=np.int64)
@@ -197,6 +209,8 @@ class GroupedBilinearModel:
 # Model folders
 
 def package_versions() -> dict[str, str]:
+    from importlib import metadata as importlib_metadata  # only when a model is saved
+
     out = {}
     for name in ("drake_dcg", "numpy", "scipy", "nltk"):
         try:

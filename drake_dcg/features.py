@@ -27,7 +27,6 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Iterable, Sequence
 
 import numpy as np
-import scipy.sparse as sp
 
 from drake_dcg import spatial
 from drake_dcg.language.bearing import bearing_of, superlative_of
@@ -37,6 +36,8 @@ from drake_dcg.lexicon import Lexicon, Preposition
 from drake_dcg.world import FAR_M, NEAR_M, WorldModel
 
 if TYPE_CHECKING:  # the space lives in the inference layer, below this one
+    import scipy.sparse as sp  # imported where a matrix is built (training): grounding uses none
+
     from drake_dcg.inference.space import SpaceConfig, SymbolSpace
 
 KINDS = ("NP", "PP", "VP")
@@ -623,6 +624,8 @@ def vp_features(child_objects: np.ndarray, child_regions: np.ndarray, child_valu
     child_objects: bool over scene objects (child NPs); child_regions: bool over space.regions (child
     PPs); child_values: int over variables, the value child VPs give it (0 none, 1 active, 2 inverted).
     """
+    import scipy.sparse as sp
+
     rows, cols, shape = vp_feature_entries(child_objects, child_regions, child_values, space, child_distances)
     return sp.csr_matrix((np.ones(len(rows)), (rows, cols)), shape=shape)
 
@@ -696,6 +699,8 @@ def cross_rows(rows: Sequence[tuple[Sequence[int], Sequence[int]]], n_lang: int,
                n_templates: int) -> sp.csr_matrix:
     """Materialise the lang x template conjunctions of training rows: row (L, T) gets the columns
     l * n_templates + t for l in L, t in T (the flattened weight tensor's index)."""
+    import scipy.sparse as sp
+
     ptr = [0]
     cols: list[np.ndarray] = []
     for ls, ts in rows:

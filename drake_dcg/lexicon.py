@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any, Iterable, Iterator
 
 from drake_dcg import yamlio
-from drake_dcg.resources import data_dir
+from drake_dcg.resources import data_dir, default_model_dir
 
 FORMAT_VERSION = 1
 
@@ -327,8 +327,8 @@ def _merge(base: dict, extra: dict) -> dict:
 
 def _read(path: Path) -> dict:
     try:
-        with open(path, encoding="utf-8") as f:
-            data = yamlio.load(f) or {}
+        with open(path, encoding="utf-8") as f:  # parsed once, then read from derived_cache's JSON
+            data = yamlio.load_cached(f.read(), "lexicon-yaml", default_model_dir()) or {}
     except OSError as e:
         raise LexiconError(f"{path}: cannot read lexicon: {e.strerror}") from None
     except UnicodeDecodeError:

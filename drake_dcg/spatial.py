@@ -12,13 +12,24 @@ largest footprint half-diagonal, which no footprint can then reach. No Drake.
 """
 from __future__ import annotations
 
+import functools
 import math
 from typing import Sequence
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from drake_dcg import geometry
+
+# Below this many objects a landmark's region column is computed over every object (numpy, exact):
+# cheaper than building a tree, and grounding a small scene then never imports scipy.spatial.
+SCAN_BELOW = 64
+
+
+def _kdtree(points: np.ndarray, **kwargs):
+    """scipy's cKDTree, imported when a tree is built (scipy.spatial's import is a tenth of a second)."""
+    from scipy.spatial import cKDTree
+
+    return cKDTree(points, **kwargs)
 
 
 def half_diagonal(size) -> float:
@@ -36,7 +47,11 @@ class FootprintIndex:
         self.centers = np.array([o.pose[:2] for o in self.objects], float).reshape(-1, 2)
         self.radii = np.array([half_diagonal(o.size) for o in self.objects], float)
         self.r_max = float(self.radii.max()) if len(self.radii) else 0.0
-        self.tree = cKDTree(self.centers) if len(self.objects) else None
+
+    @functools.cached_property
+    def tree(self):
+        """The cKDTree over the centres (None without objects), built on first use."""
+        return _kdtree(self.centers) if len(self.objects) else None
 
     def __len__(self) -> int:
         return len(self.objects)
@@ -88,7 +103,7 @@ def points_near_footprints(P: np.ndarray, objects: Sequence, distance: float, *,
     mask = np.zeros(len(P), dtype=bool)
     if not len(P) or not len(objects):
         return mask
-    tree = cKDTree(P, balanced_tree=False, compact_nodes=False)
+    tree = _kdtree(P, balanced_tree=False, compact_nodes=False)
     reach = [distance + half_diagonal(o.size) + 1e-9 for o in objects]
     hits = tree.query_ball_point(np.array([o.pose[:2] for o in objects], float), reach)
     for o, idx in zip(objects, hits):
@@ -129,8 +144,11 @@ class RegionTable:
         n, ix = self.n, self.index
         landmark = ix.objects[j]
         reach = max(self.near_m, self.far_m)
-        cand = [i for i in ix.tree.query_ball_point(ix.centers[j], reach + ix.radii[j] + 1e-9) if i != j]
-        cand = np.asarray(cand, dtype=int)
+        if n < SCAN_BELOW:  # every other object: a superset of the tree's answer, the same columns
+            cand = np.array([i for i in range(n) if i != j], dtype=int)
+        else:
+            cand = [i for i in ix.tree.query_ball_point(ix.centers[j], reach + ix.radii[j] + 1e-9) if i != j]
+            cand = np.asarray(cand, dtype=int)
         near = np.zeros(n, bool)
         far = np.ones(n, bool)
         far[j] = False

@@ -23,33 +23,28 @@ __all__ = ["DCG", "HybridG3DCG", "G3", "load_model", "Grounding", "PhraseGroundi
            "ExampleFormatError", "NotFittedError"]
 
 
-def _classes() -> dict:
-    out = {"dcg": DCG}
-    try:
-        from drake_dcg.inference.hybrid import HybridG3DCG
-        out["hybrid"] = HybridG3DCG
-    except ImportError:  # pragma: no cover
-        pass
-    try:
-        from drake_dcg.inference.g3 import G3
-        out["g3"] = G3
-    except ImportError:  # pragma: no cover
-        pass
-    return out
+_MODULES = {"dcg": ("drake_dcg.inference.dcg", "DCG"), "hybrid": ("drake_dcg.inference.hybrid", "HybridG3DCG"),
+            "g3": ("drake_dcg.inference.g3", "G3")}
+
+
+def _class(kind: str):
+    """The model class of a saved kind, its module imported only then (a DCG never loads G3's)."""
+    import importlib
+
+    module, name = _MODULES[kind]
+    return getattr(importlib.import_module(module), name)
 
 
 def load_model(folder: str | Path, lexicon=None):
     """A saved grounding model of any kind (dcg, hybrid, g3); see DCG.load for `lexicon`."""
     kind = read_metadata(folder)["kind"]
-    classes = _classes()
-    if kind not in classes:
+    if kind not in _MODULES:
         raise ModelFormatError(f"{Path(folder) / 'model.json'}: unknown model kind '{kind}' "
-                               f"(known: {', '.join(classes)})")
-    return classes[kind].load(folder, lexicon=lexicon)
+                               f"(known: {', '.join(_MODULES)})")
+    return _class(kind).load(folder, lexicon=lexicon)
 
 
 def __getattr__(name: str):
     if name in ("HybridG3DCG", "G3"):
-        cls = {"HybridG3DCG": "hybrid", "G3": "g3"}[name]
-        return _classes()[cls]
+        return _class({"HybridG3DCG": "hybrid", "G3": "g3"}[name])
     raise AttributeError(name)

@@ -23,6 +23,7 @@ section 5: the robot does not guess).
 from __future__ import annotations
 
 import bisect
+import sys
 import time
 from collections import Counter
 from dataclasses import dataclass, field
@@ -30,7 +31,6 @@ from pathlib import Path
 from typing import Any, Iterable, Sequence
 
 import numpy as np
-import scipy.sparse as sp
 
 from drake_dcg import features as F
 from drake_dcg.factors import (LogLinearModel, ModelFormatError, digest_json, load_folder, package_versions,
@@ -360,7 +360,7 @@ class DCG:
         if kind == "VP":
             S = _entries_times(*C, kept, Ms)
         else:
-            S = C @ Ms if sp.issparse(C) else C.astype(np.float64) @ Ms
+            S = C @ Ms if _issparse(C) else C.astype(np.float64) @ Ms
             S = np.asarray(S)
         m = S.max(axis=1, keepdims=True)
         logp = S - (m + np.log(np.exp(S - m).sum(axis=1, keepdims=True)))
@@ -658,7 +658,7 @@ class DCG:
                 continue
             C, extra = self._candidate_matrix(info, infos, context, scene)
             lang = tuple(vocab[info.kind].add(s) for s in (*info.lang, *extra))
-            dense = C.toarray().astype(bool) if sp.issparse(C) else C
+            dense = C.toarray().astype(bool) if _issparse(C) else C
             y = self._labels(info.kind, gold[info.index], dense.shape[0])
             self._add_rows(rows[info.kind], lang, dense, y, weight)
 
@@ -769,6 +769,13 @@ class DCG:
 
     def _load_extra(self, doc, arrays, folder) -> None:
         """Subclasses read their own arrays here."""
+
+
+def _issparse(C) -> bool:
+    """scipy.sparse.issparse without importing scipy for grounding's dense matrices (a sparse one
+    was built by scipy.sparse, so it is loaded then)."""
+    sp = sys.modules.get("scipy.sparse")
+    return sp is not None and sp.issparse(C)
 
 
 def _fixed_referent(alt: _Alternatives, index: int) -> _Alternatives:

@@ -83,8 +83,36 @@ class CompiledGrammar:
             self.rhs.append(key[1])
             self.prob.append(p)
         self.start = sym_id.get((start, False), -1)
+        self._index()
+
+    # ------------------------------------------------------------------ tables (derived_cache)
+
+    def tables(self) -> dict:
+        """The grammar as JSON data: its symbols and productions, and the left-corner table (the
+        one costly index; the others are rebuilt from the productions in a few milliseconds)."""
+        return {"names": self.names, "terminal": [int(t) for t in self.terminal], "lhs": self.lhs,
+                "rhs": [list(r) for r in self.rhs], "prob": self.prob, "start": self.start,
+                "word_begins": [[w, sorted(c)] for w, c in self.word_begins.items()]}
+
+    @classmethod
+    def from_tables(cls, t: dict) -> "CompiledGrammar":
+        """The grammar `tables()` gave (the same indexes, so the same charts)."""
+        self = cls.__new__(cls)
+        self.names = list(t["names"])
+        self.terminal = [bool(x) for x in t["terminal"]]
+        self.lhs = list(t["lhs"])
+        self.rhs = [tuple(r) for r in t["rhs"]]
+        self.prob = [float(p) for p in t["prob"]]
+        self.start = int(t["start"])
+        if not (len(self.terminal) == len(self.names) and len(self.lhs) == len(self.rhs) == len(self.prob)):
+            raise ValueError("grammar tables of unequal lengths")
+        self._index({int(w): frozenset(c) for w, c in t["word_begins"]})
+        return self
+
+    def _index(self, word_begins: dict[int, frozenset[int]] | None = None) -> None:
+        """nltk's indexes over the productions (`word_begins`: the left-corner table, if known)."""
         self.longest = max((len(r) for r in self.rhs), default=0)
-        self.word_id = {name: i for (name, term), i in sym_id.items() if term}
+        self.word_id = {name: i for i, (name, term) in enumerate(zip(self.names, self.terminal)) if term}
         n_sym = len(self.names)
         # nltk's productions(rhs=X): productions by first right-hand symbol, in grammar order
         self.by_first: list[list[int]] = [[] for _ in range(n_sym)]
@@ -93,28 +121,41 @@ class CompiledGrammar:
         # the symbol after the dot once it has moved past position d (None: the edge completes)
         self.after = [tuple(rhs[d + 1] if d + 1 < len(rhs) else None for d in range(len(rhs)))
                       for rhs in self.rhs]
-        # nltk's left corners: the categories each word can begin (reflexive-transitive closure)
-        lc: list[set[int]] = [{s} for s in range(n_sym)]
-        for p, rhs in enumerate(self.rhs):
-            if not self.terminal[rhs[0]]:
-                lc[self.lhs[p]].add(rhs[0])
-        changed = True
-        while changed:
-            changed = False
-            for s in range(n_sym):
-                if self.terminal[s]:
-                    continue
-                grown = set().union(*(lc[x] for x in lc[s]))
-                if len(grown) > len(lc[s]):
-                    lc[s] = grown
-                    changed = True
-        begins: dict[int, set[int]] = {}  # word -> categories it is a left corner of
-        for p, rhs in enumerate(self.rhs):
-            if self.terminal[rhs[0]]:
-                begins.setdefault(rhs[0], set()).add(self.lhs[p])
-        self.word_begins: dict[int, frozenset[int]] = {}
-        for w, cats in begins.items():
-            self.word_begins[w] = frozenset(c for c in range(n_sym) if not self.terminal[c] and lc[c] & cats)
+        if word_begins is None:
+            # nltk's left corners: the categories each word can begin (reflexive-transitive closure)
+            direct: list[set[int]] = [set() for _ in range(n_sym)]
+            for p, rhs in enumerate(self.rhs):
+                if not self.terminal[rhs[0]]:
+                    direct[self.lhs[p]].add(rhs[0])
+            lc: list[set[int]] = []
+            for s in range(n_sym):  # what s reaches through first symbols, itself included
+                seen, todo = {s}, [s]
+                while todo:
+                    for x in direct[todo.pop()]:
+                        if x not in seen:
+                            seen.add(x)
+                            todo.append(x)
+                lc.append(seen)
+            begins: dict[int, set[int]] = {}  # word -> categories it is a left corner of
+            for p, rhs in enumerate(self.rhs):
+                if self.terminal[rhs[0]]:
+                    begins.setdefault(rhs[0], set()).add(self.lhs[p])
+            # c is begun by w when one of w's categories is a left corner of c: the union, over w's
+            # categories x, of the categories x is a left corner of (many words share one set)
+            corner_of: list[set[int]] = [set() for _ in range(n_sym)]
+            for c in range(n_sym):
+                if not self.terminal[c]:
+                    for x in lc[c]:
+                        corner_of[x].add(c)
+            by_cats: dict[frozenset[int], frozenset[int]] = {}
+            word_begins = {}
+            for w, cats in begins.items():
+                key = frozenset(cats)
+                got = by_cats.get(key)
+                if got is None:
+                    got = by_cats[key] = frozenset().union(*(corner_of[x] for x in key))
+                word_begins[w] = got
+        self.word_begins = word_begins
         # what the pruning needs: each production's distinct non-terminals, who uses each symbol
         self.needs = [frozenset(s for s in rhs if not self.terminal[s]) for rhs in self.rhs]
         self.used_by: list[list[int]] = [[] for _ in range(n_sym)]

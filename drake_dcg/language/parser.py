@@ -241,13 +241,55 @@ _CACHE_LOCK = threading.Lock()
 
 
 def load_grammar(lexicon: Lexicon | None = None) -> Grammar:
-    """The grammar and parser for `lexicon` (the default lexicon if None), built once per lexicon."""
+    """The grammar and parser for `lexicon` (the default lexicon if None), built once per lexicon
+    and kept in derived_cache beside the shipped model (keyed by the lexicon, grammar.pcfg and
+    the code that builds it), so a new process reads it instead of building it."""
     lex = lexicon or load_lexicon()
     key = lex.digest()
     with _CACHE_LOCK:
         cached = _CACHE.get(key)
     if cached is not None:
         return cached
+    from drake_dcg import derived_cache
+    from drake_dcg.resources import default_model_dir
+
+    grammar = derived_cache.cached("grammar", _stored_key(lex), lambda: _build_grammar(lex), encode=_grammar_tables,
+                                   decode=_grammar_from_tables, beside=default_model_dir())
+    with _CACHE_LOCK:
+        if len(_CACHE) > 16:
+            _CACHE.clear()
+        _CACHE.setdefault(key, grammar)
+    return grammar
+
+
+def _stored_key(lex: Lexicon) -> str:
+    from drake_dcg import derived_cache
+
+    return derived_cache.digest(lex.digest(), GRAMMAR_PATH.read_bytes(), _code_digest())
+
+
+@functools.lru_cache(maxsize=1)
+def _code_digest() -> str:
+    """The source of everything that turns a lexicon into the grammar: this package's modules
+    (lexical rules, distances, bearings, the chart's indexes), the lexicon's accessors, symbols."""
+    from drake_dcg import derived_cache, lexicon as lexicon_module, symbols
+
+    here = Path(__file__).parent
+    return derived_cache.source_digest([*sorted(here.glob("*.py")), lexicon_module, symbols])
+
+
+def _grammar_tables(g: Grammar) -> dict:
+    return {"chart": g.chart.tables(), "tag_of": g.tag_of, "text": g.text}
+
+
+def _grammar_from_tables(t: dict) -> Grammar:
+    compiled = CompiledGrammar.from_tables(t["chart"])
+    tag_of = {str(k): str(v) for k, v in t["tag_of"].items()}
+    return Grammar(chart=compiled, tag_of=tag_of, logprob=tuple(math.log(p) for p in compiled.prob), text=str(t["text"]))
+
+
+def _build_grammar(lex: Lexicon) -> Grammar:
+    """The grammar of `lex` built from grammar.pcfg and the lexicon's word classes."""
     lexical, tag_of = _lexical_rules(lex)
     rules = list(_grammar_rules()) + lexical
     defined = {lhs for lhs, _, _ in rules}
@@ -266,12 +308,7 @@ def load_grammar(lexicon: Lexicon | None = None) -> Grammar:
     normalised, text = _normalised(rules)
     compiled = CompiledGrammar(normalised, start=_START)
     logprob = tuple(math.log(p) for p in compiled.prob)
-    grammar = Grammar(chart=compiled, tag_of=tag_of, logprob=logprob, text=text)
-    with _CACHE_LOCK:
-        if len(_CACHE) > 16:
-            _CACHE.clear()
-        _CACHE.setdefault(key, grammar)
-    return grammar
+    return Grammar(chart=compiled, tag_of=tag_of, logprob=logprob, text=text)
 
 
 # --------------------------------------------------------------------------- checks

@@ -272,7 +272,7 @@ def load_scene(path: str | Path, lexicon: Lexicon | None = None, robot: str | No
     p = Path(path)
     text = read_text(p, SceneError, "scene file")
     try:
-        data = yamlio.load(text)
+        data = yamlio.load_cached(text, "scene-yaml")  # a scene read before: its JSON, no YAML parser
     except yamlio.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
         at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
