@@ -7,7 +7,6 @@ folder to override (useful when developing data files).
 from __future__ import annotations
 
 import functools
-import importlib.resources
 import os
 from pathlib import Path
 
@@ -26,7 +25,17 @@ def _package_dir(subpackage: str) -> Path:
 @functools.lru_cache(maxsize=None)
 def _installed(subpackage: str) -> Path:
     """Where an installed subpackage lives (asked once: importlib.resources takes ~0.1 ms a call,
-    and the lexicon is looked up on every parse)."""
+    and the lexicon is looked up on every parse). A package in a folder (a wheel or editable
+    install) is found by its import spec, without importing importlib.resources (a tenth of
+    the lexicon's load); anything else (a zip) through importlib.resources."""
+    import importlib.util
+
+    spec = importlib.util.find_spec(subpackage)
+    locations = list(spec.submodule_search_locations or ()) if spec is not None else []
+    if len(locations) == 1 and Path(locations[0]).is_dir():
+        return Path(locations[0])
+    import importlib.resources
+
     return Path(str(importlib.resources.files(subpackage)))
 
 

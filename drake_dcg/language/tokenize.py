@@ -5,9 +5,8 @@ Clitics are split the Penn Treebank way so the grammar can see them:
 """
 from __future__ import annotations
 
+import functools
 import re
-
-import regex
 
 # Decimal numbers, with a glued unit ("1.5", "0.75m": SPEC 8.1), words of any script (so "rëd" or "蓝" reach the unknown-word check whole, rather than being
 # split or silently dropped), clitics, and runs of other symbols ("&", an emoji); ordinary
@@ -15,8 +14,21 @@ import regex
 #
 # This is what nltk's RegexpTokenizer(pattern) does (findall with the `regex` engine and nltk's
 # flags), without importing nltk: its package import takes most of a second of `drake-dcg ground`.
-_TOKENIZER = regex.compile(r"\d+\.\d+[^\W\d_]*|[^\W_]+(?:[-'][^\W_]+)*|'[^\W_]+|[^\s\w\"'.,!?;:()\[\]{}\-]+",
-                           regex.UNICODE | regex.MULTILINE | regex.DOTALL)
+_PATTERN = r"\d+\.\d+[^\W\d_]*|[^\W_]+(?:[-'][^\W_]+)*|'[^\W_]+|[^\s\w\"'.,!?;:()\[\]{}\-]+"
+# On printable ASCII the two engines' classes (\d, \w, \s) are the same sets, so Python's `re`
+# gives the same tokens; `regex` (whose import is a tenth of a `drake-dcg ground` start-up) is
+# imported for any other text. tests/test_parser.py checks the two agree on ASCII.
+_ASCII_TOKENIZER = re.compile(_PATTERN, re.UNICODE | re.MULTILINE | re.DOTALL)
+_PLAIN = re.compile(r"[ -~\t\n\r]*")
+
+
+@functools.lru_cache(maxsize=1)
+def _unicode_tokenizer():
+    import regex
+
+    return regex.compile(_PATTERN, regex.UNICODE | regex.MULTILINE | regex.DOTALL)
+
+
 _QUOTES = str.maketrans({"\u2019": "'", "\u2018": "'", "\u02bc": "'", "`": "'"})
 _CLITIC = re.compile(r"^(.+?)(n't|'s|'re|'ll|'ve|'m|'d)$")
 
@@ -24,7 +36,9 @@ _CLITIC = re.compile(r"^(.+?)(n't|'s|'re|'ll|'ve|'m|'d)$")
 def tokenize(instruction: str) -> list[str]:
     """Lower-case word tokens of `instruction`; punctuation is dropped."""
     out: list[str] = []
-    for tok in _TOKENIZER.findall(instruction.lower().translate(_QUOTES)):
+    text = instruction.lower().translate(_QUOTES)
+    engine = _ASCII_TOKENIZER if _PLAIN.fullmatch(text) else _unicode_tokenizer()
+    for tok in engine.findall(text):
         m = _CLITIC.match(tok) if "'" in tok else None
         if m:
             out.extend(m.groups())
