@@ -20,9 +20,11 @@ import numpy as np
 
 from drake_dcg import geometry
 
-# Below this many objects a landmark's region column is computed over every object (numpy, exact):
-# cheaper than building a tree, and grounding a small scene then never imports scipy.spatial.
+# Below this many objects a landmark's region column, or the points near some footprint, are
+# computed over every object or point (numpy, the same exact distances): cheaper than building a
+# tree, and grounding or planning in a small scene then never imports scipy.spatial.
 SCAN_BELOW = 64
+SCAN_PAIRS = 1_000_000  # point pairs below which a nearest-point query is a numpy scan
 
 
 def _kdtree(points: np.ndarray, **kwargs):
@@ -93,6 +95,18 @@ class FootprintIndex:
         return out
 
 
+def nearest_distances(points: np.ndarray, queries: np.ndarray) -> np.ndarray:
+    """For each query point, the distance to the nearest of `points` (cKDTree(points).query(queries)[0]):
+    a numpy scan when points x queries is small (the same sums of squares, so the same values),
+    else the tree."""
+    points = np.asarray(points, float)
+    queries = np.asarray(queries, float)
+    if len(points) * len(queries) <= SCAN_PAIRS:
+        diff = queries[:, None, :] - points[None, :, :]
+        return np.sqrt(np.min((diff * diff).sum(axis=-1), axis=1))
+    return _kdtree(points).query(queries)[0]
+
+
 def points_near_footprints(P: np.ndarray, objects: Sequence, distance: float, *, inclusive: bool = True) -> np.ndarray:
     """Mask over points P (N, 2): footprint distance to SOME object <= distance (< when not inclusive).
 
@@ -102,6 +116,11 @@ def points_near_footprints(P: np.ndarray, objects: Sequence, distance: float, *,
     P = np.asarray(P, float).reshape(-1, 2)
     mask = np.zeros(len(P), dtype=bool)
     if not len(P) or not len(objects):
+        return mask
+    if len(objects) < SCAN_BELOW:  # every point for each object: the same distances, no tree (nor scipy) needed
+        for o in objects:
+            d = geometry.rect_distance(P, o.pose, o.size)
+            mask |= (d <= distance) if inclusive else (d < distance)
         return mask
     tree = _kdtree(P, balanced_tree=False, compact_nodes=False)
     reach = [distance + half_diagonal(o.size) + 1e-9 for o in objects]

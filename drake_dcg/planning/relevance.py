@@ -291,8 +291,6 @@ def anchored_for_simulation(scene, plan_result, *, margin: float = SIM_FREE_MARG
     anchoring the unreachable ones changes no recorded pose. Nothing is
     anchored without a plan.
     """
-    from scipy.spatial import cKDTree
-
     if plan_result is None or getattr(plan_result, "q", None) is None or not scene.objects:
         return set()
     names = list(plan_result.joint_names)
@@ -311,9 +309,9 @@ def anchored_for_simulation(scene, plan_result, *, margin: float = SIM_FREE_MARG
         return set()
     C = np.array([o.pose[:2] for o in static], float)
     R = np.array([spatial.half_diagonal(o.size) for o in static], float)
-    gap = cKDTree(path).query(C)[0] - R
+    gap = spatial.nearest_distances(path, C) - R  # a scan in small scenes (no scipy.spatial import)
     if sweep:
-        gap = np.minimum(gap, cKDTree(np.array(sweep)).query(C)[0] - R - r_moving)
+        gap = np.minimum(gap, spatial.nearest_distances(np.array(sweep), C) - R - r_moving)
     return {o.name for o, g in zip(static, gap) if g > margin}
 
 
