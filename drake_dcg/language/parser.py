@@ -263,9 +263,13 @@ def load_grammar(lexicon: Lexicon | None = None) -> Grammar:
 
 
 def _stored_key(lex: Lexicon) -> str:
+    """The lexicon's mapping in its own order (the order of its words is the order of the grammar's
+    rules, so two orders are two entries), grammar.pcfg and the code that compiles them."""
+    import json
+
     from drake_dcg import derived_cache
 
-    return derived_cache.digest(lex.digest(), GRAMMAR_PATH.read_bytes(), _code_digest())
+    return derived_cache.digest(json.dumps(lex.raw, default=str), GRAMMAR_PATH.read_bytes(), _code_digest())
 
 
 @functools.lru_cache(maxsize=1)
