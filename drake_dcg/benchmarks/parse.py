@@ -47,17 +47,19 @@ LONG = {
 }
 
 
-def _median_ms(fn, sentences, repeats: int) -> float:
-    """Median over repeats of the mean time per sentence."""
+def _median_ms(fn, sentences, repeats: int) -> tuple[float, float]:
+    """Median over repeats of the mean wall and CPU time per sentence (ms). CPU time is what the
+    parse itself cost, which a loaded machine inflates less than the wall time."""
     for s in sentences:
         fn(s)
-    times = []
+    walls, cpus = [], []
     for _ in range(repeats):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         for s in sentences:
             fn(s)
-        times.append((time.perf_counter() - t) / len(sentences))
-    return 1e3 * statistics.median(times)
+        walls.append((time.perf_counter() - t) / len(sentences))
+        cpus.append((time.process_time() - c) / len(sentences))
+    return 1e3 * statistics.median(walls), 1e3 * statistics.median(cpus)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -68,21 +70,29 @@ def main(argv: list[str] | None = None) -> int:
                          "git worktree add /tmp/r1 a4a4e20)")
     args = ap.parse_args(argv)
     lex = load_lexicon()
+    t = time.perf_counter()
+    parser_module._build_grammar(lex)
+    built = time.perf_counter() - t
+    load_grammar(lex)  # stored in derived_cache if it was not
     parser_module._CACHE.clear()
     t = time.perf_counter()
     load_grammar(lex)
-    print(f"grammar build (once per lexicon): {1e3 * (time.perf_counter() - t):.1f} ms")
+    print(f"grammar: built in {1e3 * built:.1f} ms (once per lexicon and grammar), "
+          f"read from derived_cache in {1e3 * (time.perf_counter() - t):.1f} ms (every other process)")
     for s in FREEFORM + LONG[20] + LONG[40]:
         parse(s)  # every benchmark sentence parses
     for n, sentences in LONG.items():
         assert all(len(tokenize(s)) == n for s in sentences), n
-    print(f"{'set':<22}{'tokens':>7}{'parse ms':>10}{'tokenize ms':>13}{'ratio':>9}")
+    print(f"{'set':<22}{'tokens':>7}{'parse ms':>10}{'cpu ms':>9}{'tokenize ms':>13}{'ratio':>9}")
     rows = [("freeform (17)", FREEFORM), ("20 tokens (3)", LONG[20]), ("40 tokens (3)", LONG[40])]
     for name, sentences in rows:
         mean_len = statistics.mean(len(tokenize(s)) for s in sentences)
-        p = _median_ms(parse, sentences, args.repeats)
-        tk = _median_ms(tokenize, sentences, args.repeats)
-        print(f"{name:<22}{mean_len:>7.1f}{p:>10.2f}{tk:>13.4f}{p / tk:>9.0f}x")
+        p, p_cpu = _median_ms(parse, sentences, args.repeats)
+        tk, _ = _median_ms(tokenize, sentences, args.repeats)
+        print(f"{name:<22}{mean_len:>7.1f}{p:>10.2f}{p_cpu:>9.2f}{tk:>13.4f}{p / tk:>9.0f}x")
+        if name.startswith("40"):
+            verdict = "meets" if p <= TARGET_40_MS else "misses"
+            print(f"{'':<22}40 tokens: {p:.2f} ms ({p_cpu:.2f} ms of CPU), {verdict} the target of {TARGET_40_MS:.0f} ms")
     if args.baseline is not None:
         compare(rows, args.baseline, args.repeats)
     return 0

@@ -32,6 +32,7 @@ from collections import defaultdict
 INSTRUCTION = "go to the red box"
 TARGET_GROUND_X_NUMPY = 2.0
 TARGET_RUN_S = 1.5
+NUMPY = 'python -c "import numpy"'
 HEAVY = ("pydrake", "matplotlib", "nltk", "yaml", "scipy")
 GROUND = ["-m", "drake_dcg", "ground", INSTRUCTION, "-q"]
 RUN = ["-m", "drake_dcg", "run", INSTRUCTION, "--no-sim", "-q"]
@@ -48,10 +49,17 @@ def _env(pycache: str | None) -> dict[str, str]:
     return env
 
 
-def wall(args: list[str], env: dict[str, str]) -> float:
+def timed(args: list[str], env: dict[str, str]) -> tuple[float, float]:
+    """(wall, CPU) seconds of one process: CPU (user + system) is what the process itself cost,
+    which a loaded machine inflates less than the wall time."""
     t = time.perf_counter()
-    subprocess.run([sys.executable, *args], check=True, stdout=subprocess.DEVNULL, env=env)
-    return time.perf_counter() - t
+    p = subprocess.Popen([sys.executable, *args], stdout=subprocess.DEVNULL, env=env)
+    _, status, usage = os.wait4(p.pid, 0)
+    elapsed = time.perf_counter() - t
+    p.returncode = os.waitstatus_to_exitcode(status)
+    if p.returncode != 0:
+        raise subprocess.CalledProcessError(p.returncode, p.args)
+    return elapsed, usage.ru_utime + usage.ru_stime
 
 
 def imported(argv: list[str], packages: tuple[str, ...], env: dict[str, str]) -> list[str]:
@@ -82,36 +90,41 @@ def main(argv=None) -> int:
         drake = imported(RUN[2:], ("pydrake",), env)  # also the unmeasured first pass of `run`
         commands = {
             "python -c pass": ["-c", "pass"],
-            'python -c "import numpy"': ["-c", "import numpy"],
+            NUMPY: ["-c", "import numpy"],
             "parse": ["-m", "drake_dcg", "parse", INSTRUCTION],
             "ground": GROUND,
             "Drake imports of run": ["-c", "import " + ",".join(drake)] if drake else ["-c", "pass"],
             "run --no-sim": RUN,
         }
         for cmd in commands.values():  # unmeasured: bytecode written, files in the page cache
-            wall(cmd, env)
-        times: dict[str, list[float]] = {name: [] for name in commands}
+            timed(cmd, env)
+        times: dict[str, list[tuple[float, float]]] = {name: [] for name in commands}
         for _ in range(max(1, args.repeats)):
             for name, cmd in commands.items():
-                times[name].append(wall(cmd, env))
-        med = {name: statistics.median(ts) for name, ts in times.items()}
-        bare, numpy = med["python -c pass"], med['python -c "import numpy"']
+                times[name].append(timed(cmd, env))
+        med = {name: statistics.median(w for w, _ in ts) for name, ts in times.items()}
+        cpu = {name: statistics.median(c for _, c in ts) for name, ts in times.items()}
+        bare, numpy = med["python -c pass"], med[NUMPY]
         how = "environment as is" if args.as_is else "private bytecode folder"
         print(f'whole processes ("{INSTRUCTION}"), median of {args.repeats}, interleaved, {how}:')
-        print(f"  {'command':26s} {'wall s':>7s} {'x pass':>7s} {'x numpy':>8s}")
+        print(f"  {'command':26s} {'wall s':>7s} {'x pass':>7s} {'x numpy':>8s} {'cpu s':>7s} {'x numpy':>8s}")
         for name, t in med.items():
-            print(f"  {name:26s} {t:7.3f} {t / bare:7.1f} {t / numpy:8.2f}")
+            print(f"  {name:26s} {t:7.3f} {t / bare:7.1f} {t / numpy:8.2f} {cpu[name]:7.3f} "
+                  f"{cpu[name] / cpu[NUMPY]:8.2f}")
         ratio = med["ground"] / numpy
+        cpu_ratio = cpu["ground"] / cpu[NUMPY]
         verdict = "meets" if ratio <= TARGET_GROUND_X_NUMPY else "misses"
         print(f"ground: {med['ground']:.3f} s = {ratio:.2f} x python -c \"import numpy\" "
-              f"({med['ground'] / bare:.1f} x python -c pass), {verdict} the target of {TARGET_GROUND_X_NUMPY:.1f}x")
+              f"({med['ground'] / bare:.1f} x python -c pass), {verdict} the target of {TARGET_GROUND_X_NUMPY:.1f}x; "
+              f"CPU time {cpu_ratio:.2f}x")
         run, floor = med["run --no-sim"], med["Drake imports of run"]
         verdict = "meets" if run <= TARGET_RUN_S else "misses"
         line = (f"run --no-sim: {run:.2f} s, {verdict} the target of {TARGET_RUN_S:.1f} s; importing the "
                 f"{len(drake)} pydrake modules it uses takes {floor:.2f} s alone")
         if floor > TARGET_RUN_S:
             line += f" ({floor - TARGET_RUN_S:.2f} s over the target before any work)"
-        print(line + f", the rest {run - floor:.2f} s")
+        print(line + f", the rest {run - floor:.2f} s (CPU time: {cpu['run --no-sim']:.2f} s, of which the Drake "
+                     f"imports {cpu['Drake imports of run']:.2f} s)")
         heavy = imported(GROUND[2:], HEAVY, env)
         print(f"heavy packages the grounding path imported: {sorted({m.split('.')[0] for m in heavy})}")
         parts = sorted(import_breakdown(GROUND, env).items(), key=lambda kv: -kv[1])
