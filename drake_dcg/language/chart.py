@@ -90,23 +90,26 @@ class CompiledGrammar:
     def tables(self) -> dict:
         """The grammar as JSON data: its symbols and productions, and the left-corner table (the
         one costly index; the others are rebuilt from the productions in a few milliseconds)."""
+        sets: dict[frozenset[int], int] = {}  # many words begin the same categories: each set once
+        words = [[w, sets.setdefault(c, len(sets))] for w, c in self.word_begins.items()]
         return {"names": self.names, "terminal": [int(t) for t in self.terminal], "lhs": self.lhs,
                 "rhs": [list(r) for r in self.rhs], "prob": self.prob, "start": self.start,
-                "word_begins": [[w, sorted(c)] for w, c in self.word_begins.items()]}
+                "begin_sets": [sorted(c) for c in sets], "word_begins": words}
 
     @classmethod
     def from_tables(cls, t: dict) -> "CompiledGrammar":
         """The grammar `tables()` gave (the same indexes, so the same charts)."""
         self = cls.__new__(cls)
-        self.names = list(t["names"])
-        self.terminal = [bool(x) for x in t["terminal"]]
-        self.lhs = list(t["lhs"])
-        self.rhs = [tuple(r) for r in t["rhs"]]
-        self.prob = [float(p) for p in t["prob"]]
+        self.names = list(map(str, t["names"]))
+        self.terminal = list(map(bool, t["terminal"]))
+        self.lhs = list(map(int, t["lhs"]))
+        self.rhs = list(map(tuple, t["rhs"]))
+        self.prob = list(map(float, t["prob"]))
         self.start = int(t["start"])
         if not (len(self.terminal) == len(self.names) and len(self.lhs) == len(self.rhs) == len(self.prob)):
             raise ValueError("grammar tables of unequal lengths")
-        self._index({int(w): frozenset(c) for w, c in t["word_begins"]})
+        sets = [frozenset(c) for c in t["begin_sets"]]
+        self._index({int(w): sets[i] for w, i in t["word_begins"]})
         return self
 
     def _index(self, word_begins: dict[int, frozenset[int]] | None = None) -> None:
@@ -119,8 +122,7 @@ class CompiledGrammar:
         for p, rhs in enumerate(self.rhs):
             self.by_first[rhs[0]].append(p)
         # the symbol after the dot once it has moved past position d (None: the edge completes)
-        self.after = [tuple(rhs[d + 1] if d + 1 < len(rhs) else None for d in range(len(rhs)))
-                      for rhs in self.rhs]
+        self.after = [rhs[1:] + (None,) for rhs in self.rhs]
         if word_begins is None:
             # nltk's left corners: the categories each word can begin (reflexive-transitive closure)
             direct: list[set[int]] = [set() for _ in range(n_sym)]
@@ -165,11 +167,13 @@ class CompiledGrammar:
         self.by_lhs: list[list[int]] = [[] for _ in range(n_sym)]
         for p, lhs in enumerate(self.lhs):
             self.by_lhs[lhs].append(p)
-        self.lexical_of: dict[int, tuple[int, ...]] = {}  # word -> the productions it appears in
+        lexical_of: dict[int, list[int]] = {}  # word -> the productions it appears in
+        terminal = self.terminal
         for p, rhs in enumerate(self.rhs):
             for s in set(rhs):
-                if self.terminal[s]:
-                    self.lexical_of[s] = self.lexical_of.get(s, ()) + (p,)
+                if terminal[s]:
+                    lexical_of.setdefault(s, []).append(p)
+        self.lexical_of: dict[int, tuple[int, ...]] = {w: tuple(ps) for w, ps in lexical_of.items()}
         self._live: OrderedDict[frozenset[int], list[tuple[int, ...]]] = OrderedDict()
 
     # ------------------------------------------------------------------ pruning
