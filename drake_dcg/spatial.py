@@ -9,6 +9,10 @@ candidates within reach, and the exact footprint distance (geometry.py, SPEC
 d(p, X)) is computed for those only. Conservative by construction: a candidate
 is dropped only when its centre is farther than the query distance plus the
 largest footprint half-diagonal, which no footprint can then reach. No Drake.
+
+In small scenes (fewer than SCAN_BELOW objects) the same answers come from numpy scans over
+every object (the same exact distances, so the same masks, bit for bit): cheaper than a tree
+there, and a `ground` or `run` in such a scene never imports scipy.spatial (issue 24).
 """
 from __future__ import annotations
 
