@@ -96,16 +96,16 @@ def store(kind: str, key: str, data: Any, beside: str | Path | None = None) -> P
     text = json.dumps({"format": FORMAT, "kind": kind, "key": key, "data": data},
                       separators=(",", ":"), allow_nan=False)
     for folder in cache_dirs(beside):
+        path = _path(folder, kind, key)
+        tmp = folder / f".{path.name}.{os.getpid()}.tmp"
         try:
             folder.mkdir(parents=True, exist_ok=True)
-            path = _path(folder, kind, key)
-            tmp = folder / f".{path.name}.{os.getpid()}.tmp"
             tmp.write_text(text, encoding="utf-8")
             os.replace(tmp, path)  # readers see the old entry or the whole new one
-        except OSError:
+        except OSError:  # not writable here (a read-only install, a full disk): the next folder
             try:
                 tmp.unlink()
-            except (OSError, UnboundLocalError):
+            except OSError:
                 pass
             continue
         _prune(folder, kind, keep=path)
@@ -134,7 +134,7 @@ def cached(kind: str, key: str, build: Callable[[], Any], *, encode: Callable[[A
     if hit is not _MISSING:
         try:
             return decode(hit)
-        except (KeyError, TypeError, ValueError, IndexError):  # damaged or of another layout: rebuild
+        except (KeyError, TypeError, ValueError, IndexError, AttributeError):  # damaged or another layout: rebuild
             pass
     value = build()
     try:
