@@ -9,16 +9,33 @@ candidates within reach, and the exact footprint distance (geometry.py, SPEC
 d(p, X)) is computed for those only. Conservative by construction: a candidate
 is dropped only when its centre is farther than the query distance plus the
 largest footprint half-diagonal, which no footprint can then reach. No Drake.
+
+In small scenes (fewer than SCAN_BELOW objects) the same answers come from numpy scans over
+every object (the same exact distances, so the same masks, bit for bit): cheaper than a tree
+there, and a `ground` or `run` in such a scene never imports scipy.spatial (issue 24).
 """
 from __future__ import annotations
 
+import functools
 import math
 from typing import Sequence
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from drake_dcg import geometry
+
+# Below this many objects a landmark's region column, or the points near some footprint, are
+# computed over every object or point (numpy, the same exact distances): cheaper than building a
+# tree, and grounding or planning in a small scene then never imports scipy.spatial.
+SCAN_BELOW = 64
+SCAN_PAIRS = 1_000_000  # point pairs below which a nearest-point query is a numpy scan
+
+
+def _kdtree(points: np.ndarray, **kwargs):
+    """scipy's cKDTree, imported when a tree is built (scipy.spatial's import is a tenth of a second)."""
+    from scipy.spatial import cKDTree
+
+    return cKDTree(points, **kwargs)
 
 
 def half_diagonal(size) -> float:
@@ -36,7 +53,11 @@ class FootprintIndex:
         self.centers = np.array([o.pose[:2] for o in self.objects], float).reshape(-1, 2)
         self.radii = np.array([half_diagonal(o.size) for o in self.objects], float)
         self.r_max = float(self.radii.max()) if len(self.radii) else 0.0
-        self.tree = cKDTree(self.centers) if len(self.objects) else None
+
+    @functools.cached_property
+    def tree(self):
+        """The cKDTree over the centres (None without objects), built on first use."""
+        return _kdtree(self.centers) if len(self.objects) else None
 
     def __len__(self) -> int:
         return len(self.objects)
@@ -78,6 +99,18 @@ class FootprintIndex:
         return out
 
 
+def nearest_distances(points: np.ndarray, queries: np.ndarray) -> np.ndarray:
+    """For each query point, the distance to the nearest of `points` (cKDTree(points).query(queries)[0]):
+    a numpy scan when points x queries is small (the same sums of squares, so the same values),
+    else the tree."""
+    points = np.asarray(points, float)
+    queries = np.asarray(queries, float)
+    if len(points) * len(queries) <= SCAN_PAIRS:
+        diff = queries[:, None, :] - points[None, :, :]
+        return np.sqrt(np.min((diff * diff).sum(axis=-1), axis=1))
+    return _kdtree(points).query(queries)[0]
+
+
 def points_near_footprints(P: np.ndarray, objects: Sequence, distance: float, *, inclusive: bool = True) -> np.ndarray:
     """Mask over points P (N, 2): footprint distance to SOME object <= distance (< when not inclusive).
 
@@ -88,7 +121,12 @@ def points_near_footprints(P: np.ndarray, objects: Sequence, distance: float, *,
     mask = np.zeros(len(P), dtype=bool)
     if not len(P) or not len(objects):
         return mask
-    tree = cKDTree(P, balanced_tree=False, compact_nodes=False)
+    if len(objects) < SCAN_BELOW:  # every point for each object: the same distances, no tree (nor scipy) needed
+        for o in objects:
+            d = geometry.rect_distance(P, o.pose, o.size)
+            mask |= (d <= distance) if inclusive else (d < distance)
+        return mask
+    tree = _kdtree(P, balanced_tree=False, compact_nodes=False)
     reach = [distance + half_diagonal(o.size) + 1e-9 for o in objects]
     hits = tree.query_ball_point(np.array([o.pose[:2] for o in objects], float), reach)
     for o, idx in zip(objects, hits):
@@ -129,8 +167,11 @@ class RegionTable:
         n, ix = self.n, self.index
         landmark = ix.objects[j]
         reach = max(self.near_m, self.far_m)
-        cand = [i for i in ix.tree.query_ball_point(ix.centers[j], reach + ix.radii[j] + 1e-9) if i != j]
-        cand = np.asarray(cand, dtype=int)
+        if n < SCAN_BELOW:  # every other object: a superset of the tree's answer, the same columns
+            cand = np.array([i for i in range(n) if i != j], dtype=int)
+        else:
+            cand = [i for i in ix.tree.query_ball_point(ix.centers[j], reach + ix.radii[j] + 1e-9) if i != j]
+            cand = np.asarray(cand, dtype=int)
         near = np.zeros(n, bool)
         far = np.ones(n, bool)
         far[j] = False
