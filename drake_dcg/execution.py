@@ -158,18 +158,19 @@ def judge(recording: Recording, constraints: Sequence[Constraint], scene: Scene,
             continue
         obj0 = world.object(c.child)
         idx = [at] if c.window == "terminal" else span
-        worst, at = math.inf, 0.0
+        once = c.window == "once"  # SPEC 9.3: holds when its best sample of the stage does
+        worst, at = (-math.inf if once else math.inf), 0.0
         for k in idx:
-            pose = tuple(recording.objects[c.child][k])
-            obj = _object_at(obj0, pose)
+            obj = _recorded(recording, obj0, k)
+            obj2 = _recorded(recording, world.object(c.child2), k) if c.child2 else None
             rd = _get(recording.robot_distance, c.child, k)
             gd = _get(recording.gripper_distance, c.child, k)
             m = rel.spec_margin(c, base=recording.base[k], gripper=recording.gripper[k], obj=obj,
-                                robot_distance=rd, gripper_distance=gd)
+                                robot_distance=rd, gripper_distance=gd, obj2=obj2, start_xy=world.start_xy)
             if math.isnan(m):
                 worst, at = m, float(recording.t[k])
                 break
-            if m < worst:
+            if (m > worst) if once else (m < worst):
                 worst, at = m, float(recording.t[k])
         verdicts.append(ConstraintVerdict(c, rel.holds(c, worst), float(worst), at))
     return Judgement(all(v.holds for v in verdicts), tuple(verdicts))
@@ -178,6 +179,12 @@ def judge(recording: Recording, constraints: Sequence[Constraint], scene: Scene,
 def _get(d: dict, name: str, k: int):
     a = d.get(name)
     return None if a is None else float(a[k])
+
+
+def _recorded(recording: Recording, obj, k: int):
+    """The object at sample k as recorded; a landmark with no recorded poses (SPEC 9.2's start) as is."""
+    poses = recording.objects.get(obj.name)
+    return obj if poses is None else _object_at(obj, tuple(poses[k]))
 
 
 def _object_at(obj, pose):

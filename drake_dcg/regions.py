@@ -31,6 +31,10 @@ def base_region_mask(world: WorldModel, constraints: Iterable[Constraint], windo
         elif c.relation in ("half_plane_x", "half_plane_y"):
             local = geometry.to_local(pts, o.pose)[..., 0 if c.relation == "half_plane_x" else 1]
             mask &= (local > 0) if c.expression == "active" else (local < 0)
+        elif c.relation in ("side", "between"):  # SPEC 9.1 wedge, 9.3 band
+            from drake_dcg.place_regions import point_margins
+
+            mask &= point_margins(world, c, pts) > 0
     return mask
 
 

@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass, replace
 from typing import Any, Iterable, Mapping
 
-RELATIONS = ("proximity", "half_plane_x", "half_plane_y", "orientation", "contact")
+RELATIONS = ("proximity", "half_plane_x", "half_plane_y", "orientation", "contact", "side", "between")
 PARENTS = ("base", "gripper", "robot")
 WINDOWS = ("terminal", "path")
 EXPRESSIONS = ("active", "inverted")
@@ -22,6 +22,21 @@ RELATION_PARENTS: dict[str, tuple[str, ...]] = {
     "orientation": ("base",),
     "contact": ("gripper", "robot"),
 }
+
+# -- SPEC 9.1-9.3 (schema 3): side, between, the once window, the start landmark ------------
+# side(base, X, side, frame): the wedge beyond one face of X (9.1); between(base, X, Y): the band
+# between two centres (9.3); window once: at some time of the stage's motion (9.3), active only.
+RELATION_PARENTS["side"] = ("base",)
+RELATION_PARENTS["between"] = ("base",)
+WINDOWS = WINDOWS + ("once",)
+SIDES = ("front", "back", "left", "right")
+FRAMES = ("object", "viewer")
+# The robot's base position at the start of the instruction (9.2), a landmark like an object.
+START = "start"
+START_RELATIONS = ("proximity", "orientation")
+# between (9.3): the band's half-width around the line of centres.
+BETWEEN_HALF_WIDTH_M = 0.5
+# -- end of SPEC 9.1-9.3 ------------------------------------------------------------------------
 
 
 def register_relation(name: str, parents: tuple[str, ...]) -> None:
@@ -99,6 +114,10 @@ class Constraint:
     expression: str = "active"
     distance: float | None = None
     stage: int | None = None
+    # SPEC 9.1 / 9.3: side's face and frame; between's second object (either order: stored sorted).
+    side: str | None = None
+    frame: str | None = None
+    child2: str | None = None
 
     def __post_init__(self):
         if self.relation not in RELATION_PARENTS:
@@ -109,7 +128,7 @@ class Constraint:
                 f"relation '{self.relation}' takes parent {' or '.join(RELATION_PARENTS[self.relation])}, "
                 f"not '{self.parent}'")
         if self.window not in WINDOWS:
-            raise ConstraintFormatError(f"unknown window '{self.window}' (known: terminal, path)")
+            raise ConstraintFormatError(f"unknown window '{self.window}' (known: {', '.join(WINDOWS)})")
         if self.expression not in EXPRESSIONS:
             raise ConstraintFormatError(f"unknown expression '{self.expression}' (known: active, inverted)")
         if self.distance is not None:
@@ -120,10 +139,12 @@ class Constraint:
         if self.stage is not None:
             if isinstance(self.stage, bool) or not isinstance(self.stage, int) or not 1 <= self.stage <= MAX_STAGES:
                 raise ConstraintFormatError(f"stage must be a whole number from 1 to {MAX_STAGES}, got {self.stage!r}")
+        _check_schema3(self)
 
     def _order(self) -> tuple:
         return (self.relation, self.parent, self.child, self.window, self.expression,
-                -1.0 if self.distance is None else self.distance, 0 if self.stage is None else self.stage)
+                -1.0 if self.distance is None else self.distance, 0 if self.stage is None else self.stage,
+                self.side or "", self.frame or "", self.child2 or "")
 
     def __lt__(self, other: "Constraint") -> bool:
         return self._order() < other._order()
@@ -159,6 +180,9 @@ class Constraint:
             d["distance"] = self.distance
         if self.stage is not None:
             d["stage"] = self.stage
+        for k in ("side", "frame", "child2"):
+            if getattr(self, k) is not None:
+                d[k] = getattr(self, k)
         return d
 
     @staticmethod
@@ -174,16 +198,22 @@ class Constraint:
             raise ConstraintFormatError(f"{where}: field 'distance' must be a number of metres, got {distance!r}")
         if stage is not None and (isinstance(stage, bool) or not isinstance(stage, int)):
             raise ConstraintFormatError(f"{where}: field 'stage' must be a whole number, got {stage!r}")
+        extra = {}
+        for k in ("side", "frame", "child2"):
+            if d.get(k) is not None:
+                if not isinstance(d[k], str):
+                    raise ConstraintFormatError(f"{where}: field '{k}' must be a string, got {d[k]!r}")
+                extra[k] = d[k]
         try:
             return Constraint(str(d["relation"]), str(d["parent"]), str(d["child"]),
                               str(d.get("window", "terminal")), str(d.get("expression", "active")),
-                              None if distance is None else float(distance), stage)
+                              None if distance is None else float(distance), stage, **extra)
         except ConstraintFormatError as e:
             raise ConstraintFormatError(f"{where}: {e}") from None
 
     def describe(self) -> str:
         """The constraint in words, e.g. 'base within 0.8 m of red_box at the end'."""
-        when = "at the end" if self.window == "terminal" else "all along the path"
+        when = {"terminal": "at the end", "path": "all along the path", "once": "at some point on the way"}[self.window]
         if self.stage is not None:
             when = f"{when} of stage {self.stage}"
         c, a = self.child, self.expression == "active"
@@ -194,6 +224,8 @@ class Constraint:
             text = f"base on {c}'s own front side" if a else f"base on {c}'s own back side"
         elif self.relation == "half_plane_y":
             text = f"base on {c}'s own left side" if a else f"base on {c}'s own right side"
+        elif self.relation in ("side", "between"):
+            text = describe_schema3(self)
         elif self.relation == "orientation":
             text = (f"base facing {c} (within {ORIENTATION_ACTIVE_DEG:g} deg)" if a
                     else f"base facing away from {c}")
@@ -202,6 +234,47 @@ class Constraint:
             text = (f"{who} touching {c} (within {CONTACT_M} m)" if a
                     else f"{who} never touching {c}" if self.parent == "robot" else f"{who} not touching {c}")
         return f"{text} {when}"
+
+
+# -- SPEC 9.1-9.3 checks and words ------------------------------------------------------------
+def _check_schema3(c: "Constraint") -> None:
+    """The schema-3 fields: side/frame only on side, child2 only on between, once only active,
+    an inverted side or between only terminal, start only as a proximity or facing landmark."""
+    if c.relation == "side":
+        if c.side not in SIDES:
+            raise ConstraintFormatError(f"side needs field 'side' one of {', '.join(SIDES)}, got {c.side!r}")
+        if c.frame not in FRAMES:
+            raise ConstraintFormatError(f"side needs field 'frame' one of {', '.join(FRAMES)}, got {c.frame!r}")
+    elif c.side is not None or c.frame is not None:
+        raise ConstraintFormatError(f"only relation 'side' takes fields 'side' and 'frame', not '{c.relation}'")
+    if c.relation == "between":
+        if not c.child2:
+            raise ConstraintFormatError("between needs field 'child2' (the second object)")
+        if c.child2 == c.child:
+            raise ConstraintFormatError(f"between needs two different objects, got '{c.child}' twice")
+        if c.child2 < c.child:  # the two orders are the same constraint (SPEC 9.3)
+            a, b = c.child2, c.child
+            object.__setattr__(c, "child", a)
+            object.__setattr__(c, "child2", b)
+    elif c.child2 is not None:
+        raise ConstraintFormatError(f"only relation 'between' takes field 'child2', not '{c.relation}'")
+    if c.window == "once" and c.expression != "active":
+        raise ConstraintFormatError("window 'once' holds only with expression 'active' (SPEC 9.3)")
+    if c.relation in ("side", "between") and c.expression == "inverted" and c.window != "terminal":
+        raise ConstraintFormatError(f"an inverted {c.relation} is supported only with window 'terminal', "
+                                    f"not '{c.window}' (SPEC 9.1)")
+    if START in (c.child, c.child2) and c.relation not in START_RELATIONS:
+        raise ConstraintFormatError(f"'{START}' (where the robot started) is a landmark of "
+                                    f"{' or '.join(START_RELATIONS)} only, not of '{c.relation}'")
+
+
+def describe_schema3(c: "Constraint") -> str:
+    """side / between in words, without the window."""
+    if c.relation == "between":
+        inside = "between" if c.expression == "active" else "not between"
+        return f"base {inside} {c.child} and {c.child2}"
+    whose = f"{c.child}'s own {c.side} side" if c.frame == "object" else f"the {c.side} side of {c.child} as seen from the start"
+    return f"base on {whose}" if c.expression == "active" else f"base not on {whose}"
 
 
 def metres(x: float) -> str:
@@ -290,6 +363,19 @@ def _opposites_conflict(active: Constraint, inverted: Constraint) -> bool:
     return True
 
 
+def _same_variable(a: Constraint, b: Constraint) -> bool:
+    return ((a.relation, a.parent, a.child, a.child2, a.side, a.frame)
+            == (b.relation, b.parent, b.child, b.child2, b.side, b.frame))
+
+
+def _at_common_time(a: Constraint, b: Constraint) -> bool:
+    """Whether two constraints of one stage must hold at a common time: a `once` constraint
+    shares a time with a path one only (SPEC 9.3: at some time of the stage)."""
+    if "once" not in (a.window, b.window):
+        return True
+    return "path" in (a.window, b.window)
+
+
 def find_conflicts(constraints: Iterable[Constraint]) -> list[list[Constraint]]:
     """Groups of constraints that cannot hold together, by logic alone (no geometry).
 
@@ -316,9 +402,12 @@ def find_conflicts(constraints: Iterable[Constraint]) -> list[list[Constraint]]:
             if a.expression != "active":
                 continue
             for b in here:
-                if (b.expression == "inverted" and (a.relation, a.parent, a.child) == (b.relation, b.parent, b.child)
+                if (b.expression == "inverted" and _same_variable(a, b) and _at_common_time(a, b)
                         and _opposites_conflict(a, b)):
                     add([a, b])
+                if (a.relation == b.relation == "side" and b.expression == "active" and a < b
+                        and (a.child, a.frame) == (b.child, b.frame) and a.side != b.side and _at_common_time(a, b)):
+                    add([a, b])  # two faces' wedges of one frame are disjoint (SPEC 9.1)
             if a.relation == "contact" and a.window == "terminal":
                 for b in here:
                     if b.is_implicit_collision and b.child == a.child:

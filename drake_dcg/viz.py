@@ -17,7 +17,8 @@ from drake_dcg.world import WorldModel
 
 
 # Relations that say where the base may stand; orientation (facing) and gripper relations do not.
-BASE_POSITION_RELATIONS = ("proximity", "half_plane_x", "half_plane_y")
+BASE_POSITION_RELATIONS = ("proximity", "half_plane_x", "half_plane_y", "side", "between")
+ONCE_COLOUR = "#03a9f4"  # SPEC 9.3: where a once relation holds (the robot passes through it)
 
 
 def has_base_goal(constraints: Sequence[Constraint]) -> bool:
@@ -100,6 +101,7 @@ def draw_run(ax, scene, constraints: Sequence[Constraint], trajectory: dict | No
         if goal.any():
             ax.contourf(xs, ys, goal.astype(float), levels=[0.5, 1.5], colors=["#4caf50"], alpha=0.35)
             ax.plot([], [], "s", color="#4caf50", alpha=0.5, label="goal region (where the motion was judged)")
+    draw_once_regions(ax, world, constraints, xs, ys)
     for o in world.objects:
         rgba = lex.colors.get(o.color or "", (0.6, 0.6, 0.6, 1.0))
         ax.add_patch(Polygon(geometry.rect_corners(o.pose, o.size), closed=True, facecolor=rgba[:3],
@@ -133,6 +135,22 @@ def draw_run(ax, scene, constraints: Sequence[Constraint], trajectory: dict | No
             "no goal region: the set does not say where the base ends; inadmissible (grey)")
     ax.set_title(title, fontsize=9)
     ax.legend(loc="upper right", fontsize=7)
+
+
+def draw_once_regions(ax, world: WorldModel, constraints: Sequence[Constraint], xs, ys, colour: str = ONCE_COLOUR,
+                      label: str = "passes through (once on the way)") -> bool:
+    """Hatch where the once relations (SPEC 9.3: between X and Y, past X on a side, via X) hold, each
+    with its objects at the start; False when the set has none."""
+    once = [c for c in constraints if c.window == "once" and c.parent == "base" and c.relation in BASE_POSITION_RELATIONS]
+    if not once:
+        return False
+    mask = base_region_mask(world, once, "once", xs, ys)
+    if not mask.any():
+        return False
+    ax.contourf(xs, ys, mask.astype(float), levels=[0.5, 1.5], colors=[colour], alpha=0.25, hatches=["\\\\"])
+    ax.contour(xs, ys, mask.astype(float), levels=[0.5], colors=[colour], linewidths=1.0)
+    ax.plot([], [], "s", color=colour, alpha=0.5, label=label)
+    return True
 
 
 REPLAY_FOV_DEG = 75.0  # Meshcat's default perspective camera's vertical field of view
@@ -233,6 +251,11 @@ def plot_stages(scene, constraints: Sequence[Constraint], trajectory: dict | Non
                     fontweight="bold", color="white", bbox=dict(boxstyle="circle", fc=colour, ec="none"))
         label = f"stage {k} goal" if k else ("executed alternative's goal" if others else "goal")
         handles.append(Patch(facecolor=colour, alpha=0.5, label=label))
+    for k, cs in stage_sets(constraints):  # SPEC 9.3: where each stage passes through, hatched in its colour
+        colour = STAGE_COLOURS[((k or 1) - 1) % len(STAGE_COLOURS)]
+        if draw_once_regions(ax, world_at(max((k or 1) - 1, 1)), cs, xs, ys, colour=colour,
+                             label=f"stage {k or 1} passes through"):
+            handles.append(Patch(facecolor=colour, alpha=0.25, hatch="\\\\", label=f"stage {k or 1} passes through"))
     for o in world.objects:
         rgba = lex.colors.get(o.color or "", (0.6, 0.6, 0.6, 1.0))
         ax.add_patch(Polygon(geometry.rect_corners(o.pose, o.size), closed=True, facecolor=rgba[:3],

@@ -15,6 +15,8 @@ import numpy as np
 from drake_dcg import geometry
 from drake_dcg.scene.schema import ObjectSpec, Scene
 
+START_LANDMARK = "start"  # symbols.START; not imported from there, to keep this module's imports light
+
 
 @dataclass(frozen=True)
 class WorldObject(ObjectSpec):
@@ -51,6 +53,9 @@ class WorldModel:
     gripper_position: tuple[float, float, float] | None = None
     body_poses: dict[str, tuple[float, ...]] = field(default_factory=dict, compare=False)
     workspace: tuple[float, float, float, float] = (-6.0, 6.0, -6.0, 6.0)
+    # SPEC 9.1 / 9.2: the base pose when the instruction was given (None: robot_pose). Later stages
+    # and replans keep it: the `start` landmark and the viewer frame of a side are measured from it.
+    start_pose: tuple[float, float, float] | None = None
 
     @staticmethod
     def from_scene(scene: Scene) -> "WorldModel":
@@ -101,10 +106,18 @@ class WorldModel:
         # Built once per snapshot: the dense check looks objects up hundreds of times per sample.
         return {o.name: o for o in self.objects}
 
+    @property
+    def start_xy(self) -> np.ndarray:
+        """Where the base stood when the instruction was given (SPEC 9.2's `start`)."""
+        return np.array((self.start_pose or self.robot_pose)[:2], float)
+
     def object(self, name: str) -> WorldObject:
         try:
             return self._by_name[name]
         except KeyError:
+            if name == START_LANDMARK:  # SPEC 9.2: a point landmark (scenes may not name an object so)
+                x, y = self.start_xy
+                return WorldObject(START_LANDMARK, START_LANDMARK, None, (0.0, 0.0, 0.0), (float(x), float(y), 0.0))
             raise KeyError(f"no object named '{name}' in the world (objects: {', '.join(self.names)})") from None
 
     def of_type(self, otype: str | None) -> tuple[WorldObject, ...]:

@@ -26,7 +26,7 @@ GRID_STEP_M = 0.05
 # Every base footprint contains the 0.25 m disc (SPEC section 2): the base
 # origin can never be closer than this to an object it must not touch.
 BASE_INSCRIBED_RADIUS_M = 0.25
-_BASE_RELATIONS = ("proximity", "half_plane_x", "half_plane_y", "orientation")
+_BASE_RELATIONS = ("proximity", "half_plane_x", "half_plane_y", "orientation", "side", "between")
 
 
 class PlanningInputError(ValueError):
@@ -56,11 +56,12 @@ class Conflict:
 
 
 def check_children(world: WorldModel, constraints: Iterable[Constraint]) -> None:
-    names = set(world.names)
+    names = set(world.names) | {symbols.START}  # SPEC 9.2: where the robot started is a landmark
     for c in constraints:
-        if c.child not in names:
-            raise PlanningInputError(f"constraint {c.to_dict()} names '{c.child}', which is not in the scene "
-                                     f"(objects: {', '.join(world.names)})")
+        for child in (c.child, c.child2):
+            if child is not None and child not in names:
+                raise PlanningInputError(f"constraint {c.to_dict()} names '{child}', which is not in the scene "
+                                         f"(objects: {', '.join(world.names)})")
 
 
 def find_plan_conflicts(world: WorldModel, constraints: Sequence[Constraint], *,
@@ -82,10 +83,14 @@ def find_plan_conflicts(world: WorldModel, constraints: Sequence[Constraint], *,
             if broken is not None:
                 where = "at the start" if stage in (None, 1) else f"where stage {stage} begins"
                 out.append(Conflict((c,), f"the path constraint is already broken {where} ({broken})", stage))
+    out += gap_conflicts(world, cs, stage)
     if out:
         return out
     tw = terminal_world or world
-    base_cs = [c for c in cs if c.parent == "base" and c.relation in _BASE_RELATIONS]
+    out += once_conflicts(tw, cs, stage)
+    if out:
+        return out
+    base_cs = [c for c in cs if c.parent == "base" and c.relation in _BASE_RELATIONS and c.window != "once"]
     if base_cs:
         ok, xs, ys = _grid_feasible(tw, base_cs, cs)
         if not ok.any():
@@ -125,6 +130,7 @@ def find_staged_conflicts(world: WorldModel, constraints: Sequence[Constraint], 
             continue
         prev_world = terminal_worlds[k - 2] if terminal_worlds else world
         before = [c for c in symbols.stage_constraints(cs, k - 1) if c.stage == k - 1 and c.parent == "base"
+                  and c.window != "once"
                   and c.relation in _BASE_RELATIONS and c.relation != "orientation"]
         path_k = [c for c in here if c.stage == k and c.window == "path" and c.parent == "base"
                   and c.relation in _BASE_RELATIONS and c.relation != "orientation"]
@@ -138,6 +144,40 @@ def find_staged_conflicts(world: WorldModel, constraints: Sequence[Constraint], 
                                 f"the path constraint is already broken where stage {k} begins "
                                 f"(wherever stage {k - 1} ends)", k))
     return out
+
+
+def gap_conflicts(world: WorldModel, cs: Sequence[Constraint], stage: int | None = None) -> list[Conflict]:
+    """SPEC 9.3: the base between X and Y where the gap between their footprints is narrower than
+    the robot's footprint (its smaller side) cannot be."""
+    from drake_dcg.place_regions import footprint_gap
+    from drake_dcg.scene.schema import ROBOT_FOOTPRINTS
+
+    width = min(ROBOT_FOOTPRINTS.get(world.robot, (0.62, 0.62)))
+    out = []
+    for c in cs:
+        if c.relation == "between" and c.expression == "active":
+            gap = footprint_gap(world.object(c.child), world.object(c.child2))
+            if gap < width:
+                out.append(Conflict((c,), f"the gap between {c.child} and {c.child2} is {gap:.2f} m wide, "
+                                          f"narrower than the robot ({width:.2f} m)", stage))
+    return out
+
+
+def once_conflicts(world: WorldModel, cs: Sequence[Constraint], stage: int | None = None) -> list[Conflict]:
+    """SPEC 9.3: the once relations of a stage need a base position (with the stage's path base
+    relations) where they hold together, on the grid; none is a conflict."""
+    once = [c for c in cs if c.window == "once" and c.parent == "base" and c.relation in _BASE_RELATIONS
+            and c.relation != "orientation"]
+    if not once:
+        return []
+    path = [replace(c, window="terminal") for c in cs if c.window == "path" and c.parent == "base"
+            and c.relation in _BASE_RELATIONS and c.relation != "orientation"]
+    as_end = [replace(c, window="terminal") for c in once]
+    if _grid_feasible(world, as_end + path, cs)[0].any():
+        return []
+    return [Conflict(tuple(once) + tuple(c for c in cs if c.window == "path" and c.parent == "base"
+                                          and c.relation in _BASE_RELATIONS and c.relation != "orientation"),
+                     "no base position on the way satisfies these together", stage)]
 
 
 def _broken_at_start(world: WorldModel, c: Constraint) -> str | None:
@@ -156,6 +196,11 @@ def _broken_at_start(world: WorldModel, c: Constraint) -> str | None:
         v = x if c.relation == "half_plane_x" else y
         if (a and v <= 0) or (not a and v >= 0):
             return f"the base starts on the other side of {o.name}"
+    elif c.relation in ("side", "between"):
+        from drake_dcg.place_regions import point_margins
+
+        if float(point_margins(world, c, np.array([pose[:2]]))[0]) <= 0:
+            return f"the base starts outside: {c.describe()}"
     elif c.relation == "orientation":
         ang = math.degrees(geometry.angle_to(pose, o.center))
         if (a and ang > symbols.ORIENTATION_ACTIVE_DEG) or (not a and ang < symbols.ORIENTATION_INVERTED_DEG):
@@ -194,6 +239,10 @@ def _grid_feasible(world: WorldModel, base_cs, all_cs):
             loc = geometry.to_local(P, o.pose)
             v = loc[:, 0] if c.relation == "half_plane_x" else loc[:, 1]
             ok &= (v > -slack) if a else (v < slack)
+        elif c.relation in ("side", "between"):
+            from drake_dcg.place_regions import point_margins
+
+            ok &= point_margins(world, c, P) > -slack
         elif c.relation == "orientation":
             bearing = np.arctan2(o.pose[1] - P[:, 1], o.pose[0] - P[:, 0])
             arcs.append(bearing if a else bearing + math.pi)

@@ -230,11 +230,12 @@ class _Problem:
         self.radii = m.proximity_radii(constraints)
         self.terminal = []   # (grounded Constraint, Drake constraint on q)
         self.path = []
+        self.once = []       # SPEC 9.3: at a waypoint inside the motion (rel.once_waypoint)
         for c in constraints:
             if c.is_implicit_collision or (c.relation == "contact" and c.parent == "robot" and c.expression == "inverted"):
                 continue
             encoded = self._encode(c)
-            (self.terminal if c.window == "terminal" else self.path).extend((c, e) for e in encoded)
+            {"terminal": self.terminal, "path": self.path}.get(c.window, self.once).extend((c, e) for e in encoded)
         self.collision_all = rel.collision_avoidance(plant, self.pc_all, m, "robot clear of every object")
         self.collision_static = rel.collision_avoidance(plant, self.pc_static, m,
                                                         "robot clear of every object (standing ones)")
@@ -253,6 +254,8 @@ class _Problem:
             return [rel.base_half_plane(self.bm, o, 1, a, m, desc)]
         if c.relation == "orientation":
             return [rel.base_orientation(self.bm, o.center, a, m, desc)]
+        if c.relation in ("side", "between"):
+            return rel.encode_region(self.bm, c, self.tworld, m, desc)
         if c.relation == "proximity" and c.parent == "gripper":
             return [rel.gripper_proximity(self.gp, o, a, m, desc, radius=self.radii[c])]
         if c.relation == "contact" and a:
@@ -335,7 +338,8 @@ class _Problem:
         bearings agree best, nearest the start; yaw toward (or away from) the faced objects."""
         from drake_dcg.planning.conflicts import _BASE_RELATIONS, _grid_feasible
 
-        base_cs = [c for c in self.constraints if c.parent == "base" and c.relation in _BASE_RELATIONS]
+        base_cs = [c for c in self.constraints if c.parent == "base" and c.relation in _BASE_RELATIONS
+                   and c.window != "once"]
         facing = [c for c in base_cs if c.relation == "orientation"]
         if not base_cs:
             return []
@@ -478,6 +482,8 @@ def plan(world: WorldModel, constraints: Sequence[Constraint], *, options: Plann
     """
     options = options or PlannerOptions()
     t0 = time.perf_counter()
+    if world.start_pose is None:  # SPEC 9.1 / 9.2: `start` and viewer frames stay where this began
+        world = replace(world, start_pose=world.robot_pose)
     cs = list(dict.fromkeys(constraints))
     check_children(world, cs)
     unknown = [c for c in cs if c.relation not in rel.ENCODED_RELATIONS]
@@ -769,7 +775,7 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
     o, plant, nq, bm = prob.options, prob.plant, prob.nq, prob.bm
     n = o.num_control_points
     if (np.abs(q_goal - prob.q0).max() < 1e-2 and (v_start is None or np.linalg.norm(v_start) < 1e-3)
-            and not prob.moving):
+            and not prob.moving and all(e.CheckSatisfied(prob.q0, 1e-6) for _, e in prob.once)):
         return _hold_still(prob, n)
     trajopt = KinematicTrajectoryOptimization(nq, n, 4)
     prog = trajopt.get_mutable_prog()
@@ -845,6 +851,12 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
 
     # Initial guess: straight line to the IK goal, duration from the base distance.
     detour = guess_points is not None
+    if prob.once:  # SPEC 9.3: the once relations hold at a waypoint at s_once (rel.once_waypoint)
+        s_once, through = _once_guess(prob, q_goal, n)
+        for _, e in prob.once:
+            trajopt.AddPathPositionConstraint(e, s_once)
+        if guess_points is None:
+            guess_points = through
     if guess_points is None:
         guess_points = np.linspace(prob.q0, q_goal, n)
     d_base = float(np.sum(np.linalg.norm(np.diff(guess_points[:, [bm.ix, bm.iy]], axis=0), axis=1)))
@@ -916,6 +928,24 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
                       check={k: v[0] for k, v in check.items()})
 
 
+def _once_guess(prob: _Problem, q_goal: np.ndarray, n: int) -> tuple[float, np.ndarray]:
+    """Where on the motion the once relations hold (path time s) and control points through that
+    waypoint (the base's, `rel.once_waypoint`; the arm interpolated)."""
+    start, goal = prob.bm.xy(prob.q0), prob.bm.xy(q_goal)
+    others = [c for c in prob.constraints if c.window == "path"]
+    way = rel.once_waypoint(prob.tworld, [c for c, _ in prob.once], others, start, goal)
+    if way is None:
+        return 0.5, np.linspace(prob.q0, q_goal, n)
+    d1, d2 = float(np.linalg.norm(way - start)), float(np.linalg.norm(goal - way))
+    s_once = float(np.clip(d1 / max(d1 + d2, 1e-9), 0.2, 0.8))
+    q_way = prob.bm.q_for(way[0], way[1], 0.0, 0.5 * (prob.q0 + q_goal))
+    q_way[prob.bm.iyaw] = 0.5 * (prob.q0[prob.bm.iyaw] + q_goal[prob.bm.iyaw])
+    u = np.linspace(0.0, 1.0, n)
+    pts = np.array([prob.q0 + (q_way - prob.q0) * (x / s_once) if x <= s_once
+                    else q_way + (q_goal - q_way) * ((x - s_once) / (1.0 - s_once)) for x in u])
+    return s_once, pts
+
+
 def _with_end_state(prob: _Problem, result: PlanResult) -> PlanResult:
     """Record where the base and the gripper are at the end (the next stage starts there)."""
     q = np.asarray(result.trajectory.value(result.trajectory.end_time())).ravel()
@@ -931,7 +961,7 @@ def _holds_at_start(prob: _Problem, v_start, v_tol: float = 0.05) -> bool:
     if v_start is not None and np.abs(np.asarray(v_start, float)).max() > v_tol:
         return False
     q = prob.q0
-    evaluators = [e for _, e in prob.terminal + prob.path + prob.contact_constraints(0)]
+    evaluators = [e for _, e in prob.terminal + prob.path + prob.once + prob.contact_constraints(0)]
     evaluators += [prob.collision_all, prob.workspace]
     return all(e.CheckSatisfied(q, 1e-6) for e in evaluators)
 
@@ -1067,7 +1097,11 @@ def dense_check(prob: _Problem, traj, n: int | None = None, end_time: float | No
                 if dists is None:
                     dists = _signed_distances(prob, q, static_names, world_t, base)
                 rd, gd = dists.get(c.child, (None, None))
-            m = rel.spec_margin(c, base=base, gripper=gripper, obj=obj, robot_distance=rd, gripper_distance=gd)
+            m = rel.spec_margin(c, base=base, gripper=gripper, obj=obj, robot_distance=rd, gripper_distance=gd,
+                                obj2=world_t.object(c.child2) if c.child2 else None, start_xy=prob.world.start_xy)
+            if c.window == "once":  # SPEC 9.3: its best sample counts
+                worst[c] = max(worst.get(c, -np.inf), m)
+                continue
             worst[c] = min(worst.get(c, np.inf), m)
             if failing is not None and not last and not rel.holds(c, m - _REFINE_MARGIN.get(c.relation, 0.0)):
                 failing.setdefault(c, []).append((t - t0) / max(t1 - t0, 1e-9))

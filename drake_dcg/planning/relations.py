@@ -23,13 +23,15 @@ from pydrake.multibody.inverse_kinematics import (DistanceConstraint,
 from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.solvers import LinearConstraint, MathematicalProgram
 
-from drake_dcg import symbols
+from drake_dcg import geometry, symbols
+from drake_dcg.place_regions import (between_band, footprint_gap, once_waypoint, point_margins,  # noqa: F401
+                                     region_margin, side_axes, _left)
 from drake_dcg.symbols import Constraint
 from drake_dcg.world import WorldObject
 
 
 # The SPEC section 4 relations this module encodes (symbols.register_relation may add others).
-ENCODED_RELATIONS = ("proximity", "half_plane_x", "half_plane_y", "orientation", "contact")
+ENCODED_RELATIONS = ("proximity", "half_plane_x", "half_plane_y", "orientation", "contact", "side", "between")
 
 
 class RelationError(ValueError):
@@ -57,6 +59,8 @@ class Margins:
     collision_m: float = 0.045           # SPEC: every body >= 0.02 from X
     influence_m: float = 0.05            # extra distance the collision constraint looks at
     moving_clearance_m: float = 0.05     # base disc (half diagonal) vs a moving object footprint
+    side_m: float = 0.10                 # SPEC 9.1: s > h_a and |t| < h_b + (s - h_a)
+    between_m: float = 0.08              # SPEC 9.3: inside the band, 0 < (p - a).e < L, |w| <= 0.5
 
     def proximity_radius(self, c: Constraint) -> float:
         """The planning threshold of a proximity constraint: its SPEC bound moved inside by the
@@ -408,16 +412,17 @@ def label(c: Constraint) -> str:
 # -- SPEC section 4 measures (numpy; shared by the planner's dense check and the judge) --------
 
 def spec_margin(c: Constraint, *, base, gripper, obj: WorldObject, robot_distance: float | None = None,
-                gripper_distance: float | None = None) -> float:
+                gripper_distance: float | None = None, obj2: WorldObject | None = None,
+                start_xy=None) -> float:
     """How far one sample is inside SPEC's threshold for c (>= 0 holds; half-planes need > 0).
 
     base: (x, y, yaw); gripper: (x, y, z); obj: the object at the sample's
     time; robot_distance / gripper_distance: minimum signed distance from any
     robot / gripper geometry to the object's geometry (None: not measured).
     """
-    from drake_dcg import geometry
-
     a = c.expression == "active"
+    if c.relation in ("side", "between"):  # SPEC 9.1 / 9.3 (obj2: between's second object)
+        return float(region_margin(c, np.asarray(base[:2], float), obj, obj2, start_xy))
     if c.relation == "proximity" and c.parent == "base":
         d = obj.footprint_distance(base[:2])
         return c.bound - d if a else d - c.bound
@@ -443,7 +448,11 @@ def holds(c: Constraint, margin: float) -> bool:
     """SPEC's inequality on a margin: strict for half-planes (x_X > 0), closed otherwise."""
     if math.isnan(margin):
         return False
-    return margin > 0 if c.relation in ("half_plane_x", "half_plane_y") else margin >= -1e-9
+    return margin > 0 if c.relation in STRICT_RELATIONS else margin >= -1e-9
+
+
+# Relations whose SPEC inequality is strict (x_X > 0; beyond a face; strictly between).
+STRICT_RELATIONS = ("half_plane_x", "half_plane_y", "side", "between")
 
 
 # -- moving objects, exact in time (variables: base control points and the duration) -----------
@@ -496,3 +505,71 @@ def moving_base_relation(kind: str, bm: BaseMap, mf: MovingFootprint, basis_valu
         return np.array([v]), J[None, :]
 
     return _evaluator(vj, lb, ub, 2 * n + 1, description)
+
+
+# -- SPEC 9.1 side and 9.3 between: linear in the base position once the axes are fixed ------
+
+def _linear_on_q(bm: BaseMap, rows, lower, upper, description: str):
+    """rows @ p_W(q) in [lower, upper], p_W the base origin: a LinearConstraint on the whole q."""
+    rows = np.atleast_2d(np.asarray(rows, float))
+    A = rows @ bm._jac_xy()
+    off = rows @ bm.p0
+    lc = LinearConstraint(A, np.asarray(lower, float) - off, np.asarray(upper, float) - off)
+    lc.set_description(description)
+    return lc
+
+
+def base_side(bm: BaseMap, obj: WorldObject, side: str, frame: str, start_xy, active: bool, m: Margins,
+              description: str):
+    """SPEC 9.1's wedge for the base origin. Active: three linear inequalities (beyond the face,
+    inside both 45-degree edges), margin `side_m` inside. Inverted: outside the wedge, a
+    max of the three, as one nonlinear constraint (terminal only, SPEC 9.1)."""
+    ax = side_axes(obj, side, frame, start_xy)
+    if active:
+        ca, cb = float(ax.a @ ax.c), float(ax.b @ ax.c)
+        rows = [ax.a, ax.a - ax.b, ax.a + ax.b]
+        k = ax.h_a - ax.h_b
+        lower = [ax.h_a + ca + m.side_m, k + ca - cb + m.side_m, k + ca + cb + m.side_m]
+        return [_linear_on_q(bm, rows, lower, [np.inf] * 3, description)]
+    Jxy = bm._jac_xy()
+
+    def vj(q):
+        p = bm.xy(q)
+        s, t = ax.st(p)
+        cands = [(ax.h_a - s, -ax.a), (t - (s - ax.h_a) - ax.h_b, ax.b - ax.a), (-t - (s - ax.h_a) - ax.h_b, -ax.b - ax.a)]
+        v, g = max(cands, key=lambda x: x[0])
+        return np.array([v]), (g @ Jxy)[None, :]
+
+    return [_evaluator(vj, m.side_m, np.inf, bm.nq, description)]
+
+
+def base_between(bm: BaseMap, obj: WorldObject, obj2: WorldObject, active: bool, m: Margins, description: str):
+    """SPEC 9.3's band for the base origin. Active: four linear inequalities (along the line of
+    centres inside (0, L), within the half-width of it), margin `between_m` inside; the
+    footprints are kept clear by collision avoidance. Inverted: outside the band (terminal)."""
+    band = between_band(obj, obj2)
+    e, n = band.e, _left(band.e)
+    ea, na = float(e @ band.a), float(n @ band.a)
+    if active:
+        h = band.half_width - m.between_m
+        return [_linear_on_q(bm, [e, n], [ea + m.between_m, na - h], [ea + band.L - m.between_m, na + h],
+                             description)]
+    Jxy = bm._jac_xy()
+
+    def vj(q):
+        d = bm.xy(q) - band.a
+        s, w = float(d @ e), float(d @ n)
+        cands = [(-s, -e), (s - band.L, e), (abs(w) - band.half_width, np.sign(w) * n)]
+        v, g = max(cands, key=lambda x: x[0])
+        return np.array([v]), (g @ Jxy)[None, :]
+
+    return [_evaluator(vj, m.between_m, np.inf, bm.nq, description)]
+
+
+def encode_region(bm: BaseMap, c: Constraint, world, m: Margins, description: str) -> list:
+    """side / between of the base as Drake constraints on q (objects and the start from `world`)."""
+    a = c.expression == "active"
+    o = world.object(c.child)
+    if c.relation == "side":
+        return base_side(bm, o, c.side, c.frame, world.start_xy, a, m, description)
+    return base_between(bm, o, world.object(c.child2), a, m, description)
