@@ -69,7 +69,8 @@ class ConstraintSpec:
 
 def _world_from_state(plant, scratch: Context, scene: Scene, x: np.ndarray) -> WorldModel:
     plant.SetPositionsAndVelocities(scratch, x)
-    return WorldModel.from_plant_context(plant, scratch, scene)
+    # SPEC 9.1 / 9.2: a replan keeps `start` and viewer frames where the instruction began.
+    return replace(WorldModel.from_plant_context(plant, scratch, scene), start_pose=tuple(scene.robot_pose))
 
 
 def _ground(model: Any, text: str, world: WorldModel):

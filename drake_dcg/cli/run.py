@@ -75,7 +75,9 @@ def _given_constraints(args, scene, world):
 
     data = loads(read_text(args.constraints, CliError, "constraints file"), CliError, args.constraints)
     given = constraints_from_json(data, args.constraints)
-    unknown = sorted({c.child for c in given} - set(scene.names))
+    from drake_dcg.symbols import START  # SPEC 9.2: where the robot started is a landmark, not an object
+
+    unknown = sorted({n for c in given for n in (c.child, c.child2) if n} - set(scene.names) - {START})
     if unknown:
         raise CliError(f"{args.constraints}: constraint names '{unknown[0]}', which is not in the scene "
                        f"(objects: {', '.join(scene.names)})")
