@@ -14,7 +14,7 @@ from typing import Any, Iterator
 
 from drake_dcg.jsonio import iter_json_lines
 from drake_dcg.scene.schema import Scene, SceneError, load_scene, parse_scene
-from drake_dcg.symbols import Constraint, ConstraintFormatError, constraints_from_json, sets_of
+from drake_dcg.symbols import START, Constraint, ConstraintFormatError, constraints_from_json, sets_of
 
 
 class CaseFormatError(ValueError):
@@ -67,7 +67,8 @@ def iter_cases(path: str | Path) -> Iterator[Case]:
             alternatives = _expected_sets(d)
         except (SceneError, ConstraintFormatError) as e:
             raise CaseFormatError(f"{where}: {e}") from None
-        unknown = sorted({c.child for s in alternatives for c in s} - set(scene.names))
+        unknown = sorted({n for s in alternatives for c in s for n in (c.child, c.child2) if n}
+                         - set(scene.names) - {START})  # SPEC 9.2: the start is a landmark
         if unknown:
             raise CaseFormatError(f"{where}: constraints name '{unknown[0]}', which is not in the scene")
         yield Case(str(d["id"]), scene, str(d["instruction"]), alternatives[0], d, n, alternatives)
