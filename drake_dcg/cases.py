@@ -32,6 +32,8 @@ class Case:
     # SPEC 8.3: a case may give alternative sets instead of one; `constraints` is then the first.
     # A case without alternatives has one: its `constraints`.
     alternatives: tuple[tuple[Constraint, ...], ...] = ()
+    # SPEC 9.7: a case may instead expect a question whose options are these sets (any order).
+    question: tuple[tuple[Constraint, ...], ...] = ()
 
     def __post_init__(self):
         if not self.alternatives:
@@ -54,8 +56,9 @@ def iter_cases(path: str | Path) -> Iterator[Case]:
         for key in ("id", "scene", "instruction"):
             if key not in d:
                 raise CaseFormatError(f"{where}: field '{key}' is missing")
-        if "constraints" not in d and "alternatives" not in d:
-            raise CaseFormatError(f"{where}: field 'constraints' is missing (or 'alternatives', a list of sets)")
+        if "constraints" not in d and "alternatives" not in d and "question" not in d:
+            raise CaseFormatError(f"{where}: field 'constraints' is missing (or 'alternatives', a list of sets, "
+                                  f"or 'question' with its options)")
         try:
             if isinstance(d["scene"], str):
                 scene_file = (path.parent / d["scene"]).resolve()
@@ -64,14 +67,26 @@ def iter_cases(path: str | Path) -> Iterator[Case]:
                 scene = scenes[scene_file]
             else:
                 scene = parse_scene(d["scene"], "inline scene")
-            alternatives = _expected_sets(d)
+            question = _question_sets(d)
+            alternatives = _expected_sets(d) if not question or "constraints" in d else ((),)
         except (SceneError, ConstraintFormatError) as e:
             raise CaseFormatError(f"{where}: {e}") from None
-        unknown = sorted({n for s in alternatives for c in s for n in (c.child, c.child2) if n}
+        unknown = sorted({n for s in alternatives + question for c in s for n in (c.child, c.child2) if n}
                          - set(scene.names) - {START})  # SPEC 9.2: the start is a landmark
         if unknown:
             raise CaseFormatError(f"{where}: constraints name '{unknown[0]}', which is not in the scene")
-        yield Case(str(d["id"]), scene, str(d["instruction"]), alternatives[0], d, n, alternatives)
+        yield Case(str(d["id"]), scene, str(d["instruction"]), alternatives[0], d, n, alternatives, question)
+
+
+def _question_sets(d: dict[str, Any]) -> tuple[tuple[Constraint, ...], ...]:
+    """SPEC 9.7: `"question": {"options": [[...], [...]]}`, the sets the question offers."""
+    if "question" not in d:
+        return ()
+    q = d["question"]
+    options = q.get("options") if isinstance(q, dict) else None
+    if not isinstance(options, list) or len(options) < 2:
+        raise ConstraintFormatError("field 'question' must be {\"options\": [set, set, ...]} with two or more sets")
+    return tuple(tuple(constraints_from_json(o, f"question.options[{i}]")) for i, o in enumerate(options))
 
 
 def _expected_sets(d: dict[str, Any]) -> tuple[tuple[Constraint, ...], ...]:

@@ -217,6 +217,8 @@ class Constraint:
         if self.stage is not None:
             when = f"{when} of stage {self.stage}"
         c, a = self.child, self.expression == "active"
+        if c == START:
+            c = "where the robot started"
         if self.relation == "proximity":
             who = "base" if self.parent == "base" else "gripper"
             text = f"{who} within {metres(self.bound)} m of {c}" if a else f"{who} at least {metres(self.bound)} m from {c}"

@@ -51,7 +51,16 @@ def ground_instruction(model, instruction: str, world: WorldModel) -> Grounding:
 
     Raises the parser's InstructionErrors, GroundingErrors of the model, TooManyStagesError
     (> 6 stages) and TooManyAlternativesError (> 16 alternatives), all ValueErrors (exit 2).
+    SPEC 9.1-9.3 (sides' frames, the start, between, past, via) are read by inference.places
+    around this module's grounding.
     """
+    from drake_dcg.inference.places import ground_places
+
+    return ground_places(model, instruction, world, _ground_dcg, _lexicon_of(model))
+
+
+def _ground_dcg(model, instruction: str, world: WorldModel) -> Grounding:
+    """`ground_instruction` without SPEC 9.1-9.3's readings (what the DCG and its structure give)."""
     lex = _lexicon_of(model)
     prepare_parser(lex)
     t0 = time.perf_counter()

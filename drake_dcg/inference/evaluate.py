@@ -12,6 +12,11 @@ def _sorted_dicts(constraints) -> list[dict[str, str]]:
     return sorted((c.to_dict() for c in constraints), key=lambda d: tuple(d.values()))
 
 
+def question_matches(asked, expected) -> bool:
+    """Whether a question's options are the expected sets, as a set of sets (SPEC 9.7)."""
+    return {canonical(o) for o in asked} == {canonical(o) for o in expected}
+
+
 def evaluate(model, cases: Iterable) -> dict[str, Any]:
     """{"accuracy", "n", "correct", "cases": [{"id", "correct", "predicted", "expected", "error"}]}.
 
@@ -27,15 +32,18 @@ def evaluate(model, cases: Iterable) -> dict[str, Any]:
     correct = 0
     for case in cases:
         world = WorldModel.from_scene(case.scene)
-        predicted, error, sets = None, None, None
+        predicted, error, sets, asked = None, None, None, ()
         try:
             g = ground_instruction(model, case.instruction, world)
             predicted = canonical(g.constraint_set)
             sets = frozenset(g.alternative_sets)
         except ValueError as e:  # typed input errors: parse errors, grounding errors
             error = f"{type(e).__name__}: {e}"
+            asked = getattr(e, "options", ())  # SPEC 9.7: a refusal that offers readings
         expected_sets = sets_of(case.constraints, getattr(case, "alternatives", ()))
         ok = sets is not None and sets == expected_sets
+        if getattr(case, "question", ()):  # SPEC 9.7: right when the question offers exactly these
+            ok = sets is None and bool(asked) and question_matches(asked, case.question)
         correct += ok
         row = {"id": case.id, "correct": bool(ok),
                "predicted": None if predicted is None else _sorted_dicts(predicted),
