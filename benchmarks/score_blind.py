@@ -62,7 +62,7 @@ def canon_set(constraints):
         d = c.get("distance")
         out.add((c["relation"], c["parent"], c["child"], c["window"], c["expression"],
                  None if d is None else round(float(d), 3),
-                 c.get("stage") if multi else None))
+                 c.get("stage") if multi else None, c.get("side"), c.get("frame"), c.get("child2")))
     return frozenset(out)
 
 
@@ -70,14 +70,16 @@ def canon_outcome(o):
     """An expected/accepted outcome -> ('exit', 2) or ('sets', frozenset of sets)."""
     if "expect_exit" in o:
         return ("exit", int(o["expect_exit"]))
+    if "question" in o:  # SPEC 9.7 (until questions land: exit 2 naming both readings)
+        return ("exit", 2)
     if "alternatives" in o:
         return ("sets", frozenset(canon_set(a) for a in o["alternatives"]))
     return ("sets", frozenset([canon_set(o["constraints"])]))
 
 
 def fmt_c(t):
-    rel, par, ch, win, ex, dist, st = t
-    s = f"{rel}({par},{ch},{win},{ex}"
+    rel, par, ch, win, ex, dist, st, side, frame, ch2 = t
+    s = f"{rel}({par},{ch}{',' + ch2 if ch2 else ''},{win},{ex}{',' + side + '/' + frame if side else ''}"
     if dist is not None:
         s += f",d={dist}"
     if st is not None:
@@ -90,7 +92,8 @@ def fmt_sets(sets, drop_implicit=True):
     for s in sets:
         explicit = sorted((t for t in s if not (t[0] == "contact" and t[1] == "robot"
                                                  and t[3] == "path" and t[4] == "inverted")),
-                          key=lambda t: tuple(-1 if x is None else x for x in t))  # distance, stage may be None
+                          key=lambda t: tuple((-1, "") if x is None else (0, x) if isinstance(x, (int, float))
+                                              else (1, str(x)) for x in t))  # distance, stage, side may be None
         implicit = sorted(t[2] for t in s if t not in explicit)
         parts.append("{" + ", ".join(fmt_c(t) for t in explicit)
                      + (f" +implicit{implicit}" if not drop_implicit else f" +{len(implicit)} implicit")

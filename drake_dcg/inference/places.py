@@ -175,7 +175,7 @@ _BETWEEN = re.compile(
     rf"^(?:please )?(?P<verb>{_VERB_BETWEEN})(?: (?:right|straight))?(?P<through> through)?(?: the gap)? between "
     r"(?P<pair>.+?)(?: (?:to|and go to|then go to|on to|onto|toward|towards) (?P<dest>.+))?$")
 _PAST = re.compile(
-    r"^(?:please )?(?:(?:go|drive|move|head) (?:past|by)|pass(?: by)?|swing by)"
+    r"^(?:please )?(?P<verb>(?:go|drive|move|head) (?:past|by)|pass(?: by)?|swing by)"
     r"(?: (?:on )?(?:the )?(?P<side1>left|right)(?: side)? of)? (?!way of)(?P<np>.+?)"
     r"(?: on (?:the |your )?(?P<side2>left|right)(?: side)?)?"
     r"(?: (?:to|and go to|on to|toward|towards) (?P<dest>.+))?$")
@@ -200,8 +200,9 @@ def _kind(clause: str) -> str | None:
         return "stay"
     if _BETWEEN.match(clause):
         return "between"
-    if _PAST.match(clause):
-        return "past"
+    m = _PAST.match(clause)
+    if m and (m.group("side1") or m.group("side2") or not m.group("verb").endswith(" by")):
+        return "past"  # SPEC 9.3; "go by X" alone keeps section 5's "next to X"
     return None
 
 
