@@ -12,7 +12,7 @@ def test_dev_cases_load_with_their_scenes():
     cases = load_cases(DATA / "freeform.jsonl")
     assert len(cases) == 17
     assert cases[0].scene.names[:2] == ("red_box", "blue_crate")
-    assert all(c.constraints for c in cases)
+    assert all(c.constraints or c.question for c in cases)  # SPEC 9.7: public-15 is now a question
 
 
 def test_bad_lines_name_line_and_field(tmp_path):

@@ -192,8 +192,8 @@ def test_conjoined_places_each_keep_their_goal_and_the_conflict_is_named(capsys)
     assert len(data["conflicts"]) == 1
     assert main(["ground", "go to the left of the red box and to the right of the red box", "--json", "-"]) == 0
     data = json.loads(capsys.readouterr().out)
-    sides = {c["expression"] for c in data["constraints"] if c["relation"] == "half_plane_y"}
-    assert sides == {"active", "inverted"}
+    sides = {(c["side"], c["frame"]) for c in data["constraints"] if c["relation"] == "side"}
+    assert sides == {("left", "viewer"), ("right", "viewer")}  # SPEC 9.1: a box's sides as the robot sees it
     assert main(["ground", "go to the red box and to the green box", "--json", "-"]) == 0
     data = json.loads(capsys.readouterr().out)
     near = {c["child"] for c in data["constraints"] if c["relation"] == "proximity"}

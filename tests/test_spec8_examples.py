@@ -106,14 +106,30 @@ def explicit_sets(g) -> set[frozenset]:
     return {frozenset(c for c in s if not c.is_implicit_collision) for s in g.alternative_sets}
 
 
+def as_sides(c, w, text):
+    """Section 8's half-plane answer as SPEC 9.1 says it now (a side in the frame 9.1's rules give)."""
+    from drake_dcg.inference.places import frame_hint, side_of
+
+    return side_of(c, w, frame_hint(text.lower())[0])
+
+
 def check(model, scene, text, want):
     w = world(scene)
     if isinstance(want, type) and issubclass(want, Exception):
         with pytest.raises(want):
             ground_instruction(model, text, w)
         return
-    got = explicit_sets(ground_instruction(model, text, w))
+    from drake_dcg.inference.places import AmbiguousSideError
+
     expected = {frozenset(s) for s in want} if isinstance(want, Alt) else {frozenset(want)}
+    try:
+        expected = {frozenset(as_sides(c, w, text) for c in s) for s in expected}  # SPEC 9.1 relabelling
+    except AmbiguousSideError:  # SPEC 9.1: both frames fit, a question naming both readings (exit 2)
+        with pytest.raises(AmbiguousSideError) as e:
+            ground_instruction(model, text, w)
+        assert len(e.value.options) == 2 and "own" in str(e.value) and "as you see it" in str(e.value)
+        return
+    got = explicit_sets(ground_instruction(model, text, w))
     assert got == expected, f"{text!r} in {scene}: got {got}, SPEC says {expected}"
 
 

@@ -243,6 +243,7 @@ def test_stage_constraints_describe_their_stage():
 def test_corpus_b_teaches_stages_and_alternatives_with_sets_the_model_grounds(model):
     from drake_dcg.corpus.generator import default_scene_fn, derive_seed
     from drake_dcg.corpus.staged import FORMS, staged_examples
+    from drake_dcg.inference.places import AmbiguousSideError, side_of
     from drake_dcg.scene.schema import parse_scene
     from drake_dcg.symbols import constraints_from_json
 
@@ -253,6 +254,12 @@ def test_corpus_b_teaches_stages_and_alternatives_with_sets_the_model_grounds(mo
         assert ex["phrases"] and ex["tree"].startswith("(S ")
         w = WorldModel.from_scene(parse_scene(ex["scene"], "generated"))
         expected = {frozenset(constraints_from_json(a)) for a in ex.get("alternatives", [ex["constraints"]])}
+        try:  # the corpus labels the DCG's half-planes; SPEC 9.1 answers with sides
+            expected = {frozenset(side_of(c, w, None) for c in s) for s in expected}
+        except AmbiguousSideError:
+            with pytest.raises(AmbiguousSideError):
+                ground_instruction(model, ex["instruction"], w)
+            continue
         assert set(ground_instruction(model, ex["instruction"], w).alternative_sets) == expected, ex["instruction"]
 
 
