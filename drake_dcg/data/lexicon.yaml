@@ -11,13 +11,14 @@ lexicon_version: 3   # 3: round-2 wording (SPEC 8.1, 8.4): new sections and scop
 # Object types: the nouns that name them, the default size (x, y, z in m) used
 # when a scene gives none, and the collision/visual shape of the generated SDF
 # (box | cylinder | sphere).
+# fronted: true (SPEC 9.1): "in front of / behind X" and, from behind X, its left / right are X's own.
 types:
   box:    {words: [box, crate, package, cube, block, carton], size: [0.4, 0.4, 0.4], shape: box}
   table:  {words: [table, desk, counter, bench],              size: [0.7, 1.2, 0.75], shape: table}
-  chair:  {words: [chair, seat, stool],                       size: [0.5, 0.5, 0.9], shape: box}
-  couch:  {words: [couch, sofa],                              size: [0.9, 2.0, 0.8], shape: box}
-  sink:   {words: [sink, basin],                              size: [0.5, 0.6, 0.9], shape: box}
-  fridge: {words: [fridge, refrigerator],                     size: [0.7, 0.7, 1.8], shape: box}
+  chair:  {words: [chair, seat, stool],                       size: [0.5, 0.5, 0.9], shape: box, fronted: true}
+  couch:  {words: [couch, sofa],                              size: [0.9, 2.0, 0.8], shape: box, fronted: true}
+  sink:   {words: [sink, basin],                              size: [0.5, 0.6, 0.9], shape: box, fronted: true}
+  fridge: {words: [fridge, refrigerator],                     size: [0.7, 0.7, 1.8], shape: box, fronted: true}
   hammer: {words: [hammer, mallet],                           size: [0.35, 0.1, 0.05], shape: box}
   pipe:   {words: [pipe, tube],                               size: [1.0, 0.1, 0.1], shape: box}
   bottle: {words: [bottle, jug],                              size: [0.1, 0.1, 0.3], shape: cylinder}
