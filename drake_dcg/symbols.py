@@ -34,6 +34,9 @@ FRAMES = ("object", "viewer")
 # The robot's base position at the start of the instruction (9.2), a landmark like an object.
 START = "start"
 START_RELATIONS = ("proximity", "orientation")
+# The DCG's own symbol space stays section 4's: inference.places reads 9.1-9.3 around it.
+PLACE_RELATIONS = ("side", "between")
+PLACE_WINDOWS = ("once",)
 # between (9.3): the band's half-width around the line of centres.
 BETWEEN_HALF_WIDTH_M = 0.5
 # -- end of SPEC 9.1-9.3 ------------------------------------------------------------------------

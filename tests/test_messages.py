@@ -73,8 +73,8 @@ def test_a_suggestion_is_an_accepted_instruction_and_never_applied_silently():
 
 
 @pytest.mark.parametrize("instruction", [
-    "go between the red box and the blue crate", "walk along the table", "drive through the box",
-    "go under the table", "go past the chair", "go inside the crate", "put your gripper above the box",
+    "walk along the table", "drive through the box",  # between and past are SPEC 9.3's now
+    "go under the table", "go inside the crate", "put your gripper above the box",
     "go to the red box quickly", "tap the box twice", "go to the box in 5 seconds", "what is near the chair?",
     "don't hit anything", "avoid obstacles",
 ])

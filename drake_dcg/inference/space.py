@@ -20,8 +20,8 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from drake_dcg.symbols import (RELATION_PARENTS, REGION_RELATIONS, ROBOT_PARTS, WINDOWS, Constraint,
-                               Object, Region)
+from drake_dcg.symbols import (PLACE_RELATIONS, PLACE_WINDOWS, RELATION_PARENTS, REGION_RELATIONS, ROBOT_PARTS,
+                               WINDOWS, Constraint, Object, Region)
 from drake_dcg.world import WorldModel
 
 # Values of a constraint variable (index = column of the VP factor).
@@ -32,10 +32,11 @@ VALUES = ("inactive", "active", "inverted")
 class SpaceConfig:
     """What the space holds, independent of the scene (saved with a model)."""
 
+    # SPEC 9.1-9.3's side, between and once are not variables of the DCG (inference.places).
     relation_parents: tuple[tuple[str, tuple[str, ...]], ...] = tuple(
-        (r, tuple(p)) for r, p in RELATION_PARENTS.items())
+        (r, tuple(p)) for r, p in RELATION_PARENTS.items() if r not in PLACE_RELATIONS)
     region_relations: tuple[str, ...] = REGION_RELATIONS
-    windows: tuple[str, ...] = WINDOWS
+    windows: tuple[str, ...] = tuple(w for w in WINDOWS if w not in PLACE_WINDOWS)
     robot_parts: tuple[str, ...] = ROBOT_PARTS
 
     @functools.cached_property

@@ -53,7 +53,8 @@ def corridor(world: WorldModel, constraints: Sequence[Constraint]) -> list[tuple
     """Segments from the start to every object the set names (the goal region lies around them),
     and between those objects (a path may visit them in turn); just the start when none is named."""
     start = np.array(world.robot_pose[:2], float)
-    named = list(dict.fromkeys(c.child for c in constraints if not c.is_implicit_collision))
+    named = list(dict.fromkeys(n for c in constraints if not c.is_implicit_collision
+                               for n in (c.child, c.child2) if n))  # SPEC 9.3: between names two
     points = [np.array(world.object(n).pose[:2], float) for n in named]
     segs = [(start, p) for p in points]
     segs += [(points[i], points[j]) for i in range(len(points)) for j in range(i + 1, len(points))]
@@ -74,7 +75,7 @@ def relevant_objects(world: WorldModel, constraints: Sequence[Constraint], *, ro
     objects = world.objects
     if not objects:
         return set()
-    named = {c.child for c in constraints if not c.is_implicit_collision}
+    named = {n for c in constraints if not c.is_implicit_collision for n in (c.child, c.child2) if n}
     away = max([float(c.bound or 0.0) for c in constraints
                 if c.relation == "proximity" and c.expression == "inverted" and not c.is_implicit_collision],
                default=0.0)
