@@ -167,4 +167,8 @@ def once_waypoint(world, once_cs, path_cs, start_xy, goal_xy, step: float = 0.05
         return None
     Q = P[ok]
     cost = np.linalg.norm(Q - np.asarray(start_xy)[:2], axis=1) + np.linalg.norm(Q - np.asarray(goal_xy)[:2], axis=1)
+    for c in once_cs:  # through the gap, not along its edge: near the line of centres
+        if c.relation == "between":
+            band = between_band(world.object(c.child), world.object(c.child2))
+            cost = cost + 4.0 * np.abs((Q - band.a) @ _left(band.e))
     return Q[int(np.argmin(cost))]

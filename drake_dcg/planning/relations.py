@@ -61,6 +61,7 @@ class Margins:
     moving_clearance_m: float = 0.05     # base disc (half diagonal) vs a moving object footprint
     side_m: float = 0.10                 # SPEC 9.1: s > h_a and |t| < h_b + (s - h_a)
     between_m: float = 0.08              # SPEC 9.3: inside the band, 0 < (p - a).e < L, |w| <= 0.5
+    pass_between_m: float = 0.15         # once: planned within this of the line of centres (through the gap)
 
     def proximity_radius(self, c: Constraint) -> float:
         """The planning threshold of a proximity constraint: its SPEC bound moved inside by the
@@ -543,7 +544,8 @@ def base_side(bm: BaseMap, obj: WorldObject, side: str, frame: str, start_xy, ac
     return [_evaluator(vj, m.side_m, np.inf, bm.nq, description)]
 
 
-def base_between(bm: BaseMap, obj: WorldObject, obj2: WorldObject, active: bool, m: Margins, description: str):
+def base_between(bm: BaseMap, obj: WorldObject, obj2: WorldObject, active: bool, m: Margins, description: str,
+                 passing: bool = False):
     """SPEC 9.3's band for the base origin. Active: four linear inequalities (along the line of
     centres inside (0, L), within the half-width of it), margin `between_m` inside; the
     footprints are kept clear by collision avoidance. Inverted: outside the band (terminal)."""
@@ -552,6 +554,8 @@ def base_between(bm: BaseMap, obj: WorldObject, obj2: WorldObject, active: bool,
     ea, na = float(e @ band.a), float(n @ band.a)
     if active:
         h = band.half_width - m.between_m
+        if passing:  # SPEC 9.3 holds anywhere in the band; passing through means crossing the gap itself
+            h = min(h, m.pass_between_m)
         return [_linear_on_q(bm, [e, n], [ea + m.between_m, na - h], [ea + band.L - m.between_m, na + h],
                              description)]
     Jxy = bm._jac_xy()
@@ -572,4 +576,4 @@ def encode_region(bm: BaseMap, c: Constraint, world, m: Margins, description: st
     o = world.object(c.child)
     if c.relation == "side":
         return base_side(bm, o, c.side, c.frame, world.start_xy, a, m, description)
-    return base_between(bm, o, world.object(c.child2), a, m, description)
+    return base_between(bm, o, world.object(c.child2), a, m, description, passing=c.window == "once")
