@@ -123,3 +123,13 @@ def test_instructions_without_these_families_are_the_dcgs_answer(model):
     """Nothing of section 5 / 8 changes but the sides: a plain goal keeps its set."""
     assert explicit(model, "go to the red box and face the green box") == {
         near("red_box"), Constraint("orientation", "base", "green_box")}
+
+
+@pytest.mark.parametrize("text", ["don't go behind the blue crate",
+                                  "go to the red box without going behind the blue crate",
+                                  "never go to the left of the red box"])
+def test_a_side_inside_a_negation_is_refused_not_read_as_the_side(model, text):
+    from drake_dcg.inference.errors import GroundingError
+
+    with pytest.raises(GroundingError, match="keep off a side"):
+        ground_instruction(model, text, world("default"))

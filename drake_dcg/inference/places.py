@@ -144,6 +144,7 @@ def with_sides(g: Grounding, world: WorldModel, hint: str | None, lexicon=None,
     if not any(c.relation in ("half_plane_x", "half_plane_y") for s in (g.constraints, *g.alternatives)
                for c, _ in s):
         return g
+    _refuse_negated_sides(g)
     cs = conv(g.constraints)
     alts = tuple(conv(a) for a in g.alternatives)
 
@@ -157,6 +158,23 @@ def with_sides(g: Grounding, world: WorldModel, hint: str | None, lexicon=None,
 
     return replace(g, constraints=cs, alternatives=alts, phrases=tuple(phrase(pg) for pg in g.phrases),
                    conflicts=tuple(tuple(x) for x in find_conflicts(c for c, _ in cs)))
+
+
+_NEGATION = re.compile(r"^(?:do n't|don't|do not|never|not)\b")
+
+
+def _refuse_negated_sides(g: Grounding) -> None:
+    """A side phrase inside a negation ("don't go behind X", "without going behind X") is refused:
+    the DCG reads it as the side itself, which would exit 0 with the opposite goal."""
+    text = " " + g.instruction.lower().replace("n't", " n't") + " "
+    for pg in g.phrases:
+        if pg.label != "VP" or not any(isinstance(x, Constraint) and x.relation.startswith("half_plane")
+                                       for x, _ in pg.symbols):
+            continue
+        vp = pg.text.lower()
+        if _NEGATION.match(vp) or f"without {vp}" in text:
+            raise GroundingError(f"'{pg.text}' asks to keep off a side of an object, which is not supported: "
+                                 f"say where to go instead (e.g. \"go in front of X\")", pg.text)
 
 
 # -- clauses (9.2, 9.3) ------------------------------------------------------------------------
