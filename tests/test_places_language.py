@@ -133,3 +133,9 @@ def test_a_side_inside_a_negation_is_refused_not_read_as_the_side(model, text):
 
     with pytest.raises(GroundingError, match="keep off a side"):
         ground_instruction(model, text, world("default"))
+
+
+def test_from_here_is_the_viewer_frame_but_dont_move_from_here_is_the_start(model):
+    assert side("yellow_chair", "left", "viewer") in explicit(model, "go to the left of the yellow chair from here")
+    assert explicit(model, "don't move from here and face the red box") == {
+        near(START, "path", 0.3), Constraint("orientation", "base", "red_box")}

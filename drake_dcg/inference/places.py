@@ -81,7 +81,7 @@ def _as_of(side: str, np_text: str) -> str:
 def frame_hint(text: str) -> tuple[str | None, str]:
     """(the frame explicit wording asks for, the text said the way the grammar reads it)."""
     hint = None
-    if _VIEWER_WORDS.search(text) and not re.search(r"\b(move|stay|go|get)\b[^,]*\bfrom here\b", text):
+    if _VIEWER_WORDS.search(text) and not re.search(r"\b(move|stay)\b[^,]*\bfrom here\b", text):
         hint = "viewer"
         text = _VIEWER_WORDS.sub("", text)
 
