@@ -12,6 +12,11 @@ def _sorted_dicts(constraints) -> list[dict[str, str]]:
     return sorted((c.to_dict() for c in constraints), key=lambda d: tuple(d.values()))
 
 
+def question_matches(asked, expected) -> bool:
+    """Whether a question's options are the expected sets, as a set of sets (SPEC 9.7)."""
+    return {canonical(o) for o in asked} == {canonical(o) for o in expected}
+
+
 def evaluate(model, cases: Iterable) -> dict[str, Any]:
     """{"accuracy", "n", "correct", "cases": [{"id", "correct", "predicted", "expected", "error"}]}.
 
@@ -27,7 +32,7 @@ def evaluate(model, cases: Iterable) -> dict[str, Any]:
     correct = 0
     for case in cases:
         world = WorldModel.from_scene(case.scene)
-        predicted, error, sets, speed = None, None, None, 1.0
+        predicted, error, sets, speed, asked = None, None, None, 1.0, ()
         try:
             g = understand(model, case.instruction, world)
             predicted = canonical(g.constraint_set)
@@ -35,10 +40,13 @@ def evaluate(model, cases: Iterable) -> dict[str, Any]:
             speed = float((g.extra or {}).get("speed", 1.0))
         except ValueError as e:  # typed input errors: parse errors, grounding errors
             error = f"{type(e).__name__}: {e}"
+            asked = getattr(e, "options", ())  # SPEC 9.7: a refusal that offers readings
         expected_sets = sets_of(case.constraints, getattr(case, "alternatives", ()))
         refusal = getattr(case, "refusal", None)
         if refusal is not None:  # SPEC 9.7: exit 2, the message naming `mentions`
             ok = error is not None and str(refusal.get("mentions") or "").lower() in error.lower()
+        elif getattr(case, "question", ()):  # SPEC 9.7: right when the question offers exactly these
+            ok = sets is None and bool(asked) and question_matches(asked, case.question)
         else:
             ok = sets is not None and sets == expected_sets and speed == getattr(case, "speed", 1.0)
         correct += ok

@@ -354,12 +354,16 @@ def _starts_object(word: str, lex: Lexicon) -> bool:
         or _is_object_word(word, lex) or word in lex.counts()
 
 
+_SUBJECT_PRONOUNS = frozenset({"i", "you", "we", "they", "he", "she"})
+
+
 def _names_object(words: list[str], lex: Lexicon) -> str | None:
     """The first word of `words` that names an object: a noun of a type, or a pronoun that is
     not the dummy subject of "it's late" / "it is done"."""
     pronouns = lex.function_words("pronouns")
     for k, w in enumerate(words):
-        if _is_object_word(w, lex):
+        after_subject = k > 0 and words[k - 1] in _SUBJECT_PRONOUNS  # "so I can ...": the modal, not the can
+        if _is_object_word(w, lex) and not after_subject:
             return w
         if w in pronouns and w != "that":
             nxt = words[k + 1] if k + 1 < len(words) else ""
