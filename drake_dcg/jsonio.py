@@ -5,11 +5,13 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import tempfile
 from pathlib import Path
 from typing import Any, BinaryIO, Callable, Iterable, Iterator
 
 
+_SURROGATE_ESCAPE = re.compile(r"\\u[dD][89a-fA-F]")
 MAX_TEXT_BYTES = 64 * 2**20  # a scene or constraints file; /dev/zero must not fill the memory
 
 
@@ -24,14 +26,62 @@ def read_text(path: str | Path, error: type[Exception], what: str) -> str:
         if len(data) > MAX_TEXT_BYTES:
             raise error(f"{p}: larger than {MAX_TEXT_BYTES // 2**20} MB; not a {what}")
         return data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise error(f"{p}:{not_utf8(data, e)} (expected a {what})") from None
     except FileNotFoundError:
         raise error(f"{p}: {what} not found") from None
     except IsADirectoryError:
         raise error(f"{p}: is a folder, not a {what}") from None
-    except UnicodeDecodeError:
-        raise error(f"{p}: not UTF-8 text (expected a {what})") from None
     except OSError as e:
         raise error(f"{p}: cannot read {what}: {e.strerror}") from None
+
+
+UTF8_HINT = "save it as UTF-8 (from Latin-1: iconv -f latin1 -t utf-8 FILE)"
+
+
+def not_utf8(data: bytes, e: UnicodeDecodeError, line: int | None = None, offset: int = 0) -> str:
+    """Where and what the first non-UTF-8 byte of DATA is: "LINE: not UTF-8 text: byte 0xf6 at
+    column C (byte offset B of the file); save it as UTF-8 ...". DATA is the whole file (LINE
+    None: counted here) or one line starting at byte OFFSET of the file."""
+    if line is None:
+        line = data.count(b"\n", 0, e.start) + 1
+        column = e.start - (data.rfind(b"\n", 0, e.start) + 1) + 1
+    else:
+        column = e.start + 1
+    return (f"{line}: not UTF-8 text: byte 0x{data[e.start]:02x} at column {column} (byte offset {offset + e.start} of the "
+            f"file); {UTF8_HINT}")
+
+
+def _surrogate_path(value: Any, path: str = "") -> tuple[str, str] | None:
+    """(field path such as 'constraints[0].child', character) of the first string in VALUE
+    holding a lone surrogate; the path is '' for VALUE itself."""
+    if isinstance(value, str):
+        bad = next((ch for ch in value if "\ud800" <= ch <= "\udfff"), None)
+        return None if bad is None else (path, f"\\u{ord(bad):04x}")
+    items = value.items() if isinstance(value, dict) else enumerate(value) if isinstance(value, list) else ()
+    for key, item in items:
+        sub = f"{path}[{key}]" if isinstance(key, int) else (f"{path}.{key}" if path else str(key))
+        found = _surrogate_path(key, f"a key of {path or 'the record'}") if isinstance(key, str) else None
+        if found or (found := _surrogate_path(item, sub)):
+            return found
+    return None
+
+
+def refuse_lone_surrogates(value: Any, text: str, error: type[Exception], where: str) -> None:
+    """JSON's \\ud800 escape without its pair is valid JSON but not text: no file can hold it
+    and no terminal show it. Refuse it naming the field (and the record's id), instead of
+    failing later wherever the string is printed or written."""
+    if not _SURROGATE_ESCAPE.search(text):  # the common case: no \\uD800-\\uDFFF escape at all
+        return
+    found = _surrogate_path(value)
+    if found is None:
+        return
+    field, char = found
+    ident = value.get("id") if isinstance(value, dict) else None
+    who = f" (id {ident!r})" if isinstance(ident, (str, int)) and not _surrogate_path(ident) else ""
+    field = field if field.startswith("a key") else f"field '{field}'" if field else "the value"
+    raise error(f"{where}{who}: {field} holds {char}, half of a UTF-16 surrogate pair without its other "
+                f"half: not a character; remove it or give the whole pair")
 
 
 def _umask_mode() -> int:
@@ -89,7 +139,7 @@ def iter_json_lines(path: str | Path, error: type[Exception], what: str = "file"
     """Yield (line number, value) for each non-blank line; bad JSON raises `error` naming path:line."""
     path = Path(path)
     try:
-        f = open(path, encoding="utf-8")
+        f = open(path, "rb")  # decoded line by line, so a bad byte is named where it is
     except FileNotFoundError:
         raise error(f"{path}: {what} not found") from None
     except IsADirectoryError:
@@ -104,9 +154,10 @@ def iter_json_lines(path: str | Path, error: type[Exception], what: str = "file"
 def loads(text: str, error: type[Exception], where: str, column: bool = False) -> Any:
     """json.loads whose every failure raises `error` naming `where`: bad syntax, and also the
     inputs json.loads refuses with other errors (an integer of more than 4,300 digits,
-    brackets nested deeper than the interpreter's recursion limit)."""
+    brackets nested deeper than the interpreter's recursion limit) or accepts although they
+    are no text (a lone surrogate escape, refuse_lone_surrogates)."""
     try:
-        return json.loads(text)
+        value = json.loads(text)
     except json.JSONDecodeError as e:
         at = f"column {e.colno}" if column else f"line {e.lineno}"
         raise error(f"{where}: not valid JSON ({e.msg} at {at})") from None
@@ -114,14 +165,19 @@ def loads(text: str, error: type[Exception], where: str, column: bool = False) -
         raise error(f"{where}: JSON nested too deeply") from None
     except ValueError as e:  # int() digit limit: "Exceeds the limit (4300 digits) for integer string conversion"
         raise error(f"{where}: not usable JSON ({e})") from None
+    refuse_lone_surrogates(value, text, error, where)
+    return value
 
 
 def _lines(f, path: Path, error: type[Exception]) -> Iterator[tuple[int, str]]:
-    n = 0
+    offset = 0
     try:
-        for n, line in enumerate(f, start=1):
+        for n, raw in enumerate(f, start=1):
+            try:
+                line = raw.decode("utf-8")
+            except UnicodeDecodeError as e:
+                raise error(f"{path}:{not_utf8(raw, e, n, offset)}") from None
+            offset += len(raw)
             yield n, line
-    except UnicodeDecodeError:
-        raise error(f"{path}:{n + 1}: not UTF-8 text") from None
     except IsADirectoryError:
         raise error(f"{path}: is a folder, not a file") from None

@@ -119,7 +119,8 @@ class Constraint:
             object.__setattr__(self, "distance", d)
         if self.stage is not None:
             if isinstance(self.stage, bool) or not isinstance(self.stage, int) or not 1 <= self.stage <= MAX_STAGES:
-                raise ConstraintFormatError(f"stage must be a whole number from 1 to {MAX_STAGES}, got {self.stage!r}")
+                raise ConstraintFormatError(f"stage must be a whole number from 1 to {MAX_STAGES}, got "
+                                            f"{'a larger one' if isinstance(self.stage, int) and abs(self.stage) > 10 ** 9 else repr(self.stage)}")
 
     def _order(self) -> tuple:
         return (self.relation, self.parent, self.child, self.window, self.expression,
@@ -172,6 +173,9 @@ class Constraint:
         distance, stage = d.get("distance"), d.get("stage")
         if distance is not None and (isinstance(distance, bool) or not isinstance(distance, (int, float))):
             raise ConstraintFormatError(f"{where}: field 'distance' must be a number of metres, got {distance!r}")
+        if isinstance(distance, int) and abs(distance) > 10 ** 6:  # float() of 400 digits overflows
+            raise ConstraintFormatError(f"{where}: field 'distance' is a whole number of {len(str(abs(distance)))} "
+                                        f"digits, outside [{DISTANCE_MIN_M:g}, {DISTANCE_MAX_M:g}] m")
         if stage is not None and (isinstance(stage, bool) or not isinstance(stage, int)):
             raise ConstraintFormatError(f"{where}: field 'stage' must be a whole number, got {stage!r}")
         try:
@@ -214,6 +218,9 @@ def check_distance(value: Any, what: str = "distance") -> float:
     """A stated distance in metres, rounded to the millimetre, inside SPEC 8.1's range."""
     try:
         d = float(value)
+    except OverflowError:  # a whole number too large for a float (400 digits)
+        raise ConstraintFormatError(f"{what} of {len(str(value))} digits is outside "
+                                    f"[{DISTANCE_MIN_M:g}, {DISTANCE_MAX_M:g}] m") from None
     except (TypeError, ValueError):
         raise ConstraintFormatError(f"{what} must be a number of metres, got {value!r}") from None
     if not math.isfinite(d) or not DISTANCE_MIN_M <= round(d, 3) <= DISTANCE_MAX_M:

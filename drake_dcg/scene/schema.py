@@ -116,6 +116,9 @@ def _numbers(value, n: int, where: str, fld: str, positive: bool = False) -> tup
     for v in value:
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             raise SceneError(f"{where}: field '{fld}' must hold numbers, got {v!r}")
+        if isinstance(v, int) and abs(v) > 10 ** 300:  # float() of it overflows (issue 23 item 11)
+            raise SceneError(f"{where}: field '{fld}' must hold numbers of metres or radians, got a whole "
+                             f"number of {len(str(abs(v)))} digits")
         if not math.isfinite(v):
             raise SceneError(f"{where}: field '{fld}' must hold finite numbers, got {v!r}")
         if positive and v <= 0:
