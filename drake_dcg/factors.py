@@ -26,7 +26,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.special import logsumexp
 
-from drake_dcg.jsonio import loads
+from drake_dcg.jsonio import atomic_write, atomic_write_text, loads
 
 FORMAT_VERSION = 1
 METADATA_FILE = "model.json"
@@ -217,9 +217,11 @@ def save_folder(folder: str | Path, kind: str, meta: Mapping[str, Any], arrays: 
     folder.mkdir(parents=True, exist_ok=True)
     doc = {"format_version": FORMAT_VERSION, "kind": kind, **meta}
     doc.setdefault("package_versions", package_versions())
-    np.savez_compressed(folder / WEIGHTS_FILE, **{k: np.asarray(v) for k, v in arrays.items()})
+    # Each file atomically, its errors naming it (a whole folder at once: jsonio.atomic_folder, as train does).
+    weights = {k: np.asarray(v) for k, v in arrays.items()}
+    atomic_write(folder / WEIGHTS_FILE, lambda f: np.savez_compressed(f, **weights))
     doc["weights_sha256"] = hashlib.sha256((folder / WEIGHTS_FILE).read_bytes()).hexdigest()
-    (folder / METADATA_FILE).write_text(json.dumps(doc, indent=1, sort_keys=False), encoding="utf-8")
+    atomic_write_text(folder / METADATA_FILE, json.dumps(doc, indent=1, sort_keys=False))
     return folder
 
 

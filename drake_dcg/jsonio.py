@@ -6,7 +6,9 @@ from __future__ import annotations
 import json
 import os
 import re
+import shutil
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, BinaryIO, Callable, Iterable, Iterator
 
@@ -86,9 +88,7 @@ def refuse_lone_surrogates(value: Any, text: str, error: type[Exception], where:
 
 def _umask_mode() -> int:
     """The mode a plain open() would give a new file (mkstemp makes 0600)."""
-    mask = os.umask(0)
-    os.umask(mask)
-    return 0o666 & ~mask
+    return 0o666 & ~_umask()
 
 
 def atomic_write(path: str | Path, write: Callable[[BinaryIO], None]) -> Path:
@@ -123,6 +123,102 @@ def atomic_write(path: str | Path, write: Callable[[BinaryIO], None]) -> Path:
             raise OSError(e.errno, e.strerror, str(path)) from None
         raise
     return path
+
+
+class WriteError(OSError):
+    """An output that could not be written (a full disk, a file-size limit); `filename` is the
+    file it was for. The CLI exits 5 naming it (docs/cli.md); what was there before is intact."""
+
+
+@contextmanager
+def atomic_folder(path: str | Path) -> Iterator[Path]:
+    """Write a whole folder at once: yield an empty temporary folder beside PATH; when the block
+    ends, it takes PATH's place. A failure in the block (or Ctrl-C) leaves PATH as it was and no
+    temporary folder; an OSError becomes WriteError naming the file under PATH it was writing.
+
+    Files of an old PATH that the block did not write (a corpus kept there, a README) are carried
+    over (hard links where possible). The swap is one atomic renameat2(RENAME_EXCHANGE) on Linux;
+    elsewhere two renames, between which PATH is briefly absent (the old folder is never lost:
+    it is renamed back if the second rename fails).
+    """
+    path = Path(os.path.realpath(path))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent))
+    try:
+        os.chmod(tmp, 0o777 & ~_umask())  # a plain mkdir's mode (mkdtemp makes 0700)
+        try:
+            yield tmp
+            if path.is_dir():
+                _carry_over(path, tmp)
+            _swap_in(tmp, path)
+        except OSError as e:
+            name = str(e.filename or "")
+            where = path / Path(name).relative_to(tmp) if name.startswith(str(tmp)) else (e.filename or path)
+            raise WriteError(e.errno, e.strerror or str(e), str(where)) from None
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def _carry_over(old: Path, new: Path) -> None:
+    def link_or_copy(src, dst):
+        try:
+            os.link(src, dst)
+        except OSError:
+            shutil.copy2(src, dst)
+
+    for entry in old.iterdir():
+        target = new / entry.name
+        if target.exists() or target.is_symlink():
+            continue
+        if entry.is_dir() and not entry.is_symlink():
+            shutil.copytree(entry, target, symlinks=True, copy_function=link_or_copy)
+        elif entry.is_symlink():
+            os.symlink(os.readlink(entry), target)
+        else:
+            link_or_copy(entry, target)
+
+
+def _swap_in(tmp: Path, path: Path) -> None:
+    """Put folder TMP at PATH; the old PATH (if any) ends up at TMP, to be removed."""
+    if not path.exists():
+        os.rename(tmp, path)
+        tmp.mkdir()  # the caller removes TMP
+        return
+    if _rename_exchange(tmp, path):
+        return
+    old = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".old", dir=path.parent))
+    os.rmdir(old)
+    os.rename(path, old)
+    try:
+        os.rename(tmp, path)
+    except OSError:
+        os.rename(old, path)
+        raise
+    os.rename(old, tmp)
+
+
+def _rename_exchange(a: Path, b: Path) -> bool:
+    """Swap two paths atomically (Linux renameat2 RENAME_EXCHANGE); False where that is missing."""
+    import ctypes
+    import sys
+
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        renameat2 = libc.renameat2
+    except (OSError, AttributeError):
+        return False
+    at_fdcwd, rename_exchange = -100, 2
+    if renameat2(at_fdcwd, os.fsencode(a), at_fdcwd, os.fsencode(b), rename_exchange) == 0:
+        return True
+    return False  # EINVAL (the file system cannot), ENOSYS: the two-rename fallback
 
 
 def atomic_write_text(path: str | Path, text: str) -> Path:

@@ -55,6 +55,26 @@ class WorkerStartError(RuntimeError):
     """Workers could not start (their setup failed, or they died before taking any task)."""
 
 
+class EngineLost(RuntimeError):
+    """The engine itself failed during a run (a Ray node or the Ray instance lost, workers that
+    cannot be replaced): the outcomes yielded so far stand, the remaining tasks never ran."""
+
+
+# Ray's errors that mean a worker (not the task's own code) died: the task is retried elsewhere.
+RAY_WORKER_LOST = ("RayActorError", "NodeDiedError", "WorkerCrashedError", "LocalRayletDiedError",
+                   "ObjectLostError")
+
+
+def engine_failure(e: BaseException) -> str | None:
+    """What went wrong if E means the engine failed (EngineLost, workers that would not start
+    again, or any error of Ray's own escaping the engine); None for any other error."""
+    if isinstance(e, (EngineLost, WorkerStartError)):
+        return str(e)
+    if type(e).__module__.startswith("ray.") and any(c.__name__ == "RayError" for c in type(e).__mro__):
+        return f"Ray failed ({type(e).__name__}: {_first_line(e)})"
+    return None
+
+
 @dataclass(frozen=True)
 class Done:
     index: int
@@ -192,7 +212,10 @@ def _schedule(engine: _Engine, tasks: Iterator[tuple[int, Any]], retries: int,
             else:  # the worker died holding this task
                 if on_event:
                     on_event("lost", index, engine.pid(slot))
-                engine.restart(slot)
+                try:
+                    engine.restart(slot)
+                except WorkerStartError as e:  # no fresh worker to be had: the engine is gone, not one task
+                    raise EngineLost(f"a worker was lost ({value}) and none could replace it: {e}") from None
                 if attempt <= retries:
                     retry.append((index, task, attempt + 1))
                 else:
@@ -408,10 +431,11 @@ class _RayEngine(_Engine):
 
     def _await_ready(self, slot: int) -> None:
         ray = self._ray
+        lost = tuple(getattr(ray.exceptions, name) for name in RAY_WORKER_LOST if hasattr(ray.exceptions, name))
         while True:
             try:
                 pid, error = ray.get(self._actors[slot].ready.remote())
-            except ray.exceptions.RayActorError as e:
+            except lost as e:
                 self._start_failures += 1
                 if self._start_failures > MAX_START_FAILURES:
                     raise WorkerStartError(f"Ray workers keep dying while starting: {_first_line(e)}") from None
@@ -431,19 +455,24 @@ class _RayEngine(_Engine):
     def wait(self, busy, timeout):
         ray = self._ray
         refs = {self._refs[s]: s for s in busy}
-        ready, _ = ray.wait(list(refs), num_returns=1, timeout=timeout)
+        try:
+            ready, _ = ray.wait(list(refs), num_returns=1, timeout=timeout)
+            # Collect everything already finished, not only the first.
+            if ready:
+                more, _ = ray.wait(list(refs), num_returns=len(refs), timeout=0)
+                ready = list(dict.fromkeys([*ready, *more]))
+        except ray.exceptions.RayError as e:  # the cluster itself (its raylet, the node we run on) is gone
+            raise EngineLost(f"Ray lost its node or its connection ({type(e).__name__}: {_first_line(e)})") from None
         events = []
-        # Collect everything already finished, not only the first.
-        if ready:
-            more, _ = ray.wait(list(refs), num_returns=len(refs), timeout=0)
-            ready = list(dict.fromkeys([*ready, *more]))
+        lost = tuple(getattr(ray.exceptions, name) for name in RAY_WORKER_LOST if hasattr(ray.exceptions, name))
         for ref in ready:
             slot = refs[ref]
             del self._refs[slot]
             try:
                 kind, _index, value = ray.get(ref)
-            except ray.exceptions.RayActorError as e:
-                events.append((slot, "died", f"Ray worker {self._pids[slot]} lost: {_first_line(e)}"))
+            except lost as e:
+                events.append((slot, "died", f"Ray worker {self._pids[slot]} lost "
+                                             f"({type(e).__name__}: {_first_line(e)})"))
                 continue
             except ray.exceptions.RayError as e:  # the task itself could not run or return
                 events.append((slot, "err", _first_line(e)))

@@ -13,7 +13,8 @@ import sys
 from drake_dcg import __version__
 from drake_dcg.cli import evaluate, language, run, scene, shell, workflow
 from drake_dcg.cli.common import (
-    EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, bad_input_types, file_error_message)
+    EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, EXIT_OUTPUT_FAILED, EXIT_STOPPED, bad_input_types, file_error_message)
+from drake_dcg.jsonio import WriteError
 
 WORKFLOW = """\
 drake-dcg turns an English instruction into planning constraints (the
@@ -80,6 +81,60 @@ def _printable(text: str) -> str:
     return "".join(c if c in "\n\t" or (c.isprintable() or c == " ") else repr(c)[1:-1] for c in text)
 
 
+def _escape_unencodable() -> None:
+    """Print what the terminal's encoding cannot hold as escapes (\\udcff from an undecodable
+    byte in an argument, say) instead of dying in the middle of the output."""
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.reconfigure(errors="backslashreplace")
+        except (AttributeError, ValueError):  # not a text file (tests, embedding)
+            pass
+
+
+class _LineTracker:
+    """Standard error, remembering whether the last thing written ended its line: a progress bar
+    leaves its line open (or only returned to its start, which a log file does not show), and an
+    error message must not be glued to it."""
+
+    def __init__(self, stream):
+        self._stream, self.last = stream, "\n"
+
+    def write(self, text: str) -> int:
+        if text:
+            self.last = text[-1]
+        return self._stream.write(text)
+
+    def __getattr__(self, name):
+        return getattr(self._stream, name)
+
+
+def _end_progress_bars() -> None:
+    """Close the progress bars an error interrupted, and end the line they left, so the message
+    starts a line of its own (a terminal shows a cleared bar's line as empty: it is reused)."""
+    tqdm = sys.modules.get("tqdm")
+    for bar in list(getattr(getattr(tqdm, "tqdm", None), "_instances", ()) or ()):
+        try:
+            bar.close()
+        except Exception:  # a bar half torn down by the error itself
+            pass
+    err = sys.stderr
+    if isinstance(err, _LineTracker) and err.last != "\n":
+        tty = hasattr(err, "isatty") and err.isatty()
+        if not (tty and err.last == "\r"):
+            err.write("\n")
+
+
+def _engine_failure(e: BaseException) -> str | None:
+    """What failed, if E is the failure of a run's workers (drake_dcg.workers, loaded only then)."""
+    workers = sys.modules.get("drake_dcg.workers")
+    return workers.engine_failure(e) if workers is not None else None
+
+
+def _error(command: str, message: str) -> None:
+    _end_progress_bars()
+    print(f"drake-dcg {command}: error: {_printable(message)}", file=sys.stderr)
+
+
 def _terminate(signum, frame):
     """SIGTERM ends the command like Ctrl-C: temporary files are removed, no output is half-written."""
     raise KeyboardInterrupt
@@ -92,10 +147,13 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return EXIT_OK
     _quiet_drake_info()
+    _escape_unencodable()
     try:
         previous = signal.signal(signal.SIGTERM, _terminate)
     except ValueError:  # not the main thread (embedded): leave signals alone
         previous = None
+    stderr = sys.stderr
+    sys.stderr = _LineTracker(stderr)
     try:
         code = int(args.func(args) or 0)
         sys.stdout.flush()  # a reader that left early shows here, not in the interpreter's exit
@@ -108,14 +166,22 @@ def main(argv: list[str] | None = None) -> int:
         # as Unix tools do; no output file is affected (they are written atomically).
         _discard_stdout()
         return EXIT_OK
+    except WriteError as e:  # an output that could not be written; what was there is intact
+        _error(args.command, f"could not write {e.filename}: {e.strerror}; what was there before is unchanged")
+        return EXIT_OUTPUT_FAILED
     except (OSError, UnicodeDecodeError) as e:
-        print(f"drake-dcg {args.command}: error: {_printable(file_error_message(e))}", file=sys.stderr)
+        _error(args.command, file_error_message(e))
         return EXIT_BAD_INPUT
     except Exception as e:
-        if not isinstance(e, bad_input_types()):
+        if isinstance(e, bad_input_types()):
+            _error(args.command, str(e))
+            return EXIT_BAD_INPUT
+        lost = _engine_failure(e)
+        if lost is None:
             raise
-        print(f"drake-dcg {args.command}: error: {_printable(str(e))}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        _error(args.command, f"stopped: {lost}; nothing was written (run the command again)")
+        return EXIT_STOPPED
     finally:
+        sys.stderr = stderr
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)

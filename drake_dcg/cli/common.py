@@ -17,6 +17,7 @@ from drake_dcg.jsonio import atomic_write_text
 
 EXIT_OK, EXIT_BAD_INPUT, EXIT_NO_PLAN, EXIT_UNSATISFIED = 0, 2, 3, 4
 EXIT_OUTPUT_FAILED = 5  # the work finished but an output file could not be written (docs/cli.md)
+EXIT_STOPPED = 6  # a run's engine failed (a Ray node lost) before the end; --resume continues (docs/cli.md)
 EXIT_INTERRUPTED = 130
 RAW = argparse.RawDescriptionHelpFormatter
 

@@ -6,8 +6,8 @@ import sys
 from pathlib import Path
 
 from drake_dcg.cli.common import (
-    EXIT_INTERRUPTED, EXIT_OK, MODEL_HELP, RAW, CliError, add_scale_options, check_output_path, load_model,
-    model_files, refuse_overwriting, say, scale_options, write_json)
+    EXIT_INTERRUPTED, EXIT_OK, EXIT_OUTPUT_FAILED, EXIT_STOPPED, MODEL_HELP, RAW, CliError, add_scale_options,
+    check_output_path, load_model, model_files, refuse_overwriting, say, scale_options, write_json, write_outputs)
 
 
 def cmd_eval(args) -> int:
@@ -55,13 +55,14 @@ def _ground_only(args) -> int:
         mark = "ok  " if case["correct"] else "FAIL"
         say(args, f"{mark} {case['id']}" + (f"  ({case['error']})" if case.get("error") else ""))
     say(args, f"accuracy {report['accuracy'] * 100:.1f} % ({report['correct']}/{report['n']})")
-    if args.json:
-        write_json(report, args.json)
-    return EXIT_OK
+    failures = write_outputs([("--json", args.json, lambda: write_json(report, args.json))])
+    for message in failures:
+        print(f"drake-dcg eval: error: {message}", file=sys.stderr)
+    return EXIT_OUTPUT_FAILED if failures else EXIT_OK
 
 
 def _run(args) -> int:
-    from drake_dcg.evaluation.runner import Interrupted, RunSettings, run_eval
+    from drake_dcg.evaluation.runner import Interrupted, RunSettings, RunStopped, run_eval
 
     if args.model and not Path(args.model).is_dir():
         raise CliError(f"model folder not found: {args.model}")
@@ -80,17 +81,23 @@ def _run(args) -> int:
     except Interrupted as e:
         print(f"drake-dcg eval: {e}", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except RunStopped as e:  # a lost Ray node: say so, and how to go on (issue 23 item 13)
+        print(f"drake-dcg eval: error: {e}", file=sys.stderr)
+        return EXIT_STOPPED
     t = report["times"]["total_s"] or {}
     say(args, f"grounding accuracy {report['accuracy'] * 100:.1f} % ({report['correct']}/{report['n']}); "
               f"end-to-end success {report['success_rate'] * 100:.1f} % ({report['satisfied']}/{report['n']})")
     say(args, f"per case {t.get('median', 0):.2f} s median, {t.get('p90', 0):.2f} s 90th percentile; "
               f"{report['cases_run']} cases in {report['wall_s']:.1f} s on {report['engine']['name']}"
               + (f" ({report['cases_per_min']:.1f} cases/min)" if report["cases_per_min"] else ""))
-    if report["log"]:
+    if report["log"] and not report.get("log_error"):
         say(args, f"log: {report['log']}")
-    if args.json:
-        write_json(report, args.json)
-    return EXIT_OK
+    failures = write_outputs([("--json", args.json, lambda: write_json(report, args.json))])
+    if report.get("log_error"):
+        failures.insert(0, f"could not write --log {report['log_error']}")
+    for message in failures:
+        print(f"drake-dcg eval: error: {message}", file=sys.stderr)
+    return EXIT_OUTPUT_FAILED if failures else EXIT_OK
 
 
 def register(sub) -> None:

@@ -287,13 +287,17 @@ def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: s
         info.setdefault("extra_cases", []).append(_case_summary(model, extra))
     model.training_info_ = info
     if out_dir is not None:
-        out_dir = Path(out_dir)
+        from drake_dcg.jsonio import atomic_folder
+
         held = info.get("held_out", {}).get("accuracy")
-        try:
-            model.save(out_dir, held_out_score=held)
-        except TypeError:  # a model whose save takes no score
-            model.save(out_dir)
-        write_json(out_dir / TRAINING_FILE, info)
+        # The whole folder at once: a full disk or a file-size limit leaves the old model loadable
+        # (WriteError names the file), never a cut model.json beside new weights (issue 23 item 8).
+        with atomic_folder(out_dir) as folder:
+            try:
+                model.save(folder, held_out_score=held)
+            except TypeError:  # a model whose save takes no score
+                model.save(folder)
+            write_json(folder / TRAINING_FILE, info)
     return model
 
 

@@ -8,6 +8,12 @@ and fsynced before the next case is reported, so an interrupted run (Ctrl-C,
 a killed driver, a lost machine) leaves whole lines and at most one torn
 last line, which `resume` drops (that case is run again).
 
+A log that cannot be written (a full disk, a file-size limit) does not stop
+the run: the failure is kept in `RunLog.failure` (the CLI reports it at the
+end with exit 5, after every other output is written), no more lines are
+attempted, and a log whose header could not be written is removed, so no
+empty file is left for `--resume` or a new `--log` to refuse.
+
 Why the digests: resuming with another cases file, other scene files or
 another model would mix two runs into one report; `resume` refuses that,
 naming what differs.
@@ -59,6 +65,8 @@ class RunLog:
     path: Path
     header: dict[str, Any]
     done: dict[int, dict[str, Any]]   # index -> record, from an earlier run (resume)
+    failure: str | None = None        # why the log could not be written (then nothing more is tried)
+    written: int = 0                  # case records this run wrote to it
 
     @classmethod
     def create(cls, path: str | Path, header: dict[str, Any]) -> "RunLog":
@@ -67,10 +75,18 @@ class RunLog:
         if path.exists():
             raise LogError(f"{path}: the log exists already; continue it with --resume {path} "
                            f"or choose another --log")
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with open(path, "x", encoding="utf-8") as f:
-            _write_line(f, header)
-        return cls(path, header, {})
+        log = cls(path, header, {})
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            with open(path, "x", encoding="utf-8") as f:
+                _write_line(f, header)
+        except FileExistsError:
+            raise LogError(f"{path}: the log exists already; continue it with --resume {path} "
+                           f"or choose another --log") from None
+        except OSError as e:
+            _remove(path)  # no empty or headless log: --resume and a new --log would refuse it
+            log.failure = f"{path}: {e.strerror or e} (nothing was logged; the log was not created)"
+        return log
 
     @classmethod
     def resume(cls, path: str | Path, header: dict[str, Any]) -> "RunLog":
@@ -111,8 +127,25 @@ class RunLog:
         return cls(path, first, done)
 
     def append(self, record: dict[str, Any]) -> None:
-        with open(self.path, "a", encoding="utf-8") as f:
-            _write_line(f, record)
+        """Write one record; after a failed write, nothing more (see the module's docstring)."""
+        if self.failure is not None:
+            return
+        try:
+            with open(self.path, "a", encoding="utf-8") as f:
+                _write_line(f, record)
+        except OSError as e:
+            kept = len(self.done) + self.written
+            self.failure = (f"{self.path}: {e.strerror or e} (it holds the first {kept} finished case(s); "
+                            f"--resume {self.path} continues from them)")
+            return
+        self.written += 1
+
+
+def _remove(path: Path) -> None:
+    try:
+        path.unlink()
+    except OSError:
+        pass
 
 
 def _write_line(f, obj: dict[str, Any]) -> None:

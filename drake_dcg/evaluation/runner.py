@@ -23,7 +23,7 @@ from typing import Any, Callable, Iterator
 from drake_dcg.cases import iter_cases, scene_files
 from drake_dcg.evaluation.case_run import CaseTask, ModelSpec, run_case, worker_setup
 from drake_dcg.evaluation.log import RunLog, file_digest, files_digest, make_header
-from drake_dcg.workers import Done, engine_name, run_tasks
+from drake_dcg.workers import Done, engine_failure, engine_name, run_tasks
 
 # The keys of a record that make up its verdict (what must agree across engines and worker counts).
 VERDICT_KEYS = ("id", "exit_code", "correct", "satisfied", "alternative", "error")
@@ -40,6 +40,19 @@ class Interrupted(KeyboardInterrupt):
         else:
             tail = "nothing was kept (pass --log F to keep results as cases finish)"
         super().__init__(f"interrupted after {done} of {total} cases: {tail}")
+
+
+class RunStopped(RuntimeError):
+    """The engine failed during a run (a Ray node lost, workers that cannot be replaced): the
+    log holds every finished case; `resume` continues it (the CLI exits 6)."""
+
+    def __init__(self, what: str, done: int, total: int, log: Path | None):
+        self.what, self.done, self.total, self.log = what, done, total, log
+        if log is not None:
+            tail = f"the {done} finished case(s) are in {log}; continue with --resume {log}"
+        else:
+            tail = "nothing was kept (pass --log F to keep results as cases finish, then --resume F)"
+        super().__init__(f"the run stopped after {done} of {total} cases: {what}; {tail}")
 
 
 @dataclass(frozen=True)
@@ -113,7 +126,14 @@ def run_eval(cases: str | Path, model_dir: str | Path | None = None, *, settings
                     bar.set_postfix_str(f"success {100.0 * ok / len(records):.1f} %", refresh=False)
                     bar.update()
     except KeyboardInterrupt:
-        raise Interrupted(len(records), len(ids), runlog.path if runlog else None) from None
+        kept = runlog.path if runlog and runlog.path.is_file() else None  # a log whose header failed is gone
+        raise Interrupted(len(records), len(ids), kept) from None
+    except Exception as e:
+        what = engine_failure(e)
+        if what is None:
+            raise
+        kept = runlog.path if runlog and runlog.path.is_file() else None
+        raise RunStopped(what, len(records), len(ids), kept) from None
     finally:
         if bar is not None:
             bar.close()
@@ -126,7 +146,8 @@ def run_eval(cases: str | Path, model_dir: str | Path | None = None, *, settings
                           "ray": settings.ray},
                   wall_s=round(wall, 3), cases_run=fresh,
                   cases_per_min=round(60.0 * fresh / wall, 2) if wall > 0 and fresh else None,
-                  log=str(runlog.path) if runlog else None)
+                  log=str(runlog.path) if runlog and runlog.path.is_file() else None,
+                  log_error=runlog.failure if runlog else None)
     report["cases"] = [records[i] for i in sorted(records)]
     return report
 
