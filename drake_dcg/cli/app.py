@@ -13,7 +13,8 @@ import sys
 from drake_dcg import __version__
 from drake_dcg.cli import evaluate, language, run, scene, shell, workflow
 from drake_dcg.cli.common import (
-    EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, EXIT_OUTPUT_FAILED, EXIT_STOPPED, bad_input_types, file_error_message)
+    EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, EXIT_OUTPUT_FAILED, EXIT_STOPPED, bad_input_types, file_error_message,
+    forget_model_words)
 from drake_dcg.jsonio import WriteError
 
 WORKFLOW = """\
@@ -182,6 +183,7 @@ def main(argv: list[str] | None = None) -> int:
         _error(args.command, f"stopped: {lost}; nothing was written (run the command again)")
         return EXIT_STOPPED
     finally:
+        forget_model_words()
         sys.stderr = stderr
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)

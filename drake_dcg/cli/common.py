@@ -160,13 +160,69 @@ def model_files(folder: str | None) -> list[Path]:
 
 
 def load_model(folder: str | None):
+    """The model of a --model argument; its object types and colours become known to the rest of
+    the command (use_model_words)."""
     from drake_dcg.inference import load_model as load
     from drake_dcg.resources import default_model_dir
 
     path = Path(folder) if folder else default_model_dir()
     if not path.exists():
         raise CliError(f"model folder not found: {path}")
-    return load(path)
+    model = load(path)
+    use_model_words(model)
+    return model
+
+
+_ENV = "DRAKE_DCG_LEXICON"
+_saved_env: list[str | None] = []      # DRAKE_DCG_LEXICON before the command added to it
+_model_word_files: list[Path] = []     # the temporary lexicon files added, removed at the end
+
+
+def use_model_words(model) -> None:
+    """Make the object types and colours a model carries in its lexicon (trained with a lexicon
+    file, used without it) known to every loader of the command: the scene's validation, the
+    case files, the plant's shapes, the plots. They go into a temporary lexicon file added to
+    DRAKE_DCG_LEXICON until `forget_model_words` (app.main calls it when the command ends);
+    types and colours of the lexicon in use are never replaced."""
+    import tempfile
+
+    import yaml
+
+    from drake_dcg.lexicon import load_lexicon
+
+    lexicon = getattr(model, "lexicon_", None) or getattr(model, "lexicon", None)  # fitted or loaded
+    raw = getattr(lexicon, "raw", None)
+    if not isinstance(raw, dict):
+        return
+    current = load_lexicon()
+    taken = {w for t in current.types.values() for w in t.words}
+    types = {name: dict(entry, words=[w for w in entry.get("words", []) if w not in taken])
+             for name, entry in (raw.get("types") or {}).items()
+             if name not in current.types and isinstance(entry, dict)}
+    types = {name: entry for name, entry in types.items() if entry["words"]}
+    colors = {name: value for name, value in (raw.get("colors") or {}).items() if name not in current.colors}
+    if not types and not colors:
+        return
+    fd, name = tempfile.mkstemp(prefix="drake_dcg_model_words.", suffix=".yaml")
+    with os.fdopen(fd, "w", encoding="utf-8") as f:
+        yaml.safe_dump({"format_version": raw.get("format_version", 1), "types": types, "colors": colors}, f)
+    if not _saved_env:
+        _saved_env.append(os.environ.get(_ENV))
+    _model_word_files.append(Path(name))
+    old = os.environ.get(_ENV)
+    os.environ[_ENV] = name if not old else os.pathsep.join([old, name])
+
+
+def forget_model_words() -> None:
+    """Undo use_model_words: DRAKE_DCG_LEXICON as before the command, the temporary files removed."""
+    if _saved_env:
+        before = _saved_env.pop()
+        if before is None:
+            os.environ.pop(_ENV, None)
+        else:
+            os.environ[_ENV] = before
+    while _model_word_files:
+        _model_word_files.pop().unlink(missing_ok=True)
 
 
 # -- outputs -----------------------------------------------------------------

@@ -41,11 +41,11 @@ def ground(args):
     """Load the scene and model named by ARGS and ground ARGS.instruction."""
     from drake_dcg.world import WorldModel
 
-    scene = load_scene(args.scene, getattr(args, "robot", None))
-    world = WorldModel.from_scene(scene)
     from drake_dcg.inference.alternatives import ground_instruction
 
-    model = load_model(args.model)
+    model = load_model(args.model)  # first: the scene may name a type only the model's lexicon holds
+    scene = load_scene(args.scene, getattr(args, "robot", None))
+    world = WorldModel.from_scene(scene)
     grounding = ground_instruction(model, args.instruction, world)
     return scene, world, grounding
 

@@ -34,8 +34,8 @@ def _advance_scene(scene, trajectory: dict):
 def cmd_shell(args) -> int:
     from drake_dcg.world import WorldModel
 
+    model = load_model(args.model)  # first: the scene may name a type only the model's lexicon holds
     scene = load_scene(args.scene, args.robot)
-    model = load_model(args.model)
     history: list[str] = []
     last = None
     auto = args.execute

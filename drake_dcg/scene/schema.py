@@ -191,7 +191,8 @@ def parse_scene(data: Any, source: str = "<scene>", lexicon: Lexicon | None = No
         seen.add(name)
         otype = _word(raw["type"], label, "type")
         if otype not in lex.types:
-            raise SceneError(f"{label}: field 'type': unknown type '{otype}' (known: {', '.join(lex.types)})")
+            raise SceneError(f"{label}: field 'type': unknown type '{otype}' (known: {', '.join(lex.types)}); "
+                             f"a new type is a lexicon file away: docs/extending.md, 'A new object type'")
         color = raw.get("color")
         if color is not None:
             color = _word(color, label, "color")
