@@ -491,9 +491,9 @@ def run_constraints(scene: Scene, constraints: Sequence[Constraint], *, simulate
         return RunOutcome(EXIT_NO_PLAN, result, **done)
     meshcat, paths = None, []
     if html is not None and simulate_motion:
-        from pydrake.geometry import Meshcat
+        from drake_dcg.viz import new_meshcat
 
-        meshcat = Meshcat()
+        meshcat = new_meshcat()  # without Drake's "Meshcat listening" INFO line
         # Where the base may end, shaded on the floor: stage by stage, objects as predicted then.
         ends = result.stage_ends or [result.duration_s + settle_s]
         worlds = [prediction.predict_world(world, t) for t in ends] if prediction.moving_names(world) else [world]

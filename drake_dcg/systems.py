@@ -353,7 +353,7 @@ class ConstraintPlanner(LeafSystem):
         if result.success:
             st.plan, st.start_time, st.plan_stage0 = result, t, stage0
             st.rel_ends = _rel_ends(result, stage0, self._options, stages_of(st.constraints))
-            st.state, st.message, st.done_time = "tracking", "ok", None
+            st.state, st.message, st.done_time = "tracking", _tracking_message(result, t, stage0), None
         elif keep_on_failure and st.plan is not None:
             st.message = f"replan failed, kept the previous plan: {result.message}"
         else:
@@ -389,6 +389,7 @@ class ConstraintPlanner(LeafSystem):
         if stage > K:
             if st.state != "done":
                 st.state, st.done_time, changed = "done", st.start_time + st.rel_ends[-1], True
+                st.message = f"the motion ended at t={st.done_time:.2f} s; the robot holds still"
             if (self._replan_period and self._follow_moving and t - st.last_plan_time >= self._replan_period - 1e-9
                     and self._chasing(st, x)):
                 result = self._stage_plan(st, K, x, t, keep_on_failure=True)
@@ -565,11 +566,16 @@ def make_simulator(diagram, parts):
 def advance_until_done(simulator, planner: "ConstraintPlanner", *, settle_s: float = 0.5, cap_s: float = 60.0,
                        step_s: float = 0.1, idle_s: float = 1.0, on_step=None) -> PlannerStatus:
     """Advance until the planner's motion is over (`motion_done`) and `settle_s` more, or until
-    `cap_s`, or after `idle_s` with nothing to do (no constraints arrived); `on_step(context)` runs
-    after every step (to sample, print, ...). Returns the status."""
+    `cap_s` (a time of the simulation, not a duration), or after `idle_s` with nothing to do (no
+    constraints arrived); `on_step(context)` runs after every step (to sample, print, ...).
+    Returns the status.
+
+    It continues the simulation where it stands: call it again after fixing a new instruction
+    and it goes on from the current time (the simulator initialises itself once, on its first
+    AdvanceTo; a second Initialize would re-run the initialisation events, re-planning).
+    """
     context = simulator.get_mutable_context()
     pctx = planner.GetMyContextFromRoot(context)
-    simulator.Initialize()
     idle_since = None
     while True:
         t = context.get_time()
@@ -589,6 +595,12 @@ def advance_until_done(simulator, planner: "ConstraintPlanner", *, settle_s: flo
         if on_step is not None:
             on_step(context)
     return planner.status(pctx)
+
+
+def _tracking_message(result, t: float, stage: int) -> str:
+    """What the status says while a plan runs: its length and when it was made (not "ok")."""
+    stages = f" from stage {stage}" if stage > 1 else ""
+    return f"tracking a {result.duration_s:.2f} s plan made at t={t:.2f} s{stages}"
 
 
 @dataclass

@@ -51,7 +51,8 @@ def plot_run(scene, constraints: Sequence[Constraint], trajectory: dict | None, 
     out = Path(out)
     fmt = out.suffix.lower().lstrip(".") or "png"
     try:
-        atomic_write(out, lambda f: fig.savefig(f, format=fmt))  # never half a PNG, even on a full disk
+        # bbox_inches="tight": the wrapped title and the legend below the axes are kept whole
+        atomic_write(out, lambda f: fig.savefig(f, format=fmt, bbox_inches="tight"))  # never half a PNG
     finally:
         plt.close(fig)
     return out
@@ -75,7 +76,9 @@ def draw_run(ax, scene, constraints: Sequence[Constraint], trajectory: dict | No
              extra_paths: dict[str, dict] | None = None) -> None:
     """The top-down picture on matplotlib axes AX: the goal region (terminal base constraints,
     with objects where the motion ended) green, the inadmissible region of the path constraints
-    grey, objects at the start, moving objects' tracks and end outlines dashed, the paths."""
+    grey, objects at the start, moving objects' tracks and end outlines dashed, the paths. The
+    title (TITLE, then a line saying what the shading shows, grey only when some is visible)
+    is wrapped; the legend sits below the axes."""
     from matplotlib.patches import Polygon
 
     from drake_dcg.lexicon import load_lexicon
@@ -95,6 +98,10 @@ def draw_run(ax, scene, constraints: Sequence[Constraint], trajectory: dict | No
     extent = (xs[0], xs[-1], ys[0], ys[-1])
     admissible = base_region_mask(world, constraints, "path", xs, ys)
     ax.imshow(np.where(admissible, 0.0, 1.0), extent=extent, origin="lower", cmap="Greys", alpha=0.25, vmin=0, vmax=1)
+    grey = bool((~admissible & ~footprints_mask(world, xs, ys)).any())  # visible beside the objects drawn over it
+    if grey:
+        ax.plot([], [], "s", color="#bdbdbd", label="where the path may not go")
+    goal = np.zeros_like(admissible)
     if has_base_goal(constraints):
         goal = base_region_mask(end, constraints, "terminal", xs, ys) & admissible
         if goal.any():
@@ -128,11 +135,40 @@ def draw_run(ax, scene, constraints: Sequence[Constraint], trajectory: dict | No
                                      label=None if labelled_end else "moving objects at the end"))
                 labelled_end = True
     robot_start_and_frame(ax, world, xs, ys)
-    if title is None:
-        title = "goal region (green), inadmissible (grey)" if has_base_goal(constraints) else (
-            "no goal region: the set does not say where the base ends; inadmissible (grey)")
-    ax.set_title(title, fontsize=9)
-    ax.legend(loc="upper right", fontsize=7)
+    if not has_base_goal(constraints):
+        shading = "no goal region: the set does not say where the base ends"
+    elif goal.any():
+        shading = "goal region green"
+    else:
+        shading = "no goal region: no place satisfies the terminal constraints"
+    shading += ", where the path may not go grey" if grey else ""
+    set_title(ax, shading if title is None else f"{title}\n{shading}")
+    legend_below(ax)
+
+
+def set_title(ax, title: str, width: int = 72) -> None:
+    """A title wrapped to the figure's width (a long instruction is not clipped)."""
+    import textwrap
+
+    ax.set_title("\n".join(textwrap.fill(line, width) for line in title.splitlines()), fontsize=9)
+
+
+def legend_below(ax, handles=None) -> None:
+    """The legend under the axes, where it hides no object's label (saved with bbox_inches="tight")."""
+    kwargs = {"handles": handles} if handles is not None else {}
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2, fontsize=7, frameon=False, **kwargs)
+
+
+def footprints_mask(world: WorldModel, xs, ys) -> np.ndarray:
+    """Grid cells (ys x xs) inside some object's footprint."""
+    from matplotlib.path import Path as Outline
+
+    X, Y = np.meshgrid(xs, ys)
+    points = np.column_stack([X.ravel(), Y.ravel()])
+    inside = np.zeros(len(points), bool)
+    for o in world.objects:
+        inside |= Outline(geometry.rect_corners(o.pose, o.size)).contains_points(points)
+    return inside.reshape(X.shape)
 
 
 REPLAY_FOV_DEG = 75.0  # Meshcat's default perspective camera's vertical field of view
@@ -164,10 +200,79 @@ def top_down_camera(world: WorldModel) -> tuple[np.ndarray, np.ndarray]:
     return np.array([cx, cy - TILT * height, height]), np.array([cx, cy, 0.0])
 
 
-def frame_scene(meshcat, world: WorldModel) -> None:
-    """Point a Meshcat replay's opening camera down at the whole scene."""
-    camera, target = top_down_camera(world)
+REPLAY_ELEVATION_DEG = 50.0  # how steeply the replay camera looks down on the robot and its goal
+ROBOT_HEIGHT_M = 1.0  # the camera aims this far above the floor: at the robot, not at its wheels
+
+
+def goal_points(world: WorldModel, constraints: Sequence[Constraint], cell: float = 0.1) -> np.ndarray:
+    """Points (n x 2) a replay must show: the goal region's cells for each stage (the corners of
+    the objects the set names where it has none), the robot's start always."""
+    from drake_dcg.regions import stage_sets
+
+    x0, x1, y0, y1 = world.workspace
+    xs, ys = np.arange(x0 + cell / 2, x1, cell), np.arange(y0 + cell / 2, y1, cell)
+    pts = [np.array([world.robot_pose[:2]], float)]
+    named = {c.child for c in constraints if c.child in world.names and not c.is_implicit_collision}
+    for _, cs in stage_sets(list(constraints)):
+        if has_base_goal(cs):
+            mask = base_region_mask(world, cs, "terminal", xs, ys) & base_region_mask(world, cs, "path", xs, ys)
+            iy, ix = np.nonzero(mask)
+            if len(ix):
+                pts.append(np.column_stack([xs[ix], ys[iy]]))
+                continue
+        for name in {c.child for c in cs} & named:
+            o = world.object(name)
+            pts.append(np.asarray(geometry.rect_corners(o.pose, o.size), float))
+    return np.vstack(pts)
+
+
+def replay_camera(world: WorldModel, constraints: Sequence[Constraint] = (),
+                  others: Sequence[Sequence[Constraint]] = ()) -> tuple[np.ndarray, np.ndarray]:
+    """(camera position, target) of a replay that frames the robot and its goal: from behind the
+    robot's start, REPLAY_ELEVATION_DEG above the floor, close enough that the robot is large and
+    the goal (every stage's region, or the objects the set names; also those of the `others`
+    alternatives) is in view. Without a goal the view takes in the whole scene, from that angle."""
+    pts = np.vstack([goal_points(world, cs) for cs in (constraints, *others) if cs] or [np.zeros((0, 2))])
+    if len(pts) < 2:
+        x0, x1, y0, y1 = scene_extent(world)
+        pts = np.array([[x0, y0], [x1, y1]])
+    lo, hi = pts.min(axis=0) - 0.6, pts.max(axis=0) + 0.6  # the robot's half footprint beyond every point
+    centre = (lo + hi) / 2
+    radius = max(1.5, float(np.linalg.norm(hi - lo)) / 2)
+    start = np.asarray(world.robot_pose[:2], float)
+    away = start - centre
+    if np.linalg.norm(away) < 0.3:  # the goal is around the robot: look from behind its heading
+        yaw = world.robot_pose[2]
+        away = -np.array([math.cos(yaw), math.sin(yaw)])
+    away /= np.linalg.norm(away)
+    distance = radius / math.sin(math.radians(REPLAY_FOV_DEG) / 2) * 1.1
+    elevation = math.radians(REPLAY_ELEVATION_DEG)
+    camera = np.array([*(centre + away * distance * math.cos(elevation)), distance * math.sin(elevation)])
+    return camera, np.array([centre[0], centre[1], ROBOT_HEIGHT_M / 2])
+
+
+def frame_scene(meshcat, world: WorldModel, constraints: Sequence[Constraint] = (),
+                others: Sequence[Sequence[Constraint]] = ()) -> None:
+    """Point a Meshcat replay's opening camera at the robot and its goal (replay_camera); with no
+    constraints, down at the whole scene."""
+    camera, target = replay_camera(world, constraints, others) if constraints else top_down_camera(world)
     meshcat.SetCameraPose(camera, target)
+
+
+def new_meshcat():
+    """A Meshcat server for a replay, without Drake's "Meshcat listening for connections" INFO
+    line (noise in a script's output; the replay is saved as HTML anyway)."""
+    import logging
+
+    from pydrake.geometry import Meshcat
+
+    logger = logging.getLogger("drake")
+    level = logger.level
+    logger.setLevel(logging.WARNING)
+    try:
+        return Meshcat()
+    finally:
+        logger.setLevel(level)
 
 
 STAGE_COLOURS = ("#4caf50", "#2196f3", "#ff9800", "#9c27b0", "#e91e63", "#795548")
@@ -252,12 +357,12 @@ def plot_stages(scene, constraints: Sequence[Constraint], trajectory: dict | Non
             ax.plot(base[i, 0], base[i, 1], "o", color=STAGE_COLOURS[(k - 1) % len(STAGE_COLOURS)], ms=7,
                     markeredgecolor="black")
     handles.append(robot_start_and_frame(ax, world, xs, ys))
-    ax.set_title(title or "goal regions by stage", fontsize=9)
-    ax.legend(handles=handles, loc="upper right", fontsize=7)
+    set_title(ax, title or "goal regions by stage")
+    legend_below(ax, handles)
     out = Path(out)
     fmt = out.suffix.lower().lstrip(".") or "png"
     try:
-        atomic_write(out, lambda f: fig.savefig(f, format=fmt))
+        atomic_write(out, lambda f: fig.savefig(f, format=fmt, bbox_inches="tight"))
     finally:
         plt.close(fig)
     return out

@@ -27,15 +27,13 @@ import argparse
 import json
 from pathlib import Path
 
-from pydrake.geometry import Meshcat
-
 from drake_dcg.execution import judge, recording_from_plan, simulate
 from drake_dcg.inference import load_model
 from drake_dcg.planning.planner import PlannerOptions, plan
 from drake_dcg.resources import default_model_dir, default_scene_path
 from drake_dcg.scene.schema import load_scene
 from drake_dcg.regions import draw_goal_region
-from drake_dcg.viz import plot_run
+from drake_dcg.viz import frame_scene, new_meshcat, plot_run
 from drake_dcg.world import WorldModel
 
 INSTRUCTION = "move near the red box and the blue crate"
@@ -74,9 +72,10 @@ def main(argv: list[str] | None = None) -> None:
         print(f"  {margin:+.3f}  {text}")
 
     # 3. Simulate: track the plan in physics, with Meshcat recording for a replay.
-    meshcat = Meshcat()
+    meshcat = new_meshcat()  # a Meshcat server, without Drake's "listening" INFO line
     draw_goal_region(meshcat, world, constraints)  # shade where the base may end, on the replay's floor
     recording = simulate(scene, result, settle_s=settle_s, meshcat=meshcat, constraints=constraints)
+    frame_scene(meshcat, world, constraints)  # the replay opens on the robot and its goal region
     html = out / "replay.html"
     html.write_text(meshcat.StaticHtml(), encoding="utf-8")
     x, y, yaw = recording.base[-1]

@@ -31,7 +31,7 @@ import argparse
 from dataclasses import replace
 from pathlib import Path
 
-from pydrake.geometry import Meshcat, MeshcatVisualizer
+from pydrake.geometry import MeshcatVisualizer
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_dcg.geometry import rect_distance
@@ -41,7 +41,8 @@ from drake_dcg.scene.build import add_scene_to_builder
 from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import PROXIMITY_BASE_ACTIVE_M
 from drake_dcg.systems import ConstraintPlanner, LanguageGrounder, advance_until_done, make_simulator
-from drake_dcg.viz import plot_run
+from drake_dcg.viz import frame_scene, new_meshcat, plot_run
+from drake_dcg.world import WorldModel
 
 INSTRUCTION = "go to the blue crate"
 TARGET = "blue_crate"
@@ -72,7 +73,7 @@ def main(argv: list[str] | None = None) -> None:
 
     # The instruction is an input of the diagram; a visualizer records the run.
     builder.ExportInput(grounder.instruction_input, "instruction")
-    meshcat = Meshcat()
+    meshcat = new_meshcat()  # a Meshcat server, without Drake's "listening" INFO line
     visualizer = MeshcatVisualizer.AddToBuilder(builder, parts.scene_graph, meshcat)
     diagram = builder.Build()
 
@@ -154,6 +155,7 @@ def main(argv: list[str] | None = None) -> None:
 
     visualizer.StopRecording()
     visualizer.PublishRecording()
+    frame_scene(meshcat, WorldModel.from_scene(scene_at_end), list(spec.constraints))  # open on robot and crate
     html = out / "replay.html"
     html.write_text(meshcat.StaticHtml(), encoding="utf-8")
     png = plot_run(scene_at_end, list(spec.constraints), first_leg, out / "plot.png",

@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.geometry import Meshcat, MeshcatVisualizer
+from pydrake.geometry import MeshcatVisualizer
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantValueSource
 
@@ -46,7 +46,8 @@ from drake_dcg.scene.build import add_scene_to_builder
 from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import Constraint, with_implicit_constraints
 from drake_dcg.systems import ConstraintPlanner, ConstraintSpec, advance_until_done, make_simulator
-from drake_dcg.viz import plot_stages
+from drake_dcg.regions import draw_stage_goal_regions
+from drake_dcg.viz import frame_scene, new_meshcat, plot_stages
 from drake_dcg.world import WorldModel
 
 INSTRUCTION = "first go to the red box, then face the blue crate, then go to any box except the red one"
@@ -58,6 +59,14 @@ def staged_set(scene, last_box: str) -> list[Constraint]:
                 Constraint("orientation", "base", "blue_crate", stage=2),
                 Constraint("proximity", "base", last_box, stage=3)]
     return with_implicit_constraints(explicit, scene.names)
+
+
+def world_at(world: WorldModel, samples: dict, t: float) -> WorldModel:
+    """The world with every object where the samples had it at time t (a stage's end)."""
+    from dataclasses import replace
+
+    i = int(np.argmin(np.abs(np.asarray(samples["t"]) - t)))
+    return replace(world, objects=tuple(replace(o, pose=tuple(samples["objects"][o.name][i])) for o in world.objects))
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -90,7 +99,7 @@ def main(argv: list[str] | None = None) -> None:
                                              follow_moving=False)
     source = builder.AddSystem(ConstantValueSource(AbstractValue.Make(spec)))
     builder.Connect(source.get_output_port(), planner.constraints_input)
-    meshcat = Meshcat()
+    meshcat = new_meshcat()  # a Meshcat server, without Drake's "listening" INFO line
     visualizer = MeshcatVisualizer.AddToBuilder(builder, parts.scene_graph, meshcat)
     diagram = builder.Build()
     simulator = make_simulator(diagram, parts)  # the crate already glides
@@ -146,8 +155,14 @@ def main(argv: list[str] | None = None) -> None:
     others = [alt for i, alt in enumerate(spec.sets) if i != status.chosen]
     png = plot_stages(scene, chosen, trajectory, out / "plot.png", others=others,
                       title="three stages (numbered), the other alternative hatched")
+    # The replay: each stage's goal region on the floor (objects where they were at that stage's
+    # end: the crate has moved), the camera on the robot and every alternative's goals.
+    world = WorldModel.from_scene(scene)
+    drawn = draw_stage_goal_regions(meshcat, [world_at(world, samples, t) for t in ends], chosen)
+    frame_scene(meshcat, world, chosen, others)
     html = out / "replay.html"
     html.write_text(meshcat.StaticHtml(), encoding="utf-8")
+    print(f"the replay shades {len(drawn)} goal region(s) on the floor: {', '.join(drawn)}")
     (out / "run.json").write_text(json.dumps({
         "instruction": INSTRUCTION, "alternatives": [[c.to_dict() for c in alt] for alt in spec.sets],
         "chosen": status.chosen, "alternative_plans": state.outcomes,

@@ -35,7 +35,7 @@ def _median_ms(fn, repeats: int) -> float:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeats", type=int, default=15)
+    ap.add_argument("--repeats", type=int, default=15, help="timed runs of each build (default 15; the median is printed)")
     args = ap.parse_args(argv)
     scene = sample_scene(0, 5, robot_pose=(0.0, 0.0, 0.0))
 

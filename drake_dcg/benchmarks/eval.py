@@ -60,7 +60,7 @@ def _one(cases: Path, engine: str) -> dict:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--cases", type=Path, default=DEFAULT_CASES)
+    ap.add_argument("--cases", type=Path, default=DEFAULT_CASES, help="cases file to run (default: the shipped benchmark cases)")
     ap.add_argument("--n", type=int, default=24, help="how many cases of the file (default 24)")
     ap.add_argument("--no-ray", action="store_true", help="leave out the Ray engine")
     ap.add_argument("--json", type=Path, default=None, help="write the figures as JSON")

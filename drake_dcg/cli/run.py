@@ -43,7 +43,7 @@ def cmd_run(args) -> int:
         alternatives = [[c for c, _ in alt] for alt in grounding.alternatives] or None
     replay: dict[str, str] = {}
     outcome = run_constraints(scene, constraints, simulate_motion=not args.no_sim,
-                              html=(lambda meshcat: replay.update(html=_replay_html(meshcat, world)))
+                              html=(lambda meshcat: replay.update(html=_replay_html(meshcat, world, constraints, alternatives)))
                               if args.html else None,
                               replan_period=args.replan, alternatives=alternatives)
     out.update(outcome.to_json())
@@ -91,6 +91,26 @@ def _given_constraints(args, scene, world):
     return constraints, out
 
 
+DRIVE_NOTED_M = 0.3  # base travel worth explaining when the set does not say where the base ends
+
+
+def _why_the_base_moved(outcome) -> str | None:
+    """A reason, when a set that places the base nowhere ("face the chair", a gripper relation)
+    still drove it: the user sees the robot leave and should know it was not asked to."""
+    from drake_dcg.viz import has_base_goal
+
+    recording = getattr(outcome, "recording", None)
+    travelled = getattr(recording, "path_length_m", 0.0) if recording is not None else 0.0
+    constraints = list(getattr(outcome, "constraints", None) or [])
+    if travelled < DRIVE_NOTED_M or not constraints or has_base_goal(constraints):
+        return None
+    asked = sorted({c.describe() for c in constraints if c.window == "terminal" and not c.is_implicit_collision})
+    return (f"note: the base drove {travelled:.2f} m although the set does not say where it ends "
+            f"({'; '.join(asked) or 'no terminal constraint'}): the planner takes a goal pose where every "
+            f"constraint holds without preferring the start; it does not minimise the distance driven "
+            f"(a known limit)")
+
+
 def _report(args, out, outcome) -> None:
     plan = out.get("plan", {})
     if plan.get("success"):
@@ -99,6 +119,9 @@ def _report(args, out, outcome) -> None:
         say(args, f"no admissible plan: {plan.get('message', 'solver failed')}")
     for line in outcome.summary_lines():  # every alternative's outcome, replans, the motion's length
         say(args, line)
+    why = _why_the_base_moved(outcome)
+    if why:
+        say(args, why)
     if "satisfied" in out and plan.get("success"):
         where = "simulated motion" if not args.no_sim else "planned motion"
         say(args, f"{where} satisfies every constraint: {'yes' if out['satisfied'] else 'NO'}")
@@ -108,7 +131,7 @@ def _report(args, out, outcome) -> None:
 
 def _write_plot(args, scene, constraints, out, outcome, alternatives) -> None:
     from drake_dcg.symbols import stages_of
-    from drake_dcg.viz import has_base_goal, plot_run, plot_stages
+    from drake_dcg.viz import plot_run, plot_stages
 
     if stages_of(constraints) >= 2 or outcome.alternatives is not None:  # regions numbered, others faint
         others = [cs for i, cs in enumerate(alternatives or []) if i != outcome.chosen]
@@ -117,17 +140,16 @@ def _write_plot(args, scene, constraints, out, outcome, alternatives) -> None:
         title = (f'"{args.instruction}": ' if args.instruction else "") + what
         plot_stages(scene, constraints, out.get("trajectory"), args.plot, title=title, others=others)
         return
-    shading = ("goal region green, inadmissible grey" if has_base_goal(constraints)
-               else "no goal region (the set does not say where the base ends), inadmissible grey")
-    title = (f'"{args.instruction}": ' if args.instruction else "") + shading
+    title = f'"{args.instruction}"' if args.instruction else None  # the plot adds what its shading shows
     plot_run(scene, constraints, out.get("trajectory"), args.plot, title=title)
 
 
-def _replay_html(meshcat, world) -> str:
-    """The replay as one HTML text, opening on a view of the whole scene."""
+def _replay_html(meshcat, world, constraints, alternatives) -> str:
+    """The replay as one HTML text, opening on a view of the robot and its goal (every
+    alternative's: the one executed is known only after planning)."""
     from drake_dcg.viz import frame_scene
 
-    frame_scene(meshcat, world)
+    frame_scene(meshcat, world, constraints, alternatives or ())
     return meshcat.StaticHtml()
 
 

@@ -135,10 +135,14 @@ def cmd_experiment(args) -> int:
     return EXIT_OK
 
 
+# The names of drake_dcg.experiments.REGISTRY, in its order (written out: --help imports no experiment).
+EXPERIMENTS = ("corpora, accuracy, runtime, evaluations, conjunction, transfer, dynamic, sequences,\n"
+               "  endtoend, unaligned, unions")
+
+
 def register_experiment(sub) -> None:
     p = sub.add_parser("experiment", help="reproduce one of the paper's experiments", formatter_class=RAW,
-                       epilog="experiments: accuracy, runtime, evaluations, conjunction, transfer, dynamic, sequences,\n"
-                              "  unions, endtoend, unaligned, all\n\n"
+                       epilog=f"experiments: {EXPERIMENTS}, all\n\n"
                               "examples:\n  drake-dcg experiment evaluations --out /tmp/exp\n"
                               "  drake-dcg experiment all --out docs")
     p.add_argument("name", help="experiment name, or all")
@@ -156,8 +160,15 @@ BENCHMARKS = ["inference", "planning", "parse", "build", "eval", "train", "start
 def cmd_bench(args) -> int:
     import importlib
 
+    import sys
+
     module = importlib.import_module(f"drake_dcg.benchmarks.{args.name}")
-    return int(module.main(args.rest) or 0)
+    # argparse names a parser after sys.argv[0]: "usage: drake-dcg bench inference", not "drake-dcg"
+    argv0, sys.argv[0] = sys.argv[0], f"drake-dcg bench {args.name}"
+    try:
+        return int(module.main(args.rest) or 0)
+    finally:
+        sys.argv[0] = argv0
 
 
 def register_bench(sub) -> None:
