@@ -103,7 +103,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=5, help="runs per case (default 5; the fastest counts: the machine is shared)")
     ap.add_argument("--g3-scenes", type=int, default=30, help="scenes of corpus B to train G3 on")
-    ap.add_argument("--sizes", default="4,8,16,32,50", 
+    ap.add_argument("--sizes", default="4,8,16,32,50",
                     help="object counts of the scaling scenes, comma-separated (default 4,8,16,32,50)")
     ap.add_argument("--cases", type=Path, default=CASES, help="a cases file to time (default: the shipped development cases)")
     ap.add_argument("--baseline", type=Path, metavar="CHECKOUT",

@@ -62,7 +62,7 @@ def _median_ms(fn, sentences, repeats: int) -> float:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeats", type=int, default=20)
+    ap.add_argument("--repeats", type=int, default=20, help="timed passes over the sentences (default 20; the median is kept)")
     ap.add_argument("--baseline", type=Path, metavar="CHECKOUT",
                     help="also time this checkout's parser on the same sentences, taking turns (e.g. round 1: "
                          "git worktree add /tmp/r1 a4a4e20)")

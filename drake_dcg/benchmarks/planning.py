@@ -112,7 +112,7 @@ def schema2_sweep(n: int, robot: str | None = None) -> dict:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--cases", type=Path, default=DEFAULT_CASES)
+    ap.add_argument("--cases", type=Path, default=DEFAULT_CASES, help="cases file to plan (default: the shipped development cases)")
     ap.add_argument("--robot", choices=["mobile_manipulator", "youbot"], default=None,
                     help="run every case on this robot instead of the scene's")
     ap.add_argument("--random", type=int, default=0, metavar="N", help="also N sampled scenes")
