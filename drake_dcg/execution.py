@@ -504,7 +504,13 @@ def run_constraints(scene: Scene, constraints: Sequence[Constraint], *, simulate
     else:
         recording = recording_from_plan(scene, result, settle_s=settle_s)
     if meshcat is not None:
-        html(meshcat) if callable(html) else atomic_write_text(html, meshcat.StaticHtml())  # callable: caller writes
+        if callable(html):  # the caller frames and writes it
+            html(meshcat)
+        else:
+            from drake_dcg.viz import frame_scene
+
+            frame_scene(meshcat, world, constraints, alternatives or ())  # open on the robot and its goal
+            atomic_write_text(html, meshcat.StaticHtml())
     verdict = judge(recording, constraints, scene)
     rtf = None
     if simulate_motion and recording.real_time_s > 0:

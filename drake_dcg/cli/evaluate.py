@@ -67,6 +67,8 @@ def _run(args) -> int:
     if args.model and not Path(args.model).is_dir():
         raise CliError(f"model folder not found: {args.model}")
     settings = RunSettings(**scale_options(args))
+    if args.model:
+        load_model(args.model)  # its types and colours, for the cases' scenes here and in the workers
 
     def show(rec) -> None:
         if rec.get("satisfied"):
