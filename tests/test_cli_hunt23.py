@@ -345,3 +345,41 @@ def test_a_lost_worker_that_cannot_be_replaced_ends_the_run_with_engine_lost():
 
     with pytest.raises(EngineLost, match="none could replace it"):
         list(_schedule(Dying(), iter([(0, "task")]), retries=1, on_event=None))
+
+
+SITECUSTOMIZE = '''
+import os
+if os.environ.get("DRAKE_DCG_EVAL_WATCHED"):  # the child process eval --run --ray runs the cases in
+    from drake_dcg.evaluation import runner
+
+    real = runner.run_tasks
+
+    def dies_after_one(fn, tasks, **kwargs):
+        for k, outcome in enumerate(real(fn, tasks, **{**kwargs, "workers": 1, "ray": None})):
+            if k == 1:
+                os._exit(1)  # what Ray's own code does to its driver when the node is lost
+            yield outcome
+
+    runner.run_tasks = dies_after_one
+'''
+
+
+def test_a_driver_ray_ends_outright_is_explained_by_the_cli_and_resume_continues(cases2, tmp_path):
+    """Killing a local Ray's dashboard agent makes Ray end the driver with exit 1 and nothing on
+    standard error ("connection to the plasma store is failed. Terminate the process"): no handler
+    in that process runs. The CLI runs such a run in a child process and explains its end."""
+    import os
+
+    hook = tmp_path / "hook"
+    hook.mkdir()
+    (hook / "sitecustomize.py").write_text(SITECUSTOMIZE)
+    log = tmp_path / "run.jsonl"
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(hook), os.environ.get("PYTHONPATH", "")])}
+    proc = subprocess.run([sys.executable, "-m", "drake_dcg", "eval", str(cases2), "--run", "--ray", "local",
+                           "--log", str(log), "-q"], env=env, capture_output=True, text=True, timeout=900)
+    assert proc.returncode == 6, proc.stderr
+    assert "the run ended abruptly (exit 1) while Ray ran its cases" in proc.stderr
+    assert f"the 1 finished case(s) are in {log}; continue with --resume {log}" in proc.stderr
+    assert len(_lines(log)) == 2
+    assert main(["eval", str(cases2), "--run", "--resume", str(log), "-q"]) == 0
+    assert len(_lines(log)) == 3

@@ -144,6 +144,9 @@ def _terminate(signum, frame):
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    # The command as typed, and whether it is the process's own command (not main() called from
+    # a program): `eval --run --ray` re-runs it in a child process it can watch (cli/evaluate.py).
+    args.argv, args.own_process = list(sys.argv[1:] if argv is None else argv), argv is None
     if not getattr(args, "func", None):
         parser.print_help()
         return EXIT_OK

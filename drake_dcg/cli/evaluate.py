@@ -2,6 +2,7 @@
 end-to-end verdict of every case (ground, plan, simulate, judge) on local workers or Ray."""
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -67,6 +68,8 @@ def _run(args) -> int:
     if args.model and not Path(args.model).is_dir():
         raise CliError(f"model folder not found: {args.model}")
     settings = RunSettings(**scale_options(args))
+    if settings.ray and getattr(args, "own_process", False) and not os.environ.get(SUPERVISED):
+        return _watched(args)
     if args.model:
         load_model(args.model)  # its types and colours, for the cases' scenes here and in the workers
 
@@ -100,6 +103,51 @@ def _run(args) -> int:
     for message in failures:
         print(f"drake-dcg eval: error: {message}", file=sys.stderr)
     return EXIT_OUTPUT_FAILED if failures else EXIT_OK
+
+
+SUPERVISED = "DRAKE_DCG_EVAL_WATCHED"  # set in the child process _watched starts
+
+
+def _watched(args) -> int:
+    """Run this `eval --run --ray` in a child process and explain how it ended.
+
+    Why: when Ray loses the node the driver runs on (its raylet or dashboard agent killed, a
+    crashed machine), Ray's own code ends the driver process at once (exit 1, nothing on
+    standard error: "the connection to the plasma store is failed. Terminate the process" in
+    Ray's log), so no Python handler in it can say what happened. The parent starts no Ray,
+    forwards Ctrl-C and SIGTERM, and on such an end says so and how to continue (exit 6).
+    """
+    import signal
+    import subprocess
+
+    proc = subprocess.Popen([sys.executable, "-m", "drake_dcg", *args.argv], env={**os.environ, SUPERVISED: "1"})
+
+    def forward(signum, frame):
+        proc.send_signal(signum)
+
+    # Ctrl-C reaches the child from the terminal itself (one process group); SIGTERM (kill PID)
+    # reaches only this process and is passed on. Either way the child stops cleanly, its log whole.
+    previous = {signal.SIGINT: signal.signal(signal.SIGINT, signal.SIG_IGN),
+                signal.SIGTERM: signal.signal(signal.SIGTERM, forward)}
+    try:
+        code = proc.wait()
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+    if code != 1:
+        return code if code >= 0 else 128 - code  # a signal: the shell's convention (SIGINT -> 130)
+    log = args.log or args.resume
+    if log and Path(log).is_file():
+        done = max(0, sum(1 for line in Path(log).read_bytes().split(b"\n") if line.strip()) - 1)
+        tail = f"the {done} finished case(s) are in {log}; continue with --resume {log}"
+    else:
+        tail = "nothing was kept (pass --log F to keep results as cases finish, then --resume F)"
+    if sys.stderr.isatty():
+        print(file=sys.stderr)  # below the progress bar the child left
+    print(f"drake-dcg eval: error: the run ended abruptly (exit 1) while Ray ran its cases: Ray ends its "
+          f"driver when the node it runs on is lost (a Ray process killed, the machine out of memory; "
+          f"Ray's logs: /tmp/ray/session_latest/logs); {tail}", file=sys.stderr)
+    return EXIT_STOPPED
 
 
 def register(sub) -> None:
