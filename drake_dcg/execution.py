@@ -512,9 +512,9 @@ def run_constraints(scene: Scene, constraints: Sequence[Constraint], *, simulate
         return RunOutcome(EXIT_NO_PLAN, result, **done)
     meshcat, paths = None, []
     if html is not None and simulate_motion:
-        from pydrake.geometry import Meshcat
+        from drake_dcg.viz import new_meshcat
 
-        meshcat = Meshcat()
+        meshcat = new_meshcat()  # without Drake's "Meshcat listening" INFO line
         # Where the base may end, shaded on the floor: stage by stage, objects as predicted then.
         ends = result.stage_ends or [result.duration_s + settle_s]
         worlds = [prediction.predict_world(world, t) for t in ends] if prediction.moving_names(world) else [world]
@@ -525,7 +525,13 @@ def run_constraints(scene: Scene, constraints: Sequence[Constraint], *, simulate
     else:
         recording = recording_from_plan(scene, result, settle_s=settle_s)
     if meshcat is not None:
-        html(meshcat) if callable(html) else atomic_write_text(html, meshcat.StaticHtml())  # callable: caller writes
+        if callable(html):  # the caller frames and writes it
+            html(meshcat)
+        else:
+            from drake_dcg.viz import frame_scene
+
+            frame_scene(meshcat, world, constraints, alternatives or ())  # open on the robot and its goal
+            atomic_write_text(html, meshcat.StaticHtml())
     verdict = judge(recording, constraints, scene)
     rtf = None
     if simulate_motion and recording.real_time_s > 0:

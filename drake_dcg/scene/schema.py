@@ -188,6 +188,9 @@ def _numbers(value, n: int, where: str, fld: str, positive: bool = False) -> tup
     for v in value:
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             raise SceneError(f"{where}: field '{fld}' must hold numbers, got {v!r}")
+        if isinstance(v, int) and abs(v) > 10 ** 300:  # float() of it overflows (issue 23 item 11)
+            raise SceneError(f"{where}: field '{fld}' must hold numbers of metres or radians, got a whole "
+                             f"number of {len(str(abs(v)))} digits")
         if not math.isfinite(v):
             raise SceneError(f"{where}: field '{fld}' must hold finite numbers, got {v!r}")
         if positive and v <= 0:
@@ -264,7 +267,8 @@ def parse_scene(data: Any, source: str = "<scene>", lexicon: Lexicon | None = No
         seen.add(name)
         otype = _word(raw["type"], label, "type")
         if otype not in lex.types:
-            raise SceneError(f"{label}: field 'type': unknown type '{otype}' (known: {', '.join(lex.types)})")
+            raise SceneError(f"{label}: field 'type': unknown type '{otype}' (known: {', '.join(lex.types)}); "
+                             f"a new type is a lexicon file away: docs/extending.md, 'A new object type'")
         color = raw.get("color")
         if color is not None:
             color = _word(color, label, "color")
