@@ -88,7 +88,39 @@ def read_numbered(path: Path, progress: bool = False) -> list[tuple[int, dict[st
         with open(path, "rb") as f:
             total = sum(1 for _ in f)
         lines = _tqdm(lines, total, f"read {Path(path).name}", "line")
-    return [(n, d if is_alternatives(d) else validate_record(d, f"{path}:{n}")) for n, d in lines]
+    out, asked = [], 0
+    for n, d in lines:
+        if is_question_or_refusal(d):  # no set to learn from (SPEC 9.7): the grounding asks or refuses
+            asked += 1
+            continue
+        d = _dcg_labelled(d)
+        out.append((n, d if is_alternatives(d) else validate_record(d, f"{path}:{n}")))
+    if asked:
+        import warnings
+
+        warnings.warn(f"{path}: {asked} case(s) expecting a question or a refusal are not training examples; "
+                      f"left out", stacklevel=2)
+    return out
+
+
+def _dcg_labelled(record: Any) -> Any:
+    """SPEC 9.1's sides in a case, as the half-plane variables the DCG's factors learn."""
+    from drake_dcg.inference.places import as_dcg_labels
+
+    if not isinstance(record, dict):
+        return record
+    if isinstance(record.get("constraints"), list):
+        record = dict(record, constraints=as_dcg_labels(record["constraints"]))
+    if isinstance(record.get("alternatives"), list):
+        record = dict(record, alternatives=[as_dcg_labels(a) if isinstance(a, list) else a
+                                            for a in record["alternatives"]])
+    return record
+
+
+def is_question_or_refusal(record: Any) -> bool:
+    """A SPEC 9.7 case whose answer is a question (`question`) or a refusal (`exit`: 2), not a set."""
+    return isinstance(record, dict) and "constraints" not in record and "alternatives" not in record and (
+        "question" in record or "exit" in record)
 
 
 def is_alternatives(record: Any) -> bool:

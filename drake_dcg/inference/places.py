@@ -41,6 +41,24 @@ STAY_RADIUS_M = 0.3     # SPEC 9.2: "stay here" keeps the base within 0.3 m of t
 PAST_RADIUS_M = 1.0     # SPEC 9.3: "go past X" without a side comes within 1.0 m of X once
 
 
+SIDE_HALF_PLANE = {side: pair for pair, side in HALF_PLANE_SIDE.items()}
+
+
+def as_dcg_labels(constraints: list[dict]) -> list[dict]:
+    """A case's constraints as the DCG grounds them: each base `side` (either frame) back to the
+    half-plane variable `with_sides` turns into it, so plain cases labelled by SPEC 9.1 train the
+    same factors (the frame comes from 9.1's rules and the words, not from the factors)."""
+    out = []
+    for c in constraints:
+        if isinstance(c, dict) and c.get("relation") == "side" and c.get("parent") == "base" \
+                and c.get("side") in SIDE_HALF_PLANE:
+            relation, expression = SIDE_HALF_PLANE[c["side"]]
+            c = {k: v for k, v in c.items() if k not in ("side", "frame")}
+            c.update(relation=relation, expression=expression)
+        out.append(c)
+    return out
+
+
 class AmbiguousSideError(GroundingError):
     """SPEC 9.1: the left / right of a fronted object the robot does not face from behind has two
     readings (its own, or as the robot sees it); both are named."""
