@@ -12,6 +12,12 @@ their own ends and the shortest alternative executed.
 
     drake-dcg bench planning [--cases F] [--robot R] [--random N] [--no-sim] [--json F]
     drake-dcg bench planning --schema2 N [--json F]
+    drake-dcg bench planning --quality [--random N] [--compare] [--lookahead off] [--json F]
+
+`--quality` plans (without simulating) the kitchen example, narrow goal regions,
+the bench cases and N sampled staged sets, and reports each plan's base path
+against the shortest collision-free path through the same stage goals on a 5 cm
+grid, and planning time per stage (`path_quality`); exit 0 when the targets hold.
 
 `--schema2 N` plans (without simulating) over N sampled scenes of four
 objects a single goal (near one object), a three-stage set (near A, then face
@@ -123,7 +129,22 @@ def main(argv=None) -> int:
                     help="instead: staged and alternative sets over N sampled scenes (ratios to single goals)")
     ap.add_argument("--one-problem", type=int, default=0, metavar="N",
                     help="instead: 3-stage sets planned stage by stage against one problem, N scenes")
+    ap.add_argument("--quality", action="store_true",
+                    help="instead: path length against the 5 cm grid's shortest path, time per stage")
+    ap.add_argument("--compare", action="store_true", help="with --quality: plan staged problems greedily too")
+    ap.add_argument("--lookahead", choices=["on", "off"], default="on",
+                    help="with --quality: choose stage goals with later stages in view (on) or greedily (off)")
     args = ap.parse_args(argv)
+    if args.quality:
+        from drake_dcg.benchmarks import path_quality
+
+        summary = path_quality.sweep(args.random, compare=args.compare, lookahead=args.lookahead == "on")
+        print(json.dumps({k: v for k, v in summary.items() if k not in ("rows", "greedy")}, indent=2))
+        if "greedy" in summary:
+            print(json.dumps({"greedy": {k: v for k, v in summary["greedy"].items() if k != "rows"}}, indent=2))
+        if args.json:
+            atomic_write_text(args.json, json.dumps({"quality": summary}, indent=2) + "\n")
+        return 0 if all(summary["targets_met"].values()) else 1
     if args.one_problem:
         summary = one_problem_sweep(args.one_problem)
         print(json.dumps({k: v for k, v in summary.items() if k != "rows"}, indent=2))

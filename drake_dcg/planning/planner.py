@@ -89,6 +89,7 @@ class PlannerOptions:
     settle_s: float = 0.5             # the motion is judged this long after it ends (moving objects keep going)
     stage_dwell_s: float = 0.3        # staged sets: the robot rests this long at each stage's end, t_k after it
     two_stage: bool = True            # solve without collisions first (STYLE.md)
+    lookahead: bool = True            # staged sets: choose every stage's goal with the later stages in view
     predict_motion: bool = True       # False: plan as if every object stood still (for comparisons)
 
 
@@ -104,6 +105,7 @@ class PlanResult:
     joint_names: list[str] = field(default_factory=list)   # one name per q entry
     duration_s: float = 0.0
     solve_s: float = 0.0
+    solve_cpu_s: float = 0.0                  # CPU seconds of this process (a loaded machine leaves it be)
     infeasible: list[str] = field(default_factory=list)
     conflicts: list[Conflict] = field(default_factory=list)
     check: dict = field(default_factory=dict)  # constraint describe() -> worst SPEC margin on the plan
@@ -227,7 +229,7 @@ class _Problem:
         self.robot_radius = max(0.5 * math.hypot(*ROBOT_FOOTPRINTS.get(world.robot, (0.62, 0.62))), arm_reach)
         relevance.restrict(self)  # large scenes: optimise against the objects that can matter only
         # Encoded relations.
-        self.radii = m.proximity_radii(constraints)
+        self.radii = _fit_radii(self.tworld, constraints, m.proximity_radii(constraints), world.robot, m)
         self.terminal = []   # (grounded Constraint, Drake constraint on q)
         self.path = []
         for c in constraints:
@@ -477,7 +479,7 @@ def plan(world: WorldModel, constraints: Sequence[Constraint], *, options: Plann
     its nominal posture.
     """
     options = options or PlannerOptions()
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     cs = list(dict.fromkeys(constraints))
     check_children(world, cs)
     unknown = [c for c in cs if c.relation not in rel.ENCODED_RELATIONS]
@@ -494,6 +496,7 @@ def plan(world: WorldModel, constraints: Sequence[Constraint], *, options: Plann
     else:
         result = _plan_stage(world, cs, options, q_start, v_start)
     result.solve_s = time.perf_counter() - t0
+    result.solve_cpu_s = time.process_time() - c0
     result.constraints = tuple(cs)
     return result
 
@@ -505,9 +508,10 @@ def _no_admissible_state(conflicts: list[Conflict], cs) -> PlanResult:
 
 
 def _plan_stage(world, cs, options, q_start, v_start, *, stage: int | None = None,
-                conflicts_checked: bool = False) -> PlanResult:
-    """One goal (a single-stage set, or stage `stage` of a staged one from where it begins)."""
-    t0 = time.perf_counter()
+                conflicts_checked: bool = False, goal_hint: tuple[float, float, float] | None = None) -> PlanResult:
+    """One goal (a single-stage set, or stage `stage` of a staged one from where it begins;
+    `goal_hint`: the look-ahead's base goal for it, tried first)."""
+    t0, c0 = time.perf_counter(), time.process_time()
     moving = prediction.moving_names(world)
     T_guess = _duration_guess(world, cs)
     tworld = prediction.predict_world(world, T_guess + options.settle_s) if moving else world
@@ -518,7 +522,7 @@ def _plan_stage(world, cs, options, q_start, v_start, *, stage: int | None = Non
         return _no_admissible_state(conflicts, cs)
     budget = _Budget(options)
     if not moving:
-        result = _plan_at(world, cs, 0.0, options, q_start, v_start, budget=budget)
+        result = _plan_at(world, cs, 0.0, options, q_start, v_start, budget=budget, goal_hint=goal_hint)
     else:
         result = _plan_moving(world, cs, T_guess, options, q_start, v_start, budget)
         if not result.success:
@@ -526,6 +530,7 @@ def _plan_stage(world, cs, options, q_start, v_start, *, stage: int | None = Non
             if blocker:
                 result.message = f"{result.message}; {blocker}"
     result.solve_s = time.perf_counter() - t0
+    result.solve_cpu_s = time.process_time() - c0
     result.constraints = tuple(cs)
     return result
 
@@ -578,12 +583,13 @@ def _plan_staged(world, cs, options, q_start, v_start) -> PlanResult:
         conflicts = []
     if conflicts:
         return _no_admissible_state(conflicts, cs)
+    hints = _lookahead_goals(world, cs, options) if options.lookahead and not moving else [None] * K
     t, q, v, wk = 0.0, q_start, v_start, world
     pieces, ends, stages, check = [], [], [], {}
     for k in range(1, K + 1):
         last = k == K
         opts = options if last else replace(options, settle_s=options.stage_dwell_s)
-        r = _plan_stage(wk, stage_constraints(cs, k), opts, q, v, stage=k)
+        r = _plan_stage(wk, stage_constraints(cs, k), opts, q, v, stage=k, goal_hint=hints[k - 1])
         stages.append(r)
         if not r.success:
             return PlanResult(False, f"stage {k} of {K}: {r.message}", conflicts=r.conflicts,
@@ -606,6 +612,121 @@ def _plan_staged(world, cs, options, q_start, v_start) -> PlanResult:
     return PlanResult(True, "ok", traj, ts, qs, last.joint_names, float(t), check=check, stage_ends=ends,
                       stages=stages, end_pose=last.end_pose, end_gripper=last.end_gripper,
                       predicted_at_s=last.predicted_at_s, holds_at_start=all(r.holds_at_start for r in stages))
+
+
+def _cells_at_radii(world, cs, radii: dict, base_cs=None) -> np.ndarray:
+    """Mask over the conflict checker's grid (`conflicts._grid`): where the base relations of `cs`
+    (or `base_cs`) hold with proximity at the planning radii `radii` (`conflicts._grid_feasible`,
+    its slack taken back so the radii themselves are met)."""
+    from drake_dcg.planning.conflicts import GRID_STEP_M, _BASE_RELATIONS, _grid_feasible
+
+    base = [c for c in cs if c.parent == "base" and c.relation in _BASE_RELATIONS] if base_cs is None else base_cs
+    tight = []
+    for c in base:
+        if c.relation == "proximity":
+            r = radii[c] - GRID_STEP_M if c.expression == "active" else radii[c] + GRID_STEP_M
+            c = replace(c, distance=round(min(max(r, 0.05), 20.0), 3))
+        tight.append(c)
+    return _grid_feasible(world, tight, cs)[0]
+
+
+def _fit_radii(world, cs, radii: dict, robot: str, margins: rel.Margins) -> dict:
+    """Planning radii for a narrow goal region: when no grid cell the base may occupy meets the base
+    relations at their planning radii but some cell meets them at SPEC's own bounds, the insets
+    shrink (halving, down to none) until one does; otherwise the radii stay as they are."""
+    from drake_dcg.planning import gridpath
+    from drake_dcg.planning.conflicts import _BASE_RELATIONS
+
+    base = [c for c in cs if c.parent == "base" and c.relation in _BASE_RELATIONS]
+    if not any(c.relation == "proximity" for c in base):
+        return radii
+    free = gridpath.free_cells(world, 0.5 * math.hypot(*ROBOT_FOOTPRINTS.get(robot, (0.62, 0.62)))
+                               + margins.collision_m)
+    if (_cells_at_radii(world, cs, radii, base) & free).any():
+        return radii
+    spec = {c: c.bound for c in radii}
+    if not (_cells_at_radii(world, cs, spec, base) & free).any():
+        return radii  # the region is empty at SPEC's bounds too: nothing to fit
+    for f in (0.5, 0.25, 0.125, 0.0):
+        fitted = {c: c.bound + f * (r - c.bound) for c, r in radii.items()}
+        if (_cells_at_radii(world, cs, fitted, base) & free).any():
+            _debug(f"narrow goal region: planning insets at {f:g} of their default")
+            return fitted
+    return radii
+
+
+def _stage_goal_cells(world, cs_k, options, grid) -> np.ndarray:
+    """Cells of the free grid where stage k may end: its base relations (terminal and path, the
+    end being on the path) at their planning radii (`_cells_at_radii`). A stage with no base
+    relation but a gripper one to X ends near X (the base within its default near radius)."""
+    from drake_dcg.planning.conflicts import _BASE_RELATIONS
+
+    radii = options.margins.proximity_radii(cs_k)
+    base = [c for c in cs_k if c.parent == "base" and c.relation in _BASE_RELATIONS]
+    if not base:
+        base = [Constraint("proximity", "base", c.child) for c in cs_k if c.parent == "gripper"
+                and c.expression == "active" and c.relation in ("proximity", "contact")]
+        radii.update(options.margins.proximity_radii(base))
+    radii = _fit_radii(world, cs_k, radii, world.robot, options.margins) if base else radii
+    ok = _cells_at_radii(world, cs_k, radii, base) if base else np.ones(grid.n, dtype=bool)
+    return ok & grid.free
+
+
+def _lookahead_goals(world, cs, options) -> list:
+    """Every stage's base goal (x, y, yaw) chosen with the whole path in view: the cells of each
+    stage's admissible set (`_stage_goal_cells`) that make the shortest collision-free base path
+    from the start through one cell per stage, in order, on the 5 cm grid (a dynamic programme,
+    one multi-source Dijkstra per stage, `gridpath`). Stages whose set the grid cannot reach get
+    None (they are planned as before, from where the previous stage ends)."""
+    from drake_dcg.planning import gridpath
+
+    K = stages_of(cs)
+    radius = 0.5 * math.hypot(*ROBOT_FOOTPRINTS.get(world.robot, (0.62, 0.62))) + options.margins.collision_m
+    grid = gridpath.FreeGrid(world, radius)
+    cells = [_stage_goal_cells(world, stage_constraints(cs, k), options, grid) for k in range(1, K + 1)]
+    if not all(c.any() for c in cells):
+        return [None] * K
+    # Backward: to_go[k] = shortest length from a cell through stage k+1's goal onward to the last's.
+    to_go = np.zeros(grid.n)
+    preds = [None] * K
+    for k in range(K - 1, -1, -1):
+        src = np.flatnonzero(cells[k])
+        d, preds[k] = grid.distances_from(src, to_go[src], predecessors=True)
+        to_go = d
+    start, _ = grid.snap(world.robot_pose[:2])
+    if not np.isfinite(to_go[start]):
+        return [None] * K
+    chosen, at = [], start
+    for k in range(K):
+        at = gridpath.source_of(preds[k], at)
+        chosen.append(at)
+    goals = []
+    prev = np.array(world.robot_pose[:2], float)
+    for k, cell in enumerate(chosen, 1):
+        p = grid.P[cell]
+        goals.append((float(p[0]), float(p[1]), _goal_yaw(world, stage_constraints(cs, k), p, prev)))
+        prev = p
+    _debug(f"look-ahead goals {[(round(g[0], 2), round(g[1], 2)) for g in goals]}, "
+           f"grid path {to_go[start]:.2f} m")
+    return goals
+
+
+def _goal_yaw(world, cs_k, p, prev) -> float:
+    """A yaw for a look-ahead goal: toward the faced objects (away, inverted), else toward the
+    stage's target objects, else along the way from the previous goal."""
+    def bearing(name):
+        c = world.object(name).center
+        return math.atan2(c[1] - p[1], c[0] - p[0])
+
+    facing = [bearing(c.child) + (0.0 if c.expression == "active" else math.pi)
+              for c in cs_k if c.relation == "orientation" and c.window == "terminal"]
+    if not facing:
+        facing = [bearing(c.child) for c in cs_k if c.window == "terminal" and c.expression == "active"
+                  and c.relation in ("proximity", "contact")]
+    if facing:
+        return float(np.angle(np.mean([np.exp(1j * b) for b in facing])))
+    d = p - prev
+    return float(math.atan2(d[1], d[0])) if np.linalg.norm(d) > 1e-6 else float(world.robot_pose[2])
 
 
 def _shifted(traj, t0: float):
@@ -688,7 +809,9 @@ def _duration_guess(world: WorldModel, cs) -> float:
 
 
 def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None,
-             budget: _Budget | None = None) -> PlanResult:
+             budget: _Budget | None = None, goal_hint: tuple[float, float, float] | None = None) -> PlanResult:
+    """`goal_hint` (x, y, yaw): a base goal chosen with later stages in view (`_lookahead_goals`),
+    tried first with the IK drawn toward it rather than toward where the stage begins."""
     budget = budget or _Budget(options)
     prob = _Problem(world, cs, T_pred, options, q_start)
     if fixed_duration is None and _holds_at_start(prob, v_start):
@@ -697,6 +820,10 @@ def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None,
             return _with_end_state(prob, held)
     failures = []
     seeds = prob.seeds()
+    hinted = None
+    if goal_hint is not None:
+        hinted = prob.bm.q_for(goal_hint[0], goal_hint[1], goal_hint[2], prob.nominal_q())
+        seeds = [hinted] + seeds
     attempts = 0
     spent = None
     for i, seed in enumerate(seeds):
@@ -705,7 +832,7 @@ def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None,
         spent = budget.spent()
         if spent:
             break
-        q_goal, bad = _solve_ik(prob, seed, i, budget)
+        q_goal, bad = _solve_ik(prob, seed, i, budget, toward=seed if seed is hinted else None)
         if q_goal is None:
             failures.append(("ik", bad))
             continue
@@ -715,7 +842,8 @@ def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None,
         detour = _grid_seed(prob, q_goal)
         guesses = [detour, None] if detour is not None else [None]
         for guess in guesses:
-            out = _solve_trajectory(prob, q_goal, i, v_start, fixed_duration, guess_points=guess, budget=budget)
+            out = _solve_trajectory(prob, q_goal, i, v_start, fixed_duration, guess_points=guess, budget=budget,
+                                    pin_end_m=_PIN_END_M if goal_hint is not None else None)
             if isinstance(out, PlanResult):
                 return _with_end_state(prob, out)
             failures.append(out)
@@ -728,7 +856,10 @@ def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None,
     return PlanResult(False, msg, infeasible=names, joint_names=prob.joint_names)
 
 
-def _solve_ik(prob: _Problem, seed: np.ndarray, attempt: int, budget: _Budget | None = None):
+def _solve_ik(prob: _Problem, seed: np.ndarray, attempt: int, budget: _Budget | None = None,
+              toward: np.ndarray | None = None):
+    """A terminal configuration near `seed`, its base drawn toward where the stage begins (or
+    toward `toward`'s base position: a look-ahead goal)."""
     o, plant = prob.options, prob.plant
     ik = InverseKinematics(plant, prob.pc_all, with_joint_limits=True)
     q = ik.q()
@@ -750,6 +881,8 @@ def _solve_ik(prob: _Problem, seed: np.ndarray, attempt: int, budget: _Budget | 
     w[bm.iyaw] = 0.01
     target = qn.copy()
     target[[bm.ix, bm.iy, bm.iyaw]] = prob.q0[[bm.ix, bm.iy, bm.iyaw]]
+    if toward is not None:
+        target[[bm.ix, bm.iy]] = toward[[bm.ix, bm.iy]]
     prog.AddQuadraticErrorCost(np.diag(w), target, q)
     prog.SetInitialGuess(q, seed)
     _t = time.perf_counter()
@@ -764,8 +897,14 @@ def _solve_ik(prob: _Problem, seed: np.ndarray, attempt: int, budget: _Budget | 
     return q_goal, []
 
 
+# A look-ahead stage ends within this of its IK goal's base position: the next stage was chosen
+# to start there (a free end drifts to shorten the turn, e.g. toward objects the plant left out).
+_PIN_END_M = 0.25
+
+
 def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start, fixed_duration,
-                      guess_points: np.ndarray | None = None, budget: _Budget | None = None):
+                      guess_points: np.ndarray | None = None, budget: _Budget | None = None,
+                      pin_end_m: float | None = None):
     o, plant, nq, bm = prob.options, prob.plant, prob.nq, prob.bm
     n = o.num_control_points
     if (np.abs(q_goal - prob.q0).max() < 1e-2 and (v_start is None or np.linalg.norm(v_start) < 1e-3)
@@ -795,6 +934,11 @@ def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start,
         trajopt.AddVelocityConstraintAtNormalizedTime(
             LinearEqualityConstraint(A, np.clip(np.asarray(v_start, float), -vmax, vmax)), 0)
     trajopt.AddPathVelocityConstraint(np.zeros(nq), np.zeros(nq), 1)
+    if pin_end_m is not None:
+        lb, ub = np.full(nq, -np.inf), np.full(nq, np.inf)
+        lb[[bm.ix, bm.iy]] = q_goal[[bm.ix, bm.iy]] - pin_end_m
+        ub[[bm.ix, bm.iy]] = q_goal[[bm.ix, bm.iy]] + pin_end_m
+        trajopt.AddPathPositionConstraint(lb, ub, 1)
     cp, dur = trajopt.control_points(), trajopt.duration()
     xvars = np.concatenate([cp[bm.ix, :], cp[bm.iy, :], [dur]])
     basis = trajopt.basis()
