@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 import statistics
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -80,21 +81,27 @@ def lower_bound_grid(world):
     return gridpath.FreeGrid(world, 0.5 * min(ROBOT_FOOTPRINTS[world.robot]) + CONTACT_M)
 
 
-def grid_admissible(world, cs) -> bool:
-    """Whether every stage's admissible set is non-empty on the grid: base relations at SPEC's
-    bounds (`planner._cells_at_radii`), on cells where the base clears every object."""
+def admissible_cells(world, cs) -> list:
+    """Each stage's admissible set on the grid: its base relations at SPEC's bounds
+    (`planner._cells_at_radii`, a gripper-only stage: the base near its object), on cells where
+    the base clears every object (the lower bound's grid)."""
     from drake_dcg.planning import gridpath
     from drake_dcg.planning.planner import _cells_at_radii
     from drake_dcg.scene.schema import ROBOT_FOOTPRINTS
     from drake_dcg.symbols import CONTACT_M, stage_constraints, stages_of
 
     free = gridpath.free_cells(world, 0.5 * min(ROBOT_FOOTPRINTS[world.robot]) + CONTACT_M)
+    out = []
     for k in range(1, max(stages_of(cs), 1) + 1):
         here = stage_constraints(cs, k) if stages_of(cs) >= 2 else list(cs)
-        spec = {c: c.bound for c in here if c.relation == "proximity"}
-        if not (_cells_at_radii(world, here, spec) & free).any():
-            return False
-    return True
+        base = [c for c in here if c.parent == "base" and c.relation in ("proximity", "half_plane_x",
+                                                                         "half_plane_y", "orientation")]
+        if not base:
+            base = [C("proximity", "base", c.child) for c in here if c.parent == "gripper"
+                    and c.expression == "active" and c.relation in ("proximity", "contact")]
+        spec = {c: c.bound for c in base if c.relation == "proximity"}
+        out.append((_cells_at_radii(world, here, spec, base) if base else np.ones(len(free), bool)) & free)
+    return out
 
 
 def base_path_length(result) -> float:
@@ -115,21 +122,38 @@ def measure(pid, scene, cs, options=None) -> dict:
     from drake_dcg.planning.planner import PlannerOptions, plan
     from drake_dcg.world import WorldModel
 
+    from drake_dcg.planning import gridpath
+
     world = WorldModel.from_scene(scene)
     options = options or PlannerOptions()
+    cells = admissible_cells(world, cs)
+    grid = lower_bound_grid(world)
     cpu, wall = time.process_time(), time.perf_counter()
     r = plan(world, cs, options=options)
     cpu, wall = time.process_time() - cpu, time.perf_counter() - wall
     row = {"id": pid, "stages": max(len(r.stages), 1), "planned": bool(r.success),
-           "grid_admissible": grid_admissible(world, cs), "solve_cpu_s": cpu, "solve_wall_s": wall,
+           "grid_admissible": all(c.any() for c in cells), "solve_cpu_s": cpu, "solve_wall_s": wall,
            "message": "" if r.success else r.message[:160]}
     row["stage_cpu_s"] = [s.solve_cpu_s for s in r.stages] if r.stages else [r.solve_cpu_s]
     if r.success:
         path = base_path_length(r)
-        bound = lower_bound_grid(world).shortest_through(stage_goals(world, r))
-        row.update(path_m=path, bound_m=bound,
-                   ratio=(path / bound) if bound > 0.05 else (1.0 if path < 0.05 else math.inf))
+        bound = grid.shortest_through(stage_goals(world, r))
+        _, best_cells = gridpath.through_sets(grid, world.robot_pose[:2], cells)
+        best = grid.shortest_through([tuple(world.robot_pose[:2])] + [tuple(grid.P[k]) for k in best_cells])
+        row.update(path_m=path, bound_m=bound, ratio=_ratio(path, bound),
+                   best_goals_bound_m=best, ratio_best_goals=_ratio(path, best))
     return row
+
+
+def _median(xs):
+    return statistics.median(xs) if xs else None
+
+
+def _ratio(path: float, bound: float) -> float:
+    """path / bound; a motion that (nearly) stays put against a bound of (nearly) zero counts 1."""
+    if bound > 0.05:
+        return path / bound
+    return 1.0 if path < 0.05 else math.inf
 
 
 def sweep(random: int = 0, compare: bool = False, lookahead: bool = True, verbose: bool = True) -> dict:
@@ -142,10 +166,11 @@ def sweep(random: int = 0, compare: bool = False, lookahead: bool = True, verbos
         if compare and row["stages"] >= 2:
             greedy.append(measure(pid, scene, cs, PlannerOptions(lookahead=False)))
         if verbose:
-            g = f"  greedy {greedy[-1].get('path_m', float('nan')):5.2f} m" if compare and row["stages"] >= 2 else ""
+            g = (f"  greedy {greedy[-1].get('path_m', float('nan')):5.2f} m "
+                 f"(best goals {greedy[-1].get('ratio_best_goals', float('nan')):4.2f})") if compare and row["stages"] >= 2 else ""
             print(f"{pid:18s} {'planned' if row['planned'] else 'FAILED '} stages {row['stages']}  "
                   f"path {row.get('path_m', float('nan')):5.2f} m  bound {row.get('bound_m', float('nan')):5.2f} m  "
-                  f"ratio {row.get('ratio', float('nan')):4.2f}  cpu {row['solve_cpu_s']:5.2f} s  "
+                  f"ratio {row.get('ratio', float('nan')):4.2f} (best goals {row.get('ratio_best_goals', float('nan')):4.2f})  cpu {row['solve_cpu_s']:5.2f} s  "
                   f"wall {row['solve_wall_s']:5.2f} s{g}  {row['message'][:70]}", flush=True)
     return summarize(rows, greedy)
 
@@ -161,12 +186,17 @@ def summarize(rows, greedy=()) -> dict:
            "median_ratio": statistics.median(ratios), "worst_ratio": max(ratios),
            "staged_median_ratio": statistics.median(staged) if staged else None,
            "staged_worst_ratio": max(staged) if staged else None,
+           "staged_median_ratio_best_goals": _median([r["ratio_best_goals"] for r in rows if r["planned"] and r["stages"] >= 2]),
+           "staged_worst_ratio_best_goals": max([r["ratio_best_goals"] for r in rows if r["planned"] and r["stages"] >= 2],
+                                                default=None),
            "stage_median_cpu_s": statistics.median(stage_s), "stage_worst_cpu_s": max(stage_s),
            "kitchen_path_m": kitchen.get("path_m"), "kitchen_solve_cpu_s": kitchen["solve_cpu_s"],
            "kitchen_solve_wall_s": kitchen["solve_wall_s"], "targets": TARGETS}
     if greedy:
         g = [r["ratio"] for r in greedy if r["planned"]]
         out["greedy"] = {"n": len(greedy), "planned": sum(r["planned"] for r in greedy),
+                         "median_ratio_best_goals": _median([r["ratio_best_goals"] for r in greedy if r["planned"]]),
+                         "worst_ratio_best_goals": max([r["ratio_best_goals"] for r in greedy if r["planned"]], default=None),
                          "median_ratio": statistics.median(g) if g else None, "worst_ratio": max(g) if g else None,
                          "stage_median_cpu_s": statistics.median([s for r in greedy for s in r["stage_cpu_s"]]),
                          "kitchen_path_m": next((r.get("path_m") for r in greedy if r["id"] == "kitchen-3-stages"), None),
@@ -182,3 +212,46 @@ def summarize(rows, greedy=()) -> dict:
     out["rows"] = rows
     return out
 
+
+
+def plot_before_after(out, greedy=None, lookahead=None) -> dict:
+    """docs/staged_lookahead.png: the kitchen example planned greedily (before) and with look-ahead
+    (after), from above, each stage's end marked; returns both paths' lengths and solve times."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from drake_dcg.jsonio import atomic_write
+    from drake_dcg.planning.planner import PlannerOptions, plan
+    from drake_dcg.resources import sdf_dir
+    from drake_dcg.scene.schema import load_scene
+    from drake_dcg.viz import draw_run
+    from drake_dcg.world import WorldModel
+
+    scene = load_scene(sdf_dir() / "scenes" / "kitchen.yaml")
+    world = WorldModel.from_scene(scene)
+    cs = with_implicit_constraints(list(KITCHEN_SET), scene.names)
+    results = {"greedy (before)": greedy or plan(world, cs, options=PlannerOptions(lookahead=False)),
+               "look-ahead (after)": lookahead or plan(world, cs)}
+    paths, figures = {}, {}
+    for label, r in results.items():
+        names = list(r.joint_names)
+        cols = [names.index("base_x"), names.index("base_y"), names.index("base_yaw")]
+        length = base_path_length(r)
+        paths[f"{label}: {length:.2f} m"] = {"base": np.asarray(r.q, float)[:, cols].tolist()}
+        figures[label] = {"path_m": length, "solve_cpu_s": r.solve_cpu_s, "motion_s": r.duration_s,
+                          "stage_ends": [tuple(round(float(v), 2) for v in s.end_pose[:2]) for s in r.stages]}
+    fig, ax = plt.subplots(figsize=(6.4, 6.4), dpi=110)
+    implicit = [c for c in cs if c.is_implicit_collision]
+    draw_run(ax, scene, implicit, None, extra_paths=paths,
+             title=f'"{KITCHEN_INSTRUCTION}"\nstage ends: greedy (x), look-ahead (+)')
+    for (label, f), marker in zip(figures.items(), ("x", "+")):
+        e = np.array(f["stage_ends"])
+        ax.plot(e[:, 0], e[:, 1], marker, color="black", ms=10, mew=2)
+    ax.title.set_fontsize(8)
+    try:
+        atomic_write(Path(out), lambda fh: fig.savefig(fh, format="png"))
+    finally:
+        plt.close(fig)
+    return figures

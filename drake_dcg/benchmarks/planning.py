@@ -134,7 +134,13 @@ def main(argv=None) -> int:
     ap.add_argument("--compare", action="store_true", help="with --quality: plan staged problems greedily too")
     ap.add_argument("--lookahead", choices=["on", "off"], default="on",
                     help="with --quality: choose stage goals with later stages in view (on) or greedily (off)")
+    ap.add_argument("--plot", type=Path, default=None, metavar="F",
+                    help="with --quality: also draw the kitchen example greedy and with look-ahead (PNG)")
     args = ap.parse_args(argv)
+    if args.quality and args.plot:
+        from drake_dcg.benchmarks import path_quality
+
+        print(json.dumps({"plot": str(args.plot), **path_quality.plot_before_after(args.plot)}, indent=2))
     if args.quality:
         from drake_dcg.benchmarks import path_quality
 

@@ -121,9 +121,8 @@ class FreeGrid:
 
     def path(self, a, b) -> np.ndarray | None:
         """The shortest grid path from a to b as points (a, free cell centres, b), pulled taut: each
-        point joined to a later one it sees in a straight free line, so the length is
-        not the 8-connected grid's (up to 8 % longer than straight in the open); None: no path.
-        Each point goes on to the last of the following points it sees before one it does not."""
+        point joined to the farthest later one it sees in a straight free line, so the length is
+        not the 8-connected grid's (up to 8 % longer than straight in the open); None: no path."""
         ka, _ = self.snap(a)
         kb, _ = self.snap(b)
         _, pred = dijkstra(self._graph, directed=True, indices=ka, return_predecessors=True)
@@ -135,9 +134,9 @@ class FreeGrid:
         pts = np.vstack([np.asarray(a, float)[:2], self.P[cells[::-1]], np.asarray(b, float)[:2]])
         taut, i = [pts[0]], 0
         while i < len(pts) - 1:
-            j = i + 1
-            while j + 1 < len(pts) and self.sees(pts[i], pts[j + 1]):
-                j += 1
+            j = len(pts) - 1
+            while j > i + 1 and not self.sees(pts[i], pts[j]):
+                j -= 1
             taut.append(pts[j])
             i = j
         return np.array(taut)
@@ -163,6 +162,30 @@ class FreeGrid:
                 return math.inf
             total += float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1)))
         return total
+
+
+def through_sets(grid: FreeGrid, start, sets: Sequence[np.ndarray]) -> tuple[float, list[int]]:
+    """The shortest path from `start` through one cell of each mask of `sets` in order (the cells
+    free), by dynamic programming backward: to_go over the grid is the length from a cell on
+    through the remaining sets, one multi-source Dijkstra per set whose sources start at the
+    next set's to_go. Returns (length, the cell chosen in each set); (inf, []) when none."""
+    K = len(sets)
+    masks = [np.asarray(m, bool) & grid.free for m in sets]
+    if not all(m.any() for m in masks):
+        return math.inf, []
+    to_go = np.zeros(grid.n)
+    preds = [None] * K
+    for k in range(K - 1, -1, -1):
+        src = np.flatnonzero(masks[k])
+        to_go, preds[k] = grid.distances_from(src, to_go[src], predecessors=True)
+    first, snap = grid.snap(start)
+    if not np.isfinite(to_go[first]):
+        return math.inf, []
+    chosen, at = [], first
+    for k in range(K):
+        at = source_of(preds[k], at)
+        chosen.append(at)
+    return float(to_go[first]) + snap, chosen
 
 
 def source_of(pred: np.ndarray, k: int) -> int:

@@ -333,8 +333,9 @@ class _Problem:
         return grid + own if several_facings else own + grid
 
     def _grid_seeds(self, count: int = 3) -> list[np.ndarray]:
-        """Base poses on the 5 cm grid of `conflicts` where the base relations hold, the facing
-        bearings agree best, nearest the start; yaw toward (or away from) the faced objects."""
+        """Base poses on the 5 cm grid of `conflicts` where the base relations hold (at the planning
+        radii where any cell does), the facing bearings agree best, nearest the start; yaw toward
+        (or away from) the faced objects."""
         from drake_dcg.planning.conflicts import _BASE_RELATIONS, _grid_feasible
 
         base_cs = [c for c in self.constraints if c.parent == "base" and c.relation in _BASE_RELATIONS]
@@ -344,6 +345,9 @@ class _Problem:
         ok, xs, ys = _grid_feasible(self.tworld, base_cs, self.constraints)
         if not ok.any():
             return []
+        # Cells meeting the planning radii themselves come first (a narrow region's few cells).
+        tight = ok & _cells_at_radii(self.tworld, self.constraints, self.radii, base_cs)
+        ok = tight if tight.any() else ok
         P = np.stack([xs, ys], axis=-1)[ok]
         bearings = [np.arctan2(self.tworld.object(c.child).center[1] - P[:, 1],
                                self.tworld.object(c.child).center[0] - P[:, 0]) + (0 if c.expression == "active"
@@ -676,30 +680,17 @@ def _lookahead_goals(world, cs, options) -> list:
     """Every stage's base goal (x, y, yaw) chosen with the whole path in view: the cells of each
     stage's admissible set (`_stage_goal_cells`) that make the shortest collision-free base path
     from the start through one cell per stage, in order, on the 5 cm grid (a dynamic programme,
-    one multi-source Dijkstra per stage, `gridpath`). Stages whose set the grid cannot reach get
-    None (they are planned as before, from where the previous stage ends)."""
+    `gridpath.through_sets`). When some stage's set has no reachable cell, every stage gets None
+    (planned as before: each goal nearest where its stage begins)."""
     from drake_dcg.planning import gridpath
 
     K = stages_of(cs)
     radius = 0.5 * math.hypot(*ROBOT_FOOTPRINTS.get(world.robot, (0.62, 0.62))) + options.margins.collision_m
     grid = gridpath.FreeGrid(world, radius)
     cells = [_stage_goal_cells(world, stage_constraints(cs, k), options, grid) for k in range(1, K + 1)]
-    if not all(c.any() for c in cells):
+    length, chosen = gridpath.through_sets(grid, world.robot_pose[:2], cells)
+    if not chosen:
         return [None] * K
-    # Backward: to_go[k] = shortest length from a cell through stage k+1's goal onward to the last's.
-    to_go = np.zeros(grid.n)
-    preds = [None] * K
-    for k in range(K - 1, -1, -1):
-        src = np.flatnonzero(cells[k])
-        d, preds[k] = grid.distances_from(src, to_go[src], predecessors=True)
-        to_go = d
-    start, _ = grid.snap(world.robot_pose[:2])
-    if not np.isfinite(to_go[start]):
-        return [None] * K
-    chosen, at = [], start
-    for k in range(K):
-        at = gridpath.source_of(preds[k], at)
-        chosen.append(at)
     goals = []
     prev = np.array(world.robot_pose[:2], float)
     for k, cell in enumerate(chosen, 1):
@@ -707,7 +698,7 @@ def _lookahead_goals(world, cs, options) -> list:
         goals.append((float(p[0]), float(p[1]), _goal_yaw(world, stage_constraints(cs, k), p, prev)))
         prev = p
     _debug(f"look-ahead goals {[(round(g[0], 2), round(g[1], 2)) for g in goals]}, "
-           f"grid path {to_go[start]:.2f} m")
+           f"grid path {length:.2f} m")
     return goals
 
 
