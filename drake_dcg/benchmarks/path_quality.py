@@ -7,7 +7,10 @@ checker's 5 cm grid, objects grown by the base's inscribed radius plus SPEC's 2 
 lengthen it; `planning.gridpath`), their ratio, and each stage's planning time (CPU seconds of
 this process, so a loaded machine does not inflate them; wall seconds beside). Also whether the
 grid finds every stage's admissible set non-empty (base relations at SPEC's bounds, cells the
-base can stand on): such a problem must plan.
+base can stand on): such a problem must plan; and, beside, the path against the shortest one
+through the best goals the grid finds for the whole path (`gridpath.through_sets` over those
+sets: what choosing each stage's goal costs; SPEC's bounds, so a plan's goals, inside the
+planning margins, cost a few centimetres more per goal).
 
 Problems: the kitchen example of issue 24 ("I need you to go to the red box, then go to the
 table, and finally stop at the sink.", the set `ground` gives), narrow goal regions (near a box
@@ -83,8 +86,8 @@ def lower_bound_grid(world):
 
 def admissible_cells(world, cs) -> list:
     """Each stage's admissible set on the grid: its base relations at SPEC's bounds
-    (`planner._cells_at_radii`, a gripper-only stage: the base near its object), on cells where
-    the base clears every object (the lower bound's grid)."""
+    (`planner._cells_at_radii`), on cells where the base clears every object (the lower bound's
+    grid); None for a stage with no base relation (where its base may stand the grid cannot say)."""
     from drake_dcg.planning import gridpath
     from drake_dcg.planning.planner import _cells_at_radii
     from drake_dcg.scene.schema import ROBOT_FOOTPRINTS
@@ -96,11 +99,8 @@ def admissible_cells(world, cs) -> list:
         here = stage_constraints(cs, k) if stages_of(cs) >= 2 else list(cs)
         base = [c for c in here if c.parent == "base" and c.relation in ("proximity", "half_plane_x",
                                                                          "half_plane_y", "orientation")]
-        if not base:
-            base = [C("proximity", "base", c.child) for c in here if c.parent == "gripper"
-                    and c.expression == "active" and c.relation in ("proximity", "contact")]
         spec = {c: c.bound for c in base if c.relation == "proximity"}
-        out.append((_cells_at_radii(world, here, spec, base) if base else np.ones(len(free), bool)) & free)
+        out.append(_cells_at_radii(world, here, spec, base) & free if base else None)
     return out
 
 
@@ -132,17 +132,22 @@ def measure(pid, scene, cs, options=None) -> dict:
     r = plan(world, cs, options=options)
     cpu, wall = time.process_time() - cpu, time.perf_counter() - wall
     row = {"id": pid, "stages": max(len(r.stages), 1), "planned": bool(r.success),
-           "grid_admissible": all(c.any() for c in cells), "solve_cpu_s": cpu, "solve_wall_s": wall,
+           "grid_admissible": all(c is None or c.any() for c in cells), "solve_cpu_s": cpu, "solve_wall_s": wall,
            "message": "" if r.success else r.message[:160]}
     row["stage_cpu_s"] = [s.solve_cpu_s for s in r.stages] if r.stages else [r.solve_cpu_s]
     if r.success:
         path = base_path_length(r)
         bound = grid.shortest_through(stage_goals(world, r))
-        _, best_cells = gridpath.through_sets(grid, world.robot_pose[:2], cells)
-        best = grid.shortest_through([tuple(world.robot_pose[:2])] + [tuple(grid.P[k]) for k in best_cells])
-        row.update(path_m=path, bound_m=bound, ratio=_ratio(path, bound),
-                   best_goals_bound_m=best, ratio_best_goals=_ratio(path, best))
+        row.update(path_m=path, bound_m=bound, ratio=_ratio(path, bound))
+        if all(c is not None for c in cells):  # the best goals the grid finds, for the whole path
+            _, best_cells = gridpath.through_sets(grid, world.robot_pose[:2], cells)
+            best = grid.shortest_through([tuple(world.robot_pose[:2])] + [tuple(grid.P[k]) for k in best_cells])
+            row.update(best_goals_bound_m=best, ratio_best_goals=_ratio(path, best))
     return row
+
+
+def _best(rows, staged: bool = False) -> list:
+    return [r["ratio_best_goals"] for r in rows if "ratio_best_goals" in r and (r["stages"] >= 2 or not staged)]
 
 
 def _median(xs):
@@ -186,17 +191,16 @@ def summarize(rows, greedy=()) -> dict:
            "median_ratio": statistics.median(ratios), "worst_ratio": max(ratios),
            "staged_median_ratio": statistics.median(staged) if staged else None,
            "staged_worst_ratio": max(staged) if staged else None,
-           "staged_median_ratio_best_goals": _median([r["ratio_best_goals"] for r in rows if r["planned"] and r["stages"] >= 2]),
-           "staged_worst_ratio_best_goals": max([r["ratio_best_goals"] for r in rows if r["planned"] and r["stages"] >= 2],
-                                                default=None),
+           "staged_median_ratio_best_goals": _median(_best(rows, staged=True)),
+           "staged_worst_ratio_best_goals": max(_best(rows, staged=True), default=None),
            "stage_median_cpu_s": statistics.median(stage_s), "stage_worst_cpu_s": max(stage_s),
            "kitchen_path_m": kitchen.get("path_m"), "kitchen_solve_cpu_s": kitchen["solve_cpu_s"],
            "kitchen_solve_wall_s": kitchen["solve_wall_s"], "targets": TARGETS}
     if greedy:
         g = [r["ratio"] for r in greedy if r["planned"]]
         out["greedy"] = {"n": len(greedy), "planned": sum(r["planned"] for r in greedy),
-                         "median_ratio_best_goals": _median([r["ratio_best_goals"] for r in greedy if r["planned"]]),
-                         "worst_ratio_best_goals": max([r["ratio_best_goals"] for r in greedy if r["planned"]], default=None),
+                         "median_ratio_best_goals": _median(_best(greedy)),
+                         "worst_ratio_best_goals": max(_best(greedy), default=None),
                          "median_ratio": statistics.median(g) if g else None, "worst_ratio": max(g) if g else None,
                          "stage_median_cpu_s": statistics.median([s for r in greedy for s in r["stage_cpu_s"]]),
                          "kitchen_path_m": next((r.get("path_m") for r in greedy if r["id"] == "kitchen-3-stages"), None),

@@ -890,7 +890,7 @@ def _solve_ik(prob: _Problem, seed: np.ndarray, attempt: int, budget: _Budget | 
 
 # A look-ahead stage ends within this of its IK goal's base position: the next stage was chosen
 # to start there (a free end drifts to shorten the turn, e.g. toward objects the plant left out).
-_PIN_END_M = 0.25
+_PIN_END_M = 0.1
 
 
 def _solve_trajectory(prob: _Problem, q_goal: np.ndarray, attempt: int, v_start, fixed_duration,
