@@ -171,13 +171,22 @@ def sweep(random: int = 0, compare: bool = False, lookahead: bool = True, verbos
         if compare and row["stages"] >= 2:
             greedy.append(measure(pid, scene, cs, PlannerOptions(lookahead=False)))
         if verbose:
-            g = (f"  greedy {greedy[-1].get('path_m', float('nan')):5.2f} m "
-                 f"(best goals {greedy[-1].get('ratio_best_goals', float('nan')):4.2f})") if compare and row["stages"] >= 2 else ""
+            g = row_line(greedy[-1], greedy=True) if compare and row["stages"] >= 2 else ""
             print(f"{pid:18s} {'planned' if row['planned'] else 'FAILED '} stages {row['stages']}  "
-                  f"path {row.get('path_m', float('nan')):5.2f} m  bound {row.get('bound_m', float('nan')):5.2f} m  "
-                  f"ratio {row.get('ratio', float('nan')):4.2f} (best goals {row.get('ratio_best_goals', float('nan')):4.2f})  cpu {row['solve_cpu_s']:5.2f} s  "
-                  f"wall {row['solve_wall_s']:5.2f} s{g}  {row['message'][:70]}", flush=True)
+                  f"{row_line(row)}  cpu {row['solve_cpu_s']:5.2f} s  wall {row['solve_wall_s']:5.2f} s"
+                  f"{g}  {row['message'][:70]}", flush=True)
     return summarize(rows, greedy)
+
+
+def row_line(row: dict, greedy: bool = False) -> str:
+    """A row's lengths and ratios for the progress lines (nan where it did not plan)."""
+    def v(key):
+        return row.get(key, float("nan"))
+
+    if greedy:
+        return f"  greedy {v('path_m'):5.2f} m (best goals {v('ratio_best_goals'):4.2f})"
+    return (f"path {v('path_m'):5.2f} m  bound {v('bound_m'):5.2f} m  ratio {v('ratio'):4.2f} "
+            f"(best goals {v('ratio_best_goals'):4.2f})")
 
 
 def summarize(rows, greedy=()) -> dict:

@@ -636,8 +636,8 @@ def _cells_at_radii(world, cs, radii: dict, base_cs=None) -> np.ndarray:
 
 def _fit_radii(world, cs, radii: dict, robot: str, margins: rel.Margins) -> dict:
     """Planning radii for a narrow goal region: when no grid cell the base may occupy meets the base
-    relations at their planning radii but some cell meets them at SPEC's own bounds, the insets
-    shrink (halving, down to none) until one does; otherwise the radii stay as they are."""
+    relations at their planning radii but some cell meets them at SPEC's own bounds, the base's
+    insets shrink (halving, down to none) until one does; otherwise the radii stay as they are."""
     from drake_dcg.planning import gridpath
     from drake_dcg.planning.conflicts import _BASE_RELATIONS
 
@@ -652,7 +652,7 @@ def _fit_radii(world, cs, radii: dict, robot: str, margins: rel.Margins) -> dict
     if not (_cells_at_radii(world, cs, spec, base) & free).any():
         return radii  # the region is empty at SPEC's bounds too: nothing to fit
     for f in (0.5, 0.25, 0.125, 0.0):
-        fitted = {c: c.bound + f * (r - c.bound) for c, r in radii.items()}
+        fitted = {c: c.bound + f * (r - c.bound) if c.parent == "base" else r for c, r in radii.items()}
         if (_cells_at_radii(world, cs, fitted, base) & free).any():
             _debug(f"narrow goal region: planning insets at {f:g} of their default")
             return fitted
