@@ -183,7 +183,7 @@ class _Problem:
     """A planning plant for one prediction time with its contexts, indices and encoded relations."""
 
     def __init__(self, world: WorldModel, constraints: list[Constraint], T_pred: float, options: PlannerOptions,
-                 q_start: np.ndarray | None):
+                 q_start: np.ndarray | None, radii: dict | None = None):
         self.world, self.constraints, self.options = world, constraints, options
         m = options.margins
         self.T_pred = T_pred
@@ -229,7 +229,8 @@ class _Problem:
         self.robot_radius = max(0.5 * math.hypot(*ROBOT_FOOTPRINTS.get(world.robot, (0.62, 0.62))), arm_reach)
         relevance.restrict(self)  # large scenes: optimise against the objects that can matter only
         # Encoded relations.
-        self.radii = _fit_radii(self.tworld, constraints, m.proximity_radii(constraints), world.robot, m)
+        self.radii = m.proximity_radii(constraints) if radii is None else radii
+        self.narrow = radii is not None  # radii fitted to a narrow goal region (`_fit_radii`)
         self.terminal = []   # (grounded Constraint, Drake constraint on q)
         self.path = []
         for c in constraints:
@@ -326,15 +327,16 @@ class _Problem:
     def seeds(self) -> list[np.ndarray]:
         """Base poses around the targets of the terminal relations, nearest the start first; with two
         or more facing relations, poses from the grid where the bearings to their objects agree
-        come first ("face the red box and face the green box": stand in line with both)."""
+        come first ("face the red box and face the green box": stand in line with both), and so
+        do they in a narrow goal region (few cells, which poses around the targets miss)."""
         grid = self._grid_seeds()
         several_facings = sum(1 for c in self.constraints if c.relation == "orientation" and c.window == "terminal") >= 2
         own = self._target_seeds()
-        return grid + own if several_facings else own + grid
+        return grid + own if several_facings or self.narrow else own + grid
 
     def _grid_seeds(self, count: int = 3) -> list[np.ndarray]:
-        """Base poses on the 5 cm grid of `conflicts` where the base relations hold (at the planning
-        radii where any cell does), the facing bearings agree best, nearest the start; yaw toward
+        """Base poses on the 5 cm grid of `conflicts` where the base relations hold (in a narrow
+        region: at the fitted radii), the facing bearings agree best, nearest the start; yaw toward
         (or away from) the faced objects."""
         from drake_dcg.planning.conflicts import _BASE_RELATIONS, _grid_feasible
 
@@ -345,9 +347,9 @@ class _Problem:
         ok, xs, ys = _grid_feasible(self.tworld, base_cs, self.constraints)
         if not ok.any():
             return []
-        # Cells meeting the planning radii themselves come first (a narrow region's few cells).
-        tight = ok & _cells_at_radii(self.tworld, self.constraints, self.radii, base_cs)
-        ok = tight if tight.any() else ok
+        if self.narrow:  # a narrow region's few cells that meet the fitted radii themselves
+            tight = ok & _cells_at_radii(self.tworld, self.constraints, self.radii, base_cs)
+            ok = tight if tight.any() else ok
         P = np.stack([xs, ys], axis=-1)[ok]
         bearings = [np.arctan2(self.tworld.object(c.child).center[1] - P[:, 1],
                                self.tworld.object(c.child).center[0] - P[:, 0]) + (0 if c.expression == "active"
@@ -638,22 +640,25 @@ def _fit_radii(world, cs, radii: dict, robot: str, margins: rel.Margins) -> dict
     """Planning radii for a narrow goal region: when no grid cell the base may occupy meets the base
     relations at their planning radii but some cell meets them at SPEC's own bounds, the base's
     insets shrink (halving, down to none) until one does; otherwise the radii stay as they are."""
-    from drake_dcg.planning import gridpath
-    from drake_dcg.planning.conflicts import _BASE_RELATIONS
+    from drake_dcg.planning.conflicts import _BASE_RELATIONS, _grid
 
     base = [c for c in cs if c.parent == "base" and c.relation in _BASE_RELATIONS]
     if not any(c.relation == "proximity" for c in base):
         return radii
-    free = gridpath.free_cells(world, 0.5 * math.hypot(*ROBOT_FOOTPRINTS.get(robot, (0.62, 0.62)))
-                               + margins.collision_m)
-    if (_cells_at_radii(world, cs, radii, base) & free).any():
+    P = _grid(world)
+    grown = 0.5 * math.hypot(*ROBOT_FOOTPRINTS.get(robot, (0.62, 0.62))) + margins.collision_m
+
+    def standable(r: dict) -> bool:  # some cell meets the relations at r and the base fits there
+        ok = _cells_at_radii(world, cs, r, base)
+        return ok.any() and not spatial.points_near_footprints(P[ok], world.objects, grown).all()
+
+    if standable(radii):
         return radii
-    spec = {c: c.bound for c in radii}
-    if not (_cells_at_radii(world, cs, spec, base) & free).any():
+    if not standable({c: c.bound for c in radii}):
         return radii  # the region is empty at SPEC's bounds too: nothing to fit
     for f in (0.5, 0.25, 0.125, 0.0):
         fitted = {c: c.bound + f * (r - c.bound) if c.parent == "base" else r for c, r in radii.items()}
-        if (_cells_at_radii(world, cs, fitted, base) & free).any():
+        if standable(fitted):
             _debug(f"narrow goal region: planning insets at {f:g} of their default")
             return fitted
     return radii
@@ -800,11 +805,14 @@ def _duration_guess(world: WorldModel, cs) -> float:
 
 
 def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None,
-             budget: _Budget | None = None, goal_hint: tuple[float, float, float] | None = None) -> PlanResult:
+             budget: _Budget | None = None, goal_hint: tuple[float, float, float] | None = None,
+             radii: dict | None = None) -> PlanResult:
     """`goal_hint` (x, y, yaw): a base goal chosen with later stages in view (`_lookahead_goals`),
-    tried first with the IK drawn toward it rather than toward where the stage begins."""
+    tried first with the IK drawn toward it rather than toward where the stage begins. When no
+    seed reaches a terminal configuration, a narrow goal region is tried again with planning
+    radii fitted to it (`_fit_radii`; `radii`: those of such a second try)."""
     budget = budget or _Budget(options)
-    prob = _Problem(world, cs, T_pred, options, q_start)
+    prob = _Problem(world, cs, T_pred, options, q_start, radii=radii)
     if fixed_duration is None and _holds_at_start(prob, v_start):
         held = _hold_still(prob, options.num_control_points)
         if isinstance(held, PlanResult):
@@ -841,6 +849,10 @@ def _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration=None,
     stage, names = failures[-1] if failures else ("ik", [])
     names = list(dict.fromkeys(_readable(n) for n in names))
     what = "no terminal configuration" if all(f[0] == "ik" for f in failures) else f"trajectory failed ({stage})"
+    if what == "no terminal configuration" and radii is None and not spent:
+        fitted = _fit_radii(prob.tworld, prob.constraints, prob.radii, world.robot, options.margins)
+        if fitted != prob.radii:
+            return _plan_at(world, cs, T_pred, options, q_start, v_start, fixed_duration, budget, goal_hint, fitted)
     msg = f"{what}; constraints not met: " + ("; ".join(names) if names else "solver gave up")
     if spent:
         msg = f"{msg}; {spent}"
