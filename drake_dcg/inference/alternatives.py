@@ -222,24 +222,31 @@ def _ground_structured(model, instruction, world, parses, parse_ms, lex, classes
 def _alternative_sets(st: Structure, grounder: _Grounder) -> list[tuple[float, list[tuple[Constraint, float]], list]]:
     """(score, constraints with probabilities, stage groundings) of each distinct alternative,
     most probable first."""
-    plans = []  # (choice, slots): slots are (stage, NP key, candidates)
+    plans = []  # (choice, slots, stages of each slot): a slot is (NP key, candidates)
     total = 0
     for choice in st.choices:
-        slots = []
+        # one slot per noun phrase as said: a later stage's pronoun carries its antecedent's
+        # phrase (same key), so both stages take the object chosen for it ("a box, then face it")
+        slots: dict[tuple, tuple[str, ...]] = {}
+        where: dict[tuple, list[int]] = {}
         for k, tree in enumerate(choice):
             for np_ in _expanded_nps(tree, st, grounder.lex, grounder.classes):
-                slots.append((k, key(np_), grounder.candidates(np_, st.exceptions.get(key(np_), ()))))
-        plans.append((choice, slots))
-        total += math.prod(len(s[2]) for s in slots)
+                np_key = key(np_)
+                if np_key not in slots:
+                    slots[np_key] = grounder.candidates(np_, st.exceptions.get(np_key, ()))
+                where.setdefault(np_key, []).append(k)
+        plans.append((choice, slots, where))
+        total += math.prod(len(c) for c in slots.values())
     if total > MAX_RAW_CHOICES:
         raise TooManyAlternativesError(total)
     out = []
     seen: set[frozenset] = set()
-    for choice, slots in plans:
-        for combo in itertools.product(*(s[2] for s in slots)):
+    for choice, slots, where in plans:
+        for combo in itertools.product(*slots.values()):
             referents: list[dict] = [{} for _ in choice]
-            for (k, np_key, _), name in zip(slots, combo):
-                referents[k][np_key] = name
+            for np_key, name in zip(slots, combo):
+                for k in where[np_key]:
+                    referents[k][np_key] = name
             stage_groundings = [grounder.stage(tree, referents[k]) for k, tree in enumerate(choice)]
             constraints = _staged_set(stage_groundings, grounder.world)
             c_set = canonical(c for c, _ in constraints)

@@ -103,7 +103,13 @@ class Structure:
 
 
 def _text(p: Phrase) -> str:
-    return " ".join(t.word for t in p.leaves())
+    """The phrase's words in the order its tree holds them: a stage whose pronoun became its
+    antecedent reads "touch the red box", not the antecedent's place in the sentence first."""
+    return " ".join(_written(p))
+
+
+def _written(p: Phrase) -> list[str]:
+    return [w for x in items(p) for w in ([x.word] if isinstance(x, Token) else _written(x))]
 
 
 def key(p: Phrase) -> PhraseKey:
@@ -256,12 +262,39 @@ def _substitute(p: Phrase, old: Phrase, new: Phrase) -> Phrase:
     return Phrase(p.label, p.tokens, tuple(_substitute(c, old, new) for c in p.children), p.order)
 
 
-def _last_named(nps: list[Phrase]) -> Phrase | None:
-    """The object phrase named last: the NP ending last, the outermost of those (SPEC 8.4)."""
-    if not nps:
+def _last_named(nps: list[Phrase], words: _Words, pronoun: str = "it") -> Phrase | None:
+    """The object phrase a pronoun after `nps` stands for (SPEC 8.4), as features.py resolves one
+    inside a stage: "them" the last conjoined or plural NP; "it" / "that" the object named last,
+    so of "the red box and the crate" the crate (a conjunction is not one object). The NP ending
+    last, the outermost of those. An "or" or "except" phrase is one object: its alternatives
+    choose which, and the pronoun follows that choice (`_alternatives`)."""
+    if pronoun == "them":
+        fits = [n for n in nps if _joined(n, words) or _plural(n)]
+    else:
+        fits = [n for n in nps if not _joined(n, words) and not _plural(n)]
+    if not fits:
         return None
-    end = max(n.span[1] for n in nps)
-    return next(n for n in nps if n.span[1] == end)
+    end = max(n.span[1] for n in fits)
+    return next(n for n in fits if n.span[1] == end)
+
+
+def _joined(np_: Phrase, words: _Words) -> bool:
+    """An NP of NPs joined by "and" (not "or", not "either", not an exception)."""
+    return (any(c.label == "NP" for c in np_.children) and not words.exception_at(np_.tokens)
+            and any(t.tag == "CC" and t.word not in words.ors and t.word not in words.either
+                    for t in np_.tokens))
+
+
+def _plural(np_: Phrase) -> bool:
+    """An NP whose head noun is plural ("the chairs", "the chairs near the table")."""
+    p = np_
+    while True:
+        if p.tokens:
+            return any(t.tag == "NNS" for t in p.tokens)
+        heads = [c for c in p.children if c.label == "NP"]
+        if not heads:
+            return False
+        p = heads[0]
 
 
 def resolve_stage_pronouns(stages: list[Phrase], intro: list[Phrase], words: _Words) -> list[Phrase]:
@@ -274,7 +307,7 @@ def resolve_stage_pronouns(stages: list[Phrase], intro: list[Phrase], words: _Wo
         own = _named_nps(vp, words)
         for pron in [x for x in walk_pre(vp) if _pronoun_np(x, words)]:
             before = [n for n in own if n.span[1] <= pron.span[0]]
-            antecedent = _last_named(earlier)
+            antecedent = _last_named(earlier, words, pron.tokens[0].word)
             if not before and antecedent is not None:
                 vp = _substitute(vp, pron, antecedent)
         out.append(vp)
@@ -292,7 +325,7 @@ def _pronouns_kept(alt: Phrase, whole: Phrase, words: _Words) -> Phrase:
     for pron in [x for x in walk_pre(alt) if _pronoun_np(x, words)]:
         if any(n.span[1] <= pron.span[0] for n in own):
             continue
-        antecedent = _last_named([n for n in named if n.span[1] <= pron.span[0]])
+        antecedent = _last_named([n for n in named if n.span[1] <= pron.span[0]], words, pron.tokens[0].word)
         if antecedent is not None:
             alt = _substitute(alt, pron, antecedent)
     return alt
@@ -459,17 +492,41 @@ def _count(p: Phrase, words: _Words) -> int:
     return math.prod(_count(c, words) for c in p.children)
 
 
-def _alternatives(p: Phrase, words: _Words, exceptions: dict) -> list[Phrase]:
+Picks = tuple[tuple[PhraseKey, int], ...]  # which variant each "or" phrase took, by the phrase
+
+
+def _alternatives(p: Phrase, words: _Words, exceptions: dict) -> list[tuple[Phrase, Picks]]:
+    """p's alternatives, each with the variant it took at every "or" phrase it passed. A phrase
+    said once and met again (a pronoun's antecedent copied into a later stage) has the same key,
+    so `_consistent` keeps only the combinations that choose it the same way each time."""
     split = _split_here(p, words)
     if split is not None:
         variants, excluded = split
         if excluded:
             exceptions[key(variants[0])] = excluded
-        return [a for v in variants for a in _alternatives(v, words, exceptions)]
+            return _alternatives(variants[0], words, exceptions)
+        return [(a, picks + ((key(p), i),)) for i, v in enumerate(variants)
+                for a, picks in _alternatives(v, words, exceptions)]
     if not p.children:
-        return [p]
-    combos = itertools.product(*(_alternatives(c, words, exceptions) for c in p.children))
-    return [p if combo == p.children else replace(p, children=combo) for combo in combos]
+        return [(p, ())]
+    out = []
+    for combo in itertools.product(*(_alternatives(c, words, exceptions) for c in p.children)):
+        picks = _consistent([pk for _, pk in combo])
+        if picks is None:
+            continue
+        kids = tuple(a for a, _ in combo)
+        out.append((p if kids == p.children else replace(p, children=kids), picks))
+    return out
+
+
+def _consistent(all_picks: list[Picks]) -> Picks | None:
+    """The union of several alternatives' picks, None when one "or" phrase is chosen two ways."""
+    merged: dict[PhraseKey, int] = {}
+    for picks in all_picks:
+        for k, i in picks:
+            if merged.setdefault(k, i) != i:
+                return None
+    return tuple(merged.items())
 
 
 def analyse_structure(tree: Phrase, lex: Lexicon, max_stages: int) -> Structure:
@@ -493,9 +550,12 @@ def analyse_structure(tree: Phrase, lex: Lexicon, max_stages: int) -> Structure:
     if n > MAX_RAW_CHOICES:
         raise TooManyAlternativesError(n, "alternatives in its words alone")
     exceptions: dict[PhraseKey, tuple[Phrase, ...]] = {}
-    per_stage = [[_pronouns_kept(alt, vp, words) for alt in _alternatives(vp, words, exceptions)]
+    per_stage = [[(_pronouns_kept(alt, vp, words), picks) for alt, picks in _alternatives(vp, words, exceptions)]
                  for vp in stages]
-    choices = tuple(tuple(Phrase("S", (), (vp,)) for vp in combo) for combo in itertools.product(*per_stage))
+    # a stage's pronoun copied its antecedent from an earlier stage: only the combinations where
+    # both take the same "or" variant are readings ("the red box or the crate, then touch it")
+    choices = tuple(tuple(Phrase("S", (), (vp,)) for vp, _ in combo) for combo in itertools.product(*per_stage)
+                    if _consistent([picks for _, picks in combo]) is not None)
     if len(stages) == 1 and len(choices) == 1 and not exceptions and stages[0] == tree.children[0] \
             and len(tree.children) == 1 and not tree.tokens:
         choices = ((tree,),)

@@ -1,0 +1,130 @@
+"""Issue 23's silent wrong answers (exit 0 with another meaning), each pinned by a test that
+failed before its fix, and property tests over the grammar for the families they came from."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from drake_dcg.cli import main
+from drake_dcg.inference import load_model
+from drake_dcg.inference.alternatives import ground_instruction
+from drake_dcg.resources import default_model_dir, default_scene_path
+from drake_dcg.scene.schema import load_scene
+from drake_dcg.world import WorldModel
+
+DATA = Path(__file__).parent / "data"
+TWO_BOXES = DATA / "scenes" / "two_boxes.yaml"
+THREE_BOXES = DATA / "scenes" / "three_boxes.yaml"
+PROPERTY = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+
+
+@pytest.fixture(scope="module")
+def model():
+    return load_model(default_model_dir())
+
+
+def world(path: Path) -> WorldModel:
+    return WorldModel.from_scene(load_scene(path))
+
+
+def alternative_sets(g) -> list[list]:
+    """Every alternative constraint set of a grounding (one set when there is no choice)."""
+    sets = g.alternatives or (g.constraints,)
+    return [[c for c, _ in s] for s in sets]
+
+
+def targets(constraints, stage: int, relation: str) -> set[str]:
+    return {c.child for c in constraints if c.stage == stage and c.relation == relation}
+
+
+# --------------------------------------------------------------------------- items 1, 2: pronouns after "then"
+
+
+@pytest.mark.parametrize("text, scene, pairs", [
+    ("go to a box, then face it", TWO_BOXES, {("red_box", "red_box"), ("blue_box", "blue_box")}),
+    ("go to any box except the red one, then face it", TWO_BOXES, {("blue_box", "blue_box")}),
+    ("go to any box except the red one, then face it", THREE_BOXES,
+     {("blue_box", "blue_box"), ("green_box", "green_box")}),
+    ("go to the red box or the blue crate, then face it", default_scene_path(),
+     {("red_box", "red_box"), ("blue_crate", "blue_crate")}),
+])
+def test_a_pronoun_after_then_follows_its_antecedents_alternative(model, text, scene, pairs):
+    g = ground_instruction(model, text, world(scene))
+    got = set()
+    for cs in alternative_sets(g):
+        (near,), (faced,) = targets(cs, 1, "proximity"), targets(cs, 2, "orientation")
+        got.add((near, faced))
+    assert got == pairs
+
+
+def test_the_structure_prints_the_pronoun_stage_as_said(capsys):
+    assert main(["parse", "go to the red box or the blue crate, then touch it"]) == 0
+    out = capsys.readouterr().out
+    assert "touch the red box" in out and "touch the blue crate" in out
+    assert "the red box touch" not in out and "stage 2: touch the blue crate" in out
+
+
+def test_it_after_a_joined_noun_phrase_and_then_is_the_object_named_last(model):
+    g = ground_instruction(model, "go to the red box and the blue crate, then touch it",
+                           world(default_scene_path()))
+    (cs,) = alternative_sets(g)
+    assert targets(cs, 2, "contact") == {"blue_crate"}
+    assert targets(cs, 1, "proximity") == {"red_box", "blue_crate"}
+    # the red box is not touched, so its implicit avoidance stays
+    assert any(c.is_implicit_collision and c.child == "red_box" for c in cs)
+
+
+def test_them_after_a_joined_noun_phrase_is_both(model):
+    g = ground_instruction(model, "go to the red box and the blue crate, then touch them",
+                           world(default_scene_path()))
+    (cs,) = alternative_sets(g)
+    assert targets(cs, 2, "contact") == {"red_box", "blue_crate"}
+
+
+GO = ["go to", "move near", "drive to", "head to", "navigate to", "get close to"]
+THEN = [", then", ", and then", " and then", ". then", ", after that"]
+LATER = [("face", "orientation"), ("touch", "contact")]
+# (noun phrase with alternatives, the boxes each alternative names)
+CHOICES = [
+    ("a box", {"red_box", "blue_box", "green_box"}),
+    ("any box", {"red_box", "blue_box", "green_box"}),
+    ("the red box or the blue box", {"red_box", "blue_box"}),
+    ("the green box or the red box", {"green_box", "red_box"}),
+    ("either the blue box or the green box", {"blue_box", "green_box"}),
+    ("the red or the green box", {"red_box", "green_box"}),
+    ("any box except the red one", {"blue_box", "green_box"}),
+    ("a box other than the blue one", {"red_box", "green_box"}),
+    ("any box but the green box", {"red_box", "blue_box"}),
+]
+
+
+@PROPERTY
+@given(go=st.sampled_from(GO), np_=st.sampled_from(CHOICES), then=st.sampled_from(THEN),
+       later=st.sampled_from(LATER), pronoun=st.sampled_from(["it", "that"]))
+def test_property_every_alternative_binds_the_pronoun_to_its_own_antecedent(model, go, np_, then, later, pronoun):
+    phrase, boxes = np_
+    verb, relation = later
+    text = f"{go} {phrase}{then} {verb} {pronoun}"
+    g = ground_instruction(model, text, world(THREE_BOXES))
+    pairs = set()
+    for cs in alternative_sets(g):
+        near, later_target = targets(cs, 1, "proximity"), targets(cs, 2, relation)
+        assert len(near) == 1 and near == later_target, (text, cs)
+        pairs |= near
+    assert pairs == boxes, text
+
+
+@PROPERTY
+@given(go=st.sampled_from(GO), first=st.sampled_from(["red", "blue", "green"]),
+       second=st.sampled_from(["red", "blue", "green"]), then=st.sampled_from(THEN), later=st.sampled_from(LATER))
+def test_property_it_after_a_joined_noun_phrase_is_the_last_one(model, go, first, second, then, later):
+    if first == second:
+        second = {"red": "blue", "blue": "green", "green": "red"}[first]
+    verb, relation = later
+    text = f"{go} the {first} box and the {second} box{then} {verb} it"
+    (cs,) = alternative_sets(ground_instruction(model, text, world(THREE_BOXES)))
+    assert targets(cs, 1, "proximity") == {f"{first}_box", f"{second}_box"}, text
+    assert targets(cs, 2, relation) == {f"{second}_box"}, text
