@@ -128,3 +128,64 @@ def test_property_it_after_a_joined_noun_phrase_is_the_last_one(model, go, first
     (cs,) = alternative_sets(ground_instruction(model, text, world(THREE_BOXES)))
     assert targets(cs, 1, "proximity") == {f"{first}_box", f"{second}_box"}, text
     assert targets(cs, 2, relation) == {f"{second}_box"}, text
+
+
+# --------------------------------------------------------------------------- items 3, 4: distances as typed
+
+
+def test_a_decimal_without_its_leading_zero_is_that_distance(model):
+    g = ground_instruction(model, "go within .5 m of the chair", world(default_scene_path()))
+    assert {c.distance for c, _ in g.constraints if c.relation == "proximity"} == {0.5}
+    g = ground_instruction(model, "go to about .5 m from the chair", world(default_scene_path()))
+    assert {c.distance for c, _ in g.constraints if c.relation == "proximity"} == {0.25, 0.75}
+
+
+@pytest.mark.parametrize("text, said", [
+    ("go within -1 m of the chair", '"-1 m"'),
+    ("go at least -2 m from the chair", '"-2 m"'),
+    ("go within -0.5m of the chair", '"-0.5 m"'),
+    ("go within \u22121 m of the chair", '"-1 m"'),
+])
+def test_a_negative_distance_exits_2_naming_it(capsys, text, said):
+    assert main(["ground", text]) == 2
+    err = capsys.readouterr().err
+    assert said in err and "outside the distances" in err
+
+
+UNITS = {"m": 1.0, "metres": 1.0, "cm": 0.01}
+QUALIFIED = ["go within {d} of the chair", "go at least {d} from the chair", "stay no more than {d} from the chair",
+             "get to about {d} from the chair", "go {d} or more from the chair"]
+
+
+def typed_number(value: float, style: str) -> str:
+    """`value` as a person may type it: "0.5", ".5", "0.50", "2"."""
+    text = f"{value:.2f}".rstrip("0").rstrip(".") if style != "trailing zero" else f"{value:.2f}"
+    if style == "no leading zero" and text.startswith("0."):
+        text = text[1:]
+    return text
+
+
+@settings(max_examples=150, deadline=None)
+@given(hundredths=st.integers(min_value=0, max_value=2500), sign=st.sampled_from(["", "-"]),
+       style=st.sampled_from(["plain", "no leading zero", "trailing zero"]), unit=st.sampled_from(sorted(UNITS)),
+       glued=st.booleans(), template=st.sampled_from(QUALIFIED))
+def test_property_a_distance_is_read_as_typed_or_refused_naming_it(hundredths, sign, style, unit, glued, template):
+    from drake_dcg.language.distance import stated_distance
+    from drake_dcg.language.errors import DistanceError
+    from drake_dcg.language.parser import parse
+    from drake_dcg.lexicon import load_lexicon
+
+    value = hundredths / 100 if unit != "cm" else float(hundredths)
+    number = sign + typed_number(value, style)
+    typed = f"{number}{unit}" if glued else f"{number} {unit}"
+    text = template.format(d=typed)
+    metres = round(float(number) * UNITS[unit], 3)
+    if not 0.05 <= metres <= 20.0:
+        with pytest.raises(DistanceError) as e:
+            parse(text, k=1)
+        assert f'"{number} {unit}"' in str(e.value), text
+        return
+    tree = parse(text, k=1)[0]
+    lex = load_lexicon()
+    stated = [d for p in tree.walk() if p.label == "PP" and (d := stated_distance(p, lex)) is not None]
+    assert [d.metres for d in stated] == [metres], text

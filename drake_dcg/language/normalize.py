@@ -20,8 +20,9 @@ from drake_dcg.lexicon import Lexicon
 from drake_dcg.symbols import DISTANCE_MAX_M, DISTANCE_MIN_M
 
 Pair = tuple[int, str]
-NUMBER = re.compile(r"^\d+(?:\.\d+)?$")
-_GLUED = re.compile(r"^(\d+(?:\.\d+)?)([^\W\d_]+)$")
+# a number as typed: "2", "1.5", ".5" (0.5), "-1" (its sign kept so check_numbers refuses it)
+NUMBER = re.compile(r"^-?(?:\d+(?:\.\d+)?|\.\d+)$")
+_GLUED = re.compile(r"^(-?(?:\d+(?:\.\d+)?|\.\d+))([^\W\d_]+)$")
 # The terminal every number is parsed as (numbers are an open class; the grammar has one word for them).
 NUMBER_TERMINAL = "#num"
 
