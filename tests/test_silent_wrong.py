@@ -189,3 +189,50 @@ def test_property_a_distance_is_read_as_typed_or_refused_naming_it(hundredths, s
     lex = load_lexicon()
     stated = [d for p in tree.walk() if p.label == "PP" and (d := stated_distance(p, lex)) is not None]
     assert [d.metres for d in stated] == [metres], text
+
+
+# --------------------------------------------------------------------------- item 5: robot-relative places
+
+
+@pytest.mark.parametrize("text, scene, phrase", [
+    ("go to the chair on your right", "default", "the chair on your right"),
+    ("go to the table on the left", "kitchen", "the table on the left"),
+    ("face the chair in front of you", "default", "the chair in front of you"),
+])
+def test_a_robot_relative_place_that_matches_nothing_exits_2_naming_it(capsys, text, scene, phrase):
+    assert main(["ground", text, "--scene", scene]) == 2
+    assert f"'{phrase}'" in capsys.readouterr().err
+
+
+SECTORS = {"in front of you": "front", "ahead of you": "front", "behind you": "back", "on your left": "left",
+           "to your left": "left", "on the left": "left", "on your right": "right", "to your right": "right",
+           "on the right": "right"}
+BEARING_SCENES = sorted((DATA / "cases" / "scenes").glob("r2_*.yaml")) + [THREE_BOXES, TWO_BOXES]
+
+
+def in_sector(scene, obj, sector: str) -> bool:
+    """SPEC 8.4's sectors, from the bearing of the object's centre in the robot's start frame."""
+    import math
+    x, y, yaw = scene.robot_pose
+    dx, dy = obj.pose[0] - x, obj.pose[1] - y
+    b = math.degrees(math.atan2(-math.sin(yaw) * dx + math.cos(yaw) * dy, math.cos(yaw) * dx + math.sin(yaw) * dy))
+    return {"front": abs(b) <= 60, "back": abs(b) >= 120, "left": 15 <= b <= 165, "right": -165 <= b <= -15}[sector]
+
+
+@PROPERTY
+@given(data=st.data(), scene_path=st.sampled_from(BEARING_SCENES), place=st.sampled_from(sorted(SECTORS)),
+       verb=st.sampled_from(["go to", "face", "move near"]))
+def test_property_a_robot_relative_place_picks_only_what_it_says(model, data, scene_path, place, verb):
+    from drake_dcg.inference.errors import GroundingError
+    scene = load_scene(scene_path)
+    noun = data.draw(st.sampled_from(sorted({o.type for o in scene.objects})))
+    fits = {o.name for o in scene.objects if o.type == noun and in_sector(scene, o, SECTORS[place])}
+    phrase = f"the {noun} {place}"
+    try:
+        g = ground_instruction(model, f"{verb} {phrase}", WorldModel.from_scene(scene))
+    except GroundingError as e:
+        assert len(fits) != 1, (phrase, fits, str(e))
+        assert f"'{phrase}'" in str(e), str(e)
+        return
+    goal = {c.child for c, _ in g.constraints if not c.is_implicit_collision}
+    assert len(fits) == 1 and goal == fits, (scene_path.name, phrase, fits, goal)

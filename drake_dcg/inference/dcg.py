@@ -35,7 +35,7 @@ import scipy.sparse as sp
 from drake_dcg import features as F
 from drake_dcg.factors import (LogLinearModel, ModelFormatError, digest_json, load_folder, package_versions,
                                save_folder)
-from drake_dcg.inference.errors import (AmbiguousReferenceError, ExampleFormatError, GroundingError,
+from drake_dcg.inference.errors import (AmbiguousReferenceError, DroppedPlaceError, ExampleFormatError, GroundingError,
                                         LostPlaceError, NoGoalError, NoReferentError, NotFittedError)
 from drake_dcg.inference import pruning
 from drake_dcg.inference.examples import Example, phrase_from_bracketed
@@ -499,6 +499,19 @@ class DCG:
                     if reg.relation in ("left", "right", "front", "back") and (want, reg.child) not in sides:
                         raise LostPlaceError(kid.text, info.text)
 
+    @staticmethod
+    def _check_described(infos) -> None:
+        """A robot-relative or landmark-superlative place ("on your right", "nearest the table")
+        only picks among the objects of the noun phrase it belongs to; under a verb phrase (or
+        anything but an NP) it grounds to nothing and would be dropped (issue 23 item 5)."""
+        for info in infos:
+            if info.kind == "NP":
+                continue
+            for k in info.children:
+                kid = infos[k]
+                if kid.kind == "PP" and (kid.bearing or kid.lm_superlative):
+                    raise DroppedPlaceError(kid.text, info.text)
+
     def _check_goal(self, instruction, infos, g, cache, evals, space: SymbolSpace) -> None:
         """SPEC 8.4: a reading with no explicit constraint (only implicit collision ones) is not a
         goal; it raises NoGoalError with the model's uncertain readings, so a parse that does
@@ -529,6 +542,7 @@ class DCG:
         best = None
         first_error: GroundingError | None = None
         lost: LostPlaceError | None = None
+        dropped: DroppedPlaceError | None = None
         lexicon = self._lexicon()
         for tree, parse_lp in parses[: max(1, self.k_parses)]:
             tree = split_conjoined_places(tree)
@@ -538,9 +552,13 @@ class DCG:
             try:
                 self._check_references(infos, g, scene.space)
                 self._check_places(infos, g, scene.space)
+                self._check_described(infos)
                 self._check_goal(instruction, infos, g, cache, evals, scene.space)
             except LostPlaceError as e:  # said first: the reading that grounded all but one place
                 lost = lost or e
+                continue
+            except DroppedPlaceError as e:  # said last: the reading with the place on its object says more
+                dropped = dropped or e
                 continue
             except GroundingError as e:
                 first_error = first_error or e
@@ -548,9 +566,9 @@ class DCG:
             if best is None or score > best[0] + 1e-9:
                 best = (score, g, infos, cache, evals, tree, scene)
         if best is None:
-            if first_error is None and lost is None:
+            if first_error is None and lost is None and dropped is None:
                 raise GroundingError(f"no parse of '{instruction}' to ground")
-            raise lost or first_error
+            raise lost or first_error or dropped
         score, g, infos, cache, evals, tree, scene = best
         return self._result(instruction, scene, score, g, infos, cache, evals, tree, parse_ms, t0, len(parses))
 

@@ -67,6 +67,17 @@ class LostPlaceError(GroundingError):
                          f"place on its own (e.g. \"go {place}\") and the rest as another goal, or rephrase", place)
 
 
+class DroppedPlaceError(GroundingError):
+    """A reading in which a describing place measured from the robot or a landmark ("on your
+    right", "nearest the table") describes no object: it grounds to nothing there, so exiting 0
+    would go to an object it never picked. The reading loses; a reading that attaches the place
+    to its object says, when that fits nothing, which phrase it was (NoReferentError)."""
+
+    def __init__(self, place: str, phrase: str):
+        super().__init__(f"'{place}' describes no object in '{phrase}': say it right after the object it "
+                         f"picks (e.g. \"the box {place}\"), or name the object", place)
+
+
 def _reading(u: dict) -> str:
     v = u["variable"]
     probs = ", ".join(f"{k} {p:.2f}" for k, p in sorted(u["values"].items(), key=lambda kv: -kv[1]))
