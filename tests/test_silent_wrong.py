@@ -236,3 +236,27 @@ def test_property_a_robot_relative_place_picks_only_what_it_says(model, data, sc
         return
     goal = {c.child for c, _ in g.constraints if not c.is_implicit_collision}
     assert len(fits) == 1 and goal == fits, (scene_path.name, phrase, fits, goal)
+
+
+# --------------------------------------------------------------------------- item 6: model.ground and structure
+
+
+@pytest.mark.parametrize("text, what", [
+    ("go to the red box or the green box", "2 alternatives"),
+    ("go to the red box, then face the chair", "2 stages"),
+    ("go to a box", "a choice of objects ('a box')"),
+    ("go to any box except the red one", "an exception"),
+])
+def test_model_ground_refuses_what_one_goal_cannot_hold_naming_ground_instruction(model, text, what):
+    from drake_dcg.inference.alternatives import NeedsStructureError
+    w = world(default_scene_path())
+    with pytest.raises(NeedsStructureError) as e:
+        model.ground(text, w)
+    assert what in str(e.value) and "drake_dcg.inference.alternatives.ground_instruction" in str(e.value)
+    g = ground_instruction(model, text, w)  # what the error points to grounds it
+    assert g.extra.get("stages", 1) > 1 or len(alternative_sets(g)) >= 1
+
+
+def test_model_ground_still_grounds_one_goal(model):
+    g = model.ground("move near the red box and the blue crate", world(default_scene_path()))
+    assert {c.child for c in g.explicit} == {"red_box", "blue_crate"}

@@ -18,6 +18,7 @@ import time
 from pathlib import Path
 
 from drake_dcg.inference import load_model
+from drake_dcg.inference.alternatives import ground_instruction  # stages and "or" as the CLI grounds them
 from drake_dcg.resources import default_model_dir
 from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import canonical, constraints_from_json
@@ -51,7 +52,7 @@ def compare(model, cases) -> dict:
     preds, res = {}, {}
     for _, world, instruction, _ in cases[:3]:  # warm the model's caches outside the timing
         try:
-            model.ground(instruction, world)
+            ground_instruction(model, instruction, world)
         except ValueError:
             pass
     for prune in (False, True):
@@ -60,7 +61,7 @@ def compare(model, cases) -> dict:
         for cid, world, instruction, expected in cases:
             t = time.perf_counter()
             try:
-                got = canonical(model.ground(instruction, world).constraint_set)
+                got = canonical(ground_instruction(model, instruction, world).constraint_set)
             except ValueError as e:
                 got = f"error: {type(e).__name__}"
             t_total += time.perf_counter() - t

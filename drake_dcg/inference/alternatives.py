@@ -35,7 +35,7 @@ from drake_dcg.inference.errors import NAME_AN_OBJECT, AmbiguousReferenceError, 
 from drake_dcg.inference.result import Grounding
 from drake_dcg.language.phrase import Phrase, Token
 from drake_dcg.language.structure import (MAX_ALTERNATIVES, MAX_RAW_CHOICES, Structure, TooManyAlternativesError,
-                                          analyse_structure, definite, indefinite, key)
+                                          TooManyStagesError, analyse_structure, definite, indefinite, key)
 from drake_dcg.lexicon import Lexicon, load_lexicon
 from drake_dcg.symbols import MAX_STAGES, Constraint, canonical, find_conflicts, with_implicit_constraints
 from drake_dcg.world import WorldModel
@@ -63,10 +63,51 @@ def ground_instruction(model, instruction: str, world: WorldModel) -> Grounding:
     except ValueError:  # the best parse is refused ("the box 1 m from it": the pronoun inside the
         first = None    # phrase it would name); SPEC 8.4 attachment: another reading may hold
     classes = F.WordClasses(lex)
-    if first is not None and first.plain and not _expanded_nps(first_tree, first, lex, classes):
+    if first is not None and _structure_in(first_tree, first, lex, classes) is None:
         plain = [(t, lp) for t, lp in parses if _plain(t, lex)]  # a lower parse with "or" is not a conjunction
         return replace(model.ground(instruction, world, parses=plain), parse_ms=parse_ms)
     return _ground_structured(model, instruction, world, parses, parse_ms, lex, classes, first)
+
+
+class NeedsStructureError(GroundingError):
+    """An instruction with stages or alternatives given to a single-goal `model.ground`, which
+    would ground it as one goal ("the red box or the green box" as near both): refused, naming
+    the call that grounds it."""
+
+    def __init__(self, instruction: str, what: str):
+        super().__init__(f'"{instruction}" has {what}, which model.ground (one goal) cannot represent: ground it '
+                         f'with drake_dcg.inference.alternatives.ground_instruction(model, instruction, world)',
+                         instruction)
+
+
+def refuse_structured(instruction: str, parses: list, lex: Lexicon) -> None:
+    """Raise NeedsStructureError when `ground_instruction` would not take its single-goal path
+    for these parses (`model.ground` calls this when it parses the instruction itself)."""
+    try:
+        first = analyse_structure(parses[0][0], lex, MAX_STAGES)
+    except ValueError as e:  # stages or alternatives beyond SPEC's limits: ground_instruction says so
+        if isinstance(e, (TooManyAlternativesError, TooManyStagesError)):
+            raise NeedsStructureError(instruction, "more stages or alternatives than SPEC 8.2/8.3 allow") from e
+        return  # a reading the structure layer refuses: grounded as one goal, as ground_instruction tries
+    what = _structure_in(parses[0][0], first, lex, F.WordClasses(lex))
+    if what is not None:
+        raise NeedsStructureError(instruction, what)
+
+
+def _structure_in(tree: Phrase, st: Structure, lex: Lexicon, classes) -> str | None:
+    """What of `tree` a single goal cannot hold (stages, "or", a choice of objects), None if nothing."""
+    if st.n_stages > 1:
+        return f"{st.n_stages} stages"
+    if len(st.choices) > 1:
+        return f"{len(st.choices)} alternatives"
+    choices = _expanded_nps(tree, st, lex, classes)
+    if choices:
+        return f"a choice of objects ('{choices[0].text()}')"
+    if st.exceptions:
+        return f"an exception ('{next(iter(st.exceptions.values()))[0].text()}' left out)"
+    if not st.plain:
+        return "stages or alternatives"
+    return None
 
 
 def _plain(tree: Phrase, lex: Lexicon) -> bool:

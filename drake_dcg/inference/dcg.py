@@ -527,7 +527,10 @@ class DCG:
                space: SymbolSpace | None = None, referents: dict | None = None) -> Grounding:
         """The most probable constraint set of `instruction` in `world` (implicit collisions included).
 
-        `referents` ({(label, span): object name}) fixes noun phrases of the parses to one object each.
+        One goal: an instruction with stages or alternatives ("..., then ...", "X or Y", "a box")
+        raises NeedsStructureError naming `drake_dcg.inference.alternatives.ground_instruction`,
+        which grounds those. `referents` ({(label, span): object name}) fixes noun phrases of the
+        parses to one object each.
         """
         self._check_fitted()
         parse_ms = None
@@ -537,6 +540,8 @@ class DCG:
             t0 = time.perf_counter()
             parses = parse_instruction(instruction, self.k_parses, lexicon)
             parse_ms = (time.perf_counter() - t0) * 1e3
+            from drake_dcg.inference.alternatives import refuse_structured  # "or", "then": not one goal
+            refuse_structured(instruction, parses, lexicon)
         parses = _scored(parses)
         t0 = time.perf_counter()
         best = None
