@@ -244,7 +244,6 @@ def test_property_a_robot_relative_place_picks_only_what_it_says(model, data, sc
 @pytest.mark.parametrize("text, what", [
     ("go to the red box or the green box", "2 alternatives"),
     ("go to the red box, then face the chair", "2 stages"),
-    ("go to a box", "a choice of objects ('a box')"),
     ("go to any box except the red one", "an exception"),
 ])
 def test_model_ground_refuses_what_one_goal_cannot_hold_naming_ground_instruction(model, text, what):
@@ -260,3 +259,8 @@ def test_model_ground_refuses_what_one_goal_cannot_hold_naming_ground_instructio
 def test_model_ground_still_grounds_one_goal(model):
     g = model.ground("move near the red box and the blue crate", world(default_scene_path()))
     assert {c.child for c in g.explicit} == {"red_box", "blue_crate"}
+    # an indefinite is one goal when one object fits, and refused as ambiguous when several do
+    assert {c.child for c in model.ground("go to a chair", world(default_scene_path())).explicit} == {"yellow_chair"}
+    from drake_dcg.inference.errors import AmbiguousReferenceError
+    with pytest.raises(AmbiguousReferenceError):
+        model.ground("go to a box", world(default_scene_path()))

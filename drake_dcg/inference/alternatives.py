@@ -89,25 +89,34 @@ def refuse_structured(instruction: str, parses: list, lex: Lexicon) -> None:
         if isinstance(e, (TooManyAlternativesError, TooManyStagesError)):
             raise NeedsStructureError(instruction, "more stages or alternatives than SPEC 8.2/8.3 allow") from e
         return  # a reading the structure layer refuses: grounded as one goal, as ground_instruction tries
-    what = _structure_in(parses[0][0], first, lex, F.WordClasses(lex))
+    # what one goal cannot hold; "a box" can (model.ground says when several fit), and so can the
+    # words the structure layer only rewrites ("the blue one", "the left chair")
+    what = _beyond_one_goal(first)
     if what is not None:
         raise NeedsStructureError(instruction, what)
 
 
-def _structure_in(tree: Phrase, st: Structure, lex: Lexicon, classes) -> str | None:
-    """What of `tree` a single goal cannot hold (stages, "or", a choice of objects), None if nothing."""
+def _beyond_one_goal(st: Structure) -> str | None:
+    """Stages, alternatives or an exception: what no single goal holds, None if none."""
     if st.n_stages > 1:
         return f"{st.n_stages} stages"
     if len(st.choices) > 1:
         return f"{len(st.choices)} alternatives"
+    if st.exceptions:
+        return f"an exception ('{next(iter(st.exceptions.values()))[0].text()}' left out)"
+    return None
+
+
+def _structure_in(tree: Phrase, st: Structure, lex: Lexicon, classes) -> str | None:
+    """What of `tree` the single-goal path of `ground_instruction` does not take: stages, "or",
+    an exception, a choice of objects ("a box"), words the structure layer rewrote; None if nothing."""
+    what = _beyond_one_goal(st)
+    if what is not None:
+        return what
     choices = _expanded_nps(tree, st, lex, classes)
     if choices:
         return f"a choice of objects ('{choices[0].text()}')"
-    if st.exceptions:
-        return f"an exception ('{next(iter(st.exceptions.values()))[0].text()}' left out)"
-    if not st.plain:
-        return "stages or alternatives"
-    return None
+    return None if st.plain else "words the structure layer rewrites"
 
 
 def _plain(tree: Phrase, lex: Lexicon) -> bool:
