@@ -150,13 +150,25 @@ def coverage_warnings(model, examples) -> list[str]:
     for kind, what in names.items():
         if kind in weights and not np.any(weights[kind]):
             out.append(f"no {what} ({kind}) had a training example: the model cannot ground one")
-    vocab = getattr(model, "vocab_", {}).get("VP")
-    if vocab is not None:
-        seen = {f[2:] for f in vocab.to_list() if f.startswith("v=") and "&" not in f}
+    vocab = getattr(model, "vocab_", {})
+    if vocab.get("VP") is not None:
+        seen = {f[2:] for f in vocab["VP"].to_list() if f.startswith("v=") and "&" not in f}
         missing = [m for m in VERB_MEANINGS if m not in seen]
         if missing:
-            out.append(f"no example of the verb meaning(s) {', '.join(missing)}: instructions using them "
-                       f"will ground to nothing useful")
+            out.append(f"no example of the verb meaning(s) {', '.join(missing)}: grounding refuses "
+                       f"instructions using them (exit 2 naming them)")
+    if all(k in vocab for k in names):  # word classes, places, distances, negation, clauses (model_check)
+        from drake_dcg.inference.model_check import meaning_features
+
+        catalogue = meaning_features(model._lexicon())
+        for kind, what in (("NP", "word class(es)"), ("PP", "place(s) and distance(s)"),
+                           ("VP", "negation and clause(s)")):
+            seen = set(vocab[kind].to_list())
+            never = [w for f, w in catalogue[kind].items() if not f.startswith("v=")
+                     and not (any(s.startswith(f[:-1]) for s in seen) if f.endswith("=*") else f in seen)]
+            if never:
+                out.append(f"no example of the {what} {'; '.join(never)}: grounding refuses instructions "
+                           f"using them (exit 2 naming them)")
     seen_rel = set()
     for ex in examples:
         touched = {c.child for c in ex.constraints if c.relation == "contact" and c.expression == "active"}

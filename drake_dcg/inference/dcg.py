@@ -36,10 +36,11 @@ from drake_dcg import features as F
 from drake_dcg.factors import (LogLinearModel, ModelFormatError, digest_json, load_folder, package_versions,
                                save_folder)
 from drake_dcg.inference.errors import (AmbiguousReferenceError, DroppedPlaceError, ExampleFormatError, GroundingError,
-                                        LostPlaceError, NoGoalError, NoReferentError, NotFittedError)
+                                        LostPlaceError, NoGoalError, NoReferentError, NotFittedError,
+                                        UnlearnedError)
 from drake_dcg.inference import pruning
 from drake_dcg.inference.examples import Example, phrase_from_bracketed
-from drake_dcg.inference.model_check import check_saved_model
+from drake_dcg.inference.model_check import check_saved_model, unlearned_in
 from drake_dcg.inference.result import Grounding, PhraseGrounding
 from drake_dcg.inference.space import VALUES, SpaceConfig, SymbolSpace
 from drake_dcg.language.distance import candidate_distances, stated_distance
@@ -499,6 +500,13 @@ class DCG:
                     if reg.relation in ("left", "right", "front", "back") and (want, reg.child) not in sides:
                         raise LostPlaceError(kid.text, info.text)
 
+    def _check_learned(self, infos) -> None:
+        """A reading that uses a meaning the training data never showed (model_check.unlearned_in)
+        is refused rather than grounded as if those words were not said (issue 23 item 7)."""
+        missing = unlearned_in(infos, self.vocab_, self._lexicon())
+        if missing:
+            raise UnlearnedError(missing)
+
     @staticmethod
     def _check_described(infos) -> None:
         """A robot-relative or landmark-superlative place ("on your right", "nearest the table")
@@ -555,6 +563,7 @@ class DCG:
             score, g, infos, cache, evals = self._ground_parse(tree, scene, referents)
             score += parse_lp
             try:
+                self._check_learned(infos)
                 self._check_references(infos, g, scene.space)
                 self._check_places(infos, g, scene.space)
                 self._check_described(infos)

@@ -78,6 +78,19 @@ class DroppedPlaceError(GroundingError):
                          f"picks (e.g. \"the box {place}\"), or name the object", place)
 
 
+class UnlearnedError(GroundingError):
+    """A reading that uses what the model's training data never showed (a verb meaning, a word
+    class, a place): its weights are zero there, so the model would ground the phrase as if the
+    words were not said ("touch X" as near X). Refused, naming what it never learned."""
+
+    def __init__(self, missing: list[tuple[str, str]]):
+        self.missing = tuple(missing)
+        said = "; ".join(f"{what} in '{phrase}'" for phrase, what in missing[:4])
+        super().__init__(f"the model never learned {said}: its training data had no example of "
+                         f"{'them' if len(missing) > 1 else 'it'}; train it on cases that show "
+                         f"{'them' if len(missing) > 1 else 'it'}, or use another model", missing[0][0])
+
+
 def _reading(u: dict) -> str:
     v = u["variable"]
     probs = ", ".join(f"{k} {p:.2f}" for k, p in sorted(u["values"].items(), key=lambda kv: -kv[1]))

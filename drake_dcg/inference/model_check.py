@@ -101,3 +101,97 @@ def _check_strings(doc: Mapping[str, Any], fld: str, where: Path) -> None:
         if len(set(items)) != len(items):
             repeated = next(x for x in items if items.count(x) > 1)
             raise ModelFormatError(f"{where}: field '{fld}.{kind}' repeats {repeated!r}")
+
+
+# --------------------------------------------------------------------------- what a model learned
+
+# SPEC 8.1's qualifier classes as the features name them ("none": a distance said without one)
+_QUALIFIER_WORDS = {"at_most": "within", "at_least": "at least", "about": "about", "none": "2 m from"}
+
+
+def meaning_features(lex) -> dict[str, dict[str, str]]:
+    """{kind: {language feature: what it is, in words}} for every feature that carries a meaning
+    the model must have learned from examples: word classes (colour, size, count, plural,
+    pronoun, robot part), place relations, robot-relative and landmark places, distance
+    qualifiers, verb meanings, negation and clauses. A feature the training data never showed
+    has no weight, so the model grounds the phrase as if the words were not there."""
+    from drake_dcg.language.bearing import SECTORS
+    from drake_dcg.lexicon import VERB_MEANINGS
+
+    def said(words) -> str:
+        return f'("{words}")' if words else ""
+
+    def pick(words, prefer: str = "") -> str:
+        words = sorted(words, key=lambda w: (prefer not in w.split(), len(w), w))
+        return words[0] if words else ""
+
+    np_: dict[str, str] = {"color": f"colour words {said(pick(lex.colors))}",
+                           "count": 'counts ("the two boxes")', "plural": 'plural nouns ("the boxes")',
+                           "pron=*": 'pronouns ("it", "them")'}
+    sizes: dict[str, list[str]] = {}
+    for word, adj in lex.size_adjectives().items():
+        sizes.setdefault(f"size={adj.property}:{adj.direction}", []).append(word)
+    for f, words in sorted(sizes.items()):
+        prop, direction = f[5:].split(":")
+        np_[f] = f"size words for the {'most' if direction == 'max' else 'least'} {prop} " \
+                 f"{said(', '.join(sorted(words, key=len)[:3]))}"
+    for word in ("gripper", "base"):
+        if lex.robot_part(word):
+            np_[f"part={lex.robot_part(word)}"] = f"the robot's {word} named {said('your ' + word)}"
+    classes = F.WordClasses(lex)
+    pp: dict[str, str] = {}
+    by_rel: dict[str, list[str]] = {}
+    for prep in lex.prepositions():
+        rel = classes.preposition(prep.words)
+        if rel and rel != "with":
+            by_rel.setdefault(rel, []).append(" ".join(prep.words))
+    for rel, words in sorted(by_rel.items()):
+        pp[f"prep={rel}"] = f"the place relation '{rel}' {said(pick(words, rel))}"
+    from drake_dcg.language.bearing import bearings
+    phrase_of: dict[str, list[str]] = {}
+    for words, sector in bearings(lex).items():
+        phrase_of.setdefault(sector, []).append(" ".join(words))
+    for sector in SECTORS:
+        pp[f"bearing={sector}"] = f"places around the robot {said(pick(phrase_of.get(sector, [sector])))}"
+    pp["lmsup=min"], pp["lmsup=max"] = 'the object nearest a landmark', 'the object farthest from a landmark'
+    for q, words in _QUALIFIER_WORDS.items():
+        pp[f"dq={q}"] = f"stated distances {said(words + (' 1 m of' if q == 'at_most' else ' 1 m from' if q != 'none' else ''))}"
+    vp: dict[str, str] = {}
+    for meaning in VERB_MEANINGS:
+        vp[f"v={meaning}"] = f"the verb meaning '{meaning}' {said(pick(lex.verbs(meaning), meaning))}"
+    vp["neg"] = "negation (\"don't\")"
+    vp["sbar=while"], vp["sbar=without"] = 'a "while" clause', 'a "without" clause'
+    return {"NP": np_, "PP": pp, "VP": vp}
+
+
+def _learned(feature: str, seen: set[str]) -> bool:
+    if feature.endswith("=*"):
+        return any(s.startswith(feature[:-1]) for s in seen)
+    return feature in seen
+
+
+def unlearned_meanings(vocab: Mapping[str, Any], lex) -> list[str]:
+    """What of `meaning_features` the model's vocabulary (the features its training data showed)
+    never holds, in words: training names these."""
+    out = []
+    for kind, feats in meaning_features(lex).items():
+        seen = set(vocab[kind].to_list()) if kind in vocab else set()
+        out += [what for f, what in feats.items() if not _learned(f, seen)]
+    return out
+
+
+def unlearned_in(infos, vocab: Mapping[str, Any], lex) -> list[tuple[str, str]]:
+    """(phrase, what) for each meaning a parse's phrases use that the model never learned
+    (grounding refuses such a reading rather than guess without it)."""
+    catalogue = meaning_features(lex)
+    seen_of = {kind: set(vocab[kind].to_list()) for kind in catalogue if kind in vocab}
+    out: list[tuple[str, str]] = []
+    for info in infos:
+        feats = catalogue.get(info.kind or "")
+        if not feats or info.kind not in seen_of:
+            continue
+        for f in info.lang:
+            key = "pron=*" if f.startswith("pron=") else f
+            if key in feats and not _learned(key, seen_of[info.kind]) and (info.text, feats[key]) not in out:
+                out.append((info.text, feats[key]))
+    return out
