@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import hashlib
 import importlib
+import re
 import time
 from pathlib import Path
 from typing import Any, Callable
@@ -166,6 +167,7 @@ def coverage_warnings(model, examples) -> list[str]:
             seen = set(vocab[kind].to_list())
             never = [w for f, w in catalogue[kind].items() if not f.startswith("v=")
                      and not (any(s.startswith(f[:-1]) for s in seen) if f.endswith("=*") else f in seen)]
+            never = list(dict.fromkeys(re.sub(r' \("[^"]*"\)|\(\"[^)]*\)', "", w).strip() for w in never))
             if never:
                 out.append(f"no example of the {what} {'; '.join(never)}: grounding refuses instructions "
                            f"using them (exit 2 naming them)")
