@@ -264,3 +264,50 @@ def test_model_ground_still_grounds_one_goal(model):
     from drake_dcg.inference.errors import AmbiguousReferenceError
     with pytest.raises(AmbiguousReferenceError):
         model.ground("go to a box", world(default_scene_path()))
+
+
+# --------------------------------------------------------------------------- item 12: an exception keeps its place
+
+EXCEPT_PLACES = DATA / "scenes" / "except_places.yaml"
+
+
+@pytest.mark.parametrize("text, left", [
+    ("go to any box except the box on your left", {"red_box", "green_box"}),
+    ("go to any box except the box near the chair", {"blue_box", "green_box"}),
+    ("go to any box except the one near the chair", {"blue_box", "green_box"}),
+    ("go to a box other than the box in front of you", {"red_box", "blue_box"}),
+])
+def test_an_exception_keeps_its_place(model, text, left):
+    g = ground_instruction(model, text, world(EXCEPT_PLACES))
+    assert {c.child for cs in alternative_sets(g) for c in cs if c.relation == "proximity"} == left
+
+
+def test_an_exception_that_fits_nothing_is_refused_not_dropped(model):
+    from drake_dcg.inference.errors import NoReferentError
+    for text, phrase in (("go to any box except the purple one", "the purple box"),
+                         ("go to any box except the box near the crate", "the box near the crate")):
+        with pytest.raises(NoReferentError) as e:
+            ground_instruction(model, text, world(default_scene_path()))
+        assert f"'{phrase}'" in str(e.value)
+
+
+@PROPERTY
+@given(base=st.sampled_from(["any box", "a box"]), word=st.sampled_from(["except", "other than", "but"]),
+       head=st.sampled_from(["the box", "the one"]), place=st.sampled_from(sorted(SECTORS) + ["near the chair"]),
+       verb=st.sampled_from(["go to", "face", "touch"]))
+def test_property_every_alternative_leaves_out_what_the_exception_names(model, base, word, head, place, verb):
+    from drake_dcg.inference.errors import GroundingError
+    scene = load_scene(EXCEPT_PLACES)
+    boxes = {o.name for o in scene.objects if o.type == "box"}
+    if place == "near the chair":
+        excepted = {"red_box"}
+    else:
+        excepted = {o.name for o in scene.objects if o.type == "box" and in_sector(scene, o, SECTORS[place])}
+    text = f"{verb} {base} {word} {head} {place}"
+    try:
+        g = ground_instruction(model, text, WorldModel.from_scene(scene))
+    except GroundingError as e:
+        assert not excepted or excepted == boxes, (text, str(e))
+        return
+    chosen = {c.child for cs in alternative_sets(g) for c in cs if not c.is_implicit_collision}
+    assert chosen == boxes - excepted, (text, chosen)

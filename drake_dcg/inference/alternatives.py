@@ -182,7 +182,13 @@ class _Grounder:
         every object of its type (SPEC 8.3), so it is asked as its plural: "any table" is "the
         tables", also where a name settles "the table" (SPEC 8.4: black_counter is a table too)."""
         names = self.objects_fitting(_plural(np_, self.lex) if indefinite(np_, self.lex) else np_)
-        removed = {n for e in _conjuncts(excluded) for n in self.objects_fitting(e)}
+        removed: set[str] = set()
+        for e in _conjuncts(excluded):
+            fits = self.objects_fitting(e)
+            if not fits:  # an exception that fits nothing was misread or is false: never dropped
+                raise NoReferentError(f"the exception '{e.text()}' of \"{np_.text()}\" fits no object of the scene",
+                                      e.text())
+            removed.update(fits)
         left = tuple(n for n in names if n not in removed)
         text = np_.text()
         if not left:
