@@ -311,3 +311,23 @@ def test_property_every_alternative_leaves_out_what_the_exception_names(model, b
         return
     chosen = {c.child for cs in alternative_sets(g) for c in cs if not c.is_implicit_collision}
     assert chosen == boxes - excepted, (text, chosen)
+
+
+# --------------------------------------------------------------------------- item 15: unsure lines say the distance
+
+
+def test_unsure_lines_show_the_stated_distance(capsys):
+    text = "go within 1 m of the red box while staying away from the chair"
+    assert main(["ground", text]) == 0
+    unsure = [line for line in capsys.readouterr().err.splitlines() if line.startswith("unsure: proximity")]
+    assert unsure, "the shipped model is unsure of this reading's distances (issue 23 item 15's example)"
+    assert len(set(unsure)) == len(unsure)  # one line per candidate distance, never the same line repeated
+    assert any("path, 1 m)" in line for line in unsure)
+    assert all(" m) in '" in line for line in unsure)
+
+
+def test_the_uncertain_record_carries_the_distance(model):
+    g = ground_instruction(model, "go within 1 m of the red box while staying away from the chair",
+                           world(default_scene_path()))
+    distances = {u["variable"].get("distance") for u in g.extra["uncertain"] if u["variable"]["relation"] == "proximity"}
+    assert {0.75, 1.0, 1.25} <= distances

@@ -71,12 +71,14 @@ def print_grounding(args, grounding, world) -> None:
             f"alternative {i} of {len(alternatives)}{' (most probable)' if i == 1 else ''}:")
         for c, p in alt:
             say(args, f"  {p:5.2f}  {c.describe()}")
+    from drake_dcg.inference.errors import describe_variable  # the stated distance too (issue 23 item 15)
+
     for u in (getattr(grounding, "extra", None) or {}).get("uncertain", []):
         v = u["variable"]
         options = ", ".join(f"{name} {p:.2f}" for name, p in sorted(u["values"].items(), key=lambda kv: -kv[1]))
         # issue 11: doubt is never silent: stderr, also with -q or --json -
         stage = f" (stage {u['stage']})" if u.get("stage") else ""
-        print(f"unsure: {v['relation']}({v['parent']}, {v['child']}, {v['window']}) in '{u['phrase']}'"
+        print(f"unsure: {describe_variable(v)} in '{u['phrase']}'"
               f"{stage}: {options}; rephrase if this is not what you meant", file=sys.stderr)
     if grounding.conflicts:
         say(args, "conflicts (cannot hold together):")

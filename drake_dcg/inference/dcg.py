@@ -821,7 +821,11 @@ def _uncertain_variables(logp: np.ndarray, space: SymbolSpace, text: str) -> lis
     out = []
     for var in np.nonzero(probs.max(axis=1) < UNSURE_BELOW)[0]:
         r, p, c, w = space.variables[int(var)]
-        out.append({"phrase": text, "variable": {"relation": r, "parent": p, "child": c, "window": w},
+        variable = {"relation": r, "parent": p, "child": c, "window": w}
+        d = space.distance_of(int(var))
+        if d is not None:  # SPEC 8.1: a stated distance's candidates are different variables; say which
+            variable["distance"] = d
+        out.append({"phrase": text, "variable": variable,
                     "values": {VALUES[v]: round(float(probs[var, v]), 4) for v in range(probs.shape[1])}})
     return out
 

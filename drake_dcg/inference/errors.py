@@ -91,7 +91,13 @@ class UnlearnedError(GroundingError):
                          f"{'them' if len(missing) > 1 else 'it'}, or use another model", missing[0][0])
 
 
+def describe_variable(v: dict) -> str:
+    """An uncertain reading's variable as printed: "proximity(base, chair, path)", with its
+    stated distance when it carries one ("proximity(base, chair, path, 1.25 m)")."""
+    d = v.get("distance")
+    return f"{v['relation']}({v['parent']}, {v['child']}, {v['window']}{'' if d is None else f', {d:g} m'})"
+
+
 def _reading(u: dict) -> str:
-    v = u["variable"]
     probs = ", ".join(f"{k} {p:.2f}" for k, p in sorted(u["values"].items(), key=lambda kv: -kv[1]))
-    return f"'{u['phrase']}': {v['relation']}({v['parent']}, {v['child']}, {v['window']}) {probs}"
+    return f"'{u['phrase']}': {describe_variable(u['variable'])} {probs}"
