@@ -164,7 +164,20 @@ def meaning_features(lex) -> dict[str, dict[str, str]]:
     return {"NP": np_, "PP": pp, "VP": vp}
 
 
-def _learned(feature: str, seen: set[str]) -> bool:
+_CATALOGUES: dict[int, tuple[Any, dict]] = {}
+
+
+def _catalogue(lex) -> dict[str, dict[str, str]]:
+    """meaning_features(lex), built once per lexicon (grounding asks on every reading)."""
+    hit = _CATALOGUES.get(id(lex))
+    if hit is None or hit[0] is not lex:
+        if len(_CATALOGUES) > 16:
+            _CATALOGUES.clear()
+        hit = _CATALOGUES[id(lex)] = (lex, meaning_features(lex))
+    return hit[1]
+
+
+def _learned(feature: str, seen) -> bool:
     if feature.endswith("=*"):
         return any(s.startswith(feature[:-1]) for s in seen)
     return feature in seen
@@ -175,7 +188,7 @@ def unlearned_meanings(vocab: Mapping[str, Any], lex) -> list[str]:
     never holds, in words: training names these."""
     out = []
     for kind, feats in meaning_features(lex).items():
-        seen = set(vocab[kind].to_list()) if kind in vocab else set()
+        seen = vocab[kind].index if kind in vocab else {}
         out += [what for f, what in feats.items() if not _learned(f, seen)]
     return out
 
@@ -183,15 +196,15 @@ def unlearned_meanings(vocab: Mapping[str, Any], lex) -> list[str]:
 def unlearned_in(infos, vocab: Mapping[str, Any], lex) -> list[tuple[str, str]]:
     """(phrase, what) for each meaning a parse's phrases use that the model never learned
     (grounding refuses such a reading rather than guess without it)."""
-    catalogue = meaning_features(lex)
-    seen_of = {kind: set(vocab[kind].to_list()) for kind in catalogue if kind in vocab}
+    catalogue = _catalogue(lex)
     out: list[tuple[str, str]] = []
     for info in infos:
         feats = catalogue.get(info.kind or "")
-        if not feats or info.kind not in seen_of:
+        if not feats or info.kind not in vocab:
             continue
+        seen = vocab[info.kind].index
         for f in info.lang:
             key = "pron=*" if f.startswith("pron=") else f
-            if key in feats and not _learned(key, seen_of[info.kind]) and (info.text, feats[key]) not in out:
+            if key in feats and not _learned(key, seen) and (info.text, feats[key]) not in out:
                 out.append((info.text, feats[key]))
     return out
