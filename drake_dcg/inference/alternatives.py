@@ -32,10 +32,11 @@ from typing import Any
 from drake_dcg import features as F
 from drake_dcg.inference.dcg import parse_instruction, prepare_parser
 from drake_dcg.inference.errors import NAME_AN_OBJECT, AmbiguousReferenceError, GroundingError, NoReferentError
+from drake_dcg.inference.one_goal import NeedsStructureError, beyond_one_goal  # noqa: F401 (NeedsStructureError: re-exported)
 from drake_dcg.inference.result import Grounding
 from drake_dcg.language.phrase import Phrase, Token
 from drake_dcg.language.structure import (MAX_ALTERNATIVES, MAX_RAW_CHOICES, Structure, TooManyAlternativesError,
-                                          TooManyStagesError, analyse_structure, definite, indefinite, key)
+                                          analyse_structure, definite, indefinite, key)
 from drake_dcg.lexicon import Lexicon, load_lexicon
 from drake_dcg.symbols import MAX_STAGES, Constraint, canonical, find_conflicts, with_implicit_constraints
 from drake_dcg.world import WorldModel
@@ -69,48 +70,10 @@ def ground_instruction(model, instruction: str, world: WorldModel) -> Grounding:
     return _ground_structured(model, instruction, world, parses, parse_ms, lex, classes, first)
 
 
-class NeedsStructureError(GroundingError):
-    """An instruction with stages or alternatives given to a single-goal `model.ground`, which
-    would ground it as one goal ("the red box or the green box" as near both): refused, naming
-    the call that grounds it."""
-
-    def __init__(self, instruction: str, what: str):
-        super().__init__(f'"{instruction}" has {what}, which model.ground (one goal) cannot represent: ground it '
-                         f'with drake_dcg.inference.alternatives.ground_instruction(model, instruction, world)',
-                         instruction)
-
-
-def refuse_structured(instruction: str, parses: list, lex: Lexicon) -> None:
-    """Raise NeedsStructureError when `ground_instruction` would not take its single-goal path
-    for these parses (`model.ground` calls this when it parses the instruction itself)."""
-    try:
-        first = analyse_structure(parses[0][0], lex, MAX_STAGES)
-    except ValueError as e:  # stages or alternatives beyond SPEC's limits: ground_instruction says so
-        if isinstance(e, (TooManyAlternativesError, TooManyStagesError)):
-            raise NeedsStructureError(instruction, "more stages or alternatives than SPEC 8.2/8.3 allow") from e
-        return  # a reading the structure layer refuses: grounded as one goal, as ground_instruction tries
-    # what one goal cannot hold; "a box" can (model.ground says when several fit), and so can the
-    # words the structure layer only rewrites ("the blue one", "the left chair")
-    what = _beyond_one_goal(first)
-    if what is not None:
-        raise NeedsStructureError(instruction, what)
-
-
-def _beyond_one_goal(st: Structure) -> str | None:
-    """Stages, alternatives or an exception: what no single goal holds, None if none."""
-    if st.n_stages > 1:
-        return f"{st.n_stages} stages"
-    if len(st.choices) > 1:
-        return f"{len(st.choices)} alternatives"
-    if st.exceptions:
-        return f"an exception ('{next(iter(st.exceptions.values()))[0].text()}' left out)"
-    return None
-
-
 def _structure_in(tree: Phrase, st: Structure, lex: Lexicon, classes) -> str | None:
     """What of `tree` the single-goal path of `ground_instruction` does not take: stages, "or",
     an exception, a choice of objects ("a box"), words the structure layer rewrote; None if nothing."""
-    what = _beyond_one_goal(st)
+    what = beyond_one_goal(st)
     if what is not None:
         return what
     choices = _expanded_nps(tree, st, lex, classes)

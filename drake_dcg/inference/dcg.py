@@ -41,6 +41,7 @@ from drake_dcg.inference.errors import (AmbiguousReferenceError, DroppedPlaceErr
 from drake_dcg.inference import pruning
 from drake_dcg.inference.examples import Example, phrase_from_bracketed
 from drake_dcg.inference.model_check import check_saved_model, unlearned_in
+from drake_dcg.inference.one_goal import refuse_structured
 from drake_dcg.inference.result import Grounding, PhraseGrounding
 from drake_dcg.inference.space import VALUES, SpaceConfig, SymbolSpace
 from drake_dcg.language.distance import candidate_distances, stated_distance
@@ -548,8 +549,7 @@ class DCG:
             t0 = time.perf_counter()
             parses = parse_instruction(instruction, self.k_parses, lexicon)
             parse_ms = (time.perf_counter() - t0) * 1e3
-            from drake_dcg.inference.alternatives import refuse_structured  # "or", "then": not one goal
-            refuse_structured(instruction, parses, lexicon)
+            refuse_structured(instruction, parses, lexicon)  # "or", "then": not one goal (issue 23 item 6)
         parses = _scored(parses)
         t0 = time.perf_counter()
         best = None
