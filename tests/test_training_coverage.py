@@ -41,7 +41,9 @@ def test_training_names_each_verb_meaning_word_class_and_relation_it_never_saw(t
 
 
 def test_the_default_model_learned_every_meaning():
-    assert unlearned_meanings(load_model(default_model_dir()).vocab_, load_model(default_model_dir())._lexicon()) == []
+    """So the refusal never changes what the shipped model answers."""
+    shipped = load_model(default_model_dir())
+    assert unlearned_meanings(shipped.vocab_, shipped._lexicon()) == []
 
 
 @pytest.mark.parametrize("text, missing", [
