@@ -32,6 +32,7 @@ from typing import Any
 from drake_dcg import features as F
 from drake_dcg.inference.dcg import parse_instruction, prepare_parser
 from drake_dcg.inference.errors import NAME_AN_OBJECT, AmbiguousReferenceError, GroundingError, NoReferentError
+from drake_dcg.inference.one_goal import NeedsStructureError, beyond_one_goal  # noqa: F401 (NeedsStructureError: re-exported)
 from drake_dcg.inference.result import Grounding
 from drake_dcg.language.phrase import Phrase, Token
 from drake_dcg.language.structure import (MAX_ALTERNATIVES, MAX_RAW_CHOICES, Structure, TooManyAlternativesError,
@@ -72,10 +73,22 @@ def _ground_dcg(model, instruction: str, world: WorldModel) -> Grounding:
     except ValueError:  # the best parse is refused ("the box 1 m from it": the pronoun inside the
         first = None    # phrase it would name); SPEC 8.4 attachment: another reading may hold
     classes = F.WordClasses(lex)
-    if first is not None and first.plain and not _expanded_nps(first_tree, first, lex, classes):
+    if first is not None and _structure_in(first_tree, first, lex, classes) is None:
         plain = [(t, lp) for t, lp in parses if _plain(t, lex)]  # a lower parse with "or" is not a conjunction
         return replace(model.ground(instruction, world, parses=plain), parse_ms=parse_ms)
     return _ground_structured(model, instruction, world, parses, parse_ms, lex, classes, first)
+
+
+def _structure_in(tree: Phrase, st: Structure, lex: Lexicon, classes) -> str | None:
+    """What of `tree` the single-goal path of `ground_instruction` does not take: stages, "or",
+    an exception, a choice of objects ("a box"), words the structure layer rewrote; None if nothing."""
+    what = beyond_one_goal(st)
+    if what is not None:
+        return what
+    choices = _expanded_nps(tree, st, lex, classes)
+    if choices:
+        return f"a choice of objects ('{choices[0].text()}')"
+    return None if st.plain else "words the structure layer rewrites"
 
 
 def _plain(tree: Phrase, lex: Lexicon) -> bool:
@@ -141,7 +154,13 @@ class _Grounder:
         every object of its type (SPEC 8.3), so it is asked as its plural: "any table" is "the
         tables", also where a name settles "the table" (SPEC 8.4: black_counter is a table too)."""
         names = self.objects_fitting(_plural(np_, self.lex) if indefinite(np_, self.lex) else np_)
-        removed = {n for e in _conjuncts(excluded) for n in self.objects_fitting(e)}
+        removed: set[str] = set()
+        for e in _conjuncts(excluded):
+            fits = self.objects_fitting(e)
+            if not fits:  # an exception that fits nothing was misread or is false: never dropped
+                raise NoReferentError(f"the exception '{e.text()}' of \"{np_.text()}\" fits no object of the scene",
+                                      e.text())
+            removed.update(fits)
         left = tuple(n for n in names if n not in removed)
         text = np_.text()
         if not left:
@@ -231,24 +250,31 @@ def _ground_structured(model, instruction, world, parses, parse_ms, lex, classes
 def _alternative_sets(st: Structure, grounder: _Grounder) -> list[tuple[float, list[tuple[Constraint, float]], list]]:
     """(score, constraints with probabilities, stage groundings) of each distinct alternative,
     most probable first."""
-    plans = []  # (choice, slots): slots are (stage, NP key, candidates)
+    plans = []  # (choice, slots, stages of each slot): a slot is (NP key, candidates)
     total = 0
     for choice in st.choices:
-        slots = []
+        # one slot per noun phrase as said: a later stage's pronoun carries its antecedent's
+        # phrase (same key), so both stages take the object chosen for it ("a box, then face it")
+        slots: dict[tuple, tuple[str, ...]] = {}
+        where: dict[tuple, list[int]] = {}
         for k, tree in enumerate(choice):
             for np_ in _expanded_nps(tree, st, grounder.lex, grounder.classes):
-                slots.append((k, key(np_), grounder.candidates(np_, st.exceptions.get(key(np_), ()))))
-        plans.append((choice, slots))
-        total += math.prod(len(s[2]) for s in slots)
+                np_key = key(np_)
+                if np_key not in slots:
+                    slots[np_key] = grounder.candidates(np_, st.exceptions.get(np_key, ()))
+                where.setdefault(np_key, []).append(k)
+        plans.append((choice, slots, where))
+        total += math.prod(len(c) for c in slots.values())
     if total > MAX_RAW_CHOICES:
         raise TooManyAlternativesError(total)
     out = []
     seen: set[frozenset] = set()
-    for choice, slots in plans:
-        for combo in itertools.product(*(s[2] for s in slots)):
+    for choice, slots, where in plans:
+        for combo in itertools.product(*slots.values()):
             referents: list[dict] = [{} for _ in choice]
-            for (k, np_key, _), name in zip(slots, combo):
-                referents[k][np_key] = name
+            for np_key, name in zip(slots, combo):
+                for k in where[np_key]:
+                    referents[k][np_key] = name
             stage_groundings = [grounder.stage(tree, referents[k]) for k, tree in enumerate(choice)]
             constraints = _staged_set(stage_groundings, grounder.world)
             c_set = canonical(c for c, _ in constraints)

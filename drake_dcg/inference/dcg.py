@@ -35,11 +35,13 @@ import numpy as np
 from drake_dcg import features as F
 from drake_dcg.factors import (LogLinearModel, ModelFormatError, digest_json, load_folder, package_versions,
                                save_folder)
-from drake_dcg.inference.errors import (AmbiguousReferenceError, ExampleFormatError, GroundingError,
-                                        LostPlaceError, NoGoalError, NoReferentError, NotFittedError)
+from drake_dcg.inference.errors import (AmbiguousReferenceError, DroppedPlaceError, ExampleFormatError, GroundingError,
+                                        LostPlaceError, NoGoalError, NoReferentError, NotFittedError,
+                                        UnlearnedError)
 from drake_dcg.inference import pruning
 from drake_dcg.inference.examples import Example, phrase_from_bracketed
-from drake_dcg.inference.model_check import check_saved_model
+from drake_dcg.inference.model_check import check_saved_model, unlearned_in
+from drake_dcg.inference.one_goal import refuse_structured
 from drake_dcg.inference.result import Grounding, PhraseGrounding
 from drake_dcg.inference.space import VALUES, SpaceConfig, SymbolSpace
 from drake_dcg.language.distance import candidate_distances, stated_distance
@@ -499,6 +501,26 @@ class DCG:
                     if reg.relation in ("left", "right", "front", "back") and (want, reg.child) not in sides:
                         raise LostPlaceError(kid.text, info.text)
 
+    def _check_learned(self, infos) -> None:
+        """A reading that uses a meaning the training data never showed (model_check.unlearned_in)
+        is refused rather than grounded as if those words were not said (issue 23 item 7)."""
+        missing = unlearned_in(infos, self.vocab_, self._lexicon())
+        if missing:
+            raise UnlearnedError(missing)
+
+    @staticmethod
+    def _check_described(infos) -> None:
+        """A robot-relative or landmark-superlative place ("on your right", "nearest the table")
+        only picks among the objects of the noun phrase it belongs to; under a verb phrase (or
+        anything but an NP) it grounds to nothing and would be dropped (issue 23 item 5)."""
+        for info in infos:
+            if info.kind == "NP":
+                continue
+            for k in info.children:
+                kid = infos[k]
+                if kid.kind == "PP" and (kid.bearing or kid.lm_superlative):
+                    raise DroppedPlaceError(kid.text, info.text)
+
     def _check_goal(self, instruction, infos, g, cache, evals, space: SymbolSpace) -> None:
         """SPEC 8.4: a reading with no explicit constraint (only implicit collision ones) is not a
         goal; it raises NoGoalError with the model's uncertain readings, so a parse that does
@@ -514,7 +536,10 @@ class DCG:
                space: SymbolSpace | None = None, referents: dict | None = None) -> Grounding:
         """The most probable constraint set of `instruction` in `world` (implicit collisions included).
 
-        `referents` ({(label, span): object name}) fixes noun phrases of the parses to one object each.
+        One goal: an instruction with stages or alternatives ("..., then ...", "X or Y", "a box")
+        raises NeedsStructureError naming `drake_dcg.inference.alternatives.ground_instruction`,
+        which grounds those. `referents` ({(label, span): object name}) fixes noun phrases of the
+        parses to one object each.
         """
         self._check_fitted()
         parse_ms = None
@@ -524,11 +549,13 @@ class DCG:
             t0 = time.perf_counter()
             parses = parse_instruction(instruction, self.k_parses, lexicon)
             parse_ms = (time.perf_counter() - t0) * 1e3
+            refuse_structured(instruction, parses, lexicon)  # "or", "then": not one goal (issue 23 item 6)
         parses = _scored(parses)
         t0 = time.perf_counter()
         best = None
         first_error: GroundingError | None = None
         lost: LostPlaceError | None = None
+        dropped: DroppedPlaceError | None = None
         lexicon = self._lexicon()
         for tree, parse_lp in parses[: max(1, self.k_parses)]:
             tree = split_conjoined_places(tree)
@@ -536,11 +563,16 @@ class DCG:
             score, g, infos, cache, evals = self._ground_parse(tree, scene, referents)
             score += parse_lp
             try:
+                self._check_learned(infos)
                 self._check_references(infos, g, scene.space)
                 self._check_places(infos, g, scene.space)
+                self._check_described(infos)
                 self._check_goal(instruction, infos, g, cache, evals, scene.space)
             except LostPlaceError as e:  # said first: the reading that grounded all but one place
                 lost = lost or e
+                continue
+            except DroppedPlaceError as e:  # said last: the reading with the place on its object says more
+                dropped = dropped or e
                 continue
             except GroundingError as e:
                 first_error = first_error or e
@@ -548,9 +580,9 @@ class DCG:
             if best is None or score > best[0] + 1e-9:
                 best = (score, g, infos, cache, evals, tree, scene)
         if best is None:
-            if first_error is None and lost is None:
+            if first_error is None and lost is None and dropped is None:
                 raise GroundingError(f"no parse of '{instruction}' to ground")
-            raise lost or first_error
+            raise lost or first_error or dropped
         score, g, infos, cache, evals, tree, scene = best
         return self._result(instruction, scene, score, g, infos, cache, evals, tree, parse_ms, t0, len(parses))
 
@@ -796,7 +828,11 @@ def _uncertain_variables(logp: np.ndarray, space: SymbolSpace, text: str) -> lis
     out = []
     for var in np.nonzero(probs.max(axis=1) < UNSURE_BELOW)[0]:
         r, p, c, w = space.variables[int(var)]
-        out.append({"phrase": text, "variable": {"relation": r, "parent": p, "child": c, "window": w},
+        variable = {"relation": r, "parent": p, "child": c, "window": w}
+        d = space.distance_of(int(var))
+        if d is not None:  # SPEC 8.1: a stated distance's candidates are different variables; say which
+            variable["distance"] = d
+        out.append({"phrase": text, "variable": variable,
                     "values": {VALUES[v]: round(float(probs[var, v]), 4) for v in range(probs.shape[1])}})
     return out
 

@@ -67,7 +67,37 @@ class LostPlaceError(GroundingError):
                          f"place on its own (e.g. \"go {place}\") and the rest as another goal, or rephrase", place)
 
 
+class DroppedPlaceError(GroundingError):
+    """A reading in which a describing place measured from the robot or a landmark ("on your
+    right", "nearest the table") describes no object: it grounds to nothing there, so exiting 0
+    would go to an object it never picked. The reading loses; a reading that attaches the place
+    to its object says, when that fits nothing, which phrase it was (NoReferentError)."""
+
+    def __init__(self, place: str, phrase: str):
+        super().__init__(f"'{place}' describes no object in '{phrase}': say it right after the object it "
+                         f"picks (e.g. \"the box {place}\"), or name the object", place)
+
+
+class UnlearnedError(GroundingError):
+    """A reading that uses what the model's training data never showed (a verb meaning, a word
+    class, a place): its weights are zero there, so the model would ground the phrase as if the
+    words were not said ("touch X" as near X). Refused, naming what it never learned."""
+
+    def __init__(self, missing: list[tuple[str, str]]):
+        self.missing = tuple(missing)
+        said = "; ".join(f"{what} in '{phrase}'" for phrase, what in missing[:4])
+        super().__init__(f"the model never learned {said}: its training data had no example of "
+                         f"{'them' if len(missing) > 1 else 'it'}; train it on cases that show "
+                         f"{'them' if len(missing) > 1 else 'it'}, or use another model", missing[0][0])
+
+
+def describe_variable(v: dict) -> str:
+    """An uncertain reading's variable as printed: "proximity(base, chair, path)", with its
+    stated distance when it carries one ("proximity(base, chair, path, 1.25 m)")."""
+    d = v.get("distance")
+    return f"{v['relation']}({v['parent']}, {v['child']}, {v['window']}{'' if d is None else f', {d:g} m'})"
+
+
 def _reading(u: dict) -> str:
-    v = u["variable"]
     probs = ", ".join(f"{k} {p:.2f}" for k, p in sorted(u["values"].items(), key=lambda kv: -kv[1]))
-    return f"'{u['phrase']}': {v['relation']}({v['parent']}, {v['child']}, {v['window']}) {probs}"
+    return f"'{u['phrase']}': {describe_variable(u['variable'])} {probs}"
