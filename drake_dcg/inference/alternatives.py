@@ -54,9 +54,20 @@ def ground_instruction(model, instruction: str, world: WorldModel) -> Grounding:
     SPEC 9.1-9.3 (sides' frames, the start, between, past, via) are read by inference.places
     around this module's grounding.
     """
+    from drake_dcg.inference.manipulation_language import block_words, ground_manipulation
     from drake_dcg.inference.places import ground_places
 
-    return ground_places(model, instruction, world, _ground_dcg, _lexicon_of(model))
+    lex = _lexicon_of(model)
+
+    def placed(m, t, w):
+        return ground_places(m, t, w, _ground_dcg, lex)
+
+    g = ground_manipulation(model, instruction, world, placed, lex)  # SPEC 9.8 (None: no manipulation clause)
+    if g is not None:
+        return g
+    text = block_words(instruction, world)  # SPEC 9.8: "block" / "cube" name blocks where there are some
+    g = placed(model, text, world)
+    return replace(g, instruction=instruction) if text != instruction else g
 
 
 def _ground_dcg(model, instruction: str, world: WorldModel) -> Grounding:

@@ -47,7 +47,10 @@ def vocabulary(lex: Lexicon, world: WorldModel) -> frozenset[str]:
 
 def understand(model, instruction: str, world: WorldModel) -> Grounding:
     """`instruction` normalised, corrected where SPEC 9.5 allows, grounded and checked (SPEC 9.6)."""
+    from drake_dcg.inference.manipulation_language import refuse_gripper_alone
+
     lex = _lexicon_of(model)
+    refuse_gripper_alone(instruction)  # SPEC 9.8: "open your hand" is not modelled (not "cannot open objects")
     reading = read_request(instruction, lex)
     try:
         grounding, corrections = _ground_spelled(model, reading, world, lex)

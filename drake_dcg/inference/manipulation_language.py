@@ -1,0 +1,437 @@
+"""SPEC 9.8's phrases read around the DCG: picking up, putting, bringing, and their refusals.
+
+What this is (the honest design of this round): a documented rule layer like
+inference.places. The DCG still grounds every noun phrase (each one as the model reads
+"go to NP", so the model's referring expressions, colours, sizes and relations pick the
+object) and every clause that is not a manipulation clause (motion, sides, stages). The
+manipulation stages themselves are built here from the verb and the preposition:
+
+- pick up / grab / take / lift / get / fetch / grasp / hold X (also "pick X up", "take X off
+  Y" with Y X's support) -> a stage ending with holding(gripper, X, terminal, active);
+- put / place / set / drop / leave / stack / stick / pop / set down X on / onto / on top of Y
+  -> on(X, Y); X next to / near / by / beside Y -> proximity(X, Y); X left of / right of /
+  behind / in front of Y -> proximity(X, Y) and side(X, Y) in SPEC 9.1's frames; X between Y
+  and Z -> between(X, Y, Z); "put X down", "drop it", "let go", "put it down" -> on(X, the
+  surface below it, else the floor). When X is not held, a pick-up stage comes first;
+- bring / take / carry / move X to Y -> pick up X, then on(X, Y) for a surface Y, else
+  proximity(X, Y); with a place phrase, as put;
+- a held object stays held (holding(gripper, X, path, active)) in every stage between its
+  pick-up and its put; "and" between manipulation verbs makes stages, "go to X and grab it"
+  is one stage; "it" / "that" is the object the previous stage moved (the held one after a
+  pick-up), else the object the previous clause named.
+
+Refusals (exit 2, SPEC 9.7's kinds on `ManipulationError.kind`): not-graspable, too-high,
+occupied, not-a-surface (messages from scene.graspability, the one source), container,
+two-objects, no-person, cannot-do ("open your hand", swap, tidy up, clear), no-referent.
+
+In a scene with a block-type object, "block" / "cube" name blocks (`block_words`); in one
+without, they keep section 3's meaning (boxes), so earlier case files keep their answers.
+An instruction with no manipulation clause is not touched: `ground_manipulation` returns None.
+"""
+from __future__ import annotations
+
+import re
+import time
+from dataclasses import replace
+
+from drake_dcg.inference.errors import GroundingError
+from drake_dcg.inference.result import Grounding
+from drake_dcg.scene.graspability import grasp_problems, place_problems
+from drake_dcg.scene.schema import SURFACE_TYPES
+from drake_dcg.symbols import (FLOOR, MAX_STAGES, START, Constraint, find_conflicts, stages_of,
+                               with_implicit_constraints)
+from drake_dcg.world import WorldModel
+
+PICK_VERBS = ("pick up", "pick", "grab", "take", "lift", "get", "fetch", "grasp", "hold", "grip", "snatch")
+PUT_VERBS = ("set down", "put down", "put", "place", "set", "drop", "leave", "stack", "stick", "pop", "lay")
+BRING_VERBS = ("bring", "take", "carry", "move", "fetch", "transport", "deliver")
+NO_MEANING = ("swap", "tidy up", "tidy", "clear", "clean up", "sort", "organise", "organize", "arrange",
+              "rearrange", "exchange", "switch")
+_NP_START = r"(?:the|a|an|this|that|it|them|those|these|all|both|every|each|some|any|one|my)\b"
+_ROBOT_PART = re.compile(r"^(?:your|its|the robot's|the robots)\b|^(?:the )?(?:gripper|hand|arm|base|robot|yourself)\b")
+_PLACE = (r"(?P<prep>on top of|onto|on to|on|next to|near to|near|by|beside|close to|"
+          r"to the left of|to the right of|left of|right of|on the left of|on the right of|behind|"
+          r"in front of|between|in|into|inside|inside of|within)")
+_SIDE_WORDS = {"to the left of": "left", "left of": "left", "on the left of": "left",
+               "to the right of": "right", "right of": "right", "on the right of": "right",
+               "behind": "back", "in front of": "front"}
+_NEAR_WORDS = ("next to", "near to", "near", "by", "beside", "close to")
+_ON_WORDS = ("on top of", "onto", "on to", "on")
+_CONTAINER_WORDS = ("in", "into", "inside", "inside of", "within")
+_STAGE_MARK = re.compile(r"\s*(?:,\s*(?:and\s+)?then|\band then\b|\bthen\b|\.(?=\s|$)|;|,\s*now\b|\bnow\b)\s*")
+_PRONOUN = re.compile(r"^(?:it|that|that one|this|this one)$")
+_PLURAL_HINT = re.compile(r"\b(?:all|both|every|each|them|those|these|two|three|several)\b| and ")
+
+
+class ManipulationError(GroundingError):
+    """A SPEC 9.8 refusal; `kind` is SPEC 9.7's refusal kind."""
+
+    def __init__(self, kind: str, message: str, phrase: str | None = None):
+        super().__init__(message, phrase)
+        self.kind = kind
+
+
+def _verb_alt(verbs) -> str:
+    return "|".join(re.escape(v) for v in sorted(verbs, key=len, reverse=True))
+
+
+_PICK = re.compile(rf"^(?P<verb>{_verb_alt(PICK_VERBS)}) (?P<np>{_NP_START}.*?)(?: up)?"
+                   r"(?: (?:off|from|off of) (?P<support>.+))?$")
+_PICK_UP_AFTER = re.compile(rf"^(?:pick|lift) (?P<np>{_NP_START}.*?) up(?: (?:off|from|off of) (?P<support>.+))?$")
+_PUT = re.compile(rf"^(?P<verb>{_verb_alt(PUT_VERBS)}) (?P<np>{_NP_START}.*?)(?: down)? {_PLACE} (?P<place>.+)$")
+_PUT_DOWN = re.compile(rf"^(?:(?:put|set|lay) (?P<np1>{_NP_START}.*?) down|(?:put|set|lay) down (?P<np2>{_NP_START}.*)|"
+                       rf"drop (?P<np3>{_NP_START}.*)|release (?P<np4>{_NP_START}.*)|let go(?: of (?P<np5>.+))?|"
+                       r"let (?P<np6>it) go)$")
+_BRING = re.compile(rf"^(?P<verb>{_verb_alt(BRING_VERBS)}) (?P<np>{_NP_START}.*?)(?: over| back)? "
+                    rf"(?:(?P<to>to|over to|up to|across to|toward|towards) (?P<dest>.+)|{_PLACE} (?P<place>.+))$")
+_NO_PERSON = re.compile(r"^(?:bring|get|hand|give|fetch|pass|take|grab|carry) (?:me|us)\b|\bto (?:me|us)$|"
+                        r"^(?:bring|give|hand|pass) (?:it|that|.+?) (?:to|over to) (?:me|us)\b")
+_GRIPPER_ALONE = re.compile(r"^(?:open|close|shut|release|relax)(?: up)? (?:your |the |its )?(?:hand|gripper|fingers|claw)s?$")
+_PUT_NOWHERE = re.compile(rf"^(?:{_verb_alt(PUT_VERBS)}) (?P<np>{_NP_START}.*)$")
+
+
+# Courtesy at either end that the front end keeps for the parser (it ignores them).
+_COURTESY = re.compile(r"^(?:please|kindly)\s+|(?:,?\s*(?:please|kindly|thanks|thank you(?: very much)?|"
+                       r"thanks a lot|cheers|for me|if you can|if you could))+$")
+# A verb that starts a new sentence after the front end dropped its full stop ("grab the block. now put
+# it on the box" reaches here as "grab the block put it on the box").
+_SENTENCE_VERB = re.compile(r" (?=(?:put|place|pick up|grab|bring|carry|stack|drop|lift|grasp|fetch|go|drive|"
+                            r"head|come|let go|release) )")
+
+
+def refuse_gripper_alone(instruction: str) -> None:
+    """SPEC 9.8: "open your hand" / "close the gripper" on its own is not modelled (checked before
+    SPEC 9.4's "cannot open objects", which would call the hand an object)."""
+    text = _COURTESY.sub("", re.sub(r"\s+", " ", instruction.strip().lower()).rstrip(".!? "))
+    text = re.sub(r"^(?:can|could|would|will) you (?:please )?", "", text)
+    if _GRIPPER_ALONE.match(text):
+        raise ManipulationError("cannot-do", f"'{instruction.strip()}': opening or closing the gripper on its own is "
+                                f"not modelled; say what to pick up or where to put it", instruction)
+
+
+def block_words(text: str, world: WorldModel) -> str:
+    """SPEC 9.8: in a scene with a block-type object, "block" / "cube" name blocks ("brick" is
+    the lexicon's block word); without one they keep naming boxes (section 3)."""
+    if not any(o.type == "block" for o in world.objects):
+        return text
+    return re.sub(r"\b(block|cube)(s?)\b", lambda m: "brick" + m.group(2), text)
+
+
+def _clauses(text: str) -> list[str]:
+    """Stage clauses: SPEC 8.2's markers, and "and" before a verb (SPEC 9.8: stages in order)."""
+    out = []
+    verbs = _verb_alt(set(PICK_VERBS + PUT_VERBS + BRING_VERBS + NO_MEANING) | {"go", "come", "drive", "head",
+                                                                              "release", "let go", "let", "open",
+                                                                              "close", "face", "turn", "touch"})
+    for c in (p for q in _STAGE_MARK.split(text) for p in _split_sentences(q)):
+        c = c.strip(" ,")
+        if not c:
+            continue
+        out.extend(p.strip(" ,") for p in re.split(rf",? and (?=(?:then )?(?:{verbs})\b)", c) if p.strip(" ,"))
+    return out
+
+
+def _split_sentences(text: str) -> list[str]:
+    """At a sentence verb that does not follow "and" / "then" / another verb (those keep their reading)."""
+    out, start = [], 0
+    for m in _SENTENCE_VERB.finditer(text):
+        before = text[start:m.start()].split()
+        if before and before[-1] not in ("and", "then", "to", "and", "or", "you", "i", "not", "n't", "can", "will",
+                                         "please", "go", "come", "let"):
+            out.append(text[start:m.start()])
+            start = m.start() + 1
+    out.append(text[start:])
+    return out
+
+
+def _is_manipulation(clause: str) -> bool:
+    if _GRIPPER_ALONE.match(clause) or _NO_PERSON.search(clause) or _PUT_DOWN.match(clause):
+        return True
+    if re.match(rf"^(?:{_verb_alt(NO_MEANING)})\b", clause):
+        return True
+    for rx in (_PICK_UP_AFTER, _PUT, _BRING, _PICK, _PUT_NOWHERE):
+        m = rx.match(clause)
+        if m and not _ROBOT_PART.match(m.group("np")):
+            return True
+    return False
+
+
+class _Reader:
+    """Finds the objects of noun phrases with the model (each as "go to NP")."""
+
+    def __init__(self, model, world: WorldModel, ground_dcg, lexicon):
+        self.model, self.world, self.ground_dcg, self.lex = model, world, ground_dcg, lexicon
+        self.groundings: list[Grounding] = []
+
+    def one(self, np_text: str, antecedent: str | None) -> str:
+        np_text = np_text.strip()
+        if _PRONOUN.match(np_text):
+            if antecedent is None:
+                raise ManipulationError("no-referent", f"'{np_text}' refers to nothing said before it: name the object",
+                                        np_text)
+            return antecedent
+        if np_text in ("the floor", "floor", "the ground", "ground"):
+            return FLOOR
+        if _PLURAL_HINT.search(" " + np_text + " ") or self._plural(np_text):
+            raise ManipulationError("two-objects", f"'{np_text}' names more than one object; the gripper holds one "
+                                    f"at a time: name one object per stage", np_text)
+        said = block_words(np_text, self.world)
+        try:
+            g = self.ground_dcg(self.model, f"go to {said}", self.world)
+        except ValueError as e:  # the message names the phrase as typed ("the block", not "the brick")
+            if said != np_text and e.args:
+                e.args = (str(e.args[0]).replace(said, np_text), *e.args[1:])
+            raise
+        names = list(dict.fromkeys(c.child for c, _ in g.constraints if c.relation == "proximity"
+                                   and c.expression == "active" and c.child != START))
+        if len(names) != 1:
+            raise ManipulationError("no-referent", f"'{np_text}' names no one object", np_text)
+        self.groundings.append(g)
+        return names[0]
+
+    def _plural(self, np_text: str) -> bool:
+        plurals = set(self.lex.plurals()) | {"blocks", "cubes", "bricks"}
+        return any(w in plurals for w in np_text.split())
+
+
+class _State:
+    """What the clauses so far did: the stages, the held object, the last object moved or named."""
+
+    def __init__(self, world: WorldModel):
+        self.world = world
+        self.stages: list[list[Constraint]] = []
+        self.held: str | None = None
+        self.last: str | None = None     # the object the previous stage moved, else the one it named
+        self.since_pick_moved = False    # the base went somewhere since the pick-up
+        self.base_at: str | None = None  # the landmark of the last motion stage
+
+    def stage(self, cs: list[Constraint]) -> None:
+        if self.held is not None and not any(c.relation in ("holding", "on") or c.parent == self.held for c in cs):
+            cs = [Constraint("holding", "gripper", self.held, "path", "active"), *cs]
+        self.stages.append(cs)
+
+
+def _check_pick(world: WorldModel, x: str, phrase: str) -> None:
+    if x == FLOOR:
+        raise ManipulationError("not-graspable", "the floor cannot be picked up", phrase)
+    problems = grasp_problems(world, x)
+    if problems:
+        can = [o.name for o in world.objects if not grasp_problems(world, o.name)]
+        hint = (f"objects that can be picked up here: {', '.join(can)}" if can
+                else "nothing in this scene can be picked up")
+        raise ManipulationError(problems[0].refusal, f"cannot pick up {x}: "
+                                f"{'; '.join(p.message for p in problems)}; {hint}", phrase)
+
+
+def _check_surface(world: WorldModel, y: str, x: str, phrase: str) -> None:
+    if y == x:
+        raise ManipulationError("not-a-surface", f"{x} cannot be put on itself", phrase)
+    problems = place_problems(world, y)
+    if problems:
+        raise ManipulationError(problems[0].refusal, f"cannot put {x} on {y}: {problems[0].message}", phrase)
+
+
+def _pick(state: _State, x: str, phrase: str) -> None:
+    if state.held == x:
+        return
+    if state.held is not None:
+        raise ManipulationError("two-objects", f"the gripper already holds {state.held}: put it down before "
+                                f"picking up {x}", phrase)
+    _check_pick(state.world, x, phrase)
+    state.stage([Constraint("holding", "gripper", x, "terminal", "active")])
+    state.held, state.last, state.since_pick_moved = x, x, False
+
+
+def _below(state: _State, x: str) -> str:
+    """The surface a held object is put down on: where the base last went when that is a surface,
+    else where the object rested when the base has not moved since the pick-up, else the floor."""
+    w = state.world
+    if state.since_pick_moved:
+        if state.base_at is not None and state.base_at != FLOOR:
+            o = w.object(state.base_at)
+            if o.type in SURFACE_TYPES and not place_problems(w, o.name):
+                return o.name
+        return FLOOR
+    rests = w.object(x).rests_on
+    return rests if rests is not None else FLOOR
+
+
+def _place(state: _State, reader: _Reader, x: str, prep: str, place: str, phrase: str, hint, ambiguous) -> None:
+    """The stages of putting x at a place phrase (a pick-up first when x is not held)."""
+    from drake_dcg.inference.places import side_of
+
+    prep = prep.strip()
+    if prep in _CONTAINER_WORDS:
+        raise ManipulationError("container", f"'{prep} {place}': containers are not modelled, so nothing can be put "
+                                f"in or inside an object; say where on a surface (e.g. \"on the counter\")", phrase)
+    if prep == "between":
+        if " and " not in place:
+            raise ManipulationError("no-referent", f"'between {place}' needs two objects: 'between X and Y'", phrase)
+        a, b = place.split(" and ", 1)
+        y, z = reader.one(a, state.last), reader.one(b, state.last)
+        goal = [Constraint("between", x, y, "terminal", "active", child2=z)]
+    else:
+        y = reader.one(place, state.last if state.last != x else None)
+        if y == x:
+            raise ManipulationError("no-referent", f"'{place}' is {x} itself: a pronoun never refers to the object "
+                                    f"of its own clause", phrase)
+        if prep in _ON_WORDS:
+            _check_surface(state.world, y, x, phrase)
+            goal = [Constraint("on", x, y, "terminal", "active")]
+        elif prep in _NEAR_WORDS:
+            goal = [Constraint("proximity", x, y, "terminal", "active")]
+        else:
+            which = _SIDE_WORDS[prep]
+            rel, expr = {"left": ("half_plane_y", "active"), "right": ("half_plane_y", "inverted"),
+                         "front": ("half_plane_x", "active"), "back": ("half_plane_x", "inverted")}[which]
+            side = side_of(Constraint(rel, "base", y, "terminal", expr), state.world, hint, reader.lex, phrase,
+                           ambiguous)
+            side = replace(side, parent=x)  # the object placed is the point (SPEC 9.8)
+            goal = [Constraint("proximity", x, y, "terminal", "active"), side]
+    _pick(state, x, phrase)
+    state.held = None
+    state.stage(goal)
+    state.last = x
+
+
+def _put_down(state: _State, x: str, phrase: str) -> None:
+    if state.held != x:
+        _pick(state, x, phrase)
+    y = _below(state, x)
+    state.held = None
+    state.stage([Constraint("on", x, y, "terminal", "active")])
+    state.last = x
+
+
+def _read_clause(state: _State, reader: _Reader, clause: str, hint, ambiguous) -> bool:
+    """Reads one manipulation clause into `state`; False when it is no manipulation clause."""
+    ante = state.last
+    if _GRIPPER_ALONE.match(clause):
+        raise ManipulationError("cannot-do", f"'{clause}': opening or closing the gripper on its own is not "
+                                f"modelled; say what to pick up or where to put it", clause)
+    m = re.match(rf"^(?P<verb>{_verb_alt(NO_MEANING)})\b", clause)
+    if m:
+        raise ManipulationError("cannot-do", f"'{m.group('verb')}' has no meaning for this robot: say which object "
+                                f"to pick up and where to put it (e.g. \"put the cup on the table\")", clause)
+    if _NO_PERSON.search(clause):
+        raise ManipulationError("no-person", f"'{clause}': the robot does not know where the person is; say where to "
+                                f"bring it (e.g. \"bring the cup to the table\")", clause)
+    m = _PUT_DOWN.match(clause)
+    m_put = _PUT.match(clause)
+    if m and not (m_put and not _ROBOT_PART.match(m_put.group("np"))):
+        np_text = next((g for g in m.groups() if g), None)
+        if np_text is None or _PRONOUN.match(np_text):
+            if state.held is None:
+                raise ManipulationError("no-referent", f"'{clause}': nothing is held", clause)
+            _put_down(state, state.held, clause)
+        else:
+            _put_down(state, reader.one(np_text, ante), clause)
+        return True
+    m = _PICK_UP_AFTER.match(clause) or None
+    if m is None:
+        m2 = _PUT.match(clause)
+        if m2 and not _ROBOT_PART.match(m2.group("np")):
+            x = reader.one(m2.group("np"), state.held or ante)
+            _place(state, reader, x, m2.group("prep"), m2.group("place"), clause, hint, ambiguous)
+            return True
+        m2 = _BRING.match(clause)
+        if m2 and not _ROBOT_PART.match(m2.group("np")):
+            x = reader.one(m2.group("np"), state.held or ante)
+            dest = m2.group("dest")
+            side = re.match(r"^(?:the )?(left|right|front|back)(?: side)? of (.+)$", dest or "")
+            if side:  # "move X to the left of Y": a place phrase, as put
+                prep = {"left": "left of", "right": "right of", "front": "in front of", "back": "behind"}[side.group(1)]
+                _place(state, reader, x, prep, side.group(2), clause, hint, ambiguous)
+            elif m2.group("to"):
+                y = reader.one(dest, state.last if state.last != x else None)
+                surface = y == FLOOR or (state.world.object(y).type in SURFACE_TYPES)
+                _place(state, reader, x, "on" if surface else "next to", dest, clause, hint, ambiguous)
+            else:
+                _place(state, reader, x, m2.group("prep"), m2.group("place"), clause, hint, ambiguous)
+            return True
+        m = _PICK.match(clause)
+    if m and not _ROBOT_PART.match(m.group("np")):
+        x = reader.one(m.group("np"), state.held or ante)
+        support = m.group("support")
+        if support:
+            y = reader.one(support, ante if ante != x else None)
+            rests = state.world.object(x).rests_on or FLOOR
+            if y != rests:
+                raise ManipulationError("no-referent", f"'{clause}': {x} does not rest on {y} (it rests on {rests})",
+                                        clause)
+        _pick(state, x, clause)
+        return True
+    m = _PUT_NOWHERE.match(clause)
+    if m and not _ROBOT_PART.match(m.group("np")):
+        reader.one(m.group("np"), ante)  # a plural ("stack the blocks") is refused as two objects first
+        raise ManipulationError("no-referent", f"'{clause}': say where to put it (e.g. \"on the table\", \"next to "
+                                f"the box\") or \"put it down\"", clause)
+    return False
+
+
+def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, lexicon,
+                        ambiguous: str | None = None) -> Grounding | None:
+    """SPEC 9.8's reading of `instruction` (module docstring), or None when it has no
+    manipulation clause. `ground_dcg(model, text, world)` grounds the other clauses (with
+    SPEC 9.1-9.3's readings)."""
+    from drake_dcg.inference.places import frame_hint
+
+    t0 = time.perf_counter()
+    text = _COURTESY.sub("", re.sub(r"\s+", " ", instruction.strip().lower()).rstrip(".!? "))
+    hint, text = frame_hint(text)
+    clauses = _clauses(text)
+    if not any(_is_manipulation(c) for c in clauses):
+        return None
+    reader = _Reader(model, world, ground_dcg, lexicon)
+    state = _State(world)
+    for clause in clauses:
+        if _is_manipulation(clause):
+            _read_clause(state, reader, clause, hint, ambiguous)
+            continue
+        _motion(state, reader, clause)
+    if len(state.stages) > MAX_STAGES:
+        from drake_dcg.language.structure import TooManyStagesError
+
+        raise TooManyStagesError(len(state.stages), MAX_STAGES)
+    staged = len(state.stages) > 1
+    explicit = list(dict.fromkeys(c.with_stage(k) if staged else c
+                                  for k, cs in enumerate(state.stages, 1) for c in cs))
+    full = with_implicit_constraints(explicit, world.names)
+    cs = tuple((c, 1.0) for c in full)
+    return Grounding(instruction, cs, tuple(p for g in reader.groundings for p in g.phrases), None,
+                     sum(g.parse_ms or 0.0 for g in reader.groundings), (time.perf_counter() - t0) * 1e3,
+                     tuple(tuple(x) for x in find_conflicts(full)),
+                     sum(g.log_probability for g in reader.groundings), getattr(model, "kind", "dcg"), 1, (),
+                     extra={"manipulation": clauses, "stages": len(state.stages)})
+
+
+def _motion(state: _State, reader: _Reader, clause: str) -> None:
+    """A clause that is no manipulation: grounded by the DCG (with SPEC 9.1-9.3); a pick-up joined
+    to it by "and" ("go to the hammer and grab it") is one stage holding both."""
+    m = re.match(rf"^(?P<motion>.+?),? and (?P<pick>(?:{_verb_alt(PICK_VERBS)}) .+)$", clause)
+    pick = None
+    if m and _PICK.match(m.group("pick")):
+        clause, pick = m.group("motion"), m.group("pick")
+    g = reader.ground_dcg(reader.model, block_words(clause, state.world), state.world)
+    reader.groundings.append(g)
+    explicit = [c for c, _ in g.constraints if not c.is_implicit_collision]
+    K = stages_of(explicit)
+    for k in range(1, K + 1):
+        cs = [c.with_stage(None) for c in explicit if (c.stage or 1) == k]
+        named = [c.child for c in cs if c.child not in (START, FLOOR) and c.child in state.world.names]
+        if pick is not None and k == K:
+            pm = _PICK.match(pick)
+            x = reader.one(pm.group("np"), named[-1] if named else state.last)
+            if state.held is not None and state.held != x:
+                raise ManipulationError("two-objects", f"the gripper already holds {state.held}", pick)
+            _check_pick(state.world, x, pick)
+            cs = cs + [Constraint("holding", "gripper", x, "terminal", "active")]
+            state.held, state.since_pick_moved = x, False
+            state.stages.append(cs)
+            state.last = x
+        else:
+            state.stage(cs)
+            state.since_pick_moved = True
+            if named:
+                state.last = state.last if state.held else named[-1]
+                state.base_at = named[-1]
