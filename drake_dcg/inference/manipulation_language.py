@@ -43,7 +43,9 @@ from drake_dcg.symbols import (FLOOR, MAX_STAGES, START, Constraint, find_confli
 from drake_dcg.world import WorldModel
 
 PICK_VERBS = ("pick up", "pick", "grab", "take", "lift", "get", "fetch", "grasp", "hold", "grip", "snatch")
-PUT_VERBS = ("set down", "put down", "put", "place", "set", "drop", "leave", "stack", "stick", "pop", "lay")
+PUT_VERBS = ("set down", "put down", "put", "place", "set", "drop", "stack", "stick", "pop", "lay")
+# "leave X" is section 5's "go away from X" ("leave the red box near the table"); it is a put verb
+# only as "leave X on Y" with X an object the robot can pick up (`_leave_as_put`).
 BRING_VERBS = ("bring", "take", "carry", "move", "fetch", "transport", "deliver")
 NO_MEANING = ("swap", "tidy up", "tidy", "clear", "clean up", "sort", "organise", "organize", "arrange",
               "rearrange", "exchange", "switch")
@@ -127,8 +129,29 @@ def _clauses(text: str) -> list[str]:
         c = c.strip(" ,")
         if not c:
             continue
-        out.extend(p.strip(" ,") for p in re.split(rf",? and (?=(?:then )?(?:{verbs})\b)", c) if p.strip(" ,"))
+        parts = [p.strip(" ,") for p in re.split(rf",? and (?=(?:then )?(?:{verbs})\b)", c) if p.strip(" ,")]
+        joined = parts[:1]
+        for p in parts[1:]:
+            # section 5's "and" is kept between motion verbs, and "go to X and grab it" is one stage
+            if not _is_manipulation(joined[-1]) and (not _is_manipulation(p) or _is_pick(p)):
+                joined[-1] = f"{joined[-1]} and {p}"
+            else:
+                joined.append(p)
+        out.extend(joined)
     return out
+
+
+def _motion_pick(clause: str) -> tuple[str, str] | None:
+    """(motion, pick) of "go to the hammer and grab it", else None."""
+    m = re.match(rf"^(?P<motion>.+?),? and (?P<pick>(?:{_verb_alt(PICK_VERBS)}) .+)$", clause)
+    if m and not _is_manipulation(m.group("motion")) and _is_pick(m.group("pick")):
+        return m.group("motion"), m.group("pick")
+    return None
+
+
+def _is_pick(clause: str) -> bool:
+    m = _PICK.match(clause)
+    return bool(m) and not _ROBOT_PART.match(m.group("np")) and not _BRING.match(clause) and not _PUT.match(clause)
 
 
 def _split_sentences(text: str) -> list[str]:
@@ -142,6 +165,18 @@ def _split_sentences(text: str) -> list[str]:
             start = m.start() + 1
     out.append(text[start:])
     return out
+
+
+def _leave_as_put(clause: str, reader) -> str:
+    """ "leave X on Y" as "put X on Y" when X can be picked up; any other "leave" clause as it is."""
+    m = _PUT.match("put " + clause[len("leave "):]) if clause.startswith("leave ") else None
+    if not m or m.group("prep") not in _ON_WORDS or _ROBOT_PART.match(m.group("np")):
+        return clause
+    try:
+        x = reader.one(m.group("np"), None)
+    except ValueError:
+        return clause
+    return "put " + clause[len("leave "):] if x != FLOOR and not grasp_problems(reader.world, x) else clause
 
 
 def _is_manipulation(clause: str) -> bool:
@@ -380,9 +415,11 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
     text = _COURTESY.sub("", re.sub(r"\s+", " ", instruction.strip().lower()).rstrip(".!? "))
     hint, text = frame_hint(text)
     clauses = _clauses(text)
-    if not any(_is_manipulation(c) for c in clauses):
-        return None
     reader = _Reader(model, world, ground_dcg, lexicon)
+    clauses = [_leave_as_put(c, reader) for c in clauses]
+    if not any(_is_manipulation(c) or _motion_pick(c) for c in clauses):
+        return None
+    reader.groundings.clear()
     state = _State(world)
     for clause in clauses:
         if _is_manipulation(clause):
@@ -408,10 +445,10 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
 def _motion(state: _State, reader: _Reader, clause: str) -> None:
     """A clause that is no manipulation: grounded by the DCG (with SPEC 9.1-9.3); a pick-up joined
     to it by "and" ("go to the hammer and grab it") is one stage holding both."""
-    m = re.match(rf"^(?P<motion>.+?),? and (?P<pick>(?:{_verb_alt(PICK_VERBS)}) .+)$", clause)
     pick = None
-    if m and _PICK.match(m.group("pick")):
-        clause, pick = m.group("motion"), m.group("pick")
+    joined = _motion_pick(clause)
+    if joined:
+        clause, pick = joined
     g = reader.ground_dcg(reader.model, block_words(clause, state.world), state.world)
     reader.groundings.append(g)
     explicit = [c for c, _ in g.constraints if not c.is_implicit_collision]
