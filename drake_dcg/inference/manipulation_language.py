@@ -221,7 +221,8 @@ class _Reader:
                                    and c.expression == "active" and c.child != START))
         if len(names) != 1:
             raise ManipulationError("no-referent", f"'{np_text}' names no one object", np_text)
-        self.groundings.append(g)
+        # only its noun phrases are shown: "go to" is how the object is found, not what was asked
+        self.groundings.append(replace(g, phrases=tuple(pg for pg in g.phrases if pg.label == "NP")))
         return names[0]
 
     def _plural(self, np_text: str) -> bool:
@@ -366,6 +367,8 @@ def _read_clause(state: _State, reader: _Reader, clause: str, hint, ambiguous) -
     if m is None:
         m2 = _PUT.match(clause)
         if m2 and not _ROBOT_PART.match(m2.group("np")):
+            if m2.group("prep") in _CONTAINER_WORDS:  # refused whatever the object ("put the ball in the box")
+                _place(state, reader, None, m2.group("prep"), m2.group("place"), clause, hint, ambiguous)
             x = reader.one(m2.group("np"), state.held or ante)
             _place(state, reader, x, m2.group("prep"), m2.group("place"), clause, hint, ambiguous)
             return True
