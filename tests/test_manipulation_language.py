@@ -246,3 +246,14 @@ def test_implicit_constraints_exempt_only_the_moved_object(model):
     g = understand(model, "put the blue block on the shelf", world("m_kitchen"))
     avoided = {c.child for c in g.constraint_set if c.is_implicit_collision}
     assert "blue_block" not in avoided and "black_shelf" in avoided
+
+
+def test_put_it_back_is_where_it_rested(model):
+    assert explicit(model, "pick up the can, go to the table and put it back") == {
+        hold("green_can", 1), hold("green_can", 2, "path"),
+        Constraint("proximity", "base", "wood_table", "terminal", "active", None, 2), on("green_can", "white_counter", 3)}
+
+
+def test_a_pronoun_with_nothing_before_it_is_refused(model):
+    for text in ("pick it up", "put the can next to it"):
+        assert refusal(model, text).kind == "no-referent", text

@@ -84,6 +84,7 @@ _PUT = re.compile(rf"^(?P<verb>{_verb_alt(PUT_VERBS)}) (?P<np>{_NP_START}.*?)(?:
 _PUT_DOWN = re.compile(rf"^(?:(?:put|set|lay) (?P<np1>{_NP_START}.*?) down|(?:put|set|lay) down (?P<np2>{_NP_START}.*)|"
                        rf"drop (?P<np3>{_NP_START}.*)|release (?P<np4>{_NP_START}.*)|let go(?: of (?P<np5>.+))?|"
                        r"let (?P<np6>it) go)$")
+_PUT_BACK = re.compile(rf"^(?:put|set|place) (?P<np>{_NP_START}.*?) back(?: down)?(?: where (?:it|you found it|it was))?$")
 _BRING = re.compile(rf"^(?P<verb>{_verb_alt(BRING_VERBS)}) (?P<np>{_NP_START}.*?)(?: over| back)? "
                     rf"(?:(?P<to>to|over to|up to|across to|toward|towards) (?P<dest>.+)|{_PLACE} (?P<place>.+))$")
 _NO_PERSON = re.compile(r"^(?:bring|get|hand|give|fetch|pass|take|grab|carry) (?:me|us)\b|\bto (?:me|us)$|"
@@ -97,7 +98,7 @@ _COURTESY = re.compile(r"^(?:please|kindly)\s+|(?:,?\s*(?:please|kindly|thanks|t
                        r"thanks a lot|cheers|for me|if you can|if you could))+$")
 # A verb that starts a new sentence after the front end dropped its full stop ("grab the block. now put
 # it on the box" reaches here as "grab the block put it on the box").
-_SENTENCE_VERB = re.compile(r" (?=(?:put|place|pick up|grab|bring|carry|stack|drop|lift|grasp|fetch|go|drive|"
+_SENTENCE_VERB = re.compile(r" (?=(?:put|place|pick|grab|bring|carry|stack|drop|lift|grasp|fetch|go|drive|"
                             r"head|come|let go|release) )")
 
 
@@ -159,7 +160,7 @@ def _split_sentences(text: str) -> list[str]:
     out, start = [], 0
     for m in _SENTENCE_VERB.finditer(text):
         before = text[start:m.start()].split()
-        if before and before[-1] not in ("and", "then", "to", "and", "or", "you", "i", "not", "n't", "can", "will",
+        if before and before[-1] not in ("and", "then", "to", "and", "or", "you", "i", "not", "n't", "will",
                                          "please", "go", "come", "let"):
             out.append(text[start:m.start()])
             start = m.start() + 1
@@ -180,7 +181,7 @@ def _leave_as_put(clause: str, reader) -> str:
 
 
 def _is_manipulation(clause: str) -> bool:
-    if _GRIPPER_ALONE.match(clause) or _NO_PERSON.search(clause) or _PUT_DOWN.match(clause):
+    if _GRIPPER_ALONE.match(clause) or _NO_PERSON.search(clause) or _PUT_DOWN.match(clause) or _PUT_BACK.match(clause):
         return True
     if re.match(rf"^(?:{_verb_alt(NO_MEANING)})\b", clause):
         return True
@@ -352,6 +353,14 @@ def _read_clause(state: _State, reader: _Reader, clause: str, hint, ambiguous) -
     if _NO_PERSON.search(clause):
         raise ManipulationError("no-person", f"'{clause}': the robot does not know where the person is; say where to "
                                 f"bring it (e.g. \"bring the cup to the table\")", clause)
+    m = _PUT_BACK.match(clause)
+    if m:  # "put it back": where it rested when the instruction was given
+        x = state.held if _PRONOUN.match(m.group("np")) and state.held else reader.one(m.group("np"), ante)
+        _pick(state, x, clause)
+        state.held = None
+        state.stage([Constraint("on", x, state.world.object(x).rests_on or FLOOR, "terminal", "active")])
+        state.last = x
+        return True
     m = _PUT_DOWN.match(clause)
     m_put = _PUT.match(clause)
     if m and not (m_put and not _ROBOT_PART.match(m_put.group("np"))):
