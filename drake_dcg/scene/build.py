@@ -34,7 +34,8 @@ from dataclasses import dataclass, field, replace
 from typing import Collection, Sequence
 
 import numpy as np
-from pydrake.geometry import Box, CollisionFilterDeclaration, GeometrySet, HalfSpace, SceneGraph
+from pydrake.geometry import (AddContactMaterial, AddRigidHydroelasticProperties, Box, CollisionFilterDeclaration,
+                              GeometrySet, HalfSpace, ProximityProperties, SceneGraph)
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import (AddMultibodyPlant, AddMultibodyPlantSceneGraph, CoulombFriction,
@@ -97,10 +98,32 @@ def set_robot_pose(plant: MultibodyPlant, robot_instance: ModelInstanceIndex, po
         plant.GetJointByName(name, robot_instance).set_default_positions([float(value)])
 
 
-def object_transform(pose) -> RigidTransform:
-    """X_WO of an object resting on the ground at planar pose (x, y, yaw)."""
+def object_transform(pose, z: float = 0.0) -> RigidTransform:
+    """X_WO of an object at planar pose (x, y, yaw) whose bottom is at height z (0: on the ground)."""
     x, y, yaw = (float(v) for v in pose)
-    return RigidTransform(RollPitchYaw(0.0, 0.0, yaw), [x, y, 0.0])
+    return RigidTransform(RollPitchYaw(0.0, 0.0, yaw), [x, y, float(z)])
+
+
+def resting_heights(objects) -> dict[str, float]:
+    """Height of every object's bottom: 0 on the floor, else the top of what it rests on (SPEC 9.8
+    `rests_on`, stacks followed down; the schema refuses cycles and unknown supports)."""
+    by_name = {o.name: o for o in objects}
+    out: dict[str, float] = {}
+
+    def bottom(name: str, depth: int = 0) -> float:
+        if name in out:
+            return out[name]
+        support = getattr(by_name[name], "rests_on", None)
+        if support in (None, "floor") or support not in by_name or depth > len(by_name):
+            z = 0.0
+        else:
+            z = bottom(support, depth + 1) + float(by_name[support].size[2])
+        out[name] = z
+        return z
+
+    for o in objects:
+        bottom(o.name)
+    return out
 
 
 def _add_objects(plant: MultibodyPlant, parser: Parser, objects, frictionless: bool | None = None) -> dict:
@@ -187,12 +210,18 @@ _PLANNING_CACHE: "OrderedDict[tuple, PlanningPlant]" = OrderedDict()
 BUILD_STATS = {"planning_builds": 0, "planning_reused": 0, "planning_build_s": 0.0}
 
 
-def _planning_key(robot: str, objects: Sequence, robot_pose) -> tuple:
+def _planning_key(robot: str, objects: Sequence, robot_pose, attached=None, heights=None) -> tuple:
+    held = None if not attached else tuple(sorted((n, tuple(np.round(X.GetAsMatrix4().ravel(), 9)))
+                                                  for n, X in attached.items()))
     return (robot, None if robot_pose is None else tuple(float(v) for v in robot_pose),
-            tuple((o.name, o.type, o.color, tuple(o.size), tuple(o.pose)) for o in objects))
+            tuple((o.name, o.type, o.color, tuple(o.size), tuple(o.pose), getattr(o, "rests_on", None))
+                  for o in objects), held,
+            None if heights is None else tuple(sorted(heights.items())))
 
 
-def build_planning_plant(robot: str, objects: Sequence, robot_pose=None) -> PlanningPlant:
+def build_planning_plant(robot: str, objects: Sequence, robot_pose=None, *,
+                         attached: dict[str, RigidTransform] | None = None,
+                         heights: dict[str, float] | None = None) -> PlanningPlant:
     """A planning plant for `robot` among `objects` (WorldObject or ObjectSpec) welded at their poses.
 
     `robot_pose` (x, y, yaw) sets the base joints' default (and context)
@@ -202,14 +231,14 @@ def build_planning_plant(robot: str, objects: Sequence, robot_pose=None) -> Plan
     built recently (`PLANNING_CACHE_SIZE`); every call gets a fresh context,
     so collision filters a caller sets on its context stay its own.
     """
-    key = _planning_key(robot, objects, robot_pose)
+    key = _planning_key(robot, objects, robot_pose, attached, heights)
     cached = _PLANNING_CACHE.get(key)
     if cached is not None:
         _PLANNING_CACHE.move_to_end(key)
         BUILD_STATS["planning_reused"] += 1
         return replace(cached, context=cached.diagram.CreateDefaultContext())
     t0 = time.perf_counter()
-    pp = _build_planning_plant(robot, objects, robot_pose)
+    pp = _build_planning_plant(robot, objects, robot_pose, attached or {}, heights)
     BUILD_STATS["planning_builds"] += 1
     BUILD_STATS["planning_build_s"] += time.perf_counter() - t0
     _PLANNING_CACHE[key] = pp
@@ -223,7 +252,8 @@ def clear_planning_cache() -> None:
     _PLANNING_CACHE.clear()
 
 
-def _build_planning_plant(robot: str, objects: Sequence, robot_pose=None) -> PlanningPlant:
+def _build_planning_plant(robot: str, objects: Sequence, robot_pose=None, attached=None,
+                          heights=None) -> PlanningPlant:
     _check_names(robot, objects)
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
@@ -233,9 +263,17 @@ def _build_planning_plant(robot: str, objects: Sequence, robot_pose=None) -> Pla
     parser = _parser(plant)
     object_instances = _add_objects(plant, parser, objects, frictionless=False)
     world = plant.world_frame()
+    attached = attached or {}
+    z = resting_heights(objects)
+    if heights:
+        z.update(heights)
+    gripper = plant.GetFrameByName("gripper", robot_instance)
     for o in objects:
         body = plant.GetBodyByName(o.name, object_instances[o.name])
-        plant.WeldFrames(world, body.body_frame(), object_transform(o.pose))
+        if o.name in attached:  # held: part of the robot (X_GO, the object's frame in the gripper's)
+            plant.WeldFrames(gripper, body.body_frame(), attached[o.name])
+        else:
+            plant.WeldFrames(world, body.body_frame(), object_transform(o.pose, z[o.name]))
     ground = plant.RegisterCollisionGeometry(
         plant.world_body(), RigidTransform([0.0, 0.0, -GROUND_SIZE[2] / 2]), Box(*GROUND_SIZE), GROUND_NAME,
         CoulombFriction(GROUND_FRICTION, GROUND_FRICTION))
@@ -246,6 +284,10 @@ def _build_planning_plant(robot: str, objects: Sequence, robot_pose=None) -> Pla
         touching += list(plant.GetCollisionGeometriesForBody(plant.GetBodyByName(name, instance)))
     if touching:
         manager.Apply(CollisionFilterDeclaration().ExcludeBetween(GeometrySet(ground), GeometrySet(touching)))
+    robot_geometry = _geometries(plant, _robot_bodies(plant, robot_instance))
+    for name in attached:  # a held object touches the fingers by design: it is part of the robot
+        held = list(plant.GetCollisionGeometriesForBody(plant.GetBodyByName(name, object_instances[name])))
+        manager.Apply(CollisionFilterDeclaration().ExcludeBetween(GeometrySet(held), GeometrySet(robot_geometry)))
     diagram = builder.Build()
     context = diagram.CreateDefaultContext()
     return PlanningPlant(diagram, plant, scene_graph, robot_instance, object_instances, context, robot, ground)
@@ -317,6 +359,15 @@ class SimulationParts:
         return self.plant.GetBodyByName(name, self.object_instances[name])
 
 
+def _ground_properties() -> ProximityProperties:
+    """Friction 0.5 and rigid hydroelastic: small (compliant) objects on the floor touch it over a
+    patch; every other object keeps point contact with it (a pair needs one compliant side)."""
+    props = ProximityProperties()
+    AddContactMaterial(friction=CoulombFriction(GROUND_FRICTION, GROUND_FRICTION), properties=props)
+    AddRigidHydroelasticProperties(properties=props)
+    return props
+
+
 def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: float = 1e-3,
                          gravity_compensation: bool = True, unreachable: Collection[str] = ()) -> SimulationParts:
     """Add a SAP plant + SceneGraph holding `scene` to `builder` (plant finalized).
@@ -352,15 +403,16 @@ def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: fl
             left_out[o.name] = tuple(float(v) for v in o.pose)
     object_instances = _add_objects(plant, parser, [o for o in scene.objects if o.name not in left_out])
     moving: dict[str, tuple[float, float]] = {}
+    z = resting_heights(scene.objects)
     for o in scene.objects:
         if o.name in left_out:
             continue
         body = plant.GetBodyByName(o.name, object_instances[o.name])
-        plant.SetDefaultFloatingBaseBodyPose(body, object_transform(o.pose))
+        plant.SetDefaultFloatingBaseBodyPose(body, object_transform(o.pose, z[o.name]))
         if tuple(o.velocity) != (0.0, 0.0):
             moving[o.name] = (float(o.velocity[0]), float(o.velocity[1]))
     ground = plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform(), HalfSpace(), GROUND_NAME,
-                                             CoulombFriction(GROUND_FRICTION, GROUND_FRICTION))
+                                             _ground_properties())
     plant.RegisterVisualGeometry(plant.world_body(), RigidTransform([0.0, 0.0, -0.005]), Box(40.0, 40.0, 0.01),
                                  "ground_visual", np.array([0.85, 0.85, 0.82, 1.0]))
     plant.Finalize()

@@ -30,6 +30,16 @@ class ModelError(ValueError):
 OBJECT_FRICTION = 0.5
 OBJECT_DENSITY = 200.0  # kg/m^3: furniture-like, mostly hollow
 OBJECT_MASS_RANGE = (1.0, 20.0)
+# SPEC 9.8: the things a gripper moves. They (and whatever rests on another object) are
+# simulated as compliant hydroelastic bodies so they sit still on their supports and are
+# held by friction patches between the finger pads (docs/semantics.md, "Grasping").
+SMALL_TYPES = frozenset({"block", "cup", "can", "bottle", "hammer", "pipe"})
+DEFAULT_MASS_KG = {"block": 0.1, "cup": 0.2, "can": 0.35, "bottle": 0.5, "hammer": 0.6, "pipe": 1.0}
+# Objects other things may rest on (SPEC 9.8 surfaces); their top is rigid hydroelastic.
+SURFACE_TYPES = frozenset({"table", "shelf", "box", "block"})
+SMALL_FRICTION = 0.8
+SMALL_HYDROELASTIC_MODULUS = 1e7   # Pa: a stiff rubbery skin (1 mm sink under a 0.1 kg block)
+HUNT_CROSSLEY_DISSIPATION = 10.0   # s/m
 TABLE_TOP_THICKNESS = 0.05
 TABLE_LEG_WIDTH = 0.05
 
@@ -132,11 +142,35 @@ def object_link_sdf(obj, *, frictionless: bool | None = None, lexicon: Lexicon |
     size = tuple(float(s) for s in obj.size)
     if len(size) != 3 or min(size) <= 0:
         raise ModelError(f"object '{obj.name}': size must be three positive numbers, got {obj.size}")
-    template = _object_link(lex.types[obj.type].shape, size, tuple(rgba), bool(frictionless))
+    role = contact_role(obj)
+    mass = object_mass(size, obj.type, getattr(obj, "mass", None))
+    template = _object_link(lex.types[obj.type].shape, size, tuple(rgba), bool(frictionless), role, mass)
     return template.replace(_NAME, obj.name)
 
 
-def object_mass(size) -> float:
+def is_small(obj) -> bool:
+    """A thing a gripper moves (SPEC 9.8): a small type, or anything resting on another object."""
+    return obj.type in SMALL_TYPES or getattr(obj, "rests_on", None) not in (None, "floor")
+
+
+def contact_role(obj) -> str:
+    """'small' (compliant hydroelastic), 'surface' (rigid hydroelastic) or 'plain' (point contact).
+
+    Only pairs of hydroelastic geometries with one compliant side use hydroelastic
+    contact; every other pair keeps point contact, so navigation scenes (no small
+    objects) simulate exactly as before.
+    """
+    if is_small(obj):
+        return "small"
+    return "surface" if obj.type in SURFACE_TYPES else "plain"
+
+
+def object_mass(size, type_: str | None = None, mass: float | None = None) -> float:
+    """The scene's `mass`, else SPEC 9.8's default for small types, else furniture density (clamped)."""
+    if mass is not None:
+        return float(mass)
+    if type_ in DEFAULT_MASS_KG:
+        return DEFAULT_MASS_KG[type_]
     x, y, z = size
     lo, hi = OBJECT_MASS_RANGE
     return float(min(max(OBJECT_DENSITY * x * y * z, lo), hi))
@@ -147,9 +181,10 @@ def _fmt(*values: float) -> str:
 
 
 @functools.lru_cache(maxsize=512)
-def _object_link(shape: str, size: tuple, rgba: tuple, frictionless: bool) -> str:
+def _object_link(shape: str, size: tuple, rgba: tuple, frictionless: bool, role: str = "plain",
+                 mass: float | None = None) -> str:
     x, y, z = size
-    mass = object_mass(size)
+    mass = object_mass(size) if mass is None else mass
     if shape == "box":
         parts = [(f"<box><size>{_fmt(x, y, z)}</size></box>", (0.0, 0.0, z / 2))]
         com = z / 2
@@ -176,14 +211,22 @@ def _object_link(shape: str, size: tuple, rgba: tuple, frictionless: bool) -> st
     ixx = mass * (y * y + z * z) / 12
     iyy = mass * (x * x + z * z) / 12
     izz = mass * (x * x + y * y) / 12
-    mu = 0.0 if frictionless else OBJECT_FRICTION
+    mu = 0.0 if frictionless else (SMALL_FRICTION if role == "small" else OBJECT_FRICTION)
+    hydro = ""
+    if role == "small":
+        hint = f"<drake:mesh_resolution_hint>{0.5 * min(x, y, z):.6g}</drake:mesh_resolution_hint>"
+        hydro = (f"<drake:compliant_hydroelastic/><drake:hydroelastic_modulus>{SMALL_HYDROELASTIC_MODULUS:.6g}"
+                 f"</drake:hydroelastic_modulus>{hint}<drake:hunt_crossley_dissipation>"
+                 f"{HUNT_CROSSLEY_DISSIPATION:.6g}</drake:hunt_crossley_dissipation>")
+    elif role == "surface":
+        hydro = "<drake:rigid_hydroelastic/>"
     color = _fmt(*rgba)
     geoms = []
     for i, (geometry, (px, py, pz)) in enumerate(parts):
         pose = f"<pose>{_fmt(px, py, pz)} 0 0 0</pose>"
         geoms.append(
             f'      <collision name="collision_{i}">{pose}<geometry>{geometry}</geometry>\n'
-            f"        <drake:proximity_properties><drake:mu_dynamic>{mu:.6g}</drake:mu_dynamic>"
+            f"        <drake:proximity_properties>{hydro}<drake:mu_dynamic>{mu:.6g}</drake:mu_dynamic>"
             f"<drake:mu_static>{mu:.6g}</drake:mu_static></drake:proximity_properties>\n"
             f"      </collision>\n"
             f'      <visual name="visual_{i}">{pose}<geometry>{geometry}</geometry>'

@@ -1,0 +1,683 @@
+"""Pick-and-place motions (SPEC 9.8): the phases of a pick and of a place, planned in Drake.
+
+A pick is approach (base and arm to the pre-grasp, the arm tucked while the base travels),
+pre-grasp (gripper 0.10 m back along the grasp's approach axis, fingers open), straight-line
+approach (the gripper slides along its axis to the grasp), close (the fingers squeeze) and
+lift (straight up). A place is carry (the object held as part of the robot), pre-place
+(0.10 m above the placement), descend, open and retreat (back along the approach axis).
+
+Every configuration is found by `InverseKinematics` on a planning plant (SNOPT, joint limits,
+the minimum-distance bound against everything the phase must not touch); base and arm are
+solved together for the pre-grasp and the pre-place, the base held for the straight-line
+phases. Between configurations the motion is a joint-space line timed by the velocity limits
+(zero velocity at each phase boundary, so the base settles before the descent), checked
+densely against the plant's signed distances; a base travel the straight line cannot make is
+seeded with a detour around the obstacles and smoothed by `KinematicTrajectoryOptimization`
+with minimum-distance constraints, as the navigation planner does (planner.py).
+
+While the object is carried, the planning plant welds it to the gripper frame and filters its
+collisions with the robot (build.build_planning_plant(attached=...)): the held object is part
+of the robot for collision checking and must clear everything but its supports.
+
+The trajectory commands the fingers too (the finger joints are part of q): open while
+approaching, 0 (fully closed) while holding, so each finger's PD controller presses with its
+effort limit (40 N on the mobile_manipulator, 20 N on the youbot; docs/semantics.md).
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+from typing import Sequence
+
+import numpy as np
+from pydrake.geometry import CollisionFilterDeclaration, GeometrySet
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.inverse_kinematics import InverseKinematics
+from pydrake.solvers import SnoptSolver, SolverOptions
+from pydrake.trajectories import PiecewisePolynomial
+
+from drake_dcg.planning import grasps as gr
+from drake_dcg.planning import placements as pl
+from drake_dcg.planning.planner import PlanResult
+from drake_dcg.scene.build import build_planning_plant, resting_heights
+from drake_dcg.scene.models import nominal_positions, object_mass
+
+FINGERS = ("finger_left_joint", "finger_right_joint")
+TRAVEL_CLEARANCE_M = 0.015  # robot and held object keep this from everything while the base travels
+ARM_CLEARANCE_M = 0.006     # and this during the arm's phases near the object and its surfaces
+LIFT_M = 0.08               # the held object rises this far above where it rested
+PLACE_DROP_M = 0.008        # the object is released this far above the surface's top
+STRAIGHT_SPEED = 0.06       # m/s of the gripper along the approach, descend and retreat lines
+CLOSE_S, OPEN_S, DWELL_S = 0.9, 0.6, 0.4
+STATUS = {"approach": "reaching", "pre-grasp": "reaching", "straight-line approach": "reaching",
+          "close": "grasping", "lift": "grasping", "carry": "carrying", "pre-place": "placing",
+          "descend": "placing", "open": "placing", "retreat": "placing", "go": "moving"}
+
+
+class ManipulationError(ValueError):
+    """A pick or place that cannot be done; `exit_code` 2 (not graspable, not a surface, ...) or
+    3 (no grasp, placement or motion found)."""
+
+    def __init__(self, message: str, exit_code: int = 3):
+        super().__init__(message)
+        self.exit_code = exit_code
+
+
+@dataclass(frozen=True)
+class Pick:
+    obj: str
+    stage: int | None = None
+
+
+@dataclass(frozen=True)
+class Place:
+    obj: str
+    goal: pl.PlacementGoal
+    stage: int | None = None
+
+
+@dataclass
+class Phase:
+    name: str
+    t0: float
+    t1: float
+    stage: int | None = None
+    obj: str | None = None
+
+    @property
+    def status(self) -> str:
+        return STATUS.get(self.name, "moving")
+
+    def to_json(self) -> dict:
+        return {"phase": self.name, "status": self.status, "t0": round(self.t0, 3), "t1": round(self.t1, 3),
+                **({"stage": self.stage} if self.stage is not None else {}),
+                **({"object": self.obj} if self.obj else {})}
+
+
+@dataclass
+class ManipulationResult(PlanResult):
+    """A PlanResult whose trajectory also commands the fingers, with its phases and choices."""
+
+    phases: list[Phase] = field(default_factory=list)
+    grasps: dict[str, str] = field(default_factory=dict)            # object -> grasp kind used
+    placements: dict[str, tuple] = field(default_factory=dict)      # object -> (x, y, yaw, bottom z, surface)
+
+    def phase_at(self, t: float) -> Phase | None:
+        for p in self.phases:
+            if p.t0 - 1e-9 <= t < p.t1:
+                return p
+        return self.phases[-1] if self.phases and t >= self.phases[-1].t1 else None
+
+    def to_json(self) -> dict:
+        out = super().to_json()
+        out["phases"] = [p.to_json() for p in self.phases]
+        if self.grasps:
+            out["grasps"] = dict(self.grasps)
+        if self.placements:
+            out["placements"] = {n: {"pose": [round(v, 4) for v in p[:3]], "bottom_z": round(p[3], 4),
+                                     "surface": p[4]} for n, p in self.placements.items()}
+        return out
+
+
+# -- the world as the plan goes ---------------------------------------------------------------
+
+@dataclass
+class _State:
+    """Objects (pose, bottom height, support), what the gripper holds, the robot's q."""
+
+    objects: dict           # name -> scene object (pose updated as the plan moves it)
+    bottoms: dict[str, float]
+    supports: dict[str, str]  # name -> what it rests on ("floor")
+    q: np.ndarray
+    held: str | None = None
+    X_GO: RigidTransform | None = None
+    grasp: gr.Grasp | None = None
+    last_surface: str | None = None
+
+
+class _Plant:
+    """A planning plant of the current state with per-phase collision filters and queries."""
+
+    def __init__(self, robot: str, st: _State, attached: bool):
+        objs = list(st.objects.values())
+        att = {st.held: st.X_GO} if attached and st.held else None
+        self.pp = build_planning_plant(robot, objs, attached=att, heights=dict(st.bottoms))
+        self.plant = self.pp.plant
+        self.ctx = self.pp.plant_context
+        self.sg_ctx = self.pp.scene_graph.GetMyMutableContextFromRoot(self.pp.context)
+        self.names = _joint_names(self.plant)
+        self.G = self.plant.GetFrameByName("gripper", self.pp.robot_instance)
+        self.robot_geoms = self.pp.robot_geometries()
+
+    def ignore(self, a: list, b: list) -> None:
+        if a and b:
+            self.pp.scene_graph.collision_filter_manager(self.sg_ctx).Apply(
+                CollisionFilterDeclaration().ExcludeBetween(GeometrySet(a), GeometrySet(b)))
+
+    def geoms(self, name: str) -> list:
+        return self.pp.object_geometries(name)
+
+    def X_WG(self, q) -> RigidTransform:
+        self.plant.SetPositions(self.ctx, q)
+        return self.G.CalcPoseInWorld(self.ctx)
+
+    def clearance(self, q, cap: float = 0.1) -> tuple[float, str]:
+        """Smallest signed distance of any unfiltered pair at q (capped) and the pair's names."""
+        self.plant.SetPositions(self.ctx, q)
+        query = self.plant.get_geometry_query_input_port().Eval(self.ctx)
+        best, who = cap, ""
+        for p in query.ComputeSignedDistancePairwiseClosestPoints(cap):
+            if p.distance < best:
+                best = p.distance
+                inspector = query.inspector()
+                who = " and ".join(self.plant.GetBodyFromFrameId(inspector.GetFrameId(g)).name()
+                                   for g in (p.id_A, p.id_B))
+        return best, who
+
+
+def _joint_names(plant) -> list[str]:
+    names = [""] * plant.num_positions()
+    for ji in plant.GetJointIndices():
+        j = plant.get_joint(ji)
+        for k in range(j.num_positions()):
+            names[j.position_start() + k] = j.name()
+    return names
+
+
+# -- inverse kinematics --------------------------------------------------------------------------
+
+def _snopt() -> SolverOptions:
+    o = SolverOptions()
+    sid = SnoptSolver.id()
+    o.SetOption(sid, "Major iterations limit", 200)
+    o.SetOption(sid, "Major feasibility tolerance", 1e-5)
+    o.SetOption(sid, "Major optimality tolerance", 1e-3)
+    return o
+
+
+def _ik(P: _Plant, X_WG: RigidTransform, seed: np.ndarray, *, fixed: dict[int, float], clearance: float,
+        nominal: np.ndarray, base_target=None, pos_tol: float = 0.002, rot_tol: float = 0.03):
+    """A configuration putting the gripper at X_WG, or None. `fixed`: q index -> value."""
+    ik = InverseKinematics(P.plant, P.ctx, with_joint_limits=True)
+    q = ik.q()
+    prog = ik.get_mutable_prog()
+    p = X_WG.translation()
+    ik.AddPositionConstraint(P.G, np.zeros(3), P.plant.world_frame(), p - pos_tol, p + pos_tol)
+    ik.AddOrientationConstraint(P.G, RotationMatrix(), P.plant.world_frame(), X_WG.rotation(), rot_tol)
+    for i, v in fixed.items():
+        prog.AddBoundingBoxConstraint(v, v, q[i])
+    if clearance > 0:
+        ik.AddMinimumDistanceLowerBoundConstraint(clearance, clearance + 0.05)
+    W = np.ones(len(seed))
+    for i, n in enumerate(P.names):
+        if n in ("base_x", "base_y", "base_yaw"):
+            W[i] = 0.02
+    prog.AddQuadraticErrorCost(np.diag(W), nominal, q)
+    if base_target is not None:
+        for i, n in enumerate(P.names):
+            if n in ("base_x", "base_y") and i not in fixed:
+                prog.AddQuadraticErrorCost(np.eye(1) * 1.0, [base_target[0 if n == "base_x" else 1]], [q[i]])
+    seed = np.clip(seed, P.plant.GetPositionLowerLimits(), P.plant.GetPositionUpperLimits())
+    for i, v in fixed.items():
+        seed[i] = v
+    result = SnoptSolver().Solve(prog, seed, _snopt())
+    if not result.is_success() and result.GetInfeasibleConstraintNames(prog, 1e-4):
+        return None
+    return np.asarray(result.GetSolution(q))
+
+
+# -- the planner ------------------------------------------------------------------------------------
+
+class _Builder:
+    """Accumulates joint-space waypoints with their durations, finger commands and phases."""
+
+    def __init__(self, q0: np.ndarray, names: list[str]):
+        self.names = names
+        self.times = [0.0]
+        self.qs = [np.array(q0, float)]
+        self.phases: list[Phase] = []
+        self.finger_idx = [names.index(f) for f in FINGERS]
+
+    @property
+    def t(self) -> float:
+        return self.times[-1]
+
+    def add(self, q, duration: float, phase: str, stage=None, obj=None, squeeze: bool | None = None) -> None:
+        q = np.array(q, float)
+        t0 = self.t
+        self.times.append(t0 + max(duration, 0.05))
+        self.qs.append(q)
+        if self.phases and self.phases[-1].name == phase and self.phases[-1].stage == stage:
+            self.phases[-1].t1 = self.t
+        else:
+            self.phases.append(Phase(phase, t0, self.t, stage, obj))
+
+    def trajectory(self):
+        Q = np.array(self.qs).T
+        return PiecewisePolynomial.CubicHermite(np.array(self.times), Q, np.zeros_like(Q))
+
+
+def _duration(P: _Plant, qa, qb, speed_fraction: float = 0.6) -> float:
+    v = P.plant.GetVelocityUpperLimits()
+    d = np.abs(np.asarray(qb) - np.asarray(qa))
+    return float(max(0.3, np.max(1.5 * d / (speed_fraction * np.maximum(v, 1e-6)))))
+
+
+def _check_line(P: _Plant, qa, qb, clearance: float, step_m: float = 0.01) -> tuple[bool, str]:
+    """Dense check of the joint-space line qa -> qb (about every `step_m` of the fastest point)."""
+    qa, qb = np.asarray(qa), np.asarray(qb)
+    n = int(max(2, min(400, np.max(np.abs(qb - qa)) / step_m * 1.5)))
+    for s in np.linspace(0.0, 1.0, n):
+        d, who = P.clearance(qa + s * (qb - qa), cap=clearance + 0.02)
+        if d < clearance - 1e-3:
+            return False, f"{who} {d:.3f} m apart"
+    return True, ""
+
+
+def _wrap_to(a: float, ref: float) -> float:
+    return ref + (a - ref + math.pi) % (2 * math.pi) - math.pi
+
+
+def _base_seeds(center_xy, robot_xy, reach: float, count: int = 12):
+    """Base positions around an object facing it, nearest to the robot first."""
+    to_robot = math.atan2(robot_xy[1] - center_xy[1], robot_xy[0] - center_xy[0])
+    out = []
+    for k in range(count):
+        da = (k + 1) // 2 * (2 * math.pi / count) * (1 if k % 2 else -1)
+        a = to_robot + da
+        x, y = center_xy[0] + reach * math.cos(a), center_xy[1] + reach * math.sin(a)
+        out.append((x, y, a + math.pi))
+    return out
+
+
+REACH_M = {"mobile_manipulator": 0.62, "youbot": 0.5}
+
+
+class ManipulationPlanner:
+    """Plans a sequence of Pick / Place steps from a scene's start (see the module docstring)."""
+
+    def __init__(self, scene, *, attempts: int = 6):
+        self.scene = scene
+        self.robot = scene.robot
+        self.attempts = attempts
+        self.nominal_map = nominal_positions(scene.robot)
+
+    def _start_state(self) -> _State:
+        objs = {o.name: o for o in self.scene.objects}
+        bottoms = resting_heights(self.scene.objects)
+        supports = {o.name: (getattr(o, "rests_on", None) or "floor") for o in self.scene.objects}
+        P = _Plant(self.robot, _State(objs, bottoms, supports, np.zeros(0)), attached=False)
+        names = P.names
+        q = np.zeros(len(names))
+        for i, n in enumerate(names):
+            if n in self.nominal_map:
+                q[i] = self.nominal_map[n]
+        pose = self.scene.robot_pose
+        for n, v in zip(("base_x", "base_y", "base_yaw"), pose):
+            q[names.index(n)] = float(v)
+        return _State(objs, bottoms, supports, q)
+
+    def _nominal(self, names, q_base) -> np.ndarray:
+        q = np.array(q_base, float)
+        for i, n in enumerate(names):
+            if n in self.nominal_map:
+                q[i] = self.nominal_map[n]
+        return q
+
+    def plan(self, steps: Sequence) -> ManipulationResult:
+        t0 = time.perf_counter()
+        st = self._start_state()
+        P0 = _Plant(self.robot, st, attached=False)
+        b = _Builder(st.q, P0.names)
+        result = ManipulationResult(True, "", joint_names=list(P0.names))
+        stage_ends = []
+        for step in steps:
+            if isinstance(step, Pick):
+                self._pick(st, b, step, result)
+            elif isinstance(step, Place):
+                self._place(st, b, step, result)
+            else:
+                raise TypeError(f"unknown manipulation step {step!r}")
+            stage_ends.append(b.t)
+        traj = b.trajectory()
+        result.trajectory = traj
+        result.duration_s = float(traj.end_time())
+        result.phases = b.phases
+        result.t = np.array(b.times)
+        result.q = np.array(b.qs)
+        result.stage_ends = stage_ends if len(stage_ends) >= 2 else []
+        result.solve_s = time.perf_counter() - t0
+        result.message = "planned " + ", ".join(p.name for p in b.phases)
+        return result
+
+    # -- pick ----------------------------------------------------------------------------
+
+    def _pick(self, st: _State, b: _Builder, step: Pick, result: ManipulationResult) -> None:
+        name = step.obj
+        if st.held is not None:
+            raise ManipulationError(f"cannot pick up {name}: the gripper already holds {st.held}", 2)
+        if name not in st.objects:
+            raise ManipulationError(f"no object named '{name}' in the scene", 2)
+        obj = st.objects[name]
+        on_it = [n for n, s in st.supports.items() if s == name]
+        if on_it:
+            raise ManipulationError(f"cannot pick up {name}: {', '.join(sorted(on_it))} rests on it "
+                                    f"(move that first)", 2)
+        if tuple(getattr(obj, "velocity", (0.0, 0.0))) != (0.0, 0.0):
+            raise ManipulationError(f"cannot pick up {name}: it is moving", 2)
+        mass = object_mass(obj.size, obj.type, getattr(obj, "mass", None))
+        try:
+            gr.check_graspable(self.robot, obj, mass, st.bottoms[name])
+        except gr.NotGraspable as e:
+            raise ManipulationError(str(e), 2) from None
+        X_WO = gr.object_X_WO(obj.pose, st.bottoms[name])
+        others = [o for n, o in st.objects.items() if n != name]
+        support_top = st.bottoms[name]
+        base_xy = self._base_xy(st, b.names)
+        candidates = gr.ranked(self.robot, obj, X_WO, others, st.bottoms, support_top, robot_xy=base_xy)
+        if not candidates:
+            raise ManipulationError(f"no grasp of {name}: the open fingers would touch what stands around it")
+        P = _Plant(self.robot, st, attached=False)
+        target = P.geoms(name)
+        support = st.supports[name]
+        why = []
+        for grasp in candidates[: self.attempts]:
+            plan = self._try_grasp(P, st, grasp, X_WO, name, target, support)
+            if isinstance(plan, str):
+                why.append(f"{grasp.kind} grasp: {plan}")
+                continue
+            self._append(b, plan, step.stage, name)
+            q_lift = plan[-1][0]
+            st.q = q_lift
+            st.held, st.grasp = name, grasp
+            st.last_surface = st.supports[name]
+            st.X_GO = grasp.X_OG.inverse()
+            st.bottoms[name] = st.bottoms[name] + LIFT_M
+            result.grasps[name] = grasp.kind
+            return
+        raise ManipulationError(f"no reachable grasp of {name} ({'; '.join(why[:3])})")
+
+    def _surface_top(self, st: _State, surface: str) -> float:
+        if surface == "floor" or surface not in st.objects:
+            return 0.0
+        return st.bottoms[surface] + float(st.objects[surface].size[2])
+
+    def _here_top(self, st: _State) -> float:
+        """Top of the support the last placed object went to (the gripper is over it)."""
+        return max([0.0] + [self._surface_top(st, s) for s in (st.last_surface,) if s])
+
+    def _base_xy(self, st: _State, names) -> tuple[float, float]:
+        return float(st.q[names.index("base_x")]), float(st.q[names.index("base_y")])
+
+    def _try_grasp(self, P: _Plant, st: _State, grasp: gr.Grasp, X_WO, name: str, target, support):
+        names = P.names
+        ix, iy, iyaw = (names.index(n) for n in ("base_x", "base_y", "base_yaw"))
+        fl, fr = (names.index(f) for f in FINGERS)
+        X_grasp = grasp.X_WG(X_WO)
+        X_pre = grasp.pregrasp_X_WG(X_WO)
+        open_q = {fl: grasp.open_half_m, fr: grasp.open_half_m}
+        q_now = st.q
+        center = X_WO.translation()[:2]
+        q_pre = None
+        for seed_pose in _base_seeds(center, self._base_xy(st, names), REACH_M[self.robot]):
+            seed = self._nominal(names, q_now)
+            seed[ix], seed[iy] = seed_pose[0], seed_pose[1]
+            seed[iyaw] = _wrap_to(seed_pose[2], q_now[iyaw])
+            q = _ik(P, X_pre, seed, fixed=open_q, clearance=TRAVEL_CLEARANCE_M * 0.5,
+                    nominal=seed, base_target=seed_pose)
+            if q is not None:
+                q_pre = q
+                break
+        if q_pre is None:
+            return "no base pose reaches the pre-grasp"
+        base_fixed = {ix: q_pre[ix], iy: q_pre[iy], iyaw: q_pre[iyaw]}
+        # Straight-line approach: waypoints every 2.5 cm along the approach axis, base held.
+        P.ignore(P.geoms(name), P.robot_geoms)
+        line = []
+        prev = q_pre
+        n = 4
+        for k in range(1, n + 1):
+            X = gr.RigidTransform(X_pre.rotation(),
+                                  X_pre.translation() + (X_grasp.translation() - X_pre.translation()) * k / n)
+            q = _ik(P, X, prev, fixed={**base_fixed, **open_q}, clearance=ARM_CLEARANCE_M, nominal=prev)
+            if q is None:
+                return "the straight-line approach leaves the arm's reach"
+            line.append(q)
+            prev = q
+        q_grasp = prev
+        # Lift: straight up with the object held (the fingers at the object's width).
+        held_half = grasp.width_m / 2
+        st_held = replace(st, held=name, X_GO=grasp.X_OG.inverse(), grasp=grasp)
+        PH = _Plant(self.robot, st_held, attached=True)
+        support_geoms = PH.geoms(support) if support in st.objects else [PH.pp.ground_geometry]
+        PH.ignore(PH.geoms(name), support_geoms)
+        q_close = q_grasp.copy()
+        q_close[fl] = q_close[fr] = held_half
+        lift = []
+        prev = q_close
+        for k in (1, 2):
+            X = gr.RigidTransform(X_grasp.rotation(), X_grasp.translation() + [0, 0, LIFT_M * k / 2])
+            q = _ik(PH, X, prev, fixed={**base_fixed, fl: held_half, fr: held_half}, clearance=ARM_CLEARANCE_M,
+                    nominal=prev)
+            if q is None:
+                return "no room to lift"
+            lift.append(q)
+            prev = q
+        # The base's travel to the pre-grasp with the arm tucked, then the arm to the pre-grasp.
+        min_z = max(self._surface_top(st, st.supports[name]), self._here_top(st)) + 0.12
+        travel = self._travel(P, q_now, q_pre, min_z)
+        if isinstance(travel, str):
+            return travel
+        ok, who = _check_line(P, travel[-1][0], q_pre, ARM_CLEARANCE_M)
+        if not ok:
+            return f"the arm cannot reach the pre-grasp ({who})"
+        plan = list(travel) + [(q_pre, _duration(P, travel[-1][0], q_pre), "pre-grasp")]
+        seg = STRAIGHT_SPEED
+        for q in line:
+            plan.append((q, max(0.25, gr.PREGRASP_M / len(line) / seg), "straight-line approach"))
+        q_sq = q_grasp.copy()
+        q_sq[fl] = q_sq[fr] = 0.0  # commanded closed: each finger presses at its effort limit
+        plan.append((q_sq, CLOSE_S, "close"))
+        plan.append((q_sq, DWELL_S, "close"))
+        for q in lift:
+            qc = q.copy()
+            qc[fl] = qc[fr] = 0.0
+            plan.append((qc, max(0.4, LIFT_M / 2 / (seg * 0.7)), "lift"))
+        plan[-1] = (plan[-1][0], plan[-1][1], "lift")
+        plan.append((plan[-1][0], DWELL_S, "lift"))
+        return plan
+
+    def _travel(self, P: _Plant, q_from, q_to, min_z: float = 0.0) -> list | str:
+        """Tuck the arm at the start base, move the base in a straight line, keep the arm tucked.
+
+        Returns [(q, duration, phase)] ending tucked at q_to's base, or why not."""
+        names = P.names
+        ix, iy, iyaw = (names.index(n) for n in ("base_x", "base_y", "base_yaw"))
+        tuck = self._tucked(P, q_from, min_z)
+        if isinstance(tuck, str):
+            return tuck
+        q_goal = tuck.copy()
+        q_goal[ix], q_goal[iy], q_goal[iyaw] = q_to[ix], q_to[iy], q_to[iyaw]
+        out = []
+        ok, who = _check_line(P, q_from, tuck, ARM_CLEARANCE_M)
+        if not ok:
+            return f"the arm cannot tuck ({who})"
+        if np.max(np.abs(tuck - q_from)) > 1e-4:
+            out.append((tuck, _duration(P, q_from, tuck), "approach"))
+        if np.max(np.abs(q_goal - tuck)) > 1e-4:
+            ok, who = _check_line(P, tuck, q_goal, TRAVEL_CLEARANCE_M, step_m=0.02)
+            if not ok:
+                detour = self._detour(P, tuck, q_goal)
+                if detour is None:
+                    return f"no collision-free route for the base ({who})"
+                prev = tuck
+                for q in detour:
+                    out.append((q, _duration(P, prev, q), "approach"))
+                    prev = q
+            else:
+                out.append((q_goal, _duration(P, tuck, q_goal), "approach"))
+        if not out:
+            out.append((q_from, 0.1, "approach"))
+        return out
+
+    def _tucked(self, P: _Plant, q, min_z: float = 0.0) -> np.ndarray | str:
+        """The arm folded over the base (its nominal posture) keeping the gripper's orientation
+        relative to the base, so a held object is carried upright; the fingers as they are; the
+        gripper origin at least `min_z` high (over the surfaces it leaves and goes to)."""
+        names = P.names
+        fl, fr = (names.index(f) for f in FINGERS)
+        ix, iy, iyaw = (names.index(n) for n in ("base_x", "base_y", "base_yaw"))
+        nominal = self._nominal(names, q)
+        nominal[fl], nominal[fr] = q[fl], q[fr]
+        X_now, X_nom = P.X_WG(q), P.X_WG(nominal)
+        p = X_nom.translation().copy()
+        if (X_now.rotation().multiply(X_nom.rotation().inverse()).ToAngleAxis().angle() < 0.05
+                and p[2] >= min_z):
+            return nominal
+        p[2] = max(p[2], min_z)
+        X = RigidTransform(X_now.rotation(), p)
+        fixed = {ix: q[ix], iy: q[iy], iyaw: q[iyaw], fl: q[fl], fr: q[fr]}
+        out = _ik(P, X, nominal, fixed=fixed, clearance=ARM_CLEARANCE_M, nominal=nominal, pos_tol=0.08,
+                  rot_tol=0.05)
+        return out if out is not None else "no tucked posture keeps the held object upright"
+
+    def _detour(self, P: _Plant, q_a, q_b) -> list | None:
+        """Base waypoints around the obstacles (a grid search over the base's free cells)."""
+        from drake_dcg.planning import detour
+
+        return detour.base_detour(P, q_a, q_b, clearance=TRAVEL_CLEARANCE_M, check=_check_line)
+
+    def _append(self, b: _Builder, plan, stage, obj) -> None:
+        for q, d, phase in plan:
+            b.add(q, d, phase, stage, obj)
+
+    # -- place ----------------------------------------------------------------------------
+
+    def _place(self, st: _State, b: _Builder, step: Place, result: ManipulationResult) -> None:
+        name = step.obj
+        if st.held != name:
+            self._pick(st, b, Pick(name, step.stage), result)
+        obj = st.objects[name]
+        goal = step.goal
+        surface = goal.surface
+        if surface != "floor":
+            if surface not in st.objects:
+                raise ManipulationError(f"no surface named '{surface}' in the scene", 2)
+            if surface == name:
+                raise ManipulationError(f"cannot put {name} on itself", 2)
+            top = st.bottoms[surface] + float(st.objects[surface].size[2])
+            spec = gr.GRIPPERS[self.robot]
+            if top > spec.max_surface_m + 1e-9:
+                raise ManipulationError(f"{surface}'s top is {top:.2f} m high; this robot places on surfaces "
+                                        f"at most {spec.max_surface_m:.2f} m high", 2)
+        names = b.names
+        base_xy = self._base_xy(st, names)
+        candidates = pl.sample(st.objects, st.bottoms, st.supports, name, goal, robot_xy=base_xy)
+        if not candidates:
+            where = "the floor near the robot" if surface == "floor" else surface
+            raise ManipulationError(f"no room on {where} for {name}" + (f" ({goal.describe()})" if goal.extra else ""))
+        PH = _Plant(self.robot, st, attached=True)
+        why = []
+        tried = 0
+        for cand in candidates:
+            if tried >= 3 * self.attempts:
+                break
+            tried += 1
+            plan = self._try_place(PH, st, cand, name, surface)
+            if isinstance(plan, str):
+                why.append(plan)
+                continue
+            self._append(b, plan, step.stage, name)
+            st.q = plan[-1][0]
+            x, y, yaw, z = cand
+            st.objects[name] = replace(obj, pose=(x, y, yaw))
+            st.bottoms[name] = z
+            st.supports[name] = surface
+            st.held, st.X_GO, st.grasp = None, None, None
+            st.last_surface = surface
+            result.placements[name] = (x, y, yaw, z, surface)
+            return
+        raise ManipulationError(f"no reachable placement of {name} on {surface} ({'; '.join(sorted(set(why))[:3])})")
+
+    def _try_place(self, PH: _Plant, st: _State, cand, name: str, surface: str):
+        names = PH.names
+        ix, iy, iyaw = (names.index(n) for n in ("base_x", "base_y", "base_yaw"))
+        fl, fr = (names.index(f) for f in FINGERS)
+        x, y, yaw, z = cand
+        X_WO = gr.object_X_WO((x, y, yaw), z + PLACE_DROP_M)
+        X_place = X_WO @ st.grasp.X_OG
+        X_pre = RigidTransform(X_place.rotation(), X_place.translation() + [0, 0, LIFT_M + 0.02])
+        q_now = st.q
+        held_half = st.grasp.width_m / 2
+        hold = {fl: held_half, fr: held_half}
+        q_pre = None
+        for seed_pose in _base_seeds((x, y), self._base_xy(st, names), REACH_M[self.robot], count=8):
+            seed = self._nominal(names, q_now)
+            seed[ix], seed[iy] = seed_pose[0], seed_pose[1]
+            seed[iyaw] = _wrap_to(seed_pose[2], q_now[iyaw])
+            seed[fl] = seed[fr] = held_half
+            q = _ik(PH, X_pre, seed, fixed=hold, clearance=TRAVEL_CLEARANCE_M * 0.5, nominal=seed,
+                    base_target=seed_pose)
+            if q is not None:
+                q_pre = q
+                break
+        if q_pre is None:
+            return "no base pose reaches above the placement"
+        base_fixed = {ix: q_pre[ix], iy: q_pre[iy], iyaw: q_pre[iyaw]}
+        q_start = q_now.copy()
+        q_start[fl] = q_start[fr] = held_half
+        hang = float(st.objects[name].size[2]) + 0.03  # held object's reach below the gripper origin
+        min_z = max(self._surface_top(st, surface), st.bottoms[name] - LIFT_M) + hang + 0.05
+        travel = self._travel(PH, q_start, q_pre, min_z)
+        if isinstance(travel, str):
+            return travel
+        ok, who = _check_line(PH, travel[-1][0], q_pre, ARM_CLEARANCE_M)
+        if not ok:
+            return f"the arm cannot reach above the placement ({who})"
+        # Descend: the held object may touch its new support at the bottom.
+        support_geoms = PH.geoms(surface) if surface in st.objects else [PH.pp.ground_geometry]
+        PH.ignore(PH.geoms(name), support_geoms)
+        down = []
+        prev = q_pre
+        for k in (1, 2, 3):
+            X = RigidTransform(X_pre.rotation(), X_pre.translation() + (X_place.translation() - X_pre.translation())
+                               * k / 3)
+            q = _ik(PH, X, prev, fixed={**base_fixed, **hold}, clearance=ARM_CLEARANCE_M, nominal=prev)
+            if q is None:
+                return "the descent leaves the arm's reach"
+            down.append(q)
+            prev = q
+        q_place = prev
+        # Retreat: back along the gripper's approach axis with the fingers open (object left behind).
+        open_half = st.grasp.open_half_m
+        st_free = replace(st, held=None, X_GO=None, grasp=None,
+                          objects={**st.objects, name: replace(st.objects[name], pose=(x, y, yaw))},
+                          bottoms={**st.bottoms, name: z})
+        PF = _Plant(self.robot, st_free, attached=False)
+        PF.ignore(PF.geoms(name), PF.robot_geoms)
+        X_back = X_place @ RigidTransform([0.0, 0.0, -gr.PREGRASP_M])
+        q_open = q_place.copy()
+        q_open[fl] = q_open[fr] = open_half
+        q_back = _ik(PF, X_back, q_open, fixed={**base_fixed, fl: open_half, fr: open_half},
+                     clearance=ARM_CLEARANCE_M, nominal=q_open)
+        if q_back is None:
+            return "no room to retreat"
+        plan = []
+        for q, d, phase in travel:
+            qc = q.copy()
+            qc[fl] = qc[fr] = 0.0
+            plan.append((qc, d, "carry"))
+        qc = q_pre.copy()
+        qc[fl] = qc[fr] = 0.0
+        plan.append((qc, _duration(PH, travel[-1][0], q_pre), "pre-place"))
+        plan.append((qc, DWELL_S, "pre-place"))
+        for q in down:
+            qc = q.copy()
+            qc[fl] = qc[fr] = 0.0
+            plan.append((qc, max(0.35, (LIFT_M + 0.02) / 3 / (STRAIGHT_SPEED * 0.7)), "descend"))
+        plan.append((plan[-1][0], DWELL_S, "descend"))
+        plan.append((q_open, OPEN_S, "open"))
+        plan.append((q_open, DWELL_S, "open"))
+        plan.append((q_back, max(0.6, gr.PREGRASP_M / STRAIGHT_SPEED), "retreat"))
+        return plan

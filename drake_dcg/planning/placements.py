@@ -1,0 +1,125 @@
+"""Where to put a held object down (SPEC 9.8): placements sampled on a surface's top, inset,
+clear of what already stands there, satisfying the stage's `on` / `proximity` constraint.
+
+A placement is (x, y, yaw, bottom z) of the object's frame (footprint centre at its bottom).
+The object keeps one of the surface's four axis-aligned yaws (the one nearest its current yaw
+first), so it sits square on the top. On a surface, the centre lies inside the top inset by
+0.02 m (or a quarter of the top's smaller extent, if less: SPEC 9.8's `on`), and when the
+object's footprint fits it lies wholly on the top; nothing resting on the same surface is
+within CLEAR_M. On the floor, nothing at all is within FLOOR_CLEAR_M (the robot must reach
+past it). `near` keeps the footprints within the stated distance (0.15 m by default).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from drake_dcg.geometry import rect_corners, rect_distance, rects_overlap
+
+CLEAR_M = 0.02
+FLOOR_CLEAR_M = 0.06
+GRID_M = 0.03
+NEAR_DEFAULT_M = 0.15
+NEAR_MARGIN_M = 0.03   # aim this much inside the near distance (the simulated drop is not exact)
+SURFACE_INSET_M = 0.02
+
+
+@dataclass(frozen=True)
+class PlacementGoal:
+    """What the stage asks of the placement: the surface ("floor" or a name) and optionally an
+    object to be near."""
+
+    surface: str
+    near: str | None = None
+    near_distance: float = NEAR_DEFAULT_M
+
+    @property
+    def extra(self) -> bool:
+        return self.near is not None
+
+    def describe(self) -> str:
+        text = f"on {self.surface}"
+        if self.near:
+            text += f", within {self.near_distance:.2f} m of {self.near}"
+        return text
+
+
+def footprint_gap(pose_a, size_a, pose_b, size_b) -> float:
+    """Horizontal distance between two oriented rectangles (0 when they overlap)."""
+    if rects_overlap(pose_a, size_a, pose_b, size_b):
+        return 0.0
+    ca, cb = rect_corners(pose_a, size_a), rect_corners(pose_b, size_b)
+    return float(min(np.min(rect_distance(ca, pose_b, size_b)), np.min(rect_distance(cb, pose_a, size_a))))
+
+
+def centre_inset(top_size) -> float:
+    """SPEC 9.8: the centre lies inside the top inset by 0.02 m, or a quarter of its smaller extent."""
+    return min(SURFACE_INSET_M, 0.25 * min(float(top_size[0]), float(top_size[1])))
+
+
+def sample(objects: dict, bottoms: dict, supports: dict, name: str, goal: PlacementGoal,
+           robot_xy=(0.0, 0.0), workspace=None) -> list[tuple[float, float, float, float]]:
+    """Placements of `name` satisfying `goal`, best first (see the module docstring)."""
+    obj = objects[name]
+    size = (float(obj.size[0]), float(obj.size[1]))
+    yaw0 = float(obj.pose[2])
+    if goal.surface == "floor":
+        z = 0.0
+        centre = objects[goal.near].pose[:2] if goal.near else robot_xy
+        base_yaw = 0.0
+        half = 1.2
+        pts = [(centre[0] + dx, centre[1] + dy) for dx in np.arange(-half, half + 1e-9, 0.06)
+               for dy in np.arange(-half, half + 1e-9, 0.06)]
+        neighbours = [o for n, o in objects.items() if n != name]
+        clear = FLOOR_CLEAR_M
+    else:
+        s = objects[goal.surface]
+        z = float(bottoms[goal.surface]) + float(s.size[2])
+        base_yaw = float(s.pose[2])
+        centre = s.pose[:2]
+        lim = [float(s.size[0]) / 2 - centre_inset(s.size) - 0.005, float(s.size[1]) / 2 - centre_inset(s.size) - 0.005]
+        c, sn = math.cos(base_yaw), math.sin(base_yaw)
+        pts = []
+        for u in _axis(lim[0]):
+            for v in _axis(lim[1]):
+                pts.append((centre[0] + c * u - sn * v, centre[1] + sn * u + c * v))
+        neighbours = [objects[n] for n, sup in supports.items() if sup == goal.surface and n != name]
+        clear = CLEAR_M
+    yaws = sorted((base_yaw + k * math.pi / 2 for k in range(4)),
+                  key=lambda a: abs(math.remainder(a - yaw0, 2 * math.pi)))[:2]
+    out = []
+    for yaw in yaws:
+        for x, y in pts:
+            pose = (float(x), float(y), float(yaw))
+            if goal.surface != "floor":
+                s = objects[goal.surface]
+                fits = size[0] + 0.02 <= float(s.size[0]) or size[1] + 0.02 <= float(s.size[1])
+                if fits:
+                    corners = rect_corners(pose, size)
+                    inside = rect_distance(corners, s.pose, (float(s.size[0]) - 0.02, float(s.size[1]) - 0.02))
+                    if np.max(inside) > 1e-9:
+                        continue
+            elif workspace is not None:
+                x0, x1, y0, y1 = workspace
+                if not (x0 + 0.3 <= x <= x1 - 0.3 and y0 + 0.3 <= y <= y1 - 0.3):
+                    continue
+            if any(rects_overlap(pose, size, o.pose, o.size, margin=clear / 2) for o in neighbours):
+                continue
+            if goal.near is not None:
+                y_obj = objects[goal.near]
+                if footprint_gap(pose, size, y_obj.pose, y_obj.size) > goal.near_distance - NEAR_MARGIN_M:
+                    continue
+            out.append((pose[0], pose[1], pose[2], z))
+    ref = np.asarray(robot_xy[:2], float)
+    out.sort(key=lambda p: (float(np.hypot(p[0] - ref[0], p[1] - ref[1]))
+                            + 0.5 * float(np.hypot(p[0] - centre[0], p[1] - centre[1]))))
+    return out
+
+
+def _axis(lim: float) -> list[float]:
+    if lim <= 0:
+        return [0.0]
+    n = int(lim // GRID_M)
+    return sorted({0.0, *(k * GRID_M for k in range(-n, n + 1))}, key=abs)
