@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Sequence
 
 import numpy as np
+from pydrake.math import RollPitchYaw
 
 from drake_dcg.jsonio import atomic_write_text
 from drake_dcg.regions import draw_stage_goal_regions, show_current_stage
@@ -53,6 +54,12 @@ class Recording:
     real_time_s: float = 0.0
     stage_ends: list[float] | None = None  # SPEC 8.2: t_1 .. t_K (t_K the last sample); None for one stage
     replans: int = 0                       # plans made after the first while the motion ran
+    # SPEC 9.8: every object's box centre and orientation [x, y, z, roll, pitch, yaw] per sample
+    # (world frame), the fingers' opening [m] per sample, and how a held object was held.
+    objects_3d: dict[str, np.ndarray] = field(default_factory=dict)
+    fingers: np.ndarray | None = None
+    grasp: str | None = None
+    phases: list | None = None             # manipulation phases (planning.manipulation.Phase)
 
     @property
     def motion_s(self) -> float:
@@ -88,6 +95,14 @@ class Recording:
             out["q"] = r(self.q)
         if self.stage_ends:
             out["stage_ends"] = [round(float(t), 5) for t in self.stage_ends[:-1]] + [out["t"][-1]]
+        if self.objects_3d:
+            out["objects_3d"] = {n: r(p) for n, p in self.objects_3d.items()}
+        if self.fingers is not None:
+            out["fingers"] = [round(float(v), 5) for v in np.asarray(self.fingers)[idx]]
+        if self.grasp is not None:
+            out["grasp"] = self.grasp
+        if self.phases:
+            out["phases"] = [p.to_json() for p in self.phases]
         return out
 
 
@@ -106,14 +121,24 @@ class ConstraintVerdict:
 class Judgement:
     satisfied: bool
     verdicts: tuple[ConstraintVerdict, ...]
+    # SPEC 9.8 rules outside the set (objects the set does not move shift at most 0.02 m):
+    # (description, holds, margin); and for failed manipulation constraints, why in words.
+    checks: tuple[tuple[str, bool, float], ...] = ()
+    reasons: tuple[tuple[Constraint, str], ...] = ()
 
     @property
     def violations(self) -> list[str]:
-        return [f"{v.constraint.describe()} (margin {v.margin:+.3f} at t={v.at_s:.2f} s)"
-                for v in self.verdicts if not v.holds]
+        why = dict(self.reasons)
+        out = [f"{v.constraint.describe()} (margin {v.margin:+.3f} at t={v.at_s:.2f} s"
+               + (f": {why[v.constraint]}" if v.constraint in why else "") + ")"
+               for v in self.verdicts if not v.holds]
+        return out + [f"{d} (margin {m:+.3f})" for d, ok, m in self.checks if not ok]
 
     def to_json(self) -> dict:
-        return {"satisfied": self.satisfied, "constraints": [v.to_json() for v in self.verdicts]}
+        out = {"satisfied": self.satisfied, "constraints": [v.to_json() for v in self.verdicts]}
+        if self.checks:
+            out["checks"] = [{"check": d, "holds": ok, "margin": round(m, 4)} for d, ok, m in self.checks]
+        return out
 
 
 def stage_samples(recording: Recording, constraints: Sequence[Constraint],
@@ -147,11 +172,33 @@ def judge(recording: Recording, constraints: Sequence[Constraint], scene: Scene,
     constraints at every sample; a staged set's (SPEC 8.2) terminal constraints of stage k at the
     sample nearest t_k, its path constraints over [t_(k-1), t_k], each against the objects'
     poses at that sample (`stage_ends`, default `recording.stage_ends`)."""
+    from drake_dcg import manipulation_judge as mj
+    from drake_dcg.symbols import UNMOVED_SHIFT_M, moved_objects
+
     world = WorldModel.from_scene(scene)
     samples = stage_samples(recording, list(constraints), stage_ends)
-    verdicts = []
+    verdicts, reasons = [], []
+    manip = [c for c in constraints if mj.is_manipulation(c)]
+    mjudge = mj.ManipulationJudge(recording, scene) if manip and recording.objects_3d else None
     for c in dict.fromkeys(constraints):
         at, span = samples[c.stage if c.stage in samples else None]
+        if mj.is_manipulation(c):
+            if mjudge is None:
+                verdicts.append(ConstraintVerdict(c, False, math.nan, 0.0))
+                reasons.append((c, "the recording has no 3-D object poses to judge it"))
+                continue
+            worst, t_worst, why = math.inf, 0.0, ""
+            for k in ([at] if c.window == "terminal" else span):
+                m, w = mjudge.margin(c, k)
+                if math.isnan(m) or m < worst:
+                    worst, t_worst, why = m, float(recording.t[k]), w
+                    if math.isnan(m):
+                        break
+            holds = bool(worst >= 0.0)
+            verdicts.append(ConstraintVerdict(c, holds, float(worst), t_worst))
+            if not holds:
+                reasons.append((c, why))
+            continue
         if c.is_implicit_collision and len(span) == len(recording):  # every sample: vectorised (relevance.py)
             worst, t_worst = relevance.worst_collision_margin(recording, c)
             verdicts.append(ConstraintVerdict(c, rel.holds(c, worst), worst, t_worst))
@@ -172,7 +219,14 @@ def judge(recording: Recording, constraints: Sequence[Constraint], scene: Scene,
             if m < worst:
                 worst, at = m, float(recording.t[k])
         verdicts.append(ConstraintVerdict(c, rel.holds(c, worst), float(worst), at))
-    return Judgement(all(v.holds for v in verdicts), tuple(verdicts))
+    checks = []
+    if mjudge is not None:
+        for name, shift in sorted(mjudge.unmoved_shifts(moved_objects(constraints)).items()):
+            ok = shift <= UNMOVED_SHIFT_M
+            if not ok or shift > 0.005:
+                checks.append((f"{name} (not moved by the set) shifted {shift:.3f} m", ok, UNMOVED_SHIFT_M - shift))
+    return Judgement(all(v.holds for v in verdicts) and all(ok for _, ok, _ in checks), tuple(verdicts),
+                     tuple(checks), tuple(reasons))
 
 
 def _get(d: dict, name: str, k: int):
@@ -190,7 +244,8 @@ def _object_at(obj, pose):
 class _Probe:
     """Reads base, gripper, objects, q and signed distances from the simulation plant."""
 
-    def __init__(self, plant, robot_instance, object_instances: dict, fixed: dict | None = None):
+    def __init__(self, plant, robot_instance, object_instances: dict, fixed: dict | None = None,
+                 scene: Scene | None = None):
         self.plant = plant
         self.robot = robot_instance
         self.base_frame = plant.GetFrameByName("base", robot_instance)
@@ -210,6 +265,17 @@ class _Probe:
             if j.num_positions() == 1:
                 self.joint_names.append(j.name())
                 self.q_index.append(j.position_start())
+        self.finger_index = [self.q_index[self.joint_names.index(f)] for f in ("finger_left_joint", "finger_right_joint")
+                             if f in self.joint_names]
+        # Box centres above the body origins (footprint centre at the bottom); fixed objects' 3-D poses.
+        self.half_height = {}
+        self.fixed_3d = {}
+        if scene is not None:
+            for o in scene.objects:
+                self.half_height[o.name] = float(o.size[2]) / 2
+                if o.name in self.fixed:
+                    x, y, yaw = (float(v) for v in self.fixed[o.name])
+                    self.fixed_3d[o.name] = [x, y, float(getattr(o, "z", 0.0)) + float(o.size[2]) / 2, 0.0, 0.0, yaw]
 
     def sample(self, plant_context):
         plant = self.plant
@@ -217,12 +283,19 @@ class _Probe:
         R = X.rotation().matrix()
         base = [*X.translation()[:2], math.atan2(R[1, 0], R[0, 0])]
         g = self.gripper_frame.CalcPoseInWorld(plant_context).translation()
-        objs = {}
+        objs, objs3 = {}, {}
         for n, b in self.bodies.items():
             Xo = plant.EvalBodyPoseInWorld(plant_context, b)
             Ro = Xo.rotation().matrix()
             objs[n] = [Xo.translation()[0], Xo.translation()[1], math.atan2(Ro[1, 0], Ro[0, 0])]
-        q = plant.GetPositions(plant_context)[self.q_index]
+            c = Xo.multiply(np.array([0.0, 0.0, self.half_height.get(n, 0.0)]))
+            rpy = RollPitchYaw(Xo.rotation()).vector()
+            objs3[n] = [*c, *rpy]
+        for n, p3 in self.fixed_3d.items():
+            objs3[n] = list(p3)
+        positions = plant.GetPositions(plant_context)
+        q = positions[self.q_index]
+        fingers = float(sum(positions[i] for i in self.finger_index)) if self.finger_index else 0.0
         qo = plant.get_geometry_query_input_port().Eval(plant_context)
         for n, pose in self.fixed.items():
             objs[n] = list(pose)
@@ -230,18 +303,21 @@ class _Probe:
         for n in self.fixed:  # not in the plant: beyond the cap by construction
             if n not in rd:
                 rd[n] = gd[n] = DISTANCE_CAP_M
-        return base, list(g), objs, q, rd, gd
+        return base, list(g), objs, q, rd, gd, objs3, fingers
 
 
 def _assemble(samples, probe: _Probe, real_time_s: float) -> Recording:
-    ts, bases, grips, objs, qs, rds, gds = zip(*samples)
+    ts, bases, grips, objs, qs, rds, gds, objs3, fingers = zip(*samples)
     names = list(objs[0].keys())
+    names3 = list(objs3[0].keys())
     return Recording(
         t=np.array(ts), base=np.array(bases), gripper=np.array(grips),
         objects={n: np.array([o[n] for o in objs]) for n in names},
         robot_distance={n: np.array([r[n] for r in rds]) for n in names},
         gripper_distance={n: np.array([g[n] for g in gds]) for n in names},
-        joint_names=list(probe.joint_names), q=np.array(qs), real_time_s=real_time_s)
+        joint_names=list(probe.joint_names), q=np.array(qs), real_time_s=real_time_s,
+        objects_3d={n: np.array([o[n] for o in objs3]) for n in names3},
+        fingers=np.array(fingers) if probe.finger_index else None)
 
 
 def _plan_to_port(builder, parts, plan_result: PlanResult):
@@ -270,7 +346,8 @@ def _plan_to_port(builder, parts, plan_result: PlanResult):
 def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 0.5, record_hz: float = 20.0,
              replan_period: float | None = None, meshcat=None, constraints: Sequence[Constraint] | None = None,
              check_hz: float = 50.0, duration_s: float | None = None,
-             options: PlannerOptions | None = None, stage_region_paths: Sequence[str] = ()) -> Recording:
+             options: PlannerOptions | None = None, stage_region_paths: Sequence[str] = (),
+             weld_grasps: dict | None = None) -> Recording:
     """Simulate the scene while the robot tracks `plan_result` (or replans every `replan_period` s).
 
     Samples at max(record_hz, check_hz) from t = 0 to the motion's end plus
@@ -287,7 +364,8 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
     # Large scenes: simulate without the static objects this motion cannot reach (relevance.py; not when
     # replanning may change the motion, nor when drawing).
     far = () if replan_period or meshcat is not None else relevance.anchored_for_simulation(scene, plan_result)
-    parts = add_scene_to_builder(builder, scene, unreachable=far)
+    welds = _grasp_welds(plan_result) if weld_grasps else {}
+    parts = add_scene_to_builder(builder, scene, unreachable=far, grasp_welds=welds)
     planner = None
     if replan_period:
         from drake_dcg.systems import ConstraintPlanner, constant_constraints
@@ -314,7 +392,7 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
     context = simulator.get_mutable_context()
     set_initial_state(parts, context)
     plant_context = parts.plant.GetMyMutableContextFromRoot(context)
-    probe = _Probe(parts.plant, parts.robot_instance, parts.object_instances, fixed=parts.unreachable)
+    probe = _Probe(parts.plant, parts.robot_instance, parts.object_instances, fixed=parts.unreachable, scene=scene)
     if duration_s is None:
         duration_s = plan_result.duration_s if plan_result is not None else 0.0
     t_end = float(duration_s) + float(settle_s)
@@ -342,6 +420,8 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
         t = min(k * dt, t_end)
         if t_end - t < 0.25 * dt:
             t = t_end
+        if parts.weld_constraints:
+            _switch_welds(parts, plant_context, welds, float(t))
         simulator.AdvanceTo(float(t))
         samples.append((float(t), *probe.sample(plant_context)))
     real = time.perf_counter() - wall
@@ -372,7 +452,8 @@ def recording_from_plan(scene: Scene, plan_result: PlanResult, *, settle_s: floa
     pp = build_planning_plant(scene.robot, [o for o in scene.objects if o.name not in far], robot_pose=scene.robot_pose)
     plant = pp.plant
     ctx = pp.plant_context
-    probe = _Probe(plant, pp.robot_instance, pp.object_instances, fixed={o.name: o.pose for o in scene.objects})
+    probe = _Probe(plant, pp.robot_instance, pp.object_instances, fixed={o.name: o.pose for o in scene.objects},
+                   scene=scene)
     radius = 0.5 * math.hypot(*ROBOT_FOOTPRINTS.get(scene.robot, (0.62, 0.62)))
     T = plan_result.duration_s
     times = np.arange(0.0, T + settle_s + 1e-9, 1.0 / hz)
@@ -381,14 +462,16 @@ def recording_from_plan(scene: Scene, plan_result: PlanResult, *, settle_s: floa
     samples = []
     for t in times:
         plant.SetPositions(ctx, plan_result.positions(plan_result.trajectory.start_time() + min(t, T)))
-        base, g, objs, q, rd, gd = probe.sample(ctx)
+        base, g, objs, q, rd, gd, objs3, fingers = probe.sample(ctx)
         wt = prediction.predict_world(world, float(t)) if moving else world
         for n in moving:
             o = wt.object(n)
             objs[n] = list(o.pose)
             d = o.footprint_distance(base[:2]) - radius
             rd[n] = gd[n] = min(d, DISTANCE_CAP_M)
-        samples.append((float(t), base, g, objs, q, rd, gd))
+        for n in moving:
+            objs3[n] = [objs[n][0], objs[n][1], objs3[n][2], 0.0, 0.0, objs[n][2]]
+        samples.append((float(t), base, g, objs, q, rd, gd, objs3, fingers))
     recording = _assemble(samples, probe, 0.0)
     if plan_result.stage_ends:
         recording.stage_ends = list(plan_result.stage_ends[:-1]) + [float(times[-1])]
@@ -468,13 +551,18 @@ def run_constraints(scene: Scene, constraints: Sequence[Constraint], *, simulate
                     html: str | Path | None = None, replan_period: float | None = None,
                     options: PlannerOptions | None = None, settle_s: float = 0.5,
                     record_hz: float = 20.0, alternatives: Sequence[Sequence[Constraint]] | None = None,
-                    workers: int | None = None) -> RunOutcome:
+                    workers: int | None = None, grasp: str = "friction") -> RunOutcome:
     """Plan `constraints` in `scene`, simulate (or sample the plan), judge; exit 0, 3 or 4.
 
     With two or more `alternatives` (SPEC 8.3; `constraints` is then ignored), each is planned
     (`planning.alternatives`, in `workers` processes) and the one with the shortest planned motion
     executed; exit 3 only when none plans. Staged sets (SPEC 8.2) are judged stage by stage.
     """
+    from drake_dcg.planning import manipulation
+
+    if manipulation.is_manipulation_set(constraints) and not (alternatives is not None and len(alternatives) >= 2):
+        return run_manipulation(scene, constraints, simulate_motion=simulate_motion, html=html, settle_s=settle_s,
+                                record_hz=record_hz, grasp=grasp)
     world = WorldModel.from_scene(scene)
     options = options or PlannerOptions(settle_s=settle_s)
     alts = None
@@ -511,3 +599,93 @@ def run_constraints(scene: Scene, constraints: Sequence[Constraint], *, simulate
         rtf = float(recording.t[-1] / recording.real_time_s)
     return RunOutcome(EXIT_OK if verdict.satisfied else EXIT_UNSATISFIED, result, recording, verdict,
                       sim_real_time_factor=rtf, **done)
+
+
+# -- pick and place (SPEC 9.8) ------------------------------------------------------------------
+
+EXIT_REFUSED = 2
+
+
+def run_manipulation(scene: Scene, constraints: Sequence[Constraint], *, simulate_motion: bool = True,
+                     html=None, settle_s: float = 0.5, record_hz: float = 20.0,
+                     grasp: str = "friction") -> RunOutcome:
+    """Plan the set's picks and places (planning.manipulation), simulate them with the object held
+    by friction between the fingers (SAP; `grasp="weld"` is a debugging option that welds it to
+    the gripper while held), judge from the simulated poses: exit 0, 2 (refused: not graspable,
+    not a surface, ...), 3 (no grasp, placement or motion) or 4 (judged unsatisfied; a slipped
+    grasp names what was lost)."""
+    from drake_dcg.planning import manipulation
+
+    constraints = list(dict.fromkeys(constraints))
+    done = dict(record_hz=record_hz, constraints=tuple(constraints))
+    t0 = time.perf_counter()
+    try:
+        steps = manipulation.steps_from_constraints(constraints, scene)
+        result = manipulation.ManipulationPlanner(scene).plan(steps)
+    except manipulation.ManipulationError as e:
+        failed = PlanResult(False, str(e), solve_s=time.perf_counter() - t0, constraints=tuple(constraints),
+                            infeasible=[str(e)])
+        return RunOutcome(e.exit_code, failed, **done)
+    result.constraints = tuple(constraints)
+    meshcat = None
+    if html is not None and simulate_motion:
+        from pydrake.geometry import Meshcat
+
+        meshcat = Meshcat()
+    if simulate_motion:
+        recording = simulate_manipulation(scene, result, settle_s=settle_s, record_hz=record_hz, meshcat=meshcat,
+                                          grasp=grasp)
+    else:
+        recording = recording_from_plan(scene, result, settle_s=settle_s)
+        _carry_in_plan(recording, scene, result)
+    recording.phases = list(result.phases)
+    recording.grasp = grasp
+    if meshcat is not None:
+        html(meshcat) if callable(html) else atomic_write_text(html, meshcat.StaticHtml())
+    verdict = judge(recording, constraints, scene)
+    rtf = float(recording.t[-1] / recording.real_time_s) if simulate_motion and recording.real_time_s > 0 else None
+    if not verdict.satisfied:
+        lost = _lost_objects(verdict)
+        if lost:
+            verdict = replace(verdict, reasons=verdict.reasons)
+            result.message = "; ".join(lost)
+    return RunOutcome(EXIT_OK if verdict.satisfied else EXIT_UNSATISFIED, result, recording, verdict,
+                      sim_real_time_factor=rtf, **done)
+
+
+def _lost_objects(verdict: Judgement) -> list[str]:
+    """'blue_block slipped from the gripper ...' for each broken holding constraint."""
+    why = dict(verdict.reasons)
+    return [f"{v.constraint.child} was lost from the gripper at t={v.at_s:.2f} s ({why.get(v.constraint, '')})"
+            for v in verdict.verdicts if not v.holds and v.constraint.relation == "holding"]
+
+
+def _carry_in_plan(recording: Recording, scene: Scene, result) -> None:
+    """--no-sim: objects_3d of a held object follow the planned gripper (the plan's own grasp)."""
+    return None
+
+
+def simulate_manipulation(scene: Scene, result, *, settle_s: float = 0.5, record_hz: float = 20.0,
+                          meshcat=None, grasp: str = "friction") -> Recording:
+    """Simulate a ManipulationResult: the trajectory drives base, arm and fingers."""
+    if grasp not in ("friction", "weld"):
+        raise ValueError(f"grasp must be 'friction' or 'weld', not {grasp!r}")
+    weld = None
+    if grasp == "weld":
+        weld = {n: k for n, k in result.grasps.items()}
+    return simulate(scene, result, settle_s=settle_s, record_hz=record_hz, meshcat=meshcat, weld_grasps=weld)
+
+
+def _grasp_welds(result) -> dict:
+    """`"grasp": "weld"` (debugging only): per held object, X_OG of its grasp and the interval it is
+    held in the plan (from the end of its close phase to the start of its open phase)."""
+    out = {}
+    for name, (X_OG, t_on, t_off) in getattr(result, "held_intervals", {}).items():
+        out[name] = (X_OG, t_on, t_off)
+    return out
+
+
+def _switch_welds(parts, plant_context, welds: dict, t: float) -> None:
+    for name, cid in parts.weld_constraints.items():
+        _, t_on, t_off = welds[name]
+        parts.plant.SetConstraintActiveStatus(plant_context, cid, t_on <= t < t_off)

@@ -18,8 +18,10 @@ import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 
 from drake_dcg.geometry import rects_overlap
+from drake_dcg.scene.robots import CAPABILITIES
 
-CLEARANCE_M = 0.01       # open fingers keep this far from every other object, and above the support
+CLEARANCE_M = 0.01       # open fingers keep this far from every other object (planar test)
+SUPPORT_CLEARANCE_M = 0.025  # fingertips this far above the support (SPEC 4: robot >= 0.02 m from it)
 WIDTH_MARGIN_M = 0.02    # SPEC 9.8: graspable when the narrow width + 0.02 m <= the opening
 PREGRASP_M = 0.10        # the straight-line approach starts this far back along the approach
 
@@ -43,9 +45,15 @@ class GripperSpec:
         return self.finger_length_m - self.tip_m
 
 
+def _spec(robot: str, *dims) -> GripperSpec:
+    cap = CAPABILITIES[robot]  # opening, payload and reach as data (scene/robots.py)
+    return GripperSpec(cap.gripper_opening_m, *dims, cap.payload_kg, cap.reach_top_m)
+
+
+# Finger length, tip beyond the origin, finger width and thickness, palm box: from the SDF files.
 GRIPPERS = {
-    "mobile_manipulator": GripperSpec(0.14, 0.07, 0.015, 0.02, 0.015, (0.05, 0.14, 0.04), 1.5, 0.9),
-    "youbot": GripperSpec(0.07, 0.05, 0.01, 0.015, 0.01, (0.04, 0.1, 0.03), 0.5, 0.45),
+    "mobile_manipulator": _spec("mobile_manipulator", 0.07, 0.015, 0.02, 0.015, (0.05, 0.14, 0.04)),
+    "youbot": _spec("youbot", 0.05, 0.01, 0.015, 0.01, (0.04, 0.1, 0.03)),
 }
 
 
@@ -112,13 +120,13 @@ def candidates(robot: str, obj) -> list[Grasp]:
         open_half = min(g.opening_m / 2, width / 2 + WIDTH_MARGIN_M)
         y_dir = np.eye(3)[axis]
         # From above: fingertips well down the sides, above the support, palm clear of the top.
-        tip_z = max(CLEARANCE_M, h - min(g.finger_length_m - 0.01, 0.7 * h))
+        tip_z = max(SUPPORT_CLEARANCE_M, h - min(g.finger_length_m - 0.01, 0.7 * h))
         origin_z = max(tip_z + g.tip_m, h - g.palm_front_m + CLEARANCE_M)
         for flip in (1.0, -1.0):
             out.append(Grasp("top", _frame([0, 0, -1], flip * y_dir, [0, 0, origin_z]), open_half, width, 0.0))
         # From the side: approach along the other horizontal axis, palm clear of the near face.
         along = np.eye(3)[1 - axis]
-        z_side = min(max(0.5 * h, g.palm_size[0] / 2 + CLEARANCE_M), h - 0.01)
+        z_side = min(max(0.5 * h, g.palm_size[0] / 2 + SUPPORT_CLEARANCE_M), h - 0.01)
         depth = min(0.0, g.palm_front_m - CLEARANCE_M - length / 2)  # origin this far short of the centre
         for sign in (1.0, -1.0):
             approach = sign * along
@@ -153,7 +161,7 @@ def clears(robot: str, grasp: Grasp, X_WO: RigidTransform, others, bottoms: dict
     every object in `others` (WorldObject-like with pose, size; `bottoms` their bottom heights) and
     stay above the support's top."""
     for pose, size, z0, z1 in _finger_footprints(robot, grasp, X_WO, PREGRASP_M):
-        if z0 < support_top + CLEARANCE_M * 0.5 - 1e-9:
+        if z0 < support_top + SUPPORT_CLEARANCE_M - 0.002:
             return False
         for o in others:
             b = bottoms.get(o.name, 0.0)

@@ -44,8 +44,8 @@ from drake_dcg.scene.build import build_planning_plant, resting_heights
 from drake_dcg.scene.models import nominal_positions, object_mass
 
 FINGERS = ("finger_left_joint", "finger_right_joint")
-TRAVEL_CLEARANCE_M = 0.015  # robot and held object keep this from everything while the base travels
-ARM_CLEARANCE_M = 0.006     # and this during the arm's phases near the object and its surfaces
+TRAVEL_CLEARANCE_M = 0.03   # robot and held object keep this from everything while the base travels
+ARM_CLEARANCE_M = 0.024     # and this near the object and its surfaces (SPEC 4: robot >= 0.02 m from all)
 LIFT_M = 0.08               # the held object rises this far above where it rested
 PLACE_DROP_M = 0.008        # the object is released this far above the surface's top
 STRAIGHT_SPEED = 0.06       # m/s of the gripper along the approach, descend and retreat lines
@@ -102,6 +102,7 @@ class ManipulationResult(PlanResult):
     phases: list[Phase] = field(default_factory=list)
     grasps: dict[str, str] = field(default_factory=dict)            # object -> grasp kind used
     placements: dict[str, tuple] = field(default_factory=dict)      # object -> (x, y, yaw, bottom z, surface)
+    held_intervals: dict[str, tuple] = field(default_factory=dict)  # object -> (X_OG, closed at, opened at)
 
     def phase_at(self, t: float) -> Phase | None:
         for p in self.phases:
@@ -265,8 +266,13 @@ def _duration(P: _Plant, qa, qb, speed_fraction: float = 0.6) -> float:
 
 
 def _check_line(P: _Plant, qa, qb, clearance: float, step_m: float = 0.01) -> tuple[bool, str]:
-    """Dense check of the joint-space line qa -> qb (about every `step_m` of the fastest point)."""
+    """Dense check of the joint-space line qa -> qb (about every `step_m` of the fastest point).
+
+    The line keeps `clearance`, or as much as its closer end has (a base parked beside a table
+    for the pre-grasp is nearer than the travel clearance), never less than ARM_CLEARANCE_M."""
     qa, qb = np.asarray(qa), np.asarray(qb)
+    ends = min(P.clearance(qa, cap=clearance + 0.02)[0], P.clearance(qb, cap=clearance + 0.02)[0])
+    clearance = max(min(clearance, ends), ARM_CLEARANCE_M)
     n = int(max(2, min(400, np.max(np.abs(qb - qa)) / step_m * 1.5)))
     for s in np.linspace(0.0, 1.0, n):
         d, who = P.clearance(qa + s * (qb - qa), cap=clearance + 0.02)
@@ -332,6 +338,7 @@ class ManipulationPlanner:
         b = _Builder(st.q, P0.names)
         result = ManipulationResult(True, "", joint_names=list(P0.names))
         stage_ends = []
+        held_grasps = {}
         for step in steps:
             if isinstance(step, Pick):
                 self._pick(st, b, step, result)
@@ -340,15 +347,22 @@ class ManipulationPlanner:
             else:
                 raise TypeError(f"unknown manipulation step {step!r}")
             stage_ends.append(b.t)
+            if st.grasp is not None:
+                held_grasps[st.held] = st.grasp.X_OG
         traj = b.trajectory()
         result.trajectory = traj
         result.duration_s = float(traj.end_time())
         result.phases = b.phases
-        result.t = np.array(b.times)
-        result.q = np.array(b.qs)
+        result.t = np.arange(0.0, float(traj.end_time()) + 1e-9, 0.05)
+        result.q = np.array([np.asarray(traj.value(t)).ravel() for t in result.t])
         result.stage_ends = stage_ends if len(stage_ends) >= 2 else []
         result.solve_s = time.perf_counter() - t0
         result.message = "planned " + ", ".join(p.name for p in b.phases)
+        for name, X_OG in held_grasps.items():  # closed at the end of "close", opened at the start of "open"
+            closes = [p.t1 for p in b.phases if p.name == "close" and p.obj == name]
+            opens = [p.t0 for p in b.phases if p.name == "open" and p.obj == name]
+            if closes:
+                result.held_intervals[name] = (X_OG, closes[0], opens[0] if opens else math.inf)
         return result
 
     # -- pick ----------------------------------------------------------------------------
@@ -424,7 +438,7 @@ class ManipulationPlanner:
             seed = self._nominal(names, q_now)
             seed[ix], seed[iy] = seed_pose[0], seed_pose[1]
             seed[iyaw] = _wrap_to(seed_pose[2], q_now[iyaw])
-            q = _ik(P, X_pre, seed, fixed=open_q, clearance=TRAVEL_CLEARANCE_M * 0.5,
+            q = _ik(P, X_pre, seed, fixed=open_q, clearance=TRAVEL_CLEARANCE_M,
                     nominal=seed, base_target=seed_pose)
             if q is not None:
                 q_pre = q
@@ -617,7 +631,7 @@ class ManipulationPlanner:
             seed[ix], seed[iy] = seed_pose[0], seed_pose[1]
             seed[iyaw] = _wrap_to(seed_pose[2], q_now[iyaw])
             seed[fl] = seed[fr] = held_half
-            q = _ik(PH, X_pre, seed, fixed=hold, clearance=TRAVEL_CLEARANCE_M * 0.5, nominal=seed,
+            q = _ik(PH, X_pre, seed, fixed=hold, clearance=TRAVEL_CLEARANCE_M, nominal=seed,
                     base_target=seed_pose)
             if q is not None:
                 q_pre = q
@@ -681,3 +695,74 @@ class ManipulationPlanner:
         plan.append((q_open, DWELL_S, "open"))
         plan.append((q_back, max(0.6, gr.PREGRASP_M / STRAIGHT_SPEED), "retreat"))
         return plan
+
+
+# -- constraint sets to steps -------------------------------------------------------------------
+
+def is_manipulation_set(constraints) -> bool:
+    from drake_dcg.symbols import MANIPULATION_RELATIONS, is_object_parent
+
+    return any(c.relation in MANIPULATION_RELATIONS or is_object_parent(c.parent) for c in constraints)
+
+
+def steps_from_constraints(constraints, scene) -> list:
+    """The Pick / Place steps a SPEC 9.8 set asks for, stage by stage (ManipulationError otherwise).
+
+    Per stage: holding(gripper, X, terminal) picks X up; on(X, Y) places X on Y; proximity(X, Y)
+    with X an object places X within the bound of Y on the surface Y rests on (on(X, S) in the same
+    stage names the surface). holding(gripper, X, path) asks that X stay held: the plan carries it.
+    """
+    from drake_dcg.symbols import FLOOR, is_object_parent
+
+    by_stage: dict[int, list] = {}
+    for c in constraints:
+        if c.is_implicit_collision:
+            continue
+        by_stage.setdefault(c.stage or 1, []).append(c)
+    supports = {o.name: (getattr(o, "rests_on", None) or FLOOR) for o in scene.objects}
+    steps, held = [], None
+    for k in sorted(by_stage):
+        cs = by_stage[k]
+        stage = k if len(by_stage) >= 2 else None
+        where = f" in stage {k}" if stage else ""
+        picks = sorted({c.child for c in cs if c.relation == "holding" and c.window == "terminal"})
+        keeps = sorted({c.child for c in cs if c.relation == "holding" and c.window == "path"})
+        ons = [c for c in cs if c.relation == "on"]
+        nears = [c for c in cs if c.relation == "proximity" and is_object_parent(c.parent)]
+        others = [c for c in cs if c not in ons and c not in nears and c.relation != "holding"]
+        unsupported = [c for c in others if is_object_parent(c.parent)]
+        if unsupported:
+            raise ManipulationError(f"the manipulation planner cannot place by {unsupported[0].describe()}{where} "
+                                    f"yet (it places on a surface and near an object)", 3)
+        if others:
+            raise ManipulationError(f"the manipulation planner does not yet combine a pick or place with "
+                                    f"{others[0].describe()}{where}", 3)
+        placed = sorted({c.parent for c in ons} | {c.parent for c in nears})
+        moved = sorted(set(picks) | set(placed))
+        if len(moved) > 1:
+            raise ManipulationError(f"two objects in one stage{where} ({', '.join(moved)}): the gripper holds one", 2)
+        for x in keeps:
+            if held != x and x not in picks:
+                raise ManipulationError(f"{x} must stay held{where} but no earlier stage picks it up", 3)
+        if picks and placed:
+            raise ManipulationError(f"{picks[0]} is both held and put down at the end of the same stage{where}", 3)
+        if picks:
+            if held is not None and held != picks[0]:
+                raise ManipulationError(f"cannot pick up {picks[0]}{where}: the gripper still holds {held}", 2)
+            if held != picks[0]:
+                steps.append(Pick(picks[0], stage))
+            held = picks[0]
+        elif placed:
+            x = placed[0]
+            near = nears[0] if nears else None
+            surface = ons[0].child if ons else (supports.get(near.child, FLOOR) if near else FLOOR)
+            if near is not None and near.expression != "active":
+                raise ManipulationError(f"the manipulation planner places near an object, not away from it "
+                                        f"({near.describe()})", 3)
+            goal = pl.PlacementGoal(surface, near.child if near else None,
+                                    float(near.bound) if near else pl.NEAR_DEFAULT_M)
+            steps.append(Place(x, goal, stage))
+            held = None
+        elif not keeps:
+            raise ManipulationError(f"stage {k} asks for nothing the manipulation planner can do", 3)
+    return steps

@@ -350,6 +350,7 @@ class SimulationParts:
     ground_geometry: object = None
     moving: dict[str, tuple[float, float]] = field(default_factory=dict)
     unreachable: dict[str, tuple] = field(default_factory=dict)  # left out of the plant: name -> scene pose
+    weld_constraints: dict = field(default_factory=dict)  # `"grasp": "weld"` only: object -> constraint id
 
     @property
     def desired_state_input_port(self):
@@ -369,7 +370,8 @@ def _ground_properties() -> ProximityProperties:
 
 
 def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: float = 1e-3,
-                         gravity_compensation: bool = True, unreachable: Collection[str] = ()) -> SimulationParts:
+                         gravity_compensation: bool = True, unreachable: Collection[str] = (),
+                         grasp_welds: dict | None = None) -> SimulationParts:
     """Add a SAP plant + SceneGraph holding `scene` to `builder` (plant finalized).
 
     The robot starts at scene.robot_pose in its nominal posture; objects are
@@ -413,6 +415,12 @@ def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: fl
             moving[o.name] = (float(o.velocity[0]), float(o.velocity[1]))
     ground = plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform(), HalfSpace(), GROUND_NAME,
                                              _ground_properties())
+    welds = {}
+    if grasp_welds:  # debugging option `"grasp": "weld"`: switched on while held (execution.py)
+        gripper = plant.GetFrameByName("gripper", robot_instance)
+        for name, (X_OG, _, _) in grasp_welds.items():
+            body = plant.GetBodyByName(name, object_instances[name])
+            welds[name] = plant.AddWeldConstraint(gripper.body(), gripper.GetFixedPoseInBodyFrame(), body, X_OG)
     plant.RegisterVisualGeometry(plant.world_body(), RigidTransform([0.0, 0.0, -0.005]), Box(40.0, 40.0, 0.01),
                                  "ground_visual", np.array([0.85, 0.85, 0.82, 1.0]))
     plant.Finalize()
@@ -426,7 +434,7 @@ def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: fl
         builder.Connect(plant.get_state_output_port(robot_instance), gravity.get_input_port())
         builder.Connect(gravity.get_output_port(), plant.get_actuation_input_port(robot_instance))
     return SimulationParts(plant, scene_graph, robot_instance, object_instances, scene, gravity, ground, moving,
-                           left_out)
+                           left_out, welds)
 
 
 def robot_default_state(plant: MultibodyPlant, robot_instance: ModelInstanceIndex) -> np.ndarray:
