@@ -520,20 +520,45 @@ class ManipulationPlanner:
         if np.max(np.abs(tuck - q_from)) > 1e-4:
             out.append((tuck, _duration(P, q_from, tuck), "approach"))
         if np.max(np.abs(q_goal - tuck)) > 1e-4:
-            ok, who = _check_line(P, tuck, q_goal, TRAVEL_CLEARANCE_M, step_m=0.02)
-            if not ok:
-                detour = self._detour(P, tuck, q_goal)
-                if detour is None:
-                    return f"no collision-free route for the base ({who})"
-                prev = tuck
-                for q in detour:
-                    out.append((q, _duration(P, prev, q), "approach"))
-                    prev = q
-            else:
-                out.append((q_goal, _duration(P, tuck, q_goal), "approach"))
+            route = self._route(P, tuck, q_goal)
+            if isinstance(route, str):
+                return route
+            prev = tuck
+            for q in route:
+                out.append((q, _duration(P, prev, q), "approach"))
+                prev = q
         if not out:
             out.append((q_from, 0.1, "approach"))
         return out
+
+    def _route(self, P: _Plant, q_a, q_b) -> list | str:
+        """Base waypoints from q_a to q_b (arm as in q_a): the straight line; else backing 0.35 m
+        away from where it stands and driving in to q_b the same way (a base rotating beside a
+        table sweeps its corners into it); else a grid detour between those two points."""
+        names = P.names
+        ix, iy, iyaw = (names.index(n) for n in ("base_x", "base_y", "base_yaw"))
+        ok, who = _check_line(P, q_a, q_b, TRAVEL_CLEARANCE_M, step_m=0.02)
+        if ok:
+            return [q_b]
+
+        def backed(q, d):
+            out = np.array(q_a, float)
+            out[ix] = q[ix] - d * math.cos(q[iyaw])
+            out[iy] = q[iy] - d * math.sin(q[iyaw])
+            out[iyaw] = q[iyaw]
+            return out
+
+        for d in (0.35, 0.6):
+            a, b = backed(q_a, d), backed(q_b, d)
+            legs = [(q_a, a), (a, b), (b, q_b)]
+            if all(_check_line(P, u, v, TRAVEL_CLEARANCE_M, step_m=0.02)[0] for u, v in legs):
+                return [a, b, q_b]
+        a, b = backed(q_a, 0.35), backed(q_b, 0.35)
+        if _check_line(P, q_a, a, TRAVEL_CLEARANCE_M)[0] and _check_line(P, b, q_b, TRAVEL_CLEARANCE_M)[0]:
+            detour = self._detour(P, a, b)
+            if detour is not None:
+                return [a, *detour, q_b]
+        return f"no collision-free route for the base ({who})"
 
     def _tucked(self, P: _Plant, q, min_z: float = 0.0) -> np.ndarray | str:
         """The arm folded over the base (its nominal posture) keeping the gripper's orientation
