@@ -49,7 +49,7 @@ def test_tall_bottle_is_grasped_from_the_side_facing_the_robot():
 
 def test_a_neighbour_rules_out_grasps_whose_open_fingers_would_touch_it():
     block = {"name": "blue_block", "type": "block", "pose": [1.2, 0.0, 0.0], "rests_on": "oak_table"}
-    wall = {"name": "tall_box", "type": "box", "size": [0.05, 0.3, 0.3], "pose": [1.2, 0.08, 0.0],
+    wall = {"name": "tall_box", "type": "box", "size": [0.3, 0.05, 0.3], "pose": [1.2, 0.08, 0.0],
             "rests_on": "oak_table"}
     s = scene([TABLE, block, wall])
     b = s.object("blue_block")
@@ -65,9 +65,9 @@ def test_a_neighbour_rules_out_grasps_whose_open_fingers_would_touch_it():
 @pytest.mark.parametrize("robot, obj, why", [
     ("mobile_manipulator", {"name": "red_box", "type": "box", "size": [0.4, 0.4, 0.4], "pose": [1.0, 0, 0]},
      "red_box is 0.40 m wide; the gripper opens 0.14 m"),
-    ("youbot", {"name": "steel_hammer", "type": "hammer", "pose": [1.0, 0, 0]},
+    ("youbot", {"name": "steel_hammer", "type": "hammer", "size": [0.35, 0.04, 0.05], "pose": [1.0, 0, 0]},
      "steel_hammer weighs 0.60 kg; the robot carries at most 0.50 kg"),
-    ("youbot", {"name": "red_cup", "type": "cup", "size": [0.06, 0.06, 0.1], "pose": [1.0, 0, 0],
+    ("youbot", {"name": "red_cup", "type": "cup", "size": [0.04, 0.04, 0.1], "pose": [1.0, 0, 0],
                 "rests_on": "oak_table"}, "red_cup rests 0.75 m high; this robot picks from surfaces at most 0.45 m high"),
 ])
 def test_refusals_name_width_mass_or_height(robot, obj, why):

@@ -88,7 +88,8 @@ def check_graspable(robot: str, obj, mass_kg: float, support_top_m: float) -> No
     g = GRIPPERS[robot]
     width = min(float(obj.size[0]), float(obj.size[1]))
     if width + WIDTH_MARGIN_M > g.opening_m + 1e-9:
-        raise NotGraspable(f"{obj.name} is {width:.2f} m wide; the gripper opens {g.opening_m:.2f} m")
+        raise NotGraspable(f"{obj.name} is {width:.2f} m wide; the gripper opens {g.opening_m:.2f} m "
+                           f"(it needs the width + {WIDTH_MARGIN_M:.2f} m)")
     if mass_kg > g.payload_kg + 1e-9:
         raise NotGraspable(f"{obj.name} weighs {mass_kg:.2f} kg; the robot carries at most {g.payload_kg:.2f} kg")
     if support_top_m > g.max_surface_m + 1e-9:

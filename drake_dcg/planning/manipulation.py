@@ -48,8 +48,8 @@ TRAVEL_CLEARANCE_M = 0.03   # robot and held object keep this from everything wh
 ARM_CLEARANCE_M = 0.024     # and this near the object and its surfaces (SPEC 4: robot >= 0.02 m from all)
 LIFT_M = 0.08               # the held object rises this far above where it rested
 PLACE_DROP_M = 0.008        # the object is released this far above the surface's top
-STRAIGHT_SPEED = 0.06       # m/s of the gripper along the approach, descend and retreat lines
-CLOSE_S, OPEN_S, DWELL_S = 0.9, 0.6, 0.4
+STRAIGHT_SPEED = 0.1        # m/s of the gripper along the approach, descend and retreat lines
+CLOSE_S, OPEN_S, DWELL_S = 0.7, 0.5, 0.3
 STATUS = {"approach": "reaching", "pre-grasp": "reaching", "straight-line approach": "reaching",
           "close": "grasping", "lift": "grasping", "carry": "carrying", "pre-place": "placing",
           "descend": "placing", "open": "placing", "retreat": "placing", "go": "moving"}

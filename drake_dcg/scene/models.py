@@ -38,7 +38,7 @@ DEFAULT_MASS_KG = {"block": 0.1, "cup": 0.2, "can": 0.35, "bottle": 0.5, "hammer
 # Objects other things may rest on (SPEC 9.8 surfaces); their top is rigid hydroelastic.
 SURFACE_TYPES = frozenset({"table", "shelf", "box", "block"})
 SMALL_FRICTION = 0.8
-SMALL_HYDROELASTIC_MODULUS = 1e7   # Pa: a stiff rubbery skin (1 mm sink under a 0.1 kg block)
+SMALL_HYDROELASTIC_MODULUS = 1e7   # Pa: a stiff rubbery skin (a 0.1 kg block sinks about 0.1 mm)
 HUNT_CROSSLEY_DISSIPATION = 10.0   # s/m
 TABLE_TOP_THICKNESS = 0.05
 TABLE_LEG_WIDTH = 0.05
@@ -213,7 +213,7 @@ def _object_link(shape: str, size: tuple, rgba: tuple, frictionless: bool, role:
     izz = mass * (x * x + y * y) / 12
     mu = 0.0 if frictionless else (SMALL_FRICTION if role == "small" else OBJECT_FRICTION)
     hydro = ""
-    if role == "small":
+    if role == "small":  # compliant skin: a patch of contact on its support and under each finger pad
         hint = f"<drake:mesh_resolution_hint>{0.5 * min(x, y, z):.6g}</drake:mesh_resolution_hint>"
         hydro = (f"<drake:compliant_hydroelastic/><drake:hydroelastic_modulus>{SMALL_HYDROELASTIC_MODULUS:.6g}"
                  f"</drake:hydroelastic_modulus>{hint}<drake:hunt_crossley_dissipation>"

@@ -1,0 +1,84 @@
+"""Pick and place simulated in Drake (SPEC 9.8): objects rest still, a friction grasp lifts and
+carries a block around an obstacle, the placement and the stack are judged from simulated poses."""
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+
+from drake_dcg.execution import run_constraints
+from drake_dcg.scene.build import build_simulation
+from drake_dcg.scene.schema import parse_scene
+from drake_dcg.symbols import Constraint, with_implicit_constraints
+
+TABLE = {"name": "oak_table", "type": "table", "size": [0.6, 0.8, 0.5], "pose": [1.05, 0.0, 0.0]}
+BLOCK = {"name": "blue_block", "type": "block", "color": "blue", "pose": [0.9, 0.1, 0.0], "rests_on": "oak_table"}
+
+
+def scene(*extra):
+    return parse_scene({"robot": "mobile_manipulator", "robot_pose": [0.0, 0.0, 0.0], "workspace": [-3, 3, -3, 3],
+                        "objects": [TABLE, BLOCK, *extra]}, "test.yaml")
+
+
+def run(s, cs):
+    return run_constraints(s, with_implicit_constraints(cs, s.names))
+
+
+@pytest.mark.slow
+def test_objects_rest_still_on_their_supports():
+    s = scene({"name": "red_cup", "type": "cup", "pose": [1.1, -0.2, 0.0], "rests_on": "oak_table"},
+              {"name": "green_can", "type": "can", "pose": [0.0, 1.2, 0.0]})
+    diagram, parts = build_simulation(s)
+    sim = Simulator(diagram)
+    ctx = parts.plant.GetMyContextFromRoot(sim.get_mutable_context())
+    start = {n: parts.plant.EvalBodyPoseInWorld(ctx, parts.object_body(n)).translation().copy()
+             for n in parts.object_instances}
+    assert start["blue_block"][2] == pytest.approx(0.5)  # on the table's top, not the floor
+    sim.AdvanceTo(2.0)
+    for n, p0 in start.items():
+        moved = np.linalg.norm(parts.plant.EvalBodyPoseInWorld(ctx, parts.object_body(n)).translation() - p0)
+        assert moved < 1e-3, f"{n} drifted {moved * 1000:.2f} mm in 2 s untouched"
+
+
+@pytest.mark.slow
+def test_friction_grasp_carries_a_block_around_an_obstacle_onto_a_box():
+    box = {"name": "red_box", "type": "box", "size": [0.4, 0.4, 0.4], "pose": [-0.3, 1.5, 0.0]}
+    chair = {"name": "yellow_chair", "type": "chair", "size": [0.5, 0.5, 0.9], "pose": [0.55, 1.0, 0.0]}
+    s = scene(box, chair)
+    out = run(s, [Constraint("holding", "gripper", "blue_block", stage=1),
+                  Constraint("on", "blue_block", "red_box", stage=2)])
+    assert out.exit_code == 0, out.violations
+    rec = out.recording
+    assert rec.grasp == "friction"
+    t1 = rec.stage_ends[0]
+    k1 = int(np.argmin(np.abs(rec.t - t1)))
+    block = rec.objects_3d["blue_block"]
+    # Held at the end of stage 1: lifted off the table, the fingers closed on its 0.05 m width.
+    assert block[k1, 2] - 0.025 > 0.5 + 0.03
+    assert rec.fingers[k1] == pytest.approx(0.05, abs=0.004)
+    assert rec.fingers[0] > 0.07
+    # Put down on the box top, released (fingers open), upright.
+    assert block[-1, 2] - 0.025 == pytest.approx(0.4, abs=0.01)
+    assert abs(block[-1, 0] + 0.3) < 0.2 and abs(block[-1, 1] - 1.5) < 0.2
+    assert rec.fingers[-1] > 0.06
+    # Nothing else moved, and the robot kept clear of the chair on the straight route.
+    for n in ("oak_table", "red_box", "yellow_chair"):
+        assert np.max(np.linalg.norm(rec.objects_3d[n][:, :3] - rec.objects_3d[n][0, :3], axis=1)) < 0.02
+    assert min(rec.robot_distance["yellow_chair"]) >= 0.02
+    doc = out.to_json()
+    assert set(doc["trajectory"]["objects_3d"]) == set(s.names) and len(doc["trajectory"]["fingers"]) == len(
+        doc["trajectory"]["t"])
+    phases = [p["phase"] for p in doc["plan"]["phases"]]
+    assert phases[:5] == ["approach", "pre-grasp", "straight-line approach", "close", "lift"]
+    assert phases[5:] == ["carry", "pre-place", "descend", "open", "retreat"]
+
+
+@pytest.mark.slow
+def test_a_block_is_stacked_on_another_block():
+    red = {"name": "red_block", "type": "block", "color": "red", "pose": [0.9, -0.15, 0.0], "rests_on": "oak_table"}
+    s = scene(red)
+    out = run(s, [Constraint("on", "blue_block", "red_block")])  # one stage: picks up first, then places
+    assert out.exit_code == 0, out.violations
+    blue, below = out.recording.objects_3d["blue_block"][-1], out.recording.objects_3d["red_block"][-1]
+    assert blue[2] - below[2] == pytest.approx(0.05, abs=0.01)
+    assert np.hypot(blue[0] - below[0], blue[1] - below[1]) < 0.0125
+    verdicts = {v.constraint.relation: v for v in out.judgement.verdicts}
+    assert verdicts["on"].holds and verdicts["on"].margin >= 0
