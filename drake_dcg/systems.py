@@ -180,6 +180,7 @@ class PlannerStatus:
     message: str = ""
     chosen: int | None = None
     replans: int = 0
+    phase: str = ""   # SPEC 9.8 sets: reaching, grasping, carrying, placing (or moving) while tracking
 
     @property
     def failed(self) -> bool:
@@ -340,6 +341,15 @@ class ConstraintPlanner(LeafSystem):
         self._accept(st, self._plan(world, st.constraints, q0, v0), x, t, stage0=1)
 
     def _plan(self, world, constraints, q0, v0) -> PlanResult:
+        from drake_dcg.planning import manipulation
+
+        if manipulation.is_manipulation_set(constraints):  # SPEC 9.8: picks and places, fingers included
+            scene = replace(self._scene, objects=tuple(world.objects), robot_pose=tuple(world.robot_pose))
+            try:
+                steps = manipulation.steps_from_constraints(constraints, scene)
+                return manipulation.ManipulationPlanner(scene).plan(steps, q_start=q0)
+            except manipulation.ManipulationError as e:
+                return PlanResult(False, str(e))
         try:
             return plan(world, constraints, options=self._options, q_start=q0, v_start=v0)
         except ValueError as e:
@@ -376,6 +386,16 @@ class ConstraintPlanner(LeafSystem):
         """Stage bookkeeping and replanning at a periodic check; True when the state changed."""
         if st.plan is None or st.state not in ("tracking", "done"):
             return False
+        if hasattr(st.plan, "phases"):  # a pick-and-place plan covers every stage; it is not replanned
+            passed = sum(1 for e in st.rel_ends if st.start_time + e <= t + 1e-9)
+            K = stages_of(st.constraints)
+            changed = False
+            while len(st.stage_ends) < min(passed, K - 1):
+                st.stage_ends.append(st.start_time + st.rel_ends[len(st.stage_ends)])
+                changed = True
+            if passed >= len(st.rel_ends) and st.state != "done":
+                st.state, st.done_time, changed = "done", st.start_time + st.rel_ends[-1], True
+            return changed
         K = stages_of(st.constraints)
         changed = False
         passed = sum(1 for e in st.rel_ends if st.start_time + e <= t + 1e-9)
@@ -489,7 +509,11 @@ class ConstraintPlanner(LeafSystem):
             spec = self.constraints_input.Eval(context)
             if spec.constraints and spec is not st.spec:
                 state = "planning"
-        return PlannerStatus(state, stage, K, st.message, st.chosen, st.replans)
+        phase = ""
+        if st.plan is not None and hasattr(st.plan, "phase_at") and state == "tracking":
+            current = st.plan.phase_at(context.get_time() - st.start_time)
+            phase = current.status if current is not None else ""
+        return PlannerStatus(state, stage, K, st.message, st.chosen, st.replans, phase)
 
     def planner_state(self, context: Context) -> _PlannerState:
         return context.get_abstract_state(self._state).get_value()

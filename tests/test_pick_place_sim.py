@@ -82,3 +82,36 @@ def test_a_block_is_stacked_on_another_block():
     assert np.hypot(blue[0] - below[0], blue[1] - below[1]) < 0.0125
     verdicts = {v.constraint.relation: v for v in out.judgement.verdicts}
     assert verdicts["on"].holds and verdicts["on"].margin >= 0
+
+
+@pytest.mark.slow
+def test_the_diagram_runs_a_pick_and_place_to_done_naming_its_phases():
+    from pydrake.systems.framework import DiagramBuilder
+
+    from drake_dcg.scene.build import add_scene_to_builder
+    from drake_dcg.systems import ConstraintPlanner, advance_until_done, constant_constraints, make_simulator
+
+    s = scene({"name": "red_cup", "type": "cup", "pose": [1.2, -0.25, 0.0], "rests_on": "oak_table"})
+    builder = DiagramBuilder()
+    parts = add_scene_to_builder(builder, s)
+    planner = ConstraintPlanner.AddToBuilder(builder=builder, parts=parts, scene=s)
+    cs = with_implicit_constraints([Constraint("proximity", "blue_block", "red_cup")], s.names)
+    builder.Connect(constant_constraints(builder, cs).get_output_port(), planner.constraints_input)
+    diagram = builder.Build()
+    sim = make_simulator(diagram, parts)
+    pctx = planner.GetMyContextFromRoot(sim.get_mutable_context())
+    seen = []
+
+    def on_step(context):
+        phase = planner.status(pctx).phase
+        if phase and (not seen or seen[-1] != phase):
+            seen.append(phase)
+
+    status = advance_until_done(sim, planner, cap_s=40.0, on_step=on_step)
+    assert status.state == "done", status.message
+    assert seen == ["reaching", "grasping", "carrying", "placing"]
+    ctx = parts.plant.GetMyContextFromRoot(sim.get_mutable_context())
+    block = parts.plant.EvalBodyPoseInWorld(ctx, parts.object_body("blue_block")).translation()
+    cup = parts.plant.EvalBodyPoseInWorld(ctx, parts.object_body("red_cup")).translation()
+    assert block[2] == pytest.approx(0.5, abs=0.01)  # back on the table, now beside the cup
+    assert np.hypot(*(block[:2] - cup[:2])) <= 0.15 + 0.025 + 0.04

@@ -77,6 +77,18 @@ class Place:
     stage: int | None = None
 
 
+@dataclass(frozen=True)
+class Go:
+    """A stage that asks the base for something (SPEC 4 base relations), carrying what is held."""
+
+    constraints: tuple
+    stage: int | None = None
+
+
+BASE_RELATIONS = ("proximity", "half_plane_x", "half_plane_y", "orientation")
+GO_MARGIN_M = 0.05   # a base goal sits this far inside each relation's threshold (degrees: 3)
+
+
 @dataclass
 class Phase:
     name: str
@@ -331,9 +343,12 @@ class ManipulationPlanner:
                 q[i] = self.nominal_map[n]
         return q
 
-    def plan(self, steps: Sequence) -> ManipulationResult:
+    def plan(self, steps: Sequence, q_start: np.ndarray | None = None) -> ManipulationResult:
+        """Plan `steps` from the scene's start (or from `q_start`, planning-plant joint order)."""
         t0 = time.perf_counter()
         st = self._start_state()
+        if q_start is not None:
+            st.q = np.array(q_start, float)
         P0 = _Plant(self.robot, st, attached=False)
         b = _Builder(st.q, P0.names)
         result = ManipulationResult(True, "", joint_names=list(P0.names))
@@ -344,6 +359,8 @@ class ManipulationPlanner:
                 self._pick(st, b, step, result)
             elif isinstance(step, Place):
                 self._place(st, b, step, result)
+            elif isinstance(step, Go):
+                self._go(st, b, step)
             else:
                 raise TypeError(f"unknown manipulation step {step!r}")
             stage_ends.append(b.t)
@@ -591,6 +608,69 @@ class ManipulationPlanner:
         for q, d, phase in plan:
             b.add(q, d, phase, stage, obj)
 
+    # -- go -------------------------------------------------------------------------------
+
+    def _go(self, st: _State, b: _Builder, step: Go) -> None:
+        """Drive the base (arm tucked, a held object carried) to a pose meeting the stage's base
+        relations: candidates on a grid around the first landmark, nearest the robot first."""
+        from drake_dcg.planning import relations as rel
+        from drake_dcg.world import WorldObject
+
+        cs = list(step.constraints)
+        P = _Plant(self.robot, st, attached=st.held is not None)
+        names = P.names
+        ix, iy, iyaw = (names.index(n) for n in ("base_x", "base_y", "base_yaw"))
+        fl, fr = (names.index(f) for f in FINGERS)
+        world = {n: WorldObject(o.name, o.type, o.color, o.size, o.pose) for n, o in st.objects.items()}
+        q_from = st.q.copy()
+        if st.held is not None:
+            q_from[fl] = q_from[fr] = st.grasp.width_m / 2
+        min_z = max(self._here_top(st), 0.0) + (float(st.objects[st.held].size[2]) + 0.08 if st.held else 0.12)
+        tuck = self._tucked(P, q_from, min_z)
+        if isinstance(tuck, str):
+            raise ManipulationError(tuck)
+        landmark = world[cs[0].child]
+        facing = next((world[c.child] for c in cs if c.relation == "orientation"), landmark)
+        here = np.array([q_from[ix], q_from[iy]])
+        reach = max([c.bound for c in cs if c.relation == "proximity" and c.expression == "active"], default=2.5)
+        half = 0.5 * math.hypot(*landmark.size[:2]) + reach + 0.5
+        grid = [(landmark.pose[0] + dx, landmark.pose[1] + dy) for dx in np.arange(-half, half + 1e-9, 0.1)
+                for dy in np.arange(-half, half + 1e-9, 0.1)]
+        grid.sort(key=lambda p: float(np.hypot(p[0] - here[0], p[1] - here[1])))
+        why = "no base pose meets " + "; ".join(c.describe() for c in cs)
+        tried = 0
+        for x, y in grid:
+            yaw = math.atan2(facing.pose[1] - y, facing.pose[0] - x)
+            if any(c.relation == "orientation" and c.expression == "inverted" for c in cs):
+                yaw += math.pi
+            base = (x, y, yaw)
+            margins = [rel.spec_margin(c, base=base, gripper=(x, y, 0.0), obj=world[c.child]) for c in cs]
+            need = [3.0 if c.relation == "orientation" else (0.01 if c.relation.startswith("half") else GO_MARGIN_M)
+                    for c in cs]
+            if any(m < n for m, n in zip(margins, need)):
+                continue
+            q_goal = tuck.copy()
+            q_goal[ix], q_goal[iy], q_goal[iyaw] = x, y, _wrap_to(yaw, q_from[iyaw])
+            if P.clearance(q_goal, cap=TRAVEL_CLEARANCE_M + 0.02)[0] < TRAVEL_CLEARANCE_M:
+                continue
+            tried += 1
+            if tried > 12:
+                break
+            travel = self._travel(P, q_from, q_goal, min_z)
+            if isinstance(travel, str):
+                why = travel
+                continue
+            label = "carry" if st.held else "go"
+            for q, d, _ in travel:
+                qc = q.copy()
+                if st.held is not None:
+                    qc[fl] = qc[fr] = 0.0
+                b.add(qc, d, label, step.stage, st.held)
+            b.add(b.qs[-1], DWELL_S, label, step.stage, st.held)
+            st.q = travel[-1][0]
+            return
+        raise ManipulationError(why)
+
     # -- place ----------------------------------------------------------------------------
 
     def _place(self, st: _State, b: _Builder, step: Place, result: ManipulationResult) -> None:
@@ -759,9 +839,12 @@ def steps_from_constraints(constraints, scene) -> list:
         if unsupported:
             raise ManipulationError(f"the manipulation planner cannot place by {unsupported[0].describe()}{where} "
                                     f"yet (it places on a surface and near an object)", 3)
-        if others:
+        base_goal = [c for c in others if c.parent == "base" and c.relation in BASE_RELATIONS
+                     and c.window == "terminal"]
+        rest = [c for c in others if c not in base_goal]
+        if rest:
             raise ManipulationError(f"the manipulation planner does not yet combine a pick or place with "
-                                    f"{others[0].describe()}{where}", 3)
+                                    f"{rest[0].describe()}{where}", 3)
         placed = sorted({c.parent for c in ons} | {c.parent for c in nears})
         moved = sorted(set(picks) | set(placed))
         if len(moved) > 1:
@@ -771,6 +854,12 @@ def steps_from_constraints(constraints, scene) -> list:
                 raise ManipulationError(f"{x} must stay held{where} but no earlier stage picks it up", 3)
         if picks and placed:
             raise ManipulationError(f"{picks[0]} is both held and put down at the end of the same stage{where}", 3)
+        if base_goal and (picks or placed):
+            raise ManipulationError(f"the manipulation planner does not yet combine a pick or place with "
+                                    f"{base_goal[0].describe()}{where}", 3)
+        if base_goal:
+            steps.append(Go(tuple(base_goal), stage))
+            continue
         if picks:
             if held is not None and held != picks[0]:
                 raise ManipulationError(f"cannot pick up {picks[0]}{where}: the gripper still holds {held}", 2)
