@@ -138,7 +138,7 @@ def cmd_experiment(args) -> int:
 def register_experiment(sub) -> None:
     p = sub.add_parser("experiment", help="reproduce one of the paper's experiments", formatter_class=RAW,
                        epilog="experiments: accuracy, runtime, evaluations, conjunction, transfer, dynamic, sequences,\n"
-                              "  unions, endtoend, unaligned, all\n\n"
+                              "  unions, endtoend, unaligned, pickplace, all\n\n"
                               "examples:\n  drake-dcg experiment evaluations --out /tmp/exp\n"
                               "  drake-dcg experiment all --out docs")
     p.add_argument("name", help="experiment name, or all")

@@ -27,6 +27,7 @@ REGISTRY = {
     "endtoend": "endtoend",
     "unaligned": "unaligned",
     "unions": "unions",  # issue 10: k alternatives, DCG against G3's power set
+    "pickplace": "pickplace",  # issue 19: sampled schema-3 scenes, friction grasps, judged
 }
 
 __all__ = ["REGISTRY", "run", "ExperimentError"]

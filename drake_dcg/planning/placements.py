@@ -21,6 +21,7 @@ from drake_dcg.geometry import rect_corners, rect_distance, rects_overlap
 CLEAR_M = 0.02
 FLOOR_CLEAR_M = 0.06
 GRID_M = 0.03
+FLOOR_REACH_M = 0.8   # floor placements are tried about this far from where the base stands first
 NEAR_DEFAULT_M = 0.15
 NEAR_MARGIN_M = 0.03   # aim this much inside the near distance (the simulated drop is not exact)
 SURFACE_INSET_M = 0.02
@@ -59,9 +60,15 @@ def centre_inset(top_size) -> float:
     return min(SURFACE_INSET_M, 0.25 * min(float(top_size[0]), float(top_size[1])))
 
 
+MAX_CANDIDATES = 40
+
+
 def sample(objects: dict, bottoms: dict, supports: dict, name: str, goal: PlacementGoal,
-           robot_xy=(0.0, 0.0), workspace=None) -> list[tuple[float, float, float, float]]:
-    """Placements of `name` satisfying `goal`, best first (see the module docstring)."""
+           robot_xy=(0.0, 0.0), workspace=None, limit: int = MAX_CANDIDATES) -> list[tuple[float, float, float, float]]:
+    """Placements of `name` satisfying `goal`, best first, at most `limit` (see the module docstring).
+
+    Grid points are ranked first (nearest the robot and the top's centre) and tested in that
+    order, so a wide floor costs only the tests of the candidates returned."""
     obj = objects[name]
     size = (float(obj.size[0]), float(obj.size[1]))
     yaw0 = float(obj.pose[2])
@@ -89,13 +96,26 @@ def sample(objects: dict, bottoms: dict, supports: dict, name: str, goal: Placem
         clear = CLEAR_M
     yaws = sorted((base_yaw + k * math.pi / 2 for k in range(4)),
                   key=lambda a: abs(math.remainder(a - yaw0, 2 * math.pi)))[:2]
+    ref = np.asarray(robot_xy[:2], float)
+
+    def rank(p):
+        d_robot = float(np.hypot(p[0] - ref[0], p[1] - ref[1]))
+        if goal.surface == "floor" and not goal.near:  # on the floor: about an arm's reach from the base
+            return abs(d_robot - FLOOR_REACH_M)
+        return d_robot + 0.5 * float(np.hypot(p[0] - centre[0], p[1] - centre[1]))
+
+    pts.sort(key=rank)
+    reach = 0.5 * math.hypot(*size) + clear
+    near_r = [(o, 0.5 * math.hypot(float(o.size[0]), float(o.size[1]))) for o in neighbours]
     out = []
-    for yaw in yaws:
-        for x, y in pts:
+    for x, y in pts:
+        if len(out) >= limit:
+            break
+        for yaw in yaws:
             pose = (float(x), float(y), float(yaw))
             if goal.surface != "floor":
                 s = objects[goal.surface]
-                fits = size[0] + 0.02 <= float(s.size[0]) or size[1] + 0.02 <= float(s.size[1])
+                fits = size[0] + 0.02 <= float(s.size[0]) and size[1] + 0.02 <= float(s.size[1])
                 if fits:
                     corners = rect_corners(pose, size)
                     inside = rect_distance(corners, s.pose, (float(s.size[0]) - 0.02, float(s.size[1]) - 0.02))
@@ -105,16 +125,15 @@ def sample(objects: dict, bottoms: dict, supports: dict, name: str, goal: Placem
                 x0, x1, y0, y1 = workspace
                 if not (x0 + 0.3 <= x <= x1 - 0.3 and y0 + 0.3 <= y <= y1 - 0.3):
                     continue
-            if any(rects_overlap(pose, size, o.pose, o.size, margin=clear / 2) for o in neighbours):
+            if any(math.hypot(o.pose[0] - x, o.pose[1] - y) < reach + r
+                   and rects_overlap(pose, size, o.pose, o.size, margin=clear / 2) for o, r in near_r):
                 continue
             if goal.near is not None:
                 y_obj = objects[goal.near]
                 if footprint_gap(pose, size, y_obj.pose, y_obj.size) > goal.near_distance - NEAR_MARGIN_M:
                     continue
             out.append((pose[0], pose[1], pose[2], z))
-    ref = np.asarray(robot_xy[:2], float)
-    out.sort(key=lambda p: (float(np.hypot(p[0] - ref[0], p[1] - ref[1]))
-                            + 0.5 * float(np.hypot(p[0] - centre[0], p[1] - centre[1]))))
+            break
     return out
 
 
