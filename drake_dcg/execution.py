@@ -99,8 +99,6 @@ class Recording:
             out["objects_3d"] = {n: r(p) for n, p in self.objects_3d.items()}
         if self.fingers is not None:
             out["fingers"] = [round(float(v), 5) for v in np.asarray(self.fingers)[idx]]
-        if self.grasp is not None:
-            out["grasp"] = self.grasp
         if self.phases:
             out["phases"] = [p.to_json() for p in self.phases]
         return out
@@ -540,6 +538,8 @@ class RunOutcome:
             out["alternative_plans"] = self.alternatives.to_json()
         if self.recording is not None:
             out["trajectory"] = self.recording.to_json(self.record_hz)
+            if self.recording.grasp is not None:  # SPEC 9.8: how a held object was held
+                out["grasp"] = self.recording.grasp
             if self.replanned:
                 out["replans"] = int(self.recording.replans)
                 out["motion_s"] = round(self.recording.motion_s, 3)

@@ -123,3 +123,23 @@ def test_staged_set_becomes_pick_then_place():
     near = [Constraint("proximity", "blue_block", "red_box")]
     (place,) = steps_from_constraints(near, s)
     assert place.goal == pl.PlacementGoal("floor", "red_box", 0.15)
+
+
+@pytest.mark.parametrize("robot, opening, force", [("mobile_manipulator", 0.14, 40.0), ("youbot", 0.07, 20.0)])
+def test_fingers_open_to_the_robots_stroke_with_a_force_limit(robot, opening, force):
+    from pydrake.multibody.plant import MultibodyPlant
+
+    from drake_dcg.scene.build import add_robot
+    from drake_dcg.scene.robots import capabilities
+
+    plant = MultibodyPlant(0.0)
+    instance = add_robot(plant, robot)
+    plant.Finalize()
+    joints = [plant.GetJointByName(f"finger_{side}_joint", instance) for side in ("left", "right")]
+    assert sum(j.position_upper_limits()[0] for j in joints) == pytest.approx(opening)
+    assert capabilities(robot).gripper_opening_m == pytest.approx(opening)
+    assert gr.GRIPPERS[robot].opening_m == pytest.approx(opening)
+    for j in joints:  # position-controlled (a PD controller) with the effort limit as the squeeze
+        actuator = next(plant.get_joint_actuator(i) for i in plant.GetJointActuatorIndices(instance)
+                        if plant.get_joint_actuator(i).joint().name() == j.name())
+        assert actuator.has_controller() and actuator.effort_limit() == pytest.approx(force)

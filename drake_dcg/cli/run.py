@@ -45,7 +45,8 @@ def cmd_run(args) -> int:
     outcome = run_constraints(scene, constraints, simulate_motion=not args.no_sim,
                               html=(lambda meshcat: replay.update(html=_replay_html(meshcat, world)))
                               if args.html else None,
-                              replan_period=args.replan, alternatives=alternatives)
+                              replan_period=args.replan, alternatives=alternatives,
+                              grasp=getattr(args, "grasp", "friction"))
     out.update(outcome.to_json())
     if outcome.chosen is not None:  # SPEC 8.3: `constraints` is the executed alternative
         out["constraints"] = out["alternatives"][outcome.chosen]
@@ -158,4 +159,7 @@ def register(sub) -> None:
     p.add_argument("--plot", metavar="F", help="write a top-down PNG: objects, goal region, trajectory")
     p.add_argument("--no-sim", action="store_true", help="plan only; judge the planned motion")
     p.add_argument("--replan", type=float, metavar="S", help="replan every S seconds during execution")
+    p.add_argument("--grasp", choices=("friction", "weld"), default="friction",
+                   help="pick and place (SPEC 9.8): hold by friction between the fingers (default), or weld "
+                        "the held object to the gripper (a debugging option; the record says so)")
     p.set_defaults(func=cmd_run)
