@@ -661,8 +661,37 @@ def _lost_objects(verdict: Judgement) -> list[str]:
 
 
 def _carry_in_plan(recording: Recording, scene: Scene, result) -> None:
-    """--no-sim: objects_3d of a held object follow the planned gripper (the plan's own grasp)."""
-    return None
+    """--no-sim: a held object follows the planned gripper with the plan's own grasp (X_OG) from
+    the end of its close phase to the start of its open phase, then rests where it was placed;
+    the fingers' opening is the planned one."""
+    from pydrake.math import RigidTransform, RotationMatrix
+
+    from drake_dcg.scene.build import build_planning_plant
+
+    pp = build_planning_plant(scene.robot, [], robot_pose=scene.robot_pose)
+    plant, ctx = pp.plant, pp.plant_context
+    G = plant.GetFrameByName("gripper", pp.robot_instance)
+    half = {o.name: float(o.size[2]) / 2 for o in scene.objects}
+    T = result.duration_s
+    for name, (X_OG, t_on, t_off) in result.held_intervals.items():
+        track = recording.objects_3d[name]
+        for k, t in enumerate(recording.t):
+            if t < t_on:
+                continue
+            if t < t_off:
+                plant.SetPositions(ctx, result.positions(min(t, T)))
+                X_WO = G.CalcPoseInWorld(ctx) @ X_OG.inverse()
+            elif name in result.placements:
+                x, y, yaw, z, _ = result.placements[name]
+                X_WO = RigidTransform(RotationMatrix.MakeZRotation(yaw), [x, y, z])
+            else:
+                continue
+            c = X_WO.multiply(np.array([0.0, 0.0, half[name]]))
+            track[k] = [*c, *RollPitchYaw(X_WO.rotation()).vector()]
+    names = list(result.joint_names)
+    fingers = [names.index(f) for f in ("finger_left_joint", "finger_right_joint") if f in names]
+    if fingers:
+        recording.fingers = np.array([float(np.sum(result.positions(min(t, T))[fingers])) for t in recording.t])
 
 
 def simulate_manipulation(scene: Scene, result, *, settle_s: float = 0.5, record_hz: float = 20.0,

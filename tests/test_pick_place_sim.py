@@ -5,6 +5,7 @@ import pytest
 from pydrake.systems.analysis import Simulator
 
 from drake_dcg.execution import run_constraints
+from drake_dcg.geometry import rect_distance
 from drake_dcg.scene.build import build_simulation
 from drake_dcg.scene.schema import parse_scene
 from drake_dcg.symbols import Constraint, with_implicit_constraints
@@ -41,8 +42,8 @@ def test_objects_rest_still_on_their_supports():
 @pytest.mark.slow
 def test_friction_grasp_carries_a_block_around_an_obstacle_onto_a_box():
     box = {"name": "red_box", "type": "box", "size": [0.4, 0.4, 0.4], "pose": [-0.3, 1.5, 0.0]}
-    chair = {"name": "yellow_chair", "type": "chair", "size": [0.5, 0.5, 0.9], "pose": [0.55, 1.0, 0.0]}
-    s = scene(box, chair)
+    cone = {"name": "orange_cone", "type": "cone", "size": [0.3, 0.3, 0.5], "pose": [0.0, 0.6, 0.0]}
+    s = scene(box, cone)
     out = run(s, [Constraint("holding", "gripper", "blue_block", stage=1),
                   Constraint("on", "blue_block", "red_box", stage=2)])
     assert out.exit_code == 0, out.violations
@@ -59,10 +60,14 @@ def test_friction_grasp_carries_a_block_around_an_obstacle_onto_a_box():
     assert block[-1, 2] - 0.025 == pytest.approx(0.4, abs=0.01)
     assert abs(block[-1, 0] + 0.3) < 0.2 and abs(block[-1, 1] - 1.5) < 0.2
     assert rec.fingers[-1] > 0.06
-    # Nothing else moved, and the robot kept clear of the chair on the straight route.
-    for n in ("oak_table", "red_box", "yellow_chair"):
+    # Nothing else moved, and the robot kept clear of the cone standing on the straight route.
+    for n in ("oak_table", "red_box", "orange_cone"):
         assert np.max(np.linalg.norm(rec.objects_3d[n][:, :3] - rec.objects_3d[n][0, :3], axis=1)) < 0.02
-    assert min(rec.robot_distance["yellow_chair"]) >= 0.02
+    assert min(rec.robot_distance["orange_cone"]) >= 0.02
+    carry = next(p for p in out.plan.phases if p.name == "carry")
+    a, b = (rec.base[int(np.argmin(np.abs(rec.t - t)))][:2] for t in (carry.t0, carry.t1))
+    line = [a + f * (b - a) for f in np.linspace(0, 1, 50)]
+    assert min(float(rect_distance(p, cone["pose"], cone["size"][:2])) for p in line) < 0.31  # it was in the way
     doc = out.to_json()
     assert set(doc["trajectory"]["objects_3d"]) == set(s.names) and len(doc["trajectory"]["fingers"]) == len(
         doc["trajectory"]["t"])

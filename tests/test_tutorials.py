@@ -32,7 +32,7 @@ def test_every_tutorial_is_listed_and_documented():
     scripts = sorted(p.name for p in TUTORIALS.glob("[0-9][0-9]_*.py"))
     assert scripts == ["01_parse_and_ground.py", "02_plan_and_simulate.py", "03_compose_in_a_diagram.py",
                        "04_corpus_train_eval.py", "05_extend_vocabulary.py", "06_transfer_to_youbot.py",
-                       "07_stages_and_alternatives.py", "08_learn_from_sets.py"]
+                       "07_stages_and_alternatives.py", "08_learn_from_sets.py", "09_pick_and_place.py"]
     readme = (TUTORIALS / "README.md").read_text(encoding="utf-8")
     for name in scripts:
         assert name in readme
@@ -156,3 +156,13 @@ def test_08_learn_from_sets(tmp_path, capsys, monkeypatch):
     assert "every constraint satisfied: yes" in out
     info = json.loads((tmp_path / "model" / "training.json").read_text())
     assert info["training"]["method"] == "hard-em" and info["training"]["unaligned"] == 12
+
+
+@pytest.mark.slow
+def test_09_pick_and_place(tmp_path, capsys, monkeypatch):
+    out = run_tutorial("09_pick_and_place.py", tmp_path, capsys, monkeypatch)
+    assert "gripper holding blue_block at the end of stage 1" in out
+    assert "planner status: done" in out and "on the shelf: True" in out
+    for phase in ("reaching", "grasping", "carrying", "placing"):
+        assert phase in out
+    assert nonempty(tmp_path / "result.png")

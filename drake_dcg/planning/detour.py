@@ -1,5 +1,5 @@
 """A detour for the base when the straight line between two tucked configurations collides:
-A* over a 0.1 m grid of base positions (checked lazily on the planning plant, at both end yaws),
+A* over a 0.1 m grid of base positions (checked lazily on the planning plant at the goal's yaw),
 then shortcut to as few straight segments as the dense check allows."""
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import numpy as np
 
 CELL_M = 0.1
 MARGIN_M = 1.5      # the grid covers the two ends' bounding box grown by this
-MAX_EXPANSIONS = 4000
+MAX_EXPANSIONS = 1500
 
 
 def base_detour(P, q_a, q_b, *, clearance: float, check) -> list | None:
@@ -30,8 +30,8 @@ def base_detour(P, q_a, q_b, *, clearance: float, check) -> list | None:
     def free(cell) -> bool:
         if cell not in cache:
             p = lo + np.array(cell) * CELL_M
-            cache[cell] = all(P.clearance(q_at(p, yaw), cap=clearance + 0.02)[0] >= clearance
-                              for yaw in (q_a[iyaw], q_b[iyaw]))
+            # One yaw per cell (the goal's): the shortcut's dense line checks below judge the rest.
+            cache[cell] = P.clearance(q_at(p, q_b[iyaw]), cap=clearance + 0.02)[0] >= clearance
         return cache[cell]
 
     def cell_of(p):

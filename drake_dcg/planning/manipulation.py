@@ -210,13 +210,16 @@ def _snopt() -> SolverOptions:
 
 
 def _ik(P: _Plant, X_WG: RigidTransform, seed: np.ndarray, *, fixed: dict[int, float], clearance: float,
-        nominal: np.ndarray, base_target=None, pos_tol: float = 0.002, rot_tol: float = 0.03):
-    """A configuration putting the gripper at X_WG, or None. `fixed`: q index -> value."""
+        nominal: np.ndarray, base_target=None, pos_tol=0.002, rot_tol: float = 0.03, pos_upper=None):
+    """A configuration putting the gripper at X_WG, or None. `fixed`: q index -> value; `pos_tol`
+    (a number or per axis) below the target, `pos_upper` above it (default the same)."""
     ik = InverseKinematics(P.plant, P.ctx, with_joint_limits=True)
     q = ik.q()
     prog = ik.get_mutable_prog()
     p = X_WG.translation()
-    ik.AddPositionConstraint(P.G, np.zeros(3), P.plant.world_frame(), p - pos_tol, p + pos_tol)
+    lo = np.broadcast_to(np.asarray(pos_tol, float), (3,))
+    hi = lo if pos_upper is None else np.broadcast_to(np.asarray(pos_upper, float), (3,))
+    ik.AddPositionConstraint(P.G, np.zeros(3), P.plant.world_frame(), p - lo, p + hi)
     ik.AddOrientationConstraint(P.G, RotationMatrix(), P.plant.world_frame(), X_WG.rotation(), rot_tol)
     for i, v in fixed.items():
         prog.AddBoundingBoxConstraint(v, v, q[i])
@@ -536,6 +539,28 @@ class ManipulationPlanner:
             return f"the arm cannot tuck ({who})"
         if np.max(np.abs(tuck - q_from)) > 1e-4:
             out.append((tuck, _duration(P, q_from, tuck), "approach"))
+        if P.clearance(q_goal, cap=ARM_CLEARANCE_M + 0.02)[0] < ARM_CLEARANCE_M:
+            # Tucked at the goal's base the arm would meet the surface (the base parks partly under
+            # a table top): stop short, unfold the arm there, and drive in with it unfolded.
+            for d in (0.35, 0.6):
+                short = tuck.copy()
+                short[ix] = q_to[ix] - d * math.cos(q_to[iyaw])
+                short[iy] = q_to[iy] - d * math.sin(q_to[iyaw])
+                short[iyaw] = q_to[iyaw]
+                ready = np.array(q_to, float)
+                ready[ix], ready[iy] = short[ix], short[iy]
+                if not (_check_line(P, short, ready, ARM_CLEARANCE_M)[0]
+                        and _check_line(P, ready, q_to, ARM_CLEARANCE_M)[0]):
+                    continue
+                route = self._route(P, tuck, short)
+                if isinstance(route, str):
+                    continue
+                prev = tuck
+                for q in [*route, ready, np.array(q_to, float)]:
+                    out.append((q, _duration(P, prev, q), "approach"))
+                    prev = q
+                return out
+            return "the tucked arm meets the surface at the goal and no unfolded drive-in is clear"
         if np.max(np.abs(q_goal - tuck)) > 1e-4:
             route = self._route(P, tuck, q_goal)
             if isinstance(route, str):
@@ -594,8 +619,8 @@ class ManipulationPlanner:
         p[2] = max(p[2], min_z)
         X = RigidTransform(X_now.rotation(), p)
         fixed = {ix: q[ix], iy: q[iy], iyaw: q[iyaw], fl: q[fl], fr: q[fr]}
-        out = _ik(P, X, nominal, fixed=fixed, clearance=ARM_CLEARANCE_M, nominal=nominal, pos_tol=0.08,
-                  rot_tol=0.05)
+        out = _ik(P, X, nominal, fixed=fixed, clearance=ARM_CLEARANCE_M, nominal=nominal,
+                  pos_tol=[0.08, 0.08, 0.0], pos_upper=[0.08, 0.08, 0.15], rot_tol=0.05)
         return out if out is not None else "no tucked posture keeps the held object upright"
 
     def _detour(self, P: _Plant, q_a, q_b) -> list | None:
