@@ -687,7 +687,10 @@ def _carry_in_plan(recording: Recording, scene: Scene, result) -> None:
             else:
                 continue
             c = X_WO.multiply(np.array([0.0, 0.0, half[name]]))
-            track[k] = [*c, *RollPitchYaw(X_WO.rotation()).vector()]
+            rpy = RollPitchYaw(X_WO.rotation()).vector()
+            track[k] = [*c, *rpy]
+            if name in recording.objects:
+                recording.objects[name][k] = [c[0], c[1], rpy[2]]
     names = list(result.joint_names)
     fingers = [names.index(f) for f in ("finger_left_joint", "finger_right_joint") if f in names]
     if fingers:
