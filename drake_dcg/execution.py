@@ -492,6 +492,7 @@ class RunOutcome:
     alternatives: AlternativesPlan | None = None
     constraints: tuple[Constraint, ...] = ()   # the set executed (the chosen alternative)
     replanned: bool = False
+    notes: tuple[str, ...] = ()                # what the run did not do as asked (said, never silent)
 
     @property
     def chosen(self) -> int | None:
@@ -513,7 +514,7 @@ class RunOutcome:
 
     def summary_lines(self) -> list[str]:
         """What happened, for the text output: each alternative's outcome, replans, motion length."""
-        lines = []
+        lines = [f"  note: {n}" for n in self.notes]
         if self.alternatives is not None:
             for o in self.alternatives.outcomes:
                 mark = "  <- executed (shortest)" if o.index == self.chosen else ""
@@ -543,6 +544,8 @@ class RunOutcome:
             if self.replanned:
                 out["replans"] = int(self.recording.replans)
                 out["motion_s"] = round(self.recording.motion_s, 3)
+        if self.notes:
+            out["notes"] = list(self.notes)
         out["satisfied"] = self.satisfied
         return out
 
@@ -561,8 +564,12 @@ def run_constraints(scene: Scene, constraints: Sequence[Constraint], *, simulate
     from drake_dcg.planning import manipulation
 
     if manipulation.is_manipulation_set(constraints) and not (alternatives is not None and len(alternatives) >= 2):
-        return run_manipulation(scene, constraints, simulate_motion=simulate_motion, html=html, settle_s=settle_s,
-                                record_hz=record_hz, grasp=grasp)
+        outcome = run_manipulation(scene, constraints, simulate_motion=simulate_motion, html=html, settle_s=settle_s,
+                                   record_hz=record_hz, grasp=grasp)
+        if replan_period:
+            outcome.notes = (*outcome.notes, "--replan is not applied to a pick-and-place set: its plan was "
+                                             "tracked as made")
+        return outcome
     world = WorldModel.from_scene(scene)
     options = options or PlannerOptions(settle_s=settle_s)
     alts = None
