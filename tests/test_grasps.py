@@ -143,3 +143,21 @@ def test_fingers_open_to_the_robots_stroke_with_a_force_limit(robot, opening, fo
         actuator = next(plant.get_joint_actuator(i) for i in plant.GetJointActuatorIndices(instance)
                         if plant.get_joint_actuator(i).joint().name() == j.name())
         assert actuator.has_controller() and actuator.effort_limit() == pytest.approx(force)
+
+
+def test_run_refuses_an_object_too_wide_with_exit_2_naming_width_and_opening(tmp_path):
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    scene_file = Path(__file__).parent / "data" / "cases" / "scenes" / "m_kitchen.yaml"
+    cs = tmp_path / "set.json"
+    cs.write_text(json.dumps([{"relation": "holding", "parent": "gripper", "child": "red_box"}]))
+    out = tmp_path / "out.json"
+    p = subprocess.run([sys.executable, "-m", "drake_dcg", "run", "--constraints", str(cs), "--scene", str(scene_file),
+                        "--json", str(out), "-q"], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 2
+    assert "red_box is 0.40 m wide; the gripper opens 0.14 m" in p.stderr
+    doc = json.loads(out.read_text())
+    assert doc["plan"]["success"] is False and doc["satisfied"] is False and "trajectory" not in doc

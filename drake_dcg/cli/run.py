@@ -48,6 +48,8 @@ def cmd_run(args) -> int:
                               replan_period=args.replan, alternatives=alternatives,
                               grasp=getattr(args, "grasp", "friction"))
     out.update(outcome.to_json())
+    if outcome.exit_code == 2:  # SPEC 9.8 refusals (not graspable, not a surface, ...): said even with -q
+        print(f"drake-dcg run: error: {outcome.plan.message}", file=sys.stderr)
     if outcome.chosen is not None:  # SPEC 8.3: `constraints` is the executed alternative
         out["constraints"] = out["alternatives"][outcome.chosen]
         constraints = list(outcome.constraints)
