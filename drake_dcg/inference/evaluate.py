@@ -27,6 +27,7 @@ def evaluate(model, cases: Iterable) -> dict[str, Any]:
     "expected_alternatives".
     """
     from drake_dcg.inference.alternatives import ground_instruction
+    from drake_dcg.inference.places import relabel_expected
 
     out_cases = []
     correct = 0
@@ -41,9 +42,13 @@ def evaluate(model, cases: Iterable) -> dict[str, Any]:
             error = f"{type(e).__name__}: {e}"
             asked = getattr(e, "options", ())  # SPEC 9.7: a refusal that offers readings
         expected_sets = sets_of(case.constraints, getattr(case, "alternatives", ()))
+        question = getattr(case, "question", ())
+        if not question:  # SPEC 9.1: expected half-planes (a generated corpus, schema 2) read as sides
+            relabelled, question = relabel_expected(expected_sets, world, case.instruction)
+            expected_sets = relabelled if relabelled is not None else expected_sets
         ok = sets is not None and sets == expected_sets
-        if getattr(case, "question", ()):  # SPEC 9.7: right when the question offers exactly these
-            ok = sets is None and bool(asked) and question_matches(asked, case.question)
+        if question:  # SPEC 9.7: right when the question offers exactly these
+            ok = sets is None and bool(asked) and question_matches(asked, question)
         correct += ok
         row = {"id": case.id, "correct": bool(ok),
                "predicted": None if predicted is None else _sorted_dicts(predicted),

@@ -379,3 +379,19 @@ def _read_clause(reader: _Reader, clause: str, kind: str) -> list[_Stage]:
     stages = reader.stages(m.group("main"))
     stages[-1].constraints.insert(0, (Constraint("proximity", "base", x, "once"), 1.0))
     return stages
+
+
+def relabel_expected(sets, world: WorldModel, instruction: str, lexicon=None):
+    """SPEC 9.1's relabelling of expected sets that hold half-planes (a generated corpus, a case
+    file of schema 2): (the sets with sides, ()) or, when both frames fit a fronted object's
+    left / right, (None, the two readings' sets). Sets without half-planes come back as they are."""
+    if not any(c.relation in ("half_plane_x", "half_plane_y") for s in sets for c in s):
+        return sets, ()
+    hint = frame_hint(instruction.lower())[0]
+    try:
+        return frozenset(frozenset(side_of(c, world, hint, lexicon) for c in s) for s in sets), ()
+    except AmbiguousSideError:
+        if len(sets) != 1:
+            return sets, ()
+        (s,) = tuple(sets)
+        return None, tuple(tuple(side_of(c, world, hint, lexicon, "", f) for c in s) for f in ("object", "viewer"))
