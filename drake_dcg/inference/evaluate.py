@@ -27,6 +27,7 @@ def evaluate(model, cases: Iterable) -> dict[str, Any]:
     "expected_alternatives".
     """
     from drake_dcg.inference.front_end import understand  # SPEC 9.4-9.6 front end around ground_instruction
+    from drake_dcg.inference.places import relabel_expected
 
     out_cases = []
     correct = 0
@@ -42,11 +43,15 @@ def evaluate(model, cases: Iterable) -> dict[str, Any]:
             error = f"{type(e).__name__}: {e}"
             asked = getattr(e, "options", ())  # SPEC 9.7: a refusal that offers readings
         expected_sets = sets_of(case.constraints, getattr(case, "alternatives", ()))
+        question = getattr(case, "question", ())
         refusal = getattr(case, "refusal", None)
+        if not question and refusal is None:  # SPEC 9.1: expected half-planes (a generated corpus) read as sides
+            relabelled, question = relabel_expected(expected_sets, world, case.instruction)
+            expected_sets = relabelled if relabelled is not None else expected_sets
         if refusal is not None:  # SPEC 9.7: exit 2, the message naming `mentions`
             ok = error is not None and str(refusal.get("mentions") or "").lower() in error.lower()
-        elif getattr(case, "question", ()):  # SPEC 9.7: right when the question offers exactly these
-            ok = sets is None and bool(asked) and question_matches(asked, case.question)
+        elif question:  # SPEC 9.7: right when the question offers exactly these
+            ok = sets is None and bool(asked) and question_matches(asked, question)
         else:
             ok = sets is not None and sets == expected_sets and speed == getattr(case, "speed", 1.0)
         correct += ok

@@ -9,7 +9,7 @@ from drake_dcg.language.phrase import Phrase
 from drake_dcg.symbols import Constraint, canonical, stages_of
 from drake_dcg.world import WorldModel
 
-SCHEMA_VERSION = 2  # SPEC 8: a set using no schema-2 field is written as in schema 1
+SCHEMA_VERSION = 3  # SPEC 9: every record is schema 3 (sides, questions, manipulation); older readers ignore the new keys
 
 
 @dataclass(frozen=True)
