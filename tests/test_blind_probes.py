@@ -25,9 +25,12 @@ def _scorer():
 
 # Share right by SPEC each set must keep, a little under what the product reaches now (first
 # sight: blind1 61 % at the start of round 2; blind2 87.1 %, blind3 96.7 %, blind4 93.8 %,
-# blind5 96.9 %, blind6 93.3 %; now 98.8-100 %; docs/results.md): a floor, so nothing regresses.
+# blind5 96.9 %, blind6 93.3 %; now 98.8-100 %; round 3's first sight: blind7 (a child) 92 %,
+# blind8 (voice dictation) 94 %, blind9 (a texting teenager) 96 %; docs/results.md): a floor, so
+# nothing regresses.
 FLOORS = {"blind1.jsonl": 0.97, "blind2.jsonl": 0.97, "blind3.jsonl": 0.97, "blind4.jsonl": 0.96,
-          "blind5.jsonl": 0.96, "blind6.jsonl": 0.96}
+          "blind5.jsonl": 0.96, "blind6.jsonl": 0.96, "blind7.jsonl": 0.90, "blind8.jsonl": 0.92,
+          "blind9.jsonl": 0.94}
 
 
 @pytest.mark.parametrize("name", sorted(FLOORS))
