@@ -59,10 +59,11 @@ def test_ground_prints_phrases_and_constraints_in_words(capsys):
     assert "gripper touching red_box" in out
 
 
-def test_ambiguous_reference_is_refused_naming_the_candidates(capsys):
-    assert main(["ground", "go to the box"]) == 2
+def test_ambiguous_reference_asks_which_naming_the_candidates(capsys):
+    assert main(["ground", "go to the box"]) == 2  # SPEC 9.7: a question, exit 2 as before
     err = capsys.readouterr().err
-    assert "red_box" in err and "green_box" in err and "Traceback" not in err
+    assert "Which box do you mean: 1 the" in err and "red box" in err and "green box" in err
+    assert "Traceback" not in err
 
 
 def test_eval_reports_accuracy_json(tmp_path, capsys):

@@ -235,7 +235,7 @@ def test_evaluate_reports_errors_as_wrong(model):
     r = evaluate(model, [good, bad])
     assert (r["n"], r["correct"], r["accuracy"]) == (2, 1, 0.5)
     assert r["cases"][0]["correct"] and r["cases"][0]["error"] is None
-    assert not r["cases"][1]["correct"] and "AmbiguousReferenceError" in r["cases"][1]["error"]
+    assert not r["cases"][1]["correct"] and r["cases"][1]["error"].startswith("question: Which box")
     assert set(r["cases"][1]) == {"id", "correct", "predicted", "expected", "error"}
 
 

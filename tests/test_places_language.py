@@ -69,7 +69,7 @@ def test_sides_take_the_frame_spec_9_1_gives(model, text, want):
 def test_the_left_of_a_fronted_object_seen_from_its_front_names_both_readings(model):
     # The default scene's chair at (-1.6, 1.3) faces +x: the robot at the origin is not behind it.
     with pytest.raises(AmbiguousSideError) as e:
-        ground_instruction(model, "go to the left of the yellow chair", world("default"))
+        ground_instruction(model, "go to the left of the yellow chair", world("default")).answered()
     msg = str(e.value)
     assert "yellow_chair's own left" in msg and "your left as you look at it" in msg
     frames = [{c.frame for c in o if c.relation == "side"} for o in e.value.options]
@@ -116,7 +116,7 @@ def test_between_a_plural_names_exactly_two(model):
     assert explicit(model, "stop between the two cones", "yard") == {
         Constraint("between", "base", "orange_cone", child2="orange_cone_2")}
     with pytest.raises(PairCountError, match="names 1 object"):
-        ground_instruction(model, "stop between the chairs", world("default"))
+        ground_instruction(model, "stop between the chairs", world("default")).answered()
 
 
 def test_instructions_without_these_families_are_the_dcgs_answer(model):
@@ -132,7 +132,7 @@ def test_a_side_inside_a_negation_is_refused_not_read_as_the_side(model, text):
     from drake_dcg.inference.errors import GroundingError
 
     with pytest.raises(GroundingError, match="keep off a side"):
-        ground_instruction(model, text, world("default"))
+        ground_instruction(model, text, world("default")).answered()
 
 
 def test_from_here_is_the_viewer_frame_but_dont_move_from_here_is_the_start(model):

@@ -117,7 +117,7 @@ def check(model, scene, text, want):
     w = world(scene)
     if isinstance(want, type) and issubclass(want, Exception):
         with pytest.raises(want):
-            ground_instruction(model, text, w)
+            ground_instruction(model, text, w).answered()
         return
     from drake_dcg.inference.places import AmbiguousSideError
 
@@ -126,7 +126,7 @@ def check(model, scene, text, want):
         expected = {frozenset(as_sides(c, w, text) for c in s) for s in expected}  # SPEC 9.1 relabelling
     except AmbiguousSideError:  # SPEC 9.1: both frames fit, a question naming both readings (exit 2)
         with pytest.raises(AmbiguousSideError) as e:
-            ground_instruction(model, text, w)
+            ground_instruction(model, text, w).answered()
         assert len(e.value.options) == 2 and "own" in str(e.value) and "as you see it" in str(e.value)
         return
     got = explicit_sets(ground_instruction(model, text, w))

@@ -14,7 +14,7 @@ import pytest
 from drake_dcg.inference import load_model
 from drake_dcg.inference.front_end import understand, vocabulary
 from drake_dcg.language import spelling
-from drake_dcg.language.errors import SpellingChoiceError, UnknownWordError
+from drake_dcg.language.errors import UnknownWordError
 from drake_dcg.lexicon import load_lexicon
 from drake_dcg.resources import default_model_dir
 from drake_dcg.scene.schema import load_scene
@@ -86,9 +86,12 @@ def test_grn_box_then_the_chair(model):
 
 def test_readings_that_ground_differently_exit_2_naming_both(model):
     # "barl" is one edit from "ball" and two from "barrel": the yard has a ball and a barrel
-    with pytest.raises(SpellingChoiceError) as e:
-        understand(model, "go to the barl", world("yard"))
-    assert "'barl' as 'ball'" in str(e.value) and "'barl' as 'barrel'" in str(e.value)
+    # SPEC 9.7: a question with both readings as options
+    q = understand(model, "go to the barl", world("yard")).question
+    assert [o.answer for o in q.options] == ["'barl' as 'ball'", "'barl' as 'barrel'"] or \
+        [o.answer for o in q.options] == ["'barl' as 'barrel'", "'barl' as 'ball'"]
+    with pytest.raises(ValueError, match="'barl' as 'ball'"):
+        understand(model, "go to the barl", world("yard")).answered()
 
 
 def test_only_readings_that_ground_count(model):

@@ -151,17 +151,17 @@ def test_a_box_is_every_box_and_except_removes(model):
     assert explicit_sets(g) == {frozenset({("proximity", b, None)}) for b in ("red_box_a", "red_box_b")}
     # an exception removes every object it fits: both red boxes, then the blue one: no box is left
     with pytest.raises(NoReferentError, match='nothing is left of "box"'):
-        ground_instruction(model, "go to any box except the red one and the blue one", w)
+        ground_instruction(model, "go to any box except the red one and the blue one", w).answered()
 
 
 def test_except_leaving_nothing_names_the_noun(model):
     with pytest.raises(NoReferentError, match='nothing is left of "chair"'):
-        ground_instruction(model, "go to any chair except the chair", world("f_relational"))
+        ground_instruction(model, "go to any chair except the chair", world("f_relational")).answered()
 
 
 def test_the_box_with_several_boxes_stays_ambiguous(model):
     with pytest.raises(AmbiguousReferenceError, match="several objects"):
-        ground_instruction(model, "go to the box", world("f_relational"))
+        ground_instruction(model, "go to the box", world("f_relational")).answered()
 
 
 def test_a_box_with_one_box_is_that_box(model):
@@ -258,7 +258,7 @@ def test_corpus_b_teaches_stages_and_alternatives_with_sets_the_model_grounds(mo
             expected = {frozenset(side_of(c, w, None) for c in s) for s in expected}
         except AmbiguousSideError:
             with pytest.raises(AmbiguousSideError):
-                ground_instruction(model, ex["instruction"], w)
+                ground_instruction(model, ex["instruction"], w).answered()
             continue
         assert set(ground_instruction(model, ex["instruction"], w).alternative_sets) == expected, ex["instruction"]
 

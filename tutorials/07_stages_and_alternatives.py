@@ -78,7 +78,7 @@ def main(argv: list[str] | None = None) -> None:
     out.mkdir(parents=True, exist_ok=True)
 
     scene = load_scene(scene_path("moving"))  # the blue crate glides at (0, 0.4) m/s
-    grounding = ground_instruction(load_model(default_model_dir()), INSTRUCTION, WorldModel.from_scene(scene))
+    grounding = ground_instruction(load_model(default_model_dir()), INSTRUCTION, WorldModel.from_scene(scene)).answered()
     alternatives = [[c for c, _ in alt] for alt in grounding.alternatives]
     boxes = [o.name for o in scene.objects if o.type == "box" and o.name != "red_box"]
     by_hand = {frozenset(staged_set(scene, name)) for name in boxes}

@@ -8,7 +8,7 @@ from __future__ import annotations
 import sys
 
 from drake_dcg.cli.common import (
-    EXIT_OK, RAW, add_grounding_options, check_output_path, load_model, load_scene, model_files, positive_int,
+    EXIT_BAD_INPUT, EXIT_OK, RAW, is_bad_input, add_grounding_options, check_output_path, load_model, load_scene, model_files, positive_int,
     refuse_overwriting, say, scene_file, write_json)
 
 
@@ -43,11 +43,40 @@ def ground(args):
 
     from drake_dcg.inference.front_end import understand  # SPEC 9.4-9.6 around ground_instruction
 
-    model = load_model(args.model)  # first: the scene may name a type only the model's lexicon holds
-    scene = load_scene(args.scene, getattr(args, "robot", None))
-    world = WorldModel.from_scene(scene)
-    grounding = understand(model, args.instruction, world)
+    try:
+        model = load_model(args.model)  # first: the scene may name a type only the model's lexicon holds
+        scene = load_scene(args.scene, getattr(args, "robot", None))
+        world = WorldModel.from_scene(scene)
+        grounding = understand(model, args.instruction, world, answer=getattr(args, "answer", None))
+    except Exception as e:  # SPEC 9.7: a refusal writes a `refused` record with --json (exit unchanged)
+        if getattr(args, "json", None) and is_bad_input(e):
+            from drake_dcg.inference.questions import refusal_record
+
+            write_json(refusal_record(args.instruction, e), args.json)
+        raise
+    if grounding.question is not None:
+        raise QuestionAsked(grounding)
     return scene, world, grounding
+
+
+class QuestionAsked(Exception):
+    """SPEC 9.7: the instruction is a question to the user (exit 2, the question said)."""
+
+    def __init__(self, grounding):
+        self.grounding = grounding
+        super().__init__(grounding.question.message())
+
+
+def ask_user(args, asked: QuestionAsked, command: str) -> int:
+    """Exit 2 asking the question: on stderr, and as the `question` record with --json."""
+    g = asked.grounding
+    if getattr(args, "json", None):
+        from drake_dcg.inference.questions import question_record
+
+        write_json(question_record(g), args.json)
+    print(f"drake-dcg {command}: question: {g.question.message()} (answer with --answer N or words of an "
+          f"option, e.g. --answer 1)", file=sys.stderr)
+    return EXIT_BAD_INPUT
 
 
 def print_grounding(args, grounding, world) -> None:
@@ -110,7 +139,10 @@ def cmd_ground(args) -> int:
     check_output_path(args.json, "--json")
     refuse_overwriting({"--json": args.json},
                        {"scene file": scene_file(args.scene), "model file": model_files(args.model)})
-    scene, world, grounding = ground(args)
+    try:
+        scene, world, grounding = ground(args)
+    except QuestionAsked as asked:
+        return ask_user(args, asked, "ground")
     print_grounding(args, grounding, world)
     if args.json:
         write_json(grounding.to_json(world), args.json)

@@ -9,7 +9,7 @@ from drake_dcg.cli.common import (
     EXIT_OUTPUT_FAILED, RAW, CliError, add_grounding_options, check_output_path, load_scene, model_files,
     refuse_overwriting, say, scene_file, write_json, write_outputs)
 from drake_dcg.jsonio import atomic_write_text
-from drake_dcg.cli.language import ground, print_grounding
+from drake_dcg.cli.language import QuestionAsked, ask_user, ground, print_grounding
 
 MIN_REPLAN_S = 0.1  # replanning more often than this cannot keep up with a solve
 
@@ -36,7 +36,10 @@ def cmd_run(args) -> int:
     else:
         if not args.instruction:
             raise CliError("run needs an INSTRUCTION, or --constraints FILE")
-        scene, world, grounding = ground(args)
+        try:
+            scene, world, grounding = ground(args)
+        except QuestionAsked as asked:
+            return ask_user(args, asked, "run")
         print_grounding(args, grounding, world)
         out = grounding.to_json(world)
         constraints = [c for c, _ in grounding.constraints]

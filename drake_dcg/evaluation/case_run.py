@@ -83,7 +83,7 @@ def run_case(state: WorkerState, task: CaseTask) -> dict[str, Any]:
     rec: dict[str, Any] = {"index": task.index, "id": task.id}
     world = WorldModel.from_scene(task.scene)
     try:
-        grounding = ground_instruction(state.model, task.instruction, world)
+        grounding = ground_instruction(state.model, task.instruction, world).answered()  # a question: exit 2
     except ValueError as e:  # the typed input errors of parsing and grounding: `run` exits 2
         return dict(rec, exit_code=EXIT_BAD_INPUT, correct=False, satisfied=False, alternative=None,
                     failure=f"grounding: {type(e).__name__}: {e}", predicted=None,

@@ -69,7 +69,7 @@ def run(out_dir: Path, *, quick: bool = False) -> Path:
             cs = staged_set(scene, k)
             t0 = time.perf_counter()
             try:
-                g = ground_instruction(model, text, world)
+                g = ground_instruction(model, text, world).answered()
                 infer_ms.append((time.perf_counter() - t0) * 1000.0)
                 grounded += int(g.constraint_set == frozenset(cs))
             except ValueError as e:  # the model may not know staged sentences

@@ -58,7 +58,7 @@ def _dcg_row(model, k: int, repeats: int) -> dict[str, Any]:
     from drake_dcg.inference.alternatives import ground_instruction
 
     world = WorldModel.from_scene(scene_for(k))
-    ms, g = timed(lambda: ground_instruction(model, INSTRUCTION, world), repeats)
+    ms, g = timed(lambda: ground_instruction(model, INSTRUCTION, world).answered(), repeats)
     expected = {canonical(with_implicit_constraints([Constraint("proximity", "base", b)], world.names))
                 for b in world.names}
     return {"ms": ms, "inference_ms": g.inference_ms, "alternatives": len(g.alternative_sets),

@@ -46,8 +46,20 @@ def _lexicon_of(model) -> Lexicon:
     return get() if callable(get) else load_lexicon()
 
 
-def ground_instruction(model, instruction: str, world: WorldModel) -> Grounding:
+def ground_instruction(model, instruction: str, world: WorldModel, answer: str | None = None) -> Grounding:
     """The grounding of `instruction` in `world`: its stages and alternatives (SPEC 8.2, 8.3).
+
+    Where several readings fit (a phrase fitting several objects, both frames of a side), the
+    Grounding's `question` is set instead (SPEC 9.7, drake_dcg.inference.questions); `answer`
+    picks one of its options. `grounding.answered()` raises for callers that cannot ask.
+    """
+    from drake_dcg.inference.questions import ask
+
+    return ask(lambda: ground_raising(model, instruction, world), instruction, world, _lexicon_of(model), answer)
+
+
+def ground_raising(model, instruction: str, world: WorldModel) -> Grounding:
+    """`ground_instruction` that raises where several readings fit (the errors name them).
 
     Raises the parser's InstructionErrors, GroundingErrors of the model, TooManyStagesError
     (> 6 stages) and TooManyAlternativesError (> 16 alternatives), all ValueErrors (exit 2).

@@ -35,8 +35,9 @@ import numpy as np
 from drake_dcg import features as F
 from drake_dcg.factors import (LogLinearModel, ModelFormatError, digest_json, load_folder, package_versions,
                                save_folder)
-from drake_dcg.inference.errors import (AmbiguousReferenceError, ExampleFormatError, GroundingError,
-                                        LostPlaceError, NoGoalError, NoReferentError, NotFittedError)
+from drake_dcg.inference.errors import (AmbiguousReferenceError, CountMismatchError, ExampleFormatError,
+                                        GroundingError, LostPlaceError, NoGoalError, NoReferentError,
+                                        NotFittedError)
 from drake_dcg.inference import pruning
 from drake_dcg.inference.examples import Example, phrase_from_bracketed
 from drake_dcg.inference.model_check import check_saved_model
@@ -379,7 +380,10 @@ class DCG:
         `referents` fixes noun phrases, {(label, span): object name}, to one object each: the
         alternatives layer (drake_dcg.inference.alternatives) grounds "a box" once per box so.
         """
+        from drake_dcg.inference.choices import current
+
         infos = F.analyse(tree, F.WordClasses(self._lexicon()))
+        chosen = current()
         width = max(1, int(self.beam_width))
         cache: dict[tuple, _Alternatives] = {}
         evals = [0] * len(infos)  # factors of one evaluation of the phrase (the paper's Table I)
@@ -395,6 +399,9 @@ class DCG:
                 if alt is None:
                     alt = self._phrase_alternatives(info, infos, g, scene, width)
                     fixed = referents.get((info.label, info.phrase.span)) if referents else None
+                    if fixed is None and info.kind == "NP" and chosen.objects:  # SPEC 9.7: an answered question
+                        fixed = chosen.object_for(info.text)
+                        fixed = fixed if fixed in scene.space.object_names else None
                     if fixed is not None and info.kind == "NP":
                         alt = _fixed_referent(alt, scene.space.object_index(fixed))
                     cache[key] = alt
@@ -468,7 +475,7 @@ class DCG:
                 raise NoReferentError(f"'{info.text}' fits no object of the scene", info.text)
             if info.plural or info.pronoun == "them":  # SPEC 8.4: every object that fits ("them": its antecedent's)
                 if info.count is not None and len(names) != info.count:
-                    raise AmbiguousReferenceError(
+                    raise CountMismatchError(
                         f"'{info.text}' fits {len(names)} object{'s' * (len(names) != 1)} ({', '.join(names)}), "
                         f"not {info.count}: "
                         f"drop the count to mean all of them, or name the ones you mean",

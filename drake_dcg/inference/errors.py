@@ -31,6 +31,11 @@ class AmbiguousReferenceError(GroundingError):
         self.candidates = tuple(candidates)
 
 
+class CountMismatchError(AmbiguousReferenceError):
+    """A counted plural ("the two boxes") that fits another number of objects: not a choice
+    between readings (SPEC 9.7 asks only when one phrase fits several objects)."""
+
+
 class ExampleFormatError(ValueError):
     """A training example (JSON Lines) that does not follow inference.examples' format."""
 

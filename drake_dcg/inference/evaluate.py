@@ -12,6 +12,10 @@ def _sorted_dicts(constraints) -> list[dict[str, str]]:
     return sorted((c.to_dict() for c in constraints), key=lambda d: tuple(d.values()))
 
 
+class _Asked(Exception):
+    """A case's instruction answered with a question (SPEC 9.7)."""
+
+
 def question_matches(asked, expected) -> bool:
     """Whether a question's options are the expected sets, as a set of sets (SPEC 9.7)."""
     return {canonical(o) for o in asked} == {canonical(o) for o in expected}
@@ -35,12 +39,16 @@ def evaluate(model, cases: Iterable) -> dict[str, Any]:
         predicted, error, sets, speed, asked = None, None, None, 1.0, ()
         try:
             g = understand(model, case.instruction, world)
+            if g.question is not None:  # SPEC 9.7: the readings are asked (exit 2 with the question)
+                asked = tuple(o.constraints for o in g.question.options)
+                raise _Asked(g.question.message())
             predicted = canonical(g.constraint_set)
             sets = frozenset(g.alternative_sets)
             speed = float((g.extra or {}).get("speed", 1.0))
+        except _Asked as e:
+            error = f"question: {e}"
         except ValueError as e:  # typed input errors: parse errors, grounding errors
             error = f"{type(e).__name__}: {e}"
-            asked = getattr(e, "options", ())  # SPEC 9.7: a refusal that offers readings
         expected_sets = sets_of(case.constraints, getattr(case, "alternatives", ()))
         refusal = getattr(case, "refusal", None)
         if refusal is not None:  # SPEC 9.7: exit 2, the message naming `mentions`

@@ -25,7 +25,7 @@ import itertools
 import re
 from dataclasses import replace
 
-from drake_dcg.inference.alternatives import _lexicon_of, ground_instruction
+from drake_dcg.inference.alternatives import _lexicon_of, ground_raising as ground_instruction
 from drake_dcg.inference.result import Grounding
 from drake_dcg.language.errors import (DroppedPhraseError, InstructionError, SpellingChoiceError,
                                        UnknownWordError, UnparseableError)
@@ -45,8 +45,18 @@ def vocabulary(lex: Lexicon, world: WorldModel) -> frozenset[str]:
     return lex.all_words() | frozenset(names)
 
 
-def understand(model, instruction: str, world: WorldModel) -> Grounding:
-    """`instruction` normalised, corrected where SPEC 9.5 allows, grounded and checked (SPEC 9.6)."""
+def understand(model, instruction: str, world: WorldModel, answer: str | None = None) -> Grounding:
+    """`instruction` normalised, corrected where SPEC 9.5 allows, grounded and checked (SPEC 9.6).
+
+    Where several readings fit, the Grounding's `question` is set (SPEC 9.7; `answer` picks an
+    option; `grounding.answered()` raises for callers that cannot ask)."""
+    from drake_dcg.inference.questions import ask
+
+    return ask(lambda: understand_raising(model, instruction, world), instruction, world, _lexicon_of(model), answer)
+
+
+def understand_raising(model, instruction: str, world: WorldModel) -> Grounding:
+    """`understand` that raises where several readings fit (the errors name them)."""
     lex = _lexicon_of(model)
     reading = read_request(instruction, lex)
     try:
@@ -68,6 +78,11 @@ def notes(grounding: Grounding) -> list[str]:
         lines += [f"read '{t}' as {name} (the one not named before it)" for t, name in extra["other"]]
     if extra.get("excluded"):
         lines += [f"'{t}' is {name}, not the object meant: left out" for t, name in extra["excluded"]]
+    if extra.get("answered"):  # SPEC 9.7: the question an answer (or the one option left) settled
+        a = extra["answered"]
+        lines.append(f"asked: {a['question']} -> {a['answer']}" if a.get("given") is not None else
+                     f"one reading left: {a['answer']}")
+    lines += [f"left out: {x['answer']}: {x['reason']}" for x in extra.get("left_out", [])]
     if extra.get("speed", 1.0) != 1.0:
         lines.append(f"speed: {extra['speed']:g} ('{', '.join(extra.get('manner', []))}': the speed limits are "
                      f"scaled by {extra['speed']:g})")
@@ -126,16 +141,29 @@ def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):
             pos = words.index(word) if word in words else -1
         slots.append((pos, word, readings(word, vocab) if pos >= 0 else ()))
     if all(r for _, _, r in slots):
+        from drake_dcg.inference.choices import current
+        from drake_dcg.inference.questions import ASKING
+
+        chosen = current().spelling  # SPEC 9.7: the reading an answer picked
         found = []  # (grounding, corrections) of each reading that grounds
+        asking = None  # a reading whose grounding is itself a question (several objects fit)
         for combo in itertools.islice(itertools.product(*(r for _, _, r in slots)), MAX_READINGS):
+            corr = tuple((typed, read) for (_, typed, _), read in zip(slots, combo))
+            if chosen is not None and corr != chosen:
+                continue
             fixed = list(words)
             for (pos, _, _), read in zip(slots, combo):
                 fixed[pos] = read
             try:
                 g = _ground_words(model, tuple(fixed), world, lex)
+            except ASKING as e:
+                asking = asking or e
+                continue
             except ValueError:
                 continue
-            found.append((g, tuple((typed, read) for (_, typed, _), read in zip(slots, combo))))
+            found.append((g, corr))
+        if not found and asking is not None:
+            raise asking
         distinct: dict = {}
         for g, corr in found:
             distinct.setdefault(frozenset(g.alternative_sets), (g, corr))
@@ -143,7 +171,7 @@ def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):
             return next(iter(distinct.values()))
         if len(distinct) > 1:
             options = [", ".join(f"'{t}' as '{r}'" for t, r in corr) for _, corr in distinct.values()]
-            raise SpellingChoiceError(" ".join(words), options)
+            raise SpellingChoiceError(" ".join(words), options, [corr for _, corr in distinct.values()])
     raise _tried_suggestions(model, unknown, words, world, lex)
 
 

@@ -298,8 +298,10 @@ def ground_places(model, instruction: str, world: WorldModel, ground_dcg, lexico
     """SPEC 9.1-9.3 readings of `instruction` (module docstring); `ground_dcg(model, text, world)`
     grounds what this module does not read. Both frames of a fronted object's left / right fit:
     AmbiguousSideError with the set of each reading (`options`)."""
-    try:
-        return _ground_places(model, instruction, world, ground_dcg, lexicon)
+    from drake_dcg.inference.choices import current
+
+    try:  # SPEC 9.7: an answered question fixes the frame (None: both readings raise)
+        return _ground_places(model, instruction, world, ground_dcg, lexicon, current().frame)
     except AmbiguousSideError as e:
         options = [tuple(c for c, _ in _ground_places(model, instruction, world, ground_dcg, lexicon, frame)
                          .constraints) for frame in ("object", "viewer")]

@@ -55,6 +55,17 @@ class Grounding:
     # `constraints` is then alternatives[0]. Empty for a single set.
     alternatives: tuple[tuple[tuple[Constraint, float], ...], ...] = ()
     extra: dict[str, Any] = field(default_factory=dict, compare=False)
+    # SPEC 9.7: several readings fit; the options (drake_dcg.inference.questions.Question) are
+    # asked instead of a set, and `constraints` is empty. None: the grounding is the answer.
+    question: Any = field(default=None, compare=False)
+
+    def answered(self) -> "Grounding":
+        """This grounding, or the refusal that raised the question (AmbiguousReferenceError,
+        AmbiguousSideError, SpellingChoiceError: ValueErrors naming the readings) when it asks:
+        for callers that plan and cannot ask, so a question never plans nothing with exit 0."""
+        if self.question is not None:
+            self.question.refuse()
+        return self
 
     @property
     def constraint_set(self) -> frozenset[Constraint]:

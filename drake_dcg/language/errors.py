@@ -121,8 +121,9 @@ class SpellingChoiceError(InstructionError):
     """SPEC 9.5 (c): several readings of the unknown words ground to different sets; until
     questions land (9.7) the instruction exits 2 naming the options."""
 
-    def __init__(self, words: str, options: list[str]):
+    def __init__(self, words: str, options: list[str], readings=()):
         self.options = tuple(options)
+        self.readings = tuple(readings)  # each option's corrections, ((typed, read), ...), in order
         listed = "; ".join(f"{k} {o}" for k, o in enumerate(options, 1))
         super().__init__(f'"{words}" can be read in {len(options)} ways that mean different things: {listed}; '
                          f'type the word you meant')

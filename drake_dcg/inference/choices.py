@@ -1,0 +1,47 @@
+"""What an answer to a question (SPEC 9.7) settles while the instruction is grounded again.
+
+A question's options are the instruction grounded once per reading, with that reading fixed:
+a noun phrase's object, a fronted object's side frame, or one reading of the unknown words.
+The grounding layers consult `current()` (a context variable, so nested and concurrent
+groundings never see each other's choices): the DCG fixes a noun phrase whose words are a
+chosen phrase to its object, inference.places takes the chosen frame, the front end's
+spelling step keeps only the chosen reading.
+"""
+from __future__ import annotations
+
+from contextlib import contextmanager
+from contextvars import ContextVar
+from dataclasses import dataclass, replace
+
+
+@dataclass(frozen=True)
+class Choices:
+    """The readings fixed so far: (phrase, object) pairs, a side frame, a spelling reading."""
+
+    objects: tuple[tuple[str, str], ...] = ()
+    frame: str | None = None
+    spelling: tuple[tuple[str, str], ...] | None = None
+
+    def object_for(self, phrase: str) -> str | None:
+        return dict(self.objects).get(phrase.strip().lower())
+
+    def with_object(self, phrase: str, name: str) -> "Choices":
+        return replace(self, objects=(*[(p, n) for p, n in self.objects if p != phrase.strip().lower()],
+                                      (phrase.strip().lower(), name)))
+
+
+_CURRENT: ContextVar[Choices] = ContextVar("drake_dcg_choices", default=Choices())
+
+
+def current() -> Choices:
+    return _CURRENT.get()
+
+
+@contextmanager
+def choosing(choices: Choices):
+    """Ground inside this block with `choices` fixed."""
+    token = _CURRENT.set(choices)
+    try:
+        yield choices
+    finally:
+        _CURRENT.reset(token)

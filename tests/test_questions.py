@@ -1,0 +1,199 @@
+"""SPEC 9.7: questions instead of refusals, through the API (`understand`, `ground_instruction`)
+and the command line (`ground` / `run` with --answer and --json records)."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from drake_dcg.cases import iter_cases
+from drake_dcg.cli import main
+from drake_dcg.inference import load_model
+from drake_dcg.inference.alternatives import ground_instruction
+from drake_dcg.inference.errors import AmbiguousReferenceError
+from drake_dcg.inference.evaluate import question_matches
+from drake_dcg.inference.front_end import understand
+from drake_dcg.inference.questions import MAX_OPTIONS, AnswerError, TooManyReadingsError, refusal_kind
+from drake_dcg.resources import default_model_dir
+from drake_dcg.scene.schema import load_scene, parse_scene
+from drake_dcg.world import WorldModel
+
+ROOT = Path(__file__).resolve().parents[1]
+CASES = ROOT / "tests" / "data" / "cases"
+
+
+@pytest.fixture(scope="module")
+def model():
+    return load_model(default_model_dir())
+
+
+def world(name: str) -> WorldModel:
+    return WorldModel.from_scene(load_scene(CASES / "scenes" / f"{name}.yaml"))
+
+
+def children(g) -> set[str]:
+    return {c.child for c in g.explicit}
+
+
+def test_a_phrase_fitting_two_objects_asks_naming_each_and_where_it_is(model):
+    g = understand(model, "go to the cone", world("yard"))
+    q = g.question
+    assert g.constraints == () and q is not None
+    assert q.text == ("Which cone do you mean: 1 the orange cone on your left (-0.5, 0.8), "
+                      "2 the orange cone on your right (-0.5, -0.8)?")
+    assert [{c.child for c in o.constraints if c.relation == "proximity"} for o in q.options] == \
+        [{"orange_cone"}, {"orange_cone_2"}]
+
+
+@pytest.mark.parametrize("answer, child", [("2", "orange_cone_2"), ("1", "orange_cone"), ("second", "orange_cone_2"),
+                                           ("your left", "orange_cone"), ("the one on the right", "orange_cone_2"),
+                                           ("orange_cone_2", "orange_cone_2")])
+def test_an_answer_picks_its_option(model, answer, child):
+    g = understand(model, "go to the cone", world("yard"), answer=answer)
+    assert g.question is None and children(g) == {child}
+    assert g.extra["answered"]["given"] == answer
+
+
+def test_answer_k_gives_option_k_set(model):
+    w = world("default")
+    q = understand(model, "go to the box", w).question
+    for k, option in enumerate(q.options, 1):
+        assert understand(model, "go to the box", w, answer=str(k)).constraint_set == \
+            frozenset(option.grounding.constraint_set)
+
+
+def test_colour_and_landmark_answers(model):
+    w = world("default")
+    assert children(understand(model, "go to the box", w, answer="the red one")) == {"red_box"}
+    assert children(understand(model, "go to the box", w, answer="the green one")) == {"green_box"}
+
+
+def test_an_answer_that_picks_none_or_several_lists_the_options(model):
+    w = world("yard")
+    with pytest.raises(AnswerError, match="picks none of the options: 1 the orange cone on your left"):
+        understand(model, "go to the cone", w, answer="the blue one")
+    with pytest.raises(AnswerError, match="fits options 1 and 2"):
+        understand(model, "go to the cone", w, answer="the orange one")
+    with pytest.raises(AnswerError):
+        understand(model, "go to the cone", w, answer="3")
+
+
+def test_both_frames_of_a_fronted_side_are_asked_in_words(model):
+    g = understand(model, "park to the right of the sink", world("kitchen"))
+    q = g.question
+    assert [o.answer for o in q.options] == ["the sink's own right, which is your left as you face it",
+                                             "your right as you look at it"]
+    frames = [{c.frame for c in o.constraints if c.relation == "side"} for o in q.options]
+    assert frames == [{"object"}, {"viewer"}]
+    own = understand(model, "park to the right of the sink", world("kitchen"), answer="its own right")
+    seen = understand(model, "park to the right of the sink", world("kitchen"), answer="your right")
+    assert {c.frame for c in own.explicit if c.relation == "side"} == {"object"}
+    assert {c.frame for c in seen.explicit if c.relation == "side"} == {"viewer"}
+    assert understand(model, "park to the right of the sink", world("kitchen"),
+                      answer="your left").constraint_set == own.constraint_set  # "your left as you face it"
+
+
+def test_spelling_readings_that_ground_differently_are_asked(model):
+    q = understand(model, "go to the barl", world("yard")).question
+    assert q.kind == "spelling" and len(q.options) == 2
+    g = understand(model, "go to the barl", world("yard"), answer="barrel")
+    assert children(g) == {"blue_barrel"} and g.extra["corrections"] == [{"typed": "barl", "read": "barrel"}]
+
+
+def test_options_that_conflict_are_left_out_and_said(model):
+    w = world("default")
+    q = understand(model, "go to the box without going near the blue box", w).question
+    assert len(q.options) == 2 and "left out: the big blue box" in q.message()
+    g = understand(model, "go to the box without going near the green box and the blue crate", w)
+    assert g.question is None and children(g) >= {"red_box"}  # one option left: the answer (exit 0)
+    assert len(g.extra["left_out"]) == 2
+
+
+def test_more_than_eight_readings_asks_to_narrow_it_down():
+    scene = {"robot": "mobile_manipulator", "robot_pose": [0, 0, 0], "workspace": [-8, 8, -8, 8],
+             "objects": [{"name": f"box_{i}", "type": "box", "color": "red" if i % 2 else "green",
+                          "pose": [-6 + 1.3 * i, 5.0, 0.0]} for i in range(MAX_OPTIONS + 1)]}
+    w = WorldModel.from_scene(parse_scene(scene, "nine boxes"))
+    with pytest.raises(TooManyReadingsError, match="narrow it down by colour .* or place"):
+        understand(load_model(default_model_dir()), "go to the box", w)
+
+
+def test_ground_instruction_asks_and_answered_raises_for_callers_that_cannot_ask(model):
+    g = ground_instruction(model, "go to the cone", world("yard"))
+    assert g.question is not None and g.constraints == ()
+    with pytest.raises(AmbiguousReferenceError) as e:
+        g.answered()
+    assert e.value.question is g.question
+    assert children(ground_instruction(model, "go to the cone", world("yard"), answer="1")) == {"orange_cone"}
+
+
+def _question_cases():
+    files = [CASES / "round3.jsonl", CASES / "freeform.jsonl", *sorted((CASES / "blind").glob("*.jsonl"))]
+    out = []
+    for f in files:
+        for line in f.read_text().splitlines():
+            if '"question": {' in line:
+                d = json.loads(line)
+                if "question" in d:
+                    out.append((f, d["id"]))
+    return out
+
+
+@pytest.mark.parametrize("path, case_id", _question_cases())
+def test_every_question_case_is_asked_with_exactly_its_readings(model, path, case_id, tmp_path):
+    line = next(x for x in path.read_text().splitlines() if f'"id": "{case_id}"' in x)
+    one = path.parent / f".q_{case_id}.jsonl"  # beside the original: its scene paths are relative to it
+    try:
+        one.write_text(line + "\n")
+        case = next(iter_cases(one))
+    finally:
+        one.unlink()
+    w = WorldModel.from_scene(case.scene)
+    q = understand(model, case.instruction, w).question
+    assert q is not None and question_matches([o.constraints for o in q.options], case.question)
+    for k, option in enumerate(q.options, 1):  # --answer K gives option K's set
+        assert understand(model, case.instruction, w, answer=str(k)).constraint_set == option.grounding.constraint_set
+
+
+def test_cli_ground_asks_exit_2_and_answer_goes_on(capsys):
+    assert main(["ground", "go to the cone", "--scene", "yard"]) == 2
+    err = capsys.readouterr().err
+    assert "question: Which cone do you mean: 1 the orange cone on your left (-0.5, 0.8), 2" in err
+    assert main(["ground", "go to the cone", "--scene", "yard", "--answer", "the one on your right"]) == 0
+    out = capsys.readouterr()
+    assert "base within 0.8 m of orange_cone_2" in out.out
+    assert main(["ground", "go to the cone", "--scene", "yard", "--answer", "the blue one"]) == 2
+    assert "picks none of the options: 1 the orange cone" in capsys.readouterr().err
+
+
+def test_cli_json_records_of_a_question_and_a_refusal(capsys):
+    assert main(["ground", "go to the cone", "--scene", "yard", "--json", "-"]) == 2
+    rec = json.loads(capsys.readouterr().out)
+    assert set(rec) == {"schema_version", "instruction", "question"} and rec["schema_version"] == 3
+    assert rec["question"]["text"].startswith("Which cone do you mean")
+    assert [o["answer"] for o in rec["question"]["options"]] == ["the orange cone on your left (-0.5, 0.8)",
+                                                                 "the orange cone on your right (-0.5, -0.8)"]
+    assert all(o["constraints"] for o in rec["question"]["options"])
+    assert main(["ground", "push the cone", "--scene", "yard", "--json", "-"]) == 2
+    rec = json.loads(capsys.readouterr().out)
+    assert rec == {"schema_version": 3, "instruction": "push the cone",
+                   "refused": {"kind": "cannot-do", "message": rec["refused"]["message"]}}
+    assert "push" in rec["refused"]["message"]
+    assert main(["ground", "go to the florp", "--json", "-"]) == 2
+    assert json.loads(capsys.readouterr().out)["refused"]["kind"] == "unknown-word"
+
+
+def test_cli_run_asks_too_and_takes_the_answer(capsys):
+    assert main(["run", "go to the cone", "--scene", "yard", "--no-sim", "-q"]) == 2
+    assert "Which cone do you mean" in capsys.readouterr().err
+    assert main(["run", "go to the cone", "--scene", "yard", "--no-sim", "--answer", "1", "--json", "-"]) == 0
+    rec = json.loads(capsys.readouterr().out)
+    assert {c["child"] for c in rec["constraints"] if c["relation"] == "proximity"} == {"orange_cone"}
+
+
+def test_refusal_kinds_follow_the_error_class():
+    from drake_dcg.language.errors import CannotDoError, QuestionError
+
+    assert refusal_kind(QuestionError("where is it?")) == "question"
+    assert refusal_kind(CannotDoError("push", 0, "push it")) == "cannot-do"
