@@ -489,7 +489,8 @@ def run_constraints(scene: Scene, constraints: Sequence[Constraint], *, simulate
                     html: str | Path | None = None, replan_period: float | None = None,
                     options: PlannerOptions | None = None, settle_s: float = 0.5,
                     record_hz: float = 20.0, alternatives: Sequence[Sequence[Constraint]] | None = None,
-                    workers: int | None = None, speed: float = 1.0) -> RunOutcome:
+                    workers: int | None = None, speed: float = 1.0,
+                    start_pose: Sequence[float] | None = None) -> RunOutcome:
     """Plan `constraints` in `scene`, simulate (or sample the plan), judge; exit 0, 3 or 4.
 
     With two or more `alternatives` (SPEC 8.3; `constraints` is then ignored), each is planned
@@ -497,6 +498,10 @@ def run_constraints(scene: Scene, constraints: Sequence[Constraint], *, simulate
     executed; exit 3 only when none plans. Staged sets (SPEC 8.2) are judged stage by stage.
     """
     world = WorldModel.from_scene(scene)
+    if start_pose is not None:  # SPEC 9.7 "go back": `start` is where the last motion started, not here
+        from dataclasses import replace as _with
+
+        world = _with(world, start_pose=tuple(float(v) for v in start_pose))
     options = scaled_speed(options or PlannerOptions(settle_s=settle_s), speed)
     alts = None
     if alternatives is not None and len(alternatives) >= 2:

@@ -384,7 +384,7 @@ def test_shell_survives_garbage_lines(monkeypatch, capsys):
     assert "nothing grounded yet" in out
     assert 'unknown word "florp"' in out
     assert "at most 40 are accepted" in out
-    assert "fits several objects" in out and "fits no object" in out
+    assert "question: Which" in out and "fits no object" in out  # SPEC 9.7: several fit: a question
 
 
 def test_bad_user_lexicon_is_named(tmp_path, capsys, monkeypatch):

@@ -142,7 +142,7 @@ def test_shell_grounds_lines_from_standard_input(monkeypatch, capsys):
     out = capsys.readouterr().out
     assert "base within 0.8 m of green_box" in out
     assert "1  go to the green box" in out
-    assert "fits several objects" in out
+    assert "question: Which box do you mean: 1 the" in out  # SPEC 9.7: the shell asks
 
 
 def test_a_low_probability_grounding_is_reported_with_its_alternatives(capsys, monkeypatch):

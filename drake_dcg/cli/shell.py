@@ -9,7 +9,11 @@ from drake_dcg.cli.common import EXIT_OK, MODEL_HELP, RAW, ROBOTS, bad_input_typ
 from drake_dcg.cli.language import print_grounding
 
 SHELL_HELP = """\
-Type an instruction to ground it. Commands:
+Type an instruction to ground it. Where several readings fit, the shell asks which
+one: answer with its number or words of it ("2", "the red one", "your left"); "never
+mind" drops the question. The shell remembers the conversation: "it", "that one" and
+"the other one" refer to the last turn's objects, "again" repeats the last instruction,
+"go back" returns to where the last motion started. Commands:
   :run          plan, simulate and execute the last grounded instruction
   :auto on|off  execute every instruction right after grounding it
   :scene        what the robot sees now
@@ -36,8 +40,11 @@ def cmd_shell(args) -> int:
 
     model = load_model(args.model)  # first: the scene may name a type only the model's lexicon holds
     scene = load_scene(args.scene, args.robot)
+    from drake_dcg.inference.dialogue import Dialogue
+
     history: list[str] = []
-    last = None
+    dialogue = Dialogue(model)  # SPEC 9.7: questions, answers and the conversation's memory
+    last = None  # (constraints, start pose for "go back" or None)
     auto = args.execute
     interactive = sys.stdin.isatty()
     if interactive:
@@ -84,20 +91,26 @@ def cmd_shell(args) -> int:
                 if last is None:
                     print("nothing grounded yet: type an instruction first")
                     continue
-                scene = _execute(scene, last)
+                scene = _execute(scene, *last, dialogue)
                 continue
             if line.startswith(":"):
                 print(f"unknown command {line}; :help lists them")
                 continue
             history.append(line)
             world = WorldModel.from_scene(scene)
-            from drake_dcg.inference.front_end import understand as ground_instruction  # SPEC 9.4-9.6
-
-            grounding = ground_instruction(model, line, world)
-            print_grounding(argparse.Namespace(quiet=False, json=None), grounding, world)
-            last = [c for c, _ in grounding.constraints]
+            turn = dialogue.turn(line, world)  # SPEC 9.4-9.7 through the front end, with the memory
+            if turn.kind == "question":
+                print(f"question: {turn.message}")
+                print("  (answer with a number or words of an option; 'never mind' drops the question)")
+                continue
+            if turn.message:
+                print(turn.message)
+            if turn.grounding is None:
+                continue
+            print_grounding(argparse.Namespace(quiet=False, json=None), turn.grounding, world)
+            last = ([c for c, _ in turn.grounding.constraints], turn.start_pose)
             if auto:
-                scene = _execute(scene, last)
+                scene = _execute(scene, *last, dialogue)
         except Exception as e:  # noqa: BLE001 - only bad input is survivable; the rest re-raises
             if not isinstance(e, bad_input_types()):
                 raise
@@ -115,10 +128,13 @@ def _print_scene(scene) -> None:
         print(f"  {o.name:16s} at ({o.pose[0]:.2f}, {o.pose[1]:.2f}), {world.distance_from_robot(o.name):.2f} m away")
 
 
-def _execute(scene, constraints):
+def _execute(scene, constraints, start_pose=None, dialogue=None):
+    """Plan and simulate from the robot's pose now; the pose carries over to the next turn."""
     from drake_dcg.execution import run_constraints
 
-    outcome = run_constraints(scene, constraints, simulate_motion=True)
+    outcome = run_constraints(scene, constraints, simulate_motion=True, start_pose=start_pose)
+    if dialogue is not None and start_pose is None:
+        dialogue.moved(scene.robot_pose)  # "go back" returns here
     result = outcome.to_json()
     plan = result.get("plan", {})
     if not plan.get("success"):

@@ -1,0 +1,87 @@
+"""SPEC 9.7: the shell asks, reads the answer and remembers the conversation (a scripted
+conversation through the real shell's standard input)."""
+from __future__ import annotations
+
+import io
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from drake_dcg.cli import main
+from drake_dcg.inference import load_model
+from drake_dcg.inference.dialogue import Dialogue
+from drake_dcg.resources import default_model_dir, scene_path
+from drake_dcg.scene.schema import load_scene
+from drake_dcg.world import WorldModel
+
+CONVERSATION = [
+    "go to the cone",           # 1 a question: two cones
+    "2",                        # 2 the answer: the one on the right
+    "face it",                  # 3 "it" across turns: that cone
+    "go to the other one",      # 4 the other cone
+    "again",                    # 5 the same instruction again
+    "go back",                  # 6 where the last motion started
+    "go to the cone",           # 7 asked again
+    "never mind",               # 8 the question dropped
+    "go to the barl",           # 9 a spelling question: ball or barrel
+    "the barrel",               # 10 its answer
+    "touch it",                 # 11 "it": the barrel
+]
+
+
+def test_a_scripted_conversation_through_the_shell(monkeypatch, capsys):
+    monkeypatch.setattr("sys.stdin", io.StringIO("\n".join(CONVERSATION) + "\n:quit\n"))
+    assert main(["shell", "--scene", "yard"]) == 0
+    captured = capsys.readouterr()
+    out, err = captured.out, captured.err
+    assert "Traceback" not in out + err
+    lines = out.splitlines()
+    questions = [l for l in lines if l.startswith("question: ")]
+    assert len(questions) == 3
+    assert questions[0] == questions[1] == ("question: Which cone do you mean: 1 the orange cone on your left "
+                                            "(-0.5, 0.8), 2 the orange cone on your right (-0.5, -0.8)?")
+    assert "'barl' as 'ball'" in questions[2] and "'barl' as 'barrel'" in questions[2]
+    goals = [l.strip() for l in lines if l.startswith("   1.00  base within") or l.startswith("   1.00  base facing")
+             or l.startswith("   1.00  gripper touching")]
+    assert goals == ["1.00  base within 0.8 m of orange_cone_2 at the end",         # 2
+                     "1.00  base facing orange_cone_2 (within 15 deg) at the end",  # 3
+                     "1.00  base within 0.8 m of orange_cone at the end",           # 4
+                     "1.00  base within 0.8 m of orange_cone at the end",           # 5
+                     "1.00  base within 0.8 m of where the robot started at the end",  # 6
+                     "1.00  base within 0.8 m of blue_barrel at the end",           # 10
+                     "1.00  gripper touching blue_barrel (within 0.02 m) at the end"]               # 11
+    assert "read 'it' as orange_cone_2 (the last turn's)" in out
+    assert "read 'the other one' as orange_cone" in out
+    assert "going back to (-3.00, 0.00), where the last motion started" in out
+    assert 'dropped the question about "go to the cone"' in out
+
+
+def test_the_dialogue_api_remembers_and_an_unrelated_line_drops_a_question():
+    model = load_model(default_model_dir())
+    w = WorldModel.from_scene(load_scene(scene_path("yard")))
+    d = Dialogue(model)
+    assert d.turn("go to the cone", w).kind == "question"
+    t = d.turn("go to the barrel", w)  # not an answer: an instruction of its own
+    assert t.kind == "grounding" and {c.child for c in t.grounding.explicit} == {"blue_barrel"}
+    assert d.pending is None and "dropped" in t.message
+    assert d.turn("again", w).grounding.constraint_set == t.grounding.constraint_set
+    with pytest.raises(ValueError, match="picks none of the options"):
+        d.turn("go to the cone", w)
+        d.turn("the blue one", w)
+    assert d.pending is not None  # a wrong answer leaves the question waiting
+
+
+@pytest.mark.slow
+def test_the_shell_as_a_subprocess_executes_and_carries_the_pose(tmp_path):
+    script = "go to the cone\nthe one on your left\ngo back\n:scene\n:quit\n"
+    env = dict(os.environ)
+    r = subprocess.run([sys.executable, "-m", "drake_dcg", "shell", "--scene", "yard", "--execute"], input=script,
+                       capture_output=True, text=True, timeout=600, env=env, cwd=Path(__file__).resolve().parents[1])
+    assert r.returncode == 0, r.stderr
+    assert "question: Which cone do you mean" in r.stdout
+    assert r.stdout.count("executed:") == 2 and "every constraint satisfied: yes" in r.stdout
+    x = float(r.stdout.split("robot at (")[1].split(",")[0])
+    assert abs(x - (-3.0)) < 0.8  # back near where the first motion started
