@@ -73,16 +73,24 @@ def _world_from_state(plant, scratch: Context, scene: Scene, x: np.ndarray) -> W
     return replace(WorldModel.from_plant_context(plant, scratch, scene), start_pose=tuple(scene.robot_pose))
 
 
-def _ground(model: Any, text: str, world: WorldModel):
+def _ground(model: Any, text: str, world: WorldModel, answer: str | None = None):
     """A grounding model of drake_dcg.inference grounds stages and alternatives through
-    inference.alternatives (SPEC 8.2, 8.3); any other object through its own `.ground`."""
+    inference.alternatives (SPEC 8.2, 8.3); any other object through its own `.ground`.
+    Where several readings fit, the result's `question` is set (SPEC 9.7; `answer` picks one)."""
     from drake_dcg.inference.dcg import DCG
 
     if isinstance(model, DCG):
-        from drake_dcg.inference.front_end import understand as ground_instruction  # SPEC 9.4-9.6
+        from drake_dcg.inference.front_end import understand as ground_instruction  # SPEC 9.4-9.7
 
-        return ground_instruction(model, text, world)
+        return ground_instruction(model, text, world, answer=answer)
     return model.ground(text, world)
+
+
+def no_question():
+    """The `question` port's value when nothing is asked: a Question with no text and no options."""
+    from drake_dcg.inference.questions import Question
+
+    return Question("", ())
 
 
 class LanguageGrounder(LeafSystem):
@@ -99,9 +107,17 @@ class LanguageGrounder(LeafSystem):
         input_ports:
         - instruction
         - plant_state
+        - answer (optional)
         output_ports:
         - constraints
         - error
+        - question
+
+    SPEC 9.7: where several readings fit, the `question` output holds the Question (its
+    `text` and numbered `options`; empty text when none) and the constraints are empty: an
+    instruction waiting for an answer plans nothing. A new value on the optional `answer`
+    input (a number or words of an option) grounds the instruction with that answer; an
+    answer given before the question was asked does not count.
     """
 
     def __init__(self, *, model: Any, plant, scene: Scene, check_period: float = 0.1):
@@ -112,12 +128,19 @@ class LanguageGrounder(LeafSystem):
         self.plant_state_input = self.DeclareVectorInputPort("plant_state", plant.num_multibody_states())
         self._spec = self.DeclareAbstractState(AbstractValue.Make(ConstraintSpec()))
         self._last = self.DeclareAbstractState(AbstractValue.Make("\x00unset"))
+        self.answer_input = self.DeclareAbstractInputPort("answer", AbstractValue.Make(""))
+        self._question = self.DeclareAbstractState(AbstractValue.Make(no_question()))
+        self._last_answer = self.DeclareAbstractState(AbstractValue.Make(""))  # the answer input last seen
         self.constraints_output = self.DeclareAbstractOutputPort(
             "constraints", lambda: AbstractValue.Make(ConstraintSpec()), self._calc_constraints,
             {self.abstract_state_ticket(self._spec)})
         # Why the last instruction could not be grounded ("" when it was).
         self.error_output = self.DeclareAbstractOutputPort(
             "error", lambda: AbstractValue.Make(""), self._calc_error, {self.abstract_state_ticket(self._spec)})
+        # SPEC 9.7: the question the instruction raises (empty text when none).
+        self.question_output = self.DeclareAbstractOutputPort(
+            "question", lambda: AbstractValue.Make(no_question()), self._calc_question,
+            {self.abstract_state_ticket(self._question)})
         self.DeclareInitializationUnrestrictedUpdateEvent(self._update)
         self.DeclarePeriodicUnrestrictedUpdateEvent(check_period, 0.0, self._update)
 
@@ -125,22 +148,41 @@ class LanguageGrounder(LeafSystem):
         if not self.instruction_input.HasValue(context):
             return EventStatus.DidNothing()
         text = self.instruction_input.Eval(context)
-        if text == context.get_abstract_state(self._last).get_value():
+        answer = self.answer_input.Eval(context) if self.answer_input.HasValue(context) else ""
+        new_text = text != context.get_abstract_state(self._last).get_value()
+        asked = bool(context.get_abstract_state(self._question).get_value().text)
+        new_answer = asked and answer != context.get_abstract_state(self._last_answer).get_value()
+        if not new_text and not new_answer:
             return EventStatus.DidNothing()
         state.get_mutable_abstract_state(self._last).set_value(text)
-        spec = self.ground(text, self.plant_state_input.Eval(context))
+        state.get_mutable_abstract_state(self._last_answer).set_value(answer)
+        spec, question = self.ground_asking(text, self.plant_state_input.Eval(context),
+                                            answer if new_answer and not new_text and answer.strip() else None)
         state.get_mutable_abstract_state(self._spec).set_value(spec)
+        state.get_mutable_abstract_state(self._question).set_value(question)
         return EventStatus.Succeeded()
 
     def ground(self, text: str, plant_state: np.ndarray) -> ConstraintSpec:
-        """Ground `text` in the world read from the plant state (errors land in `spec.error`)."""
+        """Ground `text` in the world read from the plant state (errors land in `spec.error`; a
+        question is an empty spec, see `ground_asking`)."""
+        return self.ground_asking(text, plant_state)[0]
+
+    def ground_asking(self, text: str, plant_state: np.ndarray, answer: str | None = None):
+        """(spec, question): the spec is empty while the instruction asks (SPEC 9.7)."""
         if not text.strip():
-            return ConstraintSpec(instruction=text)
+            return ConstraintSpec(instruction=text), no_question()
         world = _world_from_state(self._plant, self._scratch, self._scene, np.asarray(plant_state))
         try:
-            result = _ground(self._model, text, world)
+            result = _ground(self._model, text, world, answer)
         except ValueError as e:  # typed input errors of the language layers
-            return ConstraintSpec(instruction=text, error=str(e))
+            # an answer that picks none: said in `error`, the question still waits
+            return ConstraintSpec(instruction=text, error=str(e)), getattr(e, "question", None) or no_question()
+        if getattr(result, "question", None) is not None:  # waiting for an answer: plans nothing
+            return ConstraintSpec(instruction=text), result.question
+        return self._spec_of(text, result), no_question()
+
+    @staticmethod
+    def _spec_of(text: str, result) -> ConstraintSpec:
         pairs = list(result.constraints)
         alternatives = tuple(tuple(c for c, _ in alt) for alt in getattr(result, "alternatives", ()) or ())
         return ConstraintSpec(tuple(c for c, _ in pairs), tuple(float(p) for _, p in pairs), text,
@@ -151,6 +193,9 @@ class LanguageGrounder(LeafSystem):
 
     def _calc_error(self, context: Context, output) -> None:
         output.set_value(context.get_abstract_state(self._spec).get_value().error or "")
+
+    def _calc_question(self, context: Context, output) -> None:
+        output.set_value(context.get_abstract_state(self._question).get_value())
 
     @staticmethod
     def AddToBuilder(*, builder: DiagramBuilder, model: Any, parts, scene: Scene,
@@ -645,6 +690,8 @@ def build_language_diagram(scene: Scene, model: Any, *, meshcat=None, replan_per
     builder.ExportInput(grounder.instruction_input, "instruction")
     builder.ExportOutput(grounder.constraints_output, "constraints")
     builder.ExportOutput(grounder.error_output, "grounder_error")
+    builder.ExportInput(grounder.answer_input, "answer")        # SPEC 9.7 (optional to fix)
+    builder.ExportOutput(grounder.question_output, "question")
     builder.ExportOutput(planner.status_output, "status")
     visualizer = None
     if meshcat is not None:

@@ -197,3 +197,17 @@ def test_refusal_kinds_follow_the_error_class():
 
     assert refusal_kind(QuestionError("where is it?")) == "question"
     assert refusal_kind(CannotDoError("push", 0, "push it")) == "cannot-do"
+
+
+@pytest.mark.slow
+def test_tutorial_11_answers_a_question_inside_a_running_simulation(tmp_path, capsys, monkeypatch):
+    import runpy
+    import sys
+
+    monkeypatch.setattr(sys, "argv", ["x", "--test", "--out", str(tmp_path)])
+    runpy.run_path(str(ROOT / "tutorials" / "11_answer_a_question.py"), run_name="__main__")
+    out = capsys.readouterr().out
+    assert '"go to the cone" -> question: Which cone do you mean: 1 the orange cone on your left' in out
+    assert "planner while it waits: idle (no constraints)" in out  # waiting for an answer plans nothing
+    assert 'answer "the one on your right" -> base within 0.8 m of orange_cone_2 at the end' in out
+    assert "question now: (none)" in out and "planner: done" in out

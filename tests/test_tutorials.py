@@ -32,7 +32,8 @@ def test_every_tutorial_is_listed_and_documented():
     scripts = sorted(p.name for p in TUTORIALS.glob("[0-9][0-9]_*.py"))
     assert scripts == ["01_parse_and_ground.py", "02_plan_and_simulate.py", "03_compose_in_a_diagram.py",
                        "04_corpus_train_eval.py", "05_extend_vocabulary.py", "06_transfer_to_youbot.py",
-                       "07_stages_and_alternatives.py", "08_learn_from_sets.py"]
+                       "07_stages_and_alternatives.py", "08_learn_from_sets.py",
+                       "11_answer_a_question.py"]
     readme = (TUTORIALS / "README.md").read_text(encoding="utf-8")
     for name in scripts:
         assert name in readme
