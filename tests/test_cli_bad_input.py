@@ -173,29 +173,35 @@ def test_bad_instruction_exits_2_naming_the_word(capsys, command, text):
     assert len(err.strip().splitlines()) == 1, err
 
 
-@pytest.mark.parametrize("text, words", [
-    ("go to the box", ["'the box'", "several objects", "red_box", "blue_crate", "green_box", "say which"]),
-    ("go to the purple cone", ["'the purple cone'", "fits no object"]),
-    ("go to the red box near the table", ["'the table'", "fits no object"]),
+@pytest.mark.parametrize("text, words, key", [
+    ("go to the box", ["question: Which box do you mean: 1 the", "red box", "green box"], "question"),
+    ("go to the purple cone", ["'the purple cone'", "fits no object"], "refused"),
+    ("go to the red box near the table", ["'the table'", "fits no object"], "refused"),
 ])
-def test_missing_or_ambiguous_referent_is_not_guessed(tmp_path, capsys, text, words):
+def test_missing_or_ambiguous_referent_is_not_guessed(tmp_path, capsys, text, words, key):
     out = tmp_path / "g.json"
-    bad_input(capsys, ["ground", text, "--json", str(out)], *words)
-    assert not out.exists()
+    rc = main(["ground", text, "--json", str(out)])
+    err = capsys.readouterr().err
+    assert rc == 2 and "Traceback" not in err and all(w in err for w in words), err
+    rec = json.loads(out.read_text())  # SPEC 9.7: the question or the refusal, never a set
+    assert set(rec) == {"schema_version", "instruction", key} and rec["schema_version"] == 3
 
 
-def test_refused_instruction_leaves_an_existing_output_untouched(tmp_path, capsys):
+def test_refused_instruction_writes_the_refused_record_whole(tmp_path, capsys):
     out = tmp_path / "old.json"
     out.write_text('{"old": 1}')
     bad_input(capsys, ["ground", "florp", "--json", str(out)], "florp")
-    assert out.read_text() == '{"old": 1}'
+    rec = json.loads(out.read_text())  # SPEC 9.7 replaces section 6's "nothing on exit 2"
+    assert rec["refused"]["kind"] == "unknown-word" and "florp" in rec["refused"]["message"]
 
 
-def test_run_refuses_an_ambiguous_instruction_and_writes_no_file(tmp_path, capsys):
+def test_run_asks_about_an_ambiguous_instruction_and_writes_no_replay_or_plot(tmp_path, capsys):
     files = [tmp_path / "r.json", tmp_path / "r.html", tmp_path / "r.png"]
-    bad_input(capsys, ["run", "go to the box", "--json", str(files[0]), "--html", str(files[1]),
-                       "--plot", str(files[2])], "several objects")
-    assert not any(f.exists() for f in files)
+    assert main(["run", "go to the box", "--json", str(files[0]), "--html", str(files[1]),
+                 "--plot", str(files[2])]) == 2
+    assert "question: Which box do you mean" in capsys.readouterr().err
+    assert "question" in json.loads(files[0].read_text())
+    assert not files[1].exists() and not files[2].exists()
 
 
 def test_run_needs_an_instruction_or_constraints(capsys):

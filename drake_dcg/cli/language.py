@@ -8,7 +8,7 @@ from __future__ import annotations
 import sys
 
 from drake_dcg.cli.common import (
-    EXIT_BAD_INPUT, EXIT_OK, RAW, is_bad_input, add_grounding_options, check_output_path, load_model, load_scene, model_files, positive_int,
+    EXIT_BAD_INPUT, EXIT_OK, RAW, add_grounding_options, check_output_path, load_model, load_scene, model_files, positive_int,
     refuse_overwriting, say, scene_file, write_json)
 
 
@@ -43,13 +43,17 @@ def ground(args):
 
     from drake_dcg.inference.front_end import understand  # SPEC 9.4-9.6 around ground_instruction
 
+    from drake_dcg.inference.errors import GroundingError
+    from drake_dcg.language.errors import InstructionError
+
+    model = load_model(args.model)  # first: the scene may name a type only the model's lexicon holds
+    scene = load_scene(args.scene, getattr(args, "robot", None))
+    world = WorldModel.from_scene(scene)
     try:
-        model = load_model(args.model)  # first: the scene may name a type only the model's lexicon holds
-        scene = load_scene(args.scene, getattr(args, "robot", None))
-        world = WorldModel.from_scene(scene)
         grounding = understand(model, args.instruction, world, answer=getattr(args, "answer", None))
-    except Exception as e:  # SPEC 9.7: a refusal writes a `refused` record with --json (exit unchanged)
-        if getattr(args, "json", None) and is_bad_input(e):
+    except (InstructionError, GroundingError) as e:
+        # SPEC 9.7: a refusal of the instruction writes a `refused` record with --json (exit unchanged)
+        if getattr(args, "json", None):
             from drake_dcg.inference.questions import refusal_record
 
             write_json(refusal_record(args.instruction, e), args.json)
