@@ -83,6 +83,8 @@ def notes(grounding: Grounding) -> list[str]:
         lines.append(f"asked: {a['question']} -> {a['answer']}" if a.get("given") is not None else
                      f"one reading left: {a['answer']}")
     lines += [f"left out: {x['answer']}: {x['reason']}" for x in extra.get("left_out", [])]
+    if extra.get("unused_answer") is not None:
+        lines.append(f"--answer '{extra['unused_answer']}' not used: the instruction asks nothing")
     if extra.get("speed", 1.0) != 1.0:
         lines.append(f"speed: {extra['speed']:g} ('{', '.join(extra.get('manner', []))}': the speed limits are "
                      f"scaled by {extra['speed']:g})")

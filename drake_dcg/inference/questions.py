@@ -179,7 +179,10 @@ def ask(ground: Callable[[], Grounding], instruction: str, world, lex, answer: s
     `question` is set (or, with `answer`, the option it picks; one option left: that one)."""
     base = current()
     try:
-        return ground()
+        g = ground()
+        if answer is None:
+            return g
+        return replace(g, extra={**(g.extra or {}), "unused_answer": answer})  # said, never silent
     except _asking_types() as e:
         if isinstance(e, CountMismatchError):
             raise
