@@ -137,7 +137,7 @@ def test_property_over_the_case_files_every_object_phrase_is_used(model):
         for case in iter_cases(path):
             world = WorldModel.from_scene(case.scene)
             try:
-                g = understand(model, case.instruction, world)
+                g = understand(model, case.instruction, world).answered()  # a question: refused here
             except ValueError:
                 continue
             used = {c.child for s in g.alternative_sets for c in s if not c.is_implicit_collision}
@@ -223,7 +223,7 @@ def test_property_over_the_grammar_answers_use_what_they_name(model, default):
     answered = 0
     for text in _grammar_sentences(60):
         try:
-            g = understand(model, text, default)
+            g = understand(model, text, default).answered()  # a question: refused here
         except ValueError:
             continue  # exit 2: refused, nothing done
         answered += 1

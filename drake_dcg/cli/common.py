@@ -108,7 +108,7 @@ def add_grounding_options(p) -> None:
     p.add_argument("--json", metavar="F", help="write the JSON record to F ('-' for stdout; keys in docs/cli.md)")
     p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     p.add_argument("--answer", metavar="A",
-                   help='the answer to the question the instruction raises (SPEC 9.7): an option\'s number '
+                   help='the answer to the question the instruction raises (docs/cli.md): an option\'s number '
                         '("2") or words of it ("the red one", "the one by the table", "your left")')
 
 
