@@ -73,7 +73,11 @@ class QuestionAsked(Exception):
 
 def ask_user(args, asked: QuestionAsked, command: str) -> int:
     """Exit 2 asking the question: on stderr, and as the `question` record with --json."""
+    from drake_dcg.inference.front_end import notes
+
     g = asked.grounding
+    for line in notes(g):  # SPEC 9.5: a correction is said also when the instruction then asks
+        print(line, file=sys.stderr)
     if getattr(args, "json", None):
         from drake_dcg.inference.questions import question_record
 

@@ -100,6 +100,10 @@ def cmd_shell(args) -> int:
             world = WorldModel.from_scene(scene)
             turn = dialogue.turn(line, world)  # SPEC 9.4-9.7 through the front end, with the memory
             if turn.kind == "question":
+                from drake_dcg.inference.front_end import notes
+
+                for note in notes(turn.grounding):  # corrections made before asking
+                    print(note)
                 print(f"question: {turn.message}")
                 print("  (answer with a number or words of an option; 'never mind' drops the question)")
                 continue

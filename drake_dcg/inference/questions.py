@@ -202,8 +202,12 @@ def ask(ground: Callable[[], Grounding], instruction: str, world, lex, answer: s
         if left_out:
             extra["left_out"] = [{"answer": a, "reason": why} for a, why in left_out]
         return replace(g, extra=extra)
-    return Grounding(instruction, (), (), None, None, 0.0, question=question,
-                     extra={"question": question.to_json()})
+    extra: dict[str, Any] = {"question": question.to_json()}
+    for key in ("corrections", "ignored"):  # what the front end changed, the same in every option
+        said = [(o.grounding.extra or {}).get(key) or [] for o in found]
+        if said[0] and all(x == said[0] for x in said):
+            extra[key] = said[0]
+    return Grounding(instruction, (), (), None, None, 0.0, question=question, extra=extra)
 
 
 def _kind(error) -> str:
