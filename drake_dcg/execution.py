@@ -575,7 +575,8 @@ def run_constraints(scene: Scene, constraints: Sequence[Constraint], *, simulate
                     html: str | Path | None = None, replan_period: float | None = None,
                     options: PlannerOptions | None = None, settle_s: float = 0.5,
                     record_hz: float = 20.0, alternatives: Sequence[Sequence[Constraint]] | None = None,
-                    workers: int | None = None, speed: float = 1.0, grasp: str = "friction") -> RunOutcome:
+                    workers: int | None = None, speed: float = 1.0, grasp: str = "friction",
+                    start_pose: Sequence[float] | None = None) -> RunOutcome:
     """Plan `constraints` in `scene`, simulate (or sample the plan), judge; exit 0, 3 or 4.
 
     With two or more `alternatives` (SPEC 8.3; `constraints` is then ignored), each is planned
@@ -592,6 +593,10 @@ def run_constraints(scene: Scene, constraints: Sequence[Constraint], *, simulate
                                              "tracked as made")
         return outcome
     world = WorldModel.from_scene(scene)
+    if start_pose is not None:  # SPEC 9.7 "go back": `start` is where the last motion started, not here
+        from dataclasses import replace as _with
+
+        world = _with(world, start_pose=tuple(float(v) for v in start_pose))
     options = scaled_speed(options or PlannerOptions(settle_s=settle_s), speed)
     alts = None
     if alternatives is not None and len(alternatives) >= 2:
