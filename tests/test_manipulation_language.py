@@ -257,3 +257,14 @@ def test_put_it_back_is_where_it_rested(model):
 def test_a_pronoun_with_nothing_before_it_is_refused(model):
     for text in ("pick it up", "put the can next to it"):
         assert refusal(model, text).kind == "no-referent", text
+
+
+@pytest.mark.parametrize("text", [
+    "pick up the red cup or the green can",                      # a choice of objects (second hunt, issue 23)
+    "put the red cup on the shelf or the counter",               # a choice of surfaces
+    "pick up the red cup or the green can, then put it on the shelf",
+    "pick up a brick",                                           # two blocks fit "a brick"
+])
+def test_a_choice_of_objects_to_move_is_refused_never_one_picked_silently(model, text):
+    e = refusal(model, text)
+    assert e.kind == "two-objects" and "say which one" in str(e)

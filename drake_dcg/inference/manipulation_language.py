@@ -218,6 +218,9 @@ class _Reader:
             if said != np_text and e.args:
                 e.args = (str(e.args[0]).replace(said, np_text), *e.args[1:])
             raise
+        if len(g.alternative_sets) > 1:  # "the cup or the can", "a brick" (two bricks): never one silently
+            raise ManipulationError("two-objects", f"'{np_text}' leaves the choice of object to the robot; picking "
+                                    f"up and putting take one object: say which one", np_text)
         names = list(dict.fromkeys(c.child for c, _ in g.constraints if c.relation == "proximity"
                                    and c.expression == "active" and c.child != START))
         if len(names) != 1:
