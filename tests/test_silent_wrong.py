@@ -229,7 +229,7 @@ def test_property_a_robot_relative_place_picks_only_what_it_says(model, data, sc
     fits = {o.name for o in scene.objects if o.type == noun and in_sector(scene, o, SECTORS[place])}
     phrase = f"the {noun} {place}"
     try:
-        g = ground_instruction(model, f"{verb} {phrase}", WorldModel.from_scene(scene))
+        g = ground_instruction(model, f"{verb} {phrase}", WorldModel.from_scene(scene)).answered()  # a question raises
     except GroundingError as e:
         assert len(fits) != 1, (phrase, fits, str(e))
         assert f"'{phrase}'" in str(e), str(e)
@@ -331,3 +331,19 @@ def test_the_uncertain_record_carries_the_distance(model):
                            world(default_scene_path()))
     distances = {u["variable"].get("distance") for u in g.extra["uncertain"] if u["variable"]["relation"] == "proximity"}
     assert {0.75, 1.0, 1.25} <= distances
+
+
+@pytest.mark.parametrize("text", [
+    "go to the red box or go to the chair, then face it",   # second hunt: "it" was always the chair
+    "face the red box or go to the chair, then touch it",
+])
+def test_a_pronoun_after_a_choice_of_actions_naming_different_objects_is_refused(model, text):
+    from drake_dcg.language.structure import AmbiguousPronounError
+
+    with pytest.raises(AmbiguousPronounError, match="could mean either"):
+        ground_instruction(model, text, world(default_scene_path()))
+
+
+def test_a_pronoun_after_a_choice_of_objects_still_follows_each_alternative(model):
+    g = ground_instruction(model, "go to the red box or go to the red box, then face it", world(default_scene_path()))
+    assert all(targets(s, 2, "orientation") == {"red_box"} for s in alternative_sets(g))

@@ -65,6 +65,16 @@ class TooManyAlternativesError(InstructionError):
                          f"supported: name fewer objects or places joined by \"or\"")
 
 
+class AmbiguousPronounError(InstructionError):
+    """A later stage's pronoun after a choice of actions that name different objects ("go to the
+    red box or go to the chair, then face it"): which object it means depends on the choice."""
+
+    def __init__(self, pronoun: str, choice: str):
+        self.pronoun, self.choice = pronoun, choice
+        super().__init__(f"'{pronoun}' comes after a choice of actions that name different objects "
+                         f"(\"{choice}\"), so it could mean either: name the object instead of '{pronoun}'")
+
+
 @dataclass(frozen=True)
 class Structure:
     """A parse as stages x alternatives of single-goal trees."""
@@ -309,10 +319,29 @@ def resolve_stage_pronouns(stages: list[Phrase], intro: list[Phrase], words: _Wo
             before = [n for n in own if n.span[1] <= pron.span[0]]
             antecedent = _last_named(earlier, words, pron.tokens[0].word)
             if not before and antecedent is not None:
+                choice = _action_choice_around(antecedent, out, words)
+                if choice is not None:
+                    raise AmbiguousPronounError(pron.tokens[0].word, " ".join(t.word for t in choice.leaves()))
                 vp = _substitute(vp, pron, antecedent)
         out.append(vp)
         earlier += own
     return out
+
+
+def _action_choice_around(np_: Phrase, stages: list[Phrase], words: _Words) -> Phrase | None:
+    """The verb phrases joined by "or" (in an earlier stage) that hold `np_`, when its disjuncts
+    name different objects; a noun-level "or" is not one (`_alternatives` ties its pronouns)."""
+    for stage in stages:
+        for p in walk_pre(stage):
+            kids = [c for c in p.children if c.label == "VP"]
+            if p.label != "VP" or len(kids) < 2 or not any(words.is_or(t) for t in p.tokens):
+                continue
+            if not (p.span[0] <= np_.span[0] and np_.span[1] <= p.span[1]):
+                continue
+            named = [frozenset(" ".join(t.word for t in n.leaves()) for n in _named_nps(k, words)) for k in kids]
+            if len(set(named)) > 1:
+                return p
+    return None
 
 
 def _pronouns_kept(alt: Phrase, whole: Phrase, words: _Words) -> Phrase:
