@@ -347,3 +347,9 @@ def test_a_pronoun_after_a_choice_of_actions_naming_different_objects_is_refused
 def test_a_pronoun_after_a_choice_of_objects_still_follows_each_alternative(model):
     g = ground_instruction(model, "go to the red box or go to the red box, then face it", world(default_scene_path()))
     assert all(targets(s, 2, "orientation") == {"red_box"} for s in alternative_sets(g))
+
+
+def test_a_minus_sign_set_apart_from_its_number_is_still_a_sign(capsys):
+    """Second hunt: "go within - 1 m of the red box" exited 0 with 1.0 m."""
+    assert main(["ground", "go within - 1 m of the red box", "-q"]) == 2
+    assert "-1 m" in capsys.readouterr().err

@@ -33,13 +33,14 @@ def _unicode_tokenizer():
 
 
 _QUOTES = str.maketrans({"\u2019": "'", "\u2018": "'", "\u02bc": "'", "`": "'", "\u2212": "-"})  # U+2212 minus
+_SPACED_SIGN = re.compile(r"(?<![\w.])(?<!\d )-\s+(?=\.?\d)")  # not a range "1 - 2"
 _CLITIC = re.compile(r"^(.+?)(n't|'s|'re|'ll|'ve|'m|'d)$")
 
 
 def tokenize(instruction: str) -> list[str]:
     """Lower-case word tokens of `instruction`; punctuation is dropped."""
     out: list[str] = []
-    text = instruction.lower().translate(_QUOTES)
+    text = _SPACED_SIGN.sub("-", instruction.lower().translate(_QUOTES))  # "- 1 m" is "-1 m", not "1 m"
     engine = _ASCII_TOKENIZER if _PLAIN.fullmatch(text) else _unicode_tokenizer()
     for tok in engine.findall(text):
         m = _CLITIC.match(tok) if "'" in tok else None
