@@ -188,6 +188,6 @@ def register(sub) -> None:
     p.add_argument("--no-sim", action="store_true", help="plan only; judge the planned motion")
     p.add_argument("--replan", type=float, metavar="S", help="replan every S seconds during execution")
     p.add_argument("--grasp", choices=("friction", "weld"), default="friction",
-                   help="pick and place (SPEC 9.8): hold by friction between the fingers (default), or weld "
+                   help="pick and place (docs/semantics.md): hold by friction between the fingers (default), or weld "
                         "the held object to the gripper (a debugging option; the record says so)")
     p.set_defaults(func=cmd_run)
