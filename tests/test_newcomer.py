@@ -96,16 +96,16 @@ def test_experiment_help_lists_every_experiment(capsys):
 
 
 # -- a model's own words ---------------------------------------------------------------------------
-SHELF_WORDS = """format_version: 1
+LOCKER_WORDS = """format_version: 1
 types:
-  shelf: {words: [shelf, rack], size: [0.8, 0.4, 1.2], shape: box}
+  locker: {words: [locker], size: [0.8, 0.4, 1.2], shape: box}
 colors:
   teal: [0.0, 0.5, 0.5, 1.0]
 """
-SHELF_SCENE = """robot: mobile_manipulator
+LOCKER_SCENE = """robot: mobile_manipulator
 robot_pose: [0, 0, 0]
 objects:
-  - {name: teal_shelf, type: shelf, color: teal, pose: [2.5, 1.0, 0]}
+  - {name: teal_locker, type: locker, color: teal, pose: [2.5, 1.0, 0]}
   - {name: red_box, type: box, color: red, pose: [1.5, -1.5, 0]}
 """
 
@@ -113,23 +113,23 @@ objects:
 def test_a_models_lexicon_gives_the_scene_loader_its_types(tmp_path, capsys, monkeypatch):
     import os
 
-    words, scene, model = tmp_path / "shelf.yaml", tmp_path / "scene.yaml", tmp_path / "m"
-    words.write_text(SHELF_WORDS)
-    scene.write_text(SHELF_SCENE)
+    words, scene, model = tmp_path / "locker.yaml", tmp_path / "scene.yaml", tmp_path / "m"
+    words.write_text(LOCKER_WORDS)
+    scene.write_text(LOCKER_SCENE)
     monkeypatch.setenv("DRAKE_DCG_LEXICON", str(words))
     assert main(["train", str(FREEFORM), "--out", str(model), "-q"]) == 0
     monkeypatch.delenv("DRAKE_DCG_LEXICON")
     capsys.readouterr()
-    assert main(["scene", str(scene)]) == 2  # the lexicon in use has no shelf ...
+    assert main(["scene", str(scene)]) == 2  # the lexicon in use has no locker ...
     err = capsys.readouterr().err
-    assert "unknown type 'shelf'" in err and "docs/extending.md" in err  # ... and says how to add one
+    assert "unknown type 'locker'" in err and "docs/extending.md" in err  # ... and says how to add one
     out_json = tmp_path / "g.json"
-    assert main(["ground", "go to the teal shelf", "--model", str(model), "--scene", str(scene),
+    assert main(["ground", "go to the teal locker", "--model", str(model), "--scene", str(scene),
                  "--json", str(out_json), "-q"]) == 0  # ... the model's lexicon has
     ground = json.loads(out_json.read_text())
-    assert {"relation": "proximity", "parent": "base", "child": "teal_shelf", "window": "terminal",
+    assert {"relation": "proximity", "parent": "base", "child": "teal_locker", "window": "terminal",
             "expression": "active"}.items() <= ground["constraints"][0].items()
-    assert main(["run", "go to the teal shelf", "--model", str(model), "--scene", str(scene), "--no-sim",
+    assert main(["run", "go to the teal locker", "--model", str(model), "--scene", str(scene), "--no-sim",
                  "-q"]) == 0  # the plant builder knows the shape
     assert "DRAKE_DCG_LEXICON" not in os.environ  # the command's addition is gone afterwards
     assert main(["scene", str(scene)]) == 2
