@@ -83,7 +83,7 @@ class PairCountError(GroundingError):
 _VIEWER_WORDS = re.compile(r",?\s*\b(as you see (?:it|them)|as seen from here|from where you are(?: now)?|"
                            r"from here|from your side)\b")
 _OWN = re.compile(r"\b(its|their) own (left|right|front|back)(?: side)?\b")
-_POSSESSIVE = re.compile(r"\b(the (?:[a-z]+ ){0,3}?[a-z]+)'s (?:own )?(left|right|front|back)(?: side)?\b")
+_POSSESSIVE = re.compile(r"\b(the (?:[a-z]+ ){0,3}?[a-z]+) ?'s (?:own )?(left|right|front|back)(?: side)?\b")
 _SIDE_PHRASE = {"left": "the left of", "right": "the right of", "front": "the front of", "back": "the back of"}
 
 
