@@ -381,5 +381,8 @@ def test_a_driver_ray_ends_outright_is_explained_by_the_cli_and_resume_continues
     assert "the run ended abruptly (exit 1) while Ray ran its cases" in proc.stderr
     assert f"the 1 finished case(s) are in {log}; continue with --resume {log}" in proc.stderr
     assert len(_lines(log)) == 2
-    assert main(["eval", str(cases2), "--run", "--resume", str(log), "-q"]) == 0
+    # the user's next command, a new process (as the message says), without the dying hook
+    resumed = subprocess.run([sys.executable, "-m", "drake_dcg", "eval", str(cases2), "--run", "--resume", str(log),
+                              "-q"], capture_output=True, text=True, timeout=900)
+    assert resumed.returncode == 0, resumed.stderr
     assert len(_lines(log)) == 3
