@@ -187,10 +187,6 @@ def use_model_words(model) -> None:
     case files, the plant's shapes, the plots. They go into a temporary lexicon file added to
     DRAKE_DCG_LEXICON until `forget_model_words` (app.main calls it when the command ends);
     types and colours of the lexicon in use are never replaced."""
-    import tempfile
-
-    import yaml
-
     from drake_dcg.lexicon import load_lexicon
 
     lexicon = getattr(model, "lexicon_", None) or getattr(model, "lexicon", None)  # fitted or loaded
@@ -206,6 +202,10 @@ def use_model_words(model) -> None:
     colors = {name: value for name, value in (raw.get("colors") or {}).items() if name not in current.colors}
     if not types and not colors:
         return
+    import tempfile  # only when the model carries words the lexicon in use lacks (start-up, issue 24)
+
+    import yaml
+
     fd, name = tempfile.mkstemp(prefix="drake_dcg_model_words.", suffix=".yaml")
     with os.fdopen(fd, "w", encoding="utf-8") as f:
         yaml.safe_dump({"format_version": raw.get("format_version", 1), "types": types, "colors": colors}, f)
