@@ -386,3 +386,10 @@ def test_a_driver_ray_ends_outright_is_explained_by_the_cli_and_resume_continues
                               "-q"], capture_output=True, text=True, timeout=900)
     assert resumed.returncode == 0, resumed.stderr
     assert len(_lines(log)) == 3
+
+
+def test_ground_json_that_cannot_be_written_exits_5_naming_the_file(capsys):
+    """Second hunt: `ground --json /dev/full` exited 2 blaming standard output."""
+    assert main(["ground", "go to the red box", "--json", "/dev/full", "-q"]) == 5
+    err = capsys.readouterr().err
+    assert "/dev/full" in err and "standard output" not in err and "Traceback" not in err

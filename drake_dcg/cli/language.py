@@ -8,7 +8,7 @@ from __future__ import annotations
 import sys
 
 from drake_dcg.cli.common import (
-    EXIT_BAD_INPUT, EXIT_OK, RAW, add_grounding_options, check_output_path, load_model, load_scene, model_files, positive_int,
+    EXIT_BAD_INPUT, EXIT_OK, EXIT_OUTPUT_FAILED, RAW, add_grounding_options, check_output_path, load_model, load_scene, model_files, positive_int,
     refuse_overwriting, say, scene_file, write_json)
 
 
@@ -156,7 +156,13 @@ def cmd_ground(args) -> int:
         return ask_user(args, asked, "ground")
     print_grounding(args, grounding, world)
     if args.json:
-        write_json(grounding.to_json(world), args.json)
+        try:
+            write_json(grounding.to_json(world), args.json)
+        except OSError as e:  # the grounding is done: exit 5 names the file (docs/cli.md), not exit 2
+            where = "standard output" if args.json == "-" else args.json
+            print(f"drake-dcg ground: could not write --json {where}: {e.strerror or e}; "
+                  f"what was there before is unchanged", file=sys.stderr)
+            return EXIT_OUTPUT_FAILED
     return EXIT_OK
 
 
