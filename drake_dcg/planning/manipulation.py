@@ -441,6 +441,25 @@ class ManipulationPlanner:
         """Top of the support the last placed object went to (the gripper is over it)."""
         return max([0.0] + [self._surface_top(st, s) for s in (st.last_surface,) if s])
 
+    def _reach_from_base(self, P: _Plant, X_pre: RigidTransform, center_xy, st, names: list[str],
+                         q_now: np.ndarray, *, fixed: dict[int, float], count: int = 12,
+                         fingers: float | None = None) -> np.ndarray | None:
+        """The first IK configuration reaching gripper pose X_pre from a base pose sampled around
+        `center_xy` (nearest the robot first), or None: the pre-grasp and the pre-place alike."""
+        ix, iy, iyaw = (names.index(n) for n in ("base_x", "base_y", "base_yaw"))
+        for seed_pose in _base_seeds(center_xy, self._base_xy(st, names), REACH_M[self.robot], count=count):
+            seed = self._nominal(names, q_now)
+            seed[ix], seed[iy] = seed_pose[0], seed_pose[1]
+            seed[iyaw] = _wrap_to(seed_pose[2], q_now[iyaw])
+            if fingers is not None:  # carrying: the fingers stay closed on the held object
+                for f in FINGERS:
+                    seed[names.index(f)] = fingers
+            q = _ik(P, X_pre, seed, fixed=fixed, clearance=TRAVEL_CLEARANCE_M, nominal=seed,
+                    base_target=seed_pose)
+            if q is not None:
+                return q
+        return None
+
     def _base_xy(self, st: _State, names) -> tuple[float, float]:
         return float(st.q[names.index("base_x")]), float(st.q[names.index("base_y")])
 
@@ -453,16 +472,7 @@ class ManipulationPlanner:
         open_q = {fl: grasp.open_half_m, fr: grasp.open_half_m}
         q_now = st.q
         center = X_WO.translation()[:2]
-        q_pre = None
-        for seed_pose in _base_seeds(center, self._base_xy(st, names), REACH_M[self.robot]):
-            seed = self._nominal(names, q_now)
-            seed[ix], seed[iy] = seed_pose[0], seed_pose[1]
-            seed[iyaw] = _wrap_to(seed_pose[2], q_now[iyaw])
-            q = _ik(P, X_pre, seed, fixed=open_q, clearance=TRAVEL_CLEARANCE_M,
-                    nominal=seed, base_target=seed_pose)
-            if q is not None:
-                q_pre = q
-                break
+        q_pre = self._reach_from_base(P, X_pre, center, st, names, q_now, fixed=open_q)
         if q_pre is None:
             return "no base pose reaches the pre-grasp"
         base_fixed = {ix: q_pre[ix], iy: q_pre[iy], iyaw: q_pre[iyaw]}
@@ -755,17 +765,8 @@ class ManipulationPlanner:
         q_now = st.q
         held_half = st.grasp.width_m / 2
         hold = {fl: held_half, fr: held_half}
-        q_pre = None
-        for seed_pose in _base_seeds((x, y), self._base_xy(st, names), REACH_M[self.robot], count=8):
-            seed = self._nominal(names, q_now)
-            seed[ix], seed[iy] = seed_pose[0], seed_pose[1]
-            seed[iyaw] = _wrap_to(seed_pose[2], q_now[iyaw])
-            seed[fl] = seed[fr] = held_half
-            q = _ik(PH, X_pre, seed, fixed=hold, clearance=TRAVEL_CLEARANCE_M, nominal=seed,
-                    base_target=seed_pose)
-            if q is not None:
-                q_pre = q
-                break
+        q_pre = self._reach_from_base(PH, X_pre, (x, y), st, names, q_now, fixed=hold, count=8,
+                                      fingers=held_half)
         if q_pre is None:
             return "no base pose reaches above the placement"
         base_fixed = {ix: q_pre[ix], iy: q_pre[iy], iyaw: q_pre[iyaw]}
