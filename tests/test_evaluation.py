@@ -252,3 +252,21 @@ def test_a_staged_expected_set_against_an_unstaged_motion_is_a_failure_not_a_cra
     staged = [Constraint("proximity", "base", "red_box", stage=1), Constraint("proximity", "base", "green_box", stage=2)]
     verdict = judge_motion(rec, [staged], scene)
     assert not verdict.satisfied and "stage ends" in verdict.violations[0]
+
+
+def test_a_cache_written_beside_the_model_does_not_change_its_digest(tmp_path):
+    """The first command on a fresh checkout writes models/default/.cache; a log begun before it
+    must still resume with the same model (CI found this)."""
+    import shutil
+    from drake_dcg.evaluation.case_run import ModelSpec
+    from drake_dcg.resources import default_model_dir
+
+    folder = tmp_path / "model"
+    shutil.copytree(default_model_dir(), folder, ignore=shutil.ignore_patterns(".cache", "__pycache__"))
+    before = ModelSpec.from_folder(folder)
+    (folder / ".cache").mkdir()
+    (folder / ".cache" / "grammar.json").write_text("{}")
+    after = ModelSpec.from_folder(folder)
+    assert after.digest == before.digest and after.files == before.files
+    (folder / "weights.note").write_text("a real change")
+    assert ModelSpec.from_folder(folder).digest != before.digest

@@ -34,7 +34,7 @@ class ModelSpec:
     def from_folder(cls, folder: str | Path) -> "ModelSpec":
         folder = Path(folder)
         files = tuple((str(p.relative_to(folder)), p.read_bytes())
-                      for p in sorted(folder.rglob("*")) if p.is_file() and "__pycache__" not in p.parts)
+                      for p in sorted(folder.rglob("*")) if p.is_file() and not _derived(p.relative_to(folder)))
         return cls(str(folder), files)
 
     @property
@@ -44,6 +44,12 @@ class ModelSpec:
             h.update(name.encode())
             h.update(hashlib.sha256(data).digest())
         return h.hexdigest()[:16]
+
+
+def _derived(relative: Path) -> bool:
+    """Files a command writes beside a model (`.cache/`, `__pycache__`) are not the model:
+    the first command on a fresh checkout creates them, and a log must resume after it."""
+    return any(part.startswith(".") or part == "__pycache__" for part in relative.parts)
 
 
 @dataclass(frozen=True)
