@@ -66,3 +66,9 @@ def test_the_scorer_judges_questions_by_their_options_and_can_score_against_the_
     meant = score.as_meant(case)
     assert score.classify(meant, 0, {"constraints": [near("a")]}, "", None)[0] == "correct"
     assert score.classify(meant, 2, asked, "which one?", None)[0] == "refused (has meaning)"
+
+
+def test_the_scorer_reads_between_in_either_order():
+    score = _scorer()
+    a = {"relation": "between", "parent": "base", "child": "x", "child2": "y", "window": "terminal", "expression": "active"}
+    assert score.canon_set([a]) == score.canon_set([dict(a, child="y", child2="x")])
