@@ -43,7 +43,7 @@ def test_a_scripted_conversation_through_the_shell(monkeypatch, capsys):
     assert len(questions) == 3
     assert questions[0] == questions[1] == ("question: Which cone do you mean: 1 the orange cone on your left "
                                             "(-0.5, 0.8), 2 the orange cone on your right (-0.5, -0.8)?")
-    assert "'barl' as 'ball'" in questions[2] and "'barl' as 'barrel'" in questions[2]
+    assert questions[2] == "question: By 'barl', do you mean 1 'ball' or 2 'barrel'?"
     goals = [l.strip() for l in lines if l.startswith("   1.00  base within") or l.startswith("   1.00  base facing")
              or l.startswith("   1.00  gripper touching")]
     assert goals == ["1.00  base within 0.8 m of orange_cone_2 at the end",         # 2

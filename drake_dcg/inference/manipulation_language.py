@@ -211,6 +211,9 @@ class _Reader:
         if _PLURAL_HINT.search(" " + np_text + " ") or self._plural(np_text):
             raise ManipulationError("two-objects", f"'{np_text}' names more than one object; the gripper holds one "
                                     f"at a time: name one object per stage", np_text)
+        chosen = _chosen(np_text, self.world)  # SPEC 9.7: an answered question fixed this phrase's object
+        if chosen is not None:
+            return chosen
         said = block_words(np_text, self.world)
         try:
             g = self.ground_dcg(self.model, f"go to {said}", self.world)
@@ -219,8 +222,7 @@ class _Reader:
                 e.args = (str(e.args[0]).replace(said, np_text), *e.args[1:])
             raise
         if len(g.alternative_sets) > 1:  # "the cup or the can", "a brick" (two bricks): never one silently
-            raise ManipulationError("two-objects", f"'{np_text}' leaves the choice of object to the robot; picking "
-                                    f"up and putting take one object: say which one", np_text)
+            raise _choice_of_objects(np_text, g)
         names = list(dict.fromkeys(c.child for c, _ in g.constraints if c.relation == "proximity"
                                    and c.expression == "active" and c.child != START))
         if len(names) != 1:
@@ -232,6 +234,25 @@ class _Reader:
     def _plural(self, np_text: str) -> bool:
         plurals = set(self.lex.plurals()) | {"blocks", "cubes", "bricks"}
         return any(w in plurals for w in np_text.split())
+
+
+def _chosen(np_text: str, world: WorldModel) -> str | None:
+    """The object an answer to a question (SPEC 9.7, inference.choices) fixed for this phrase."""
+    from drake_dcg.inference.choices import current
+
+    name = current().object_for(np_text)
+    return name if name in world.names else None
+
+
+def _choice_of_objects(np_text: str, g: Grounding):
+    """A phrase that leaves the choice of object to the robot ("the cup or the can", "a brick" with
+    two bricks): the gripper takes one, so it is a question (SPEC 9.7), each object an option."""
+    from drake_dcg.inference.errors import AmbiguousReferenceError
+
+    names = list(dict.fromkeys(c.child for s in g.alternatives or (g.constraints,) for c, _ in s
+                               if c.relation == "proximity" and c.expression == "active" and c.child != START))
+    return AmbiguousReferenceError(f"'{np_text}' leaves the choice of object to the robot; picking up and putting "
+                                   f"take one object: say which one", np_text, tuple(names))
 
 
 class _State:
@@ -424,8 +445,10 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
     """SPEC 9.8's reading of `instruction` (module docstring), or None when it has no
     manipulation clause. `ground_dcg(model, text, world)` grounds the other clauses (with
     SPEC 9.1-9.3's readings)."""
+    from drake_dcg.inference.choices import current
     from drake_dcg.inference.places import frame_hint
 
+    ambiguous = ambiguous or current().frame  # SPEC 9.7: the frame an answer picked
     t0 = time.perf_counter()
     text = _COURTESY.sub("", re.sub(r"\s+", " ", instruction.strip().lower()).rstrip(".!? "))
     hint, text = frame_hint(text)

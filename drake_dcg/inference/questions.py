@@ -82,6 +82,8 @@ class Option:
     grounding: Grounding = field(compare=False, repr=False)
     words: frozenset[str] = frozenset()
     aliases: tuple[str, ...] = ()
+    frame: str | None = None                        # a side question's frame: object | viewer
+    where: tuple[float, float] | None = None        # an object option's position (x, y)
 
     @property
     def constraints(self) -> tuple[Constraint, ...]:
@@ -104,6 +106,7 @@ class Question:
     kind: str = "object"                          # object | side | spelling
     left_out: tuple[tuple[str, str], ...] = ()    # (reading, why it is not offered)
     error: BaseException | None = field(default=None, compare=False, repr=False)  # the refusal it replaces
+    side: str | None = None                       # a side question's side (left | right)
 
     def refuse(self):
         """Raise the refusal this question replaces (QuestionPendingError without one)."""
@@ -128,7 +131,12 @@ class Question:
         return d
 
     def pick(self, answer: str) -> Option:
-        """The option `answer` names (a number or a phrase); AnswerError when none or several."""
+        """The option `answer` names (a number or a phrase); AnswerError when none or several.
+
+        In order: a number or ordinal ("2", "the second one", "the last"); an option's own words
+        or name; for a side, the frame its words say ("your left", "its own right", "as you see
+        it"); a position ("the one at 2, 1"); else the option whose words hold every content word
+        of the answer ("the red one", "the one by the table", "the closer one")."""
         text = re.sub(r"\s+", " ", answer.strip().lower().strip(" .!?\"'"))
         n = len(self.options)
         number = _number(text, n)
@@ -139,7 +147,18 @@ class Question:
         for o in self.options:
             if text in o.aliases or text == o.answer.lower():
                 return o
-        content = [w for w in _words(text) if w not in FILLER]
+        if self.kind == "side" and self.side in ("left", "right"):
+            frame = _frame_of_answer(text, self.side)
+            fits = tuple(k for k, o in enumerate(self.options, 1) if frame is not None and o.frame == frame)
+            if len(fits) == 1:
+                return self.options[fits[0] - 1]
+        at = _position(text)
+        if at is not None:
+            fits = tuple(k for k, o in enumerate(self.options, 1)
+                         if o.where is not None and math.hypot(o.where[0] - at[0], o.where[1] - at[1]) <= 0.3)
+            if len(fits) == 1:
+                return self.options[fits[0] - 1]
+        content = [SYNONYMS.get(w, w) for w in _words(text) if w not in FILLER]
         if not content:
             raise AnswerError(answer, self)
         fits = tuple(k for k, o in enumerate(self.options, 1) if all(w in o.words for w in content))
@@ -148,15 +167,54 @@ class Question:
         raise AnswerError(answer, self, fits)
 
 
+_VIEWER_CUE = re.compile(r"\b(?:your|yours|my|mine|viewer|from here|from where|from your|from my|as you see|"
+                         r"as i see|as you look|as i look|as seen|as you are|the robot'?s)\b")
+_OBJECT_CUE = re.compile(r"\b(?:its|it's|own|their|as it faces|as it sees|[a-z]+'s (?:own )?(?:left|right))\b")
+
+
+def _frame_of_answer(text: str, side: str) -> str | None:
+    """The frame an answer to "by the left of X, do you mean its own left or yours?" says:
+    "your left" / "as you see it" -> viewer; "its own left", "the sink's left" -> object;
+    "your right (as you face it)" -> object (the other side as the viewer faces it)."""
+    other = {"left": "right", "right": "left"}[side]
+    sides = set(re.findall(r"\b(left|right)\b", text))
+    viewer = bool(_VIEWER_CUE.search(re.sub(r"\b[a-z]+'s (?:own )?(?:left|right)\b", "", text)))
+    obj = bool(_OBJECT_CUE.search(text))
+    if viewer and obj:
+        return "object" if sides == {side, other} else None
+    if viewer:
+        if sides <= {side}:
+            return "viewer"
+        return "object" if sides == {other} else None
+    if obj:
+        return "object" if sides <= {side} else None
+    return None
+
+
+def _position(text: str) -> tuple[float, float] | None:
+    """ "the one at (2.0, 1.0)", "2, 1": two numbers of an answer, as a position."""
+    nums = re.findall(r"-?\d+(?:\.\d+)?", text)
+    if len(nums) != 2:
+        return None
+    return float(nums[0]), float(nums[1])
+
+
 ORDINALS = {"first": 1, "second": 2, "third": 3, "fourth": 4, "fifth": 5, "sixth": 6, "seventh": 7,
             "eighth": 8, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8}
 FILLER = frozenset("the a an one ones i mean meant it is that this please on by near next to at of as you see "
                    "look face facing option number no thing side yes ok okay go with want which from where are "
-                   "in".split())
+                   "in your you my me to the more than other".split())
+
+
+SYNONYMS = {"lefthand": "left", "righthand": "right", "bigger": "big", "larger": "big", "smaller": "small",
+            "tiny": "small", "huge": "big", "grey": "gray", "nearby": "nearer"}
 
 
 def _number(text: str, n: int) -> int | None:
-    words = [w for w in re.findall(r"[a-z0-9]+", text) if w not in ("the", "option", "number", "no", "one")
+    text = re.sub(r"\b(\d+)(?:st|nd|rd|th)\b", r"\1", text)
+    words = [w for w in re.findall(r"[a-z0-9]+", text) if w not in ("the", "option", "number", "no", "one", "i",
+                                                                      "mean", "meant", "want", "please", "pick",
+                                                                      "choose", "take", "go", "with")
              or text.strip() == "one"]
     if len(words) != 1:
         return None
@@ -187,12 +245,12 @@ def ask(ground: Callable[[], Grounding], instruction: str, world, lex, answer: s
         if isinstance(e, CountMismatchError):
             raise
         error = e
-    found, left_out = _options(ground, base, error, world, lex, 0)
-    phrase, text_of = _asked(error, world, lex)
+    found, left_out = _options(ground, base, error, world, lex, 0, instruction)
+    phrase, text_of = _asked(error, world, lex, instruction)
     if not found:
-        reasons = "; ".join(f"{a}: {why}" for a, why in left_out)
-        raise GroundingError(f"'{phrase}' has {len(left_out)} readings and none can be done: {reasons}", phrase)
-    question = Question(text_of(found), tuple(found), phrase, _kind(error), tuple(left_out), error)
+        raise _none_can_be_done(phrase, left_out)
+    question = Question(text_of(found), tuple(found), phrase, _kind(error), tuple(left_out), error,
+                        getattr(error, "side", None))
     if len(found) == 1 or answer is not None:
         chosen = found[0] if len(found) == 1 else question.pick(answer)
         g = chosen.grounding
@@ -216,32 +274,33 @@ def _kind(error) -> str:
     return "object" if isinstance(error, AmbiguousReferenceError) else "side"
 
 
-def _options(ground, base: Choices, error, world, lex, depth: int):
+def _options(ground, base: Choices, error, world, lex, depth: int, said: str = ""):
     """([Option], [(reading, why left out)]) of `error`'s readings under the choices `base`."""
-    readings = _readings(error, base, world, lex)
+    readings = _readings(error, base, world, lex, said)
     if len(readings) > MAX_OPTIONS:
-        raise _too_many(error, readings, world, lex)
+        raise _too_many(error, readings, world, lex, said)
     found: list[Option] = []
     left_out: list[tuple[str, str]] = []
     seen: dict[frozenset, int] = {}
-    for choices, label, words, aliases in readings:
+    for choices, label, words, aliases, frame, where in readings:
         with choosing(choices):
             try:
                 g = ground()
                 subs = None
             except _asking_types() as e:
-                if isinstance(e, CountMismatchError) or depth + 1 >= MAX_DEPTH:
-                    left_out.append((label, str(e)))
+                if isinstance(e, CountMismatchError) or depth + 1 >= MAX_DEPTH or _same_reading(e, error):
+                    left_out.append((label, _Reason(e)))
                     continue
-                subs = _options(ground, choices, e, world, lex, depth + 1)
+                subs = _options(ground, choices, e, world, lex, depth + 1, said)
             except ValueError as e:
-                left_out.append((label, str(e)))
+                left_out.append((label, _Reason(e)))
                 continue
-        options = ([Option(label, g, words, aliases)] if subs is None else
-                   [Option(f"{label}, {o.answer}", o.grounding, words | o.words,
-                           tuple(f"{a} {b}" for a in aliases for b in o.aliases)) for o in subs[0]])
+        options = ([Option(label, g, words, aliases, frame, where)] if subs is None else
+                   [Option(f"{label} and {o.answer}", o.grounding, words | o.words,
+                           tuple(f"{a} {b}" for a in aliases for b in o.aliases), frame or o.frame)
+                    for o in subs[0]])
         if subs is not None:
-            left_out.extend((f"{label}, {a}", why) for a, why in subs[1])
+            left_out.extend((f"{label} and {a}", why) for a, why in subs[1])
         for o in options:
             if o.grounding.conflicts:
                 groups = "; ".join(" / ".join(c.describe() for c in grp) for grp in o.grounding.conflicts)
@@ -255,62 +314,111 @@ def _options(ground, base: Choices, error, world, lex, depth: int):
             seen[key] = len(found)
             found.append(o)
         if len(found) > MAX_OPTIONS:
-            raise _too_many(error, readings, world, lex)
+            raise _too_many(error, readings, world, lex, said)
     return found, left_out
 
 
-def _readings(error, base: Choices, world, lex):
-    """(choices, answer text, words, aliases) of each reading `error` names."""
+def _same_reading(e, error) -> bool:
+    """A nested refusal that asks the very question being asked: the choice did not take, so
+    asking it again would never end (the reading is left out, its message kept)."""
+    return type(e) is type(error) and getattr(e, "phrase", None) == getattr(error, "phrase", None) and \
+        getattr(e, "candidates", None) == getattr(error, "candidates", None)
+
+
+def _none_can_be_done(phrase: str, left_out) -> GroundingError:
+    """Every reading refused before planning: one refusal naming each reading and its reason
+    (the reasons' kind, when they share one, so a script still tells them apart)."""
+    reasons = "; ".join(f"{a}: {why}" for a, why in left_out)
+    error = GroundingError(f"'{phrase}' has {len(left_out)} readings and none can be done: {reasons}", phrase)
+    kinds = {getattr(why, "kind", None) for _, why in left_out}
+    if len(kinds) == 1 and None not in kinds:
+        error.kind = kinds.pop()
+    return error
+
+
+class _Reason(str):
+    """Why a reading is left out: the refusal's message, with its kind (SPEC 9.7's refusal kinds)."""
+
+    kind: str | None
+
+    def __new__(cls, error: BaseException):
+        self = super().__new__(cls, str(error))
+        self.kind = refusal_kind(error)
+        return self
+
+
+def _readings(error, base: Choices, world, lex, said: str = ""):
+    """(choices, answer text, words, aliases, frame, position) of each reading `error` names."""
     out = []
     if isinstance(error, SpellingChoiceError):
         for corr, label in zip(error.readings, error.options):
             words = frozenset(w for _, r in corr for w in _words(r))
-            aliases = tuple(a for _, r in corr for a in (r, f"'{r}'", f"the {r}"))
-            out.append((replace(base, spelling=tuple(corr)), label, words, aliases))
+            aliases = tuple(a for _, r in corr for a in (r, f"'{r}'", f"the {r}", f"i meant {r}"))
+            out.append((replace(base, spelling=tuple(corr)), label, words, aliases, None, None))
         return out
     if isinstance(error, AmbiguousReferenceError):
         names = tuple(error.candidates)
-        noun = _head_noun(error.phrase or "", names, world, lex)
+        noun = _head_noun(error.phrase or "", names, world, lex, said)
         for name in names:
             label, words = describe_object(world, name, names, lex, None if noun == "one" else noun)
+            o = world.object(name)
             out.append((base.with_object(error.phrase or "", name), label, words,
-                        (name.lower(), name.replace("_", " ").lower())))
+                        (name.lower(), name.replace("_", " ").lower(), f"the {name.replace('_', ' ').lower()}"),
+                        None, (float(o.pose[0]), float(o.pose[1]))))
         return out
     child, side = error.child, error.side
     other = {"left": "right", "right": "left"}[side]
-    noun = _noun(world, child, lex)
+    noun = typed_noun(world.object(child).type, f"{error.phrase or ''} {said}", world, child, lex)
     own = f"the {noun}'s own {side}, which is your {other} as you face it"
     seen = f"your {side} as you look at it"
     own_words = frozenset({"own", "its", "their", "object", side, *_words(noun), *_words(child)})
     seen_words = frozenset({"your", "my", "viewer", "here", side})
     out.append((replace(base, frame="object"), own, own_words,
                 (f"your {other}", f"your {other} as you face it", f"its own {side}", f"the {noun}'s own {side}",
-                 f"its {side}", f"the {noun}'s {side}")))
+                 f"its {side}", f"the {noun}'s {side}"), "object", None))
     out.append((replace(base, frame="viewer"), seen, seen_words,
                 (f"your {side}", f"my {side}", "as you see it", "from here", "from where you are",
-                 f"the {side} as you see it", f"{side} as you see it")))
+                 f"the {side} as you see it", f"{side} as you see it"), "viewer", None))
     return out
 
 
-def _asked(error, world, lex):
-    """(the phrase asked about, text of the question given its options)."""
+def _listed(found) -> str:
+    """ "1 a, 2 b": options numbered; "1 a; 2 b" where an option holds a comma."""
+    sep = "; " if any("," in o.answer.replace(", ", "") or ", " in _strip_xy(o.answer) for o in found) else ", "
+    return sep.join(f"{k} {o.answer}" for k, o in enumerate(found, 1))
+
+
+def _strip_xy(text: str) -> str:
+    return re.sub(r"\(-?\d+\.\d, -?\d+\.\d\)", "", text)
+
+
+def _asked(error, world, lex, said: str = ""):
+    """(the phrase asked about, text of the question given its options): asked as a person
+    would ask it, in the person's words."""
     if isinstance(error, SpellingChoiceError):
         typed = sorted({t for corr in error.readings for t, _ in corr})
         what = " and ".join(f"'{t}'" for t in typed)
-        return " ".join(typed), lambda found: (f"What do you mean by {what}: "
-                                               + ", ".join(f"{k} {o.answer}" for k, o in enumerate(found, 1)) + "?")
+
+        def spelling(found):
+            # one typed word: its readings alone ("By 'barl', do you mean 1 'ball' or 2 'barrel'?")
+            said = [re.sub(r"^'[^']*' as ", "", o.answer) if len(typed) == 1 else o.answer for o in found]
+            if len(found) == 2:
+                return f"By {what}, do you mean 1 {said[0]} or 2 {said[1]}?"
+            return f"By {what}, do you mean: " + ", ".join(f"{k} {a}" for k, a in enumerate(said, 1)) + "?"
+        return " ".join(typed), spelling
     if isinstance(error, AmbiguousReferenceError):
         phrase = error.phrase or ""
-        noun = _head_noun(phrase, error.candidates, world, lex)
-        return phrase, lambda found: (f"Which {noun} do you mean: "
-                                      + ", ".join(f"{k} {o.answer}" for k, o in enumerate(found, 1)) + "?")
-    noun = _noun(world, error.child, lex)
-    return error.phrase, lambda found: (f"Which {error.side} of the {noun} do you mean: "
-                                        + ", ".join(f"{k} {o.answer}" for k, o in enumerate(found, 1)) + "?")
+        noun = _head_noun(phrase, error.candidates, world, lex, said)
+        return phrase, lambda found: f"Which {noun} do you mean: {_listed(found)}?"
+    noun = typed_noun(world.object(error.child).type, f"{error.phrase or ''} {said}", world, error.child, lex)
+    asked = f"the {error.side} of the {noun}"
+    return error.phrase, lambda found: (
+        f"By '{asked}', do you mean 1 {found[0].answer}, or 2 {found[1].answer}?" if len(found) == 2 else
+        f"By '{asked}', do you mean: {_listed(found)}?")
 
 
-def _too_many(error, readings, world, lex) -> TooManyReadingsError:
-    phrase, _ = _asked(error, world, lex)
+def _too_many(error, readings, world, lex, said: str = "") -> TooManyReadingsError:
+    phrase, _ = _asked(error, world, lex, said)
     ways = ["place (e.g. \"the one by the table\" or \"the one on your left\")"]
     if isinstance(error, AmbiguousReferenceError):
         objs = [world.object(n) for n in error.candidates]
@@ -325,19 +433,47 @@ def _too_many(error, readings, world, lex) -> TooManyReadingsError:
 
 # -- describing objects ----------------------------------------------------------------------
 
+# The word a question uses for a type: the lexicon's first word, except that in a scene with
+# blocks "block" names them (SPEC 9.8; the lexicon files "block" under boxes for older scenes).
+DISPLAY_NOUN = {"block": "block"}
+NEAR_WORDS = frozenset({"closer", "closest", "nearer", "nearest"})
+FAR_WORDS = frozenset({"farther", "farthest", "further", "furthest", "far"})
+APART_M = 0.3            # nearer / farther, left / right only where the candidates differ this much
+
+
 def _noun(world, name: str, lex) -> str:
     o = world.object(name)
+    if o.type in DISPLAY_NOUN:
+        return DISPLAY_NOUN[o.type]
     entry = (lex.types.get(o.type) if hasattr(lex, "types") else None)
     words = list(getattr(entry, "words", ()) or ())
     return words[0] if words else o.type
 
 
-def _head_noun(phrase: str, names, world, lex) -> str:
-    for w in reversed(phrase.split()):
-        if lex.type_of_noun(w) not in (None, "*"):
-            return w
+def _type_words(lex, otype: str) -> set[str]:
+    entry = lex.types.get(otype) if getattr(lex, "types", None) else None
+    words = {w for t in (getattr(entry, "words", ()) or ()) for w in _words(t)} | {otype}
+    return words | ({"block", "cube", "brick"} if otype == "block" else set())
+
+
+def typed_noun(otype: str, said: str, world, name: str, lex) -> str:
+    """The word the person used for objects of `otype` ("sofa", "block"), else the question's
+    word for the type: a question asks in the person's words."""
+    words = _type_words(lex, otype)
+    for w in reversed(_words(said)):
+        if w in words and (lex.type_of_noun(w) == otype or otype in DISPLAY_NOUN):
+            return DISPLAY_NOUN.get(otype, w) if w == "brick" and "brick" not in said.split() else w
+    return _noun(world, name, lex)
+
+
+def _head_noun(phrase: str, names, world, lex, said: str = "") -> str:
+    """The noun of "Which X do you mean": the candidates' type in the person's word, "one"
+    when they are of several types ("the cup or the can")."""
     types = {world.object(n).type for n in names}
-    return _noun(world, names[0], lex) if len(types) == 1 else "one"
+    if len(types) != 1:
+        return "one"
+    otype = next(iter(types))
+    return typed_noun(otype, f"{phrase} {said}" if said else phrase, world, names[0], lex)
 
 
 def _area(o) -> float:
@@ -345,20 +481,65 @@ def _area(o) -> float:
     return float(size[0]) * float(size[1])
 
 
-def describe_object(world, name: str, among, lex, noun: str | None = None) -> tuple[str, frozenset[str]]:
-    """("the red box by the table (2.0, 1.0)", the words an answer may use for it): colour, size
-    where the candidates differ by it, the nearest other object within BY_LANDMARK_M, where it is
-    from the robot, and its position."""
+def _landmark_words(world, landmark, lex) -> tuple[str, set[str]]:
+    """("the white counter", its words): the landmark's name word where it is a word for its
+    type ("counter"), its colour where another object of its type shares the scene."""
+    noun = next((w for w in _words(landmark.name) if w in _type_words(lex, landmark.type)
+                 and lex.type_of_noun(w) == landmark.type), None) or _noun(world, landmark.name, lex)
+    twins = [o for o in world.objects if o.type == landmark.type and o.name != landmark.name]
+    colour = landmark.color if landmark.color and twins else None
+    text = f"the {colour + ' ' if colour else ''}{noun}"
+    words = {*_words(noun), *_words(landmark.name), landmark.type, *_type_words(lex, landmark.type)}
+    if landmark.color:
+        words.add(landmark.color)
+    return text, words
+
+
+def _bearing(world, x: float, y: float) -> float:
+    """Degrees from the robot's heading at the start, positive to its left."""
+    rx, ry = world.start_xy[:2]
+    yaw = float((world.start_pose or world.robot_pose)[2])
+    ang = math.atan2(y - float(ry), x - float(rx)) - yaw
+    return math.degrees((ang + math.pi) % (2 * math.pi) - math.pi)
+
+
+def _distance(world, x: float, y: float) -> float:
+    rx, ry = world.start_xy[:2]
+    return math.hypot(x - float(rx), y - float(ry))
+
+
+def _compared(world, o, others) -> set[str]:
+    """The words that set `o` apart from the other candidates as a person sees them: the
+    nearer / farther one, the one more to the left / right (from the robot at the start)."""
+    if not others:
+        return set()
+    x, y = float(o.pose[0]), float(o.pose[1])
+    d = _distance(world, x, y)
+    ds = [_distance(world, float(p.pose[0]), float(p.pose[1])) for p in others]
+    words: set[str] = set()
+    if d < min(ds) - APART_M:
+        words |= NEAR_WORDS
+    elif d > max(ds) + APART_M:
+        words |= FAR_WORDS
+    b = _bearing(world, x, y)
+    bs = [_bearing(world, float(p.pose[0]), float(p.pose[1])) for p in others]
+    apart = math.degrees(APART_M / max(d, 1e-6))  # the same lateral gap as an angle at this distance
+    if b > max(bs) + apart:
+        words |= {"left", "leftmost"}
+    elif b < min(bs) - apart:
+        words |= {"right", "rightmost"}
+    return words
+
+
+def _prefix(world, name: str, among, lex, noun: str) -> tuple[list[str], set[str]]:
+    """(["the", "big", "red", "box"], their words): size where the candidates of its type differ
+    by it, colour, the noun."""
     o = world.object(name)
-    others = [world.object(n) for n in among if n != name]
-    noun = noun or _noun(world, name, lex)  # the noun the question's phrase used, else its type's
-    words = {*_words(name), *_words(noun), o.type}
-    if getattr(lex, "types", None) and o.type in lex.types:
-        words |= {w for t in lex.types[o.type].words for w in _words(t)}
-    parts = ["the"]
-    if others and any(abs(_area(x) - _area(o)) > 1e-6 for x in others):
-        big = _area(o) > max(_area(x) for x in others)
-        small = _area(o) < min(_area(x) for x in others)
+    twins = [world.object(n) for n in among if n != name and world.object(n).type == o.type]
+    parts, words = ["the"], set()
+    if twins and any(abs(_area(x) - _area(o)) > 1e-6 for x in twins):
+        big = _area(o) > max(_area(x) for x in twins)
+        small = _area(o) < min(_area(x) for x in twins)
         if big or small:
             parts.append("big" if big else "small")
             words |= {"big", "large", "bigger", "larger"} if big else {"small", "little", "smaller"}
@@ -366,21 +547,52 @@ def describe_object(world, name: str, among, lex, noun: str | None = None) -> tu
         parts.append(o.color)
         words.add(o.color)
     parts.append(noun)
-    x, y = float(o.pose[0]), float(o.pose[1])
+    return parts, words
+
+
+def _place_of(world, name: str, among):
+    """How a candidate is placed for a person: ("on", its support), ("by", the nearest other
+    object) when no other candidate shares it, else ("from", None): from the robot."""
+    o = world.object(name)
+    support = world.object(o.rests_on) if getattr(o, "rests_on", None) in world.names else None
+    if support is not None and support.name not in among and not any(
+            getattr(world.object(n), "rests_on", None) == support.name for n in among if n != name):
+        return "on", support
     landmark = _landmark(world, o, among)
-    shared = landmark is not None and any(_landmark(world, world.object(n), among) is landmark
-                                          for n in among if n != name)
-    if landmark is not None and not shared:
-        lnoun = _noun(world, landmark.name, lex)
-        parts.append(f"by the {lnoun}")
-        words |= {*_words(lnoun), *_words(landmark.name), landmark.type, "by", "near", "next"}
-        if landmark.color:
-            words.add(landmark.color)
+    if landmark is not None and not any(_landmark(world, world.object(n), among) is landmark
+                                        for n in among if n != name):
+        return "by", landmark
+    return "from", None
+
+
+def describe_object(world, name: str, among, lex, noun: str | None = None) -> tuple[str, frozenset[str]]:
+    """("the red cup on the orange table (1.8, 0.3)", the words an answer may use for it):
+    size where the candidates of its type differ by it, colour, where it rests or the nearest
+    other object within BY_LANDMARK_M (when no other candidate shares it), else where it is from
+    the robot; and its position. The words add what sets it apart as a person sees it (the
+    nearer one, the left one)."""
+    o = world.object(name)
+    others = [world.object(n) for n in among if n != name]
+    noun = noun or _noun(world, name, lex)  # the noun the question's phrase used, else its type's
+    words = {*_words(name), *_words(noun), *_type_words(lex, o.type)}
+    parts, said = _prefix(world, name, among, lex, noun)
+    words |= said
+    x, y = float(o.pose[0]), float(o.pose[1])
+    how, landmark = _place_of(world, name, among)
+    if landmark is not None:
+        text, lwords = _landmark_words(world, landmark, lex)
+        parts.append(f"{how} {text}")
+        words |= lwords | ({"on", "top"} if how == "on" else {"by", "near", "next", "beside"})
     else:
-        where = _from_robot(world, x, y)
+        # told apart by position only from the candidates it would otherwise share its words with
+        alike = [world.object(n) for n in among if n != name and _place_of(world, n, among)[0] == "from"
+                 and _prefix(world, n, among, lex, noun)[0] == parts]
+        where = _from_robot(world, x, y, alike)
         parts.append(where)
-        words |= set(_words(where)) | ({"front", "ahead"} if "ahead" in where else set()) | \
+        words |= set(_words(where)) - {"of", "you", "your", "the", "to", "more", "away", "on", "than", "other"}
+        words |= ({"front", "ahead"} if "ahead" in where else set()) | \
             ({"back", "behind"} if "behind" in where else set())
+    words |= _compared(world, o, others)
     return f"{' '.join(parts)} ({x:.1f}, {y:.1f})", frozenset(w for w in words if not w.isdigit())
 
 
@@ -388,7 +600,7 @@ def _landmark(world, o, among):
     """The nearest object not among the candidates, within BY_LANDMARK_M of `o`'s centre."""
     best, best_d = None, BY_LANDMARK_M
     for other in world.objects:
-        if other.name in among:
+        if other.name in among or other.name == o.name:
             continue
         d = math.hypot(float(other.pose[0]) - float(o.pose[0]), float(other.pose[1]) - float(o.pose[1]))
         if d < best_d:
@@ -396,16 +608,31 @@ def _landmark(world, o, among):
     return best
 
 
-def _from_robot(world, x: float, y: float) -> str:
-    rx, ry = world.start_xy[:2]
-    yaw = float((world.start_pose or world.robot_pose)[2])
-    ang = math.atan2(y - float(ry), x - float(rx)) - yaw
-    ang = math.degrees((ang + math.pi) % (2 * math.pi) - math.pi)
+def _from_robot(world, x: float, y: float, others=()) -> str:
+    """Where a point is from the robot at the start, in words that set it apart from `others`
+    where its side does not: "on your left", "nearer you", "farther away", "more to your left"."""
+    ang = _bearing(world, x, y)
     if abs(ang) <= 3:
-        return "straight ahead of you"
-    if abs(ang) >= 177:
-        return "straight behind you"
-    return "on your left" if ang > 0 else "on your right"
+        side = "straight ahead of you"
+    elif abs(ang) >= 177:
+        side = "straight behind you"
+    else:
+        side = "on your left" if ang > 0 else "on your right"
+    same = [p for p in others if _from_robot(world, float(p.pose[0]), float(p.pose[1])) == side]
+    if not same:
+        return side
+    d = _distance(world, x, y)
+    ds = [_distance(world, float(p.pose[0]), float(p.pose[1])) for p in same]
+    if d < min(ds) - APART_M:
+        return f"{side}, nearer you"
+    if d > max(ds) + APART_M:
+        return f"{side}, farther away"
+    bs = [_bearing(world, float(p.pose[0]), float(p.pose[1])) for p in same]
+    if ang > max(bs):
+        return f"{side}, furthest to the left" if len(same) > 1 else f"{side}, left of the other"
+    if ang < min(bs):
+        return f"{side}, furthest to the right" if len(same) > 1 else f"{side}, right of the other"
+    return side
 
 
 # -- records ---------------------------------------------------------------------------------
