@@ -265,6 +265,10 @@ def test_a_pronoun_with_nothing_before_it_is_refused(model):
     "pick up the red cup or the green can, then put it on the shelf",
     "pick up a brick",                                           # two blocks fit "a brick"
 ])
-def test_a_choice_of_objects_to_move_is_refused_never_one_picked_silently(model, text):
-    e = refusal(model, text)
-    assert e.kind == "two-objects" and "say which one" in str(e)
+def test_a_choice_of_objects_to_move_is_asked_never_one_picked_silently(model, text):
+    # SPEC 9.7 (issue 22): the gripper takes one object, so the robot asks which; each option moves one
+    q = understand(model, text, world("m_kitchen")).question
+    assert q is not None and len(q.options) == 2
+    moved = [{c.child for c in o.constraints if c.relation in ("holding", "on")} for o in q.options]
+    placed = [{c.child for c in o.constraints if c.relation == "on"} for o in q.options]
+    assert len({frozenset(m) for m in moved}) == 2 or len({frozenset(p) for p in placed}) == 2

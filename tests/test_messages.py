@@ -35,7 +35,7 @@ def refused(capsys, instruction: str, scene: str = "default") -> str:
     ("keep away", "default", ['ends too early', 'after "keep away" can come "from"']),
     ("go to the", "default", ['after "go to the" can come', 'an object name']),
     ("come here", "kitchen", ['name an object instead']),
-    ("go to the other chair", "living", ['"the other chair" refers to nothing named before it']),  # SPEC 9.4
+    ("go to the other chair", "kitchen", ['"the other chair" refers to nothing named before it']),  # SPEC 9.4 (one chair: no pair to ask about)
     # never a deletion of a describing word or noun (it would change what is meant)
     ("go to the first box", "default", ['"first" orders goals']),
     # a margin said with "by" (blind probe 6): the hint for the word before the failure

@@ -214,3 +214,105 @@ def test_tutorial_11_answers_a_question_inside_a_running_simulation(tmp_path, ca
     assert "planner while it waits: idle (no constraints)" in out  # waiting for an answer plans nothing
     assert 'answer "the one on your right" -> base within 0.8 m of orange_cone_2 at the end' in out
     assert "question now: (none)" in out and "planner: done" in out
+
+
+# -- issue 22, round 3: manipulation, "the other X", wording -------------------------------------
+
+def _moved(option):
+    return {(c.relation, c.parent, c.child) for c in option.constraints if c.relation in ("holding", "on")}
+
+
+def test_a_choice_of_objects_to_pick_up_is_asked_each_option_a_whole_set(model):
+    w = world("q_two_tables")
+    for text in ("pick up a block", "pick up the block"):
+        q = understand(model, text, w).question
+        assert q.text == ("Which block do you mean: 1 the blue block on the white table (-2.0, 1.2), "
+                          "2 the yellow block on your left (1.0, 2.0)?"), text
+        assert [_moved(o) for o in q.options] == [{("holding", "gripper", "blue_block")},
+                                                  {("holding", "gripper", "yellow_block")}]
+        g = understand(model, text, w, answer="the yellow one")
+        assert g.question is None and _moved(g.question or q.options[1]) == {("holding", "gripper", "yellow_block")}
+        assert {c.child for c in g.explicit} == {"yellow_block"}
+    q = understand(model, "pick up the cup or the can", w).question
+    assert q.text.startswith("Which one do you mean: 1 the red cup on the orange table (2.0, 0.2), "
+                             "2 the green can on your right (0.0, -1.5)")
+    assert {c.child for c in understand(model, "pick up the cup or the can", w, answer="the can").explicit} == \
+        {"green_can"}
+
+
+def test_putting_on_one_of_two_tables_is_asked_with_a_pick_up_and_a_put_in_each_option(model):
+    w = world("q_two_tables")
+    q = understand(model, "put the can on the table", w).question
+    assert q.text == ("Which table do you mean: 1 the orange table with the cup on it (2.0, 0.0), "
+                      "2 the white table with the blue block on it (-2.0, 1.0)?")
+    assert [_moved(o) for o in q.options] == [
+        {("holding", "gripper", "green_can"), ("on", "green_can", "orange_table")},
+        {("holding", "gripper", "green_can"), ("on", "green_can", "white_table")}]
+    g = understand(model, "put the can on the table", w, answer="the white one")
+    assert ("on", "green_can", "white_table") in {(c.relation, c.parent, c.child) for c in g.explicit}
+    # two phrases at once: the options are the combinations, and the question names both
+    q = understand(model, "put the block on the table", w).question
+    assert q.text.startswith("Which block and which table do you mean: 1 the blue block") and len(q.options) == 4
+
+
+def test_a_reading_that_cannot_be_done_is_left_out_and_none_left_is_a_refusal_of_its_kind(model):
+    w = world("m_pantry")  # the cup rests on a 1.2 m table: out of reach whichever table it goes to
+    with pytest.raises(ValueError, match="has 2 readings and none can be done") as e:
+        understand(model, "put the cup on the table", w)
+    assert refusal_kind(e.value) == "too-high"
+    g = understand(model, "pick up the block", w)  # the green block has the blue one on it: one reading left
+    assert g.question is None and {c.child for c in g.explicit} == {"blue_block"}
+    assert "green" in g.extra["left_out"][0]["answer"]
+
+
+def test_a_side_of_a_fronted_object_for_a_placed_object_is_asked_and_answered(model):
+    w = world("m_kitchen")
+    q = understand(model, "put the red cup to the left of the yellow chair", w).question
+    assert q is not None and q.kind == "side"
+    g = understand(model, "put the red cup to the left of the yellow chair", w, answer="its own left")
+    assert {(c.parent, c.frame) for c in g.explicit if c.relation == "side"} == {("red_cup", "object")}
+
+
+def test_the_other_x_with_none_named_before_is_asked_between_the_two(model):
+    w = world("living")  # two white chairs, nothing named before "the other"
+    q = understand(model, "stay away from the ball and go to the other white chair", w).question
+    assert q is not None and q.text.startswith("Which chair do you mean: 1 the white chair")
+    assert [{c.child for c in o.constraints if c.relation == "proximity" and c.expression == "active"}
+            for o in q.options] == [{"white_chair"}, {"white_chair_2"}]
+    g = understand(model, "stay away from the ball and go to the other white chair", w, answer="2")
+    assert {c.child for c in g.explicit} == {"red_ball", "white_chair_2"}
+    q = understand(model, "go to the other one", world("yard")).question  # the yard's one pair: the cones
+    assert q is not None and len(q.options) == 2
+    with pytest.raises(ValueError, match="refers to nothing named before it"):
+        understand(model, "go to the other one", w)  # the living room has two pairs: which is unclear
+    # named before and ambiguous: asked once, and the other one follows from the answer
+    g = understand(model, "go to the white chair and then the other one", w, answer="1")
+    assert {(c.child, c.stage) for c in g.explicit} == {("white_chair", 1), ("white_chair_2", 2)}
+
+
+def test_side_and_spelling_questions_read_as_a_person_asks(model):
+    q = understand(model, "go to the left of the sofa", world("living")).question
+    assert q.text == ("By 'the left of the sofa', do you mean 1 the sofa's own left, which is your right as you "
+                      "face it, or 2 your left as you look at it?")
+    q = understand(model, "go to the barl", world("yard")).question
+    assert q.text == "By 'barl', do you mean 1 'ball' or 2 'barrel'?"
+
+
+@pytest.mark.parametrize("answer, frame", [("your left", "object"), ("your right", "viewer"),
+                                           ("its own right", "object"), ("the sink's right", "object"),
+                                           ("as you see it", "viewer"), ("the right as I see it", "viewer"),
+                                           ("from where you are", "viewer"), ("your left as you face it", "object")])
+def test_frame_answers(model, answer, frame):
+    g = understand(model, "park to the right of the sink", world("kitchen"), answer=answer)
+    assert {c.frame for c in g.explicit if c.relation == "side"} == {frame}
+
+
+@pytest.mark.parametrize("answer, child", [("the nearer one", "orange_cone"), ("the 2nd", "orange_cone_2"),
+                                           ("the one at (1.5, -0.8)", "orange_cone_2"),
+                                           ("the left one", "orange_cone"), ("option 1", "orange_cone")])
+def test_more_answers_a_person_gives(model, answer, child):
+    scene = {"robot": "mobile_manipulator", "robot_pose": [-3.0, 0.3, 0.0], "workspace": [-6, 6, -6, 6],
+             "objects": [{"name": "orange_cone", "type": "cone", "color": "orange", "pose": [-0.5, 0.8, 0.0]},
+                         {"name": "orange_cone_2", "type": "cone", "color": "orange", "pose": [1.5, -0.8, 0.0]}]}
+    w = WorldModel.from_scene(parse_scene(scene, "two cones"))
+    assert children(understand(model, "go to the cone", w, answer=answer)) == {child}

@@ -118,10 +118,13 @@ class Dialogue:
     def _instruction(self, text: str, said: str, world) -> Turn:
         from drake_dcg.inference.front_end import understand
 
+        asked = None
         try:
             with choosing(Choices()):
                 g = understand(self.model, text, world)
-            return self._done(text, Choices(), None, g, world)
+            if g.question is None or not self.objects or not _OTHER.search(said):
+                return self._done(text, Choices(), None, g, world)
+            asked = g  # "the other one" asked about alone: the last turn may settle it
         except ValueError as first:
             error = first
         for instruction, choices, note in self._with_memory(said, world):
@@ -130,7 +133,11 @@ class Dialogue:
                     g = understand(self.model, instruction, world)
             except ValueError:
                 continue
+            if asked is not None and g.question is not None:
+                continue
             return replace(self._done(instruction, choices, None, g, world), message=note)
+        if asked is not None:
+            return self._done(text, Choices(), None, asked, world)
         raise error
 
     def _with_memory(self, said: str, world):

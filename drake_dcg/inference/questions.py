@@ -245,8 +245,9 @@ def ask(ground: Callable[[], Grounding], instruction: str, world, lex, answer: s
         if isinstance(e, CountMismatchError):
             raise
         error = e
-    found, left_out = _options(ground, base, error, world, lex, 0, instruction)
-    phrase, text_of = _asked(error, world, lex, instruction)
+    nested: list = []  # the further phrases asked together (their options are the combinations)
+    found, left_out = _options(ground, base, error, world, lex, 0, instruction, nested)
+    phrase, text_of = _asked(error, world, lex, instruction, nested)
     if not found:
         raise _none_can_be_done(phrase, left_out)
     question = Question(text_of(found), tuple(found), phrase, _kind(error), tuple(left_out), error,
@@ -274,7 +275,7 @@ def _kind(error) -> str:
     return "object" if isinstance(error, AmbiguousReferenceError) else "side"
 
 
-def _options(ground, base: Choices, error, world, lex, depth: int, said: str = ""):
+def _options(ground, base: Choices, error, world, lex, depth: int, said: str = "", nested=None):
     """([Option], [(reading, why left out)]) of `error`'s readings under the choices `base`."""
     readings = _readings(error, base, world, lex, said)
     if len(readings) > MAX_OPTIONS:
@@ -291,7 +292,9 @@ def _options(ground, base: Choices, error, world, lex, depth: int, said: str = "
                 if isinstance(e, CountMismatchError) or depth + 1 >= MAX_DEPTH or _same_reading(e, error):
                     left_out.append((label, _Reason(e)))
                     continue
-                subs = _options(ground, choices, e, world, lex, depth + 1, said)
+                if nested is not None and not any(_same_reading(e, x) for x in nested):
+                    nested.append(e)
+                subs = _options(ground, choices, e, world, lex, depth + 1, said, nested)
             except ValueError as e:
                 left_out.append((label, _Reason(e)))
                 continue
@@ -360,7 +363,8 @@ def _readings(error, base: Choices, world, lex, said: str = ""):
         names = tuple(error.candidates)
         noun = _head_noun(error.phrase or "", names, world, lex, said)
         for name in names:
-            label, words = describe_object(world, name, names, lex, None if noun == "one" else noun)
+            label, words = describe_object(world, name, names, lex, None if noun == "one" else noun,
+                                           avoid=frozenset(n for _, n in base.objects))
             o = world.object(name)
             out.append((base.with_object(error.phrase or "", name), label, words,
                         (name.lower(), name.replace("_", " ").lower(), f"the {name.replace('_', ' ').lower()}"),
@@ -392,9 +396,23 @@ def _strip_xy(text: str) -> str:
     return re.sub(r"\(-?\d+\.\d, -?\d+\.\d\)", "", text)
 
 
-def _asked(error, world, lex, said: str = ""):
+def _which(error, world, lex, said: str) -> str:
+    """ "which table", "which side of the sink", "which reading of 'barl'": what a question asks."""
+    if isinstance(error, SpellingChoiceError):
+        return "which reading of " + " and ".join(f"'{t}'" for t in sorted({t for c in error.readings for t, _ in c}))
+    if isinstance(error, AmbiguousReferenceError):
+        return f"which {_head_noun(error.phrase or '', error.candidates, world, lex, said)}"
+    noun = typed_noun(world.object(error.child).type, f"{error.phrase or ''} {said}", world, error.child, lex)
+    return f"which {error.side} of the {noun}"
+
+
+def _asked(error, world, lex, said: str = "", nested=()):
     """(the phrase asked about, text of the question given its options): asked as a person
-    would ask it, in the person's words."""
+    would ask it, in the person's words; several phrases asked together name each."""
+    if nested:
+        whats = [_which(e, world, lex, said) for e in (error, *nested)]
+        what = ", ".join(whats[:-1]) + " and " + whats[-1]
+        return error.phrase or "", lambda found: f"{what[0].upper()}{what[1:]} do you mean: {_listed(found)}?"
     if isinstance(error, SpellingChoiceError):
         typed = sorted({t for corr in error.readings for t, _ in corr})
         what = " and ".join(f"'{t}'" for t in typed)
@@ -442,7 +460,13 @@ APART_M = 0.3            # nearer / farther, left / right only where the candida
 
 
 def _noun(world, name: str, lex) -> str:
+    """The word for an object: its name's word where that is a word for its type ("counter" for
+    white_counter), else the lexicon's first word for its type."""
     o = world.object(name)
+    entry = (lex.types.get(o.type) if hasattr(lex, "types") else None)
+    for w in _words(name):
+        if w in (getattr(entry, "words", ()) or ()) and lex.type_of_noun(w) == o.type:
+            return w
     if o.type in DISPLAY_NOUN:
         return DISPLAY_NOUN[o.type]
     entry = (lex.types.get(o.type) if hasattr(lex, "types") else None)
@@ -550,7 +574,7 @@ def _prefix(world, name: str, among, lex, noun: str) -> tuple[list[str], set[str
     return parts, words
 
 
-def _place_of(world, name: str, among):
+def _place_of(world, name: str, among, avoid=frozenset()):
     """How a candidate is placed for a person: ("on", its support), ("by", the nearest other
     object) when no other candidate shares it, else ("from", None): from the robot."""
     o = world.object(name)
@@ -558,14 +582,20 @@ def _place_of(world, name: str, among):
     if support is not None and support.name not in among and not any(
             getattr(world.object(n), "rests_on", None) == support.name for n in among if n != name):
         return "on", support
-    landmark = _landmark(world, o, among)
-    if landmark is not None and not any(_landmark(world, world.object(n), among) is landmark
+    held = [x for x in world.objects if getattr(x, "rests_on", None) == name and x.name not in among
+            and x.name not in avoid]
+    if len(held) == 1 and not any(getattr(x, "rests_on", None) == n and x.type == held[0].type
+                                  for x in world.objects for n in among if n != name):
+        return "with", held[0]
+    landmark = _landmark(world, o, (*among, *avoid))
+    if landmark is not None and not any(_landmark(world, world.object(n), (*among, *avoid)) is landmark
                                         for n in among if n != name):
         return "by", landmark
     return "from", None
 
 
-def describe_object(world, name: str, among, lex, noun: str | None = None) -> tuple[str, frozenset[str]]:
+def describe_object(world, name: str, among, lex, noun: str | None = None,
+                    avoid=frozenset()) -> tuple[str, frozenset[str]]:
     """("the red cup on the orange table (1.8, 0.3)", the words an answer may use for it):
     size where the candidates of its type differ by it, colour, where it rests or the nearest
     other object within BY_LANDMARK_M (when no other candidate shares it), else where it is from
@@ -578,14 +608,15 @@ def describe_object(world, name: str, among, lex, noun: str | None = None) -> tu
     parts, said = _prefix(world, name, among, lex, noun)
     words |= said
     x, y = float(o.pose[0]), float(o.pose[1])
-    how, landmark = _place_of(world, name, among)
+    how, landmark = _place_of(world, name, among, avoid)  # not by an object another answer chose
     if landmark is not None:
         text, lwords = _landmark_words(world, landmark, lex)
-        parts.append(f"{how} {text}")
-        words |= lwords | ({"on", "top"} if how == "on" else {"by", "near", "next", "beside"})
+        parts.append(f"with {text} on it" if how == "with" else f"{how} {text}")
+        words |= lwords | ({"on", "top"} if how == "on" else {"with"} if how == "with" else
+                           {"by", "near", "next", "beside"})
     else:
         # told apart by position only from the candidates it would otherwise share its words with
-        alike = [world.object(n) for n in among if n != name and _place_of(world, n, among)[0] == "from"
+        alike = [world.object(n) for n in among if n != name and _place_of(world, n, among, avoid)[0] == "from"
                  and _prefix(world, n, among, lex, noun)[0] == parts]
         where = _from_robot(world, x, y, alike)
         parts.append(where)
@@ -600,8 +631,8 @@ def _landmark(world, o, among):
     """The nearest object not among the candidates, within BY_LANDMARK_M of `o`'s centre."""
     best, best_d = None, BY_LANDMARK_M
     for other in world.objects:
-        if other.name in among or other.name == o.name:
-            continue
+        if other.name in among or other.name == o.name or getattr(other, "rests_on", None) == o.name:
+            continue  # what rests on it says "with ... on it" instead
         d = math.hypot(float(other.pose[0]) - float(o.pose[0]), float(other.pose[1]) - float(o.pose[1]))
         if d < best_d:
             best, best_d = other, d

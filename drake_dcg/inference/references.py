@@ -30,9 +30,15 @@ def _stage_words(lex: Lexicon) -> set[str]:
 
 
 def _fits(model, nominal: tuple[str, ...], world, ground) -> tuple[str, ...]:
-    """The objects "the NOMINAL" fits (one when it settles one, the candidates when several)."""
+    """The objects "the NOMINAL" fits (one when it settles one, the candidates when several),
+    whatever an answer fixed for the instruction's own phrases (SPEC 9.7)."""
+    from dataclasses import replace
+
+    from drake_dcg.inference.choices import choosing, current
+
     try:
-        g = ground(model, ("go", "to", "the", *nominal), world)
+        with choosing(replace(current(), objects=())):
+            g = ground(model, ("go", "to", "the", *nominal), world)
     except AmbiguousReferenceError as e:
         return tuple(e.candidates)
     except ValueError:
@@ -87,12 +93,19 @@ def resolve_other(model, words: tuple[str, ...], world, lex: Lexicon, ground):
         prefix = list(words[:i - 1])
         while prefix and prefix[-1] in stages:
             prefix.pop()
-        if not any(lex.type_of_noun(w) or w in lex.any_type for w in prefix):
-            raise UnresolvedReferenceError(f'"{said}" refers to nothing named before it: describe the object you mean '
-                                  f'(e.g. "the red chair" or "the chair on your right")')
-        g = ground(model, tuple(prefix), world)
+        chosen = _chosen(said, world)
+        if chosen is not None:  # SPEC 9.7: an answer said which one
+            return _described(model, words, i, j, said, chosen, world, lex, ground)
+        g = None
+        if any(lex.type_of_noun(w) or w in lex.any_type for w in prefix):
+            try:
+                g = ground(model, tuple(prefix), world)
+            except AmbiguousReferenceError:
+                raise
+            except ValueError:  # "stay away from the ball and go to": the words before are no instruction
+                g = None
         named = None
-        for np_ in reversed(object_phrases(g.parse, lex)) if g.parse is not None else ():
+        for np_ in reversed(object_phrases(g.parse, lex)) if g is not None and g.parse is not None else ():
             head = np_
             while not head.tokens and head.children and head.children[0].label == "NP":
                 head = head.children[0]  # "the white chair by the table": its head noun phrase
@@ -103,7 +116,9 @@ def resolve_other(model, words: tuple[str, ...], world, lex: Lexicon, ground):
                 describing = tuple(t.word for t in head.tokens if t.word in lex.colors)
                 named = (objs, describing + (nouns[-1].word,))
                 break
-        if named is None or len(named[0]) != 1:
+        if named is None:
+            _ask_which_pair(model, words, i, j, said, world, lex, ground)
+        if len(named[0]) != 1:
             raise UnresolvedReferenceError(f'"{said}": the instruction names no one {words[j]} before it; '
                                   f'describe the one you mean')
         objs, nominal = named
@@ -114,14 +129,50 @@ def resolve_other(model, words: tuple[str, ...], world, lex: Lexicon, ground):
             raise UnresolvedReferenceError(f'"{said}": {len(others) or "no"} other {" ".join(nominal)} '
                                   f'{"are" if len(others) > 1 else "is"} in the scene'
                                   f'{" (" + ", ".join(others) + ")" if others else ""}; describe the one you mean')
-        target = others[0]
-        for desc in (("the", "nearest", *nominal), ("the", "farthest", *nominal),
-                     ("the", *nominal, "on", "your", "left"), ("the", *nominal, "on", "your", "right")):
-            try:
-                if _used(ground(model, ("go", "to", *desc), world)) == {target}:
-                    return (*words[:i - 1], *desc, *words[j + 1:]), [(said, target)]
-            except ValueError:
-                continue
-        raise UnresolvedReferenceError(f'"{said}" is {target}, which no description the robot knows picks out alone: '
-                              f'describe it by a place (e.g. "the {" ".join(nominal)} near the table")')
+        return _described(model, words, i, j, said, others[0], world, lex, ground, nominal)
     return words, []
+
+
+def _chosen(said: str, world) -> str | None:
+    from drake_dcg.inference.choices import current
+
+    name = current().object_for(said)
+    return name if name in world.names else None
+
+
+def _ask_which_pair(model, words, i: int, j: int, said: str, world, lex: Lexicon, ground) -> None:
+    """ "the other X" where the instruction names no X before it: with exactly two X in the scene
+    either may be meant, so it is a question between them (SPEC 9.7); "the other one" likewise
+    when exactly one kind of object comes in a pair. Otherwise a refusal naming the phrase."""
+    if words[j] != "one":
+        fits = _fits(model, tuple(words[i + 1:j + 1]), world, ground)
+    else:
+        kinds: dict[str, list[str]] = {}
+        for o in world.objects:
+            kinds.setdefault(o.type, []).append(o.name)
+        pairs = [names for names in kinds.values() if len(names) == 2]
+        fits = tuple(pairs[0]) if len(pairs) == 1 else ()
+    if len(fits) == 2:
+        raise AmbiguousReferenceError(f'"{said}": nothing named before it, and the scene has two '
+                                      f'({fits[0]}, {fits[1]}): say which one', said, fits)
+    raise UnresolvedReferenceError(f'"{said}" refers to nothing named before it: describe the object you mean '
+                                   f'(e.g. "the red chair" or "the chair on your right")')
+
+
+def _described(model, words, i: int, j: int, said: str, target: str, world, lex: Lexicon, ground,
+               nominal: tuple[str, ...] | None = None):
+    """(words with "the other X" replaced by a description that grounds to `target` alone, [(typed, target)])."""
+    if nominal is None:
+        o = world.object(target)
+        nominal = tuple(words[i + 1:j + 1]) if words[j] != "one" else \
+            tuple(w for w in (o.color, next((w for w in (t.lower() for t in lex.types[o.type].words)
+                                              if lex.type_of_noun(w) == o.type), o.type)) if w)
+    for desc in (("the", "nearest", *nominal), ("the", "farthest", *nominal),
+                 ("the", *nominal, "on", "your", "left"), ("the", *nominal, "on", "your", "right")):
+        try:
+            if _used(ground(model, ("go", "to", *desc), world)) == {target}:
+                return (*words[:i - 1], *desc, *words[j + 1:]), [(said, target)]
+        except ValueError:
+            continue
+    raise UnresolvedReferenceError(f'"{said}" is {target}, which no description the robot knows picks out alone: '
+                          f'describe it by a place (e.g. "the {" ".join(nominal)} near the table")')
