@@ -59,6 +59,10 @@ class CaseTask:
     instruction: str
     scene: Scene
     expected: tuple[tuple[Constraint, ...], ...]
+    # SPEC 9.7: the options a case expects the product to ask about (then nothing is run), or
+    # the refusal it expects ({"exit": 2, "refuse": KIND, "mentions": WORD})
+    question: tuple[tuple[Constraint, ...], ...] = ()
+    refusal: dict[str, Any] | None = None
 
 
 class WorkerState:
@@ -85,27 +89,56 @@ def run_case(state: WorkerState, task: CaseTask) -> dict[str, Any]:
     from drake_dcg.inference.front_end import understand as ground_instruction  # SPEC 8.2-8.3, 9.4-9.6
     from drake_dcg.world import WorldModel
 
+    from drake_dcg.inference.evaluate import question_matches
+    from drake_dcg.inference.places import relabel_expected
+
     t0 = time.perf_counter()
     rec: dict[str, Any] = {"index": task.index, "id": task.id}
     world = WorldModel.from_scene(task.scene)
+    expected, question = task.expected, task.question
+    if not question and task.refusal is None and any(c.relation in ("half_plane_x", "half_plane_y")
+                                                     for s in expected for c in s):
+        # SPEC 9.1: expected half-planes (a generated corpus) read as sides, as eval without --run does
+        relabelled, question = relabel_expected(frozenset(frozenset(s) for s in expected), world, task.instruction)
+        expected = tuple(tuple(s) for s in relabelled) if relabelled is not None else expected
+    if question:
+        rec["expected_question"] = [set_to_json(o) for o in question]
+
+    def times() -> dict[str, float]:
+        return {"ground_s": _r(time.perf_counter() - t0), "total_s": _r(time.perf_counter() - t0)}
+
     try:
-        grounding = ground_instruction(state.model, task.instruction, world).answered()  # a question: exit 2
+        grounding = ground_instruction(state.model, task.instruction, world)
     except ValueError as e:  # the typed input errors of parsing and grounding: `run` exits 2
-        return dict(rec, exit_code=EXIT_BAD_INPUT, correct=False, satisfied=False, alternative=None,
-                    failure=f"grounding: {type(e).__name__}: {e}", predicted=None,
-                    times={"ground_s": _r(time.perf_counter() - t0), "total_s": _r(time.perf_counter() - t0)},
-                    stages=[])
+        refused = _refusal_expected(task.refusal, e)  # SPEC 9.7: a refusal case is right when it is refused so
+        return dict(rec, exit_code=EXIT_BAD_INPUT, correct=refused, satisfied=refused, alternative=None,
+                    failure=None if refused else f"grounding: {type(e).__name__}: {e}", predicted=None,
+                    times=times(), stages=[])
+    if grounding.question is not None:  # SPEC 9.7: `run` exits 2 asking; right when it asks exactly these
+        asked = [o.constraints for o in grounding.question.options]
+        right = (bool(question) and question_matches(asked, question)) or \
+            _refusal_expected(task.refusal, grounding.question.message())  # exit 2 naming the word
+        return dict(rec, exit_code=EXIT_BAD_INPUT, correct=right, satisfied=right, alternative=None,
+                    failure=None if right else f"question: {grounding.question.message()}",
+                    question={"text": grounding.question.text,
+                              "options": [{"answer": o.answer, "constraints": set_to_json(o.constraints)}
+                                          for o in grounding.question.options]},
+                    predicted=None, times=times(), stages=[])
     t_ground = time.perf_counter() - t0
     sets = grounded_sets(grounding)
-    rec["correct"] = grounding_correct(sets, task.expected)
+    rec["correct"] = not question and task.refusal is None and grounding_correct(sets, expected)
     rec["predicted"] = None if rec["correct"] else [set_to_json(s) for s in sets]
     outcome, chosen = _execute(task.scene, sets, float((grounding.extra or {}).get("speed", 1.0)))
     t_judge = time.perf_counter()
     if outcome.exit_code == EXIT_NO_PLAN or outcome.recording is None:
         rec.update(exit_code=outcome.exit_code, satisfied=False, alternative=None,
                    failure=f"no plan: {outcome.plan.message}")
+    elif question or task.refusal is not None:  # asked or refused by the case: no motion satisfies it
+        rec.update(exit_code=outcome.exit_code, satisfied=False, alternative=None,
+                   failure="expected a question (SPEC 9.7), the instruction grounded to a set" if question else
+                   f"expected a refusal ({task.refusal.get('refuse')}), the instruction grounded to a set")
     else:
-        verdict = judge_motion(outcome.recording, task.expected, task.scene)
+        verdict = judge_motion(outcome.recording, expected, task.scene)
         rec.update(exit_code=outcome.exit_code, satisfied=verdict.satisfied, alternative=verdict.alternative,
                    failure=None if verdict.satisfied else "motion broke: " + "; ".join(verdict.violations))
     if len(sets) > 1:
@@ -116,6 +149,13 @@ def run_case(state: WorkerState, task: CaseTask) -> dict[str, Any]:
                     "judge_s": _r(t_end - t_judge), "total_s": _r(t_end - t0)}
     rec["stages"] = _stage_times(outcome)
     return rec
+
+
+def _refusal_expected(refusal: dict[str, Any] | None, error) -> bool:
+    """SPEC 9.7: a case holding "exit": 2 is right when refused with a message naming `mentions`."""
+    if refusal is None:
+        return False
+    return str(refusal.get("mentions") or "").lower() in str(error).lower()
 
 
 def _execute(scene: Scene, sets: list[tuple[Constraint, ...]], speed: float = 1.0):

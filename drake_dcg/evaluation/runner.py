@@ -70,7 +70,8 @@ def check_cases(path: str | Path) -> list[str]:
 def _tasks(path: Path, skip: set[int]) -> Iterator[tuple[int, CaseTask]]:
     for i, case in enumerate(iter_cases(path)):
         if i not in skip:
-            yield i, CaseTask(i, case.id, case.instruction, case.scene, case.alternatives)
+            yield i, CaseTask(i, case.id, case.instruction, case.scene, case.alternatives, case.question,
+                              case.refusal)
 
 
 def run_eval(cases: str | Path, model_dir: str | Path | None = None, *, settings: RunSettings = RunSettings(),
@@ -188,9 +189,12 @@ def summarise(records: list[dict[str, Any]]) -> dict[str, Any]:
     for key in TIME_KEYS:
         xs = [r["times"][key] for r in records if key in (r.get("times") or {})]
         times[key] = {"median": _quantile(xs, 0.5), "p90": _quantile(xs, 0.9)} if xs else None
+    asked = [r for r in records if r.get("expected_question")]  # SPEC 9.7: cases whose answer is a question
     return {"n": n, "correct": correct, "accuracy": correct / n if n else 0.0,
             "satisfied": satisfied, "success_rate": satisfied / n if n else 0.0,
-            "exit_codes": dict(sorted(codes.items())), "errors": codes.get("error", 0), "times": times}
+            "exit_codes": dict(sorted(codes.items())), "errors": codes.get("error", 0), "times": times,
+            "questions": {"expected": len(asked), "asked_right": sum(bool(r.get("correct")) for r in asked),
+                          "asked": sum(r.get("question") is not None for r in records)}}
 
 
 def _quantile(xs: list[float], q: float) -> float:

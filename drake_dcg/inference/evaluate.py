@@ -22,13 +22,15 @@ def question_matches(asked, expected) -> bool:
 
 
 def evaluate(model, cases: Iterable) -> dict[str, Any]:
-    """{"accuracy", "n", "correct", "cases": [{"id", "correct", "predicted", "expected", "error"}]}.
+    """{"accuracy", "n", "correct", "questions", "cases": [{"id", "correct", "predicted", "expected", "error"}]}.
 
     A case is correct when the grounded set equals its constraints exactly, or, for a case
     with SPEC 8.3's `alternatives`, when the grounded alternatives equal them as a set of
     sets; a grounding (or parse) error counts as wrong, its message in "error". Cases with
     alternatives (expected or predicted) report them under "predicted_alternatives" /
-    "expected_alternatives".
+    "expected_alternatives". A case expecting a question (SPEC 9.7) is correct when the question's
+    options are exactly its sets; a row holds the question asked ("question": text and options)
+    and the options expected ("expected_question"); "questions" counts them.
     """
     from drake_dcg.inference.front_end import understand  # SPEC 9.4-9.6 front end around ground_instruction
     from drake_dcg.inference.places import relabel_expected
@@ -37,11 +39,14 @@ def evaluate(model, cases: Iterable) -> dict[str, Any]:
     correct = 0
     for case in cases:
         world = WorldModel.from_scene(case.scene)
-        predicted, error, sets, speed, asked = None, None, None, 1.0, ()
+        predicted, error, sets, speed, asked, record = None, None, None, 1.0, (), None
         try:
             g = understand(model, case.instruction, world)
             if g.question is not None:  # SPEC 9.7: the readings are asked (exit 2 with the question)
                 asked = tuple(o.constraints for o in g.question.options)
+                record = {"text": g.question.text,
+                          "options": [{"answer": o.answer, "constraints": _sorted_dicts(o.constraints)}
+                                      for o in g.question.options]}
                 raise _Asked(g.question.message())
             predicted = canonical(g.constraint_set)
             sets = frozenset(g.alternative_sets)
@@ -66,9 +71,17 @@ def evaluate(model, cases: Iterable) -> dict[str, Any]:
         row = {"id": case.id, "correct": bool(ok),
                "predicted": None if predicted is None else _sorted_dicts(predicted),
                "expected": _sorted_dicts(case.constraints), "error": error}
+        if record is not None:  # SPEC 9.7: what was asked, and what a question case expects
+            row["question"] = record
+        if question:
+            row["expected_question"] = [_sorted_dicts(o) for o in question]
         if len(expected_sets) > 1 or (sets is not None and len(sets) > 1):
             row["predicted_alternatives"] = None if sets is None else sorted((_sorted_dicts(s) for s in sets), key=json.dumps)
             row["expected_alternatives"] = sorted((_sorted_dicts(s) for s in expected_sets), key=json.dumps)
         out_cases.append(row)
     n = len(out_cases)
-    return {"accuracy": (correct / n) if n else 0.0, "n": n, "correct": correct, "cases": out_cases}
+    expected_q = [r for r in out_cases if "expected_question" in r]
+    return {"accuracy": (correct / n) if n else 0.0, "n": n, "correct": correct,
+            "questions": {"expected": len(expected_q), "asked_right": sum(r["correct"] for r in expected_q),
+                          "asked": sum("question" in r for r in out_cases)},
+            "cases": out_cases}
