@@ -138,6 +138,7 @@ class Question:
         it"); a position ("the one at 2, 1"); else the option whose words hold every content word
         of the answer ("the red one", "the one by the table", "the closer one")."""
         text = re.sub(r"\s+", " ", answer.strip().lower().strip(" .!?\"'"))
+        text = re.sub(r"\b(left|right)[- ]hand(?: side)?\b", r"\1", text)  # "the left-hand one"
         n = len(self.options)
         number = _number(text, n)
         if number is not None:
@@ -545,14 +546,20 @@ def _compared(world, o, others) -> set[str]:
         words |= NEAR_WORDS
     elif d > max(ds) + APART_M:
         words |= FAR_WORDS
-    b = _bearing(world, x, y)
-    bs = [_bearing(world, float(p.pose[0]), float(p.pose[1])) for p in others]
-    apart = math.degrees(APART_M / max(d, 1e-6))  # the same lateral gap as an angle at this distance
-    if b > max(bs) + apart:
+    lat = _lateral(world, x, y)  # left / right as a person sees across the scene: the lateral offset
+    lats = [_lateral(world, float(p.pose[0]), float(p.pose[1])) for p in others]
+    if lat > max(lats) + APART_M:
         words |= {"left", "leftmost"}
-    elif b < min(bs) - apart:
+    elif lat < min(lats) - APART_M:
         words |= {"right", "rightmost"}
     return words
+
+
+def _lateral(world, x: float, y: float) -> float:
+    """The point's offset to the robot's left at the start (metres; negative: to its right)."""
+    rx, ry = world.start_xy[:2]
+    yaw = float((world.start_pose or world.robot_pose)[2])
+    return -(x - float(rx)) * math.sin(yaw) + (y - float(ry)) * math.cos(yaw)
 
 
 def _prefix(world, name: str, among, lex, noun: str) -> tuple[list[str], set[str]]:
@@ -623,7 +630,10 @@ def describe_object(world, name: str, among, lex, noun: str | None = None,
         words |= set(_words(where)) - {"of", "you", "your", "the", "to", "more", "away", "on", "than", "other"}
         words |= ({"front", "ahead"} if "ahead" in where else set()) | \
             ({"back", "behind"} if "behind" in where else set())
-    words |= _compared(world, o, others)
+    compared = _compared(world, o, others)
+    if "left" in compared or "right" in compared:  # "the left one" is the one more to the left
+        words -= {"left", "right"}
+    words |= compared
     return f"{' '.join(parts)} ({x:.1f}, {y:.1f})", frozenset(w for w in words if not w.isdigit())
 
 
