@@ -70,8 +70,9 @@ def test_eval_reports_accuracy_json(tmp_path, capsys):
     out = tmp_path / "report.json"
     assert main(["eval", str(DATA / "freeform.jsonl"), "--json", str(out), "-q"]) == 0
     report = json.loads(out.read_text())
-    assert set(report) == {"accuracy", "n", "correct", "cases"}
+    assert set(report) == {"accuracy", "n", "correct", "cases", "questions"}  # SPEC 6's keys, and 9.7's count
     assert report["n"] == 17
+    assert report["questions"] == {"expected": 1, "asked_right": 1, "asked": 1}  # public-15 asks its two frames
     assert set(report["cases"][0]) == {"id", "correct", "predicted", "expected", "error"}
 
 

@@ -307,8 +307,8 @@ def _options(ground, base: Choices, error, world, lex, depth: int, said: str = "
             left_out.extend((f"{label} and {a}", why) for a, why in subs[1])
         for o in options:
             if o.grounding.conflicts:
-                groups = "; ".join(" / ".join(c.describe() for c in grp) for grp in o.grounding.conflicts)
-                left_out.append((o.answer, f"its constraints cannot hold together ({groups})"))
+                groups = "; ".join(" and ".join(c.describe() for c in grp) for grp in o.grounding.conflicts)
+                left_out.append((o.answer, f"{groups} cannot both hold"))
                 continue
             key = frozenset(o.grounding.alternative_sets)
             if key in seen:  # the same set: one answer (its words answer for it too)
@@ -374,6 +374,9 @@ def _readings(error, base: Choices, world, lex, said: str = ""):
     child, side = error.child, error.side
     other = {"left": "right", "right": "left"}[side]
     noun = typed_noun(world.object(child).type, f"{error.phrase or ''} {said}", world, child, lex)
+    colour = world.object(child).color
+    if colour and re.search(rf"\b{colour} {noun}\b", said.lower()):  # "the yellow chair's own left"
+        noun = f"{colour} {noun}"
     own = f"the {noun}'s own {side}, which is your {other} as you face it"
     seen = f"your {side} as you look at it"
     own_words = frozenset({"own", "its", "their", "object", side, *_words(noun), *_words(child)})
@@ -395,6 +398,16 @@ def _listed(found) -> str:
 
 def _strip_xy(text: str) -> str:
     return re.sub(r"\(-?\d+\.\d, -?\d+\.\d\)", "", text)
+
+
+def _side_phrase(said: str, side: str, noun: str) -> str | None:
+    """The side phrase as the person typed it ("the left side of the yellow chair"), if it is there."""
+    m = re.search(rf"\b(?:the )?{side}(?: hand)?(?: side)? of (?:the |a |your )?(?:[a-z]+ ){{0,3}}?{noun}\b",
+                  said.lower())
+    if m is None:
+        return None
+    text = m.group(0)
+    return text if text.startswith("the ") else f"the {text}"
 
 
 def _which(error, world, lex, said: str) -> str:
@@ -430,7 +443,7 @@ def _asked(error, world, lex, said: str = "", nested=()):
         noun = _head_noun(phrase, error.candidates, world, lex, said)
         return phrase, lambda found: f"Which {noun} do you mean: {_listed(found)}?"
     noun = typed_noun(world.object(error.child).type, f"{error.phrase or ''} {said}", world, error.child, lex)
-    asked = f"the {error.side} of the {noun}"
+    asked = _side_phrase(said, error.side, noun) or f"the {error.side} of the {noun}"
     return error.phrase, lambda found: (
         f"By '{asked}', do you mean 1 {found[0].answer}, or 2 {found[1].answer}?" if len(found) == 2 else
         f"By '{asked}', do you mean: {_listed(found)}?")
