@@ -69,6 +69,16 @@ HAND = [
     ("living-04", "the left as I look at it", "viewer"),
     ("kitchen-05", "your left as you face the sink", "object"),
     ("kitchen-05", "right from your side", "viewer"),
+    ("kid-20", "the one closest to the table", "white_chair"),
+    ("kid-20", "the one further away", "white_chair"),
+    ("kid-20", "the chair near the ball", "white_chair"),
+    ("kid-20", "the one over by the couch", "white_chair"),  # 2.5 m from it, the other 3.1 m
+    ("q22-01", "the one on the floor", "yellow_block"),
+    ("q22-04", "the one with the cup on it", "orange_table"),
+    ("q22-04", "the table in front of you", "orange_table"),
+    ("q22-06", "the brick on the table", "blue_block"),
+    ("q22-07", "the yellow", "yellow_block"),
+    ("q22-08", "on the shelf", "black_shelf"),
 ]
 
 

@@ -316,3 +316,15 @@ def test_more_answers_a_person_gives(model, answer, child):
                          {"name": "orange_cone_2", "type": "cone", "color": "orange", "pose": [1.5, -0.8, 0.0]}]}
     w = WorldModel.from_scene(parse_scene(scene, "two cones"))
     assert children(understand(model, "go to the cone", w, answer=answer)) == {child}
+
+
+@pytest.mark.parametrize("scene, text, answer, child", [
+    ("living", "go to the white chair", "the one closest to the table", "white_chair"),
+    ("living", "go to the white chair", "the chair near the ball", "white_chair"),  # 2.2 m from it, the other 4.5 m
+    ("living", "go to the white chair", "the one further away", "white_chair"),
+    ("q_two_tables", "pick up the block", "the one on the floor", "yellow_block"),
+    ("q_two_tables", "put the can on the table", "the table in front of you", "orange_table"),
+])
+def test_answers_by_another_object_the_floor_and_ahead(model, scene, text, answer, child):
+    g = understand(model, text, world(scene), answer=answer)
+    assert child in {c.child for c in g.explicit}

@@ -107,6 +107,8 @@ class Question:
     left_out: tuple[tuple[str, str], ...] = ()    # (reading, why it is not offered)
     error: BaseException | None = field(default=None, compare=False, repr=False)  # the refusal it replaces
     side: str | None = None                       # a side question's side (left | right)
+    # the scene's other objects (their words, where they are): "the one closest to the table"
+    places: tuple[tuple[frozenset[str], tuple[float, float]], ...] = field(default=(), compare=False, repr=False)
 
     def refuse(self):
         """Raise the refusal this question replaces (QuestionPendingError without one)."""
@@ -165,7 +167,32 @@ class Question:
         fits = tuple(k for k, o in enumerate(self.options, 1) if all(w in o.words for w in content))
         if len(fits) == 1:
             return self.options[fits[0] - 1]
+        near = self._by_landmark(text)
+        if near is not None:
+            return near
         raise AnswerError(answer, self, fits)
+
+    def _by_landmark(self, text: str) -> Option | None:
+        """ "the one closest to the table", "the chair near the ball", "the one farthest from the
+        sink": the option nearest (farthest) to the one object of the scene the words name, when
+        it is clearly so (APART_M)."""
+        words = [SYNONYMS.get(w, w) for w in _words(text)]
+        if not self.places or not any(o.where for o in self.options) or not set(words) & LANDMARK_WORDS:
+            return None
+        far = bool(set(words) & FAR_WORDS)
+        own = set().union(*(o.words for o in self.options)) - {w for _, p in self.places for w in _}
+        named = [w for w in words if w not in FILLER and w not in LANDMARK_WORDS and w not in own]
+        if not named:
+            return None
+        hits = {p for ws, p in self.places if all(w in ws for w in named)}
+        if len(hits) != 1:
+            return None
+        (lx, ly), = hits
+        ds = sorted(((math.hypot(o.where[0] - lx, o.where[1] - ly), k) for k, o in enumerate(self.options)
+                     if o.where is not None), reverse=far)
+        if len(ds) >= 2 and abs(ds[0][0] - ds[1][0]) >= APART_M:
+            return self.options[ds[0][1]]
+        return None
 
 
 _VIEWER_CUE = re.compile(r"\b(?:your|yours|my|mine|viewer|from here|from where|from your|from my|as you see|"
@@ -204,7 +231,7 @@ ORDINALS = {"first": 1, "second": 2, "third": 3, "fourth": 4, "fifth": 5, "sixth
             "eighth": 8, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8}
 FILLER = frozenset("the a an one ones i mean meant it is that this please on by near next to at of as you see "
                    "look face facing option number no thing side yes ok okay go with want which from where are "
-                   "in your you my me to the more than other".split())
+                   "in your you my me to the more than other away over there here from".split())
 
 
 SYNONYMS = {"lefthand": "left", "righthand": "right", "bigger": "big", "larger": "big", "smaller": "small",
@@ -252,7 +279,7 @@ def ask(ground: Callable[[], Grounding], instruction: str, world, lex, answer: s
     if not found:
         raise _none_can_be_done(phrase, left_out)
     question = Question(text_of(found), tuple(found), phrase, _kind(error), tuple(left_out), error,
-                        getattr(error, "side", None))
+                        getattr(error, "side", None), _places(world, error, lex))
     if len(found) == 1 or answer is not None:
         chosen = found[0] if len(found) == 1 else question.pick(answer)
         g = chosen.grounding
@@ -268,6 +295,23 @@ def ask(ground: Callable[[], Grounding], instruction: str, world, lex, answer: s
         if said[0] and all(x == said[0] for x in said):
             extra[key] = said[0]
     return Grounding(instruction, (), (), None, None, 0.0, question=question, extra=extra)
+
+
+LANDMARK_WORDS = frozenset({"by", "near", "next", "beside", "closest", "nearest", "closer", "nearer", "farthest",
+                            "furthest", "farther", "further"})
+
+
+def _places(world, error, lex) -> tuple:
+    """The scene's objects other than an object question's candidates: (their words, position)."""
+    if not isinstance(error, AmbiguousReferenceError):
+        return ()
+    out = []
+    for o in world.objects:
+        if o.name in error.candidates:
+            continue
+        words = {*_words(o.name), *_type_words(lex, o.type), *([o.color] if o.color else [])}
+        out.append((frozenset(words), (float(o.pose[0]), float(o.pose[1]))))
+    return tuple(out)
 
 
 def _kind(error) -> str:
@@ -559,6 +603,9 @@ def _compared(world, o, others) -> set[str]:
         words |= NEAR_WORDS
     elif d > max(ds) + APART_M:
         words |= FAR_WORDS
+    b = abs(_bearing(world, x, y))  # "the one in front of you": the one nearest straight ahead
+    if b < 45 and all(abs(_bearing(world, float(p.pose[0]), float(p.pose[1]))) > b + 20 for p in others):
+        words |= {"front", "ahead", "straight"}
     lat = _lateral(world, x, y)  # left / right as a person sees across the scene: the lateral offset
     lats = [_lateral(world, float(p.pose[0]), float(p.pose[1])) for p in others]
     if lat > max(lats) + APART_M:
@@ -643,6 +690,8 @@ def describe_object(world, name: str, among, lex, noun: str | None = None,
         words |= set(_words(where)) - {"of", "you", "your", "the", "to", "more", "away", "on", "than", "other"}
         words |= ({"front", "ahead"} if "ahead" in where else set()) | \
             ({"back", "behind"} if "behind" in where else set())
+    if getattr(o, "rests_on", None) is None and any(getattr(x, "rests_on", None) for x in others):
+        words |= {"floor", "ground"}  # "the one on the floor": the others rest on something
     compared = _compared(world, o, others)
     if "left" in compared or "right" in compared:  # "the left one" is the one more to the left
         words -= {"left", "right"}
