@@ -85,3 +85,33 @@ def test_the_shell_as_a_subprocess_executes_and_carries_the_pose(tmp_path):
     assert r.stdout.count("executed:") == 2 and "every constraint satisfied: yes" in r.stdout
     x = float(r.stdout.split("robot at (")[1].split(",")[0])
     assert abs(x - (-3.0)) < 0.8  # back near where the first motion started
+
+
+PICK_AND_PLACE = [
+    "pick up a block",                   # 1 two blocks: asked
+    "the yellow one",                    # 2 answered
+    "put it on the table",               # 3 "it": the yellow block; two tables: asked
+    "the white one",                     # 4 answered: pick it up, put it on the white table
+    "put the other block on the table",  # 5 "the other block": the blue one; the table asked again
+    "the one with the cup on it",        # 6 the orange table
+]
+
+
+def test_a_pick_and_place_conversation_through_the_shell(monkeypatch, capsys):
+    scene = Path(__file__).parent / "data" / "cases" / "scenes" / "q_two_tables.yaml"
+    monkeypatch.setattr("sys.stdin", io.StringIO("\n".join(PICK_AND_PLACE) + "\n:quit\n"))
+    assert main(["shell", "--scene", str(scene)]) == 0
+    out = capsys.readouterr().out
+    questions = [line for line in out.splitlines() if line.startswith("question: ")]
+    assert questions == [
+        "question: Which block do you mean: 1 the blue block on the white table (-2.0, 1.2), "
+        "2 the yellow block on your left (1.0, 2.0)?",
+        "question: (read 'it' as yellow_block (the last turn's)) Which table do you mean: 1 the orange table with "
+        "the cup on it (2.0, 0.0), 2 the white table with the blue block on it (-2.0, 1.0)?",
+        "question: (read 'the other block' as blue_block (the one the last turn did not name)) Which table do you "
+        "mean: 1 the orange table with the cup on it (2.0, 0.0), 2 the white table on your left (-2.0, 1.0)?"]
+    goals = [line.strip() for line in out.splitlines() if line.startswith("   1.00  ") and "contact" not in line
+             and "touch" not in line]
+    assert "1.00  gripper holding yellow_block at the end" in goals
+    assert "1.00  yellow_block resting on white_table at the end of stage 2" in goals
+    assert "1.00  blue_block resting on orange_table at the end of stage 2" in goals

@@ -133,9 +133,12 @@ class Dialogue:
                     g = understand(self.model, instruction, world)
             except ValueError:
                 continue
-            if asked is not None and g.question is not None:
-                continue
-            return replace(self._done(instruction, choices, None, g, world), message=note)
+            if asked is not None and g.question is not None and len(g.question.options) >= len(asked.question.options):
+                continue  # the last turn settles nothing the question asks
+            turn = self._done(instruction, choices, None, g, world)
+            if turn.kind == "question":  # what memory read, then what is still asked
+                return replace(turn, message=f"({note}) {turn.message}")
+            return replace(turn, message=note)
         if asked is not None:
             return self._done(text, Choices(), None, asked, world)
         raise error
@@ -150,7 +153,9 @@ class Dialogue:
         if m:
             kind = world.object(last).type
             if m.group(1) != "one":
-                kind = lex.type_of_noun(m.group(1)) or kind
+                from drake_dcg.inference.manipulation_language import block_words
+
+                kind = lex.type_of_noun(block_words(m.group(1), world)) or kind  # SPEC 9.8: "block" names blocks
             others = [o.name for o in world.objects if o.type == kind and o.name not in self.objects]
             if len(others) == 1:
                 phrase = _phrase(world, others[0], lex)
