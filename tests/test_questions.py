@@ -131,7 +131,7 @@ def test_ground_instruction_asks_and_answered_raises_for_callers_that_cannot_ask
 def _question_cases():
     # blind7-9 are round 3's first-sight probes: held by their floors in test_blind_probes.py (a
     # refusal some of their question cases accept counts there), not tuned to ask exactly.
-    files = [CASES / "round3.jsonl", CASES / "freeform.jsonl",
+    files = [CASES / "round3.jsonl", CASES / "freeform.jsonl", CASES / "questions.jsonl",
              *(CASES / "blind" / f"blind{k}.jsonl" for k in range(1, 7))]
     out = []
     for f in files:
