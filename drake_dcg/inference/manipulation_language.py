@@ -211,10 +211,11 @@ class _Reader:
         if _PLURAL_HINT.search(" " + np_text + " ") or self._plural(np_text):
             raise ManipulationError("two-objects", f"'{np_text}' names more than one object; the gripper holds one "
                                     f"at a time: name one object per stage", np_text)
-        chosen = _chosen(np_text, self.world)  # SPEC 9.7: an answered question fixed this phrase's object
-        if chosen is not None:
-            return chosen
         said = block_words(np_text, self.world)
+        chosen = _chosen(np_text, self.world) or _chosen(said, self.world)
+        if chosen is not None:  # SPEC 9.7: an answered question fixed this phrase's object
+            self._shown(said, chosen)
+            return chosen
         try:
             g = self.ground_dcg(self.model, f"go to {said}", self.world)
         except ValueError as e:  # the message names the phrase as typed ("the block", not "the brick")
@@ -230,6 +231,15 @@ class _Reader:
         # only its noun phrases are shown: "go to" is how the object is found, not what was asked
         self.groundings.append(replace(g, phrases=tuple(pg for pg in g.phrases if pg.label == "NP")))
         return names[0]
+
+    def _shown(self, said: str, chosen: str) -> None:
+        """The chosen object's phrase among the groundings shown, where the model reads it so."""
+        try:
+            g = self.ground_dcg(self.model, f"go to {said}", self.world)
+        except ValueError:
+            return
+        if len(g.alternative_sets) == 1 and chosen in {c.child for c, _ in g.constraints}:
+            self.groundings.append(replace(g, phrases=tuple(pg for pg in g.phrases if pg.label == "NP")))
 
     def _plural(self, np_text: str) -> bool:
         plurals = set(self.lex.plurals()) | {"blocks", "cubes", "bricks"}
