@@ -328,3 +328,11 @@ def test_more_answers_a_person_gives(model, answer, child):
 def test_answers_by_another_object_the_floor_and_ahead(model, scene, text, answer, child):
     g = understand(model, text, world(scene), answer=answer)
     assert child in {c.child for c in g.explicit}
+
+
+def test_the_other_block_after_a_pick_up_is_never_the_block_named(model):
+    w = world("q_two_tables")  # the words before "the other" are no whole instruction: read from the words
+    g = understand(model, "put the yellow block on the white table, then pick up the other block", w)
+    assert ("holding", "blue_block", 3) in {(c.relation, c.child, c.stage) for c in g.explicit}
+    with pytest.raises(ValueError, match="already holds yellow_block"):  # the other one: the blue block
+        understand(model, "pick up the yellow block, then put the other block on the white table", w)

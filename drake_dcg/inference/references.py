@@ -116,6 +116,8 @@ def resolve_other(model, words: tuple[str, ...], world, lex: Lexicon, ground):
                 describing = tuple(t.word for t in head.tokens if t.word in lex.colors)
                 named = (objs, describing + (nouns[-1].word,))
                 break
+        if named is None and (g is None or g.parse is None):  # no parse to read (no whole instruction, a
+            named = _named_in_words(model, prefix, words[j], world, lex, ground)  # pick-up): the words
         if named is None:
             _ask_which_pair(model, words, i, j, said, world, lex, ground)
         if len(named[0]) != 1:
@@ -131,6 +133,25 @@ def resolve_other(model, words: tuple[str, ...], world, lex: Lexicon, ground):
                                   f'{" (" + ", ".join(others) + ")" if others else ""}; describe the one you mean')
         return _described(model, words, i, j, said, others[0], world, lex, ground, nominal)
     return words, []
+
+
+def _named_in_words(model, prefix, noun: str, world, lex: Lexicon, ground):
+    """(objects, nominal) of the last noun phrase of `prefix` whose noun is of `noun`'s type (any
+    type for "one"), read from the words: "pick up the yellow block, then put the other block"."""
+    dets = {"the", "a", "an", "this", "that", "your"}
+    for k in range(len(prefix) - 1, -1, -1):
+        kind = lex.type_of_noun(prefix[k])
+        if not kind or kind == "*" or (noun != "one" and kind != lex.type_of_noun(noun)):
+            continue
+        start = k
+        while start > 0 and (prefix[start - 1] in lex.colors or lex.adjective(prefix[start - 1]) is not None):
+            start -= 1
+        nominal = tuple(prefix[start:k + 1])
+        if start == 0 or prefix[start - 1] not in dets:
+            return None
+        describing = tuple(w for w in nominal if w in lex.colors)
+        return set(_fits(model, nominal, world, ground)), describing + (prefix[k],)
+    return None
 
 
 def _chosen(said: str, world) -> str | None:
