@@ -19,7 +19,8 @@ not from the question's words:
 - spelling: the word meant ("barrel", "I meant the barrel");
 
 plus a handful written by hand (HAND). An answer is right when `Question.pick` returns the
-option it was written for. The figure printed is right answers / answers over the cases asked,
+option it was written for; a case asked with exactly its expected readings as options is
+counted "exact". The figure printed is right answers / answers over the cases asked,
 for every answer and for phrase answers alone (neither a number nor an ordinal), with each kind's.
 A case the product does not ask about is reported and counts as none of its answers right.
 """
@@ -270,11 +271,13 @@ def measure(files=DEFAULT_FILES, model=None, verbose=False):
     from drake_dcg.inference.alternatives import _lexicon_of
     from drake_dcg.inference.front_end import understand
     from drake_dcg.resources import default_model_dir
+    from drake_dcg.inference.evaluate import question_matches
+    from drake_dcg.symbols import constraints_from_json
     from drake_dcg.world import WorldModel
 
     model = model or load_model(default_model_dir())
     lex = _lexicon_of(model)
-    rows, total, right, not_asked, by_kind = [], 0, 0, [], {}
+    rows, total, right, not_asked, by_kind, exact = [], 0, 0, [], {}, 0
     for f, d, scene in question_cases(files):
         world = WorldModel.from_scene(scene)
         why = "grounded to a set without asking"
@@ -285,6 +288,8 @@ def measure(files=DEFAULT_FILES, model=None, verbose=False):
         if q is None:
             not_asked.append({"file": f, "id": d["id"], "instruction": d["instruction"], "why": why})
             continue
+        expected = [constraints_from_json(o, "question.options") for o in d["question"]["options"]]
+        exact += question_matches([o.constraints for o in q.options], expected)
         keys = option_keys(q)
         probes = answers_for(q, keys, world, lex)
         for cid, answer, meant in HAND:
@@ -311,7 +316,7 @@ def measure(files=DEFAULT_FILES, model=None, verbose=False):
     cases = len(question_cases(files))
     phrase = [v for k, v in by_kind.items() if k not in ("number", "ordinal")]
     p_right, p_total = sum(v[0] for v in phrase), sum(v[1] for v in phrase)
-    return {"cases": cases, "asked": cases - len(not_asked), "answers": total, "right": right,
+    return {"cases": cases, "asked": cases - len(not_asked), "exact": exact, "answers": total, "right": right,
             "rate": right / total if total else 0.0,
             "phrase_answers": p_total, "phrase_right": p_right, "phrase_rate": p_right / p_total if p_total else 0.0,
             "by_kind": {k: {"right": v[0], "answers": v[1]} for k, v in sorted(by_kind.items())},
@@ -335,7 +340,8 @@ def main(argv=None) -> int:
         print(f"  {kind:15s} {v['right']:5d}/{v['answers']:<5d} right")
     print(f"all answers: {report['right']}/{report['answers']} right = {100 * report['rate']:.1f} %")
     print(f"phrase answers (not a number or ordinal): {report['phrase_right']}/{report['phrase_answers']} right = "
-          f"{100 * report['phrase_rate']:.1f} % over {report['asked']} of {report['cases']} question cases asked")
+          f"{100 * report['phrase_rate']:.1f} % over {report['asked']} of {report['cases']} question cases asked "
+          f"({report['exact']} with exactly the expected readings as options)")
     if args.json:
         Path(args.json).write_text(json.dumps(report, indent=1))
     return 0

@@ -19,7 +19,8 @@ def test_phrase_answers_pick_the_meant_option_in_95_percent_of_the_question_case
     bench = _bench()
     files = [f for f in bench.DEFAULT_FILES if f.startswith(str(ROOT))]  # the repository's own files
     report = bench.measure(files)
-    assert report["cases"] >= 40 and report["not_asked"] == []  # every question case is asked
+    assert report["cases"] >= 40 and report["not_asked"] == []  # every question case is asked,
+    assert report["exact"] == report["cases"]                      # with exactly its readings as options
     kinds = report["by_kind"]
     assert {"colour", "place", "from the robot", "frame", "position", "by hand"} <= set(kinds)
     assert report["phrase_answers"] >= 1000
