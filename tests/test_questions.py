@@ -231,7 +231,7 @@ def test_a_choice_of_objects_to_pick_up_is_asked_each_option_a_whole_set(model):
         assert [_moved(o) for o in q.options] == [{("holding", "gripper", "blue_block")},
                                                   {("holding", "gripper", "yellow_block")}]
         g = understand(model, text, w, answer="the yellow one")
-        assert g.question is None and _moved(g.question or q.options[1]) == {("holding", "gripper", "yellow_block")}
+        assert g.question is None and g.constraint_set == q.options[1].grounding.constraint_set
         assert {c.child for c in g.explicit} == {"yellow_block"}
     q = understand(model, "pick up the cup or the can", w).question
     assert q.text.startswith("Which one do you mean: 1 the red cup on the orange table (2.0, 0.2), "
