@@ -14,9 +14,11 @@ and grounds the instruction again once per reading, with that reading fixed
   combinations;
 - more than MAX_OPTIONS options is a refusal asking to narrow it down (TooManyReadingsError).
 
-`Question.pick(answer)` takes a number ("2", "second") or a phrase ("the red one", "the one by
-the table", "your left", "its own left"): the option whose words hold every content word of the
-answer, when exactly one does (AnswerError otherwise, listing the options).
+Options name their objects as drake_dcg.inference.describing says; `Question.pick(answer)`
+reads a number ("2", "second") or a phrase ("the red one", "the one by the table", "your left",
+"its own left") as drake_dcg.inference.answers says (AnswerError when it picks none or several,
+listing the options). The question's text asks in the person's words ("By 'the left of the
+sofa', do you mean 1 ..., or 2 ...?").
 """
 from __future__ import annotations
 
@@ -25,7 +27,10 @@ import re
 from dataclasses import dataclass, field, replace
 from typing import Any, Callable
 
+from drake_dcg.inference.answers import (FILLER, SYNONYMS, by_landmark, frame_of_answer, normalised, number_of,
+                                        position_of)
 from drake_dcg.inference.choices import Choices, choosing, current
+from drake_dcg.inference.describing import describe_object, footprint_area, head_noun, places, typed_noun, words_of
 from drake_dcg.inference.errors import AmbiguousReferenceError, CountMismatchError, GroundingError
 from drake_dcg.inference.result import Grounding
 from drake_dcg.language.errors import InstructionError, SpellingChoiceError
@@ -33,7 +38,6 @@ from drake_dcg.symbols import Constraint
 
 MAX_OPTIONS = 8          # SPEC 9.7: at most this many options; more asks to narrow it down
 MAX_DEPTH = 3            # ambiguous phrases asked together in one question
-BY_LANDMARK_M = 1.5      # "the red box by the table": the nearest other object within this
 RECORD_SCHEMA = 3        # the question and refusal records are SPEC 9.7's (schema 3)
 
 
@@ -82,6 +86,8 @@ class Option:
     grounding: Grounding = field(compare=False, repr=False)
     words: frozenset[str] = frozenset()
     aliases: tuple[str, ...] = ()
+    frame: str | None = None                        # a side question's frame: object | viewer
+    where: tuple[float, float] | None = None        # an object option's position (x, y)
 
     @property
     def constraints(self) -> tuple[Constraint, ...]:
@@ -104,6 +110,9 @@ class Question:
     kind: str = "object"                          # object | side | spelling
     left_out: tuple[tuple[str, str], ...] = ()    # (reading, why it is not offered)
     error: BaseException | None = field(default=None, compare=False, repr=False)  # the refusal it replaces
+    side: str | None = None                       # a side question's side (left | right)
+    # the scene's other objects (their words, where they are): "the one closest to the table"
+    places: tuple[tuple[frozenset[str], tuple[float, float]], ...] = field(default=(), compare=False, repr=False)
 
     def refuse(self):
         """Raise the refusal this question replaces (QuestionPendingError without one)."""
@@ -128,10 +137,15 @@ class Question:
         return d
 
     def pick(self, answer: str) -> Option:
-        """The option `answer` names (a number or a phrase); AnswerError when none or several."""
-        text = re.sub(r"\s+", " ", answer.strip().lower().strip(" .!?\"'"))
+        """The option `answer` names (a number or a phrase); AnswerError when none or several.
+
+        In order: a number or ordinal ("2", "the second one", "the last"); an option's own words
+        or name; for a side, the frame its words say ("your left", "its own right", "as you see
+        it"); a position ("the one at 2, 1"); else the option whose words hold every content word
+        of the answer ("the red one", "the one by the table", "the closer one")."""
+        text = normalised(answer)
         n = len(self.options)
-        number = _number(text, n)
+        number = number_of(text, n)
         if number is not None:
             if 1 <= number <= n:
                 return self.options[number - 1]
@@ -139,37 +153,27 @@ class Question:
         for o in self.options:
             if text in o.aliases or text == o.answer.lower():
                 return o
-        content = [w for w in _words(text) if w not in FILLER]
+        if self.kind == "side" and self.side in ("left", "right"):
+            frame = frame_of_answer(text, self.side)
+            fits = tuple(k for k, o in enumerate(self.options, 1) if frame is not None and o.frame == frame)
+            if len(fits) == 1:
+                return self.options[fits[0] - 1]
+        at = position_of(text)
+        if at is not None:
+            fits = tuple(k for k, o in enumerate(self.options, 1)
+                         if o.where is not None and math.hypot(o.where[0] - at[0], o.where[1] - at[1]) <= 0.3)
+            if len(fits) == 1:
+                return self.options[fits[0] - 1]
+        content = [SYNONYMS.get(w, w) for w in words_of(text) if w not in FILLER]
         if not content:
             raise AnswerError(answer, self)
         fits = tuple(k for k, o in enumerate(self.options, 1) if all(w in o.words for w in content))
         if len(fits) == 1:
             return self.options[fits[0] - 1]
+        near = by_landmark(self.options, self.places, text)
+        if near is not None:
+            return self.options[near]
         raise AnswerError(answer, self, fits)
-
-
-ORDINALS = {"first": 1, "second": 2, "third": 3, "fourth": 4, "fifth": 5, "sixth": 6, "seventh": 7,
-            "eighth": 8, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8}
-FILLER = frozenset("the a an one ones i mean meant it is that this please on by near next to at of as you see "
-                   "look face facing option number no thing side yes ok okay go with want which from where are "
-                   "in".split())
-
-
-def _number(text: str, n: int) -> int | None:
-    words = [w for w in re.findall(r"[a-z0-9]+", text) if w not in ("the", "option", "number", "no", "one")
-             or text.strip() == "one"]
-    if len(words) != 1:
-        return None
-    w = words[0]
-    if w.isdigit():
-        return int(w)
-    if w == "last":
-        return n
-    return ORDINALS.get(w)
-
-
-def _words(text: str) -> list[str]:
-    return re.findall(r"[a-z0-9]+", text.lower().replace("'s", ""))
 
 
 # -- asking ----------------------------------------------------------------------------------
@@ -187,12 +191,14 @@ def ask(ground: Callable[[], Grounding], instruction: str, world, lex, answer: s
         if isinstance(e, CountMismatchError):
             raise
         error = e
-    found, left_out = _options(ground, base, error, world, lex, 0)
-    phrase, text_of = _asked(error, world, lex)
+    nested: list = []  # the further phrases asked together (their options are the combinations)
+    found, left_out = _options(ground, base, error, world, lex, 0, instruction, nested)
+    phrase, text_of = _asked(error, world, lex, instruction, nested)
     if not found:
-        reasons = "; ".join(f"{a}: {why}" for a, why in left_out)
-        raise GroundingError(f"'{phrase}' has {len(left_out)} readings and none can be done: {reasons}", phrase)
-    question = Question(text_of(found), tuple(found), phrase, _kind(error), tuple(left_out), error)
+        raise _none_can_be_done(phrase, left_out)
+    question = Question(text_of(found), tuple(found), phrase, _kind(error), tuple(left_out), error,
+                        getattr(error, "side", None),
+                        places(world, error.candidates, lex) if isinstance(error, AmbiguousReferenceError) else ())
     if len(found) == 1 or answer is not None:
         chosen = found[0] if len(found) == 1 else question.pick(answer)
         g = chosen.grounding
@@ -216,36 +222,39 @@ def _kind(error) -> str:
     return "object" if isinstance(error, AmbiguousReferenceError) else "side"
 
 
-def _options(ground, base: Choices, error, world, lex, depth: int):
+def _options(ground, base: Choices, error, world, lex, depth: int, said: str = "", nested=None):
     """([Option], [(reading, why left out)]) of `error`'s readings under the choices `base`."""
-    readings = _readings(error, base, world, lex)
+    readings = _readings(error, base, world, lex, said)
     if len(readings) > MAX_OPTIONS:
-        raise _too_many(error, readings, world, lex)
+        raise _too_many(error, readings, world, lex, said)
     found: list[Option] = []
     left_out: list[tuple[str, str]] = []
     seen: dict[frozenset, int] = {}
-    for choices, label, words, aliases in readings:
+    for choices, label, words, aliases, frame, where in readings:
         with choosing(choices):
             try:
                 g = ground()
                 subs = None
             except _asking_types() as e:
-                if isinstance(e, CountMismatchError) or depth + 1 >= MAX_DEPTH:
-                    left_out.append((label, str(e)))
+                if isinstance(e, CountMismatchError) or depth + 1 >= MAX_DEPTH or _same_reading(e, error):
+                    left_out.append((label, _Reason(e)))
                     continue
-                subs = _options(ground, choices, e, world, lex, depth + 1)
+                if nested is not None and not any(_same_reading(e, x) for x in nested):
+                    nested.append(e)
+                subs = _options(ground, choices, e, world, lex, depth + 1, said, nested)
             except ValueError as e:
-                left_out.append((label, str(e)))
+                left_out.append((label, _Reason(e)))
                 continue
-        options = ([Option(label, g, words, aliases)] if subs is None else
-                   [Option(f"{label}, {o.answer}", o.grounding, words | o.words,
-                           tuple(f"{a} {b}" for a in aliases for b in o.aliases)) for o in subs[0]])
+        options = ([Option(label, g, words, aliases, frame, where)] if subs is None else
+                   [Option(f"{label} and {o.answer}", o.grounding, words | o.words,
+                           tuple(f"{a} {b}" for a in aliases for b in o.aliases), frame or o.frame)
+                    for o in subs[0]])
         if subs is not None:
-            left_out.extend((f"{label}, {a}", why) for a, why in subs[1])
+            left_out.extend((f"{label} and {a}", why) for a, why in subs[1])
         for o in options:
             if o.grounding.conflicts:
-                groups = "; ".join(" / ".join(c.describe() for c in grp) for grp in o.grounding.conflicts)
-                left_out.append((o.answer, f"its constraints cannot hold together ({groups})"))
+                groups = "; ".join(" and ".join(c.describe() for c in grp) for grp in o.grounding.conflicts)
+                left_out.append((o.answer, f"{groups} cannot both hold"))
                 continue
             key = frozenset(o.grounding.alternative_sets)
             if key in seen:  # the same set: one answer (its words answer for it too)
@@ -255,157 +264,149 @@ def _options(ground, base: Choices, error, world, lex, depth: int):
             seen[key] = len(found)
             found.append(o)
         if len(found) > MAX_OPTIONS:
-            raise _too_many(error, readings, world, lex)
+            raise _too_many(error, readings, world, lex, said)
     return found, left_out
 
 
-def _readings(error, base: Choices, world, lex):
-    """(choices, answer text, words, aliases) of each reading `error` names."""
+def _same_reading(e, error) -> bool:
+    """A nested refusal that asks the very question being asked: the choice did not take, so
+    asking it again would never end (the reading is left out, its message kept)."""
+    return type(e) is type(error) and getattr(e, "phrase", None) == getattr(error, "phrase", None) and \
+        getattr(e, "candidates", None) == getattr(error, "candidates", None)
+
+
+def _none_can_be_done(phrase: str, left_out) -> GroundingError:
+    """Every reading refused before planning: one refusal naming each reading and its reason
+    (the reasons' kind, when they share one, so a script still tells them apart)."""
+    reasons = "; ".join(f"{a}: {why}" for a, why in left_out)
+    error = GroundingError(f"'{phrase}' has {len(left_out)} readings and none can be done: {reasons}", phrase)
+    kinds = {getattr(why, "kind", None) for _, why in left_out}
+    if len(kinds) == 1 and None not in kinds:
+        error.kind = kinds.pop()
+    return error
+
+
+class _Reason(str):
+    """Why a reading is left out: the refusal's message, with its kind (SPEC 9.7's refusal kinds)."""
+
+    kind: str | None
+
+    def __new__(cls, error: BaseException):
+        self = super().__new__(cls, str(error))
+        self.kind = refusal_kind(error)
+        return self
+
+
+def _readings(error, base: Choices, world, lex, said: str = ""):
+    """(choices, answer text, words, aliases, frame, position) of each reading `error` names."""
     out = []
     if isinstance(error, SpellingChoiceError):
         for corr, label in zip(error.readings, error.options):
-            words = frozenset(w for _, r in corr for w in _words(r))
-            aliases = tuple(a for _, r in corr for a in (r, f"'{r}'", f"the {r}"))
-            out.append((replace(base, spelling=tuple(corr)), label, words, aliases))
+            words = frozenset(w for _, r in corr for w in words_of(r))
+            aliases = tuple(a for _, r in corr for a in (r, f"'{r}'", f"the {r}", f"i meant {r}"))
+            out.append((replace(base, spelling=tuple(corr)), label, words, aliases, None, None))
         return out
     if isinstance(error, AmbiguousReferenceError):
         names = tuple(error.candidates)
-        noun = _head_noun(error.phrase or "", names, world, lex)
+        noun = head_noun(error.phrase or "", names, world, lex, said)
         for name in names:
-            label, words = describe_object(world, name, names, lex, None if noun == "one" else noun)
+            label, words = describe_object(world, name, names, lex, None if noun == "one" else noun,
+                                           avoid=frozenset(n for _, n in base.objects))
+            o = world.object(name)
             out.append((base.with_object(error.phrase or "", name), label, words,
-                        (name.lower(), name.replace("_", " ").lower())))
+                        (name.lower(), name.replace("_", " ").lower(), f"the {name.replace('_', ' ').lower()}"),
+                        None, (float(o.pose[0]), float(o.pose[1]))))
         return out
     child, side = error.child, error.side
     other = {"left": "right", "right": "left"}[side]
-    noun = _noun(world, child, lex)
+    noun = typed_noun(world.object(child).type, f"{error.phrase or ''} {said}", world, child, lex)
+    colour = world.object(child).color
+    if colour and re.search(rf"\b{colour} {noun}\b", said.lower()):  # "the yellow chair's own left"
+        noun = f"{colour} {noun}"
     own = f"the {noun}'s own {side}, which is your {other} as you face it"
     seen = f"your {side} as you look at it"
-    own_words = frozenset({"own", "its", "their", "object", side, *_words(noun), *_words(child)})
+    own_words = frozenset({"own", "its", "their", "object", side, *words_of(noun), *words_of(child)})
     seen_words = frozenset({"your", "my", "viewer", "here", side})
     out.append((replace(base, frame="object"), own, own_words,
                 (f"your {other}", f"your {other} as you face it", f"its own {side}", f"the {noun}'s own {side}",
-                 f"its {side}", f"the {noun}'s {side}")))
+                 f"its {side}", f"the {noun}'s {side}"), "object", None))
     out.append((replace(base, frame="viewer"), seen, seen_words,
                 (f"your {side}", f"my {side}", "as you see it", "from here", "from where you are",
-                 f"the {side} as you see it", f"{side} as you see it")))
+                 f"the {side} as you see it", f"{side} as you see it"), "viewer", None))
     return out
 
 
-def _asked(error, world, lex):
-    """(the phrase asked about, text of the question given its options)."""
+def _listed(found) -> str:
+    """ "1 a, 2 b": options numbered; "1 a; 2 b" where an option holds a comma."""
+    sep = "; " if any("," in o.answer.replace(", ", "") or ", " in _strip_xy(o.answer) for o in found) else ", "
+    return sep.join(f"{k} {o.answer}" for k, o in enumerate(found, 1))
+
+
+def _strip_xy(text: str) -> str:
+    return re.sub(r"\(-?\d+\.\d, -?\d+\.\d\)", "", text)
+
+
+def _side_phrase(said: str, side: str, noun: str) -> str | None:
+    """The side phrase as the person typed it ("the left side of the yellow chair"), if it is there."""
+    m = re.search(rf"\b(?:the )?{side}(?: hand)?(?: side)? of (?:the |a |your )?(?:[a-z]+ ){{0,3}}?{noun}\b",
+                  said.lower())
+    if m is None:
+        return None
+    text = m.group(0)
+    return text if text.startswith("the ") else f"the {text}"
+
+
+def _which(error, world, lex, said: str) -> str:
+    """ "which table", "which side of the sink", "which reading of 'barl'": what a question asks."""
+    if isinstance(error, SpellingChoiceError):
+        return "which reading of " + " and ".join(f"'{t}'" for t in sorted({t for c in error.readings for t, _ in c}))
+    if isinstance(error, AmbiguousReferenceError):
+        return f"which {head_noun(error.phrase or '', error.candidates, world, lex, said)}"
+    noun = typed_noun(world.object(error.child).type, f"{error.phrase or ''} {said}", world, error.child, lex)
+    return f"which {error.side} of the {noun}"
+
+
+def _asked(error, world, lex, said: str = "", nested=()):
+    """(the phrase asked about, text of the question given its options): asked as a person
+    would ask it, in the person's words; several phrases asked together name each."""
+    if nested:
+        whats = [_which(e, world, lex, said) for e in (error, *nested)]
+        what = ", ".join(whats[:-1]) + " and " + whats[-1]
+        return error.phrase or "", lambda found: f"{what[0].upper()}{what[1:]} do you mean: {_listed(found)}?"
     if isinstance(error, SpellingChoiceError):
         typed = sorted({t for corr in error.readings for t, _ in corr})
         what = " and ".join(f"'{t}'" for t in typed)
-        return " ".join(typed), lambda found: (f"What do you mean by {what}: "
-                                               + ", ".join(f"{k} {o.answer}" for k, o in enumerate(found, 1)) + "?")
+
+        def spelling(found):
+            # one typed word: its readings alone ("By 'barl', do you mean 1 'ball' or 2 'barrel'?")
+            said = [re.sub(r"^'[^']*' as ", "", o.answer) if len(typed) == 1 else o.answer for o in found]
+            if len(found) == 2:
+                return f"By {what}, do you mean 1 {said[0]} or 2 {said[1]}?"
+            return f"By {what}, do you mean: " + ", ".join(f"{k} {a}" for k, a in enumerate(said, 1)) + "?"
+        return " ".join(typed), spelling
     if isinstance(error, AmbiguousReferenceError):
         phrase = error.phrase or ""
-        noun = _head_noun(phrase, error.candidates, world, lex)
-        return phrase, lambda found: (f"Which {noun} do you mean: "
-                                      + ", ".join(f"{k} {o.answer}" for k, o in enumerate(found, 1)) + "?")
-    noun = _noun(world, error.child, lex)
-    return error.phrase, lambda found: (f"Which {error.side} of the {noun} do you mean: "
-                                        + ", ".join(f"{k} {o.answer}" for k, o in enumerate(found, 1)) + "?")
+        noun = head_noun(phrase, error.candidates, world, lex, said)
+        return phrase, lambda found: f"Which {noun} do you mean: {_listed(found)}?"
+    noun = typed_noun(world.object(error.child).type, f"{error.phrase or ''} {said}", world, error.child, lex)
+    asked = _side_phrase(said, error.side, noun) or f"the {error.side} of the {noun}"
+    return error.phrase, lambda found: (
+        f"By '{asked}', do you mean 1 {found[0].answer}, or 2 {found[1].answer}?" if len(found) == 2 else
+        f"By '{asked}', do you mean: {_listed(found)}?")
 
 
-def _too_many(error, readings, world, lex) -> TooManyReadingsError:
-    phrase, _ = _asked(error, world, lex)
+def _too_many(error, readings, world, lex, said: str = "") -> TooManyReadingsError:
+    phrase, _ = _asked(error, world, lex, said)
     ways = ["place (e.g. \"the one by the table\" or \"the one on your left\")"]
     if isinstance(error, AmbiguousReferenceError):
         objs = [world.object(n) for n in error.candidates]
         if len({o.color for o in objs}) > 1:
             ways.insert(0, "colour (e.g. \"the " + objs[0].color + " one\")")
-        if len({round(_area(o), 2) for o in objs}) > 1:
+        if len({round(footprint_area(o), 2) for o in objs}) > 1:
             ways.insert(-1, "size (\"the big one\", \"the small one\")")
     return TooManyReadingsError(f"'{phrase}' fits {len(readings)} readings, more than the {MAX_OPTIONS} a question "
                                 f"offers: narrow it down by {', '.join(ways[:-1]) + ' or ' if len(ways) > 1 else ''}"
                                 f"{ways[-1]}", phrase)
-
-
-# -- describing objects ----------------------------------------------------------------------
-
-def _noun(world, name: str, lex) -> str:
-    o = world.object(name)
-    entry = (lex.types.get(o.type) if hasattr(lex, "types") else None)
-    words = list(getattr(entry, "words", ()) or ())
-    return words[0] if words else o.type
-
-
-def _head_noun(phrase: str, names, world, lex) -> str:
-    for w in reversed(phrase.split()):
-        if lex.type_of_noun(w) not in (None, "*"):
-            return w
-    types = {world.object(n).type for n in names}
-    return _noun(world, names[0], lex) if len(types) == 1 else "one"
-
-
-def _area(o) -> float:
-    size = getattr(o, "size", None) or (0.0, 0.0)
-    return float(size[0]) * float(size[1])
-
-
-def describe_object(world, name: str, among, lex, noun: str | None = None) -> tuple[str, frozenset[str]]:
-    """("the red box by the table (2.0, 1.0)", the words an answer may use for it): colour, size
-    where the candidates differ by it, the nearest other object within BY_LANDMARK_M, where it is
-    from the robot, and its position."""
-    o = world.object(name)
-    others = [world.object(n) for n in among if n != name]
-    noun = noun or _noun(world, name, lex)  # the noun the question's phrase used, else its type's
-    words = {*_words(name), *_words(noun), o.type}
-    if getattr(lex, "types", None) and o.type in lex.types:
-        words |= {w for t in lex.types[o.type].words for w in _words(t)}
-    parts = ["the"]
-    if others and any(abs(_area(x) - _area(o)) > 1e-6 for x in others):
-        big = _area(o) > max(_area(x) for x in others)
-        small = _area(o) < min(_area(x) for x in others)
-        if big or small:
-            parts.append("big" if big else "small")
-            words |= {"big", "large", "bigger", "larger"} if big else {"small", "little", "smaller"}
-    if o.color:
-        parts.append(o.color)
-        words.add(o.color)
-    parts.append(noun)
-    x, y = float(o.pose[0]), float(o.pose[1])
-    landmark = _landmark(world, o, among)
-    shared = landmark is not None and any(_landmark(world, world.object(n), among) is landmark
-                                          for n in among if n != name)
-    if landmark is not None and not shared:
-        lnoun = _noun(world, landmark.name, lex)
-        parts.append(f"by the {lnoun}")
-        words |= {*_words(lnoun), *_words(landmark.name), landmark.type, "by", "near", "next"}
-        if landmark.color:
-            words.add(landmark.color)
-    else:
-        where = _from_robot(world, x, y)
-        parts.append(where)
-        words |= set(_words(where)) | ({"front", "ahead"} if "ahead" in where else set()) | \
-            ({"back", "behind"} if "behind" in where else set())
-    return f"{' '.join(parts)} ({x:.1f}, {y:.1f})", frozenset(w for w in words if not w.isdigit())
-
-
-def _landmark(world, o, among):
-    """The nearest object not among the candidates, within BY_LANDMARK_M of `o`'s centre."""
-    best, best_d = None, BY_LANDMARK_M
-    for other in world.objects:
-        if other.name in among:
-            continue
-        d = math.hypot(float(other.pose[0]) - float(o.pose[0]), float(other.pose[1]) - float(o.pose[1]))
-        if d < best_d:
-            best, best_d = other, d
-    return best
-
-
-def _from_robot(world, x: float, y: float) -> str:
-    rx, ry = world.start_xy[:2]
-    yaw = float((world.start_pose or world.robot_pose)[2])
-    ang = math.atan2(y - float(ry), x - float(rx)) - yaw
-    ang = math.degrees((ang + math.pi) % (2 * math.pi) - math.pi)
-    if abs(ang) <= 3:
-        return "straight ahead of you"
-    if abs(ang) >= 177:
-        return "straight behind you"
-    return "on your left" if ang > 0 else "on your right"
 
 
 # -- records ---------------------------------------------------------------------------------
