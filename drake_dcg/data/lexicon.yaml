@@ -301,6 +301,17 @@ out_of_scope:
     say: name what to face (e.g. "turn to the chair" or "face the table")
     phrases: [rotate, rotating, spin, spinning]
     unless_followed_by: [to, toward, towards]
+  # Issue 23 (second hunt 6): "go around X" and "go left of X" name a landmark, so "without a landmark"
+  # would be the wrong diagnosis. SPEC gives neither a meaning ("(a)round" before a place changes
+  # nothing, 9.5; "pass left of X" passes it, 9.3): named as such, with the wordings that have one.
+  - what: going around an object
+    say: say where to end (e.g. "go behind the table" or "go to the far side of the table") or how to pass it (e.g. "go past the table" or "pass left of the table")
+    phrases: [around the, around a, around an, around it, around them, around that, around this, around your,
+              around both, around each, around any, around either, round the, round it]
+  - what: a side of an object without saying whether to end there or pass it
+    say: say "go to the left of the table" (or "to the right of") to end there, or "pass left of the table" (or "right of") to pass it on the way
+    phrases: [go left of, move left of, drive left of, head left of, walk left of, go right of, move right of,
+              drive right of, head right of, walk right of]
   - what: moving without a landmark
     say: name a place relative to an object (e.g. "go to the left of the table" or "move behind the chair")
     phrases: [forward, forwards, backward, backwards, straight, clockwise, counterclockwise,

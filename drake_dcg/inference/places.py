@@ -84,6 +84,12 @@ _VIEWER_WORDS = re.compile(r",?\s*\b(as you see (?:it|them)|as seen from here|fr
                            r"from here|from your side)\b")
 _OWN = re.compile(r"\b(its|their) own (left|right|front|back)(?: side)?\b")
 _POSSESSIVE = re.compile(r"\b(the (?:[a-z]+ ){0,3}?[a-z]+) ?'s (?:own )?(left|right|front|back)(?: side)?\b")
+# SPEC 9.1 names the viewer frame's back "the far side": "the far / other / opposite side of X" is
+# behind X as the robot sees it from the start, "the near side of X" in front of it (any type,
+# fronted or not: "far" and "near" are said from where the robot is).
+_FAR_WORDS = ("far", "other", "opposite")
+_FAR_NEAR = re.compile(r"\b(?:(?:over |round |around )?to |at |on |by )?the (far|other|opposite|near) "
+                       r"(?:side|end) of\b")
 _SIDE_PHRASE = {"left": "the left of", "right": "the right of", "front": "the front of", "back": "the back of"}
 
 
@@ -102,6 +108,9 @@ def frame_hint(text: str) -> tuple[str | None, str]:
     if _VIEWER_WORDS.search(text) and not re.search(r"\b(move|stay)\b[^,]*\bfrom here\b", text):
         hint = "viewer"
         text = _VIEWER_WORDS.sub("", text)
+    if _FAR_NEAR.search(text):  # "the far side of X" is SPEC 9.1's viewer back, "the near side" its front
+        hint = "viewer"
+        text = _FAR_NEAR.sub(lambda m: "to behind" if m.group(1) in _FAR_WORDS else "to in front of", text)
 
     def own(m):
         return _as_of(m.group(2), "it")

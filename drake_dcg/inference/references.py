@@ -5,7 +5,7 @@ Both are read by grounding, not by patterns over the words:
 - "the other X" (or "the other one") where the instruction named one X before it and exactly
   one more X exists is that one; it is replaced by a description of it that grounds to it
   alone (tried, among "the nearest X", "the farthest X", "the X on your left / right");
-- "X, not Y": the negated phrase must describe another object than the ones the rest of the
+- "X, not Y" (also "X but not Y", "X and not Y"): the negated phrase must describe another object than the ones the rest of the
   instruction uses; it is then dropped (and reported), otherwise the instruction exits 2.
 
 `ground(model, words, world)` is the caller's grounding of a word sequence (a Grounding).
@@ -47,7 +47,7 @@ def resolve_not(model, words: tuple[str, ...], world, lex: Lexicon, ground):
     for i in range(2, len(words) - 1):
         if words[i] != "not" or words[i + 1] not in dets or words[i - 1] in ("do", "does", "n't", "will"):
             continue
-        start = i - 1 if words[i - 1] == "but" else i
+        start = i - 1 if words[i - 1] in ("but", "and") else i  # "X, not Y", "X but not Y", "X and not Y"
         j = i + 2
         while j < len(words) and words[j] not in stages:
             j += 1

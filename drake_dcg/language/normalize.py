@@ -23,9 +23,15 @@ from drake_dcg.symbols import DISTANCE_MAX_M, DISTANCE_MIN_M
 Pair = tuple[int, str]
 # a number as typed: "2", "1.5", ".5" (0.5), "-1" (its sign kept so check_numbers refuses it)
 NUMBER = re.compile(r"^-?(?:\d+(?:\.\d+)?|\.\d+)$")
+_COMMA_NUMBER = re.compile(r"^-?\d+(?:,\d+)+")  # as the tokenizer keeps it: "1,5", "1,5m", "1,500"
 _GLUED = re.compile(r"^(-?(?:\d+(?:\.\d+)?|\.\d+))([^\W\d_]+)$")
 # The terminal every number is parsed as (numbers are an open class; the grammar has one word for them).
 NUMBER_TERMINAL = "#num"
+
+
+def is_comma_number(token: str) -> bool:
+    """A number typed with a comma ("1,5", "1,500m"): refused by check_numbers, never an unknown word."""
+    return bool(_COMMA_NUMBER.match(token))
 
 
 def is_number(token: str) -> bool:
@@ -123,6 +129,13 @@ def check_numbers(pairs: list[Pair], lex: Lexicon) -> None:
     """SPEC 8.1: every number has a unit and the distance lies in [0.05, 20] m (DistanceError)."""
     units = lex.wording().units
     for k, (pos, tok) in enumerate(pairs):
+        if _COMMA_NUMBER.match(tok):  # "1,5 m": a decimal comma (1.5) or a thousands comma (15)? never guessed
+            digits = re.match(r"-?[\d,]+", tok).group(0)
+            point = digits.replace(",", ".", 1) if digits.count(",") == 1 else None
+            plain = digits.replace(",", "")
+            raise DistanceError(tok, pos, "has a comma in it, which is read neither as a decimal point nor as a "
+                                          "thousands separator: write " + (f'"{point}" (a decimal point) or ' if point
+                                                                           else "") + f'"{plain}" (no comma)')
         if not is_number(tok):
             continue
         unit = pairs[k + 1][1] if k + 1 < len(pairs) else None

@@ -36,7 +36,8 @@ from drake_dcg.language.phrase import Phrase, Token
 from drake_dcg.language.scope import carrying_in_words, out_of_scope_reading
 from drake_dcg.language.bearing import lexical_rules as bearing_rules
 from drake_dcg.language.distance import lexical_rules as distance_rules
-from drake_dcg.language.normalize import NUMBER_TERMINAL, check_numbers, drop_courtesy, is_number, read_numbers
+from drake_dcg.language.normalize import (NUMBER_TERMINAL, check_numbers, drop_courtesy, is_comma_number, is_number,
+                                         read_numbers)
 from drake_dcg.language.tokenize import tokenize
 from drake_dcg.lexicon import Lexicon, LexiconError, load_lexicon
 
@@ -422,7 +423,7 @@ def _prepare(instruction: str, lex: Lexicon) -> tuple[list[str], list[int]]:
     # SPEC 8.4: every unknown word is named at once, before any other complaint (an out-of-scope
     # phrase or a bad distance elsewhere in the sentence is added to the message)
     unknown = [(t, i, _suggest(t, lex)) for i, t in kept
-               if not lex.is_known(t) and not is_number(t) and i not in covered]
+               if not lex.is_known(t) and not is_number(t) and not is_comma_number(t) and i not in covered]
     if unknown:
         also = ""
         if out_of_scope is not None:

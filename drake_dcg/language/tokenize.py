@@ -8,7 +8,8 @@ from __future__ import annotations
 import functools
 import re
 
-# Decimal numbers, with a glued unit ("1.5", "0.75m", ".5m", "-1": SPEC 8.1), words of any script (so "rëd" or "蓝" reach the unknown-word check whole, rather than being
+# Decimal numbers, with a glued unit ("1.5", "0.75m", ".5m", "-1": SPEC 8.1; "1,5 m" whole, which
+# normalize.check_numbers refuses naming the comma), words of any script (so "rëd" or "蓝" reach the unknown-word check whole, rather than being
 # split or silently dropped), clitics, and runs of other symbols ("&", an emoji); ordinary
 # punctuation is dropped.
 #
@@ -16,7 +17,8 @@ import re
 # flags), without importing nltk: its package import takes most of a second of `drake-dcg ground`.
 _NUMBER = (r"(?:(?<![\w.])-(?=\.?\d))?"        # a sign, kept: "-1 m" is refused (SPEC 8.1), not read as 1 m
            r"(?:\d+\.\d+|(?<!\w)\.\d+)[^\W\d_]*"  # decimals, also without the leading 0: ".5 m" is 0.5 m
-           r"|(?<![\w.])-\d+[^\W\d_]*")              # a negative integer ("-2m")
+           r"|(?<![\w.])-\d+[^\W\d_]*"               # a negative integer ("-2m")
+           r"|(?<![\w.,])-?\d+(?:,\d+)+[^\W\d_]*")  # a comma inside a number ("1,5 m"), kept whole to be refused
 _PATTERN = _NUMBER + r"|[^\W_]+(?:[-'][^\W_]+)*|'[^\W_]+|[^\s\w\"'.,!?;:()\[\]{}\-]+"
 # On printable ASCII the two engines' classes (\d, \w, \s) are the same sets, so Python's `re`
 # gives the same tokens; `regex` (whose import is a tenth of a `drake-dcg ground` start-up) is

@@ -1,0 +1,105 @@
+"""Issue 23, the second hunt (items 6-11, 13-16): wrong diagnoses, a side said from where the robot
+is, a decimal comma, and what the command line says about what it did."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from drake_dcg.cli import main
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def _ground(capsys, instruction: str, *extra: str) -> tuple[int, str, str]:
+    capsys.readouterr()
+    rc = main(["ground", instruction, *extra])
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+def _explicit(out: str) -> list[str]:
+    return [line.strip() for line in out.splitlines()
+            if line.startswith("   ") and "never touching" not in line and line.strip()[:4].replace(".", "").isdigit()]
+
+
+# -- 6: "go around X" / "go left of X" name a landmark: never "without a landmark" ----------------
+@pytest.mark.parametrize("instruction, named", [
+    ("go around the red box", '"around the"'),
+    ("drive round the red box", '"round the"'),
+    ("go left of the red box", '"go left of"'),
+    ("move right of the blue crate", '"move right of"'),
+])
+def test_going_around_or_left_of_an_object_is_refused_naming_the_words_not_as_moving_without_a_landmark(
+        capsys, instruction, named):
+    rc, out, err = _ground(capsys, instruction)
+    assert rc == 2 and out == ""
+    assert "without a landmark" not in err
+    assert named in err and "Traceback" not in err
+    # the user hears the wordings that do have a meaning (SPEC 9.1, 9.3)
+    assert "pass left of" in err and ("behind" in err or "to the left of" in err)
+
+
+def test_a_landmarkless_around_and_a_stated_distance_keep_their_readings(capsys):
+    rc, _, err = _ground(capsys, "go around")
+    assert rc == 2 and "without a landmark" in err
+    rc, out, _ = _ground(capsys, "go around 2 m from the red box")  # SPEC 8.1: "about 2 m"
+    assert rc == 0 and "1.75 m from red_box" in out
+
+
+# -- 7: "the far side of X" is behind X as the robot sees it (SPEC 9.1's viewer back) -------------
+@pytest.mark.parametrize("instruction, child, side", [
+    ("go to the far side of the blue crate", "blue_crate", "back"),
+    ("go to the other side of the red box", "red_box", "back"),
+    ("go to the near side of the blue crate", "blue_crate", "front"),
+    ("drive round to the far side of the yellow chair", "yellow_chair", "back"),  # fronted: still as seen
+])
+def test_the_far_side_of_an_object_is_its_back_as_seen_from_the_robot(capsys, tmp_path, instruction, child, side):
+    out_json = tmp_path / "g.json"
+    rc, out, err = _ground(capsys, instruction, "--json", str(out_json))
+    assert rc == 0, err
+    sides = [c for c in json.loads(out_json.read_text())["constraints"] if c["relation"] == "side"]
+    assert [(c["child"], c["side"], c["frame"], c["window"]) for c in sides] == [(child, side, "viewer", "terminal")]
+
+
+def test_the_far_side_and_behind_as_seen_are_the_same_set(capsys, tmp_path):
+    a, b = tmp_path / "a.json", tmp_path / "b.json"
+    assert _ground(capsys, "go to the far side of the blue crate", "--json", str(a))[0] == 0
+    assert _ground(capsys, "go behind the blue crate as you see it", "--json", str(b))[0] == 0
+    assert json.loads(a.read_text())["constraints"] == json.loads(b.read_text())["constraints"]
+
+
+# -- 8: "X and not Y" is an exception like "X, not Y" (SPEC 9.4), not a sentence that ends early --
+def test_and_not_the_blue_one_drops_the_negated_object_and_says_so(capsys):
+    rc, out, err = _ground(capsys, "go to the red box and not the blue one")
+    assert rc == 0, err
+    assert "ends too early" not in err
+    assert _explicit(out) == ["1.00  base within 0.8 m of red_box at the end"]
+    assert "'the blue one' is blue_crate, not the object meant: left out" in err
+
+
+def test_and_not_naming_the_object_asked_for_is_refused_naming_it(capsys):
+    rc, out, err = _ground(capsys, "go to the red box and not the red one")
+    assert rc == 2 and out == ""
+    assert '"not the red one" describes red_box' in err and "ends too early" not in err
+
+
+# -- 9: a decimal comma is refused naming the comma, never read as another number ----------------
+@pytest.mark.parametrize("instruction, typed, suggested", [
+    ("go within 1,5 m of the yellow chair", "1,5", '"1.5"'),
+    ("go within 1,5m of the yellow chair", "1,5m", '"1.5"'),
+    ("go within 1,500 cm of the yellow chair", "1,500", '"1500"'),
+])
+def test_a_number_with_a_comma_is_refused_naming_the_comma(capsys, instruction, typed, suggested):
+    rc, out, err = _ground(capsys, instruction)
+    assert rc == 2 and out == ""
+    assert f'"{typed}" (word 3) has a comma in it' in err and suggested in err
+    assert "without a unit" not in err and "unknown word" not in err
+
+
+def test_a_comma_between_words_and_numbers_still_separates(capsys):
+    rc, out, _ = _ground(capsys, "go to the red box,then face the yellow chair")
+    assert rc == 0 and "stage 2" in out
+    rc, _, err = _ground(capsys, "go to the red box, 1, 2")  # two numbers, not "1,2"
+    assert rc == 2 and '"1" (word 6) is a number without a unit' in err
