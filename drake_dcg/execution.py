@@ -519,15 +519,18 @@ class RunOutcome:
     def conflicts(self) -> list:
         return list(self.plan.conflicts)
 
-    def summary_lines(self) -> list[str]:
-        """What happened, for the text output: each alternative's outcome, replans, motion length."""
+    def summary_lines(self, simulated: bool = True) -> list[str]:
+        """What happened, for the text output: each alternative's outcome, replans, motion length.
+        Without a simulation (`run --no-sim`) the motion is the planned one, said as such."""
+        done = "executed" if simulated else "chosen"
         lines = [f"  note: {n}" for n in self.notes]
         if self.alternatives is not None:
             for o in self.alternatives.outcomes:
-                mark = "  <- executed (shortest)" if o.index == self.chosen else ""
+                mark = f"  <- {done} (shortest)" if o.index == self.chosen else ""
                 lines.append(f"  {o.describe()}{mark}")
         if self.recording is not None and self.plan.success:
-            text = f"executed: {self.recording.motion_s:.2f} s of motion, base travelled {self.recording.path_length_m:.2f} m"
+            text = (f"{'executed' if simulated else 'planned, not simulated'}: {self.recording.motion_s:.2f} s of "
+                    f"motion, base travelled {self.recording.path_length_m:.2f} m")
             if self.replanned:
                 text += f", {self.recording.replans} replan{'s' if self.recording.replans != 1 else ''}"
             lines.append(text)

@@ -103,3 +103,96 @@ def test_a_comma_between_words_and_numbers_still_separates(capsys):
     assert rc == 0 and "stage 2" in out
     rc, _, err = _ground(capsys, "go to the red box, 1, 2")  # two numbers, not "1,2"
     assert rc == 2 and '"1" (word 6) is a number without a unit' in err
+
+
+# -- 10: the structure's alternatives carry the numbers of the sets printed below it --------------
+def _numbered_sets(out: str) -> dict[int, list[str]]:
+    sets, current = {}, None
+    for line in out.splitlines():
+        if line.startswith("alternative ") and " of " in line:
+            current = int(line.split()[1])
+            sets[current] = []
+        elif current is not None and line.startswith("   ") and "never touching" not in line:
+            sets[current].append(line)
+    return sets
+
+
+def _structure_blocks(out: str) -> dict[int, list[str]]:
+    text = out.split("structure:\n", 1)[1]
+    blocks, current = {}, None
+    for line in text.splitlines():
+        if not line.startswith("  "):
+            break
+        head = line.strip()
+        if head.startswith("alternative") and head.endswith(":"):
+            current = [int(n) for n in head.split(" ", 1)[1][:-1].split(", ")]
+            for n in current:
+                blocks[n] = []
+        elif current is not None:
+            for n in current:
+                blocks[n].append(head)
+    return blocks
+
+
+@pytest.mark.parametrize("instruction", [
+    "touch the red box or go to the chair",        # the second choice is the more probable set
+    "go to the chair or the red box, then face the blue crate",
+    "go to a box, then face the chair or the blue crate",  # one choice gives several sets
+])
+def test_the_structure_numbers_its_alternatives_as_the_sets_below(capsys, instruction):
+    rc, out, err = _ground(capsys, instruction)
+    assert rc == 0, err
+    sets, blocks = _numbered_sets(out), _structure_blocks(out)
+    assert sorted(blocks) == sorted(sets) == list(range(1, len(sets) + 1))
+    objects = {"red box": "red_box", "chair": "yellow_chair", "blue crate": "blue_crate"}
+    for n, lines in blocks.items():
+        for line in lines:  # every object a stage of the structure names is in the set numbered alike
+            for words, name in objects.items():
+                if line.endswith(words):
+                    assert any(name in c for c in sets[n]), (n, line, sets[n])
+
+
+# -- 11, 14: `run` says what it did: exit 5 with the run's own outcome named, "planned" with --no-sim
+@pytest.fixture()
+def red_box_set(tmp_path) -> Path:
+    path = tmp_path / "set.json"
+    path.write_text(json.dumps([{"relation": "proximity", "parent": "base", "child": "red_box"}]))
+    return path
+
+
+def test_run_whose_json_cannot_be_written_says_exit_5_not_exit_0(capsys, tmp_path, monkeypatch, red_box_set):
+    import errno
+
+    def full_disk(obj, dest, what="--json"):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr("drake_dcg.cli.run.write_json", full_disk)
+    capsys.readouterr()
+    rc = main(["run", "--constraints", str(red_box_set), "--no-sim", "--json", str(tmp_path / "r.json")])
+    err = capsys.readouterr().err
+    assert rc == 5
+    assert "exit 5" in err and "exit 0" not in err and "the run itself finished: done" in err
+    assert f"could not write --json {tmp_path / 'r.json'}: No space left on device" in err
+
+
+def test_run_no_sim_says_planned_not_executed(capsys, red_box_set):
+    capsys.readouterr()
+    rc = main(["run", "--constraints", str(red_box_set), "--no-sim"])
+    out = capsys.readouterr().out
+    assert rc == 0
+    assert "executed" not in out and "planned, not simulated:" in out and "planned motion satisfies" in out
+
+
+# -- 16: folders an output needs are created and said ---------------------------------------------
+def test_a_json_in_a_missing_folder_is_written_and_the_created_folder_said(capsys, tmp_path):
+    dest = tmp_path / "new" / "deeper" / "g.json"
+    rc, _, err = _ground(capsys, "go to the red box", "-q", "--json", str(dest))
+    assert rc == 0 and json.loads(dest.read_text())["constraints"]
+    assert f"created the folder {tmp_path / 'new'} for --json {dest}" in err
+    rc, _, err = _ground(capsys, "go to the red box", "-q", "--json", str(tmp_path / "new" / "h.json"))
+    assert rc == 0 and "created the folder" not in err  # nothing new: nothing said
+
+
+def test_a_refused_instruction_creates_no_folder(capsys, tmp_path):
+    rc, _, _ = _ground(capsys, "go to the red box", "--json", str(tmp_path / "a" / "g.json"), "--scene", "nowhere.yaml")
+    assert rc == 2 and not (tmp_path / "a").exists()

@@ -34,7 +34,8 @@ def test_run_writes_stage_ends_and_numbers_the_plot(tmp_path, capsys):
     ends = doc["trajectory"]["stage_ends"]
     assert len(ends) == 2 and ends[0] < ends[1] == doc["trajectory"]["t"][-1]
     assert [c.get("stage") for c in doc["constraints"][:2]] == [1, 2]
-    assert (tmp_path / "p.png").stat().st_size > 0 and "executed:" in text
+    assert (tmp_path / "p.png").stat().st_size > 0 and "planned, not simulated:" in text
+    assert "executed" not in text  # --no-sim executes nothing (issue 23, second hunt 14)
 
 
 def _grounded_alternatives(args):
@@ -63,7 +64,8 @@ def test_run_executes_the_shortest_alternative_and_says_so(tmp_path, capsys, mon
     assert [p["planned"] for p in plans] == [True, True] and len(doc["alternatives"]) == 2
     best = min(plans, key=lambda p: p["duration_s"])["index"]
     assert doc["chosen"] == best and doc["constraints"] == doc["alternatives"][best]
-    assert "<- executed (shortest)" in text and "alternative 1: planned" in text
+    assert "<- chosen (shortest)" in text and "alternative 1: planned" in text
+    assert "executed" not in text  # --no-sim (issue 23, second hunt 14)
     assert (tmp_path / "p.png").stat().st_size > 0
 
 

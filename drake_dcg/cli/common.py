@@ -305,19 +305,45 @@ def write_outputs(outputs: list[tuple[str, str | None, Callable[[], object]]]) -
     for option, dest, writer in outputs:
         if dest is None:
             continue
+        missing = missing_folder(dest)
         try:
             writer()
         except OSError as e:
             failures.append(f"could not write {option} {dest}: {e.strerror or e}")
+        say_created(option, dest, missing)
     return failures
 
 
-def write_json(obj, dest: str | None) -> None:
-    """Write JSON to a file atomically, or to stdout for '-'."""
+_SAID_CREATED: set[str] = set()
+
+
+def missing_folder(dest: str | None) -> Path | None:
+    """The outermost folder of DEST's that does not exist yet (writing DEST creates it), None if none."""
+    if dest in (None, "", "-"):
+        return None
+    top = None
+    parent = Path(dest).parent
+    while not parent.exists() and parent != parent.parent:
+        top, parent = parent, parent.parent
+    return top
+
+
+def say_created(option: str, dest: str, missing: Path | None) -> None:
+    """A folder an output created is said on stderr (docs/cli.md), once: the user sees where files went."""
+    if missing is None or not missing.is_dir() or str(missing) in _SAID_CREATED:
+        return
+    _SAID_CREATED.add(str(missing))
+    print(f"drake-dcg: created the folder {missing} for {option} {dest}", file=sys.stderr)
+
+
+def write_json(obj, dest: str | None, what: str = "--json") -> None:
+    """Write JSON to a file atomically, or to stdout for '-' (folders DEST needs are created and said)."""
     if dest is None:
         return
     text = json.dumps(obj, indent=2) + "\n"
     if dest == "-":
         sys.stdout.write(text)
         return
-    atomic_write_text(dest, text)
+    missing = missing_folder(dest)
+    atomic_write_text(dest, text)  # creates missing folders, said below
+    say_created(what, dest, missing)

@@ -8,7 +8,8 @@ from pathlib import Path
 
 from drake_dcg.cli.common import (
     EXIT_INTERRUPTED, EXIT_OK, EXIT_OUTPUT_FAILED, EXIT_STOPPED, MODEL_HELP, RAW, CliError, add_scale_options,
-    check_output_path, load_model, model_files, refuse_overwriting, say, scale_options, write_json, write_outputs)
+    check_output_path, load_model, missing_folder, model_files, refuse_overwriting, say, say_created, scale_options,
+    write_json, write_outputs)
 
 
 def cmd_eval(args) -> int:
@@ -80,6 +81,7 @@ def _run(args) -> int:
             why = rec.get("error") or rec.get("failure") or "not satisfied"
             say(args, f"FAIL {rec['id']}  (exit {rec.get('exit_code')}: {why})")
 
+    log_folder = missing_folder(args.log)  # a new log's missing folders are created, and said
     try:
         report = run_eval(args.cases, args.model, settings=settings, log=args.log, resume=args.resume,
                           progress=not args.quiet, on_result=show)
@@ -96,6 +98,7 @@ def _run(args) -> int:
               f"{report['cases_run']} cases in {report['wall_s']:.1f} s on {report['engine']['name']}"
               + (f" ({report['cases_per_min']:.1f} cases/min)" if report["cases_per_min"] else ""))
     if report["log"] and not report.get("log_error"):
+        say_created("--log", args.log, log_folder)
         say(args, f"log: {report['log']}")
     failures = write_outputs([("--json", args.json, lambda: write_json(report, args.json))])
     if report.get("log_error"):

@@ -100,7 +100,7 @@ def print_grounding(args, grounding, world) -> None:
     extra = getattr(grounding, "extra", None) or {}
     if extra.get("structure") and (len(grounding.alternatives) > 1 or grounding.stages > 1):
         say(args, "structure:")
-        for line in extra["structure"]:
+        for line in structure_lines(extra["structure"], extra.get("structure_choice")):
             say(args, f"  {line}")
     alternatives = grounding.alternatives if len(grounding.alternatives) > 1 else (grounding.constraints,)
     for i, alt in enumerate(alternatives, 1):
@@ -127,6 +127,36 @@ def print_grounding(args, grounding, world) -> None:
         for group in grounding.conflicts:
             say(args, "  " + " / ".join(c.describe() for c in group))
     say(args, f"parse {grounding.parse_ms:.1f} ms, inference {grounding.inference_ms:.1f} ms")
+
+
+def structure_lines(lines: list[str], choice_of_set: list[int] | None) -> list[str]:
+    """The structure's lines with its choices numbered as the sets printed below them (issue 23,
+    second hunt 10): the structure lists the choices as parsed, the sets come most probable
+    first, and one choice ("a box") can give several sets. A choice is shown once, under the
+    numbers of its sets ("alternatives 1, 3:"), in the order of its first set; a choice no set
+    reads (every object it fits excepted, or a set equal to another's) is not shown."""
+    blocks: dict[int, list[str]] = {}
+    rest: list[str] = []
+    current = None
+    for line in lines:
+        if line.startswith("alternative ") and line.endswith(":") and line[12:-1].isdigit():
+            current = int(line[12:-1])
+            blocks[current] = []
+        elif current is not None and line.startswith("  "):
+            blocks[current].append(line)
+        else:
+            current = None
+            rest.append(line)
+    if not blocks or not choice_of_set:
+        return list(lines)
+    sets_of: dict[int, list[int]] = {}
+    for number, choice in enumerate(choice_of_set, 1):
+        sets_of.setdefault(choice, []).append(number)
+    out = []
+    for choice, numbers in sorted(sets_of.items(), key=lambda kv: kv[1][0]):
+        out.append(f"alternative{'s' * (len(numbers) > 1)} {', '.join(map(str, numbers))}:")
+        out.extend(blocks.get(choice, []))
+    return out + rest
 
 
 def _phrase_lines(grounding) -> list[str]:

@@ -12,6 +12,7 @@ from drake_dcg.jsonio import atomic_write_text
 from drake_dcg.cli.language import QuestionAsked, ask_user, ground, print_grounding
 
 MIN_REPLAN_S = 0.1  # replanning more often than this cannot keep up with a solve
+RUN_OUTCOMES = {0: "done", 2: "refused", 3: "no admissible plan", 4: "the motion broke a constraint"}
 
 
 def cmd_run(args) -> int:
@@ -67,9 +68,9 @@ def cmd_run(args) -> int:
         say(args, f"plot written to {args.plot}")
     if "html" in replay and not any(f.startswith("could not write --html") for f in failures):
         say(args, f"replay written to {args.html}")
-    for failure in failures:
-        print(f"drake-dcg run: error: {failure} (the run itself finished: exit {outcome.exit_code} "
-              f"without this file)", file=sys.stderr)
+    for failure in failures:  # exit 5 (docs/cli.md); the run's own outcome said, never as the exit code
+        print(f"drake-dcg run: error: {failure}; exit {EXIT_OUTPUT_FAILED} for the missing output (the run itself "
+              f"finished: {RUN_OUTCOMES.get(outcome.exit_code, f'exit {outcome.exit_code}')})", file=sys.stderr)
     return EXIT_OUTPUT_FAILED if failures else outcome.exit_code
 
 
@@ -130,7 +131,7 @@ def _report(args, out, outcome) -> None:
         say(args, f"plan: {plan.get('duration_s', 0):.2f} s motion, solved in {plan.get('solve_s', 0):.2f} s")
     else:
         say(args, f"no admissible plan: {plan.get('message', 'solver failed')}")
-    for line in outcome.summary_lines():  # every alternative's outcome, replans, the motion's length
+    for line in outcome.summary_lines(simulated=not args.no_sim):  # each alternative's outcome, replans, length
         say(args, line)
     why = _why_the_base_moved(outcome)
     if why:

@@ -7,8 +7,8 @@ import json
 from pathlib import Path
 
 from drake_dcg.cli.common import (
-    EXIT_OK, RAW, CliError, add_scale_options, check_output_folder, check_output_path, positive_int,
-    refuse_overwriting, say, scale_options)
+    EXIT_OK, RAW, CliError, add_scale_options, check_output_folder, check_output_path, missing_folder, positive_int,
+    refuse_overwriting, say, say_created, scale_options)
 
 
 # -- corpus ------------------------------------------------------------------
@@ -18,8 +18,10 @@ def cmd_corpus(args) -> int:
     check_output_path(args.out, "--out")
     refuse_overwriting({"--out": args.out}, {})
     out = Path(args.out)
+    folder = missing_folder(args.out)  # created by the writer, and said
     path = generate(args.name, out, seed=args.seed, plan=args.plan, n=args.scenes, progress=not args.quiet,
                     **scale_options(args))
+    say_created("--out", args.out, folder)
     records = read_jsonl(path, validate=False)
     stats = corpus_stats(records)
     say(args, f"corpus {args.name}: {len(records)} examples written to {path}")

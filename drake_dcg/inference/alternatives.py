@@ -254,7 +254,7 @@ def _ground_structured(model, instruction, world, parses, parse_ms, lex, classes
         raise first_error if first_error is not None else GroundingError(f"no parse of '{instruction}' to ground")
     score, st, alts = best
     sets = [a[1] for a in alts]
-    top_score, top, top_stages = alts[0]
+    top_score, top, top_stages, _ = alts[0]
     phrases = tuple(p for g in top_stages for p in g.phrases)
     uncertain: list[dict[str, Any]] = []
     for k, g in enumerate(top_stages, 1):
@@ -266,13 +266,14 @@ def _ground_structured(model, instruction, world, parses, parse_ms, lex, classes
         tuple(tuple(group) for group in find_conflicts(full)), float(top_score), getattr(model, "kind", "dcg"),
         len(parses), tuple(tuple(s) for s in sets) if len(sets) > 1 else (),
         extra={"uncertain": uncertain, "stages": len(top_stages), "structure": st.describe(),
+               "structure_choice": [a[3] for a in alts],  # each set's choice in `structure` (from 1)
                "alternative_conflicts": [[[c.to_dict() for c in group] for group in find_conflicts(c for c, _ in s)]
                                          for s in sets] if len(sets) > 1 else []})
 
 
-def _alternative_sets(st: Structure, grounder: _Grounder) -> list[tuple[float, list[tuple[Constraint, float]], list]]:
-    """(score, constraints with probabilities, stage groundings) of each distinct alternative,
-    most probable first."""
+def _alternative_sets(st: Structure, grounder: _Grounder) -> list[tuple[float, list[tuple[Constraint, float]], list, int]]:
+    """(score, constraints with probabilities, stage groundings, the structure's choice it reads,
+    from 1) of each distinct alternative, most probable first."""
     plans = []  # (choice, slots, stages of each slot): a slot is (NP key, candidates)
     total = 0
     for choice in st.choices:
@@ -292,7 +293,7 @@ def _alternative_sets(st: Structure, grounder: _Grounder) -> list[tuple[float, l
         raise TooManyAlternativesError(total)
     out = []
     seen: set[frozenset] = set()
-    for choice, slots, where in plans:
+    for number, (choice, slots, where) in enumerate(plans, 1):
         for combo in itertools.product(*slots.values()):
             referents: list[dict] = [{} for _ in choice]
             for np_key, name in zip(slots, combo):
@@ -304,7 +305,7 @@ def _alternative_sets(st: Structure, grounder: _Grounder) -> list[tuple[float, l
             if c_set in seen:
                 continue
             seen.add(c_set)
-            out.append((sum(g.log_probability for g in stage_groundings), constraints, stage_groundings))
+            out.append((sum(g.log_probability for g in stage_groundings), constraints, stage_groundings, number))
     out.sort(key=lambda a: -a[0])
     if len(out) > MAX_ALTERNATIVES:
         raise TooManyAlternativesError(len(out))
