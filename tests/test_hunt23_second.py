@@ -196,3 +196,15 @@ def test_a_json_in_a_missing_folder_is_written_and_the_created_folder_said(capsy
 def test_a_refused_instruction_creates_no_folder(capsys, tmp_path):
     rc, _, _ = _ground(capsys, "go to the red box", "--json", str(tmp_path / "a" / "g.json"), "--scene", "nowhere.yaml")
     assert rc == 2 and not (tmp_path / "a").exists()
+
+
+# -- 13: the README says once, at the top, where its commands run; every file they name is there --
+def test_the_readme_says_at_the_top_that_its_commands_run_in_the_checkout():
+    import re
+
+    text = (REPO / "README.md").read_text(encoding="utf-8")
+    top = text.split("```", 1)[0]
+    assert "checkout's top folder" in top and "tests/data/" in top
+    assert text.count("run from the checkout") == 0  # said once, where a newcomer starts reading
+    named = set(re.findall(r"(?<![\w/])((?:tests|sdf|docs|tutorials|models)/[\w./-]+\.(?:yaml|jsonl|py|png|md))", text))
+    assert named and all((REPO / p).is_file() for p in named), sorted(p for p in named if not (REPO / p).is_file())
