@@ -272,9 +272,12 @@ def replay_camera(world: WorldModel, constraints: Sequence[Constraint] = (),
 def frame_scene(meshcat, world: WorldModel, constraints: Sequence[Constraint] = (),
                 others: Sequence[Sequence[Constraint]] = ()) -> None:
     """Point a Meshcat replay's opening camera at the robot and its goal (replay_camera); with no
-    constraints, down at the whole scene."""
+    constraints, down at the whole scene. Meshcat's grid is hidden: it lies in the plane of the
+    scene's floor, and the two drawn in one plane show as stripes across the floor (seen in
+    headless Chromium, issue 23)."""
     camera, target = replay_camera(world, constraints, others) if constraints else top_down_camera(world)
     meshcat.SetCameraPose(camera, target)
+    meshcat.SetProperty("/Grid", "visible", False)
 
 
 def new_meshcat():

@@ -208,3 +208,30 @@ def test_the_readme_says_at_the_top_that_its_commands_run_in_the_checkout():
     assert text.count("run from the checkout") == 0  # said once, where a newcomer starts reading
     named = set(re.findall(r"(?<![\w/])((?:tests|sdf|docs|tutorials|models)/[\w./-]+\.(?:yaml|jsonl|py|png|md))", text))
     assert named and all((REPO / p).is_file() for p in named), sorted(p for p in named if not (REPO / p).is_file())
+
+
+# -- replays: Meshcat's grid, drawn in the floor's plane, showed as stripes in headless Chromium -----
+def test_a_framed_replay_hides_meshcat_grid_and_keeps_the_camera_on_the_goal():
+    from drake_dcg.resources import default_scene_path
+    from drake_dcg.scene.schema import load_scene
+    from drake_dcg.symbols import Constraint
+    from drake_dcg.viz import frame_scene, replay_camera
+    from drake_dcg.world import WorldModel
+
+    class Recorder:
+        def __init__(self):
+            self.calls = []
+
+        def SetCameraPose(self, camera, target):
+            self.calls.append(("camera", tuple(camera), tuple(target)))
+
+        def SetProperty(self, path, name, value):
+            self.calls.append(("property", path, name, value))
+
+    world = WorldModel.from_scene(load_scene(default_scene_path()))
+    cs = [Constraint("proximity", "base", "red_box")]
+    meshcat = Recorder()
+    frame_scene(meshcat, world, cs)
+    assert ("property", "/Grid", "visible", False) in meshcat.calls
+    camera, target = replay_camera(world, cs)
+    assert ("camera", tuple(camera), tuple(target)) in meshcat.calls
