@@ -235,3 +235,21 @@ def test_a_framed_replay_hides_meshcat_grid_and_keeps_the_camera_on_the_goal():
     assert ("property", "/Grid", "visible", False) in meshcat.calls
     camera, target = replay_camera(world, cs)
     assert ("camera", tuple(camera), tuple(target)) in meshcat.calls
+
+
+# -- 15: a verb shared by conjoined places is one word in the trace, not "go go to ..." -------------
+@pytest.mark.parametrize("instruction", [
+    "go to the red box and to the green box",
+    "go near the red box, near the green box and near the yellow chair",
+    "drive to the red box and to the blue crate and face the yellow chair",
+])
+def test_the_grounding_trace_shows_a_shared_verb_once(capsys, instruction):
+    import re
+
+    rc, out, err = _ground(capsys, instruction)
+    assert rc == 0, err
+    traced = [line.split("'")[1] for line in out.splitlines() if line.startswith("  VP ")]
+    assert traced
+    for text in traced:
+        assert not re.search(r"\b(\w+) \1\b", text), text
+    assert any(text.replace(",", "") == instruction.replace(",", "") for text in traced)  # the whole VP as typed

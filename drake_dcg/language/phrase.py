@@ -49,7 +49,16 @@ class Phrase:
         return sorted(out, key=lambda t: t.index)
 
     def text(self) -> str:
-        return " ".join(t.word for t in self.leaves())
+        """The words this phrase covers, each once: a verb the structure layer shares between
+        conjoined places ("go to X and to Y" as "go to X" and "go to Y") is one word of the
+        sentence, not "go go to X and to Y" (issue 23, second hunt 15)."""
+        seen: set[int] = set()
+        words = []
+        for t in self.leaves():
+            if t.index not in seen:
+                seen.add(t.index)
+                words.append(t.word)
+        return " ".join(words)
 
     def walk(self) -> Iterator["Phrase"]:
         """This phrase and all below it, children before parents (bottom-up)."""
