@@ -36,6 +36,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from drake_dcg.geometry import rect_distance
 from drake_dcg.inference import load_model
+from drake_dcg.regions import draw_goal_region
 from drake_dcg.resources import default_model_dir, scene_path
 from drake_dcg.scene.build import add_scene_to_builder
 from drake_dcg.scene.schema import load_scene
@@ -155,12 +156,14 @@ def main(argv: list[str] | None = None) -> None:
 
     visualizer.StopRecording()
     visualizer.PublishRecording()
-    frame_scene(meshcat, WorldModel.from_scene(scene_at_end), list(spec.constraints))  # open on robot and crate
+    world_at_end = WorldModel.from_scene(scene_at_end)
+    draw_goal_region(meshcat, world_at_end, list(spec.constraints))  # shaded on the floor, round the crate at the end
+    frame_scene(meshcat, world_at_end, list(spec.constraints))  # open on robot and crate
     html = out / "replay.html"
     html.write_text(meshcat.StaticHtml(), encoding="utf-8")
     png = plot_run(scene_at_end, list(spec.constraints), first_leg, out / "plot.png",
                    title=f"'{INSTRUCTION}' with a moving crate (grey dashes: where it came from)")
-    print(f"\nwrote {html}\nwrote {png} (the green goal region is drawn around the crate where it ended)")
+    print(f"\nwrote {html}\nwrote {png} (the green goal region is drawn around the crate where it ended, in both)")
 
 
 if __name__ == "__main__":
