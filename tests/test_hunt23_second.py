@@ -253,3 +253,12 @@ def test_the_grounding_trace_shows_a_shared_verb_once(capsys, instruction):
     for text in traced:
         assert not re.search(r"\b(\w+) \1\b", text), text
     assert any(text.replace(",", "") == instruction.replace(",", "") for text in traced)  # the whole VP as typed
+
+
+def test_the_trace_names_a_sides_face_and_frame(capsys):
+    rc, out, _ = _ground(capsys, "go to the left of the red box and to the right of the red box")
+    assert rc == 0
+    assert "side(base, red_box, left, viewer, terminal, active)" in out
+    assert "side(base, red_box, right, viewer, terminal, active)" in out
+    rc, out, _ = _ground(capsys, "go behind the yellow chair")
+    assert rc == 0 and "side(base, yellow_chair, back, object, terminal, active)" in out

@@ -170,7 +170,12 @@ def _phrase_lines(grounding) -> list[str]:
 
 def _symbol_text(symbol) -> str:
     if hasattr(symbol, "expression"):
-        return f"{symbol.relation}({symbol.parent}, {symbol.child}, {symbol.window}, {symbol.expression})"
+        # SPEC 9.1 / 9.3: a side's face and frame, between's second object (a left and a right side
+        # of one object are two symbols, not the same one printed twice)
+        extra = [x for x in (getattr(symbol, "child2", None), getattr(symbol, "side", None),
+                             getattr(symbol, "frame", None)) if x]
+        args = ", ".join([symbol.parent, symbol.child, *extra, symbol.window, symbol.expression])
+        return f"{symbol.relation}({args})"
     if hasattr(symbol, "relation"):
         return f"{symbol.relation} {symbol.child}"
     return symbol.name
