@@ -41,6 +41,14 @@ def test_going_around_or_left_of_an_object_is_refused_naming_the_words_not_as_mo
     assert "pass left of" in err and ("behind" in err or "to the left of" in err)
 
 
+def test_around_before_a_place_changes_nothing(capsys, tmp_path):
+    """SPEC 9.5: "(a)round" before a place changes nothing, with "to" or without it."""
+    a, b = tmp_path / "a.json", tmp_path / "b.json"
+    assert _ground(capsys, "go around the back of the red box", "--json", str(a))[0] == 0
+    assert _ground(capsys, "go to the back of the red box", "--json", str(b))[0] == 0
+    assert json.loads(a.read_text())["constraints"] == json.loads(b.read_text())["constraints"]
+
+
 def test_a_landmarkless_around_and_a_stated_distance_keep_their_readings(capsys):
     rc, _, err = _ground(capsys, "go around")
     assert rc == 2 and "without a landmark" in err

@@ -689,6 +689,15 @@ front_end:
     hop over to: go over to
     round to: to
     around to: to
+    # SPEC 9.5: "(a)round" before a place changes nothing, also without "to" ("go around the back of X")
+    around the back of: to the back of
+    round the back of: to the back of
+    around the front of: to the front of
+    round the front of: to the front of
+    around the far side of: to the far side of
+    round the far side of: to the far side of
+    around the other side of: to the other side of
+    round the other side of: to the other side of
     at the end: finally
     at last: finally
     and at the end: and finally
