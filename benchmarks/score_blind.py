@@ -186,13 +186,43 @@ def classify(case, rc, data, msg, tb):
     return "WRONG (exit 0)", None
 
 
+def load_meant(path=HERE.parent / "tests" / "data" / "cases" / "blind" / "as_meant.jsonl"):
+    """What the testers meant where it differs from SPEC's reading of their words: id -> entry
+    ({"meant": a plain instruction in SPEC's wording whose set is the intent}, {"meant_exit": 2}
+    where a refusal or a question is what the tester accepts, {"meant": null} where no wording
+    of SPEC gives the intent). Written from each case's `intent`, not from the product's output."""
+    return {e["id"]: e for e in (json.loads(l) for l in Path(path).read_text().splitlines() if l.strip())}
+
+
+def meant_ok(case, entry, rc, data, cls, workdir, model=None):
+    """Was the instruction done as the tester meant? Cases without an entry: as SPEC labels them
+    (an accepted refusal of a meaning SPEC gives does not count); with one: its meant outcome."""
+    if entry is None:
+        if canon_outcome(case) == ("exit", 2):
+            return rc == 2
+        return rc == 0 and cls in ("correct", "correct (variant)", "lenient")
+    if "meant_exit" in entry:
+        return rc == int(entry["meant_exit"])
+    if entry.get("meant") is None or rc != 0:
+        return False
+    rc2, data2, _, _ = ground(entry["meant"], case["scene"], workdir, model)
+    if rc2 != 0:
+        print(f"      (the meant wording {entry['meant']!r} does not ground: exit {rc2})")
+        return False
+    return got_sets(data) == got_sets(data2)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("cases", nargs="?", default=str(HERE.parent / "tests" / "data" / "cases" / "blind" / "blind1.jsonl"))
     ap.add_argument("--json", help="write per-case results here")
     ap.add_argument("-v", "--verbose", action="store_true", help="show expected sets too")
     ap.add_argument("--model", help="model folder to ground with (default: the shipped model)")
+    ap.add_argument("--as-meant", action="store_true",
+                    help="also score against what the tester meant (tests/data/cases/blind/as_meant.jsonl)")
     args = ap.parse_args(argv)
+    meant = load_meant() if args.as_meant else {}
+    as_meant = Counter()
 
     import drake_dcg
     print(f"product: {Path(drake_dcg.__file__).parent} "
@@ -205,6 +235,11 @@ def main(argv=None):
             rc, data, msg, tb = ground(case["instruction"], case["scene"], wd, args.model)
             cls, detail = classify(case, rc, data, msg, tb)
             counts[cls] += 1
+            if args.as_meant:
+                ok_meant = meant_ok(case, meant.get(case["id"]), rc, data, cls, wd, args.model)
+                as_meant[ok_meant] += 1
+                if not ok_meant:
+                    print(f"      not as meant: {case['id']} {case['instruction']!r}")
             got = None if data is None else fmt_sets(got_sets(data))
             exp = canon_outcome(case)
             exp_s = "exit 2" if exp[0] == "exit" else fmt_sets(exp[1])
@@ -231,6 +266,8 @@ def main(argv=None):
         print(f"{c:<24}{counts[c]:>6}{counts[c] / n:>8.1%}")
     good = counts["correct"] + counts["correct (variant)"] + counts["correct refusal"]
     print(f"{'= right by SPEC':<24}{good:>6}{good / n:>8.1%}")
+    if args.as_meant:
+        print(f"{'= done as meant':<24}{as_meant[True]:>6}{as_meant[True] / n:>8.1%}")
     weak = sum(1 for r in results if r["detail"] and r["detail"].startswith("msg weak"))
     print(f"correct refusals whose message misses the expected words: {weak}")
     wrong = [r for r in results if r["class"] == "WRONG (exit 0)"]

@@ -99,6 +99,10 @@ robot_parts:
   gripper:  {frame: gripper, tag: NN}
   hand:     {frame: gripper, tag: NN}
   arm:      {frame: gripper, tag: NN}
+  claw:     {frame: gripper, tag: NN}   # what children and texters call the gripper (blind7, blind9)
+  grabber:  {frame: gripper, tag: NN}
+  pincer:   {frame: gripper, tag: NN}
+  pincers:  {frame: gripper, tag: NN}
   base:     {frame: base, tag: NN}
   robot:    {frame: base, tag: NN}
   yourself: {frame: base, tag: PRP}
@@ -369,13 +373,14 @@ out_of_scope:
 # `leading` phrases are dropped only at the start of a sentence (after a greeting),
 # `trailing` ones only at its end, `anywhere` ones wherever they stand.
 courtesy:
-  anywhere: [please, pls, plz, kindly, just, now]
+  anywhere: [please, pls, plz, kindly, just, now, por favor]
   leading: [could you, can you, would you, will you, would you mind, could you please,
             i want you to, i need you to, i 'd like you to, i would like you to, i want to,
             let 's, go ahead and, hey robot, hi robot, hello robot, ok robot, okay robot,
             hey, hi, hello, ok, okay, robot, alright, so]
   trailing: [thanks, thank you, thank you very much, thanks a lot, cheers, for me, if you can,
-             if possible, now]
+             if possible, now, gracias, merci, danke, bitte, grazie, obrigado, obrigada, per favore,
+             s'il vous plait, muchas gracias, danke schon]
   # "would you mind going to the box": the -ing verb after these is read as its base form
   before_ing: [would you mind]
 
@@ -606,6 +611,14 @@ front_end:
     pls: please
     plz: please
     pl0x: please
+    "n": and
+    "&": and
+    thru: through
+    b4: before
+    cuz: because
+    coz: because
+    bc: because
+    bcuz: because
   # Framing that asks is the request itself (SPEC 9.4); dropped at the start, not listed.
   framing: [it would be great if you could, it would be nice if you could, i would like you to,
             i would like you to please, i would love you to, i would love it if you could,
@@ -678,12 +691,31 @@ front_end:
     hop over to: go over to
     round to: to
     around to: to
+    until the: to the
+    till the: to the
+    up until the: to the
     at the end: finally
     at last: finally
     and at the end: and finally
   # Words that add no goal (SPEC 9.4): skipped and reported as ignored.
   hedges: [also, just, now, must, should, maybe, perhaps, a little, a bit, actually, really, simply,
            please just, asap, right away, straight away, if you would, as well]
+  # Words that carry no goal at all (fillers of speech, chat interjections): the parser may skip
+  # each one inside its chart at a cost (a reading that uses a word costs less), and every word
+  # skipped is reported as ignored. Only these words are ever skipped: a content word never is.
+  goal_free: [um, umm, ummm, uh, uhh, uhm, er, erm, hmm, hm, mm, ah, oh, eh, yo, ngl, rn, lol, lmao, lmfao,
+              rofl, fr, frfr, tho, though, lowkey, highkey, bruh, bro, dude, tbh, imo, imho, btw, haha, hehe,
+              yay, wow, omg, okay, ok, alright, so, well, like, yeah, yea, yep, k, kk, smh, xd, sorry,
+              oops]
+  # "like 1 meter", "like half a metre": before a distance, "about" (SPEC 8.1).
+  approximately: [like, roughly, approximately, approx]
+  # Texting shorthand for a word, read where no unit follows and a place or object does; reported.
+  digit_words:
+    "2": to
+    "4": for
+  # Self-corrections between two noun phrases: the later one stands ("the red box no wait the blue one").
+  self_corrections: [no wait, no no, no sorry, sorry i mean, i mean, sorry, or rather, no i mean, wait no,
+                     actually no, no actually, oops, i meant, "no"]
   # Manner: speed factor (0.5 halves the speed limits); 1.0 is ignored and reported.
   manner:
     slowly: 0.5

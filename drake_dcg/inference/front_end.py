@@ -67,9 +67,33 @@ def understand_raising(model, instruction: str, world: WorldModel) -> Grounding:
     except UnparseableError as e:
         raise _tried_nearby(model, e, world, lex) from None
     extra = dict(grounding.extra or {})
-    extra.update(corrections=[{"typed": t, "read": r} for t, r in corrections], ignored=list(reading.ignored),
+    corrections = (*reading.read_as, *corrections)
+    extra.update(corrections=[{"typed": t, "read": r} for t, r in corrections],
+                 ignored=list(reading.ignored) + skipped_words(grounding, lex),
                  speed=reading.speed, manner=list(reading.manner), read_as=grounding.instruction)
     return replace(grounding, instruction=instruction, extra=extra)
+
+
+def skipped_words(grounding: Grounding, lex: Lexicon) -> list[str]:
+    """The goal-free words ("um", "yo", "lol") the parser skipped in the reading that was grounded
+    (its chart may skip them at a cost, SPEC 9.4): every one is reported, none is dropped silently."""
+    from drake_dcg.language.normalize import goal_free_words
+    from drake_dcg.language.parser import _prepare
+
+    goal_free = goal_free_words(lex)
+    if grounding.parse is None or not goal_free:
+        return []
+    try:
+        words, index = _prepare(grounding.instruction, lex)
+    except ValueError:
+        return []
+    used: set[int] = set()
+    todo = [grounding.parse]
+    while todo:
+        phrase = todo.pop()
+        used.update(t.index for t in phrase.tokens)
+        todo.extend(phrase.children)
+    return [w for w, i in zip(words, index) if w in goal_free and i not in used]
 
 
 def notes(grounding: Grounding) -> list[str]:

@@ -244,18 +244,26 @@ class Chart:
     `prod[e] == -1`; the others are (production, dot, start, end).
     """
 
-    def __init__(self, grammar: CompiledGrammar, tokens: Sequence[str], max_time: float | None = None):
-        missing = grammar.uncovered(tokens)
+    def __init__(self, grammar: CompiledGrammar, tokens: Sequence[str], max_time: float | None = None,
+                 skippable: frozenset[int] = frozenset(), skip_logprob: float = -7.0):
+        missing = grammar.uncovered([t for i, t in enumerate(tokens) if i not in skippable])
         if missing:  # nltk's message, word for word
             raise ValueError("Grammar does not cover some of the input words: %r." % ", ".join(f"{w!r}" for w in missing))
         self.grammar = grammar
         self.tokens = list(tokens)
         n = self.n = len(tokens)
-        words = [grammar.word_id[t] for t in tokens]
-        first = grammar.live_first(words)
-        # nltk's left-corner filter: the categories the token at each position can begin (none at the end)
+        # a skippable word the grammar does not cover has no leaf of its own (-1): it is only skipped
+        words = [grammar.word_id[t] if t in grammar.word_id and grammar.lexical_of.get(grammar.word_id[t]) else -1
+                 for t in tokens]
+        first = grammar.live_first([w for w in words if w >= 0])
+        # nltk's left-corner filter: the categories the token at each position can begin (none at the end);
+        # a position of skippable words also lets through what the next kept word can begin
         begins = [grammar.word_begins.get(w, frozenset()) for w in words] + [frozenset()]
-        nxt_word = words + [-1]
+        nxt_word = [(w,) for w in words] + [(-1,)]
+        for i in range(n - 1, -1, -1):
+            if i in skippable:
+                begins[i] = begins[i] | begins[i + 1]
+                nxt_word[i] = nxt_word[i] + nxt_word[i + 1]
         after, lhs_of, terminal, rhs_of = grammar.after, grammar.lhs, grammar.terminal, grammar.rhs
 
         self.prod: list[int] = []
@@ -300,16 +308,36 @@ class Chart:
             if grew:
                 new.append(eid)
 
-        for i, w in enumerate(words):  # LeafInitRule
-            prod_l.append(-1)
-            dot_l.append(0)
-            start_l.append(i)
-            end_l.append(i + 1)
-            sym_l.append(w)
-            cpls_l.append({(): True})
-            complete_at.setdefault((i, w), []).append(i)
+        # LeafInitRule, and over a lattice: a word may also span the skippable words before it (and
+        # the last kept word those after it), each skipped word costing `skip_logprob` (SPEC 9.4)
+        self.leaf_pos: list[int] = []   # leaf edge -> the position of its word
+        self.leaf_cost: list[float] = []
+        last_kept = max((i for i in range(n) if i not in skippable), default=-1)
+        for j, w in enumerate(words):
+            if w < 0:
+                continue
+            first_start = j
+            while first_start > 0 and first_start - 1 in skippable:
+                first_start -= 1
+            last_end = n if j == last_kept else j + 1
+            ends = (j + 1,) if last_end == j + 1 else (j + 1, last_end)
+            for i in range(j, first_start - 1, -1):
+                for e in ends:
+                    if j in skippable and (i < j or e > j + 1):
+                        continue  # a skippable word kept as a word skips nothing itself
+                    eid = len(prod_l)
+                    prod_l.append(-1)
+                    dot_l.append(0)
+                    start_l.append(i)
+                    end_l.append(e)
+                    sym_l.append(w)
+                    cpls_l.append({(): True})
+                    complete_at.setdefault((i, w), []).append(eid)
+                    self.leaf_pos.append(j)
+                    self.leaf_cost.append(skip_logprob * ((j - i) + (e - j - 1)))
+        self.n_leaves = len(prod_l)
         deadline = None if max_time is None else time.perf_counter() + max_time
-        agenda = list(range(n - 1, -1, -1))
+        agenda = list(range(self.n_leaves - 1, -1, -1))
         pops = 0
         new: list[int] = []
         while agenda:
@@ -327,7 +355,7 @@ class Chart:
                 for right in complete_at.get((e, rhs_of[p][d]), ()):
                     e2 = end_l[right]
                     # nltk's _bottomup_filter: what the moved dot waits for can begin at the next token
-                    if x is None or (nxt_word[e2] == x if terminal[x] else x in begins[e2]):
+                    if x is None or (x in nxt_word[e2] if terminal[x] else x in begins[e2]):
                         insert(p, d + 1, s, e2, [c + (right,) for c in cp])
             else:
                 # bottom-up predict-combine (the filter looks at the token after the edge)
@@ -335,13 +363,13 @@ class Chart:
                 here = begins[e]
                 for q in first[sym]:
                     x = after[q][0]
-                    if x is None or (nxt_word[e] == x if terminal[x] else x in here):
+                    if x is None or (x in nxt_word[e] if terminal[x] else x in here):
                         insert(q, 1, s, e, ((edge,),))
                 # fundamental rule, the edge complete: incomplete edges before it waiting for its symbol
                 for left in incomplete_at.get((s, sym), ()):
                     q, d = prod_l[left], dot_l[left]
                     x = after[q][d]
-                    if x is None or (nxt_word[e] == x if terminal[x] else x in here):
+                    if x is None or (x in nxt_word[e] if terminal[x] else x in here):
                         insert(q, d + 1, start_l[left], e, [c + (edge,) for c in cpls_l[left]])
             if new:
                 agenda += new
@@ -360,7 +388,7 @@ class Chart:
         """Complete edges of `symbol` over the whole sentence, in the order they were found."""
         g = self.grammar
         out = []
-        for e in range(self.n, len(self.prod)):
+        for e in range(self.n_leaves, len(self.prod)):
             p = self.prod[e]
             if self.start[e] == 0 and self.end[e] == self.n and self.dot[e] == len(g.rhs[p]) \
                     and g.names[g.lhs[p]] == symbol and not g.terminal[g.lhs[p]]:

@@ -164,6 +164,7 @@ class Reading:
     ignored: tuple[str, ...] = ()   # goal-free words and clauses skipped, as typed (SPEC 9.4)
     speed: float = 1.0              # SPEC 9.4 manner: 0.5 for "slowly", "gently", "carefully"
     manner: tuple[str, ...] = ()    # the words that set the speed, as typed
+    read_as: tuple[tuple[str, str], ...] = ()  # texting shorthand read as a word ("2" as "to"), reported
 
     @property
     def text(self) -> str:
@@ -186,6 +187,10 @@ class _Rules:
     cannot_do: tuple[tuple[tuple[str, ...], str], ...]
     arrival: tuple[tuple[str, ...], ...]
     in_order: tuple[tuple[str, ...], ...]
+    goal_free: frozenset[str] = frozenset()
+    digit_words: tuple[tuple[tuple[str, ...], tuple[str, ...]], ...] = ()
+    self_corrections: tuple[tuple[str, ...], ...] = ()
+    approximately: frozenset[str] = frozenset()
 
 
 _RULES: dict[str, _Rules] = {}
@@ -223,11 +228,19 @@ def _rules(lex: Lexicon) -> _Rules:
                    mapping("abbreviations"), phrases("framing"), mapping("rewrites"), phrases("hedges"),
                    mapping("manner", float), phrases("reasons"), phrases("reasons_subject"),
                    frozenset(w for p in phrases("subjects") for w in p), phrases("question_openers"), mapping("cannot_do", str), phrases("arrival"),
-                   phrases("in_order"))
+                   phrases("in_order"), frozenset(w for p in phrases("goal_free") for w in p),
+                   mapping("digit_words"), phrases("self_corrections"),
+                   frozenset(w for p in phrases("approximately") for w in p))
     if len(_RULES) > 16:
         _RULES.clear()
     _RULES[key] = rules
     return rules
+
+
+def goal_free_words(lex: Lexicon) -> frozenset[str]:
+    """Words that carry no goal ("um", "yo", "ngl", "lol"): the parser may skip each at a cost
+    inside its chart, and the front end reports every one skipped (SPEC 9.4: said so, never silent)."""
+    return _rules(lex).goal_free
 
 
 def _spans(instruction: str, tokens: list[str]) -> list[tuple[int, int]]:
@@ -389,6 +402,9 @@ def read_request(instruction: str, lex: Lexicon) -> Reading:
     # contractions ("'s" only after it / that / what ...), then typing abbreviations
     _replace_all(ws, rules.contractions, lambda w, i, p: p != ("'s",) or (i > 0 and w.words[i - 1] in rules.is_after))
     _replace_all(ws, rules.abbreviations)
+    read_as = _digit_words(ws, lex, rules)
+    _self_corrections(ws, lex, rules, ignored)
+    _like_distance(ws, lex, rules)
     # a question: the robot takes instructions (SPEC 9.4)
     lead = _skip_leading(ws, lex, rules, 0)
     if any(ws.at(lead, q) for q in rules.questions):
@@ -466,7 +482,80 @@ def read_request(instruction: str, lex: Lexicon) -> Reading:
     while ws.items and ws.words[0] in ("and", "then") and len(ws.items) > 1:
         del ws.items[0]
     ignored.sort()
-    return Reading(tuple(ws.words), tuple(t for _, t in ignored), speed, tuple(manner))
+    return Reading(tuple(ws.words), tuple(t for _, t in ignored), speed, tuple(manner), tuple(read_as))
+
+
+def _digit_words(ws: _Words, lex: Lexicon, rules: _Rules) -> list[tuple[str, str]]:
+    """Texting shorthand "2" / "4" for "to" / "for" where no unit follows and a place or an object
+    does ("go 2 the red box", "move it 2 the left"): a number there would be refused for its
+    missing unit (SPEC 8.1), so the word reading takes nothing from a distance. Reported."""
+    units = lex.wording().units
+    out = []
+    for i in range(len(ws.items)):
+        hit = _first_at(ws, i, rules.digit_words)
+        if hit is None or i == 0:
+            continue
+        nxt = ws.words[i + 1] if i + 1 < len(ws.items) else ""
+        if nxt in units or not (_starts_object(nxt, lex) or lex.preposition((nxt,)) is not None
+                                or nxt in ("left", "right", "front", "back", "where")):
+            continue
+        phrase, repl = hit
+        out.append((" ".join(phrase), " ".join(repl)))
+        ws.replace(i, len(phrase), repl)
+    return out
+
+
+def _self_corrections(ws: _Words, lex: Lexicon, rules: _Rules, ignored: list) -> None:
+    """"the red box no wait the blue one" is the blue one: a correction marker between two noun
+    phrases replaces the phrase before it (its noun carried into "one"); the replaced words are
+    reported as ignored. Unclear (no noun phrase on either side): left alone, so the parser refuses."""
+    i = 1
+    while i < len(ws.items):
+        marker = _first_at(ws, i, rules.self_corrections)
+        if marker is None:
+            i += 1
+            continue
+        j = i + len(marker)
+        # the new phrase: a determiner / describing words ... up to its noun or "one"
+        k = j
+        while k < len(ws.items) and (ws.words[k] in ("the", "a", "an", "that", "this") or ws.words[k] in lex.colors
+                                     or lex.adjective(ws.words[k]) is not None):
+            k += 1
+        new_head = ws.words[k] if k < len(ws.items) else ""
+        if k == j and not _is_object_word(new_head, lex) or not (_is_object_word(new_head, lex) or new_head == "one"):
+            i += 1
+            continue
+        # the old phrase: back from the marker over its noun and describing words to its determiner
+        b = i - 1
+        old_head = ws.words[b]
+        if not _is_object_word(old_head, lex) and old_head != "one":
+            i += 1
+            continue
+        a = b
+        while a > 0 and (ws.words[a - 1] in ("the", "a", "an", "that", "this") or ws.words[a - 1] in lex.colors
+                         or lex.adjective(ws.words[a - 1]) is not None):
+            a -= 1
+        if new_head == "one" and old_head != "one":
+            ws.replace(k, 1, (old_head,))
+        ignored.append((ws.items[a][0], ws.typed(a, j)))
+        del ws.items[a:j]
+        i = a + 1
+
+
+def _like_distance(ws: _Words, lex: Lexicon, rules: _Rules) -> None:
+    """"like 1 meter", "like half a metre": the hedge before a distance is "about" (SPEC 8.1's
+    band); elsewhere "like" is a filler the parser may skip (goal_free)."""
+    units = lex.wording().units
+    for i in range(len(ws.items) - 1):
+        if ws.words[i] not in rules.approximately:
+            continue
+        rest = ws.words[i + 1:i + 5]
+        glued = _GLUED.match(rest[0]) if rest else None
+        spelled = [p for p in lex.wording().numbers if list(p) == rest[:len(p)] and len(rest) > len(p)
+                   and rest[len(p)] in units]
+        if (rest and NUMBER.match(rest[0]) and len(rest) > 1 and rest[1] in units) or \
+                (glued and glued.group(2) in units) or spelled:
+            ws.replace(i, 1, ("about",))
 
 
 def _skip_leading(ws: _Words, lex: Lexicon, rules: _Rules, i: int) -> int:

@@ -36,7 +36,8 @@ from drake_dcg.language.phrase import Phrase, Token
 from drake_dcg.language.scope import carrying_in_words, out_of_scope_reading
 from drake_dcg.language.bearing import lexical_rules as bearing_rules
 from drake_dcg.language.distance import lexical_rules as distance_rules
-from drake_dcg.language.normalize import NUMBER_TERMINAL, check_numbers, drop_courtesy, is_number, read_numbers
+from drake_dcg.language.normalize import (NUMBER_TERMINAL, check_numbers, drop_courtesy, goal_free_words, is_number,
+                                         read_numbers)
 from drake_dcg.language.tokenize import tokenize
 from drake_dcg.lexicon import Lexicon, LexiconError, load_lexicon
 
@@ -419,10 +420,11 @@ def _prepare(instruction: str, lex: Lexicon) -> tuple[list[str], list[int]]:
     # courtesy dropped, numbers and units read (normalize.py), checked below
     pairs = read_numbers(drop_courtesy(list(enumerate(tokens)), lex), lex)
     kept = [(i, t) for i, t in pairs if t not in ignored]
+    goal_free = goal_free_words(lex)  # skipped inside the chart at a cost (SPEC 9.4), never unknown
     # SPEC 8.4: every unknown word is named at once, before any other complaint (an out-of-scope
     # phrase or a bad distance elsewhere in the sentence is added to the message)
     unknown = [(t, i, _suggest(t, lex)) for i, t in kept
-               if not lex.is_known(t) and not is_number(t) and i not in covered]
+               if not lex.is_known(t) and not is_number(t) and i not in covered and t not in goal_free]
     if unknown:
         also = ""
         if out_of_scope is not None:
@@ -474,8 +476,9 @@ class _KBest:
             return got
         chart, k = self.chart, self.k
         p = chart.prod[edge]
-        if p < 0:
-            out = [(0.0, (chart.tokens[chart.start[edge]], chart.start[edge]))]
+        if p < 0:  # a leaf: its word, and what skipping the goal-free words it spans costs
+            pos = chart.leaf_pos[edge]
+            out = [(chart.leaf_cost[edge], (chart.tokens[pos], pos))]
         else:
             rule = self.logprob[p]
             cands: list[tuple[float, tuple]] = []
@@ -766,13 +769,21 @@ def parse_scored(instruction: str, k: int = 5, lexicon: Lexicon | None = None) -
     words, index = _prepare(instruction, lex)
     grammar = load_grammar(lex)
     terminals = [NUMBER_TERMINAL if is_number(t) else t for t in words]  # numbers: one open-class terminal
+    goal_free = goal_free_words(lex)
+    skippable = frozenset(k for k, t in enumerate(words) if t in goal_free)
     try:
-        chart = Chart(grammar.chart, terminals, max_time=CHART_TIME_LIMIT)
+        chart = Chart(grammar.chart, terminals, max_time=CHART_TIME_LIMIT, skippable=skippable)
     except TimeoutError:
         raise UnparseableError(f'"{" ".join(words)}" is too ambiguous to parse within '
                                f'{CHART_TIME_LIMIT:.0f} s: split it into shorter instructions') from None
     roots = chart.roots(_START)
     if not roots:  # a put verb with an object: carrying, whatever the place words (scope.py)
+        if skippable:  # diagnosed without the goal-free words (they were skippable, not the problem)
+            keep = [k for k in range(len(words)) if k not in skippable]
+            words, index, terminals = [words[k] for k in keep], [index[k] for k in keep], [terminals[k] for k in keep]
+            if not words:
+                raise EmptyInstructionError(f'"{instruction.strip()}" gives no goal: say what the robot should do, '
+                                            f'e.g. "go to the red box"')
         raise carrying_in_words(words, index, lex) or _diagnose(terminals, index, grammar, shown=words, lex=lex)
     # Helper symbols can map different derivations to one tree: search a little deeper, keep distinct trees.
     search = _KBest(chart, grammar.logprob, k + 2)
