@@ -60,9 +60,12 @@ def canon_set(constraints):
     out = set()
     for c in constraints:
         d = c.get("distance")
-        out.add((c["relation"], c["parent"], c["child"], c["window"], c["expression"],
+        child, child2 = c["child"], c.get("child2")
+        if child2 is not None:  # SPEC 9.3: between's two orders are the same constraint
+            child, child2 = sorted((child, child2))
+        out.add((c["relation"], c["parent"], child, c["window"], c["expression"],
                  None if d is None else round(float(d), 3),
-                 c.get("stage") if multi else None, c.get("side"), c.get("frame"), c.get("child2")))
+                 c.get("stage") if multi else None, c.get("side"), c.get("frame"), child2))
     return frozenset(out)
 
 

@@ -34,7 +34,7 @@ types:
   shelf:  {words: [shelf, rack],                              size: [0.4, 1.0, 0.7], shape: box}
 
 # Nouns that stand for any type.
-any_type: [object, item, thing]
+any_type: [object, item, thing, thingy, thingie]   # "thingy": a child's word for a thing (blind7)
 
 # Colours, with the RGBA used to draw them.
 colors:
@@ -594,6 +594,18 @@ front_end:
     "'d": would
     "'s": is
     "let 's": let us
+    # the same, typed without the apostrophe (unambiguous: none of these is another word)
+    dont: "do n't"
+    doesnt: "does n't"
+    didnt: "did n't"
+    isnt: "is n't"
+    arent: "are n't"
+    thats: that is
+    whats: what is
+    im: i am
+    ive: i have
+    youre: you are
+    theres: there is
     "ca n't": can not
     "wo n't": will not
   is_after: [it, that, what, where, there, here, who, he, she, how, which]
@@ -689,6 +701,15 @@ front_end:
     pull up to: go up to
     pull up next to: go next to
     hop over to: go over to
+    turn around and look at: face
+    turn and look at: face
+    turn round and look at: face
+    spin around and face: face
+    spin round and face: face
+    spin and face: face
+    spin around and look at: face
+    spin around to face: face
+    in between: between
     round to: to
     around to: to
     until the: to the
@@ -707,8 +728,17 @@ front_end:
               rofl, fr, frfr, tho, though, lowkey, highkey, bruh, bro, dude, tbh, imo, imho, btw, haha, hehe,
               yay, wow, omg, okay, ok, alright, so, well, like, yeah, yea, yep, k, kk, smh, xd, sorry,
               oops]
-  # "like 1 meter", "like half a metre": before a distance, "about" (SPEC 8.1).
-  approximately: [like, roughly, approximately, approx]
+  # A chat interjection after the request opens a comment to its end ("..., lol long trip",
+  # "... im starving", "... omg its not that hard"): ignored and reported like a reason, refused
+  # when it names an object (SPEC 9.4's reasons rule).
+  comment_openers: [lol, lmao, lmfao, rofl, omg, wow, smh, haha, hehe, ugh, i am, i do n't, i do not, i have,
+                    i need, i want to, i wanna, i 'm]
+  # Homophones of dictation read as the word meant where the typed word cannot stand: "too" / "two"
+  # before a determiner is "to"; "read" between a determiner and a noun is "red". Reported.
+  homophones:
+    too: {read: to, before: determiner}
+    two: {read: to, before: determiner}
+    read: {read: red, between: [determiner, noun]}
   # Texting shorthand for a word, read where no unit follows and a place or object does; reported.
   digit_words:
     "2": to

@@ -190,7 +190,7 @@ class _Rules:
     goal_free: frozenset[str] = frozenset()
     digit_words: tuple[tuple[tuple[str, ...], tuple[str, ...]], ...] = ()
     self_corrections: tuple[tuple[str, ...], ...] = ()
-    approximately: frozenset[str] = frozenset()
+    homophones: tuple[tuple[str, str, str, str], ...] = ()  # (typed, read, context before, context after)
 
 
 _RULES: dict[str, _Rules] = {}
@@ -224,13 +224,21 @@ def _rules(lex: Lexicon) -> _Rules:
             raise LexiconError(f"{', '.join(lex.sources)}: front_end.{name}: bad entry") from None
         return tuple(sorted(items, key=lambda kv: len(kv[0]), reverse=True))
 
+    homophones = []
+    for typed, spec in (raw.get("homophones") or {}).items():
+        if not isinstance(spec, dict) or "read" not in spec:
+            raise LexiconError(f"{', '.join(lex.sources)}: front_end.homophones.{typed}: {{read: WORD, before: "
+                               f"CLASS}} or {{read: WORD, between: [CLASS, CLASS]}} expected")
+        before, after = ("", spec["before"]) if "before" in spec else tuple(spec.get("between") or ("", ""))
+        homophones.append((str(typed).lower(), str(spec["read"]).lower(), str(before), str(after)))
     rules = _Rules(mapping("contractions"), frozenset(w for p in phrases("is_after") for w in p),
                    mapping("abbreviations"), phrases("framing"), mapping("rewrites"), phrases("hedges"),
-                   mapping("manner", float), phrases("reasons"), phrases("reasons_subject"),
+                   mapping("manner", float),
+                   tuple(sorted(set(phrases("reasons")) | set(phrases("comment_openers")), key=len, reverse=True)),
+                   phrases("reasons_subject"),
                    frozenset(w for p in phrases("subjects") for w in p), phrases("question_openers"), mapping("cannot_do", str), phrases("arrival"),
                    phrases("in_order"), frozenset(w for p in phrases("goal_free") for w in p),
-                   mapping("digit_words"), phrases("self_corrections"),
-                   frozenset(w for p in phrases("approximately") for w in p))
+                   mapping("digit_words"), phrases("self_corrections"), tuple(homophones))
     if len(_RULES) > 16:
         _RULES.clear()
     _RULES[key] = rules
@@ -402,9 +410,8 @@ def read_request(instruction: str, lex: Lexicon) -> Reading:
     # contractions ("'s" only after it / that / what ...), then typing abbreviations
     _replace_all(ws, rules.contractions, lambda w, i, p: p != ("'s",) or (i > 0 and w.words[i - 1] in rules.is_after))
     _replace_all(ws, rules.abbreviations)
-    read_as = _digit_words(ws, lex, rules)
+    read_as = _digit_words(ws, lex, rules) + _homophones(ws, lex, rules)
     _self_corrections(ws, lex, rules, ignored)
-    _like_distance(ws, lex, rules)
     # a question: the robot takes instructions (SPEC 9.4)
     lead = _skip_leading(ws, lex, rules, 0)
     if any(ws.at(lead, q) for q in rules.questions):
@@ -505,6 +512,41 @@ def _digit_words(ws: _Words, lex: Lexicon, rules: _Rules) -> list[tuple[str, str
     return out
 
 
+def _word_class(word: str, lex: Lexicon) -> set[str]:
+    """The classes a homophone's context names: determiner, noun (a word naming an object)."""
+    out = set()
+    if word in ("the", "a", "an", "your", "my", "that", "this", "each", "every", "any") or \
+            {"DT", "PRP$"} & set(lex.tags(word)):
+        out.add("determiner")
+    if _is_object_word(word, lex):
+        out.add("noun")
+    return out
+
+
+def _homophones(ws: _Words, lex: Lexicon, rules: _Rules) -> list[tuple[str, str]]:
+    """Dictation's homophones where the typed word cannot stand ("go too the box", "the read
+    box"): read as the word meant and reported as a correction. Anywhere else the word stays
+    (and is refused as a word the lexicon lacks, SPEC 9.5)."""
+    out = []
+    for i in range(len(ws.items)):
+        w = ws.words[i]
+        for typed, read, before, after in rules.homophones:
+            if w != typed:
+                continue
+            prev = ws.words[i - 1] if i > 0 else ""
+            nxt = ws.words[i + 1] if i + 1 < len(ws.items) else ""
+            if before and before not in _word_class(prev, lex):
+                continue
+            if after and after not in _word_class(nxt, lex):
+                continue
+            if not before and i == 0:
+                continue
+            out.append((typed, read))
+            ws.replace(i, 1, (read,))
+            break
+    return out
+
+
 def _self_corrections(ws: _Words, lex: Lexicon, rules: _Rules, ignored: list) -> None:
     """"the red box no wait the blue one" is the blue one: a correction marker between two noun
     phrases replaces the phrase before it (its noun carried into "one"); the replaced words are
@@ -540,22 +582,6 @@ def _self_corrections(ws: _Words, lex: Lexicon, rules: _Rules, ignored: list) ->
         ignored.append((ws.items[a][0], ws.typed(a, j)))
         del ws.items[a:j]
         i = a + 1
-
-
-def _like_distance(ws: _Words, lex: Lexicon, rules: _Rules) -> None:
-    """"like 1 meter", "like half a metre": the hedge before a distance is "about" (SPEC 8.1's
-    band); elsewhere "like" is a filler the parser may skip (goal_free)."""
-    units = lex.wording().units
-    for i in range(len(ws.items) - 1):
-        if ws.words[i] not in rules.approximately:
-            continue
-        rest = ws.words[i + 1:i + 5]
-        glued = _GLUED.match(rest[0]) if rest else None
-        spelled = [p for p in lex.wording().numbers if list(p) == rest[:len(p)] and len(rest) > len(p)
-                   and rest[len(p)] in units]
-        if (rest and NUMBER.match(rest[0]) and len(rest) > 1 and rest[1] in units) or \
-                (glued and glued.group(2) in units) or spelled:
-            ws.replace(i, 1, ("about",))
 
 
 def _skip_leading(ws: _Words, lex: Lexicon, rules: _Rules, i: int) -> int:
