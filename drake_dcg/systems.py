@@ -45,6 +45,7 @@ class ConstraintSpec:
     instruction: str = ""
     error: str | None = None
     alternatives: tuple[tuple[Constraint, ...], ...] = ()
+    speed: float = 1.0  # SPEC 9.4 manner ("slowly": 0.5): the planner scales its speed limits by it
 
     @staticmethod
     def of(constraints: Sequence[Constraint], instruction: str = "",
@@ -186,7 +187,8 @@ class LanguageGrounder(LeafSystem):
         pairs = list(result.constraints)
         alternatives = tuple(tuple(c for c, _ in alt) for alt in getattr(result, "alternatives", ()) or ())
         return ConstraintSpec(tuple(c for c, _ in pairs), tuple(float(p) for _, p in pairs), text,
-                              alternatives=alternatives if len(alternatives) >= 2 else ())
+                              alternatives=alternatives if len(alternatives) >= 2 else (),
+                              speed=float((getattr(result, "extra", None) or {}).get("speed", 1.0)))
 
     def _calc_constraints(self, context: Context, output) -> None:
         output.set_value(context.get_abstract_state(self._spec).get_value())
@@ -368,7 +370,7 @@ class ConstraintPlanner(LeafSystem):
             return
         if self._initial_plan is not None and t == 0.0 and len(spec.sets) == 1:
             st.constraints, st.plan, st.start_time, st.plans = spec.constraints, self._initial_plan, t, 1
-            st.rel_ends = _rel_ends(self._initial_plan, 1, self._options)
+            st.rel_ends = _rel_ends(self._initial_plan, 1, self._opts(st))
             st.state, st.message = "tracking", "initial plan"
             return
         world = _world_from_state(self._plant, self._scratch, self._scene, x)
@@ -377,16 +379,22 @@ class ConstraintPlanner(LeafSystem):
             from drake_dcg.planning.alternatives import plan_alternatives
 
             # In this process: a simulation's update event is no place to fork.
-            ap = plan_alternatives(world, spec.sets, options=self._options, workers=1)
+            ap = plan_alternatives(world, spec.sets, options=self._opts(st), workers=1)
             st.outcomes = ap.to_json()
             st.chosen = ap.chosen
             st.constraints = spec.sets[ap.chosen] if ap.chosen is not None else spec.constraints
             self._accept(st, ap.result, x, t, stage0=1)
             return
         st.constraints = spec.constraints
-        self._accept(st, self._plan(world, st.constraints, q0, v0), x, t, stage0=1)
+        self._accept(st, self._plan(world, st.constraints, q0, v0, self._opts(st)), x, t, stage0=1)
 
-    def _plan(self, world, constraints, q0, v0) -> PlanResult:
+    def _opts(self, st: _PlannerState) -> PlannerOptions:
+        """The planner's options with the instruction's speed (SPEC 9.4 "slowly" halves the limits)."""
+        from drake_dcg.execution import scaled_speed
+
+        return scaled_speed(self._options, st.spec.speed if st.spec is not None else 1.0)
+
+    def _plan(self, world, constraints, q0, v0, options: PlannerOptions | None = None) -> PlanResult:
         from drake_dcg.planning import manipulation
 
         if manipulation.is_manipulation_set(constraints):  # SPEC 9.8: picks and places, fingers included
@@ -397,7 +405,7 @@ class ConstraintPlanner(LeafSystem):
             except manipulation.ManipulationError as e:
                 return PlanResult(False, str(e))
         try:
-            return plan(world, constraints, options=self._options, q_start=q0, v_start=v0)
+            return plan(world, constraints, options=options or self._options, q_start=q0, v_start=v0)
         except ValueError as e:
             return PlanResult(False, str(e))
 
@@ -408,7 +416,7 @@ class ConstraintPlanner(LeafSystem):
         st.history.append((t, result.success, result.solve_s))
         if result.success:
             st.plan, st.start_time, st.plan_stage0 = result, t, stage0
-            st.rel_ends = _rel_ends(result, stage0, self._options, stages_of(st.constraints))
+            st.rel_ends = _rel_ends(result, stage0, self._opts(st), stages_of(st.constraints))
             st.state, st.message, st.done_time = "tracking", _tracking_message(result, t, stage0), None
         elif keep_on_failure and st.plan is not None:
             st.message = f"replan failed, kept the previous plan: {result.message}"
@@ -420,7 +428,8 @@ class ConstraintPlanner(LeafSystem):
         K = stages_of(st.constraints)
         cs = stage_constraints(st.constraints, stage) if K > 1 else list(st.constraints)
         cs = [c.with_stage(None) for c in cs]
-        opts = self._options if stage == K else replace(self._options, settle_s=self._options.stage_dwell_s)
+        base = self._opts(st)
+        opts = base if stage == K else replace(base, settle_s=base.stage_dwell_s)
         world = _world_from_state(self._plant, self._scratch, self._scene, x)
         q0, v0 = self._planning_start(x)
         try:

@@ -412,6 +412,7 @@ def read_request(instruction: str, lex: Lexicon) -> Reading:
     _replace_all(ws, rules.abbreviations)
     read_as = _digit_words(ws, lex, rules) + _homophones(ws, lex, rules)
     _self_corrections(ws, lex, rules, ignored)
+    _part_thing(ws, lex, ignored)
     # a question: the robot takes instructions (SPEC 9.4)
     lead = _skip_leading(ws, lex, rules, 0)
     if any(ws.at(lead, q) for q in rules.questions):
@@ -504,7 +505,7 @@ def _digit_words(ws: _Words, lex: Lexicon, rules: _Rules) -> list[tuple[str, str
             continue
         nxt = ws.words[i + 1] if i + 1 < len(ws.items) else ""
         if nxt in units or not (_starts_object(nxt, lex) or lex.preposition((nxt,)) is not None
-                                or nxt in ("left", "right", "front", "back", "where")):
+                                or nxt in ("left", "right", "front", "back", "where", "me", "us")):
             continue
         phrase, repl = hit
         out.append((" ".join(phrase), " ".join(repl)))
@@ -545,6 +546,14 @@ def _homophones(ws: _Words, lex: Lexicon, rules: _Rules) -> list[tuple[str, str]
             ws.replace(i, 1, (read,))
             break
     return out
+
+
+def _part_thing(ws: _Words, lex: Lexicon, ignored: list) -> None:
+    """"your claw thing", "the grabber thingy": "thing" after a robot part adds nothing (reported)."""
+    for i in range(len(ws.items) - 1, 0, -1):
+        if ws.words[i] in ("thing", "thingy", "thingie") and lex.robot_part(ws.words[i - 1]):
+            ignored.append((ws.items[i][0], ws.typed(i, i + 1)))
+            del ws.items[i]
 
 
 def _self_corrections(ws: _Words, lex: Lexicon, rules: _Rules, ignored: list) -> None:
