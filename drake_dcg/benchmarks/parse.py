@@ -45,6 +45,13 @@ LONG = {
          "that is behind the couch near the sink with your gripper without touching the big blue chair near the pipe",
          "go to the box " + " ".join(["near the red table"] * 9)],
 }
+# 40 tokens of which 8 are goal-free words the chart skips at a cost (SPEC 9.4, issue 21); the
+# baseline, which has no such words, parses the same sentences without them.
+FILLERS_40 = ["um go to the box " + " ".join(["like near the red table"] * 7),
+              "um go to the red box near the table and uh face the chair while like avoiding the cone and "
+              "um touch the ball that is behind the couch near the big sink with your gripper lol ngl okay so",
+              "yo go to the box near um the table behind uh the chair next to the sink like in front of the "
+              "fridge lol to the left of the cone by the ball ngl while avoiding the big pipe um"]
 
 
 def _median_ms(fn, sentences, repeats: int) -> tuple[float, float]:
@@ -81,10 +88,13 @@ def main(argv: list[str] | None = None) -> int:
           f"read from derived_cache in {1e3 * (time.perf_counter() - t):.1f} ms (every other process)")
     for s in FREEFORM + LONG[20] + LONG[40]:
         parse(s)  # every benchmark sentence parses
-    for n, sentences in LONG.items():
-        assert all(len(tokenize(s)) == n for s in sentences), n
+    for n, sentences in [*LONG.items(), (40, FILLERS_40)]:
+        assert all(len(tokenize(s)) == n for s in sentences), (n, [len(tokenize(s)) for s in sentences])
+    for s in FILLERS_40:
+        parse(s)
     print(f"{'set':<22}{'tokens':>7}{'parse ms':>10}{'cpu ms':>9}{'tokenize ms':>13}{'ratio':>9}")
-    rows = [("freeform (17)", FREEFORM), ("20 tokens (3)", LONG[20]), ("40 tokens (3)", LONG[40])]
+    rows = [("freeform (17)", FREEFORM), ("20 tokens (3)", LONG[20]), ("40 tokens (3)", LONG[40]),
+            ("40, 8 fillers (3)", FILLERS_40)]
     for name, sentences in rows:
         mean_len = statistics.mean(len(tokenize(s)) for s in sentences)
         p, p_cpu = _median_ms(parse, sentences, args.repeats)
@@ -108,7 +118,16 @@ def compare(rows, checkout: Path, repeats: int) -> None:
         print(f"\nagainst {checkout} ({workers[1].package}), same run, the two taking turns "
               f"(median of {max(1, repeats // 5) * 5} passes each):")
         print(f"{'set':<22}{'this ms':>10}{'baseline ms':>13}{'ratio':>9}")
+        from drake_dcg.language.normalize import goal_free_words
+
+        goal_free = goal_free_words(load_lexicon())
         for name, sentences in rows:
+            if "fillers" in name:  # the baseline reads the sentences without the words it does not know
+                sentences = [" ".join(w for w in tokenize(s) if w not in goal_free) for s in sentences]
+                (this,) = baseline_module.parse_medians(workers[:1], FILLERS_40, repeats)
+                (base,) = baseline_module.parse_medians(workers[1:], sentences, repeats)
+                print(f"{name:<22}{this:>10.2f}{base:>13.2f}{this / base:>8.2f}x  (baseline: the 32 other words)")
+                continue
             this, base = baseline_module.parse_medians(workers, sentences, repeats)
             print(f"{name:<22}{this:>10.2f}{base:>13.2f}{this / base:>8.2f}x")
             if name.startswith("40"):
