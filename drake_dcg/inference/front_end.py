@@ -69,9 +69,15 @@ def understand_raising(model, instruction: str, world: WorldModel) -> Grounding:
     extra = dict(grounding.extra or {})
     corrections = (*reading.read_as, *corrections)
     extra.update(corrections=[{"typed": t, "read": r} for t, r in corrections],
-                 ignored=list(reading.ignored) + skipped_words(grounding, lex),
+                 ignored=_in_typed_order(instruction, [*reading.ignored, *skipped_words(grounding, lex)]),
                  speed=reading.speed, manner=list(reading.manner), read_as=grounding.instruction)
     return replace(grounding, instruction=instruction, extra=extra)
+
+
+def _in_typed_order(instruction: str, texts: list[str]) -> list[str]:
+    """What was ignored, in the order it was typed (the chart's skips and the normaliser's together)."""
+    low = instruction.lower()
+    return sorted(texts, key=lambda t: low.find(t.lower()) if t.lower() in low else len(low))
 
 
 def skipped_words(grounding: Grounding, lex: Lexicon) -> list[str]:

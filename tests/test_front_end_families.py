@@ -1,0 +1,186 @@
+"""Issue 21: the families fresh testers typed (blind1-9) that SPEC's closed lists refused, read by
+general mechanisms: goal-free words skipped inside the parser's chart at a cost and reported;
+texting shorthand and dictation homophones read only where the typed word cannot stand, and
+reported; self-corrections; comments after the request; learners' wording. A content word is
+never skipped, and where the reading is unclear the instruction is still refused."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from drake_dcg.inference import load_model
+from drake_dcg.inference.front_end import understand
+from drake_dcg.language.chart import Chart
+from drake_dcg.language.errors import DistanceError, InstructionError, UnknownWordError, UnparseableError
+from drake_dcg.language.normalize import goal_free_words
+from drake_dcg.language.parser import load_grammar, parse, parse_scored
+from drake_dcg.lexicon import load_lexicon
+from drake_dcg.resources import default_model_dir
+from drake_dcg.scene.schema import load_scene
+from drake_dcg.symbols import Constraint
+from drake_dcg.world import WorldModel
+
+SCENES = Path(__file__).resolve().parent / "data" / "cases" / "scenes"
+LEX = load_lexicon()
+
+
+@pytest.fixture(scope="module")
+def model():
+    return load_model(default_model_dir())
+
+
+@pytest.fixture(scope="module")
+def default():
+    return WorldModel.from_scene(load_scene(SCENES / "default.yaml"))
+
+
+def go(child: str) -> Constraint:
+    return Constraint("proximity", "base", child, "terminal", "active")
+
+
+def same_as(model, world, typed: str, plain: str):
+    """`typed` grounds to exactly the set of `plain`; returns typed's grounding."""
+    g, p = understand(model, typed, world), understand(model, plain, world)
+    assert g.question is None and p.question is None
+    assert {c for c, _ in g.constraints} == {c for c, _ in p.constraints}
+    return g
+
+
+# ---------------------------------------------------------------- goal-free words, in the chart
+
+@pytest.mark.parametrize("typed, plain, skipped", [
+    ("um go to the red box", "go to the red box", ["um"]),
+    ("uh drive to the blue crate lol", "drive to the blue crate", ["uh", "lol"]),
+    ("yo face the yellow chair", "face the yellow chair", ["yo"]),
+    ("ngl go to the green box rn", "go to the green box", ["ngl", "rn"]),
+    ("go to the red box and like face it", "go to the red box and face it", ["like"]),
+    ("go like 1 m from the green box", "go 1 m from the green box", ["like"]),
+])
+def test_goal_free_words_are_skipped_and_reported(model, default, typed, plain, skipped):
+    g = same_as(model, default, typed, plain)
+    assert [w for w in g.extra["ignored"] if w in skipped] == skipped
+
+
+def test_a_skipped_word_costs_inside_the_chart():
+    (_, plain), = [(p, lp) for p, lp in parse_scored("go to the red box", k=1)]
+    (_, um), = [(p, lp) for p, lp in parse_scored("go to the um red box", k=1)]
+    assert um == pytest.approx(plain - 7.0)  # one skipped word, its cost on the leaf after it
+
+
+def test_only_goal_free_words_are_skipped():
+    # "chair" is a content word: the chart has no edge that skips it
+    with pytest.raises(UnparseableError):
+        parse("go to the red box chair")
+    grammar = load_grammar(LEX)
+    words = "go to the red box lol".split()
+    chart = Chart(grammar.chart, words, skippable=frozenset({5}))
+    assert chart.roots("S")
+    assert not Chart(grammar.chart, words[:-1] + ["chair"], skippable=frozenset()).roots("S")
+
+
+def test_without_goal_free_words_the_chart_is_the_one_it_was():
+    grammar = load_grammar(LEX)
+    words = "go to the red box near the table".split()
+    a, b = Chart(grammar.chart, words), Chart(grammar.chart, words, skippable=frozenset())
+    assert a.edge_count == b.edge_count and a.n_leaves == len(words)
+
+
+def test_a_word_of_content_unknown_is_still_named(model, default):
+    with pytest.raises(UnknownWordError, match="thingamajig"):
+        understand(model, "um go to the red thingamajig", default)
+
+
+def test_only_fillers_give_no_goal(model, default):
+    with pytest.raises(InstructionError):
+        understand(model, "um lol", default)
+
+
+def test_the_goal_free_class_is_the_lexicons():
+    assert {"um", "uh", "yo", "ngl", "rn", "lol", "like"} <= goal_free_words(LEX)
+    assert not goal_free_words(LEX) & {"box", "go", "to", "the", "not", "near", "without"}
+
+
+# ---------------------------------------------------------------- shorthand and homophones
+
+@pytest.mark.parametrize("typed, plain, typed_word, read", [
+    ("go 2 the red box", "go to the red box", "2", "to"),
+    ("go 2 the left of the red box", "go to the left of the red box", "2", "to"),
+    ("go too the red box", "go to the red box", "too", "to"),
+    ("go to the read box", "go to the red box", "read", "red"),
+])
+def test_shorthand_and_homophones_are_read_where_the_word_cannot_stand_and_reported(
+        model, default, typed, plain, typed_word, read):
+    g = same_as(model, default, typed, plain)
+    assert {"typed": typed_word, "read": read} in g.extra["corrections"]
+
+
+def test_a_number_without_a_unit_is_still_refused(model, default):
+    with pytest.raises(DistanceError, match="unit"):
+        understand(model, "go 2 from the red box", default)
+    g = understand(model, "go 2 m from the red box", default)
+    assert {c.distance for c, _ in g.constraints if c.relation == "proximity"} == {2.25, 1.75}
+
+
+def test_a_homophone_elsewhere_is_still_a_word_the_lexicon_lacks(model, default):
+    with pytest.raises(UnknownWordError, match="too"):
+        understand(model, "go to the red box too", default)
+
+
+@pytest.mark.parametrize("typed, plain", [
+    ("go to the red box n face the chair", "go to the red box and face the chair"),
+    ("go to the red box but dont touch the chair", "go to the red box but don't touch the chair"),
+    ("go thru the gap between the red box and the blue crate",
+     "go through the gap between the red box and the blue crate"),
+    ("touch the green box with ur claw", "touch the green box with your gripper"),
+    ("touch the green box w ur grabber thingy", "touch the green box with your gripper"),
+])
+def test_typing_forms_are_lexicon_entries(model, default, typed, plain):
+    same_as(model, default, typed, plain)
+
+
+# ---------------------------------------------------------------- self-corrections, comments
+
+def test_a_self_correction_keeps_the_later_phrase_and_reports_the_other(model, default):
+    g = understand(model, "go to the red box no wait the green box", default)
+    assert {c for c, _ in g.constraints if c.relation == "proximity"} == {go("green_box")}
+    assert g.extra["ignored"] == ["the red box no wait"]
+    g = understand(model, "touch the green box, sorry, the red one", default)
+    assert {c.child for c, _ in g.constraints if c.relation == "contact" and c.parent == "gripper"} == {"red_box"}
+
+
+def test_an_unclear_self_correction_is_refused(model, default):
+    with pytest.raises(InstructionError):
+        understand(model, "go to the red box no wait", default)
+
+
+def test_a_chat_comment_after_the_request_is_ignored_unless_it_names_an_object(model, default):
+    g = same_as(model, default, "go to the red box lol long trip", "go to the red box")
+    assert "lol long trip" in g.extra["ignored"]
+    g = same_as(model, default, "go to the red box im tired", "go to the red box")
+    assert g.extra["ignored"] == ["im tired"]
+    with pytest.raises(InstructionError, match="chair"):
+        understand(model, "go to the red box omg the chair is so ugly", default)
+
+
+# ---------------------------------------------------------------- learners' and children's wording
+
+@pytest.mark.parametrize("typed, plain", [
+    ("spin around and face the chair", "face the chair"),
+    ("go to the red box and then turn around and look at the chair", "go to the red box and then face the chair"),
+    ("go in between the red box and the blue crate", "go between the red box and the blue crate"),
+    ("drive until the red box", "drive to the red box"),
+    ("go to the box red por favor", "go to the red box"),
+    ("go to the red box gracias", "go to the red box"),
+    ("go crate", "go to the crate"),
+])
+def test_learners_wording_is_read_as_meant(model, default, typed, plain):
+    same_as(model, default, typed, plain)
+
+
+def test_slowly_reaches_the_drake_planner_system(model, default):
+    from drake_dcg.systems import LanguageGrounder
+
+    spec = LanguageGrounder._spec_of("go slowly to the red box", understand(model, "go slowly to the red box", default))
+    assert spec.speed == 0.5
+    assert LanguageGrounder._spec_of("go to the red box", understand(model, "go to the red box", default)).speed == 1.0
