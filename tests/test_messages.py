@@ -92,11 +92,13 @@ def test_a_chat_spelling_is_answered_with_the_words_it_stands_for_and_never_appl
                                                                                     meant):
     from drake_dcg.language.errors import UnknownWordError
 
+    # the parser alone names the word with what it stands for, and applies nothing
     with pytest.raises(UnknownWordError) as e:
         parse(instruction)
     assert (word, meant) in [(w, s) for w, _, s in e.value.unknown]
-    assert main(["ground", instruction, "-q"]) == 2
-    assert f'"{word}"' in capsys.readouterr().err
+    # the front end reads these two as typing forms since issue 21 (lexicon front_end.abbreviations /
+    # contractions: "n" and "dont" have no other reading), so ground answers
+    assert main(["ground", instruction, "-q"]) == 0
 
 
 def test_a_user_lexicon_adds_spellings_and_a_bad_entry_is_refused(tmp_path):

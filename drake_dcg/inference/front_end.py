@@ -109,6 +109,8 @@ def notes(grounding: Grounding) -> list[str]:
     lines += [f"ignored: '{t}'" for t in extra.get("ignored", [])]
     if extra.get("other"):
         lines += [f"read '{t}' as {name} (the one not named before it)" for t, name in extra["other"]]
+    lines += [f"read '{w['phrase']}' as {w['read']} (SPEC 9.1's wedge; the model's pick, {w['was']}, lies outside it)"
+              for w in extra.get("wedge_referents", [])]
     if extra.get("excluded"):
         lines += [f"'{t}' is {name}, not the object meant: left out" for t, name in extra["excluded"]]
     if extra.get("answered"):  # SPEC 9.7: the question an answer (or the one option left) settled
@@ -131,7 +133,9 @@ def _checked(model, words: tuple[str, ...], world: WorldModel, lex: Lexicon) -> 
 
     words, excluded = resolve_not(model, words, world, lex, _plain_ground)
     words, other = resolve_other(model, words, world, lex, _plain_ground)
-    g = ground_instruction(model, " ".join(words), world)
+    from drake_dcg.inference.referring_sides import select_by_wedges
+
+    g = select_by_wedges(ground_instruction(model, " ".join(words), world), world, lex)  # SPEC 9.1 referents
     check_nothing_dropped(g, lex)
     if excluded or other:
         g = replace(g, extra={**(g.extra or {}), "excluded": excluded, "other": other})

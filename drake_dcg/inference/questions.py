@@ -333,10 +333,14 @@ def _noun(world, name: str, lex) -> str:
 
 
 def _head_noun(phrase: str, names, world, lex) -> str:
+    types = {world.object(n).type for n in names}
+    # the noun of the candidates' type, first ("the box to the left of the chair": box, not chair)
+    for w in phrase.split():
+        if lex.type_of_noun(w) in types:
+            return w
     for w in reversed(phrase.split()):
         if lex.type_of_noun(w) not in (None, "*"):
             return w
-    types = {world.object(n).type for n in names}
     return _noun(world, names[0], lex) if len(types) == 1 else "one"
 
 
