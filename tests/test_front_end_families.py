@@ -184,3 +184,52 @@ def test_slowly_reaches_the_drake_planner_system(model, default):
     spec = LanguageGrounder._spec_of("go slowly to the red box", understand(model, "go slowly to the red box", default))
     assert spec.speed == 0.5
     assert LanguageGrounder._spec_of("go to the red box", understand(model, "go to the red box", default)).speed == 1.0
+
+
+# ---------------------------------------------------------------- referring expressions on wedges
+
+WEDGE_SCENE = """robot: mobile_manipulator
+robot_pose: [-3.0, 0.0, 0.0]
+workspace: [-6, 6, -6, 6]
+objects:
+  - {name: yellow_chair, type: chair, color: yellow, size: [0.5, 0.5, 0.9], pose: [0.0, 0.0, 0.0]}
+  - {name: red_box, type: box, color: red, size: [0.4, 0.4, 0.4], pose: [-1.5, 2.0, 0.0]}
+  - {name: green_box, type: box, color: green, size: [0.4, 0.4, 0.4], pose: [-1.0, 0.2, 0.0]}
+  - {name: blue_box, type: box, color: blue, size: [0.4, 0.4, 0.4], pose: [1.5, -1.0, 0.0]}
+"""
+
+
+@pytest.fixture(scope="module")
+def wedges(tmp_path_factory):
+    path = tmp_path_factory.mktemp("wedge") / "scene.yaml"
+    path.write_text(WEDGE_SCENE)
+    return WorldModel.from_scene(load_scene(path))
+
+
+def test_the_box_left_of_the_chair_is_the_one_in_its_left_wedge(model, wedges):
+    # the robot starts behind the chair: its own left is the robot's left. green_box lies left of
+    # the chair's centre line (y 0.2) but behind it, not in the left wedge; red_box (y 2.0) is in it
+    g = understand(model, "go to the box to the left of the chair", wedges)
+    assert {c for c, _ in g.constraints if c.relation == "proximity"} == {go("red_box")}
+    assert g.extra["wedge_referents"] == [{"phrase": "the box to the left of the chair", "was": "green_box",
+                                           "read": "red_box"}]
+
+
+def test_the_box_behind_the_chair_is_the_one_in_its_back_wedge(model, wedges):
+    # red_box is behind the centre line too (x -1.5) but 2 m to the side: outside the back wedge
+    g = understand(model, "touch the box behind the chair", wedges)
+    assert {c.child for c, _ in g.constraints if c.parent == "gripper"} == {"green_box"}
+
+
+def test_two_phrases_that_the_model_read_as_one_object_are_told_apart(model, wedges):
+    g = understand(model, "go to the box behind the chair and face the box to the left of the chair", wedges)
+    g = g.answered() if g.question is not None else g
+    explicit = {(c.relation, c.child) for c, _ in g.constraints if not c.is_implicit_collision}
+    assert explicit == {("proximity", "green_box"), ("orientation", "red_box")}
+
+
+def test_a_side_no_candidate_lies_in_is_no_referent(model, wedges):
+    from drake_dcg.inference.errors import NoReferentError
+
+    with pytest.raises(NoReferentError, match="in front of the chair"):
+        understand(model, "go to the box in front of the chair", wedges).answered()
