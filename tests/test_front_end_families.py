@@ -233,3 +233,19 @@ def test_a_side_no_candidate_lies_in_is_no_referent(model, wedges):
 
     with pytest.raises(NoReferentError, match="in front of the chair"):
         understand(model, "go to the box in front of the chair", wedges).answered()
+
+
+def test_a_word_of_a_scene_name_describes_that_object(model, tmp_path):
+    scene = tmp_path / "s.yaml"
+    scene.write_text("""robot: mobile_manipulator
+robot_pose: [0.0, 0.0, 0.0]
+objects:
+  - {name: wood_table, type: table, pose: [2.0, 1.0, 0.0]}
+  - {name: steel_table, type: table, pose: [2.0, -1.5, 0.0]}
+""")
+    world = WorldModel.from_scene(load_scene(scene))
+    g = understand(model, "go to the wood table", world)
+    assert {c for c, _ in g.constraints if c.relation == "proximity"} == {go("wood_table")}
+    assert g.extra["by_name"] == [{"typed": "wood", "name": "wood_table"}]
+    with pytest.raises(UnknownWordError, match="wood"):
+        understand(model, "go to the wood box", world)  # no box has it: refused by name

@@ -52,7 +52,69 @@ def understand(model, instruction: str, world: WorldModel, answer: str | None = 
     option; `grounding.answered()` raises for callers that cannot ask)."""
     from drake_dcg.inference.questions import ask
 
-    return ask(lambda: understand_raising(model, instruction, world), instruction, world, _lexicon_of(model), answer)
+    lex = _lexicon_of(model)
+    try:
+        return ask(lambda: understand_raising(model, instruction, world), instruction, world, lex, answer)
+    except UnknownWordError as e:
+        named = None if answer is not None else _by_name_words(model, e, instruction, world, lex)
+        if named is None:
+            raise
+        return named
+
+
+def _name_words(world: WorldModel) -> dict[str, set[str]]:
+    """Each word of the scene's object names -> the objects whose name has it ("wood" -> wood_table)."""
+    out: dict[str, set[str]] = {}
+    for n in world.names:
+        for w in re.split(r"[_\W\d]+", n.lower()):
+            if len(w) > 1:
+                out.setdefault(w, set()).add(n)
+    return out
+
+
+def _by_name_words(model, error: UnknownWordError, instruction: str, world: WorldModel, lex: Lexicon):
+    """SPEC 9.5 counts the scene's names as known words: "the wood table" where the lexicon lacks
+    "wood" but wood_table has it. The instruction is grounded without those words, and the answer
+    (or the one option of its question) must use, for each such word, an object whose name has
+    it. Reported; None when that does not settle it (the unknown-word refusal stands)."""
+    from drake_dcg.inference.questions import ask
+
+    names = _name_words(world)
+    words = [w for w, _, _ in error.unknown]
+    if not words or any(w not in names or lex.is_known(w) for w in words):
+        return None
+    text = instruction
+    for w in set(words):
+        text = re.sub(rf"(?i)(?<![\w'])({re.escape(w)})(?![\w'])", "", text)
+    text = re.sub(r"\s+", " ", text).strip()
+    try:
+        g = ask(lambda: understand_raising(model, text, world), text, world, lex, None)
+    except ValueError:
+        return None
+
+    def fits(grounding) -> dict[str, str] | None:
+        used = {x for c, _ in grounding.constraints if not c.is_implicit_collision
+                for x in (c.child, c.child2, c.parent) if x}
+        got = {}
+        for w in words:
+            hit = sorted(used & names[w])
+            if len(hit) != 1:
+                return None
+            got[w] = hit[0]
+        return got
+
+    if g.question is not None:
+        chosen = [(o.grounding, f) for o in g.question.options if (f := fits(o.grounding)) is not None]
+        if len(chosen) != 1:
+            return None
+        g, found = chosen[0]
+    else:
+        found = fits(g)
+        if found is None:
+            return None
+    extra = dict(g.extra or {})
+    extra["by_name"] = [{"typed": w, "name": n} for w, n in found.items()]
+    return replace(g, instruction=instruction, extra=extra)
 
 
 def understand_raising(model, instruction: str, world: WorldModel) -> Grounding:
@@ -107,6 +169,7 @@ def notes(grounding: Grounding) -> list[str]:
     extra = grounding.extra or {}
     lines = [f"read '{c['typed']}' as '{c['read']}'" for c in extra.get("corrections", [])]
     lines += [f"ignored: '{t}'" for t in extra.get("ignored", [])]
+    lines += [f"read '{b['typed']}' as naming {b['name']} (a word of its name)" for b in extra.get("by_name", [])]
     if extra.get("other"):
         lines += [f"read '{t}' as {name} (the one not named before it)" for t, name in extra["other"]]
     lines += [f"read '{w['phrase']}' as {w['read']} (SPEC 9.1's wedge; the model's pick, {w['was']}, lies outside it)"

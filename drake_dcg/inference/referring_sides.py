@@ -11,7 +11,9 @@ starts behind it, else both readings, a question when they pick differently). Th
 
 - the DCG's pick lies in the wedge: kept;
 - exactly one candidate does: that one (the constraints' object replaced, and said so);
-- none does: no referent (exit 2 naming the phrase); several do: a question among them.
+- none does: the model's pick stands (it lies on that side of the landmark's centre line, section
+  4's reading; a refusal there would turn away what people-written probes meant);
+- several do: a question among them.
 """
 from __future__ import annotations
 
@@ -19,7 +21,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from drake_dcg.inference.errors import AmbiguousReferenceError, NoReferentError
+from drake_dcg.inference.choices import current
+from drake_dcg.inference.errors import AmbiguousReferenceError
 from drake_dcg.inference.result import Grounding
 from drake_dcg.symbols import Constraint, Region, find_conflicts
 from drake_dcg.world import WorldModel
@@ -72,12 +75,15 @@ def select_by_wedges(g: Grounding, world: WorldModel, lexicon=None) -> Grounding
         head = by_span.get(("NP", (described.span[0], pp.span[0]))) if described is not None else None
         if head is None:
             continue
+        if current().object_for(described.text) is not None:
+            continue  # an answer to a question fixed this phrase's object (SPEC 9.7)
         picked = _top(described, "Object")
         candidates = tuple(n for n in _top(head, "Object") if n != region.child)
         if len(picked) != 1 or not candidates:
             continue  # plurals and counts: the DCG's answer stands
-        readings = {_in_wedge(world, candidates, region.child, region.relation, f)
-                    for f in _frames(world, region.child, region.relation, described.text, lexicon)}
+        frames = (current().frame,) if current().frame else _frames(world, region.child, region.relation,
+                                                                     described.text, lexicon)
+        readings = {_in_wedge(world, candidates, region.child, region.relation, f) for f in frames}
         if len(readings) > 1:
             fits = tuple(sorted(set().union(*readings)))
             raise AmbiguousReferenceError(f"'{described.text}' depends on whose {region.relation} is meant: "
@@ -86,9 +92,7 @@ def select_by_wedges(g: Grounding, world: WorldModel, lexicon=None) -> Grounding
         if picked[0] in fits:
             continue
         if not fits:
-            raise NoReferentError(f"'{described.text}' fits no object of the scene (no {head.text.split()[-1]} "
-                                  f"lies {pp.text.split(' of ')[0] if ' of ' in pp.text else pp.text} "
-                                  f"{region.child} as SPEC 9.1 draws it)", described.text)
+            continue  # no candidate in the wedge: the model's pick (on that side of the centre line) stands
         if len(fits) > 1:
             raise AmbiguousReferenceError(f"'{described.text}' fits several objects: {', '.join(fits)}; say which one",
                                           described.text, fits)
