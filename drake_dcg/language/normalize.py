@@ -714,11 +714,14 @@ def _keep_distance(ws: _Words, lex: Lexicon) -> None:
     never also its opposite (it replaces 8.1's band for "D from X" after stay / keep): read as
     "stay at least D from X"; "within D of" turned "at least" by the avoidance rewrites takes "from"."""
     units = lex.wording().units
+    goal_free = goal_free_words(lex)
     for i in range(len(ws.items) - 3, -1, -1):
         w = ws.words
         if w[i] not in _STAY:
             continue
         k = i + 1
+        while k < len(w) and w[k] in goal_free:  # "keep like 30cm from it": the filler is the parser's to skip
+            k += 1
         has_least = w[k:k + 2] == ["at", "least"]
         if has_least:
             k += 2

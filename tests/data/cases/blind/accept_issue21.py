@@ -45,6 +45,26 @@ READS_AS = {
     "teen-30": ("go to the green ball then the barrel then the crate", "'2' = to; comment 'lol long trip' ignored"),
     "teen-44": ("put the yellow block next to the cup", "'2' = to (and the corrections yelow, nxt)"),
     "teen-45": ("move the blue block to the left side of the table", "'2' = to"),
+    "blind-09": ("move your hand close to the red box, don't touch it", "dont; 'tho'"),
+    "blind-70": ("go near the pipe but don't touch it", "dont"),
+    "blind4-13": ("move close to the chair but stay 50cm away from it", "'like' filler (and the typo teh)"),
+    "blind4-39": ("drive to the ball but keep 30cm from it", "'like' filler"),
+    "blind4-52": ("drive through the gap between the cones", "thru = through"),
+    "kid-30": ("touch the green ball with the gripper", "grabber = gripper; 'thingy' after a part"),
+    "teen-04": ("go touch the green box with your gripper", "w = with, ur = your; claw = gripper; 'thing' after a part"),
+    "teen-37": ("move the green can to the table", "'2' = to; 'wood' a word of wood_table's name"),
+}
+# Lines whose `lenient` set (the meaning the labeller gave the word outside SPEC's lists) the
+# extensions now give: the variant is that set, as the labeller wrote it.
+LENIENT = {
+    "blind-07": "'well' before away: a goal-free word",
+    "blind2-26": "self-correction 'actually no'",
+    "blind2-39": "dont",
+    "blind2-62": "'well' before away: a goal-free word",
+    "blind2-68": "self-correction 'wait no'",
+    "blind4-02": "'n' = and",
+    "blind4-22": "dont",
+    "blind4-58": "'n' = and",
 }
 
 
@@ -56,17 +76,24 @@ def main() -> int:
             out = []
             for line in lines:
                 case = json.loads(line) if line.strip() else None
-                if case is None or case["id"] not in READS_AS:
+                if case is None or (case["id"] not in READS_AS and case["id"] not in LENIENT):
                     out.append(line)
                     continue
-                words, family = READS_AS[case["id"]]
                 rc, data, _, _ = score_blind.ground(case["instruction"], case["scene"], wd)
-                rc2, data2, _, _ = score_blind.ground(words, case["scene"], wd)
-                if rc != 0 or rc2 != 0 or score_blind.got_sets(data) != score_blind.got_sets(data2):
-                    print(f"{case['id']}: not accepted (exit {rc}, plain wording exit {rc2}, or other sets)")
+                if case["id"] in LENIENT:
+                    family = LENIENT[case["id"]]
+                    ok = rc == 0 and score_blind.got_sets(data) == score_blind.canon_outcome(case["lenient"])[1]
+                    variant = {**case["lenient"], "by": "issue 21", "family": family}
+                else:
+                    words, family = READS_AS[case["id"]]
+                    rc2, data2, _, _ = score_blind.ground(words, case["scene"], wd)
+                    ok = rc == 0 and rc2 == 0 and score_blind.got_sets(data) == score_blind.got_sets(data2)
+                    variant = {"constraints": data2["constraints"] if ok else None, "by": "issue 21",
+                               "reads_as": words, "family": family}
+                if not ok:
+                    print(f"{case['id']}: not accepted (exit {rc}, or another set)")
                     out.append(line)
                     continue
-                variant = {"constraints": data2["constraints"], "by": "issue 21", "reads_as": words, "family": family}
                 accepts = case.setdefault("accept", [])
                 if not any(a.get("by") == "issue 21" for a in accepts):
                     accepts.append(variant)
