@@ -202,6 +202,13 @@ def meant_ok(case, entry, rc, data, cls, workdir, model=None):
     (an accepted refusal of a meaning SPEC gives does not count); with one: its meant outcome."""
     if entry is None:
         if canon_outcome(case) == ("exit", 2):
+            # a refusal by SPEC whose labeller wrote down what the words mean (`lenient`, an accepted
+            # set): that meaning is the intent; with none, the refusal is what was meant
+            meanings = [canon_outcome(a)[1] for a in case.get("accept", []) if "expect_exit" not in a]
+            if "lenient" in case:
+                meanings.append(canon_outcome(case["lenient"])[1])
+            if meanings:
+                return rc == 0 and got_sets(data) in meanings
             return rc == 2
         return rc == 0 and cls in ("correct", "correct (variant)", "lenient")
     if "meant_exit" in entry:

@@ -56,6 +56,7 @@ def same_as(model, world, typed: str, plain: str):
     ("ngl go to the green box rn", "go to the green box", ["ngl", "rn"]),
     ("go to the red box and like face it", "go to the red box and face it", ["like"]),
     ("go like 1 m from the green box", "go 1 m from the green box", ["like"]),
+    ("touch the red box 🔨", "touch the red box", ["🔨"]),
 ])
 def test_goal_free_words_are_skipped_and_reported(model, default, typed, plain, skipped):
     g = same_as(model, default, typed, plain)

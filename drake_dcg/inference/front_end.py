@@ -145,11 +145,10 @@ def _in_typed_order(instruction: str, texts: list[str]) -> list[str]:
 def skipped_words(grounding: Grounding, lex: Lexicon) -> list[str]:
     """The goal-free words ("um", "yo", "lol") the parser skipped in the reading that was grounded
     (its chart may skip them at a cost, SPEC 9.4): every one is reported, none is dropped silently."""
-    from drake_dcg.language.normalize import goal_free_words
+    from drake_dcg.language.normalize import is_goal_free
     from drake_dcg.language.parser import _prepare
 
-    goal_free = goal_free_words(lex)
-    if grounding.parse is None or not goal_free:
+    if grounding.parse is None:
         return []
     try:
         words, index = _prepare(grounding.instruction, lex)
@@ -161,7 +160,7 @@ def skipped_words(grounding: Grounding, lex: Lexicon) -> list[str]:
         phrase = todo.pop()
         used.update(t.index for t in phrase.tokens)
         todo.extend(phrase.children)
-    return [w for w, i in zip(words, index) if w in goal_free and i not in used]
+    return [w for w, i in zip(words, index) if is_goal_free(w, lex) and i not in used]
 
 
 def notes(grounding: Grounding) -> list[str]:

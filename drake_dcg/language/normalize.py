@@ -251,6 +251,14 @@ def goal_free_words(lex: Lexicon) -> frozenset[str]:
     return _rules(lex).goal_free
 
 
+_NO_WORD = re.compile(r"^[^\w]+$")
+
+
+def is_goal_free(token: str, lex: Lexicon) -> bool:
+    """A goal-free word of the lexicon, or a token with no letter or digit at all (an emoji: "😭")."""
+    return token in _rules(lex).goal_free or bool(_NO_WORD.match(token))
+
+
 def _spans(instruction: str, tokens: list[str]) -> list[tuple[int, int]]:
     """Character span of each token in `instruction` (tokens are lower-cased substrings of it)."""
     from drake_dcg.language.tokenize import _QUOTES

@@ -36,7 +36,7 @@ from drake_dcg.language.phrase import Phrase, Token
 from drake_dcg.language.scope import carrying_in_words, out_of_scope_reading
 from drake_dcg.language.bearing import lexical_rules as bearing_rules
 from drake_dcg.language.distance import lexical_rules as distance_rules
-from drake_dcg.language.normalize import (NUMBER_TERMINAL, check_numbers, drop_courtesy, goal_free_words, is_number,
+from drake_dcg.language.normalize import (NUMBER_TERMINAL, check_numbers, drop_courtesy, is_goal_free, is_number,
                                          read_numbers)
 from drake_dcg.language.tokenize import tokenize
 from drake_dcg.lexicon import Lexicon, LexiconError, load_lexicon
@@ -420,11 +420,11 @@ def _prepare(instruction: str, lex: Lexicon) -> tuple[list[str], list[int]]:
     # courtesy dropped, numbers and units read (normalize.py), checked below
     pairs = read_numbers(drop_courtesy(list(enumerate(tokens)), lex), lex)
     kept = [(i, t) for i, t in pairs if t not in ignored]
-    goal_free = goal_free_words(lex)  # skipped inside the chart at a cost (SPEC 9.4), never unknown
     # SPEC 8.4: every unknown word is named at once, before any other complaint (an out-of-scope
     # phrase or a bad distance elsewhere in the sentence is added to the message)
     unknown = [(t, i, _suggest(t, lex)) for i, t in kept
-               if not lex.is_known(t) and not is_number(t) and i not in covered and t not in goal_free]
+               if not lex.is_known(t) and not is_number(t) and i not in covered
+               and not is_goal_free(t, lex)]  # skipped inside the chart at a cost (SPEC 9.4), never unknown
     if unknown:
         also = ""
         if out_of_scope is not None:
@@ -769,8 +769,7 @@ def parse_scored(instruction: str, k: int = 5, lexicon: Lexicon | None = None) -
     words, index = _prepare(instruction, lex)
     grammar = load_grammar(lex)
     terminals = [NUMBER_TERMINAL if is_number(t) else t for t in words]  # numbers: one open-class terminal
-    goal_free = goal_free_words(lex)
-    skippable = frozenset(k for k, t in enumerate(words) if t in goal_free)
+    skippable = frozenset(k for k, t in enumerate(words) if is_goal_free(t, lex))
     try:
         chart = Chart(grammar.chart, terminals, max_time=CHART_TIME_LIMIT, skippable=skippable)
     except TimeoutError:
