@@ -73,8 +73,8 @@ def canon_outcome(o):
     """An expected/accepted outcome -> ('exit', 2) or ('sets', frozenset of sets)."""
     if "expect_exit" in o:
         return ("exit", int(o["expect_exit"]))
-    if "question" in o:  # SPEC 9.7 (until questions land: exit 2 naming both readings)
-        return ("exit", 2)
+    if "question" in o:  # SPEC 9.7: exit 2 asking, the options exactly the readings
+        return ("question", frozenset(canon_set(opt) for opt in o["question"]["options"]))
     if "alternatives" in o:
         return ("sets", frozenset(canon_set(a) for a in o["alternatives"]))
     return ("sets", frozenset([canon_set(o["constraints"])]))
@@ -124,7 +124,7 @@ def ground(instruction, scene, workdir, model=None):
     except BaseException:             # noqa: BLE001 - a crash is a result here
         tb = traceback.format_exc()
     data = None
-    if rc == 0 and out_path.exists():
+    if rc in (0, 2) and out_path.exists():  # exit 2 writes a question or refused record
         try:
             data = json.loads(out_path.read_text())
         except ValueError:
@@ -162,13 +162,42 @@ def message_ok(spec, msg):
     return not missing, missing
 
 
+def got_question(data):
+    q = (data or {}).get("question")
+    return None if not q else ("question", frozenset(canon_set(o["constraints"]) for o in q["options"]))
+
+
+def as_meant(case):
+    """The case with the tester's intent ("meant", a scorer's label) as its expected outcome:
+    first sight against what the person meant, not what SPEC's words give."""
+    meant = case.get("meant")
+    if meant is None:
+        return case
+    out = {k: v for k, v in case.items()
+           if k not in ("constraints", "alternatives", "question", "expect_exit", "message_all",
+                        "message_any", "accept", "lenient")}
+    out.update(meant)
+    return out
+
+
 def classify(case, rc, data, msg, tb):
     expected = canon_outcome(case)
     accepts = case.get("accept", [])
     lenient = canon_outcome(case["lenient"]) if "lenient" in case else None
     if tb is not None or rc not in (0, 2):
         return "crash", None
+    if rc == 2 and expected[0] == "question":
+        got_q = got_question(data)
+        if got_q == expected:
+            return "correct", "asked with exactly the readings"
+        if got_q is not None:
+            return "refused (has meaning)", "asked, but with other options"
+        return "refused (has meaning)", "refused instead of asking"
     if rc == 2:
+        if got_question(data) is not None and expected != ("exit", 2):
+            for a in accepts:
+                if got_question(data) == canon_outcome(a):
+                    return "correct (variant)", "a question with accepted options"
         if expected == ("exit", 2):
             ok, missing = message_ok(case, msg)
             return "correct refusal", ("msg ok" if ok else f"msg weak (missing {missing})")
@@ -180,6 +209,8 @@ def classify(case, rc, data, msg, tb):
             return "refused (has meaning)", "a refusal would be accepted, but not for this reason"
         return "refused (has meaning)", None
     got = ("sets", got_sets(data))
+    if expected[0] == "question":
+        return "WRONG (exit 0)", "answered where the words fit several readings"
     if got == expected:
         return "correct", None
     if got in [canon_outcome(a) for a in accepts if "expect_exit" not in a]:
@@ -189,39 +220,6 @@ def classify(case, rc, data, msg, tb):
     return "WRONG (exit 0)", None
 
 
-def load_meant(path=HERE.parent / "tests" / "data" / "cases" / "blind" / "as_meant.jsonl"):
-    """What the testers meant where it differs from SPEC's reading of their words: id -> entry
-    ({"meant": a plain instruction in SPEC's wording whose set is the intent}, {"meant_exit": 2}
-    where a refusal or a question is what the tester accepts, {"meant": null} where no wording
-    of SPEC gives the intent). Written from each case's `intent`, not from the product's output."""
-    return {e["id"]: e for e in (json.loads(l) for l in Path(path).read_text().splitlines() if l.strip())}
-
-
-def meant_ok(case, entry, rc, data, cls, workdir, model=None):
-    """Was the instruction done as the tester meant? Cases without an entry: as SPEC labels them
-    (an accepted refusal of a meaning SPEC gives does not count); with one: its meant outcome."""
-    if entry is None:
-        if canon_outcome(case) == ("exit", 2):
-            # a refusal by SPEC whose labeller wrote down what the words mean (`lenient`, an accepted
-            # set): that meaning is the intent; with none, the refusal is what was meant
-            meanings = [canon_outcome(a)[1] for a in case.get("accept", []) if "expect_exit" not in a]
-            if "lenient" in case:
-                meanings.append(canon_outcome(case["lenient"])[1])
-            if meanings:
-                return rc == 0 and got_sets(data) in meanings
-            return rc == 2
-        return rc == 0 and cls in ("correct", "correct (variant)", "lenient")
-    if "meant_exit" in entry:
-        return rc == int(entry["meant_exit"])
-    if entry.get("meant") is None or rc != 0:
-        return False
-    rc2, data2, _, _ = ground(entry["meant"], case["scene"], workdir, model)
-    if rc2 != 0:
-        print(f"      (the meant wording {entry['meant']!r} does not ground: exit {rc2})")
-        return False
-    return got_sets(data) == got_sets(data2)
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("cases", nargs="?", default=str(HERE.parent / "tests" / "data" / "cases" / "blind" / "blind1.jsonl"))
@@ -229,16 +227,14 @@ def main(argv=None):
     ap.add_argument("-v", "--verbose", action="store_true", help="show expected sets too")
     ap.add_argument("--model", help="model folder to ground with (default: the shipped model)")
     ap.add_argument("--as-meant", action="store_true",
-                    help="also score against what the tester meant (tests/data/cases/blind/as_meant.jsonl)")
+                    help="also score against the tester's intent (the cases' `meant` labels)")
     args = ap.parse_args(argv)
-    meant = load_meant() if args.as_meant else {}
-    as_meant = Counter()
 
     import drake_dcg
     print(f"product: {Path(drake_dcg.__file__).parent} "
           f"(DRAKE_DCG_RESOURCE_ROOT={os.environ.get('DRAKE_DCG_RESOURCE_ROOT')})")
     cases = [json.loads(l) for l in Path(args.cases).read_text().splitlines() if l.strip()]
-    results, counts = [], Counter()
+    results, counts, meant_counts = [], Counter(), Counter()
     t0 = time.time()
     with tempfile.TemporaryDirectory() as wd:
         for case in cases:
@@ -246,13 +242,12 @@ def main(argv=None):
             cls, detail = classify(case, rc, data, msg, tb)
             counts[cls] += 1
             if args.as_meant:
-                ok_meant = meant_ok(case, meant.get(case["id"]), rc, data, cls, wd, args.model)
-                as_meant[ok_meant] += 1
-                if not ok_meant:
-                    print(f"      not as meant: {case['id']} {case['instruction']!r}")
-            got = None if data is None else fmt_sets(got_sets(data))
+                meant_counts[classify(as_meant(case), rc, data, msg, tb)[0]] += 1
+            question = got_question(data)
+            got = (None if data is None or (rc != 0 and question is None)
+                   else "question " + fmt_sets(question[1]) if question else fmt_sets(got_sets(data)))
             exp = canon_outcome(case)
-            exp_s = "exit 2" if exp[0] == "exit" else fmt_sets(exp[1])
+            exp_s = "exit 2" if exp[0] == "exit" else ("question " if exp[0] == "question" else "") + fmt_sets(exp[1])
             results.append({"id": case["id"], "instruction": case["instruction"], "class": cls,
                             "detail": detail, "exit": rc, "message": msg, "got": got,
                             "expected": exp_s, "traceback": tb})
@@ -277,7 +272,10 @@ def main(argv=None):
     good = counts["correct"] + counts["correct (variant)"] + counts["correct refusal"]
     print(f"{'= right by SPEC':<24}{good:>6}{good / n:>8.1%}")
     if args.as_meant:
-        print(f"{'= done as meant':<24}{as_meant[True]:>6}{as_meant[True] / n:>8.1%}")
+        good_m = meant_counts["correct"] + meant_counts["correct (variant)"] + meant_counts["correct refusal"]
+        print(f"{'= right as meant':<24}{good_m:>6}{good_m / n:>8.1%}   "
+              f"(wrong exit 0 against the intent: {meant_counts['WRONG (exit 0)']}, "
+              f"refused though meant: {meant_counts['refused (has meaning)']})")
     weak = sum(1 for r in results if r["detail"] and r["detail"].startswith("msg weak"))
     print(f"correct refusals whose message misses the expected words: {weak}")
     wrong = [r for r in results if r["class"] == "WRONG (exit 0)"]
@@ -288,6 +286,7 @@ def main(argv=None):
                   f"      expected: {r['expected']}")
     if args.json:
         Path(args.json).write_text(json.dumps({"counts": dict(counts), "n": n,
+                                               "counts_as_meant": dict(meant_counts),
                                                "cases": results}, indent=1))
     return 0
 

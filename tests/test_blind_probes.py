@@ -53,3 +53,22 @@ def test_blind_probes_are_answered_right_and_never_wrongly(name):
 
 def test_every_blind_set_has_a_floor():
     assert {p.name for p in BLIND.glob("blind*.jsonl") if "as_typed" not in p.name} == set(FLOORS)
+
+
+def test_the_scorer_judges_questions_by_their_options_and_can_score_against_the_intent():
+    score = _scorer()
+    near = lambda o: {"relation": "proximity", "parent": "base", "child": o, "window": "terminal", "expression": "active"}
+    case = {"question": {"options": [[near("a")], [near("b")]]}, "meant": {"constraints": [near("a")]}}
+    asked = {"question": {"options": [{"constraints": [near("b")]}, {"constraints": [near("a")]}]}}
+    assert score.classify(case, 2, asked, "which one?", None)[0] == "correct"
+    assert score.classify(case, 2, {"refused": {"kind": "x"}}, "no", None)[0] == "refused (has meaning)"
+    assert score.classify(case, 0, {"constraints": [near("a")]}, "", None)[0] == "WRONG (exit 0)"
+    meant = score.as_meant(case)
+    assert score.classify(meant, 0, {"constraints": [near("a")]}, "", None)[0] == "correct"
+    assert score.classify(meant, 2, asked, "which one?", None)[0] == "refused (has meaning)"
+
+
+def test_the_scorer_reads_between_in_either_order():
+    score = _scorer()
+    a = {"relation": "between", "parent": "base", "child": "x", "child2": "y", "window": "terminal", "expression": "active"}
+    assert score.canon_set([a]) == score.canon_set([dict(a, child="y", child2="x")])
