@@ -250,3 +250,25 @@ objects:
     assert g.extra["by_name"] == [{"typed": "wood", "name": "wood_table"}]
     with pytest.raises(UnknownWordError, match="wood"):
         understand(model, "go to the wood box", world)  # no box has it: refused by name
+
+
+@pytest.mark.parametrize("typed, plain", [
+    ("go to the green box but don't hit the red box on the way", "go to the green box but don't hit the red box"),
+    ("go to the green box but keep at least 80 cm from the blue crate the whole way",
+     "go to the green box but keep at least 80 cm from the blue crate"),
+    ("touch the green box without going anywhere near the blue crate",
+     "touch the green box without going near the blue crate"),
+    ("good morning robot, could you please drive over to the red box", "drive over to the red box"),
+    ("drive up to the red box, but take care not to bump into the green box",
+     "drive up to the red box, but don't bump into the green box"),
+    ("go round behind the red box", "go behind the red box"),
+    ("touch the right-hand box", "touch the right box"),
+    ("go to the red box, and once you have done that, go to the chair", "go to the red box, then go to the chair"),
+])
+def test_polite_and_path_wording_of_the_home_testers(model, default, typed, plain):
+    same_as(model, default, typed, plain)
+
+
+def test_inches_are_a_unit(model, default):
+    g = understand(model, "get your gripper within 8 inches of the green box", default)
+    assert {c.distance for c, _ in g.constraints if c.relation == "proximity"} == {0.203}

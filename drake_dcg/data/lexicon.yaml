@@ -377,9 +377,10 @@ courtesy:
   leading: [could you, can you, would you, will you, would you mind, could you please,
             i want you to, i need you to, i 'd like you to, i would like you to, i want to,
             let 's, go ahead and, hey robot, hi robot, hello robot, ok robot, okay robot,
-            hey, hi, hello, ok, okay, robot, alright, so]
+            hey, hi, hello, ok, okay, robot, alright, so, good morning, good afternoon, good evening,
+            hello there, hi there, i should like you to, would you be good enough to]
   trailing: [thanks, thank you, thank you very much, thanks a lot, cheers, for me, if you can,
-             if possible, now, gracias, merci, danke, bitte, grazie, obrigado, obrigada, per favore,
+             if possible, now, if you please, gracias, merci, danke, bitte, grazie, obrigado, obrigada, per favore,
              s'il vous plait, muchas gracias, danke schon]
   # "would you mind going to the box": the -ing verb after these is read as its base form
   before_ing: [would you mind]
@@ -399,6 +400,8 @@ distance_units:
   ft: 0.3048
   foot: 0.3048
   feet: 0.3048
+  inch: 0.0254      # "within 8 inches" (blind2)
+  inches: 0.0254
 # Number words, read as numbers only before a unit ("two metres"; "a metre", "half a metre").
 number_words: {one: 1, two: 2, three: 3, four: 4, five: 5, six: 6, seven: 7, eight: 8, nine: 9, ten: 10,
                a: 1, an: 1, half a: 0.5, half an: 0.5}
@@ -710,6 +713,15 @@ front_end:
     spin around and look at: face
     spin around to face: face
     in between: between
+    take care not to: "do n't"
+    be careful not to: "do n't"
+    careful not to: "do n't"
+    anywhere near: near
+    round behind: behind
+    around behind: behind
+    round in front of: in front of
+    right-hand: right
+    left-hand: left
     round to: to
     around to: to
     until the: to the
@@ -720,7 +732,10 @@ front_end:
     and at the end: and finally
   # Words that add no goal (SPEC 9.4): skipped and reported as ignored.
   hedges: [also, just, now, must, should, maybe, perhaps, a little, a bit, actually, really, simply,
-           please just, asap, right away, straight away, if you would, as well]
+           please just, asap, right away, straight away, if you would, as well,
+           # the way a path requirement already holds (issue 21: recurring in blind2-7)
+           on the way, on your way, on the way there, along the way, the whole way, all the way,
+           the entire way, the whole time, at the moment, whatever it is]
   # Words that carry no goal at all (fillers of speech, chat interjections): the parser may skip
   # each one inside its chart at a cost (a reading that uses a word costs less), and every word
   # skipped is reported as ignored. Only these words are ever skipped: a content word never is.
@@ -784,5 +799,6 @@ front_end:
   arrival: [when you get there, once you get there, when you are there, once you are there,
             when you reach it, once you reach it, when you arrive, once you arrive, as soon as you get there,
             as soon as you arrive, when there, once there, when you get to it, once you get to it,
-            after you get there, after that when you get there]
+            after you get there, after that when you get there, once you have done that,
+            when you have done that, after you have done that, once you are done]
   in_order: [in that order, one after the other, one after another, in this order, in order]

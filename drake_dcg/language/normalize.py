@@ -669,7 +669,10 @@ def _stage_lists(ws: _Words, lex: Lexicon, rules: _Rules) -> None:
         nxt = ws.words[i + len(clause)] if i + len(clause) < len(ws.items) else ""
         meaning = lex.verb_meaning_in(nxt, ws.words[i + len(clause) + 1:i + len(clause) + 3]) if nxt else None
         joins = meaning in ("face", "touch", "approach") or nxt in ("turn", "look", "point")
-        ws.replace(i, len(clause), ("and",) if joins else ("then",))
+        after_and = ws.words[i - 1] in ("and", "then")  # "X, and once you are there, Y": one "and"
+        ws.replace(i, len(clause), (() if joins else ("then",)) if after_and else ("and",) if joins else ("then",))
+        if after_and and not joins and ws.words[i - 1] == "then":
+            del ws.items[i]
         i += 1
 
 
