@@ -272,3 +272,19 @@ def test_polite_and_path_wording_of_the_home_testers(model, default, typed, plai
 def test_inches_are_a_unit(model, default):
     g = understand(model, "get your gripper within 8 inches of the green box", default)
     assert {c.distance for c, _ in g.constraints if c.relation == "proximity"} == {0.203}
+
+
+def test_the_constraint_planner_plans_with_the_instructions_speed():
+    from types import SimpleNamespace
+
+    from drake_dcg.planning.planner import PlannerOptions
+    from drake_dcg.systems import ConstraintPlanner, ConstraintSpec
+
+    base = PlannerOptions()
+    planner = SimpleNamespace(_options=base)
+    slow = ConstraintPlanner._opts(planner, SimpleNamespace(spec=ConstraintSpec(speed=0.5)))
+    assert slow.velocity_fraction == pytest.approx(base.velocity_fraction * 0.5)
+    assert slow.base_acceleration == pytest.approx(base.base_acceleration * 0.5)
+    assert slow.arm_acceleration == pytest.approx(base.arm_acceleration * 0.5)
+    assert ConstraintPlanner._opts(planner, SimpleNamespace(spec=ConstraintSpec())) == base
+    assert ConstraintPlanner._opts(planner, SimpleNamespace(spec=None)) == base

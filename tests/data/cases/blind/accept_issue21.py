@@ -53,6 +53,8 @@ READS_AS = {
     "kid-30": ("touch the green ball with the gripper", "grabber = gripper; 'thingy' after a part"),
     "teen-04": ("go touch the green box with your gripper", "w = with, ur = your; claw = gripper; 'thing' after a part"),
     "teen-37": ("move the green can to the table", "'2' = to; 'wood' a word of wood_table's name"),
+    "blind5-18": ("drive to the sink, and when you get there, face the counter",
+                  "'once you are there' as SPEC 9.4's arrival clause (face joins the sink's stage)"),
 }
 # Lines whose `lenient` set (the meaning the labeller gave the word outside SPEC's lists) the
 # extensions now give: the variant is that set, as the labeller wrote it.
@@ -65,6 +67,20 @@ LENIENT = {
     "blind4-02": "'n' = and",
     "blind4-22": "dont",
     "blind4-58": "'n' = and",
+    "blind2-20": "'on the way' ignored (a path adverbial)",
+    "blind2-38": "'round behind' = behind",
+    "blind2-61": "'right-hand' = right",
+    "blind2-70": "inches, a unit",
+    "blind3-22": "'on the way' ignored",
+    "blind3-47": "'anywhere near' = near",
+    "blind4-04": "'on the way' ignored; dont",
+    "blind5-01": "greeting 'good morning'",
+    "blind5-02": "'be careful not to' = don't",
+    "blind5-25": "'I should like you to' framing; 'on the way' ignored",
+    "blind5-30": "'if you please' courtesy",
+    "blind5-31": "'take care not to' = don't; 'on the way' ignored",
+    "blind6-03": "'the whole way' ignored",
+    "blind6-44": "'whatever it is' ignored",
 }
 
 
