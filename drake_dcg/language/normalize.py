@@ -252,11 +252,19 @@ def goal_free_words(lex: Lexicon) -> frozenset[str]:
 
 
 _NO_WORD = re.compile(r"^[^\w]+$")
+_EMOJI_CATEGORIES = frozenset({"So", "Sk", "Mn", "Me", "Cf"})  # symbols, their modifiers, joiners
 
 
 def is_goal_free(token: str, lex: Lexicon) -> bool:
-    """A goal-free word of the lexicon, or a token with no letter or digit at all (an emoji: "😭")."""
-    return token in _rules(lex).goal_free or bool(_NO_WORD.match(token))
+    """A goal-free word of the lexicon, or a token of pictographs only (an emoji: "😭"); never an
+    undecodable byte (a surrogate) or other unknown characters, which stay errors."""
+    if token in _rules(lex).goal_free:
+        return True
+    if not _NO_WORD.match(token):
+        return False
+    import unicodedata
+
+    return all(unicodedata.category(ch) in _EMOJI_CATEGORIES for ch in token)
 
 
 def _spans(instruction: str, tokens: list[str]) -> list[tuple[int, int]]:
