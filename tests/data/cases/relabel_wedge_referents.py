@@ -41,7 +41,8 @@ def main() -> int:
                                 str(HERE / case["scene"]), "--json", str(js)], capture_output=True)
                 answer = json.loads(js.read_text())
             options = [o["constraints"] for o in answer["question"]["options"]]
-            record.append({**case, "relabelled_because": why})
+            old = {k: v for k, v in case.items() if k != "scene"}  # a record, not a case file (as relabelled_9_1)
+            record.append({**old, "scene_file": case["scene"], "relabelled_because": why})
             new = {k: v for k, v in case.items() if k != "constraints"}
             new["question"] = {"options": options}
             new["relabelled"] = f"issue 21: {why}"
