@@ -34,7 +34,7 @@ types:
   shelf:  {words: [shelf, rack],                              size: [0.4, 1.0, 0.7], shape: box}
 
 # Nouns that stand for any type.
-any_type: [object, item, thing]
+any_type: [object, item, thing, thingy, thingie]   # "thingy": a child's word for a thing (blind7)
 
 # Colours, with the RGBA used to draw them.
 colors:
@@ -99,6 +99,10 @@ robot_parts:
   gripper:  {frame: gripper, tag: NN}
   hand:     {frame: gripper, tag: NN}
   arm:      {frame: gripper, tag: NN}
+  claw:     {frame: gripper, tag: NN}   # what children and texters call the gripper (blind7, blind9)
+  grabber:  {frame: gripper, tag: NN}
+  pincer:   {frame: gripper, tag: NN}
+  pincers:  {frame: gripper, tag: NN}
   base:     {frame: base, tag: NN}
   robot:    {frame: base, tag: NN}
   yourself: {frame: base, tag: PRP}
@@ -380,13 +384,15 @@ out_of_scope:
 # `leading` phrases are dropped only at the start of a sentence (after a greeting),
 # `trailing` ones only at its end, `anywhere` ones wherever they stand.
 courtesy:
-  anywhere: [please, pls, plz, kindly, just, now]
+  anywhere: [please, pls, plz, kindly, just, now, por favor]
   leading: [could you, can you, would you, will you, would you mind, could you please,
             i want you to, i need you to, i 'd like you to, i would like you to, i want to,
             let 's, go ahead and, hey robot, hi robot, hello robot, ok robot, okay robot,
-            hey, hi, hello, ok, okay, robot, alright, so]
+            hey, hi, hello, ok, okay, robot, alright, so, good morning, good afternoon, good evening,
+            hello there, hi there, i should like you to, would you be good enough to]
   trailing: [thanks, thank you, thank you very much, thanks a lot, cheers, for me, if you can,
-             if possible, now]
+             if possible, now, if you please, gracias, merci, danke, bitte, grazie, obrigado, obrigada, per favore,
+             s'il vous plait, muchas gracias, danke schon]
   # "would you mind going to the box": the -ing verb after these is read as its base form
   before_ing: [would you mind]
 
@@ -405,6 +411,8 @@ distance_units:
   ft: 0.3048
   foot: 0.3048
   feet: 0.3048
+  inch: 0.0254      # "within 8 inches" (blind2)
+  inches: 0.0254
 # Number words, read as numbers only before a unit ("two metres"; "a metre", "half a metre").
 number_words: {one: 1, two: 2, three: 3, four: 4, five: 5, six: 6, seven: 7, eight: 8, nine: 9, ten: 10,
                a: 1, an: 1, half a: 0.5, half an: 0.5}
@@ -600,6 +608,18 @@ front_end:
     "'d": would
     "'s": is
     "let 's": let us
+    # the same, typed without the apostrophe (unambiguous: none of these is another word)
+    dont: "do n't"
+    doesnt: "does n't"
+    didnt: "did n't"
+    isnt: "is n't"
+    arent: "are n't"
+    thats: that is
+    whats: what is
+    im: i am
+    ive: i have
+    youre: you are
+    theres: there is
     "ca n't": can not
     "wo n't": will not
   is_after: [it, that, what, where, there, here, who, he, she, how, which]
@@ -617,6 +637,14 @@ front_end:
     pls: please
     plz: please
     pl0x: please
+    "n": and
+    "&": and
+    thru: through
+    b4: before
+    cuz: because
+    coz: because
+    bc: because
+    bcuz: because
   # Framing that asks is the request itself (SPEC 9.4); dropped at the start, not listed.
   framing: [it would be great if you could, it would be nice if you could, i would like you to,
             i would like you to please, i would love you to, i would love it if you could,
@@ -687,6 +715,24 @@ front_end:
     pull up to: go up to
     pull up next to: go next to
     hop over to: go over to
+    turn around and look at: face
+    turn and look at: face
+    turn round and look at: face
+    spin around and face: face
+    spin round and face: face
+    spin and face: face
+    spin around and look at: face
+    spin around to face: face
+    in between: between
+    take care not to: "do n't"
+    be careful not to: "do n't"
+    careful not to: "do n't"
+    anywhere near: near
+    round behind: behind
+    around behind: behind
+    round in front of: in front of
+    right-hand: right
+    left-hand: left
     round to: to
     around to: to
     # SPEC 9.5: "(a)round" before a place changes nothing, also without "to" ("go around the back of X")
@@ -698,12 +744,43 @@ front_end:
     round the far side of: to the far side of
     around the other side of: to the other side of
     round the other side of: to the other side of
+    until the: to the
+    till the: to the
+    up until the: to the
     at the end: finally
     at last: finally
     and at the end: and finally
   # Words that add no goal (SPEC 9.4): skipped and reported as ignored.
   hedges: [also, just, now, must, should, maybe, perhaps, a little, a bit, actually, really, simply,
-           please just, asap, right away, straight away, if you would, as well]
+           please just, asap, right away, straight away, if you would, as well,
+           # the way a path requirement already holds (issue 21: recurring in blind2-7)
+           on the way, on your way, on the way there, along the way, the whole way, all the way,
+           the entire way, the whole time, at the moment, whatever it is]
+  # Words that carry no goal at all (fillers of speech, chat interjections): the parser may skip
+  # each one inside its chart at a cost (a reading that uses a word costs less), and every word
+  # skipped is reported as ignored. Only these words are ever skipped: a content word never is.
+  goal_free: [um, umm, ummm, uh, uhh, uhm, er, erm, hmm, hm, mm, ah, oh, eh, yo, ngl, rn, lol, lmao, lmfao,
+              rofl, fr, frfr, tho, though, lowkey, highkey, bruh, bro, dude, tbh, imo, imho, btw, haha, hehe,
+              yay, wow, omg, okay, ok, alright, so, well, like, yeah, yea, yep, k, kk, smh, xd, sorry,
+              oops]
+  # A chat interjection after the request opens a comment to its end ("..., lol long trip",
+  # "... im starving", "... omg its not that hard"): ignored and reported like a reason, refused
+  # when it names an object (SPEC 9.4's reasons rule).
+  comment_openers: [lol, lmao, lmfao, rofl, omg, wow, smh, haha, hehe, ugh, i am, i do n't, i do not, i have,
+                    i need, i want to, i wanna, i 'm]
+  # Homophones of dictation read as the word meant where the typed word cannot stand: "too" / "two"
+  # before a determiner is "to"; "read" between a determiner and a noun is "red". Reported.
+  homophones:
+    too: {read: to, before: determiner}
+    two: {read: to, before: determiner}
+    read: {read: red, between: [determiner, noun]}
+  # Texting shorthand for a word, read where no unit follows and a place or object does; reported.
+  digit_words:
+    "2": to
+    "4": for
+  # Self-corrections between two noun phrases: the later one stands ("the red box no wait the blue one").
+  self_corrections: [no wait, no no, no sorry, sorry i mean, i mean, sorry, or rather, no i mean, wait no,
+                     actually no, no actually, oops, i meant, "no"]
   # Manner: speed factor (0.5 halves the speed limits); 1.0 is ignored and reported.
   manner:
     slowly: 0.5
@@ -742,5 +819,6 @@ front_end:
   arrival: [when you get there, once you get there, when you are there, once you are there,
             when you reach it, once you reach it, when you arrive, once you arrive, as soon as you get there,
             as soon as you arrive, when there, once there, when you get to it, once you get to it,
-            after you get there, after that when you get there]
+            after you get there, after that when you get there, once you have done that,
+            when you have done that, after you have done that, once you are done]
   in_order: [in that order, one after the other, one after another, in this order, in order]

@@ -177,6 +177,7 @@ class Reading:
     ignored: tuple[str, ...] = ()   # goal-free words and clauses skipped, as typed (SPEC 9.4)
     speed: float = 1.0              # SPEC 9.4 manner: 0.5 for "slowly", "gently", "carefully"
     manner: tuple[str, ...] = ()    # the words that set the speed, as typed
+    read_as: tuple[tuple[str, str], ...] = ()  # texting shorthand read as a word ("2" as "to"), reported
 
     @property
     def text(self) -> str:
@@ -199,6 +200,10 @@ class _Rules:
     cannot_do: tuple[tuple[tuple[str, ...], str], ...]
     arrival: tuple[tuple[str, ...], ...]
     in_order: tuple[tuple[str, ...], ...]
+    goal_free: frozenset[str] = frozenset()
+    digit_words: tuple[tuple[tuple[str, ...], tuple[str, ...]], ...] = ()
+    self_corrections: tuple[tuple[str, ...], ...] = ()
+    homophones: tuple[tuple[str, str, str, str], ...] = ()  # (typed, read, context before, context after)
 
 
 _RULES: dict[str, _Rules] = {}
@@ -232,15 +237,47 @@ def _rules(lex: Lexicon) -> _Rules:
             raise LexiconError(f"{', '.join(lex.sources)}: front_end.{name}: bad entry") from None
         return tuple(sorted(items, key=lambda kv: len(kv[0]), reverse=True))
 
+    homophones = []
+    for typed, spec in (raw.get("homophones") or {}).items():
+        if not isinstance(spec, dict) or "read" not in spec:
+            raise LexiconError(f"{', '.join(lex.sources)}: front_end.homophones.{typed}: {{read: WORD, before: "
+                               f"CLASS}} or {{read: WORD, between: [CLASS, CLASS]}} expected")
+        before, after = ("", spec["before"]) if "before" in spec else tuple(spec.get("between") or ("", ""))
+        homophones.append((str(typed).lower(), str(spec["read"]).lower(), str(before), str(after)))
     rules = _Rules(mapping("contractions"), frozenset(w for p in phrases("is_after") for w in p),
                    mapping("abbreviations"), phrases("framing"), mapping("rewrites"), phrases("hedges"),
-                   mapping("manner", float), phrases("reasons"), phrases("reasons_subject"),
+                   mapping("manner", float),
+                   tuple(sorted(set(phrases("reasons")) | set(phrases("comment_openers")), key=len, reverse=True)),
+                   phrases("reasons_subject"),
                    frozenset(w for p in phrases("subjects") for w in p), phrases("question_openers"), mapping("cannot_do", str), phrases("arrival"),
-                   phrases("in_order"))
+                   phrases("in_order"), frozenset(w for p in phrases("goal_free") for w in p),
+                   mapping("digit_words"), phrases("self_corrections"), tuple(homophones))
     if len(_RULES) > 16:
         _RULES.clear()
     _RULES[key] = rules
     return rules
+
+
+def goal_free_words(lex: Lexicon) -> frozenset[str]:
+    """Words that carry no goal ("um", "yo", "ngl", "lol"): the parser may skip each at a cost
+    inside its chart, and the front end reports every one skipped (SPEC 9.4: said so, never silent)."""
+    return _rules(lex).goal_free
+
+
+_NO_WORD = re.compile(r"^[^\w]+$")
+_EMOJI_CATEGORIES = frozenset({"So", "Sk", "Mn", "Me", "Cf"})  # symbols, their modifiers, joiners
+
+
+def is_goal_free(token: str, lex: Lexicon) -> bool:
+    """A goal-free word of the lexicon, or a token of pictographs only (an emoji: "😭"); never an
+    undecodable byte (a surrogate) or other unknown characters, which stay errors."""
+    if token in _rules(lex).goal_free:
+        return True
+    if not _NO_WORD.match(token):
+        return False
+    import unicodedata
+
+    return all(unicodedata.category(ch) in _EMOJI_CATEGORIES for ch in token)
 
 
 def _spans(instruction: str, tokens: list[str]) -> list[tuple[int, int]]:
@@ -402,6 +439,9 @@ def read_request(instruction: str, lex: Lexicon) -> Reading:
     # contractions ("'s" only after it / that / what ...), then typing abbreviations
     _replace_all(ws, rules.contractions, lambda w, i, p: p != ("'s",) or (i > 0 and w.words[i - 1] in rules.is_after))
     _replace_all(ws, rules.abbreviations)
+    read_as = _digit_words(ws, lex, rules) + _homophones(ws, lex, rules)
+    _self_corrections(ws, lex, rules, ignored)
+    _part_thing(ws, lex, ignored)
     # a question: the robot takes instructions (SPEC 9.4)
     lead = _skip_leading(ws, lex, rules, 0)
     if any(ws.at(lead, q) for q in rules.questions):
@@ -479,7 +519,107 @@ def read_request(instruction: str, lex: Lexicon) -> Reading:
     while ws.items and ws.words[0] in ("and", "then") and len(ws.items) > 1:
         del ws.items[0]
     ignored.sort()
-    return Reading(tuple(ws.words), tuple(t for _, t in ignored), speed, tuple(manner))
+    return Reading(tuple(ws.words), tuple(t for _, t in ignored), speed, tuple(manner), tuple(read_as))
+
+
+def _digit_words(ws: _Words, lex: Lexicon, rules: _Rules) -> list[tuple[str, str]]:
+    """Texting shorthand "2" / "4" for "to" / "for" where no unit follows and a place or an object
+    does ("go 2 the red box", "move it 2 the left"): a number there would be refused for its
+    missing unit (SPEC 8.1), so the word reading takes nothing from a distance. Reported."""
+    units = lex.wording().units
+    out = []
+    for i in range(len(ws.items)):
+        hit = _first_at(ws, i, rules.digit_words)
+        if hit is None or i == 0:
+            continue
+        nxt = ws.words[i + 1] if i + 1 < len(ws.items) else ""
+        if nxt in units or not (_starts_object(nxt, lex) or lex.preposition((nxt,)) is not None
+                                or nxt in ("left", "right", "front", "back", "where", "me", "us")):
+            continue
+        phrase, repl = hit
+        out.append((" ".join(phrase), " ".join(repl)))
+        ws.replace(i, len(phrase), repl)
+    return out
+
+
+def _word_class(word: str, lex: Lexicon) -> set[str]:
+    """The classes a homophone's context names: determiner, noun (a word naming an object)."""
+    out = set()
+    if word in ("the", "a", "an", "your", "my", "that", "this", "each", "every", "any") or \
+            {"DT", "PRP$"} & set(lex.tags(word)):
+        out.add("determiner")
+    if _is_object_word(word, lex):
+        out.add("noun")
+    return out
+
+
+def _homophones(ws: _Words, lex: Lexicon, rules: _Rules) -> list[tuple[str, str]]:
+    """Dictation's homophones where the typed word cannot stand ("go too the box", "the read
+    box"): read as the word meant and reported as a correction. Anywhere else the word stays
+    (and is refused as a word the lexicon lacks, SPEC 9.5)."""
+    out = []
+    for i in range(len(ws.items)):
+        w = ws.words[i]
+        for typed, read, before, after in rules.homophones:
+            if w != typed:
+                continue
+            prev = ws.words[i - 1] if i > 0 else ""
+            nxt = ws.words[i + 1] if i + 1 < len(ws.items) else ""
+            if before and before not in _word_class(prev, lex):
+                continue
+            if after and after not in _word_class(nxt, lex):
+                continue
+            if not before and i == 0:
+                continue
+            out.append((typed, read))
+            ws.replace(i, 1, (read,))
+            break
+    return out
+
+
+def _part_thing(ws: _Words, lex: Lexicon, ignored: list) -> None:
+    """"your claw thing", "the grabber thingy": "thing" after a robot part adds nothing (reported)."""
+    for i in range(len(ws.items) - 1, 0, -1):
+        if ws.words[i] in ("thing", "thingy", "thingie") and lex.robot_part(ws.words[i - 1]):
+            ignored.append((ws.items[i][0], ws.typed(i, i + 1)))
+            del ws.items[i]
+
+
+def _self_corrections(ws: _Words, lex: Lexicon, rules: _Rules, ignored: list) -> None:
+    """"the red box no wait the blue one" is the blue one: a correction marker between two noun
+    phrases replaces the phrase before it (its noun carried into "one"); the replaced words are
+    reported as ignored. Unclear (no noun phrase on either side): left alone, so the parser refuses."""
+    i = 1
+    while i < len(ws.items):
+        marker = _first_at(ws, i, rules.self_corrections)
+        if marker is None:
+            i += 1
+            continue
+        j = i + len(marker)
+        # the new phrase: a determiner / describing words ... up to its noun or "one"
+        k = j
+        while k < len(ws.items) and (ws.words[k] in ("the", "a", "an", "that", "this") or ws.words[k] in lex.colors
+                                     or lex.adjective(ws.words[k]) is not None):
+            k += 1
+        new_head = ws.words[k] if k < len(ws.items) else ""
+        if k == j and not _is_object_word(new_head, lex) or not (_is_object_word(new_head, lex) or new_head == "one"):
+            i += 1
+            continue
+        # the old phrase: back from the marker over its noun and describing words to its determiner
+        b = i - 1
+        old_head = ws.words[b]
+        if not _is_object_word(old_head, lex) and old_head != "one":
+            i += 1
+            continue
+        a = b
+        while a > 0 and (ws.words[a - 1] in ("the", "a", "an", "that", "this") or ws.words[a - 1] in lex.colors
+                         or lex.adjective(ws.words[a - 1]) is not None):
+            a -= 1
+        if new_head == "one" and old_head != "one":
+            ws.replace(k, 1, (old_head,))
+        ignored.append((ws.items[a][0], ws.typed(a, j)))
+        del ws.items[a:j]
+        i = a + 1
 
 
 def _skip_leading(ws: _Words, lex: Lexicon, rules: _Rules, i: int) -> int:
@@ -550,7 +690,10 @@ def _stage_lists(ws: _Words, lex: Lexicon, rules: _Rules) -> None:
         nxt = ws.words[i + len(clause)] if i + len(clause) < len(ws.items) else ""
         meaning = lex.verb_meaning_in(nxt, ws.words[i + len(clause) + 1:i + len(clause) + 3]) if nxt else None
         joins = meaning in ("face", "touch", "approach") or nxt in ("turn", "look", "point")
-        ws.replace(i, len(clause), ("and",) if joins else ("then",))
+        after_and = ws.words[i - 1] in ("and", "then")  # "X, and once you are there, Y": one "and"
+        ws.replace(i, len(clause), (() if joins else ("then",)) if after_and else ("and",) if joins else ("then",))
+        if after_and and not joins and ws.words[i - 1] == "then":
+            del ws.items[i]
         i += 1
 
 
@@ -603,11 +746,14 @@ def _keep_distance(ws: _Words, lex: Lexicon) -> None:
     never also its opposite (it replaces 8.1's band for "D from X" after stay / keep): read as
     "stay at least D from X"; "within D of" turned "at least" by the avoidance rewrites takes "from"."""
     units = lex.wording().units
+    goal_free = goal_free_words(lex)
     for i in range(len(ws.items) - 3, -1, -1):
         w = ws.words
         if w[i] not in _STAY:
             continue
         k = i + 1
+        while k < len(w) and w[k] in goal_free:  # "keep like 30cm from it": the filler is the parser's to skip
+            k += 1
         has_least = w[k:k + 2] == ["at", "least"]
         if has_least:
             k += 2
