@@ -136,6 +136,12 @@ def point_margins(world, c: Constraint, P) -> np.ndarray | None:
         return v if a else -v
     if c.relation in ("side", "between"):
         return region_margin(c, P, o, world.object(c.child2) if c.child2 else None, world.start_xy)
+    from drake_dcg.relations.registry import get as registered_relation
+
+    spec = registered_relation(c.relation)
+    if spec is not None and spec.draws_base_region:  # drake_dcg.relations: its own geometry
+        m = spec.margins_at(c, np.reshape(P, (-1, 2)), o, world.object(c.child2) if c.child2 else None, world.start_xy)
+        return m.reshape(np.shape(P)[:-1])
     return None
 
 

@@ -8,6 +8,7 @@ from typing import Iterable, Sequence
 import numpy as np
 
 from drake_dcg import geometry
+from drake_dcg.relations.registry import get as registered_relation
 from drake_dcg.symbols import Constraint, stage_constraints, stages_of
 from drake_dcg.world import WorldModel
 
@@ -35,6 +36,11 @@ def base_region_mask(world: WorldModel, constraints: Iterable[Constraint], windo
             from drake_dcg.place_regions import point_margins
 
             mask &= point_margins(world, c, pts) > 0
+        elif registered_relation(c.relation) is not None:  # drake_dcg.relations: its own geometry
+            spec = registered_relation(c.relation)
+            m = spec.margins_at(c, pts.reshape(-1, 2), o, world.object(c.child2) if c.child2 else None,
+                                world.start_xy).reshape(X.shape)
+            mask &= (m > 0) if spec.strict else (m >= 0)
     return mask
 
 

@@ -37,6 +37,7 @@ START = "start"
 START_RELATIONS = ("proximity", "orientation")
 # The DCG's own symbol space stays section 4's: inference.places reads 9.1-9.3 around it.
 PLACE_RELATIONS = ("side", "between")
+_NATIVE = tuple(RELATION_PARENTS)  # the relations of this module (drake_dcg.relations registers others)
 PLACE_WINDOWS = ("once",)
 # between (9.3): the band's half-width around the line of centres.
 BETWEEN_HALF_WIDTH_M = 0.5
@@ -124,6 +125,7 @@ class Constraint:
     child2: str | None = None
 
     def __post_init__(self):
+        spec = _registered(self.relation)  # drake_dcg.relations: a relation of its own module
         if self.relation not in RELATION_PARENTS and self.relation not in MANIPULATION_RELATIONS:
             raise ConstraintFormatError(
                 f"unknown relation '{self.relation}' (known: {', '.join([*RELATION_PARENTS, *MANIPULATION_RELATIONS])})")
@@ -147,6 +149,8 @@ class Constraint:
                 raise ConstraintFormatError(f"stage must be a whole number from 1 to {MAX_STAGES}, got "
                                             f"{'a larger one' if isinstance(self.stage, int) and abs(self.stage) > 10 ** 9 else repr(self.stage)}")
         _check_schema3(self)
+        if spec is not None:
+            spec.check(self)
 
     def _order(self) -> tuple:
         return (self.relation, self.parent, self.child, self.window, self.expression,
@@ -240,6 +244,8 @@ class Constraint:
             text = f"base on {c}'s own left side" if a else f"base on {c}'s own right side"
         elif self.relation in ("side", "between"):
             text = describe_schema3(self)
+        elif _registered(self.relation) is not None:  # drake_dcg.relations
+            text = _registered(self.relation).describe(self)
         elif self.relation == "orientation":
             text = (f"base facing {c} (within {ORIENTATION_ACTIVE_DEG:g} deg)" if a
                     else f"base facing away from {c}")
@@ -248,6 +254,15 @@ class Constraint:
             text = (f"{who} touching {c} (within {CONTACT_M} m)" if a
                     else f"{who} never touching {c}" if self.parent == "robot" else f"{who} not touching {c}")
         return f"{text} {when}"
+
+
+def _registered(relation: str):
+    """The RelationSpec of a relation registered in drake_dcg.relations (None for built-in ones)."""
+    if relation in _NATIVE or relation in MANIPULATION_RELATIONS:
+        return None
+    from drake_dcg.relations.registry import get
+
+    return get(relation)
 
 
 # -- SPEC 9.1-9.3 checks and words ------------------------------------------------------------

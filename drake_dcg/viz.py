@@ -12,12 +12,14 @@ import numpy as np
 from drake_dcg import geometry
 from drake_dcg.jsonio import atomic_write
 from drake_dcg.regions import base_region_mask
+from drake_dcg.relations.registry import RegisteredNames
 from drake_dcg.symbols import Constraint
 from drake_dcg.world import WorldModel
 
 
 # Relations that say where the base may stand; orientation (facing) and gripper relations do not.
 BASE_POSITION_RELATIONS = ("proximity", "half_plane_x", "half_plane_y", "side", "between")
+BASE_POSITION_RELATIONS = RegisteredNames(BASE_POSITION_RELATIONS, "base_position")  # and registered ones
 ONCE_COLOUR = "#03a9f4"  # SPEC 9.3: where a once relation holds (the robot passes through it)
 
 

@@ -19,6 +19,7 @@ from typing import Iterable, Sequence
 import numpy as np
 
 from drake_dcg import geometry, spatial, symbols
+from drake_dcg.relations.registry import RegisteredNames, get as registered_relation
 from drake_dcg.symbols import Constraint
 from drake_dcg.world import WorldModel
 
@@ -27,6 +28,7 @@ GRID_STEP_M = 0.05
 # origin can never be closer than this to an object it must not touch.
 BASE_INSCRIBED_RADIUS_M = 0.25
 _BASE_RELATIONS = ("proximity", "half_plane_x", "half_plane_y", "orientation", "side", "between")
+_BASE_RELATIONS = RegisteredNames(_BASE_RELATIONS, "base_position")  # and drake_dcg.relations' base ones
 
 
 class PlanningInputError(ValueError):
@@ -84,6 +86,11 @@ def find_plan_conflicts(world: WorldModel, constraints: Sequence[Constraint], *,
                 where = "at the start" if stage in (None, 1) else f"where stage {stage} begins"
                 out.append(Conflict((c,), f"the path constraint is already broken {where} ({broken})", stage))
     out += gap_conflicts(world, cs, stage)
+    for c in cs:  # drake_dcg.relations: a registered relation's own conflicts check
+        spec = registered_relation(c.relation)
+        reason = spec.conflicts(terminal_world or world, c) if spec is not None and spec.conflicts else None
+        if reason:
+            out.append(Conflict((c,), reason, stage))
     if out:
         return out
     tw = terminal_world or world
@@ -213,7 +220,17 @@ def _broken_at_start(world: WorldModel, c: Constraint) -> str | None:
             return f"the gripper starts {d:.2f} m from {o.name}"
     elif c.relation == "contact" and c.expression == "active":
         return f"the {c.parent} does not touch {o.name} at the start"
+    elif registered_relation(c.relation) is not None:  # drake_dcg.relations
+        m, spec = _registered_margins(world, c, np.array([pose[:2]], float))[0], registered_relation(c.relation)
+        if not (m > 0 if spec.strict else m >= -1e-9):
+            return f"the base starts outside: {c.describe()}"
     return None
+
+
+def _registered_margins(world: WorldModel, c: Constraint, P) -> np.ndarray:
+    """A registered relation's SPEC margin at base points P (its objects as in `world`)."""
+    return registered_relation(c.relation).margins_at(c, P, world.object(c.child),
+                                                     world.object(c.child2) if c.child2 else None, world.start_xy)
 
 
 def _grid(world: WorldModel):
@@ -243,6 +260,8 @@ def _grid_feasible(world: WorldModel, base_cs, all_cs):
             from drake_dcg.place_regions import point_margins
 
             ok &= point_margins(world, c, P) > -slack
+        elif registered_relation(c.relation) is not None:  # drake_dcg.relations
+            ok &= _registered_margins(world, c, P) > -slack
         elif c.relation == "orientation":
             bearing = np.arctan2(o.pose[1] - P[:, 1], o.pose[0] - P[:, 0])
             arcs.append(bearing if a else bearing + math.pi)

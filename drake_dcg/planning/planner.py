@@ -266,6 +266,9 @@ class _Problem:
         if c.relation == "contact" and c.parent == "gripper":
             pairs = [(g, h) for g in self.gi.gripper for h in self.gi.objects[c.child]]
             return [rel.no_penetration(self.plant, self.pc_all, p, desc, lower=m.collision_m) for p in pairs]
+        spec = rel.registered_relation(c.relation)
+        if spec is not None:  # drake_dcg.relations: the relation's own Drake constraints
+            return list(spec.drake_constraints(self.bm, c, self.tworld, m, desc))
         raise rel.RelationError(f"no Drake encoding for {c.to_dict()}")
 
     def contact_constraints(self, attempt: int) -> list:

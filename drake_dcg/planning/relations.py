@@ -28,10 +28,12 @@ from drake_dcg.place_regions import (between_band, footprint_gap, once_waypoint,
                                      region_margin, side_axes, _left)
 from drake_dcg.symbols import Constraint
 from drake_dcg.world import WorldObject
+from drake_dcg.relations.registry import RegisteredNames, get as registered_relation
 
 
 # The SPEC section 4 relations this module encodes (symbols.register_relation may add others).
 ENCODED_RELATIONS = ("proximity", "half_plane_x", "half_plane_y", "orientation", "contact", "side", "between")
+ENCODED_RELATIONS = RegisteredNames(ENCODED_RELATIONS)  # and drake_dcg.relations' registered ones
 
 
 class RelationError(ValueError):
@@ -422,6 +424,9 @@ def spec_margin(c: Constraint, *, base, gripper, obj: WorldObject, robot_distanc
     robot / gripper geometry to the object's geometry (None: not measured).
     """
     a = c.expression == "active"
+    spec = registered_relation(c.relation)
+    if spec is not None:  # drake_dcg.relations: the relation's own geometry at the base point
+        return float(spec.margins_at(c, np.asarray(base[:2], float)[None, :], obj, obj2, start_xy)[0])
     if c.relation in ("side", "between"):  # SPEC 9.1 / 9.3 (obj2: between's second object)
         return float(region_margin(c, np.asarray(base[:2], float), obj, obj2, start_xy))
     if c.relation == "proximity" and c.parent == "base":
@@ -454,6 +459,7 @@ def holds(c: Constraint, margin: float) -> bool:
 
 # Relations whose SPEC inequality is strict (x_X > 0; beyond a face; strictly between).
 STRICT_RELATIONS = ("half_plane_x", "half_plane_y", "side", "between")
+STRICT_RELATIONS = RegisteredNames(STRICT_RELATIONS, "strict")  # and registered ones with strict=True
 
 
 # -- moving objects, exact in time (variables: base control points and the duration) -----------
