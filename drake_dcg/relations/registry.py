@@ -219,7 +219,7 @@ class RegisteredNames(tuple):
     def __contains__(self, name) -> bool:
         if tuple.__contains__(self, name):
             return True
-        spec = _SPECS.get(name) if isinstance(name, str) else None
+        spec = get(name) if isinstance(name, str) else None  # loads DRAKE_DCG_RELATIONS (a worker process)
         if spec is None:
             return False
         if self.kind == "base_position":
