@@ -66,6 +66,10 @@ def _check_space(space: Any, where: Path):
         raise ModelFormatError(f"{where}: field 'space.relation_parents' must name at least one relation "
                                f"(known: {', '.join(RELATION_PARENTS)})")
     for relation, parents in rp.items():
+        if relation not in RELATION_PARENTS:  # drake_dcg.relations: a relation of its own module (DRAKE_DCG_RELATIONS)
+            from drake_dcg.relations.registry import get as registered_relation
+
+            registered_relation(relation)
         if relation not in RELATION_PARENTS:
             raise ModelFormatError(f"{where}: field 'space.relation_parents': unknown relation '{relation}' "
                                    f"(known: {', '.join(RELATION_PARENTS)})")

@@ -39,6 +39,12 @@ class SpaceConfig:
     windows: tuple[str, ...] = tuple(w for w in WINDOWS if w not in PLACE_WINDOWS)
     robot_parts: tuple[str, ...] = ROBOT_PARTS
 
+    def __post_init__(self):
+        if self.relation_parents is _DEFAULT_RELATION_PARENTS:  # drake_dcg.relations: registered ones too
+            from drake_dcg.relations.registry import dcg_relation_parents
+
+            object.__setattr__(self, "relation_parents", self.relation_parents + dcg_relation_parents())
+
     @functools.cached_property
     def signatures(self) -> tuple[tuple[str, str, str], ...]:
         """(relation, parent, window) of every constraint variable, scene-free (computed once: every
@@ -95,6 +101,9 @@ class _Grid(Sequence):
 
     def __hash__(self) -> int:
         return hash((self._outer, self._inner, self._make))
+
+
+_DEFAULT_RELATION_PARENTS = SpaceConfig.__dataclass_fields__["relation_parents"].default
 
 
 @dataclass(frozen=True)

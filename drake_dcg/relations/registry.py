@@ -61,6 +61,9 @@ class RelationSpec:
       (before planning; the grid search over `margin` already finds empty regions).
     - `objects(c)`: the scene objects it names (default: its child).
     - `draws_base_region`: whether it restricts where the base stands (plots shade it).
+    - `dcg`: whether the grounding model may ground phrases to it: it is then a variable of the
+      default symbol space (`inference.space.SpaceConfig()`, so `train` learns words for it from
+      cases that use it; a model trained before keeps its own space and never grounds to it).
     """
 
     name: str
@@ -75,6 +78,7 @@ class RelationSpec:
     conflicts: Callable[[Any, Any], str | None] | None = None
     objects: Callable[[Any], tuple[str, ...]] = _only_child
     draws_base_region: bool = True
+    dcg: bool = False
 
     def check(self, c) -> None:
         """The registry's own rules for a constraint of this relation, then `validate`."""
@@ -154,6 +158,14 @@ def names() -> tuple[str, ...]:
 
 def base_position_names() -> tuple[str, ...]:
     return tuple(n for n, s in _SPECS.items() if s.draws_base_region)
+
+
+def dcg_relation_parents() -> tuple[tuple[str, tuple[str, ...]], ...]:
+    """(relation, parents) of the registered relations the DCG grounds (`RelationSpec.dcg`), for the
+    default symbol space; loads DRAKE_DCG_RELATIONS first, so a training process sees them."""
+    if not _LOADED:
+        load_plugins()
+    return tuple((n, tuple(s.parents)) for n, s in _SPECS.items() if s.dcg)
 
 
 def load_plugins() -> list[str]:

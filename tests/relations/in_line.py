@@ -62,4 +62,7 @@ def describe(c) -> str:
     return f"base in line with {c.child}" if c.expression == "active" else f"base off {c.child}'s centre line"
 
 
-SPEC = register(RelationSpec(name="in_line", describe=describe, margin=margin, drake_constraints=drake_constraints))
+# dcg=True: the grounding model may ground a phrase to it, so `train` learns its words from cases
+# (tests/data/relations/: "go in line with X", with the preposition of in_line_words.yaml).
+SPEC = register(RelationSpec(name="in_line", describe=describe, margin=margin, drake_constraints=drake_constraints,
+                             dcg=True))
