@@ -141,3 +141,40 @@ def test_run_constraints_plans_simulates_judges_and_draws_the_new_relation(in_li
     assert abs(y - 1.5) <= 0.25
     verdict = judge(outcome.recording, [C("in_line", "base", "table").inverted()], scene)
     assert not verdict.satisfied and verdict.verdicts[0].margin < 0
+
+
+def test_a_dcg_relation_is_a_variable_of_the_default_symbol_space_only(in_line):
+    from drake_dcg.inference.space import SpaceConfig
+
+    assert ("in_line", ("base",)) in SpaceConfig().relation_parents
+    assert "in_line" not in dict(SpaceConfig.paper().relation_parents)
+    quiet = register(replace(in_line, name="in_line_quiet", dcg=False))
+    try:
+        assert "in_line_quiet" not in dict(SpaceConfig().relation_parents)
+    finally:
+        unregister(quiet.name)
+    unregister("in_line")
+    assert "in_line" not in dict(SpaceConfig().relation_parents)
+
+
+@pytest.mark.slow
+def test_train_learns_the_words_of_the_new_relation_and_run_executes_them(in_line, tmp_path, monkeypatch, capsys):
+    """Twelve plain cases ("go in line with X" / "go to X", tests/data/relations/) and the relation's
+    preposition (in_line_words.yaml): the model grounds the words to in_line in a scene it never saw."""
+    monkeypatch.setenv("DRAKE_DCG_LEXICON", str(PLUGIN.parent / "in_line_words.yaml"))
+    data = Path(__file__).parent / "data" / "relations" / "in_line_cases.jsonl"
+    model = tmp_path / "model"
+    assert main(["train", str(data), "--out", str(model)]) == 0
+    monkeypatch.delenv("DRAKE_DCG_LEXICON")  # the model carries its words
+    scene_file = tmp_path / "scene.json"
+    scene_file.write_text(json.dumps(SCENE))
+    for text, relation in (("go in line with the blue chair", "in_line"), ("go to the red box", "proximity")):
+        out = tmp_path / "g.json"
+        assert main(["ground", "--model", str(model), "--scene", str(scene_file), text, "--json", str(out), "-q"]) == 0
+        chosen = [c for c in json.loads(out.read_text())["constraints"] if c["relation"] != "contact"]
+        assert [(c["relation"], c["child"]) for c in chosen] == [(relation, "chair" if "chair" in text else "table")]
+    out = tmp_path / "run.json"
+    assert main(["run", "--model", str(model), "--scene", str(scene_file), "go in line with the red box",
+                 "--json", str(out), "-q"]) == 0
+    record = json.loads(out.read_text())
+    assert record["satisfied"] is True and abs(record["trajectory"]["base"][-1][1] - 1.5) <= 0.25

@@ -41,9 +41,9 @@ class SpaceConfig:
 
     def __post_init__(self):
         if self.relation_parents is _DEFAULT_RELATION_PARENTS:  # drake_dcg.relations: registered ones too
-            from drake_dcg.relations.registry import dcg_relation_parents
+            from drake_dcg.relations.registry import symbol_space_relations
 
-            object.__setattr__(self, "relation_parents", self.relation_parents + dcg_relation_parents())
+            object.__setattr__(self, "relation_parents", symbol_space_relations(self.relation_parents))
 
     @functools.cached_property
     def signatures(self) -> tuple[tuple[str, str, str], ...]:

@@ -99,6 +99,7 @@ class RelationSpec:
 
 
 _SPECS: dict[str, RelationSpec] = {}
+_EVER: set[str] = set()  # every name a spec was registered under (symbol_space_relations)
 _LOADED = False
 _LOCK = threading.RLock()
 
@@ -128,6 +129,7 @@ def register(spec: RelationSpec) -> RelationSpec:
         if old is not None and old != spec:
             raise RelationSpecError(f"relation '{spec.name}' is registered already (by {old.describe.__module__})")
         _SPECS[spec.name] = spec
+        _EVER.add(spec.name)
         symbols.register_relation(spec.name, spec.parents)
     return spec
 
@@ -160,12 +162,15 @@ def base_position_names() -> tuple[str, ...]:
     return tuple(n for n, s in _SPECS.items() if s.draws_base_region)
 
 
-def dcg_relation_parents() -> tuple[tuple[str, tuple[str, ...]], ...]:
-    """(relation, parents) of the registered relations the DCG grounds (`RelationSpec.dcg`), for the
-    default symbol space; loads DRAKE_DCG_RELATIONS first, so a training process sees them."""
+def symbol_space_relations(default) -> tuple[tuple[str, tuple[str, ...]], ...]:
+    """The default symbol space's (relation, parents): `default` (the space's own list, which holds
+    whatever was in symbols.RELATION_PARENTS when it was imported) without any relation a spec ever
+    registered, then the registered relations the DCG grounds (`RelationSpec.dcg`). Loads
+    DRAKE_DCG_RELATIONS first, so a training process sees them."""
     if not _LOADED:
         load_plugins()
-    return tuple((n, tuple(s.parents)) for n, s in _SPECS.items() if s.dcg)
+    kept = tuple((r, p) for r, p in default if r not in _EVER)
+    return kept + tuple((n, tuple(s.parents)) for n, s in _SPECS.items() if s.dcg)
 
 
 def load_plugins() -> list[str]:
