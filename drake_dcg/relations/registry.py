@@ -4,10 +4,10 @@ A relation's whole meaning in one object: which parents, windows and
 expressions it takes, how a constraint's fields are checked, its sentence, its
 SPEC geometry at base positions (numpy; the judge, the planner's dense check,
 the conflict grid, the goal-region plots and Meshcat replays all measure with
-it), its Drake constraints, an optional conflicts check and the scene objects
-it names. The consumers (symbols, planning, conflicts, regions, viz) look a
-relation up here when they do not know it natively, so adding one is one
-module that calls `register(spec)` (docs/extending.md).
+it), its Drake constraints and an optional conflicts check. The consumers
+(symbols, planning, conflicts, regions, viz, the symbol space) look a relation
+up here when they do not know it natively, so adding one is one module that
+calls `register(spec)` (docs/extending.md).
 
 Relation modules outside the package are loaded from `DRAKE_DCG_RELATIONS`
 (module names or .py paths, separated by os.pathsep) and from the
@@ -41,10 +41,6 @@ class RelationSpecError(ConstraintFormatError):
     ConstraintFormatError, so a constraints file naming a broken relation module is refused cleanly."""
 
 
-def _only_child(c) -> tuple[str, ...]:
-    return (c.child,)
-
-
 @dataclass(frozen=True)
 class RelationSpec:
     """Everything the product needs to know about one relation of the base position.
@@ -59,7 +55,6 @@ class RelationSpec:
     - `validate(c)`: raise `symbols.ConstraintFormatError` for fields that make no sense.
     - `conflicts(world, c)`: a reason the constraint cannot hold in this world, or None
       (before planning; the grid search over `margin` already finds empty regions).
-    - `objects(c)`: the scene objects it names (default: its child).
     - `draws_base_region`: whether it restricts where the base stands (plots shade it).
     - `dcg`: whether the grounding model may ground phrases to it: it is then a variable of the
       default symbol space (`inference.space.SpaceConfig()`, so `train` learns words for it from
@@ -76,7 +71,6 @@ class RelationSpec:
     strict: bool = False
     validate: Callable[[Any], None] | None = None
     conflicts: Callable[[Any, Any], str | None] | None = None
-    objects: Callable[[Any], tuple[str, ...]] = _only_child
     draws_base_region: bool = True
     dcg: bool = False
 
