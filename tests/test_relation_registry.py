@@ -178,3 +178,11 @@ def test_train_learns_the_words_of_the_new_relation_and_run_executes_them(in_lin
                  "--json", str(out), "-q"]) == 0
     record = json.loads(out.read_text())
     assert record["satisfied"] is True and abs(record["trajectory"]["base"][-1][1] - 1.5) <= 0.25
+    # Without the relation's module the model is refused, saying where relations come from.
+    monkeypatch.delenv(ENV)
+    monkeypatch.setattr(registry, "_LOADED", False)
+    unregister("in_line")
+    capsys.readouterr()
+    assert main(["ground", "--model", str(model), "--scene", str(scene_file), "go to the red box", "-q"]) == 2
+    err = capsys.readouterr().err
+    assert "unknown relation 'in_line'" in err and ENV in err

@@ -69,7 +69,10 @@ def _check_space(space: Any, where: Path):
         if relation not in RELATION_PARENTS:  # drake_dcg.relations: a relation of its own module (DRAKE_DCG_RELATIONS)
             from drake_dcg.relations.registry import get as registered_relation
 
-            registered_relation(relation)
+            if registered_relation(relation) is None:
+                raise ModelFormatError(f"{where}: field 'space.relation_parents': unknown relation '{relation}' "
+                                       f"(known: {', '.join(RELATION_PARENTS)}; a relation of its own module "
+                                       f"is loaded from DRAKE_DCG_RELATIONS)")
         if relation not in RELATION_PARENTS:
             raise ModelFormatError(f"{where}: field 'space.relation_parents': unknown relation '{relation}' "
                                    f"(known: {', '.join(RELATION_PARENTS)})")
