@@ -53,7 +53,7 @@ def test_a_constraints_file_names_the_relation_after_its_module_is_loaded(in_lin
 
 @pytest.mark.parametrize("bad, words", [
     (dict(relation="in_line", parent="gripper", child="table"), ["[0]", "in_line", "parent base"]),
-    (dict(relation="in_line", parent="base", child="table", window="once"), ["in_line", "terminal or path", "once"]),
+    (dict(relation="in_line", parent="base", child="table", window="once", expression="inverted"), ["once", "active"]),
     (dict(relation="in_line", parent="base", child="table", distance=1.0), ["only proximity takes a distance"]),
     (dict(relation="in_line", parent="base", child="table", child2="chair"), ["only relation 'between'"]),
 ])
@@ -79,6 +79,8 @@ def test_a_missing_relation_module_is_refused_naming_the_variable(monkeypatch, t
 
 
 def test_a_spec_that_cannot_be_honoured_is_refused(in_line):
+    with pytest.raises(RelationSpecError, match="windows"):
+        register(replace(in_line, name="in_line_sometimes", windows=("sometimes",)))
     with pytest.raises(RelationSpecError, match="built in"):
         register(replace(in_line, name="between"))
     with pytest.raises(RelationSpecError, match="parents"):
@@ -141,6 +143,12 @@ def test_run_constraints_plans_simulates_judges_and_draws_the_new_relation(in_li
     assert abs(y - 1.5) <= 0.25
     verdict = judge(outcome.recording, [C("in_line", "base", "table").inverted()], scene)
     assert not verdict.satisfied and verdict.verdicts[0].margin < 0
+    # once (SPEC 9.3): on the way to the chair the base crosses the table's line, then leaves it.
+    outcome = run_constraints(scene, with_implicit_constraints([C("in_line", "base", "table", "once"),
+                                                                C("proximity", "base", "chair")], scene.names))
+    assert outcome.exit_code == 0 and outcome.judgement.satisfied
+    ys = np.asarray(outcome.recording.base)[:, 1]
+    assert (np.abs(ys - 1.5) <= 0.25).any() and abs(ys[-1] - 1.5) > 0.25
 
 
 def test_a_dcg_relation_is_a_variable_of_the_default_symbol_space_only(in_line):

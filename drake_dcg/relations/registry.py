@@ -66,7 +66,7 @@ class RelationSpec:
     margin: Callable[..., Any]
     drake_constraints: Callable[..., list]
     parents: tuple[str, ...] = ("base",)
-    windows: tuple[str, ...] = ("terminal", "path")
+    windows: tuple[str, ...] = ("terminal", "path")  # and "once" (SPEC 9.3) when it makes sense
     expressions: tuple[str, ...] = ("active", "inverted")
     strict: bool = False
     validate: Callable[[Any], None] | None = None
@@ -113,11 +113,11 @@ def register(spec: RelationSpec) -> RelationSpec:
     if bad or not spec.parents:
         raise RelationSpecError(f"relation '{spec.name}': parents {list(spec.parents)} (a registered relation "
                                 f"restricts the base position: parents {list(SUPPORTED_PARENTS)})")
-    bad = [w for w in spec.windows if w not in ("terminal", "path")] + \
+    bad = [w for w in spec.windows if w not in ("terminal", "path", "once")] + \
           [e for e in spec.expressions if e not in symbols.EXPRESSIONS]
     if bad or not spec.windows or not spec.expressions:
         raise RelationSpecError(f"relation '{spec.name}': windows {list(spec.windows)} / expressions "
-                                f"{list(spec.expressions)} (windows: terminal, path; expressions: active, inverted)")
+                                f"{list(spec.expressions)} (windows: terminal, path, once; expressions: active, inverted)")
     with _LOCK:
         old = _SPECS.get(spec.name)
         if old is not None and old != spec:

@@ -64,5 +64,6 @@ def describe(c) -> str:
 
 # dcg=True: the grounding model may ground a phrase to it, so `train` learns its words from cases
 # (tests/data/relations/: "go in line with X", with the preposition of in_line_words.yaml).
+# windows: "once" too (SPEC 9.3: at some time on the way, active only), e.g. "cross the table's line".
 SPEC = register(RelationSpec(name="in_line", describe=describe, margin=margin, drake_constraints=drake_constraints,
-                             dcg=True))
+                             windows=("terminal", "path", "once"), dcg=True))
