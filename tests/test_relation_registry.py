@@ -3,6 +3,7 @@ planned, judged, checked for conflicts and drawn by the product without any othe
 from __future__ import annotations
 
 import json
+import re
 import sys
 from dataclasses import replace
 from pathlib import Path
@@ -194,3 +195,15 @@ def test_train_learns_the_words_of_the_new_relation_and_run_executes_them(in_lin
     assert main(["ground", "--model", str(model), "--scene", str(scene_file), "go to the red box", "-q"]) == 2
     err = capsys.readouterr().err
     assert "unknown relation 'in_line'" in err and ENV in err
+
+
+def test_the_extending_page_walks_through_this_example_with_files_that_exist():
+    repo = Path(__file__).parent.parent
+    text = (repo / "docs" / "extending.md").read_text(encoding="utf-8")
+    section = text[text.index("## A new relation"):]
+    paths = set(re.findall(r"`?((?:tests|drake_dcg)/[\w/]+\.(?:py|yaml|jsonl))`?", section))
+    assert {"tests/relations/in_line.py", "tests/relations/in_line_words.yaml",
+            "tests/data/relations/in_line_cases.jsonl", "tests/test_relation_registry.py"} <= paths
+    for p in paths:
+        assert (repo / p).is_file(), p
+    assert "DRAKE_DCG_RELATIONS" in section and "RelationSpec" in section
