@@ -126,6 +126,10 @@ class Constraint:
 
     def __post_init__(self):
         spec = _registered(self.relation)  # drake_dcg.relations: a relation of its own module
+        if spec is None and self.relation not in RELATION_PARENTS and self.relation not in MANIPULATION_RELATIONS:
+            raise ConstraintFormatError(
+                f"unknown relation '{self.relation}' (known: {', '.join([*RELATION_PARENTS, *MANIPULATION_RELATIONS])}"
+                f"; a relation of its own module is loaded from DRAKE_DCG_RELATIONS, docs/extending.md)")
         if self.relation not in RELATION_PARENTS and self.relation not in MANIPULATION_RELATIONS:
             raise ConstraintFormatError(
                 f"unknown relation '{self.relation}' (known: {', '.join([*RELATION_PARENTS, *MANIPULATION_RELATIONS])})")

@@ -68,7 +68,7 @@ def test_bad_fields_of_the_new_relation_are_refused_naming_the_entry(in_line, ba
 def test_without_its_module_the_relation_is_unknown(monkeypatch):
     monkeypatch.delenv(ENV, raising=False)
     monkeypatch.setattr(registry, "_LOADED", False)
-    with pytest.raises(ConstraintFormatError, match="unknown relation 'in_line'"):
+    with pytest.raises(ConstraintFormatError, match="unknown relation 'in_line'.*DRAKE_DCG_RELATIONS"):
         C("in_line", "base", "table")
 
 
