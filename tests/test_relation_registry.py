@@ -121,6 +121,17 @@ def test_conflicts_the_grid_finds_and_a_spec_reports(in_line):
         unregister(walled.name)
 
 
+def test_the_planning_plant_keeps_objects_along_the_region_far_from_its_object(in_line):
+    from drake_dcg.planning.relevance import ROBOT_REACH_M, relevant_objects
+
+    scene = dict(SCENE, robot_pose=[0.0, -3.0, 0.0], objects=SCENE["objects"] + [
+        dict(name="crate", type="box", color="green", size=[0.4, 0.4, 0.4], pose=[-3.5, 1.6, 0.0])])
+    w = WorldModel.from_scene(parse_scene(scene))
+    keep = relevant_objects(w, [C("in_line", "base", "table")], robot_radius=ROBOT_REACH_M)
+    assert "crate" in keep  # on the table's centre line, 5.5 m from the table
+    assert "crate" not in relevant_objects(w, [C("proximity", "base", "table")], robot_radius=ROBOT_REACH_M)
+
+
 @pytest.mark.slow
 def test_run_constraints_plans_simulates_judges_and_draws_the_new_relation(in_line, tmp_path):
     from drake_dcg.execution import judge, run_constraints

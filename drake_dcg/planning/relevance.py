@@ -91,6 +91,7 @@ def relevant_objects(world: WorldModel, constraints: Sequence[Constraint], *, ro
     start = np.array(world.robot_pose[:2], float)
     near_start = np.linalg.norm(C - start, axis=1) - R <= START_RADIUS_M + robot_radius
     keep = {o.name for o, g, s in zip(objects, gap, near_start) if g <= width or s}
+    keep |= _near_registered_regions(world, constraints, C, R + width)
     segs = corridor(world, constraints)
     for name in prediction.moving_names(world):
         o = world.object(name)
@@ -105,6 +106,22 @@ def relevant_objects(world: WorldModel, constraints: Sequence[Constraint], *, ro
         if d - r <= width + max(width, 0.25) or np.linalg.norm(S - start, axis=1).min() - r <= width:
             keep.add(name)
     return keep | named
+
+
+def _near_registered_regions(world: WorldModel, constraints: Sequence[Constraint], centres, reach) -> set[str]:
+    """drake_dcg.relations: a registered relation's region need not lie around its object (a line
+    along it), so the objects whose centre is within `reach` of the region are kept too."""
+    from drake_dcg.relations.registry import get as registered_relation
+
+    out: set[str] = set()
+    for c in constraints:
+        spec = registered_relation(c.relation)
+        if spec is None or not spec.draws_base_region:
+            continue
+        m = spec.margins_at(c, centres, world.object(c.child), world.object(c.child2) if c.child2 else None,
+                            world.start_xy)
+        out |= {o.name for o, mi, r in zip(world.objects, m, reach) if mi >= -r}
+    return out
 
 
 def _robot_set(gi) -> GeometrySet:

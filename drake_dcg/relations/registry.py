@@ -49,6 +49,8 @@ class RelationSpec:
     - `margin(c, P, obj, obj2, start_xy)`: SPEC margin at base points P (N, 2) as an (N,) array,
       the expression applied: >= 0 holds (> 0 when `strict`). obj is the child as a
       `WorldObject` at the time judged (obj2 the second object when the spec uses `child2`).
+      In metres, at most the distance to the region's edge (the planner keeps every object
+      within its reach of the region, `planning.relevance`).
     - `drake_constraints(bm, c, world, margins, description)`: a list of Drake constraints on the
       planning plant's whole q (`planning.relations.BaseMap` maps q to the base pose), each
       labelled `description`, planned strictly inside `margin` so tracking error keeps SPEC.
