@@ -1,4 +1,4 @@
-"""Relations beyond the built-in ones, one module each (docs/extending.md, "Adding a relation").
+"""Relations beyond the built-in ones, one module each (docs/extending.md, "A new relation").
 
 `register(RelationSpec(...))` makes a relation known to the constraint parser,
 `describe()`, the planner, the conflict checks, the judge and the plots.

@@ -1,6 +1,6 @@
 """A relation defined in one module: `in_line(base, X)`, the base on X's own front-back centre line.
 
-The worked example of docs/extending.md ("Adding a relation"). It holds when
+The worked example of docs/extending.md ("A new relation"). It holds when
 the base origin is within IN_LINE_HALF_WIDTH_M of the line through X's centre
 along X's own x axis (|y_X| <= 0.25 m); inverted, when it is off that band.
 Everything the product needs is here: the sentence, the geometry (judge,
