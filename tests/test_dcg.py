@@ -236,7 +236,9 @@ def test_evaluate_reports_errors_as_wrong(model):
     assert (r["n"], r["correct"], r["accuracy"]) == (2, 1, 0.5)
     assert r["cases"][0]["correct"] and r["cases"][0]["error"] is None
     assert not r["cases"][1]["correct"] and r["cases"][1]["error"].startswith("question: Which box")
-    assert set(r["cases"][1]) == {"id", "correct", "predicted", "expected", "error"}
+    # a case answered with a question carries it, so a report can show what was asked (issue 22)
+    assert set(r["cases"][1]) == {"id", "correct", "predicted", "expected", "error", "question"}
+    assert r["cases"][1]["question"]
 
 
 def test_loaded_model_understands_words_added_to_the_lexicon_later(model, tmp_path):
