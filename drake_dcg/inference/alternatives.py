@@ -67,7 +67,8 @@ def ground_raising(model, instruction: str, world: WorldModel) -> Grounding:
     SPEC 9.1-9.3 (sides' frames, the start, between, past, via) are read by inference.places
     around this module's grounding.
     """
-    from drake_dcg.inference.manipulation_language import block_words, ground_manipulation
+    from drake_dcg.inference.manipulation_forms import check_used, manipulation_reading
+    from drake_dcg.inference.manipulation_language import block_words
     from drake_dcg.inference.places import ground_places
 
     lex = _lexicon_of(model)
@@ -75,8 +76,10 @@ def ground_raising(model, instruction: str, world: WorldModel) -> Grounding:
     def placed(m, t, w):
         return ground_places(m, t, w, _ground_dcg, lex)
 
-    g = ground_manipulation(model, instruction, world, placed, lex)  # SPEC 9.8 (None: no manipulation clause)
+    # SPEC 9.8 (None: no manipulation clause), terse wording ("get red cup") spelled out
+    g = manipulation_reading(model, instruction, world, placed, lex)
     if g is not None:
+        check_used(g, world)  # SPEC 9.6 for manipulation answers (inference.manipulation_forms)
         return g
     text = block_words(instruction, world)  # SPEC 9.8: "block" / "cube" name blocks where there are some
     g = placed(model, text, world)

@@ -30,6 +30,7 @@ from drake_dcg.inference.result import Grounding
 from drake_dcg.language.errors import (DroppedPhraseError, InstructionError, SpellingChoiceError,
                                        UnknownWordError, UnparseableError)
 from drake_dcg.language.normalize import Reading, read_request
+from drake_dcg.language.probe_forms import reword
 from drake_dcg.lexicon import Lexicon
 from drake_dcg.world import WorldModel
 
@@ -62,6 +63,7 @@ def understand_raising(model, instruction: str, world: WorldModel) -> Grounding:
     lex = _lexicon_of(model)
     refuse_gripper_alone(instruction)  # SPEC 9.8: "open your hand" is not modelled (not "cannot open objects")
     reading = read_request(instruction, lex)
+    reading = reword(instruction, reading, lex)  # forms fresh probes showed (language.probe_forms)
     try:
         grounding, corrections = _ground_spelled(model, reading, world, lex)
     except UnparseableError as e:

@@ -1,0 +1,223 @@
+"""Terse manipulation wording read as its full form before SPEC 9.8's reading (manipulation_language).
+
+Gamers and people on a phone type manipulation requests the way they type motion ones, and
+SPEC 8.4's "a missing article changes nothing" and 8.2's "the verb carries over" hold for them
+too. `manipulation_wording(text, lex, world)` spells out, for the clauses headed by a
+manipulation verb only (a motion clause is left as typed):
+
+- missing articles: "get red cup", "put blue block on yellow block", "move red cup to counter",
+  "put cup on floor" -> "the" before each object phrase after the verb and after a place word;
+- run-on requests whose commas the normaliser dropped: a manipulation verb right after an
+  object's noun starts the next clause ("get cup put on counter" -> "get cup and put on counter",
+  SPEC 9.8: manipulation verbs joined by "and" are stages in order);
+- a put with its object left out after a pick-up: "get cup, put on counter" -> "put it on the
+  counter" ("it" after a pick-up is the held object, 9.8);
+- the verb gapped in a later stage: "put the cup on the shelf then the can on the table" -> "...
+  then put the can on the table" (8.2);
+- "leave it / that" + a place after a pick-up is a put ("take X and leave it next to Y": the
+  held object cannot be "gone away from", SPEC 5's other meaning of leave).
+
+The result is only used when SPEC 9.8's reader takes it as a manipulation request; otherwise
+the text goes on as typed (drake_dcg.inference.alternatives).
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+
+from drake_dcg.inference.manipulation_language import ManipulationError, ground_manipulation
+from drake_dcg.lexicon import Lexicon
+from drake_dcg.symbols import FLOOR
+from drake_dcg.world import WorldModel
+
+PICK = ("pick", "grab", "take", "lift", "get", "fetch", "grasp", "hold", "grip", "snatch")
+PUT = ("put", "place", "set", "drop", "stack", "stick", "pop", "lay")
+BRING = ("bring", "carry", "move", "transport", "deliver")
+VERBS = frozenset(PICK + PUT + BRING)
+PARTICLES = frozenset({"up", "down"})
+# words after which an object phrase follows in a manipulation clause
+PLACE_WORDS = frozenset({"on", "onto", "to", "near", "by", "beside", "behind", "of", "between", "off", "from",
+                         "toward", "towards"})
+SIDE_WORDS = frozenset({"left", "right", "front", "back", "top", "side", "middle", "edge", "end", "next", "one"})
+SURFACES = frozenset({"floor", "ground"})
+PLACE_START = frozenset({"on", "onto", "next", "near", "by", "beside", "behind", "between", "in", "into",
+                         "left", "right", "close", "to"})
+MARKERS = frozenset({"then", "and", "finally", "next", "afterwards", "now", "but"})
+PRONOUNS = frozenset({"it", "that"})
+# a second place after "on S" ("on table next to block"): S described, or a place of the verb
+SECOND_PLACE = frozenset({"next", "near", "by", "beside", "behind", "left", "right", "front", "close"})
+_NOUN_TAGS = frozenset({"NN", "NNS", "JJ", "JJR", "JJS"})
+
+
+def manipulation_reading(model, instruction: str, world: WorldModel, placed, lex: Lexicon):
+    """SPEC 9.8's reading of `instruction` (manipulation_language.ground_manipulation); where the
+    words as typed give none, or are refused, the reading with the left-out words spelled out.
+    None when neither is a manipulation request (the text then goes on as typed)."""
+    try:
+        g = ground_manipulation(model, instruction, world, placed, lex)
+        typed_error = None
+    except ValueError as e:
+        g, typed_error = None, e
+    if g is not None:
+        return g
+    try:
+        text = manipulation_wording(instruction, lex, world)
+        spelled = None if text == instruction else ground_manipulation(model, text, world, placed, lex)
+    except ValueError:
+        if typed_error is not None:
+            raise typed_error from None
+        raise
+    if spelled is None:
+        if typed_error is not None:
+            raise typed_error
+        return None
+    said = set(instruction.split())
+    check_terse(spelled, world, floor_meant=bool(said & SURFACES) and not set(text.split()) & SURFACES)
+    return replace(spelled, instruction=instruction)
+
+
+class _Words:
+    def __init__(self, lex: Lexicon, world: WorldModel):
+        self.lex = lex
+        self.names = {w for n in world.names for w in n.lower().split("_") if len(w) > 1}
+
+    def starts_object(self, w: str | None) -> bool:
+        """A word that begins an object phrase with no determiner ("red", "cup", "wood", "floor")."""
+        if w is None or w in SIDE_WORDS or self.lex.robot_part(w) is not None:
+            return False
+        return w in SURFACES or w in self.names or bool(_NOUN_TAGS & set(self.lex.tags(w)))
+
+    def ends_object(self, w: str) -> bool:
+        return w in PRONOUNS or w in SURFACES or w in self.names or bool({"NN", "NNS"} & set(self.lex.tags(w)))
+
+    def determiner(self, w: str | None) -> bool:
+        return w is not None and "DT" in self.lex.tags(w)
+
+
+def _verb_len(clause: list[str]) -> int:
+    """Length of the clause's manipulation verb ("put", "pick up"), 0 when it has none."""
+    if not clause or clause[0] not in VERBS:
+        return 0
+    return 2 if len(clause) > 1 and clause[1] in PARTICLES else 1
+
+
+def _clauses(tokens: list[str], words: _Words) -> list[list[str]]:
+    """Clauses, each starting with its marker ("then", "and") if any; a manipulation verb right
+    after an object's noun starts a new clause (a comma the normaliser dropped)."""
+    out: list[list[str]] = [[]]
+    between = False
+    for i, t in enumerate(tokens):
+        prev = tokens[i - 1] if i else None
+        if t == "between":
+            between = True
+        starts = (t in MARKERS and not (t == "and" and between) and not (t == "next" and i + 1 < len(tokens)
+                                                                         and tokens[i + 1] == "to"))
+        if starts and out[-1]:
+            out.append([])
+            between = False
+        elif t in VERBS and prev is not None and words.ends_object(prev) and out[-1]:
+            out.append(["and"])
+            between = False
+        out[-1].append(t)
+    return [c for c in out if c]
+
+
+def _body(clause: list[str]) -> tuple[list[str], list[str]]:
+    """(markers, rest) of a clause."""
+    i = 0
+    while i < len(clause) and clause[i] in MARKERS:
+        i += 1
+    return clause[:i], clause[i:]
+
+
+def manipulation_wording(text: str, lex: Lexicon, world: WorldModel) -> str:
+    """`text` with the manipulation clauses' left-out words spelled out (module docstring)."""
+    words = _Words(lex, world)
+    clauses = _clauses(text.split(), words)
+    out: list[str] = []
+    last_verb: str | None = None  # the verb of the previous clause, for gapping
+    picked = False                # a pick-up came before: "it" is the held object
+    for clause in clauses:
+        marks, body = _body(clause)
+        if body and last_verb in PUT + BRING and (words.determiner(body[0]) or words.starts_object(body[0])) \
+                and any(w in PLACE_START for w in body[1:]):
+            body = [last_verb, *body]  # "..., then the can on the table": the verb carries over
+        if picked and len(body) > 2 and body[0] == "leave" and body[1] in PRONOUNS and body[2] in PLACE_START:
+            body = ["put", *body[1:]]
+        n = _verb_len(body)
+        if n and body[0] in PUT and len(body) > n and body[n] in PLACE_START - {"to"} and picked:
+            body = [*body[:n], "it", *body[n:]]  # "get cup, put on counter": the held object
+        if n:
+            body = _second_place(_with_articles(body, n, words))
+            last_verb = body[0]
+            picked = picked or body[0] in PICK
+        else:
+            last_verb = None
+        out.extend(marks + body)
+    return " ".join(out)
+
+
+def _with_articles(body: list[str], n: int, words: _Words) -> list[str]:
+    """ "the" before each object phrase of a manipulation clause that has no determiner."""
+    out = list(body[:n])
+    for i in range(n, len(body)):
+        w, prev = body[i], out[-1]
+        if (i == n or prev in PLACE_WORDS or (prev == "and" and "between" in out)) and words.starts_object(w) \
+                and not words.determiner(prev):
+            out.append("the")
+        out.append(w)
+    return out
+
+
+def _second_place(body: list[str]) -> list[str]:
+    """ "on the floor next to Y" is "next to Y" (the floor is no object a place can describe; that
+    Y rests on the floor is checked after grounding, `check_terse`); "on S next to Y" with S an
+    object has two readings (S described, or a second place of the verb: SPEC 9.7 asks) and is
+    refused naming both."""
+    for i, w in enumerate(body):
+        if w not in ("on", "onto") or (i + 1 < len(body) and body[i + 1] == "top"):
+            continue
+        j = next((k for k in range(i + 1, len(body)) if body[k] in SECOND_PLACE), None)
+        if j is None:
+            return body
+        surface = body[i + 1:j]
+        if surface and surface[-1] in SURFACES and all(x in ("the", *SURFACES) for x in surface):
+            return body[:i] + body[j:]
+        place = " ".join(body[i:])
+        raise ManipulationError("question", f"'{place}' can mean on {' '.join(surface)} that is "
+                                f"{' '.join(body[j:])}, or {' '.join(body[j:])} on its surface: say "
+                                f"'{' '.join(body[i:j])}' or '{' '.join(body[j:])}'", place)
+    return body
+
+
+def check_terse(grounding, world: WorldModel, floor_meant: bool) -> None:
+    """A placement next to an object that does not rest on the floor, where the floor was said,
+    is refused (its result would rest on that object's surface instead)."""
+    if not floor_meant:
+        return
+    for c, _ in grounding.constraints:
+        if c.relation in ("proximity", "side", "between") and c.parent in world.names:
+            for y in (c.child, c.child2):
+                if y is not None and y != FLOOR and world.object(y).rests_on is not None:
+                    raise ManipulationError("not-a-surface", f"{c.parent} placed next to {y} rests on "
+                                            f"{world.object(y).rests_on}, where {y} stands, not on the floor: "
+                                            f"say where on the floor (e.g. next to an object on the floor)", y)
+
+
+def check_used(grounding, world: WorldModel) -> None:
+    """SPEC 9.6 for manipulation answers: every object a noun phrase grounded to is used by an
+    explicit constraint, or is the support of an object the answer moves or places by ("get the
+    can avoid the chair" must not drop the chair)."""
+    from drake_dcg.language.errors import DroppedPhraseError
+
+    explicit = [c for s in grounding.alternative_sets for c in s if not c.is_implicit_collision]
+    used = {x for c in explicit for x in (c.parent, c.child, c.child2) if x}
+    supports = {world.object(x).rests_on for x in used if x in world.names}
+    used |= {s for s in supports if s}
+    nps = [pg for pg in grounding.phrases if pg.label == "NP"]
+    for pg in nps:
+        if any(o is not pg and o.span[0] <= pg.span[0] and pg.span[1] <= o.span[1] and o.span != pg.span
+               for o in nps):
+            continue  # a landmark inside another phrase ("the can on the table"): that phrase is checked
+        objects = {s.name for s, _ in pg.symbols if getattr(s, "kind", "object") == "object"}
+        if objects and not objects & used:
+            raise DroppedPhraseError(pg.text)
