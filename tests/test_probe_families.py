@@ -1,0 +1,167 @@
+"""The families blind probes 10-12 showed refused although a user expects them to work
+(drake_dcg.language.probe_forms, drake_dcg.inference.manipulation_forms), each with the
+shipped model through the front end: terse manipulation wording, the floor as a place, the
+start as a stage, Spanish-style "after", run-on and gapped manipulation stages, full stops
+between sentences, emoji; and the refusals that keep an exit 0 from meaning something else."""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+from drake_dcg.inference import load_model
+from drake_dcg.inference.front_end import understand
+from drake_dcg.inference.manipulation_language import ManipulationError
+from drake_dcg.language.errors import DroppedPhraseError
+from drake_dcg.resources import default_model_dir
+from drake_dcg.scene.schema import load_scene
+from drake_dcg.symbols import FLOOR, START, Constraint
+from drake_dcg.world import WorldModel
+
+SCENES = Path(__file__).parent / "data" / "cases" / "scenes"
+
+
+@pytest.fixture(scope="module")
+def model():
+    return load_model(Path(os.environ.get("DRAKE_DCG_TEST_MODEL") or default_model_dir()))
+
+
+def world(name):
+    return WorldModel.from_scene(load_scene(SCENES / f"{name}.yaml"))
+
+
+def explicit(model, text, scene="m_kitchen"):
+    g = understand(model, text, world(scene)).answered()
+    return {c for c in g.constraint_set if not c.is_implicit_collision}
+
+
+def hold(x, stage=None):
+    return Constraint("holding", "gripper", x, "terminal", "active", None, stage)
+
+
+def on(x, y, stage=None):
+    return Constraint("on", x, y, "terminal", "active", None, stage)
+
+
+def near(x, y, stage=None, parent=None):
+    return Constraint("proximity", parent or x, y if parent is None else x, "terminal", "active", None, stage)
+
+
+def base_near(x, stage=None):
+    return Constraint("proximity", "base", x, "terminal", "active", None, stage)
+
+
+# 1. article-less manipulation (SPEC 8.4: a missing article changes nothing)
+@pytest.mark.parametrize("text, expected", [
+    ("get red cup", {hold("red_cup")}),
+    ("get bottle", None),  # m_kitchen has no bottle: checked below in the kitchen scene
+    ("put blue block on yellow block", {hold("blue_block", 1), on("blue_block", "yellow_block", 2)}),
+    ("PUT RED CUP ON SHELF", {hold("red_cup", 1), on("red_cup", "black_shelf", 2)}),
+    ("move red cup to counter", {hold("red_cup", 1), on("red_cup", "white_counter", 2)}),
+    ("get cup. put cup on shelf", {hold("red_cup", 1), on("red_cup", "black_shelf", 2)}),
+    ("get yellow block, drop it on table", {hold("yellow_block", 1), on("yellow_block", "wood_table", 2)}),
+])
+def test_article_less_manipulation(model, text, expected):
+    if expected is None:
+        assert explicit(model, text, "kitchen") == {hold("green_bottle")}
+    else:
+        assert explicit(model, text) == expected
+
+
+def test_article_less_pick_of_what_cannot_be_picked_names_why(model):
+    with pytest.raises(ManipulationError) as e:
+        understand(model, "get red box", world("m_kitchen"))
+    assert e.value.kind == "not-graspable" and "0.40 m wide" in str(e.value)
+
+
+def test_article_less_motion_keeps_its_meaning(model):
+    assert explicit(model, "get next to red box") == {base_near("red_box")}
+
+
+# 2. the floor as a surface (SPEC 9.8 reserves it), also as typed without an article
+def test_put_on_floor(model):
+    assert explicit(model, "put blue block on floor") == {hold("blue_block", 1), on("blue_block", FLOOR, 2)}
+
+
+def test_on_the_floor_next_to_an_object_on_the_floor_is_next_to_it(model):
+    want = {hold("green_can", 1), near("green_can", "red_box", 2)}
+    assert explicit(model, "put green can on floor next to red box") == want
+    assert explicit(model, "put the can on the floor next to the red box") == want
+
+
+def test_on_the_floor_next_to_an_object_on_a_table_is_refused(model):
+    with pytest.raises(ManipulationError) as e:
+        understand(model, "put green can on floor next to blue block", world("m_kitchen"))
+    assert "floor" in str(e.value) and "wood_table" in str(e.value)
+
+
+# 4. the start as a stage (SPEC 9.2), the verb carried over (8.2)
+@pytest.mark.parametrize("text", ["go to the red box then back here", "go to red box, then back to start",
+                                  "go to the red box, then back where you were"])
+def test_back_as_a_stage(model, text):
+    assert explicit(model, text, "default") == {base_near("red_box", 1), base_near(START, 2)}
+
+
+# 5. Spanish-style sequencing: "after" as "then"
+def test_after_as_then(model):
+    assert explicit(model, "go to the table orange and after touch the bottle", "kitchen") == {
+        base_near("orange_table", 1), Constraint("contact", "gripper", "green_bottle", "terminal", "active", None, 2)}
+    assert explicit(model, "first go to the sink, after to the fridge, and at the end return to the red box",
+                    "kitchen") == {base_near("white_sink", 1), base_near("white_fridge", 2), base_near("red_box", 3)}
+
+
+def test_after_that_and_after_ing_keep_their_meaning(model):
+    assert explicit(model, "go to the sink and after that the fridge", "kitchen") == {
+        base_near("white_sink", 1), base_near("white_fridge", 2)}
+    assert explicit(model, "after touching the red box, go to the sink", "kitchen") == {
+        Constraint("contact", "gripper", "red_box", "terminal", "active", None, 1), base_near("white_sink", 2)}
+
+
+# 6. leave it = put; the verb gapped; put with the held object implied; run-on requests
+def test_take_and_leave_it_next_to(model):
+    assert explicit(model, "take the hammer and leave it next to the barrel", "yard") == {
+        hold("yellow_hammer", 1), near("yellow_hammer", "blue_barrel", 2)}
+
+
+def test_gapped_put_verb(model):
+    assert explicit(model, "put the cup on the shelf then the can on the table") == {
+        hold("red_cup", 1), on("red_cup", "black_shelf", 2), hold("green_can", 3), on("green_can", "wood_table", 4)}
+    assert explicit(model, "put blue block on shelf then yellow block on shelf") == {
+        hold("blue_block", 1), on("blue_block", "black_shelf", 2), hold("yellow_block", 3),
+        on("yellow_block", "black_shelf", 4)}
+
+
+def test_put_with_the_held_object_implied_in_a_run_on_request(model):
+    assert explicit(model, "get cup, put on counter, get can, put on table") == {
+        hold("red_cup", 1), on("red_cup", "white_counter", 2), hold("green_can", 3), on("green_can", "wood_table", 4)}
+
+
+# 7. emoji add no goal and are listed as ignored
+def test_emoji_ignored_and_reported(model):
+    g = understand(model, "go to the red box 🙏", world("default")).answered()
+    assert {c for c in g.constraint_set if not c.is_implicit_collision} == {base_near("red_box")}
+    assert "🙏" in g.extra["ignored"]
+
+
+# 10. full stops between sentences change nothing (SPEC 8.4): one goal of three verb phrases
+def test_three_sentences_one_goal(model):
+    got = explicit(model, "go 1m from chair. face it. touch it", "default")
+    assert Constraint("orientation", "base", "yellow_chair", "terminal", "active") in got
+    assert Constraint("contact", "gripper", "yellow_chair", "terminal", "active") in got
+    assert all(c.stage is None for c in got)
+
+
+# never exit 0 with another meaning
+def test_a_second_place_after_on_is_refused_naming_both_readings(model):
+    with pytest.raises(ManipulationError) as e:
+        understand(model, "put cup on table next to block", world("m_kitchen")).answered()
+    assert "on the table" in str(e.value) and "next to the block" in str(e.value)
+
+
+@pytest.mark.parametrize("text", ["get can avoid chair", "get the can avoid the chair",
+                                  "put the yellow block on the table but do not go near the chair"])
+def test_a_manipulation_answer_never_drops_an_object(model, text):
+    with pytest.raises(DroppedPhraseError) as e:
+        understand(model, text, world("m_kitchen")).answered()
+    assert "chair" in str(e.value)
