@@ -165,3 +165,22 @@ def test_a_manipulation_answer_never_drops_an_object(model, text):
     with pytest.raises(DroppedPhraseError) as e:
         understand(model, text, world("m_kitchen")).answered()
     assert "chair" in str(e.value)
+
+
+# 9. "the thing on the table": the objects resting on that surface (SPEC 9.8's rests_on), asked if several
+def test_the_thing_on_the_counter_is_what_rests_on_it(model):
+    assert explicit(model, "take the thing on the counter and put it on the shelf") == {
+        hold("green_can", 1), on("green_can", "black_shelf", 2)}
+    assert explicit(model, "take the block on the floor") == {hold("yellow_block")}
+
+
+def test_the_thing_on_the_table_asks_among_what_rests_on_it(model):
+    g = understand(model, "take the thing on the table and put it on the shelf", world("m_kitchen"))
+    assert g.question is not None
+    options = {frozenset(c for c in o.constraints if not c.is_implicit_collision) for o in g.question.options}
+    assert options == {frozenset({hold("red_cup", 1), on("red_cup", "black_shelf", 2)}),
+                       frozenset({hold("blue_block", 1), on("blue_block", "black_shelf", 2)})}
+
+
+def test_take_x_on_a_surface_x_does_not_rest_on_still_puts_it_there(model):
+    assert explicit(model, "take the cup on the shelf") == {hold("red_cup", 1), on("red_cup", "black_shelf", 2)}

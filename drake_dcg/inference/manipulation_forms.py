@@ -22,6 +22,7 @@ the text goes on as typed (drake_dcg.inference.alternatives).
 """
 from __future__ import annotations
 
+import re
 from dataclasses import replace
 
 from drake_dcg.inference.manipulation_language import ManipulationError, ground_manipulation
@@ -51,7 +52,14 @@ _NOUN_TAGS = frozenset({"NN", "NNS", "JJ", "JJR", "JJS"})
 def manipulation_reading(model, instruction: str, world: WorldModel, placed, lex: Lexicon):
     """SPEC 9.8's reading of `instruction` (manipulation_language.ground_manipulation); where the
     words as typed give none, or are refused, the reading with the left-out words spelled out.
-    None when neither is a manipulation request (the text then goes on as typed)."""
+    None when neither is a manipulation request (the text then goes on as typed). "the thing on
+    the table" picks among the objects resting on the table (inference.resting_on)."""
+    from drake_dcg.inference.resting_on import resting_on_grounder
+
+    described = _take_described(model, instruction, world, placed, lex)
+    if described is not None:
+        return described
+    placed = resting_on_grounder(placed)
     try:
         g = ground_manipulation(model, instruction, world, placed, lex)
         typed_error = None
@@ -73,6 +81,27 @@ def manipulation_reading(model, instruction: str, world: WorldModel, placed, lex
     said = set(instruction.split())
     check_terse(spelled, world, floor_meant=bool(said & SURFACES) and not set(text.split()) & SURFACES)
     return replace(spelled, instruction=instruction)
+
+
+_TAKE_ON = re.compile(r"\b(?:take|grab|get|fetch|lift) (?=(?:the|a|an|that|this) [a-z ]+? (?:on top of|on) (?:the|a|an|that) )")
+
+
+def _take_described(model, instruction: str, world: WorldModel, placed, lex: Lexicon):
+    """ "take the thing on the table ...": "on the table" describes what to take when objects rest
+    on the table (the pick-up of one of them, not putting it back where it is); else None."""
+    from drake_dcg.inference.resting_on import resting_on_grounder
+
+    text = _TAKE_ON.sub("pick up ", instruction)
+    if text == instruction:
+        return None
+    tracker = resting_on_grounder(placed)
+    try:
+        g = ground_manipulation(model, text, world, tracker, lex)
+    except ValueError:
+        if tracker.used:
+            raise
+        return None
+    return replace(g, instruction=instruction) if g is not None and tracker.used else None
 
 
 class _Words:
@@ -146,8 +175,11 @@ def manipulation_wording(text: str, lex: Lexicon, world: WorldModel) -> str:
         n = _verb_len(body)
         if n and body[0] in PUT and len(body) > n and body[n] in PLACE_START - {"to"} and picked:
             body = [*body[:n], "it", *body[n:]]  # "get cup, put on counter": the held object
+        if n and not (len(body) > n and (body[n] in PRONOUNS or words.determiner(body[n])
+                                         or words.starts_object(body[n]))):
+            n = 0  # no object after the verb ("get on the left side of X"): no manipulation clause
         if n:
-            body = _second_place(_with_articles(body, n, words))
+            body = _second_place(_with_articles(body, n, words), words)
             last_verb = body[0]
             picked = picked or body[0] in PICK
         else:
@@ -168,7 +200,7 @@ def _with_articles(body: list[str], n: int, words: _Words) -> list[str]:
     return out
 
 
-def _second_place(body: list[str]) -> list[str]:
+def _second_place(body: list[str], words: _Words) -> list[str]:
     """ "on the floor next to Y" is "next to Y" (the floor is no object a place can describe; that
     Y rests on the floor is checked after grounding, `check_terse`); "on S next to Y" with S an
     object has two readings (S described, or a second place of the verb: SPEC 9.7 asks) and is
@@ -180,6 +212,8 @@ def _second_place(body: list[str]) -> list[str]:
         if j is None:
             return body
         surface = body[i + 1:j]
+        if not surface or not words.ends_object(surface[-1]):
+            return body  # "on the left side of X": a side, not a surface
         if surface and surface[-1] in SURFACES and all(x in ("the", *SURFACES) for x in surface):
             return body[:i] + body[j:]
         place = " ".join(body[i:])
