@@ -184,3 +184,7 @@ def test_the_thing_on_the_table_asks_among_what_rests_on_it(model):
 
 def test_take_x_on_a_surface_x_does_not_rest_on_still_puts_it_there(model):
     assert explicit(model, "take the cup on the shelf") == {hold("red_cup", 1), on("red_cup", "black_shelf", 2)}
+
+
+def test_go_get_is_one_verb_phrase(model):
+    assert explicit(model, "go get the hammer", "yard") == {hold("yellow_hammer")}

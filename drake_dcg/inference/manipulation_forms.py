@@ -14,6 +14,8 @@ manipulation verb only (a motion clause is left as typed):
   counter" ("it" after a pick-up is the held object, 9.8);
 - the verb gapped in a later stage: "put the cup on the shelf then the can on the table" -> "...
   then put the can on the table" (8.2);
+- serial verbs: "go get the hammer" is "get the hammer" (SPEC 8.4: "go and touch X" is one verb
+  phrase);
 - "leave it / that" + a place after a pick-up is a put ("take X and leave it next to Y": the
   held object cannot be "gone away from", SPEC 5's other meaning of leave).
 
@@ -44,6 +46,7 @@ PLACE_START = frozenset({"on", "onto", "next", "near", "by", "beside", "behind",
                          "left", "right", "close", "to"})
 MARKERS = frozenset({"then", "and", "finally", "next", "afterwards", "now", "but"})
 PRONOUNS = frozenset({"it", "that"})
+SERIAL = frozenset({"go", "come"})
 # a second place after "on S" ("on table next to block"): S described, or a place of the verb
 SECOND_PLACE = frozenset({"next", "near", "by", "beside", "behind", "left", "right", "front", "close"})
 _NOUN_TAGS = frozenset({"NN", "NNS", "JJ", "JJR", "JJS"})
@@ -167,6 +170,8 @@ def manipulation_wording(text: str, lex: Lexicon, world: WorldModel) -> str:
     picked = False                # a pick-up came before: "it" is the held object
     for clause in clauses:
         marks, body = _body(clause)
+        if len(body) > 1 and body[0] in SERIAL and body[1] in VERBS:
+            body = body[1:]  # "go get the hammer": serial verbs are one verb phrase (SPEC 8.4)
         if body and last_verb in PUT + BRING and (words.determiner(body[0]) or words.starts_object(body[0])) \
                 and any(w in PLACE_START for w in body[1:]):
             body = [last_verb, *body]  # "..., then the can on the table": the verb carries over
