@@ -188,3 +188,36 @@ def test_take_x_on_a_surface_x_does_not_rest_on_still_puts_it_there(model):
 
 def test_go_get_is_one_verb_phrase(model):
     assert explicit(model, "go get the hammer", "yard") == {hold("yellow_hammer")}
+
+
+# SPEC 9.4's learners' forms the Spanish L1 probes (blind11) showed
+def side_c(x, which, frame, parent="base"):
+    return Constraint("side", parent, x, "terminal", "active", None, None, side=which, frame=frame)
+
+
+@pytest.mark.parametrize("text, scene, expected", [
+    ("put you in front of the green box and look it", "default", {
+        base_near("green_box"), side_c("green_box", "front", "viewer"),
+        Constraint("orientation", "base", "green_box", "terminal", "active")}),
+    ("put you at the right of the table orange", "kitchen", {base_near("orange_table"),
+                                                            side_c("orange_table", "right", "viewer")}),
+    ("keep away of the ball and go to the sofa", "living", None),
+    ("go to behind of the crate purple", "yard", {base_near("purple_crate"), side_c("purple_crate", "back", "viewer")}),
+    ("first go to the cone of the left, after to the cone of the right", "yard",
+     {base_near("orange_cone", 1), base_near("orange_cone_2", 2)}),
+    ("go to the counter black but not pass near of the chair red", "kitchen",
+     {base_near("black_counter"), Constraint("proximity", "base", "red_chair", "path", "inverted")}),
+    ("put the yellow block over the blue block", "m_kitchen", {hold("yellow_block", 1),
+                                                              on("yellow_block", "blue_block", 2)}),
+    ("pick the block blue and leave it over the box red", "m_kitchen", {hold("blue_block", 1),
+                                                                       on("blue_block", "red_box", 2)}),
+])
+def test_learners_forms(model, text, scene, expected):
+    got = explicit(model, text, scene)
+    if expected is None:  # "away of" is "away from": the same set as the plain wording
+        expected = explicit(model, "keep away from the ball and go to the sofa", scene)
+    assert got == expected
+
+
+def test_without_and_a_base_verb_is_without_its_ing_form(model):
+    assert explicit(model, "go to the red box without touch the blue crate", "default") == {base_near("red_box")}

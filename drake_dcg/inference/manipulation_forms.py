@@ -14,6 +14,7 @@ manipulation verb only (a motion clause is left as typed):
   counter" ("it" after a pick-up is the held object, 9.8);
 - the verb gapped in a later stage: "put the cup on the shelf then the can on the table" -> "...
   then put the can on the table" (8.2);
+- "put / leave X over Y" (Spanish "sobre") is "on Y": the robot only places on surfaces;
 - serial verbs: "go get the hammer" is "get the hammer" (SPEC 8.4: "go and touch X" is one verb
   phrase);
 - "leave it / that" + a place after a pick-up is a put ("take X and leave it next to Y": the
@@ -170,6 +171,10 @@ def manipulation_wording(text: str, lex: Lexicon, world: WorldModel) -> str:
     picked = False                # a pick-up came before: "it" is the held object
     for clause in clauses:
         marks, body = _body(clause)
+        if body and body[0] in PUT + ("leave",):  # "put the cup over the table" (Spanish "sobre"): on it
+            body = [("on" if w == "over" and k + 1 < len(body) and (words.determiner(body[k + 1])
+                                                                    or words.starts_object(body[k + 1])) else w)
+                    for k, w in enumerate(body)]
         if len(body) > 1 and body[0] in SERIAL and body[1] in VERBS:
             body = body[1:]  # "go get the hammer": serial verbs are one verb phrase (SPEC 8.4)
         if body and last_verb in PUT + BRING and (words.determiner(body[0]) or words.starts_object(body[0])) \

@@ -14,6 +14,12 @@ normaliser made of the instruction. Each rule is a general wording, not a senten
   keep their meaning;
 - "back" with no verb after a stage marker (or alone at the start) is "go back" (SPEC 9.2:
   "go to the table then back here"), and "(back / return) to start" is "to the start";
+- more learners' forms (Spanish L1, blind11), each as SPEC 9.4 reads the plain wording: "look the
+  ball" / "look it" -> "look at"; "put you(rself) in front of / at the right of X" -> "go ...";
+  "away of", "far of" -> "away from", "far from"; "go to behind X" -> "go behind X"; "the cone
+  of the left / right" -> "the cone on the left / right" (8.4's places relative to the robot);
+  "without touch it" -> "without touching it"; "(but) not pass near X" -> "while staying away
+  from X" (as 9.4's "not coming close to X");
 - emoji carry no goal: they are dropped and listed in `ignored` (SPEC 8.4 lists emoticons with
   courtesy; the output says so, like the reasons of 9.4).
 """
@@ -42,7 +48,7 @@ def reword(instruction: str, reading, lex: Lexicon):
     if raw != instruction:
         reading = read_request(raw, lex)
     tokens, emoji = _without_emoji(reading.tokens)
-    tokens = _back_as_go(_after_as_then(tokens, lex))
+    tokens = _learners(_back_as_go(_after_as_then(tokens, lex)), lex)
     if tokens == tuple(reading.tokens) and not emoji:
         return reading
     return replace(reading, tokens=tokens, ignored=(*reading.ignored, *emoji))
@@ -77,10 +83,11 @@ def _after_as_then(tokens: tuple[str, ...], lex: Lexicon) -> tuple[str, ...]:
     out: list[str] = []
     for i, t in enumerate(tokens):
         nxt = tokens[i + 1] if i + 1 < len(tokens) else None
-        if (t == "after" and out and out[-1] in ("and", "then") and nxt is not None and nxt not in _AFTER_KEEPS
-                and "VBG" not in lex.tags(nxt)
-                and (nxt == "to" or "VB" in lex.tags(nxt) or "DT" in lex.tags(nxt))):
-            if out[-1] == "and":
+        marker = out and out[-1] in ("and", "then")
+        if (t == "after" and out and nxt is not None and nxt not in _AFTER_KEEPS and "VBG" not in lex.tags(nxt)
+                and (nxt == "to" or "VB" in lex.tags(nxt) or (marker and "DT" in lex.tags(nxt)))):
+            # "after to Y", "after go to Y" are no English subordinate clause: the stage marker
+            if out[-1] != "then":
                 out.append("then")
             continue  # "then after" is "then"
         out.append(t)
@@ -96,4 +103,43 @@ def _back_as_go(tokens: tuple[str, ...]) -> tuple[str, ...]:
         if t == "start" and len(out) >= 2 and out[-1] == "to" and out[-2] in ("back", "return", "returns"):
             out.append("the")
         out.append(t)
+    return tuple(out)
+
+
+_PLACE_AFTER_YOU = frozenset({"in", "at", "to", "behind", "near", "next", "beside", "by", "between", "close"})
+_TO_DROPPED = frozenset({"behind", "beside", "near"})
+_GO_VERBS = frozenset({"go", "move", "drive", "walk", "come", "get", "head", "return"})
+
+
+def _learners(tokens: tuple[str, ...], lex: Lexicon) -> tuple[str, ...]:
+    out: list[str] = []
+    i = 0
+    while i < len(tokens):
+        t = tokens[i]
+        nxt = tokens[i + 1] if i + 1 < len(tokens) else None
+        after = tokens[i + 2] if i + 2 < len(tokens) else None
+        if t == "look" and nxt is not None and ("DT" in lex.tags(nxt) or nxt in ("it", "them")):
+            out += ["look", "at"]
+        elif t in ("put", "place") and nxt in ("you", "yourself") and after in _PLACE_AFTER_YOU:
+            out.append("go")
+            i += 1
+        elif t in ("away", "far") and nxt == "of":
+            out += [t, "from"]
+            i += 1
+        elif t == "to" and nxt in _TO_DROPPED and out and out[-1] in _GO_VERBS:
+            pass
+        elif (t == "of" and nxt == "the" and after in ("left", "right") and out and "NN" in lex.tags(out[-1])
+              and (i + 3 >= len(tokens) or tokens[i + 3] != "of")):
+            out.append("on")
+        elif t == "without" and nxt is not None and "VB" in lex.tags(nxt) and lex.ing_form(nxt):
+            out += ["without", lex.ing_form(nxt)]
+            i += 1
+        elif t == "not" and nxt == "pass" and after == "near":
+            if out and out[-1] == "but":
+                out.pop()
+            out += ["while", "staying", "away", "from"]
+            i += 2
+        else:
+            out.append(t)
+        i += 1
     return tuple(out)
