@@ -159,8 +159,18 @@ def test_a_second_place_after_on_is_refused_naming_both_readings(model):
     assert "on the table" in str(e.value) and "next to the block" in str(e.value)
 
 
-@pytest.mark.parametrize("text", ["get can avoid chair", "get the can avoid the chair",
-                                  "put the yellow block on the table but do not go near the chair"])
+def avoid(x, stage=None):
+    return Constraint("proximity", "base", x, "path", "inverted", None, stage)
+
+
+def test_a_trailing_avoidance_holds_along_every_stage(model):
+    assert explicit(model, "get can avoid chair") == {hold("green_can"), avoid("yellow_chair")}
+    assert explicit(model, "put the yellow block on the table but do not go near the chair") == {
+        hold("yellow_block", 1), on("yellow_block", "wood_table", 2), avoid("yellow_chair", 1),
+        avoid("yellow_chair", 2)}
+
+
+@pytest.mark.parametrize("text", ["get the can while touching the chair", "take the cup off the table while touching the chair"])
 def test_a_manipulation_answer_never_drops_an_object(model, text):
     with pytest.raises(DroppedPhraseError) as e:
         understand(model, text, world("m_kitchen")).answered()

@@ -60,6 +60,9 @@ def manipulation_reading(model, instruction: str, world: WorldModel, placed, lex
     the table" picks among the objects resting on the table (inference.resting_on)."""
     from drake_dcg.inference.resting_on import resting_on_grounder
 
+    avoided = _avoiding(model, instruction, world, placed, lex)
+    if avoided is not None:
+        return avoided
     described = _take_described(model, instruction, world, placed, lex)
     if described is not None:
         return described
@@ -85,6 +88,44 @@ def manipulation_reading(model, instruction: str, world: WorldModel, placed, lex
     said = set(instruction.split())
     check_terse(spelled, world, floor_meant=bool(said & SURFACES) and not set(text.split()) & SURFACES)
     return replace(spelled, instruction=instruction)
+
+
+_AVOID_TAIL = re.compile(
+    r"^(?P<core>.+?)(?: but| and)? (?P<avoid>(?:(?:do n't|do not|don't|never) (?:go|get|come) (?:too )?(?:near|close)(?: to)?|"
+    r"while (?:avoiding|staying away from|keeping away from)|avoiding|avoid|(?:stay|keep|keeping|staying) away from))"
+    r" (?P<np>(?:the|a|an|that|this) [a-z ]+|[a-z]+(?: [a-z]+)?)$")
+
+
+def _avoiding(model, instruction: str, world: WorldModel, placed, lex: Lexicon):
+    """ "put the block on the table but don't go near the chair", "get can avoid chair": a manipulation
+    request with a trailing avoidance keeps the robot away from X along every stage's path (SPEC 8.4:
+    negated places hold over "the stage's path, or the whole motion"); None when the words before
+    it are no manipulation request."""
+    from drake_dcg.symbols import find_conflicts, stages_of, with_implicit_constraints
+
+    m = _AVOID_TAIL.match(instruction)
+    if m is None:
+        return None
+    g = manipulation_reading(model, m.group("core"), world, placed, lex)
+    if g is None or g.question is not None or len(g.alternative_sets) > 1:
+        return None
+    np_text = m.group("np") if words_start(m.group("np")) else f"the {m.group('np')}"
+    a = placed(model, f"avoid {np_text}", world)
+    away = [c for c, _ in a.constraints if not c.is_implicit_collision]
+    if len(a.alternative_sets) > 1 or not away or any(
+            (c.relation, c.parent, c.window, c.expression) != ("proximity", "base", "path", "inverted") for c in away):
+        return None
+    explicit = [c for c, _ in g.constraints if not c.is_implicit_collision]
+    k = stages_of(explicit)
+    added = [c.with_stage(s if k > 1 else None) for s in range(1, k + 1) for c in away]
+    full = with_implicit_constraints(list(dict.fromkeys(explicit + added)), world.names)
+    return replace(g, instruction=instruction, constraints=tuple((c, 1.0) for c in full),
+                   phrases=g.phrases + tuple(p for p in a.phrases if p.label == "NP"),
+                   conflicts=tuple(tuple(x) for x in find_conflicts(full)))
+
+
+def words_start(np_text: str) -> bool:
+    return np_text.split(" ", 1)[0] in ("the", "a", "an", "that", "this")
 
 
 _TAKE_ON = re.compile(r"\b(?:take|grab|get|fetch|lift) (?=(?:the|a|an|that|this) [a-z ]+? (?:on top of|on) (?:the|a|an|that) )")
