@@ -208,7 +208,7 @@ def manipulation_wording(text: str, lex: Lexicon, world: WorldModel) -> str:
     words = _Words(lex, world)
     clauses = _clauses(text.split(), words)
     out: list[str] = []
-    last_verb: str | None = None  # the verb of the previous clause, for gapping
+    last_verb: str | None = None  # the verb of the previous clause when it named a place, for gapping
     picked = False                # a pick-up came before: "it" is the held object
     for clause in clauses:
         marks, body = _body(clause)
@@ -231,7 +231,7 @@ def manipulation_wording(text: str, lex: Lexicon, world: WorldModel) -> str:
             n = 0  # no object after the verb ("get on the left side of X"): no manipulation clause
         if n:
             body = _second_place(_with_articles(body, n, words), words)
-            last_verb = body[0]
+            last_verb = body[0] if any(w in PLACE_START for w in body[n:]) else None
             picked = picked or body[0] in PICK
         else:
             last_verb = None

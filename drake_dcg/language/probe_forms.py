@@ -108,6 +108,7 @@ def _back_as_go(tokens: tuple[str, ...]) -> tuple[str, ...]:
 
 _PLACE_AFTER_YOU = frozenset({"in", "at", "to", "behind", "near", "next", "beside", "by", "between", "close"})
 _TO_DROPPED = frozenset({"behind", "beside", "near"})
+_NP_TAGS = frozenset({"NN", "NNS", "JJ", "JJR", "JJS"})  # "the front of the left box": "left" describes
 _GO_VERBS = frozenset({"go", "move", "drive", "walk", "come", "get", "head", "return"})
 
 
@@ -129,7 +130,7 @@ def _learners(tokens: tuple[str, ...], lex: Lexicon) -> tuple[str, ...]:
         elif t == "to" and nxt in _TO_DROPPED and out and out[-1] in _GO_VERBS:
             pass
         elif (t == "of" and nxt == "the" and after in ("left", "right") and out and "NN" in lex.tags(out[-1])
-              and (i + 3 >= len(tokens) or tokens[i + 3] != "of")):
+              and (i + 3 >= len(tokens) or not (_NP_TAGS & set(lex.tags(tokens[i + 3])) or tokens[i + 3] == "of"))):
             out.append("on")
         elif t == "without" and nxt is not None and "VB" in lex.tags(nxt) and lex.ing_form(nxt):
             out += ["without", lex.ing_form(nxt)]
