@@ -12,8 +12,9 @@ normaliser made of the instruction. Each rule is a general wording, not a senten
   normaliser turns into "then") and before a verb or a destination is the stage marker "then"
   ("X and after Y", "first X, after to Y"); "after that" and "after touching X, ..." (SPEC 8.2)
   keep their meaning;
-- "back" with no verb after a stage marker (or alone at the start) is "go back" (SPEC 9.2:
-  "go to the table then back here"), and "(back / return) to start" is "to the start";
+- "back" with no verb after a stage marker (or alone at the start) and before words naming the
+  start is "go back" (SPEC 9.2: "go to the table then back here", "..., then back to start"),
+  and "(back / return) to start" is "to the start";
 - more learners' forms (Spanish L1, blind11), each as SPEC 9.4 reads the plain wording: "look the
   ball" / "look it" -> "look at"; "put you(rself) in front of / at the right of X" -> "go ...";
   "away of", "far of" -> "away from", "far from"; "go to behind X" -> "go behind X"; "the cone
@@ -98,7 +99,7 @@ def _back_as_go(tokens: tuple[str, ...]) -> tuple[str, ...]:
     out: list[str] = []
     for i, t in enumerate(tokens):
         nxt = tokens[i + 1] if i + 1 < len(tokens) else None
-        if t == "back" and (not out or out[-1] in _STAGE_BEFORE) and nxt in (None, "here", "to", "where"):
+        if t == "back" and (not out or out[-1] in _STAGE_BEFORE) and _to_the_start(tokens[i + 1:]):
             out.append("go")
         if t == "start" and len(out) >= 2 and out[-1] == "to" and out[-2] in ("back", "return", "returns"):
             out.append("the")
@@ -144,3 +145,14 @@ def _learners(tokens: tuple[str, ...], lex: Lexicon) -> tuple[str, ...]:
             out.append(t)
         i += 1
     return tuple(out)
+
+
+def _to_the_start(rest: tuple[str, ...]) -> bool:
+    """What follows a verbless "back" names the start (SPEC 9.2): nothing, "here", "where you
+    were", "to (the / your) start(ing point)"; "back to the chair" is left as typed."""
+    if not rest or rest[0] in ("here", "where"):
+        return True
+    if rest[0] != "to":
+        return False
+    words = [w for w in rest[1:3] if w not in ("the", "your")]
+    return bool(words) and words[0] in ("start", "starting", "where", "here")
