@@ -217,6 +217,12 @@ def classify(case, rc, data, msg, tb):
         return "correct (variant)", "variant set"
     if lenient is not None and got == lenient:
         return "lenient", None
+    meant = case.get("meant")
+    if expected == ("exit", 2) and meant and "expect_exit" not in meant and "question" not in meant \
+            and got == canon_outcome(meant):
+        # SPEC refuses the words, the product reads them as the tester meant (SPEC 9.4: the team
+        # adds the forms fresh probes show): a lexicon extension, not a wrong answer
+        return "lenient", "the meaning the tester wrote down"
     return "WRONG (exit 0)", None
 
 

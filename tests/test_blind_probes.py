@@ -72,3 +72,11 @@ def test_the_scorer_reads_between_in_either_order():
     score = _scorer()
     a = {"relation": "between", "parent": "base", "child": "x", "child2": "y", "window": "terminal", "expression": "active"}
     assert score.canon_set([a]) == score.canon_set([dict(a, child="y", child2="x")])
+
+
+def test_an_extension_that_gives_what_the_tester_meant_is_lenient_not_wrong():
+    score = _scorer()
+    near = lambda o: {"relation": "proximity", "parent": "base", "child": o, "window": "terminal", "expression": "active"}
+    case = {"expect_exit": 2, "message_all": ["until"], "meant": {"constraints": [near("door")]}}
+    assert score.classify(case, 0, {"constraints": [near("door")]}, "", None)[0] == "lenient"
+    assert score.classify(case, 0, {"constraints": [near("sink")]}, "", None)[0] == "WRONG (exit 0)"
