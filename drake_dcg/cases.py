@@ -14,7 +14,7 @@ from typing import Any, Iterator
 
 from drake_dcg.jsonio import iter_json_lines
 from drake_dcg.scene.schema import Scene, SceneError, load_scene, parse_scene
-from drake_dcg.symbols import START, Constraint, ConstraintFormatError, constraints_from_json, sets_of
+from drake_dcg.symbols import FLOOR, START, Constraint, ConstraintFormatError, constraints_from_json, sets_of
 
 
 class CaseFormatError(ValueError):
@@ -88,7 +88,7 @@ def iter_cases(path: str | Path) -> Iterator[Case]:
         except (SceneError, ConstraintFormatError) as e:
             raise CaseFormatError(f"{where}: {e}") from None
         unknown = sorted({n for s in alternatives + question for c in s for n in (c.child, c.child2) if n}
-                         - set(scene.names) - {START})  # SPEC 9.2: the start is a landmark
+                         - set(scene.names) - {START, FLOOR})  # SPEC 9.2 / 9.8: the start and the floor are landmarks
         if unknown:
             raise CaseFormatError(f"{where}: constraints name '{unknown[0]}', which is not in the scene")
         yield Case(str(d["id"]), scene, str(d["instruction"]), alternatives[0], d, n, alternatives, question)

@@ -32,10 +32,13 @@ def register_corpus(sub) -> None:
     p = sub.add_parser("corpus", help="generate a training corpus (seeded, reproducible)", formatter_class=RAW,
                        epilog="examples:\n  drake-dcg corpus generate B --out corpus_b.jsonl --workers 2\n"
                               "  drake-dcg corpus generate A --out corpus_a.jsonl --seed 3\n"
+                              "  drake-dcg corpus generate C --out corpus_c.jsonl --scenes 20\n"
                               "  drake-dcg corpus generate B --out corpus_b.jsonl --plan --ray auto")
     csub = p.add_subparsers(dest="corpus_command", metavar="ACTION", required=True)
-    g = csub.add_parser("generate", help="write corpus A (the paper's 384 examples) or B (>= 2000, wider)")
-    g.add_argument("name", choices=["A", "B"], help="A: 8 templates x 16 scenes x 3 instructions; B: wider language")
+    g = csub.add_parser("generate", help="write corpus A (the paper's 384 examples), B (>= 2000, wider) or C "
+                                         "(manipulation, SPEC 9.8)")
+    g.add_argument("name", choices=["A", "B", "C"], help="A: 8 templates x 16 scenes x 3 instructions; B: wider "
+                                                         "language; C: picking up, putting, bringing and refusals")
     g.add_argument("--out", required=True, help="JSON Lines file to write (atomically)")
     g.add_argument("--seed", type=int, default=0, help="corpus seed (default 0); each item derives its own")
     add_scale_options(g)

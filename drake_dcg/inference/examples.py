@@ -43,7 +43,7 @@ from drake_dcg.inference.errors import ExampleFormatError
 from drake_dcg.jsonio import atomic_write_jsonl, iter_json_lines
 from drake_dcg.language.phrase import Phrase, Token
 from drake_dcg.scene.schema import Scene, SceneError, load_scene, parse_scene
-from drake_dcg.symbols import (REGION_RELATIONS, ROBOT_PARTS, Constraint, ConstraintFormatError, Region,
+from drake_dcg.symbols import (FLOOR, REGION_RELATIONS, ROBOT_PARTS, Constraint, ConstraintFormatError, Region,
                                constraints_from_json, sets_of)
 
 LABELS = ("NP", "PP", "VP", "SBAR")
@@ -187,7 +187,7 @@ class Example:
         for i, p in enumerate(phrases):
             bad = [o for o in (p.objects or ()) if o not in names and o not in ROBOT_PARTS]
             bad += [r.child for r in (p.regions or ()) if r.child not in names]
-            bad += [c.child for c in (p.constraints or ()) if c.child not in names]
+            bad += [c.child for c in (p.constraints or ()) if c.child not in names and c.child != FLOOR]  # SPEC 9.8
             if bad:
                 raise ExampleFormatError(f"{where}: phrases[{i}] names '{bad[0]}', which is not in the scene")
         tree = d.get("tree")

@@ -99,7 +99,7 @@ _COURTESY = re.compile(r"^(?:please|kindly)\s+|(?:,?\s*(?:please|kindly|thanks|t
 # A verb that starts a new sentence after the front end dropped its full stop ("grab the block. now put
 # it on the box" reaches here as "grab the block put it on the box").
 _SENTENCE_VERB = re.compile(r" (?=(?:put|place|pick|grab|bring|carry|stack|drop|lift|grasp|fetch|go|drive|"
-                            r"head|come|let go|release) )")
+                            r"head|come|let go|release|set|stick|pop|leave|take|get|hold|move|lay) )")
 
 
 def refuse_gripper_alone(instruction: str) -> None:
@@ -173,6 +173,8 @@ def _leave_as_put(clause: str, reader) -> str:
     m = _PUT.match("put " + clause[len("leave "):]) if clause.startswith("leave ") else None
     if not m or m.group("prep") not in _ON_WORDS or _ROBOT_PART.match(m.group("np")):
         return clause
+    if _PRONOUN.match(m.group("np")):  # "grab the cup and leave it on the box": the held object is put
+        return "put " + clause[len("leave "):]
     try:
         x = reader.one(m.group("np"), None)
     except ValueError:
