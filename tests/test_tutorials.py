@@ -33,7 +33,7 @@ def test_every_tutorial_is_listed_and_documented():
     assert scripts == ["01_parse_and_ground.py", "02_plan_and_simulate.py", "03_compose_in_a_diagram.py",
                        "04_corpus_train_eval.py", "05_extend_vocabulary.py", "06_transfer_to_youbot.py",
                        "07_stages_and_alternatives.py", "08_learn_from_sets.py", "09_pick_and_place.py",
-                       "11_answer_a_question.py"]
+                       "10_teach_a_manipulation_verb.py", "11_answer_a_question.py"]
     readme = (TUTORIALS / "README.md").read_text(encoding="utf-8")
     for name in scripts:
         assert name in readme
@@ -155,6 +155,24 @@ def test_08_learn_from_sets(tmp_path, capsys, monkeypatch):
     assert "'dock at the bucket' -> AmbiguousReferenceError" in out
     assert "new-room cases (never trained on): 6/6 correct" in out
     assert "every constraint satisfied: yes" in out
+    info = json.loads((tmp_path / "model" / "training.json").read_text())
+    assert info["training"]["method"] == "hard-em" and info["training"]["unaligned"] == 12
+
+
+def test_10_teach_a_manipulation_verb(tmp_path, capsys, monkeypatch):
+    before = os.environ.get("DRAKE_DCG_LEXICON")
+    out = run_tutorial("10_teach_a_manipulation_verb.py", tmp_path, capsys, monkeypatch)
+    assert os.environ.get("DRAKE_DCG_LEXICON") == before
+    assert "The shipped model on 'snag the yellow cup': UnknownWordError" in out
+    # learned from the sets: nobody annotated "snag"
+    assert "VP  'snag the red cup' -> holding(gripper, red_cup, terminal, active)" in out
+    assert "'snag the yellow cup' -> gripper holding yellow_cup at the end" in out
+    # the taught pick-up inside SPEC 9.8's stages: "it" is the held cup; the can stays held on the way
+    assert ("'snag the yellow cup and put it on the white shelf' -> gripper holding yellow_cup at the end of "
+            "stage 1; yellow_cup resting on white_shelf at the end of stage 2") in out
+    assert "gripper holding purple_can all along the path of stage 2" in out
+    assert "'snag the red table' -> refused" in out  # no holding candidate for a table
+    assert "new-room cases (never trained on): 8/8 correct" in out
     info = json.loads((tmp_path / "model" / "training.json").read_text())
     assert info["training"]["method"] == "hard-em" and info["training"]["unaligned"] == 12
 

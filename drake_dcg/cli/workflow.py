@@ -60,7 +60,7 @@ def cmd_train(args) -> int:
     written = {f"--out ({name})": str(Path(args.out) / name) for name in (METADATA_FILE, WEIGHTS_FILE, TRAINING_FILE)}
     refuse_overwriting({"--corpus-out": args.corpus_out, **written},
                        {"corpus file": args.corpus, "cases file": args.dev_cases})
-    if args.corpus is None:  # the shipped default, from its seed: corpus B -> DCG
+    if args.corpus is None:  # the shipped default, from its seed: corpora A + B + C -> DCG
         from drake_dcg.corpus.training import build_default_model
 
         if args.kind != "dcg" or args.exclude_robot:
@@ -100,7 +100,7 @@ def register_train(sub) -> None:
                               "  drake-dcg ground \"go to the red box\" --model models/mine")
     p.add_argument("corpus", nargs="?", help="a corpus JSON Lines file (drake-dcg corpus generate) or a cases file "
                                               "(lines without 'phrases' are learned from their sets alone); "
-                                              "without it, generate corpus B from --seed and train the default")
+                                              "without it, generate corpora A, B and C from --seed and train the default")
     p.add_argument("--skip-unexplained", action="store_true",
                    help="leave out cases whose set no grounding of their parse gives (default: refuse, naming them)")
     p.add_argument("--sets-alone", action="store_true",

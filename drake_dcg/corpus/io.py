@@ -15,7 +15,7 @@ from typing import Any, Iterable, Iterator
 
 from drake_dcg.jsonio import atomic_write_jsonl, atomic_write_text, iter_json_lines
 from drake_dcg.scene.schema import SceneError, parse_scene
-from drake_dcg.symbols import ConstraintFormatError, Constraint
+from drake_dcg.symbols import FLOOR, START, ConstraintFormatError, Constraint
 
 REQUIRED = ("id", "scene", "instruction", "constraints")
 GROUNDING_KINDS = ("objects", "regions", "constraints")
@@ -71,7 +71,7 @@ def validate_record(d: Any, where: str, *, check_scene: bool = True) -> dict[str
             con = Constraint.from_dict(c, f"{where}: field 'constraints[{i}]'")
         except ConstraintFormatError as e:
             raise CorpusFormatError(str(e)) from None
-        if names is not None and con.child not in names:
+        if names is not None and con.child not in names and con.child not in (FLOOR, START):  # SPEC 9.2 / 9.8 landmarks
             raise CorpusFormatError(f"{where}: field 'constraints[{i}].child': '{con.child}' is not in the scene")
     ann = d.get("phrases")
     if ann is not None:

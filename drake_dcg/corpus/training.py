@@ -354,17 +354,66 @@ def _case_summary(model, path: str | Path) -> dict[str, Any]:
             "failed": [c.get("id") for c in rep.get("cases", []) if not c.get("correct")]}
 
 
+DEFAULT_CORPORA = ("A", "B", "C")  # the shipped model's corpora (C: SPEC 9.8's manipulation, issue 20)
+
+
 def build_default_model(out_dir: str | Path, *, corpus_out: str | Path | None = None, seed: int = 0,
                         workers: int = 2, dev_cases: str | Path | None = None, progress: bool = True,
                         extra_cases: tuple[str | Path, ...] = (), log: Callable[[str], None] | None = None):
-    """Rebuild the shipped default model: corpus B (seed) -> DCG -> out_dir (models/default).
+    """Rebuild the shipped default model: corpora A + B + C (seed) -> DCG -> out_dir (models/default).
 
-    The corpus is written to `corpus_out` (default: beside the model's parent, not shipped).
+    The corpora are generated from `seed` and written one after the other to `corpus_out`
+    (default: beside the model's parent, not shipped); training.json records each corpus's
+    digest and line count and the held-out accuracy per corpus (each corpus's scenes never seen
+    in training; corpus C's refusal cases included, as SPEC 9.7 cases).
     """
     from drake_dcg.corpus.generator import generate
+    from drake_dcg.corpus.io import read_jsonl
 
     out_dir = Path(out_dir)
-    corpus_out = Path(corpus_out) if corpus_out else out_dir.parent / ".corpus_b.jsonl"
-    path = generate("B", corpus_out, seed=seed, workers=workers, progress=progress)
-    return train(path, out_dir, kind="dcg", seed=seed, dev_cases=dev_cases, extra_cases=extra_cases,
-                 progress=progress, log=log)
+    corpus_out = Path(corpus_out) if corpus_out else out_dir.parent / ".corpus_abc.jsonl"
+    parts, sources = [], []
+    for name in DEFAULT_CORPORA:
+        part = corpus_out.with_name(f"{corpus_out.name}.{name}.part")
+        generate(name, part, seed=seed, workers=workers, progress=progress)
+        parts.append(part)
+        sources.append({"corpus": name, "seed": seed, "sha256": file_digest(part),
+                        "lines": sum(1 for _ in open(part, "rb")),
+                        "regenerate": f"drake_dcg.corpus.generate({name!r}, out, seed={seed})"})
+    from drake_dcg.jsonio import atomic_write
+
+    atomic_write(corpus_out, lambda f: [f.write(p.read_bytes()) for p in parts])
+    for p in parts:
+        p.unlink()
+    import warnings
+
+    with warnings.catch_warnings():  # corpus C's refusal cases are scored below, not trained on
+        warnings.simplefilter("ignore")
+        model = train(corpus_out, out_dir, kind="dcg", seed=seed, dev_cases=dev_cases, extra_cases=extra_cases,
+                      progress=progress, log=log)
+    records = read_jsonl(corpus_out, validate=False)
+    by_corpus = held_out_by_corpus(model, records, corpus_out, seed=seed)
+    info = dict(model.training_info_, corpora=sources, held_out_by_corpus=by_corpus)
+    model.training_info_ = info
+    write_json(out_dir / TRAINING_FILE, info)
+    return model
+
+
+def held_out_by_corpus(model, records: list[dict[str, Any]], corpus_path: str | Path, *, seed: int = 0,
+                       test_fraction: float = 0.2) -> dict[str, Any]:
+    """Exact-set accuracy of `model` on each corpus's held-out scenes, refusal cases included."""
+    import json
+    import tempfile
+
+    out: dict[str, Any] = {}
+    names = sorted({(r.get("meta") or {}).get("corpus") for r in records} - {None})
+    for name in names:
+        test = split_records([r for r in records if (r.get("meta") or {}).get("corpus") == name], "test",
+                             test_fraction=test_fraction, seed=seed)
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / f"held_out_{name}.jsonl"
+            path.write_text("".join(json.dumps(r) + "\n" for r in test), encoding="utf-8")
+            rep = evaluate_cases(model, path)
+        out[name] = {"n": rep.get("n"), "correct": rep.get("correct"), "accuracy": rep.get("accuracy"),
+                     "failed": [c.get("id") for c in rep.get("cases", []) if not c.get("correct")]}
+    return out

@@ -80,6 +80,12 @@ def ground_raising(model, instruction: str, world: WorldModel) -> Grounding:
         return g
     text = block_words(instruction, world)  # SPEC 9.8: "block" / "cube" name blocks where there are some
     g = placed(model, text, world)
+    if any(c.relation == "holding" for c in g.constraint_set) and len({c.stage for c in g.constraint_set}) > 1:
+        # the DCG grounded a pick-up (a taught verb) in a staged instruction: SPEC 9.8's held object
+        # stays held in the later stages, which the stage reader keeps
+        g2 = ground_manipulation(model, instruction, world, placed, lex, learned=True)
+        if g2 is not None:
+            return g2
     return replace(g, instruction=instruction) if text != instruction else g
 
 

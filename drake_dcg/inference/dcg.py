@@ -47,7 +47,7 @@ from drake_dcg.inference.space import VALUES, SpaceConfig, SymbolSpace
 from drake_dcg.language.distance import candidate_distances, stated_distance
 from drake_dcg.language.phrase import Phrase
 from drake_dcg.lexicon import Lexicon, from_mapping, load_lexicon
-from drake_dcg.symbols import Constraint, find_conflicts, with_implicit_constraints
+from drake_dcg.symbols import Constraint, find_conflicts, is_object_parent, with_implicit_constraints
 from drake_dcg.world import WorldModel
 
 KINDS = F.KINDS
@@ -208,6 +208,19 @@ def alternatives(logp: np.ndarray, width: int, as_set: bool) -> list[tuple[Any, 
     return out
 
 
+def _mask_impossible(S: np.ndarray, kept: np.ndarray | None, space: SymbolSpace) -> None:
+    """SPEC 9.8 in a VP factor's scores (in place): a variable that cannot be true here (holding an
+    object the gripper cannot take) stays inactive, and holding is never inverted, whether or not
+    the phrase is pruned."""
+    allowed, active_only = getattr(space, "var_allowed", None), getattr(space, "var_active_only", None)
+    if active_only is None:
+        return
+    rows = kept if kept is not None else slice(None)
+    S[active_only[rows], 2] = pruning.PRUNED_LOGP
+    if allowed is not None:
+        S[~allowed[rows], 1:] = pruning.PRUNED_LOGP
+
+
 class DCG:
     """Distributed Correspondence Graph grounding model.
 
@@ -361,6 +374,7 @@ class DCG:
         Ms = self._phrase_weights(kind, li, scene)
         if kind == "VP":
             S = _entries_times(*C, kept, Ms)
+            _mask_impossible(S, kept, scene.space)
         else:
             S = C @ Ms if _issparse(C) else C.astype(np.float64) @ Ms
             S = np.asarray(S)
@@ -634,6 +648,8 @@ class DCG:
                 elif info.kind == "PP" and a.regions is not None:
                     gold[info.index] = frozenset(space.region_index(r.relation, r.child) for r in a.regions)
                 elif info.kind == "VP" and a.constraints is not None:
+                    if any(is_object_parent(c.parent) or c.relation == "on" for c in a.constraints):
+                        continue  # SPEC 9.8's put stages (an object placed) are built by manipulation_language
                     vals = {}
                     for c in a.constraints:
                         vals[space.variable_index(c.key, c.distance)] = VALUES.index(c.expression)

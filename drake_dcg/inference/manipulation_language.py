@@ -422,10 +422,11 @@ def _read_clause(state: _State, reader: _Reader, clause: str, hint, ambiguous) -
 
 
 def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, lexicon,
-                        ambiguous: str | None = None) -> Grounding | None:
+                        ambiguous: str | None = None, learned: bool = False) -> Grounding | None:
     """SPEC 9.8's reading of `instruction` (module docstring), or None when it has no
     manipulation clause. `ground_dcg(model, text, world)` grounds the other clauses (with
-    SPEC 9.1-9.3's readings)."""
+    SPEC 9.1-9.3's readings). `learned`: the DCG grounded a pick-up in the instruction itself (a
+    verb it was taught), so its clauses are read here too, to keep the held object held."""
     from drake_dcg.inference.places import frame_hint
 
     t0 = time.perf_counter()
@@ -434,7 +435,7 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
     clauses = _clauses(text)
     reader = _Reader(model, world, ground_dcg, lexicon)
     clauses = [_leave_as_put(c, reader) for c in clauses]
-    if not any(_is_manipulation(c) or _motion_pick(c) for c in clauses):
+    if not learned and not any(_is_manipulation(c) or _motion_pick(c) for c in clauses):
         return None
     reader.groundings.clear()
     state = _State(world)
@@ -484,6 +485,16 @@ def _motion(state: _State, reader: _Reader, clause: str) -> None:
             state.stages.append(cs)
             state.last = x
         else:
+            learned = [c for c in cs if c.relation == "holding" and c.window == "terminal"]
+            if learned:  # a pick-up the DCG grounded itself (a verb it was taught: "snag the cup")
+                x = learned[-1].child
+                if state.held is not None and state.held != x:
+                    raise ManipulationError("two-objects", f"the gripper already holds {state.held}: put it down "
+                                            f"before picking up {x}", clause)
+                _check_pick(state.world, x, clause)
+                state.stages.append(cs)
+                state.held, state.last, state.since_pick_moved = x, x, False
+                continue
             state.stage(cs)
             state.since_pick_moved = True
             if named:

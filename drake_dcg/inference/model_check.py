@@ -61,20 +61,23 @@ def _check_space(space: Any, where: Path):
 
     if not isinstance(space, Mapping):
         raise ModelFormatError(f"{where}: field 'space' must be an object")
+    from drake_dcg.inference.space import LEARNED_MANIPULATION
+
+    known_parents = {**RELATION_PARENTS, **dict(LEARNED_MANIPULATION)}  # SPEC 9.8's holding(gripper, X)
     rp = space.get("relation_parents")
     if not isinstance(rp, Mapping) or not rp:
         raise ModelFormatError(f"{where}: field 'space.relation_parents' must name at least one relation "
-                               f"(known: {', '.join(RELATION_PARENTS)})")
+                               f"(known: {', '.join(known_parents)})")
     for relation, parents in rp.items():
-        if relation not in RELATION_PARENTS:
+        if relation not in known_parents:
             raise ModelFormatError(f"{where}: field 'space.relation_parents': unknown relation '{relation}' "
-                                   f"(known: {', '.join(RELATION_PARENTS)})")
+                                   f"(known: {', '.join(known_parents)})")
         if not isinstance(parents, list) or not parents:
             raise ModelFormatError(f"{where}: field 'space.relation_parents.{relation}' must list its parents")
         for p in parents:
-            if p not in RELATION_PARENTS[relation]:
+            if p not in known_parents[relation]:
                 raise ModelFormatError(f"{where}: field 'space.relation_parents.{relation}': unknown parent "
-                                       f"{p!r} (relation '{relation}' takes {', '.join(RELATION_PARENTS[relation])})")
+                                       f"{p!r} (relation '{relation}' takes {', '.join(known_parents[relation])})")
     for fld, known, may_be_empty in (("region_relations", REGION_RELATIONS, False), ("windows", WINDOWS, False),
                                      ("robot_parts", ROBOT_PARTS, True)):
         values = space.get(fld)

@@ -10,7 +10,8 @@ phrase's factors are evaluated only on the symbols it can plausibly take:
 - a PP: the regions of the objects its NP grounded (none grounded: no pruning);
 - a VP: the constraint variables about the objects its NPs grounded, the
   landmarks of the regions its PPs grounded and the variables its child VPs
-  set (no such object: no pruning).
+  set (no such object: no pruning); a holding variable only for an object the gripper can take
+  (SPEC 9.8's graspability, `SymbolSpace.var_allowed`), whatever the words.
 
 Every other symbol takes the factor's "false" / "inactive" value with log
 probability 0 and its alternatives PRUNED_LOGP: the features of the kept
@@ -57,13 +58,16 @@ def candidate_rows(info, context, space, wf) -> np.ndarray | None:
             return None
         return objs[space.region_child]
     if info.kind == "VP":
+        allowed = getattr(space, "var_allowed", None)  # SPEC 9.8: holding only what the gripper can take
         about = objs[:n].copy()
         if regs:
             about[space.region_child[sorted(regs)]] = True
         if not about.any():
-            return None
+            return None if allowed is None else allowed.copy()
         keep = about[space.var_child]
         keep |= vals != 0
+        if allowed is not None:
+            keep &= allowed
         return keep
     return None
 

@@ -26,6 +26,9 @@ from drake_dcg.world import WorldModel
 
 # Values of a constraint variable (index = column of the VP factor).
 VALUES = ("inactive", "active", "inverted")
+# SPEC 9.8 relations the DCG grounds itself (a verb the robot is taught, "snag the cup", learns them).
+LEARNED_MANIPULATION: tuple[tuple[str, tuple[str, ...]], ...] = (("holding", ("gripper",)),)
+ACTIVE_ONLY = ("holding",)  # SPEC 9.8: holding is supported only as active
 
 
 @dataclass(frozen=True)
@@ -33,8 +36,11 @@ class SpaceConfig:
     """What the space holds, independent of the scene (saved with a model)."""
 
     # SPEC 9.1-9.3's side, between and once are not variables of the DCG (inference.places).
+    # SPEC 9.8's holding(gripper, X) is (LEARNED_MANIPULATION): its variables exist for the objects
+    # the gripper can take (SymbolSpace.var_allowed) and only as active. on(X, Y) and the object
+    # parents of proximity / side / between are built by inference.manipulation_language.
     relation_parents: tuple[tuple[str, tuple[str, ...]], ...] = tuple(
-        (r, tuple(p)) for r, p in RELATION_PARENTS.items() if r not in PLACE_RELATIONS)
+        (r, tuple(p)) for r, p in RELATION_PARENTS.items() if r not in PLACE_RELATIONS) + LEARNED_MANIPULATION
     region_relations: tuple[str, ...] = REGION_RELATIONS
     windows: tuple[str, ...] = tuple(w for w in WINDOWS if w not in PLACE_WINDOWS)
     robot_parts: tuple[str, ...] = ROBOT_PARTS
@@ -64,6 +70,21 @@ class SpaceConfig:
     def paper() -> "SpaceConfig":
         """The paper's Table I space: base proximity at the end, 'near' regions, no robot parts."""
         return SpaceConfig((("proximity", ("base",)),), ("near",), ("terminal",), ())
+
+
+def _manipulation_masks(world: WorldModel, config: SpaceConfig, var_sig: np.ndarray, var_child: np.ndarray):
+    """(var_allowed, var_active_only) of a space (module SymbolSpace): holding variables only for
+    the objects the gripper can take, and never inverted. (None, None) for a space without them."""
+    sig_rel = np.array([r for r, _, _ in config.signatures] + [r for r, _, _ in config.distance_signatures])
+    holding = np.isin(sig_rel, ACTIVE_ONLY)
+    if not holding.any():
+        return None, None
+    from drake_dcg.scene.graspability import grasp_problems
+
+    ok = np.array([not grasp_problems(world, nm) for nm in world.names], dtype=bool)
+    is_holding = holding[var_sig]
+    allowed = ~is_holding | ok[var_child]
+    return (None if allowed.all() else allowed), is_holding
 
 
 def _variable(sig: tuple[str, str, str], name: str) -> tuple[str, str, str, str]:
@@ -113,6 +134,11 @@ class SymbolSpace:
     # (distance-signature, distance, object) after the plain ones; NaN for a plain variable.
     distances: tuple[float, ...] = ()
     var_distance: np.ndarray | None = field(default=None, repr=False, compare=False)
+    # SPEC 9.8: False where a variable cannot be true in this world (holding an object the gripper
+    # cannot take: scene.graspability), None when every variable can; `var_active_only` marks the
+    # variables that have no inverted value (holding). Both are masks over `variables`.
+    var_allowed: np.ndarray | None = field(default=None, repr=False, compare=False)
+    var_active_only: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     @staticmethod
     def from_world(world: WorldModel, config: SpaceConfig | None = None,
@@ -138,10 +164,12 @@ class SymbolSpace:
         var_distance = np.concatenate([np.full(len(sigs) * n, np.nan),
                                        np.tile(np.repeat(np.array(distances, float), n), len(dsigs))])
         nr = len(config.region_relations)
+        allowed, active_only = _manipulation_masks(world, config, var_sig, var_child)
         return SymbolSpace(
             config, names, objects, regions, variables,
             region_rel=np.repeat(np.arange(nr), n), region_child=np.tile(np.arange(n), nr),
-            var_sig=var_sig, var_child=var_child, distances=distances, var_distance=var_distance)
+            var_sig=var_sig, var_child=var_child, distances=distances, var_distance=var_distance,
+            var_allowed=allowed, var_active_only=active_only)
 
     @property
     def n_scene(self) -> int:
