@@ -113,7 +113,11 @@ class _Item:
         return node
 
     def it(self, target: str) -> Node:
-        return Node("NP", [w(self.rng.choice(("it", "it", "that")), "PRP")], "objects", [target])
+        """A pronoun for the object a stage moved: not annotated. SPEC 9.8's "it" is the held or the
+        last moved object, which the rule layer binds; the DCG's pronoun factor learns corpus B's
+        reading (the nearest earlier noun phrase), and "put the cup on the box, then put the can next
+        to it" (it: the cup) would teach it the opposite."""
+        return Node("NP", [w(self.rng.choice(("it", "it", "that")), "PRP")])
 
     def pick_vp(self, x: str, np_node: Node | None = None) -> Node:
         verb = self.rng.choice(PICK_VERBS)
@@ -363,7 +367,7 @@ def family_two_moves(it: _Item):
         goal2.append(_c("side", v, x, side=region, frame="viewer"))
     first = _vp([w(_put_verb(it.rng, "on"), "VB"), it.np(x), *place1], [goal1])
     second = _vp([w(it.rng.choice(("put", "place")), "VB"), it.np(v),
-                  Node("PP", [*_words(prep), it.it(x)], "regions", [{"relation": region, "child": x}])], [goal2])
+                  Node("PP", [*_words(prep), it.it(x)])], [goal2])  # its NP is a pronoun: not annotated
     root = Node("S", [first, w("then", "RB"), second])
     root.joint = ", then"
     return root, [[_c("holding", "gripper", x)], goal1, [_c("holding", "gripper", v)], goal2]

@@ -2,7 +2,8 @@
 
 Table II: trained on corpus A's 96 training examples (4 scenes), scored on
 those and on the 288 test examples (12 unseen scenes). Table III: trained on
-corpus B's training split, scored on it and on the people-written dev cases.
+corpus B's training split, scored on it and on the people-written dev cases. Corpus C (SPEC 9.8's
+manipulation, no paper counterpart): trained on B + C, scored on C's held-out scenes.
 """
 from __future__ import annotations
 
@@ -57,9 +58,48 @@ def run(out_dir: Path, *, quick: bool = False) -> Path:
                 "failed_dev": [c["id"] for c in dv["cases"] if not c["correct"]]}
 
     data["table_iii"] = _per_kind(b_path, score_b)
+    data["table_c"] = _corpus_c(out_dir, b_path, quick)
     _plot(data, out_dir / "accuracy.png")
     return write_report(out_dir, "accuracy", "Accuracy (paper Tables II and III)", _markdown(data, len(b_train)),
                         data)
+
+
+def joined_corpus(paths: list[Path], out: Path) -> Path:
+    """One training file of several corpora (their lines one after the other), written once."""
+    if not out.exists():
+        from drake_dcg.jsonio import atomic_write
+
+        atomic_write(out, lambda f: [f.write(Path(p).read_bytes()) for p in paths])
+    return out
+
+
+def corpus_c_scores(model, c_recs: list[dict[str, Any]], quick: bool) -> dict[str, Any]:
+    """A model's exact-set accuracy on corpus C's held-out scenes (SPEC 9.7 refusal cases included,
+    scored by their message) and on a sample of its training scenes."""
+    import json
+    import tempfile
+
+    out: dict[str, Any] = {}
+    for part, recs in (("train", _subsample(split(c_recs, "train"), 80 if quick else 400)),
+                       ("test", split(c_recs, "test"))):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / f"c_{part}.jsonl"
+            path.write_text("".join(json.dumps(r) + "\n" for r in recs), encoding="utf-8")
+            rep = evaluate_cases(model, path)
+        out[part], out[f"n_{part}"] = rep["accuracy"], rep["n"]
+        if part == "test":
+            out["failed_test"] = [c["id"] for c in rep["cases"] if not c["correct"]][:20]
+    return out
+
+
+def _corpus_c(out_dir: Path, b_path: Path, quick: bool) -> dict[str, Any]:
+    """Corpus C (SPEC 9.8's manipulation): each kind trained on corpora B and C's training
+    scenes, scored on C's held-out scenes (the manipulation stages are read by
+    inference.manipulation_language around each kind's grounding of its phrases)."""
+    c_path = corpus_path("C", out_dir, n=24 if quick else None)
+    c_recs = read_jsonl(c_path, validate=False)
+    joined = joined_corpus([b_path, c_path], c_path.with_name(f"{b_path.stem}+{c_path.stem}.jsonl"))
+    return _per_kind(joined, lambda model: corpus_c_scores(model, c_recs, quick))
 
 
 def _per_kind(corpus, score) -> dict[str, Any]:
@@ -105,8 +145,12 @@ def _markdown(data: dict[str, Any], n_b_train: int) -> str:
                 for k in KINDS if "probes" in data["table_iii"].get(k, {})]
         t3 += ("\n\nThe same models on the maintainers' people-style probe sets (tests/data/cases, also never "
                "trained on; no paper counterpart):\n\n" + table(["model"] + probe_names, prow))
-    errors = [f"- {NAMES[k]} ({t}): {d['error']}" for t in ("table_ii", "table_iii")
-              for k, d in data[t].items() if "error" in d]
+    tc = data.get("table_c") or {}
+    t_c = table(["model", "corpus C train", "corpus C held-out scenes"],
+                [[NAMES[k], _cell(tc.get(k, {}), "train"), _cell(tc.get(k, {}), "test")] for k in KINDS])
+    n_c = next((d.get("n_test") for d in tc.values() if "n_test" in d), "?")
+    errors = [f"- {NAMES[k]} ({t}): {d['error']}" for t in ("table_ii", "table_iii", "table_c")
+              for k, d in data.get(t, {}).items() if "error" in d]
     notes = "\n".join(errors)
     quick = "\n\n_Quick run: subsampled test sets and a small corpus B; numbers are indicative only._" \
         if data["quick"] else ""
@@ -127,6 +171,14 @@ train accuracy scored on a sample of it; "people's instructions" are the people-
 
 The paper's Table III numbers sit beside DCG (90.91 / 76.74) and G3 (81.81 / 65.11) as we read its
 two rows.
+
+**Corpus C** (SPEC 9.8's manipulation: picking up, putting, bringing, the refusals; no paper
+counterpart) - each model trained on corpora B and C's training scenes, scored on a sample of C's
+training lines and on C's {n_c} held-out lines (scenes never seen in training; a refusal case is
+right when the instruction exits 2 with a message naming the expected word). The pick-up and put
+stages are read by the rule layer around each model's grounding of the noun phrases and motions.
+
+{t_c}
 {worse}
 {quick}
 {notes}
