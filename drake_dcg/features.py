@@ -347,6 +347,8 @@ def _language(info: PhraseInfo, infos: list[PhraseInfo], classes: WordClasses) -
             if i == verb_i:
                 if meaning is None:
                     lang.append(f"w={w}")
+                else:  # the verb itself beside its class: a taught verb ("snag" = pick up, tutorial 10)
+                    lang.append(f"vw={w}")  # need not drag its class's other verbs ("touch") with it
             elif t != "CC":
                 lang.append(f"w={w}")
         v = meaning or "none"

@@ -171,6 +171,7 @@ def test_10_teach_a_manipulation_verb(tmp_path, capsys, monkeypatch):
     assert ("'snag the yellow cup and put it on the white shelf' -> gripper holding yellow_cup at the end of "
             "stage 1; yellow_cup resting on white_shelf at the end of stage 2") in out
     assert "gripper holding purple_can all along the path of stage 2" in out
+    assert "'touch the green brick' -> gripper touching green_block" in out  # "touch" keeps its meaning
     assert "'snag the red table' -> refused" in out  # no holding candidate for a table
     assert "new-room cases (never trained on): 8/8 correct" in out
     info = json.loads((tmp_path / "model" / "training.json").read_text())

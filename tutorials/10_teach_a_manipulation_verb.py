@@ -13,7 +13,8 @@ What you will learn:
   - the taught verb in a room none of the cases were written in, alone and with the stages of
     SPEC 9.8 around it: "snag the cup and put it on the shelf" (the held cup is "it"),
     "snag the can, then go to the chair" (the can stays held on the way),
-  - that the graspability rules still hold: "snag the table" is refused.
+  - that "touch", the verb whose grammar "snag" borrows, keeps its own meaning (the factors see
+    the verb word beside its class), and that graspability still holds: "snag the table" is refused.
 
 Run it:
     python tutorials/10_teach_a_manipulation_verb.py          # 40 scenes of each corpus
@@ -43,7 +44,7 @@ CASES = DATA / "snag_cases.jsonl"
 ROOM = DATA / "new_room.yaml"
 ROOM_CASES = DATA / "new_room_cases.jsonl"  # for scoring only: never trained on
 TRY = ["snag the yellow cup", "snag the red brick", "snag the yellow cup and put it on the white shelf",
-       "snag the purple can, then go to the blue chair", "snag the red table"]
+       "snag the purple can, then go to the blue chair", "touch the green brick", "snag the red table"]
 
 
 def explicit(grounding) -> str:

@@ -90,6 +90,7 @@ def run(out_dir: Path, *, quick: bool = False) -> Path:
             te = evaluate_records(model, a_test, a_path)
             data["table_ii"][name] = {"train": tr["accuracy"], "test": te["accuracy"], "n_train": tr["n"],
                                       "n_test": te["n"], "fit_s": round(secs, 1)}
+        data["corpus_c"] = _corpus_c(out_dir, b_train, quick, tmp)
     full = data["curve"][-1]
     data["targets"] = {
         "dev_gap_points": round(100 * (full["aligned"]["dev"] - full["sets alone"]["dev"]), 2),
@@ -97,6 +98,30 @@ def run(out_dir: Path, *, quick: bool = False) -> Path:
         "held_out_at_least_95": full["sets alone"]["held_out"] >= 0.95}
     _plot(data, out_dir / "unaligned.png")
     return write_report(out_dir, "unaligned", "Learning from sets alone (SPEC 8.5)", _markdown(data), data)
+
+
+def _corpus_c(out_dir: Path, b_train: list[dict[str, Any]], quick: bool, tmp: Path) -> dict[str, Any]:
+    """Corpus C (SPEC 9.8's manipulation) learned aligned and from its sets alone: C's training
+    scenes joined with a sample of B's (so "go to X", by which the rule layer finds objects, is
+    learned too), every annotation and tree removed for sets alone; scored on C's held-out scenes,
+    refusal cases included. Put stages (on, an object placed) are outside the DCG's symbol space:
+    with sets alone their lines are unexplained (left out and counted)."""
+    from drake_dcg.corpus.training import is_question_or_refusal, strip_annotations
+    from drake_dcg.experiments.accuracy import corpus_c_scores
+
+    c_path = corpus_path("C", out_dir, n=24 if quick else None)
+    c_recs = read_jsonl(c_path, validate=False)
+    lines = sample(b_train, 50 if quick else 300) + [r for r in split(c_recs, "train")
+                                                      if not is_question_or_refusal(r)]
+    out: dict[str, Any] = {"n_train": len(lines)}
+    for name, sets_alone in METHODS:
+        recs = [strip_annotations(r) for r in lines] if sets_alone else lines
+        path = write_jsonl(tmp / f"train_c_{int(sets_alone)}.jsonl", recs)
+        t0 = time.perf_counter()
+        model = train(path, None, split="all", held_out=False, skip_unexplained=True, progress=False)
+        out[name] = {**corpus_c_scores(model, c_recs, quick), "fit_s": round(time.perf_counter() - t0, 1),
+                     "unexplained": model.training_method_.get("unexplained", 0)}
+    return out
 
 
 def _markdown(data: dict[str, Any]) -> str:
@@ -118,6 +143,11 @@ def _markdown(data: dict[str, Any]) -> str:
         prow = [[name] + [pct(full[name]["probes"][p]) for p in probe_names] for name, _ in METHODS]
         probes = ("\n\nTrained on all of corpus B, on the maintainers' people-style probe sets (never "
                   "trained on):\n\n" + table(["training"] + probe_names, prow))
+    c = data.get("corpus_c") or {}
+    c_n = next((c[name].get("n_test") for name, _ in METHODS if name in c), "?")
+    c_table = table(["DCG trained on", "corpus C held-out", "unexplained (left out)", "fit s"],
+                    [[name, pct(c[name]["test"]), c[name]["unexplained"], f"{c[name]['fit_s']:.1f}"]
+                     for name, _ in METHODS if name in c])
     tg = data["targets"]
     quick = "\n\n_Quick run: small corpus B and test samples; numbers are indicative only._" if data["quick"] else ""
     return f"""The same DCG, trained on the same examples of corpus B's training split
@@ -137,6 +167,13 @@ Targets, trained on all of corpus B with sets alone: dev cases within 2 points o
 **Table II setting with sets alone** (corpus A, 96 training examples in 4 scenes):
 
 {t2_table}{probes}
+
+**Corpus C** (SPEC 9.8's manipulation), {c.get('n_train', '?')} training lines (C's training scenes
+and a sample of B's), scored on C's {c_n} held-out lines (refusal cases included). With sets alone,
+the put stages' lines are unexplained (on and an object parent are outside the DCG's symbol space)
+and left out:
+
+{c_table}
 
 ![accuracy against training examples](unaligned.png){quick}
 """
