@@ -27,6 +27,22 @@ two-objects, no-person, cannot-do ("open your hand", swap, tidy up, clear), no-r
 In a scene with a block-type object, "block" / "cube" name blocks (`block_words`); in one
 without, they keep section 3's meaning (boxes), so earlier case files keep their answers.
 An instruction with no manipulation clause is not touched: `ground_manipulation` returns None.
+
+What the DCG learns itself (issue 20) and why the rest stays a rule:
+- learned: the noun phrases of the new types in schema-3 scenes (corpus C trains the NP factors);
+  holding(gripper, X) is a variable of the DCG's symbol space, only for objects the gripper can
+  take (inference.space, pruning by scene.graspability) and only active, learned from corpus C's
+  pick-up verb phrases; a verb the DCG is taught ("snag the cup", tutorial 10) grounds to it, and
+  `_motion` reads such a grounding as a pick-up stage (held object, "it", held on the way).
+- rule: the shipped pick / put / bring verbs are read here first, because the parser (the words'
+  lexicon and grammar, owned by the front end) refuses "pick up", "grab", "carry" ... as out of
+  scope for every model trained before schema 3, and has no verb-phrase productions for "put X
+  on Y" with an object as the thing placed; on(X, Y) and the object parents of proximity / side /
+  between are pairs of objects, not (relation, part, object) variables: as DCG variables they
+  would make a verb phrase's factor quadratic in the scene unless the words prune both ends;
+  the stage structure (the implicit pick-up before a put, the held object kept held, "it" for
+  the held object) is SPEC 9.8's fixed reading, not an ambiguity a factor should weigh; and the
+  refusals name exact measurements (widths, heights) that come from scene.graspability.
 """
 from __future__ import annotations
 
