@@ -115,3 +115,15 @@ def test_a_put_verb_after_a_full_stop_starts_a_stage(model, world, verb):
     g = ground_instruction(model, f"take the red cup. now {verb} it on the black shelf", world).answered()
     on = [c for c in g.constraint_set if c.relation == "on"]
     assert on == [Constraint("on", "red_cup", "black_shelf", "terminal", "active", stage=2)]
+
+
+def test_graspable_names_agree_with_grasp_problems():
+    from drake_dcg.corpus import generate_examples
+    from drake_dcg.scene.graspability import grasp_problems, graspable_names
+    from drake_dcg.scene.schema import parse_scene
+
+    scenes = {json.dumps(r["scene"], sort_keys=True): r["scene"] for r in generate_examples("C", n=30, progress=False)}
+    assert len(scenes) == 30
+    for d in scenes.values():
+        w = WorldModel.from_scene(parse_scene(d, "corpus C scene"))
+        assert graspable_names(w) == {n for n in w.names if not grasp_problems(w, n)}

@@ -72,16 +72,24 @@ class SpaceConfig:
         return SpaceConfig((("proximity", ("base",)),), ("near",), ("terminal",), ())
 
 
+@functools.lru_cache(maxsize=16)
+def _active_only_signatures(config: SpaceConfig) -> np.ndarray | None:
+    """Which signatures (plain, then distance-carrying) are holding's; None when none is."""
+    rel = [r for r, _, _ in config.signatures] + [r for r, _, _ in config.distance_signatures]
+    out = np.array([r in ACTIVE_ONLY for r in rel], dtype=bool)
+    return out if out.any() else None
+
+
 def _manipulation_masks(world: WorldModel, config: SpaceConfig, var_sig: np.ndarray, var_child: np.ndarray):
     """(var_allowed, var_active_only) of a space (module SymbolSpace): holding variables only for
     the objects the gripper can take, and never inverted. (None, None) for a space without them."""
-    sig_rel = np.array([r for r, _, _ in config.signatures] + [r for r, _, _ in config.distance_signatures])
-    holding = np.isin(sig_rel, ACTIVE_ONLY)
-    if not holding.any():
+    holding = _active_only_signatures(config)
+    if holding is None:
         return None, None
-    from drake_dcg.scene.graspability import grasp_problems
+    from drake_dcg.scene.graspability import graspable_names
 
-    ok = np.array([not grasp_problems(world, nm) for nm in world.names], dtype=bool)
+    can = graspable_names(world)
+    ok = np.array([nm in can for nm in world.names], dtype=bool)
     is_holding = holding[var_sig]
     allowed = ~is_holding | ok[var_child]
     return (None if allowed.all() else allowed), is_holding

@@ -95,6 +95,24 @@ def grasp_problems(scene, name: str, robot: str | None = None) -> tuple[GraspPro
     return tuple(problems)
 
 
+def graspable_names(scene, robot: str | None = None) -> frozenset[str]:
+    """The objects `robot` can pick up: those with no grasp_problems, in one pass over the scene
+    (the DCG's symbol space asks this for every world it grounds in; grasp_problems writes the
+    messages of a refusal)."""
+    cap = capabilities(_robot(scene, robot))
+    objects = _objects(scene)
+    occupied = {o.rests_on for o in scene.objects if o.rests_on is not None}
+    out = []
+    for o in scene.objects:
+        if (min(o.size[0], o.size[1]) + GRASP_CLEARANCE_M > cap.gripper_opening_m + 1e-9
+                or o.mass > cap.payload_kg + 1e-9 or o.name in occupied or tuple(o.velocity) != (0.0, 0.0)):
+            continue
+        if o.rests_on is not None and objects[o.rests_on].top > cap.reach_top_m + 1e-9:
+            continue
+        out.append(o.name)
+    return frozenset(out)
+
+
 def is_graspable(scene, name: str, robot: str | None = None) -> bool:
     return not grasp_problems(scene, name, robot)
 
