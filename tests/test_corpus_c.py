@@ -131,3 +131,20 @@ def test_a_floor_in_a_case_is_a_landmark(corpus_c, tmp_path):
 def test_generate_writes_file(tmp_path):
     path = generate("C", tmp_path / "c.jsonl", n=1, progress=False)
     assert path.exists()
+
+
+@pytest.mark.parametrize("family", [*FAMILIES, *REFUSALS])
+def test_each_phrase_family_and_refusal_grounds_as_written(corpus_c, tmp_path, family):
+    """The shipped model on corpus C's first examples of one family (sets of SPEC 9.8; a refusal
+    exits 2 with a message naming the expected word)."""
+    from drake_dcg.inference import load_model
+    from drake_dcg.inference.evaluate import evaluate
+    from drake_dcg.resources import models_dir
+
+    rows = [r for r in corpus_c if r["template"] == family][:3]
+    assert rows, family
+    path = tmp_path / "f.jsonl"
+    path.write_text("".join(json.dumps(r) + "\n" for r in rows))
+    report = evaluate(load_model(models_dir() / "default"), load_cases(path))
+    wrong = [(c["id"], c["error"], c["predicted"]) for c in report["cases"] if not c["correct"]]
+    assert not wrong, wrong
