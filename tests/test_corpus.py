@@ -77,8 +77,8 @@ def test_parallel_generation_matches_serial(corpus_b):
 
 
 def test_unknown_corpus_is_rejected():
-    with pytest.raises(GenerationError, match="unknown corpus 'C'"):
-        generate_examples("C", n=1, progress=False)
+    with pytest.raises(GenerationError, match=r"unknown corpus 'D' \(known: A, B, C\)"):
+        generate_examples("D", n=1, progress=False)
 
 
 # -- annotations ----------------------------------------------------------------------
