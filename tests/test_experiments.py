@@ -83,6 +83,8 @@ def test_accuracy_tables_put_the_paper_beside_ours(tmp_path):
     data = json.loads((tmp_path / "accuracy.json").read_text())
     assert data["table_ii"]["dcg"]["train"] == 1.0 and data["table_iii"]["dcg"]["dev"] == 1.0
     assert "88.54 %" in md and "76.74 %" in md  # the paper's Table II and III figures
+    c = data["table_c"]["dcg"]  # corpus C (SPEC 9.8), trained on B + C, its held-out scenes
+    assert c["n_test"] >= 30 and c["test"] >= 0.9 and "**Corpus C**" in md
     assert (tmp_path / "accuracy.png").stat().st_size > 1000
 
 
