@@ -136,7 +136,8 @@ def test_beam_width_one_and_larger_agree_here_and_count_factors(model):
     assert g1.constraint_set == g6.constraint_set
     # beam 1: each phrase is evaluated once: objects x 2, regions x 2, variables x 3
     n = len(WORLD.names)
-    assert g1.factor_evaluations == ((n + 2) * 2, (n + 2) * 2, (n + 2) * 2, 6 * n * 2, 14 * n * 3)
+    # 16 signatures: SPEC section 4's 14 and SPEC 9.8's holding(gripper, X) at the end and along the path
+    assert g1.factor_evaluations == ((n + 2) * 2, (n + 2) * 2, (n + 2) * 2, 6 * n * 2, 16 * n * 3)
     assert g6.total_factor_evaluations > g1.total_factor_evaluations
     assert g6.log_probability >= g1.log_probability - 1e-9
 

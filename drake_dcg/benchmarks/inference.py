@@ -147,7 +147,7 @@ def main(argv=None) -> int:
         scene, instructions = synthetic_scene(n)
         world = WorldModel.from_scene(scene)
         items = [(s, world, parse_scored(s, k=dcg.k_parses)) for s in instructions]
-        cand.append(n + 2 + 6 * n + 14 * n)  # objects + parts, regions, constraint variables
+        cand.append(n + 2 + 6 * n + 16 * n)  # objects + parts, regions, constraint variables (holding: 2 n)
         for name, m in models.items():
             reps = args.repeats if name != "g3" or n <= 16 else 1
             per_size[name].append(time_model(m, items, reps)[0])
