@@ -23,6 +23,8 @@ never seen in training; raw words are kept only where no class applies.
 """
 from __future__ import annotations
 
+import functools
+
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Iterable, Sequence
 
@@ -48,6 +50,17 @@ N_VALUES = {"NP": 2, "PP": 2, "VP": 3}
 
 # Region relation of a lexicon preposition relation (the symbol space calls "away" "far").
 _REGION_OF = {"away": "far"}
+
+
+@functools.lru_cache(maxsize=1)
+def _shipped_verbs() -> frozenset[str]:
+    """The verbs of the shipped lexicon file. Their factors read the meaning class alone (the
+    shipped corpora draw a class's verbs alike, so a verb word would only fit noise: "wait 1 m
+    from the sink" lost its band when it had one); a verb a user's lexicon file adds is a
+    taught word and is read by its word too (`vw=`), beside its class."""
+    from drake_dcg.lexicon import _shipped_raw
+
+    return frozenset(str(w) for ws in (_shipped_raw().get("verbs") or {}).values() for w in ws or ())
 
 
 class WordClasses:
@@ -347,8 +360,8 @@ def _language(info: PhraseInfo, infos: list[PhraseInfo], classes: WordClasses) -
             if i == verb_i:
                 if meaning is None:
                     lang.append(f"w={w}")
-                else:  # the verb itself beside its class: a taught verb ("snag" = pick up, tutorial 10)
-                    lang.append(f"vw={w}")  # need not drag its class's other verbs ("touch") with it
+                elif w not in _shipped_verbs():  # a taught verb ("snag" = pick up, tutorial 10) gets
+                    lang.append(f"vw={w}")  # its own feature: teaching it does not move its class's verbs
             elif t != "CC":
                 lang.append(f"w={w}")
         v = meaning or "none"

@@ -13,8 +13,9 @@ What you will learn:
   - the taught verb in a room none of the cases were written in, alone and with the stages of
     SPEC 9.8 around it: "snag the cup and put it on the shelf" (the held cup is "it"),
     "snag the can, then go to the chair" (the can stays held on the way),
-  - that "touch", the verb whose grammar "snag" borrows, keeps its own meaning (the factors see
-    the verb word beside its class), and that graspability still holds: "snag the table" is refused.
+  - that "touch", the verb whose grammar "snag" borrows, keeps its own meaning (a verb the shipped
+    lexicon lacks is read by its word beside its class), and that graspability still holds:
+    "snag the table" is refused.
 
 Run it:
     python tutorials/10_teach_a_manipulation_verb.py          # 40 scenes of each corpus

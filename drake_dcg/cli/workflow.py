@@ -36,7 +36,7 @@ def register_corpus(sub) -> None:
                               "  drake-dcg corpus generate B --out corpus_b.jsonl --plan --ray auto")
     csub = p.add_subparsers(dest="corpus_command", metavar="ACTION", required=True)
     g = csub.add_parser("generate", help="write corpus A (the paper's 384 examples), B (>= 2000, wider) or C "
-                                         "(manipulation, SPEC 9.8)")
+                                         "(picking up and placing)")
     g.add_argument("name", choices=["A", "B", "C"], help="A: 8 templates x 16 scenes x 3 instructions; B: wider "
                                                          "language; C: picking up, putting, bringing and refusals")
     g.add_argument("--out", required=True, help="JSON Lines file to write (atomically)")

@@ -10,7 +10,6 @@ phrase annotations.
 """
 from __future__ import annotations
 
-import hashlib
 import logging
 import math
 import random
@@ -25,6 +24,7 @@ from drake_dcg.corpus.grammar import Grammar, RealizeError
 from drake_dcg.corpus.io import write_jsonl
 from drake_dcg.corpus.phrases import Words, flatten
 from drake_dcg.corpus.refer import Describer
+from drake_dcg.corpus.seeds import derive_seed
 from drake_dcg.corpus.staged import FORMS, make_staged_item
 from drake_dcg.corpus.templates import (CORPUS_A_TEMPLATES, CORPUS_B_WEIGHTS, SIDES, TEMPLATES, Goal,
                                         Template, draw_distance, goal_constraints)
@@ -73,10 +73,6 @@ CORPORA = {
 }
 
 
-def derive_seed(*parts: Any) -> int:
-    """A 63-bit seed from any parts (stable across processes and Python versions)."""
-    h = hashlib.sha256("/".join(str(p) for p in parts).encode()).digest()
-    return int.from_bytes(h[:8], "little") >> 1
 
 
 def default_scene_fn(seed: int, n_objects: int, robot: str, **kwargs) -> Scene:

@@ -31,6 +31,7 @@ from typing import Any, Callable
 
 from drake_dcg.corpus.phrases import Node, Words, flatten, w
 from drake_dcg.corpus.refer import Describer
+from drake_dcg.corpus.seeds import derive_seed
 from drake_dcg.symbols import FLOOR, Constraint, with_implicit_constraints
 from drake_dcg.world import WorldModel
 
@@ -493,7 +494,6 @@ def make_manipulation_item(world: WorldModel, words: Words, rng: random.Random, 
 
 
 def _scene(cfg: ManipulationConfig, unit_seed: int):
-    from drake_dcg.corpus.generator import derive_seed
     from drake_dcg.scene.sampler import SamplerError, sample_manipulation_scene
 
     rng = random.Random(unit_seed)
@@ -510,7 +510,6 @@ def _scene(cfg: ManipulationConfig, unit_seed: int):
 
 def manipulation_unit(args) -> list[dict[str, Any]]:
     """The examples of one scene of corpus C (`args`: name, seed, index)."""
-    from drake_dcg.corpus.generator import derive_seed
     from drake_dcg.lexicon import load_lexicon
 
     name, seed, index = args[:3]
