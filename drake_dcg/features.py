@@ -52,15 +52,21 @@ N_VALUES = {"NP": 2, "PP": 2, "VP": 3}
 _REGION_OF = {"away": "far"}
 
 
-@functools.lru_cache(maxsize=1)
-def _shipped_verbs() -> frozenset[str]:
-    """The verbs of the shipped lexicon file. Their factors read the meaning class alone (the
-    shipped corpora draw a class's verbs alike, so a verb word would only fit noise: "wait 1 m
-    from the sink" lost its band when it had one); a verb a user's lexicon file adds is a
-    taught word and is read by its word too (`vw=`), beside its class."""
-    from drake_dcg.lexicon import _shipped_raw
+@functools.lru_cache(maxsize=256)
+def _taught_verb(word: str, following: tuple[str, ...]) -> bool:
+    """Whether a verb (with the words after it, for phrasal verbs and -ing forms) has no meaning in
+    the shipped lexicon file: a word a user's lexicon file adds. A shipped verb's factors read its
+    meaning class alone (the shipped corpora draw a class's verbs alike, so a verb word would only
+    fit noise: "wait 1 m from the sink" lost its band when it had one); a taught verb is read by
+    its word too (`vw=`), beside its class."""
+    return _shipped_lexicon().verb_meaning_in(word, following) is None
 
-    return frozenset(str(w) for ws in (_shipped_raw().get("verbs") or {}).values() for w in ws or ())
+
+@functools.lru_cache(maxsize=1)
+def _shipped_lexicon() -> Lexicon:
+    from drake_dcg.lexicon import _shipped_raw, from_mapping
+
+    return from_mapping(_shipped_raw(), "<shipped lexicon>")
 
 
 class WordClasses:
@@ -360,7 +366,7 @@ def _language(info: PhraseInfo, infos: list[PhraseInfo], classes: WordClasses) -
             if i == verb_i:
                 if meaning is None:
                     lang.append(f"w={w}")
-                elif w not in _shipped_verbs():  # a taught verb ("snag" = pick up, tutorial 10) gets
+                elif _taught_verb(w, tuple(following)):  # a taught verb ("snag" = pick up, tutorial 10) gets
                     lang.append(f"vw={w}")  # its own feature: teaching it does not move its class's verbs
             elif t != "CC":
                 lang.append(f"w={w}")

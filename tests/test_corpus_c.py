@@ -7,7 +7,7 @@ import pytest
 from drake_dcg.cases import load_cases
 from drake_dcg.corpus import generate, generate_examples, split
 from drake_dcg.corpus.manipulation import FAMILIES, FAMILY_WEIGHTS, REFUSALS
-from drake_dcg.inference.examples import tokenize
+from drake_dcg.inference.examples import phrase_from_bracketed, tokenize
 from drake_dcg.symbols import Constraint
 
 N_SCENES = 40
@@ -52,8 +52,9 @@ def test_annotations_line_up_with_the_words(corpus_c):
             assert r["exit"] == 2 and r["refuse"] and r["mentions"]
             continue
         tokens = tokenize(r["instruction"])
-        leaves = [t.split(")")[0] for t in r["tree"].split(" ") if ")" in t]
-        assert leaves == tokens, r["id"]
+        tree = phrase_from_bracketed(r["tree"])  # a tree training can read: one tagged word a leaf
+        leaves = sorted((t.index, t.word) for p in tree.walk() for t in p.tokens)
+        assert [w for _, w in leaves] == tokens, r["id"]
         names = {o["name"] for o in r["scene"]["objects"]}
         for p in r["phrases"]:
             start, end = p["span"]

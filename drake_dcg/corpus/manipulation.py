@@ -366,7 +366,7 @@ def family_two_moves(it: _Item):
     if side == "side":
         region = which[prep]
         goal2.append(_c("side", v, x, side=region, frame="viewer"))
-    first = _vp([w(_put_verb(it.rng, "on"), "VB"), it.np(x), *place1], [goal1])
+    first = _vp([*_words(_put_verb(it.rng, "on")), it.np(x), *place1], [goal1])  # "set down": two tokens
     second = _vp([w(it.rng.choice(("put", "place")), "VB"), it.np(v),
                   Node("PP", [*_words(prep), it.it(x)])], [goal2])  # its NP is a pronoun: not annotated
     root = Node("S", [first, w("then", "RB"), second])
