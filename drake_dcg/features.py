@@ -23,6 +23,8 @@ never seen in training; raw words are kept only where no class applies.
 """
 from __future__ import annotations
 
+import functools
+
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Iterable, Sequence
 
@@ -48,6 +50,23 @@ N_VALUES = {"NP": 2, "PP": 2, "VP": 3}
 
 # Region relation of a lexicon preposition relation (the symbol space calls "away" "far").
 _REGION_OF = {"away": "far"}
+
+
+@functools.lru_cache(maxsize=256)
+def _taught_verb(word: str, following: tuple[str, ...]) -> bool:
+    """Whether a verb (with the words after it, for phrasal verbs and -ing forms) has no meaning in
+    the shipped lexicon file: a word a user's lexicon file adds. A shipped verb's factors read its
+    meaning class alone (the shipped corpora draw a class's verbs alike, so a verb word would only
+    fit noise: "wait 1 m from the sink" lost its band when it had one); a taught verb is read by
+    its word too (`vw=`), beside its class."""
+    return _shipped_lexicon().verb_meaning_in(word, following) is None
+
+
+@functools.lru_cache(maxsize=1)
+def _shipped_lexicon() -> Lexicon:
+    from drake_dcg.lexicon import _shipped_raw, from_mapping
+
+    return from_mapping(_shipped_raw(), "<shipped lexicon>")
 
 
 class WordClasses:
@@ -347,6 +366,8 @@ def _language(info: PhraseInfo, infos: list[PhraseInfo], classes: WordClasses) -
             if i == verb_i:
                 if meaning is None:
                     lang.append(f"w={w}")
+                elif _taught_verb(w, tuple(following)):  # a taught verb ("snag" = pick up, tutorial 10) gets
+                    lang.append(f"vw={w}")  # its own feature: teaching it does not move its class's verbs
             elif t != "CC":
                 lang.append(f"w={w}")
         v = meaning or "none"

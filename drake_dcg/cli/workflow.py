@@ -34,10 +34,13 @@ def register_corpus(sub) -> None:
     p = sub.add_parser("corpus", help="generate a training corpus (seeded, reproducible)", formatter_class=RAW,
                        epilog="examples:\n  drake-dcg corpus generate B --out corpus_b.jsonl --workers 2\n"
                               "  drake-dcg corpus generate A --out corpus_a.jsonl --seed 3\n"
+                              "  drake-dcg corpus generate C --out corpus_c.jsonl --scenes 20\n"
                               "  drake-dcg corpus generate B --out corpus_b.jsonl --plan --ray auto")
     csub = p.add_subparsers(dest="corpus_command", metavar="ACTION", required=True)
-    g = csub.add_parser("generate", help="write corpus A (the paper's 384 examples) or B (>= 2000, wider)")
-    g.add_argument("name", choices=["A", "B"], help="A: 8 templates x 16 scenes x 3 instructions; B: wider language")
+    g = csub.add_parser("generate", help="write corpus A (the paper's 384 examples), B (>= 2000, wider) or C "
+                                         "(picking up and placing)")
+    g.add_argument("name", choices=["A", "B", "C"], help="A: 8 templates x 16 scenes x 3 instructions; B: wider "
+                                                         "language; C: picking up, putting, bringing and refusals")
     g.add_argument("--out", required=True, help="JSON Lines file to write (atomically)")
     g.add_argument("--seed", type=int, default=0, help="corpus seed (default 0); each item derives its own")
     add_scale_options(g)
@@ -59,7 +62,7 @@ def cmd_train(args) -> int:
     written = {f"--out ({name})": str(Path(args.out) / name) for name in (METADATA_FILE, WEIGHTS_FILE, TRAINING_FILE)}
     refuse_overwriting({"--corpus-out": args.corpus_out, **written},
                        {"corpus file": args.corpus, "cases file": args.dev_cases})
-    if args.corpus is None:  # the shipped default, from its seed: corpus B -> DCG
+    if args.corpus is None:  # the shipped default, from its seed: corpora A + B + C -> DCG
         from drake_dcg.corpus.training import build_default_model
 
         if args.kind != "dcg" or args.exclude_robot:
@@ -99,7 +102,7 @@ def register_train(sub) -> None:
                               "  drake-dcg ground \"go to the red box\" --model models/mine")
     p.add_argument("corpus", nargs="?", help="a corpus JSON Lines file (drake-dcg corpus generate) or a cases file "
                                               "(lines without 'phrases' are learned from their sets alone); "
-                                              "without it, generate corpus B from --seed and train the default")
+                                              "without it, generate corpora A, B and C from --seed and train the default")
     p.add_argument("--skip-unexplained", action="store_true",
                    help="leave out cases whose set no grounding of their parse gives (default: refuse, naming them)")
     p.add_argument("--sets-alone", action="store_true",
