@@ -107,7 +107,10 @@ def graspable_names(scene, robot: str | None = None) -> frozenset[str]:
         if (min(o.size[0], o.size[1]) + GRASP_CLEARANCE_M > cap.gripper_opening_m + 1e-9
                 or o.mass > cap.payload_kg + 1e-9 or o.name in occupied or tuple(o.velocity) != (0.0, 0.0)):
             continue
-        if o.rests_on is not None and objects[o.rests_on].top > cap.reach_top_m + 1e-9:
+        support = objects.get(o.rests_on) if o.rests_on is not None else None
+        # a world narrowed to some candidates may leave the support out: its height is then
+        # judged where the whole scene is (the refusal of grasp_problems), not here
+        if support is not None and support.top > cap.reach_top_m + 1e-9:
             continue
         out.append(o.name)
     return frozenset(out)
