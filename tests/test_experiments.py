@@ -12,7 +12,7 @@ from drake_dcg.world import WorldModel
 
 def test_registry_names_every_experiment():
     assert set(REGISTRY) == {"corpora", "accuracy", "runtime", "evaluations", "conjunction", "transfer", "dynamic",
-                             "sequences", "endtoend", "unaligned", "unions", "pickplace"}
+                             "sequences", "endtoend", "unaligned", "unions", "pickplace", "coverage"}
     with pytest.raises(ExperimentError, match="unknown experiment 'speed'"):
         run("speed", "/nonexistent")
 

@@ -152,19 +152,6 @@ def strip_annotations(record: dict[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in record.items() if k not in ("phrases", "tree")}
 
 
-def _kept_annotated(record: dict[str, Any]) -> bool:
-    """A generated example that sets-alone experiments keep annotated: sets-alone training learns
-    round 1's forms and stages from sets, not yet alternatives, stated distances or the round-2
-    wording's pronouns and plurals (their examples keep their phrase annotations)."""
-    from drake_dcg.corpus.staged import FORMS
-    from drake_dcg.corpus.templates import ROUND1_TEMPLATES
-
-    constraints = [c for c in record.get("constraints") or [] if isinstance(c, dict)]
-    template = record.get("template")
-    return ("alternatives" in record or any(c.get("distance") is not None for c in constraints)
-            or (template is not None and template not in ROUND1_TEMPLATES and template not in FORMS))
-
-
 def has_split(records: list[dict[str, Any]]) -> bool:
     return all("scene_index" in (r.get("meta") or {}) for r in records)
 
@@ -260,9 +247,10 @@ def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: s
     if not train_recs:
         raise TrainingError(f"{corpus_path}: the '{split}' split is empty")
     if sets_alone:
-        # Generated examples of stages and alternatives (corpus.staged) keep their annotations:
-        # sets-alone training does not learn schema 2's stages and alternatives from sets yet.
-        stripped = [r if _kept_annotated(r) else strip_annotations(r) for r in train_recs]
+        # Every line as a plain case: stages, alternatives (learned from all their sets at once, or
+        # from the first), stated distances, plurals, pronouns and conjunctions are learned from
+        # the sets (drake_dcg.inference.latent)
+        stripped = [strip_annotations(r) for r in train_recs]
         for r, s in zip(train_recs, stripped):
             line_of[id(s)] = line_of[id(r)]
         train_recs = stripped
@@ -286,6 +274,7 @@ def train(corpus_path: str | Path, out_dir: str | Path | None = None, *, kind: s
         except UnexplainedError as e:
             raise TrainingError(str(e)) from None
         model.n_examples_ = len(examples) - len(report.unexplained)
+        model.unexplained_ = list(report.unexplained)  # with their reasons (experiments.coverage); not saved
         model.training_digest_ = digest_json([e.to_dict() for e in examples])
         model.fit_seconds_ = report.seconds
         method = report.to_dict()

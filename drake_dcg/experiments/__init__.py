@@ -26,6 +26,7 @@ REGISTRY = {
     "sequences": "sequences",
     "endtoend": "endtoend",
     "unaligned": "unaligned",
+    "coverage": "coverage",  # issue 20: every generated case learned from its set alone
     "unions": "unions",  # issue 10: k alternatives, DCG against G3's power set
     "pickplace": "pickplace",  # issue 19: sampled schema-3 scenes, friction grasps, judged
 }

@@ -95,23 +95,32 @@ class UnexplainedError(ValueError):
 
 @dataclass
 class _Parse:
+    """One parse of a plain case, with the symbol space its stated distances give (SPEC 8.1) and
+    the case's set T in that space's variables."""
+
     infos: list
     parse_lp: float
     vps: tuple[int, ...]
+    scene: _SceneCache
+    target: frozenset[tuple[int, int]]  # (constraint variable, value 1 active | 2 inverted): the whole set T
+    required: frozenset[tuple[int, int]]  # (var, value) of T that no rule adds: some phrase must
+    tier: int = 0  # which of the case's targets (`_targets`): a lower tier explained wins
 
 
 @dataclass
 class _Plain:
-    """One sets-alone example, prepared once: its parses, scene and target."""
+    """One sets-alone example, prepared once: its parses (each with its scene and target)."""
 
     example: Example
     where: str
-    scene: _SceneCache
     parses: list[_Parse]
-    target: frozenset[tuple[int, int]]  # (constraint variable, value 1 active | 2 inverted): the whole set T
-    required: frozenset[tuple[int, int]]  # (var, value) of T that no rule adds: some phrase must
     gold: list | None = None  # chosen groundings per phrase of parses[chosen]
     chosen: int = -1
+
+    @property
+    def scene(self) -> _SceneCache:
+        """The scene of the chosen parse (the first before any E-step)."""
+        return self.parses[max(self.chosen, 0)].scene
 
 
 @dataclass
@@ -146,29 +155,54 @@ class EMReport:
 # ---------------------------------------------------------------------------
 # Preparation: parses, targets, the explainability checks that need no model
 
-def _target(ex: Example, scene: _SceneCache) -> tuple[frozenset, frozenset, str | None]:
+def _targets(ex: Example, scene: _SceneCache) -> tuple[list[tuple[frozenset, frozenset]], str | None]:
+    """The sets the E-step tries to explain, in order: for a case of alternatives (SPEC 8.3, "go to
+    the box or face the chair") first all of them at once (the "or" verb phrase holds its disjuncts'
+    constraints, as aligned training's annotations say), then its first set alone ("a box": the
+    indefinite noun phrase names one object of a set); else the case's set."""
+    sets = [ex.constraints]
+    if len(ex.alternatives) > 1:
+        sets = [None, ex.alternatives[0]]
+    out = []
+    for constraints in sets:
+        if constraints is None:  # the union of every alternative's target and required part
+            parts = [_target(a, scene) for a in ex.alternatives]
+            if all(why is None for _, _, why in parts):
+                out.append((frozenset().union(*(t for t, _, _ in parts)),
+                            frozenset().union(*(r for _, r, _ in parts))))
+            continue
+        target, required, why = _target(constraints, scene)
+        if why is not None:
+            return out, why
+        out.append((target, required))
+    return out, None
+
+
+def _target(constraints, scene: _SceneCache) -> tuple[frozenset, frozenset, str | None]:
     """T as variable values, the required part, or a reason why no grounding can give it."""
     space = scene.space
     names = space.object_names
-    full = set(with_implicit_constraints(ex.constraints, names))
-    if full != set(ex.constraints):
-        missing = sorted(full - set(ex.constraints))
+    full = set(with_implicit_constraints(constraints, names))
+    if full != set(constraints):
+        missing = sorted(full - set(constraints))
         return frozenset(), frozenset(), (f"its set lacks the implicit collision constraint(s) every grounding adds "
                                  f"(SPEC 5), e.g. {_show(missing[0])}")
-    touched = {c.child for c in ex.constraints if c.relation == "contact" and c.expression == "active"}
+    touched = {c.child for c in constraints if c.relation == "contact" and c.expression == "active"}
     implicit = set(implicit_collision_constraints(names, touched))
     target = set()
     required = set()
-    for c in ex.constraints:
+    for c in constraints:
         # a stage is the structure layer's (drake_dcg.language.structure numbers the top verb phrases),
         # not a factor's: the verb phrases of a staged case learn their constraints as one tree, as
-        # aligned training does; a stated distance (SPEC 8.1) has no factor to learn it from sets yet
-        if getattr(c, "distance", None) is not None:
-            return frozenset(), frozenset(), (f"{_show(c)} carries a distance (schema 2), which sets-alone "
-                                              f"training does not learn yet; annotate its phrases instead")
+        # aligned training does; a stated distance (SPEC 8.1) is a variable of the space the parse's
+        # numeric phrases give (`tree_distances`), learned like any other
+        distance = getattr(c, "distance", None)
         try:
-            var = space.variable_index(c.key)
+            var = space.variable_index(c.key, distance)
         except (KeyError, ValueError):
+            if distance is not None:
+                return frozenset(), frozenset(), (f"{_show(c)} carries a distance of {distance:g} m that no "
+                                                  f"number of the instruction states (SPEC 8.1)")
             return frozenset(), frozenset(), f"{_show(c)} is outside the model's symbol space"
         # one variable may be both active and inverted ("near the desk and far from the desk"):
         # two verb phrases then give one value each, and the set is a conflict
@@ -190,28 +224,31 @@ def prepare(model: DCG, examples: Sequence[tuple[Example, str]], lexicon: Lexico
     plain, bad = [], []
     for ex, where in _bar(examples, progress, "parse"):
         world = WorldModel.from_scene(ex.scene)
-        scene = model._scene(world)
-        target, required, reason = _target(ex, scene)
-        if reason is not None:
-            bad.append(Unexplained(ex.id, where, reason))
-            continue
         try:
             trees = ([(phrase_from_bracketed(ex.tree), 0.0)] if ex.tree is not None
                      else parse_instruction(ex.instruction, model.k_parses, lexicon))
         except (InstructionError, GroundingError, ExampleFormatError) as e:
             bad.append(Unexplained(ex.id, where, f"the instruction does not parse: {e}"))
             continue
-        parses = []
+        parses, reason = [], None
         for tree, lp in trees[: max(1, model.k_parses)]:
-            infos = F.analyse(split_conjoined_places(tree), classes)
-            parses.append(_Parse(infos, float(lp), tuple(i.index for i in infos if i.kind == "VP")))
+            tree = split_conjoined_places(tree)
+            scene = model._scene(world, None, tree_distances(tree, lexicon))
+            targets, why = _targets(ex, scene)
+            if why is not None:
+                reason = reason or why
+                continue
+            infos = F.analyse(tree, classes)
+            vps = tuple(i.index for i in infos if i.kind == "VP")
+            parses += [_Parse(infos, float(lp), vps, scene, target, required, tier)
+                       for tier, (target, required) in enumerate(targets)]
         if not parses:
-            bad.append(Unexplained(ex.id, where, "the instruction has no parse"))
+            bad.append(Unexplained(ex.id, where, reason or "the instruction has no parse"))
             continue
-        if required and not any(p.vps for p in parses):
+        if not any(p.vps or not p.required for p in parses):
             bad.append(Unexplained(ex.id, where, "no parse has a verb phrase to carry the set's constraints"))
             continue
-        plain.append(_Plain(ex, where, scene, parses, target, required))
+        plain.append(_Plain(ex, where, parses))
     return plain, bad
 
 
@@ -228,23 +265,53 @@ def _value_logp(logp: np.ndarray, base: float, kind: str, value) -> float:
     return base + float(sum(logp[i, 1] - logp[i, 0] for i in value))
 
 
-def _np_candidates(info, infos, g, logp, space, width) -> list[frozenset]:
-    sets = [a for a, _ in alternatives(logp, width, True)]
-    sets += [frozenset([i]) for i in range(len(space.objects))]
+def _np_candidates(info, infos, g, logp, scene, width) -> list[frozenset]:
+    """What a noun phrase may name, as inference reads it (SPEC 5, 8.4): a conjunction names the
+    union of its conjuncts ("the box and the chair"); a plural or "them" every object that fits
+    (the prior's best set, its antecedent's objects, or its type's objects; as many as a stated
+    count says); any other referring noun phrase exactly one object."""
+    space = scene.space
     kids = [k for k in info.eff_children if infos[k].kind == "NP"]
+    if info.conjunction and kids:
+        union = frozenset().union(*(g[k] or () for k in kids))
+        return [union] if union or not info.maximal else []
+    sets = [a for a, _ in alternatives(logp, width, True)]
     if kids:
         sets.append(frozenset().union(*(g[k] or () for k in kids)))
-    if info.referring:
+    several = info.plural or info.pronoun == "them"
+    if several:
+        sets += _typed_objects(info, scene.world)
+    else:
+        sets += [frozenset([i]) for i in range(len(space.objects))]
+    if info.referring and several:
+        sets = [s for s in sets if s and (info.count is None or len(s) == info.count)]
+    elif info.referring:
         sets = [s for s in sets if len(s) == 1]
     elif info.maximal and info.conjunction:
         sets = [s for s in sets if s]
     return list(dict.fromkeys(sets))
 
 
+def _typed_objects(info, world: WorldModel) -> list[frozenset]:
+    """Candidate sets of a plural noun phrase beyond the factor's own: every object of its type
+    (scene objects come first in the space, in world order)."""
+    if info.noun_type in (None, "*"):
+        return []
+    typed = frozenset(i for i, o in enumerate(world.objects) if o.type == info.noun_type)
+    return [typed] if typed else []
+
+
 def _pp_candidates(info, infos, g, logp, space, width) -> list[frozenset]:
-    sets = [a for a, _ in alternatives(logp, width, True)]
+    """What a prepositional phrase may name: the factor's best regions, one relation's region of
+    each object its noun phrase names, or nothing. A place about several objects ("away from the
+    spheres", "far from the pipe and the box") names the same relation's region of every one of
+    them, as inference's union over conjuncts does; only a describing place (bearing, nearest /
+    farthest) picks freely."""
     n = space.n_scene
     objs = sorted({o for k in info.eff_children if infos[k].kind == "NP" for o in (g[k] or ()) if o < n})
+    if len(objs) > 1 and not (info.bearing or info.lm_superlative):
+        return [frozenset(r * n + o for o in objs) for r in range(len(space.config.region_relations))] + [frozenset()]
+    sets = [a for a, _ in alternatives(logp, width, True)]
     for r in range(len(space.config.region_relations)):
         sets += [frozenset([r * n + o]) for o in objs]
         if len(objs) > 1:
@@ -269,21 +336,21 @@ def _anchors(info, infos, g, space) -> set[int]:
     return out
 
 
-def _vp_candidates(info, infos, g, plain: _Plain, space) -> list[tuple]:
+def _vp_candidates(info, infos, g, parse: _Parse, space) -> list[tuple]:
     inherited: dict[int, int] = {}
     for k in info.eff_children:
         if infos[k].kind == "VP":
             inherited.update(dict(g[k] or ()))
     anchors = _anchors(info, infos, g, space)
-    new = [(var, v) for var, v in sorted(plain.target)
+    new = [(var, v) for var, v in sorted(parse.target)
            if var not in inherited and int(space.var_child[var]) in anchors]
     if len(new) <= MAX_NEW_SUBSET:
         subsets = [[new[j] for j in range(len(new)) if mask >> j & 1] for mask in range(1 << len(new))]
         # stable order for equal scores: most required constraints first, then fewest that the
         # implicit collision rule adds anyway (those are not pinned on a phrase unless they must be)
-        subsets.sort(key=lambda sub: (-sum(x in plain.required for x in sub), len(sub)))
+        subsets.sort(key=lambda sub: (-sum(x in parse.required for x in sub), len(sub)))
     else:
-        subsets = [[x for x in new if x in plain.required], new] + [[x] for x in new] + [[]]
+        subsets = [[x for x in new if x in parse.required], new] + [[x] for x in new] + [[]]
     base = sorted(inherited.items())
     # a verb phrase's factor gives each variable one value: no subset sets one variable twice
     return [tuple(sorted(base + sub)) for sub in subsets if len({var for var, _ in sub}) == len(sub)]
@@ -291,7 +358,7 @@ def _vp_candidates(info, infos, g, plain: _Plain, space) -> list[tuple]:
 
 def _search(model: DCG, plain: _Plain, parse: _Parse, width: int):
     """(score, groundings) of the best grounding of `parse` consistent with the set, or None."""
-    infos, scene = parse.infos, plain.scene
+    infos, scene = parse.infos, parse.scene
     space = scene.space
     last_vp = parse.vps[-1] if parse.vps else None
     cache: dict[tuple, list] = {}
@@ -306,18 +373,25 @@ def _search(model: DCG, plain: _Plain, parse: _Parse, width: int):
             if cands is None:
                 logp, _ = model._factor_logp(info, infos, g, scene)
                 base = float(logp[:, 0].sum())
+                if info.kind == "VP":
+                    # a verb phrase's rows are the variables about the objects its context names, so
+                    # their number varies with the context: scored against each row's best value (a
+                    # row the factor leaves at 0 costs nothing), a context naming more objects is not
+                    # penalised for its size (under the prior's uniform verb factor it was, and the
+                    # right reading of "clear of the pipe and that carton" fell off the beam)
+                    base = float((logp[:, 0] - logp.max(axis=1)).sum())
                 if info.kind == "NP":
-                    values = _np_candidates(info, infos, g, logp, space, width)
+                    values = _np_candidates(info, infos, g, logp, scene, width)
                 elif info.kind == "PP":
                     values = _pp_candidates(info, infos, g, logp, space, width)
                 else:
-                    values = _vp_candidates(info, infos, g, plain, space)
+                    values = _vp_candidates(info, infos, g, parse, space)
                 cands = cache[key] = [(v, _value_logp(logp, base, info.kind, v)) for v in values]
             if info.index == last_vp:
                 done = set()
                 for j in parse.vps[:-1]:
                     done |= set(g[j] or ())
-                need = plain.required - done
+                need = parse.required - done
             for value, lp in cands:
                 if info.index == last_vp and not need <= set(value):
                     continue
@@ -335,7 +409,7 @@ def _search(model: DCG, plain: _Plain, parse: _Parse, width: int):
                 states.append(s)
             if len(states) >= width:
                 break
-    if last_vp is None and plain.required:
+    if last_vp is None and parse.required:
         return None
     return states[0]
 
@@ -346,13 +420,16 @@ def e_step(model: DCG, plain: _Plain, width: int, widen: int = 3) -> tuple[int, 
     A beam that finds nothing is widened (x4, `widen` times) before the example counts as unexplained."""
     w = width
     for _ in range(widen + 1):
-        best = None
-        for i, parse in enumerate(plain.parses):
-            found = _search(model, plain, parse, w)
-            if found is not None and (best is None or found[0] + parse.parse_lp > best[2] + 1e-9):
-                best = (i, found[1], found[0] + parse.parse_lp)
-        if best is not None:
-            return best
+        for tier in sorted({p.tier for p in plain.parses}):
+            best = None
+            for i, parse in enumerate(plain.parses):
+                if parse.tier != tier:
+                    continue
+                found = _search(model, plain, parse, w)
+                if found is not None and (best is None or found[0] + parse.parse_lp > best[2] + 1e-9):
+                    best = (i, found[1], found[0] + parse.parse_lp)
+            if best is not None:
+                return best
         w *= 4
     return None
 

@@ -1,0 +1,132 @@
+"""Every family of case the corpus generator writes trains from its set alone (issue 20).
+
+The generator's own templates (plurals, conjoined landmarks with relational or robot-relative
+descriptions, "them", stated distances, alternatives) are instantiated in small generated
+scenes, stripped of their phrase annotations, and learned by hard EM (drake_dcg.inference.latent)
+beside a small generated corpus B. Each family must be explained (no line left out), its latent
+groundings must say what the words mean, and on scenes never trained on the sets-alone model
+must answer the family's cases as the aligned model (trained on the same lines' annotations) does.
+"""
+from __future__ import annotations
+
+import json
+import random
+import zlib
+from pathlib import Path
+
+import pytest
+
+from drake_dcg.corpus.generator import CORPORA, generate_examples, make_item
+from drake_dcg.corpus.phrases import Words
+from drake_dcg.corpus.staged import make_staged_item
+from drake_dcg.corpus.templates import TEMPLATES
+from drake_dcg.corpus.training import evaluate_records, strip_annotations, train
+from drake_dcg.inference.latent import describe_groundings
+from drake_dcg.lexicon import load_lexicon
+from drake_dcg.scene.schema import parse_scene
+from drake_dcg.world import WorldModel
+
+FAMILIES = {
+    "plural": ("avoid_plural", "near_and_avoid_plural", "face_and_avoid_plural", "near_plural"),
+    "conjoined landmarks": ("near_while_away_two", "near_without_touching_two", "near_two"),
+    "them": ("near_two_and_face_them",),
+    "stated distance": ("dist_go", "dist_side", "dist_keep", "near_while_dist"),
+}
+ALTERNATIVES = ("or_vp", "indefinite")
+TRAIN_SCENES, TEST_SCENES = range(0, 18), range(18, 26)
+
+
+def _family_lines(scenes: list[dict], indices) -> list[dict]:
+    """Generator items of every family's templates in the given scenes (2 wordings each)."""
+    words = Words.from_lexicon(load_lexicon())
+    variation = CORPORA["B"].variation
+    out = []
+    for i in indices:
+        scene = parse_scene(scenes[i])
+        for family, names in FAMILIES.items():
+            for t in names:
+                for ex in make_item(scene, TEMPLATES[t], 1000 * i + zlib.crc32(t.encode()) % 997, 2, words=words,
+                                    variation=variation):
+                    out.append({"id": f"F-{i}-{t}-{len(out)}", "scene": scenes[i], **ex, "template": t,
+                                "family": family, "meta": {"scene_index": i}})
+        world = WorldModel.from_scene(scene)
+        for form in ALTERNATIVES:
+            ex = make_staged_item(world, random.Random(i * 31 + len(form)), words, form, variation=variation)
+            if ex is not None:
+                out.append({"id": f"F-{i}-{form}", "scene": scenes[i], **ex, "template": form,
+                            "family": "alternatives", "meta": {"scene_index": i}})
+    return out
+
+
+def _write(path: Path, records) -> Path:
+    path.write_text("".join(json.dumps(r) + "\n" for r in records), encoding="utf-8")
+    return path
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("families")
+    base = generate_examples("B", n=max(TEST_SCENES) + 1, workers=1, progress=False)
+    scenes = {r["meta"]["scene_index"]: r["scene"] for r in base}
+    train_lines = [r for r in base if r["meta"]["scene_index"] in TRAIN_SCENES] + _family_lines(scenes, TRAIN_SCENES)
+    test_lines = _family_lines(scenes, TEST_SCENES)
+    annotated = _write(tmp / "annotated.jsonl", train_lines)
+    plain = _write(tmp / "plain.jsonl", [strip_annotations(r) for r in train_lines])
+    aligned = train(annotated, None, split="all", held_out=False, progress=False)
+    sets = train(plain, None, split="all", held_out=False, progress=False, skip_unexplained=True)
+    return {"train": train_lines, "test": test_lines, "aligned": aligned, "sets": sets, "tmp": tmp}
+
+
+def _of(lines, family):
+    return [r for r in lines if r.get("family") == family]
+
+
+@pytest.mark.parametrize("family", [*FAMILIES, "alternatives"])
+def test_every_family_trains_from_its_sets_and_answers_as_aligned(trained, family):
+    lines = _of(trained["train"], family)
+    assert len(lines) >= 4, f"the generator wrote too few {family} lines to test"
+    left_out = set(trained["sets"].training_method_.get("unexplained_ids", ())) & {r["id"] for r in lines}
+    assert not left_out, f"{family}: {sorted(left_out)} left out as unexplained"
+    test = _of(trained["test"], family)
+    assert test, f"no held-out {family} lines"
+    path = _write(trained["tmp"] / f"test_{family.replace(' ', '_')}.jsonl", test)
+    got = {name: evaluate_records(trained[name], test, path) for name in ("aligned", "sets")}
+    right = {c["id"] for c in got["aligned"]["cases"] if c["correct"]}
+    wrong_exit0 = [c["id"] for c in got["sets"]["cases"]
+                   if not c["correct"] and c.get("error") is None and c["id"] in right]
+    assert not wrong_exit0, f"{family}: sets alone answers {wrong_exit0} wrongly where aligned is right"
+    assert got["sets"]["correct"] >= got["aligned"]["correct"] - max(1, len(test) // 10), (family, got["sets"]["accuracy"],
+                                                                                          got["aligned"]["accuracy"])
+
+
+def _learned(trained, template):
+    """The latent groundings (readable) of the first trained line of `template`."""
+    line = next(r for r in trained["train"] if r.get("template") == template
+                and r["id"] in trained["sets"].latent_groundings_)
+    return line, describe_groundings(*trained["sets"].latent_groundings_[line["id"]])
+
+
+def test_a_plural_names_every_object_of_its_type(trained):
+    line, phrases = _learned(trained, "avoid_plural")
+    plural = next(p for p in phrases if p["label"] == "NP")
+    typed = {o["name"] for o in line["scene"]["objects"]
+             if any(o["name"] == c["child"] for c in line["constraints"] if c["relation"] == "proximity")}
+    assert set(plural["grounding"]) == typed and len(typed) >= 2
+
+
+def test_a_conjoined_landmark_is_the_union_of_its_conjuncts(trained):
+    line, phrases = _learned(trained, "near_while_away_two")
+    conj = next(p for p in phrases if p["label"] == "NP" and " and " in p["text"])
+    kids = [p for p in phrases if p["label"] == "NP" and p["text"] in conj["text"] and p is not conj
+            and " and " not in p["text"]]
+    assert len(conj["grounding"]) == 2
+    assert set(conj["grounding"]) <= {o for p in kids for o in p["grounding"]}
+
+
+def test_a_stated_distance_is_learned_as_its_distance_variables(trained):
+    line, _ = _learned(trained, "dist_go")
+    infos, gold, space = trained["sets"].latent_groundings_[line["id"]]
+    vp = gold[[i.index for i in infos if i.kind == "VP"][-1]]
+    learned = {(space.constraint(var, v).child, space.distance_of(var)) for var, v in vp}
+    stated = {(c["child"], c["distance"]) for c in line["constraints"] if c.get("distance") is not None}
+    assert stated and stated <= learned, (line["instruction"], stated, learned)
