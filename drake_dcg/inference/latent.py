@@ -302,21 +302,25 @@ def _typed_objects(info, world: WorldModel) -> list[frozenset]:
 
 
 def _pp_candidates(info, infos, g, logp, space, width) -> list[frozenset]:
-    """What a prepositional phrase may name: the factor's best regions, one relation's region of
-    each object its noun phrase names, or nothing. A place about several objects ("away from the
-    spheres", "far from the pipe and the box") names the same relation's region of every one of
-    them, as inference's union over conjuncts does; only a describing place (bearing, nearest /
-    farthest) picks freely."""
+    """What a prepositional phrase may name: the factor's best regions or one relation's region of
+    each object its noun phrase names. A place about scene objects names a region of them (only a
+    robot-relative one, "behind you", or "with your gripper" names none): grounded to nothing, a
+    stated distance's place ("at least 3 ft away from the table") would teach its verb phrase to
+    read the distance without its object. A place about several objects ("away from the spheres",
+    "far from the pipe and the box") names the same relation's region of every one of them, as
+    inference's union over conjuncts does; a nearest / farthest place picks freely."""
     n = space.n_scene
     objs = sorted({o for k in info.eff_children if infos[k].kind == "NP" for o in (g[k] or ()) if o < n})
     if len(objs) > 1 and not (info.bearing or info.lm_superlative):
-        return [frozenset(r * n + o for o in objs) for r in range(len(space.config.region_relations))] + [frozenset()]
+        return [frozenset(r * n + o for o in objs) for r in range(len(space.config.region_relations))]
     sets = [a for a, _ in alternatives(logp, width, True)]
     for r in range(len(space.config.region_relations)):
         sets += [frozenset([r * n + o]) for o in objs]
         if len(objs) > 1:
             sets.append(frozenset(r * n + o for o in objs))
     sets.append(frozenset())
+    if objs and not info.bearing:
+        sets = [x for x in sets if x]
     return list(dict.fromkeys(sets))
 
 
