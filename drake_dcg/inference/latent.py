@@ -438,6 +438,31 @@ def e_step(model: DCG, plain: _Plain, width: int, widen: int = 3) -> tuple[int, 
     return None
 
 
+def _shared_attribution(plain: _Plain) -> bool:
+    """Whether a required constraint's object is named by two verb phrases, neither inside the
+    other (its chosen grounding): the set alone does not say which of them means it."""
+    parse = plain.parses[plain.chosen]
+    infos, space = parse.infos, parse.scene.space
+
+    def vp_ancestors(i: int) -> set[int]:
+        out, j = set(), infos[i].parent
+        while j is not None:
+            if infos[j].kind == "VP":
+                out.add(j)
+            j = infos[j].parent
+        return out
+
+    holders: dict[int, list[int]] = {}
+    for i in parse.vps:
+        for o in _anchors(infos[i], infos, plain.gold, space):
+            holders.setdefault(o, []).append(i)
+    for var, _ in parse.required:
+        vps = holders.get(int(space.var_child[var]), [])
+        if any(b not in vp_ancestors(a) and a not in vp_ancestors(b) for a in vps for b in vps if a < b):
+            return True
+    return False
+
+
 # ---------------------------------------------------------------------------
 # The prior DCG of the first E-step
 
@@ -462,6 +487,11 @@ def _prior_weights(vocab: dict[str, F.Vocabulary], templates: dict[str, tuple[st
     put("PP", bias["PP"], "in_np", 1, 0.5)
     for r in config.region_relations:
         put("PP", vocab["PP"].index.get(f"prep={r}"), f"r={r}&in_np", 1, 2.0)
+        # a stated distance's place carries its relation with the distance's kind ("3 feet to the
+        # left of": dq=none&prep=left), not as prep=left
+        for f in vocab["PP"].to_list():
+            if f.startswith("dq=") and f.endswith(f"&prep={r}"):
+                put("PP", vocab["PP"].index.get(f), f"r={r}&in_np", 1, 2.0)
     # verb phrases: no prior at all; their candidates come from the set, largest first (_vp_candidates)
     return W
 
@@ -565,7 +595,12 @@ def fit_unaligned(model: DCG, aligned: Sequence[Example], plain: Sequence[tuple[
         prepared = still
         if strict and report.unexplained:
             raise UnexplainedError(report.unexplained)
-        report.objective = _m_step(model, items, prepared)
+        # The first M-step learns from the cases whose set says which verb phrase holds each
+        # constraint; where two verb phrases name the same object ("go to the box and face it")
+        # the uniform first E-step cannot tell which verb means which constraint, and the
+        # factors trained on the clear cases decide it from the second E-step on.
+        clear = [q for q in prepared if not _shared_attribution(q)] if it == 1 else prepared
+        report.objective = _m_step(model, items, clear if clear else prepared)
         report.iterations, report.e_step_score = it, score
         report.changed.append(changed)
         if log is not None:
