@@ -223,33 +223,58 @@ def prepare(model: DCG, examples: Sequence[tuple[Example, str]], lexicon: Lexico
     prepare_parser(lexicon)
     plain, bad = [], []
     for ex, where in _bar(examples, progress, "parse"):
-        world = WorldModel.from_scene(ex.scene)
-        try:
-            trees = ([(phrase_from_bracketed(ex.tree), 0.0)] if ex.tree is not None
-                     else parse_instruction(ex.instruction, model.k_parses, lexicon))
-        except (InstructionError, GroundingError, ExampleFormatError) as e:
-            bad.append(Unexplained(ex.id, where, f"the instruction does not parse: {e}"))
-            continue
-        parses, reason = [], None
-        for tree, lp in trees[: max(1, model.k_parses)]:
-            tree = split_conjoined_places(tree)
-            scene = model._scene(world, None, tree_distances(tree, lexicon))
-            targets, why = _targets(ex, scene)
-            if why is not None:
-                reason = reason or why
-                continue
-            infos = F.analyse(tree, classes)
-            vps = tuple(i.index for i in infos if i.kind == "VP")
-            parses += [_Parse(infos, float(lp), vps, scene, target, required, tier)
-                       for tier, (target, required) in enumerate(targets)]
-        if not parses:
-            bad.append(Unexplained(ex.id, where, reason or "the instruction has no parse"))
-            continue
-        if not any(p.vps or not p.required for p in parses):
-            bad.append(Unexplained(ex.id, where, "no parse has a verb phrase to carry the set's constraints"))
-            continue
-        plain.append(_Plain(ex, where, parses))
+        one, reason = _prepare_one(model, ex, where, lexicon, classes)
+        if one is None:
+            # SPEC 9.8: a pick-and-place case (refused by the parser, or "leave the hammer on the box"
+            # read as leaving it); its DCG part is the rule layer's "go to NP" readings
+            from drake_dcg.inference.latent_manipulation import manipulation_readings
+
+            readings = manipulation_readings(ex, lexicon, _relabel)
+            if readings:
+                parts = [_prepare_one(model, r, where, lexicon, classes) for r in readings]
+                if all(q is not None for q, _ in parts):
+                    plain += [q for q, _ in parts]
+                    continue
+                reason = next(why for q, why in parts if q is None)
+        if one is None:
+            bad.append(Unexplained(ex.id, where, reason))
+        else:
+            plain.append(one)
     return plain, bad
+
+
+def _relabel(constraints: list[Constraint]) -> list[Constraint]:
+    """Constraints as training reads a case's set (SPEC 9.1's base sides as half-planes)."""
+    from drake_dcg.inference.places import as_dcg_labels
+
+    return [Constraint.from_dict(d) for d in as_dcg_labels([c.to_dict() for c in constraints])]
+
+
+def _prepare_one(model: DCG, ex: Example, where: str, lexicon: Lexicon, classes) -> tuple[_Plain | None, str]:
+    """One plain example's parses with their scenes and targets, or why none can explain it."""
+    world = WorldModel.from_scene(ex.scene)
+    try:
+        trees = ([(phrase_from_bracketed(ex.tree), 0.0)] if ex.tree is not None
+                 else parse_instruction(ex.instruction, model.k_parses, lexicon))
+    except (InstructionError, GroundingError, ExampleFormatError) as e:
+        return None, f"the instruction does not parse: {e}"
+    parses, reason = [], None
+    for tree, lp in trees[: max(1, model.k_parses)]:
+        tree = split_conjoined_places(tree)
+        scene = model._scene(world, None, tree_distances(tree, lexicon))
+        targets, why = _targets(ex, scene)
+        if why is not None:
+            reason = reason or why
+            continue
+        infos = F.analyse(tree, classes)
+        vps = tuple(i.index for i in infos if i.kind == "VP")
+        parses += [_Parse(infos, float(lp), vps, scene, target, required, tier)
+                   for tier, (target, required) in enumerate(targets)]
+    if not parses:
+        return None, reason or "the instruction has no parse"
+    if not any(p.vps or not p.required for p in parses):
+        return None, "no parse has a verb phrase to carry the set's constraints"
+    return _Plain(ex, where, parses), ""
 
 
 def _bar(items, progress, desc):
