@@ -1,7 +1,7 @@
-"""Every family of case the corpus generator writes trains from its set alone (issue 20).
+"""Every family of case the corpus generators write trains from its set alone (issue 20).
 
 The generator's own templates (plurals, conjoined landmarks with relational or robot-relative
-descriptions, "them", stated distances, alternatives) are instantiated in small generated
+descriptions, "them", stated distances, alternatives) and corpus C's pick-and-place lines are instantiated in small generated
 scenes, stripped of their phrase annotations, and learned by hard EM (drake_dcg.inference.latent)
 beside a small generated corpus B. Each family must be explained (no line left out), its latent
 groundings must say what the words mean, and on scenes never trained on the sets-alone model
@@ -20,7 +20,7 @@ from drake_dcg.corpus.generator import CORPORA, generate_examples, make_item
 from drake_dcg.corpus.phrases import Words
 from drake_dcg.corpus.staged import make_staged_item
 from drake_dcg.corpus.templates import TEMPLATES
-from drake_dcg.corpus.training import evaluate_records, strip_annotations, train
+from drake_dcg.corpus.training import evaluate_records, is_question_or_refusal, strip_annotations, train
 from drake_dcg.inference.latent import describe_groundings
 from drake_dcg.lexicon import load_lexicon
 from drake_dcg.scene.schema import parse_scene
@@ -34,6 +34,7 @@ FAMILIES = {
 }
 ALTERNATIVES = ("or_vp", "indefinite")
 TRAIN_SCENES, TEST_SCENES = range(0, 14), range(14, 22)
+MANIPULATION_TRAIN_SCENES, MANIPULATION_TEST_SCENES = range(0, 7), range(7, 10)
 
 
 def _family_lines(scenes: list[dict], indices) -> list[dict]:
@@ -70,6 +71,12 @@ def trained(tmp_path_factory):
     scenes = {r["meta"]["scene_index"]: r["scene"] for r in base}
     train_lines = [r for r in base if r["meta"]["scene_index"] in TRAIN_SCENES] + _family_lines(scenes, TRAIN_SCENES)
     test_lines = _family_lines(scenes, TEST_SCENES)
+    # corpus C (SPEC 9.8's pick and place): a plain case file of manipulation instructions
+    for r in generate_examples("C", n=max(MANIPULATION_TEST_SCENES) + 1, workers=1, progress=False):
+        if is_question_or_refusal(r):
+            continue
+        r = dict(r, family="manipulation")
+        (train_lines if r["meta"]["scene_index"] in MANIPULATION_TRAIN_SCENES else test_lines).append(r)
     annotated = _write(tmp / "annotated.jsonl", train_lines)
     plain = _write(tmp / "plain.jsonl", [strip_annotations(r) for r in train_lines])
     aligned = train(annotated, None, split="all", held_out=False, progress=False)
@@ -95,7 +102,7 @@ def _of(lines, family):
     return [r for r in lines if r.get("family") == family]
 
 
-@pytest.mark.parametrize("family", [*FAMILIES, "alternatives"])
+@pytest.mark.parametrize("family", [*FAMILIES, "alternatives", "manipulation"])
 def test_every_family_trains_from_its_sets_and_answers_as_aligned(trained, family):
     lines = _of(trained["train"], family)
     assert len(lines) >= 4, f"the generator wrote too few {family} lines to test"
@@ -149,3 +156,19 @@ def test_a_stated_distance_is_learned_as_its_distance_variables(trained):
     learned = {(space.constraint(var, v).child, space.distance_of(var)) for var, v in vp}
     stated = {(c["child"], c["distance"]) for c in line["constraints"] if c.get("distance") is not None}
     assert stated and stated <= learned, (line["instruction"], stated, learned)
+
+
+def test_a_pick_and_place_case_teaches_its_noun_phrases_as_go_to_readings(trained):
+    """SPEC 9.8's rule layer reads "place X behind Y" and asks the DCG for X and Y as "go to X",
+    "go to Y": from the set alone those readings are what is learned, with the right objects."""
+    put = next(r for r in trained["train"] if r.get("family") == "manipulation"
+               and r.get("template") in ("put_on", "put_near", "put_side"))
+    readings = {k: v for k, v in trained["sets"].latent_groundings_.items() if k.startswith(put["id"] + "#")}
+    assert readings, put["instruction"]
+    named = set()
+    for infos, gold, space in readings.values():
+        vp = gold[[i.index for i in infos if i.kind == "VP"][-1]]
+        named |= {space.constraint(var, v).child for var, v in vp if space.constraint(var, v).relation == "proximity"}
+    moved = {c["parent"] for c in put["constraints"] if c["parent"] not in ("base", "gripper", "robot")}
+    landmarks = {c["child"] for c in put["constraints"] if c["parent"] in moved}
+    assert moved | landmarks <= named, (put["instruction"], named)

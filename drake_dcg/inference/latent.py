@@ -116,6 +116,11 @@ class _Plain:
     parses: list[_Parse]
     gold: list | None = None  # chosen groundings per phrase of parses[chosen]
     chosen: int = -1
+    case: str = ""  # the case this example comes from, if it is one of its readings (latent_manipulation)
+
+    @property
+    def case_id(self) -> str:
+        return self.case or self.example.id
 
     @property
     def scene(self) -> _SceneCache:
@@ -233,6 +238,8 @@ def prepare(model: DCG, examples: Sequence[tuple[Example, str]], lexicon: Lexico
             if readings:
                 parts = [_prepare_one(model, r, where, lexicon, classes) for r in readings]
                 if all(q is not None for q, _ in parts):
+                    for q, _ in parts:
+                        q.case = ex.id
                     plain += [q for q, _ in parts]
                     continue
                 reason = next(why for q, why in parts if q is None)
@@ -607,9 +614,10 @@ def fit_unaligned(model: DCG, aligned: Sequence[Example], plain: Sequence[tuple[
         for p in _bar(prepared, progress, f"EM {it}/{iterations}"):
             found = e_step(model, p, beam)
             if found is None:
-                report.unexplained.append(Unexplained(
-                    p.example.id, p.where, "no grounding of its parse gives this set (each constraint's object "
-                    "must be named by a phrase of its verb, each referring noun phrase names one object)"))
+                if p.case_id not in {u.id for u in report.unexplained}:
+                    report.unexplained.append(Unexplained(
+                        p.case_id, p.where, "no grounding of its parse gives this set (each constraint's object "
+                        "must be named by a phrase of its verb, each referring noun phrase names one object)"))
                 continue
             chosen, gold, s = found
             if (chosen, gold) != (p.chosen, p.gold):
@@ -617,7 +625,8 @@ def fit_unaligned(model: DCG, aligned: Sequence[Example], plain: Sequence[tuple[
             p.chosen, p.gold = chosen, gold
             score += s
             still.append(p)
-        prepared = still
+        left_out = {u.id for u in report.unexplained}
+        prepared = [q for q in still if q.case_id not in left_out]  # a case is learned whole or not at all
         if strict and report.unexplained:
             raise UnexplainedError(report.unexplained)
         # The first M-step learns from the cases whose set says which verb phrase holds each
@@ -634,7 +643,10 @@ def fit_unaligned(model: DCG, aligned: Sequence[Example], plain: Sequence[tuple[
         if changed == 0 and it > 1:
             report.converged = True
             break
-    report.n_unaligned = len(prepared)
+    # cases learned from (a pick-and-place case counts once, however many readings it gave), none
+    # of whose readings is unexplained
+    left_out = {u.id for u in report.unexplained}
+    report.n_unaligned = len({p.case_id for p in prepared} - left_out)
     report.seconds = time.perf_counter() - t0
     model.latent_groundings_ = {p.example.id: (p.parses[p.chosen].infos, p.gold, p.scene.space) for p in prepared}
     return report
