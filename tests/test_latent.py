@@ -19,9 +19,8 @@ from drake_dcg.inference import load_model
 
 @pytest.fixture(scope="module")
 def corpus(tmp_path_factory) -> Path:
-    # Round 1's forms and the staged ones: the cases below are made from its lines, and sets-alone
-    # training does not
-    # learn the round-2 wording's distances and pronouns from sets yet (staged forms it does).
+    # Round 1's forms and the staged ones: the cases below are made from its lines (every other
+    # family the generator writes is trained from its sets in tests/test_sets_alone_families.py).
     from drake_dcg.corpus.staged import FORMS
     from drake_dcg.corpus.templates import ROUND1_TEMPLATES
 

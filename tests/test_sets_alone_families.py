@@ -172,3 +172,19 @@ def test_a_pick_and_place_case_teaches_its_noun_phrases_as_go_to_readings(traine
     moved = {c["parent"] for c in put["constraints"] if c["parent"] not in ("base", "gripper", "robot")}
     landmarks = {c["child"] for c in put["constraints"] if c["parent"] in moved}
     assert moved | landmarks <= named, (put["instruction"], named)
+
+
+@pytest.mark.slow
+def test_experiment_coverage_reports_both_corpora(tmp_path, monkeypatch):
+    from drake_dcg.experiments import run
+
+    monkeypatch.setenv("DRAKE_DCG_CACHE", str(tmp_path / "cache"))
+    md = run("coverage", tmp_path, quick=True).read_text()
+    data = json.loads((tmp_path / "coverage.json").read_text())
+    corpora = data["corpora"]
+    assert set(corpora) == {"B", "C"}
+    for name, d in corpora.items():
+        assert d["n_train"] > 0 and d["n_test"] > 0
+        assert d["unexplained_fraction"] <= 0.02, (name, d["causes"])
+        assert not d["wrong_exit0_aligned_right"], (name, d["misses"])
+    assert "unexplained (left out)" in md and "wrong at exit 0 (aligned right)" in md
