@@ -93,7 +93,7 @@ def _parse_holds_phrases(record) -> bool:
     ex = load_examples(Path("."), [{k: v for k, v in record.items() if k != "tree"}])[0]
     try:
         DCG()._tree_for(ex, load_lexicon())
-    except ExampleFormatError:
+    except (ExampleFormatError, ValueError):  # no parse holds them, or the parser refuses the words
         return False
     return True
 
@@ -102,6 +102,7 @@ def _of(lines, family):
     return [r for r in lines if r.get("family") == family]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("family", [*FAMILIES, "alternatives", "manipulation"])
 def test_every_family_trains_from_its_sets_and_answers_as_aligned(trained, family):
     lines = _of(trained["train"], family)
@@ -132,6 +133,7 @@ def _learned(trained, template):
     return line, describe_groundings(*trained["sets"].latent_groundings_[line["id"]])
 
 
+@pytest.mark.slow
 def test_a_plural_names_every_object_of_its_type(trained):
     line, phrases = _learned(trained, "avoid_plural")
     plural = next(p for p in phrases if p["label"] == "NP")
@@ -140,6 +142,7 @@ def test_a_plural_names_every_object_of_its_type(trained):
     assert set(plural["grounding"]) == typed and len(typed) >= 2
 
 
+@pytest.mark.slow
 def test_a_conjoined_landmark_is_the_union_of_its_conjuncts(trained):
     line, phrases = _learned(trained, "near_while_away_two")
     conj = next(p for p in phrases if p["label"] == "NP" and " and " in p["text"])
@@ -149,6 +152,7 @@ def test_a_conjoined_landmark_is_the_union_of_its_conjuncts(trained):
     assert set(conj["grounding"]) <= {o for p in kids for o in p["grounding"]}
 
 
+@pytest.mark.slow
 def test_a_stated_distance_is_learned_as_its_distance_variables(trained):
     line, _ = _learned(trained, "dist_go")
     infos, gold, space = trained["sets"].latent_groundings_[line["id"]]
@@ -158,6 +162,7 @@ def test_a_stated_distance_is_learned_as_its_distance_variables(trained):
     assert stated and stated <= learned, (line["instruction"], stated, learned)
 
 
+@pytest.mark.slow
 def test_a_pick_and_place_case_teaches_its_noun_phrases_as_go_to_readings(trained):
     """SPEC 9.8's rule layer reads "place X behind Y" and asks the DCG for X and Y as "go to X",
     "go to Y": from the set alone those readings are what is learned, with the right objects."""
@@ -188,3 +193,37 @@ def test_experiment_coverage_reports_both_corpora(tmp_path, monkeypatch):
         assert d["unexplained_fraction"] <= 0.02, (name, d["causes"])
         assert not d["wrong_exit0_aligned_right"], (name, d["misses"])
     assert "unexplained (left out)" in md and "wrong at exit 0 (aligned right)" in md
+
+
+# ---------------------------------------------------------------------------
+# Fast: one generated line of each family, explained by the E-step alone (tiny corpora)
+
+@pytest.fixture(scope="module")
+def one_of_each():
+    """The first generated line of every family template in the first scenes of corpus B, and a
+    few corpus C lines, as plain cases."""
+    base = generate_examples("B", n=6, workers=1, progress=False)
+    scenes = {r["meta"]["scene_index"]: r["scene"] for r in base}
+    lines = _family_lines(scenes, range(6))
+    firsts = list({r["template"]: r for r in reversed(lines)}.values())
+    firsts += [r for r in generate_examples("C", n=2, workers=1, progress=False) if not is_question_or_refusal(r)]
+    return firsts
+
+
+@pytest.mark.parametrize("family", [*FAMILIES, "alternatives", "manipulation"])
+def test_each_family_is_explained_by_its_set_alone(one_of_each, tmp_path, family):
+    from drake_dcg.corpus.io import load_examples
+    from drake_dcg.corpus.training import read_numbered
+    from drake_dcg.inference.dcg import DCG
+    from drake_dcg.inference.latent import fit_unaligned
+
+    lines = [dict(r, family=family) for r in one_of_each if r.get("family", "manipulation") == family]
+    assert lines, family
+    path = _write(tmp_path / "plain.jsonl", [strip_annotations(r) for r in lines])
+    recs = [r for _, r in read_numbered(path)]  # as training reads them (SPEC 9.1 sides relabelled)
+    examples = load_examples(path, recs)
+    model = DCG()
+    report = fit_unaligned(model, [], [(e, f"{path}:{i + 1}") for i, e in enumerate(examples)], iterations=1)
+    reachable = {r["id"] for r in lines if family == "manipulation" or _parse_holds_phrases(r)}
+    assert not ({u.id for u in report.unexplained} & reachable), [u.message() for u in report.unexplained]
+    assert report.n_unaligned >= len(reachable)
