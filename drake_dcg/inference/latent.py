@@ -307,6 +307,13 @@ def _np_candidates(info, infos, g, logp, scene, width) -> list[frozenset]:
     if info.conjunction and kids:
         union = frozenset().union(*(g[k] or () for k in kids))
         return [union] if union or not info.maximal else []
+    if info.part is not None and not kids:
+        # the robot's own parts ("your gripper", "yourself", "the robot": part=base) name that part,
+        # as the lexicon says; scored by the factor, a phrase of no scene object's words could name
+        # any object and teach its place phrase a region of it ("touch the sink with yourself")
+        parts = [frozenset([i]) for i, o in enumerate(space.objects) if o.kind == "robot_part" and o.name == info.part]
+        if parts:
+            return parts
     sets = [a for a, _ in alternatives(logp, width, True)]
     if kids:
         sets.append(frozenset().union(*(g[k] or () for k in kids)))
