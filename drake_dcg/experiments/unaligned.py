@@ -104,8 +104,9 @@ def _corpus_c(out_dir: Path, b_train: list[dict[str, Any]], quick: bool, tmp: Pa
     """Corpus C (SPEC 9.8's manipulation) learned aligned and from its sets alone: C's training
     scenes joined with a sample of B's (so "go to X", by which the rule layer finds objects, is
     learned too), every annotation and tree removed for sets alone; scored on C's held-out scenes,
-    refusal cases included. Put stages (on, an object placed) are outside the DCG's symbol space:
-    with sets alone their lines are unexplained (left out and counted)."""
+    refusal cases included. With sets alone, a pick-and-place line is learned through the rule
+    layer's "go to NP" readings (drake_dcg.inference.latent_manipulation); a line no reading
+    explains is left out and counted."""
     from drake_dcg.corpus.training import is_question_or_refusal, strip_annotations
     from drake_dcg.experiments.accuracy import corpus_c_scores
 
@@ -170,8 +171,8 @@ Targets, trained on all of corpus B with sets alone: dev cases within 2 points o
 
 **Corpus C** (SPEC 9.8's manipulation), {c.get('n_train', '?')} training lines (C's training scenes
 and a sample of B's), scored on C's {c_n} held-out lines (refusal cases included). With sets alone,
-the put stages' lines are unexplained (on and an object parent are outside the DCG's symbol space)
-and left out:
+a pick-and-place line is learned through the rule layer's "go to NP" readings
+(`drake_dcg.inference.latent_manipulation`); lines no reading explains are left out and counted:
 
 {c_table}
 
