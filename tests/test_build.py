@@ -12,7 +12,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_dcg.resources import default_scene_path, find_resource
-from drake_dcg.scene.build import (OBJECTS_INSTANCE, BuildError, GROUND_NAME, GravityCompensation, actuated_joint_names,
+from drake_dcg.scene.build import (OBJECTS_INSTANCE, BuildError, GROUND_NAME, actuated_joint_names,
                                    add_scene_to_builder, build_planning_plant, build_simulation, hold_robot_still,
                                    object_transform, robot_default_state, set_initial_state)
 from drake_dcg.scene.models import ModelError, OBJECT_MASS_RANGE, nominal_positions, object_sdf
@@ -191,7 +191,7 @@ def test_default_scene_simulation(default_scene):
 
 
 def test_gravity_compensation_holds_the_arm(default_scene):
-    """Without the feed-forward the PD joints sag; with it the arm stays within 1 mm."""
+    """With the robot's weight left on, the PD joints sag; compensated (its gravity off) the arm stays within 1 mm."""
     scene = default_scene.with_objects([])
     drift = {}
     for compensate in (True, False):
@@ -204,7 +204,8 @@ def test_gravity_compensation_holds_the_arm(default_scene):
         g0 = _gripper(parts.plant, plant_context, parts.robot_instance)
         simulator.AdvanceTo(1.0)
         drift[compensate] = np.linalg.norm(_gripper(parts.plant, plant_context, parts.robot_instance) - g0)
-        assert isinstance(parts.gravity_compensation, GravityCompensation) == compensate
+        assert parts.gravity_compensation == compensate
+        assert parts.plant.is_gravity_enabled(parts.robot_instance) != compensate
     assert drift[True] < 1e-3
     assert drift[False] > 3 * drift[True] + 1e-3
 

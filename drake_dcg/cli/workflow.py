@@ -154,7 +154,7 @@ def register_experiment(sub) -> None:
 
 
 # -- bench -------------------------------------------------------------------
-BENCHMARKS = ["inference", "planning", "parse", "build", "eval", "train", "startup", "scale", "pruning"]
+BENCHMARKS = ["inference", "planning", "parse", "build", "eval", "train", "startup", "scale", "pruning", "simspeed"]
 
 
 def cmd_bench(args) -> int:

@@ -242,11 +242,15 @@ class CandidateDistances:
                          + _bounding_radius(inspector.GetShape(g)))
 
         frames: dict = {}
+        members: dict = {}
         for g in self.gi.robot:
             f = inspector.GetFrameId(g)
             frames[f] = max(frames.get(f, 0.0), reach(g))
+            members.setdefault(f, []).append(g)
         self._frames = list(frames)
         self._R = np.array([frames[f] for f in self._frames])
+        self._members = [members[f] for f in self._frames]
+        self._grips = [any(g in self.gripper for g in members[f]) for f in self._frames]
         self._r = np.array([max([reach(g) for g in self.gi.objects[n]], default=0.0) for n in self.names])
 
     def measure(self, query_object, object_xy) -> tuple[dict, dict]:
@@ -267,12 +271,18 @@ class CandidateDistances:
         for k in np.nonzero(gap.min(axis=1) <= cap)[0]:
             n = self.names[int(k)]
             r_min = g_min = cap
-            for h in self.gi.objects[n]:
-                for a in self.gi.robot:
-                    d = query_object.ComputeSignedDistancePairClosestPoints(a, h).distance
-                    r_min = min(r_min, d)
-                    if a in self.gripper:
-                        g_min = min(g_min, d)
+            # Nearest frames first; a frame whose lower bound cannot beat what is known is skipped.
+            for j in np.argsort(gap[k]):
+                bound = gap[k, j]
+                grip = self._grips[j]
+                if bound >= r_min and not (grip and bound < g_min):
+                    continue
+                for a in self._members[j]:
+                    for h in self.gi.objects[n]:
+                        d = query_object.ComputeSignedDistancePairClosestPoints(a, h).distance
+                        r_min = min(r_min, d)
+                        if a in self.gripper:
+                            g_min = min(g_min, d)
             rd[n], gd[n] = r_min, g_min
         return rd, gd
 

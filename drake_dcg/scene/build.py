@@ -12,8 +12,10 @@ pair the plant can collide, and those pairs touch by design.
 
 Simulation (`add_scene_to_builder`, `build_simulation`): a discrete SAP plant,
 objects as free bodies, the robot held by its joint PD controllers (desired
-state input left to the caller) plus a gravity-compensation feed-forward so
-the arm holds its pose. Friction choice (SPEC section 1): a moving object's
+state input left to the caller) with gravity switched off for the robot's own
+bodies, so the arm holds its pose (exactly what a feed-forward of the robot's
+weight would do, without a Python system called at every step; a held object
+still weighs on the fingers). Friction choice (SPEC section 1): a moving object's
 geometry has zero friction, so it glides like a cart on casters at its initial
 velocity until it meets something; static objects keep friction 0.5 against
 a ground of friction 0.5, so they stand still until pushed and stop after. The
@@ -41,7 +43,7 @@ from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import (AddMultibodyPlant, AddMultibodyPlantSceneGraph, CoulombFriction,
                                      MultibodyPlant, MultibodyPlantConfig)
 from pydrake.multibody.tree import ModelInstanceIndex
-from pydrake.systems.framework import BasicVector, Context, Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
 from drake_dcg.resources import register_package
@@ -52,6 +54,10 @@ GROUND_FRICTION = 0.5
 GROUND_SIZE = (200.0, 200.0, 0.2)  # planning ground box [m]; its top face is z = 0
 GROUND_NAME = "ground"
 OBJECTS_INSTANCE = "scene_objects"  # the one model instance holding every object's body
+# The simulation's SAP time step. 5 ms holds friction grasps of the shipped small objects (10 ms
+# let a block slide out of the fingers while the base turned) and runs a pick-and-place about 4x
+# faster than 1 ms (benchmarks: `drake-dcg bench simspeed`).
+SIMULATION_TIME_STEP = 5e-3
 PLANNING_CACHE_SIZE = 3  # planning plants kept for reuse (a 2,000-object plant is tens of MB)
 
 
@@ -296,47 +302,6 @@ def _build_planning_plant(robot: str, objects: Sequence, robot_pose=None, attach
 # -- simulation -----------------------------------------------------------------
 
 
-class GravityCompensation(LeafSystem):
-    """Feed-forward u = -tau_g(q) on the robot's actuated joints.
-
-    Drake's joint PD controllers have no gravity term; without this the arm
-    sags under its own weight. Gravity on the robot depends only on the
-    robot's own positions, so it is computed on a plant of the robot alone
-    (the scene's plant would pay for every object's body at every step).
-
-    .. pydrake_system::
-
-        name: GravityCompensation
-        input_ports:
-        - robot_state
-        output_ports:
-        - actuation
-    """
-
-    def __init__(self, *, plant: MultibodyPlant, robot_instance: ModelInstanceIndex):
-        super().__init__()
-        robot = MultibodyPlant(0.0)
-        self._instance = add_robot(robot, plant.GetModelInstanceName(robot_instance))
-        robot.Finalize()
-        self._plant = robot
-        self._scratch = robot.CreateDefaultContext()
-        nq = plant.num_positions(robot_instance)
-        nv = plant.num_velocities(robot_instance)
-        self._dofs = []  # velocity index (robot plant) of each actuator of the robot, in actuator order
-        for index in plant.GetJointActuatorIndices(robot_instance):
-            joint = plant.get_joint_actuator(index).joint()
-            self._dofs.append(robot.GetJointByName(joint.name(), self._instance).velocity_start())
-        self._state_port = self.DeclareVectorInputPort("robot_state", nq + nv)
-        self.DeclareVectorOutputPort("actuation", len(self._dofs), self._calc_actuation)
-        self._nq = nq
-
-    def _calc_actuation(self, context, output: BasicVector) -> None:
-        x = self._state_port.Eval(context)
-        self._plant.SetPositions(self._scratch, self._instance, x[: self._nq])
-        tau_g = self._plant.CalcGravityGeneralizedForces(self._scratch)
-        output.SetFromVector(-tau_g[self._dofs])
-
-
 @dataclass
 class SimulationParts:
     """What `add_scene_to_builder` added: the plant and the handles a caller needs."""
@@ -346,7 +311,7 @@ class SimulationParts:
     robot_instance: ModelInstanceIndex
     object_instances: dict[str, ModelInstanceIndex]
     scene: Scene | None = None
-    gravity_compensation: GravityCompensation | None = None
+    gravity_compensation: bool = True  # the robot's own weight switched off (add_scene_to_builder)
     ground_geometry: object = None
     moving: dict[str, tuple[float, float]] = field(default_factory=dict)
     unreachable: dict[str, tuple] = field(default_factory=dict)  # left out of the plant: name -> scene pose
@@ -369,7 +334,7 @@ def _ground_properties() -> ProximityProperties:
     return props
 
 
-def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: float = 1e-3,
+def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: float = SIMULATION_TIME_STEP,
                          gravity_compensation: bool = True, unreachable: Collection[str] = (),
                          grasp_welds: dict | None = None) -> SimulationParts:
     """Add a SAP plant + SceneGraph holding `scene` to `builder` (plant finalized).
@@ -379,8 +344,9 @@ def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: fl
     docstring). The robot's desired-state input port is left unconnected:
     connect a trajectory source, or call `hold_robot_still`. Moving objects'
     velocities are set by `set_initial_state` on a context.
-    `gravity_compensation=False` leaves the robot's actuation input port
-    unconnected instead (for callers that compute their own feed-forward).
+    The robot's own weight is switched off (`gravity_compensation`, the
+    exact feed-forward Drake's PD controllers lack); `False` keeps it, for
+    callers that compute their own feed-forward into the actuation port.
     `unreachable` names static objects that nothing can reach during the
     motion (planning/relevance.anchored_for_simulation: far from the planned
     base path and every moving object's sweep). They are left out of the
@@ -423,17 +389,14 @@ def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: fl
             welds[name] = plant.AddWeldConstraint(gripper.body(), gripper.GetFixedPoseInBodyFrame(), body, X_OG)
     plant.RegisterVisualGeometry(plant.world_body(), RigidTransform([0.0, 0.0, -0.005]), Box(40.0, 40.0, 0.01),
                                  "ground_visual", np.array([0.85, 0.85, 0.82, 1.0]))
+    if gravity_compensation:  # exact compensation of the robot's own weight (a held object still weighs)
+        plant.set_gravity_enabled(robot_instance, False)
     plant.Finalize()
     robot_geometry = _geometries(plant, _robot_bodies(plant, robot_instance))
     scene_graph.collision_filter_manager().Apply(
         CollisionFilterDeclaration().ExcludeBetween(GeometrySet(ground), GeometrySet(robot_geometry)))
-    gravity = None
-    if gravity_compensation:
-        gravity = builder.AddSystem(GravityCompensation(plant=plant, robot_instance=robot_instance))
-        gravity.set_name(f"{scene.robot}_gravity_compensation")
-        builder.Connect(plant.get_state_output_port(robot_instance), gravity.get_input_port())
-        builder.Connect(gravity.get_output_port(), plant.get_actuation_input_port(robot_instance))
-    return SimulationParts(plant, scene_graph, robot_instance, object_instances, scene, gravity, ground, moving,
+    return SimulationParts(plant, scene_graph, robot_instance, object_instances, scene, gravity_compensation,
+                           ground, moving,
                            left_out, welds)
 
 
@@ -480,7 +443,7 @@ def set_initial_state(parts: SimulationParts, context: Context) -> None:
         parts.plant.SetFreeBodySpatialVelocity(plant_context, parts.object_body(name), V)
 
 
-def build_simulation(scene: Scene, *, time_step: float = 1e-3, meshcat=None) -> tuple[Diagram, SimulationParts]:
+def build_simulation(scene: Scene, *, time_step: float = SIMULATION_TIME_STEP, meshcat=None) -> tuple[Diagram, SimulationParts]:
     """A finished simulation diagram of `scene` with the robot holding still.
 
     Create the context with `diagram.CreateDefaultContext()` and call

@@ -39,6 +39,7 @@ DEFAULT_MASS_KG = {"block": 0.1, "cup": 0.2, "can": 0.35, "bottle": 0.5, "hammer
 SURFACE_TYPES = frozenset({"table", "shelf", "box", "block"})
 SMALL_FRICTION = 0.8
 SMALL_HYDROELASTIC_MODULUS = 1e7   # Pa: a stiff rubbery skin (a 0.1 kg block sinks about 0.1 mm)
+SURFACE_HYDROELASTIC_MODULUS = 1e8  # Pa: tables, shelves, boxes (a 13 kg box sinks well under 1 mm)
 HUNT_CROSSLEY_DISSIPATION = 10.0   # s/m
 TABLE_TOP_THICKNESS = 0.05
 TABLE_LEG_WIDTH = 0.05
@@ -218,15 +219,20 @@ def _object_link(shape: str, size: tuple, rgba: tuple, frictionless: bool, role:
         hydro = (f"<drake:compliant_hydroelastic/><drake:hydroelastic_modulus>{SMALL_HYDROELASTIC_MODULUS:.6g}"
                  f"</drake:hydroelastic_modulus>{hint}<drake:hunt_crossley_dissipation>"
                  f"{HUNT_CROSSLEY_DISSIPATION:.6g}</drake:hunt_crossley_dissipation>")
-    elif role == "surface":
-        hydro = "<drake:rigid_hydroelastic/>"
+    elif role == "surface":  # compliant too: a patch on the floor keeps it from rocking on one point
+        hydro = (f"<drake:compliant_hydroelastic/><drake:hydroelastic_modulus>{SURFACE_HYDROELASTIC_MODULUS:.6g}"
+                 f"</drake:hydroelastic_modulus><drake:hunt_crossley_dissipation>"
+                 f"{HUNT_CROSSLEY_DISSIPATION:.6g}</drake:hunt_crossley_dissipation>")
     color = _fmt(*rgba)
     geoms = []
     for i, (geometry, (px, py, pz)) in enumerate(parts):
         pose = f"<pose>{_fmt(px, py, pz)} 0 0 0</pose>"
+        # A table's legs touch only the floor: point contact there (four points) costs far less per
+        # time step than four hydroelastic patches; its top keeps the surface's contact model.
+        skin = "" if shape == "table" and i > 0 else hydro
         geoms.append(
             f'      <collision name="collision_{i}">{pose}<geometry>{geometry}</geometry>\n'
-            f"        <drake:proximity_properties>{hydro}<drake:mu_dynamic>{mu:.6g}</drake:mu_dynamic>"
+            f"        <drake:proximity_properties>{skin}<drake:mu_dynamic>{mu:.6g}</drake:mu_dynamic>"
             f"<drake:mu_static>{mu:.6g}</drake:mu_static></drake:proximity_properties>\n"
             f"      </collision>\n"
             f'      <visual name="visual_{i}">{pose}<geometry>{geometry}</geometry>'
