@@ -52,6 +52,8 @@ class Recording:
     joint_names: list[str] | None = None
     q: np.ndarray | None = None
     real_time_s: float = 0.0
+    cpu_time_s: float = 0.0                # this process's CPU time over the same loop (a loaded machine's wall
+                                           # clock counts other processes' turns too)
     stage_ends: list[float] | None = None  # SPEC 8.2: t_1 .. t_K (t_K the last sample); None for one stage
     replans: int = 0                       # plans made after the first while the motion ran
     # SPEC 9.8: every object's box centre and orientation [x, y, z, roll, pitch, yaw] per sample
@@ -352,7 +354,7 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
              replan_period: float | None = None, meshcat=None, constraints: Sequence[Constraint] | None = None,
              check_hz: float = 50.0, duration_s: float | None = None,
              options: PlannerOptions | None = None, stage_region_paths: Sequence[str] = (),
-             weld_grasps: dict | None = None) -> Recording:
+             weld_grasps: dict | None = None, anchored: Sequence[str] = ()) -> Recording:
     """Simulate the scene while the robot tracks `plan_result` (or replans every `replan_period` s).
 
     Samples at max(record_hz, check_hz) from t = 0 to the motion's end plus
@@ -370,7 +372,8 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
     # replanning may change the motion, nor when drawing).
     far = () if replan_period or meshcat is not None else relevance.anchored_for_simulation(scene, plan_result)
     welds = _grasp_welds(plan_result) if weld_grasps else {}
-    parts = add_scene_to_builder(builder, scene, unreachable=far, grasp_welds=welds)
+    parts = add_scene_to_builder(builder, scene, unreachable=far, grasp_welds=welds,
+                                 anchored=[n for n in anchored if n not in far])
     planner = None
     if replan_period:
         from drake_dcg.systems import ConstraintPlanner, constant_constraints
@@ -406,7 +409,7 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
     if visualizer is not None:
         visualizer.StartRecording()
     simulator.Initialize()
-    wall = time.perf_counter()
+    wall, cpu = time.perf_counter(), time.process_time()
     samples = [(0.0, *probe.sample(plant_context))]
     k = 0
     while True:
@@ -431,6 +434,7 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
         samples.append((float(t), *probe.sample(plant_context)))
     real = time.perf_counter() - wall
     recording = _assemble(samples, probe, real)
+    recording.cpu_time_s = time.process_time() - cpu
     if planner is not None:
         pctx = planner.GetMyContextFromRoot(context)
         recording.stage_ends = planner.stage_end_times(pctx, samples[-1][0])
@@ -673,7 +677,7 @@ def run_manipulation(scene: Scene, constraints: Sequence[Constraint], *, simulat
         meshcat = Meshcat()
     if simulate_motion:
         recording = simulate_manipulation(scene, result, settle_s=settle_s, record_hz=record_hz, meshcat=meshcat,
-                                          grasp=grasp)
+                                          grasp=grasp, constraints=constraints)
     else:
         recording = recording_from_plan(scene, result, settle_s=settle_s)
         _carry_in_plan(recording, scene, result)
@@ -737,14 +741,19 @@ def _carry_in_plan(recording: Recording, scene: Scene, result) -> None:
 
 
 def simulate_manipulation(scene: Scene, result, *, settle_s: float = 0.5, record_hz: float = 20.0,
-                          meshcat=None, grasp: str = "friction") -> Recording:
-    """Simulate a ManipulationResult: the trajectory drives base, arm and fingers."""
+                          meshcat=None, grasp: str = "friction", constraints: Sequence[Constraint] = ()) -> Recording:
+    """Simulate a ManipulationResult: the trajectory drives base, arm and fingers; the objects nothing
+    comes near stand welded where they are (sim_anchoring)."""
     if grasp not in ("friction", "weld"):
         raise ValueError(f"grasp must be 'friction' or 'weld', not {grasp!r}")
+    from drake_dcg.sim_anchoring import untouched_objects
+
     weld = None
     if grasp == "weld":
         weld = {n: k for n, k in result.grasps.items()}
-    return simulate(scene, result, settle_s=settle_s, record_hz=record_hz, meshcat=meshcat, weld_grasps=weld)
+    anchored = untouched_objects(scene, result, constraints)
+    return simulate(scene, result, settle_s=settle_s, record_hz=record_hz, meshcat=meshcat, weld_grasps=weld,
+                    anchored=sorted(anchored))
 
 
 def _grasp_welds(result) -> dict:

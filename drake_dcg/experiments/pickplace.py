@@ -69,6 +69,7 @@ def _run_one(_state, seed: int) -> dict:
             "plan_s": float(out.plan.solve_s), "motion_s": float(out.plan.duration_s),
             "sim_s": float(rec.t[-1]) if rec is not None else 0.0,
             "sim_wall_s": float(rec.real_time_s) if rec is not None else 0.0,
+            "sim_cpu_s": float(rec.cpu_time_s) if rec is not None else 0.0,
             "wall_s": time.perf_counter() - t0, "reason": str(reason)[:200]}
 
 
@@ -83,49 +84,102 @@ def _reason_kind(r: dict) -> str:
     return f"exit {r['exit_code']}: other"
 
 
+RUNS_LOG = "pickplace_runs.jsonl"  # one line per finished seed: a stopped run resumes from it
+
+
+def _finished(log: Path) -> dict[int, dict]:
+    import json
+
+    done = {}
+    if log.exists():
+        for line in log.read_text(encoding="utf-8").splitlines():
+            try:
+                r = json.loads(line)
+            except ValueError:
+                continue  # a line cut short by a stop
+            done[int(r["seed"])] = r
+    return done
+
+
 def run(out_dir: Path, *, quick: bool = False, scenes: int | None = None) -> Path:
+    """Seeds 0..n-1 (n = `scenes`, else SCENES or QUICK_SCENES); each finished seed is appended to
+    RUNS_LOG in out_dir, and seeds already there are not run again (kept, not re-measured)."""
+    import json
+
     from drake_dcg.workers import Done, run_tasks
 
     out_dir = Path(out_dir)
     n = scenes or (QUICK_SCENES if quick else SCENES)
-    results, errors = [], []
-    for o in run_tasks(_run_one, range(n), workers=SCALE.get("workers"), ray=SCALE.get("ray")):
-        if isinstance(o, Done):
-            results.append(o.value)
-        else:
-            errors.append(o.error)
+    log = out_dir / RUNS_LOG
+    done = {k: v for k, v in _finished(log).items() if k < n}
+    results, errors = list(done.values()), []
+    todo = [seed for seed in range(n) if seed not in done]
+    with log.open("a", encoding="utf-8") as f:
+        for o in run_tasks(_run_one, todo, workers=SCALE.get("workers"), ray=SCALE.get("ray")):
+            if isinstance(o, Done):
+                results.append(o.value)
+                f.write(json.dumps(o.value) + "\n")
+                f.flush()
+            else:
+                errors.append(o.error)
+    return report(out_dir, n, results, errors)
+
+
+def report(out_dir: Path, n: int, results: list[dict], errors: list | None = None) -> Path:
+    """The markdown table, JSON figures and plot of `results` (dicts of `_run_one`) of seeds 0..n-1."""
+    errors = list(errors or [])
     runs = sorted((r for r in results if not r["skipped"]), key=lambda r: r["seed"])
     ok = [r for r in runs if r["satisfied"]]
     plan_s = [r["plan_s"] for r in runs if r["exit_code"] in (0, 4)]
     sim_s, sim_wall = sum(r["sim_s"] for r in runs), sum(r["sim_wall_s"] for r in runs)
-    by_kind, by_obj, by_surface = defaultdict(list), defaultdict(list), defaultdict(list)
+    sim_cpu = sum(r.get("sim_cpu_s", 0.0) for r in runs)
+    by_kind, by_obj, by_from, by_to = defaultdict(list), defaultdict(list), defaultdict(list), defaultdict(list)
     for r in runs:
         by_kind[r["kind"]].append(r["satisfied"])
         by_obj[r["object"]].append(r["satisfied"])
-        by_surface[r["to"]].append(r["satisfied"])
+        by_from[r["from"]].append(r["satisfied"])
+        by_to[r["to"]].append(r["satisfied"])
     reasons = Counter(_reason_kind(r) for r in runs)
+    groups = {"single (tables, shelves, boxes, floor)": [r for r in runs if r["kind"] == "single"],
+              "stacks and cluttered surfaces": [r for r in runs if r["kind"] != "single"]}
     data: dict[str, Any] = {"scenes": n, "runs": runs, "errors": errors,
                             "success": len(ok) / len(runs) if runs else None,
+                            "success_by_group": {g: (sum(r["satisfied"] for r in rs) / len(rs) if rs else None)
+                                                 for g, rs in groups.items()},
                             "plan_median_s": float(np.median(plan_s)) if plan_s else None,
                             "plan_p90_s": float(np.percentile(plan_s, 90)) if plan_s else None,
                             "sim_speed": sim_s / sim_wall if sim_wall > 0 else None,
+                            "sim_speed_cpu": sim_s / sim_cpu if sim_cpu > 0 else None,
                             "reasons": dict(reasons)}
-    _plot(by_obj, by_surface, out_dir / "pickplace.png")
+    _plot(by_obj, by_from, by_to, out_dir / "pickplace.png")
+    target = {"single (tables, shelves, boxes, floor)": 0.95, "stacks and cluttered surfaces": 0.80}
+    group_rows = []
+    for g, rs in groups.items():
+        rate = data["success_by_group"][g]
+        met = "-" if rate is None else ("met" if rate >= target[g] else "NOT met")
+        group_rows.append([g, len(rs), sum(r["satisfied"] for r in rs), pct(rate), f">= {pct(target[g])}: {met}"])
     kind_rows = [[k, len(v), pct(sum(v) / len(v))] for k, v in sorted(by_kind.items())]
     reason_rows = [[k, c] for k, c in reasons.most_common()]
+    speed = data["sim_speed"]
     body = f"""{n} sampled schema-3 scenes (`sample_manipulation_scene(seed)`, seeds 0..{n - 1}); {len(runs)}
-offered a feasible pick-and-place set (holding, then on), {n - len(runs)} did not; each was planned,
-simulated with friction grasps (SAP, `"grasp": "friction"`) and judged from the simulated poses.
+offered a feasible pick-and-place set (holding, then on), {n - len(runs) - len(errors)} did not
+{f"and {len(errors)} raised an error " if errors else ""}; each was planned, simulated with friction grasps
+(SAP, `"grasp": "friction"`) and judged from the simulated poses.
 
 Judged satisfied: **{pct(data['success'])}** ({len(ok)} of {len(runs)}).
+
+{table(["sets", "runs", "satisfied", "rate", "target"], group_rows)}
 
 {table(["kind", "runs", "satisfied"], kind_rows)}
 
 {table(["outcome", "runs"], reason_rows)}
 
-Planning one pick-and-place: median {_s(data['plan_median_s'])}, 90th percentile {_s(data['plan_p90_s'])}.
-Simulation speed: {'-' if data['sim_speed'] is None else f"{data['sim_speed']:.2f}"} x real time
-(simulated seconds per wall-clock second, on this machine under its load at the time).
+Planning one pick-and-place: median {_s(data['plan_median_s'])}, 90th percentile {_s(data['plan_p90_s'])}
+(target: median at most 5 s).
+Simulation speed: {'-' if speed is None else f"{speed:.2f}"} x real time by the wall clock (simulated
+seconds per wall-clock second of the simulation loop, on this machine under its load at the time),
+{'-' if data['sim_speed_cpu'] is None else f"{data['sim_speed_cpu']:.2f}"} x per second of this process's
+CPU time (target: at least 1 x real time).
 
 ![pickplace](pickplace.png)
 """
@@ -136,10 +190,11 @@ def _s(v) -> str:
     return "-" if v is None else f"{v:.2f} s"
 
 
-def _plot(by_obj, by_surface, path: Path) -> None:
+def _plot(by_obj, by_from, by_to, path: Path) -> None:
     plt = pyplot()
-    fig, axes = plt.subplots(1, 2, figsize=(9, 3.2))
-    for ax, groups, title in ((axes[0], by_obj, "by object type"), (axes[1], by_surface, "by destination surface")):
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.2))
+    for ax, groups, title in ((axes[0], by_obj, "by object type"), (axes[1], by_from, "by surface picked from"),
+                              (axes[2], by_to, "by surface placed on")):
         keys = sorted(groups)
         ax.bar(keys, [100.0 * sum(groups[k]) / len(groups[k]) for k in keys], color="#4a7")
         for i, k in enumerate(keys):

@@ -336,7 +336,7 @@ def _ground_properties() -> ProximityProperties:
 
 def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: float = SIMULATION_TIME_STEP,
                          gravity_compensation: bool = True, unreachable: Collection[str] = (),
-                         grasp_welds: dict | None = None) -> SimulationParts:
+                         grasp_welds: dict | None = None, anchored: Collection[str] = ()) -> SimulationParts:
     """Add a SAP plant + SceneGraph holding `scene` to `builder` (plant finalized).
 
     The robot starts at scene.robot_pose in its nominal posture; objects are
@@ -355,7 +355,10 @@ def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: fl
     beyond the recorded cap, so the recording reads them from the scene
     (`SimulationParts.unreachable`). Even welded, every body costs each time
     step, so a large scene simulates the few objects that can move instead
-    of hundreds.
+    of hundreds. `anchored` names static objects welded where they stand
+    (sim_anchoring.untouched_objects: nothing comes near them): no contact
+    patch on their support costs a time step, and their geometry stays, so
+    distances to them are still measured.
     """
     _check_names(scene.robot, scene.objects)
     config = MultibodyPlantConfig(time_step=time_step, discrete_contact_approximation="sap")
@@ -376,6 +379,11 @@ def add_scene_to_builder(builder: DiagramBuilder, scene: Scene, *, time_step: fl
         if o.name in left_out:
             continue
         body = plant.GetBodyByName(o.name, object_instances[o.name])
+        if o.name in anchored:
+            if tuple(o.velocity) != (0.0, 0.0):
+                raise BuildError(f"object '{o.name}': a moving object cannot be anchored in the simulation")
+            plant.WeldFrames(plant.world_frame(), body.body_frame(), object_transform(o.pose, z[o.name]))
+            continue
         plant.SetDefaultFloatingBaseBodyPose(body, object_transform(o.pose, z[o.name]))
         if tuple(o.velocity) != (0.0, 0.0):
             moving[o.name] = (float(o.velocity[0]), float(o.velocity[1]))
