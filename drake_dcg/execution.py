@@ -62,6 +62,7 @@ class Recording:
     fingers: np.ndarray | None = None
     grasp: str | None = None
     phases: list | None = None             # manipulation phases (planning.manipulation.Phase)
+    notes: list = field(default_factory=list)  # what the simulated run did beyond the plan (a grasp retried)
 
     @property
     def motion_s(self) -> float:
@@ -354,13 +355,16 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
              replan_period: float | None = None, meshcat=None, constraints: Sequence[Constraint] | None = None,
              check_hz: float = 50.0, duration_s: float | None = None,
              options: PlannerOptions | None = None, stage_region_paths: Sequence[str] = (),
-             weld_grasps: dict | None = None, anchored: Sequence[str] = ()) -> Recording:
+             weld_grasps: dict | None = None, anchored: Sequence[str] = (), watch=None) -> Recording:
     """Simulate the scene while the robot tracks `plan_result` (or replans every `replan_period` s).
 
     Samples at max(record_hz, check_hz) from t = 0 to the motion's end plus
     `settle_s`; Recording.to_json(record_hz) gives the SPEC trajectory.
     With `replan_period`, a `ConstraintPlanner` (systems.py) replans from the
     measured state for `constraints` (default: the set the plan was made for).
+    `watch(parts)` makes a callable `(t, plant_context, source)`, called after every sample, that
+    may swap the tracked trajectory (`source.UpdateTrajectory`) and return the motion's new end
+    time (grasp_retry.SlipWatch: a slipped grasp retried).
     """
     from pydrake.systems.analysis import Simulator
     from pydrake.systems.framework import DiagramBuilder
@@ -389,7 +393,8 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
     else:
         if plan_result is None or plan_result.trajectory is None:
             raise ValueError("simulate: no trajectory to track (the plan failed)")
-        _plan_to_port(builder, parts, plan_result)
+        source = _plan_to_port(builder, parts, plan_result)
+    watcher = watch(parts) if watch is not None and planner is None else None
     visualizer = None
     if meshcat is not None:
         from pydrake.geometry import MeshcatVisualizer
@@ -432,6 +437,10 @@ def simulate(scene: Scene, plan_result: PlanResult | None, *, settle_s: float = 
             _switch_welds(parts, plant_context, welds, float(t))
         simulator.AdvanceTo(float(t))
         samples.append((float(t), *probe.sample(plant_context)))
+        if watcher is not None:
+            end = watcher(float(t), plant_context, source)
+            if end is not None:
+                t_end = float(end) + float(settle_s)
     real = time.perf_counter() - wall
     recording = _assemble(samples, probe, real)
     recording.cpu_time_s = time.process_time() - cpu
@@ -677,7 +686,7 @@ def run_manipulation(scene: Scene, constraints: Sequence[Constraint], *, simulat
         meshcat = Meshcat()
     if simulate_motion:
         recording = simulate_manipulation(scene, result, settle_s=settle_s, record_hz=record_hz, meshcat=meshcat,
-                                          grasp=grasp, constraints=constraints)
+                                          grasp=grasp, constraints=constraints, steps=steps)
     else:
         recording = recording_from_plan(scene, result, settle_s=settle_s)
         _carry_in_plan(recording, scene, result)
@@ -687,13 +696,13 @@ def run_manipulation(scene: Scene, constraints: Sequence[Constraint], *, simulat
         html(meshcat) if callable(html) else atomic_write_text(html, meshcat.StaticHtml())
     verdict = judge(recording, constraints, scene)
     rtf = float(recording.t[-1] / recording.real_time_s) if simulate_motion and recording.real_time_s > 0 else None
+    notes = tuple(getattr(recording, "notes", ()) or ())
     if not verdict.satisfied:
         lost = _lost_objects(verdict)
         if lost:
-            verdict = replace(verdict, reasons=verdict.reasons)
-            result.message = "; ".join(lost)
+            result.message = "; ".join(lost + list(notes))
     return RunOutcome(EXIT_OK if verdict.satisfied else EXIT_UNSATISFIED, result, recording, verdict,
-                      sim_real_time_factor=rtf, **done)
+                      sim_real_time_factor=rtf, notes=notes, **done)
 
 
 def _lost_objects(verdict: Judgement) -> list[str]:
@@ -741,9 +750,12 @@ def _carry_in_plan(recording: Recording, scene: Scene, result) -> None:
 
 
 def simulate_manipulation(scene: Scene, result, *, settle_s: float = 0.5, record_hz: float = 20.0,
-                          meshcat=None, grasp: str = "friction", constraints: Sequence[Constraint] = ()) -> Recording:
+                          meshcat=None, grasp: str = "friction", constraints: Sequence[Constraint] = (),
+                          steps=None) -> Recording:
     """Simulate a ManipulationResult: the trajectory drives base, arm and fingers; the objects nothing
-    comes near stand welded where they are (sim_anchoring)."""
+    comes near stand welded where they are (sim_anchoring). With the plan's `steps`, a friction
+    grasp that slips is retried once from the object's new pose (grasp_retry.SlipWatch); what
+    happened is in `Recording.notes`."""
     if grasp not in ("friction", "weld"):
         raise ValueError(f"grasp must be 'friction' or 'weld', not {grasp!r}")
     from drake_dcg.sim_anchoring import untouched_objects
@@ -752,8 +764,19 @@ def simulate_manipulation(scene: Scene, result, *, settle_s: float = 0.5, record
     if grasp == "weld":
         weld = {n: k for n, k in result.grasps.items()}
     anchored = untouched_objects(scene, result, constraints)
-    return simulate(scene, result, settle_s=settle_s, record_hz=record_hz, meshcat=meshcat, weld_grasps=weld,
-                    anchored=sorted(anchored))
+    watch = None
+    if steps is not None and grasp == "friction":
+        from drake_dcg.grasp_retry import SlipWatch
+
+        def watch(parts):
+            watchers.append(SlipWatch(scene, result, steps, parts))
+            return watchers[-1]
+    watchers: list = []
+    recording = simulate(scene, result, settle_s=settle_s, record_hz=record_hz, meshcat=meshcat, weld_grasps=weld,
+                         anchored=sorted(anchored), watch=watch)
+    recording.notes = [n for w in watchers for n in w.notes]
+    recording.replans = getattr(result, "replans", 0)
+    return recording
 
 
 def _grasp_welds(result) -> dict:

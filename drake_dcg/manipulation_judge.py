@@ -67,6 +67,9 @@ class ManipulationJudge:
         self.scene = scene
         self.size = {o.name: tuple(float(v) for v in o.size) for o in scene.objects}
         self.support = {o.name: (getattr(o, "rests_on", None) or sym.FLOOR) for o in scene.objects}
+        from drake_dcg.world import WorldModel
+
+        self.world = WorldModel.from_scene(scene)
 
     def _pose(self, name: str, k: int):
         return self.rec.objects_3d[name][k]
@@ -130,6 +133,25 @@ class ManipulationJudge:
             return m, f"{x} is {gap:.3f} m from {y}"
         return rest
 
+    def _object_at(self, name: str, k: int):
+        from dataclasses import replace
+
+        return replace(self.world.object(name), pose=planar(self._pose(name, k)))
+
+    def region(self, c, k: int) -> tuple[float, str]:
+        """side(X, Y, ...) / between(X, Y, Z) with X an object: X's centre in the region (SPEC 9.1,
+        9.3 with X's centre as the point), X resting on the surface Y rests on."""
+        from drake_dcg.place_regions import region_margin
+
+        x = c.parent
+        p = planar(self._pose(x, k))
+        m = float(region_margin(c, np.array(p[:2]), self._object_at(c.child, k),
+                                self._object_at(c.child2, k) if c.child2 else None, self.world.start_xy))
+        rest = self.resting_on(x, self.support.get(c.child, sym.FLOOR), k, centre_inside=False)
+        if m < rest[0]:
+            return m, f"{x}'s centre is {-m:.3f} m outside the region" if m < 0 else f"{x} is {m:.3f} m inside"
+        return rest
+
     def margin(self, c, k: int) -> tuple[float, str]:
         if c.relation == "holding":
             return self.holding(c.child, k)
@@ -137,6 +159,8 @@ class ManipulationJudge:
             return self.resting_on(c.parent, c.child, k)
         if c.relation == "proximity" and sym.is_object_parent(c.parent):
             return self.near(c, k)
+        if c.relation in ("side", "between") and sym.is_object_parent(c.parent):
+            return self.region(c, k)
         return math.nan, f"the judge has no rule for {c.describe()}"
 
     def unmoved_shifts(self, moved: set[str]) -> dict[str, float]:

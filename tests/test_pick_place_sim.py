@@ -120,3 +120,70 @@ def test_the_diagram_runs_a_pick_and_place_to_done_naming_its_phases():
     cup = parts.plant.EvalBodyPoseInWorld(ctx, parts.object_body("red_cup")).translation()
     assert block[2] == pytest.approx(0.5, abs=0.01)  # back on the table, now beside the cup
     assert np.hypot(*(block[:2] - cup[:2])) <= 0.15 + 0.025 + 0.04
+
+
+def _pick_to_floor(s):
+    return [Constraint("holding", "gripper", "blue_block", stage=1), Constraint("on", "blue_block", "floor", stage=2)]
+
+
+@pytest.fixture
+def weak_fingers(monkeypatch):
+    """The mobile manipulator's fingers squeeze with 0.3 N instead of 40 N: friction cannot lift 0.1 kg."""
+    import re
+
+    import drake_dcg.scene.build as build
+    from drake_dcg.scene.models import robot_sdf_text
+
+    text = robot_sdf_text("mobile_manipulator")
+    weak = re.sub(r"(<upper>0.07</upper><velocity>0.1</velocity><effort>)40(</effort>)", r"\g<1>0.3\2", text)
+    assert weak.count("<effort>0.3</effort>") == 2
+    monkeypatch.setattr(build, "robot_sdf_text", lambda robot: weak if robot == "mobile_manipulator"
+                        else robot_sdf_text(robot))
+
+
+@pytest.mark.slow
+def test_a_grasp_knocked_out_of_the_fingers_is_picked_up_again_from_where_it_fell(monkeypatch):
+    from pydrake.math import RigidTransform
+
+    import drake_dcg.grasp_retry as retry
+
+    watch = retry.SlipWatch.__call__
+    pushed = []
+
+    def push_once(self, t, ctx, source):  # an object pushed out of the grasp while it is lifted
+        held = self.result.held_intervals.get("blue_block")
+        if not pushed and held and held[1] + 0.8 < t < held[2]:
+            body = self.parts.object_body("blue_block")
+            X = self.plant.EvalBodyPoseInWorld(ctx, body)
+            self.plant.SetFreeBodyPose(ctx, body, RigidTransform(X.translation() + np.array([0.0, -0.12, 0.0])))
+            pushed.append(t)
+        return watch(self, t, ctx, source)
+
+    monkeypatch.setattr(retry.SlipWatch, "__call__", push_once)
+    s = scene()
+    out = run(s, _pick_to_floor(s))
+    assert pushed
+    assert out.exit_code == 0, out.violations
+    assert any("slipped" in n for n in out.notes) and any("picked blue_block up again" in n for n in out.notes)
+    phases = [p.name for p in out.plan.phases]
+    assert phases.count("close") == 2 and phases[-1] == "retreat"
+    assert out.recording.objects_3d["blue_block"][-1][2] == pytest.approx(0.025, abs=0.01)  # on the floor
+
+
+@pytest.mark.slow
+def test_a_grasp_too_weak_to_lift_is_retried_once_then_exits_4_naming_what_was_lost(weak_fingers):
+    s = scene()
+    out = run(s, _pick_to_floor(s))
+    assert out.exit_code == 4
+    assert "blue_block was lost from the gripper" in out.plan.message
+    assert sum("slipped" in n for n in out.notes) == 2 and "retried once" in out.notes[-1]
+    assert not out.satisfied
+
+
+@pytest.mark.slow
+def test_the_weld_debugging_option_holds_what_weak_fingers_cannot_and_says_so(weak_fingers):
+    s = scene()
+    out = run_constraints(s, with_implicit_constraints(_pick_to_floor(s), s.names), grasp="weld")
+    assert out.exit_code == 0, out.violations
+    assert out.to_json()["grasp"] == "weld"
+    assert out.recording.objects_3d["blue_block"][-1][2] == pytest.approx(0.025, abs=0.01)

@@ -860,7 +860,8 @@ def steps_from_constraints(constraints, scene) -> list:
         keeps = sorted({c.child for c in cs if c.relation == "holding" and c.window == "path"})
         ons = [c for c in cs if c.relation == "on"]
         nears = [c for c in cs if c.relation == "proximity" and is_object_parent(c.parent)]
-        others = [c for c in cs if c not in ons and c not in nears and c.relation != "holding"]
+        regions = [c for c in cs if c.relation in ("side", "between") and is_object_parent(c.parent)]
+        others = [c for c in cs if c not in ons and c not in nears and c not in regions and c.relation != "holding"]
         unsupported = [c for c in others if is_object_parent(c.parent)]
         if unsupported:
             raise ManipulationError(f"the manipulation planner cannot place by {unsupported[0].describe()}{where} "
@@ -871,7 +872,7 @@ def steps_from_constraints(constraints, scene) -> list:
         if rest:
             raise ManipulationError(f"the manipulation planner does not yet combine a pick or place with "
                                     f"{rest[0].describe()}{where}", 3)
-        placed = sorted({c.parent for c in ons} | {c.parent for c in nears})
+        placed = sorted({c.parent for c in ons} | {c.parent for c in nears} | {c.parent for c in regions})
         moved = sorted(set(picks) | set(placed))
         if len(moved) > 1:
             raise ManipulationError(f"two objects in one stage{where} ({', '.join(moved)}): the gripper holds one", 2)
@@ -895,12 +896,14 @@ def steps_from_constraints(constraints, scene) -> list:
         elif placed:
             x = placed[0]
             near = nears[0] if nears else None
-            surface = ons[0].child if ons else (supports.get(near.child, FLOOR) if near else FLOOR)
+            landmark = near.child if near else (regions[0].child if regions else None)
+            surface = ons[0].child if ons else (supports.get(landmark, FLOOR) if landmark else FLOOR)
             if near is not None and near.expression != "active":
                 raise ManipulationError(f"the manipulation planner places near an object, not away from it "
                                         f"({near.describe()})", 3)
             goal = pl.PlacementGoal(surface, near.child if near else None,
-                                    float(near.bound) if near else pl.NEAR_DEFAULT_M)
+                                    float(near.bound) if near else pl.NEAR_DEFAULT_M, regions=tuple(regions),
+                                    start_xy=tuple(float(v) for v in scene.robot_pose[:2]))
             steps.append(Place(x, goal, stage))
             held = None
         elif not keeps:

@@ -1,5 +1,5 @@
 """Where to put a held object down (SPEC 9.8): placements sampled on a surface's top, inset,
-clear of what already stands there, satisfying the stage's `on` / `proximity` constraint.
+clear of what already stands there, satisfying the stage's `on` / `proximity` / `side` / `between` constraints.
 
 A placement is (x, y, yaw, bottom z) of the object's frame (footprint centre at its bottom).
 The object keeps one of the surface's four axis-aligned yaws (the one nearest its current yaw
@@ -7,7 +7,9 @@ first), so it sits square on the top. On a surface, the centre lies inside the t
 0.02 m (or a quarter of the top's smaller extent, if less: SPEC 9.8's `on`), and when the
 object's footprint fits it lies wholly on the top; nothing resting on the same surface is
 within CLEAR_M. On the floor, nothing at all is within FLOOR_CLEAR_M (the robot must reach
-past it). `near` keeps the footprints within the stated distance (0.15 m by default).
+past it). `near` keeps the footprints within the stated distance (0.15 m by default); `regions` keep the
+object's centre REGION_MARGIN_M inside each side / between region (SPEC 9.1, 9.3 with the placed
+object's centre as the point).
 """
 from __future__ import annotations
 
@@ -35,16 +37,48 @@ class PlacementGoal:
     surface: str
     near: str | None = None
     near_distance: float = NEAR_DEFAULT_M
+    # SPEC 9.8: side(X, Y, ...) / between(X, Y, Z) with X the placed object: its centre in the region.
+    regions: tuple = ()
+    start_xy: tuple = (0.0, 0.0)   # where the robot started (a viewer-frame side is seen from there)
 
     @property
     def extra(self) -> bool:
-        return self.near is not None
+        return self.near is not None or bool(self.regions)
+
+    @property
+    def landmark(self) -> str | None:
+        """The object the placement is about (near it, beside it, between it and another)."""
+        return self.near or (self.regions[0].child if self.regions else None)
 
     def describe(self) -> str:
         text = f"on {self.surface}"
         if self.near:
             text += f", within {self.near_distance:.2f} m of {self.near}"
+        for c in self.regions:
+            text += f", {c.describe()}"
         return text
+
+
+REGION_MARGIN_M = 0.02  # aim this far inside a side / between region (the simulated drop is not exact)
+
+
+def _world_object(o):
+    from drake_dcg.world import WorldObject
+
+    return WorldObject(o.name, o.type, o.color, tuple(o.size), tuple(o.pose), tuple(getattr(o, "velocity", (0.0, 0.0))),
+                       getattr(o, "rests_on", None), getattr(o, "mass", None), float(getattr(o, "z", 0.0)))
+
+
+def region_margins(goal: PlacementGoal, objects: dict, xy) -> float:
+    """The worst SPEC margin of the goal's side / between regions at the placed centre xy (> 0 holds)."""
+    from drake_dcg.place_regions import region_margin
+
+    worst = math.inf
+    for c in goal.regions:
+        o = _world_object(objects[c.child])
+        o2 = _world_object(objects[c.child2]) if c.child2 else None
+        worst = min(worst, float(region_margin(c, np.asarray(xy, float), o, o2, goal.start_xy)))
+    return worst
 
 
 def footprint_gap(pose_a, size_a, pose_b, size_b) -> float:
@@ -74,7 +108,7 @@ def sample(objects: dict, bottoms: dict, supports: dict, name: str, goal: Placem
     yaw0 = float(obj.pose[2])
     if goal.surface == "floor":
         z = 0.0
-        centre = objects[goal.near].pose[:2] if goal.near else robot_xy
+        centre = objects[goal.landmark].pose[:2] if goal.landmark else robot_xy
         base_yaw = 0.0
         half = 1.2
         pts = [(centre[0] + dx, centre[1] + dy) for dx in np.arange(-half, half + 1e-9, 0.06)
@@ -98,8 +132,13 @@ def sample(objects: dict, bottoms: dict, supports: dict, name: str, goal: Placem
                   key=lambda a: abs(math.remainder(a - yaw0, 2 * math.pi)))[:2]
     ref = np.asarray(robot_xy[:2], float)
 
+    anchors = [np.mean([objects[c.child].pose[:2], objects[c.child2].pose[:2]], axis=0) if c.child2
+               else np.asarray(objects[c.child].pose[:2], float) for c in goal.regions]
+
     def rank(p):
         d_robot = float(np.hypot(p[0] - ref[0], p[1] - ref[1]))
+        if anchors:  # beside the object, or midway between the two
+            return 0.2 * d_robot + sum(float(np.hypot(p[0] - a[0], p[1] - a[1])) for a in anchors)
         if goal.surface == "floor" and not goal.near:  # on the floor: about an arm's reach from the base
             return abs(d_robot - FLOOR_REACH_M)
         return d_robot + 0.5 * float(np.hypot(p[0] - centre[0], p[1] - centre[1]))
@@ -132,6 +171,8 @@ def sample(objects: dict, bottoms: dict, supports: dict, name: str, goal: Placem
                 y_obj = objects[goal.near]
                 if footprint_gap(pose, size, y_obj.pose, y_obj.size) > goal.near_distance - NEAR_MARGIN_M:
                     continue
+            if goal.regions and region_margins(goal, objects, (x, y)) < REGION_MARGIN_M:
+                continue
             out.append((pose[0], pose[1], pose[2], z))
             break
     return out
