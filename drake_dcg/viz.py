@@ -144,6 +144,9 @@ def draw_run(ax, scene, constraints: Sequence[Constraint], trajectory: dict | No
     else:
         shading = "no goal region: no place satisfies the terminal constraints"
     shading += ", where the path may not go grey" if grey else ""
+    from drake_dcg.viz_carry import draw_carried  # SPEC 9.8: carried objects and where they were put
+
+    draw_carried(ax, world, trajectory)
     set_title(ax, shading if title is None else f"{title}\n{shading}")
     legend_below(ax)
 
@@ -380,6 +383,9 @@ def plot_stages(scene, constraints: Sequence[Constraint], trajectory: dict | Non
             ax.plot(base[i, 0], base[i, 1], "o", color=STAGE_COLOURS[(k - 1) % len(STAGE_COLOURS)], ms=7,
                     markeredgecolor="black")
     handles.append(robot_start_and_frame(ax, world, xs, ys))
+    from drake_dcg.viz_carry import draw_carried  # SPEC 9.8: carried objects and where they were put
+
+    handles += draw_carried(ax, world, traj)
     set_title(ax, title or "goal regions by stage")
     legend_below(ax, handles)
     out = Path(out)
