@@ -161,10 +161,11 @@ def report(out_dir: Path, n: int, results: list[dict], errors: list | None = Non
     kind_rows = [[k, len(v), pct(sum(v) / len(v))] for k, v in sorted(by_kind.items())]
     reason_rows = [[k, c] for k, c in reasons.most_common()]
     speed = data["sim_speed"]
-    body = f"""{n} sampled schema-3 scenes (`sample_manipulation_scene(seed)`, seeds 0..{n - 1}); {len(runs)}
-offered a feasible pick-and-place set (holding, then on), {n - len(runs) - len(errors)} did not
-{f"and {len(errors)} raised an error " if errors else ""}; each was planned, simulated with friction grasps
-(SAP, `"grasp": "friction"`) and judged from the simulated poses.
+    failed = f", {len(errors)} raised an error" if errors else ""
+    body = f"""{n} sampled schema-3 scenes (`sample_manipulation_scene(seed)`, seeds 0..{n - 1}): {len(runs)}
+offered a feasible pick-and-place set (holding, then on), {n - len(runs) - len(errors)} did not{failed}.
+Each set was planned, simulated with friction grasps (SAP, `"grasp": "friction"`) and judged from
+the simulated poses.
 
 Judged satisfied: **{pct(data['success'])}** ({len(ok)} of {len(runs)}).
 
@@ -174,8 +175,8 @@ Judged satisfied: **{pct(data['success'])}** ({len(ok)} of {len(runs)}).
 
 {table(["outcome", "runs"], reason_rows)}
 
-Planning one pick-and-place: median {_s(data['plan_median_s'])}, 90th percentile {_s(data['plan_p90_s'])}
-(target: median at most 5 s).
+Planning one pick-and-place (the {len(plan_s)} that planned): median {_s(data['plan_median_s'])}, 90th
+percentile {_s(data['plan_p90_s'])} (target: median at most 5 s).
 Simulation speed: {'-' if speed is None else f"{speed:.2f}"} x real time by the wall clock (simulated
 seconds per wall-clock second of the simulation loop, on this machine under its load at the time),
 {'-' if data['sim_speed_cpu'] is None else f"{data['sim_speed_cpu']:.2f}"} x per second of this process's
