@@ -3,8 +3,9 @@
 Runs one `run --constraints` pick-and-place (SPEC 9.8: holding, then on, friction grasp in SAP)
 and, as the baseline of the same run, a navigation-only set in the same scene; prints each
 one's simulated seconds, wall-clock seconds of the simulation loop and their ratio (the
-real-time factor, >= 1 is at least real time), and the pick-and-place's factor as a ratio of
-the navigation run's. Planning time is printed apart (it is not simulation).
+real-time factor, >= 1 is at least real time), the same per second of this process's CPU time
+(what a loaded machine's wall clock hides), and the pick-and-place's factor as a ratio of the
+navigation run's. Planning time is printed apart (it is not simulation).
 
     drake-dcg bench simspeed [--repeats N]
 """
@@ -48,6 +49,7 @@ def measure(name: str, scene, constraints) -> dict:
         raise SystemExit(f"bench simspeed: the {name} run did not plan: {out.plan.message}")
     return {"exit": out.exit_code, "plan_s": float(out.plan.solve_s), "sim_s": float(rec.t[-1]),
             "sim_wall_s": float(rec.real_time_s), "rtf": float(rec.t[-1]) / max(rec.real_time_s, 1e-9),
+            "cpu_rtf": float(rec.t[-1]) / max(rec.cpu_time_s, 1e-9),
             "wall_s": wall}
 
 
@@ -61,10 +63,11 @@ def main(argv: list[str] | None = None) -> int:
         runs = [measure(name, scene, cs) for _ in range(max(args.repeats, 1))]
         rows[name] = {k: statistics.median(r[k] for r in runs) for k in runs[0]}
         rows[name]["exit"] = runs[-1]["exit"]
-    print(f"{'run':16s} {'exit':>4s} {'plan s':>7s} {'sim s':>7s} {'sim wall s':>10s} {'x real time':>11s}")
+    print(f"{'run':16s} {'exit':>4s} {'plan s':>7s} {'sim s':>7s} {'sim wall s':>10s} {'x real time':>11s} "
+          f"{'x per CPU s':>11s}")
     for name, r in rows.items():
         print(f"{name:16s} {r['exit']:4d} {r['plan_s']:7.2f} {r['sim_s']:7.2f} {r['sim_wall_s']:10.2f} "
-              f"{r['rtf']:11.2f}")
+              f"{r['rtf']:11.2f} {r['cpu_rtf']:11.2f}")
     ratio = rows["pick-and-place"]["rtf"] / rows["navigation"]["rtf"]
     print(f"pick-and-place real-time factor / navigation's: {ratio:.2f}")
     print(f"target: pick-and-place at least 1.0 x real time: {'met' if rows['pick-and-place']['rtf'] >= 1 else 'NOT met'}")
