@@ -231,3 +231,15 @@ def test_learners_forms(model, text, scene, expected):
 
 def test_without_and_a_base_verb_is_without_its_ing_form(model):
     assert explicit(model, "go to the red box without touch the blue crate", "default") == {base_near("red_box")}
+
+
+def test_a_second_place_after_on_a_surface_is_not_answered_with_one_of_its_readings(model):
+    """SPEC 9.7: "on the counter next to the tin" is on the counter that is next to the tin, or
+    next to the tin on its surface; the sets differ, so exit 0 with either would drop the other
+    (first sight of the round-3 british probe). Typed with articles as without."""
+    for text in ("grab the blue block and put it on the counter next to the can",
+                 "put the blue block on the counter next to the can"):
+        with pytest.raises(ManipulationError) as e:
+            explicit(model, text)
+        assert "on the counter" in str(e.value) and "next to the can" in str(e.value)
+    assert explicit(model, "put the blue block on the counter") == {hold("blue_block", 1), on("blue_block", "white_counter", 2)}

@@ -73,6 +73,17 @@ def manipulation_reading(model, instruction: str, world: WorldModel, placed, lex
     except ValueError as e:
         g, typed_error = None, e
     if g is not None:
+        if g.question is None:
+            # SPEC 9.7: "put it on the counter next to the tin" reads as on the counter that is next
+            # to the tin, or next to the tin on its surface; the two sets differ, so one of them is
+            # not an answer (refused naming both, as the terse form is)
+            clause: list[str] = []
+            for w in re.sub(r"[^\w' ]", " ", instruction.lower()).split() + ["then"]:
+                if w in MARKERS - {"next", "now"}:  # one clause at a time ("then place X next to it")
+                    _second_place(clause, _Words(lex, world))
+                    clause = []
+                else:
+                    clause.append(w)
         return g
     try:
         text = manipulation_wording(instruction, lex, world)
