@@ -81,6 +81,11 @@ _PRONOUN = re.compile(r"^(?:it|that|that one|this|this one)$")
 _PLURAL_HINT = re.compile(r"\b(?:all|both|every|each|them|those|these|two|three|several)\b| and ")
 
 
+# a part of a surface ("the other end of the table", "the edge of the shelf"): not a SPEC 9.8 place
+_PART_OF = re.compile(r"\bthe (?:(?:far|other|opposite|near|left|right|front|back) )?(?:end|edge|middle|corner|centre|center)"
+                      r"s? of the [a-z ]+")
+
+
 class ManipulationError(GroundingError):
     """A SPEC 9.8 refusal; `kind` is SPEC 9.7's refusal kind."""
 
@@ -480,12 +485,19 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
     ambiguous = ambiguous or current().frame  # SPEC 9.7: the frame an answer picked
     t0 = time.perf_counter()
     text = _COURTESY.sub("", re.sub(r"\s+", " ", instruction.strip().lower()).rstrip(".!? "))
+    part = _PART_OF.search(text)
     hint, text = frame_hint(text)
     clauses = _clauses(text)
     reader = _Reader(model, world, ground_dcg, lexicon)
     clauses = [_leave_as_put(c, reader) for c in clauses]
     if not learned and not any(_is_manipulation(c) or _motion_pick(c) for c in clauses):
         return None
+    if part is not None and any(_is_manipulation(c) for c in clauses):
+        # "move the cup to the other end of the table": a part of a surface is no place SPEC 9.8
+        # models; read as the base's "far side" it would set the cup on the floor behind the table
+        raise ManipulationError("cannot-do", f"'{part.group(0)}' names a part of an object, and placing "
+                                f"at a part of a surface is not supported: say 'on the ...' for its top, or "
+                                f"'next to' / 'left of' / 'behind' another object", part.group(0))
     reader.groundings.clear()
     state = _State(world)
     for clause in clauses:

@@ -18,7 +18,9 @@ A distance is used when an explicit constraint carries it (or, for "about D", D 
 """
 from __future__ import annotations
 
-from drake_dcg.language.errors import DroppedPhraseError
+import re
+
+from drake_dcg.language.errors import DroppedPhraseError, InstructionError
 from drake_dcg.language.normalize import is_number
 from drake_dcg.language.phrase import Phrase
 from drake_dcg.lexicon import Lexicon
@@ -96,3 +98,39 @@ def check_nothing_dropped(grounding, lex: Lexicon) -> None:
         # "about D" is the band D +- ABOUT_M (SPEC 8.1): its bounds carry the distance
         if not any(c.distance is not None and abs(c.distance - metres) <= ABOUT_M + 1e-6 for c in explicit):
             raise DroppedPhraseError(text, "keep as a distance in")
+
+
+# "on the counter" as where the BASE goes: the robot cannot stand on an object, and the DCG reads it
+# as "near the counter" ("the yellow block on the counter" for a block on the floor went near both)
+_ON_OBJECT = re.compile(r"^on(?:to)? (?:the|a|an|this|that) (?!(?:left|right|way|other|far|near|opposite|top|"
+                        r"side|back|front)\b)")
+
+
+class PlaceOnObjectError(InstructionError):
+    """A place 'on X' for the robot itself: it puts things on objects, it never stands on one."""
+
+    kind = "cannot-do"
+
+    def __init__(self, phrase: str):
+        self.phrase = phrase
+        super().__init__(f"'{phrase}' is a place on an object, where the robot itself cannot go: to put "
+                         f"something there say \"put the ... {phrase}\", to go there say \"go to\" or "
+                         f"\"go next to\" it")
+
+
+def check_no_place_on_an_object(grounding) -> None:
+    """Raise PlaceOnObjectError for a place phrase 'on X' of the verb (not inside a noun phrase,
+    where "the cup on the table" describes the cup) grounded as a region of an object."""
+    nps = [pg.span for pg in grounding.phrases if pg.label == "NP"]
+    for pg in grounding.phrases:
+        if pg.label != "PP" or not _ON_OBJECT.match(pg.text.lower()):
+            continue
+        if any(a <= pg.span[0] and pg.span[1] <= b and (a, b) != tuple(pg.span) for a, b in nps):
+            continue
+        explicit = [c for c in grounding.constraint_set if not c.is_implicit_collision]
+        for s, _ in pg.symbols:
+            obj = getattr(s, "child", None) if getattr(s, "kind", None) != "object" else None
+            by_base = [c for c in explicit if c.child == obj and c.parent == "base"]
+            by_part = [c for c in explicit if c.child == obj and c.parent != "base"]  # "put your hand on X"
+            if obj is not None and by_base and not by_part:
+                raise PlaceOnObjectError(pg.text)
