@@ -264,3 +264,16 @@ def test_a_place_on_an_object_for_the_robot_itself_is_refused(model):
             explicit(model, text)
     assert explicit(model, "go to the cup on the table") == {base_near("red_cup")}  # describes the cup
     assert explicit(model, "put the red cup on the shelf") == {hold("red_cup", 1), on("red_cup", "black_shelf", 2)}
+
+
+def test_stay_with_a_side_is_refused_not_answered_with_mixed_windows(model):
+    """'stay at the left of the red box' grounded to near the box all along the path AND its left
+    side at the end, exit 0 (first sight, spanish probe): neither reading; one verb phrase only."""
+    from drake_dcg.inference.nothing_dropped import MixedWindowsError
+
+    with pytest.raises(MixedWindowsError, match="go to the left of the red box"):
+        explicit(model, "stay to the left of the red box", scene="r2_default")
+    with pytest.raises(MixedWindowsError, match="go behind the blue crate"):
+        explicit(model, "stay behind the blue crate", scene="r2_default")
+    kept = explicit(model, "go behind the blue crate while staying near it", scene="r2_default")
+    assert {c.relation for c in kept} >= {"side", "proximity"}

@@ -134,3 +134,31 @@ def check_no_place_on_an_object(grounding) -> None:
             by_part = [c for c in explicit if c.child == obj and c.parent != "base"]  # "put your hand on X"
             if obj is not None and by_base and not by_part:
                 raise PlaceOnObjectError(pg.text)
+
+
+class MixedWindowsError(InstructionError):
+    """'stay to the left of X' read as near X all along the path AND the side at the end: a
+    reading of neither wording, refused naming the phrase."""
+
+    kind = "unclear"
+
+    def __init__(self, phrase: str, obj: str, side: str = "left"):
+        self.phrase = phrase
+        place = {"front": "in front of", "back": "behind"}.get(side, f"to the {side} of")
+        name = obj.replace("_", " ")
+        super().__init__(f"'{phrase}' is unclear: say \"go {place} the {name}\" (where to end) or "
+                         f"\"stay near the {name}\" (all along the way)")
+
+
+def check_one_window_per_place(grounding) -> None:
+    """One verb phrase 'stay / keep + a side of X' grounded to a side of X at the end together
+    with near X all along the path (first sight of the round-3 spanish probe: "stay at the left
+    of the red box") is refused; "go behind X while staying near it" (two verb phrases) stands."""
+    for pg in grounding.phrases:
+        if pg.label != "VP" or pg.text.split(" ", 1)[0].lower() not in ("stay", "keep", "remain"):
+            continue
+        cs = [s for s, _ in pg.symbols if getattr(s, "relation", None)]
+        for c in cs:
+            if c.relation == "side" and c.window == "terminal" and any(
+                    d.relation == "proximity" and d.child == c.child and d.window == "path" for d in cs):
+                raise MixedWindowsError(pg.text, c.child, c.side or "left")
