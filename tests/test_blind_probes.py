@@ -30,7 +30,12 @@ def _scorer():
 # nothing regresses.
 FLOORS = {"blind1.jsonl": 0.97, "blind2.jsonl": 0.97, "blind3.jsonl": 0.97, "blind4.jsonl": 0.96,
           "blind5.jsonl": 0.96, "blind6.jsonl": 0.96, "blind7.jsonl": 0.90, "blind8.jsonl": 0.92,
-          "blind9.jsonl": 0.94}
+          "blind9.jsonl": 0.94,
+          # round 3, session 2 (docs/results.md): first sight blind10 gamer 68.8 %, blind11 Spanish L1
+          # 92.5 %, blind12 parent 86.2 % (at the session's start), blind13 lab protocol 98.8 %,
+          # blind14 British colloquial 87.5 %, blind15 German L1 86.2 % (the merged product)
+          "blind10.jsonl": 0.93, "blind11.jsonl": 0.90, "blind12.jsonl": 0.94, "blind13.jsonl": 0.96,
+          "blind14.jsonl": 0.86, "blind15.jsonl": 0.85}
 
 
 @pytest.mark.parametrize("name", sorted(FLOORS))
