@@ -209,7 +209,7 @@ def test_run_needs_an_instruction_or_constraints(capsys):
 
 
 def test_argparse_errors_exit_2(capsys):
-    for argv in (["parse"], ["parse", "go", "-k"], ["corpus", "generate", "C", "--out", "x.jsonl"],
+    for argv in (["parse"], ["parse", "go", "-k"], ["corpus", "generate", "D", "--out", "x.jsonl"],
                  ["corpus", "generate", "A"], ["run", "go to the red box", "--replan", "abc"],
                  ["bench", "nope"]):
         with pytest.raises(SystemExit) as e:
@@ -475,7 +475,7 @@ def test_robot_outside_the_workspace_is_refused(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("text, word", [("go to the 蓝 box", "蓝"), ("go to the rëd box", "rëd"),
-                                        ("go to the 🤖 box", "🤖")])
+                                        ("go to the красный box", "красный")])  # an emoji is goal-free (SPEC 9.4, ignored)
 def test_words_of_other_scripts_are_named_whole(capsys, text, word):
     bad_input(capsys, ["ground", text], f'"{word}"', "word 4")
 
