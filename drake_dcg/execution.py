@@ -24,7 +24,7 @@ from drake_dcg.regions import draw_stage_goal_regions, show_current_stage
 from drake_dcg.planning import prediction, relevance
 from drake_dcg.planning import relations as rel
 from drake_dcg.planning.alternatives import AlternativesPlan, plan_alternatives
-from drake_dcg.planning.planner import PlannerOptions, PlanResult, plan
+from drake_dcg.planning.planner import PlannerOptions, PlanResult, plan, scaled_speed
 from drake_dcg.scene.schema import ROBOT_FOOTPRINTS, Scene
 from drake_dcg.symbols import Constraint, stages_of
 from drake_dcg.world import WorldModel
@@ -571,20 +571,6 @@ class RunOutcome:
             out["notes"] = list(self.notes)
         out["satisfied"] = self.satisfied
         return out
-
-
-def scaled_speed(options: PlannerOptions, speed: float) -> PlannerOptions:
-    """SPEC 9.4 manner ("slowly": speed 0.5): the base and arm velocity and acceleration limits
-    the planner uses, scaled; the simulation follows the planned trajectory, so its motion is too."""
-    if speed == 1.0:
-        return options
-    if not 0.0 < speed <= 1.0:
-        raise ValueError(f"speed {speed:g}: a factor in (0, 1] expected")
-    from dataclasses import replace
-
-    return replace(options, velocity_fraction=options.velocity_fraction * speed,
-                   base_acceleration=options.base_acceleration * speed,
-                   arm_acceleration=options.arm_acceleration * speed)
 
 
 def run_constraints(scene: Scene, constraints: Sequence[Constraint], *, simulate_motion: bool = True,

@@ -390,7 +390,7 @@ class ConstraintPlanner(LeafSystem):
 
     def _opts(self, st: _PlannerState) -> PlannerOptions:
         """The planner's options with the instruction's speed (SPEC 9.4 "slowly" halves the limits)."""
-        from drake_dcg.execution import scaled_speed
+        from drake_dcg.planning.planner import scaled_speed
 
         return scaled_speed(self._options, st.spec.speed if st.spec is not None else 1.0)
 

@@ -59,8 +59,17 @@ def test_cli_modules_import_one_way():
         assert "drake_dcg.cli.common" in deps, family
 
 
+# The one lazy edge allowed back up: symbols asks the relation registry, inside a function and only
+# for a name it does not know, for a relation a user's module registers (DRAKE_DCG_RELATIONS is read
+# there, on first need); the registry is built on symbols. No other cycle, at the top or in a function.
+LAZY_EDGES = {("drake_dcg.symbols", "drake_dcg.relations.registry")}
+
+
 def test_the_package_has_no_import_cycle():
     graph = _graph()
+    for a, b in LAZY_EDGES:
+        assert b in graph[a], (a, b)  # the allowance names an edge that exists
+        graph[a] = graph[a] - {b}
     state: dict[str, int] = {}
 
     def visit(node: str, stack: list[str]) -> None:

@@ -1274,3 +1274,17 @@ def _signed_distances(prob: _Problem, q, static_names, world_t, base) -> dict:
         d = o.footprint_distance(base[:2]) - prob.robot_radius
         out[name] = (d, d)
     return out
+
+
+def scaled_speed(options: PlannerOptions, speed: float) -> PlannerOptions:
+    """SPEC 9.4 manner ("slowly": speed 0.5): the base and arm velocity and acceleration limits
+    the planner uses, scaled; the simulation follows the planned trajectory, so its motion is too."""
+    if speed == 1.0:
+        return options
+    if not 0.0 < speed <= 1.0:
+        raise ValueError(f"speed {speed:g}: a factor in (0, 1] expected")
+    from dataclasses import replace
+
+    return replace(options, velocity_fraction=options.velocity_fraction * speed,
+                   base_acceleration=options.base_acceleration * speed,
+                   arm_acceleration=options.arm_acceleration * speed)
