@@ -113,18 +113,18 @@ def test_word_classes_read_only_the_lexicon(tmp_path):
     file without the part, size or verb sections merges over the shipped ones, and a word it
     adds to a class is read in that class; a word no section lists has no class."""
     path = tmp_path / "mine.yaml"
-    path.write_text("format_version: 1\nrobot_parts: {claw: {frame: gripper}}\n"
+    path.write_text("format_version: 1\nrobot_parts: {talon: {frame: gripper}}\n"
                     "size_adjectives: {wee: {property: area, direction: min}}\nverbs: {go: [mosey]}\n"
                     "prepositions: {alongside: {tags: [IN], relation: near}}\n", encoding="utf-8")
     mine = F.WordClasses(load_lexicon(extra=[path]))
-    assert mine.part("claw") == "gripper" and mine.part("hand") == "gripper"
+    assert mine.part("talon") == "gripper" and mine.part("hand") == "gripper"
     assert mine.size("wee") == ("area", "min") and mine.size("largest") == ("area", "max")
     assert mine.verb("moseying") == "go" and mine.verb("visit") == "approach"
     assert mine.preposition(["alongside"]) == "near"
     for cls in (CLASSES, mine):
         assert cls.part("elbow") is None and cls.size("purple") is None and cls.verb("smash") is None
         assert cls.preposition(["amid"]) is None
-    assert CLASSES.part("claw") is None and CLASSES.verb("mosey") is None
+    assert CLASSES.part("talon") is None and CLASSES.verb("mosey") is None
     # the split place heads of "to the left or the right of X" take the first head's relation
     assert CLASSES.preposition(["to", "the", "left", "or", "the", "right", "of"]) == "left"
     assert CLASSES.preposition(["in", "front", "of", "or", "behind"]) == "front"
