@@ -142,7 +142,7 @@ def cmd_experiment(args) -> int:
 
 # The names of drake_dcg.experiments.REGISTRY, in its order (written out: --help imports no experiment).
 EXPERIMENTS = ("corpora, accuracy, runtime, evaluations, conjunction, transfer, dynamic, sequences,\n"
-               "  endtoend, unaligned, unions, pickplace")
+               "  endtoend, unaligned, coverage, unions, pickplace")
 
 
 def register_experiment(sub) -> None:
