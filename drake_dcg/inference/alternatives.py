@@ -68,7 +68,7 @@ def ground_raising(model, instruction: str, world: WorldModel) -> Grounding:
     around this module's grounding.
     """
     from drake_dcg.inference.manipulation_forms import check_used, manipulation_reading
-    from drake_dcg.inference.manipulation_language import block_words
+    from drake_dcg.inference.manipulation_language import block_words, ground_manipulation
     from drake_dcg.inference.places import ground_places
 
     lex = _lexicon_of(model)
