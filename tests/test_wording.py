@@ -195,7 +195,8 @@ def test_fuzz_no_grammatical_instruction_exits_0_without_a_goal(model, world):
         assert any(not c.is_implicit_collision for c in g.constraint_set), text
     # Random sentences of the whole grammar are mostly refused (names that fit no object of the
     # scene); the check that matters is the per-sentence one above. The sample depends on the
-    # grammar's production order, which follows the process's hash seed: keep the floor low (600 sentences: the round-3 grammar has more words, so fewer fit the scene).
+    # grammar's production order, which follows the process's hash seed: keep the floor low (600
+    # sentences: the round-3 grammar has more words, so fewer of its sentences fit the scene).
     assert grounded >= 2 and refused > 0
 
 
