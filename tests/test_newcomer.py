@@ -48,7 +48,7 @@ def test_the_readme_gives_one_duration_for_experiment_all_and_a_realistic_test_t
     assert "a few minutes" not in text and "about 5 minutes" not in text and "tens of minutes" not in text
     lines = [line for line in text.splitlines() if "experiment all" in line]
     assert lines and all("about an hour" in line for line in lines[:1])
-    assert "about an hour on two cores" in text and "ten minutes on two cores" in text
+    assert "about an hour on two cores" in text and "fourteen minutes on two cores" in text
 
 
 # -- help texts ------------------------------------------------------------------------------------
