@@ -209,6 +209,22 @@ def _snopt() -> SolverOptions:
     return o
 
 
+def _straight_line(P: "_Plant", X_from: RigidTransform, X_to: RigidTransform, q_start: np.ndarray,
+                   fixed: dict[int, float], steps: int) -> list | None:
+    """The arm's configurations along a straight gripper path from X_from to X_to (orientation
+    kept), each IK seeded by the last: the pre-grasp approach and the placing descent. None when
+    a step leaves the arm's reach."""
+    out, prev = [], q_start
+    for k in range(1, steps + 1):
+        X = RigidTransform(X_from.rotation(), X_from.translation() + (X_to.translation() - X_from.translation()) * k / steps)
+        q = _ik(P, X, prev, fixed=fixed, clearance=ARM_CLEARANCE_M, nominal=prev)
+        if q is None:
+            return None
+        out.append(q)
+        prev = q
+    return out
+
+
 def _ik(P: _Plant, X_WG: RigidTransform, seed: np.ndarray, *, fixed: dict[int, float], clearance: float,
         nominal: np.ndarray, base_target=None, pos_tol=0.002, rot_tol: float = 0.03, pos_upper=None):
     """A configuration putting the gripper at X_WG, or None. `fixed`: q index -> value; `pos_tol`
@@ -478,18 +494,10 @@ class ManipulationPlanner:
         base_fixed = {ix: q_pre[ix], iy: q_pre[iy], iyaw: q_pre[iyaw]}
         # Straight-line approach: waypoints every 2.5 cm along the approach axis, base held.
         P.ignore(P.geoms(name), P.robot_geoms)
-        line = []
-        prev = q_pre
-        n = 4
-        for k in range(1, n + 1):
-            X = gr.RigidTransform(X_pre.rotation(),
-                                  X_pre.translation() + (X_grasp.translation() - X_pre.translation()) * k / n)
-            q = _ik(P, X, prev, fixed={**base_fixed, **open_q}, clearance=ARM_CLEARANCE_M, nominal=prev)
-            if q is None:
-                return "the straight-line approach leaves the arm's reach"
-            line.append(q)
-            prev = q
-        q_grasp = prev
+        line = _straight_line(P, X_pre, X_grasp, q_pre, {**base_fixed, **open_q}, 4)
+        if line is None:
+            return "the straight-line approach leaves the arm's reach"
+        q_grasp = line[-1]
         # Lift: straight up with the object held (the fingers at the object's width).
         held_half = grasp.width_m / 2
         st_held = replace(st, held=name, X_GO=grasp.X_OG.inverse(), grasp=grasp)
@@ -783,17 +791,10 @@ class ManipulationPlanner:
         # Descend: the held object may touch its new support at the bottom.
         support_geoms = PH.geoms(surface) if surface in st.objects else [PH.pp.ground_geometry]
         PH.ignore(PH.geoms(name), support_geoms)
-        down = []
-        prev = q_pre
-        for k in (1, 2, 3):
-            X = RigidTransform(X_pre.rotation(), X_pre.translation() + (X_place.translation() - X_pre.translation())
-                               * k / 3)
-            q = _ik(PH, X, prev, fixed={**base_fixed, **hold}, clearance=ARM_CLEARANCE_M, nominal=prev)
-            if q is None:
-                return "the descent leaves the arm's reach"
-            down.append(q)
-            prev = q
-        q_place = prev
+        down = _straight_line(PH, X_pre, X_place, q_pre, {**base_fixed, **hold}, 3)
+        if down is None:
+            return "the descent leaves the arm's reach"
+        q_place = down[-1]
         # Retreat: back along the gripper's approach axis with the fingers open (object left behind).
         open_half = st.grasp.open_half_m
         st_free = replace(st, held=None, X_GO=None, grasp=None,
