@@ -17,6 +17,9 @@ not from the question's words:
 - a fronted object's side: "your left" / "as you see it" for the viewer's reading, "its own
   left" / "the sink's left" / "your right as you face it" for the object's own;
 - spelling: the word meant ("barrel", "I meant the barrel");
+- where a place after "on S" attaches: the second place alone for the verb's reading ("next to
+  the tin", "beside the tin", "next to it"), the surface alone for the noun's ("on the counter",
+  "anywhere on the counter");
 
 plus a handful written by hand (HAND). An answer is right when `Question.pick` returns the
 option it was written for; a case asked with exactly its expected readings as options is
@@ -118,6 +121,9 @@ def option_keys(question):
         if question.kind == "side":
             frames = {c.frame for c in o.constraints if c.relation == "side"}
             keys.append(("frame", frames.pop() if len(frames) == 1 else None))
+            continue
+        if question.kind == "attachment":
+            keys.append(("attachment", o.reading))
             continue
         if question.kind == "spelling":
             corr = (o.grounding.extra or {}).get("corrections") or []
@@ -232,6 +238,15 @@ def answers_for(question, keys, world, lex):
         answers = frame_answers(side, noun)
         for k, (_, frame) in enumerate(keys):
             out += [(a, k, "frame") for a in answers.get(frame, ())]
+    elif kind == "attachment" and question.error is not None:
+        second, surface = question.error.second, question.error.surface
+        words = second.split()
+        target = " ".join(words[next((i for i, w in enumerate(words) if w in ("the", "a", "an")), len(words)):])
+        said = {"verb": [second, f"just {second}", f"beside {target}", f"close to {target}", "next to it",
+                         f"right {second}"],
+                "noun": [surface, f"just {surface}", f"anywhere {surface}", f"anywhere {surface} is fine"]}
+        for k, (_, reading) in enumerate(keys):
+            out += [(a, k, "attachment") for a in said.get(reading, ())]
     elif kind == "spelling":
         for k, (_, words) in enumerate(keys):
             out += [(w, k, "spelling") for w in words] + [(f"i meant the {w}", k, "spelling") for w in words]

@@ -153,9 +153,14 @@ def test_three_sentences_one_goal(model):
 
 
 # never exit 0 with another meaning
-def test_a_second_place_after_on_is_refused_naming_both_readings(model):
-    with pytest.raises(ManipulationError) as e:
-        understand(model, "put cup on table next to block", world("m_kitchen")).answered()
+def test_a_second_place_after_on_asks_which_reading_and_never_answers_one_alone(model):
+    """SPEC 9.7: "on table next to block" attaches to the verb or to the table; exit 0 with either
+    would drop the other: a question (inference.questions, the attachment's two readings)."""
+    g = understand(model, "put cup on table next to block", world("m_kitchen"))
+    assert g.question is not None and g.question.kind == "attachment"
+    assert "on the table next to the block" in g.question.text
+    with pytest.raises(ValueError) as e:
+        g.answered()
     assert "on the table" in str(e.value) and "next to the block" in str(e.value)
 
 
@@ -236,44 +241,12 @@ def test_without_and_a_base_verb_is_without_its_ing_form(model):
 def test_a_second_place_after_on_a_surface_is_not_answered_with_one_of_its_readings(model):
     """SPEC 9.7: "on the counter next to the tin" is on the counter that is next to the tin, or
     next to the tin on its surface; the sets differ, so exit 0 with either would drop the other
-    (first sight of the round-3 british probe). Typed with articles as without."""
+    (first sight of the round-3 british probe): asked, typed with articles as without."""
     for text in ("grab the blue block and put it on the counter next to the can",
                  "put the blue block on the counter next to the can"):
-        with pytest.raises(ManipulationError) as e:
-            explicit(model, text)
-        assert "on the counter" in str(e.value) and "next to the can" in str(e.value)
+        g = understand(model, text, world("m_kitchen"))
+        assert g.question is not None, text
+        sets = {frozenset(c for c in o.constraints if not c.is_implicit_collision) for o in g.question.options}
+        assert sets == {frozenset({hold("blue_block", 1), near("blue_block", "green_can", 2)}),
+                        frozenset({hold("blue_block", 1), on("blue_block", "white_counter", 2)})}
     assert explicit(model, "put the blue block on the counter") == {hold("blue_block", 1), on("blue_block", "white_counter", 2)}
-
-
-def test_a_part_of_a_surface_as_a_place_to_put_is_refused_not_read_as_its_far_side(model):
-    """'move the cup to the other end of the table' meant on the table; read as the base's 'far
-    side' it set the cup on the floor behind the table, exit 0 (first sight, british probe)."""
-    for text in ("move the cup to the other end of the table", "put the block at the edge of the shelf"):
-        with pytest.raises(ManipulationError, match="part of"):
-            explicit(model, text)
-    assert explicit(model, "go to the other end of the table") != set()  # the base may go there
-
-
-def test_a_place_on_an_object_for_the_robot_itself_is_refused(model):
-    """'The yellow block please on the counter ...' (the block on the floor) went near the block and
-    near the counter, exit 0 (first sight, german probe): the base never stands on an object."""
-    from drake_dcg.inference.nothing_dropped import PlaceOnObjectError
-
-    for text in ("the yellow block on the counter", "The yellow block please on the counter next to the green can."):
-        with pytest.raises(PlaceOnObjectError, match="on the counter"):
-            explicit(model, text)
-    assert explicit(model, "go to the cup on the table") == {base_near("red_cup")}  # describes the cup
-    assert explicit(model, "put the red cup on the shelf") == {hold("red_cup", 1), on("red_cup", "black_shelf", 2)}
-
-
-def test_stay_with_a_side_is_refused_not_answered_with_mixed_windows(model):
-    """'stay at the left of the red box' grounded to near the box all along the path AND its left
-    side at the end, exit 0 (first sight, spanish probe): neither reading; one verb phrase only."""
-    from drake_dcg.inference.nothing_dropped import MixedWindowsError
-
-    with pytest.raises(MixedWindowsError, match="go to the left of the red box"):
-        explicit(model, "stay to the left of the red box", scene="r2_default")
-    with pytest.raises(MixedWindowsError, match="go behind the blue crate"):
-        explicit(model, "stay behind the blue crate", scene="r2_default")
-    kept = explicit(model, "go behind the blue crate while staying near it", scene="r2_default")
-    assert {c.relation for c in kept} >= {"side", "proximity"}

@@ -336,3 +336,87 @@ def test_the_other_block_after_a_pick_up_is_never_the_block_named(model):
     assert ("holding", "blue_block", 3) in {(c.relation, c.child, c.stage) for c in g.explicit}
     with pytest.raises(ValueError, match="already holds yellow_block"):  # the other one: the blue block
         understand(model, "pick up the yellow block, then put the other block on the white table", w)
+
+
+# -- where a place after "on S" attaches (SPEC 9.7, 9.8) ----------------------------------------
+
+ATTACH = "grab the blue block and put it on the counter next to the tin"
+
+
+def _placed(option) -> set[tuple[str, str, str]]:
+    return {(c.relation, c.parent, c.child) for c in option.constraints
+            if c.relation in ("on", "proximity") and c.parent == "blue_block"}
+
+
+def test_a_place_attaching_to_the_surface_or_to_the_verb_is_asked_with_both_readings(model):
+    q = understand(model, ATTACH, world("m_kitchen")).question
+    assert q is not None and q.kind == "attachment"
+    assert q.text == ("By 'on the counter next to the tin', do you mean 1 next to the tin, on the surface the tin "
+                      "stands on, or 2 anywhere on the counter that is next to the tin?")
+    # the verb's reading writes no on(): the tin stands on the counter, so next to it is on it (9.8)
+    assert [_placed(o) for o in q.options] == [{("proximity", "blue_block", "green_can")},
+                                               {("on", "blue_block", "white_counter")}]
+
+
+@pytest.mark.parametrize("answer, k", [("1", 0), ("2", 1), ("next to the tin", 0), ("beside the tin", 0),
+                                       ("i mean next to it", 0), ("the tin", 0), ("on the counter", 1),
+                                       ("anywhere on the counter is fine", 1), ("the counter", 1)])
+def test_an_attachment_answer_picks_its_reading(model, answer, k):
+    w = world("m_kitchen")
+    q = understand(model, ATTACH, w).question
+    g = understand(model, ATTACH, w, answer=answer)
+    assert g.question is None and g.constraint_set == q.options[k].grounding.constraint_set
+
+
+def test_an_attachment_answer_naming_both_places_picks_none(model):
+    with pytest.raises(AnswerError, match="1 next to the tin"):
+        understand(model, ATTACH, world("m_kitchen"), answer="somewhere else")
+
+
+def test_the_verb_reading_is_left_out_when_the_place_is_not_on_that_surface(model):
+    scene = {"robot": "mobile_manipulator", "robot_pose": [0.0, 0.0, 0.0], "workspace": [-4, 4, -4, 4], "objects": [
+        {"name": "orange_table", "type": "table", "color": "orange", "size": [0.8, 1.2, 0.75], "pose": [2.0, 0.0, 0.0]},
+        {"name": "yellow_chair", "type": "chair", "color": "yellow", "pose": [2.0, -1.0, 0.0]},
+        {"name": "red_cup", "type": "cup", "color": "red", "pose": [2.0, 0.2, 0.0], "rests_on": "orange_table"},
+        {"name": "green_can", "type": "can", "color": "green", "pose": [0.0, -1.5, 0.0]}]}
+    w = WorldModel.from_scene(parse_scene(scene, "a table by a chair"))
+    # the chair stands on the floor: next to it is not on the table, so one reading is left: the answer
+    g = understand(model, "put the can on the table next to the chair", w)
+    assert g.question is None
+    assert {(c.relation, c.parent, c.child) for c in g.explicit if c.parent == "green_can"} == {
+        ("on", "green_can", "orange_table")}
+    assert "yellow_chair stands on the floor" in g.extra["left_out"][0]["reason"]
+    # the cup stands on the table: both readings, asked
+    q = understand(model, "put the can on the table next to the cup", w).question
+    assert q is not None and len(q.options) == 2
+
+
+def test_a_terse_attachment_with_a_second_phrase_asks_once_leaving_out_what_cannot_be(model):
+    """gamer-71 (blind10): "next to block" with two blocks; the yellow one is on the floor, so
+    the verb's reading is the blue one's and no 'which block' is asked on top."""
+    g = understand(model, "put cup on table next to block", world("m_kitchen"))
+    q = g.question
+    assert q is not None and q.text.startswith("By 'on the table next to the block', do you mean 1 next to the "
+                                               "block") and len(q.options) == 2
+    assert [{(c.relation, c.child) for c in o.constraints if c.parent == "red_cup"} for o in q.options] == [
+        {("proximity", "blue_block")}, {("on", "wood_table")}]
+    assert "yellow_chair" not in q.message() and "yellow_block stands on the floor" in q.message()
+
+
+def test_right_before_a_second_place_only_stresses_it(model):
+    q = understand(model, "put the blue block on the table right by the red cup", world("m_kitchen")).question
+    assert q is not None and "'on the table right by the red cup'" in q.text
+    assert {frozenset((c.relation, c.child) for c in o.constraints if c.parent == "blue_block")
+            for o in q.options} == {frozenset({("proximity", "red_cup")}), frozenset({("on", "wood_table")})}
+
+
+def test_cli_attachment_question_record_and_answer(capsys):
+    scene = str(CASES / "scenes" / "m_kitchen.yaml")
+    assert main(["ground", ATTACH, "--scene", scene, "--json", "-"]) == 2
+    rec = json.loads(capsys.readouterr().out)
+    assert [o["answer"] for o in rec["question"]["options"]] == [
+        "next to the tin, on the surface the tin stands on", "anywhere on the counter that is next to the tin"]
+    assert main(["ground", ATTACH, "--scene", scene, "--answer", "on the counter", "--json", "-"]) == 0
+    rec = json.loads(capsys.readouterr().out)
+    assert {(c["relation"], c["child"]) for c in rec["constraints"] if c["parent"] == "blue_block"} == {
+        ("on", "white_counter")}

@@ -56,7 +56,7 @@ ORDINALS = {"first": 1, "second": 2, "third": 3, "fourth": 4, "fifth": 5, "sixth
             "eighth": 8, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8}
 FILLER = frozenset("the a an one ones i mean meant it is that this please on by near next to at of as you see "
                    "look face facing option number no thing side yes ok okay go with want which from where are "
-                   "in your you my me to the more than other away over there here from".split())
+                   "in your you my me to the more than other away over there here from fine please".split())
 
 
 SYNONYMS = {"lefthand": "left", "righthand": "right", "bigger": "big", "larger": "big", "smaller": "small",

@@ -31,6 +31,21 @@ class AmbiguousReferenceError(GroundingError):
         self.candidates = tuple(candidates)
 
 
+class AmbiguousAttachmentError(GroundingError):
+    """A place after 'on S' that can describe S or be a second place of the verb ("put the cup on
+    the counter next to the tin": on the counter that is next to the tin, or next to the tin on the
+    counter it stands on; SPEC 9.7 asks). `place` is the whole place phrase, `surface` its "on S"
+    part, `second` the place after it."""
+
+    kind = "question"
+
+    def __init__(self, place: str, surface: str, second: str):
+        self.place, self.surface, self.second = place, surface, second
+        on = surface.split(" ", 1)[1] if " " in surface else surface
+        super().__init__(f"'{place}' can mean on {on} that is {second}, or {second} on its surface: say "
+                         f"'{surface}' or '{second}'", place)
+
+
 class CountMismatchError(AmbiguousReferenceError):
     """A counted plural ("the two boxes") that fits another number of objects: not a choice
     between readings (SPEC 9.7 asks only when one phrase fits several objects)."""

@@ -28,6 +28,7 @@ from __future__ import annotations
 import re
 from dataclasses import replace
 
+from drake_dcg.inference.errors import AmbiguousAttachmentError
 from drake_dcg.inference.manipulation_language import ManipulationError, ground_manipulation
 from drake_dcg.lexicon import Lexicon
 from drake_dcg.symbols import FLOOR
@@ -50,6 +51,8 @@ PRONOUNS = frozenset({"it", "that"})
 SERIAL = frozenset({"go", "come"})
 # a second place after "on S" ("on table next to block"): S described, or a place of the verb
 SECOND_PLACE = frozenset({"next", "near", "by", "beside", "behind", "left", "right", "front", "close"})
+# places "right" stresses in a second place ("on the table right by the cup", "right next to it")
+INTENSIFIED = frozenset({"by", "next", "beside", "behind", "near", "in", "against", "up"})
 _NOUN_TAGS = frozenset({"NN", "NNS", "JJ", "JJR", "JJS"})
 
 
@@ -72,30 +75,38 @@ def manipulation_reading(model, instruction: str, world: WorldModel, placed, lex
         typed_error = None
     except ValueError as e:
         g, typed_error = None, e
+    verb_read: list = []  # the places an answer read as the verb's
     if g is not None:
         if g.question is None:
             # SPEC 9.7: "put it on the counter next to the tin" reads as on the counter that is next
-            # to the tin, or next to the tin on its surface; the two sets differ, so one of them is
-            # not an answer (refused naming both, as the terse form is)
+            # to the tin, or next to the tin on its surface; where the sets differ that is a question
+            # (AmbiguousAttachmentError); an answer "noun" keeps this grounding, "verb" reads the
+            # place as the verb's (below, as the terse form is)
             clause: list[str] = []
             for w in re.sub(r"[^\w' ]", " ", instruction.lower()).split() + ["then"]:
                 if w in MARKERS - {"next", "now"}:  # one clause at a time ("then place X next to it")
-                    _second_place(clause, _Words(lex, world))
+                    _second_place(clause, _Words(lex, world), verb_read)
                     clause = []
                 else:
                     clause.append(w)
-        return g
+        if not verb_read:
+            return g
+        typed_error = None
+    dropped: list[tuple[str, str, str]] = []  # (place, "on S", second place) read as the verb's
     try:
-        text = manipulation_wording(instruction, lex, world)
+        text = manipulation_wording(instruction, lex, world, dropped)
         spelled = None if text == instruction else ground_manipulation(model, text, world, placed, lex)
-    except ValueError:
-        if typed_error is not None:
+    except ValueError as e:
+        if typed_error is not None and not isinstance(e, AmbiguousAttachmentError) and not (
+                dropped and isinstance(e, _asking())):
             raise typed_error from None
         raise
     if spelled is None:
         if typed_error is not None:
             raise typed_error
         return None
+    for place, surface, second in dropped:
+        _check_second_place(model, instruction, world, placed, lex, spelled, place, surface, second)
     said = set(instruction.split())
     check_terse(spelled, world, floor_meant=bool(said & SURFACES) and not set(text.split()) & SURFACES)
     return replace(spelled, instruction=instruction)
@@ -214,8 +225,10 @@ def _body(clause: list[str]) -> tuple[list[str], list[str]]:
     return clause[:i], clause[i:]
 
 
-def manipulation_wording(text: str, lex: Lexicon, world: WorldModel) -> str:
-    """`text` with the manipulation clauses' left-out words spelled out (module docstring)."""
+def manipulation_wording(text: str, lex: Lexicon, world: WorldModel, dropped: list | None = None,
+                         keep_surface: str | None = None) -> str:
+    """`text` with the manipulation clauses' left-out words spelled out (module docstring);
+    `dropped`, `keep_surface`: as `_second_place`."""
     words = _Words(lex, world)
     clauses = _clauses(text.split(), words)
     out: list[str] = []
@@ -241,7 +254,7 @@ def manipulation_wording(text: str, lex: Lexicon, world: WorldModel) -> str:
                                          or words.starts_object(body[n]))):
             n = 0  # no object after the verb ("get on the left side of X"): no manipulation clause
         if n:
-            body = _second_place(_with_articles(body, n, words), words)
+            body = _second_place(_with_articles(body, n, words), words, dropped, keep_surface)
             last_verb = body[0] if any(w in PLACE_START for w in body[n:]) else None
             picked = picked or body[0] in PICK
         else:
@@ -262,11 +275,17 @@ def _with_articles(body: list[str], n: int, words: _Words) -> list[str]:
     return out
 
 
-def _second_place(body: list[str], words: _Words) -> list[str]:
+def _second_place(body: list[str], words: _Words, dropped: list | None = None, keep_surface: str | None = None
+                  ) -> list[str]:
     """ "on the floor next to Y" is "next to Y" (the floor is no object a place can describe; that
     Y rests on the floor is checked after grounding, `check_terse`); "on S next to Y" with S an
-    object has two readings (S described, or a second place of the verb: SPEC 9.7 asks) and is
-    refused naming both."""
+    object has two readings (S described, or a second place of the verb), asked (SPEC 9.7,
+    AmbiguousAttachmentError) unless an answer fixed one (inference.choices): "noun" keeps the
+    words, "verb" drops "on S" (9.8: the on() the place implies is not written; `dropped` gets
+    the place, checked after grounding by `_check_second_place`). `keep_surface`: for that place,
+    drop the second place instead (the words "on S" alone, for that check)."""
+    from drake_dcg.inference.choices import current
+
     for i, w in enumerate(body):
         if w not in ("on", "onto") or (i + 1 < len(body) and body[i + 1] == "top"):
             continue
@@ -278,11 +297,61 @@ def _second_place(body: list[str], words: _Words) -> list[str]:
             return body  # "on the left side of X": a side, not a surface
         if surface and surface[-1] in SURFACES and all(x in ("the", *SURFACES) for x in surface):
             return body[:i] + body[j:]
-        place = " ".join(body[i:])
-        raise ManipulationError("question", f"'{place}' can mean on {' '.join(surface)} that is "
-                                f"{' '.join(body[j:])}, or {' '.join(body[j:])} on its surface: say "
-                                f"'{' '.join(body[i:j])}' or '{' '.join(body[j:])}'", place)
+        place, on_s, second = " ".join(body[i:]), " ".join(body[i:j]), " ".join(body[j:])  # as typed
+        if body[j] == "right" and j + 1 < len(body) and body[j + 1] in INTENSIFIED:
+            body = body[:j] + body[j + 1:]  # "on the table right by the cup": "right" only stresses "by"
+        if keep_surface is not None and " ".join(re.sub(r"[^\w' ]", " ", place.lower()).split()) == \
+                " ".join(re.sub(r"[^\w' ]", " ", keep_surface.lower()).split()):
+            return body[:j]
+        reading = current().attachment_for(place)
+        if reading is None:
+            raise AmbiguousAttachmentError(place, on_s, second)
+        if reading == "verb":
+            if dropped is not None:
+                dropped.append((place, on_s, second))
+            return body[:i] + body[j:]
+        return body
     return body
+
+
+def _asking() -> tuple[type, ...]:
+    from drake_dcg.inference.questions import ASKING
+
+    return ASKING
+
+
+def _check_second_place(model, instruction: str, world: WorldModel, placed, lex: Lexicon, grounding, place: str,
+                        surface: str, second: str) -> None:
+    """The verb's reading of "on S next to Y" is next to Y with on(X, S) unwritten (SPEC 9.8), which
+    holds only where Y rests on an object "S" can name; else the reading is refused naming both
+    (a conflict known before planning: the question leaves it out and says why)."""
+    text = manipulation_wording(instruction, lex, world, keep_surface=place)
+    surfaces: set[str] | None = None
+    try:
+        g_s = ground_manipulation(model, text, world, placed, lex)
+    except _asking() as e:
+        surfaces = set(getattr(e, "candidates", ()) or ())
+        if not surfaces:
+            raise
+        g_s = None
+    verb = grounding.constraint_set
+    if g_s is not None:
+        said = g_s.constraint_set
+        surfaces = {c.child for c in said - verb if c.relation == "on"}
+        others = said
+    else:
+        others = frozenset()
+    placed_by = [c for c in verb - others if c.relation in ("proximity", "side", "between")
+                 and c.parent in world.names]
+    for c in placed_by:
+        for y in (c.child, c.child2):
+            if y is None or y not in world.names:
+                continue
+            support = world.object(y).rests_on or FLOOR
+            if support not in surfaces:
+                where = "the floor" if support == FLOOR else support
+                raise ManipulationError("conflict", f"{second} is not {surface}: {y} stands on {where}, so "
+                                        f"{c.parent} next to it would not be {surface}", place)
 
 
 def check_terse(grounding, world: WorldModel, floor_meant: bool) -> None:

@@ -1,8 +1,11 @@
 """Questions instead of refusals (SPEC 9.7): where several readings fit, ask which one.
 
-Three refusals of the grounding layers name several readings: a phrase fitting several objects
+Four refusals of the grounding layers name several readings: a phrase fitting several objects
 (AmbiguousReferenceError), both frames of a fronted object's side (places.AmbiguousSideError),
-corrections of unknown words that ground differently (SpellingChoiceError). `ask` catches them
+corrections of unknown words that ground differently (SpellingChoiceError), a place after
+"on S" that can describe S or be the verb's second place (AmbiguousAttachmentError: "put the
+cup on the counter next to the tin" is next to the tin, on the surface it stands on, or
+anywhere on the counter that is next to the tin). `ask` catches them
 and grounds the instruction again once per reading, with that reading fixed
 (drake_dcg.inference.choices), so every option is the whole pipeline's answer for it:
 
@@ -31,11 +34,15 @@ from drake_dcg.inference.answers import (FILLER, SYNONYMS, by_landmark, frame_of
                                         position_of)
 from drake_dcg.inference.choices import Choices, choosing, current
 from drake_dcg.inference.describing import describe_object, footprint_area, head_noun, places, typed_noun, words_of
-from drake_dcg.inference.errors import AmbiguousReferenceError, CountMismatchError, GroundingError
+from drake_dcg.inference.errors import (AmbiguousAttachmentError, AmbiguousReferenceError, CountMismatchError,
+                                        GroundingError)
 from drake_dcg.inference.result import Grounding
 from drake_dcg.language.errors import InstructionError, SpellingChoiceError
 from drake_dcg.symbols import Constraint
 
+# words around an answer that say nothing of which option ("i mean ...", "... please", "... is fine")
+_FRAMING = re.compile(r"^(?:(?:yes|no|ok|okay|sorry|i mean|i meant|i want|i'd like|go with|make it)[, ]+)+|"
+                      r"(?:[, ]+(?:please|thanks|thank you|is fine|is ok|is okay|will do))+$")
 MAX_OPTIONS = 8          # SPEC 9.7: at most this many options; more asks to narrow it down
 MAX_DEPTH = 3            # ambiguous phrases asked together in one question
 RECORD_SCHEMA = 3        # the question and refusal records are SPEC 9.7's (schema 3)
@@ -44,7 +51,7 @@ RECORD_SCHEMA = 3        # the question and refusal records are SPEC 9.7's (sche
 def _asking_types() -> tuple[type, ...]:
     from drake_dcg.inference.places import AmbiguousSideError
 
-    return (AmbiguousReferenceError, AmbiguousSideError, SpellingChoiceError)
+    return (AmbiguousReferenceError, AmbiguousSideError, SpellingChoiceError, AmbiguousAttachmentError)
 
 
 def __getattr__(name: str):  # ASKING: the errors that name several readings (places loads late)
@@ -88,6 +95,7 @@ class Option:
     aliases: tuple[str, ...] = ()
     frame: str | None = None                        # a side question's frame: object | viewer
     where: tuple[float, float] | None = None        # an object option's position (x, y)
+    reading: str | None = None                      # an attachment question's reading: verb | noun
 
     @property
     def constraints(self) -> tuple[Constraint, ...]:
@@ -107,7 +115,7 @@ class Question:
     text: str
     options: tuple[Option, ...]
     phrase: str = ""
-    kind: str = "object"                          # object | side | spelling
+    kind: str = "object"                          # object | side | spelling | attachment
     left_out: tuple[tuple[str, str], ...] = ()    # (reading, why it is not offered)
     error: BaseException | None = field(default=None, compare=False, repr=False)  # the refusal it replaces
     side: str | None = None                       # a side question's side (left | right)
@@ -150,8 +158,9 @@ class Question:
             if 1 <= number <= n:
                 return self.options[number - 1]
             raise AnswerError(answer, self)
+        core = _FRAMING.sub("", text).strip()  # "i mean next to it", "on the counter please"
         for o in self.options:
-            if text in o.aliases or text == o.answer.lower():
+            if text in o.aliases or text == o.answer.lower() or core in o.aliases:
                 return o
         if self.kind == "side" and self.side in ("left", "right"):
             frame = frame_of_answer(text, self.side)
@@ -219,6 +228,8 @@ def ask(ground: Callable[[], Grounding], instruction: str, world, lex, answer: s
 def _kind(error) -> str:
     if isinstance(error, SpellingChoiceError):
         return "spelling"
+    if isinstance(error, AmbiguousAttachmentError):
+        return "attachment"
     return "object" if isinstance(error, AmbiguousReferenceError) else "side"
 
 
@@ -230,7 +241,7 @@ def _options(ground, base: Choices, error, world, lex, depth: int, said: str = "
     found: list[Option] = []
     left_out: list[tuple[str, str]] = []
     seen: dict[frozenset, int] = {}
-    for choices, label, words, aliases, frame, where in readings:
+    for choices, label, words, aliases, frame, where, reading in readings:
         with choosing(choices):
             try:
                 g = ground()
@@ -239,15 +250,25 @@ def _options(ground, base: Choices, error, world, lex, depth: int, said: str = "
                 if isinstance(e, CountMismatchError) or depth + 1 >= MAX_DEPTH or _same_reading(e, error):
                     left_out.append((label, _Reason(e)))
                     continue
-                if nested is not None and not any(_same_reading(e, x) for x in nested):
+                added = nested is not None and not any(_same_reading(e, x) for x in nested)
+                if added:
                     nested.append(e)
                 subs = _options(ground, choices, e, world, lex, depth + 1, said, nested)
+                if isinstance(error, AmbiguousAttachmentError) and len(subs[0]) == 1:
+                    # one object left of the nested phrase ("next to the block": the blue one; the
+                    # yellow one is on the floor): the reading is that one, the left-out ones said
+                    if added:
+                        nested.remove(e)
+                    (only,), gone = subs
+                    g, subs, words = only.grounding, None, words | only.words
+                    left_out.extend((f"{label} ({a})", why) for a, why in gone)
             except ValueError as e:
                 left_out.append((label, _Reason(e)))
                 continue
-        options = ([Option(label, g, words, aliases, frame, where)] if subs is None else
+        options = ([Option(label, g, words, aliases, frame, where, reading)] if subs is None else
                    [Option(f"{label} and {o.answer}", o.grounding, words | o.words,
-                           tuple(f"{a} {b}" for a in aliases for b in o.aliases), frame or o.frame)
+                           tuple(f"{a} {b}" for a in aliases for b in o.aliases), frame or o.frame,
+                           reading=reading or o.reading)
                     for o in subs[0]])
         if subs is not None:
             left_out.extend((f"{label} and {a}", why) for a, why in subs[1])
@@ -298,13 +319,15 @@ class _Reason(str):
 
 
 def _readings(error, base: Choices, world, lex, said: str = ""):
-    """(choices, answer text, words, aliases, frame, position) of each reading `error` names."""
+    """(choices, answer text, words, aliases, frame, position, attachment) of each reading `error` names."""
     out = []
+    if isinstance(error, AmbiguousAttachmentError):
+        return _attachment_readings(error, base)
     if isinstance(error, SpellingChoiceError):
         for corr, label in zip(error.readings, error.options):
             words = frozenset(w for _, r in corr for w in words_of(r))
             aliases = tuple(a for _, r in corr for a in (r, f"'{r}'", f"the {r}", f"i meant {r}"))
-            out.append((replace(base, spelling=tuple(corr)), label, words, aliases, None, None))
+            out.append((replace(base, spelling=tuple(corr)), label, words, aliases, None, None, None))
         return out
     if isinstance(error, AmbiguousReferenceError):
         names = tuple(error.candidates)
@@ -315,7 +338,7 @@ def _readings(error, base: Choices, world, lex, said: str = ""):
             o = world.object(name)
             out.append((base.with_object(error.phrase or "", name), label, words,
                         (name.lower(), name.replace("_", " ").lower(), f"the {name.replace('_', ' ').lower()}"),
-                        None, (float(o.pose[0]), float(o.pose[1]))))
+                        None, (float(o.pose[0]), float(o.pose[1])), None))
         return out
     child, side = error.child, error.side
     other = {"left": "right", "right": "left"}[side]
@@ -329,11 +352,39 @@ def _readings(error, base: Choices, world, lex, said: str = ""):
     seen_words = frozenset({"your", "my", "viewer", "here", side})
     out.append((replace(base, frame="object"), own, own_words,
                 (f"your {other}", f"your {other} as you face it", f"its own {side}", f"the {noun}'s own {side}",
-                 f"its {side}", f"the {noun}'s {side}"), "object", None))
+                 f"its {side}", f"the {noun}'s {side}"), "object", None, None))
     out.append((replace(base, frame="viewer"), seen, seen_words,
                 (f"your {side}", f"my {side}", "as you see it", "from here", "from where you are",
-                 f"the {side} as you see it", f"{side} as you see it"), "viewer", None))
+                 f"the {side} as you see it", f"{side} as you see it"), "viewer", None, None))
     return out
+
+
+# the words of a second place's preposition ("next to", "right by", "to the left of")
+_PREPOSITION = re.compile(r"^(?P<prep>.*?)\b(?=(?:the|a|an|that|this|it|them)\b)")
+
+
+def _attachment_readings(error: AmbiguousAttachmentError, base: Choices):
+    """The verb's reading (the second place, on the surface Y stands on: SPEC 9.8's unwritten on())
+    and the noun's (anywhere on the S that the second place describes), each with the words a
+    person answers with ("next to the tin", "beside it" / "on the counter", "anywhere on it")."""
+    second, surface = error.second, error.surface
+    m = _PREPOSITION.match(second)
+    prep = (m.group("prep").strip() if m else "") or second.split(" ", 1)[0]
+    target = second[len(prep):].strip()
+    on_s = surface.split(" ", 1)[1] if " " in surface else surface
+    verb_words = frozenset({*words_of(second), "just", "only", "beside", "close", "place", "surface", "stands",
+                            "right"})
+    noun_words = frozenset({*words_of(surface), "anywhere", "just", "only", "itself", "whole"})
+    verb_aliases = tuple(dict.fromkeys((second, f"just {second}", f"{prep} it", f"{prep} {target}", f"put it {second}",
+                                        f"right {second}", "next to it", "beside it", "by it", "near it",
+                                        "the second place", "the place after it")))
+    noun_aliases = tuple(dict.fromkeys((surface, on_s, f"just {surface}", f"anywhere {surface}", "anywhere on it",
+                                        f"{surface} {second}", f"{on_s} {second}", f"{on_s} that is {second}",
+                                        f"{surface} that is {second}")))
+    return [(base.with_attachment(error.place, "verb"), f"{second}, on the surface {target} stands on", verb_words,
+             verb_aliases, None, None, "verb"),
+            (base.with_attachment(error.place, "noun"), f"anywhere {surface} that is {second}", noun_words,
+             noun_aliases, None, None, "noun")]
 
 
 def _listed(found) -> str:
@@ -360,6 +411,8 @@ def _which(error, world, lex, said: str) -> str:
     """ "which table", "which side of the sink", "which reading of 'barl'": what a question asks."""
     if isinstance(error, SpellingChoiceError):
         return "which reading of " + " and ".join(f"'{t}'" for t in sorted({t for c in error.readings for t, _ in c}))
+    if isinstance(error, AmbiguousAttachmentError):
+        return f"which reading of '{error.place}'"
     if isinstance(error, AmbiguousReferenceError):
         return f"which {head_noun(error.phrase or '', error.candidates, world, lex, said)}"
     noun = typed_noun(world.object(error.child).type, f"{error.phrase or ''} {said}", world, error.child, lex)
@@ -384,6 +437,10 @@ def _asked(error, world, lex, said: str = "", nested=()):
                 return f"By {what}, do you mean 1 {said[0]} or 2 {said[1]}?"
             return f"By {what}, do you mean: " + ", ".join(f"{k} {a}" for k, a in enumerate(said, 1)) + "?"
         return " ".join(typed), spelling
+    if isinstance(error, AmbiguousAttachmentError):
+        return error.place, lambda found: (
+            f"By '{error.place}', do you mean 1 {found[0].answer}, or 2 {found[1].answer}?" if len(found) == 2 else
+            f"By '{error.place}', do you mean: {_listed(found)}?")
     if isinstance(error, AmbiguousReferenceError):
         phrase = error.phrase or ""
         noun = head_noun(phrase, error.candidates, world, lex, said)
