@@ -115,3 +115,20 @@ def test_a_pick_and_place_conversation_through_the_shell(monkeypatch, capsys):
     assert "1.00  gripper holding yellow_block at the end" in goals
     assert "1.00  yellow_block resting on white_table at the end of stage 2" in goals
     assert "1.00  blue_block resting on orange_table at the end of stage 2" in goals
+
+
+def test_the_shell_asks_where_a_place_attaches_and_reads_the_answer(monkeypatch, capsys):
+    """SPEC 9.7's attachment question in the shell: "next to it" answers the verb's reading."""
+    scene = Path(__file__).parent / "data" / "cases" / "scenes" / "m_kitchen.yaml"
+    script = ["grab the blue block and put it on the counter next to the tin", "next to it",
+              "put it on the counter next to the tin", "anywhere on the counter"]
+    monkeypatch.setattr("sys.stdin", io.StringIO("\n".join(script) + "\n:quit\n"))
+    assert main(["shell", "--scene", str(scene)]) == 0
+    out = capsys.readouterr().out
+    questions = [line for line in out.splitlines() if line.startswith("question: ")]
+    assert len(questions) == 2 and all("By 'on the counter next to the tin', do you mean 1 next to the tin" in q
+                                       for q in questions)
+    goals = [line.strip() for line in out.splitlines() if line.startswith("   1.00  ") and "blue_block" in line
+             and "contact" not in line]
+    assert "1.00  blue_block within 0.15 m of green_can, resting at the end of stage 2" in goals
+    assert "1.00  blue_block resting on white_counter at the end of stage 2" in goals
