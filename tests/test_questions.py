@@ -420,3 +420,37 @@ def test_cli_attachment_question_record_and_answer(capsys):
     rec = json.loads(capsys.readouterr().out)
     assert {(c["relation"], c["child"]) for c in rec["constraints"] if c["parent"] == "blue_block"} == {
         ("on", "white_counter")}
+
+
+def test_the_language_grounder_asks_on_its_question_port_and_reads_its_answer_port(model):
+    """SPEC 9.7 in the Drake diagram: while the instruction asks, the `question` output holds it
+    and the constraints are empty (nothing planned); an answer on the `answer` input goes on."""
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder
+
+    from drake_dcg.scene.build import add_scene_to_builder, hold_robot_still
+    from drake_dcg.systems import LanguageGrounder
+
+    scene = load_scene(CASES / "scenes" / "m_kitchen.yaml")
+    builder = DiagramBuilder()
+    parts = add_scene_to_builder(builder, scene)
+    hold_robot_still(builder, parts)
+    grounder = LanguageGrounder.AddToBuilder(builder=builder, model=model, parts=parts, scene=scene)
+    builder.ExportInput(grounder.instruction_input, "instruction")
+    builder.ExportInput(grounder.answer_input, "answer")
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    ctx = simulator.get_mutable_context()
+    diagram.GetInputPort("instruction").FixValue(ctx, ATTACH)
+    diagram.GetInputPort("answer").FixValue(ctx, "")
+    simulator.Initialize()  # the initialization event grounds the instruction: it asks
+    gctx = grounder.GetMyContextFromRoot(ctx)
+    q = grounder.question_output.Eval(gctx)
+    assert q.text.startswith("By 'on the counter next to the tin', do you mean") and len(q.options) == 2
+    assert grounder.constraints_output.Eval(gctx).constraints == ()  # waiting: nothing to plan
+    diagram.GetInputPort("answer").FixValue(ctx, "anywhere on the counter")
+    simulator.AdvanceTo(0.1)  # the next check reads the answer
+    assert grounder.question_output.Eval(gctx).text == ""  # answered: no question left
+    spec = grounder.constraints_output.Eval(gctx)
+    assert {(c.relation, c.child) for c in spec.constraints if c.parent == "blue_block"} == {("on", "white_counter")}, \
+        (spec, grounder.error_output.Eval(gctx))

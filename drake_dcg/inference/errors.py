@@ -45,6 +45,9 @@ class AmbiguousAttachmentError(GroundingError):
         super().__init__(f"'{place}' can mean on {on} that is {second}, or {second} on its surface: say "
                          f"'{surface}' or '{second}'", place)
 
+    def __reduce__(self):  # copied (a Drake AbstractValue holding its Question) and pickled whole
+        return type(self), (self.place, self.surface, self.second), self.__dict__
+
 
 class CountMismatchError(AmbiguousReferenceError):
     """A counted plural ("the two boxes") that fits another number of objects: not a choice
