@@ -454,3 +454,25 @@ def test_the_language_grounder_asks_on_its_question_port_and_reads_its_answer_po
     spec = grounder.constraints_output.Eval(gctx)
     assert {(c.relation, c.child) for c in spec.constraints if c.parent == "blue_block"} == {("on", "white_counter")}, \
         (spec, grounder.error_output.Eval(gctx))
+
+
+@pytest.mark.parametrize("text, place", [
+    ("Put the blue block on the counter, next to the tin.", "on the counter next to the tin"),
+    ("pick up the blue block, then put it on the counter next to the tin", "on the counter next to the tin"),
+    ("place the blue block onto the counter beside the tin", "onto the counter beside the tin"),
+    ("put the blue block on the counter near the tin please", "on the counter near the tin"),
+])
+def test_the_attachment_question_is_asked_however_it_is_typed(model, text, place):
+    q = understand(model, text, world("m_kitchen")).question
+    assert q is not None and q.kind == "attachment" and f"By '{place}', do you mean 1 " in q.text
+    assert {frozenset((c.relation, c.child) for c in o.constraints if c.parent == "blue_block")
+            for o in q.options} == {frozenset({("proximity", "green_can")}), frozenset({("on", "white_counter")})}
+
+
+def test_a_side_as_the_second_place_is_the_verbs_reading_when_no_counter_is_on_that_side(model):
+    # "the counter to the left of the tin" names no counter (the tin stands on it): one reading left
+    g = understand(model, "put the blue block on the counter to the left of the tin", world("m_kitchen"))
+    assert g.question is None
+    assert {(c.relation, c.child) for c in g.explicit if c.parent == "blue_block"} == {
+        ("proximity", "green_can"), ("side", "green_can")}
+    assert g.extra["left_out"][0]["answer"] == "anywhere on the counter that is to the left of the tin"

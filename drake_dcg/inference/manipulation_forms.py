@@ -30,6 +30,7 @@ from dataclasses import replace
 
 from drake_dcg.inference.errors import AmbiguousAttachmentError
 from drake_dcg.inference.manipulation_language import ManipulationError, ground_manipulation
+from drake_dcg.language.normalize import is_goal_free
 from drake_dcg.lexicon import Lexicon
 from drake_dcg.symbols import FLOOR
 from drake_dcg.world import WorldModel
@@ -51,6 +52,9 @@ PRONOUNS = frozenset({"it", "that"})
 SERIAL = frozenset({"go", "come"})
 # a second place after "on S" ("on table next to block"): S described, or a place of the verb
 SECOND_PLACE = frozenset({"next", "near", "by", "beside", "behind", "left", "right", "front", "close"})
+COURTESY = frozenset({"please", "pls", "plz", "thanks", "thx", "ty", "cheers", "ta"})
+# words before a second place's side word ("to the left of the tin", "in front of it")
+LEAD_INS = frozenset({"to", "the", "in", "at", "on"})
 # places "right" stresses in a second place ("on the table right by the cup", "right next to it")
 INTENSIFIED = frozenset({"by", "next", "beside", "behind", "near", "in", "against", "up"})
 _NOUN_TAGS = frozenset({"NN", "NNS", "JJ", "JJR", "JJS"})
@@ -292,17 +296,23 @@ def _second_place(body: list[str], words: _Words, dropped: list | None = None, k
         j = next((k for k in range(i + 1, len(body)) if body[k] in SECOND_PLACE), None)
         if j is None:
             return body
+        while j - 1 > i + 1 and body[j - 1] in LEAD_INS:  # "to the left of", "in front of", "on the right of"
+            j -= 1
         surface = body[i + 1:j]
         if not surface or not words.ends_object(surface[-1]):
             return body  # "on the left side of X": a side, not a surface
         if surface and surface[-1] in SURFACES and all(x in ("the", *SURFACES) for x in surface):
             return body[:i] + body[j:]
-        place, on_s, second = " ".join(body[i:]), " ".join(body[i:j]), " ".join(body[j:])  # as typed
+        end = len(body)  # the place, as typed, without a trailing "please" / "for me"
+        while end > j + 1 and (body[end - 1] in COURTESY or is_goal_free(body[end - 1], words.lex)
+                               or body[end - 2:end] == ["for", "me"]):
+            end -= 2 if body[end - 2:end] == ["for", "me"] else 1
+        place, on_s, second = " ".join(body[i:end]), " ".join(body[i:j]), " ".join(body[j:end])
         if body[j] == "right" and j + 1 < len(body) and body[j + 1] in INTENSIFIED:
             body = body[:j] + body[j + 1:]  # "on the table right by the cup": "right" only stresses "by"
         if keep_surface is not None and " ".join(re.sub(r"[^\w' ]", " ", place.lower()).split()) == \
                 " ".join(re.sub(r"[^\w' ]", " ", keep_surface.lower()).split()):
-            return body[:j]
+            return body[:j] + body[end:]
         reading = current().attachment_for(place)
         if reading is None:
             raise AmbiguousAttachmentError(place, on_s, second)

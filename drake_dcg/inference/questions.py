@@ -359,8 +359,8 @@ def _readings(error, base: Choices, world, lex, said: str = ""):
     return out
 
 
-# the words of a second place's preposition ("next to", "right by", "to the left of")
-_PREPOSITION = re.compile(r"^(?P<prep>.*?)\b(?=(?:the|a|an|that|this|it|them)\b)")
+# the object phrase a second place ends with ("the tin" of "to the left of the tin", "it")
+_TARGET = re.compile(r"\b(?:the|a|an|that|this|it|them)\b(?!.*\b(?:the|a|an|that|this|it|them)\b).*$")
 
 
 def _attachment_readings(error: AmbiguousAttachmentError, base: Choices):
@@ -368,9 +368,9 @@ def _attachment_readings(error: AmbiguousAttachmentError, base: Choices):
     and the noun's (anywhere on the S that the second place describes), each with the words a
     person answers with ("next to the tin", "beside it" / "on the counter", "anywhere on it")."""
     second, surface = error.second, error.surface
-    m = _PREPOSITION.match(second)
-    prep = (m.group("prep").strip() if m else "") or second.split(" ", 1)[0]
-    target = second[len(prep):].strip()
+    m = _TARGET.search(second)
+    target = m.group(0) if m else second
+    prep = second[:len(second) - len(target)].strip() or second.split(" ", 1)[0]
     on_s = surface.split(" ", 1)[1] if " " in surface else surface
     verb_words = frozenset({*words_of(second), "just", "only", "beside", "close", "place", "surface", "stands",
                             "right"})
@@ -383,7 +383,7 @@ def _attachment_readings(error: AmbiguousAttachmentError, base: Choices):
                                         f"{surface} that is {second}")))
     return [(base.with_attachment(error.place, "verb"), f"{second}, on the surface {target} stands on", verb_words,
              verb_aliases, None, None, "verb"),
-            (base.with_attachment(error.place, "noun"), f"anywhere {surface} that is {second}", noun_words,
+            (base.with_attachment(error.place, "noun"), f"anywhere on {on_s} that is {second}", noun_words,
              noun_aliases, None, None, "noun")]
 
 
