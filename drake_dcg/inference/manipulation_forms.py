@@ -54,7 +54,7 @@ SERIAL = frozenset({"go", "come"})
 SECOND_PLACE = frozenset({"next", "near", "by", "beside", "behind", "left", "right", "front", "close"})
 COURTESY = frozenset({"please", "pls", "plz", "thanks", "thx", "ty", "cheers", "ta"})
 # words before a second place's side word ("to the left of the tin", "in front of it")
-LEAD_INS = frozenset({"to", "the", "in", "at", "on"})
+LEAD_INS = frozenset({"to", "the", "in", "on"})
 # places "right" stresses in a second place ("on the table right by the cup", "right next to it")
 INTENSIFIED = frozenset({"by", "next", "beside", "behind", "near", "in", "against", "up"})
 _NOUN_TAGS = frozenset({"NN", "NNS", "JJ", "JJR", "JJS"})
@@ -296,8 +296,9 @@ def _second_place(body: list[str], words: _Words, dropped: list | None = None, k
         j = next((k for k in range(i + 1, len(body)) if body[k] in SECOND_PLACE), None)
         if j is None:
             return body
-        while j - 1 > i + 1 and body[j - 1] in LEAD_INS:  # "to the left of", "in front of", "on the right of"
-            j -= 1
+        if j + 1 < len(body) and body[j + 1] in ("of", "side", "hand"):  # "to the left of", "in front of"
+            while j - 1 > i + 1 and body[j - 1] in LEAD_INS:
+                j -= 1
         surface = body[i + 1:j]
         if not surface or not words.ends_object(surface[-1]):
             return body  # "on the left side of X": a side, not a surface
