@@ -250,3 +250,37 @@ def test_a_second_place_after_on_a_surface_is_not_answered_with_one_of_its_readi
         assert sets == {frozenset({hold("blue_block", 1), near("blue_block", "green_can", 2)}),
                         frozenset({hold("blue_block", 1), on("blue_block", "white_counter", 2)})}
     assert explicit(model, "put the blue block on the counter") == {hold("blue_block", 1), on("blue_block", "white_counter", 2)}
+
+
+def test_a_part_of_a_surface_as_a_place_to_put_is_refused_not_read_as_its_far_side(model):
+    """'move the cup to the other end of the table' meant on the table; read as the base's 'far
+    side' it set the cup on the floor behind the table, exit 0 (first sight, british probe)."""
+    for text in ("move the cup to the other end of the table", "put the block at the edge of the shelf"):
+        with pytest.raises(ManipulationError, match="part of"):
+            explicit(model, text)
+    assert explicit(model, "go to the other end of the table") != set()  # the base may go there
+
+
+def test_a_place_on_an_object_for_the_robot_itself_is_refused(model):
+    """'The yellow block please on the counter ...' (the block on the floor) went near the block and
+    near the counter, exit 0 (first sight, german probe): the base never stands on an object."""
+    from drake_dcg.inference.nothing_dropped import PlaceOnObjectError
+
+    for text in ("the yellow block on the counter", "The yellow block please on the counter next to the green can."):
+        with pytest.raises(PlaceOnObjectError, match="on the counter"):
+            explicit(model, text)
+    assert explicit(model, "go to the cup on the table") == {base_near("red_cup")}  # describes the cup
+    assert explicit(model, "put the red cup on the shelf") == {hold("red_cup", 1), on("red_cup", "black_shelf", 2)}
+
+
+def test_stay_with_a_side_is_refused_not_answered_with_mixed_windows(model):
+    """'stay at the left of the red box' grounded to near the box all along the path AND its left
+    side at the end, exit 0 (first sight, spanish probe): neither reading; one verb phrase only."""
+    from drake_dcg.inference.nothing_dropped import MixedWindowsError
+
+    with pytest.raises(MixedWindowsError, match="go to the left of the red box"):
+        explicit(model, "stay to the left of the red box", scene="r2_default")
+    with pytest.raises(MixedWindowsError, match="go behind the blue crate"):
+        explicit(model, "stay behind the blue crate", scene="r2_default")
+    kept = explicit(model, "go behind the blue crate while staying near it", scene="r2_default")
+    assert {c.relation for c in kept} >= {"side", "proximity"}
