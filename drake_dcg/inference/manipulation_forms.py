@@ -17,6 +17,9 @@ manipulation verb only (a motion clause is left as typed):
 - "put / leave X over Y" (Spanish "sobre") is "on Y": the robot only places on surfaces;
 - serial verbs: "go get the hammer" is "get the hammer" (SPEC 8.4: "go and touch X" is one verb
   phrase);
+- "on S next to Y" (a second place after a surface) is asked, SPEC 9.7: on the S that is next to
+  Y, or next to Y where Y stands on S (the on() unwritten, 9.8); an answer (inference.choices)
+  picks the reading, "right" before the second place only stresses it ("right by the cup");
 - "leave it / that" + a place after a pick-up is a put ("take X and leave it next to Y": the
   held object cannot be "gone away from", SPEC 5's other meaning of leave).
 
