@@ -137,6 +137,7 @@ phrasal_verbs:
   stay away from: stay_away
   keep clear of: stay_away
   stay clear of: stay_away
+  steer clear of: stay_away   # "steer clear of the chair on the way" (a go verb + 'clear of' read it at the end)
   keep far from: stay_away
   stay far from: stay_away
   turn away from: face          # SPEC 8.4 facing away: the PP "away from X" inverts the facing

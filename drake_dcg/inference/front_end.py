@@ -135,6 +135,9 @@ def understand_raising(model, instruction: str, world: WorldModel) -> Grounding:
     extra.update(corrections=[{"typed": t, "read": r} for t, r in corrections],
                  ignored=_in_typed_order(instruction, [*reading.ignored, *skipped_words(grounding, lex)]),
                  speed=reading.speed, manner=list(reading.manner), read_as=grounding.instruction)
+    from drake_dcg.inference.nothing_dropped import check_path_hedges
+    if grounding.question is None:
+        check_path_hedges(grounding, extra["ignored"], lex)  # SPEC 9.6: "on the way" is not dropped
     return replace(grounding, instruction=instruction, extra=extra)
 
 

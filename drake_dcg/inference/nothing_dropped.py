@@ -102,8 +102,8 @@ def check_nothing_dropped(grounding, lex: Lexicon) -> None:
 
 # "on the counter" as where the BASE goes: the robot cannot stand on an object, and the DCG reads it
 # as "near the counter" ("the yellow block on the counter" for a block on the floor went near both)
-_ON_OBJECT = re.compile(r"^on(?:to)? (?:the|a|an|this|that) (?!(?:left|right|way|other|far|near|opposite|top|"
-                        r"side|back|front)\b)")
+_ON_OBJECT = re.compile(r"^on(?:to)? (?:(?:the|a|an|this|that) )?(?!(?:the|a|an|this|that|your|my|its|left|right|"
+                        r"way|other|far|near|opposite|top|side|back|front)\b)")  # "on blue brick": terse, no article
 
 
 class PlaceOnObjectError(InstructionError):
@@ -162,3 +162,39 @@ def check_one_window_per_place(grounding) -> None:
             if c.relation == "side" and c.window == "terminal" and any(
                     d.relation == "proximity" and d.child == c.child and d.window == "path" for d in cs):
                 raise MixedWindowsError(pg.text, c.child, c.side or "left")
+
+
+# Hedges that say something holds along the way (lexicon front_end.hedges). Skipping one is safe
+# only when the answer has something that holds along the way; else the words it qualified were
+# read at the end ("steer clear of the chair on the way" went away from the chair at the end).
+PATH_HEDGES = ("on the way", "on your way", "on the way there", "along the way", "the whole way",
+               "the entire way", "the whole time")
+
+
+class PathHedgeError(InstructionError):
+    """'on the way' skipped while nothing of the answer holds along the way."""
+
+    kind = "unclear"
+
+    def __init__(self, hedge: str):
+        self.phrase = hedge
+        super().__init__(f"'{hedge}' says something holds along the way, but no part of the instruction was "
+                         f"read that way: say \"keep away from X\" or \"stay near X\" for all along the way, "
+                         f"or leave out '{hedge}'")
+
+
+def check_path_hedges(grounding, ignored: list[str], lex: Lexicon) -> None:
+    """Raise PathHedgeError when a path hedge was skipped and the answer holds nothing along the way
+    (an explicit path or once constraint, or a negated touch, whose meaning is an implicit one)."""
+    hedge = next((h for h in ignored if h.lower() in PATH_HEDGES), None)
+    if hedge is None or grounding.parse is None:
+        return
+    sets = grounding.alternative_sets or [grounding.constraint_set]
+    if any(c.window in ("path", "once") for s in sets for c in s if not c.is_implicit_collision):
+        return
+
+    def negated_touch(p: Phrase, parent: Phrase | None) -> bool:
+        return (p.label == "VP" and _touch_negated(p, parent, lex)) or any(negated_touch(c, p) for c in p.children)
+
+    if not negated_touch(grounding.parse, None):
+        raise PathHedgeError(hedge)
