@@ -71,3 +71,25 @@ def test_earlier_sampler_leaves_schema3_types_out():
     for seed in range(10):
         s = sample_scene(seed, 12)
         assert not any(o.type in MANIPULATION_TYPES for o in s.objects)
+
+
+def test_an_object_settling_in_simulation_is_at_rest_and_graspable():
+    """SPEC 9.8's at rest is a speed up to 0.01 m/s: a block settling on a table in a running
+    simulation (micrometres per second, read from the live plant) can still be picked up."""
+    from dataclasses import replace
+
+    from drake_dcg.scene.graspability import graspable_names
+    from drake_dcg.scene.schema import load_scene
+
+    scene = load_scene("tests/data/cases/scenes/m_kitchen.yaml")
+
+    def with_speed(vx):
+        objs = [replace(o, velocity=(vx, 0.0)) if o.name == "blue_block" else o for o in scene.objects]
+        return replace(scene, objects=objs)
+
+    settling = with_speed(3e-6)
+    assert grasp_problems(settling, "blue_block") == ()
+    assert "blue_block" in graspable_names(settling)
+    moving = with_speed(0.2)
+    assert [p.kind for p in grasp_problems(moving, "blue_block")] == ["moving"]
+    assert "blue_block" not in graspable_names(moving)

@@ -16,6 +16,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from drake_dcg.scene.robots import capabilities
 from drake_dcg.scene.schema import FLOOR, SURFACE_TYPES
 
@@ -90,9 +92,18 @@ def grasp_problems(scene, name: str, robot: str | None = None) -> tuple[GraspPro
         what = ", ".join(above)
         verb = "rests" if len(above) == 1 else "rest"
         problems.append(GraspProblem("occupied", f"{what} {verb} on {o.name}; move {'it' if len(above) == 1 else 'them'} first"))
-    if tuple(o.velocity) != (0.0, 0.0):
+    if _moving(o):
         problems.append(GraspProblem("moving", f"{o.name} is moving; the robot does not pick up moving objects"))
     return tuple(problems)
+
+
+AT_REST_MPS = 0.01  # SPEC 9.8: an object is at rest at speeds up to 0.01 m/s
+
+
+def _moving(o) -> bool:
+    """Faster than SPEC 9.8's "at rest": a block settling on a table in a running simulation
+    (speeds of micrometres per second) is still at rest and can be picked up."""
+    return float(np.hypot(*o.velocity)) > AT_REST_MPS
 
 
 def graspable_names(scene, robot: str | None = None) -> frozenset[str]:
@@ -105,7 +116,7 @@ def graspable_names(scene, robot: str | None = None) -> frozenset[str]:
     out = []
     for o in scene.objects:
         if (min(o.size[0], o.size[1]) + GRASP_CLEARANCE_M > cap.gripper_opening_m + 1e-9
-                or o.mass > cap.payload_kg + 1e-9 or o.name in occupied or tuple(o.velocity) != (0.0, 0.0)):
+                or o.mass > cap.payload_kg + 1e-9 or o.name in occupied or _moving(o)):
             continue
         support = objects.get(o.rests_on) if o.rests_on is not None else None
         # a world narrowed to some candidates may leave the support out: its height is then
