@@ -180,6 +180,24 @@ def as_meant(case):
     return out
 
 
+MANIPULATION_RELATIONS = {"holding", "on"}
+MANIPULATION_REFUSALS = ("wide", "heavy", "container", "surface", "person", "pick", "put", "hold")
+
+
+def moves_objects(case) -> bool:
+    """A request to move an object (issue 20's subset): a set of its SPEC label, its `meant` or
+    an accepted outcome holds or places something, or a refusal names a manipulation reason."""
+    outcomes = [case, case.get("meant") or {}, *case.get("accept", [])]
+    for o in outcomes:
+        sets = ([o["constraints"]] if "constraints" in o else o.get("alternatives", [])
+                + list((o.get("question") or {}).get("options", [])))
+        if any(c.get("relation") in MANIPULATION_RELATIONS for s in sets for c in s):
+            return True
+    meant = case.get("meant") or {}
+    words = " ".join(meant.get("message_all", []) + meant.get("message_any", [])).lower()
+    return "expect_exit" in meant and any(w in words for w in MANIPULATION_REFUSALS)
+
+
 def classify(case, rc, data, msg, tb):
     expected = canon_outcome(case)
     accepts = case.get("accept", [])
@@ -247,8 +265,9 @@ def main(argv=None):
             rc, data, msg, tb = ground(case["instruction"], case["scene"], wd, args.model)
             cls, detail = classify(case, rc, data, msg, tb)
             counts[cls] += 1
+            cls_meant = classify(as_meant(case), rc, data, msg, tb)[0] if args.as_meant else None
             if args.as_meant:
-                meant_counts[classify(as_meant(case), rc, data, msg, tb)[0]] += 1
+                meant_counts[cls_meant] += 1
             question = got_question(data)
             got = (None if data is None or (rc != 0 and question is None)
                    else "question " + fmt_sets(question[1]) if question else fmt_sets(got_sets(data)))
@@ -256,7 +275,8 @@ def main(argv=None):
             exp_s = "exit 2" if exp[0] == "exit" else ("question " if exp[0] == "question" else "") + fmt_sets(exp[1])
             results.append({"id": case["id"], "instruction": case["instruction"], "class": cls,
                             "detail": detail, "exit": rc, "message": msg, "got": got,
-                            "expected": exp_s, "traceback": tb})
+                            "expected": exp_s, "traceback": tb, "class_as_meant": cls_meant,
+                            "moves_objects": moves_objects(case)})
             line = f"{case['id']}  {cls:<22} exit={rc}  {case['instruction']!r}"
             if detail:
                 line += f"  [{detail}]"
@@ -282,6 +302,14 @@ def main(argv=None):
         print(f"{'= right as meant':<24}{good_m:>6}{good_m / n:>8.1%}   "
               f"(wrong exit 0 against the intent: {meant_counts['WRONG (exit 0)']}, "
               f"refused though meant: {meant_counts['refused (has meaning)']})")
+        right = ("correct", "correct (variant)", "correct refusal")
+        moving = [r for r in results if r["moves_objects"]]
+        if moving:
+            by_spec = sum(r["class"] in right for r in moving)
+            meant_ok = sum(r["class_as_meant"] in right for r in moving)
+            print(f"{'moving objects':<24}{len(moving):>6}   right by SPEC {by_spec / len(moving):.1%}, "
+                  f"as meant {meant_ok / len(moving):.1%}, other meaning with exit 0 "
+                  f"{sum(r['class_as_meant'] == 'WRONG (exit 0)' for r in moving)}")
     weak = sum(1 for r in results if r["detail"] and r["detail"].startswith("msg weak"))
     print(f"correct refusals whose message misses the expected words: {weak}")
     wrong = [r for r in results if r["class"] == "WRONG (exit 0)"]
