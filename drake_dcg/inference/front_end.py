@@ -132,10 +132,18 @@ def understand_raising(model, instruction: str, world: WorldModel) -> Grounding:
         raise _tried_nearby(model, e, world, lex) from None
     extra = dict(grounding.extra or {})
     corrections = (*reading.read_as, *corrections)
-    extra.update(corrections=[{"typed": t, "read": r} for t, r in corrections],
+    extra.update(corrections=[_correction(t, r) for t, r in corrections],
                  ignored=_in_typed_order(instruction, [*reading.ignored, *skipped_words(grounding, lex)]),
                  speed=reading.speed, manner=list(reading.manner), read_as=grounding.instruction)
     return replace(grounding, instruction=instruction, extra=extra)
+
+
+def _correction(typed: str, read: str) -> dict:
+    """One entry of `corrections`; a WordNet synonym says so ("by": "WordNet synonym")."""
+    from drake_dcg.language.synonyms import note
+
+    by = note(typed, read)
+    return {"typed": typed, "read": read, **({"by": by} if by else {})}
 
 
 def _in_typed_order(instruction: str, texts: list[str]) -> list[str]:
@@ -168,7 +176,8 @@ def skipped_words(grounding: Grounding, lex: Lexicon) -> list[str]:
 def notes(grounding: Grounding) -> list[str]:
     """What the front end changed, one line each (stderr: never silent, also with -q)."""
     extra = grounding.extra or {}
-    lines = [f"read '{c['typed']}' as '{c['read']}'" for c in extra.get("corrections", [])]
+    lines = [f"read '{c['typed']}' as '{c['read']}'" + (f" ({c['by']})" if c.get("by") else "")
+             for c in extra.get("corrections", [])]
     lines += [f"ignored: '{t}'" for t in extra.get("ignored", [])]
     lines += [f"read '{b['typed']}' as naming {b['name']} (a word of its name)" for b in extra.get("by_name", [])]
     if extra.get("other"):
@@ -239,6 +248,7 @@ def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):
         return _ground_words(model, words, world, lex), ()
     except UnknownWordError as e:
         unknown = e
+    from drake_dcg.language import synonyms
     from drake_dcg.language.spelling import readings
 
     vocab = vocabulary(lex, world)
@@ -246,7 +256,10 @@ def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):
     for word, pos, _ in unknown.unknown:
         if pos >= len(words) or words[pos] != word:
             pos = words.index(word) if word in words else -1
-        slots.append((pos, word, readings(word, vocab) if pos >= 0 else ()))
+        # a WordNet word is English, not a typo: its synonyms are its readings (language.synonyms)
+        found = () if pos < 0 else (synonyms.readings(word, words[pos + 1] if pos + 1 < len(words) else None, lex)
+                                    if synonyms.is_synonym(word) else readings(word, vocab))
+        slots.append((pos, word, found))
     if all(r for _, _, r in slots):
         from drake_dcg.inference.choices import current
         from drake_dcg.inference.questions import ASKING
@@ -259,8 +272,8 @@ def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):
             if chosen is not None and corr != chosen:
                 continue
             fixed = list(words)
-            for (pos, _, _), read in zip(slots, combo):
-                fixed[pos] = read
+            for (pos, _, _), read in sorted(zip(slots, combo), key=lambda sr: -sr[0][0]):
+                fixed[pos:pos + 1] = read.split()  # a synonym may be two words ("next to")
             try:
                 g = _ground_words(model, tuple(fixed), world, lex)
             except ASKING as e:
