@@ -31,7 +31,8 @@ when that is clear from WordNet alone. The rules (strict on purpose: a wrong rea
 3. Never mapped: a word the lexicon or the manipulation language already knows (any word of
    lexicon.yaml, e.g. push / open / throw in its `cannot_do` list, or out_of_scope's verbs),
    words of two or more tokens (lemmas with '_'), and words that are not plain letters.
-4. Forms: a verb also gets its -ing form (read as the lexicon verb's -ing form), a noun its
+4. Forms: a verb also gets its -ing form (read as the lexicon verb's -ing form, when the
+   lexicon has one: "without hurrying near X"), a noun its
    plural (read as the type word's plural); forms that are lexicon words are left out.
 5. Frames: a lemma mapped to an intransitive go-verb is marked "needs": "place"; the runtime
    reads it only when a preposition or particle follows it (so "circle the table" is not "go
@@ -314,7 +315,7 @@ def build(explain: list[str] | None = None) -> dict:
             if pos == "v":
                 ing = regular_ing(lemma)
                 read_ing = lex.ing_form(word) or regular_ing(word)
-                if ing not in known:
+                if ing not in known and lex.is_known(read_ing):  # "clutching" is not "grabbing": no such VBG
                     _add(words, ing, {**entry, "read": read_ing, "form": "ing"})
             elif pos == "n" and lex.type_of_noun(word) not in (None, "*"):
                 plural = lemma + ("es" if lemma.endswith(("s", "x", "ch", "sh")) else "s")

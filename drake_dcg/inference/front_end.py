@@ -36,6 +36,8 @@ from drake_dcg.world import WorldModel
 
 # At most this many combinations of spelling readings are grounded (each is one grounding).
 MAX_READINGS = 24
+# The key under which a corrected reading's second normalisation travels to understand_raising.
+REREAD = "_reread"
 # What a verbless request means (SPEC 9.4: a bare object phrase is "go to" it).
 VERBLESS = ("go", "to")
 
@@ -131,6 +133,10 @@ def understand_raising(model, instruction: str, world: WorldModel) -> Grounding:
     except UnparseableError as e:
         raise _tried_nearby(model, e, world, lex) from None
     extra = dict(grounding.extra or {})
+    reread = extra.pop(REREAD, None)
+    if reread is not None:  # what the corrected words' second normalisation skipped or set
+        reading = replace(reading, ignored=(*reading.ignored, *reread.ignored), speed=min(reading.speed, reread.speed),
+                          manner=(*reading.manner, *reread.manner))
     corrections = (*reading.read_as, *corrections)
     extra.update(corrections=[_correction(t, r) for t, r in corrections],
                  ignored=_in_typed_order(instruction, [*reading.ignored, *skipped_words(grounding, lex)]),
@@ -267,6 +273,8 @@ def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):
         chosen = current().spelling  # SPEC 9.7: the reading an answer picked
         found = []  # (grounding, corrections) of each reading that grounds
         asking = None  # a reading whose grounding is itself a question (several objects fit)
+        refusal = None  # why the one synonym reading was refused
+        from drake_dcg.language.synonyms import note
         for combo in itertools.islice(itertools.product(*(r for _, _, r in slots)), MAX_READINGS):
             corr = tuple((typed, read) for (_, typed, _), read in zip(slots, combo))
             if chosen is not None and corr != chosen:
@@ -274,16 +282,30 @@ def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):
             fixed = list(words)
             for (pos, _, _), read in sorted(zip(slots, combo), key=lambda sr: -sr[0][0]):
                 fixed[pos:pos + 1] = read.split()  # a synonym may be two words ("next to")
+            reread = _reread(fixed, lex)
             try:
-                g = _ground_words(model, tuple(fixed), world, lex)
+                g = _ground_words(model, reread.tokens, world, lex)
+                if reread.ignored or reread.manner:
+                    g = replace(g, extra={**(g.extra or {}), REREAD: reread})
             except ASKING as e:
                 asking = asking or e
                 continue
-            except ValueError:
+            except UnknownWordError:
+                continue
+            except ValueError as e:
+                # a synonym's reading refused for its own reason ("a second place ... is not modelled"):
+                # that reason says what to change, "unknown word" would not (the only reading only, and
+                # not a message naming the synonym: "'the couch' fits no object" for "the settee")
+                quoted = " ".join(a or b for a, b in re.findall(r"'([^']*)'|\"([^\"]*)\"", str(e)))
+                if refusal is None and all(note(t, r) and not re.search(rf"\b{re.escape(r)}\b", quoted)
+                                           for t, r in corr):
+                    refusal = e
                 continue
             found.append((g, corr))
         if not found and asking is not None:
             raise asking
+        if not found and refusal is not None and len(slots) == 1 and len(slots[0][2]) == 1:
+            raise refusal
         distinct: dict = {}
         for g, corr in found:
             distinct.setdefault(frozenset(g.alternative_sets), (g, corr))
@@ -293,6 +315,14 @@ def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):
             options = [", ".join(f"'{t}' as '{r}'" for t, r in corr) for _, corr in distinct.values()]
             raise SpellingChoiceError(" ".join(words), options, [corr for _, corr in distinct.values()])
     raise _tried_suggestions(model, unknown, words, world, lex)
+
+
+def _reread(words, lex: Lexicon) -> Reading:
+    """The corrected words normalised again, so SPEC 9.4's rewrites see them: "without goign near X"
+    (or "without hurrying near X") is "without going near X", which is staying away from X, not
+    ending near it. What this second reading ignores or sets (manner) is reported with the first's."""
+    text = " ".join(words)
+    return reword(text, read_request(text, lex), lex)
 
 
 def _tried_suggestions(model, error: UnknownWordError, words, world, lex: Lexicon) -> UnknownWordError:

@@ -111,6 +111,9 @@ _BRING = re.compile(rf"^(?P<verb>{_verb_alt(BRING_VERBS)}) (?P<np>{_NP_START}.*?
 _NO_PERSON = re.compile(r"^(?:bring|get|hand|give|fetch|pass|take|grab|carry) (?:me|us)\b|\bto (?:me|us)$|"
                         r"^(?:bring|give|hand|pass) (?:it|that|.+?) (?:to|over to) (?:me|us)\b")
 _GRIPPER_ALONE = re.compile(r"^(?:open|close|shut|release|relax)(?: up)? (?:your |the |its )?(?:hand|gripper|fingers|claw)s?$")
+# A trailing participle giving the moved object another place ("..., placing it next to the can").
+_SECOND_PLACE = re.compile(r" (?P<part>(?:placing|putting|setting|leaving|laying|dropping|stacking|moving|bringing|"
+                           r"carrying) (?:it|them|that|this)\b.*)$")
 _PUT_NOWHERE = re.compile(rf"^(?:{_verb_alt(PUT_VERBS)}) (?P<np>{_NP_START}.*)$")
 
 
@@ -400,6 +403,11 @@ def _put_down(state: _State, x: str, phrase: str) -> None:
 def _read_clause(state: _State, reader: _Reader, clause: str, hint, ambiguous) -> bool:
     """Reads one manipulation clause into `state`; False when it is no manipulation clause."""
     ante = state.last
+    second = _SECOND_PLACE.search(clause)
+    if second:  # "move X to Y, placing it next to Z": the object phrase would swallow Z (SPEC 9.6: refused)
+        raise ManipulationError("cannot-do", f"'{second.group('part')}': a second place for the object in the same "
+                                f"clause is not modelled; give it as its own step (e.g. \"..., then put it next "
+                                f"to ...\")", clause)
     if _GRIPPER_ALONE.match(clause):
         raise ManipulationError("cannot-do", f"'{clause}': opening or closing the gripper on its own is not "
                                 f"modelled; say what to pick up or where to put it", clause)
