@@ -21,11 +21,13 @@ when that is clear from WordNet alone. The rules (strict on purpose: a wrong rea
    artifact sense the type's other words share most, then the most frequent), a kind of it within two steps, or a sibling (a direct hypernym in
    common; its synonyms only, not its kinds): "bench" is workbench.n.01 of the table type, not
    bench.n.01, the seat.
-2. A lemma is mapped to a lexicon word W when, among its senses in that part of speech, the
+2. A lemma is mapped to lexicon words when, among its senses in that part of speech, the
    frequent ones (count >= half the most frequent one's, WordNet's SemCor tag counts in
-   cntlist.rev; all senses when none is tagged) all mean W or nothing, and the ones meaning W
-   carry at least half their weight (count + 1 each); and no other part of speech of it is
-   four times as frequent ("position" is mostly a noun, "main" an adjective: not mapped). "retrieve" (recover.v.01 10, others 0)
+   cntlist.rev; all senses when none is tagged) that mean a lexicon word carry at least half
+   their weight (count + 1 each); and no other part of speech of it is
+   four times as frequent ("position" is mostly a noun, "main" an adjective: not mapped).
+   When frequent senses mean two lexicon words ("reposition": move, put) both are readings,
+   and the runtime's rule decides: they must ground to one answer, else it asks (SPEC 9.7). "retrieve" (recover.v.01 10, others 0)
    is fetch; "kick" has no sense meaning a lexicon word and is not mapped. Verb senses about
    minds, talk, society, contests or making things are not counted (NOT_ABOUT_THE_SCENE).
 3. Never mapped: a word the lexicon or the manipulation language already knows (any word of
@@ -78,6 +80,7 @@ SENSES: list[tuple[str, str, bool, bool]] = [
     ("brush.v.02", "touch", False, False),     # "touch lightly and briefly"
     ("face.v.03", "face", True, False),        # front, face; confront.v.04
     ("orient.v.01", "face", False, False),     # "be oriented": orient, point
+    ("orient.v.03", "face", False, False),     # "cause to point" ("orient yourself toward X")
     ("avoid.v.01", "avoid", False, False),
     ("shun.v.01", "avoid", False, False),      # shun, eschew: "avoid and stay away from deliberately"
     ("stop.v.01", "stop", False, True),        # "come to a halt, stop moving" (SPEC 8.4: with a place, go)
@@ -263,17 +266,17 @@ def decide(wn, lemma: str, pos: str, meant: dict[str, tuple[str, bool]]):
     top = max(c for _, c in counted)
     frequent = [(s, c) for s, c in counted if c * 2 >= top]
     scene = [(s, c) for s, c in frequent if s.lexname() not in NOT_ABOUT_THE_SCENE]
-    words = {meant[s.name()][0] for s, _ in scene if s.name() in meant}
-    if len(words) != 1:
-        return None, ("no frequent sense is a lexicon word's" if not words
-                      else f"frequent senses mean {sorted(words)}")
-    word = words.pop()
     mine = [(s, c) for s, c in scene if s.name() in meant]
+    if not mine:
+        return None, "no frequent sense is a lexicon word's"
     if 2 * sum(c + 1 for _, c in mine) < sum(c + 1 for _, c in scene):
         return None, "the senses meaning a lexicon word carry less than half the weight"
-    best = max(mine, key=lambda sc: sc[1])[0]
-    needs = any(meant[s.name()][1] for s, _ in mine)
-    return (word, best.name(), needs), f"{len(mine)} of {len(scene)} frequent senses"
+    out = []  # one reading per lexicon word, most frequent first (the runtime grounds each)
+    for s, _ in sorted(mine, key=lambda sc: -sc[1]):
+        word, needs = meant[s.name()]
+        if all(word != w for w, _, _ in out):
+            out.append((word, s.name(), any(meant[x.name()] == (word, True) for x, _ in mine)))
+    return out, f"{len(mine)} of {len(scene)} frequent senses"
 
 
 def build(explain: list[str] | None = None) -> dict:
@@ -305,23 +308,23 @@ def build(explain: list[str] | None = None) -> dict:
                 continue
             got, why = decide(wn, lemma, pos, meant)
             if got is None:
-                refused[why if not why.startswith("frequent senses mean") else "senses mean two lexicon words"] += 1
+                refused[why] += 1
                 continue
-            word, synset, needs = got
-            entry = {"read": word, "pos": POS_NAMES[pos], "sense": synset}
-            if needs:
-                entry["needs"] = "place"
-            _add(words, lemma, entry)
-            if pos == "v":
-                ing = regular_ing(lemma)
-                read_ing = lex.ing_form(word) or regular_ing(word)
-                if ing not in known and lex.is_known(read_ing):  # "clutching" is not "grabbing": no such VBG
-                    _add(words, ing, {**entry, "read": read_ing, "form": "ing"})
-            elif pos == "n" and lex.type_of_noun(word) not in (None, "*"):
-                plural = lemma + ("es" if lemma.endswith(("s", "x", "ch", "sh")) else "s")
-                read_plural = {v: k for k, v in lex.plurals().items()}.get(word)
-                if plural not in known and read_plural:
-                    _add(words, plural, {**entry, "read": read_plural, "form": "plural"})
+            for word, synset, needs in got:
+                entry = {"read": word, "pos": POS_NAMES[pos], "sense": synset}
+                if needs:
+                    entry["needs"] = "place"
+                _add(words, lemma, entry)
+                if pos == "v":
+                    ing = regular_ing(lemma)
+                    read_ing = lex.ing_form(word) or regular_ing(word)
+                    if ing not in known and lex.is_known(read_ing):  # "clutching" is not "grabbing": no such VBG
+                        _add(words, ing, {**entry, "read": read_ing, "form": "ing"})
+                elif pos == "n" and lex.type_of_noun(word) not in (None, "*"):
+                    plural = lemma + ("es" if lemma.endswith(("s", "x", "ch", "sh")) else "s")
+                    read_plural = {v: k for k, v in lex.plurals().items()}.get(word)
+                    if plural not in known and read_plural:
+                        _add(words, plural, {**entry, "read": read_plural, "form": "plural"})
         licence = (src / "LICENSE").read_text(encoding="utf-8", errors="replace").replace("\r\n", "\n")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)

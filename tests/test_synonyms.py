@@ -81,7 +81,7 @@ def test_words_the_lexicon_refuses_by_name_are_not_in_the_table(table):
     ("retrieve", "the", "fetch"), ("deposit", "the", "put"),
     ("settee", None, "couch"), ("rear", "of", "back"), ("adjacent", "to", "next"),
     ("hurry", "to", "go"), ("retreat", "from", "leave"), ("relocating", "to", "moving"),
-    ("settees", None, "couches"),
+    ("settees", None, "couches"), ("orient", "toward", "face"),
 ])
 def test_readings(word, following, read):
     assert synonyms.readings(word, following, LEX) == (read,)
@@ -111,6 +111,10 @@ def test_a_go_verb_synonym_needs_a_place_after_it():
     ("living", "go to the rear of the couch", "go to the back of the couch", ("rear", "back")),
     ("default", "stand adjacent to the red box", "stand next to the red box", ("adjacent", "next")),
     ("default", "hurry to the red box", "go to the red box", ("hurry", "go")),
+    ("default", "orient toward the red box", "face toward the red box", ("orient", "face")),
+    ("m_kitchen", "reposition the red cup on the white counter", "put the red cup on the white counter",
+     ("reposition", "move")),   # two readings (move, put), one answer
+    ("m_kitchen", "relocate to the wood table", "go to the wood table", ("relocate", "move")),  # with a name word
     ("default", "go to the red box without hurrying near the chair",
      "go to the red box without going near the chair", ("hurrying", "going")),
 ])

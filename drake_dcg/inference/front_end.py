@@ -82,8 +82,11 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
     it. Reported; None when that does not settle it (the unknown-word refusal stands)."""
     from drake_dcg.inference.questions import ask
 
+    from drake_dcg.language.synonyms import is_synonym
+
     names = _name_words(world)
-    words = [w for w, _, _ in error.unknown]
+    # a WordNet word beside the name words is left in the text: its synonym is read when it is grounded
+    words = [w for w, _, _ in error.unknown if w in names or not is_synonym(w)]
     if not words or any(w not in names or lex.is_known(w) for w in words):
         return None
     text = instruction
@@ -263,8 +266,9 @@ def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):
         if pos >= len(words) or words[pos] != word:
             pos = words.index(word) if word in words else -1
         # a WordNet word is English, not a typo: its synonyms are its readings (language.synonyms)
+        # (a word of a scene name is the scene's own word first: "wood" of wood_table, SPEC 9.5)
         found = () if pos < 0 else (synonyms.readings(word, words[pos + 1] if pos + 1 < len(words) else None, lex)
-                                    if synonyms.is_synonym(word) else readings(word, vocab))
+                                    if synonyms.is_synonym(word) and word not in vocab else readings(word, vocab))
         slots.append((pos, word, found))
     if all(r for _, _, r in slots):
         from drake_dcg.inference.choices import current
