@@ -123,6 +123,7 @@ NOT_MEANT = frozenset({
     "upend.v.02", "sign.v.06", "insert.v.02", "bucket.v.01", "ladle.v.01", "siphon.v.02", "tee.v.01",
     "cock.v.02", "glycerolize.v.01", "sow.v.01", "coffin.v.01", "pillow.v.01", "pigeonhole.v.01",
     # kinds of put that do more than put (turn over, fill, plant seeds)
+    "misplace.v.01", "misplace.v.02",  # "put something in a place and forget it", "place wrongly": not asked
     "pipe.n.01",  # the smoking pipe: the lexicon's pipe type is a tube (pipe.n.02)
 })
 

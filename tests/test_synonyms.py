@@ -64,10 +64,17 @@ def test_every_entry_reads_as_a_word_the_product_knows(table):
     manipulation = set(ml.PICK_VERBS + ml.PUT_VERBS + ml.BRING_VERBS)
     for word, entries in table["words"].items():
         assert word.isalpha() and word.islower(), word
-        assert not LEX.is_known(word), f"{word} is a lexicon word: never a synonym"
+        # (a word a later lexicon learns is simply never looked up: the table is read for unknown words)
         for e in entries:
             assert e["pos"] in ("verb", "noun", "adjective", "adverb") and "." in e["sense"]
             assert all(LEX.is_known(w) for w in e["read"].split()) or e["read"] in manipulation, (word, e)
+
+
+def test_a_known_word_is_never_read_as_a_synonym(model):
+    # "mislay" / "misplace" (put it wrongly) are left out of the table; "place" is the lexicon's own
+    assert synonyms.readings("misplace", "the", LEX) == () and synonyms.readings("mislay", "the", LEX) == ()
+    g = understand(model, "go to the red box", world("default"))
+    assert g.extra["corrections"] == []
 
 
 def test_words_the_lexicon_refuses_by_name_are_not_in_the_table(table):
