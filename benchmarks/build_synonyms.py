@@ -36,9 +36,11 @@ when that is clear from WordNet alone. The rules (strict on purpose: a wrong rea
 4. Forms: a verb also gets its -ing form (read as the lexicon verb's -ing form, when the
    lexicon has one: "without hurrying near X"), a noun its
    plural (read as the type word's plural); forms that are lexicon words are left out.
-5. Frames: a lemma mapped to an intransitive go-verb is marked "needs": "place"; the runtime
-   reads it only when a preposition or particle follows it (so "circle the table" is not "go
-   the table", which SPEC 9.4 would read as "go to the table").
+5. Frames: a lemma mapped to an intransitive go-verb, or to a verb whose object would be the
+   thing moved where the lexicon word's object is a landmark (withdraw, orient), is marked
+   "needs": "place"; the runtime reads it only when a preposition or particle (or "yourself" /
+   "your") follows it (so "circle the table" is not "go the table", which SPEC 9.4 would read
+   as "go to the table", and "withdraw the cup" is not "leave the cup").
 """
 from __future__ import annotations
 
@@ -74,13 +76,17 @@ SENSES: list[tuple[str, str, bool, bool]] = [
     ("translate.v.05", "move", False, False),  # "change the position of (figures or bodies) in space"
     ("approach.v.01", "approach", False, False),
     ("leave.v.01", "leave", True, False),
-    ("withdraw.v.01", "leave", False, False),  # withdraw, retreat, recede: "move away or backward"
+    # withdraw, retreat, recede: "move away or backward"; with an object ("withdraw the cup") the
+    # object is what moves, so only before a place ("retreat from the box")
+    ("withdraw.v.01", "leave", False, True),
     ("touch.v.01", "touch", False, False),
     ("touch.v.08", "touch", False, False),     # "cause to be in brief contact with"
     ("brush.v.02", "touch", False, False),     # "touch lightly and briefly"
     ("face.v.03", "face", True, False),        # front, face; confront.v.04
-    ("orient.v.01", "face", False, False),     # "be oriented": orient, point
-    ("orient.v.03", "face", False, False),     # "cause to point" ("orient yourself toward X")
+    # "be oriented", "cause to point": with an object ("orient the box") the object is what turns,
+    # while face's object is what is faced: only before a place or yourself ("orient (yourself) toward X")
+    ("orient.v.01", "face", False, True),
+    ("orient.v.03", "face", False, True),
     ("avoid.v.01", "avoid", False, False),
     ("shun.v.01", "avoid", False, False),      # shun, eschew: "avoid and stay away from deliberately"
     ("stop.v.01", "stop", False, True),        # "come to a halt, stop moving" (SPEC 8.4: with a place, go)

@@ -119,6 +119,8 @@ def test_a_go_verb_synonym_needs_a_place_after_it():
     ("default", "stand adjacent to the red box", "stand next to the red box", ("adjacent", "next")),
     ("default", "hurry to the red box", "go to the red box", ("hurry", "go")),
     ("default", "orient toward the red box", "face toward the red box", ("orient", "face")),
+    ("default", "orient yourself toward the red box", "face yourself toward the red box", ("orient", "face")),
+    ("default", "retreat from the red box", "leave from the red box", ("retreat", "leave")),
     ("m_kitchen", "reposition the red cup on the white counter", "put the red cup on the white counter",
      ("reposition", "move")),   # two readings (move, put), one answer
     ("m_kitchen", "relocate to the wood table", "go to the wood table", ("relocate", "move")),  # with a name word
@@ -138,6 +140,7 @@ def test_each_family_grounds_as_its_plain_wording(model, scene, typed, plain, re
     ("default", "kick the red box"), ("default", "eat the red box"), ("default", "paint the box"),
     ("default", "open the red box"), ("default", "circle the red box"), ("default", "hurry the red box"),
     ("default", "follow the red box"), ("living", "push the couch to the table"),
+    ("default", "withdraw the red box"), ("default", "orient the red box to the yellow chair"),
 ])
 def test_unrelated_real_words_are_refused_not_mapped(model, scene, typed):
     with pytest.raises(InstructionError):

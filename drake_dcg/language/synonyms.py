@@ -11,8 +11,10 @@ A word in the table is a word of English, so it is no typo (SPEC 9.5 b): its syn
 only readings. The caller (drake_dcg.inference.front_end) grounds each reading like a spelling
 correction: it is used only when exactly one distinct answer grounds, and it is reported
 ("read 'relocate' as 'move' (WordNet synonym)"). A synonym of an intransitive go-verb
-("advance", "hurry", "step") is a reading only before a place (a preposition or particle):
-"circle the table" is not "go the table", which SPEC 9.4's learners' rule reads as going there.
+("hurry", "step"), or one whose object would be the thing moved where the lexicon word's is a
+landmark ("withdraw", "orient"), is a reading only before a place (a preposition or particle)
+or "yourself": "circle the table" is not "go the table", which SPEC 9.4's learners' rule reads
+as going there, and "withdraw the cup" is not "leave the cup".
 """
 from __future__ import annotations
 
@@ -26,6 +28,7 @@ FORMAT_VERSION = 1
 SOURCE_NOTE = "WordNet synonym"
 # tags of a word that may start a place after a go-verb ("hurry to", "step behind", "step back to")
 PLACE_TAGS = frozenset({"IN", "TO", "RB", "RP"})
+ROBOT_OBJECTS = frozenset({"yourself", "your"})  # "orient yourself toward X": the robot is what turns
 
 
 class Synonym(NamedTuple):
@@ -82,7 +85,8 @@ def readings(word: str, following: str | None, lex) -> tuple[str, ...]:
     for e in entries(word):
         if not all(lex.is_known(w) for w in e.read.split()) and not _manipulation_verb(e.read):
             continue
-        if e.needs_place and (following is None or not PLACE_TAGS & set(lex.tags(following))):
+        if e.needs_place and (following is None or not (PLACE_TAGS & set(lex.tags(following))
+                                                        or following in ROBOT_OBJECTS)):
             continue
         if e.read not in out:
             out.append(e.read)
