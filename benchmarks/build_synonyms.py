@@ -178,9 +178,23 @@ def open_wordnet(tmp: Path):
     return reader, src
 
 
+# Field names of lexicon.yaml's entries (not words of it), and fields whose values are messages.
+FIELDS = frozenset({"words", "size", "shape", "fronted", "tags", "relation", "own_word", "property", "direction",
+                    "degree", "frame", "tag", "phrases", "read", "before", "between", "next_word"})
+MESSAGES = frozenset({"say", "what", "usage_hints"})
+
+
 def _words_in(value, out: set[str]) -> None:
+    """The words of a lexicon.yaml value: entries and phrases, not section or field names
+    ("position_adjectives" does not make "position" a lexicon word) nor messages ("say")."""
     if isinstance(value, dict):
         for k, v in value.items():
+            if k in MESSAGES:  # usage_hints: its keys are words, its values messages
+                _words_in(list(v) if isinstance(v, dict) else [], out)
+                continue
+            if isinstance(k, str) and ("_" in k or k in FIELDS):
+                _words_in(v, out)
+                continue
             _words_in(k, out)
             _words_in(v, out)
     elif isinstance(value, (list, tuple)):
