@@ -29,7 +29,8 @@ when that is clear from WordNet alone. The rules (strict on purpose: a wrong rea
    When frequent senses mean two lexicon words ("reposition": move, put) both are readings,
    and the runtime's rule decides: they must ground to one answer, else it asks (SPEC 9.7). "retrieve" (recover.v.01 10, others 0)
    is fetch; "kick" has no sense meaning a lexicon word and is not mapped. Verb senses about
-   minds, talk, society, contests or making things are not counted (NOT_ABOUT_THE_SCENE).
+   minds, talk, society, contests or making things are not counted (NOT_ABOUT_THE_SCENE), unless
+   they are a lexicon word's own sense (WordNet files avoid.v.01 under verb.communication).
 3. Never mapped: a word the lexicon or the manipulation language already knows (any word of
    lexicon.yaml, e.g. push / open / throw in its `cannot_do` list, or out_of_scope's verbs),
    words of two or more tokens (lemmas with '_'), and words that are not plain letters.
@@ -264,8 +265,8 @@ def meanings(wn, senses) -> dict[str, tuple[str, bool]]:
         s = wn.synset(name)
         out.setdefault(name, (word, needs))
         if hyponyms:
-            for h in s.hyponyms():
-                if h.name() not in NOT_MEANT:
+            for h in s.hyponyms():  # kinds about minds, talk ... are not this meaning ("docket": put on a docket)
+                if h.name() not in NOT_MEANT and h.lexname() not in NOT_ABOUT_THE_SCENE:
                     out.setdefault(h.name(), (word, needs))
     return out
 
@@ -286,7 +287,7 @@ def decide(wn, lemma: str, pos: str, meant: dict[str, tuple[str, bool]]):
         return None, "another part of speech is four times as frequent"
     top = max(c for _, c in counted)
     frequent = [(s, c) for s, c in counted if c * 2 >= top]
-    scene = [(s, c) for s, c in frequent if s.lexname() not in NOT_ABOUT_THE_SCENE]
+    scene = [(s, c) for s, c in frequent if s.lexname() not in NOT_ABOUT_THE_SCENE or s.name() in meant]
     mine = [(s, c) for s, c in scene if s.name() in meant]
     if not mine:
         return None, "no frequent sense is a lexicon word's"
