@@ -202,3 +202,74 @@ def test_the_one_synonym_reading_refused_gives_its_own_reason(model):
     with pytest.raises(ValueError) as e:
         understand(model, "deposit the red ball in the big box", world("living"))
     assert "containers are not modelled" in str(e.value)
+
+
+# ---------------------------------------------------------------- the build's sense rule, without WordNet
+
+def _build_module():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("build_synonyms", ROOT / "benchmarks" / "build_synonyms.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+class _Lemma:
+    def __init__(self, name, count):
+        self._name, self._count = name, count
+
+    def name(self):
+        return self._name
+
+    def count(self):
+        return self._count
+
+
+class _Synset:
+    def __init__(self, name, lexname, counts):
+        self._name, self._lexname, self._lemmas = name, lexname, [_Lemma(k, v) for k, v in counts.items()]
+
+    def name(self):
+        return self._name
+
+    def pos(self):
+        return self._name.split(".")[1]
+
+    def lexname(self):
+        return self._lexname
+
+    def lemmas(self):
+        return self._lemmas
+
+
+class _WordNet:
+    """The two calls rule 2 makes, over a handful of made-up senses."""
+
+    def __init__(self, senses):
+        self.senses = senses
+
+    def synsets(self, lemma):
+        return [s for s in self.senses if lemma in {l.name() for l in s.lemmas()}]
+
+
+@pytest.mark.parametrize("senses, lemma, expected", [
+    # the frequent senses that mean a lexicon word carry the weight: mapped
+    ([("a.v.01", "verb.motion", 10), ("b.v.01", "verb.motion", 0)], "w", ["go"]),
+    # an unmapped sense as frequent as the mapped one carries half or more: refused ("shift")
+    ([("a.v.01", "verb.motion", 12), ("c.v.01", "verb.change", 13)], "w", None),
+    # no counts at all: every sense is frequent; one of two mapped is half the weight: mapped ("settee")
+    ([("a.v.01", "verb.motion", 0), ("c.v.01", "verb.change", 0)], "w", ["go"]),
+    # a sense about talk does not count against the physical one ("transfer somebody to a job")
+    ([("a.v.01", "verb.motion", 6), ("s.v.01", "verb.social", 6), ("t.v.01", "verb.social", 6)], "w", ["go"]),
+    # a rare verb of a word that is mostly a noun: refused ("position")
+    ([("a.v.01", "verb.motion", 2), ("n.n.01", "noun.artifact", 40)], "w", None),
+    # two lexicon words: both readings, most frequent first ("reposition")
+    ([("a.v.01", "verb.motion", 2), ("p.v.01", "verb.contact", 3)], "w", ["put", "go"]),
+])
+def test_the_sense_rule(senses, lemma, expected):
+    build = _build_module()
+    wn = _WordNet([_Synset(n, f, {lemma: c}) for n, f, c in senses])
+    meant = {"a.v.01": ("go", True), "p.v.01": ("put", False)}
+    got, why = build.decide(wn, lemma, "v", meant)
+    assert (None if got is None else [w for w, _, _ in got]) == expected, why
