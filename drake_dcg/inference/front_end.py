@@ -81,7 +81,6 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
     (or the one option of its question) must use, for each such word, an object whose name has
     it. Reported; None when that does not settle it (the unknown-word refusal stands)."""
     from drake_dcg.inference.questions import ask
-
     from drake_dcg.language.synonyms import is_synonym
 
     names = _name_words(world)
@@ -278,7 +277,6 @@ def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):
         found = []  # (grounding, corrections) of each reading that grounds
         asking = None  # a reading whose grounding is itself a question (several objects fit)
         refusal = None  # why the one synonym reading was refused
-        from drake_dcg.language.synonyms import note
         for combo in itertools.islice(itertools.product(*(r for _, _, r in slots)), MAX_READINGS):
             corr = tuple((typed, read) for (_, typed, _), read in zip(slots, combo))
             if chosen is not None and corr != chosen:
@@ -301,7 +299,7 @@ def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):
                 # that reason says what to change, "unknown word" would not (the only reading only, and
                 # not a message naming the synonym: "'the couch' fits no object" for "the settee")
                 quoted = " ".join(a or b for a, b in re.findall(r"'([^']*)'|\"([^\"]*)\"", str(e)))
-                if refusal is None and all(note(t, r) and not re.search(rf"\b{re.escape(r)}\b", quoted)
+                if refusal is None and all(synonyms.note(t, r) and not re.search(rf"\b{re.escape(r)}\b", quoted)
                                            for t, r in corr):
                     refusal = e
                 continue
