@@ -79,7 +79,7 @@ SENSES: list[tuple[str, str, bool, bool]] = [
     # withdraw, retreat, recede: "move away or backward"; with an object ("withdraw the cup") the
     # object is what moves, so only before a place ("retreat from the box")
     ("withdraw.v.01", "leave", False, True),
-    ("touch.v.01", "touch", False, False),
+    ("touch.v.01", "touch", True, False),      # with its kinds (stroke, press, tag), less NOT_MEANT's
     ("touch.v.08", "touch", False, False),     # "cause to be in brief contact with"
     ("brush.v.02", "touch", False, False),     # "touch lightly and briefly"
     ("face.v.03", "face", True, False),        # front, face; confront.v.04
@@ -129,6 +129,9 @@ NOT_MEANT = frozenset({
     "upend.v.02", "sign.v.06", "insert.v.02", "bucket.v.01", "ladle.v.01", "siphon.v.02", "tee.v.01",
     "cock.v.02", "glycerolize.v.01", "sow.v.01", "coffin.v.01", "pillow.v.01", "pigeonhole.v.01",
     # kinds of put that do more than put (turn over, fill, plant seeds)
+    # kinds of touching that are not what the robot's touch does (or mean handling, i.e. picking up)
+    "handle.v.04", "kiss.v.02", "snog.v.01", "mouth.v.03", "feel.v.13", "palpate.v.01", "toe.v.05",
+    "engage.v.06", "strike.v.10", "skim_over.v.02", "pick_up.v.02",
     "misplace.v.01", "misplace.v.02",  # "put something in a place and forget it", "place wrongly": not asked
     "pipe.n.01",  # the smoking pipe: the lexicon's pipe type is a tube (pipe.n.02)
 })

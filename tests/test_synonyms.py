@@ -121,6 +121,7 @@ def test_a_go_verb_synonym_needs_a_place_after_it():
     ("default", "orient toward the red box", "face toward the red box", ("orient", "face")),
     ("default", "orient yourself toward the red box", "face yourself toward the red box", ("orient", "face")),
     ("default", "retreat from the red box", "leave from the red box", ("retreat", "leave")),
+    ("default", "stroke the red box", "touch the red box", ("stroke", "touch")),
     ("default", "go to the green box and shun the red box", "go to the green box and avoid the red box",
      ("shun", "avoid")),
     ("m_kitchen", "reposition the red cup on the white counter", "put the red cup on the white counter",
