@@ -36,6 +36,8 @@ from drake_dcg.world import WorldModel
 
 # At most this many combinations of spelling readings are grounded (each is one grounding).
 MAX_READINGS = 24
+# The key under which a corrected reading's second normalisation travels to understand_raising.
+REREAD = "_reread"
 # What a verbless request means (SPEC 9.4: a bare object phrase is "go to" it).
 VERBLESS = ("go", "to")
 
@@ -79,9 +81,11 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
     (or the one option of its question) must use, for each such word, an object whose name has
     it. Reported; None when that does not settle it (the unknown-word refusal stands)."""
     from drake_dcg.inference.questions import ask
+    from drake_dcg.language.synonyms import is_synonym
 
     names = _name_words(world)
-    words = [w for w, _, _ in error.unknown]
+    # a WordNet word beside the name words is left in the text: its synonym is read when it is grounded
+    words = [w for w, _, _ in error.unknown if w in names or not is_synonym(w)]
     if not words or any(w not in names or lex.is_known(w) for w in words):
         return None
     text = instruction
@@ -131,14 +135,26 @@ def understand_raising(model, instruction: str, world: WorldModel) -> Grounding:
     except UnparseableError as e:
         raise _tried_nearby(model, e, world, lex) from None
     extra = dict(grounding.extra or {})
+    reread = extra.pop(REREAD, None)
+    if reread is not None:  # what the corrected words' second normalisation skipped or set
+        reading = replace(reading, ignored=(*reading.ignored, *reread.ignored), speed=min(reading.speed, reread.speed),
+                          manner=(*reading.manner, *reread.manner))
     corrections = (*reading.read_as, *corrections)
-    extra.update(corrections=[{"typed": t, "read": r} for t, r in corrections],
+    extra.update(corrections=[_correction(t, r) for t, r in corrections],
                  ignored=_in_typed_order(instruction, [*reading.ignored, *skipped_words(grounding, lex)]),
                  speed=reading.speed, manner=list(reading.manner), read_as=grounding.instruction)
     from drake_dcg.inference.nothing_dropped import check_path_hedges
     if grounding.question is None:
         check_path_hedges(grounding, extra["ignored"], lex)  # SPEC 9.6: "on the way" is not dropped
     return replace(grounding, instruction=instruction, extra=extra)
+
+
+def _correction(typed: str, read: str) -> dict:
+    """One entry of `corrections`; a WordNet synonym says so ("by": "WordNet synonym")."""
+    from drake_dcg.language.synonyms import note
+
+    by = note(typed, read)
+    return {"typed": typed, "read": read, **({"by": by} if by else {})}
 
 
 def _in_typed_order(instruction: str, texts: list[str]) -> list[str]:
@@ -171,7 +187,8 @@ def skipped_words(grounding: Grounding, lex: Lexicon) -> list[str]:
 def notes(grounding: Grounding) -> list[str]:
     """What the front end changed, one line each (stderr: never silent, also with -q)."""
     extra = grounding.extra or {}
-    lines = [f"read '{c['typed']}' as '{c['read']}'" for c in extra.get("corrections", [])]
+    lines = [f"read '{c['typed']}' as '{c['read']}'" + (f" ({c['by']})" if c.get("by") else "")
+             for c in extra.get("corrections", [])]
     lines += [f"ignored: '{t}'" for t in extra.get("ignored", [])]
     lines += [f"read '{b['typed']}' as naming {b['name']} (a word of its name)" for b in extra.get("by_name", [])]
     if extra.get("other"):
@@ -242,6 +259,7 @@ def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):
         return _ground_words(model, words, world, lex), ()
     except UnknownWordError as e:
         unknown = e
+    from drake_dcg.language import synonyms
     from drake_dcg.language.spelling import readings
 
     vocab = vocabulary(lex, world)
@@ -249,7 +267,11 @@ def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):
     for word, pos, _ in unknown.unknown:
         if pos >= len(words) or words[pos] != word:
             pos = words.index(word) if word in words else -1
-        slots.append((pos, word, readings(word, vocab) if pos >= 0 else ()))
+        # a WordNet word is English, not a typo: its synonyms are its readings (language.synonyms)
+        # (a word of a scene name is the scene's own word first: "wood" of wood_table, SPEC 9.5)
+        found = () if pos < 0 else (synonyms.readings(word, words[pos + 1] if pos + 1 < len(words) else None, lex)
+                                    if synonyms.is_synonym(word) and word not in vocab else readings(word, vocab))
+        slots.append((pos, word, found))
     if all(r for _, _, r in slots):
         from drake_dcg.inference.choices import current
         from drake_dcg.inference.questions import ASKING
@@ -257,23 +279,38 @@ def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):
         chosen = current().spelling  # SPEC 9.7: the reading an answer picked
         found = []  # (grounding, corrections) of each reading that grounds
         asking = None  # a reading whose grounding is itself a question (several objects fit)
+        refusal = None  # why the one synonym reading was refused
         for combo in itertools.islice(itertools.product(*(r for _, _, r in slots)), MAX_READINGS):
             corr = tuple((typed, read) for (_, typed, _), read in zip(slots, combo))
             if chosen is not None and corr != chosen:
                 continue
             fixed = list(words)
-            for (pos, _, _), read in zip(slots, combo):
-                fixed[pos] = read
+            for (pos, _, _), read in sorted(zip(slots, combo), key=lambda sr: -sr[0][0]):
+                fixed[pos:pos + 1] = read.split()  # a synonym may be two words ("next to")
+            reread = _reread(fixed, lex)
             try:
-                g = _ground_words(model, tuple(fixed), world, lex)
+                g = _ground_words(model, reread.tokens, world, lex)
+                if reread.ignored or reread.manner:
+                    g = replace(g, extra={**(g.extra or {}), REREAD: reread})
             except ASKING as e:
                 asking = asking or e
                 continue
-            except ValueError:
+            except UnknownWordError:
+                continue
+            except ValueError as e:
+                # a synonym's reading refused for its own reason ("a second place ... is not modelled"):
+                # that reason says what to change, "unknown word" would not (the only reading only, and
+                # not a message naming the synonym: "'the couch' fits no object" for "the settee")
+                quoted = " ".join(a or b for a, b in re.findall(r"'([^']*)'|\"([^\"]*)\"", str(e)))
+                if refusal is None and all(synonyms.note(t, r) and not re.search(rf"\b{re.escape(r)}\b", quoted)
+                                           for t, r in corr):
+                    refusal = e
                 continue
             found.append((g, corr))
         if not found and asking is not None:
             raise asking
+        if not found and refusal is not None and len(slots) == 1 and len(slots[0][2]) == 1:
+            raise refusal
         distinct: dict = {}
         for g, corr in found:
             distinct.setdefault(frozenset(g.alternative_sets), (g, corr))
@@ -283,6 +320,14 @@ def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):
             options = [", ".join(f"'{t}' as '{r}'" for t, r in corr) for _, corr in distinct.values()]
             raise SpellingChoiceError(" ".join(words), options, [corr for _, corr in distinct.values()])
     raise _tried_suggestions(model, unknown, words, world, lex)
+
+
+def _reread(words, lex: Lexicon) -> Reading:
+    """The corrected words normalised again, so SPEC 9.4's rewrites see them: "without goign near X"
+    (or "without hurrying near X") is "without going near X", which is staying away from X, not
+    ending near it. What this second reading ignores or sets (manner) is reported with the first's."""
+    text = " ".join(words)
+    return reword(text, read_request(text, lex), lex)
 
 
 def _tried_suggestions(model, error: UnknownWordError, words, world, lex: Lexicon) -> UnknownWordError:
