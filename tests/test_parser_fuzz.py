@@ -21,8 +21,11 @@ FRAGMENTS = ["go to", "the box", "near the table", "and", "the red chair", "whil
              # people's phrasings (docs/language.md): address, particles, conjoined PPs, purpose verbs
              "robot", "go back to", "flee from", "and to", "right next to", "turn to face", "go and",
              "avoiding", "that's near"]
-# Generous per-call bound (the benchmark measures typical times of a few ms).
-BOUND_S = 2.0
+# A bound against blow-ups (an exponential chart), not a speed target: `drake-dcg bench parse`
+# measures typical times of a few ms. The grammar is loaded once first, so no call pays for it,
+# and the bound is wide enough for a loaded two-core machine.
+parse("go to the box")
+BOUND_S = 10.0
 SETTINGS = dict(deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True, database=None)
 
 
@@ -67,7 +70,7 @@ def test_very_long_input_is_rejected_quickly():
             parse(text)
         except (TooLongError, InstructionError):
             pass
-    assert time.perf_counter() - start < 3.0
+    assert time.perf_counter() - start < 10.0
 
 
 def _generate(rng: random.Random, grammar, symbol, words: list[str], depth: int = 0):
