@@ -14,9 +14,9 @@ lexicon_version: 3   # 3: round-2 wording (SPEC 8.1, 8.4): new sections and scop
 # fronted: true (SPEC 9.1): "in front of / behind X" and, from behind X, its left / right are X's own.
 types:
   box:    {words: [box, crate, package, cube, block, carton], size: [0.4, 0.4, 0.4], shape: box}
-  table:  {words: [table, desk, counter, bench],              size: [0.7, 1.2, 0.75], shape: table}
+  table:  {words: [table, desk, counter, bench, worktop],     size: [0.7, 1.2, 0.75], shape: table}   # worktop: British (blind14)
   chair:  {words: [chair, seat, stool],                       size: [0.5, 0.5, 0.9], shape: box, fronted: true}
-  couch:  {words: [couch, sofa],                              size: [0.9, 2.0, 0.8], shape: box, fronted: true}
+  couch:  {words: [couch, sofa, settee],                      size: [0.9, 2.0, 0.8], shape: box, fronted: true}   # settee: British (blind14)
   sink:   {words: [sink, basin],                              size: [0.5, 0.6, 0.9], shape: box, fronted: true}
   fridge: {words: [fridge, refrigerator],                     size: [0.7, 0.7, 1.8], shape: box, fronted: true}
   hammer: {words: [hammer, mallet],                           size: [0.35, 0.1, 0.05], shape: box}
@@ -73,6 +73,7 @@ size_adjectives:
   large:    {property: area, direction: max, degree: positive}
   small:    {property: area, direction: min, degree: positive}
   little:   {property: area, direction: min, degree: positive}
+  wee:      {property: area, direction: min, degree: positive}   # Scottish / Northern English "little" (blind14)
   tall:     {property: height, direction: max, degree: positive}
   short:    {property: height, direction: min, degree: positive}
   bigger:   {property: area, direction: max, degree: comparative}
@@ -262,6 +263,8 @@ prepositions:
   far from:        {tags: [RB, IN], relation: away}
   far away from:   {tags: [RB, RB, IN], relation: away}
   clear of:        {tags: [JJ, IN], relation: away}
+  adjacent to:     {tags: [JJ, TO], relation: near}   # formal "next to" (blind13)
+  alongside:       {tags: [IN], relation: near}
 
 # The other function words, by the role they play in the grammar.
 instrument_prepositions: {with: IN}     # "with your gripper"
@@ -391,6 +394,9 @@ courtesy:
             hey, hi, hello, ok, okay, robot, alright, so, good morning, good afternoon, good evening,
             hello there, hi there, i should like you to, would you be good enough to]
   trailing: [thanks, thank you, thank you very much, thanks a lot, cheers, for me, if you can,
+             # British everyday courtesy and tags (blind14): "pop over to the fridge will you", "ta love"
+             will you, would you, could you, can you, love, mate, ta, ta very much, cheers mate, cheers love,
+             ta love, thanks love, thanks mate, for us, mind, pet, duck, if you would, there's a good robot,
              if possible, now, if you please, gracias, merci, danke, bitte, grazie, obrigado, obrigada, per favore,
              s'il vous plait, muchas gracias, danke schon]
   # "would you mind going to the box": the -ing verb after these is read as its base form
@@ -413,9 +419,12 @@ distance_units:
   feet: 0.3048
   inch: 0.0254      # "within 8 inches" (blind2)
   inches: 0.0254
+  yard: 0.9144      # British / US "about a yard from X" (blind14)
+  yards: 0.9144
 # Number words, read as numbers only before a unit ("two metres"; "a metre", "half a metre").
 number_words: {one: 1, two: 2, three: 3, four: 4, five: 5, six: 6, seven: 7, eight: 8, nine: 9, ten: 10,
-               a: 1, an: 1, half a: 0.5, half an: 0.5}
+               a: 1, an: 1, half a: 0.5, half an: 0.5,
+               a couple of: 2, couple of: 2}   # "a couple of metres" (blind14)
 # What a phrase before or after the distance says about it: at_most (within D), at_least
 # (D or more), about (D give or take 0.25 m). A distance with no qualifier reads as `about`
 # after go verbs and `at_least` after stay/keep: the model learns which from the corpus.
@@ -645,6 +654,8 @@ front_end:
     coz: because
     bc: because
     bcuz: because
+    whilst: while      # British spelling (blind13)
+    approx: about      # "approx. 0.5 m" (blind13): SPEC 8.1's "about D"
   # Framing that asks is the request itself (SPEC 9.4); dropped at the start, not listed.
   framing: [it would be great if you could, it would be nice if you could, i would like you to,
             i would like you to please, i would love you to, i would love it if you could,
@@ -822,3 +833,134 @@ front_end:
             after you get there, after that when you get there, once you have done that,
             when you have done that, after you have done that, once you are done]
   in_order: [in that order, one after the other, one after another, in this order, in order]
+  # Formal / procedural and British everyday wording (language.register_forms, docs/language.md):
+  # `rewrites` are read as the words given (each one reported: "read 'orient toward' as 'turn
+  # toward'"), `skips` add nothing to the goal (reported as ignored). Phrases as the tokenizer
+  # gives them ("don't" is "do n't").
+  register:
+    rewrites:
+      # go (SPEC 3's go verbs): formal and British ways to say it
+      position yourself: go
+      position the robot: go
+      position your base: go
+      get yourself: get
+      park yourself: park
+      park up: park
+      make your way to: go to
+      make your way over to: go over to
+      make your way back to: go back to
+      relocate to: go to
+      relocate yourself to: go to
+      relocate: move
+      shift: move
+      retreat from: move away from
+      pop over: go over
+      pop round: go round
+      pop across: go over
+      pop along to: go to
+      pop back: go back
+      nip over: go over
+      nip round: go round
+      nip across: go over
+      nip back: go back
+      nip: go
+      # face
+      orient yourself toward: turn toward
+      orient yourself towards: turn toward
+      orient yourself to face: face
+      orient yourself to: turn to
+      orient toward: turn toward
+      orient towards: turn toward
+      orient to face: face
+      orient to: turn to
+      orientate toward: turn toward
+      orientate towards: turn toward
+      rotate to face: face
+      rotate toward: turn toward
+      rotate towards: turn toward
+      ensure you are facing: face
+      ensure that you are facing: face
+      ensure you face: face
+      make sure you are facing: face
+      make sure that you are facing: face
+      make sure you face: face
+      have a look at: look at
+      take a look at: look at
+      have a gander at: look at
+      # touch
+      make contact with: touch
+      making contact with: touching
+      come into contact with: touch
+      coming into contact with: touching
+      contact either object: touch them
+      touch either object: touch them
+      hit either object: hit them
+      # negation said formally
+      under no circumstances: do not
+      on no account: do not
+      mind you do n't: do n't
+      mind you do not: do not
+      mind not to: do n't
+      # places: sides, the start, the robot's own view (SPEC 9.1, 9.2)
+      to the rear of: to the back of
+      at the rear of: at the back of
+      the rear side of: the back side of
+      the rear of: the back of
+      left hand side: left side
+      right hand side: right side
+      left-hand side: left side
+      right-hand side: right side
+      your starting position: the start
+      your start position: the start
+      the start position: the start
+      the starting position: the start
+      your initial position: the start
+      the initial position: the start
+      your original position: the start
+      the start point: the start
+      the start location: the start
+      your starting location: the start
+      back here where you started: back to where you started
+      here where you started: to where you started
+      as seen from your current position: as you see it
+      as seen from your present position: as you see it
+      as seen from your current location: as you see it
+      as seen from your present location: as you see it
+      as seen from your position: as you see it
+      as seen from your start position: as you see it
+      as seen from your starting position: as you see it
+      as viewed from your current position: as you see it
+      as viewed from your present position: as you see it
+      as viewed from your current location: as you see it
+      as viewed from your present location: as you see it
+      as viewed from your position: as you see it
+      as viewed from your start position: as you see it
+      as viewed from your starting position: as you see it
+      as viewed from the start: as you see it
+      as seen from the start: as you see it
+      as viewed from here: as you see it
+      seen from your current position: as you see it
+      viewed from your current position: as you see it
+      the side furthest from your current position: as you see it
+      the side farthest from your current position: as you see it
+      the side furthest from you: as you see it
+      the side farthest from you: as you see it
+      the side away from you: as you see it
+      the side facing away from you: as you see it
+      # compound nouns of furniture: the head noun names the type
+      coffee table: table
+      dining table: table
+      kitchen table: table
+      side table: table
+      kitchen counter: counter
+      kitchen worktop: counter
+      kitchen sink: sink
+      office chair: chair
+      armchair: chair
+      # manipulation verbs said formally (SPEC 9.8's pick up / put / move X to Y)
+      retrieve: pick up
+      deposit: put
+      transfer: move
+    skips: [under any circumstances, at all times, throughout, throughout the motion, throughout the manoeuvre,
+            throughout the maneuver, throughout the route, during the motion, at every point, directly,
+            immediately, nowt heavy, nothing heavy, nothing too hard, nowt too hard, a wee bit]

@@ -442,6 +442,10 @@ def read_request(instruction: str, lex: Lexicon) -> Reading:
     read_as = _digit_words(ws, lex, rules) + _homophones(ws, lex, rules)
     _self_corrections(ws, lex, rules, ignored)
     _part_thing(ws, lex, ignored)
+    # formal / procedural and British wording (language.register_forms), each change reported
+    from drake_dcg.language.register_forms import reword as register_reword
+
+    register_reword(ws, lex, ignored, read_as)
     # a question: the robot takes instructions (SPEC 9.4)
     lead = _skip_leading(ws, lex, rules, 0)
     if any(ws.at(lead, q) for q in rules.questions):
@@ -745,6 +749,8 @@ def _keep_distance(ws: _Words, lex: Lexicon) -> None:
     """SPEC 9.6: "stay D from X" (a path requirement) is proximity(base, X, path, inverted, D) only,
     never also its opposite (it replaces 8.1's band for "D from X" after stay / keep): read as
     "stay at least D from X"; "within D of" turned "at least" by the avoidance rewrites takes "from"."""
+    from drake_dcg.language.register_forms import distance_end
+
     units = lex.wording().units
     goal_free = goal_free_words(lex)
     for i in range(len(ws.items) - 3, -1, -1):
@@ -757,15 +763,12 @@ def _keep_distance(ws: _Words, lex: Lexicon) -> None:
         has_least = w[k:k + 2] == ["at", "least"]
         if has_least:
             k += 2
-        if k + 2 < len(w) + 1 and k < len(w) and _NUMBER_OR_GLUED.match(w[k]):
-            unit_at = k + 1 if NUMBER.match(w[k]) else k
-            if unit_at < len(w) and (unit_at > k or _GLUED.match(w[k])) and \
-                    (unit_at == k or w[unit_at] in units):
-                after = unit_at + 1
-                if after < len(w) and w[after] == "of" and has_least:
-                    ws.replace(after, 1, ("from",))
-                elif after < len(w) and w[after] == "from" and not has_least:
-                    ws.items[i + 1:i + 1] = [(-1, "at"), (-1, "least")]
+        # a distance: "0.5 m", "50cm", and in words, "a metre", "two feet", "a couple of metres"
+        after = distance_end(w, k, units)
+        if after is not None:
+            if after < len(w) and w[after] == "of" and has_least:
+                ws.replace(after, 1, ("from",))
+            elif after < len(w) and w[after] == "from" and not has_least:
+                ws.items[i + 1:i + 1] = [(-1, "at"), (-1, "least")]
 
 
-_NUMBER_OR_GLUED = re.compile(r"^\d+(?:\.\d+)?[^\W\d_]*$")

@@ -1,0 +1,536 @@
+"""Formal / procedural and British everyday wording, read as the section 5 and 8 phrases it means.
+
+SPEC 9.4: "the team adds the forms fresh probes show". A lab technician writes "Position yourself
+in front of the crate at a clearance of 50 cm; ensure you are facing it", "1) Proceed to the red
+box. 2) Orient toward the sink.", "whilst maintaining a clearance of at least 0.5 m from the
+bottle"; a British speaker "pop over to the fridge will you", "keep a metre off the red box",
+"give the ball a nudge with your gripper". Each rule below is a family of wordings (docs/language.md
+lists them with examples), run by the normaliser (language.normalize.read_request) after the
+contractions and abbreviations and before framing, reasons and stage lists.
+
+Never silent (SPEC 9.6): every rewrite is reported as a reading ("read 'orient toward' as 'face'",
+`corrections` in --json) and every skipped phrase as ignored (`ignored`). A rule changes only the
+words it names; what it cannot place (a clearance with no landmark and no object before it) is left
+as typed, so the parser refuses it naming the word.
+
+Data: the lexicon's `front_end.register` section (`rewrites`: phrase -> words; `skips`: phrases
+that add nothing to the goal). Code: the rules that look at their context (a number list, a
+distance before "off", a "stop" clause refining the goal before it, "give X a tap", a reduced
+relative, a clearance).
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+from drake_dcg.lexicon import Lexicon, LexiconError
+
+_NUMBER = re.compile(r"^\d+(?:\.\d+)?$")
+_GLUED = re.compile(r"^\d+(?:\.\d+)?[^\W\d_]+$")
+_ENUMERATOR = re.compile(r"^\s*[).:]")          # "1)" "2." "3:" as typed after the number
+_SENTENCE_END = re.compile(r"[.;:!?]\s*$")
+_STOP_VERBS = frozenset({"stop", "halt", "stand", "wait", "park", "remain", "come", "get"})
+_REFINES = frozenset({"stop", "halt"})          # a step that only says where to stop joins the goal before it
+_CLEARANCE_VERBS = {"maintain": "stay", "maintaining": "staying", "maintains": "staying", "keep": "keep",
+                    "keeping": "keeping", "ensure": "stay", "ensuring": "staying", "leave": "stay",
+                    "leaving": "staying", "with": "while staying", "at": ""}
+_CLEARANCE_NOUNS = frozenset({"clearance", "distance", "gap", "separation", "margin", "buffer", "standoff"})
+_AT_LEAST = (("at", "least"), ("no", "less", "than"), ("a", "minimum", "of"), ("not", "less", "than"),
+             ("minimum", "of"), ("minimum",))
+_HEDGES = frozenset({"about", "around", "roughly", "approximately", "approx", "circa", "some"})
+_RELATIVE_PARTICIPLES = frozenset({"located", "positioned", "situated", "placed", "standing", "sitting",
+                                   "found", "lying", "resting"})
+_PLACE_WORDS = frozenset({"beside", "near", "next", "by", "behind", "in", "at", "adjacent", "to", "on",
+                          "close", "opposite", "alongside", "nearest", "closest", "between"})
+_TOUCH_NOUNS = {"tap": "tap", "nudge": "touch", "poke": "poke", "prod": "poke", "touch": "touch",
+                "bump": "bump", "knock": "tap", "pat": "tap"}
+_NEGATIONS = (("do", "n't"), ("do", "not"), ("never",), ("without",), ("not",))
+_HIT_VERBS = {"knock": "hit", "clout": "hit", "bash": "hit", "whack": "hit", "smack": "hit",
+              "knocking": "hitting", "clouting": "hitting", "bashing": "hitting", "whacking": "hitting"}
+
+
+@dataclass(frozen=True)
+class _Tables:
+    rewrites: tuple[tuple[tuple[str, ...], tuple[str, ...]], ...]
+    skips: tuple[tuple[str, ...], ...]
+
+
+_TABLES: dict[str, _Tables] = {}
+
+
+def _tables(lex: Lexicon) -> _Tables:
+    """The lexicon's `front_end.register` section, longest phrase first (once per lexicon)."""
+    key = lex.digest()
+    if key in _TABLES:
+        return _TABLES[key]
+    raw = (lex.raw.get("front_end") or {}).get("register") or {}
+    if not isinstance(raw, dict):
+        raise LexiconError(f"{', '.join(lex.sources)}: front_end.register: a mapping expected")
+    rw, sk = raw.get("rewrites") or {}, raw.get("skips") or []
+    if not isinstance(rw, dict) or not isinstance(sk, list):
+        raise LexiconError(f"{', '.join(lex.sources)}: front_end.register: rewrites (a mapping) and skips "
+                           f"(a list) expected")
+    seq = lambda t: tuple(str(t).lower().split())  # noqa: E731
+    tables = _Tables(tuple(sorted(((seq(k), seq(v)) for k, v in rw.items()), key=lambda kv: -len(kv[0]))),
+                     tuple(sorted({seq(p) for p in sk if str(p).strip()}, key=len, reverse=True)))
+    if len(_TABLES) > 16:
+        _TABLES.clear()
+    _TABLES[key] = tables
+    return tables
+
+
+class _Log:
+    """Where the rules report: a rewrite to `read_as` as (typed, read), a phrase dropped to
+    `ignored` as (typed position, text)."""
+
+    def __init__(self, read_as: list, ignored: list):
+        self.read_as, self.ignored = read_as, ignored
+
+    def append(self, pair: tuple[str, str]) -> None:
+        self.read_as.append(pair)
+
+    def skip(self, pos: int, text: str) -> None:
+        self.ignored.append((pos, text))
+
+
+def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
+    """Apply the register rules to the normaliser's working words `ws` (a normalize._Words) in place;
+    every rewrite is appended to `read_as` as (typed, read), every skip to `ignored` as (position, text)."""
+    read_as = _Log(read_as, ignored)
+    _numbered_steps(ws, read_as)
+    _table_rewrites(ws, lex, read_as)
+    _skips(ws, lex, ignored)
+    _negated_hits(ws, read_as, ignored)
+    _give_a_tap(ws, lex, read_as)
+    _touch_surface(ws, lex, read_as)
+    _reduced_relatives(ws, lex, ignored)
+    _to_a_position(ws, lex, read_as)
+    _route_that(ws, read_as)
+    _hedged_stop(ws, lex, ignored)
+    _clearances(ws, lex, read_as)
+    _distance_off(ws, lex, read_as)
+    _stop_joins(ws, read_as)
+    _stop_at_distance(ws, lex, read_as)
+    _on_the_way(ws, lex)
+
+
+# -- helpers -------------------------------------------------------------------------------------
+
+def _words(ws) -> list[str]:
+    return [w for _, w in ws.items]
+
+
+def _typed_gap_after(ws, i: int) -> str:
+    """The typed characters between working token i and the next typed token."""
+    src = ws.items[i][0]
+    if src < 0:
+        return ""
+    end = ws.spans[src][1]
+    nxt = ws.spans[src + 1][0] if src + 1 < len(ws.spans) else len(ws.instruction)
+    return ws.instruction[end:nxt]
+
+
+def _typed_gap_before(ws, i: int) -> str:
+    src = ws.items[i][0]
+    if src <= 0:
+        return ""
+    return ws.instruction[ws.spans[src - 1][1]:ws.spans[src][0]]
+
+
+def distance_end(words: list[str], i: int, units) -> int | None:
+    """The index after a distance starting at i ("0.5 m", "50cm", "a metre", "two feet", "a couple of
+    metres", "half a metre"), or None."""
+    if i >= len(words):
+        return None
+    w = words[i]
+    if _GLUED.match(w) and re.sub(r"^\d+(?:\.\d+)?", "", w) in units:
+        return i + 1
+    for k in range(i + 1, min(i + 5, len(words))):
+        if words[k] in units:
+            lead = words[i:k]
+            if (len(lead) == 1 and (_NUMBER.match(lead[0]) or lead[0] in _NUMBER_WORDS)) or \
+                    lead in (["a"], ["an"], ["half", "a"], ["half", "an"], ["a", "couple", "of"], ["couple", "of"]):
+                return k + 1
+            return None
+    return None
+
+
+_NUMBER_WORDS = frozenset({"one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "a", "an"})
+
+
+def _report(ws, i: int, j: int, repl: tuple[str, ...], log: _Log) -> None:
+    """Working tokens i..j-1 replaced by `repl`, reported (as ignored when nothing replaces them)."""
+    if repl:
+        log.append((ws.typed(i, j), " ".join(repl)))
+        ws.replace(i, j - i, repl)
+    else:
+        log.skip(ws.items[i][0], ws.typed(i, j))
+        del ws.items[i:j]
+
+
+# -- rules ---------------------------------------------------------------------------------------
+
+_WAY = (("on", "the", "way"), ("on", "your", "way"), ("along", "the", "way"), ("on", "the", "way", "there"))
+
+
+def _on_the_way(ws, lex: Lexicon) -> None:
+    """"go to the chair but nip round the far side of the box on the way": a place reached "on the
+    way" is a waypoint (SPEC 9.3's via / past), not the end of a stage nor a goal-free hedge; "on the
+    way" stays a hedge after a path requirement ("don't touch X on the way", "avoid X on the way").
+    Refused, saying how to put it, rather than read as a second destination."""
+    from drake_dcg.language.errors import OutOfScopeError
+
+    words = _words(ws)
+    for i in range(1, len(words)):
+        phrase = next((p for p in _WAY if ws.at(i, p)), None)
+        if phrase is None:
+            continue
+        k = i - 1  # back to the start of the clause
+        while k > 0 and words[k] not in ("and", "but", "then") and not ws.comma_at(k):
+            k -= 1
+        clause = words[k:i]
+        verb = next((w for w in clause if "VB" in lex.tags(w)), None)
+        meaning = lex.verb_meaning_in(verb, ()) if verb else None
+        negated = any(w in ("n't", "not", "never", "without", "while", "avoid", "avoiding") for w in clause)
+        if meaning in ("go", "approach") and not negated and verb not in ("stay", "keep", "remain") \
+                and k > 0 and any(w in _PLACE_WORDS or w in ("round", "past", "the") for w in clause):
+            raise OutOfScopeError(" ".join(words[k + (1 if words[k] in ("and", "but", "then") else 0):i + len(phrase)]),
+                                  ws.items[i][0], "a place to pass on the way to another",
+                                  'say it with "via" or "past" (e.g. "go to the chair via the red box" or '
+                                  '"go past the red box, then to the chair")')
+
+
+def _numbered_steps(ws, read_as: list) -> None:
+    """"1) go to X. 2) face Y." is "go to X then face Y": a step number (a whole number typed with
+    ")", "." or ":" after it, at the start or after a sentence's end, "and" or "then") is the stage
+    marker "then"; a step that only says where to stop ("2) Stop 0.5 m from it") refines the step
+    before it (joined with "and")."""
+    i = 0
+    first = True
+    while i < len(ws.items):
+        w = ws.items[i][1]
+        words = _words(ws)
+        prev = words[i - 1] if i else None
+        if (w.isdigit() and _ENUMERATOR.match(_typed_gap_after(ws, i))
+                and (i == 0 or prev in ("and", "then") or _SENTENCE_END.search(_typed_gap_before(ws, i)))
+                and i + 1 < len(ws.items) and not (ws.items[i + 1][1] in ("m", "cm", "ft") or
+                                                   _NUMBER.match(ws.items[i + 1][1]))):
+            typed = ws.typed(i, i + 1) + _typed_gap_after(ws, i).strip()[:1]
+            start = i - 1 if prev in ("and", "then") and i else i
+            if first and start == 0:
+                read_as.skip(ws.items[i][0], typed)
+                del ws.items[start:i + 1]
+                i = start
+            else:
+                nxt = ws.items[i + 1][1]
+                marker = ("and",) if nxt in _REFINES else ("then",)
+                read_as.append((typed, marker[0]))
+                ws.items[start:i + 1] = [(ws.items[i][0], marker[0])]
+                i = start + 1
+            first = False
+            continue
+        i += 1
+
+
+def _table_rewrites(ws, lex: Lexicon, read_as: list) -> None:
+    from drake_dcg.language.normalize import _by_first
+
+    by_first = _by_first(_tables(lex).rewrites)
+    i = 0
+    while i < len(ws.items):
+        for phrase, repl in by_first.get(ws.items[i][1], ()):
+            if ws.at(i, phrase):
+                _report(ws, i, i + len(phrase), repl, read_as)
+                i += max(len(repl), 1) - 1
+                break
+        i += 1
+
+
+def _skips(ws, lex: Lexicon, ignored: list) -> None:
+    from drake_dcg.language.normalize import _by_first
+
+    by_first = _by_first(_tables(lex).skips)
+    i = 0
+    while i < len(ws.items):
+        hit = next((p for p in by_first.get(ws.items[i][1], ()) if ws.at(i, p)), None)
+        if hit is None or len(hit) >= len(ws.items):
+            i += 1
+            continue
+        ignored.append((ws.items[i][0], ws.typed(i, i + len(hit))))
+        del ws.items[i:i + len(hit)]
+
+
+def _negated_hits(ws, read_as: list, ignored: list) -> None:
+    """"don't knock the chair (over)", "without knocking X over", "mind you don't clout it": after a
+    negation, knocking an object is hitting it (SPEC 8.4's "do not hit X": the implicit contact
+    constraint only); a trailing "over" goes with it (reported)."""
+    words = _words(ws)
+    for i in range(len(words) - 1, 0, -1):
+        w = words[i]
+        if w not in _HIT_VERBS and not (w == "run" and i + 1 < len(words) and words[i + 1] == "over"):
+            continue
+        before = tuple(words[max(0, i - 2):i])
+        if not any(before[-len(n):] == n for n in _NEGATIONS):
+            continue
+        if w == "run":
+            _report(ws, i, i + 2, ("hit",), read_as)
+            continue
+        _report(ws, i, i + 1, (_HIT_VERBS[w],), read_as)
+        # "knock it over", "knock the blue block over": the "over" right after the object phrase
+        words2 = _words(ws)
+        for k in range(i + 2, min(i + 6, len(words2))):
+            if words2[k] == "over":
+                ignored.append((ws.items[k][0], ws.typed(k, k + 1)))
+                del ws.items[k]
+                break
+            if words2[k] in ("and", "then", "but", "on", "while", "or"):
+                break
+        words = _words(ws)
+
+
+def _give_a_tap(ws, lex: Lexicon, read_as: list) -> None:
+    """"give the red box a (wee / little / gentle) tap / nudge / poke with your gripper" is "tap the
+    red box with your gripper"."""
+    words = _words(ws)
+    for i in range(len(words) - 2, -1, -1):
+        if words[i] not in ("give", "giving"):
+            continue
+        for a in range(i + 2, min(i + 8, len(words) - 1)):
+            if words[a] not in ("a", "an"):
+                continue
+            k = a + 1
+            while k < len(words) and words[k] in ("wee", "little", "gentle", "light", "quick", "small", "soft",
+                                                   "tiny", "slight"):
+                k += 1
+            if k < len(words) and words[k] in _TOUCH_NOUNS:
+                verb = _TOUCH_NOUNS[words[k]]
+                if words[i] == "giving":
+                    verb = lex.ing_form(verb) or verb + "ing"
+                np = tuple(words[i + 1:a])
+                typed = ws.typed(i, k + 1)
+                src = ws.items[i][0]
+                ws.items[i:k + 1] = [(src, verb)] + [(src, w) for w in np]
+                read_as.append((typed, " ".join((verb, *np))))
+            break
+        words = _words(ws)
+
+
+_SURFACE = (("its", "top", "surface"), ("its", "upper", "surface"), ("its", "surface"), ("its", "top"),
+            ("the", "top", "surface", "of"), ("the", "upper", "surface", "of"), ("the", "surface", "of"),
+            ("the", "top", "of"), ("the", "top", "side", "of"))
+
+
+def _touch_surface(ws, lex: Lexicon, read_as: list) -> None:
+    """After a touch verb, "its (top) surface" is "it" and "the top (surface) of X" is X: touching
+    the object (SPEC 4's contact is with the object, whatever face the gripper meets); "using the
+    gripper" is "with the gripper"."""
+    i = 0
+    while i < len(ws.items):
+        words = _words(ws)
+        w = words[i]
+        if w == "using" and i + 2 < len(words) and words[i + 1] in ("the", "your", "its") \
+                and lex.robot_part(words[i + 2]):
+            _report(ws, i, i + 1, ("with",), read_as)
+        elif lex.verb_meaning_in(lex.verb_base(w) or w, words[i + 1:i + 3]) == "touch" or w in ("touch", "touching"):
+            for phrase in _SURFACE:
+                if ws.at(i + 1, phrase):
+                    repl = ("it",) if phrase[0] == "its" else ()
+                    _report(ws, i + 1, i + 1 + len(phrase), repl, read_as)
+                    break
+        i += 1
+
+
+def _reduced_relatives(ws, lex: Lexicon, ignored: list) -> None:
+    """"the white chair located / positioned / situated beside the table", "the red chair, which is
+    positioned adjacent to it": the participle adds nothing to the place after it (reported)."""
+    from drake_dcg.language.normalize import _is_object_word
+
+    i = 1
+    while i < len(ws.items) - 1:
+        words = _words(ws)
+        if words[i] in _RELATIVE_PARTICIPLES and words[i + 1] in _PLACE_WORDS and \
+                (_is_object_word(words[i - 1], lex) or words[i - 1] in ("is", "are")):
+            ignored.append((ws.items[i][0], ws.typed(i, i + 1)))
+            del ws.items[i]
+            continue
+        i += 1
+
+
+_POINT_WORDS = frozenset({"position", "point", "location", "spot", "place"})
+
+
+def _to_a_position(ws, lex: Lexicon, read_as: list) -> None:
+    """"go to a position between X and Y", "relocate to a point about 1 m to the right of X": the
+    position is the place that follows it."""
+    units = lex.wording().units
+    words = _words(ws)
+    for i in range(len(words) - 3, -1, -1):
+        if words[i] == "to" and words[i + 1] in ("a", "the") and words[i + 2] in _POINT_WORDS:
+            nxt = words[i + 3]
+            k = i + 3 + (1 if nxt in ("that", "which") and words[i + 4:i + 5] == ["is"] else 0)
+            if nxt in ("that", "which"):
+                k += 1
+            nxt = words[k] if k < len(words) else ""
+            if nxt in ("between", "behind", "beside", "near", "next", "in", "at", "by", "on", "to", "close") or \
+                    nxt in _HEDGES or distance_end(words, k, units) is not None:
+                _report(ws, i, k, (), read_as)
+                words = _words(ws)
+
+
+_ROUTE_OPENERS = frozenset({"via", "along", "by", "taking", "using", "on", "following", "with"})
+_ROUTE_NOUNS = frozenset({"route", "path", "way", "trajectory", "course"})
+_ROUTE_VERBS = {"maintains": "maintaining", "keeps": "keeping", "stays": "staying", "ensures": "ensuring",
+                "maintaining": "maintaining", "keeping": "keeping", "staying": "staying"}
+
+
+def _route_that(ws, log: _Log) -> None:
+    """"proceed to X via a route that maintains a clearance of 1 m from Y": the route is the motion's
+    path, so its requirement is a while-clause ("while maintaining ...")."""
+    words = _words(ws)
+    for i in range(len(words) - 4, -1, -1):
+        if words[i] in _ROUTE_OPENERS and words[i + 1] in ("a", "the") and words[i + 2] in _ROUTE_NOUNS:
+            k = i + 3
+            if words[k] in ("that", "which"):
+                k += 1
+            if k < len(words) and words[k] in _ROUTE_VERBS:
+                _report(ws, i, k + 1, ("while", _ROUTE_VERBS[words[k]]), log)
+                words = _words(ws)
+
+
+def _clearances(ws, lex: Lexicon, read_as: list) -> None:
+    """"maintain(ing) / keep / ensure a clearance of (at least / no less than) D from X" is "stay(ing) at
+    least D from X" (SPEC 9.6's keep-away with a distance, along the path); "at a clearance / distance
+    of D" is "D" (SPEC 8.1's "D from X"), "D from it" when no landmark follows."""
+    units = lex.wording().units
+    i = 0
+    while i < len(ws.items):
+        words = _words(ws)
+        w = words[i]
+        if w not in _CLEARANCE_VERBS:
+            i += 1
+            continue
+        k = i + 1
+        if k < len(words) and words[k] in ("a", "an"):
+            k += 1
+        while k < len(words) and words[k] in ("minimum", "safe", "minimal"):
+            k += 1
+        if k + 1 >= len(words) or words[k] not in _CLEARANCE_NOUNS or words[k + 1] != "of":
+            i += 1
+            continue
+        k += 2
+        least = False
+        for q in _AT_LEAST:
+            if tuple(words[k:k + len(q)]) == q:
+                least, k = True, k + len(q)
+                break
+        end = distance_end(words, k, units)
+        if end is None:
+            i += 1
+            continue
+        dist = tuple(words[k:end])
+        has_from = end < len(words) and words[end] in ("from", "to", "of", "between")
+        if has_from and words[end] in ("to", "of"):
+            ws.replace(end, 1, ("from",))
+        if w == "at":  # "at a clearance of 50 cm (from X)": the distance of SPEC 8.1
+            repl = (*dist,) if has_from else (*dist, "from", "it")
+            _report(ws, i, end, repl, read_as)
+            i += len(repl)
+            continue
+        if not has_from:  # "maintain a clearance of 0.3 m" after a goal: stop that far from its object
+            if i == 0:
+                i += 1
+                continue
+            after_comma = ws.comma_at(i) or words[i - 1] in ("and", "then")
+            repl = (("stop",) if after_comma else ("and", "stop")) + dist + ("from", "it")
+            if words[i - 1] == "then":
+                ws.replace(i - 1, 1, ("and",))
+            _report(ws, i, end, repl, read_as)
+            i += len(repl)
+            continue
+        verb = _CLEARANCE_VERBS[w]
+        lead = tuple(verb.split())
+        if w.endswith("ing") and ws.comma_at(i) and (i == 0 or words[i - 1] not in ("while", "whilst", "and")):
+            lead = ("while", *lead)
+        repl = (*lead, "at", "least", *dist)
+        _report(ws, i, end, repl, read_as)
+        i += len(repl)
+        _conjoined_least(ws, i, units)
+
+
+def _conjoined_least(ws, i: int, units) -> None:
+    """"... at least 0.5 m from the bottle and 1 m from the fridge": the clearance holds for each
+    distance of the clause ("and at least 1 m from the fridge"), never SPEC 8.1's band for the second."""
+    words = _words(ws)
+    for k in range(i, min(i + 12, len(words) - 2)):
+        if words[k] in ("then", "while", "but") or ws.comma_at(k) and words[k] != "and":
+            return
+        if words[k] == "and":
+            end = distance_end(words, k + 1, units)
+            if end is not None and end < len(words) and words[end] == "from":
+                ws.items[k + 1:k + 1] = [(ws.items[k][0], "at"), (ws.items[k][0], "least")]
+                return
+
+
+def _distance_off(ws, lex: Lexicon, read_as: list) -> None:
+    """British "keep a metre off the red box", "stop about a foot off it": "D off X" is "D from X";
+    "D off" at the end of a clause is "D from it"."""
+    units = lex.wording().units
+    i = 1
+    while i < len(ws.items):
+        words = _words(ws)
+        if words[i] == "off" and (words[i - 1] in units or (_GLUED.match(words[i - 1]) and
+                                                            re.sub(r"^\d+(?:\.\d+)?", "", words[i - 1]) in units)):
+            nxt = words[i + 1] if i + 1 < len(words) else ""
+            ends = not nxt or ws.comma_at(i + 1) or nxt in ("and", "then", "but", "while")
+            _report(ws, i, i + 1, ("from", "it") if ends else ("from",), read_as)
+        i += 1
+
+
+def _hedged_stop(ws, lex: Lexicon, ignored: list) -> None:
+    """"stop at approx. 0.5 m", "approach X to about 0.4 m": a hedge between "at" / "to" and a
+    distance is dropped (reported): SPEC 8.1 reads "D from X" and "about D from X" alike."""
+    units = lex.wording().units
+    i = 1
+    while i < len(ws.items):
+        words = _words(ws)
+        if words[i] in _HEDGES and words[i - 1] in ("at", "to", "of") and distance_end(words, i + 1, units):
+            ignored.append((ws.items[i][0], ws.typed(i, i + 1)))
+            del ws.items[i]
+            continue
+        i += 1
+
+
+def _stop_joins(ws, read_as: list) -> None:
+    """"proceed to the red box; stop 40 cm from it": a "stop" clause after a comma or semicolon
+    says where the goal before it ends, so it joins that stage ("and stop ..."), also in a list of
+    stages (SPEC 9.4's stage lists would make it a stage of its own)."""
+    for i in range(len(ws.items) - 1, 0, -1):
+        if ws.items[i][1] in _REFINES and ws.comma_at(i) and ws.items[i - 1][1] not in ("and", "then"):
+            src = ws.items[i][0]
+            ws.items[i:i + 1] = [(src, "and"), (src, ws.items[i][1])]
+
+
+def _stop_at_distance(ws, lex: Lexicon, read_as: list) -> None:
+    """"stop at 0.6 m", "stop 40 cm short", "stop 0.5 m": a stop with a distance and no landmark is
+    that far from the object just named ("from it")."""
+    units = lex.wording().units
+    i = 0
+    while i < len(ws.items):
+        words = _words(ws)
+        if words[i] in _STOP_VERBS and i > 0:
+            k = i + 1 + (1 if words[i + 1:i + 2] == ["at"] else 0)
+            end = distance_end(words, k, units)
+            if end is not None:
+                nxt = words[end] if end < len(words) else ""
+                if nxt == "short" and (end + 1 >= len(words) or words[end + 1] != "of"):
+                    _report(ws, end, end + 1, ("from", "it"), read_as)
+                elif nxt == "short" and words[end + 1] == "of":
+                    _report(ws, end, end + 2, ("from",), read_as)
+                elif not nxt or nxt in ("and", "then", "but") or ws.comma_at(end):
+                    typed = ws.typed(i, end)
+                    src = ws.items[end - 1][0]
+                    ws.items[end:end] = [(src, "from"), (src, "it")]
+                    if k > i + 1:  # "stop at 0.6 m" -> "stop 0.6 m from it"
+                        del ws.items[i + 1]
+                    read_as.append((typed, " ".join([words[i]] + words[k:end] + ["from", "it"])))
+        i += 1
