@@ -365,6 +365,16 @@ def _ground_places(model, instruction: str, world: WorldModel, ground_dcg, lexic
                      1, (), extra={"places": [k or "dcg" for k in kinds], "stages": len(stages)})
 
 
+def _pair_and_rest(text: str, lexicon) -> tuple[str, str]:
+    """"the table and the counter and face the counter" -> ("the table and the counter", "face the
+    counter"): an "and" before a verb ends the pair of "between" (nothing after it is dropped)."""
+    words = text.split(" ")
+    for k, w in enumerate(words):
+        if w == "and" and k > 0 and k + 1 < len(words) and "VB" in lexicon.tags(words[k + 1]):
+            return " ".join(words[:k]), " ".join(words[k + 1:])
+    return text, ""
+
+
 def _read_clause(reader: _Reader, clause: str, kind: str) -> list[_Stage]:
     """The stages of one clause this module reads (one, or the destination's stages with the
     once constraint in the first of them)."""
@@ -381,7 +391,13 @@ def _read_clause(reader: _Reader, clause: str, kind: str) -> list[_Stage]:
         return stages
     if kind == "between":
         m = _BETWEEN.match(clause)
-        x, y = reader.pair(m.group("pair"))
+        pair, rest = _pair_and_rest(m.group("pair"), reader.lex)
+        if rest:  # "go between X and Y and face Y": the verb phrase after the pair joins its stage (SPEC 9.6)
+            stages = _read_clause(reader, clause[:m.start("pair")] + pair, kind)
+            more = reader.stages(rest)
+            stages[-1].constraints.extend(more[0].constraints)
+            return stages + more[1:]
+        x, y = reader.pair(pair)
         dest = m.group("dest")
         passing = dest or m.group("through") or m.group("verb") in ("drive", "pass")
         c = Constraint("between", "base", x, "once" if passing else "terminal", child2=y)

@@ -100,7 +100,7 @@ def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     _numbered_steps(ws, read_as)
     _table_rewrites(ws, lex, read_as)
     _skips(ws, lex, ignored)
-    _negated_hits(ws, read_as, ignored)
+    _negated_hits(ws, lex, read_as, ignored)
     _give_a_tap(ws, lex, read_as)
     _touch_surface(ws, lex, read_as)
     _reduced_relatives(ws, lex, ignored)
@@ -111,7 +111,9 @@ def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     _distance_off(ws, lex, read_as)
     _stop_joins(ws, read_as)
     _stop_at_distance(ws, lex, read_as)
+    _distance_fragments(ws, lex)
     _on_the_way(ws, lex)
+    _placing_participle(ws, lex)
 
 
 # -- helpers -------------------------------------------------------------------------------------
@@ -260,7 +262,7 @@ def _skips(ws, lex: Lexicon, ignored: list) -> None:
         del ws.items[i:i + len(hit)]
 
 
-def _negated_hits(ws, read_as: list, ignored: list) -> None:
+def _negated_hits(ws, lex: Lexicon, read_as: list, ignored: list) -> None:
     """"don't knock the chair (over)", "without knocking X over", "mind you don't clout it": after a
     negation, knocking an object is hitting it (SPEC 8.4's "do not hit X": the implicit contact
     constraint only); a trailing "over" goes with it (reported)."""
@@ -272,6 +274,8 @@ def _negated_hits(ws, read_as: list, ignored: list) -> None:
         before = tuple(words[max(0, i - 2):i])
         if not any(before[-len(n):] == n for n in _NEGATIONS):
             continue
+        if any(lex.verb_meaning_in(lex.verb_base(v) or v, ()) == "touch" for v in words[:i]):
+            continue  # "touch the bottle but don't knock it over": not "don't hit it" (a contradiction)
         if w == "run":
             _report(ws, i, i + 2, ("hit",), read_as)
             continue
@@ -534,3 +538,44 @@ def _stop_at_distance(ws, lex: Lexicon, read_as: list) -> None:
                         del ws.items[i + 1]
                     read_as.append((typed, " ".join([words[i]] + words[k:end] + ["from", "it"])))
         i += 1
+
+
+def _distance_fragments(ws, lex: Lexicon) -> None:
+    """"position yourself on the near side of the crate, roughly 1 m off, then touch it": a comma
+    fragment that is only a distance from an object ("(about) D from it / X") says where the goal
+    before it ends; it joins that goal's clause (the comma stops making it a stage of its own)."""
+    units = lex.wording().units
+    words = _words(ws)
+    for s in range(1, len(words)):
+        if not ws.comma_at(s):
+            continue
+        k = s
+        while k < len(words) and words[k] in _HEDGES:
+            k += 1
+        end = distance_end(words, k, units)
+        if end is None or end >= len(words) or words[end] not in ("from", "away"):
+            continue
+        e = end + 1
+        while e < len(words) and not ws.comma_at(e) and words[e] not in ("then", "and", "but", "while"):
+            e += 1
+        if any("VB" in lex.tags(w) for w in words[s:e]):
+            continue
+        ws.items[s] = (ws.items[s - 1][0], ws.items[s][1])  # no comma before it any more
+
+
+_PUT_PARTICIPLES = frozenset({"placing", "putting", "setting", "leaving", "positioning", "depositing", "laying"})
+
+
+def _placing_participle(ws, lex: Lexicon) -> None:
+    """"relocate the block to the counter, placing it next to the can": a second place for the
+    moved object in a participle is not read (the manipulation reader would keep only the first
+    place): refused, saying how to put it, never answered without it (SPEC 9.6)."""
+    from drake_dcg.language.errors import OutOfScopeError
+
+    words = _words(ws)
+    for i in range(1, len(words) - 1):
+        if words[i] in _PUT_PARTICIPLES and ws.comma_at(i) and words[i + 1] in ("it", "them", "the", "this", "that"):
+            raise OutOfScopeError(ws.typed(i, len(words)), ws.items[i][0],
+                                  "a second place for the object it moves, in a participle",
+                                  'name one place for it (e.g. "put the block next to the can" or '
+                                  '"put the block on the counter")')
