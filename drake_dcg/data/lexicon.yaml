@@ -356,7 +356,7 @@ out_of_scope:
     say: use "avoid X", "while staying away from X" or "without touching X"
     phrases: ["do n't", do not, never, not]   # the tokenizer splits "don't" into "do n't"
     # SPEC 8.4 negated places: "don't go near X", "do not approach X", "never touch X" are understood
-    unless_followed_by: [go, get, come, move, walk, drive, run, head, approach, touch, bump, hit, tap, poke]
+    unless_followed_by: [go, get, come, move, walk, drive, run, head, approach, touch, bump, hit, tap, poke, contact]
   # Places SPEC section 4 has no relation for, named as such rather than as unknown words.
   - what: a place between, along, through, under or over objects
     say: name one place next to one object (e.g. "go near the red box", "go to the left of the table" or "go behind the chair")

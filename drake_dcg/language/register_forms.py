@@ -33,7 +33,7 @@ _STOP_VERBS = frozenset({"stop", "halt", "stand", "wait", "park", "remain", "com
 _REFINES = frozenset({"stop", "halt"})          # a step that only says where to stop joins the goal before it
 _CLEARANCE_VERBS = {"maintain": "stay", "maintaining": "staying", "maintains": "staying", "keep": "keep",
                     "keeping": "keeping", "ensure": "stay", "ensuring": "staying", "leave": "stay",
-                    "leaving": "staying", "with": "while staying", "at": ""}
+                    "leaving": "staying", "with": "while staying", "at": "", "to": "to"}
 _CLEARANCE_NOUNS = frozenset({"clearance", "distance", "gap", "separation", "margin", "buffer", "standoff"})
 _AT_LEAST = (("at", "least"), ("no", "less", "than"), ("a", "minimum", "of"), ("not", "less", "than"),
              ("minimum", "of"), ("minimum",))
@@ -97,10 +97,11 @@ def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     """Apply the register rules to the normaliser's working words `ws` (a normalize._Words) in place;
     every rewrite is appended to `read_as` as (typed, read), every skip to `ignored` as (position, text)."""
     read_as = _Log(read_as, ignored)
-    _numbered_steps(ws, read_as)
+    _numbered_steps(ws, lex, read_as)
     _table_rewrites(ws, lex, read_as)
     _skips(ws, lex, ignored)
     _negated_hits(ws, lex, read_as, ignored)
+    _negated_touch_of_those(ws, lex, ignored)
     _give_a_tap(ws, lex, read_as)
     _touch_surface(ws, lex, read_as)
     _reduced_relatives(ws, lex, ignored)
@@ -109,6 +110,7 @@ def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     _hedged_stop(ws, lex, ignored)
     _clearances(ws, lex, read_as)
     _distance_off(ws, lex, read_as)
+    _approach_to_distance(ws, lex, read_as)
     _stop_joins(ws, read_as)
     _stop_at_distance(ws, lex, read_as)
     _distance_fragments(ws, lex)
@@ -202,7 +204,7 @@ def _on_the_way(ws, lex: Lexicon) -> None:
                                   '"go past the red box, then to the chair")')
 
 
-def _numbered_steps(ws, read_as: list) -> None:
+def _numbered_steps(ws, lex: Lexicon, read_as: list) -> None:
     """"1) go to X. 2) face Y." is "go to X then face Y": a step number (a whole number typed with
     ")", "." or ":" after it, at the start or after a sentence's end, "and" or "then") is the stage
     marker "then"; a step that only says where to stop ("2) Stop 0.5 m from it") refines the step
@@ -214,7 +216,8 @@ def _numbered_steps(ws, read_as: list) -> None:
         words = _words(ws)
         prev = words[i - 1] if i else None
         if (w.isdigit() and _ENUMERATOR.match(_typed_gap_after(ws, i))
-                and (i == 0 or prev in ("and", "then") or _SENTENCE_END.search(_typed_gap_before(ws, i)))
+                and (i == 0 or prev in ("and", "then") or _SENTENCE_END.search(_typed_gap_before(ws, i))
+                     or (i + 1 < len(words) and "VB" in lex.tags(words[i + 1])))
                 and i + 1 < len(ws.items) and not (ws.items[i + 1][1] in ("m", "cm", "ft") or
                                                    _NUMBER.match(ws.items[i + 1][1]))):
             typed = ws.typed(i, i + 1) + _typed_gap_after(ws, i).strip()[:1]
@@ -435,8 +438,12 @@ def _clearances(ws, lex: Lexicon, read_as: list) -> None:
         has_from = end < len(words) and words[end] in ("from", "to", "of", "between")
         if has_from and words[end] in ("to", "of"):
             ws.replace(end, 1, ("from",))
-        if w == "at":  # "at a clearance of 50 cm (from X)": the distance of SPEC 8.1
-            repl = (*dist,) if has_from else (*dist, "from", "it")
+        if w in ("at", "to"):  # "at a clearance of 50 cm (from X)", "to a distance of 0.5 m": SPEC 8.1's D
+            if w == "to" and not has_from and not _after_approach(words, i, lex):
+                i += 1
+                continue
+            lead = ("to",) if w == "to" else ()
+            repl = (*lead, *dist) if has_from or w == "to" else (*dist, "from", "it")
             _report(ws, i, end, repl, read_as)
             i += len(repl)
             continue
@@ -473,6 +480,16 @@ def _conjoined_least(ws, i: int, units) -> None:
             if end is not None and end < len(words) and words[end] == "from":
                 ws.items[k + 1:k + 1] = [(ws.items[k][0], "at"), (ws.items[k][0], "least")]
                 return
+
+
+def _after_approach(words: list[str], i: int, lex: Lexicon) -> bool:
+    """An approach verb begins the clause that `words[i]` is in ("approach the barrel to ...")."""
+    for k in range(i - 1, max(-1, i - 9), -1):
+        if words[k] in ("and", "then", "but"):
+            return False
+        if lex.verb_meaning_in(lex.verb_base(words[k]) or words[k], ()) == "approach":
+            return True
+    return False
 
 
 def _distance_off(ws, lex: Lexicon, read_as: list) -> None:
@@ -579,3 +596,62 @@ def _placing_participle(ws, lex: Lexicon) -> None:
                                   "a second place for the object it moves, in a participle",
                                   'name one place for it (e.g. "put the block next to the can" or '
                                   '"put the block on the counter")')
+
+
+def _approach_to_distance(ws, lex: Lexicon, log: _Log) -> None:
+    """"approach the barrel to (a distance of) 0.5 m" is "go 0.5 m from the barrel" (SPEC 8.1's "D
+    from X"): the distance says how near the approach ends."""
+    units = lex.wording().units
+    words = _words(ws)
+    for i in range(len(words) - 4, -1, -1):
+        if lex.verb_meaning_in(lex.verb_base(words[i]) or words[i], ()) != "approach":
+            continue
+        for t in range(i + 2, min(i + 9, len(words) - 1)):
+            if words[t] in ("and", "then", "but", "while") or ws.comma_at(t):
+                break
+            if words[t] != "to":
+                continue
+            end = distance_end(words, t + 1, units)
+            if end is None:
+                break
+            if end < len(words) and not (ws.comma_at(end) or words[end] in ("and", "then", "but", "while")):
+                break
+            np, dist = words[i + 1:t], words[t + 1:end]
+            src = ws.items[i][0]
+            typed = ws.typed(i, end)
+            ws.items[i:end] = [(src, w) for w in ("go", *dist, "from", *np)]
+            log.append((typed, " ".join(("go", *dist, "from", *np))))
+            break
+        words = _words(ws)
+
+
+_THOSE = (("either", "object"), ("either", "of", "them"), ("either", "one"), ("any", "of", "them"),
+          ("either",), ("both", "objects"), ("them",))
+
+
+def _negated_touch_of_those(ws, lex: Lexicon, ignored: list) -> None:
+    """"relocate between the red box and the blue crate; do not contact either object": not touching
+    objects already named is SPEC 8.4's "don't touch X", the implicit contact constraints and nothing
+    more; the clause is skipped and reported (its objects are used by the phrase that named them)."""
+    from drake_dcg.language.normalize import _is_object_word
+
+    words = _words(ws)
+    for i in range(1, len(words) - 2):
+        neg = 2 if tuple(words[i:i + 2]) in (("do", "not"), ("do", "n't")) else 1 if words[i] == "never" else 0
+        if not neg:
+            continue
+        v = i + neg
+        if v >= len(words) or lex.verb_meaning_in(lex.verb_base(words[v]) or words[v], ()) != "touch":
+            continue
+        those = next((p for p in _THOSE if tuple(words[v + 1:v + 1 + len(p)]) == p), None)
+        if those is None:
+            continue
+        end = v + 1 + len(those)
+        if end < len(words) and not (ws.comma_at(end) or words[end] in ("and", "then", "but")):
+            continue
+        if sum(_is_object_word(w, lex) for w in words[:i]) < 2:
+            continue  # nothing before it for "either" / "them" to stand for: left to the parser to refuse
+        start = i - 1 if words[i - 1] in ("and", "but") else i
+        ignored.append((ws.items[start][0], ws.typed(start, end)))
+        del ws.items[start:end]
+        return
