@@ -14,7 +14,7 @@ lexicon_version: 3   # 3: round-2 wording (SPEC 8.1, 8.4): new sections and scop
 # fronted: true (SPEC 9.1): "in front of / behind X" and, from behind X, its left / right are X's own.
 types:
   box:    {words: [box, crate, package, cube, block, carton], size: [0.4, 0.4, 0.4], shape: box}
-  table:  {words: [table, desk, counter, bench, worktop],     size: [0.7, 1.2, 0.75], shape: table}   # worktop: British (blind14)
+  table:  {words: [table, desk, counter, bench],              size: [0.7, 1.2, 0.75], shape: table}
   chair:  {words: [chair, seat, stool],                       size: [0.5, 0.5, 0.9], shape: box, fronted: true}
   couch:  {words: [couch, sofa, settee],                      size: [0.9, 2.0, 0.8], shape: box, fronted: true}   # settee: British (blind14)
   sink:   {words: [sink, basin],                              size: [0.5, 0.6, 0.9], shape: box, fronted: true}
@@ -394,9 +394,7 @@ courtesy:
             hey, hi, hello, ok, okay, robot, alright, so, good morning, good afternoon, good evening,
             hello there, hi there, i should like you to, would you be good enough to]
   trailing: [thanks, thank you, thank you very much, thanks a lot, cheers, for me, if you can,
-             # British everyday courtesy and tags (blind14): "pop over to the fridge will you", "ta love"
-             will you, would you, could you, can you, love, mate, ta, ta very much, cheers mate, cheers love,
-             ta love, thanks love, thanks mate, for us, mind, pet, duck, if you would, there's a good robot,
+
              if possible, now, if you please, gracias, merci, danke, bitte, grazie, obrigado, obrigada, per favore,
              s'il vous plait, muchas gracias, danke schon]
   # "would you mind going to the box": the -ing verb after these is read as its base form
@@ -812,7 +810,7 @@ front_end:
     asap: 1.0
   # A reason or comment after the request runs from one of these to the end of the instruction.
   # `reasons_subject`: only when a subject pronoun follows ("so i can ...", not "so").
-  reasons: [because, cause, since, so that, in order to, to get a better look, to have a look,
+  reasons: [because, cause, since, so that, in order to, if there is room, if there is space, if it fits, if you can fit, to get a better look, to have a look,
             to take a look, to see better, for a better look, as we, as i]
   reasons_subject: [so]
   subjects: [i, we, you, they, he, she, it]
@@ -896,6 +894,12 @@ front_end:
       touch either object: touch them
       hit either object: hit them
       # negation said formally
+      do not approach within: stay at least
+      do n't approach within: stay at least
+      do not come within: stay at least
+      do n't come within: stay at least
+      never come within: stay at least
+      never go within: stay at least
       under no circumstances: do not
       on no account: do not
       mind you do n't: do n't
@@ -947,6 +951,10 @@ front_end:
       the side farthest from you: as you see it
       the side away from you: as you see it
       the side facing away from you: as you see it
+      # British nouns read as the word a scene's names use ("the black worktop" is black_counter, SPEC 8.4)
+      worktop: counter
+      worktops: counters
+      work surface: counter
       # compound nouns of furniture: the head noun names the type
       coffee table: table
       dining table: table
@@ -959,8 +967,17 @@ front_end:
       armchair: chair
       # manipulation verbs said formally (SPEC 9.8's pick up / put / move X to Y)
       retrieve: pick up
+      remove: take
+      hang on to: hold
+      hold on to: hold
+      hang onto: hold
+      hold onto: hold
       deposit: put
       transfer: move
+    # courtesy and tags at the end, British everyday (blind14): dropped before every reader, unlisted
+    # (SPEC 8.4 absorbs courtesy): "pop over to the fridge will you", "pick the bottle up for us love"
+    trailing: [will you, would you, could you, can you, love, mate, ta, ta very much, cheers mate, cheers love,
+               ta love, thanks love, thanks mate, for us, mind, pet, duck, if you would, please love, ta mate]
     skips: [under any circumstances, at all times, throughout, throughout the motion, throughout the manoeuvre,
             throughout the maneuver, throughout the route, during the motion, at every point, directly,
             immediately, nowt heavy, nothing heavy, nothing too hard, nowt too hard, a wee bit]

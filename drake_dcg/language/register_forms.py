@@ -53,6 +53,7 @@ _HIT_VERBS = {"knock": "hit", "clout": "hit", "bash": "hit", "whack": "hit", "sm
 class _Tables:
     rewrites: tuple[tuple[tuple[str, ...], tuple[str, ...]], ...]
     skips: tuple[tuple[str, ...], ...]
+    trailing: tuple[tuple[str, ...], ...] = ()
 
 
 _TABLES: dict[str, _Tables] = {}
@@ -66,13 +67,14 @@ def _tables(lex: Lexicon) -> _Tables:
     raw = (lex.raw.get("front_end") or {}).get("register") or {}
     if not isinstance(raw, dict):
         raise LexiconError(f"{', '.join(lex.sources)}: front_end.register: a mapping expected")
-    rw, sk = raw.get("rewrites") or {}, raw.get("skips") or []
-    if not isinstance(rw, dict) or not isinstance(sk, list):
-        raise LexiconError(f"{', '.join(lex.sources)}: front_end.register: rewrites (a mapping) and skips "
-                           f"(a list) expected")
+    rw, sk, tr = raw.get("rewrites") or {}, raw.get("skips") or [], raw.get("trailing") or []
+    if not isinstance(rw, dict) or not isinstance(sk, list) or not isinstance(tr, list):
+        raise LexiconError(f"{', '.join(lex.sources)}: front_end.register: rewrites (a mapping), skips and "
+                           f"trailing (lists of phrases) expected")
     seq = lambda t: tuple(str(t).lower().split())  # noqa: E731
     tables = _Tables(tuple(sorted(((seq(k), seq(v)) for k, v in rw.items()), key=lambda kv: -len(kv[0]))),
-                     tuple(sorted({seq(p) for p in sk if str(p).strip()}, key=len, reverse=True)))
+                     tuple(sorted({seq(p) for p in sk if str(p).strip()}, key=len, reverse=True)),
+                     tuple(sorted({seq(p) for p in tr if str(p).strip()}, key=len, reverse=True)))
     if len(_TABLES) > 16:
         _TABLES.clear()
     _TABLES[key] = tables
@@ -93,12 +95,125 @@ class _Log:
         self.ignored.append((pos, text))
 
 
+def _trailing_courtesy(ws, lex: Lexicon) -> None:
+    """The register's courtesy at the end (`front_end.register.trailing`) ("pick the bottle up for us love", "pop over to the fridge will you"):
+    dropped here as the parser would (SPEC 8.4 absorbs it, unlisted), so every reader after the
+    normaliser (the manipulation reader of SPEC 9.8 too) sees the request alone."""
+    trailing = _tables(lex).trailing
+    changed = True
+    while changed:
+        changed = False
+        for phrase in trailing:
+            n = len(phrase)
+            if len(ws.items) > n + 1 and ws.at(len(ws.items) - n, tuple(phrase)):
+                del ws.items[len(ws.items) - n:]
+                changed = True
+                break
+
+
+def _doubled_words(ws, log) -> None:
+    """A function word typed twice ("return the the start point") is typed once (reported)."""
+    for i in range(len(ws.items) - 1, 0, -1):
+        w = ws.items[i][1]
+        if w == ws.items[i - 1][1] and w in ("the", "a", "an", "to", "of", "and", "at", "from", "your", "it"):
+            log.append((ws.typed(i - 1, i + 1), w))
+            del ws.items[i]
+
+
+def _left_hand(ws, lex: Lexicon, log) -> None:
+    """"the left hand cone", "the right-hand chair": the left / right one (8.4's places relative to the robot)."""
+    from drake_dcg.language.normalize import _is_object_word
+
+    i = 0
+    while i < len(ws.items) - 1:
+        words = _words(ws)
+        w = words[i]
+        if w in ("left", "right") and words[i + 1] == "hand" and i + 2 < len(words) and \
+                _is_object_word(words[i + 2], lex) and not lex.robot_part(words[i + 2]):
+            _report(ws, i, i + 2, (w,), log)
+        elif w in ("left-hand", "right-hand") and _is_object_word(words[i + 1], lex):
+            _report(ws, i, i + 1, (w.split("-")[0],), log)
+        i += 1
+
+
+def _back_to(ws, lex: Lexicon, log) -> None:
+    """"go to the counter then the sink then back to the orange table": a verbless "back to X" after
+    a stage marker is "go back to X" (SPEC 9.4's verbless requests)."""
+    for i in range(len(ws.items) - 2, 0, -1):
+        words = _words(ws)
+        if words[i] == "back" and words[i + 1] == "to" and (words[i - 1] in ("then", "and", "finally")
+                                                            or ws.comma_at(i)) \
+                and "VB" not in lex.tags(words[i - 1]):
+            _report(ws, i, i + 2, ("go", "back", "to"), log)
+
+
+_BACK_OFF = (("back", "off"), ("back", "away"), ("back", "up"), ("reverse",), ("retreat",), ("move", "back"))
+
+
+def _back_off(ws, lex: Lexicon, log) -> None:
+    """"tap the box then back off a couple of metres", "retreat 1 m from it": moving D away from the
+    object just named ("go D away from it", SPEC 8.1's "go D away from X")."""
+    units = lex.wording().units
+    i = 0
+    while i < len(ws.items):
+        words = _words(ws)
+        phrase = next((p for p in _BACK_OFF if ws.at(i, p)), None)
+        if phrase is None or i == 0:
+            i += 1
+            continue
+        k = i + len(phrase)
+        end = distance_end(words, k, units)
+        if end is None:
+            i += 1
+            continue
+        dist = tuple(words[k:end])
+        nxt = words[end] if end < len(words) else ""
+        if nxt in ("from", "away"):
+            tail = ("away",) if nxt == "from" else ()
+            repl = ("go", *dist, *tail)
+        elif not nxt or nxt in ("and", "then", "but") or ws.comma_at(end):
+            repl = ("go", *dist, "away", "from", "it")
+        else:
+            i += 1
+            continue
+        _report(ws, i, end, repl, log)
+        i += len(repl)
+
+
+_BRINGS = frozenset({"move", "bring", "carry", "take"})
+
+
+def _move_from_to(ws, lex: Lexicon, log) -> None:
+    """"transfer the can from the counter to the table": "take the can off the counter and move it to
+    the table" (SPEC 9.8: "take X off Y" names Y as X's support, so no object phrase is left over)."""
+    words = _words(ws)
+    for i in range(len(words) - 4, -1, -1):
+        if words[i] not in _BRINGS or words[i + 1] not in ("the", "that", "this", "a", "your"):
+            continue
+        f = next((k for k in range(i + 2, min(i + 7, len(words))) if words[k] == "from"), None)
+        if f is None:
+            continue
+        t = next((k for k in range(f + 2, min(f + 7, len(words))) if words[k] in ("to", "onto")), None)
+        if t is None or any(words[k] in ("and", "then", "but") for k in range(i, t)):
+            continue
+        np, support = words[i + 1:f], words[f + 1:t]
+        repl = ("take", *np, "off", *support, "and", "move", "it", words[t])
+        _report(ws, i, t + 1, repl, log)
+        words = _words(ws)
+
+
 def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     """Apply the register rules to the normaliser's working words `ws` (a normalize._Words) in place;
     every rewrite is appended to `read_as` as (typed, read), every skip to `ignored` as (position, text)."""
     read_as = _Log(read_as, ignored)
+    _trailing_courtesy(ws, lex)
+    _doubled_words(ws, read_as)
     _numbered_steps(ws, lex, read_as)
     _table_rewrites(ws, lex, read_as)
+    _left_hand(ws, lex, read_as)
+    _back_to(ws, lex, read_as)
+    _back_off(ws, lex, read_as)
+    _move_from_to(ws, lex, read_as)
     _skips(ws, lex, ignored)
     _negated_hits(ws, lex, read_as, ignored)
     _negated_touch_of_those(ws, lex, ignored)
@@ -282,7 +397,10 @@ def _negated_hits(ws, lex: Lexicon, read_as: list, ignored: list) -> None:
         if w == "run":
             _report(ws, i, i + 2, ("hit",), read_as)
             continue
-        _report(ws, i, i + 1, (_HIT_VERBS[w],), read_as)
+        if before[-2:] == ("do", "not"):  # "do not hit" read as one negation ("not hit" is a learner's form)
+            _report(ws, i - 1, i + 1, ("n't", _HIT_VERBS[w]), read_as)
+        else:
+            _report(ws, i, i + 1, (_HIT_VERBS[w],), read_as)
         # "knock it over", "knock the blue block over": the "over" right after the object phrase
         words2 = _words(ws)
         for k in range(i + 2, min(i + 6, len(words2))):
@@ -451,6 +569,13 @@ def _clearances(ws, lex: Lexicon, read_as: list) -> None:
             if i == 0:
                 i += 1
                 continue
+            if least:  # "..., maintaining a clearance of no less than 0.3 m": never nearer than that to it
+                repl = ("while", "staying", "at", "least", *dist, "from", "it")
+                if words[i - 1] in ("while", "whilst", "and"):
+                    repl = repl[1:]
+                _report(ws, i, end, repl, read_as)
+                i += len(repl)
+                continue
             after_comma = ws.comma_at(i) or words[i - 1] in ("and", "then")
             repl = (("stop",) if after_comma else ("and", "stop")) + dist + ("from", "it")
             if words[i - 1] == "then":
@@ -532,28 +657,38 @@ def _stop_joins(ws, read_as: list) -> None:
 
 
 def _stop_at_distance(ws, lex: Lexicon, read_as: list) -> None:
-    """"stop at 0.6 m", "stop 40 cm short", "stop 0.5 m": a stop with a distance and no landmark is
-    that far from the object just named ("from it")."""
+    """"stop at 0.6 m", "stop (about) 2 foot short of it", "stop 0.5 m": a stop with a distance and no
+    landmark is that far from the object just named ("from it"); "stop at D from X" is "stop D from X"."""
     units = lex.wording().units
     i = 0
     while i < len(ws.items):
         words = _words(ws)
         if words[i] in _STOP_VERBS and i > 0:
             k = i + 1 + (1 if words[i + 1:i + 2] == ["at"] else 0)
-            end = distance_end(words, k, units)
+            h = k
+            while h < len(words) and words[h] in _HEDGES:
+                h += 1
+            end = distance_end(words, h, units)
             if end is not None:
                 nxt = words[end] if end < len(words) else ""
-                if nxt == "short" and (end + 1 >= len(words) or words[end + 1] != "of"):
-                    _report(ws, end, end + 1, ("from", "it"), read_as)
-                elif nxt == "short" and words[end + 1] == "of":
-                    _report(ws, end, end + 2, ("from",), read_as)
+                typed = ws.typed(i, end + (1 if nxt == "short" else 0))
+                if nxt == "short" and words[end + 1:end + 2] == ["of"]:
+                    ws.replace(end, 2, ("from",))
+                elif nxt == "short":
+                    ws.replace(end, 1, ("from", "it"))
                 elif not nxt or nxt in ("and", "then", "but") or ws.comma_at(end):
-                    typed = ws.typed(i, end)
                     src = ws.items[end - 1][0]
                     ws.items[end:end] = [(src, "from"), (src, "it")]
-                    if k > i + 1:  # "stop at 0.6 m" -> "stop 0.6 m from it"
-                        del ws.items[i + 1]
-                    read_as.append((typed, " ".join([words[i]] + words[k:end] + ["from", "it"])))
+                elif k == i + 1:
+                    i += 1
+                    continue
+                if k > i + 1:  # "stop at 0.6 m" -> "stop 0.6 m from it"
+                    del ws.items[i + 1]
+                words2 = _words(ws)
+                stop = i + 1
+                while stop < len(words2) and words2[stop] not in ("from", "and", "then", "but"):
+                    stop += 1
+                read_as.append((typed, " ".join(words2[i:min(len(words2), stop + 2)])))
         i += 1
 
 
@@ -577,7 +712,16 @@ def _distance_fragments(ws, lex: Lexicon) -> None:
             e += 1
         if any("VB" in lex.tags(w) for w in words[s:e]):
             continue
-        ws.items[s] = (ws.items[s - 1][0], ws.items[s][1])  # no comma before it any more
+        b = s - 1  # the verb of the clause before it
+        while b > 0 and "VB" not in lex.tags(words[b]) and not ws.comma_at(b):
+            b -= 1
+        before = lex.verb_meaning_in(lex.verb_base(words[b]) or words[b], ()) if b >= 0 else None
+        if before in ("face", "touch"):  # "..., facing it, about 3 foot off": where it stops, said as a stop
+            src = ws.items[s][0]
+            ws.items[s:s] = [(src, "and"), (src, "stop")]
+            words = _words(ws)
+        else:
+            ws.items[s] = (ws.items[s - 1][0], ws.items[s][1])  # no comma before it any more
 
 
 _PUT_PARTICIPLES = frozenset({"placing", "putting", "setting", "leaving", "positioning", "depositing", "laying"})
