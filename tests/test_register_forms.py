@@ -279,3 +279,43 @@ def test_a_verb_phrase_after_the_pair_of_between_is_kept(model, worlds):
                    worlds["kitchen"])
     rels = {c.relation for c in explicit(g)}
     assert rels == {"between", "orientation"}
+
+
+# ------------------------------------------------------------------- turning in place, stopping, not touching anything
+
+@pytest.mark.parametrize("typed, plain", [
+    ("Orient toward the yellow chair. Do not translate; rotate in place only.",
+     "stay where you are and face the yellow chair"),
+    ("face the red box dont move", "stay where you are and face the red box"),
+    ("turn to the blue crate without moving", "stay where you are and face the blue crate"),
+])
+def test_turning_in_place_is_staying_where_you_are(model, worlds, typed, plain):
+    g = same_as(model, worlds["default"], typed, plain)
+    assert Constraint("proximity", "base", "start", "path", "active", 0.3) in explicit(g)
+
+
+def test_not_moving_while_going_somewhere_is_not_guessed(model, worlds):
+    with pytest.raises(ValueError):
+        understand(model, "go to the yellow chair, don't move", worlds["default"]).answered()
+
+
+@pytest.mark.parametrize("typed, plain, skipped", [
+    ("face the yellow chair and stop", "face the yellow chair", "and stop"),
+    ("go to the red box then the green box and wait", "go to the red box then the green box", "and wait"),
+    ("go to the red box but dont touch anything", "go to the red box", "but dont touch anything"),
+    ("go between the red box and the blue crate but dont bump either", "go between the red box and the blue crate",
+     "but dont bump either"),
+])
+def test_words_that_add_only_what_every_motion_does_are_skipped_and_reported(model, worlds, typed, plain, skipped):
+    g = same_as(model, worlds["default"], typed, plain)
+    assert skipped in g.extra["ignored"]
+
+
+def test_stop_alone_is_still_refused(model, worlds):
+    with pytest.raises(ValueError):
+        understand(model, "stop", worlds["default"]).answered()
+
+
+def test_dont_touch_them_with_nothing_named_before_is_refused(model, worlds):
+    with pytest.raises(ValueError):
+        understand(model, "do not touch them", worlds["default"]).answered()

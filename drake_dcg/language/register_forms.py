@@ -202,6 +202,68 @@ def _move_from_to(ws, lex: Lexicon, log) -> None:
         words = _words(ws)
 
 
+_END_STOPS = (("and", "stop", "there"), ("and", "stop"), ("then", "stop"), ("and", "wait", "there"), ("and", "wait"),
+              ("then", "wait"), ("and", "halt"), ("and", "stay", "there"), ("and", "stop", "here"))
+
+
+def _trailing_stop(ws, lex: Lexicon, log) -> None:
+    """"turn towards the couch and stop", "go to the ball then come back to the cones and wait": a stop
+    at the very end adds nothing (every motion ends stopped); skipped and reported. "stop" alone, or
+    with a place ("stop by the box"), is read as SPEC 8.4 says."""
+    from drake_dcg.language.normalize import is_goal_free
+
+    words = _words(ws)
+    end = len(words)
+    while end > 0 and is_goal_free(words[end - 1], lex):
+        end -= 1
+    for p in _END_STOPS:
+        k = end - len(p)
+        if k > 1 and tuple(words[k:end]) == p:
+            log.skip(ws.items[k][0], ws.typed(k, end))
+            del ws.items[k:end]
+            return
+
+
+_IN_PLACE = (("do", "not", "translate"), ("do", "n't", "translate"), ("without", "translating"),
+             ("rotate", "in", "place", "only"), ("rotate", "in", "place"), ("turn", "in", "place", "only"),
+             ("turn", "in", "place"), ("on", "the", "spot"), ("do", "n't", "move"), ("do", "not", "move"),
+             ("without", "moving"), ("stay", "in", "place"), ("in", "place", "only"), ("in", "place"))
+
+
+def _in_place(ws, lex: Lexicon, log) -> None:
+    """"Orient toward the chair. Do not translate; rotate in place only.", "face the barrel dont move":
+    turning where it stands is SPEC 9.2's "stay where you are and face X" (proximity(base, start, path,
+    active, 0.3)). Only where every other verb turns the robot (face, look, turn): "go to the box,
+    don't move" is left to the parser (a contradiction is not guessed)."""
+    words = _words(ws)
+    hits = []
+    i = 0
+    while i < len(words):
+        p = next((p for p in _IN_PLACE if tuple(words[i:i + len(p)]) == p), None)
+        if p is None:
+            i += 1
+            continue
+        hits.append((i, i + len(p)))
+        i += len(p)
+    if not hits or hits[0][0] == 0:
+        return
+    inside = {k for a, b in hits for k in range(a, b)}
+    verbs = [w for k, w in enumerate(words) if k not in inside and "VB" in lex.tags(w)]
+    if not verbs or any(lex.verb_meaning_in(lex.verb_base(w) or w, ()) != "face" and w not in ("turn", "look")
+                        for w in verbs):
+        return
+    typed = [ws.typed(a, b) for a, b in hits]
+    for a, b in reversed(hits):
+        del ws.items[a:b]
+        if a < len(ws.items) and ws.items[a][1] in ("and",) and (a == len(ws.items) - 1):
+            del ws.items[a]
+        if a > 0 and ws.items[a - 1][1] in ("and", "but") and (a >= len(ws.items) or ws.comma_at(a)):
+            del ws.items[a - 1]
+    src = ws.items[0][0]
+    ws.items[0:0] = [(src, w) for w in ("stay", "where", "you", "are", "and")]
+    log.append(("; ".join(typed), "stay where you are"))
+
+
 def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     """Apply the register rules to the normaliser's working words `ws` (a normalize._Words) in place;
     every rewrite is appended to `read_as` as (typed, read), every skip to `ignored` as (position, text)."""
@@ -230,6 +292,8 @@ def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     _stop_at_distance(ws, lex, read_as)
     _distance_fragments(ws, lex)
     _on_the_way(ws, lex)
+    _trailing_stop(ws, lex, read_as)
+    _in_place(ws, lex, read_as)
     _placing_participle(ws, lex)
 
 
@@ -769,15 +833,17 @@ def _approach_to_distance(ws, lex: Lexicon, log: _Log) -> None:
         words = _words(ws)
 
 
-_THOSE = (("either", "object"), ("either", "of", "them"), ("either", "one"), ("any", "of", "them"),
+_THOSE = (("anything", "else"), ("anything",), ("any", "objects"), ("any", "object"), ("any", "of", "it"),
+          ("either", "object"), ("either", "of", "them"), ("either", "one"), ("any", "of", "them"),
           ("either",), ("both", "objects"), ("them",))
+_EVERY = frozenset({"anything", "any"})  # every object: no object named before is needed
 
 
 def _negated_touch_of_those(ws, lex: Lexicon, ignored: list) -> None:
     """"relocate between the red box and the blue crate; do not contact either object": not touching
     objects already named is SPEC 8.4's "don't touch X", the implicit contact constraints and nothing
     more; the clause is skipped and reported (its objects are used by the phrase that named them)."""
-    from drake_dcg.language.normalize import _is_object_word
+    from drake_dcg.language.normalize import _is_object_word, is_goal_free
 
     words = _words(ws)
     for i in range(1, len(words) - 2):
@@ -791,9 +857,11 @@ def _negated_touch_of_those(ws, lex: Lexicon, ignored: list) -> None:
         if those is None:
             continue
         end = v + 1 + len(those)
-        if end < len(words) and not (ws.comma_at(end) or words[end] in ("and", "then", "but")):
+        rest = words[end:]
+        if rest and not (ws.comma_at(end) or rest[0] in ("and", "then", "but")
+                         or all(is_goal_free(w, lex) for w in rest)):
             continue
-        if sum(_is_object_word(w, lex) for w in words[:i]) < 2:
+        if those[0] not in _EVERY and sum(_is_object_word(w, lex) for w in words[:i]) < 2:
             continue  # nothing before it for "either" / "them" to stand for: left to the parser to refuse
         start = i - 1 if words[i - 1] in ("and", "but") else i
         ignored.append((ws.items[start][0], ws.typed(start, end)))
