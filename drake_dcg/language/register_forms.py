@@ -113,9 +113,11 @@ def _trailing_courtesy(ws, lex: Lexicon) -> None:
 
 def _doubled_words(ws, log) -> None:
     """A function word typed twice ("return the the start point") is typed once (reported)."""
-    for i in range(len(ws.items) - 1, 0, -1):
-        w = ws.items[i][1]
-        if w == ws.items[i - 1][1] and w in ("the", "a", "an", "to", "of", "and", "at", "from", "your", "it"):
+    words = _words(ws)
+    for i in range(len(words) - 1, 0, -1):
+        w = words[i]
+        run = (i >= 2 and words[i - 2] == w) or (i + 1 < len(words) and words[i + 1] == w)
+        if w == words[i - 1] and not run and w in ("the", "a", "an", "of", "and", "at", "from", "your", "it"):
             log.append((ws.typed(i - 1, i + 1), w))
             del ws.items[i]
 
