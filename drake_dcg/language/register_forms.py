@@ -128,6 +128,9 @@ def _left_hand(ws, lex: Lexicon, log) -> None:
 
     i = 0
     while i < len(ws.items) - 1:
+        if ws.items[i][1] not in ("left", "right", "left-hand", "right-hand"):
+            i += 1
+            continue
         words = _words(ws)
         w = words[i]
         if w in ("left", "right") and words[i + 1] == "hand" and i + 2 < len(words) and \
@@ -142,6 +145,8 @@ def _back_to(ws, lex: Lexicon, log) -> None:
     """"go to the counter then the sink then back to the orange table": a verbless "back to X" after
     a stage marker is "go back to X" (SPEC 9.4's verbless requests)."""
     for i in range(len(ws.items) - 2, 0, -1):
+        if ws.items[i][1] != "back":
+            continue
         words = _words(ws)
         if words[i] == "back" and words[i + 1] == "to" and (words[i - 1] in ("then", "and", "finally")
                                                             or ws.comma_at(i)) \
@@ -158,6 +163,9 @@ def _back_off(ws, lex: Lexicon, log) -> None:
     units = lex.wording().units
     i = 0
     while i < len(ws.items):
+        if ws.items[i][1] not in ("back", "reverse", "retreat", "move"):
+            i += 1
+            continue
         words = _words(ws)
         phrase = next((p for p in _BACK_OFF if ws.at(i, p)), None)
         if phrase is None or i == 0:
@@ -230,6 +238,7 @@ _IN_PLACE = (("do", "not", "translate"), ("do", "n't", "translate"), ("without",
              ("rotate", "in", "place", "only"), ("rotate", "in", "place"), ("turn", "in", "place", "only"),
              ("turn", "in", "place"), ("on", "the", "spot"), ("do", "n't", "move"), ("do", "not", "move"),
              ("without", "moving"), ("stay", "in", "place"), ("in", "place", "only"), ("in", "place"))
+_IN_PLACE_FIRST = frozenset(p[0] for p in _IN_PLACE)
 
 
 def _in_place(ws, lex: Lexicon, log) -> None:
@@ -241,7 +250,8 @@ def _in_place(ws, lex: Lexicon, log) -> None:
     hits = []
     i = 0
     while i < len(words):
-        p = next((p for p in _IN_PLACE if tuple(words[i:i + len(p)]) == p), None)
+        p = None if words[i] not in _IN_PLACE_FIRST else \
+            next((p for p in _IN_PLACE if tuple(words[i:i + len(p)]) == p), None)
         if p is None:
             i += 1
             continue
@@ -251,7 +261,7 @@ def _in_place(ws, lex: Lexicon, log) -> None:
         return
     inside = {k for a, b in hits for k in range(a, b)}
     verbs = [w for k, w in enumerate(words) if k not in inside and "VB" in lex.tags(w)]
-    if not verbs or any(lex.verb_meaning_in(lex.verb_base(w) or w, ()) != "face" and w not in ("turn", "look")
+    if not verbs or any(_meaning(lex, w) != "face" and w not in ("turn", "look")
                         for w in verbs):
         return
     typed = [ws.typed(a, b) for a, b in hits]
@@ -300,6 +310,20 @@ def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
 
 
 # -- helpers -------------------------------------------------------------------------------------
+
+_MEANINGS: dict[tuple[str, str], str | None] = {}
+
+
+def _meaning(lex: Lexicon, word: str) -> str | None:
+    """The section 3 meaning of a verb form ("touching" -> touch), None for other words (memoised)."""
+    key = (lex.digest(), word)
+    if key not in _MEANINGS:
+        if len(_MEANINGS) > 4096:
+            _MEANINGS.clear()
+        _MEANINGS[key] = lex.verb_meaning_in(lex.verb_base(word) or word, ()) if "VB" in lex.tags(word) or \
+            lex.verb_base(word) else None
+    return _MEANINGS[key]
+
 
 def _words(ws) -> list[str]:
     return [w for _, w in ws.items]
@@ -367,6 +391,8 @@ def _on_the_way(ws, lex: Lexicon) -> None:
 
     words = _words(ws)
     for i in range(1, len(words)):
+        if words[i] not in ("on", "along"):
+            continue
         phrase = next((p for p in _WAY if ws.at(i, p)), None)
         if phrase is None:
             continue
@@ -394,6 +420,9 @@ def _numbered_steps(ws, lex: Lexicon, read_as: list) -> None:
     first = True
     while i < len(ws.items):
         w = ws.items[i][1]
+        if not w.isdigit():
+            i += 1
+            continue
         words = _words(ws)
         prev = words[i - 1] if i else None
         if (w.isdigit() and _ENUMERATOR.match(_typed_gap_after(ws, i))
@@ -458,7 +487,7 @@ def _negated_hits(ws, lex: Lexicon, read_as: list, ignored: list) -> None:
         before = tuple(words[max(0, i - 2):i])
         if not any(before[-len(n):] == n for n in _NEGATIONS):
             continue
-        if any(lex.verb_meaning_in(lex.verb_base(v) or v, ()) == "touch" for v in words[:i]):
+        if any(_meaning(lex, v) == "touch" for v in words[:i]):
             continue  # "touch the bottle but don't knock it over": not "don't hit it" (a contradiction)
         if w == "run":
             _report(ws, i, i + 2, ("hit",), read_as)
@@ -517,12 +546,15 @@ def _touch_surface(ws, lex: Lexicon, read_as: list) -> None:
     gripper" is "with the gripper"."""
     i = 0
     while i < len(ws.items):
+        if ws.items[i][1] != "using" and (i + 1 >= len(ws.items) or ws.items[i + 1][1] not in ("its", "the")):
+            i += 1
+            continue
         words = _words(ws)
         w = words[i]
         if w == "using" and i + 2 < len(words) and words[i + 1] in ("the", "your", "its") \
                 and lex.robot_part(words[i + 2]):
             _report(ws, i, i + 1, ("with",), read_as)
-        elif lex.verb_meaning_in(lex.verb_base(w) or w, words[i + 1:i + 3]) == "touch" or w in ("touch", "touching"):
+        elif _meaning(lex, w) == "touch":
             for phrase in _SURFACE:
                 if ws.at(i + 1, phrase):
                     repl = ("it",) if phrase[0] == "its" else ()
@@ -538,6 +570,9 @@ def _reduced_relatives(ws, lex: Lexicon, ignored: list) -> None:
 
     i = 1
     while i < len(ws.items) - 1:
+        if ws.items[i][1] not in _RELATIVE_PARTICIPLES:
+            i += 1
+            continue
         words = _words(ws)
         if words[i] in _RELATIVE_PARTICIPLES and words[i + 1] in _PLACE_WORDS and \
                 (_is_object_word(words[i - 1], lex) or words[i - 1] in ("is", "are")):
@@ -595,6 +630,9 @@ def _clearances(ws, lex: Lexicon, read_as: list) -> None:
     units = lex.wording().units
     i = 0
     while i < len(ws.items):
+        if ws.items[i][1] not in _CLEARANCE_VERBS:
+            i += 1
+            continue
         words = _words(ws)
         w = words[i]
         if w not in _CLEARANCE_VERBS:
@@ -678,7 +716,7 @@ def _after_approach(words: list[str], i: int, lex: Lexicon) -> bool:
     for k in range(i - 1, max(-1, i - 9), -1):
         if words[k] in ("and", "then", "but"):
             return False
-        if lex.verb_meaning_in(lex.verb_base(words[k]) or words[k], ()) == "approach":
+        if _meaning(lex, words[k]) == "approach":
             return True
     return False
 
@@ -689,6 +727,9 @@ def _distance_off(ws, lex: Lexicon, read_as: list) -> None:
     units = lex.wording().units
     i = 1
     while i < len(ws.items):
+        if ws.items[i][1] != "off":
+            i += 1
+            continue
         words = _words(ws)
         if words[i] == "off" and (words[i - 1] in units or (_GLUED.match(words[i - 1]) and
                                                             re.sub(r"^\d+(?:\.\d+)?", "", words[i - 1]) in units)):
@@ -704,6 +745,9 @@ def _hedged_stop(ws, lex: Lexicon, ignored: list) -> None:
     units = lex.wording().units
     i = 1
     while i < len(ws.items):
+        if ws.items[i][1] not in _HEDGES:
+            i += 1
+            continue
         words = _words(ws)
         if words[i] in _HEDGES and words[i - 1] in ("at", "to", "of") and distance_end(words, i + 1, units):
             ignored.append((ws.items[i][0], ws.typed(i, i + 1)))
@@ -728,6 +772,9 @@ def _stop_at_distance(ws, lex: Lexicon, read_as: list) -> None:
     units = lex.wording().units
     i = 0
     while i < len(ws.items):
+        if ws.items[i][1] not in _STOP_VERBS:
+            i += 1
+            continue
         words = _words(ws)
         if words[i] in _STOP_VERBS and i > 0:
             k = i + 1 + (1 if words[i + 1:i + 2] == ["at"] else 0)
@@ -781,7 +828,7 @@ def _distance_fragments(ws, lex: Lexicon) -> None:
         b = s - 1  # the verb of the clause before it
         while b > 0 and "VB" not in lex.tags(words[b]) and not ws.comma_at(b):
             b -= 1
-        before = lex.verb_meaning_in(lex.verb_base(words[b]) or words[b], ()) if b >= 0 else None
+        before = _meaning(lex, words[b]) if b >= 0 else None
         if before in ("face", "touch"):  # "..., facing it, about 3 foot off": where it stops, said as a stop
             src = ws.items[s][0]
             ws.items[s:s] = [(src, "and"), (src, "stop")]
@@ -814,7 +861,7 @@ def _approach_to_distance(ws, lex: Lexicon, log: _Log) -> None:
     units = lex.wording().units
     words = _words(ws)
     for i in range(len(words) - 4, -1, -1):
-        if lex.verb_meaning_in(lex.verb_base(words[i]) or words[i], ()) != "approach":
+        if _meaning(lex, words[i]) != "approach":
             continue
         for t in range(i + 2, min(i + 9, len(words) - 1)):
             if words[t] in ("and", "then", "but", "while") or ws.comma_at(t):
@@ -853,7 +900,7 @@ def _negated_touch_of_those(ws, lex: Lexicon, ignored: list) -> None:
         if not neg:
             continue
         v = i + neg
-        if v >= len(words) or lex.verb_meaning_in(lex.verb_base(words[v]) or words[v], ()) != "touch":
+        if v >= len(words) or _meaning(lex, words[v]) != "touch":
             continue
         those = next((p for p in _THOSE if tuple(words[v + 1:v + 1 + len(p)]) == p), None)
         if those is None:
