@@ -319,3 +319,25 @@ def test_stop_alone_is_still_refused(model, worlds):
 def test_dont_touch_them_with_nothing_named_before_is_refused(model, worlds):
     with pytest.raises(ValueError):
         understand(model, "do not touch them", worlds["default"]).answered()
+
+
+# ------------------------------------------------------------------- manipulation verbs said formally
+
+@pytest.mark.parametrize("typed, plain", [
+    ("Retrieve the red cup.", "pick up the red cup"),
+    ("Deposit the red cup on the white counter.", "put the red cup on the white counter"),
+    ("Transfer the green can from the white counter to the wood table.",
+     "take the green can off the white counter and move it to the wood table"),
+    ("Pick up the green can and hold it; do not deposit it anywhere.", "pick up the green can"),
+    ("pick up the green can and hang on to it", "pick up the green can and hold it"),
+    ("shift that blue block onto the worktop", "move that blue block onto the white counter"),
+])
+def test_manipulation_verbs_said_formally_or_the_british_way(model, worlds, typed, plain):
+    g = same_as(model, worlds["m_kitchen"], typed, plain)
+    assert any(c.relation == "holding" for c in explicit(g))
+    assert reported(g)
+
+
+def test_not_putting_it_down_without_a_pick_up_is_refused(model, worlds):
+    with pytest.raises(ValueError):
+        understand(model, "go to the red box and do not put it anywhere", worlds["m_kitchen"]).answered()

@@ -894,6 +894,9 @@ front_end:
       touch either object: touch them
       hit either object: hit them
       # negation said formally
+      do not contact: do not touch
+      do n't contact: do n't touch
+      never contact: never touch
       do not approach within: stay at least
       do n't approach within: stay at least
       do not come within: stay at least

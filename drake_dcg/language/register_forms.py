@@ -291,6 +291,7 @@ def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     _skips(ws, lex, ignored)
     _negated_hits(ws, lex, read_as, ignored)
     _negated_touch_of_those(ws, lex, ignored)
+    _keep_holding(ws, lex, ignored)
     _give_a_tap(ws, lex, read_as)
     _touch_surface(ws, lex, read_as)
     _reduced_relatives(ws, lex, ignored)
@@ -886,6 +887,35 @@ _THOSE = (("anything", "else"), ("anything",), ("any", "objects"), ("any", "obje
           ("either", "object"), ("either", "of", "them"), ("either", "one"), ("any", "of", "them"),
           ("either",), ("both", "objects"), ("them",))
 _EVERY = frozenset({"anything", "any"})  # every object: no object named before is needed
+
+
+_KEEP_HOLDING = (("put", "it", "anywhere"), ("put", "it", "down"), ("put", "it", "down", "anywhere"),
+                 ("place", "it", "anywhere"), ("set", "it", "down"), ("drop", "it"), ("let", "go"),
+                 ("let", "go", "of", "it"), ("release", "it"))
+
+
+def _keep_holding(ws, lex: Lexicon, ignored: list) -> None:
+    """"pick up the can and hold it; do not put it anywhere": after a pick-up, not putting it down is
+    what holding it already means (SPEC 9.8's holding at the end); skipped and reported. Without a
+    pick-up or hold before it, the negation is left to the parser."""
+    words = _words(ws)
+    for i in range(1, len(words) - 1):
+        neg = 2 if tuple(words[i:i + 2]) in (("do", "not"), ("do", "n't")) else 1 if words[i] == "never" else 0
+        if not neg:
+            continue
+        p = next((p for p in sorted(_KEEP_HOLDING, key=len, reverse=True)
+                  if tuple(words[i + neg:i + neg + len(p)]) == p), None)
+        if p is None:
+            continue
+        end = i + neg + len(p)
+        if end < len(words) and not (ws.comma_at(end) or words[end] in ("and", "then", "but")):
+            continue
+        if not any(w in ("pick", "grab", "hold", "take", "lift", "retrieve", "grasp") for w in words[:i]):
+            continue
+        start = i - 1 if words[i - 1] in ("and", "but") else i
+        ignored.append((ws.items[start][0], ws.typed(start, end)))
+        del ws.items[start:end]
+        return
 
 
 def _negated_touch_of_those(ws, lex: Lexicon, ignored: list) -> None:
