@@ -341,3 +341,9 @@ def test_manipulation_verbs_said_formally_or_the_british_way(model, worlds, type
 def test_not_putting_it_down_without_a_pick_up_is_refused(model, worlds):
     with pytest.raises(ValueError):
         understand(model, "go to the red box and do not put it anywhere", worlds["m_kitchen"]).answered()
+
+
+def test_a_stop_with_a_place_of_its_own_stays_a_stage(model, worlds):
+    g = same_as(model, worlds["kitchen"], "go to the orange table, stop by the fridge, then the sink",
+                "go to the orange table, then stop by the fridge, then go to the sink")
+    assert {c.stage for c in explicit(g)} == {1, 2, 3}

@@ -301,7 +301,7 @@ def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     _clearances(ws, lex, read_as)
     _distance_off(ws, lex, read_as)
     _approach_to_distance(ws, lex, read_as)
-    _stop_joins(ws, read_as)
+    _stop_joins(ws, lex)
     _stop_at_distance(ws, lex, read_as)
     _distance_fragments(ws, lex)
     _on_the_way(ws, lex)
@@ -757,14 +757,29 @@ def _hedged_stop(ws, lex: Lexicon, ignored: list) -> None:
         i += 1
 
 
-def _stop_joins(ws, read_as: list) -> None:
-    """"proceed to the red box; stop 40 cm from it": a "stop" clause after a comma or semicolon
-    says where the goal before it ends, so it joins that stage ("and stop ..."), also in a list of
-    stages (SPEC 9.4's stage lists would make it a stage of its own)."""
+def _stop_joins(ws, lex: Lexicon) -> None:
+    """"proceed to the red box; stop 40 cm from it": a "stop" clause after a comma or semicolon that
+    says how far from the object just named ("it", or a distance with no landmark of its own) says
+    where the goal before it ends, so it joins that stage ("and stop ..."), also in a list of stages
+    (SPEC 9.4's stage lists would make it a stage of its own). "..., stop by the fridge, then ..."
+    names a place of its own (SPEC 8.4's stop with a place): a stage as before."""
+    from drake_dcg.language.normalize import _is_object_word
+
+    units = lex.wording().units
     for i in range(len(ws.items) - 1, 0, -1):
-        if ws.items[i][1] in _REFINES and ws.comma_at(i) and ws.items[i - 1][1] not in ("and", "then"):
-            src = ws.items[i][0]
-            ws.items[i:i + 1] = [(src, "and"), (src, ws.items[i][1])]
+        if ws.items[i][1] not in _REFINES or not ws.comma_at(i) or ws.items[i - 1][1] in ("and", "then"):
+            continue
+        words = _words(ws)
+        e = i + 1
+        while e < len(words) and not ws.comma_at(e) and words[e] not in ("and", "then", "but"):
+            e += 1
+        clause = words[i + 1:e]
+        own_place = any(_is_object_word(w, lex) for w in clause)
+        far = any(distance_end(words, k, units) for k in range(i + 1, e))
+        if own_place or not (far or "it" in clause):
+            continue
+        src = ws.items[i][0]
+        ws.items[i:i + 1] = [(src, "and"), (src, ws.items[i][1])]
 
 
 def _stop_at_distance(ws, lex: Lexicon, read_as: list) -> None:
