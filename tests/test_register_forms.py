@@ -10,7 +10,6 @@ import pytest
 
 from drake_dcg.inference import load_model
 from drake_dcg.inference.front_end import understand
-from drake_dcg.language.errors import OutOfScopeError
 from drake_dcg.resources import default_model_dir
 from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import Constraint
@@ -261,8 +260,8 @@ def test_near_misses_are_refused(model, worlds, scene, typed):
         understand(model, typed, worlds[scene]).answered()
 
 
-def test_a_waypoint_on_the_way_is_refused_saying_how(model, worlds):
-    with pytest.raises(OutOfScopeError, match="via"):
+def test_a_waypoint_on_the_way_is_refused_naming_it(model, worlds):
+    with pytest.raises(ValueError, match="on the way|along the way"):
         understand(model, "go to the yellow chair but nip round the far side of the red box on the way",
                    worlds["default"])
 

@@ -390,6 +390,11 @@ def _on_the_way(ws, lex: Lexicon) -> None:
     Refused, saying how to put it, rather than read as a second destination."""
     from drake_dcg.language.errors import OutOfScopeError
 
+    try:  # the general check of SPEC 9.6 after grounding ("on the way" kept only beside a path requirement)
+        from drake_dcg.inference.nothing_dropped import check_path_hedges  # noqa: F401
+        return  # where it exists (main, session 3), it refuses this with the answer in hand
+    except ImportError:
+        pass
     words = _words(ws)
     for i in range(1, len(words)):
         if words[i] not in ("on", "along"):
