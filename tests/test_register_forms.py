@@ -346,3 +346,15 @@ def test_a_stop_with_a_place_of_its_own_stays_a_stage(model, worlds):
     g = same_as(model, worlds["kitchen"], "go to the orange table, stop by the fridge, then the sink",
                 "go to the orange table, then stop by the fridge, then go to the sink")
     assert {c.stage for c in explicit(g)} == {1, 2, 3}
+
+
+def test_backing_off_a_distance_is_from_the_object_just_touched(model, worlds):
+    g = same_as(model, worlds["default"], "tap the red box with the gripper then back off a couple of metres",
+                "tap the red box with the gripper then go 2 m away from the red box")
+    assert prox("red_box", distance=2.25, stage=2) in explicit(g)
+
+
+def test_a_distance_after_a_facing_says_where_the_motion_ends(model, worlds):
+    g = same_as(model, worlds["living"], "stand in front of the settee facing it, about 3 foot off",
+                "stand in front of the couch about 3 ft from it and face it")
+    assert prox("blue_couch", distance=1.164) in explicit(g)

@@ -182,12 +182,29 @@ def _back_off(ws, lex: Lexicon, log) -> None:
             tail = ("away",) if nxt == "from" else ()
             repl = ("go", *dist, *tail)
         elif not nxt or nxt in ("and", "then", "but") or ws.comma_at(end):
-            repl = ("go", *dist, "away", "from", "it")
+            repl = ("go", *dist, "away", "from", *_last_object(words, i, lex))
         else:
             i += 1
             continue
         _report(ws, i, end, repl, log)
         i += len(repl)
+
+
+def _last_object(words: list[str], i: int, lex: Lexicon) -> tuple[str, ...]:
+    """The last noun phrase naming an object before words[i] ("tap the red box with the gripper then
+    back off": "the red box", not the gripper), or ("it",) when there is none to copy."""
+    from drake_dcg.language.normalize import _is_object_word
+
+    for k in range(i - 1, -1, -1):
+        if _is_object_word(words[k], lex) and not lex.robot_part(words[k]):
+            a = k
+            while a > 0 and (words[a - 1] in ("the", "a", "an", "that", "this") or words[a - 1] in lex.colors
+                             or lex.adjective(words[a - 1]) is not None):
+                a -= 1
+            return tuple(words[a:k + 1])
+        if words[k] in ("it", "them"):
+            return ("it",)
+    return ("it",)
 
 
 _BRINGS = frozenset({"move", "bring", "carry", "take"})
@@ -303,7 +320,7 @@ def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     _approach_to_distance(ws, lex, read_as)
     _stop_joins(ws, lex)
     _stop_at_distance(ws, lex, read_as)
-    _distance_fragments(ws, lex)
+    _distance_fragments(ws, lex, read_as)
     _on_the_way(ws, lex)
     _trailing_stop(ws, lex, read_as)
     _in_place(ws, lex, read_as)
@@ -826,7 +843,7 @@ def _stop_at_distance(ws, lex: Lexicon, read_as: list) -> None:
         i += 1
 
 
-def _distance_fragments(ws, lex: Lexicon) -> None:
+def _distance_fragments(ws, lex: Lexicon, log) -> None:
     """"position yourself on the near side of the crate, roughly 1 m off, then touch it": a comma
     fragment that is only a distance from an object ("(about) D from it / X") says where the goal
     before it ends; it joins that goal's clause (the comma stops making it a stage of its own)."""
@@ -847,13 +864,22 @@ def _distance_fragments(ws, lex: Lexicon) -> None:
         if any("VB" in lex.tags(w) for w in words[s:e]):
             continue
         b = s - 1  # the verb of the clause before it
-        while b > 0 and "VB" not in lex.tags(words[b]) and not ws.comma_at(b):
+        while b > 0 and not {"VB", "VBG"} & set(lex.tags(words[b])) and not ws.comma_at(b):
             b -= 1
         before = _meaning(lex, words[b]) if b >= 0 else None
-        if before in ("face", "touch"):  # "..., facing it, about 3 foot off": where it stops, said as a stop
-            src = ws.items[s][0]
-            ws.items[s:s] = [(src, "and"), (src, "stop")]
-            words = _words(ws)
+        if before in ("face", "touch"):
+            # "stand in front of the settee facing it, about 3 foot off": the distance says where the
+            # motion before the facing ends: moved before it ("... about 3 foot from it and face it")
+            frag = ws.items[s:e]
+            log.append((ws.typed(s, e), " ".join(w for _, w in frag) + f" (said before '{words[b]}')"))
+            del ws.items[s:e]
+            verb = ws.items[b]
+            base = lex.verb_base(verb[1])
+            ws.items[b:b] = frag
+            k = b + len(frag)
+            if base and base != verb[1] and not (k > 0 and ws.items[k - 1][1] in ("and", "then")):
+                ws.items[k:k + 1] = [(verb[0], "and"), (verb[0], base)]
+            return
         else:
             ws.items[s] = (ws.items[s - 1][0], ws.items[s][1])  # no comma before it any more
 
