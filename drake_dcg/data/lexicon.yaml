@@ -822,3 +822,131 @@ front_end:
             after you get there, after that when you get there, once you have done that,
             when you have done that, after you have done that, once you are done]
   in_order: [in that order, one after the other, one after another, in this order, in order]
+
+# ---------------------------------------------------------------------------
+# Learners' English (SPEC 9.4, issue 21; read by drake_dcg.language.learner_forms, which owns
+# this section). `words`: a few words of the learner's first language, by language, read as the
+# English word given (reported: "read 'Tisch' as 'table'"); "" drops a courtesy word (reported as
+# ignored). A word is listed, never guessed: one not here stays an unknown word (SPEC 9.5).
+# English words (Dose, Regal, Tonne, Ball ...) are not listed: they would change English text.
+learners:
+  words:
+    German:
+      tisch: table
+      kiste: crate
+      karton: box
+      stuhl: chair
+      kühlschrank: fridge
+      kuehlschrank: fridge
+      waschbecken: sink
+      spüle: sink
+      flasche: bottle
+      rohr: pipe
+      kegel: cone
+      hütchen: cone
+      fass: barrel
+      becher: cup
+      tasse: cup
+      theke: counter
+      würfel: cube
+      greifer: gripper
+      rote: red
+      roten: red
+      grün: green
+      grüne: green
+      grünen: green
+      blau: blue
+      blaue: blue
+      blauen: blue
+      gelb: yellow
+      gelbe: yellow
+      gelben: yellow
+      schwarz: black
+      schwarze: black
+      weiß: white
+      weiss: white
+      weiße: white
+      bitte: ""
+      danke: ""
+      bitte schön: ""
+      danke schön: ""
+    Spanish:
+      mesa de madera: wood table
+      mesa: table
+      caja: box
+      cajas: boxes
+      silla: chair
+      sillas: chairs
+      sofá: sofa
+      nevera: fridge
+      frigo: fridge
+      frigorífico: fridge
+      fregadero: sink
+      botella: bottle
+      tubo: pipe
+      cono: cone
+      conos: cones
+      barril: barrel
+      pelota: ball
+      martillo: hammer
+      taza: cup
+      vaso: cup
+      lata: can
+      estantería: shelf
+      estante: shelf
+      encimera: counter
+      mostrador: counter
+      bloque: block
+      pinza: gripper
+      rojo: red
+      roja: red
+      verde: green
+      azul: blue
+      amarillo: yellow
+      amarilla: yellow
+      naranja: orange
+      morado: purple
+      morada: purple
+      blanco: white
+      blanca: white
+      negro: black
+      negra: black
+      por favor: ""
+      gracias: ""
+      vale: ""
+    French:
+      boîte: box
+      caisse: crate
+      chaise: chair
+      canapé: couch
+      frigo: fridge
+      réfrigérateur: fridge
+      évier: sink
+      bouteille: bottle
+      tuyau: pipe
+      cône: cone
+      tonneau: barrel
+      balle: ball
+      marteau: hammer
+      tasse: cup
+      canette: can
+      étagère: shelf
+      comptoir: counter
+      pince: gripper
+      rouge: red
+      vert: green
+      verte: green
+      bleu: blue
+      bleue: blue
+      jaune: yellow
+      noir: black
+      noire: black
+      blanc: white
+      blanche: white
+      s'il vous plaît: ""
+      s'il vous plait: ""
+      s'il te plaît: ""
+      merci: ""
+  # Phrases that add no goal in learners' English, dropped and reported as ignored:
+  # "keep all the time 1 m distance from X" (how a path requirement already holds).
+  ignored: [all the time, the all time, every time, at every moment]

@@ -239,6 +239,7 @@ def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):
         return _ground_words(model, words, world, lex), ()
     except UnknownWordError as e:
         unknown = e
+    from drake_dcg.language.learner_forms import compound_readings
     from drake_dcg.language.spelling import readings
 
     vocab = vocabulary(lex, world)
@@ -246,7 +247,8 @@ def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):
     for word, pos, _ in unknown.unknown:
         if pos >= len(words) or words[pos] != word:
             pos = words.index(word) if word in words else -1
-        slots.append((pos, word, readings(word, vocab) if pos >= 0 else ()))
+        # SPEC 9.5's readings, and run-together scene words split in two ("redbox": learner_forms)
+        slots.append((pos, word, (*readings(word, vocab), *compound_readings(word, vocab)) if pos >= 0 else ()))
     if all(r for _, _, r in slots):
         from drake_dcg.inference.choices import current
         from drake_dcg.inference.questions import ASKING

@@ -30,6 +30,7 @@ import re
 import unicodedata
 from dataclasses import replace
 
+from drake_dcg.language import learner_forms
 from drake_dcg.lexicon import Lexicon
 
 # a stage marker the normaliser leaves before the next stage's words
@@ -50,9 +51,9 @@ def reword(instruction: str, reading, lex: Lexicon):
         reading = read_request(raw, lex)
     tokens, emoji = _without_emoji(reading.tokens)
     tokens = _learners(_back_as_go(_after_as_then(tokens, lex)), lex)
-    if tokens == tuple(reading.tokens) and not emoji:
-        return reading
-    return replace(reading, tokens=tokens, ignored=(*reading.ignored, *emoji))
+    if tokens != tuple(reading.tokens) or emoji:
+        reading = replace(reading, tokens=tokens, ignored=(*reading.ignored, *emoji))
+    return learner_forms.reword(reading, lex)  # German, Spanish, French learners' forms (reported)
 
 
 def _starts_with_verb(sentence: str, lex: Lexicon) -> bool:

@@ -1,0 +1,502 @@
+"""Forms of German-, Spanish- and French-speaking learners of English, read as meant (SPEC 9.4:
+"the team adds the ones fresh probes show"; blind11 Spanish L1, blind15 German L1).
+
+Run by `drake_dcg.language.probe_forms.reword` on the normaliser's tokens. Each rule is a
+construction, not a sentence, and every change is reported: a word read as another is a pair in
+`Reading.read_as` (stderr "read 'until' as 'to'", `corrections` in `--json`), a word dropped is
+listed in `Reading.ignored`. A form outside these rules is left as typed, so the parser refuses it
+as before (SPEC 9.5). The rules, in the order they run:
+
+- words of the learner's first language for the scene's things and for courtesy, from the
+  lexicon's `learners.words` table (the language named there; never guessed): "Tisch" -> table,
+  "nevera" -> fridge, "bitte" (dropped, as "please" is);
+- a decimal comma before a unit: "0,5 m" -> 0.5 m when one or two digits follow the comma
+  ("1,000 m" stays refused: a thousands separator or a decimal comma is not guessed);
+- "minimum / min. D" -> "at least D", "maximum D" -> "at most D"; "D distance" -> "D";
+  the lexicon's `learners.ignored` phrases ("all the time": how a path requirement already holds);
+- "until" for "to": "go until the box", "go until it", "drive until 2 m in front of X" (the
+  distance), "come back until here" ("back here");
+- a side "from" X for "of" X: "in front from", "on the left side from", "behind from", "nearby
+  of"; "the cone on the left side" (no "of" after it) is "the cone on the left";
+- a reflexive "you": "bring / put / move you(rself) to / behind / near X" -> "go ...", "turn you
+  to X" -> "turn to X";
+- "make a stop" (also "make there a stop") -> "stop" (SPEC 8.4: "stop" with a place is "go");
+  a trailing "and stop (there)" ends the stage it follows and is dropped (reported); a stop "in
+  front of X" faces X (the testers' intent each time they wrote it: documented in
+  docs/language.md, "Learners' English");
+- verb-final and modal order: "(you must) to the fridge drive", "the red cup on the shelf put",
+  "then the black table touch" -> the verb first in its clause; a clause-leading "there" (the
+  place just named) is dropped;
+- a verbless stage after a stage marker: "first to X, then to Y" -> "first go to X, then go to Y";
+- bare negation: "not touch X" -> "don't touch X"; "not drive / run / pass over X" -> "without
+  touching X"; "(don't / not) pass near X" -> "while staying away from X";
+- a distance after its place: "go near the box, 0.3 m" -> "go 0.3 m from the box", "in front of
+  the couch, 1 m (distance)" -> "1 m in front of the couch".
+
+Run-together scene words ("redbox", "woodtable") are split by `compound_readings`, which the
+front end tries with the spelling readings of SPEC 9.5 (a split is used only when it grounds, and
+is reported as a correction).
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import replace
+
+from drake_dcg.lexicon import Lexicon, LexiconError
+
+# A decimal comma with one or two digits after it, before a unit (glued or not): "0,5", "1,25m".
+_DECIMAL_COMMA = re.compile(r"^(\d+),(\d{1,2})([^\W\d_]*)$")
+_NUMBER = re.compile(r"^\d+(?:\.\d+)?$")
+_SIDE_WORDS = frozenset({"front", "left", "right", "side"})
+_FROM_DROPPED = frozenset({"behind", "beside", "near", "next"})
+_REFLEXIVE = frozenset({"you", "yourself"})
+_REFLEXIVE_GO = frozenset({"bring", "put", "place", "set", "position", "move", "drive", "get"})
+_PLACE_AFTER_YOU = frozenset({"to", "in", "at", "behind", "near", "next", "beside", "by", "between", "close",
+                              "on", "toward", "towards", "nearby"})
+_CLAUSE_BREAK = frozenset({"and", "then", "but", "finally", "afterwards"})
+_CLAUSE_LEAD = frozenset({"first", "firstly", "then", "finally", "and", "also", "please", "next", "not", "but"})
+_NEGATED_NOT_AFTER = frozenset({"do", "does", "did", "will", "must", "should", "can", "could", "would", "n't"})
+_OVER_VERBS = frozenset({"drive", "run", "pass", "go", "roll", "ride", "move"})
+_STOP_AFTER = frozenset({"there", "here"})
+_STAY = frozenset({"keep", "stay", "keeping", "staying", "remain"})
+_PLACES_FROM = {("near",): ("from",), ("to",): ("from",), ("next", "to"): ("from",), ("close", "to"): ("from",),
+                ("by",): ("from",), ("beside",): ("from",), ("away", "from"): ("away", "from"), ("from",): ("from",)}
+
+
+def reword(reading, lex: Lexicon):
+    """`reading` (a normalize.Reading) with the learners' forms applied and each change reported."""
+    notes = _Notes()
+    tokens = list(reading.tokens)
+    for rule in (_first_language, _decimal_comma, _distance_words, _until, _side_from, _reflexive_you,
+                 _make_a_stop, _verb_final, _verbless_stages, _bare_negation, _distance_after_place):
+        tokens = rule(tokens, lex, notes)
+    if not notes.read_as and not notes.ignored and tuple(tokens) == tuple(reading.tokens):
+        return reading
+    return replace(reading, tokens=tuple(tokens), ignored=(*reading.ignored, *notes.ignored),
+                   read_as=(*reading.read_as, *notes.read_as))
+
+
+class _Notes:
+    """What the rules changed: (typed, read) pairs and dropped phrases, in the order found."""
+
+    def __init__(self):
+        self.read_as: list[tuple[str, str]] = []
+        self.ignored: list[str] = []
+
+    def read(self, typed, read) -> None:
+        typed, read = " ".join(typed), " ".join(read)
+        if typed != read and (typed, read) not in self.read_as:
+            self.read_as.append((typed, read))
+
+    def drop(self, typed) -> None:
+        self.ignored.append(" ".join(typed))
+
+
+# --------------------------------------------------------------------------- the lexicon's table
+
+_TABLES: dict[str, tuple] = {}
+
+
+def learner_tables(lex: Lexicon) -> tuple[dict[str, tuple[str, str]], tuple[tuple[str, ...], ...]]:
+    """({word of a first language: (English reading, language)}, ignored phrases) from the lexicon's
+    `learners` section. An English reading "" drops the word (courtesy), reported as ignored."""
+    key = lex.digest()
+    if key in _TABLES:
+        return _TABLES[key]
+    raw = lex.raw.get("learners") or {}
+    where = f"{', '.join(lex.sources)}: learners"
+    if not isinstance(raw, dict):
+        raise LexiconError(f"{where}: a mapping expected")
+    words: dict[str, tuple[str, str]] = {}
+    for language, entries in (raw.get("words") or {}).items():
+        if not isinstance(entries, dict):
+            raise LexiconError(f"{where}.words.{language}: a mapping of word: English reading expected")
+        for typed, read in entries.items():
+            words[" ".join(str(typed).lower().split())] = (" ".join(str(read or "").lower().split()), str(language))
+    ignored = raw.get("ignored") or []
+    if not isinstance(ignored, list):
+        raise LexiconError(f"{where}.ignored: a list of phrases expected")
+    phrases = tuple(sorted({tuple(str(p).lower().split()) for p in ignored if str(p).strip()}, key=len, reverse=True))
+    if len(_TABLES) > 16:
+        _TABLES.clear()
+    _TABLES[key] = (words, phrases)
+    return _TABLES[key]
+
+
+def _first_language(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"the orange Tisch" -> "the orange table"; "por favor" dropped (the table's phrases, longest first)."""
+    table, _ = learner_tables(lex)
+    if not table:
+        return tokens
+    longest = max(len(k.split()) for k in table)
+    out: list[str] = []
+    read_at: set[int] = set()  # positions in `out` of words read from the table
+    i = 0
+    while i < len(tokens):
+        for n in range(min(longest, len(tokens) - i), 0, -1):
+            typed = " ".join(tokens[i:i + n])
+            hit = table.get(typed)
+            if hit is None or (n == 1 and lex.is_known(typed)):
+                continue
+            read, _language = hit
+            if read:
+                read_at.update(range(len(out), len(out) + len(read.split())))
+                out += read.split()
+                notes.read(tokens[i:i + n], read.split())
+            else:
+                notes.drop(tokens[i:i + n])
+            i += n
+            break
+        else:
+            out.append(tokens[i])
+            i += 1
+    # the first language's order, a colour after its noun ("mesa negra"): as SPEC 9.4 reads "the table black"
+    for k in range(1, len(out)):
+        if ({k, k - 1} & read_at and out[k] in lex.colors and _is_noun(out[k - 1], lex)
+                and not (k + 1 < len(out) and (_is_noun(out[k + 1], lex) or out[k + 1] in lex.colors))):
+            out[k - 1], out[k] = out[k], out[k - 1]
+    return out
+
+
+def _is_noun(word: str, lex: Lexicon) -> bool:
+    return bool(lex.type_of_noun(word)) or word in lex.plurals() or word in lex.any_type
+
+
+# --------------------------------------------------------------------------- distances
+
+def _decimal_comma(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"0,5 m" -> "0.5 m", "1,25m" -> "1.25m": a decimal comma only where a unit follows and one or
+    two digits follow the comma (three are a thousands separator as often: refused as before)."""
+    units = lex.wording().units
+    out = list(tokens)
+    for i, t in enumerate(tokens):
+        m = _DECIMAL_COMMA.match(t)
+        if not m:
+            continue
+        unit = m.group(3) or (tokens[i + 1] if i + 1 < len(tokens) else "")
+        if unit not in units:
+            continue
+        out[i] = f"{m.group(1)}.{m.group(2)}{m.group(3)}"
+        notes.read([t], [out[i]])
+    return out
+
+
+def _is_distance_at(tokens: list[str], i: int, lex: Lexicon) -> int:
+    """The number of tokens of a distance ("0.5 m", "0.5m") starting at i, 0 if none."""
+    units = lex.wording().units
+    if i >= len(tokens):
+        return 0
+    if _NUMBER.match(tokens[i]) and i + 1 < len(tokens) and tokens[i + 1] in units:
+        return 2
+    m = re.match(r"^(\d+(?:\.\d+)?)([^\W\d_]+)$", tokens[i])
+    return 1 if m and m.group(2) in units else 0
+
+
+def _distance_words(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"minimum 1 m" -> "at least 1 m" ("maximum": "at most"); "1 m distance" -> "1 m"; the
+    lexicon's learners' `ignored` phrases ("all the time") dropped and reported."""
+    _, ignored = learner_tables(lex)
+    out: list[str] = []
+    i = 0
+    while i < len(tokens):
+        t = tokens[i]
+        hit = next((p for p in ignored if tuple(tokens[i:i + len(p)]) == p), None)
+        if hit is not None and len(tokens) > len(hit):
+            notes.drop(hit)
+            i += len(hit)
+            continue
+        if t in ("minimum", "min", "maximum", "max") and _is_distance_at(tokens, i + 1, lex):
+            read = ["at", "least"] if t.startswith("min") else ["at", "most"]
+            notes.read([t], read)
+            out += read
+        elif t == "distance" and out and (_is_distance_at(out, len(out) - 2, lex) == 2
+                                          or _is_distance_at(out, len(out) - 1, lex) == 1):
+            notes.drop([t])
+            d_at = len(out) - (2 if _is_distance_at(out, len(out) - 2, lex) == 2 else 1)
+            if d_at > 0 and out[d_at - 1] in _STAY and tokens[i + 1:i + 2] == ["from"]:
+                out[d_at:d_at] = ["at", "least"]  # SPEC 9.6: "keep D from X" is at least D, as the normaliser reads it
+        else:
+            out.append(t)
+        i += 1
+    return out
+
+
+def _until(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"until" / "till" for "to": before an object ("until the box", "until it") it is "to"; before a
+    distance ("drive until 2 m in front of X") it adds nothing; "back until here" is "back here"."""
+    out: list[str] = []
+    for i, t in enumerate(tokens):
+        nxt = tokens[i + 1] if i + 1 < len(tokens) else ""
+        if t not in ("until", "till") or not out:
+            out.append(t)
+        elif _is_distance_at(tokens, i + 1, lex) or nxt == "here":
+            notes.read([out[-1], t, nxt], [out[-1], nxt])
+        elif nxt in ("it", "them") or _starts_object(nxt, lex):
+            notes.read([t], ["to"])
+            out.append("to")
+        else:
+            out.append(t)  # "wait until you ..." stays as typed
+    return out
+
+
+def _starts_object(word: str, lex: Lexicon) -> bool:
+    tags = set(lex.tags(word))
+    return bool(tags & {"DT", "PRP$"}) or word in lex.colors or lex.adjective(word) is not None \
+        or bool(lex.type_of_noun(word)) or word in lex.any_type
+
+
+# --------------------------------------------------------------------------- places
+
+def _side_from(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"in front from X", "on the left side from X" -> "... of X"; "behind from X" -> "behind X";
+    "X on the left side" with nothing after it -> "X on the left" (8.4's place relative to the robot)."""
+    out: list[str] = []
+    for i, t in enumerate(tokens):
+        nxt = tokens[i + 1] if i + 1 < len(tokens) else ""
+        prev = out[-1] if out else ""
+        if t == "from" and prev in _SIDE_WORDS and (nxt in ("it", "them") or _starts_object(nxt, lex)):
+            notes.read([prev, t], [prev, "of"])
+            out.append("of")
+        elif t == "from" and prev in _FROM_DROPPED and (nxt in ("it", "them") or _starts_object(nxt, lex)):
+            notes.read([prev, t], [prev])
+        elif t == "side" and len(out) >= 3 and out[-3:-1] == ["on", "the"] and prev in ("left", "right") \
+                and nxt not in ("of", "from") and len(out) >= 4 and bool(lex.type_of_noun(out[-4])):
+            notes.read(["on", "the", prev, t], ["on", "the", prev])
+        else:
+            out.append(t)
+    return out
+
+
+def _reflexive_you(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"bring you to X", "put yourself behind X" -> "go ..."; "turn you to X" -> "turn to X"."""
+    out: list[str] = []
+    i = 0
+    while i < len(tokens):
+        t = tokens[i]
+        nxt = tokens[i + 1] if i + 1 < len(tokens) else ""
+        after = tokens[i + 2] if i + 2 < len(tokens) else ""
+        if nxt in _REFLEXIVE and (after in _PLACE_AFTER_YOU or _is_distance_at(tokens, i + 2, lex)):
+            if t in _REFLEXIVE_GO:
+                verb = "go" if t in ("bring", "put", "place", "set", "position", "get") else t
+                notes.read([t, nxt], [verb])
+                out.append(verb)
+                i += 2
+                continue
+            if t in ("turn", "turns") and after in ("to", "toward", "towards"):
+                notes.read([t, nxt], [t])
+                out.append(t)
+                i += 2
+                continue
+        out.append(t)
+        i += 1
+    return out
+
+
+def _make_a_stop(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"make (there) a stop (there) near X" -> "stop near X"; "..., and stop (there)" at a stage's end
+    dropped (the stage ends there); a stop "in front of X" also faces X (docs/language.md)."""
+    out: list[str] = []
+    stops: list[int] = []  # where a learner's stop starts in `out`
+    i = 0
+    while i < len(tokens):
+        t = tokens[i]
+        for form in (("make", "there", "a", "stop"), ("make", "a", "stop", "there"), ("make", "a", "stop"),
+                     ("do", "a", "stop"), ("make", "a", "halt")):
+            if tuple(tokens[i:i + len(form)]) == form:
+                notes.read(form, ["stop"])
+                stops.append(len(out))
+                out.append("stop")
+                i += len(form)
+                break
+        else:
+            if t == "and" and i + 1 < len(tokens) and tokens[i + 1] == "stop" and out:
+                j = i + 2
+                if j < len(tokens) and tokens[j] in _STOP_AFTER:
+                    j += 1
+                if j == len(tokens) or tokens[j] in _CLAUSE_BREAK:
+                    notes.drop(tokens[i:j])
+                    stops.append(-len(out))  # the stop closes the stage that ends here
+                    i = j
+                    continue
+            out.append(t)
+            i += 1
+    if not stops:
+        return out
+    return _stops_face(out, stops, notes)
+
+
+def _stops_face(tokens: list[str], stops: list[int], notes: _Notes) -> list[str]:
+    """A stop "in front of X" faces X: "and face it" after the stage's place."""
+    out = list(tokens)
+    for at in sorted(stops, key=abs, reverse=True):
+        if at >= 0:
+            end = next((k for k in range(at + 1, len(out)) if out[k] in _CLAUSE_BREAK), len(out))
+            clause = out[at:end]
+        else:
+            end = -at
+            start = max((k + 1 for k in range(end) if out[k] in _CLAUSE_BREAK), default=0)
+            clause = out[start:end]
+        if "front" in clause and "in" in clause and "face" not in out and "facing" not in out:
+            out[end:end] = ["and", "face", "it"]
+            notes.read(["stop"], ["stop", "facing", "it"])
+    return out
+
+
+# --------------------------------------------------------------------------- word order
+
+def _clauses(tokens: list[str]) -> list[tuple[int, int]]:
+    """(start, end) of each run of tokens between clause breaks ("and", "then", "but", ...)."""
+    spans, start = [], 0
+    for k, t in enumerate(tokens):
+        if t in _CLAUSE_BREAK:
+            if k > start:
+                spans.append((start, k))
+            start = k + 1
+    if start < len(tokens):
+        spans.append((start, len(tokens)))
+    return spans
+
+
+def _is_verb(word: str, lex: Lexicon) -> bool:
+    return "VB" in lex.tags(word) and not lex.type_of_noun(word) and word not in lex.any_type
+
+
+def _verb_final(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"to the fridge drive", "the red cup on the shelf put", "there the fridge face": the clause's
+    last word, a verb, goes first (after "first", "then", "not" ...); a leading "there" is dropped."""
+    out = list(tokens)
+    for start, end in reversed(_clauses(tokens)):
+        lead = start
+        while lead < end and out[lead] in _CLAUSE_LEAD:
+            lead += 1
+        if end - lead < 3 or not _is_verb(out[end - 1], lex) or _is_verb(out[lead], lex):
+            continue
+        if any(_is_verb(w, lex) for w in out[lead:end - 1] if w not in ("there",)):
+            continue  # another verb inside: not a verb-final clause
+        body = out[lead:end - 1]
+        if body and body[0] == "there":
+            notes.drop(["there"])
+            body = body[1:]
+        verb = out[end - 1]
+        notes.read([*out[lead:end]], [verb, *body])
+        out[lead:end] = [verb, *body]
+    return out
+
+
+def _verbless_stages(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"first to X, then to Y": a clause after a stage marker that starts with "to" and an object
+    and has no verb is "go to" it."""
+    if not any(t in ("then", "first", "firstly", "finally") for t in tokens):
+        return tokens
+    out = list(tokens)
+    for start, end in reversed(_clauses(tokens)):
+        lead = start
+        while lead < end and out[lead] in ("first", "firstly", "then", "finally", "and", "please"):
+            lead += 1
+        if lead + 1 >= end or out[lead] != "to" or any(_is_verb(w, lex) for w in out[lead:end]):
+            continue
+        if not (out[lead + 1] in ("it", "them") or _starts_object(out[lead + 1], lex)):
+            continue
+        notes.read(["to"], ["go", "to"])
+        out.insert(lead, "go")
+    return out
+
+
+def _bare_negation(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"(but) not touch X" -> "but don't touch X"; "(don't / not) drive over X" -> "without touching
+    X" (the robot never drives over things: the implicit collision constraint, SPEC 9.6's "don't hit
+    X"); "(don't / not) pass near X" -> "while staying away from X" (SPEC 9.4's "not coming close")."""
+    out: list[str] = []
+    i = 0
+    while i < len(tokens):
+        t = tokens[i]
+        bare = t == "not" and (not out or out[-1] not in _NEGATED_NOT_AFTER)
+        neg = 1 if bare else 2 if tokens[i:i + 2] == ["do", "n't"] else 0
+        verb = tokens[i + neg] if neg and i + neg < len(tokens) else ""
+        after = tokens[i + neg + 1] if neg and i + neg + 1 < len(tokens) else ""
+        read, n = None, 0
+        if verb in _OVER_VERBS and verb != "pass" and after == "over":
+            read, n = ["without", "touching"], neg + 2
+        elif verb == "pass" and after == "over":  # passing over X keeps no distance: kept away from it
+            read, n = ["while", "staying", "away", "from"], neg + 2
+        elif verb == "pass" and after in ("near", "close"):
+            n = neg + 2 + (tokens[i + neg + 2:i + neg + 3] in (["to"], ["of"]))
+            read = ["while", "staying", "away", "from"]
+        if read is not None:
+            typed = tokens[i:i + n]
+            if out and out[-1] == "but":
+                typed = ["but", *typed]
+                out.pop()
+            notes.read(typed, read)
+            out += read
+            i += n
+            continue
+        if bare and _is_verb(verb, lex) and verb != "be":
+            notes.read(["not", verb], ["do", "n't", verb])
+            out += ["do", "n't"]
+            i += 1
+            continue
+        out.append(t)
+        i += 1
+    return out
+
+
+def _distance_after_place(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """A distance after its place, at the end of a clause: "go near the box 0.3 m" -> "go 0.3 m
+    from the box"; "in front of the couch 1 m" -> "1 m in front of the couch"; "stop at D" after
+    the place likewise."""
+    out = list(tokens)
+    for start, end in reversed(_clauses(tokens)):
+        n = 0
+        for size in (2, 1):
+            if end - size > start and _is_distance_at(out, end - size, lex) == size:
+                n = size
+                break
+        if not n:
+            continue
+        d_at = end - n
+        at, distance = d_at, out[d_at:end]
+        if out[d_at - 2:d_at] in (["at", "least"], ["at", "most"]) and d_at - 2 > start:
+            at, distance = d_at - 2, out[d_at - 2:end]
+        elif out[d_at - 1] == "about" and d_at - 1 > start:
+            at, distance = d_at - 1, out[d_at - 1:end]
+        elif out[d_at - 1] == "at" and d_at - 1 > start:
+            at = d_at - 1  # "stop at 30 cm": the distance alone
+        # the clause's place: the first place word after its verb
+        verb_at = next((j for j in range(start, at) if _is_verb(out[j], lex)), None)
+        if verb_at is None or verb_at + 1 >= at:
+            continue
+        place_at = verb_at + 1
+        rest = out[place_at:at]
+        if any(_is_distance_at(out, j, lex) for j in range(place_at, at)):
+            continue
+        new = None
+        for words, repl in sorted(_PLACES_FROM.items(), key=lambda kv: -len(kv[0])):
+            if tuple(rest[:len(words)]) == words:
+                new = [*distance, *repl, *rest[len(words):]]
+                break
+        if new is None and rest[:2] in (["in", "front"],) or rest[:1] in (["behind"],) or \
+                rest[:3] in (["to", "the", "left"], ["to", "the", "right"]):
+            new = [*distance, *rest]
+        if new is None:
+            continue
+        notes.read(out[place_at:end], new)
+        out[place_at:end] = new
+    return out
+
+
+# --------------------------------------------------------------------------- run-together words
+
+def compound_readings(word: str, vocabulary: frozenset[str]) -> tuple[str, ...]:
+    """"redbox" -> ("red box",), "woodtable" -> ("wood table",): an unknown word read as two known
+    words (the lexicon's or the scene's names', each of two letters or more) typed together. The
+    front end uses a reading only when it grounds, and reports it as a correction."""
+    word = word.lower()
+    if not word.isalpha() or len(word) < 5:
+        return ()
+    out = []
+    for k in range(2, len(word) - 1):
+        left, right = word[:k], word[k:]
+        if left in vocabulary and right in vocabulary:
+            out.append(f"{left} {right}")
+    return tuple(out)
