@@ -80,13 +80,24 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
     it. Reported; None when that does not settle it (the unknown-word refusal stands)."""
     from drake_dcg.inference.questions import ask
 
+    from drake_dcg.language.learner_forms import compound_readings
+
     names = _name_words(world)
     words = [w for w, _, _ in error.unknown]
-    if not words or any(w not in names or lex.is_known(w) for w in words):
+    # a name word run together with a known word ("woodtable": wood_table's "wood" and "table")
+    split = {}
+    for w in words:
+        if w in names:
+            continue
+        hits = [(a, b) for a, b in (r.split() for r in compound_readings(w, frozenset(names) | lex.all_words()))
+                if a in names and not lex.is_known(a) and lex.is_known(b)]
+        if len(hits) == 1:
+            split[w] = hits[0]
+    if not words or any((w not in names or lex.is_known(w)) and w not in split for w in words):
         return None
     text = instruction
     for w in set(words):
-        text = re.sub(rf"(?i)(?<![\w'])({re.escape(w)})(?![\w'])", "", text)
+        text = re.sub(rf"(?i)(?<![\w'])({re.escape(w)})(?![\w'])", split[w][1] if w in split else "", text)
     text = re.sub(r"\s+", " ", text).strip()
     try:
         g = ask(lambda: understand_raising(model, text, world), text, world, lex, None)
@@ -98,7 +109,7 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
                 for x in (c.child, c.child2, c.parent) if x}
         got = {}
         for w in words:
-            hit = sorted(used & names[w])
+            hit = sorted(used & names[split[w][0] if w in split else w])
             if len(hit) != 1:
                 return None
             got[w] = hit[0]

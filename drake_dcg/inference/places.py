@@ -276,6 +276,12 @@ class _Reader:
                                    and c.expression == "active" and c.child != START))
         if len(names) != 1:
             raise NoReferentError(f"'{np_text}' names no one object", np_text)
+        more = [c for c, _ in g.constraints if not c.is_implicit_collision
+                and not (c.relation == "proximity" and c.child == names[0] and c.expression == "active")]
+        if more:  # "between X and Y and face Z": the words after the pair would be dropped (SPEC 9.6)
+            raise GroundingError(f"'{np_text}' is more than the object it names: I did not understand what to do "
+                                 f"with the words after it; say them as a stage of their own (e.g. \"..., then "
+                                 f"face the chair\")", np_text)
         return names[0]
 
     def pair(self, text: str) -> tuple[str, str]:

@@ -48,8 +48,9 @@ from drake_dcg.lexicon import Lexicon, LexiconError
 _DECIMAL_COMMA = re.compile(r"^(\d+),(\d{1,2})([^\W\d_]*)$")
 _NUMBER = re.compile(r"^\d+(?:\.\d+)?$")
 _SIDE_WORDS = frozenset({"front", "left", "right", "side"})
-_FROM_DROPPED = frozenset({"behind", "beside", "near", "next"})
+_FROM_DROPPED = frozenset({"behind", "beside", "near"})
 _REFLEXIVE = frozenset({"you", "yourself"})
+_PLACE_ONESELF = frozenset({"put", "place", "position", "set", "stand"})
 _REFLEXIVE_GO = frozenset({"bring", "put", "place", "set", "position", "move", "drive", "get"})
 _PLACE_AFTER_YOU = frozenset({"to", "in", "at", "behind", "near", "next", "beside", "by", "between", "close",
                               "on", "toward", "towards", "nearby"})
@@ -58,6 +59,7 @@ _CLAUSE_LEAD = frozenset({"first", "firstly", "then", "finally", "and", "also", 
 _NEGATED_NOT_AFTER = frozenset({"do", "does", "did", "will", "must", "should", "can", "could", "would", "n't"})
 _OVER_VERBS = frozenset({"drive", "run", "pass", "go", "roll", "ride", "move"})
 _STOP_AFTER = frozenset({"there", "here"})
+_FACING = frozenset({"face", "facing", "faces", "look", "looking", "turn", "turning", "orient"})
 _STAY = frozenset({"keep", "stay", "keeping", "staying", "remain"})
 _PLACES_FROM = {("near",): ("from",), ("to",): ("from",), ("next", "to"): ("from",), ("close", "to"): ("from",),
                 ("by",): ("from",), ("beside",): ("from",), ("away", "from"): ("away", "from"), ("from",): ("from",)}
@@ -205,6 +207,12 @@ def _distance_words(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]
             notes.drop(hit)
             i += len(hit)
             continue
+        n = _is_distance_at(tokens, i, lex)
+        if n and tokens[i + n:i + n + 3] == ["more", "or", "less"]:  # "1 m more or less": about 1 m
+            notes.read(tokens[i:i + n + 3], ["about", *tokens[i:i + n]])
+            out += ["about", *tokens[i:i + n]]
+            i += n + 3
+            continue
         if t in ("minimum", "min", "maximum", "max") and _is_distance_at(tokens, i + 1, lex):
             read = ["at", "least"] if t.startswith("min") else ["at", "most"]
             notes.read([t], read)
@@ -230,7 +238,7 @@ def _until(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
         if t not in ("until", "till") or not out:
             out.append(t)
         elif _is_distance_at(tokens, i + 1, lex) or nxt == "here":
-            notes.read([out[-1], t, nxt], [out[-1], nxt])
+            notes.drop([t])  # "until 2 m in front of X", "back until here": the place says where
         elif nxt in ("it", "them") or _starts_object(nxt, lex):
             notes.read([t], ["to"])
             out.append("to")
@@ -276,7 +284,9 @@ def _reflexive_you(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
         nxt = tokens[i + 1] if i + 1 < len(tokens) else ""
         after = tokens[i + 2] if i + 2 < len(tokens) else ""
         if nxt in _REFLEXIVE and (after in _PLACE_AFTER_YOU or _is_distance_at(tokens, i + 2, lex)):
-            if t in _REFLEXIVE_GO:
+            if t in _PLACE_ONESELF and tokens[i + 2:i + 4] == ["in", "front"]:
+                pass  # "put yourself in front of X": a stop there (_make_a_stop)
+            elif t in _REFLEXIVE_GO:
                 verb = "go" if t in ("bring", "put", "place", "set", "position", "get") else t
                 notes.read([t, nxt], [verb])
                 out.append(verb)
@@ -300,8 +310,10 @@ def _make_a_stop(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     i = 0
     while i < len(tokens):
         t = tokens[i]
+        oneself = t in _PLACE_ONESELF and i + 1 < len(tokens) and tokens[i + 1] in _REFLEXIVE \
+            and tokens[i + 2:i + 4] == ["in", "front"]
         for form in (("make", "there", "a", "stop"), ("make", "a", "stop", "there"), ("make", "a", "stop"),
-                     ("do", "a", "stop"), ("make", "a", "halt")):
+                     ("do", "a", "stop"), ("make", "a", "halt"), *([(t, tokens[i + 1])] if oneself else [])):
             if tuple(tokens[i:i + len(form)]) == form:
                 notes.read(form, ["stop"])
                 stops.append(len(out))
@@ -322,24 +334,37 @@ def _make_a_stop(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
             i += 1
     if not stops:
         return out
-    return _stops_face(out, stops, notes)
+    return _stops_face(out, stops, notes, lex)
 
 
-def _stops_face(tokens: list[str], stops: list[int], notes: _Notes) -> list[str]:
-    """A stop "in front of X" faces X: "and face it" after the stage's place."""
+def _stops_face(tokens: list[str], stops: list[int], notes: _Notes, lex: Lexicon) -> list[str]:
+    """A learner's stop "in front of X" faces X when X's type is fronted (SPEC 9.1: chair, couch,
+    sink, fridge; where one stands to use it, facing it): "and face it" after the stage's place.
+    Other types keep the place only (the words say no facing)."""
     out = list(tokens)
     for at in sorted(stops, key=abs, reverse=True):
         if at >= 0:
             end = next((k for k in range(at + 1, len(out)) if out[k] in _CLAUSE_BREAK), len(out))
-            clause = out[at:end]
+            start = at
         else:
             end = -at
             start = max((k + 1 for k in range(end) if out[k] in _CLAUSE_BREAK), default=0)
-            clause = out[start:end]
-        if "front" in clause and "in" in clause and "face" not in out and "facing" not in out:
+        clause = out[start:end]
+        if "front" not in clause or any(w in _FACING for w in out):
+            continue
+        after = clause[clause.index("front") + 1:]
+        nouns = [w for w in after if lex.type_of_noun(w)]
+        if not nouns and any(w in ("it", "them") for w in after):
+            nouns = [w for w in out[:start] if lex.type_of_noun(w)][-1:]  # "it": the object named before
+        if nouns and _fronted(lex.type_of_noun(nouns[-1]), lex):
             out[end:end] = ["and", "face", "it"]
             notes.read(["stop"], ["stop", "facing", "it"])
     return out
+
+
+def _fronted(type_name: str, lex: Lexicon) -> bool:
+    entry = (lex.raw.get("types") or {}).get(type_name) or {}
+    return bool(entry.get("fronted"))
 
 
 # --------------------------------------------------------------------------- word order
@@ -460,6 +485,8 @@ def _distance_after_place(tokens: list[str], lex: Lexicon, notes: _Notes) -> lis
             at, distance = d_at - 2, out[d_at - 2:end]
         elif out[d_at - 1] == "about" and d_at - 1 > start:
             at, distance = d_at - 1, out[d_at - 1:end]
+            if out[at - 1] == "at" and at - 1 > start:
+                at -= 1  # "at about 1 m"
         elif out[d_at - 1] == "at" and d_at - 1 > start:
             at = d_at - 1  # "stop at 30 cm": the distance alone
         # the clause's place: the first place word after its verb

@@ -50,10 +50,9 @@ def reword(instruction: str, reading, lex: Lexicon):
     if raw != instruction:
         reading = read_request(raw, lex)
     tokens, emoji = _without_emoji(reading.tokens)
-    tokens = _learners(_back_as_go(_after_as_then(tokens, lex)), lex)
-    if tokens != tuple(reading.tokens) or emoji:
-        reading = replace(reading, tokens=tokens, ignored=(*reading.ignored, *emoji))
-    return learner_forms.reword(reading, lex)  # German, Spanish, French learners' forms (reported)
+    reading = replace(reading, tokens=_back_as_go(_after_as_then(tokens, lex)), ignored=(*reading.ignored, *emoji))
+    reading = learner_forms.reword(reading, lex)  # German, Spanish, French learners' forms (reported)
+    return replace(reading, tokens=_learners(reading.tokens, lex))
 
 
 def _starts_with_verb(sentence: str, lex: Lexicon) -> bool:
