@@ -251,3 +251,37 @@ def test_first_language_words_are_listed_never_guessed(model):
     assert words["évier"] == ("sink", "French")
     with pytest.raises(UnknownWordError, match="schrank"):  # not in the table: an unknown word
         understand(model, "go to the Schrank", world("kitchen"))
+
+
+# 11. "in" a table, a shelf or the floor (Spanish "en"): only "on" can be meant; a box stays a container
+def test_in_a_surface_is_on_it(model):
+    hold = Constraint("holding", "gripper", "blue_block", "terminal", "active", None, 1)
+    assert explicit(model, "put the blue block in the shelf", "m_kitchen") == {
+        hold, Constraint("on", "blue_block", "black_shelf", "terminal", "active", None, 2)}
+    assert "read 'in' as 'on'" in reported(model, "put the blue block in the shelf", "m_kitchen")
+    same_as(model, "take the red cup and leave it in the white counter", "take the red cup and leave it on the white counter",
+            "m_kitchen")
+
+
+def test_in_a_container_is_still_refused(model):
+    with pytest.raises(ValueError, match="containers are not modelled"):
+        understand(model, "put the blue block in the red box", world("m_kitchen"))
+
+
+# 12. a closing "stop at D": the distance of the one place gone to; with several stages, refused
+def test_a_closing_stop_at_a_distance(model):
+    same_as(model, "go to the bottle but not touch it, stop at 30 centimetres",
+            "go 30 centimetres from the bottle but don't touch it", "kitchen")
+    with pytest.raises(ValueError):  # which stage's place? not guessed
+        understand(model, "go to the sink and then face the fridge, stop at 50 cm", world("kitchen"))
+
+
+# 13. distances in words, "far of X, minimum D", two describing words after the noun
+def test_more_word_orders(model):
+    assert explicit(model, "go to the green box but stay lejos of the chair, minimum one meter") == \
+        {go("green_box"), avoid("yellow_chair", 1.0)}
+    same_as(model, "go near the green box, half a metre", "go half a metre from the green box")
+    assert explicit(model, "touch the box big yellow", "living") == {touch("big_box")}
+    assert explicit(model, "go to the small box and then the big", "living") == {go("small_box", 1), go("big_box", 2)}
+    with pytest.raises(ValueError):  # "the big" with no noun named before it: refused
+        understand(model, "go to the big", world("living"))

@@ -898,6 +898,9 @@ learners:
       mostrador: counter
       bloque: block
       pinza: gripper
+      lejos de: far from
+      lejos: far
+      cerca de: near
       rojo: red
       roja: red
       verde: green

@@ -60,17 +60,21 @@ _NEGATED_NOT_AFTER = frozenset({"do", "does", "did", "will", "must", "should", "
 _OVER_VERBS = frozenset({"drive", "run", "pass", "go", "roll", "ride", "move"})
 _STOP_AFTER = frozenset({"there", "here"})
 _FACING = frozenset({"face", "facing", "faces", "look", "looking", "turn", "turning", "orient"})
+_PUT_VERBS = frozenset({"put", "place", "leave", "drop", "set", "stack", "lay", "bring", "carry", "move"})
+_SURFACE_TYPES = frozenset({"table", "shelf"})
 _STAY = frozenset({"keep", "stay", "keeping", "staying", "remain"})
 _PLACES_FROM = {("near",): ("from",), ("to",): ("from",), ("next", "to"): ("from",), ("close", "to"): ("from",),
-                ("by",): ("from",), ("beside",): ("from",), ("away", "from"): ("away", "from"), ("from",): ("from",)}
+                ("by",): ("from",), ("beside",): ("from",), ("away", "from"): ("away", "from"), ("from",): ("from",),
+                ("far", "from"): ("from",), ("far", "of"): ("from",), ("away", "of"): ("away", "from")}
 
 
 def reword(reading, lex: Lexicon):
     """`reading` (a normalize.Reading) with the learners' forms applied and each change reported."""
     notes = _Notes()
     tokens = list(reading.tokens)
-    for rule in (_first_language, _decimal_comma, _distance_words, _until, _side_from, _reflexive_you,
-                 _make_a_stop, _verb_final, _verbless_stages, _bare_negation, _distance_after_place):
+    for rule in (_first_language, _adjectives_after_noun, _decimal_comma, _distance_words, _until, _side_from, _reflexive_you,
+                 _make_a_stop, _verb_final, _verbless_stages, _bare_negation, _trailing_stop_at,
+                 _distance_after_place, _in_a_surface):
         tokens = rule(tokens, lex, notes)
     if not notes.read_as and not notes.ignored and tuple(tokens) == tuple(reading.tokens):
         return reading
@@ -160,6 +164,30 @@ def _first_language(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]
     return out
 
 
+def _describing(word: str, lex: Lexicon) -> bool:
+    adjective = lex.adjective(word)
+    return word in lex.colors or (adjective is not None and adjective.degree == "positive")
+
+
+def _adjectives_after_noun(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """Two describing words after the noun ("the box little yellow": SPEC 9.4 reads one) go before it;
+    "the big" with no noun after it is "the big one" (the noun of the phrase before it, 8.4)."""
+    out = list(tokens)
+    for k in range(1, len(out) - 1):
+        if _is_noun(out[k - 1], lex) and out[k - 2:k - 1] != ["of"] and _describing(out[k], lex) \
+                and _describing(out[k + 1], lex) and not (k + 2 < len(out) and (_is_noun(out[k + 2], lex)
+                                                                               or _describing(out[k + 2], lex))):
+            typed = out[k - 1:k + 2]
+            out[k - 1:k + 2] = [out[k], out[k + 1], out[k - 1]]
+            notes.read(typed, out[k - 1:k + 2])
+    for k in range(1, len(out)):
+        if out[k - 1] == "the" and _describing(out[k], lex) and (k + 1 == len(out) or out[k + 1] in _CLAUSE_BREAK) \
+                and any(_is_noun(w, lex) for w in out[:k - 1]):
+            notes.read(["the", out[k]], ["the", out[k], "one"])
+            out.insert(k + 1, "one")
+    return out
+
+
 def _is_noun(word: str, lex: Lexicon) -> bool:
     return bool(lex.type_of_noun(word)) or word in lex.plurals() or word in lex.any_type
 
@@ -190,6 +218,11 @@ def _is_distance_at(tokens: list[str], i: int, lex: Lexicon) -> int:
         return 0
     if _NUMBER.match(tokens[i]) and i + 1 < len(tokens) and tokens[i + 1] in units:
         return 2
+    for phrase in lex.wording().numbers:  # "one metre", "half a metre"
+        n = len(phrase)
+        if phrase != ("a",) and phrase != ("an",) and tuple(tokens[i:i + n]) == phrase and \
+                i + n < len(tokens) and tokens[i + n] in units:
+            return n + 1
     m = re.match(r"^(\d+(?:\.\d+)?)([^\W\d_]+)$", tokens[i])
     return 1 if m and m.group(2) in units else 0
 
@@ -466,6 +499,28 @@ def _bare_negation(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     return out
 
 
+def _trailing_stop_at(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"go to the bottle but don't touch it, stop at 30 cm": a closing "stop / stay at D" gives the
+    distance of the one place the instruction goes to ("go 30 cm from the bottle ...")."""
+    for k in range(len(tokens) - 3, 0, -1):
+        if tokens[k] in ("stop", "stay") and tokens[k + 1] == "at" and _is_distance_at(tokens, k + 2, lex) == \
+                len(tokens) - k - 2:
+            break
+    else:
+        return tokens
+    distance, head = tokens[k + 2:], tokens[:k]
+    places = [j for j in range(1, len(head)) if _is_verb(head[j - 1], lex) and head[j] in ("to", "near")
+              and lex.verb_meaning(head[j - 1]) in ("go", "approach")]
+    if len(places) != 1 or any(_is_distance_at(head, j, lex) for j in range(len(head))) or \
+            any(w in ("then", "first", "firstly", "finally", "after", "afterwards", "next") for w in head):
+        # with several stages the stop's place is unclear: left as typed (refused)
+        return tokens
+    j = places[0]
+    out = [*head[:j], *distance, "from", *head[j + 1:]]
+    notes.read([*tokens[j - 1:j + 1], "...", *tokens[k:]], [tokens[j - 1], *distance, "from", "..."])
+    return out
+
+
 def _distance_after_place(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     """A distance after its place, at the end of a clause: "go near the box 0.3 m" -> "go 0.3 m
     from the box"; "in front of the couch 1 m" -> "1 m in front of the couch"; "stop at D" after
@@ -473,7 +528,7 @@ def _distance_after_place(tokens: list[str], lex: Lexicon, notes: _Notes) -> lis
     out = list(tokens)
     for start, end in reversed(_clauses(tokens)):
         n = 0
-        for size in (2, 1):
+        for size in (4, 3, 2, 1):
             if end - size > start and _is_distance_at(out, end - size, lex) == size:
                 n = size
                 break
@@ -509,6 +564,27 @@ def _distance_after_place(tokens: list[str], lex: Lexicon, notes: _Notes) -> lis
             continue
         notes.read(out[place_at:end], new)
         out[place_at:end] = new
+    return out
+
+
+def _in_a_surface(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"put / leave the cup in the shelf" (Spanish "en", German "in"): a table, a shelf or the floor
+    holds nothing inside it, so "in" there can only be "on" (SPEC 9.8). A box stays a container:
+    "put it in the box" is refused as before (containers are not modelled)."""
+    out = list(tokens)
+    for start, end in _clauses(tokens):
+        if not any(w in _PUT_VERBS for w in out[start:end]):
+            continue
+        for k in range(start, end):
+            if out[k] not in ("in", "into", "inside") or k == start:
+                continue
+            j = k + 1
+            while j < end and (out[j] in ("the", "a", "an", "your", "that", "this") or out[j] in lex.colors
+                               or lex.adjective(out[j]) is not None):
+                j += 1
+            if j < end and (out[j] == "floor" or lex.type_of_noun(out[j]) in _SURFACE_TYPES):
+                notes.read([out[k]], ["on"])
+                out[k] = "on"
     return out
 
 
