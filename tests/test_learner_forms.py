@@ -285,3 +285,12 @@ def test_more_word_orders(model):
     assert explicit(model, "go to the small box and then the big", "living") == {go("small_box", 1), go("big_box", 2)}
     with pytest.raises(ValueError):  # "the big" with no noun named before it: refused
         understand(model, "go to the big", world("living"))
+
+
+# 14. an object's posture says where it is; "and stop after(wards)" ends the stage
+def test_posture_and_stop_after(model):
+    assert explicit(model, "go to the white chair that stands near the black table", "living") == {go("white_chair")}
+    with pytest.raises(UnknownWordError, match="stands"):  # no place after it: nothing to read
+        understand(model, "go to the white chair that stands", world("living"))
+    assert explicit(model, "drive between the two cones and stop afterwards", "yard") == {
+        Constraint("between", "base", "orange_cone", "once", "active", child2="orange_cone_2")}

@@ -58,7 +58,7 @@ _CLAUSE_BREAK = frozenset({"and", "then", "but", "finally", "afterwards"})
 _CLAUSE_LEAD = frozenset({"first", "firstly", "then", "finally", "and", "also", "please", "next", "not", "but"})
 _NEGATED_NOT_AFTER = frozenset({"do", "does", "did", "will", "must", "should", "can", "could", "would", "n't"})
 _OVER_VERBS = frozenset({"drive", "run", "pass", "go", "roll", "ride", "move"})
-_STOP_AFTER = frozenset({"there", "here"})
+_STOP_AFTER = frozenset({"there", "here", "after", "afterwards"})
 _FACING = frozenset({"face", "facing", "faces", "look", "looking", "turn", "turning", "orient"})
 _PUT_VERBS = frozenset({"put", "place", "leave", "drop", "set", "stack", "lay", "bring", "carry", "move"})
 _SURFACE_TYPES = frozenset({"table", "shelf"})
@@ -72,7 +72,7 @@ def reword(reading, lex: Lexicon):
     """`reading` (a normalize.Reading) with the learners' forms applied and each change reported."""
     notes = _Notes()
     tokens = list(reading.tokens)
-    for rule in (_first_language, _adjectives_after_noun, _decimal_comma, _distance_words, _until, _side_from, _reflexive_you,
+    for rule in (_first_language, _adjectives_after_noun, _standing_objects, _decimal_comma, _distance_words, _until, _side_from, _reflexive_you,
                  _make_a_stop, _verb_final, _verbless_stages, _bare_negation, _trailing_stop_at,
                  _distance_after_place, _in_a_surface):
         tokens = rule(tokens, lex, notes)
@@ -185,6 +185,31 @@ def _adjectives_after_noun(tokens: list[str], lex: Lexicon, notes: _Notes) -> li
                 and any(_is_noun(w, lex) for w in out[:k - 1]):
             notes.read(["the", out[k]], ["the", out[k], "one"])
             out.insert(k + 1, "one")
+    return out
+
+
+_POSTURE = frozenset({"stands", "stand", "standing", "lies", "lie", "lying", "sits", "sit", "sitting", "is"})
+
+
+def _standing_objects(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"the chair that stands / lies / sits near X" (German "steht", "liegt"; Spanish "está"): an
+    object's posture says where it is, read "the chair that is near X"."""
+    out: list[str] = []
+    i = 0
+    while i < len(tokens):
+        t = tokens[i]
+        if t in ("that", "which") and out and _is_noun(out[-1], lex) and i + 1 < len(tokens):
+            j = i + 1
+            while j < len(tokens) and tokens[j] in _POSTURE and j < i + 3:
+                j += 1
+            if j > i + 1 and tokens[i + 1:j] != ["is"] and j < len(tokens) and \
+                    (lex.preposition((tokens[j],)) is not None or tokens[j] in ("near", "next", "behind", "in", "on")):
+                notes.read(tokens[i:j], [t, "is"])
+                out += [t, "is"]
+                i = j
+                continue
+        out.append(t)
+        i += 1
     return out
 
 
