@@ -294,3 +294,29 @@ def test_posture_and_stop_after(model):
         understand(model, "go to the white chair that stands", world("living"))
     assert explicit(model, "drive between the two cones and stop afterwards", "yard") == {
         Constraint("between", "base", "orange_cone", "once", "active", child2="orange_cone_2")}
+
+
+# 15. function words of the first language's grammar
+def test_colour_and_degree_wording(model):
+    assert explicit(model, "go to the box of color green") == {go("green_box")}
+    assert explicit(model, "go to the box of red colour") == {go("red_box")}
+    assert explicit(model, "go to the yellow coloured chair") == {go("yellow_chair")}
+    same_as(model, "touch the more small box", "touch the smaller box", "living")
+    same_as(model, "go to the most near box", "go to the nearest box", "living")
+    with pytest.raises(ValueError):  # "more" with no adjective the lexicon grades: refused
+        understand(model, "go to the more red box", world("default"))
+
+
+def test_subject_you_and_infinitives(model):
+    assert explicit(model, "go to the red box and then you touch it") == {go("red_box", 1), touch("red_box", 2)}
+    same_as(model, "go to the red box without to touch the blue crate", "go to the red box without touching the blue crate")
+    same_as(model, "go to the red box and not to touch the blue crate", "go to the red box and don't touch the blue crate")
+    assert explicit(model, "turn to see the yellow chair") == {face("yellow_chair")}
+    same_as(model, "go to the red box, but without touching the chair", "go to the red box without touching the chair")
+    same_as(model, "approach you to the yellow chair", "go to the yellow chair")
+
+
+def test_rewritten_words_keep_the_normalisers_rules(model):
+    # the rewrite gives "without coming near X": the normaliser's avoidance reading, never going near X
+    assert explicit(model, "drive to the red box, without to come near the blue crate") == {go("red_box"),
+                                                                                            avoid("blue_crate")}

@@ -51,7 +51,7 @@ _SIDE_WORDS = frozenset({"front", "left", "right", "side"})
 _FROM_DROPPED = frozenset({"behind", "beside", "near"})
 _REFLEXIVE = frozenset({"you", "yourself"})
 _PLACE_ONESELF = frozenset({"put", "place", "position", "set", "stand"})
-_REFLEXIVE_GO = frozenset({"bring", "put", "place", "set", "position", "move", "drive", "get"})
+_REFLEXIVE_GO = frozenset({"bring", "put", "place", "set", "position", "move", "drive", "get", "approach"})
 _PLACE_AFTER_YOU = frozenset({"to", "in", "at", "behind", "near", "next", "beside", "by", "between", "close",
                               "on", "toward", "towards", "nearby"})
 _CLAUSE_BREAK = frozenset({"and", "then", "but", "finally", "afterwards"})
@@ -72,14 +72,23 @@ def reword(reading, lex: Lexicon):
     """`reading` (a normalize.Reading) with the learners' forms applied and each change reported."""
     notes = _Notes()
     tokens = list(reading.tokens)
-    for rule in (_first_language, _adjectives_after_noun, _standing_objects, _decimal_comma, _distance_words, _until, _side_from, _reflexive_you,
+    for rule in (_first_language, _colour_words, _more_most, _adjectives_after_noun, _standing_objects,
+                 _subject_you, _infinitive_to, _but_without, _decimal_comma, _distance_words, _until, _side_from, _reflexive_you,
                  _make_a_stop, _verb_final, _verbless_stages, _bare_negation, _trailing_stop_at,
                  _distance_after_place, _in_a_surface):
         tokens = rule(tokens, lex, notes)
     if not notes.read_as and not notes.ignored and tuple(tokens) == tuple(reading.tokens):
         return reading
-    return replace(reading, tokens=tuple(tokens), ignored=(*reading.ignored, *notes.ignored),
-                   read_as=(*reading.read_as, *notes.read_as))
+    # the words as rewritten are read by the normaliser again, so its rules hold for them too (SPEC
+    # 9.6's avoidance wording, "stay D from X" ...): "without to come near X" ends as "while staying
+    # away from X", never as the grammar's plain reading of "coming near"
+    from drake_dcg.language.normalize import read_request
+
+    again = read_request(" ".join(tokens), lex)
+    return replace(reading, tokens=again.tokens, speed=min(reading.speed, again.speed),
+                   manner=(*reading.manner, *again.manner),
+                   ignored=tuple(dict.fromkeys((*reading.ignored, *notes.ignored, *again.ignored))),
+                   read_as=tuple(dict.fromkeys((*reading.read_as, *notes.read_as, *again.read_as))))
 
 
 class _Notes:
@@ -185,6 +194,124 @@ def _adjectives_after_noun(tokens: list[str], lex: Lexicon, notes: _Notes) -> li
                 and any(_is_noun(w, lex) for w in out[:k - 1]):
             notes.read(["the", out[k]], ["the", out[k], "one"])
             out.insert(k + 1, "one")
+    return out
+
+
+_COLOUR_NOUNS = frozenset({"color", "colour"})
+
+
+def _colour_words(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"the box of color red", "the box of red colour" (Spanish "de color rojo", German "in Rot") ->
+    "the red box"; "the red-coloured box", "the red colored box" -> "the red box"."""
+    out = list(tokens)
+    k = 0
+    while k < len(out):
+        w = out[k]
+        if w == "of" and k > 0 and _is_noun(out[k - 1], lex):
+            if out[k + 1:k + 2] and out[k + 1] in _COLOUR_NOUNS and out[k + 2:k + 3] and out[k + 2] in lex.colors:
+                colour, n = out[k + 2], 3
+            elif out[k + 1:k + 2] and out[k + 1] in lex.colors and out[k + 2:k + 3] and out[k + 2] in _COLOUR_NOUNS:
+                colour, n = out[k + 1], 3
+            else:
+                k += 1
+                continue
+            typed = out[k - 1:k + n]
+            out[k - 1:k + n] = [colour, out[k - 1]]
+            notes.read(typed, out[k - 1:k + 1])
+            continue
+        if w in ("colored", "coloured") and k > 0 and out[k - 1] in lex.colors:
+            notes.read(out[k - 1:k + 1], out[k - 1:k])
+            del out[k]
+            continue
+        k += 1
+    return out
+
+
+_PLACE_DEGREES = {"near": ("distance", "min"), "close": ("distance", "min"), "far": ("distance", "max")}
+
+
+def _more_most(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"the more small box", "the most near cone" (Spanish "más pequeño", French "plus proche") ->
+    "the smaller box", "the nearest cone": the lexicon's comparative / superlative of that word."""
+    out: list[str] = []
+    i = 0
+    while i < len(tokens):
+        t = tokens[i]
+        nxt = tokens[i + 1] if i + 1 < len(tokens) else ""
+        if t in ("more", "most") and out and out[-1] in ("the", "a", "an") and i + 2 < len(tokens) \
+                and (_is_noun(tokens[i + 2], lex) or tokens[i + 2] in lex.colors):
+            adjective = lex.adjective(nxt)
+            key = _PLACE_DEGREES.get(nxt) or (
+                (adjective.property, adjective.direction) if adjective is not None and adjective.degree == "positive"
+                and adjective.kind == "size" else None)
+            degree = "comparative" if t == "more" else "superlative"
+            word = next((w for w, a in lex.size_adjectives().items()
+                         if key and (a.property, a.direction) == key and a.degree == degree), None)
+            if word is not None:
+                notes.read([t, nxt], [word])
+                out.append(word)
+                i += 2
+                continue
+        out.append(t)
+        i += 1
+    return out
+
+
+_SUBJECT_AFTER = frozenset({"then", "and", "but", "finally", "first"})
+
+
+def _subject_you(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"go to the box and then you touch it": "you" after a stage marker and before a verb is the
+    request's subject (SPEC 9.4's "you go to X"), dropped; "before / when you ..." keep it."""
+    out: list[str] = []
+    for i, t in enumerate(tokens):
+        nxt = tokens[i + 1] if i + 1 < len(tokens) else ""
+        if t == "you" and out and out[-1] in _SUBJECT_AFTER and _is_verb(nxt, lex):
+            notes.drop(["you"])
+            continue
+        out.append(t)
+    return out
+
+
+def _infinitive_to(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"without to touch X" (German "ohne zu", Spanish "sin") -> "without touching X"; "and not to
+    touch X" -> "and don't touch X"; "turn to see / watch X" -> "turn to face X"."""
+    out: list[str] = []
+    i = 0
+    while i < len(tokens):
+        t = tokens[i]
+        nxt = tokens[i + 1] if i + 1 < len(tokens) else ""
+        after = tokens[i + 2] if i + 2 < len(tokens) else ""
+        if t == "without" and nxt == "to" and _is_verb(after, lex) and lex.ing_form(after):
+            notes.read([t, nxt, after], [t, lex.ing_form(after)])
+            out += [t, lex.ing_form(after)]
+            i += 3
+            continue
+        if t == "not" and nxt == "to" and _is_verb(after, lex) and (not out or out[-1] not in _NEGATED_NOT_AFTER):
+            notes.read([t, nxt, after], ["do", "n't", after])
+            out += ["do", "n't", after]
+            i += 3
+            continue
+        if t in ("turn", "turns") and nxt == "to" and after in ("see", "watch", "look") and i + 3 < len(tokens):
+            skip = 4 if after == "look" and tokens[i + 3] in ("at", "to") else 3
+            notes.read(tokens[i:i + skip], ["face"])
+            out.append("face")
+            i += skip
+            continue
+        out.append(t)
+        i += 1
+    return out
+
+
+def _but_without(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"go to X, but without touching Y": "but" before "without" / "while" adds nothing."""
+    out: list[str] = []
+    for i, t in enumerate(tokens):
+        nxt = tokens[i + 1] if i + 1 < len(tokens) else ""
+        if t == "but" and nxt in ("without", "while") and out:
+            notes.read(["but", nxt], [nxt])
+            continue
+        out.append(t)
     return out
 
 
@@ -345,7 +472,7 @@ def _reflexive_you(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
             if t in _PLACE_ONESELF and tokens[i + 2:i + 4] == ["in", "front"]:
                 pass  # "put yourself in front of X": a stop there (_make_a_stop)
             elif t in _REFLEXIVE_GO:
-                verb = "go" if t in ("bring", "put", "place", "set", "position", "get") else t
+                verb = "go" if t in ("bring", "put", "place", "set", "position", "get", "approach") else t
                 notes.read([t, nxt], [verb])
                 out.append(verb)
                 i += 2
