@@ -47,6 +47,7 @@ from drake_dcg.lexicon import Lexicon, LexiconError
 # A decimal comma with one or two digits after it, before a unit (glued or not): "0,5", "1,25m".
 _DECIMAL_COMMA = re.compile(r"^(\d+),(\d{1,2})([^\W\d_]*)$")
 _NUMBER = re.compile(r"^\d+(?:\.\d+)?$")
+_GLUED_DISTANCE = re.compile(r"^(\d+(?:\.\d+)?)([^\W\d_]+)$")
 _SIDE_WORDS = frozenset({"front", "left", "right", "side"})
 _FROM_DROPPED = frozenset({"behind", "beside", "near"})
 _REFLEXIVE = frozenset({"you", "yourself"})
@@ -72,11 +73,10 @@ def reword(reading, lex: Lexicon):
     """`reading` (a normalize.Reading) with the learners' forms applied and each change reported."""
     notes = _Notes()
     tokens = list(reading.tokens)
-    for rule in (_first_language, _colour_words, _more_most, _adjectives_after_noun, _standing_objects,
-                 _subject_you, _infinitive_to, _but_without, _decimal_comma, _distance_words, _until, _side_from, _reflexive_you,
-                 _make_a_stop, _verb_final, _verbless_stages, _bare_negation, _trailing_stop_at,
-                 _distance_after_place, _in_a_surface):
-        tokens = rule(tokens, lex, notes)
+    for rule in _RULES:
+        triggers = _TRIGGERS.get(rule)
+        if triggers is None or triggers.intersection(tokens) or (rule is _decimal_comma and any("," in t for t in tokens)):
+            tokens = rule(tokens, lex, notes)
     if not notes.read_as and not notes.ignored and tuple(tokens) == tuple(reading.tokens):
         return reading
     # the words as rewritten are read by the normaliser again, so its rules hold for them too (SPEC
@@ -107,6 +107,39 @@ class _Notes:
         self.ignored.append(" ".join(typed))
 
 
+# --------------------------------------------------------------------------- word classes, once per lexicon
+
+class _Classes:
+    """The word classes the rules ask about, computed once per lexicon (the rules run on every
+    instruction: a lookup in a set, not a walk over the lexicon's types, keeps them cheap)."""
+
+    def __init__(self, lex: Lexicon):
+        self.type_of = {w: t.name for t in lex.types.values() for w in t.words}
+        self.type_of.update({p: self.type_of[s] for p, s in lex.plurals().items() if s in self.type_of})
+        self.nouns = frozenset(self.type_of) | frozenset(lex.any_type)
+        self.verbs = frozenset(w for w in lex.all_words() if "VB" in lex.tags(w)) - self.nouns
+        self.describing = frozenset(lex.colors) | frozenset(
+            w for w, a in lex.size_adjectives().items() if a.degree == "positive")
+        self.starts_object = self.nouns | frozenset(lex.colors) | frozenset(
+            w for w in lex.all_words() if {"DT", "PRP$"} & set(lex.tags(w)) or lex.adjective(w) is not None)
+        self.units = frozenset(lex.wording().units)
+        self.number_phrases = tuple(p for p in lex.wording().numbers if p not in (("a",), ("an",)))
+        self.number_first = frozenset(p[0] for p in self.number_phrases)
+
+
+_CLASSES: dict[str, _Classes] = {}
+
+
+def _classes(lex: Lexicon) -> _Classes:
+    key = lex.digest()
+    got = _CLASSES.get(key)
+    if got is None:
+        if len(_CLASSES) > 16:
+            _CLASSES.clear()
+        got = _CLASSES[key] = _Classes(lex)
+    return got
+
+
 # --------------------------------------------------------------------------- the lexicon's table
 
 _TABLES: dict[str, tuple] = {}
@@ -115,6 +148,11 @@ _TABLES: dict[str, tuple] = {}
 def learner_tables(lex: Lexicon) -> tuple[dict[str, tuple[str, str]], tuple[tuple[str, ...], ...]]:
     """({word of a first language: (English reading, language)}, ignored phrases) from the lexicon's
     `learners` section. An English reading "" drops the word (courtesy), reported as ignored."""
+    return _tables(lex)[:2]
+
+
+def _tables(lex: Lexicon) -> tuple:
+    """learner_tables, with the first words of the table's and the ignored phrases (a fast check)."""
     key = lex.digest()
     if key in _TABLES:
         return _TABLES[key]
@@ -134,21 +172,21 @@ def learner_tables(lex: Lexicon) -> tuple[dict[str, tuple[str, str]], tuple[tupl
     phrases = tuple(sorted({tuple(str(p).lower().split()) for p in ignored if str(p).strip()}, key=len, reverse=True))
     if len(_TABLES) > 16:
         _TABLES.clear()
-    _TABLES[key] = (words, phrases)
+    _TABLES[key] = (words, phrases, frozenset(k.split()[0] for k in words), frozenset(p[0] for p in phrases),
+                    max((len(k.split()) for k in words), default=0))
     return _TABLES[key]
 
 
 def _first_language(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     """"the orange Tisch" -> "the orange table"; "por favor" dropped (the table's phrases, longest first)."""
-    table, _ = learner_tables(lex)
-    if not table:
+    table, _, firsts, _, longest = _tables(lex)
+    if not firsts.intersection(tokens):
         return tokens
-    longest = max(len(k.split()) for k in table)
     out: list[str] = []
     read_at: set[int] = set()  # positions in `out` of words read from the table
     i = 0
     while i < len(tokens):
-        for n in range(min(longest, len(tokens) - i), 0, -1):
+        for n in (range(min(longest, len(tokens) - i), 0, -1) if tokens[i] in firsts else ()):
             typed = " ".join(tokens[i:i + n])
             hit = table.get(typed)
             if hit is None or (n == 1 and lex.is_known(typed)):
@@ -174,8 +212,7 @@ def _first_language(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]
 
 
 def _describing(word: str, lex: Lexicon) -> bool:
-    adjective = lex.adjective(word)
-    return word in lex.colors or (adjective is not None and adjective.degree == "positive")
+    return word in _classes(lex).describing
 
 
 def _adjectives_after_noun(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
@@ -341,7 +378,7 @@ def _standing_objects(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[st
 
 
 def _is_noun(word: str, lex: Lexicon) -> bool:
-    return bool(lex.type_of_noun(word)) or word in lex.plurals() or word in lex.any_type
+    return word in _classes(lex).nouns
 
 
 # --------------------------------------------------------------------------- distances
@@ -365,29 +402,31 @@ def _decimal_comma(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
 
 def _is_distance_at(tokens: list[str], i: int, lex: Lexicon) -> int:
     """The number of tokens of a distance ("0.5 m", "0.5m") starting at i, 0 if none."""
-    units = lex.wording().units
-    if i >= len(tokens):
+    if i < 0 or i >= len(tokens):
         return 0
-    if _NUMBER.match(tokens[i]) and i + 1 < len(tokens) and tokens[i + 1] in units:
-        return 2
-    for phrase in lex.wording().numbers:  # "one metre", "half a metre"
-        n = len(phrase)
-        if phrase != ("a",) and phrase != ("an",) and tuple(tokens[i:i + n]) == phrase and \
-                i + n < len(tokens) and tokens[i + n] in units:
-            return n + 1
-    m = re.match(r"^(\d+(?:\.\d+)?)([^\W\d_]+)$", tokens[i])
-    return 1 if m and m.group(2) in units else 0
+    c, t = _classes(lex), tokens[i]
+    if t[:1].isdigit():
+        if _NUMBER.match(t) and i + 1 < len(tokens) and tokens[i + 1] in c.units:
+            return 2
+        m = _GLUED_DISTANCE.match(t)
+        return 1 if m and m.group(2) in c.units else 0
+    if t in c.number_first:  # "one metre", "half a metre"
+        for phrase in c.number_phrases:
+            n = len(phrase)
+            if tuple(tokens[i:i + n]) == phrase and i + n < len(tokens) and tokens[i + n] in c.units:
+                return n + 1
+    return 0
 
 
 def _distance_words(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     """"minimum 1 m" -> "at least 1 m" ("maximum": "at most"); "1 m distance" -> "1 m"; the
     lexicon's learners' `ignored` phrases ("all the time") dropped and reported."""
-    _, ignored = learner_tables(lex)
+    _, ignored, _, ignored_first, _ = _tables(lex)
     out: list[str] = []
     i = 0
     while i < len(tokens):
         t = tokens[i]
-        hit = next((p for p in ignored if tuple(tokens[i:i + len(p)]) == p), None)
+        hit = next((p for p in ignored if tuple(tokens[i:i + len(p)]) == p), None) if t in ignored_first else None
         if hit is not None and len(tokens) > len(hit):
             notes.drop(hit)
             i += len(hit)
@@ -433,9 +472,7 @@ def _until(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
 
 
 def _starts_object(word: str, lex: Lexicon) -> bool:
-    tags = set(lex.tags(word))
-    return bool(tags & {"DT", "PRP$"}) or word in lex.colors or lex.adjective(word) is not None \
-        or bool(lex.type_of_noun(word)) or word in lex.any_type
+    return word in _classes(lex).starts_object
 
 
 # --------------------------------------------------------------------------- places
@@ -493,6 +530,8 @@ def _make_a_stop(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     out: list[str] = []
     stops: list[int] = []  # where a learner's stop starts in `out`
     i = 0
+    if not {"make", "do", "stop"}.intersection(tokens) and not _PLACE_ONESELF.intersection(tokens):
+        return tokens
     while i < len(tokens):
         t = tokens[i]
         oneself = t in _PLACE_ONESELF and i + 1 < len(tokens) and tokens[i + 1] in _REFLEXIVE \
@@ -568,7 +607,7 @@ def _clauses(tokens: list[str]) -> list[tuple[int, int]]:
 
 
 def _is_verb(word: str, lex: Lexicon) -> bool:
-    return "VB" in lex.tags(word) and not lex.type_of_noun(word) and word not in lex.any_type
+    return word in _classes(lex).verbs
 
 
 def _verb_final(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
@@ -755,3 +794,26 @@ def compound_readings(word: str, vocabulary: frozenset[str]) -> tuple[str, ...]:
         if left in vocabulary and right in vocabulary:
             out.append(f"{left} {right}")
     return tuple(out)
+
+
+# The rules in the order they run, and the words without which a rule has nothing to do (a rule
+# not listed always runs).
+_RULES = (_first_language, _colour_words, _more_most, _adjectives_after_noun, _standing_objects, _subject_you,
+          _infinitive_to, _but_without, _decimal_comma, _distance_words, _until, _side_from, _reflexive_you,
+          _make_a_stop, _verb_final, _verbless_stages, _bare_negation, _trailing_stop_at, _distance_after_place,
+          _in_a_surface)
+_TRIGGERS = {
+    _colour_words: frozenset({"color", "colour", "colored", "coloured"}),
+    _more_most: frozenset({"more", "most"}),
+    _standing_objects: frozenset({"that", "which"}),
+    _subject_you: frozenset({"you"}),
+    _infinitive_to: frozenset({"without", "not", "turn", "turns"}),
+    _but_without: frozenset({"but"}),
+    _decimal_comma: frozenset(),  # any token with a comma (checked in reword)
+    _until: frozenset({"until", "till"}),
+    _side_from: frozenset({"from", "side"}),
+    _reflexive_you: _REFLEXIVE,
+    _bare_negation: frozenset({"not", "n't"}),
+    _trailing_stop_at: frozenset({"stop", "stay"}),
+    _in_a_surface: frozenset({"in", "into", "inside"}),
+}
