@@ -320,3 +320,10 @@ def test_rewritten_words_keep_the_normalisers_rules(model):
     # the rewrite gives "without coming near X": the normaliser's avoidance reading, never going near X
     assert explicit(model, "drive to the red box, without to come near the blue crate") == {go("red_box"),
                                                                                             avoid("blue_crate")}
+
+
+def test_at_a_distance_of(model):
+    same_as(model, "stand in front of the green box at a distance of 1 m", "stand 1 m in front of the green box")
+    # "at a distance of" with nothing to measure from is still refused
+    with pytest.raises(ValueError):
+        understand(model, "stand at a distance of 1 m", world("default"))

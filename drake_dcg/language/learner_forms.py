@@ -100,7 +100,9 @@ class _Notes:
 
     def read(self, typed, read) -> None:
         typed, read = " ".join(typed), " ".join(read)
-        if typed != read and (typed, read) not in self.read_as:
+        if not read:
+            self.drop(typed.split())
+        elif typed != read and (typed, read) not in self.read_as:
             self.read_as.append((typed, read))
 
     def drop(self, typed) -> None:
@@ -431,6 +433,10 @@ def _distance_words(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]
             notes.drop(hit)
             i += len(hit)
             continue
+        if tokens[i:i + 4] == ["at", "a", "distance", "of"] and _is_distance_at(tokens, i + 4, lex):
+            notes.read(tokens[i:i + 4], [])  # "at a distance of 0.5 m": the distance (moved to its place below)
+            i += 4
+            continue
         n = _is_distance_at(tokens, i, lex)
         if n and tokens[i + n:i + n + 3] == ["more", "or", "less"]:  # "1 m more or less": about 1 m
             notes.read(tokens[i:i + n + 3], ["about", *tokens[i:i + n]])
@@ -735,10 +741,11 @@ def _distance_after_place(tokens: list[str], lex: Lexicon, notes: _Notes) -> lis
                 at -= 1  # "at about 1 m"
         elif out[d_at - 1] == "at" and d_at - 1 > start:
             at = d_at - 1  # "stop at 30 cm": the distance alone
-        # the clause's place: the first place word after its verb
-        verb_at = next((j for j in range(start, at) if _is_verb(out[j], lex)), None)
-        if verb_at is None or verb_at + 1 >= at:
+        # the clause's place: the first place word after its one verb, its noun phrase ending the clause
+        verbs = [j for j in range(start, at) if _is_verb(out[j], lex)]
+        if len(verbs) != 1 or verbs[0] + 1 >= at or not (_is_noun(out[at - 1], lex) or out[at - 1] in ("it", "them")):
             continue
+        verb_at = verbs[0]
         place_at = verb_at + 1
         rest = out[place_at:at]
         if any(_is_distance_at(out, j, lex) for j in range(place_at, at)):
