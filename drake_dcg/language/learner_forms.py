@@ -743,7 +743,8 @@ def _distance_after_place(tokens: list[str], lex: Lexicon, notes: _Notes) -> lis
             at = d_at - 1  # "stop at 30 cm": the distance alone
         # the clause's place: the first place word after its one verb, its noun phrase ending the clause
         verbs = [j for j in range(start, at) if _is_verb(out[j], lex)]
-        if len(verbs) != 1 or verbs[0] + 1 >= at or not (_is_noun(out[at - 1], lex) or out[at - 1] in ("it", "them")):
+        ends_np = _is_noun(out[at - 1], lex) or out[at - 1] in ("it", "them") or not lex.is_known(out[at - 1])
+        if len(verbs) != 1 or verbs[0] + 1 >= at or not ends_np:  # (an unknown word: a typo of a noun, read later)
             continue
         verb_at = verbs[0]
         place_at = verb_at + 1
