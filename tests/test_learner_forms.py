@@ -327,3 +327,17 @@ def test_at_a_distance_of(model):
     # "at a distance of" with nothing to measure from is still refused
     with pytest.raises(ValueError):
         understand(model, "stand at a distance of 1 m", world("default"))
+
+
+# 16. more side orders: "in front to X", "behind to X", "the side left of X", "before X" as a place
+def test_side_orders_and_before_as_a_place(model):
+    same_as(model, "go in front to the red box", "go in front of the red box")
+    same_as(model, "go behind to the blue crate", "go behind the blue crate")
+    same_as(model, "go to the side left of the red box", "go to the left side of the red box")
+    same_as(model, "stop before the sink", "stop in front of the sink", "kitchen")
+    same_as(model, "go 1 m before the green box", "go 1 m in front of the green box")
+    # "before" of time keeps its meaning; "before" after an object is no place: refused
+    assert explicit(model, "face the yellow chair before going to the red box") == {face("yellow_chair", 1),
+                                                                                    go("red_box", 2)}
+    with pytest.raises(ValueError):
+        understand(model, "go to the red box before the chair", world("default"))

@@ -485,14 +485,29 @@ def _starts_object(word: str, lex: Lexicon) -> bool:
 
 def _side_from(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     """"in front from X", "on the left side from X" -> "... of X"; "behind from X" -> "behind X";
-    "X on the left side" with nothing after it -> "X on the left" (8.4's place relative to the robot)."""
+    "X on the left side" with nothing after it -> "X on the left" (8.4's place relative to the robot);
+    "in front to X", "behind to X" (Spanish "delante de", "detrás de") likewise; "the side left of X"
+    (Spanish and French order) -> "the left side of X"."""
+    tokens = list(tokens)
+    for i in range(1, len(tokens) - 2):
+        if tokens[i] == "side" and tokens[i + 1] in ("left", "right") and tokens[i - 1] == "the" \
+                and tokens[i + 2] in ("of", "from", "to"):
+            notes.read(tokens[i:i + 2], [tokens[i + 1], "side"])
+            tokens[i], tokens[i + 1] = tokens[i + 1], tokens[i]
     out: list[str] = []
     for i, t in enumerate(tokens):
         nxt = tokens[i + 1] if i + 1 < len(tokens) else ""
         prev = out[-1] if out else ""
+        before = out[-2] if len(out) >= 2 else ""
         if t == "from" and prev in _SIDE_WORDS and (nxt in ("it", "them") or _starts_object(nxt, lex)):
             notes.read([prev, t], [prev, "of"])
             out.append("of")
+        elif t == "to" and prev in _SIDE_WORDS and before in ("in", "the", "left", "right") and \
+                (nxt in ("it", "them") or _starts_object(nxt, lex)):  # "in front to X" (Spanish "delante de")
+            notes.read([prev, t], [prev, "of"])
+            out.append("of")
+        elif t == "to" and prev == "behind" and (nxt in ("it", "them") or _starts_object(nxt, lex)):
+            notes.read([prev, t], [prev])
         elif t == "from" and prev in _FROM_DROPPED and (nxt in ("it", "them") or _starts_object(nxt, lex)):
             notes.read([prev, t], [prev])
         elif t == "side" and len(out) >= 3 and out[-3:-1] == ["on", "the"] and prev in ("left", "right") \
@@ -500,6 +515,24 @@ def _side_from(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
             notes.read(["on", "the", prev, t], ["on", "the", prev])
         else:
             out.append(t)
+    return out
+
+
+def _before_as_front(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"stop before the sink", "go 1 m before the box" (German "vor", French "devant"): right after a
+    go verb or a distance, before an object, "before" is a place, "in front of"; elsewhere ("face
+    X before going to Y", "go to X before the chair") it keeps its meaning or is refused."""
+    out: list[str] = []
+    for i, t in enumerate(tokens):
+        nxt = tokens[i + 1] if i + 1 < len(tokens) else ""
+        prev = out[-1] if out else ""
+        after_go = _is_verb(prev, lex) and lex.verb_meaning(prev) == "go"
+        after_distance = prev in _classes(lex).units
+        if t == "before" and (after_go or after_distance) and (nxt in ("it", "them") or _starts_object(nxt, lex)):
+            notes.read([t], ["in", "front", "of"])
+            out += ["in", "front", "of"]
+            continue
+        out.append(t)
     return out
 
 
@@ -807,7 +840,7 @@ def compound_readings(word: str, vocabulary: frozenset[str]) -> tuple[str, ...]:
 # The rules in the order they run, and the words without which a rule has nothing to do (a rule
 # not listed always runs).
 _RULES = (_first_language, _colour_words, _more_most, _adjectives_after_noun, _standing_objects, _subject_you,
-          _infinitive_to, _but_without, _decimal_comma, _distance_words, _until, _side_from, _reflexive_you,
+          _infinitive_to, _but_without, _decimal_comma, _distance_words, _until, _side_from, _before_as_front, _reflexive_you,
           _make_a_stop, _verb_final, _verbless_stages, _bare_negation, _trailing_stop_at, _distance_after_place,
           _in_a_surface)
 _TRIGGERS = {
@@ -819,7 +852,8 @@ _TRIGGERS = {
     _but_without: frozenset({"but"}),
     _decimal_comma: frozenset(),  # any token with a comma (checked in reword)
     _until: frozenset({"until", "till"}),
-    _side_from: frozenset({"from", "side"}),
+    _before_as_front: frozenset({"before"}),
+    _side_from: frozenset({"from", "side", "to"}),
     _reflexive_you: _REFLEXIVE,
     _bare_negation: frozenset({"not", "n't"}),
     _trailing_stop_at: frozenset({"stop", "stay"}),
