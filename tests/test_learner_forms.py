@@ -133,7 +133,8 @@ def test_until_a_clause_is_still_refused(model):
 
 # 4. a reflexive "you": "bring you to X" is "go to X", "turn you to X" is "turn to X"
 def test_reflexive_you(model):
-    assert explicit(model, "bring you behind the blue crate") == {go("blue_crate"), side("blue_crate", "back", "viewer")}
+    assert explicit(model, "bring you behind the blue crate") == {go("blue_crate"),
+                                                                  side("blue_crate", "back", "viewer")}
     assert "read 'bring you' as 'go'" in reported(model, "bring you behind the blue crate")
     assert explicit(model, "turn you to the yellow chair") == {face("yellow_chair")}
     same_as(model, "bring you 1 m from the green box", "go 1 m from the green box")
@@ -259,8 +260,8 @@ def test_in_a_surface_is_on_it(model):
     assert explicit(model, "put the blue block in the shelf", "m_kitchen") == {
         hold, Constraint("on", "blue_block", "black_shelf", "terminal", "active", None, 2)}
     assert "read 'in' as 'on'" in reported(model, "put the blue block in the shelf", "m_kitchen")
-    same_as(model, "take the red cup and leave it in the white counter", "take the red cup and leave it on the white counter",
-            "m_kitchen")
+    same_as(model, "take the red cup and leave it in the white counter",
+            "take the red cup and leave it on the white counter", "m_kitchen")
 
 
 def test_in_a_container_is_still_refused(model):
@@ -309,8 +310,10 @@ def test_colour_and_degree_wording(model):
 
 def test_subject_you_and_infinitives(model):
     assert explicit(model, "go to the red box and then you touch it") == {go("red_box", 1), touch("red_box", 2)}
-    same_as(model, "go to the red box without to touch the blue crate", "go to the red box without touching the blue crate")
-    same_as(model, "go to the red box and not to touch the blue crate", "go to the red box and don't touch the blue crate")
+    same_as(model, "go to the red box without to touch the blue crate",
+            "go to the red box without touching the blue crate")
+    same_as(model, "go to the red box and not to touch the blue crate",
+            "go to the red box and don't touch the blue crate")
     assert explicit(model, "turn to see the yellow chair") == {face("yellow_chair")}
     same_as(model, "go to the red box, but without touching the chair", "go to the red box without touching the chair")
     same_as(model, "approach you to the yellow chair", "go to the yellow chair")

@@ -2,36 +2,40 @@
 "the team adds the ones fresh probes show"; blind11 Spanish L1, blind15 German L1).
 
 Run by `drake_dcg.language.probe_forms.reword` on the normaliser's tokens. Each rule is a
-construction, not a sentence, and every change is reported: a word read as another is a pair in
+construction, not a sentence, and every change is reported: a phrase read as another is a pair in
 `Reading.read_as` (stderr "read 'until' as 'to'", `corrections` in `--json`), a word dropped is
-listed in `Reading.ignored`. A form outside these rules is left as typed, so the parser refuses it
-as before (SPEC 9.5). The rules, in the order they run:
+listed in `Reading.ignored`. The rewritten words are read by the normaliser again, so its rules
+(SPEC 9.6's avoidance wording, "stay D from X") hold for them too. A form outside these rules is
+left as typed, so the parser refuses it as before (SPEC 9.5). The rules (`_RULES`, in order):
 
-- words of the learner's first language for the scene's things and for courtesy, from the
-  lexicon's `learners.words` table (the language named there; never guessed): "Tisch" -> table,
-  "nevera" -> fridge, "bitte" (dropped, as "please" is);
+- words of the first language, from the lexicon's `learners.words` table (by language; never
+  guessed): "Tisch" -> table, "mesa negra" -> black table, "bitte" / "por favor" dropped;
+- "the box of color red", "the red-coloured box" -> "the red box"; "the more small box" -> "the
+  smaller box"; "the box little yellow" -> "the little yellow box", "... then the big" -> "the big
+  one"; "the chair that stands near X" -> "that is near X";
+- "and then you touch it" -> "and then touch it"; "without to touch X", "not to touch X", "turn to
+  see X"; "but without touching X" -> "without touching X";
 - a decimal comma before a unit: "0,5 m" -> 0.5 m when one or two digits follow the comma
   ("1,000 m" stays refused: a thousands separator or a decimal comma is not guessed);
-- "minimum / min. D" -> "at least D", "maximum D" -> "at most D"; "D distance" -> "D";
-  the lexicon's `learners.ignored` phrases ("all the time": how a path requirement already holds);
-- "until" for "to": "go until the box", "go until it", "drive until 2 m in front of X" (the
-  distance), "come back until here" ("back here");
-- a side "from" X for "of" X: "in front from", "on the left side from", "behind from", "nearby
-  of"; "the cone on the left side" (no "of" after it) is "the cone on the left";
-- a reflexive "you": "bring / put / move you(rself) to / behind / near X" -> "go ...", "turn you
-  to X" -> "turn to X";
+- "minimum / min D" -> "at least D", "maximum D" -> "at most D"; "D distance" -> "D"; "at a
+  distance of D" -> "D"; "D more or less" -> "about D"; `learners.ignored` ("all the time");
+- "until" for "to": "go until the box", "go until it"; before a distance or "here" it is ignored;
+- a side "from" / "to" X for "of" X: "in front from", "on the left side from", "behind from",
+  "in front to"; "the side left of X" -> "the left side of X"; "the cone on the left side" (no
+  "of" after it) -> "the cone on the left"; "stop / go 1 m before X" -> "in front of X";
+- a reflexive "you": "bring / put / move / approach you(rself) to / behind / near X" -> "go ...",
+  "turn you to X" -> "turn to X";
 - "make a stop" (also "make there a stop") -> "stop" (SPEC 8.4: "stop" with a place is "go");
-  a trailing "and stop (there)" ends the stage it follows and is dropped (reported); a stop "in
-  front of X" faces X (the testers' intent each time they wrote it: documented in
-  docs/language.md, "Learners' English");
-- verb-final and modal order: "(you must) to the fridge drive", "the red cup on the shelf put",
-  "then the black table touch" -> the verb first in its clause; a clause-leading "there" (the
-  place just named) is dropped;
+  a closing "and stop (there / after)" is dropped (reported); a learner's stop in front of a
+  fronted object (chair, couch, sink, fridge) faces it (docs/language.md, "Learners' English");
+- verb-final order: "(you must) to the fridge drive", "the red cup on the shelf put" -> the verb
+  first in its clause; a clause-leading "there" (the place just named) is dropped;
 - a verbless stage after a stage marker: "first to X, then to Y" -> "first go to X, then go to Y";
-- bare negation: "not touch X" -> "don't touch X"; "not drive / run / pass over X" -> "without
-  touching X"; "(don't / not) pass near X" -> "while staying away from X";
-- a distance after its place: "go near the box, 0.3 m" -> "go 0.3 m from the box", "in front of
-  the couch, 1 m (distance)" -> "1 m in front of the couch".
+- bare negation: "not touch X" -> "don't touch X"; "not drive / run over X" -> "without touching
+  X"; "(don't / not) pass near / over X" -> "while staying away from X";
+- a distance after its place: "go near the box, 0.3 m" -> "go 0.3 m from the box"; a closing
+  "stop at D" of a one-stage instruction with one place: that place's distance;
+- "put / leave X in the shelf / table / floor" -> "on" (a box stays a container: refused).
 
 Run-together scene words ("redbox", "woodtable") are split by `compound_readings`, which the
 front end tries with the spelling readings of SPEC 9.5 (a split is used only when it grounds, and
@@ -75,7 +79,8 @@ def reword(reading, lex: Lexicon):
     tokens = list(reading.tokens)
     for rule in _RULES:
         triggers = _TRIGGERS.get(rule)
-        if triggers is None or triggers.intersection(tokens) or (rule is _decimal_comma and any("," in t for t in tokens)):
+        commas = rule is _decimal_comma and any("," in t for t in tokens)
+        if triggers is None or triggers.intersection(tokens) or commas:
             tokens = rule(tokens, lex, notes)
     if not notes.read_as and not notes.ignored and tuple(tokens) == tuple(reading.tokens):
         return reading
@@ -840,9 +845,9 @@ def compound_readings(word: str, vocabulary: frozenset[str]) -> tuple[str, ...]:
 # The rules in the order they run, and the words without which a rule has nothing to do (a rule
 # not listed always runs).
 _RULES = (_first_language, _colour_words, _more_most, _adjectives_after_noun, _standing_objects, _subject_you,
-          _infinitive_to, _but_without, _decimal_comma, _distance_words, _until, _side_from, _before_as_front, _reflexive_you,
-          _make_a_stop, _verb_final, _verbless_stages, _bare_negation, _trailing_stop_at, _distance_after_place,
-          _in_a_surface)
+          _infinitive_to, _but_without, _decimal_comma, _distance_words, _until, _side_from, _before_as_front,
+          _reflexive_you, _make_a_stop, _verb_final, _verbless_stages, _bare_negation, _trailing_stop_at,
+          _distance_after_place, _in_a_surface)
 _TRIGGERS = {
     _colour_words: frozenset({"color", "colour", "colored", "coloured"}),
     _more_most: frozenset({"more", "most"}),
