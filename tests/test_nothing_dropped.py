@@ -170,7 +170,7 @@ def _grammar_sentences(n: int, seed: int = 3) -> list[str]:
     def gen(sym, words, depth=0):
         if depth > 25 or len(words) > MAX_TOKENS:
             raise RecursionError
-        prods = grammar.pcfg.productions(lhs=sym)
+        prods = sorted(grammar.pcfg.productions(lhs=sym), key=str)  # the same sample whatever the grammar's order
         for s in rng.choices(prods, weights=[p.prob() for p in prods])[0].rhs():
             if not isinstance(s, str):
                 gen(s, words, depth + 1)
