@@ -81,16 +81,26 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
     (or the one option of its question) must use, for each such word, an object whose name has
     it. Reported; None when that does not settle it (the unknown-word refusal stands)."""
     from drake_dcg.inference.questions import ask
+    from drake_dcg.language.learner_forms import compound_readings
     from drake_dcg.language.synonyms import is_synonym
 
     names = _name_words(world)
     # a WordNet word beside the name words is left in the text: its synonym is read when it is grounded
     words = [w for w, _, _ in error.unknown if w in names or not is_synonym(w)]
-    if not words or any(w not in names or lex.is_known(w) for w in words):
+    # a name word run together with a known word ("woodtable": wood_table's "wood" and "table")
+    split = {}
+    for w in words:
+        if w in names:
+            continue
+        hits = [(a, b) for a, b in (r.split() for r in compound_readings(w, frozenset(names) | lex.all_words()))
+                if a in names and not lex.is_known(a) and lex.is_known(b)]
+        if len(hits) == 1:
+            split[w] = hits[0]
+    if not words or any((w not in names or lex.is_known(w)) and w not in split for w in words):
         return None
     text = instruction
     for w in set(words):
-        text = re.sub(rf"(?i)(?<![\w'])({re.escape(w)})(?![\w'])", "", text)
+        text = re.sub(rf"(?i)(?<![\w'])({re.escape(w)})(?![\w'])", split[w][1] if w in split else "", text)
     text = re.sub(r"\s+", " ", text).strip()
     try:
         g = ask(lambda: understand_raising(model, text, world), text, world, lex, None)
@@ -102,7 +112,7 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
                 for x in (c.child, c.child2, c.parent) if x}
         got = {}
         for w in words:
-            hit = sorted(used & names[w])
+            hit = sorted(used & names[split[w][0] if w in split else w])
             if len(hit) != 1:
                 return None
             got[w] = hit[0]
@@ -260,6 +270,7 @@ def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):
     except UnknownWordError as e:
         unknown = e
     from drake_dcg.language import synonyms
+    from drake_dcg.language.learner_forms import compound_readings
     from drake_dcg.language.spelling import readings
 
     vocab = vocabulary(lex, world)
@@ -268,9 +279,14 @@ def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):
         if pos >= len(words) or words[pos] != word:
             pos = words.index(word) if word in words else -1
         # a WordNet word is English, not a typo: its synonyms are its readings (language.synonyms)
-        # (a word of a scene name is the scene's own word first: "wood" of wood_table, SPEC 9.5)
-        found = () if pos < 0 else (synonyms.readings(word, words[pos + 1] if pos + 1 < len(words) else None, lex)
-                                    if synonyms.is_synonym(word) and word not in vocab else readings(word, vocab))
+        # (a word of a scene name is the scene's own word first: "wood" of wood_table, SPEC 9.5);
+        # else SPEC 9.5's readings, and run-together scene words split in two ("redbox": learner_forms)
+        if pos < 0:
+            found = ()
+        elif synonyms.is_synonym(word) and word not in vocab:
+            found = synonyms.readings(word, words[pos + 1] if pos + 1 < len(words) else None, lex)
+        else:
+            found = (*readings(word, vocab), *compound_readings(word, vocab))
         slots.append((pos, word, found))
     if all(r for _, _, r in slots):
         from drake_dcg.inference.choices import current
