@@ -271,10 +271,15 @@ def test_in_a_container_is_still_refused(model):
 
 # 12. a closing "stop at D": the distance of the one place gone to; with several stages, refused
 def test_a_closing_stop_at_a_distance(model):
+    # the register's reading of a closing "stop at D" (language.register_forms) comes first: SPEC's
+    # "go to X and stop D from it", both places kept (the end region is the distance's)
     same_as(model, "go to the bottle but not touch it, stop at 30 centimetres",
-            "go 30 centimetres from the bottle but don't touch it", "kitchen")
-    with pytest.raises(ValueError):  # which stage's place? not guessed
-        understand(model, "go to the sink and then face the fridge, stop at 50 cm", world("kitchen"))
+            "go to the bottle but don't touch it and stop 30 centimetres from it", "kitchen")
+    # with several stages the closing stop is the last clause's ("it": the fridge), reported
+    g = understand(model, "go to the sink and then face the fridge, stop at 50 cm", world("kitchen"))
+    assert {(c.expression, c.distance) for c in g.constraint_set if c.child == "white_fridge" and c.stage == 2
+            and c.relation == "proximity"} == {("active", 0.75), ("inverted", 0.25)}  # SPEC 8.1: D +- 0.25 m
+    assert {"typed": "stop at 50 cm", "read": "stop 50 cm from it"} in g.extra["corrections"]
 
 
 # 13. distances in words, "far of X, minimum D", two describing words after the noun
