@@ -18,12 +18,13 @@ import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 
 from drake_dcg.geometry import rects_overlap
+from drake_dcg.planning.reach_map import reach_score
 from drake_dcg.scene.robots import CAPABILITIES
 
 CLEARANCE_M = 0.01       # open fingers keep this far from every other object (planar test)
 SUPPORT_CLEARANCE_M = 0.025  # fingertips this far above the support (SPEC 4: robot >= 0.02 m from it)
 WIDTH_MARGIN_M = 0.02    # SPEC 9.8: graspable when the narrow width + 0.02 m <= the opening
-PREGRASP_M = 0.10        # the straight-line approach starts this far back along the approach
+PREGRASP_M = 0.10        # the straight-line approach starts this far back along the approach (default)
 
 
 @dataclass(frozen=True)
@@ -38,6 +39,10 @@ class GripperSpec:
     palm_size: tuple[float, float, float]  # palm box (x, y, z), its front face at tip - finger_length
     payload_kg: float
     max_surface_m: float    # highest surface top it picks from / places on (SPEC 9.8)
+    pitches_deg: tuple[float, ...] = ()  # angled approaches (degrees below horizontal) it also tries
+    pregrasp_m: float = 0.10  # the straight-line approach starts this far back along the approach
+    lift_m: float = 0.08      # the held object rises this far above where it rested
+
 
     @property
     def palm_front_m(self) -> float:
@@ -45,15 +50,22 @@ class GripperSpec:
         return self.finger_length_m - self.tip_m
 
 
-def _spec(robot: str, *dims) -> GripperSpec:
+def _spec(robot: str, *dims, **arm) -> GripperSpec:
     cap = CAPABILITIES[robot]  # opening, payload and reach as data (scene/robots.py)
-    return GripperSpec(cap.gripper_opening_m, *dims, cap.payload_kg, cap.reach_top_m)
+    return GripperSpec(cap.gripper_opening_m, *dims, cap.payload_kg, cap.reach_top_m, **arm)
 
 
 # Finger length, tip beyond the origin, finger width and thickness, palm box: from the SDF files.
+# The youbot's 5-dof arm holds its gripper straight down only up to about 0.25 m high (its
+# pre-grasp higher still) and a horizontal gripper's wrist would meet the support, so it also
+# grasps with the approach pitched below horizontal (its fingers still close across the narrow
+# horizontal axis). A grasp's pitch stays while it carries and places, so the ranking prefers a
+# pitch its arm reaches (reach_map.py) where it picks, lifts and places. Its pre-grasp is 0.08 m
+# back and it lifts 0.05 m (SPEC 9.8's holding asks 0.03 m): both within its short reach.
 GRIPPERS = {
     "mobile_manipulator": _spec("mobile_manipulator", 0.07, 0.015, 0.02, 0.015, (0.05, 0.14, 0.04)),
-    "youbot": _spec("youbot", 0.05, 0.01, 0.015, 0.01, (0.04, 0.1, 0.03)),
+    "youbot": _spec("youbot", 0.05, 0.01, 0.015, 0.01, (0.04, 0.1, 0.03), pitches_deg=(60.0, 45.0, 30.0, 20.0, 10.0),
+                    pregrasp_m=0.08, lift_m=0.05),
 }
 
 
@@ -65,11 +77,12 @@ class NotGraspable(ValueError):
 class Grasp:
     """One way to hold an object: X_OG, the finger opening before closing, and its cost."""
 
-    kind: str               # "top" or "side"
+    kind: str               # "top", "side" or "angled" (approach pitched below horizontal)
     X_OG: RigidTransform
     open_half_m: float      # each finger's position (half the opening) while approaching
     width_m: float          # the object's width across the fingers
     cost: float
+    reach: float = 1.0      # the reach map's score (0..1) at the heights it takes (pitched robots)
 
     def X_WG(self, X_WO: RigidTransform) -> RigidTransform:
         return X_WO @ self.X_OG
@@ -133,6 +146,21 @@ def candidates(robot: str, obj) -> list[Grasp]:
             approach = sign * along
             origin = approach * depth + np.array([0.0, 0.0, z_side])
             out.append(Grasp("side", _frame(approach, y_dir, origin), open_half, width, 0.0))
+        for pitch in g.pitches_deg:
+            out.extend(_angled(g, math.radians(pitch), along, y_dir, h, open_half, width))
+    return out
+
+
+def _angled(g: GripperSpec, pitch: float, along, y_dir, h: float, open_half: float, width: float) -> list[Grasp]:
+    """Grasps approaching along `along` (either way) pitched `pitch` below horizontal: the origin
+    on the object's vertical centre line, as low as keeps the fingertips' lowest corner
+    SUPPORT_CLEARANCE_M above the support, and at least 0.01 m below the object's top."""
+    lowest = g.tip_m * math.sin(pitch) + 0.5 * g.finger_width_m * math.cos(pitch)
+    z = min(max(0.5 * h, SUPPORT_CLEARANCE_M + lowest + 0.002), h - 0.01)
+    out = []
+    for sign in (1.0, -1.0):
+        approach = sign * math.cos(pitch) * np.asarray(along, float) + np.array([0.0, 0.0, -math.sin(pitch)])
+        out.append(Grasp("angled", _frame(approach, y_dir, [0.0, 0.0, z]), open_half, width, 0.0))
     return out
 
 
@@ -161,7 +189,7 @@ def clears(robot: str, grasp: Grasp, X_WO: RigidTransform, others, bottoms: dict
     """Whether the open fingers and palm, along the approach and at the grasp, keep CLEARANCE_M from
     every object in `others` (WorldObject-like with pose, size; `bottoms` their bottom heights) and
     stay above the support's top."""
-    for pose, size, z0, z1 in _finger_footprints(robot, grasp, X_WO, PREGRASP_M):
+    for pose, size, z0, z1 in _finger_footprints(robot, grasp, X_WO, GRIPPERS[robot].pregrasp_m):
         if z0 < support_top + SUPPORT_CLEARANCE_M - 0.002:
             return False
         for o in others:
@@ -173,13 +201,19 @@ def clears(robot: str, grasp: Grasp, X_WO: RigidTransform, others, bottoms: dict
     return True
 
 
+def pitch_deg(grasp: Grasp) -> float:
+    return math.degrees(math.asin(min(1.0, max(-1.0, -float(grasp.X_OG.rotation().col(2)[2])))))
+
+
 def ranked(robot: str, obj, X_WO: RigidTransform, others, bottoms: dict[str, float], support_top: float,
-           robot_xy=None) -> list[Grasp]:
+           robot_xy=None, place_top: float | None = None) -> list[Grasp]:
     """The grasps whose open fingers clear everything, cheapest first.
 
     Cost: the width across the fingers (narrow first), the approach (top for objects shorter
     than the fingers, side for taller ones), and for side grasps the angle between the approach
-    and the direction from the robot to the object.
+    and the direction from the robot to the object. A robot with pitched approaches (the youbot)
+    ranks by how much of its reach map holds the grasp's pitch at the heights the gripper takes
+    while picking, lifting and (`place_top`, when known) placing.
     """
     g = GRIPPERS[robot]
     h = float(obj.size[2])
@@ -188,18 +222,27 @@ def ranked(robot: str, obj, X_WO: RigidTransform, others, bottoms: dict[str, flo
         if not clears(robot, c, X_WO, others, bottoms, support_top):
             continue
         cost = 2.0 * c.width_m / g.opening_m
+        score = 1.0
         tall = h > 1.5 * g.finger_length_m
-        if c.kind == "top":
+        if g.pitches_deg:
+            z = float(c.X_OG.translation()[2])
+            heights = [support_top + z, support_top + z + g.lift_m]
+            heights += [place_top + z + 0.01] if place_top is not None else []
+            pitches = (90.0, *g.pitches_deg)
+            score = min(reach_score(robot, pitches, g.pregrasp_m, round(pitch_deg(c)), hz) for hz in heights)
+            cost += 3.0 * (1.0 - score)
+        elif c.kind == "top":
             cost += 1.0 if tall else 0.0
         else:
             cost += 0.0 if tall else 1.0
+        if c.kind != "top":
             if robot_xy is not None:
                 to_obj = X_WO.translation()[:2] - np.asarray(robot_xy[:2], float)
                 a = (X_WO.rotation() @ c.X_OG.rotation()).col(2)[:2]
                 if np.linalg.norm(to_obj) > 1e-6:
                     cos = float(np.dot(a, to_obj) / (np.linalg.norm(a) * np.linalg.norm(to_obj)))
                     cost += 0.5 * (1.0 - cos)
-        out.append(Grasp(c.kind, c.X_OG, c.open_half_m, c.width_m, cost))
+        out.append(Grasp(c.kind, c.X_OG, c.open_half_m, c.width_m, cost, score))
     out.sort(key=lambda c: c.cost)
     return out
 

@@ -40,13 +40,14 @@ from pydrake.trajectories import PiecewisePolynomial
 from drake_dcg.planning import grasps as gr
 from drake_dcg.planning import placements as pl
 from drake_dcg.planning.planner import PlanResult
+from drake_dcg.planning.reach_map import reach_ahead
 from drake_dcg.scene.build import build_planning_plant, resting_heights
 from drake_dcg.scene.models import nominal_positions, object_mass
 
 FINGERS = ("finger_left_joint", "finger_right_joint")
 TRAVEL_CLEARANCE_M = 0.03   # robot and held object keep this from everything while the base travels
 ARM_CLEARANCE_M = 0.024     # and this near the object and its surfaces (SPEC 4: robot >= 0.02 m from all)
-LIFT_M = 0.08               # the held object rises this far above where it rested
+LIFT_M = 0.08               # the held object rises this far above where it rested (per robot: GripperSpec)
 PLACE_DROP_M = 0.008        # the object is released this far above the surface's top
 STRAIGHT_SPEED = 0.1        # m/s of the gripper along the approach, descend and retreat lines
 CLOSE_S, OPEN_S, DWELL_S = 0.7, 0.5, 0.3
@@ -162,6 +163,7 @@ class _Plant:
         self.names = _joint_names(self.plant)
         self.G = self.plant.GetFrameByName("gripper", self.pp.robot_instance)
         self.robot_geoms = self.pp.robot_geometries()
+        self.holding = att is not None
 
     def ignore(self, a: list, b: list) -> None:
         if a and b:
@@ -226,7 +228,8 @@ def _straight_line(P: "_Plant", X_from: RigidTransform, X_to: RigidTransform, q_
 
 
 def _ik(P: _Plant, X_WG: RigidTransform, seed: np.ndarray, *, fixed: dict[int, float], clearance: float,
-        nominal: np.ndarray, base_target=None, pos_tol=0.002, rot_tol: float = 0.03, pos_upper=None):
+        nominal: np.ndarray, base_target=None, pos_tol=0.002, rot_tol: float = 0.03, pos_upper=None,
+        base_weight: float = 1.0):
     """A configuration putting the gripper at X_WG, or None. `fixed`: q index -> value; `pos_tol`
     (a number or per axis) below the target, `pos_upper` above it (default the same)."""
     ik = InverseKinematics(P.plant, P.ctx, with_joint_limits=True)
@@ -249,7 +252,7 @@ def _ik(P: _Plant, X_WG: RigidTransform, seed: np.ndarray, *, fixed: dict[int, f
     if base_target is not None:
         for i, n in enumerate(P.names):
             if n in ("base_x", "base_y") and i not in fixed:
-                prog.AddQuadraticErrorCost(np.eye(1) * 1.0, [base_target[0 if n == "base_x" else 1]], [q[i]])
+                prog.AddQuadraticErrorCost(np.eye(1) * base_weight, [base_target[0 if n == "base_x" else 1]], [q[i]])
     seed = np.clip(seed, P.plant.GetPositionLowerLimits(), P.plant.GetPositionUpperLimits())
     for i, v in fixed.items():
         seed[i] = v
@@ -339,6 +342,8 @@ class ManipulationPlanner:
         self.robot = scene.robot
         self.attempts = attempts
         self.nominal_map = nominal_positions(scene.robot)
+        spec = gr.GRIPPERS[scene.robot]
+        self.lift_m, self.pregrasp_m = spec.lift_m, spec.pregrasp_m
 
     def _start_state(self) -> _State:
         objs = {o.name: o for o in self.scene.objects}
@@ -373,9 +378,10 @@ class ManipulationPlanner:
         result = ManipulationResult(True, "", joint_names=list(P0.names))
         stage_ends = []
         held_grasps = {}
-        for step in steps:
+        for i, step in enumerate(steps):
             if isinstance(step, Pick):
-                self._pick(st, b, step, result)
+                then = next((s.goal.surface for s in steps[i + 1:] if isinstance(s, Place) and s.obj == step.obj), None)
+                self._pick(st, b, step, result, then)
             elif isinstance(step, Place):
                 self._place(st, b, step, result)
             elif isinstance(step, Go):
@@ -403,7 +409,10 @@ class ManipulationPlanner:
 
     # -- pick ----------------------------------------------------------------------------
 
-    def _pick(self, st: _State, b: _Builder, step: Pick, result: ManipulationResult) -> None:
+    def _pick(self, st: _State, b: _Builder, step: Pick, result: ManipulationResult,
+              then_surface: str | None = None) -> None:
+        """Pick step.obj up; `then_surface`, where it goes next, ranks the grasps (a grasp's
+        pitch stays while the object is carried and placed)."""
         name = step.obj
         if st.held is not None:
             raise ManipulationError(f"cannot pick up {name}: the gripper already holds {st.held}", 2)
@@ -425,9 +434,17 @@ class ManipulationPlanner:
         others = [o for n, o in st.objects.items() if n != name]
         support_top = st.bottoms[name]
         base_xy = self._base_xy(st, b.names)
-        candidates = gr.ranked(self.robot, obj, X_WO, others, st.bottoms, support_top, robot_xy=base_xy)
+        place_top = self._surface_top(st, then_surface) if then_surface is not None else None
+        candidates = gr.ranked(self.robot, obj, X_WO, others, st.bottoms, support_top, robot_xy=base_xy,
+                               place_top=place_top)
         if not candidates:
             raise ManipulationError(f"no grasp of {name}: the open fingers would touch what stands around it")
+        if max(c.reach for c in candidates) <= 0.0:  # the youbot's short arm (reach_map.py): name the heights
+            def on(s, top):
+                return "the floor" if s == "floor" else f"{s} (its top {top:.2f} m high)"
+            goes = f", and on {on(then_surface, place_top)}, where it goes" if place_top is not None else ""
+            raise ManipulationError(f"no reachable grasp of {name}: the {self.robot}'s arm holds no grasp both on "
+                                    f"{on(st.supports[name], support_top)}, where it rests{goes}")
         P = _Plant(self.robot, st, attached=False)
         target = P.geoms(name)
         support = st.supports[name]
@@ -443,7 +460,7 @@ class ManipulationPlanner:
             st.held, st.grasp = name, grasp
             st.last_surface = st.supports[name]
             st.X_GO = grasp.X_OG.inverse()
-            st.bottoms[name] = st.bottoms[name] + LIFT_M
+            st.bottoms[name] = st.bottoms[name] + self.lift_m
             result.grasps[name] = grasp.kind
             return
         raise ManipulationError(f"no reachable grasp of {name} ({'; '.join(why[:3])})")
@@ -459,11 +476,16 @@ class ManipulationPlanner:
 
     def _reach_from_base(self, P: _Plant, X_pre: RigidTransform, center_xy, st, names: list[str],
                          q_now: np.ndarray, *, fixed: dict[int, float], count: int = 12,
-                         fingers: float | None = None) -> np.ndarray | None:
+                         fingers: float | None = None, accept=None, max_accept: int = 4,
+                         reach: float | None = None):
         """The first IK configuration reaching gripper pose X_pre from a base pose sampled around
-        `center_xy` (nearest the robot first), or None: the pre-grasp and the pre-place alike."""
+        `center_xy` (nearest the robot first), or None: the pre-grasp and the pre-place alike.
+        With `accept` (q -> a result, or None to reject q), the first (q, result) it accepts of the
+        first `max_accept` configurations found (a base at the edge of the arm's reach may hold the
+        pre-grasp but not the grasp), or None."""
         ix, iy, iyaw = (names.index(n) for n in ("base_x", "base_y", "base_yaw"))
-        for seed_pose in _base_seeds(center_xy, self._base_xy(st, names), REACH_M[self.robot], count=count):
+        mapped, reach = reach, REACH_M[self.robot] if reach is None else reach  # a mapped reach holds the base
+        for seed_pose in _base_seeds(center_xy, self._base_xy(st, names), reach, count=count):
             seed = self._nominal(names, q_now)
             seed[ix], seed[iy] = seed_pose[0], seed_pose[1]
             seed[iyaw] = _wrap_to(seed_pose[2], q_now[iyaw])
@@ -471,10 +493,27 @@ class ManipulationPlanner:
                 for f in FINGERS:
                     seed[names.index(f)] = fingers
             q = _ik(P, X_pre, seed, fixed=fixed, clearance=TRAVEL_CLEARANCE_M, nominal=seed,
-                    base_target=seed_pose)
-            if q is not None:
+                    base_target=seed_pose, base_weight=1.0 if mapped is None else 30.0)
+            if q is None:
+                continue
+            if accept is None:
                 return q
+            out = accept(q)
+            if out is not None:
+                return q, out
+            max_accept -= 1
+            if max_accept <= 0:
+                return None
         return None
+
+    def _seed_reach(self, grasp: gr.Grasp, X_WG: RigidTransform) -> float | None:
+        """How far from the gripper origin a base should stand to hold `grasp` at X_WG: from the
+        reach map for a robot with pitched grasps (the youbot), else None (REACH_M)."""
+        spec = gr.GRIPPERS[self.robot]
+        if not spec.pitches_deg:
+            return None
+        return reach_ahead(self.robot, (90.0, *spec.pitches_deg), spec.pregrasp_m, round(gr.pitch_deg(grasp)),
+                           float(X_WG.translation()[2]))
 
     def _base_xy(self, st: _State, names) -> tuple[float, float]:
         return float(st.q[names.index("base_x")]), float(st.q[names.index("base_y")])
@@ -484,19 +523,23 @@ class ManipulationPlanner:
         ix, iy, iyaw = (names.index(n) for n in ("base_x", "base_y", "base_yaw"))
         fl, fr = (names.index(f) for f in FINGERS)
         X_grasp = grasp.X_WG(X_WO)
-        X_pre = grasp.pregrasp_X_WG(X_WO)
+        X_pre = grasp.pregrasp_X_WG(X_WO, self.pregrasp_m)
         open_q = {fl: grasp.open_half_m, fr: grasp.open_half_m}
         q_now = st.q
         center = X_WO.translation()[:2]
-        q_pre = self._reach_from_base(P, X_pre, center, st, names, q_now, fixed=open_q)
-        if q_pre is None:
-            return "no base pose reaches the pre-grasp"
+        reached = []
+
+        def approach(q):  # the straight-line approach, waypoints every 2.5 cm along the axis, base held
+            reached.append(q)
+            P.ignore(P.geoms(name), P.robot_geoms)
+            return _straight_line(P, X_pre, X_grasp, q, {ix: q[ix], iy: q[iy], iyaw: q[iyaw], **open_q}, 4)
+
+        found = self._reach_from_base(P, X_pre, center, st, names, q_now, fixed=open_q, accept=approach,
+                                      reach=self._seed_reach(grasp, X_grasp))
+        if found is None:
+            return "the straight-line approach leaves the arm's reach" if reached else "no base pose reaches the pre-grasp"
+        q_pre, line = found
         base_fixed = {ix: q_pre[ix], iy: q_pre[iy], iyaw: q_pre[iyaw]}
-        # Straight-line approach: waypoints every 2.5 cm along the approach axis, base held.
-        P.ignore(P.geoms(name), P.robot_geoms)
-        line = _straight_line(P, X_pre, X_grasp, q_pre, {**base_fixed, **open_q}, 4)
-        if line is None:
-            return "the straight-line approach leaves the arm's reach"
         q_grasp = line[-1]
         # Lift: straight up with the object held (the fingers at the object's width).
         held_half = grasp.width_m / 2
@@ -508,10 +551,16 @@ class ManipulationPlanner:
         q_close[fl] = q_close[fr] = held_half
         lift = []
         prev = q_close
+        rise = np.array([0.0, 0.0, self.lift_m])
+        if grasp.kind == "angled":  # back out along the approach axis (within the arm's reach) as far as rises lift_m
+            axis = -X_grasp.rotation().col(2)
+            rise = axis * self.lift_m / axis[2]
         for k in (1, 2):
-            X = gr.RigidTransform(X_grasp.rotation(), X_grasp.translation() + [0, 0, LIFT_M * k / 2])
+            X = gr.RigidTransform(X_grasp.rotation(), X_grasp.translation() + rise * k / 2)
             q = _ik(PH, X, prev, fixed={**base_fixed, fl: held_half, fr: held_half}, clearance=ARM_CLEARANCE_M,
                     nominal=prev)
+            if q is None and grasp.kind == "angled":  # at the arm's reach: the base backs away a little
+                q = _ik(PH, X, prev, fixed={fl: held_half, fr: held_half}, clearance=ARM_CLEARANCE_M, nominal=prev)
             if q is None:
                 return "no room to lift"
             lift.append(q)
@@ -527,7 +576,7 @@ class ManipulationPlanner:
         plan = list(travel) + [(q_pre, _duration(P, travel[-1][0], q_pre), "pre-grasp")]
         seg = STRAIGHT_SPEED
         for q in line:
-            plan.append((q, max(0.25, gr.PREGRASP_M / len(line) / seg), "straight-line approach"))
+            plan.append((q, max(0.25, self.pregrasp_m / len(line) / seg), "straight-line approach"))
         q_sq = q_grasp.copy()
         q_sq[fl] = q_sq[fr] = 0.0  # commanded closed: each finger presses at its effort limit
         plan.append((q_sq, CLOSE_S, "close"))
@@ -535,7 +584,7 @@ class ManipulationPlanner:
         for q in lift:
             qc = q.copy()
             qc[fl] = qc[fr] = 0.0
-            plan.append((qc, max(0.4, LIFT_M / 2 / (seg * 0.7)), "lift"))
+            plan.append((qc, max(0.4, self.lift_m / 2 / (seg * 0.7)), "lift"))
         plan[-1] = (plan[-1][0], plan[-1][1], "lift")
         plan.append((plan[-1][0], DWELL_S, "lift"))
         return plan
@@ -634,12 +683,21 @@ class ManipulationPlanner:
         if (X_now.rotation().multiply(X_nom.rotation().inverse()).ToAngleAxis().angle() < 0.05
                 and p[2] >= min_z):
             return nominal
-        p[2] = max(p[2], min_z)
-        X = RigidTransform(X_now.rotation(), p)
         fixed = {ix: q[ix], iy: q[iy], iyaw: q[iyaw], fl: q[fl], fr: q[fr]}
-        out = _ik(P, X, nominal, fixed=fixed, clearance=ARM_CLEARANCE_M, nominal=nominal,
-                  pos_tol=[0.08, 0.08, 0.0], pos_upper=[0.08, 0.08, 0.15], rot_tol=0.05)
-        return out if out is not None else "no tucked posture keeps the held object upright"
+        # Near the nominal posture at its height or min_z, keeping the gripper's orientation; else
+        # (a short arm, a high surface) lower, at min_z or no lower than the gripper is now: the
+        # dense checks of the motion and of the travel then clear it. An empty gripper may turn.
+        heights = list(dict.fromkeys([max(p[2], min_z), min_z, min(min_z, X_now.translation()[2])]))
+        tries = [(z, 0.05) for z in heights] + ([(z, math.pi) for z in heights] if not P.holding else [])
+        for z, rot_tol in tries:
+            target = p.copy()
+            target[2] = z
+            X = RigidTransform(X_now.rotation(), target)
+            out = _ik(P, X, nominal, fixed=fixed, clearance=ARM_CLEARANCE_M, nominal=nominal,
+                      pos_tol=[0.08, 0.08, 0.0], pos_upper=[0.08, 0.08, 0.15], rot_tol=rot_tol)
+            if out is not None:
+                return out
+        return "no tucked posture keeps the held object upright"
 
     def _detour(self, P: _Plant, q_a, q_b) -> list | None:
         """Base waypoints around the obstacles (a grid search over the base's free cells)."""
@@ -719,7 +777,7 @@ class ManipulationPlanner:
     def _place(self, st: _State, b: _Builder, step: Place, result: ManipulationResult) -> None:
         name = step.obj
         if st.held != name:
-            self._pick(st, b, Pick(name, step.stage), result)
+            self._pick(st, b, Pick(name, step.stage), result, step.goal.surface)
         obj = st.objects[name]
         goal = step.goal
         surface = goal.surface
@@ -740,13 +798,15 @@ class ManipulationPlanner:
             where = "the floor near the robot" if surface == "floor" else surface
             raise ManipulationError(f"no room on {where} for {name}" + (f" ({goal.describe()})" if goal.extra else ""))
         PH = _Plant(self.robot, st, attached=True)
+        PD = _Plant(self.robot, st, attached=True)
+        PD.ignore(PD.geoms(name), PD.geoms(surface) if surface in st.objects else [PD.pp.ground_geometry])
         why = []
         tried = 0
         for cand in candidates:
             if tried >= 3 * self.attempts:
                 break
             tried += 1
-            plan = self._try_place(PH, st, cand, name, surface)
+            plan = self._try_place(PH, PD, st, cand, name, surface)
             if isinstance(plan, str):
                 why.append(plan)
                 continue
@@ -762,38 +822,45 @@ class ManipulationPlanner:
             return
         raise ManipulationError(f"no reachable placement of {name} on {surface} ({'; '.join(sorted(set(why))[:3])})")
 
-    def _try_place(self, PH: _Plant, st: _State, cand, name: str, surface: str):
+    def _try_place(self, PH: _Plant, PD: _Plant, st: _State, cand, name: str, surface: str):
+        """The carry, pre-place, descent, release and retreat onto `cand`, or why not. PH: the
+        planning plant with the object held; PD: the same with the object free to touch the
+        surface (the descent)."""
         names = PH.names
         ix, iy, iyaw = (names.index(n) for n in ("base_x", "base_y", "base_yaw"))
         fl, fr = (names.index(f) for f in FINGERS)
         x, y, yaw, z = cand
         X_WO = gr.object_X_WO((x, y, yaw), z + PLACE_DROP_M)
         X_place = X_WO @ st.grasp.X_OG
-        X_pre = RigidTransform(X_place.rotation(), X_place.translation() + [0, 0, LIFT_M + 0.02])
+        rise = np.array([0.0, 0.0, self.lift_m + 0.02])
+        if st.grasp.kind == "angled":  # come in along the approach axis, as the pick did
+            rise = -X_place.rotation().col(2) * self.pregrasp_m
+        X_pre = RigidTransform(X_place.rotation(), X_place.translation() + rise)
         q_now = st.q
         held_half = st.grasp.width_m / 2
         hold = {fl: held_half, fr: held_half}
-        q_pre = self._reach_from_base(PH, X_pre, (x, y), st, names, q_now, fixed=hold, count=8,
-                                      fingers=held_half)
-        if q_pre is None:
-            return "no base pose reaches above the placement"
+        reached = []
+
+        def descent(q):  # straight down onto the surface (the held object may touch it at the bottom)
+            reached.append(q)
+            return _straight_line(PD, X_pre, X_place, q, {ix: q[ix], iy: q[iy], iyaw: q[iyaw], **hold}, 3)
+
+        found = self._reach_from_base(PH, X_pre, (x, y), st, names, q_now, fixed=hold, count=8,
+                                      fingers=held_half, accept=descent, reach=self._seed_reach(st.grasp, X_place))
+        if found is None:
+            return "the descent leaves the arm's reach" if reached else "no base pose reaches above the placement"
+        q_pre, down = found
         base_fixed = {ix: q_pre[ix], iy: q_pre[iy], iyaw: q_pre[iyaw]}
         q_start = q_now.copy()
         q_start[fl] = q_start[fr] = held_half
         hang = float(st.objects[name].size[2]) + 0.03  # held object's reach below the gripper origin
-        min_z = max(self._surface_top(st, surface), st.bottoms[name] - LIFT_M) + hang + 0.05
+        min_z = max(self._surface_top(st, surface), st.bottoms[name] - self.lift_m) + hang + 0.05
         travel = self._travel(PH, q_start, q_pre, min_z)
         if isinstance(travel, str):
             return travel
         ok, who = _check_line(PH, travel[-1][0], q_pre, ARM_CLEARANCE_M)
         if not ok:
             return f"the arm cannot reach above the placement ({who})"
-        # Descend: the held object may touch its new support at the bottom.
-        support_geoms = PH.geoms(surface) if surface in st.objects else [PH.pp.ground_geometry]
-        PH.ignore(PH.geoms(name), support_geoms)
-        down = _straight_line(PH, X_pre, X_place, q_pre, {**base_fixed, **hold}, 3)
-        if down is None:
-            return "the descent leaves the arm's reach"
         q_place = down[-1]
         # Retreat: back along the gripper's approach axis with the fingers open (object left behind).
         open_half = st.grasp.open_half_m
@@ -802,7 +869,7 @@ class ManipulationPlanner:
                           bottoms={**st.bottoms, name: z})
         PF = _Plant(self.robot, st_free, attached=False)
         PF.ignore(PF.geoms(name), PF.robot_geoms)
-        X_back = X_place @ RigidTransform([0.0, 0.0, -gr.PREGRASP_M])
+        X_back = X_place @ RigidTransform([0.0, 0.0, -self.pregrasp_m])
         q_open = q_place.copy()
         q_open[fl] = q_open[fr] = open_half
         q_back = _ik(PF, X_back, q_open, fixed={**base_fixed, fl: open_half, fr: open_half},
@@ -821,11 +888,11 @@ class ManipulationPlanner:
         for q in down:
             qc = q.copy()
             qc[fl] = qc[fr] = 0.0
-            plan.append((qc, max(0.35, (LIFT_M + 0.02) / 3 / (STRAIGHT_SPEED * 0.7)), "descend"))
+            plan.append((qc, max(0.35, float(np.linalg.norm(rise)) / 3 / (STRAIGHT_SPEED * 0.7)), "descend"))
         plan.append((plan[-1][0], DWELL_S, "descend"))
         plan.append((q_open, OPEN_S, "open"))
         plan.append((q_open, DWELL_S, "open"))
-        plan.append((q_back, max(0.6, gr.PREGRASP_M / STRAIGHT_SPEED), "retreat"))
+        plan.append((q_back, max(0.6, self.pregrasp_m / STRAIGHT_SPEED), "retreat"))
         return plan
 
 
