@@ -40,7 +40,7 @@ from pydrake.trajectories import PiecewisePolynomial
 from drake_dcg.planning import grasps as gr
 from drake_dcg.planning import placements as pl
 from drake_dcg.planning.planner import PlanResult
-from drake_dcg.planning.reach_map import reach_ahead
+from drake_dcg.planning.reach_map import reach_ahead, reach_score
 from drake_dcg.scene.build import build_planning_plant, resting_heights
 from drake_dcg.scene.models import nominal_positions, object_mass
 
@@ -493,7 +493,7 @@ class ManipulationPlanner:
                 for f in FINGERS:
                     seed[names.index(f)] = fingers
             q = _ik(P, X_pre, seed, fixed=fixed, clearance=TRAVEL_CLEARANCE_M, nominal=seed,
-                    base_target=seed_pose, base_weight=1.0 if mapped is None else 30.0)
+                    base_target=seed_pose, base_weight=1.0 if mapped is None else 300.0)
             if q is None:
                 continue
             if accept is None:
@@ -797,6 +797,15 @@ class ManipulationPlanner:
         if not candidates:
             where = "the floor near the robot" if surface == "floor" else surface
             raise ManipulationError(f"no room on {where} for {name}" + (f" ({goal.describe()})" if goal.extra else ""))
+        spec = gr.GRIPPERS[self.robot]
+        if spec.pitches_deg:  # the youbot's short arm (reach_map.py): a grasp's pitch it cannot hold there
+            top = self._surface_top(st, surface)
+            z = top + float(st.grasp.X_OG.translation()[2]) + PLACE_DROP_M
+            pitch = round(gr.pitch_deg(st.grasp))
+            if reach_score(self.robot, (90.0, *spec.pitches_deg), spec.pregrasp_m, pitch, z) <= 0.0:
+                where = "the floor" if surface == "floor" else f"{surface} (its top {top:.2f} m high)"
+                raise ManipulationError(f"no reachable placement of {name} on {surface}: the {self.robot}'s arm "
+                                        f"cannot hold its grasp ({pitch} degrees below horizontal) above {where}")
         PH = _Plant(self.robot, st, attached=True)
         PD = _Plant(self.robot, st, attached=True)
         PD.ignore(PD.geoms(name), PD.geoms(surface) if surface in st.objects else [PD.pp.ground_geometry])

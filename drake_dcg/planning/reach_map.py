@@ -4,7 +4,7 @@ The youbot's 5-dof arm reaches a pitched gripper only in a narrow band of height
 pitch stays fixed while the object is carried and put down, so the grasp ranking (grasps.py)
 prefers a pitch the arm reaches both where the object rests and where it goes. The map counts,
 per (pitch, gripper height), the distances ahead of the base at which inverse kinematics on the
-robot's own planning plant (no obstacles, base fixed) puts the gripper there and also at its
+robot's own planning plant (no obstacles but the ground, base fixed, 0.024 m clear) puts the gripper there and also at its
 pre-grasp (backed off along the approach). It is derived from the robot's SDF, so it is cached
 (derived_cache, keyed by the SDF and this module's source) and built once per machine (about
 two seconds for the youbot).
@@ -19,9 +19,10 @@ import numpy as np
 HEIGHTS_M = tuple(round(0.04 + 0.04 * k, 2) for k in range(14))   # gripper origin heights 0.04 .. 0.56
 AHEAD_M = tuple(round(0.2 + 0.04 * k, 2) for k in range(13))     # distances ahead of the base centre
 FORMAT = 2
+CLEARANCE_M = 0.024  # from the ground and itself, as manipulation.ARM_CLEARANCE_M
 
 
-def _build(robot: str, pitches: tuple[float, ...], back_m: float) -> dict:
+def _build(robot: str, pitches: tuple[float, ...], back_m: float, clearance_m: float) -> dict:
     from pydrake.math import RotationMatrix
     from pydrake.multibody.inverse_kinematics import InverseKinematics
     from pydrake.solvers import SnoptSolver
@@ -51,6 +52,7 @@ def _build(robot: str, pitches: tuple[float, ...], back_m: float) -> dict:
             prog.AddBoundingBoxConstraint(0.0, 0.0, q[i])
         ik.AddPositionConstraint(G, np.zeros(3), plant.world_frame(), p - 0.002, p + 0.002)
         ik.AddOrientationConstraint(G, RotationMatrix(), plant.world_frame(), R, 0.02)
+        ik.AddMinimumDistanceLowerBoundConstraint(clearance_m, clearance_m + 0.05)  # the ground, itself
         prog.AddQuadraticErrorCost(np.eye(len(nominal)) * 0.01, nominal, q)
         return solver.Solve(prog, nominal).is_success()
 
@@ -79,9 +81,9 @@ def reach_map(robot: str, pitches: tuple[float, ...], back_m: float) -> dict:
     from drake_dcg.planning import reach_map as this
     from drake_dcg.scene.models import robot_sdf_text
 
-    key = derived_cache.digest(robot_sdf_text(robot), repr((pitches, back_m, HEIGHTS_M, AHEAD_M, FORMAT)),
+    key = derived_cache.digest(robot_sdf_text(robot), repr((pitches, back_m, HEIGHTS_M, AHEAD_M, CLEARANCE_M, FORMAT)),
                                derived_cache.source_digest([this]))
-    return derived_cache.cached(f"reach_map_{robot}", key, lambda: _build(robot, pitches, back_m))
+    return derived_cache.cached(f"reach_map_{robot}", key, lambda: _build(robot, pitches, back_m, CLEARANCE_M))
 
 
 def reach_score(robot: str, pitches: tuple[float, ...], back_m: float, pitch: float, height_m: float) -> float:
@@ -97,10 +99,11 @@ def reach_score(robot: str, pitches: tuple[float, ...], back_m: float, pitch: fl
 
 def reach_ahead(robot: str, pitches: tuple[float, ...], back_m: float, pitch: float, height_m: float) -> float | None:
     """The middle of the distances ahead of the base centre at which the arm holds the gripper at
-    `pitch` degrees nearest `height_m` high (None where it never does): where a base should stand."""
+    `pitch` degrees at the sampled height nearest `height_m` where it does (None if it never does):
+    where a base should stand."""
     m = reach_map(robot, pitches, back_m)
     middles = m["ahead"].get(str(float(pitch)))
     if middles is None:
         return None
-    k = int(np.argmin([abs(h - height_m) for h in m["heights"]]))
-    return middles[k]
+    known = [(abs(h - height_m), x) for h, x in zip(m["heights"], middles) if x is not None]
+    return min(known)[1] if known else None
