@@ -590,20 +590,39 @@ class ManipulationPlanner:
         return plan
 
     def _travel(self, P: _Plant, q_from, q_to, min_z: float = 0.0) -> list | str:
-        """Tuck the arm at the start base, move the base in a straight line, keep the arm tucked.
+        """Tuck the arm at the start base (or 0.15 / 0.3 m back from it), move the base in a
+        straight line, keep the arm tucked.
 
         Returns [(q, duration, phase)] ending tucked at q_to's base, or why not."""
         names = P.names
         ix, iy, iyaw = (names.index(n) for n in ("base_x", "base_y", "base_yaw"))
-        tuck = self._tucked(P, q_from, min_z)
+        def tuck_at(q):
+            t = self._tucked(P, q, min_z)
+            if isinstance(t, str):
+                return t
+            ok, who = _check_line(P, q, t, ARM_CLEARANCE_M)
+            return t if ok else f"the arm cannot tuck ({who})"
+
+        tuck = tuck_at(q_from)
+        out = []
         if isinstance(tuck, str):
-            return tuck
+            # Parked close beside a surface, the folding arm (or the torso) would meet it: the base
+            # first backs straight away, the arm as it is, and the arm folds there.
+            for d in (0.15, 0.3):
+                q_back = np.array(q_from, float)
+                q_back[ix] -= d * math.cos(q_from[iyaw])
+                q_back[iy] -= d * math.sin(q_from[iyaw])
+                if not _check_line(P, q_from, q_back, ARM_CLEARANCE_M)[0]:
+                    continue
+                tuck_back = tuck_at(q_back)
+                if not isinstance(tuck_back, str):
+                    out.append((q_back, _duration(P, q_from, q_back), "approach"))
+                    q_from, tuck = q_back, tuck_back
+                    break
+            else:
+                return tuck
         q_goal = tuck.copy()
         q_goal[ix], q_goal[iy], q_goal[iyaw] = q_to[ix], q_to[iy], q_to[iyaw]
-        out = []
-        ok, who = _check_line(P, q_from, tuck, ARM_CLEARANCE_M)
-        if not ok:
-            return f"the arm cannot tuck ({who})"
         if np.max(np.abs(tuck - q_from)) > 1e-4:
             out.append((tuck, _duration(P, q_from, tuck), "approach"))
         if P.clearance(q_goal, cap=ARM_CLEARANCE_M + 0.02)[0] < ARM_CLEARANCE_M:
