@@ -662,7 +662,8 @@ class ManipulationPlanner:
     def _route(self, P: _Plant, q_a, q_b) -> list | str:
         """Base waypoints from q_a to q_b (arm as in q_a): the straight line; else backing 0.35 m
         away from where it stands and driving in to q_b the same way (a base rotating beside a
-        table sweeps its corners into it); else a grid detour between those two points."""
+        table sweeps its corners into it), turning on the way, or in place at either end of the
+        middle leg; else a grid detour between those two points."""
         names = P.names
         ix, iy, iyaw = (names.index(n) for n in ("base_x", "base_y", "base_yaw"))
         ok, who = _check_line(P, q_a, q_b, TRAVEL_CLEARANCE_M, step_m=0.02)
@@ -676,16 +677,38 @@ class ManipulationPlanner:
             out[iyaw] = q[iyaw]
             return out
 
+        def turned(q, yaw):
+            out = np.array(q, float)
+            out[iyaw] = yaw
+            return out
+
         for d in (0.35, 0.6):
             a, b = backed(q_a, d), backed(q_b, d)
-            legs = [(q_a, a), (a, b), (b, q_b)]
-            if all(_check_line(P, u, v, TRAVEL_CLEARANCE_M, step_m=0.02)[0] for u, v in legs):
-                return [a, b, q_b]
+            # Turning while it drives sweeps a corner into what it backed away from: else turn in
+            # place where it backed to (then drive without turning), or where it drives in from.
+            for way in ([a, b], [a, turned(a, q_b[iyaw]), b], [a, turned(b, q_a[iyaw]), b]):
+                legs = list(zip([q_a, *way], [*way, q_b]))
+                if all(_check_line(P, u, v, TRAVEL_CLEARANCE_M, step_m=0.02)[0] for u, v in legs):
+                    return [*way, q_b]
         a, b = backed(q_a, 0.35), backed(q_b, 0.35)
         if _check_line(P, q_a, a, TRAVEL_CLEARANCE_M)[0] and _check_line(P, b, q_b, TRAVEL_CLEARANCE_M)[0]:
             detour = self._detour(P, a, b)
             if detour is not None:
                 return [a, *detour, q_b]
+        # Where backing away (or driving in backwards) collides, the detour starts (ends) at the base
+        # itself; the grid is free at the goal's yaw, so the base also tries turning in place first.
+        start = a if _check_line(P, q_a, a, TRAVEL_CLEARANCE_M)[0] else np.array(q_a, float)
+        end_backed = _check_line(P, b, q_b, TRAVEL_CLEARANCE_M)[0]
+        end = b if end_backed else np.array(q_b, float)
+        head = [a] if start is a else []
+        for first in ([], [turned(start, q_b[iyaw])]):
+            if not first and start is a and end_backed:
+                continue  # tried above
+            if first and not _check_line(P, start, first[0], TRAVEL_CLEARANCE_M, step_m=0.02)[0]:
+                continue
+            detour = self._detour(P, first[0] if first else start, end)
+            if detour is not None:
+                return [*head, *first, *detour, *([q_b] if end_backed else [])]
         return f"no collision-free route for the base ({who})"
 
     def _tucked(self, P: _Plant, q, min_z: float = 0.0) -> np.ndarray | str:
