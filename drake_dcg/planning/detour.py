@@ -10,7 +10,7 @@ import numpy as np
 
 CELL_M = 0.1
 MARGIN_M = 1.5      # the grid covers the two ends' bounding box grown by this
-MAX_EXPANSIONS = 1500
+MAX_EXPANSIONS = 4000  # a 0.1 m grid of about 4 x 6 m: around a couch between start and goal (pickplace seed 8)
 
 
 def base_detour(P, q_a, q_b, *, clearance: float, check) -> list | None:
