@@ -446,11 +446,13 @@ class ManipulationPlanner:
             raise ManipulationError(f"no reachable grasp of {name}: the {self.robot}'s arm holds no grasp both on "
                                     f"{on(st.supports[name], support_top)}, where it rests{goes}")
         P = _Plant(self.robot, st, attached=False)
+        PA = _Plant(self.robot, st, attached=False)  # the straight-line approach: the fingers reach around it
+        PA.ignore(PA.geoms(name), PA.robot_geoms)
         target = P.geoms(name)
         support = st.supports[name]
         why = []
         for grasp in candidates[: self.attempts]:
-            plan = self._try_grasp(P, st, grasp, X_WO, name, target, support)
+            plan = self._try_grasp(P, PA, st, grasp, X_WO, name, target, support)
             if isinstance(plan, str):
                 why.append(f"{grasp.kind} grasp: {plan}")
                 continue
@@ -518,7 +520,10 @@ class ManipulationPlanner:
     def _base_xy(self, st: _State, names) -> tuple[float, float]:
         return float(st.q[names.index("base_x")]), float(st.q[names.index("base_y")])
 
-    def _try_grasp(self, P: _Plant, st: _State, grasp: gr.Grasp, X_WO, name: str, target, support):
+    def _try_grasp(self, P: _Plant, PA: _Plant, st: _State, grasp: gr.Grasp, X_WO, name: str, target, support):
+        """The approach, pre-grasp, straight-line approach, close and lift of `grasp`, or why not.
+        P: the planning plant (the travel and the motion to the pre-grasp keep clear of the object
+        too); PA: the same with the object's collisions with the robot filtered (the approach)."""
         names = P.names
         ix, iy, iyaw = (names.index(n) for n in ("base_x", "base_y", "base_yaw"))
         fl, fr = (names.index(f) for f in FINGERS)
@@ -531,8 +536,7 @@ class ManipulationPlanner:
 
         def approach(q):  # the straight-line approach, waypoints every 2.5 cm along the axis, base held
             reached.append(q)
-            P.ignore(P.geoms(name), P.robot_geoms)
-            return _straight_line(P, X_pre, X_grasp, q, {ix: q[ix], iy: q[iy], iyaw: q[iyaw], **open_q}, 4)
+            return _straight_line(PA, X_pre, X_grasp, q, {ix: q[ix], iy: q[iy], iyaw: q[iyaw], **open_q}, 4)
 
         found = self._reach_from_base(P, X_pre, center, st, names, q_now, fixed=open_q, accept=approach,
                                       reach=self._seed_reach(grasp, X_grasp))
