@@ -571,7 +571,11 @@ class ManipulationPlanner:
             prev = q
         # The base's travel to the pre-grasp with the arm tucked, then the arm to the pre-grasp.
         min_z = max(self._surface_top(st, st.supports[name]), self._here_top(st)) + 0.12
-        travel = self._travel(P, q_now, q_pre, min_z)
+        # A retry after a slip starts with the fingers around the object: the arm folds away from it
+        # with its collisions filtered; otherwise every motion up to the pre-grasp keeps clear of it.
+        cap = ARM_CLEARANCE_M + 0.02
+        around = P.clearance(q_now, cap)[0] < ARM_CLEARANCE_M <= PA.clearance(q_now, cap)[0]
+        travel = self._travel(P, q_now, q_pre, min_z, P_tuck=PA if around else None)
         if isinstance(travel, str):
             return travel
         ok, who = _check_line(P, travel[-1][0], q_pre, ARM_CLEARANCE_M)
@@ -593,18 +597,20 @@ class ManipulationPlanner:
         plan.append((plan[-1][0], DWELL_S, "lift"))
         return plan
 
-    def _travel(self, P: _Plant, q_from, q_to, min_z: float = 0.0) -> list | str:
+    def _travel(self, P: _Plant, q_from, q_to, min_z: float = 0.0, P_tuck: _Plant | None = None) -> list | str:
         """Tuck the arm at the start base (or 0.15 / 0.3 m back from it), move the base in a
         straight line, keep the arm tucked.
 
         Returns [(q, duration, phase)] ending tucked at q_to's base, or why not."""
         names = P.names
         ix, iy, iyaw = (names.index(n) for n in ("base_x", "base_y", "base_yaw"))
+        PT = P if P_tuck is None else P_tuck  # the plant the arm folds on (see _try_grasp)
+
         def tuck_at(q):
-            t = self._tucked(P, q, min_z)
+            t = self._tucked(PT, q, min_z)
             if isinstance(t, str):
                 return t
-            ok, who = _check_line(P, q, t, ARM_CLEARANCE_M)
+            ok, who = _check_line(PT, q, t, ARM_CLEARANCE_M)
             return t if ok else f"the arm cannot tuck ({who})"
 
         tuck = tuck_at(q_from)
@@ -616,7 +622,7 @@ class ManipulationPlanner:
                 q_back = np.array(q_from, float)
                 q_back[ix] -= d * math.cos(q_from[iyaw])
                 q_back[iy] -= d * math.sin(q_from[iyaw])
-                if not _check_line(P, q_from, q_back, ARM_CLEARANCE_M)[0]:
+                if not _check_line(PT, q_from, q_back, ARM_CLEARANCE_M)[0]:
                     continue
                 tuck_back = tuck_at(q_back)
                 if not isinstance(tuck_back, str):
