@@ -288,9 +288,26 @@ class _Builder:
         else:
             self.phases.append(Phase(phase, t0, self.t, stage, obj))
 
+    def snapshot(self) -> tuple:
+        return list(self.times), [q.copy() for q in self.qs], [replace(p) for p in self.phases]
+
+    def restore(self, snap: tuple) -> None:
+        times, qs, phases = snap
+        self.times, self.qs, self.phases = list(times), [q.copy() for q in qs], [replace(p) for p in phases]
+
     def trajectory(self):
         Q = np.array(self.qs).T
         return PiecewisePolynomial.CubicHermite(np.array(self.times), Q, np.zeros_like(Q))
+
+
+def _copy_state(st: _State) -> _State:
+    """A copy whose dicts and q can change without touching `st` (the objects are immutable)."""
+    return replace(st, objects=dict(st.objects), bottoms=dict(st.bottoms), supports=dict(st.supports),
+                   q=np.array(st.q, float))
+
+
+def _same_grasp(a: gr.Grasp, b: gr.Grasp) -> bool:
+    return a.kind == b.kind and np.allclose(a.X_OG.GetAsMatrix4(), b.X_OG.GetAsMatrix4(), atol=1e-6)
 
 
 def _duration(P: _Plant, qa, qb, speed_fraction: float = 0.6) -> float:
@@ -378,19 +395,47 @@ class ManipulationPlanner:
         result = ManipulationResult(True, "", joint_names=list(P0.names))
         stage_ends = []
         held_grasps = {}
-        for i, step in enumerate(steps):
+        # A place that finds no motion may be one the grasp made impossible (the carrying posture,
+        # the youbot's pitch): the pick before it is planned again with another grasp, twice at most.
+        steps, implicit = self._with_picks(steps)
+        snaps, excluded, first_error = {}, {}, {}
+        i = 0
+        while i < len(steps):
+            step = steps[i]
             if isinstance(step, Pick):
                 then = next((s.goal.surface for s in steps[i + 1:] if isinstance(s, Place) and s.obj == step.obj), None)
-                self._pick(st, b, step, result, then)
+                snaps[i] = (_copy_state(st), b.snapshot(), dict(result.grasps), list(stage_ends), dict(held_grasps))
+                try:
+                    self._pick(st, b, step, result, then, exclude=excluded.get(i, ()))
+                except ManipulationError:
+                    if i + 1 in first_error:
+                        raise first_error[i + 1] from None
+                    raise
             elif isinstance(step, Place):
-                self._place(st, b, step, result)
+                try:
+                    self._place(st, b, step, result)
+                except ManipulationError as e:
+                    j = i - 1
+                    if (e.exit_code == 3 and j in snaps and isinstance(steps[j], Pick) and steps[j].obj == step.obj
+                            and st.grasp is not None and len(excluded.get(j, ())) < 2):
+                        first_error.setdefault(i, e)
+                        excluded[j] = (*excluded.get(j, ()), st.grasp)
+                        st_back, b_back, grasps_back, ends_back, held_back = snaps[j]
+                        st.__dict__.update(_copy_state(st_back).__dict__)
+                        b.restore(b_back)
+                        result.grasps, stage_ends[:], held_grasps = dict(grasps_back), ends_back, dict(held_back)
+                        i = j
+                        continue
+                    raise first_error.get(i, e) from None
             elif isinstance(step, Go):
                 self._go(st, b, step)
             else:
                 raise TypeError(f"unknown manipulation step {step!r}")
-            stage_ends.append(b.t)
+            if i not in implicit:
+                stage_ends.append(b.t)
             if st.grasp is not None:
                 held_grasps[st.held] = st.grasp.X_OG
+            i += 1
         traj = b.trajectory()
         result.trajectory = traj
         result.duration_s = float(traj.end_time())
@@ -407,10 +452,26 @@ class ManipulationPlanner:
                 result.held_intervals[name] = (X_OG, closes[0], opens[0] if opens else math.inf)
         return result
 
+    @staticmethod
+    def _with_picks(steps) -> tuple[list, set]:
+        """The steps with a Pick before each Place of an object not held there (the place's own
+        stage; its index is returned as implicit: it ends no stage)."""
+        out, implicit, held = [], set(), None
+        for step in steps:
+            if isinstance(step, Place) and held != step.obj:
+                implicit.add(len(out))
+                out.append(Pick(step.obj, step.stage))
+            out.append(step)
+            if isinstance(step, Pick):
+                held = step.obj
+            elif isinstance(step, Place):
+                held = None
+        return out, implicit
+
     # -- pick ----------------------------------------------------------------------------
 
     def _pick(self, st: _State, b: _Builder, step: Pick, result: ManipulationResult,
-              then_surface: str | None = None) -> None:
+              then_surface: str | None = None, exclude: tuple = ()) -> None:
         """Pick step.obj up; `then_surface`, where it goes next, ranks the grasps (a grasp's
         pitch stays while the object is carried and placed)."""
         name = step.obj
@@ -437,6 +498,7 @@ class ManipulationPlanner:
         place_top = self._surface_top(st, then_surface) if then_surface is not None else None
         candidates = gr.ranked(self.robot, obj, X_WO, others, st.bottoms, support_top, robot_xy=base_xy,
                                place_top=place_top)
+        candidates = [c for c in candidates if not any(_same_grasp(c, x) for x in exclude)]
         if not candidates:
             raise ManipulationError(f"no grasp of {name}: the open fingers would touch what stands around it")
         if max(c.reach for c in candidates) <= 0.0:  # the youbot's short arm (reach_map.py): name the heights
