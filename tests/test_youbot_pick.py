@@ -78,3 +78,21 @@ def test_the_youbot_picks_a_block_off_the_floor_from_above():
     plan = ManipulationPlanner(s).plan([Pick("yellow_block")])
     assert plan.grasps["yellow_block"] == "top"
     assert [p.name for p in plan.phases] == ["approach", "pre-grasp", "straight-line approach", "close", "lift"]
+
+
+def test_drake_dcg_scene_says_what_the_youbot_can_pick_up_and_why_not(capsys):
+    from drake_dcg.cli import main
+
+    assert main(["scene", str(SCENE)]) == 0
+    lines = {}
+    name = None
+    for line in capsys.readouterr().out.splitlines():
+        head = line.split()
+        if line.startswith("  ") and not line.startswith("   ") and head:
+            name = head[0]
+        elif name:
+            lines.setdefault(name, []).append(line.strip())
+    said = {n: " ".join(v) for n, v in lines.items()}
+    assert "can pick up (0.10 kg)" in said["blue_block"] and "can pick up" in said["yellow_block"]
+    assert "red_cup is 0.08 m wide; the gripper opens 0.07 m" in said["red_cup"]
+    assert "whose top is 0.75 m high; the youbot reaches surfaces up to 0.45 m" in said["green_block"]
