@@ -1,5 +1,6 @@
 """Grasp candidates from an object's box (SPEC 9.8): across its narrow horizontal axis, from
-above and from the side, kept when the open fingers clear everything, ranked.
+above and from the side (and, for an arm that needs it, the youbot's, pitched between the two),
+kept when the open fingers clear everything, ranked.
 
 A grasp is the gripper frame G in the object's frame O (X_OG): G's +z is the approach direction
 (from the palm toward the fingertips), its +y the direction the fingers open along; the gripper
@@ -40,9 +41,8 @@ class GripperSpec:
     payload_kg: float
     max_surface_m: float    # highest surface top it picks from / places on (SPEC 9.8)
     pitches_deg: tuple[float, ...] = ()  # angled approaches (degrees below horizontal) it also tries
-    pregrasp_m: float = 0.10  # the straight-line approach starts this far back along the approach
+    pregrasp_m: float = PREGRASP_M  # the straight-line approach starts this far back along the approach
     lift_m: float = 0.08      # the held object rises this far above where it rested
-
 
     @property
     def palm_front_m(self) -> float:

@@ -47,7 +47,6 @@ from drake_dcg.scene.models import nominal_positions, object_mass
 FINGERS = ("finger_left_joint", "finger_right_joint")
 TRAVEL_CLEARANCE_M = 0.03   # robot and held object keep this from everything while the base travels
 ARM_CLEARANCE_M = 0.024     # and this near the object and its surfaces (SPEC 4: robot >= 0.02 m from all)
-LIFT_M = 0.08               # the held object rises this far above where it rested (per robot: GripperSpec)
 PLACE_DROP_M = 0.008        # the object is released this far above the surface's top
 STRAIGHT_SPEED = 0.1        # m/s of the gripper along the approach, descend and retreat lines
 CLOSE_S, OPEN_S, DWELL_S = 0.7, 0.5, 0.3
@@ -603,7 +602,8 @@ class ManipulationPlanner:
         found = self._reach_from_base(P, X_pre, center, st, names, q_now, fixed=open_q, accept=approach,
                                       reach=self._seed_reach(grasp, X_grasp))
         if found is None:
-            return "the straight-line approach leaves the arm's reach" if reached else "no base pose reaches the pre-grasp"
+            return ("the straight-line approach leaves the arm's reach" if reached
+                    else "no base pose reaches the pre-grasp")
         q_pre, line = found
         base_fixed = {ix: q_pre[ix], iy: q_pre[iy], iyaw: q_pre[iyaw]}
         q_grasp = line[-1]

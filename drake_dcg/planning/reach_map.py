@@ -4,10 +4,10 @@ The youbot's 5-dof arm reaches a pitched gripper only in a narrow band of height
 pitch stays fixed while the object is carried and put down, so the grasp ranking (grasps.py)
 prefers a pitch the arm reaches both where the object rests and where it goes. The map counts,
 per (pitch, gripper height), the distances ahead of the base at which inverse kinematics on the
-robot's own planning plant (no obstacles but the ground, base fixed, 0.024 m clear) puts the gripper there and also at its
-pre-grasp (backed off along the approach). It is derived from the robot's SDF, so it is cached
-(derived_cache, keyed by the SDF and this module's source) and built once per machine (about
-two seconds for the youbot).
+robot's own planning plant (no obstacles but the ground, base fixed, 0.024 m clear) puts the
+gripper there and also at its pre-grasp (backed off along the approach). It is derived from the
+robot's SDF, so it is cached (derived_cache, keyed by the SDF and this module's source) and built
+once per machine (about 17 s of CPU for the youbot).
 """
 from __future__ import annotations
 
