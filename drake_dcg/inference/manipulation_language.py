@@ -82,8 +82,21 @@ _PLURAL_HINT = re.compile(r"\b(?:all|both|every|each|them|those|these|two|three|
 
 
 # a part of a surface ("the other end of the table", "the edge of the shelf"): not a SPEC 9.8 place
+_SURFACE_WORDS = r"(?:table|desk|counter|bench|worktop|shelf|rack)s?"
 _PART_OF = re.compile(r"\bthe (?:(?:far|other|opposite|near|left|right|front|back) )?(?:end|edge|middle|corner|centre|center)"
-                      r"s? of the [a-z ]+")
+                      r"s? of the [a-z ]+"
+                      # a side of a surface's top: "on the left side of the table", "the table's left side"
+                      # (the DCG read it as the table, the side dropped); a side of any other object is
+                      # SPEC 9.1's place beside it
+                      r"|\bthe (?:(?:far|other|opposite|near|left|right|front|back|left hand|right hand) )?side of the "
+                      r"(?:[a-z]+ ){0,2}?" + _SURFACE_WORDS + r"\b"
+                      r"|\bthe (?:[a-z]+ )?" + _SURFACE_WORDS + r" ?'s (?:(?:far|other|near|left|right|front|back) )?"
+                      r"(?:side|end|edge|middle|corner|centre|center|top)\b")
+
+# "on the left side of Y" for an object Y that is no table or shelf: beside it (SPEC 9.1), never on
+# it ("put the cup on the floor on the left side of the red box" was put on the box, the side dropped)
+_ON_SIDE = re.compile(r"\bon (?:the |its )?(left|right|front|back|far) (?:hand )?side of\b")
+_SIDE_AS = {"left": "left of", "right": "right of", "front": "in front of", "back": "behind", "far": "behind"}
 
 
 class ManipulationError(GroundingError):
@@ -494,6 +507,8 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
     t0 = time.perf_counter()
     text = _COURTESY.sub("", re.sub(r"\s+", " ", instruction.strip().lower()).rstrip(".!? "))
     part = _PART_OF.search(text)
+    if part is None:  # "put X on the left side of Y" (Y no table or shelf): SPEC 9.1's "left of Y"
+        text = _ON_SIDE.sub(lambda m: _SIDE_AS[m.group(1)], text)
     hint, text = frame_hint(text)
     clauses = _clauses(text)
     reader = _Reader(model, world, ground_dcg, lexicon)

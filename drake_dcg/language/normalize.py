@@ -518,7 +518,7 @@ def read_request(instruction: str, lex: Lexicon) -> Reading:
             raise CannotDoError(verb, ws.items[i][0], ws.typed(i, min(len(ws.items), i + len(phrase) + 3)))
     _stage_lists(ws, lex, rules)
     _participles(ws, lex)
-    _keep_distance(ws, lex)
+    _keep_distance(ws, lex, ignored)
     _learner_order(ws, lex)
     while ws.items and ws.words[0] in ("and", "then") and len(ws.items) > 1:
         del ws.items[0]
@@ -745,10 +745,15 @@ def _learner_order(ws: _Words, lex: Lexicon) -> None:
 _STAY = ("stay", "keep", "staying", "keeping", "remain", "remaining")
 
 
-def _keep_distance(ws: _Words, lex: Lexicon) -> None:
+_ABOUT = ("about", "approximately", "approx", "roughly", "around", "some")
+
+
+def _keep_distance(ws: _Words, lex: Lexicon, ignored: list) -> None:
     """SPEC 9.6: "stay D from X" (a path requirement) is proximity(base, X, path, inverted, D) only,
     never also its opposite (it replaces 8.1's band for "D from X" after stay / keep): read as
-    "stay at least D from X"; "within D of" turned "at least" by the avoidance rewrites takes "from"."""
+    "stay at least D from X"; "within D of" turned "at least" by the avoidance rewrites takes "from".
+    "stay about D from X" is the same requirement (the band it would give otherwise was read as
+    near X and at least D from X all along the path, a conflict): the hedge is reported ignored."""
     from drake_dcg.language.register_forms import distance_end
 
     units = lex.wording().units
@@ -763,6 +768,12 @@ def _keep_distance(ws: _Words, lex: Lexicon) -> None:
         has_least = w[k:k + 2] == ["at", "least"]
         if has_least:
             k += 2
+        if not has_least and k < len(w) and w[k] in _ABOUT:
+            end = distance_end(w, k + 1, units)
+            if end is not None and end < len(w) and w[end] == "from":
+                ignored.append((ws.items[k][0], ws.typed(k, k + 1)))
+                del ws.items[k]
+                w = ws.words
         # a distance: "0.5 m", "50cm", and in words, "a metre", "two feet", "a couple of metres"
         after = distance_end(w, k, units)
         if after is not None:

@@ -1,0 +1,68 @@
+"""Wrong exit-0 answers the session-3 first-sight probes showed (SPEC 9.6: nothing dropped), fixed.
+
+- "stay about D from X" was read as near X AND at least D from X all along the path (a conflict,
+  the "about" band of SPEC 8.1 where 9.6 says stay / keep replaces it): now at least D only;
+- "put X on the left side of Y" put X on Y, the side dropped: beside Y (SPEC 9.1's "left of Y"),
+  and for a table or shelf, whose "left side" may be a part of its top, refused naming it.
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+from drake_dcg.inference import load_model
+from drake_dcg.inference.front_end import understand
+from drake_dcg.inference.manipulation_language import ManipulationError
+from drake_dcg.resources import default_model_dir
+from drake_dcg.scene.schema import load_scene
+from drake_dcg.symbols import Constraint
+from drake_dcg.world import WorldModel
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+@pytest.fixture(scope="module")
+def model():
+    return load_model(Path(os.environ.get("DRAKE_DCG_TEST_MODEL") or default_model_dir()))
+
+
+def world(path):
+    return WorldModel.from_scene(load_scene(REPO / path))
+
+
+def explicit(model, text, path):
+    g = understand(model, text, world(path))
+    assert g.question is None
+    return {c for c in g.constraint_set if not c.is_implicit_collision}, g
+
+
+@pytest.mark.parametrize("hedge", ["about", "approx", "approximately", "roughly"])
+def test_stay_about_a_distance_is_a_path_requirement_only(model, hedge):
+    got, g = explicit(model, f"stay {hedge} 2 ft from the big box", "sdf/scenes/living.yaml")
+    assert got == {Constraint("proximity", "base", "big_box", "path", "inverted", 0.61)}
+    assert hedge in g.extra["ignored"]
+
+
+def test_stay_about_beside_a_goal(model):
+    got, _ = explicit(model, "go to the couch and keep roughly 1 m from the big box", "sdf/scenes/living.yaml")
+    assert got == {Constraint("proximity", "base", "blue_couch", "terminal", "active"),
+                   Constraint("proximity", "base", "big_box", "path", "inverted", 1.0)}
+
+
+@pytest.mark.parametrize("text", ["put the red cup on the left side of the red box",
+                                  "put the red cup on the floor on the left side of the red box"])
+def test_on_the_left_side_of_an_object_is_beside_it(model, text):
+    got, _ = explicit(model, text, "tests/data/cases/scenes/m_kitchen.yaml")
+    plain, _ = explicit(model, "put the red cup left of the red box", "tests/data/cases/scenes/m_kitchen.yaml")
+    assert got == plain
+    assert not any(c.relation == "on" and c.child2 is None and c.parent == "red_cup" and c.child == "red_box"
+                   for c in got)
+
+
+@pytest.mark.parametrize("text", ["put the red cup on the left side of the wood table",
+                                  "put red cup in the table's left side"])
+def test_a_side_of_a_table_top_is_refused_naming_it(model, text):
+    with pytest.raises(ManipulationError, match="part of"):
+        understand(model, text, world("tests/data/cases/scenes/m_kitchen.yaml"))
