@@ -17,6 +17,8 @@ import re
 from dataclasses import dataclass
 
 from drake_dcg.language.errors import DistanceError
+from drake_dcg.language.word_classes import (by_first as _by_first, goal_free_words, is_goal_free,  # noqa: F401
+                                          is_object_word as _is_object_word)
 from drake_dcg.lexicon import Lexicon, LexiconError
 from drake_dcg.symbols import DISTANCE_MAX_M, DISTANCE_MIN_M
 
@@ -258,28 +260,6 @@ def _rules(lex: Lexicon) -> _Rules:
     return rules
 
 
-def goal_free_words(lex: Lexicon) -> frozenset[str]:
-    """Words that carry no goal ("um", "yo", "ngl", "lol"): the parser may skip each at a cost
-    inside its chart, and the front end reports every one skipped (SPEC 9.4: said so, never silent)."""
-    return _rules(lex).goal_free
-
-
-_NO_WORD = re.compile(r"^[^\w]+$")
-_EMOJI_CATEGORIES = frozenset({"So", "Sk", "Mn", "Me", "Cf"})  # symbols, their modifiers, joiners
-
-
-def is_goal_free(token: str, lex: Lexicon) -> bool:
-    """A goal-free word of the lexicon, or a token of pictographs only (an emoji: "😭"); never an
-    undecodable byte (a surrogate) or other unknown characters, which stay errors."""
-    if token in _rules(lex).goal_free:
-        return True
-    if not _NO_WORD.match(token):
-        return False
-    import unicodedata
-
-    return all(unicodedata.category(ch) in _EMOJI_CATEGORIES for ch in token)
-
-
 def _spans(instruction: str, tokens: list[str]) -> list[tuple[int, int]]:
     """Character span of each token in `instruction` (tokens are lower-cased substrings of it)."""
     from drake_dcg.language.tokenize import _QUOTES
@@ -355,23 +335,6 @@ class _Words:
         self.items[i:i + n] = [(src, w) for w in words]
 
 
-_BY_FIRST: dict[int, dict] = {}
-
-
-def _by_first(table) -> dict:
-    """`table`'s entries by their first word (once per table: tables live as long as their _Rules)."""
-    got = _BY_FIRST.get(id(table))
-    if got is None or got[0] is not table:
-        index: dict = {}
-        for entry in table:
-            phrase = entry[0] if isinstance(entry[0], tuple) else entry
-            index.setdefault(phrase[0], []).append(entry)
-        if len(_BY_FIRST) > 256:
-            _BY_FIRST.clear()
-        got = _BY_FIRST[id(table)] = (table, index)
-    return got[1]
-
-
 def _first_at(ws: "_Words", i: int, table):
     """The first (longest) entry of `table` whose phrase starts at working token i, or None."""
     for entry in _by_first(table).get(ws.items[i][1], ()):
@@ -391,11 +354,6 @@ def _replace_all(ws: _Words, table, where=None) -> None:
                 i += max(len(repl), 1) - 1
                 break
         i += 1
-
-
-def _is_object_word(word: str, lex: Lexicon) -> bool:
-    return bool(lex.type_of_noun(word)) or word in lex.any_type or word in lex.plurals() or \
-        word in lex.function_words("one_nouns")
 
 
 def _starts_object(word: str, lex: Lexicon) -> bool:

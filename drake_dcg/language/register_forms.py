@@ -124,7 +124,7 @@ def _doubled_words(ws, log) -> None:
 
 def _left_hand(ws, lex: Lexicon, log) -> None:
     """"the left hand cone", "the right-hand chair": the left / right one (8.4's places relative to the robot)."""
-    from drake_dcg.language.normalize import _is_object_word
+    from drake_dcg.language.word_classes import is_object_word as _is_object_word
 
     i = 0
     while i < len(ws.items) - 1:
@@ -193,7 +193,7 @@ def _back_off(ws, lex: Lexicon, log) -> None:
 def _last_object(words: list[str], i: int, lex: Lexicon) -> tuple[str, ...]:
     """The last noun phrase naming an object before words[i] ("tap the red box with the gripper then
     back off": "the red box", not the gripper), or ("it",) when there is none to copy."""
-    from drake_dcg.language.normalize import _is_object_word
+    from drake_dcg.language.word_classes import is_object_word as _is_object_word
 
     for k in range(i - 1, -1, -1):
         if _is_object_word(words[k], lex) and not lex.robot_part(words[k]):
@@ -237,7 +237,7 @@ def _trailing_stop(ws, lex: Lexicon, log) -> None:
     """"turn towards the couch and stop", "go to the ball then come back to the cones and wait": a stop
     at the very end adds nothing (every motion ends stopped); skipped and reported. "stop" alone, or
     with a place ("stop by the box"), is read as SPEC 8.4 says."""
-    from drake_dcg.language.normalize import is_goal_free
+    from drake_dcg.language.word_classes import is_goal_free
 
     words = _words(ws)
     end = len(words)
@@ -321,7 +321,6 @@ def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     _stop_joins(ws, lex)
     _stop_at_distance(ws, lex, read_as)
     _distance_fragments(ws, lex, read_as)
-    _on_the_way(ws, lex)
     _trailing_stop(ws, lex, read_as)
     _in_place(ws, lex, read_as)
     _placing_participle(ws, lex)
@@ -397,41 +396,6 @@ def _report(ws, i: int, j: int, repl: tuple[str, ...], log: _Log) -> None:
 
 # -- rules ---------------------------------------------------------------------------------------
 
-_WAY = (("on", "the", "way"), ("on", "your", "way"), ("along", "the", "way"), ("on", "the", "way", "there"))
-
-
-def _on_the_way(ws, lex: Lexicon) -> None:
-    """"go to the chair but nip round the far side of the box on the way": a place reached "on the
-    way" is a waypoint (SPEC 9.3's via / past), not the end of a stage nor a goal-free hedge; "on the
-    way" stays a hedge after a path requirement ("don't touch X on the way", "avoid X on the way").
-    Refused, saying how to put it, rather than read as a second destination."""
-    from drake_dcg.language.errors import OutOfScopeError
-
-    try:  # the general check of SPEC 9.6 after grounding ("on the way" kept only beside a path requirement)
-        from drake_dcg.inference.nothing_dropped import check_path_hedges  # noqa: F401
-        return  # where it exists (main, session 3), it refuses this with the answer in hand
-    except ImportError:
-        pass
-    words = _words(ws)
-    for i in range(1, len(words)):
-        if words[i] not in ("on", "along"):
-            continue
-        phrase = next((p for p in _WAY if ws.at(i, p)), None)
-        if phrase is None:
-            continue
-        k = i - 1  # back to the start of the clause
-        while k > 0 and words[k] not in ("and", "but", "then") and not ws.comma_at(k):
-            k -= 1
-        clause = words[k:i]
-        verb = next((w for w in clause if "VB" in lex.tags(w)), None)
-        meaning = lex.verb_meaning_in(verb, ()) if verb else None
-        negated = any(w in ("n't", "not", "never", "without", "while", "avoid", "avoiding") for w in clause)
-        if meaning in ("go", "approach") and not negated and verb not in ("stay", "keep", "remain") \
-                and k > 0 and any(w in _PLACE_WORDS or w in ("round", "past", "the") for w in clause):
-            raise OutOfScopeError(" ".join(words[k + (1 if words[k] in ("and", "but", "then") else 0):i + len(phrase)]),
-                                  ws.items[i][0], "a place to pass on the way to another",
-                                  'say it with "via" or "past" (e.g. "go to the chair via the red box" or '
-                                  '"go past the red box, then to the chair")')
 
 
 def _numbered_steps(ws, lex: Lexicon, read_as: list) -> None:
@@ -471,7 +435,7 @@ def _numbered_steps(ws, lex: Lexicon, read_as: list) -> None:
 
 
 def _table_rewrites(ws, lex: Lexicon, read_as: list) -> None:
-    from drake_dcg.language.normalize import _by_first
+    from drake_dcg.language.word_classes import by_first as _by_first
 
     by_first = _by_first(_tables(lex).rewrites)
     i = 0
@@ -485,7 +449,7 @@ def _table_rewrites(ws, lex: Lexicon, read_as: list) -> None:
 
 
 def _skips(ws, lex: Lexicon, ignored: list) -> None:
-    from drake_dcg.language.normalize import _by_first
+    from drake_dcg.language.word_classes import by_first as _by_first
 
     by_first = _by_first(_tables(lex).skips)
     i = 0
@@ -589,7 +553,7 @@ def _touch_surface(ws, lex: Lexicon, read_as: list) -> None:
 def _reduced_relatives(ws, lex: Lexicon, ignored: list) -> None:
     """"the white chair located / positioned / situated beside the table", "the red chair, which is
     positioned adjacent to it": the participle adds nothing to the place after it (reported)."""
-    from drake_dcg.language.normalize import _is_object_word
+    from drake_dcg.language.word_classes import is_object_word as _is_object_word
 
     i = 1
     while i < len(ws.items) - 1:
@@ -785,7 +749,7 @@ def _stop_joins(ws, lex: Lexicon) -> None:
     where the goal before it ends, so it joins that stage ("and stop ..."), also in a list of stages
     (SPEC 9.4's stage lists would make it a stage of its own). "..., stop by the fridge, then ..."
     names a place of its own (SPEC 8.4's stop with a place): a stage as before."""
-    from drake_dcg.language.normalize import _is_object_word
+    from drake_dcg.language.word_classes import is_object_word as _is_object_word
 
     units = lex.wording().units
     for i in range(len(ws.items) - 1, 0, -1):
@@ -968,7 +932,7 @@ def _negated_touch_of_those(ws, lex: Lexicon, ignored: list) -> None:
     """"relocate between the red box and the blue crate; do not contact either object": not touching
     objects already named is SPEC 8.4's "don't touch X", the implicit contact constraints and nothing
     more; the clause is skipped and reported (its objects are used by the phrase that named them)."""
-    from drake_dcg.language.normalize import _is_object_word, is_goal_free
+    from drake_dcg.language.word_classes import is_goal_free, is_object_word as _is_object_word
 
     words = _words(ws)
     for i in range(1, len(words) - 2):
