@@ -93,10 +93,20 @@ def test_and_not_naming_the_object_asked_for_is_refused_naming_it(capsys):
     assert '"not the red one" describes red_box' in err and "ends too early" not in err
 
 
-# -- 9: a decimal comma is refused naming the comma, never read as another number ----------------
+# -- 9: a comma in a number is never read as another number: a decimal comma before a unit with
+# one or two digits after it is read as the decimal point, reported (learners' English, issue 21);
+# "1,500" (a thousands separator or a decimal?) is refused naming the comma
+@pytest.mark.parametrize("instruction, typed", [
+    ("go within 1,5 m of the yellow chair", "1,5"),
+    ("go within 1,5m of the yellow chair", "1,5m"),
+])
+def test_a_decimal_comma_before_a_unit_is_read_and_reported(capsys, instruction, typed):
+    rc, out, err = _ground(capsys, instruction)
+    assert rc == 0 and "within 1.5 m of yellow_chair" in out
+    assert f"read '{typed}' as '{typed.replace(',', '.')}'" in out + err
+
+
 @pytest.mark.parametrize("instruction, typed, suggested", [
-    ("go within 1,5 m of the yellow chair", "1,5", '"1.5"'),
-    ("go within 1,5m of the yellow chair", "1,5m", '"1.5"'),
     ("go within 1,500 cm of the yellow chair", "1,500", '"1500"'),
 ])
 def test_a_number_with_a_comma_is_refused_naming_the_comma(capsys, instruction, typed, suggested):
