@@ -14,9 +14,10 @@ from hypothesis import strategies as st
 from drake_dcg.cases import iter_cases
 from drake_dcg.inference import load_model
 from drake_dcg.inference.alternatives import ground_instruction
+from drake_dcg.inference.errors import GroundingError
 from drake_dcg.inference.front_end import understand
 from drake_dcg.inference.nothing_dropped import check_nothing_dropped, object_phrases
-from drake_dcg.language.errors import DroppedPhraseError
+from drake_dcg.language.errors import DroppedPhraseError, InstructionError
 from drake_dcg.lexicon import load_lexicon
 from drake_dcg.resources import default_model_dir
 from drake_dcg.scene.schema import load_scene
@@ -233,3 +234,23 @@ def test_property_over_the_grammar_answers_use_what_they_name(model, default):
             if tok.word == "1" and tok.index + 1 < len(g.parse.leaves()):
                 assert any(c.distance is not None for c in g.explicit), text
     assert answered >= 5
+
+
+@pytest.fixture(scope="module")
+def m_kitchen():
+    return WorldModel.from_scene(load_scene(CASES / "scenes" / "m_kitchen.yaml"))
+
+
+@pytest.mark.parametrize("text", ["put red cup on white counter, near green can, 0,1 m from it",
+                                  "put the red cup near the green can 0.1 m from it"])
+def test_a_placement_read_clause_by_clause_keeps_its_distance_or_is_refused(model, m_kitchen, text):
+    # a fresh probe (round 3, session 4): the manipulation reading has no one parse, and the check
+    # was skipped, so the cup went within the default 0.15 m and the 0.1 m was dropped at exit 0
+    try:
+        g = understand(model, text, m_kitchen)
+    except DroppedPhraseError as e:
+        assert "0.1 m" in str(e)
+    except (InstructionError, GroundingError) as e:  # the attachment question refuses with each reading's reason
+        assert "0.1 m" in str(e), e
+    else:
+        assert any(c.distance is not None and abs(c.distance - 0.1) < 1e-6 for c in g.explicit), g.explicit

@@ -68,22 +68,31 @@ def object_phrases(tree: Phrase, lex: Lexicon) -> list[Phrase]:
     return out
 
 
-def _distances(tree: Phrase, lex: Lexicon) -> list[tuple[str, float]]:
+def _distances(words: list[str], lex: Lexicon) -> list[tuple[str, float]]:
     units = lex.wording().units
-    leaves = tree.leaves()
     out = []
-    for k, t in enumerate(leaves):
-        if is_number(t.word) and k + 1 < len(leaves) and leaves[k + 1].word in units:
-            out.append((f"{t.word} {leaves[k + 1].word}", round(float(t.word) * units[leaves[k + 1].word], 3)))
+    for k, w in enumerate(words):
+        if is_number(w) and k + 1 < len(words) and words[k + 1] in units:
+            out.append((f"{w} {words[k + 1]}", round(float(w) * units[words[k + 1]], 3)))
     return out
+
+
+def _check_distances(words: list[str], explicit, lex: Lexicon) -> None:
+    for text, metres in _distances(words, lex):
+        # "about D" is the band D +- ABOUT_M (SPEC 8.1): its bounds carry the distance
+        if not any(c.distance is not None and abs(c.distance - metres) <= ABOUT_M + 1e-6 for c in explicit):
+            raise DroppedPhraseError(text, "keep as a distance in")
 
 
 def check_nothing_dropped(grounding, lex: Lexicon) -> None:
     """Raise DroppedPhraseError naming the first object phrase or distance the answer leaves out."""
     tree = grounding.parse
-    if tree is None:
-        return
     explicit = [c for s in grounding.alternative_sets for c in s if not c.is_implicit_collision]
+    if tree is None:
+        # an answer read clause by clause (SPEC 9.8's manipulation) has no one parse: its words
+        # still must not lose a distance ("put the cup near the can, 0.1 m from it" lost it)
+        _check_distances(grounding.instruction.split(), explicit, lex)
+        return
     used = {c.child for c in explicit}
     grounded: dict[tuple[int, int], set[str]] = {}
     for pg in grounding.phrases:
@@ -94,10 +103,7 @@ def check_nothing_dropped(grounding, lex: Lexicon) -> None:
         objects = grounded.get(np_.span)
         if objects and not objects & used:
             raise DroppedPhraseError(np_.text())
-    for text, metres in _distances(tree, lex):
-        # "about D" is the band D +- ABOUT_M (SPEC 8.1): its bounds carry the distance
-        if not any(c.distance is not None and abs(c.distance - metres) <= ABOUT_M + 1e-6 for c in explicit):
-            raise DroppedPhraseError(text, "keep as a distance in")
+    _check_distances([t.word for t in tree.leaves()], explicit, lex)
 
 
 # "on the counter" as where the BASE goes: the robot cannot stand on an object, and the DCG reads it
