@@ -15,6 +15,7 @@ import pytest
 from drake_dcg.inference import load_model
 from drake_dcg.inference.front_end import understand
 from drake_dcg.inference.manipulation_language import ManipulationError
+from drake_dcg.language.errors import InstructionError
 from drake_dcg.resources import default_model_dir
 from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import Constraint
@@ -66,3 +67,23 @@ def test_on_the_left_side_of_an_object_is_beside_it(model, text):
 def test_a_side_of_a_table_top_is_refused_naming_it(model, text):
     with pytest.raises(ManipulationError, match="part of"):
         understand(model, text, world("tests/data/cases/scenes/m_kitchen.yaml"))
+
+
+# -- round 3, session 4's first sight ------------------------------------------------------------
+
+@pytest.mark.parametrize("text", ["drive between red box and blue crate and stop there",
+                                  "pass between the red box and the blue crate and stay there"])
+def test_a_closing_stop_after_passing_between_makes_it_the_end(model, text):
+    # the stop was skipped as adding nothing, leaving SPEC 9.3's once window: the robot drove
+    # through the gap and went on, where the person said to stop there
+    cs, _ = explicit(model, text, "sdf/scenes/default.yaml")
+    assert cs == {Constraint("between", "base", "blue_crate", "terminal", "active", child2="red_box")} or \
+        cs == {Constraint("between", "base", "red_box", "terminal", "active", child2="blue_crate")}
+
+
+def test_a_closing_stop_after_going_past_is_not_skipped(model):
+    # "stop there" after a place passed on the way says no place to stop: refused, not dropped
+    with pytest.raises(InstructionError, match="stop"):
+        explicit(model, "go past the red box and stop there", "sdf/scenes/default.yaml")
+    cs, _ = explicit(model, "go to the blue crate via the red box and stop there", "sdf/scenes/default.yaml")
+    assert Constraint("proximity", "base", "blue_crate", "terminal", "active") in cs

@@ -46,6 +46,7 @@ from __future__ import annotations
 import re
 from dataclasses import replace
 
+from drake_dcg.language.word_classes import passes_without_destination
 from drake_dcg.lexicon import Lexicon, LexiconError
 
 # A decimal comma with one or two digits after it, before a unit (glued or not): "0,5", "1,25m".
@@ -593,7 +594,9 @@ def _make_a_stop(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
                 j = i + 2
                 if j < len(tokens) and tokens[j] in _STOP_AFTER:
                     j += 1
-                if j == len(tokens) or tokens[j] in _CLAUSE_BREAK:
+                start = max((k + 1 for k in range(len(out)) if out[k] in _CLAUSE_BREAK), default=0)
+                passing = passes_without_destination(out[start:])  # "go past X and stop": where is not said
+                if (j == len(tokens) or tokens[j] in _CLAUSE_BREAK) and not passing:
                     notes.drop(tokens[i:j])
                     stops.append(-len(out))  # the stop closes the stage that ends here
                     i = j

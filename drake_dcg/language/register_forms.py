@@ -237,7 +237,7 @@ def _trailing_stop(ws, lex: Lexicon, log) -> None:
     """"turn towards the couch and stop", "go to the ball then come back to the cones and wait": a stop
     at the very end adds nothing (every motion ends stopped); skipped and reported. "stop" alone, or
     with a place ("stop by the box"), is read as SPEC 8.4 says."""
-    from drake_dcg.language.word_classes import is_goal_free
+    from drake_dcg.language.word_classes import is_goal_free, passes_without_destination
 
     words = _words(ws)
     end = len(words)
@@ -246,9 +246,33 @@ def _trailing_stop(ws, lex: Lexicon, log) -> None:
     for p in _END_STOPS:
         k = end - len(p)
         if k > 1 and tuple(words[k:end]) == p:
+            clause = max((i + 1 for i in range(k) if words[i] in ("then", ".", ";")), default=0)
+            once = _once_between(words, clause, k)
+            if once is None and passes_without_destination(words[clause:k]):
+                return  # "go past the box and stop there": where it stops is not said, left to the parser
             log.skip(ws.items[k][0], ws.typed(k, end))
             del ws.items[k:end]
+            if once is not None:  # "drive between X and Y and stop there": it stops between them (SPEC 9.3)
+                _report(ws, clause, once, ("stop",), log)
             return
+
+
+# SPEC 9.3: places passed on the way (window once); a closing "and stop there" makes them the end
+_ONCE_VERBS = frozenset({"drive", "pass", "move", "roll", "travel", "cross"})
+
+
+def _once_between(words: list[str], start: int, end: int) -> int | None:
+    """The end of "drive (through) / pass (through)" when words[start:end] is exactly "drive (through)
+    between X and Y" (nothing after it), else None."""
+    k = start
+    if k < end and words[k] in _ONCE_VERBS:
+        k += 1
+        if k < end and words[k] == "through":
+            k += 1
+        if k < end and words[k] == "between" and "and" in words[k:end] and \
+                not any(w in ("to", "toward", "towards", "then") for w in words[k:end]):
+            return k
+    return None
 
 
 _IN_PLACE = (("do", "not", "translate"), ("do", "n't", "translate"), ("without", "translating"),

@@ -61,3 +61,13 @@ def by_first(table) -> dict:
             _BY_FIRST.clear()
         got = _BY_FIRST[id(table)] = (table, index)
     return got[1]
+
+
+# SPEC 9.3: words of a place passed on the way (window once). A closing "and stop there" after one
+# does not say where the robot stops, so the rules that drop such a stop leave it to the parser.
+PASSING_WORDS = frozenset({"past", "via", "passing", "through", "thru"})
+
+
+def passes_without_destination(clause: list[str]) -> bool:
+    """ "go past X", "drive through the gap": a place passed on the way and no destination ("to Z")."""
+    return bool(PASSING_WORDS.intersection(clause)) and not {"to", "toward", "towards", "at"}.intersection(clause)
