@@ -87,3 +87,17 @@ def test_a_closing_stop_after_going_past_is_not_skipped(model):
         explicit(model, "go past the red box and stop there", "sdf/scenes/default.yaml")
     cs, _ = explicit(model, "go to the blue crate via the red box and stop there", "sdf/scenes/default.yaml")
     assert Constraint("proximity", "base", "blue_crate", "terminal", "active") in cs
+
+
+@pytest.mark.parametrize("text", ["red box to the shelf", "go to the red box to the shelf",
+                                  "the red box to the yellow chair"])
+def test_one_motion_with_two_destinations_is_refused(model, text):
+    # "X to Y" was read as "go to X to Y", near both at the end, at exit 0, where the person meant
+    # to carry X to Y (fresh probe chef-02, "blue block to the shelf. go")
+    with pytest.raises(InstructionError, match="two destinations"):
+        explicit(model, text, "tests/data/cases/scenes/m_kitchen.yaml")
+
+
+def test_two_destinations_in_turn_or_together_stand(model):
+    cs, _ = explicit(model, "go to the red box then to the shelf", "tests/data/cases/scenes/m_kitchen.yaml")
+    assert {c.child for c in cs} == {"red_box", "black_shelf"}

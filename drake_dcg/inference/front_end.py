@@ -223,7 +223,7 @@ def notes(grounding: Grounding) -> list[str]:
 def _checked(model, words: tuple[str, ...], world: WorldModel, lex: Lexicon) -> Grounding:
     """One reading grounded (with "the other X" and "X, not Y" resolved) and checked (SPEC 9.6)."""
     from drake_dcg.inference.nothing_dropped import (check_no_place_on_an_object, check_nothing_dropped,
-                                                     check_one_window_per_place)
+                                                     check_one_destination, check_one_window_per_place)
     from drake_dcg.inference.references import resolve_not, resolve_other
 
     words, excluded = resolve_not(model, words, world, lex, _plain_ground)
@@ -235,6 +235,7 @@ def _checked(model, words: tuple[str, ...], world: WorldModel, lex: Lexicon) -> 
     if not any(c.relation in ("holding", "on") for c in g.constraint_set):
         check_no_place_on_an_object(g)  # the robot never stands on an object
     check_one_window_per_place(g)
+    check_one_destination(g)
     if excluded or other:
         g = replace(g, extra={**(g.extra or {}), "excluded": excluded, "other": other})
     return g

@@ -170,6 +170,39 @@ def check_one_window_per_place(grounding) -> None:
                 raise MixedWindowsError(pg.text, c.child, c.side or "left")
 
 
+class TwoDestinationsError(InstructionError):
+    """'go to X to Y': two destinations of one motion, read as near both at once."""
+
+    kind = "unclear"
+
+    def __init__(self, first: str, second: str):
+        self.phrase = f"{first} {second}"
+        super().__init__(f"'{first} {second}' gives one motion two destinations: say \"go {first}, then "
+                         f"{second}\" for both in turn, or \"bring ... {second}\" / \"put ... on ...\" to "
+                         f"carry something there")
+
+
+_TO = ("to",), ("toward",), ("towards",), ("into",), ("onto",)
+
+
+def check_one_destination(grounding) -> None:
+    """A verb phrase with two bare 'to' places ("red box to the shelf", read as "go to the red box
+    to the shelf") was near both at the end, at exit 0, where the person meant to carry the box
+    there (fresh probe chef-02): refused, saying how to say either meaning."""
+    tree = grounding.parse
+    if tree is None:
+        return
+
+    def visit(p: Phrase) -> None:
+        tos = [c for c in p.children if c.label == "PP" and c.words in _TO]
+        if p.label == "VP" and len(tos) >= 2:
+            raise TwoDestinationsError(tos[0].text(), tos[1].text())
+        for c in p.children:
+            visit(c)
+
+    visit(tree)
+
+
 # Hedges that say something holds along the way (lexicon front_end.hedges). Skipping one is safe
 # only when the answer has something that holds along the way; else the words it qualified were
 # read at the end ("steer clear of the chair on the way" went away from the chair at the end).
