@@ -40,6 +40,8 @@ MAX_READINGS = 24
 REREAD = "_reread"
 # What a verbless request means (SPEC 9.4: a bare object phrase is "go to" it).
 VERBLESS = ("go", "to")
+# The key under which a reading the front end chose itself travels to understand_raising's corrections.
+READ_AS = "_read_as"
 
 
 def vocabulary(lex: Lexicon, world: WorldModel) -> frozenset[str]:
@@ -98,7 +100,7 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
             split[w] = hits[0]
     if not words or any((w not in names or lex.is_known(w)) and w not in split for w in words):
         return None
-    text = instruction
+    text = instruction.replace("_", " ")  # "wood_table": the tokenizer splits names typed with "_" too
     for w in set(words):
         text = re.sub(rf"(?i)(?<![\w'])({re.escape(w)})(?![\w'])", split[w][1] if w in split else "", text)
     text = re.sub(r"\s+", " ", text).strip()
@@ -149,7 +151,7 @@ def understand_raising(model, instruction: str, world: WorldModel) -> Grounding:
     if reread is not None:  # what the corrected words' second normalisation skipped or set
         reading = replace(reading, ignored=(*reading.ignored, *reread.ignored), speed=min(reading.speed, reread.speed),
                           manner=(*reading.manner, *reread.manner))
-    corrections = (*reading.read_as, *corrections)
+    corrections = (*reading.read_as, *(tuple(p) for p in extra.pop(READ_AS, ())), *corrections)
     extra.update(corrections=[_correction(t, r) for t, r in corrections],
                  ignored=_in_typed_order(instruction, [*reading.ignored, *skipped_words(grounding, lex)]),
                  speed=reading.speed, manner=list(reading.manner), read_as=grounding.instruction)
@@ -256,10 +258,29 @@ def _ground_words(model, words: tuple[str, ...], world: WorldModel, lex: Lexicon
     try:
         return _checked(model, (*VERBLESS, *words), world, lex)
     except InstructionError as e:
+        placed = _placing(model, words, world, lex)  # "yellow block on blue block" (language.terse_forms)
+        if placed is not None:
+            return placed
         # the verbless reading's reason is more to the point than "begin with a verb"
         raise e if isinstance(first_error, UnparseableError) else first_error from None
     except ValueError:
         raise first_error from None
+
+
+def _placing(model, words: tuple[str, ...], world: WorldModel, lex: Lexicon) -> Grounding | None:
+    """A verbless "X on Y" with X a thing the gripper takes, as putting X on Y, when the "go to"
+    reading (a describing place) failed; None when it is no such phrase or does not ground. The
+    reading is reported with the corrections (`READ_AS`)."""
+    from drake_dcg.language.terse_forms import placing_reading
+
+    read = placing_reading(words, lex)
+    if read is None:
+        return None
+    try:
+        g = _checked(model, read, world, lex)
+    except ValueError:
+        return None
+    return replace(g, extra={**(g.extra or {}), READ_AS: [(" ".join(words), " ".join(read))]})
 
 
 def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):

@@ -404,6 +404,10 @@ def read_request(instruction: str, lex: Lexicon) -> Reading:
     from drake_dcg.language.register_forms import reword as register_reword
 
     register_reword(ws, lex, ignored, read_as)
+    # technicians' notation: arrows, "&&", ";", goto, w/ gripper (language.terse_forms), each reported
+    from drake_dcg.language.terse_forms import reword as terse_reword
+
+    terse_reword(ws, lex, ignored, read_as)
     # a question: the robot takes instructions (SPEC 9.4)
     lead = _skip_leading(ws, lex, rules, 0)
     if any(ws.at(lead, q) for q in rules.questions):
