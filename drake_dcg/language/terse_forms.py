@@ -307,8 +307,10 @@ def _arrows(ws, lex: Lexicon, log: _Log) -> None:
                 log.read(ws.typed(start, right_end), " ".join(read))
                 ws.replace(i, 1, ("to",))
                 # "a -> b, c -> d": a comma between two steps of the notation is "then"
-                ws.items[start:start] = [(-1, "then"), (-1, "move")] if start and ws.comma_at(start) else \
-                    [(-1, "move")]
+                between_steps = bool(start) and ws.comma_at(start)
+                if between_steps:
+                    log.read(",", "then")
+                ws.items[start:start] = [(-1, "then"), (-1, "move")] if between_steps else [(-1, "move")]
                 continue
             if right_bare or words[i + 1] in ("on", "onto", "to", "next", "near", "by", "beside", "behind",
                                               "left", "right", "in", "between"):
