@@ -153,9 +153,9 @@ def _typed_mark(ws, i: int) -> str:
     """Working token i as typed, with the "-" / "=" the tokenizer left in the gap before it ("->")."""
     src = ws.items[i][0]
     tok = ws.typed(i, i + 1)
-    if src <= 0:
+    if src < 0:
         return tok
-    gap = ws.instruction[ws.spans[src - 1][1]:ws.spans[src][0]]
+    gap = ws.instruction[ws.spans[src - 1][1] if src else 0:ws.spans[src][0]]
     lead = re.search(r"[-=]*$", gap).group(0)
     return lead + tok
 
