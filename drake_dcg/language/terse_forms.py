@@ -258,8 +258,12 @@ def _semicolon_steps(ws, lex: Lexicon, log: _Log) -> None:
         if src <= 0 or ";" not in ws.instruction[ws.spans[src - 1][1]:ws.spans[src][0]]:
             continue
         words = _words(ws)
-        if words[i] in _REFINING or _meaning(words, i, lex) not in _GOAL_MEANINGS:
+        typed = ws.instruction[ws.spans[src][0]:ws.spans[src][1]].lower()  # before the register forms' rewrites
+        if words[i] in _REFINING or typed in _REFINING or _meaning(words, i, lex) not in _GOAL_MEANINGS:
             continue
+        start = _clause_start(ws, words, i, lex)
+        if _stays_there(words, start, i, lex):
+            continue  # "go to X; face it": SPEC 9.4's "once you get there" (the ";" joins as a comma does)
         log.read(";", "then")
         ws.items.insert(i, (-1, "then"))
 
@@ -319,9 +323,7 @@ def _arrows(ws, lex: Lexicon, log: _Log) -> None:
                     f"'{typed}' between '{left}' and '{right}' is unclear: it may mean moving {left} there or "
                     f"going to {left}, then to {right}; say \"move {left} next to {right}\" (or \"on {right}\") "
                     f"or \"go to {left}, then to {right}\"")
-        pair = len(at) == 1
-        if pair and _meaning(words, start, lex) == "go" and _meaning(words, i + 1, lex) in _KEEPS_THERE \
-                and any(w in _PRONOUNS for w in words[i + 2:i + 4]):
+        if len(at) == 1 and _stays_there(words, start, i + 1, lex):
             log.read(typed, "and")  # SPEC 9.4: "once you get there, touch it" joins X's stage
             ws.replace(i, 1, ("and",))
             continue
@@ -330,6 +332,13 @@ def _arrows(ws, lex: Lexicon, log: _Log) -> None:
         steps += 1
     if steps:
         _route_avoidance(ws, lex, log)
+
+
+def _stays_there(words: list[str], start: int, i: int, lex: Lexicon) -> bool:
+    """The step at `start` is a motion and the one at `i` a verb that keeps the robot at the place just
+    named, of "it" / "there" / "that" (SPEC 9.4: "when you get there, face it" joins X's stage)."""
+    return _meaning(words, start, lex) == "go" and _meaning(words, i, lex) in _KEEPS_THERE \
+        and any(w in _PRONOUNS for w in words[i + 1:i + 3])
 
 
 def _avoiding_at(words: list[str], i: int) -> tuple[str, ...] | None:
@@ -384,6 +393,9 @@ def _verbless_placing(ws, lex: Lexicon, log: _Log) -> None:
             verb, prep_read = ("put", "on") if (surface or prep == "onto" or onto_floor or on_top) else ("move", "to")
             prep_read = ("on", "top", "of") if on_top else (prep_read,)
             rest_end = next((j for j in range(after, len(words)) if words[j] in stage), len(words))
+            if any(_is_verb(w, lex) for w in words[after:rest_end]):
+                i += 1  # "that yellow block on the floor, put it on the shelf": it introduces the block (8.4)
+                continue
             read = (verb, *words[i:end], *prep_read, *words[after:rest_end])
             log.read(ws.typed(i, rest_end), " ".join(read))
             ws.replace(end, after - end, prep_read)
@@ -404,6 +416,8 @@ def placing_reading(words: tuple[str, ...], lex: Lexicon) -> tuple[str, ...] | N
     if end is None or end >= len(words) - 1 or _head(list(words), 0, end, lex) not in _graspable_nouns(lex):
         return None
     rest = words[end:]
+    if any(_is_verb(w, lex) for w in rest):
+        return None  # a verb of its own: the phrase introduces the thing (SPEC 8.4), it is no request
     if rest[:3] == ("on", "top", "of") or rest[:1] in (("on",), ("onto",)):
         return ("put", *words)
     return None
