@@ -193,3 +193,18 @@ def test_a_repetition_and_a_distance_without_its_unit_stay_refused_by_name(model
         understand(model, "touch the crate x2", world("default"))
     with pytest.raises(DistanceError, match="0.5"):
         understand(model, "dist 0.5 from the fridge", world("kitchen"))
+
+
+def test_an_arrow_after_moving_a_thing_gives_its_place(model):
+    assert same_as(model, "move the red cup -> black shelf", "move the red cup to the black shelf", "m_kitchen") == \
+        {held("red_cup", 1), on("red_cup", "black_shelf", 2)}
+
+
+def test_a_comparison_sign_before_a_distance_is_its_words(model):
+    assert same_as(model, "stay > 1 m from the yellow chair", "stay more than 1 m from the yellow chair") == \
+        {Constraint("proximity", "base", "yellow_chair", "path", "inverted", 1.0)}
+    assert same_as(model, "go <1.5m from the yellow chair", "go less than 1.5 m from the yellow chair") == \
+        {go("yellow_chair", d=1.5)}
+    # "stay < 2 m" is left as typed (refused naming the sign): its words' reading is no path requirement yet
+    with pytest.raises(UnknownWordError, match="<"):
+        understand(model, "go to the red box, stay < 2 m from the yellow chair", world("default"))

@@ -174,6 +174,7 @@ def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     _abbreviations(ws, lex, log)
     _part_article(ws, lex, log)
     _counted_nouns(ws, lex, log)
+    _comparisons(ws, log)
     _shell_and(ws, log)
     _semicolon_steps(ws, lex, log)
     _arrows(ws, lex, log)
@@ -241,6 +242,25 @@ def _counted_nouns(ws, lex: Lexicon, log: _Log) -> None:
         read = ("the", counts[int(m.group(1))], *words[a:i - 1], plural)
         log.read(ws.typed(a, i + 1), " ".join(read))
         ws.replace(a, i + 1 - a, read)
+
+
+_COMPARED = {">": ("more", "than"), "<": ("less", "than"), ">=": ("at", "least"), "<=": ("at", "most"),
+             "≥": ("at", "least"), "≤": ("at", "most")}
+_STAY = frozenset({"stay", "keep", "staying", "keeping", "remain", "remaining"})
+_NUMBER_START = re.compile(r"^\.?\d")
+
+
+def _comparisons(ws, log: _Log) -> None:
+    """"stay > 1 m from X", "keep <=0.5m from it": a comparison sign typed alone before a number is
+    SPEC 8.1's "more than" / "less than" / "at least" / "at most" (an arrow "->" has its "-")."""
+    for i in range(len(ws.items) - 2, -1, -1):
+        w = ws.items[i][1]
+        if w in _COMPARED and _NUMBER_START.match(ws.items[i + 1][1]) and _typed_mark(ws, i) == w:
+            if _COMPARED[w][0] in ("less", "at") and _COMPARED[w][1] != "least" and \
+                    _STAY.intersection(x for _, x in ws.items[max(0, i - 2):i]):
+                continue  # "stay < 1 m from X": the product's "stay at most D" is no path requirement yet
+            log.read(w, " ".join(_COMPARED[w]))
+            ws.replace(i, 1, _COMPARED[w])
 
 
 def _shell_and(ws, log: _Log) -> None:
@@ -323,6 +343,13 @@ def _arrows(ws, lex: Lexicon, log: _Log) -> None:
                     f"'{typed}' between '{left}' and '{right}' is unclear: it may mean moving {left} there or "
                     f"going to {left}, then to {right}; say \"move {left} next to {right}\" (or \"on {right}\") "
                     f"or \"go to {left}, then to {right}\"")
+        carried = _carried(words, start, i, lex, graspable)
+        if carried is not None and right_bare:
+            into = "on" if carried in _PUT_VERBS else "to"
+            if into == "to" or _is_surface(_head(words, i + 1, right_end, lex), lex):
+                log.read(typed, into)  # "move the cup -> shelf": SPEC 9.8's "move X to Y"
+                ws.replace(i, 1, (into,))
+                continue
         if len(at) == 1 and _stays_there(words, start, i + 1, lex):
             log.read(typed, "and")  # SPEC 9.4: "once you get there, touch it" joins X's stage
             ws.replace(i, 1, ("and",))
@@ -332,6 +359,19 @@ def _arrows(ws, lex: Lexicon, log: _Log) -> None:
         steps += 1
     if steps:
         _route_avoidance(ws, lex, log)
+
+
+_MOVE_VERBS = frozenset({"move", "bring", "carry", "take"})
+_PUT_VERBS = frozenset({"put", "place", "set", "stack", "drop"})
+
+
+def _carried(words: list[str], start: int, i: int, lex: Lexicon, graspable) -> str | None:
+    """The verb of a step "move / put <a thing the gripper takes>" that says no place yet (the arrow
+    after it gives the place), else None."""
+    if start >= i or words[start] not in _MOVE_VERBS | _PUT_VERBS:
+        return None
+    end = _np_end(words, start + 1, lex)
+    return words[start] if end == i and _head(words, start + 1, i, lex) in graspable else None
 
 
 def _stays_there(words: list[str], start: int, i: int, lex: Lexicon) -> bool:
