@@ -208,3 +208,12 @@ def test_a_comparison_sign_before_a_distance_is_its_words(model):
     # "stay < 2 m" is left as typed (refused naming the sign): its words' reading is no path requirement yet
     with pytest.raises(UnknownWordError, match="<"):
         understand(model, "go to the red box, stay < 2 m from the yellow chair", world("default"))
+
+
+def test_a_scene_name_typed_as_written_picks_that_object(model):
+    # "orange_cone_2": its "2" is no distance; "orange_cone" beside it is that cone, not either cone
+    g = grounded(model, "avoid orange_cone and orange_cone_2, goto the hammer", "yard")
+    assert {c for c in g.constraint_set if not c.is_implicit_collision} == \
+        {avoid("orange_cone"), avoid("orange_cone_2"), go("yellow_hammer")}
+    assert "read 'orange_cone_2' as 'the cone on your right'" in notes(g)
+    assert explicit(model, "go to orange_cone_2 -> touch it", "yard") == {go("orange_cone_2"), touch("orange_cone_2")}

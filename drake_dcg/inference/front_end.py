@@ -140,8 +140,13 @@ def understand_raising(model, instruction: str, world: WorldModel) -> Grounding:
 
     lex = _lexicon_of(model)
     refuse_gripper_alone(instruction)  # SPEC 9.8: "open your hand" is not modelled (not "cannot open objects")
-    reading = read_request(instruction, lex)
-    reading = reword(instruction, reading, lex)  # forms fresh probes showed (language.probe_forms)
+    from drake_dcg.language.terse_forms import typed_names
+
+    text, names = typed_names(instruction, world, lex)  # "white_chair_2" typed as the scene writes it
+    reading = read_request(text, lex)
+    reading = reword(text, reading, lex)  # forms fresh probes showed (language.probe_forms)
+    if names:
+        reading = replace(reading, read_as=(*((t, r) for t, r, _ in names), *reading.read_as))
     try:
         grounding, corrections = _ground_spelled(model, reading, world, lex)
     except UnparseableError as e:
@@ -155,6 +160,13 @@ def understand_raising(model, instruction: str, world: WorldModel) -> Grounding:
     extra.update(corrections=[_correction(t, r) for t, r in corrections],
                  ignored=_in_typed_order(instruction, [*reading.ignored, *skipped_words(grounding, lex)]),
                  speed=reading.speed, manner=list(reading.manner), read_as=grounding.instruction)
+    if names and grounding.question is None:  # the description picked the object the name names (SPEC 9.6)
+        used = {x for c in grounding.constraint_set if not c.is_implicit_collision for x in (c.child, c.child2, c.parent)}
+        used |= {s.name for pg in grounding.phrases if pg.label == "NP" for s, _ in pg.symbols
+                 if getattr(s, "kind", "object") == "object"}  # a landmark ("the box next to white_chair_2")
+        for typed, _, name in names:
+            if name not in used:
+                raise DroppedPhraseError(typed)
     from drake_dcg.inference.nothing_dropped import check_path_hedges
     if grounding.question is None:
         check_path_hedges(grounding, extra["ignored"], lex)  # SPEC 9.6: "on the way" is not dropped

@@ -461,3 +461,29 @@ def placing_reading(words: tuple[str, ...], lex: Lexicon) -> tuple[str, ...] | N
     if rest[:3] == ("on", "top", "of") or rest[:1] in (("on",), ("onto",)):
         return ("put", *words)
     return None
+
+
+def typed_names(instruction: str, world, lex: Lexicon) -> tuple[str, list[tuple[str, str, str]]]:
+    """Scene names typed as they are written ("white_chair_2", "white_chair" beside it), whose words
+    alone would not pick them ("2" reads as a distance without its unit, "white chair" fits both
+    chairs), replaced by a description that picks that object alone in the scene (naming.py, what
+    `drake-dcg scene` says each object can be called). Returns the text and (typed, read, object)
+    for each replacement; the front end checks that the answer uses each object (SPEC 9.6)."""
+    from drake_dcg.naming import ways_to_call
+
+    named = [n for n in world.names if "_" in n and re.search(rf"(?i)(?<![\w]){re.escape(n)}(?![\w])", instruction)]
+    if not named:
+        return instruction, []
+    called = ways_to_call(world, lex)
+    out, reads = instruction, []
+    for n in sorted(named, key=len, reverse=True):
+        parts = n.split("_")
+        crowded = any(o != n and o.startswith(n + "_") for o in world.names)
+        if not (crowded or any(p.isdigit() for p in parts)) or not called.get(n):
+            continue
+        read = called[n][0]
+        pattern = re.compile(rf"(?i)(?<![\w])(?:(the|a|an)\s+)?{re.escape(n)}(?![\w])")
+        typed = pattern.search(out).group(0)
+        out = pattern.sub(read, out)
+        reads.append((typed, read, n))
+    return out, reads
