@@ -27,7 +27,15 @@ the register forms, on its working words (a normalize._Words, whose typed gaps s
   unit, SPEC 8.1); "start pos" -> "start"; "obj(s)" -> "object(s)"; "L" / "R" before "of",
   "side" or an object word -> "left" / "right"; "with gripper" -> "with your gripper" (a robot
   part after "with" and no determiner); "cone x2" (a bare noun) -> "both cones" (SPEC 8.4's
-  stated count; "touch the crate x2", a repetition, is left as typed and refused).
+  stated count; "touch the crate x2", a repetition, is left as typed and refused);
+- a comparison sign alone before a distance: "stay > 1 m from X" -> "more than", ">=" -> "at
+  least", "go < 2 m from X" -> "less than" (not after stay / keep, whose "at most" reading is no
+  path requirement yet: left as typed, refused naming the sign);
+- an arrow after "move / put <a thing>" that says no place gives the place ("move the cup ->
+  shelf" -> "move the cup to shelf");
+- scene names typed as the scene writes them ("white_chair_2", "white_chair" beside it), whose
+  words alone would not pick them, are read by `typed_names` (run by the front end, which has
+  the scene) as a description that picks that object alone; the answer must use it.
 
 Never silent (SPEC 9.6): every rewrite is a reading in `read_as` (stderr "read '->' as 'then'",
 `corrections` in --json), every dropped mark is listed in `ignored`; no object phrase or
