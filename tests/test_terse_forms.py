@@ -217,3 +217,13 @@ def test_a_scene_name_typed_as_written_picks_that_object(model):
         {avoid("orange_cone"), avoid("orange_cone_2"), go("yellow_hammer")}
     assert "read 'orange_cone_2' as 'the cone on your right'" in notes(g)
     assert explicit(model, "go to orange_cone_2 -> touch it", "yard") == {go("orange_cone_2"), touch("orange_cone_2")}
+
+
+def test_the_robots_point_of_view_and_a_bare_side_are_the_side_as_the_robot_sees_it(model):
+    assert same_as(model, "behind blue_crate (robot pov)", "go behind the blue crate as you see it") == \
+        {go("blue_crate"), Constraint("side", "base", "blue_crate", "terminal", "active", side="back", frame="viewer")}
+    assert same_as(model, "left of red_box (robot pov)", "go to the left of the red box as you see it") == \
+        {go("red_box"), Constraint("side", "base", "red_box", "terminal", "active", side="left", frame="viewer")}
+    assert same_as(model, "go to the right of the red box from your pov",
+                   "go to the right of the red box as you see it") == \
+        {go("red_box"), Constraint("side", "base", "red_box", "terminal", "active", side="right", frame="viewer")}

@@ -28,6 +28,8 @@ the register forms, on its working words (a normalize._Words, whose typed gaps s
   "side" or an object word -> "left" / "right"; "with gripper" -> "with your gripper" (a robot
   part after "with" and no determiner); "cone x2" (a bare noun) -> "both cones" (SPEC 8.4's
   stated count; "touch the crate x2", a repetition, is left as typed and refused);
+- "(robot pov)", "from your pov", "(robot's point of view)" -> "as you see it" (SPEC 9.1's side as
+  the robot sees it); a step that opens with "left of" / "right of" X is the place "the left of X";
 - a comparison sign alone before a distance: "stay > 1 m from X" -> "more than", ">=" -> "at
   least", "go < 2 m from X" -> "less than" (not after stay / keep, whose "at most" reading is no
   path requirement yet: left as typed, refused naming the sign);
@@ -180,6 +182,8 @@ def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     Raises UnclearNotationError for an arrow whose two readings differ."""
     log = _Log(ws, read_as, ignored)
     _abbreviations(ws, lex, log)
+    _point_of_view(ws, log)
+    _bare_sides(ws, lex, log)
     _part_article(ws, lex, log)
     _counted_nouns(ws, lex, log)
     _comparisons(ws, log)
@@ -217,6 +221,45 @@ def _abbreviations(ws, lex: Lexicon, log: _Log) -> None:
             log.read(ws.typed(i, i + 1), read)
             ws.replace(i, 1, (read,))
         i += 1
+
+
+_POV_OWNERS = (("robot", "'s"), ("the", "robot", "'s"), ("robot",), ("your",), ("ur",), ("you",), ("the", "robot"))
+_POV_NOUNS = (("pov",), ("point", "of", "view"))
+_AS_SEEN = ("as", "you", "see", "it")
+
+
+def _point_of_view(ws, log: _Log) -> None:
+    """"behind the crate (robot pov)", "left of X from your pov": SPEC 9.1's side as the robot sees it
+    ("as you see it", the register forms' reading of "as seen from your position")."""
+    i = 0
+    while i < len(ws.items):
+        words = _words(ws)
+        k = i + 1 if words[i] in ("from", "in") else i
+        owner = next((p for p in _POV_OWNERS if tuple(words[k:k + len(p)]) == p), None)
+        noun = None if owner is None else next(
+            (p for p in _POV_NOUNS if tuple(words[k + len(owner):k + len(owner) + len(p)]) == p), None)
+        if noun is None:
+            i += 1
+            continue
+        end = k + len(owner) + len(noun)
+        log.read(ws.typed(i, end), " ".join(_AS_SEEN))
+        ws.replace(i, end - i, _AS_SEEN)
+        i += len(_AS_SEEN)
+
+
+# "front of the couch" is left as typed: whether the robot then faces a fronted object is not settled
+_SIDES = frozenset({"left", "right"})
+
+
+def _bare_sides(ws, lex: Lexicon, log: _Log) -> None:
+    """"left of red_box", "right of the crate": a step that opens with a side and "of" is the place "the
+    left of X", so SPEC 9.4's verbless reading makes it "go to the left of X"."""
+    stage = lex.function_words("stage_adverbs")
+    for i in range(len(ws.items) - 2, -1, -1):
+        words = _words(ws)
+        if words[i] in _SIDES and words[i + 1] == "of" and (i == 0 or words[i - 1] in stage or words[i - 1] in ARROWS):
+            log.read(ws.typed(i, i + 2), f"the {words[i]} of")
+            ws.items.insert(i, (-1, "the"))
 
 
 def _part_article(ws, lex: Lexicon, log: _Log) -> None:
