@@ -227,3 +227,9 @@ def test_the_robots_point_of_view_and_a_bare_side_are_the_side_as_the_robot_sees
     assert same_as(model, "go to the right of the red box from your pov",
                    "go to the right of the red box as you see it") == \
         {go("red_box"), Constraint("side", "base", "red_box", "terminal", "active", side="right", frame="viewer")}
+
+
+def test_b_slash_4_is_before(model):
+    g = grounded(model, "go to the red box b/4 you face the yellow chair", "default")
+    assert {c for c in g.constraint_set if not c.is_implicit_collision} == {go("red_box", 1), face("yellow_chair", 2)}
+    assert notes(g) == ["read 'b/4' as 'before'"]

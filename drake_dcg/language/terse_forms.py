@@ -23,7 +23,7 @@ the register forms, on its working words (a normalize._Words, whose typed gaps s
   and a place, is putting it there ("red cup on floor", "yellow block to floor near red box");
   "X on Y" with Y an object is tried by the front end only after "go to X on Y" (a describing
   place) fails (`placing_reading`);
-- abbreviations: "goto" -> "go to"; "dist D from X" -> "D from X" (a number still needs its
+- abbreviations: "goto" -> "go to"; "b/4" -> "before" (the lexicon has "b4"); "dist D from X" -> "D from X" (a number still needs its
   unit, SPEC 8.1); "start pos" -> "start"; "obj(s)" -> "object(s)"; "L" / "R" before "of",
   "side" or an object word -> "left" / "right"; "with gripper" -> "with your gripper" (a robot
   part after "with" and no determiner); "cone x2" (a bare noun) -> "both cones" (SPEC 8.4's
@@ -203,6 +203,11 @@ def _abbreviations(ws, lex: Lexicon, log: _Log) -> None:
         if w == "goto":
             log.read(ws.typed(i, i + 1), "go to")
             ws.replace(i, 1, ("go", "to"))
+        elif w == "b" and words[i + 1:i + 3] in (["/", "4"], ["/", "for"]):  # "b/4": the lexicon's "b4"
+            if words[i + 2] == "for" and ("4", "for") in log.read_as:
+                log.read_as.remove(("4", "for"))  # the texting "4" was this abbreviation's, not "for"
+            log.read(ws.typed(i, i + 3), "before")
+            ws.replace(i, 3, ("before",))
         elif w == "dist" and re.match(r"^\d+(?:\.\d+)?[^\W\d_]*$", nxt):
             log.drop(i, ws.typed(i, i + 1))  # "dist 0.5 m from X" is "0.5 m from X"
             del ws.items[i]
