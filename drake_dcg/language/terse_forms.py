@@ -21,8 +21,8 @@ the register forms, on its working words (a normalize._Words, whose typed gaps s
   route, as SPEC 8.4's negated place after the stages does: read "and do not go near X";
 - verbless placing: a clause that opens with such a thing, then "to" / "onto" / "on (the) floor"
   and a place, is putting it there ("red cup on floor", "yellow block to floor near red box");
-  "X on Y" with Y an object is tried by the front end only after "go to X on Y" (a describing
-  place) fails (`placing_reading`);
+  "X on Y" with Y an object (typed without an article, as notation does) is tried by the front
+  end only after "go to X on Y" (a describing place) fails (`placing_reading`);
 - abbreviations: "goto" -> "go to"; "b/4" -> "before" (the lexicon has "b4"); "dist D from X" -> "D from X" (a number still needs its
   unit, SPEC 8.1); "start pos" -> "start"; "obj(s)" -> "object(s)"; "L" / "R" before "of",
   "side" or an object word -> "left" / "right"; "with gripper" -> "with your gripper" (a robot
@@ -506,8 +506,8 @@ def placing_reading(words: tuple[str, ...], lex: Lexicon) -> tuple[str, ...] | N
     them when they are a thing the gripper can take followed by "on" / "on top of" and an object,
     else None. The front end tries it only after the "go to" reading (a describing place: "the cup
     on the table") fails, so a phrase that describes keeps its SPEC 9.4 meaning."""
-    if not words or _is_verb(words[0], lex):
-        return None
+    if not words or _is_verb(words[0], lex) or words[0] in _DETERMINERS:
+        return None  # notation drops the article; "the block on the counter" stays a place (refused)
     end = _np_end(list(words), 0, lex)
     if end is None or end >= len(words) - 1 or _head(list(words), 0, end, lex) not in _graspable_nouns(lex):
         return None
