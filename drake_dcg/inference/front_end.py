@@ -40,6 +40,8 @@ MAX_READINGS = 24
 REREAD = "_reread"
 # What a verbless request means (SPEC 9.4: a bare object phrase is "go to" it).
 VERBLESS = ("go", "to")
+# The key under which a reading the front end chose itself travels to understand_raising's corrections.
+READ_AS = "_read_as"
 
 
 def vocabulary(lex: Lexicon, world: WorldModel) -> frozenset[str]:
@@ -98,7 +100,7 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
             split[w] = hits[0]
     if not words or any((w not in names or lex.is_known(w)) and w not in split for w in words):
         return None
-    text = instruction
+    text = instruction.replace("_", " ")  # "wood_table": the tokenizer splits names typed with "_" too
     for w in set(words):
         text = re.sub(rf"(?i)(?<![\w'])({re.escape(w)})(?![\w'])", split[w][1] if w in split else "", text)
     text = re.sub(r"\s+", " ", text).strip()
@@ -138,8 +140,13 @@ def understand_raising(model, instruction: str, world: WorldModel) -> Grounding:
 
     lex = _lexicon_of(model)
     refuse_gripper_alone(instruction)  # SPEC 9.8: "open your hand" is not modelled (not "cannot open objects")
-    reading = read_request(instruction, lex)
-    reading = reword(instruction, reading, lex)  # forms fresh probes showed (language.probe_forms)
+    from drake_dcg.language.terse_forms import typed_names
+
+    text, names = typed_names(instruction, world, lex)  # "white_chair_2" typed as the scene writes it
+    reading = read_request(text, lex)
+    reading = reword(text, reading, lex)  # forms fresh probes showed (language.probe_forms)
+    if names:
+        reading = replace(reading, read_as=(*((t, r) for t, r, _ in names), *reading.read_as))
     try:
         grounding, corrections = _ground_spelled(model, reading, world, lex)
     except UnparseableError as e:
@@ -149,10 +156,17 @@ def understand_raising(model, instruction: str, world: WorldModel) -> Grounding:
     if reread is not None:  # what the corrected words' second normalisation skipped or set
         reading = replace(reading, ignored=(*reading.ignored, *reread.ignored), speed=min(reading.speed, reread.speed),
                           manner=(*reading.manner, *reread.manner))
-    corrections = (*reading.read_as, *corrections)
+    corrections = (*reading.read_as, *(tuple(p) for p in extra.pop(READ_AS, ())), *corrections)
     extra.update(corrections=[_correction(t, r) for t, r in corrections],
                  ignored=_in_typed_order(instruction, [*reading.ignored, *skipped_words(grounding, lex)]),
                  speed=reading.speed, manner=list(reading.manner), read_as=grounding.instruction)
+    if names and grounding.question is None:  # the description picked the object the name names (SPEC 9.6)
+        used = {x for c in grounding.constraint_set if not c.is_implicit_collision for x in (c.child, c.child2, c.parent)}
+        used |= {s.name for pg in grounding.phrases if pg.label == "NP" for s, _ in pg.symbols
+                 if getattr(s, "kind", "object") == "object"}  # a landmark ("the box next to white_chair_2")
+        for typed, _, name in names:
+            if name not in used:
+                raise DroppedPhraseError(typed)
     from drake_dcg.inference.nothing_dropped import check_path_hedges
     if grounding.question is None:
         check_path_hedges(grounding, extra["ignored"], lex)  # SPEC 9.6: "on the way" is not dropped
@@ -257,10 +271,29 @@ def _ground_words(model, words: tuple[str, ...], world: WorldModel, lex: Lexicon
     try:
         return _checked(model, (*VERBLESS, *words), world, lex)
     except InstructionError as e:
+        placed = _placing(model, words, world, lex)  # "yellow block on blue block" (language.terse_forms)
+        if placed is not None:
+            return placed
         # the verbless reading's reason is more to the point than "begin with a verb"
         raise e if isinstance(first_error, UnparseableError) else first_error from None
     except ValueError:
         raise first_error from None
+
+
+def _placing(model, words: tuple[str, ...], world: WorldModel, lex: Lexicon) -> Grounding | None:
+    """A verbless "X on Y" with X a thing the gripper takes, as putting X on Y, when the "go to"
+    reading (a describing place) failed; None when it is no such phrase or does not ground. The
+    reading is reported with the corrections (`READ_AS`)."""
+    from drake_dcg.language.terse_forms import placing_reading
+
+    read = placing_reading(words, lex)
+    if read is None:
+        return None
+    try:
+        g = _checked(model, read, world, lex)
+    except ValueError:
+        return None
+    return replace(g, extra={**(g.extra or {}), READ_AS: [(" ".join(words), " ".join(read))]})
 
 
 def _ground_spelled(model, reading: Reading, world: WorldModel, lex: Lexicon):
