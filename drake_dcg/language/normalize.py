@@ -495,6 +495,8 @@ def _digit_words(ws: _Words, lex: Lexicon, rules: _Rules) -> list[tuple[str, str
         if hit is None or i == 0:
             continue
         nxt = ws.words[i + 1] if i + 1 < len(ws.items) else ""
+        if ws.words[i - 1] in ("the", "these", "those", "between", "btwn", "all"):
+            continue  # "the 2 cones", "between 2 boxes": a count (issue 21), never "to"
         if nxt in units or not (_starts_object(nxt, lex) or lex.preposition((nxt,)) is not None
                                 or nxt in ("left", "right", "front", "back", "where", "me", "us")):
             continue

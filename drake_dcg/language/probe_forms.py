@@ -30,7 +30,7 @@ import re
 import unicodedata
 from dataclasses import replace
 
-from drake_dcg.language import learner_forms
+from drake_dcg.language import learner_forms, place_wording
 from drake_dcg.lexicon import Lexicon
 
 # a stage marker the normaliser leaves before the next stage's words
@@ -51,7 +51,9 @@ def reword(instruction: str, reading, lex: Lexicon):
         reading = read_request(raw, lex)
     tokens, emoji = _without_emoji(reading.tokens)
     reading = replace(reading, tokens=_back_as_go(_after_as_then(tokens, lex)), ignored=(*reading.ignored, *emoji))
+    reading = place_wording.reword(reading, lex)  # distances, sides, the start, between (reported)
     reading = learner_forms.reword(reading, lex)  # German, Spanish, French learners' forms (reported)
+    reading = place_wording.refine(reading, lex, instruction)  # a goal's distance stated after it
     return replace(reading, tokens=_learners(reading.tokens, lex))
 
 

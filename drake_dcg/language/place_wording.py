@@ -1,0 +1,448 @@
+"""How people state distances, sides, the start and "between", read as the SPEC 8.1 / 9.1-9.3
+phrases they mean (SPEC 9.4: "the team adds the forms fresh probes show"; issue 21).
+
+Run by `drake_dcg.language.probe_forms.reword` on the normaliser's tokens, in two passes:
+`reword` before the learners' forms (so "minimum half metre distance" reaches their "minimum D"
+and "D distance" rules as a number) and `refine` after them (on what those rules leave). Each rule
+is a construction over word classes, never a sentence, and every change is reported (a pair in
+`Reading.read_as`: stderr "read 'half metre' as '0.5 metre'", `corrections` in --json). A form
+outside these rules is left as typed, so the parser refuses it as before (SPEC 9.5); a rule that
+cannot tell what is meant leaves the words alone. The rules:
+
+- distances: "half (a) metre" (no article, "a half metre") -> 0.5 metre; "a metre and a half",
+  "one and a half metres", "1 and a half m" -> 1.5; "atleast" / "atmost" -> "at least" / "at most";
+- the side abbreviations "L" / "R" before "side", "of" or an object noun -> left / right
+  ("go L side of the box", "the R cone");
+- a side without its article: "go (to) left side of X", "go far side of X", "go other side of X"
+  -> "go to the left side of X", "go to the far side of X" (SPEC 9.1: the far side as seen from
+  the robot); "go to front of X" -> "go to the front of X";
+- a side after its object (Mandarin, Hindi word order): "go to the red box left side", "the sink
+  front", "yellow chair behind side", "the crate back side", "counter other side" -> "the left side
+  of the red box", "the front of the sink", "the back side of ...", "the far side of ...";
+- the start (SPEC 9.2): "(the) start(ing) pos / position / place / location / spot" -> "the start";
+  "back (to) where you are (standing) (now)" -> "back to where you started" (the start is where
+  the robot stands when the instruction is given); "back at the start" -> "back to the start";
+  "come back where you started" -> "come back to where you started";
+- between (SPEC 9.3): "go to between X and Y", "go to the between of X and Y" -> "go between X and
+  Y"; "go pass between" -> "pass between"; a singular noun after a count, "between two orange
+  cone" -> "cones" (the count names the plural);
+- the goal's own distance after the goal (`refine`): "go to X but stay (away) D (away) from it",
+  "go to X stay approx D off it" (X the place the only stage goes to, the landmark X itself or
+  "it", no "at least" typed) -> "go D from X". "keep D from it", a landmark other than X, and "at
+  least" / "minimum" typed stay SPEC 9.6's path requirement.
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import replace
+
+from drake_dcg.lexicon import Lexicon
+
+_NUMBER = re.compile(r"^\d+(?:\.\d+)?$")
+_GLUED = re.compile(r"^(\d+(?:\.\d+)?)([^\W\d_]+)$")
+_DETERMINERS = frozenset({"the", "a", "an", "your", "my", "that", "this"})
+# a side word after its object, and the phrase it is read as ("X left side" -> "the left side of X")
+_POSTPOSED = {"left": ("the", "left", "side", "of"), "right": ("the", "right", "side", "of"),
+              "front": ("the", "front", "of"), "back": ("the", "back", "side", "of"),
+              "behind": ("the", "back", "side", "of"), "rear": ("the", "back", "side", "of"),
+              "far": ("the", "far", "side", "of"), "other": ("the", "far", "side", "of")}
+_SIDE_NOUN_ONLY = frozenset({"back", "behind", "rear", "far", "other"})  # these need "side" after them
+_PLACE_PREPOSITIONS = frozenset({"to", "at", "on", "in"})
+_GO_VERBS = frozenset({"go", "move", "drive", "get", "head", "stand", "stop", "park", "come", "walk", "wait",
+                       "position", "proceed", "navigate", "travel", "return"})
+# what may follow a postposed side: the end of a clause
+_CLAUSE_END = frozenset({"and", "then", "but", "while", "without", "i", "please", "finally", "facing", "face"})
+_START_NOUNS = frozenset({"pos", "posn", "position", "point", "place", "location", "spot", "area", "pt"})
+_START_LEADS = frozenset({"start", "starting", "initial", "original"})
+_BACK_WORDS = frozenset({"back", "return", "returns", "returning"})
+# "stay": where to be; "keep D from X" stays SPEC 9.6's standing requirement (blind4: "drive to the
+# ball but keep like 30cm from it" was meant along the way)
+_STAY_WORDS = frozenset({"stay", "remain"})
+_AT_LEAST_TYPED = re.compile(r"(?i)\b(at ?least|minimum|min|no less than|not less than|or more|no closer|not closer)\b")
+
+
+class _Notes:
+    """What the rules changed: (typed, read) pairs in the order found."""
+
+    def __init__(self):
+        self.read_as: list[tuple[str, str]] = []
+
+    def read(self, typed, read) -> None:
+        pair = (" ".join(typed), " ".join(read))
+        if pair[0] != pair[1] and pair not in self.read_as:
+            self.read_as.append(pair)
+
+
+def reword(reading, lex: Lexicon):
+    """`reading` (a normalize.Reading) with the distance, side, start and between forms applied."""
+    return _apply(reading, lex, _RULES, None)
+
+
+def refine(reading, lex: Lexicon, instruction: str = ""):
+    """`reading` with a goal's own distance stated after the goal read as that goal's distance."""
+    return _apply(reading, lex, (_goal_distance_after,), instruction)
+
+
+def _apply(reading, lex: Lexicon, rules, instruction):
+    notes = _Notes()
+    tokens = list(reading.tokens)
+    for rule in rules:
+        tokens = rule(tokens, lex, notes) if instruction is None else rule(tokens, lex, notes, instruction)
+    if tuple(tokens) == tuple(reading.tokens):
+        return reading
+    from drake_dcg.language.normalize import read_request
+
+    again = read_request(" ".join(tokens), lex)  # the normaliser's rules hold for the new words too
+    return replace(reading, tokens=again.tokens, speed=min(reading.speed, again.speed),
+                   manner=(*reading.manner, *again.manner),
+                   ignored=tuple(dict.fromkeys((*reading.ignored, *again.ignored))),
+                   read_as=tuple(dict.fromkeys((*reading.read_as, *notes.read_as, *again.read_as))))
+
+
+# --------------------------------------------------------------------------- word classes
+
+def _units(lex: Lexicon):
+    return lex.wording().units
+
+
+def _number_value(word: str, lex: Lexicon) -> float | None:
+    """A number as typed or a number word ("1", "1.5", "one", "a"), None otherwise."""
+    if _NUMBER.match(word):
+        return float(word)
+    value = lex.wording().numbers.get((word,))
+    return None if value is None else float(value)
+
+
+def _is_noun(word: str, lex: Lexicon) -> bool:
+    return bool(lex.type_of_noun(word)) or word in lex.any_type or word in lex.plurals()
+
+
+def _describing(word: str, lex: Lexicon) -> bool:
+    return word in lex.colors or lex.adjective(word) is not None
+
+
+def _scene_noun(word: str, lex: Lexicon) -> bool:
+    """A noun an object phrase may end with: a type noun, or a word the lexicon lacks (a scene's
+    own name word or a typo the spelling step reads later: "yelow chair", "tonneau")."""
+    return _is_noun(word, lex)
+
+
+def _np_start(tokens: list[str], end: int, lex: Lexicon) -> int:
+    """The first index of the object phrase ending with its noun at `end - 1` (determiner and
+    describing words before it, a possessive "'s" excluded)."""
+    i = end - 1
+    while i > 0 and _describing(tokens[i - 1], lex):
+        i -= 1
+    if i > 0 and tokens[i - 1] in _DETERMINERS:
+        i -= 1
+    return i
+
+
+def _fmt(value: float) -> str:
+    return f"{value:g}"
+
+
+# --------------------------------------------------------------------------- distances
+
+def _halves(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"half metre", "a half metre" -> 0.5 metre; "a metre and a half", "one and a half metres",
+    "1 and a half m" -> 1.5. ("half a metre" is the lexicon's own number phrase.)"""
+    units = _units(lex)
+    out = list(tokens)
+    i = 0
+    while i < len(out):
+        w = out[i]
+        nxt = out[i + 1] if i + 1 < len(out) else ""
+        # N UNIT and a half
+        if nxt in units and out[i + 2:i + 5] in (["and", "a", "half"], ["and", "one", "half"]) \
+                and _number_value(w, lex) is not None:
+            new = [_fmt(_number_value(w, lex) + 0.5), nxt]
+            notes.read(out[i:i + 5], new)
+            out[i:i + 5] = new
+        # N and a half UNIT
+        elif out[i + 1:i + 4] == ["and", "a", "half"] and i + 4 < len(out) and out[i + 4] in units \
+                and _number_value(w, lex) is not None and w not in ("a", "an"):
+            new = [_fmt(_number_value(w, lex) + 0.5), out[i + 4]]
+            notes.read(out[i:i + 5], new)
+            out[i:i + 5] = new
+        # (a) half UNIT
+        elif w == "half" and nxt in units:
+            lead = i - 1 if i > 0 and out[i - 1] in ("a", "an") else i
+            new = ["0.5", nxt]
+            notes.read(out[lead:i + 2], new)
+            out[lead:i + 2] = new
+            i = lead
+        elif w in ("atleast", "atmost"):
+            new = ["at", w[2:]]
+            notes.read([w], new)
+            out[i:i + 1] = new
+        i += 1
+    return out
+
+
+# --------------------------------------------------------------------------- sides
+
+def _side_letters(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"L" / "R" for left / right where a side must stand: before "side", "of" (after a go verb
+    or "the" / "to"), or between "the" / "to" and an object noun ("the R cone")."""
+    out = list(tokens)
+    for i, w in enumerate(out):
+        if w not in ("l", "r") or i == 0:
+            continue
+        prev, nxt = out[i - 1], out[i + 1] if i + 1 < len(out) else ""
+        word = "left" if w == "l" else "right"
+        placed = prev in _GO_VERBS or prev in ("the", "to", "on", "at", "its", "your")
+        if nxt == "side" or (nxt == "of" and placed) or (prev in ("the", "to") and _is_noun(nxt, lex)):
+            notes.read([w], [word])
+            out[i] = word
+    return out
+
+
+def _side_articles(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """A side phrase without its article after a go verb or "to": "go left side of X", "go to
+    left side of X", "go far side of X", "go other side of X", "go to front of X"."""
+    out = list(tokens)
+    i = 1
+    while i < len(out) - 2:
+        prev, w = out[i - 1], out[i]
+        if prev in _GO_VERBS or prev == "to":
+            side = None
+            if w in ("left", "right", "far", "other", "back", "near") and out[i + 1:i + 3] == ["side", "of"]:
+                side = ["the", "far" if w == "other" else w, "side", "of"]
+                n = 3
+            elif w in ("front", "back") and out[i + 1] == "of" and prev == "to":
+                side, n = ["the", w, "of"], 2
+            if side is not None:
+                lead = [] if prev == "to" else ["to"]
+                new = [*lead, *side]
+                notes.read(out[i - 1:i + n], [prev, *new])
+                out[i:i + n] = new
+                i += len(new)
+                continue
+        i += 1
+    return out
+
+
+def _postposed_sides(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """A side word after its object, ending the place: "go to the red box left side", "go to sink
+    front", "go to yellow chair behind side", "stop at black counter left side, 50 cm" ->
+    "... the left side of the red box", "the front of sink" ... The object phrase must follow a
+    place preposition ("to", "at", "on", "in" -> "on") or a go verb, and the side must end the clause."""
+    out = list(tokens)
+    i = 1
+    while i < len(out):
+        w = out[i]
+        if w not in _POSTPOSED or not _scene_noun(out[i - 1], lex):
+            i += 1
+            continue
+        n = 1
+        if i + 1 < len(out) and out[i + 1] == "side":
+            n = 2
+        elif w in _SIDE_NOUN_ONLY or w in ("left", "right"):
+            i += 1  # "the box left" is learners' order for a describing word; "the chair back" a part
+            continue
+        after = out[i + n] if i + n < len(out) else ""
+        ends = not after or after in _CLAUSE_END or _number_value(after, lex) is not None or bool(_GLUED.match(after))
+        start = _np_start(out, i, lex)
+        lead = out[start - 1] if start > 0 else ""
+        if not ends or not (lead in _PLACE_PREPOSITIONS or lead in _GO_VERBS) or start == i:
+            i += 1
+            continue
+        np_words = out[start:i]
+        if np_words[0] not in _DETERMINERS:
+            np_words = ["the", *np_words]
+        prep = ["on"] if lead == "in" else []
+        if lead in _GO_VERBS:
+            prep = ["to"]
+        new = [*prep, *_POSTPOSED[w], *np_words]
+        typed = out[start - (1 if prep and lead == "in" else 0):i + n]
+        notes.read(typed, new)
+        out[start - (1 if lead == "in" else 0):i + n] = new
+        i = start + len(new)
+    return out
+
+
+# --------------------------------------------------------------------------- the start
+
+def _start_words(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """SPEC 9.2's start in more words: "(the / your) start(ing) pos / place / spot ..." -> "the
+    start"; "back (to) where you are (standing) (now)" -> "back to where you started"; "back at
+    (the) start" -> "back to the start"; "come back where you started" -> "... to where ...\""""
+    out = list(tokens)
+    i = 0
+    while i < len(out):
+        w = out[i]
+        nxt = out[i + 1] if i + 1 < len(out) else ""
+        if w in _START_LEADS and nxt in _START_NOUNS and (w != "start" or i == 0 or out[i - 1] != "to" or True):
+            lead = i - 1 if i > 0 and out[i - 1] in ("the", "your", "my", "ur") else i
+            new = ["the", "start"]
+            notes.read(out[lead:i + 2], new)
+            out[lead:i + 2] = new
+            i = lead + 2
+            continue
+        if w in _BACK_WORDS:
+            k = i + 1
+            to = k < len(out) and out[k] == "to"
+            if to:
+                k += 1
+            # back (to) where you are (standing) (right) (now)
+            if out[k:k + 3] == ["where", "you", "are"]:
+                j = k + 3
+                if j < len(out) and out[j] in ("standing", "now", "right"):
+                    while j < len(out) and out[j] in ("standing", "now", "right"):
+                        j += 1
+                new = ["to", "where", "you", "started"]
+                notes.read(out[i + 1:j], new)
+                out[i + 1:j] = new
+                i += 1 + len(new)
+                continue
+            # back at (the) start
+            if out[i + 1:i + 2] == ["at"] and "start" in out[i + 2:i + 4]:
+                j = i + 2 + out[i + 2:i + 4].index("start") + 1
+                if out[i + 2:j] in (["start"], ["the", "start"]):
+                    new = ["to", "the", "start"]
+                    notes.read(out[i + 1:j], new)
+                    out[i + 1:j] = new
+            # come back where you started
+            elif out[i + 1:i + 4] == ["where", "you", "started"] and i > 0 and out[i - 1] in ("come", "go", "get"):
+                notes.read(out[i + 1:i + 2], ["to", "where"])
+                out[i + 1:i + 1] = ["to"]
+        i += 1
+    return out
+
+
+# --------------------------------------------------------------------------- between
+
+def _plural(noun: str, lex: Lexicon) -> str | None:
+    """The plural of a type noun that the lexicon reads ("cone" -> "cones", "box" -> "boxes")."""
+    for p, s in lex.plurals().items():
+        if s == noun:
+            return p
+    return None
+
+
+def _between_forms(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"go to between X and Y", "go to the between of X and Y" -> "go between X and Y"; "go pass
+    between" -> "pass between"; "between (the) two orange cone" -> "... cones"."""
+    out = list(tokens)
+    i = 0
+    while i < len(out):
+        if out[i] != "between":
+            i += 1
+            continue
+        # "to (the) between (of)"
+        lead = i
+        if i >= 2 and out[i - 2:i] == ["to", "the"]:
+            lead = i - 2
+        elif i >= 1 and out[i - 1] in ("to", "the"):
+            lead = i - 1
+        end = i + 1
+        if end < len(out) and out[end] == "of" and lead < i:
+            end += 1
+        if lead < i and lead > 0 and (out[lead - 1] in _GO_VERBS or out[lead - 1] == "go"):
+            notes.read(out[lead:end], ["between"])
+            out[lead:end] = ["between"]
+            i = lead
+        elif lead < i and out[i - 1] == "the" and end > i + 1:  # "the between of X and Y"
+            notes.read(out[lead:end], ["between"])
+            out[lead:end] = ["between"]
+            i = lead
+        # "go pass between" -> "pass between"
+        if i >= 2 and out[i - 1] == "pass" and out[i - 2] == "go":
+            notes.read(out[i - 2:i], ["pass"])
+            del out[i - 2]
+            i -= 1
+        # a count before a singular noun
+        k = i + 1
+        if k < len(out) and out[k] == "the":
+            k += 1
+        if k < len(out) and out[k] in lex.counts():
+            j = k + 1
+            while j < len(out) and _describing(out[j], lex):
+                j += 1
+            if j < len(out) and lex.type_of_noun(out[j]) and out[j] not in lex.plurals():
+                plural = _plural(out[j], lex)
+                if plural:
+                    notes.read([out[j]], [plural])
+                    out[j] = plural
+        i += 1
+    return out
+
+
+_COUNT_WORDS = {"2": "two", "3": "three", "4": "four", "5": "five"}
+
+
+def _digit_counts(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """A digit counting objects: "between the 2 cones", "the 2 white chairs" -> "the two cones" (a
+    number with no unit after it is otherwise refused as a distance missing its unit, SPEC 8.1)."""
+    out = list(tokens)
+    for i in range(1, len(out)):
+        if out[i] not in _COUNT_WORDS or out[i - 1] not in ("the", "between", "these", "those", "all"):
+            continue
+        j = i + 1
+        while j < len(out) and _describing(out[j], lex):
+            j += 1
+        if j < len(out) and out[j] in lex.plurals():
+            notes.read([out[i]], [_COUNT_WORDS[out[i]]])
+            out[i] = _COUNT_WORDS[out[i]]
+    return out
+
+
+# --------------------------------------------------------------------------- the goal's own distance
+
+def _distance_end(tokens: list[str], i: int, lex: Lexicon) -> int | None:
+    from drake_dcg.language.register_forms import distance_end
+
+    return distance_end(tokens, i, _units(lex))
+
+
+_STAGE_WORDS = frozenset({"then", "first", "firstly", "finally", "after", "afterwards", "next", "lastly"})
+
+
+def _goal_distance_after(tokens: list[str], lex: Lexicon, notes: _Notes, instruction: str) -> list[str]:
+    """"go to X but stay (away) D (away) from it", "go to X stay D off it": in an instruction of one
+    stage that goes to one place X, a closing "stay" with a distance and X (or "it") as its
+    landmark says how far from X to stop: "go D from X". With "keep", "at least" / "minimum"
+    typed, or a landmark other than X, the words are left to SPEC 9.6 (a path requirement)."""
+    if _AT_LEAST_TYPED.search(instruction) or any(w in _STAGE_WORDS for w in tokens):
+        return tokens
+    k = next((j for j in range(len(tokens) - 1, 0, -1) if tokens[j] in _STAY_WORDS), None)
+    if k is None:
+        return tokens
+    head, tail = tokens[:k], tokens[k + 1:]
+    if head and head[-1] in ("but", "and"):
+        head = head[:-1]
+    # the one place: a go verb + "to" / "near" and an object phrase, nothing else after it
+    places = [j for j in range(1, len(head)) if head[j] in ("to", "near") and lex.verb_meaning(head[j - 1]) in
+              ("go", "approach")]
+    if len(places) != 1 or any(_distance_end(head, j, lex) for j in range(len(head))):
+        return tokens
+    j = places[0]
+    rest = head[j + 1:]
+    noun = next((x for x in range(len(rest)) if _is_noun(rest[x], lex) or rest[x] in ("there",)), None)
+    if noun is None or noun != len(rest) - 1 or rest[noun] == "there" or head[0] not in lex.verb_heads():
+        return tokens
+    # the stay clause: (away) D (away) (from | off) (it | the same noun), or D alone at the end
+    from drake_dcg.language.word_classes import goal_free_words
+
+    free = goal_free_words(lex)
+    t = [x for x in tail if x not in free]
+    if t[:2] == ["at", "least"]:  # the normaliser's reading of "stay D from X" (not typed: checked above)
+        t = t[2:]
+    if t[:1] == ["away"] and t[1:2] not in (["from"], ["of"]):
+        t = t[1:]
+    end = _distance_end(t, 0, lex)
+    if end is None:
+        return tokens
+    distance, after = t[:end], t[end:]
+    if after[:1] == ["away"]:
+        after = after[1:]
+    if not after or after[0] not in ("from", "off", "of") or \
+            after[1:] not in (["it"], rest[-1:], rest, ["the", rest[-1]]):
+        return tokens  # the landmark must be the goal itself, named or "it"
+    new = [*head[:j], *distance, "from", *rest]
+    notes.read(tokens[j - 1:], [head[j - 1], *new[j:]])
+    return new
+
+
+_RULES = (_halves, _side_letters, _side_articles, _postposed_sides, _start_words, _digit_counts, _between_forms)
