@@ -80,7 +80,7 @@ def reword(reading, lex: Lexicon):
 
 def refine(reading, lex: Lexicon, instruction: str = ""):
     """`reading` with a goal's own distance stated after the goal read as that goal's distance."""
-    return _apply(reading, lex, (_goal_distance_after,), instruction)
+    return _apply(reading, lex, (_goal_distance_after, _side_place_distance), instruction)
 
 
 def _apply(reading, lex: Lexicon, rules, instruction):
@@ -259,6 +259,44 @@ def _postposed_sides(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str
         notes.read(typed, new)
         out[start - (1 if lead == "in" else 0):i + n] = new
         i = start + len(new)
+    return out
+
+
+def _side_prepositions(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"stop at the left side of X" -> "on the left side of X" (the grammar's "at the left of X"
+    and "on the left side of X"); "go to 2 m in front of X" -> "go 2 m in front of X" (the "to" of
+    "go to X" before a distance and its side); "the left side cone", "go to right side white
+    chair" -> "the cone on the left", "the white chair on the right" (SPEC 8.4's places relative
+    to the robot)."""
+    out = list(tokens)
+    i = 0
+    while i < len(out):
+        w = out[i]
+        if w == "at" and out[i + 1:i + 2] == ["the"] and i + 4 < len(out) and out[i + 2] in ("left", "right") \
+                and out[i + 3:i + 5] == ["side", "of"]:
+            notes.read(["at"], ["on"])
+            out[i] = "on"
+        elif w == "to" and i > 0 and out[i - 1] in _GO_VERBS:
+            end = _distance_end(out, i + 1, lex)
+            if end is not None and (out[end:end + 2] == ["in", "front"] or out[end:end + 1] == ["behind"]
+                                    or out[end:end + 3] in (["to", "the", "left"], ["to", "the", "right"],
+                                                            ["on", "the", "left"], ["on", "the", "right"])):
+                notes.read(out[i:end], out[i + 1:end])
+                del out[i]
+                continue
+        elif w in ("left", "right") and out[i + 1:i + 2] == ["side"] and (i == 0 or out[i - 1] != "the" or True):
+            j = i + 2
+            while j < len(out) and _describing(out[j], lex):
+                j += 1
+            if j < len(out) and j > i + 1 and _is_noun(out[j], lex) and not (j + 1 < len(out) and out[j + 1] == "of") \
+                    and out[i + 2:i + 3] != ["of"]:
+                lead = i - 1 if i > 0 and out[i - 1] == "the" else i
+                new = ["the", *out[i + 2:j + 1], "on", "the", w]
+                notes.read(out[lead:j + 1], new)
+                out[lead:j + 1] = new
+                i = lead + len(new)
+                continue
+        i += 1
     return out
 
 
@@ -445,4 +483,49 @@ def _goal_distance_after(tokens: list[str], lex: Lexicon, notes: _Notes, instruc
     return new
 
 
-_RULES = (_halves, _side_letters, _side_articles, _postposed_sides, _start_words, _digit_counts, _between_forms)
+_SIDE_PLACES = (("to", "the", "left", "of"), ("to", "the", "right", "of"), ("on", "the", "left", "of"),
+                ("on", "the", "right", "of"), ("at", "the", "left", "of"), ("at", "the", "right", "of"),
+                ("on", "the", "left", "side", "of"), ("on", "the", "right", "side", "of"),
+                ("to", "the", "left", "side", "of"), ("to", "the", "right", "side", "of"),
+                ("in", "front", "of"), ("behind",))
+
+
+def _side_place_distance(tokens: list[str], lex: Lexicon, notes: _Notes, instruction: str) -> list[str]:
+    """"go on the left of the red box, at 0.5 m", "go at the right of the pipe, stay at 1 metre of
+    it": a closing "(stay / stop) at D (of / from it)"
+    after the one side place of a one-stage instruction is that place's distance: "go 0.5 m on
+    the left of the red box" (SPEC 8.1)."""
+    if any(w in _STAGE_WORDS for w in tokens):
+        return tokens
+    d = next((j for j in range(len(tokens) - 1, 1, -1) if _distance_end(tokens, j, lex) is not None
+              and tokens[_distance_end(tokens, j, lex):] in ([], ["of", "it"], ["from", "it"])), None)
+    if d is None:
+        return tokens
+    end = _distance_end(tokens, d, lex)
+    k = d - 1 if tokens[d - 1] in ("about", "approximately", "roughly", "around") else d
+    distance = tokens[k:end]
+    if tokens[k - 1] != "at":
+        return tokens  # a bare distance after a place is the learners' rule (learner_forms)
+    k -= 1
+    head = tokens[:k]
+    if head and head[-1] in ("stay", "stop", "remain"):
+        head = head[:-1]
+    if head and head[-1] in ("and", "but"):
+        head = head[:-1]
+    if len(head) < 3 or lex.verb_meaning(head[0]) != "go" or any(_distance_end(head, j, lex) for j in range(len(head))):
+        return tokens
+    prep = next((p for p in _SIDE_PLACES if tuple(head[1:1 + len(p)]) == p), None)
+    if prep is None:
+        return tokens
+    rest = head[1 + len(prep):]
+    noun = next((x for x in range(len(rest)) if _is_noun(rest[x], lex)), None)
+    if noun is None or noun != len(rest) - 1:
+        return tokens
+    place = ["on", *prep[1:]] if prep[0] == "at" else list(prep)
+    new = [head[0], *distance, *place, *rest]
+    notes.read(tokens[1:], new[1:])
+    return new
+
+
+_RULES = (_halves, _side_letters, _side_articles, _postposed_sides, _side_prepositions, _start_words, _digit_counts,
+          _between_forms)
