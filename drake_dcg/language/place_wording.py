@@ -23,6 +23,9 @@ cannot tell what is meant leaves the words alone. The rules:
   "back (to) where you are (standing) (now)" -> "back to where you started" (the start is where
   the robot stands when the instruction is given); "back at the start" -> "back to the start";
   "come back where you started" -> "come back to where you started";
+- a place with no verb, at the start or after a stage marker, is "go" there: "behind blue_crate
+  pls", "between the cones then the barrel" (the next stage goes to the barrel), "left of red_box"
+  -> "go to the left of red_box";
 - between (SPEC 9.3): "go to between X and Y", "go to the between of X and Y" -> "go between X and
   Y"; "go pass between" -> "pass between"; a singular noun after a count, "between two orange
   cone" -> "cones" (the count names the plural);
@@ -426,6 +429,55 @@ def _digit_counts(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     return out
 
 
+_BARE_PLACES = (("between",), ("behind",), ("beside",), ("near",), ("next", "to"), ("in", "front", "of"),
+                ("in", "between"))
+_BARE_SIDES = (("left", "of"), ("right", "of"))
+_STAGE_LEADS = frozenset({"then", "first", "firstly", "finally", "lastly", "next"})
+
+
+def _bare_places(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """A place with no verb, at the start or after a stage marker, is "go" there (SPEC 9.4's bare
+    object phrase is "go to" it): "behind blue_crate pls", "between the cones then the barrel",
+    "left of red_box" -> "go behind ...", "go between ...", "go to the left of ...". A stage after a
+    between-stage that names only an object goes to it ("between the cones then the barrel"):
+    no verb carries over from "between" (SPEC 8.2's carried verb is "go")."""
+    out = list(tokens)
+    i = 0
+    while i < len(out):
+        if i == 0 or out[i - 1] in _STAGE_LEADS:
+            hit = next((p for p in _BARE_PLACES if tuple(out[i:i + len(p)]) == p), None)
+            side = next((p for p in _BARE_SIDES if tuple(out[i:i + len(p)]) == p), None)
+            if hit is not None and i + len(hit) < len(out):
+                notes.read(out[i:i + len(hit)], ["go", *out[i:i + len(hit)]])
+                out.insert(i, "go")
+                i += 2
+                continue
+            if side is not None and i + 2 < len(out) and (out[i + 2] in _DETERMINERS or _describing(out[i + 2], lex)
+                                                          or _is_noun(out[i + 2], lex)):
+                new = ["go", "to", "the", *side]
+                notes.read(out[i:i + 2], new)
+                out[i:i + 2] = new
+                i += len(new)
+                continue
+        i += 1
+    # "go between X and Y then (the) Z": the next stage goes to Z
+    for k in range(len(out) - 2, 0, -1):
+        if out[k] != "then" or "between" not in out[:k]:
+            continue
+        before = out[:k]
+        clause = before[max((j for j, w in enumerate(before) if w in _STAGE_LEADS), default=-1) + 1:]
+        if "between" not in clause:
+            continue
+        j = k + 1
+        while j < len(out) and (out[j] in _DETERMINERS or _describing(out[j], lex)):
+            j += 1
+        if j < len(out) and _is_noun(out[j], lex) and j > k and (j + 1 == len(out) or out[j + 1] in _CLAUSE_END
+                                                                  or out[j + 1] in _STAGE_LEADS):
+            notes.read(out[k:k + 1], ["then", "go", "to"])
+            out[k + 1:k + 1] = ["go", "to"]
+    return out
+
+
 # --------------------------------------------------------------------------- the goal's own distance
 
 def _distance_end(tokens: list[str], i: int, lex: Lexicon) -> int | None:
@@ -527,5 +579,5 @@ def _side_place_distance(tokens: list[str], lex: Lexicon, notes: _Notes, instruc
     return new
 
 
-_RULES = (_halves, _side_letters, _side_articles, _postposed_sides, _side_prepositions, _start_words, _digit_counts,
+_RULES = (_halves, _bare_places, _side_letters, _side_articles, _postposed_sides, _side_prepositions, _start_words, _digit_counts,
           _between_forms)
