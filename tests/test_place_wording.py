@@ -67,8 +67,8 @@ def test_halves_are_read_as_numbers(model, text, metres):
 
 
 def test_half_metre_distance_reaches_the_minimum_rule(model):
-    got, _ = grounded(model, "Stay away from the blue crate, minimum half metre distance, and go and touch the red box.",
-                      DEFAULT)
+    text = "Stay away from the blue crate, minimum half metre distance, and go and touch the red box."
+    got, _ = grounded(model, text, DEFAULT)
     plain, _ = grounded(model, "stay at least 0.5 m away from the blue crate and touch the red box", DEFAULT)
     assert got == plain
     assert Constraint("proximity", "base", "blue_crate", "path", "inverted", 0.5) in got
@@ -175,6 +175,26 @@ def test_a_lone_side_word_after_an_object_is_not_guessed(model, text):
         understand(model, text, world(DEFAULT))
 
 
+@pytest.mark.parametrize("text, plain", [
+    ("go side of the red box", "go beside the red box"),
+    ("go side of the blue crate, the far side", "go to the far side of the blue crate"),
+])
+def test_indian_side_of(model, text, plain):
+    got, _ = grounded(model, text, DEFAULT)
+    want, _ = grounded(model, plain, DEFAULT)
+    assert got == want
+
+
+@pytest.mark.parametrize("text, plain", [("behind blue_crate pls", "go behind the blue crate"),
+                                         ("left of red_box", "go to the left of the red box"),
+                                         ("between the red box and the blue crate then the chair",
+                                          "go between the red box and the blue crate, then go to the chair")])
+def test_a_place_without_a_verb_is_go_there(model, text, plain):
+    got, _ = grounded(model, text, DEFAULT)
+    want, _ = grounded(model, plain, DEFAULT)
+    assert got == want
+
+
 # --------------------------------------------------------------------------- the start
 
 START = Constraint("proximity", "base", "start", "terminal", "active")
@@ -184,7 +204,8 @@ START = Constraint("proximity", "base", "start", "terminal", "active")
                                   "go to the red box, then go back to the starting place",
                                   "go to the red box, then come back at the start",
                                   "go to the red box, then come back where you started",
-                                  "go to the red box, then go back to where you are standing now"])
+                                  "go to the red box, then go back to where you are standing now",
+                                  "go to the red box and then revert back to the starting position"])
 def test_start_wordings(model, text):
     got, _ = grounded(model, text, DEFAULT)
     assert got == {Constraint("proximity", "base", "red_box", "terminal", "active", stage=1),

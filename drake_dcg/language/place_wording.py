@@ -19,7 +19,11 @@ cannot tell what is meant leaves the words alone. The rules:
 - a side after its object (Mandarin, Hindi word order): "go to the red box left side", "the sink
   front", "yellow chair behind side", "the crate back side", "counter other side" -> "the left side
   of the red box", "the front of the sink", "the back side of ...", "the far side of ...";
-- the start (SPEC 9.2): "(the) start(ing) pos / position / place / location / spot" -> "the start";
+- Indian English "side of X" for "beside X" ("go side of the red box", "on the floor side of the
+  red box"); with the side named after it, "go side of the crate, the far side" -> "go to the far
+  side of the crate";
+- the start (SPEC 9.2): "revert (back) to" -> "go back to"; "(the) start(ing) pos / position /
+  place / location / spot" -> "the start";
   "back (to) where you are (standing) (now)" -> "back to where you started" (the start is where
   the robot stands when the instruction is given); "back at the start" -> "back to the start";
   "come back where you started" -> "come back to where you started";
@@ -122,12 +126,6 @@ def _is_noun(word: str, lex: Lexicon) -> bool:
 
 def _describing(word: str, lex: Lexicon) -> bool:
     return word in lex.colors or lex.adjective(word) is not None
-
-
-def _scene_noun(word: str, lex: Lexicon) -> bool:
-    """A noun an object phrase may end with: a type noun, or a word the lexicon lacks (a scene's
-    own name word or a typo the spelling step reads later: "yelow chair", "tonneau")."""
-    return _is_noun(word, lex)
 
 
 def _np_start(tokens: list[str], end: int, lex: Lexicon) -> int:
@@ -235,7 +233,7 @@ def _postposed_sides(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str
     i = 1
     while i < len(out):
         w = out[i]
-        if w not in _POSTPOSED or not _scene_noun(out[i - 1], lex):
+        if w not in _POSTPOSED or not _is_noun(out[i - 1], lex):
             i += 1
             continue
         n = 1
@@ -287,7 +285,7 @@ def _side_prepositions(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[s
                 notes.read(out[i:end], out[i + 1:end])
                 del out[i]
                 continue
-        elif w in ("left", "right") and out[i + 1:i + 2] == ["side"] and (i == 0 or out[i - 1] != "the" or True):
+        elif w in ("left", "right") and out[i + 1:i + 2] == ["side"]:
             j = i + 2
             while j < len(out) and _describing(out[j], lex):
                 j += 1
@@ -303,6 +301,43 @@ def _side_prepositions(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[s
     return out
 
 
+_APPOSED_SIDES = {"far": "far", "other": "far", "near": "near", "left": "left", "right": "right", "back": "back",
+                  "front": "front"}
+
+
+def _side_of(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """Indian English "side of X" for "beside X": "go side of the red box", "place it on the floor
+    side of the red box" -> "go beside the red box", "on the floor beside the red box"; with the
+    side named after it, "go side of the purple crate, the far side" -> "go to the far side of the
+    purple crate". After any other word "side of" is left as typed."""
+    out = list(tokens)
+    i = 1
+    while i < len(out) - 2:
+        prev = out[i - 1]
+        if out[i:i + 2] != ["side", "of"] or not (prev in _GO_VERBS or prev in ("it", "them", "floor")):
+            i += 1
+            continue
+        j = i + 2
+        while j < len(out) and (out[j] in _DETERMINERS or _describing(out[j], lex)):
+            j += 1
+        if j >= len(out) or not _is_noun(out[j], lex):
+            i += 1
+            continue
+        np_words = out[i + 2:j + 1]
+        after = out[j + 1:j + 4]
+        if len(after) == 3 and after[0] == "the" and after[1] in _APPOSED_SIDES and after[2] == "side" \
+                and prev in _GO_VERBS:
+            new = ["to", "the", _APPOSED_SIDES[after[1]], "side", "of", *np_words]
+            notes.read(out[i:j + 4], new)
+            out[i:j + 4] = new
+        else:
+            new = ["beside", *np_words]
+            notes.read(out[i:j + 1], new)
+            out[i:j + 1] = new
+        i += len(new)
+    return out
+
+
 # --------------------------------------------------------------------------- the start
 
 def _start_words(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
@@ -314,12 +349,18 @@ def _start_words(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     while i < len(out):
         w = out[i]
         nxt = out[i + 1] if i + 1 < len(out) else ""
-        if w in _START_LEADS and nxt in _START_NOUNS and (w != "start" or i == 0 or out[i - 1] != "to" or True):
+        if w in _START_LEADS and nxt in _START_NOUNS:
             lead = i - 1 if i > 0 and out[i - 1] in ("the", "your", "my", "ur") else i
             new = ["the", "start"]
             notes.read(out[lead:i + 2], new)
             out[lead:i + 2] = new
             i = lead + 2
+            continue
+        if w == "revert" and (nxt == "back" or nxt == "to"):
+            # Indian English "revert (back) to the start": go back (SPEC 9.2)
+            new, n = ["go", "back"], (2 if nxt == "back" else 1)
+            notes.read(out[i:i + n], new)
+            out[i:i + n] = new
             continue
         if w in _BACK_WORDS:
             k = i + 1
@@ -579,5 +620,5 @@ def _side_place_distance(tokens: list[str], lex: Lexicon, notes: _Notes, instruc
     return new
 
 
-_RULES = (_halves, _bare_places, _side_letters, _side_articles, _postposed_sides, _side_prepositions, _start_words, _digit_counts,
-          _between_forms)
+_RULES = (_halves, _bare_places, _side_letters, _side_articles, _postposed_sides, _side_prepositions, _side_of,
+          _start_words, _digit_counts, _between_forms)
