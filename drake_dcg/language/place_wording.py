@@ -11,8 +11,8 @@ cannot tell what is meant leaves the words alone. The rules:
 
 - distances: "half (a) metre" (no article, "a half metre") -> 0.5 metre; "a metre and a half",
   "one and a half metres", "1 and a half m" -> 1.5; "atleast" / "atmost" -> "at least" / "at most";
-- the side abbreviations "L" / "R" before "side", "of" or an object noun -> left / right
-  ("go L side of the box", "the R cone");
+- the side abbreviations "L" / "R" before "side", "of" or an object phrase -> left / right
+  ("go L side of the box", "the R cone", "L of the red cup");
 - a side without its article: "go (to) left side of X", "go far side of X", "go other side of X"
   -> "go to the left side of X", "go to the far side of X" (SPEC 9.1: the far side as seen from
   the robot); "go to front of X" -> "go to the front of X";
@@ -184,16 +184,22 @@ def _halves(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
 # --------------------------------------------------------------------------- sides
 
 def _side_letters(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
-    """"L" / "R" for left / right where a side must stand: before "side", "of" (after a go verb
-    or "the" / "to"), or between "the" / "to" and an object noun ("the R cone")."""
+    """"L" / "R" for left / right where a side must stand: before "side", "of" or an object phrase
+    ("go L side of X", "L of the red cup", "the R cone", "around L cone"); not texting's "r" for
+    "are" ("where r the boxes")."""
     out = list(tokens)
     for i, w in enumerate(out):
         if w not in ("l", "r") or i == 0:
             continue
         prev, nxt = out[i - 1], out[i + 1] if i + 1 < len(out) else ""
         word = "left" if w == "l" else "right"
-        placed = prev in _GO_VERBS or prev in ("the", "to", "on", "at", "its", "your")
-        if nxt == "side" or (nxt == "of" and placed) or (prev in ("the", "to") and _is_noun(nxt, lex)):
+        if w == "r" and prev in ("u", "you", "where", "what", "how", "who", "which", "they", "we"):
+            continue  # texting's "r" for "are"
+        j = i + 1
+        while j < len(out) and _describing(out[j], lex):
+            j += 1
+        noun_next = j < len(out) and _is_noun(out[j], lex)
+        if nxt == "side" or (nxt == "of" and i + 2 < len(out)) or noun_next:
             notes.read([w], [word])
             out[i] = word
     return out
