@@ -66,6 +66,21 @@ def test_halves_are_read_as_numbers(model, text, metres):
     assert any(c["read"].startswith(f"{metres:g} ") for c in g.extra["corrections"])  # reported
 
 
+@pytest.mark.parametrize("text, metres", [
+    ("go 1 meter distance from the red box", 1.0),
+    ("stop at a distance of 1 m from the red box", 1.0),
+    ("go approx 1m from the red box", 1.0),
+    ("go like 50cm from the red box", 0.5),
+    ("go a couple of metres from the red box", 2.0),   # "a couple of": 2 (lexicon number_words)
+    ("go 3 ft from the red box", 0.914),
+    ("go 20 inches from the red box", 0.508),
+    ("go 0,8 m from the red box", 0.8),
+])
+def test_distance_wordings_give_the_about_band(model, text, metres):
+    got, _ = grounded(model, text, DEFAULT)
+    assert got == band("red_box", metres)
+
+
 def test_half_metre_distance_reaches_the_minimum_rule(model):
     text = "Stay away from the blue crate, minimum half metre distance, and go and touch the red box."
     got, _ = grounded(model, text, DEFAULT)
