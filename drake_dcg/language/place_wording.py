@@ -33,6 +33,7 @@ cannot tell what is meant leaves the words alone. The rules:
 - between (SPEC 9.3): "go to between X and Y", "go to the between of X and Y" -> "go between X and
   Y"; "go pass between" -> "pass between"; a singular noun after a count, "between two orange
   cone" -> "cones" (the count names the plural);
+- Mandarin order of "keep away": "keep away X D", "(but) X keep away D" -> "keep D away from X";
 - the goal's own distance after the goal (`refine`): "go to X but stay (away) D (away) from it",
   "go to X stay approx D off it" (X the place the only stage goes to, the landmark X itself or
   "it", no "at least" typed) -> "go D from X". "keep D from it", a landmark other than X, and "at
@@ -525,6 +526,52 @@ def _bare_places(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     return out
 
 
+def _keep_away_order(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """Mandarin order of "keep away": "keep away the orange table 30 centimeter", "keep away it 50
+    centimeter", "(but) blue crate keep away 1 meter" -> "keep 30 centimeter away from the orange
+    table" (SPEC 9.6: a path requirement). Without a distance, or with "from" (the plain order,
+    read by the other rules), it is left as typed."""
+    out = list(tokens)
+    for i in range(len(out) - 2):
+        if out[i] != "keep" or out[i + 1] != "away":
+            continue
+        if out[i + 2] == "from":
+            continue  # "keep away from X, D (distance)": the plain order, read by the other rules
+        j = k = i + 2
+        if k < len(out) and out[k] in ("it", "them"):
+            k += 1
+        else:
+            while k < len(out) and (out[k] in _DETERMINERS or _describing(out[k], lex)):
+                k += 1
+            if k >= len(out) or not _is_noun(out[k], lex):
+                k = j
+            else:
+                k += 1
+        if k > j:  # keep away (from) NP D
+            end = _distance_end(out, k, lex)
+            if end is None or (end < len(out) and out[end] not in _CLAUSE_END):
+                continue
+            new = ["keep", *out[k:end], "away", "from", *out[j:k]]
+            notes.read(out[i:end], new)
+            out[i:end] = new
+            return out
+        end = _distance_end(out, i + 2, lex)
+        if end is None:
+            continue
+        # NP keep away D: the object phrase just before "keep", after a clause break
+        b = i
+        if b > 0 and _is_noun(out[b - 1], lex):
+            b -= 1
+            while b > 0 and (out[b - 1] in _DETERMINERS or _describing(out[b - 1], lex)):
+                b -= 1
+            if b == 0 or out[b - 1] in ("but", "and", "then"):
+                new = ["keep", *out[i + 2:end], "away", "from", *out[b:i]]
+                notes.read(out[b:end], new)
+                out[b:end] = new
+                return out
+    return out
+
+
 # --------------------------------------------------------------------------- the goal's own distance
 
 def _distance_end(tokens: list[str], i: int, lex: Lexicon) -> int | None:
@@ -544,8 +591,12 @@ def _goal_distance_after(tokens: list[str], lex: Lexicon, notes: _Notes, instruc
     if _AT_LEAST_TYPED.search(instruction) or any(w in _STAGE_WORDS for w in tokens):
         return tokens
     k = next((j for j in range(len(tokens) - 1, 0, -1) if tokens[j] in _STAY_WORDS), None)
-    if k is None:
-        return tokens
+    alone = False
+    if k is None:  # "go to the black table, keep 50 centimeter": "keep" with a distance and nothing else
+        k = next((j for j in range(len(tokens) - 1, 0, -1) if tokens[j] == "keep"), None)
+        if k is None or _distance_end(tokens, k + 1, lex) != len(tokens):
+            return tokens
+        alone = True
     head, tail = tokens[:k], tokens[k + 1:]
     if head and head[-1] in ("but", "and"):
         head = head[:-1]
@@ -574,7 +625,9 @@ def _goal_distance_after(tokens: list[str], lex: Lexicon, notes: _Notes, instruc
     distance, after = t[:end], t[end:]
     if after[:1] == ["away"]:
         after = after[1:]
-    if not after or after[0] not in ("from", "off", "of") or \
+    if alone:
+        pass
+    elif not after or after[0] not in ("from", "off", "of") or \
             after[1:] not in (["it"], rest[-1:], rest, ["the", rest[-1]]):
         return tokens  # the landmark must be the goal itself, named or "it"
     new = [*head[:j], *distance, "from", *rest]
@@ -627,4 +680,4 @@ def _side_place_distance(tokens: list[str], lex: Lexicon, notes: _Notes, instruc
 
 
 _RULES = (_halves, _bare_places, _side_letters, _side_articles, _postposed_sides, _side_prepositions, _side_of,
-          _start_words, _digit_counts, _between_forms)
+          _start_words, _digit_counts, _between_forms, _keep_away_order)
