@@ -27,6 +27,7 @@ cannot tell what is meant leaves the words alone. The rules:
   "back (to) where you are (standing) (now)" -> "back to where you started" (the start is where
   the robot stands when the instruction is given); "back at the start" -> "back to the start";
   "come back where you started" -> "come back to where you started";
+- "back off / back away (D) from X" -> "move (D) away from X" (SPEC 8.1's "go D away from X");
 - a place with no verb, at the start or after a stage marker, is "go" there: "behind blue_crate
   pls", "between the cones then the barrel" (the next stage goes to the barrel), "left of red_box"
   -> "go to the left of red_box";
@@ -400,6 +401,31 @@ def _start_words(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     return out
 
 
+def _backing_off(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """"back off / back away (D) from X" as a clause of its own -> "move (D) away from X" (SPEC 8.1:
+    "go D away from X"; without a distance SPEC 5's "away from X"). With no "from X" (what to back
+    off from) the words are left as typed."""
+    out = list(tokens)
+    for i in range(len(out) - 2):
+        if out[i] != "back" or out[i + 1] not in ("off", "away") or not (i == 0 or out[i - 1] in _STAGE_LEADS
+                                                                       or out[i - 1] in ("and", "but")):
+            continue
+        j = i + 2
+        if j < len(out) and out[j] in ("about", "approximately", "roughly", "around"):
+            j += 1
+        end = _distance_end(out, j, lex)
+        k = end if end is not None else j
+        if end is None and j > i + 2:
+            continue
+        if out[k:k + 1] != ["from"] or k + 1 >= len(out):
+            continue
+        new = ["move", *out[i + 2:k], "away", "from"]
+        notes.read(out[i:k + 1], new)
+        out[i:k + 1] = new
+        break
+    return out
+
+
 # --------------------------------------------------------------------------- between
 
 def _plural(noun: str, lex: Lexicon) -> str | None:
@@ -680,4 +706,4 @@ def _side_place_distance(tokens: list[str], lex: Lexicon, notes: _Notes, instruc
 
 
 _RULES = (_halves, _bare_places, _side_letters, _side_articles, _postposed_sides, _side_prepositions, _side_of,
-          _start_words, _digit_counts, _between_forms, _keep_away_order)
+          _start_words, _backing_off, _digit_counts, _between_forms, _keep_away_order)
