@@ -104,6 +104,30 @@ def test_a_stay_distance_from_the_goal_itself_is_where_to_stop(model, text):
     assert got == band("yellow_chair", 0.5)
 
 
+def test_keep_a_distance_alone_after_the_goal_is_where_to_stop(model):
+    got, _ = grounded(model, "go to the yellow chair, keep 50 centimeter", DEFAULT)
+    assert got == band("yellow_chair", 0.5)
+
+
+@pytest.mark.parametrize("text", ["go to the yellow chair but keep away red box 50 centimeter",
+                                  "go to the yellow chair but red box keep away 50 centimeter"])
+def test_keep_away_in_mandarin_order(model, text):
+    got, _ = grounded(model, text, DEFAULT)
+    plain, _ = grounded(model, "go to the yellow chair but keep 50 cm away from the red box", DEFAULT)
+    assert got == plain
+    assert Constraint("proximity", "base", "red_box", "path", "inverted", 0.5) in got
+
+
+@pytest.mark.parametrize("text, plain", [
+    ("Back off about 3 m from the green ball.", "go about 3 m away from the green ball"),
+    ("back away from the green ball a bit", "move away from the green ball"),
+])
+def test_backing_off(model, text, plain):
+    got, _ = grounded(model, text, YARD)
+    want, _ = grounded(model, plain, YARD)
+    assert got == want
+
+
 @pytest.mark.parametrize("text, path_child", [
     ("go to the yellow chair but stay at least 50 cm from it", "yellow_chair"),   # "at least" typed: 9.6
     ("go to the yellow chair but keep 50 cm from it", "yellow_chair"),            # "keep": along the way
