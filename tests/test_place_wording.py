@@ -188,6 +188,14 @@ def test_a_side_after_a_fronted_object_is_its_own(model, text, side):
     assert Constraint("side", "base", "yellow_chair", "terminal", "active", side=side, frame="object") in got
 
 
+@pytest.mark.parametrize("text", ["get behind the blue crate, like the side thats away from me",
+                                  "go around the back of the blue crate like the far side from me"])
+def test_a_restated_far_side_is_the_viewers_back(model, text):
+    got, _ = grounded(model, text, DEFAULT)
+    assert got == {Constraint("proximity", "base", "blue_crate", "terminal", "active"),
+                   Constraint("side", "base", "blue_crate", "terminal", "active", side="back", frame="viewer")}
+
+
 def test_sink_front(model):
     got, _ = grounded(model, "go to sink front", KITCHEN)
     plain, _ = grounded(model, "go to the front of the sink", KITCHEN)

@@ -22,6 +22,8 @@ cannot tell what is meant leaves the words alone. The rules:
 - Indian English "side of X" for "beside X" ("go side of the red box", "on the floor side of the
   red box"); with the side named after it, "go side of the crate, the far side" -> "go to the far
   side of the crate";
+- a far side restated after the place: "behind the crate, like the side that's away from me",
+  "the back of the crate like the far side (from me)" -> "... as you see it" (SPEC 9.1's viewer);
 - the start (SPEC 9.2): "revert (back) to" -> "go back to"; "(the) start(ing) pos / position /
   place / location / spot" -> "the start";
   "back (to) where you are (standing) (now)" -> "back to where you started" (the start is where
@@ -343,6 +345,45 @@ def _side_of(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
             notes.read(out[i:j + 1], new)
             out[i:j + 1] = new
         i += len(new)
+    return out
+
+
+_RELATIVES = (("that", "is"), ("which", "is"), ("thats",), ("that",), ("which",))
+_AWAY = (("away", "from"), ("furthest", "from"), ("farthest", "from"), ("from",))
+# "the far side of X" is the viewer's already (SPEC 9.1); with a restating apposition it stays as
+# typed, refused as its case labels it (blind6-47: "the far side of the red box, the side away from me")
+_BACK_PLACE_WORDS = frozenset({"behind", "back", "rear"})
+
+
+def _restated_far_side(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+    """A far side restated after the place: "get behind the crate, like the side that's away from
+    me", "go round the back of the crate like the far side (from me)" -> "... as you see it" (the
+    register's reading of "the side away from you": SPEC 9.1's viewer frame, whose back is the far
+    side from the robot). Only after "behind" / "the back of"."""
+    out = list(tokens)
+    for i in range(1, len(out) - 1):
+        k = i + (out[i] == "like")
+        if out[k:k + 1] != ["the"] or not _BACK_PLACE_WORDS.intersection(out[:i]):
+            continue
+        j = k + 1
+        far = out[j:j + 1] == ["far"]
+        j += far
+        if out[j:j + 1] != ["side"]:
+            continue
+        j += 1
+        rel = next((r for r in _RELATIVES if tuple(out[j:j + len(r)]) == r), ())
+        j += len(rel)
+        away = next((a for a in _AWAY if tuple(out[j:j + len(a)]) == a), ())
+        if away and out[j + len(away):j + len(away) + 1] in (["me"], ["you"], ["us"]):
+            j += len(away) + 1
+        elif not far or rel or away:
+            continue
+        if j < len(out) and out[j] not in _CLAUSE_END:
+            continue
+        new = ["as", "you", "see", "it"]
+        notes.read(out[i:j], new)
+        out[i:j] = new
+        break
     return out
 
 
@@ -706,4 +747,4 @@ def _side_place_distance(tokens: list[str], lex: Lexicon, notes: _Notes, instruc
 
 
 _RULES = (_halves, _bare_places, _side_letters, _side_articles, _postposed_sides, _side_prepositions, _side_of,
-          _start_words, _backing_off, _digit_counts, _between_forms, _keep_away_order)
+          _restated_far_side, _start_words, _backing_off, _digit_counts, _between_forms, _keep_away_order)
