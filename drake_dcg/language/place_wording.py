@@ -64,7 +64,7 @@ _GO_VERBS = frozenset({"go", "move", "drive", "get", "head", "stand", "stop", "p
 # what may follow a postposed side: the end of a clause
 _CLAUSE_END = frozenset({"and", "then", "but", "while", "without", "i", "please", "finally", "facing", "face"})
 _START_NOUNS = frozenset({"pos", "posn", "position", "point", "place", "location", "spot", "area", "pt"})
-_START_LEADS = frozenset({"start", "starting", "initial", "original"})
+_START_LEADS = frozenset({"start", "starting", "initial"})
 _BACK_WORDS = frozenset({"back", "return", "returns", "returning"})
 # "stay": where to be; "keep D from X" stays SPEC 9.6's standing requirement (blind4: "drive to the
 # ball but keep like 30cm from it" was meant along the way)
@@ -398,8 +398,9 @@ def _start_words(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     while i < len(out):
         w = out[i]
         nxt = out[i + 1] if i + 1 < len(out) else ""
-        if w in _START_LEADS and nxt in _START_NOUNS:
-            lead = i - 1 if i > 0 and out[i - 1] in ("the", "your", "my", "ur") else i
+        lead = i - 1 if i > 0 and out[i - 1] in ("the", "your", "my", "ur") else i
+        if w in _START_LEADS and nxt in _START_NOUNS and (lead < i or i == 0 or out[i - 1] in ("to", "at", "back")):
+            # ("its starting place", "the cup's initial spot" are an object's: left as typed)
             new = ["the", "start"]
             notes.read(out[lead:i + 2], new)
             out[lead:i + 2] = new
