@@ -21,6 +21,9 @@ normaliser made of the instruction. Each rule is a general wording, not a senten
   of the left / right" -> "the cone on the left / right" (8.4's places relative to the robot);
   "without touch it" -> "without touching it"; "(but) not pass near X" -> "while staying away
   from X" (as 9.4's "not coming close to X");
+- distances, sides, the start and "between" as people word them (language.place_wording, run
+  around the learners' forms: "half metre", "go to sink front", "back to start pos", "go to
+  between X and Y");
 - emoji carry no goal: they are dropped and listed in `ignored` (SPEC 8.4 lists emoticons with
   courtesy; the output says so, like the reasons of 9.4).
 """
