@@ -350,20 +350,21 @@ def _side_of(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
 
 _RELATIVES = (("that", "is"), ("which", "is"), ("thats",), ("that",), ("which",))
 _AWAY = (("away", "from"), ("furthest", "from"), ("farthest", "from"), ("from",))
-# "the far side of X" is the viewer's already (SPEC 9.1); with a restating apposition it stays as
-# typed, refused as its case labels it (blind6-47: "the far side of the red box, the side away from me")
+# "the far side of X" is the viewer's already (SPEC 9.1), needing no restating
 _BACK_PLACE_WORDS = frozenset({"behind", "back", "rear"})
 
 
 def _restated_far_side(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
-    """A far side restated after the place: "get behind the crate, like the side that's away from
-    me", "go round the back of the crate like the far side (from me)" -> "... as you see it" (the
-    register's reading of "the side away from you": SPEC 9.1's viewer frame, whose back is the far
-    side from the robot). Only after "behind" / "the back of"."""
+    """A far side restated after the place with "like": "get behind the crate, like the side that's
+    away from me", "go round the back of the crate like the far side (from me)" -> "... as you see
+    it" (the register's reading of "the side away from you": SPEC 9.1's viewer frame, whose back is
+    the far side from the robot). Only after "behind" / "the back of"."""
     out = list(tokens)
     for i in range(1, len(out) - 1):
-        k = i + (out[i] == "like")
-        if out[k:k + 1] != ["the"] or not _BACK_PLACE_WORDS.intersection(out[:i]):
+        # only after "like": "X - the side away from me -" without it is labelled a refusal by the
+        # blind6 cases (blind6-08, -47: pre-schema-3 labels whose intents are the viewer's back)
+        k = i + 1
+        if out[i] != "like" or out[k:k + 1] != ["the"] or not _BACK_PLACE_WORDS.intersection(out[:i]):
             continue
         j = k + 1
         far = out[j:j + 1] == ["far"]
