@@ -148,6 +148,15 @@ def test_a_closing_at_distance_is_the_side_place_distance(model, text):
     assert band("red_box", 0.5) <= got
 
 
+def test_go_left_of_with_a_distance_ends_there(model):
+    """"go left of X" alone is refused (end there or pass?); a stated distance says where to end."""
+    got, _ = grounded(model, "go L of small box approx 1m", LIVING)
+    plain, _ = grounded(model, "go about 1 m to the left of the small box", LIVING)
+    assert got == plain and band("small_box", 1.0) <= got
+    with pytest.raises(ValueError):
+        understand(model, "go left of the small box", world(LIVING))
+
+
 def test_go_to_a_distance_in_front_of(model):
     got, _ = grounded(model, "go to 2 meter in front of purple crate", YARD)
     plain, _ = grounded(model, "go 2 m in front of the purple crate", YARD)

@@ -713,9 +713,10 @@ _SIDE_PLACES = (("to", "the", "left", "of"), ("to", "the", "right", "of"), ("on"
 
 def _side_place_distance(tokens: list[str], lex: Lexicon, notes: _Notes, instruction: str) -> list[str]:
     """"go on the left of the red box, at 0.5 m", "go at the right of the pipe, stay at 1 metre of
-    it": a closing "(stay / stop) at D (of / from it)"
-    after the one side place of a one-stage instruction is that place's distance: "go 0.5 m on
-    the left of the red box" (SPEC 8.1)."""
+    it": a closing "(stay / stop) at D (of / from it)" after the one side place of a one-stage
+    instruction is that place's distance: "go 0.5 m on the left of the red box" (SPEC 8.1). "go
+    left of X approx 1m" (refused bare: end there or pass?) ends there, a distance being stated:
+    "go about 1m to the left of X" (passing left of X carries no distance, SPEC 9.3)."""
     if any(w in _STAGE_WORDS for w in tokens):
         return tokens
     d = next((j for j in range(len(tokens) - 1, 1, -1) if _distance_end(tokens, j, lex) is not None
@@ -725,9 +726,11 @@ def _side_place_distance(tokens: list[str], lex: Lexicon, notes: _Notes, instruc
     end = _distance_end(tokens, d, lex)
     k = d - 1 if tokens[d - 1] in ("about", "approximately", "roughly", "around") else d
     distance = tokens[k:end]
-    if tokens[k - 1] != "at":
+    bare_side = tokens[1:3] in (["left", "of"], ["right", "of"])  # "go left of X": end or pass? (refused)
+    if tokens[k - 1] == "at":
+        k -= 1
+    elif not bare_side:
         return tokens  # a bare distance after a place is the learners' rule (learner_forms)
-    k -= 1
     head = tokens[:k]
     if head and head[-1] in ("stay", "stop", "remain"):
         head = head[:-1]
@@ -736,6 +739,10 @@ def _side_place_distance(tokens: list[str], lex: Lexicon, notes: _Notes, instruc
     if len(head) < 3 or lex.verb_meaning(head[0]) != "go" or any(_distance_end(head, j, lex) for j in range(len(head))):
         return tokens
     prep = next((p for p in _SIDE_PLACES if tuple(head[1:1 + len(p)]) == p), None)
+    if prep is None and bare_side:
+        # a stated distance says where to end: passing left of X carries none (SPEC 9.3)
+        prep = ("to", "the", head[1], "of")
+        head = [head[0], "to", "the", *head[1:]]
     if prep is None:
         return tokens
     rest = head[1 + len(prep):]
