@@ -21,6 +21,9 @@ normaliser made of the instruction. Each rule is a general wording, not a senten
   of the left / right" -> "the cone on the left / right" (8.4's places relative to the robot);
   "without touch it" -> "without touching it"; "(but) not pass near X" -> "while staying away
   from X" (as 9.4's "not coming close to X");
+- distances, sides, the start and "between" as people word them (language.place_wording, run
+  around the learners' forms: "half metre", "go to sink front", "back to start pos", "go to
+  between X and Y");
 - emoji carry no goal: they are dropped and listed in `ignored` (SPEC 8.4 lists emoticons with
   courtesy; the output says so, like the reasons of 9.4).
 """
@@ -30,7 +33,7 @@ import re
 import unicodedata
 from dataclasses import replace
 
-from drake_dcg.language import learner_forms
+from drake_dcg.language import learner_forms, place_wording
 from drake_dcg.lexicon import Lexicon
 
 # a stage marker the normaliser leaves before the next stage's words
@@ -51,7 +54,9 @@ def reword(instruction: str, reading, lex: Lexicon):
         reading = read_request(raw, lex)
     tokens, emoji = _without_emoji(reading.tokens)
     reading = replace(reading, tokens=_back_as_go(_after_as_then(tokens, lex)), ignored=(*reading.ignored, *emoji))
+    reading = place_wording.reword(reading, lex)  # distances, sides, the start, between (reported)
     reading = learner_forms.reword(reading, lex)  # German, Spanish, French learners' forms (reported)
+    reading = place_wording.refine(reading, lex, instruction)  # a goal's distance stated after it
     return replace(reading, tokens=_learners(reading.tokens, lex))
 
 
