@@ -69,15 +69,31 @@ def canon_set(constraints):
     return frozenset(out)
 
 
-def canon_outcome(o):
+def supports_of(scene) -> dict[str, str]:
+    """Where each object of an inline scene rests (`rests_on`, else the floor)."""
+    return {o["name"]: o.get("rests_on") or "floor" for o in (scene or {}).get("objects", [])}
+
+
+def without_implied_on(constraints, supports):
+    """SPEC 9.8: an on(X, S) that a relation placing X beside Y implies (S the surface Y rests on)
+    is not written, "the set is the same with or without it": dropped before comparing sets."""
+    if not supports:
+        return constraints
+    beside = {(c["parent"], c.get("stage"), supports.get(y)) for c in constraints
+              if c["relation"] in ("proximity", "side", "between") for y in (c["child"], c.get("child2")) if y}
+    return [c for c in constraints
+            if not (c["relation"] == "on" and (c["parent"], c.get("stage"), c["child"]) in beside)]
+
+
+def canon_outcome(o, supports=None):
     """An expected/accepted outcome -> ('exit', 2) or ('sets', frozenset of sets)."""
     if "expect_exit" in o:
         return ("exit", int(o["expect_exit"]))
     if "question" in o:  # SPEC 9.7: exit 2 asking, the options exactly the readings
-        return ("question", frozenset(canon_set(opt) for opt in o["question"]["options"]))
+        return ("question", frozenset(canon_set(without_implied_on(opt, supports)) for opt in o["question"]["options"]))
     if "alternatives" in o:
-        return ("sets", frozenset(canon_set(a) for a in o["alternatives"]))
-    return ("sets", frozenset([canon_set(o["constraints"])]))
+        return ("sets", frozenset(canon_set(without_implied_on(a, supports)) for a in o["alternatives"]))
+    return ("sets", frozenset([canon_set(without_implied_on(o["constraints"], supports))]))
 
 
 def fmt_c(t):
@@ -132,11 +148,11 @@ def ground(instruction, scene, workdir, model=None):
     return rc, data, err.getvalue().strip(), tb
 
 
-def got_sets(data):
+def got_sets(data, supports=None):
     alts = data.get("alternatives")
     if alts and len(alts) >= 2:
-        return frozenset(canon_set(a) for a in alts)
-    return frozenset([canon_set(data.get("constraints") or [])])
+        return frozenset(canon_set(without_implied_on(a, supports)) for a in alts)
+    return frozenset([canon_set(without_implied_on(data.get("constraints") or [], supports))])
 
 
 def _strip_echo(msg):
@@ -162,9 +178,10 @@ def message_ok(spec, msg):
     return not missing, missing
 
 
-def got_question(data):
+def got_question(data, supports=None):
     q = (data or {}).get("question")
-    return None if not q else ("question", frozenset(canon_set(o["constraints"]) for o in q["options"]))
+    return None if not q else ("question", frozenset(canon_set(without_implied_on(o["constraints"], supports))
+                                                     for o in q["options"]))
 
 
 def as_meant(case):
@@ -199,22 +216,23 @@ def moves_objects(case) -> bool:
 
 
 def classify(case, rc, data, msg, tb):
-    expected = canon_outcome(case)
+    sup = supports_of(case.get("scene"))
+    expected = canon_outcome(case, sup)
     accepts = case.get("accept", [])
-    lenient = canon_outcome(case["lenient"]) if "lenient" in case else None
+    lenient = canon_outcome(case["lenient"], sup) if "lenient" in case else None
     if tb is not None or rc not in (0, 2):
         return "crash", None
     if rc == 2 and expected[0] == "question":
-        got_q = got_question(data)
+        got_q = got_question(data, sup)
         if got_q == expected:
             return "correct", "asked with exactly the readings"
         if got_q is not None:
             return "refused (has meaning)", "asked, but with other options"
         return "refused (has meaning)", "refused instead of asking"
     if rc == 2:
-        if got_question(data) is not None and expected != ("exit", 2):
+        if got_question(data, sup) is not None and expected != ("exit", 2):
             for a in accepts:
-                if got_question(data) == canon_outcome(a):
+                if got_question(data, sup) == canon_outcome(a, sup):
                     return "correct (variant)", "a question with accepted options"
         if expected == ("exit", 2):
             ok, missing = message_ok(case, msg)
@@ -226,18 +244,18 @@ def classify(case, rc, data, msg, tb):
         if refusal_variants:
             return "refused (has meaning)", "a refusal would be accepted, but not for this reason"
         return "refused (has meaning)", None
-    got = ("sets", got_sets(data))
+    got = ("sets", got_sets(data, sup))
     if expected[0] == "question":
         return "WRONG (exit 0)", "answered where the words fit several readings"
     if got == expected:
         return "correct", None
-    if got in [canon_outcome(a) for a in accepts if "expect_exit" not in a]:
+    if got in [canon_outcome(a, sup) for a in accepts if "expect_exit" not in a]:
         return "correct (variant)", "variant set"
     if lenient is not None and got == lenient:
         return "lenient", None
     meant = case.get("meant")
     if expected == ("exit", 2) and meant and "expect_exit" not in meant and "question" not in meant \
-            and got == canon_outcome(meant):
+            and got == canon_outcome(meant, sup):
         # SPEC refuses the words, the product reads them as the tester meant (SPEC 9.4: the team
         # adds the forms fresh probes show): a lexicon extension, not a wrong answer
         return "lenient", "the meaning the tester wrote down"

@@ -87,3 +87,17 @@ def test_an_extension_that_gives_what_the_tester_meant_is_lenient_not_wrong():
     case = {"expect_exit": 2, "message_all": ["until"], "meant": {"constraints": [near("door")]}}
     assert score.classify(case, 0, {"constraints": [near("door")]}, "", None)[0] == "lenient"
     assert score.classify(case, 0, {"constraints": [near("sink")]}, "", None)[0] == "WRONG (exit 0)"
+
+
+def test_the_scorer_leaves_out_the_on_that_a_placement_beside_an_object_implies():
+    # SPEC 9.8: "put the cup on the floor next to the box" with the box on the floor is the same
+    # set with or without on(cup, floor); with the box on a table, on(cup, floor) says something
+    score = _scorer()
+    near = {"relation": "proximity", "parent": "cup", "child": "box", "window": "terminal", "expression": "active"}
+    on_floor = {"relation": "on", "parent": "cup", "child": "floor", "window": "terminal", "expression": "active"}
+    on_floor_scene = {"objects": [{"name": "box"}, {"name": "cup"}]}
+    on_table_scene = {"objects": [{"name": "box", "rests_on": "table"}, {"name": "cup"}, {"name": "table"}]}
+    same = score.supports_of(on_floor_scene)
+    assert score.canon_set(score.without_implied_on([near, on_floor], same)) == score.canon_set([near])
+    other = score.supports_of(on_table_scene)
+    assert score.canon_set(score.without_implied_on([near, on_floor], other)) != score.canon_set([near])

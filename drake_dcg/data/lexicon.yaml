@@ -393,8 +393,10 @@ courtesy:
             i want you to, i need you to, i 'd like you to, i would like you to, i want to,
             let 's, go ahead and, hey robot, hi robot, hello robot, ok robot, okay robot,
             hey, hi, hello, ok, okay, robot, alright, so, good morning, good afternoon, good evening,
-            hello there, hi there, i should like you to, would you be good enough to]
+            hello there, hi there, hey there, i should like you to, would you be good enough to]
   trailing: [thanks, thank you, thank you very much, thanks a lot, cheers, for me, if you can,
+             good boy, good girl, good robot, there is a good boy, there is a good girl, that is a good boy,
+             that is a good girl, atta boy, attaboy, thank you kindly,
 
              if possible, now, if you please, gracias, merci, danke, bitte, grazie, obrigado, obrigada, per favore,
              s'il vous plait, muchas gracias, danke schon]
@@ -772,7 +774,11 @@ front_end:
   goal_free: [um, umm, ummm, uh, uhh, uhm, er, erm, hmm, hm, mm, ah, oh, eh, yo, ngl, rn, lol, lmao, lmfao,
               rofl, fr, frfr, tho, though, lowkey, highkey, bruh, bro, dude, tbh, imo, imho, btw, haha, hehe,
               yay, wow, omg, okay, ok, alright, so, well, like, yeah, yea, yep, k, kk, smh, xd, sorry,
-              oops]
+              oops,
+              # address terms and calls people open or close a request with ("sugar, go to the fridge",
+              # "go to the sink, buddy", "good boy"): they name the robot, not a goal
+              sugar, honey, hon, hun, buddy, bud, pal, sweetie, sweetheart, darling, dear, luv, boss, chief,
+              partner, pardner, champ, kiddo, babe, sir, maam, fella, hiya, howdy, oi, yall, "y'all", hey, listen]
   # A chat interjection after the request opens a comment to its end ("..., lol long trip",
   # "... im starving", "... omg its not that hard"): ignored and reported like a reason, refused
   # when it names an object (SPEC 9.4's reasons rule).

@@ -409,10 +409,11 @@ def read_request(instruction: str, lex: Lexicon) -> Reading:
     if any(ws.at(lead, q) for q in rules.questions):
         raise QuestionError(instruction)
     # framing and courtesy at the start (not listed: SPEC 9.4 absorbs them), learners' forms
-    for _ in range(2):
+    for _ in range(3):
         lead = _skip_leading(ws, lex, rules, 0)
         if lead and lead < len(ws.items):
             del ws.items[:lead]
+        _skip_leading_goal_free(ws, lex, rules, ignored)  # "well hey there sugar, could you ..."
         # "you go to X" as a request: only at the start ("before you go to X, face Y" keeps its "you")
         _replace_all(ws, rules.rewrites, lambda w, i, p: i == 0 or p[0] not in rules.subjects)
     # reasons and comments after the request: to the end, or to the next stage of a list
@@ -582,6 +583,20 @@ def _self_corrections(ws: _Words, lex: Lexicon, rules: _Rules, ignored: list) ->
         ignored.append((ws.items[a][0], ws.typed(a, j)))
         del ws.items[a:j]
         i = a + 1
+
+
+def _skip_leading_goal_free(ws: _Words, lex: Lexicon, rules: _Rules, ignored: list[tuple[int, str]]) -> None:
+    """Words with no goal that open the request (calls and address terms: "well", "sugar", "buddy")
+    are skipped and reported, so that the framing after them ("could you") is framing again; a
+    greeting ("hey there") is left to the courtesy rule."""
+    leading = _by_first(_leading(rules, lex))
+    k = 0
+    while k < len(ws.items) - 1 and is_goal_free(ws.words[k], lex) and \
+            not any(ws.at(k, p) for p in leading.get(ws.words[k], ()) if len(p) > 1):
+        k += 1
+    if k:
+        ignored.append((ws.items[0][0], ws.typed(0, k)))
+        del ws.items[:k]
 
 
 def _skip_leading(ws: _Words, lex: Lexicon, rules: _Rules, i: int) -> int:
