@@ -772,7 +772,9 @@ front_end:
   goal_free: [um, umm, ummm, uh, uhh, uhm, er, erm, hmm, hm, mm, ah, oh, eh, yo, ngl, rn, lol, lmao, lmfao,
               rofl, fr, frfr, tho, though, lowkey, highkey, bruh, bro, dude, tbh, imo, imho, btw, haha, hehe,
               yay, wow, omg, okay, ok, alright, so, well, like, yeah, yea, yep, k, kk, smh, xd, sorry,
-              oops]
+              oops,
+              # discourse particles of Indian, Singapore / Mandarin-L1 and Australian English (issue 21, s3 probes)
+              yaar, ji, na, lah, la, leh, lor, ya, mate, righto, xiexie]
   # A chat interjection after the request opens a comment to its end ("..., lol long trip",
   # "... im starving", "... omg its not that hard"): ignored and reported like a reason, refused
   # when it names an object (SPEC 9.4's reasons rule).
@@ -1116,3 +1118,53 @@ learners:
   # Phrases that add no goal in learners' English, dropped and reported as ignored:
   # "keep all the time 1 m distance from X" (how a path requirement already holds).
   ignored: [all the time, the all time, every time, at every moment]
+
+# ---------------------------------------------------------------------------
+# Regional and L1 wording (SPEC 9.4, issue 21; read by drake_dcg.language.regional_forms, which
+# owns this section; docs/semantics.md, "l1: regional and L1 forms", lists the probe families).
+# Phrases as the tokenizer gives them ("don't" is "do n't").
+regional:
+  # read as the words given, each one reported ("read 'revert back to' as 'go back to'")
+  rewrites:
+    # Indian English: "revert" is "go back", "the starting place" the start (SPEC 9.2)
+    revert back to: go back to
+    revert to: go back to
+    reverting back to: going back to
+    reverting to: going back to
+    revert back: go back
+    the starting place: the start
+    your starting place: the start
+    # Australian: "duck over to" is a quick "go over to"; "go sit by X" waits there (SPEC 8.4: go)
+    duck over to: go over to
+    duck across to: go over to
+    duck round to: go round to
+    duck back to: go back to
+    duck to: go to
+    go sit: go
+    go and sit: go
+    chuck a look at: look at
+    have a squiz at: look at
+    # turning where it stands (register_forms reads "don't move" with a face as SPEC 9.2's "stay where you are")
+    there is no need to move anywhere: do n't move
+    there is no need to move: do n't move
+    no need to move anywhere: do n't move
+    no need to move: do n't move
+    no need move: do n't move
+    # Mandarin L1: "turn face to X" / "turn look at X" is "face X" (SPEC 9.4's "turn and face X")
+    turn face to: face
+    turn look at: look at
+    back to here: back here
+    # French L1: "revenir à" ("come back at the start"), "à côté de" without "to" ("go next the
+    # table"), "rester" ("rest at 0.5 m of X"). Not "approach (you) of X": its "and stop D from it"
+    # reads as SPEC's labels do (near X and D from it), which the s3_french tester did not mean
+    back at the start: back to the start
+    back at start: back to the start
+    go next the: go next to the
+    rest at: stop at
+  # framing that asks, dropped at a clause's start when a verb the robot does follows (not listed)
+  framing: [please help me to, please help me, help me to, help me, can you help me to, can you help me,
+            i want you to, i want to, i want, i need you to, reckon you could, reckon you can,
+            i reckon you could]
+  # phrases that add no goal: ignored and reported
+  skips: [kindly do the needful, do the needful, hang a left and, hang a right and, hang a left then,
+          hang a right then]

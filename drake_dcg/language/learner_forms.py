@@ -46,6 +46,7 @@ from __future__ import annotations
 import re
 from dataclasses import replace
 
+from drake_dcg.language import regional_forms
 from drake_dcg.lexicon import Lexicon, LexiconError
 
 # A decimal comma with one or two digits after it, before a unit (glued or not): "0,5", "1,25m".
@@ -845,7 +846,7 @@ def compound_readings(word: str, vocabulary: frozenset[str]) -> tuple[str, ...]:
 # The rules in the order they run, and the words without which a rule has nothing to do (a rule
 # not listed always runs).
 _RULES = (_first_language, _colour_words, _more_most, _adjectives_after_noun, _standing_objects, _subject_you,
-          _infinitive_to, _but_without, _decimal_comma, _distance_words, _until, _side_from, _before_as_front,
+          _infinitive_to, _but_without, _decimal_comma, regional_forms.distance_of, _distance_words, _until, _side_from, _before_as_front,
           _reflexive_you, _make_a_stop, _verb_final, _verbless_stages, _bare_negation, _trailing_stop_at,
           _distance_after_place, _in_a_surface)
 _TRIGGERS = {
@@ -856,6 +857,7 @@ _TRIGGERS = {
     _infinitive_to: frozenset({"without", "not", "turn", "turns"}),
     _but_without: frozenset({"but"}),
     _decimal_comma: frozenset(),  # any token with a comma (checked in reword)
+    regional_forms.distance_of: frozenset({"of"}),
     _until: frozenset({"until", "till"}),
     _before_as_front: frozenset({"before"}),
     _side_from: frozenset({"from", "side", "to"}),

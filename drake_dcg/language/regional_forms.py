@@ -1,0 +1,469 @@
+"""Indian English, Australian and Mandarin- and French-L1 wording, read as the plain phrase it means.
+
+SPEC 9.4: learners' English is read as meant where the meaning is clear, and "the team adds the
+ones fresh probes show" (issue 21; the s3_indian, s3_mandarin, s3_aussie and s3_french probe
+sets). Each rule is a construction or a word class, never a sentence:
+
+- emphatic particles: "only" / "itself" after a place word (here, there, the start), a pronoun or
+  a time word (then, now, first), and "itself" after a noun naming an object, where the clause
+  ends or a verb follows ("stop there only", "come back here itself", "then only go to X", "on
+  the yellow block itself") add no goal: dropped, listed in `ignored`. Elsewhere "only" keeps
+  its meaning and is refused as a word the lexicon lacks ("touch only the red cup", "the red box
+  only"): a restriction is never silently widened;
+- framing that asks, also inside the instruction after a stage marker: "please help me (to) X",
+  "i want (you) (to) X", "reckon you could X" when X starts with a verb the robot does; "..., can?"
+  as a closing tag; "you are going to X and touching it" (a progressive request) -> "go to X and
+  touch it". Absorbed like SPEC 8.4's courtesy (not listed);
+- L1 verbs (the lexicon's `regional.rewrites`: "revert back to" -> "go back to", "duck over to"
+  -> "go over to", "no need (to) move" -> "don't move", "turn face to" -> "face", ...; each one
+  reported as a reading);
+- placing verbs: "keep / pose / chuck X on Y" -> "put X on Y" when X names an object and Y a
+  surface phrase (Indian "keep", French "poser", Australian "chuck"); "chuck" anywhere else stays
+  throwing, which SPEC 9.4 refuses naming the verb; "put X to Y" with Y a surface -> "put X on Y"
+  (Mandarin L1);
+- French articles before a noun: "le frigo", "la table", "l'évier" -> "the ..." (reported);
+- topic first (Mandarin L1): "red cup, put it to shelf", "green box, go to there" -> the
+  pronoun (or "there") replaced by the topic; "the blue block, put on top of X" and "yellow
+  block (also) put on X" -> the verb first; "X and Y both avoid" -> "avoid X and Y";
+- "prepone X, first A then B": the ordering is the stated one, so the "prepone X" clause adds
+  nothing (ignored; only when each object it names is named again after it);
+- "(kindly) do it carefully": the manner is read (SPEC 9.4), "do it" adds nothing (ignored).
+
+Run by language.register_forms.reword (before framing, reasons and stage lists) on the
+normaliser's working words, so a comma typed is still seen; every rewrite is reported as a
+reading and every word dropped as ignored (SPEC 9.4: said so). A form outside these rules is
+left as typed and refused as before (SPEC 9.5).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from drake_dcg.language.word_classes import by_first, is_goal_free, is_object_word
+from drake_dcg.lexicon import Lexicon, LexiconError
+
+_EMPHATICS = frozenset({"only", "itself"})
+_PLACE_WORDS = frozenset({"here", "there", "start"})
+_TIME_WORDS = frozenset({"then", "now", "first", "later", "finally", "afterwards", "lastly", "today"})
+_PRONOUNS = frozenset({"it", "them", "that", "this", "yourself"})
+_CLAUSE_WORDS = frozenset({"and", "then", "but", "do", "dont", "not", "never", "while", "without", "finally",
+                           "after", "before", "so", "because"})
+_DETERMINERS = frozenset({"the", "a", "an", "this", "that", "your", "its"})
+_PLACING = frozenset({"keep", "keeping", "pose", "posing", "chuck", "chucking"})
+_PUT_FORM = {"keep": "put", "pose": "put", "chuck": "put", "keeping": "putting", "posing": "putting",
+             "chucking": "putting"}
+_ON = (("on", "top", "of"), ("onto",), ("on",))
+_PUT_VERBS = frozenset({"put", "place", "set", "stack", "lay", "drop", "leave"})
+_TOPIC_VERBS = frozenset({"put", "place", "set", "stack", "lay", "drop", "leave", "pick", "take", "grab",
+                          "touch", "tap", "face", "move", "bring", "carry", "hold", "go"})
+# "avoid" is left out: "X and Y both avoid" was meant as "don't hit them" (s3_mandarin), which SPEC's
+# "avoid X" (a clearance all along the path) is not; it stays refused
+_FRENCH_ARTICLES = frozenset({"le", "la", "les"})
+_BOUNDARY = frozenset({"and", "then", "but", "finally", "lastly"})
+
+
+@dataclass(frozen=True)
+class _Tables:
+    rewrites: tuple[tuple[tuple[str, ...], tuple[str, ...]], ...]
+    framing: tuple[tuple[str, ...], ...]
+    skips: tuple[tuple[str, ...], ...]
+
+
+_TABLES: dict[str, _Tables] = {}
+
+
+def _tables(lex: Lexicon) -> _Tables:
+    """The lexicon's `regional` section, longest phrase first (once per lexicon)."""
+    key = lex.digest()
+    if key in _TABLES:
+        return _TABLES[key]
+    raw = lex.raw.get("regional") or {}
+    where = f"{', '.join(lex.sources)}: regional"
+    if not isinstance(raw, dict):
+        raise LexiconError(f"{where}: a mapping expected")
+    rw, fr, sk = raw.get("rewrites") or {}, raw.get("framing") or [], raw.get("skips") or []
+    if not isinstance(rw, dict) or not isinstance(fr, list) or not isinstance(sk, list):
+        raise LexiconError(f"{where}: rewrites (a mapping), framing and skips (lists of phrases) expected")
+    seq = lambda t: tuple(str(t).lower().split())  # noqa: E731
+    tables = _Tables(tuple(sorted(((seq(k), seq(v)) for k, v in rw.items() if str(k).strip()),
+                                  key=lambda kv: -len(kv[0]))),
+                     tuple(sorted({seq(p) for p in fr if str(p).strip()}, key=len, reverse=True)),
+                     tuple(sorted({seq(p) for p in sk if str(p).strip()}, key=len, reverse=True)))
+    if len(_TABLES) > 16:
+        _TABLES.clear()
+    _TABLES[key] = tables
+    return tables
+
+
+def reword(ws, lex: Lexicon, log) -> None:
+    """Apply the rules to the normaliser's working words `ws` (a normalize._Words) in place; `log`
+    (register_forms._Log) takes every reading (typed, read) and every skip (position, text)."""
+    words = [w for _, w in ws.items]
+    tables = _tables(lex)
+    if not words:
+        return
+    _table_rewrites(ws, tables, log)
+    _skips(ws, tables, log)
+    _framing(ws, lex, tables)
+    _tag_can(ws, lex)
+    _emphatics(ws, lex, log)
+    _french_articles(ws, lex, log)
+    _progressive(ws, lex, log)
+    _placing(ws, lex, log)
+    _put_to_surface(ws, lex, log)
+    _topic_first(ws, lex, log)
+    _prepone(ws, lex, log)
+    _do_it(ws, lex, log)
+
+
+# -- helpers -------------------------------------------------------------------------------------
+
+def _words(ws) -> list[str]:
+    return [w for _, w in ws.items]
+
+
+def _report(ws, i: int, j: int, repl: tuple[str, ...], log) -> None:
+    """Working tokens i..j-1 replaced by `repl` and reported (as ignored when nothing replaces them)."""
+    if repl:
+        log.append((ws.typed(i, j), " ".join(repl)))
+        ws.replace(i, j - i, repl)
+    else:
+        log.skip(ws.items[i][0], ws.typed(i, j))
+        del ws.items[i:j]
+
+
+def _is_verb(word: str, lex: Lexicon) -> bool:
+    return "VB" in lex.tags(word) or word in _TOPIC_VERBS
+
+
+def _np_end(words: list[str], i: int, lex: Lexicon) -> int | None:
+    """The index after a noun phrase naming an object that starts at i ("the red cup", "green box",
+    "it"), or None. Determiners, colours and size words, then a noun (or "one")."""
+    if i < len(words) and words[i] in ("it", "them"):
+        return i + 1
+    k = i
+    while k < len(words) and (words[k] in _DETERMINERS or words[k] in lex.colors
+                              or lex.adjective(words[k]) is not None or words[k] in _FRENCH_ARTICLES):
+        k += 1
+    if k < len(words) and (is_object_word(words[k], lex) or words[k] == "floor") and not lex.robot_part(words[k]):
+        return k + 1
+    return None
+
+
+def _clause_start(ws, i: int) -> bool:
+    """Working token i begins a clause: the first word, after a typed comma, or after "and" / "then"."""
+    return i == 0 or ws.comma_at(i) or ws.items[i - 1][1] in _BOUNDARY
+
+
+def _clause_end(ws, i: int, lex: Lexicon) -> bool:
+    """Working token i is the last word of its clause: the end, or a comma, a clause word or a verb
+    (or particles of speech, then one of these) comes next."""
+    words = _words(ws)
+    k = i + 1
+    while k < len(words) and is_goal_free(words[k], lex) and not ws.comma_at(k):
+        k += 1
+    return k >= len(words) or ws.comma_at(k) or words[k] in _CLAUSE_WORDS or "VB" in lex.tags(words[k]) \
+        or words[k] in _TOPIC_VERBS
+
+
+# -- rules ---------------------------------------------------------------------------------------
+
+def _table_rewrites(ws, tables: _Tables, log) -> None:
+    """`regional.rewrites`: "revert back to" -> "go back to", "duck over to" -> "go over to" (reported)."""
+    index = by_first(tables.rewrites)
+    i = 0
+    while i < len(ws.items):
+        for phrase, repl in index.get(ws.items[i][1], ()):
+            if ws.at(i, phrase):
+                _report(ws, i, i + len(phrase), repl, log)
+                i += max(len(repl), 1) - 1
+                break
+        i += 1
+
+
+def _skips(ws, tables: _Tables, log) -> None:
+    """`regional.skips`: "do the needful", "hang a left and" add no goal (ignored, reported)."""
+    index = by_first(tables.skips)
+    i = 0
+    while i < len(ws.items):
+        hit = next((p for p in index.get(ws.items[i][1], ()) if ws.at(i, p)), None)
+        if hit is None or len(hit) >= len(ws.items):
+            i += 1
+            continue
+        _report(ws, i, i + len(hit), (), log)
+
+
+def _framing(ws, lex: Lexicon, tables: _Tables) -> None:
+    """"please help me go to the fridge", "..., then i want you to touch it", "i want go to X":
+    framing that asks, at a clause's start and before a verb the robot does, is the request itself
+    (SPEC 9.4; absorbed, not listed). Before any other word it is left (a reason, or refused)."""
+    index = by_first(tables.framing)
+    i = 0
+    while i < len(ws.items):
+        hit = None
+        if _clause_start(ws, i) or (i > 0 and ws.items[i - 1][1] in ("please", "kindly")):
+            for p in index.get(ws.items[i][1], ()):
+                n = len(p)
+                if ws.at(i, p) and i + n < len(ws.items) and _is_verb(ws.items[i + n][1], lex):
+                    hit = p
+                    break
+        if hit is None:
+            i += 1
+            continue
+        del ws.items[i:i + len(hit)]
+
+
+def _tag_can(ws, lex: Lexicon) -> None:
+    """"drive to the red box, can?": a closing "can" after a comma is a tag that asks (framing)."""
+    words = _words(ws)
+    end = len(words)
+    while end > 1 and is_goal_free(words[end - 1], lex):
+        end -= 1
+    k = end - 1
+    if k > 0 and words[k] == "can" and ws.comma_at(k) and words[k - 1] not in _DETERMINERS \
+            and words[k - 1] not in lex.colors and lex.adjective(words[k - 1]) is None:
+        del ws.items[k]
+
+
+def _emphatics(ws, lex: Lexicon, log) -> None:
+    """"stop there only", "come back here itself", "then only go to X", "the yellow block itself":
+    emphasis after a place word, pronoun or time word ("itself" also after a noun naming an
+    object), where the clause ends or a verb follows. Ignored and reported."""
+    i = 1
+    while i < len(ws.items):
+        w = ws.items[i][1]
+        if w not in _EMPHATICS or ws.comma_at(i):
+            i += 1
+            continue
+        prev = ws.items[i - 1][1]
+        anchor = prev in _PLACE_WORDS or prev in _PRONOUNS or prev in _TIME_WORDS or \
+            (w == "itself" and (is_object_word(prev, lex) or prev == "floor") and not lex.robot_part(prev))
+        if anchor and _clause_end(ws, i, lex):
+            _report(ws, i, i + 1, (), log)
+            continue
+        i += 1
+
+
+def _french_articles(ws, lex: Lexicon, log) -> None:
+    """"go to le frigo", "from la table", "l'évier": a French article before a noun is "the"."""
+    from drake_dcg.language.learner_forms import learner_tables
+
+    table = learner_tables(lex)[0]
+    i = 0
+    while i < len(ws.items):
+        w = ws.items[i][1]
+        if w.startswith("l'") and len(w) > 2:
+            rest = w[2:]
+            if is_object_word(rest, lex) or rest in table:
+                read = table[rest][0] if rest in table else rest
+                log.append((ws.typed(i, i + 1), f"the {read}"))
+                ws.replace(i, 1, ("the", *read.split()))
+        elif w in _FRENCH_ARTICLES and i + 1 < len(ws.items):
+            nxt = ws.items[i + 1][1]
+            if is_object_word(nxt, lex) or nxt in table or nxt in lex.colors:
+                _report(ws, i, i + 1, ("the",), log)
+        i += 1
+
+
+def _progressive(ws, lex: Lexicon, log) -> None:
+    """"you are going to the box and touching it, then reverting back to the start": a request in
+    the progressive (SPEC 9.4 reads "you are going to X" as "go to X") coordinates its later verbs
+    in -ing; after "and" / "then" / a comma they are read in their base form. "you are going to"
+    after a stage marker is the same request."""
+    words = _words(ws)
+    if not any(ws.at(k, ("you", "are", "going")) for k in range(len(words))):
+        return
+    i = 1
+    while i < len(ws.items):
+        if ws.at(i, ("you", "are", "going")) and ws.items[i - 1][1] in _BOUNDARY | {"first"}:
+            n = 4 if ws.at(i + 3, ("to",)) and i + 4 < len(ws.items) and "VB" in lex.tags(ws.items[i + 4][1]) else 3
+            repl = () if n == 4 else ("go",)
+            if repl:
+                _report(ws, i, i + n, repl, log)
+            else:
+                del ws.items[i:i + n]
+            i += 1
+            continue
+        w = ws.items[i][1]
+        base = lex.verb_base(w)
+        if base and base != w and w.endswith("ing") and (ws.items[i - 1][1] in _BOUNDARY or ws.comma_at(i)):
+            _report(ws, i, i + 1, (base,), log)
+        i += 1
+
+
+def _placing(ws, lex: Lexicon, log) -> None:
+    """"keep it on the table" (Indian English), "pose the cup on the shelf" (French poser), "chuck
+    the block on the counter" (Australian): X placed on Y, "put X on Y" (SPEC 9.8). Only with an
+    object phrase and then "on" / "onto" / "on top of": "keep the chair on your left" (a side
+    while moving) and "keep away from X" are left as typed."""
+    i = 0
+    while i < len(ws.items):
+        w = ws.items[i][1]
+        if w not in _PLACING:
+            i += 1
+            continue
+        words = _words(ws)
+        end = _np_end(words, i + 1, lex)
+        if end is None:
+            i += 1
+            continue
+        on = next((p for p in _ON if ws.at(end, p)), None)
+        after = end + len(on) if on else end
+        if on is None and w.startswith("chuck") and ws.at(end, ("down",)):
+            on, after = ("down",), end + 1
+        if on is None or (on != ("down",) and _np_end(words, after, lex) is None):
+            i += 1
+            continue
+        log.append((w, _PUT_FORM[w]))
+        ws.replace(i, 1, (_PUT_FORM[w],))
+        i += 1
+
+
+def _surface_phrase(words: list[str], i: int, lex: Lexicon, world_surfaces=("table", "shelf", "counter",
+                                                                              "floor", "box", "block")) -> bool:
+    end = _np_end(words, i, lex)
+    if end is None or words[i] in ("it", "them"):
+        return False
+    head = words[end - 1]
+    return head == "floor" or lex.type_of_noun(head) in world_surfaces or head in world_surfaces
+
+
+def _put_to_surface(ws, lex: Lexicon, log) -> None:
+    """"put it to black shelf", "put the block to floor" (Mandarin L1 "放到...上"): "to" a surface
+    after a placing verb and its object is "on"; "to" anything else is left (refused as before).
+    Not before a bare noun ("put cup to table"): there the s3_mandarin tester meant either of two
+    tables where SPEC 8.4's name words pick one, so the reading is left to a fuller phrase."""
+    words = _words(ws)
+    for i in range(len(words)):
+        if words[i] not in _PUT_VERBS:
+            continue
+        end = _np_end(words, i + 1, lex)
+        if end is None or end >= len(words) or words[end] != "to":
+            continue
+        bare = words[end + 1] not in _DETERMINERS and words[end + 1] not in lex.colors \
+            and lex.adjective(words[end + 1]) is None and words[end + 1] != "floor"
+        if not bare and _surface_phrase(words, end + 1, lex):
+            _report(ws, end, end + 1, ("on",), log)
+            words = _words(ws)
+
+
+def _topic_first(ws, lex: Lexicon, log) -> None:
+    """Mandarin L1 topic first: "red cup, put it to shelf" / "green box, go to there" -> the topic
+    in place of the pronoun; "the blue block, put on top of X", "yellow block (also) put on X",
+    "X and Y both avoid" -> the verb first. Only a topic at the start of the instruction or of a
+    clause after "then" / "and", and only naming objects."""
+    i = 0
+    while i < len(ws.items):
+        if not _clause_start(ws, i):
+            i += 1
+            continue
+        words = _words(ws)
+        end = _np_end(words, i, lex)
+        if end is None or words[i] in ("it", "them"):
+            i += 1
+            continue
+        # "X and Y": a list of topics
+        while end < len(words) and words[end] == "and" and _np_end(words, end + 1, lex):
+            end = _np_end(words, end + 1, lex)
+        topic = tuple(words[i:end])
+        k = end
+        while k < len(words) and words[k] in ("both", "also", "all"):
+            k += 1
+        if k >= len(words):
+            break
+        verb = words[k]
+        comma = ws.comma_at(k)
+        if verb not in _TOPIC_VERBS and not ("VB" in lex.tags(verb) and comma):
+            i += 1
+            continue
+        # the pronoun (or "there") the clause after the topic refers back with
+        ref = next((m for m in range(k + 1, min(k + 4, len(words))) if words[m] in ("it", "there")
+                    and not ws.comma_at(m)), None)
+        if comma and ref is not None:
+            new = topic if words[ref] == "it" else (("to",) + topic if words[ref - 1] != "to" else topic)
+            typed = ws.typed(i, ref + 1)
+            rest = words[k:ref] + list(new)
+            ws.items[ref:ref + 1] = [(ws.items[ref][0], w) for w in new]
+            del ws.items[i:k]
+            log.append((typed, " ".join(rest)))
+            i += 1
+            continue
+        if not comma or verb in _PUT_VERBS:
+            # no object after the verb: the topic is it
+            if k + 1 < len(words) and (_np_end(words, k + 1, lex) is not None or words[k + 1] in ("up",)
+                                       and _np_end(words, k + 2, lex) is not None):
+                i += 1
+                continue
+            if verb not in _TOPIC_VERBS - {"go"}:
+                i += 1
+                continue
+            typed = ws.typed(i, k + 1)
+            moved = [(ws.items[k][0], verb)] + [(ws.items[i][0], w) for w in topic]
+            skipped = [ws.typed(m, m + 1) for m in range(end, k)]
+            ws.items[i:k + 1] = moved
+            log.append((typed, " ".join((verb, *topic))))
+            for s in skipped:
+                log.skip(ws.items[i][0], s)
+        i += 1
+
+
+def _prepone(ws, lex: Lexicon, log) -> None:
+    """"prepone the green box, first touch green box then go to red box": "prepone X" asks for X
+    earlier, and the order that follows states it, so the clause adds nothing (ignored) when "first"
+    follows and every object word of the clause is named again after it."""
+    words = _words(ws)
+    if "prepone" not in words:
+        return
+    i = words.index("prepone")
+    j = next((k for k in range(i + 1, len(words)) if ws.comma_at(k) or words[k] in ("then", "first")), None)
+    if j is None or "first" not in words[j:j + 2] and "first" not in words[j:]:
+        return
+    named = [w for w in words[i + 1:j] if is_object_word(w, lex)]
+    if not named or any(w not in words[j:] for w in named):
+        return
+    _report(ws, i, j, (), log)
+
+
+def _do_it(ws, lex: Lexicon, log) -> None:
+    """"kindly do it carefully", "do it slowly": a closing clause of "do it" and a manner word; the
+    manner is read (SPEC 9.4), "do it" adds nothing (ignored)."""
+    words = _words(ws)
+    manner = {"carefully", "slowly", "gently", "safely", "quickly", "properly", "nicely", "well"}
+    for i in range(len(words) - 2, 0, -1):  # "very gently": the intensifier adds nothing to the manner
+        if words[i] == "very" and words[i + 1] in manner:
+            _report(ws, i, i + 1, (), log)
+    words = _words(ws)
+    for i in range(len(words) - 2, 0, -1):
+        if words[i:i + 2] == ["do", "it"] and (ws.comma_at(i) or words[i - 1] in ("and", "then", "but")) \
+                and words[i + 2:] and all(w in manner or is_goal_free(w, lex) for w in words[i + 2:]):
+            _report(ws, i, i + 2, (), log)
+            return
+
+
+_AT_VERBS = frozenset({"go", "stop", "move", "come", "get", "drive", "put", "place", "set", "approach", "park",
+                       "position", "stand", "wait"})
+
+
+def distance_of(tokens: list[str], lex: Lexicon, notes) -> list[str]:
+    """French L1 "à D de X": "go at 1.5 m of the chair", "stop at 50 centimetres of it", "pose the
+    block at 10 cm of the cup" -> "go 1.5 m from the chair" (SPEC 8.1's "D from X"). A learner_forms
+    rule (after its decimal comma). After "stay" / "keep" it is left as typed: "stay D from X" is
+    SPEC 9.6's clearance along the path, which "rester à D de X" (end there) is not."""
+    from drake_dcg.language.learner_forms import _is_distance_at, _starts_object
+
+    out = list(tokens)
+    i = 0
+    while i < len(out):
+        n = _is_distance_at(out, i, lex)
+        if not n or i + n + 1 >= len(out) or out[i + n] != "of" or not _starts_object(out[i + n + 1], lex):
+            i += 1
+            continue
+        a = i - 1 if i > 0 and out[i - 1] == "at" else i
+        verb = next((out[k] for k in range(a - 1, max(-1, a - 8), -1) if out[k] in _AT_VERBS or out[k] in
+                     ("stay", "keep", "staying", "keeping", "remain", "and", "then")), None)
+        if verb not in _AT_VERBS:
+            i += 1
+            continue
+        notes.read(out[a:i + n + 1], [*out[i:i + n], "from"])
+        out[a:i + n + 1] = [*out[i:i + n], "from"]
+        i = a + n + 1
+    return out
