@@ -779,7 +779,7 @@ front_end:
   # "... im starving", "... omg its not that hard"): ignored and reported like a reason, refused
   # when it names an object (SPEC 9.4's reasons rule).
   comment_openers: [lol, lmao, lmfao, rofl, omg, wow, smh, haha, hehe, ugh, i am, i do n't, i do not, i have,
-                    i need, i want to, i wanna, i 'm]
+                    i need, i want to, i want, i wanna, i 'm]
   # Homophones of dictation read as the word meant where the typed word cannot stand: "too" / "two"
   # before a determiner is "to"; "read" between a determiner and a noun is "red". Reported.
   homophones:
@@ -1161,10 +1161,16 @@ regional:
     back at start: back to the start
     go next the: go next to the
     rest at: stop at
+    # Indian English: "(back) to where you are standing (now)" is the start (SPEC 9.2); "just turn
+    # only" turns where it stands (register_forms' "turn in place")
+    where you are standing now: where you started
+    where you are standing: where you started
+    just turn only: turn in place
+    turn only: turn in place
   # framing that asks, dropped at a clause's start when a verb the robot does follows (not listed)
   framing: [please help me to, please help me, help me to, help me, can you help me to, can you help me,
             i want you to, i want to, i want, i need you to, reckon you could, reckon you can,
             i reckon you could]
   # phrases that add no goal: ignored and reported
   skips: [kindly do the needful, do the needful, hang a left and, hang a right and, hang a left then,
-          hang a right then]
+          hang a right then, a little bit]

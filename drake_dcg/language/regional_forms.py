@@ -42,7 +42,7 @@ from drake_dcg.language.word_classes import by_first, is_goal_free, is_object_wo
 from drake_dcg.lexicon import Lexicon, LexiconError
 
 _EMPHATICS = frozenset({"only", "itself"})
-_PLACE_WORDS = frozenset({"here", "there", "start"})
+_PLACE_WORDS = frozenset({"here", "there", "start", "point", "position", "place", "location", "spot"})
 _TIME_WORDS = frozenset({"then", "now", "first", "later", "finally", "afterwards", "lastly", "today"})
 _PRONOUNS = frozenset({"it", "them", "that", "this", "yourself"})
 _CLAUSE_WORDS = frozenset({"and", "then", "but", "do", "dont", "not", "never", "while", "without", "finally",
@@ -59,6 +59,11 @@ _TOPIC_VERBS = frozenset({"put", "place", "set", "stack", "lay", "drop", "leave"
 # "avoid X" (a clearance all along the path) is not; it stays refused
 _FRENCH_ARTICLES = frozenset({"le", "la", "les"})
 _BOUNDARY = frozenset({"and", "then", "but", "finally", "lastly"})
+# particles that open an instruction ("righto. pick up the cup", "ok la, now ..."): absorbed there like
+# SPEC 8.4's leading courtesy ("ok", "alright"); elsewhere the parser skips them and reports each one
+_LEADING_PARTICLES = frozenset({"righto", "yaar", "ji", "la", "lah", "mate", "ok", "okay", "alright", "so"})
+_POSE_PLACES = frozenset({"at", "near", "next", "beside", "behind", "in", "to", "by", "close"})
+_SENTENCE_MARKS = ",;.:!?"
 
 
 @dataclass(frozen=True)
@@ -101,9 +106,12 @@ def reword(ws, lex: Lexicon, log) -> None:
     tables = _tables(lex)
     if not words:
         return
+    _leading_particles(ws, lex)
     _table_rewrites(ws, tables, log)
     _skips(ws, tables, log)
     _framing(ws, lex, tables)
+    _ya_your(ws, lex, log)
+    _glosses(ws, lex, log)
     _tag_can(ws, lex)
     _emphatics(ws, lex, log)
     _french_articles(ws, lex, log)
@@ -113,6 +121,11 @@ def reword(ws, lex: Lexicon, log) -> None:
     _topic_first(ws, lex, log)
     _prepone(ws, lex, log)
     _do_it(ws, lex, log)
+    _trailing_after(ws, lex, log)
+    _use_part(ws, lex, log)
+    _noun_top(ws, lex, log)
+    _serial_put(ws, lex, log)
+    _keep_distance_after(ws, lex, log)
 
 
 # -- helpers -------------------------------------------------------------------------------------
@@ -147,6 +160,17 @@ def _np_end(words: list[str], i: int, lex: Lexicon) -> int | None:
     if k < len(words) and (is_object_word(words[k], lex) or words[k] == "floor") and not lex.robot_part(words[k]):
         return k + 1
     return None
+
+
+def _mark_before(ws, i: int) -> bool:
+    """A comma, semicolon or sentence end was typed just before working token i."""
+    if ws.comma_at(i):
+        return True
+    src = ws.items[i][0] if 0 < i < len(ws.items) else -1
+    if src <= 0 or ws.items[i - 1][0] == src:
+        return False
+    gap = ws.instruction[ws.spans[src - 1][1]:ws.spans[src][0]]
+    return any(c in gap for c in _SENTENCE_MARKS)
 
 
 def _clause_start(ws, i: int) -> bool:
@@ -284,6 +308,8 @@ def _progressive(ws, lex: Lexicon, log) -> None:
             i += 1
             continue
         w = ws.items[i][1]
+        # only the lexicon's verbs: "..., picking the block, and keeping it on X" would be read as three
+        # stages where the s3_indian tester meant the pick-up at the table (left refused)
         base = lex.verb_base(w)
         if base and base != w and w.endswith("ing") and (ws.items[i - 1][1] in _BOUNDARY or ws.comma_at(i)):
             _report(ws, i, i + 1, (base,), log)
@@ -308,6 +334,9 @@ def _placing(ws, lex: Lexicon, log) -> None:
             continue
         on = next((p for p in _ON if ws.at(end, p)), None)
         after = end + len(on) if on else end
+        if on is None and w.startswith("pos") and end < len(words) and (words[end] in _POSE_PLACES or
+                                                                        words[end][:1].isdigit()):
+            on, after = ("down",), end  # French "poser X à côté de / devant / à D de Y": put X there
         if on is None and w.startswith("chuck") and ws.at(end, ("down",)):
             on, after = ("down",), end + 1
         if on is None or (on != ("down",) and _np_end(words, after, lex) is None):
@@ -433,14 +462,16 @@ def _do_it(ws, lex: Lexicon, log) -> None:
             _report(ws, i, i + 1, (), log)
     words = _words(ws)
     for i in range(len(words) - 2, 0, -1):
-        if words[i:i + 2] == ["do", "it"] and (ws.comma_at(i) or words[i - 1] in ("and", "then", "but")) \
+        if words[i:i + 2] == ["do", "it"] and (_mark_before(ws, i) or words[i - 1] in ("and", "then", "but", "kindly",
+                                                                                     "please")) \
                 and words[i + 2:] and all(w in manner or is_goal_free(w, lex) for w in words[i + 2:]):
             _report(ws, i, i + 2, (), log)
             return
 
 
-_AT_VERBS = frozenset({"go", "stop", "move", "come", "get", "drive", "put", "place", "set", "approach", "park",
-                       "position", "stand", "wait"})
+# not the placing verbs: "put X 10 cm from Y on the table" is read without its distance (issue 20's
+# manipulation reader), so "pose X at 10 cm of Y" stays refused
+_AT_VERBS = frozenset({"go", "stop", "move", "come", "get", "drive", "approach", "park", "position", "stand", "wait"})
 
 
 def distance_of(tokens: list[str], lex: Lexicon, notes) -> list[str]:
@@ -467,3 +498,147 @@ def distance_of(tokens: list[str], lex: Lexicon, notes) -> list[str]:
         out[a:i + n + 1] = [*out[i:i + n], "from"]
         i = a + n + 1
     return out
+
+
+def _leading_particles(ws, lex: Lexicon) -> None:
+    """"righto. pick up the red cup", "ok la, now put ...": particles opening the instruction."""
+    while len(ws.items) > 1 and ws.items[0][1] in _LEADING_PARTICLES and \
+            (ws.items[0][1] not in ("ok", "okay", "alright", "so") or ws.items[1][1] in _LEADING_PARTICLES):
+        del ws.items[0]
+
+
+def _ya_your(ws, lex: Lexicon, log) -> None:
+    """"tap it with ya gripper": Australian "ya" before a noun is "your" (elsewhere a particle)."""
+    for i in range(len(ws.items) - 1):
+        nxt = ws.items[i + 1][1]
+        if ws.items[i][1] == "ya" and (lex.robot_part(nxt) or is_object_word(nxt, lex)):
+            _report(ws, i, i + 1, ("your",), log)
+
+
+def _glosses(ws, lex: Lexicon, log) -> None:
+    """"the sink (l'évier)", "the green can (la canette)": a gloss in brackets right after a noun,
+    in the learner's first language, naming the same type, adds nothing (ignored)."""
+    from drake_dcg.language.learner_forms import learner_tables
+
+    if "(" not in ws.instruction:
+        return
+    table = learner_tables(lex)[0]
+    i = 1
+    while i < len(ws.items):
+        src = ws.items[i][0]
+        if src <= 0 or "(" not in ws.instruction[ws.spans[src - 1][1]:ws.spans[src][0]]:
+            i += 1
+            continue
+        j = i
+        while j < len(ws.items) and ws.items[j][0] >= 0 and ")" not in _gap_after(ws, j) and j - i < 4:
+            j += 1
+        inner = [w for w in _words(ws)[i:j + 1] if w not in _FRENCH_ARTICLES]
+        inner = [table[w][0] if w in table else w[2:] if w.startswith("l'") and w[2:] in table and False else w
+                 for w in (x[2:] if x.startswith("l'") else x for x in inner)]
+        inner = [table[w][0] if w in table else w for w in inner]
+        prev = lex.type_of_noun(ws.items[i - 1][1])
+        if prev and inner and lex.type_of_noun(inner[-1].split()[-1]) == prev and \
+                all(is_object_word(w.split()[-1], lex) or w in lex.colors for w in inner):
+            _report(ws, i, j + 1, (), log)
+            continue
+        i = j + 1
+
+
+def _gap_after(ws, i: int) -> str:
+    src = ws.items[i][0]
+    if src < 0:
+        return ""
+    end = ws.spans[src][1]
+    nxt = ws.spans[src + 1][0] if src + 1 < len(ws.spans) else len(ws.instruction)
+    return ws.instruction[end:nxt]
+
+
+def _trailing_after(ws, lex: Lexicon, log) -> None:
+    """French "après" at the end: "touch the box, and the chair after", "touch the ball and come
+    back here after" -> "and then ...": the last "and" of the clause is the stage marker."""
+    words = _words(ws)
+    end = len(words)
+    while end > 1 and is_goal_free(words[end - 1], lex):
+        end -= 1
+    k = end - 1
+    if k < 2 or words[k] != "after":
+        return
+    a = next((m for m in range(k - 1, 0, -1) if words[m] == "and"), None)
+    if a is None or words[a + 1] == "then":
+        return
+    log.append((f"and ... {words[k]}", "and then ..."))
+    del ws.items[k]
+    ws.items.insert(a + 1, (-1, "then"))
+
+
+def _use_part(ws, lex: Lexicon, log) -> None:
+    """"use your gripper (to) touch the red box" -> "touch the red box with your gripper"."""
+    words = _words(ws)
+    for i in range(len(words) - 3):
+        if words[i] != "use" or words[i + 1] not in ("your", "the", "its") or not lex.robot_part(words[i + 2]):
+            continue
+        v = i + 3 + (1 if words[i + 3] == "to" else 0)
+        if v >= len(words) or "VB" not in lex.tags(words[v]):
+            continue
+        e = v + 1
+        while e < len(words) and not ws.comma_at(e) and words[e] not in _BOUNDARY:
+            e += 1
+        part = tuple(words[i + 1:i + 3])
+        typed = ws.typed(i, e)
+        moved = [*words[v:e], "with", *part]
+        src = ws.items[i][0]
+        ws.items[i:e] = [(src, w) for w in moved]
+        log.append((typed, " ".join(moved)))
+        return
+
+
+def _noun_top(ws, lex: Lexicon, log) -> None:
+    """Mandarin L1 "on red box top" (红盒子上面) -> "on top of red box"."""
+    words = _words(ws)
+    for i in range(len(words) - 2):
+        if words[i] != "on":
+            continue
+        end = _np_end(words, i + 1, lex)
+        if end is None or end >= len(words) or words[end] != "top" or words[i + 1] in ("it", "them"):
+            continue
+        new = ("on", "top", "of", *words[i + 1:end])
+        _report(ws, i, end + 1, new, log)
+        return
+
+
+def _serial_put(ws, lex: Lexicon, log) -> None:
+    """Serial verbs (Mandarin L1): "take yellow block put on wood table" -> "take yellow block and
+    put it on wood table"."""
+    words = _words(ws)
+    for i in range(len(words) - 3):
+        if words[i] not in ("take", "pick", "grab", "get"):
+            continue
+        a = i + 1 + (1 if words[i + 1] == "up" else 0)
+        end = _np_end(words, a, lex)
+        if end is None or end >= len(words) - 1 or words[end] not in _PUT_VERBS or ws.comma_at(end):
+            continue
+        if _np_end(words, end + 1, lex) is not None:
+            continue
+        typed = ws.typed(end, end + 1)
+        src = ws.items[end][0]
+        ws.items[end:end + 1] = [(src, "and"), (src, words[end]), (src, "it")]
+        log.append((typed, f"and {words[end]} it"))
+        return
+
+
+def _keep_distance_after(ws, lex: Lexicon, log) -> None:
+    """"green ball, go there, keep 50 centimeter": a closing "keep D" with no landmark after a goal
+    says how far from that goal's object to end (the bare distance after a place, learner_forms);
+    "keep D from / away from X" is left to SPEC 9.6's reading."""
+    from drake_dcg.language.register_forms import distance_end
+
+    units = lex.wording().units
+    words = _words(ws)
+    for i in range(1, len(words) - 1):
+        if words[i] != "keep" or not ws.comma_at(i):
+            continue
+        end = distance_end(words, i + 1, units)
+        if end is None or end != len(words):
+            continue
+        _report(ws, i, i + 1, (), log)
+        return
