@@ -826,7 +826,9 @@ front_end:
               kicking: kick, roll: roll, rolling: roll, throw: throw, throwing: throw, toss: toss,
               tossing: toss, pull: pull, pulling: pull, drag: drag, dragging: drag, knock: knock,
               knocking: knock, flip: flip, spin: spin, turn on: turn on, turn off: turn off, switch on: switch on,
-              switch off: switch off, clean: clean, wash: wash}
+              switch off: switch off, clean: clean, wash: wash,
+              # Australian "chuck" is throwing, except "chuck X on Y" (put, language.regional_forms)
+              chuck: chuck, chucking: chuck, hurl: hurl, hurling: hurl}
   # Words after which a stationary request joins the stage before it ("when you get there, face X").
   arrival: [when you get there, once you get there, when you are there, once you are there,
             when you reach it, once you reach it, when you arrive, once you arrive, as soon as you get there,

@@ -138,7 +138,9 @@ def _report(ws, i: int, j: int, repl: tuple[str, ...], log) -> None:
     """Working tokens i..j-1 replaced by `repl` and reported (as ignored when nothing replaces them)."""
     if repl:
         log.append((ws.typed(i, j), " ".join(repl)))
-        ws.replace(i, j - i, repl)
+        first, last = ws.items[i][0], ws.items[j - 1][0]
+        # the new words keep the typed span of the old ones (a later rule's report quotes it whole)
+        ws.items[i:j] = [(last if k == len(repl) - 1 and k else first, w) for k, w in enumerate(repl)]
     else:
         log.skip(ws.items[i][0], ws.typed(i, j))
         del ws.items[i:j]
@@ -566,7 +568,7 @@ def _trailing_after(ws, lex: Lexicon, log) -> None:
     a = next((m for m in range(k - 1, 0, -1) if words[m] == "and"), None)
     if a is None or words[a + 1] == "then":
         return
-    log.append((f"and ... {words[k]}", "and then ..."))
+    log.append((ws.typed(a, k + 1), " ".join(["and", "then", *words[a + 1:k]])))
     del ws.items[k]
     ws.items.insert(a + 1, (-1, "then"))
 
