@@ -1165,8 +1165,8 @@ regional:
     rest at: stop at
     # Indian English: "(back) to where you are standing (now)" is the start (SPEC 9.2); "just turn
     # only" turns where it stands (register_forms' "turn in place")
-    where you are standing now: where you started
-    where you are standing: where you started
+    where you are standing now: the start
+    where you are standing: the start
     just turn only: turn in place
     turn only: turn in place
   # framing that asks, dropped at a clause's start when a verb the robot does follows (not listed)

@@ -1,0 +1,254 @@
+"""Issue 21: Indian English, Australian, Mandarin-L1 and French-L1 wording
+(drake_dcg.language.regional_forms), one family per test, through the front end with the shipped
+model on the repository's scenes: the grounded set is what the plain English wording gives, every
+word dropped is listed as ignored and every reading is reported, and the near misses of each family
+stay refused (never an exit 0 that means something else). The sentences are new ones of each
+construction, not the probes' own."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from drake_dcg.inference import load_model
+from drake_dcg.inference.front_end import notes, understand
+from drake_dcg.language.errors import CannotDoError, InstructionError, UnknownWordError
+from drake_dcg.resources import default_model_dir
+from drake_dcg.scene.schema import load_scene
+from drake_dcg.symbols import START, Constraint
+from drake_dcg.world import WorldModel
+
+SCENES = Path(__file__).resolve().parent / "data" / "cases" / "scenes"
+
+
+@pytest.fixture(scope="module")
+def model():
+    return load_model(default_model_dir())
+
+
+def world(name: str) -> WorldModel:
+    return WorldModel.from_scene(load_scene(SCENES / f"{name}.yaml"))
+
+
+def grounded(model, text: str, scene: str = "default"):
+    g = understand(model, text, world(scene))
+    assert g.question is None, g.question
+    return g
+
+
+def explicit(model, text: str, scene: str = "default") -> set[Constraint]:
+    return {c for c in grounded(model, text, scene).constraint_set if not c.is_implicit_collision}
+
+
+def reported(model, text: str, scene: str = "default") -> list[str]:
+    return notes(understand(model, text, world(scene)))
+
+
+def ignored(model, text: str, scene: str = "default") -> list[str]:
+    return list(grounded(model, text, scene).extra["ignored"])
+
+
+def same_as(model, typed: str, plain: str, scene: str = "default") -> set[Constraint]:
+    """`typed` grounds to exactly the set of the plain English `plain` (implicit constraints too)."""
+    w = world(scene)
+    g, p = understand(model, typed, w), understand(model, plain, w)
+    assert g.question is None and p.question is None
+    assert g.constraint_set == p.constraint_set, (typed, plain)
+    return {c for c in g.constraint_set if not c.is_implicit_collision}
+
+
+def go(x, stage=None, d=None):
+    return Constraint("proximity", "base", x, "terminal", "active", d, stage)
+
+
+def face(x, stage=None):
+    return Constraint("orientation", "base", x, "terminal", "active", None, stage)
+
+
+def touch(x, stage=None):
+    return Constraint("contact", "gripper", x, "terminal", "active", None, stage)
+
+
+def hold(x, stage):
+    return Constraint("holding", "gripper", x, "terminal", "active", None, stage)
+
+
+def on(x, y, stage):
+    return Constraint("on", x, y, "terminal", "active", None, stage)
+
+
+# 1. emphatic "only" / "itself" after a place word, a pronoun or a time word
+def test_emphatic_only_and_itself_are_ignored_and_reported(model):
+    assert explicit(model, "go to the green box and stop there only") == {go("green_box")}
+    assert "only" in ignored(model, "go to the green box and stop there only")
+    assert explicit(model, "touch the red box, then come back here itself") == {touch("red_box", 1), go(START, 2)}
+    assert "itself" in ignored(model, "touch the red box, then come back here itself")
+    assert explicit(model, "first touch the green box then only go to the red box") == {touch("green_box", 1),
+                                                                                      go("red_box", 2)}
+    assert explicit(model, "put the blue block on the black shelf itself", "m_kitchen") == {
+        hold("blue_block", 1), on("blue_block", "black_shelf", 2)}
+    assert "ignored: 'only'" in reported(model, "face the yellow chair, then go to the blue crate and wait there only")
+
+
+def test_only_that_restricts_is_refused(model):
+    """"only" before a noun phrase or after one naming an object restricts (or may): never dropped."""
+    for text in ("touch only the red box", "go to the red box only", "only go to the red box",
+                 "touch the green box only", "go to only the blue crate"):
+        with pytest.raises(UnknownWordError) as e:
+            understand(model, text, world("default"))
+        assert "only" in [w for w, _, _ in e.value.unknown], text
+
+
+# 2. discourse particles and closing tags
+def test_discourse_particles_are_skipped_and_listed(model):
+    assert explicit(model, "go to the blue crate yaar") == {go("blue_crate")}
+    assert ignored(model, "go to the blue crate yaar") == ["yaar"]
+    assert explicit(model, "go near the yellow chair na") == {go("yellow_chair")}
+    assert explicit(model, "touch the red box ji") == {touch("red_box")}
+    assert explicit(model, "go to the fridge lah", "kitchen") == {go("white_fridge")}
+    assert explicit(model, "righto. go to the green box") == {go("green_box")}
+    assert explicit(model, "ok la, go to the red box") == {go("red_box")}
+    assert explicit(model, "tap the green box with ya gripper") == {touch("green_box")}
+    assert "read 'ya' as 'your'" in reported(model, "tap the green box with ya gripper")
+
+
+def test_a_closing_can_is_a_tag_and_the_can_stays_an_object(model):
+    assert explicit(model, "touch the green box, can?") == {touch("green_box")}
+    # "can" naming an object is never taken for the tag
+    assert explicit(model, "pick up the green can", "m_kitchen") == {hold("green_can", None)}
+
+
+# 3. framing that asks, also inside the instruction
+def test_framing_that_asks(model):
+    assert same_as(model, "please help me go to the red box", "go to the red box") == {go("red_box")}
+    assert explicit(model, "go to the red box, then i want you to touch the green box") == {go("red_box", 1),
+                                                                                           touch("green_box", 2)}
+    assert explicit(model, "i want go to the yellow chair") == {go("yellow_chair")}
+    assert explicit(model, "use your gripper to touch the red box") == {touch("red_box")}
+    # the request is the progressive's verbs, in their base form (reported)
+    assert explicit(model, "you are going to the red box and touching it") == {go("red_box"), touch("red_box")}
+    assert "read 'touching' as 'touch'" in reported(model, "you are going to the red box and touching it")
+
+
+def test_a_want_that_is_no_request_is_a_reason(model):
+    assert explicit(model, "go to the white sink, i want wash hand", "kitchen") == {go("white_sink")}
+    assert ignored(model, "go to the white sink, i want wash hand", "kitchen") == ["i want wash hand"]
+    # a reason that names an object is refused (SPEC 9.4)
+    with pytest.raises(InstructionError):
+        understand(model, "go to the white sink, i want the red box", world("kitchen"))
+
+
+# 4. L1 verbs and words
+def test_revert_back_and_the_starting_place(model):
+    assert explicit(model, "touch the green box, then revert back to the starting place") == {
+        touch("green_box", 1), go(START, 2)}
+    notes_ = reported(model, "touch the green box, then revert back to the starting place")
+    assert "read 'revert back to' as 'go back to'" in notes_
+    assert explicit(model, "touch the red box, then revert back to where you are standing now itself") == {
+        touch("red_box", 1), go(START, 2)}
+
+
+def test_australian_motion_verbs(model):
+    assert same_as(model, "duck over to the green box", "go over to the green box") == {go("green_box")}
+    assert "read 'duck over to' as 'go over to'" in reported(model, "duck over to the green box")
+    assert explicit(model, "go sit by the yellow chair") == {go("yellow_chair")}
+    assert explicit(model, "chuck a look at the red box") == {face("red_box")}
+    assert explicit(model, "hang a left and go to the blue crate") == {go("blue_crate")}
+    assert "hang a left and" in ignored(model, "hang a left and go to the blue crate")
+
+
+def test_no_need_to_move_turns_in_place(model):
+    stay = Constraint("proximity", "base", START, "path", "active", 0.3)
+    assert explicit(model, "face the red box, no need to move") == {face("red_box"), stay}
+    assert explicit(model, "turn face to the green box, no need move") == {face("green_box"), stay}
+    # with a goal elsewhere "don't move" contradicts it: not guessed
+    with pytest.raises(InstructionError):
+        understand(model, "go to the red box, no need to move", world("default"))
+
+
+# 5. placing verbs
+def test_keep_pose_chuck_on_a_surface_is_put(model):
+    plain = {hold("blue_block", 1), on("blue_block", "black_shelf", 2)}
+    assert explicit(model, "pick up the blue block and keep it on the black shelf", "m_kitchen") == plain
+    assert explicit(model, "pose the blue block on the black shelf", "m_kitchen") == plain
+    assert explicit(model, "chuck the blue block on the black shelf", "m_kitchen") == plain
+    assert "read 'keep' as 'put'" in reported(model, "keep the blue block on the black shelf", "m_kitchen")
+
+
+def test_keep_and_chuck_elsewhere_keep_their_meaning(model):
+    # "keep X on your left" is no placing
+    g = grounded(model, "keep the yellow chair on your left and go to the black shelf", "m_kitchen")
+    assert not any(c.relation in ("holding", "on") for c in g.constraint_set)
+    # SPEC 9.4: throwing exits 2 naming the verb, never "unknown word"
+    for text in ("chuck the yellow block", "chuck the yellow block to the black shelf"):
+        with pytest.raises(CannotDoError) as e:
+            understand(model, text, world("m_kitchen"))
+        assert "chuck" in str(e.value)
+
+
+def test_put_to_a_surface_is_put_on(model):
+    assert explicit(model, "put the red cup to the black shelf", "m_kitchen") == {
+        hold("red_cup", 1), on("red_cup", "black_shelf", 2)}
+    assert "read 'to' as 'on'" in reported(model, "put the red cup to the black shelf", "m_kitchen")
+    assert explicit(model, "put the yellow block on red box top", "m_kitchen") == {
+        hold("yellow_block", 1), on("yellow_block", "red_box", 2)}
+    assert explicit(model, "take yellow block put on black shelf", "m_kitchen") == {
+        hold("yellow_block", 1), on("yellow_block", "black_shelf", 2)}
+    # a bare noun after "to" is not read (the tester meant either table), nor "to" a non-surface
+    for text in ("put cup to table", "put the red cup to the yellow chair"):
+        with pytest.raises(ValueError):  # exit 2 (a ManipulationError: "say where to put it")
+            understand(model, text, world("m_kitchen"))
+
+
+# 6. topic first (Mandarin L1)
+def test_topic_first(model):
+    assert explicit(model, "yellow block, put it to black shelf", "m_kitchen") == {
+        hold("yellow_block", 1), on("yellow_block", "black_shelf", 2)}
+    assert explicit(model, "the green box, go to there") == {go("green_box")}
+    assert explicit(model, "yellow block put on black shelf", "m_kitchen") == {
+        hold("yellow_block", 1), on("yellow_block", "black_shelf", 2)}
+    assert explicit(model, "the blue block, put on black shelf", "m_kitchen") == {
+        hold("blue_block", 1), on("blue_block", "black_shelf", 2)}
+
+
+def test_topic_lists_to_avoid_stay_refused(model):
+    """"X and Y both avoid" was meant as not hitting them, which SPEC's "avoid" (a clearance) is not."""
+    with pytest.raises(InstructionError):
+        understand(model, "go to the couch, small box and red ball both avoid", world("living"))
+
+
+# 7. French L1
+def test_french_articles_glosses_and_distances(model):
+    assert explicit(model, "go to le frigo", "kitchen") == {go("white_fridge")}
+    assert "read 'le' as 'the'" in reported(model, "go to le frigo", "kitchen")
+    assert same_as(model, "go in front of the sink (l'évier)", "go in front of the sink", "kitchen")
+    assert "l'évier" in ignored(model, "go in front of the sink (l'évier)", "kitchen")
+    assert explicit(model, "go at 1,5 m of the yellow chair") == {
+        go("yellow_chair", d=1.75), Constraint("proximity", "base", "yellow_chair", "terminal", "inverted", 1.25)}
+    assert explicit(model, "touch the red box, and the green box after") == {touch("red_box", 1),
+                                                                           touch("green_box", 2)}
+    assert explicit(model, "touch the green box and come back here after") == {touch("green_box", 1),
+                                                                              go(START, 2)}
+
+
+def test_french_distance_after_stay_and_put_stays_refused(model):
+    """"rester à D de X" (end there) is not SPEC 9.6's "stay D from X" (a clearance on the way), and the
+    placing reader drops a distance: both stay refused rather than read as something else."""
+    for scene, text in (("default", "go to the red box, stay at 1 metre of it"),
+                        ("m_kitchen", "pose the blue block at 10 cm of the red cup, on the wood table")):
+        with pytest.raises(ValueError):  # exit 2
+            understand(model, text, world(scene))
+
+
+# 8. manner and ordering clauses
+def test_do_it_carefully_and_prepone(model):
+    g = grounded(model, "touch the green box. kindly do it carefully.")
+    assert {c for c in g.constraint_set if not c.is_implicit_collision} == {touch("green_box")}
+    assert g.extra["speed"] == 0.5 and "do it" in g.extra["ignored"]
+    text = "kindly prepone the green box, first touch the green box then go to the red box"
+    assert explicit(model, text) == {touch("green_box", 1), go("red_box", 2)}
+    assert ignored(model, text) == ["prepone the green box"]
+    # an object named only in the "prepone" clause is never dropped
+    with pytest.raises(InstructionError):
+        understand(model, "prepone the yellow chair, first touch the green box then go to the red box",
+                   world("default"))
