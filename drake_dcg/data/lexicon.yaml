@@ -1156,6 +1156,14 @@ regional:
     turn face to: face
     turn look at: look at
     back to here: back here
+    # "lastly / finally come back here" is "then come back here" (the grammar reads a return to
+    # the start after "then" only; s3_mandarin "..., lastly come back to here")
+    lastly come back to here: then come back here
+    lastly go back to here: then go back here
+    lastly come back: then come back
+    lastly go back: then go back
+    finally come back: then come back
+    finally go back: then go back
     # French L1: "revenir à" ("come back at the start"), "à côté de" without "to" ("go next the
     # table"), "rester" ("rest at 0.5 m of X"). Not "approach (you) of X": its "and stop D from it"
     # reads as SPEC's labels do (near X and D from it), which the s3_french tester did not mean
