@@ -1131,8 +1131,10 @@ regional:
     # Indian English: "revert" is "go back", "the starting place" the start (SPEC 9.2)
     revert back to: go back to
     revert to: go back to
-    reverting back to: going back to
-    reverting to: going back to
+    reverting back to: go back to
+    reverting to: go back to
+    # Indian English spelling: "keep atleast 1 m from X"
+    atleast: at least
     revert back: go back
     the starting place: the start
     your starting place: the start

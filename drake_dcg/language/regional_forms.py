@@ -107,6 +107,7 @@ def reword(ws, lex: Lexicon, log) -> None:
     if not words:
         return
     _leading_particles(ws, lex)
+    _half_unit(ws, lex, log)
     _table_rewrites(ws, tables, log)
     _skips(ws, tables, log)
     _framing(ws, lex, tables)
@@ -644,3 +645,12 @@ def _keep_distance_after(ws, lex: Lexicon, log) -> None:
             continue
         _report(ws, i, i + 1, (), log)
         return
+
+
+def _half_unit(ws, lex: Lexicon, log) -> None:
+    """"stop at half metre distance from the sink" (Indian English, no article): "half" right before
+    a unit is 0.5 of it (SPEC 8.1's "half a metre")."""
+    units = lex.wording().units
+    for i in range(len(ws.items) - 1):
+        if ws.items[i][1] == "half" and ws.items[i + 1][1] in units:
+            _report(ws, i, i + 1, ("0.5",), log)

@@ -780,12 +780,15 @@ def _stop_at_distance(ws, lex: Lexicon, read_as: list) -> None:
             i += 1
             continue
         words = _words(ws)
-        if words[i] in _STOP_VERBS and i > 0:
+        if words[i] in _STOP_VERBS:
             k = i + 1 + (1 if words[i + 1:i + 2] == ["at"] else 0)
             h = k
             while h < len(words) and words[h] in _HEDGES:
                 h += 1
             end = distance_end(words, h, units)
+            if end is not None and i == 0 and (end >= len(words) or words[end] in ("and", "then", "but", "short")
+                                               or ws.comma_at(end)):
+                end = None  # at the start no object is named before it; "stop at D from X" is read below
             if end is not None:
                 nxt = words[end] if end < len(words) else ""
                 typed = ws.typed(i, end + (1 if nxt == "short" else 0))
