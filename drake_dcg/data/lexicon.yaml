@@ -1145,6 +1145,17 @@ regional:
     duck back to: go back to
     duck to: go to
     go sit: go
+    # "don't go bumping it": the negated verb itself (SPEC 8.4's "don't hit X")
+    do n't go bumping: do n't bump
+    do n't go hitting: do n't hit
+    do n't go knocking: do n't knock
+    do n't go touching: do n't touch
+    # "heaps of room round the ball": keep well clear of it (SPEC 9.6's avoidance wording)
+    heaps of room round: while staying away from
+    heaps of room around: while staying away from
+    # "come back where you started" (SPEC 9.2: the start)
+    back to where you started: back to the start
+    back where you started: back to the start
     go and sit: go
     chuck a look at: look at
     have a squiz at: look at
@@ -1170,6 +1181,10 @@ regional:
     # table"), "rester" ("rest at 0.5 m of X"). Not "approach (you) of X": its "and stop D from it"
     # reads as SPEC's labels do (near X and D from it), which the s3_french tester did not mean
     back at the start: back to the start
+    passing not near of: while staying away from
+    passing not near: while staying away from
+    pass not near of: while staying away from
+    pass not near: while staying away from
     back at start: back to the start
     go next the: go next to the
     rest at: stop at

@@ -108,6 +108,7 @@ def reword(ws, lex: Lexicon, log) -> None:
         return
     _leading_particles(ws, lex)
     _half_unit(ws, lex, log)
+    _distance_then_minimum(ws, lex, log)
     _table_rewrites(ws, tables, log)
     _skips(ws, tables, log)
     _framing(ws, lex, tables)
@@ -127,6 +128,7 @@ def reword(ws, lex: Lexicon, log) -> None:
     _noun_top(ws, lex, log)
     _serial_put(ws, lex, log)
     _keep_distance_after(ws, lex, log)
+    _clearance_after(ws, lex, log)
 
 
 # -- helpers -------------------------------------------------------------------------------------
@@ -654,3 +656,55 @@ def _half_unit(ws, lex: Lexicon, log) -> None:
     for i in range(len(ws.items) - 1):
         if ws.items[i][1] == "half" and ws.items[i + 1][1] in units:
             _report(ws, i, i + 1, ("0.5",), log)
+
+
+def _distance_then_minimum(ws, lex: Lexicon, log) -> None:
+    """"keep 1 m minimum", "one metre distance minimum" (Indian, French L1): the bound after the
+    distance is "at least D" / "at most D" before it (learner_forms reads "minimum D")."""
+    from drake_dcg.language.register_forms import distance_end
+
+    units = lex.wording().units
+    i = 0
+    while i < len(ws.items):
+        words = _words(ws)
+        end = distance_end(words, i, units)
+        if end is None:
+            i += 1
+            continue
+        k = end + (1 if end < len(words) and words[end] == "distance" else 0)
+        if k < len(words) and words[k] in ("minimum", "min", "maximum", "max"):
+            bound = ("at", "least") if words[k].startswith("min") else ("at", "most")
+            _report(ws, i, k + 1, (*bound, *words[i:end]), log)
+        i = end
+
+
+def _clearance_after(ws, lex: Lexicon, log) -> None:
+    """"keep away from the table and the ball, one metre distance minimum", "pass not near of the
+    hammer, keep 1 m minimum": a closing "(keep) at least D" after a clause that keeps away from
+    objects is that clause's clearance ("keep at least D away from X", SPEC 9.6)."""
+    from drake_dcg.language.register_forms import distance_end
+
+    units = lex.wording().units
+    words = _words(ws)
+    for a in range(1, len(words) - 2):
+        if words[a:a + 2] != ["away", "from"] or words[a - 1] not in ("keep", "stay", "staying", "keeping"):
+            continue
+        end = _np_end(words, a + 2, lex)
+        while end is not None and end < len(words) and words[end] == "and" and _np_end(words, end + 1, lex):
+            end = _np_end(words, end + 1, lex)
+        if end is None or end >= len(words) or not ws.comma_at(end):
+            continue
+        k = end + (1 if words[end] == "keep" else 0)
+        if words[k:k + 2] != ["at", "least"]:
+            continue
+        d = distance_end(words, k + 2, units)
+        if d is None or not (d == len(words) or ws.comma_at(d) or words[d] in _BOUNDARY):
+            continue
+        dist = words[k + 2:d]
+        typed = ws.typed(a - 1, d)
+        new = [words[a - 1], "at", "least", *dist, "away", "from", *words[a + 2:end]]
+        src = ws.items[a - 1][0]
+        last = ws.items[d - 1][0]
+        ws.items[a - 1:d] = [(last if n == len(new) - 1 else src, w) for n, w in enumerate(new)]
+        log.append((typed, " ".join(new)))
+        return
