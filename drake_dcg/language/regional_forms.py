@@ -129,6 +129,7 @@ def reword(ws, lex: Lexicon, log) -> None:
     _serial_put(ws, lex, log)
     _keep_distance_after(ws, lex, log)
     _clearance_after(ws, lex, log)
+    _keep_away_without_from(ws, lex, log)
 
 
 # -- helpers -------------------------------------------------------------------------------------
@@ -506,9 +507,16 @@ def distance_of(tokens: list[str], lex: Lexicon, notes) -> list[str]:
 
 
 def _leading_particles(ws, lex: Lexicon) -> None:
-    """"righto. pick up the red cup", "ok la, now put ...": particles opening the instruction."""
+    """"righto. pick up the red cup", "ok la, now put ...": particles opening the instruction. A
+    leading "first" before a placing verb with "then" after it is the order the stages already
+    have (SPEC 8.2), so it goes too: the manipulation reader takes "pick up X, then ..." only."""
     while len(ws.items) > 1 and ws.items[0][1] in _LEADING_PARTICLES and \
             (ws.items[0][1] not in ("ok", "okay", "alright", "so") or ws.items[1][1] in _LEADING_PARTICLES):
+        del ws.items[0]
+    words = _words(ws)
+    if len(words) > 2 and words[0] in ("first", "firstly") and words[1] in ("pick", "take", "grab", "put", "place",
+                                                                            "keep", "pose", "chuck") \
+            and "then" in words[2:]:
         del ws.items[0]
 
 
@@ -706,5 +714,38 @@ def _clearance_after(ws, lex: Lexicon, log) -> None:
         src = ws.items[a - 1][0]
         last = ws.items[d - 1][0]
         ws.items[a - 1:d] = [(last if n == len(new) - 1 else src, w) for n, w in enumerate(new)]
+        log.append((typed, " ".join(new)))
+        return
+
+
+def _keep_away_without_from(ws, lex: Lexicon, log) -> None:
+    """Mandarin L1 "keep away orange table 30 centimeter", "keep away it 50 centimeter", "but blue
+    crate keep away 1 meter" (离...远一点): "keep at least D away from X" (SPEC 9.6), "keep away from
+    X" without a distance. Only with an object phrase right before or after "keep away"."""
+    from drake_dcg.language.register_forms import distance_end
+
+    units = lex.wording().units
+    words = _words(ws)
+    for k in range(len(words) - 1):
+        if words[k:k + 2] != ["keep", "away"] or words[k + 2:k + 3] == ["from"]:
+            continue
+        end = _np_end(words, k + 2, lex)
+        a = k
+        if end is not None:  # "keep away X (D)"
+            np, after = words[k + 2:end], end
+        else:  # "X keep away D": the object phrase before it, at the start of its clause
+            a = next((m for m in range(k - 1, -1, -1) if _clause_start(ws, m)), None)
+            if a is None or _np_end(words, a, lex) != k or words[a] in ("it", "them"):
+                continue
+            np, after = words[a:k], k + 2
+        d = distance_end(words, after, units)
+        stop = d if d is not None else after
+        if not (stop == len(words) or ws.comma_at(stop) or words[stop] in _BOUNDARY):
+            continue
+        dist = words[after:d] if d is not None else []
+        new = ["keep", *(["at", "least", *dist] if dist else []), "away", "from", *np]
+        typed = ws.typed(a, stop)
+        first, last = ws.items[a][0], ws.items[stop - 1][0]
+        ws.items[a:stop] = [(last if n == len(new) - 1 else first, w) for n, w in enumerate(new)]
         log.append((typed, " ".join(new)))
         return
