@@ -1133,8 +1133,11 @@ regional:
     revert to: go back to
     reverting back to: go back to
     reverting to: go back to
-    # Indian English spelling: "keep atleast 1 m from X"
+    # Indian English spelling: "keep atleast 1 m from X"; "keep distance from X" keeps away from it
     atleast: at least
+    # (not "..., keeping distance from X" after a list: SPEC 9.4 gives it to the last stage only,
+    # where the s3_indian tester meant the whole way)
+    keep distance from: keep away from
     revert back: go back
     the starting place: the start
     your starting place: the start

@@ -159,9 +159,13 @@ def _np_end(words: list[str], i: int, lex: Lexicon) -> int | None:
     "it"), or None. Determiners, colours and size words, then a noun (or "one")."""
     if i < len(words) and words[i] in ("it", "them"):
         return i + 1
-    k = i
+    k, unknown = i, 0
     while k < len(words) and (words[k] in _DETERMINERS or words[k] in lex.colors
-                              or lex.adjective(words[k]) is not None or words[k] in _FRENCH_ARTICLES):
+                              or lex.adjective(words[k]) is not None or words[k] in _FRENCH_ARTICLES
+                              or (unknown < 2 and k > i and not lex.is_known(words[k]) and words[k].isalpha())):
+        # a word the lexicon lacks inside the phrase ("the wood table": a word of wood_table's name,
+        # or a typo) is left for SPEC 9.5's readings to settle, after the noun is found
+        unknown += not lex.is_known(words[k])
         k += 1
     if k < len(words) and (is_object_word(words[k], lex) or words[k] == "floor") and not lex.robot_part(words[k]):
         return k + 1
@@ -191,7 +195,7 @@ def _clause_end(ws, i: int, lex: Lexicon) -> bool:
     k = i + 1
     while k < len(words) and is_goal_free(words[k], lex) and not ws.comma_at(k):
         k += 1
-    return k >= len(words) or ws.comma_at(k) or words[k] in _CLAUSE_WORDS or "VB" in lex.tags(words[k]) \
+    return k >= len(words) or _mark_before(ws, k) or words[k] in _CLAUSE_WORDS or "VB" in lex.tags(words[k]) \
         or words[k] in _TOPIC_VERBS
 
 
@@ -345,6 +349,13 @@ def _placing(ws, lex: Lexicon, log) -> None:
             on, after = ("down",), end  # French "poser X à côté de / devant / à D de Y": put X there
         if on is None and w.startswith("chuck") and ws.at(end, ("down",)):
             on, after = ("down",), end + 1
+        if on is None and not w.startswith("chuck") and ws.at(end, ("side", "of")) and \
+                _np_end(words, end + 2, lex) is not None:
+            # Indian English "keep it side of the can": beside it
+            log.append((ws.typed(end, end + 2), "beside"))
+            ws.items[end:end + 2] = [(ws.items[end][0], "beside")]
+            words = _words(ws)
+            on, after = ("down",), end
         if on is None or (on != ("down",) and _np_end(words, after, lex) is None):
             i += 1
             continue
