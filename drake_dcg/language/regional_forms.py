@@ -162,7 +162,8 @@ def _np_end(words: list[str], i: int, lex: Lexicon) -> int | None:
     k, unknown = i, 0
     while k < len(words) and (words[k] in _DETERMINERS or words[k] in lex.colors
                               or lex.adjective(words[k]) is not None or words[k] in _FRENCH_ARTICLES
-                              or (unknown < 2 and k > i and not lex.is_known(words[k]) and words[k].isalpha())):
+                              or (unknown < 2 and k > i and not lex.is_known(words[k]) and words[k].isalpha()
+                                  and words[k] != "floor")):
         # a word the lexicon lacks inside the phrase ("the wood table": a word of wood_table's name,
         # or a typo) is left for SPEC 9.5's readings to settle, after the noun is found
         unknown += not lex.is_known(words[k])
