@@ -252,3 +252,48 @@ def test_do_it_carefully_and_prepone(model):
     with pytest.raises(InstructionError):
         understand(model, "prepone the yellow chair, first touch the green box then go to the red box",
                    world("default"))
+
+
+# 9. distances and clearances said the learners' way
+def avoid(x, d=None, stage=None):
+    return Constraint("proximity", "base", x, "path", "inverted", d, stage)
+
+
+def test_half_metre_and_a_bound_after_the_distance(model):
+    assert explicit(model, "stop at half metre distance from the green box") == {
+        go("green_box", d=0.75), Constraint("proximity", "base", "green_box", "terminal", "inverted", 0.25)}
+    assert explicit(model, "keep atleast half metre away from the red box and go to the yellow chair") == {
+        avoid("red_box", 0.5), go("yellow_chair")}
+    text = "go to the yellow chair but keep away from the red box and the blue crate, one metre distance minimum"
+    assert explicit(model, text) == {go("yellow_chair"), avoid("red_box", 1.0), avoid("blue_crate", 1.0)}
+    assert "read 'one metre distance minimum' as 'at least one metre'" in reported(model, text)
+
+
+def test_keep_away_without_from(model):
+    assert explicit(model, "go to the yellow chair but keep away red box 30 centimeter") == {
+        go("yellow_chair"), avoid("red_box", 0.3)}
+    assert explicit(model, "go to the yellow chair but red box keep away 1 meter") == {
+        go("yellow_chair"), avoid("red_box", 1.0)}
+    assert explicit(model, "go to the yellow chair, heaps of room round the red box") == {
+        go("yellow_chair"), avoid("red_box")}
+    assert explicit(model, "keep distance from the red box and go to the green box") == {
+        go("green_box"), avoid("red_box")}
+
+
+def test_a_closing_keep_distance_after_a_goal(model):
+    assert same_as(model, "go to the green box, keep 50 centimeter", "go 50 centimeter from the green box")
+    assert "keep" in ignored(model, "go to the green box, keep 50 centimeter")
+
+
+# 10. more placing and returning
+def test_keep_it_side_of_and_returning(model):
+    assert explicit(model, "pick up the yellow block and keep it side of the green can", "m_kitchen") == {
+        hold("yellow_block", 1), Constraint("proximity", "yellow_block", "green_can", "terminal", "active", None, 2)}
+    text = "first pick up the blue block, then put it on the black shelf, lastly come back to here"
+    assert explicit(model, text, "m_kitchen") == {hold("blue_block", 1), on("blue_block", "black_shelf", 2),
+                                                  go(START, 3)}
+    assert explicit(model, "grab the red cup, put it on the black shelf and come back where you started",
+                    "m_kitchen") == {hold("red_cup", 1), on("red_cup", "black_shelf", 2), go(START, 3)}
+    assert explicit(model, "go to the green box, dont go bumping the red box") == {go("green_box")}
+    assert explicit(model, "go to the orange table passing not near the red chair", "kitchen") == {
+        go("orange_table"), avoid("red_chair")}
