@@ -229,12 +229,17 @@ def test_french_articles_glosses_and_distances(model):
                                                                            touch("green_box", 2)}
     assert explicit(model, "touch the green box and come back here after") == {touch("green_box", 1),
                                                                               go(START, 2)}
+    assert explicit(model, "go to the cone at the left", "yard") == {go("orange_cone")}
 
 
-def test_french_distance_after_stay_and_put_stays_refused(model):
-    """"rester à D de X" (end there) is not SPEC 9.6's "stay D from X" (a clearance on the way), and the
-    placing reader drops a distance: both stay refused rather than read as something else."""
-    for scene, text in (("default", "go to the red box, stay at 1 metre of it"),
+def test_french_distance_after_stay_and_put(model):
+    """"..., reste à D de lui" closing a goal says where it ends (the goal's distance), never SPEC 9.6's
+    clearance; "stay at D of X" naming another object, and a placing with a distance (the placing
+    reader drops a distance), stay refused rather than read as something else."""
+    assert same_as(model, "go to the right of the red box, stay at 1 metre of it",
+                   "go 1 metre to the right of the red box")
+    assert same_as(model, "go on the left of the red box, at 0,5 m", "go 0.5 m to the left of the red box")
+    for scene, text in (("default", "go to the red box, stay at 1 metre of the blue crate"),
                         ("m_kitchen", "pose the blue block at 10 cm of the red cup, on the wood table")):
         with pytest.raises(ValueError):  # exit 2
             understand(model, text, world(scene))

@@ -798,6 +798,8 @@ def _distance_after_place(tokens: list[str], lex: Lexicon, notes: _Notes) -> lis
         if new is None and rest[:2] in (["in", "front"],) or rest[:1] in (["behind"],) or \
                 rest[:3] in (["to", "the", "left"], ["to", "the", "right"]):
             new = [*distance, *rest]
+        elif new is None and rest[:2] in (["on", "the"], ["at", "the"]) and rest[2:4] in (["left", "of"], ["right", "of"]):
+            new = [*distance, "to", "the", *rest[2:]]  # French L1 "à gauche de X, à 0,5 m" (s3_french)
         if new is None:
             continue
         notes.read(out[place_at:end], new)

@@ -130,6 +130,7 @@ def reword(ws, lex: Lexicon, log) -> None:
     _keep_distance_after(ws, lex, log)
     _clearance_after(ws, lex, log)
     _keep_away_without_from(ws, lex, log)
+    _at_the_side(ws, lex, log)
 
 
 # -- helpers -------------------------------------------------------------------------------------
@@ -651,6 +652,21 @@ def _serial_put(ws, lex: Lexicon, log) -> None:
         return
 
 
+def _distance_end(words: list[str], i: int, units) -> int | None:
+    """register_forms.distance_end, also for a decimal comma ("0,5 m", read by learner_forms later)."""
+    import re
+
+    from drake_dcg.language.register_forms import distance_end
+
+    if i < len(words):
+        m = re.match(r"^\d+,\d{1,2}([^\W\d_]*)$", words[i])
+        if m and m.group(1) in units:
+            return i + 1
+        if m and not m.group(1) and i + 1 < len(words) and words[i + 1] in units:
+            return i + 2
+    return distance_end(words, i, units)
+
+
 def _keep_distance_after(ws, lex: Lexicon, log) -> None:
     """"green ball, go there, keep 50 centimeter": a closing "keep D" with no landmark after a goal
     says how far from that goal's object to end (the bare distance after a place, learner_forms);
@@ -660,12 +676,26 @@ def _keep_distance_after(ws, lex: Lexicon, log) -> None:
     units = lex.wording().units
     words = _words(ws)
     for i in range(1, len(words) - 1):
-        if words[i] != "keep" or not ws.comma_at(i):
+        if not ws.comma_at(i):
             continue
-        end = distance_end(words, i + 1, units)
-        if end is None or end != len(words):
+        # "..., keep D", "..., at D" (French "à 0,5 m"), "..., stay at D of it" (French "reste à D de lui")
+        lead = next((p for p in (("keep",), ("at",), ("stay", "at")) if ws.at(i, p)), None)
+        if lead is None:
             continue
-        _report(ws, i, i + 1, (), log)
+        end = _distance_end(words, i + len(lead), units)
+        if end is None:
+            continue
+        if lead == ("stay", "at"):
+            if words[end:] != ["of", "it"]:
+                continue
+            _report(ws, i, i + len(lead), (), log)
+            words = _words(ws)
+            end = _distance_end(words, i, units)
+            _report(ws, end, end + 2, (), log)
+            return
+        if end != len(words):
+            continue
+        _report(ws, i, i + len(lead), (), log)
         return
 
 
@@ -761,3 +791,14 @@ def _keep_away_without_from(ws, lex: Lexicon, log) -> None:
         ws.items[a:stop] = [(last if n == len(new) - 1 else first, w) for n, w in enumerate(new)]
         log.append((typed, " ".join(new)))
         return
+
+
+def _at_the_side(ws, lex: Lexicon, log) -> None:
+    """French "le cône à gauche": "the cone at the left" (the clause ending there) is "the cone on the
+    left" (SPEC 8.4's places relative to the robot)."""
+    words = _words(ws)
+    for i in range(1, len(words) - 2):
+        if words[i:i + 2] == ["at", "the"] and words[i + 2] in ("left", "right") and is_object_word(words[i - 1], lex) \
+                and (i + 3 == len(words) or _mark_before(ws, i + 3) or words[i + 3] in _BOUNDARY):
+            _report(ws, i, i + 1, ("on",), log)
+            return
