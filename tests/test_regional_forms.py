@@ -302,3 +302,22 @@ def test_keep_it_side_of_and_returning(model):
     assert explicit(model, "go to the green box, dont go bumping the red box") == {go("green_box")}
     assert explicit(model, "go to the orange table passing not near the red chair", "kitchen") == {
         go("orange_table"), avoid("red_chair")}
+
+
+# 11. negated clauses
+def test_a_negated_pick_up_with_nothing_picked_up_adds_nothing(model):
+    assert explicit(model, "tap the red box with your gripper. dont pick it up") == {touch("red_box")}
+    assert "dont pick it up" in ignored(model, "tap the red box with your gripper. dont pick it up")
+    assert explicit(model, "touch the red cup, but don't take it", "m_kitchen") == {touch("red_cup")}
+    # with a pick-up asked elsewhere it is no idle remark: left to the parser (refused)
+    with pytest.raises(ValueError):
+        understand(model, "pick up the red cup and put it on the black shelf, don't pick up the blue block",
+                   world("m_kitchen"))
+
+
+def test_a_negated_touch_after_a_comma_joins_like_but(model):
+    assert same_as(model, "go near the blue crate and face it, dont touch it",
+                   "go near the blue crate and face it but don't touch it")
+    # "don't go up to X" after a comma was meant as "not all the way": not read as avoiding X
+    with pytest.raises(ValueError):
+        understand(model, "go near the blue crate and face it, dont go up to the blue crate", world("default"))

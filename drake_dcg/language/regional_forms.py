@@ -131,6 +131,8 @@ def reword(ws, lex: Lexicon, log) -> None:
     _clearance_after(ws, lex, log)
     _keep_away_without_from(ws, lex, log)
     _at_the_side(ws, lex, log)
+    _no_pick_up(ws, lex, log)
+    _comma_negation(ws, lex)
 
 
 # -- helpers -------------------------------------------------------------------------------------
@@ -802,3 +804,56 @@ def _at_the_side(ws, lex: Lexicon, log) -> None:
                 and (i + 3 == len(words) or _mark_before(ws, i + 3) or words[i + 3] in _BOUNDARY):
             _report(ws, i, i + 1, ("on",), log)
             return
+
+
+_NEGATION_STARTS = (("do", "n't"), ("dont",), ("do", "not"), ("never",))
+_PICK_VERBS = frozenset({"pick", "take", "grab", "lift", "hold", "carry", "grasp"})
+_MOVE_VERBS = _PICK_VERBS | _PUT_VERBS | frozenset({"keep", "pose", "chuck", "bring", "move", "fetch", "get"})
+
+
+def _no_pick_up(ws, lex: Lexicon, log) -> None:
+    """"tap the hammer with your gripper. dont pick it up", "touch the cup, but don't take it": the
+    robot picks nothing up unless asked (SPEC 9.8), so a negated pick-up adds nothing (ignored)
+    where no other verb of the instruction moves an object; else it is left (refused)."""
+    words = _words(ws)
+    for i in range(1, len(words) - 1):
+        neg = next((p for p in _NEGATION_STARTS if ws.at(i, p)), None)
+        if neg is None:
+            continue
+        v = i + len(neg)
+        if v >= len(words) or words[v] not in _PICK_VERBS:
+            continue
+        k = v + 1
+        if k < len(words) and words[k] == "up":
+            k += 1
+        end = _np_end(words, k, lex)
+        if end is None and k < len(words) and words[k] in ("anything", "nothing"):
+            end = k + 1
+        if end is None:
+            continue
+        if end < len(words) and words[end] == "up":
+            end += 1
+        if not (end == len(words) or _mark_before(ws, end) or words[end] in _BOUNDARY):
+            continue
+        if any(w in _MOVE_VERBS for m, w in enumerate(words) if not i <= m < end):
+            continue
+        head = words[end - 1] if words[end - 1] != "up" else words[end - 2]
+        if head not in ("it", "them", "anything", "nothing") and head not in words[:i]:
+            continue  # an object named only here is left to SPEC 9.6's check, never dropped
+        a = i - 1 if words[i - 1] in ("and", "but") else i
+        _report(ws, a, end, (), log)
+        return
+
+
+def _comma_negation(ws, lex: Lexicon) -> None:
+    """"go near the crate and face it, dont touch it": a negated clause after a comma joins like
+    "but" (SPEC 8.4), as "..., but don't touch it" does; nothing is dropped."""
+    for i in range(len(ws.items) - 1, 1, -1):
+        if not ws.comma_at(i) or ws.items[i - 1][1] in ("and", "but", "then"):
+            continue
+        neg = next((p for p in _NEGATION_STARTS if ws.at(i, p)), None)
+        # only a negated touch (SPEC 8.4's "don't touch / hit X": the implicit constraint); "..., don't
+        # go up to the couch" was meant as "not all the way", which "but don't go to X" (avoid it) is not
+        if neg is not None and "and" in _words(ws)[:i] and i + len(neg) < len(ws.items) and \
+                ws.items[i + len(neg)][1] in ("touch", "hit", "bump", "knock", "tap", "contact"):
+            ws.items.insert(i, (ws.items[i][0], "but"))
