@@ -27,7 +27,16 @@ sets). Each rule is a construction or a word class, never a sentence:
   block (also) put on X" -> the verb first; "X and Y both avoid" -> "avoid X and Y";
 - "prepone X, first A then B": the ordering is the stated one, so the "prepone X" clause adds
   nothing (ignored; only when each object it names is named again after it);
-- "(kindly) do it carefully": the manner is read (SPEC 9.4), "do it" adds nothing (ignored).
+- "(kindly) do it carefully": the manner is read (SPEC 9.4), "do it" adds nothing (ignored);
+- distances and clearances: "half metre", "D (distance) minimum" -> "at least D"; "keep away
+  from X, one metre minimum" and "keep away X 30 centimeter" -> "keep at least D away from X";
+  a closing "..., keep D" / "..., at D" / "..., stay at D of it" -> the goal's distance; French
+  "go at D of X" -> "go D from X" (`distance_of`, a learner_forms rule after its decimal comma);
+- negations: "..., don't pick it up" where nothing else moves an object adds nothing (ignored);
+  "X and Y, don't touch it" joins like "but".
+
+docs/semantics.md ("l1: regional and L1 forms") lists every form with the probe family that
+showed it and what stays refused.
 
 Run by language.register_forms.reword (before framing, reasons and stage lists) on the
 normaliser's working words, so a comma typed is still seen; every rewrite is reported as a
@@ -560,9 +569,8 @@ def _glosses(ws, lex: Lexicon, log) -> None:
         j = i
         while j < len(ws.items) and ws.items[j][0] >= 0 and ")" not in _gap_after(ws, j) and j - i < 4:
             j += 1
-        inner = [w for w in _words(ws)[i:j + 1] if w not in _FRENCH_ARTICLES]
-        inner = [table[w][0] if w in table else w[2:] if w.startswith("l'") and w[2:] in table and False else w
-                 for w in (x[2:] if x.startswith("l'") else x for x in inner)]
+        # the bracket's words as read: articles dropped ("la", "l'"), first-language words in English
+        inner = [w[2:] if w.startswith("l'") else w for w in _words(ws)[i:j + 1] if w not in _FRENCH_ARTICLES]
         inner = [table[w][0] if w in table else w for w in inner]
         prev = lex.type_of_noun(ws.items[i - 1][1])
         if prev and inner and lex.type_of_noun(inner[-1].split()[-1]) == prev and \
