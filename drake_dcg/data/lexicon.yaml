@@ -778,12 +778,14 @@ front_end:
               # address terms and calls people open or close a request with ("sugar, go to the fridge",
               # "go to the sink, buddy", "good boy"): they name the robot, not a goal
               sugar, honey, hon, hun, buddy, bud, pal, sweetie, sweetheart, darling, dear, luv, boss, chief,
-              partner, pardner, champ, kiddo, babe, sir, maam, fella, hiya, howdy, oi, yall, "y'all", hey, listen]
+              partner, pardner, champ, kiddo, babe, sir, maam, fella, hiya, howdy, oi, yall, "y'all", hey, listen,
+              # discourse particles of Indian, Singapore / Mandarin-L1 and Australian English (issue 21, s3 probes)
+              yaar, ji, na, lah, la, leh, lor, ya, mate, righto, xiexie]
   # A chat interjection after the request opens a comment to its end ("..., lol long trip",
   # "... im starving", "... omg its not that hard"): ignored and reported like a reason, refused
   # when it names an object (SPEC 9.4's reasons rule).
   comment_openers: [lol, lmao, lmfao, rofl, omg, wow, smh, haha, hehe, ugh, i am, i do n't, i do not, i have,
-                    i need, i want to, i wanna, i 'm]
+                    i need, i want to, i want, i wanna, i 'm]
   # Homophones of dictation read as the word meant where the typed word cannot stand: "too" / "two"
   # before a determiner is "to"; "read" between a determiner and a noun is "red". Reported.
   homophones:
@@ -830,7 +832,9 @@ front_end:
               kicking: kick, roll: roll, rolling: roll, throw: throw, throwing: throw, toss: toss,
               tossing: toss, pull: pull, pulling: pull, drag: drag, dragging: drag, knock: knock,
               knocking: knock, flip: flip, spin: spin, turn on: turn on, turn off: turn off, switch on: switch on,
-              switch off: switch off, clean: clean, wash: wash}
+              switch off: switch off, clean: clean, wash: wash,
+              # Australian "chuck" is throwing, except "chuck X on Y" (put, language.regional_forms)
+              chuck: chuck, chucking: chuck, hurl: hurl, hurling: hurl}
   # Words after which a stationary request joins the stage before it ("when you get there, face X").
   arrival: [when you get there, once you get there, when you are there, once you are there,
             when you reach it, once you reach it, when you arrive, once you arrive, as soon as you get there,
@@ -1122,3 +1126,87 @@ learners:
   # Phrases that add no goal in learners' English, dropped and reported as ignored:
   # "keep all the time 1 m distance from X" (how a path requirement already holds).
   ignored: [all the time, the all time, every time, at every moment]
+
+# ---------------------------------------------------------------------------
+# Regional and L1 wording (SPEC 9.4, issue 21; read by drake_dcg.language.regional_forms, which
+# owns this section; docs/semantics.md, "l1: regional and L1 forms", lists the probe families).
+# Phrases as the tokenizer gives them ("don't" is "do n't").
+regional:
+  # read as the words given, each one reported ("read 'revert back to' as 'go back to'")
+  rewrites:
+    # Indian English: "revert" is "go back", "the starting place" the start (SPEC 9.2)
+    revert back to: go back to
+    revert to: go back to
+    reverting back to: go back to
+    reverting to: go back to
+    # Indian English spelling: "keep atleast 1 m from X"; "keep distance from X" keeps away from it
+    atleast: at least
+    # (not "..., keeping distance from X" after a list: SPEC 9.4 gives it to the last stage only,
+    # where the s3_indian tester meant the whole way)
+    keep distance from: keep away from
+    revert back: go back
+    the starting place: the start
+    your starting place: the start
+    # Australian: "duck over to" is a quick "go over to"; "go sit by X" waits there (SPEC 8.4: go)
+    duck over to: go over to
+    duck across to: go over to
+    duck round to: go round to
+    duck back to: go back to
+    duck to: go to
+    go sit: go
+    # "don't go bumping it": the negated verb itself (SPEC 8.4's "don't hit X")
+    do n't go bumping: do n't bump
+    do n't go hitting: do n't hit
+    do n't go knocking: do n't knock
+    do n't go touching: do n't touch
+    # "heaps of room round the ball": keep well clear of it (SPEC 9.6's avoidance wording)
+    heaps of room round: while staying away from
+    heaps of room around: while staying away from
+    # "come back where you started" (SPEC 9.2: the start)
+    back to where you started: back to the start
+    back where you started: back to the start
+    go and sit: go
+    chuck a look at: look at
+    have a squiz at: look at
+    # turning where it stands (register_forms reads "don't move" with a face as SPEC 9.2's "stay where you are")
+    there is no need to move anywhere: do n't move
+    there is no need to move: do n't move
+    no need to move anywhere: do n't move
+    no need to move: do n't move
+    no need move: do n't move
+    # Mandarin L1: "turn face to X" / "turn look at X" is "face X" (SPEC 9.4's "turn and face X")
+    turn face to: face
+    turn look at: look at
+    back to here: back here
+    # "lastly / finally come back here" is "then come back here" (the grammar reads a return to
+    # the start after "then" only; s3_mandarin "..., lastly come back to here")
+    lastly come back to here: then come back here
+    lastly go back to here: then go back here
+    lastly come back: then come back
+    lastly go back: then go back
+    finally come back: then come back
+    finally go back: then go back
+    # French L1: "revenir à" ("come back at the start"), "à côté de" without "to" ("go next the
+    # table"), "rester" ("rest at 0.5 m of X"). Not "approach (you) of X": its "and stop D from it"
+    # reads as SPEC's labels do (near X and D from it), which the s3_french tester did not mean
+    back at the start: back to the start
+    passing not near of: while staying away from
+    passing not near: while staying away from
+    pass not near of: while staying away from
+    pass not near: while staying away from
+    back at start: back to the start
+    go next the: go next to the
+    rest at: stop at
+    # Indian English: "(back) to where you are standing (now)" is the start (SPEC 9.2); "just turn
+    # only" turns where it stands (register_forms' "turn in place")
+    where you are standing now: the start
+    where you are standing: the start
+    just turn only: turn in place
+    turn only: turn in place
+  # framing that asks, dropped at a clause's start when a verb the robot does follows (not listed)
+  framing: [please help me to, please help me, help me to, help me, can you help me to, can you help me,
+            i want you to, i want to, i want, i need you to, reckon you could, reckon you can,
+            i reckon you could]
+  # phrases that add no goal: ignored and reported
+  skips: [kindly do the needful, do the needful, hang a left and, hang a right and, hang a left then,
+          hang a right then, a little bit]
