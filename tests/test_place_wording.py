@@ -63,7 +63,7 @@ def band(child: str, d: float) -> set[Constraint]:
 def test_halves_are_read_as_numbers(model, text, metres):
     got, g = grounded(model, text, DEFAULT)
     assert got == band("red_box", metres)
-    assert any(c["read"].startswith(f"{metres:g} ") for c in g.extra["corrections"])  # reported
+    assert any(c["read"].split()[0] == f"{metres:g}" for c in g.extra["corrections"])  # reported
 
 
 @pytest.mark.parametrize("text, metres", [

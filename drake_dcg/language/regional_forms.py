@@ -714,7 +714,9 @@ def _half_unit(ws, lex: Lexicon, log) -> None:
     a unit is 0.5 of it (SPEC 8.1's "half a metre")."""
     units = lex.wording().units
     for i in range(len(ws.items) - 1):
-        if ws.items[i][1] == "half" and ws.items[i + 1][1] in units:
+        before = ws.items[i - 1][1] if i else ""
+        # "a half metre", "one and a half metres" are language.place_wording's (whole numbers too)
+        if ws.items[i][1] == "half" and ws.items[i + 1][1] in units and before not in ("a", "an", "and"):
             _report(ws, i, i + 1, ("0.5",), log)
 
 
