@@ -248,7 +248,8 @@ def _trailing_stop(ws, lex: Lexicon, log) -> None:
         k = end - len(p)
         if k > 1 and tuple(words[k:end]) == p:
             clause = max((i + 1 for i in range(k) if words[i] in ("then", ".", ";")), default=0)
-            once = _once_between(words, clause, k)
+            # only "stop / stay there" says the stop is at the place passed ("..., then stop" may be past it)
+            once = _once_between(words, clause, k) if "there" in p else None
             if once is None and passes_without_destination(words[clause:k]):
                 return  # "go past the box and stop there": where it stops is not said, left to the parser
             log.skip(ws.items[k][0], ws.typed(k, end))
