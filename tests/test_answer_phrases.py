@@ -28,9 +28,10 @@ OUTSIDE_SPEC_WORDING = {
 }
 # Question cases not asked yet, each a known defect (issue 22 stays open for it):
 # - nurse-61 "take green can -> put on wood table next to red cup" (a fresh probe of session 3):
-#   the attachment question re-grounds its two readings without SPEC 9.5's name words ("wood" of
-#   wood_table), so both fail and it is refused ("none can be done"); typed with "the table" it
-#   is asked.
+#   its attachment question now reads SPEC 9.5's name words in each reading ("wood" of wood_table;
+#   tests/test_questions.py asks it in SPEC words and tersely with "then"), so the one cause left is
+#   the arrow "->", technicians' notation not read yet (language/terse_forms.py): remove it here
+#   once the arrow is read.
 KNOWN_NOT_ASKED: frozenset[str] = frozenset({"nurse-61"})
 
 

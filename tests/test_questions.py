@@ -476,3 +476,55 @@ def test_a_side_as_the_second_place_is_the_verbs_reading_when_no_counter_is_on_t
     assert {(c.relation, c.child) for c in g.explicit if c.parent == "blue_block"} == {
         ("proximity", "green_can"), ("side", "green_can")}
     assert g.extra["left_out"][0]["answer"] == "anywhere on the counter that is to the left of the tin"
+
+
+NAMED = "take the green can and put it on the wood table next to the red cup"
+
+
+def _nurse_61_options() -> list[frozenset]:
+    """nurse-61's two readings (s3_nurse.jsonl), as the case file holds them."""
+    from drake_dcg.symbols import constraints_from_json
+
+    line = next(x for x in (CASES / "blind" / "s3_nurse.jsonl").read_text().splitlines() if '"nurse-61"' in x)
+    return [frozenset(constraints_from_json(o, "question.options")) for o in json.loads(line)["question"]["options"]]
+
+
+@pytest.mark.parametrize("typed", [NAMED, "take green can then put on wood table next to red cup"])
+def test_an_attachment_question_reads_the_name_words_of_its_options_and_answer_picks_each(model, typed):
+    """nurse-61 in SPEC words: "wood" is a word of wood_table's name only (SPEC 9.5). The place
+    is asked (9.7) before the words are read, so each reading is grounded with the name word read
+    too; without it both readings were refused ("has 2 readings and none can be done")."""
+    w = world("m_kitchen")
+    g = understand(model, typed, w)
+    q = g.question
+    assert q is not None and q.kind == "attachment", g
+    assert q.text == ("By 'on the wood table next to the red cup', do you mean 1 next to the red cup, on the surface "
+                      "the red cup stands on, or 2 anywhere on the wood table that is next to the red cup?")
+    assert {frozenset(o.constraints) for o in q.options} == set(_nurse_61_options())
+    assert g.extra["by_name"] == [{"typed": "wood", "name": "wood_table"}]  # said with the question
+    for answer, k in (("1", 0), ("2", 1), ("next to the red cup", 0), ("on the wood table", 1)):
+        a = understand(model, typed, w, answer=answer)
+        assert a.question is None and a.constraint_set == q.options[k].grounding.constraint_set, answer
+        assert a.extra["by_name"] == [{"typed": "wood", "name": "wood_table"}], answer
+
+
+def test_a_name_word_no_reading_fits_is_refused_with_each_readings_reason_not_unknown_word(model):
+    """ "on the wood table next to the tin": the tin stands on the white counter, so neither
+    reading is about the wood table; each reason says why, and "wood" is never called unknown."""
+    with pytest.raises(ValueError) as e:
+        understand(model, "take the blue block and put it on the wood table next to the tin", world("m_kitchen"))
+    msg = str(e.value)
+    assert "has 2 readings and none can be done" in msg and "unknown word" not in msg
+    assert "green_can stands on white_counter" in msg
+    assert "'wood' names wood_table, which this reading does not use (its objects: blue_block, white_counter)" in msg
+
+
+def test_cli_names_the_name_word_with_the_attachment_question_and_answers_it(capsys):
+    scene = str(CASES / "scenes" / "m_kitchen.yaml")
+    assert main(["ground", NAMED, "--scene", scene]) == 2
+    err = capsys.readouterr().err
+    assert "read 'wood' as naming wood_table" in err and "question: By 'on the wood table next to the red cup'" in err
+    assert main(["ground", NAMED, "--scene", scene, "--answer", "1", "--json", "-"]) == 0
+    rec = json.loads(capsys.readouterr().out)
+    assert {(c["relation"], c["child"]) for c in rec["constraints"] if c["parent"] == "green_can"} == {
+        ("proximity", "red_cup")}

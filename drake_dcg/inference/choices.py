@@ -15,6 +15,7 @@ import re
 from contextlib import contextmanager
 from contextvars import ContextVar
 from dataclasses import dataclass, replace
+from typing import Callable
 
 
 @dataclass(frozen=True)
@@ -33,6 +34,13 @@ class Choices:
     def with_attachment(self, place: str, reading: str) -> "Choices":
         key = _place_key(place)
         return replace(self, attachments=(*[(p, r) for p, r in self.attachments if p != key], (key, reading)))
+
+    def reworded(self, reword: Callable[[str], str]) -> "Choices":
+        """These choices for the instruction with words changed: each chosen phrase and place as
+        `reword` changes the text (the front end grounds "the table" for "the wood table", SPEC
+        9.5's name words: an answer about "on the wood table next to X" still holds there)."""
+        return replace(self, objects=tuple((" ".join(reword(p).split()), n) for p, n in self.objects),
+                       attachments=tuple((_place_key(reword(p)), r) for p, r in self.attachments))
 
     def object_for(self, phrase: str) -> str | None:
         return dict(self.objects).get(phrase.strip().lower())

@@ -57,7 +57,8 @@ def understand(model, instruction: str, world: WorldModel, answer: str | None = 
 
     lex = _lexicon_of(model)
     try:
-        return ask(lambda: understand_raising(model, instruction, world), instruction, world, lex, answer)
+        return ask(lambda: understand_raising(model, instruction, world), instruction, world, lex, answer,
+                   unknown=lambda e: _by_name_words(model, e, instruction, world, lex, explain=True))  # each option too
     except UnknownWordError as e:
         named = None if answer is not None else _by_name_words(model, e, instruction, world, lex)
         if named is None:
@@ -75,11 +76,14 @@ def _name_words(world: WorldModel) -> dict[str, set[str]]:
     return out
 
 
-def _by_name_words(model, error: UnknownWordError, instruction: str, world: WorldModel, lex: Lexicon):
+def _by_name_words(model, error: UnknownWordError, instruction: str, world: WorldModel, lex: Lexicon,
+                   explain: bool = False):
     """SPEC 9.5 counts the scene's names as known words: "the wood table" where the lexicon lacks
     "wood" but wood_table has it. The instruction is grounded without those words, and the answer
     (or the one option of its question) must use, for each such word, an object whose name has
-    it. Reported; None when that does not settle it (the unknown-word refusal stands)."""
+    it. Reported; None when that does not settle it (the unknown-word refusal stands); with
+    `explain`, a reading that grounds but not to what the words name raises saying so (a
+    question's option: the reason it is left out)."""
     from drake_dcg.inference.questions import ask
     from drake_dcg.language.learner_forms import compound_readings
     from drake_dcg.language.synonyms import is_synonym
@@ -98,21 +102,34 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
             split[w] = hits[0]
     if not words or any((w not in names or lex.is_known(w)) and w not in split for w in words):
         return None
-    text = instruction
-    for w in set(words):
-        text = re.sub(rf"(?i)(?<![\w'])({re.escape(w)})(?![\w'])", split[w][1] if w in split else "", text)
-    text = re.sub(r"\s+", " ", text).strip()
-    try:
-        g = ask(lambda: understand_raising(model, text, world), text, world, lex, None)
+    def without(said: str) -> str:
+        for w in set(words):
+            said = re.sub(rf"(?i)(?<![\w'])({re.escape(w)})(?![\w'])", split[w][1] if w in split else "", said)
+        return re.sub(r"\s+", " ", said).strip()
+
+    from drake_dcg.inference.choices import choosing, current
+
+    text = without(instruction)
+    try:  # an answer already given ("on the wood table next to X": its noun reading) holds here too
+        with choosing(current().reworded(without)):
+            g = ask(lambda: understand_raising(model, text, world), text, world, lex, None)
     except ValueError:
+        if explain:  # the reading's own reason ("next to the tin is not on the table: ..."), not "wood"
+            raise
         return None
+
+    # an answer that read "on the wood table next to Y" as the verb's place (SPEC 9.7): "wood"
+    # names the surface Y rests on, which the set leaves unwritten (9.8)
+    verb_places = [p for p, r in current().attachments if r == "verb"]
 
     def fits(grounding) -> dict[str, str] | None:
         used = {x for c, _ in grounding.constraints if not c.is_implicit_collision
                 for x in (c.child, c.child2, c.parent) if x}
+        implied = _implied_supports(grounding, world) if verb_places else set()
         got = {}
         for w in words:
-            hit = sorted(used & names[split[w][0] if w in split else w])
+            said = used | (implied if any(re.search(rf"\b{re.escape(w)}\b", p) for p in verb_places) else set())
+            hit = sorted(said & names[split[w][0] if w in split else w])
             if len(hit) != 1:
                 return None
             got[w] = hit[0]
@@ -121,15 +138,47 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
     if g.question is not None:
         chosen = [(o.grounding, f) for o in g.question.options if (f := fits(o.grounding)) is not None]
         if len(chosen) != 1:
+            if not chosen and explain:
+                raise _not_named(words, names, split, [o.grounding for o in g.question.options], world)
             return None
         g, found = chosen[0]
     else:
         found = fits(g)
         if found is None:
+            if explain:
+                raise _not_named(words, names, split, [g], world)
             return None
     extra = dict(g.extra or {})
     extra["by_name"] = [{"typed": w, "name": n} for w, n in found.items()]
     return replace(g, instruction=instruction, extra=extra)
+
+
+def _not_named(words, names, split, groundings, world: WorldModel):
+    """Why a reading with the scene's name words read is not what they name: "'wood' names
+    wood_table, which this reading does not use (its objects: blue_block, white_counter)"."""
+    from drake_dcg.inference.errors import GroundingError
+
+    used = sorted({x for g in groundings for c, _ in g.constraints if not c.is_implicit_collision
+                   for x in (c.child, c.child2, c.parent) if x in world.names})
+    said = "; ".join(f"'{w}' names {', '.join(sorted(names[split[w][0] if w in split else w]))}" for w in words)
+    error = GroundingError(f"{said}, which this reading does not use (its objects: {', '.join(used) or 'none'})",
+                           words[0])
+    error.kind = "no-referent"
+    return error
+
+
+def _implied_supports(grounding: Grounding, world: WorldModel) -> set[str]:
+    """The surfaces a placed object ends on without an on() written (SPEC 9.8: "put X on the wood
+    table next to Y" read as next to Y is on the surface Y rests on): a name word may name them."""
+    moved = {c.parent for c, _ in grounding.constraints if c.relation in ("proximity", "side", "between")}
+    out = set()
+    for c, _ in grounding.constraints:
+        if c.parent in moved and c.parent in world.names and c.child in world.names:
+            for other in (c.child, c.child2):
+                support = getattr(world.object(other), "rests_on", None) if other in world.names else None
+                if support:
+                    out.add(support)
+    return out
 
 
 def understand_raising(model, instruction: str, world: WorldModel) -> Grounding:

@@ -37,7 +37,7 @@ from drake_dcg.inference.describing import describe_object, footprint_area, head
 from drake_dcg.inference.errors import (AmbiguousAttachmentError, AmbiguousReferenceError, CountMismatchError,
                                         GroundingError)
 from drake_dcg.inference.result import Grounding
-from drake_dcg.language.errors import InstructionError, SpellingChoiceError
+from drake_dcg.language.errors import InstructionError, SpellingChoiceError, UnknownWordError
 from drake_dcg.symbols import Constraint
 
 # words around an answer that say nothing of which option ("i mean ...", "... please", "... is fine")
@@ -187,9 +187,16 @@ class Question:
 
 # -- asking ----------------------------------------------------------------------------------
 
-def ask(ground: Callable[[], Grounding], instruction: str, world, lex, answer: str | None = None) -> Grounding:
+def ask(ground: Callable[[], Grounding], instruction: str, world, lex, answer: str | None = None,
+        unknown: Callable[[UnknownWordError], Grounding | None] | None = None) -> Grounding:
     """`ground()`'s grounding; where it raises because several readings fit, a Grounding whose
-    `question` is set (or, with `answer`, the option it picks; one option left: that one)."""
+    `question` is set (or, with `answer`, the option it picks; one option left: that one).
+
+    `unknown(error)`: the front end's reading of words the lexicon lacks (SPEC 9.5's name words:
+    "wood" of wood_table), or None. A question can be raised before the words are read ("on the
+    wood table next to the cup" is asked from its words); each option is then grounded with that
+    reading too, under the option's choices, so it is the same reading the instruction gets
+    alone, and reported the same way."""
     base = current()
     try:
         g = ground()
@@ -201,6 +208,8 @@ def ask(ground: Callable[[], Grounding], instruction: str, world, lex, answer: s
             raise
         error = e
     nested: list = []  # the further phrases asked together (their options are the combinations)
+    if unknown is not None:
+        ground = _reading_unknown_words(ground, unknown)
     found, left_out = _options(ground, base, error, world, lex, 0, instruction, nested)
     phrase, text_of = _asked(error, world, lex, instruction, nested)
     if not found:
@@ -218,11 +227,25 @@ def ask(ground: Callable[[], Grounding], instruction: str, world, lex, answer: s
             extra["left_out"] = [{"answer": a, "reason": why} for a, why in left_out]
         return replace(g, extra=extra)
     extra: dict[str, Any] = {"question": question.to_json()}
-    for key in ("corrections", "ignored"):  # what the front end changed, the same in every option
+    for key in ("corrections", "ignored", "by_name"):  # what the front end changed, the same in every option
         said = [(o.grounding.extra or {}).get(key) or [] for o in found]
         if said[0] and all(x == said[0] for x in said):
             extra[key] = said[0]
     return Grounding(instruction, (), (), None, None, 0.0, question=question, extra=extra)
+
+
+def _reading_unknown_words(ground, unknown):
+    """`ground` that, where words the lexicon lacks refuse it, gives `unknown`'s reading of them
+    (under the choices then in force); the refusal stands where that reading gives none."""
+    def grounded() -> Grounding:
+        try:
+            return ground()
+        except UnknownWordError as e:
+            g = unknown(e)
+            if g is None:
+                raise
+            return g
+    return grounded
 
 
 def _kind(error) -> str:
