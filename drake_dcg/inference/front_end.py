@@ -52,18 +52,53 @@ def understand(model, instruction: str, world: WorldModel, answer: str | None = 
     """`instruction` normalised, corrected where SPEC 9.5 allows, grounded and checked (SPEC 9.6).
 
     Where several readings fit, the Grounding's `question` is set (SPEC 9.7; `answer` picks an
-    option; `grounding.answered()` raises for callers that cannot ask)."""
-    from drake_dcg.inference.questions import ask
-
+    option; `grounding.answered()` raises for callers that cannot ask). A refusal never blames
+    a word the scene's names or surfaces read (inference.blame)."""
     lex = _lexicon_of(model)
     try:
+        return _understood(model, instruction, world, lex, answer)
+    except UnknownWordError as e:
+        raise _blamed(model, e, instruction, world, lex) from None
+
+
+def _understood(model, instruction: str, world: WorldModel, lex: Lexicon, answer: str | None = None) -> Grounding:
+    """`understand` with the unknown-word refusal as the parser gives it."""
+    from drake_dcg.inference.questions import ask
+
+    try:
         return ask(lambda: understand_raising(model, instruction, world), instruction, world, lex, answer,
-                   unknown=lambda e: _by_name_words(model, e, instruction, world, lex, explain=True))  # each option too
+                   unknown=lambda e: _option_words(model, e, instruction, world, lex))  # each option too
     except UnknownWordError as e:
         named = None if answer is not None else _by_name_words(model, e, instruction, world, lex)
         if named is None:
             raise
         return named
+
+
+def _option_words(model, error: UnknownWordError, instruction: str, world: WorldModel, lex: Lexicon) -> Grounding:
+    """A question's option refused for words the lexicon lacks: their name-word reading (SPEC
+    9.5), else the refusal naming the real problem (inference.blame), which is the reason the
+    option is left out."""
+    try:
+        named = _by_name_words(model, error, instruction, world, lex, explain=True)
+    except UnknownWordError:  # another word than the name words ("floor"): said of the whole sentence
+        named = None
+    if named is None:
+        raise _blamed(model, error, instruction, world, lex)
+    return named
+
+
+def _blamed(model, error: UnknownWordError, instruction: str, world: WorldModel, lex: Lexicon) -> Exception:
+    """The refusal naming the real problem, never a scene's name word or the floor (inference.blame)."""
+    from drake_dcg.inference.blame import blamed
+
+    def grounds(text: str) -> bool:
+        try:
+            _understood(model, text, world, lex)
+        except ValueError:
+            return False
+        return True
+    return blamed(error, instruction, world, lex, grounds)
 
 
 def _name_words(world: WorldModel) -> dict[str, set[str]]:

@@ -322,7 +322,10 @@ def _same_reading(e, error) -> bool:
 def _none_can_be_done(phrase: str, left_out) -> GroundingError:
     """Every reading refused before planning: one refusal naming each reading and its reason
     (the reasons' kind, when they share one, so a script still tells them apart)."""
-    reasons = "; ".join(f"{a}: {why}" for a, why in left_out)
+    if len(left_out) > 1 and len({str(why) for _, why in left_out}) == 1:  # one reason for all: said once
+        reasons = f"{' and '.join(a for a, _ in left_out)}: {left_out[0][1]}"
+    else:
+        reasons = "; ".join(f"{a}: {why}" for a, why in left_out)
     error = GroundingError(f"'{phrase}' has {len(left_out)} readings and none can be done: {reasons}", phrase)
     kinds = {getattr(why, "kind", None) for _, why in left_out}
     if len(kinds) == 1 and None not in kinds:

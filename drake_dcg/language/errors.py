@@ -40,6 +40,7 @@ class UnknownWordError(InstructionError):
     def __init__(self, word: str, position: int, suggestion: str | None, instruction: str = "",
                  others: tuple[tuple[str, int, str | None], ...] = (), also: str = ""):
         self.word, self.position, self.suggestion, self.also = word, position, suggestion, also
+        self.instruction = instruction  # the words as read, which the message quotes
         self.unknown = ((word, position, suggestion), *others)
         where = f' of "{instruction}"' if instruction else ""
 
