@@ -116,3 +116,18 @@ def test_the_cli_refusal_record_has_the_real_problem(capsys):
     rec = json.loads(capsys.readouterr().out)
     assert rec["refused"]["kind"] == "unparseable"
     assert '"by" (word 6) cannot follow "move green can to floor"' in rec["refused"]["message"]
+
+
+@pytest.mark.parametrize("text, used", [("go to the wood chair", "yellow_chair"),
+                                        ("put the red cup on the wood shelf", "black_shelf, red_cup")])
+def test_a_name_word_on_the_wrong_object_says_what_it_names(model, kitchen, text, used):
+    e = refusal(model, kitchen, text)
+    never_blames_a_read_word(e)
+    assert str(e) == f"'wood' names wood_table, which the instruction read without it does not use (its objects: {used})"
+
+
+def test_no_start_that_is_an_instruction_says_what_the_read_words_are(model, kitchen):
+    e = refusal(model, kitchen, "go to the floor")
+    never_blames_a_read_word(e)
+    assert '"floor" is the floor, read as a surface to put things on' in str(e)
+    assert "no start of it is one" in str(e)

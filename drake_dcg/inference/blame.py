@@ -17,6 +17,7 @@ from __future__ import annotations
 import re
 from contextvars import ContextVar
 
+from drake_dcg.inference.errors import GroundingError
 from drake_dcg.language.errors import UnknownWordError, UnparseableError
 from drake_dcg.language.scope import CARRYING, MOVING_OBJECTS
 from drake_dcg.symbols import FLOOR
@@ -28,6 +29,12 @@ SURFACE_WORDS = frozenset({FLOOR, "ground"})
 MAX_STARTS = 16
 # set while the starts of a sentence are grounded: a refusal inside is only "not an instruction"
 _DIAGNOSING: ContextVar[bool] = ContextVar("drake_dcg_diagnosing", default=False)
+
+
+class NotNamedError(GroundingError):
+    """The scene's name words read, but the reading uses no object they name ("the wood chair")."""
+
+    kind = "no-referent"
 
 
 def readable_words(world: WorldModel, lex) -> frozenset[str]:
@@ -51,9 +58,22 @@ def blamed(error: UnknownWordError, instruction: str, world: WorldModel, lex, gr
         return UnknownWordError(*kept[0], error.instruction, tuple(kept[1:]), also=also)
     token = _DIAGNOSING.set(True)
     try:
-        return _cannot_follow(instruction, lex, grounds, also)
+        return _cannot_follow(instruction, lex, grounds, also, _meanings(error, world))
     finally:
         _DIAGNOSING.reset(token)
+
+
+def _meanings(error: UnknownWordError, world: WorldModel) -> str:
+    """What the read words are: '"wood" names wood_table; "floor" is the floor, a surface to put
+    things on'."""
+    out = []
+    for word in dict.fromkeys(w for w, _, _ in error.unknown):
+        if word in SURFACE_WORDS:
+            out.append(f'"{word}" is the floor, read as a surface to put things on ("put the cup on the floor")')
+        else:
+            names = sorted(n for n in world.names if word in re.split(r"[_\W\d]+", n.lower()))
+            out.append(f'"{word}" names {" or ".join(names)}')
+    return "; ".join(out)
 
 
 def _placed(unknown, shown: str):
@@ -70,7 +90,7 @@ def _placed(unknown, shown: str):
     return out
 
 
-def _cannot_follow(instruction: str, lex, grounds, also: str = "") -> UnparseableError:
+def _cannot_follow(instruction: str, lex, grounds, also: str = "", meanings: str = "") -> UnparseableError:
     """Where the sentence stops being an instruction: the longest start that is one and the word
     after it, quoted as typed (word numbers count the typed words)."""
     typed = instruction.split()
@@ -92,8 +112,8 @@ def _cannot_follow(instruction: str, lex, grounds, also: str = "") -> Unparseabl
             fix = '; begin with a verb, e.g. "put the cup on the table" or "go to the table"'
         return UnparseableError(f'"{text}" is not an instruction the robot reads: "{word}" (word {n + 1}) cannot '
                                 f'follow "{start.rstrip(",;")}"; "{alone}" alone would be one{fix}{extra}', n, alone)
-    return UnparseableError(f'"{text}" is not an instruction the robot reads: no start of it is one; say it as '
-                            f'"go to ...", "pick up ..." or "put ... on ..."{extra}', None, "")
+    return UnparseableError(f'"{text}" is not an instruction the robot reads ({meanings}), and no start of it is '
+                            f'one: say it as "go to ...", "pick up ..." or "put ... on ..."{extra}', None, "")
 
 
 def _is_verb(word: str, lex) -> bool:

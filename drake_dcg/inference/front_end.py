@@ -80,7 +80,7 @@ def _option_words(model, error: UnknownWordError, instruction: str, world: World
     9.5), else the refusal naming the real problem (inference.blame), which is the reason the
     option is left out."""
     try:
-        named = _by_name_words(model, error, instruction, world, lex, explain=True)
+        named = _by_name_words(model, error, instruction, world, lex, explain="this reading")
     except UnknownWordError:  # another word than the name words ("floor"): said of the whole sentence
         named = None
     if named is None:
@@ -89,8 +89,18 @@ def _option_words(model, error: UnknownWordError, instruction: str, world: World
 
 
 def _blamed(model, error: UnknownWordError, instruction: str, world: WorldModel, lex: Lexicon) -> Exception:
-    """The refusal naming the real problem, never a scene's name word or the floor (inference.blame)."""
-    from drake_dcg.inference.blame import blamed
+    """The refusal naming the real problem, never a scene's name word or the floor (inference.blame):
+    where the name words alone are unknown and the sentence without them is read, that they name
+    no object the reading uses ("the wood chair")."""
+    from drake_dcg.inference.blame import NotNamedError, blamed
+
+    if all(w in _name_words(world) for w, _, _ in error.unknown):
+        try:
+            _by_name_words(model, error, instruction, world, lex, explain="the instruction read without it")
+        except NotNamedError as e:
+            return e
+        except ValueError:
+            pass
 
     def grounds(text: str) -> bool:
         try:
@@ -112,13 +122,13 @@ def _name_words(world: WorldModel) -> dict[str, set[str]]:
 
 
 def _by_name_words(model, error: UnknownWordError, instruction: str, world: WorldModel, lex: Lexicon,
-                   explain: bool = False):
+                   explain: str = ""):
     """SPEC 9.5 counts the scene's names as known words: "the wood table" where the lexicon lacks
     "wood" but wood_table has it. The instruction is grounded without those words, and the answer
     (or the one option of its question) must use, for each such word, an object whose name has
     it. Reported; None when that does not settle it (the unknown-word refusal stands); with
-    `explain`, a reading that grounds but not to what the words name raises saying so (a
-    question's option: the reason it is left out)."""
+    `explain` (what the reading is called: "this reading"), a reading that grounds but not to
+    what the words name raises saying so (a question's option: the reason it is left out)."""
     from drake_dcg.inference.questions import ask
     from drake_dcg.language.learner_forms import compound_readings
     from drake_dcg.language.synonyms import is_synonym
@@ -174,32 +184,30 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
         chosen = [(o.grounding, f) for o in g.question.options if (f := fits(o.grounding)) is not None]
         if len(chosen) != 1:
             if not chosen and explain:
-                raise _not_named(words, names, split, [o.grounding for o in g.question.options], world)
+                raise _not_named(words, names, split, [o.grounding for o in g.question.options], world, explain)
             return None
         g, found = chosen[0]
     else:
         found = fits(g)
         if found is None:
             if explain:
-                raise _not_named(words, names, split, [g], world)
+                raise _not_named(words, names, split, [g], world, explain)
             return None
     extra = dict(g.extra or {})
     extra["by_name"] = [{"typed": w, "name": n} for w, n in found.items()]
     return replace(g, instruction=instruction, extra=extra)
 
 
-def _not_named(words, names, split, groundings, world: WorldModel):
+def _not_named(words, names, split, groundings, world: WorldModel, reading: str = "this reading"):
     """Why a reading with the scene's name words read is not what they name: "'wood' names
     wood_table, which this reading does not use (its objects: blue_block, white_counter)"."""
-    from drake_dcg.inference.errors import GroundingError
+    from drake_dcg.inference.blame import NotNamedError
 
     used = sorted({x for g in groundings for c, _ in g.constraints if not c.is_implicit_collision
                    for x in (c.child, c.child2, c.parent) if x in world.names})
     said = "; ".join(f"'{w}' names {', '.join(sorted(names[split[w][0] if w in split else w]))}" for w in words)
-    error = GroundingError(f"{said}, which this reading does not use (its objects: {', '.join(used) or 'none'})",
-                           words[0])
-    error.kind = "no-referent"
-    return error
+    return NotNamedError(f"{said}, which {reading} does not use (its objects: {', '.join(used) or 'none'})",
+                         words[0])
 
 
 def _implied_supports(grounding: Grounding, world: WorldModel) -> set[str]:
