@@ -248,8 +248,9 @@ objects:
     g = understand(model, "go to the wood table", world)
     assert {c for c, _ in g.constraints if c.relation == "proximity"} == {go("wood_table")}
     assert g.extra["by_name"] == [{"typed": "wood", "name": "wood_table"}]
-    with pytest.raises(UnknownWordError, match="wood"):
-        understand(model, "go to the wood box", world)  # no box has it: refused by name
+    # no box has it: refused saying what "wood" names and what fails without it (inference.blame), not "unknown"
+    with pytest.raises(ValueError, match="'wood' names wood_table; read without it, 'the box' fits no object"):
+        understand(model, "go to the wood box", world)
 
 
 @pytest.mark.parametrize("typed, plain", [

@@ -94,11 +94,20 @@ def _blamed(model, error: UnknownWordError, instruction: str, world: WorldModel,
     no object the reading uses ("the wood chair")."""
     from drake_dcg.inference.blame import NotNamedError, blamed
 
-    if all(w in _name_words(world) for w, _, _ in error.unknown):
+    from drake_dcg.inference.errors import GroundingError
+
+    names = _name_words(world)
+    if all(w in names for w, _, _ in error.unknown):
         try:
             _by_name_words(model, error, instruction, world, lex, explain="the instruction read without it")
         except NotNamedError as e:
             return e
+        except InstructionError:
+            pass  # the words' order: said below, where the sentence stops being an instruction
+        except GroundingError as e:  # "the wood box" with no box: 'the box' fits no object
+            said = "; ".join(f"'{w}' names {', '.join(sorted(names[w]))}" for w in dict.fromkeys(
+                w for w, _, _ in error.unknown))
+            return NotNamedError(f"{said}; read without it, {e}", getattr(e, "phrase", None))
         except ValueError:
             pass
 
