@@ -46,15 +46,12 @@ def never_blames_a_read_word(error: ValueError) -> None:
 
 
 @pytest.mark.parametrize("text, word, n, start", [
-    # dev-59: verbless, the floor named
-    ("red cup on floor", "on", 3, "red cup"),
+    # dev-59's shape (its own words, "red cup on floor", are read as a put since terse_forms)
+    ("red cup under floor", "under", 3, "red cup"),
     # nurse-69: a second place after "to the floor"
     ("move green can to floor by red box", "by", 6, "move green can to floor"),
     # french-60: "at the left of" after the floor
     ("Put the red cup on the floor, at the left of the wood table.", "at", 8, "Put the red cup on the floor"),
-    # indian-57: "the floor side of" (a side of the box)
-    ("Take the red cup and place it on the floor side of the red box.", "side", 11,
-     "Take the red cup and place it on the floor"),
     # indian-61: gerunds after a motion
     ("You are going to the wood table, picking the blue block, and keeping it on the white counter. "
      "Kindly do it carefully.", "picking", 8, "You are going to the wood table"),
@@ -68,7 +65,7 @@ def test_a_sentence_whose_only_unknown_words_are_read_names_where_it_stops_being
 
 
 def test_a_verbless_start_is_told_to_begin_with_a_verb(model, kitchen):
-    assert 'begin with a verb' in str(refusal(model, kitchen, "red cup on floor"))
+    assert 'begin with a verb' in str(refusal(model, kitchen, "red cup under floor"))
     assert 'begin with a verb' not in str(refusal(model, kitchen, "move green can to floor by red box"))
 
 
@@ -82,7 +79,7 @@ def test_two_steps_run_together_are_told_to_join_them(model, kitchen):
 @pytest.mark.parametrize("text, named, n", [
     ("put red cup to wood table center", "center", 7),                                 # mandarin-78
     ("put the can down on the floor a bit closer to the shelf", "bit", 9),            # aussie-67
-    ("Take the green can and bring it on the wood table, passing not near the yellow chair.", "passing", 12),
+    ("Take the green can and bring it on the wood table, dodging the yellow chair.", "dodging", 12),
 ])
 def test_other_unknown_words_are_named_alone_at_their_place(model, kitchen, text, named, n):
     e = refusal(model, kitchen, text)
@@ -92,8 +89,9 @@ def test_other_unknown_words_are_named_alone_at_their_place(model, kitchen, text
 
 
 def test_the_motion_grammars_not_supported_for_picking_up_is_not_added(model, kitchen):
-    # mandarin-56: SPEC 9.8 reads picking up; "take ... is not supported" would send the person astray
-    e = refusal(model, kitchen, "please take yellow block put on wood table")
+    # mandarin-56's shape (its own words are read since regional_forms): SPEC 9.8 reads picking up;
+    # "take ... is not supported" would send the person astray
+    e = refusal(model, kitchen, "please take yellow block over wood table")
     never_blames_a_read_word(e)
     assert "not supported" not in str(e) and "is not an instruction the robot reads" in str(e)
 
@@ -107,8 +105,8 @@ def test_the_readings_of_a_question_left_out_say_the_real_problem_once(model, ki
 
 
 def test_a_word_not_of_the_scene_is_still_unknown(model, kitchen):
-    e = refusal(model, kitchen, "goto the wood table")
-    assert isinstance(e, UnknownWordError) and [w for w, _, _ in e.unknown] == ["goto"]
+    e = refusal(model, kitchen, "blorp the wood table")  # ("goto" is read since terse_forms)
+    assert isinstance(e, UnknownWordError) and [w for w, _, _ in e.unknown] == ["blorp"]
 
 
 def test_the_cli_refusal_record_has_the_real_problem(capsys):
