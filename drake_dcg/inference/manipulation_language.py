@@ -62,6 +62,10 @@ PICK_VERBS = ("pick up", "pick", "grab", "take", "lift", "get", "fetch", "grasp"
 PUT_VERBS = ("set down", "put down", "put", "place", "set", "drop", "stack", "stick", "pop", "lay")
 # "leave X" is section 5's "go away from X" ("leave the red box near the table"); it is a put verb
 # only as "leave X on Y" with X an object the robot can pick up (`_leave_as_put`).
+# Put verbs of other Englishes (issue 20): Indian English "keep X on Y" (keep = put; "keep away from
+# X" stays SPEC 8.4's keep-away), French L1 "pose X on Y" (poser), Australian "chuck X on Y"; each is
+# a put verb only before an object the robot can pick up (or "it") and a place (`_leave_as_put`).
+PUT_ALIASES = ("keep", "pose", "chuck")
 BRING_VERBS = ("bring", "take", "carry", "move", "fetch", "transport", "deliver")
 NO_MEANING = ("swap", "tidy up", "tidy", "clear", "clean up", "sort", "organise", "organize", "arrange",
               "rearrange", "exchange", "switch")
@@ -136,7 +140,7 @@ _COURTESY = re.compile(r"^(?:please|kindly)\s+|(?:,?\s*(?:please|kindly|thanks|t
 # A verb that starts a new sentence after the front end dropped its full stop ("grab the block. now put
 # it on the box" reaches here as "grab the block put it on the box").
 _SENTENCE_VERB = re.compile(r" (?=(?:put|place|pick|grab|bring|carry|stack|drop|lift|grasp|fetch|go|drive|"
-                            r"head|come|let go|release|set|stick|pop|leave|take|get|hold|move|lay) )")
+                            r"head|come|let go|release|set|stick|pop|leave|take|get|hold|move|lay|keep|pose|chuck) )")
 
 
 def refuse_gripper_alone(instruction: str) -> None:
@@ -160,7 +164,7 @@ def block_words(text: str, world: WorldModel) -> str:
 def _clauses(text: str) -> list[str]:
     """Stage clauses: SPEC 8.2's markers, and "and" before a verb (SPEC 9.8: stages in order)."""
     out = []
-    verbs = _verb_alt(set(PICK_VERBS + PUT_VERBS + BRING_VERBS + NO_MEANING) | {"go", "come", "drive", "head",
+    verbs = _verb_alt(set(PICK_VERBS + PUT_VERBS + BRING_VERBS + NO_MEANING + PUT_ALIASES) | {"go", "come", "drive", "head",
                                                                               "release", "let go", "let", "open",
                                                                               "close", "face", "turn", "touch"})
     for c in (p for q in _STAGE_MARK.split(text) for p in _split_sentences(q)):
@@ -206,17 +210,36 @@ def _split_sentences(text: str) -> list[str]:
 
 
 def _leave_as_put(clause: str, reader) -> str:
-    """ "leave X on Y" as "put X on Y" when X can be picked up; any other "leave" clause as it is."""
-    m = _PUT.match("put " + clause[len("leave "):]) if clause.startswith("leave ") else None
-    if not m or m.group("prep") not in _ON_WORDS or _ROBOT_PART.match(m.group("np")):
+    """ "leave X on Y" (and PUT_ALIASES' "keep X on / next to Y") as "put X ..." when X can be picked
+    up; any other "leave" / "keep" clause as it is ("keep away from the chair")."""
+    verb = clause.split(" ", 1)[0]
+    if verb not in ("leave", *PUT_ALIASES) or " " not in clause:
+        return clause
+    rest = clause[len(verb) + 1:]
+    if verb != "leave":  # "keep it side of the can" (Indian English): beside it
+        rest = re.sub(r"^((?:it|that|this|the [a-z ]+?) )(?:on the |at the |by the )?side of ", r"\1beside ", rest)
+    m = _PUT.match("put " + rest)
+    if not m or _ROBOT_PART.match(m.group("np")) or (verb == "leave" and m.group("prep") not in _ON_WORDS):
         return clause
     if _PRONOUN.match(m.group("np")):  # "grab the cup and leave it on the box": the held object is put
-        return "put " + clause[len("leave "):]
+        return "put " + rest
     try:
         x = reader.one(m.group("np"), None)
     except ValueError:
         return clause
-    return "put " + clause[len("leave "):] if x != FLOOR and not grasp_problems(reader.world, x) else clause
+    return "put " + rest if x != FLOOR and not grasp_problems(reader.world, x) else clause
+
+
+_OBJECTLESS_PUT = re.compile(rf"^((?:{_verb_alt(PUT_VERBS + PUT_ALIASES)})(?: down)?) (?={_PLACE.replace('?P<prep>', '')} )")
+
+
+def _held_put(clause: str) -> str:
+    """A put verb with no object right before a place ("take the cup put on the shelf", "pick the
+    block, keep on top of the box"): after a pick-up it puts the held object ("put it on ..."), as
+    SPEC 9.8's "it" would; never read as the gripper touching the place."""
+    clause = _OBJECTLESS_PUT.sub(r"\1 it ", clause)
+    verb = clause.split(" ", 1)[0]
+    return "put" + clause[len(verb):] if verb in PUT_ALIASES and clause.startswith(f"{verb} it ") else clause
 
 
 def _is_manipulation(clause: str) -> bool:
@@ -524,6 +547,8 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
     reader.groundings.clear()
     state = _State(world)
     for clause in clauses:
+        if state.held is not None:  # "take the cup, put on the shelf": the held object is put
+            clause = _held_put(clause)
         if _is_manipulation(clause):
             _read_clause(state, reader, clause, hint, ambiguous)
             continue
