@@ -112,7 +112,9 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
                 for x in (c.child, c.child2, c.parent) if x}
         if any(c.relation == "holding" for c, _ in grounding.constraints):
             # SPEC 9.6: "take X off Y" uses Y as X's support (a pick-up writes no constraint on it)
-            used |= {world.object(x).rests_on for x in used if x in world.names and world.object(x).rests_on}
+            supports = {world.object(x).rests_on for x in used if x in world.names}
+            named = {s.name for pg in grounding.phrases if pg.label == "NP" for s, _ in pg.symbols}
+            used |= supports & named
         got = {}
         for w in words:
             hit = sorted(used & names[split[w][0] if w in split else w])

@@ -33,6 +33,7 @@ from dataclasses import replace
 
 from drake_dcg.inference.errors import AmbiguousAttachmentError
 from drake_dcg.inference.manipulation_language import ManipulationError, ground_manipulation
+from drake_dcg.language.errors import UnknownWordError
 from drake_dcg.language.normalize import is_goal_free
 from drake_dcg.lexicon import Lexicon
 from drake_dcg.symbols import FLOOR
@@ -106,6 +107,8 @@ def manipulation_reading(model, instruction: str, world: WorldModel, placed, lex
     except ValueError as e:
         if typed_error is not None and not isinstance(e, AmbiguousAttachmentError) and not (
                 dropped and isinstance(e, _asking())):
+            raise typed_error from None
+        if isinstance(typed_error, UnknownWordError):  # "the wood table": the front end reads name words
             raise typed_error from None
         raise
     if spelled is None:
@@ -303,6 +306,8 @@ def _second_place(body: list[str], words: _Words, dropped: list | None = None, k
             while j - 1 > i + 1 and body[j - 1] in LEAD_INS:
                 j -= 1
         surface = body[i + 1:j]
+        if surface[:1] in (["floor"], ["ground"]) or surface[:2] in (["the", "floor"], ["the", "ground"]):
+            return body  # "on the floor 50 cm in front of Y": the floor's second place (manipulation_places)
         if not surface or not words.ends_object(surface[-1]):
             return body  # "on the left side of X": a side, not a surface
         if surface and surface[-1] in SURFACES and all(x in ("the", *SURFACES) for x in surface):

@@ -242,6 +242,16 @@ def _held_put(clause: str) -> str:
     return "put" + clause[len(verb):] if verb in PUT_ALIASES and clause.startswith(f"{verb} it ") else clause
 
 
+_PUT_TO = re.compile(rf"^(?:{_verb_alt(PUT_VERBS + PUT_ALIASES)}) (?P<np>{_NP_START}.*?) (?:down )?to (?!the (?:left|right)\b)(?=.)")
+
+
+def _put_to_as_move(clause: str) -> str:
+    """ "put X to Y" (Mandarin / Spanish L1: 放到, poner en): as "move X to Y", SPEC 9.8's bring rule
+    (on Y when Y is a surface, else next to it); "put X to the left of Y" stays a side place."""
+    m = _PUT_TO.match(clause)
+    return "move " + clause[clause.index(" ") + 1:] if m and not _ROBOT_PART.match(m.group("np")) else clause
+
+
 def _is_manipulation(clause: str) -> bool:
     if _GRIPPER_ALONE.match(clause) or _NO_PERSON.search(clause) or _PUT_DOWN.match(clause) or _PUT_BACK.match(clause):
         return True
@@ -397,7 +407,10 @@ def _place(state: _State, reader: _Reader, x: str, prep: str, place: str, phrase
     if prep in _CONTAINER_WORDS:
         raise ManipulationError("container", f"'{prep} {place}': containers are not modelled, so nothing can be put "
                                 f"in or inside an object; say where on a surface (e.g. \"on the counter\")", phrase)
-    if prep == "between":
+    second = _second_place(state, reader, x, prep, place, phrase) if prep in _ON_WORDS else None
+    if second is not None:
+        goal = second
+    elif prep == "between":
         if " and " not in place:
             raise ManipulationError("no-referent", f"'between {place}' needs two objects: 'between X and Y'", phrase)
         a, b = place.split(" and ", 1)
@@ -410,6 +423,7 @@ def _place(state: _State, reader: _Reader, x: str, prep: str, place: str, phrase
                                     f"of its own clause", phrase)
         if prep in _ON_WORDS:
             _check_surface(state.world, y, x, phrase)
+            _where_it_rests(state, reader, x, y, place, phrase)
             goal = [Constraint("on", x, y, "terminal", "active")]
         elif prep in _NEAR_WORDS:
             goal = [Constraint("proximity", x, y, "terminal", "active")]
@@ -425,6 +439,85 @@ def _place(state: _State, reader: _Reader, x: str, prep: str, place: str, phrase
     state.held = None
     state.stage(goal)
     state.last = x
+
+
+def _where_it_rests(state: _State, reader: _Reader, x: str, y: str, place: str, phrase: str) -> None:
+    """ "put the cup on the table" with the cup already on a table and another table in the scene: the
+    bare type noun fits both, and the one it rests on is the one it need not be moved to, so the
+    model's pick of that one is no answer; SPEC 9.7 asks which (an answer fixes the phrase)."""
+    from drake_dcg.inference.errors import AmbiguousReferenceError
+
+    words = place.split()
+    if not words or (words[0] in ("the", "a", "an") and len(words) != 2) or len(words) > 2:
+        return
+    noun = words[-1]
+    kind = reader.lex.type_of_noun(noun)
+    if _chosen(place, state.world) or _chosen(block_words(place, state.world), state.world):
+        return  # an answer picked it
+    if kind is None or y != state.world.object(x).rests_on or any(x in (c.parent, c.child) for cs in state.stages
+                                                                   for c in cs):
+        return
+    fits = [o.name for o in state.world.objects if o.type == kind and o.name != x and not place_problems(state.world, o.name)]
+    if len(fits) > 1:
+        raise AmbiguousReferenceError(f"'{place}' fits {', '.join(fits)}, and {x} already rests on {y}: say which "
+                                      f"{noun} to put it on", place, tuple(fits))
+
+
+def _second_place(state: _State, reader: _Reader, x: str, prep: str, place: str, phrase: str):
+    """ "on the floor, at the left of Y", "on the table at least 20 cm from Y": a surface then a
+    measured or second place (inference.manipulation_places); None when the place is one phrase."""
+    from drake_dcg.inference import manipulation_places as mp
+
+    rest = mp.floor_second_place(place)
+    if rest is not None:
+        surface, said = FLOOR, None
+    else:
+        split = mp.split_surface(place)
+        if split is None:
+            return None
+        said, rest = split
+        surface = reader.one(said, state.last if state.last != x else None)
+        _check_surface(state.world, surface, x, phrase)
+    cs = _measured(state, reader, x, rest, phrase)
+    return ([Constraint("on", x, surface, "terminal", "active")] if mp.check_on(state.world, x, surface, cs, phrase)
+            else []) + cs
+
+
+def _measured(state: _State, reader: _Reader, x: str, text: str, phrase: str) -> list[Constraint]:
+    """X's place from the base's place wording (inference.manipulation_places.object_place)."""
+    from drake_dcg.inference.manipulation_places import object_place
+
+    cs, g = object_place(reader.ground_dcg, reader.model, state.world, x, block_words(text, state.world), phrase)
+    reader.groundings.append(replace(g, phrases=tuple(pg for pg in g.phrases if pg.label == "NP")))
+    return cs
+
+
+def _put_measured(state: _State, reader: _Reader, clause: str) -> bool:
+    """ "put the cup 50 cm in front of the table", "move the block at the left of the box": a measured
+    place right after the object (before any of SPEC 9.8's place words); False when there is none."""
+    from drake_dcg.inference.manipulation_places import measured_place
+
+    words = clause.split()
+    if not words or words[0] not in PUT_VERBS + BRING_VERBS:
+        return False
+    first_prep = re.search(rf" {_PLACE} ", clause)
+    for k in range(2, len(words)):
+        rest = " ".join(words[k:])
+        before = " ".join(words[:k])
+        if first_prep is not None and len(before) > first_prep.start():
+            return False
+        if measured_place(rest) and re.match(rf"^{_NP_START}", " ".join(words[1:k])):
+            np_text = re.sub(r" (?:down|over|back)$", "", " ".join(words[1:k]))
+            if _ROBOT_PART.match(np_text):
+                return False
+            x = reader.one(np_text, state.held or state.last)
+            goal = _measured(state, reader, x, rest, clause)
+            _pick(state, x, clause)
+            state.held = None
+            state.stage(goal)
+            state.last = x
+            return True
+    return False
 
 
 def _put_down(state: _State, x: str, phrase: str) -> None:
@@ -473,6 +566,8 @@ def _read_clause(state: _State, reader: _Reader, clause: str, hint, ambiguous) -
         else:
             _put_down(state, reader.one(np_text, ante), clause)
         return True
+    if _put_measured(state, reader, clause):
+        return True
     m = _PICK_UP_AFTER.match(clause) or None
     if m is None:
         m2 = _PUT.match(clause)
@@ -490,6 +585,8 @@ def _read_clause(state: _State, reader: _Reader, clause: str, hint, ambiguous) -
             if side:  # "move X to the left of Y": a place phrase, as put
                 prep = {"left": "left of", "right": "right of", "front": "in front of", "back": "behind"}[side.group(1)]
                 _place(state, reader, x, prep, side.group(2), clause, hint, ambiguous)
+            elif m2.group("to") and re.match(r"^(?:the )?(?:floor|ground),? .", dest):  # "to the floor by the box"
+                _place(state, reader, x, "on", dest, clause, hint, ambiguous)
             elif m2.group("to"):
                 y = reader.one(dest, state.last if state.last != x else None)
                 surface = y == FLOOR or (state.world.object(y).type in SURFACE_TYPES)
@@ -549,6 +646,7 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
     for clause in clauses:
         if state.held is not None:  # "take the cup, put on the shelf": the held object is put
             clause = _held_put(clause)
+        clause = _put_to_as_move(clause)
         if _is_manipulation(clause):
             _read_clause(state, reader, clause, hint, ambiguous)
             continue
