@@ -115,6 +115,11 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
             supports = {world.object(x).rests_on for x in used if x in world.names}
             named = {s.name for pg in grounding.phrases if pg.label == "NP" for s, _ in pg.symbols}
             used |= supports & named
+            # SPEC 9.6: the surface of an on() that 9.8 leaves unwritten ("on the wood table next to the
+            # cup": next to the cup, on the table it stands on) is used
+            used |= {world.object(y).rests_on for c, _ in grounding.constraints
+                     if c.relation in ("proximity", "side", "between") and c.parent in world.names
+                     for y in (c.child, c.child2) if y in world.names and world.object(y).rests_on}
         got = {}
         for w in words:
             hit = sorted(used & names[split[w][0] if w in split else w])

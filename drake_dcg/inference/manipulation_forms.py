@@ -40,7 +40,8 @@ from drake_dcg.symbols import FLOOR
 from drake_dcg.world import WorldModel
 
 PICK = ("pick", "grab", "take", "lift", "get", "fetch", "grasp", "hold", "grip", "snatch")
-PUT = ("put", "place", "set", "drop", "stack", "stick", "pop", "lay")
+PUT = ("put", "place", "set", "drop", "stack", "stick", "pop", "lay", "keep", "pose", "chuck")  # the last three:
+# put verbs of other Englishes (manipulation_language.PUT_ALIASES), a put only before an object that can be held
 BRING = ("bring", "carry", "move", "transport", "deliver")
 VERBS = frozenset(PICK + PUT + BRING)
 PARTICLES = frozenset({"up", "down"})

@@ -252,6 +252,27 @@ def _put_to_as_move(clause: str) -> str:
     return "move " + clause[clause.index(" ") + 1:] if m and not _ROBOT_PART.match(m.group("np")) else clause
 
 
+def _fronted_object(clauses: list[str], lexicon) -> tuple[list[str], str | None]:
+    """ "red cup, put it to shelf", "the blue block, put on top of the yellow block": an object phrase
+    with no verb before a put / pick-up of "it" (or of nothing) is that verb's object (a Mandarin
+    topic, 把-like fronting); a verbless object phrase is otherwise "go to" it (SPEC 9.4)."""
+    if len(clauses) < 2 or not clauses[0]:
+        return clauses, None
+    first, second = clauses[0], clauses[1]
+    head = first.split()[0]
+    if "VB" in lexicon.tags(head) or _is_manipulation(first) or not re.match(r"^[a-z]", head):
+        return clauses, None
+    np_text = first if "DT" in lexicon.tags(head) else f"the {first}"
+    verbs = _verb_alt(PUT_VERBS + PUT_ALIASES + PICK_VERBS + BRING_VERBS)
+    m = re.match(rf"^({verbs})((?: up| down)?) (?:it|that) (.+)$", second) or \
+        re.match(rf"^({_verb_alt(PUT_VERBS + PUT_ALIASES)})((?: down)?) (?=(?:{_PLACE.replace('?P<prep>', '?:')}) )(.+)$",
+                 second)
+    if m is None:
+        return clauses, None
+    verb = "put" if m.group(1) in PUT_ALIASES else m.group(1)
+    return [f"{verb}{m.group(2)} it {m.group(3)}", *clauses[2:]], np_text
+
+
 def _is_manipulation(clause: str) -> bool:
     if _GRIPPER_ALONE.match(clause) or _NO_PERSON.search(clause) or _PUT_DOWN.match(clause) or _PUT_BACK.match(clause):
         return True
@@ -470,6 +491,9 @@ def _second_place(state: _State, reader: _Reader, x: str, prep: str, place: str,
 
     rest = mp.floor_second_place(place)
     if rest is not None:
+        if not (mp.measured_place(rest) or re.match(rf"^{_PLACE}\b", rest)) or re.match(
+                rf"^(?:{'|'.join(_ON_WORDS + _CONTAINER_WORDS)})\b", rest):
+            return None  # "on the floor on the shelf": no second place of the floor
         surface, said = FLOOR, None
     else:
         split = mp.split_surface(place)
@@ -632,6 +656,7 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
     hint, text = frame_hint(text)
     clauses = _clauses(text)
     reader = _Reader(model, world, ground_dcg, lexicon)
+    clauses, topic = _fronted_object(clauses, lexicon)
     clauses = [_leave_as_put(c, reader) for c in clauses]
     if not learned and not any(_is_manipulation(c) or _motion_pick(c) for c in clauses):
         return None
@@ -643,6 +668,8 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
                                 f"'next to' / 'left of' / 'behind' another object", part.group(0))
     reader.groundings.clear()
     state = _State(world)
+    if topic is not None:  # "red cup, put it to shelf": "it" is the fronted object
+        state.last = reader.one(topic, None)
     for clause in clauses:
         if state.held is not None:  # "take the cup, put on the shelf": the held object is put
             clause = _held_put(clause)
