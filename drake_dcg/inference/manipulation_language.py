@@ -544,6 +544,37 @@ def _put_measured(state: _State, reader: _Reader, clause: str) -> bool:
     return False
 
 
+_REFINING_PUT = re.compile(rf"^(?:{_verb_alt(PUT_VERBS)}) (?:it|that) (?!(?:{'|'.join(_ON_WORDS + _CONTAINER_WORDS)}) )")
+
+
+def _refined(state: _State, reader: _Reader, clause: str, placed_on: tuple[str, str], hint, ambiguous) -> bool:
+    """ "take the cup to the counter, put it near the can" (no "then" between): the second place says
+    where on the counter, so the two are one placement: near the can, on the counter it stands on
+    (SPEC 9.8: that on() is not written). Only where every object the place is measured from stands
+    on that surface; else False and nothing is changed (the clause is read as its own stages)."""
+    from drake_dcg.inference.manipulation_places import landmarks
+
+    x, y = placed_on
+    if not _REFINING_PUT.match(clause):
+        return False
+    saved = (list(state.stages), state.held, state.last, state.since_pick_moved, state.base_at)
+    state.stages.pop()
+    state.held, state.last = x, x
+    try:
+        _read_clause(state, reader, clause, hint, ambiguous)
+        new = state.stages[-1]
+        near = landmarks(new)
+        ok = (len(state.stages) == len(saved[0]) and all(c.parent == x for c in new) and near
+              and not any(c.relation == "on" for c in new)
+              and all((state.world.object(z).rests_on or FLOOR) == y for z in near))
+    except ValueError:
+        ok = False
+    if not ok:
+        state.stages[:] = saved[0]
+        state.held, state.last, state.since_pick_moved, state.base_at = saved[1:]
+    return bool(ok)
+
+
 def _put_down(state: _State, x: str, phrase: str) -> None:
     if state.held != x:
         _pick(state, x, phrase)
@@ -670,13 +701,23 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
     state = _State(world)
     if topic is not None:  # "red cup, put it to shelf": "it" is the fronted object
         state.last = reader.one(topic, None)
-    for clause in clauses:
+    marked, n = set(), 0  # the clauses that follow a stage marker ("then", ".", ";")
+    for q in _STAGE_MARK.split(text):
+        marked.add(n - (topic is not None))
+        n += len(_clauses(q))
+    placed_on = None  # (x, y) when the last stage put x on y (a refinement may follow, `_refined`)
+    for k, clause in enumerate(clauses):
         if state.held is not None:  # "take the cup, put on the shelf": the held object is put
             clause = _held_put(clause)
         clause = _put_to_as_move(clause)
         if _is_manipulation(clause):
-            _read_clause(state, reader, clause, hint, ambiguous)
+            if not (placed_on and k not in marked and _refined(state, reader, clause, placed_on, hint, ambiguous)):
+                _read_clause(state, reader, clause, hint, ambiguous)
+            last = state.stages[-1] if state.stages else []
+            placed_on = ((last[0].parent, last[0].child) if len(last) == 1 and last[0].relation == "on"
+                         and last[0].parent in world.names else None)
             continue
+        placed_on = None
         _motion(state, reader, clause)
     if len(state.stages) > MAX_STAGES:
         from drake_dcg.language.structure import TooManyStagesError
