@@ -492,7 +492,7 @@ def _second_place(state: _State, reader: _Reader, x: str, prep: str, place: str,
     rest = mp.floor_second_place(place)
     if rest is not None:
         if not (mp.measured_place(rest) or re.match(rf"^{_PLACE}\b", rest)) or re.match(
-                rf"^(?:{'|'.join(_ON_WORDS + _CONTAINER_WORDS)})\b", rest):
+                rf"^(?!in front of)(?:{'|'.join(_ON_WORDS + _CONTAINER_WORDS)})\b", rest):
             return None  # "on the floor on the shelf": no second place of the floor
         surface, said = FLOOR, None
     else:
