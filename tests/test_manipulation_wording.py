@@ -151,9 +151,10 @@ def test_a_second_place_off_the_surface_just_named_stays_its_own_stages(model, k
     assert on("red_cup", "white_counter") in got and near("red_cup", "red_box", 4) in got
 
 
-@pytest.mark.parametrize("text", ["Put the red cup on the table.", "put cup to table"])
-def test_the_bare_type_noun_of_the_surface_the_object_rests_on_is_asked(model, kitchen, text):
-    # the red cup already rests on the wood table; "table" also names the white counter (type table)
+@pytest.mark.parametrize("text", ["put cup to table", "put the red cup to the table"])
+def test_put_to_the_type_noun_of_the_surface_the_object_rests_on_is_asked(model, kitchen, text):
+    # the red cup already rests on the wood table; "table" also names the white counter (type table):
+    # the learner's "put X to Y" is read by the bring rule only where that picks no surface silently
     q = understand(model, text, kitchen).question
     assert q is not None
     assert {frozenset(c for c in o.constraints if c.relation == "on") for o in q.options} == {
@@ -161,13 +162,16 @@ def test_the_bare_type_noun_of_the_surface_the_object_rests_on_is_asked(model, k
 
 
 def test_the_answer_to_which_table_is_used(model, kitchen):
-    g = understand(model, "put the red cup on the table", kitchen, answer="2")
+    g = understand(model, "put the red cup to the table", kitchen, answer="2")
     assert on("red_cup", "white_counter") in g.constraint_set
 
 
 def test_a_named_surface_is_not_asked(model, kitchen):
     assert explicit(model, kitchen, "put the red cup on the wood table") == {hold("red_cup"), on("red_cup", "wood_table")}
-    assert explicit(model, kitchen, "put the green can on the table") == {hold("green_can"), on("green_can", "wood_table")}
+    assert explicit(model, kitchen, "put the green can to the table") == {hold("green_can"), on("green_can", "wood_table")}
+    assert explicit(model, kitchen, "carry the can to the counter") == {hold("green_can"), on("green_can", "white_counter")}
+    # "put X on the table" keeps SPEC 9.8's reading (tests/test_manipulation_language.py)
+    assert explicit(model, kitchen, "put the red cup on the table") == {hold("red_cup"), on("red_cup", "wood_table")}
 
 
 @pytest.mark.parametrize("text", [

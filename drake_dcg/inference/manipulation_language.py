@@ -444,7 +444,6 @@ def _place(state: _State, reader: _Reader, x: str, prep: str, place: str, phrase
                                     f"of its own clause", phrase)
         if prep in _ON_WORDS:
             _check_surface(state.world, y, x, phrase)
-            _where_it_rests(state, reader, x, y, place, phrase)
             goal = [Constraint("on", x, y, "terminal", "active")]
         elif prep in _NEAR_WORDS:
             goal = [Constraint("proximity", x, y, "terminal", "active")]
@@ -463,9 +462,11 @@ def _place(state: _State, reader: _Reader, x: str, prep: str, place: str, phrase
 
 
 def _where_it_rests(state: _State, reader: _Reader, x: str, y: str, place: str, phrase: str) -> None:
-    """ "put the cup on the table" with the cup already on a table and another table in the scene: the
-    bare type noun fits both, and the one it rests on is the one it need not be moved to, so the
-    model's pick of that one is no answer; SPEC 9.7 asks which (an answer fixes the phrase)."""
+    """ "put the cup to the table" (a learner's "put X to Y", read by the bring rule) with the cup
+    already on a table and another table in the scene: the type's own noun ("table" for type table;
+    not "counter", which a name may own) fits both, and the one it rests on is the one it need not
+    be moved to, so the model's pick of that one is no answer; SPEC 9.7 asks which. ("put the cup on
+    the table" keeps SPEC 9.8's reading: the model's pick.)"""
     from drake_dcg.inference.errors import AmbiguousReferenceError
 
     words = place.split()
@@ -475,7 +476,7 @@ def _where_it_rests(state: _State, reader: _Reader, x: str, y: str, place: str, 
     kind = reader.lex.type_of_noun(noun)
     if _chosen(place, state.world) or _chosen(block_words(place, state.world), state.world):
         return  # an answer picked it
-    if kind is None or y != state.world.object(x).rests_on or any(x in (c.parent, c.child) for cs in state.stages
+    if kind != noun or y != state.world.object(x).rests_on or any(x in (c.parent, c.child) for cs in state.stages
                                                                    for c in cs):
         return
     fits = [o.name for o in state.world.objects if o.type == kind and o.name != x and not place_problems(state.world, o.name)]
@@ -584,7 +585,7 @@ def _put_down(state: _State, x: str, phrase: str) -> None:
     state.last = x
 
 
-def _read_clause(state: _State, reader: _Reader, clause: str, hint, ambiguous) -> bool:
+def _read_clause(state: _State, reader: _Reader, clause: str, hint, ambiguous, put_to: bool = False) -> bool:
     """Reads one manipulation clause into `state`; False when it is no manipulation clause."""
     ante = state.last
     second = _SECOND_PLACE.search(clause)
@@ -645,6 +646,8 @@ def _read_clause(state: _State, reader: _Reader, clause: str, hint, ambiguous) -
             elif m2.group("to"):
                 y = reader.one(dest, state.last if state.last != x else None)
                 surface = y == FLOOR or (state.world.object(y).type in SURFACE_TYPES)
+                if put_to and y != FLOOR:
+                    _where_it_rests(state, reader, x, y, dest, clause)
                 _place(state, reader, x, "on" if surface else "next to", dest, clause, hint, ambiguous)
             else:
                 _place(state, reader, x, m2.group("prep"), m2.group("place"), clause, hint, ambiguous)
@@ -709,10 +712,11 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
     for k, clause in enumerate(clauses):
         if state.held is not None:  # "take the cup, put on the shelf": the held object is put
             clause = _held_put(clause)
-        clause = _put_to_as_move(clause)
+        moved = _put_to_as_move(clause)
+        put_to, clause = moved != clause, moved
         if _is_manipulation(clause):
             if not (placed_on and k not in marked and _refined(state, reader, clause, placed_on, hint, ambiguous)):
-                _read_clause(state, reader, clause, hint, ambiguous)
+                _read_clause(state, reader, clause, hint, ambiguous, put_to)
             last = state.stages[-1] if state.stages else []
             placed_on = ((last[0].parent, last[0].child) if len(last) == 1 and last[0].relation == "on"
                          and last[0].parent in world.names else None)
