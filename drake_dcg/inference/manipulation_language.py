@@ -529,7 +529,7 @@ def _put_measured(state: _State, reader: _Reader, clause: str) -> bool:
     for k in range(2, len(words)):
         rest = " ".join(words[k:])
         before = " ".join(words[:k])
-        if first_prep is not None and len(before) > first_prep.start():
+        if first_prep is not None and len(before) >= first_prep.start():  # SPEC 9.8's own place word first
             return False
         if measured_place(rest) and re.match(rf"^{_NP_START}", " ".join(words[1:k])):
             np_text = re.sub(r" (?:down|over|back)$", "", " ".join(words[1:k]))
