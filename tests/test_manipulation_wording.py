@@ -188,3 +188,39 @@ def test_unclear_or_plural_moves_are_refused_or_asked_never_answered(model, kitc
     except ValueError:
         return
     assert g.question is not None
+
+
+@pytest.mark.parametrize("text, x, y", [
+    ("Put the blue block on the shelf and dont touch the yellow chair.", "blue_block", "black_shelf"),
+    ("put the cup on the counter and dont knock the can over", "red_cup", "white_counter"),
+])
+def test_dont_touch_after_a_put_is_the_implicit_constraint(model, kitchen, text, x, y):
+    g = understand(model, text, kitchen)
+    touched = {c.child for c in g.constraint_set if c.relation == "contact" and c.parent == "robot"
+               and c.expression == "inverted"}
+    assert {c for c in g.constraint_set if not c.is_implicit_collision} == {hold(x), on(x, y)}
+    assert {"yellow_chair", "green_can"} & touched
+
+
+def test_dont_touch_the_object_moved_is_refused(model, kitchen):
+    with pytest.raises(ValueError, match="red_cup"):
+        understand(model, "put the red cup on the shelf and don't touch the red cup", kitchen)
+
+
+def test_a_gapped_put_after_and_is_its_own_pick_up_and_put(model, kitchen):
+    got = explicit(model, kitchen, "Pose the cup on the shelf and the can on the wood table.")
+    assert got == {hold("red_cup"), on("red_cup", "black_shelf"), hold("green_can", 3), on("green_can", "wood_table", 4)}
+
+
+@pytest.mark.parametrize("text, x, y", [
+    ("red cup on floor", "red_cup", "floor"),
+    ("yellow_block on blue_block", "yellow_block", "blue_block"),
+    ("blue block on top of yellow block pls", "blue_block", "yellow_block"),
+])
+def test_an_object_on_a_surface_it_is_not_on_with_no_verb_is_a_put(model, kitchen, text, x, y):
+    assert explicit(model, kitchen, text) == {hold(x), on(x, y)}
+
+
+def test_an_object_on_the_surface_it_rests_on_with_no_verb_is_going_to_it(model, kitchen):
+    assert explicit(model, kitchen, "the red cup on the table") == {
+        Constraint("proximity", "base", "red_cup", "terminal", "active")}

@@ -106,6 +106,8 @@ def manipulation_reading(model, instruction: str, world: WorldModel, placed, lex
         text = manipulation_wording(instruction, lex, world, dropped)
         spelled = None if text == instruction else ground_manipulation(model, text, world, placed, lex)
     except ValueError as e:
+        if isinstance(e, UnknownWordError) and typed_error is not None:
+            raise  # "the wood table" in the spelled-out words: the front end reads name words
         if typed_error is not None and not isinstance(e, AmbiguousAttachmentError) and not (
                 dropped and isinstance(e, _asking())):
             raise typed_error from None

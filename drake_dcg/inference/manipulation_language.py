@@ -175,12 +175,19 @@ def _clauses(text: str) -> list[str]:
         joined = parts[:1]
         for p in parts[1:]:
             # section 5's "and" is kept between motion verbs, and "go to X and grab it" is one stage
-            if not _is_manipulation(joined[-1]) and (not _is_manipulation(p) or _is_pick(p)):
+            if not _is_manipulation(_aliased(joined[-1])) and (not _is_manipulation(_aliased(p)) or _is_pick(p)):
                 joined[-1] = f"{joined[-1]} and {p}"
             else:
                 joined.append(p)
         out.extend(joined)
     return out
+
+
+def _aliased(clause: str) -> str:
+    """A clause headed by a put verb of another English ("keep X on Y") as "put X on Y", to tell
+    clauses apart (whether it is a put is decided later, `_leave_as_put`)."""
+    verb = clause.split(" ", 1)[0]
+    return "put" + clause[len(verb):] if verb in PUT_ALIASES else clause
 
 
 def _motion_pick(clause: str) -> tuple[str, str] | None:
@@ -271,6 +278,55 @@ def _fronted_object(clauses: list[str], lexicon) -> tuple[list[str], str | None]
         return clauses, None
     verb = "put" if m.group(1) in PUT_ALIASES else m.group(1)
     return [f"{verb}{m.group(2)} it {m.group(3)}", *clauses[2:]], np_text
+
+
+_NOT_TOUCHING = re.compile(r",? (?:and |but )?(?:do n't|don't|dont|do not|never|without) (?:touch|touching|hit|hitting|"
+                           r"knock|knocking|bump|bumping)(?: into)? (?P<np>(?:the|that|this) [a-z ]+?)(?: over)?$")
+
+
+def _not_touching(text: str) -> tuple[str, str | None]:
+    """ "put the block on the shelf and don't touch the chair", "... and dont knock the can over": a
+    trailing "don't touch / hit / knock (over) Y" means only Y's implicit constraint (SPEC 9.6:
+    contact(robot, Y, path, inverted), which the set holds for every object not moved), so it is
+    taken off the request and Y is checked to be an object the request does not move."""
+    m = _NOT_TOUCHING.search(text)
+    if m is None or m.start() == 0:
+        return text, None
+    return text[:m.start()], m.group("np")
+
+
+_VERBLESS_ON = re.compile(r"^(?P<np>(?!(?:go|come|move|drive|head|turn|face|stop|stay|wait)\b)[a-z][a-z ]*?) "
+                          r"(?:please )?(?P<prep>on top of|onto|on) (?P<place>[a-z][a-z ]*)$")
+
+
+def _verbless_put(clause: str, reader) -> str:
+    """ "red cup on floor", "the yellow block please on the counter", "blue block on top of yellow
+    block": an object phrase and "on Y" with no verb is putting it on Y (a request of what should be
+    where) when it can be picked up, Y is a surface and it does not rest on Y already (then "the cup
+    on the table" describes the cup: SPEC 9.4's "go to" it). Any other clause as it is."""
+    m = _VERBLESS_ON.match(clause)
+    if m is None:
+        return clause
+    np_text, place = (t if re.match(rf"^{_NP_START}", t) else f"the {t}" for t in (m.group("np"), m.group("place")))
+    surface_word = re.match(r"^(?:the )?(?:floor|ground)$", place)
+    head = re.sub(r"^(?:the )?", "", place).split()[0]
+    if not surface_word and reader.lex.tags(head) and "NN" not in reader.lex.tags(head) and \
+            "JJ" not in reader.lex.tags(head) and head not in {w for n in reader.world.names for w in n.split("_")}:
+        return clause  # "the box on your left": no surface phrase
+    if re.search(r"\b(?:next|near|by|beside|behind|left|right|front|between|close|from|of|at|in|away)\b", place):
+        return clause  # a second place ("on the counter next to the can"): its verb reading has no verb to keep
+    shown = len(reader.groundings)
+    try:
+        x = reader.one(np_text, None)
+        y = FLOOR if surface_word else reader.one(place, None)
+    except ValueError:
+        return clause
+    finally:
+        del reader.groundings[shown:]
+    w = reader.world
+    if x == FLOOR or y == x or grasp_problems(w, x) or (w.object(x).rests_on or FLOOR) == y or place_problems(w, y):
+        return clause
+    return f"put {np_text} {m.group('prep')} {place}"
 
 
 def _is_manipulation(clause: str) -> bool:
@@ -688,10 +744,13 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
     if part is None:  # "put X on the left side of Y" (Y no table or shelf): SPEC 9.1's "left of Y"
         text = _ON_SIDE.sub(lambda m: _SIDE_AS[m.group(1)], text)
     hint, text = frame_hint(text)
+    text, untouched = _not_touching(text)
     clauses = _clauses(text)
     reader = _Reader(model, world, ground_dcg, lexicon)
     clauses, topic = _fronted_object(clauses, lexicon)
     clauses = [_leave_as_put(c, reader) for c in clauses]
+    if len(clauses) == 1 and topic is None and not _is_manipulation(clauses[0]):
+        clauses = [_verbless_put(clauses[0], reader)]
     if not learned and not any(_is_manipulation(c) or _motion_pick(c) for c in clauses):
         return None
     if part is not None and any(_is_manipulation(c) for c in clauses):
@@ -704,6 +763,11 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
     state = _State(world)
     if topic is not None:  # "red cup, put it to shelf": "it" is the fronted object
         state.last = reader.one(topic, None)
+    avoid = None
+    if untouched is not None:  # grounded, never shown as a phrase to use: its meaning is the implicit constraint
+        shown = len(reader.groundings)
+        avoid = reader.one(untouched, None)
+        del reader.groundings[shown:]
     marked, n = set(), 0  # the clauses that follow a stage marker ("then", ".", ";")
     for q in _STAGE_MARK.split(text):
         marked.add(n - (topic is not None))
@@ -723,6 +787,10 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
             continue
         placed_on = None
         _motion(state, reader, clause)
+    if avoid is not None and avoid in {c.child for cs in state.stages for c in cs} | {
+            c.parent for cs in state.stages for c in cs}:
+        raise ManipulationError("conflict", f"'{untouched}' is {avoid}, which this instruction moves or places by: "
+                                f"it cannot also be left untouched", untouched)
     if len(state.stages) > MAX_STAGES:
         from drake_dcg.language.structure import TooManyStagesError
 
