@@ -224,3 +224,24 @@ def test_an_object_on_a_surface_it_is_not_on_with_no_verb_is_a_put(model, kitche
 def test_an_object_on_the_surface_it_rests_on_with_no_verb_is_going_to_it(model, kitchen):
     assert explicit(model, kitchen, "the red cup on the table") == {
         Constraint("proximity", "base", "red_cup", "terminal", "active")}
+
+
+def test_half_a_metre_distance_from_is_the_band_of_half_a_metre(model, kitchen):
+    got = explicit(model, kitchen, "Kindly place the blue block on the floor, half metre distance from the table.")
+    assert got == {hold("blue_block"), near("blue_block", "wood_table", d=0.75),
+                   near("blue_block", "wood_table", d=0.25, expression="inverted")}
+
+
+@pytest.mark.parametrize("text, part", [
+    ("Deposit the yellow block on the shelf, at the left side.", "at the left side"),
+    ("put the yellow block on the table in the middle of it", "in the middle of it"),
+])
+def test_a_part_of_the_surface_is_refused_naming_the_part(model, kitchen, text, part):
+    # never on() with the part dropped (SPEC 9.6): the part is named
+    with pytest.raises(ValueError, match=part):
+        understand(model, text, kitchen)
+
+
+def test_the_left_side_of_an_object_on_the_surface_is_beside_it(model, kitchen):
+    got = explicit(model, kitchen, "put the blue block on the table on the left side of the red cup")
+    assert got == {hold("blue_block"), near("blue_block", "red_cup"), side("blue_block", "red_cup", "left")}

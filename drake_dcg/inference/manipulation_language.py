@@ -95,7 +95,11 @@ _PART_OF = re.compile(r"\bthe (?:(?:far|other|opposite|near|left|right|front|bac
                       r"|\bthe (?:(?:far|other|opposite|near|left|right|front|back|left hand|right hand) )?side of the "
                       r"(?:[a-z]+ ){0,2}?" + _SURFACE_WORDS + r"\b"
                       r"|\bthe (?:[a-z]+ )?" + _SURFACE_WORDS + r" ?'s (?:(?:far|other|near|left|right|front|back) )?"
-                      r"(?:side|end|edge|middle|corner|centre|center|top)\b")
+                      r"(?:side|end|edge|middle|corner|centre|center|top)\b"
+                      # after the surface: "on the shelf, at the left side", "on the table in the middle of it"
+                      r"|\bon (?:the |its )?(?:[a-z]+ ){0,2}?" + _SURFACE_WORDS + r",? (?:at|on|in|to) (?:the|its) "
+                      r"(?:(?:far|other|near|left|right|front|back|left hand|right hand) )?"
+                      r"(?:side|end|edge|middle|corner|centre|center)\b(?: of it\b|(?! of\b))")
 
 # "on the left side of Y" for an object Y that is no table or shelf: beside it (SPEC 9.1), never on
 # it ("put the cup on the floor on the left side of the red box" was put on the box, the side dropped)

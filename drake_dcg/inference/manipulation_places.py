@@ -70,6 +70,9 @@ def _as_base_place(text: str) -> str:
     """The place phrase as the base's: "at the left of" is "to the left of", "at 50 cm" is "50 cm",
     "D of Y" (Romance "à 20 cm de") is "D from Y"."""
     text = re.sub(r"^(?:at|on) the (left|right)((?: hand)?(?: side)?) of\b", r"to the \1\2 of", text)
+    text = re.sub(r"\bhalf (?:a )?(?:metre|meter)\b|\b(?:a )?half (?:metre|meter)\b", "0.5 m", text)
+    text = re.sub(rf"^((?:(?:about|approximately|approx|roughly|around|some) )*[\d.]+ ?{_UNITS}) (?:distance|away) from\b",
+                  r"\1 from", text)  # "half metre distance from the table" (Indian English)
     text = re.sub(r"^at (?=\d|about|approx|roughly|around)", "", text)
     text = re.sub(rf"^((?:(?:about|approximately|approx|roughly|around|some) )*\d[\d.]* ?{_UNITS}) of\b", r"\1 from", text)
     return text
