@@ -245,3 +245,31 @@ def test_a_part_of_the_surface_is_refused_naming_the_part(model, kitchen, text, 
 def test_the_left_side_of_an_object_on_the_surface_is_beside_it(model, kitchen):
     got = explicit(model, kitchen, "put the blue block on the table on the left side of the red cup")
     assert got == {hold("blue_block"), near("blue_block", "red_cup"), side("blue_block", "red_cup", "left")}
+
+
+def test_first_and_also_only_order_the_stages(model, kitchen):
+    got = explicit(model, kitchen, "First bring the yellow block to the shelf, then the blue block also to the shelf.")
+    assert got == {hold("yellow_block"), on("yellow_block", "black_shelf"), hold("blue_block", 3),
+                   on("blue_block", "black_shelf", 4)}
+
+
+def test_a_fronted_object_in_a_later_clause_is_its_puts_object(model, kitchen):
+    got = explicit(model, kitchen, "go to wood table, pick up blue block, put it on shelf, then yellow block also put on shelf")
+    assert {hold("blue_block", 2), on("blue_block", "black_shelf", 3), hold("yellow_block", 4),
+            on("yellow_block", "black_shelf", 5)} <= got
+
+
+def test_an_apposition_names_the_place_again(model, kitchen):
+    assert explicit(model, kitchen, "chuck the yellow block on the counter, the white one") == {
+        hold("yellow_block"), on("yellow_block", "white_counter")}
+
+
+def test_after_that_is_a_stage_marker(model, kitchen):
+    got = explicit(model, kitchen, "bring the green can to the orange table and after that bring the red cup to "
+                                   "the white counter")
+    assert got == {hold("green_can"), on("green_can", "wood_table"), hold("red_cup", 3), on("red_cup", "white_counter", 4)}
+
+
+def test_taking_an_object_of_the_floor_is_off_it(model, kitchen):
+    assert explicit(model, kitchen, "take the little yellow cube of the floor and put it on the white counter") == {
+        hold("yellow_block"), on("yellow_block", "white_counter")}

@@ -80,7 +80,8 @@ _SIDE_WORDS = {"to the left of": "left", "left of": "left", "on the left of": "l
 _NEAR_WORDS = ("next to", "near to", "near", "by", "beside", "close to")
 _ON_WORDS = ("on top of", "onto", "on to", "on")
 _CONTAINER_WORDS = ("in", "into", "inside", "inside of", "within")
-_STAGE_MARK = re.compile(r"\s*(?:,\s*(?:and\s+)?then|\band then\b|\bthen\b|\.(?=\s|$)|;|,\s*now\b|\bnow\b)\s*")
+_STAGE_MARK = re.compile(r"\s*(?:,\s*(?:and\s+)?then|\band then\b|\bthen\b|\.(?=\s|$)|;|,\s*now\b|\bnow\b|"
+                         r"(?:,\s*)?(?:and )?after that\b|(?:,\s*)?(?:and )?afterwards\b)\s*")
 _PRONOUN = re.compile(r"^(?:it|that|that one|this|this one)$")
 _PLURAL_HINT = re.compile(r"\b(?:all|both|every|each|them|those|these|two|three|several)\b| and ")
 
@@ -120,7 +121,7 @@ def _verb_alt(verbs) -> str:
 
 
 _PICK = re.compile(rf"^(?P<verb>{_verb_alt(PICK_VERBS)}) (?P<np>{_NP_START}.*?)(?: up)?"
-                   r"(?: (?:off|from|off of) (?P<support>.+))?$")
+                   r"(?: (?:off|from|off of) (?P<support>.+)| of (?P<support_of>(?:the )?(?:floor|ground)))?$")
 _PICK_UP_AFTER = re.compile(rf"^(?:pick|lift) (?P<np>{_NP_START}.*?) up(?: (?:off|from|off of) (?P<support>.+))?$")
 _PUT = re.compile(rf"^(?P<verb>{_verb_alt(PUT_VERBS)}) (?P<np>{_NP_START}.*?)(?: down)? {_PLACE} (?P<place>.+)$")
 _PUT_DOWN = re.compile(rf"^(?:(?:put|set|lay) (?P<np1>{_NP_START}.*?) down|(?:put|set|lay) down (?P<np2>{_NP_START}.*)|"
@@ -331,6 +332,48 @@ def _verbless_put(clause: str, reader) -> str:
     if x == FLOOR or y == x or grasp_problems(w, x) or (w.object(x).rests_on or FLOOR) == y or place_problems(w, y):
         return clause
     return f"put {np_text} {m.group('prep')} {place}"
+
+
+def _plain_order(text: str) -> str:
+    """Words that order or repeat what the stages say anyway (SPEC 8.2: stages are in order):
+    "first bring X to Y, then Z also to Y" -> "bring X to Y, then Z to Y"; and an apposition that
+    names the place again ("on the counter, the white one" -> "on the white counter")."""
+    text = re.sub(r"^(?:first(?: of all)?|firstly|at first),? (?=(?:[a-z]+ )?(?:"
+                  rf"{_verb_alt(PICK_VERBS + PUT_VERBS + BRING_VERBS + PUT_ALIASES)})\b)", "", text)
+    text = re.sub(r"(?<=[a-z]) (?:also|too|as well)\b(?= (?:to|on|onto|put|place|keep|in|next|near|by|beside)\b|$)",
+                  "", text)
+    return re.sub(r"\bthe ([a-z]+),? the ([a-z]+) one\b", r"the \2 \1", text)
+
+
+def _gapped(clauses: list[str]) -> list[str]:
+    """ "bring the yellow block to the shelf, then the blue block to the shelf": the verb carries over
+    to an object phrase and a place with none (SPEC 8.2), from a put or bring clause only."""
+    out: list[str] = []
+    for c in clauses:
+        prev = out[-1].split(" ", 1)[0] if out else None
+        if prev in PUT_VERBS + BRING_VERBS + PUT_ALIASES and re.match(r"^(?:the|a|an)\b", c) and \
+                re.search(rf" (?:to|{_PLACE.replace('?P<prep>', '?:')}) ", c):
+            c = f"{prev} {c}"
+        out.append(c)
+    return out
+
+
+def _fronted_later(clauses: list[str], lexicon) -> list[str]:
+    """A fronted object after the first clause ("..., then yellow block put on shelf"): the put's
+    object, written in (only a plain object phrase: no place words in it)."""
+    out: list[str] = []
+    k = 0
+    while k < len(clauses):
+        if k + 1 < len(clauses) and k > 0 and not re.search(r"\b(?:on|of|at|in|near|by|next|from|to)\b", clauses[k]):
+            merged, np_text = _fronted_object([clauses[k], clauses[k + 1]], lexicon)
+            if np_text is not None:
+                verb, rest = merged[0].split(" it ", 1)
+                out.append(f"{verb} {np_text} {rest}")
+                k += 2
+                continue
+        out.append(clauses[k])
+        k += 1
+    return out
 
 
 def _is_manipulation(clause: str) -> bool:
@@ -715,7 +758,7 @@ def _read_clause(state: _State, reader: _Reader, clause: str, hint, ambiguous, p
         m = _PICK.match(clause)
     if m and not _ROBOT_PART.match(m.group("np")):
         x = reader.one(m.group("np"), state.held or ante)
-        support = m.group("support")
+        support = m.group("support") or (m.groupdict().get("support_of"))  # "take X of the floor" (Spanish "del")
         if support:
             y = reader.one(support, ante if ante != x else None)
             rests = state.world.object(x).rests_on or FLOOR
@@ -748,10 +791,11 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
     if part is None:  # "put X on the left side of Y" (Y no table or shelf): SPEC 9.1's "left of Y"
         text = _ON_SIDE.sub(lambda m: _SIDE_AS[m.group(1)], text)
     hint, text = frame_hint(text)
-    text, untouched = _not_touching(text)
+    text, untouched = _not_touching(_plain_order(text))
     clauses = _clauses(text)
     reader = _Reader(model, world, ground_dcg, lexicon)
     clauses, topic = _fronted_object(clauses, lexicon)
+    clauses = _gapped(_fronted_later(clauses, lexicon))
     clauses = [_leave_as_put(c, reader) for c in clauses]
     if len(clauses) == 1 and topic is None and not _is_manipulation(clauses[0]):
         clauses = [_verbless_put(clauses[0], reader)]
