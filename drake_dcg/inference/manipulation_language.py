@@ -835,9 +835,10 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
             continue
         placed_on = None
         _motion(state, reader, clause)
-    if avoid is not None and avoid in {c.child for cs in state.stages for c in cs} | {
-            c.parent for cs in state.stages for c in cs}:
-        raise ManipulationError("conflict", f"'{untouched}' is {avoid}, which this instruction moves or places by: "
+    if avoid is not None and avoid in {c.child for cs in state.stages for c in cs if c.relation in ("holding", "contact")
+                                       and c.expression == "active"} | {c.parent for cs in state.stages for c in cs}:
+        # SPEC 9.8: what is held, placed or touched has no implicit contact(robot, X); a landmark keeps it
+        raise ManipulationError("conflict", f"'{untouched}' is {avoid}, which this instruction moves or touches: "
                                 f"it cannot also be left untouched", untouched)
     if len(state.stages) > MAX_STAGES:
         from drake_dcg.language.structure import TooManyStagesError
