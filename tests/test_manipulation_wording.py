@@ -273,3 +273,9 @@ def test_after_that_is_a_stage_marker(model, kitchen):
 def test_taking_an_object_of_the_floor_is_off_it(model, kitchen):
     assert explicit(model, kitchen, "take the little yellow cube of the floor and put it on the white counter") == {
         hold("yellow_block"), on("yellow_block", "white_counter")}
+
+
+def test_dont_touch_a_landmark_placed_by_is_its_implicit_constraint(model, kitchen):
+    g = understand(model, "take the cup off the table and put it on the floor near the red box. dont bump the box", kitchen)
+    assert Constraint("contact", "robot", "red_box", "path", "inverted") in g.constraint_set
+    assert near("red_cup", "red_box") in g.constraint_set
