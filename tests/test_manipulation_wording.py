@@ -279,3 +279,17 @@ def test_dont_touch_a_landmark_placed_by_is_its_implicit_constraint(model, kitch
     g = understand(model, "take the cup off the table and put it on the floor near the red box. dont bump the box", kitchen)
     assert Constraint("contact", "robot", "red_box", "path", "inverted") in g.constraint_set
     assert near("red_cup", "red_box") in g.constraint_set
+
+
+def test_bring_to_a_surface_with_a_second_place_is_asked_never_dropped(model, kitchen):
+    # SPEC 9.7: "to the orange table next to the red cup" is the table by the cup, or by the cup on its
+    # surface; before, the second place was dropped with exit 0
+    q = understand(model, "move the green can to the orange table next to the red cup", kitchen).question
+    assert q is not None
+    sets = {frozenset(c for c in o.constraints if not c.is_implicit_collision) for o in q.options}
+    assert frozenset({hold("green_can"), near("green_can", "red_cup")}) in sets
+
+
+def test_on_the_floor_side_of_an_object_is_beside_it(model, kitchen):
+    assert explicit(model, kitchen, "Take the red cup and place it on the floor side of the red box.") == {
+        hold("red_cup"), near("red_cup", "red_box")}

@@ -300,7 +300,9 @@ def _second_place(body: list[str], words: _Words, dropped: list | None = None, k
     from drake_dcg.inference.choices import current
 
     for i, w in enumerate(body):
-        if w not in ("on", "onto") or (i + 1 < len(body) and body[i + 1] == "top"):
+        # "bring X to S next to Y" is SPEC 9.8's bring rule's "on S" (S a surface): asked the same way
+        to_surface = w == "to" and any(v in BRING + ("take",) for v in body[:i])
+        if (w not in ("on", "onto") and not to_surface) or (i + 1 < len(body) and body[i + 1] == "top"):
             continue
         j = next((k for k in range(i + 1, len(body)) if body[k] in SECOND_PLACE), None)
         if j is None:

@@ -595,6 +595,7 @@ def _second_place(state: _State, reader: _Reader, x: str, prep: str, place: str,
 
     rest = mp.floor_second_place(place)
     if rest is not None:
+        rest = re.sub(r"^(?:on the |at the |by the )?side of\b", "beside", rest)  # "on the floor side of Y" (Indian English)
         if not (mp.measured_place(rest) or re.match(rf"^{_PLACE}\b", rest)) or re.match(
                 rf"^(?!in front of)(?:{'|'.join(_ON_WORDS + _CONTAINER_WORDS)})\b", rest):
             return None  # "on the floor on the shelf": no second place of the floor
