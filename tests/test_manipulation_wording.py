@@ -293,3 +293,17 @@ def test_bring_to_a_surface_with_a_second_place_is_asked_never_dropped(model, ki
 def test_on_the_floor_side_of_an_object_is_beside_it(model, kitchen):
     assert explicit(model, kitchen, "Take the red cup and place it on the floor side of the red box.") == {
         hold("red_cup"), near("red_cup", "red_box")}
+
+
+@pytest.mark.parametrize("text, goal", [
+    ("yellow_block to floor near red_box", near("yellow_block", "red_box")),
+    ("red cup to white counter", on("red_cup", "white_counter")),
+])
+def test_a_verbless_object_to_a_place_is_moving_it(model, kitchen, text, goal):
+    x = goal.parent
+    assert explicit(model, kitchen, text) == {hold(x), goal}
+
+
+def test_dont_go_bumping_is_not_touching(model, kitchen):
+    assert explicit(model, kitchen, "grab the yellow block, dont go bumping the chair") == {
+        Constraint("holding", "gripper", "yellow_block", "terminal", "active")}

@@ -285,7 +285,7 @@ def _fronted_object(clauses: list[str], lexicon) -> tuple[list[str], str | None]
     return [f"{verb}{m.group(2)} it {m.group(3)}", *clauses[2:]], np_text
 
 
-_NOT_TOUCHING = re.compile(r",? (?:and |but )?(?:do n't|don't|dont|do not|never|without) (?:touch|touching|hit|hitting|"
+_NOT_TOUCHING = re.compile(r",? (?:and |but )?(?:do n't|don't|dont|do not|never|without) (?:go )?(?:touch|touching|hit|hitting|"
                            r"knock|knocking|bump|bumping)(?: into)? (?P<np>(?:the|that|this) [a-z ]+?)(?: over)?$")
 
 
@@ -301,7 +301,7 @@ def _not_touching(text: str) -> tuple[str, str | None]:
 
 
 _VERBLESS_ON = re.compile(r"^(?P<np>(?!(?:go|come|move|drive|head|turn|face|stop|stay|wait)\b)[a-z][a-z ]*?) "
-                          r"(?:please )?(?P<prep>on top of|onto|on) (?P<place>[a-z][a-z ]*)$")
+                          r"(?:please )?(?P<prep>on top of|onto|on|to) (?P<place>[a-z][a-z ]*)$")
 
 
 def _verbless_put(clause: str, reader) -> str:
@@ -313,6 +313,11 @@ def _verbless_put(clause: str, reader) -> str:
     if m is None:
         return clause
     np_text, place = (t if re.match(rf"^{_NP_START}", t) else f"the {t}" for t in (m.group("np"), m.group("place")))
+    floor_then = re.match(r"^(?:the )?(?:floor|ground) (?P<rest>.+)$", place)
+    if m.group("prep") == "to" and floor_then:  # "yellow block to floor near red box": the floor's second place
+        if not re.match(rf"^{_PLACE}\b", floor_then.group("rest")) or not _verbless_object(np_text, reader):
+            return clause
+        return f"move {np_text} to {place}"
     surface_word = re.match(r"^(?:the )?(?:floor|ground)$", place)
     head = re.sub(r"^(?:the )?", "", place).split()[0]
     if not surface_word and reader.lex.tags(head) and "NN" not in reader.lex.tags(head) and \
@@ -329,9 +334,23 @@ def _verbless_put(clause: str, reader) -> str:
     finally:
         del reader.groundings[shown:]
     w = reader.world
+    if m.group("prep") == "to":  # "red cup to white counter": SPEC 9.8's bring rule (on a surface, else by it)
+        return clause if x == FLOOR or y == x or grasp_problems(w, x) else f"move {np_text} to {place}"
     if x == FLOOR or y == x or grasp_problems(w, x) or (w.object(x).rests_on or FLOOR) == y or place_problems(w, y):
         return clause
     return f"put {np_text} {m.group('prep')} {place}"
+
+
+def _verbless_object(np_text: str, reader) -> bool:
+    """Does the phrase name one object the robot can pick up (grounded, never shown)?"""
+    shown = len(reader.groundings)
+    try:
+        x = reader.one(np_text, None)
+    except ValueError:
+        return False
+    finally:
+        del reader.groundings[shown:]
+    return x != FLOOR and not grasp_problems(reader.world, x)
 
 
 def _plain_order(text: str) -> str:
