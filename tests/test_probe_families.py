@@ -266,10 +266,13 @@ def test_a_place_on_an_object_for_the_robot_itself_is_refused(model):
     near the counter, exit 0 (first sight, german probe): the base never stands on an object."""
     from drake_dcg.inference.nothing_dropped import PlaceOnObjectError
 
-    for text in ("the yellow block on the counter", "The yellow block please on the counter next to the green can."):
-        with pytest.raises(PlaceOnObjectError, match="on the counter"):
-            explicit(model, text)
+    with pytest.raises(PlaceOnObjectError, match="on the counter"):
+        explicit(model, "The yellow block please on the counter next to the green can.")
     assert explicit(model, "go to the cup on the table") == {base_near("red_cup")}  # describes the cup
+    # issue 20 (manipulation_language._verbless_put): a verbless "X on Y" with X an object the
+    # robot can pick up that does not rest on Y is putting it there, never the base on the counter
+    assert explicit(model, "the yellow block on the counter") == {hold("yellow_block", 1),
+                                                                 on("yellow_block", "white_counter", 2)}
     assert explicit(model, "put the red cup on the shelf") == {hold("red_cup", 1), on("red_cup", "black_shelf", 2)}
 
 
