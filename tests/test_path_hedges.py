@@ -59,7 +59,12 @@ def test_a_path_hedge_beside_a_path_requirement_is_skipped(model, world, text):
     assert any(c.window == "path" and c.child == "yellow_chair" for c in g.constraint_set)
 
 
-@pytest.mark.parametrize("text", ["yellow_block on blue_block", "go to yellow block on blue block"])
-def test_on_an_object_without_article_is_not_a_place_for_the_base(model, world, text):
+def test_on_an_object_without_article_is_not_a_place_for_the_base(model, world):
     with pytest.raises(PlaceOnObjectError, match="put the"):
-        understand(model, text, world)
+        understand(model, "go to yellow block on blue block", world)
+    # issue 20 (manipulation_language._verbless_put): with no verb, the dev tester's "yellow_block on
+    # blue_block" is putting the block there (never the base on the block)
+    assert {c for c in understand(model, "yellow_block on blue_block", world).constraint_set
+            if not c.is_implicit_collision} == {
+        Constraint("holding", "gripper", "yellow_block", "terminal", "active", None, 1),
+        Constraint("on", "yellow_block", "blue_block", "terminal", "active", None, 2)}

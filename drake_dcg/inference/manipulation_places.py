@@ -31,10 +31,13 @@ from drake_dcg.symbols import FLOOR, START, Constraint
 # "at least 20 cm away", "half a metre", "far from", "away from", "at the left of")
 _NUMBER_WORDS = r"(?:a|one|two|three|half|half a|a half|a couple of)"
 _UNITS = r"(?:m|cm|mm|metres?|meters?|centimet(?:re|er)s?|millimet(?:re|er)s?|yards?|foot|feet|ft|inch(?:es)?|in)"
-MEASURED = re.compile(
-    r"^(?:(?:at|about|approximately|approx|roughly|around|some|just|only|maybe) )*"
-    rf"(?:\d[\d.]*(?: ?{_UNITS})?\b|{_NUMBER_WORDS} {_UNITS}\b|(?:at least|no less than|no closer than|"
-    r"at most|no more than|within) |(?:far|away|well away) from\b|(?:to|at|on) the (?:left|right)(?: hand)?(?: side)? of\b)")
+_MEASURES = (r"^(?:(?:at|about|approximately|approx|roughly|around|some|just|only|maybe) )*"
+             rf"(?:\d[\d.]*(?: ?{_UNITS})?\b|{_NUMBER_WORDS} {_UNITS}\b|(?:at least|no less than|no closer than|"
+             r"at most|no more than|within) |(?:far|away|well away) from\b")
+# a distance or an away place only: after a surface ("on the table 20 cm from the cup"), where a side
+# ("on the counter to the left of the tin") is SPEC 9.7's attachment question (manipulation_forms)
+MEASURED_ONLY = re.compile(_MEASURES + ")")
+MEASURED = re.compile(_MEASURES + r"|(?:to|at|on) the (?:left|right)(?: hand)?(?: side)? of\b)")
 _FLOOR_FIRST = re.compile(r"^(?:the )?(?:floor|ground),? (?P<rest>.+)$")
 _PLACED = ("proximity", "side", "between")
 
@@ -61,7 +64,7 @@ def split_surface(place: str) -> tuple[str, str] | None:
     words = place.split()
     for k in range(1, len(words)):
         rest = " ".join(words[k:])
-        if measured_place(rest):
+        if MEASURED_ONLY.match(rest):
             return " ".join(words[:k]).strip(" ,"), rest
     return None
 
@@ -70,6 +73,7 @@ def _as_base_place(text: str) -> str:
     """The place phrase as the base's: "at the left of" is "to the left of", "at 50 cm" is "50 cm",
     "D of Y" (Romance "à 20 cm de") is "D from Y"."""
     text = re.sub(r"^(?:at|on) the (left|right)((?: hand)?(?: side)?) of\b", r"to the \1\2 of", text)
+    text = re.sub(r"^(left|right) of\b", r"to the \1 of", text)  # a put's "left of Y" ends there (SPEC 9.8)
     text = re.sub(r"\bhalf (?:a )?(?:metre|meter)\b|\b(?:a )?half (?:metre|meter)\b", "0.5 m", text)
     text = re.sub(rf"^((?:(?:about|approximately|approx|roughly|around|some) )*[\d.]+ ?{_UNITS}) (?:distance|away) from\b",
                   r"\1 from", text)  # "half metre distance from the table" (Indian English)
