@@ -183,6 +183,16 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
         used = {x for c, _ in grounding.constraints if not c.is_implicit_collision
                 for x in (c.child, c.child2, c.parent) if x}
         implied = _implied_supports(grounding, world) if verb_places else set()
+        if any(c.relation == "holding" for c, _ in grounding.constraints):
+            # SPEC 9.6: "take X off Y" uses Y as X's support (a pick-up writes no constraint on it)
+            supports = {world.object(x).rests_on for x in used if x in world.names}
+            named = {s.name for pg in grounding.phrases if pg.label == "NP" for s, _ in pg.symbols}
+            used |= supports & named
+            # SPEC 9.6: the surface of an on() that 9.8 leaves unwritten ("on the wood table next to the
+            # cup": next to the cup, on the table it stands on) is used
+            used |= {world.object(y).rests_on for c, _ in grounding.constraints
+                     if c.relation in ("proximity", "side", "between") and c.parent in world.names
+                     for y in (c.child, c.child2) if y in world.names and world.object(y).rests_on}
         got = {}
         for w in words:
             said = used | (implied if any(re.search(rf"\b{re.escape(w)}\b", p) for p in verb_places) else set())

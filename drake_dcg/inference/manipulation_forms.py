@@ -33,13 +33,15 @@ from dataclasses import replace
 
 from drake_dcg.inference.errors import AmbiguousAttachmentError
 from drake_dcg.inference.manipulation_language import ManipulationError, ground_manipulation
+from drake_dcg.language.errors import UnknownWordError
 from drake_dcg.language.normalize import is_goal_free
 from drake_dcg.lexicon import Lexicon
 from drake_dcg.symbols import FLOOR
 from drake_dcg.world import WorldModel
 
 PICK = ("pick", "grab", "take", "lift", "get", "fetch", "grasp", "hold", "grip", "snatch")
-PUT = ("put", "place", "set", "drop", "stack", "stick", "pop", "lay")
+PUT = ("put", "place", "set", "drop", "stack", "stick", "pop", "lay", "keep", "pose", "chuck")  # the last three:
+# put verbs of other Englishes (manipulation_language.PUT_ALIASES), a put only before an object that can be held
 BRING = ("bring", "carry", "move", "transport", "deliver")
 VERBS = frozenset(PICK + PUT + BRING)
 PARTICLES = frozenset({"up", "down"})
@@ -104,8 +106,12 @@ def manipulation_reading(model, instruction: str, world: WorldModel, placed, lex
         text = manipulation_wording(instruction, lex, world, dropped)
         spelled = None if text == instruction else ground_manipulation(model, text, world, placed, lex)
     except ValueError as e:
+        if isinstance(e, UnknownWordError) and typed_error is not None:
+            raise  # "the wood table" in the spelled-out words: the front end reads name words
         if typed_error is not None and not isinstance(e, AmbiguousAttachmentError) and not (
                 dropped and isinstance(e, _asking())):
+            raise typed_error from None
+        if isinstance(typed_error, UnknownWordError):  # "the wood table": the front end reads name words
             raise typed_error from None
         raise
     if spelled is None:
@@ -294,7 +300,9 @@ def _second_place(body: list[str], words: _Words, dropped: list | None = None, k
     from drake_dcg.inference.choices import current
 
     for i, w in enumerate(body):
-        if w not in ("on", "onto") or (i + 1 < len(body) and body[i + 1] == "top"):
+        # "bring X to S next to Y" is SPEC 9.8's bring rule's "on S" (S a surface): asked the same way
+        to_surface = w == "to" and any(v in BRING + ("take",) for v in body[:i])
+        if (w not in ("on", "onto") and not to_surface) or (i + 1 < len(body) and body[i + 1] == "top"):
             continue
         j = next((k for k in range(i + 1, len(body)) if body[k] in SECOND_PLACE), None)
         if j is None:
@@ -303,6 +311,8 @@ def _second_place(body: list[str], words: _Words, dropped: list | None = None, k
             while j - 1 > i + 1 and body[j - 1] in LEAD_INS:
                 j -= 1
         surface = body[i + 1:j]
+        if surface[:1] in (["floor"], ["ground"]) or surface[:2] in (["the", "floor"], ["the", "ground"]):
+            return body  # "on the floor 50 cm in front of Y": the floor's second place (manipulation_places)
         if not surface or not words.ends_object(surface[-1]):
             return body  # "on the left side of X": a side, not a surface
         if surface and surface[-1] in SURFACES and all(x in ("the", *SURFACES) for x in surface):

@@ -62,6 +62,10 @@ PICK_VERBS = ("pick up", "pick", "grab", "take", "lift", "get", "fetch", "grasp"
 PUT_VERBS = ("set down", "put down", "put", "place", "set", "drop", "stack", "stick", "pop", "lay")
 # "leave X" is section 5's "go away from X" ("leave the red box near the table"); it is a put verb
 # only as "leave X on Y" with X an object the robot can pick up (`_leave_as_put`).
+# Put verbs of other Englishes (issue 20): Indian English "keep X on Y" (keep = put; "keep away from
+# X" stays SPEC 8.4's keep-away), French L1 "pose X on Y" (poser), Australian "chuck X on Y"; each is
+# a put verb only before an object the robot can pick up (or "it") and a place (`_leave_as_put`).
+PUT_ALIASES = ("keep", "pose", "chuck")
 BRING_VERBS = ("bring", "take", "carry", "move", "fetch", "transport", "deliver")
 NO_MEANING = ("swap", "tidy up", "tidy", "clear", "clean up", "sort", "organise", "organize", "arrange",
               "rearrange", "exchange", "switch")
@@ -76,7 +80,8 @@ _SIDE_WORDS = {"to the left of": "left", "left of": "left", "on the left of": "l
 _NEAR_WORDS = ("next to", "near to", "near", "by", "beside", "close to")
 _ON_WORDS = ("on top of", "onto", "on to", "on")
 _CONTAINER_WORDS = ("in", "into", "inside", "inside of", "within")
-_STAGE_MARK = re.compile(r"\s*(?:,\s*(?:and\s+)?then|\band then\b|\bthen\b|\.(?=\s|$)|;|,\s*now\b|\bnow\b)\s*")
+_STAGE_MARK = re.compile(r"\s*(?:,\s*(?:and\s+)?then|\band then\b|\bthen\b|\.(?=\s|$)|;|,\s*now\b|\bnow\b|"
+                         r"(?:,\s*)?(?:and )?after that\b|(?:,\s*)?(?:and )?afterwards\b)\s*")
 _PRONOUN = re.compile(r"^(?:it|that|that one|this|this one)$")
 _PLURAL_HINT = re.compile(r"\b(?:all|both|every|each|them|those|these|two|three|several)\b| and ")
 
@@ -91,7 +96,11 @@ _PART_OF = re.compile(r"\bthe (?:(?:far|other|opposite|near|left|right|front|bac
                       r"|\bthe (?:(?:far|other|opposite|near|left|right|front|back|left hand|right hand) )?side of the "
                       r"(?:[a-z]+ ){0,2}?" + _SURFACE_WORDS + r"\b"
                       r"|\bthe (?:[a-z]+ )?" + _SURFACE_WORDS + r" ?'s (?:(?:far|other|near|left|right|front|back) )?"
-                      r"(?:side|end|edge|middle|corner|centre|center|top)\b")
+                      r"(?:side|end|edge|middle|corner|centre|center|top)\b"
+                      # after the surface: "on the shelf, at the left side", "on the table in the middle of it"
+                      r"|\bon (?:the |its )?(?:[a-z]+ ){0,2}?" + _SURFACE_WORDS + r",? (?:at|on|in|to) (?:the|its) "
+                      r"(?:(?:far|other|near|left|right|front|back|left hand|right hand) )?"
+                      r"(?:side|end|edge|middle|corner|centre|center)\b(?: of it\b|(?! of\b))")
 
 # "on the left side of Y" for an object Y that is no table or shelf: beside it (SPEC 9.1), never on
 # it ("put the cup on the floor on the left side of the red box" was put on the box, the side dropped)
@@ -112,7 +121,7 @@ def _verb_alt(verbs) -> str:
 
 
 _PICK = re.compile(rf"^(?P<verb>{_verb_alt(PICK_VERBS)}) (?P<np>{_NP_START}.*?)(?: up)?"
-                   r"(?: (?:off|from|off of) (?P<support>.+))?$")
+                   r"(?: (?:off|from|off of) (?P<support>.+)| of (?P<support_of>(?:the )?(?:floor|ground)))?$")
 _PICK_UP_AFTER = re.compile(rf"^(?:pick|lift) (?P<np>{_NP_START}.*?) up(?: (?:off|from|off of) (?P<support>.+))?$")
 _PUT = re.compile(rf"^(?P<verb>{_verb_alt(PUT_VERBS)}) (?P<np>{_NP_START}.*?)(?: down)? {_PLACE} (?P<place>.+)$")
 _PUT_DOWN = re.compile(rf"^(?:(?:put|set|lay) (?P<np1>{_NP_START}.*?) down|(?:put|set|lay) down (?P<np2>{_NP_START}.*)|"
@@ -136,7 +145,7 @@ _COURTESY = re.compile(r"^(?:please|kindly)\s+|(?:,?\s*(?:please|kindly|thanks|t
 # A verb that starts a new sentence after the front end dropped its full stop ("grab the block. now put
 # it on the box" reaches here as "grab the block put it on the box").
 _SENTENCE_VERB = re.compile(r" (?=(?:put|place|pick|grab|bring|carry|stack|drop|lift|grasp|fetch|go|drive|"
-                            r"head|come|let go|release|set|stick|pop|leave|take|get|hold|move|lay) )")
+                            r"head|come|let go|release|set|stick|pop|leave|take|get|hold|move|lay|keep|pose|chuck) )")
 
 
 def refuse_gripper_alone(instruction: str) -> None:
@@ -160,7 +169,7 @@ def block_words(text: str, world: WorldModel) -> str:
 def _clauses(text: str) -> list[str]:
     """Stage clauses: SPEC 8.2's markers, and "and" before a verb (SPEC 9.8: stages in order)."""
     out = []
-    verbs = _verb_alt(set(PICK_VERBS + PUT_VERBS + BRING_VERBS + NO_MEANING) | {"go", "come", "drive", "head",
+    verbs = _verb_alt(set(PICK_VERBS + PUT_VERBS + BRING_VERBS + NO_MEANING + PUT_ALIASES) | {"go", "come", "drive", "head",
                                                                               "release", "let go", "let", "open",
                                                                               "close", "face", "turn", "touch"})
     for c in (p for q in _STAGE_MARK.split(text) for p in _split_sentences(q)):
@@ -171,12 +180,19 @@ def _clauses(text: str) -> list[str]:
         joined = parts[:1]
         for p in parts[1:]:
             # section 5's "and" is kept between motion verbs, and "go to X and grab it" is one stage
-            if not _is_manipulation(joined[-1]) and (not _is_manipulation(p) or _is_pick(p)):
+            if not _is_manipulation(_aliased(joined[-1])) and (not _is_manipulation(_aliased(p)) or _is_pick(p)):
                 joined[-1] = f"{joined[-1]} and {p}"
             else:
                 joined.append(p)
         out.extend(joined)
     return out
+
+
+def _aliased(clause: str) -> str:
+    """A clause headed by a put verb of another English ("keep X on Y") as "put X on Y", to tell
+    clauses apart (whether it is a put is decided later, `_leave_as_put`)."""
+    verb = clause.split(" ", 1)[0]
+    return "put" + clause[len(verb):] if verb in PUT_ALIASES else clause
 
 
 def _motion_pick(clause: str) -> tuple[str, str] | None:
@@ -206,17 +222,177 @@ def _split_sentences(text: str) -> list[str]:
 
 
 def _leave_as_put(clause: str, reader) -> str:
-    """ "leave X on Y" as "put X on Y" when X can be picked up; any other "leave" clause as it is."""
-    m = _PUT.match("put " + clause[len("leave "):]) if clause.startswith("leave ") else None
-    if not m or m.group("prep") not in _ON_WORDS or _ROBOT_PART.match(m.group("np")):
+    """ "leave X on Y" (and PUT_ALIASES' "keep X on / next to Y") as "put X ..." when X can be picked
+    up; any other "leave" / "keep" clause as it is ("keep away from the chair")."""
+    verb = clause.split(" ", 1)[0]
+    if verb not in ("leave", *PUT_ALIASES) or " " not in clause:
+        return clause
+    rest = clause[len(verb) + 1:]
+    if verb != "leave":  # "keep it side of the can" (Indian English): beside it
+        rest = re.sub(r"^((?:it|that|this|the [a-z ]+?) )(?:on the |at the |by the )?side of ", r"\1beside ", rest)
+    m = _PUT.match("put " + rest)
+    if not m or _ROBOT_PART.match(m.group("np")) or (verb == "leave" and m.group("prep") not in _ON_WORDS):
         return clause
     if _PRONOUN.match(m.group("np")):  # "grab the cup and leave it on the box": the held object is put
-        return "put " + clause[len("leave "):]
+        return "put " + rest
     try:
         x = reader.one(m.group("np"), None)
     except ValueError:
         return clause
-    return "put " + clause[len("leave "):] if x != FLOOR and not grasp_problems(reader.world, x) else clause
+    return "put " + rest if x != FLOOR and not grasp_problems(reader.world, x) else clause
+
+
+_OBJECTLESS_PUT = re.compile(rf"^((?:{_verb_alt(PUT_VERBS + PUT_ALIASES)})(?: down)?) (?={_PLACE.replace('?P<prep>', '')} )")
+
+
+def _held_put(clause: str) -> str:
+    """A put verb with no object right before a place ("take the cup put on the shelf", "pick the
+    block, keep on top of the box"): after a pick-up it puts the held object ("put it on ..."), as
+    SPEC 9.8's "it" would; never read as the gripper touching the place."""
+    clause = _OBJECTLESS_PUT.sub(r"\1 it ", clause)
+    verb = clause.split(" ", 1)[0]
+    return "put" + clause[len(verb):] if verb in PUT_ALIASES and clause.startswith(f"{verb} it ") else clause
+
+
+_PUT_TO = re.compile(rf"^(?:{_verb_alt(PUT_VERBS + PUT_ALIASES)}) (?P<np>{_NP_START}.*?) (?:down )?to (?!the (?:left|right)\b)(?=.)")
+
+
+def _put_to_as_move(clause: str) -> str:
+    """ "put X to Y" (Mandarin / Spanish L1: 放到, poner en): as "move X to Y", SPEC 9.8's bring rule
+    (on Y when Y is a surface, else next to it); "put X to the left of Y" stays a side place."""
+    m = _PUT_TO.match(clause)
+    return "move " + clause[clause.index(" ") + 1:] if m and not _ROBOT_PART.match(m.group("np")) else clause
+
+
+def _fronted_object(clauses: list[str], lexicon) -> tuple[list[str], str | None]:
+    """ "red cup, put it to shelf", "the blue block, put on top of the yellow block": an object phrase
+    with no verb before a put / pick-up of "it" (or of nothing) is that verb's object (a Mandarin
+    topic, 把-like fronting); a verbless object phrase is otherwise "go to" it (SPEC 9.4)."""
+    if len(clauses) < 2 or not clauses[0]:
+        return clauses, None
+    first, second = clauses[0], clauses[1]
+    head = first.split()[0]
+    if "VB" in lexicon.tags(head) or _is_manipulation(first) or not re.match(r"^[a-z]", head):
+        return clauses, None
+    np_text = first if "DT" in lexicon.tags(head) else f"the {first}"
+    verbs = _verb_alt(PUT_VERBS + PUT_ALIASES + PICK_VERBS + BRING_VERBS)
+    m = re.match(rf"^({verbs})((?: up| down)?) (?:it|that) (.+)$", second) or \
+        re.match(rf"^({_verb_alt(PUT_VERBS + PUT_ALIASES)})((?: down)?) (?=(?:{_PLACE.replace('?P<prep>', '?:')}) )(.+)$",
+                 second)
+    if m is None:
+        return clauses, None
+    verb = "put" if m.group(1) in PUT_ALIASES else m.group(1)
+    return [f"{verb}{m.group(2)} it {m.group(3)}", *clauses[2:]], np_text
+
+
+_NOT_TOUCHING = re.compile(r",? (?:and |but )?(?:do n't|don't|dont|do not|never|without) (?:go )?(?:touch|touching|hit|hitting|"
+                           r"knock|knocking|bump|bumping)(?: into)? (?P<np>(?:the|that|this) [a-z ]+?)(?: over)?$")
+
+
+def _not_touching(text: str) -> tuple[str, str | None]:
+    """ "put the block on the shelf and don't touch the chair", "... and dont knock the can over": a
+    trailing "don't touch / hit / knock (over) Y" means only Y's implicit constraint (SPEC 9.6:
+    contact(robot, Y, path, inverted), which the set holds for every object not moved), so it is
+    taken off the request and Y is checked to be an object the request does not move."""
+    m = _NOT_TOUCHING.search(text)
+    if m is None or m.start() == 0:
+        return text, None
+    return text[:m.start()], m.group("np")
+
+
+_VERBLESS_ON = re.compile(r"^(?P<np>(?!(?:go|come|move|drive|head|turn|face|stop|stay|wait)\b)[a-z][a-z ]*?) "
+                          r"(?:please )?(?P<prep>on top of|onto|on|to) (?P<place>[a-z][a-z ]*)$")
+
+
+def _verbless_put(clause: str, reader) -> str:
+    """ "red cup on floor", "the yellow block please on the counter", "blue block on top of yellow
+    block": an object phrase and "on Y" with no verb is putting it on Y (a request of what should be
+    where) when it can be picked up, Y is a surface and it does not rest on Y already (then "the cup
+    on the table" describes the cup: SPEC 9.4's "go to" it). Any other clause as it is."""
+    m = _VERBLESS_ON.match(clause)
+    if m is None:
+        return clause
+    np_text, place = (t if re.match(rf"^{_NP_START}", t) else f"the {t}" for t in (m.group("np"), m.group("place")))
+    floor_then = re.match(r"^(?:the )?(?:floor|ground) (?P<rest>.+)$", place)
+    if m.group("prep") == "to" and floor_then:  # "yellow block to floor near red box": the floor's second place
+        if not re.match(rf"^{_PLACE}\b", floor_then.group("rest")) or not _verbless_object(np_text, reader):
+            return clause
+        return f"move {np_text} to {place}"
+    surface_word = re.match(r"^(?:the )?(?:floor|ground)$", place)
+    head = re.sub(r"^(?:the )?", "", place).split()[0]
+    if not surface_word and reader.lex.tags(head) and "NN" not in reader.lex.tags(head) and \
+            "JJ" not in reader.lex.tags(head) and head not in {w for n in reader.world.names for w in n.split("_")}:
+        return clause  # "the box on your left": no surface phrase
+    if re.search(r"\b(?:next|near|by|beside|behind|left|right|front|between|close|from|of|at|in|away)\b", place):
+        return clause  # a second place ("on the counter next to the can"): its verb reading has no verb to keep
+    shown = len(reader.groundings)
+    try:
+        x = reader.one(np_text, None)
+        y = FLOOR if surface_word else reader.one(place, None)
+    except ValueError:
+        return clause
+    finally:
+        del reader.groundings[shown:]
+    w = reader.world
+    if m.group("prep") == "to":  # "red cup to white counter": SPEC 9.8's bring rule (on a surface, else by it)
+        return clause if x == FLOOR or y == x or grasp_problems(w, x) else f"move {np_text} to {place}"
+    if x == FLOOR or y == x or grasp_problems(w, x) or (w.object(x).rests_on or FLOOR) == y or place_problems(w, y):
+        return clause
+    return f"put {np_text} {m.group('prep')} {place}"
+
+
+def _verbless_object(np_text: str, reader) -> bool:
+    """Does the phrase name one object the robot can pick up (grounded, never shown)?"""
+    shown = len(reader.groundings)
+    try:
+        x = reader.one(np_text, None)
+    except ValueError:
+        return False
+    finally:
+        del reader.groundings[shown:]
+    return x != FLOOR and not grasp_problems(reader.world, x)
+
+
+def _plain_order(text: str) -> str:
+    """Words that order or repeat what the stages say anyway (SPEC 8.2: stages are in order):
+    "first bring X to Y, then Z also to Y" -> "bring X to Y, then Z to Y"; and an apposition that
+    names the place again ("on the counter, the white one" -> "on the white counter")."""
+    text = re.sub(r"^(?:first(?: of all)?|firstly|at first),? (?=(?:[a-z]+ )?(?:"
+                  rf"{_verb_alt(PICK_VERBS + PUT_VERBS + BRING_VERBS + PUT_ALIASES)})\b)", "", text)
+    text = re.sub(r"(?<=[a-z]) (?:also|too|as well)\b(?= (?:to|on|onto|put|place|keep|in|next|near|by|beside)\b|$)",
+                  "", text)
+    return re.sub(r"\bthe ([a-z]+),? the ([a-z]+) one\b", r"the \2 \1", text)
+
+
+def _gapped(clauses: list[str]) -> list[str]:
+    """ "bring the yellow block to the shelf, then the blue block to the shelf": the verb carries over
+    to an object phrase and a place with none (SPEC 8.2), from a put or bring clause only."""
+    out: list[str] = []
+    for c in clauses:
+        prev = out[-1].split(" ", 1)[0] if out else None
+        if prev in PUT_VERBS + BRING_VERBS + PUT_ALIASES and re.match(r"^(?:the|a|an)\b", c) and \
+                re.search(rf" (?:to|{_PLACE.replace('?P<prep>', '?:')}) ", c):
+            c = f"{prev} {c}"
+        out.append(c)
+    return out
+
+
+def _fronted_later(clauses: list[str], lexicon) -> list[str]:
+    """A fronted object after the first clause ("..., then yellow block put on shelf"): the put's
+    object, written in (only a plain object phrase: no place words in it)."""
+    out: list[str] = []
+    k = 0
+    while k < len(clauses):
+        if k + 1 < len(clauses) and k > 0 and not re.search(r"\b(?:on|of|at|in|near|by|next|from|to)\b", clauses[k]):
+            merged, np_text = _fronted_object([clauses[k], clauses[k + 1]], lexicon)
+            if np_text is not None:
+                verb, rest = merged[0].split(" it ", 1)
+                out.append(f"{verb} {np_text} {rest}")
+                k += 2
+                continue
+        out.append(clauses[k])
+        k += 1
+    return out
 
 
 def _is_manipulation(clause: str) -> bool:
@@ -374,7 +550,10 @@ def _place(state: _State, reader: _Reader, x: str, prep: str, place: str, phrase
     if prep in _CONTAINER_WORDS:
         raise ManipulationError("container", f"'{prep} {place}': containers are not modelled, so nothing can be put "
                                 f"in or inside an object; say where on a surface (e.g. \"on the counter\")", phrase)
-    if prep == "between":
+    second = _second_place(state, reader, x, prep, place, phrase) if prep in _ON_WORDS else None
+    if second is not None:
+        goal = second
+    elif prep == "between":
         if " and " not in place:
             raise ManipulationError("no-referent", f"'between {place}' needs two objects: 'between X and Y'", phrase)
         a, b = place.split(" and ", 1)
@@ -404,6 +583,122 @@ def _place(state: _State, reader: _Reader, x: str, prep: str, place: str, phrase
     state.last = x
 
 
+def _where_it_rests(state: _State, reader: _Reader, x: str, y: str, place: str, phrase: str) -> None:
+    """ "put the cup to the table" (a learner's "put X to Y", read by the bring rule) with the cup
+    already on a table and another table in the scene: the type's own noun ("table" for type table;
+    not "counter", which a name may own) fits both, and the one it rests on is the one it need not
+    be moved to, so the model's pick of that one is no answer; SPEC 9.7 asks which. ("put the cup on
+    the table" keeps SPEC 9.8's reading: the model's pick.)"""
+    from drake_dcg.inference.errors import AmbiguousReferenceError
+
+    words = place.split()
+    if not words or (words[0] in ("the", "a", "an") and len(words) != 2) or len(words) > 2:
+        return
+    noun = words[-1]
+    kind = reader.lex.type_of_noun(noun)
+    if _chosen(place, state.world) or _chosen(block_words(place, state.world), state.world):
+        return  # an answer picked it
+    if kind != noun or y != state.world.object(x).rests_on or any(x in (c.parent, c.child) for cs in state.stages
+                                                                   for c in cs):
+        return
+    fits = [o.name for o in state.world.objects if o.type == kind and o.name != x and not place_problems(state.world, o.name)]
+    if len(fits) > 1:
+        raise AmbiguousReferenceError(f"'{place}' fits {', '.join(fits)}, and {x} already rests on {y}: say which "
+                                      f"{noun} to put it on", place, tuple(fits))
+
+
+def _second_place(state: _State, reader: _Reader, x: str, prep: str, place: str, phrase: str):
+    """ "on the floor, at the left of Y", "on the table at least 20 cm from Y": a surface then a
+    measured or second place (inference.manipulation_places); None when the place is one phrase."""
+    from drake_dcg.inference import manipulation_places as mp
+
+    rest = mp.floor_second_place(place)
+    if rest is not None:
+        rest = re.sub(r"^(?:on the |at the |by the )?side of\b", "beside", rest)  # "on the floor side of Y" (Indian English)
+        if not (mp.measured_place(rest) or re.match(rf"^{_PLACE}\b", rest)) or re.match(
+                rf"^(?!in front of)(?:{'|'.join(_ON_WORDS + _CONTAINER_WORDS)})\b", rest):
+            return None  # "on the floor on the shelf": no second place of the floor
+        surface, said = FLOOR, None
+    else:
+        split = mp.split_surface(place)
+        if split is None:
+            return None
+        said, rest = split
+        surface = reader.one(said, state.last if state.last != x else None)
+        _check_surface(state.world, surface, x, phrase)
+    cs = _measured(state, reader, x, rest, phrase)
+    return ([Constraint("on", x, surface, "terminal", "active")] if mp.check_on(state.world, x, surface, cs, phrase)
+            else []) + cs
+
+
+def _measured(state: _State, reader: _Reader, x: str, text: str, phrase: str) -> list[Constraint]:
+    """X's place from the base's place wording (inference.manipulation_places.object_place)."""
+    from drake_dcg.inference.manipulation_places import object_place
+
+    cs, g = object_place(reader.ground_dcg, reader.model, state.world, x, block_words(text, state.world), phrase)
+    reader.groundings.append(replace(g, phrases=tuple(pg for pg in g.phrases if pg.label == "NP")))
+    return cs
+
+
+def _put_measured(state: _State, reader: _Reader, clause: str) -> bool:
+    """ "put the cup 50 cm in front of the table", "move the block at the left of the box": a measured
+    place right after the object (before any of SPEC 9.8's place words); False when there is none."""
+    from drake_dcg.inference.manipulation_places import measured_place
+
+    words = clause.split()
+    if not words or words[0] not in PUT_VERBS + BRING_VERBS:
+        return False
+    first_prep = re.search(rf" {_PLACE} ", clause)
+    for k in range(2, len(words)):
+        rest = " ".join(words[k:])
+        before = " ".join(words[:k])
+        if first_prep is not None and len(before) >= first_prep.start():  # SPEC 9.8's own place word first
+            return False
+        if measured_place(rest) and re.match(rf"^{_NP_START}", " ".join(words[1:k])):
+            np_text = re.sub(r" (?:down|over|back)$", "", " ".join(words[1:k]))
+            if _ROBOT_PART.match(np_text):
+                return False
+            x = reader.one(np_text, state.held or state.last)
+            goal = _measured(state, reader, x, rest, clause)
+            _pick(state, x, clause)
+            state.held = None
+            state.stage(goal)
+            state.last = x
+            return True
+    return False
+
+
+_REFINING_PUT = re.compile(rf"^(?:{_verb_alt(PUT_VERBS)}) (?:it|that) (?!(?:{'|'.join(_ON_WORDS + _CONTAINER_WORDS)}) )")
+
+
+def _refined(state: _State, reader: _Reader, clause: str, placed_on: tuple[str, str], hint, ambiguous) -> bool:
+    """ "take the cup to the counter, put it near the can" (no "then" between): the second place says
+    where on the counter, so the two are one placement: near the can, on the counter it stands on
+    (SPEC 9.8: that on() is not written). Only where every object the place is measured from stands
+    on that surface; else False and nothing is changed (the clause is read as its own stages)."""
+    from drake_dcg.inference.manipulation_places import landmarks
+
+    x, y = placed_on
+    if not _REFINING_PUT.match(clause):
+        return False
+    saved = (list(state.stages), state.held, state.last, state.since_pick_moved, state.base_at)
+    state.stages.pop()
+    state.held, state.last = x, x
+    try:
+        _read_clause(state, reader, clause, hint, ambiguous)
+        new = state.stages[-1]
+        near = landmarks(new)
+        ok = (len(state.stages) == len(saved[0]) and all(c.parent == x for c in new) and near
+              and not any(c.relation == "on" for c in new)
+              and all((state.world.object(z).rests_on or FLOOR) == y for z in near))
+    except ValueError:
+        ok = False
+    if not ok:
+        state.stages[:] = saved[0]
+        state.held, state.last, state.since_pick_moved, state.base_at = saved[1:]
+    return bool(ok)
+
+
 def _put_down(state: _State, x: str, phrase: str) -> None:
     if state.held != x:
         _pick(state, x, phrase)
@@ -413,7 +708,7 @@ def _put_down(state: _State, x: str, phrase: str) -> None:
     state.last = x
 
 
-def _read_clause(state: _State, reader: _Reader, clause: str, hint, ambiguous) -> bool:
+def _read_clause(state: _State, reader: _Reader, clause: str, hint, ambiguous, put_to: bool = False) -> bool:
     """Reads one manipulation clause into `state`; False when it is no manipulation clause."""
     ante = state.last
     second = _SECOND_PLACE.search(clause)
@@ -450,6 +745,8 @@ def _read_clause(state: _State, reader: _Reader, clause: str, hint, ambiguous) -
         else:
             _put_down(state, reader.one(np_text, ante), clause)
         return True
+    if _put_measured(state, reader, clause):
+        return True
     m = _PICK_UP_AFTER.match(clause) or None
     if m is None:
         m2 = _PUT.match(clause)
@@ -467,9 +764,13 @@ def _read_clause(state: _State, reader: _Reader, clause: str, hint, ambiguous) -
             if side:  # "move X to the left of Y": a place phrase, as put
                 prep = {"left": "left of", "right": "right of", "front": "in front of", "back": "behind"}[side.group(1)]
                 _place(state, reader, x, prep, side.group(2), clause, hint, ambiguous)
+            elif m2.group("to") and re.match(r"^(?:the )?(?:floor|ground),? .", dest):  # "to the floor by the box"
+                _place(state, reader, x, "on", dest, clause, hint, ambiguous)
             elif m2.group("to"):
                 y = reader.one(dest, state.last if state.last != x else None)
                 surface = y == FLOOR or (state.world.object(y).type in SURFACE_TYPES)
+                if put_to and y != FLOOR:
+                    _where_it_rests(state, reader, x, y, dest, clause)
                 _place(state, reader, x, "on" if surface else "next to", dest, clause, hint, ambiguous)
             else:
                 _place(state, reader, x, m2.group("prep"), m2.group("place"), clause, hint, ambiguous)
@@ -477,7 +778,7 @@ def _read_clause(state: _State, reader: _Reader, clause: str, hint, ambiguous) -
         m = _PICK.match(clause)
     if m and not _ROBOT_PART.match(m.group("np")):
         x = reader.one(m.group("np"), state.held or ante)
-        support = m.group("support")
+        support = m.group("support") or (m.groupdict().get("support_of"))  # "take X of the floor" (Spanish "del")
         if support:
             y = reader.one(support, ante if ante != x else None)
             rests = state.world.object(x).rests_on or FLOOR
@@ -510,9 +811,14 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
     if part is None:  # "put X on the left side of Y" (Y no table or shelf): SPEC 9.1's "left of Y"
         text = _ON_SIDE.sub(lambda m: _SIDE_AS[m.group(1)], text)
     hint, text = frame_hint(text)
+    text, untouched = _not_touching(_plain_order(text))
     clauses = _clauses(text)
     reader = _Reader(model, world, ground_dcg, lexicon)
+    clauses, topic = _fronted_object(clauses, lexicon)
+    clauses = _gapped(_fronted_later(clauses, lexicon))
     clauses = [_leave_as_put(c, reader) for c in clauses]
+    if len(clauses) == 1 and topic is None and not _is_manipulation(clauses[0]):
+        clauses = [_verbless_put(clauses[0], reader)]
     if not learned and not any(_is_manipulation(c) or _motion_pick(c) for c in clauses):
         return None
     if part is not None and any(_is_manipulation(c) for c in clauses):
@@ -523,11 +829,37 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
                                 f"'next to' / 'left of' / 'behind' another object", part.group(0))
     reader.groundings.clear()
     state = _State(world)
-    for clause in clauses:
+    if topic is not None:  # "red cup, put it to shelf": "it" is the fronted object
+        state.last = reader.one(topic, None)
+    avoid = None
+    if untouched is not None:  # grounded, never shown as a phrase to use: its meaning is the implicit constraint
+        shown = len(reader.groundings)
+        avoid = reader.one(untouched, None)
+        del reader.groundings[shown:]
+    marked, n = set(), 0  # the clauses that follow a stage marker ("then", ".", ";")
+    for q in _STAGE_MARK.split(text):
+        marked.add(n - (topic is not None))
+        n += len(_clauses(q))
+    placed_on = None  # (x, y) when the last stage put x on y (a refinement may follow, `_refined`)
+    for k, clause in enumerate(clauses):
+        if state.held is not None:  # "take the cup, put on the shelf": the held object is put
+            clause = _held_put(clause)
+        moved = _put_to_as_move(clause)
+        put_to, clause = moved != clause, moved
         if _is_manipulation(clause):
-            _read_clause(state, reader, clause, hint, ambiguous)
+            if not (placed_on and k not in marked and _refined(state, reader, clause, placed_on, hint, ambiguous)):
+                _read_clause(state, reader, clause, hint, ambiguous, put_to)
+            last = state.stages[-1] if state.stages else []
+            placed_on = ((last[0].parent, last[0].child) if len(last) == 1 and last[0].relation == "on"
+                         and last[0].parent in world.names else None)
             continue
+        placed_on = None
         _motion(state, reader, clause)
+    if avoid is not None and avoid in {c.child for cs in state.stages for c in cs if c.relation in ("holding", "contact")
+                                       and c.expression == "active"} | {c.parent for cs in state.stages for c in cs}:
+        # SPEC 9.8: what is held, placed or touched has no implicit contact(robot, X); a landmark keeps it
+        raise ManipulationError("conflict", f"'{untouched}' is {avoid}, which this instruction moves or touches: "
+                                f"it cannot also be left untouched", untouched)
     if len(state.stages) > MAX_STAGES:
         from drake_dcg.language.structure import TooManyStagesError
 
