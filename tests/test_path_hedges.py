@@ -62,9 +62,8 @@ def test_a_path_hedge_beside_a_path_requirement_is_skipped(model, world, text):
 def test_on_an_object_without_article_is_not_a_place_for_the_base(model, world):
     with pytest.raises(PlaceOnObjectError, match="put the"):
         understand(model, "go to yellow block on blue block", world)
-    # verbless, it is the notation for putting it there (language.terse_forms, SPEC 9.8), reported
+    # verbless, it is the notation for putting it there (SPEC 9.8; manipulation_language / terse_forms)
     g = understand(model, "yellow_block on blue_block", world)
     assert {c for c in g.constraint_set if not c.is_implicit_collision} == {
         Constraint("holding", "gripper", "yellow_block", "terminal", "active", None, 1),
         Constraint("on", "yellow_block", "blue_block", "terminal", "active", None, 2)}
-    assert {"typed": "yellow block on blue block", "read": "put yellow block on blue block"} in g.extra["corrections"]

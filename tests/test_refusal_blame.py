@@ -48,10 +48,9 @@ def never_blames_a_read_word(error: ValueError) -> None:
 @pytest.mark.parametrize("text, word, n, start", [
     # dev-59's shape (its own words, "red cup on floor", are read as a put since terse_forms)
     ("red cup under floor", "under", 3, "red cup"),
-    # nurse-69: a second place after "to the floor"
-    ("move green can to floor by red box", "by", 6, "move green can to floor"),
-    # french-60: "at the left of" after the floor
-    ("Put the red cup on the floor, at the left of the wood table.", "at", 8, "Put the red cup on the floor"),
+    # nurse-69's and french-60's shapes (their own second places are read since manipulation_places)
+    ("move green can to floor under red box", "under", 6, "move green can to floor"),
+    ("Put the red cup on the floor, under the wood table.", "under", 8, "Put the red cup on the floor"),
     # indian-61: gerunds after a motion
     ("You are going to the wood table, picking the blue block, and keeping it on the white counter. "
      "Kindly do it carefully.", "picking", 8, "You are going to the wood table"),
@@ -66,7 +65,7 @@ def test_a_sentence_whose_only_unknown_words_are_read_names_where_it_stops_being
 
 def test_a_verbless_start_is_told_to_begin_with_a_verb(model, kitchen):
     assert 'begin with a verb' in str(refusal(model, kitchen, "red cup under floor"))
-    assert 'begin with a verb' not in str(refusal(model, kitchen, "move green can to floor by red box"))
+    assert 'begin with a verb' not in str(refusal(model, kitchen, "move green can to floor under red box"))
 
 
 def test_two_steps_run_together_are_told_to_join_them(model, kitchen):
@@ -78,7 +77,7 @@ def test_two_steps_run_together_are_told_to_join_them(model, kitchen):
 
 @pytest.mark.parametrize("text, named, n", [
     ("put red cup to wood table center", "center", 7),                                 # mandarin-78
-    ("put the can down on the floor a bit closer to the shelf", "bit", 9),            # aussie-67
+    ("put the can on the floor a bit closer to the shelf", "bit", 8),                 # aussie-67's shape
     ("Take the green can and bring it on the wood table, dodging the yellow chair.", "dodging", 12),
 ])
 def test_other_unknown_words_are_named_alone_at_their_place(model, kitchen, text, named, n):
@@ -97,11 +96,12 @@ def test_the_motion_grammars_not_supported_for_picking_up_is_not_added(model, ki
 
 
 def test_the_readings_of_a_question_left_out_say_the_real_problem_once(model, kitchen):
-    # mandarin-69: both readings of the place fail for one reason, said once
-    e = refusal(model, kitchen, "put blue block on floor, 50 centimeter in front of wood table")
+    # both readings of the place fail, each for its own reason, said once ("wood" never unknown);
+    # mandarin-69's own words are read since manipulation_places
+    e = refusal(model, kitchen, "take the blue block and put it on the wood table next to the tin")
     never_blames_a_read_word(e)
     assert "has 2 readings and none can be done" in str(e)
-    assert str(e).count('"50" (word 6) cannot follow "put blue block on floor"') == 1
+    assert str(e).count("green_can stands on white_counter") == 1
 
 
 def test_a_word_not_of_the_scene_is_still_unknown(model, kitchen):
@@ -110,10 +110,10 @@ def test_a_word_not_of_the_scene_is_still_unknown(model, kitchen):
 
 
 def test_the_cli_refusal_record_has_the_real_problem(capsys):
-    assert main(["ground", "move green can to floor by red box", "--scene", str(KITCHEN), "--json", "-"]) == 2
+    assert main(["ground", "move green can to floor under red box", "--scene", str(KITCHEN), "--json", "-"]) == 2
     rec = json.loads(capsys.readouterr().out)
     assert rec["refused"]["kind"] == "unparseable"
-    assert '"by" (word 6) cannot follow "move green can to floor"' in rec["refused"]["message"]
+    assert '"under" (word 6) cannot follow "move green can to floor"' in rec["refused"]["message"]
 
 
 @pytest.mark.parametrize("text, used", [("go to the wood chair", "yellow_chair"),

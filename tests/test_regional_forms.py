@@ -194,10 +194,12 @@ def test_put_to_a_surface_is_put_on(model):
         hold("yellow_block", 1), on("yellow_block", "red_box", 2)}
     assert explicit(model, "take yellow block put on black shelf", "m_kitchen") == {
         hold("yellow_block", 1), on("yellow_block", "black_shelf", 2)}
-    # a bare noun after "to" is not read (the tester meant either table), nor "to" a non-surface
-    for text in ("put cup to table", "put the red cup to the yellow chair"):
-        with pytest.raises(ValueError):  # exit 2 (a ManipulationError: "say where to put it")
-            understand(model, text, world("m_kitchen"))
+    # a bare type noun after "to" is not read as "on" here (the tester meant either table): the bring
+    # rule of manipulation_language asks which table; "to" a non-surface is the bring rule's "next to"
+    for text in ("put cup to table", "put the red cup to the table"):
+        assert understand(model, text, world("m_kitchen")).question is not None
+    assert explicit(model, "put the red cup to the yellow chair", "m_kitchen") == {
+        hold("red_cup", 1), Constraint("proximity", "red_cup", "yellow_chair", "terminal", "active", None, 2)}
 
 
 # 6. topic first (Mandarin L1)
@@ -239,10 +241,12 @@ def test_french_distance_after_stay_and_put(model):
     assert same_as(model, "go to the right of the red box, stay at 1 metre of it",
                    "go 1 metre to the right of the red box")
     assert same_as(model, "go on the left of the red box, at 0,5 m", "go 0.5 m to the left of the red box")
-    for scene, text in (("default", "go to the red box, stay at 1 metre of the blue crate"),
-                        ("m_kitchen", "pose the blue block at 10 cm of the red cup, on the wood table")):
-        with pytest.raises(ValueError):  # exit 2
-            understand(model, text, world(scene))
+    with pytest.raises(ValueError):  # exit 2
+        understand(model, "go to the red box, stay at 1 metre of the blue crate", world("default"))
+    # a placing with a distance is manipulation_places' measured place (SPEC 8.1's band for "D from Y",
+    # the on() the red cup's table implies left unwritten, 9.8)
+    assert explicit(model, "pose the blue block at 10 cm of the red cup, on the wood table", "m_kitchen") == {
+        hold("blue_block", 1), Constraint("proximity", "blue_block", "red_cup", "terminal", "active", 0.35, 2)}
 
 
 # 8. manner and ordering clauses

@@ -179,15 +179,18 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
     # names the surface Y rests on, which the set leaves unwritten (9.8)
     verb_places = [p for p, r in current().attachments if r == "verb"]
 
-    def fits(grounding) -> dict[str, str] | None:
+    def fits(grounding, plain: bool = False) -> dict[str, str] | None:
         used = {x for c, _ in grounding.constraints if not c.is_implicit_collision
                 for x in (c.child, c.child2, c.parent) if x}
         implied = _implied_supports(grounding, world) if verb_places else set()
-        if any(c.relation == "holding" for c, _ in grounding.constraints):
+        # a plain answer (no question): the supports a pick-up or an unwritten on() use; a question's
+        # options are told apart by what they write (the attachment question asks between them)
+        if plain and any(c.relation == "holding" for c, _ in grounding.constraints):
             # SPEC 9.6: "take X off Y" uses Y as X's support (a pick-up writes no constraint on it)
-            supports = {world.object(x).rests_on for x in used if x in world.names}
-            named = {s.name for pg in grounding.phrases if pg.label == "NP" for s, _ in pg.symbols}
-            used |= supports & named
+            if re.search(r"\b(?:off|from)\b", instruction.lower()):  # "put it on the wood table" names no support
+                supports = {world.object(x).rests_on for x in used if x in world.names}
+                named = {s.name for pg in grounding.phrases if pg.label == "NP" for s, _ in pg.symbols}
+                used |= supports & named
             # SPEC 9.6: the surface of an on() that 9.8 leaves unwritten ("on the wood table next to the
             # cup": next to the cup, on the table it stands on) is used
             used |= {world.object(y).rests_on for c, _ in grounding.constraints
@@ -210,7 +213,7 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
             return None
         g, found = chosen[0]
     else:
-        found = fits(g)
+        found = fits(g, plain=True)
         if found is None:
             if explain:
                 raise _not_named(words, names, split, [g], world, explain)

@@ -111,8 +111,9 @@ def manipulation_reading(model, instruction: str, world: WorldModel, placed, lex
         if typed_error is not None and not isinstance(e, AmbiguousAttachmentError) and not (
                 dropped and isinstance(e, _asking())):
             raise typed_error from None
-        if isinstance(typed_error, UnknownWordError):  # "the wood table": the front end reads name words
-            raise typed_error from None
+        if isinstance(typed_error, UnknownWordError) and not isinstance(e, AmbiguousAttachmentError):
+            raise typed_error from None  # "the wood table": the front end reads name words (a question
+            # of where the place attaches is asked with them, inference.questions)
         raise
     if spelled is None:
         if typed_error is not None:

@@ -398,8 +398,12 @@ def _put_to_surface(ws, lex: Lexicon, log) -> None:
         end = _np_end(words, i + 1, lex)
         if end is None or end >= len(words) or words[end] != "to":
             continue
-        bare = words[end + 1] not in _DETERMINERS and words[end + 1] not in lex.colors \
-            and lex.adjective(words[end + 1]) is None and words[end + 1] != "floor"
+        k = end + 2 if words[end + 1] in _DETERMINERS and end + 2 < len(words) else end + 1
+        one_noun = (k + 1 == len(words) or words[k + 1] in (",", "and", "then", "but", ".")) and \
+            words[k] not in lex.colors and lex.adjective(words[k]) is None and words[k] != "floor"
+        # "put cup to table", "put the cup to the table": the type noun alone may name the surface the
+        # object rests on or another (manipulation_language's bring rule asks which)
+        bare = one_noun
         if not bare and _surface_phrase(words, end + 1, lex):
             _report(ws, end, end + 1, ("on",), log)
             words = _words(ws)
