@@ -124,3 +124,12 @@ def describe_variable(v: dict) -> str:
 def _reading(u: dict) -> str:
     probs = ", ".join(f"{k} {p:.2f}" for k, p in sorted(u["values"].items(), key=lambda kv: -kv[1]))
     return f"'{u['phrase']}': {describe_variable(u['variable'])} {probs}"
+
+
+class ManipulationError(GroundingError):
+    """A SPEC 9.8 refusal; `kind` is SPEC 9.7's refusal kind (raised by inference.manipulation_language
+    and the modules it reads places with)."""
+
+    def __init__(self, kind: str, message: str, phrase: str | None = None):
+        super().__init__(message, phrase)
+        self.kind = kind

@@ -50,7 +50,7 @@ import re
 import time
 from dataclasses import replace
 
-from drake_dcg.inference.errors import GroundingError
+from drake_dcg.inference.errors import ManipulationError  # noqa: F401 (defined there, imported from here too)
 from drake_dcg.inference.result import Grounding
 from drake_dcg.scene.graspability import grasp_problems, place_problems
 from drake_dcg.scene.schema import SURFACE_TYPES
@@ -106,14 +106,6 @@ _PART_OF = re.compile(r"\bthe (?:(?:far|other|opposite|near|left|right|front|bac
 # it ("put the cup on the floor on the left side of the red box" was put on the box, the side dropped)
 _ON_SIDE = re.compile(r"\bon (?:the |its )?(left|right|front|back|far) (?:hand )?side of\b")
 _SIDE_AS = {"left": "left of", "right": "right of", "front": "in front of", "back": "behind", "far": "behind"}
-
-
-class ManipulationError(GroundingError):
-    """A SPEC 9.8 refusal; `kind` is SPEC 9.7's refusal kind."""
-
-    def __init__(self, kind: str, message: str, phrase: str | None = None):
-        super().__init__(message, phrase)
-        self.kind = kind
 
 
 def _verb_alt(verbs) -> str:
@@ -310,8 +302,8 @@ def _verbless_put(clause: str, reader) -> str:
     where) when it can be picked up, Y is a surface and it does not rest on Y already (then "the cup
     on the table" describes the cup: SPEC 9.4's "go to" it). Any other clause as it is."""
     m = _VERBLESS_ON.match(clause)
-    if m is None:
-        return clause
+    if m is None or "VB" in reader.lex.tags(m.group("np").split()[0]):
+        return clause  # "walk to the ball": a verb, not an object phrase
     np_text, place = (t if re.match(rf"^{_NP_START}", t) else f"the {t}" for t in (m.group("np"), m.group("place")))
     floor_then = re.match(r"^(?:the )?(?:floor|ground) (?P<rest>.+)$", place)
     if m.group("prep") == "to" and floor_then:  # "yellow block to floor near red box": the floor's second place

@@ -86,7 +86,7 @@ def object_place(ground, model, world, x: str, text: str, phrase: str):
     """The constraints of placing `x` at the place `text` (the base's place wording grounded by
     `ground(model, "go " + text, world)`, each constraint's parent made `x`) and the grounding.
     Raises ManipulationError (cannot-do) when the place grounds to anything but a terminal place."""
-    from drake_dcg.inference.manipulation_language import ManipulationError
+    from drake_dcg.inference.errors import ManipulationError
 
     g = ground(model, "go " + _as_base_place(text), world)
     if len(g.alternative_sets) > 1:
@@ -114,7 +114,7 @@ def check_on(world, x: str, surface: str, cs: list[Constraint], phrase: str) -> 
     """Whether on(x, surface) must be written beside `cs`: not when `cs` places x beside objects that
     stand on `surface` (SPEC 9.8: the on() they imply is not written); refused when one of them
     stands elsewhere. Only away relations ("at least 20 cm from Y") keep on() written."""
-    from drake_dcg.inference.manipulation_language import ManipulationError
+    from drake_dcg.inference.errors import ManipulationError
 
     near = landmarks(cs)
     if not near:

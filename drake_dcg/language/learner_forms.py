@@ -46,7 +46,6 @@ from __future__ import annotations
 import re
 from dataclasses import replace
 
-from drake_dcg.language import regional_forms
 from drake_dcg.language.word_classes import passes_without_destination
 from drake_dcg.lexicon import Lexicon, LexiconError
 
@@ -75,8 +74,10 @@ _PLACES_FROM = {("near",): ("from",), ("to",): ("from",), ("next", "to"): ("from
                 ("far", "from"): ("from",), ("far", "of"): ("from",), ("away", "of"): ("away", "from")}
 
 
-def reword(reading, lex: Lexicon):
-    """`reading` (a normalize.Reading) with the learners' forms applied and each change reported."""
+def reword(reading, lex: Lexicon, reread):
+    """`reading` (a normalize.Reading) with the learners' forms applied and each change reported;
+    `reread` (normalize.read_request, passed in: normalize runs regional_forms, which uses this
+    module's tables) reads the rewritten words again."""
     notes = _Notes()
     tokens = list(reading.tokens)
     for rule in _RULES:
@@ -89,9 +90,7 @@ def reword(reading, lex: Lexicon):
     # the words as rewritten are read by the normaliser again, so its rules hold for them too (SPEC
     # 9.6's avoidance wording, "stay D from X" ...): "without to come near X" ends as "while staying
     # away from X", never as the grammar's plain reading of "coming near"
-    from drake_dcg.language.normalize import read_request
-
-    again = read_request(" ".join(tokens), lex)
+    again = reread(" ".join(tokens), lex)
     return replace(reading, tokens=again.tokens, speed=min(reading.speed, again.speed),
                    manner=(*reading.manner, *again.manner),
                    ignored=tuple(dict.fromkeys((*reading.ignored, *notes.ignored, *again.ignored))),
@@ -490,6 +489,33 @@ def _starts_object(word: str, lex: Lexicon) -> bool:
 
 # --------------------------------------------------------------------------- places
 
+_AT_VERBS = frozenset({"go", "stop", "move", "come", "get", "drive", "approach", "park", "position", "stand", "wait"})
+
+
+def distance_of(tokens: list[str], lex: Lexicon, notes) -> list[str]:
+    """French L1 "à D de X": "go at 1.5 m of the chair", "stop at 50 centimetres of it", "pose the
+    block at 10 cm of the cup" -> "go 1.5 m from the chair" (SPEC 8.1's "D from X"). (After the decimal comma.) After "stay" / "keep" it is left as typed: "stay D from X" is
+    SPEC 9.6's clearance along the path, which "rester à D de X" (end there) is not."""
+    out = list(tokens)
+    i = 0
+    while i < len(out):
+        n = _is_distance_at(out, i, lex)
+        if not n or i + n + 1 >= len(out) or out[i + n] != "of" or not _starts_object(out[i + n + 1], lex):
+            i += 1
+            continue
+        a = i - 1 if i > 0 and out[i - 1] == "at" else i
+        verb = next((out[k] for k in range(a - 1, max(-1, a - 8), -1) if out[k] in _AT_VERBS or out[k] in
+                     ("stay", "keep", "staying", "keeping", "remain", "and", "then")), None)
+        if verb not in _AT_VERBS:
+            i += 1
+            continue
+        notes.read(out[a:i + n + 1], [*out[i:i + n], "from"])
+        out[a:i + n + 1] = [*out[i:i + n], "from"]
+        i = a + n + 1
+    return out
+
+
+
 def _side_from(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     """"in front from X", "on the left side from X" -> "... of X"; "behind from X" -> "behind X";
     "X on the left side" with nothing after it -> "X on the left" (8.4's place relative to the robot);
@@ -851,7 +877,7 @@ def compound_readings(word: str, vocabulary: frozenset[str]) -> tuple[str, ...]:
 # The rules in the order they run, and the words without which a rule has nothing to do (a rule
 # not listed always runs).
 _RULES = (_first_language, _colour_words, _more_most, _adjectives_after_noun, _standing_objects, _subject_you,
-          _infinitive_to, _but_without, _decimal_comma, regional_forms.distance_of, _distance_words, _until, _side_from, _before_as_front,
+          _infinitive_to, _but_without, _decimal_comma, distance_of, _distance_words, _until, _side_from, _before_as_front,
           _reflexive_you, _make_a_stop, _verb_final, _verbless_stages, _bare_negation, _trailing_stop_at,
           _distance_after_place, _in_a_surface)
 _TRIGGERS = {
@@ -862,7 +888,7 @@ _TRIGGERS = {
     _infinitive_to: frozenset({"without", "not", "turn", "turns"}),
     _but_without: frozenset({"but"}),
     _decimal_comma: frozenset(),  # any token with a comma (checked in reword)
-    regional_forms.distance_of: frozenset({"of"}),
+    distance_of: frozenset({"of"}),
     _until: frozenset({"until", "till"}),
     _before_as_front: frozenset({"before"}),
     _side_from: frozenset({"from", "side", "to"}),

@@ -733,7 +733,7 @@ def _keep_distance(ws: _Words, lex: Lexicon, ignored: list) -> None:
     "stay at least D from X"; "within D of" turned "at least" by the avoidance rewrites takes "from".
     "stay about D from X" is the same requirement (the band it would give otherwise was read as
     near X and at least D from X all along the path, a conflict): the hedge is reported ignored."""
-    from drake_dcg.language.register_forms import distance_end
+    from drake_dcg.language.word_classes import distance_end
 
     units = lex.wording().units
     goal_free = goal_free_words(lex)

@@ -644,7 +644,7 @@ def _keep_away_order(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str
 # --------------------------------------------------------------------------- the goal's own distance
 
 def _distance_end(tokens: list[str], i: int, lex: Lexicon) -> int | None:
-    from drake_dcg.language.register_forms import distance_end
+    from drake_dcg.language.word_classes import distance_end
 
     return distance_end(tokens, i, _units(lex))
 

@@ -55,7 +55,7 @@ def reword(instruction: str, reading, lex: Lexicon):
     tokens, emoji = _without_emoji(reading.tokens)
     reading = replace(reading, tokens=_back_as_go(_after_as_then(tokens, lex)), ignored=(*reading.ignored, *emoji))
     reading = place_wording.reword(reading, lex)  # distances, sides, the start, between (reported)
-    reading = learner_forms.reword(reading, lex)  # German, Spanish, French learners' forms (reported)
+    reading = learner_forms.reword(reading, lex, read_request)  # German, Spanish, French learners' forms (reported)
     reading = place_wording.refine(reading, lex, instruction)  # a goal's distance stated after it
     return replace(reading, tokens=_learners(reading.tokens, lex))
 

@@ -31,7 +31,7 @@ sets). Each rule is a construction or a word class, never a sentence:
 - distances and clearances: "half metre", "D (distance) minimum" -> "at least D"; "keep away
   from X, one metre minimum" and "keep away X 30 centimeter" -> "keep at least D away from X";
   a closing "..., keep D" / "..., at D" / "..., stay at D of it" -> the goal's distance; French
-  "go at D of X" -> "go D from X" (`distance_of`, a learner_forms rule after its decimal comma);
+  "go at D of X" -> "go D from X" (`learner_forms.distance_of`, after its decimal comma);
 - negations: "..., don't pick it up" where nothing else moves an object adds nothing (ignored);
   "X and Y, don't touch it" joins like "but".
 
@@ -505,35 +505,6 @@ def _do_it(ws, lex: Lexicon, log) -> None:
 
 # not the placing verbs: "put X 10 cm from Y on the table" is read without its distance (issue 20's
 # manipulation reader), so "pose X at 10 cm of Y" stays refused
-_AT_VERBS = frozenset({"go", "stop", "move", "come", "get", "drive", "approach", "park", "position", "stand", "wait"})
-
-
-def distance_of(tokens: list[str], lex: Lexicon, notes) -> list[str]:
-    """French L1 "à D de X": "go at 1.5 m of the chair", "stop at 50 centimetres of it", "pose the
-    block at 10 cm of the cup" -> "go 1.5 m from the chair" (SPEC 8.1's "D from X"). A learner_forms
-    rule (after its decimal comma). After "stay" / "keep" it is left as typed: "stay D from X" is
-    SPEC 9.6's clearance along the path, which "rester à D de X" (end there) is not."""
-    from drake_dcg.language.learner_forms import _is_distance_at, _starts_object
-
-    out = list(tokens)
-    i = 0
-    while i < len(out):
-        n = _is_distance_at(out, i, lex)
-        if not n or i + n + 1 >= len(out) or out[i + n] != "of" or not _starts_object(out[i + n + 1], lex):
-            i += 1
-            continue
-        a = i - 1 if i > 0 and out[i - 1] == "at" else i
-        verb = next((out[k] for k in range(a - 1, max(-1, a - 8), -1) if out[k] in _AT_VERBS or out[k] in
-                     ("stay", "keep", "staying", "keeping", "remain", "and", "then")), None)
-        if verb not in _AT_VERBS:
-            i += 1
-            continue
-        notes.read(out[a:i + n + 1], [*out[i:i + n], "from"])
-        out[a:i + n + 1] = [*out[i:i + n], "from"]
-        i = a + n + 1
-    return out
-
-
 def _leading_particles(ws, lex: Lexicon) -> None:
     """"righto. pick up the red cup", "ok la, now put ...": particles opening the instruction. A
     leading "first" before a placing verb with "then" after it is the order the stages already
@@ -670,7 +641,7 @@ def _distance_end(words: list[str], i: int, units) -> int | None:
     """register_forms.distance_end, also for a decimal comma ("0,5 m", read by learner_forms later)."""
     import re
 
-    from drake_dcg.language.register_forms import distance_end
+    from drake_dcg.language.word_classes import distance_end
 
     if i < len(words):
         m = re.match(r"^\d+,\d{1,2}([^\W\d_]*)$", words[i])
@@ -685,7 +656,7 @@ def _keep_distance_after(ws, lex: Lexicon, log) -> None:
     """"green ball, go there, keep 50 centimeter": a closing "keep D" with no landmark after a goal
     says how far from that goal's object to end (the bare distance after a place, learner_forms);
     "keep D from / away from X" is left to SPEC 9.6's reading."""
-    from drake_dcg.language.register_forms import distance_end
+    from drake_dcg.language.word_classes import distance_end
 
     units = lex.wording().units
     words = _words(ws)
@@ -727,7 +698,7 @@ def _half_unit(ws, lex: Lexicon, log) -> None:
 def _distance_then_minimum(ws, lex: Lexicon, log) -> None:
     """"keep 1 m minimum", "one metre distance minimum" (Indian, French L1): the bound after the
     distance is "at least D" / "at most D" before it (learner_forms reads "minimum D")."""
-    from drake_dcg.language.register_forms import distance_end
+    from drake_dcg.language.word_classes import distance_end
 
     units = lex.wording().units
     i = 0
@@ -748,7 +719,7 @@ def _clearance_after(ws, lex: Lexicon, log) -> None:
     """"keep away from the table and the ball, one metre distance minimum", "pass not near of the
     hammer, keep 1 m minimum": a closing "(keep) at least D" after a clause that keeps away from
     objects is that clause's clearance ("keep at least D away from X", SPEC 9.6)."""
-    from drake_dcg.language.register_forms import distance_end
+    from drake_dcg.language.word_classes import distance_end
 
     units = lex.wording().units
     words = _words(ws)
@@ -780,7 +751,7 @@ def _keep_away_without_from(ws, lex: Lexicon, log) -> None:
     """Mandarin L1 "keep away orange table 30 centimeter", "keep away it 50 centimeter", "but blue
     crate keep away 1 meter" (离...远一点): "keep at least D away from X" (SPEC 9.6), "keep away from
     X" without a distance. Only with an object phrase right before or after "keep away"."""
-    from drake_dcg.language.register_forms import distance_end
+    from drake_dcg.language.word_classes import distance_end
 
     units = lex.wording().units
     words = _words(ws)

@@ -24,6 +24,7 @@ import re
 from dataclasses import dataclass
 
 from drake_dcg.language import regional_forms
+from drake_dcg.language.word_classes import distance_end  # noqa: F401 (its callers here and elsewhere)
 from drake_dcg.lexicon import Lexicon, LexiconError
 
 _NUMBER = re.compile(r"^\d+(?:\.\d+)?$")
@@ -388,27 +389,6 @@ def _typed_gap_before(ws, i: int) -> str:
     if src <= 0:
         return ""
     return ws.instruction[ws.spans[src - 1][1]:ws.spans[src][0]]
-
-
-def distance_end(words: list[str], i: int, units) -> int | None:
-    """The index after a distance starting at i ("0.5 m", "50cm", "a metre", "two feet", "a couple of
-    metres", "half a metre"), or None."""
-    if i >= len(words):
-        return None
-    w = words[i]
-    if _GLUED.match(w) and re.sub(r"^\d+(?:\.\d+)?", "", w) in units:
-        return i + 1
-    for k in range(i + 1, min(i + 5, len(words))):
-        if words[k] in units:
-            lead = words[i:k]
-            if (len(lead) == 1 and (_NUMBER.match(lead[0]) or lead[0] in _NUMBER_WORDS)) or \
-                    lead in (["a"], ["an"], ["half", "a"], ["half", "an"], ["a", "couple", "of"], ["couple", "of"]):
-                return k + 1
-            return None
-    return None
-
-
-_NUMBER_WORDS = frozenset({"one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "a", "an"})
 
 
 def _report(ws, i: int, j: int, repl: tuple[str, ...], log: _Log) -> None:

@@ -71,3 +71,30 @@ PASSING_WORDS = frozenset({"past", "via", "passing", "through", "thru"})
 def passes_without_destination(clause: list[str]) -> bool:
     """ "go past X", "drive through the gap": a place passed on the way and no destination ("to Z")."""
     return bool(PASSING_WORDS.intersection(clause)) and not {"to", "toward", "towards", "at"}.intersection(clause)
+
+
+# A distance as typed (shared by the normaliser and the wording modules, which import each other's
+# callers: here so that none imports another for it)
+_WHOLE_NUMBER = re.compile(r"^\d+(?:\.\d+)?$")
+_GLUED_DISTANCE = re.compile(r"^\d+(?:\.\d+)?[^\W\d_]+$")
+
+
+def distance_end(words: list[str], i: int, units) -> int | None:
+    """The index after a distance starting at i ("0.5 m", "50cm", "a metre", "two feet", "a couple of
+    metres", "half a metre"), or None."""
+    if i >= len(words):
+        return None
+    w = words[i]
+    if _GLUED_DISTANCE.match(w) and re.sub(r"^\d+(?:\.\d+)?", "", w) in units:
+        return i + 1
+    for k in range(i + 1, min(i + 5, len(words))):
+        if words[k] in units:
+            lead = words[i:k]
+            if (len(lead) == 1 and (_WHOLE_NUMBER.match(lead[0]) or lead[0] in _DISTANCE_NUMBER_WORDS)) or \
+                    lead in (["a"], ["an"], ["half", "a"], ["half", "an"], ["a", "couple", "of"], ["couple", "of"]):
+                return k + 1
+            return None
+    return None
+
+
+_DISTANCE_NUMBER_WORDS = frozenset({"one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "a", "an"})
