@@ -56,6 +56,8 @@ SERIAL = frozenset({"go", "come"})
 # a second place after "on S" ("on table next to block"): S described, or a place of the verb
 SECOND_PLACE = frozenset({"next", "near", "by", "beside", "behind", "left", "right", "front", "close"})
 COURTESY = frozenset({"please", "pls", "plz", "thanks", "thx", "ty", "cheers", "ta"})
+# courtesy before a clause's verb ("please take red cup", "kindly put blue block on shelf")
+LEADING_COURTESY = frozenset({"please", "pls", "plz", "kindly", "just"})
 # words before a second place's side word ("to the left of the tin", "in front of it")
 LEAD_INS = frozenset({"to", "the", "in", "on"})
 # places "right" stresses in a second place ("on the table right by the cup", "right next to it")
@@ -225,10 +227,16 @@ def _clauses(tokens: list[str], words: _Words) -> list[list[str]]:
 
 
 def _body(clause: list[str]) -> tuple[list[str], list[str]]:
-    """(markers, rest) of a clause."""
+    """(markers, rest) of a clause; courtesy words before its verb are dropped (SPEC 8.4: they add
+    nothing), so "please take red cup" gets its articles as "take red cup" does."""
     i = 0
     while i < len(clause) and clause[i] in MARKERS:
         i += 1
+    j = i
+    while j < len(clause) and clause[j] in LEADING_COURTESY:
+        j += 1
+    if j > i and j < len(clause) and (clause[j] in VERBS or clause[j] in SERIAL):
+        return clause[:i], clause[j:]
     return clause[:i], clause[i:]
 
 

@@ -63,6 +63,9 @@ _DETERMINERS = frozenset({"the", "a", "an", "this", "that", "your", "my", "both"
 _PRONOUNS = frozenset({"it", "there", "that", "them"})
 _MANIPULATION_VERBS = frozenset({"pick", "grab", "take", "put", "place", "move", "bring", "carry", "lift",
                                  "stack", "set", "drop", "get", "fetch", "grasp", "hold", "pop", "stick"})
+# courtesy the lexicon does not list: never a word of an object phrase ("please take red cup to counter"
+# was read as the object "please take red cup" put on the counter)
+_COURTESY = frozenset({"please", "pls", "plz", "kindly", "just"})
 _GOAL_MEANINGS = frozenset({"go", "face", "touch", "approach", "put"})
 # a ";" before these refines the step before it (register_forms: "; stop at 40 cm", "; do not ...")
 _REFINING = frozenset({"stop", "halt", "stay", "keep", "remain", "maintain", "ensure", "do", "don't", "never",
@@ -103,7 +106,8 @@ def _describes(word: str, lex: Lexicon) -> bool:
     """A word that can stand inside an object phrase before its noun: a colour, a size, or a word
     the lexicon lacks (a word of a scene name: "wood" of wood_table, which the front end reads)."""
     return word in lex.colors or lex.adjective(word) is not None or \
-        (word.isalpha() and not lex.is_known(word) and word not in ARROWS)
+        (word.isalpha() and not lex.is_known(word) and word not in ARROWS
+         and word not in _MANIPULATION_VERBS and word not in _COURTESY)
 
 
 def _np_end(words: list[str], i: int, lex: Lexicon) -> int | None:
