@@ -1,0 +1,75 @@
+"""Answers that were refused or meant something other than what was said, fixed (SPEC 8.4, 9.6, 9.8).
+
+- A courtesy word before an article-less manipulation clause ("please take red cup", "pls grab
+  green can", "kindly put blue block on shelf") was refused as "take ... is not supported" while
+  "take red cup" and "please take the red cup" picked the cup up: courtesy adds nothing (8.4).
+- "please take red cup to counter" was read as the object "please take red cup" put on the
+  counter (the words before the noun taken as describing words), then refused.
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+from drake_dcg.inference import load_model
+from drake_dcg.inference.front_end import understand
+from drake_dcg.resources import default_model_dir
+from drake_dcg.scene.schema import load_scene
+from drake_dcg.symbols import Constraint
+from drake_dcg.world import WorldModel
+
+REPO = Path(__file__).resolve().parent.parent
+KITCHEN = "tests/data/cases/scenes/m_kitchen.yaml"
+
+
+@pytest.fixture(scope="module")
+def model():
+    return load_model(Path(os.environ.get("DRAKE_DCG_TEST_MODEL") or default_model_dir()))
+
+
+def world(path):
+    return WorldModel.from_scene(load_scene(REPO / path))
+
+
+def explicit(model, text, path=KITCHEN):
+    g = understand(model, text, world(path))
+    assert g.question is None
+    return {c for c in g.constraint_set if not c.is_implicit_collision}
+
+
+def hold(x, stage=None):
+    return Constraint("holding", "gripper", x, "terminal", "active", None, stage)
+
+
+def on(x, y, stage=None):
+    return Constraint("on", x, y, "terminal", "active", None, stage)
+
+
+@pytest.mark.parametrize("text", ["please take red cup", "pls take red cup", "plz take red cup",
+                                  "kindly take red cup", "please pick up red cup", "please grab red cup",
+                                  "could you please take red cup", "please go get red cup"])
+def test_courtesy_before_an_article_less_pick_up(model, text):
+    assert explicit(model, text) == {hold("red_cup")}
+
+
+@pytest.mark.parametrize("text", ["pls grab green can", "please grab green can"])
+def test_courtesy_before_grab(model, text):
+    assert explicit(model, text) == {hold("green_can")}
+
+
+@pytest.mark.parametrize("text", ["kindly put blue block on shelf", "please put blue block on shelf",
+                                  "pls put blue block on shelf"])
+def test_courtesy_before_an_article_less_put(model, text):
+    assert explicit(model, text) == {hold("blue_block", 1), on("blue_block", "black_shelf", 2)}
+
+
+@pytest.mark.parametrize("text", ["please take red cup to counter", "pls bring red cup to counter"])
+def test_courtesy_before_an_article_less_bring(model, text):
+    assert explicit(model, text) == {hold("red_cup", 1), on("red_cup", "white_counter", 2)}
+
+
+def test_courtesy_in_a_later_stage(model):
+    assert explicit(model, "please put red cup on counter then pls grab green can") == {
+        hold("red_cup", 1), on("red_cup", "white_counter", 2), hold("green_can", 3)}
