@@ -73,3 +73,28 @@ def test_courtesy_before_an_article_less_bring(model, text):
 def test_courtesy_in_a_later_stage(model):
     assert explicit(model, "please put red cup on counter then pls grab green can") == {
         hold("red_cup", 1), on("red_cup", "white_counter", 2), hold("green_can", 3)}
+
+
+def near(x, y, stage=None):
+    return Constraint("proximity", x, y, "terminal", "active", None, stage)
+
+
+@pytest.mark.parametrize("text", ["take red cup to white counter, put near the green can",
+                                  "take the red cup to the white counter, then put it next to the green can",
+                                  "bring red cup to white counter and put it by the green can"])
+def test_a_put_refining_where_a_carried_object_goes_is_one_placement(model, text):
+    """The can rests on the counter: the put says where on the counter the cup goes; setting it down,
+    picking it up again and placing it again are stages nobody asked for (s3_mandarin mandarin-66)."""
+    assert explicit(model, text) == {hold("red_cup", 1), near("red_cup", "green_can", 2)}
+
+
+def test_a_put_off_the_carried_to_surface_keeps_its_stages(model):
+    """The chair stands on the floor, not on the counter: the two places are two placements, as said."""
+    assert explicit(model, "take red cup to white counter, put it near the yellow chair") == {
+        hold("red_cup", 1), on("red_cup", "white_counter", 2), hold("red_cup", 3), near("red_cup", "yellow_chair", 4)}
+
+
+def test_the_carried_to_surface_named_by_a_name_word_is_used(model):
+    """"wood" names wood_table only; the surface the block is carried to counts as used (SPEC 9.6)."""
+    assert explicit(model, "bring the blue block to the wood table and put it next to the red cup") == {
+        hold("blue_block", 1), near("blue_block", "red_cup", 2)}

@@ -183,9 +183,12 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
         used = {x for c, _ in grounding.constraints if not c.is_implicit_collision
                 for x in (c.child, c.child2, c.parent) if x}
         implied = _implied_supports(grounding, world) if verb_places else set()
+        # "take X to the wood table, put it next to Y": the surface X was carried to (manipulation_language)
+        carried = set((grounding.extra or {}).get("carried_to", ()))
         got = {}
         for w in words:
-            said = used | (implied if any(re.search(rf"\b{re.escape(w)}\b", p) for p in verb_places) else set())
+            said = used | carried | (implied if any(re.search(rf"\b{re.escape(w)}\b", p) for p in verb_places)
+                                     else set())
             hit = sorted(said & names[split[w][0] if w in split else w])
             if len(hit) != 1:
                 return None

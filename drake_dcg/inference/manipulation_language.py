@@ -314,11 +314,32 @@ class _State:
         self.last: str | None = None     # the object the previous stage moved, else the one it named
         self.since_pick_moved = False    # the base went somewhere since the pick-up
         self.base_at: str | None = None  # the landmark of the last motion stage
+        self.brought: tuple[str, str] | None = None  # (X, S) when the last stage put X on S by "take X to S"
+        self.refined: list[str] = []  # the surfaces S of such places a later put refined (refine_brought)
 
     def stage(self, cs: list[Constraint]) -> None:
         if self.held is not None and not any(c.relation in ("holding", "on") or c.parent == self.held for c in cs):
             cs = [Constraint("holding", "gripper", self.held, "path", "active"), *cs]
         self.stages.append(cs)
+        self.brought = None
+
+    def refine_brought(self, x: str, goal: list[Constraint]) -> None:
+        """ "take the cup to the counter, put it near the can" (the can on the counter) is one placement:
+        the put says where on S the carried X goes, so the on(X, S) stage and a second pick-up are not
+        asked (SPEC 9.8 leaves the on() that the place implies unwritten; S stays used as the support
+        of Y, SPEC 9.6). A place off S keeps the stages as said."""
+        if self.brought is None or self.brought[0] != x or self.held is not None or not self.stages:
+            return
+        surface = self.brought[1]
+        landmarks = [n for c in goal for n in (c.child, c.child2) if n]
+        if not landmarks or any(c.relation == "on" for c in goal) or any(
+                n not in self.world.names or self.world.object(n).rests_on != surface for n in landmarks):
+            return
+        if self.stages[-1] != [Constraint("on", x, surface, "terminal", "active")]:
+            return
+        self.stages.pop()
+        self.held = x
+        self.refined.append(surface)
 
 
 def _check_pick(world: WorldModel, x: str, phrase: str) -> None:
@@ -398,6 +419,7 @@ def _place(state: _State, reader: _Reader, x: str, prep: str, place: str, phrase
                            ambiguous)
             side = replace(side, parent=x)  # the object placed is the point (SPEC 9.8)
             goal = [Constraint("proximity", x, y, "terminal", "active"), side]
+    state.refine_brought(x, goal)
     _pick(state, x, phrase)
     state.held = None
     state.stage(goal)
@@ -471,6 +493,8 @@ def _read_clause(state: _State, reader: _Reader, clause: str, hint, ambiguous) -
                 y = reader.one(dest, state.last if state.last != x else None)
                 surface = y == FLOOR or (state.world.object(y).type in SURFACE_TYPES)
                 _place(state, reader, x, "on" if surface else "next to", dest, clause, hint, ambiguous)
+                if surface:
+                    state.brought = (x, y)
             else:
                 _place(state, reader, x, m2.group("prep"), m2.group("place"), clause, hint, ambiguous)
             return True
@@ -541,7 +565,8 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
                      sum(g.parse_ms or 0.0 for g in reader.groundings), (time.perf_counter() - t0) * 1e3,
                      tuple(tuple(x) for x in find_conflicts(full)),
                      sum(g.log_probability for g in reader.groundings), getattr(model, "kind", "dcg"), 1, (),
-                     extra={"manipulation": clauses, "stages": len(state.stages)})
+                     extra={"manipulation": clauses, "stages": len(state.stages),
+                            **({"carried_to": state.refined} if state.refined else {})})
 
 
 def _motion(state: _State, reader: _Reader, clause: str) -> None:
