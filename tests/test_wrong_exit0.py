@@ -98,3 +98,20 @@ def test_the_carried_to_surface_named_by_a_name_word_is_used(model):
     """"wood" names wood_table only; the surface the block is carried to counts as used (SPEC 9.6)."""
     assert explicit(model, "bring the blue block to the wood table and put it next to the red cup") == {
         hold("blue_block", 1), near("blue_block", "red_cup", 2)}
+
+
+@pytest.mark.parametrize("text", ["drop cup", "drop the red cup", "release the red cup", "let go of the red cup"])
+def test_letting_go_of_an_object_not_held_is_refused(model, text):
+    """Nothing is held: "drop the cup" was read as "put the cup down", which picked the cup up and set
+    it back on the table it rests on, an exit 0 that pretends (blind10 gamer-69)."""
+    from drake_dcg.inference.manipulation_language import ManipulationError
+
+    with pytest.raises(ManipulationError, match="red_cup is not held"):
+        understand(model, text, world(KITCHEN))
+
+
+def test_letting_go_of_the_held_object_and_putting_down_stay(model):
+    assert explicit(model, "pick up the red cup then drop the cup") == {hold("red_cup", 1),
+                                                                      on("red_cup", "wood_table", 2)}
+    assert explicit(model, "put the red cup down") == {hold("red_cup", 1), on("red_cup", "wood_table", 2)}
+    assert explicit(model, "drop the red cup on the shelf") == {hold("red_cup", 1), on("red_cup", "black_shelf", 2)}

@@ -77,6 +77,8 @@ _NEAR_WORDS = ("next to", "near to", "near", "by", "beside", "close to")
 _ON_WORDS = ("on top of", "onto", "on to", "on")
 _CONTAINER_WORDS = ("in", "into", "inside", "inside of", "within")
 _STAGE_MARK = re.compile(r"\s*(?:,\s*(?:and\s+)?then|\band then\b|\bthen\b|\.(?=\s|$)|;|,\s*now\b|\bnow\b)\s*")
+# letting go of a held object, not placing one ("drop the cup", "release it", "let go of the can")
+_LETTING_GO = re.compile(r"^(?:drop|release|let go of) ")
 _PRONOUN = re.compile(r"^(?:it|that|that one|this|this one)$")
 _PLURAL_HINT = re.compile(r"\b(?:all|both|every|each|them|those|these|two|three|several)\b| and ")
 
@@ -470,7 +472,17 @@ def _read_clause(state: _State, reader: _Reader, clause: str, hint, ambiguous) -
                 raise ManipulationError("no-referent", f"'{clause}': nothing is held", clause)
             _put_down(state, state.held, clause)
         else:
-            _put_down(state, reader.one(np_text, ante), clause)
+            x = reader.one(np_text, ante)
+            if state.held != x and _LETTING_GO.match(clause):
+                # "drop the cup", "release the cup", "let go of the cup" let go of a held object (SPEC 9.8:
+                # with nothing held they exit 2); read as "put it down" they would pick the cup up and set
+                # it back where it rests, an answer that pretends (blind10 gamer-69). "put X down" keeps
+                # its pick-up first.
+                held = f"the gripper holds {state.held}" if state.held else "nothing is held"
+                raise ManipulationError("no-referent", f"'{clause}': {x} is not held ({held}), so there is "
+                                        f"nothing to let go of; say where to put it (e.g. \"put the cup on "
+                                        f"the table\") or \"pick it up\" first", clause)
+            _put_down(state, x, clause)
         return True
     m = _PICK_UP_AFTER.match(clause) or None
     if m is None:
