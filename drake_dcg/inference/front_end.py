@@ -196,9 +196,12 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
             used |= {world.object(y).rests_on for c, _ in grounding.constraints
                      if c.relation in ("proximity", "side", "between") and c.parent in world.names
                      for y in (c.child, c.child2) if y in world.names and world.object(y).rests_on}
+        # "take X to the wood table, put it next to Y": the surface X was carried to (manipulation_language)
+        carried = set((grounding.extra or {}).get("carried_to", ()))
         got = {}
         for w in words:
-            said = used | (implied if any(re.search(rf"\b{re.escape(w)}\b", p) for p in verb_places) else set())
+            said = used | carried | (implied if any(re.search(rf"\b{re.escape(w)}\b", p) for p in verb_places)
+                                     else set())
             hit = sorted(said & names[split[w][0] if w in split else w])
             if len(hit) != 1:
                 return None
