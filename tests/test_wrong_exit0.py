@@ -80,9 +80,9 @@ def near(x, y, stage=None):
 
 
 @pytest.mark.parametrize("text", ["take red cup to white counter, put near the green can",
-                                  "take the red cup to the white counter, then put it next to the green can",
                                   "bring red cup to white counter and put it by the green can"])
 def test_a_put_refining_where_a_carried_object_goes_is_one_placement(model, text):
+    # (with "then" between, the two placements stay stages as said: SPEC 8.2, test_manipulation_wording)
     """The can rests on the counter: the put says where on the counter the cup goes; setting it down,
     picking it up again and placing it again are stages nobody asked for (s3_mandarin mandarin-66)."""
     assert explicit(model, text) == {hold("red_cup", 1), near("red_cup", "green_can", 2)}

@@ -870,6 +870,8 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
         n += len(_clauses(q))
     placed_on = None  # (x, y) when the last stage put x on y (a refinement may follow, `_refined`)
     for k, clause in enumerate(clauses):
+        if k in marked:  # "take X to S, then put it near Y": two placements as said (SPEC 8.2), never refined
+            state.brought = None
         if state.held is not None:  # "take the cup, put on the shelf": the held object is put
             clause = _held_put(clause)
         moved = _put_to_as_move(clause)
