@@ -23,7 +23,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from drake_dcg.language import regional_forms
+from drake_dcg.language import everyday_forms, regional_forms
 from drake_dcg.lexicon import Lexicon, LexiconError
 
 _NUMBER = re.compile(r"^\d+(?:\.\d+)?$")
@@ -324,6 +324,7 @@ def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     every rewrite is appended to `read_as` as (typed, read), every skip to `ignored` as (position, text)."""
     read_as = _Log(read_as, ignored)
     _trailing_courtesy(ws, lex)
+    everyday_forms.reword(ws, lex, read_as)  # spoken repairs and afterthoughts ("hang on", "actually", ", the black one")
     regional_forms.reword(ws, lex, read_as)  # Indian, Australian, Mandarin- and French-L1 wording
     _doubled_words(ws, read_as)
     _numbered_steps(ws, lex, read_as)
