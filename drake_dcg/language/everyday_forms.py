@@ -16,7 +16,11 @@ never a sentence:
   one" -> "the black counter" (describing words carried before the noun); "the white chair, the
   one near the black table" -> "the white chair near the black table". Reported as readings. The
   describing words still have to pick the object: "the blue box, the red one" names no box and
-  is refused as before.
+  is refused as before;
+- glosses: a parenthesis that opens with "i.e." ("proceed to the left side of the red box (i.e.
+  the +y side)", "the cone on your left (i.e. the one at positive y)") restates what was just
+  said; when it names no object (no noun of a type but "one", no colour, no pronoun) and no
+  distance (no number), it adds nothing: ignored and said so. Otherwise it is left and refused.
 
 Run by language.register_forms.reword (before the regional rules) on the normaliser's working
 words, so a typed comma is still seen. A form outside these rules is left as typed and refused as
@@ -25,6 +29,7 @@ before (SPEC 9.5).
 from __future__ import annotations
 
 from drake_dcg.language.regional_forms import _clause_end, _np_end
+from drake_dcg.language.word_classes import is_object_word
 from drake_dcg.lexicon import Lexicon
 
 _INTERRUPTIONS = (("hang", "on"), ("hold", "on"))
@@ -45,6 +50,7 @@ def reword(ws, lex: Lexicon, log) -> None:
         return
     _repairs(ws, lex, log)
     _afterthoughts(ws, lex, log)
+    _glosses(ws, lex, log)
 
 
 def _words(ws) -> list[str]:
@@ -162,3 +168,35 @@ def _afterthoughts(ws, lex: Lexicon, log) -> None:
             del ws.items[i:i + 2]
             continue
         i += 1
+
+
+def _gap_before(ws, i: int) -> str:
+    """The typed text between working token i's typed token and the one before it."""
+    src = ws.items[i][0]
+    if src <= 0:
+        return ""
+    return ws.instruction[ws.spans[src - 1][1]:ws.spans[src][0]]
+
+
+def _glosses(ws, lex: Lexicon, log) -> None:
+    i = 1
+    while i < len(ws.items):
+        words = _words(ws)
+        n = 2 if ws.at(i, ("i", "e")) else 1 if words[i] == "ie" else 0
+        if not n or "(" not in _gap_before(ws, i):
+            i += 1
+            continue
+        k = i + n
+        while k < len(words) and ")" not in _gap_before(ws, k):
+            k += 1
+        if k == len(words) and ")" not in ws.instruction[ws.spans[ws.items[-1][0]][1]:]:
+            i += 1
+            continue
+        inside = words[i + n:k]
+        pronouns = lex.function_words("pronouns")
+        if any((is_object_word(w, lex) and w != "one") or w in lex.colors or w in pronouns
+               or any(c.isdigit() for c in w) for w in inside):
+            i += 1
+            continue
+        log.skip(ws.items[i][0], ws.typed(i, k))
+        del ws.items[i:k]
