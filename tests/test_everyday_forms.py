@@ -1,0 +1,161 @@
+"""Issue 21: everyday spoken repairs and afterthoughts (drake_dcg.language.everyday_forms), one family
+per test, through the front end with the shipped model on the repository's scenes: the grounded set
+is what the plain wording gives, the replaced words are listed as ignored, every reading is reported,
+and the near misses stay refused (never an exit 0 that means something else). The sentences are new
+ones of each construction, not the blind12 / blind13 probes' own."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from drake_dcg.inference import load_model
+from drake_dcg.inference.front_end import notes, understand
+from drake_dcg.inference.errors import GroundingError
+from drake_dcg.language.errors import InstructionError
+from drake_dcg.resources import default_model_dir
+from drake_dcg.scene.schema import load_scene
+from drake_dcg.symbols import Constraint
+from drake_dcg.world import WorldModel
+
+SCENES = Path(__file__).resolve().parent / "data" / "cases" / "scenes"
+
+
+@pytest.fixture(scope="module")
+def model():
+    return load_model(default_model_dir())
+
+
+def world(name: str) -> WorldModel:
+    return WorldModel.from_scene(load_scene(SCENES / f"{name}.yaml"))
+
+
+def explicit(model, text: str, scene: str = "default") -> set[Constraint]:
+    g = understand(model, text, world(scene))
+    assert g.question is None, g.question
+    return {c for c in g.constraint_set if not c.is_implicit_collision}
+
+
+def same_as(model, typed: str, plain: str, scene: str = "default") -> set[Constraint]:
+    """`typed` grounds to exactly the set of `plain` (implicit constraints too)."""
+    w = world(scene)
+    g, p = understand(model, typed, w), understand(model, plain, w)
+    assert g.question is None and p.question is None
+    assert g.constraint_set == p.constraint_set, (typed, plain)
+    return {c for c in g.constraint_set if not c.is_implicit_collision}
+
+
+def ignored(model, text: str, scene: str = "default") -> list[str]:
+    return list(understand(model, text, world(scene)).extra["ignored"])
+
+
+def reported(model, text: str, scene: str = "default") -> list[str]:
+    return notes(understand(model, text, world(scene)))
+
+
+def refused(model, text: str, scene: str = "default") -> None:
+    with pytest.raises((InstructionError, GroundingError)):
+        g = understand(model, text, world(scene))
+        if g.question is not None:  # a question is not an answer either
+            raise InstructionError(text)
+
+
+def go(x, stage=None, d=None):
+    return Constraint("proximity", "base", x, "terminal", "active", d, stage)
+
+
+def face(x, stage=None):
+    return Constraint("orientation", "base", x, "terminal", "active", None, stage)
+
+
+def touch(x, stage=None):
+    return Constraint("contact", "gripper", x, "terminal", "active", None, stage)
+
+
+def hold(x, stage):
+    return Constraint("holding", "gripper", x, "terminal", "active", None, stage)
+
+
+def on(x, y, stage):
+    return Constraint("on", x, y, "terminal", "active", None, stage)
+
+
+# 1. self-corrections with "actually" / "nah" between two noun phrases
+def test_actually_between_noun_phrases_keeps_the_later_one(model):
+    assert same_as(model, "touch the green box, actually the blue crate", "touch the blue crate") == {
+        touch("blue_crate")}
+    assert "the green box, actually" in ignored(model, "touch the green box, actually the blue crate")
+    assert explicit(model, "face the barrel nah the pipe", "yard") == {face("black_pipe")}
+    # in the middle of a request, and "one" takes the noun it corrects
+    assert explicit(model, "put the red cup, actually the blue block, on the black shelf", "m_kitchen") == {
+        hold("blue_block", 1), on("blue_block", "black_shelf", 2)}
+    # "one" takes the corrected noun: "the purple cone", which the yard has not, is refused
+    refused(model, "go to the orange cone actually the purple one", "yard")
+
+
+def test_actually_elsewhere_stays_a_hedge(model):
+    assert explicit(model, "actually go to the red box") == {go("red_box")}
+    assert explicit(model, "go to the red box actually") == {go("red_box")}
+
+
+# 2. a marker before a verb replaces the clause it ends
+def test_a_repair_before_a_verb_replaces_the_clause(model):
+    assert same_as(model, "touch the red box hang on ok actually touch the green box", "touch the green box") == {
+        touch("green_box")}
+    assert "touch the red box hang on ok actually" in ignored(
+        model, "touch the red box hang on ok actually touch the green box")
+    # only the clause the marker ends: an earlier stage stays
+    assert explicit(model, "go to the blue crate then face the red box, actually face the green box") == {
+        go("blue_crate", 1), face("green_box", 2)}
+
+
+# 3. interruptions
+def test_a_leading_interruption_is_ignored_and_said_so(model):
+    assert explicit(model, "hold on guys, ok go to the yellow chair") == {go("yellow_chair")}
+    assert "hold on guys, ok" in ignored(model, "hold on guys, ok go to the yellow chair")
+
+
+def test_an_interruption_between_noun_phrases_is_a_correction(model):
+    assert explicit(model, "face the red box hang on sorry yes the green box") == {face("green_box")}
+
+
+def test_an_interruption_with_nothing_clear_after_it_stays_refused(model):
+    # "hang on" and then neither a noun phrase nor a verb: no reading is clear
+    refused(model, "go to the red box hang on kids ok and the green box too")
+
+
+# 4. afterthought descriptions
+def test_the_adjective_one_after_a_noun_describes_it(model):
+    assert same_as(model, "touch the table, the black one", "touch the black table", "living") == {
+        touch("black_table")}
+    assert "read 'the table, the black one' as 'the black table'" in reported(
+        model, "touch the table, the black one", "living")
+    assert explicit(model, "go to the box the big one", "living") == {go("big_box")}
+
+
+def test_the_one_near_after_a_noun_is_its_place(model):
+    typed = "go to the white chair, the one near the black table"
+    got = same_as(model, typed, "go to the white chair near the black table", "living")
+    assert len(got) == 1 and next(iter(got)).child in ("white_chair", "white_chair_2")
+    assert "read 'the white chair, the one near' as 'the white chair near'" in reported(model, typed, "living")
+    # without the comma the words are left as typed (refused as before)
+    refused(model, "go to the white chair the one near the black table", "living")
+
+
+def test_an_afterthought_that_fits_no_object_stays_refused(model):
+    # there is no red chair: the afterthought's colour is kept and the phrase names nothing
+    refused(model, "go to the chair, the red one", "living")
+    # a description that contradicts the phrase ("the blue box" is not red) is never dropped
+    refused(model, "touch the blue crate, the red one")
+
+
+# 5. glosses
+def test_an_ie_gloss_that_names_nothing_is_ignored(model):
+    typed = "go to the left side of the red box (i.e. the +y side)"
+    assert same_as(model, typed, "go to the left side of the red box") != set()
+    assert "i.e. the +y side" in ignored(model, typed)
+
+
+def test_an_ie_gloss_that_names_an_object_or_a_distance_stays(model):
+    refused(model, "go to the left side of the red box (i.e. the side near the green box)")
+    refused(model, "go to the red box (i.e. 2 m away)")
