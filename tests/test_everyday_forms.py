@@ -159,3 +159,26 @@ def test_an_ie_gloss_that_names_nothing_is_ignored(model):
 def test_an_ie_gloss_that_names_an_object_or_a_distance_stays(model):
     refused(model, "go to the left side of the red box (i.e. the side near the green box)")
     refused(model, "go to the red box (i.e. 2 m away)")
+
+
+# 6. clause repairs with the lexicon's self-correction markers
+def test_i_mean_before_a_verb_replaces_the_clause(model):
+    typed = "touch the blue crate i mean go to the blue crate"
+    assert same_as(model, typed, "go to the blue crate") == {go("blue_crate")}
+    assert "touch the blue crate i mean" in ignored(model, typed)
+    assert explicit(model, "go to the red box, then face the yellow chair no wait face the green box") == {
+        go("red_box", 1), face("green_box", 2)}
+
+
+# 7. "once you have done that" between two requests is "then"
+def test_once_you_have_done_that_is_a_stage_marker(model):
+    typed = "go to the green box first, and when you have done that, face the red box"
+    assert same_as(model, typed, "go to the green box first, and then face the red box") == {
+        go("green_box", 1), face("red_box", 2)}
+    assert "read 'when you have done that' as 'then'" in reported(model, typed)
+    assert explicit(model, "touch the red box and after you've finished go to the yellow chair") == {
+        touch("red_box", 1), go("yellow_chair", 2)}
+
+
+def test_once_you_have_done_that_without_a_request_after_it_stays_refused(model):
+    refused(model, "go to the green box once you have done that")

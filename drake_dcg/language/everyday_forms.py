@@ -17,6 +17,12 @@ never a sentence:
   one near the black table" -> "the white chair near the black table". Reported as readings. The
   describing words still have to pick the object: "the blue box, the red one" names no box and
   is refused as before;
+- clause repairs with the lexicon's self-correction markers: "get the ball no i mean go to the
+  ball" -> a marker ("i mean", "no i mean", "no wait", "or rather" ...) before a verb replaces
+  the clause it ends (the noun-phrase case is the normaliser's own rule); ignored and said so;
+- "once / when / after you have done that" (also "you've finished", "that is done") between two
+  requests is "then" (a stage marker, reported): "touch the ball first, and once you have done
+  that, face the barrel" -> "touch the ball first, and then face the barrel";
 - glosses: a parenthesis that opens with "i.e." ("proceed to the left side of the red box (i.e.
   the +y side)", "the cone on your left (i.e. the one at positive y)") restates what was just
   said; when it names no object (no noun of a type but "one", no colour, no pronoun) and no
@@ -49,6 +55,8 @@ def reword(ws, lex: Lexicon, log) -> None:
     if not ws.items:
         return
     _repairs(ws, lex, log)
+    _clause_corrections(ws, lex, log)
+    _done_that(ws, lex, log)
     _afterthoughts(ws, lex, log)
     _glosses(ws, lex, log)
 
@@ -200,3 +208,47 @@ def _glosses(ws, lex: Lexicon, log) -> None:
             continue
         log.skip(ws.items[i][0], ws.typed(i, k))
         del ws.items[i:k]
+
+
+_CLAUSE_MARKERS = (("no", "i", "mean"), ("sorry", "i", "mean"), ("i", "mean"), ("i", "meant"), ("no", "wait"),
+                   ("wait", "no"), ("or", "rather"))
+
+
+def _clause_corrections(ws, lex: Lexicon, log) -> None:
+    i = 1
+    while i < len(ws.items):
+        marker = next((p for p in _CLAUSE_MARKERS if ws.at(i, p)), None)
+        j = i + len(marker) if marker else 0
+        if marker is None or j >= len(ws.items) or "VB" not in lex.tags(ws.items[j][1]):
+            i += 1
+            continue
+        start = _clause_verb_start(ws, i, lex)
+        if start is None:
+            i += 1
+            continue
+        log.skip(ws.items[start][0], ws.typed(start, j))
+        del ws.items[start:j]
+        i = start + 1
+
+
+_DONE_OPENERS = (("as", "soon", "as"), ("once",), ("when",), ("after",))
+_DONE_BODIES = (("you", "have", "done", "that"), ("you", "have", "done", "it"), ("you", "have", "done", "so"),
+                ("you", "have", "finished"), ("you", "have", "finished", "that"), ("you", "are", "done"),
+                ("that", "is", "done"), ("that", "is", "finished"))
+
+
+def _done_that(ws, lex: Lexicon, log) -> None:
+    i = 1
+    while i < len(ws.items):
+        opener = next((p for p in _DONE_OPENERS if ws.at(i, p)), None)
+        body = opener and next((b for b in sorted(_DONE_BODIES, key=len, reverse=True)
+                                if ws.at(i + len(opener), b)), None)
+        j = i + len(opener) + len(body) if body else 0
+        # a request before it and a verb of the next request after it
+        if not body or j >= len(ws.items) or "VB" not in lex.tags(ws.items[j][1]):
+            i += 1
+            continue
+        log.append((ws.typed(i, j), "then"))
+        src = ws.items[i][0]
+        ws.items[i:j] = [(src, "then")]
+        i += 1
