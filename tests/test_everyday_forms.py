@@ -182,3 +182,17 @@ def test_once_you_have_done_that_is_a_stage_marker(model):
 
 def test_once_you_have_done_that_without_a_request_after_it_stays_refused(model):
     refused(model, "go to the green box once you have done that")
+
+
+# 8. negated tries and "don't drive anywhere"
+def test_do_not_attempt_to_is_do_not(model):
+    typed = "go to the red box, do not try to touch the green box"
+    assert same_as(model, typed, "go to the red box, do not touch the green box")
+    assert "read 'do not try to touch' as 'do not touch'" in reported(model, typed)
+    assert same_as(model, "touch the yellow hammer; don't attempt to lift it", "touch the yellow hammer; don't lift it",
+                   "yard") == {touch("yellow_hammer")}
+
+
+def test_dont_drive_anywhere_is_dont_move(model):
+    assert same_as(model, "face the green box. Don't go anywhere.", "face the green box. Don't move.")
+    assert "read 'Don't go anywhere' as 'Don't move'" in reported(model, "face the green box. Don't go anywhere.")

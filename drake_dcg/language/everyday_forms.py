@@ -23,6 +23,8 @@ never a sentence:
 - "once / when / after you have done that" (also "you've finished", "that is done") between two
   requests is "then" (a stage marker, reported): "touch the ball first, and once you have done
   that, face the barrel" -> "touch the ball first, and then face the barrel";
+- negated tries: "do not attempt / try to X" -> "do not X" (reported; what "do not X" means is
+  decided as before); "don't drive / go / move anywhere" -> "don't move" (stay where you are);
 - glosses: a parenthesis that opens with "i.e." ("proceed to the left side of the red box (i.e.
   the +y side)", "the cone on your left (i.e. the one at positive y)") restates what was just
   said; when it names no object (no noun of a type but "one", no colour, no pronoun) and no
@@ -57,6 +59,7 @@ def reword(ws, lex: Lexicon, log) -> None:
     _repairs(ws, lex, log)
     _clause_corrections(ws, lex, log)
     _done_that(ws, lex, log)
+    _negated_tries(ws, lex, log)
     _afterthoughts(ws, lex, log)
     _glosses(ws, lex, log)
 
@@ -251,4 +254,27 @@ def _done_that(ws, lex: Lexicon, log) -> None:
         log.append((ws.typed(i, j), "then"))
         src = ws.items[i][0]
         ws.items[i:j] = [(src, "then")]
+        i += 1
+
+
+_NEGATIONS = (("do", "not"), ("do", "n't"), ("dont",), ("never",))
+_TRIES = (("attempt", "to"), ("try", "to"))
+_MOVES = frozenset({"drive", "go", "move", "roll"})
+
+
+def _negated_tries(ws, lex: Lexicon, log) -> None:
+    i = 0
+    while i < len(ws.items):
+        neg = next((p for p in _NEGATIONS if ws.at(i, p)), None)
+        if neg is None:
+            i += 1
+            continue
+        k = i + len(neg)
+        tried = next((p for p in _TRIES if ws.at(k, p)), None)
+        if tried and k + 2 < len(ws.items) and ws.items[k + 2][1].isalpha():
+            log.append((ws.typed(i, k + 3), f"{ws.typed(i, k)} {ws.items[k + 2][1]}"))
+            del ws.items[k:k + 2]
+        elif k + 1 < len(ws.items) and ws.items[k][1] in _MOVES and ws.items[k + 1][1] == "anywhere":
+            log.append((ws.typed(i, k + 2), f"{ws.typed(i, k)} move"))
+            ws.items[k:k + 2] = [(ws.items[k][0], "move")]
         i += 1
