@@ -94,6 +94,9 @@ def test_actually_between_noun_phrases_keeps_the_later_one(model):
 
 
 def test_actually_elsewhere_stays_a_hedge(model):
+    # inside a clause it is a hedge, never a correction
+    assert same_as(model, "put your gripper near the red box but don't actually touch it",
+                   "put your gripper near the red box but don't touch it")
     assert explicit(model, "actually go to the red box") == {go("red_box")}
     assert explicit(model, "go to the red box actually") == {go("red_box")}
 
@@ -149,18 +152,6 @@ def test_an_afterthought_that_fits_no_object_stays_refused(model):
     refused(model, "touch the blue crate, the red one")
 
 
-# 5. glosses
-def test_an_ie_gloss_that_names_nothing_is_ignored(model):
-    typed = "go to the left side of the red box (i.e. the +y side)"
-    assert same_as(model, typed, "go to the left side of the red box") != set()
-    assert "i.e. the +y side" in ignored(model, typed)
-
-
-def test_an_ie_gloss_that_names_an_object_or_a_distance_stays(model):
-    refused(model, "go to the left side of the red box (i.e. the side near the green box)")
-    refused(model, "go to the red box (i.e. 2 m away)")
-
-
 # 6. clause repairs with the lexicon's self-correction markers
 def test_i_mean_before_a_verb_replaces_the_clause(model):
     typed = "touch the blue crate i mean go to the blue crate"
@@ -184,7 +175,7 @@ def test_once_you_have_done_that_without_a_request_after_it_stays_refused(model)
     refused(model, "go to the green box once you have done that")
 
 
-# 8. negated tries and "don't drive anywhere"
+# 8. negated tries
 def test_do_not_attempt_to_is_do_not(model):
     typed = "go to the red box, do not try to touch the green box"
     assert same_as(model, typed, "go to the red box, do not touch the green box")
@@ -192,7 +183,3 @@ def test_do_not_attempt_to_is_do_not(model):
     assert same_as(model, "touch the yellow hammer; don't attempt to lift it", "touch the yellow hammer; don't lift it",
                    "yard") == {touch("yellow_hammer")}
 
-
-def test_dont_drive_anywhere_is_dont_move(model):
-    assert same_as(model, "face the green box. Don't go anywhere.", "face the green box. Don't move.")
-    assert "read 'Don't go anywhere' as 'Don't move'" in reported(model, "face the green box. Don't go anywhere.")

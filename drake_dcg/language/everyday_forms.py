@@ -24,12 +24,7 @@ never a sentence:
   requests is "then" (a stage marker, reported): "touch the ball first, and once you have done
   that, face the barrel" -> "touch the ball first, and then face the barrel";
 - negated tries: "do not attempt / try to X" -> "do not X" (reported; what "do not X" means is
-  decided as before); "don't drive / go / move anywhere" -> "don't move" (stay where you are);
-- glosses: a parenthesis that opens with "i.e." ("proceed to the left side of the red box (i.e.
-  the +y side)", "the cone on your left (i.e. the one at positive y)") restates what was just
-  said; when it names no object (no noun of a type but "one", no colour, no pronoun) and no
-  distance (no number), it adds nothing: ignored and said so. Otherwise it is left and refused.
-
+  decided as before);
 Run by language.register_forms.reword (before the regional rules) on the normaliser's working
 words, so a typed comma is still seen. A form outside these rules is left as typed and refused as
 before (SPEC 9.5).
@@ -61,7 +56,6 @@ def reword(ws, lex: Lexicon, log) -> None:
     _done_that(ws, lex, log)
     _negated_tries(ws, lex, log)
     _afterthoughts(ws, lex, log)
-    _glosses(ws, lex, log)
 
 
 def _words(ws) -> list[str]:
@@ -131,7 +125,11 @@ def _repairs(ws, lex: Lexicon, log) -> None:
             del ws.items[old_start:j]
             i = old_start + 1
             continue
-        if "VB" in lex.tags(words[j]) and (interruption or i > 0):
+        # before a verb: a marker after a whole clause ("face the ball, actually face the couch"),
+        # never inside one ("don't actually touch it")
+        after_clause = interruption or ws.comma_at(i) or words[i - 1] in ("it", "them") \
+            or is_object_word(words[i - 1], lex)
+        if "VB" in lex.tags(words[j]) and i > 0 and after_clause:
             start = _clause_verb_start(ws, i, lex)
             if start is not None:
                 log.skip(ws.items[start][0], ws.typed(start, j))  # "face the ball hang on ok face the couch"
@@ -181,38 +179,6 @@ def _afterthoughts(ws, lex: Lexicon, log) -> None:
         i += 1
 
 
-def _gap_before(ws, i: int) -> str:
-    """The typed text between working token i's typed token and the one before it."""
-    src = ws.items[i][0]
-    if src <= 0:
-        return ""
-    return ws.instruction[ws.spans[src - 1][1]:ws.spans[src][0]]
-
-
-def _glosses(ws, lex: Lexicon, log) -> None:
-    i = 1
-    while i < len(ws.items):
-        words = _words(ws)
-        n = 2 if ws.at(i, ("i", "e")) else 1 if words[i] == "ie" else 0
-        if not n or "(" not in _gap_before(ws, i):
-            i += 1
-            continue
-        k = i + n
-        while k < len(words) and ")" not in _gap_before(ws, k):
-            k += 1
-        if k == len(words) and ")" not in ws.instruction[ws.spans[ws.items[-1][0]][1]:]:
-            i += 1
-            continue
-        inside = words[i + n:k]
-        pronouns = lex.function_words("pronouns")
-        if any((is_object_word(w, lex) and w != "one") or w in lex.colors or w in pronouns
-               or any(c.isdigit() for c in w) for w in inside):
-            i += 1
-            continue
-        log.skip(ws.items[i][0], ws.typed(i, k))
-        del ws.items[i:k]
-
-
 _CLAUSE_MARKERS = (("no", "i", "mean"), ("sorry", "i", "mean"), ("i", "mean"), ("i", "meant"), ("no", "wait"),
                    ("wait", "no"), ("or", "rather"))
 
@@ -259,7 +225,6 @@ def _done_that(ws, lex: Lexicon, log) -> None:
 
 _NEGATIONS = (("do", "not"), ("do", "n't"), ("dont",), ("never",))
 _TRIES = (("attempt", "to"), ("try", "to"))
-_MOVES = frozenset({"drive", "go", "move", "roll"})
 
 
 def _negated_tries(ws, lex: Lexicon, log) -> None:
@@ -274,7 +239,4 @@ def _negated_tries(ws, lex: Lexicon, log) -> None:
         if tried and k + 2 < len(ws.items) and ws.items[k + 2][1].isalpha():
             log.append((ws.typed(i, k + 3), f"{ws.typed(i, k)} {ws.items[k + 2][1]}"))
             del ws.items[k:k + 2]
-        elif k + 1 < len(ws.items) and ws.items[k][1] in _MOVES and ws.items[k + 1][1] == "anywhere":
-            log.append((ws.typed(i, k + 2), f"{ws.typed(i, k)} move"))
-            ws.items[k:k + 2] = [(ws.items[k][0], "move")]
         i += 1
