@@ -142,7 +142,7 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
     what the words name raises saying so (a question's option: the reason it is left out)."""
     from drake_dcg.inference.questions import ask
     from drake_dcg.language.learner_forms import compound_readings
-    from drake_dcg.language.request_forms import single_object_phrases
+    from drake_dcg.language.request_forms import material_name_word, single_object_phrases
     from drake_dcg.language.synonyms import is_synonym
 
     names = _name_words(world)
@@ -152,6 +152,10 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
     split = {}
     for w in words:
         if w in names:
+            continue
+        material = material_name_word(w, names, lex)  # "the wooden table": wood_table's "wood"
+        if material is not None:
+            split[w] = (material, "")
             continue
         hits = [(a, b) for a, b in (r.split() for r in compound_readings(w, frozenset(names) | lex.all_words()))
                 if a in names and not lex.is_known(a) and lex.is_known(b)]
