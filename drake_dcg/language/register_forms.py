@@ -23,7 +23,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from drake_dcg.language import regional_forms
+from drake_dcg.language import regional_forms, request_forms
 from drake_dcg.lexicon import Lexicon, LexiconError
 
 _NUMBER = re.compile(r"^\d+(?:\.\d+)?$")
@@ -325,6 +325,7 @@ def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     read_as = _Log(read_as, ignored)
     _trailing_courtesy(ws, lex)
     regional_forms.reword(ws, lex, read_as)  # Indian, Australian, Mandarin- and French-L1 wording
+    request_forms.reword(ws, lex, read_as)  # request forms fresh probes showed (issue 21, rest2)
     _doubled_words(ws, read_as)
     _numbered_steps(ws, lex, read_as)
     _table_rewrites(ws, lex, read_as)

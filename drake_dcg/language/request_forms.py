@@ -14,6 +14,8 @@ A form outside these rules is left as typed and refused as before (SPEC 9.5).
 """
 from __future__ import annotations
 
+from drake_dcg.language.word_classes import is_goal_free
+
 
 def single_object_phrases(grounding) -> set[str]:
     """The scene objects that a noun phrase of the grounded parse names alone (one object symbol):
@@ -44,3 +46,63 @@ def material_name_word(word: str, names, lex) -> str | None:
         if word.endswith(ending) and len(base) >= 3 and base in names and not lex.is_known(base):
             return base
     return None
+
+
+# -- the normaliser's rules (run by language.register_forms.reword on its working words) ----------
+
+_NEGATION_STARTS = (("do", "n't"), ("dont",), ("do", "not"), ("never",), ("not",))
+# verbs that would move the object the robot was told to touch: negated right after the touch they
+# are a caution about how to touch it, not a goal of their own
+_DISTURB_VERBS = frozenset({"push", "knock", "move", "tip", "shove", "topple", "nudge", "roll"})
+# what may follow "it" in the caution: a direction or an amount, nothing naming a place
+_DISTURB_TAILS = (("over",), ("away",), ("down",), ("off",), ("very", "far"), ("too", "far"), ("far",),
+                  ("much",), ("too", "much"), ("a", "lot"))
+_BOUNDARY = frozenset({"and", "then", "but", "finally"})
+_MANNER = frozenset({"careful", "carefully", "gently", "slowly"})
+# verbs that move an object: with one in the instruction the caution is not read (left refused)
+_OBJECT_MOVERS = frozenset({"pick", "take", "grab", "lift", "hold", "carry", "grasp", "put", "place", "set",
+                            "stack", "lay", "drop", "leave", "keep", "bring", "fetch", "get", "shift"})
+
+
+def reword(ws, lex, log) -> None:
+    """Apply this module's normaliser rules to the working words `ws` (a normalize._Words) in place;
+    `log` (register_forms._Log) takes every reading (typed, read) and every skip (position, text)."""
+    _touch_caution(ws, lex, log)
+
+
+def _touch_caution(ws, lex, log) -> None:
+    """"touch the red ball with your gripper, dont push it away", "touch the bottle, but careful,
+    not push it over", "touch hammer w/ gripper, dont move it much": after a touch, a negated verb
+    that would move "it" (the object touched), with at most a direction or amount after it and
+    nothing else in its clause, is a caution about the touch: it adds no goal (ignored, reported).
+    Only "it" after a touch of an object and with no verb that moves an object anywhere in the
+    instruction; "don't push the box" (a named object) and "pick up the cup, don't knock it over"
+    are left to the other rules (refused where nothing reads them)."""
+    from drake_dcg.language.register_forms import _meaning
+
+    words = [w for _, w in ws.items]
+    if any(w in _OBJECT_MOVERS for w in words):
+        return
+    for i in range(1, len(words) - 2):
+        neg = next((p for p in _NEGATION_STARTS if tuple(words[i:i + len(p)]) == p), None)
+        if neg is None:
+            continue
+        v = i + len(neg)
+        if v + 1 >= len(words) or words[v] not in _DISTURB_VERBS or words[v + 1] != "it":
+            continue
+        if not any(_meaning(lex, w) == "touch" for w in words[:i]):
+            continue
+        end = v + 2
+        tail = next((t for t in _DISTURB_TAILS if tuple(words[end:end + len(t)]) == t), ())
+        end += len(tail)
+        if not (end == len(words) or words[end] in _BOUNDARY or ws.comma_at(end)
+                or all(is_goal_free(w, lex) for w in words[end:])):  # "..., dont push it very far ji"
+            continue
+        a = i - 1 if words[i - 1] in ("and", "but") else i
+        log.skip(ws.items[a][0], ws.typed(a, end))
+        del ws.items[a:end]
+        # "touch X, but careful, not push it over": the manner word stays (SPEC 9.4 reads it), the
+        # "but" that joined only the caution goes with it
+        if a >= 2 and words[a - 1] in _MANNER and words[a - 2] == "but":
+            del ws.items[a - 2]
+        return
