@@ -1,0 +1,116 @@
+"""Issue 21: request forms fresh probes showed refused though meant (drake_dcg.language.request_forms),
+one family per test, through the front end with the shipped model on the repository's scenes: the
+grounded set is what the plain English gives, every word dropped is listed as ignored and every
+reading is reported, and each family's near misses stay refused (never an exit 0 that means
+something else). The sentences are new ones of each construction, not the probes' own."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from drake_dcg.inference import load_model
+from drake_dcg.inference.front_end import notes, understand
+from drake_dcg.language.errors import InstructionError
+from drake_dcg.resources import default_model_dir
+from drake_dcg.scene.schema import load_scene
+from drake_dcg.symbols import Constraint
+from drake_dcg.world import WorldModel
+
+SCENES = Path(__file__).resolve().parent / "data" / "cases" / "scenes"
+
+
+@pytest.fixture(scope="module")
+def model():
+    return load_model(default_model_dir())
+
+
+def world(name: str) -> WorldModel:
+    return WorldModel.from_scene(load_scene(SCENES / f"{name}.yaml"))
+
+
+def grounded(model, text: str, scene: str):
+    g = understand(model, text, world(scene))
+    assert g.question is None, g.question
+    return g
+
+
+def explicit(model, text: str, scene: str) -> set[Constraint]:
+    return {c for c in grounded(model, text, scene).constraint_set if not c.is_implicit_collision}
+
+
+def refused(model, text: str, scene: str) -> str:
+    with pytest.raises(ValueError) as e:
+        understand(model, text, world(scene)).answered()
+    return str(e.value)
+
+
+def touch(x, stage=None):
+    return Constraint("contact", "gripper", x, "terminal", "active", None, stage)
+
+
+def hold(x, stage=None):
+    return Constraint("holding", "gripper", x, "terminal", "active", None, stage)
+
+
+def on(x, y, stage):
+    return Constraint("on", x, y, "terminal", "active", None, stage)
+
+
+def go(x, stage=None):
+    return Constraint("proximity", "base", x, "terminal", "active", None, stage)
+
+
+# 1. the support of "pick up / take X from Y" counts for the scene's name words (SPEC 9.6)
+def test_pick_up_from_a_surface_named_by_a_name_word(model):
+    assert explicit(model, "pick up the blue block from the wood table", "m_kitchen") == {hold("blue_block")}
+    assert explicit(model, "take the red cup off the wood table", "m_kitchen") == {hold("red_cup")}
+    # run together (German L1 compounds), then placed elsewhere
+    assert explicit(model, "pick up the blue block from the woodtable and put it on the black shelf",
+                    "m_kitchen") == {hold("blue_block", 1), on("blue_block", "black_shelf", 2)}
+    assert "read 'woodtable' as naming wood_table (a word of its name)" in notes(
+        grounded(model, "take the red cup from the woodtable", "m_kitchen"))
+
+
+def test_a_support_the_object_is_not_on_stays_refused(model):
+    """"wood" must name the object it is read as: the cup is not on the counter, the can not on the table."""
+    assert "rests on wood_table" in refused(model, "pick up the red cup from the wood counter", "m_kitchen")
+    with pytest.raises(ValueError):
+        understand(model, "pick up the green can from the wood table", world("m_kitchen")).answered()
+
+
+# 2. a material adjective of a name word ("wooden" of wood_table's "wood")
+def test_wooden_reads_as_the_name_word_wood(model):
+    assert explicit(model, "go to the wooden table", "m_kitchen") == {go("wood_table")}
+    assert explicit(model, "pick up the red cup from the wooden table and put it on the white counter",
+                    "m_kitchen") == {hold("red_cup", 1), on("red_cup", "white_counter", 2)}
+    assert "read 'wooden' as naming wood_table (a word of its name)" in notes(
+        grounded(model, "go to the wooden table", "m_kitchen"))
+
+
+def test_wooden_without_a_wood_object_stays_refused(model):
+    for text, scene in (("pick up the red cup from the wooden counter", "m_kitchen"),
+                        ("go to the wooden table", "kitchen")):  # the kitchen's table is orange_table
+        with pytest.raises(InstructionError):
+            understand(model, text, world(scene)).answered()
+
+
+# 3. after a touch, a negated push / knock / move of "it" is a caution about the touch
+def test_a_caution_after_a_touch_is_ignored_and_reported(model):
+    g = grounded(model, "touch the red ball with your gripper, dont push it away", "living")
+    assert {c for c in g.constraint_set if not c.is_implicit_collision} == {touch("red_ball")}
+    assert g.extra["ignored"] == ["dont push it away"]
+    assert explicit(model, "tap the small box, don't move it too much", "living") == {touch("small_box")}
+    g = grounded(model, "touch the green bottle with the gripper, but careful, not knock it over", "kitchen")
+    assert {c for c in g.constraint_set if not c.is_implicit_collision} == {touch("green_bottle")}
+    assert g.extra["speed"] == 0.5  # "careful" is still read (SPEC 9.4)
+    assert "ignored: 'not knock it over'" in notes(g)
+
+
+def test_pushing_that_is_not_a_caution_about_the_touch_stays_refused(model):
+    for text in ("touch the red ball, dont push the small box",   # another object: not "it"
+                 "go to the red ball, dont push it away",          # nothing touched
+                 "touch the red ball, dont push it to the couch",  # a place after it
+                 "touch the red ball and push it away"):           # not negated
+        with pytest.raises(ValueError):
+            understand(model, text, world("living")).answered()
