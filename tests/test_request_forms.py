@@ -114,3 +114,20 @@ def test_pushing_that_is_not_a_caution_about_the_touch_stays_refused(model):
                  "touch the red ball and push it away"):           # not negated
         with pytest.raises(ValueError):
             understand(model, text, world("living")).answered()
+
+
+# 4. a manipulation with "don't hit / knock X (over)" or "without touching X": X's implicit constraint
+def test_a_negated_touch_of_another_object_while_moving_one(model):
+    assert explicit(model, "pick up the red cup but dont hit the yellow chair", "m_kitchen") == {hold("red_cup")}
+    g = grounded(model, "move the blue block to the black shelf, don't knock the red cup over", "m_kitchen")
+    assert {c for c in g.constraint_set if not c.is_implicit_collision} == {
+        hold("blue_block", 1), on("blue_block", "black_shelf", 2)}
+    assert Constraint("contact", "robot", "red_cup", "path", "inverted") in g.constraint_set
+    assert explicit(model, "take the green can off the counter and put it on the shelf, dont hit the chair",
+                    "m_kitchen") == {hold("green_can", 1), on("green_can", "black_shelf", 2)}
+
+
+def test_a_negated_touch_of_nothing_in_the_scene_stays_refused(model):
+    with pytest.raises(ValueError) as e:  # 'the green chair' fits no object of the scene
+        understand(model, "move the blue block to the shelf, dont hit the green chair", world("m_kitchen")).answered()
+    assert "green chair" in str(e.value)

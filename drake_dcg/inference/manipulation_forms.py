@@ -387,6 +387,7 @@ def check_used(grounding, world: WorldModel) -> None:
     explicit constraint, or is the support of an object the answer moves or places by ("get the
     can avoid the chair" must not drop the chair)."""
     from drake_dcg.language.errors import DroppedPhraseError
+    from drake_dcg.language.request_forms import negated_touch_phrase  # "don't hit X": its implicit constraint
 
     explicit = [c for s in grounding.alternative_sets for c in s if not c.is_implicit_collision]
     used = {x for c in explicit for x in (c.parent, c.child, c.child2) if x}
@@ -398,5 +399,5 @@ def check_used(grounding, world: WorldModel) -> None:
                for o in nps):
             continue  # a landmark inside another phrase ("the can on the table"): that phrase is checked
         objects = {s.name for s, _ in pg.symbols if getattr(s, "kind", "object") == "object"}
-        if objects and not objects & used:
+        if objects and not objects & used and not negated_touch_phrase(grounding.instruction, pg.text):
             raise DroppedPhraseError(pg.text)

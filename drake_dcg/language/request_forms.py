@@ -14,6 +14,8 @@ A form outside these rules is left as typed and refused as before (SPEC 9.5).
 """
 from __future__ import annotations
 
+import re
+
 from drake_dcg.language.word_classes import is_goal_free
 
 
@@ -106,3 +108,19 @@ def _touch_caution(ws, lex, log) -> None:
         if a >= 2 and words[a - 1] in _MANNER and words[a - 2] == "but":
             del ws.items[a - 2]
         return
+
+
+# -- SPEC 9.6 for manipulation answers ------------------------------------------------------------
+
+_NEGATED_TOUCH = re.compile(r"(?:\bdo n't|\bdon't|\bdont|\bdo not|\bnot|\bnever|\bwithout)\s+"
+                            r"(?:touch|touching|hit|hitting|bump|bumping|knock|knocking)(?:\s+into)?\s+")
+
+
+def negated_touch_phrase(instruction: str, phrase: str) -> bool:
+    """The noun phrase `phrase` is the object of a negated touch in `instruction` ("pick up the cup
+    and put it on the shelf, don't hit the chair", "move the block to the shelf without touching the
+    cup"): its whole meaning is its object's implicit no-contact constraint (SPEC 9.6), so a
+    manipulation answer uses it as every other answer does (inference.nothing_dropped)."""
+    text = " ".join(instruction.lower().split())
+    return re.search(_NEGATED_TOUCH.pattern + re.escape(" ".join(phrase.lower().split())) + r"(?![\w'])",
+                     text) is not None
