@@ -131,3 +131,12 @@ def test_a_negated_touch_of_nothing_in_the_scene_stays_refused(model):
     with pytest.raises(ValueError) as e:  # 'the green chair' fits no object of the scene
         understand(model, "move the blue block to the shelf, dont hit the green chair", world("m_kitchen")).answered()
     assert "green chair" in str(e.value)
+
+
+# 5. "and" before a negated touch after a verb that moves an object joins like "but"
+def test_and_dont_touch_after_a_placing_joins_like_but(model):
+    for text in ("put the red cup on the black shelf and dont touch the yellow chair",
+                 "put the red cup on the black shelf but dont touch the yellow chair"):
+        assert explicit(model, text, "m_kitchen") == {hold("red_cup", 1), on("red_cup", "black_shelf", 2)}, text
+    with pytest.raises(ValueError):  # a pronoun may be the object moved: not read
+        understand(model, "pick up the red cup and dont touch it", world("m_kitchen")).answered()

@@ -70,6 +70,7 @@ def reword(ws, lex, log) -> None:
     """Apply this module's normaliser rules to the working words `ws` (a normalize._Words) in place;
     `log` (register_forms._Log) takes every reading (typed, read) and every skip (position, text)."""
     _touch_caution(ws, lex, log)
+    _and_negated_touch(ws)
 
 
 def _touch_caution(ws, lex, log) -> None:
@@ -108,6 +109,25 @@ def _touch_caution(ws, lex, log) -> None:
         if a >= 2 and words[a - 1] in _MANNER and words[a - 2] == "but":
             del ws.items[a - 2]
         return
+
+
+_TOUCH_WORDS = frozenset({"touch", "hit", "bump", "knock", "tap", "contact"})
+
+
+def _and_negated_touch(ws) -> None:
+    """"put the blue block on the shelf and dont touch the yellow chair": after a verb that moves an
+    object, "and" before a negated touch joins like "but" (SPEC 8.4), as "..., but don't touch X"
+    and "..., dont touch X" already do; the clause splitter read it as a second place of the put.
+    Nothing is dropped (the touched object is SPEC 9.6's negated-touch object)."""
+    words = [w for _, w in ws.items]
+    for i in range(len(words) - 2, 0, -1):
+        if words[i] != "and" or not any(w in _OBJECT_MOVERS for w in words[:i]):
+            continue
+        neg = next((p for p in _NEGATION_STARTS if tuple(words[i + 1:i + 1 + len(p)]) == p), None)
+        v = i + 1 + len(neg) if neg is not None else len(words)
+        # a pronoun may be the object moved ("pick up the cup and don't touch it"): left as typed
+        if v + 1 < len(words) and words[v] in _TOUCH_WORDS and words[v + 1] not in ("it", "them", "this", "that"):
+            ws.items[i] = (ws.items[i][0], "but")
 
 
 # -- SPEC 9.6 for manipulation answers ------------------------------------------------------------
