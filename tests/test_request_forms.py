@@ -140,3 +140,10 @@ def test_and_dont_touch_after_a_placing_joins_like_but(model):
         assert explicit(model, text, "m_kitchen") == {hold("red_cup", 1), on("red_cup", "black_shelf", 2)}, text
     with pytest.raises(ValueError):  # a pronoun may be the object moved: not read
         understand(model, "pick up the red cup and dont touch it", world("m_kitchen")).answered()
+
+
+# 6. "btwn" is a typing abbreviation (SPEC 9.5: a lexicon entry, not a correction)
+def test_btwn_is_between(model):
+    w = world("kitchen")
+    assert understand(model, "go btwn the fridge and the sink", w).constraint_set == \
+        understand(model, "go between the fridge and the sink", w).constraint_set

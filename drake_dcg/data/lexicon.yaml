@@ -650,6 +650,7 @@ front_end:
     "n": and
     "&": and
     thru: through
+    btwn: between      # "go btwn fridge and sink" (s3_nurse)
     b4: before
     cuz: because
     coz: because
