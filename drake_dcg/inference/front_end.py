@@ -142,7 +142,7 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
     what the words name raises saying so (a question's option: the reason it is left out)."""
     from drake_dcg.inference.questions import ask
     from drake_dcg.language.learner_forms import compound_readings
-    from drake_dcg.language.request_forms import material_name_word, single_object_phrases
+    from drake_dcg.language.request_forms import material_name_word, picked_support
     from drake_dcg.language.synonyms import is_synonym
 
     names = _name_words(world)
@@ -187,7 +187,7 @@ def _by_name_words(model, error: UnknownWordError, instruction: str, world: Worl
     def fits(grounding) -> dict[str, str] | None:
         used = {x for c, _ in grounding.constraints if not c.is_implicit_collision
                 for x in (c.child, c.child2, c.parent) if x}
-        used |= single_object_phrases(grounding)  # "take X off the wood table": the support (SPEC 9.6)
+        used |= picked_support(grounding, world)  # "take X off the wood table": the support (SPEC 9.6)
         implied = _implied_supports(grounding, world) if verb_places else set()
         got = {}
         for w in words:

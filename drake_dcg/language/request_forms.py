@@ -4,8 +4,8 @@ SPEC 9.4 lets the team add the learners' and everyday forms fresh probes show; e
 construction or a word class, never a sentence (docs/semantics.md, "rest2"):
 
 - the support named by "pick up / take X from Y" counts as used (SPEC 9.6) when Y is a name word of
-  the scene ("from the wood table", "from the woodtable"): the grounding's one-object noun phrases
-  are what the name-word check compares with (`single_object_phrases`, used by the front end);
+  the scene ("from the wood table", "from the woodtable"), and the answer picks up one object once,
+  resting on what a noun phrase names alone (`picked_support`, used by the front end's name-word check);
 - a material adjective of a name word ("the wooden table" where the scene has wood_table; "-en",
   "-len") is read as that name word, under the same check: the reading must use the object it
   names (`material_name_word`). "wooden" in a scene without such a name stays refused.
@@ -19,18 +19,21 @@ import re
 from drake_dcg.language.word_classes import is_goal_free
 
 
-def single_object_phrases(grounding) -> set[str]:
-    """The scene objects that a noun phrase of the grounded parse names alone (one object symbol):
-    "the wood table" of "take the red cup off the wood table" is the support SPEC 9.6 counts as
-    used though no constraint has it as its child. A phrase that fits several objects adds none."""
-    out: set[str] = set()
+def picked_support(grounding, world) -> set[str]:
+    """The surface the one object the answer picks up rests on, when a noun phrase of the grounded
+    parse names that surface alone: "the wood table" of "take the red cup off the wood table" is
+    the support SPEC 9.6 counts as used though no constraint has it as its child. Empty unless the
+    answer holds exactly one object once (a re-grasp or a second pick-up is another construction)."""
+    holds = [c for c, _ in grounding.constraints if c.relation == "holding"]
+    if len(holds) != 1 or holds[0].child not in world.names:
+        return set()
+    support = getattr(world.object(holds[0].child), "rests_on", None)
+    if not support:
+        return set()
     for pg in getattr(grounding, "phrases", None) or ():
-        if pg.label != "NP":
-            continue
-        objects = {s.name for s, _ in pg.symbols if getattr(s, "kind", "object") == "object"}
-        if len(objects) == 1:
-            out |= objects
-    return out
+        if pg.label == "NP" and {s.name for s, _ in pg.symbols if getattr(s, "kind", "object") == "object"} == {support}:
+            return {support}
+    return set()
 
 
 # the endings that make a material's adjective of its noun ("wooden" of "wood", "woollen" of
