@@ -227,9 +227,12 @@ def test_negations_said_formally_or_the_british_way(model, worlds, scene, typed,
 
 
 def test_touching_and_not_knocking_over_is_not_read_as_not_hitting(model, worlds):
-    # "don't hit it" after touching it would forbid the contact asked for: still refused
-    with pytest.raises(ValueError):
-        understand(model, "touch the green bottle but dont knock it over", worlds["kitchen"]).answered()
+    # "don't hit it" after touching it would forbid the contact asked for; "don't knock it over" is a
+    # caution (language.request_forms): the touch, with the caution reported as ignored
+    g = understand(model, "touch the green bottle but dont knock it over", worlds["kitchen"]).answered()
+    assert {c for c in g.constraint_set if not c.is_implicit_collision} == {
+        Constraint("contact", "gripper", "green_bottle", "terminal", "active")}
+    assert "but dont knock it over" in g.extra["ignored"]
 
 
 # ------------------------------------------------------------------- British words and courtesy

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 from drake_dcg.language import everyday_forms, regional_forms, request_forms
 from drake_dcg.language.word_classes import distance_end  # noqa: F401 (its callers here and elsewhere)
+from drake_dcg.language.word_classes import verb_meaning as _meaning
 from drake_dcg.lexicon import Lexicon, LexiconError
 
 _NUMBER = re.compile(r"^\d+(?:\.\d+)?$")
@@ -358,18 +359,6 @@ def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
 
 # -- helpers -------------------------------------------------------------------------------------
 
-_MEANINGS: dict[tuple[str, str], str | None] = {}
-
-
-def _meaning(lex: Lexicon, word: str) -> str | None:
-    """The section 3 meaning of a verb form ("touching" -> touch), None for other words (memoised)."""
-    key = (lex.digest(), word)
-    if key not in _MEANINGS:
-        if len(_MEANINGS) > 4096:
-            _MEANINGS.clear()
-        _MEANINGS[key] = lex.verb_meaning_in(lex.verb_base(word) or word, ()) if "VB" in lex.tags(word) or \
-            lex.verb_base(word) else None
-    return _MEANINGS[key]
 
 
 def _words(ws) -> list[str]:

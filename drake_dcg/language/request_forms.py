@@ -84,7 +84,7 @@ def _touch_caution(ws, lex, log) -> None:
     Only "it" after a touch of an object and with no verb that moves an object anywhere in the
     instruction; "don't push the box" (a named object) and "pick up the cup, don't knock it over"
     are left to the other rules (refused where nothing reads them)."""
-    from drake_dcg.language.register_forms import _meaning
+    from drake_dcg.language.word_classes import verb_meaning as _meaning
 
     words = [w for _, w in ws.items]
     if any(w in _OBJECT_MOVERS for w in words):

@@ -98,3 +98,17 @@ def distance_end(words: list[str], i: int, units) -> int | None:
 
 
 _DISTANCE_NUMBER_WORDS = frozenset({"one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "a", "an"})
+
+
+_MEANINGS: dict[tuple[str, str], str | None] = {}
+
+
+def verb_meaning(lex: Lexicon, word: str) -> str | None:
+    """The section 3 meaning of a verb form ("touching" -> touch), None for other words (memoised)."""
+    key = (lex.digest(), word)
+    if key not in _MEANINGS:
+        if len(_MEANINGS) > 4096:
+            _MEANINGS.clear()
+        _MEANINGS[key] = lex.verb_meaning_in(lex.verb_base(word) or word, ()) if "VB" in lex.tags(word) or \
+            lex.verb_base(word) else None
+    return _MEANINGS[key]
