@@ -101,3 +101,19 @@ def test_one_motion_with_two_destinations_is_refused(model, text):
 def test_two_destinations_in_turn_or_together_stand(model):
     cs, _ = explicit(model, "go to the red box then to the shelf", "tests/data/cases/scenes/m_kitchen.yaml")
     assert {c.child for c in cs} == {"red_box", "black_shelf"}
+
+
+@pytest.mark.parametrize("text", ["go behind the yellow chair to the shelf",
+                                  "behind! yellow block to the shelf, dont go near the red box"])
+def test_a_place_then_a_bare_to_is_two_destinations(model, text):
+    # the kitchen call "behind!" before "yellow block to the shelf" was read as behind the block AND
+    # near the shelf at exit 0 (fresh probe chef-10, round 3 session 4)
+    with pytest.raises(InstructionError, match="two destinations"):
+        explicit(model, text, "tests/data/cases/scenes/m_kitchen.yaml")
+
+
+def test_a_way_or_a_part_before_to_is_no_second_destination(model):
+    cs, _ = explicit(model, "touch the red box with your gripper", "tests/data/cases/scenes/m_kitchen.yaml")
+    assert {c.child for c in cs} == {"red_box"}
+    cs, _ = explicit(model, "go with your base to the red box", "tests/data/cases/scenes/m_kitchen.yaml")
+    assert {c.child for c in cs} == {"red_box"}

@@ -183,6 +183,10 @@ class TwoDestinationsError(InstructionError):
 
 
 _TO = ("to",), ("toward",), ("towards",), ("into",), ("onto",)
+# prepositions of a way, a part or a start, not of a place where the motion ends ("with your base to X",
+# "from the start to X", "via X to Y")
+_NOT_A_PLACE = frozenset({"with", "without", "via", "through", "thru", "past", "from", "around", "round", "for",
+                          "along", "across", "by", "passing", "off", "out", "using", "while"})
 
 
 def check_one_destination(grounding) -> None:
@@ -194,9 +198,13 @@ def check_one_destination(grounding) -> None:
         return
 
     def visit(p: Phrase) -> None:
-        tos = [c for c in p.children if c.label == "PP" and c.words in _TO]
-        if p.label == "VP" and len(tos) >= 2:
-            raise TwoDestinationsError(tos[0].text(), tos[1].text())
+        pps = [c for c in p.children if c.label == "PP" and (c.words in _TO or c.words[:1] and c.words[0] not in _NOT_A_PLACE)]
+        tos = [c for c in pps if c.words in _TO]
+        # "go to X to Y", and a place then a bare "to" ("behind! yellow block to the shelf" read as
+        # "go behind the yellow block to the shelf": behind the block and near the shelf at once)
+        if p.label == "VP" and tos and len(pps) >= 2:
+            first = next(c for c in pps if c is not tos[-1])
+            raise TwoDestinationsError(first.text(), tos[-1].text())
         for c in p.children:
             visit(c)
 
