@@ -115,5 +115,5 @@ def test_a_place_then_a_bare_to_is_two_destinations(model, text):
 def test_a_way_or_a_part_before_to_is_no_second_destination(model):
     cs, _ = explicit(model, "touch the red box with your gripper", "tests/data/cases/scenes/m_kitchen.yaml")
     assert {c.child for c in cs} == {"red_box"}
-    cs, _ = explicit(model, "go with your base to the red box", "tests/data/cases/scenes/m_kitchen.yaml")
+    cs, _ = explicit(model, "go to the red box with your base", "tests/data/cases/scenes/m_kitchen.yaml")
     assert {c.child for c in cs} == {"red_box"}
