@@ -90,6 +90,22 @@ def test_a_block_is_stacked_on_another_block():
 
 
 @pytest.mark.slow
+def test_a_block_carried_from_a_table_lands_centred_on_a_block_on_the_floor():
+    """m_kitchen's "stack the blue block on the yellow block": the centre must land within 0.0125 m
+    of the lower block's centre; fingers opening in 0.5 s once dragged it 0.015 m off that top."""
+    from pathlib import Path
+
+    from drake_dcg.scene.schema import load_scene
+
+    s = load_scene(Path(__file__).parent / "data" / "cases" / "scenes" / "m_kitchen.yaml")
+    out = run(s, [Constraint("holding", "gripper", "blue_block", stage=1),
+                  Constraint("on", "blue_block", "yellow_block", stage=2)])
+    assert out.exit_code == 0, out.violations
+    blue, below = out.recording.objects_3d["blue_block"][-1], out.recording.objects_3d["yellow_block"][-1]
+    assert np.hypot(blue[0] - below[0], blue[1] - below[1]) < 0.0125
+
+
+@pytest.mark.slow
 def test_the_diagram_runs_a_pick_and_place_to_done_naming_its_phases():
     from pydrake.systems.framework import DiagramBuilder
 

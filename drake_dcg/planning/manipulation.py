@@ -49,7 +49,7 @@ TRAVEL_CLEARANCE_M = 0.03   # robot and held object keep this from everything wh
 ARM_CLEARANCE_M = 0.024     # and this near the object and its surfaces (SPEC 4: robot >= 0.02 m from all)
 PLACE_DROP_M = 0.008        # the object is released this far above the surface's top
 STRAIGHT_SPEED = 0.1        # m/s of the gripper along the approach, descend and retreat lines
-CLOSE_S, OPEN_S, DWELL_S = 0.7, 0.5, 0.3
+CLOSE_S, OPEN_S, DWELL_S = 0.7, 1.5, 0.3  # OPEN_S: opened in 0.5 s, a finger dragged a stacked block 1.5 cm off a 5 cm top
 STATUS = {"approach": "reaching", "pre-grasp": "reaching", "straight-line approach": "reaching",
           "close": "grasping", "lift": "grasping", "carry": "carrying", "pre-place": "placing",
           "descend": "placing", "open": "placing", "retreat": "placing", "go": "moving"}
