@@ -6,6 +6,7 @@ import pytest
 from drake_dcg.execution import run_constraints
 from drake_dcg.scene.schema import parse_scene
 from drake_dcg.symbols import Constraint, with_implicit_constraints
+from drake_dcg.world import WorldModel
 
 TABLE = {"name": "oak_table", "type": "table", "size": [0.6, 0.8, 0.5], "pose": [1.05, 0.0, 0.0]}
 BLOCK = {"name": "blue_block", "type": "block", "color": "blue", "pose": [0.9, 0.1, 0.0], "rests_on": "oak_table"}
@@ -107,3 +108,30 @@ def test_the_plot_draws_the_carried_object_and_the_surface_it_was_put_on():
     assert [h.get_label() for h in handles] == ["blue_block carried (o start, * end, put on red_box)"]
     assert any(t.get_text() == "blue_block put on red_box" for t in ax.texts)
     plt.close(fig)
+
+
+@pytest.mark.slow
+def test_a_pick_and_place_keeps_away_from_what_the_stage_says_to_avoid():
+    """SPEC 9.6 with 9.8: "take the block to the box without going near the cone" plans every base
+    point of both stages at least the stated distance from the cone, which stands on the direct
+    route; the same stages without the keep-away drive closer."""
+    from drake_dcg.planning import manipulation
+
+    box = {"name": "red_box", "type": "box", "color": "red", "size": [0.4, 0.4, 0.4], "pose": [-0.3, 1.5, 0.0]}
+    cone = {"name": "orange_cone", "type": "cone", "size": [0.3, 0.3, 0.5], "pose": [0.0, 0.6, 0.0]}
+    s = scene(box, cone)
+    move = [Constraint("holding", "gripper", "blue_block", stage=1), Constraint("on", "blue_block", "red_box", stage=2)]
+    keep = [Constraint("proximity", "base", "orange_cone", "path", "inverted", 0.3, k) for k in (1, 2)]
+    cone_obj = next(o for o in WorldModel.from_scene(s).objects if o.name == "orange_cone")
+
+    def closest(out):
+        ix, iy = out.plan.joint_names.index("base_x"), out.plan.joint_names.index("base_y")
+        return min(cone_obj.footprint_distance(q[[ix, iy]]) for q in out.plan.q)
+
+    kept = planned(s, move + keep)
+    assert kept.exit_code == 0, kept.violations
+    assert closest(kept) >= 0.3
+    judged = [v for v in kept.judgement.verdicts if v.constraint.relation == "proximity"]
+    assert len(judged) == 2 and all(v.holds for v in judged)
+    assert manipulation.steps_from_constraints(with_implicit_constraints(move + keep, s.names), s)[0].keep
+    assert closest(planned(s, move)) < 0.3  # without it the route passes nearer

@@ -68,6 +68,7 @@ class ManipulationError(ValueError):
 class Pick:
     obj: str
     stage: int | None = None
+    keep: tuple = ()   # the stage's keep-away constraints on the base (KEEP_RELATIONS)
 
 
 @dataclass(frozen=True)
@@ -75,6 +76,7 @@ class Place:
     obj: str
     goal: pl.PlacementGoal
     stage: int | None = None
+    keep: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -83,10 +85,18 @@ class Go:
 
     constraints: tuple
     stage: int | None = None
+    keep: tuple = ()
 
 
 BASE_RELATIONS = ("proximity", "half_plane_x", "half_plane_y", "orientation")
 GO_MARGIN_M = 0.05   # a base goal sits this far inside each relation's threshold (degrees: 3)
+KEEP_MARGIN_M = 0.05  # a kept-away object: every planned base point stays this far beyond its distance
+
+
+def is_keep_away(c) -> bool:
+    """A stage's "without going near X" / "stay D from X" (SPEC 9.6): proximity(base, X, path,
+    inverted), which a pick, place or go plans around (every base point of the stage's motion)."""
+    return c.relation == "proximity" and c.parent == "base" and c.window == "path" and c.expression == "inverted"
 
 
 @dataclass
@@ -147,6 +157,7 @@ class _State:
     X_GO: RigidTransform | None = None
     grasp: gr.Grasp | None = None
     last_surface: str | None = None
+    keep: tuple = ()          # (constraint, WorldObject) the current step's base stays away from
 
 
 class _Plant:
@@ -163,6 +174,8 @@ class _Plant:
         self.G = self.plant.GetFrameByName("gripper", self.pp.robot_instance)
         self.robot_geoms = self.pp.robot_geometries()
         self.holding = att is not None
+        self.keep = st.keep
+        self._base = [self.names.index(n) for n in ("base_x", "base_y", "base_yaw")] if st.keep else None
 
     def ignore(self, a: list, b: list) -> None:
         if a and b:
@@ -177,7 +190,11 @@ class _Plant:
         return self.G.CalcPoseInWorld(self.ctx)
 
     def clearance(self, q, cap: float = 0.1) -> tuple[float, str]:
-        """Smallest signed distance of any unfiltered pair at q (capped) and the pair's names."""
+        """Smallest signed distance of any unfiltered pair at q (capped) and the pair's names.
+
+        A kept-away object counts as an obstacle: its margin (how far the base point is beyond
+        the stage's distance, less KEEP_MARGIN_M) is offset so that it passes the travel clearance
+        exactly when the base keeps KEEP_MARGIN_M beyond that distance."""
         self.plant.SetPositions(self.ctx, q)
         query = self.plant.get_geometry_query_input_port().Eval(self.ctx)
         best, who = cap, ""
@@ -187,7 +204,22 @@ class _Plant:
                 inspector = query.inspector()
                 who = " and ".join(self.plant.GetBodyFromFrameId(inspector.GetFrameId(g)).name()
                                    for g in (p.id_A, p.id_B))
+        for c, obj in self.keep:
+            m = self.keep_margin(q, c, obj) + TRAVEL_CLEARANCE_M
+            if m < best:
+                best, who = m, f"base and {c.child} (kept {c.bound:.2f} m away)"
         return best, who
+
+    def keep_margin(self, q, c, obj) -> float:
+        """How far the base point of q is beyond c's distance from obj, less KEEP_MARGIN_M."""
+        from drake_dcg.planning import relations as rel
+
+        ix, iy, iyaw = self._base
+        base = (float(q[ix]), float(q[iy]), float(q[iyaw]))
+        return rel.spec_margin(c, base=base, gripper=(base[0], base[1], 0.0), obj=obj) - KEEP_MARGIN_M
+
+    def keeps_away(self, q) -> bool:
+        return all(self.keep_margin(q, c, obj) >= 0.0 for c, obj in self.keep)
 
 
 def _joint_names(plant) -> list[str]:
@@ -401,6 +433,7 @@ class ManipulationPlanner:
         i = 0
         while i < len(steps):
             step = steps[i]
+            st.keep = self._keep_pairs(st, step.keep)
             if isinstance(step, Pick):
                 then = next((s.goal.surface for s in steps[i + 1:] if isinstance(s, Place) and s.obj == step.obj), None)
                 snaps[i] = (_copy_state(st), b.snapshot(), dict(result.grasps), list(stage_ends), dict(held_grasps))
@@ -452,6 +485,13 @@ class ManipulationPlanner:
         return result
 
     @staticmethod
+    def _keep_pairs(st: _State, keep) -> tuple:
+        from drake_dcg.world import WorldObject
+
+        return tuple((c, WorldObject(o.name, o.type, o.color, o.size, o.pose))
+                     for c in keep for o in [st.objects[c.child]])
+
+    @staticmethod
     def _with_picks(steps) -> tuple[list, set]:
         """The steps with a Pick before each Place of an object not held there (the place's own
         stage; its index is returned as implicit: it ends no stage)."""
@@ -459,7 +499,7 @@ class ManipulationPlanner:
         for step in steps:
             if isinstance(step, Place) and held != step.obj:
                 implicit.add(len(out))
-                out.append(Pick(step.obj, step.stage))
+                out.append(Pick(step.obj, step.stage, step.keep))
             out.append(step)
             if isinstance(step, Pick):
                 held = step.obj
@@ -555,9 +595,11 @@ class ManipulationPlanner:
             if fingers is not None:  # carrying: the fingers stay closed on the held object
                 for f in FINGERS:
                     seed[names.index(f)] = fingers
+            if P.keep and not P.keeps_away(seed):
+                continue  # a base the stage keeps away from (SPEC 9.6 "without going near X")
             q = _ik(P, X_pre, seed, fixed=fixed, clearance=TRAVEL_CLEARANCE_M, nominal=seed,
                     base_target=seed_pose, base_weight=1.0 if mapped is None else 300.0)
-            if q is None:
+            if q is None or (P.keep and not P.keeps_away(q)):
                 continue
             if accept is None:
                 return q
@@ -1033,6 +1075,8 @@ def steps_from_constraints(constraints, scene) -> list:
     Per stage: holding(gripper, X, terminal) picks X up; on(X, Y) places X on Y; proximity(X, Y)
     with X an object places X within the bound of Y on the surface Y rests on (on(X, S) in the same
     stage names the surface). holding(gripper, X, path) asks that X stay held: the plan carries it.
+    proximity(base, Z, path, inverted) ("without going near Z") rides on the stage's steps as
+    `keep`: every base point the stage plans stays KEEP_MARGIN_M beyond its distance from Z.
     """
     from drake_dcg.symbols import FLOOR, is_object_parent
 
@@ -1052,7 +1096,9 @@ def steps_from_constraints(constraints, scene) -> list:
         ons = [c for c in cs if c.relation == "on"]
         nears = [c for c in cs if c.relation == "proximity" and is_object_parent(c.parent)]
         regions = [c for c in cs if c.relation in ("side", "between") and is_object_parent(c.parent)]
-        others = [c for c in cs if c not in ons and c not in nears and c not in regions and c.relation != "holding"]
+        keep = tuple(c for c in cs if is_keep_away(c))
+        others = [c for c in cs if c not in ons and c not in nears and c not in regions and c.relation != "holding"
+                  and c not in keep]
         unsupported = [c for c in others if is_object_parent(c.parent)]
         if unsupported:
             raise ManipulationError(f"the manipulation planner cannot place by {unsupported[0].describe()}{where} "
@@ -1076,13 +1122,13 @@ def steps_from_constraints(constraints, scene) -> list:
             raise ManipulationError(f"the manipulation planner does not yet combine a pick or place with "
                                     f"{base_goal[0].describe()}{where}", 3)
         if base_goal:
-            steps.append(Go(tuple(base_goal), stage))
+            steps.append(Go(tuple(base_goal), stage, keep))
             continue
         if picks:
             if held is not None and held != picks[0]:
                 raise ManipulationError(f"cannot pick up {picks[0]}{where}: the gripper still holds {held}", 2)
             if held != picks[0]:
-                steps.append(Pick(picks[0], stage))
+                steps.append(Pick(picks[0], stage, keep))
             held = picks[0]
         elif placed:
             x = placed[0]
@@ -1095,7 +1141,7 @@ def steps_from_constraints(constraints, scene) -> list:
             goal = pl.PlacementGoal(surface, near.child if near else None,
                                     float(near.bound) if near else pl.NEAR_DEFAULT_M, regions=tuple(regions),
                                     start_xy=tuple(float(v) for v in scene.robot_pose[:2]))
-            steps.append(Place(x, goal, stage))
+            steps.append(Place(x, goal, stage, keep))
             held = None
         elif not keeps:
             raise ManipulationError(f"stage {k} asks for nothing the manipulation planner can do", 3)
