@@ -135,3 +135,21 @@ def test_a_pick_and_place_keeps_away_from_what_the_stage_says_to_avoid():
     assert len(judged) == 2 and all(v.holds for v in judged)
     assert manipulation.steps_from_constraints(with_implicit_constraints(move + keep, s.names), s)[0].keep
     assert closest(planned(s, move)) < 0.3  # without it the route passes nearer
+
+
+@pytest.mark.slow
+def test_after_a_side_grasp_put_on_a_shelf_the_arm_folds_and_the_base_drives_on():
+    """m_kitchen's "put the green can on the shelf then go park by the red box": a base ahead of the
+    gripper along its side approach made the arm wrap round the can, and no fold back past it was
+    clear ("the arm cannot tuck"); bases behind the gripper are tried first."""
+    from pathlib import Path
+
+    from drake_dcg.scene.schema import load_scene
+
+    s = load_scene(Path(__file__).parent / "data" / "cases" / "scenes" / "m_kitchen.yaml")
+    out = planned(s, [Constraint("holding", "gripper", "green_can", stage=1),
+                      Constraint("on", "green_can", "black_shelf", stage=2),
+                      Constraint("proximity", "base", "red_box", stage=3)])
+    assert out.exit_code == 0, out.violations
+    assert out.plan.placements["green_can"][4] == "black_shelf"
+    assert all(v.holds for v in out.judgement.verdicts if not v.constraint.is_implicit_collision)

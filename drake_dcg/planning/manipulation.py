@@ -580,15 +580,19 @@ class ManipulationPlanner:
     def _reach_from_base(self, P: _Plant, X_pre: RigidTransform, center_xy, st, names: list[str],
                          q_now: np.ndarray, *, fixed: dict[int, float], count: int = 12,
                          fingers: float | None = None, accept=None, max_accept: int = 4,
-                         reach: float | None = None):
+                         reach: float | None = None, behind: np.ndarray | None = None):
         """The first IK configuration reaching gripper pose X_pre from a base pose sampled around
         `center_xy` (nearest the robot first), or None: the pre-grasp and the pre-place alike.
         With `accept` (q -> a result, or None to reject q), the first (q, result) it accepts of the
         first `max_accept` configurations found (a base at the edge of the arm's reach may hold the
-        pre-grasp but not the grasp), or None."""
+        pre-grasp but not the grasp), or None. With `behind` (the gripper's horizontal approach
+        axis), only bases behind the gripper along it are tried: from a base ahead of it the arm
+        wraps round the object and cannot fold back past it afterwards."""
         ix, iy, iyaw = (names.index(n) for n in ("base_x", "base_y", "base_yaw"))
         mapped, reach = reach, REACH_M[self.robot] if reach is None else reach  # a mapped reach holds the base
         for seed_pose in _base_seeds(center_xy, self._base_xy(st, names), reach, count=count):
+            if behind is not None and np.dot(np.subtract(center_xy, seed_pose[:2]), behind) < 0.25 * reach:
+                continue
             seed = self._nominal(names, q_now)
             seed[ix], seed[iy] = seed_pose[0], seed_pose[1]
             seed[iyaw] = _wrap_to(seed_pose[2], q_now[iyaw])
@@ -1010,8 +1014,15 @@ class ManipulationPlanner:
             reached.append(q)
             return _straight_line(PD, X_pre, X_place, q, {ix: q[ix], iy: q[iy], iyaw: q[iyaw], **hold}, 3)
 
+        axis = X_place.rotation().col(2)
+        behind = axis[:2] / np.linalg.norm(axis[:2]) if np.linalg.norm(axis[:2]) > 0.7 else None  # a side grasp
         found = self._reach_from_base(PH, X_pre, (x, y), st, names, q_now, fixed=hold, count=8,
-                                      fingers=held_half, accept=descent, reach=self._seed_reach(st.grasp, X_place))
+                                      fingers=held_half, accept=descent, reach=self._seed_reach(st.grasp, X_place),
+                                      behind=behind)
+        if found is None and behind is not None:  # no base behind it: any base, as before
+            found = self._reach_from_base(PH, X_pre, (x, y), st, names, q_now, fixed=hold, count=8,
+                                          fingers=held_half, accept=descent,
+                                          reach=self._seed_reach(st.grasp, X_place))
         if found is None:
             return "the descent leaves the arm's reach" if reached else "no base pose reaches above the placement"
         q_pre, down = found
