@@ -32,6 +32,7 @@ before (SPEC 9.5).
 from __future__ import annotations
 
 from drake_dcg.language.regional_forms import _clause_end, _np_end
+from drake_dcg.language.rewrite_log import working_words
 from drake_dcg.language.word_classes import is_object_word
 from drake_dcg.lexicon import Lexicon
 
@@ -48,7 +49,7 @@ _BOUNDARY = frozenset({"and", "then"})
 
 def reword(ws, lex: Lexicon, log) -> None:
     """Apply the rules to the normaliser's working words `ws` (a normalize._Words) in place; `log`
-    (register_forms._Log) takes every reading (typed, read) and every skip (position, text)."""
+    (a rewrite_log.RewriteLog) takes every reading (typed, read) and every skip (position, text)."""
     if not ws.items:
         return
     _repairs(ws, lex, log)
@@ -58,14 +59,10 @@ def reword(ws, lex: Lexicon, log) -> None:
     _afterthoughts(ws, lex, log)
 
 
-def _words(ws) -> list[str]:
-    return [w for _, w in ws.items]
-
-
 def _marker_at(ws, i: int) -> int:
     """The length of a repair marker at working token i (an interruption with what follows it, or
     "actually" / "nah" with assent after it), or 0."""
-    words = _words(ws)
+    words = working_words(ws)
     n = 0
     if any(ws.at(i, p) for p in _INTERRUPTIONS):
         n = 2
@@ -91,7 +88,7 @@ def _np_start(words: list[str], end: int, lex: Lexicon) -> int | None:
 def _clause_verb_start(ws, end: int, lex: Lexicon) -> int | None:
     """The start of the clause that ends at `end`: the last verb that opens the request, follows
     "and" / "then" or a typed comma, before `end`."""
-    words = _words(ws)
+    words = working_words(ws)
     for k in range(end - 1, -1, -1):
         opens = k == 0 or words[k - 1] in _BOUNDARY or ws.comma_at(k)
         if opens and "VB" in lex.tags(words[k]):
@@ -106,7 +103,7 @@ def _repairs(ws, lex: Lexicon, log) -> None:
         if not n:
             i += 1
             continue
-        words = _words(ws)
+        words = working_words(ws)
         j = i + n
         if j >= len(words):
             i += 1
@@ -151,7 +148,7 @@ def _describing(words: list[str], k: int, lex: Lexicon) -> int:
 def _afterthoughts(ws, lex: Lexicon, log) -> None:
     i = 1
     while i < len(ws.items):
-        words = _words(ws)
+        words = working_words(ws)
         if words[i] != "the" or words[i - 1] == "one":
             i += 1
             continue
@@ -167,7 +164,7 @@ def _afterthoughts(ws, lex: Lexicon, log) -> None:
             desc = tuple(words[i + 1:m])
             src = ws.items[old_start][0]
             ws.items[head:m + 1] = [(src, w) for w in desc] + [(ws.items[head][0], words[head])]
-            log.append((typed, " ".join(_words(ws)[old_start:head + len(desc) + 1])))
+            log.append((typed, " ".join(working_words(ws)[old_start:head + len(desc) + 1])))
             i = head + len(desc) + 1
             continue
         if m == i + 1 and i + 2 < len(words) and words[i + 1] == "one" and words[i + 2] in _NP_PLACES \

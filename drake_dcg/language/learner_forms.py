@@ -46,6 +46,7 @@ from __future__ import annotations
 import re
 from dataclasses import replace
 
+from drake_dcg.language.rewrite_log import TokenNotes, lexicon_section, longest_first, once_per_lexicon
 from drake_dcg.language.word_classes import passes_without_destination
 from drake_dcg.lexicon import Lexicon, LexiconError
 
@@ -78,7 +79,7 @@ def reword(reading, lex: Lexicon, reread):
     """`reading` (a normalize.Reading) with the learners' forms applied and each change reported;
     `reread` (normalize.read_request, passed in: normalize runs regional_forms, which uses this
     module's tables) reads the rewritten words again."""
-    notes = _Notes()
+    notes = TokenNotes()
     tokens = list(reading.tokens)
     for rule in _RULES:
         triggers = _TRIGGERS.get(rule)
@@ -95,24 +96,6 @@ def reword(reading, lex: Lexicon, reread):
                    manner=(*reading.manner, *again.manner),
                    ignored=tuple(dict.fromkeys((*reading.ignored, *notes.ignored, *again.ignored))),
                    read_as=tuple(dict.fromkeys((*reading.read_as, *notes.read_as, *again.read_as))))
-
-
-class _Notes:
-    """What the rules changed: (typed, read) pairs and dropped phrases, in the order found."""
-
-    def __init__(self):
-        self.read_as: list[tuple[str, str]] = []
-        self.ignored: list[str] = []
-
-    def read(self, typed, read) -> None:
-        typed, read = " ".join(typed), " ".join(read)
-        if not read:
-            self.drop(typed.split())
-        elif typed != read and (typed, read) not in self.read_as:
-            self.read_as.append((typed, read))
-
-    def drop(self, typed) -> None:
-        self.ignored.append(" ".join(typed))
 
 
 # --------------------------------------------------------------------------- word classes, once per lexicon
@@ -139,13 +122,7 @@ _CLASSES: dict[str, _Classes] = {}
 
 
 def _classes(lex: Lexicon) -> _Classes:
-    key = lex.digest()
-    got = _CLASSES.get(key)
-    if got is None:
-        if len(_CLASSES) > 16:
-            _CLASSES.clear()
-        got = _CLASSES[key] = _Classes(lex)
-    return got
+    return once_per_lexicon(_CLASSES, lex, _Classes)
 
 
 # --------------------------------------------------------------------------- the lexicon's table
@@ -161,13 +138,11 @@ def learner_tables(lex: Lexicon) -> tuple[dict[str, tuple[str, str]], tuple[tupl
 
 def _tables(lex: Lexicon) -> tuple:
     """learner_tables, with the first words of the table's and the ignored phrases (a fast check)."""
-    key = lex.digest()
-    if key in _TABLES:
-        return _TABLES[key]
-    raw = lex.raw.get("learners") or {}
-    where = f"{', '.join(lex.sources)}: learners"
-    if not isinstance(raw, dict):
-        raise LexiconError(f"{where}: a mapping expected")
+    return once_per_lexicon(_TABLES, lex, _read_tables)
+
+
+def _read_tables(lex: Lexicon) -> tuple:
+    raw, where = lexicon_section(lex, "learners")
     words: dict[str, tuple[str, str]] = {}
     for language, entries in (raw.get("words") or {}).items():
         if not isinstance(entries, dict):
@@ -177,15 +152,12 @@ def _tables(lex: Lexicon) -> tuple:
     ignored = raw.get("ignored") or []
     if not isinstance(ignored, list):
         raise LexiconError(f"{where}.ignored: a list of phrases expected")
-    phrases = tuple(sorted({tuple(str(p).lower().split()) for p in ignored if str(p).strip()}, key=len, reverse=True))
-    if len(_TABLES) > 16:
-        _TABLES.clear()
-    _TABLES[key] = (words, phrases, frozenset(k.split()[0] for k in words), frozenset(p[0] for p in phrases),
-                    max((len(k.split()) for k in words), default=0))
-    return _TABLES[key]
+    phrases = longest_first(ignored)
+    return (words, phrases, frozenset(k.split()[0] for k in words), frozenset(p[0] for p in phrases),
+            max((len(k.split()) for k in words), default=0))
 
 
-def _first_language(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _first_language(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"the orange Tisch" -> "the orange table"; "por favor" dropped (the table's phrases, longest first)."""
     table, _, firsts, _, longest = _tables(lex)
     if not firsts.intersection(tokens):
@@ -223,7 +195,7 @@ def _describing(word: str, lex: Lexicon) -> bool:
     return word in _classes(lex).describing
 
 
-def _adjectives_after_noun(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _adjectives_after_noun(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """Two describing words after the noun ("the box little yellow": SPEC 9.4 reads one) go before it;
     "the big" with no noun after it is "the big one" (the noun of the phrase before it, 8.4)."""
     out = list(tokens)
@@ -245,7 +217,7 @@ def _adjectives_after_noun(tokens: list[str], lex: Lexicon, notes: _Notes) -> li
 _COLOUR_NOUNS = frozenset({"color", "colour"})
 
 
-def _colour_words(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _colour_words(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"the box of color red", "the box of red colour" (Spanish "de color rojo", German "in Rot") ->
     "the red box"; "the red-coloured box", "the red colored box" -> "the red box"."""
     out = list(tokens)
@@ -275,7 +247,7 @@ def _colour_words(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
 _PLACE_DEGREES = {"near": ("distance", "min"), "close": ("distance", "min"), "far": ("distance", "max")}
 
 
-def _more_most(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _more_most(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"the more small box", "the most near cone" (Spanish "más pequeño", French "plus proche") ->
     "the smaller box", "the nearest cone": the lexicon's comparative / superlative of that word."""
     out: list[str] = []
@@ -305,7 +277,7 @@ def _more_most(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
 _SUBJECT_AFTER = frozenset({"then", "and", "but", "finally", "first"})
 
 
-def _subject_you(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _subject_you(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"go to the box and then you touch it": "you" after a stage marker and before a verb is the
     request's subject (SPEC 9.4's "you go to X"), dropped; "before / when you ..." keep it."""
     out: list[str] = []
@@ -318,7 +290,7 @@ def _subject_you(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     return out
 
 
-def _infinitive_to(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _infinitive_to(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"without to touch X" (German "ohne zu", Spanish "sin") -> "without touching X"; "and not to
     touch X" -> "and don't touch X"; "turn to see / watch X" -> "turn to face X"."""
     out: list[str] = []
@@ -348,7 +320,7 @@ def _infinitive_to(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     return out
 
 
-def _but_without(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _but_without(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"go to X, but without touching Y": "but" before "without" / "while" adds nothing."""
     out: list[str] = []
     for i, t in enumerate(tokens):
@@ -363,7 +335,7 @@ def _but_without(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
 _POSTURE = frozenset({"stands", "stand", "standing", "lies", "lie", "lying", "sits", "sit", "sitting", "is"})
 
 
-def _standing_objects(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _standing_objects(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"the chair that stands / lies / sits near X" (German "steht", "liegt"; Spanish "está"): an
     object's posture says where it is, read "the chair that is near X"."""
     out: list[str] = []
@@ -391,7 +363,7 @@ def _is_noun(word: str, lex: Lexicon) -> bool:
 
 # --------------------------------------------------------------------------- distances
 
-def _decimal_comma(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _decimal_comma(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"0,5 m" -> "0.5 m", "1,25m" -> "1.25m": a decimal comma only where a unit follows and one or
     two digits follow the comma (three are a thousands separator as often: refused as before)."""
     units = lex.wording().units
@@ -426,7 +398,7 @@ def _is_distance_at(tokens: list[str], i: int, lex: Lexicon) -> int:
     return 0
 
 
-def _distance_words(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _distance_words(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"minimum 1 m" -> "at least 1 m" ("maximum": "at most"); "1 m distance" -> "1 m"; the
     lexicon's learners' `ignored` phrases ("all the time") dropped and reported."""
     _, ignored, _, ignored_first, _ = _tables(lex)
@@ -465,7 +437,7 @@ def _distance_words(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]
     return out
 
 
-def _until(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _until(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"until" / "till" for "to": before an object ("until the box", "until it") it is "to"; before a
     distance ("drive until 2 m in front of X") it adds nothing; "back until here" is "back here"."""
     out: list[str] = []
@@ -516,7 +488,7 @@ def distance_of(tokens: list[str], lex: Lexicon, notes) -> list[str]:
 
 
 
-def _side_from(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _side_from(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"in front from X", "on the left side from X" -> "... of X"; "behind from X" -> "behind X";
     "X on the left side" with nothing after it -> "X on the left" (8.4's place relative to the robot);
     "in front to X", "behind to X" (Spanish "delante de", "detrás de") likewise; "the side left of X"
@@ -551,7 +523,7 @@ def _side_from(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     return out
 
 
-def _before_as_front(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _before_as_front(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"stop before the sink", "go 1 m before the box" (German "vor", French "devant"): right after a
     go verb or a distance, before an object, "before" is a place, "in front of"; elsewhere ("face
     X before going to Y", "go to X before the chair") it keeps its meaning or is refused."""
@@ -569,7 +541,7 @@ def _before_as_front(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str
     return out
 
 
-def _reflexive_you(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _reflexive_you(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"bring you to X", "put yourself behind X" -> "go ..."; "turn you to X" -> "turn to X"."""
     out: list[str] = []
     i = 0
@@ -596,7 +568,7 @@ def _reflexive_you(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     return out
 
 
-def _make_a_stop(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _make_a_stop(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"make (there) a stop (there) near X" -> "stop near X"; "..., and stop (there)" at a stage's end
     dropped (the stage ends there); a stop "in front of X" also faces X (docs/language.md)."""
     out: list[str] = []
@@ -635,7 +607,7 @@ def _make_a_stop(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     return _stops_face(out, stops, notes, lex)
 
 
-def _stops_face(tokens: list[str], stops: list[int], notes: _Notes, lex: Lexicon) -> list[str]:
+def _stops_face(tokens: list[str], stops: list[int], notes: TokenNotes, lex: Lexicon) -> list[str]:
     """A learner's stop "in front of X" faces X when X's type is fronted (SPEC 9.1: chair, couch,
     sink, fridge; where one stands to use it, facing it): "and face it" after the stage's place.
     Other types keep the place only (the words say no facing)."""
@@ -684,7 +656,7 @@ def _is_verb(word: str, lex: Lexicon) -> bool:
     return word in _classes(lex).verbs
 
 
-def _verb_final(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _verb_final(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"to the fridge drive", "the red cup on the shelf put", "there the fridge face": the clause's
     last word, a verb, goes first (after "first", "then", "not" ...); a leading "there" is dropped."""
     out = list(tokens)
@@ -706,7 +678,7 @@ def _verb_final(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     return out
 
 
-def _verbless_stages(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _verbless_stages(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"first to X, then to Y": a clause after a stage marker that starts with "to" and an object
     and has no verb is "go to" it."""
     if not any(t in ("then", "first", "firstly", "finally") for t in tokens):
@@ -725,7 +697,7 @@ def _verbless_stages(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str
     return out
 
 
-def _bare_negation(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _bare_negation(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"(but) not touch X" -> "but don't touch X"; "(don't / not) drive over X" -> "without touching
     X" (the robot never drives over things: the implicit collision constraint, SPEC 9.6's "don't hit
     X"); "(don't / not) pass near X" -> "while staying away from X" (SPEC 9.4's "not coming close")."""
@@ -764,7 +736,7 @@ def _bare_negation(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     return out
 
 
-def _trailing_stop_at(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _trailing_stop_at(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"go to the bottle but don't touch it, stop at 30 cm": a closing "stop / stay at D" gives the
     distance of the one place the instruction goes to ("go 30 cm from the bottle ...")."""
     for k in range(len(tokens) - 3, 0, -1):
@@ -786,7 +758,7 @@ def _trailing_stop_at(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[st
     return out
 
 
-def _distance_after_place(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _distance_after_place(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """A distance after its place, at the end of a clause: "go near the box 0.3 m" -> "go 0.3 m
     from the box"; "in front of the couch 1 m" -> "1 m in front of the couch"; "stop at D" after
     the place likewise."""
@@ -836,7 +808,7 @@ def _distance_after_place(tokens: list[str], lex: Lexicon, notes: _Notes) -> lis
     return out
 
 
-def _in_a_surface(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _in_a_surface(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"put / leave the cup in the shelf" (Spanish "en", German "in"): a table, a shelf or the floor
     holds nothing inside it, so "in" there can only be "on" (SPEC 9.8). A box stays a container:
     "put it in the box" is refused as before (containers are not modelled)."""

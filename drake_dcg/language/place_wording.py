@@ -47,6 +47,7 @@ from __future__ import annotations
 import re
 from dataclasses import replace
 
+from drake_dcg.language.rewrite_log import TokenNotes
 from drake_dcg.lexicon import Lexicon
 
 _NUMBER = re.compile(r"^\d+(?:\.\d+)?$")
@@ -72,18 +73,6 @@ _STAY_WORDS = frozenset({"stay", "remain"})
 _AT_LEAST_TYPED = re.compile(r"(?i)\b(at ?least|minimum|min|no less than|not less than|or more|no closer|not closer)\b")
 
 
-class _Notes:
-    """What the rules changed: (typed, read) pairs in the order found."""
-
-    def __init__(self):
-        self.read_as: list[tuple[str, str]] = []
-
-    def read(self, typed, read) -> None:
-        pair = (" ".join(typed), " ".join(read))
-        if pair[0] != pair[1] and pair not in self.read_as:
-            self.read_as.append(pair)
-
-
 def reword(reading, lex: Lexicon):
     """`reading` (a normalize.Reading) with the distance, side, start and between forms applied."""
     return _apply(reading, lex, _RULES, None)
@@ -95,7 +84,7 @@ def refine(reading, lex: Lexicon, instruction: str = ""):
 
 
 def _apply(reading, lex: Lexicon, rules, instruction):
-    notes = _Notes()
+    notes = TokenNotes(empty_read_drops=False)  # only its read_as is reported (a reading to no words too)
     tokens = list(reading.tokens)
     for rule in rules:
         tokens = rule(tokens, lex, notes) if instruction is None else rule(tokens, lex, notes, instruction)
@@ -149,7 +138,7 @@ def _fmt(value: float) -> str:
 
 # --------------------------------------------------------------------------- distances
 
-def _halves(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _halves(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"half metre", "a half metre" -> 0.5 metre; "a metre and a half", "one and a half metres",
     "1 and a half m" -> 1.5. ("half a metre" is the lexicon's own number phrase.)"""
     units = _units(lex)
@@ -187,7 +176,7 @@ def _halves(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
 
 # --------------------------------------------------------------------------- sides
 
-def _side_letters(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _side_letters(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"L" / "R" for left / right where a side must stand: before "side", "of" or an object phrase
     ("go L side of X", "L of the red cup", "the R cone", "around L cone"); not texting's "r" for
     "are" ("where r the boxes")."""
@@ -209,7 +198,7 @@ def _side_letters(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     return out
 
 
-def _side_articles(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _side_articles(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """A side phrase without its article after a go verb or "to": "go left side of X", "go to
     left side of X", "go far side of X", "go other side of X", "go to front of X"."""
     out = list(tokens)
@@ -234,7 +223,7 @@ def _side_articles(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     return out
 
 
-def _postposed_sides(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _postposed_sides(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """A side word after its object, ending the place: "go to the red box left side", "go to sink
     front", "go to yellow chair behind side", "stop at black counter left side, 50 cm" ->
     "... the left side of the red box", "the front of sink" ... The object phrase must follow a
@@ -273,7 +262,7 @@ def _postposed_sides(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str
     return out
 
 
-def _side_prepositions(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _side_prepositions(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"stop at the left side of X" -> "on the left side of X" (the grammar's "at the left of X"
     and "on the left side of X"); "go to 2 m in front of X" -> "go 2 m in front of X" (the "to" of
     "go to X" before a distance and its side); "the left side cone", "go to right side white
@@ -315,7 +304,7 @@ _APPOSED_SIDES = {"far": "far", "other": "far", "near": "near", "left": "left", 
                   "front": "front"}
 
 
-def _side_of(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _side_of(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """Indian English "side of X" for "beside X": "go side of the red box", "place it on the floor
     side of the red box" -> "go beside the red box", "on the floor beside the red box"; with the
     side named after it, "go side of the purple crate, the far side" -> "go to the far side of the
@@ -354,7 +343,7 @@ _AWAY = (("away", "from"), ("furthest", "from"), ("farthest", "from"), ("from",)
 _BACK_PLACE_WORDS = frozenset({"behind", "back", "rear"})
 
 
-def _restated_far_side(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _restated_far_side(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """A far side restated after the place with "like": "get behind the crate, like the side that's
     away from me", "go round the back of the crate like the far side (from me)" -> "... as you see
     it" (the register's reading of "the side away from you": SPEC 9.1's viewer frame, whose back is
@@ -390,7 +379,7 @@ def _restated_far_side(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[s
 
 # --------------------------------------------------------------------------- the start
 
-def _start_words(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _start_words(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """SPEC 9.2's start in more words: "(the / your) start(ing) pos / place / spot ..." -> "the
     start"; "back (to) where you are (standing) (now)" -> "back to where you started"; "back at
     (the) start" -> "back to the start"; "come back where you started" -> "... to where ...\""""
@@ -444,7 +433,7 @@ def _start_words(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     return out
 
 
-def _backing_off(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _backing_off(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"back off / back away (D) from X" as a clause of its own -> "move (D) away from X" (SPEC 8.1:
     "go D away from X"; without a distance SPEC 5's "away from X"). With no "from X" (what to back
     off from) the words are left as typed."""
@@ -479,7 +468,7 @@ def _plural(noun: str, lex: Lexicon) -> str | None:
     return None
 
 
-def _between_forms(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _between_forms(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """"go to between X and Y", "go to the between of X and Y" -> "go between X and Y"; "go pass
     between" -> "pass between"; "between (the) two orange cone" -> "... cones"."""
     out = list(tokens)
@@ -530,7 +519,7 @@ def _between_forms(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
 _COUNT_WORDS = {"2": "two", "3": "three", "4": "four", "5": "five"}
 
 
-def _digit_counts(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _digit_counts(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """A digit counting objects: "between the 2 cones", "the 2 white chairs" -> "the two cones" (a
     number with no unit after it is otherwise refused as a distance missing its unit, SPEC 8.1)."""
     out = list(tokens)
@@ -552,7 +541,7 @@ _BARE_SIDES = (("left", "of"), ("right", "of"))
 _STAGE_LEADS = frozenset({"then", "first", "firstly", "finally", "lastly", "next"})
 
 
-def _bare_places(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _bare_places(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """A place with no verb, at the start or after a stage marker, is "go" there (SPEC 9.4's bare
     object phrase is "go to" it): "behind blue_crate pls", "between the cones then the barrel",
     "left of red_box" -> "go behind ...", "go between ...", "go to the left of ...". A stage after a
@@ -595,7 +584,7 @@ def _bare_places(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
     return out
 
 
-def _keep_away_order(tokens: list[str], lex: Lexicon, notes: _Notes) -> list[str]:
+def _keep_away_order(tokens: list[str], lex: Lexicon, notes: TokenNotes) -> list[str]:
     """Mandarin order of "keep away": "keep away the orange table 30 centimeter", "keep away it 50
     centimeter", "(but) blue crate keep away 1 meter" -> "keep 30 centimeter away from the orange
     table" (SPEC 9.6: a path requirement). Without a distance, or with "from" (the plain order,
@@ -652,7 +641,7 @@ def _distance_end(tokens: list[str], i: int, lex: Lexicon) -> int | None:
 _STAGE_WORDS = frozenset({"then", "first", "firstly", "finally", "after", "afterwards", "next", "lastly"})
 
 
-def _goal_distance_after(tokens: list[str], lex: Lexicon, notes: _Notes, instruction: str) -> list[str]:
+def _goal_distance_after(tokens: list[str], lex: Lexicon, notes: TokenNotes, instruction: str) -> list[str]:
     """"go to X but stay (away) D (away) from it", "go to X stay D off it": in an instruction of one
     stage that goes to one place X, a closing "stay" with a distance and X (or "it") as its
     landmark says how far from X to stop: "go D from X". With "keep", "at least" / "minimum"
@@ -711,7 +700,7 @@ _SIDE_PLACES = (("to", "the", "left", "of"), ("to", "the", "right", "of"), ("on"
                 ("in", "front", "of"), ("behind",))
 
 
-def _side_place_distance(tokens: list[str], lex: Lexicon, notes: _Notes, instruction: str) -> list[str]:
+def _side_place_distance(tokens: list[str], lex: Lexicon, notes: TokenNotes, instruction: str) -> list[str]:
     """"go on the left of the red box, at 0.5 m", "go at the right of the pipe, stay at 1 metre of
     it": a closing "(stay / stop) at D (of / from it)" after the one side place of a one-stage
     instruction is that place's distance: "go 0.5 m on the left of the red box" (SPEC 8.1). "go

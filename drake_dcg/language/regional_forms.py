@@ -47,8 +47,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from drake_dcg.language.rewrite_log import (drop_phrases, once_per_lexicon, phrase_tables, report, rewrite_phrases,
+                                            typed_gap_after, working_words)
 from drake_dcg.language.word_classes import by_first, is_goal_free, is_object_word
-from drake_dcg.lexicon import Lexicon, LexiconError
+from drake_dcg.lexicon import Lexicon
 
 _EMPHATICS = frozenset({"only", "itself"})
 _PLACE_WORDS = frozenset({"here", "there", "start", "point", "position", "place", "location", "spot"})
@@ -87,30 +89,17 @@ _TABLES: dict[str, _Tables] = {}
 
 def _tables(lex: Lexicon) -> _Tables:
     """The lexicon's `regional` section, longest phrase first (once per lexicon)."""
-    key = lex.digest()
-    if key in _TABLES:
-        return _TABLES[key]
-    raw = lex.raw.get("regional") or {}
-    where = f"{', '.join(lex.sources)}: regional"
-    if not isinstance(raw, dict):
-        raise LexiconError(f"{where}: a mapping expected")
-    rw, fr, sk = raw.get("rewrites") or {}, raw.get("framing") or [], raw.get("skips") or []
-    if not isinstance(rw, dict) or not isinstance(fr, list) or not isinstance(sk, list):
-        raise LexiconError(f"{where}: rewrites (a mapping), framing and skips (lists of phrases) expected")
-    seq = lambda t: tuple(str(t).lower().split())  # noqa: E731
-    tables = _Tables(tuple(sorted(((seq(k), seq(v)) for k, v in rw.items() if str(k).strip()),
-                                  key=lambda kv: -len(kv[0]))),
-                     tuple(sorted({seq(p) for p in fr if str(p).strip()}, key=len, reverse=True)),
-                     tuple(sorted({seq(p) for p in sk if str(p).strip()}, key=len, reverse=True)))
-    if len(_TABLES) > 16:
-        _TABLES.clear()
-    _TABLES[key] = tables
-    return tables
+    return once_per_lexicon(_TABLES, lex, _read_tables)
+
+
+def _read_tables(lex: Lexicon) -> _Tables:
+    rewrites, lists = phrase_tables(lex, "regional", lists=("framing", "skips"))
+    return _Tables(rewrites, lists["framing"], lists["skips"])
 
 
 def reword(ws, lex: Lexicon, log) -> None:
     """Apply the rules to the normaliser's working words `ws` (a normalize._Words) in place; `log`
-    (register_forms._Log) takes every reading (typed, read) and every skip (position, text)."""
+    (a rewrite_log.RewriteLog) takes every reading (typed, read) and every skip (position, text)."""
     words = [w for _, w in ws.items]
     tables = _tables(lex)
     if not words:
@@ -145,22 +134,6 @@ def reword(ws, lex: Lexicon, log) -> None:
 
 
 # -- helpers -------------------------------------------------------------------------------------
-
-def _words(ws) -> list[str]:
-    return [w for _, w in ws.items]
-
-
-def _report(ws, i: int, j: int, repl: tuple[str, ...], log) -> None:
-    """Working tokens i..j-1 replaced by `repl` and reported (as ignored when nothing replaces them)."""
-    if repl:
-        log.append((ws.typed(i, j), " ".join(repl)))
-        first, last = ws.items[i][0], ws.items[j - 1][0]
-        # the new words keep the typed span of the old ones (a later rule's report quotes it whole)
-        ws.items[i:j] = [(last if k == len(repl) - 1 and k else first, w) for k, w in enumerate(repl)]
-    else:
-        log.skip(ws.items[i][0], ws.typed(i, j))
-        del ws.items[i:j]
-
 
 def _is_verb(word: str, lex: Lexicon) -> bool:
     return "VB" in lex.tags(word) or word in _TOPIC_VERBS
@@ -204,7 +177,7 @@ def _clause_start(ws, i: int) -> bool:
 def _clause_end(ws, i: int, lex: Lexicon) -> bool:
     """Working token i is the last word of its clause: the end, or a comma, a clause word or a verb
     (or particles of speech, then one of these) comes next."""
-    words = _words(ws)
+    words = working_words(ws)
     k = i + 1
     while k < len(words) and is_goal_free(words[k], lex) and not ws.comma_at(k):
         k += 1
@@ -216,27 +189,12 @@ def _clause_end(ws, i: int, lex: Lexicon) -> bool:
 
 def _table_rewrites(ws, tables: _Tables, log) -> None:
     """`regional.rewrites`: "revert back to" -> "go back to", "duck over to" -> "go over to" (reported)."""
-    index = by_first(tables.rewrites)
-    i = 0
-    while i < len(ws.items):
-        for phrase, repl in index.get(ws.items[i][1], ()):
-            if ws.at(i, phrase):
-                _report(ws, i, i + len(phrase), repl, log)
-                i += max(len(repl), 1) - 1
-                break
-        i += 1
+    rewrite_phrases(ws, tables.rewrites, log)
 
 
 def _skips(ws, tables: _Tables, log) -> None:
     """`regional.skips`: "do the needful", "hang a left and" add no goal (ignored, reported)."""
-    index = by_first(tables.skips)
-    i = 0
-    while i < len(ws.items):
-        hit = next((p for p in index.get(ws.items[i][1], ()) if ws.at(i, p)), None)
-        if hit is None or len(hit) >= len(ws.items):
-            i += 1
-            continue
-        _report(ws, i, i + len(hit), (), log)
+    drop_phrases(ws, tables.skips, log)
 
 
 def _framing(ws, lex: Lexicon, tables: _Tables) -> None:
@@ -261,7 +219,7 @@ def _framing(ws, lex: Lexicon, tables: _Tables) -> None:
 
 def _tag_can(ws, lex: Lexicon) -> None:
     """"drive to the red box, can?": a closing "can" after a comma is a tag that asks (framing)."""
-    words = _words(ws)
+    words = working_words(ws)
     end = len(words)
     while end > 1 and is_goal_free(words[end - 1], lex):
         end -= 1
@@ -285,7 +243,7 @@ def _emphatics(ws, lex: Lexicon, log) -> None:
         anchor = prev in _PLACE_WORDS or prev in _PRONOUNS or prev in _TIME_WORDS or \
             (w == "itself" and (is_object_word(prev, lex) or prev == "floor") and not lex.robot_part(prev))
         if anchor and _clause_end(ws, i, lex):
-            _report(ws, i, i + 1, (), log)
+            report(ws, i, i + 1, (), log)
             continue
         i += 1
 
@@ -307,7 +265,7 @@ def _french_articles(ws, lex: Lexicon, log) -> None:
         elif w in _FRENCH_ARTICLES and i + 1 < len(ws.items):
             nxt = ws.items[i + 1][1]
             if is_object_word(nxt, lex) or nxt in table or nxt in lex.colors:
-                _report(ws, i, i + 1, ("the",), log)
+                report(ws, i, i + 1, ("the",), log)
         i += 1
 
 
@@ -316,7 +274,7 @@ def _progressive(ws, lex: Lexicon, log) -> None:
     the progressive (SPEC 9.4 reads "you are going to X" as "go to X") coordinates its later verbs
     in -ing; after "and" / "then" / a comma they are read in their base form. "you are going to"
     after a stage marker is the same request."""
-    words = _words(ws)
+    words = working_words(ws)
     if not any(ws.at(k, ("you", "are", "going")) for k in range(len(words))):
         return
     i = 1
@@ -325,7 +283,7 @@ def _progressive(ws, lex: Lexicon, log) -> None:
             n = 4 if ws.at(i + 3, ("to",)) and i + 4 < len(ws.items) and "VB" in lex.tags(ws.items[i + 4][1]) else 3
             repl = () if n == 4 else ("go",)
             if repl:
-                _report(ws, i, i + n, repl, log)
+                report(ws, i, i + n, repl, log)
             else:
                 del ws.items[i:i + n]
             i += 1
@@ -335,7 +293,7 @@ def _progressive(ws, lex: Lexicon, log) -> None:
         # stages where the s3_indian tester meant the pick-up at the table (left refused)
         base = lex.verb_base(w)
         if base and base != w and w.endswith("ing") and (ws.items[i - 1][1] in _BOUNDARY or ws.comma_at(i)):
-            _report(ws, i, i + 1, (base,), log)
+            report(ws, i, i + 1, (base,), log)
         i += 1
 
 
@@ -350,7 +308,7 @@ def _placing(ws, lex: Lexicon, log) -> None:
         if w not in _PLACING:
             i += 1
             continue
-        words = _words(ws)
+        words = working_words(ws)
         end = _np_end(words, i + 1, lex)
         if end is None:
             i += 1
@@ -367,7 +325,7 @@ def _placing(ws, lex: Lexicon, log) -> None:
             # Indian English "keep it side of the can": beside it
             log.append((ws.typed(end, end + 2), "beside"))
             ws.items[end:end + 2] = [(ws.items[end][0], "beside")]
-            words = _words(ws)
+            words = working_words(ws)
             on, after = ("down",), end
         if on is None or (on != ("down",) and _np_end(words, after, lex) is None):
             i += 1
@@ -391,7 +349,7 @@ def _put_to_surface(ws, lex: Lexicon, log) -> None:
     after a placing verb and its object is "on"; "to" anything else is left (refused as before).
     Not before a bare noun ("put cup to table"): there the s3_mandarin tester meant either of two
     tables where SPEC 8.4's name words pick one, so the reading is left to a fuller phrase."""
-    words = _words(ws)
+    words = working_words(ws)
     for i in range(len(words)):
         if words[i] not in _PUT_VERBS:
             continue
@@ -405,8 +363,8 @@ def _put_to_surface(ws, lex: Lexicon, log) -> None:
         # object rests on or another (manipulation_language's bring rule asks which)
         bare = one_noun
         if not bare and _surface_phrase(words, end + 1, lex):
-            _report(ws, end, end + 1, ("on",), log)
-            words = _words(ws)
+            report(ws, end, end + 1, ("on",), log)
+            words = working_words(ws)
 
 
 def _topic_first(ws, lex: Lexicon, log) -> None:
@@ -419,7 +377,7 @@ def _topic_first(ws, lex: Lexicon, log) -> None:
         if not _clause_start(ws, i):
             i += 1
             continue
-        words = _words(ws)
+        words = working_words(ws)
         end = _np_end(words, i, lex)
         if end is None or words[i] in ("it", "them"):
             i += 1
@@ -473,7 +431,7 @@ def _prepone(ws, lex: Lexicon, log) -> None:
     """"prepone the green box, first touch green box then go to red box": "prepone X" asks for X
     earlier, and the order that follows states it, so the clause adds nothing (ignored) when "first"
     follows and every object word of the clause is named again after it."""
-    words = _words(ws)
+    words = working_words(ws)
     if "prepone" not in words:
         return
     i = words.index("prepone")
@@ -483,23 +441,23 @@ def _prepone(ws, lex: Lexicon, log) -> None:
     named = [w for w in words[i + 1:j] if is_object_word(w, lex)]
     if not named or any(w not in words[j:] for w in named):
         return
-    _report(ws, i, j, (), log)
+    report(ws, i, j, (), log)
 
 
 def _do_it(ws, lex: Lexicon, log) -> None:
     """"kindly do it carefully", "do it slowly": a closing clause of "do it" and a manner word; the
     manner is read (SPEC 9.4), "do it" adds nothing (ignored)."""
-    words = _words(ws)
+    words = working_words(ws)
     manner = {"carefully", "slowly", "gently", "safely", "quickly", "properly", "nicely", "well"}
     for i in range(len(words) - 2, 0, -1):  # "very gently": the intensifier adds nothing to the manner
         if words[i] == "very" and words[i + 1] in manner:
-            _report(ws, i, i + 1, (), log)
-    words = _words(ws)
+            report(ws, i, i + 1, (), log)
+    words = working_words(ws)
     for i in range(len(words) - 2, 0, -1):
         if words[i:i + 2] == ["do", "it"] and (_mark_before(ws, i) or words[i - 1] in ("and", "then", "but", "kindly",
                                                                                      "please")) \
                 and words[i + 2:] and all(w in manner or is_goal_free(w, lex) for w in words[i + 2:]):
-            _report(ws, i, i + 2, (), log)
+            report(ws, i, i + 2, (), log)
             return
 
 
@@ -512,7 +470,7 @@ def _leading_particles(ws, lex: Lexicon) -> None:
     while len(ws.items) > 1 and ws.items[0][1] in _LEADING_PARTICLES and \
             (ws.items[0][1] not in ("ok", "okay", "alright", "so") or ws.items[1][1] in _LEADING_PARTICLES):
         del ws.items[0]
-    words = _words(ws)
+    words = working_words(ws)
     if len(words) > 2 and words[0] in ("first", "firstly") and words[1] in ("pick", "take", "grab", "put", "place",
                                                                             "keep", "pose", "chuck") \
             and "then" in words[2:]:
@@ -524,7 +482,7 @@ def _ya_your(ws, lex: Lexicon, log) -> None:
     for i in range(len(ws.items) - 1):
         nxt = ws.items[i + 1][1]
         if ws.items[i][1] == "ya" and (lex.robot_part(nxt) or is_object_word(nxt, lex)):
-            _report(ws, i, i + 1, ("your",), log)
+            report(ws, i, i + 1, ("your",), log)
 
 
 def _glosses(ws, lex: Lexicon, log) -> None:
@@ -542,32 +500,23 @@ def _glosses(ws, lex: Lexicon, log) -> None:
             i += 1
             continue
         j = i
-        while j < len(ws.items) and ws.items[j][0] >= 0 and ")" not in _gap_after(ws, j) and j - i < 4:
+        while j < len(ws.items) and ws.items[j][0] >= 0 and ")" not in typed_gap_after(ws, j) and j - i < 4:
             j += 1
         # the bracket's words as read: articles dropped ("la", "l'"), first-language words in English
-        inner = [w[2:] if w.startswith("l'") else w for w in _words(ws)[i:j + 1] if w not in _FRENCH_ARTICLES]
+        inner = [w[2:] if w.startswith("l'") else w for w in working_words(ws)[i:j + 1] if w not in _FRENCH_ARTICLES]
         inner = [table[w][0] if w in table else w for w in inner]
         prev = lex.type_of_noun(ws.items[i - 1][1])
         if prev and inner and lex.type_of_noun(inner[-1].split()[-1]) == prev and \
                 all(is_object_word(w.split()[-1], lex) or w in lex.colors for w in inner):
-            _report(ws, i, j + 1, (), log)
+            report(ws, i, j + 1, (), log)
             continue
         i = j + 1
-
-
-def _gap_after(ws, i: int) -> str:
-    src = ws.items[i][0]
-    if src < 0:
-        return ""
-    end = ws.spans[src][1]
-    nxt = ws.spans[src + 1][0] if src + 1 < len(ws.spans) else len(ws.instruction)
-    return ws.instruction[end:nxt]
 
 
 def _trailing_after(ws, lex: Lexicon, log) -> None:
     """French "après" at the end: "touch the box, and the chair after", "touch the ball and come
     back here after" -> "and then ...": the last "and" of the clause is the stage marker."""
-    words = _words(ws)
+    words = working_words(ws)
     end = len(words)
     while end > 1 and is_goal_free(words[end - 1], lex):
         end -= 1
@@ -584,7 +533,7 @@ def _trailing_after(ws, lex: Lexicon, log) -> None:
 
 def _use_part(ws, lex: Lexicon, log) -> None:
     """"use your gripper (to) touch the red box" -> "touch the red box with your gripper"."""
-    words = _words(ws)
+    words = working_words(ws)
     for i in range(len(words) - 3):
         if words[i] != "use" or words[i + 1] not in ("your", "the", "its") or not lex.robot_part(words[i + 2]):
             continue
@@ -605,7 +554,7 @@ def _use_part(ws, lex: Lexicon, log) -> None:
 
 def _noun_top(ws, lex: Lexicon, log) -> None:
     """Mandarin L1 "on red box top" (红盒子上面) -> "on top of red box"."""
-    words = _words(ws)
+    words = working_words(ws)
     for i in range(len(words) - 2):
         if words[i] != "on":
             continue
@@ -613,14 +562,14 @@ def _noun_top(ws, lex: Lexicon, log) -> None:
         if end is None or end >= len(words) or words[end] != "top" or words[i + 1] in ("it", "them"):
             continue
         new = ("on", "top", "of", *words[i + 1:end])
-        _report(ws, i, end + 1, new, log)
+        report(ws, i, end + 1, new, log)
         return
 
 
 def _serial_put(ws, lex: Lexicon, log) -> None:
     """Serial verbs (Mandarin L1): "take yellow block put on wood table" -> "take yellow block and
     put it on wood table"."""
-    words = _words(ws)
+    words = working_words(ws)
     for i in range(len(words) - 3):
         if words[i] not in ("take", "pick", "grab", "get"):
             continue
@@ -659,7 +608,7 @@ def _keep_distance_after(ws, lex: Lexicon, log) -> None:
     from drake_dcg.language.word_classes import distance_end
 
     units = lex.wording().units
-    words = _words(ws)
+    words = working_words(ws)
     for i in range(1, len(words) - 1):
         if not ws.comma_at(i):
             continue
@@ -673,14 +622,14 @@ def _keep_distance_after(ws, lex: Lexicon, log) -> None:
         if lead == ("stay", "at"):
             if words[end:] != ["of", "it"]:
                 continue
-            _report(ws, i, i + len(lead), (), log)
-            words = _words(ws)
+            report(ws, i, i + len(lead), (), log)
+            words = working_words(ws)
             end = _distance_end(words, i, units)
-            _report(ws, end, end + 2, (), log)
+            report(ws, end, end + 2, (), log)
             return
         if end != len(words):
             continue
-        _report(ws, i, i + len(lead), (), log)
+        report(ws, i, i + len(lead), (), log)
         return
 
 
@@ -692,7 +641,7 @@ def _half_unit(ws, lex: Lexicon, log) -> None:
         before = ws.items[i - 1][1] if i else ""
         # "a half metre", "one and a half metres" are language.place_wording's (whole numbers too)
         if ws.items[i][1] == "half" and ws.items[i + 1][1] in units and before not in ("a", "an", "and"):
-            _report(ws, i, i + 1, ("0.5",), log)
+            report(ws, i, i + 1, ("0.5",), log)
 
 
 def _distance_then_minimum(ws, lex: Lexicon, log) -> None:
@@ -703,7 +652,7 @@ def _distance_then_minimum(ws, lex: Lexicon, log) -> None:
     units = lex.wording().units
     i = 0
     while i < len(ws.items):
-        words = _words(ws)
+        words = working_words(ws)
         end = distance_end(words, i, units)
         if end is None:
             i += 1
@@ -711,7 +660,7 @@ def _distance_then_minimum(ws, lex: Lexicon, log) -> None:
         k = end + (1 if end < len(words) and words[end] == "distance" else 0)
         if k < len(words) and words[k] in ("minimum", "min", "maximum", "max"):
             bound = ("at", "least") if words[k].startswith("min") else ("at", "most")
-            _report(ws, i, k + 1, (*bound, *words[i:end]), log)
+            report(ws, i, k + 1, (*bound, *words[i:end]), log)
         i = end
 
 
@@ -722,7 +671,7 @@ def _clearance_after(ws, lex: Lexicon, log) -> None:
     from drake_dcg.language.word_classes import distance_end
 
     units = lex.wording().units
-    words = _words(ws)
+    words = working_words(ws)
     for a in range(1, len(words) - 2):
         if words[a:a + 2] != ["away", "from"] or words[a - 1] not in ("keep", "stay", "staying", "keeping"):
             continue
@@ -754,7 +703,7 @@ def _keep_away_without_from(ws, lex: Lexicon, log) -> None:
     from drake_dcg.language.word_classes import distance_end
 
     units = lex.wording().units
-    words = _words(ws)
+    words = working_words(ws)
     for k in range(len(words) - 1):
         if words[k:k + 2] != ["keep", "away"] or words[k + 2:k + 3] == ["from"]:
             continue
@@ -783,11 +732,11 @@ def _keep_away_without_from(ws, lex: Lexicon, log) -> None:
 def _at_the_side(ws, lex: Lexicon, log) -> None:
     """French "le cône à gauche": "the cone at the left" (the clause ending there) is "the cone on the
     left" (SPEC 8.4's places relative to the robot)."""
-    words = _words(ws)
+    words = working_words(ws)
     for i in range(1, len(words) - 2):
         if words[i:i + 2] == ["at", "the"] and words[i + 2] in ("left", "right") and is_object_word(words[i - 1], lex) \
                 and (i + 3 == len(words) or _mark_before(ws, i + 3) or words[i + 3] in _BOUNDARY):
-            _report(ws, i, i + 1, ("on",), log)
+            report(ws, i, i + 1, ("on",), log)
             return
 
 
@@ -800,7 +749,7 @@ def _no_pick_up(ws, lex: Lexicon, log) -> None:
     """"tap the hammer with your gripper. dont pick it up", "touch the cup, but don't take it": the
     robot picks nothing up unless asked (SPEC 9.8), so a negated pick-up adds nothing (ignored)
     where no other verb of the instruction moves an object; else it is left (refused)."""
-    words = _words(ws)
+    words = working_words(ws)
     for i in range(1, len(words) - 1):
         neg = next((p for p in _NEGATION_STARTS if ws.at(i, p)), None)
         if neg is None:
@@ -826,7 +775,7 @@ def _no_pick_up(ws, lex: Lexicon, log) -> None:
         if head not in ("it", "them", "anything", "nothing") and head not in words[:i]:
             continue  # an object named only here is left to SPEC 9.6's check, never dropped
         a = i - 1 if words[i - 1] in ("and", "but") else i
-        _report(ws, a, end, (), log)
+        report(ws, a, end, (), log)
         return
 
 
@@ -839,6 +788,6 @@ def _comma_negation(ws, lex: Lexicon) -> None:
         neg = next((p for p in _NEGATION_STARTS if ws.at(i, p)), None)
         # only a negated touch (SPEC 8.4's "don't touch / hit X": the implicit constraint); "..., don't
         # go up to the couch" was meant as "not all the way", which "but don't go to X" (avoid it) is not
-        if neg is not None and "and" in _words(ws)[:i] and i + len(neg) < len(ws.items) and \
+        if neg is not None and "and" in working_words(ws)[:i] and i + len(neg) < len(ws.items) and \
                 ws.items[i + len(neg)][1] in ("touch", "hit", "bump", "knock", "tap", "contact"):
             ws.items.insert(i, (ws.items[i][0], "but"))

@@ -24,9 +24,11 @@ import re
 from dataclasses import dataclass
 
 from drake_dcg.language import everyday_forms, regional_forms, request_forms
+from drake_dcg.language.rewrite_log import (RewriteLog, drop_phrases, once_per_lexicon, phrase_tables, report_at_first,
+                                            rewrite_phrases, typed_gap_after, working_words)
 from drake_dcg.language.word_classes import distance_end  # noqa: F401 (its callers here and elsewhere)
 from drake_dcg.language.word_classes import verb_meaning as _meaning
-from drake_dcg.lexicon import Lexicon, LexiconError
+from drake_dcg.lexicon import Lexicon
 
 _NUMBER = re.compile(r"^\d+(?:\.\d+)?$")
 _GLUED = re.compile(r"^\d+(?:\.\d+)?[^\W\d_]+$")
@@ -64,38 +66,12 @@ _TABLES: dict[str, _Tables] = {}
 
 def _tables(lex: Lexicon) -> _Tables:
     """The lexicon's `front_end.register` section, longest phrase first (once per lexicon)."""
-    key = lex.digest()
-    if key in _TABLES:
-        return _TABLES[key]
-    raw = (lex.raw.get("front_end") or {}).get("register") or {}
-    if not isinstance(raw, dict):
-        raise LexiconError(f"{', '.join(lex.sources)}: front_end.register: a mapping expected")
-    rw, sk, tr = raw.get("rewrites") or {}, raw.get("skips") or [], raw.get("trailing") or []
-    if not isinstance(rw, dict) or not isinstance(sk, list) or not isinstance(tr, list):
-        raise LexiconError(f"{', '.join(lex.sources)}: front_end.register: rewrites (a mapping), skips and "
-                           f"trailing (lists of phrases) expected")
-    seq = lambda t: tuple(str(t).lower().split())  # noqa: E731
-    tables = _Tables(tuple(sorted(((seq(k), seq(v)) for k, v in rw.items()), key=lambda kv: -len(kv[0]))),
-                     tuple(sorted({seq(p) for p in sk if str(p).strip()}, key=len, reverse=True)),
-                     tuple(sorted({seq(p) for p in tr if str(p).strip()}, key=len, reverse=True)))
-    if len(_TABLES) > 16:
-        _TABLES.clear()
-    _TABLES[key] = tables
-    return tables
+    return once_per_lexicon(_TABLES, lex, _read_tables)
 
 
-class _Log:
-    """Where the rules report: a rewrite to `read_as` as (typed, read), a phrase dropped to
-    `ignored` as (typed position, text)."""
-
-    def __init__(self, read_as: list, ignored: list):
-        self.read_as, self.ignored = read_as, ignored
-
-    def append(self, pair: tuple[str, str]) -> None:
-        self.read_as.append(pair)
-
-    def skip(self, pos: int, text: str) -> None:
-        self.ignored.append((pos, text))
+def _read_tables(lex: Lexicon) -> _Tables:
+    rewrites, lists = phrase_tables(lex, "front_end", "register", lists=("skips", "trailing"))
+    return _Tables(rewrites, lists["skips"], lists["trailing"])
 
 
 def _trailing_courtesy(ws, lex: Lexicon) -> None:
@@ -116,7 +92,7 @@ def _trailing_courtesy(ws, lex: Lexicon) -> None:
 
 def _doubled_words(ws, log) -> None:
     """A function word typed twice ("return the the start point") is typed once (reported)."""
-    words = _words(ws)
+    words = working_words(ws)
     for i in range(len(words) - 1, 0, -1):
         w = words[i]
         run = (i >= 2 and words[i - 2] == w) or (i + 1 < len(words) and words[i + 1] == w)
@@ -134,13 +110,13 @@ def _left_hand(ws, lex: Lexicon, log) -> None:
         if ws.items[i][1] not in ("left", "right", "left-hand", "right-hand"):
             i += 1
             continue
-        words = _words(ws)
+        words = working_words(ws)
         w = words[i]
         if w in ("left", "right") and words[i + 1] == "hand" and i + 2 < len(words) and \
                 _is_object_word(words[i + 2], lex) and not lex.robot_part(words[i + 2]):
-            _report(ws, i, i + 2, (w,), log)
+            report_at_first(ws, i, i + 2, (w,), log)
         elif w in ("left-hand", "right-hand") and _is_object_word(words[i + 1], lex):
-            _report(ws, i, i + 1, (w.split("-")[0],), log)
+            report_at_first(ws, i, i + 1, (w.split("-")[0],), log)
         i += 1
 
 
@@ -150,11 +126,11 @@ def _back_to(ws, lex: Lexicon, log) -> None:
     for i in range(len(ws.items) - 2, 0, -1):
         if ws.items[i][1] != "back":
             continue
-        words = _words(ws)
+        words = working_words(ws)
         if words[i] == "back" and words[i + 1] == "to" and (words[i - 1] in ("then", "and", "finally")
                                                             or ws.comma_at(i)) \
                 and "VB" not in lex.tags(words[i - 1]):
-            _report(ws, i, i + 2, ("go", "back", "to"), log)
+            report_at_first(ws, i, i + 2, ("go", "back", "to"), log)
 
 
 _BACK_OFF = (("back", "off"), ("back", "away"), ("back", "up"), ("reverse",), ("retreat",), ("move", "back"))
@@ -169,7 +145,7 @@ def _back_off(ws, lex: Lexicon, log) -> None:
         if ws.items[i][1] not in ("back", "reverse", "retreat", "move"):
             i += 1
             continue
-        words = _words(ws)
+        words = working_words(ws)
         phrase = next((p for p in _BACK_OFF if ws.at(i, p)), None)
         if phrase is None or i == 0:
             i += 1
@@ -189,7 +165,7 @@ def _back_off(ws, lex: Lexicon, log) -> None:
         else:
             i += 1
             continue
-        _report(ws, i, end, repl, log)
+        report_at_first(ws, i, end, repl, log)
         i += len(repl)
 
 
@@ -216,7 +192,7 @@ _BRINGS = frozenset({"move", "bring", "carry", "take"})
 def _move_from_to(ws, lex: Lexicon, log) -> None:
     """"transfer the can from the counter to the table": "take the can off the counter and move it to
     the table" (SPEC 9.8: "take X off Y" names Y as X's support, so no object phrase is left over)."""
-    words = _words(ws)
+    words = working_words(ws)
     for i in range(len(words) - 4, -1, -1):
         if words[i] not in _BRINGS or words[i + 1] not in ("the", "that", "this", "a", "your"):
             continue
@@ -228,8 +204,8 @@ def _move_from_to(ws, lex: Lexicon, log) -> None:
             continue
         np, support = words[i + 1:f], words[f + 1:t]
         repl = ("take", *np, "off", *support, "and", "move", "it", words[t])
-        _report(ws, i, t + 1, repl, log)
-        words = _words(ws)
+        report_at_first(ws, i, t + 1, repl, log)
+        words = working_words(ws)
 
 
 _END_STOPS = (("and", "stop", "there"), ("and", "stop"), ("then", "stop"), ("and", "wait", "there"), ("and", "wait"),
@@ -242,7 +218,7 @@ def _trailing_stop(ws, lex: Lexicon, log) -> None:
     with a place ("stop by the box"), is read as SPEC 8.4 says."""
     from drake_dcg.language.word_classes import is_goal_free, passes_without_destination
 
-    words = _words(ws)
+    words = working_words(ws)
     end = len(words)
     while end > 0 and is_goal_free(words[end - 1], lex):
         end -= 1
@@ -257,7 +233,7 @@ def _trailing_stop(ws, lex: Lexicon, log) -> None:
             log.skip(ws.items[k][0], ws.typed(k, end))
             del ws.items[k:end]
             if once is not None:  # "drive between X and Y and stop there": it stops between them (SPEC 9.3)
-                _report(ws, clause, once, ("stop",), log)
+                report_at_first(ws, clause, once, ("stop",), log)
             return
 
 
@@ -291,7 +267,7 @@ def _in_place(ws, lex: Lexicon, log) -> None:
     turning where it stands is SPEC 9.2's "stay where you are and face X" (proximity(base, start, path,
     active, 0.3)). Only where every other verb turns the robot (face, look, turn): "go to the box,
     don't move" is left to the parser (a contradiction is not guessed)."""
-    words = _words(ws)
+    words = working_words(ws)
     hits = []
     i = 0
     while i < len(words):
@@ -324,7 +300,7 @@ def _in_place(ws, lex: Lexicon, log) -> None:
 def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     """Apply the register rules to the normaliser's working words `ws` (a normalize._Words) in place;
     every rewrite is appended to `read_as` as (typed, read), every skip to `ignored` as (position, text)."""
-    read_as = _Log(read_as, ignored)
+    read_as = RewriteLog(read_as, ignored)
     _trailing_courtesy(ws, lex)
     everyday_forms.reword(ws, lex, read_as)  # spoken repairs and afterthoughts ("hang on", "actually", ", the black one")
     regional_forms.reword(ws, lex, read_as)  # Indian, Australian, Mandarin- and French-L1 wording
@@ -336,7 +312,7 @@ def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     _back_to(ws, lex, read_as)
     _back_off(ws, lex, read_as)
     _move_from_to(ws, lex, read_as)
-    _skips(ws, lex, ignored)
+    _skips(ws, lex, read_as)
     _negated_hits(ws, lex, read_as, ignored)
     _negated_touch_of_those(ws, lex, ignored)
     _keep_holding(ws, lex, ignored)
@@ -361,35 +337,11 @@ def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
 
 
 
-def _words(ws) -> list[str]:
-    return [w for _, w in ws.items]
-
-
-def _typed_gap_after(ws, i: int) -> str:
-    """The typed characters between working token i and the next typed token."""
-    src = ws.items[i][0]
-    if src < 0:
-        return ""
-    end = ws.spans[src][1]
-    nxt = ws.spans[src + 1][0] if src + 1 < len(ws.spans) else len(ws.instruction)
-    return ws.instruction[end:nxt]
-
-
 def _typed_gap_before(ws, i: int) -> str:
     src = ws.items[i][0]
     if src <= 0:
         return ""
     return ws.instruction[ws.spans[src - 1][1]:ws.spans[src][0]]
-
-
-def _report(ws, i: int, j: int, repl: tuple[str, ...], log: _Log) -> None:
-    """Working tokens i..j-1 replaced by `repl`, reported (as ignored when nothing replaces them)."""
-    if repl:
-        log.append((ws.typed(i, j), " ".join(repl)))
-        ws.replace(i, j - i, repl)
-    else:
-        log.skip(ws.items[i][0], ws.typed(i, j))
-        del ws.items[i:j]
 
 
 # -- rules ---------------------------------------------------------------------------------------
@@ -408,14 +360,14 @@ def _numbered_steps(ws, lex: Lexicon, read_as: list) -> None:
         if not w.isdigit():
             i += 1
             continue
-        words = _words(ws)
+        words = working_words(ws)
         prev = words[i - 1] if i else None
-        if (w.isdigit() and _ENUMERATOR.match(_typed_gap_after(ws, i))
+        if (w.isdigit() and _ENUMERATOR.match(typed_gap_after(ws, i))
                 and (i == 0 or prev in ("and", "then") or _SENTENCE_END.search(_typed_gap_before(ws, i))
                      or (i + 1 < len(words) and "VB" in lex.tags(words[i + 1])))
                 and i + 1 < len(ws.items) and not (ws.items[i + 1][1] in ("m", "cm", "ft") or
                                                    _NUMBER.match(ws.items[i + 1][1]))):
-            typed = ws.typed(i, i + 1) + _typed_gap_after(ws, i).strip()[:1]
+            typed = ws.typed(i, i + 1) + typed_gap_after(ws, i).strip()[:1]
             start = i - 1 if prev in ("and", "then") and i else i
             if first and start == 0:
                 read_as.skip(ws.items[i][0], typed)
@@ -432,39 +384,19 @@ def _numbered_steps(ws, lex: Lexicon, read_as: list) -> None:
         i += 1
 
 
-def _table_rewrites(ws, lex: Lexicon, read_as: list) -> None:
-    from drake_dcg.language.word_classes import by_first as _by_first
-
-    by_first = _by_first(_tables(lex).rewrites)
-    i = 0
-    while i < len(ws.items):
-        for phrase, repl in by_first.get(ws.items[i][1], ()):
-            if ws.at(i, phrase):
-                _report(ws, i, i + len(phrase), repl, read_as)
-                i += max(len(repl), 1) - 1
-                break
-        i += 1
+def _table_rewrites(ws, lex: Lexicon, read_as: RewriteLog) -> None:
+    rewrite_phrases(ws, _tables(lex).rewrites, read_as, report_at_first)
 
 
-def _skips(ws, lex: Lexicon, ignored: list) -> None:
-    from drake_dcg.language.word_classes import by_first as _by_first
-
-    by_first = _by_first(_tables(lex).skips)
-    i = 0
-    while i < len(ws.items):
-        hit = next((p for p in by_first.get(ws.items[i][1], ()) if ws.at(i, p)), None)
-        if hit is None or len(hit) >= len(ws.items):
-            i += 1
-            continue
-        ignored.append((ws.items[i][0], ws.typed(i, i + len(hit))))
-        del ws.items[i:i + len(hit)]
+def _skips(ws, lex: Lexicon, log: RewriteLog) -> None:
+    drop_phrases(ws, _tables(lex).skips, log)
 
 
 def _negated_hits(ws, lex: Lexicon, read_as: list, ignored: list) -> None:
     """"don't knock the chair (over)", "without knocking X over", "mind you don't clout it": after a
     negation, knocking an object is hitting it (SPEC 8.4's "do not hit X": the implicit contact
     constraint only); a trailing "over" goes with it (reported)."""
-    words = _words(ws)
+    words = working_words(ws)
     for i in range(len(words) - 1, 0, -1):
         w = words[i]
         if w not in _HIT_VERBS and not (w == "run" and i + 1 < len(words) and words[i + 1] == "over"):
@@ -475,14 +407,14 @@ def _negated_hits(ws, lex: Lexicon, read_as: list, ignored: list) -> None:
         if any(_meaning(lex, v) == "touch" for v in words[:i]):
             continue  # "touch the bottle but don't knock it over": not "don't hit it" (a contradiction)
         if w == "run":
-            _report(ws, i, i + 2, ("hit",), read_as)
+            report_at_first(ws, i, i + 2, ("hit",), read_as)
             continue
         if before[-2:] == ("do", "not"):  # "do not hit" read as one negation ("not hit" is a learner's form)
-            _report(ws, i - 1, i + 1, ("n't", _HIT_VERBS[w]), read_as)
+            report_at_first(ws, i - 1, i + 1, ("n't", _HIT_VERBS[w]), read_as)
         else:
-            _report(ws, i, i + 1, (_HIT_VERBS[w],), read_as)
+            report_at_first(ws, i, i + 1, (_HIT_VERBS[w],), read_as)
         # "knock it over", "knock the blue block over": the "over" right after the object phrase
-        words2 = _words(ws)
+        words2 = working_words(ws)
         for k in range(i + 2, min(i + 6, len(words2))):
             if words2[k] == "over":
                 ignored.append((ws.items[k][0], ws.typed(k, k + 1)))
@@ -490,13 +422,13 @@ def _negated_hits(ws, lex: Lexicon, read_as: list, ignored: list) -> None:
                 break
             if words2[k] in ("and", "then", "but", "on", "while", "or"):
                 break
-        words = _words(ws)
+        words = working_words(ws)
 
 
 def _give_a_tap(ws, lex: Lexicon, read_as: list) -> None:
     """"give the red box a (wee / little / gentle) tap / nudge / poke with your gripper" is "tap the
     red box with your gripper"."""
-    words = _words(ws)
+    words = working_words(ws)
     for i in range(len(words) - 2, -1, -1):
         if words[i] not in ("give", "giving"):
             continue
@@ -517,7 +449,7 @@ def _give_a_tap(ws, lex: Lexicon, read_as: list) -> None:
                 ws.items[i:k + 1] = [(src, verb)] + [(src, w) for w in np]
                 read_as.append((typed, " ".join((verb, *np))))
             break
-        words = _words(ws)
+        words = working_words(ws)
 
 
 _SURFACE = (("its", "top", "surface"), ("its", "upper", "surface"), ("its", "surface"), ("its", "top"),
@@ -534,16 +466,16 @@ def _touch_surface(ws, lex: Lexicon, read_as: list) -> None:
         if ws.items[i][1] != "using" and (i + 1 >= len(ws.items) or ws.items[i + 1][1] not in ("its", "the")):
             i += 1
             continue
-        words = _words(ws)
+        words = working_words(ws)
         w = words[i]
         if w == "using" and i + 2 < len(words) and words[i + 1] in ("the", "your", "its") \
                 and lex.robot_part(words[i + 2]):
-            _report(ws, i, i + 1, ("with",), read_as)
+            report_at_first(ws, i, i + 1, ("with",), read_as)
         elif _meaning(lex, w) == "touch":
             for phrase in _SURFACE:
                 if ws.at(i + 1, phrase):
                     repl = ("it",) if phrase[0] == "its" else ()
-                    _report(ws, i + 1, i + 1 + len(phrase), repl, read_as)
+                    report_at_first(ws, i + 1, i + 1 + len(phrase), repl, read_as)
                     break
         i += 1
 
@@ -558,7 +490,7 @@ def _reduced_relatives(ws, lex: Lexicon, ignored: list) -> None:
         if ws.items[i][1] not in _RELATIVE_PARTICIPLES:
             i += 1
             continue
-        words = _words(ws)
+        words = working_words(ws)
         if words[i] in _RELATIVE_PARTICIPLES and words[i + 1] in _PLACE_WORDS and \
                 (_is_object_word(words[i - 1], lex) or words[i - 1] in ("is", "are")):
             ignored.append((ws.items[i][0], ws.typed(i, i + 1)))
@@ -574,7 +506,7 @@ def _to_a_position(ws, lex: Lexicon, read_as: list) -> None:
     """"go to a position between X and Y", "relocate to a point about 1 m to the right of X": the
     position is the place that follows it."""
     units = lex.wording().units
-    words = _words(ws)
+    words = working_words(ws)
     for i in range(len(words) - 3, -1, -1):
         if words[i] == "to" and words[i + 1] in ("a", "the") and words[i + 2] in _POINT_WORDS:
             nxt = words[i + 3]
@@ -584,8 +516,8 @@ def _to_a_position(ws, lex: Lexicon, read_as: list) -> None:
             nxt = words[k] if k < len(words) else ""
             if nxt in ("between", "behind", "beside", "near", "next", "in", "at", "by", "on", "to", "close") or \
                     nxt in _HEDGES or distance_end(words, k, units) is not None:
-                _report(ws, i, k, (), read_as)
-                words = _words(ws)
+                report_at_first(ws, i, k, (), read_as)
+                words = working_words(ws)
 
 
 _ROUTE_OPENERS = frozenset({"via", "along", "by", "taking", "using", "on", "following", "with"})
@@ -594,18 +526,18 @@ _ROUTE_VERBS = {"maintains": "maintaining", "keeps": "keeping", "stays": "stayin
                 "maintaining": "maintaining", "keeping": "keeping", "staying": "staying"}
 
 
-def _route_that(ws, log: _Log) -> None:
+def _route_that(ws, log: RewriteLog) -> None:
     """"proceed to X via a route that maintains a clearance of 1 m from Y": the route is the motion's
     path, so its requirement is a while-clause ("while maintaining ...")."""
-    words = _words(ws)
+    words = working_words(ws)
     for i in range(len(words) - 4, -1, -1):
         if words[i] in _ROUTE_OPENERS and words[i + 1] in ("a", "the") and words[i + 2] in _ROUTE_NOUNS:
             k = i + 3
             if words[k] in ("that", "which"):
                 k += 1
             if k < len(words) and words[k] in _ROUTE_VERBS:
-                _report(ws, i, k + 1, ("while", _ROUTE_VERBS[words[k]]), log)
-                words = _words(ws)
+                report_at_first(ws, i, k + 1, ("while", _ROUTE_VERBS[words[k]]), log)
+                words = working_words(ws)
 
 
 def _clearances(ws, lex: Lexicon, read_as: list) -> None:
@@ -618,7 +550,7 @@ def _clearances(ws, lex: Lexicon, read_as: list) -> None:
         if ws.items[i][1] not in _CLEARANCE_VERBS:
             i += 1
             continue
-        words = _words(ws)
+        words = working_words(ws)
         w = words[i]
         if w not in _CLEARANCE_VERBS:
             i += 1
@@ -651,7 +583,7 @@ def _clearances(ws, lex: Lexicon, read_as: list) -> None:
                 continue
             lead = ("to",) if w == "to" else ()
             repl = (*lead, *dist) if has_from or w == "to" else (*dist, "from", "it")
-            _report(ws, i, end, repl, read_as)
+            report_at_first(ws, i, end, repl, read_as)
             i += len(repl)
             continue
         if not has_from:  # "maintain a clearance of 0.3 m" after a goal: stop that far from its object
@@ -662,14 +594,14 @@ def _clearances(ws, lex: Lexicon, read_as: list) -> None:
                 repl = ("while", "staying", "at", "least", *dist, "from", "it")
                 if words[i - 1] in ("while", "whilst", "and"):
                     repl = repl[1:]
-                _report(ws, i, end, repl, read_as)
+                report_at_first(ws, i, end, repl, read_as)
                 i += len(repl)
                 continue
             after_comma = ws.comma_at(i) or words[i - 1] in ("and", "then")
             repl = (("stop",) if after_comma else ("and", "stop")) + dist + ("from", "it")
             if words[i - 1] == "then":
                 ws.replace(i - 1, 1, ("and",))
-            _report(ws, i, end, repl, read_as)
+            report_at_first(ws, i, end, repl, read_as)
             i += len(repl)
             continue
         verb = _CLEARANCE_VERBS[w]
@@ -677,7 +609,7 @@ def _clearances(ws, lex: Lexicon, read_as: list) -> None:
         if w.endswith("ing") and ws.comma_at(i) and (i == 0 or words[i - 1] not in ("while", "whilst", "and")):
             lead = ("while", *lead)
         repl = (*lead, "at", "least", *dist)
-        _report(ws, i, end, repl, read_as)
+        report_at_first(ws, i, end, repl, read_as)
         i += len(repl)
         _conjoined_least(ws, i, units)
 
@@ -685,7 +617,7 @@ def _clearances(ws, lex: Lexicon, read_as: list) -> None:
 def _conjoined_least(ws, i: int, units) -> None:
     """"... at least 0.5 m from the bottle and 1 m from the fridge": the clearance holds for each
     distance of the clause ("and at least 1 m from the fridge"), never SPEC 8.1's band for the second."""
-    words = _words(ws)
+    words = working_words(ws)
     for k in range(i, min(i + 12, len(words) - 2)):
         if words[k] in ("then", "while", "but") or ws.comma_at(k) and words[k] != "and":
             return
@@ -715,12 +647,12 @@ def _distance_off(ws, lex: Lexicon, read_as: list) -> None:
         if ws.items[i][1] != "off":
             i += 1
             continue
-        words = _words(ws)
+        words = working_words(ws)
         if words[i] == "off" and (words[i - 1] in units or (_GLUED.match(words[i - 1]) and
                                                             re.sub(r"^\d+(?:\.\d+)?", "", words[i - 1]) in units)):
             nxt = words[i + 1] if i + 1 < len(words) else ""
             ends = not nxt or ws.comma_at(i + 1) or nxt in ("and", "then", "but", "while")
-            _report(ws, i, i + 1, ("from", "it") if ends else ("from",), read_as)
+            report_at_first(ws, i, i + 1, ("from", "it") if ends else ("from",), read_as)
         i += 1
 
 
@@ -733,7 +665,7 @@ def _hedged_stop(ws, lex: Lexicon, ignored: list) -> None:
         if ws.items[i][1] not in _HEDGES:
             i += 1
             continue
-        words = _words(ws)
+        words = working_words(ws)
         if words[i] in _HEDGES and words[i - 1] in ("at", "to", "of") and distance_end(words, i + 1, units):
             ignored.append((ws.items[i][0], ws.typed(i, i + 1)))
             del ws.items[i]
@@ -753,7 +685,7 @@ def _stop_joins(ws, lex: Lexicon) -> None:
     for i in range(len(ws.items) - 1, 0, -1):
         if ws.items[i][1] not in _REFINES or not ws.comma_at(i) or ws.items[i - 1][1] in ("and", "then"):
             continue
-        words = _words(ws)
+        words = working_words(ws)
         e = i + 1
         while e < len(words) and not ws.comma_at(e) and words[e] not in ("and", "then", "but"):
             e += 1
@@ -775,7 +707,7 @@ def _stop_at_distance(ws, lex: Lexicon, read_as: list) -> None:
         if ws.items[i][1] not in _STOP_VERBS:
             i += 1
             continue
-        words = _words(ws)
+        words = working_words(ws)
         if words[i] in _STOP_VERBS:
             k = i + 1 + (1 if words[i + 1:i + 2] == ["at"] else 0)
             h = k
@@ -800,7 +732,7 @@ def _stop_at_distance(ws, lex: Lexicon, read_as: list) -> None:
                     continue
                 if k > i + 1:  # "stop at 0.6 m" -> "stop 0.6 m from it"
                     del ws.items[i + 1]
-                words2 = _words(ws)
+                words2 = working_words(ws)
                 stop = i + 1
                 while stop < len(words2) and words2[stop] not in ("from", "and", "then", "but"):
                     stop += 1
@@ -813,7 +745,7 @@ def _distance_fragments(ws, lex: Lexicon, log) -> None:
     fragment that is only a distance from an object ("(about) D from it / X") says where the goal
     before it ends; it joins that goal's clause (the comma stops making it a stage of its own)."""
     units = lex.wording().units
-    words = _words(ws)
+    words = working_words(ws)
     for s in range(1, len(words)):
         if not ws.comma_at(s):
             continue
@@ -858,7 +790,7 @@ def _placing_participle(ws, lex: Lexicon) -> None:
     place): refused, saying how to put it, never answered without it (SPEC 9.6)."""
     from drake_dcg.language.errors import OutOfScopeError
 
-    words = _words(ws)
+    words = working_words(ws)
     for i in range(1, len(words) - 1):
         if words[i] in _PUT_PARTICIPLES and ws.comma_at(i) and words[i + 1] in ("it", "them", "the", "this", "that"):
             raise OutOfScopeError(ws.typed(i, len(words)), ws.items[i][0],
@@ -867,11 +799,11 @@ def _placing_participle(ws, lex: Lexicon) -> None:
                                   '"put the block on the counter")')
 
 
-def _approach_to_distance(ws, lex: Lexicon, log: _Log) -> None:
+def _approach_to_distance(ws, lex: Lexicon, log: RewriteLog) -> None:
     """"approach the barrel to (a distance of) 0.5 m" is "go 0.5 m from the barrel" (SPEC 8.1's "D
     from X"): the distance says how near the approach ends."""
     units = lex.wording().units
-    words = _words(ws)
+    words = working_words(ws)
     for i in range(len(words) - 4, -1, -1):
         if _meaning(lex, words[i]) != "approach":
             continue
@@ -891,7 +823,7 @@ def _approach_to_distance(ws, lex: Lexicon, log: _Log) -> None:
             ws.items[i:end] = [(src, w) for w in ("go", *dist, "from", *np)]
             log.append((typed, " ".join(("go", *dist, "from", *np))))
             break
-        words = _words(ws)
+        words = working_words(ws)
 
 
 _THOSE = (("anything", "else"), ("anything",), ("any", "objects"), ("any", "object"), ("any", "of", "it"),
@@ -909,7 +841,7 @@ def _keep_holding(ws, lex: Lexicon, ignored: list) -> None:
     """"pick up the can and hold it; do not put it anywhere": after a pick-up, not putting it down is
     what holding it already means (SPEC 9.8's holding at the end); skipped and reported. Without a
     pick-up or hold before it, the negation is left to the parser."""
-    words = _words(ws)
+    words = working_words(ws)
     for i in range(1, len(words) - 1):
         neg = 2 if tuple(words[i:i + 2]) in (("do", "not"), ("do", "n't")) else 1 if words[i] == "never" else 0
         if not neg:
@@ -935,7 +867,7 @@ def _negated_touch_of_those(ws, lex: Lexicon, ignored: list) -> None:
     more; the clause is skipped and reported (its objects are used by the phrase that named them)."""
     from drake_dcg.language.word_classes import is_goal_free, is_object_word as _is_object_word
 
-    words = _words(ws)
+    words = working_words(ws)
     for i in range(1, len(words) - 2):
         neg = 2 if tuple(words[i:i + 2]) in (("do", "not"), ("do", "n't")) else 1 if words[i] == "never" else 0
         if not neg:

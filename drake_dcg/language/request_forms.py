@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import re
 
+from drake_dcg.language.rewrite_log import working_words
 from drake_dcg.language.word_classes import is_goal_free
 
 
@@ -71,7 +72,7 @@ _OBJECT_MOVERS = frozenset({"pick", "take", "grab", "lift", "hold", "carry", "gr
 
 def reword(ws, lex, log) -> None:
     """Apply this module's normaliser rules to the working words `ws` (a normalize._Words) in place;
-    `log` (register_forms._Log) takes every reading (typed, read) and every skip (position, text)."""
+    `log` (a rewrite_log.RewriteLog) takes every reading (typed, read) and every skip (position, text)."""
     _touch_caution(ws, lex, log)
     _and_negated_touch(ws)
 
@@ -86,7 +87,7 @@ def _touch_caution(ws, lex, log) -> None:
     are left to the other rules (refused where nothing reads them)."""
     from drake_dcg.language.word_classes import verb_meaning as _meaning
 
-    words = [w for _, w in ws.items]
+    words = working_words(ws)
     if any(w in _OBJECT_MOVERS for w in words):
         return
     for i in range(1, len(words) - 2):
@@ -122,7 +123,7 @@ def _and_negated_touch(ws) -> None:
     object, "and" before a negated touch joins like "but" (SPEC 8.4), as "..., but don't touch X"
     and "..., dont touch X" already do; the clause splitter read it as a second place of the put.
     Nothing is dropped (the touched object is SPEC 9.6's negated-touch object)."""
-    words = [w for _, w in ws.items]
+    words = working_words(ws)
     for i in range(len(words) - 2, 0, -1):
         if words[i] != "and" or not any(w in _OBJECT_MOVERS for w in words[:i]):
             continue

@@ -48,6 +48,7 @@ from __future__ import annotations
 import re
 
 from drake_dcg.language.errors import InstructionError
+from drake_dcg.language.rewrite_log import RewriteLog, working_words
 from drake_dcg.language.word_classes import is_object_word
 from drake_dcg.lexicon import Lexicon
 
@@ -151,18 +152,6 @@ def _meaning(words: list[str], i: int, lex: Lexicon) -> str | None:
 
 # --------------------------------------------------------------------------- reporting
 
-class _Log:
-    def __init__(self, ws, read_as: list, ignored: list):
-        self.ws, self.read_as, self.ignored = ws, read_as, ignored
-
-    def read(self, typed: str, read: str) -> None:
-        if typed != read and (typed, read) not in self.read_as:
-            self.read_as.append((typed, read))
-
-    def drop(self, i: int, typed: str) -> None:
-        self.ignored.append((self.ws.items[i][0], typed))
-
-
 def _typed_mark(ws, i: int) -> str:
     """Working token i as typed, with the "-" / "=" the tokenizer left in the gap before it ("->")."""
     src = ws.items[i][0]
@@ -174,17 +163,13 @@ def _typed_mark(ws, i: int) -> str:
     return lead + tok
 
 
-def _words(ws) -> list[str]:
-    return [w for _, w in ws.items]
-
-
 # --------------------------------------------------------------------------- the rules
 
 def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     """Apply the notation rules to the normaliser's working words `ws` in place; each rewrite is
     appended to `read_as` as (typed, read), each dropped mark to `ignored` as (position, text).
     Raises UnclearNotationError for an arrow whose two readings differ."""
-    log = _Log(ws, read_as, ignored)
+    log = RewriteLog(read_as, ignored, ws)
     _abbreviations(ws, lex, log)
     _point_of_view(ws, log)
     _bare_sides(ws, lex, log)
@@ -197,11 +182,11 @@ def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     _verbless_placing(ws, lex, log)
 
 
-def _abbreviations(ws, lex: Lexicon, log: _Log) -> None:
+def _abbreviations(ws, lex: Lexicon, log: RewriteLog) -> None:
     """goto, dist, start pos, obj(s), L / R (see the module's docstring)."""
     i = 0
     while i < len(ws.items):
-        words = _words(ws)
+        words = working_words(ws)
         w = words[i]
         nxt = words[i + 1] if i + 1 < len(words) else ""
         if w == "goto":
@@ -237,12 +222,12 @@ _POV_NOUNS = (("pov",), ("point", "of", "view"))
 _AS_SEEN = ("as", "you", "see", "it")
 
 
-def _point_of_view(ws, log: _Log) -> None:
+def _point_of_view(ws, log: RewriteLog) -> None:
     """"behind the crate (robot pov)", "left of X from your pov": SPEC 9.1's side as the robot sees it
     ("as you see it", the register forms' reading of "as seen from your position")."""
     i = 0
     while i < len(ws.items):
-        words = _words(ws)
+        words = working_words(ws)
         k = i + 1 if words[i] in ("from", "in") else i
         owner = next((p for p in _POV_OWNERS if tuple(words[k:k + len(p)]) == p), None)
         noun = None if owner is None else next(
@@ -260,35 +245,35 @@ def _point_of_view(ws, log: _Log) -> None:
 _SIDES = frozenset({"left", "right"})
 
 
-def _bare_sides(ws, lex: Lexicon, log: _Log) -> None:
+def _bare_sides(ws, lex: Lexicon, log: RewriteLog) -> None:
     """"left of red_box", "right of the crate": a step that opens with a side and "of" is the place "the
     left of X", so SPEC 9.4's verbless reading makes it "go to the left of X"."""
     stage = lex.function_words("stage_adverbs")
     for i in range(len(ws.items) - 2, -1, -1):
-        words = _words(ws)
+        words = working_words(ws)
         if words[i] in _SIDES and words[i + 1] == "of" and (i == 0 or words[i - 1] in stage or words[i - 1] in ARROWS):
             log.read(ws.typed(i, i + 2), f"the {words[i]} of")
             ws.items.insert(i, (-1, "the"))
 
 
-def _part_article(ws, lex: Lexicon, log: _Log) -> None:
+def _part_article(ws, lex: Lexicon, log: RewriteLog) -> None:
     """"touch it with gripper" (also from "w/ gripper"): "with your gripper" (SPEC 8.4's missing
     article, before a robot part)."""
     for i in range(len(ws.items) - 1, 0, -1):
-        words = _words(ws)
+        words = working_words(ws)
         if words[i - 1] in ("with", "using") and lex.robot_part(words[i]) and words[i] not in ("robot", "yourself"):
             log.read(ws.typed(i - 1, i + 1), f"{words[i - 1]} your {words[i]}")
             ws.items.insert(i, (-1, "your"))
 
 
-def _counted_nouns(ws, lex: Lexicon, log: _Log) -> None:
+def _counted_nouns(ws, lex: Lexicon, log: RewriteLog) -> None:
     """"avoid cone x2": a bare noun counted with "xN" is "the N cones" (SPEC 8.4: a stated count
     must match the scene). After a determiner or a pronoun ("touch the crate x2") it is a
     repetition, not modelled: left as typed, so the parser refuses "x2" by name."""
     plural_of = {s: p for p, s in lex.plurals().items()}
     counts = {n: w for w, n in lex.counts().items() if w != "both"}
     for i in range(len(ws.items) - 1, 0, -1):
-        words = _words(ws)
+        words = working_words(ws)
         m = _TIMES.match(words[i])
         noun = words[i - 1]
         if m is None or not is_object_word(noun, lex) or int(m.group(1)) not in counts:
@@ -310,7 +295,7 @@ _STAY = frozenset({"stay", "keep", "staying", "keeping", "remain", "remaining"})
 _NUMBER_START = re.compile(r"^\.?\d")
 
 
-def _comparisons(ws, log: _Log) -> None:
+def _comparisons(ws, log: RewriteLog) -> None:
     """"stay > 1 m from X", "keep <=0.5m from it": a comparison sign typed alone before a number is
     SPEC 8.1's "more than" / "less than" / "at least" / "at most" (an arrow "->" has its "-")."""
     for i in range(len(ws.items) - 2, -1, -1):
@@ -323,7 +308,7 @@ def _comparisons(ws, log: _Log) -> None:
             ws.replace(i, 1, _COMPARED[w])
 
 
-def _shell_and(ws, log: _Log) -> None:
+def _shell_and(ws, log: RewriteLog) -> None:
     """"touch small box && touch big box": a shell's "&&" runs the second after the first: "then"."""
     for i, (_, w) in enumerate(list(ws.items)):
         if w in _SHELL_AND:
@@ -331,13 +316,13 @@ def _shell_and(ws, log: _Log) -> None:
             ws.replace(i, 1, ("then",))
 
 
-def _semicolon_steps(ws, lex: Lexicon, log: _Log) -> None:
+def _semicolon_steps(ws, lex: Lexicon, log: RewriteLog) -> None:
     """"touch red chair; face fridge": a ";" before a verb of a new goal is "then"."""
     for i in range(len(ws.items) - 1, 0, -1):
         src = ws.items[i][0]
         if src <= 0 or ";" not in ws.instruction[ws.spans[src - 1][1]:ws.spans[src][0]]:
             continue
-        words = _words(ws)
+        words = working_words(ws)
         typed = ws.instruction[ws.spans[src][0]:ws.spans[src][1]].lower()  # before the register forms' rewrites
         if words[i] in _REFINING or typed in _REFINING or _meaning(words, i, lex) not in _GOAL_MEANINGS:
             continue
@@ -357,9 +342,9 @@ def _clause_start(ws, words: list[str], i: int, lex: Lexicon) -> int:
     return k
 
 
-def _arrows(ws, lex: Lexicon, log: _Log) -> None:
+def _arrows(ws, lex: Lexicon, log: RewriteLog) -> None:
     """Arrows between steps (see the module's docstring)."""
-    words = _words(ws)
+    words = working_words(ws)
     at = [i for i, w in enumerate(words) if w in ARROWS]
     if not at:
         return
@@ -367,7 +352,7 @@ def _arrows(ws, lex: Lexicon, log: _Log) -> None:
     graspable = _graspable_nouns(lex)
     steps = 0
     for i in reversed(at):
-        words = _words(ws)
+        words = working_words(ws)
         typed = _typed_mark(ws, i)
         if i == 0 or i == len(words) - 1:
             raise UnclearNotationError(f"'{typed}' (word {i + 1}) has no step on one side: write the steps on "
@@ -446,10 +431,10 @@ def _avoiding_at(words: list[str], i: int) -> tuple[str, ...] | None:
     return next((p for p in _AVOIDING if tuple(words[k:k + len(p)]) == p), None)
 
 
-def _route_avoidance(ws, lex: Lexicon, log: _Log) -> None:
+def _route_avoidance(ws, lex: Lexicon, log: RewriteLog) -> None:
     """"ball -> barrel -> crate, avoid cones": an avoidance closing an arrow route is kept along the
     whole route (SPEC 8.4: a negated place after the stages holds over every stage's path)."""
-    words = _words(ws)
+    words = working_words(ws)
     stage = lex.function_words("stage_adverbs")
     last = max((i for i, w in enumerate(words) if w in stage), default=None)
     if last is None:
@@ -467,7 +452,7 @@ def _route_avoidance(ws, lex: Lexicon, log: _Log) -> None:
         return
 
 
-def _verbless_placing(ws, lex: Lexicon, log: _Log) -> None:
+def _verbless_placing(ws, lex: Lexicon, log: RewriteLog) -> None:
     """"red cup on floor", "yellow block to floor near red box", "green can onto the shelf": a clause
     that opens with a thing the gripper can take and goes on with "to" / "onto" / "on (the) floor"
     is putting it there (SPEC 9.8); "X to Y" with Y no surface is moving X next to Y."""
@@ -475,7 +460,7 @@ def _verbless_placing(ws, lex: Lexicon, log: _Log) -> None:
     graspable = _graspable_nouns(lex)
     i = 0
     while i < len(ws.items):
-        words = _words(ws)
+        words = working_words(ws)
         opens = i == 0 or (words[i - 1] in stage or (ws.comma_at(i) and words[i - 1] != "and")) \
             and not _is_verb(words[i - 1], lex)
         end = _np_end(words, i, lex) if opens and not _is_verb(words[i], lex) else None
