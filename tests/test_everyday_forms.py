@@ -5,52 +5,13 @@ and the near misses stay refused (never an exit 0 that means something else). Th
 ones of each construction, not the blind12 / blind13 probes' own."""
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
-from drake_dcg.inference import load_model
-from drake_dcg.inference.front_end import notes, understand
+from drake_dcg.inference.front_end import understand
 from drake_dcg.inference.errors import GroundingError
 from drake_dcg.language.errors import InstructionError
-from drake_dcg.resources import default_model_dir
-from drake_dcg.scene.schema import load_scene
-from drake_dcg.symbols import Constraint
-from drake_dcg.world import WorldModel
 
-SCENES = Path(__file__).resolve().parent / "data" / "cases" / "scenes"
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(default_model_dir())
-
-
-def world(name: str) -> WorldModel:
-    return WorldModel.from_scene(load_scene(SCENES / f"{name}.yaml"))
-
-
-def explicit(model, text: str, scene: str = "default") -> set[Constraint]:
-    g = understand(model, text, world(scene))
-    assert g.question is None, g.question
-    return {c for c in g.constraint_set if not c.is_implicit_collision}
-
-
-def same_as(model, typed: str, plain: str, scene: str = "default") -> set[Constraint]:
-    """`typed` grounds to exactly the set of `plain` (implicit constraints too)."""
-    w = world(scene)
-    g, p = understand(model, typed, w), understand(model, plain, w)
-    assert g.question is None and p.question is None
-    assert g.constraint_set == p.constraint_set, (typed, plain)
-    return {c for c in g.constraint_set if not c.is_implicit_collision}
-
-
-def ignored(model, text: str, scene: str = "default") -> list[str]:
-    return list(understand(model, text, world(scene)).extra["ignored"])
-
-
-def reported(model, text: str, scene: str = "default") -> list[str]:
-    return notes(understand(model, text, world(scene)))
+from helpers import explicit, face, go, hold, ignored, on, reported, same_as, touch, world
 
 
 def refused(model, text: str, scene: str = "default") -> None:
@@ -58,26 +19,6 @@ def refused(model, text: str, scene: str = "default") -> None:
         g = understand(model, text, world(scene))
         if g.question is not None:  # a question is not an answer either
             raise InstructionError(text)
-
-
-def go(x, stage=None, d=None):
-    return Constraint("proximity", "base", x, "terminal", "active", d, stage)
-
-
-def face(x, stage=None):
-    return Constraint("orientation", "base", x, "terminal", "active", None, stage)
-
-
-def touch(x, stage=None):
-    return Constraint("contact", "gripper", x, "terminal", "active", None, stage)
-
-
-def hold(x, stage):
-    return Constraint("holding", "gripper", x, "terminal", "active", None, stage)
-
-
-def on(x, y, stage):
-    return Constraint("on", x, y, "terminal", "active", None, stage)
 
 
 # 1. self-corrections with "actually" / "nah" between two noun phrases

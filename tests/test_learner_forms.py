@@ -5,69 +5,19 @@ reported, and the near misses of each family are still refused (never an exit 0 
 something else). The sentences are new ones of each construction, not the probes' own."""
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
-from drake_dcg.inference import load_model
-from drake_dcg.inference.front_end import notes, understand
+from drake_dcg.inference.front_end import understand
 from drake_dcg.language.errors import DistanceError, UnknownWordError
 from drake_dcg.language.learner_forms import compound_readings, learner_tables
 from drake_dcg.lexicon import load_lexicon
-from drake_dcg.resources import default_model_dir
-from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import START, Constraint
-from drake_dcg.world import WorldModel
 
-SCENES = Path(__file__).resolve().parent / "data" / "cases" / "scenes"
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(default_model_dir())
-
-
-def world(name: str) -> WorldModel:
-    return WorldModel.from_scene(load_scene(SCENES / f"{name}.yaml"))
-
-
-def explicit(model, text: str, scene: str = "default") -> set[Constraint]:
-    g = understand(model, text, world(scene))
-    assert g.question is None, g.question
-    return {c for c in g.constraint_set if not c.is_implicit_collision}
-
-
-def reported(model, text: str, scene: str = "default") -> list[str]:
-    return notes(understand(model, text, world(scene)))
-
-
-def same_as(model, typed: str, plain: str, scene: str = "default") -> set[Constraint]:
-    """`typed` grounds to exactly the set of the plain English `plain` (implicit constraints too)."""
-    w = world(scene)
-    g, p = understand(model, typed, w), understand(model, plain, w)
-    assert g.question is None and p.question is None
-    assert g.constraint_set == p.constraint_set, (typed, plain)
-    return {c for c in g.constraint_set if not c.is_implicit_collision}
-
-
-def go(x, stage=None, d=None):
-    return Constraint("proximity", "base", x, "terminal", "active", d, stage)
+from helpers import avoid, explicit, face, go, reported, same_as, touch, world
 
 
 def side(x, face, frame, stage=None):
     return Constraint("side", "base", x, "terminal", "active", None, stage, side=face, frame=frame)
-
-
-def face(x, stage=None):
-    return Constraint("orientation", "base", x, "terminal", "active", None, stage)
-
-
-def touch(x, stage=None):
-    return Constraint("contact", "gripper", x, "terminal", "active", None, stage)
-
-
-def avoid(x, d=None):
-    return Constraint("proximity", "base", x, "path", "inverted", d)
 
 
 # 1. a side "from" X for "of" X; "nearby of"; "on the left side" as a describing place

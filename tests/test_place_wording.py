@@ -7,40 +7,31 @@ by the session-3 development probes (tests/data/cases/blind/s3_*.jsonl).
 """
 from __future__ import annotations
 
-import os
-from pathlib import Path
-
 import pytest
 
-from drake_dcg.inference import load_model
 from drake_dcg.inference.front_end import understand
-from drake_dcg.resources import default_model_dir
-from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import Constraint
 from drake_dcg.world import WorldModel
 
-REPO = Path(__file__).resolve().parent.parent
+from helpers import explicit_of, world
+
 DEFAULT, KITCHEN, LIVING, YARD = (f"sdf/scenes/{n}.yaml" for n in ("default", "kitchen", "living", "yard"))
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(Path(os.environ.get("DRAKE_DCG_TEST_MODEL") or default_model_dir()))
 
 
 _WORLDS: dict[str, WorldModel] = {}
 
 
-def world(path: str) -> WorldModel:
+def cached_world(path: str) -> WorldModel:
+    """The world of a scene file, loaded once for the module."""
     if path not in _WORLDS:
-        _WORLDS[path] = WorldModel.from_scene(load_scene(REPO / path))
+        _WORLDS[path] = world(path)
     return _WORLDS[path]
 
 
 def grounded(model, text: str, scene: str):
-    g = understand(model, text, world(scene))
+    g = understand(model, text, cached_world(scene))
     assert g.question is None, f"{text!r} asked a question"
-    return {c for c in g.constraint_set if not c.is_implicit_collision}, g
+    return explicit_of(g), g
 
 
 def band(child: str, d: float) -> set[Constraint]:
@@ -154,7 +145,7 @@ def test_go_left_of_with_a_distance_ends_there(model):
     plain, _ = grounded(model, "go about 1 m to the left of the small box", LIVING)
     assert got == plain and band("small_box", 1.0) <= got
     with pytest.raises(ValueError):
-        understand(model, "go left of the small box", world(LIVING))
+        understand(model, "go left of the small box", cached_world(LIVING))
 
 
 def test_go_to_a_distance_in_front_of(model):
@@ -228,7 +219,7 @@ def test_a_lone_side_word_after_an_object_is_not_guessed(model, text):
     """Without "side" after it, "left" / "back" may describe (learners' order) or name a part: the
     words are left as typed and refused, never read as a side."""
     with pytest.raises(ValueError):
-        understand(model, text, world(DEFAULT))
+        understand(model, text, cached_world(DEFAULT))
 
 
 @pytest.mark.parametrize("text, plain", [

@@ -6,75 +6,13 @@ stay refused (never an exit 0 that means something else). The sentences are new 
 construction, not the probes' own."""
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
-from drake_dcg.inference import load_model
-from drake_dcg.inference.front_end import notes, understand
+from drake_dcg.inference.front_end import understand
 from drake_dcg.language.errors import CannotDoError, InstructionError, UnknownWordError
-from drake_dcg.resources import default_model_dir
-from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import START, Constraint
-from drake_dcg.world import WorldModel
 
-SCENES = Path(__file__).resolve().parent / "data" / "cases" / "scenes"
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(default_model_dir())
-
-
-def world(name: str) -> WorldModel:
-    return WorldModel.from_scene(load_scene(SCENES / f"{name}.yaml"))
-
-
-def grounded(model, text: str, scene: str = "default"):
-    g = understand(model, text, world(scene))
-    assert g.question is None, g.question
-    return g
-
-
-def explicit(model, text: str, scene: str = "default") -> set[Constraint]:
-    return {c for c in grounded(model, text, scene).constraint_set if not c.is_implicit_collision}
-
-
-def reported(model, text: str, scene: str = "default") -> list[str]:
-    return notes(understand(model, text, world(scene)))
-
-
-def ignored(model, text: str, scene: str = "default") -> list[str]:
-    return list(grounded(model, text, scene).extra["ignored"])
-
-
-def same_as(model, typed: str, plain: str, scene: str = "default") -> set[Constraint]:
-    """`typed` grounds to exactly the set of the plain English `plain` (implicit constraints too)."""
-    w = world(scene)
-    g, p = understand(model, typed, w), understand(model, plain, w)
-    assert g.question is None and p.question is None
-    assert g.constraint_set == p.constraint_set, (typed, plain)
-    return {c for c in g.constraint_set if not c.is_implicit_collision}
-
-
-def go(x, stage=None, d=None):
-    return Constraint("proximity", "base", x, "terminal", "active", d, stage)
-
-
-def face(x, stage=None):
-    return Constraint("orientation", "base", x, "terminal", "active", None, stage)
-
-
-def touch(x, stage=None):
-    return Constraint("contact", "gripper", x, "terminal", "active", None, stage)
-
-
-def hold(x, stage):
-    return Constraint("holding", "gripper", x, "terminal", "active", None, stage)
-
-
-def on(x, y, stage):
-    return Constraint("on", x, y, "terminal", "active", None, stage)
+from helpers import avoid, explicit, face, go, grounded, hold, ignored, on, reported, same_as, touch, world
 
 
 # 1. emphatic "only" / "itself" after a place word, a pronoun or a time word
@@ -264,10 +202,6 @@ def test_do_it_carefully_and_prepone(model):
 
 
 # 9. distances and clearances said the learners' way
-def avoid(x, d=None, stage=None):
-    return Constraint("proximity", "base", x, "path", "inverted", d, stage)
-
-
 def test_half_metre_and_a_bound_after_the_distance(model):
     assert explicit(model, "stop at half metre distance from the green box") == {
         go("green_box", d=0.75), Constraint("proximity", "base", "green_box", "terminal", "inverted", 0.25)}

@@ -4,32 +4,17 @@ and the lexicon's `front_end.register`). Each family: typed and plain wordings g
 set, and the rewrite or skip is reported. Near misses are still refused."""
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
-from drake_dcg.inference import load_model
 from drake_dcg.inference.front_end import understand
-from drake_dcg.resources import default_model_dir
-from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import Constraint
-from drake_dcg.world import WorldModel
 
-SCENES = Path(__file__).resolve().parent / "data" / "cases" / "scenes"
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(default_model_dir())
-
-
-def _world(name: str) -> WorldModel:
-    return WorldModel.from_scene(load_scene(SCENES / f"{name}.yaml"))
+from helpers import world
 
 
 @pytest.fixture(scope="module")
 def worlds():
-    return {n: _world(n) for n in ("default", "kitchen", "living", "m_kitchen")}
+    return {n: world(n) for n in ("default", "kitchen", "living", "m_kitchen")}
 
 
 def explicit(g) -> set[Constraint]:

@@ -5,60 +5,19 @@ reading is reported, and each family's near misses stay refused (never an exit 0
 something else). The sentences are new ones of each construction, not the probes' own."""
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
-from drake_dcg.inference import load_model
 from drake_dcg.inference.front_end import notes, understand
 from drake_dcg.language.errors import InstructionError
-from drake_dcg.resources import default_model_dir
-from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import Constraint
-from drake_dcg.world import WorldModel
 
-SCENES = Path(__file__).resolve().parent / "data" / "cases" / "scenes"
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(default_model_dir())
-
-
-def world(name: str) -> WorldModel:
-    return WorldModel.from_scene(load_scene(SCENES / f"{name}.yaml"))
-
-
-def grounded(model, text: str, scene: str):
-    g = understand(model, text, world(scene))
-    assert g.question is None, g.question
-    return g
-
-
-def explicit(model, text: str, scene: str) -> set[Constraint]:
-    return {c for c in grounded(model, text, scene).constraint_set if not c.is_implicit_collision}
+from helpers import explicit, go, grounded, hold, on, touch, world
 
 
 def refused(model, text: str, scene: str) -> str:
     with pytest.raises(ValueError) as e:
         understand(model, text, world(scene)).answered()
     return str(e.value)
-
-
-def touch(x, stage=None):
-    return Constraint("contact", "gripper", x, "terminal", "active", None, stage)
-
-
-def hold(x, stage=None):
-    return Constraint("holding", "gripper", x, "terminal", "active", None, stage)
-
-
-def on(x, y, stage):
-    return Constraint("on", x, y, "terminal", "active", None, stage)
-
-
-def go(x, stage=None):
-    return Constraint("proximity", "base", x, "terminal", "active", None, stage)
 
 
 # 1. the support of "pick up / take X from Y" counts for the scene's name words (SPEC 9.6)

@@ -4,78 +4,18 @@ the plain wording gives, every rewrite is reported, and notation whose meaning i
 refused naming the mark. The sentences are new ones of each construction, not the probes' own."""
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
-from drake_dcg.inference import load_model
 from drake_dcg.inference.front_end import notes, understand
 from drake_dcg.language.errors import DistanceError, UnknownWordError
 from drake_dcg.language.terse_forms import UnclearNotationError
-from drake_dcg.resources import default_model_dir
-from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import FLOOR, START, Constraint
-from drake_dcg.world import WorldModel
 
-ROOT = Path(__file__).resolve().parent.parent
-SCENES = {"default": ROOT / "tests" / "data" / "cases" / "scenes" / "default.yaml",
-          "m_kitchen": ROOT / "tests" / "data" / "cases" / "scenes" / "m_kitchen.yaml",
-          "kitchen": ROOT / "sdf" / "scenes" / "kitchen.yaml",
-          "yard": ROOT / "sdf" / "scenes" / "yard.yaml"}
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(default_model_dir())
-
-
-def world(name: str) -> WorldModel:
-    return WorldModel.from_scene(load_scene(SCENES[name]))
-
-
-def grounded(model, text: str, scene: str):
-    g = understand(model, text, world(scene))
-    assert g.question is None, g.question
-    return g
-
-
-def explicit(model, text: str, scene: str = "default") -> set[Constraint]:
-    return {c for c in grounded(model, text, scene).constraint_set if not c.is_implicit_collision}
-
-
-def same_as(model, typed: str, plain: str, scene: str = "default") -> set[Constraint]:
-    """`typed` grounds to exactly the set of the plain wording `plain` (implicit constraints too)."""
-    g, p = grounded(model, typed, scene), grounded(model, plain, scene)
-    assert g.constraint_set == p.constraint_set, (typed, plain)
-    return {c for c in g.constraint_set if not c.is_implicit_collision}
-
-
-def go(x, stage=None, d=None):
-    return Constraint("proximity", "base", x, "terminal", "active", d, stage)
+from helpers import avoid, explicit, face, go, grounded, hold, on, same_as, touch, world
 
 
 def away(x, stage=None, d=None):
     return Constraint("proximity", "base", x, "terminal", "inverted", d, stage)
-
-
-def avoid(x, stage=None):
-    return Constraint("proximity", "base", x, "path", "inverted", None, stage)
-
-
-def touch(x, stage=None):
-    return Constraint("contact", "gripper", x, "terminal", "active", None, stage)
-
-
-def face(x, stage=None):
-    return Constraint("orientation", "base", x, "terminal", "active", None, stage)
-
-
-def held(x, stage=None):
-    return Constraint("holding", "gripper", x, "terminal", "active", None, stage)
-
-
-def on(x, y, stage=None):
-    return Constraint("on", x, y, "terminal", "active", None, stage)
 
 
 # --------------------------------------------------------------------------- stage marks
@@ -112,24 +52,24 @@ def test_shell_and_and_a_semicolon_before_a_verb_are_then(model):
 
 def test_an_avoidance_closing_an_arrow_route_holds_along_every_step(model):
     assert explicit(model, "red box -> green box, avoid the yellow chair") == \
-        {go("red_box", 1), go("green_box", 2), avoid("yellow_chair", 1), avoid("yellow_chair", 2)}
+        {go("red_box", 1), go("green_box", 2), avoid("yellow_chair", stage=1), avoid("yellow_chair", stage=2)}
 
 
 # --------------------------------------------------------------------------- moving things (SPEC 9.8)
 
 def test_an_arrow_from_a_graspable_thing_to_a_surface_moves_it_there(model):
     assert same_as(model, "blue block -> black shelf", "move the blue block to the black shelf", "m_kitchen") == \
-        {held("blue_block", 1), on("blue_block", "black_shelf", 2)}
+        {hold("blue_block", 1), on("blue_block", "black_shelf", 2)}
     # a scene name typed with "_": the name's own word settles the table (reported)
     g = grounded(model, "green can -> wood_table", "m_kitchen")
     assert {c for c in g.constraint_set if not c.is_implicit_collision} == \
-        {held("green_can", 1), on("green_can", "wood_table", 2)}
+        {hold("green_can", 1), on("green_can", "wood_table", 2)}
     assert any("wood_table" in line for line in notes(g))
 
 
 def test_two_arrow_moves_separated_by_a_comma_are_done_one_after_the_other(model):
     assert explicit(model, "yellow block -> wood_table, red cup -> black shelf", "m_kitchen") == \
-        {held("yellow_block", 1), on("yellow_block", "wood_table", 2), held("red_cup", 3), on("red_cup", "black_shelf", 4)}
+        {hold("yellow_block", 1), on("yellow_block", "wood_table", 2), hold("red_cup", 3), on("red_cup", "black_shelf", 4)}
 
 
 def test_an_arrow_from_a_graspable_thing_to_something_that_is_no_surface_is_refused_naming_it(model):
@@ -146,15 +86,15 @@ def test_an_arrow_with_nothing_on_one_side_is_refused_naming_it(model):
 
 def test_a_verbless_thing_onto_a_place_is_putting_it_there(model):
     assert explicit(model, "yellow block on the floor", "m_kitchen") == \
-        {held("yellow_block", 1), on("yellow_block", FLOOR, 2)}
+        {hold("yellow_block", 1), on("yellow_block", FLOOR, 2)}
     assert same_as(model, "red cup to floor next to red box", "put the red cup on the floor next to the red box",
-                   "m_kitchen") == {held("red_cup", 1), Constraint("proximity", "red_cup", "red_box", "terminal",
+                   "m_kitchen") == {hold("red_cup", 1), Constraint("proximity", "red_cup", "red_box", "terminal",
                                                                     "active", None, 2)}
     assert explicit(model, "blue block on top of yellow block", "m_kitchen") == \
-        {held("blue_block", 1), on("blue_block", "yellow_block", 2)}
+        {hold("blue_block", 1), on("blue_block", "yellow_block", 2)}
     g = grounded(model, "blue block on yellow block", "m_kitchen")
     assert {c for c in g.constraint_set if not c.is_implicit_collision} == \
-        {held("blue_block", 1), on("blue_block", "yellow_block", 2)}
+        {hold("blue_block", 1), on("blue_block", "yellow_block", 2)}
     # (read by manipulation_language's verbless put since the merge, which reports no rewrite: known gap)
 
 
@@ -164,9 +104,9 @@ def test_a_place_that_describes_the_thing_keeps_its_go_to_meaning(model):
 
 
 def test_pick_and_put_wording_still_reads_as_before(model):
-    assert explicit(model, "can you pick up the can", "m_kitchen") == {held("green_can")}
+    assert explicit(model, "can you pick up the can", "m_kitchen") == {hold("green_can")}
     assert explicit(model, "pick up the red cup -> put it on the black shelf", "m_kitchen") == \
-        {held("red_cup", 1), on("red_cup", "black_shelf", 2)}
+        {hold("red_cup", 1), on("red_cup", "black_shelf", 2)}
     assert explicit(model, "can you go to the red box") == {go("red_box")}
 
 
@@ -197,7 +137,7 @@ def test_a_repetition_and_a_distance_without_its_unit_stay_refused_by_name(model
 
 def test_an_arrow_after_moving_a_thing_gives_its_place(model):
     assert same_as(model, "move the red cup -> black shelf", "move the red cup to the black shelf", "m_kitchen") == \
-        {held("red_cup", 1), on("red_cup", "black_shelf", 2)}
+        {hold("red_cup", 1), on("red_cup", "black_shelf", 2)}
 
 
 def test_a_comparison_sign_before_a_distance_is_its_words(model):
