@@ -3,26 +3,18 @@ sink, buddy", "go to the fridge, good boy") name the robot, not a goal (SPEC 9.4
 no goal): they are skipped and reported, and the framing after them is framing again."""
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import pytest
 
-from drake_dcg.inference import load_model
 from drake_dcg.inference.front_end import understand
 from drake_dcg.language.errors import InstructionError
-from drake_dcg.resources import default_model_dir
 from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import Constraint
 from drake_dcg.world import WorldModel
 
 REPO = Path(__file__).resolve().parent.parent
 FRIDGE = {Constraint("proximity", "base", "white_fridge", "terminal", "active")}
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(Path(os.environ.get("DRAKE_DCG_TEST_MODEL") or default_model_dir()))
 
 
 @pytest.fixture(scope="module")

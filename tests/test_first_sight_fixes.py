@@ -7,30 +7,14 @@
 """
 from __future__ import annotations
 
-import os
-from pathlib import Path
-
 import pytest
 
-from drake_dcg.inference import load_model
 from drake_dcg.inference.front_end import understand
 from drake_dcg.inference.manipulation_language import ManipulationError
 from drake_dcg.language.errors import InstructionError
-from drake_dcg.resources import default_model_dir
-from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import Constraint
-from drake_dcg.world import WorldModel
 
-REPO = Path(__file__).resolve().parent.parent
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(Path(os.environ.get("DRAKE_DCG_TEST_MODEL") or default_model_dir()))
-
-
-def world(path):
-    return WorldModel.from_scene(load_scene(REPO / path))
+from helpers import world
 
 
 def explicit(model, text, path):

@@ -9,25 +9,18 @@ from pathlib import Path
 
 import pytest
 
-from drake_dcg.inference import load_model
 from drake_dcg.inference.front_end import understand
 from drake_dcg.language.chart import Chart
 from drake_dcg.language.errors import DistanceError, InstructionError, UnknownWordError, UnparseableError
 from drake_dcg.language.normalize import goal_free_words
 from drake_dcg.language.parser import load_grammar, parse, parse_scored
 from drake_dcg.lexicon import load_lexicon
-from drake_dcg.resources import default_model_dir
 from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import Constraint
 from drake_dcg.world import WorldModel
 
 SCENES = Path(__file__).resolve().parent / "data" / "cases" / "scenes"
 LEX = load_lexicon()
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(default_model_dir())
 
 
 @pytest.fixture(scope="module")

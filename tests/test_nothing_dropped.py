@@ -4,7 +4,6 @@ proximity(base, X, path, inverted) only. A property test draws instructions from
 families of SPEC 9.4 and checks the answers against the objects they name."""
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import pytest
@@ -12,25 +11,18 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from drake_dcg.cases import iter_cases
-from drake_dcg.inference import load_model
 from drake_dcg.inference.alternatives import ground_instruction
 from drake_dcg.inference.errors import GroundingError
 from drake_dcg.inference.front_end import understand
 from drake_dcg.inference.nothing_dropped import check_nothing_dropped, object_phrases
 from drake_dcg.language.errors import DroppedPhraseError, InstructionError
 from drake_dcg.lexicon import load_lexicon
-from drake_dcg.resources import default_model_dir
 from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import Constraint
 from drake_dcg.world import WorldModel
 
 ROOT = Path(__file__).resolve().parents[1]
 CASES = ROOT / "tests" / "data" / "cases"
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(default_model_dir())
 
 
 @pytest.fixture(scope="module")
@@ -149,7 +141,6 @@ def test_property_over_the_case_files_every_object_phrase_is_used(model):
                 assert not objs or objs & used, (case.id, np_.text())
             checked += 1
     assert checked > 50
-
 
 
 # ---- property over the grammar: sentences drawn from grammar.pcfg, words of the default scene ----

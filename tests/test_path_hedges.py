@@ -7,25 +7,15 @@
 """
 from __future__ import annotations
 
-import os
-from pathlib import Path
-
 import pytest
 
-from drake_dcg.inference import load_model
 from drake_dcg.inference.front_end import understand
 from drake_dcg.inference.nothing_dropped import PathHedgeError, PlaceOnObjectError
-from drake_dcg.resources import default_model_dir
 from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import Constraint
 from drake_dcg.world import WorldModel
 
 SCENE = "tests/data/cases/scenes/m_kitchen.yaml"
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(Path(os.environ.get("DRAKE_DCG_TEST_MODEL") or default_model_dir()))
 
 
 @pytest.fixture(scope="module")

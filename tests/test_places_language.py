@@ -3,27 +3,20 @@ frames, explicit frame words, the ambiguous left/right, the start, between, past
 round-3 cases of these families (shared/cases/round3.jsonl, copied under tests/data/cases)."""
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import pytest
 
 from drake_dcg.cases import load_cases
-from drake_dcg.inference import load_model
 from drake_dcg.inference.alternatives import ground_instruction
 from drake_dcg.inference.evaluate import evaluate
 from drake_dcg.inference.places import AmbiguousSideError, PairCountError
-from drake_dcg.resources import default_model_dir, scene_path
+from drake_dcg.resources import scene_path
 from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import START, Constraint
 from drake_dcg.world import WorldModel
 
 CASES = Path(__file__).parent / "data" / "cases" / "round3_places.jsonl"
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(Path(os.environ.get("DRAKE_DCG_TEST_MODEL") or default_model_dir()))
 
 
 def world(name):

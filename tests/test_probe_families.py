@@ -5,43 +5,19 @@ start as a stage, Spanish-style "after", run-on and gapped manipulation stages, 
 between sentences, emoji; and the refusals that keep an exit 0 from meaning something else."""
 from __future__ import annotations
 
-import os
-from pathlib import Path
-
 import pytest
 
-from drake_dcg.inference import load_model
 from drake_dcg.inference.front_end import understand
 from drake_dcg.inference.manipulation_language import ManipulationError
 from drake_dcg.language.errors import DroppedPhraseError
-from drake_dcg.resources import default_model_dir
-from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import FLOOR, START, Constraint
-from drake_dcg.world import WorldModel
 
-SCENES = Path(__file__).parent / "data" / "cases" / "scenes"
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(Path(os.environ.get("DRAKE_DCG_TEST_MODEL") or default_model_dir()))
-
-
-def world(name):
-    return WorldModel.from_scene(load_scene(SCENES / f"{name}.yaml"))
+from helpers import hold, on, world
 
 
 def explicit(model, text, scene="m_kitchen"):
     g = understand(model, text, world(scene)).answered()
     return {c for c in g.constraint_set if not c.is_implicit_collision}
-
-
-def hold(x, stage=None):
-    return Constraint("holding", "gripper", x, "terminal", "active", None, stage)
-
-
-def on(x, y, stage=None):
-    return Constraint("on", x, y, "terminal", "active", None, stage)
 
 
 def near(x, y, stage=None, parent=None):

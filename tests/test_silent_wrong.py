@@ -9,9 +9,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from drake_dcg.cli import main
-from drake_dcg.inference import load_model
 from drake_dcg.inference.alternatives import ground_instruction
-from drake_dcg.resources import default_model_dir, default_scene_path
+from drake_dcg.resources import default_scene_path
 from drake_dcg.scene.schema import load_scene
 from drake_dcg.world import WorldModel
 
@@ -19,11 +18,6 @@ DATA = Path(__file__).parent / "data"
 TWO_BOXES = DATA / "scenes" / "two_boxes.yaml"
 THREE_BOXES = DATA / "scenes" / "three_boxes.yaml"
 PROPERTY = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(default_model_dir())
 
 
 def world(path: Path) -> WorldModel:

@@ -12,16 +12,12 @@ shipped model), so these rows check the model a branch trains, not only the ship
 """
 from __future__ import annotations
 
-import os
-from pathlib import Path
-
 import pytest
 
-from drake_dcg.inference import load_model
 from drake_dcg.inference.alternatives import ground_instruction
 from drake_dcg.inference.errors import GroundingError, NoGoalError
 from drake_dcg.language.errors import DistanceError, OutOfScopeError, UnknownWordError
-from drake_dcg.resources import default_model_dir, scene_path
+from drake_dcg.resources import scene_path
 from drake_dcg.scene.schema import load_scene, parse_scene
 from drake_dcg.symbols import Constraint
 from drake_dcg.world import WorldModel
@@ -50,11 +46,6 @@ CHAIRS = {"robot": "mobile_manipulator", "robot_pose": [0.0, 0.0, 0.0], "workspa
     {"name": "orange_table", "type": "table", "color": "orange", "size": [0.6, 1.0, 0.75], "pose": [-2.0, 0.8, 0.0]},
 ]}
 INLINE = {"props": PROPS, "chairs": CHAIRS}
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(Path(os.environ.get("DRAKE_DCG_TEST_MODEL") or default_model_dir()))
 
 
 _WORLDS: dict[str, WorldModel] = {}

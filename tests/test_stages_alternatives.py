@@ -9,17 +9,18 @@ import pytest
 
 from drake_dcg.cases import CaseFormatError, load_cases
 from drake_dcg.cli import main
-from drake_dcg.inference import load_model
 from drake_dcg.inference.alternatives import ground_instruction
 from drake_dcg.inference.errors import AmbiguousReferenceError, NoReferentError
 from drake_dcg.inference.evaluate import evaluate
 from drake_dcg.language.parser import parse
 from drake_dcg.language.structure import (TooManyAlternativesError, TooManyStagesError, analyse_structure)
 from drake_dcg.lexicon import load_lexicon
-from drake_dcg.resources import default_model_dir, default_scene_path
+from drake_dcg.resources import default_scene_path
 from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import MAX_STAGES, Constraint
 from drake_dcg.world import WorldModel
+
+from helpers import world
 
 SCENES = Path(__file__).parent / "data" / "cases" / "scenes"
 
@@ -108,15 +109,6 @@ def test_then_is_no_longer_out_of_scope():
 
 
 # --------------------------------------------------------------------------- grounding
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(default_model_dir())
-
-
-def world(name: str) -> WorldModel:
-    return WorldModel.from_scene(load_scene(SCENES / f"{name}.yaml"))
 
 
 def explicit_sets(g) -> set[frozenset[tuple]]:

@@ -21,11 +21,6 @@ SCENE = ROOT / "sdf" / "scenes" / "default.yaml"
 
 
 @pytest.fixture(scope="module")
-def model():
-    return load_model(default_model_dir())
-
-
-@pytest.fixture(scope="module")
 def world():
     return WorldModel.from_scene(load_scene(SCENE))
 

@@ -8,43 +8,20 @@
 """
 from __future__ import annotations
 
-import os
-from pathlib import Path
-
 import pytest
 
-from drake_dcg.inference import load_model
 from drake_dcg.inference.front_end import understand
-from drake_dcg.resources import default_model_dir
-from drake_dcg.scene.schema import load_scene
 from drake_dcg.symbols import Constraint
-from drake_dcg.world import WorldModel
 
-REPO = Path(__file__).resolve().parent.parent
+from helpers import hold, on, world
+
 KITCHEN = "tests/data/cases/scenes/m_kitchen.yaml"
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(Path(os.environ.get("DRAKE_DCG_TEST_MODEL") or default_model_dir()))
-
-
-def world(path):
-    return WorldModel.from_scene(load_scene(REPO / path))
 
 
 def explicit(model, text, path=KITCHEN):
     g = understand(model, text, world(path))
     assert g.question is None
     return {c for c in g.constraint_set if not c.is_implicit_collision}
-
-
-def hold(x, stage=None):
-    return Constraint("holding", "gripper", x, "terminal", "active", None, stage)
-
-
-def on(x, y, stage=None):
-    return Constraint("on", x, y, "terminal", "active", None, stage)
 
 
 @pytest.mark.parametrize("text", ["please take red cup", "pls take red cup", "plz take red cup",
