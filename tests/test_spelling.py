@@ -11,26 +11,15 @@ from pathlib import Path
 
 import pytest
 
-from drake_dcg.inference import load_model
 from drake_dcg.inference.front_end import understand, vocabulary
 from drake_dcg.language import spelling
 from drake_dcg.language.errors import UnknownWordError
 from drake_dcg.lexicon import load_lexicon
-from drake_dcg.resources import default_model_dir
-from drake_dcg.scene.schema import load_scene
-from drake_dcg.world import WorldModel
+
+from helpers import world
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = ROOT / "tests" / "data" / "cases" / "scenes"
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(default_model_dir())
-
-
-def world(name: str) -> WorldModel:
-    return WorldModel.from_scene(load_scene(SCENES / f"{name}.yaml"))
 
 
 @pytest.fixture(scope="module")

@@ -15,28 +15,18 @@ from pathlib import Path
 import pytest
 
 from drake_dcg.cli import main
-from drake_dcg.inference import load_model
 from drake_dcg.inference import manipulation_language as ml
 from drake_dcg.inference.front_end import notes, understand
 from drake_dcg.language import synonyms
 from drake_dcg.language.errors import InstructionError, UnknownWordError
 from drake_dcg.lexicon import load_lexicon
-from drake_dcg.resources import data_dir, default_model_dir
-from drake_dcg.scene.schema import load_scene
-from drake_dcg.world import WorldModel
+from drake_dcg.resources import data_dir
+
+from helpers import world
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = ROOT / "tests" / "data" / "cases" / "scenes"
 LEX = load_lexicon()
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(default_model_dir())
-
-
-def world(name: str) -> WorldModel:
-    return WorldModel.from_scene(load_scene(SCENES / f"{name}.yaml"))
 
 
 def constraint_set(g):
