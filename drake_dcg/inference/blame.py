@@ -14,17 +14,20 @@ or the floor, a surface (9.8). `blamed(...)` returns the refusal to give instead
 """
 from __future__ import annotations
 
+import difflib
 import re
 from contextvars import ContextVar
 
 from drake_dcg.inference.errors import GroundingError
-from drake_dcg.language.errors import UnknownWordError, UnparseableError
+from drake_dcg.language.errors import OutOfScopeError, UnknownWordError, UnparseableError, placed_clause
 from drake_dcg.language.scope import CARRYING, MOVING_OBJECTS
-from drake_dcg.symbols import FLOOR
+from drake_dcg.symbols import FLOOR, START
 from drake_dcg.world import WorldModel
 
 # the words SPEC 9.8's reader takes for the ground as a surface ("put it on the floor")
 SURFACE_WORDS = frozenset({FLOOR, "ground"})
+# SPEC 9.2's landmark the front end writes for "where you started", "your starting position"
+START_WORDS = frozenset({START})
 # at most this many starts of a sentence are grounded to find the longest that is an instruction
 MAX_STARTS = 16
 # set while the starts of a sentence are grounded: a refusal inside is only "not an instruction"
@@ -40,7 +43,7 @@ class NotNamedError(GroundingError):
 def readable_words(world: WorldModel, lex) -> frozenset[str]:
     """Words outside the lexicon that are read all the same: the scene's name words and the floor."""
     names = {w for n in world.names for w in re.split(r"[_\W\d]+", n.lower()) if len(w) > 1}
-    return frozenset(w for w in names | SURFACE_WORDS if not lex.is_known(w))
+    return frozenset(w for w in names | SURFACE_WORDS | START_WORDS if not lex.is_known(w))
 
 
 def blamed(error: UnknownWordError, instruction: str, world: WorldModel, lex, grounds) -> Exception:
@@ -58,9 +61,58 @@ def blamed(error: UnknownWordError, instruction: str, world: WorldModel, lex, gr
         return UnknownWordError(*kept[0], error.instruction, tuple(kept[1:]), also=also)
     token = _DIAGNOSING.set(True)
     try:
-        return _cannot_follow(instruction, lex, grounds, also, _meanings(error, world))
+        return _cannot_follow(instruction, lex, grounds, also, _meanings(error, world), readable)
     finally:
         _DIAGNOSING.reset(token)
+
+
+def moving_blamed(error: OutOfScopeError, instruction: str, world: WorldModel, lex, grounds, objects) -> Exception:
+    """The refusal for `instruction` in place of the motion grammar's "picking up or carrying objects
+    (or moving objects) is not supported", which SPEC 9.8 makes untrue: the robot picks up, carries
+    and places. Said instead: where the sentence stops being an instruction (its longest start that
+    is one and the word after it), else why the object named cannot be picked up (its width, mass,
+    height, what rests on it), else what to add ("say where to put it"). `objects(text)` gives the
+    objects a reading of `text` uses (None when it is no instruction); `error` itself for another
+    out-of-scope phrase."""
+    if error.what not in (CARRYING, MOVING_OBJECTS) or _DIAGNOSING.get():
+        return error
+    token = _DIAGNOSING.set(True)
+    try:
+        said = _cannot_follow(instruction, lex, grounds, "", "")
+        if said.position is not None:
+            return said
+        # "move the chair": the object the verb names, read as a place ("go to the chair")
+        verb, _, rest = error.phrase.partition(" ")
+        named = objects(f"go to {rest}") if rest else None
+    finally:
+        _DIAGNOSING.reset(token)
+    from drake_dcg.scene.graspability import grasp_problems
+
+    if named and len(named) == 1:
+        x = next(iter(named))
+        problems = grasp_problems(world, x)
+        if problems:
+            return MovingRefusal("not-graspable", f'"{error.phrase}" (word {error.position + 1}): cannot pick up '
+                                 f'{x}: {"; ".join(p.message for p in problems)}', error)
+        return MovingRefusal("unparseable", f'"{error.phrase}" (word {error.position + 1}): to move {x}, say where '
+                             f'to put it (e.g. "put the {_spoken(x)} on the table", "move the {_spoken(x)} next to '
+                             f'the box"); to go to it, "go to the {_spoken(x)}"', error)
+    return MovingRefusal("unparseable", f'"{error.phrase}" (word {error.position + 1}): say which one object to pick '
+                         f'up and where to put it (e.g. "pick up the cup and put it on the table")', error)
+
+
+class MovingRefusal(UnparseableError):
+    """A request to move an object that SPEC 9.8's reader cannot take, said with its reason
+    (`kind`: SPEC 9.7's refusal kind)."""
+
+    def __init__(self, kind: str, message: str, error: OutOfScopeError):
+        super().__init__(message, error.position, "")
+        self.kind = kind
+
+
+def _spoken(name: str) -> str:
+    """An object's name as said ("yellow_chair" -> "yellow chair")."""
+    return re.sub(r"[_\d]+", " ", name).strip()
 
 
 def _meanings(error: UnknownWordError, world: WorldModel) -> str:
@@ -70,6 +122,8 @@ def _meanings(error: UnknownWordError, world: WorldModel) -> str:
     for word in dict.fromkeys(w for w, _, _ in error.unknown):
         if word in SURFACE_WORDS:
             out.append(f'"{word}" is the floor, read as a surface to put things on ("put the cup on the floor")')
+        elif word in START_WORDS:
+            out.append(f'"{word}" is where the robot started ("go back to the start")')
         else:
             names = sorted(n for n in world.names if word in re.split(r"[_\W\d]+", n.lower()))
             out.append(f'"{word}" names {" or ".join(names)}')
@@ -90,12 +144,86 @@ def _placed(unknown, shown: str):
     return out
 
 
-def _cannot_follow(instruction: str, lex, grounds, also: str = "", meanings: str = "") -> UnparseableError:
+def verbless_blamed(error: UnparseableError, instruction: str, world: WorldModel, lex, grounds) -> Exception:
+    """The refusal for a sentence with no verb ("green can on the wood table next to the cup",
+    "yellow block up on the red box") in place of the grammar's, which quotes the "go to" SPEC 9.4
+    puts before a bare object phrase: where the sentence as typed stops being an instruction, and
+    "put" offered before it when that reading grounds (tried first), naming the object to move."""
+    typed = instruction.split()
+    if _DIAGNOSING.get() or not typed or not _verbless(typed, lex, readable_words(world, lex)):
+        return error
+    token = _DIAGNOSING.set(True)
+    try:
+        return _cannot_follow(instruction, lex, grounds, known=readable_words(world, lex))
+    finally:
+        _DIAGNOSING.reset(token)
+
+
+# at most this many "read X as Y" notes are added to a refusal that quotes the words as read
+MAX_READ_NOTES = 4
+
+
+def with_readings(error: UnparseableError, instruction: str) -> UnparseableError:
+    """The grammar's refusal, which quotes the words as read (SPEC 9.4's rewrites, "go to" before
+    a bare object phrase), with what was read for what the person typed: 'I read "a metre off" as
+    "at least 1 metre from"; I added "go to"', so every word named can be found in what was typed.
+    `error` itself when it quotes the words as typed."""
+    m = re.match(r'"([^"]+)" is not an instruction the grammar accepts', str(error))
+    if not m:
+        return error
+    typed = [w for w in (_word(w).lower() for w in instruction.split()) if w]
+    read = [w for w in (_word(w).lower() for w in m.group(1).split()) if w]
+    notes = []
+    for op, i1, i2, j1, j2 in difflib.SequenceMatcher(a=typed, b=read, autojunk=False).get_opcodes():
+        was, now = " ".join(typed[i1:i2]), " ".join(read[j1:j2])
+        if op == "replace" and re.sub(r"[\s']", "", was) != re.sub(r"[\s']", "", now).replace("not", "nt"):
+            notes.append(f'"{was}" as "{now}"')
+        elif op == "insert":
+            notes.append(f'"{now}" added')
+    if not notes:
+        return error
+    said = "; ".join(notes[:MAX_READ_NOTES])
+    out = UnparseableError(f"{error} (as typed: {said})", error.position, error.prefix, error.nearby)
+    return out
+
+
+# words that end a bare object phrase's head ("green can | on the wood table")
+_PLACE_WORDS = frozenset({"on", "onto", "to", "next", "near", "by", "in", "into", "inside", "under", "up", "beside",
+                          "behind", "left", "right", "between", "then", "and", "off", "over", "from", "at"})
+
+
+def _put_fix(typed: list[str], lex, grounds, known: frozenset[str]) -> str:
+    """For a sentence with no verb: "put" offered before it when that grounds, naming the object
+    to move ("to move the green can, begin with "put": did you mean ...?"), else which verbs
+    begin an instruction; "" when the sentence has a verb."""
+    if not _verbless(typed, lex, known):
+        return ""
+    head = []
+    for w in typed:
+        b = _word(w).lower()
+        if b in _PLACE_WORDS or not b:
+            break
+        head.append(b)
+    head = [w for w in head if w not in ("the", "a", "an")]
+    if not head:
+        return '; begin with a verb, e.g. "put the cup on the table" or "go to the table"'
+    thing = " ".join(head)
+    text = " ".join(typed).rstrip(".!")
+    put = f"put {text[0].lower()}{text[1:]}"
+    if grounds(put):
+        return (f'; a phrase with no verb is read as going to it: to move the {thing}, begin with "put" '
+                f'(did you mean "{put}"?)')
+    return (f'; begin with a verb: "put the {thing} on ..." to move it, "go to the {thing}" to go there')
+
+
+def _cannot_follow(instruction: str, lex, grounds, also: str = "", meanings: str = "",
+                   known: frozenset[str] = frozenset()) -> UnparseableError:
     """Where the sentence stops being an instruction: the longest start that is one and the word
     after it, quoted as typed (word numbers count the typed words)."""
     typed = instruction.split()
     text = " ".join(typed)
-    extra = f"; also, {also}" if also else ""
+    extra = f"; also, {placed_clause(also, text)}" if also else ""  # numbered as typed too
+    put = _put_fix(typed, lex, grounds, known)
     for n in range(len(typed) - 1, max(0, len(typed) - 1 - MAX_STARTS), -1):
         start = " ".join(typed[:n])
         if not _word(start) or not grounds(start):
@@ -108,12 +236,15 @@ def _cannot_follow(instruction: str, lex, grounds, also: str = "", meanings: str
             joined = f"{alone} and {' '.join(typed[n:])}"
             fix = (f'; did you mean "{joined}"?' if grounds(joined) else
                    '; join two steps with "and" or "then"')
-        if not fix and not any(_is_verb(w, lex) for w in typed[:n]):
+        if not fix and put:
+            fix = put
+        elif not fix and _verbless(typed[:n], lex):
             fix = '; begin with a verb, e.g. "put the cup on the table" or "go to the table"'
         return UnparseableError(f'"{text}" is not an instruction the robot reads: "{word}" (word {n + 1}) cannot '
                                 f'follow "{start.rstrip(",;")}"; "{alone}" alone would be one{fix}{extra}', n, alone)
-    return UnparseableError(f'"{text}" is not an instruction the robot reads ({meanings}), and no start of it is '
-                            f'one: say it as "go to ...", "pick up ..." or "put ... on ..."{extra}', None, "")
+    said = f" ({meanings})" if meanings else ""
+    return UnparseableError(f'"{text}" is not an instruction the robot reads{said}, and no start of it is '
+                            f'one: say it as "go to ...", "pick up ..." or "put ... on ..."{put}{extra}', None, "")
 
 
 def _is_verb(word: str, lex) -> bool:
@@ -122,6 +253,14 @@ def _is_verb(word: str, lex) -> bool:
 
     word = _word(word).lower()
     return word in VERBS or "VB" in lex.tags(word)
+
+
+def _verbless(words, lex, known: frozenset[str] = frozenset()) -> bool:
+    """Words with no verb in them: every one a lexicon word (or one of `known`, the scene's name
+    words) and none a verb (a word the lexicon lacks that the start was read with, "Retrieve",
+    "deposit", is a verb the front end read)."""
+    bare = [_word(w).lower() for w in words if _word(w)]
+    return all(lex.is_known(w) or w in known for w in bare) and not any(_is_verb(w, lex) for w in bare)
 
 
 def _without_marker(start: str) -> str:

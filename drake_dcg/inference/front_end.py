@@ -27,7 +27,7 @@ from dataclasses import replace
 
 from drake_dcg.inference.alternatives import _lexicon_of, ground_raising as ground_instruction
 from drake_dcg.inference.result import Grounding
-from drake_dcg.language.errors import (DroppedPhraseError, InstructionError, SpellingChoiceError,
+from drake_dcg.language.errors import (DroppedPhraseError, InstructionError, OutOfScopeError, SpellingChoiceError,
                                        UnknownWordError, UnparseableError)
 from drake_dcg.language.normalize import Reading, read_request
 from drake_dcg.language.probe_forms import reword
@@ -61,6 +61,41 @@ def understand(model, instruction: str, world: WorldModel, answer: str | None = 
         return _understood(model, instruction, world, lex, answer)
     except UnknownWordError as e:
         raise _blamed(model, e, instruction, world, lex) from None
+    except OutOfScopeError as e:  # the motion grammar's "picking up is not supported" (untrue: SPEC 9.8)
+        raise _moving_blamed(model, e, instruction, world, lex) from None
+    except UnparseableError as e:  # a sentence with no verb: said as typed, "put" offered (inference.blame)
+        raise _verbless_blamed(model, e, instruction, world, lex) from None
+
+
+def _verbless_blamed(model, error: UnparseableError, instruction: str, world: WorldModel, lex: Lexicon) -> Exception:
+    from drake_dcg.inference.blame import verbless_blamed, with_readings
+
+    def grounds(text: str) -> bool:
+        try:
+            _understood(model, text, world, lex)
+        except ValueError:
+            return False
+        return True
+    blamed = verbless_blamed(error, instruction, world, lex, grounds)
+    return with_readings(error, instruction) if blamed is error else blamed
+
+
+def _moving_blamed(model, error: OutOfScopeError, instruction: str, world: WorldModel, lex: Lexicon) -> Exception:
+    """The refusal naming why a request to move an object is not read (inference.blame)."""
+    from drake_dcg.inference.blame import moving_blamed
+
+    def reading(text: str):
+        try:
+            return _understood(model, text, world, lex)
+        except ValueError:
+            return None
+
+    def objects(text: str):
+        g = reading(text)
+        if g is None or getattr(g, "question", None):
+            return None
+        return {c.child for c in g.constraint_set if str(c.expression) == "active" and c.child in world.names} or None
+    return moving_blamed(error, instruction, world, lex, lambda text: reading(text) is not None, objects)
 
 
 def _understood(model, instruction: str, world: WorldModel, lex: Lexicon, answer: str | None = None) -> Grounding:

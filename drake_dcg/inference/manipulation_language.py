@@ -563,8 +563,9 @@ def _place(state: _State, reader: _Reader, x: str, prep: str, place: str, phrase
 
     prep = prep.strip()
     if prep in _CONTAINER_WORDS:
-        raise ManipulationError("container", f"'{prep} {place}': containers are not modelled, so nothing can be put "
-                                f"in or inside an object; say where on a surface (e.g. \"on the counter\")", phrase)
+        raise ManipulationError("container", f"'{prep} {place}' uses {place} as a container, and containers are not "
+                                f"modelled: nothing can be put in or inside an object; say where on a surface "
+                                f"(e.g. \"on the counter\")", phrase)
     second = _second_place(state, reader, x, prep, place, phrase) if prep in _ON_WORDS else None
     if second is not None:
         goal = second

@@ -5,6 +5,8 @@ names the problem and where it is, so a user can rephrase.
 """
 from __future__ import annotations
 
+import re
+
 
 class InstructionError(ValueError):
     """An instruction that cannot be parsed; the message says why and where."""
@@ -27,6 +29,46 @@ class TooLongError(InstructionError):
                          f"give one shorter goal at a time")
 
 
+def _bare(word: str) -> str:
+    """A word as compared for its place: lower case, without the punctuation around it ("Floor," ->
+    "floor"); a word that is all punctuation ("=", "+") stays as it is."""
+    return re.sub(r"^[^\w'+=-]+|[^\w'+=-]+$", "", word.lower()) or word.lower()
+
+
+def _starts_at(words: list[str], k: int, phrase: str) -> bool:
+    """Does `phrase` stand at words[k]? A clitic split off by the tokenizer counts as joined
+    ("don't" stands at "do n't")."""
+    tail = re.sub(r" (n't|'\w+)\b", r"\1", " ".join(_bare(w) for w in words[k:k + len(phrase.split()) + 1]))
+    want = " ".join(_bare(w) for w in phrase.split())
+    return tail == want or tail.startswith(want + " ")
+
+
+def shown_position(words: list[str], phrase: str, position: int, used: frozenset[int] = frozenset()) -> int | None:
+    """Where `phrase` stands in `words`, the words a message quotes: `position` (from 0) when it
+    stands there, else its nearest place, preferring one at or after `position` (a word found in a
+    re-read part of the sentence is counted from that part's start), None when it is not there.
+    A message's word numbers must count the words it quotes, whatever text the number came from."""
+    places = [k for k in range(len(words)) if k not in used and _starts_at(words, k, phrase)]
+    if position in places:
+        return position
+    after = [k for k in places if k > position]
+    return min(after) if after else (max(places) if places else None)
+
+
+def placed_clause(clause: str, shown: str) -> str:
+    """`clause` (an "also, ..." part of a message) with each '"PHRASE" (word N)' numbered where
+    PHRASE stands in `shown`, the words the message quotes; the number is left out when the phrase
+    is not among them (a number that points elsewhere is worse than none)."""
+    words = shown.split()
+    if not words:
+        return clause
+
+    def renumber(m: re.Match) -> str:
+        k = shown_position(words, m.group(1), int(m.group(2)) - 1)
+        return f'"{m.group(1)}"' + (f" (word {k + 1})" if k is not None else "")
+    return re.sub(r'"([^"]+)" \(word (\d+)\)', renumber, clause)
+
+
 class UnknownWordError(InstructionError):
     """Words outside the lexicon, all named at once (SPEC 8.4).
 
@@ -43,6 +85,14 @@ class UnknownWordError(InstructionError):
         self.instruction = instruction  # the words as read, which the message quotes
         self.unknown = ((word, position, suggestion), *others)
         where = f' of "{instruction}"' if instruction else ""
+        # the numbers shown count the words quoted (positions may count another text's tokens)
+        shown, used = instruction.split(), set()
+        at = []
+        for w, pos, _ in self.unknown:
+            k = shown_position(shown, w, pos, frozenset(used)) if shown else None
+            k = pos if k is None else k
+            used.add(k)
+            at.append(k)
 
         def one(w: str, pos: int, sug: str | None) -> str:
             hint = f' (did you mean "{sug}"?)' if sug else ""
@@ -50,12 +100,14 @@ class UnknownWordError(InstructionError):
 
         if len(self.unknown) == 1:
             hint = f' (did you mean "{suggestion}"?)' if suggestion else ""
-            head = f'unknown word "{word}" at word {position + 1}{where}{hint}'
+            head = f'unknown word "{word}" at word {at[0] + 1}{where}{hint}'
         else:
-            head = "; ".join(one(*u) for u in self.unknown) + (f" (in \"{instruction}\")" if instruction else "")
+            head = "; ".join(one(w, k, sug) for (w, _, sug), k in zip(self.unknown, at)) + (
+                f" (in \"{instruction}\")" if instruction else "")
         say = ("say it with words the robot knows (`drake-dcg scene` lists what each object can be called), "
                "or add words with a lexicon file (see DRAKE_DCG_LEXICON)")
-        super().__init__(f"{head}: {say}" + (f"; also, {also}" if also else ""))
+        also_shown = placed_clause(also, instruction) if instruction else also
+        super().__init__(f"{head}: {say}" + (f"; also, {also_shown}" if also else ""))
 
 
 class UnparseableError(InstructionError):
