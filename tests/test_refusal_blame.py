@@ -129,3 +129,113 @@ def test_no_start_that_is_an_instruction_says_what_the_read_words_are(model, kit
     never_blames_a_read_word(e)
     assert '"floor" is the floor, read as a surface to put things on' in str(e)
     assert "no start of it is one" in str(e)
+
+
+# --- refmsg (session 5): every refusal names the word or object to change (issue 21's target) ---
+
+def test_word_numbers_count_the_words_the_message_quotes_also_in_its_also_clause():
+    # french-69's shape: the numbers came from the tokens with the full stop ("cup . don't"), one
+    # past the words quoted; indian-67's from a re-read clause ("and hold it ..."), five short
+    also = '"don\'t" (word 6) asks for negated commands, which is not supported: use "avoid X"'
+    e = UnknownWordError("let", 7, None, "take the red cup do n't let it fall", (("fall", 9, None),), also=also)
+    assert 'unknown word "let" at word 7; unknown word "fall" at word 9' in str(e), str(e)
+    assert 'also, "don\'t" (word 5) asks for negated commands' in str(e), str(e)
+    e = UnknownWordError("anywhere", 7, None, "pick up the red cup and hold it do n't keep it anywhere hold only",
+                         also='"don\'t" (word 4) asks for negated commands')
+    assert 'unknown word "anywhere" at word 13 of' in str(e) and '"don\'t" (word 9)' in str(e), str(e)
+
+
+def test_a_clause_naming_a_phrase_not_quoted_gives_no_number_rather_than_a_wrong_one():
+    e = UnknownWordError("blorp", 0, None, "blorp the table", also='"around" (word 2) asks for moving')
+    assert 'also, "around" asks for moving' in str(e), str(e)
+
+
+def test_the_word_numbers_of_a_refusal_through_the_front_end_point_at_the_words(model, kitchen):
+    e = refusal(model, kitchen, "Take the red cup. Don't let it fall.")
+    words = e.instruction.split()
+    assert words[6] == "let" and words[4] == "do"
+    assert 'unknown word "let" at word 7' in str(e) and '"don\'t" (word 5)' in str(e), str(e)
+
+
+@pytest.mark.parametrize("text, says", [
+    # chef-14: SPEC 9.8 moves objects; the chair is too wide and heavy, and the message says so
+    ("move the chair", "cannot pick up yellow_chair: yellow_chair is 0.50 m wide; the gripper opens 0.14 m"),
+    # a graspable object with no place to put it: what to add
+    ("move the red cup", 'to move red_cup, say where to put it'),
+    # teen-48's shape: where the sentence stops being an instruction, as typed
+    ("grab the cup but dont knock over the blue block", '"but" (word 4) cannot follow "grab the cup"'),
+])
+def test_a_request_to_move_an_object_is_never_told_picking_up_is_not_supported(model, kitchen, text, says):
+    e = refusal(model, kitchen, text)
+    assert "not supported" not in str(e) and says in str(e), str(e)
+
+
+def test_a_chair_too_big_to_pick_up_is_a_not_graspable_refusal(capsys):
+    assert main(["ground", "move the chair", "--scene", str(KITCHEN), "--json", "-"]) == 2
+    rec = json.loads(capsys.readouterr().out)
+    assert rec["refused"]["kind"] == "not-graspable" and "0.50 m wide" in rec["refused"]["message"]
+
+
+def test_a_verbless_put_names_the_object_and_offers_put_only_when_it_grounds(model, kitchen):
+    # chef-16: a bare object phrase is "go to" it (SPEC 9.4); the message says how to move it
+    e = refusal(model, kitchen, "green can on the wood table next to the cup")
+    offered = 'did you mean "put green can on the wood table next to the cup"?'
+    assert 'to move the green can, begin with "put"' in str(e) and offered in str(e), str(e)
+    understand(model, "put green can on the wood table next to the cup", kitchen)  # the offer grounds
+    # chef-26: "put yellow block up on the red box" does not ground, so it is not offered
+    e = refusal(model, kitchen, "yellow block up on the red box")
+    assert "did you mean" not in str(e) and '"put the yellow block on ..." to move it' in str(e), str(e)
+    assert '"up" (word 3) cannot follow "yellow block"' in str(e)
+
+
+def test_a_verb_the_front_end_read_is_not_told_to_begin_with_a_verb(model, kitchen):
+    # protocol-79: "Retrieve" is read as "pick up"; the word to change is "do" (word 5)
+    e = refusal(model, kitchen, "Retrieve the yellow block; do not under any circumstances approach within 0.5 m "
+                                "of the red box.")
+    assert '"do" (word 5) cannot follow "Retrieve the yellow block"' in str(e) and "begin with a verb" not in str(e)
+
+
+def test_the_start_is_never_an_unknown_word(model, kitchen):
+    # protocol-08: "your starting position" is SPEC 9.2's start; x, = and y are what to change
+    e = refusal(model, kitchen, "Touch the yellow chair with the gripper, then return to your starting position "
+                                "(x = 0, y = 0).")
+    assert isinstance(e, UnknownWordError) and [w for w, _, _ in e.unknown] == ["x", "=", "y", "="]
+    assert 'unknown word "start"' not in str(e)
+
+
+def test_putting_in_an_object_names_it_as_a_container(model, kitchen):
+    e = refusal(model, kitchen, "put the blue block in the red cup")  # southern-71
+    assert "uses the red cup as a container" in str(e) and "containers are not modelled" in str(e)
+
+
+def test_a_refusal_quoting_the_words_as_read_says_what_was_typed_for_them(model, kitchen):
+    # chef-31: "off" was read as "from", and "go to" put before "to the yellow chair"
+    e = refusal(model, kitchen, "to the yellow chair, stay a metre off it")
+    assert '"off" as "from"' in str(e) and '"go to" added' in str(e), str(e)
+
+
+def _case_world(set_name: str, case_id: str) -> WorldModel:
+    from drake_dcg.scene.schema import parse_scene
+
+    path = ROOT / "tests" / "data" / "cases" / "blind" / set_name
+    case = next(c for c in map(json.loads, path.read_text(encoding="utf-8").splitlines()) if c["id"] == case_id)
+    return WorldModel.from_scene(parse_scene(case["scene"], case_id))
+
+
+@pytest.mark.parametrize("set_name, case_id, text, says", [
+    ("blind5.jsonl", "blind5-62", "I would like you to go to the cone on your right, then carry on to the black pipe "
+     "and touch it.", '"carry" (word 14) is read as moving an object'),
+    ("blind6.jsonl", "blind6-23", "Navigate to either the sink or the fridge, your pick, and touch it.",
+     '"pick" (word 10) is read as moving an object'),
+])
+def test_a_verb_read_as_moving_in_the_part_not_read_is_named(model, set_name, case_id, text, says):
+    e = refusal(model, _case_world(set_name, case_id), text)
+    assert says in str(e) and "not supported" not in str(e), str(e)
+
+
+def test_a_verbless_sentence_that_places_nothing_is_not_told_to_put(model, kitchen):
+    # chef-51 / chef-80's shapes: no placement, so no "put the yellow chair on ..."; the grammar's
+    # own message stays, with what it read for what was typed
+    for text in ("yellow chair - the side nearest the shelf", "BEHIND! back up a metre"):
+        e = refusal(model, kitchen, text)
+        assert "put the" not in str(e) and "(as typed: " in str(e), str(e)

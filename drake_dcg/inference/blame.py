@@ -19,7 +19,8 @@ import re
 from contextvars import ContextVar
 
 from drake_dcg.inference.errors import GroundingError
-from drake_dcg.language.errors import OutOfScopeError, UnknownWordError, UnparseableError, placed_clause
+from drake_dcg.language.errors import (OutOfScopeError, UnknownWordError, UnparseableError, placed_clause,
+                                      shown_position)
 from drake_dcg.language.scope import CARRYING, MOVING_OBJECTS
 from drake_dcg.symbols import FLOOR, START
 from drake_dcg.world import WorldModel
@@ -80,6 +81,12 @@ def moving_blamed(error: OutOfScopeError, instruction: str, world: WorldModel, l
     try:
         said = _cannot_follow(instruction, lex, grounds, "", "")
         if said.position is not None:
+            typed = instruction.split()
+            k = shown_position(typed, error.phrase.split()[0], error.position)
+            if k is not None and k >= said.position:  # "then carry on to ...": the verb read as carrying
+                return UnparseableError(f'{said}; "{_word(typed[k])}" (word {k + 1}) is read as moving an object: say '
+                                        f'which one to pick up and where to put it (e.g. "pick up the cup and put '
+                                        f'it on the table")', said.position, said.prefix)
             return said
         # "move the chair": the object the verb names, read as a place ("go to the chair")
         verb, _, rest = error.phrase.partition(" ")
@@ -150,7 +157,8 @@ def verbless_blamed(error: UnparseableError, instruction: str, world: WorldModel
     puts before a bare object phrase: where the sentence as typed stops being an instruction, and
     "put" offered before it when that reading grounds (tried first), naming the object to move."""
     typed = instruction.split()
-    if _DIAGNOSING.get() or not typed or not _verbless(typed, lex, readable_words(world, lex)):
+    if _DIAGNOSING.get() or not typed or not _verbless(typed, lex, readable_words(world, lex)) \
+            or not _head(typed) or not _places_it(typed):
         return error
     token = _DIAGNOSING.set(True)
     try:
@@ -192,22 +200,38 @@ _PLACE_WORDS = frozenset({"on", "onto", "to", "next", "near", "by", "in", "into"
                           "behind", "left", "right", "between", "then", "and", "off", "over", "from", "at"})
 
 
-def _put_fix(typed: list[str], lex, grounds, known: frozenset[str]) -> str:
-    """For a sentence with no verb: "put" offered before it when that grounds, naming the object
-    to move ("to move the green can, begin with "put": did you mean ...?"), else which verbs
-    begin an instruction; "" when the sentence has a verb."""
-    if not _verbless(typed, lex, known):
-        return ""
+# words that say where an object is put ("green can on the wood table", "block up on the box")
+_PUT_WORDS = frozenset({"on", "onto", "up", "next", "near", "beside", "by", "to", "in", "into", "behind"})
+
+
+def _head(typed: list[str]) -> str:
+    """The object phrase a sentence begins with, without its article ("green can" of "green can on
+    the wood table"); "" when it begins with a place word ("BEHIND! back up a metre")."""
     head = []
     for w in typed:
         b = _word(w).lower()
         if b in _PLACE_WORDS or not b:
             break
         head.append(b)
-    head = [w for w in head if w not in ("the", "a", "an")]
-    if not head:
+    return " ".join(w for w in head if w not in ("the", "a", "an"))
+
+
+def _places_it(typed: list[str]) -> bool:
+    """Does a place word follow the sentence's first object phrase (it reads as a placement)?"""
+    n = len(_head(typed).split())
+    return any(_word(w).lower() in _PUT_WORDS for w in typed[n:])
+
+
+def _put_fix(typed: list[str], lex, grounds, known: frozenset[str]) -> str:
+    """For a sentence with no verb that reads as a placement: "put" offered before it when that
+    grounds, naming the object to move ("to move the green can, begin with "put": did you mean
+    ...?"), else which verbs begin an instruction; "" for any other sentence."""
+    if not _verbless(typed, lex, known):
+        return ""
+    thing = _head(typed)
+    if not thing or not _places_it(typed):
         return '; begin with a verb, e.g. "put the cup on the table" or "go to the table"'
-    thing = " ".join(head)
+    thing = thing
     text = " ".join(typed).rstrip(".!")
     put = f"put {text[0].lower()}{text[1:]}"
     if grounds(put):
