@@ -39,9 +39,10 @@ FLOORS = {"blind1.jsonl": 0.97, "blind2.jsonl": 0.97, "blind3.jsonl": 0.97, "bli
           # round 3, sessions 3 and 4 (docs/results.md), each a little under the merged product of
           # session 5 (right by SPEC, a lexicon extension that gives what the tester meant counted
           # right): s3_* six personas of session 3, s4_* three of session 4
-          "s3_aussie.jsonl": 0.80, "s3_dev.jsonl": 0.90, "s3_french.jsonl": 0.88, "s3_indian.jsonl": 0.72,
-          "s3_mandarin.jsonl": 0.86, "s3_nurse.jsonl": 0.78,
-          "s4_chef.jsonl": 0.94, "s4_russian.jsonl": 0.96, "s4_southern.jsonl": 0.80}
+          # (now 100 / 96.2 / 100 / 98.8 / 100 / 96.2 %; 96.2 / 98.8 / 85.0 %)
+          "s3_aussie.jsonl": 0.97, "s3_dev.jsonl": 0.94, "s3_french.jsonl": 0.97, "s3_indian.jsonl": 0.96,
+          "s3_mandarin.jsonl": 0.97, "s3_nurse.jsonl": 0.94,
+          "s4_chef.jsonl": 0.94, "s4_russian.jsonl": 0.96, "s4_southern.jsonl": 0.83}
 
 # Lines whose SPEC label and the tester's intent disagree where the product gives the intent with
 # exit 0 and SPEC's words do not clearly give it, so the label stays: the floor does not count them

@@ -239,3 +239,17 @@ def test_a_verbless_sentence_that_places_nothing_is_not_told_to_put(model, kitch
     for text in ("yellow chair - the side nearest the shelf", "BEHIND! back up a metre"):
         e = refusal(model, kitchen, text)
         assert "put the" not in str(e) and "(as typed: " in str(e), str(e)
+
+
+def test_a_word_the_front_end_wrote_is_never_blamed_as_typed(model, kitchen):
+    # southern-58: "from the counter" is read as "off the counter"; "off" was never typed
+    e = refusal(model, kitchen, "move the green can from the counter over to the table")
+    assert 'unknown word "off"' not in str(e), str(e)
+    assert "move the green can from the counter over to the table" in str(e)
+
+
+def test_an_unknown_word_error_never_says_picking_up_is_not_supported(model, kitchen):
+    # voice-48: "take" (word 1) was added as "asks for picking up or carrying objects, which is
+    # not supported", which SPEC 9.8 makes untrue; the unknown word stays named
+    e = refusal(model, kitchen, "take the read cup off the table and put it on there counter.")
+    assert 'unknown word "off" at word 5' in str(e) and "not supported" not in str(e), str(e)

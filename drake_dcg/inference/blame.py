@@ -51,12 +51,16 @@ def blamed(error: UnknownWordError, instruction: str, world: WorldModel, lex, gr
     """The refusal for `instruction` in place of `error` (see the module docstring); `error`
     itself when it names no readable word. `grounds(text)` is True when text is an instruction
     the front end reads (a question counts)."""
-    readable = readable_words(world, lex)
+    # a word the front end's own rewriting wrote, never typed ("from the counter" read as "off the
+    # counter"), is no word for the person to change: blamed like a read word
+    readable = readable_words(world, lex) | {u[0] for u in error.unknown if not _typed(u[0], instruction)}
     kept = [u for u in error.unknown if u[0] not in readable]
-    if len(kept) == len(error.unknown) or _DIAGNOSING.get():
+    if _DIAGNOSING.get():
         return error
     # the motion grammar's "picking up ... is not supported" is not so (SPEC 9.8 reads it)
     also = "" if any(f"asks for {what}," in error.also for what in (CARRYING, MOVING_OBJECTS)) else error.also
+    if len(kept) == len(error.unknown):  # no read word blamed: the unknown words, without that claim
+        return error if also == error.also else UnknownWordError(*kept[0], error.instruction, tuple(kept[1:]))
     if kept:
         kept = _placed(kept, error.instruction)
         return UnknownWordError(*kept[0], error.instruction, tuple(kept[1:]), also=also)
@@ -133,7 +137,8 @@ def _meanings(error: UnknownWordError, world: WorldModel) -> str:
             out.append(f'"{word}" is where the robot started ("go back to the start")')
         else:
             names = sorted(n for n in world.names if word in re.split(r"[_\W\d]+", n.lower()))
-            out.append(f'"{word}" names {" or ".join(names)}')
+            if names:
+                out.append(f'"{word}" names {" or ".join(names)}')
     return "; ".join(out)
 
 
@@ -277,6 +282,14 @@ def _is_verb(word: str, lex) -> bool:
 
     word = _word(word).lower()
     return word in VERBS or "VB" in lex.tags(word)
+
+
+def _typed(word: str, instruction: str) -> bool:
+    """Does `word` stand in the instruction as typed (as a whole word; "=" anywhere, "x=0")?"""
+    text, w = instruction.lower(), word.lower()
+    if not re.search(r"[a-z0-9]", w):
+        return w in text
+    return re.search(rf"(?<![a-z0-9]){re.escape(w)}(?![a-z0-9])", text) is not None
 
 
 def _verbless(words, lex, known: frozenset[str] = frozenset()) -> bool:
