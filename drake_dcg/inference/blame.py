@@ -11,6 +11,14 @@ or the floor, a surface (9.8). `blamed(...)` returns the refusal to give instead
   start of the sentence, as typed, that is an instruction ("please take yellow block" alone
   would be one) and the word that cannot follow it; a "did you mean" with "and" before a verb
   that starts a second step is offered only when it grounds (each suggestion is tried first).
+
+The same diagnosis replaces other refusals that do not name what to change (issue 21):
+`moving_blamed` the motion grammar's "picking up ... is not supported" (SPEC 9.8 picks up; said
+instead: where the sentence stops, why the object cannot be picked up, or what to add);
+`verbless_blamed` the grammar's refusal of a placement with no verb ("green can on the wood
+table": "put" offered when it grounds); `with_readings` adds to a refusal that quotes the words
+as read what was read for what was typed. A word the front end wrote and no one typed is never
+blamed as unknown.
 """
 from __future__ import annotations
 
