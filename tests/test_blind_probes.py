@@ -53,6 +53,17 @@ SPEC_DISAGREEMENTS = {
     # is "go to" it), so SPEC's label (go to both) stands until SPEC says what an arrow means
     "nurse-72",
 }
+# Lines whose tester also wanted a facing that no word of the instruction asks for (SPEC 5: only
+# "face" / "turn to" ... give an orientation): the product's exit 0 gives the words' reading, which
+# is the tester's intent without that facing. `meant` keeps the facing (it is what they meant, and
+# score_blind counts these wrong as meant); here each must give exactly the intent minus it.
+UNSAID_FACING = {"aussie-21", "french-13", "french-52"}
+
+
+def _without_facing(case: dict) -> dict:
+    meant = dict(case["meant"])
+    meant["constraints"] = [c for c in meant["constraints"] if c["relation"] != "orientation"]
+    return {**case, "meant": meant}
 
 
 @pytest.mark.parametrize("name", sorted(FLOORS))
@@ -67,6 +78,9 @@ def test_blind_probes_are_answered_right_and_never_wrongly(name):
             cls, _ = score.classify(case, rc, data, msg, tb)
             if case["id"] in SPEC_DISAGREEMENTS and cls == "WRONG (exit 0)":
                 cls = "meant" if score.classify(score.as_meant(case), rc, data, msg, tb)[0] == "correct" else cls
+            if case["id"] in UNSAID_FACING and cls == "WRONG (exit 0)":
+                said = score.as_meant(_without_facing(case))
+                cls = "unsaid facing" if score.classify(said, rc, data, msg, tb)[0] == "correct" else cls
             counts[cls] += 1
             if cls in ("WRONG (exit 0)", "crash"):
                 wrong.append((case["id"], case["instruction"], cls))
@@ -85,7 +99,7 @@ def test_every_blind_set_has_a_floor():
 def test_the_spec_disagreements_are_lines_of_the_sets():
     ids = {json.loads(line)["id"] for p in BLIND.glob("s3_*.jsonl") for line in p.read_text(encoding="utf-8").splitlines()
            if line.strip()}
-    assert SPEC_DISAGREEMENTS <= ids
+    assert SPEC_DISAGREEMENTS <= ids and UNSAID_FACING <= ids
 
 
 def test_the_scorer_judges_questions_by_their_options_and_can_score_against_the_intent():
