@@ -397,6 +397,8 @@ courtesy:
   trailing: [thanks, thank you, thank you very much, thanks a lot, cheers, for me, if you can,
              good boy, good girl, good robot, there is a good boy, there is a good girl, that is a good boy,
              that is a good girl, atta boy, attaboy, thank you kindly,
+             # Southern US (s4_southern; language.colloquial_forms): "ya" for "you" in courtesy
+             thank ya, thank ya kindly, thankee, much obliged, would ya, will ya, could ya, if ya would,
 
              if possible, now, if you please, gracias, merci, danke, bitte, grazie, obrigado, obrigada, per favore,
              s'il vous plait, muchas gracias, danke schon]
@@ -781,7 +783,9 @@ front_end:
               sugar, honey, hon, hun, buddy, bud, pal, sweetie, sweetheart, darling, dear, luv, boss, chief,
               partner, pardner, champ, kiddo, babe, sir, maam, fella, hiya, howdy, oi, yall, "y'all", hey, listen,
               # discourse particles of Indian, Singapore / Mandarin-L1 and Australian English (issue 21, s3 probes)
-              yaar, ji, na, lah, la, leh, lor, ya, mate, righto, xiexie]
+              yaar, ji, na, lah, la, leh, lor, ya, mate, righto, xiexie,
+              # address terms of the session-4 probes (Southern US, kitchen): they name the robot, not a goal
+              baby, shug, chef, darlin, sweetpea, sonny]
   # A chat interjection after the request opens a comment to its end ("..., lol long trip",
   # "... im starving", "... omg its not that hard"): ignored and reported like a reason, refused
   # when it names an object (SPEC 9.4's reasons rule).
@@ -810,6 +814,19 @@ front_end:
     be careful: 0.5
     take it slow: 0.5
     nice and slow: 0.5
+    # Southern / spoken US: an adjective as the manner adverb, "real" as its intensifier (s4_southern)
+    gentle: 0.5
+    real gentle: 0.5
+    nice and gentle: 0.5
+    real gently: 0.5
+    real slow: 0.5
+    real slowly: 0.5
+    real careful: 0.5
+    real carefully: 0.5
+    nice and easy: 0.5
+    easy does it: 0.5
+    real quick: 1.0
+    real fast: 1.0
     quickly: 1.0
     quick: 1.0
     fast: 1.0

@@ -400,6 +400,10 @@ def read_request(instruction: str, lex: Lexicon) -> Reading:
     read_as = _digit_words(ws, lex, rules) + _homophones(ws, lex, rules)
     _self_corrections(ws, lex, rules, ignored)
     _part_thing(ws, lex, ignored)
+    # colloquial and dialect wording: Southern US, kitchen calls, Russian L1 (language.colloquial_forms)
+    from drake_dcg.language.colloquial_forms import reword as colloquial_reword
+
+    colloquial_reword(ws, lex, ignored, read_as)
     # formal / procedural and British wording (language.register_forms), each change reported
     from drake_dcg.language.register_forms import reword as register_reword
 
