@@ -815,7 +815,6 @@ front_end:
     take it slow: 0.5
     nice and slow: 0.5
     # Southern / spoken US: an adjective as the manner adverb, "real" as its intensifier (s4_southern)
-    gentle: 0.5
     real gentle: 0.5
     nice and gentle: 0.5
     real gently: 0.5

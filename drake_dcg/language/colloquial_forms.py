@@ -264,6 +264,10 @@ def _spoken_spellings(ws, lex: Lexicon, log: _Log) -> None:
         elif w == "an" and nxt and ("VB" in lex.tags(nxt) or nxt in ("then", "dont", "set", "sit")) \
                 and not is_object_word(nxt, lex) and nxt not in lex.colors and lex.adjective(nxt) is None:
             read = "and"  # "turn around an look at the chair"
+        if read == "the" and prev == "both":
+            log.read(ws.typed(i - 1, i + 1), "both")  # "both them white chairs": both white chairs
+            del ws.items[i]
+            continue
         if read is not None:
             log.read(ws.typed(i, i + 1), read)
             ws.replace(i, 1, (read,))
@@ -476,8 +480,9 @@ def _berth(ws, lex: Lexicon, log: _Log) -> None:
 
 
 def _placing_particles(ws, lex: Lexicon, log: _Log) -> None:
-    """"put the cup back on the counter", "put it down on the floor", "set it up on the shelf": the
-    particle adds nothing where a place follows; "tump it over" (Southern) is "knock it over"."""
+    """"put it down on the floor", "set it up on the shelf": the particle adds nothing where a place
+    follows; "tump it over" (Southern) is "knock it over". "put X back on Y" is left (refused): the
+    tester may mean X is already there."""
     places = ("on", "onto", "next", "by", "near", "beside", "in", "to")
     i = 0
     while i < len(ws.items):
@@ -489,7 +494,7 @@ def _placing_particles(ws, lex: Lexicon, log: _Log) -> None:
             end = _np_end(words, i + 1, lex)
             if end is not None:
                 k = end
-                while k < len(words) and words[k] in ("back", "down", "up", "right"):
+                while k < len(words) and words[k] in ("down", "up", "right"):
                     k += 1
                 if k > end and k < len(words) and words[k] in places and words[k - 1] != "right":
                     _replace(ws, end, k, (), log)
@@ -535,20 +540,11 @@ def _russian_prepositions(ws, lex: Lexicon, log: _Log) -> None:
                 k += 1
             elif ws.at(k, ("a", "distance", "of")) or ws.at(k, ("distance", "of")):
                 k += 3 if words[k] == "a" else 2
-            if _distance_len(words, k, lex) and (k > i + 1 or w != "at"):
-                _replace(ws, i, k, (), log)
+            n = _distance_len(words, k, lex)
+            first_clause = not any(words[m] in _BOUNDARIES or _boundary_before(ws, m) for m in range(1, i))
+            if n and (k > i + 1 or w != "at") and first_clause and ws.at(k + n, ("from",)):
+                _replace(ws, i, k, (), log)  # "stop in 1,5 m from the chair": a stop of its own
                 continue
-        # "approach to X, distance 0,5 metre", "..., stay on distance 0,4 m": where the goal ends
-        if _clause_start(ws, i) and i:
-            k = i + (w in ("stay", "keep", "stop"))
-            k += ws.at(k, ("on",)) or ws.at(k, ("at",)) or ws.at(k, ("in",))
-            if ws.at(k, ("distance",)) or ws.at(k, ("a", "distance")):
-                k += 1 + (words[k] == "a")
-                k += ws.at(k, ("of",))
-                n = _distance_len(words, k, lex)
-                if n and _clause_end(ws, k + n):
-                    _replace(ws, i, k + n, ("stop", *words[k:k + n], "from", "it"), log)
-                    continue
         if w == "touch":
             end = _np_end(words, i + 1, lex)
             if end is not None and (ws.at(end, ("on", "top")) or ws.at(end, ("on", "the", "top"))):
@@ -662,12 +658,6 @@ def _start_and_end(ws, lex: Lexicon, log: _Log) -> None:
         if w == "where" and ws.at(i + 1, ("you", "started", "at")) and _clause_end(ws, i + 4):
             _replace(ws, i + 3, i + 4, (), log)  # "where you started at"
             continue
-        if w == "to" and i == 0:
-            end = _np_end(words, 1, lex)
-            if end is not None and end < len(words) and _boundary_before(ws, end):
-                _replace(ws, 0, end, ("go", "to", *words[1:end]), log)  # "to the yellow chair, stay ..."
-                i += 1
-                continue
         if w == "to" and _clause_start(ws, i):
             end = _np_end(words, i + 1, lex)
             if end is not None and end < len(words) and words[end] == "go" and _clause_end(ws, end + 1):
