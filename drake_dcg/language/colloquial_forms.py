@@ -21,7 +21,7 @@ kind type, never a sentence (docs/semantics.md, "words (session 5)", lists them 
   enough room") dropped when they name no object (SPEC 9.4's reasons rule: one that names an
   object is left, and refused);
 - "off" and distances: "keep / stay / steer off X" -> "keep away from X"; "off of" -> "off";
-  "keep way from" -> "keep away from"; "a good D" -> "at least D"; "D short of X" -> "D from X";
+  "keep way from" -> "keep away from"; "a good D" -> "at least D";
   "give X a (wide) berth / plenty of room" -> "keep away from X";
 - placing: "put / set / place X back / down / up on Y" -> "put X on Y" (the particle adds nothing
   where a place follows); "tump X over" -> "knock X over" (Southern); "mind (out for) X" ->
@@ -86,6 +86,8 @@ _PUT_VERBS = frozenset({"put", "set", "place", "stick", "pop", "lay", "stack"})
 _SIDE_WORDS = frozenset({"left", "right", "far", "near", "back", "front", "other", "nearest", "closest",
                          "farthest", "furthest"})
 _BOUNDARIES = frozenset({"and", "then", "but"})
+# the verbs inference.places already reads before "between" (left as typed)
+_BETWEEN_VERBS = frozenset({"go", "get", "stand", "stop", "wait", "park", "drive", "pass", "move", "head"})
 
 
 class _Log:
@@ -388,7 +390,7 @@ def _go_verbs(ws, lex: Lexicon, log: _Log) -> None:
             if ws.at(end, ("on",)) and end + 1 < len(words) and words[end + 1] in _DIRECTIONS:
                 end += 1  # "go on over" -> "go over", "come on back" -> "come back"
             read = "go" if dialect else w
-            if ws.at(end, ("between",)) or ws.at(end, ("in", "between")):
+            if (ws.at(end, ("between",)) or ws.at(end, ("in", "between"))) and w not in _BETWEEN_VERBS:
                 read = "go"  # "scoot (on) in between X and Y": the go verb SPEC 9.3's between takes
             if end > i + 1 or read != w:
                 _replace(ws, i, end, (read,), log)
@@ -453,9 +455,6 @@ def _off_and_distances(ws, lex: Lexicon, log: _Log) -> None:
             continue
         if w == "minimum" and _distance_len(words, i + 1, lex):
             _replace(ws, i, i + 1, ("at", "least"), log)  # "keep minimum 0,7 meters"
-            continue
-        if w == "short" and nxt == "of" and i and (words[i - 1] in _units(lex) or _distance_len(words, i - 1, lex) == 1):
-            _replace(ws, i, i + 2, ("from",), log)  # "stop 2 m short of the barrel"
             continue
         i += 1
 
