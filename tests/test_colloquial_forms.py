@@ -182,7 +182,7 @@ def test_put_down_on_and_tump_over(model):
 def test_mind_the_object_is_dont_hit_it(model):
     out = same_as(model, "go to the fridge, mind the bottle", "go to the fridge, don't hit the bottle", "kitchen")
     assert any("'mind'" in n for n in out)
-    refused(model, "go to the fridge, mind", "kitchen")
+    refused(model, "go to the fridge, mind the gap", "kitchen")  # names no object: left as typed
 
 
 # -- kitchen calls ------------------------------------------------------------------------------------
@@ -217,7 +217,7 @@ def test_make_a_turn_and_look_on(model):
 
 
 def test_in_the_left_from(model):
-    same_as(model, "stand in the left from the fridge", "stand to the left of the fridge", "kitchen")
+    same_as(model, "stand in the left from the red box", "stand to the left of the red box", "kitchen")
     same_as(model, "stand on left side of the orange table", "stand on the left side of the orange table", "kitchen")
 
 
