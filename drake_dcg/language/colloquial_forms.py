@@ -116,6 +116,9 @@ def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     _leading_discourse(ws, lex, log)
     _go_verbs(ws, lex, log)
     _yonder(ws, log)
+    _lead_in_motion(ws, lex, log)
+    _emphatic_you(ws, log)
+    _trailing_both(ws, lex, log)
     _sit_by(ws, lex, log)
     _durations(ws, log)
     _off_and_distances(ws, lex, log)
@@ -407,6 +410,48 @@ def _yonder(ws, log: _Log) -> None:
         i += 1
 
 
+def _lead_in_motion(ws, lex: Lexicon, log: _Log) -> None:
+    """"go over and touch the ball", "mosey on over and stand by the shelf": a go verb with only a
+    direction before "and" and another verb leads in to that verb's goal (the verb says where);
+    "go over between X and Y": "over" adds nothing before SPEC 9.3's between."""
+    go = set(lex.verbs("go"))
+    i = 0
+    while i < len(ws.items):
+        words = _words(ws)
+        if words[i] in go and _clause_start(ws, i) and i + 3 < len(words) and words[i + 1] in ("over", "ahead", "along") \
+                and words[i + 2] == "and" and "VB" in lex.tags(words[i + 3]):
+            _replace(ws, i, i + 3, (), log)
+            continue
+        if words[i] == "over" and i and words[i - 1] in go and (ws.at(i + 1, ("between",)) or ws.at(i + 1, ("in", "between"))):
+            _replace(ws, i, i + 1, (), log)
+            continue
+        i += 1
+
+
+def _emphatic_you(ws, log: _Log) -> None:
+    """"dont you bump it", "don't you go near that chair" (Southern emphatic imperative): "don't X"."""
+    i = 0
+    while i < len(ws.items):
+        neg = _phrase_at(ws, i, (("do", "n't"), ("dont",), ("do", "not")))
+        if neg and ws.at(i + len(neg), ("you",)) and i + len(neg) + 1 < len(ws.items):
+            _replace(ws, i + len(neg), i + len(neg) + 1, (), log)
+            continue
+        i += 1
+
+
+def _trailing_both(ws, lex: Lexicon, log: _Log) -> None:
+    """"keep clear of the fridge and the bottle both": "both" after two objects, at a clause's end, adds
+    nothing (the verb already takes both). Not before a verb ("X and Y both avoid" stays refused)."""
+    i = 2
+    while i < len(ws.items):
+        words = _words(ws)
+        if words[i] == "both" and _clause_end(ws, i + 1) and "and" in words[max(0, i - 6):i] \
+                and is_object_word(words[i - 1], lex):
+            _replace(ws, i, i + 1, (), log)
+            continue
+        i += 1
+
+
 def _sit_by(ws, lex: Lexicon, log: _Log) -> None:
     """"go set / sit (down) by the couch" (Southern "set" for "sit"): "go by the couch"."""
     go = set(lex.verbs("go"))
@@ -489,6 +534,11 @@ def _placing_particles(ws, lex: Lexicon, log: _Log) -> None:
         if words[i] == "tump":
             _replace(ws, i, i + 1, ("knock",), log)
             continue
+        if i == 0 and words[0] not in _PUT_VERBS and words[0] not in ("it", "them"):
+            end = _np_end(words, 0, lex)  # "yellow block up on the red box": the verbless put (SPEC 9.8 readers)
+            if end is not None and end + 1 < len(words) and words[end] in ("up", "down") \
+                    and words[end + 1] in ("on", "onto"):
+                _replace(ws, end, end + 1, (), log)
         if words[i] in _PUT_VERBS:
             end = _np_end(words, i + 1, lex)
             if end is not None:
