@@ -240,3 +240,29 @@ def test_in_distance_only_for_a_stop_of_its_own(model):
     same_as(model, "stop in 2 m from the fridge", "stop 2 m from the fridge", "kitchen")
     # after a goal, "stop in D" is left refused: the testers meant more than the union SPEC gives
     refused(model, "go to the fridge and stop in 2 m from it", "kitchen")
+
+
+def test_lead_in_motion_before_another_verb(model):
+    out = same_as(model, "come over and face the red box", "face the red box")
+    assert "ignored: 'come over and'" in out
+    same_as(model, "go over between the red box and the blue crate", "go between the red box and the blue crate")
+    refused(model, "go over")  # no goal at all
+
+
+def test_emphatic_dont_you(model):
+    out = same_as(model, "go to the red box but don't you touch the green box",
+                  "go to the red box but don't touch the green box")
+    assert "ignored: 'you'" in out
+
+
+def test_trailing_both_after_two_objects(model):
+    same_as(model, "go to the couch and keep clear of the red ball and the small box both",
+            "go to the couch and keep clear of the red ball and the small box", "living")
+
+
+def test_verbless_put_with_up_on(model):
+    same_as(model, "blue block up on the red box", "blue block on the red box", "m_kitchen")
+
+
+def test_a_short_segment_is_not_a_comment(model):
+    refused(model, "go to the red box, my left")  # may say where: never dropped as a comment

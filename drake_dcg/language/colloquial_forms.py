@@ -353,8 +353,8 @@ def _comment_segments(ws, lex: Lexicon, log: _Log) -> None:
     drop = []
     for n, (a, b) in enumerate(segs):
         seg = words[a:b]
-        if _names_object(seg, lex) or verb_first(a):
-            continue
+        if _names_object(seg, lex) or verb_first(a) or len(seg) < 3:
+            continue  # a short segment ("..., my left") may still say where: left as typed
         if first_request is not None and n < first_request:
             if any(w in _PERSONAL for w in seg):
                 drop.append((a, b))
