@@ -266,3 +266,8 @@ def test_verbless_put_with_up_on(model):
 
 def test_a_short_segment_is_not_a_comment(model):
     refused(model, "go to the red box, my left")  # may say where: never dropped as a comment
+
+
+def test_lead_in_only_at_the_start(model):
+    # after a stage marker the words are left to the readers before this module (blind4's labels)
+    refused(model, "face the red box first, then go over and touch it")

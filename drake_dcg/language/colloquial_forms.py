@@ -411,14 +411,15 @@ def _yonder(ws, log: _Log) -> None:
 
 
 def _lead_in_motion(ws, lex: Lexicon, log: _Log) -> None:
-    """"go over and touch the ball", "mosey on over and stand by the shelf": a go verb with only a
-    direction before "and" and another verb leads in to that verb's goal (the verb says where);
+    """"go over and touch the ball", "mosey on over and stand by the shelf": at the request's start, a
+    go verb with only a direction before "and" and another verb leads in to that verb's goal (the
+    verb says where; after a stage marker, "then drive over and touch it", it is left as before);
     "go over between X and Y": "over" adds nothing before SPEC 9.3's between."""
     go = set(lex.verbs("go"))
     i = 0
     while i < len(ws.items):
         words = _words(ws)
-        if words[i] in go and _clause_start(ws, i) and i + 3 < len(words) and words[i + 1] in ("over", "ahead", "along") \
+        if words[i] in go and i == 0 and i + 3 < len(words) and words[i + 1] in ("over", "ahead", "along") \
                 and words[i + 2] == "and" and "VB" in lex.tags(words[i + 3]):
             _replace(ws, i, i + 3, (), log)
             continue
