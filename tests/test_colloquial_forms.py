@@ -271,3 +271,8 @@ def test_a_short_segment_is_not_a_comment(model):
 def test_lead_in_only_at_the_start(model):
     # after a stage marker the words are left to the readers before this module (blind4's labels)
     refused(model, "face the red box first, then go over and touch it")
+
+
+def test_closing_now_is_a_hedge(model):
+    out = same_as(model, "pick up the red cup, dont put it down now", "pick up the red cup", "m_kitchen")
+    assert "ignored: 'now'" in out

@@ -114,6 +114,7 @@ def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     _opinions(ws, log)
     _comment_segments(ws, lex, log)
     _leading_discourse(ws, lex, log)
+    _trailing_now(ws, log)
     _go_verbs(ws, lex, log)
     _yonder(ws, log)
     _lead_in_motion(ws, lex, log)
@@ -375,6 +376,13 @@ def _leading_discourse(ws, lex: Lexicon, log: _Log) -> None:
         k += 1
     if k and k < len(words) and (is_goal_free(words[k], lex) or words[k] in ("i", "you", "we")):
         _replace(ws, 0, k, (), log)
+
+
+def _trailing_now(ws, log: _Log) -> None:
+    """"..., careful now", "dont put it down now", "dont you hit that little one now": a closing "now"
+    (spoken emphasis) is SPEC 9.4's hedge; dropped here, before the rules that look at a clause's end."""
+    if len(ws.items) > 1 and ws.items[-1][1] == "now" and ws.items[-1][0] >= 0:
+        _replace(ws, len(ws.items) - 1, len(ws.items), (), log)
 
 
 # -- go verbs, places --------------------------------------------------------------------------------
