@@ -15,6 +15,8 @@ kind type, never a sentence (docs/semantics.md, "words (session 5)", lists them 
   "hightail (it)" ... before a direction or place -> "go"; a go verb's particle "on" before a
   direction ("go on over", "come on back", "scoot on in") dropped; "(over) yonder" before a place
   dropped; "go set / sit (down) by X" -> "go by X"; "a spell", "a while" after a place dropped;
+- lead-ins and emphasis: "go over and touch X" at the request's start -> "touch X"; "don't you X"
+  -> "don't X"; "X and Y both" at a clause's end -> "X and Y"; a closing "now" dropped;
 - opinion and hedge framing: "i reckon", "i think", "i guess", "i suppose", "you know" ... dropped
   (ignored); a leading comment segment that is about the speaker ("my grandson set you up this
   morning, ...") and a trailing one ("..., my knees ain't what they were", "..., there's just
