@@ -73,12 +73,12 @@ def test_token_notes_report_a_reading_to_no_words_as_dropped_unless_asked_not_to
 
 def test_a_user_lexicons_phrase_tables_are_read_and_every_use_reported(tmp_path):
     _, lex = lexicon_with(tmp_path, "regional: {rewrites: {'Scoot  over to': 'go to', '': 'go'}}\n"
-                                    "front_end: {register: {rewrites: {'trundle to': 'go to', ' ': 'go'},"
+                                    "front_end: {register: {rewrites: {'glide along to': 'go to', ' ': 'go'},"
                                     " trailing: ['ta mate']}}")
     r = read_request("scoot over to the red box", lex)
     assert r.tokens[:2] == ("go", "to") and ("scoot over to", "go to") in r.read_as
-    r = read_request("trundle to the red box ta mate", lex)
-    assert r.tokens == ("go", "to", "the", "red", "box") and ("trundle to", "go to") in r.read_as
+    r = read_request("glide along to the red box ta mate", lex)
+    assert r.tokens == ("go", "to", "the", "red", "box") and ("glide along to", "go to") in r.read_as
 
 
 @pytest.mark.parametrize("body, where", [

@@ -49,6 +49,7 @@ from __future__ import annotations
 
 import re
 
+from drake_dcg.language.rewrite_log import RewriteLog, working_words
 from drake_dcg.language.word_classes import is_goal_free, is_object_word
 from drake_dcg.lexicon import Lexicon
 
@@ -92,25 +93,12 @@ _BOUNDARIES = frozenset({"and", "then", "but"})
 _BETWEEN_VERBS = frozenset({"go", "get", "stand", "stop", "wait", "park", "drive", "pass", "move", "head"})
 
 
-class _Log:
-    """Where the rules report: a rewrite as (typed, read), a phrase dropped as (position, text)."""
-
-    def __init__(self, read_as: list, ignored: list):
-        self.read_as, self.ignored = read_as, ignored
-
-    def read(self, typed: str, read: str) -> None:
-        self.read_as.append((typed, read))
-
-    def skip(self, pos: int, text: str) -> None:
-        self.ignored.append((pos, text))
-
-
 def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
     """Apply the rules to the normaliser's working words `ws` (a normalize._Words) in place; every
     rewrite is appended to `read_as` as (typed, read), every skip to `ignored` as (position, text)."""
     if not ws.items:
         return
-    log = _Log(read_as, ignored)
+    log = RewriteLog(read_as, ignored)
     _spoken_spellings(ws, lex, log)
     _calls(ws, lex, log)
     _opinions(ws, log)
@@ -137,10 +125,6 @@ def reword(ws, lex: Lexicon, ignored: list, read_as: list) -> None:
 
 
 # -- helpers -------------------------------------------------------------------------------------
-
-
-def _words(ws) -> list[str]:
-    return [w for _, w in ws.items]
 
 
 def _gap_before(ws, i: int) -> str:
@@ -209,16 +193,16 @@ def _names_object(words: list[str], lex: Lexicon) -> bool:
 
 
 def _clause_start(ws, i: int) -> bool:
-    words = _words(ws)
+    words = working_words(ws)
     return i == 0 or _boundary_before(ws, i) or words[i - 1] in _BOUNDARIES
 
 
 def _clause_end(ws, j: int) -> bool:
-    words = _words(ws)
+    words = working_words(ws)
     return j >= len(words) or _boundary_before(ws, j) or words[j] in _BOUNDARIES
 
 
-def _replace(ws, i: int, j: int, repl: tuple[str, ...], log: _Log) -> None:
+def _replace(ws, i: int, j: int, repl: tuple[str, ...], log: RewriteLog) -> None:
     """Working tokens i..j-1 replaced by `repl` and reported (as ignored when nothing replaces them)."""
     typed = ws.typed(i, j)
     if repl:
@@ -239,12 +223,12 @@ def _phrase_at(ws, i: int, phrases) -> tuple[str, ...] | None:
 # -- spoken spellings ----------------------------------------------------------------------------
 
 
-def _spoken_spellings(ws, lex: Lexicon, log: _Log) -> None:
+def _spoken_spellings(ws, lex: Lexicon, log: RewriteLog) -> None:
     from drake_dcg.language.spelling import is_english
 
     i = 0
     while i < len(ws.items):
-        words = _words(ws)
+        words = working_words(ws)
         w = words[i]
         nxt = words[i + 1] if i + 1 < len(words) else ""
         prev = words[i - 1] if i else ""
@@ -306,7 +290,7 @@ def _only_calls(ws, a: int, b: int) -> bool:
     return True
 
 
-def _calls(ws, lex: Lexicon, log: _Log) -> None:
+def _calls(ws, lex: Lexicon, log: RewriteLog) -> None:
     segs = _segments(ws)
     if len(segs) < 2:
         return
@@ -324,7 +308,7 @@ def _calls(ws, lex: Lexicon, log: _Log) -> None:
 # -- opinion and comments ------------------------------------------------------------------------
 
 
-def _opinions(ws, log: _Log) -> None:
+def _opinions(ws, log: RewriteLog) -> None:
     i = 0
     while i < len(ws.items):
         p = _phrase_at(ws, i, _OPINION)
@@ -338,13 +322,13 @@ def _opinions(ws, log: _Log) -> None:
         _replace(ws, i, i + len(p), (), log)
 
 
-def _comment_segments(ws, lex: Lexicon, log: _Log) -> None:
+def _comment_segments(ws, lex: Lexicon, log: RewriteLog) -> None:
     """A segment about the speaker before the request ("my grandson set you up this morning, go to
     X") or after it ("..., my knees ain't what they were"), naming no object: ignored."""
     segs = _segments(ws)
     if len(segs) < 2:
         return
-    words = _words(ws)
+    words = working_words(ws)
 
     def verb_first(a: int) -> bool:
         k = a
@@ -369,10 +353,10 @@ def _comment_segments(ws, lex: Lexicon, log: _Log) -> None:
         _replace(ws, a, b, (), log)
 
 
-def _leading_discourse(ws, lex: Lexicon, log: _Log) -> None:
+def _leading_discourse(ws, lex: Lexicon, log: RewriteLog) -> None:
     """"now honey, i want you to ...", "well now i ...": a leading "now" / "well" before an address
     term or a framing subject adds nothing (the normaliser then absorbs the framing)."""
-    words = _words(ws)
+    words = working_words(ws)
     k = 0
     while k < len(words) and words[k] in ("now", "well", "then"):
         k += 1
@@ -380,7 +364,7 @@ def _leading_discourse(ws, lex: Lexicon, log: _Log) -> None:
         _replace(ws, 0, k, (), log)
 
 
-def _trailing_now(ws, log: _Log) -> None:
+def _trailing_now(ws, log: RewriteLog) -> None:
     """"..., careful now", "dont put it down now", "dont you hit that little one now": a closing "now"
     (spoken emphasis) is SPEC 9.4's hedge; dropped here, before the rules that look at a clause's end."""
     if len(ws.items) > 1 and ws.items[-1][1] == "now" and ws.items[-1][0] >= 0:
@@ -390,11 +374,11 @@ def _trailing_now(ws, log: _Log) -> None:
 # -- go verbs, places --------------------------------------------------------------------------------
 
 
-def _go_verbs(ws, lex: Lexicon, log: _Log) -> None:
+def _go_verbs(ws, lex: Lexicon, log: RewriteLog) -> None:
     go = set(lex.verbs("go")) | {"head", "scoot"}
     i = 0
     while i < len(ws.items):
-        words = _words(ws)
+        words = working_words(ws)
         w = words[i]
         nxt = words[i + 1] if i + 1 < len(words) else ""
         dialect = w in _GO_VERBS and (nxt in _DIRECTIONS or nxt in ("on", "yonder", "it", "and", ""))
@@ -410,17 +394,17 @@ def _go_verbs(ws, lex: Lexicon, log: _Log) -> None:
         i += 1
 
 
-def _yonder(ws, log: _Log) -> None:
+def _yonder(ws, log: RewriteLog) -> None:
     i = 0
     while i < len(ws.items):
-        words = _words(ws)
+        words = working_words(ws)
         if words[i] == "yonder" and i + 1 < len(words) and (words[i + 1] in _PLACE_WORDS):
             _replace(ws, i, i + 1, (), log)  # "(over) yonder by the crate": the place follows
             continue
         i += 1
 
 
-def _lead_in_motion(ws, lex: Lexicon, log: _Log) -> None:
+def _lead_in_motion(ws, lex: Lexicon, log: RewriteLog) -> None:
     """"go over and touch the ball", "mosey on over and stand by the shelf": at the request's start, a
     go verb with only a direction before "and" and another verb leads in to that verb's goal (the
     verb says where; after a stage marker, "then drive over and touch it", it is left as before);
@@ -428,7 +412,7 @@ def _lead_in_motion(ws, lex: Lexicon, log: _Log) -> None:
     go = set(lex.verbs("go"))
     i = 0
     while i < len(ws.items):
-        words = _words(ws)
+        words = working_words(ws)
         if words[i] in go and i == 0 and i + 3 < len(words) and words[i + 1] in ("over", "ahead", "along") \
                 and words[i + 2] == "and" and "VB" in lex.tags(words[i + 3]):
             _replace(ws, i, i + 3, (), log)
@@ -439,7 +423,7 @@ def _lead_in_motion(ws, lex: Lexicon, log: _Log) -> None:
         i += 1
 
 
-def _emphatic_you(ws, log: _Log) -> None:
+def _emphatic_you(ws, log: RewriteLog) -> None:
     """"dont you bump it", "don't you go near that chair" (Southern emphatic imperative): "don't X"."""
     i = 0
     while i < len(ws.items):
@@ -450,12 +434,12 @@ def _emphatic_you(ws, log: _Log) -> None:
         i += 1
 
 
-def _trailing_both(ws, lex: Lexicon, log: _Log) -> None:
+def _trailing_both(ws, lex: Lexicon, log: RewriteLog) -> None:
     """"keep clear of the fridge and the bottle both": "both" after two objects, at a clause's end, adds
     nothing (the verb already takes both). Not before a verb ("X and Y both avoid" stays refused)."""
     i = 2
     while i < len(ws.items):
-        words = _words(ws)
+        words = working_words(ws)
         if words[i] == "both" and _clause_end(ws, i + 1) and "and" in words[max(0, i - 6):i] \
                 and is_object_word(words[i - 1], lex):
             _replace(ws, i, i + 1, (), log)
@@ -463,12 +447,12 @@ def _trailing_both(ws, lex: Lexicon, log: _Log) -> None:
         i += 1
 
 
-def _sit_by(ws, lex: Lexicon, log: _Log) -> None:
+def _sit_by(ws, lex: Lexicon, log: RewriteLog) -> None:
     """"go set / sit (down) by the couch" (Southern "set" for "sit"): "go by the couch"."""
     go = set(lex.verbs("go"))
     i = 1
     while i < len(ws.items):
-        words = _words(ws)
+        words = working_words(ws)
         if words[i] in ("set", "sit", "sat") and words[i - 1] in go:
             j = i + 1 + (i + 1 < len(words) and words[i + 1] == "down")
             if j < len(words) and words[j] in ("by", "next", "near", "beside"):
@@ -477,7 +461,7 @@ def _sit_by(ws, lex: Lexicon, log: _Log) -> None:
         i += 1
 
 
-def _durations(ws, log: _Log) -> None:
+def _durations(ws, log: RewriteLog) -> None:
     """"go set by the couch a spell", "wait by the door for a while": how long adds no goal."""
     i = 1
     while i < len(ws.items):
@@ -491,10 +475,10 @@ def _durations(ws, log: _Log) -> None:
 # -- "off", distances, berth -------------------------------------------------------------------
 
 
-def _off_and_distances(ws, lex: Lexicon, log: _Log) -> None:
+def _off_and_distances(ws, lex: Lexicon, log: RewriteLog) -> None:
     i = 0
     while i < len(ws.items):
-        words = _words(ws)
+        words = working_words(ws)
         w = words[i]
         nxt = words[i + 1] if i + 1 < len(words) else ""
         if w == "off" and nxt == "of":
@@ -515,11 +499,11 @@ def _off_and_distances(ws, lex: Lexicon, log: _Log) -> None:
         i += 1
 
 
-def _berth(ws, lex: Lexicon, log: _Log) -> None:
+def _berth(ws, lex: Lexicon, log: RewriteLog) -> None:
     """"give X a (wide) berth" / "give X plenty of room": keep away from X."""
     i = 0
     while i < len(ws.items):
-        words = _words(ws)
+        words = working_words(ws)
         if words[i] == "give":
             end = _np_end(words, i + 1, lex, True)
             if end is not None:
@@ -534,14 +518,14 @@ def _berth(ws, lex: Lexicon, log: _Log) -> None:
         i += 1
 
 
-def _placing_particles(ws, lex: Lexicon, log: _Log) -> None:
+def _placing_particles(ws, lex: Lexicon, log: RewriteLog) -> None:
     """"put it down on the floor", "set it up on the shelf": the particle adds nothing where a place
     follows; "tump it over" (Southern) is "knock it over". "put X back on Y" is left (refused): the
     tester may mean X is already there."""
     places = ("on", "onto", "next", "by", "near", "beside", "in", "to")
     i = 0
     while i < len(ws.items):
-        words = _words(ws)
+        words = working_words(ws)
         if words[i] == "tump":
             _replace(ws, i, i + 1, ("knock",), log)
             continue
@@ -561,12 +545,12 @@ def _placing_particles(ws, lex: Lexicon, log: _Log) -> None:
         i += 1
 
 
-def _mind(ws, lex: Lexicon, log: _Log) -> None:
+def _mind(ws, lex: Lexicon, log: RewriteLog) -> None:
     """"mind the chair (on the way)", "mind out for the bottle": don't hit it (the implicit contact
     constraint, SPEC 9.6)."""
     i = 0
     while i < len(ws.items):
-        words = _words(ws)
+        words = working_words(ws)
         if words[i] == "mind" and _clause_start(ws, i):
             k = i + 1
             if ws.at(k, ("out", "for")):
@@ -580,10 +564,10 @@ def _mind(ws, lex: Lexicon, log: _Log) -> None:
 # -- Russian-L1 ---------------------------------------------------------------------------------
 
 
-def _russian_prepositions(ws, lex: Lexicon, log: _Log) -> None:
+def _russian_prepositions(ws, lex: Lexicon, log: RewriteLog) -> None:
     i = 0
     while i < len(ws.items):
-        words = _words(ws)
+        words = working_words(ws)
         w = words[i]
         nxt = words[i + 1] if i + 1 < len(words) else ""
         if w == "make" and nxt in ("turn", "a") and (nxt == "turn" or ws.at(i + 1, ("a", "turn"))):
@@ -627,12 +611,12 @@ def _russian_prepositions(ws, lex: Lexicon, log: _Log) -> None:
         i += 1
 
 
-def _object_first(ws, lex: Lexicon, log: _Log) -> None:
+def _object_first(ws, lex: Lexicon, log: RewriteLog) -> None:
     """Object before verb (Russian-L1): "cones not touch" -> "don't touch cones"; "red ball and small
     box avoid (D)" -> "keep (at least D) away from ..."; "from X and Y keep away (D)" likewise."""
     i = 0
     while i < len(ws.items):
-        words = _words(ws)
+        words = working_words(ws)
         if not _clause_start(ws, i):
             i += 1
             continue
@@ -694,12 +678,12 @@ def _dist_tail(words: list[str], k: int, lex: Lexicon):
     return end - k, ("at", "least", *d)
 
 
-def _start_and_end(ws, lex: Lexicon, log: _Log) -> None:
+def _start_and_end(ws, lex: Lexicon, log: RewriteLog) -> None:
     """"return in start (point)", "come back in start", "go back on place where you start" -> to the
     start; "in (the) end" at a clause's start -> "finally"; "to X go" -> "go to X"."""
     i = 0
     while i < len(ws.items):
-        words = _words(ws)
+        words = working_words(ws)
         w = words[i]
         if w in ("return", "back") and i + 1 < len(words) and words[i + 1] in ("in", "on", "into"):
             k = i + 2 + (i + 2 < len(words) and words[i + 2] == "the")
@@ -726,11 +710,11 @@ def _start_and_end(ws, lex: Lexicon, log: _Log) -> None:
         i += 1
 
 
-def _side_articles(ws, lex: Lexicon, log: _Log) -> None:
+def _side_articles(ws, lex: Lexicon, log: RewriteLog) -> None:
     """"stand on right side of X" (no article, Russian L1): "on the right side of X"."""
     i = 0
     while i + 3 < len(ws.items):
-        words = _words(ws)
+        words = working_words(ws)
         if words[i] in ("on", "at", "to", "from", "in") and words[i + 1] in _SIDE_WORDS and words[i + 2] == "side" \
                 and words[i + 3] == "of":
             log.read(ws.typed(i, i + 3), " ".join((words[i], "the", words[i + 1], "side")))
@@ -738,10 +722,10 @@ def _side_articles(ws, lex: Lexicon, log: _Log) -> None:
         i += 1
 
 
-def _leading_object(ws, lex: Lexicon, log: _Log) -> None:
+def _leading_object(ws, lex: Lexicon, log: RewriteLog) -> None:
     """"fridge. dont hit the bottle": a bare object phrase as the first sentence, then a caution
     of its own, is "go to" it (SPEC 9.4's bare object phrase; the caution keeps its meaning)."""
-    words = _words(ws)
+    words = working_words(ws)
     end = _np_end(words, 0, lex)
     if end is None or end >= len(words) or words[0] in ("it", "them") or not _boundary_before(ws, end):
         return
@@ -750,10 +734,10 @@ def _leading_object(ws, lex: Lexicon, log: _Log) -> None:
         ws.items[0:0] = [(-1, "go"), (-1, "to")]
 
 
-def _leading_distance(ws, lex: Lexicon, log: _Log) -> None:
+def _leading_distance(ws, lex: Lexicon, log: RewriteLog) -> None:
     """"1 metre in front of the couch facing it", "half a metre off the red box": with no verb, a
     distance and a place at the start is "go" there."""
-    words = _words(ws)
+    words = working_words(ws)
     n = _distance_len(words, 0, lex)
     if not n or n >= len(words):
         return
