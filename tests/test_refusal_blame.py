@@ -182,10 +182,11 @@ def test_a_verbless_put_names_the_object_and_offers_put_only_when_it_grounds(mod
     offered = 'did you mean "put green can on the wood table next to the cup"?'
     assert 'to move the green can, begin with "put"' in str(e) and offered in str(e), str(e)
     understand(model, "put green can on the wood table next to the cup", kitchen)  # the offer grounds
-    # chef-26: "put yellow block up on the red box" does not ground, so it is not offered
-    e = refusal(model, kitchen, "yellow block up on the red box")
+    # "put yellow block beside on the red box" does not ground, so it is not offered ("X up on Y",
+    # chef-26, is now a verbless put itself: language.colloquial_forms)
+    e = refusal(model, kitchen, "yellow block beside on the red box")
     assert "did you mean" not in str(e) and '"put the yellow block on ..." to move it' in str(e), str(e)
-    assert '"up" (word 3) cannot follow "yellow block"' in str(e)
+    assert '"beside" (word 3) cannot follow "yellow block"' in str(e)
 
 
 def test_a_verb_the_front_end_read_is_not_told_to_begin_with_a_verb(model, kitchen):
