@@ -27,6 +27,15 @@ temporary YAML file) and classified:
   crash               an uncaught exception, or an exit code other than 0/2
                       (ground never plans, so 3 and 4 are not expected either)
 
+A question that asks to confirm a reading with words left out (SPEC 9.5 / 9.7 as
+drake_dcg.inference.confirm reads them: `"kind": "confirm"` in the record) is scored in
+those classes as the refusal it replaces (its `refused` message), so every figure above keeps
+its meaning, and also on its own, never as right at first sight:
+
+  asked to confirm    the options include the expected (with --as-meant: the meant) set:
+                      right after one answer ("--answer N", or "yes" to the only option)
+  confirm, other meaning  none of the options is that set
+
 Sets are compared as sets of (relation, parent, child, window, expression,
 distance rounded to the millimetre, stage); stage is dropped from a
 single-stage set (SPEC 8.2: a reader treats stage 1 of a single-stage set as
@@ -262,6 +271,39 @@ def classify(case, rc, data, msg, tb):
     return "WRONG (exit 0)", None
 
 
+def confirm_question(data):
+    """The record's question when it asks to confirm a reading with words left out, else None."""
+    q = (data or {}).get("question")
+    return q if q and q.get("kind") == "confirm" else None
+
+
+def as_refusal(data, msg):
+    """A confirm question's record and stderr as the refusal it replaces (the figures' meaning)."""
+    q = confirm_question(data)
+    if q is None:
+        return data, msg
+    refused = q["refused"]
+    lines = [l for l in msg.splitlines() if not l.startswith("drake-dcg ground: question: ")]
+    return ({"schema_version": data.get("schema_version"), "instruction": data.get("instruction"),
+             "refused": refused}, "\n".join([*lines, f"drake-dcg ground: error: {refused['message']}"]))
+
+
+def confirm_class(case, data):
+    """'asked to confirm' (an option is the expected set; 'the only option' when it is the one
+    offered), 'confirm, other meaning', or None for no confirm question."""
+    q = confirm_question(data)
+    if q is None:
+        return None
+    sup = supports_of(case.get("scene"))
+    expected = canon_outcome(case, sup)
+    if expected[0] != "sets":
+        return "confirm, other meaning"
+    hits = [o for o in q["options"] if got_sets(o, sup) == expected[1]]
+    if not hits:
+        return "confirm, other meaning"
+    return "asked to confirm (the only option)" if len(q["options"]) == 1 else "asked to confirm"
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("cases", nargs="?", default=str(HERE.parent / "tests" / "data" / "cases" / "blind" / "blind1.jsonl"))
@@ -276,34 +318,40 @@ def main(argv=None):
     print(f"product: {Path(drake_dcg.__file__).parent} "
           f"(DRAKE_DCG_RESOURCE_ROOT={os.environ.get('DRAKE_DCG_RESOURCE_ROOT')})")
     cases = [json.loads(l) for l in Path(args.cases).read_text().splitlines() if l.strip()]
-    results, counts, meant_counts = [], Counter(), Counter()
+    results, counts, meant_counts, confirm_counts = [], Counter(), Counter(), Counter()
     t0 = time.time()
     with tempfile.TemporaryDirectory() as wd:
         for case in cases:
-            rc, data, msg, tb = ground(case["instruction"], case["scene"], wd, args.model)
+            rc, raw, raw_msg, tb = ground(case["instruction"], case["scene"], wd, args.model)
+            data, msg = as_refusal(raw, raw_msg)  # a confirm question counts as its refusal here
+            confirm = confirm_class(as_meant(case) if args.as_meant else case, raw)
+            if confirm:
+                confirm_counts[confirm] += 1
             cls, detail = classify(case, rc, data, msg, tb)
             counts[cls] += 1
             cls_meant = classify(as_meant(case), rc, data, msg, tb)[0] if args.as_meant else None
             if args.as_meant:
                 meant_counts[cls_meant] += 1
-            question = got_question(data)
-            got = (None if data is None or (rc != 0 and question is None)
-                   else "question " + fmt_sets(question[1]) if question else fmt_sets(got_sets(data)))
+            question = got_question(raw)
+            got = (None if raw is None or (rc != 0 and question is None)
+                   else "question " + fmt_sets(question[1]) if question else fmt_sets(got_sets(raw)))
             exp = canon_outcome(case)
             exp_s = "exit 2" if exp[0] == "exit" else ("question " if exp[0] == "question" else "") + fmt_sets(exp[1])
             results.append({"id": case["id"], "instruction": case["instruction"], "class": cls,
-                            "detail": detail, "exit": rc, "message": msg, "got": got,
+                            "detail": detail, "exit": rc, "message": raw_msg, "got": got,
                             "expected": exp_s, "traceback": tb, "class_as_meant": cls_meant,
-                            "moves_objects": moves_objects(case)})
+                            "moves_objects": moves_objects(case), "confirm": confirm})
             line = f"{case['id']}  {cls:<22} exit={rc}  {case['instruction']!r}"
             if detail:
                 line += f"  [{detail}]"
+            if confirm:
+                line += f"  [{confirm}]"
             print(line)
             if cls != "correct" or args.verbose:
                 if got is not None:
                     print(f"      got:      {got}")
-                if msg:
-                    print(f"      stderr:   {msg.splitlines()[-1][:300]}")
+                if raw_msg:
+                    print(f"      stderr:   {raw_msg.splitlines()[-1][:300]}")
                 if cls in ("WRONG (exit 0)", "refused (has meaning)", "lenient") or args.verbose:
                     print(f"      expected: {exp_s}")
                 if tb:
@@ -328,6 +376,13 @@ def main(argv=None):
             print(f"{'moving objects':<24}{len(moving):>6}   right by SPEC {by_spec / len(moving):.1%}, "
                   f"as meant {meant_ok / len(moving):.1%}, other meaning with exit 0 "
                   f"{sum(r['class_as_meant'] == 'WRONG (exit 0)' for r in moving)}")
+    asked = sum(confirm_counts.values())
+    right_after = confirm_counts["asked to confirm"] + confirm_counts["asked to confirm (the only option)"]
+    against = "the meant set" if args.as_meant else "the expected set"
+    print(f"{'= right after one answer':<24}{right_after:>6}{right_after / n:>8.1%}   (asked to confirm: {asked}; "
+          f"{against} among the options: {right_after}, as the only option: "
+          f"{confirm_counts['asked to confirm (the only option)']}; confirm, other meaning: "
+          f"{confirm_counts['confirm, other meaning']}; never counted as right above)")
     weak = sum(1 for r in results if r["detail"] and r["detail"].startswith("msg weak"))
     print(f"correct refusals whose message misses the expected words: {weak}")
     wrong = [r for r in results if r["class"] == "WRONG (exit 0)"]
@@ -339,6 +394,7 @@ def main(argv=None):
     if args.json:
         Path(args.json).write_text(json.dumps({"counts": dict(counts), "n": n,
                                                "counts_as_meant": dict(meant_counts),
+                                               "counts_confirm": dict(confirm_counts),
                                                "cases": results}, indent=1))
     return 0
 

@@ -60,7 +60,32 @@ def understand(model, instruction: str, world: WorldModel, answer: str | None = 
     try:
         return _understood(model, instruction, world, lex, answer)
     except UnknownWordError as e:
-        raise _blamed(model, e, instruction, world, lex) from None
+        error = _blamed(model, e, instruction, world, lex)
+    except UnparseableError as e:
+        error = e
+    confirmed = _confirmed(model, error, instruction, world, lex, answer)  # SPEC 9.5/9.7 (inference.confirm)
+    if confirmed is None:
+        raise error from None
+    return confirmed
+
+
+def _confirmed(model, error: Exception, instruction: str, world: WorldModel, lex: Lexicon, answer: str | None):
+    """A refusal only for unknown words or word order asked as a question offering the readings
+    that leave out the fewest goal-free words (drake_dcg.inference.confirm); with `answer`, the
+    reading it picks; None when no such reading grounds (the refusal stands)."""
+    from drake_dcg.inference.confirm import confirming_question
+
+    question = confirming_question(error, instruction, world, lex,
+                                   lambda text: _understood(model, text, world, lex))
+    if question is None:
+        return None
+    if answer is None:
+        return Grounding(instruction, (), (), None, None, 0.0, question=question,
+                         extra={"question": question.to_json()})
+    chosen = question.pick(answer)  # AnswerError (exit 2) when it picks none
+    g = chosen.grounding
+    return replace(g, extra={**(g.extra or {}), "answered": {"question": question.text, "answer": chosen.answer,
+                                                             "given": answer}})
 
 
 def _understood(model, instruction: str, world: WorldModel, lex: Lexicon, answer: str | None = None) -> Grounding:
@@ -350,6 +375,7 @@ def notes(grounding: Grounding) -> list[str]:
         lines.append(f"asked: {a['question']} -> {a['answer']}" if a.get("given") is not None else
                      f"one reading left: {a['answer']}")
     lines += [f"left out: {x['answer']}: {x['reason']}" for x in extra.get("left_out", [])]
+    lines += [f"left out, as the answer confirmed: '{p}'" for p in extra.get("confirmed_dropped", [])]
     if extra.get("unused_answer") is not None:
         lines.append(f"--answer '{extra['unused_answer']}' not used: the instruction asks nothing")
     if extra.get("speed", 1.0) != 1.0:

@@ -43,6 +43,10 @@ from drake_dcg.symbols import Constraint
 # words around an answer that say nothing of which option ("i mean ...", "... please", "... is fine")
 _FRAMING = re.compile(r"^(?:(?:yes|no|ok|okay|sorry|i mean|i meant|i want|i'd like|go with|make it)[, ]+)+|"
                       r"(?:[, ]+(?:please|thanks|thank you|is fine|is ok|is okay|will do))+$")
+# a confirm question's (inference.confirm) answers that take its one option, or refuse it
+_YES = frozenset({"yes", "y", "yeah", "yep", "yup", "ok", "okay", "sure", "right", "correct", "yes please",
+                  "that's right", "thats right", "exactly", "do it", "go ahead", "please do", ""})
+_NO = frozenset({"no", "n", "nope", "nah", "no thanks", "wrong", "not that"})
 MAX_OPTIONS = 8          # SPEC 9.7: at most this many options; more asks to narrow it down
 MAX_DEPTH = 3            # ambiguous phrases asked together in one question
 RECORD_SCHEMA = 3        # the question and refusal records are SPEC 9.7's (schema 3)
@@ -96,6 +100,7 @@ class Option:
     frame: str | None = None                        # a side question's frame: object | viewer
     where: tuple[float, float] | None = None        # an object option's position (x, y)
     reading: str | None = None                      # an attachment question's reading: verb | noun
+    dropped: tuple[str, ...] = ()                   # a confirm question's: the parts it leaves out
 
     @property
     def constraints(self) -> tuple[Constraint, ...]:
@@ -105,6 +110,8 @@ class Option:
         d: dict[str, Any] = {"answer": self.answer, "constraints": [c.to_dict() for c in self.constraints]}
         if len(self.grounding.alternatives) >= 2:
             d["alternatives"] = [[c.to_dict() for c, _ in alt] for alt in self.grounding.alternatives]
+        if self.dropped:
+            d["dropped"] = list(self.dropped)
         return d
 
 
@@ -115,12 +122,13 @@ class Question:
     text: str
     options: tuple[Option, ...]
     phrase: str = ""
-    kind: str = "object"                          # object | side | spelling | attachment
+    kind: str = "object"                          # object | side | spelling | attachment | confirm
     left_out: tuple[tuple[str, str], ...] = ()    # (reading, why it is not offered)
     error: BaseException | None = field(default=None, compare=False, repr=False)  # the refusal it replaces
     side: str | None = None                       # a side question's side (left | right)
     # the scene's other objects (their words, where they are): "the one closest to the table"
     places: tuple[tuple[frozenset[str], tuple[float, float]], ...] = field(default=(), compare=False, repr=False)
+    unknown: tuple[str, ...] = ()                 # a confirm question's: every unknown word it names
 
     def refuse(self):
         """Raise the refusal this question replaces (QuestionPendingError without one)."""
@@ -140,6 +148,10 @@ class Question:
 
     def to_json(self) -> dict[str, Any]:
         d: dict[str, Any] = {"text": self.text, "options": [o.to_json() for o in self.options]}
+        if self.kind == "confirm":  # inference.confirm: the refusal it replaces, said in full
+            d["kind"] = "confirm"
+            d["unknown"] = list(self.unknown)
+            d["refused"] = {"kind": refusal_kind(self.error), "message": str(self.error)}
         if self.left_out:
             d["left_out"] = [{"answer": a, "reason": why} for a, why in self.left_out]
         return d
@@ -153,6 +165,10 @@ class Question:
         of the answer ("the red one", "the one by the table", "the closer one")."""
         text = normalised(answer)
         n = len(self.options)
+        if self.kind == "confirm" and text and _FRAMING.sub("", text).strip(" ,") in _YES and n == 1:
+            return self.options[0]  # "yes" to the one reading offered (inference.confirm)
+        if self.kind == "confirm" and text in _NO:
+            raise AnswerError(answer, self)
         number = number_of(text, n)
         if number is not None:
             if 1 <= number <= n:

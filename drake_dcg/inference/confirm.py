@@ -1,0 +1,305 @@
+"""Asking to confirm a reading that leaves out what blocks the instruction (SPEC 9.5, 9.7).
+
+A refusal only because of words the lexicon lacks (UnknownWordError) or an order of words the
+grammar does not take (UnparseableError) turns into a question when the instruction, with the
+fewest goal-free words left out, is read: "I do not know 'fixin', 'sweep'. Did you mean 1:
+'put the cup on the shelf' (leaving out 'i am fixin to sweep so')?" (the team's reading of
+SPEC 9.5's "a suggestion ... tried before it is printed", asked as 9.7 asks; docs/semantics.md
+"confirm"). It is a question, never an answer: exit 2 until `--answer 1` (or "yes" when there is
+one option, or words of an option) picks it.
+
+The readings tried, fewest words left out first:
+
+- the unknown words alone;
+- the unknown words with whole segments of the sentence around them: a segment ends at , ; : . !
+  ?, and starts at a clause word (and, but, so, then, because, where, ...) or at a verb that runs
+  on after another word ("for me put that ...");
+- for an unparseable sentence (no unknown word), whole segments alone.
+
+A reading is offered only when
+
+- nothing it leaves out names an object of the scene or a distance: a type noun ("shelf", "one",
+  "thing"), a colour, a word of a scene name, the floor as a place ("on the floor"), a number or a
+  unit, or an unknown word that heads a noun phrase ("the credenza": it may name an object);
+- what it keeps grounds through the whole front end (SPEC 9.6's nothing-dropped check included)
+  to a set without a conflict and without a question of its own.
+
+The readings of the fewest words left out are the options (same sets: one option; at most
+MAX_OPTIONS). The search is bounded (MAX_TRIES groundings, BUDGET_S seconds): it runs only on
+the refusal path. No reading: the refusal stands as it was.
+"""
+from __future__ import annotations
+
+import itertools
+import re
+import time
+from dataclasses import replace
+from typing import Callable
+
+from drake_dcg.inference.questions import MAX_OPTIONS, Option, Question
+from drake_dcg.inference.result import Grounding
+from drake_dcg.language.errors import UnknownWordError, UnparseableError
+
+MAX_TRIES = 12       # readings grounded at most (each is one whole grounding, ~0.1-0.4 s)
+BUDGET_S = 1.5       # and for at most this long
+MAX_REREADS = 2      # times the search starts again with words a reading showed to be unknown
+MAX_SEGMENTS = 3     # segments left out together at most
+# words that start a clause: a segment begins with one
+CLAUSE_WORDS = frozenset({"and", "but", "so", "then", "or", "because", "cause", "cuz", "coz", "since", "where",
+                          "while", "though", "although", "plus", "if", "as", "cos"})
+# words after which a verb does not start a new clause ("to go", "please put", "you go", "don't hit")
+_BEFORE_A_VERB = frozenset({"to", "please", "pls", "plz", "you", "u", "i", "we", "can", "could", "would", "will",
+                            "must", "should", "not", "don't", "dont", "do", "let's", "lets", "and", "then", "or",
+                            "but", "so", "kindly", "just", "now", "also", "first", "next", "finally", "without",
+                            "and", "n't", "never", "go", "come", "'ll", "gonna", "wanna", "need", "want", "like"})
+_DETERMINERS = frozenset({"the", "a", "an", "that", "this", "these", "those", "your", "my", "our", "its", "their",
+                          "his", "her", "some", "each", "every", "any"})
+_PLACE_PREPOSITIONS = frozenset({"on", "onto", "to", "into", "at", "near", "by", "off", "from", "in", "under",
+                                 "over", "toward", "towards", "beside", "behind", "past", "via", "through"})
+# words that refer to an object or place of the scene (SPEC 9.4: a pronoun in a comment names its object)
+_REFERRING = frozenset({"it", "its", "itself", "them", "they", "themselves", "there", "it's", "'s"})
+# a prohibition is never left out ("gentle, dont tump it over": what not to do is part of what was said)
+_NEGATIONS = frozenset({"not", "n't", "dont", "don't", "never", "no", "without", "nor", "neither", "avoid",
+                        "avoiding", "w/o"})
+_NUMBER_WORDS = frozenset("zero one two three four five six seven eight nine ten eleven twelve fifteen twenty "
+                          "thirty forty fifty hundred half quarter couple".split())
+_PUNCT = re.compile(r"[,;:.!?]+$")
+
+
+def _core(token: str) -> str:
+    """A typed token as a word: lower case, no surrounding punctuation ("shelf," -> "shelf")."""
+    return re.sub(r"^[^\w']+|[^\w']+$", "", token.lower())
+
+
+class _Sentence:
+    """The typed words with what the search needs to know of each."""
+
+    def __init__(self, instruction: str, unknown: frozenset[str], world, lex):
+        from drake_dcg.inference.blame import SURFACE_WORDS
+        from drake_dcg.language.normalize import is_number, read_request
+
+        from drake_dcg.inference.blame import readable_words
+
+        self.readable = readable_words(world, lex)  # the scene's name words, the floor: read, not unknown
+        self.typed = instruction.split()
+        self.cores = [_core(t) for t in self.typed]
+        names = {w for n in world.names for w in re.split(r"[_\W\d]+", n.lower()) if len(w) > 1}
+        units = set(lex.wording().units)
+        colours = set(lex.colors)
+        self.unknown: set[int] = set()
+        self.naming: set[int] = set()   # tokens that name an object of the scene or a distance
+        for k, w in enumerate(self.cores):
+            pieces = (w,)
+            if w and w not in unknown and not lex.is_known(w):
+                try:
+                    pieces = read_request(w, lex).tokens or (w,)  # "Im" -> "i am"
+                except ValueError:
+                    pieces = (w,)
+            if any(p in unknown for p in pieces):
+                self.unknown.add(k)
+            for p in pieces:
+                if p in _REFERRING or p in _NEGATIONS:
+                    self.naming.add(k)  # a pronoun names the object it refers to (SPEC 9.4); a prohibition stays
+                elif (lex.type_of_noun(p) is not None or p in ("one", "ones") or p in colours or
+                        (p in names and p not in SURFACE_WORDS) or is_number(p) or p in _NUMBER_WORDS or
+                        p in units or re.match(r"^\d", p)):
+                    self.naming.add(k)
+                elif p in SURFACE_WORDS and k > 0 and any(
+                        self.cores[j] in _PLACE_PREPOSITIONS for j in range(max(0, k - 3), k)):
+                    self.naming.add(k)  # "put it on the floor": the floor as the place (SPEC 9.8)
+        # an unknown word that heads a noun phrase ("the credenza", "that thingamajig") may name an object
+        for k in sorted(self.unknown):
+            j = k - 1
+            while j >= 0 and (self.cores[j] in colours or lex.adjective(self.cores[j]) is not None or j in self.unknown):
+                j -= 1
+            after = self.cores[k + 1] if k + 1 < len(self.cores) and not _PUNCT.search(self.typed[k]) else ""
+            modifies = after and (lex.type_of_noun(after) is not None or after in self.unknown or
+                                  lex.adjective(after) is not None)
+            if j >= 0 and self.cores[j] in _DETERMINERS and not modifies:
+                self.naming.add(k)
+        for k, w in enumerate(self.cores):  # "that" / "this" standing for an object ("put that on the shelf")
+            nxt = self.cores[k + 1] if k + 1 < len(self.cores) and not _PUNCT.search(self.typed[k]) else ""
+            if w in ("that", "this", "those", "these") and not (
+                    nxt and (lex.type_of_noun(nxt) is not None or nxt in colours or lex.adjective(nxt) is not None
+                             or nxt in ("one", "ones") or k + 1 in self.unknown)):
+                self.naming.add(k)
+        self.segments = self._segments(lex)
+
+    def _segments(self, lex) -> list[tuple[int, ...]]:
+        out, cur = [], []
+        for k, (t, w) in enumerate(zip(self.typed, self.cores)):
+            prev = self.cores[k - 1] if k else ""
+            verb_runs_on = (k > 0 and "VB" in lex.tags(w) and prev not in _BEFORE_A_VERB and "VB" not in lex.tags(prev)
+                            and not _PUNCT.search(self.typed[k - 1]))
+            if cur and (w in CLAUSE_WORDS or verb_runs_on):
+                out.append(tuple(cur))
+                cur = []
+            cur.append(k)
+            if _PUNCT.search(t):
+                out.append(tuple(cur))
+                cur = []
+        if cur:
+            out.append(tuple(cur))
+        return out
+
+    def kept(self, dropped: frozenset[int]) -> tuple[str, frozenset[int]]:
+        """The words kept (as typed, dangling clause words and punctuation trimmed) and the
+        tokens left out, those trimmed included."""
+        keep = [k for k in range(len(self.typed)) if k not in dropped]
+        gone = set(dropped)
+        # a clause word or a "to" left at the start ("to put the block ...": "I'm fixin to" left out)
+        while keep and (self.cores[keep[0]] in CLAUSE_WORDS or self.cores[keep[0]] == "to" and keep[0] - 1 in gone):
+            gone.add(keep.pop(0))
+        while keep and self.cores[keep[-1]] in CLAUSE_WORDS:
+            gone.add(keep.pop())
+        words = [self.typed[k] for k in keep]
+        text = " ".join(words).strip(" ,;:")
+        return text, frozenset(gone)
+
+    def said(self, dropped: frozenset[int]) -> list[str]:
+        """The parts left out, each a run of consecutive typed words ("i am fixin to sweep so")."""
+        out, run = [], []
+        for k in range(len(self.typed)):
+            if k in dropped:
+                run.append(self.typed[k])
+            elif run:
+                out.append(" ".join(run).strip(" ,;:"))
+                run = []
+        if run:
+            out.append(" ".join(run).strip(" ,;:"))
+        return [p for p in out if p]
+
+
+def _candidates(s: _Sentence) -> list[frozenset[int]]:
+    """Sets of tokens to leave out, fewest words first; none that would leave out a naming token."""
+    base = frozenset(s.unknown)
+    if base & s.naming:
+        return []
+    droppable = [frozenset(seg) for seg in s.segments if not (set(seg) - base) & s.naming]
+    out: set[frozenset[int]] = set()
+    if base:
+        out.add(base)
+    for n in range(1, MAX_SEGMENTS + 1):
+        for segs in itertools.combinations(droppable, n):
+            d = base.union(*segs)
+            if len(d) < len(s.typed):
+                out.add(d)
+    if base:
+        # a segment left out must hold an unknown word or stand next to one left out: the words
+        # around what is unknown, not some other clause of the sentence
+        out = {d for d in out if d == base or all(_touches(seg, d, base) for seg in _segments_in(d, s))}
+    return sorted(out, key=lambda d: (len(d), sorted(d)))
+
+
+def _segments_in(dropped: frozenset[int], s: _Sentence) -> list[frozenset[int]]:
+    return [frozenset(seg) for seg in s.segments if set(seg) <= dropped]
+
+
+def _touches(seg: frozenset[int], dropped: frozenset[int], base: frozenset[int]) -> bool:
+    """A left-out segment holds an unknown word or is joined to the unknown words by left-out ones."""
+    if seg & base:
+        return True
+    lo, hi = min(seg), max(seg)
+    k = lo - 1
+    while k in dropped:
+        if k in base:
+            return True
+        k -= 1
+    k = hi + 1
+    while k in dropped:
+        if k in base:
+            return True
+        k += 1
+    return False
+
+
+def _search(s: _Sentence, grounded, start: float, tries: int):
+    """([(text, left out, grounding)], more unknown words a reading named, readings tried so far)."""
+    found: list = []
+    seen: dict[frozenset, int] = {}
+    size = None
+    more: list[str] = []
+    for dropped in _candidates(s):
+        if tries >= MAX_TRIES or time.perf_counter() - start > BUDGET_S:
+            break
+        if size is not None and len(dropped) > size:
+            break
+        text, gone = s.kept(dropped)
+        if not text or gone & s.naming:
+            continue
+        tries += 1
+        try:
+            g = grounded(text)
+        except UnknownWordError as e:
+            # a word the first refusal did not name ("where it belongs" once "fixin ..." is gone)
+            new = [w for w in unknown_words(e) if w in s.cores and w not in more and w not in s.readable and
+                   not any(s.cores[k] == w for k in s.unknown)]
+            if new and size is None:
+                more.extend(new)
+                return [], more, tries
+            continue
+        except ValueError:
+            continue
+        if g.question is not None or g.conflicts or not g.explicit:
+            continue
+        size = len(dropped)
+        key = frozenset(g.alternative_sets)
+        if key in seen:
+            continue
+        seen[key] = len(found)
+        found.append((text, gone, g))
+        if len(found) >= MAX_OPTIONS:
+            break
+    return found, more, tries
+
+
+def unknown_words(error: Exception) -> tuple[str, ...]:
+    """The words an unknown-word refusal names, in order ("i", "am", "fixin")."""
+    if isinstance(error, UnknownWordError):
+        return tuple(dict.fromkeys(w for w, _, _ in error.unknown))
+    return ()
+
+
+def confirming_question(error: Exception, instruction: str, world, lex,
+                        grounded: Callable[[str], Grounding]) -> Question | None:
+    """The question offering the readings with the fewest goal-free words left out, or None.
+
+    `grounded(text)` is the front end's whole grounding of `text` (raising when it is refused)."""
+    if not isinstance(error, (UnknownWordError, UnparseableError)) or "; also, " in str(error):
+        return None  # something else of the sentence cannot be done: that refusal stands as it is
+    words = unknown_words(error)
+    start = time.perf_counter()
+    tries = 0
+    for _ in range(MAX_REREADS + 1):
+        s = _Sentence(instruction, frozenset(words), world, lex)
+        if words and not s.unknown:
+            return None  # the unknown words are not where the person typed them: nothing safe to leave out
+        found, more, tries = _search(s, grounded, start, tries)
+        if found or not more:
+            break
+        words = (*words, *more)  # words a reading showed to be unknown too: every one is named
+    if not found:
+        return None
+    options = []
+    for text, gone, g in found:
+        left = s.said(gone)
+        extra = dict(g.extra or {})
+        extra["ignored"] = [*extra.get("ignored", []), *left]
+        extra["confirmed_dropped"] = left
+        g = replace(g, instruction=instruction, extra=extra)
+        options.append(Option(text, g, frozenset(w for w in re.findall(r"[a-z']+", text.lower())),
+                              (text.lower(), f"'{text.lower()}'"), dropped=tuple(left)))
+    return Question(_text(error, words, options), tuple(options), instruction, "confirm", (), error,
+                    unknown=tuple(words))
+
+
+def _text(error: Exception, words: tuple[str, ...], options: list[Option]) -> str:
+    """ "I do not know 'fixin', 'sweep'. Did you mean 1: 'put ...' (leaving out '...')?" """
+    if words:
+        head = "I do not know " + ", ".join(f"'{w}'" for w in words) + "."
+    else:
+        head = f"I cannot read all of it as one instruction ({str(error).rstrip('.')})."
+    said = [f"{k}: '{o.answer}' (leaving out " + ", ".join(f"'{p}'" for p in o.dropped) + ")"
+            for k, o in enumerate(options, 1)]
+    listed = said[0] if len(said) == 1 else ", ".join(said[:-1]) + ", or " + said[-1]
+    return f"{head} Did you mean {listed}?"
