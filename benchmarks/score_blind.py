@@ -225,6 +225,7 @@ def moves_objects(case) -> bool:
 
 
 def classify(case, rc, data, msg, tb):
+    data, msg = as_refusal(data, msg)  # a confirm question counts as the refusal it replaces
     sup = supports_of(case.get("scene"))
     expected = canon_outcome(case, sup)
     accepts = case.get("accept", [])

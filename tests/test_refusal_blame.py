@@ -36,7 +36,9 @@ def kitchen():
 
 def refusal(model, world, text: str) -> ValueError:
     with pytest.raises(ValueError) as e:
-        understand(model, text, world)
+        # .answered(): a question asking to confirm a reading without the unknown words (inference.confirm)
+        # raises the refusal it replaces, whose message is checked here
+        understand(model, text, world).answered()
     return e.value
 
 

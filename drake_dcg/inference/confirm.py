@@ -117,6 +117,17 @@ class _Sentence:
                                   lex.adjective(after) is not None)
             if j >= 0 and self.cores[j] in _DETERMINERS and not modifies:
                 self.naming.add(k)
+        # an unknown word before an object phrase it is not inside ("then blorp the red cup", "keep way
+        # the chair"): its verb or preposition; left out alone, the object would get another role
+        for k in sorted(self.unknown):
+            nxt = self.cores[k + 1] if k + 1 < len(self.cores) and not _PUNCT.search(self.typed[k]) else ""
+            prev = self.cores[k - 1] if k > 0 and not _PUNCT.search(self.typed[k - 1]) else ""
+            starts_object = nxt in _DETERMINERS or nxt in colours or lex.type_of_noun(nxt) is not None
+            inside = prev in _DETERMINERS or prev in colours or lex.adjective(prev) is not None or k - 1 in self.unknown
+            if nxt and starts_object and not inside:
+                self.naming.add(k)
+            if k - 1 in self.naming and (is_number(prev) or prev in _NUMBER_WORDS):
+                self.naming.add(k)  # "2 fernlengths": the unit of a distance
         for k, w in enumerate(self.cores):  # "that" / "this" standing for an object ("put that on the shelf")
             nxt = self.cores[k + 1] if k + 1 < len(self.cores) and not _PUNCT.search(self.typed[k]) else ""
             if w in ("that", "this", "those", "these") and not (
@@ -124,6 +135,9 @@ class _Sentence:
                              or nxt in ("one", "ones") or k + 1 in self.unknown)):
                 self.naming.add(k)
         self.segments = self._segments(lex)
+        from drake_dcg.inference.blame import _is_verb
+
+        self.verbs = {k for k, w in enumerate(self.cores) if w and k not in self.unknown and _is_verb(w, lex)}
 
     def _segments(self, lex) -> list[tuple[int, ...]]:
         out, cur = [], []
@@ -141,6 +155,10 @@ class _Sentence:
         if cur:
             out.append(tuple(cur))
         return out
+
+    def has_verb(self, dropped: frozenset[int]) -> bool:
+        """Whether a word kept is a verb of the grammar or of SPEC 9.8's reader."""
+        return any(k not in dropped and k in self.verbs for k in range(len(self.typed)))
 
     def kept(self, dropped: frozenset[int]) -> tuple[str, frozenset[int]]:
         """The words kept (as typed, dangling clause words and punctuation trimmed) and the
@@ -225,8 +243,8 @@ def _search(s: _Sentence, grounded, start: float, tries: int):
         if size is not None and len(dropped) > size:
             break
         text, gone = s.kept(dropped)
-        if not text or gone & s.naming:
-            continue
+        if not text or gone & s.naming or (0 in gone and not s.has_verb(gone)):
+            continue  # a verb left out from the start would read the rest as "go to" it ("gehe zur ...")
         tries += 1
         try:
             g = grounded(text)
@@ -267,6 +285,8 @@ def confirming_question(error: Exception, instruction: str, world, lex,
     `grounded(text)` is the front end's whole grounding of `text` (raising when it is refused)."""
     if not isinstance(error, (UnknownWordError, UnparseableError)) or "; also, " in str(error):
         return None  # something else of the sentence cannot be done: that refusal stands as it is
+    if isinstance(error, UnparseableError) and error.position is None:
+        return None  # the words ran out ("go to the red box and"): something is missing, not too much
     words = unknown_words(error)
     start = time.perf_counter()
     tries = 0

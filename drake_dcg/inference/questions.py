@@ -43,10 +43,12 @@ from drake_dcg.symbols import Constraint
 # words around an answer that say nothing of which option ("i mean ...", "... please", "... is fine")
 _FRAMING = re.compile(r"^(?:(?:yes|no|ok|okay|sorry|i mean|i meant|i want|i'd like|go with|make it)[, ]+)+|"
                       r"(?:[, ]+(?:please|thanks|thank you|is fine|is ok|is okay|will do))+$")
-# a confirm question's (inference.confirm) answers that take its one option, or refuse it
-_YES = frozenset({"yes", "y", "yeah", "yep", "yup", "ok", "okay", "sure", "right", "correct", "yes please",
-                  "that's right", "thats right", "exactly", "do it", "go ahead", "please do", ""})
-_NO = frozenset({"no", "n", "nope", "nah", "no thanks", "wrong", "not that"})
+# a confirm question's (inference.confirm) answers: words that take its one option ("yes please",
+# "ok do it"), when one of them affirms, or refuse it ("no")
+_AFFIRM = frozenset({"yes", "y", "yeah", "yep", "yup", "ok", "okay", "sure", "correct", "right", "exactly", "yess"})
+_YES_WORDS = _AFFIRM | frozenset({"please", "thanks", "thank", "you", "do", "it", "go", "ahead", "that's", "thats",
+                                  "that", "is", "fine", "one", "the", "mean", "i", "meant", "sir", "mate", "hun"})
+_NO = frozenset({"no", "n", "nope", "nah", "no thanks", "wrong", "not that", "no thank you"})
 MAX_OPTIONS = 8          # SPEC 9.7: at most this many options; more asks to narrow it down
 MAX_DEPTH = 3            # ambiguous phrases asked together in one question
 RECORD_SCHEMA = 3        # the question and refusal records are SPEC 9.7's (schema 3)
@@ -165,7 +167,8 @@ class Question:
         of the answer ("the red one", "the one by the table", "the closer one")."""
         text = normalised(answer)
         n = len(self.options)
-        if self.kind == "confirm" and text and _FRAMING.sub("", text).strip(" ,") in _YES and n == 1:
+        said = set(re.findall(r"[a-z']+", text))
+        if self.kind == "confirm" and n == 1 and said & _AFFIRM and said <= _YES_WORDS:
             return self.options[0]  # "yes" to the one reading offered (inference.confirm)
         if self.kind == "confirm" and text in _NO:
             raise AnswerError(answer, self)
