@@ -87,6 +87,9 @@ def test_yes_takes_nothing_when_several_readings_are_offered(model, kitchen):
     "go 2 fernlengths from the table",                   # the distance's unit
     "gehe zur roten Kiste",                              # the verb left out: the rest would be "go to" it
     "go to the table and",                               # the words run out: something is missing
+    "touch only the red cup",                            # a restriction
+    "touch the red cup x2",                              # a number of times
+    "go to the red cup too",                             # "too" may be "two"
 ])
 def test_a_part_naming_an_object_a_distance_or_a_prohibition_is_never_left_out(model, kitchen, text):
     with pytest.raises((UnknownWordError, UnparseableError)):

@@ -61,8 +61,13 @@ _REFERRING = frozenset({"it", "its", "itself", "them", "they", "themselves", "th
 # a prohibition is never left out ("gentle, dont tump it over": what not to do is part of what was said)
 _NEGATIONS = frozenset({"not", "n't", "dont", "don't", "never", "no", "without", "nor", "neither", "avoid",
                         "avoiding", "w/o"})
+# words that restrict what is meant ("touch only the red box"): left out, the request would say more
+_RESTRICTING = frozenset({"only", "except", "unless", "exactly", "alone", "solely", "instead"})
+# a number of times ("touch the crate x2", "twice"): part of what was asked
+_REPEAT = re.compile(r"^(?:x\d+|\d+x|twice|thrice|times)$")
+# numbers in words, and their homophones ("too" for "two", "for" is left: a preposition)
 _NUMBER_WORDS = frozenset("zero one two three four five six seven eight nine ten eleven twelve fifteen twenty "
-                          "thirty forty fifty hundred half quarter couple".split())
+                          "thirty forty fifty hundred half quarter couple too".split())
 _PUNCT = re.compile(r"[,;:.!?]+$")
 
 
@@ -98,7 +103,7 @@ class _Sentence:
             if any(p in unknown for p in pieces):
                 self.unknown.add(k)
             for p in pieces:
-                if p in _REFERRING or p in _NEGATIONS:
+                if p in _REFERRING or p in _NEGATIONS or p in _RESTRICTING or _REPEAT.match(p):
                     self.naming.add(k)  # a pronoun names the object it refers to (SPEC 9.4); a prohibition stays
                 elif (lex.type_of_noun(p) is not None or p in ("one", "ones") or p in colours or
                         (p in names and p not in SURFACE_WORDS) or is_number(p) or p in _NUMBER_WORDS or
