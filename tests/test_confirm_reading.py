@@ -81,7 +81,10 @@ def test_yes_takes_nothing_when_several_readings_are_offered(model, kitchen):
 
 @pytest.mark.parametrize("text", [
     "go to the table, then blorp the red cup",          # the unknown verb's object would get another role
+    "go to the table, then blorp zorp the red cup",     # a run of unknown words as one
     "go to the credenza",                                # an unknown word heading a noun phrase may be an object
+    "go to the table lamp",                              # ... also after a noun that describes it
+    "go halfway to the table",                           # an amount of the way
     "put the cup on the shelf, but keep way from the chair",  # each part names an object
     "put the red cup on the floor next to the chair, gentle, dont tump it over",  # a prohibition, a pronoun
     "go 2 fernlengths from the table",                   # the distance's unit

@@ -80,10 +80,8 @@ class _Sentence:
     """The typed words with what the search needs to know of each."""
 
     def __init__(self, instruction: str, unknown: frozenset[str], world, lex):
-        from drake_dcg.inference.blame import SURFACE_WORDS
+        from drake_dcg.inference.blame import SURFACE_WORDS, readable_words
         from drake_dcg.language.normalize import is_number, read_request
-
-        from drake_dcg.inference.blame import readable_words
 
         self.readable = readable_words(world, lex)  # the scene's name words, the floor: read, not unknown
         self.typed = instruction.split()
@@ -115,8 +113,12 @@ class _Sentence:
         # an unknown word that heads a noun phrase ("the credenza", "that thingamajig") may name an object
         for k in sorted(self.unknown):
             j = k - 1
-            while j >= 0 and (self.cores[j] in colours or lex.adjective(self.cores[j]) is not None or j in self.unknown):
-                j -= 1
+            # back over what may stand before a head: describing words, other unknown words, nouns of a
+            # compound ("the table lamp": "lamp" is the head, "table" describes it)
+            while j >= 0 and not _PUNCT.search(self.typed[j]) and (
+                    self.cores[j] in colours or lex.adjective(self.cores[j]) is not None or j in self.unknown
+                    or lex.type_of_noun(self.cores[j]) is not None or self.cores[j] in names):
+                j -= 1  # a comma ends the phrase: "the red chair, gentle now"
             after = self.cores[k + 1] if k + 1 < len(self.cores) and not _PUNCT.search(self.typed[k]) else ""
             modifies = after and (lex.type_of_noun(after) is not None or after in self.unknown or
                                   lex.adjective(after) is not None)
@@ -124,15 +126,19 @@ class _Sentence:
                 self.naming.add(k)
         # an unknown word before an object phrase it is not inside ("then blorp the red cup", "keep way
         # the chair"): its verb or preposition; left out alone, the object would get another role
-        for k in sorted(self.unknown):
-            nxt = self.cores[k + 1] if k + 1 < len(self.cores) and not _PUNCT.search(self.typed[k]) else ""
-            prev = self.cores[k - 1] if k > 0 and not _PUNCT.search(self.typed[k - 1]) else ""
+        for run in _runs(sorted(self.unknown)):  # a run of unknown words counts as one ("blorp zorp the cup")
+            first, last = run[0], run[-1]
+            nxt = self.cores[last + 1] if last + 1 < len(self.cores) and not _PUNCT.search(self.typed[last]) else ""
+            prev = self.cores[first - 1] if first > 0 and not _PUNCT.search(self.typed[first - 1]) else ""
             starts_object = nxt in _DETERMINERS or nxt in colours or lex.type_of_noun(nxt) is not None
-            inside = prev in _DETERMINERS or prev in colours or lex.adjective(prev) is not None or k - 1 in self.unknown
+            inside = prev in _DETERMINERS or prev in colours or lex.adjective(prev) is not None
             if nxt and starts_object and not inside:
+                self.naming.update(run)
+            if first - 1 in self.naming and (is_number(prev) or prev in _NUMBER_WORDS):
+                self.naming.update(run)  # "2 fernlengths": the unit of a distance
+        for k in self.unknown:  # "halfway", "quarterway", "2nd": an amount or a distance of its own
+            if re.match(r"^\d", self.cores[k]) or any(self.cores[k].startswith(n) for n in _NUMBER_WORDS if len(n) > 3):
                 self.naming.add(k)
-            if k - 1 in self.naming and (is_number(prev) or prev in _NUMBER_WORDS):
-                self.naming.add(k)  # "2 fernlengths": the unit of a distance
         for k, w in enumerate(self.cores):  # "that" / "this" standing for an object ("put that on the shelf")
             nxt = self.cores[k + 1] if k + 1 < len(self.cores) and not _PUNCT.search(self.typed[k]) else ""
             if w in ("that", "this", "those", "these") and not (
@@ -191,6 +197,17 @@ class _Sentence:
         if run:
             out.append(" ".join(run).strip(" ,;:"))
         return [p for p in out if p]
+
+
+def _runs(positions: list[int]) -> list[list[int]]:
+    """Consecutive positions grouped ([1, 2, 5] -> [[1, 2], [5]])."""
+    out: list[list[int]] = []
+    for k in positions:
+        if out and out[-1][-1] == k - 1:
+            out[-1].append(k)
+        else:
+            out.append([k])
+    return out
 
 
 def _candidates(s: _Sentence) -> list[frozenset[int]]:
