@@ -93,6 +93,11 @@ def test_yes_takes_nothing_when_several_readings_are_offered(model, kitchen):
     "touch only the red cup",                            # a restriction
     "touch the red cup x2",                              # a number of times
     "go to the red cup too",                             # "too" may be "two"
+    "put red cup to wood table center",                  # a part of the table, said without an article
+    "touch the green can - then back off",               # a particle: "back" alone means another motion
+    "red cup and green can, change their place",         # a possessive pronoun names its objects
+    "go to yellow chair and stand parallel to it",       # the relation itself
+    "touch the red cup then return in start point",      # SPEC 9.2's start is a landmark
 ])
 def test_a_part_naming_an_object_a_distance_or_a_prohibition_is_never_left_out(model, kitchen, text):
     with pytest.raises((UnknownWordError, UnparseableError)):
@@ -106,9 +111,9 @@ def test_a_refusal_whose_reading_without_the_words_does_not_ground_stays_a_plain
 
 
 def test_the_readings_of_fewest_words_left_out_are_the_options(model, kitchen):
-    q = understand(model, "go over yonder to the table", kitchen).question
-    assert [(o.answer, o.dropped) for o in q.options] == [("go over to the table", ("yonder",))]
-    assert q.kind == "confirm" and q.unknown == ("yonder",)
+    q = understand(model, "go stand bout 2 feet from the table", kitchen).question
+    assert [(o.answer, o.dropped) for o in q.options] == [("go stand 2 feet from the table", ("bout",))]
+    assert q.kind == "confirm" and q.unknown == ("bout",)
 
 
 def test_cli_asks_exit_2_with_the_question_record_and_answer_goes_on(tmp_path, capsys):

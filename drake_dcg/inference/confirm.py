@@ -39,6 +39,7 @@ from typing import Callable
 from drake_dcg.inference.questions import MAX_OPTIONS, Option, Question
 from drake_dcg.inference.result import Grounding
 from drake_dcg.language.errors import UnknownWordError, UnparseableError
+from drake_dcg.symbols import START
 
 MAX_TRIES = 12       # readings grounded at most (each is one whole grounding, ~0.1-0.4 s)
 BUDGET_S = 1.5       # and for at most this long
@@ -57,7 +58,13 @@ _DETERMINERS = frozenset({"the", "a", "an", "that", "this", "these", "those", "y
 _PLACE_PREPOSITIONS = frozenset({"on", "onto", "to", "into", "at", "near", "by", "off", "from", "in", "under",
                                  "over", "toward", "towards", "beside", "behind", "past", "via", "through"})
 # words that refer to an object or place of the scene (SPEC 9.4: a pronoun in a comment names its object)
-_REFERRING = frozenset({"it", "its", "itself", "them", "they", "themselves", "there", "it's", "'s"})
+_REFERRING = frozenset({"it", "its", "itself", "them", "they", "themselves", "their", "theirs", "there", "it's",
+                        "'s", START})
+# particles that complete a verb ("back off", "put it down"): left out, the verb means something else
+_PARTICLES = frozenset({"off", "up", "down", "out", "over", "away", "around", "round", "back", "in", "on", "aside",
+                        "along", "about", "forward", "forwards", "backward", "backwards"})
+# prepositions that make a relation of the word before them ("parallel to it", "clear of", "flush with")
+_RELATION_PREPOSITIONS = frozenset({"to", "of", "with", "from"})
 # a prohibition is never left out ("gentle, dont tump it over": what not to do is part of what was said)
 _NEGATIONS = frozenset({"not", "n't", "dont", "don't", "never", "no", "without", "nor", "neither", "avoid",
                         "avoiding", "w/o"})
@@ -101,7 +108,8 @@ class _Sentence:
             if any(p in unknown for p in pieces):
                 self.unknown.add(k)
             for p in pieces:
-                if p in _REFERRING or p in _NEGATIONS or p in _RESTRICTING or _REPEAT.match(p):
+                if p in _REFERRING or p in _NEGATIONS or p in _RESTRICTING or _REPEAT.match(p) or (
+                        k in self.unknown and p in _PARTICLES):
                     self.naming.add(k)  # a pronoun names the object it refers to (SPEC 9.4); a prohibition stays
                 elif (lex.type_of_noun(p) is not None or p in ("one", "ones") or p in colours or
                         (p in names and p not in SURFACE_WORDS) or is_number(p) or p in _NUMBER_WORDS or
@@ -122,8 +130,11 @@ class _Sentence:
             after = self.cores[k + 1] if k + 1 < len(self.cores) and not _PUNCT.search(self.typed[k]) else ""
             modifies = after and (lex.type_of_noun(after) is not None or after in self.unknown or
                                   lex.adjective(after) is not None)
-            if j >= 0 and self.cores[j] in _DETERMINERS and not modifies:
-                self.naming.add(k)
+            described = any(lex.type_of_noun(self.cores[i]) is not None or self.cores[i] in names
+                            for i in range(j + 1, k))
+            if not modifies and ((j >= 0 and self.cores[j] in _DETERMINERS) or (described and (
+                    j < 0 or self.cores[j] in _PLACE_PREPOSITIONS or _PUNCT.search(self.typed[j])))):
+                self.naming.add(k)  # also without an article after a noun: "to wood table center"
         # an unknown word before an object phrase it is not inside ("then blorp the red cup", "keep way
         # the chair"): its verb or preposition; left out alone, the object would get another role
         for run in _runs(sorted(self.unknown)):  # a run of unknown words counts as one ("blorp zorp the cup")
@@ -134,6 +145,10 @@ class _Sentence:
             inside = prev in _DETERMINERS or prev in colours or lex.adjective(prev) is not None
             if nxt and starts_object and not inside:
                 self.naming.update(run)
+            after = self.cores[last + 2] if last + 2 < len(self.cores) else ""
+            if nxt in _RELATION_PREPOSITIONS and (after in _DETERMINERS or after in _REFERRING or after in colours
+                                                  or lex.type_of_noun(after) is not None or after in names):
+                self.naming.update(run)  # "stand parallel to it": the relation itself
             if first - 1 in self.naming and (is_number(prev) or prev in _NUMBER_WORDS):
                 self.naming.update(run)  # "2 fernlengths": the unit of a distance
         for k in self.unknown:  # "halfway", "quarterway", "2nd": an amount or a distance of its own
