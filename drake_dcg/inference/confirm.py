@@ -18,9 +18,15 @@ The readings tried, fewest words left out first:
 
 A reading is offered only when
 
-- nothing it leaves out names an object of the scene or a distance: a type noun ("shelf", "one",
-  "thing"), a colour, a word of a scene name, the floor as a place ("on the floor"), a number or a
-  unit, or an unknown word that heads a noun phrase ("the credenza": it may name an object);
+- nothing it leaves out names an object of the scene, a place or a distance, or says what not to
+  do: a type noun ("shelf", "one", "thing"), a colour, a word of a scene name, `start`, the floor
+  as a place ("on the floor"), a number, unit or amount, a pronoun ("it", "their", "there"), a
+  negation, a restriction ("only"), a number of times ("x2"), an unknown particle of a verb
+  ("back off") or relation word ("parallel to it"), an unknown word that heads a noun phrase ("the
+  credenza", "the table lamp": it may name an object) or stands before an object phrase it is not
+  inside ("then blorp the red cup": its verb);
+- it does not leave out the first word without keeping a verb ("gehe zur roten Kiste" would be
+  read as "go to" the rest), and the sentence's words did not simply run out ("go to X and");
 - what it keeps grounds through the whole front end (SPEC 9.6's nothing-dropped check included)
   to a set without a conflict and without a question of its own.
 
