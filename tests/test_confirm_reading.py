@@ -20,7 +20,10 @@ from drake_dcg.world import WorldModel
 
 ROOT = Path(__file__).resolve().parents[1]
 KITCHEN = ROOT / "tests" / "data" / "cases" / "scenes" / "m_kitchen.yaml"
-SWEEP = "Im fixin to sweep so clean up the floor for me, put that little yellow block on the shelf"
+# (a comment about the speaker before the request, "Im fixin to sweep ...", is now ignored at exit 0
+# by language.colloquial_forms; exclamations the lexicon lacks still ask)
+SWEEP = "blimey crikey, put that little yellow block on the shelf"
+LEFT_OUT = "blimey crikey"
 MEANT = "put that little yellow block on the shelf"
 
 
@@ -43,8 +46,8 @@ def test_unknown_words_around_a_readable_request_ask_to_confirm_naming_every_unk
     q = g.question
     assert q is not None and q.kind == "confirm" and g.constraints == ()
     assert [o.answer for o in q.options] == [MEANT]
-    assert q.options[0].dropped == ("Im fixin to sweep so clean up the floor for me",)
-    for word in ("i", "am", "fixin", "sweep", "clean"):  # SPEC 9.5: every such word at once
+    assert q.options[0].dropped == (LEFT_OUT,)
+    for word in ("blimey", "crikey"):  # SPEC 9.5: every such word at once
         assert f"'{word}'" in q.text
     assert q.text.startswith("I do not know ") and f"Did you mean 1: '{MEANT}'" in q.text
     assert placed(q.options[0].grounding) == {("holding", "gripper", "yellow_block"),
@@ -57,10 +60,10 @@ def test_an_answer_takes_the_reading_and_says_what_it_left_out(model, kitchen, a
     assert g.question is None
     assert placed(g) == {("holding", "gripper", "yellow_block"), ("on", "yellow_block", "black_shelf")}
     assert g.extra["answered"]["answer"] == MEANT
-    assert "Im fixin to sweep so clean up the floor for me" in g.extra["ignored"]
+    assert LEFT_OUT in g.extra["ignored"]
     from drake_dcg.inference.front_end import notes
 
-    assert "left out, as the answer confirmed: 'Im fixin to sweep so clean up the floor for me'" in notes(g)
+    assert f"left out, as the answer confirmed: '{LEFT_OUT}'" in notes(g)
 
 
 @pytest.mark.parametrize("answer", ["no", "2", "the red cup"])
@@ -85,8 +88,6 @@ def test_yes_takes_nothing_when_several_readings_are_offered(model, kitchen):
     "go to the credenza",                                # an unknown word heading a noun phrase may be an object
     "go to the table lamp",                              # ... also after a noun that describes it
     "go halfway to the table",                           # an amount of the way
-    "put the cup on the shelf, but keep way from the chair",  # each part names an object
-    "put the red cup on the floor next to the chair, gentle, dont tump it over",  # a prohibition, a pronoun
     "go 2 fernlengths from the table",                   # the distance's unit
     "gehe zur roten Kiste",                              # the verb left out: the rest would be "go to" it
     "go to the table and",                               # the words run out: something is missing
@@ -97,7 +98,6 @@ def test_yes_takes_nothing_when_several_readings_are_offered(model, kitchen):
     "touch the green can - then back off",               # a particle: "back" alone means another motion
     "red cup and green can, change their place",         # a possessive pronoun names its objects
     "go to yellow chair and stand parallel to it",       # the relation itself
-    "touch the red cup then return in start point",      # SPEC 9.2's start is a landmark
 ])
 def test_a_part_naming_an_object_a_distance_or_a_prohibition_is_never_left_out(model, kitchen, text):
     with pytest.raises((UnknownWordError, UnparseableError)):
@@ -111,23 +111,24 @@ def test_a_refusal_whose_reading_without_the_words_does_not_ground_stays_a_plain
 
 
 def test_the_readings_of_fewest_words_left_out_are_the_options(model, kitchen):
-    q = understand(model, "go stand bout 2 feet from the table", kitchen).question
-    assert [(o.answer, o.dropped) for o in q.options] == [("go stand 2 feet from the table", ("bout",))]
-    assert q.kind == "confirm" and q.unknown == ("bout",)
+    # ("bout 2 feet" is now read as "about 2 feet": language.colloquial_forms)
+    q = understand(model, "go stand crikey 2 feet from the table", kitchen).question
+    assert [(o.answer, o.dropped) for o in q.options] == [("go stand 2 feet from the table", ("crikey",))]
+    assert q.kind == "confirm" and q.unknown == ("crikey",)
 
 
 def test_cli_asks_exit_2_with_the_question_record_and_answer_goes_on(tmp_path, capsys):
     out = tmp_path / "q.json"
     assert main(["ground", SWEEP, "--scene", str(KITCHEN), "--json", str(out)]) == 2
     err = capsys.readouterr().err
-    assert "question: I do not know 'i', 'am', 'fixin', 'sweep', 'clean'." in err
+    assert "question: I do not know 'blimey', 'crikey'." in err
     rec = json.loads(out.read_text())
     assert set(rec) == {"schema_version", "instruction", "question"} and rec["schema_version"] == 3
     q = rec["question"]
-    assert q["kind"] == "confirm" and q["unknown"] == ["i", "am", "fixin", "sweep", "clean"]
-    assert q["refused"]["kind"] == "unknown-word" and '"fixin"' in q["refused"]["message"]
+    assert q["kind"] == "confirm" and q["unknown"] == ["blimey", "crikey"]
+    assert q["refused"]["kind"] == "unknown-word" and '"blimey"' in q["refused"]["message"]
     (option,) = q["options"]
-    assert option["answer"] == MEANT and option["dropped"] == ["Im fixin to sweep so clean up the floor for me"]
+    assert option["answer"] == MEANT and option["dropped"] == [LEFT_OUT]
     assert {(c["relation"], c["child"]) for c in option["constraints"] if c["relation"] != "contact"} == \
         {("holding", "yellow_block"), ("on", "black_shelf")}
 
@@ -139,7 +140,7 @@ def test_cli_asks_exit_2_with_the_question_record_and_answer_goes_on(tmp_path, c
             option["constraints"]
         assert {(c["relation"], c["child"]) for c in g["constraints"] if c["relation"] != "contact"} == \
             {("holding", "yellow_block"), ("on", "black_shelf")}
-        assert "Im fixin to sweep so clean up the floor for me" in g["ignored"]
+        assert LEFT_OUT in g["ignored"]
         assert "left out, as the answer confirmed" in capsys.readouterr().err
 
     bad = tmp_path / "bad.json"
