@@ -153,3 +153,13 @@ def test_after_a_side_grasp_put_on_a_shelf_the_arm_folds_and_the_base_drives_on(
     assert out.exit_code == 0, out.violations
     assert out.plan.placements["green_can"][4] == "black_shelf"
     assert all(v.holds for v in out.judgement.verdicts if not v.constraint.is_implicit_collision)
+
+
+def test_a_pick_the_keep_away_makes_impossible_says_so():
+    """Picking the block off the table "without going near the table" (0.6 m) leaves no base that
+    reaches it; the exit-3 message names the keep-away as the reason, not only the missing base."""
+    s = scene()
+    out = planned(s, [Constraint("holding", "gripper", "blue_block"),
+                      Constraint("proximity", "base", "oak_table", "path", "inverted", 0.6)])
+    assert out.exit_code == 3
+    assert "came too near oak_table, which the instruction keeps away from" in out.violations[0]

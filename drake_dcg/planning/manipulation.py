@@ -416,7 +416,21 @@ class ManipulationPlanner:
         return q
 
     def plan(self, steps: Sequence, q_start: np.ndarray | None = None) -> ManipulationResult:
-        """Plan `steps` from the scene's start (or from `q_start`, planning-plant joint order)."""
+        """Plan `steps` from the scene's start (or from `q_start`, planning-plant joint order).
+
+        A failure after bases were passed over for a keep-away says so: the stage's "without
+        going near X" may be what leaves no base that reaches."""
+        self._kept_from: set[str] = set()
+        try:
+            return self._plan(steps, q_start)
+        except ManipulationError as e:
+            if not self._kept_from:
+                raise
+            names = ", ".join(sorted(self._kept_from))
+            raise ManipulationError(f"{e}; bases that would reach came too near {names}, which the instruction "
+                                    f"keeps away from", e.exit_code) from None
+
+    def _plan(self, steps: Sequence, q_start: np.ndarray | None = None) -> ManipulationResult:
         t0 = time.perf_counter()
         st = self._start_state()
         if q_start is not None:
@@ -600,10 +614,14 @@ class ManipulationPlanner:
                 for f in FINGERS:
                     seed[names.index(f)] = fingers
             if P.keep and not P.keeps_away(seed):
+                self._kept_from.update(c.child for c, _ in P.keep)
                 continue  # a base the stage keeps away from (SPEC 9.6 "without going near X")
             q = _ik(P, X_pre, seed, fixed=fixed, clearance=TRAVEL_CLEARANCE_M, nominal=seed,
                     base_target=seed_pose, base_weight=1.0 if mapped is None else 300.0)
-            if q is None or (P.keep and not P.keeps_away(q)):
+            if q is not None and P.keep and not P.keeps_away(q):
+                self._kept_from.update(c.child for c, _ in P.keep)
+                continue
+            if q is None:
                 continue
             if accept is None:
                 return q
