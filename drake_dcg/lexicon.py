@@ -469,6 +469,29 @@ def normalise(data: dict, where: str, complete: bool = False) -> dict:
     return out
 
 
+def _shape(value) -> str:
+    """A YAML value's shape as a lexicon file's author would name it."""
+    return "a mapping" if isinstance(value, dict) else "a list" if isinstance(value, list) else "a value"
+
+
+def _check_shapes(data: dict, base: dict, where: str, at: tuple[str, ...] = ()) -> None:
+    """A file's section shaped unlike the same section of the lexicon it adds to (a list where a
+    mapping is: `learners: {words: [x]}`) is refused naming the file, the section and the shape
+    expected, when the file is loaded: merged, it reaches code that reads a mapping (a bare
+    traceback) or is refused later under the model's name instead of the file's."""
+    for key, value in data.items():
+        old = base.get(key)
+        path = ".".join((*at, str(key)))
+        if isinstance(old, (dict, list)) and isinstance(value, (dict, list)) and type(old) is not type(value):
+            first = next(iter(old), None) if isinstance(old, dict) else None
+            like = f" (as the lexicon it adds to has it: {key}: {{{first}: ...}})" if first is not None else ""
+            text = repr(value)
+            raise LexiconError(f"{where}: {path}: {_shape(old)} expected{like}, got {_shape(value)} "
+                               f"{text if len(text) <= 60 else text[:57] + '...'}")
+        if isinstance(value, dict) and isinstance(old, dict):
+            _check_shapes(value, old, where, (*at, str(key)))
+
+
 def _check_type_words(types: dict, where: str, earlier: dict | None = None) -> None:
     """A noun names one type: a word listed by two types (in one file, or a user file's type
     against a shipped one) would make the parser pick one silently."""
@@ -853,6 +876,7 @@ def _cached(paths: tuple[str, ...]) -> Lexicon:
     raw: dict = {}
     for p in paths:
         data = _read(Path(p))
+        _check_shapes(data, raw, p)
         _check_type_words(data.get("types") or {}, p, earlier=raw.get("types"))
         raw = _merge(raw, data)
     return _build(raw, paths)

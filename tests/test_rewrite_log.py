@@ -83,15 +83,16 @@ def test_a_user_lexicons_phrase_tables_are_read_and_every_use_reported(tmp_path)
 
 @pytest.mark.parametrize("body, where", [
     ("regional: [a]", "regional: a mapping expected"),
-    ("regional: {rewrites: [a]}", "regional: rewrites (a mapping), framing and skips (lists of phrases) expected"),
-    ("regional: {framing: {a: b}}", "regional: rewrites (a mapping), framing and skips"),
+    # a list where the shipped lexicon has a mapping (or the reverse) is refused when the file loads
+    ("regional: {rewrites: [a]}", "regional.rewrites: a mapping expected"),
+    ("regional: {framing: {a: b}}", "regional.framing: a list expected"),
     ("front_end: {register: [a]}", "front_end.register: a mapping expected"),
     ("front_end: {register: {trailing: x}}", "front_end.register: rewrites (a mapping), skips and trailing"),
     ("learners: [x]", "learners: a mapping expected"),
     ("learners: {ignored: x}", "learners.ignored: a list of phrases expected"),
 ])
 def test_a_malformed_phrase_table_is_refused_naming_the_file_and_the_section(tmp_path, body, where):
-    path, lex = lexicon_with(tmp_path, body)
-    with pytest.raises(LexiconError) as e:
-        read_request("go to the red box", lex)
+    path = tmp_path / "mine.yaml"
+    with pytest.raises(LexiconError) as e:  # when the file loads, or when the section is first read
+        read_request("go to the red box", lexicon_with(tmp_path, body)[1])
     assert str(path) in str(e.value) and where in str(e.value)
