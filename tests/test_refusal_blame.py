@@ -253,3 +253,74 @@ def test_an_unknown_word_error_never_says_picking_up_is_not_supported(model, kit
     # not supported", which SPEC 9.8 makes untrue; the unknown word stays named
     e = refusal(model, kitchen, "take the read cup off the table and put it on there counter.")
     assert 'unknown word "off" at word 5' in str(e) and "not supported" not in str(e), str(e)
+
+
+# -- refmsg2: out-of-scope claims that are untrue, calls to the robot, the word that stops a sentence
+
+@pytest.mark.parametrize("set_name, case_id, text, says", [
+    # "thru" is read as "through", and "through the cones" is no form of SPEC 9.3's
+    ("s4_southern.jsonl", "southern-51", "first the green ball, then thru the cones, then the hammer, then the "
+     "barrel, good boy", ['"thru" (word 6), read as "through"', '"go through the gap between X and Y"']),
+    ("blind9.jsonl", "teen-26", "go thru the cones dont hit them thx",
+     ['"thru" (word 2)', 'did you mean "go through the gap between the cones dont hit them thx"?']),
+    # a hedge before the distance is named with the place word
+    ("blind9.jsonl", "teen-33", "go like 2m past the hammer",
+     ['"past" (word 4)', '"go past X"', '"like" (word 2) hedges the distance']),
+])
+def test_between_through_past_are_never_said_to_be_unsupported(model, set_name, case_id, text, says):
+    e = refusal(model, _case_world(set_name, case_id), text)
+    assert "not supported" not in str(e), str(e)
+    for s in says:
+        assert s in str(e), (s, str(e))
+
+
+def test_a_did_you_mean_for_a_place_word_is_offered_only_when_it_grounds(model):
+    world = _case_world("blind9.jsonl", "teen-26")
+    e = refusal(model, world, "go thru the cones dont hit them thx")
+    offered = str(e).split('did you mean "')[1].split('"?')[0]
+    assert understand(model, offered, world).constraint_set  # the offer is an instruction the robot reads
+
+
+@pytest.mark.parametrize("set_name, case_id, text, says", [
+    # parent-62: "like" hedges the distance; "about" offered because it grounds
+    ("blind12.jsonl", "parent-62", "stop like 50cm in front of the couch",
+     ['"like" (word 2) is no place: it hedges the distance', 'did you mean "stop about 50cm in front of the couch"?']),
+    # russian-41: the place word is named, and the distance is told to go before the place
+    ("s4_russian.jsonl", "russian-41", "drive between two cones and stop after them 1 meter",
+     ['"after" (word 7) does not begin a place', '"1 meter" (words 9-10) goes before the place']),
+])
+def test_stop_before_words_that_are_no_place_names_them_not_stopping(model, set_name, case_id, text, says):
+    e = refusal(model, _case_world(set_name, case_id), text)
+    assert "not supported" not in str(e), str(e)
+    for s in says:
+        assert s in str(e), (s, str(e))
+
+
+def test_a_call_with_no_comma_after_it_is_named_when_it_makes_the_rest_a_comment(model):
+    # southern-03: "Now honey I want you to ..." read "I want you to ..." as a comment naming the box
+    world = _case_world("s4_southern.jsonl", "southern-03")
+    e = refusal(model, world, "Now honey I want you to go touch that green box with your little grabber hand, "
+                              "just a tap now dont go knockin it over")
+    assert '"honey" (word 2) calls the robot' in str(e) and 'put a comma after "honey"' in str(e), str(e)
+    assert 'unknown word "knockin"' in str(e), str(e)  # what is refused once the comma is there
+    e = refusal(model, world, "Now honey I want you to go touch that green box")
+    assert 'did you mean "Now honey, I want you to go touch that green box"?' in str(e), str(e)
+    assert understand(model, "Now honey, I want you to go touch that green box", world).constraint_set
+
+
+def test_calls_left_out_before_unknown_words_are_named_and_the_request_part_offered(model):
+    world = _case_world("s4_southern.jsonl", "southern-01")
+    e = refusal(model, world, "Well hey there sugar, my grandson set you up this mornin so lets see what you can "
+                              "do, go on over to that red box would ya")  # southern-01
+    assert isinstance(e, UnknownWordError) and '"sugar"' in str(e) and "calls to the robot" in str(e), str(e)
+    e = refusal(model, world, "my grandson reckons you can do it, go to the red box")
+    assert isinstance(e, UnknownWordError) and 'unknown word "grandson"' in str(e)
+    assert 'which begins at "go" (word 8 as typed)' in str(e) and 'did you mean "go to the red box"?' in str(e)
+
+
+def test_a_sentence_no_start_of_which_is_read_names_the_one_word_that_stops_it(model, kitchen):
+    # southern-58: "no start of it is one" said nothing to change; "over" is the word
+    e = refusal(model, kitchen, "move the green can from the counter over to the table")
+    assert '"over" (word 8) stops it' in str(e), str(e)
+    assert 'did you mean "move the green can from the counter to the table"?' in str(e), str(e)
+    assert understand(model, "move the green can from the counter to the table", kitchen).constraint_set

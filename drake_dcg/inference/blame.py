@@ -67,11 +67,15 @@ def blamed(error: UnknownWordError, instruction: str, world: WorldModel, lex, gr
         return error
     # the motion grammar's "picking up ... is not supported" is not so (SPEC 9.8 reads it)
     also = "" if any(f"asks for {what}," in error.also for what in (CARRYING, MOVING_OBJECTS)) else error.also
+    also = also_said(also)  # between / through / past / via: what SPEC 9.3 reads, never "not supported"
     if len(kept) == len(error.unknown):  # no read word blamed: the unknown words, without that claim
-        return error if also == error.also else UnknownWordError(*kept[0], error.instruction, tuple(kept[1:]))
+        said = error if also == error.also else UnknownWordError(*kept[0], error.instruction, tuple(kept[1:]),
+                                                                 also=also)
+        return _with_request_part(said, instruction, lex, grounds)
     if kept:
         kept = _placed(kept, error.instruction)
-        return UnknownWordError(*kept[0], error.instruction, tuple(kept[1:]), also=also)
+        return _with_request_part(UnknownWordError(*kept[0], error.instruction, tuple(kept[1:]), also=also),
+                                  instruction, lex, grounds)
     token = _DIAGNOSING.set(True)
     try:
         return _cannot_follow(instruction, lex, grounds, also, _meanings(error, world), readable)
@@ -91,7 +95,7 @@ def moving_blamed(error: OutOfScopeError, instruction: str, world: WorldModel, l
         return error
     token = _DIAGNOSING.set(True)
     try:
-        said = _cannot_follow(instruction, lex, grounds, "", "")
+        said = _cannot_follow(instruction, lex, grounds, "", "", spare=False)
         if said.position is not None:
             typed = instruction.split()
             k = shown_position(typed, error.phrase.split()[0], error.position)
@@ -254,9 +258,10 @@ def _put_fix(typed: list[str], lex, grounds, known: frozenset[str]) -> str:
 
 
 def _cannot_follow(instruction: str, lex, grounds, also: str = "", meanings: str = "",
-                   known: frozenset[str] = frozenset()) -> UnparseableError:
+                   known: frozenset[str] = frozenset(), spare: bool = True) -> UnparseableError:
     """Where the sentence stops being an instruction: the longest start that is one and the word
-    after it, quoted as typed (word numbers count the typed words)."""
+    after it, quoted as typed (word numbers count the typed words); with no such start and `spare`,
+    the one word whose leaving out makes it one."""
     typed = instruction.split()
     text = " ".join(typed)
     extra = f"; also, {placed_clause(also, text)}" if also else ""  # numbered as typed too
@@ -280,8 +285,39 @@ def _cannot_follow(instruction: str, lex, grounds, also: str = "", meanings: str
         return UnparseableError(f'"{text}" is not an instruction the robot reads: "{word}" (word {n + 1}) cannot '
                                 f'follow "{start.rstrip(",;")}"; "{alone}" alone would be one{fix}{extra}', n, alone)
     said = f" ({meanings})" if meanings else ""
+    spare = _spare_word(typed, lex, grounds, known) if spare else None
+    if spare is not None:  # "move the green can from the counter over to the table": "over" stops it
+        k, without = spare
+        return UnparseableError(f'"{text}" is not an instruction the robot reads{said}: "{_word(typed[k])}" (word '
+                                f'{k + 1}) stops it; without it, it is one (did you mean "{without}"?){extra}', k, "")
     return UnparseableError(f'"{text}" is not an instruction the robot reads{said}, and no start of it is '
                             f'one: say it as "go to ...", "pick up ..." or "put ... on ..."{put}{extra}', None, "")
+
+
+# at most this many words of a sentence are each tried left out, to find the one that stops it
+MAX_SPARE_TRIES = 12
+
+
+def _spare_word(typed: list[str], lex, grounds, known: frozenset[str]) -> tuple[int, str] | None:
+    """The one word whose leaving out makes the sentence an instruction, and the sentence without
+    it, tried word by word (never a word that names an object, a colour or a number: leaving it out
+    would drop part of what was said); None when no such word, or several, do."""
+    found = None
+    tries = 0
+    for k, w in enumerate(typed):
+        b = _word(w).lower()
+        if not b or b in known or b in lex.colors or lex.type_of_noun(b) is not None or re.search(r"\d", b) \
+                or _is_verb(b, lex):  # leaving out the verb changes what is asked ("move the chair")
+            continue
+        tries += 1
+        if tries > MAX_SPARE_TRIES:
+            break
+        without = " ".join([*typed[:k], *typed[k + 1:]])
+        if grounds(without):
+            if found is not None:
+                return None  # two words would each do: not one thing to change
+            found = (k, without)
+    return found
 
 
 def _is_verb(word: str, lex) -> bool:
@@ -319,3 +355,234 @@ def _without_marker(start: str) -> str:
 def _word(text: str) -> str:
     """`text` without its punctuation ("floor," -> "floor")."""
     return re.sub(r"^[^\w']+|[^\w']+$", "", text)
+
+
+# -- out-of-scope phrases that SPEC 9.3 / 8.4 read in other words (refmsg2) ----------------------
+
+# the lexicon rule the motion grammar refuses between / through / past with ("... not supported")
+PLACES_RULE = "a place between, along, through, under or over objects"
+STOPPING_RULE = "stopping or waiting"
+# SPEC 9.3's place words, what each is read in, and the words tried in place of the one typed
+PASSING_FORMS = {
+    "between": ('"go / stop between X and Y", "drive through between X and Y" or "go through the gap between X and Y"',
+                ("between", "go between", "go through the gap between")),
+    "through": ('"drive through between X and Y" or "go through the gap between X and Y"',
+                ("through the gap between", "go through the gap between", "through between")),
+    "past": ('"go past X", "pass left of X" or "go by X on the right"', ("go past", "past", "pass")),
+    "via": ('"go to Z via X" (where to go, then the place passed on the way)', ("via",)),
+}
+# words after "stop" / "wait" that only hedge what follows ("stop like 50cm from X"): tried as
+# "about" and left out (SPEC 8.1's qualifier, or the plain distance)
+HEDGES = frozenset({"like", "kinda", "sorta", "roughly", "approximately", "maybe", "say", "basically", "just"})
+# words that end the clause a stop belongs to
+_CLAUSE_END = frozenset({"and", "then", "but", ",", ";", "."})
+
+
+def out_of_scope_blamed(error: OutOfScopeError, instruction: str, world: WorldModel, lex, grounds,
+                        objects) -> Exception:
+    """The refusal for an out-of-scope phrase of the motion grammar that is not so: moving objects
+    (`moving_blamed`), SPEC 9.3's between / through / past / via said in a form 9.3 does not read,
+    "stop" / "wait" before words that are no place ("stop like 50cm in front of the couch"). Each
+    names the word as typed, where it stands, what 9.3 / 8.4 read and a rewording that grounds
+    (tried first); `error` itself for any other phrase."""
+    if error.what in (CARRYING, MOVING_OBJECTS):
+        return moving_blamed(error, instruction, world, lex, grounds, objects)
+    if _DIAGNOSING.get():
+        return error
+    token = _DIAGNOSING.set(True)
+    try:
+        if error.what == PLACES_RULE and error.phrase.split()[0] in PASSING_FORMS:
+            return _passing_blamed(error, instruction, grounds) or error
+        if error.what == STOPPING_RULE and error.phrase in ("stop", "wait"):
+            return _stop_blamed(error, instruction, lex, grounds) or error
+    finally:
+        _DIAGNOSING.reset(token)
+    return error
+
+
+def _typed_at(typed: list[str], phrase: str, position: int) -> int | None:
+    """Where the word read as `phrase` stands in the words as typed: itself, else the typed word
+    spelled most like it ("thru" read as "through")."""
+    k = shown_position(typed, phrase, position)
+    if k is not None:
+        return k
+    bare = [_word(w).lower() for w in typed]
+    close = difflib.get_close_matches(phrase, bare, n=1, cutoff=0.5)
+    return bare.index(close[0]) if close else None
+
+
+def _first_grounding(candidates, grounds) -> str | None:
+    return next((c for c in dict.fromkeys(candidates) if c and grounds(c)), None)
+
+
+def _passing_blamed(error: OutOfScopeError, instruction: str, grounds) -> UnparseableError | None:
+    """'"thru" (word 6), read as "through": "through the cones" is not a form SPEC 9.3 reads; it
+    reads "drive through between X and Y" ...; did you mean "..."?' (a rewording offered only when it
+    grounds)."""
+    typed = instruction.split()
+    word = error.phrase.split()[0]
+    k = _typed_at(typed, word, error.position)
+    if k is None:
+        return None
+    said = _word(typed[k]) or typed[k]
+    read = f', read as "{word}",' if said.lower() != word else ""
+    end = next((j for j in range(k + 1, len(typed)) if _word(typed[j]).lower() in _CLAUSE_END
+                or typed[j - 1].endswith((",", ";", "."))), len(typed))
+    part = _word(" ".join(typed[k:end]))
+    forms, instead = PASSING_FORMS[word]
+    tried = [" ".join([*typed[:k], w, *typed[k + 1:]]) for w in instead]
+    fix = _first_grounding(tried, grounds)
+    offer = f'; did you mean "{fix}"?' if fix else ""
+    hedge = _hedge_before_number(typed[:k])
+    if hedge is not None:  # "go like 2m past the hammer": the hedge is named too
+        offer += f'; "{_word(typed[hedge])}" (word {hedge + 1}) hedges the distance after it: leave it out or say "about"'
+    return UnparseableError(f'"{said}" (word {k + 1}){read} is not read in "{part}": the robot reads "{word}" '
+                            f'only as {forms}; say the place in one of those forms{offer}', k, "")
+
+
+def _hedge_before_number(typed: list[str]) -> int | None:
+    """The position of a hedge word standing before a number ("like 2m"), None if none."""
+    return next((i for i in range(len(typed) - 1) if _word(typed[i]).lower() in HEDGES
+                 and re.match(r"\d", _word(typed[i + 1]))), None)
+
+
+def also_said(also: str) -> str:
+    """An "also, ..." clause without the motion grammar's claim that SPEC 9.3's between / through /
+    past / via are not supported: what the robot reads them in instead."""
+    m = re.match(r'"(\w+)"( \(word \d+\))? asks for ' + re.escape(PLACES_RULE) + r", which is not supported: .*$",
+                 also)
+    if not m or m.group(1) not in PASSING_FORMS:
+        return also
+    return f'"{m.group(1)}"{m.group(2) or ""} is read only as {PASSING_FORMS[m.group(1)][0]}'
+
+
+def _stop_blamed(error: OutOfScopeError, instruction: str, lex, grounds) -> UnparseableError | None:
+    """'"stop" (word 1) is read before a place ("stop at X", "stop 50cm in front of X"), and "like"
+    (word 2) is no place: a hedge; did you mean "stop about 50cm in front of the couch"?' The word
+    after the stop is named, what it is (a hedge, a place in another order), and a rewording that
+    grounds (tried first)."""
+    typed = instruction.split()
+    k = _typed_at(typed, error.phrase, error.position)
+    if k is None or k + 1 >= len(typed):
+        return None
+    nxt = _word(typed[k + 1]).lower()
+    end = next((j for j in range(k + 1, len(typed)) if _word(typed[j]).lower() in _CLAUSE_END), len(typed))
+    after = _word(" ".join(typed[k + 1:end]))
+    verb = _word(typed[k])
+    head = (f'"{verb}" (word {k + 1}) is read before a place ("{verb} at the box", "{verb} 50cm in front of the '
+            f'box")')
+    if nxt in HEDGES:
+        tried = [" ".join([*typed[:k + 1], "about", *typed[k + 2:]]), " ".join([*typed[:k + 1], *typed[k + 2:]])]
+        fix = _first_grounding(tried, grounds)
+        offer = f'; did you mean "{fix}"?' if fix else '; leave it out or say "about"'
+        return UnparseableError(f'{head}, and "{nxt}" (word {k + 2}) is no place: it hedges the distance after it'
+                                f'{offer}', k + 1, "")
+    # a distance after the place ("stop after them 1 meter"): the distance goes first ("stop 1 meter from them")
+    words = [_word(w).lower() for w in typed[k + 1:end]]
+    number = next((i for i, w in enumerate(words) if re.fullmatch(r"\d+(\.\d+)?[a-z]*", w)), None)
+    fix, order = None, ""
+    if number is not None and number > 0:
+        n = 2 if number + 1 < len(words) and not re.search(r"[a-z]", words[number]) else 1  # "1 meter" / "1m"
+        dist = typed[k + 1 + number:k + 1 + number + n]
+        rest = [w for w in typed[k + 1:end] if w not in dist]
+        tried = [" ".join([*typed[:k + 1], *dist, "from", *rest[1:], *typed[end:]]),
+                 " ".join([*typed[:k + 1], *dist, *rest, *typed[end:]])]
+        fix = _first_grounding(tried, grounds)
+        d = _word(" ".join(dist))
+        order = (f'; "{d}" (word{"s" if n > 1 else ""} {k + 2 + number}{f"-{k + 1 + number + n}" if n > 1 else ""}) '
+                 f'goes before the place it measures ("{verb} {d} from the box")')
+    offer = (f'; did you mean "{fix}"?' if fix else
+             f'; say where to {verb} as a place (e.g. "{verb} next to the box", "{verb} between the cones")')
+    return UnparseableError(f'{head}, and "{_word(typed[k + 1])}" (word {k + 2}) does not begin a place the robot '
+                            f'reads{order}{offer}', k + 1, "")
+
+
+# at most this many goal-free words of a sentence are tried with a comma after them
+MAX_CALLS = 2
+
+
+def vocative_blamed(error: Exception, instruction: str, lex, refusal) -> Exception:
+    """The refusal for a sentence in which a word that calls the robot ("honey", "sugar": the
+    lexicon's goal-free words) stands with no comma after it ("Now honey I want you to go touch
+    that green box"): read so, the words after it are taken for a comment, and the refusal names
+    a clause, not the call. When the sentence with a comma after the call is refused otherwise, or
+    is an instruction, the call is named with that comma offered (tried first) and, if refused,
+    what is refused then. `refusal(text)` is the exception text raises, None when it is read;
+    `error` itself when no call changes the reading."""
+    from drake_dcg.language.word_classes import goal_free_words
+
+    if _DIAGNOSING.get():
+        return error
+    typed = instruction.split()
+    calls = [k for k, w in enumerate(typed[:-1]) if k > 0 and not re.search(r"[,;:.!?]$", w)
+             and _word(w).lower() in goal_free_words(lex)][:MAX_CALLS]
+    token = _DIAGNOSING.set(True)
+    try:
+        for k in calls:
+            comma = " ".join([*typed[:k], typed[k] + ",", *typed[k + 1:]])
+            then = refusal(comma)
+            if then is not None and (type(then) is type(error) and str(then) == str(error)):
+                continue
+            said = _word(typed[k])
+            head = (f'"{said}" (word {k + 1}) calls the robot, and with no comma after it the words after it are '
+                    f'read as a comment: put a comma after "{said}"')
+            if then is None:
+                return UnparseableError(f'{head} (did you mean "{comma}"?)', k, "")
+            return UnparseableError(f"{head}; read so: {then}", k, "")
+    finally:
+        _DIAGNOSING.reset(token)
+    return error
+
+
+# at most this many ends of a sentence, each beginning with a verb, are tried as the request itself
+MAX_TAILS = 4
+
+
+class PreambleUnknownWordError(UnknownWordError):
+    """Unknown words that all stand before the request ("Well hey there sugar, my grandson set you
+    up ..., go on over to that red box"): the unknown-word refusal, with the words left out as calls
+    named and the request part offered (it grounds: tried first)."""
+
+    def __init__(self, error: UnknownWordError, note: str):
+        super().__init__(*error.unknown[0], error.instruction, tuple(error.unknown[1:]), also=error.also)
+        self.args = (f"{self.args[0]}; {note}",)
+
+    def __str__(self) -> str:
+        return self.args[0]
+
+
+def _with_request_part(error: UnknownWordError, instruction: str, lex, grounds) -> UnknownWordError:
+    """`error`, saying which words were left out before the words it quotes (calls and greetings:
+    "sugar" of "Well hey there sugar, ...") and, when every unknown word stands before a verb that
+    begins an instruction the robot reads, that the request begins there (its text offered)."""
+    from drake_dcg.language.word_classes import goal_free_words
+
+    typed = instruction.split()
+    bare = [_word(w).lower() for w in typed]
+    notes = []
+    shown = error.instruction.split()
+    start = next((k for k in range(len(typed)) if shown and bare[k] == _word(shown[0]).lower()), 0)
+    calls = [k for k in range(start) if bare[k] in goal_free_words(lex)]
+    if calls:
+        named = ", ".join(f'"{_word(typed[k])}"' for k in calls)
+        notes.append(f"before the words quoted I left out {named} (word{'s' if len(calls) > 1 else ''} "
+                     f"{', '.join(str(k + 1) for k in calls)} as typed) as {'a call' if len(calls) == 1 else 'calls'}"
+                     f" to the robot")
+    last = max((_typed_place(typed, w, pos) for w, pos, _ in error.unknown), default=-1)
+    tails = [k for k in range(last + 1, len(typed)) if _is_verb(bare[k], lex)][:MAX_TAILS]
+    token = _DIAGNOSING.set(True)
+    try:
+        tail_k = next((k for k in tails if grounds(" ".join(typed[k:]))), None)
+    finally:
+        _DIAGNOSING.reset(token)
+    if tail_k is not None:
+        notes.append(f'the unknown words all stand before the request, which begins at "{_word(typed[tail_k])}" '
+                     f'(word {tail_k + 1} as typed): leave out what comes before it (did you mean '
+                     f'"{" ".join(typed[tail_k:])}"?)')
+    return PreambleUnknownWordError(error, "; ".join(notes)) if notes else error
+
+
+def _typed_place(typed: list[str], word: str, pos: int) -> int:
+    """Where an unknown word stands in the words as typed (its last place; -1 when not typed)."""
+    places = [k for k, w in enumerate(typed) if _word(w).lower() == word.lower()]
+    return max(places) if places else len(typed)

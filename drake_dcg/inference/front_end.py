@@ -27,8 +27,8 @@ from dataclasses import replace
 
 from drake_dcg.inference.alternatives import _lexicon_of, ground_raising as ground_instruction
 from drake_dcg.inference.result import Grounding
-from drake_dcg.language.errors import (DroppedPhraseError, InstructionError, OutOfScopeError, SpellingChoiceError,
-                                       UnknownWordError, UnparseableError)
+from drake_dcg.language.errors import (DroppedPhraseError, InstructionError, OutOfScopeError, ReasonNamesObjectError,
+                                       SpellingChoiceError, UnknownWordError, UnparseableError)
 from drake_dcg.language.normalize import Reading, read_request
 from drake_dcg.language.probe_forms import reword
 from drake_dcg.lexicon import Lexicon
@@ -65,6 +65,20 @@ def understand(model, instruction: str, world: WorldModel, answer: str | None = 
         raise _moving_blamed(model, e, instruction, world, lex) from None
     except UnparseableError as e:  # a sentence with no verb: said as typed, "put" offered (inference.blame)
         raise _verbless_blamed(model, e, instruction, world, lex) from None
+    except ReasonNamesObjectError as e:  # "Now honey I want you to ...": the call, not the clause (inference.blame)
+        raise _vocative_blamed(model, e, instruction, world, lex) from None
+
+
+def _vocative_blamed(model, error: InstructionError, instruction: str, world: WorldModel, lex: Lexicon) -> Exception:
+    from drake_dcg.inference.blame import vocative_blamed
+
+    def refusal(text: str):
+        try:
+            understand(model, text, world)
+        except ValueError as e:
+            return e
+        return None
+    return vocative_blamed(error, instruction, lex, refusal)
 
 
 def _verbless_blamed(model, error: UnparseableError, instruction: str, world: WorldModel, lex: Lexicon) -> Exception:
@@ -82,7 +96,7 @@ def _verbless_blamed(model, error: UnparseableError, instruction: str, world: Wo
 
 def _moving_blamed(model, error: OutOfScopeError, instruction: str, world: WorldModel, lex: Lexicon) -> Exception:
     """The refusal naming why a request to move an object is not read (inference.blame)."""
-    from drake_dcg.inference.blame import moving_blamed
+    from drake_dcg.inference.blame import out_of_scope_blamed
 
     def reading(text: str):
         try:
@@ -95,7 +109,7 @@ def _moving_blamed(model, error: OutOfScopeError, instruction: str, world: World
         if g is None or getattr(g, "question", None):
             return None
         return {c.child for c in g.constraint_set if str(c.expression) == "active" and c.child in world.names} or None
-    return moving_blamed(error, instruction, world, lex, lambda text: reading(text) is not None, objects)
+    return out_of_scope_blamed(error, instruction, world, lex, lambda text: reading(text) is not None, objects)
 
 
 def _understood(model, instruction: str, world: WorldModel, lex: Lexicon, answer: str | None = None) -> Grounding:
