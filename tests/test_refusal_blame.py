@@ -265,11 +265,15 @@ def test_an_unknown_word_error_never_says_picking_up_is_not_supported(model, kit
      ['"thru" (word 2)', 'did you mean "go through the gap between the cones dont hit them thx"?']),
     # a hedge before the distance is named with the place word
     ("blind9.jsonl", "teen-33", "go like 2m past the hammer",
-     ['"past" (word 4)', '"go past X"', '"like" (word 2) hedges the distance']),
+     ['"past" (word 4)', '"go past X"', '"like" (word 2) hedges the distance',
+      "a distance beyond a place passed, which is not supported"]),
+    # what SPEC 9.3 gives no meaning is said as such, with the forms it reads (tests/test_messages.py)
+    ("blind6.jsonl", "blind6-49", "Drive through the gap between the two cones and stop about 1m past them.",
+     ['"past" (word 13)', "a distance beyond a place passed, which is not supported"]),
 ])
 def test_between_through_past_are_never_said_to_be_unsupported(model, set_name, case_id, text, says):
     e = refusal(model, _case_world(set_name, case_id), text)
-    assert "not supported" not in str(e), str(e)
+    assert "asks for a place between" not in str(e), str(e)
     for s in says:
         assert s in str(e), (s, str(e))
 
@@ -291,7 +295,7 @@ def test_a_did_you_mean_for_a_place_word_is_offered_only_when_it_grounds(model):
 ])
 def test_stop_before_words_that_are_no_place_names_them_not_stopping(model, set_name, case_id, text, says):
     e = refusal(model, _case_world(set_name, case_id), text)
-    assert "not supported" not in str(e), str(e)
+    assert "asks for stopping" not in str(e) and "not supported" not in str(e), str(e)
     for s in says:
         assert s in str(e), (s, str(e))
 

@@ -371,6 +371,8 @@ PASSING_FORMS = {
     "past": ('"go past X", "pass left of X" or "go by X on the right"', ("go past", "past", "pass")),
     "via": ('"go to Z via X" (where to go, then the place passed on the way)', ("via",)),
 }
+PASSING_EXAMPLES = {"between": "stop between the red box and the chair", "through": "drive through the gap between "
+                    "the cones", "past": "go past the box on the left", "via": "go to the table via the chair"}
 # words after "stop" / "wait" that only hedge what follows ("stop like 50cm from X"): tried as
 # "about" and left out (SPEC 8.1's qualifier, or the plain distance)
 HEDGES = frozenset({"like", "kinda", "sorta", "roughly", "approximately", "maybe", "say", "basically", "just"})
@@ -392,7 +394,7 @@ def out_of_scope_blamed(error: OutOfScopeError, instruction: str, world: WorldMo
     token = _DIAGNOSING.set(True)
     try:
         if error.what == PLACES_RULE and error.phrase.split()[0] in PASSING_FORMS:
-            return _passing_blamed(error, instruction, grounds) or error
+            return _passing_blamed(error, instruction, lex, grounds) or error
         if error.what == STOPPING_RULE and error.phrase in ("stop", "wait"):
             return _stop_blamed(error, instruction, lex, grounds) or error
     finally:
@@ -415,7 +417,7 @@ def _first_grounding(candidates, grounds) -> str | None:
     return next((c for c in dict.fromkeys(candidates) if c and grounds(c)), None)
 
 
-def _passing_blamed(error: OutOfScopeError, instruction: str, grounds) -> UnparseableError | None:
+def _passing_blamed(error: OutOfScopeError, instruction: str, lex, grounds) -> UnparseableError | None:
     """'"thru" (word 6), read as "through": "through the cones" is not a form SPEC 9.3 reads; it
     reads "drive through between X and Y" ...; did you mean "..."?' (a rewording offered only when it
     grounds)."""
@@ -436,8 +438,16 @@ def _passing_blamed(error: OutOfScopeError, instruction: str, grounds) -> Unpars
     hedge = _hedge_before_number(typed[:k])
     if hedge is not None:  # "go like 2m past the hammer": the hedge is named too
         offer += f'; "{_word(typed[hedge])}" (word {hedge + 1}) hedges the distance after it: leave it out or say "about"'
-    return UnparseableError(f'"{said}" (word {k + 1}){read} is not read in "{part}": the robot reads "{word}" '
-                            f'only as {forms}; say the place in one of those forms{offer}', k, "")
+    # what SPEC 9.3 has no meaning for, said as such: a distance beyond a place passed ("stop 1m past
+    # them"), passing through one object ("drive through the box")
+    measured = k > 0 and re.search(r"\d", typed[k - 1] + (typed[k - 2] if k > 1 else ""))
+    one = word == "through" and not re.search(r"\b(and|both|two|2)\b", part.lower()) \
+        and not any(_word(w).lower() in lex.plurals() for w in typed[k + 1:])
+    why = ("; it asks for a distance beyond a place passed, which is not supported" if measured else
+           "; it asks for passing through one object, which is not supported" if one else "")
+    return UnparseableError(f'"{said}" (word {k + 1}){read} is not read in "{part}"{why}: the robot reads "{word}" '
+                            f'only as {forms} (e.g. "{PASSING_EXAMPLES[word]}"); say the place in one of those '
+                            f'forms{offer}', k, "")
 
 
 def _hedge_before_number(typed: list[str]) -> int | None:
