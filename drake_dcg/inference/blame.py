@@ -19,6 +19,16 @@ instead: where the sentence stops, why the object cannot be picked up, or what t
 table": "put" offered when it grounds); `with_readings` adds to a refusal that quotes the words
 as read what was read for what was typed. A word the front end wrote and no one typed is never
 blamed as unknown.
+
+Also (refmsg2): `out_of_scope_blamed` replaces the motion grammar's "... is not supported" for
+SPEC 9.3's between / through / past / via said in a form 9.3 does not read (the word as typed,
+the forms read, what 9.3 gives no meaning, a hedge before the distance) and for "stop" / "wait"
+before words that are no place (a hedge: "stop like 50cm ..."; a distance after the place);
+`vocative_blamed` names a call to the robot with no comma after it ("Now honey I want you to
+...") when the comma changes the reading; an unknown-word refusal names the calls left out
+before the words it quotes and, when every unknown word stands before a verb that begins an
+instruction, offers that part; a sentence no start of which is read names the one word whose
+leaving out makes it one. Every rewording offered is grounded first (SPEC 9.5).
 """
 from __future__ import annotations
 
