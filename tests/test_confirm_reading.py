@@ -8,18 +8,15 @@ from pathlib import Path
 
 import pytest
 
+from helpers import SCENES, world
+
 from drake_dcg.cli import main
-from drake_dcg.inference import load_model
 from drake_dcg.inference.dialogue import Dialogue
 from drake_dcg.inference.front_end import understand
 from drake_dcg.inference.questions import AnswerError
 from drake_dcg.language.errors import UnknownWordError, UnparseableError
-from drake_dcg.resources import default_model_dir
-from drake_dcg.scene.schema import load_scene
-from drake_dcg.world import WorldModel
 
-ROOT = Path(__file__).resolve().parents[1]
-KITCHEN = ROOT / "tests" / "data" / "cases" / "scenes" / "m_kitchen.yaml"
+KITCHEN = SCENES / "m_kitchen.yaml"
 # (a comment about the speaker before the request, "Im fixin to sweep ...", is now ignored at exit 0
 # by language.colloquial_forms; exclamations the lexicon lacks still ask)
 SWEEP = "blimey crikey, put that little yellow block on the shelf"
@@ -28,13 +25,8 @@ MEANT = "put that little yellow block on the shelf"
 
 
 @pytest.fixture(scope="module")
-def model():
-    return load_model(default_model_dir())
-
-
-@pytest.fixture(scope="module")
 def kitchen():
-    return WorldModel.from_scene(load_scene(KITCHEN))
+    return world("m_kitchen")
 
 
 def placed(g) -> set[tuple[str, str, str]]:
@@ -102,6 +94,30 @@ def test_yes_takes_nothing_when_several_readings_are_offered(model, kitchen):
 def test_a_part_naming_an_object_a_distance_or_a_prohibition_is_never_left_out(model, kitchen, text):
     with pytest.raises((UnknownWordError, UnparseableError)):
         understand(model, text, kitchen)
+
+
+@pytest.mark.parametrize("text", [
+    "go to the red box and circle it",                   # an unknown verb of a pronoun: its object phrase
+    "go to the red box and hug it",
+    "go to the red box and sniff it",
+])
+def test_an_unknown_word_before_a_pronoun_is_never_left_out(model, kitchen, text):
+    with pytest.raises(UnknownWordError):
+        understand(model, text, kitchen)
+
+
+@pytest.mark.parametrize("text", [
+    "go to the red box, then behind flibber",            # a place
+    "go to the red box, on your left flibber",           # a side
+    "go to the red box, facing away flibber",            # an orientation
+    "go to the chair but stay away flibber",             # a keep-away
+    "go to the chair, i'd stay on the left",             # a side to keep to
+    "park diagonally behind the chair",                  # an unknown word modifying a place: another region
+    "go to the chair and reverse",                       # an unknown verb: a whole clause of its own
+])
+def test_a_place_a_side_an_orientation_a_keep_away_or_a_verb_is_never_left_out(model, text):
+    with pytest.raises((UnknownWordError, UnparseableError)):
+        understand(model, text, world("default"))
 
 
 def test_a_refusal_whose_reading_without_the_words_does_not_ground_stays_a_plain_refusal(model, kitchen):

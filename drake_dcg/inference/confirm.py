@@ -59,8 +59,9 @@ _BEFORE_A_VERB = frozenset({"to", "please", "pls", "plz", "you", "u", "i", "we",
                             "must", "should", "not", "don't", "dont", "do", "let's", "lets", "and", "then", "or",
                             "but", "so", "kindly", "just", "now", "also", "first", "next", "finally", "without",
                             "and", "n't", "never", "go", "come", "'ll", "gonna", "wanna", "need", "want", "like"})
-_DETERMINERS = frozenset({"the", "a", "an", "that", "this", "these", "those", "your", "my", "our", "its", "their",
-                          "his", "her", "some", "each", "every", "any"})
+# determiners the lexicon's `determiners` section (the, a, that, your, its, any, ...) does not list, which
+# still start or stand inside a noun phrase here
+_MORE_DETERMINERS = frozenset({"these", "those", "my", "our", "their", "his", "her", "some", "each", "every"})
 _PLACE_PREPOSITIONS = frozenset({"on", "onto", "to", "into", "at", "near", "by", "off", "from", "in", "under",
                                  "over", "toward", "towards", "beside", "behind", "past", "via", "through"})
 # words that refer to an object or place of the scene (SPEC 9.4: a pronoun in a comment names its object)
@@ -72,8 +73,17 @@ _PARTICLES = frozenset({"off", "up", "down", "out", "over", "away", "around", "r
 # prepositions that make a relation of the word before them ("parallel to it", "clear of", "flush with")
 _RELATION_PREPOSITIONS = frozenset({"to", "of", "with", "from"})
 # a prohibition is never left out ("gentle, dont tump it over": what not to do is part of what was said)
-_NEGATIONS = frozenset({"not", "n't", "dont", "don't", "never", "no", "without", "nor", "neither", "avoid",
-                        "avoiding", "w/o"})
+# (besides the lexicon's `negation_particles`: not, n't, never)
+_MORE_NEGATIONS = frozenset({"dont", "don't", "no", "without", "nor", "neither", "avoid", "avoiding", "w/o"})
+# words that say where or how the robot ends up: a side or a place ("on your left", "behind it"), an
+# orientation ("facing away"), a keep-away ("stay away"); a part holding one is never left out, nor an
+# unknown word next to one ("diagonally behind": another region, SPEC 9.1; "on your left flibber")
+_WHERE_WORDS = frozenset({"left", "right", "front", "back", "behind", "away", "beside", "between", "past",
+                          "through", "around", "diagonally", "near", "far", "facing", "face", "stay", "keep",
+                          "avoid"})
+# words that stand for an object (besides the lexicon's `pronouns`: it, them, that): an unknown word
+# before one is the verb of an object phrase ("circle it")
+_MORE_PRONOUNS = frozenset({"this"})
 # words that restrict what is meant ("touch only the red box"): left out, the request would say more
 _RESTRICTING = frozenset({"only", "except", "unless", "exactly", "alone", "solely", "instead"})
 # a number of times ("touch the crate x2", "twice"): part of what was asked
@@ -96,6 +106,9 @@ class _Sentence:
         from drake_dcg.inference.blame import SURFACE_WORDS, readable_words
         from drake_dcg.language.normalize import is_number, read_request
 
+        determiners = frozenset(lex.function_words("determiners")) | _MORE_DETERMINERS
+        negations = frozenset(lex.function_words("negation_particles")) | _MORE_NEGATIONS
+        pronouns = frozenset(lex.function_words("pronouns")) | _MORE_PRONOUNS
         self.readable = readable_words(world, lex)  # the scene's name words, the floor: read, not unknown
         self.typed = instruction.split()
         self.cores = [_core(t) for t in self.typed]
@@ -114,7 +127,7 @@ class _Sentence:
             if any(p in unknown for p in pieces):
                 self.unknown.add(k)
             for p in pieces:
-                if p in _REFERRING or p in _NEGATIONS or p in _RESTRICTING or _REPEAT.match(p) or (
+                if p in _REFERRING or p in negations or p in _RESTRICTING or _REPEAT.match(p) or (
                         k in self.unknown and p in _PARTICLES):
                     self.naming.add(k)  # a pronoun names the object it refers to (SPEC 9.4); a prohibition stays
                 elif (lex.type_of_noun(p) is not None or p in ("one", "ones") or p in colours or
@@ -138,7 +151,7 @@ class _Sentence:
                                   lex.adjective(after) is not None)
             described = any(lex.type_of_noun(self.cores[i]) is not None or self.cores[i] in names
                             for i in range(j + 1, k))
-            if not modifies and ((j >= 0 and self.cores[j] in _DETERMINERS) or (described and (
+            if not modifies and ((j >= 0 and self.cores[j] in determiners) or (described and (
                     j < 0 or self.cores[j] in _PLACE_PREPOSITIONS or _PUNCT.search(self.typed[j])))):
                 self.naming.add(k)  # also without an article after a noun: "to wood table center"
         # an unknown word before an object phrase it is not inside ("then blorp the red cup", "keep way
@@ -147,16 +160,22 @@ class _Sentence:
             first, last = run[0], run[-1]
             nxt = self.cores[last + 1] if last + 1 < len(self.cores) and not _PUNCT.search(self.typed[last]) else ""
             prev = self.cores[first - 1] if first > 0 and not _PUNCT.search(self.typed[first - 1]) else ""
-            starts_object = nxt in _DETERMINERS or nxt in colours or lex.type_of_noun(nxt) is not None
-            inside = prev in _DETERMINERS or prev in colours or lex.adjective(prev) is not None
+            starts_object = nxt in determiners or nxt in colours or lex.type_of_noun(nxt) is not None
+            inside = prev in determiners or prev in colours or lex.adjective(prev) is not None
             if nxt and starts_object and not inside:
                 self.naming.update(run)
             after = self.cores[last + 2] if last + 2 < len(self.cores) else ""
-            if nxt in _RELATION_PREPOSITIONS and (after in _DETERMINERS or after in _REFERRING or after in colours
+            if nxt in _RELATION_PREPOSITIONS and (after in determiners or after in _REFERRING or after in colours
                                                   or lex.type_of_noun(after) is not None or after in names):
                 self.naming.update(run)  # "stand parallel to it": the relation itself
             if first - 1 in self.naming and (is_number(prev) or prev in _NUMBER_WORDS):
                 self.naming.update(run)  # "2 fernlengths": the unit of a distance
+            if nxt in pronouns:
+                self.naming.update(run)  # "circle it": left out, "it" would be an object of nothing
+            if nxt in _WHERE_WORDS or (prev in _WHERE_WORDS and first > 0 and first - 1 not in self.unknown):
+                self.naming.update(run)  # "diagonally behind", "behind flibber", "on your left flibber"
+            if prev in CLAUSE_WORDS and first > 1 and not _PUNCT.search(self.typed[last]):
+                self.naming.update(run)  # "and reverse": the verb of a clause of its own
         for k in self.unknown:  # "halfway", "quarterway", "2nd": an amount or a distance of its own
             if re.match(r"^\d", self.cores[k]) or any(self.cores[k].startswith(n) for n in _NUMBER_WORDS if len(n) > 3):
                 self.naming.add(k)
@@ -170,6 +189,9 @@ class _Sentence:
         from drake_dcg.inference.blame import _is_verb
 
         self.verbs = {k for k, w in enumerate(self.cores) if w and k not in self.unknown and _is_verb(w, lex)}
+        # a verb the lexicon knows, or a word saying where, is never left out: it is part of what was asked
+        self.naming.update(self.verbs)
+        self.naming.update(k for k, w in enumerate(self.cores) if k not in self.unknown and w in _WHERE_WORDS)
 
     def _segments(self, lex) -> list[tuple[int, ...]]:
         out, cur = [], []
