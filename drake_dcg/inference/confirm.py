@@ -24,7 +24,12 @@ A reading is offered only when
   negation, a restriction ("only"), a number of times ("x2"), an unknown particle of a verb
   ("back off") or relation word ("parallel to it"), an unknown word that heads a noun phrase ("the
   credenza", "the table lamp": it may name an object) or stands before an object phrase it is not
-  inside ("then blorp the red cup": its verb);
+  inside ("then blorp the red cup": its verb) or before a pronoun ("circle it");
+- nothing it leaves out says where or how the robot ends up, or what it does: a side or place word
+  (left, right, front, back, behind, away, beside, between, past, through, around, near, far), an
+  orientation ("facing"), a keep-away ("stay", "keep", "avoid"), a verb the lexicon knows, an
+  unknown word next to one of these ("diagonally behind": another region, SPEC 9.1; "on your left
+  flibber"), or an unknown word that is the verb of a clause of its own ("and reverse");
 - it does not leave out the first word without keeping a verb ("gehe zur roten Kiste" would be
   read as "go to" the rest), and the sentence's words did not simply run out ("go to X and");
 - what it keeps grounds through the whole front end (SPEC 9.6's nothing-dropped check included)
