@@ -303,22 +303,21 @@ def test_stop_before_words_that_are_no_place_names_them_not_stopping(model, set_
         assert s in str(e), (s, str(e))
 
 
-def test_a_call_with_no_comma_after_it_is_named_when_it_makes_the_rest_a_comment(model):
-    # southern-03: "Now honey I want you to ..." read "I want you to ..." as a comment naming the box
+def test_a_call_with_no_comma_after_it_no_longer_makes_the_rest_a_comment(model):
+    # southern-03: "Now honey I want you to ..." once read "I want you to ..." as a comment naming the
+    # box (blame.vocative_blamed then named the call); language.colloquial_forms now reads the
+    # leading "now" and the call as goal-free, so the request itself is read
     world = _case_world("s4_southern.jsonl", "southern-03")
-    e = refusal(model, world, "Now honey I want you to go touch that green box with your little grabber hand, "
-                              "just a tap now dont go knockin it over")
-    assert '"honey" (word 2) calls the robot' in str(e) and 'put a comma after "honey"' in str(e), str(e)
-    assert 'unknown word "knockin"' in str(e), str(e)  # what is refused once the comma is there
-    e = refusal(model, world, "Now honey I want you to go touch that green box")
-    assert 'did you mean "Now honey, I want you to go touch that green box"?' in str(e), str(e)
-    assert understand(model, "Now honey, I want you to go touch that green box", world).constraint_set
+    g = understand(model, "Now honey I want you to go touch that green box", world)
+    assert "honey" in " ".join(g.extra["ignored"])
+    assert any(c.relation == "contact" and c.expression == "active" for c in g.constraint_set)
 
 
 def test_calls_left_out_before_unknown_words_are_named_and_the_request_part_offered(model):
     world = _case_world("s4_southern.jsonl", "southern-01")
-    e = refusal(model, world, "Well hey there sugar, my grandson set you up this mornin so lets see what you can "
-                              "do, go on over to that red box would ya")  # southern-01
+    # (southern-01's own comment, "my grandson set you up this mornin ...", is now ignored by
+    # language.colloquial_forms; words nothing reads stand in for it)
+    e = refusal(model, world, "Well hey there sugar, zorble the quux, go on over to that red box would ya")
     assert isinstance(e, UnknownWordError) and '"sugar"' in str(e) and "calls to the robot" in str(e), str(e)
     e = refusal(model, world, "my grandson reckons you can do it, go to the red box")
     assert isinstance(e, UnknownWordError) and 'unknown word "grandson"' in str(e)
