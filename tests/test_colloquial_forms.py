@@ -5,32 +5,18 @@ as ignored, and the near misses stay refused (never an exit 0 that means somethi
 sentences are new ones of each construction, not the s4 probes' own lines."""
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
-from drake_dcg.inference import load_model
 from drake_dcg.inference.errors import GroundingError
 from drake_dcg.inference.front_end import notes, understand
 from drake_dcg.language.errors import InstructionError
-from drake_dcg.resources import default_model_dir
-from drake_dcg.scene.schema import load_scene
-from drake_dcg.world import WorldModel
 
-SCENES = Path(__file__).resolve().parent / "data" / "cases" / "scenes"
-
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(default_model_dir())
-
-
-def world(name: str) -> WorldModel:
-    return WorldModel.from_scene(load_scene(SCENES / f"{name}.yaml"))
+from helpers import avoid, explicit, face, go, hold, on, reported, touch, world
 
 
 def same_as(model, typed: str, plain: str, scene: str = "default") -> list[str]:
-    """`typed` grounds to exactly the set of `plain` (implicit constraints too); its notes."""
+    """`typed` grounds to exactly the set of `plain` (implicit constraints too); its notes (where
+    helpers.same_as returns the constraints: the tests here assert what was reported)."""
     w = world(scene)
     g, p = understand(model, typed, w), understand(model, plain, w)
     assert g.question is None and p.question is None
@@ -43,10 +29,6 @@ def refused(model, text: str, scene: str = "default") -> None:
         g = understand(model, text, world(scene))
         if g.question is not None:  # a question is not an answer either
             raise InstructionError(text)
-
-
-def reported(model, text: str, scene: str = "default") -> list[str]:
-    return notes(understand(model, text, world(scene)))
 
 
 # -- spoken spellings ----------------------------------------------------------------------------
@@ -243,7 +225,7 @@ def test_in_distance_only_for_a_stop_of_its_own(model):
 
 
 def test_lead_in_motion_before_another_verb(model):
-    out = same_as(model, "come over and face the red box", "face the red box")
+    out = same_as(model, "come over and touch the red box", "touch the red box")
     assert "ignored: 'come over and'" in out
     same_as(model, "go over between the red box and the blue crate", "go between the red box and the blue crate")
     refused(model, "go over")  # no goal at all
@@ -276,3 +258,93 @@ def test_lead_in_only_at_the_start(model):
 def test_closing_now_is_a_hedge(model):
     out = same_as(model, "pick up the red cup, dont put it down now", "pick up the red cup", "m_kitchen")
     assert "ignored: 'now'" in out
+
+
+# -- reviewer's round (words2): no exit 0 with a wrong or incomplete meaning ---------------------------
+
+
+def as_plain(model, typed: str, plain: str, scene: str = "default") -> None:
+    """`typed` has the outcome of the plain wording: the same set, or refused (or asked) as it is."""
+    try:
+        p = understand(model, plain, world(scene))
+    except (InstructionError, GroundingError):
+        p = None
+    if p is None or p.question is not None:
+        refused(model, typed, scene)
+    else:
+        same_as(model, typed, plain, scene)
+
+
+def never_goes_to(model, text: str, x: str, scene: str = "default") -> None:
+    """`text` is refused, asked, or grounded without a "go to x" stage."""
+    try:
+        g = understand(model, text, world(scene))
+    except (InstructionError, GroundingError):
+        return
+    if g.question is None:
+        assert not any(c.relation == "proximity" and c.child == x and c.window == "terminal"
+                       and c.expression == "active" for c in g.constraint_set), (text, g.constraint_set)
+
+
+def test_bare_object_then_a_caution_that_refers_back_only_introduces_it(model):
+    """SPEC 9.4: a bare object phrase followed by a sentence that refers back (a pronoun, the same noun)
+    only introduces it: never "go to" it (which would contradict "don't go near it")."""
+    for text, scene, x in (("the chair: don't touch it", "m_kitchen", "yellow_chair"),
+                           ("the chair. don't go near it", "m_kitchen", "yellow_chair"),
+                           ("the red box. avoid it", "default", "red_box"),
+                           ("couch. dont go near it", "living", "blue_couch"),
+                           ("the red box. dont touch the red box", "default", "red_box"),
+                           ("the cup. dont knock it over, put the block on the shelf", "m_kitchen", "red_cup")):
+        never_goes_to(model, text, x, scene)
+    as_plain(model, "the chair. don't go near it", "don't go near the chair", "m_kitchen")
+    as_plain(model, "the red box. avoid it", "avoid the red box")
+    as_plain(model, "couch. dont go near it", "dont go near the couch", "living")
+    # a caution naming a different object still makes the bare phrase the goal
+    same_as(model, "couch. don't hit the red ball", "go to the couch and don't hit the red ball", "living")
+
+
+def test_a_segment_with_a_motion_verb_is_no_kitchen_call(model):
+    for text, scene in (("touch the red box. go behind!", "default"), ("go behind. then touch the chair", "m_kitchen"),
+                        ("move behind. touch the chair", "m_kitchen")):
+        refused(model, text, scene)  # "go behind" is a request: never ignored as a call
+    same_as(model, "heard. go to the couch", "go to the couch", "living")
+    same_as(model, "the barrel. go go go", "go to the barrel", "yard")
+
+
+def test_lead_in_motion_is_kept_before_face_and_look(model):
+    """"go over and face X" asks to travel as well: the lead-in is dropped only before a verb that says
+    where to go itself (touch, put, stand by ...)."""
+    refused(model, "go over and face the chair", "m_kitchen")
+    refused(model, "go over and look at the chair", "m_kitchen")
+    refused(model, "come over and face the red box")
+    same_as(model, "go over and touch the red box", "touch the red box")
+
+
+def test_a_segment_carrying_a_request_is_no_comment(model):
+    for text, scene in (("go to the chair, there is a puddle so go slowly", "m_kitchen"),
+                        ("go to the chair, my back hurts so be careful", "m_kitchen"),
+                        ("go to the chair, there is a spill on the left so avoid that side", "m_kitchen"),
+                        ("touch the red box, i meant on the left", "default")):
+        refused(model, text, scene)  # the speed, the care, the side are never dropped with the comment
+    out = same_as(model, "go to the fridge, my knees ain't what they were", "go to the fridge", "kitchen")
+    assert any(line.startswith("ignored:") for line in out)
+
+
+def test_in_a_minute_is_dropped_whole(model):
+    out = same_as(model, "go to the red box in a minute", "go to the red box")
+    assert "ignored: 'in a minute'" in out
+
+
+def test_you_know_after_do_stays_a_question(model):
+    with pytest.raises(InstructionError) as e:
+        g = understand(model, "do you know where the chair is", world("m_kitchen"))
+        if g.question is not None:
+            raise InstructionError(g.question.text)
+    assert "do where" not in str(e.value)
+    out = same_as(model, "go to the chair you know", "go to the chair", "m_kitchen")
+    assert "ignored: 'you know'" in out
+
+
+def test_zip_it_is_not_go(model):
+    refused(model, "zip it over to the chair", "m_kitchen")
+    same_as(model, "zip over to the chair", "go over to the chair", "m_kitchen")

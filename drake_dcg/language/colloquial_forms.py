@@ -74,7 +74,8 @@ _COMMENT_OPENERS = (("my",), ("our",), ("lord",), ("y'all",), ("yall",), ("bless
                     ("there", "are"), ("i",), ("he",), ("she",), ("they",), ("we",))
 _REQUEST_AFTER_I = frozenset({"want", "need", "would", "wanna", "'d", "should", "will"})
 _PERSONAL = frozenset({"my", "our", "i", "we", "he", "she", "they", "his", "her", "their", "me", "us", "mine"})
-_DURATIONS = (("for", "a", "spell"), ("a", "spell"), ("for", "a", "while"), ("a", "while"), ("a", "minute"),
+_DURATIONS = (("in", "a", "minute"), ("in", "a", "sec"), ("in", "a", "while"), ("in", "a", "moment"),
+              ("for", "a", "spell"), ("a", "spell"), ("for", "a", "while"), ("a", "while"), ("a", "minute"),
               ("for", "a", "minute"), ("a", "sec"), ("for", "a", "sec"))
 _CALLS = (("yes", "chef"), ("oui", "chef"), ("heard",), ("heard", "chef"), ("copy", "that"), ("copy",),
           ("roger", "that"), ("roger",), ("hands",), ("service",), ("backs",), ("coming", "through"),
@@ -83,6 +84,19 @@ _CALLS = (("yes", "chef"), ("oui", "chef"), ("heard",), ("heard", "chef"), ("cop
           ("now",), ("chef",), ("behind",), ("hot", "behind"), ("corner",), ("on", "it"), ("sharp",))
 # calls that could be place words: dropped only with "!" or "." typed right after them
 _PLACE_CALLS = frozenset({("behind",), ("hot", "behind"), ("corner",), ("on", "it"), ("sharp",)})
+# calls that are motion verbs: a segment holding one and a place call ("go behind.") is no call
+_MOTION_CALLS = frozenset({"go", "move", "come", "hurry", "lets", "let"})
+# go verbs that take a dummy "it" ("hightail it over to", "hotfoot it"); "zip it" is "be quiet"
+_GO_IT_VERBS = frozenset({"hightail", "hotfoot"})
+# verbs whose own phrase says where to go: a lead-in "go over and" before them adds nothing
+_WHERE_VERBS = frozenset({"touch", "tap", "poke", "press", "hit", "bump", "knock", "push", "put", "place", "set",
+                          "pick", "grab", "take", "fetch", "get", "stand", "stop", "wait", "park", "sit", "go",
+                          "drive", "head", "move", "come", "return"})
+# what, after "so" / "and" / "but", makes a segment a request rather than a comment
+_MANNER_WORDS = frozenset({"slowly", "slow", "careful", "carefully", "gently", "gentle", "quickly", "quick", "fast",
+                           "cautiously", "easy", "steady", "quietly"})
+_REQUEST_WORDS = frozenset({"left", "right", "behind", "front", "near", "away", "avoid", "stay", "keep", "be",
+                            "dont", "don't", "do", "not", "never", "please", "side", "close", "clear"})
 _CONTACT_VERBS = frozenset({"touch", "hit", "bump", "knock"})
 _NEGATIONS = (("do", "n't"), ("do", "not"), ("dont",), ("not",), ("never",))
 _PUT_VERBS = frozenset({"put", "set", "place", "stick", "pop", "lay", "stack"})
@@ -284,6 +298,8 @@ def _only_calls(ws, a: int, b: int) -> bool:
         if p in _PLACE_CALLS:
             place_call = True
         i += len(p)
+    if place_call and any(ws.items[k][1] in _MOTION_CALLS for k in range(a, b)):
+        return False  # "go behind.", "move behind!": a motion verb and a place, no call
     src = ws.items[b - 1][0]
     if place_call and (src < 0 or not any(c in ("!", ".") for c in ws.instruction[ws.spans[src][1]:][:3])):
         return False
@@ -316,6 +332,11 @@ def _opinions(ws, log: RewriteLog) -> None:
             i += 1
             continue
         nxt = ws.items[i + len(p)][1] if i + len(p) < len(ws.items) else ""
+        before = [w for _, w in ws.items[max(0, i - 2):i]]
+        if p == ("you", "know") and before and (before[-1] in ("do", "did", "dont", "does", "can")
+                                                or before[-2:] == ["do", "n't"]):
+            i += 1  # "do you know where X is": a question (SPEC 9.4), left
+            continue
         if nxt in ("that", "it", "is", "the") and p[-1] != "so" and not _boundary_before(ws, i + len(p)):
             i += 1  # "i think that ...", "i think the box is ...": a clause of its own, left
             continue
@@ -338,9 +359,24 @@ def _comment_segments(ws, lex: Lexicon, log: RewriteLog) -> None:
 
     first_request = next((n for n, (a, _) in enumerate(segs) if verb_first(a)), None)
     drop = []
+    def asks(seg: list[str]) -> bool:
+        """A segment that carries a request of its own ("there is a puddle so go slowly", "i meant on the
+        left"): never a comment."""
+        if any(seg[k:k + 2] in (["i", "meant"], ["i", "mean"]) for k in range(len(seg))):
+            return True
+        for k, w in enumerate(seg[:-1]):
+            if w in ("so", "and", "but"):
+                m = k + 1
+                while m < len(seg) - 1 and seg[m] in ("then", "just", "please"):
+                    m += 1
+                nxt = seg[m]
+                if "VB" in lex.tags(nxt) or nxt in _MANNER_WORDS or nxt in _REQUEST_WORDS or nxt in _GO_VERBS:
+                    return True
+        return False
+
     for n, (a, b) in enumerate(segs):
         seg = words[a:b]
-        if _names_object(seg, lex) or verb_first(a) or len(seg) < 3:
+        if _names_object(seg, lex) or verb_first(a) or len(seg) < 3 or asks(seg):
             continue  # a short segment ("..., my left") may still say where: left as typed
         if first_request is not None and n < first_request:
             if any(w in _PERSONAL for w in seg):
@@ -381,7 +417,8 @@ def _go_verbs(ws, lex: Lexicon, log: RewriteLog) -> None:
         words = working_words(ws)
         w = words[i]
         nxt = words[i + 1] if i + 1 < len(words) else ""
-        dialect = w in _GO_VERBS and (nxt in _DIRECTIONS or nxt in ("on", "yonder", "it", "and", ""))
+        dialect = w in _GO_VERBS and (nxt in _DIRECTIONS or nxt in ("on", "yonder", "and", "")
+                                      or nxt == "it" and w in _GO_IT_VERBS)
         if dialect or w in go:
             end = i + 2 if dialect and nxt == "it" else i + 1  # "hightail it over to"
             if ws.at(end, ("on",)) and end + 1 < len(words) and words[end + 1] in _DIRECTIONS:
@@ -414,7 +451,7 @@ def _lead_in_motion(ws, lex: Lexicon, log: RewriteLog) -> None:
     while i < len(ws.items):
         words = working_words(ws)
         if words[i] in go and i == 0 and i + 3 < len(words) and words[i + 1] in ("over", "ahead", "along") \
-                and words[i + 2] == "and" and "VB" in lex.tags(words[i + 3]):
+                and words[i + 2] == "and" and words[i + 3] in _WHERE_VERBS:
             _replace(ws, i, i + 3, (), log)
             continue
         if words[i] == "over" and i and words[i - 1] in go and (ws.at(i + 1, ("between",)) or ws.at(i + 1, ("in", "between"))):
@@ -729,7 +766,16 @@ def _leading_object(ws, lex: Lexicon, log: RewriteLog) -> None:
     end = _np_end(words, 0, lex)
     if end is None or end >= len(words) or words[0] in ("it", "them") or not _boundary_before(ws, end):
         return
-    if _phrase_at(ws, end, _NEGATIONS) or words[end] in ("avoid", "without"):
+    if not (_phrase_at(ws, end, _NEGATIONS) or words[end] in ("avoid", "without")):
+        return
+    # the caution must name a different object ("fridge. dont hit the bottle"); one that refers back
+    # ("the chair: don't touch it", "the box. avoid the box") only introduces it (SPEC 9.4): left as typed
+    k = end + 1
+    while k < len(words) and not _boundary_before(ws, k):
+        k += 1
+    caution = words[end:k]
+    others = [w for w in caution if is_object_word(w, lex) and w != words[end - 1] and not lex.robot_part(w)]
+    if others and not any(w in ("it", "them", "that", "this", "one") for w in caution):
         log.read(ws.typed(0, end), " ".join(("go", "to", *words[:end])))
         ws.items[0:0] = [(-1, "go"), (-1, "to")]
 
