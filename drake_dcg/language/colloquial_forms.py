@@ -14,14 +14,17 @@ kind type, never a sentence (docs/semantics.md, "words (session 5)", lists them 
 - go verbs and place adverbs: "mosey", "amble", "saunter", "stroll", "hustle", "skedaddle",
   "hightail (it)" ... before a direction or place -> "go"; a go verb's particle "on" before a
   direction ("go on over", "come on back", "scoot on in") dropped; "(over) yonder" before a place
-  dropped; "go set / sit (down) by X" -> "go by X"; "a spell", "a while" after a place dropped;
-- lead-ins and emphasis: "go over and touch X" at the request's start -> "touch X"; "don't you X"
+  dropped; "go set / sit (down) by X" -> "go by X"; "a spell", "a while", "in a minute" after a place dropped;
+- lead-ins and emphasis: "go over and touch X" at the request's start -> "touch X" (only before a verb
+  that says where itself: touch, put, stand by ...; "go over and face X" is left, refused); "don't you X"
   -> "don't X"; "X and Y both" at a clause's end -> "X and Y"; a closing "now" dropped;
 - opinion and hedge framing: "i reckon", "i think", "i guess", "i suppose", "you know" ... dropped
   (ignored); a leading comment segment that is about the speaker ("my grandson set you up this
   morning, ...") and a trailing one ("..., my knees ain't what they were", "..., there's just
   enough room") dropped when they name no object (SPEC 9.4's reasons rule: one that names an
-  object is left, and refused);
+  object is left, and refused) and carry no request ("so" / "and" / "but" before a verb, a manner,
+  side or negation word; "i meant"): "..., there is a puddle so go slowly" is left, refused;
+  "do you know" stays a question;
 - "off" and distances: "keep / stay / steer off X" -> "keep away from X"; "off of" -> "off";
   "keep way from" -> "keep away from"; "a good D" -> "at least D";
   "give X a (wide) berth / plenty of room" -> "keep away from X";
@@ -29,9 +32,12 @@ kind type, never a sentence (docs/semantics.md, "words (session 5)", lists them 
   where a place follows); "tump X over" -> "knock X over" (Southern); "mind (out for) X" ->
   "don't hit X";
 - kitchen calls: "heard", "yes chef", "on it", "behind!", "corner!", "go go go", "come on", "move"
-  as segments of their own (between typed punctuation) carry no goal: ignored. "behind",
+  as segments of their own (between typed punctuation) carry no goal: ignored ("go behind." holds a
+  motion verb and a place: a request, left). "behind",
   "corner" and "on it" only with "!" or "." typed after them (a place is never dropped); a bare
-  distance with a place at the start ("1 metre in front of the couch") -> "go 1 metre ...";
+  distance with a place at the start ("1 metre in front of the couch") -> "go 1 metre ..."; a bare
+  object phrase before a caution naming a different object ("fridge. dont hit the bottle") -> "go
+  to" it (one that refers back, "the chair: don't touch it", only introduces it: left);
 - Russian-L1 prepositions and word order: "in / on (distance) D" -> "D"; "minimum D" -> "at least
   D"; "make (a) turn to X" -> "turn to X"; "look on X" -> "look at X"; "in / on the left from X"
   -> "to the left of X"; "NP not touch" -> "don't touch NP"; "NP avoid (on D)" and "from NP keep
