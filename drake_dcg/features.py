@@ -449,17 +449,28 @@ def vp_kinds(config: "SpaceConfig") -> tuple[str, ...]:
 DIST_KINDS = ("d=stated", "d=plus", "d=minus", "d=other")
 
 
+# How an object-parent candidate (SPEC 9.8: X placed on / by Y) matches the verb phrase's children:
+# X is an object its object phrase grounded, Y one its place phrase's noun phrase grounded, both,
+# both with Y a surface ("bring X to Y": on Y when Y is a surface, else next to it). These replace
+# the region kinds for such a candidate: "on the shelf" has no region of its own, and the region
+# its place phrase's factor reads (near the shelf) would make every put a "next to".
+PAIR_KINDS = ("placed_np", "landmark_pp", "pair", "pair&surface")
+
+
 def vp_templates(config: "SpaceConfig") -> tuple[str, ...]:
     kinds = vp_kinds(config)
     out = []
     sigs = [f"{r}|{p}|{w}" for (r, p, w) in config.signatures]
     sigs += [f"{r}|{p}|{w}|d" for (r, p, w) in config.distance_signatures]
+    sigs += [f"{r}|{p}|{w}" for (r, p, w) in getattr(config, "object_signatures", ())]
     for s in sigs:
         out.append(s)
         out += [f"{s}&{k}" for k in kinds]
     for (r, p, w) in config.distance_signatures:
         out += [f"{r}|{p}|{w}|d&{dk}" for dk in DIST_KINDS]
     out += list(kinds)
+    for (r, p, w) in getattr(config, "object_signatures", ()):
+        out += [f"{r}|{p}|{w}&{k}" for k in PAIR_KINDS]
     return tuple(out)
 
 
@@ -639,26 +650,32 @@ def pp_features(child_objects: np.ndarray, space: "SymbolSpace") -> np.ndarray:
 
 
 def vp_features(child_objects: np.ndarray, child_regions: np.ndarray, child_values: np.ndarray,
-                space: "SymbolSpace", child_distances: Sequence[tuple[float, np.ndarray]] = ()) -> sp.csr_matrix:
+                space: "SymbolSpace", child_distances: Sequence[tuple[float, np.ndarray]] = (),
+                place_objects: np.ndarray | None = None) -> sp.csr_matrix:
     """Sparse (variables x vp_templates) matrix of one VP's candidate features.
 
     child_objects: bool over scene objects (child NPs); child_regions: bool over space.regions (child
-    PPs); child_values: int over variables, the value child VPs give it (0 none, 1 active, 2 inverted).
+    PPs); child_values: int over variables, the value child VPs give it (0 none, 1 active, 2 inverted);
+    place_objects: bool over scene objects, those the noun phrases of its child PPs grounded (SPEC 9.8's
+    landmark of an object placed).
     """
     import scipy.sparse as sp
 
-    rows, cols, shape = vp_feature_entries(child_objects, child_regions, child_values, space, child_distances)
+    rows, cols, shape = vp_feature_entries(child_objects, child_regions, child_values, space, child_distances,
+                                           place_objects)
     return sp.csr_matrix((np.ones(len(rows)), (rows, cols)), shape=shape)
 
 
 def vp_feature_entries(child_objects: np.ndarray, child_regions: np.ndarray, child_values: np.ndarray,
-                       space: "SymbolSpace", child_distances: Sequence[tuple[float, np.ndarray]] = ()
+                       space: "SymbolSpace", child_distances: Sequence[tuple[float, np.ndarray]] = (),
+                       place_objects: np.ndarray | None = None
                        ) -> tuple[np.ndarray, np.ndarray, tuple[int, int]]:
     """The nonzero (row, column) entries of `vp_features` (each 1; a pair listed twice counts
     twice) and its shape: what grounding multiplies by the weights without building the matrix."""
     n = space.n_scene
     nr = len(space.config.region_relations)
-    n_sig = len(space.config.signatures) + len(space.config.distance_signatures)
+    n_osig = len(getattr(space.config, "object_signatures", ()))
+    n_sig = len(space.config.signatures) + len(space.config.distance_signatures) + n_osig
     n_dsig = len(space.config.distance_signatures)
     nk = nr + 4  # obj, reg*, vp=active, vp=inverted, none
     nv = len(space.variables)
@@ -669,6 +686,9 @@ def vp_feature_entries(child_objects: np.ndarray, child_regions: np.ndarray, chi
         K[:, 1:1 + nr] = child_regions.reshape(nr, n).T[child]
     K[:, 1 + nr] = child_values == 1
     K[:, 2 + nr] = child_values == 2
+    parent = getattr(space, "var_parent", None)
+    if parent is not None and n_osig:
+        K[parent >= 0, :3 + nr] = False  # an object placed: its children's pair kinds below instead
     K[:, 3 + nr] = ~K[:, :3 + nr].any(axis=1)
     rows, kinds = np.nonzero(K)
     block = nk + 1
@@ -678,7 +698,7 @@ def vp_feature_entries(child_objects: np.ndarray, child_regions: np.ndarray, chi
     all_cols = [sig_base, sig_base[rows] + 1 + kinds, dist_base + n_dsig * len(DIST_KINDS) + kinds]
     if space.distances:
         first = len(space.config.signatures)
-        dvars = np.nonzero(space.var_sig >= first)[0]
+        dvars = np.nonzero((space.var_sig >= first) & (space.var_sig < first + n_dsig))[0]
         dk = np.full(len(dvars), 3)  # d=other
         dval = space.var_distance[dvars]
         dchild = child[dvars]
@@ -688,7 +708,18 @@ def vp_feature_entries(child_objects: np.ndarray, child_regions: np.ndarray, chi
                 dk = np.where(named & (np.abs(dval - round(value, 3)) < 1e-9), code, dk)
         all_rows.append(dvars)
         all_cols.append(dist_base + (space.var_sig[dvars] - first) * len(DIST_KINDS) + dk)
-    return np.concatenate(all_rows), np.concatenate(all_cols), (nv, n_sig * block + n_dsig * len(DIST_KINDS) + nk)
+    pair_base = dist_base + n_dsig * len(DIST_KINDS) + nk
+    if parent is not None and n_osig:  # SPEC 9.8: the object placed and its landmark, from the children
+        ovars = np.flatnonzero(parent >= 0)
+        placed = child_objects[:n][parent[ovars]]
+        by = (place_objects[:n] if place_objects is not None else np.zeros(n, bool))[child[ovars]]
+        surface = space.surface[child[ovars]]
+        pk = np.stack([placed, by, placed & by, placed & by & surface], axis=1)
+        r, k = np.nonzero(pk)
+        o = space.var_sig[ovars[r]] - (n_sig - n_osig)
+        all_rows.append(ovars[r])
+        all_cols.append(pair_base + o * len(PAIR_KINDS) + k)
+    return np.concatenate(all_rows), np.concatenate(all_cols), (nv, pair_base + n_osig * len(PAIR_KINDS))
 
 
 class Vocabulary:

@@ -65,6 +65,32 @@ def synthetic_scene(n: int):
     return scene, instructions
 
 
+def placing_items(scene, world, n_items: int = 4):
+    """SPEC 9.8 put clauses in a synthetic scene, each with its parse given (the parser refuses a put
+    verb with an object: inference.manipulation_language finds those clauses) and, beside each, "go
+    to" the same object in the same scene: the DCG's object-parent variables timed against the
+    navigation grounding they sit beside."""
+    from drake_dcg.inference.examples import phrase_from_bracketed
+    from drake_dcg.scene.graspability import graspable_names
+
+    lex = load_lexicon()
+    can = graspable_names(world)
+    objs = list(scene.objects)
+    movable = [o for o in objs if o.name in can]
+    surfaces = [o for o in objs if o.is_surface and o.name not in can]
+    word = lambda o: lex.types[o.type].words[0]
+    np_ = lambda o: f"(NP (DT the) (JJ {o.color}) (NN {word(o)}))"
+    put, go = [], []
+    for k in range(min(n_items, len(movable), len(surfaces))):
+        x, y = movable[k], surfaces[k % len(surfaces)]
+        prep = "(IN on)" if k % 2 == 0 else "(JJ next) (TO to)"
+        tree = phrase_from_bracketed(f"(S (VP (VB put) {np_(x)} (PP {prep} {np_(y)})))")
+        put.append((f"put the {x.color} {word(x)} on the {y.color} {word(y)}", world, [(tree, 0.0)]))
+        text = f"go to the {x.color} {word(x)}"
+        go.append((text, world, parse_scored(text, k=5)))
+    return put, go
+
+
 FAILURES: dict[str, int] = {}
 
 
@@ -156,6 +182,13 @@ def main(argv=None) -> int:
         print(f"  {name:7s} " + "  ".join(f"{t:9.2f}" for t in per_size[name]))
     n50 = sizes.index(50) if 50 in sizes else len(sizes) - 1
     print(f"\nDCG at {sizes[n50]} objects: {per_size['dcg'][n50]:.2f} ms (target <= 15 ms)")
+    scene, _ = synthetic_scene(sizes[-1])
+    world = WorldModel.from_scene(scene)
+    put, go = placing_items(scene, world)
+    if put:  # SPEC 9.8's object-parent variables (on, proximity of an object placed), same run
+        put_ms, go_ms = time_model(dcg, put, args.repeats)[0], time_model(dcg, go, args.repeats)[0]
+        print(f"DCG put clauses at {sizes[-1]} objects: {put_ms:.2f} ms, 'go to' the same objects {go_ms:.2f} ms, "
+              f"ratio {put_ms / go_ms:.2f}x (target <= 15 ms)")
     if FAILURES:
         print(f"groundings that raised (not timed): {FAILURES}")
     slopes = {name: float(np.polyfit(cand, per_size[name], 1)[0]) for name in models}

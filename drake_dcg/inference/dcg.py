@@ -43,11 +43,11 @@ from drake_dcg.inference.examples import Example, phrase_from_bracketed
 from drake_dcg.inference.model_check import check_saved_model, unlearned_in
 from drake_dcg.inference.one_goal import refuse_structured
 from drake_dcg.inference.result import Grounding, PhraseGrounding
-from drake_dcg.inference.space import VALUES, SpaceConfig, SymbolSpace
+from drake_dcg.inference.space import VALUES, SpaceConfig, SymbolSpace, placement_candidates
 from drake_dcg.language.distance import candidate_distances, stated_distance
 from drake_dcg.language.phrase import Phrase
 from drake_dcg.lexicon import Lexicon, from_mapping, load_lexicon
-from drake_dcg.symbols import Constraint, find_conflicts, is_object_parent, with_implicit_constraints
+from drake_dcg.symbols import FLOOR, Constraint, find_conflicts, is_object_parent, with_implicit_constraints
 from drake_dcg.world import WorldModel
 
 KINDS = F.KINDS
@@ -251,15 +251,17 @@ class DCG:
         return self.lexicon or load_lexicon()
 
     def _scene(self, world: WorldModel, space: SymbolSpace | None = None,
-               distances: tuple[float, ...] = ()) -> _SceneCache:
+               distances: tuple[float, ...] = (),
+               placed: tuple[tuple[str, ...], tuple[str, ...]] = ((), ())) -> _SceneCache:
         """The world's symbol space and features; `distances` (from the parse's numeric phrases)
-        add SPEC 8.1's distance-carrying candidates."""
+        add SPEC 8.1's distance-carrying candidates, `placed` (space.placement_candidates, from its
+        noun phrases' words) SPEC 9.8's object-parent ones."""
         cache = self.__dict__.setdefault("_scene_cache", {})
         key = (world, space.config if space is not None else self.space_config,
-               () if space is not None else tuple(distances))
+               () if space is not None else tuple(distances), () if space is not None else placed)
         hit = cache.get(key)
         if hit is None:
-            sp_ = space or SymbolSpace.from_world(world, self.space_config, tuple(distances))
+            sp_ = space or SymbolSpace.from_world(world, self.space_config, tuple(distances), placed)
             hit = _SceneCache(world, sp_, F.WorldFeatures.from_world(world, sp_.config.region_relations))
             if len(cache) > 32:
                 cache.clear()
@@ -327,7 +329,25 @@ class DCG:
 
         extra = F.vp_context(info, infos, parts_of)
         features = F.vp_feature_entries if entries else F.vp_features
-        return features(objs, regions, vals, space, self._child_distances(info, infos, g, space)), extra
+        return features(objs, regions, vals, space, self._child_distances(info, infos, g, space),
+                        self._place_objects(info, infos, g, space)), extra
+
+    @staticmethod
+    def _place_objects(info, infos, g, space: SymbolSpace) -> np.ndarray | None:
+        """The scene objects the noun phrases of a VP's place phrases grounded ("on the shelf": the
+        shelf), the landmarks of SPEC 9.8's object-parent variables; None in a space without them."""
+        if getattr(space, "var_parent", None) is None:
+            return None
+        out = np.zeros(space.n_scene, bool)
+        for k in info.eff_children:
+            kid = infos[k]
+            if kid.kind != "PP":
+                continue
+            for j in kid.eff_children:
+                if infos[j].kind == "NP" and g[j]:
+                    idx = [o for o in g[j] if o < space.n_scene]
+                    out[idx] = True
+        return out
 
     @staticmethod
     def _child_distances(info, infos, g, space: SymbolSpace) -> list[tuple[float, np.ndarray]]:
@@ -365,7 +385,8 @@ class DCG:
         context = self._context(info, infos, g, scene.space)
         C, extra = self._candidate_matrix(info, infos, g, scene, context, entries=kind == "VP")
         # Only the symbols the phrase's words and children allow (pruning.py; prune=False: every symbol).
-        keep = pruning.candidate_rows(info, context, scene.space, scene.wf) if self.prune else None
+        place = self._place_objects(info, infos, g, scene.space) if kind == "VP" else None
+        keep = pruning.candidate_rows(info, context, scene.space, scene.wf, place) if self.prune else None
         kept = None if keep is None else np.flatnonzero(keep)
         if kept is not None and kind != "VP":
             C = C[kept]
@@ -389,15 +410,16 @@ class DCG:
         if not hasattr(self, "weights_"):
             raise NotFittedError(f"this {type(self).__name__} is not fitted: call fit(examples) or load(folder)")
 
-    def _ground_parse(self, tree: Phrase, scene: _SceneCache, referents: dict | None = None):
+    def _ground_parse(self, tree: Phrase, scene: _SceneCache, referents: dict | None = None, infos=None):
         """Beam search over one parse: (log-probability, groundings per phrase, phrase results).
 
         `referents` fixes noun phrases, {(label, span): object name}, to one object each: the
         alternatives layer (drake_dcg.inference.alternatives) grounds "a box" once per box so.
+        `infos`: the parse's `features.analyse` when the caller has it.
         """
         from drake_dcg.inference.choices import current
 
-        infos = F.analyse(tree, F.WordClasses(self._lexicon()))
+        infos = infos if infos is not None else F.analyse(tree, F.WordClasses(self._lexicon()))
         chosen = current()
         width = max(1, int(self.beam_width))
         cache: dict[tuple, _Alternatives] = {}
@@ -579,8 +601,10 @@ class DCG:
         lexicon = self._lexicon()
         for tree, parse_lp in parses[: max(1, self.k_parses)]:
             tree = split_conjoined_places(tree)
-            scene = self._scene(world, space, tree_distances(tree, lexicon))
-            score, g, infos, cache, evals = self._ground_parse(tree, scene, referents)
+            infos = F.analyse(tree, F.WordClasses(lexicon))
+            placed = placement_candidates(infos, world) if space is None else ((), ())
+            scene = self._scene(world, space, tree_distances(tree, lexicon), placed)
+            score, g, infos, cache, evals = self._ground_parse(tree, scene, referents, infos)
             score += parse_lp
             try:
                 self._check_learned(infos)
@@ -648,8 +672,11 @@ class DCG:
                 elif info.kind == "PP" and a.regions is not None:
                     gold[info.index] = frozenset(space.region_index(r.relation, r.child) for r in a.regions)
                 elif info.kind == "VP" and a.constraints is not None:
-                    if any(is_object_parent(c.parent) or c.relation == "on" for c in a.constraints):
-                        continue  # SPEC 9.8's put stages (an object placed) are built by manipulation_language
+                    if any(is_object_parent(c.parent) and (c.relation not in _LEARNED_OBJECT_RELATIONS
+                                                           or c.child == FLOOR) for c in a.constraints):
+                        # SPEC 9.8's side / between of an object placed and on(X, floor) stay the rule
+                        # layer's (manipulation_language); on(X, Y) / proximity(X, Y) are variables
+                        continue
                     vals = {}
                     for c in a.constraints:
                         vals[space.variable_index(c.key, c.distance)] = VALUES.index(c.expression)
@@ -691,9 +718,8 @@ class DCG:
             except (ExampleFormatError, GroundingError, ValueError) as e:
                 self.fit_skipped_.append((ex.id, str(e)))
                 continue
-            world = WorldModel.from_scene(ex.scene)
-            scene = self._scene(world, None, tree_distances(tree, lexicon))
             infos = F.analyse(tree, classes)
+            scene = self.training_scene(ex, tree, infos, lexicon)
             try:
                 gold = self._gold(ex, infos, scene.space)
             except ExampleFormatError as e:  # annotations outside this model's symbol space
@@ -702,11 +728,22 @@ class DCG:
             self.add_grounding_rows(vocab, rows, infos, gold, scene)
         return vocab, rows
 
+    def training_scene(self, ex: Example, tree: Phrase, infos, lexicon: Lexicon) -> _SceneCache:
+        """The scene an annotated example trains in: its stated distances' candidates (SPEC 8.1) and
+        the object-parent candidates its words and annotations give (SPEC 9.8, `_placed_for`)."""
+        world = WorldModel.from_scene(ex.scene)
+        return self._scene(world, None, tree_distances(tree, lexicon), _placed_for(ex, infos, world))
+
     def add_grounding_rows(self, vocab: dict[str, F.Vocabulary], rows: dict[str, Counter], infos, gold,
-                           scene: _SceneCache, weight: float = 1.0) -> None:
+                           scene: _SceneCache, weight: float = 1.0, fill: dict[int, Any] | None = None) -> None:
         """Training rows of one parse whose phrases have the groundings `gold` (None: no rows for that
-        phrase), added to `rows` with `weight`; shared by aligned training and latent (sets-alone) EM."""
-        context = [v if v is not None else (() if i.kind == "VP" else frozenset()) for v, i in zip(gold, infos)]
+        phrase), added to `rows` with `weight`; shared by aligned training and latent (sets-alone) EM.
+        `fill`: groundings of unannotated phrases their parents' factors see (no rows of their own;
+        default: SPEC 9.8's placed object for an unannotated pronoun, `_placed_objects_of`)."""
+        if fill is None:
+            fill = _placed_objects_of(infos, gold, scene.space)
+        context = [v if v is not None else (fill or {}).get(i.index, () if i.kind == "VP" else frozenset())
+                   for v, i in zip(gold, infos)]
         for info in infos:
             if info.kind is None or gold[info.index] is None:
                 continue
@@ -823,6 +860,43 @@ class DCG:
 
     def _load_extra(self, doc, arrays, folder) -> None:
         """Subclasses read their own arrays here."""
+
+
+_LEARNED_OBJECT_RELATIONS = ("on", "proximity")  # SPEC 9.8's object-parent relations the DCG grounds
+
+
+def _placed_objects_of(infos, gold, space: SymbolSpace) -> dict[int, frozenset]:
+    """SPEC 9.8's held-object pronoun as the verb phrase's factor sees it in training: "put it on the
+    shelf" after a pick-up, its "it" unannotated (corpus C leaves pronouns to their rule, see
+    corpus.manipulation), is the object its annotated on() / proximity() places. Only the context of
+    that verb phrase's factor: the pronoun's own factor gets no row from it."""
+    parent = getattr(space, "var_parent", None)
+    if parent is None:
+        return {}
+    out = {}
+    for info in infos:
+        if info.kind != "VP" or not gold[info.index]:
+            continue
+        placed = {int(parent[var]) for var, _ in gold[info.index] if parent[var] >= 0}
+        if len(placed) != 1:
+            continue
+        for k in info.eff_children:
+            if infos[k].kind == "NP" and gold[k] is None and infos[k].pronoun is not None:
+                out[k] = frozenset(placed)
+    return out
+
+
+def _placed_for(ex: Example, infos, world: WorldModel) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """A training example's object-parent candidates: what its words allow (as in grounding), and the
+    objects its annotations place, so an annotated placement is always a variable of its space."""
+    placed, landmarks = placement_candidates(infos, world)
+    gold = [c for a in ex.phrases if a.constraints for c in a.constraints
+            if is_object_parent(c.parent) and c.relation in _LEARNED_OBJECT_RELATIONS and c.child != FLOOR
+            and c.parent in world.names and c.child in world.names]
+    if not gold:
+        return placed, landmarks
+    xs, ys = {c.parent for c in gold} | set(placed), {c.child for c in gold} | set(landmarks)
+    return tuple(n for n in world.names if n in xs), tuple(n for n in world.names if n in ys)
 
 
 def _issparse(C) -> bool:

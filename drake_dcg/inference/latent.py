@@ -566,9 +566,10 @@ def _aligned_items(model: DCG, examples: Sequence[Example], lexicon: Lexicon,
         except (ExampleFormatError, GroundingError, ValueError) as e:
             model.fit_skipped_.append((ex.id, str(e)))
             continue
-        # the instruction's stated distances give the candidates its annotations name (SPEC 8.1)
-        scene = model._scene(WorldModel.from_scene(ex.scene), None, tree_distances(tree, lexicon))
+        # the instruction's stated distances give the candidates its annotations name (SPEC 8.1), and
+        # its words and annotations the objects placed (SPEC 9.8)
         infos = F.analyse(tree, classes)
+        scene = model.training_scene(ex, tree, infos, lexicon)
         try:
             gold = model._gold(ex, infos, scene.space)
         except ExampleFormatError as e:

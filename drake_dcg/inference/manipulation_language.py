@@ -28,21 +28,29 @@ In a scene with a block-type object, "block" / "cube" name blocks (`block_words`
 without, they keep section 3's meaning (boxes), so earlier case files keep their answers.
 An instruction with no manipulation clause is not touched: `ground_manipulation` returns None.
 
-What the DCG learns itself (issue 20) and why the rest stays a rule:
+What the DCG grounds itself (issue 20) and what stays a rule:
 - learned: the noun phrases of the new types in schema-3 scenes (corpus C trains the NP factors);
   holding(gripper, X) is a variable of the DCG's symbol space, only for objects the gripper can
   take (inference.space, pruning by scene.graspability) and only active, learned from corpus C's
   pick-up verb phrases; a verb the DCG is taught ("snag the cup", tutorial 10) grounds to it, and
   `_motion` reads such a grounding as a pick-up stage (held object, "it", held on the way).
-- rule: the shipped pick / put / bring verbs are read here first, because the parser (the words'
-  lexicon and grammar, owned by the front end) refuses "pick up", "grab", "carry" ... as out of
-  scope for every model trained before schema 3, and has no verb-phrase productions for "put X
-  on Y" with an object as the thing placed; on(X, Y) and the object parents of proximity / side /
-  between are pairs of objects, not (relation, part, object) variables: as DCG variables they
-  would make a verb phrase's factor quadratic in the scene unless the words prune both ends;
-  the stage structure (the implicit pick-up before a put, the held object kept held, "it" for
-  the held object) is SPEC 9.8's fixed reading, not an ambiguity a factor should weigh; and the
-  refusals name exact measurements (widths, heights) that come from scene.graspability.
+- learned: on(X, Y) and proximity(X, Y) with the object placed as parent are variables of the
+  symbol space too (`SpaceConfig.object_signatures`: X graspable, Y a landmark the words can name,
+  only active; the verb phrase evaluates the pairs its object and place phrases grounded, so it
+  stays linear in the scene), learned from corpus C's put verb phrases. A put clause "VERB X on /
+  onto / on top of / next to / near / by / beside Y" is grounded by the DCG (`_dcg_place`: its
+  verb phrase with X fixed to the object the stage reader found); its on() / proximity() is the
+  stage's goal when it is the one the rule reads (the landmark the "go to Y" reading found), and
+  `Grounding.extra["placed_by"]` says "dcg". Fallback, said as "rule": a model without those
+  variables (saved before them, or another kind), a place word or verb corpus C does not write,
+  the floor (no lexicon noun, so no symbol of the DCG), a DCG reading that differs from the rule's.
+- rule: the parser (the words' lexicon and grammar, owned by the front end) refuses "pick up",
+  "grab", "put X on Y" ... as out of scope for every model trained before schema 3, so the clauses
+  are found here by their verbs; the stage structure (the implicit pick-up before a put, the held
+  object kept held, "it" for the held object) is SPEC 9.8's fixed reading, not an ambiguity a
+  factor should weigh; SPEC 9.1's sides and 9.3's between of an object placed (frames and their
+  questions, as inference.places builds them for the base); and the refusals name exact
+  measurements (widths, heights) that come from scene.graspability.
 """
 from __future__ import annotations
 
@@ -407,6 +415,7 @@ class _Reader:
     def __init__(self, model, world: WorldModel, ground_dcg, lexicon):
         self.model, self.world, self.ground_dcg, self.lex = model, world, ground_dcg, lexicon
         self.groundings: list[Grounding] = []
+        self.np_trees: dict[str, str] = {}  # phrase as said -> its NP's bracketing (the "go to NP" parse)
 
     def one(self, np_text: str, antecedent: str | None) -> str:
         np_text = np_text.strip()
@@ -439,6 +448,9 @@ class _Reader:
             raise ManipulationError("no-referent", f"'{np_text}' names no one object", np_text)
         # only its noun phrases are shown: "go to" is how the object is found, not what was asked
         self.groundings.append(replace(g, phrases=tuple(pg for pg in g.phrases if pg.label == "NP")))
+        np_tree = _np_of_go_to(g)
+        if np_tree is not None:
+            self.np_trees[np_text] = np_tree
         return names[0]
 
     def _shown(self, said: str, chosen: str) -> None:
@@ -453,6 +465,58 @@ class _Reader:
     def _plural(self, np_text: str) -> bool:
         plurals = set(self.lex.plurals()) | {"blocks", "cubes", "bricks"}
         return any(w in plurals for w in np_text.split())
+
+
+def _np_of_go_to(g: Grounding) -> str | None:
+    """The bracketed NP of a "go to NP" parse (the one place phrase's noun phrase), or None."""
+    tree = getattr(g, "parse", None)
+    if tree is None:
+        return None
+    pps = [p for p in tree.walk() if p.label == "PP"]
+    if len(pps) != 1:
+        return None
+    nps = [c for c in pps[0].children if c.label == "NP"]
+    return nps[0].bracketed() if len(nps) == 1 else None
+
+
+# SPEC 9.8's put verbs and place words the DCG's verb-phrase factor learned from corpus C's put
+# clauses (corpus.manipulation writes them with these tags): their on(X, Y) / proximity(X, Y) is the
+# DCG's own grounding (`_dcg_place`).
+_DCG_PUT_VERBS = ("put", "place", "set", "drop", "leave", "stack", "stick", "pop")
+_DCG_PLACE_WORDS = {"on": "(IN on)", "onto": "(IN onto)", "on top of": "(IN on) (NN top) (IN of)",
+                    "next to": "(JJ next) (TO to)", "near": "(IN near)", "by": "(IN by)", "beside": "(IN beside)"}
+
+
+def _dcg_place(reader: "_Reader", x: str, verb: str, prep: str, place: str) -> Constraint | None:
+    """The DCG's own grounding of the put clause "VERB X PREP PLACE": the verb-phrase factor's one
+    on(X, Y) or proximity(X, Y) (SPEC 9.8's object-parent variables, inference.space), with X fixed
+    to the object the stage reader found (it binds "it" to the held object) and PLACE's noun phrase
+    as the "go to" parse read it. None when the model has no such variables, the clause is not of
+    the shape corpus C taught, or the DCG's reading is not one such constraint: the rule's reading
+    is the fallback (`_place`)."""
+    from drake_dcg.inference.dcg import DCG
+    from drake_dcg.inference.errors import GroundingError
+    from drake_dcg.inference.examples import phrase_from_bracketed
+
+    model = reader.model
+    if not isinstance(model, DCG) or not getattr(model.space_config, "object_signatures", ()):
+        return None
+    y_np = reader.np_trees.get(place.strip())
+    if prep not in _DCG_PLACE_WORDS or y_np is None:
+        return None
+    verb = verb if verb in _DCG_PUT_VERBS else "put"
+    bracketed = f"(S (VP (VB {verb}) (NP (DT the) (NN thing)) (PP {_DCG_PLACE_WORDS[prep]} {y_np})))"
+    try:
+        tree = phrase_from_bracketed(bracketed)
+        x_np = next(p for p in tree.walk() if p.label == "NP")
+        g = model.ground(f"{verb} {x} {prep} {place}", reader.world, parses=[tree],
+                         referents={("NP", x_np.span): x})
+    except (GroundingError, ValueError):
+        return None
+    placed = [c for c, _ in g.constraints if not c.is_implicit_collision]
+    if len(placed) != 1 or placed[0].parent != x or placed[0].relation != ("on" if prep in _ON_WORDS else "proximity"):
+        return None
+    return placed[0]
 
 
 def _chosen(np_text: str, world: WorldModel) -> str | None:
@@ -486,6 +550,7 @@ class _State:
         self.base_at: str | None = None  # the landmark of the last motion stage
         self.brought: tuple[str, str] | None = None  # (X, S) when the last stage put X on S by "take X to S"
         self.refined: list[str] = []  # the surfaces S of such places a later put refined (refine_brought)
+        self.placed_by: list[str] = []  # per on / next-to place: "dcg" (the DCG's own grounding) or "rule"
 
     def stage(self, cs: list[Constraint]) -> None:
         if self.held is not None and not any(c.relation in ("holding", "on") or c.parent == self.held for c in cs):
@@ -579,11 +644,15 @@ def _place(state: _State, reader: _Reader, x: str, prep: str, place: str, phrase
         if y == x:
             raise ManipulationError("no-referent", f"'{place}' is {x} itself: a pronoun never refers to the object "
                                     f"of its own clause", phrase)
-        if prep in _ON_WORDS:
-            _check_surface(state.world, y, x, phrase)
-            goal = [Constraint("on", x, y, "terminal", "active")]
-        elif prep in _NEAR_WORDS:
-            goal = [Constraint("proximity", x, y, "terminal", "active")]
+        if prep in _ON_WORDS or prep in _NEAR_WORDS:
+            if prep in _ON_WORDS:
+                _check_surface(state.world, y, x, phrase)  # SPEC 9.8's refusal names the reason
+            rule = Constraint("on" if prep in _ON_WORDS else "proximity", x, y, "terminal", "active")
+            learned = _dcg_place(reader, x, phrase.split(" ", 1)[0], prep, place)
+            # the DCG's own on() / proximity(object); where it reads another landmark than the stage
+            # reader's noun phrase did, or none, the rule's reading (a documented fallback)
+            goal = [learned if learned == rule else rule]
+            state.placed_by.append("dcg" if learned == rule else "rule")
         else:
             which = _SIDE_WORDS[prep]
             rel, expr = {"left": ("half_plane_y", "active"), "right": ("half_plane_y", "inverted"),
@@ -904,6 +973,7 @@ def ground_manipulation(model, instruction: str, world: WorldModel, ground_dcg, 
                      tuple(tuple(x) for x in find_conflicts(full)),
                      sum(g.log_probability for g in reader.groundings), getattr(model, "kind", "dcg"), 1, (),
                      extra={"manipulation": clauses, "stages": len(state.stages),
+                            **({"placed_by": state.placed_by} if state.placed_by else {}),
                             **({"carried_to": state.refined} if state.refined else {})})
 
 

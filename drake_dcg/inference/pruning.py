@@ -11,7 +11,10 @@ phrase's factors are evaluated only on the symbols it can plausibly take:
 - a VP: the constraint variables about the objects its NPs grounded, the
   landmarks of the regions its PPs grounded and the variables its child VPs
   set (no such object: no pruning); a holding variable only for an object the gripper can take
-  (SPEC 9.8's graspability, `SymbolSpace.var_allowed`), whatever the words.
+  (SPEC 9.8's graspability, `SymbolSpace.var_allowed`), whatever the words; an object-parent
+  variable (SPEC 9.8's on(X, Y), proximity(X, Y)) only for X an object its object phrase grounded
+  and Y one its place phrase's noun phrase grounded (none such: none), so a verb phrase evaluates
+  a handful of them, never a scene-squared block.
 
 Every other symbol takes the factor's "false" / "inactive" value with log
 probability 0 and its alternatives PRUNED_LOGP: the features of the kept
@@ -31,10 +34,11 @@ import numpy as np
 PRUNED_LOGP = -1e6  # log p of a pruned symbol's non-default values (finite: set scores multiply by 0)
 
 
-def candidate_rows(info, context, space, wf) -> np.ndarray | None:
+def candidate_rows(info, context, space, wf, place: np.ndarray | None = None) -> np.ndarray | None:
     """Boolean mask over the phrase's factor rows to evaluate, or None (keep every row).
 
-    context: (child_objects, child_regions, child_values, has_np) as DCG._context returns it.
+    context: (child_objects, child_regions, child_values, has_np) as DCG._context returns it;
+    place: for a VP, the scene objects its place phrases' noun phrases grounded (DCG._place_objects).
     """
     objs, regs, vals, has_np = context
     n = space.n_scene
@@ -59,13 +63,21 @@ def candidate_rows(info, context, space, wf) -> np.ndarray | None:
         return objs[space.region_child]
     if info.kind == "VP":
         allowed = getattr(space, "var_allowed", None)  # SPEC 9.8: holding only what the gripper can take
+        parent = getattr(space, "var_parent", None)
         about = objs[:n].copy()
         if regs:
             about[space.region_child[sorted(regs)]] = True
-        if not about.any():
+        if not about.any() and parent is None:
             return None if allowed is None else allowed.copy()
-        keep = about[space.var_child]
+        keep = about[space.var_child] if about.any() else np.ones(len(space.var_child), bool)
         keep |= vals != 0
+        if parent is not None:
+            # SPEC 9.8's object placed and its landmark: only the pairs of the objects this verb phrase's
+            # object phrase grounded and those its place phrases' noun phrases grounded (a few rows, never
+            # the scene squared)
+            block = parent >= 0
+            by = place[:n] if place is not None else np.zeros(n, bool)
+            keep[block] = objs[:n][parent[block]] & by[space.var_child[block]]
         if allowed is not None:
             keep &= allowed
         return keep
