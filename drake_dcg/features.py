@@ -440,8 +440,19 @@ def pp_templates(config: "SpaceConfig") -> tuple[str, ...]:
 
 
 def vp_kinds(config: "SpaceConfig") -> tuple[str, ...]:
-    """How a constraint candidate matches the children's groundings."""
-    return ("obj", *(f"reg={r}" for r in config.region_relations), "vp=active", "vp=inverted", "none")
+    """How a constraint candidate matches the children's groundings; with SPEC 9.8's object-parent
+    variables, "placing": a robot-part variable of a verb phrase that places an object (`PLACING`)."""
+    placing = ("placing",) if getattr(config, "object_signatures", ()) else ()
+    return ("obj", *(f"reg={r}" for r in config.region_relations), "vp=active", "vp=inverted", "none", *placing)
+
+
+# Verb meanings of SPEC 9.8's put / bring clauses (corpus C: put, place, bring -> put; leave; move ->
+# go; set, drop, stack, stick, pop, carry, take have none). A verb phrase with one of them whose object
+# phrase grounded an object it may place and whose place phrase a landmark is a placing verb phrase:
+# its robot-part variables read the one kind "placing" instead of their children's kinds, so the
+# placing clauses of corpus C teach those variables' weights for placing alone, never the weights
+# "approach the desk with the robot" or "touch the cup" read (their verbs are not placing verbs).
+PLACING_MEANINGS = ("put", "leave", "go", None)
 
 
 # How a distance-carrying candidate's distance relates to the numeric phrase of a child PP
@@ -651,7 +662,7 @@ def pp_features(child_objects: np.ndarray, space: "SymbolSpace") -> np.ndarray:
 
 def vp_features(child_objects: np.ndarray, child_regions: np.ndarray, child_values: np.ndarray,
                 space: "SymbolSpace", child_distances: Sequence[tuple[float, np.ndarray]] = (),
-                place_objects: np.ndarray | None = None) -> sp.csr_matrix:
+                place_objects: np.ndarray | None = None, placing: bool = False) -> sp.csr_matrix:
     """Sparse (variables x vp_templates) matrix of one VP's candidate features.
 
     child_objects: bool over scene objects (child NPs); child_regions: bool over space.regions (child
@@ -662,13 +673,13 @@ def vp_features(child_objects: np.ndarray, child_regions: np.ndarray, child_valu
     import scipy.sparse as sp
 
     rows, cols, shape = vp_feature_entries(child_objects, child_regions, child_values, space, child_distances,
-                                           place_objects)
+                                           place_objects, placing)
     return sp.csr_matrix((np.ones(len(rows)), (rows, cols)), shape=shape)
 
 
 def vp_feature_entries(child_objects: np.ndarray, child_regions: np.ndarray, child_values: np.ndarray,
                        space: "SymbolSpace", child_distances: Sequence[tuple[float, np.ndarray]] = (),
-                       place_objects: np.ndarray | None = None
+                       place_objects: np.ndarray | None = None, placing: bool = False
                        ) -> tuple[np.ndarray, np.ndarray, tuple[int, int]]:
     """The nonzero (row, column) entries of `vp_features` (each 1; a pair listed twice counts
     twice) and its shape: what grounding multiplies by the weights without building the matrix."""
@@ -677,7 +688,7 @@ def vp_feature_entries(child_objects: np.ndarray, child_regions: np.ndarray, chi
     n_osig = len(getattr(space.config, "object_signatures", ()))
     n_sig = len(space.config.signatures) + len(space.config.distance_signatures) + n_osig
     n_dsig = len(space.config.distance_signatures)
-    nk = nr + 4  # obj, reg*, vp=active, vp=inverted, none
+    nk = nr + 4 + (n_osig > 0)  # obj, reg*, vp=active, vp=inverted, none (, placing)
     nv = len(space.variables)
     K = np.zeros((nv, nk), dtype=bool)
     child = space.var_child
@@ -689,13 +700,21 @@ def vp_feature_entries(child_objects: np.ndarray, child_regions: np.ndarray, chi
     parent = getattr(space, "var_parent", None)
     if parent is not None and n_osig:
         K[parent >= 0, :3 + nr] = False  # an object placed: its children's pair kinds below instead
+        if placing:  # a placing verb phrase (PLACING_MEANINGS): its robot-part variables read "placing"
+            K[parent < 0, :3 + nr] = False
+            K[parent < 0, 4 + nr] = True
     K[:, 3 + nr] = ~K[:, :3 + nr].any(axis=1)
+    if placing and parent is not None and n_osig:
+        K[parent < 0, 3 + nr] = False
     rows, kinds = np.nonzero(K)
     block = nk + 1
     sig_base = space.var_sig * block
-    all_rows = [np.arange(nv), rows, rows]
+    signed = np.arange(nv)
+    if placing and parent is not None and n_osig:  # its robot-part variables: "placing" alone, no signature
+        signed = np.flatnonzero(parent >= 0)
+    all_rows = [signed, rows, rows]
     dist_base = n_sig * block
-    all_cols = [sig_base, sig_base[rows] + 1 + kinds, dist_base + n_dsig * len(DIST_KINDS) + kinds]
+    all_cols = [sig_base[signed], sig_base[rows] + 1 + kinds, dist_base + n_dsig * len(DIST_KINDS) + kinds]
     if space.distances:
         first = len(space.config.signatures)
         dvars = np.nonzero((space.var_sig >= first) & (space.var_sig < first + n_dsig))[0]

@@ -147,3 +147,31 @@ def test_the_floor_stays_the_rules(world, model):
     g = understand(model, "put the red cup on the floor", world)
     assert Constraint("on", "red_cup", "floor", "terminal", "active", stage=2) in g.constraint_set
     assert g.extra.get("placed_by") == ["rule"]
+
+
+def test_sets_alone_learns_a_plain_pick_and_place_file(tmp_path):
+    """Issue 20: a case file of pick-and-place instructions with their sets and no phrase annotations
+    (corpus C's lines stripped) trains from the sets alone, every line explained, and the model
+    answers a put in a scene it never saw with its set."""
+    import json
+
+    from drake_dcg.corpus.generator import generate_examples
+    from drake_dcg.corpus.training import is_question_or_refusal, strip_annotations, train
+    from drake_dcg.inference.front_end import understand
+
+    lines = [r for r in generate_examples("C", n=8, workers=1, progress=False) if not is_question_or_refusal(r)
+             and r["template"] in ("pick", "put_on", "put_near", "bring")]
+    train_lines = [strip_annotations(r) for r in lines if r["meta"]["scene_index"] < 6]
+    path = tmp_path / "pick_and_place.jsonl"
+    path.write_text("".join(json.dumps(r) + "\n" for r in train_lines), encoding="utf-8")
+    model = train(path, None, split="all", held_out=False, progress=False)  # refuses any unexplained line
+    assert model.training_method_["unexplained"] == 0 and model.training_method_["unaligned"] == len(train_lines)
+    held = [r for r in lines if r["meta"]["scene_index"] >= 6 and r["template"] == "put_on"]
+    assert held
+    from drake_dcg.corpus.io import load_examples
+
+    right = 0
+    for ex in load_examples(tmp_path, held):
+        g = understand(model, ex.instruction, WorldModel.from_scene(ex.scene))
+        right += set(g.constraint_set) == set(ex.constraints)
+    assert right >= len(held) - 1, (right, len(held))

@@ -329,8 +329,9 @@ class DCG:
 
         extra = F.vp_context(info, infos, parts_of)
         features = F.vp_feature_entries if entries else F.vp_features
-        return features(objs, regions, vals, space, self._child_distances(info, infos, g, space),
-                        self._place_objects(info, infos, g, space)), extra
+        place = self._place_objects(info, infos, g, space)
+        return features(objs, regions, vals, space, self._child_distances(info, infos, g, space), place,
+                        _placing(info, objs, place, space)), extra
 
     @staticmethod
     def _place_objects(info, infos, g, space: SymbolSpace) -> np.ndarray | None:
@@ -863,6 +864,17 @@ class DCG:
 
 
 _LEARNED_OBJECT_RELATIONS = ("on", "proximity")  # SPEC 9.8's object-parent relations the DCG grounds
+
+
+def _placing(info, objs: np.ndarray, place: np.ndarray | None, space: SymbolSpace) -> bool:
+    """Whether a verb phrase places an object (features.PLACING_MEANINGS): a placing verb, and an
+    object-parent variable of its space pairs an object its object phrase grounded with one its place
+    phrase's noun phrase grounded."""
+    parent = getattr(space, "var_parent", None)
+    if parent is None or place is None or info.meaning not in F.PLACING_MEANINGS:
+        return False
+    block = np.flatnonzero(parent >= 0)
+    return bool((objs[:space.n_scene][parent[block]] & place[space.var_child[block]]).any())
 
 
 def _placed_objects_of(infos, gold, space: SymbolSpace) -> dict[int, frozenset]:
