@@ -331,7 +331,7 @@ class DCG:
         features = F.vp_feature_entries if entries else F.vp_features
         place = self._place_objects(info, infos, g, space)
         return features(objs, regions, vals, space, self._child_distances(info, infos, g, space), place,
-                        _placing(info, objs, place, space)), extra
+                        _placing(info, infos, objs, place, space)), extra
 
     @staticmethod
     def _place_objects(info, infos, g, space: SymbolSpace) -> np.ndarray | None:
@@ -673,10 +673,15 @@ class DCG:
                 elif info.kind == "PP" and a.regions is not None:
                     gold[info.index] = frozenset(space.region_index(r.relation, r.child) for r in a.regions)
                 elif info.kind == "VP" and a.constraints is not None:
-                    if any(is_object_parent(c.parent) and (c.relation not in _LEARNED_OBJECT_RELATIONS
-                                                           or c.child == FLOOR) for c in a.constraints):
-                        # SPEC 9.8's side / between of an object placed and on(X, floor) stay the rule
-                        # layer's (manipulation_language); on(X, Y) / proximity(X, Y) are variables
+                    placed = [c for c in a.constraints if is_object_parent(c.parent)]
+                    if placed and (any(c.relation not in _LEARNED_OBJECT_RELATIONS or c.child == FLOOR
+                                       for c in placed)
+                                   or not any(infos[k].kind == "PP" for k in info.eff_children)):
+                        # SPEC 9.8's side / between of an object placed, on(X, floor) and a put with no
+                        # place phrase ("put X down": the surface below it) stay the rule layer's
+                        # (manipulation_language); on(X, Y) / proximity(X, Y) of "put X on / by Y" are
+                        # variables. (A put with no place phrase would teach "approach the desk with
+                        # the robot" that a verb's object is no goal.)
                         continue
                     vals = {}
                     for c in a.constraints:
@@ -866,22 +871,30 @@ class DCG:
 _LEARNED_OBJECT_RELATIONS = ("on", "proximity")  # SPEC 9.8's object-parent relations the DCG grounds
 
 
-def _placing(info, objs: np.ndarray, place: np.ndarray | None, space: SymbolSpace) -> bool:
-    """Whether a verb phrase places an object (features.PLACING_MEANINGS): a placing verb, and an
-    object-parent variable of its space pairs an object its object phrase grounded with one its place
-    phrase's noun phrase grounded."""
+_NOT_PLACE_WORDS = ("off", "from", "with", "of")  # "take X off Y", "touch X with Y": where from, with what
+
+
+def _placing(info, infos, objs: np.ndarray, place: np.ndarray | None, space: SymbolSpace) -> bool:
+    """Whether a verb phrase places an object (features.PLACING_MEANINGS): a placing verb, no
+    source or instrument phrase ("take X off Y" picks X up), and an object-parent variable of its
+    space pairs an object its object phrase grounded with one its place phrase's noun phrase
+    grounded."""
     parent = getattr(space, "var_parent", None)
     if parent is None or place is None or info.meaning not in F.PLACING_MEANINGS:
+        return False
+    if any(infos[k].kind == "PP" and infos[k].phrase.words[:1] and infos[k].phrase.words[0] in _NOT_PLACE_WORDS
+           for k in info.eff_children):
         return False
     block = np.flatnonzero(parent >= 0)
     return bool((objs[:space.n_scene][parent[block]] & place[space.var_child[block]]).any())
 
 
 def _placed_objects_of(infos, gold, space: SymbolSpace) -> dict[int, frozenset]:
-    """SPEC 9.8's held-object pronoun as the verb phrase's factor sees it in training: "put it on the
-    shelf" after a pick-up, its "it" unannotated (corpus C leaves pronouns to their rule, see
-    corpus.manipulation), is the object its annotated on() / proximity() places. Only the context of
-    that verb phrase's factor: the pronoun's own factor gets no row from it."""
+    """SPEC 9.8's pronouns as the verb phrase's factor sees them in training: "put it on the shelf"
+    after a pick-up, its "it" unannotated (corpus C leaves pronouns to their rule, see
+    corpus.manipulation), is the object its annotated on() / proximity() places; "then put the can
+    next to it", the landmark. Only the context of that verb phrase's factor: the pronoun's own factor
+    gets no row from it."""
     parent = getattr(space, "var_parent", None)
     if parent is None:
         return {}
@@ -890,11 +903,16 @@ def _placed_objects_of(infos, gold, space: SymbolSpace) -> dict[int, frozenset]:
         if info.kind != "VP" or not gold[info.index]:
             continue
         placed = {int(parent[var]) for var, _ in gold[info.index] if parent[var] >= 0}
+        landmarks = {int(space.var_child[var]) for var, _ in gold[info.index] if parent[var] >= 0}
         if len(placed) != 1:
             continue
         for k in info.eff_children:
             if infos[k].kind == "NP" and gold[k] is None and infos[k].pronoun is not None:
                 out[k] = frozenset(placed)
+            if infos[k].kind == "PP" and len(landmarks) == 1:  # "..., then put the can next to it"
+                for j in infos[k].eff_children:
+                    if infos[j].kind == "NP" and gold[j] is None and infos[j].pronoun is not None:
+                        out[j] = frozenset(landmarks)
     return out
 
 
