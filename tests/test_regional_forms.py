@@ -149,6 +149,10 @@ def test_topic_first(model):
         hold("yellow_block", 1), on("yellow_block", "black_shelf", 2)}
     assert explicit(model, "the blue block, put on black shelf", "m_kitchen") == {
         hold("blue_block", 1), on("blue_block", "black_shelf", 2)}
+    # a courtesy between the topic and its verb stays (Japanese L1, round 3 session 5): the put
+    # once lost its topic and "put on white counter" was read as touching the counter
+    for text in ("Red cup, please put on white counter.", "Red cup, please put it on white counter."):
+        assert explicit(model, text, "m_kitchen") == {hold("red_cup", 1), on("red_cup", "white_counter", 2)}
 
 
 def test_topic_lists_to_avoid_stay_refused(model):

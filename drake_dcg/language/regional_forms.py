@@ -64,6 +64,7 @@ _PUT_FORM = {"keep": "put", "pose": "put", "chuck": "put", "keeping": "putting",
              "chucking": "putting"}
 _ON = (("on", "top", "of"), ("onto",), ("on",))
 _PUT_VERBS = frozenset({"put", "place", "set", "stack", "lay", "drop", "leave"})
+_TOPIC_COURTESY = frozenset({"please", "pls", "plz", "kindly"})  # between a topic and its verb
 _TOPIC_VERBS = frozenset({"put", "place", "set", "stack", "lay", "drop", "leave", "pick", "take", "grab",
                           "touch", "tap", "face", "move", "bring", "carry", "hold", "go"})
 # "avoid" is left out: "X and Y both avoid" was meant as "don't hit them" (s3_mandarin), which SPEC's
@@ -387,12 +388,15 @@ def _topic_first(ws, lex: Lexicon, log) -> None:
             end = _np_end(words, end + 1, lex)
         topic = tuple(words[i:end])
         k = end
-        while k < len(words) and words[k] in ("both", "also", "all"):
+        courtesy = []  # "red cup, please put it on X": the courtesy stays, before the verb
+        while k < len(words) and (words[k] in ("both", "also", "all") or words[k] in _TOPIC_COURTESY):
+            if words[k] in _TOPIC_COURTESY:
+                courtesy.append(k)
             k += 1
         if k >= len(words):
             break
         verb = words[k]
-        comma = ws.comma_at(k)
+        comma = ws.comma_at(k) or (courtesy and ws.comma_at(courtesy[0]) and courtesy[0] == end)
         if verb not in _TOPIC_VERBS and not ("VB" in lex.tags(verb) and comma):
             i += 1
             continue
@@ -404,8 +408,9 @@ def _topic_first(ws, lex: Lexicon, log) -> None:
             typed = ws.typed(i, ref + 1)
             rest = words[k:ref] + list(new)
             ws.items[ref:ref + 1] = [(ws.items[ref][0], w) for w in new]
-            del ws.items[i:k]
-            log.append((typed, " ".join(rest)))
+            kept = [ws.items[m] for m in courtesy]
+            ws.items[i:k] = kept
+            log.append((typed, " ".join([w for _, w in kept] + rest)))
             i += 1
             continue
         if not comma or verb in _PUT_VERBS:
@@ -418,10 +423,11 @@ def _topic_first(ws, lex: Lexicon, log) -> None:
                 i += 1
                 continue
             typed = ws.typed(i, k + 1)
-            moved = [(ws.items[k][0], verb)] + [(ws.items[i][0], w) for w in topic]
-            skipped = [ws.typed(m, m + 1) for m in range(end, k)]
+            kept = [ws.items[m] for m in courtesy]
+            moved = kept + [(ws.items[k][0], verb)] + [(ws.items[i][0], w) for w in topic]
+            skipped = [ws.typed(m, m + 1) for m in range(end, k) if m not in courtesy]
             ws.items[i:k + 1] = moved
-            log.append((typed, " ".join((verb, *topic))))
+            log.append((typed, " ".join([w for _, w in kept] + [verb, *topic])))
             for s in skipped:
                 log.skip(ws.items[i][0], s)
         i += 1
