@@ -15,7 +15,7 @@ from drake_dcg.language.structure import analyse_structure
 from drake_dcg.lexicon import load_lexicon
 from drake_dcg.symbols import MAX_STAGES
 
-from test_spec8_examples import HX, HY, O, P, T, Alt, about, check, model  # noqa: F401 (model: a fixture)
+from test_spec8_examples import HX, HY, O, P, T, Alt, about, check  # the model fixture: tests/conftest.py
 
 FAMILIES = [
     # 1. "around D" is "about D" (SPEC 8.1); "turn around", "go around X" stay out of scope
