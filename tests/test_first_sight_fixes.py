@@ -88,12 +88,22 @@ def test_two_destinations_in_turn_or_together_stand(model):
 
 
 @pytest.mark.parametrize("text", ["go behind the yellow chair to the shelf",
-                                  "behind! yellow block to the shelf, dont go near the red box"])
+                                  "behind the yellow block to the shelf, dont go near the red box"])
 def test_a_place_then_a_bare_to_is_two_destinations(model, text):
     # the kitchen call "behind!" before "yellow block to the shelf" was read as behind the block AND
-    # near the shelf at exit 0 (fresh probe chef-10, round 3 session 4)
+    # near the shelf at exit 0 (fresh probe chef-10, round 3 session 4); a place then a bare "to"
+    # is refused as two destinations
     with pytest.raises(InstructionError, match="two destinations"):
         explicit(model, text, "tests/data/cases/scenes/m_kitchen.yaml")
+
+
+def test_the_kitchen_call_behind_is_no_place(model):
+    # chef-10 itself: "behind!" is now a kitchen call (language.colloquial_forms), ignored and said
+    cs, _ = explicit(model, "behind! yellow block to the shelf, dont go near the red box",
+                     "tests/data/cases/scenes/m_kitchen.yaml")
+    assert {(c.relation, c.parent, c.child) for c in cs} >= {("holding", "gripper", "yellow_block"),
+                                                            ("on", "yellow_block", "black_shelf")}
+    assert not any(c.relation == "side" for c in cs)
 
 
 def test_a_way_or_a_part_before_to_is_no_second_destination(model):
