@@ -6,12 +6,10 @@ import numpy as np
 import pytest
 
 from drake_dcg import features as F
-from drake_dcg.inference import load_model
 from drake_dcg.inference.examples import phrase_from_bracketed
 from drake_dcg.inference.pruning import candidate_rows
 from drake_dcg.inference.space import SpaceConfig, SymbolSpace, placement_candidates
 from drake_dcg.lexicon import load_lexicon
-from drake_dcg.resources import models_dir
 from drake_dcg.scene.schema import load_scene, parse_scene
 from drake_dcg.symbols import Constraint
 from drake_dcg.world import WorldModel
@@ -25,10 +23,7 @@ CUP_BY_CAN = "(S (VP (VB place) (NP (DT the) (JJ red) (NN cup)) (PP (JJ next) (T
 def world():
     return WorldModel.from_scene(load_scene(KITCHEN))
 
-
-@pytest.fixture(scope="module")
-def model():
-    return load_model(models_dir() / "default")
+# the model fixture: tests/conftest.py
 
 
 def _infos(bracketed: str):

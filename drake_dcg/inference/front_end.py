@@ -85,16 +85,21 @@ def _vocative_blamed(model, error: InstructionError, instruction: str, world: Wo
     return vocative_blamed(error, instruction, lex, refusal)
 
 
-def _verbless_blamed(model, error: UnparseableError, instruction: str, world: WorldModel, lex: Lexicon) -> Exception:
-    from drake_dcg.inference.blame import verbless_blamed, with_readings
-
+def _suggestion_test(model, world: WorldModel, lex: Lexicon):
+    """text -> whether it grounds (a refusal's suggestion is tried before it is offered, SPEC 9.5)."""
     def grounds(text: str) -> bool:
         try:
             _understood(model, text, world, lex)
         except ValueError:
             return False
         return True
-    blamed = verbless_blamed(error, instruction, world, lex, grounds)
+    return grounds
+
+
+def _verbless_blamed(model, error: UnparseableError, instruction: str, world: WorldModel, lex: Lexicon) -> Exception:
+    from drake_dcg.inference.blame import verbless_blamed, with_readings
+
+    blamed = verbless_blamed(error, instruction, world, lex, _suggestion_test(model, world, lex))
     return with_readings(error, instruction) if blamed is error else blamed
 
 
@@ -185,13 +190,7 @@ def _blamed(model, error: UnknownWordError, instruction: str, world: WorldModel,
         except ValueError:
             pass
 
-    def grounds(text: str) -> bool:
-        try:
-            _understood(model, text, world, lex)
-        except ValueError:
-            return False
-        return True
-    return blamed(error, instruction, world, lex, grounds)
+    return blamed(error, instruction, world, lex, _suggestion_test(model, world, lex))
 
 
 def _name_words(world: WorldModel) -> dict[str, set[str]]:
