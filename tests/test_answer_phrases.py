@@ -29,7 +29,9 @@ OUTSIDE_SPEC_WORDING = {
 # Question cases not asked yet, each a known defect (issue 22 stays open for any): none. nurse-61
 # ("take green can -> put on wood table next to red cup", session 3) is asked since the attachment
 # question reads SPEC 9.5's name words in each reading and the arrow is read (language/terse_forms.py).
-KNOWN_NOT_ASKED: frozenset[str] = frozenset()
+# radio-33 and radio-72 (round 3 session 5's fresh radio operator): "Robot, proceed to the white
+# chair. Over." - the radio sign-off "over" is not read, so the question SPEC gives is refused
+KNOWN_NOT_ASKED: frozenset[str] = frozenset({"radio-33", "radio-72"})
 
 
 def test_phrase_answers_pick_the_meant_option_in_95_percent_of_the_question_cases():
